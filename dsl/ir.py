@@ -1,0 +1,402 @@
+"""The checked Domain IR: frozen dataclasses, no Lark objects inside.
+
+Source text → AST (with spans) → this IR → algorithms. Every node carries the `Span` it came from so that
+any later stage (planner, verifier, language server) can point back at the source. Nothing here mutates.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Union
+
+from .category import Category
+from .diagnostics import Span
+from .lam import Term
+
+NO_SPAN = Span.unknown()
+
+
+# ----------------------------------------------------------------------------------------------- STRIPS
+
+
+@dataclass(frozen=True)
+class TypeDecl:
+    """A type; `parent` is its supertype (``block < object``), None for a root type."""
+
+    name: str
+    parent: str | None = None
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class ObjectDecl:
+    name: str
+    type: str
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Param:
+    """A typed parameter of a predicate, operator, task or method variable: ``o: object``."""
+
+    name: str
+    type: str
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class PredicateDecl:
+    name: str
+    params: tuple[Param, ...] = ()
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Atom:
+    """A literal ``[not] p(a1, …)``; each argument is a variable name (of the enclosing schema) or an object."""
+
+    predicate: str
+    args: tuple[str, ...] = ()
+    negated: bool = False
+    span: Span = field(default=NO_SPAN, compare=False)
+
+    def __str__(self) -> str:
+        text = f"{self.predicate}({', '.join(self.args)})"
+        return f"not {text}" if self.negated else text
+
+
+@dataclass(frozen=True)
+class Operator:
+    """A STRIPS operator (seed 000, Definition 1) with typed parameters: ``(pre, add, del)``."""
+
+    name: str
+    params: tuple[Param, ...] = ()
+    pre: tuple[Atom, ...] = ()
+    add: tuple[Atom, ...] = ()
+    delete: tuple[Atom, ...] = ()
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+# ----------------------------------------------------------------------------------------------- HTN
+
+
+@dataclass(frozen=True)
+class TaskDecl:
+    """A compound task (seed 000, Definition 2); primitive tasks are the operators."""
+
+    name: str
+    params: tuple[Param, ...] = ()
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Subtask:
+    """A labelled subtask of a method: ``take: grasp(o)``; `task` names a compound task or an operator."""
+
+    label: str
+    task: str
+    args: tuple[str, ...] = ()
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Method:
+    """A method (Definition 4): decomposes `task(task_args…)` into a partially ordered network of subtasks.
+
+    `params` types every variable of the method (the task's arguments first, then any extra variables bound
+    by unification against the state); `order` holds pairs of subtask labels ``(a, b)`` meaning a ≺ b.
+    """
+
+    name: str
+    task: str
+    task_args: tuple[str, ...]
+    params: tuple[Param, ...] = ()
+    pre: tuple[Atom, ...] = ()
+    subtasks: tuple[Subtask, ...] = ()
+    order: tuple[tuple[str, str], ...] = ()
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+# ----------------------------------------------------------------------------------------------- CCG
+
+
+@dataclass(frozen=True)
+class LexEntry:
+    """A lexicon entry: a (multi-word, lower-case) phrase, its CCG category and its λ-term (Table I)."""
+
+    phrase: tuple[str, ...]
+    category: Category
+    semantics: Term
+    span: Span = field(default=NO_SPAN, compare=False)
+
+    @property
+    def text(self) -> str:
+        return " ".join(self.phrase)
+
+
+@dataclass(frozen=True)
+class RecEntry:
+    """A plan-recognition lexicon entry (seed 000, Section V.A): ``MOVE_HAND_TO : PreGrasp \\ {MoveTo, Search}``."""
+
+    action: str
+    category: Category
+    params: tuple[Param, ...] = ()
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Recognition:
+    """The recognition lexicon and its goal categories; `derived` is True when built from the methods."""
+
+    entries: tuple[RecEntry, ...] = ()
+    goals: tuple[str, ...] = ()
+    derived: bool = False
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Affordance:
+    """The actions an object type affords (seed 000, Section V.D)."""
+
+    type: str
+    actions: tuple[str, ...]
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+# ----------------------------------------------------------------------------------------------- automata
+
+
+@dataclass(frozen=True)
+class AutomatonDecl:
+    """An automaton over opaque symbols, given as inline strings, a file of demonstrations, or a regex.
+
+    Exactly one of `strings`, `path`, `regex` is meaningful, as `source` says ("strings" | "file" | "regex").
+    `regex` is the source text of the regular expression; `regex_span` locates it for diagnostics.
+    """
+
+    name: str
+    source: str
+    strings: tuple[tuple[str, ...], ...] = ()
+    path: str | None = None
+    regex: str | None = None
+    regex_span: Span | None = field(default=None, compare=False)
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+# ----------------------------------------------------------------------------------------------- expressions
+
+
+@dataclass(frozen=True)
+class Num:
+    value: float
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Name:
+    name: str
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class BinOp:
+    """Arithmetic ``+ - * / ^``, comparison ``< <= > >= == !=``, logic ``and or``."""
+
+    op: str
+    left: "Expr"
+    right: "Expr"
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class UnOp:
+    """``-e``, ``not e`` and the norm ``|e|`` (op ``"norm"``)."""
+
+    op: str
+    operand: "Expr"
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Call:
+    """A call of a named function or predicate, resolved through a registry, never `eval`."""
+
+    name: str
+    args: tuple["Expr", ...] = ()
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+Expr = Union[Num, Name, BinOp, UnOp, Call]
+
+
+# ----------------------------------------------------------------------------------------------- Motion Grammars
+
+
+@dataclass(frozen=True)
+class NonterminalRef:
+    """``<P(x_i, x_ws)>`` on the right of a production (or its head on the left, with parameter names)."""
+
+    name: str
+    args: tuple[Expr, ...] = ()
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Terminal:
+    """A token the sensors produce (a time event, an assembly symbol)."""
+
+    name: str
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Guard:
+    """``[expr]``: a predicate over the sensor state, read as a token when it holds."""
+
+    expr: Expr
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Assign:
+    target: str
+    value: Expr
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class SemanticAction:
+    """``{close}``, ``{trapezoid(x0, xn)}`` (calls) or ``{x_r = …; v_r = …}`` (assignments): Fig. 12's rules."""
+
+    items: tuple[Union[Assign, Call], ...]
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+Symbol = Union[NonterminalRef, Terminal, Guard, SemanticAction]
+
+
+@dataclass(frozen=True)
+class Production:
+    lhs: str
+    params: tuple[str, ...]
+    rhs: tuple[Symbol, ...]
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class GrammarDecl:
+    """A Motion Grammar: a CFG whose productions carry guards and semantic rules; `start` is the first lhs."""
+
+    name: str
+    productions: tuple[Production, ...]
+    span: Span = field(default=NO_SPAN, compare=False)
+
+    @property
+    def start(self) -> str:
+        return self.productions[0].lhs
+
+
+# ----------------------------------------------------------------------------------------------- claims
+
+
+@dataclass(frozen=True)
+class Claim:
+    """A verification claim ``check SUBJECT PROPERTY [ARGUMENT]``, evaluated by `verify`.
+
+    For dynamic-logic claims (seed 000, Section V.C) `property` is ``"box"`` (``[task] φ``) or ``"diamond"``
+    (``<task> φ``), `subject` the task term's text and `argument` the formula's text.
+    """
+
+    subject: str
+    property: str
+    argument: str | None = None
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+# ----------------------------------------------------------------------------------------------- domain
+
+
+@dataclass(frozen=True)
+class Domain:
+    """Everything one `.mg` file declares, checked. Look-ups by name are cached properties."""
+
+    name: str
+    types: tuple[TypeDecl, ...] = ()
+    objects: tuple[ObjectDecl, ...] = ()
+    predicates: tuple[PredicateDecl, ...] = ()
+    init: tuple[Atom, ...] = ()
+    operators: tuple[Operator, ...] = ()
+    tasks: tuple[TaskDecl, ...] = ()
+    methods: tuple[Method, ...] = ()
+    categories: tuple[str, ...] = ()
+    raisable: tuple[str, ...] = ("NP",)
+    lexicon: tuple[LexEntry, ...] = ()
+    recognition: Recognition | None = None
+    affordances: tuple[Affordance, ...] = ()
+    automata: tuple[AutomatonDecl, ...] = ()
+    grammars: tuple[GrammarDecl, ...] = ()
+    claims: tuple[Claim, ...] = ()
+    source: str = "<memory>"
+    span: Span = field(default=NO_SPAN, compare=False)
+
+    @cached_property
+    def type_map(self) -> dict[str, TypeDecl]:
+        return {t.name: t for t in self.types}
+
+    @cached_property
+    def object_map(self) -> dict[str, ObjectDecl]:
+        return {o.name: o for o in self.objects}
+
+    @cached_property
+    def predicate_map(self) -> dict[str, PredicateDecl]:
+        return {p.name: p for p in self.predicates}
+
+    @cached_property
+    def operator_map(self) -> dict[str, Operator]:
+        return {o.name: o for o in self.operators}
+
+    @cached_property
+    def task_map(self) -> dict[str, TaskDecl]:
+        return {t.name: t for t in self.tasks}
+
+    @cached_property
+    def methods_by_task(self) -> dict[str, tuple[Method, ...]]:
+        out: dict[str, list[Method]] = {}
+        for m in self.methods:
+            out.setdefault(m.task, []).append(m)
+        return {k: tuple(v) for k, v in out.items()}
+
+    @cached_property
+    def automaton_map(self) -> dict[str, AutomatonDecl]:
+        return {a.name: a for a in self.automata}
+
+    @cached_property
+    def grammar_map(self) -> dict[str, GrammarDecl]:
+        return {g.name: g for g in self.grammars}
+
+    def supertypes(self, type_name: str) -> tuple[str, ...]:
+        """The type and its ancestors, nearest first: ``block`` → ``(block, object)``."""
+        chain: list[str] = []
+        seen: set[str] = set()
+        current: str | None = type_name
+        while current is not None and current not in seen:
+            chain.append(current)
+            seen.add(current)
+            decl = self.type_map.get(current)
+            current = decl.parent if decl else None
+        return tuple(chain)
+
+    def is_subtype(self, sub: str, sup: str) -> bool:
+        return sup in self.supertypes(sub)
+
+    def objects_of_type(self, type_name: str) -> tuple[str, ...]:
+        """Objects whose type is `type_name` or one of its subtypes, in declaration order."""
+        return tuple(o.name for o in self.objects if self.is_subtype(o.type, type_name))
+
+    def affords(self, type_name: str, action: str) -> bool:
+        """True when no affordance names `action` (unrestricted) or some supertype of the type affords it."""
+        restricted = [a for a in self.affordances if action in a.actions]
+        if not restricted:
+            return True
+        chain = set(self.supertypes(type_name))
+        return any(a.type in chain for a in restricted)

@@ -1,0 +1,61 @@
+"""The `mgc` command line: a thin dispatcher over the subcommand modules in `mgc.commands`.
+
+Each module in `mgc/commands/` defines ``register(subparsers)`` that adds its parser and sets
+``func(args) -> int``. Adding a command is adding a module; this file does not change.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import pkgutil
+import sys
+from importlib.metadata import PackageNotFoundError, version
+
+from dsl.diagnostics import MgError
+
+from . import commands
+from .output import print_diagnostics
+
+
+def _version() -> str:
+    try:
+        return version("motion-grammar")
+    except PackageNotFoundError:  # running from a source tree without installation
+        return "0+unknown"
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="mgc",
+        description="motion-grammar: robot tasks as languages, from one .mg file.",
+    )
+    parser.add_argument("--version", action="version", version=f"mgc {_version()}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda m: m.name):
+        if info.name.startswith("_"):
+            continue
+        module = importlib.import_module(f"{commands.__name__}.{info.name}")
+        module.register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 2
+    try:
+        return int(args.func(args) or 0)
+    except MgError as exc:
+        print_diagnostics(exc.diagnostics, fmt=getattr(args, "format", "text"))
+        return 1
+    except KeyboardInterrupt:
+        print("mgc: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
