@@ -1,0 +1,140 @@
+"""The robot's structure as frozen numpy arrays: Pinocchio's `Model` (the `Data` is whatever `fk` returns).
+
+A `Model` is built once from a URDF (`kinematics.urdf.load_urdf`) and never changes. Links are stored in
+topological order (a parent always comes before its children, the root is index 0), so forward kinematics
+is one pass over the links with every configuration of a batch handled at once.
+
+Every link except the root has exactly one joint (the joint whose child it is); per-link arrays describe that
+joint. A joint reads the configuration vector through ``value = scale * q[q_index] + offset`` — the identity
+for an actuated joint, the URDF ``<mimic>`` law for a mimic joint, and ``q_index = -1`` for a fixed one.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+FIXED, REVOLUTE, PRISMATIC = 0, 1, 2
+"""Joint kinds in `Model.joint_kind`; continuous joints are revolute without limits."""
+
+GEOMETRY_KINDS = ("box", "cylinder", "sphere", "mesh")
+
+
+def frozen_array(value, dtype=float) -> np.ndarray:
+    """A read-only copy of `value`: the arrays inside a `Model` are never written to."""
+    arr = np.array(value, dtype=dtype, copy=True)
+    arr.setflags(write=False)
+    return arr
+
+
+@dataclass(frozen=True, eq=False)
+class Geometry:
+    """One ``<collision>`` element of a link.
+
+    `kind` is box | cylinder | sphere | mesh; `size` holds the box's (x, y, z), the cylinder's
+    (radius, length), the sphere's (radius,) or the mesh's scale (sx, sy, sz). `origin` places the geometry
+    in its link's frame; a mesh carries its (scaled) `vertices` and triangle `faces`.
+    """
+
+    kind: str
+    origin: np.ndarray
+    size: tuple[float, ...]
+    vertices: np.ndarray | None = None
+    faces: np.ndarray | None = None
+    source: str | None = None
+
+
+@dataclass(frozen=True)
+class JointInfo:
+    """The URDF joint whose child is a link: names, kind and limits as read (radians or metres)."""
+
+    name: str
+    type: str
+    parent: str
+    child: str
+    lower: float
+    upper: float
+    velocity: float
+    mimic: str | None = None
+    multiplier: float = 1.0
+    offset: float = 0.0
+
+
+@dataclass(frozen=True, eq=False)
+class Model:
+    """A kinematic tree with `dof` independent coordinates (actuated joints; mimic joints follow them).
+
+    Per-link arrays (length ``len(links)``; entry 0 is the root, which has no joint): `parent` (index, -1 for
+    the root), `origin` (4×4 joint placement in the parent's frame), `joint_kind`, `axis` (unit, joint frame),
+    `q_index`, `scale`, `offset`. Per-dof arrays: `dof_names`, `lower`, `upper`, `velocity`.
+    `geometries[i]` are the collision geometries of link i.
+    """
+
+    name: str
+    links: tuple[str, ...]
+    parent: np.ndarray
+    origin: np.ndarray
+    joint_kind: np.ndarray
+    axis: np.ndarray
+    q_index: np.ndarray
+    scale: np.ndarray
+    offset: np.ndarray
+    joints: tuple[JointInfo | None, ...]
+    dof_names: tuple[str, ...]
+    lower: np.ndarray
+    upper: np.ndarray
+    velocity: np.ndarray
+    geometries: tuple[tuple[Geometry, ...], ...]
+    source: str = "<memory>"
+    _index: dict = field(default=None, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "_index", {name: i for i, name in enumerate(self.links)})
+
+    @property
+    def dof(self) -> int:
+        return len(self.dof_names)
+
+    def link_index(self, link: str | int) -> int:
+        """Index of a link given by name (or already an index); KeyError names the unknown link."""
+        if isinstance(link, (int, np.integer)):
+            return int(link)
+        try:
+            return self._index[link]
+        except KeyError:
+            raise KeyError(f"no link {link!r} in robot {self.name!r}; links: {', '.join(self.links)}") from None
+
+    def dof_index(self, joint: str) -> int:
+        try:
+            return self.dof_names.index(joint)
+        except ValueError:
+            raise KeyError(f"no actuated joint {joint!r} in robot {self.name!r}") from None
+
+    def ancestors(self, link: str | int) -> tuple[int, ...]:
+        """Indices of `link` and every link above it, the link itself first, the root last."""
+        i = self.link_index(link)
+        out = []
+        while i >= 0:
+            out.append(i)
+            i = int(self.parent[i])
+        return tuple(out)
+
+    def chain_dofs(self, link: str | int) -> np.ndarray:
+        """The dofs that move `link` (sorted): the coordinates its Jacobian can have non-zero columns for."""
+        dofs = {int(self.q_index[i]) for i in self.ancestors(link) if self.q_index[i] >= 0}
+        return np.array(sorted(dofs), dtype=int)
+
+    def zero(self) -> np.ndarray:
+        """The zero configuration, clipped into the limits (a prismatic finger may not allow 0)."""
+        return np.clip(np.zeros(self.dof), self.lower, self.upper)
+
+    def within_limits(self, q: np.ndarray, tol: float = 1e-9) -> np.ndarray:
+        """Boolean (…,) array: every coordinate of each configuration inside [lower, upper] (± `tol`)."""
+        q = np.asarray(q, dtype=float)
+        return np.all((q >= self.lower - tol) & (q <= self.upper + tol), axis=-1)
+
+    def random_configurations(self, n: int, rng: np.random.Generator, margin: float = 0.0) -> np.ndarray:
+        """`n` configurations uniform inside the limits shrunk by `margin` on each side (infinite → ±π)."""
+        lo = np.where(np.isfinite(self.lower), self.lower, -np.pi) + margin
+        hi = np.where(np.isfinite(self.upper), self.upper, np.pi) - margin
+        return rng.uniform(lo, hi, size=(n, self.dof))
