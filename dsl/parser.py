@@ -1,0 +1,735 @@
+"""The `.mg` parser: Lark LALR trees → the typed AST of `dsl.ast`, with spans, and syntax diagnostics.
+
+One Lark grammar (`mg.lark`) with several start symbols serves the whole language and its pieces:
+`parse_term` (λ-terms), `parse_category` (CCG categories), `parse_expr` and `parse_regex` parse a fragment;
+`parse_module` parses a file. A file is split at the reserved declaration keywords and every declaration is
+parsed on its own, so one run reports every independent syntax error (lexicon and recognition blocks are
+further split into entries when they fail). Lark objects never leave this module.
+"""
+from __future__ import annotations
+
+import re
+from functools import lru_cache
+from pathlib import Path
+from typing import Any, NamedTuple
+
+from lark import Lark, Token, Transformer, Tree, v_args
+from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+
+from . import ast, ir
+from .category import Atomic, Category, Functor, SetFunctor
+from .diagnostics import Diagnostic, MgError, Span, error
+from .lam import App, Const, Lam, Term, Var
+
+MAX_NESTING_DEPTH = 100
+"""Deepest nesting (parse-tree levels inside one declaration, or λ-binders/applications inside one term)
+accepted. Every later stage (β-reduction, category unification, expression evaluation) walks these trees
+recursively; the limit keeps them far from Python's recursion limit. Exceeding it is error E005."""
+
+DECLARATION_KEYWORDS = ("domain", "types", "objects", "predicates", "init", "operator", "task", "method",
+                        "categories", "raisable", "lexicon", "recognize", "affordance", "automaton", "grammar",
+                        "check")
+"""Reserved words that start a top-level declaration; the parser resynchronises at each of them."""
+
+# Syntax diagnostic codes (documented in docs/language.md).
+E_SYNTAX = "E001"
+E_CHARACTER = "E002"
+E_EOF = "E003"
+E_STRING = "E004"
+E_NESTING = "E005"
+
+_START = ["decl", "lex_entry", "rec_item", "term_input", "category_input", "expr_input", "regex_input"]
+_SCAN = re.compile(
+    r'(?P<str>"(?:[^"\\\n]|\\.)*"?)|(?P<com>#[^\n]*)|(?<![A-Za-z0-9_])(?P<kw>'
+    + "|".join(DECLARATION_KEYWORDS) + r")(?![A-Za-z0-9_])")
+_LEX_SPLIT = re.compile(r'(?P<str>"(?:[^"\\\n]|\\.)*"?)|(?P<com>#[^\n]*)')
+_REC_SPLIT = re.compile(r"(?m)^[ \t]*(?:goals\b|[A-Za-z_][A-Za-z0-9_]*[ \t]*[(:])")
+_ESCAPE = re.compile(r"\\(.)")
+_ESCAPES = {"n": "\n", "t": "\t"}
+
+
+@lru_cache(maxsize=1)
+def grammar() -> Lark:
+    """The one Lark LALR parser of the language (built once per process)."""
+    text = (Path(__file__).with_name("mg.lark")).read_text(encoding="utf-8")
+    return Lark(text, parser="lalr", lexer="contextual", propagate_positions=True, start=_START,
+                maybe_placeholders=False)
+
+
+# ----------------------------------------------------------------------------------------------- positions
+
+
+class _Origin(NamedTuple):
+    """Where a parsed chunk starts in its file (1-based line and column), to shift Lark's positions."""
+
+    file: str
+    line: int
+    column: int
+
+    def span(self, line: int, column: int, end_line: int, end_column: int) -> Span:
+        c0 = self.column - 1
+        return Span(self.file, line + self.line - 1, column + (c0 if line == 1 else 0),
+                    end_line + self.line - 1, end_column + (c0 if end_line == 1 else 0))
+
+
+def unquote(token: str) -> str:
+    """The text of a string literal: quotes removed, ``\\"`` ``\\\\`` ``\\n`` ``\\t`` decoded (never `eval`)."""
+    return _ESCAPE.sub(lambda m: _ESCAPES.get(m.group(1), m.group(1)), token[1:-1])
+
+
+class _Tag(NamedTuple):
+    tag: str
+    value: Any
+
+
+# ----------------------------------------------------------------------------------------------- tree → AST
+
+
+class _Builder(Transformer):
+    """Turns one chunk's Lark tree into `dsl.ast` values; positions are shifted by the chunk's origin."""
+
+    def __init__(self, origin: _Origin, text: str):
+        super().__init__(visit_tokens=False)
+        self.origin = origin
+        self.text = text
+
+    # -- helpers
+    def _span(self, meta) -> Span:
+        if getattr(meta, "empty", True):
+            return Span(self.origin.file, self.origin.line, self.origin.column, self.origin.line,
+                        self.origin.column)
+        return self.origin.span(meta.line, meta.column, meta.end_line, meta.end_column)
+
+    def _tok(self, tok: Token) -> Span:
+        return self.origin.span(tok.line, tok.column, tok.end_line, tok.end_column)
+
+    def _id(self, tok: Token) -> ast.Ident:
+        return ast.Ident(str(tok), self._tok(tok))
+
+    def _slice(self, meta) -> str:
+        return "" if getattr(meta, "empty", True) else self.text[meta.start_pos:meta.end_pos]
+
+    # -- fragments
+    def term_input(self, c):
+        return c[0]
+
+    category_input = expr_input = regex_input = term_input
+
+    def name_args(self, c):
+        return tuple(self._id(t) for t in c)
+
+    def literals(self, c):
+        return tuple(c)
+
+    @v_args(meta=True)
+    def literal(self, meta, c):
+        negated = isinstance(c[0], Token) and c[0].type == "NOT"
+        if negated:
+            c = c[1:]
+        args = c[1] if len(c) > 1 else ()
+        return ast.LiteralNode(self._id(c[0]), args, negated, self._span(meta))
+
+    @v_args(meta=True)
+    def param(self, meta, c):
+        return ast.ParamNode(self._id(c[0]), self._id(c[1]), self._span(meta))
+
+    def params(self, c):
+        return tuple(c)
+
+    # -- STRIPS / HTN
+    @v_args(meta=True)
+    def domain_decl(self, meta, c):
+        return ast.DomainNode(self._id(c[0]), self._span(meta))
+
+    @v_args(meta=True)
+    def type_item(self, meta, c):
+        return ast.TypeItem(self._id(c[0]), self._id(c[1]) if len(c) > 1 else None, self._span(meta))
+
+    @v_args(meta=True)
+    def types_decl(self, meta, c):
+        return ast.TypesNode(tuple(c), self._span(meta))
+
+    @v_args(meta=True)
+    def object_group(self, meta, c):
+        return ast.ObjectGroup(tuple(self._id(t) for t in c[:-1]), self._id(c[-1]), self._span(meta))
+
+    @v_args(meta=True)
+    def objects_decl(self, meta, c):
+        return ast.ObjectsNode(tuple(c), self._span(meta))
+
+    @v_args(meta=True)
+    def pred_param(self, meta, c):
+        if len(c) == 1:
+            return ast.PredParam(None, self._id(c[0]), self._span(meta))
+        return ast.PredParam(self._id(c[0]), self._id(c[1]), self._span(meta))
+
+    @v_args(meta=True)
+    def pred_sig(self, meta, c):
+        return ast.PredSig(self._id(c[0]), tuple(c[1:]), self._span(meta))
+
+    @v_args(meta=True)
+    def predicates_decl(self, meta, c):
+        return ast.PredicatesNode(tuple(c), self._span(meta))
+
+    @v_args(meta=True)
+    def init_decl(self, meta, c):
+        return ast.InitNode(c[0] if c else (), self._span(meta))
+
+    def pre_clause(self, c):
+        return _Tag("pre", c[0])
+
+    def add_clause(self, c):
+        return _Tag("add", c[0])
+
+    def del_clause(self, c):
+        return _Tag("del", c[0])
+
+    @v_args(meta=True)
+    def operator_decl(self, meta, c):
+        params: tuple = ()
+        clauses: dict[str, list] = {"pre": [], "add": [], "del": []}
+        for child in c[1:]:
+            if isinstance(child, _Tag):
+                clauses[child.tag].extend(child.value)
+            else:
+                params = child
+        return ast.OperatorNode(self._id(c[0]), params, tuple(clauses["pre"]), tuple(clauses["add"]),
+                                tuple(clauses["del"]), self._span(meta))
+
+    @v_args(meta=True)
+    def task_decl(self, meta, c):
+        return ast.TaskNode(self._id(c[0]), c[1] if len(c) > 1 else (), self._span(meta))
+
+    def method_name(self, c):
+        return _Tag("name", self._id(c[0]))
+
+    def method_vars(self, c):
+        return _Tag("vars", tuple(c))
+
+    def method_pre(self, c):
+        return _Tag("pre", c[0])
+
+    def subtasks(self, c):
+        return _Tag("subtasks", tuple(c))
+
+    def method_order(self, c):
+        return _Tag("order", tuple(pair for chain in c for pair in chain))
+
+    def chain(self, c):
+        ids = [self._id(t) for t in c]
+        return [(a, b) for a, b in zip(ids, ids[1:])]
+
+    def subtask_label(self, c):
+        return _Tag("label", self._id(c[0]))
+
+    @v_args(meta=True)
+    def subtask(self, meta, c):
+        label = None
+        if isinstance(c[0], _Tag):
+            label, c = c[0].value, c[1:]
+        return ast.SubtaskNode(label, self._id(c[0]), c[1] if len(c) > 1 else (), self._span(meta))
+
+    @v_args(meta=True)
+    def method_decl(self, meta, c):
+        fields: dict[str, Any] = {}
+        task = None
+        args: tuple = ()
+        for child in c:
+            if isinstance(child, _Tag):
+                fields[child.tag] = child.value
+            elif isinstance(child, Token):
+                task = self._id(child)
+            else:
+                args = child
+        return ast.MethodNode(fields.get("name"), task, args, fields.get("vars", ()), fields.get("pre", ()),
+                              fields.get("subtasks", ()), fields.get("order", ()), self._span(meta))
+
+    # -- CCG
+    @v_args(meta=True)
+    def categories_decl(self, meta, c):
+        return ast.NamesNode("categories", tuple(self._id(t) for t in c), self._span(meta))
+
+    @v_args(meta=True)
+    def raisable_decl(self, meta, c):
+        return ast.NamesNode("raisable", tuple(self._id(t) for t in c), self._span(meta))
+
+    @v_args(meta=True)
+    def lex_entry(self, meta, c):
+        return ast.LexEntryNode(unquote(str(c[0])), self._tok(c[0]), c[1], c[2], self._span(meta))
+
+    @v_args(meta=True)
+    def lexicon_decl(self, meta, c):
+        return ast.LexiconNode(tuple(c), self._span(meta))
+
+    @v_args(meta=True)
+    def rec_entry(self, meta, c):
+        args = c[1] if len(c) > 2 else ()
+        return ast.RecEntryNode(self._id(c[0]), args, c[-1], self._span(meta))
+
+    @v_args(meta=True)
+    def rec_goals(self, meta, c):
+        return ast.RecGoalsNode(tuple(self._id(t) for t in c), self._span(meta))
+
+    @v_args(meta=True)
+    def recognize_decl(self, meta, c):
+        return ast.RecognizeNode(tuple(c), self._span(meta))
+
+    @v_args(meta=True)
+    def affordance_decl(self, meta, c):
+        return ast.AffordanceNode(self._id(c[0]), tuple(self._id(t) for t in c[1:]), self._span(meta))
+
+    def cat_params(self, c):
+        return _Tag("params", tuple(self._id(t) for t in c))
+
+    def cat_features(self, c):
+        return _Tag("features", tuple(sorted((self._id(t) for t in c), key=lambda i: i.name)))
+
+    @v_args(meta=True)
+    def cat_atomic(self, meta, c):
+        tags = {t.tag: t.value for t in c[1:]}
+        return ast.CAtomic(str(c[0]), tags.get("params", ()), tags.get("features", ()), self._span(meta))
+
+    @v_args(meta=True)
+    def cat_set(self, meta, c):
+        return _Tag("set", tuple(c))
+
+    @v_args(meta=True)
+    def cat_functor(self, meta, c):
+        result, slash, argument = c
+        if isinstance(argument, _Tag):
+            return ast.CSet(result, str(slash), argument.value, self._span(meta))
+        return ast.CFunctor(result, str(slash), argument, self._span(meta))
+
+    @v_args(meta=True)
+    def lam(self, meta, c):
+        return ast.TLam(tuple(self._id(t) for t in c[1:-1]), c[-1], self._span(meta))
+
+    @v_args(meta=True)
+    def term_at(self, meta, c):
+        return ast.TApp(c[0], (c[1],), self._span(meta))
+
+    @v_args(meta=True)
+    def term_name(self, meta, c):
+        return ast.TName(str(c[0]), self._span(meta))
+
+    @v_args(meta=True)
+    def term_call(self, meta, c):
+        return ast.TApp(c[0], tuple(c[1:]), self._span(meta))
+
+    # -- automata
+    @v_args(meta=True)
+    def string_list(self, meta, c):
+        return tuple(unquote(str(t)) if t.type == "STRING" else str(t) for t in c)
+
+    def auto_strings(self, c):
+        return _Tag("strings", tuple(c))
+
+    def auto_file(self, c):
+        return _Tag("file", (unquote(str(c[0])), self._tok(c[0])))
+
+    @v_args(meta=True)
+    def auto_regex(self, meta, c):
+        text = self._slice(meta)
+        text = text[len("regex"):].strip() if text.startswith("regex") else text.strip()
+        return _Tag("regex", (c[0], text))
+
+    @v_args(meta=True)
+    def automaton_decl(self, meta, c):
+        name, body = self._id(c[0]), c[1]
+        span = self._span(meta)
+        if body.tag == "strings":
+            return ast.AutomatonNode(name, "strings", strings=body.value, span=span)
+        if body.tag == "file":
+            return ast.AutomatonNode(name, "file", path=body.value[0], path_span=body.value[1], span=span)
+        regex, text = body.value
+        return ast.AutomatonNode(name, "regex", regex=regex, regex_text=text, regex_span=regex.span, span=span)
+
+    @v_args(meta=True)
+    def re_alt(self, meta, c):
+        return ast.RAlt(tuple(c), self._span(meta))
+
+    @v_args(meta=True)
+    def re_cat(self, meta, c):
+        return ast.RCat(tuple(c), self._span(meta))
+
+    @v_args(meta=True)
+    def re_star(self, meta, c):
+        return ast.RRepeat("*", c[0], self._span(meta))
+
+    @v_args(meta=True)
+    def re_plus(self, meta, c):
+        return ast.RRepeat("+", c[0], self._span(meta))
+
+    @v_args(meta=True)
+    def re_opt(self, meta, c):
+        return ast.RRepeat("?", c[0], self._span(meta))
+
+    @v_args(meta=True)
+    def re_sym(self, meta, c):
+        tok = c[0]
+        return ast.RSym(unquote(str(tok)) if tok.type == "STRING" else str(tok), self._span(meta))
+
+    @v_args(meta=True)
+    def re_eps(self, meta, c):
+        return ast.REps(self._span(meta))
+
+    # -- Motion Grammars
+    @v_args(meta=True)
+    def grammar_decl(self, meta, c):
+        productions = tuple(p for group in c[1:] for p in group)
+        return ast.GrammarNode(self._id(c[0]), productions, self._span(meta))
+
+    @v_args(meta=True)
+    def nt_head(self, meta, c):
+        params = tuple(i.name for i in c[1]) if len(c) > 1 else ()
+        return (str(c[0]), params, self._span(meta))
+
+    @v_args(meta=True)
+    def alternative(self, meta, c):
+        return (tuple(c), None if getattr(meta, "empty", True) else self._span(meta))
+
+    @v_args(meta=True)
+    def production(self, meta, c):
+        name, params, head_span = c[0]
+        out = []
+        for rhs, span in c[1:]:
+            start = head_span
+            end = span or head_span
+            out.append(ir.Production(name, params, rhs, Span(start.file, start.line, start.column,
+                                                                  end.end_line, end.end_column)))
+        return tuple(out)
+
+    def expr_args(self, c):
+        return tuple(c)
+
+    @v_args(meta=True)
+    def nt_ref(self, meta, c):
+        return ir.NonterminalRef(str(c[0]), c[1] if len(c) > 1 else (), self._span(meta))
+
+    @v_args(meta=True)
+    def terminal(self, meta, c):
+        tok = c[0]
+        return ir.Terminal(unquote(str(tok)) if tok.type == "STRING" else str(tok), self._span(meta))
+
+    @v_args(meta=True)
+    def guard(self, meta, c):
+        return ir.Guard(c[0], self._span(meta))
+
+    @v_args(meta=True)
+    def action(self, meta, c):
+        return ir.SemanticAction(tuple(c), self._span(meta))
+
+    @v_args(meta=True)
+    def assign(self, meta, c):
+        return ir.Assign(str(c[0]), c[1], self._span(meta))
+
+    @v_args(meta=True)
+    def action_call(self, meta, c):
+        return ir.Call(str(c[0]), c[1] if len(c) > 1 else (), self._span(meta))
+
+    # -- claims
+    def check_decl(self, c):
+        return c[0]
+
+    @v_args(meta=True)
+    def prop_claim(self, meta, c):
+        arg = None
+        if len(c) > 2:
+            tok = c[2]
+            arg = ast.Ident(unquote(str(tok)) if tok.type == "STRING" else str(tok), self._tok(tok))
+        return ast.ClaimNode("property", subject=self._id(c[0]), property=self._id(c[1]), argument=arg,
+                             span=self._span(meta))
+
+    @v_args(meta=True)
+    def task_call(self, meta, c):
+        return ast.TaskCall(self._id(c[0]), c[1] if len(c) > 1 else (), self._span(meta))
+
+    @v_args(meta=True)
+    def program(self, meta, c):
+        return (tuple(c), self._slice(meta))
+
+    def _dynamic(self, kind: str, closer: str, meta, c):
+        calls, text = c[0]
+        whole = self._slice(meta)
+        formula_text = whole.split(closer, 1)[1].strip() if closer in whole else ""
+        return ast.ClaimNode(kind, program=calls, program_text=" ".join(text.split()), formula=c[1],
+                             formula_text=" ".join(formula_text.split()), span=self._span(meta))
+
+    @v_args(meta=True)
+    def box_claim(self, meta, c):
+        return self._dynamic("box", "]", meta, c)
+
+    @v_args(meta=True)
+    def diamond_claim(self, meta, c):
+        return self._dynamic("diamond", ">", meta, c)
+
+    # -- expressions
+    @v_args(meta=True)
+    def binop(self, meta, c):
+        return ir.BinOp(str(c[1]), c[0], c[2], self._span(meta))
+
+    @v_args(meta=True)
+    def unop(self, meta, c):
+        return ir.UnOp(str(c[0]), c[1], self._span(meta))
+
+    @v_args(meta=True)
+    def norm(self, meta, c):
+        return ir.UnOp("norm", c[0], self._span(meta))
+
+    @v_args(meta=True)
+    def num(self, meta, c):
+        return ir.Num(float(str(c[0])), self._span(meta))
+
+    @v_args(meta=True)
+    def name(self, meta, c):
+        return ir.Name(str(c[0]), self._span(meta))
+
+    @v_args(meta=True)
+    def call(self, meta, c):
+        return ir.Call(str(c[0]), c[1], self._span(meta))
+
+
+# ----------------------------------------------------------------------------------------------- parsing one chunk
+
+
+def _tree_depth(tree: Tree) -> tuple[int, Tree | None]:
+    """Depth of a Lark tree and its deepest subtree, without recursion (the tree may be arbitrarily deep)."""
+    deepest, node_at = 0, None
+    stack = [(tree, 1)]
+    while stack:
+        node, depth = stack.pop()
+        if depth > deepest:
+            deepest, node_at = depth, node
+        for child in node.children:
+            if isinstance(child, Tree):
+                stack.append((child, depth + 1))
+    return deepest, node_at
+
+
+def _expected(names) -> str:
+    pretty = sorted({_TOKEN_NAMES.get(n, n.lower() if n.isupper() and not n.startswith("__") else n)
+                     for n in names if not n.startswith("__")})
+    if len(pretty) > 8:
+        pretty = pretty[:8] + ["…"]
+    return ", ".join(pretty)
+
+
+_TOKEN_NAMES = {
+    "NAME": "a name", "STRING": "a string", "NUMBER": "a number", "LPAR": "'('", "RPAR": "')'",
+    "LSQB": "'['", "RSQB": "']'", "LBRACE": "'{'", "RBRACE": "'}'", "COMMA": "','", "COLON": "':'",
+    "SEMICOLON": "';'", "DOT": "'.'", "EQUAL": "'='", "LESSTHAN": "'<'", "MORETHAN": "'>'", "SLASH": "'/' or '\\'",
+    "LAMBDA": "'\\'", "VBAR": "'|'", "STAR": "'*'", "PLUS": "'+'", "QMARK": "'?'", "AT": "'@'", "CMP": "a comparison",
+    "ADD": "'+' or '-'", "SUB": "'-'", "MUL": "'*' or '/'", "POW": "'^'", "NOT": "'not'", "AND": "'and'",
+    "OR": "'or'", "$END": "end of input",
+}
+
+
+def _syntax_diagnostic(exc: UnexpectedInput, origin: _Origin, text: str) -> Diagnostic:
+    if isinstance(exc, UnexpectedCharacters):
+        line, col = exc.line, exc.column
+        char = text[exc.pos_in_stream] if 0 <= exc.pos_in_stream < len(text) else "?"
+        span = origin.span(line, col, line, col + 1)
+        if char == '"':
+            return error(E_STRING, "unterminated string (strings end on the same line with '\"')", span)
+        shown = repr(char) if char.isprintable() else f"U+{ord(char):04X}"
+        return error(E_CHARACTER, f"unexpected character {shown}", span)
+    if isinstance(exc, UnexpectedToken) and exc.token.type != "$END":
+        tok = exc.token
+        span = origin.span(tok.line, tok.column, tok.end_line or tok.line,
+                           tok.end_column or tok.column + len(str(tok)))
+        shown = str(tok)
+        if len(shown) > 40:
+            shown = shown[:40] + "…"
+        return error(E_SYNTAX, f"unexpected {shown!r}; expected {_expected(exc.expected)}", span)
+    # end of input inside a declaration
+    lines = text.split("\n")
+    end_line = len(lines)
+    end_col = len(lines[-1]) + 1
+    span = origin.span(end_line, end_col, end_line, end_col)
+    expected = getattr(exc, "expected", None) or ()
+    return error(E_EOF, f"unexpected end of input; expected {_expected(expected)}", span)
+
+
+def _parse_chunk(text: str, origin: _Origin, start: str):
+    """Parse `text` from symbol `start`: (AST value, None) or (None, diagnostic)."""
+    try:
+        tree = grammar().parse(text, start=start)
+    except UnexpectedInput as exc:
+        return None, _syntax_diagnostic(exc, origin, text)
+    except LarkError as exc:  # pragma: no cover - Lark internals; report rather than crash
+        return None, error(E_SYNTAX, f"cannot parse: {type(exc).__name__}",
+                           origin.span(1, 1, 1, 1))
+    depth, deepest = _tree_depth(tree)
+    if depth > MAX_NESTING_DEPTH:
+        meta = deepest.meta
+        span = (origin.span(meta.line, meta.column, meta.end_line, meta.end_column)
+                if not getattr(meta, "empty", True) else origin.span(1, 1, 1, 1))
+        return None, error(E_NESTING, f"nesting deeper than {MAX_NESTING_DEPTH} levels", span)
+    return _Builder(origin, text).transform(tree), None
+
+
+def _origin_at(text: str, offset: int, file: str, line: int) -> _Origin:
+    column = offset - (text.rfind("\n", 0, offset) + 1) + 1
+    return _Origin(file, line, column)
+
+
+# ----------------------------------------------------------------------------------------------- chunks
+
+
+def split_declarations(text: str) -> list[int]:
+    """Offsets where top-level declarations start (a declaration keyword outside strings and comments).
+
+    Offset 0 is always included when the file has anything before the first keyword, so stray text there is
+    reported too.
+    """
+    starts = [m.start() for m in _SCAN.finditer(text) if m.lastgroup == "kw"]
+    if not starts or text[:starts[0]].strip() and _meaningful(text[:starts[0]]):
+        starts.insert(0, 0)
+    return starts
+
+
+def _meaningful(prefix: str) -> bool:
+    """True when `prefix` holds more than whitespace and comments."""
+    return any(line.split("#", 1)[0].strip() for line in prefix.split("\n"))
+
+
+def _sub_chunks(text: str, pattern: re.Pattern, head: str) -> list[int]:
+    """Offsets of entry starts inside a lexicon (strings) or recognize block (line-initial items)."""
+    if head == "lexicon":
+        return [m.start() for m in pattern.finditer(text) if m.lastgroup == "str"]
+    return [m.start() + len(m.group(0)) - len(m.group(0).lstrip()) for m in pattern.finditer(text)
+            if m.start() > 0]
+
+
+def _parse_block(text: str, origin: _Origin, head: str) -> tuple[Any, list[Diagnostic]]:
+    """Re-parse a failed lexicon/recognize block entry by entry so each bad entry is reported."""
+    pattern, start = (_LEX_SPLIT, "lex_entry") if head == "lexicon" else (_REC_SPLIT, "rec_item")
+    offsets = _sub_chunks(text, pattern, head)
+    diagnostics: list[Diagnostic] = []
+    items = []
+    first = offsets[0] if offsets else len(text)
+    head_text = text[:first]
+    if head_text.strip() != head and _meaningful(head_text[len(head):]):
+        _, diag = _parse_chunk(head_text[len(head):], _shift(origin, text, len(head)), start)
+        if diag:
+            diagnostics.append(diag)
+    bounds = offsets + [len(text)]
+    for a, b in zip(bounds, bounds[1:]):
+        value, diag = _parse_chunk(text[a:b], _shift(origin, text, a), start)
+        if diag:
+            diagnostics.append(diag)
+        else:
+            items.append(value)
+    span = origin.span(1, 1, 1, 1 + len(head))
+    node = (ast.LexiconNode(tuple(items), span) if head == "lexicon" else ast.RecognizeNode(tuple(items), span))
+    return node, diagnostics
+
+
+def _shift(origin: _Origin, text: str, offset: int) -> _Origin:
+    """The origin of `text[offset:]` given the origin of `text`."""
+    newlines = text.count("\n", 0, offset)
+    if newlines == 0:
+        return _Origin(origin.file, origin.line, origin.column + offset)
+    column = offset - text.rfind("\n", 0, offset)
+    return _Origin(origin.file, origin.line + newlines, column)
+
+
+def parse_module(text: str, path: str = "<string>") -> tuple[ast.Module, list[Diagnostic]]:
+    """Parse a whole file: every declaration that parses, and a diagnostic for every one that does not."""
+    starts = split_declarations(text)
+    decls = []
+    diagnostics: list[Diagnostic] = []
+    bounds = starts + [len(text)]
+    line = 1
+    previous = 0
+    for a, b in zip(bounds, bounds[1:]):
+        line += text.count("\n", previous, a)
+        previous = a
+        origin = _origin_at(text, a, path, line)
+        chunk = text[a:b]
+        value, diag = _parse_chunk(chunk, origin, "decl")
+        if diag is None:
+            decls.append(value)
+            continue
+        head = chunk[:9]
+        for block in ("lexicon", "recognize"):
+            if head.startswith(block) and diag.code != E_NESTING:
+                value, diags = _parse_block(chunk, origin, block)
+                decls.append(value)
+                diagnostics.extend(diags or [diag])
+                break
+        else:
+            diagnostics.append(diag)
+    return ast.Module(path, tuple(decls)), diagnostics
+
+
+# ----------------------------------------------------------------------------------------------- fragments
+
+
+def _fragment(text: str, path: str, start: str):
+    value, diag = _parse_chunk(text, _Origin(path, 1, 1), start)
+    if diag is not None:
+        raise MgError([diag])
+    return value
+
+
+def term_value(node: ast.TermNode, bound: frozenset[str] = frozenset(), depth: int = 0) -> Term:
+    """The `dsl.lam` term of a syntax tree: names bound by an enclosing λ become `Var`, others `Const`.
+
+    ``\\x y. t`` becomes ``Lam(x, Lam(y, t))``. Raises `MgError` (E005) past `MAX_NESTING_DEPTH`.
+    """
+    if depth > MAX_NESTING_DEPTH:
+        raise MgError([error(E_NESTING, f"λ-term nested deeper than {MAX_NESTING_DEPTH} levels", node.span)])
+    if isinstance(node, ast.TName):
+        return Var(node.name) if node.name in bound else Const(node.name)
+    if isinstance(node, ast.TLam):
+        inner = bound | {p.name for p in node.params}
+        body = term_value(node.body, inner, depth + len(node.params))
+        for p in reversed(node.params):
+            body = Lam(p.name, body)
+        return body
+    return App(term_value(node.fn, bound, depth + 1),
+               tuple(term_value(a, bound, depth + 1) for a in node.args))
+
+
+def category_value(node: ast.CategoryNode) -> Category:
+    """The `dsl.category` value of a syntax tree (features already sorted by the parser)."""
+    if isinstance(node, ast.CAtomic):
+        return Atomic(node.name, tuple(f.name for f in node.features), tuple(p.name for p in node.params))
+    if isinstance(node, ast.CFunctor):
+        return Functor(category_value(node.result), node.direction, category_value(node.argument))
+    return SetFunctor(category_value(node.result), node.direction,
+                      tuple(category_value(a) for a in node.arguments))
+
+
+def parse_term_node(text: str, path: str = "<string>") -> ast.TermNode:
+    """The syntax tree (with spans) of a λ-term."""
+    return _fragment(text, path, "term_input")
+
+
+def parse_term(text: str, path: str = "<string>") -> Term:
+    """Parse a λ-term: ``\\x. pick_up(x)``, ``λx y. and(x, y)``, ``t @ s``. Raises `MgError` when malformed.
+
+    >>> parse_term(r"\\x. f(x, c)")
+    Lam(var='x', body=App(fn=Const(name='f'), args=(Var(name='x'), Const(name='c'))))
+    """
+    return term_value(parse_term_node(text, path))
+
+
+def parse_category(text: str, path: str = "<string>") -> Category:
+    r"""Parse a CCG category: ``S\NP/NP`` (= ``(S\NP)/NP``), ``A\{B, C}``, ``Grasp(o)``, ``NP[sg]``.
+
+    >>> str(parse_category(r"S\NP/NP"))
+    '(S\\NP)/NP'
+    """
+    return category_value(_fragment(text, path, "category_input"))
+
+
+def parse_expr(text: str, path: str = "<string>") -> ir.Expr:
+    """Parse a guard/rule expression: ``|x - x_r| < eps``, ``x_0 + 0.5*a_m*t^2``."""
+    return _fragment(text, path, "expr_input")
+
+
+def parse_regex(text: str, path: str = "<string>") -> ast.RegexNode:
+    """Parse an automaton regular expression over opaque tokens: ``("a" | b)* "c"? eps``."""
+    return _fragment(text, path, "regex_input")
