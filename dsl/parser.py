@@ -8,6 +8,7 @@ further split into entries when they fail). Lark objects never leave this module
 """
 from __future__ import annotations
 
+import dataclasses
 import re
 from functools import lru_cache
 from pathlib import Path
@@ -428,8 +429,9 @@ class _Builder(Transformer):
         return ir.Call(str(c[0]), c[1] if len(c) > 1 else (), self._span(meta))
 
     # -- claims
-    def check_decl(self, c):
-        return c[0]
+    @v_args(meta=True)
+    def check_decl(self, meta, c):
+        return dataclasses.replace(c[0], span=self._span(meta))
 
     @v_args(meta=True)
     def prop_claim(self, meta, c):
