@@ -101,6 +101,13 @@ class REps:
 
 
 @dataclass(frozen=True)
+class REmpty:
+    """The empty language ∅ (printed by state elimination of an empty automaton)."""
+
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
 class RAlt:
     """``a | b | c``: the alternatives, flat."""
 
@@ -125,7 +132,7 @@ class RRepeat:
     span: Span = field(default=NO_SPAN, compare=False)
 
 
-RegexNode = Union[RSym, REps, RAlt, RCat, RRepeat]
+RegexNode = Union[RSym, REps, REmpty, RAlt, RCat, RRepeat]
 
 
 # ----------------------------------------------------------------------------------------------- declarations

@@ -374,6 +374,10 @@ class _Builder(Transformer):
     def re_eps(self, meta, c):
         return ast.REps(self._span(meta))
 
+    @v_args(meta=True)
+    def re_empty(self, meta, c):
+        return ast.REmpty(self._span(meta))
+
     # -- Motion Grammars
     @v_args(meta=True)
     def grammar_decl(self, meta, c):

@@ -1,0 +1,346 @@
+"""The semantic checker: a parsed `dsl.ast.Module` → a checked `dsl.ir.Domain` and every diagnostic.
+
+Two passes. The first collects every declared name (types, objects, predicates, operators, tasks,
+categories, automata, grammars), reporting duplicates; the second resolves every reference against those
+tables and builds the IR, so declaration order never matters. Each check reports and carries on: one run
+gives every independent error. Codes are in `dsl.codes` and docs/language.md. The CCG, recognition,
+automata, grammar and claim checks live in `dsl.checker_lang`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from . import ast, ir
+from .diagnostics import Diagnostic, Severity, Span, error
+
+ROOT_TYPE = "object"
+"""The root type, always declared (a file may still list it in `types`)."""
+
+
+@dataclass
+class Scope:
+    """The symbol tables of one file while it is being checked (local to one `check_module` call)."""
+
+    path: str
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+    types: dict[str, ast.TypeItem] = field(default_factory=dict)
+    objects: dict[str, ast.Ident] = field(default_factory=dict)       # object name → its type ident
+    predicates: dict[str, tuple[ir.Param, ...]] = field(default_factory=dict)
+    operators: dict[str, tuple[ir.Param, ...]] = field(default_factory=dict)
+    tasks: dict[str, tuple[ir.Param, ...]] = field(default_factory=dict)
+    categories: dict[str, ast.Ident] = field(default_factory=dict)
+    automata: dict[str, ast.Ident] = field(default_factory=dict)
+    grammars: dict[str, ast.Ident] = field(default_factory=dict)
+
+    def report(self, code: str, message: str, span: Span, *notes: str) -> None:
+        self.diagnostics.append(error(code, message, span, *notes))
+
+    def warn(self, code: str, message: str, span: Span) -> None:
+        self.diagnostics.append(Diagnostic(Severity.WARNING, code, message, span))
+
+    def known_type(self, name: str) -> bool:
+        return name == ROOT_TYPE or name in self.types
+
+    def is_subtype(self, sub: str, sup: str) -> bool:
+        seen: set[str] = set()
+        current: str | None = sub
+        while current is not None and current not in seen:
+            if current == sup:
+                return True
+            seen.add(current)
+            item = self.types.get(current)
+            current = item.parent.name if item and item.parent else (ROOT_TYPE if current != ROOT_TYPE else None)
+        return False
+
+    def schema(self, name: str) -> tuple[ir.Param, ...] | None:
+        """Parameters of a task or operator, None when neither is declared."""
+        if name in self.tasks:
+            return self.tasks[name]
+        return self.operators.get(name)
+
+
+# ----------------------------------------------------------------------------------------------- pass 1
+
+
+def _declare(scope: Scope, table: dict, ident: ast.Ident, value, what: str, *others: tuple[dict, str]) -> bool:
+    """Enter `ident` into `table`; report E105 if it is already there (or in one of `others`)."""
+    if ident.name in table:
+        scope.report("E105", f"duplicate {what} '{ident.name}'", ident.span)
+        return False
+    for other, other_what in others:
+        if ident.name in other:
+            scope.report("E105", f"'{ident.name}' is already declared as {other_what}", ident.span)
+            return False
+    table[ident.name] = value
+    return True
+
+
+def _params(scope: Scope, params, owner: str) -> tuple[ir.Param, ...]:
+    """Typed parameters; undefined types (E101) and repeated names (E105) are reported."""
+    out: list[ir.Param] = []
+    seen: set[str] = set()
+    for p in params:
+        if p.name.name in seen:
+            scope.report("E105", f"duplicate parameter '{p.name.name}' of {owner}", p.name.span)
+        seen.add(p.name.name)
+        _require_type(scope, p.type)
+        out.append(ir.Param(p.name.name, p.type.name, p.span))
+    return tuple(out)
+
+
+def _require_type(scope: Scope, ident: ast.Ident) -> None:
+    if not scope.known_type(ident.name):
+        scope.report("E101", f"undefined type '{ident.name}'", ident.span)
+
+
+def _collect(scope: Scope, decls) -> None:
+    for d in decls:
+        if isinstance(d, ast.TypesNode):
+            for item in d.items:
+                if item.name.name == ROOT_TYPE and item.parent is None and ROOT_TYPE not in scope.types:
+                    scope.types[ROOT_TYPE] = item
+                    continue
+                _declare(scope, scope.types, item.name, item, "type")
+        elif isinstance(d, ast.ObjectsNode):
+            for group in d.groups:
+                for name in group.names:
+                    _declare(scope, scope.objects, name, group.type, "object")
+        elif isinstance(d, ast.OperatorNode):
+            _declare(scope, scope.operators, d.name, (), "operator", (scope.tasks, "a task"))
+        elif isinstance(d, ast.TaskNode):
+            _declare(scope, scope.tasks, d.name, (), "task", (scope.operators, "an operator"))
+        elif isinstance(d, ast.PredicatesNode):
+            for sig in d.sigs:
+                _declare(scope, scope.predicates, sig.name, (), "predicate")
+        elif isinstance(d, ast.NamesNode) and d.kind == "categories":
+            for name in d.names:
+                _declare(scope, scope.categories, name, name, "category")
+        elif isinstance(d, ast.AutomatonNode):
+            _declare(scope, scope.automata, d.name, d.name, "automaton", (scope.grammars, "a grammar"))
+        elif isinstance(d, ast.GrammarNode):
+            _declare(scope, scope.grammars, d.name, d.name, "grammar", (scope.automata, "an automaton"))
+
+
+def _check_type_hierarchy(scope: Scope) -> tuple[ir.TypeDecl, ...]:
+    out = []
+    if ROOT_TYPE not in scope.types or scope.types[ROOT_TYPE].parent is None:
+        root = scope.types.get(ROOT_TYPE)
+        out.append(ir.TypeDecl(ROOT_TYPE, None, root.span if root else ir.NO_SPAN))
+    for name, item in scope.types.items():
+        if name == ROOT_TYPE and item.parent is None:
+            continue
+        parent = item.parent.name if item.parent else None
+        if item.parent is not None:
+            _require_type(scope, item.parent)
+        out.append(ir.TypeDecl(name, parent, item.span))
+    for name, item in scope.types.items():
+        seen = [name]
+        current = item.parent.name if item.parent else None
+        while current is not None and current in scope.types:
+            if current == name:
+                scope.report("E116", f"type '{name}' is its own supertype ({' < '.join(seen + [name])})",
+                             item.name.span)
+                break
+            if current in seen:
+                break
+            seen.append(current)
+            nxt = scope.types[current].parent
+            current = nxt.name if nxt else None
+    return tuple(out)
+
+
+def _resolve_params(scope: Scope, decls) -> None:
+    """Fill in the parameter lists of predicates, operators and tasks (types are known by now)."""
+    first_pred: set[str] = set()
+    for d in decls:
+        if isinstance(d, ast.PredicatesNode):
+            for sig in d.sigs:
+                if sig.name.name in first_pred:
+                    continue
+                first_pred.add(sig.name.name)
+                params = []
+                for i, p in enumerate(sig.params, start=1):
+                    _require_type(scope, p.type)
+                    params.append(ir.Param(p.name.name if p.name else f"a{i}", p.type.name, p.span))
+                scope.predicates[sig.name.name] = tuple(params)
+        elif isinstance(d, ast.OperatorNode) and scope.operators.get(d.name.name) == ():
+            scope.operators[d.name.name] = _params(scope, d.params, f"operator {d.name.name}")
+        elif isinstance(d, ast.TaskNode) and scope.tasks.get(d.name.name) == ():
+            scope.tasks[d.name.name] = _params(scope, d.params, f"task {d.name.name}")
+
+
+# ----------------------------------------------------------------------------------------------- references
+
+
+def check_args(scope: Scope, what: str, params: tuple[ir.Param, ...], args: tuple[ast.Ident, ...],
+               env: dict[str, str], span: Span) -> None:
+    """Arity (E106), each argument a variable of `env` or an object (E104), types (E107, with subtyping)."""
+    if len(args) != len(params):
+        scope.report("E106", f"{what} takes {len(params)} argument{'s' * (len(params) != 1)}, "
+                             f"got {len(args)}", span)
+        return
+    for arg, param in zip(args, params):
+        if arg.name in env:
+            arg_type = env[arg.name]
+        elif arg.name in scope.objects:
+            arg_type = scope.objects[arg.name].name
+        else:
+            scope.report("E104", f"undefined object or variable '{arg.name}'", arg.span)
+            continue
+        if (scope.known_type(arg_type) and scope.known_type(param.type)
+                and not scope.is_subtype(arg_type, param.type)):
+            scope.report("E107", f"'{arg.name}' has type {arg_type}, but parameter {param.name} of {what} "
+                                 f"has type {param.type}", arg.span)
+
+
+def _literal(scope: Scope, lit: ast.LiteralNode, env: dict[str, str], where: str,
+             allow_negative: bool) -> ir.Atom:
+    if lit.negated and not allow_negative:
+        scope.report("E115", f"negative literal 'not {lit.name.name}' is not allowed in {where}", lit.span)
+    params = scope.predicates.get(lit.name.name)
+    if params is None:
+        scope.report("E102", f"undefined predicate '{lit.name.name}'", lit.name.span)
+    else:
+        check_args(scope, f"predicate {lit.name.name}", params, lit.args, env, lit.span)
+    return ir.Atom(lit.name.name, tuple(a.name for a in lit.args), lit.negated, lit.span)
+
+
+def _literals(scope, lits, env, where, allow_negative=True) -> tuple[ir.Atom, ...]:
+    return tuple(_literal(scope, lit, env, where, allow_negative) for lit in lits)
+
+
+def _operator(scope: Scope, d: ast.OperatorNode) -> ir.Operator:
+    params = scope.operators.get(d.name.name) or _params(scope, d.params, f"operator {d.name.name}")
+    env = {p.name: p.type for p in params}
+    return ir.Operator(d.name.name, params,
+                       _literals(scope, d.pre, env, "a precondition"),
+                       _literals(scope, d.add, env, "an add list", allow_negative=False),
+                       _literals(scope, d.delete, env, "a delete list", allow_negative=False), d.span)
+
+
+def _method(scope: Scope, d: ast.MethodNode, name: str) -> ir.Method:
+    task_params = scope.tasks.get(d.task.name)
+    params: list[ir.Param] = []
+    if task_params is None:
+        hint = " (it is an operator; methods decompose compound tasks)" if d.task.name in scope.operators else ""
+        scope.report("E108", f"method for undeclared task '{d.task.name}'{hint}", d.task.span)
+    elif len(task_params) != len(d.args):
+        scope.report("E106", f"task {d.task.name} takes {len(task_params)} argument"
+                             f"{'s' * (len(task_params) != 1)}, got {len(d.args)}", d.task.span)
+    else:
+        params = [ir.Param(a.name, p.type, a.span) for a, p in zip(d.args, task_params)]
+    seen = set()
+    for a in d.args:
+        if a.name in seen:
+            scope.report("E105", f"duplicate parameter '{a.name}' of method {name}", a.span)
+        seen.add(a.name)
+    for v in _params(scope, d.vars, f"method {name}"):
+        if v.name in seen:
+            scope.report("E105", f"duplicate parameter '{v.name}' of method {name}", v.span)
+        seen.add(v.name)
+        params.append(v)
+    env = {p.name: p.type for p in params}
+    if task_params is None or len(task_params) != len(d.args):
+        env.update({a.name: ROOT_TYPE for a in d.args if a.name not in env})
+    pre = _literals(scope, d.pre, env, "a method precondition")
+    subtasks = []
+    labels: dict[str, ast.SubtaskNode] = {}
+    for i, st in enumerate(d.subtasks, start=1):
+        label = st.label.name if st.label else f"t{i}"
+        if label in labels:
+            scope.report("E117", f"duplicate subtask label '{label}' in method {name}",
+                         st.label.span if st.label else st.span)
+        labels[label] = st
+        schema = scope.schema(st.task.name)
+        if schema is None:
+            scope.report("E103", f"undefined task or operator '{st.task.name}'", st.task.span)
+        else:
+            check_args(scope, st.task.name, schema, st.args, env, st.span)
+        subtasks.append(ir.Subtask(label, st.task.name, tuple(a.name for a in st.args), st.span))
+    import networkx as nx  # deferred: importing networkx costs more than checking a small file
+
+    order = []
+    graph = nx.DiGraph()
+    for a, b in d.order:
+        ok = True
+        for ident in (a, b):
+            if ident.name not in labels:
+                scope.report("E109", f"order names '{ident.name}', which is not a subtask label of method "
+                                     f"{name}", ident.span)
+                ok = False
+        if ok:
+            order.append((a.name, b.name))
+            graph.add_edge(a.name, b.name, span=a.span)
+    try:
+        cycle = nx.find_cycle(graph)
+    except nx.NetworkXNoCycle:
+        cycle = None
+    if cycle:
+        names = [u for u, _ in cycle] + [cycle[0][0]]
+        first = min((graph.edges[u, v]["span"] for u, v in cycle), key=lambda s: (s.line, s.column))
+        scope.report("E110", f"ordering cycle in method {name}: {' < '.join(names)}", first)
+    return ir.Method(name, d.task.name, tuple(a.name for a in d.args), tuple(params), pre, tuple(subtasks),
+                     tuple(order), d.span)
+
+
+# ----------------------------------------------------------------------------------------------- driver
+
+
+def check_module(module: ast.Module, base_dir: Path | None = None) -> tuple[ir.Domain | None, list[Diagnostic]]:
+    """Check a parsed file. Returns the Domain (None when there is any error) and every diagnostic, sorted
+    by position. `base_dir` is the folder against which `learned from "file"` paths resolve."""
+    from . import checker_lang  # the CCG/automata/grammar half; imported here to keep the modules acyclic
+
+    scope = Scope(module.path)
+    decls = module.decls
+    _collect(scope, decls)
+    types = _check_type_hierarchy(scope)
+    _resolve_params(scope, decls)
+
+    domain_name = None
+    objects, predicates, init, operators, tasks, methods = [], [], [], [], [], []
+    method_names: dict[str, Span] = {}
+    counters: dict[str, int] = {}
+    for d in decls:
+        if isinstance(d, ast.DomainNode):
+            if domain_name is not None:
+                scope.report("E105", f"duplicate domain declaration '{d.name.name}'", d.span)
+            else:
+                domain_name = d.name.name
+        elif isinstance(d, ast.ObjectsNode):
+            for group in d.groups:
+                _require_type(scope, group.type)
+                objects.extend(ir.ObjectDecl(n.name, group.type.name, n.span) for n in group.names)
+        elif isinstance(d, ast.PredicatesNode):
+            predicates.extend(ir.PredicateDecl(s.name.name, scope.predicates.get(s.name.name, ()), s.span)
+                              for s in d.sigs)
+        elif isinstance(d, ast.InitNode):
+            init.extend(_literals(scope, d.literals, {}, "init", allow_negative=False))
+        elif isinstance(d, ast.OperatorNode):
+            operators.append(_operator(scope, d))
+        elif isinstance(d, ast.TaskNode):
+            tasks.append(ir.TaskDecl(d.name.name, scope.tasks.get(d.name.name, ()), d.span))
+        elif isinstance(d, ast.MethodNode):
+            if d.name is not None:
+                name = d.name.name
+            else:
+                counters[d.task.name] = counters.get(d.task.name, 0) + 1
+                name = f"{d.task.name}_{counters[d.task.name]}"
+            if name in method_names:
+                scope.report("E105", f"duplicate method '{name}'", d.name.span if d.name else d.span)
+            method_names[name] = d.span
+            methods.append(_method(scope, d, name))
+
+    seen_objects: set[str] = set()
+    objects = [o for o in objects if not (o.name in seen_objects or seen_objects.add(o.name))]
+    lang = checker_lang.check_language(scope, decls, base_dir)
+    diagnostics = sorted(scope.diagnostics, key=lambda x: (x.span.line, x.span.column, x.code))
+    if any(x.severity == Severity.ERROR for x in diagnostics):
+        return None, diagnostics
+    domain = ir.Domain(
+        name=domain_name or Path(module.path).stem, types=types, objects=tuple(objects),
+        predicates=tuple({p.name: p for p in reversed(predicates)}[n] for n in dict.fromkeys(p.name for p in predicates)),
+        init=tuple(init), operators=tuple(operators), tasks=tuple(tasks), methods=tuple(methods),
+        source=module.path, **lang)
+    return domain, diagnostics

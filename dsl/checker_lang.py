@@ -1,0 +1,294 @@
+"""Checks of the language-level declarations: categories, lexicon, recognition lexicon, affordances,
+automata, Motion Grammars and claims (the second half of `dsl.checker`, sharing its `Scope`)."""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Iterator
+
+from . import ast, ir
+from .checker import Scope, check_args
+from .diagnostics import MgError
+from .parser import category_value, term_value
+
+BUILTIN_CONSTANTS = frozenset({
+    "seq", "par", "and", "or", "not", "if", "the", "a", "an", "some", "every", "all", "it",
+    "from", "to", "on", "at", "with", "near", "in", "into", "onto", "of", "by", "up", "down",
+})
+"""Logical constants a λ-term may use without declaring them (docs/language.md, "Built-in constants"):
+`seq` (the dynamic-logic sequence `;`), `par`, `and`, `or`, `not`, `if`; the determiners `the`, `a`, `an`,
+`some`, `every`, `all` and the pronoun `it` (resolved against the objects and the initial state); the
+prepositions `from`, `to`, `on`, `at`, `with`, `near`, `in`, `into`, `onto`, `of`, `by`, `up`, `down`."""
+
+KNOWN_CLAIM_PROPERTIES = frozenset({
+    "deterministic", "minimal", "complete", "nonempty", "empty", "finite", "infinite", "within", "equivalent",
+    "accepts", "rejects", "ll1", "unambiguous", "ambiguous", "regular", "productive", "reachable",
+    "sound", "executable", "decomposable", "acyclic", "collision_free", "agrees", "derived", "terminates",
+})
+"""Claim words the toolkit knows; others get warning W201 and are passed to the verifier unchanged."""
+
+REFERENCE_PROPERTIES = frozenset({"within", "equivalent", "agrees"})
+"""Claim properties whose argument names another automaton or grammar (checked, E113)."""
+
+
+# ----------------------------------------------------------------------------------------------- λ-terms
+
+
+def _term_names(node: ast.TermNode, bound: frozenset[str] = frozenset()) -> Iterator[tuple[ast.TName, bool]]:
+    """Every name occurrence with whether it is bound, applications' heads included."""
+    stack = [(node, bound)]
+    while stack:
+        n, env = stack.pop()
+        if isinstance(n, ast.TName):
+            yield n, n.name in env
+        elif isinstance(n, ast.TLam):
+            stack.append((n.body, env | {p.name for p in n.params}))
+        else:
+            stack.append((n.fn, env))
+            stack.extend((a, env) for a in n.args)
+
+
+def _term_calls(node: ast.TermNode, bound: frozenset[str] = frozenset()) -> Iterator[ast.TApp]:
+    """Applications whose head is a free name (candidates for an arity check)."""
+    stack = [(node, bound)]
+    while stack:
+        n, env = stack.pop()
+        if isinstance(n, ast.TLam):
+            stack.append((n.body, env | {p.name for p in n.params}))
+        elif isinstance(n, ast.TApp):
+            if isinstance(n.fn, ast.TName) and n.fn.name not in env:
+                yield n
+            stack.append((n.fn, env))
+            stack.extend((a, env) for a in n.args)
+
+
+def _check_term(scope: Scope, node: ast.TermNode):
+    known = (scope.objects.keys() | scope.types.keys() | scope.predicates.keys() | scope.operators.keys()
+             | scope.tasks.keys() | {"object"})
+    for name, bound in _term_names(node):
+        if not bound and name.name not in known and name.name not in BUILTIN_CONSTANTS:
+            scope.report("E111", f"free name '{name.name}' in λ-term is not a declared object, type, predicate, "
+                                 f"task or operator, nor a built-in constant", name.span)
+    for app in _term_calls(node):
+        head = app.fn.name
+        params = scope.schema(head)
+        if params is None:
+            params = scope.predicates.get(head)
+        if params is not None and len(params) != len(app.args):
+            scope.report("E106", f"{head} takes {len(params)} argument{'s' * (len(params) != 1)}, "
+                                 f"got {len(app.args)}", app.span)
+    try:
+        return term_value(node)
+    except MgError as exc:
+        scope.diagnostics.extend(exc.diagnostics)
+        return None
+
+
+# ----------------------------------------------------------------------------------------------- categories
+
+
+def _atoms(node: ast.CategoryNode) -> Iterator[ast.CAtomic]:
+    stack = [node]
+    while stack:
+        n = stack.pop()
+        if isinstance(n, ast.CAtomic):
+            yield n
+        elif isinstance(n, ast.CFunctor):
+            stack.extend((n.argument, n.result))
+        else:
+            stack.extend(reversed(n.arguments))
+            stack.append(n.result)
+
+
+def _result_atom(node: ast.CategoryNode) -> ast.CAtomic:
+    while not isinstance(node, ast.CAtomic):
+        node = node.result
+    return node
+
+
+def _lexicon(scope: Scope, decls) -> tuple[ir.LexEntry, ...]:
+    entries = []
+    for d in decls:
+        if not isinstance(d, ast.LexiconNode):
+            continue
+        for e in d.entries:
+            words = tuple(e.phrase.lower().split())
+            if not words:
+                scope.report("E120", "empty lexicon phrase", e.phrase_span)
+            for atom in _atoms(e.category):
+                if atom.name not in scope.categories:
+                    scope.report("E112", f"undeclared atomic category '{atom.name}' (declare it in "
+                                         f"`categories`)", atom.span)
+            term = _check_term(scope, e.term)
+            if words and term is not None:
+                entries.append(ir.LexEntry(words, category_value(e.category), term, e.span))
+    return tuple(entries)
+
+
+def _recognition(scope: Scope, decls) -> ir.Recognition | None:
+    blocks = [d for d in decls if isinstance(d, ast.RecognizeNode)]
+    if not blocks:
+        return None
+    for extra in blocks[1:]:
+        scope.report("E105", "duplicate `recognize` block (write one recognition lexicon)", extra.span)
+    entries, goal_idents, produced = [], [], set()
+    items = [i for i in blocks[0].items]
+    for item in items:
+        if isinstance(item, ast.RecEntryNode):
+            produced.add(_result_atom(item.category).name)
+    for item in items:
+        if isinstance(item, ast.RecGoalsNode):
+            goal_idents.extend(item.names)
+            continue
+        op_params = scope.operators.get(item.action.name)
+        params: tuple[ir.Param, ...] = ()
+        if op_params is None:
+            scope.report("E103", f"undefined operator '{item.action.name}' in the recognition lexicon",
+                         item.action.span)
+        elif item.args and len(item.args) != len(op_params):
+            scope.report("E106", f"{item.action.name} takes {len(op_params)} argument"
+                                 f"{'s' * (len(op_params) != 1)}, got {len(item.args)}", item.action.span)
+        else:
+            params = tuple(ir.Param(a.name, p.type, a.span) for a, p in zip(item.args, op_params))
+        variables = {a.name for a in item.args}
+        for atom in _atoms(item.category):
+            if atom.name not in produced:
+                scope.report("E118", f"category '{atom.name}' is produced by no recognition entry",
+                             atom.span)
+            for p in atom.params:
+                if p.name not in variables and p.name not in scope.objects:
+                    scope.report("E104", f"undefined object or variable '{p.name}' in category", p.span)
+        entries.append(ir.RecEntry(item.action.name, category_value(item.category), params, item.span))
+    for g in goal_idents:
+        if g.name not in produced:
+            scope.report("E118", f"goal category '{g.name}' is produced by no recognition entry", g.span)
+    return ir.Recognition(tuple(entries), tuple(g.name for g in goal_idents), False, blocks[0].span)
+
+
+# ----------------------------------------------------------------------------------------------- the rest
+
+
+def _affordances(scope: Scope, decls) -> tuple[ir.Affordance, ...]:
+    out = []
+    for d in decls:
+        if isinstance(d, ast.AffordanceNode):
+            if not scope.known_type(d.type.name):
+                scope.report("E101", f"undefined type '{d.type.name}'", d.type.span)
+            for a in d.actions:
+                if scope.schema(a.name) is None:
+                    scope.report("E103", f"undefined task or operator '{a.name}'", a.span)
+            out.append(ir.Affordance(d.type.name, tuple(a.name for a in d.actions), d.span))
+    return tuple(out)
+
+
+def _automata(scope: Scope, decls, base_dir: Path | None) -> tuple[ir.AutomatonDecl, ...]:
+    out = []
+    for d in decls:
+        if not isinstance(d, ast.AutomatonNode):
+            continue
+        if d.source == "file":
+            target = Path(d.path)
+            if not target.is_absolute() and base_dir is not None:
+                target = base_dir / target
+            if not target.is_file():
+                scope.report("E119", f"demonstration file not found: {target}", d.path_span or d.span)
+            out.append(ir.AutomatonDecl(d.name.name, "file", path=str(target), span=d.span))
+        elif d.source == "regex":
+            out.append(ir.AutomatonDecl(d.name.name, "regex", regex=d.regex_text, regex_span=d.regex_span,
+                                        span=d.span))
+        else:
+            out.append(ir.AutomatonDecl(d.name.name, "strings", strings=d.strings, span=d.span))
+    return tuple(out)
+
+
+def _grammar(scope: Scope, g: ast.GrammarNode) -> ir.GrammarDecl:
+    arity: dict[str, int] = {}
+    for p in g.productions:
+        if p.lhs in arity and arity[p.lhs] != len(p.params):
+            scope.report("E106", f"nonterminal <{p.lhs}> has {arity[p.lhs]} parameters elsewhere, "
+                                 f"{len(p.params)} here", p.span)
+        arity.setdefault(p.lhs, len(p.params))
+    for p in g.productions:
+        for sym in p.rhs:
+            if isinstance(sym, ir.NonterminalRef):
+                if sym.name not in arity:
+                    scope.report("E114", f"nonterminal <{sym.name}> has no production in grammar "
+                                         f"{g.name.name}", sym.span)
+                elif arity[sym.name] != len(sym.args):
+                    scope.report("E106", f"<{sym.name}> takes {arity[sym.name]} argument"
+                                         f"{'s' * (arity[sym.name] != 1)}, got {len(sym.args)}", sym.span)
+    return ir.GrammarDecl(g.name.name, g.productions, g.span)
+
+
+def _formula_atoms(e: ir.Expr) -> Iterator[ir.Expr]:
+    stack = [e]
+    while stack:
+        n = stack.pop()
+        if isinstance(n, ir.BinOp) and n.op in ("and", "or"):
+            stack.extend((n.right, n.left))
+        elif isinstance(n, ir.UnOp) and n.op == "not":
+            stack.append(n.operand)
+        else:
+            yield n
+
+
+def _claim(scope: Scope, c: ast.ClaimNode) -> ir.Claim:
+    if c.kind == "property":
+        subject, prop = c.subject, c.property
+        if subject.name not in scope.automata and subject.name not in scope.grammars and \
+                scope.schema(subject.name) is None:
+            scope.report("E113", f"undefined automaton or grammar '{subject.name}'", subject.span)
+        if prop.name not in KNOWN_CLAIM_PROPERTIES:
+            scope.warn("W201", f"unknown claim property '{prop.name}'", prop.span)
+        arg = c.argument
+        if prop.name in REFERENCE_PROPERTIES and arg is None:
+            scope.report("E113", f"`{prop.name}` needs the name of an automaton or grammar", prop.span)
+        if prop.name in REFERENCE_PROPERTIES and arg is not None and arg.name not in scope.automata \
+                and arg.name not in scope.grammars:
+            scope.report("E113", f"undefined automaton or grammar '{arg.name}'", arg.span)
+        return ir.Claim(subject.name, prop.name, arg.name if arg else None, c.span)
+    for call in c.program:
+        schema = scope.schema(call.name.name)
+        if schema is None:
+            scope.report("E103", f"undefined task or operator '{call.name.name}'", call.name.span)
+        else:
+            check_args(scope, call.name.name, schema, call.args, {}, call.span)
+    for atom in _formula_atoms(c.formula):
+        if isinstance(atom, ir.Call):
+            name, args = atom.name, atom.args
+        elif isinstance(atom, ir.Name):
+            name, args = atom.name, ()
+        else:
+            continue
+        params = scope.predicates.get(name)
+        if params is None:
+            scope.report("E102", f"undefined predicate '{name}'", atom.span)
+            continue
+        idents = []
+        for a in args:
+            if isinstance(a, ir.Name):
+                idents.append(ast.Ident(a.name, a.span))
+            else:
+                scope.report("E104", "predicate arguments in a claim must be object names", a.span)
+        if len(idents) == len(args):
+            check_args(scope, f"predicate {name}", params, tuple(idents), {}, atom.span)
+    return ir.Claim(c.program_text, c.kind, c.formula_text, c.span)
+
+
+def check_language(scope: Scope, decls, base_dir: Path | None) -> dict:
+    """The CCG/recognition/automata/grammar/claim fields of the Domain, reporting into `scope`."""
+    categories = tuple(scope.categories)
+    raisable: tuple[str, ...] | None = None
+    for d in decls:
+        if isinstance(d, ast.NamesNode) and d.kind == "raisable":
+            for n in d.names:
+                if n.name not in scope.categories:
+                    scope.report("E112", f"undeclared atomic category '{n.name}'", n.span)
+            raisable = (raisable or ()) + tuple(n.name for n in d.names)
+    grammars = tuple(_grammar(scope, d) for d in decls if isinstance(d, ast.GrammarNode))
+    claims = tuple(_claim(scope, d) for d in decls if isinstance(d, ast.ClaimNode))
+    out = dict(categories=categories, lexicon=_lexicon(scope, decls), recognition=_recognition(scope, decls),
+               affordances=_affordances(scope, decls), automata=_automata(scope, decls, base_dir),
+               grammars=grammars, claims=claims)
+    if raisable is not None:
+        out["raisable"] = raisable
+    return out
