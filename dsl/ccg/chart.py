@@ -1,0 +1,228 @@
+"""A CKY chart for CCG with Eisner (1996) normal-form constraints and packing by logical form.
+
+Each chart entry is one (span, category, normalized logical form): however many derivations build the same
+category with the same meaning over the same words, the entry exists once and is combined once, so spurious
+ambiguity never multiplies work. Entries remember *how* they were built (their backpointers, with the kind of
+the last rule) so that
+
+- the normal form of Eisner (1996) is enforced: the result of forward composition is never the primary
+  functor of a forward application or composition, the result of a backward (harmonic or crossed) composition
+  never that of a backward one; and (Hockenmaier & Bisk) a forward-raised category is never the primary
+  functor of forward application, a backward-raised one never that of backward application;
+- one derivation per logical form can be read back (`Forest.derivation`), or all of them (`derivations`).
+
+Complete parses are the entries over the whole command whose category is the start category (``S``); their
+logical forms are the command's *distinct readings*.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Iterator, Mapping, Sequence
+
+from dsl.category import Atomic, Category
+from dsl.diagnostics import LimitExceeded
+from dsl.lam import Term
+
+from .rules import BINARY_RULES, BACKWARD, FORWARD, RaiseTargets, Sign, backward_raise, forward_raise
+
+MAX_CHART_ITEMS = 50_000
+"""Most chart entries (span, category, logical form) one parse may build before it stops.
+
+With packing the chart grows polynomially in the command's length for the lexicons we ship (a 40-word
+coordination needs a few thousand entries), but a lexicon with many genuinely ambiguous entries can make the
+number of distinct logical forms per span exponential. ``mgc parse --max-chart-items N`` raises the limit.
+"""
+
+MAX_DERIVATIONS = 1_000
+"""Most derivations listed by ``--all-derivations`` (their number can grow like the Catalan numbers).
+
+``mgc parse --max-derivations N`` raises it; the count itself is always exact (computed on the packed chart).
+"""
+
+_PRIMARY = {
+    # rule: (index of the primary functor among (left, right), kinds it must not have been built by)
+    ">": (0, frozenset({"fc", "ft"})),
+    ">B": (0, frozenset({"fc"})),
+    "<": (1, frozenset({"bc", "bt"})),
+    "<B": (1, frozenset({"bc"})),
+    "<Bx": (1, frozenset({"bc"})),
+}
+_KIND = {">": "app", "<": "app", ">B": "fc", "<B": "bc", "<Bx": "bc", ">T": "ft", "<T": "bt", "lex": "lex"}
+_NOTHING: frozenset[str] = frozenset()
+
+
+@dataclass(frozen=True)
+class Derivation:
+    """One derivation tree: `rule` is ``lex`` for a word, else the combinator that built this node."""
+
+    rule: str
+    category: Category
+    lf: Term
+    start: int
+    end: int
+    children: tuple["Derivation", ...] = ()
+
+
+@dataclass(eq=False)
+class _Back:
+    rule: str
+    kind: str
+    children: tuple["Entry", ...]
+    forbids: tuple[frozenset[str], ...]
+
+
+@dataclass(eq=False)
+class Entry:
+    """A packed chart entry; `backs` are the ways it was built (filled only while its span is processed)."""
+
+    start: int
+    end: int
+    sign: Sign
+    backs: list[_Back] = field(default_factory=list)
+
+    def usable(self, forbidden: frozenset[str]) -> bool:
+        return any(b.kind not in forbidden for b in self.backs)
+
+
+@dataclass(frozen=True)
+class Forest:
+    """The packed chart of one command: ``cells[(i, j)]`` maps each sign over tokens i..j-1 to its entry."""
+
+    length: int
+    cells: Mapping[tuple[int, int], Mapping[Sign, Entry]] = field(hash=False, compare=False)
+    items: int = 0
+
+    def complete(self, start: str = "S") -> list[Entry]:
+        """Entries over the whole input whose category is the atomic `start` (any features)."""
+        cell = self.cells.get((0, self.length), {})
+        return [e for e in cell.values() if isinstance(e.sign.category, Atomic) and e.sign.category.name == start]
+
+    def derivation(self, entry: Entry, forbidden: frozenset[str] = _NOTHING) -> Derivation:
+        """One normal-form derivation of `entry` (the first found)."""
+        memo: dict[tuple[int, frozenset[str]], Derivation] = {}
+        return _first(entry, forbidden, memo)
+
+    def count(self, entry: Entry, forbidden: frozenset[str] = _NOTHING) -> int:
+        """The exact number of normal-form derivations of `entry`, by dynamic programming on the forest."""
+        memo: dict[tuple[int, frozenset[str]], int] = {}
+        return _count(entry, forbidden, memo)
+
+    def derivations(self, entry: Entry, limit: int = MAX_DERIVATIONS) -> list[Derivation]:
+        """Every normal-form derivation of `entry`; LimitExceeded when there are more than `limit`."""
+        total = self.count(entry)
+        if total > limit:
+            raise LimitExceeded(f"{total} derivations exceed the listing limit of {limit} (MAX_DERIVATIONS); "
+                                f"pass --max-derivations {total} to list them all", code="E612")
+        return list(_all(entry, _NOTHING))
+
+
+def _first(entry: Entry, forbidden: frozenset[str], memo: dict) -> Derivation:
+    key = (id(entry), forbidden)
+    if key not in memo:
+        back = next(b for b in entry.backs if b.kind not in forbidden)
+        children = tuple(_first(c, f, memo) for c, f in zip(back.children, back.forbids))
+        memo[key] = Derivation(back.rule, entry.sign.category, entry.sign.lf, entry.start, entry.end, children)
+    return memo[key]
+
+
+def _count(entry: Entry, forbidden: frozenset[str], memo: dict) -> int:
+    key = (id(entry), forbidden)
+    if key not in memo:
+        total = 0
+        for back in entry.backs:
+            if back.kind in forbidden:
+                continue
+            product = 1
+            for child, f in zip(back.children, back.forbids):
+                product *= _count(child, f, memo)
+            total += product
+        memo[key] = total
+    return memo[key]
+
+
+def _all(entry: Entry, forbidden: frozenset[str]) -> Iterator[Derivation]:
+    for back in entry.backs:
+        if back.kind in forbidden:
+            continue
+        for children in _product([(c, f) for c, f in zip(back.children, back.forbids)]):
+            yield Derivation(back.rule, entry.sign.category, entry.sign.lf, entry.start, entry.end, children)
+
+
+def _product(parts: list[tuple[Entry, frozenset[str]]]) -> Iterator[tuple[Derivation, ...]]:
+    if not parts:
+        yield ()
+        return
+    (entry, forbidden), rest = parts[0], parts[1:]
+    for head in _all(entry, forbidden):
+        for tail in _product(rest):
+            yield (head,) + tail
+
+
+def build_chart(lexical: Sequence[Sequence[Sign]], targets: RaiseTargets,
+                max_items: int = MAX_CHART_ITEMS) -> Forest:
+    """Fill the chart for tokens whose lexical signs are `lexical[i]`; LimitExceeded past `max_items`."""
+    n = len(lexical)
+    cells: dict[tuple[int, int], dict[Sign, Entry]] = {}
+    counter = [0]
+
+    def add(i: int, j: int, sign: Sign, back: _Back) -> None:
+        cell = cells.setdefault((i, j), {})
+        entry = cell.get(sign)
+        if entry is None:
+            counter[0] += 1
+            if counter[0] > max_items:
+                raise LimitExceeded(f"the chart passed {max_items} items (MAX_CHART_ITEMS) over {n} tokens; "
+                                    f"pass --max-chart-items to raise the limit", code="E607")
+            entry = cell[sign] = Entry(i, j, sign)
+        entry.backs.append(back)
+
+    def raise_all(i: int, j: int) -> None:
+        for entry in list(cells.get((i, j), {}).values()):
+            for target in targets.for_category(entry.sign.category, FORWARD):
+                add(i, j, forward_raise(entry.sign, target), _Back(">T", "ft", (entry,), (_NOTHING,)))
+            for target in targets.for_category(entry.sign.category, BACKWARD):
+                add(i, j, backward_raise(entry.sign, target), _Back("<T", "bt", (entry,), (_NOTHING,)))
+
+    for i, signs in enumerate(lexical):
+        for sign in signs:
+            add(i, i + 1, sign, _Back("lex", "lex", (), ()))
+        raise_all(i, i + 1)
+    for length in range(2, n + 1):
+        for i in range(0, n - length + 1):
+            j = i + length
+            for k in range(i + 1, j):
+                lefts = list(cells.get((i, k), {}).values())
+                rights = list(cells.get((k, j), {}).values())
+                if not lefts or not rights:
+                    continue
+                for left in lefts:
+                    for right in rights:
+                        _combine(i, j, left, right, add)
+            raise_all(i, j)
+    return Forest(n, cells, counter[0])
+
+
+def _combine(i: int, j: int, left: Entry, right: Entry, add) -> None:
+    for rule, combinator in BINARY_RULES.items():
+        primary, forbidden = _PRIMARY[rule]
+        if not (left, right)[primary].usable(forbidden):
+            continue
+        results = combinator(left.sign, right.sign)
+        if not results:
+            continue
+        forbids = (forbidden, _NOTHING) if primary == 0 else (_NOTHING, forbidden)
+        for sign in results:
+            add(i, j, sign, _Back(rule, _KIND[rule], (left, right), forbids))
+
+
+def fragments(forest: Forest) -> list[tuple[int, int, list[Category]]]:
+    """A left-to-right cover of the input by the longest spans that parsed, with their categories."""
+    out: list[tuple[int, int, list[Category]]] = []
+    i = 0
+    while i < forest.length:
+        j = max(j for j in range(i + 1, forest.length + 1) if forest.cells.get((i, j)))
+        cats = list(dict.fromkeys(e.sign.category for e in forest.cells[(i, j)].values()
+                                  if e.backs[0].rule not in (">T", "<T")))
+        out.append((i, j, cats))
+        i = j
+    return out
