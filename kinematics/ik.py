@@ -1,0 +1,91 @@
+"""Inverse kinematics as a service, built on the control law of Eq. (2) with a constant reference.
+
+Each iteration is one step of ``q̇ = J† K_x (x_r − x) − (I − J⁺J) K_q (q − q_rest)`` with unit period,
+clipped into the joint limits; a run that stalls starts again from a random configuration inside the limits.
+The null-space term pulls toward `q_rest` — the zero pose when the gains do not name one and the limits
+contain it, otherwise the middle of the limits.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from .control import Gains, control_law, pose_error
+from .fk import fk, jacobian
+from .model import Model
+
+IK_MAX_ITERATIONS = 100
+"""Iterations per attempt; DLS converges in well under 30 from a reasonable start, so a longer run is stuck."""
+
+IK_RESTARTS = 30
+"""Attempts from random configurations after the first; each costs at most `IK_MAX_ITERATIONS`."""
+
+IK_STEP = 0.5
+"""Largest joint-space step (rad or m, Euclidean norm) of one iteration: keeps far-off targets stable."""
+
+IK_GAINS = Gains(k_x=1.0, k_q=0.05, damping=1e-6)
+"""A unit task gain makes each iteration a (damped) Gauss-Newton step; a small null-space pull."""
+
+
+@dataclass(frozen=True, eq=False)
+class IkResult:
+    """`success` when both residuals are below the tolerance; `iterations` counts every attempt's steps."""
+
+    success: bool
+    q: np.ndarray
+    iterations: int
+    attempts: int
+    position_residual: float
+    orientation_residual: float
+
+    def to_json(self) -> dict:
+        return {"success": self.success, "q": [float(v) for v in self.q], "iterations": self.iterations,
+                "attempts": self.attempts, "position_residual": self.position_residual,
+                "orientation_residual": self.orientation_residual}
+
+
+def _rest(model: Model, dofs: np.ndarray, gains: Gains) -> np.ndarray:
+    if gains.q_rest is not None:
+        return np.asarray(gains.q_rest, dtype=float)
+    lo, hi = model.lower[dofs], model.upper[dofs]
+    zero_inside = (lo <= 0) & (hi >= 0)
+    middle = np.where(np.isfinite(lo) & np.isfinite(hi), 0.5 * (lo + hi), 0.0)
+    return np.where(zero_inside, 0.0, middle)
+
+
+def solve_ik(model: Model, target: np.ndarray, link: str | int, q0: np.ndarray | None = None, *,
+             dofs: np.ndarray | None = None, rng: np.random.Generator | None = None,
+             restarts: int = IK_RESTARTS, max_iterations: int = IK_MAX_ITERATIONS, tol: float = 1e-6,
+             tol_rot: float = 1e-6, gains: Gains = IK_GAINS) -> IkResult:
+    """A configuration placing `link` at the 4×4 `target`; coordinates outside `dofs` keep their q0 values."""
+    k = model.link_index(link)
+    dofs = model.chain_dofs(k) if dofs is None else np.asarray(dofs, dtype=int)
+    rng = rng if rng is not None else np.random.default_rng(0)
+    gains = replace(gains, q_rest=tuple(_rest(model, dofs, gains)))
+    lo, hi = model.lower[dofs], model.upper[dofs]
+    q = model.zero() if q0 is None else np.array(q0, dtype=float)
+    target = np.asarray(target, dtype=float)
+    best = (np.inf, q.copy(), np.inf, np.inf)
+    iterations = 0
+    zero_twist = np.zeros(6)
+    for attempt in range(restarts + 1):
+        if attempt > 0:
+            q = q.copy()
+            q[dofs] = model.random_configurations(1, rng)[0][dofs]
+        for _ in range(max_iterations):
+            poses = fk(model, q)
+            error = pose_error(poses[k], target)
+            ep, eo = float(np.linalg.norm(error[:3])), float(np.linalg.norm(error[3:]))
+            if ep + eo < best[0]:
+                best = (ep + eo, q.copy(), ep, eo)
+            if ep < tol and eo < tol_rot:
+                return IkResult(True, q.copy(), iterations, attempt + 1, ep, eo)
+            iterations += 1
+            jac = jacobian(model, q, k, poses=poses)[:, dofs]
+            step = control_law(jac, q[dofs], error, zero_twist, gains)
+            norm = float(np.linalg.norm(step))
+            if norm > IK_STEP:
+                step *= IK_STEP / norm
+            q[dofs] = np.clip(q[dofs] + step, lo, hi)
+    return IkResult(False, best[1], iterations, restarts + 1, best[2], best[3])
