@@ -15,7 +15,8 @@ from . import ast, ir
 from .diagnostics import Diagnostic, Severity, Span, error
 
 ROOT_TYPE = "object"
-"""The root type, always declared (a file may still list it in `types`)."""
+"""The root type, always declared (a file may still list it in `types`); a type declared without a
+supertype is a subtype of it, as in PDDL."""
 
 
 @dataclass
@@ -130,7 +131,7 @@ def _check_type_hierarchy(scope: Scope) -> tuple[ir.TypeDecl, ...]:
     for name, item in scope.types.items():
         if name == ROOT_TYPE and item.parent is None:
             continue
-        parent = item.parent.name if item.parent else None
+        parent = item.parent.name if item.parent else ROOT_TYPE  # as in PDDL, every type is an object
         if item.parent is not None:
             _require_type(scope, item.parent)
         out.append(ir.TypeDecl(name, parent, item.span))

@@ -7,7 +7,8 @@ from typing import Iterator
 
 from . import ast, ir
 from .checker import Scope, check_args
-from .diagnostics import MgError
+from .diagnostics import LimitExceeded, MgError
+from .lam import BETA_STEP_LIMIT, beta_normal
 from .parser import category_value, term_value
 
 BUILTIN_CONSTANTS = frozenset({
@@ -77,7 +78,13 @@ def _check_term(scope: Scope, node: ast.TermNode):
             scope.report("E106", f"{head} takes {len(params)} argument{'s' * (len(params) != 1)}, "
                                  f"got {len(app.args)}", app.span)
     try:
-        return term_value(node)
+        term = term_value(node)
+        beta_normal(term)
+        return term
+    except LimitExceeded as exc:
+        scope.report("E121", f"λ-term has no β-normal form within {BETA_STEP_LIMIT} steps",
+                     node.span, *(d.message for d in exc.diagnostics[:1]))
+        return None
     except MgError as exc:
         scope.diagnostics.extend(exc.diagnostics)
         return None

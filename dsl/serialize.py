@@ -1,0 +1,101 @@
+"""A checked `Domain` as plain JSON data (what `mgc compile` writes; docs/cli.md documents the shape).
+
+λ-terms are printed in β-normal form, categories and expressions in their concrete syntax, so the JSON reads
+like the source; structured fields (names, arguments, orderings) are lists and objects, never Python reprs.
+"""
+from __future__ import annotations
+
+from typing import Any
+
+from . import ir
+from .cfg import expr_text
+from .lam import beta_normal, format_term
+
+FORMAT = "mgc-domain/1"
+"""The `format` field of the JSON document; bumped when a field changes meaning."""
+
+
+def _params(params: tuple[ir.Param, ...]) -> list[dict]:
+    return [{"name": p.name, "type": p.type} for p in params]
+
+
+def _atom(a: ir.Atom) -> dict:
+    return {"predicate": a.predicate, "args": list(a.args), "negated": a.negated}
+
+
+def _expr(e: ir.Expr) -> Any:
+    if isinstance(e, ir.Num):
+        return {"num": e.value}
+    if isinstance(e, ir.Name):
+        return {"name": e.name}
+    if isinstance(e, ir.Call):
+        return {"call": e.name, "args": [_expr(a) for a in e.args]}
+    if isinstance(e, ir.UnOp):
+        return {"op": e.op, "args": [_expr(e.operand)]}
+    return {"op": e.op, "args": [_expr(e.left), _expr(e.right)]}
+
+
+def _symbol(s: ir.Symbol) -> dict:
+    if isinstance(s, ir.NonterminalRef):
+        return {"kind": "nonterminal", "name": s.name, "args": [expr_text(a) for a in s.args]}
+    if isinstance(s, ir.Terminal):
+        return {"kind": "terminal", "name": s.name}
+    if isinstance(s, ir.Guard):
+        return {"kind": "guard", "text": expr_text(s.expr), "expr": _expr(s.expr)}
+    items = []
+    for item in s.items:
+        if isinstance(item, ir.Assign):
+            items.append({"assign": item.target, "text": expr_text(item.value), "expr": _expr(item.value)})
+        else:
+            items.append({"call": item.name, "args": [expr_text(a) for a in item.args]})
+    return {"kind": "action", "items": items}
+
+
+def _automaton(a: ir.AutomatonDecl) -> dict:
+    out: dict[str, Any] = {"name": a.name, "source": a.source}
+    if a.source == "strings":
+        out["strings"] = [list(s) for s in a.strings]
+    elif a.source == "file":
+        out["path"] = a.path
+    else:
+        out["regex"] = a.regex
+    return out
+
+
+def domain_to_json(domain: ir.Domain) -> dict:
+    """The JSON document of a checked Domain (key order is stable)."""
+    rec = domain.recognition
+    return {
+        "format": FORMAT,
+        "name": domain.name,
+        "source": domain.source,
+        "types": [{"name": t.name, "parent": t.parent} for t in domain.types],
+        "objects": [{"name": o.name, "type": o.type} for o in domain.objects],
+        "predicates": [{"name": p.name, "params": _params(p.params)} for p in domain.predicates],
+        "init": [_atom(a) for a in domain.init],
+        "operators": [{"name": o.name, "params": _params(o.params), "pre": [_atom(a) for a in o.pre],
+                       "add": [_atom(a) for a in o.add], "del": [_atom(a) for a in o.delete]}
+                      for o in domain.operators],
+        "tasks": [{"name": t.name, "params": _params(t.params)} for t in domain.tasks],
+        "methods": [{"name": m.name, "task": m.task, "args": list(m.task_args), "params": _params(m.params),
+                     "pre": [_atom(a) for a in m.pre],
+                     "subtasks": [{"label": s.label, "task": s.task, "args": list(s.args)} for s in m.subtasks],
+                     "order": [list(pair) for pair in m.order]}
+                    for m in domain.methods],
+        "categories": list(domain.categories),
+        "raisable": list(domain.raisable),
+        "lexicon": [{"phrase": e.text, "category": str(e.category),
+                     "semantics": format_term(beta_normal(e.semantics))} for e in domain.lexicon],
+        "recognition": None if rec is None else {
+            "entries": [{"action": e.action, "params": _params(e.params), "category": str(e.category)}
+                        for e in rec.entries],
+            "goals": list(rec.goals), "derived": rec.derived},
+        "affordances": [{"type": a.type, "actions": list(a.actions)} for a in domain.affordances],
+        "automata": [_automaton(a) for a in domain.automata],
+        "grammars": [{"name": g.name, "start": g.start,
+                      "productions": [{"lhs": p.lhs, "params": list(p.params),
+                                       "rhs": [_symbol(s) for s in p.rhs]} for p in g.productions]}
+                     for g in domain.grammars],
+        "claims": [{"subject": c.subject, "property": c.property, "argument": c.argument, "line": c.span.line}
+                   for c in domain.claims],
+    }
