@@ -1,0 +1,235 @@
+"""The recognition lexicon derived from the methods — the unified formalism (seed 000, Sections V.A–B).
+
+A method ``T(x) → (subtasks, ≺)`` is recognised when its *last* observed action arrives, and the last action
+belongs to a maximal subtask. So each maximal subtask m anchors one entry (several maximal subtasks give
+several entries: the lexical ambiguity ELEXIR uses). If m is an action A, the entry is
+``A : T(x) \\ L1 \\ … \\ Lk`` where the layers encode the rest of the partial order, innermost (earliest)
+first: a series-parallel order is a series of layers, a layer is a set of unordered parts, and a part that is
+itself a series gets an intermediate category (the seed's ``PreGrasp``) with entries of its own. If m is a
+compound task, it is replaced by each of its methods (Definition 5: what preceded m precedes all of its
+subtasks) and the maximal subtasks of that method anchor instead. Primitive subtasks that are not anchors get
+their own category ``A(x) : A(x)``; compound subtasks are the categories of their tasks.
+
+Not expressible, and reported as warnings naming the method (never approximated silently): orders that are
+not series-parallel (W810), recursion through a maximal subtask (W811, e.g. ``loop → step loop``: with
+leftward arguments only, the anchor would have to be unboundedly deep), and methods with no subtasks (W812).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import networkx as nx
+
+from ..category import Atomic, Category, Functor, SetFunctor
+from ..diagnostics import Diagnostic, warning
+from ..ir import Domain, Method, Param, RecEntry, Recognition
+
+Element = tuple[str, tuple[str, ...]]          # (task or action name, argument names)
+Tree = tuple                                     # ("leaf", label) | ("series"|"parallel", [Tree, …])
+
+
+@dataclass(frozen=True)
+class Derivation:
+    """The derived lexicon and the warnings for the methods it cannot express."""
+
+    recognition: Recognition
+    diagnostics: tuple[Diagnostic, ...] = ()
+
+
+def derive_recognition(domain: Domain) -> Recognition:
+    """The recognition lexicon derived from `domain`'s methods (see `derive` for the warnings)."""
+    return derive(domain).recognition
+
+
+def derive(domain: Domain) -> Derivation:
+    """Derive the recognition lexicon; methods it cannot express are reported, with their names and spans."""
+    d = _Deriver(domain)
+    for method in domain.methods:
+        d.method(method)
+    goals = tuple(t.name for t in domain.tasks if t.name in domain.methods_by_task)
+    return Derivation(Recognition(tuple(d.entries), goals, derived=True, span=domain.span), tuple(d.diags))
+
+
+def series_parallel(labels: list[str], order: set[tuple[str, str]]) -> Tree | None:
+    """The series-parallel decomposition of a strict partial order (transitively closed `order`), or None.
+
+    Parallel parts are the weakly connected components of the order graph; series parts are the connected
+    components of its incomparability graph, in order. An order that is neither (an "N") is not series-parallel.
+    """
+    if len(labels) == 1:
+        return ("leaf", labels[0])
+    g = nx.DiGraph()
+    g.add_nodes_from(labels)
+    g.add_edges_from((a, b) for a, b in order if a in g and b in g)
+    position = {l: i for i, l in enumerate(labels)}
+    comps = [sorted(c, key=position.get) for c in nx.weakly_connected_components(g)]
+    if len(comps) > 1:
+        parts = [series_parallel(c, order) for c in sorted(comps, key=lambda c: position[c[0]])]
+        return None if any(p is None for p in parts) else ("parallel", parts)
+    incomparable = nx.complement(g.to_undirected())
+    blocks = [sorted(c, key=position.get) for c in nx.connected_components(incomparable)]
+    if len(blocks) == 1:
+        return None
+    blocks.sort(key=lambda c: sum(1 for x in labels for y in c if (x, y) in order))
+    parts = [series_parallel(c, order) for c in blocks]
+    return None if any(p is None for p in parts) else ("series", parts)
+
+
+@dataclass
+class _Deriver:
+    domain: Domain
+    entries: list[RecEntry] = field(default_factory=list)
+    diags: list[Diagnostic] = field(default_factory=list)
+    _seen: set = field(default_factory=set)
+    _parts: dict = field(default_factory=dict)
+    _reported: set = field(default_factory=set)
+
+    # ------------------------------------------------------------------------------------------ helpers
+
+    def _add(self, entry: RecEntry) -> None:
+        key = (entry.action, entry.category, tuple(p.name for p in entry.params))
+        if key not in self._seen:
+            self._seen.add(key)
+            self.entries.append(entry)
+
+    def _warn(self, method: Method, code: str, message: str) -> None:
+        if (method.name, code) not in self._reported:
+            self._reported.add((method.name, code))
+            self.diags.append(warning(code, f"method {method.name}: {message}", method.span))
+
+    def _variables(self, method: Method) -> set[str]:
+        objects = self.domain.object_map
+        names = {p.name for p in method.params} | set(method.task_args)
+        for s in method.subtasks:
+            names |= set(s.args)
+        return {n for n in names if n not in objects}
+
+    def _atom(self, element: Element) -> Atomic:
+        name, args = element
+        op = self.domain.operator_map.get(name)
+        if op is not None:
+            self._add(RecEntry(name, Atomic(name, params=tuple(p.name for p in op.params)), op.params))
+        return Atomic(name, params=args)
+
+    # ------------------------------------------------------------------------------------------ methods
+
+    def method(self, method: Method) -> None:
+        if not method.subtasks:
+            self._warn(method, "W812", "has no subtasks, so no observed action can complete it")
+            return
+        elements = {s.label: (s.task, tuple(s.args)) for s in method.subtasks}
+        order = _closure(elements, set(method.order))
+        if order is None:
+            self._warn(method, "W810", "its order has a cycle")
+            return
+        self._generate(Atomic(method.task, params=tuple(method.task_args)), elements, order, method, (), None)
+
+    def _generate(self, result: Atomic, elements: dict[str, Element], order: set[tuple[str, str]],
+                  origin: Method, chain: tuple[str, ...], anchors: set[str] | None) -> None:
+        labels = list(elements)
+        if series_parallel(labels, order) is None:
+            self._warn(origin, "W810", "its subtasks' order is not series-parallel (it contains an N: "
+                                       "a<b, c<b, c<d without a<d), so no nesting of set arguments expresses it")
+            return
+        maxima = [l for l in labels if not any((l, x) in order for x in labels)]
+        for m in maxima:
+            if anchors is not None and m not in anchors:
+                continue
+            name, args = elements[m]
+            rest = {l: e for l, e in elements.items() if l != m}
+            rest_order = {(a, b) for a, b in order if a != m and b != m}
+            op = self.domain.operator_map.get(name)
+            if op is not None:
+                layers = self._encode(rest, rest_order, origin)
+                if layers is None:
+                    return
+                params = tuple(Param(a, p.type) for a, p in zip(args, op.params))
+                self._add(RecEntry(name, _build(result, layers), params, origin.span))
+                continue
+            if name in chain or name == origin.task:
+                self._warn(origin, "W811", f"its maximal subtask {name}({', '.join(args)}) leads back to "
+                                           f"{name}; a recognition lexicon anchored on the last action cannot "
+                                           "express recursion in last position")
+                continue
+            for nu in self.domain.methods_by_task.get(name, ()):
+                if not nu.subtasks:
+                    continue
+                rename = dict(zip(nu.task_args, args))
+                for v in self._variables(nu):
+                    rename.setdefault(v, f"{v}_{m.replace('.', '_')}")
+                sub = {f"{m}.{s.label}": (s.task, tuple(rename.get(a, a) for a in s.args)) for s in nu.subtasks}
+                inner = _closure(sub, {(f"{m}.{a}", f"{m}.{b}") for a, b in nu.order})
+                if inner is None:
+                    self._warn(nu, "W810", "its order has a cycle")
+                    continue
+                merged = dict(rest)
+                merged.update(sub)
+                merged_order = set(rest_order) | inner
+                merged_order |= {(x, s) for x, y in order if y == m for s in sub}
+                self._generate(result, merged, merged_order, origin, chain + (name,), set(sub))
+
+    def _encode(self, elements: dict[str, Element], order: set[tuple[str, str]], origin: Method
+                ) -> list[tuple[Atomic, ...]] | None:
+        """Leftward layers (innermost = earliest first) for everything before the anchor."""
+        if not elements:
+            return []
+        tree = series_parallel(list(elements), order)
+        if tree is None:  # pragma: no cover - removing a maximal leaf keeps an order series-parallel
+            return None
+        tops = tree[1] if tree[0] == "series" else [tree]
+        return [tuple(self._members(t, elements, order, origin)) for t in tops]
+
+    def _members(self, tree: Tree, elements: dict[str, Element], order: set[tuple[str, str]],
+                 origin: Method) -> list[Atomic]:
+        if tree[0] == "leaf":
+            return [self._atom(elements[tree[1]])]
+        if tree[0] == "parallel":
+            return [m for t in tree[1] for m in self._members(t, elements, order, origin)]
+        return [self._intermediate(tree, elements, order, origin)]
+
+    def _intermediate(self, tree: Tree, elements: dict[str, Element], order: set[tuple[str, str]],
+                      origin: Method) -> Atomic:
+        labels = _leaves(tree)
+        sub = {l: elements[l] for l in labels}
+        sub_order = {(a, b) for a, b in order if a in sub and b in sub}
+        key = (origin.name, tuple(sorted(sub.items())), frozenset(sub_order))
+        if key not in self._parts:
+            objects = self.domain.object_map
+            params = tuple(dict.fromkeys(a for _, args in sub.values() for a in args if a not in objects))
+            atom = Atomic(f"{origin.name}_part{sum(1 for k in self._parts if k[0] == origin.name) + 1}",
+                          params=params)
+            self._parts[key] = atom
+            self._generate(atom, sub, sub_order, origin, (), None)
+        return self._parts[key]
+
+
+def _leaves(tree: Tree) -> list[str]:
+    if tree[0] == "leaf":
+        return [tree[1]]
+    return [l for t in tree[1] for l in _leaves(t)]
+
+
+def _closure(elements: dict[str, Element], order: set[tuple[str, str]]) -> set[tuple[str, str]] | None:
+    g = nx.DiGraph()
+    g.add_nodes_from(elements)
+    g.add_edges_from(order)
+    if not nx.is_directed_acyclic_graph(g):
+        return None
+    return set(nx.transitive_closure_dag(g).edges())
+
+
+def _build(result: Atomic, layers: list[tuple[Atomic, ...]]) -> Category:
+    cat: Category = result
+    for layer in layers:
+        cat = Functor(cat, "\\", layer[0]) if len(layer) == 1 else SetFunctor(cat, "\\", tuple(layer))
+    return cat
+
+
+def format_recognition(recognition: Recognition) -> str:
+    """The lexicon as a `recognize` block, one entry per line (what `mgc compile` shows)."""
+    lines = ["recognize"]
+    for e in recognition.entries:
+        lines.append(f"  {e.action}({', '.join(p.name for p in e.params)}) : {e.category}")
+    if recognition.goals:
+        lines.append(f"  goals {', '.join(recognition.goals)}")
+    return "\n".join(lines)

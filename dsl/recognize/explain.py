@@ -1,0 +1,194 @@
+"""Explanations and the incremental ELEXIR step (seed 000, Section V.A; DESIGN.md "Plan recognition").
+
+An explanation is a multiset of root categories: complete ones (`Node`, with the interval of observations it
+covers and the tree of categories it consumed) and ones still waiting for rightward arguments (`Waiting`).
+Observing an action chooses one of its categories; the category consumes its leftward arguments from complete
+roots anywhere in the explanation (so interleaved goals work), subject to the order its layers encode on the
+intervals; then it waits for its rightward arguments, or, if it is complete, it fills an awaited argument of a
+waiting root or stands as a new root. Everything here is a value; `extend` returns new explanations.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable, Iterator, Union
+
+from ..category import Atomic
+from .lexicon import CompiledEntry, Observation, Subst, substitute, unify
+
+
+@dataclass(frozen=True, eq=False)
+class Node:
+    """A complete category covering observations ``lo..hi`` (others' observations may interleave inside)."""
+
+    category: Atomic
+    lo: int
+    hi: int
+    anchor: int
+    action: str
+    children: tuple["Node", ...] = ()
+
+    def observations(self) -> frozenset[int]:
+        """The indices of every observation this node covers."""
+        out = {self.anchor}
+        for c in self.children:
+            out |= c.observations()
+        return frozenset(out)
+
+
+@dataclass(frozen=True, eq=False)
+class Waiting:
+    """A category still waiting for rightward arguments; `layers[0]` holds the members of the current layer.
+
+    Members of the current layer must start after `bound` (the anchor, or the end of the previous layer);
+    `layer_hi` is the last observation of the members filled so far in the current layer.
+    """
+
+    result: Atomic
+    layers: tuple[tuple[Atomic, ...], ...]
+    bound: int
+    layer_hi: int
+    lo: int
+    hi: int
+    anchor: int
+    action: str
+    children: tuple[Node, ...] = ()
+
+    def awaited(self) -> tuple[Atomic, ...]:
+        return tuple(m for layer in self.layers for m in layer)
+
+
+Root = Union[Node, Waiting]
+
+
+@dataclass(frozen=True, eq=False)
+class Explanation:
+    """Active roots (which something may still consume or fill), finished goal roots nothing can consume,
+    and the log of the product of the lexical choice probabilities 1/|C(a_i)|."""
+
+    active: tuple[Root, ...] = ()
+    done: tuple[Node, ...] = ()
+    log_choice: float = 0.0
+    log_done: float = 0.0
+
+    @property
+    def roots(self) -> tuple[Root, ...]:
+        return self.active + self.done
+
+
+def bind(entry: CompiledEntry, obs: Observation, constants: frozenset[str]) -> Subst | None:
+    """Bind the entry's parameters to the observed arguments (a repeated or constant parameter must agree)."""
+    if len(entry.params) != len(obs.args):
+        return None
+    subst: Subst = {}
+    for p, a in zip(entry.params, obs.args):
+        if p in constants:
+            if p != a:
+                return None
+        elif subst.setdefault(p, a) != a:
+            return None
+    return subst
+
+
+def _assign(members: tuple[Atomic, ...], candidates: list[Node], subst: Subst, constants: frozenset[str],
+            used: tuple[Node, ...] = ()) -> Iterator[tuple[tuple[Node, ...], Subst]]:
+    if not members:
+        yield used, subst
+        return
+    first, rest = members[0], members[1:]
+    for c in candidates:
+        if any(c is u for u in used):
+            continue
+        s = unify(first, c.category, subst, constants)
+        if s is not None:
+            yield from _assign(rest, candidates, s, constants, used + (c,))
+
+
+def consume(roots: tuple[Root, ...], layers: tuple[tuple[Atomic, ...], ...], subst: Subst, upper: int,
+            constants: frozenset[str]) -> Iterator[tuple[tuple[Node, ...], Subst]]:
+    """Every way to take the leftward `layers` (outermost first) from complete `roots`.
+
+    Layer j's nodes must all end before every node of layer j-1 starts (`upper`); members of one layer are
+    unordered and may interleave. Different assignments of interchangeable members are yielded once.
+    """
+    if not layers:
+        yield (), subst
+        return
+    candidates = [r for r in roots if isinstance(r, Node) and r.hi < upper]
+    seen: set = set()
+    for chosen, s in _assign(layers[0], candidates, subst, constants):
+        key = (frozenset(id(c) for c in chosen), tuple(sorted(s.items())))
+        if key in seen:
+            continue
+        seen.add(key)
+        rest = tuple(r for r in roots if not any(r is c for c in chosen))
+        for more, s2 in consume(rest, layers[1:], s, min(c.lo for c in chosen), constants):
+            yield chosen + more, s2
+
+
+def make_item(entry: CompiledEntry, subst: Subst, consumed: tuple[Node, ...], obs: Observation) -> Root:
+    """The category the observation introduces, after its leftward arguments were consumed."""
+    children = tuple(sorted(consumed, key=lambda n: n.lo))
+    lo = min((c.lo for c in consumed), default=obs.index)
+    result = substitute(entry.result, subst)
+    if not entry.right:
+        return Node(result, lo, obs.index, obs.index, str(obs), children)
+    layers = tuple(tuple(substitute(m, subst) for m in layer) for layer in entry.right)
+    return Waiting(result, layers, obs.index, obs.index, lo, obs.index, obs.index, str(obs), children)
+
+
+def fill(w: Waiting, k: int, node: Node, subst: Subst) -> Root:
+    """Fill member `k` of the current layer of `w` with the complete `node` (unified by `subst`)."""
+    layer = tuple(substitute(m, subst) for i, m in enumerate(w.layers[0]) if i != k)
+    later = tuple(tuple(substitute(m, subst) for m in lay) for lay in w.layers[1:])
+    result = substitute(w.result, subst)
+    layer_hi = max(w.layer_hi, node.hi)
+    children = w.children + (node,)
+    hi = max(w.hi, node.hi)
+    if layer:
+        return Waiting(result, (layer,) + later, w.bound, layer_hi, w.lo, hi, w.anchor, w.action, children)
+    if later:
+        return Waiting(result, later, layer_hi, layer_hi, w.lo, hi, w.anchor, w.action, children)
+    return Node(result, w.lo, hi, w.anchor, w.action, children)
+
+
+def integrate(roots: tuple[Root, ...], item: Root, constants: frozenset[str]
+              ) -> Iterator[tuple[tuple[Root, ...], Root]]:
+    """Every way to place `item`: as a new root, or (if complete) filling an awaited argument of a waiting
+    root that started before it — which may complete that root in turn. Yields (other roots, placed root)."""
+    yield roots, item
+    if not isinstance(item, Node):
+        return
+    for w in roots:
+        if not isinstance(w, Waiting) or item.lo <= w.bound:
+            continue
+        tried: set[Atomic] = set()
+        for k, member in enumerate(w.layers[0]):
+            if member in tried:
+                continue
+            tried.add(member)
+            s = unify(member, item.category, {}, constants)
+            if s is None:
+                continue
+            others = tuple(r for r in roots if r is not w)
+            yield from integrate(others, fill(w, k, item, s), constants)
+
+
+def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]], obs: Observation,
+           constants: frozenset[str], inert: Callable[[Node], bool], log_weight: Callable[[Root], float],
+           log_p: float) -> Iterator[Explanation]:
+    """Every explanation of the observations so far plus `obs`, from one explanation of the earlier ones.
+
+    `inert(node)` says a complete node can never be consumed (it moves to `done`, its root weight
+    `log_weight(node)` added to `log_done` once); `log_p` is log 1/|C(a)|.
+    """
+    for entry, subst in choices:
+        for consumed, s in consume(explanation.active, entry.left, subst, obs.index, constants):
+            item = make_item(entry, s, consumed, obs)
+            rest = tuple(r for r in explanation.active if not any(r is c for c in consumed))
+            for others, placed in integrate(rest, item, constants):
+                if isinstance(placed, Node) and inert(placed):
+                    yield Explanation(others, explanation.done + (placed,), explanation.log_choice + log_p,
+                                      explanation.log_done + log_weight(placed))
+                else:
+                    yield Explanation(others + (placed,), explanation.done, explanation.log_choice + log_p,
+                                      explanation.log_done)

@@ -1,0 +1,272 @@
+"""The recognition lexicon compiled for parsing: each entry split into leftward layers, rightward layers, result.
+
+A recognition category has the ELEXIR shape ``Result / R1 … / Rk \\ L1 … \\ Lm`` (leftward arguments outermost):
+the observed action first consumes its leftward arguments — complete categories already in the explanation —
+then waits for its rightward ones. Each layer is one argument or an unordered set ``{B, C}``. The outermost
+leftward layer is consumed first and covers the *latest* observations, so in ``(A\\{B,C})\\D`` the observations
+of D all come after those of B and C; rightward layers are filled outermost first, in observation order.
+
+Parameters: names listed in an entry's `params` and any other name that is not a declared object are variables;
+a declared object name is a constant. Observed actions bind the entry's parameters positionally.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..category import Atomic, Category, Functor, SetFunctor
+from ..diagnostics import Diagnostic, MgError, Span, error
+from ..ir import Domain, RecEntry, Recognition
+
+Subst = dict[str, str]
+
+
+@dataclass(frozen=True)
+class CompiledEntry:
+    """One lexicon entry in parsing form; `left` and `right` list layers outermost first."""
+
+    action: str
+    params: tuple[str, ...]
+    left: tuple[tuple[Atomic, ...], ...]
+    right: tuple[tuple[Atomic, ...], ...]
+    result: Atomic
+    source: RecEntry
+
+    def __str__(self) -> str:
+        return f"{self.action}({', '.join(self.params)}) : {self.source.category}"
+
+
+@dataclass(frozen=True)
+class Observation:
+    """One observed ground action ``GO_TO(block1)``; `index` counts observations from 0."""
+
+    action: str
+    args: tuple[str, ...]
+    index: int = 0
+    span: Span | None = None
+    alternatives: tuple[tuple[str, ...], ...] = ()
+
+    def __str__(self) -> str:
+        if self.alternatives and not self.args:
+            return self.action
+        return f"{self.action}({', '.join(self.args)})"
+
+    def readings(self) -> tuple["Observation", ...]:
+        """The ground observations this one stands for: itself, or one per alternative argument tuple."""
+        if self.alternatives and not self.args:
+            return tuple(Observation(self.action, a, self.index, self.span) for a in self.alternatives)
+        return (self,)
+
+
+@dataclass(frozen=True)
+class Lexicon:
+    """The compiled recognition lexicon of one domain: entries by action, goals, priors, constants."""
+
+    entries: tuple[CompiledEntry, ...]
+    goals: tuple[str, ...]
+    priors: tuple[tuple[str, float], ...]
+    constants: frozenset[str]
+    arity: tuple[tuple[str, int], ...]
+    param_types: tuple[tuple[str, tuple[str, ...]], ...]
+    derived: bool = False
+
+    def by_action(self, action: str) -> tuple[CompiledEntry, ...]:
+        return tuple(e for e in self.entries if e.action == action)
+
+    def prior(self, goal: str) -> float:
+        return dict(self.priors).get(goal, 0.0)
+
+    def is_goal(self, name: str) -> bool:
+        return name in self.goals
+
+
+# --------------------------------------------------------------------------------------------- unification
+
+
+def is_variable(name: str, constants: frozenset[str]) -> bool:
+    return name not in constants
+
+
+def unify(pattern: Atomic, ground: Atomic, subst: Subst, constants: frozenset[str]) -> Subst | None:
+    """Extend `subst` so that `pattern` equals `ground` (names, features and parameters), or None."""
+    if pattern.name != ground.name or len(pattern.params) != len(ground.params):
+        return None
+    if pattern.features != ground.features:
+        return None
+    out = subst
+    for p, g in zip(pattern.params, ground.params):
+        if not is_variable(p, constants):
+            if p != g:
+                return None
+            continue
+        bound = out.get(p)
+        if bound is None:
+            if out is subst:
+                out = dict(subst)
+            out[p] = g
+        elif bound != g:
+            return None
+    return out
+
+
+def substitute(a: Atomic, subst: Subst) -> Atomic:
+    if not a.params:
+        return a
+    return Atomic(a.name, a.features, tuple(subst.get(p, p) for p in a.params))
+
+
+# --------------------------------------------------------------------------------------------- compile
+
+
+def _layer(c: Functor | SetFunctor, entry: RecEntry, diags: list[Diagnostic]) -> tuple[Atomic, ...] | None:
+    members = c.arguments if isinstance(c, SetFunctor) else (c.argument,)
+    out = []
+    for m in members:
+        if not isinstance(m, Atomic):
+            diags.append(error("E802", f"recognition entry for {entry.action}: argument {m} is not an atomic "
+                                       "category (higher-order arguments are not recognised)", entry.span))
+            return None
+        out.append(m)
+    return tuple(out)
+
+
+def compile_entry(entry: RecEntry, diags: list[Diagnostic]) -> CompiledEntry | None:
+    """Split an entry's category into layers; report categories outside the ELEXIR shape (E801, E802)."""
+    left: list[tuple[Atomic, ...]] = []
+    right: list[tuple[Atomic, ...]] = []
+    c: Category = entry.category
+    while isinstance(c, (Functor, SetFunctor)) and c.direction == "\\":
+        layer = _layer(c, entry, diags)
+        if layer is None:
+            return None
+        left.append(layer)
+        c = c.result
+    while isinstance(c, (Functor, SetFunctor)):
+        if c.direction == "\\":
+            diags.append(error("E801", f"recognition entry for {entry.action}: leftward argument inside a "
+                                       f"rightward one in {entry.category}; write leftward arguments outermost, "
+                                       "as in Result/{R}\\{L}", entry.span))
+            return None
+        layer = _layer(c, entry, diags)
+        if layer is None:
+            return None
+        right.append(layer)
+        c = c.result
+    return CompiledEntry(entry.action, tuple(p.name for p in entry.params), tuple(left), tuple(right), c, entry)
+
+
+def compile_lexicon(domain: Domain, recognition: Recognition,
+                    priors: dict[str, float] | None = None) -> Lexicon:
+    """Compile `recognition` for `domain`; raises `MgError` when an entry has no parsing form.
+
+    Goals default to every result category that no entry consumes; priors default to uniform over goals
+    and are renormalised to sum to 1 over the goals.
+    """
+    diags: list[Diagnostic] = []
+    entries = []
+    for e in recognition.entries:
+        c = compile_entry(e, diags)
+        if c is not None:
+            entries.append(c)
+    if diags:
+        raise MgError(diags)
+    goals = tuple(recognition.goals)
+    if not goals:
+        consumed = {m.name for e in entries for layer in e.left + e.right for m in layer}
+        goals = tuple(dict.fromkeys(e.result.name for e in entries if e.result.name not in consumed))
+    given = dict(priors or {})
+    unknown = [g for g in given if g not in goals]
+    if unknown:
+        raise MgError(f"prior given for {', '.join(unknown)}, which is not a goal (goals: {', '.join(goals)})",
+                      code="E806")
+    raw = {g: float(given.get(g, 1.0 if not given else 0.0)) for g in goals}
+    if any(v < 0 for v in raw.values()) or (goals and sum(raw.values()) <= 0):
+        raise MgError("goal priors must be non-negative and not all zero", code="E806")
+    total = sum(raw.values()) or 1.0
+    arity: dict[str, int] = {}
+    types: dict[str, tuple[str, ...]] = {}
+    for op in domain.operators:
+        arity[op.name] = len(op.params)
+        types[op.name] = tuple(p.type for p in op.params)
+    for e in entries:
+        arity.setdefault(e.action, len(e.params))
+        types.setdefault(e.action, tuple(p.type for p in e.source.params))
+    return Lexicon(tuple(entries), goals, tuple((g, raw[g] / total) for g in goals),
+                   frozenset(o.name for o in domain.objects), tuple(arity.items()), tuple(types.items()),
+                   recognition.derived)
+
+
+# --------------------------------------------------------------------------------------------- observations
+
+
+def parse_observation(text: str, index: int, span: Span) -> Observation:
+    """Parse ``NAME(arg, …)`` or a bare ``NAME``; raises a located `MgError` (E803) on bad syntax."""
+    s = text.strip()
+    name, args = s, ()
+    if "(" in s:
+        if not s.endswith(")"):
+            raise MgError(error("E803", f"cannot read observed action {s!r}: expected NAME(arg, ...)", span))
+        name, inner = s[:-1].split("(", 1)
+        name = name.strip()
+        args = tuple(a.strip() for a in inner.split(",")) if inner.strip() else ()
+    if not _identifier(name) or not all(_identifier(a) for a in args):
+        raise MgError(error("E803", f"cannot read observed action {s!r}: expected NAME(arg, ...)", span))
+    return Observation(name, args, index, span)
+
+
+def _identifier(s: str) -> bool:
+    return bool(s) and (s[0].isalpha() or s[0] == "_") and all(ch.isalnum() or ch == "_" for ch in s)
+
+
+MAX_BARE_ALTERNATIVES = 64
+"""Most argument tuples a bare action name may stand for (the product of the fitting objects per parameter);
+each is one more lexical choice for the observation, so the bound keeps one observation from swamping the
+beam. Name the arguments (``GO_TO(block1)``) to go past it."""
+
+
+def complete_arguments(domain: Domain, lexicon: Lexicon, obs: Observation) -> Observation:
+    """A bare action name (``GO_TO``, as the seed writes observations) for an action with parameters stands
+    for every fitting choice of objects — declared type, and affordances (Section V.D) — as lexical
+    ambiguity that later observations resolve. Returns the observation with `alternatives` filled in."""
+    arity = dict(lexicon.arity).get(obs.action)
+    types = dict(lexicon.param_types).get(obs.action, ())
+    if obs.args or not arity or len(types) != arity or not domain.objects:
+        return obs
+    per_param = []
+    for t in types:
+        fits = domain.objects_of_type(t) if t else tuple(o.name for o in domain.objects)
+        per_param.append([o for o in fits if domain.affords(domain.object_map[o].type, obs.action)])
+    combos = [()]
+    for fits in per_param:
+        combos = [c + (o,) for c in combos for o in fits]
+        if len(combos) > MAX_BARE_ALTERNATIVES:
+            raise MgError(error("E805", f"{obs.action} without arguments stands for more than "
+                                        f"{MAX_BARE_ALTERNATIVES} choices of objects; name them", obs.span
+                                or Span.unknown("<observations>")))
+    if not combos:
+        return obs
+    return Observation(obs.action, (), obs.index, obs.span, tuple(combos))
+
+
+def check_observation(domain: Domain, lexicon: Lexicon, obs: Observation) -> None:
+    """Unknown action (E804), wrong arity or unknown/mistyped object (E805) → located `MgError`."""
+    span = obs.span or Span.unknown("<observations>")
+    arity = dict(lexicon.arity)
+    if obs.action not in arity:
+        known = ", ".join(sorted(arity)) or "none"
+        raise MgError(error("E804", f"unknown action {obs.action!r}", span, f"known actions: {known}"))
+    if obs.alternatives and not obs.args:
+        for reading in obs.readings():
+            check_observation(domain, lexicon, reading)
+        return
+    if len(obs.args) != arity[obs.action]:
+        raise MgError(error("E805", f"{obs.action} takes {arity[obs.action]} argument(s), "
+                                    f"observed {len(obs.args)} in {obs}", span))
+    if not domain.objects:
+        return
+    for arg, typ in zip(obs.args, dict(lexicon.param_types).get(obs.action, ())):
+        decl = domain.object_map.get(arg)
+        if decl is None:
+            raise MgError(error("E805", f"unknown object {arg!r} in {obs}", span,
+                                f"declared objects: {', '.join(o.name for o in domain.objects)}"))
+        if typ and domain.type_map and not domain.is_subtype(decl.type, typ):
+            raise MgError(error("E805", f"{arg} is a {decl.type}, but {obs.action} expects a {typ} here", span))

@@ -1,0 +1,279 @@
+"""The incremental plan recognizer: a `Recognizer` (domain + compiled lexicon) steps `State` values.
+
+Probability model (docs/recognition.md): each observation a_i picks one of its |C(a_i)| categories uniformly;
+each root r of an explanation E is explained by one goal from G(r) — itself if it is a complete goal, or a goal
+it can still become part of — with prior π(g). So, summing over those choices,
+
+    W(E) = Π_i 1/|C(a_i)| · Π_{r ∈ roots(E)} w(r),      w(r) = Σ_{g ∈ G(r)} π(g),
+
+and explanations with a root that can become no goal (w(r) = 0) are inconsistent. With Z = Σ_E W(E),
+P(g complete | h) = Σ_E W(E)·[g is a complete root of E] / Z and
+P(g pending | h) = Σ_E W(E)·(1 − Π_{r: g ∈ G'(r)} (1 − π(g)/w(r))) / Z, G'(r) = G(r) minus r's own completion.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Iterable, Mapping
+
+from ..category import Atomic
+from ..diagnostics import MgError, Span
+from ..ir import Domain, Recognition
+from .explain import Explanation, Node, Root, Waiting, bind, extend
+from .goals import GoalAnalysis
+from .lexicon import (Lexicon, Observation, check_observation, compile_lexicon, complete_arguments,
+                      parse_observation)
+
+BEAM = 256
+"""Most explanations kept after each observation (the most probable ones). Ambiguous lexicons multiply
+explanations with every observation; past the beam the report's probabilities are marked approximate.
+Raise it with ``mgc recognize --beam N`` or ``Recognizer(..., beam=N)``."""
+
+
+@dataclass(frozen=True)
+class State:
+    """Explanations (with their log weights, most probable first) of the observations so far."""
+
+    explanations: tuple[tuple[float, Explanation], ...] = ((0.0, Explanation()),)
+    observed: tuple[Observation, ...] = ()
+    rejected: tuple[int, ...] = ()
+    approximate: bool = False
+
+
+@dataclass(frozen=True)
+class Completed:
+    task: str
+    goal: bool
+    probability: float
+
+    def to_json(self) -> dict:
+        return {"task": self.task, "goal": self.goal, "probability": round(self.probability, 6)}
+
+
+@dataclass(frozen=True)
+class Pending:
+    goal: str
+    missing: tuple[str, ...]
+    next: tuple[str, ...]
+    probability: float
+
+    def to_json(self) -> dict:
+        return {"goal": self.goal, "missing": list(self.missing), "next": list(self.next),
+                "probability": round(self.probability, 6)}
+
+
+@dataclass(frozen=True)
+class Report:
+    """What the recognizer says after one observation (the `--format json` object of `mgc recognize`)."""
+
+    step: int
+    observed: str
+    rejected: bool
+    completed: tuple[Completed, ...]
+    pending: tuple[Pending, ...]
+    explanations: int
+    approximate: bool
+    sentences: tuple[str, ...] = field(default=())
+
+    def to_json(self) -> dict:
+        return {"step": self.step, "observed": self.observed, "rejected": self.rejected,
+                "completed": [c.to_json() for c in self.completed],
+                "pending": [p.to_json() for p in self.pending],
+                "explanations": self.explanations, "approximate": self.approximate,
+                "sentences": list(self.sentences)}
+
+
+class Recognizer:
+    """Plan recognition over one domain's recognition lexicon (hand-written, or derived from the methods)."""
+
+    def __init__(self, domain: Domain, recognition: Recognition | None = None,
+                 priors: Mapping[str, float] | None = None, beam: int = BEAM):
+        if recognition is None:
+            recognition = domain.recognition
+        if recognition is None:
+            from .derive import derive_recognition
+            recognition = derive_recognition(domain)
+        if beam < 1:
+            raise MgError("the beam must keep at least one explanation", code="E806")
+        self.domain = domain
+        self.recognition = recognition
+        self.lexicon: Lexicon = compile_lexicon(domain, recognition, dict(priors or {}))
+        self.analysis = GoalAnalysis(self.lexicon)
+        self.beam = beam
+        self._by_action: dict[str, list] = {}
+        for e in self.lexicon.entries:
+            self._by_action.setdefault(e.action, []).append(e)
+        self._prior = dict(self.lexicon.priors)
+        self._weights: dict[tuple[Atomic, bool], float] = {}
+        self._renderer = None
+
+    # ------------------------------------------------------------------------------------------- weights
+
+    def goal_set(self, root: Root) -> tuple[Atomic, ...]:
+        """G(r): the goals root `r` can be explained by (itself first when it is a goal)."""
+        if isinstance(root, Node):
+            own = (root.category,) if self.lexicon.is_goal(root.category.name) else ()
+            return own + self.analysis.goals(root.category, True)
+        own = (root.result,) if self.lexicon.is_goal(root.result.name) else ()
+        return own + tuple(g for g in self.analysis.goals(root.result, False) if g != root.result)
+
+    def root_weight(self, root: Root) -> float:
+        """w(r) = Σ_{g ∈ G(r)} π(g); 0 for a root that can become no goal."""
+        cat = root.category if isinstance(root, Node) else root.result
+        key = (cat, isinstance(root, Node))
+        if key not in self._weights:
+            self._weights[key] = sum(self._prior.get(g.name, 0.0) for g in self.goal_set(root))
+        return self._weights[key]
+
+    def _log_weight(self, root: Root) -> float:
+        w = self.root_weight(root)
+        return math.log(w) if w > 0 else -math.inf
+
+    def _inert(self, node: Node) -> bool:
+        return not self.analysis.consumable(node.category.name)
+
+    # ------------------------------------------------------------------------------------------- stepping
+
+    def initial(self) -> State:
+        return State()
+
+    def parse(self, text: str, index: int = 0, span: Span | None = None) -> Observation:
+        """Read and check one observed action ``NAME(arg, …)`` (a bare ``NAME`` takes the only fitting
+        objects); raises a located `MgError`."""
+        obs = parse_observation(text, index, span or Span("<observations>", 1, 1, 1, 1 + len(text)))
+        obs = complete_arguments(self.domain, self.lexicon, obs)
+        check_observation(self.domain, self.lexicon, obs)
+        return obs
+
+    def observe(self, state: State, obs: Observation) -> State:
+        """The state after one more observation. An observation no explanation can absorb is *rejected*:
+        it is recorded and left out, and the explanations stay as they were."""
+        check_observation(self.domain, self.lexicon, obs)
+        obs = Observation(obs.action, obs.args, len(state.observed), obs.span, obs.alternatives)
+        consts = self.lexicon.constants
+        choices = [(reading, [(e, s) for e in self._by_action.get(obs.action, ())
+                              if (s := bind(e, reading, consts)) is not None]) for reading in obs.readings()]
+        count = sum(len(c) for _, c in choices)
+        out: list[tuple[float, Explanation]] = []
+        if count:
+            log_p = -math.log(count)
+            for (_, expl), (reading, chosen) in ((x, c) for x in state.explanations for c in choices):
+                for new in extend(expl, chosen, reading, consts, self._inert, self._log_weight, log_p):
+                    lw = new.log_choice + new.log_done
+                    for r in new.active:
+                        lw += self._log_weight(r)
+                        if lw == -math.inf:
+                            break
+                    if lw > -math.inf:
+                        out.append((lw, new))
+        observed = state.observed + (obs,)
+        if not out:
+            return State(state.explanations, observed, state.rejected + (obs.index,), state.approximate)
+        out.sort(key=lambda p: -p[0])
+        cut = len(out) > self.beam
+        return State(tuple(out[: self.beam]), observed, state.rejected, state.approximate or cut)
+
+    def run(self, actions: Iterable[str | Observation]) -> list[Report]:
+        """Observe every action in turn; one `Report` after each."""
+        state = self.initial()
+        reports = []
+        for i, a in enumerate(actions):
+            obs = a if isinstance(a, Observation) else self.parse(a, i)
+            state = self.observe(state, obs)
+            reports.append(self.report(state))
+        return reports
+
+    # ------------------------------------------------------------------------------------------- results
+
+    def complete_as(self, state: State) -> frozenset[str]:
+        """Categories that explain *every* observation as one complete root (empty if any was rejected)."""
+        if state.rejected or not state.observed:
+            return frozenset()
+        n = len(state.observed)
+        out = set()
+        for _, e in state.explanations:
+            roots = e.roots
+            if len(roots) == 1 and isinstance(roots[0], Node) and roots[0].lo == 0 and roots[0].hi == n - 1 \
+                    and len(roots[0].observations()) == n:
+                out.add(str(roots[0].category))
+        return frozenset(out)
+
+    def report(self, state: State, render: bool = False) -> Report:
+        """Completed tasks and goals, pending goals with what they lack and what comes next, probabilities;
+        with `render`, also `sentences` in the operator's controlled language (see `render`)."""
+        last = state.observed[-1] if state.observed else None
+        weights = [lw for lw, _ in state.explanations]
+        top = max(weights)
+        z = sum(math.exp(w - top) for w in weights)
+        completed: dict[str, list] = {}
+        pending: dict[str, list] = {}
+        for lw, e in state.explanations:
+            p = math.exp(lw - top) / z
+            seen: set[str] = set()
+            for r in e.roots:
+                if isinstance(r, Node):
+                    key = str(r.category)
+                    if key not in seen:
+                        seen.add(key)
+                        entry = completed.setdefault(key, [0.0, self.lexicon.is_goal(r.category.name)])
+                        entry[0] += p
+            survive: dict[Atomic, float] = {}
+            for r in e.active:
+                w = self.root_weight(r)
+                if w <= 0:
+                    continue
+                targets = self.goal_set(r)
+                if isinstance(r, Node) and self.lexicon.is_goal(r.category.name):
+                    targets = targets[1:]
+                for g in targets:
+                    survive[g] = survive.get(g, 1.0) * (1.0 - self._prior.get(g.name, 0.0) / w)
+            for g, keep in survive.items():
+                key = str(g)
+                q = 1.0 - keep
+                if q <= 0:
+                    continue
+                if key not in pending:
+                    missing, nxt = self._remainder(e, g)
+                    pending[key] = [0.0, missing, nxt]
+                pending[key][0] += p * q
+        comp = tuple(Completed(k, v[1], v[0]) for k, v in completed.items())
+        pend = tuple(sorted((Pending(k, tuple(v[1]), tuple(v[2]), v[0]) for k, v in pending.items()),
+                            key=lambda x: -x.probability))
+        text: tuple[str, ...] = ()
+        if render:
+            if self._renderer is None:
+                from .render import Renderer
+                self._renderer = Renderer(self.domain)
+            from .render import sentences
+            text = sentences(self._renderer, [c.task for c in comp if c.probability >= 0.5],
+                             [(p.goal, list(p.next)) for p in pend if p.probability >= 0.5])
+        return Report(len(state.observed), str(last) if last else "",
+                      bool(state.rejected and last and state.rejected[-1] == last.index),
+                      comp, pend, len(state.explanations), state.approximate, text)
+
+    def _remainder(self, e: Explanation, goal: Atomic) -> tuple[list[str], list[str]]:
+        """What `goal` still lacks in `e`, from the root that is furthest along: fewest missing categories,
+        then fewest missing items, then the most recent activity."""
+        best: tuple | None = None
+        complete = [r for r in e.active if isinstance(r, Node)]
+        for r in e.active:
+            if isinstance(r, Waiting):
+                awaited = [str(m) for m in r.awaited()]
+                first = [a for m in r.layers[0] for a in self.analysis.first(m)]
+                if r.result == goal:
+                    cand = (awaited, first, len(awaited))
+                else:
+                    path = next((p for p in self.analysis.paths(r.result, False) if p.goal == goal), None)
+                    if path is None:
+                        continue
+                    more, _, cats = self.analysis.remainder(path, [c.category for c in complete])
+                    cand = (awaited + more, first, len(awaited) + cats)
+            else:
+                path = next((p for p in self.analysis.paths(r.category, True) if p.goal == goal), None)
+                if path is None:
+                    continue
+                cand = self.analysis.remainder(path, [c.category for c in complete if c is not r])
+            key = (cand[2], len(cand[0]), -r.hi)
+            if best is None or key < best[0]:
+                best = (key, cand[0], cand[1])
+        return (best[1], best[2]) if best else ([], [])

@@ -1,0 +1,130 @@
+"""Reports in the operator's controlled language, through the domain's own CCG lexicon (seed 000, Fig. 2).
+
+A task term ``grasp(block1)`` is rendered as a command phrase of the lexicon ("grasp the block"): a verb whose
+λ-term is ``\\x. grasp(x)`` (category S/NP, or S/PP with a PP/NP preposition such as "to"), and a noun phrase
+"the [adjective] noun" that describes the object uniquely. Every candidate is parsed back with `dsl.ccg` and
+translated, and only a phrase whose task network is exactly that one task is used — so what the operator reads
+is a command the robot would understand as the same task. Categories with no task of the same name (the
+seed's ``PreGrasp``) are not rendered. Results are cached on the instance.
+"""
+from __future__ import annotations
+
+from itertools import product
+
+from ..category import Functor
+from ..diagnostics import MgError
+from ..ir import Domain
+from ..lam import App, Const, Lam, Var
+from ..network import TaskInstance
+
+
+def _key(name: str) -> str:
+    return name.replace("_", "").lower()
+
+
+class Renderer:
+    """Command phrases for task terms of one domain (None when the lexicon has no phrase for the term)."""
+
+    def __init__(self, domain: Domain):
+        self.domain = domain
+        self._tasks = {_key(n): n for n in list(domain.operator_map) + list(domain.task_map)}
+        self._cache: dict[tuple[str, tuple[str, ...]], str | None] = {}
+
+    def task_of(self, category: str) -> str | None:
+        """The operator or task a recognition category stands for (``PickUp`` → ``pick_up``), if any."""
+        return self._tasks.get(_key(category))
+
+    def phrase(self, name: str, args: tuple[str, ...]) -> str | None:
+        task = self.task_of(name)
+        if task is None or any(a.startswith("?") for a in args):
+            return None
+        key = (task, args)
+        if key not in self._cache:
+            self._cache[key] = self._find(task, args)
+        return self._cache[key]
+
+    def phrase_of(self, text: str) -> str | None:
+        """Render ``Name(a, b)`` as given in reports."""
+        name, _, rest = text.partition("(")
+        args = tuple(a.strip() for a in rest.rstrip(")").split(",") if a.strip())
+        return self.phrase(name, args)
+
+    # -------------------------------------------------------------------------------------------------
+
+    def _find(self, task: str, args: tuple[str, ...]) -> str | None:
+        verbs = self._verbs(task, len(args))
+        if not verbs:
+            return None
+        if not args:
+            candidates = [v for v, _ in verbs]
+        elif len(args) == 1:
+            nps = self._noun_phrases(args[0])
+            candidates = [f"{v} {prep}{np}" for (v, prep), np in product(verbs, nps)]
+        else:
+            return None
+        for text in candidates:
+            if self._parses_to(text, TaskInstance(task, args)):
+                return text
+        return None
+
+    def _verbs(self, task: str, arity: int) -> list[tuple[str, str]]:
+        """(verb phrase, preposition + space or "") pairs whose λ-term is the task applied to its argument."""
+        preps = [e.text for e in self.domain.lexicon if isinstance(e.category, Functor)
+                 and str(e.category) == "PP/NP"]
+        out = []
+        for e in self.domain.lexicon:
+            sem, cat = e.semantics, e.category
+            if arity == 0 and isinstance(sem, Const) and sem.name == task and str(cat) == "S":
+                out.append((e.text, ""))
+            if arity == 1 and isinstance(sem, Lam) and isinstance(sem.body, App) \
+                    and sem.body.fn == Const(task) and sem.body.args == (Var(sem.var),):
+                if str(cat) == "S/NP":
+                    out.append((e.text, ""))
+                elif str(cat) == "S/PP":
+                    out.extend((e.text, p + " ") for p in preps)
+        return out
+
+    def _noun_phrases(self, obj: str) -> list[str]:
+        decl = self.domain.object_map.get(obj)
+        if decl is None:
+            return []
+        chain = self.domain.supertypes(decl.type)
+        nouns = [e.text for e in self.domain.lexicon if str(e.category) == "N" and isinstance(e.semantics, Const)
+                 and e.semantics.name in chain]
+        facts = {a.predicate for a in self.domain.init if not a.negated and a.args == (obj,)}
+        adjectives = []
+        for e in self.domain.lexicon:
+            s = e.semantics
+            if str(e.category) == "N/N" and isinstance(s, Lam) and isinstance(s.body, App) \
+                    and s.body.fn == Const("and") and any(isinstance(a, Const) and a.name in facts
+                                                         for a in s.body.args):
+                adjectives.append(e.text)
+        dets = [e.text for e in self.domain.lexicon if str(e.category) == "NP/N"]
+        out = [f"{d} {n}" for d in dets for n in nouns]
+        out += [f"{d} {a} {n}" for d in dets for a in adjectives for n in nouns]
+        return out
+
+    def _parses_to(self, text: str, task: TaskInstance) -> bool:
+        from ..ccg import parse_command
+        try:
+            result = parse_command(self.domain, text)
+        except MgError:
+            return False
+        net = result.network if result.ok else None
+        return net is not None and list(net.alpha.values()) == [task]
+
+
+def sentences(renderer: Renderer, completed: list[str], pending: list[tuple[str, list[str]]]) -> tuple[str, ...]:
+    """``I have done: grasp the block.`` and ``To pick up the block, next I will: lift up the block.``"""
+    out = []
+    done = [p for p in (renderer.phrase_of(c) for c in completed) if p]
+    if done:
+        out.append("I have done: " + "; ".join(done) + ".")
+    for goal, nxt in pending:
+        g = renderer.phrase_of(goal)
+        steps = [p for p in (renderer.phrase_of(a) for a in nxt) if p]
+        if g and steps:
+            out.append(f"To {g}, next I will: " + " or ".join(steps) + ".")
+        elif g:
+            out.append(f"I am still to: {g}.")
+    return tuple(out)

@@ -1,0 +1,120 @@
+"""``mgc recognize FILE.mg ACTION…``: plan recognition of observed actions (seed 000, Section V.A).
+
+Actions come from the command line or, when none are given, one per line on stdin (blank lines and ``#``
+comments skipped); a report is printed and flushed after every action, so the command can follow a live
+stream. ``--format json`` prints one JSON object per line:
+``{"step", "observed", "rejected", "completed", "pending": [{"goal", "missing", "next", "probability"}],
+"explanations", "approximate", "sentences"}``. Exit 0 when every action was read (rejected observations are
+reported, not fatal); 1 on an unknown action, a wrong number of arguments, an unknown object or a bad .mg file.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Iterator
+
+from dsl.diagnostics import MgError, Span
+from dsl.recognize import BEAM, Recognizer, Report
+
+from ..output import print_diagnostics
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("recognize", help="recognise goals from observed actions, step by step",
+                              description="Plan recognition: after each observed action, the completed tasks, "
+                                          "the pending goals with what they lack and what comes next, and "
+                                          "P(goal | observations).")
+    p.add_argument("file", metavar="FILE.mg")
+    p.add_argument("actions", nargs="*", metavar="ACTION",
+                   help="observed ground actions such as 'GO_TO(block1)'; read from stdin when absent")
+    p.add_argument("--format", choices=("text", "json"), default="text")
+    p.add_argument("--beam", type=_positive, default=BEAM, metavar="N",
+                   help=f"most explanations kept after each action (default {BEAM})")
+    p.add_argument("--derived", action="store_true",
+                   help="use the lexicon derived from the methods even when the file has a recognize block")
+    p.add_argument("--prior", action="append", default=[], metavar="GOAL=P",
+                   help="prior weight of a goal category (repeatable; default uniform over the goals)")
+    p.set_defaults(func=run)
+
+
+def _positive(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {value}")
+    return value
+
+
+def _priors(items: list[str]) -> dict[str, float]:
+    out = {}
+    for item in items:
+        name, _, value = item.partition("=")
+        try:
+            out[name.strip()] = float(value)
+        except ValueError:
+            raise MgError(f"--prior expects GOAL=NUMBER, got {item!r}", Span.unknown("<command line>"),
+                          code="E806") from None
+    return out
+
+
+def _observations(args: argparse.Namespace) -> Iterator[tuple[str, Span]]:
+    if args.actions:
+        column = 1
+        for a in args.actions:
+            yield a, Span("<command line>", 1, column, 1, column + len(a))
+            column += len(a) + 1
+        return
+    for number, line in enumerate(iter(sys.stdin.readline, ""), start=1):
+        text = line.split("#", 1)[0].rstrip("\r\n")
+        if not text.strip():
+            continue
+        column = len(text) - len(text.lstrip()) + 1
+        yield text.strip(), Span("<stdin>", number, column, number, column + len(text.strip()))
+
+
+def run(args: argparse.Namespace) -> int:
+    import dsl
+    from dsl.recognize.derive import derive
+
+    domain = dsl.load(args.file)
+    recognition = None
+    if args.derived or domain.recognition is None:
+        derivation = derive(domain)
+        if derivation.diagnostics:
+            print_diagnostics(derivation.diagnostics, fmt="text", stream=sys.stderr)
+        recognition = derivation.recognition
+    recognizer = Recognizer(domain, recognition, priors=_priors(args.prior), beam=args.beam)
+    state = recognizer.initial()
+    for index, (text, span) in enumerate(_observations(args)):
+        state = recognizer.observe(state, recognizer.parse(text, index, span))
+        report = recognizer.report(state, render=True)
+        if args.format == "json":
+            sys.stdout.write(json.dumps(report.to_json(), ensure_ascii=False) + "\n")
+        else:
+            sys.stdout.write(format_report(report) + "\n")
+        sys.stdout.flush()
+    return 0
+
+
+def format_report(report: Report) -> str:
+    """One line per report: step, observed action, completed tasks, pending goals."""
+    parts = [f"{report.step}. {report.observed}" + (" (rejected: no explanation absorbs it)"
+                                                      if report.rejected else "")]
+    if report.sentences:
+        parts.append(" ".join(report.sentences))
+    if report.completed:
+        parts.append("completed: " + ", ".join(
+            c.task + ("" if c.probability > 0.9999 else f" ({c.probability:.0%})") for c in report.completed))
+    for p in report.pending:
+        text = f"pending: {p.goal} ({p.probability:.0%})"
+        if p.missing:
+            text += " missing " + ", ".join(p.missing)
+        if p.next:
+            text += "; next " + ", ".join(p.next)
+        parts.append(text)
+    if report.approximate:
+        parts.append(f"probabilities approximate (beam cut, {report.explanations} explanations kept)")
+    return " | ".join(parts)
