@@ -1,0 +1,52 @@
+"""``mgc verify FILE.mg [--format text|json|sarif|html] [-o OUT]``: evaluate every ``check`` claim and the
+built-in properties; exit 1 when a claim fails or cannot be decided (``--strict``: also failing built-ins and
+anything not evaluated). The JSON shape is documented in docs/cli.md."""
+from __future__ import annotations
+
+import sys
+
+import dsl
+import verify
+
+from ..output import atomic_write
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("verify", help="verify the claims and built-in properties of a .mg file",
+                              description="Prove or refute every `check` claim of FILE.mg (automata, grammars, "
+                                          "HTN domain) with counterexamples; exit 1 when a claim fails.")
+    p.add_argument("file", metavar="FILE.mg")
+    p.add_argument("--format", choices=verify.FORMATS, default="text")
+    p.add_argument("-o", "--output", metavar="OUT", help="write the report to OUT (atomically) instead of stdout")
+    defaults = verify.VerifyOptions()
+    p.add_argument("--ambiguity-bound", type=int, default=defaults.ambiguity_bound, metavar="N",
+                   help=f"longest string for `unambiguous` without a bound (default {defaults.ambiguity_bound})")
+    p.add_argument("--ambiguity-limit", type=int, default=defaults.ambiguity_limit, metavar="N",
+                   help="entries the bounded ambiguity search may hold")
+    p.add_argument("--product-limit", type=int, default=defaults.product_limit, metavar="N",
+                   help="items of the grammar × automaton product for `within`")
+    p.add_argument("--plan-length", type=int, default=defaults.plan_length, metavar="N",
+                   help=f"longest plan (actions) for dynamic-logic and HTN checks (default {defaults.plan_length})")
+    p.add_argument("--max-plans", type=int, default=defaults.max_plans, metavar="N",
+                   help=f"most plans enumerated per claim (default {defaults.max_plans})")
+    p.add_argument("--no-builtins", action="store_true", help="evaluate only the `check` claims")
+    p.add_argument("--strict", action="store_true",
+                   help="also fail on failing built-in properties and on anything not evaluated")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    domain = dsl.load(args.file)
+    options = verify.VerifyOptions(
+        ambiguity_bound=args.ambiguity_bound, ambiguity_limit=args.ambiguity_limit,
+        product_limit=args.product_limit, plan_length=args.plan_length, max_plans=args.max_plans,
+        builtins=not args.no_builtins, strict=args.strict)
+    report = verify.run(domain, options)
+    text = verify.render(report, args.format)
+    if args.output:
+        atomic_write(args.output, text)
+        if args.format != "json":
+            print(f"{args.output}: {'OK' if report.ok else 'FAILED'} ({report.summary()['fail']} failed)")
+    else:
+        sys.stdout.write(text)
+    return report.exit_code
