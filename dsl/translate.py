@@ -10,8 +10,9 @@
 
 Noun phrases are resolved against the domain's objects and ``init`` facts:
 
-- ``the(D)`` is the unique object satisfying the description D, ``a(D)`` the first one (declaration order);
-  a bare description or an object name stands for itself;
+- ``the(D)`` is the unique object satisfying the description D, ``a(D)`` the first one (declaration order),
+  ``every(D)``/``all(D)`` all of them (one task each); a bare description or an object name stands for
+  itself; ``it`` is the first object of the task before it in the command;
 - a noun phrase modified by a relation, ``from(the(D), np)`` or ``R(the(D), np)`` (lexicon entries of
   category ``(NP\\NP)/NP``), is ``the(and(D, from(np)))``;
 - descriptions: a type name (``block``: objects of that type or a subtype), a unary predicate (``wooden``:
@@ -35,6 +36,8 @@ from .network import TaskInstance, TaskNetwork
 
 DEFINITE = ("the",)
 INDEFINITE = ("a", "an", "some")
+UNIVERSAL = ("every", "all")
+PRONOUNS = ("it",)
 
 
 @dataclass
@@ -81,7 +84,7 @@ def _network(ctx: _Context, term: Term) -> _Net:
         for before, after in zip(parts, parts[1:]):
             order |= {(a, b) for a in before.labels for b in after.labels}
         return _Net(tuple(l for p in parts for l in p.labels), frozenset(order))
-    if isinstance(term, App) and isinstance(term.fn, Const) and term.fn.name == "and":
+    if isinstance(term, App) and isinstance(term.fn, Const) and term.fn.name in ("and", "par"):
         parts = [_network(ctx, a) for a in term.args]
         return _Net(tuple(l for p in parts for l in p.labels), frozenset().union(*(p.order for p in parts)))
     return _task(ctx, term)
@@ -178,8 +181,18 @@ def _resolve(ctx: _Context, np: Term) -> list[str] | None:
                 return _select(ctx, np, App(Const("and"), (inner.args[0], modifier)),
                                definite=inner.fn.name in DEFINITE)
             return _select(ctx, np, App(Const("and"), (inner, modifier)), definite=True)
+        if head in UNIVERSAL and len(np.args) == 1:
+            matches = _satisfying(ctx, np.args[0], np)
+            if matches is not None and not matches:
+                ctx.fail("E604", f"no object matches '{ctx.where(np)[0]}'", np, _candidates(ctx, np.args[0]))
+            return matches or None
     if isinstance(np, Const) and np.name in ctx.domain.object_map:
         return [np.name]
+    if isinstance(np, Const) and np.name in PRONOUNS:
+        if ctx.created and ctx.created[-1][1].args:
+            return [ctx.created[-1][1].args[0]]
+        ctx.fail("E610", f"'{ctx.where(np)[0]}' refers to no earlier object of the command", np)
+        return None
     return _select(ctx, np, np, definite=True)
 
 

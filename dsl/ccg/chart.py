@@ -8,7 +8,9 @@ the last rule) so that
 - the normal form of Eisner (1996) is enforced: the result of forward composition is never the primary
   functor of a forward application or composition, the result of a backward (harmonic or crossed) composition
   never that of a backward one; and (Hockenmaier & Bisk) a forward-raised category is never the primary
-  functor of forward application, a backward-raised one never that of backward application;
+  functor of forward application, a backward-raised one never that of backward application; and a
+  forward-raised category is never the secondary functor of backward crossed composition (that pair
+  permutes arguments: with raised noun phrases it would reorder the conjuncts of "A and B and C");
 - one derivation per logical form can be read back (`Forest.derivation`), or all of them (`derivations`).
 
 Complete parses are the entries over the whole command whose category is the start category (``S``); their
@@ -40,12 +42,13 @@ MAX_DERIVATIONS = 1_000
 """
 
 _PRIMARY = {
-    # rule: (index of the primary functor among (left, right), kinds it must not have been built by)
-    ">": (0, frozenset({"fc", "ft"})),
-    ">B": (0, frozenset({"fc"})),
-    "<": (1, frozenset({"bc", "bt"})),
-    "<B": (1, frozenset({"bc"})),
-    "<Bx": (1, frozenset({"bc"})),
+    # rule: (index of the primary functor among (left, right), kinds the primary must not have been built
+    # by, kinds the secondary must not have been built by)
+    ">": (0, frozenset({"fc", "ft"}), frozenset()),
+    ">B": (0, frozenset({"fc"}), frozenset()),
+    "<": (1, frozenset({"bc", "bt"}), frozenset()),
+    "<B": (1, frozenset({"bc"}), frozenset()),
+    "<Bx": (1, frozenset({"bc"}), frozenset({"ft"})),
 }
 _KIND = {">": "app", "<": "app", ">B": "fc", "<B": "bc", "<Bx": "bc", ">T": "ft", "<T": "bt", "lex": "lex"}
 _NOTHING: frozenset[str] = frozenset()
@@ -204,13 +207,14 @@ def build_chart(lexical: Sequence[Sequence[Sign]], targets: RaiseTargets,
 
 def _combine(i: int, j: int, left: Entry, right: Entry, add) -> None:
     for rule, combinator in BINARY_RULES.items():
-        primary, forbidden = _PRIMARY[rule]
-        if not (left, right)[primary].usable(forbidden):
+        primary, forbidden, secondary_forbidden = _PRIMARY[rule]
+        pair = (left, right)
+        if not (pair[primary].usable(forbidden) and pair[1 - primary].usable(secondary_forbidden)):
             continue
         results = combinator(left.sign, right.sign)
         if not results:
             continue
-        forbids = (forbidden, _NOTHING) if primary == 0 else (_NOTHING, forbidden)
+        forbids = (forbidden, secondary_forbidden) if primary == 0 else (secondary_forbidden, forbidden)
         for sign in results:
             add(i, j, sign, _Back(rule, _KIND[rule], (left, right), forbids))
 

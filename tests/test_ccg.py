@@ -1,0 +1,323 @@
+"""CCG parsing of operator commands (seed 000, Sections IV and V.C): categories, combinators, the packed chart."""
+from __future__ import annotations
+
+import pytest
+
+import dsl
+import grammars
+from dsl.category import Atomic, Functor, SetFunctor
+from dsl.ccg import format_derivation, parse_chart, parse_command, unify
+from dsl.ccg.chart import Derivation
+from dsl.ccg.rules import (Sign, backward_application, backward_composition, backward_crossed_composition,
+                           forward_application, forward_composition, forward_raise, raise_targets)
+from dsl.diagnostics import MgError
+from dsl.lam import App, Const, Lam, Var, format_term
+from dsl.parser import parse_category, parse_term
+
+NP, N, S, PP = Atomic("NP"), Atomic("N"), Atomic("S"), Atomic("PP")
+
+
+def sign(category: str, term: str) -> Sign:
+    return Sign(parse_category(category), parse_term(term))
+
+
+def lfs(domain, text, start="S"):
+    return [format_term(lf) for lf, _, _ in parse_chart(domain, text, start=start).readings]
+
+
+# ----------------------------------------------------------------------------------------------- categories
+
+
+def test_feature_unification():
+    sg, pl = Atomic("NP", ("sg",)), Atomic("NP", ("pl",))
+    assert unify(sg, NP) == sg and unify(NP, sg) == sg
+    assert unify(sg, pl) is None
+    assert unify(Atomic("NP", ("3", "sg")), sg) == Atomic("NP", ("3", "sg"))
+    assert unify(Functor(S, "\\", sg), Functor(S, "\\", NP)) == Functor(S, "\\", sg)
+    assert unify(Functor(S, "\\", sg), Functor(S, "/", sg)) is None
+    assert unify(NP, N) is None
+
+
+def test_set_arguments_unify_in_any_order():
+    a = SetFunctor(S, "\\", (NP, PP))
+    b = SetFunctor(S, "\\", (PP, NP))
+    assert unify(a, b) is not None
+    assert unify(SetFunctor(S, "\\", (NP,)), Functor(S, "\\", NP)) == Functor(S, "\\", NP)
+
+
+# ----------------------------------------------------------------------------------------------- combinators
+
+
+def test_section_IV_combinators_build_their_lambda_terms():
+    f = sign("S/NP", r"\x. pick_up(x)")
+    a = sign("NP", "the(block)")
+    assert forward_application(f, a) == [Sign(S, parse_term("pick_up(the(block))"))]
+    assert backward_application(a, sign(r"S\NP", r"\x. fall(x)")) == [Sign(S, parse_term("fall(the(block))"))]
+    [fc] = forward_composition(sign("S/S", r"\s. now(s)"), f)
+    assert fc.category == parse_category("S/NP") and format_term(fc.lf) == r"\x. now(pick_up(x))"
+    [bc] = backward_composition(sign(r"S\NP", r"\x. g(x)"), sign(r"S\S", r"\s. h(s)"))
+    assert bc.category == parse_category(r"S\NP") and format_term(bc.lf) == r"\x. h(g(x))"
+    [bx] = backward_crossed_composition(sign("S/NP", r"\x. g(x)"), sign(r"S\S", r"\s. h(s)"))
+    assert bx.category == parse_category("S/NP") and format_term(bx.lf) == r"\x. h(g(x))"
+    raised = forward_raise(a, S)
+    assert raised.category == parse_category(r"S/(S\NP)") and format_term(raised.lf) == r"\x. x(the(block))"
+    assert forward_application(f, sign("N", "block")) == []
+
+
+def test_set_argument_semantics_follow_declared_order():
+    put = sign(r"S\{NP, PP}", r"\o. \l. put(o, l)")
+    after_pp = backward_application(sign("PP", "on(table)"), put)
+    after_np = backward_application(sign("NP", "box"), put)
+    assert [s.category for s in after_pp] == [Functor(S, "\\", NP)]
+    assert [s.category for s in after_np] == [Functor(S, "\\", PP)]
+    [from_pp] = backward_application(sign("NP", "box"), after_pp[0])
+    [from_np] = backward_application(sign("PP", "on(table)"), after_np[0])
+    assert from_pp == from_np == Sign(S, parse_term("put(box, on(table))"))
+
+
+def test_raise_targets_come_from_the_lexicon():
+    targets = raise_targets([parse_category(r"(S\NP)/NP"), parse_category("S/NP")], ["NP"])
+    assert targets.forward == {"NP": (S,)}
+    assert set(targets.backward["NP"]) == {parse_category(r"S\NP"), S}
+
+
+# ----------------------------------------------------------------------------------------------- seed examples
+
+DERIVATION_1 = r"""
+domain robots
+types object, robot < object, block < object
+objects r1: robot; b1: block
+task grasp(o: object)
+categories S, NP, N
+lexicon
+  "the"   : NP/N      := \p. the(p)
+  "robot" : N         := robot
+  "block" : N         := block
+  "grasp" : (S\NP)/NP := \y. \x. grasp(y)
+"""
+
+
+def test_section_IV_derivation_1_the_robot_grasp_the_block():
+    domain = dsl.loads(DERIVATION_1)
+    result = parse_command(domain, "the robot grasp the block")
+    assert result.ok
+    [reading] = result.readings
+    assert format_term(reading.lf) == "grasp(the(block))"
+    d = reading.derivation
+    # the seed's derivation (1): [[the robot]NP [grasp [the block]NP]S\NP]S by >, >, > and <
+    assert (d.rule, str(d.category)) == ("<", "S")
+    subject, vp = d.children
+    assert (subject.rule, str(subject.category), subject.start, subject.end) == (">", "NP", 0, 2)
+    assert (vp.rule, str(vp.category), vp.start, vp.end) == (">", "S\\NP", 2, 5)
+    assert (vp.children[1].rule, str(vp.children[1].category)) == (">", "NP")
+    text = format_derivation(d, result.tokens).splitlines()
+    assert text[0].split() == ["the", "robot", "grasp", "the", "block"]
+    assert text[1].split() == ["NP/N", "N", "(S\\NP)/NP", "NP/N", "N"]
+    assert text[-2].endswith("<") and text[-1].strip() == "S"
+    # [the robot]>T >B grasp, then > [the block] means the same but is not in Eisner normal form
+    assert reading.derivation_count == 1
+    assert result.network.to_json()["tasks"] == [{"id": "t1", "task": "grasp", "args": ["b1"]}]
+
+
+@pytest.fixture(scope="module")
+def pick_up():
+    return dsl.load(grammars.path("pick_up.mg"))
+
+
+@pytest.mark.parametrize("phrase, operator", [
+    ("move to the block", "GO_TO"), ("search the block", "SEARCH"), ("reach out to the block", "MOVE_HAND_TO"),
+    ("lift up the block", "MOVE_HAND_UP"),
+])
+def test_table_I_language_translation(pick_up, phrase, operator):
+    result = parse_command(pick_up, phrase)
+    assert result.ok, result.errors
+    assert format_term(result.readings[0].lf) == f"{operator}(the(block))"
+    assert [str(result.network.alpha[l]) for l in result.network.labels] == [f"{operator}(block1)"]
+
+
+def test_table_I_the_block_is_the_type_raised_noun_phrase(pick_up):
+    [entry] = [e for e in pick_up.lexicon if e.text == "the block"]
+    assert entry.category == parse_category(r"S\(S/NP)")
+    applied = parse_chart(pick_up, "move to the block").readings[0][0]
+    assert applied == App(Const("GO_TO"), (App(Const("the"), (Const("block"),)),))
+
+
+def test_table_I_close_fingers_takes_its_object_from_the_previous_task(pick_up):
+    result = parse_command(pick_up, "reach out to the block then close fingers")
+    assert result.ok
+    assert [str(result.network.alpha[l]) for l in result.network.labels] == ["MOVE_HAND_TO(block1)",
+                                                                             "CLOSE_FINGERS(block1)"]
+    alone = parse_command(pick_up, "close fingers")
+    assert [e.code for e in alone.errors] == ["E610"]
+
+
+def test_section_III_A_level_0_command(pick_up):
+    result = parse_command(pick_up, "Robot pick up the wooden block from the ground")
+    assert result.ok, result.errors
+    assert format_term(result.readings[0].lf) == "pick_up(from(the(and(block, wooden)), the(ground)))"
+    assert result.network.to_json() == {"tasks": [{"id": "t1", "task": "pick_up", "args": ["block1"]}],
+                                        "order": []}
+
+
+# ----------------------------------------------------------------------------------------------- features, sets
+
+AGREEMENT = r"""
+domain agreement
+types object, block < object, robot < object
+objects r1: robot; b1: block
+task pick_up(o: object)
+categories S, NP, N
+lexicon
+  "a"        : NP[sg]/N[sg]      := \p. a(p)
+  "the"      : NP/N              := \p. the(p)
+  "block"    : N[sg]             := block
+  "blocks"   : N[pl]             := block
+  "robot"    : NP[sg]            := r1
+  "robots"   : NP[pl]            := robot
+  "picks up" : (S\NP[sg])/NP     := \y. \x. pick_up(y)
+  "pick up"  : (S\NP[pl])/NP     := \y. \x. pick_up(y)
+"""
+
+
+def test_feature_agreement():
+    domain = dsl.loads(AGREEMENT)
+    assert lfs(domain, "robot picks up a block") == ["pick_up(a(block))"]
+    assert lfs(domain, "robots pick up the blocks") == ["pick_up(the(block))"]
+    assert lfs(domain, "the block picks up a block") == ["pick_up(a(block))"]  # NP unifies with NP[sg]
+    for bad in ("robot picks up a blocks", "robots picks up the block", "robot pick up the block"):
+        with pytest.raises(MgError) as info:
+            parse_chart(domain, bad)
+        assert [d.code for d in info.value.diagnostics] == ["E602"]
+
+
+SETS = r"""
+domain sets
+types object, box < object, table < object
+objects box1: box; table1: table
+task put(o: object, l: object)
+categories S, NP, PP
+lexicon
+  "the box"      : NP            := the(box)
+  "on the table" : PP            := the(table)
+  "put"          : S\{NP, PP}    := \o. \l. put(o, l)
+  "place"        : S/{NP, PP}    := \o. \l. put(o, l)
+"""
+
+
+def test_set_arguments_consumed_in_either_order():
+    domain = dsl.loads(SETS)
+    expected = ["put(the(box), the(table))"]
+    assert lfs(domain, "the box on the table put") == expected
+    assert lfs(domain, "on the table the box put") == expected
+    assert lfs(domain, "place the box on the table") == expected
+    assert lfs(domain, "place on the table the box") == expected
+    result = parse_command(domain, "place on the table the box")
+    assert [str(result.network.alpha[l]) for l in result.network.labels] == ["put(box1, table1)"]
+    with pytest.raises(MgError):
+        parse_chart(domain, "the box the box put")
+
+
+# ----------------------------------------------------------------------------------------------- NLTK-style lexicon
+
+NLTK_STYLE = r"""
+# The relative-clause and coordination lexicon of NLTK's CCG demo (nltk.ccg.chart.demo), with explicit
+# coordination categories instead of NLTK's polymorphic `var\.,var/.,var`.
+domain kitchen
+types object, person < object, food < object
+objects i, you: person; bacon, mushrooms, parsnips: food
+predicates cook(p: person, f: food), eat(p: person, f: food), will(p: person)
+categories S, NP, N, VP
+lexicon
+  "i"         : NP            := i
+  "you"       : NP            := you
+  "the"       : NP/N          := \p. the(p)
+  "bacon"     : N             := bacon
+  "mushrooms" : N             := mushrooms
+  "parsnips"  : N             := parsnips
+  "cook"      : VP/NP         := \y. \x. cook(x, y)
+  "eat"       : VP/NP         := \y. \x. eat(x, y)
+  "will"      : (S\NP)/VP     := \v. \x. and(will(x), v(x))
+  "might"     : (S\NP)/VP     := \v. \x. v(x)
+  "which"     : (N\N)/(S/NP)  := \r. \n. with(n, r)
+  "and"       : ((VP/NP)\(VP/NP))/(VP/NP) := \g. \f. \y. \x. and(f(y, x), g(y, x))
+  "and"       : (NP\NP)/NP    := \b. \a. and(a, b)
+  "and"       : (N\N)/N       := \b. \a. and(a, b)
+  "and"       : (S\S)/S       := \b. \a. and(a, b)
+"""
+
+
+@pytest.fixture(scope="module")
+def kitchen():
+    return dsl.loads(NLTK_STYLE)
+
+
+@pytest.mark.parametrize("text, start, count", [
+    ("i will cook the bacon", "S", 1),
+    ("i will cook and eat the bacon", "S", 1),                   # TV coordination
+    ("i will cook and eat and cook the bacon", "S", 1),          # associative: one reading, not two
+    ("the bacon which i will cook", "NP", 1),                    # relative clause: raising + composition
+    ("the bacon which i will cook and eat", "NP", 1),
+    ("the mushrooms and the bacon and the parsnips", "NP", 1),
+    ("i will cook the bacon and you might eat the parsnips", "S", 1),
+    ("i will cook the bacon and mushrooms which you will eat", "S", 2),   # genuine attachment ambiguity
+    ("i might eat the bacon and mushrooms and parsnips which you will cook", "S", 3),
+])
+def test_nltk_style_lexicon_distinct_logical_forms(kitchen, text, start, count):
+    assert len(lfs(kitchen, text, start)) == count
+
+
+def test_relative_clause_logical_form(kitchen):
+    assert lfs(kitchen, "the bacon which i will cook", "NP") == [r"the(with(bacon, \x. and(will(i), cook(i, x))))"]
+
+
+def test_coordination_chain_has_one_reading_with_catalan_many_derivations(kitchen):
+    text = "the bacon and the bacon and the bacon and the bacon and the bacon"
+    [(lf, _, derivations)] = parse_chart(kitchen, text, start="NP").readings
+    assert format_term(lf) == "and(" + ", ".join(["the(bacon)"] * 5) + ")"
+    # at least the Catalan(4) = 14 bracketings of four "and"s (type raising adds normal-form derivations
+    # through composition), all packed into one chart entry with one logical form
+    assert derivations >= 14
+    assert len(parse_chart(kitchen, text, start="NP").forest.complete("NP")) == 1
+
+
+def test_chart_stays_small_under_spurious_ambiguity(kitchen):
+    sizes = []
+    for n in (2, 4, 8):
+        text = " and ".join(["the bacon"] * n)
+        sizes.append(parse_chart(kitchen, text, start="NP").forest.items)
+    assert sizes[2] < 8 * sizes[1]  # polynomial (cubic at worst), never Catalan
+
+
+def test_chart_size_limit(kitchen):
+    with pytest.raises(MgError) as info:
+        parse_chart(kitchen, " and ".join(["the bacon"] * 6), max_chart_items=20, start="NP")
+    [d] = info.value.diagnostics
+    assert d.code == "E607" and "--max-chart-items" in d.message
+
+
+def test_derivations_are_listed_in_normal_form(kitchen):
+    chart = parse_chart(kitchen, "the bacon and the bacon and the bacon", start="NP")
+    [entry] = chart.forest.complete("NP")
+    all_of = chart.forest.derivations(entry)
+    assert len(all_of) == 2 and len(set(all_of)) == 2
+    assert all(isinstance(d, Derivation) and d.lf == entry.sign.lf for d in all_of)
+    with pytest.raises(MgError) as info:
+        chart.forest.derivations(entry, limit=1)
+    assert info.value.diagnostics[0].code == "E612"
+
+
+def test_unknown_words_and_longest_match(pick_up):
+    chart = parse_chart(pick_up, "Move To Near the block")
+    assert [t.phrase for t in chart.tokens] == ["move to near", "the block"]
+    with pytest.raises(MgError) as info:
+        parse_chart(pick_up, "pick up the wodden blok!")
+    diags = info.value.diagnostics
+    assert [(d.code, d.span.column) for d in diags] == [("E601", 13), ("E601", 20)]
+    assert "'wooden'" in diags[0].notes[0] and "'block'" in diags[1].notes[0]
+
+
+def test_lexicon_terms_are_applied_as_lambda_terms():
+    f = Lam("x", App(Var("x"), (Const("CLOSE_FINGERS"),)))
+    [s] = backward_application(Sign(parse_category("S/A"), Lam("a", Var("a"))),
+                               Sign(parse_category(r"S\(S/A)"), f))
+    assert s.lf == Const("CLOSE_FINGERS")
