@@ -24,8 +24,13 @@ IK_RESTARTS = 30
 IK_STEP = 0.5
 """Largest joint-space step (rad or m, Euclidean norm) of one iteration: keeps far-off targets stable."""
 
-IK_GAINS = Gains(k_x=1.0, k_q=0.05, damping=1e-6)
-"""A unit task gain makes each iteration a (damped) Gauss-Newton step; a small null-space pull."""
+IK_STALL = 8
+"""Iterations without progress after which an attempt is abandoned for a restart."""
+
+IK_GAINS = Gains(k_x=1.0, k_q=0.0, damping=1e-6)
+"""A unit task gain makes each iteration a (damped) Gauss-Newton step. No null-space pull by default: its
+second-order leak into the task turns the quadratic convergence into a linear one at tight tolerances; pass
+gains with ``k_q > 0`` to prefer solutions near `q_rest`."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -43,6 +48,24 @@ class IkResult:
         return {"success": self.success, "q": [float(v) for v in self.q], "iterations": self.iterations,
                 "attempts": self.attempts, "position_residual": self.position_residual,
                 "orientation_residual": self.orientation_residual}
+
+
+def _limited_step(jac, q, lo, hi, error, twist, gains: Gains) -> np.ndarray:
+    """One step of the law, with the coordinates that sit on a limit and would be pushed past it frozen
+    (their Jacobian columns removed) — plain clipping stalls on the boundary."""
+    free = np.ones(len(q), dtype=bool)
+    rest = np.asarray(gains.q_rest, dtype=float)
+    for _ in range(len(q)):
+        step = np.zeros(len(q))
+        gains_free = replace(gains, q_rest=tuple(rest[free]))
+        step[free] = control_law(jac[:, free], q[free], error, twist, gains_free)
+        blocked = free & (((q <= lo + 1e-12) & (step < 0)) | ((q >= hi - 1e-12) & (step > 0)))
+        if not blocked.any():
+            return step
+        free &= ~blocked
+        if not free.any():
+            return np.zeros(len(q))
+    return step
 
 
 def _rest(model: Model, dofs: np.ndarray, gains: Gains) -> np.ndarray:
@@ -73,6 +96,7 @@ def solve_ik(model: Model, target: np.ndarray, link: str | int, q0: np.ndarray |
         if attempt > 0:
             q = q.copy()
             q[dofs] = model.random_configurations(1, rng)[0][dofs]
+        attempt_best, stalled = np.inf, 0
         for _ in range(max_iterations):
             poses = fk(model, q)
             error = pose_error(poses[k], target)
@@ -83,9 +107,15 @@ def solve_ik(model: Model, target: np.ndarray, link: str | int, q0: np.ndarray |
                 return IkResult(True, q.copy(), iterations, attempt + 1, ep, eo)
             iterations += 1
             jac = jacobian(model, q, k, poses=poses)[:, dofs]
-            step = control_law(jac, q[dofs], error, zero_twist, gains)
+            step = _limited_step(jac, q[dofs], lo, hi, error, zero_twist, gains)
             norm = float(np.linalg.norm(step))
             if norm > IK_STEP:
                 step *= IK_STEP / norm
             q[dofs] = np.clip(q[dofs] + step, lo, hi)
+            if ep + eo < attempt_best - 1e-12:
+                attempt_best, stalled = ep + eo, 0
+            else:
+                stalled += 1
+                if stalled >= IK_STALL:
+                    break
     return IkResult(False, best[1], iterations, restarts + 1, best[2], best[3])

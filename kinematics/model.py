@@ -134,7 +134,9 @@ class Model:
         return np.all((q >= self.lower - tol) & (q <= self.upper + tol), axis=-1)
 
     def random_configurations(self, n: int, rng: np.random.Generator, margin: float = 0.0) -> np.ndarray:
-        """`n` configurations uniform inside the limits shrunk by `margin` on each side (infinite → ±π)."""
-        lo = np.where(np.isfinite(self.lower), self.lower, -np.pi) + margin
-        hi = np.where(np.isfinite(self.upper), self.upper, np.pi) - margin
-        return rng.uniform(lo, hi, size=(n, self.dof))
+        """`n` configurations uniform inside the limits shrunk by `margin` on each side (at most a quarter of
+        a coordinate's range); infinite limits count as ±π."""
+        lo = np.where(np.isfinite(self.lower), self.lower, -np.pi)
+        hi = np.where(np.isfinite(self.upper), self.upper, np.pi)
+        shrink = np.minimum(margin, (hi - lo) / 4)
+        return rng.uniform(lo + shrink, hi - shrink, size=(n, self.dof))
