@@ -1,0 +1,88 @@
+"""Test support for recognition: an independent enumerator of the action sequences of a task (every
+linearization of every decomposition, ignoring the state), and the sequences a recognizer accepts."""
+from __future__ import annotations
+
+from itertools import product
+
+from dsl.ir import Domain
+from dsl.recognize import Recognizer
+
+
+def _closure(pairs):
+    closed = set(pairs)
+    while True:
+        more = {(a, d) for a, b in closed for c, d in closed if b == c} - closed
+        if not more:
+            return closed
+        closed |= more
+
+
+def _interleavings(parts, before):
+    """Shuffles of the sequences `parts` in which part i's actions all precede part j's when (i, j) ∈ before."""
+    out = set()
+
+    def go(pos, acc):
+        if all(p == len(s) for p, s in zip(pos, parts)):
+            out.add(tuple(acc))
+            return
+        for j, s in enumerate(parts):
+            if pos[j] == len(s):
+                continue
+            if any(pos[i] < len(parts[i]) for i, k in before if k == j):
+                continue
+            go(pos[:j] + (pos[j] + 1,) + pos[j + 1:], acc + [s[pos[j]]])
+
+    go(tuple(0 for _ in parts), [])
+    return out
+
+
+def linearizations(domain: Domain, task: str, args: tuple[str, ...], max_len: int, depth: int = 0) -> set:
+    """Every primitive sequence (``"A(x)"`` strings) of at most `max_len` actions that some decomposition of
+    ``task(args)`` linearizes to (Definition 5: orderings carry over to all descendants)."""
+    if task in domain.operator_map:
+        return {(f"{task}({', '.join(args)})",)} if max_len >= 1 else set()
+    if depth > 12:
+        return set()
+    out = set()
+    for m in domain.methods_by_task.get(task, ()):
+        env = dict(zip(m.task_args, args))
+        labels = [s.label for s in m.subtasks]
+        index = {l: i for i, l in enumerate(labels)}
+        before = {(index[a], index[b]) for a, b in _closure(m.order)}
+        options = [sorted(linearizations(domain, s.task, tuple(env.get(a, a) for a in s.args), max_len,
+                                         depth + 1)) for s in m.subtasks]
+        for choice in product(*options):
+            if sum(len(c) for c in choice) <= max_len:
+                out |= _interleavings(list(choice), before)
+    return out
+
+
+def accepted(rec: Recognizer, alphabet: list[str], max_len: int, category: str) -> set:
+    """Every sequence over `alphabet` of at most `max_len` actions that `rec` explains entirely as one complete
+    `category`. Prefixes nothing explains are not extended (no extension of them is explained either)."""
+    out = set()
+    observations = [rec.parse(a) for a in alphabet]
+
+    def go(state, seq):
+        if seq and category in rec.complete_as(state):
+            out.add(tuple(seq))
+        if len(seq) == max_len:
+            return
+        for text, obs in zip(alphabet, observations):
+            nxt = rec.observe(state, obs)
+            assert not nxt.approximate, "the beam cut: the enumeration would not be exact"
+            if not nxt.rejected:
+                go(nxt, seq + [text])
+
+    go(rec.initial(), [])
+    return out
+
+
+def ground_actions(domain: Domain) -> list[str]:
+    """Every ground action of the domain (operators applied to objects of fitting types)."""
+    out = []
+    for op in domain.operators:
+        choices = [domain.objects_of_type(p.type) for p in op.params]
+        for args in product(*choices):
+            out.append(f"{op.name}({', '.join(args)})")
+    return out

@@ -1,0 +1,147 @@
+"""The unified formalism (seed 000, Sections V.A–B): the recognition lexicon derived from the methods."""
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
+
+import dsl
+import grammars
+from dsl.ir import Domain, Method, Operator, Subtask, TaskDecl
+from dsl.recognize import Recognizer, derive, derive_recognition, format_recognition
+from recognize_support import accepted, ground_actions, linearizations
+
+BIG_BEAM = 1_000_000
+SEED_METHODS = ("m_pickup", "m_grasp")
+
+
+@pytest.fixture(scope="module")
+def domain():
+    return dsl.load(grammars.path("pick_up.mg"))
+
+
+def test_derived_lexicon_of_the_seed_domain(domain):
+    d = derive(domain)
+    assert d.diagnostics == ()
+    text = format_recognition(d.recognition)
+    # the seed's PickUp \ Grasp and PreGrasp \ {MoveTo, Search}, read off m_pickup's partial order
+    assert r"MOVE_HAND_UP(o) : pick_up(o)\{GO_TO(o), SEARCH(o)}\grasp(o)" in text
+    assert r"MOVE_HAND_UP(o) : (pick_up(o)\SEARCH(o))\grasp(o)" in text         # m_pickup_near
+    assert r"CLOSE_FINGERS(o) : grasp(o)\MOVE_HAND_TO(o)" in text
+    assert d.recognition.derived and set(d.recognition.goals) == {"pick_up", "grasp"}
+
+
+def test_section_V_A_derived_lexicon_accepts_what_the_seeds_accepts(domain):
+    """With the seed's two methods (Section V.B), the derived lexicon accepts exactly the action sequences the
+    hand-written lexicon of Section V.A accepts as Pick up — enumerated over every ground action up to one
+    action longer than the plan."""
+    seed_only = dataclasses.replace(domain, methods=tuple(m for m in domain.methods if m.name in SEED_METHODS),
+                                    recognition=None)
+    alphabet = ground_actions(domain)
+    hand = accepted(Recognizer(domain, beam=BIG_BEAM), alphabet, 6, "PickUp(block1)")
+    derived = accepted(Recognizer(seed_only, beam=BIG_BEAM), alphabet, 6, "pick_up(block1)")
+    assert hand == derived == {
+        ("GO_TO(block1)", "SEARCH(block1)", "MOVE_HAND_TO(block1)", "CLOSE_FINGERS(block1)", "MOVE_HAND_UP(block1)"),
+        ("SEARCH(block1)", "GO_TO(block1)", "MOVE_HAND_TO(block1)", "CLOSE_FINGERS(block1)", "MOVE_HAND_UP(block1)")}
+    # the shipped file adds m_pickup_near (no GO_TO when already near): exactly one more sequence
+    full = accepted(Recognizer(domain, derive_recognition(domain), beam=BIG_BEAM), alphabet, 6, "pick_up(block1)")
+    assert full - hand == {("SEARCH(block1)", "MOVE_HAND_TO(block1)", "CLOSE_FINGERS(block1)",
+                            "MOVE_HAND_UP(block1)")}
+    assert full == linearizations(domain, "pick_up", ("block1",), 6)
+
+
+MG = """
+domain shapes
+operator A()
+operator B()
+operator C()
+operator D()
+task t
+method {name} = t:
+  {body}
+"""
+
+
+def load(body, name="m"):
+    return dsl.loads(MG.format(name=name, body=body), path="shapes.mg")
+
+
+def sequences(d, max_len=5):
+    rec = Recognizer(d, derive_recognition(d), beam=BIG_BEAM)
+    return accepted(rec, ground_actions(d), max_len, "t")
+
+
+def test_several_maximal_subtasks_give_lexical_ambiguity():
+    d = load("a: A(), b: B()")
+    anchors = sorted(e.action for e in derive_recognition(d).entries if "t" in str(e.category))
+    assert anchors == ["A", "B"]
+    assert sequences(d) == {("A()", "B()"), ("B()", "A()")} == linearizations(d, "t", (), 5)
+
+
+def test_series_parallel_with_an_intermediate_category():
+    d = load("a: A(), b: B(), c: C(), d: D()\n  order a < b, b < d, c < d")
+    rec = derive_recognition(d)
+    assert any("m_part1" in str(e.category) for e in rec.entries)      # the seed's PreGrasp, generated
+    assert sequences(d) == linearizations(d, "t", (), 5) == {
+        ("A()", "B()", "C()", "D()"), ("A()", "C()", "B()", "D()"), ("C()", "A()", "B()", "D()")}
+
+
+def test_non_series_parallel_order_is_reported_with_the_method_name():
+    d = load("a: A(), b: B(), c: C(), d: D()\n  order a < b, c < b, c < d", name="n_shape")
+    result = derive(d)
+    (diag,) = result.diagnostics
+    assert diag.code == "W810" and "n_shape" in diag.message
+    assert diag.span.file == "shapes.mg" and diag.span.line == 8
+    assert not any("t" == e.category.name for e in result.recognition.entries if hasattr(e.category, "name"))
+
+
+def test_recursion_in_last_position_is_reported():
+    d = dsl.loads("""
+domain loop
+operator STEP()
+task loop
+method again = loop: s: STEP(), l: loop()
+  order s < l
+method stop = loop: s: STEP()
+""", path="loop.mg")
+    result = derive(d)
+    assert [x.code for x in result.diagnostics] == ["W811"] and "again" in result.diagnostics[0].message
+    rec = Recognizer(d, result.recognition, beam=BIG_BEAM)
+    assert accepted(rec, ["STEP()"], 3, "loop") == {("STEP()",)}   # the base case is still recognised
+
+
+# ----------------------------------------------------------------------------------------------- hypothesis
+
+OPS = ("A0", "A1", "A2")
+
+
+@st.composite
+def small_domains(draw):
+    n_tasks = draw(st.integers(1, 3))
+    methods = []
+    for i in range(n_tasks):
+        for k in range(draw(st.integers(1, 2))):
+            pool = list(OPS) + [f"T{j}" for j in range(i + 1, n_tasks)]
+            names = draw(st.lists(st.sampled_from(pool), min_size=1, max_size=3))
+            labels = [f"s{n}" for n in range(len(names))]
+            pairs = [(labels[a], labels[b]) for a in range(len(names)) for b in range(a + 1, len(names))]
+            order = tuple(p for p in pairs if draw(st.booleans()))
+            subtasks = tuple(Subtask(l, n, ()) for l, n in zip(labels, names))
+            methods.append(Method(f"T{i}_{k}", f"T{i}", (), (), (), subtasks, order))
+    return Domain("gen", operators=tuple(Operator(o) for o in OPS),
+                  tasks=tuple(TaskDecl(f"T{i}") for i in range(n_tasks)), methods=tuple(methods))
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(small_domains())
+def test_derived_lexicon_accepts_exactly_the_linearizations(d):
+    """Both directions of the round trip, state aside: every linearization of a decomposition of a task is
+    recognised as that task complete, and every sequence recognised so is such a linearization."""
+    result = derive(d)
+    assume(not result.diagnostics)
+    rec = Recognizer(d, result.recognition, beam=BIG_BEAM)
+    alphabet = [f"{o}()" for o in OPS]
+    for task in d.tasks:
+        assert accepted(rec, alphabet, 4, task.name) == linearizations(d, task.name, (), 4)
