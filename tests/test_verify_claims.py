@@ -1,0 +1,196 @@
+"""Every claim form of `mgc verify`, passing and failing (docs/language.md, "Verification claims").
+
+The fixtures in tests/fixtures/verify/ come in pairs: in `*_pass.mg` every claim holds, in `*_fail.mg` every
+claim fails, and both use every claim form of their family. Forms whose failing case the front end already
+rejects (cyclic orders E110, ill-typed arguments E107) fail here on IR values built in Python.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import dsl
+import verify
+from dsl.diagnostics import MgError
+from dsl.ir import (AutomatonDecl, Claim, Domain, GrammarDecl, Method, NonterminalRef, ObjectDecl, Operator,
+                    Param, Production, Subtask, TaskDecl, Terminal, TypeDecl)
+from verify import Status, VerifyOptions
+
+FIXTURES = Path(__file__).parent / "fixtures" / "verify"
+
+FORMS = {
+    "automata": {"deterministic", "complete", "minimal", "trim", "deadlock_free", "empty", "nonempty", "finite",
+                 "infinite", "within", "equivalent"},
+    "grammars": {"productive", "reachable", "nullable", "nonempty", "ll1", "left_recursion_free", "unambiguous",
+                 "within"},
+    "htn": {"methods", "acyclic", "typed", "decomposable", "recognized", "box", "diamond"},
+}
+IR_ONLY_FAILURES = {"acyclic", "typed"}
+
+
+def _claims(path: Path) -> list[verify.Result]:
+    report = verify.run(dsl.load(str(path)), VerifyOptions(builtins=False))
+    assert all(r.origin == "claim" for r in report.results)
+    return list(report.results)
+
+
+@pytest.mark.parametrize("family", sorted(FORMS))
+def test_every_claim_in_the_pass_fixture_holds(family):
+    results = _claims(FIXTURES / f"{family}_pass.mg")
+    assert {r.claim.property for r in results} == FORMS[family]
+    bad = [(r.claim_text, r.status.value, r.message) for r in results if r.status is not Status.PASS]
+    assert bad == []
+
+
+@pytest.mark.parametrize("family", sorted(FORMS))
+def test_every_claim_in_the_fail_fixture_fails(family):
+    results = _claims(FIXTURES / f"{family}_fail.mg")
+    assert {r.claim.property for r in results} == FORMS[family] - IR_ONLY_FAILURES
+    bad = [(r.claim_text, r.status.value, r.message) for r in results if r.status is not Status.FAIL]
+    assert bad == []
+
+
+def _by_claim(path: Path) -> dict[str, verify.Result]:
+    return {r.claim_text: r for r in _claims(path)}
+
+
+def test_automaton_counterexamples_are_shortest_and_exact():
+    r = _by_claim(FIXTURES / "automata_fail.mg")
+    assert r["any within fig8"].counterexample == ()  # ε ∈ L(any), ε ∉ L(fig8)
+    assert r["fig8 complete"].counterexample == ("1.0-0→0.1-0",)
+    assert r["stuck deadlock_free dfa"].counterexample == ("a",)
+    assert r["fig8 empty"].counterexample == ("1.0-0→0.0-0", "1.0-0→0.1-0", "1.1-0→0.0-1")
+    assert "ε-move" in r["fig8 deterministic nfa"].message
+    assert "the minimal DFA of its language has 1" in r["loop minimal dfa"].message
+    assert "finite (2 string(s))" in r["fig8 infinite"].message
+
+
+def test_grammar_failures_name_their_evidence():
+    r = _by_claim(FIXTURES / "grammars_fail.mg")
+    assert "S2 → else S | S2 → ε" in r["dangling ll1"].message
+    amb = r["expr unambiguous up_to_5"]
+    assert amb.counterexample == ("id", "plus", "id", "plus", "id") and len(amb.details["trees"]) == 2
+    assert r["step within two_ticks"].counterexample == ("done",)
+    assert "direct left recursion" in r["expr left_recursion_free"].message
+    assert r["loop productive"].details["unproductive"] == ["b"]
+
+
+def test_section_V_C_dynamic_logic_claims_print_the_breaking_plan():
+    r = _by_claim(FIXTURES / "htn_fail.mg")
+    box = r["[pick_up(block1)] on(block1, ground)"]
+    assert box.counterexample == ("GO_TO(block1)", "SEARCH(block1)", "MOVE_HAND_TO(block1)",
+                                  "CLOSE_FINGERS(block1)", "MOVE_HAND_UP(block1)")
+    assert "on(block1, ground)" not in box.details["final_state"]
+    assert r["pick_up recognized"].counterexample is not None
+
+
+def test_shipped_seed_000_domain_claims_hold():
+    report = verify.run(dsl.load("grammars/pick_up.mg"), VerifyOptions(builtins=False))
+    assert report.results and all(r.status is Status.PASS for r in report.results)
+    assert {r.claim.property for r in report.results} >= {"box", "diamond"}
+
+
+# ----------------------------------------------------------------------------------------------- IR-only failures
+
+
+def _htn_domain(order=(("a", "b"),), subtask_arg="o") -> Domain:
+    return Domain(
+        "ir", types=(TypeDecl("object"), TypeDecl("block", "object"), TypeDecl("location")),
+        objects=(ObjectDecl("b1", "block"), ObjectDecl("floor", "location")),
+        operators=(Operator("A", (Param("o", "object"),)), Operator("B", (Param("o", "block"),))),
+        tasks=(TaskDecl("t", (Param("o", "block"),)),),
+        methods=(Method("m", "t", ("o",), (Param("o", "block"), Param("l", "location")),
+                        subtasks=(Subtask("a", "A", ("o",)), Subtask("b", "B", (subtask_arg,))), order=order),),
+        claims=(Claim("t", "acyclic"), Claim("t", "typed")))
+
+
+def test_acyclic_and_typed_pass_and_fail_on_ir_values():
+    ok = {r.claim.property: r for r in verify.run(_htn_domain(), VerifyOptions(builtins=False)).results}
+    assert ok["acyclic"].status is Status.PASS and ok["typed"].status is Status.PASS
+    bad = verify.run(_htn_domain(order=(("a", "b"), ("b", "a")), subtask_arg="l"),
+                     VerifyOptions(builtins=False)).results
+    bad = {r.claim.property: r for r in bad}
+    assert bad["acyclic"].status is Status.FAIL and bad["acyclic"].counterexample in (("a", "b", "a"),
+                                                                                      ("b", "a", "b"))
+    assert bad["typed"].status is Status.FAIL and "l is a location, but o must be a block" in bad["typed"].message
+
+
+def test_front_end_rejects_what_acyclic_and_typed_would_catch():
+    src = (FIXTURES / "htn_pass.mg").read_text(encoding="utf-8")
+    cyclic = src.replace("order reach < close", "order reach < close, close < reach")
+    with pytest.raises(MgError) as info:
+        dsl.loads(cyclic, "cyclic.mg")
+    assert any(d.code == "E110" for d in info.value.diagnostics)
+
+
+# ----------------------------------------------------------------------------------------------- undecided and skipped
+
+
+def _grammar_domain(*claims: Claim) -> Domain:
+    expr = GrammarDecl("g", (
+        Production("e", (), (NonterminalRef("e"), Terminal("plus"), NonterminalRef("e"))),
+        Production("e", (), (Terminal("id"),)),
+    ))
+    return Domain("g", grammars=(expr,), automata=(AutomatonDecl("a", "regex", regex="x y*"),),
+                  claims=tuple(claims))
+
+
+def test_undecided_claims_are_errors_not_passes():
+    report = verify.run(_grammar_domain(Claim("g", "unambiguous", "up to 30"), Claim("g", "unambiguous", "soon"),
+                                        Claim("a", "trim", "weird"), Claim("a", "shiny"), Claim("zz", "ll1")),
+                        VerifyOptions(builtins=False, ambiguity_limit=1))
+    statuses = [r.status for r in report.results]
+    assert statuses == [Status.ERROR] * 5
+    assert "--ambiguity-limit" in report.results[0].message
+    assert "bad bound" in report.results[1].message
+    assert "unknown stage" in report.results[2].message
+    assert "unknown property 'shiny'" in report.results[3].message
+    assert "not a subject the verifier knows" in report.results[4].message
+    assert report.exit_code == 1
+
+
+def test_regex_specification_in_python_claims():
+    report = verify.run(_grammar_domain(Claim("a", "within", "x (y | z)*"), Claim("a", "equivalent", "x y y*")),
+                        VerifyOptions(builtins=False))
+    within, equiv = report.results
+    assert within.status is Status.PASS
+    assert equiv.status is Status.FAIL and equiv.counterexample == ("x",)
+    assert "accepted by a but not" in equiv.message
+
+
+def test_without_the_planner_dynamic_logic_is_not_evaluated(monkeypatch):
+    import verify.htn
+
+    monkeypatch.setattr(verify.htn, "_planner", lambda: None)
+    domain = dsl.load(str(FIXTURES / "htn_pass.mg"))
+    report = verify.run(domain, VerifyOptions(builtins=False))
+    by = {r.claim.property: r for r in report.results}
+    for prop in ("box", "diamond", "decomposable", "recognized"):
+        assert by[prop].status is Status.SKIPPED and by[prop].message.startswith("not evaluated:")
+    assert report.exit_code == 0
+    assert verify.run(domain, VerifyOptions(builtins=False, strict=True)).exit_code == 1
+
+
+def test_builtin_properties_cover_every_declaration():
+    report = verify.run(dsl.load(str(FIXTURES / "grammars_fail.mg")), VerifyOptions())
+    builtins = [r for r in report.results if r.origin == "builtin"]
+    rules = {(r.rule, r.subject) for r in builtins}
+    assert ("grammar.ll1", "dangling") in rules and ("automaton.nonempty", "two_ticks") in rules
+    failing = {(r.rule, r.subject) for r in builtins if r.status is Status.FAIL}
+    assert ("grammar.productive", "loop") in failing and ("grammar.reachable", "orphan") in failing
+    assert ("grammar.ll1", "step") not in failing
+
+
+def test_property_providers_are_an_extension_point():
+    def evaluate(claim, ctx):
+        if claim.property != "collision_free":
+            return None
+        return verify.Result("placement.collision_free", claim.subject, Status.PASS, "no contact", claim.span, claim)
+
+    extra = verify.PropertyProvider("placements", (verify.Rule("placement.collision_free", "no collisions"),),
+                                    evaluate)
+    domain = _grammar_domain(Claim("g", "collision_free"))
+    report = verify.run(domain, VerifyOptions(builtins=False), providers=(extra,) + verify.DEFAULT_PROVIDERS)
+    assert report.results[0].status is Status.PASS
+    assert any(r.id == "placement.collision_free" for r in report.rules)
