@@ -1,0 +1,77 @@
+"""`mgc recognize`: arguments or a stdin stream, text or JSON lines, located errors."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+import grammars
+from mgc.cli import main
+
+PICK_UP = str(grammars.path("pick_up.mg"))
+SEED = ["GO_TO(block1)", "SEARCH(block1)", "MOVE_HAND_TO(block1)", "CLOSE_FINGERS(block1)"]
+
+
+def json_lines(text):
+    return [json.loads(line) for line in text.splitlines() if line.strip()]
+
+
+def test_json_one_object_per_step(capsys):
+    assert main(["recognize", PICK_UP, *SEED, "--format", "json"]) == 0
+    steps = json_lines(capsys.readouterr().out)
+    assert [s["observed"] for s in steps] == SEED
+    last = steps[-1]
+    assert {"observed", "completed", "pending"} <= set(last)
+    assert [c["task"] for c in last["completed"]] == ["Grasp(block1)"]
+    (p,) = last["pending"]
+    assert p == {"goal": "PickUp(block1)", "missing": ["MOVE_HAND_UP(block1)"], "next": ["MOVE_HAND_UP(block1)"],
+                 "probability": 1.0}
+    assert last["sentences"] == ["I have done: grasp the block.", "To pick up the block, next I will: lift up the block."]
+
+
+def test_text_report_and_derived_lexicon(capsys):
+    assert main(["recognize", PICK_UP, *SEED, "--derived"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert len(lines) == 4
+    assert lines[-1].startswith("4. CLOSE_FINGERS(block1)")
+    assert "completed: " in lines[-1] and "grasp(block1)" in lines[-1]
+    assert "pending: pick_up(block1) (100%) missing MOVE_HAND_UP(block1); next MOVE_HAND_UP(block1)" in lines[-1]
+
+
+@pytest.mark.parametrize("action, code, column", [("FLY(block1)", "E804", 15), ("GO_TO(block1, ground)", "E805", 15),
+                                                  ("GO_TO(nothing)", "E805", 15)])
+def test_bad_action_is_a_located_error(capsys, action, code, column):
+    assert main(["recognize", PICK_UP, "GO_TO(block1)", action]) == 1
+    captured = capsys.readouterr()
+    assert f"<command line>:1:{column}: error[{code}]" in captured.err
+    assert len(captured.out.splitlines()) == 1      # the first action was still reported
+
+
+def test_bad_prior_and_beam(capsys):
+    assert main(["recognize", PICK_UP, "GO_TO(block1)", "--prior", "Nope=1"]) == 1
+    assert "E806" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["recognize", PICK_UP, "GO_TO(block1)", "--beam", "0"])
+
+
+def test_stdin_stream_reports_each_action_as_it_arrives():
+    proc = subprocess.Popen([sys.executable, "-m", "mgc", "recognize", PICK_UP, "--format", "json"],
+                            stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        seen = []
+        for action in ["SEARCH(block1)", "# a comment", "", "GO_TO(block1)"] + SEED[2:]:
+            proc.stdin.write(action + "\n")
+            proc.stdin.flush()
+            if action and not action.startswith("#"):
+                seen.append(json.loads(proc.stdout.readline()))   # answered before the next line is sent
+        proc.stdin.write("MOVE_HAND_TO(block1, block1)\n")
+        proc.stdin.close()
+        assert proc.wait(timeout=60) == 1
+        (diag,) = json.loads(proc.stdout.read())["diagnostics"]    # JSON format: diagnostics as JSON too
+        assert (diag["file"], diag["line"], diag["column"], diag["code"]) == ("<stdin>", 7, 1, "E805")
+    finally:
+        proc.kill()
+    assert [s["observed"] for s in seen] == ["SEARCH(block1)", "GO_TO(block1)"] + SEED[2:]
+    assert seen[-1]["pending"][0]["next"] == ["MOVE_HAND_UP(block1)"]
