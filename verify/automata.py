@@ -19,7 +19,7 @@ from dsl.automata.regex import union as regex_union
 from dsl.diagnostics import MgError, Span, error
 from dsl.ir import AutomatonDecl, Claim
 
-from .context import Context, error_result, result
+from .context import Context, Unavailable, error_result, result
 from .result import Artefact, Result, Rule
 
 STAGES = {"nfa": "NFA", "dfa": "DFA (subset construction)", "min": "minimum DFA", "minimal": "minimum DFA"}
@@ -71,8 +71,8 @@ def _read_demonstrations(decl: AutomatonDecl, ctx: Context) -> tuple[tuple[str, 
     try:
         from dsl.learn import read_demonstrations  # the learning engineer's reader (Fig. 8's format, JSON)
     except ImportError:
-        raise MgError([error("E701", f"automaton {decl.name}: reading demonstration files needs dsl.learn, "
-                                     "which is not available", decl.span)]) from None
+        raise Unavailable([error("E701", f"automaton {decl.name}: reading demonstration files needs dsl.learn, "
+                                         "which is not available", decl.span)]) from None
     return tuple(tuple(w) for w in read_demonstrations(str(path)))
 
 
@@ -97,6 +97,10 @@ def spec_automaton(text: str, ctx: Context, span: Span) -> tuple[str, Dfa | Nfa]
     decl = ctx.domain.automaton_map.get(text)
     if decl is not None:
         return text, stage(decl, "min", ctx)
+    if text in ctx.domain.grammar_map:
+        raise MgError([error("E702", f"{text} is a grammar: a specification must be regular (an automaton or a "
+                                     "regular expression); inclusion in a context-free language is undecidable",
+                             span)])
     try:
         regex = parse_regex(text, span.file, span.line, span.column)
     except MgError:

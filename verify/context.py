@@ -75,9 +75,17 @@ def result(rule: str, subject: str, ok: bool, message: str, span: Span, claim: C
                   tuple(counterexample) if counterexample is not None else None, details)
 
 
+class Unavailable(MgError):
+    """A part of the toolkit the property needs is not installed or not built yet (the planner, the
+    demonstration reader): the property is *not evaluated*, which is neither a pass nor an error."""
+
+
 def error_result(rule: str, subject: str, exc: MgError | str, span: Span, claim: Claim | None) -> Result:
-    """An ``error`` result: the property could not be decided (a limit, an unreadable input…)."""
+    """An ``error`` result: the property could not be decided (a limit, an unreadable input…); for
+    `Unavailable` a ``skipped`` one."""
     message = exc if isinstance(exc, str) else "; ".join(d.message for d in exc.diagnostics)
+    if isinstance(exc, Unavailable):
+        return skipped_result(rule, subject, message, span, claim)
     return Result(rule, subject, Status.ERROR, message, span, claim)
 
 

@@ -124,6 +124,12 @@ def typing_problems(domain: Domain, tasks: Iterable[str] | None = None) -> list[
         if names is not None and m.task not in names:
             continue
         out += _method_typing(domain, m)
+    for t in domain.tasks:
+        if names is not None and t.name not in names:
+            continue
+        for p in t.params:
+            if p.type and p.type not in domain.type_map:
+                out.append((f"task {t.name}: parameter {p.name} has undeclared type {p.type}", t.span))
     if names is None:
         for op in domain.operators:
             var_types = {p.name: p.type for p in op.params}
@@ -138,6 +144,9 @@ def typing_problems(domain: Domain, tasks: Iterable[str] | None = None) -> list[
 def _method_typing(domain: Domain, m: Method) -> list[tuple[str, Span]]:
     out: list[tuple[str, Span]] = []
     var_types = {p.name: p.type for p in m.params}
+    for p in m.params:
+        if p.type and p.type not in domain.type_map:
+            out.append((f"method {m.name}: variable {p.name} has undeclared type {p.type}", m.span))
     task = domain.task_map.get(m.task)
     if task is not None:
         out += _check_args(domain, f"method {m.name} head {m.task}({', '.join(m.task_args)})", task.params,
@@ -198,6 +207,26 @@ def final_state(domain: Domain, actions) -> object:
     for act in actions:
         state = apply_action(state, domain.operator_map[act.name], act.args)
     return state
+
+
+def check_formula(domain: Domain, formula: Expr) -> None:
+    """MgError (E901) when the formula names a predicate the domain does not declare, or uses a wrong arity:
+    such a formula would be silently false in every state."""
+    if isinstance(formula, Call):
+        decl = domain.predicate_map.get(formula.name)
+        if decl is None:
+            raise MgError(f"formula: {formula.name} is not a declared predicate", formula.span, code="E901")
+        if len(decl.params) != len(formula.args):
+            raise MgError(f"formula: {formula.name} takes {len(decl.params)} argument(s)", formula.span,
+                          code="E901")
+    elif isinstance(formula, Name) and formula.name not in ("true", "false"):
+        if formula.name not in domain.predicate_map:
+            raise MgError(f"formula: {formula.name} is not a declared predicate", formula.span, code="E901")
+    elif isinstance(formula, UnOp):
+        check_formula(domain, formula.operand)
+    elif isinstance(formula, BinOp):
+        check_formula(domain, formula.left)
+        check_formula(domain, formula.right)
 
 
 def holds(formula: Expr, state) -> bool:
@@ -335,6 +364,7 @@ def _modal(claim: Claim, ctx: Context) -> Result:
     from dsl.parser import parse_expr
 
     formula = parse_expr(claim.argument or "", claim.span.file)
+    check_formula(ctx.domain, formula)
     tasks = _program(program)
     n = 0
     try:
@@ -404,10 +434,11 @@ def builtins(ctx: Context) -> Iterable[Result]:
     for prop in ("methods", "acyclic", "typed"):
         yield from _static(prop, ctx, d.name, None, None, where)
     for t in d.tasks:
-        try:
-            yield _decomposable(ctx, t.name, None, t.span)
-        except MgError as exc:
-            yield error_result("htn.decomposable", t.name, exc, t.span, None)
+        for prop, check in (("decomposable", _decomposable), ("recognized", _recognized)):
+            try:
+                yield check(ctx, t.name, None, t.span)
+            except MgError as exc:
+                yield error_result(f"htn.{prop}", t.name, exc, t.span, None)
 
 
 def artefacts(ctx: Context) -> Iterable[Artefact]:
