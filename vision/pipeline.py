@@ -1,0 +1,238 @@
+"""RGBD frames → connection graphs → symbols (Section IV), one frame at a time.
+
+Per frame: table plane (`vision.plane`), height above it, segmentation and clusters (`vision.segment`),
+screws and bars in every cluster in view (`vision.structure`), tracking (`vision.track`), connections
+between tracked parts, and symbol generation (Section IV.D): a connection seen in `confirm_frames`
+consecutive frames enters the graph and its symbol is emitted; connections of parts that are out of sight
+are kept (stationarity). At the end the objects are renumbered in the order they joined the assembly
+(`dsl.assembly.renumber`).
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from dsl.assembly import (BAR, SCREW, SCREW_KIND, Connection, Kit, ObjectId, PointRef, format_symbol,
+                          parse_symbol, renumber)
+
+from .plane import PlaneTracker, grid_points
+from .segment import Segmentation, segment
+from .structure import (CONNECT_TOLERANCE, BarFit, TableFrame, find_screws, fit_bars, infer_connections,
+                        screw_template)
+from .track import Detection, Track, update_tracks
+
+STAGES = ("plane", "segmentation", "structure", "tracking", "connections")
+
+
+@dataclass(frozen=True)
+class PipelineOptions:
+    """Tuning of the pipeline (never of the noise model)."""
+
+    threshold: float = 6.0
+    confirm_frames: int = 2
+    tolerance: float = CONNECT_TOLERANCE
+    seed: int = 0
+
+
+@dataclass(frozen=True)
+class Event:
+    frame: int
+    symbol: str       # in the recording's track numbering (before renumbering)
+    made: bool = True
+
+
+@dataclass(frozen=True)
+class Result:
+    """Symbols of one recording, with how long each stage took."""
+
+    path: str
+    symbols: tuple[str, ...]
+    frames: int
+    seconds: float
+    stages: dict = field(default_factory=dict, compare=False)
+    events: tuple[Event, ...] = ()
+    plane_fits: int = 0
+
+    @property
+    def fps(self) -> float:
+        return self.frames / self.seconds if self.seconds > 0 else float("inf")
+
+    def to_json(self) -> dict:
+        return {"path": self.path, "symbols": list(self.symbols), "frames": self.frames,
+                "fps": round(self.fps, 2), "seconds": round(self.seconds, 4),
+                "stages": {k: round(v, 4) for k, v in self.stages.items()}, "plane_fits": self.plane_fits,
+                "events": [{"frame": e.frame, "symbol": e.symbol, "made": e.made} for e in self.events]}
+
+
+@dataclass
+class FrameView:
+    """What the pipeline saw in one frame (for debug images and tests)."""
+
+    index: int
+    segmentation: Segmentation
+    bars: list[tuple[int, BarFit]]
+    screws: list[tuple[int, tuple[float, float]]]
+    connections: set[tuple[int, int, int]]
+    new: list[str]
+    frame: TableFrame
+
+
+class Processor:
+    """Holds the state carried from frame to frame: plane, tracks, graph and debounce counters."""
+
+    def __init__(self, header: dict, kit: Kit, options: PipelineOptions = PipelineOptions()):
+        intr = header["intrinsics"]
+        self.fx, self.fy, self.cx, self.cy = (float(intr[k]) for k in ("fx", "fy", "cx", "cy"))
+        self.h, self.w = int(header["height"]), int(header["width"])
+        u = (np.arange(self.w) - self.cx) / self.fx
+        v = (np.arange(self.h) - self.cy) / self.fy
+        self.rays = np.stack(np.broadcast_arrays(u[None, :], v[:, None], np.ones((1, 1))), axis=-1)
+        self.kit, self.options = kit, options
+        self.rng = np.random.default_rng(options.seed)
+        self.planes = PlaneTracker(self.rng)
+        self.table: TableFrame | None = None
+        self.template = None
+        self.tracks: tuple[Track, ...] = ()
+        self.next_id = 0
+        self.observed: set[tuple[int, int, int]] = set()
+        self.stable: set[tuple[int, int, int]] = set()
+        self.streak_in: dict = {}
+        self.streak_out: dict = {}
+        self.events: list[Event] = []
+        self.stages = {s: 0.0 for s in STAGES}
+        self.frames = 0
+
+    def _clock(self, stage: str, start: float) -> float:
+        now = time.perf_counter()
+        self.stages[stage] += now - start
+        return now
+
+    def process(self, depth: np.ndarray, rgb: np.ndarray) -> FrameView:
+        t = time.perf_counter()
+        depth_m = depth.astype(np.float32) * np.float32(0.001)
+        plane, refit = self.planes.update(grid_points(depth_m, self.rays))
+        if refit or self.table is None:
+            self.table = TableFrame.make(plane, self.rays)
+            self.template = None
+        table = self.table
+        height = depth_m * table.rays_dot_n + np.float32(plane.offset)
+        height[depth == 0] = np.nan
+        t = self._clock("plane", t)
+        seg = segment(height, rgb, self.options.threshold)
+        if self.template is None:
+            free = ~(seg.objects | seg.occluder)[::4, ::4]
+            background = rgb[::4, ::4][free].mean(axis=0) if free.any() else (180.0, 180.0, 180.0)
+            self.template = screw_template(self.kit, self.fx, plane.offset, tuple(background))
+        t = self._clock("segmentation", t)
+        detections: list[Detection] = []
+        density = (self.fx / plane.offset) ** 2
+        hidden_px = seg.occluder.copy()
+        for c in seg.clusters:
+            if c.occluded:
+                x, y, w, h = c.bbox
+                hidden_px[y:y + h, x:x + w] |= seg.labels[y:y + h, x:x + w] == c.label
+        for c in seg.clusters:
+            if c.occluded:
+                continue
+            x, y, w, h = c.bbox
+            sub = seg.labels[y:y + h, x:x + w] == c.label
+            vv, uu = np.nonzero(sub)
+            vv, uu = vv + y, uu + x
+            hts = height[vv, uu]
+            med = float(np.nanmedian(hts)) if np.isfinite(hts).any() else 0.006
+            hts = np.clip(np.where(np.isfinite(hts), hts, med), 0.0, 0.03)
+            pts = table.points(self.rays[vv, uu], hts.astype(np.float64))
+            for (su, sv, _) in find_screws(rgb, c.bbox, self.template):
+                iu, iv = int(round(su)), int(round(sv))
+                if not (0 <= iv < self.h and 0 <= iu < self.w) or seg.labels[iv, iu] != c.label:
+                    continue
+                win = height[max(0, iv - 1):iv + 2, max(0, iu - 1):iu + 2]
+                sh = float(np.nanmedian(win)) if np.isfinite(win).any() else med
+                ray = np.array([[(su - self.cx) / self.fx, (sv - self.cy) / self.fy, 1.0]])
+                p = table.points(ray, np.array([min(max(sh, 0.0), 0.03)]))[0]
+                detections.append(Detection(SCREW, SCREW_KIND, (float(p[0]), float(p[1])), cluster=c.label))
+            for bar in fit_bars(pts, self.kit, self.rng, density):
+                detections.append(Detection(BAR, bar.kind, bar.centre, bar.direction, bar.length, c.label))
+        t = self._clock("structure", t)
+        hidden = set()
+        for tr in self.tracks:
+            uv = table.to_pixel(np.array([tr.position]), 0.01, self.fx, self.fy, self.cx, self.cy)[0]
+            iu, iv = int(round(uv[0])), int(round(uv[1]))
+            if not (0 <= iv < self.h and 0 <= iu < self.w) or hidden_px[iv, iu]:
+                hidden.add(tr.id)
+        self.tracks, ids, self.next_id = update_tracks(self.tracks, detections, hidden, self.next_id)
+        t = self._clock("tracking", t)
+        by_id = {tr.id: tr for tr in self.tracks}
+        observed: set[tuple[int, int, int]] = set()
+        per_cluster: dict[int, tuple[list, list]] = {}
+        for d, tid in zip(detections, ids):
+            screws, bars = per_cluster.setdefault(d.cluster, ([], []))
+            (screws if d.type == SCREW else bars).append(tid)
+        view_bars, view_screws = [], []
+        for screws, bars in per_cluster.values():
+            fits = [BarFit(by_id[b].position, by_id[b].direction, by_id[b].length, by_id[b].kind, 0) for b in bars]
+            view_bars += list(zip(bars, fits))
+            view_screws += [(s, by_id[s].position) for s in screws]
+            for i, b, r in infer_connections([by_id[s].position for s in screws], fits, self.kit,
+                                             self.options.tolerance):
+                observed.add((screws[i], bars[b], r))
+        for conn in self.observed:
+            s, b, _ = conn
+            if by_id.get(s) is None or by_id.get(b) is None:
+                continue
+            if by_id[s].state != "visible" or by_id[b].state != "visible":
+                observed.add(conn)
+        self.observed = observed
+        new = self._debounce(observed)
+        self._clock("connections", t)
+        view = FrameView(self.frames, seg, view_bars, view_screws, observed, new, table)
+        self.frames += 1
+        return view
+
+    def _debounce(self, observed: set) -> list[str]:
+        k = self.options.confirm_frames
+        new: list[str] = []
+        for conn in observed | set(self.streak_in):
+            if conn in observed:
+                self.streak_in[conn] = self.streak_in.get(conn, 0) + 1
+            else:
+                self.streak_in.pop(conn, None)
+        for conn in sorted(observed - self.stable, key=self._order):
+            if self.streak_in.get(conn, 0) >= k:
+                self.stable.add(conn)
+                self.streak_out.pop(conn, None)
+                sym = self._symbol(conn)
+                self.events.append(Event(self.frames, sym))
+                new.append(sym)
+        for conn in sorted(self.stable - observed):
+            self.streak_out[conn] = self.streak_out.get(conn, 0) + 1
+            if self.streak_out[conn] >= k:
+                self.stable.discard(conn)
+                self.streak_out.pop(conn)
+                self.events.append(Event(self.frames, self._symbol(conn), made=False))
+        for conn in self.stable & observed:
+            self.streak_out.pop(conn, None)
+        return new
+
+    def _order(self, conn):
+        used = {c for s, b, _ in self.stable for c in ((SCREW, s), (BAR, b))}
+        s, b, r = conn
+        return (not ((SCREW, s) in used or (BAR, b) in used), s, b, r)
+
+    @staticmethod
+    def _symbol(conn) -> str:
+        s, b, r = conn
+        return format_symbol(Connection(PointRef(ObjectId(SCREW, s), 0), PointRef(ObjectId(BAR, b), r)))
+
+    def symbols(self) -> tuple[str, ...]:
+        """The demonstration's string: connections made (and kept), renumbered in joining order."""
+        kinds = {ObjectId(tr.type, tr.id): tr.kind for tr in self.tracks}
+        final = {self._symbol(c) for c in self.stable}
+        kept: list[str] = []
+        for e in self.events:
+            if e.made and e.symbol in final and e.symbol not in kept:
+                kept.append(e.symbol)
+        conns = [parse_symbol(s) for s in kept]
+        return tuple(format_symbol(c) for c in renumber(conns, self.kit, kinds).symbols)

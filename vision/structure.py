@@ -1,0 +1,251 @@
+"""Structure recognition (Section IV.C): screws by template matching, bars by iterative line fitting, and
+the connections between them.
+
+Everything metric is in a 2-D frame on the table plane (`TableFrame`). Screws are found with OpenCV's
+`matchTemplate` on the RGB image within each cluster's region, with a template drawn from the kit at the
+table's distance. Bars are found by sequential RANSAC lines refined by clustering the points to their
+closest lines and refitting (total least squares) a few times; a line's extent gives the bar's centre and
+kind. Connections: an assignment of screws to bar holes (`linear_sum_assignment`), then the intersection
+test: where the lines of two bars cross at a screw, that screw joins both.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+from dsl.assembly import Kit
+
+from .plane import Plane
+
+TEMPLATE_THRESHOLD = 0.5
+"""Normalized correlation above which a template match is a screw."""
+LINE_ITERATIONS = 48
+REFINE_ROUNDS = 3
+MAX_BARS_PER_CLUSTER = 12
+"""Bars looked for in one cluster: each is one RANSAC search, so the cost is linear in this number."""
+GAP = 0.03
+"""Largest gap (m) along a line inside one bar: a crossing bar's width plus missing depth."""
+CONNECT_TOLERANCE = 0.012
+"""Largest distance (m) between a screw and a hole it is in: well under the 0.045 m between holes."""
+
+
+@dataclass(frozen=True)
+class TableFrame:
+    """Metric 2-D coordinates on the table plane: origin below the camera, axes along camera x and y."""
+
+    plane: Plane
+    e1: np.ndarray
+    e2: np.ndarray
+    rays_dot_n: np.ndarray  # (H, W): n·ray, for ray–plane intersection
+
+    @staticmethod
+    def make(plane: Plane, rays: np.ndarray) -> "TableFrame":
+        n = np.asarray(plane.normal)
+        e1 = np.array([1.0, 0.0, 0.0]) - n[0] * n
+        e1 /= np.linalg.norm(e1)
+        e2 = np.cross(n, e1)
+        return TableFrame(plane, e1, e2, (rays @ n).astype(np.float32))
+
+    def points(self, rays: np.ndarray, heights: np.ndarray) -> np.ndarray:
+        """Rays (N, 3) meeting the planes `heights` (N,) above the table → 2-D table coordinates (N, 2)."""
+        t = (heights - self.plane.offset) / (rays @ np.asarray(self.plane.normal))
+        p = rays * t[:, None]
+        return np.stack([p @ self.e1, p @ self.e2], axis=1)
+
+    def to_pixel(self, xy: np.ndarray, height: float, fx: float, fy: float, cx: float, cy: float) -> np.ndarray:
+        """2-D table coordinates (N, 2) at `height` → pixel coordinates (N, 2)."""
+        n = np.asarray(self.plane.normal)
+        p = xy[:, :1] * self.e1 + xy[:, 1:2] * self.e2 + (height - self.plane.offset) * n
+        return np.stack([fx * p[:, 0] / p[:, 2] + cx, fy * p[:, 1] / p[:, 2] + cy], axis=1)
+
+
+@dataclass(frozen=True)
+class BarFit:
+    centre: tuple[float, float]
+    direction: tuple[float, float]
+    length: float
+    kind: str
+    points: int
+
+
+def screw_template(kit: Kit, fx: float, distance: float, background: tuple[float, float, float]
+                   ) -> np.ndarray:
+    """RGB template of a screw head with its dot seen from `distance` m, on a ring of `background` colour
+    (the mean of the table's and the bars' colours, so a screw matches on either)."""
+    r_head = fx * kit.screw.head_diameter / 2 / distance
+    r_dot = fx * kit.screw.dot_diameter / 2 / distance
+    half = int(math.ceil(r_head))
+    yy, xx = np.mgrid[-half:half + 1, -half:half + 1].astype(np.float32)
+    rr = np.sqrt(xx * xx + yy * yy)
+    out = np.empty(rr.shape + (3,), np.float32)
+    out[:] = (np.asarray(background, np.float32) + np.asarray(kit.bar(kit.default_bar).colour, np.float32)) / 2
+    out[rr <= r_head] = kit.screw.colour
+    out[rr <= r_dot] = kit.screw.dot_colour
+    return cv2.GaussianBlur(out, (3, 3), 0.5).astype(np.uint8)
+
+
+def find_screws(rgb: np.ndarray, bbox: tuple[int, int, int, int], template: np.ndarray,
+                threshold: float = TEMPLATE_THRESHOLD) -> list[tuple[float, float, float]]:
+    """Screw centres (u, v, score) in pixels found by `matchTemplate` in the region `bbox` (x, y, w, h)."""
+    th, tw = template.shape[:2]
+    x, y, w, h = bbox
+    H, W = rgb.shape[:2]
+    x0, y0 = max(0, x - tw // 2), max(0, y - th // 2)
+    x1, y1 = min(W, x + w + tw // 2), min(H, y + h + th // 2)
+    if x1 - x0 < tw or y1 - y0 < th:
+        return []
+    score = cv2.matchTemplate(rgb[y0:y1, x0:x1], template, cv2.TM_CCOEFF_NORMED)
+    peaks = (score >= cv2.dilate(score, np.ones((tw, th), np.uint8))) & (score > threshold)
+    out = []
+    for v, u in zip(*np.nonzero(peaks)):
+        lo_v, lo_u = max(0, v - 1), max(0, u - 1)
+        win = np.clip(score[lo_v:v + 2, lo_u:u + 2], 0, None)
+        gy, gx = np.mgrid[lo_v:lo_v + win.shape[0], lo_u:lo_u + win.shape[1]]
+        s = win.sum()
+        out.append((x0 + float((gx * win).sum() / s) + tw // 2, y0 + float((gy * win).sum() / s) + th // 2,
+                    float(score[v, u])))
+    return out
+
+
+def _tls(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    centre = points.mean(axis=0)
+    _, _, vt = np.linalg.svd(points - centre, full_matrices=False)
+    return centre, vt[0]
+
+
+def _run(t: np.ndarray, gap: float) -> np.ndarray:
+    """Indices of the largest run of sorted projections `t` without a gap larger than `gap`."""
+    order = np.argsort(t)
+    ts = t[order]
+    cuts = np.nonzero(np.diff(ts) > gap)[0]
+    starts = np.concatenate([[0], cuts + 1])
+    ends = np.concatenate([cuts + 1, [len(ts)]])
+    best = int(np.argmax(ends - starts))
+    return order[starts[best]:ends[best]]
+
+
+def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: float) -> list[BarFit]:
+    """Bars in one cluster's 2-D points: sequential RANSAC lines, then closest-line clustering and refits.
+
+    `density` is the expected number of points per square metre (from the camera distance), used to tell a
+    bar from stray pixels.
+    """
+    kinds = sorted(kit.bars, key=lambda b: b.length)
+    shortest = kinds[0]
+    band = shortest.width / 2 + 0.002
+    min_points = 0.35 * shortest.length * shortest.width * density
+    remaining = np.arange(len(points))
+    lines: list[tuple[np.ndarray, np.ndarray]] = []
+    while len(remaining) >= min_points and len(lines) < MAX_BARS_PER_CLUSTER:
+        pts = points[remaining]
+        pairs = rng.integers(0, len(pts), size=(LINE_ITERATIONS, 2))
+        d = pts[pairs[:, 1]] - pts[pairs[:, 0]]
+        norm = np.linalg.norm(d, axis=1)
+        ok = norm > shortest.width
+        if not ok.any():
+            break
+        d = d[ok] / norm[ok, None]
+        base = pts[pairs[ok, 0]]
+        normal = np.stack([-d[:, 1], d[:, 0]], axis=1)
+        dist = np.abs(((pts[:, None, :] - base[None, :, :]) * normal[None, :, :]).sum(axis=2))
+        counts = (dist < band).sum(axis=0)
+        best = int(np.argmax(counts))
+        inl = np.nonzero(dist[:, best] < band)[0]
+        if len(inl) < min_points:
+            break
+        centre, direction = _tls(pts[inl])
+        for _ in range(2):
+            nrm = np.array([-direction[1], direction[0]])
+            inl = np.nonzero(np.abs((pts - centre) @ nrm) < band)[0]
+            run = inl[_run((pts[inl] - centre) @ direction, GAP)]
+            centre, direction = _tls(pts[run])
+            inl = run
+        t = (pts[inl] - centre) @ direction
+        if t.max() - t.min() < 0.6 * shortest.length or len(inl) < min_points:
+            break
+        lines.append((centre, direction))
+        remaining = np.setdiff1d(remaining, remaining[inl], assume_unique=True)
+    if not lines:
+        return []
+    for _ in range(REFINE_ROUNDS):
+        dists = np.stack([np.abs((points - c) @ np.array([-u[1], u[0]])) for c, u in lines], axis=1)
+        owner = np.argmin(dists, axis=1)
+        near = dists[np.arange(len(points)), owner] < band
+        new = []
+        for k, (c, u) in enumerate(lines):
+            mine = np.nonzero((owner == k) & near)[0]
+            if len(mine) < min_points:
+                new.append((c, u))
+                continue
+            run = mine[_run((points[mine] - c) @ u, GAP)]
+            new.append(_tls(points[run]))
+        lines = new
+    out = []
+    dists = np.stack([np.abs((points - c) @ np.array([-u[1], u[0]])) for c, u in lines], axis=1)
+    for k, (c, u) in enumerate(lines):
+        mine = np.nonzero(dists[:, k] < band)[0]
+        run = mine[_run((points[mine] - c) @ u, GAP)]
+        t = (points[run] - c) @ u
+        lo, hi = float(t.min()), float(t.max())
+        length = hi - lo
+        centre = c + u * (lo + hi) / 2
+        kind = min(kinds, key=lambda b: abs(b.length - length))
+        if abs(kind.length - length) > 0.3 * kind.length:
+            continue
+        out.append(BarFit((float(centre[0]), float(centre[1])), (float(u[0]), float(u[1])), length, kind.name,
+                          len(run)))
+    return out
+
+
+def hole_positions(bar: BarFit, kit: Kit) -> np.ndarray:
+    """Table positions (n, 2) of a fitted bar's holes, in the kit's numbering along its direction."""
+    c, u = np.array(bar.centre), np.array(bar.direction)
+    return np.array([c + off * u for off in kit.bar(bar.kind).holes])
+
+
+def infer_connections(screws: list[tuple[float, float]], bars: list[BarFit], kit: Kit,
+                      tolerance: float = CONNECT_TOLERANCE) -> set[tuple[int, int, int]]:
+    """(screw index, bar index, hole) for every connection in one cluster.
+
+    First an assignment of screws to all bars' holes (Section IV.C: "another assignment problem"), which
+    gives each screw one bar; then the intersection test adds the second bar of screws at line crossings.
+    """
+    out: set[tuple[int, int, int]] = set()
+    if not screws or not bars:
+        return out
+    holes = [(b, r, p) for b, bar in enumerate(bars) for r, p in enumerate(hole_positions(bar, kit))]
+    sp = np.array(screws)
+    hp = np.array([p for _, _, p in holes])
+    cost = np.linalg.norm(sp[:, None, :] - hp[None, :, :], axis=2)
+    rows, cols = linear_sum_assignment(cost)
+    for i, j in zip(rows, cols):
+        if cost[i, j] < tolerance:
+            out.add((int(i), holes[j][0], holes[j][1]))
+    for a in range(len(bars)):
+        for b in range(a + 1, len(bars)):
+            ca, ua = np.array(bars[a].centre), np.array(bars[a].direction)
+            cb, ub = np.array(bars[b].centre), np.array(bars[b].direction)
+            cross = ua[0] * ub[1] - ua[1] * ub[0]
+            if abs(cross) < math.sin(math.radians(10)):
+                continue
+            diff = cb - ca
+            ta = (diff[0] * ub[1] - diff[1] * ub[0]) / cross
+            tb = (diff[0] * ua[1] - diff[1] * ua[0]) / cross
+            if abs(ta) > bars[a].length / 2 + tolerance or abs(tb) > bars[b].length / 2 + tolerance:
+                continue
+            x = ca + ta * ua
+            ds = np.linalg.norm(sp - x, axis=1)
+            i = int(np.argmin(ds))
+            if ds[i] >= tolerance:
+                continue
+            for k in (a, b):
+                hk = hole_positions(bars[k], kit)
+                dh = np.linalg.norm(hk - sp[i], axis=1)
+                r = int(np.argmin(dh))
+                if dh[r] < tolerance:
+                    out.add((i, k, r))
+    return out

@@ -1,0 +1,113 @@
+"""Tracking identical objects across frames (Section IV.B) as an assignment problem.
+
+Most objects are stationary (the person has two hands), so detections of this frame are matched to the
+tracks of the last by `scipy.optimize.linear_sum_assignment` on centroid distances. A track whose place is
+hidden (by the hand, or in a cluster set aside) keeps its state and takes no part in the matching; a track
+whose place is in view but empty has been picked up ("lost") and is the preferred match for a detection far
+from every track. A bar keeps the sign of its direction from frame to frame so its hole numbers stay put.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+STATIONARY_GATE = 0.03
+"""A detection within this distance (m) of a track's place is that track, unmoved."""
+MOVED_COST = 1.0
+"""Added to the distance when a detection is matched to a track that was picked up."""
+HIDDEN_COST = 3.0
+"""Added when matched to a track whose place is hidden: only when no picked-up track is left."""
+SMOOTHING = 0.5
+"""Weight of the new measurement for an unmoved track (noise averaging under stationarity)."""
+
+
+@dataclass(frozen=True)
+class Track:
+    id: int
+    type: int                 # 0 bar, 1 screw
+    kind: str
+    position: tuple[float, float]
+    direction: tuple[float, float] = (1.0, 0.0)
+    length: float = 0.0
+    state: str = "visible"    # visible | hidden | lost
+    moved: bool = False       # jumped to a new place this frame
+
+
+@dataclass(frozen=True)
+class Detection:
+    type: int
+    kind: str
+    position: tuple[float, float]
+    direction: tuple[float, float] = (1.0, 0.0)
+    length: float = 0.0
+    cluster: int = 0
+
+
+def update_tracks(tracks: tuple[Track, ...], detections: list[Detection], hidden: set[int],
+                  next_id: int) -> tuple[tuple[Track, ...], list[int], int]:
+    """Match `detections` to `tracks`; `hidden` holds ids of tracks whose place is out of sight.
+
+    Returns the new tracks, the track id of each detection, and the next free id. Unmatched detections
+    become new tracks; unmatched tracks in view become "lost".
+    """
+    by_id = {t.id: t for t in tracks}
+    assigned: list[int] = [-1] * len(detections)
+    groups: dict[tuple[int, str], list[int]] = {}
+    for i, d in enumerate(detections):
+        groups.setdefault((d.type, d.kind), []).append(i)
+    new_tracks: dict[int, Track] = {t.id: replace(t, moved=False,
+                                                  state="hidden" if t.id in hidden else t.state)
+                                    for t in tracks}
+    for (typ, kind), idx in groups.items():
+        cands = [t for t in tracks if t.type == typ and t.kind == kind]
+        if not cands:
+            continue
+        dp = np.array([detections[i].position for i in idx])
+        tp = np.array([t.position for t in cands])
+        dist = np.linalg.norm(dp[:, None, :] - tp[None, :, :], axis=2)
+        cost = np.full(dist.shape, 1e6)
+        for j, t in enumerate(cands):
+            near = dist[:, j] < STATIONARY_GATE
+            if t.id in hidden:
+                cost[:, j] = np.where(near, dist[:, j], HIDDEN_COST + dist[:, j])
+            else:
+                cost[:, j] = np.where(near, dist[:, j], MOVED_COST + dist[:, j])
+        # a track in view that is near no detection was picked up: only then may it match far away
+        for j, t in enumerate(cands):
+            if t.id not in hidden and (dist[:, j] < STATIONARY_GATE).any():
+                cost[dist[:, j] >= STATIONARY_GATE, j] = 1e6
+        rows, cols = linear_sum_assignment(cost)
+        for r, c in zip(rows, cols):
+            if cost[r, c] >= 1e6:
+                continue
+            assigned[idx[r]] = cands[c].id
+    for i, d in enumerate(detections):
+        if assigned[i] >= 0:
+            old = by_id[assigned[i]]
+            moved = float(np.hypot(d.position[0] - old.position[0], d.position[1] - old.position[1])) \
+                >= STATIONARY_GATE
+            direction = d.direction
+            if float(np.dot(direction, old.direction)) < 0:
+                direction = (-direction[0], -direction[1])
+            if moved:
+                position, length = d.position, d.length
+            else:
+                w = SMOOTHING
+                position = (old.position[0] * (1 - w) + d.position[0] * w,
+                            old.position[1] * (1 - w) + d.position[1] * w)
+                blend = np.array(old.direction) * (1 - w) + np.array(direction) * w
+                direction = tuple(float(v) for v in blend / np.linalg.norm(blend))
+                length = old.length * (1 - w) + d.length * w
+            new_tracks[old.id] = replace(old, position=position, direction=direction, length=length,
+                                         state="visible", moved=moved)
+        else:
+            new_tracks[next_id] = Track(next_id, d.type, d.kind, d.position, d.direction, d.length)
+            assigned[i] = next_id
+            next_id += 1
+    seen = set(assigned)
+    for tid, t in list(new_tracks.items()):
+        if tid not in seen and tid not in hidden:
+            new_tracks[tid] = replace(t, state="lost")
+    return tuple(sorted(new_tracks.values(), key=lambda t: t.id)), assigned, next_id
