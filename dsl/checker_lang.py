@@ -62,9 +62,7 @@ def _term_calls(node: ast.TermNode, bound: frozenset[str] = frozenset()) -> Iter
             stack.extend((a, env) for a in n.args)
 
 
-def _check_term(scope: Scope, node: ast.TermNode):
-    known = (scope.objects.keys() | scope.types.keys() | scope.predicates.keys() | scope.operators.keys()
-             | scope.tasks.keys() | {"object"})
+def _check_term(scope: Scope, node: ast.TermNode, known: frozenset[str]):
     for name, bound in _term_names(node):
         if not bound and name.name not in known and name.name not in BUILTIN_CONSTANTS:
             scope.report("E111", f"free name '{name.name}' in λ-term is not a declared object, type, predicate, "
@@ -114,6 +112,8 @@ def _result_atom(node: ast.CategoryNode) -> ast.CAtomic:
 
 def _lexicon(scope: Scope, decls) -> tuple[ir.LexEntry, ...]:
     entries = []
+    known = frozenset(scope.objects.keys() | scope.types.keys() | scope.predicates.keys()
+                      | scope.operators.keys() | scope.tasks.keys() | {"object"})
     for d in decls:
         if not isinstance(d, ast.LexiconNode):
             continue
@@ -125,7 +125,7 @@ def _lexicon(scope: Scope, decls) -> tuple[ir.LexEntry, ...]:
                 if atom.name not in scope.categories:
                     scope.report("E112", f"undeclared atomic category '{atom.name}' (declare it in "
                                          f"`categories`)", atom.span)
-            term = _check_term(scope, e.term)
+            term = _check_term(scope, e.term, known)
             if words and term is not None:
                 entries.append(ir.LexEntry(words, category_value(e.category), term, e.span))
     return tuple(entries)

@@ -30,8 +30,8 @@ def decode_source(data: bytes, path: str) -> tuple[str | None, list[Diagnostic]]
 
 
 def _limit(diagnostics: list[Diagnostic], path: str) -> list[Diagnostic]:
-    if len(diagnostics) <= MAX_DIAGNOSTICS:
-        return diagnostics
+    if len(diagnostics) <= MAX_DIAGNOSTICS or any(d.code == "E008" for d in diagnostics):
+        return diagnostics[:MAX_DIAGNOSTICS + 1]
     last = diagnostics[MAX_DIAGNOSTICS - 1].span
     stop = error("E008", f"too many errors ({len(diagnostics)}); only the first {MAX_DIAGNOSTICS} are shown",
                  Span(path, last.line, last.column, last.end_line, last.end_column))

@@ -14,12 +14,14 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any, NamedTuple
 
-from lark import Lark, Token, Transformer, Tree, v_args
-from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+from lark import Lark, Token, Tree
+from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 
 from . import ast, ir
 from .category import Atomic, Category, Functor, SetFunctor
+from .codes import MAX_DIAGNOSTICS
 from .diagnostics import Diagnostic, MgError, Span, error
+from .lexer import LexError, LineIndex, MgLexer, Source
 from .lam import App, Const, Lam, Term, Var
 
 MAX_NESTING_DEPTH = 100
@@ -51,26 +53,26 @@ _ESCAPES = {"n": "\n", "t": "\t"}
 
 @lru_cache(maxsize=1)
 def grammar() -> Lark:
-    """The one Lark LALR parser of the language (built once per process)."""
+    """The one Lark LALR parser of the language (built once per process), fed by `dsl.lexer.MgLexer`."""
     text = (Path(__file__).with_name("mg.lark")).read_text(encoding="utf-8")
-    return Lark(text, parser="lalr", lexer="contextual", propagate_positions=True, start=_START,
+    return Lark(text, parser="lalr", lexer=MgLexer, start=_START, keep_all_tokens=True,
                 maybe_placeholders=False)
 
 
-# ----------------------------------------------------------------------------------------------- positions
+_KEPT = frozenset({"NAME", "STRING", "NUMBER", "OR", "AND", "NOT", "CMP", "ADD", "SUB", "MUL", "POW", "SLASH",
+                   "LAMBDA"})
+"""Terminals the AST builder sees; keywords and punctuation only contribute their positions to spans."""
 
 
-class _Origin(NamedTuple):
-    """Where a parsed chunk starts in its file (1-based line and column), to shift Lark's positions."""
+class _Meta(NamedTuple):
+    """Code-point offsets of a node's first and last token (None, None for an empty node)."""
 
-    file: str
-    line: int
-    column: int
+    start: int | None
+    end: int | None
 
-    def span(self, line: int, column: int, end_line: int, end_column: int) -> Span:
-        c0 = self.column - 1
-        return Span(self.file, line + self.line - 1, column + (c0 if line == 1 else 0),
-                    end_line + self.line - 1, end_column + (c0 if end_line == 1 else 0))
+    @property
+    def empty(self) -> bool:
+        return self.start is None
 
 
 def unquote(token: str) -> str:
@@ -86,43 +88,87 @@ class _Tag(NamedTuple):
 # ----------------------------------------------------------------------------------------------- tree → AST
 
 
-class _Builder(Transformer):
-    """Turns one chunk's Lark tree into `dsl.ast` values; positions are shifted by the chunk's origin."""
+class _Builder:
+    """Turns Lark trees of one file into `dsl.ast` values with spans.
 
-    def __init__(self, origin: _Origin, text: str):
-        super().__init__(visit_tokens=False)
-        self.origin = origin
+    Each rule (or alias) of mg.lark has a method ``rule(meta, children)`` where `meta` holds the node's
+    offsets and `children` are the built children and the kept tokens; `build` calls them bottom-up without
+    recursion and refuses trees nested deeper than `MAX_NESTING_DEPTH`.
+    """
+
+    def __init__(self, text: str, index: LineIndex):
         self.text = text
+        self.index = index
+        self.handlers = {name: getattr(self, name) for name in dir(type(self)) if not name.startswith("_")
+                         and name not in ("build", "text", "index", "handlers")}
 
-    # -- helpers
-    def _span(self, meta) -> Span:
-        if getattr(meta, "empty", True):
-            return Span(self.origin.file, self.origin.line, self.origin.column, self.origin.line,
-                        self.origin.column)
-        return self.origin.span(meta.line, meta.column, meta.end_line, meta.end_column)
+    def build(self, root: Tree, start: int | None = None) -> tuple[Any, Tree | None]:
+        """(value, None), or (None, the first subtree nested deeper than MAX_NESTING_DEPTH).
+
+        `start` (the offset of the declaration keyword) widens the root's span to the whole declaration.
+        """
+        order = []
+        work = [(root, 1)]
+        while work:
+            node, depth = work.pop()
+            if depth > MAX_NESTING_DEPTH:
+                return None, node
+            order.append(node)
+            work.extend((c, depth + 1) for c in node.children if isinstance(c, Tree))
+        values: dict[int, tuple[Any, int | None, int | None]] = {}
+        handlers = self.handlers
+        for node in reversed(order):
+            kids = []
+            first = last = None
+            for c in node.children:
+                if isinstance(c, Tree):
+                    value, lo, hi = values.pop(id(c))
+                    kids.append(value)
+                else:
+                    lo, hi = c.start_pos, c.end_pos
+                    if c.type in _KEPT:
+                        kids.append(c)
+                if lo is not None:
+                    if first is None:
+                        first = lo
+                    last = hi
+            if node is root and start is not None:
+                first = start if first is None or start < first else first
+                last = last if last is not None else start
+            values[id(node)] = (handlers[node.data](_Meta(first, last), kids), first, last)
+        return values[id(root)][0], None
+
+    def _span(self, meta: _Meta) -> Span:
+        if meta.start is None:
+            return self.index.span(0, 0)
+        return self.index.span(meta.start, meta.end)
 
     def _tok(self, tok: Token) -> Span:
-        return self.origin.span(tok.line, tok.column, tok.end_line, tok.end_column)
+        return self.index.span(tok.start_pos, tok.end_pos)
 
     def _id(self, tok: Token) -> ast.Ident:
         return ast.Ident(str(tok), self._tok(tok))
 
-    def _slice(self, meta) -> str:
-        return "" if getattr(meta, "empty", True) else self.text[meta.start_pos:meta.end_pos]
+    def _slice(self, meta: _Meta) -> str:
+        return "" if meta.start is None else self.text[meta.start:meta.end]
 
     # -- fragments
-    def term_input(self, c):
+    def term_input(self, meta, c):
         return c[0]
 
     category_input = expr_input = regex_input = term_input
 
-    def name_args(self, c):
+    def term_atom(self, meta, c):  # a parenthesized term, category, regex or expression: "(" x ")"
+        return c[0]
+
+    cat_primary = regex_atom = expr_atom = term_atom
+
+    def name_args(self, meta, c):
         return tuple(self._id(t) for t in c)
 
-    def literals(self, c):
+    def literals(self, meta, c):
         return tuple(c)
 
-    @v_args(meta=True)
     def literal(self, meta, c):
         negated = isinstance(c[0], Token) and c[0].type == "NOT"
         if negated:
@@ -130,62 +176,51 @@ class _Builder(Transformer):
         args = c[1] if len(c) > 1 else ()
         return ast.LiteralNode(self._id(c[0]), args, negated, self._span(meta))
 
-    @v_args(meta=True)
     def param(self, meta, c):
         return ast.ParamNode(self._id(c[0]), self._id(c[1]), self._span(meta))
 
-    def params(self, c):
+    def params(self, meta, c):
         return tuple(c)
 
     # -- STRIPS / HTN
-    @v_args(meta=True)
     def domain_decl(self, meta, c):
         return ast.DomainNode(self._id(c[0]), self._span(meta))
 
-    @v_args(meta=True)
     def type_item(self, meta, c):
         return ast.TypeItem(self._id(c[0]), self._id(c[1]) if len(c) > 1 else None, self._span(meta))
 
-    @v_args(meta=True)
     def types_decl(self, meta, c):
         return ast.TypesNode(tuple(c), self._span(meta))
 
-    @v_args(meta=True)
     def object_group(self, meta, c):
         return ast.ObjectGroup(tuple(self._id(t) for t in c[:-1]), self._id(c[-1]), self._span(meta))
 
-    @v_args(meta=True)
     def objects_decl(self, meta, c):
         return ast.ObjectsNode(tuple(c), self._span(meta))
 
-    @v_args(meta=True)
     def pred_param(self, meta, c):
         if len(c) == 1:
             return ast.PredParam(None, self._id(c[0]), self._span(meta))
         return ast.PredParam(self._id(c[0]), self._id(c[1]), self._span(meta))
 
-    @v_args(meta=True)
     def pred_sig(self, meta, c):
         return ast.PredSig(self._id(c[0]), tuple(c[1:]), self._span(meta))
 
-    @v_args(meta=True)
     def predicates_decl(self, meta, c):
         return ast.PredicatesNode(tuple(c), self._span(meta))
 
-    @v_args(meta=True)
     def init_decl(self, meta, c):
         return ast.InitNode(c[0] if c else (), self._span(meta))
 
-    def pre_clause(self, c):
+    def pre_clause(self, meta, c):
         return _Tag("pre", c[0])
 
-    def add_clause(self, c):
+    def add_clause(self, meta, c):
         return _Tag("add", c[0])
 
-    def del_clause(self, c):
+    def del_clause(self, meta, c):
         return _Tag("del", c[0])
 
-    @v_args(meta=True)
     def operator_decl(self, meta, c):
         params: tuple = ()
         clauses: dict[str, list] = {"pre": [], "add": [], "del": []}
@@ -197,40 +232,37 @@ class _Builder(Transformer):
         return ast.OperatorNode(self._id(c[0]), params, tuple(clauses["pre"]), tuple(clauses["add"]),
                                 tuple(clauses["del"]), self._span(meta))
 
-    @v_args(meta=True)
     def task_decl(self, meta, c):
         return ast.TaskNode(self._id(c[0]), c[1] if len(c) > 1 else (), self._span(meta))
 
-    def method_name(self, c):
+    def method_name(self, meta, c):
         return _Tag("name", self._id(c[0]))
 
-    def method_vars(self, c):
+    def method_vars(self, meta, c):
         return _Tag("vars", tuple(c))
 
-    def method_pre(self, c):
+    def method_pre(self, meta, c):
         return _Tag("pre", c[0])
 
-    def subtasks(self, c):
+    def subtasks(self, meta, c):
         return _Tag("subtasks", tuple(c))
 
-    def method_order(self, c):
+    def method_order(self, meta, c):
         return _Tag("order", tuple(pair for chain in c for pair in chain))
 
-    def chain(self, c):
+    def chain(self, meta, c):
         ids = [self._id(t) for t in c]
         return [(a, b) for a, b in zip(ids, ids[1:])]
 
-    def subtask_label(self, c):
+    def subtask_label(self, meta, c):
         return _Tag("label", self._id(c[0]))
 
-    @v_args(meta=True)
     def subtask(self, meta, c):
         label = None
         if isinstance(c[0], _Tag):
             label, c = c[0].value, c[1:]
         return ast.SubtaskNode(label, self._id(c[0]), c[1] if len(c) > 1 else (), self._span(meta))
 
-    @v_args(meta=True)
     def method_decl(self, meta, c):
         fields: dict[str, Any] = {}
         task = None
@@ -246,95 +278,77 @@ class _Builder(Transformer):
                               fields.get("subtasks", ()), fields.get("order", ()), self._span(meta))
 
     # -- CCG
-    @v_args(meta=True)
     def categories_decl(self, meta, c):
         return ast.NamesNode("categories", tuple(self._id(t) for t in c), self._span(meta))
 
-    @v_args(meta=True)
     def raisable_decl(self, meta, c):
         return ast.NamesNode("raisable", tuple(self._id(t) for t in c), self._span(meta))
 
-    @v_args(meta=True)
     def lex_entry(self, meta, c):
         return ast.LexEntryNode(unquote(str(c[0])), self._tok(c[0]), c[1], c[2], self._span(meta))
 
-    @v_args(meta=True)
     def lexicon_decl(self, meta, c):
         return ast.LexiconNode(tuple(c), self._span(meta))
 
-    @v_args(meta=True)
     def rec_entry(self, meta, c):
         args = c[1] if len(c) > 2 else ()
         return ast.RecEntryNode(self._id(c[0]), args, c[-1], self._span(meta))
 
-    @v_args(meta=True)
     def rec_goals(self, meta, c):
         return ast.RecGoalsNode(tuple(self._id(t) for t in c), self._span(meta))
 
-    @v_args(meta=True)
     def recognize_decl(self, meta, c):
         return ast.RecognizeNode(tuple(c), self._span(meta))
 
-    @v_args(meta=True)
     def affordance_decl(self, meta, c):
         return ast.AffordanceNode(self._id(c[0]), tuple(self._id(t) for t in c[1:]), self._span(meta))
 
-    def cat_params(self, c):
+    def cat_params(self, meta, c):
         return _Tag("params", tuple(self._id(t) for t in c))
 
-    def cat_features(self, c):
+    def cat_features(self, meta, c):
         return _Tag("features", tuple(sorted((self._id(t) for t in c), key=lambda i: i.name)))
 
-    @v_args(meta=True)
     def cat_atomic(self, meta, c):
         tags = {t.tag: t.value for t in c[1:]}
         return ast.CAtomic(str(c[0]), tags.get("params", ()), tags.get("features", ()), self._span(meta))
 
-    @v_args(meta=True)
     def cat_set(self, meta, c):
         return _Tag("set", tuple(c))
 
-    @v_args(meta=True)
     def cat_functor(self, meta, c):
         result, slash, argument = c
         if isinstance(argument, _Tag):
             return ast.CSet(result, str(slash), argument.value, self._span(meta))
         return ast.CFunctor(result, str(slash), argument, self._span(meta))
 
-    @v_args(meta=True)
     def lam(self, meta, c):
         return ast.TLam(tuple(self._id(t) for t in c[1:-1]), c[-1], self._span(meta))
 
-    @v_args(meta=True)
     def term_at(self, meta, c):
         return ast.TApp(c[0], (c[1],), self._span(meta))
 
-    @v_args(meta=True)
     def term_name(self, meta, c):
         return ast.TName(str(c[0]), self._span(meta))
 
-    @v_args(meta=True)
     def term_call(self, meta, c):
         return ast.TApp(c[0], tuple(c[1:]), self._span(meta))
 
     # -- automata
-    @v_args(meta=True)
     def string_list(self, meta, c):
         return tuple(unquote(str(t)) if t.type == "STRING" else str(t) for t in c)
 
-    def auto_strings(self, c):
+    def auto_strings(self, meta, c):
         return _Tag("strings", tuple(c))
 
-    def auto_file(self, c):
+    def auto_file(self, meta, c):
         return _Tag("file", (unquote(str(c[0])), self._tok(c[0])))
 
-    @v_args(meta=True)
     def auto_regex(self, meta, c):
         text = self._slice(meta)
         text = text[len("regex"):].strip() if text.startswith("regex") else text.strip()
         return _Tag("regex", (c[0], text))
 
-    @v_args(meta=True)
     def automaton_decl(self, meta, c):
         name, body = self._id(c[0]), c[1]
         span = self._span(meta)
@@ -345,55 +359,43 @@ class _Builder(Transformer):
         regex, text = body.value
         return ast.AutomatonNode(name, "regex", regex=regex, regex_text=text, regex_span=regex.span, span=span)
 
-    @v_args(meta=True)
     def re_alt(self, meta, c):
         return ast.RAlt(tuple(c), self._span(meta))
 
-    @v_args(meta=True)
     def re_cat(self, meta, c):
         return ast.RCat(tuple(c), self._span(meta))
 
-    @v_args(meta=True)
     def re_star(self, meta, c):
         return ast.RRepeat("*", c[0], self._span(meta))
 
-    @v_args(meta=True)
     def re_plus(self, meta, c):
         return ast.RRepeat("+", c[0], self._span(meta))
 
-    @v_args(meta=True)
     def re_opt(self, meta, c):
         return ast.RRepeat("?", c[0], self._span(meta))
 
-    @v_args(meta=True)
     def re_sym(self, meta, c):
         tok = c[0]
         return ast.RSym(unquote(str(tok)) if tok.type == "STRING" else str(tok), self._span(meta))
 
-    @v_args(meta=True)
     def re_eps(self, meta, c):
         return ast.REps(self._span(meta))
 
-    @v_args(meta=True)
     def re_empty(self, meta, c):
         return ast.REmpty(self._span(meta))
 
     # -- Motion Grammars
-    @v_args(meta=True)
     def grammar_decl(self, meta, c):
         productions = tuple(p for group in c[1:] for p in group)
         return ast.GrammarNode(self._id(c[0]), productions, self._span(meta))
 
-    @v_args(meta=True)
     def nt_head(self, meta, c):
         params = tuple(i.name for i in c[1]) if len(c) > 1 else ()
         return (str(c[0]), params, self._span(meta))
 
-    @v_args(meta=True)
     def alternative(self, meta, c):
         return (tuple(c), None if getattr(meta, "empty", True) else self._span(meta))
 
-    @v_args(meta=True)
     def production(self, meta, c):
         name, params, head_span = c[0]
         out = []
@@ -404,40 +406,32 @@ class _Builder(Transformer):
                                                                   end.end_line, end.end_column)))
         return tuple(out)
 
-    def expr_args(self, c):
+    def expr_args(self, meta, c):
         return tuple(c)
 
-    @v_args(meta=True)
     def nt_ref(self, meta, c):
         return ir.NonterminalRef(str(c[0]), c[1] if len(c) > 1 else (), self._span(meta))
 
-    @v_args(meta=True)
     def terminal(self, meta, c):
         tok = c[0]
         return ir.Terminal(unquote(str(tok)) if tok.type == "STRING" else str(tok), self._span(meta))
 
-    @v_args(meta=True)
     def guard(self, meta, c):
         return ir.Guard(c[0], self._span(meta))
 
-    @v_args(meta=True)
     def action(self, meta, c):
         return ir.SemanticAction(tuple(c), self._span(meta))
 
-    @v_args(meta=True)
     def assign(self, meta, c):
         return ir.Assign(str(c[0]), c[1], self._span(meta))
 
-    @v_args(meta=True)
     def action_call(self, meta, c):
         return ir.Call(str(c[0]), c[1] if len(c) > 1 else (), self._span(meta))
 
     # -- claims
-    @v_args(meta=True)
     def check_decl(self, meta, c):
         return dataclasses.replace(c[0], span=self._span(meta))
 
-    @v_args(meta=True)
     def prop_claim(self, meta, c):
         arg = None
         if len(c) > 2:
@@ -446,11 +440,9 @@ class _Builder(Transformer):
         return ast.ClaimNode("property", subject=self._id(c[0]), property=self._id(c[1]), argument=arg,
                              span=self._span(meta))
 
-    @v_args(meta=True)
     def task_call(self, meta, c):
         return ast.TaskCall(self._id(c[0]), c[1] if len(c) > 1 else (), self._span(meta))
 
-    @v_args(meta=True)
     def program(self, meta, c):
         return (tuple(c), self._slice(meta))
 
@@ -461,55 +453,33 @@ class _Builder(Transformer):
         return ast.ClaimNode(kind, program=calls, program_text=" ".join(text.split()), formula=c[1],
                              formula_text=" ".join(formula_text.split()), span=self._span(meta))
 
-    @v_args(meta=True)
     def box_claim(self, meta, c):
         return self._dynamic("box", "]", meta, c)
 
-    @v_args(meta=True)
     def diamond_claim(self, meta, c):
         return self._dynamic("diamond", ">", meta, c)
 
     # -- expressions
-    @v_args(meta=True)
     def binop(self, meta, c):
         return ir.BinOp(str(c[1]), c[0], c[2], self._span(meta))
 
-    @v_args(meta=True)
     def unop(self, meta, c):
         return ir.UnOp(str(c[0]), c[1], self._span(meta))
 
-    @v_args(meta=True)
     def norm(self, meta, c):
         return ir.UnOp("norm", c[0], self._span(meta))
 
-    @v_args(meta=True)
     def num(self, meta, c):
         return ir.Num(float(str(c[0])), self._span(meta))
 
-    @v_args(meta=True)
     def name(self, meta, c):
         return ir.Name(str(c[0]), self._span(meta))
 
-    @v_args(meta=True)
     def call(self, meta, c):
         return ir.Call(str(c[0]), c[1], self._span(meta))
 
 
 # ----------------------------------------------------------------------------------------------- parsing one chunk
-
-
-def _tree_depth(tree: Tree) -> tuple[int, Tree | None]:
-    """Depth of a Lark tree and its deepest subtree, without recursion (the tree may be arbitrarily deep)."""
-    deepest, node_at = 0, None
-    stack = [(tree, 1)]
-    while stack:
-        node, depth = stack.pop()
-        if depth > deepest:
-            deepest, node_at = depth, node
-        for child in node.children:
-            if isinstance(child, Tree):
-                stack.append((child, depth + 1))
-    return deepest, node_at
 
 
 def _expected(names) -> str:
@@ -530,53 +500,41 @@ _TOKEN_NAMES = {
 }
 
 
-def _syntax_diagnostic(exc: UnexpectedInput, origin: _Origin, text: str) -> Diagnostic:
-    if isinstance(exc, UnexpectedCharacters):
-        line, col = exc.line, exc.column
-        char = text[exc.pos_in_stream] if 0 <= exc.pos_in_stream < len(text) else "?"
-        span = origin.span(line, col, line, col + 1)
-        if char == '"':
-            return error(E_STRING, "unterminated string (strings end on the same line with '\"')", span)
-        shown = repr(char) if char.isprintable() else f"U+{ord(char):04X}"
+def _syntax_diagnostic(exc: Exception, source: Source, index: LineIndex) -> Diagnostic:
+    if isinstance(exc, LexError):
+        span = index.span(exc.pos, exc.pos + 1)
+        if exc.char == '"':
+            return error(E_STRING, "unterminated string (a string ends with '\"' on the same line)", span)
+        shown = repr(exc.char) if exc.char.isprintable() else f"U+{ord(exc.char):04X}"
         return error(E_CHARACTER, f"unexpected character {shown}", span)
     if isinstance(exc, UnexpectedToken) and exc.token.type != "$END":
         tok = exc.token
-        span = origin.span(tok.line, tok.column, tok.end_line or tok.line,
-                           tok.end_column or tok.column + len(str(tok)))
-        shown = str(tok)
-        if len(shown) > 40:
-            shown = shown[:40] + "…"
+        span = index.span(tok.start_pos, tok.end_pos)
+        shown = str(tok) if len(str(tok)) <= 40 else str(tok)[:40] + "…"
         return error(E_SYNTAX, f"unexpected {shown!r}; expected {_expected(exc.expected)}", span)
-    # end of input inside a declaration
-    lines = text.split("\n")
-    end_line = len(lines)
-    end_col = len(lines[-1]) + 1
-    span = origin.span(end_line, end_col, end_line, end_col)
+    tok = getattr(exc, "token", None)
+    at = tok.end_pos if tok is not None and tok.end_pos is not None else source.start
+    at = max(source.start, min(at, source.end))
     expected = getattr(exc, "expected", None) or ()
-    return error(E_EOF, f"unexpected end of input; expected {_expected(expected)}", span)
+    return error(E_EOF, f"unexpected end of input; expected {_expected(expected)}", index.span(at, at))
 
 
-def _parse_chunk(text: str, origin: _Origin, start: str):
-    """Parse `text` from symbol `start`: (AST value, None) or (None, diagnostic)."""
+def _parse_chunk(source: Source, builder: _Builder, start: str):
+    """Parse `source` from symbol `start`: (AST value, None) or (None, diagnostic)."""
     try:
-        tree = grammar().parse(text, start=start)
-    except UnexpectedInput as exc:
-        return None, _syntax_diagnostic(exc, origin, text)
+        tree = grammar().parse(source, start=start)
+    except (UnexpectedInput, LexError) as exc:
+        return None, _syntax_diagnostic(exc, source, builder.index)
     except LarkError as exc:  # pragma: no cover - Lark internals; report rather than crash
         return None, error(E_SYNTAX, f"cannot parse: {type(exc).__name__}",
-                           origin.span(1, 1, 1, 1))
-    depth, deepest = _tree_depth(tree)
-    if depth > MAX_NESTING_DEPTH:
-        meta = deepest.meta
-        span = (origin.span(meta.line, meta.column, meta.end_line, meta.end_column)
-                if not getattr(meta, "empty", True) else origin.span(1, 1, 1, 1))
-        return None, error(E_NESTING, f"nesting deeper than {MAX_NESTING_DEPTH} levels", span)
-    return _Builder(origin, text).transform(tree), None
-
-
-def _origin_at(text: str, offset: int, file: str, line: int) -> _Origin:
-    column = offset - (text.rfind("\n", 0, offset) + 1) + 1
-    return _Origin(file, line, column)
+                           builder.index.span(source.start, source.start))
+    value, too_deep = builder.build(tree, source.start if start == "decl" else None)
+    if too_deep is not None:
+        first = next((t for t in too_deep.scan_values(lambda v: isinstance(v, Token))), None)
+        at = first.start_pos if first is not None else source.start
+        return None, error(E_NESTING, f"nesting deeper than {MAX_NESTING_DEPTH} levels",
+                           builder.index.span(at, at + 1))
+    return value, None
 
 
 # ----------------------------------------------------------------------------------------------- chunks
@@ -585,11 +543,11 @@ def _origin_at(text: str, offset: int, file: str, line: int) -> _Origin:
 def split_declarations(text: str) -> list[int]:
     """Offsets where top-level declarations start (a declaration keyword outside strings and comments).
 
-    Offset 0 is always included when the file has anything before the first keyword, so stray text there is
-    reported too.
+    Offset 0 is included when the file has anything but comments before the first keyword, so stray
+    text there is reported too.
     """
     starts = [m.start() for m in _SCAN.finditer(text) if m.lastgroup == "kw"]
-    if not starts or text[:starts[0]].strip() and _meaningful(text[:starts[0]]):
+    if _meaningful(text[:starts[0]] if starts else text):
         starts.insert(0, 0)
     return starts
 
@@ -599,68 +557,66 @@ def _meaningful(prefix: str) -> bool:
     return any(line.split("#", 1)[0].strip() for line in prefix.split("\n"))
 
 
-def _sub_chunks(text: str, pattern: re.Pattern, head: str) -> list[int]:
-    """Offsets of entry starts inside a lexicon (strings) or recognize block (line-initial items)."""
+def _entry_starts(text: str, a: int, b: int, head: str) -> list[int]:
+    """Offsets of entry starts inside a lexicon (its phrase strings) or recognize block (line-initial items)."""
     if head == "lexicon":
-        return [m.start() for m in pattern.finditer(text) if m.lastgroup == "str"]
-    return [m.start() + len(m.group(0)) - len(m.group(0).lstrip()) for m in pattern.finditer(text)
-            if m.start() > 0]
+        return [m.start() for m in _LEX_SPLIT.finditer(text, a, b) if m.lastgroup == "str"]
+    out = []
+    for m in _REC_SPLIT.finditer(text, a, b):
+        at = m.start() + len(m.group(0)) - len(m.group(0).lstrip())
+        if at > a + len(head):
+            out.append(at)
+    return out
 
 
-def _parse_block(text: str, origin: _Origin, head: str) -> tuple[Any, list[Diagnostic]]:
-    """Re-parse a failed lexicon/recognize block entry by entry so each bad entry is reported."""
-    pattern, start = (_LEX_SPLIT, "lex_entry") if head == "lexicon" else (_REC_SPLIT, "rec_item")
-    offsets = _sub_chunks(text, pattern, head)
+def _parse_block(source: Source, builder: _Builder, head: str) -> tuple[Any, list[Diagnostic]]:
+    """Re-parse a failed lexicon/recognize block entry by entry so that each bad entry is reported."""
+    text, a, b = source
+    start = "lex_entry" if head == "lexicon" else "rec_item"
+    offsets = _entry_starts(text, a, b, head)
     diagnostics: list[Diagnostic] = []
     items = []
-    first = offsets[0] if offsets else len(text)
-    head_text = text[:first]
-    if head_text.strip() != head and _meaningful(head_text[len(head):]):
-        _, diag = _parse_chunk(head_text[len(head):], _shift(origin, text, len(head)), start)
+    first = offsets[0] if offsets else b
+    if _meaningful(text[a + len(head):first]):
+        _, diag = _parse_chunk(Source(text, a + len(head), first), builder, start)
         if diag:
             diagnostics.append(diag)
-    bounds = offsets + [len(text)]
-    for a, b in zip(bounds, bounds[1:]):
-        value, diag = _parse_chunk(text[a:b], _shift(origin, text, a), start)
+    bounds = offsets + [b]
+    for lo, hi in zip(bounds, bounds[1:]):
+        value, diag = _parse_chunk(Source(text, lo, hi), builder, start)
         if diag:
             diagnostics.append(diag)
         else:
             items.append(value)
-    span = origin.span(1, 1, 1, 1 + len(head))
-    node = (ast.LexiconNode(tuple(items), span) if head == "lexicon" else ast.RecognizeNode(tuple(items), span))
+    span = builder.index.span(a, a + len(head))
+    node = ast.LexiconNode(tuple(items), span) if head == "lexicon" else ast.RecognizeNode(tuple(items), span)
     return node, diagnostics
 
 
-def _shift(origin: _Origin, text: str, offset: int) -> _Origin:
-    """The origin of `text[offset:]` given the origin of `text`."""
-    newlines = text.count("\n", 0, offset)
-    if newlines == 0:
-        return _Origin(origin.file, origin.line, origin.column + offset)
-    column = offset - text.rfind("\n", 0, offset)
-    return _Origin(origin.file, origin.line + newlines, column)
-
-
 def parse_module(text: str, path: str = "<string>") -> tuple[ast.Module, list[Diagnostic]]:
-    """Parse a whole file: every declaration that parses, and a diagnostic for every one that does not."""
+    """Parse a whole file: every declaration that parses, and a diagnostic for every one that does not.
+
+    Parsing stops after `MAX_DIAGNOSTICS` syntax errors (a many-megabyte garbage file would otherwise take
+    minutes to report millions of errors).
+    """
+    builder = _Builder(text, LineIndex(text, path))
     starts = split_declarations(text)
     decls = []
     diagnostics: list[Diagnostic] = []
-    bounds = starts + [len(text)]
-    line = 1
-    previous = 0
-    for a, b in zip(bounds, bounds[1:]):
-        line += text.count("\n", previous, a)
-        previous = a
-        origin = _origin_at(text, a, path, line)
-        chunk = text[a:b]
-        value, diag = _parse_chunk(chunk, origin, "decl")
+    for a, b in zip(starts, starts[1:] + [len(text)]):
+        if len(diagnostics) >= MAX_DIAGNOSTICS:
+            diagnostics.append(error("E008", f"too many errors; stopped after {len(diagnostics)}",
+                                     builder.index.span(a, a)))
+            break
+        source = Source(text, a, b)
+        value, diag = _parse_chunk(source, builder, "decl")
         if diag is None:
             decls.append(value)
             continue
-        head = chunk[:9]
+        head = text[a:a + 9]
         for block in ("lexicon", "recognize"):
             if head.startswith(block) and diag.code != E_NESTING:
-                value, diags = _parse_block(chunk, origin, block)
+                value, diags = _parse_block(source, builder, block)
                 decls.append(value)
                 diagnostics.extend(diags or [diag])
                 break
@@ -673,7 +629,8 @@ def parse_module(text: str, path: str = "<string>") -> tuple[ast.Module, list[Di
 
 
 def _fragment(text: str, path: str, start: str):
-    value, diag = _parse_chunk(text, _Origin(path, 1, 1), start)
+    builder = _Builder(text, LineIndex(text, path))
+    value, diag = _parse_chunk(Source(text, 0, len(text)), builder, start)
     if diag is not None:
         raise MgError([diag])
     return value
