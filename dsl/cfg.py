@@ -273,18 +273,50 @@ def _by_lhs(cfg: Cfg) -> dict[str, list[CfgProduction]]:
 
 
 def first_sets(cfg: Cfg) -> dict[str, frozenset[str]]:
-    """FIRST(X) for every symbol X (terminals map to themselves); `EPSILON` ∈ FIRST(A) iff A is nullable."""
-    first: dict[str, set[str]] = {t: {t} for t in cfg.terminals}
-    first.update({n: set() for n in cfg.nonterminals})
-    changed = True
-    while changed:
-        changed = False
-        for p in cfg.productions:
-            new = _first_seq(first, p.rhs)
-            if not new <= first[p.lhs]:
-                first[p.lhs] |= new
-                changed = True
-    return {k: frozenset(v) for k, v in first.items()}
+    """FIRST(X) for every symbol X (terminals map to themselves); `EPSILON` ∈ FIRST(A) iff A is nullable.
+
+    Solved as set-inclusion constraints FIRST(A) ⊇ FIRST(B) (B after a nullable prefix of one of A's
+    productions) over the strongly connected components of their graph, so the cost is linear in the grammar
+    plus the size of the sets — not one pass per level of nesting, as the textbook fixpoint iteration.
+    """
+    null = nullable(cfg)
+    base: dict[str, set[str]] = {n: set() for n in cfg.nonterminals}
+    edges: dict[str, set[str]] = {n: set() for n in cfg.nonterminals}
+    for p in cfg.productions:
+        for s in p.rhs:
+            if not cfg.is_nonterminal(s):
+                base[p.lhs].add(s)
+                break
+            edges[p.lhs].add(s)
+            if s not in null:
+                break
+    solved = _propagate(cfg.nonterminals, base, edges)
+    first: dict[str, frozenset[str]] = {t: frozenset({t}) for t in cfg.terminals}
+    for n in cfg.nonterminals:
+        first[n] = solved[n] | ({EPSILON} if n in null else frozenset())
+    return first
+
+
+def _propagate(nodes: Iterable[str], base: Mapping[str, set[str]],
+               edges: Mapping[str, set[str]]) -> dict[str, frozenset[str]]:
+    """The least sets with S(a) ⊇ base(a) and S(a) ⊇ S(b) for every edge a → b (one pass over the SCCs)."""
+    import networkx as nx
+
+    graph = nx.DiGraph()
+    graph.add_nodes_from(nodes)
+    graph.add_edges_from((a, b) for a, bs in edges.items() for b in bs)
+    dag = nx.condensation(graph)
+    members = nx.get_node_attributes(dag, "members")
+    value: dict[int, frozenset[str]] = {}
+    for c in reversed(list(nx.topological_sort(dag))):
+        acc: set[str] = set()
+        for n in members[c]:
+            acc |= base[n]
+        for d in dag.successors(c):
+            acc |= value[d]
+        value[c] = frozenset(acc)
+    mapping = dag.graph["mapping"]
+    return {n: value[mapping[n]] for n in graph.nodes}
 
 
 def _first_seq(first: Mapping[str, set[str] | frozenset[str]], seq: Iterable[str]) -> set[str]:
@@ -304,25 +336,22 @@ def first_of(first: Mapping[str, frozenset[str]], seq: Iterable[str]) -> frozens
 
 
 def follow_sets(cfg: Cfg, first: Mapping[str, frozenset[str]] | None = None) -> dict[str, frozenset[str]]:
-    """FOLLOW(A) for every nonterminal; `END` ∈ FOLLOW(start)."""
+    """FOLLOW(A) for every nonterminal; `END` ∈ FOLLOW(start). Solved like `first_sets`: FOLLOW(B) ⊇
+    FIRST(β) − {ε} for ``A → α B β``, and FOLLOW(B) ⊇ FOLLOW(A) when β is nullable."""
     first = first if first is not None else first_sets(cfg)
-    follow: dict[str, set[str]] = {n: set() for n in cfg.nonterminals}
-    follow[cfg.start].add(END)
-    changed = True
-    while changed:
-        changed = False
-        for p in cfg.productions:
-            for i, s in enumerate(p.rhs):
-                if not cfg.is_nonterminal(s):
-                    continue
-                rest = _first_seq(first, p.rhs[i + 1:])
-                new = rest - {EPSILON}
+    base: dict[str, set[str]] = {n: set() for n in cfg.nonterminals}
+    edges: dict[str, set[str]] = {n: set() for n in cfg.nonterminals}
+    base[cfg.start].add(END)
+    for p in cfg.productions:
+        rest: set[str] = {EPSILON}  # FIRST of the suffix after position i, built right to left
+        for s in reversed(p.rhs):
+            if cfg.is_nonterminal(s):
+                base[s] |= rest - {EPSILON}
                 if EPSILON in rest:
-                    new |= follow[p.lhs]
-                if not new <= follow[s]:
-                    follow[s] |= new
-                    changed = True
-    return {k: frozenset(v) for k, v in follow.items()}
+                    edges[s].add(p.lhs)
+            fs = first[s]
+            rest = (set(fs) - {EPSILON}) | (rest if EPSILON in fs else set())
+    return _propagate(cfg.nonterminals, base, edges)
 
 
 def first_follow(cfg: Cfg) -> tuple[dict[str, frozenset[str]], dict[str, frozenset[str]]]:
