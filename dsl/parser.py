@@ -646,6 +646,9 @@ def term_value(node: ast.TermNode, bound: frozenset[str] = frozenset(), depth: i
     if isinstance(node, ast.TName):
         return Var(node.name) if node.name in bound else Const(node.name)
     if isinstance(node, ast.TLam):
+        if depth + len(node.params) > MAX_NESTING_DEPTH:
+            raise MgError([error(E_NESTING, f"λ-term nested deeper than {MAX_NESTING_DEPTH} levels "
+                                            f"({len(node.params)} binders here)", node.span)])
         inner = bound | {p.name for p in node.params}
         body = term_value(node.body, inner, depth + len(node.params))
         for p in reversed(node.params):
