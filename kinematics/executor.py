@@ -116,7 +116,7 @@ def make_simulation(scene: Scene, model: Model, settings: MotionSettings = Motio
 def initial_state(sim: Simulation) -> SimState:
     home = sim.model.zero() if sim.scene.home is None else np.asarray(sim.scene.home, dtype=float)
     if home.shape != (sim.model.dof,):
-        raise MgError(error("E613", f"scene home has {home.size} joint values, robot {sim.model.name!r} has "
+        raise MgError(error("E413", f"scene home has {home.size} joint values, robot {sim.model.name!r} has "
                             f"{sim.model.dof}", Span.unknown(sim.scene.source)))
     return SimState(0.0, home, {n: np.asarray(o.pose) for n, o in sim.scene.objects.items()})
 
@@ -254,7 +254,7 @@ def bind(actions: Sequence[Action], registry: Mapping[str, Routine], source: str
     """The routine of every action, or an `MgError` naming the actions no routine is registered for."""
     missing = sorted({a.name for a in actions if a.name not in registry})
     if missing:
-        raise MgError(error("E620", f"no motion routine bound to {', '.join(missing)}", Span.unknown(source),
+        raise MgError(error("E420", f"no motion routine bound to {', '.join(missing)}", Span.unknown(source),
                             "bound actions: " + ", ".join(sorted(registry))))
     return [registry[a.name] for a in actions]
 

@@ -90,16 +90,16 @@ def load_scene(path: str | os.PathLike) -> Scene:
     try:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
-        raise MgError(error("E610", f"cannot read scene: {exc.strerror or exc}", Span.unknown(file))) from None
+        raise MgError(error("E410", f"cannot read scene: {exc.strerror or exc}", Span.unknown(file))) from None
     try:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
-        raise MgError(error("E611", f"scene is not valid JSON: {exc.msg}",
+        raise MgError(error("E411", f"scene is not valid JSON: {exc.msg}",
                             Span(file, exc.lineno, exc.colno, exc.lineno, exc.colno + 1))) from None
 
     def fail_at(needle: str):
         line = _line_of(text, needle)
-        return lambda message: MgError(error("E612", message, Span(file, line, 1, line, 2)))
+        return lambda message: MgError(error("E412", message, Span(file, line, 1, line, 2)))
 
     if not isinstance(data, dict):
         raise fail_at("")("a scene is a JSON object")

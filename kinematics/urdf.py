@@ -66,9 +66,9 @@ def _load_mesh(path: Path, scale: np.ndarray, file: str, element) -> tuple[np.nd
         vertices = np.asarray(mesh.vertices, dtype=float) * scale
         faces = np.asarray(mesh.faces, dtype=np.int64)
     except Exception as exc:  # trimesh raises many kinds; report them all at the mesh element
-        raise _fail(file, "E603", f"cannot read mesh {path}: {type(exc).__name__}: {exc}", element) from None
+        raise _fail(file, "E403", f"cannot read mesh {path}: {type(exc).__name__}: {exc}", element) from None
     if len(faces) == 0:
-        raise _fail(file, "E603", f"mesh {path} has no triangles", element)
+        raise _fail(file, "E403", f"mesh {path} has no triangles", element)
     return vertices, faces
 
 
@@ -79,7 +79,7 @@ def _geometries(link, link_el, urdf_path: Path, file: str, package_dirs, load_me
         origin = frozen_array(_origin(coll.origin))
         geom_el = coll_el.find("geometry")
         if geom is None or geom_el is None:
-            raise _fail(file, "E602", f"collision of link {link.name!r} has no <geometry>", coll_el)
+            raise _fail(file, "E402", f"collision of link {link.name!r} has no <geometry>", coll_el)
         if geom.box is not None:
             out.append(Geometry("box", origin, tuple(float(v) for v in geom.box.size)))
         elif geom.cylinder is not None:
@@ -92,7 +92,7 @@ def _geometries(link, link_el, urdf_path: Path, file: str, package_dirs, load_me
                 np.asarray(geom.mesh.scale, dtype=float), (3,)).copy()
             path = resolve_filename(geom.mesh.filename, urdf_path, package_dirs)
             if path is None:
-                raise _fail(file, "E603", f"mesh file {geom.mesh.filename!r} of link {link.name!r} not found",
+                raise _fail(file, "E403", f"mesh file {geom.mesh.filename!r} of link {link.name!r} not found",
                             mesh_el, f"relative names are resolved against {urdf_path.parent}; "
                             "package:// names against package_dirs, ROS_PACKAGE_PATH and the folders above the URDF")
             vertices, faces = _load_mesh(path, scale, file, mesh_el) if load_meshes else (None, None)
@@ -100,7 +100,7 @@ def _geometries(link, link_el, urdf_path: Path, file: str, package_dirs, load_me
                                 None if vertices is None else frozen_array(vertices),
                                 None if faces is None else frozen_array(faces, dtype=np.int64), str(path)))
         else:
-            raise _fail(file, "E602", f"collision geometry of link {link.name!r} is not a box, cylinder, "
+            raise _fail(file, "E402", f"collision geometry of link {link.name!r} is not a box, cylinder, "
                         "sphere or mesh", geom_el)
     return tuple(out)
 
@@ -111,29 +111,29 @@ def _parse(path: Path, file: str):
     try:
         data = path.read_bytes()
     except OSError as exc:
-        raise MgError(error("E600", f"cannot read URDF: {exc.strerror or exc}", Span.unknown(file))) from None
+        raise MgError(error("E400", f"cannot read URDF: {exc.strerror or exc}", Span.unknown(file))) from None
     try:
         root = etree.fromstring(data, parser=etree.XMLParser(remove_comments=True))
     except etree.XMLSyntaxError as exc:
         line, column = (exc.position if exc.position else (exc.lineno or 1, 1))
-        raise MgError(error("E601", f"URDF is not well-formed XML: {exc.msg}",
+        raise MgError(error("E401", f"URDF is not well-formed XML: {exc.msg}",
                             _span(file, line=line or 1, column=max(1, column or 1)))) from None
     if root.tag != "robot":
-        raise _fail(file, "E602", f"root element is <{root.tag}>, expected <robot>", root)
+        raise _fail(file, "E402", f"root element is <{root.tag}>, expected <robot>", root)
     for tag in ("link", "joint"):
         for el in root.findall(tag):
             if not el.get("name"):
-                raise _fail(file, "E602", f"<{tag}> without a name attribute", el)
+                raise _fail(file, "E402", f"<{tag}> without a name attribute", el)
     for el in root.findall("joint"):
         for part in ("parent", "child"):
             sub = el.find(part)
             if sub is None or not sub.get("link"):
-                raise _fail(file, "E602", f"joint {el.get('name')!r} has no <{part} link=...>", el)
+                raise _fail(file, "E402", f"joint {el.get('name')!r} has no <{part} link=...>", el)
     try:
         urdf = yourdfpy.URDF.load(io.BytesIO(data), build_scene_graph=False, load_meshes=False,
                                   build_collision_scene_graph=False, load_collision_meshes=False)
     except Exception as exc:  # yourdfpy raises ValueError/KeyError/AttributeError on malformed elements
-        raise _fail(file, "E602", f"malformed URDF: {type(exc).__name__}: {exc}", root) from None
+        raise _fail(file, "E402", f"malformed URDF: {type(exc).__name__}: {exc}", root) from None
     return root, urdf.robot
 
 
@@ -146,15 +146,15 @@ def _topological(file: str, root_el, robot) -> tuple[str, dict]:
         el = joint_els.get(joint.name)
         for end in (joint.parent, joint.child):
             if end not in links:
-                raise _fail(file, "E604", f"joint {joint.name!r} refers to undefined link {end!r}", el)
+                raise _fail(file, "E404", f"joint {joint.name!r} refers to undefined link {end!r}", el)
         if joint.child in by_child:
-            raise _fail(file, "E604", f"link {joint.child!r} is the child of two joints "
+            raise _fail(file, "E404", f"link {joint.child!r} is the child of two joints "
                         f"({by_child[joint.child].name!r} and {joint.name!r})", el)
         by_child[joint.child] = joint
     roots = [l.name for l in robot.links if l.name not in by_child]
     if len(roots) != 1:
         what = "no root link (the joints form a cycle)" if not roots else f"several root links: {', '.join(roots)}"
-        raise _fail(file, "E604", f"the links do not form one tree: {what}", root_el)
+        raise _fail(file, "E404", f"the links do not form one tree: {what}", root_el)
     return roots[0], by_child
 
 
@@ -174,7 +174,7 @@ def load_urdf(path: str | os.PathLike, package_dirs: Iterable[str | os.PathLike]
     link_els = {el.get("name"): el for el in root_el.findall("link")}
     for joint in robot.joints:
         if joint.type not in SUPPORTED_JOINTS:
-            raise _fail(file, "E605", f"joint {joint.name!r} has unsupported type {joint.type!r}",
+            raise _fail(file, "E405", f"joint {joint.name!r} has unsupported type {joint.type!r}",
                         joint_els.get(joint.name), "supported types: " + ", ".join(SUPPORTED_JOINTS))
     root, by_child = _topological(file, root_el, robot)
 
@@ -197,10 +197,10 @@ def load_urdf(path: str | os.PathLike, package_dirs: Iterable[str | os.PathLike]
             lo, hi = -np.inf, np.inf
         else:
             if j.limit is None or j.limit.lower is None or j.limit.upper is None:
-                raise _fail(file, "E606", f"{j.type} joint {j.name!r} needs <limit lower=... upper=...>", el)
+                raise _fail(file, "E406", f"{j.type} joint {j.name!r} needs <limit lower=... upper=...>", el)
             lo, hi = float(j.limit.lower), float(j.limit.upper)
             if lo > hi:
-                raise _fail(file, "E606", f"joint {j.name!r} has lower limit {lo} above upper limit {hi}", el)
+                raise _fail(file, "E406", f"joint {j.name!r} has lower limit {lo} above upper limit {hi}", el)
         lower.append(lo)
         upper.append(hi)
         velocity.append(float(j.limit.velocity) if j.limit is not None and j.limit.velocity else np.inf)
@@ -224,12 +224,12 @@ def load_urdf(path: str | os.PathLike, package_dirs: Iterable[str | os.PathLike]
             a = np.array([1.0, 0.0, 0.0]) if j.axis is None else np.asarray(j.axis, dtype=float)
             norm = float(np.linalg.norm(a))
             if norm < 1e-12:
-                raise _fail(file, "E606", f"joint {j.name!r} has a zero axis", el)
+                raise _fail(file, "E406", f"joint {j.name!r} has a zero axis", el)
             axis[i] = a / norm
             if j.mimic is not None:
                 source = j.mimic.joint
                 if source not in dof_of:
-                    raise _fail(file, "E607", f"joint {j.name!r} mimics {source!r}, which is not an actuated "
+                    raise _fail(file, "E407", f"joint {j.name!r} mimics {source!r}, which is not an actuated "
                                 "(non-fixed, non-mimic) joint", el)
                 q_index[i] = dof_of[source]
                 scale[i] = 1.0 if j.mimic.multiplier is None else float(j.mimic.multiplier)

@@ -133,9 +133,9 @@ def test_scene_errors_are_located(tmp_path):
     bad.write_text('{\n  "objects": {\n    "b": {"box": [1, 1]\n  }\n}')
     with pytest.raises(MgError) as info:
         load_scene(bad)
-    assert info.value.diagnostics[0].code == "E611" and info.value.diagnostics[0].span.line == 5
+    assert info.value.diagnostics[0].code == "E411" and info.value.diagnostics[0].span.line == 5
     bad.write_text('{\n  "objects": {\n    "b": {"box": [1, 1, 1]}\n  }\n}')
     with pytest.raises(MgError) as info:
         load_scene(bad)
     d = info.value.diagnostics[0]
-    assert d.code == "E612" and d.span.line == 3 and "xyz" in d.message
+    assert d.code == "E412" and d.span.line == 3 and "xyz" in d.message

@@ -204,30 +204,30 @@ def located_error(path) -> str:
 
 def test_missing_mesh_names_file_and_line(tmp_path):
     d = located_error(write(tmp_path, mesh_robot("meshes/nope.stl")))
-    assert d.span.file.endswith("robot.urdf") and d.span.line == 3 and d.code == "E603"
+    assert d.span.file.endswith("robot.urdf") and d.span.line == 3 and d.code == "E403"
     assert "nope.stl" in d.message and "not found" in d.message
 
 
 def test_bad_joint_type_names_joint_and_line(tmp_path):
     text = CHAIN.replace('name="slide" type="prismatic"', 'name="slide" type="telescopic"')
     d = located_error(write(tmp_path, text))
-    assert d.code == "E605" and "'slide'" in d.message and "telescopic" in d.message
+    assert d.code == "E405" and "'slide'" in d.message and "telescopic" in d.message
     assert d.span.line == text.splitlines().index(next(l for l in text.splitlines() if "telescopic" in l)) + 1
 
 
 def test_broken_xml_gives_line_and_column(tmp_path):
     d = located_error(write(tmp_path, CHAIN.replace("<link name=\"l1\"/>", "<link name=\"l1\">")))
-    assert d.code == "E601" and d.span.line > 1 and "well-formed" in d.message
+    assert d.code == "E401" and d.span.line > 1 and "well-formed" in d.message
 
 
 @pytest.mark.parametrize("edit,code,needle", [
-    (('<parent link="l2"/><child link="l3"/>', '<parent link="l9"/><child link="l3"/>'), "E604", "l9"),
-    (('<mimic joint="slide"', '<mimic joint="ghost"'), "E607", "ghost"),
+    (('<parent link="l2"/><child link="l3"/>', '<parent link="l9"/><child link="l3"/>'), "E404", "l9"),
+    (('<mimic joint="slide"', '<mimic joint="ghost"'), "E407", "ghost"),
     (('<limit lower="0" upper="0.5" velocity="1"/>\n  </joint>\n  <link name="l3"/>',
-      '<limit lower="0.6" upper="0.5" velocity="1"/>\n  </joint>\n  <link name="l3"/>'), "E606", "lower limit"),
+      '<limit lower="0.6" upper="0.5" velocity="1"/>\n  </joint>\n  <link name="l3"/>'), "E406", "lower limit"),
     (('<joint name="f" type="fixed">\n    <parent link="l1"/><child link="l2"/>',
-      '<joint name="f" type="fixed">\n    <parent link="l1"/><child link="l1"/>'), "E604", "two joints"),
-    (('<joint name="j1" type="revolute">', '<joint type="revolute">'), "E602", "without a name"),
+      '<joint name="f" type="fixed">\n    <parent link="l1"/><child link="l1"/>'), "E404", "two joints"),
+    (('<joint name="j1" type="revolute">', '<joint type="revolute">'), "E402", "without a name"),
 ])
 def test_malformed_structure_is_located(tmp_path, edit, code, needle):
     text = CHAIN.replace(*edit)
@@ -238,4 +238,4 @@ def test_malformed_structure_is_located(tmp_path, edit, code, needle):
 
 def test_unreadable_file(tmp_path):
     d = located_error(tmp_path / "absent.urdf")
-    assert d.code == "E600" and "absent.urdf" in d.span.file
+    assert d.code == "E400" and "absent.urdf" in d.span.file

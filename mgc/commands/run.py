@@ -1,0 +1,91 @@
+"""``mgc run FILE.mg "COMMAND"``: translate → plan → execute on the simulated arm → recognize (`mgc.run`).
+
+Prints a summary (text, or ``--format json``: the documented shape in docs/cli.md, with a ``collisions``
+list that is empty when none occurred). A progress bar goes to stderr. Exit 0 when every planned action was
+executed successfully, 1 when the run stopped early (a failed action, a collision, a joint-limit
+violation) or on any error (bad file, command, plan, scene).
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+
+from ..output import emit_json
+from ..run import RunResult, run_pipeline
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("run", help="plan a command and execute it on the simulated arm",
+                              description="Translate an operator command, plan it, execute the plan on the "
+                                          "simulated 7-DOF arm with collision checking, then recognize the "
+                                          "executed actions; writes a trajectory log and plot with --out.")
+    p.add_argument("file", metavar="FILE.mg")
+    p.add_argument("text", nargs="?", metavar="COMMAND", help="the operator's command")
+    p.add_argument("--task", action="append", default=[], metavar="TASK",
+                   help="plan these tasks (in order) instead of a command, e.g. 'pick_up(block1)'")
+    p.add_argument("--reading", type=int, metavar="N", help="choose reading N when the command is ambiguous")
+    p.add_argument("--scene", metavar="SCENE.json", help="object positions (default: scenes/<name>.json "
+                                                          "next to the file, then the shipped one)")
+    p.add_argument("--out", metavar="DIR", help="write trajectory.json, trajectory.png and summary.json here")
+    p.add_argument("--fail-at", metavar="ACTION", help="make this action (NAME or NAME(args)) fail in simulation")
+    p.add_argument("--format", choices=("text", "json"), default="text")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    p.set_defaults(func=run)
+
+
+def _progress_bar(stream):
+    tty = stream.isatty()
+
+    def show(i: int, n: int, text: str) -> None:
+        width = 24
+        filled = width * i // max(n, 1)
+        bar = f"[{'#' * filled}{'.' * (width - filled)}] {i}/{n} {text}"
+        if tty:
+            stream.write("\r\x1b[K" + bar + ("\n" if i == n else ""))
+        else:
+            stream.write(bar + "\n")
+        stream.flush()
+    return show
+
+
+def run(args: argparse.Namespace) -> int:
+    progress = None if args.no_progress else _progress_bar(sys.stderr)
+    result = run_pipeline(args.file, args.text, args.task, scene_path=args.scene, out=args.out,
+                          fail_at=args.fail_at, reading=args.reading, progress=progress)
+    if args.format == "json":
+        emit_json(result.summary())
+    else:
+        sys.stdout.write(format_summary(result))
+    return 0 if result.completed else 1
+
+
+def format_summary(result: RunResult) -> str:
+    ex = result.execution
+    lines = ["plan: " + " ".join(str(a) for a in result.plan.actions), "executed:"]
+    for a in ex.actions:
+        note = f"  {a.message}" if a.message else ""
+        lines.append(f"  {a.start:6.2f}-{a.end:6.2f} s  {a}  {a.outcome}{note}")
+    skipped = result.plan.actions[len(ex.actions):]
+    if skipped:
+        lines.append("not executed: " + " ".join(str(a) for a in skipped))
+    lines.append("collisions: " + ("; ".join(str(v) for v in ex.violations if v.kind == "collision") or "none"))
+    limits = [str(v) for v in ex.violations if v.kind == "joint_limit"]
+    if limits:
+        lines.append("joint limits: " + "; ".join(limits))
+    if result.reports:
+        last = result.reports[-1]
+        done = [c.task for c in last.completed if c.goal]
+        lines.append("recognized: " + (", ".join(done) if done else "no goal completed"))
+        for p in last.pending:
+            text = f"pending: {p.goal} ({p.probability:.0%})"
+            if p.missing:
+                text += " missing " + ", ".join(p.missing)
+            if p.next:
+                text += "; next " + ", ".join(p.next)
+            lines.append(text)
+        for s in last.sentences:
+            lines.append(s)
+    lines.append(("completed" if result.completed else "stopped") + f" after {ex.times[-1]:.2f} s")
+    if result.files:
+        lines.append(f"trajectory: {result.files['trajectory']}, plot: {result.files['plot']}")
+    return "\n".join(lines) + "\n"

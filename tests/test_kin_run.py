@@ -1,0 +1,93 @@
+"""`mgc run`: the command translated, planned, executed on the simulated arm, and the executed actions recognized."""
+from __future__ import annotations
+
+import json
+
+import pytest
+
+import grammars
+from mgc.cli import main
+
+PICK_UP = str(grammars.path("pick_up.mg"))
+COMMAND = "robot pick up the wooden block from the ground"
+ACTIONS = ["GO_TO", "SEARCH", "MOVE_HAND_TO", "CLOSE_FINGERS", "MOVE_HAND_UP"]
+
+
+def run_json(capsys, *argv):
+    code = main(["run", *argv, "--format", "json"])
+    captured = capsys.readouterr()
+    return code, json.loads(captured.out), captured.err
+
+
+def test_run_command_end_to_end_writes_log_and_plot(capsys, tmp_path):
+    code, summary, err = run_json(capsys, PICK_UP, COMMAND, "--out", str(tmp_path / "out"))
+    assert code == 0 and summary["completed"] is True and summary["collisions"] == []
+    assert [a["action"] for a in summary["plan"]] == ACTIONS
+    assert [(a["action"], a["args"], a["outcome"]) for a in summary["executed"]] == [
+        (n, ["block1"], "ok") for n in ACTIONS]
+    assert [r["observed"] for r in summary["recognition"]] == [f"{n}(block1)" for n in ACTIONS]
+    assert summary["goals"]["completed"][0]["task"] == "PickUp(block1)" and summary["goals"]["pending"] == []
+    assert "5/5" in err  # the progress bar, on stderr
+    log = json.loads((tmp_path / "out" / "trajectory.json").read_text())
+    assert log["joints"][:2] == ["arm_1_joint", "arm_2_joint"] and log["collisions"] == []
+    times = [s["time"] for s in log["samples"]]
+    assert times == sorted(times) and times[-1] == pytest.approx(summary["duration"])
+    assert all(len(s["q"]) == 8 and len(s["tcp"]["position"]) == 3 for s in log["samples"][:5])
+    # the hand ends above the block's place: its centre height (0.025 m) plus the lift (0.15 m)
+    assert log["samples"][-1]["tcp"]["position"] == pytest.approx([0.5, 0.15, 0.175], abs=2e-3)
+    assert {e["event"] for e in log["events"]} == {"start", "end"}
+    png = (tmp_path / "out" / "trajectory.png").read_bytes()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000
+    assert json.loads((tmp_path / "out" / "summary.json").read_text())["completed"] is True
+
+
+def test_run_fail_at_leaves_the_goal_pending(capsys):
+    code, summary, _ = run_json(capsys, PICK_UP, "--task", "pick_up(block1)", "--fail-at", "CLOSE_FINGERS",
+                                "--no-progress")
+    assert code == 1 and summary["completed"] is False
+    assert [a["outcome"] for a in summary["executed"]] == ["ok", "ok", "ok", "failed"]
+    # recognition sees only what was executed successfully
+    assert [r["observed"] for r in summary["recognition"]][-1] == "MOVE_HAND_TO(block1)"
+    (pending,) = summary["goals"]["pending"]
+    assert pending["goal"] == "PickUp(block1)" and "CLOSE_FINGERS(block1)" in pending["missing"]
+    assert summary["goals"]["completed"] == []
+
+
+def test_run_collision_is_reported_with_links_and_time(capsys, tmp_path):
+    scene = json.loads(grammars.path("scenes", "pick_up.json").read_text())
+    scene["robot"] = str(grammars.path("robots", "lwa3.urdf"))
+    scene["objects"]["wall"] = {"box": [0.3, 0.02, 0.3], "xyz": [0.45, 0.075, 0.3]}
+    (tmp_path / "scene.json").write_text(json.dumps(scene))
+    code, summary, _ = run_json(capsys, PICK_UP, COMMAND, "--scene", str(tmp_path / "scene.json"), "--no-progress")
+    assert code == 1
+    (c,) = summary["collisions"]
+    assert "wall" in c["links"] and c["time"] > 0 and c["action"] == "GO_TO(block1)"
+    assert summary["executed"][-1]["outcome"] == "collision" and summary["recognition"] == []
+    main(["run", PICK_UP, COMMAND, "--scene", str(tmp_path / "scene.json"), "--no-progress"])
+    text = capsys.readouterr().out
+    assert "collisions: collision between" in text and "wall" in text and "stopped after" in text
+
+
+def test_run_text_summary(capsys):
+    assert main(["run", PICK_UP, "--task", "pick_up(block1)", "--no-progress"]) == 0
+    out = capsys.readouterr().out
+    assert "collisions: none" in out and "recognized: PickUp(block1)" in out and "completed after" in out
+
+
+@pytest.mark.parametrize("argv,needle", [
+    ([PICK_UP, "robot dance"], "dance"),
+    ([PICK_UP, "--task", "pick_up(block1)", "--scene", "/nonexistent/scene.json"], "cannot read scene"),
+    ([PICK_UP], "give a command or --task"),
+])
+def test_run_errors_are_diagnostics(capsys, argv, needle):
+    assert main(["run", *argv, "--no-progress"]) == 1
+    assert needle in capsys.readouterr().err
+
+
+def test_run_scene_must_place_every_object(capsys, tmp_path):
+    scene = {"robot": str(grammars.path("robots", "lwa3.urdf")), "objects": {}}
+    (tmp_path / "empty.json").write_text(json.dumps(scene))
+    assert main(["run", PICK_UP, "--task", "pick_up(block1)", "--scene", str(tmp_path / "empty.json"),
+                 "--no-progress"]) == 1
+    err = capsys.readouterr().err
+    assert "block1" in err and "E416" in err
