@@ -157,6 +157,12 @@ def guard_terminal(guard: Guard) -> str:
     return f"[{expr_text(guard.expr)}]"
 
 
+def guards(grammar: GrammarDecl) -> dict[str, Guard]:
+    """Each guard terminal of the grammar (``"[t >= t0]"``) → the `Guard` it stands for, so that a runtime
+    holding an LL(1) table row can evaluate the candidate look-aheads against the sensors."""
+    return {guard_terminal(item): item for p in grammar.productions for item in p.rhs if isinstance(item, Guard)}
+
+
 def cfg_from_grammar(grammar: GrammarDecl) -> Cfg:
     """The context-free skeleton of a Motion Grammar (see the module docstring for the mapping).
 

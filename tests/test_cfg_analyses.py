@@ -7,7 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from dsl.cfg import (END, EPSILON, Cfg, cfg_from_grammar, cyclic_nonterminals, first_follow, first_of,
-                     first_sets, guard_terminal, left_recursion, ll1_table, nullable, productive, reachable,
+                     first_sets, guard_terminal, guards, left_recursion, ll1_table, nullable, productive, reachable,
                      shortest_words, trim, undefined)
 from dsl.diagnostics import MgError
 from dsl.ir import (Assign, BinOp, Call, GrammarDecl, Guard, Name, NonterminalRef, Num, Production,
@@ -181,6 +181,7 @@ def test_fig13_pick_and_place_grammar_is_ll1_on_its_guards():
     assert cfg.start == "connect"
     assert "[not placed(o_i)]" in cfg.terminals and "[placed(o_i)]" in cfg.terminals
     assert "[|x - x_r| < eps]" in cfg.terminals
+    assert set(guards(_fig13())) == {t for t in cfg.terminals if t.startswith("[")}
     table, conflicts = ll1_table(cfg)
     assert conflicts == ()
     # the token the sensors produce picks the production (Fig. 2): production i of the grammar is i here

@@ -194,3 +194,64 @@ def test_property_providers_are_an_extension_point():
     report = verify.run(domain, VerifyOptions(builtins=False), providers=(extra,) + verify.DEFAULT_PROVIDERS)
     assert report.results[0].status is Status.PASS
     assert any(r.id == "placement.collision_free" for r in report.rules)
+
+
+def test_a_grammar_is_no_regular_specification():
+    g = GrammarDecl("g", (Production("s", (), (Terminal("x"),)),))
+    d = Domain("d", grammars=(g,), claims=(Claim("g", "within", "g"),))
+    (r,) = verify.run(d, VerifyOptions(builtins=False)).results
+    assert r.status is Status.ERROR and "must be regular" in r.message
+
+
+def test_formulas_must_name_declared_predicates():
+    domain = dsl.load(str(FIXTURES / "htn_pass.mg"))
+    bad = Domain(**{**{f: getattr(domain, f) for f in domain.__dataclass_fields__},
+                    "claims": (Claim("pick_up(block1)", "box", "levitating(block1)"),)})
+    (r,) = verify.run(bad, VerifyOptions(builtins=False)).results
+    assert r.status is Status.ERROR and "levitating is not a declared predicate" in r.message
+
+
+def test_section_VI_shipped_assembly_claims():
+    report = verify.run(dsl.load("grammars/assembly.mg"), VerifyOptions(builtins=False))
+    by = {r.claim_text: r for r in report.results}
+    assert by["trapezoid ll1"].status is Status.PASS and by["pick_place ll1"].status is Status.PASS
+    assert by["fig8 within first_and_last"].status is Status.PASS
+    # the learned automaton needs the demonstration reader: pass when it is there, never a silent pass otherwise
+    learned = by["fig8 equivalent fig8_learned"]
+    assert learned.status in (Status.PASS, Status.SKIPPED)
+
+
+# ----------------------------------------------------------------------------------------------- laws
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+
+def _regexes():
+    leaf = st.sampled_from(["a", "b", "eps"])
+    return st.recursive(leaf, lambda r: st.one_of(
+        st.tuples(r, r).map(lambda p: f"({p[0]} {p[1]})"),
+        st.tuples(r, r).map(lambda p: f"({p[0]} | {p[1]})"),
+        r.map(lambda x: f"({x})*")), max_leaves=5)
+
+
+@settings(max_examples=40, deadline=None)
+@given(_regexes(), _regexes())
+def test_within_and_equivalent_claims_agree_with_enumeration(left, right):
+    import itertools
+
+    from dsl.automata import accepts, parse_regex, thompson
+
+    d = Domain("law", automata=(AutomatonDecl("l", "regex", regex=left), AutomatonDecl("r", "regex", regex=right)),
+               claims=(Claim("l", "within", "r"), Claim("l", "equivalent", "r")))
+    within, equiv = verify.run(d, VerifyOptions(builtins=False)).results
+    nl, nr = thompson(parse_regex(left)), thompson(parse_regex(right))
+    words = [w for n in range(7) for w in itertools.product("ab", repeat=n)]
+    outside = [w for w in words if accepts(nl, w) and not accepts(nr, w)]
+    differ = [w for w in words if accepts(nl, w) != accepts(nr, w)]
+    assert (within.status is Status.PASS) == (not outside)
+    assert (equiv.status is Status.PASS) == (not differ)
+    if outside:
+        assert within.counterexample == outside[0] or len(within.counterexample) == len(outside[0])
+    if differ:
+        assert len(equiv.counterexample) == len(differ[0])

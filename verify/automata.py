@@ -12,11 +12,11 @@ from __future__ import annotations
 from collections import deque
 from typing import Callable, Iterable
 
-from dsl.automata import (Dfa, Nfa, Regex, accepts, determinize, equivalent, format_regex, from_strings, included,
-                          is_deterministic, is_empty, is_minimal, minimize, parse_regex, shortest_word,
-                          thompson, to_dot, word_regex, words)
+from dsl.automata import (Dfa, Nfa, Regex, accepts, brzozowski, canonical, determinize, equivalent, format_regex,
+                          from_strings, included, is_deterministic, minimize, parse_regex, shortest_word, thompson,
+                          to_dot, word_regex, words)
 from dsl.automata.regex import union as regex_union
-from dsl.diagnostics import MgError, Span, error
+from dsl.diagnostics import LimitExceeded, MgError, Span, error
 from dsl.ir import AutomatonDecl, Claim
 
 from .context import Context, Unavailable, error_result, result
@@ -76,6 +76,20 @@ def _read_demonstrations(decl: AutomatonDecl, ctx: Context) -> tuple[tuple[str, 
     return tuple(tuple(w) for w in read_demonstrations(str(path)))
 
 
+def minimum(automaton: Dfa | Nfa) -> Dfa:
+    """The canonical trim minimal DFA: Brzozowski's double reversal (the seed's algorithm), and Hopcroft
+    when a reversal would pass Brzozowski's state limit."""
+    try:
+        return brzozowski(automaton)
+    except LimitExceeded:
+        return minimize(automaton, method="hopcroft")
+
+
+def is_minimal(dfa: Dfa) -> bool:
+    """No partial DFA with fewer states has the same language (trim, and as small as the minimum)."""
+    return minimum(dfa).n_states == canonical(dfa).n_states == dfa.n_states
+
+
 def stage(decl: AutomatonDecl, name: str, ctx: Context) -> Dfa | Nfa:
     """The automaton of `decl` at pipeline stage `name` (``nfa``, ``dfa``, ``min``), built once per run."""
     name = "min" if name == "minimal" else name
@@ -87,7 +101,7 @@ def stage(decl: AutomatonDecl, name: str, ctx: Context) -> Dfa | Nfa:
             return determinize(stage(decl, "nfa", ctx))
         if decl.source != "regex":
             return from_strings(decl_strings(decl, ctx))
-        return minimize(stage(decl, "nfa", ctx))
+        return minimum(stage(decl, "nfa", ctx))
 
     return ctx.memo(("automaton", decl.name, name), build)
 
@@ -198,7 +212,7 @@ def _minimal(a: Dfa | Nfa, what: str) -> tuple[bool, str, tuple[str, ...] | None
     if not ok:
         return False, f"{why}, so it is not a minimal DFA", cex
     dfa = a if isinstance(a, Dfa) else determinize(a)
-    smallest = minimize(dfa).n_states
+    smallest = minimum(dfa).n_states
     if is_minimal(dfa):
         return True, f"{what} is minimal ({dfa.n_states} states)", None
     return False, f"{what} has {a.n_states} states; the minimal DFA of its language has {smallest}", None
