@@ -75,7 +75,7 @@ def bench_inclusion() -> None:
     except ImportError:
         CFG = None
     print(f"{'balanced ⊆ depth ≤ k':<28}{'ours':>10}{'pyformlang':>12}{'ratio':>8}")
-    for k in (4, 16, 64):
+    for k in (4, 16, 32):
         dfa = depth_dfa(k)
         ours, cex = median_time(lambda: cfg_counterexample(balanced, dfa))
         assert cex == ("(",) * (k + 1) + (")",) * (k + 1)

@@ -398,20 +398,26 @@ def ll1_table(cfg: Cfg) -> tuple[Ll1Table, tuple[Ll1Conflict, ...]]:
     `conflicts` is empty.
     """
     first, follow = first_follow(cfg)
-    cells: dict[tuple[str, str], list[CfgProduction]] = {}
+    order = {t: i for i, t in enumerate(cfg.terminals + (END,))}
+    rows: dict[str, dict[str, list[CfgProduction]]] = {n: {} for n in cfg.nonterminals}
     for p in cfg.productions:
         fs = first_of(first, p.rhs)
-        look = set(fs - {EPSILON})
+        look = fs - {EPSILON}
         if EPSILON in fs:
-            look |= follow[p.lhs]
+            look = look | follow[p.lhs]
+        row = rows[p.lhs]
         for a in look:
-            cells.setdefault((p.lhs, a), []).append(p)
-    order = {t: i for i, t in enumerate(cfg.terminals + (END,))}
-    nt_order = {n: i for i, n in enumerate(cfg.nonterminals)}
-    keys = sorted(cells, key=lambda k: (nt_order[k[0]], order[k[1]]))
-    table: Ll1Table = {k: cells[k][0] for k in keys}
-    conflicts = tuple(Ll1Conflict(k[0], k[1], tuple(cells[k])) for k in keys if len(cells[k]) > 1)
-    return table, conflicts
+            row.setdefault(a, []).append(p)
+    table: Ll1Table = {}
+    conflicts: list[Ll1Conflict] = []
+    for n in cfg.nonterminals:
+        row = rows[n]
+        for a in sorted(row, key=order.__getitem__):
+            prods = row[a]
+            table[(n, a)] = prods[0]
+            if len(prods) > 1:
+                conflicts.append(Ll1Conflict(n, a, tuple(prods)))
+    return table, tuple(conflicts)
 
 
 # ----------------------------------------------------------------------------------------------- left recursion
