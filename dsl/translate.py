@@ -17,8 +17,9 @@ Noun phrases are resolved against the domain's objects and ``init`` facts:
   category ``(NP\\NP)/NP``), is ``the(and(D, from(np)))``;
 - descriptions: a type name (``block``: objects of that type or a subtype), a unary predicate (``wooden``:
   objects with the fact ``wooden(o)``), an object name, ``and(D1, D2, …)`` (all of them), ``not(D)``,
-  ``R(np)`` for a binary predicate R (``on(the(ground))``: objects o with ``on(o, ground)``) and the built-in
-  ``from(np)`` which means ``on(o, np)`` ("from the ground").
+  ``R(np)`` for a binary predicate R (``on(the(ground))``: objects o with ``on(o, ground)``; with a
+  conjoined np, ``R(o, x)`` for every x of it) and the built-in ``from(np)`` which means ``on(o, np)``
+  ("from the ground").
 
 No match and several matches are errors naming the phrase and the candidates. Each task's arguments must fit
 its parameter types, and each object's type must afford the task (``affordance`` declarations, Section V.D).
@@ -245,9 +246,9 @@ def _satisfying(ctx: _Context, d: Term, np: Term) -> list[str] | None:
             others = _resolve(ctx, d.args[0])
             if others is None:
                 return None
-            held = {a.args[0] for a in domain.init
-                    if a.predicate == relation and len(a.args) == 2 and a.args[1] in others and not a.negated}
-            return [o for o in universe if o in held]
+            facts = {(a.args[0], a.args[1]) for a in domain.init
+                     if a.predicate == relation and len(a.args) == 2 and not a.negated}
+            return [o for o in universe if all((o, other) in facts for other in others)]
     ctx.fail("E608", f"'{ctx.where(np)[0]}' is not a description of objects: {format_term(d)}", np,
              "descriptions are types, unary predicates, objects, and(...), not(...) and relations R(np)")
     return None

@@ -57,8 +57,10 @@ def test_section_IV_combinators_build_their_lambda_terms():
     assert fc.category == parse_category("S/NP") and format_term(fc.lf) == r"\x. now(pick_up(x))"
     [bc] = backward_composition(sign(r"S\NP", r"\x. g(x)"), sign(r"S\S", r"\s. h(s)"))
     assert bc.category == parse_category(r"S\NP") and format_term(bc.lf) == r"\x. h(g(x))"
-    [bx] = backward_crossed_composition(sign("S/NP", r"\x. g(x)"), sign(r"S\S", r"\s. h(s)"))
-    assert bx.category == parse_category("S/NP") and format_term(bx.lf) == r"\x. h(g(x))"
+    [bx] = backward_crossed_composition(sign(r"(S\NP)/NP", r"\y. \x. g(x, y)"),
+                                        sign(r"(S\NP)\(S\NP)", r"\v. \x. h(v(x))"))
+    assert bx.category == parse_category(r"(S\NP)/NP") and format_term(bx.lf) == r"\x. \y. h(g(y, x))"
+    assert backward_crossed_composition(sign("S/NP", r"\x. g(x)"), sign(r"S\S", r"\s. h(s)")) == []
     raised = forward_raise(a, S)
     assert raised.category == parse_category(r"S/(S\NP)") and format_term(raised.lf) == r"\x. x(the(block))"
     assert forward_application(f, sign("N", "block")) == []
@@ -321,3 +323,93 @@ def test_lexicon_terms_are_applied_as_lambda_terms():
     [s] = backward_application(Sign(parse_category("S/A"), Lam("a", Var("a"))),
                                Sign(parse_category(r"S\(S/A)"), f))
     assert s.lf == Const("CLOSE_FINGERS")
+
+
+# ----------------------------------------------------------------------------------------------- soundness
+
+from hypothesis import HealthCheck, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from dsl.category import Category  # noqa: E402
+from dsl.ccg.chart import build_chart  # noqa: E402
+from dsl.ccg.command import lexical_signs  # noqa: E402
+from dsl.ccg.rules import RaiseTargets  # noqa: E402
+from dsl.ccg.unify import result_chain  # noqa: E402
+
+
+def _application_sentence(draw, lexicon, goal: Category, depth: int, generable) -> list[str]:
+    """Words that derive `goal` by application alone: a lexical functor whose result chain reaches `goal`,
+    with each argument generated on its side (the outermost argument next to the functor)."""
+    choices = [c for c in _choices(lexicon, goal) if all(generable(f.argument) for f in c[1])]
+    assert choices, goal
+    if depth <= 0:  # bottom out: functors not asking for the goal again, with the fewest arguments
+        choices = [c for c in choices if all(unify(f.argument, goal) is None for f in c[1])] or choices
+        fewest = min(len(p) for _, p in choices)
+        choices = [c for c in choices if len(c[1]) == fewest]
+    phrase, peeled = draw(st.sampled_from(sorted(choices, key=lambda c: (len(c[1]), c[0], str(c[1])))))
+    left, right = [], []
+    for functor in peeled:  # outermost argument first
+        words = _application_sentence(draw, lexicon, functor.argument, depth - 1, generable)
+        if functor.direction == "/":
+            right.extend(words)
+        else:
+            left[:0] = words
+    return left + [phrase] + right
+
+
+def _choices(lexicon, goal):
+    out = []
+    for phrase, signs in lexicon.items():
+        for s in signs:
+            chain = result_chain(s.category)
+            if any(isinstance(c, SetFunctor) for c in chain):
+                continue
+            out.extend((phrase, chain[:n]) for n, c in enumerate(chain) if unify(c, goal) is not None)
+    return out
+
+
+def _generable_in(lexicon):
+    """Categories some application-only derivation over `lexicon` produces (least fixpoint, memoized)."""
+    known: dict = {}
+
+    def generable(goal, visiting=frozenset()) -> bool:
+        if goal in known:
+            return known[goal]
+        if goal in visiting:
+            return False
+        ok = any(all(generable(f.argument, visiting | {goal}) for f in peeled)
+                 for _, peeled in _choices(lexicon, goal))
+        if ok or not visiting:
+            known[goal] = ok
+        return ok
+
+    return generable
+
+
+@st.composite
+def application_sentences(draw, lexicon, goal):
+    return _application_sentence(draw, lexicon, goal, draw(st.integers(1, 3)), _generable_in(lexicon))
+
+
+@pytest.mark.parametrize("name, exact", [("kitchen", False), ("tabletop", True), ("pick_up", True)])
+def test_normal_form_chart_keeps_every_reading_application_derives(name, exact):
+    """Packing and the normal-form constraints lose no reading; without coordination of functor categories
+    (tabletop, pick_up: only NP and S coordinate) composition and raising add none either. The kitchen
+    lexicon coordinates VP/NP, so non-constituent coordination ("cook and [cook the bacon and]") gives CCG
+    readings that application alone cannot."""
+    domain = dsl.loads(NLTK_STYLE) if name == "kitchen" else dsl.load(grammars.path(f"{name}.mg"))
+    signs = lexical_signs(domain)
+    targets = raise_targets([e.category for e in domain.lexicon], domain.raisable)
+
+    @settings(max_examples=30, deadline=None, suppress_health_check=list(HealthCheck))
+    @given(application_sentences(signs, S))
+    def check(words):
+        lexical = [signs[w] for w in words]
+        only_application = build_chart(lexical, RaiseTargets({}, {}), rules=(">", "<"))
+        everything = build_chart(lexical, targets)
+        expected = {e.sign.lf for e in only_application.complete("S")}
+        found = {e.sign.lf for e in everything.complete("S")}
+        assert expected, words
+        assert found == expected if exact else found >= expected
+
+    check()

@@ -8,9 +8,10 @@ the last rule) so that
 - the normal form of Eisner (1996) is enforced: the result of forward composition is never the primary
   functor of a forward application or composition, the result of a backward (harmonic or crossed) composition
   never that of a backward one; and (Hockenmaier & Bisk) a forward-raised category is never the primary
-  functor of forward application, a backward-raised one never that of backward application; and a
-  forward-raised category is never the secondary functor of backward crossed composition (that pair
-  permutes arguments: with raised noun phrases it would reorder the conjuncts of "A and B and C");
+  functor of forward application, a backward-raised one never that of backward application; and
+  type-raised categories never take part in backward crossed composition (raising followed by crossing
+  permutes arguments: it would reorder the conjuncts of "A and B and C", or feed a verb its arguments in
+  the wrong order);
 - one derivation per logical form can be read back (`Forest.derivation`), or all of them (`derivations`).
 
 Complete parses are the entries over the whole command whose category is the start category (``S``); their
@@ -48,7 +49,7 @@ _PRIMARY = {
     ">B": (0, frozenset({"fc"}), frozenset()),
     "<": (1, frozenset({"bc", "bt"}), frozenset()),
     "<B": (1, frozenset({"bc"}), frozenset()),
-    "<Bx": (1, frozenset({"bc"}), frozenset({"ft"})),
+    "<Bx": (1, frozenset({"bc", "bt"}), frozenset({"ft"})),
 }
 _KIND = {">": "app", "<": "app", ">B": "fc", "<B": "bc", "<Bx": "bc", ">T": "ft", "<T": "bt", "lex": "lex"}
 _NOTHING: frozenset[str] = frozenset()
@@ -162,8 +163,12 @@ def _product(parts: list[tuple[Entry, frozenset[str]]]) -> Iterator[tuple[Deriva
 
 
 def build_chart(lexical: Sequence[Sequence[Sign]], targets: RaiseTargets,
-                max_items: int = MAX_CHART_ITEMS) -> Forest:
-    """Fill the chart for tokens whose lexical signs are `lexical[i]`; LimitExceeded past `max_items`."""
+                max_items: int = MAX_CHART_ITEMS, rules: Sequence[str] = tuple(BINARY_RULES)) -> Forest:
+    """Fill the chart for tokens whose lexical signs are `lexical[i]`; LimitExceeded past `max_items`.
+
+    `rules` names the binary combinators to use (all by default); pass empty `targets` to disable raising.
+    """
+    active = tuple(r for r in BINARY_RULES if r in rules)
     n = len(lexical)
     cells: dict[tuple[int, int], dict[Sign, Entry]] = {}
     counter = [0]
@@ -200,13 +205,14 @@ def build_chart(lexical: Sequence[Sequence[Sign]], targets: RaiseTargets,
                     continue
                 for left in lefts:
                     for right in rights:
-                        _combine(i, j, left, right, add)
+                        _combine(i, j, left, right, add, active)
             raise_all(i, j)
     return Forest(n, cells, counter[0])
 
 
-def _combine(i: int, j: int, left: Entry, right: Entry, add) -> None:
-    for rule, combinator in BINARY_RULES.items():
+def _combine(i: int, j: int, left: Entry, right: Entry, add, rules: tuple[str, ...]) -> None:
+    for rule in rules:
+        combinator = BINARY_RULES[rule]
         primary, forbidden, secondary_forbidden = _PRIMARY[rule]
         pair = (left, right)
         if not (pair[primary].usable(forbidden) and pair[1 - primary].usable(secondary_forbidden)):
@@ -220,13 +226,15 @@ def _combine(i: int, j: int, left: Entry, right: Entry, add) -> None:
 
 
 def fragments(forest: Forest) -> list[tuple[int, int, list[Category]]]:
-    """A left-to-right cover of the input by the longest spans that parsed, with their categories."""
+    """A left-to-right cover of the input by the longest spans that parsed, with their categories (those
+    built by lexical look-up or application when there are any, not the by-products of raising)."""
     out: list[tuple[int, int, list[Category]]] = []
     i = 0
     while i < forest.length:
         j = max(j for j in range(i + 1, forest.length + 1) if forest.cells.get((i, j)))
-        cats = list(dict.fromkeys(e.sign.category for e in forest.cells[(i, j)].values()
-                                  if e.backs[0].rule not in (">T", "<T")))
+        entries = list(forest.cells[(i, j)].values())
+        plain = [e for e in entries if any(b.kind in ("lex", "app") for b in e.backs)] or entries
+        cats = list(dict.fromkeys(e.sign.category for e in plain))
         out.append((i, j, cats))
         i = j
     return out

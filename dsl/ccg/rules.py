@@ -12,6 +12,11 @@ rule     left          right         result                          semantics
 ``<T``   ``X`` a                     ``T\\(T/X)``                     ``λF. F(a)``
 =======  ==========================  ==============================  ==========================
 
+Backward crossed composition is restricted, as in Steedman's grammar of English, to a functor Y (the
+verb-phrase case ``(S\\NP)/NP  (S\\NP)\\(S\\NP) ⇒ (S\\NP)/NP``): with an atomic Y a modifier such as
+``NP\\NP`` ("and the ball") could cross into a function still waiting for its argument, which permutes
+arguments and reorders conjuncts. (The chart further keeps type-raised categories out of it.)
+
 Set arguments ``X/{A,B}`` and ``X\\{A,B}`` take part in application: any member may be consumed first, the
 rest remains a set (a plain functor once one member is left). The λ-term of a set functor takes its members'
 meanings in the order the members are written, whatever order they arrive in. Composition and raising apply
@@ -117,10 +122,10 @@ def backward_composition(left: Sign, right: Sign) -> list[Sign]:
 
 
 def backward_crossed_composition(left: Sign, right: Sign) -> list[Sign]:
-    """``Y/Z  X\\Y ⇒ X/Z``."""
+    """``Y/Z  X\\Y ⇒ X/Z``, only when Y is itself a functor (see the module docstring)."""
     y, x = left.category, right.category
     if not (isinstance(x, Functor) and x.direction == BACKWARD and isinstance(y, Functor)
-            and y.direction == FORWARD):
+            and y.direction == FORWARD and not isinstance(x.argument, Atomic)):
         return []
     if unify(x.argument, y.result) is None:
         return []
