@@ -1,0 +1,77 @@
+"""Task decomposition (seed 000, Definition 5, with the erratum of DESIGN.md) as a pure function.
+
+``tn1 --(t, m)--> tn2``: the task symbol `t` is replaced by fresh symbols for the method's subtasks;
+
+* ``≺1′ = {(t1, t2) ∈ ≺1 | t1 ≠ t ∧ t2 ≠ t}`` — every other constraint is kept unchanged;
+* the method's own order ``≺m`` is added on the new symbols;
+* the inherited orderings go **only to the new subtasks** (the erratum: the paper's ``T2`` would order `t`'s
+  predecessors before unrelated old tasks too):
+  ``{(t1, t2) ∈ T1′ × Tm | (t1, t) ∈ ≺1}`` and ``{(t2, t1) ∈ Tm × T1′ | (t, t1) ∈ ≺1}``.
+
+Definition 3 takes ≺ to be a partial order (transitively closed). `TaskNetwork.order` need not be closed, so
+when the method has no subtasks the pairs ``t1 ≺ t ≺ t2`` are kept as ``t1 ≺ t2``; then the closure of the
+result restricted to the old tasks always equals the closure of the input restricted to them.
+
+New symbols are ``<t>.<subtask label>`` (``g.take``), so the labels of a decomposition say where they came
+from; a clash with an existing symbol gets a ``#n`` suffix.
+
+>>> from dsl.network import TaskInstance, TaskNetwork
+>>> from dsl.ir import Method, Param, Subtask
+>>> tn = TaskNetwork.build([("g", TaskInstance("grasp", ("b",))), ("up", TaskInstance("UP", ("b",)))], [("g", "up")])
+>>> m = Method("grasp_1", "grasp", ("o",), (Param("o", "block"),),
+...            subtasks=(Subtask("reach", "REACH", ("o",)), Subtask("close", "CLOSE", ("o",))),
+...            order=(("reach", "close"),))
+>>> sorted(decompose(tn, "g", m, {"o": "b"}).order)
+[('g.close', 'up'), ('g.reach', 'g.close'), ('g.reach', 'up')]
+"""
+from __future__ import annotations
+
+from typing import Mapping
+
+from ..ir import Method
+from ..network import TaskInstance, TaskNetwork
+
+
+def subtask_labels(network: TaskNetwork, label: str, method: Method) -> dict[str, str]:
+    """The fresh task symbol of each of the method's subtasks (method label → network label)."""
+    taken = set(network.labels) - {label}
+    out: dict[str, str] = {}
+    for sub in method.subtasks:
+        fresh = f"{label}.{sub.label}"
+        n = 2
+        while fresh in taken:
+            fresh = f"{label}.{sub.label}#{n}"
+            n += 1
+        taken.add(fresh)
+        out[sub.label] = fresh
+    return out
+
+
+def decompose(network: TaskNetwork, label: str, method: Method, binding: Mapping[str, str],
+              labels: Mapping[str, str] | None = None) -> TaskNetwork:
+    """Replace task symbol `label` of `network` by `method`'s subtasks under `binding` (Definition 5).
+
+    `binding` maps the method's variables to objects; a subtask argument that is not bound stays as written
+    (a constant). `labels` may give the fresh symbols (default `subtask_labels`). Raises ValueError when
+    `label` is not a task of the network. The input is not changed.
+    """
+    if label not in network.alpha:
+        raise ValueError(f"decompose: {label!r} is not a task symbol of the network")
+    fresh = dict(labels) if labels is not None else subtask_labels(network, label, method)
+    kept = [l for l in network.labels if l != label]
+    alpha: dict[str, TaskInstance] = {l: network.alpha[l] for l in kept}
+    new_labels = [fresh[s.label] for s in method.subtasks]
+    for sub in method.subtasks:
+        alpha[fresh[sub.label]] = TaskInstance(sub.task, tuple(binding.get(a, a) for a in sub.args))
+    before = [a for a, b in network.order if b == label]
+    after = [b for a, b in network.order if a == label]
+    order = {(a, b) for a, b in network.order if a != label and b != label}
+    order.update((fresh[a], fresh[b]) for a, b in method.order)
+    for n in new_labels:
+        order.update((p, n) for p in before)
+        order.update((n, s) for s in after)
+    if not new_labels:
+        order.update((p, s) for p in before for s in after)
+    position = network.labels.index(label)
+    ordered = tuple(kept[:position]) + tuple(new_labels) + tuple(kept[position:])
+    return TaskNetwork(ordered, alpha, frozenset(order))

@@ -1,0 +1,80 @@
+"""STRIPS states (seed 000, Definition 1): an immutable set of ground atoms, indexed by predicate.
+
+A `State` maps each predicate name to the frozenset of its argument tuples. Applying an action copies only the
+small top-level mapping and rebuilds only the predicates the action touches, so a search that keeps thousands
+of states alive shares almost all of their storage. States are hashable and compare by their atoms, which is
+what cycle cutting on (state, network) pairs needs.
+
+>>> s = State.from_atoms([("on", ("a", "table")), ("clear", ("a",))])
+>>> s.holds("clear", ("a",)), s.apply(delete=[("clear", ("a",))], add=[("held", ("a",))]).holds("clear", ("a",))
+(True, False)
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Iterable, Iterator, Mapping
+
+GroundAtom = tuple[str, tuple[str, ...]]
+"""``(predicate, (arg, …))``: one ground atom."""
+
+_EMPTY: frozenset[tuple[str, ...]] = frozenset()
+
+
+@dataclass(frozen=True, eq=False)
+class State:
+    """A set of ground atoms; `facts` is never mutated (treat it as read-only), empty predicates are absent."""
+
+    facts: Mapping[str, frozenset[tuple[str, ...]]]
+    _hash: int = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "_hash", hash(frozenset(self.facts.items())))
+
+    @staticmethod
+    def from_atoms(atoms: Iterable[GroundAtom]) -> "State":
+        table: dict[str, set[tuple[str, ...]]] = {}
+        for pred, args in atoms:
+            table.setdefault(pred, set()).add(tuple(args))
+        return State({p: frozenset(v) for p, v in table.items() if v})
+
+    def holds(self, predicate: str, args: tuple[str, ...]) -> bool:
+        return args in self.facts.get(predicate, _EMPTY)
+
+    def atoms_of(self, predicate: str) -> frozenset[tuple[str, ...]]:
+        """Every argument tuple of `predicate` that holds."""
+        return self.facts.get(predicate, _EMPTY)
+
+    def atoms(self) -> Iterator[GroundAtom]:
+        for pred in sorted(self.facts):
+            for args in sorted(self.facts[pred]):
+                yield pred, args
+
+    def apply(self, delete: Iterable[GroundAtom] = (), add: Iterable[GroundAtom] = ()) -> "State":
+        """``(s − del) ∪ add``: the STRIPS successor (an atom both deleted and added holds afterwards)."""
+        changes: dict[str, tuple[set, set]] = {}
+        for pred, args in delete:
+            changes.setdefault(pred, (set(), set()))[0].add(args)
+        for pred, args in add:
+            changes.setdefault(pred, (set(), set()))[1].add(args)
+        if not changes:
+            return self
+        facts = dict(self.facts)
+        for pred, (dels, adds) in changes.items():
+            new = (facts.get(pred, _EMPTY) - dels) | adds
+            if new:
+                facts[pred] = frozenset(new)
+            else:
+                facts.pop(pred, None)
+        return State(facts)
+
+    def __hash__(self) -> int:
+        return self._hash
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, State) and self._hash == other._hash and self.facts == other.facts
+
+    def __len__(self) -> int:
+        return sum(len(v) for v in self.facts.values())
+
+    def to_json(self) -> list[str]:
+        return [f"{p}({', '.join(a)})" for p, a in self.atoms()]

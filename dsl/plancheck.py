@@ -1,0 +1,319 @@
+"""An independent checker of HTN plans: replays STRIPS from the initial state and checks the decomposition tree.
+
+It shares no code with the planner (`dsl.htn`): a plan from anywhere — the planner, a file, another planner —
+is checked against the domain alone, in the JSON shape of `mgc plan --format json`::
+
+    {"plan": [{"action", "args"}], "network": {"tasks": [{"id", "task", "args"}], "order": [[a, b]]},
+     "tree": [NODE…]}   NODE = {"label", "task", "args", "method", "binding", "at", "children"} | {"label", "task", "args", "step"}
+
+`check_plan` returns every problem found, each located (``plan[3]``, ``tree g/take``), empty when the plan is
+valid. Valid means:
+
+* **execution** (Definitions 1, 7): each action is a declared operator with well-typed arguments that its
+  object affords (Section V.D; the object is the first argument), its preconditions hold in the state reached
+  so far (negative ones do not hold), and the state advances as ``(s − del) ∪ add``;
+* **decomposition** (Definitions 4, 5): the roots are exactly the network's tasks; each compound node names an
+  existing method of its task, its binding gives every method variable a declared object of the variable's type
+  and agrees with the task's arguments, the method's preconditions hold in the state after `at` actions, and
+  its children are exactly the method's subtasks under the binding; each leaf is an operator claiming one plan
+  step with the same action, and every step is claimed once;
+* **order**: for every ordering constraint of the network and of every method (transitively closed), all the
+  leaves under the earlier task come before all the leaves under the later one in the plan — this is exactly
+  the inherited ordering of Definition 5 (erratum included); and a method is applied only when its task was
+  available: `at` is no earlier than its parent's `at` and than the last step of any task ordered before it or
+  before an ancestor, and no later than its own first step.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Iterable, Mapping
+
+from .ir import Atom, Domain, Method
+
+Fact = tuple[str, tuple[str, ...]]
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One thing wrong with a plan: `where` locates it in the plan document (``plan[2]``, ``tree g/take``)."""
+
+    where: str
+    message: str
+
+    def __str__(self) -> str:
+        return f"{self.where}: {self.message}"
+
+    def to_json(self) -> dict:
+        return {"where": self.where, "message": self.message}
+
+
+def _closure(pairs: Iterable[tuple[str, str]]) -> set[tuple[str, str]]:
+    succ: dict[str, set[str]] = {}
+    for a, b in pairs:
+        succ.setdefault(a, set()).add(b)
+    out: set[tuple[str, str]] = set()
+    for start in list(succ):
+        todo, seen = list(succ[start]), set()
+        while todo:
+            n = todo.pop()
+            if n not in seen:
+                seen.add(n)
+                out.add((start, n))
+                todo.extend(succ.get(n, ()))
+    return out
+
+
+class _Checker:
+    def __init__(self, domain: Domain, document: Mapping[str, Any]):
+        self.domain = domain
+        self.doc = document
+        self.problems: list[Problem] = []
+        self.states: list[set[Fact]] = []
+        self.actions: list[tuple[str, tuple[str, ...]]] = []
+        self.claimed: dict[int, str] = {}
+        self._info: dict[int, tuple] = {}
+
+    def report(self, where: str, message: str) -> None:
+        self.problems.append(Problem(where, message))
+
+    # ------------------------------------------------------------------ typing
+
+    def well_typed(self, obj: Any, type_name: str) -> bool:
+        decl = self.domain.object_map.get(obj) if isinstance(obj, str) else None
+        return decl is not None and self.domain.is_subtype(decl.type, type_name)
+
+    def truth(self, state: set[Fact], atom: Atom, binding: Mapping[str, str]) -> bool:
+        fact = (atom.predicate, tuple(binding.get(a, a) for a in atom.args))
+        return (fact in state) != atom.negated
+
+    # ------------------------------------------------------------------ execution
+
+    def replay(self) -> None:
+        plan = self.doc.get("plan")
+        state: set[Fact] = {(a.predicate, tuple(a.args)) for a in self.domain.init if not a.negated}
+        self.states = [set(state)]
+        if not isinstance(plan, list):
+            self.report("plan", "missing or not a list of actions")
+            return
+        for i, step in enumerate(plan):
+            where = f"plan[{i}]"
+            if not isinstance(step, Mapping) or not isinstance(step.get("action"), str) \
+                    or not isinstance(step.get("args", []), list):
+                self.report(where, 'expected {"action": NAME, "args": [OBJECT, …]}')
+                self.actions.append(("?", ()))
+                self.states.append(set(state))
+                continue
+            name, args = step["action"], tuple(str(a) for a in step.get("args", []))
+            self.actions.append((name, args))
+            text = f"{name}({', '.join(args)})"
+            op = self.domain.operator_map.get(name)
+            if op is None:
+                self.report(where, f"{text}: {name} is not an operator of the domain")
+                self.states.append(set(state))
+                continue
+            if len(args) != len(op.params):
+                self.report(where, f"{text}: {name} takes {len(op.params)} argument(s)")
+                self.states.append(set(state))
+                continue
+            binding = {p.name: a for p, a in zip(op.params, args)}
+            for p, a in zip(op.params, args):
+                if not self.well_typed(a, p.type):
+                    self.report(where, f"{text}: argument {p.name} must be an object of type {p.type}, got {a!r}")
+            if args and args[0] in self.domain.object_map:
+                obj_type = self.domain.object_map[args[0]].type
+                if not self.domain.affords(obj_type, name):
+                    self.report(where, f"{text}: {obj_type} {args[0]} does not afford {name}")
+            for atom in op.pre:
+                if not self.truth(state, atom, binding):
+                    shown = f"{atom.predicate}({', '.join(binding.get(a, a) for a in atom.args)})"
+                    self.report(where, f"{text}: precondition {'not ' if atom.negated else ''}{shown} "
+                                       f"does not hold after {i} action(s)")
+            for atom in op.delete:
+                state.discard((atom.predicate, tuple(binding.get(a, a) for a in atom.args)))
+            for atom in op.add:
+                state.add((atom.predicate, tuple(binding.get(a, a) for a in atom.args)))
+            self.states.append(set(state))
+
+    # ------------------------------------------------------------------ decomposition
+
+    def tree(self) -> None:
+        network = self.doc.get("network")
+        roots = self.doc.get("tree")
+        if not isinstance(network, Mapping) or not isinstance(network.get("tasks"), list):
+            self.report("network", "missing: the task network the plan solves")
+            return
+        if not isinstance(roots, list):
+            self.report("tree", "missing or not a list of root nodes")
+            return
+        tasks = {}
+        for t in network["tasks"]:
+            if isinstance(t, Mapping) and isinstance(t.get("id"), str):
+                tasks[t["id"]] = (t.get("task"), tuple(t.get("args", [])))
+        by_label: dict[str, Mapping] = {}
+        for node in roots:
+            label = node.get("label") if isinstance(node, Mapping) else None
+            if label not in tasks:
+                self.report(f"tree {label}", "root is not a task of the network")
+            elif label in by_label:
+                self.report(f"tree {label}", "task decomposed twice")
+            else:
+                by_label[label] = node
+                if (node.get("task"), tuple(node.get("args", []))) != tasks[label]:
+                    task, args = tasks[label]
+                    self.report(f"tree {label}", f"root does not match network task {task}({', '.join(args)})")
+        for label in tasks:
+            if label not in by_label:
+                self.report(f"tree {label}", "network task missing from the tree")
+        order = [tuple(p) for p in network.get("order", []) if isinstance(p, list) and len(p) == 2]
+        leaves = {l: self.visit(n, l) for l, n in by_label.items()}
+        for label, ready in self.ordered(leaves, order, "network", ready=0).items():
+            self.timing(by_label[label], ready, parent_at=0)
+        for step in range(len(self.actions)):
+            if step not in self.claimed:
+                self.report(f"plan[{step}]", "action belongs to no leaf of the tree")
+
+    def visit(self, node: Any, path: str) -> list[int]:
+        """Check the subtree's structure; return the plan steps of its leaves (also kept for `timing`)."""
+        where = f"tree {path}"
+        if not isinstance(node, Mapping) or not isinstance(node.get("task"), str):
+            self.report(where, "expected a node with label, task and args")
+            return []
+        task, args = node["task"], tuple(str(a) for a in node.get("args", []))
+        text = f"{task}({', '.join(args)})"
+        if "method" not in node:
+            return self.leaf(node, where, task, args, text)
+        children = node.get("children") if isinstance(node.get("children"), list) else []
+        if not isinstance(node.get("children"), list):
+            self.report(where, f"{text}: children missing")
+        method = next((m for m in self.domain.methods if m.name == node["method"]), None)
+        if task not in self.domain.task_map:
+            self.report(where, f"{text}: {task} is not a compound task of the domain")
+        if method is None:
+            self.report(where, f"{text}: no method named {node['method']!r}")
+        elif method.task != task:
+            self.report(where, f"{text}: method {method.name} decomposes {method.task}, not {task}")
+        binding = node.get("binding")
+        if not isinstance(binding, Mapping):
+            self.report(where, f"{text}: binding missing")
+            binding = {}
+        binding = {str(k): str(v) for k, v in binding.items()}
+        at = node.get("at")
+        if not isinstance(at, int) or isinstance(at, bool) or not 0 <= at < len(self.states):
+            self.report(where, f"{text}: 'at' must be a step number between 0 and {len(self.states) - 1}")
+            at = None
+        subs = {s.label: s for s in method.subtasks} if method is not None else {}
+        kids: dict[str, Mapping] = {}
+        for child in children:
+            label = child.get("label") if isinstance(child, Mapping) else None
+            if method is not None and label not in subs:
+                self.report(where, f"{text}: child {label!r} is not a subtask of method {method.name}")
+            elif label in kids:
+                self.report(where, f"{text}: subtask {label} appears twice")
+            else:
+                kids[label] = child
+        if method is not None:
+            self.check_binding(where, text, method, binding, args)
+            if at is not None:
+                for atom in method.pre:
+                    if not self.truth(self.states[at], atom, binding):
+                        shown = f"{atom.predicate}({', '.join(binding.get(a, a) for a in atom.args)})"
+                        self.report(where, f"{text}: precondition {'not ' if atom.negated else ''}{shown} of "
+                                           f"method {method.name} does not hold after {at} action(s)")
+            for label, sub in subs.items():
+                if label not in kids:
+                    self.report(where, f"{text}: subtask {label} of method {method.name} missing")
+                    continue
+                child = kids[label]
+                expect = (sub.task, tuple(binding.get(a, a) for a in sub.args))
+                got = (child.get("task"), tuple(str(a) for a in child.get("args", [])))
+                if got != expect:
+                    self.report(f"{where}/{label}", f"is {got[0]}({', '.join(got[1])}) but method "
+                                                    f"{method.name} gives {expect[0]}({', '.join(expect[1])})")
+        leaves = {l: self.visit(c, f"{path}/{l}") for l, c in kids.items()}
+        steps = sorted(s for v in leaves.values() for s in v)
+        order = list(method.order) if method is not None else []
+        self._info[id(node)] = (where, text, at, kids, self.ordered(leaves, order, where, ready=None), steps)
+        return steps
+
+    def timing(self, node: Mapping, ready: int, parent_at: int) -> None:
+        """A method is applied only when its task is available, and before the task's first action."""
+        info = self._info.get(id(node))
+        if info is None:
+            return
+        where, text, at, kids, child_ready, steps = info
+        if at is not None:
+            if at < parent_at:
+                self.report(where, f"{text}: method applied after {at} action(s), before its parent's "
+                                   f"decomposition (after {parent_at})")
+            if at < ready:
+                self.report(where, f"{text}: method applied after {at} action(s), but a task ordered before it "
+                                   f"ends at step {ready - 1}")
+            if steps and at > steps[0]:
+                self.report(where, f"{text}: method applied after {at} action(s), but its first action is "
+                                   f"step {steps[0]}")
+        mine = at if at is not None else parent_at
+        for label, child in kids.items():
+            self.timing(child, max(ready, child_ready.get(label, 0)), mine)
+
+    def leaf(self, node: Mapping, where: str, task: str, args: tuple[str, ...], text: str) -> list[int]:
+        if task not in self.domain.operator_map:
+            self.report(where, f"{text}: a leaf must be an operator, and {task} is not (no method given)")
+            return []
+        step = node.get("step")
+        if not isinstance(step, int) or isinstance(step, bool) or not 0 <= step < len(self.actions):
+            self.report(where, f"{text}: 'step' must index the plan (0..{len(self.actions) - 1})")
+            return []
+        if step in self.claimed:
+            self.report(where, f"{text}: plan step {step} already belongs to {self.claimed[step]}")
+            return []
+        self.claimed[step] = where
+        if self.actions[step] != (task, args):
+            name, got = self.actions[step]
+            self.report(where, f"{text}: plan step {step} is {name}({', '.join(got)})")
+        return [step]
+
+    def check_binding(self, where: str, text: str, method: Method, binding: Mapping[str, str],
+                      args: tuple[str, ...]) -> None:
+        types = {}
+        decl = self.domain.task_map.get(method.task)
+        if decl is not None:
+            types.update({v: p.type for v, p in zip(method.task_args, decl.params)})
+        types.update({p.name: p.type for p in method.params})
+        for var, type_name in types.items():
+            if var not in binding:
+                self.report(where, f"{text}: binding gives no value to {var} of method {method.name}")
+            elif not self.well_typed(binding[var], type_name):
+                self.report(where, f"{text}: binding {var} = {binding[var]!r} is not an object of type {type_name}")
+        for var in binding:
+            if var not in types:
+                self.report(where, f"{text}: {var} is not a variable of method {method.name}")
+        if len(method.task_args) != len(args):
+            self.report(where, f"{text}: method {method.name} takes {len(method.task_args)} argument(s)")
+        for var, value in zip(method.task_args, args):
+            if binding.get(var, var) != value:
+                self.report(where, f"{text}: method head {method.task}({', '.join(method.task_args)}) "
+                                   f"does not match under the binding ({var} = {binding.get(var, var)})")
+
+    # ------------------------------------------------------------------ order
+
+    def ordered(self, leaves: Mapping[str, list[int]], order: list, where: str,
+                ready: int | None) -> dict[str, int]:
+        """Check the (closed) order on the leaves; return, per task, the first step it may be decomposed at."""
+        closed = _closure(order)
+        for a, b in sorted(closed):
+            if leaves.get(a) and leaves.get(b) and max(leaves[a]) >= min(leaves[b]):
+                self.report(where, f"ordering {a} < {b} violated: step {max(leaves[a])} of {a} is not before "
+                                   f"step {min(leaves[b])} of {b}")
+        return {label: max([ready or 0] + [max(leaves[a]) + 1 for a, b in closed if b == label and leaves.get(a)])
+                for label in leaves}
+
+
+def check_plan(domain: Domain, document: Mapping[str, Any]) -> list[Problem]:
+    """Every problem of the plan document against `domain`; empty when the plan is valid.
+
+    `document` is the parsed JSON of `mgc plan --format json` (or any plan in that shape).
+    """
+    checker = _Checker(domain, document)
+    checker.replay()
+    checker.tree()
+    return checker.problems
