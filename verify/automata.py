@@ -10,6 +10,7 @@ do not depend on the stage. A specification is another automaton's name or a reg
 from __future__ import annotations
 
 from collections import deque
+from pathlib import Path
 from typing import Callable, Iterable
 
 from dsl.automata import (Dfa, Nfa, Regex, accepts, brzozowski, canonical, determinize, equivalent, format_regex,
@@ -67,7 +68,9 @@ def decl_strings(decl: AutomatonDecl, ctx: Context) -> tuple[tuple[str, ...], ..
 
 
 def _read_demonstrations(decl: AutomatonDecl, ctx: Context) -> tuple[tuple[str, ...], ...]:
-    path = ctx.base_dir / (decl.path or "")
+    path = Path(decl.path or "")
+    if not path.is_absolute() and not path.exists():  # the checker resolves paths; IR built by hand may not
+        path = ctx.base_dir / path
     try:
         from dsl.learn import read_demonstrations  # the learning engineer's reader (Fig. 8's format, JSON)
     except ImportError:

@@ -279,10 +279,11 @@ def _static(prop: str, ctx: Context, subject: str, tasks: list[str] | None, clai
     scope = f"task {subject}" if tasks is not None else f"domain {d.name}"
     if prop == "methods":
         problems = [(m, s, ()) for m, s in missing_methods(d, tasks)]
-        ok_text = f"every compound task of {scope} has a method"
+        ok_text = (f"task {subject} has a method" if tasks is not None
+                   else f"every compound task of domain {d.name} has a method")
     elif prop == "acyclic":
         problems = ordering_cycles(d, tasks)
-        ok_text = f"the method orderings of {scope} are acyclic"
+        ok_text = f"the orderings of the methods of {scope} are acyclic"
     else:
         problems = [(m, s, ()) for m, s in typing_problems(d, tasks)]
         ok_text = f"{scope} is typed consistently"
