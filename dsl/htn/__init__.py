@@ -50,7 +50,7 @@ def _verified(domain: Domain, found: Plan) -> Plan:
 
     problems = check_plan(domain, found.to_json())
     if problems:
-        raise MgError([error("E609", f"internal error: the planner produced a plan the checker rejects: {p}",
+        raise MgError([error("E309", f"internal error: the planner produced a plan the checker rejects: {p}",
                              Span.unknown(domain.source)) for p in problems])
     return Plan(found.actions, found.tree, found.network, True, found.nodes)
 

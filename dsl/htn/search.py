@@ -49,17 +49,18 @@ class NoPlan(MgError):
     """No plan exists within the search (or none at all); `failure` is the deepest failure found."""
 
     def __init__(self, message: str, failure: Failure | None, notes: tuple[str, ...] = (),
-                 code: str = "E602"):
+                 span: Span | None = None):
         self.failure = failure
-        super().__init__(error(code, message, Span.unknown(), *notes))
+        super().__init__(error("E302", message, span or Span.unknown(), *notes))
 
 
 class PlanLimitExceeded(LimitExceeded):
     """The node limit was reached before a plan was found; `failure` is the deepest failure so far."""
 
-    def __init__(self, message: str, failure: Failure | None, notes: tuple[str, ...] = ()):
+    def __init__(self, message: str, failure: Failure | None, notes: tuple[str, ...] = (),
+                 span: Span | None = None):
         self.failure = failure
-        super().__init__(error("E603", message, Span.unknown(), *notes))
+        super().__init__(error("E303", message, span or Span.unknown(), *notes))
 
 
 @dataclass(frozen=True)
@@ -267,15 +268,15 @@ class _Search:
         notes = (f"deepest failure: {self.best.describe()}",) if self.best else ()
         raise PlanLimitExceeded(
             f"no plan within {self.limits.max_nodes} nodes for {_show_network(self.network)} "
-            f"(raise the limit with --max-nodes)", self.best, notes)
+            f"(raise the limit with --max-nodes)", self.best, notes, Span.unknown(self.domain.source))
 
     def no_plan(self) -> NoPlan:
         target = _show_network(self.network)
         if self.best is None:
-            return NoPlan(f"no plan for {target}", None)
+            return NoPlan(f"no plan for {target}", None, span=Span.unknown(self.domain.source))
         prefix = f"no plan within depth {self.limits.max_depth} for {target} (raise it with --max-depth)" \
             if self.depth_cut and self.best.kind == "depth" else f"no plan for {target}"
-        return NoPlan(f"{prefix}: {self.best.describe()}", self.best)
+        return NoPlan(f"{prefix}: {self.best.describe()}", self.best, span=Span.unknown(self.domain.source))
 
 
 def _bind_head(method: Method, task: TaskInstance, var_types: Mapping[str, str],

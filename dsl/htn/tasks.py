@@ -17,13 +17,13 @@ _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
 
 def parse_task(text: str, where: str = "--task") -> TaskInstance:
-    """``name(arg, …)`` or a bare ``name`` → `TaskInstance`; MgError (E601) naming `where` otherwise."""
+    """``name(arg, …)`` or a bare ``name`` → `TaskInstance`; MgError (E301) naming `where` otherwise."""
     match = _TASK.match(text)
     args: list[str] = []
     if match and match.group(2):
         args = [a.strip() for a in match.group(2).split(",")]
     if not match or not all(_NAME.match(a) for a in args):
-        raise MgError(error("E601", f"{where}: expected a task like pick_up(block1), got {text!r}",
+        raise MgError(error("E301", f"{where}: expected a task like pick_up(block1), got {text!r}",
                             Span(where, 1, 1, 1, len(text) + 1)))
     return TaskInstance(match.group(1), tuple(args))
 
@@ -38,7 +38,7 @@ def task_network(domain: Domain, tasks: Iterable[TaskInstance], ordered: bool = 
 
 
 def check_network(domain: Domain, network: TaskNetwork) -> None:
-    """MgError (E601) listing every task that names nothing, has the wrong arity or ill-typed arguments."""
+    """MgError (E301) listing every task that names nothing, has the wrong arity or ill-typed arguments."""
     problems = []
     where = Span.unknown(domain.source)
     for label in network.labels:
@@ -49,18 +49,18 @@ def check_network(domain: Domain, network: TaskNetwork) -> None:
             params = domain.task_map[task.name].params
         else:
             known = ", ".join(sorted(domain.task_map)) or "none"
-            problems.append(error("E601", f"task {task}: {task.name} is neither a task nor an operator of "
+            problems.append(error("E301", f"task {task}: {task.name} is neither a task nor an operator of "
                                           f"domain {domain.name} (tasks: {known})", where))
             continue
         if len(params) != len(task.args):
-            problems.append(error("E601", f"task {task}: {task.name} takes {len(params)} argument(s)", where))
+            problems.append(error("E301", f"task {task}: {task.name} takes {len(params)} argument(s)", where))
             continue
         for p, a in zip(params, task.args):
             decl = domain.object_map.get(a)
             if decl is None:
-                problems.append(error("E601", f"task {task}: {a} is not an object of domain {domain.name}", where))
+                problems.append(error("E301", f"task {task}: {a} is not an object of domain {domain.name}", where))
             elif not domain.is_subtype(decl.type, p.type):
-                problems.append(error("E601", f"task {task}: {a} is a {decl.type}, but {p.name} must be a "
+                problems.append(error("E301", f"task {task}: {a} is a {decl.type}, but {p.name} must be a "
                                               f"{p.type}", where))
     if problems:
         raise MgError(problems)

@@ -1,0 +1,143 @@
+"""``mgc plan FILE.mg "COMMAND"`` / ``--task 'pick_up(block1)'``: an HTN plan and its decomposition tree.
+
+The command is translated with the file's CCG lexicon (`dsl.ccg.parse_command`, seed 000 Sections IV–V.C);
+``--task`` (repeatable, in sequence) names the tasks directly. The plan is verified by the independent checker
+(`dsl.plancheck`) before it is printed. ``--format json`` prints
+``{"plan": [{"action", "args"}], "tree": [...], "network": {...}, "verified": true}`` (docs/cli.md).
+``mgc plan --check PLAN.json FILE.mg`` checks a plan from anywhere against the domain instead.
+
+Exit 0 with a plan (or a valid plan with --check); 1 when no plan exists — with the deepest failure as the
+explanation — or the node limit is reached, on an invalid plan, a bad command, task or .mg file; 2 on usage
+errors.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from dsl.diagnostics import Diagnostic, MgError, Span, error
+from dsl.htn import MAX_DEPTH, MAX_NODES, NoPlan, Plan, PlanLimitExceeded, TreeNode, parse_task, plan, task_network
+
+from ..output import atomic_write, emit_json, print_diagnostics
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("plan", help="HTN plan for a command or task, verified before it is printed",
+                              description="HTN planning (seed 000, Section V.B): partial-order forward "
+                                          "decomposition of the command's task network into primitive actions.")
+    p.add_argument("file", metavar="FILE.mg")
+    p.add_argument("command", nargs="?", metavar="COMMAND",
+                   help="an operator command in the file's controlled language, e.g. \"pick up the block\"")
+    p.add_argument("--task", action="append", default=[], metavar="TASK",
+                   help="a task such as 'pick_up(block1)' instead of a command (repeatable: done in sequence)")
+    p.add_argument("--check", metavar="PLAN.json",
+                   help="check the plan in PLAN.json (the JSON of `mgc plan --format json`) instead of planning")
+    p.add_argument("--reading", type=_positive, metavar="N", help="reading N of an ambiguous command")
+    p.add_argument("--max-nodes", type=_positive, default=MAX_NODES, metavar="N",
+                   help=f"search nodes before giving up (default {MAX_NODES})")
+    p.add_argument("--max-depth", type=_positive, default=MAX_DEPTH, metavar="N",
+                   help=f"steps on one search branch before cutting it (default {MAX_DEPTH})")
+    p.add_argument("-o", "--output", metavar="OUT.json", help="also write the plan's JSON to OUT.json")
+    p.add_argument("--format", choices=("text", "json"), default="text")
+    p.set_defaults(func=run)
+
+
+def _positive(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {value}")
+    return value
+
+
+def run(args: argparse.Namespace) -> int:
+    import dsl
+
+    domain = dsl.load(args.file)
+    if args.check:
+        return _check(domain, args)
+    network = _network(domain, args)
+    try:
+        found = plan(domain, network, max_nodes=args.max_nodes, max_depth=args.max_depth)
+    except (NoPlan, PlanLimitExceeded) as exc:
+        if args.format == "json":
+            emit_json({"plan": None, "verified": False, "network": network.to_json(),
+                       "failure": exc.failure.to_json() if exc.failure else None,
+                       "diagnostics": [dict(d.to_json(), file=d.span.file) for d in exc.diagnostics]})
+        else:
+            print_diagnostics(exc.diagnostics)
+        return 1
+    document = found.to_json()
+    if args.output:
+        atomic_write(args.output, json.dumps(document, ensure_ascii=False, indent=2) + "\n")
+    if args.format == "json":
+        emit_json(document)
+    else:
+        _print_plan(found)
+    return 0
+
+
+def _network(domain, args: argparse.Namespace):
+    if args.task and args.command:
+        raise MgError(error("E301", "give either a COMMAND or --task, not both", Span.unknown("<command line>")))
+    if args.task:
+        return task_network(domain, [parse_task(t) for t in args.task])
+    if not args.command:
+        raise MgError(error("E301", "give a COMMAND or --task 'TASK(ARGS)'", Span.unknown("<command line>")))
+    from dsl.ccg import parse_command
+
+    parsed = parse_command(domain, args.command, reading=args.reading)
+    if not parsed.ok or parsed.network is None:
+        raise MgError(list(parsed.errors) or
+                      [error("E301", f"the command {args.command!r} gives no task network", Span.unknown("<command>"))])
+    return parsed.network
+
+
+def _print_plan(found: Plan) -> None:
+    out = sys.stdout
+    out.write(f"plan ({len(found.actions)} actions, verified):\n")
+    for i, action in enumerate(found.actions, start=1):
+        out.write(f"  {i:>3}. {action}\n")
+    out.write("decomposition:\n")
+
+    def show(node: TreeNode, depth: int) -> None:
+        pad = "  " * (depth + 1)
+        if node.primitive:
+            out.write(f"{pad}{node.label}: {node.task}  [step {node.step + 1}]\n")
+        else:
+            out.write(f"{pad}{node.label}: {node.task}  by {node.method}\n")
+            for child in node.children:
+                show(child, depth + 1)
+
+    for root in found.tree:
+        show(root, 0)
+
+
+def _check(domain, args: argparse.Namespace) -> int:
+    from dsl.plancheck import check_plan
+
+    try:
+        with open(args.check, encoding="utf-8") as fh:
+            text = fh.read()
+    except OSError as exc:
+        raise MgError(error("E304", f"cannot read {args.check}: {exc.strerror}", Span.unknown(args.check))) from None
+    try:
+        document = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise MgError(error("E304", f"not JSON: {exc.msg}", Span(args.check, exc.lineno, exc.colno,
+                                                                  exc.lineno, exc.colno + 1))) from None
+    if not isinstance(document, dict):
+        raise MgError(error("E304", "expected a JSON object with plan, network and tree", Span(args.check, 1, 1, 1, 2)))
+    problems = check_plan(domain, document)
+    steps = len(document.get("plan") or [])
+    if args.format == "json":
+        emit_json({"valid": not problems, "actions": steps, "problems": [p.to_json() for p in problems]})
+    elif problems:
+        diagnostics: list[Diagnostic] = [error("E305", str(p), Span.unknown(args.check)) for p in problems]
+        print_diagnostics(diagnostics)
+    else:
+        print(f"{args.check}: valid plan of {steps} actions for {args.file}")
+    return 1 if problems else 0
