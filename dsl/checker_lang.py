@@ -21,13 +21,17 @@ BUILTIN_CONSTANTS = frozenset({
 prepositions `from`, `to`, `on`, `at`, `with`, `near`, `in`, `into`, `onto`, `of`, `by`, `up`, `down`."""
 
 KNOWN_CLAIM_PROPERTIES = frozenset({
-    "deterministic", "minimal", "complete", "nonempty", "empty", "finite", "infinite", "within", "equivalent",
-    "accepts", "rejects", "ll1", "unambiguous", "ambiguous", "regular", "productive", "reachable",
-    "sound", "executable", "decomposable", "acyclic", "collision_free", "agrees", "derived", "terminates",
+    # automata (docs/language.md, "Verification claims")
+    "deterministic", "complete", "minimal", "trim", "deadlock_free", "empty", "nonempty", "finite",
+    "infinite", "within", "equivalent",
+    # grammars
+    "productive", "reachable", "nullable", "ll1", "left_recursion_free", "unambiguous",
+    # HTN domain
+    "methods", "acyclic", "typed", "decomposable", "recognized",
 })
 """Claim words the toolkit knows; others get warning W201 and are passed to the verifier unchanged."""
 
-REFERENCE_PROPERTIES = frozenset({"within", "equivalent", "agrees"})
+REFERENCE_PROPERTIES = frozenset({"within", "equivalent"})
 """Claim properties whose argument names another automaton or grammar (checked, E113)."""
 
 
