@@ -53,7 +53,7 @@ from .decide import equivalent, included, is_empty, is_finite, shortest_word, wo
 from .dot import to_dot
 from .eliminate import to_regex
 from .fa import EPS, Dfa, Nfa, Word, accepts, dfa_to_nfa
-from .minimize import MAX_BRZOZOWSKI_STATES, brzozowski, canonical, coreachable, hopcroft, minimize, reverse
+from .minimization import MAX_BRZOZOWSKI_STATES, brzozowski, canonical, coreachable, hopcroft, minimize, reverse
 from .ops import (as_dfa, complement, concatenate, difference, intersection, reversal, star,
                   symmetric_difference, union, with_alphabet)
 from .regex import (Concat, Empty, Eps, Optional, Plus, Regex, Star, Sym, Union, format_regex,

@@ -19,7 +19,7 @@ from typing import Iterable, Sequence
 import numpy as np
 
 from .fa import Dfa
-from .minimize import canonical
+from .minimization import canonical
 
 
 def _encode(words: Sequence[Sequence[str]], alphabet: Iterable[str] = ()) -> tuple[tuple[str, ...], np.ndarray, np.ndarray]:

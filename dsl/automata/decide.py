@@ -10,7 +10,7 @@ from collections import deque
 from typing import Callable, Iterator
 
 from .fa import Dfa, Word
-from .minimize import canonical
+from .minimization import canonical
 from .ops import Automaton, as_dfa
 
 

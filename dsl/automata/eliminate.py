@@ -7,7 +7,7 @@ removal rerouting ``p -> q -> r`` as ``p -(A B* C)-> r``. Equal inputs give equa
 from __future__ import annotations
 
 from .fa import Dfa
-from .minimize import canonical
+from .minimization import canonical
 from .regex import Concat, Empty, Eps, Regex, Star, Sym, Union, concat, union
 
 

@@ -13,7 +13,7 @@ import numpy as np
 
 from .construct import MAX_SUBSET_STATES, determinize, thompson
 from .fa import EPS, Dfa, Nfa, dfa_to_nfa
-from .minimize import canonical, hopcroft, reverse
+from .minimization import canonical, hopcroft, reverse
 from .regex import Regex
 
 Automaton = _U[Dfa, Nfa, Regex]

@@ -105,34 +105,37 @@ IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 RESERVED = frozenset({"eps"})
 
 
-def format_symbol(name: str) -> str:
+def format_symbol(name: str, quote_all: bool = False) -> str:
     """A symbol as written in a regex or `.mg` file: bare when it is an identifier, else quoted."""
-    if IDENT.match(name) and name not in RESERVED:
+    if not quote_all and IDENT.match(name) and name not in RESERVED:
         return name
     return '"' + name.replace("\\", "\\\\").replace('"', '\\"') + '"'
 
 
-def format_regex(regex: Regex) -> str:
-    """The text of `regex`, with the fewest parentheses the precedence needs."""
-    return _fmt(regex, 0)
+def format_regex(regex: Regex, quote_all: bool = False) -> str:
+    """The text of `regex`, with the fewest parentheses the precedence needs.
+
+    `quote_all` quotes every symbol (as the `.mg` writer does, so no symbol can read as a keyword).
+    """
+    return _fmt(regex, 0, quote_all)
 
 
-def _fmt(r: Regex, context: int) -> str:
+def _fmt(r: Regex, context: int, q: bool = False) -> str:
     # context: 0 = anywhere, 1 = inside a concatenation, 2 = operand of a postfix operator
     if isinstance(r, Sym):
-        return format_symbol(r.name)
+        return format_symbol(r.name, q)
     if isinstance(r, Eps):
         return "eps"
     if isinstance(r, Empty):
         return "∅"
     if isinstance(r, Union):
-        text = " | ".join(_fmt(x, 0) for x in r.items)
+        text = " | ".join(_fmt(x, 0, q) for x in r.items)
         return f"({text})" if context >= 1 else text
     if isinstance(r, Concat):
-        text = " ".join(_fmt(x, 1) for x in r.items)
+        text = " ".join(_fmt(x, 1, q) for x in r.items)
         return f"({text})" if context >= 2 else text
     op = {Star: "*", Plus: "+", Optional: "?"}[type(r)]
-    return _fmt(r.item, 2) + op
+    return _fmt(r.item, 2, q) + op
 
 
 # ----------------------------------------------------------------------------------------------- parser

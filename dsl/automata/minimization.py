@@ -115,7 +115,7 @@ def hopcroft(dfa: Dfa) -> Dfa:
         inv[a][dead] = missing
     final = set(dfa.accepting)
     nonfinal = set(range(n + 1)) - final
-    blocks: list[set[int]] = [b for b in (final, nonfinal) if b]
+    blocks: list[set[int]] = [set(b) for b in (final, nonfinal) if b]
     block_of = [0] * (n + 1)
     for i, b in enumerate(blocks):
         for q in b:
