@@ -184,4 +184,4 @@ def from_encoded(alphabet: Sequence[str], flat: np.ndarray, lengths: np.ndarray)
     mask = is_rep[parent]
     quotient = Dfa.from_arrays(tuple(alphabet), int(cls[0]), final[rep], cls[parent[mask]],
                                sym[mask].astype(np.int32), cls[child[mask]].astype(np.int32))
-    return canonical(quotient)
+    return canonical(quotient, trim=False)  # every class is reachable and reaches a final state

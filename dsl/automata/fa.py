@@ -131,8 +131,11 @@ class Dfa:
                     sym: np.ndarray, dst: np.ndarray) -> "Dfa":
         """Build from parallel edge arrays (any order, no duplicates); `alphabet` must be sorted."""
         n = len(final)
-        order = np.lexsort((sym, src))
-        src, sym, dst = np.asarray(src)[order], np.asarray(sym)[order], np.asarray(dst)[order]
+        src, sym, dst = np.asarray(src, dtype=np.int64), np.asarray(sym), np.asarray(dst)
+        key = src * max(len(alphabet), 1) + sym
+        if len(key) and not np.all(key[1:] >= key[:-1]):
+            order = np.argsort(key, kind="stable")
+            src, sym, dst = src[order], sym[order], dst[order]
         offsets = np.zeros(n + 1, dtype=np.int64)
         np.cumsum(np.bincount(src, minlength=n), out=offsets[1:])
         return Dfa(tuple(alphabet), int(start), final, offsets, sym, dst)

@@ -32,6 +32,7 @@ def _reachable_order(dfa: Dfa, keep: np.ndarray | None = None) -> np.ndarray:
     """States in canonical BFS order from the start (only through states where `keep` is True)."""
     off, tg = dfa.offsets, dfa.targets
     seen = np.zeros(dfa.n_states, dtype=bool)
+    position = np.zeros(dfa.n_states, dtype=np.int64)
     seen[dfa.start] = True
     frontier = np.array([dfa.start], dtype=np.int64)
     layers = [frontier]
@@ -48,8 +49,9 @@ def _reachable_order(dfa: Dfa, keep: np.ndarray | None = None) -> np.ndarray:
         cand = cand[~seen[cand]]
         if not len(cand):
             break
-        _, first = np.unique(cand, return_index=True)
-        frontier = cand[np.sort(first)]
+        # keep the first occurrence of each state: scatter positions in reverse, so the first one wins
+        position[cand[::-1]] = np.arange(len(cand) - 1, -1, -1)
+        frontier = cand[position[cand] == np.arange(len(cand))]
         seen[frontier] = True
         layers.append(frontier)
     return np.concatenate(layers)
