@@ -71,8 +71,8 @@ def _read_demonstrations(decl: AutomatonDecl, ctx: Context) -> tuple[tuple[str, 
     path = Path(decl.path or "")
     if not path.is_absolute() and not path.exists():  # the checker resolves paths; IR built by hand may not
         path = ctx.base_dir / path
-    try:
-        from dsl.learn import read_demonstrations  # the learning engineer's reader (Fig. 8's format, JSON)
+    try:  # the learning engineer's reader (Fig. 8's format, or JSON)
+        from dsl.learn.demos import read_demonstrations
     except ImportError:
         raise Unavailable([error("E701", f"automaton {decl.name}: reading demonstration files needs dsl.learn, "
                                          "which is not available", decl.span)]) from None
