@@ -29,6 +29,7 @@ _TOKEN = re.compile(r"""
   |(?P<bad>.)
 """, re.VERBOSE | re.DOTALL)
 
+_new_object = object.__new__
 _WORD = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 _GENERIC = ("NAME", "STRING", "NUMBER", "COMMENT", "WS")
 
@@ -67,9 +68,19 @@ class LineIndex:
         i = bisect_right(starts, start) - 1
         line_start = starts[i]
         if i + 1 == len(starts) or end < starts[i + 1]:  # the common case: one line
-            return Span(self.file, i + 1, start - line_start + 1, i + 1, end - line_start + 1)
-        end_line, end_column = self.position(end)
-        return Span(self.file, i + 1, start - line_start + 1, end_line, end_column)
+            end_line, end_column = i + 1, end - line_start + 1
+        else:
+            end_line, end_column = self.position(end)
+        # A Span built field by field: the same frozen value as Span(...), three times cheaper, and every
+        # token and node of a file gets one.
+        span = _new_object(Span)
+        fields = span.__dict__
+        fields["file"] = self.file
+        fields["line"] = i + 1
+        fields["column"] = start - line_start + 1
+        fields["end_line"] = end_line
+        fields["end_column"] = end_column
+        return span
 
 
 class MgLexer(Lexer):
@@ -98,6 +109,7 @@ class MgLexer(Lexer):
         source: Source = lexer_state.text
         states = parser_state.parse_conf.states
         keywords, operators = self.keywords, self.operators
+        new_str = str.__new__
         for m in _TOKEN.finditer(source.text, source.start, source.end):
             kind = m.lastgroup
             if kind == "ws":
@@ -119,4 +131,7 @@ class MgLexer(Lexer):
                     kind = next((o for o in options if o in accepted), options[0])
             elif kind == "bad":
                 raise LexError(m.start(), value)
-            yield Token(kind, value, m.start(), None, None, None, None, m.end())
+            tok = new_str(Token, value)  # Token(kind, value, start, …) without its argument juggling
+            tok.type, tok.value, tok.start_pos, tok.end_pos = kind, value, m.start(), m.end()
+            tok.line = tok.column = tok.end_line = tok.end_column = None
+            yield tok

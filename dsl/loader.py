@@ -5,8 +5,11 @@ file that cannot be read (E007), syntax errors (E0xx) and semantic errors (E1xx)
 """
 from __future__ import annotations
 
+import gc
 import os
+from contextlib import contextmanager
 from pathlib import Path
+from typing import Iterator
 
 from .checker import check_module
 from .codes import MAX_DIAGNOSTICS
@@ -38,6 +41,23 @@ def _limit(diagnostics: list[Diagnostic], path: str) -> list[Diagnostic]:
     return diagnostics[:MAX_DIAGNOSTICS] + [stop]
 
 
+@contextmanager
+def _without_cyclic_gc() -> Iterator[None]:
+    """Pause the cyclic garbage collector while a file is parsed and checked.
+
+    The front end allocates a few hundred thousand small acyclic objects (tokens, trees, AST and IR nodes)
+    for a 10,000-line file; the collector would walk them again and again (a third of the run time) while
+    they cannot be cyclic garbage. Reference counting still frees everything; collection resumes after.
+    """
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
+
+
 def check_source(text: str | bytes, path: str = "<string>",
                  base_dir: str | os.PathLike | None = None) -> tuple[Domain | None, list[Diagnostic]]:
     """Parse and check `.mg` source. Returns the Domain (None if any error) and every diagnostic.
@@ -51,8 +71,9 @@ def check_source(text: str | bytes, path: str = "<string>",
         text = decoded
     if base_dir is None:
         base_dir = Path(path).parent if not path.startswith("<") else Path.cwd()
-    module, diagnostics = parse_module(text, path)
-    domain, semantic = check_module(module, Path(base_dir))
+    with _without_cyclic_gc():
+        module, diagnostics = parse_module(text, path)
+        domain, semantic = check_module(module, Path(base_dir))
     diagnostics = sorted(diagnostics + semantic, key=lambda d: (d.span.line, d.span.column, d.code))
     if any(d.severity == Severity.ERROR for d in diagnostics):
         domain = None

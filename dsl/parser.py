@@ -102,41 +102,37 @@ class _Builder:
         self.handlers = {name: getattr(self, name) for name in dir(type(self)) if not name.startswith("_")
                          and name not in ("build", "text", "index", "handlers")}
 
-    def build(self, root: Tree, start: int | None = None) -> tuple[Any, Tree | None]:
+    def build(self, root: Tree) -> tuple[Any, Tree | None]:
         """(value, None), or (None, the first subtree nested deeper than MAX_NESTING_DEPTH).
 
-        `start` (the offset of the declaration keyword) widens the root's span to the whole declaration.
+        The depth is measured first without recursion; only a tree within the limit is built (recursively,
+        at most MAX_NESTING_DEPTH frames deep).
         """
-        order = []
         work = [(root, 1)]
         while work:
             node, depth = work.pop()
             if depth > MAX_NESTING_DEPTH:
                 return None, node
-            order.append(node)
-            work.extend((c, depth + 1) for c in node.children if isinstance(c, Tree))
-        values: dict[int, tuple[Any, int | None, int | None]] = {}
-        handlers = self.handlers
-        for node in reversed(order):
-            kids = []
-            first = last = None
-            for c in node.children:
-                if isinstance(c, Tree):
-                    value, lo, hi = values.pop(id(c))
-                    kids.append(value)
-                else:
-                    lo, hi = c.start_pos, c.end_pos
-                    if c.type in _KEPT:
-                        kids.append(c)
-                if lo is not None:
-                    if first is None:
-                        first = lo
-                    last = hi
-            if node is root and start is not None:
-                first = start if first is None or start < first else first
-                last = last if last is not None else start
-            values[id(node)] = (handlers[node.data](_Meta(first, last), kids), first, last)
-        return values[id(root)][0], None
+            depth += 1
+            work.extend((c, depth) for c in node.children if type(c) is Tree)
+        return self._node(root)[0], None
+
+    def _node(self, node: Tree) -> tuple[Any, int | None, int | None]:
+        kids = []
+        first = last = None
+        for c in node.children:
+            if type(c) is Tree:
+                value, lo, hi = self._node(c)
+                kids.append(value)
+            else:
+                lo, hi = c.start_pos, c.end_pos
+                if c.type in _KEPT:
+                    kids.append(c)
+            if lo is not None:
+                if first is None:
+                    first = lo
+                last = hi
+        return self.handlers[node.data](_Meta(first, last), kids), first, last
 
     def _span(self, meta: _Meta) -> Span:
         if meta.start is None:
@@ -528,7 +524,7 @@ def _parse_chunk(source: Source, builder: _Builder, start: str):
     except LarkError as exc:  # pragma: no cover - Lark internals; report rather than crash
         return None, error(E_SYNTAX, f"cannot parse: {type(exc).__name__}",
                            builder.index.span(source.start, source.start))
-    value, too_deep = builder.build(tree, source.start if start == "decl" else None)
+    value, too_deep = builder.build(tree)
     if too_deep is not None:
         first = next((t for t in too_deep.scan_values(lambda v: isinstance(v, Token))), None)
         at = first.start_pos if first is not None else source.start
