@@ -13,11 +13,11 @@ from collections import deque
 from pathlib import Path
 from typing import Callable, Iterable
 
-from dsl.automata import (Dfa, Nfa, Regex, accepts, brzozowski, canonical, determinize, equivalent, format_regex,
-                          from_strings, included, is_deterministic, minimize, parse_regex, shortest_word, thompson,
+from dsl.automata import (Dfa, Nfa, Regex, accepts, determinize, equivalent, format_regex, from_strings,
+                          included, is_deterministic, is_minimal, minimize, parse_regex, shortest_word, thompson,
                           to_dot, word_regex, words)
 from dsl.automata.regex import union as regex_union
-from dsl.diagnostics import LimitExceeded, MgError, Span, error
+from dsl.diagnostics import MgError, Span, error
 from dsl.ir import AutomatonDecl, Claim
 
 from .context import Context, Unavailable, error_result, result
@@ -80,17 +80,8 @@ def _read_demonstrations(decl: AutomatonDecl, ctx: Context) -> tuple[tuple[str, 
 
 
 def minimum(automaton: Dfa | Nfa) -> Dfa:
-    """The canonical trim minimal DFA: Brzozowski's double reversal (the seed's algorithm), and Hopcroft
-    when a reversal would pass Brzozowski's state limit."""
-    try:
-        return brzozowski(automaton)
-    except LimitExceeded:
-        return minimize(automaton, method="hopcroft")
-
-
-def is_minimal(dfa: Dfa) -> bool:
-    """No partial DFA with fewer states has the same language (trim, and as small as the minimum)."""
-    return minimum(dfa).n_states == canonical(dfa).n_states == dfa.n_states
+    """The canonical trim minimal DFA (Hopcroft, the project's default; Brzozowski's is the seed's)."""
+    return minimize(automaton, method="hopcroft")
 
 
 def stage(decl: AutomatonDecl, name: str, ctx: Context) -> Dfa | Nfa:
