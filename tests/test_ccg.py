@@ -393,7 +393,7 @@ def application_sentences(draw, lexicon, goal):
 
 @pytest.mark.parametrize("name, exact", [("kitchen", False), ("tabletop", True), ("pick_up", True)])
 def test_normal_form_chart_keeps_every_reading_application_derives(name, exact):
-    """Packing and the normal-form constraints lose no reading; without coordination of functor categories
+    """Packing, the normal-form constraints and pruning lose no reading; without coordination of functor categories
     (tabletop, pick_up: only NP and S coordinate) composition and raising add none either. The kitchen
     lexicon coordinates VP/NP, so non-constituent coordination ("cook and [cook the bacon and]") gives CCG
     readings that application alone cannot."""
@@ -406,10 +406,12 @@ def test_normal_form_chart_keeps_every_reading_application_derives(name, exact):
     def check(words):
         lexical = [signs[w] for w in words]
         only_application = build_chart(lexical, RaiseTargets({}, {}), rules=(">", "<"))
-        everything = build_chart(lexical, targets)
+        everything = build_chart(lexical, targets, prune=False)
+        pruned = build_chart(lexical, targets)
         expected = {e.sign.lf for e in only_application.complete("S")}
         found = {e.sign.lf for e in everything.complete("S")}
         assert expected, words
         assert found == expected if exact else found >= expected
+        assert {e.sign.lf for e in pruned.complete("S")} == found  # pruning loses nothing
 
     check()

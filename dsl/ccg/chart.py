@@ -22,7 +22,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Iterator, Mapping, Sequence
 
-from dsl.category import Atomic, Category
+from dsl.category import Atomic, Category, SetFunctor
 from dsl.diagnostics import LimitExceeded
 from dsl.lam import Term
 
@@ -83,9 +83,17 @@ class Entry:
     end: int
     sign: Sign
     backs: list[_Back] = field(default_factory=list)
+    kinds: frozenset[str] = frozenset()
+    looks: str = ""
+
+    def seal(self) -> None:
+        """Record the kinds of rule that built this entry, once its span is complete."""
+        self.kinds = frozenset(b.kind for b in self.backs)
+        c = self.sign.category
+        self.looks = c.direction if not isinstance(c, Atomic) else ""
 
     def usable(self, forbidden: frozenset[str]) -> bool:
-        return any(b.kind not in forbidden for b in self.backs)
+        return not self.kinds <= forbidden if self.kinds else any(b.kind not in forbidden for b in self.backs)
 
 
 @dataclass(frozen=True)
@@ -162,12 +170,34 @@ def _product(parts: list[tuple[Entry, frozenset[str]]]) -> Iterator[tuple[Deriva
             yield (head,) + tail
 
 
+def takes_functor_argument(c: Category) -> bool:
+    """True when some argument on `c`'s result chain is itself a functor (``(N\\N)/(S/NP)``)."""
+    while not isinstance(c, Atomic):
+        members = c.arguments if isinstance(c, SetFunctor) else (c.argument,)
+        if any(not isinstance(m, Atomic) for m in members):
+            return True
+        c = c.result
+    return False
+
+
 def build_chart(lexical: Sequence[Sequence[Sign]], targets: RaiseTargets,
-                max_items: int = MAX_CHART_ITEMS, rules: Sequence[str] = tuple(BINARY_RULES)) -> Forest:
+                max_items: int = MAX_CHART_ITEMS, rules: Sequence[str] = tuple(BINARY_RULES),
+                prune: bool = True) -> Forest:
     """Fill the chart for tokens whose lexical signs are `lexical[i]`; LimitExceeded past `max_items`.
 
     `rules` names the binary combinators to use (all by default); pass empty `targets` to disable raising.
+
+    With `prune`, composition and type raising are skipped when no lexical category of the input takes a
+    functor argument, because then none of their results can be part of a complete parse of an atomic
+    category: in normal form a composed category is never the primary functor of anything but the
+    secondary of a composition (it is a functor whose slash points the wrong way, or its kind is
+    forbidden), so a chain of compositions must end as the argument of an application whose primary
+    takes a functor argument; raised categories are never primary in application, so such a primary
+    would have to come from the lexicon (arguments of derived categories are arguments of their parts).
     """
+    if prune and not any(takes_functor_argument(s.category) for signs in lexical for s in signs):
+        rules = tuple(r for r in rules if r in (">", "<"))
+        targets = RaiseTargets({}, {})
     active = tuple(r for r in BINARY_RULES if r in rules)
     n = len(lexical)
     cells: dict[tuple[int, int], dict[Sign, Entry]] = {}
@@ -191,22 +221,36 @@ def build_chart(lexical: Sequence[Sequence[Sign]], targets: RaiseTargets,
             for target in targets.for_category(entry.sign.category, BACKWARD):
                 add(i, j, backward_raise(entry.sign, target), _Back("<T", "bt", (entry,), (_NOTHING,)))
 
+    def close(i: int, j: int) -> None:
+        raise_all(i, j)
+        for entry in cells.get((i, j), {}).values():
+            entry.seal()
+
     for i, signs in enumerate(lexical):
         for sign in signs:
             add(i, i + 1, sign, _Back("lex", "lex", (), ()))
-        raise_all(i, i + 1)
+        close(i, i + 1)
     for length in range(2, n + 1):
         for i in range(0, n - length + 1):
             j = i + length
             for k in range(i + 1, j):
-                lefts = list(cells.get((i, k), {}).values())
-                rights = list(cells.get((k, j), {}).values())
+                lefts = cells.get((i, k))
+                rights = cells.get((k, j))
                 if not lefts or not rights:
                     continue
-                for left in lefts:
-                    for right in rights:
-                        _combine(i, j, left, right, add, active)
-            raise_all(i, j)
+                forward = [e for e in lefts.values() if e.looks == FORWARD]
+                backward = [e for e in rights.values() if e.looks == BACKWARD]
+                if forward:
+                    for left in forward:
+                        for right in rights.values():
+                            _combine(i, j, left, right, add, active)
+                if backward:
+                    for left in lefts.values():
+                        if left.looks == FORWARD and forward:
+                            continue  # already tried above with every right entry
+                        for right in backward:
+                            _combine(i, j, left, right, add, active)
+            close(i, j)
     return Forest(n, cells, counter[0])
 
 

@@ -85,12 +85,12 @@ def command_span(text: str) -> Span:
 
 
 def parse_chart(domain: Domain, text: str, max_chart_items: int = MAX_CHART_ITEMS,
-                start: str = START) -> ChartParse:
+                start: str = START, prune: bool = True) -> ChartParse:
     """Tokenize and chart-parse `text`; MgError for unknown words (E601) or no complete parse (E602)."""
     table = lexical_signs(domain)
     tokens = tokenize(text, [tuple(p.split(" ")) for p in table])
     targets = raise_targets([e.category for e in domain.lexicon], domain.raisable)
-    forest = build_chart([table[t.phrase] for t in tokens], targets, max_chart_items)
+    forest = build_chart([table[t.phrase] for t in tokens], targets, max_chart_items, prune=prune)
     complete = forest.complete(start)
     if not complete:
         raise MgError(_no_parse(forest, tokens, text, start))
