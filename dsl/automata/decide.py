@@ -104,20 +104,32 @@ def is_finite(a: Automaton) -> bool:
 
 
 def words(a: Automaton, max_length: int, limit: int | None = None) -> Iterator[Word]:
-    """The accepted words of length ≤ `max_length` in length-then-lexicographic order (at most `limit`)."""
+    """The accepted words of length ≤ `max_length` in length-then-lexicographic order (at most `limit`).
+
+    Lazy and output-sensitive: a word of length n costs O(n·|Σ|) however many words are skipped, because
+    the search only enters states that can still accept in exactly the remaining number of steps.
+    """
     dfa = canonical(as_dfa(a))
     table = dfa.table
-    layer: list[tuple[Word, int]] = [((), dfa.start)]
+    rows = [sorted(row.items()) for row in table]
+    # exact[r]: states accepting some word of length exactly r
+    exact = [set(dfa.accepting)]
+    for _ in range(max_length):
+        prev = exact[-1]
+        exact.append({q for q, row in enumerate(rows) if any(d in prev for _, d in row)})
     count = 0
     for length in range(max_length + 1):
-        for word, q in layer:
-            if dfa.final[q]:
+        if dfa.start not in exact[length]:
+            continue
+        stack: list[tuple[int, Word]] = [(dfa.start, ())]
+        while stack:
+            q, word = stack.pop()
+            remaining = length - len(word)
+            if remaining == 0:
                 yield word
                 count += 1
                 if limit is not None and count >= limit:
                     return
-        if length == max_length:
-            return
-        layer = [(word + (sym,), d) for word, q in layer for sym, d in table[q].items()]
-        if not layer:
-            return
+                continue
+            ok = exact[remaining - 1]
+            stack.extend((d, word + (sym,)) for sym, d in reversed(rows[q]) if d in ok)

@@ -1,0 +1,153 @@
+"""Reading demonstrations: text (one per line, Fig. 8's quoted tokens or bare tokens) or JSON.
+
+Text: one demonstration per line; blank lines and lines starting with ``#`` are skipped. A line is a
+sequence of tokens separated by whitespace; a token is either quoted (``"1.0-0→0.0-0"``, with ``\\"`` and
+``\\\\`` escapes) or bare (any run of characters without whitespace or quotes). Fig. 8 of seed 001 is
+exactly this format. ``-`` alone is the empty demonstration (no symbols).
+
+JSON: either a list of demonstrations, each a list of strings, or an object
+``{"positive": [...], "negative": [...]}`` (negative demonstrations are for RPNI / EDSM).
+
+Bad input raises `MgError` whose diagnostics point at ``file:line:column``.
+"""
+from __future__ import annotations
+
+import json
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..automata.fa import Word
+from ..diagnostics import Diagnostic, MgError, Span, error
+
+_FAST = re.compile(r'^[^"#\s][^"]*$')
+_TOKEN = re.compile(r'\s*(?:"((?:[^"\\]|\\.)*)"|([^\s"]+))')
+_ESCAPE = re.compile(r"\\(.)")
+
+
+@dataclass(frozen=True)
+class Sample:
+    """Positive (and optionally negative) demonstrations, each with the span of its line."""
+
+    positive: tuple[Word, ...]
+    negative: tuple[Word, ...] = ()
+    positive_spans: tuple[Span, ...] = field(default=(), compare=False)
+    negative_spans: tuple[Span, ...] = field(default=(), compare=False)
+    source: str = "<memory>"
+
+    @property
+    def alphabet(self) -> tuple[str, ...]:
+        return tuple(sorted({s for w in self.positive + self.negative for s in w}))
+
+
+def _parse_line(line: str, number: int, path: str) -> Word:
+    if _FAST.match(line):
+        return tuple(line.split()) if line.strip() != "-" else ()
+    tokens: list[str] = []
+    pos, end = 0, len(line.rstrip())
+    while pos < end:
+        m = _TOKEN.match(line, pos)
+        if not m or m.end() == pos:
+            column = pos + 1 + (len(line[pos:]) - len(line[pos:].lstrip()))
+            quote = line.find('"', pos)
+            message = "unterminated quoted symbol" if quote >= 0 else "unexpected character"
+            raise MgError(error("E601", f"demonstration: {message}",
+                                Span(path, number, column, number, len(line) + 1)))
+        if m.group(1) is not None:
+            tokens.append(_ESCAPE.sub(r"\1", m.group(1)))
+            after = m.end()
+            if after < len(line) and not line[after].isspace():
+                raise MgError(error("E602", "demonstration: a quoted symbol must be followed by whitespace",
+                                    Span(path, number, after + 1, number, after + 2)))
+        else:
+            tokens.append(m.group(2))
+        pos = m.end()
+    if tokens == ["-"] and '"' not in line:
+        return ()
+    return tuple(tokens)
+
+
+def parse_demonstrations(text: str, path: str = "<string>") -> Sample:
+    """Demonstrations from text (or JSON when it starts with ``[`` or ``{``)."""
+    stripped = text.lstrip()
+    if stripped.startswith(("[", "{")):
+        return _parse_json(text, path)
+    words: list[Word] = []
+    spans: list[Span] = []
+    diagnostics: list[Diagnostic] = []
+    for number, line in enumerate(text.splitlines(), start=1):
+        body = line.strip()
+        if not body or body.startswith("#"):
+            continue
+        try:
+            words.append(_parse_line(line, number, path))
+        except MgError as exc:
+            diagnostics.extend(exc.diagnostics)
+            continue
+        spans.append(Span(path, number, 1, number, len(line) + 1))
+    if diagnostics:
+        raise MgError(diagnostics)
+    return Sample(tuple(words), (), tuple(spans), (), path)
+
+
+def _parse_json(text: str, path: str) -> Sample:
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise MgError(error("E603", f"demonstrations: invalid JSON: {exc.msg}",
+                            Span(path, exc.lineno, exc.colno, exc.lineno, exc.colno + 1))) from None
+    at = Span(path, 1, 1, 1, 2)
+    if isinstance(data, dict):
+        unknown = set(data) - {"positive", "negative"}
+        if unknown or "positive" not in data:
+            raise MgError(error("E604", 'demonstrations: a JSON object needs "positive" (and may have "negative"), '
+                                f"not {sorted(unknown) or 'nothing'}", at))
+        pos, neg = data["positive"], data.get("negative", [])
+    else:
+        pos, neg = data, []
+
+    def words(items, what: str) -> tuple[Word, ...]:
+        if not isinstance(items, list):
+            raise MgError(error("E604", f"demonstrations: {what} must be a list of lists of strings", at))
+        out = []
+        for i, item in enumerate(items, start=1):
+            if not isinstance(item, list) or not all(isinstance(s, str) for s in item):
+                raise MgError(error("E604", f"demonstrations: {what} demonstration {i} is not a list of strings",
+                                    at))
+            out.append(tuple(item))
+        return tuple(out)
+
+    p, n = words(pos, "positive"), words(neg, "negative")
+    return Sample(p, n, tuple(at for _ in p), tuple(at for _ in n), path)
+
+
+def read_sample(path: str | Path, negative: str | Path | None = None) -> Sample:
+    """Read a file of demonstrations (and optionally a file of negative ones)."""
+    sample = _read(path)
+    if negative is not None:
+        neg = _read(negative)
+        sample = Sample(sample.positive, sample.negative + neg.positive, sample.positive_spans,
+                        sample.negative_spans + neg.positive_spans, sample.source)
+    return sample
+
+
+def _read(path: str | Path) -> Sample:
+    name = str(path)
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise MgError(error("E600", f"demonstrations: no such file {name}", Span.unknown(name))) from None
+    except UnicodeDecodeError as exc:
+        raise MgError(error("E600", f"demonstrations: not UTF-8 text ({exc.reason} at byte {exc.start})",
+                            Span.unknown(name))) from None
+    except OSError as exc:
+        raise MgError(error("E600", f"demonstrations: cannot read {name}: {exc.strerror}",
+                            Span.unknown(name))) from None
+    if name.endswith(".json"):
+        return _parse_json(text, name)
+    return parse_demonstrations(text, name)
+
+
+def read_demonstrations(path: str | Path) -> tuple[Word, ...]:
+    """The positive demonstrations of a file, each a tuple of symbols (the verifier's entry point)."""
+    return _read(path).positive

@@ -1,0 +1,52 @@
+"""Writing a learned automaton as `.mg` source: an ``automaton`` block (docs/language.md).
+
+A finite language is written as ``strings`` (one bracketed list per accepted string, in length-then-
+lexicographic order), so the file reads like Fig. 8; an infinite one as a ``regex`` obtained by state
+elimination. Every symbol is quoted, so no symbol can be read as a keyword. The CLI writes the text
+atomically (`mgc.output.atomic_write`).
+"""
+from __future__ import annotations
+
+from ..automata import Dfa, format_regex, is_finite, to_regex, words
+from ..automata.regex import IDENT, format_symbol
+
+MAX_LISTED_STRINGS = 100_000
+"""A finite language with more strings than this is written as a regular expression instead."""
+
+
+def automaton_block(name: str, dfa: Dfa, form: str = "auto") -> str:
+    """The ``automaton NAME strings …`` or ``automaton NAME regex …`` declaration for `dfa`.
+
+    `form` is ``"strings"``, ``"regex"`` or ``"auto"`` (strings when finite and not too many).
+    """
+    if not IDENT.match(name):
+        raise ValueError(f"automaton name {name!r} is not an identifier")
+    if form == "auto":
+        form = "strings" if is_finite(dfa) and _few(dfa) else "regex"
+    if form == "strings":
+        if not is_finite(dfa):
+            raise ValueError("an infinite language cannot be written as strings")
+        lines = [f"automaton {name} strings"]
+        for w in words(dfa, dfa.n_states):
+            lines.append("  [" + ", ".join(format_symbol(s, quote_all=True) for s in w) + "]")
+        return "\n".join(lines) + "\n"
+    regex = to_regex(dfa)
+    text = format_regex(regex, quote_all=True)
+    if text == "∅":  # the empty language: a strings block with no string
+        return f"automaton {name} strings\n"
+    return f"automaton {name} regex {text}\n"
+
+
+def _few(dfa: Dfa) -> bool:
+    count = 0
+    for _ in words(dfa, dfa.n_states, MAX_LISTED_STRINGS + 1):
+        count += 1
+    return count <= MAX_LISTED_STRINGS
+
+
+def mg_document(name: str, dfa: Dfa, source: str = "", method: str = "", form: str = "auto") -> str:
+    """A complete `.mg` file holding the automaton, with a comment saying where it came from."""
+    header = [f"# learned by `mgc learn`{f' from {source}' if source else ''}"
+              f"{f' (method {method})' if method else ''}: trim minimum DFA of {dfa.n_states} states, "
+              f"{dfa.n_transitions} transitions, {len(dfa.accepting)} accepting"]
+    return "\n".join(header) + "\n" + automaton_block(name, dfa, form)

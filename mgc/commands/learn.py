@@ -1,0 +1,110 @@
+"""``mgc learn DEMOS -o TASK.mg``: demonstrations → regex → NFA → minimum DFA, written as an automaton.
+
+Seed 001, Section V, plus generalization by state merging (``--method ktails|rpni|edsm|repetition``), each
+reporting the new strings it admits. JSON (``--format json``): ``{"states", "transitions", "accepting",
+"alphabet", "dfa", "method", "demonstrations", …}`` where ``states`` counts the trim minimum DFA
+(docs/cli.md).
+"""
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+from dsl.automata import format_regex, to_dot
+from dsl.learn import METHODS, learn, mg_document, read_sample, seed_stages
+from dsl.automata.construct import MAX_SUBSET_STATES
+
+from ..output import atomic_write, emit_json
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "learn", help="learn a task automaton from demonstrations",
+        description="Demonstration strings (one per line, Fig. 8's quoted tokens or bare tokens, or JSON) → "
+                    "union regular expression → NFA → trim minimum DFA, written as a .mg automaton.")
+    p.add_argument("demos", metavar="DEMOS", help="demonstrations: text (one per line) or JSON")
+    p.add_argument("-o", "--output", metavar="TASK.mg", help="write the automaton as a .mg file (atomically)")
+    p.add_argument("--name", help="automaton name in the .mg file (default: the output file's stem)")
+    p.add_argument("--stage", choices=("regex", "nfa", "dfa"), default="dfa",
+                   help="the pipeline stage to print and draw: union regex, Thompson NFA, or minimum DFA")
+    p.add_argument("--dot", metavar="FILE", help="write the chosen stage as Graphviz DOT")
+    p.add_argument("--method", choices=METHODS, default="acyclic",
+                   help="acyclic (default), hopcroft, brzozowski (exact); ktails, rpni, edsm, repetition "
+                        "(generalizing)")
+    p.add_argument("--negative", metavar="FILE", help="negative demonstrations (for rpni and edsm)")
+    p.add_argument("-k", type=int, default=2, help="k for --method ktails (default 2)")
+    p.add_argument("--max-states", type=int, default=MAX_SUBSET_STATES,
+                   help=f"limit of subset construction and Brzozowski states (default {MAX_SUBSET_STATES})")
+    p.add_argument("--report-length", type=int, metavar="N",
+                   help="list new strings a generalization admits up to length N (default: longest + 2)")
+    p.add_argument("--report-limit", type=int, default=50, metavar="N", help="list at most N new strings")
+    p.add_argument("--write-as", choices=("auto", "strings", "regex"), default="auto",
+                   help="form of the .mg automaton (auto: strings when finite)")
+    p.add_argument("--format", choices=("text", "json"), default="text")
+    p.set_defaults(func=run)
+
+
+def _name(args) -> str:
+    if args.name:
+        return args.name
+    stem = Path(args.output).stem if args.output else "learned"
+    name = re.sub(r"\W", "_", stem, flags=re.ASCII)
+    return name if re.match(r"[A-Za-z_]", name) else f"a_{name}"
+
+
+def run(args) -> int:
+    sample = read_sample(args.demos, args.negative)
+    need_stages = args.stage != "dfa"
+    learned = learn(sample, args.method, k=args.k, max_states=args.max_states, stages=False,
+                    report_length=args.report_length, report_limit=args.report_limit)
+    dfa = learned.dfa
+    stages = learned.stages
+    if need_stages and stages is None:
+        stages = seed_stages(sample.positive, "hopcroft", args.max_states)
+    name = _name(args)
+    if args.output:
+        atomic_write(args.output, mg_document(name, dfa, args.demos, args.method, args.write_as))
+    if args.dot:  # the regex stage is drawn as its Thompson NFA
+        atomic_write(args.dot, to_dot(dfa if args.stage == "dfa" else stages.nfa, name))
+    gen = learned.generalization
+    if args.format == "json":
+        out = {
+            "states": dfa.n_states,
+            "transitions": dfa.n_transitions,
+            "accepting": len(dfa.accepting),
+            "alphabet": list(dfa.alphabet),
+            "dfa": dfa.to_json(),
+            "method": args.method,
+            "demonstrations": len(sample.positive),
+            "negative": len(sample.negative),
+            "name": name,
+            "output": args.output,
+        }
+        if args.stage == "regex":
+            out["regex"] = format_regex(stages.regex)
+        if args.stage == "nfa":
+            out["nfa"] = stages.nfa.to_json()
+        if gen is not None:
+            out["generalization"] = gen.to_json()
+        emit_json(out)
+        return 0
+    print(f"{len(sample.positive)} demonstrations"
+          f"{f', {len(sample.negative)} negative' if sample.negative else ''} over {len(dfa.alphabet)} symbols "
+          f"→ trim minimum DFA: {dfa.n_states} states, {dfa.n_transitions} transitions, "
+          f"{len(dfa.accepting)} accepting (method {args.method})")
+    if args.stage == "regex":
+        print(f"union regex: {format_regex(stages.regex)}")
+    elif args.stage == "nfa":
+        print(f"Thompson NFA: {stages.nfa.n_states} states, {stages.nfa.n_transitions} transitions; "
+              f"subset construction: {stages.subset.n_states} states")
+    if gen is not None:
+        shown = "" if gen.complete else f" (first {len(gen.admitted)} shown)"
+        print(f"generalization admits {gen.count} new string{'s' * (gen.count != 1)} "
+              f"of length ≤ {gen.bound}{shown}" + (":" if gen.admitted else ""))
+        for w in gen.admitted:
+            print("  " + (" ".join(w) if w else "ε"))
+    if args.output:
+        print(f"wrote automaton {name} to {args.output}")
+    if args.dot:
+        print(f"wrote {args.stage} as DOT to {args.dot}")
+    return 0
