@@ -59,19 +59,20 @@ def main() -> int:
     t = time.perf_counter()
     grammar()
     build = time.perf_counter() - t
-    times = []
+    times, cpu = [], []
     for _ in range(args.repeat):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         domain, diagnostics = check_source(text, "generated.mg")
         times.append(time.perf_counter() - t)
+        cpu.append(time.process_time() - c)
     errors = [d for d in diagnostics if d.severity.value == "error"]
     if errors or domain is None:
         print("generated file does not check clean:", *errors[:5], sep="\n  ")
         return 1
     print(f"check of a {text.count(chr(10))}-line .mg ({len(text):,} bytes, {len(domain.operators)} operators, "
           f"{len(domain.methods)} methods, {len(domain.lexicon)} lexicon entries): "
-          f"median {statistics.median(times):.3f} s over {args.repeat} runs "
-          f"(min {min(times):.3f} s; grammar build once {build:.3f} s) — target < 1 s")
+          f"median {statistics.median(times):.3f} s wall, {statistics.median(cpu):.3f} s CPU over {args.repeat} "
+          f"runs (min {min(times):.3f} s wall; grammar built once before, {build:.3f} s) — target < 1 s")
     return 0
 
 
