@@ -52,7 +52,7 @@ def test_category_set_arguments_params_and_sorted_features():
 
 
 @pytest.mark.parametrize("text, line, column, code", [
-    (r"\x. ", 1, 5, "E003"),
+    (r"\x. ", 1, 4, "E003"),  # right after the last token
     ("f(a,, b)", 1, 5, "E001"),
     ("f(a) $", 1, 6, "E002"),
     ('f("x', 1, 3, "E004"),
