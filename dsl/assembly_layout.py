@@ -28,6 +28,8 @@ CLOSURE_TOLERANCE = 1e-6
 
 _HEADINGS = (90, -90, 60, -60, 120, -120, 45, -45, 135, -135, 30, -30, 150, -150)
 _COMPONENT_GAP = 0.05
+_COLLINEAR_GAP = 0.06
+"""Bars in line with a smaller gap between their ends look like one longer bar from above."""
 _LOOSE_SPACING = 0.03
 
 
@@ -77,6 +79,12 @@ def _segment_distance(p1, p2, q1, q2) -> float:
     return min(point_seg(p1, q1, q2), point_seg(p2, q1, q2), point_seg(q1, p1, p2), point_seg(q2, p1, p2))
 
 
+def _line_offset(p1, p2, q1, q2) -> float:
+    """Largest distance of q1, q2 from the infinite line through p1 and p2."""
+    u = (p2 - p1) / np.linalg.norm(p2 - p1)
+    return max(abs(float((q - p1)[0] * u[1] - (q - p1)[1] * u[0])) for q in (q1, q2))
+
+
 def layout_conflicts(graph: ConnectionGraph, poses: dict[ObjectId, Pose], kit: Kit) -> list[str]:
     """Why a layout would be misread: a screw over a hole it does not join, screws on top of each other,
     unjoined bars that overlap, or joined bars lying along one line. Only objects in `poses` count."""
@@ -109,15 +117,18 @@ def layout_conflicts(graph: ConnectionGraph, poses: dict[ObjectId, Pose], kit: K
         for b in bars[i + 1:]:
             kb = kit.bar(kinds[b])
             pb, qb = (np.array(poses[b].apply(-kb.length / 2)), np.array(poses[b].apply(kb.length / 2)))
-            near = _segment_distance(pa, qa, pb, qb) < (ka.width + kb.width) / 2 + 0.005
+            gap = _segment_distance(pa, qa, pb, qb)
+            near = gap < (ka.width + kb.width) / 2 + 0.005
+            angle = abs(math.remainder(poses[a].theta - poses[b].theta, math.pi))
             if not near:
+                offset = min(_line_offset(pa, qa, pb, qb), _line_offset(pb, qb, pa, qa))
+                if angle < math.radians(25) and offset < 2 * (ka.width + kb.width) and gap < _COLLINEAR_GAP:
+                    out.append(f"bars {a} and {b} lie along one line")
                 continue
             if frozenset((a, b)) not in shared:
                 out.append(f"bars {a} and {b} overlap without a screw")
-            else:
-                angle = abs(math.remainder(poses[a].theta - poses[b].theta, math.pi))
-                if angle < math.radians(25):
-                    out.append(f"bars {a} and {b} lie along one line")
+            elif angle < math.radians(25):
+                out.append(f"bars {a} and {b} lie along one line")
     return out
 
 

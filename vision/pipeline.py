@@ -23,6 +23,11 @@ from .structure import (CONNECT_TOLERANCE, BarFit, TableFrame, find_screws, fit_
                         screw_template)
 from .track import Detection, Track, update_tracks
 
+CACHE_BOX_PX = 2
+"""A cluster whose bounding box moved by at most this many pixels…"""
+CACHE_AREA = 0.04
+"""…and whose area changed by at most this fraction keeps the bar fits of the last frame."""
+
 STAGES = ("plane", "segmentation", "structure", "tracking", "connections")
 
 
@@ -103,6 +108,7 @@ class Processor:
         self.events: list[Event] = []
         self.stages = {s: 0.0 for s in STAGES}
         self.frames = 0
+        self.cache: list = []
 
     def _clock(self, stage: str, start: float) -> float:
         now = time.perf_counter()
@@ -117,10 +123,12 @@ class Processor:
             self.table = TableFrame.make(plane, self.rays)
             self.template = None
         table = self.table
-        height = depth_m * table.rays_dot_n + np.float32(plane.offset)
-        height[depth == 0] = np.nan
+        height = depth_m * table.rays_dot_n
+        height += np.float32(plane.offset)
+        valid = depth > 0
+        height[~valid] = 0.0
         t = self._clock("plane", t)
-        seg = segment(height, rgb, self.options.threshold)
+        seg = segment(height, valid, rgb, self.options.threshold)
         if self.template is None:
             free = ~(seg.objects | seg.occluder)[::4, ::4]
             background = rgb[::4, ::4][free].mean(axis=0) if free.any() else (180.0, 180.0, 180.0)
@@ -133,6 +141,7 @@ class Processor:
             if c.occluded:
                 x, y, w, h = c.bbox
                 hidden_px[y:y + h, x:x + w] |= seg.labels[y:y + h, x:x + w] == c.label
+        cache: list = []
         for c in seg.clusters:
             if c.occluded:
                 continue
@@ -141,20 +150,27 @@ class Processor:
             vv, uu = np.nonzero(sub)
             vv, uu = vv + y, uu + x
             hts = height[vv, uu]
-            med = float(np.nanmedian(hts)) if np.isfinite(hts).any() else 0.006
-            hts = np.clip(np.where(np.isfinite(hts), hts, med), 0.0, 0.03)
+            ok = valid[vv, uu]
+            med = float(np.median(hts[ok])) if ok.any() else 0.006
+            hts = np.clip(np.where(ok, hts, med), 0.0, 0.03)
             pts = table.points(self.rays[vv, uu], hts.astype(np.float64))
             for (su, sv, _) in find_screws(rgb, c.bbox, self.template):
                 iu, iv = int(round(su)), int(round(sv))
                 if not (0 <= iv < self.h and 0 <= iu < self.w) or seg.labels[iv, iu] != c.label:
                     continue
                 win = height[max(0, iv - 1):iv + 2, max(0, iu - 1):iu + 2]
-                sh = float(np.nanmedian(win)) if np.isfinite(win).any() else med
+                wok = valid[max(0, iv - 1):iv + 2, max(0, iu - 1):iu + 2]
+                sh = float(np.median(win[wok])) if wok.any() else med
                 ray = np.array([[(su - self.cx) / self.fx, (sv - self.cy) / self.fy, 1.0]])
                 p = table.points(ray, np.array([min(max(sh, 0.0), 0.03)]))[0]
                 detections.append(Detection(SCREW, SCREW_KIND, (float(p[0]), float(p[1])), cluster=c.label))
-            for bar in fit_bars(pts, self.kit, self.rng, density):
+            fits = self._cached(c)
+            if fits is None:
+                fits = fit_bars(pts, self.kit, self.rng, density)
+            cache.append((c.bbox, c.area, fits))
+            for bar in fits:
                 detections.append(Detection(BAR, bar.kind, bar.centre, bar.direction, bar.length, c.label))
+        self.cache = cache
         t = self._clock("structure", t)
         hidden = set()
         for tr in self.tracks:
@@ -190,6 +206,15 @@ class Processor:
         view = FrameView(self.frames, seg, view_bars, view_screws, observed, new, table)
         self.frames += 1
         return view
+
+    def _cached(self, c) -> list | None:
+        """Bar fits of the same cluster in the last frame, if its box and area are unchanged: under the
+        stationarity assumption a cluster whose outline did not change holds the same bars."""
+        for bbox, area, fits in self.cache:
+            if max(abs(a - b) for a, b in zip(bbox, c.bbox)) <= CACHE_BOX_PX and \
+                    abs(area - c.area) <= CACHE_AREA * area:
+                return fits
+        return None
 
     def _debounce(self, observed: set) -> list[str]:
         k = self.options.confirm_frames

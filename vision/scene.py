@@ -192,8 +192,9 @@ def _parts_area(objects, kit: Kit, view, rng) -> dict[ObjectId, Pose]:
     screws = [o for o, _ in objects if o.type == SCREW]
     for i, b in enumerate(bars):
         x = xmin + 0.09 + i * 0.14
-        parts[b] = Pose(x + rng.uniform(-0.01, 0.01), ymax - 0.07 + rng.uniform(-0.01, 0.01),
-                        rng.uniform(-0.3, 0.3))
+        stagger = -0.045 * (i % 2)   # neighbours never line up into what looks like one longer bar
+        parts[b] = Pose(x + rng.uniform(-0.01, 0.01), ymax - 0.07 + stagger + rng.uniform(-0.005, 0.005),
+                        (0.35 if i % 2 else -0.35) + rng.uniform(-0.15, 0.15))
     for i, s in enumerate(screws):
         parts[s] = Pose(xmax - 0.06 + rng.uniform(-0.005, 0.005), ymax - 0.16 - i * 0.04 + rng.uniform(-0.004, 0.004))
     if bars and parts[bars[-1]].x > xmax - 0.15:

@@ -55,12 +55,15 @@ def _hue_diff(h: np.ndarray, mean: float) -> np.ndarray:
     return (h - np.float32(mean) + np.float32(90.0)) % np.float32(180.0) - np.float32(90.0)
 
 
-def table_stats(height: np.ndarray, hue: np.ndarray, sat: np.ndarray, step: int = 4) -> TableStats:
-    """Iterative estimate of the table's (z, h, s) mean and deviation on a sparse grid, rejecting outliers."""
-    z = height[::step, ::step].ravel()
-    h = hue[::step, ::step].ravel()
-    s = sat[::step, ::step].ravel()
-    keep = np.isfinite(z) & (np.abs(np.nan_to_num(z, nan=1.0)) < 0.006)
+def table_stats(height: np.ndarray, valid: np.ndarray, hue: np.ndarray, sat: np.ndarray,
+                step: int = 8) -> TableStats:
+    """Iterative estimate of the table's (z, h, s) mean and deviation on a sparse grid: start from the points
+    near the plane by height, reject outliers beyond `OUTLIER_SIGMAS` in any coordinate, repeat."""
+    ok = valid[::step, ::step].ravel()
+    z = height[::step, ::step].ravel()[ok]
+    h = hue[::step, ::step].ravel()[ok]
+    s = sat[::step, ::step].ravel()[ok]
+    keep = np.abs(z) < 0.006
     mean = np.array([0.0, 0.0, 0.0])
     sigma = np.array(MIN_SIGMA)
     for _ in range(STATS_ITERATIONS):
@@ -72,38 +75,47 @@ def table_stats(height: np.ndarray, hue: np.ndarray, sat: np.ndarray, step: int 
         mean = np.array([zk.mean(), hmean, sk.mean()])
         dh = _hue_diff(hk, hmean)
         sigma = np.maximum([zk.std(), dh.std(), sk.std()], MIN_SIGMA)
-        zz = np.nan_to_num(z, nan=1e3)
-        keep = ((np.abs(zz - mean[0]) < OUTLIER_SIGMAS * sigma[0])
+        keep = ((np.abs(z - mean[0]) < OUTLIER_SIGMAS * sigma[0])
                 & (np.abs(_hue_diff(h, mean[1])) < OUTLIER_SIGMAS * sigma[1])
                 & (np.abs(s - mean[2]) < OUTLIER_SIGMAS * sigma[2]))
     return TableStats(tuple(float(v) for v in mean), tuple(float(v) for v in sigma))
 
 
-def mahalanobis(height: np.ndarray, hue: np.ndarray, sat: np.ndarray, stats: TableStats) -> np.ndarray:
-    """D_m per pixel with E = diag(σ²); a pixel without depth is measured on hue and saturation alone."""
+def mahalanobis_squared(height: np.ndarray, valid: np.ndarray, hue: np.ndarray, sat: np.ndarray,
+                        stats: TableStats) -> np.ndarray:
+    """D_m² per pixel with E = diag(σ²). A pixel without depth (height 0, the table's) is measured on hue
+    and saturation alone.
+
+    Hue and saturation are 8-bit, so their terms come from two 256-entry lookup tables.
+    """
     (mz, mh, ms), (sz, sh, ss) = stats.mean, stats.sigma
-    dz = (np.nan_to_num(height, nan=np.float32(mz)) - np.float32(mz)) / np.float32(sz)
-    dh = _hue_diff(hue, mh) / np.float32(sh)
-    ds = (sat - np.float32(ms)) / np.float32(ss)
-    return np.sqrt(dz * dz + dh * dh + ds * ds)
+    levels = np.arange(256, dtype=np.float32)
+    lut_h = (_hue_diff(levels, mh) / np.float32(sh)) ** 2
+    lut_s = ((levels - np.float32(ms)) / np.float32(ss)) ** 2
+    d2 = height - np.float32(mz)   # the pipeline stores height 0 (the table) where depth is missing
+    d2 *= np.float32(1.0 / sz)
+    d2 *= d2
+    d2 += cv2.LUT(hue, lut_h)
+    d2 += cv2.LUT(sat, lut_s)
+    return d2
 
 
-def segment(height: np.ndarray, rgb: np.ndarray, threshold: float = 6.0) -> Segmentation:
-    """Objects, occluder and clusters of one frame; `height` is NaN where the depth is missing."""
+def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: float = 6.0) -> Segmentation:
+    """Objects, occluder and clusters of one frame; `height` is only meaningful where `valid`."""
     hsv = cv2.cvtColor(rgb, cv2.COLOR_RGB2HSV)
-    hue = hsv[..., 0].astype(np.float32)
-    sat = hsv[..., 1].astype(np.float32)
-    stats = table_stats(height, hue, sat)
-    dm = mahalanobis(height, hue, sat, stats)
-    above = np.nan_to_num(height, nan=np.float32(stats.mean[0] + stats.sigma[0])) > np.float32(stats.mean[0])
-    high = np.nan_to_num(height, nan=0.0) > np.float32(OCCLUDER_HEIGHT)
+    hue, sat = hsv[..., 0], hsv[..., 1]
+    stats = table_stats(height, valid, hue, sat)
+    d2 = mahalanobis_squared(height, valid, hue, sat, stats)
+    above = (height > np.float32(stats.mean[0])) | ~valid
+    high = ((height > np.float32(OCCLUDER_HEIGHT)) & valid).astype(np.uint8)
     kernel = np.ones((3, 3), np.uint8)
-    high = cv2.morphologyEx(high.astype(np.uint8), cv2.MORPH_OPEN, kernel)
+    high = cv2.morphologyEx(high, cv2.MORPH_OPEN, kernel)
     occluder = cv2.dilate(high, np.ones((2 * OCCLUDER_MARGIN + 1,) * 2, np.uint8)) > 0
-    objects = ((dm > np.float32(threshold)) & above).astype(np.uint8)
+    objects = ((d2 > np.float32(threshold * threshold)) & above).astype(np.uint8)
     objects = cv2.morphologyEx(objects, cv2.MORPH_OPEN, np.ones((2, 2), np.uint8))
     objects = cv2.morphologyEx(objects, cv2.MORPH_CLOSE, kernel)
-    n, labels, st, _ = cv2.connectedComponentsWithStats(objects | occluder.astype(np.uint8), connectivity=8)
+    n, labels, st, _ = cv2.connectedComponentsWithStatsWithAlgorithm(
+        objects | occluder.astype(np.uint8), 8, cv2.CV_32S, cv2.CCL_SPAGHETTI)
     clusters = []
     occluded_labels = set(np.unique(labels[occluder]).tolist())
     for i in range(1, n):

@@ -27,8 +27,12 @@ LINE_ITERATIONS = 48
 REFINE_ROUNDS = 3
 MAX_BARS_PER_CLUSTER = 12
 """Bars looked for in one cluster: each is one RANSAC search, so the cost is linear in this number."""
-GAP = 0.03
-"""Largest gap (m) along a line inside one bar: a crossing bar's width plus missing depth."""
+GAP = 0.015
+"""Largest gap (m) along a line among the points closest to it inside one bar (a hole or missing pixels
+leave less); a line that bridges from one bar to another across a crossing has larger gaps."""
+SEARCH_GAP = 0.03
+"""The same while searching, before points are shared out: a bar crossed by an already found one has a
+gap of that bar's width."""
 CONNECT_TOLERANCE = 0.012
 """Largest distance (m) between a screw and a hole it is in: well under the 0.045 m between holes."""
 
@@ -108,7 +112,11 @@ def find_screws(rgb: np.ndarray, bbox: tuple[int, int, int, int], template: np.n
         s = win.sum()
         out.append((x0 + float((gx * win).sum() / s) + tw // 2, y0 + float((gy * win).sum() / s) + th // 2,
                     float(score[v, u])))
-    return out
+    kept: list[tuple[float, float, float]] = []
+    for cand in sorted(out, key=lambda c: -c[2]):   # equal neighbouring maxima are one screw
+        if all((cand[0] - k[0]) ** 2 + (cand[1] - k[1]) ** 2 > (tw / 2) ** 2 for k in kept):
+            kept.append(cand)
+    return kept
 
 
 def _tls(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -161,7 +169,7 @@ def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: fl
         for _ in range(2):
             nrm = np.array([-direction[1], direction[0]])
             inl = np.nonzero(np.abs((pts - centre) @ nrm) < band)[0]
-            run = inl[_run((pts[inl] - centre) @ direction, GAP)]
+            run = inl[_run((pts[inl] - centre) @ direction, SEARCH_GAP)]
             centre, direction = _tls(pts[run])
             inl = run
         t = (pts[inl] - centre) @ direction
@@ -186,8 +194,12 @@ def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: fl
         lines = new
     out = []
     dists = np.stack([np.abs((points - c) @ np.array([-u[1], u[0]])) for c, u in lines], axis=1)
+    owner = np.argmin(dists, axis=1)
+    near = dists[np.arange(len(points)), owner] < band
     for k, (c, u) in enumerate(lines):
-        mine = np.nonzero(dists[:, k] < band)[0]
+        mine = np.nonzero((owner == k) & near)[0]
+        if len(mine) < min_points:
+            continue
         run = mine[_run((points[mine] - c) @ u, GAP)]
         t = (points[run] - c) @ u
         lo, hi = float(t.min()), float(t.max())

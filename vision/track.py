@@ -1,7 +1,8 @@
 """Tracking identical objects across frames (Section IV.B) as an assignment problem.
 
 Most objects are stationary (the person has two hands), so detections of this frame are matched to the
-tracks of the last by `scipy.optimize.linear_sum_assignment` on centroid distances. A track whose place is
+tracks of the last by `scipy.optimize.linear_sum_assignment` on centroid distances (for bars, the distance
+of their end points, which also tells apart two bars crossing at their centres). A track whose place is
 hidden (by the hand, or in a cluster set aside) keeps its state and takes no part in the matching; a track
 whose place is in view but empty has been picked up ("lost") and is the preferred match for a detection far
 from every track. A bar keeps the sign of its direction from frame to frame so its hole numbers stay put.
@@ -21,6 +22,9 @@ HIDDEN_COST = 3.0
 """Added when matched to a track whose place is hidden: only when no picked-up track is left."""
 SMOOTHING = 0.5
 """Weight of the new measurement for an unmoved track (noise averaging under stationarity)."""
+NOISE_GATE = (0.004, 0.07)
+"""A measurement within this distance (m) and angle (rad) of its track is noise and is averaged in; a larger
+change (a bar turned about one of its screws) replaces the track's pose."""
 
 
 @dataclass(frozen=True)
@@ -45,6 +49,22 @@ class Detection:
     cluster: int = 0
 
 
+def _distance(d: Detection, t: Track) -> float:
+    """Centroid distance; for bars the mean distance of their end points (with the better pairing of
+    ends), so two bars crossing at their centres are not confused."""
+    dc = np.array(d.position) - np.array(t.position)
+    if d.type != 0:
+        return float(np.hypot(dc[0], dc[1]))
+    half = (d.length + t.length) / 4
+    du = np.array(d.direction) * half
+    tu = np.array(t.direction) * half
+    best = np.inf
+    for sign in (1.0, -1.0):
+        e = du - sign * tu
+        best = min(best, (np.linalg.norm(dc + e) + np.linalg.norm(dc - e)) / 2)
+    return float(best)
+
+
 def update_tracks(tracks: tuple[Track, ...], detections: list[Detection], hidden: set[int],
                   next_id: int) -> tuple[tuple[Track, ...], list[int], int]:
     """Match `detections` to `tracks`; `hidden` holds ids of tracks whose place is out of sight.
@@ -64,9 +84,7 @@ def update_tracks(tracks: tuple[Track, ...], detections: list[Detection], hidden
         cands = [t for t in tracks if t.type == typ and t.kind == kind]
         if not cands:
             continue
-        dp = np.array([detections[i].position for i in idx])
-        tp = np.array([t.position for t in cands])
-        dist = np.linalg.norm(dp[:, None, :] - tp[None, :, :], axis=2)
+        dist = np.array([[_distance(detections[i], t) for t in cands] for i in idx])
         cost = np.full(dist.shape, 1e6)
         for j, t in enumerate(cands):
             near = dist[:, j] < STATIONARY_GATE
@@ -86,12 +104,13 @@ def update_tracks(tracks: tuple[Track, ...], detections: list[Detection], hidden
     for i, d in enumerate(detections):
         if assigned[i] >= 0:
             old = by_id[assigned[i]]
-            moved = float(np.hypot(d.position[0] - old.position[0], d.position[1] - old.position[1])) \
-                >= STATIONARY_GATE
+            moved = _distance(d, old) >= STATIONARY_GATE
             direction = d.direction
             if float(np.dot(direction, old.direction)) < 0:
                 direction = (-direction[0], -direction[1])
-            if moved:
+            still = float(np.hypot(d.position[0] - old.position[0], d.position[1] - old.position[1])) \
+                < NOISE_GATE[0] and float(np.dot(direction, old.direction)) > np.cos(NOISE_GATE[1])
+            if not still:
                 position, length = d.position, d.length
             else:
                 w = SMOOTHING

@@ -1,0 +1,110 @@
+"""Debug images of the pipeline (`mgc vision REC.npz --debug DIR`), so a person can see what went wrong.
+
+For the first frame, the last frame and every frame where a symbol was emitted, four PNGs are written:
+``frame_NNNNNN_segmentation.png`` (object pixels green, hand/arm red), ``…_clusters.png`` (one colour per
+cluster, set-aside clusters grey), ``…_lines.png`` (fitted bar lines with their holes, numbered by track)
+and ``…_connections.png`` (screws, and a line from each screw to every hole it is in).
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from dsl.assembly import Kit
+
+from .pipeline import FrameView
+from .structure import hole_positions
+
+SCALE = 2
+"""Debug images are drawn at twice the camera resolution so that 8-pixel bars stay legible."""
+
+
+def _write(path: Path, image_rgb: np.ndarray) -> None:
+    ok, data = cv2.imencode(".png", np.ascontiguousarray(image_rgb[..., ::-1]))
+    if not ok:
+        raise OSError(f"cannot encode {path.name}")
+    fd, tmp = __import__("tempfile").mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    with os.fdopen(fd, "wb") as fh:
+        fh.write(data.tobytes())
+    os.replace(tmp, path)
+
+
+class DebugWriter:
+    """Receives every frame's view; writes the PNGs of the frames worth looking at into `folder`."""
+
+    def __init__(self, folder: str | os.PathLike, kit: Kit, intrinsics: dict):
+        self.folder = Path(folder)
+        self.folder.mkdir(parents=True, exist_ok=True)
+        self.kit = kit
+        self.k = tuple(float(intrinsics[n]) for n in ("fx", "fy", "cx", "cy"))
+        self.last: tuple[FrameView, np.ndarray] | None = None
+        self.written: list[str] = []
+
+    def frame(self, view: FrameView, rgb: np.ndarray) -> None:
+        if view.index == 0 or view.new:
+            self.draw(view, rgb)
+        self.last = (view, rgb)
+
+    def finish(self) -> None:
+        if self.last is not None and self.last[0].index != 0 and not self.last[0].new:
+            self.draw(*self.last)
+
+    def _px(self, view: FrameView, xy, height: float = 0.006) -> tuple[int, int]:
+        uv = view.frame.to_pixel(np.array([xy], float), height, *self.k)[0]
+        return int(round(uv[0] * SCALE)), int(round(uv[1] * SCALE))
+
+    def draw(self, view: FrameView, rgb: np.ndarray) -> None:
+        base = cv2.resize(rgb, None, fx=SCALE, fy=SCALE, interpolation=cv2.INTER_NEAREST)
+        seg = view.segmentation
+        stem = f"frame_{view.index:06d}"
+
+        img = base.copy()
+        obj = cv2.resize(seg.objects.astype(np.uint8), None, fx=SCALE, fy=SCALE,
+                         interpolation=cv2.INTER_NEAREST).astype(bool)
+        occ = cv2.resize(seg.occluder.astype(np.uint8), None, fx=SCALE, fy=SCALE,
+                         interpolation=cv2.INTER_NEAREST).astype(bool)
+        img[obj] = (0.4 * img[obj] + 0.6 * np.array([0, 220, 0])).astype(np.uint8)
+        img[occ] = (0.4 * img[occ] + 0.6 * np.array([230, 0, 0])).astype(np.uint8)
+        _write(self.folder / f"{stem}_segmentation.png", img)
+
+        rng = np.random.default_rng(1)
+        palette = rng.integers(60, 255, size=(int(seg.labels.max()) + 1, 3)).astype(np.uint8)
+        palette[0] = 0
+        for c in seg.clusters:
+            if c.occluded:
+                palette[c.label] = 90
+        lab = palette[seg.labels]
+        _write(self.folder / f"{stem}_clusters.png",
+               cv2.resize(lab, None, fx=SCALE, fy=SCALE, interpolation=cv2.INTER_NEAREST))
+
+        img = base.copy()
+        for tid, bar in view.bars:
+            c, u = np.array(bar.centre), np.array(bar.direction)
+            half = self.kit.bar(bar.kind).length / 2
+            cv2.line(img, self._px(view, c - half * u), self._px(view, c + half * u), (0, 90, 255), 1,
+                     cv2.LINE_AA)
+            for r, p in enumerate(hole_positions(bar, self.kit)):
+                cv2.circle(img, self._px(view, p), 3, (255, 255, 0), 1)
+                cv2.putText(img, str(r), self._px(view, p + 0.008 * np.array([-u[1], u[0]])),
+                            cv2.FONT_HERSHEY_PLAIN, 0.7, (255, 255, 0), 1)
+            cv2.putText(img, f"0.{tid}", self._px(view, c), cv2.FONT_HERSHEY_PLAIN, 0.9, (0, 0, 160), 1)
+        _write(self.folder / f"{stem}_lines.png", img)
+
+        img = base.copy()
+        screws = dict(view.screws)
+        bars = dict(view.bars)
+        for tid, p in view.screws:
+            cv2.circle(img, self._px(view, p, 0.01), 7, (255, 0, 255), 1)
+            cv2.putText(img, f"1.{tid}", self._px(view, np.array(p) + 0.01), cv2.FONT_HERSHEY_PLAIN, 0.9,
+                        (120, 0, 120), 1)
+        for s, b, r in sorted(view.connections):
+            if s in screws and b in bars:
+                hole = hole_positions(bars[b], self.kit)[r]
+                cv2.line(img, self._px(view, screws[s], 0.01), self._px(view, hole), (0, 200, 0), 2)
+        for k, sym in enumerate(view.new):
+            cv2.putText(img, sym.replace("→", "->"), (8, 20 + 18 * k), cv2.FONT_HERSHEY_PLAIN, 1.2, (0, 0, 0), 2)
+        _write(self.folder / f"{stem}_connections.png", img)
+        self.written += [f"{stem}_{n}.png" for n in ("segmentation", "clusters", "lines", "connections")]
