@@ -21,14 +21,14 @@ from __future__ import annotations
 
 from .demos import Sample, parse_demonstrations, read_demonstrations, read_sample
 from .merging import edsm, k_tails, prefix_tree, rpni
-from .mgfile import MAX_LISTED_STRINGS, automaton_block, mg_document
+from .mgfile import MAX_LISTED_STRINGS, automaton_block, is_valid_name, mg_document
 from .pipeline import (GENERALIZING, METHODS, REPORT_LIMIT, Generalization, Learned, SeedStages, count_words,
                        generalization, learn, seed_stages, union_regex)
 from .repetition import repetition_regex, repetitions
 
 __all__ = [
     "GENERALIZING", "Generalization", "Learned", "MAX_LISTED_STRINGS", "METHODS", "REPORT_LIMIT", "Sample",
-    "SeedStages", "automaton_block", "count_words", "edsm", "generalization", "k_tails", "learn", "mg_document",
+    "SeedStages", "automaton_block", "count_words", "edsm", "generalization", "is_valid_name", "k_tails", "learn", "mg_document",
     "parse_demonstrations", "prefix_tree", "read_demonstrations", "read_sample", "repetition_regex",
     "repetitions", "rpni", "seed_stages", "union_regex",
 ]

@@ -10,6 +10,9 @@ from __future__ import annotations
 from ..automata import Dfa, format_regex, is_finite, to_regex, words
 from ..automata.regex import IDENT, format_symbol
 
+RESERVED_NAMES = frozenset({"strings", "learned", "from", "regex", "eps"})
+"""Words after ``automaton NAME`` that would read as part of the declaration (with the declaration keywords)."""
+
 MAX_LISTED_STRINGS = 100_000
 """A finite language with more strings than this is written as a regular expression instead."""
 
@@ -19,8 +22,8 @@ def automaton_block(name: str, dfa: Dfa, form: str = "auto") -> str:
 
     `form` is ``"strings"``, ``"regex"`` or ``"auto"`` (strings when finite and not too many).
     """
-    if not IDENT.match(name):
-        raise ValueError(f"automaton name {name!r} is not an identifier")
+    if not is_valid_name(name):
+        raise ValueError(f"automaton name {name!r} is not an identifier or is a keyword")
     if form == "auto":
         form = "strings" if is_finite(dfa) and _few(dfa) else "regex"
     if form == "strings":
@@ -35,6 +38,12 @@ def automaton_block(name: str, dfa: Dfa, form: str = "auto") -> str:
     if text == "∅":  # the empty language: a strings block with no string
         return f"automaton {name} strings\n"
     return f"automaton {name} regex {text}\n"
+
+
+def is_valid_name(name: str) -> bool:
+    """True when `name` can follow ``automaton``: an identifier and not a keyword of the language."""
+    from ..parser import DECLARATION_KEYWORDS
+    return bool(IDENT.match(name)) and name not in RESERVED_NAMES and name not in DECLARATION_KEYWORDS
 
 
 def _few(dfa: Dfa) -> bool:

@@ -11,7 +11,8 @@ import re
 from pathlib import Path
 
 from dsl.automata import format_regex, to_dot
-from dsl.learn import METHODS, learn, mg_document, read_sample, seed_stages
+from dsl.diagnostics import MgError, Span, error
+from dsl.learn import METHODS, is_valid_name, learn, mg_document, read_sample, seed_stages
 from dsl.automata.construct import MAX_SUBSET_STATES
 
 from ..output import atomic_write, emit_json
@@ -46,13 +47,18 @@ def register(subparsers) -> None:
 
 def _name(args) -> str:
     if args.name:
+        if not is_valid_name(args.name):
+            raise MgError(error("E607", f"--name {args.name!r} is not an identifier or is a keyword of .mg",
+                                Span.unknown("<command line>")))
         return args.name
     stem = Path(args.output).stem if args.output else "learned"
     name = re.sub(r"\W", "_", stem, flags=re.ASCII)
-    return name if re.match(r"[A-Za-z_]", name) else f"a_{name}"
+    name = name if re.match(r"[A-Za-z_]", name) else f"a_{name}"
+    return name if is_valid_name(name) else f"{name}_automaton"
 
 
 def run(args) -> int:
+    name = _name(args)
     sample = read_sample(args.demos, args.negative)
     need_stages = args.stage != "dfa"
     learned = learn(sample, args.method, k=args.k, max_states=args.max_states, stages=False,
@@ -61,7 +67,6 @@ def run(args) -> int:
     stages = learned.stages
     if need_stages and stages is None:
         stages = seed_stages(sample.positive, "hopcroft", args.max_states)
-    name = _name(args)
     if args.output:
         atomic_write(args.output, mg_document(name, dfa, args.demos, args.method, args.write_as))
     if args.dot:  # the regex stage is drawn as its Thompson NFA
