@@ -1,10 +1,9 @@
 """Batched forward kinematics and geometric Jacobians over a `Model`.
 
 ``fk(model, q[N, dof]) -> poses[N, links, 4, 4]``: one pass over the links in topological order, each step a
-single batched matrix product over all N configurations — the only Python loop is over the chain. A
-revolute joint's motion is Rodrigues' formula ``R(θ) = I + sin θ K + (1 − cos θ) K²`` with K the axis' cross
-product matrix, folded into the joint placement beforehand so that a link costs one 3×3 product per
-configuration.
+single batched matrix product over all N configurations — the only Python loop is over the chain. Every
+revolute joint is made a rotation about z by a constant change of frame computed once per model, so its
+motion costs two scaled column sums instead of a general 3×3 product.
 
 The geometric Jacobian is the world-aligned one (Pinocchio's ``LOCAL_WORLD_ALIGNED``): rows are the linear
 velocity of a point of the link and the angular velocity, both in world coordinates, ``[v; ω] = J q̇``.
@@ -14,10 +13,6 @@ from __future__ import annotations
 import numpy as np
 
 from .model import FIXED, PRISMATIC, REVOLUTE, Model
-
-
-def _skew(a: np.ndarray) -> np.ndarray:
-    return np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
 
 
 def _as_batch(model: Model, q) -> tuple[np.ndarray, bool]:
@@ -39,38 +34,67 @@ def joint_values(model: Model, q) -> np.ndarray:
     return values
 
 
-def fk(model: Model, q) -> np.ndarray:
+def fk_buffer(model: Model, n: int) -> np.ndarray:
+    """An (n, links, 4, 4) array for `fk(..., out=)` — Pinocchio's `Data`: allocate once, fill many times.
+
+    It is a view of an entry-major (links, 4, 4, n) block: each matrix entry of each link is contiguous
+    over the n configurations, so every step of `fk` is a contiguous, vectorized operation.
+    """
+    block = np.empty((len(model.links), 4, 4, n))
+    block[:, 3, :3, :] = 0.0
+    block[:, 3, 3, :] = 1.0
+    return block.transpose(3, 0, 1, 2)
+
+
+def fk(model: Model, q, out: np.ndarray | None = None) -> np.ndarray:
     """World poses of every link: (N, dof) → (N, links, 4, 4); a single (dof,) configuration → (links, 4, 4).
 
-    Vectorized over N; agrees with Pinocchio's ``forwardKinematics`` to rounding (benchmarks/).
+    Vectorized over N, entry-major (see `fk_buffer`; the result is a strided view of that block): per link
+    one product of a constant 4×4 of the model's FK plan (`kinematics.model._fk_plan`) with the parent's
+    frames, then for a revolute joint a planar rotation of two columns. `out` (from `fk_buffer`) is filled
+    and returned instead of a new array. Agrees with Pinocchio's ``framesForwardKinematics`` to rounding
+    (benchmarks/bench_kinematics.py).
     """
     q, single = _as_batch(model, q)
     n = q.shape[0]
-    values = joint_values(model, q)
-    poses = np.zeros((n, len(model.links), 4, 4))
-    poses[:, :, 3, 3] = 1.0
-    poses[:, 0, :3, :3] = np.eye(3)
-    rot = poses[:, :, :3, :3]
-    pos = poses[:, :, :3, 3]
-    for i in range(1, len(model.links)):
-        p = model.parent[i]
-        r_p = rot[:, p]
-        placement = model.origin[i, :3, :3]
-        offset = model.origin[i, :3, 3]
-        kind = model.joint_kind[i]
+    count = len(model.links)
+    if out is None:
+        poses = fk_buffer(model, n)
+    elif out.shape != (n, count, 4, 4) or out.strides[0] != 8 or out.strides[3] != 8 * n:
+        raise ValueError(f"out must come from fk_buffer(model, {n})")
+    else:
+        poses = out
+    block = poses.transpose(1, 2, 3, 0)           # (links, 4, 4, N)
+    q_t = np.ascontiguousarray(q.T)               # (dof, N)
+    cos, sin = np.cos(q_t), np.sin(q_t)
+    tmp0, tmp1 = np.empty((3, n)), np.empty((3, n))
+    block[0, :3] = np.eye(4)[:3, :, None]
+    for i in range(1, count):
+        kind, p, g, slide, _ = model._fk_plan[i]
+        parent, frame = block[p, :3], block[i, :3]   # rows 0–2; row 3 is (0, 0, 0, 1) throughout
+        np.matmul(g.T, parent, out=frame)            # frame[r] = gᵀ · parent[r]: F_i = F_p G_i
+        k = int(model.q_index[i])
         if kind == REVOLUTE:
-            k = _skew(model.axis[i])
-            theta = values[:, i, None, None]
-            local = placement + np.sin(theta) * (placement @ k) + (1.0 - np.cos(theta)) * (placement @ k @ k)
-            np.matmul(r_p, local, out=rot[:, i])
-            pos[:, i] = pos[:, p] + r_p @ offset
+            if model.scale[i] == 1.0 and model.offset[i] == 0.0:
+                c, s = cos[k], sin[k]
+            else:
+                angle = model.scale[i] * q_t[k] + model.offset[i]
+                c, s = np.cos(angle), np.sin(angle)
+            col0, col1 = frame[:, 0], frame[:, 1]    # (3, N) each: F Rz(θ) turns columns 0 and 1
+            np.multiply(col0, s, out=tmp0)
+            np.multiply(col1, s, out=tmp1)
+            col0 *= c
+            col0 += tmp1
+            col1 *= c
+            col1 -= tmp0
         elif kind == PRISMATIC:
-            np.matmul(r_p, placement, out=rot[:, i])
-            shift = offset + values[:, i, None] * (placement @ model.axis[i])
-            pos[:, i] = pos[:, p] + np.einsum("nij,nj->ni", r_p, shift)
-        else:
-            np.matmul(r_p, placement, out=rot[:, i])
-            pos[:, i] = pos[:, p] + r_p @ offset
+            d = model.scale[i] * q_t[k] + model.offset[i]
+            np.matmul(slide, parent, out=tmp0)       # F_p · [direction; 0] for rows 0–2
+            tmp0 *= d
+            frame[:, 3] += tmp0
+    for i, step in enumerate(model._fk_plan):      # internal frames → link frames, once children are done
+        if step is not None and step[4] is not None:
+            block[i, :3, :3] = np.matmul(step[4].T, block[i, :3, :3].copy())
     return poses[0] if single else poses
 
 
@@ -79,29 +103,38 @@ def jacobian(model: Model, q, link: str | int, point=None, poses: np.ndarray | N
 
     Rows 0–2: linear velocity of the point, rows 3–5: angular velocity, world coordinates. A mimic joint adds
     its column, times its multiplier, to the column of the joint it follows. Pass `poses` from `fk` to reuse
-    them. A single configuration gives (6, dof).
+    them. A single configuration gives (6, dof). Like `fk`, the result is a view of an entry-major block.
     """
     q, single = _as_batch(model, q)
+    n = q.shape[0]
     if poses is None:
         poses = fk(model, q)
     elif single and poses.ndim == 3:
         poses = poses[None]
+    block = poses.transpose(1, 2, 3, 0)           # (links, 4, 4, N)
     k = model.link_index(link)
-    target = poses[:, k, :3, 3]
+    target = block[k, :3, 3]
     if point is not None:
-        target = target + poses[:, k, :3, :3] @ np.asarray(point, dtype=float)
-    jac = np.zeros((q.shape[0], 6, model.dof))
+        point = np.asarray(point, dtype=float)
+        target = target + np.tensordot(point, block[k, :3, :3], axes=([0], [1]))
+    jac = np.zeros((6, model.dof, n))
     for i in model.ancestors(k):
         kind = model.joint_kind[i]
         if kind == FIXED:
             continue
-        z = poses[:, i, :3, :3] @ model.axis[i]
-        col = model.q_index[i]
+        a = model.axis[i]
+        rot = block[i, :3, :3]
+        z = a[0] * rot[:, 0] + a[1] * rot[:, 1] + a[2] * rot[:, 2]      # (3, N): the axis in the world
+        col, scale = model.q_index[i], model.scale[i]
         if kind == REVOLUTE:
-            jac[:, :3, col] += model.scale[i] * np.cross(z, target - poses[:, i, :3, 3])
-            jac[:, 3:, col] += model.scale[i] * z
+            r = target - block[i, :3, 3]
+            jac[0, col] += scale * (z[1] * r[2] - z[2] * r[1])
+            jac[1, col] += scale * (z[2] * r[0] - z[0] * r[2])
+            jac[2, col] += scale * (z[0] * r[1] - z[1] * r[0])
+            jac[3:, col] += scale * z
         else:
-            jac[:, :3, col] += model.scale[i] * z
+            jac[:3, col] += scale * z
+    jac = jac.transpose(2, 0, 1)
     return jac[0] if single else jac
 
 

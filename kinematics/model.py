@@ -60,6 +60,46 @@ class JointInfo:
     offset: float = 0.0
 
 
+def _z_to_axis(axis: np.ndarray) -> np.ndarray:
+    """A rotation Q with Q e_z = axis (the identity for the z axis itself)."""
+    z = np.asarray(axis, dtype=float)
+    if np.allclose(z, [0.0, 0.0, 1.0]):
+        return np.eye(3)
+    helper = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    x = np.cross(helper, z)
+    x /= np.linalg.norm(x)
+    return np.column_stack([x, np.cross(z, x), z])
+
+
+def _fk_plan(model: "Model") -> tuple:
+    """Constants that let batched FK spend one 4×4 matrix product per link (derived once, read-only).
+
+    Each revolute joint is turned into a rotation about z by a constant change of frame Q (Q e_z = axis):
+    FK keeps an internal frame ``F_i = T_i diag(Q_i, 1)`` per link, so that a child's frame is
+    ``F_c = F_p G_c Rz(θ)`` with the constant ``G_c = [Q_pᵀ P_c Q_c, Q_pᵀ o_c; 0 1]`` — one product and a
+    planar rotation of two columns. Per link: (kind, parent, G_c, prismatic direction [Q_pᵀ P_c a_c; 0] or
+    None, Q_iᵀ or None when Q_i is the identity).
+    """
+    n = len(model.links)
+    qs = [np.eye(3)] * n
+    for i in range(1, n):
+        if model.joint_kind[i] == REVOLUTE:
+            qs[i] = _z_to_axis(model.axis[i])
+    plan = [None]
+    for i in range(1, n):
+        p = int(model.parent[i])
+        placement, offset = model.origin[i, :3, :3], model.origin[i, :3, 3]
+        g = np.eye(4)
+        g[:3, :3] = qs[p].T @ placement @ qs[i]
+        g[:3, 3] = qs[p].T @ offset
+        slide = None
+        if model.joint_kind[i] == PRISMATIC:
+            slide = frozen_array(np.r_[qs[p].T @ placement @ model.axis[i], 0.0])
+        out = None if np.array_equal(qs[i], np.eye(3)) else frozen_array(qs[i].T)
+        plan.append((int(model.joint_kind[i]), p, frozen_array(g), slide, out))
+    return tuple(plan)
+
+
 @dataclass(frozen=True, eq=False)
 class Model:
     """A kinematic tree with `dof` independent coordinates (actuated joints; mimic joints follow them).
@@ -87,9 +127,11 @@ class Model:
     geometries: tuple[tuple[Geometry, ...], ...]
     source: str = "<memory>"
     _index: dict = field(default=None, repr=False, compare=False)
+    _fk_plan: tuple = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "_index", {name: i for i, name in enumerate(self.links)})
+        object.__setattr__(self, "_fk_plan", _fk_plan(self))
 
     @property
     def dof(self) -> int:

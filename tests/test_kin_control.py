@@ -62,8 +62,9 @@ def test_jacobian_of_a_point_and_of_mimic_finger(lwa3):
     np.testing.assert_allclose(jr[3:], 0, atol=1e-15)
 
 
-matrices = arrays(np.float64, st.tuples(st.integers(1, 6), st.integers(1, 8)),
-                  elements=st.floats(-3, 3, allow_nan=False, width=64))
+# small-integer entries: rank-deficient matrices occur often, ill-conditioned ones (where any pseudoinverse
+# law holds only to cond(J) · rounding) do not
+matrices = arrays(np.float64, st.tuples(st.integers(1, 6), st.integers(1, 8)), elements=st.integers(-3, 3))
 
 
 @settings(max_examples=60, deadline=None)

@@ -239,3 +239,31 @@ def test_malformed_structure_is_located(tmp_path, edit, code, needle):
 def test_unreadable_file(tmp_path):
     d = located_error(tmp_path / "absent.urdf")
     assert d.code == "E400" and "absent.urdf" in d.span.file
+
+
+def test_fk_with_arbitrary_axes_matches_rodrigues(tmp_path):
+    """Revolute joints about arbitrary axes (not only z) against an independent composition with scipy."""
+    from scipy.spatial.transform import Rotation
+
+    rng = np.random.default_rng(8)
+    axes = [rng.normal(size=3) for _ in range(4)] + [np.array([1.0, 0, 0]), np.array([0, -1.0, 0])]
+    offsets = rng.uniform(-0.5, 0.5, size=(len(axes), 3))
+    rpys = rng.uniform(-np.pi, np.pi, size=(len(axes), 3))
+    joints = "".join(f"""
+  <joint name="j{k}" type="revolute"><parent link="l{k}"/><child link="l{k + 1}"/>
+    <origin xyz="{' '.join(map(str, offsets[k]))}" rpy="{' '.join(map(str, rpys[k]))}"/>
+    <axis xyz="{' '.join(map(str, a))}"/><limit lower="-3" upper="3" velocity="1"/></joint>
+  <link name="l{k + 1}"/>""" for k, a in enumerate(axes))
+    m = load_urdf(write(tmp_path, f'<robot name="axes"><link name="l0"/>{joints}</robot>'))
+    qs = m.random_configurations(5, rng)
+    poses = fk(m, qs)
+    for q, got in zip(qs, poses):
+        pose = np.eye(4)
+        for k, a in enumerate(axes):
+            place = np.eye(4)
+            place[:3, :3] = Rotation.from_euler("xyz", rpys[k]).as_matrix()
+            place[:3, 3] = offsets[k]
+            turn = np.eye(4)
+            turn[:3, :3] = Rotation.from_rotvec(q[k] * a / np.linalg.norm(a)).as_matrix()
+            pose = pose @ place @ turn
+            np.testing.assert_allclose(got[m.link_index(f"l{k + 1}")], pose, atol=1e-12)
