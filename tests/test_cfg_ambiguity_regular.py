@@ -105,7 +105,8 @@ def eps_free_grammars(draw) -> Cfg:
 def test_bounded_ambiguity_agrees_with_brute_force(cfg):
     bound = 5
     amb = find_ambiguity(cfg, bound)
-    ambiguous = [w for n in range(1, bound + 1) for w in itertools.product("ab", repeat=n)
+    # `A` is a terminal when it has no production; duplicate productions are two different parse trees
+    ambiguous = [w for n in range(1, bound + 1) for w in itertools.product(cfg.terminals, repeat=n)
                  if _count_trees(cfg, w) >= 2]
     if amb is None:
         assert ambiguous == []
