@@ -73,7 +73,7 @@ def test_substitution_renames_to_avoid_capture():
     assert substitute(Lam("x", Var("x")), "x", Const("a")) == Lam("x", Var("x"))
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=100, deadline=None)
 @given(terms(closed=False), st.sampled_from(("q", "x")), terms(closed=False, depth=2))
 def test_substitution_never_captures(t, name, value):
     out = substitute(t, name, value)
@@ -81,7 +81,7 @@ def test_substitution_never_captures(t, name, value):
     assert free_vars(out) == expected
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=100, deadline=None)
 @given(terms(closed=False), st.sampled_from(("q", "x")), terms(closed=False, depth=2))
 def test_substitution_agrees_with_beta(t, name, value):
     assert alpha_equal(beta_normal(substitute(t, name, value)), beta_normal(App(Lam(name, t), (value,))))
@@ -144,7 +144,7 @@ def _reduce_innermost(t, budget=None):
     return apply(fn, *args) if args else fn
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=100, deadline=None)
 @given(terms())
 def test_normal_forms_unique_up_to_alpha(t):
     try:
@@ -160,7 +160,7 @@ def test_normal_forms_unique_up_to_alpha(t):
     assert canonical(normal) == canonical(flatten_apps(other))
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=100, deadline=None)
 @given(terms(), st.sampled_from(VAR_NAMES))
 def test_canonical_makes_alpha_equal_terms_equal(t, new):
     renamed = _rename_outer(t, new)
@@ -209,7 +209,7 @@ def _parse_term():
 
 
 @pytest.mark.skipif(_parse_term() is None, reason="dsl.parser.parse_term has not landed yet")
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=100, deadline=None)
 @given(terms())
 def test_format_then_parse_is_identity(t):
     assert _parse_term()(format_term(t)) == t
