@@ -131,6 +131,11 @@ def typing_problems(domain: Domain, tasks: Iterable[str] | None = None) -> list[
             if p.type and p.type not in domain.type_map:
                 out.append((f"task {t.name}: parameter {p.name} has undeclared type {p.type}", t.span))
     if names is None:
+        for pred in domain.predicates:
+            for p in pred.params:
+                if p.type and p.type not in domain.type_map:
+                    out.append((f"predicate {pred.name}: parameter {p.name} has undeclared type {p.type}",
+                                pred.span))
         for op in domain.operators:
             var_types = {p.name: p.type for p in op.params}
             for p in op.params:
