@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 from typing import Iterable, Mapping
 
 from ..category import Atomic
-from ..diagnostics import MgError, Span
+from ..diagnostics import LimitExceeded, MgError, Span
 from ..ir import Domain, Recognition
 from .explain import Explanation, Node, Root, Waiting, bind, extend
 from .goals import GoalAnalysis
@@ -30,14 +30,64 @@ explanations with every observation; past the beam the report's probabilities ar
 Raise it with ``mgc recognize --beam N`` or ``Recognizer(..., beam=N)``."""
 
 
+MAX_JOINT = 100_000
+"""Most joint explanations `State.explanations` builds from the independent components (inspection only)."""
+
+
+@dataclass(frozen=True)
+class Component:
+    """Explanations (log weight, explanation; most probable first) of the observations on one set of objects.
+
+    When no lexicon entry can link categories on different objects (every category has parameters and all of
+    them are the action's), goals on disjoint objects are independent: the explanations of the whole history
+    are the products of the components' explanations, and each component keeps its own beam.
+    """
+
+    objects: frozenset[str]
+    explanations: tuple[tuple[float, Explanation], ...]
+    approximate: bool = False
+
+
 @dataclass(frozen=True)
 class State:
-    """Explanations (with their log weights, most probable first) of the observations so far."""
+    """The recognizer's state after some observations: independent components of explanations."""
 
-    explanations: tuple[tuple[float, Explanation], ...] = ((0.0, Explanation()),)
+    components: tuple[Component, ...] = ()
     observed: tuple[Observation, ...] = ()
     rejected: tuple[int, ...] = ()
-    approximate: bool = False
+
+    @property
+    def approximate(self) -> bool:
+        """True once some beam cut explanations: the probabilities are then approximate."""
+        return any(c.approximate for c in self.components)
+
+    @property
+    def count(self) -> int:
+        """How many joint explanations the components stand for."""
+        return math.prod(len(c.explanations) for c in self.components)
+
+    @property
+    def explanations(self) -> tuple[tuple[float, Explanation], ...]:
+        """The joint explanations (products of the components'), most probable first; for inspection."""
+        if self.count > MAX_JOINT:
+            raise LimitExceeded(f"{self.count} joint explanations: more than MAX_JOINT = {MAX_JOINT}; "
+                                "inspect State.components instead")
+        joint = _merge(self.components)
+        return joint.explanations if joint else ((0.0, Explanation()),)
+
+
+def _merge(components: Iterable[Component]) -> Component | None:
+    out: Component | None = None
+    for c in components:
+        if out is None:
+            out = c
+            continue
+        pairs = [(a + b, Explanation(x.active + y.active, x.done + y.done, x.log_choice + y.log_choice,
+                                     x.log_done + y.log_done))
+                 for a, x in out.explanations for b, y in c.explanations]
+        pairs.sort(key=lambda p: -p[0])
+        out = Component(out.objects | c.objects, tuple(pairs), out.approximate or c.approximate)
+    return out
 
 
 @dataclass(frozen=True)
@@ -106,6 +156,30 @@ class Recognizer:
         self._prior = dict(self.lexicon.priors)
         self._weights: dict[tuple[Atomic, bool], float] = {}
         self._renderer = None
+        self.factored = self._factorable()
+        self._summaries: dict[int, tuple[Component, tuple[dict, dict]]] = {}
+
+    def _factorable(self) -> bool:
+        """Every category of every entry has parameters, all of them the action's (or objects): then no entry
+        links categories on different objects, and observations on disjoint objects are independent."""
+        for e in self.lexicon.entries:
+            if not e.params:
+                return False
+            names = set(e.params) | self.lexicon.constants
+            for a in (e.result,) + tuple(m for layer in e.left + e.right for m in layer):
+                if not a.params or not set(a.params) <= names:
+                    return False
+        return True
+
+    def _touched(self, obs: Observation) -> frozenset[str] | None:
+        """Objects the observation may involve (None: any component may be involved)."""
+        if not self.factored:
+            return None
+        objs = {a for r in obs.readings() for a in r.args}
+        for e in self._by_action.get(obs.action, ()):
+            for a in (e.result,) + tuple(m for layer in e.left + e.right for m in layer):
+                objs |= {p for p in a.params if p in self.lexicon.constants}
+        return frozenset(objs)
 
     # ------------------------------------------------------------------------------------------- weights
 
@@ -150,6 +224,13 @@ class Recognizer:
         it is recorded and left out, and the explanations stay as they were."""
         check_observation(self.domain, self.lexicon, obs)
         obs = Observation(obs.action, obs.args, len(state.observed), obs.span, obs.alternatives)
+        observed = state.observed + (obs,)
+        touched = self._touched(obs)
+        involved = [c for c in state.components if touched is None or c.objects & touched]
+        others = tuple(c for c in state.components if not (touched is None or c.objects & touched))
+        base = _merge(involved) or Component(frozenset(), ((0.0, Explanation()),))
+        if len(base.explanations) > self.beam:
+            base = Component(base.objects, base.explanations[: self.beam], True)
         consts = self.lexicon.constants
         choices = [(reading, [(e, s) for e in self._by_action.get(obs.action, ())
                               if (s := bind(e, reading, consts)) is not None]) for reading in obs.readings()]
@@ -157,7 +238,7 @@ class Recognizer:
         out: list[tuple[float, Explanation]] = []
         if count:
             log_p = -math.log(count)
-            for (_, expl), (reading, chosen) in ((x, c) for x in state.explanations for c in choices):
+            for (_, expl), (reading, chosen) in ((x, c) for x in base.explanations for c in choices):
                 for new in extend(expl, chosen, reading, consts, self._inert, self._log_weight, log_p):
                     lw = new.log_choice + new.log_done
                     for r in new.active:
@@ -166,12 +247,13 @@ class Recognizer:
                             break
                     if lw > -math.inf:
                         out.append((lw, new))
-        observed = state.observed + (obs,)
         if not out:
-            return State(state.explanations, observed, state.rejected + (obs.index,), state.approximate)
+            return State(state.components, observed, state.rejected + (obs.index,))
         out.sort(key=lambda p: -p[0])
         cut = len(out) > self.beam
-        return State(tuple(out[: self.beam]), observed, state.rejected, state.approximate or cut)
+        merged = Component(base.objects | (touched or frozenset()), tuple(out[: self.beam]),
+                           base.approximate or cut)
+        return State(others + (merged,), observed, state.rejected)
 
     def run(self, actions: Iterable[str | Observation]) -> list[Report]:
         """Observe every action in turn; one `Report` after each."""
@@ -191,7 +273,9 @@ class Recognizer:
             return frozenset()
         n = len(state.observed)
         out = set()
-        for _, e in state.explanations:
+        if len(state.components) != 1:
+            return frozenset()
+        for _, e in state.components[0].explanations:
             roots = e.roots
             if len(roots) == 1 and isinstance(roots[0], Node) and roots[0].lo == 0 and roots[0].hi == n - 1 \
                     and len(roots[0].observations()) == n:
@@ -200,14 +284,51 @@ class Recognizer:
 
     def report(self, state: State, render: bool = False) -> Report:
         """Completed tasks and goals, pending goals with what they lack and what comes next, probabilities;
-        with `render`, also `sentences` in the operator's controlled language (see `render`)."""
+        with `render`, also `sentences` in the operator's controlled language (see `render`).
+
+        Components are independent, so across them P(x) = 1 − Π_c (1 − P_c(x)); what a pending goal lacks is
+        read from the most probable explanation of the component most sure of it."""
         last = state.observed[-1] if state.observed else None
-        weights = [lw for lw, _ in state.explanations]
+        completed: dict[str, list] = {}
+        pending: dict[str, list] = {}
+        cache = {}
+        for c in state.components:
+            hit = self._summaries.get(id(c))
+            summary = hit[1] if hit is not None and hit[0] is c else self._summarize(c)
+            cache[id(c)] = (c, summary)
+            done, pend = summary
+            for key, (p, goal) in done.items():
+                entry = completed.setdefault(key, [1.0, goal])
+                entry[0] *= 1.0 - p
+            for key, (p, missing, nxt) in pend.items():
+                entry = pending.setdefault(key, [1.0, missing, nxt, p])
+                entry[0] *= 1.0 - p
+                if p > entry[3]:
+                    entry[1:] = [missing, nxt, p]
+        self._summaries = cache
+        comp = tuple(Completed(k, v[1], 1.0 - v[0]) for k, v in completed.items())
+        pend = tuple(sorted((Pending(k, tuple(v[1]), tuple(v[2]), 1.0 - v[0]) for k, v in pending.items()),
+                            key=lambda x: -x.probability))
+        text: tuple[str, ...] = ()
+        if render:
+            if self._renderer is None:
+                from .render import Renderer
+                self._renderer = Renderer(self.domain)
+            from .render import sentences
+            text = sentences(self._renderer, [c.task for c in comp if c.probability >= 0.5],
+                             [(p.goal, list(p.next)) for p in pend if p.probability >= 0.5])
+        return Report(len(state.observed), str(last) if last else "",
+                      bool(state.rejected and last and state.rejected[-1] == last.index),
+                      comp, pend, state.count, state.approximate, text)
+
+    def _summarize(self, component: Component) -> tuple[dict, dict]:
+        """P_c(x complete) and P_c(g pending) with what g lacks, within one component."""
+        weights = [lw for lw, _ in component.explanations]
         top = max(weights)
         z = sum(math.exp(w - top) for w in weights)
         completed: dict[str, list] = {}
         pending: dict[str, list] = {}
-        for lw, e in state.explanations:
+        for lw, e in component.explanations:
             p = math.exp(lw - top) / z
             seen: set[str] = set()
             for r in e.roots:
@@ -236,20 +357,8 @@ class Recognizer:
                     missing, nxt = self._remainder(e, g)
                     pending[key] = [0.0, missing, nxt]
                 pending[key][0] += p * q
-        comp = tuple(Completed(k, v[1], v[0]) for k, v in completed.items())
-        pend = tuple(sorted((Pending(k, tuple(v[1]), tuple(v[2]), v[0]) for k, v in pending.items()),
-                            key=lambda x: -x.probability))
-        text: tuple[str, ...] = ()
-        if render:
-            if self._renderer is None:
-                from .render import Renderer
-                self._renderer = Renderer(self.domain)
-            from .render import sentences
-            text = sentences(self._renderer, [c.task for c in comp if c.probability >= 0.5],
-                             [(p.goal, list(p.next)) for p in pend if p.probability >= 0.5])
-        return Report(len(state.observed), str(last) if last else "",
-                      bool(state.rejected and last and state.rejected[-1] == last.index),
-                      comp, pend, len(state.explanations), state.approximate, text)
+        return ({k: (v[0], v[1]) for k, v in completed.items()},
+                {k: (v[0], v[1], v[2]) for k, v in pending.items()})
 
     def _remainder(self, e: Explanation, goal: Atomic) -> tuple[list[str], list[str]]:
         """What `goal` still lacks in `e`, from the root that is furthest along: fewest missing categories,
