@@ -212,10 +212,7 @@ def _subst(t: Term, name: str, value: Term, value_free: frozenset[str]) -> Term:
                    tuple(_subst(a, name, value, value_free) for a in t.args))
     if t.var == name:
         return t
-    body_free = free_vars(t.body)
-    if name not in body_free:
-        return t
-    if t.var in value_free:
+    if t.var in value_free and name in free_vars(t.body):  # the binder would capture a free name of value
         new = fresh_name(t.var, names(t.body) | names(value) | {name})
         body = _subst(t.body, t.var, Var(new), frozenset((new,)))
         return Lam(new, _subst(body, name, value, value_free))
@@ -326,7 +323,7 @@ def canonical(t: Term) -> Term:
     Names of free variables and constants are avoided, and binders on one path get different names, so the
     result never shadows and prints unambiguously.
     """
-    avoid = free_vars(t) | constants(t)
+    avoid = free_vars(t) | constants(t) if not isinstance(t, Const) else frozenset((t.name,))
     return _canon(t, {}, 0, avoid, {})
 
 

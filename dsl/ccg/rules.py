@@ -95,9 +95,13 @@ def backward_application(left: Sign, right: Sign) -> list[Sign]:
             for rest, i, n in _consume(right.category, BACKWARD, left.category)]
 
 
+_TEMP = "%z"
+"""Binder of the λ a combinator builds. Not an identifier of the language, so it occurs in no normalized
+term (`normalize_lf` renames every binder canonically); it never survives normalization."""
+
+
 def _compose(f: Term, g: Term) -> Term:
-    z = fresh_name("z", names(f) | names(g))
-    return Lam(z, apply(f, apply(g, Var(z))))
+    return Lam(_TEMP, apply(f, apply(g, Var(_TEMP))))
 
 
 def forward_composition(left: Sign, right: Sign) -> list[Sign]:
@@ -143,8 +147,7 @@ BINARY_RULES = {
 
 
 def _raise_term(a: Term) -> Term:
-    f = fresh_name("F", names(a))
-    return Lam(f, App(Var(f), (a,)))
+    return Lam(_TEMP, App(Var(_TEMP), (a,)))
 
 
 def forward_raise(sign: Sign, target: Category) -> Sign:
