@@ -95,6 +95,13 @@ lexicon
   "move to near"  : S/NP     := \x. GO_TO(x)
   "move hand to"  : S/NP     := \x. MOVE_HAND_TO(x)
 
+  # The sub-sentences of Section III.A: "Robot move to near the block. Then, robot search the grasp point.
+  # Then, robot grasp the block. Then, robot lift up the block." and "Robot move (right) hand to the block.
+  # Then, robot close fingers." ("." and the parentheses are ignored; "," after "then" is a pause.)
+  ","                  : S/S      := \s. s
+  "the grasp point"    : S\(S/NP) := \x. x @ the(block)   # the block's grasp point: SEARCH looks on the block
+  "move right hand to" : S/NP     := \x. MOVE_HAND_TO(x)
+
 # ---------------------------------------------------------------------------------------------------------
 # Plan recognition (Section V.A): the robot parses the primitive actions it observes. Parameters keep
 # goals on different objects apart.

@@ -147,3 +147,18 @@ def test_decomposition_helper_matches_definition_5(pick_up):
                                            ("g.reach_out", "u")]
     assert list(itertools.islice(_linearizations(pick_up, net), 2)) == [
         ("MOVE_HAND_TO(block1)", "CLOSE_FINGERS(block1)", "MOVE_HAND_UP(block1)")]
+
+
+SUB_SENTENCES = ("Robot move to near the block. Then, robot search the grasp point. Then, robot grasp the block. "
+                 "Then, robot lift up the block.")
+SUB_SENTENCES_3 = "Robot move (right) hand to the block. Then, robot close fingers."
+
+
+def test_section_III_A_sub_sentences(pick_up):
+    whole = parse_command(pick_up, SUB_SENTENCES)
+    assert whole.ok, whole.errors
+    [plan] = _linearizations(pick_up, whole.network)
+    assert plan in _linearizations(pick_up, parse_command(pick_up, LEVEL_0).network)
+    grasp = parse_command(pick_up, SUB_SENTENCES_3)
+    assert grasp.ok
+    assert _linearizations(pick_up, grasp.network) == {("MOVE_HAND_TO(block1)", "CLOSE_FINGERS(block1)")}
