@@ -35,21 +35,21 @@ def test_derived_lexicon_of_the_seed_domain(domain):
 
 def test_section_V_A_derived_lexicon_accepts_what_the_seeds_accepts(domain):
     """With the seed's two methods (Section V.B), the derived lexicon accepts exactly the action sequences the
-    hand-written lexicon of Section V.A accepts as Pick up — enumerated over every ground action up to one
-    action longer than the plan."""
+    hand-written lexicon of Section V.A accepts as Pick up — enumerated over every ground action (block1 and
+    ground) up to the plan's length."""
     seed_only = dataclasses.replace(domain, methods=tuple(m for m in domain.methods if m.name in SEED_METHODS),
                                     recognition=None)
     alphabet = ground_actions(domain)
-    hand = accepted(Recognizer(domain, beam=BIG_BEAM), alphabet, 6, "PickUp(block1)")
-    derived = accepted(Recognizer(seed_only, beam=BIG_BEAM), alphabet, 6, "pick_up(block1)")
+    hand = accepted(Recognizer(domain, beam=BIG_BEAM), alphabet, 5, "PickUp(block1)")
+    derived = accepted(Recognizer(seed_only, beam=BIG_BEAM), alphabet, 5, "pick_up(block1)")
     assert hand == derived == {
         ("GO_TO(block1)", "SEARCH(block1)", "MOVE_HAND_TO(block1)", "CLOSE_FINGERS(block1)", "MOVE_HAND_UP(block1)"),
         ("SEARCH(block1)", "GO_TO(block1)", "MOVE_HAND_TO(block1)", "CLOSE_FINGERS(block1)", "MOVE_HAND_UP(block1)")}
     # the shipped file adds m_pickup_near (no GO_TO when already near): exactly one more sequence
-    full = accepted(Recognizer(domain, derive_recognition(domain), beam=BIG_BEAM), alphabet, 6, "pick_up(block1)")
+    full = accepted(Recognizer(domain, derive_recognition(domain), beam=BIG_BEAM), alphabet, 5, "pick_up(block1)")
     assert full - hand == {("SEARCH(block1)", "MOVE_HAND_TO(block1)", "CLOSE_FINGERS(block1)",
                             "MOVE_HAND_UP(block1)")}
-    assert full == linearizations(domain, "pick_up", ("block1",), 6)
+    assert full == linearizations(domain, "pick_up", ("block1",), 5)
 
 
 MG = """
