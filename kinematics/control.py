@@ -51,7 +51,8 @@ def nullspace_projector(jac: np.ndarray) -> np.ndarray:
 def orientation_error(rot: np.ndarray, rot_ref: np.ndarray) -> np.ndarray:
     """Rotation vector of ``R_r Rᵀ`` (world frame): the angular velocity direction that turns R into R_r."""
     rel = np.asarray(rot_ref) @ np.swapaxes(np.asarray(rot), -1, -2)
-    return Rotation.from_matrix(rel).as_rotvec()
+    # products of rotation matrices are orthonormal to rounding: skip scipy's re-orthonormalization
+    return Rotation.from_matrix(rel, assume_valid=True).as_rotvec()
 
 
 def pose_error(pose: np.ndarray, pose_ref: np.ndarray) -> np.ndarray:
@@ -71,4 +72,6 @@ def control_law(jac: np.ndarray, q: np.ndarray, error: np.ndarray, twist_ref: np
     k_x = np.broadcast_to(np.asarray(gains.k_x, dtype=float), (6,))
     rest = np.zeros_like(q) if gains.q_rest is None else np.asarray(gains.q_rest, dtype=float)
     task = dls_inverse(jac, gains.damping) @ (np.asarray(twist_ref, dtype=float) + k_x * error)
+    if gains.k_q == 0:
+        return task
     return task - nullspace_projector(jac) @ (gains.k_q * (np.asarray(q, dtype=float) - rest))

@@ -58,6 +58,9 @@ def fk(model: Model, q, out: np.ndarray | None = None) -> np.ndarray:
     q, single = _as_batch(model, q)
     n = q.shape[0]
     count = len(model.links)
+    if n == 1 and out is None:                    # one configuration: small products beat the batch setup
+        poses = _fk_one(model, q[0])
+        return poses if single else poses[None]
     if out is None:
         poses = fk_buffer(model, n)
     elif out.shape != (n, count, 4, 4) or out.strides[0] != 8 or out.strides[3] != 8 * n:
@@ -98,6 +101,30 @@ def fk(model: Model, q, out: np.ndarray | None = None) -> np.ndarray:
     return poses[0] if single else poses
 
 
+def _fk_one(model: Model, q: np.ndarray) -> np.ndarray:
+    """`fk` of a single configuration with 4×4 products (the same plan, the same results to rounding)."""
+    count = len(model.links)
+    poses = np.empty((count, 4, 4))
+    poses[0] = np.eye(4)
+    for i in range(1, count):
+        kind, p, g, slide, _ = model._fk_plan[i]
+        frame = poses[p] @ g
+        if kind == REVOLUTE:
+            angle = model.scale[i] * q[model.q_index[i]] + model.offset[i]
+            c, s = np.cos(angle), np.sin(angle)
+            col0 = frame[:3, 0].copy()
+            frame[:3, 0] = c * col0 + s * frame[:3, 1]
+            frame[:3, 1] = c * frame[:3, 1] - s * col0
+        elif kind == PRISMATIC:
+            d = model.scale[i] * q[model.q_index[i]] + model.offset[i]
+            frame[:3, 3] += d * (poses[p][:3] @ slide)
+        poses[i] = frame
+    for i, step in enumerate(model._fk_plan):
+        if step is not None and step[4] is not None:
+            poses[i, :3, :3] = poses[i, :3, :3] @ step[4]
+    return poses
+
+
 def jacobian(model: Model, q, link: str | int, point=None, poses: np.ndarray | None = None) -> np.ndarray:
     """Geometric Jacobian (N, 6, dof) of a point of `link` (its origin, or `point` in the link's frame).
 
@@ -107,12 +134,14 @@ def jacobian(model: Model, q, link: str | int, point=None, poses: np.ndarray | N
     """
     q, single = _as_batch(model, q)
     n = q.shape[0]
+    k = model.link_index(link)
+    if n == 1:
+        one = fk(model, q[0]) if poses is None else (poses if poses.ndim == 3 else poses[0])
+        jac = _jacobian_one(model, one, k, point)
+        return jac if single else jac[None]
     if poses is None:
         poses = fk(model, q)
-    elif single and poses.ndim == 3:
-        poses = poses[None]
     block = poses.transpose(1, 2, 3, 0)           # (links, 4, 4, N)
-    k = model.link_index(link)
     target = block[k, :3, 3]
     if point is not None:
         point = np.asarray(point, dtype=float)
@@ -136,6 +165,26 @@ def jacobian(model: Model, q, link: str | int, point=None, poses: np.ndarray | N
             jac[:3, col] += scale * z
     jac = jac.transpose(2, 0, 1)
     return jac[0] if single else jac
+
+
+def _jacobian_one(model: Model, poses: np.ndarray, k: int, point) -> np.ndarray:
+    """`jacobian` of one configuration from its (links, 4, 4) poses."""
+    target = poses[k, :3, 3] if point is None else poses[k, :3, :3] @ np.asarray(point, dtype=float) + poses[k, :3, 3]
+    jac = np.zeros((6, model.dof))
+    for i in model.ancestors(k):
+        kind = model.joint_kind[i]
+        if kind == FIXED:
+            continue
+        z = poses[i, :3, :3] @ model.axis[i]
+        col, scale = model.q_index[i], model.scale[i]
+        if kind == REVOLUTE:
+            r = target - poses[i, :3, 3]
+            jac[:3, col] += scale * np.array([z[1] * r[2] - z[2] * r[1], z[2] * r[0] - z[0] * r[2],
+                                              z[0] * r[1] - z[1] * r[0]])
+            jac[3:, col] += scale * z
+        else:
+            jac[:3, col] += scale * z
+    return jac
 
 
 def link_pose(model: Model, q, link: str | int) -> np.ndarray:

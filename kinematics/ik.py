@@ -53,18 +53,18 @@ class IkResult:
 def _limited_step(jac, q, lo, hi, error, twist, gains: Gains) -> np.ndarray:
     """One step of the law, with the coordinates that sit on a limit and would be pushed past it frozen
     (their Jacobian columns removed) — plain clipping stalls on the boundary."""
+    step = control_law(jac, q, error, twist, gains)
     free = np.ones(len(q), dtype=bool)
     rest = np.asarray(gains.q_rest, dtype=float)
     for _ in range(len(q)):
-        step = np.zeros(len(q))
-        gains_free = replace(gains, q_rest=tuple(rest[free]))
-        step[free] = control_law(jac[:, free], q[free], error, twist, gains_free)
         blocked = free & (((q <= lo + 1e-12) & (step < 0)) | ((q >= hi - 1e-12) & (step > 0)))
         if not blocked.any():
             return step
         free &= ~blocked
+        step = np.zeros(len(q))
         if not free.any():
-            return np.zeros(len(q))
+            return step
+        step[free] = control_law(jac[:, free], q[free], error, twist, replace(gains, q_rest=tuple(rest[free])))
     return step
 
 

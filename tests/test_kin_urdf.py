@@ -267,3 +267,4 @@ def test_fk_with_arbitrary_axes_matches_rodrigues(tmp_path):
             turn[:3, :3] = Rotation.from_rotvec(q[k] * a / np.linalg.norm(a)).as_matrix()
             pose = pose @ place @ turn
             np.testing.assert_allclose(got[m.link_index(f"l{k + 1}")], pose, atol=1e-12)
+        np.testing.assert_allclose(fk(m, q), got, atol=1e-13)     # the single-configuration path
