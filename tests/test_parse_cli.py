@@ -4,8 +4,12 @@ from __future__ import annotations
 import json
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
+import dsl
 import grammars
+from dsl.ccg import parse_command
 from mgc.cli import main
 
 TABLETOP = str(grammars.path("tabletop.mg"))
@@ -202,3 +206,16 @@ def test_text_output_shows_derivation_network_and_located_errors(capsys):
     err = capsys.readouterr().err
     assert "<command>:1:13: error[E601]: unknown word 'blok'" in err
     assert "  pick up the blok\n" in err and "^~~~" in err
+
+
+_TABLETOP_DOMAIN = dsl.load(TABLETOP)
+_WORDS = sorted({w for e in _TABLETOP_DOMAIN.lexicon for w in e.phrase} | {"blok", "→", ".", "(", "Ünïcode"})
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.one_of(st.text(max_size=40), st.lists(st.sampled_from(_WORDS), max_size=12).map(" ".join)))
+def test_any_command_gives_a_result_or_located_errors_never_an_exception(text):
+    result = parse_command(_TABLETOP_DOMAIN, text)
+    assert result.ok or result.errors
+    for d in result.errors:
+        assert d.code.startswith("E6") and d.span.line == 1 and 1 <= d.span.column <= max(1, len(text) + 1)
