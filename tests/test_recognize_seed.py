@@ -128,3 +128,44 @@ def test_bad_observations_are_located_errors(domain, action, code):
     with pytest.raises(MgError) as info:
         rec.parse(action)
     assert info.value.diagnostics[0].code == code
+
+
+# ----------------------------------------------------------------------------------------------- hypothesis
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+THREE = grammars.path("pick_up.mg").read_text(encoding="utf-8").replace(
+    "objects block1: block; ground: location", "objects block1, block2, block3: block; ground: location")
+
+
+@st.composite
+def interleavings(draw):
+    """Any merge of valid pick-up sequences of some of three blocks (each block's own order kept)."""
+    blocks = draw(st.lists(st.sampled_from(["block1", "block2", "block3"]), min_size=1, max_size=3, unique=True))
+    queues = []
+    for b in blocks:
+        first = ["GO_TO", "SEARCH"] if draw(st.booleans()) else ["SEARCH", "GO_TO"]
+        queues.append([f"{a}({b})" for a in first + ["MOVE_HAND_TO", "CLOSE_FINGERS", "MOVE_HAND_UP"]])
+    out = []
+    while any(queues):
+        q = draw(st.sampled_from([q for q in queues if q]))
+        out.append(q.pop(0))
+    return blocks, out
+
+
+@settings(max_examples=30, deadline=None)
+@given(interleavings())
+def test_any_interleaving_of_pick_ups_is_recognized_goal_by_goal(case):
+    blocks, actions = case
+    rec = Recognizer(dsl.loads(THREE, path="three.mg"))
+    reports = rec.run(actions)
+    assert not any(r.rejected or r.approximate for r in reports)
+    assert all(r.explanations == 1 for r in reports)
+    assert {k for k, c in completed(reports[-1]).items() if c.goal} == {f"PickUp({b})" for b in blocks}
+    def objects(seq):
+        return {a[a.index("(") + 1:-1] for a in seq}
+
+    for i, r in enumerate(reports):       # pending exactly from a block's first action to before its last
+        started, due = objects(actions[:i + 1]), objects(actions[i + 1:])
+        assert set(pending(r)) == {f"PickUp({b})" for b in started & due}
