@@ -5,9 +5,9 @@ words) over the lexicon of grammars/tabletop.mg, the same lexicon written for NL
 "pick up" is the single token "pickup"), with the same combinators (application, harmonic composition,
 backward crossed composition, type raising; NLTK's substitution rules left out).
 
-For each length: our chart items (also without the pruning of `dsl.ccg.chart.build_chart`, which
-switches composition and raising off for lexicons where they cannot matter), distinct logical forms and time (best of ``--repeat``); NLTK's chart edges, derivations, distinct
-logical forms and time. NLTK builds every derivation; each NLTK run is a separate process stopped after
+For each length: our chart items, distinct logical forms and time (best of ``--repeat``), also without the
+pruning of `dsl.ccg.chart.build_chart` (which switches composition and raising off for lexicons where they
+cannot matter); NLTK's chart edges, derivations, distinct logical forms and time. NLTK builds every derivation; each NLTK run is a separate process stopped after
 ``NLTK_TIME_LIMIT`` seconds (and NLTK stops itself at its MAX_PARSE_TREES node budget), and the table says
 where it stopped.
 

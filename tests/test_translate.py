@@ -140,8 +140,8 @@ def test_level_1_with_reordered_search_is_still_admitted(pick_up):
 
 
 def test_decomposition_helper_matches_definition_5(pick_up):
-    net = TaskNetwork.build([("g", TaskInstance("grasp", ("block1",))), ("u", TaskInstance("MOVE_HAND_UP", ("block1",)))],
-                            [("g", "u")])
+    net = TaskNetwork.build([("g", TaskInstance("grasp", ("block1",))),
+                             ("u", TaskInstance("MOVE_HAND_UP", ("block1",)))], [("g", "u")])
     [primitive] = list(_decompositions(pick_up, net))
     assert sorted(primitive.closure()) == [("g.close_fingers", "u"), ("g.reach_out", "g.close_fingers"),
                                            ("g.reach_out", "u")]

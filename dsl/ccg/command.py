@@ -8,7 +8,6 @@ CLI can render the tokens, readings and errors together.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Mapping
 
 from dsl.category import Category
 from dsl.diagnostics import Diagnostic, MgError, Span, error
