@@ -1,25 +1,39 @@
-"""Public entry points: one recording → its symbols, and many recordings in parallel."""
+"""Public entry points: one recording → its symbols, and many recordings in parallel.
+
+Recordings are independent, so `symbols_from_recordings` runs them on the machine's cores
+(`concurrent.futures.ProcessPoolExecutor`) or, given `cluster=ADDRESS`, on a Dask distributed cluster (the
+`distributed` extra). Results come back in the order of `paths`; a recording that cannot be read does not
+stop the others, and all such errors are raised together at the end as one `MgError`.
+"""
 from __future__ import annotations
 
 import os
 import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
 from typing import Callable, Sequence
 
 from dsl.assembly import Kit, load_kit
-from dsl.diagnostics import Diagnostic, MgError
+from dsl.diagnostics import Diagnostic, MgError, Span, error
 
 from .pipeline import PipelineOptions, Processor, Result
 from .recording import open_recording
 
+Progress = Callable[[str, int, int], None]
+"""``progress(path, done, total)``: called after each recording is finished."""
+
 
 def symbols_from_recording(path: str | os.PathLike, *, kit: Kit | None = None,
                            options: PipelineOptions = PipelineOptions(), debug=None) -> Result:
-    """Run the pipeline over every frame of a recording. `debug` (a `vision.debug.DebugWriter`) receives
-    each frame's view. A bad recording raises `MgError` (E810)."""
+    """Run the pipeline over every frame of a recording.
+
+    `debug` (a `vision.debug.DebugWriter`) receives each frame's view. A bad recording raises `MgError`
+    (E810) naming the file and the damaged member. ``Result.fps`` counts processing time only (not reading
+    and decompressing the file).
+    """
     kit = kit or load_kit()
     with open_recording(path) as rec:
         proc = Processor(rec.header, kit, options)
-        start = time.perf_counter()
         busy = 0.0
         for i in range(rec.frames):
             depth, rgb = rec.frame(i)
@@ -30,6 +44,76 @@ def symbols_from_recording(path: str | os.PathLike, *, kit: Kit | None = None,
                 debug.frame(view, rgb)
         if debug is not None:
             debug.finish()
-        del start
         return Result(str(path), proc.symbols(), rec.frames, busy, dict(proc.stages), tuple(proc.events),
                       proc.planes.fits)
+
+
+def _init_worker() -> None:
+    import cv2
+
+    cv2.setNumThreads(1)  # one recording per core; OpenCV's own threads would only compete
+
+
+def _work(path: str, kit: Kit, options: PipelineOptions):
+    try:
+        return "ok", symbols_from_recording(path, kit=kit, options=options)
+    except MgError as exc:
+        return "error", exc.diagnostics
+
+
+def symbols_from_recordings(paths: Sequence[str | os.PathLike], jobs: int | None = None,
+                            cluster=None, progress: Progress | None = None, *, kit: Kit | None = None,
+                            options: PipelineOptions = PipelineOptions()) -> list[Result]:
+    """Symbols of many recordings, in parallel: `jobs` processes (default: one per core), or the workers
+    of the Dask cluster at `cluster` (an address such as ``tcp://host:8786``, or a cluster object)."""
+    kit = kit or load_kit()
+    paths = [str(p) for p in paths]
+    total = len(paths)
+    outcome: dict[int, tuple] = {}
+
+    def done(i: int, value) -> None:
+        outcome[i] = value
+        if progress is not None:
+            progress(paths[i], len(outcome), total)
+
+    if cluster is not None:
+        try:
+            from distributed import Client, as_completed as dask_completed
+        except ImportError:
+            raise MgError("--cluster needs Dask distributed: pip install 'motion-grammar[distributed]'",
+                          code="E813") from None
+        try:
+            client = Client(cluster)
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise MgError(f"cannot reach the Dask cluster at {cluster}: {exc}", code="E813") from None
+        try:
+            futures = [client.submit(_work, p, kit, options, pure=False) for p in paths]
+            index = {f.key: i for i, f in enumerate(futures)}
+            for fut in dask_completed(futures, loop=client.loop):
+                done(index[fut.key], fut.result())
+        finally:
+            client.close()
+    elif total <= 1 or (jobs or os.cpu_count() or 1) <= 1:
+        for i, p in enumerate(paths):
+            done(i, _work(p, kit, options))
+    else:
+        workers = min(jobs or os.cpu_count() or 1, total)
+        try:
+            with ProcessPoolExecutor(workers, initializer=_init_worker) as pool:
+                futures = {pool.submit(_work, p, kit, options): i for i, p in enumerate(paths)}
+                for fut in as_completed(futures):
+                    done(futures[fut], fut.result())
+        except BrokenProcessPool as exc:
+            raise MgError(f"a worker process died while processing recordings ({exc}); retry with jobs=1",
+                          code="E813") from None
+    diagnostics: list[Diagnostic] = []
+    results: list[Result] = []
+    for i in range(total):
+        status, value = outcome[i]
+        if status == "ok":
+            results.append(value)
+        else:
+            diagnostics.extend(value)
+    if diagnostics:
+        raise MgError(diagnostics)
+    return results

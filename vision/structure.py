@@ -23,7 +23,9 @@ from .plane import Plane
 
 TEMPLATE_THRESHOLD = 0.5
 """Normalized correlation above which a template match is a screw."""
-LINE_ITERATIONS = 48
+LINE_ITERATIONS = 64
+SEARCH_RETRIES = 3
+"""RANSAC searches in one cluster that may find no bar before the search stops."""
 REFINE_ROUNDS = 3
 MAX_BARS_PER_CLUSTER = 12
 """Bars looked for in one cluster: each is one RANSAC search, so the cost is linear in this number."""
@@ -136,6 +138,36 @@ def _run(t: np.ndarray, gap: float) -> np.ndarray:
     return order[starts[best]:ends[best]]
 
 
+def _search_line(pts: np.ndarray, rng: np.random.Generator, shortest, band: float, min_points: float):
+    """One RANSAC line through the points with the most inliers, refit on its longest run; None when that
+    run is too short or too thin to be a bar."""
+    pairs = rng.integers(0, len(pts), size=(LINE_ITERATIONS, 2))
+    d = pts[pairs[:, 1]] - pts[pairs[:, 0]]
+    norm = np.linalg.norm(d, axis=1)
+    ok = norm > shortest.width
+    if not ok.any():
+        return None
+    d = d[ok] / norm[ok, None]
+    base = pts[pairs[ok, 0]]
+    normal = np.stack([-d[:, 1], d[:, 0]], axis=1)
+    dist = np.abs(((pts[:, None, :] - base[None, :, :]) * normal[None, :, :]).sum(axis=2))
+    counts = (dist < band).sum(axis=0)
+    best = int(np.argmax(counts))
+    inl = np.nonzero(dist[:, best] < band)[0]
+    if len(inl) < min_points:
+        return None
+    centre, direction = _tls(pts[inl])
+    for _ in range(2):
+        nrm = np.array([-direction[1], direction[0]])
+        inl = np.nonzero(np.abs((pts - centre) @ nrm) < band)[0]
+        inl = inl[_run((pts[inl] - centre) @ direction, SEARCH_GAP)]
+        centre, direction = _tls(pts[inl])
+    t = (pts[inl] - centre) @ direction
+    if t.max() - t.min() < 0.6 * shortest.length or len(inl) < min_points:
+        return None
+    return centre, direction, inl
+
+
 def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: float) -> list[BarFit]:
     """Bars in one cluster's 2-D points: sequential RANSAC lines, then closest-line clustering and refits.
 
@@ -148,33 +180,13 @@ def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: fl
     min_points = 0.35 * shortest.length * shortest.width * density
     remaining = np.arange(len(points))
     lines: list[tuple[np.ndarray, np.ndarray]] = []
-    while len(remaining) >= min_points and len(lines) < MAX_BARS_PER_CLUSTER:
-        pts = points[remaining]
-        pairs = rng.integers(0, len(pts), size=(LINE_ITERATIONS, 2))
-        d = pts[pairs[:, 1]] - pts[pairs[:, 0]]
-        norm = np.linalg.norm(d, axis=1)
-        ok = norm > shortest.width
-        if not ok.any():
-            break
-        d = d[ok] / norm[ok, None]
-        base = pts[pairs[ok, 0]]
-        normal = np.stack([-d[:, 1], d[:, 0]], axis=1)
-        dist = np.abs(((pts[:, None, :] - base[None, :, :]) * normal[None, :, :]).sum(axis=2))
-        counts = (dist < band).sum(axis=0)
-        best = int(np.argmax(counts))
-        inl = np.nonzero(dist[:, best] < band)[0]
-        if len(inl) < min_points:
-            break
-        centre, direction = _tls(pts[inl])
-        for _ in range(2):
-            nrm = np.array([-direction[1], direction[0]])
-            inl = np.nonzero(np.abs((pts - centre) @ nrm) < band)[0]
-            run = inl[_run((pts[inl] - centre) @ direction, SEARCH_GAP)]
-            centre, direction = _tls(pts[run])
-            inl = run
-        t = (pts[inl] - centre) @ direction
-        if t.max() - t.min() < 0.6 * shortest.length or len(inl) < min_points:
-            break
+    failures = 0
+    while len(remaining) >= min_points and len(lines) < MAX_BARS_PER_CLUSTER and failures < SEARCH_RETRIES:
+        found = _search_line(points[remaining], rng, shortest, band, min_points)
+        if found is None:
+            failures += 1
+            continue
+        centre, direction, inl = found
         lines.append((centre, direction))
         remaining = np.setdiff1d(remaining, remaining[inl], assume_unique=True)
     if not lines:

@@ -63,6 +63,32 @@ def frames_of(scene: Scene, kit: Kit, renderer: Renderer, noise: NoiseModel, see
         yield d, c, ids
 
 
+E_OPTION = "E814"
+"""A generator option out of its range."""
+
+
+def _validate(noise: NoiseModel, camera: CameraPose, options: ScriptOptions) -> None:
+    from dsl.diagnostics import MgError
+
+    checks = [
+        (options.start_frames >= 0, "--start-frames must be 0 or more"),
+        (options.idle_frames >= 0, "--idle-frames must be 0 or more"),
+        (min(options.approach_frames, options.carry_frames, options.retract_frames) >= 1,
+         "--approach-frames, --carry-frames and --retract-frames must be 1 or more"),
+        (0.5 <= camera.height <= 2.5, "--camera-height must be between 0.5 and 2.5 m"),
+        (abs(camera.tilt) <= math.radians(20), "--camera-tilt must be within ±20 degrees"),
+        (min(noise.depth_sigma, noise.disparity_subpixel, noise.edge_threshold, noise.colour_sigma,
+             noise.lighting, noise.lighting_gradient) >= 0, "noise options must not be negative"),
+        (0 <= noise.edge_dropout <= 1 and 0 <= noise.dropout <= 1,
+         "--edge-dropout and --dropout are probabilities between 0 and 1"),
+        (noise.lighting < 1 and noise.lighting_period > 0,
+         "--lighting must be below 1 and --lighting-period positive"),
+    ]
+    for ok, message in checks:
+        if not ok:
+            raise MgError(message, code=E_OPTION)
+
+
 def synthesize(sequence: Sequence[Connection | str], path: str | os.PathLike, *, seed: int = 0,
                noise: NoiseModel = NoiseModel(), camera: CameraPose = CameraPose(),
                options: ScriptOptions | None = None, kit: Kit | None = None,
@@ -70,6 +96,7 @@ def synthesize(sequence: Sequence[Connection | str], path: str | os.PathLike, *,
     """Write a recording of one scripted demonstration of `sequence`; returns its ground-truth string."""
     kit = kit or load_kit()
     options = options or ScriptOptions(seed=seed)
+    _validate(noise, camera, options)
     scene = script(sequence, kit, camera, intrinsics, options)
     renderer = Renderer.make(intrinsics, camera)
     truth_symbols = canonical_symbols(scene.sequence, kit)

@@ -1,0 +1,139 @@
+"""``mgc vision REC.npz`` (RGBD recording → connection symbols) and ``mgc vision synth SEQ.txt -o REC.npz``.
+
+``mgc vision REC.npz [--format json] [--debug DIR]`` prints the demonstration's symbols; JSON:
+``{"symbols": [...], "frames": N, "fps": F, "path", "seconds", "stages", "plane_fits", "events"}``.
+``mgc vision synth SEQUENCE.txt -o REC.npz [--seed N] [noise, occlusion, lighting, camera options]`` writes a
+synthetic recording of one scripted demonstration; JSON: ``{"path", "frames", "symbols"}`` (docs/cli.md).
+The first word after ``vision`` selects the action: ``synth``, or the path of a recording.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+
+from ..output import emit_json
+
+USAGE = ("mgc vision REC.npz [--format {text,json}] [--debug DIR]\n"
+         "       mgc vision synth SEQUENCE.txt -o REC.npz [--seed N] [options]")
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "vision", help="RGBD recording → connection symbols; `synth` writes synthetic recordings",
+        usage=USAGE,
+        description="Read a recording of an assembly demonstration and print its connection symbols "
+                    "(seed 001, Section IV), or, with `synth`, write a synthetic recording with ground truth. "
+                    "See `mgc vision synth --help` for the generator's options.")
+    p.add_argument("--format", choices=("text", "json"), default=None, help=argparse.SUPPRESS)
+    p.add_argument("--debug", metavar="DIR", default=None, help=argparse.SUPPRESS)
+    p.add_argument("target", metavar="REC.npz|synth", help="a recording, or `synth`")
+    p.add_argument("rest", nargs=argparse.REMAINDER, help=argparse.SUPPRESS)
+    p.set_defaults(func=run)
+
+
+def _analyse_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="mgc vision REC.npz", description="Connection symbols of a recording.")
+    p.add_argument("--format", choices=("text", "json"), default=None)
+    p.add_argument("--debug", metavar="DIR", help="write segmentation, cluster, line and connection PNGs")
+    return p
+
+
+def _synth_parser() -> argparse.ArgumentParser:
+    from vision import NoiseModel, ScriptOptions
+
+    noise, script = NoiseModel(), ScriptOptions()
+    p = argparse.ArgumentParser(prog="mgc vision synth",
+                                description="Write a synthetic Kinect-like recording of one scripted "
+                                            "demonstration (docs/recordings.md describes the noise model).")
+    p.add_argument("sequence", metavar="SEQUENCE.txt", help="one line of symbols in the Fig. 8 format")
+    p.add_argument("-o", "--output", required=True, metavar="REC.npz")
+    p.add_argument("--seed", type=int, default=0, help="seed of placements and noise (default 0)")
+    p.add_argument("--format", choices=("text", "json"), default=None)
+    g = p.add_argument_group("noise")
+    g.add_argument("--no-noise", action="store_true", help="exact depth and colour")
+    g.add_argument("--depth-sigma", type=float, default=noise.depth_sigma,
+                   help="depth noise σ at 1 m in metres; grows with range² (default %(default)s)")
+    g.add_argument("--disparity-subpixel", type=float, default=noise.disparity_subpixel,
+                   help="disparity quantization steps per pixel, 0 for none (default %(default)s)")
+    g.add_argument("--edge-threshold", type=float, default=noise.edge_threshold,
+                   help="depth jump (m) in a 3×3 window that counts as an edge (default %(default)s)")
+    g.add_argument("--edge-dropout", type=float, default=noise.edge_dropout,
+                   help="probability that an edge pixel has no depth (default %(default)s)")
+    g.add_argument("--dropout", type=float, default=noise.dropout,
+                   help="probability that any pixel has no depth (default %(default)s)")
+    g.add_argument("--colour-sigma", type=float, default=noise.colour_sigma,
+                   help="colour noise σ on the 0–255 scale (default %(default)s)")
+    g = p.add_argument_group("lighting")
+    g.add_argument("--lighting", type=float, default=noise.lighting,
+                   help="amplitude of the brightness change over the recording (default %(default)s)")
+    g.add_argument("--lighting-gradient", type=float, default=noise.lighting_gradient,
+                   help="brightness gradient across the image (default %(default)s)")
+    g.add_argument("--lighting-period", type=float, default=noise.lighting_period,
+                   help="frames per brightness cycle (default %(default)s)")
+    g = p.add_argument_group("occlusion and timing")
+    g.add_argument("--no-hand", action="store_true", help="leave the hand and arm out (parts still move)")
+    for name in ("start", "approach", "carry", "retract", "idle"):
+        g.add_argument(f"--{name}-frames", type=int, default=getattr(script, f"{name}_frames"),
+                       help=f"frames per {name} phase (default %(default)s)")
+    g = p.add_argument_group("camera")
+    g.add_argument("--camera-height", type=float, default=1.0, help="metres above the table (default 1.0)")
+    g.add_argument("--camera-tilt", type=float, default=3.0, help="tilt in degrees (default 3.0)")
+    return p
+
+
+def run(args) -> int:
+    """Dispatch on the first word; options may come before or after it."""
+    parser = _synth_parser() if args.target == "synth" else _analyse_parser()
+    opts = parser.parse_args(args.rest)
+    opts.format = opts.format or args.format or "text"
+    args.format = opts.format          # so that mgc.cli renders diagnostics in the same format
+    if args.target == "synth":
+        if args.debug:
+            parser.error("--debug belongs to `mgc vision REC.npz`")
+        return _synth(opts)
+    opts.debug = opts.debug or args.debug
+    return _analyse(args.target, opts)
+
+
+def _analyse(path: str, opts) -> int:
+    from dsl.assembly import load_kit
+    from vision import open_recording, symbols_from_recording
+    from vision.debug import DebugWriter
+
+    kit = load_kit()
+    debug = None
+    if opts.debug:
+        with open_recording(path) as rec:
+            debug = DebugWriter(opts.debug, kit, rec.header["intrinsics"])
+    result = symbols_from_recording(path, kit=kit, debug=debug)
+    if opts.format == "json":
+        out = result.to_json()
+        emit_json({"symbols": out["symbols"], "frames": out["frames"], "fps": out["fps"],
+                   **{k: v for k, v in out.items() if k not in ("symbols", "frames", "fps")},
+                   **({"debug": [f"{opts.debug}/{n}" for n in debug.written]} if debug else {})})
+    else:
+        print(" ".join(f'"{s}"' for s in result.symbols))
+        print(f"{result.frames} frames, {result.fps:.1f} frames/s", end="")
+        print(f"; debug images in {opts.debug}" if debug else "")
+    return 0
+
+
+def _synth(opts) -> int:
+    from vision import CameraPose, NoiseModel, ScriptOptions, read_sequence, synthesize
+
+    if opts.no_noise:
+        noise = NoiseModel.none()
+    else:
+        noise = NoiseModel(opts.depth_sigma, opts.disparity_subpixel, NoiseModel().baseline, opts.edge_threshold,
+                           opts.edge_dropout, opts.dropout, opts.lighting, opts.lighting_gradient,
+                           opts.lighting_period, opts.colour_sigma)
+    script = ScriptOptions(opts.seed, opts.start_frames, opts.approach_frames, opts.carry_frames,
+                           opts.retract_frames, opts.idle_frames, not opts.no_hand)
+    camera = CameraPose(opts.camera_height, math.radians(opts.camera_tilt))
+    summary = synthesize(read_sequence(opts.sequence), opts.output, seed=opts.seed, noise=noise,
+                         camera=camera, options=script)
+    if opts.format == "json":
+        emit_json(summary.to_json())
+    else:
+        print(f"wrote {summary.path}: {summary.frames} frames of " + " ".join(f'"{s}"' for s in summary.symbols))
+    return 0
