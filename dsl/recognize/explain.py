@@ -113,7 +113,8 @@ def consume(roots: tuple[Root, ...], layers: tuple[tuple[Atomic, ...], ...], sub
     if not layers:
         yield (), subst
         return
-    candidates = [r for r in roots if isinstance(r, Node) and r.hi < upper]
+    names = {m.name for m in layers[0]}
+    candidates = [r for r in roots if isinstance(r, Node) and r.hi < upper and r.category.name in names]
     seen: set = set()
     for chosen, s in _assign(layers[0], candidates, subst, constants):
         key = (frozenset(id(c) for c in chosen), tuple(sorted(s.items())))
@@ -151,11 +152,12 @@ def fill(w: Waiting, k: int, node: Node, subst: Subst) -> Root:
     return Node(result, w.lo, hi, w.anchor, w.action, children)
 
 
-def integrate(roots: tuple[Root, ...], item: Root, constants: frozenset[str]
-              ) -> Iterator[tuple[tuple[Root, ...], Root]]:
+def integrate(roots: tuple[Root, ...], item: Root, constants: frozenset[str], filled: tuple[Root, ...] = ()
+              ) -> Iterator[tuple[tuple[Root, ...], Root, tuple[Root, ...]]]:
     """Every way to place `item`: as a new root, or (if complete) filling an awaited argument of a waiting
-    root that started before it — which may complete that root in turn. Yields (other roots, placed root)."""
-    yield roots, item
+    root that started before it — which may complete that root in turn. Yields (other roots, placed root,
+    the waiting roots it filled and so removed)."""
+    yield roots, item, filled
     if not isinstance(item, Node):
         return
     for w in roots:
@@ -163,32 +165,34 @@ def integrate(roots: tuple[Root, ...], item: Root, constants: frozenset[str]
             continue
         tried: set[Atomic] = set()
         for k, member in enumerate(w.layers[0]):
-            if member in tried:
+            if member in tried or member.name != item.category.name:
                 continue
             tried.add(member)
             s = unify(member, item.category, {}, constants)
             if s is None:
                 continue
             others = tuple(r for r in roots if r is not w)
-            yield from integrate(others, fill(w, k, item, s), constants)
+            yield from integrate(others, fill(w, k, item, s), constants, filled + (w,))
 
 
 def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]], obs: Observation,
            constants: frozenset[str], inert: Callable[[Node], bool], log_weight: Callable[[Root], float],
-           log_p: float) -> Iterator[Explanation]:
-    """Every explanation of the observations so far plus `obs`, from one explanation of the earlier ones.
-
-    `inert(node)` says a complete node can never be consumed (it moves to `done`, its root weight
-    `log_weight(node)` added to `log_done` once); `log_p` is log 1/|C(a)|.
-    """
+           log_p: float) -> Iterator[tuple[Explanation, float]]:
+    """Every explanation of the observations so far plus `obs`, from one explanation of the earlier ones,
+    with the change of its log weight: log 1/|C(a)| (`log_p`) plus the placed root's `log_weight`, minus
+    those of the roots it consumed or filled. `inert(node)`: nothing can ever consume the node, which then
+    moves to `done` (its weight counted in `log_done`)."""
     for entry, subst in choices:
         for consumed, s in consume(explanation.active, entry.left, subst, obs.index, constants):
             item = make_item(entry, s, consumed, obs)
             rest = tuple(r for r in explanation.active if not any(r is c for c in consumed))
-            for others, placed in integrate(rest, item, constants):
+            lost = sum(log_weight(c) for c in consumed)
+            for others, placed, filled in integrate(rest, item, constants):
+                gained = log_weight(placed)
+                delta = log_p + gained - lost - sum(log_weight(w) for w in filled)
                 if isinstance(placed, Node) and inert(placed):
                     yield Explanation(others, explanation.done + (placed,), explanation.log_choice + log_p,
-                                      explanation.log_done + log_weight(placed))
+                                      explanation.log_done + gained), delta
                 else:
                     yield Explanation(others + (placed,), explanation.done, explanation.log_choice + log_p,
-                                      explanation.log_done)
+                                      explanation.log_done), delta

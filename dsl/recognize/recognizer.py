@@ -238,15 +238,10 @@ class Recognizer:
         out: list[tuple[float, Explanation]] = []
         if count:
             log_p = -math.log(count)
-            for (_, expl), (reading, chosen) in ((x, c) for x in base.explanations for c in choices):
-                for new in extend(expl, chosen, reading, consts, self._inert, self._log_weight, log_p):
-                    lw = new.log_choice + new.log_done
-                    for r in new.active:
-                        lw += self._log_weight(r)
-                        if lw == -math.inf:
-                            break
-                    if lw > -math.inf:
-                        out.append((lw, new))
+            for (lw, expl), (reading, chosen) in ((x, c) for x in base.explanations for c in choices):
+                for new, delta in extend(expl, chosen, reading, consts, self._inert, self._log_weight, log_p):
+                    if delta > -math.inf:
+                        out.append((lw + delta, new))
         if not out:
             return State(state.components, observed, state.rejected + (obs.index,))
         out.sort(key=lambda p: -p[0])
