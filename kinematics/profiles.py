@@ -49,7 +49,8 @@ class Trapezoid:
 
     @property
     def triangular(self) -> bool:
-        return self.t1 == self.t2
+        """True when the move is too short to reach ẋ_m (then t1 = t2: no cruise stage)."""
+        return self.peak < self.v_max
 
     def stage(self, t) -> np.ndarray:
         """Fig. 12's stage (1–4) at each time: T1 before t1, T2 before t2, T3 before tn, T4 after."""

@@ -49,10 +49,10 @@ class Tracking:
 
 def limit_velocity(qdot: np.ndarray, limits: np.ndarray) -> np.ndarray:
     """Scale the whole joint velocity down (direction kept) when any coordinate exceeds its limit."""
-    ratio = float(np.max(np.abs(qdot) / limits)) if np.all(np.isfinite(limits)) else 0.0
-    if not np.all(np.isfinite(limits)):
-        finite = np.isfinite(limits)
-        ratio = float(np.max(np.abs(qdot[finite]) / limits[finite])) if finite.any() else 0.0
+    finite = np.isfinite(limits)
+    if not finite.any():
+        return qdot
+    ratio = float(np.max(np.abs(qdot[finite]) / limits[finite]))
     return qdot / ratio if ratio > 1.0 else qdot
 
 

@@ -257,3 +257,20 @@ def test_ik_unreachable_target_reports_failure(lwa3):
     r = solve_ik(lwa3, target, "tcp", restarts=2, max_iterations=40)
     assert not r.success and r.attempts == 3 and r.position_residual > 1.5
     assert r.to_json()["success"] is False and lwa3.within_limits(r.q)
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.floats(0.0, 3.0), st.floats(0.05, 2.0), st.floats(0.05, 5.0))
+def test_fig12_profile_laws(distance, v_max, a_max):
+    p = Trapezoid.plan(distance, v_max, a_max)
+    assert p.triangular == (distance * a_max < v_max ** 2)
+    assert 0 <= p.t1 <= p.t2 <= p.tn and p.peak <= v_max + 1e-12
+    t = np.linspace(0, p.tn, 501)
+    s, v = p.sample(t)
+    assert np.all(np.diff(s) >= -1e-12) and np.all(v >= -1e-12) and np.all(v <= p.peak + 1e-12)
+    assert s[-1] == pytest.approx(distance, abs=1e-12) and p.sample(p.tn + 1.0)[1] == 0
+    # velocity changes no faster than the acceleration limit
+    assert np.all(np.abs(np.diff(v)) <= a_max * (t[1] - t[0]) + 1e-9)
+    # no profile within the limits is faster: the time is the bang-bang (or bang-coast-bang) optimum
+    optimal = 2 * np.sqrt(distance / a_max) if p.triangular else distance / v_max + v_max / a_max
+    assert p.tn == pytest.approx(optimal)
