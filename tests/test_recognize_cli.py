@@ -75,3 +75,28 @@ def test_stdin_stream_reports_each_action_as_it_arrives():
         proc.kill()
     assert [s["observed"] for s in seen] == ["SEARCH(block1)", "GO_TO(block1)"] + SEED[2:]
     assert seen[-1]["pending"][0]["next"] == ["MOVE_HAND_UP(block1)"]
+
+
+N_SHAPE = """domain n
+operator A()
+operator B()
+operator C()
+operator D()
+task t
+task u
+method n_shape = t:
+  a: A(), b: B(), c: C(), d: D()
+  order a < b, c < b, c < d
+method ok = u: a: A(), b: B()
+  order a < b
+"""
+
+
+def test_derived_lexicon_warnings_are_located_and_recognition_goes_on(tmp_path, capsys):
+    path = tmp_path / "n.mg"
+    path.write_text(N_SHAPE, encoding="utf-8")
+    assert main(["recognize", str(path), "A()", "B()", "--format", "json"]) == 0
+    captured = capsys.readouterr()
+    assert f"{path}:8:1: warning[W810]: method n_shape:" in captured.err
+    steps = json_lines(captured.out)
+    assert [c["task"] for c in steps[-1]["completed"]] == ["u"]

@@ -9,6 +9,9 @@ it can still become part of — with prior π(g). So, summing over those choices
 and explanations with a root that can become no goal (w(r) = 0) are inconsistent. With Z = Σ_E W(E),
 P(g complete | h) = Σ_E W(E)·[g is a complete root of E] / Z and
 P(g pending | h) = Σ_E W(E)·(1 − Π_{r: g ∈ G'(r)} (1 − π(g)/w(r))) / Z, G'(r) = G(r) minus r's own completion.
+
+When no entry can link categories on different objects, the state is kept as independent components (one
+per set of objects, each with its own beam) and combined as 1 − Π_c (1 − P_c).
 """
 from __future__ import annotations
 
@@ -134,15 +137,18 @@ class Report:
 
 
 class Recognizer:
-    """Plan recognition over one domain's recognition lexicon (hand-written, or derived from the methods)."""
+    """Plan recognition over one domain's recognition lexicon: `recognition`, else the domain's `recognize`
+    block, else the lexicon derived from the methods (whose warnings are then in `diagnostics`)."""
 
     def __init__(self, domain: Domain, recognition: Recognition | None = None,
                  priors: Mapping[str, float] | None = None, beam: int = BEAM):
         if recognition is None:
             recognition = domain.recognition
+        self.diagnostics: tuple = ()
         if recognition is None:
-            from .derive import derive_recognition
-            recognition = derive_recognition(domain)
+            from .derive import derive
+            derivation = derive(domain)
+            recognition, self.diagnostics = derivation.recognition, derivation.diagnostics
         if beam < 1:
             raise MgError("the beam must keep at least one explanation", code="E806")
         self.domain = domain

@@ -83,9 +83,9 @@ def run(args: argparse.Namespace) -> int:
     recognition = None
     if args.derived or domain.recognition is None:
         derivation = derive(domain)
+        recognition = derivation.recognition
         if derivation.diagnostics:
             print_diagnostics(derivation.diagnostics, fmt="text", stream=sys.stderr)
-        recognition = derivation.recognition
     recognizer = Recognizer(domain, recognition, priors=_priors(args.prior), beam=args.beam)
     state = recognizer.initial()
     for index, (text, span) in enumerate(_observations(args)):
