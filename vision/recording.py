@@ -99,6 +99,9 @@ class Recording:
         except KeyError:
             raise _fail(self.path, f"recording lacks member {name}.npy{where}") from None
         except _BAD as exc:
+            if "allow_pickle" in str(exc):
+                raise _fail(self.path, f"member {name}.npy{where} holds pickled Python objects, which are "
+                                       "never read") from None
             raise _fail(self.path, f"member {name}.npy{where} is corrupt: {exc}") from None
 
     def frame(self, i: int) -> tuple[np.ndarray, np.ndarray]:
