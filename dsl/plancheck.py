@@ -68,10 +68,12 @@ class _Checker:
         self.domain = domain
         self.doc = document
         self.problems: list[Problem] = []
-        self.states: list[set[Fact]] = []
+        self.pending: dict[int, list] = {}   # method preconditions to test after `at` actions
+        self.n_states = 1
         self.actions: list[tuple[str, tuple[str, ...]]] = []
         self.claimed: dict[int, str] = {}
         self._info: dict[int, tuple] = {}
+        self.methods: dict[str, Method] = {m.name: m for m in domain.methods}
 
     def report(self, where: str, message: str) -> None:
         self.problems.append(Problem(where, message))
@@ -88,58 +90,73 @@ class _Checker:
 
     # ------------------------------------------------------------------ execution
 
-    def replay(self) -> None:
+    def read_actions(self) -> None:
+        """The plan's actions as (name, args); malformed steps become ("?", ()) and a problem."""
         plan = self.doc.get("plan")
-        state: set[Fact] = {(a.predicate, tuple(a.args)) for a in self.domain.init if not a.negated}
-        self.states = [set(state)]
         if not isinstance(plan, list):
             self.report("plan", "missing or not a list of actions")
             return
         for i, step in enumerate(plan):
-            where = f"plan[{i}]"
-            if not isinstance(step, Mapping) or not isinstance(step.get("action"), str) \
+            if not isinstance(step, dict) or not isinstance(step.get("action"), str) \
                     or not isinstance(step.get("args", []), list):
-                self.report(where, 'expected {"action": NAME, "args": [OBJECT, …]}')
+                self.report(f"plan[{i}]", 'expected {"action": NAME, "args": [OBJECT, …]}')
                 self.actions.append(("?", ()))
-                self.states.append(set(state))
-                continue
-            name, args = step["action"], tuple(str(a) for a in step.get("args", []))
-            self.actions.append((name, args))
-            text = f"{name}({', '.join(args)})"
-            op = self.domain.operator_map.get(name)
-            if op is None:
-                self.report(where, f"{text}: {name} is not an operator of the domain")
-                self.states.append(set(state))
-                continue
-            if len(args) != len(op.params):
-                self.report(where, f"{text}: {name} takes {len(op.params)} argument(s)")
-                self.states.append(set(state))
-                continue
-            binding = {p.name: a for p, a in zip(op.params, args)}
-            for p, a in zip(op.params, args):
-                if not self.well_typed(a, p.type):
-                    self.report(where, f"{text}: argument {p.name} must be an object of type {p.type}, got {a!r}")
-            if args and args[0] in self.domain.object_map:
-                obj_type = self.domain.object_map[args[0]].type
-                if not self.domain.affords(obj_type, name):
-                    self.report(where, f"{text}: {obj_type} {args[0]} does not afford {name}")
-            for atom in op.pre:
+            else:
+                self.actions.append((step["action"], tuple(str(a) for a in step.get("args", []))))
+        self.n_states = len(self.actions) + 1
+
+    def replay(self) -> None:
+        """STRIPS from init; the method preconditions the tree asks for are tested at their states on the way."""
+        state: set[Fact] = {(a.predicate, tuple(a.args)) for a in self.domain.init if not a.negated}
+        self.method_checks(0, state)
+        for i, (name, args) in enumerate(self.actions):
+            self.execute(i, name, args, state)
+            self.method_checks(i + 1, state)
+
+    def method_checks(self, at: int, state: set[Fact]) -> None:
+        for where, text, method, binding in self.pending.get(at, ()):
+            for atom in method.pre:
                 if not self.truth(state, atom, binding):
                     shown = f"{atom.predicate}({', '.join(binding.get(a, a) for a in atom.args)})"
-                    self.report(where, f"{text}: precondition {'not ' if atom.negated else ''}{shown} "
-                                       f"does not hold after {i} action(s)")
-            for atom in op.delete:
-                state.discard((atom.predicate, tuple(binding.get(a, a) for a in atom.args)))
-            for atom in op.add:
-                state.add((atom.predicate, tuple(binding.get(a, a) for a in atom.args)))
-            self.states.append(set(state))
+                    self.report(where, f"{text}: precondition {'not ' if atom.negated else ''}{shown} of "
+                                       f"method {method.name} does not hold after {at} action(s)")
+
+    def execute(self, i: int, name: str, args: tuple[str, ...], state: set[Fact]) -> None:
+        if name == "?":
+            return
+        where = f"plan[{i}]"
+        text = f"{name}({', '.join(args)})"
+        op = self.domain.operator_map.get(name)
+        if op is None:
+            self.report(where, f"{text}: {name} is not an operator of the domain")
+            return
+        if len(args) != len(op.params):
+            self.report(where, f"{text}: {name} takes {len(op.params)} argument(s)")
+            return
+        binding = {p.name: a for p, a in zip(op.params, args)}
+        for p, a in zip(op.params, args):
+            if not self.well_typed(a, p.type):
+                self.report(where, f"{text}: argument {p.name} must be an object of type {p.type}, got {a!r}")
+        if args and args[0] in self.domain.object_map:
+            obj_type = self.domain.object_map[args[0]].type
+            if not self.domain.affords(obj_type, name):
+                self.report(where, f"{text}: {obj_type} {args[0]} does not afford {name}")
+        for atom in op.pre:
+            if not self.truth(state, atom, binding):
+                shown = f"{atom.predicate}({', '.join(binding.get(a, a) for a in atom.args)})"
+                self.report(where, f"{text}: precondition {'not ' if atom.negated else ''}{shown} "
+                                   f"does not hold after {i} action(s)")
+        for atom in op.delete:
+            state.discard((atom.predicate, tuple(binding.get(a, a) for a in atom.args)))
+        for atom in op.add:
+            state.add((atom.predicate, tuple(binding.get(a, a) for a in atom.args)))
 
     # ------------------------------------------------------------------ decomposition
 
     def tree(self) -> None:
         network = self.doc.get("network")
         roots = self.doc.get("tree")
-        if not isinstance(network, Mapping) or not isinstance(network.get("tasks"), list):
+        if not isinstance(network, dict) or not isinstance(network.get("tasks"), list):
             self.report("network", "missing: the task network the plan solves")
             return
         if not isinstance(roots, list):
@@ -147,11 +164,11 @@ class _Checker:
             return
         tasks = {}
         for t in network["tasks"]:
-            if isinstance(t, Mapping) and isinstance(t.get("id"), str):
+            if isinstance(t, dict) and isinstance(t.get("id"), str):
                 tasks[t["id"]] = (t.get("task"), tuple(t.get("args", [])))
         by_label: dict[str, Mapping] = {}
         for node in roots:
-            label = node.get("label") if isinstance(node, Mapping) else None
+            label = node.get("label") if isinstance(node, dict) else None
             if label not in tasks:
                 self.report(f"tree {label}", "root is not a task of the network")
             elif label in by_label:
@@ -173,9 +190,9 @@ class _Checker:
                 self.report(f"plan[{step}]", "action belongs to no leaf of the tree")
 
     def visit(self, node: Any, path: str) -> list[int]:
-        """Check the subtree's structure; return the plan steps of its leaves (also kept for `timing`)."""
+        """Check the subtree's structure; return ``[first, last]`` plan step of its leaves (``[]`` for none)."""
         where = f"tree {path}"
-        if not isinstance(node, Mapping) or not isinstance(node.get("task"), str):
+        if not isinstance(node, dict) or not isinstance(node.get("task"), str):
             self.report(where, "expected a node with label, task and args")
             return []
         task, args = node["task"], tuple(str(a) for a in node.get("args", []))
@@ -185,7 +202,7 @@ class _Checker:
         children = node.get("children") if isinstance(node.get("children"), list) else []
         if not isinstance(node.get("children"), list):
             self.report(where, f"{text}: children missing")
-        method = next((m for m in self.domain.methods if m.name == node["method"]), None)
+        method = self.methods.get(node["method"]) if isinstance(node["method"], str) else None
         if task not in self.domain.task_map:
             self.report(where, f"{text}: {task} is not a compound task of the domain")
         if method is None:
@@ -193,18 +210,18 @@ class _Checker:
         elif method.task != task:
             self.report(where, f"{text}: method {method.name} decomposes {method.task}, not {task}")
         binding = node.get("binding")
-        if not isinstance(binding, Mapping):
+        if not isinstance(binding, dict):
             self.report(where, f"{text}: binding missing")
             binding = {}
         binding = {str(k): str(v) for k, v in binding.items()}
         at = node.get("at")
-        if not isinstance(at, int) or isinstance(at, bool) or not 0 <= at < len(self.states):
-            self.report(where, f"{text}: 'at' must be a step number between 0 and {len(self.states) - 1}")
+        if not isinstance(at, int) or isinstance(at, bool) or not 0 <= at < self.n_states:
+            self.report(where, f"{text}: 'at' must be a step number between 0 and {self.n_states - 1}")
             at = None
         subs = {s.label: s for s in method.subtasks} if method is not None else {}
         kids: dict[str, Mapping] = {}
         for child in children:
-            label = child.get("label") if isinstance(child, Mapping) else None
+            label = child.get("label") if isinstance(child, dict) else None
             if method is not None and label not in subs:
                 self.report(where, f"{text}: child {label!r} is not a subtask of method {method.name}")
             elif label in kids:
@@ -213,12 +230,8 @@ class _Checker:
                 kids[label] = child
         if method is not None:
             self.check_binding(where, text, method, binding, args)
-            if at is not None:
-                for atom in method.pre:
-                    if not self.truth(self.states[at], atom, binding):
-                        shown = f"{atom.predicate}({', '.join(binding.get(a, a) for a in atom.args)})"
-                        self.report(where, f"{text}: precondition {'not ' if atom.negated else ''}{shown} of "
-                                           f"method {method.name} does not hold after {at} action(s)")
+            if at is not None and method.pre:
+                self.pending.setdefault(at, []).append((where, text, method, binding))
             for label, sub in subs.items():
                 if label not in kids:
                     self.report(where, f"{text}: subtask {label} of method {method.name} missing")
@@ -230,7 +243,8 @@ class _Checker:
                     self.report(f"{where}/{label}", f"is {got[0]}({', '.join(got[1])}) but method "
                                                     f"{method.name} gives {expect[0]}({', '.join(expect[1])})")
         leaves = {l: self.visit(c, f"{path}/{l}") for l, c in kids.items()}
-        steps = sorted(s for v in leaves.values() for s in v)
+        parts = [v for v in leaves.values() if v]
+        steps = [min(v[0] for v in parts), max(v[-1] for v in parts)] if parts else []
         order = list(method.order) if method is not None else []
         self._info[id(node)] = (where, text, at, kids, self.ordered(leaves, order, where, ready=None), steps)
         return steps
@@ -314,6 +328,9 @@ def check_plan(domain: Domain, document: Mapping[str, Any]) -> list[Problem]:
     `document` is the parsed JSON of `mgc plan --format json` (or any plan in that shape).
     """
     checker = _Checker(domain, document)
-    checker.replay()
+    checker.read_actions()
     checker.tree()
-    return checker.problems
+    structure = checker.problems
+    checker.problems = []
+    checker.replay()
+    return checker.problems + structure

@@ -57,21 +57,34 @@ def decompose(network: TaskNetwork, label: str, method: Method, binding: Mapping
     """
     if label not in network.alpha:
         raise ValueError(f"decompose: {label!r} is not a task symbol of the network")
-    fresh = dict(labels) if labels is not None else subtask_labels(network, label, method)
-    kept = [l for l in network.labels if l != label]
-    alpha: dict[str, TaskInstance] = {l: network.alpha[l] for l in kept}
-    new_labels = [fresh[s.label] for s in method.subtasks]
-    for sub in method.subtasks:
-        alpha[fresh[sub.label]] = TaskInstance(sub.task, tuple(binding.get(a, a) for a in sub.args))
-    before = [a for a, b in network.order if b == label]
-    after = [b for a, b in network.order if a == label]
-    order = {(a, b) for a, b in network.order if a != label and b != label}
-    order.update((fresh[a], fresh[b]) for a, b in method.order)
+    fresh = labels if labels is not None else subtask_labels(network, label, method)
+    new_labels, alpha, order = decompose_parts(network.labels, network.alpha, network.order, label, method,
+                                               binding, fresh)
+    return TaskNetwork(new_labels, alpha, order)
+
+
+def decompose_parts(labels: tuple[str, ...], alpha: Mapping[str, TaskInstance], order: frozenset,
+                    label: str, method: Method, binding: Mapping[str, str],
+                    fresh: Mapping[str, str]) -> tuple[tuple[str, ...], dict[str, TaskInstance], frozenset]:
+    """Definition 5 on the parts ``(T, α, ≺)`` of a network: what `decompose` computes, without building a
+    `TaskNetwork` (the planner calls this directly, so both use one implementation)."""
+    new_alpha = dict(alpha)
+    del new_alpha[label]
+    subs = method.subtasks
+    new_labels = [fresh[s.label] for s in subs]
+    for sub, n in zip(subs, new_labels):
+        new_alpha[n] = TaskInstance(sub.task, tuple(binding.get(a, a) for a in sub.args))
+    before = [a for a, b in order if b == label]
+    after = [b for a, b in order if a == label]
+    if before or after:
+        new_order = {(a, b) for a, b in order if a != label and b != label}
+    else:
+        new_order = set(order)
+    new_order.update((fresh[a], fresh[b]) for a, b in method.order)
     for n in new_labels:
-        order.update((p, n) for p in before)
-        order.update((n, s) for s in after)
+        new_order.update((p, n) for p in before)
+        new_order.update((n, s) for s in after)
     if not new_labels:
-        order.update((p, s) for p in before for s in after)
-    position = network.labels.index(label)
-    ordered = tuple(kept[:position]) + tuple(new_labels) + tuple(kept[position:])
-    return TaskNetwork(ordered, alpha, frozenset(order))
+        new_order.update((p, s) for p in before for s in after)
+    position = labels.index(label)
+    return labels[:position] + tuple(new_labels) + labels[position + 1:], new_alpha, frozenset(new_order)

@@ -13,8 +13,8 @@ unrestricted, and actions without arguments are never restricted.
 """
 from __future__ import annotations
 
-import itertools
 from dataclasses import dataclass, field
+from operator import itemgetter
 from typing import Iterator, Mapping, Sequence
 
 from ..ir import Atom, Domain, Operator
@@ -47,6 +47,38 @@ class Typing:
             o.name: frozenset(domain.supertypes(o.type)) for o in domain.objects}
         self._of_type: dict[str, tuple[str, ...]] = {}
         self._affords: dict[tuple[str, str], bool] = {}
+        # Scratch caches of this search (keyed by the identity of a predicate's frozenset, which states share
+        # until an action changes that predicate): sorted atoms, and atoms by the value of one argument.
+        self._sorted: dict[str, tuple[frozenset, list]] = {}
+        self._index: dict[tuple[str, int], tuple[frozenset, dict]] = {}
+        self._joins: dict[tuple, tuple] = {}
+
+    def join_plan(self, literals: tuple[Atom, ...], var_types: Mapping[str, str], bound: frozenset[str]) -> tuple:
+        key = (id(literals), id(var_types), bound)
+        cached = self._joins.get(key)
+        if cached is None or cached[0] is not literals or cached[1] is not var_types:
+            # keep the keyed objects alive so that their ids stay theirs
+            cached = self._joins[key] = (literals, var_types, compile_join(literals, var_types, bound))
+        return cached[2]
+
+    def sorted_atoms(self, state: State, predicate: str) -> list[tuple[str, ...]]:
+        facts = state.atoms_of(predicate)
+        cached = self._sorted.get(predicate)
+        if cached is None or cached[0] is not facts:
+            cached = self._sorted[predicate] = (facts, sorted(facts))
+        return cached[1]
+
+    def lookup(self, state: State, predicate: str, position: int, value: str) -> list[tuple[str, ...]]:
+        """The atoms of `predicate` whose argument `position` is `value`, sorted."""
+        facts = state.atoms_of(predicate)
+        cached = self._index.get((predicate, position))
+        if cached is None or cached[0] is not facts:
+            table: dict[str, list] = {}
+            for args in self.sorted_atoms(state, predicate):
+                if len(args) > position:
+                    table.setdefault(args[position], []).append(args)
+            cached = self._index[(predicate, position)] = (facts, table)
+        return cached[1].get(value, [])
 
     def has_type(self, obj: str, type_name: str) -> bool:
         types = self.object_types.get(obj)
@@ -91,92 +123,144 @@ def unify(state: State, typing: Typing, literals: Sequence[Atom], var_types: Map
           binding: Mapping[str, str], probe: Probe | None = None) -> Iterator[dict[str, str]]:
     """Every extension of `binding` to all of `var_types` under which every literal holds in `state`.
 
-    Positive literals are matched against the state (the one with most bound arguments first), each variable
-    bound from the state is type-checked, negative literals are tested as soon as they are ground, and the
-    variables no literal binds range over the objects of their type. Bindings come out in a deterministic
-    order (state atoms sorted).
+    Positive literals are matched against the state (a join, in the order `compile_join` fixes: most bound
+    arguments first, indexed on a bound argument), each variable bound from the state is type-checked,
+    negative literals are tested as soon as they are ground, and the variables no literal binds range over the
+    objects of their type. Bindings come out in a deterministic order (state atoms sorted).
     """
+    steps = typing.join_plan(literals if isinstance(literals, tuple) else tuple(literals), var_types,
+                             frozenset(binding))
+    yield from _run(steps, 0, state, typing, dict(binding), probe)
+
+
+def _binding_getter(names: tuple[str, ...], var_types: Mapping[str, str]):
+    """A function of the binding giving the atom's argument tuple (variables looked up, constants as written)."""
+    if all(a in var_types for a in names):
+        if not names:
+            return lambda b: ()
+        if len(names) == 1:
+            name = names[0]
+            return lambda b: (b[name],)
+        return itemgetter(*names)
+    return lambda b: tuple(b[a] if a in var_types else a for a in names)
+
+
+def compile_join(literals: Sequence[Atom], var_types: Mapping[str, str], bound: frozenset[str]) -> tuple:
+    """The steps by which `unify` tests the literals, given the variables bound on entry.
+
+    Positive literals go most-bound-first; negative ones as soon as they are ground; variables that no
+    positive literal binds are enumerated over their type, last. Steps:
+
+    * ``("test", atom, predicate, getter, negated)`` — a ground literal;
+    * ``("pos", atom, predicate, key, key_getter, checks, fresh, same)`` — match a positive literal against
+      the state: look up by argument `key` (or scan when -1), compare the other bound arguments (`checks`:
+      position and getter), bind `fresh` (position, variable, type) and compare repeated variables (`same`);
+    * ``("enum", variable, type)``.
+    """
+    bound_now = set(bound)
     positives = [a for a in literals if not a.negated]
     negatives = [a for a in literals if a.negated]
-    yield from _join(state, typing, positives, negatives, var_types, dict(binding), 0, probe)
+    steps: list[tuple] = []
 
+    def value_of(name: str):
+        if name in var_types:
+            return lambda b: b[name]
+        return lambda b: name
 
-def _is_ground(atom: Atom, var_types: Mapping[str, str], binding: Mapping[str, str]) -> bool:
-    return all(a in binding or a not in var_types for a in atom.args)
+    def flush_negatives() -> None:
+        for atom in list(negatives):
+            if all(a in bound_now or a not in var_types for a in atom.args):
+                steps.append(("test", atom, atom.predicate, _binding_getter(atom.args, var_types), True))
+                negatives.remove(atom)
 
-
-def _join(state: State, typing: Typing, positives: list[Atom], negatives: list[Atom],
-          var_types: Mapping[str, str], binding: dict[str, str], satisfied: int,
-          probe: Probe | None) -> Iterator[dict[str, str]]:
-    # Test every literal that is ground by now; keep the rest.
-    open_neg: list[Atom] = []
-    for atom in negatives:
-        if _is_ground(atom, var_types, binding):
-            if not literal_holds(state, atom, binding):
-                if probe is not None:
-                    probe.note(satisfied, atom, binding)
-                return
-            satisfied += 1
-        else:
-            open_neg.append(atom)
-    if positives:
-        # Most bound arguments first, then the smallest relation.
-        def cost(atom: Atom) -> tuple[int, int]:
-            unbound = sum(1 for a in atom.args if a in var_types and a not in binding)
-            return unbound, len(state.atoms_of(atom.predicate))
-        best = min(range(len(positives)), key=lambda i: cost(positives[i]))
-        atom = positives[best]
-        rest = positives[:best] + positives[best + 1:]
-        pattern = [(a in var_types and a not in binding, binding.get(a, a)) for a in atom.args]
-        if not any(is_var for is_var, _ in pattern):
-            ground = tuple(value for _, value in pattern)
-            candidates = [ground] if state.holds(atom.predicate, ground) else []
-        else:
-            candidates = sorted(state.atoms_of(atom.predicate))
-        matched = False
-        for args in candidates:
-            extended = _extend(typing, var_types, atom.args, pattern, args, binding)
-            if extended is not None:
-                matched = True
-                yield from _join(state, typing, rest, open_neg, var_types, extended, satisfied + 1, probe)
-        if not matched and probe is not None:
-            probe.note(satisfied, atom, binding)
-        return
-    unbound = [v for v in var_types if v not in binding]
-    if not unbound:
-        yield binding
-        return
-    domains = [typing.objects_of_type(var_types[v]) for v in unbound]
-    for values in itertools.product(*domains):
-        extended = dict(binding)
-        extended.update(zip(unbound, values))
-        failed = next((a for a in open_neg if not literal_holds(state, a, extended)), None)
-        if failed is None:
-            yield extended
-        elif probe is not None:
-            probe.note(satisfied, failed, extended)
-
-
-def _extend(typing: Typing, var_types: Mapping[str, str], names: tuple[str, ...],
-            pattern: list[tuple[bool, str]], args: tuple[str, ...],
-            binding: dict[str, str]) -> dict[str, str] | None:
-    """`binding` extended so that the atom's arguments `names` match the state tuple `args`, or None."""
-    if len(args) != len(pattern):
-        return None
-    extended = dict(binding)
-    for name, (is_var, value), arg in zip(names, pattern, args):
-        if not is_var:
-            if value != arg:
-                return None
+    flush_negatives()
+    while positives:
+        def unbound(atom: Atom) -> int:
+            return len({a for a in atom.args if a in var_types and a not in bound_now})
+        atom = min(positives, key=unbound)
+        positives.remove(atom)
+        if unbound(atom) == 0:
+            steps.append(("test", atom, atom.predicate, _binding_getter(atom.args, var_types), False))
             continue
-        bound = extended.get(name)
-        if bound is None:
-            if not typing.has_type(arg, var_types[name]):
-                return None
-            extended[name] = arg
-        elif bound != arg:
-            return None
-    return extended
+        fresh, same, checks = [], [], []
+        first: dict[str, int] = {}
+        key = -1
+        for i, a in enumerate(atom.args):
+            if a in var_types and a not in bound_now:
+                if a in first:
+                    same.append((first[a], i))
+                else:
+                    first[a] = i
+                    fresh.append((i, a, var_types[a]))
+            elif key < 0:
+                key = i
+            else:
+                checks.append((i, value_of(a)))
+        key_getter = value_of(atom.args[key]) if key >= 0 else None
+        steps.append(("pos", atom, atom.predicate, key, key_getter, tuple(checks), tuple(fresh), tuple(same)))
+        bound_now.update(first)
+        flush_negatives()
+    for var in var_types:
+        if var not in bound_now:
+            steps.append(("enum", var, var_types[var]))
+            bound_now.add(var)
+            flush_negatives()
+    return tuple(steps)
+
+
+def _run(steps: tuple, i: int, state: State, typing: Typing, binding: dict[str, str],
+         probe: Probe | None) -> Iterator[dict[str, str]]:
+    n = len(steps)
+    holds = state.holds
+    # Ground tests run inline until the next step that binds something.
+    while i < n and steps[i][0] == "test":
+        _, atom, pred, getter, negated = steps[i]
+        if holds(pred, getter(binding)) == negated:
+            if probe is not None:
+                probe.note(i, atom, binding)
+            return
+        i += 1
+    if i == n:
+        yield dict(binding)
+        return
+    step = steps[i]
+    if step[0] == "enum":
+        _, var, type_name = step
+        for value in typing.objects_of_type(type_name):
+            binding[var] = value
+            yield from _run(steps, i + 1, state, typing, binding, probe)
+        del binding[var]
+        return
+    _, atom, pred, key, key_getter, checks, fresh, same = step
+    if key >= 0:
+        candidates = typing.lookup(state, pred, key, key_getter(binding))
+    else:
+        candidates = typing.sorted_atoms(state, pred)
+    arity = len(atom.args)
+    has_type = typing.has_type
+    matched = False
+    for values in candidates:
+        if len(values) != arity:
+            continue
+        if checks and any(values[pos] != get(binding) for pos, get in checks):
+            continue
+        if same and any(values[a] != values[b] for a, b in same):
+            continue
+        ok = True
+        for pos, var, type_name in fresh:
+            if not has_type(values[pos], type_name):
+                ok = False
+                break
+        if not ok:
+            continue
+        for pos, var, _ in fresh:
+            binding[var] = values[pos]
+        matched = True
+        yield from _run(steps, i + 1, state, typing, binding, probe)
+    for _, var, _ in fresh:
+        binding.pop(var, None)
+    if not matched and probe is not None:
+        probe.note(i, atom, binding)
 
 
 @dataclass(frozen=True)

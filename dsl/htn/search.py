@@ -12,27 +12,29 @@ Termination: HTN planning with recursion is undecidable in general, so the searc
 identical (state, network) pairs (`dsl.htn.canon.network_key`). `find_plan` keeps every pair it has expanded
 (graph search: a pair seen before either led to a plan or to none); `iter_plans` cuts only pairs repeated on
 the current branch without an action in between, so that distinct plans are not lost, and explores
-decompositions done at the same state in one canonical order (their labels increase), since decompositions
+decompositions done at the same state in one canonical order (by task creation), since decompositions
 of distinct tasks at one state commute.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Iterator, Mapping
+from operator import itemgetter
+from typing import Callable, Iterator, Mapping
 
 from ..diagnostics import LimitExceeded, MgError, Span, error
-from ..ir import Domain, Method
+from ..ir import Atom, Domain, Method, Operator
 from ..network import TaskInstance, TaskNetwork
-from .canon import network_key
-from .decompose import decompose, subtask_labels
-from .ground import Probe, Typing, apply_action, check_action, show_literal, unify
+from .canon import parts_key
+from .decompose import decompose_parts
+from .ground import Probe, Typing, check_action, show_literal, unify
 from .result import Decomposition, Failure, GroundAction, Plan, build_tree
 from .state import State
 
 MAX_NODES = 200_000
 """Search nodes (actions applied plus decompositions made) before the search gives up with "no plan within
-N nodes". Recursive HTN domains can have unbounded search spaces; 200,000 nodes take a few seconds in
-CPython and solve the shipped domains and 40-block blocks worlds with room to spare. ``--max-nodes``."""
+N nodes". Recursive HTN domains can have unbounded search spaces; 200,000 nodes take seconds to a minute in
+CPython (more when the network keeps growing) and solve the shipped domains and 40-block blocks worlds with
+room to spare. ``--max-nodes``."""
 
 MAX_DEPTH = 10_000
 """Steps on one branch (actions plus decompositions): cuts recursion that grows the network forever without
@@ -63,16 +65,23 @@ class PlanLimitExceeded(LimitExceeded):
         super().__init__(error("E303", message, span or Span.unknown(), *notes))
 
 
-@dataclass(frozen=True)
 class _Node:
-    state: State
-    network: TaskNetwork
-    plan: tuple | None          # cons list (GroundAction, rest)
-    length: int                 # actions in `plan`
-    events: tuple | None        # cons list of search events (for the tree)
-    branch: tuple | None        # cons list of "task by method" strings
-    depth: int
-    last: str | None            # label decomposed at this same state (iter_plans' canonical order)
+    """A search node: the state and the network's parts ``(T, α, ≺)``, with the branch that led here."""
+
+    __slots__ = ("state", "labels", "alpha", "order", "plan", "length", "events", "branch", "nbranch",
+                 "depth", "last", "next_id")
+
+    def __init__(self, state: State, labels: tuple, alpha: dict, order: frozenset, plan, length: int,
+                 events, branch, nbranch: int, depth: int, last, next_id: int):
+        self.state, self.labels, self.alpha, self.order = state, labels, alpha, order
+        self.plan = plan            # cons list (GroundAction, rest)
+        self.length = length        # actions in `plan`
+        self.events = events        # cons list of search events (for the tree)
+        self.branch = branch        # cons list of "task by method" strings
+        self.nbranch = nbranch      # length of `branch`
+        self.depth = depth
+        self.last = last            # `_rank` of the task decomposed at this same state (canonical order)
+        self.next_id = next_id      # fresh task symbols on this branch are ``<subtask label>@<id>``
 
 
 def _cons_list(cons: tuple | None) -> list:
@@ -82,6 +91,53 @@ def _cons_list(cons: tuple | None) -> list:
         cons = cons[1]
     out.reverse()
     return out
+
+
+def _getter(spec: tuple) -> Callable[[tuple], tuple]:
+    """Builds an atom's argument tuple from an action's arguments: `spec[i]` is a parameter index or a constant."""
+    if all(isinstance(x, int) for x in spec):
+        if not spec:
+            return lambda args: ()
+        if len(spec) == 1:
+            i = spec[0]
+            return lambda args: (args[i],)
+        return itemgetter(*spec)
+    return lambda args: tuple(args[x] if isinstance(x, int) else x for x in spec)
+
+
+class _CompiledOperator:
+    """An operator with its literals turned into argument getters: applying it builds no binding dict."""
+
+    __slots__ = ("op", "types", "pre", "add", "delete")
+
+    def __init__(self, op: Operator):
+        index = {p.name: i for i, p in enumerate(op.params)}
+        self.op = op
+        self.types = tuple(p.type for p in op.params)
+
+        def compile_atoms(atoms: tuple[Atom, ...]) -> tuple:
+            return tuple((a.predicate, _getter(tuple(index.get(x, x) for x in a.args)), a.negated) for a in atoms)
+
+        self.pre = compile_atoms(op.pre)
+        self.add = compile_atoms(op.add)
+        self.delete = compile_atoms(op.delete)
+
+    def applicable(self, state: State, typing: Typing, args: tuple[str, ...]) -> bool:
+        if len(args) != len(self.types):
+            return False
+        for a, t in zip(args, self.types):
+            if not typing.has_type(a, t):
+                return False
+        if not typing.affords(self.op.name, args):
+            return False
+        for pred, get, negated in self.pre:
+            if state.holds(pred, get(args)) == negated:
+                return False
+        return True
+
+    def apply(self, state: State, args: tuple[str, ...]) -> State:
+        return state.apply(delete=[(p, g(args)) for p, g, _ in self.delete],
+                           add=[(p, g(args)) for p, g, _ in self.add])
 
 
 class _Search:
@@ -95,19 +151,37 @@ class _Search:
         self.init = init if init is not None else State.from_atoms(
             (a.predicate, tuple(a.args)) for a in domain.init if not a.negated)
         self.nodes = 0
-        self.best: Failure | None = None
+        self._best_rank: tuple[int, int, int] | None = None
+        self._best_make: Callable[[], Failure] | None = None
+        self._best: Failure | None = None
         self.depth_cut = False
+        self.ops = {o.name: _CompiledOperator(o) for o in domain.operators}
+        self.methods = domain.methods_by_task
+        restricted = {a for aff in domain.affordances for a in aff.actions}
+        self._restricted = restricted
         self._var_types: dict[str, dict[str, str]] = {}
 
     # ------------------------------------------------------------------ failures
 
-    def fail(self, node: _Node, failure: Failure) -> None:
-        if self.best is None or failure.rank() > self.best.rank():
-            self.best = failure
+    def deeper(self, node: _Node) -> bool:
+        """Would a failure at `node` be deeper than the deepest so far? (Checked before describing it.)"""
+        return self._best_rank is None or (node.length, node.nbranch, node.depth) > self._best_rank
 
-    def _failure(self, node: _Node, kind: str, task: TaskInstance, message: str, **kw) -> Failure:
-        return Failure(kind, task, message, branch=tuple(_cons_list(node.branch)),
-                       done=tuple(_cons_list(node.plan)), depth=node.depth, **kw)
+    def fail(self, node: _Node, make: Callable[[], Failure]) -> None:
+        """Keep the failure at `node` if it is the deepest so far; it is built only when reported."""
+        rank = (node.length, node.nbranch, node.depth)
+        if self._best_rank is None or rank > self._best_rank:
+            self._best_rank, self._best_make, self._best = rank, make, None
+
+    @property
+    def best(self) -> Failure | None:
+        if self._best is None and self._best_make is not None:
+            self._best = self._best_make()
+        return self._best
+
+    def _failure(self, node: _Node, kind: str, task: TaskInstance, message: str, **kw) -> Callable[[], Failure]:
+        return lambda: Failure(kind, task, message, branch=tuple(_cons_list(node.branch)),
+                               done=tuple(_cons_list(node.plan)), depth=node.depth, **kw)
 
     # ------------------------------------------------------------------ successors
 
@@ -123,63 +197,74 @@ class _Search:
         return self._var_types[method.name]
 
     def successors(self, node: _Node, canonical_order: bool) -> Iterator[_Node]:
-        network = node.network
-        has_pred = {b for _, b in network.order}
-        ready = [l for l in network.labels if l not in has_pred]
-        ops = self.domain.operator_map
-        ready.sort(key=lambda l: network.alpha[l].name not in ops)   # primitives first (stable)
-        for label in ready:
-            task = network.alpha[label]
-            if task.name in ops:
-                yield from self._apply(node, label, task)
-            elif canonical_order and node.last is not None and label <= node.last:
+        has_pred = {b for _, b in node.order}
+        ops = self.ops
+        alpha = node.alpha
+        ready = [l for l in node.labels if l not in has_pred]
+        primitive = [l for l in ready if alpha[l].name in ops]
+        compound = [l for l in ready if alpha[l].name not in ops]
+        for label in primitive:                     # primitives first
+            yield from self._apply(node, label, alpha[label])
+        for label in compound:
+            if canonical_order and node.last is not None and _rank(label) <= node.last:
                 continue
-            else:
-                yield from self._decompose(node, label, task)
+            yield from self._decompose(node, label, alpha[label])
 
     def _apply(self, node: _Node, label: str, task: TaskInstance) -> Iterator[_Node]:
+        cop = self.ops[task.name]
+        if not cop.applicable(node.state, self.typing, task.args):
+            if self.deeper(node):
+                self._explain_action(node, task)
+            return
+        alpha = dict(node.alpha)
+        del alpha[label]
+        yield _Node(cop.apply(node.state, task.args), tuple(l for l in node.labels if l != label), alpha,
+                    frozenset(p for p in node.order if p[0] != label) if node.order else node.order,
+                    (GroundAction(task.name, task.args), node.plan), node.length + 1,
+                    (("a", label, node.length), node.events), node.branch, node.nbranch, node.depth + 1, None,
+                    node.next_id)
+
+    def _explain_action(self, node: _Node, task: TaskInstance) -> None:
         op = self.domain.operator_map[task.name]
         problem = check_action(node.state, self.typing, op, task.args)
-        if problem is not None:
-            kind = "affordance" if "afford" in problem.reason else (
-                "precondition" if problem.literal is not None else "argument")
-            self.fail(node, self._failure(node, kind, task, f"{task} is not applicable: {problem.reason}",
-                                          literal=problem.literal and show_literal(
-                                              problem.literal, dict(zip((p.name for p in op.params), task.args)))))
+        if problem is None:
             return
-        action = GroundAction(task.name, task.args)
-        yield _Node(apply_action(node.state, op, task.args), _remove(node.network, label),
-                    (action, node.plan), node.length + 1, (("a", label, node.length), node.events),
-                    node.branch, node.depth + 1, None)
+        kind = "affordance" if "afford" in problem.reason else (
+            "precondition" if problem.literal is not None else "argument")
+        literal = problem.literal and show_literal(problem.literal, dict(zip((p.name for p in op.params), task.args)))
+        self.fail(node, self._failure(node, kind, task, f"{task} is not applicable: {problem.reason}",
+                                      literal=literal))
 
     def _decompose(self, node: _Node, label: str, task: TaskInstance) -> Iterator[_Node]:
-        methods = self.domain.methods_by_task.get(task.name, ())
+        methods = self.methods.get(task.name, ())
         if not methods:
-            self.fail(node, self._failure(node, "no-method", task, f"no method decomposes {task}"))
+            if self.deeper(node):
+                self.fail(node, self._failure(node, "no-method", task, f"no method decomposes {task}"))
             return
         for method in methods:
             var_types = self.var_types(method)
             head = _bind_head(method, task, var_types, self.typing)
             if isinstance(head, str):
-                self.fail(node, self._failure(node, "argument", task, head, method=method.name))
+                if self.deeper(node):
+                    self.fail(node, self._failure(node, "argument", task, head, method=method.name))
                 continue
-            probe = Probe()
+            probe = Probe() if self.deeper(node) else None
             found = False
             for binding in unify(node.state, self.typing, method.pre, var_types, head, probe):
                 found = True
                 refusal = self._affordance_refusal(method, binding)
                 if refusal is not None:
-                    self.fail(node, self._failure(node, "affordance", task, refusal, method=method.name))
+                    if self.deeper(node):
+                        self.fail(node, self._failure(node, "affordance", task, refusal, method=method.name))
                     continue
-                fresh = subtask_labels(node.network, label, method)
-                network = decompose(node.network, label, method, binding, fresh)
-                bound = tuple(sorted(binding.items()))
-                children = tuple((s.label, fresh[s.label]) for s in method.subtasks)
-                born = tuple((fresh[s.label], network.alpha[fresh[s.label]]) for s in method.subtasks)
-                event = ("d", Decomposition(label, method.name, bound, node.length, children), born)
-                yield _Node(node.state, network, node.plan, node.length, (event, node.events),
-                            (f"{task} by {method.name}", node.branch), node.depth + 1, label)
-            if not found:
+                fresh, next_id = _fresh_labels(node.alpha, method, node.next_id)
+                labels, alpha, order = decompose_parts(node.labels, node.alpha, node.order, label, method,
+                                                       binding, fresh)
+                event = ("d", label, method.name, binding, node.length, fresh)
+                yield _Node(node.state, labels, alpha, order, node.plan, node.length, (event, node.events),
+                            (f"{task} by {method.name}", node.branch), node.nbranch + 1, node.depth + 1,
+                            _rank(label), next_id)
+            if not found and probe is not None and self.deeper(node):
                 literal = probe.literal
                 text = show_literal(literal, probe.binding) if literal is not None else None
                 why = f"precondition {text} of method {method.name} does not hold" if text else \
@@ -188,9 +273,10 @@ class _Search:
                                               literal=text, method=method.name))
 
     def _affordance_refusal(self, method: Method, binding: Mapping[str, str]) -> str | None:
-        ops = self.domain.operator_map
+        if not self._restricted:
+            return None
         for sub in method.subtasks:
-            if sub.task in ops:
+            if sub.task in self._restricted:
                 args = tuple(binding.get(a, a) for a in sub.args)
                 if not self.typing.affords(sub.task, args):
                     kind = self.typing.object_type(args[0])
@@ -201,33 +287,34 @@ class _Search:
     # ------------------------------------------------------------------ driver
 
     def root(self) -> _Node:
-        return _Node(self.init, self.network, None, 0, None, None, 0, None)
+        n = self.network
+        return _Node(self.init, n.labels, dict(n.alpha), n.order, None, 0, None, None, 0, 0, None, 0)
 
     def run(self, enumerate_all: bool, max_length: int | None) -> Iterator[Plan]:
         """Depth-first search, yielding each plan found (as a `Plan` not yet verified)."""
         seen: set = set()
         on_path: dict = {}
-        root = self.root()
         stack: list[tuple[_Node, Iterator[_Node], object]] = []
+        ops = self.ops
+        max_nodes, max_depth = self.limits.max_nodes, self.limits.max_depth
 
-        def enter(node: _Node) -> bool:
-            key = (node.state, network_key(node.network)) if not enumerate_all else \
-                (node.length, node.state, network_key(node.network))
+        def enter(node: _Node) -> None:
             if enumerate_all:
+                key = (node.length, node.state, parts_key(node.labels, node.alpha, node.order))
                 if key in on_path:
-                    return False
+                    return
                 on_path[key] = True
             else:
+                key = (node.state, parts_key(node.labels, node.alpha, node.order))
                 if key in seen:
-                    return False
+                    return
                 seen.add(key)
             stack.append((node, self.successors(node, enumerate_all), key))
-            return True
 
-        enter(root)
+        enter(self.root())
         while stack:
             node, children, key = stack[-1]
-            if not node.network.labels:
+            if not node.labels:
                 stack.pop()
                 on_path.pop(key, None)
                 yield self.result(node)
@@ -238,14 +325,15 @@ class _Search:
                 on_path.pop(key, None)
                 continue
             self.nodes += 1
-            if self.nodes > self.limits.max_nodes:
+            if self.nodes > max_nodes:
                 self.limit_exceeded()
-            if child.depth > self.limits.max_depth:
+            if child.depth > max_depth:
                 self.depth_cut = True
                 self.fail(child, self._failure(child, "depth", TaskInstance("search"),
-                                               f"branch longer than {self.limits.max_depth} steps"))
+                                               f"branch longer than {max_depth} steps"))
                 continue
-            if max_length is not None and child.length + _primitive_count(self.domain, child.network) > max_length:
+            if max_length is not None and \
+                    child.length + sum(1 for t in child.alpha.values() if t.name in ops) > max_length:
                 continue
             enter(child)
 
@@ -253,11 +341,15 @@ class _Search:
         decompositions: dict[str, Decomposition] = {}
         steps: dict[str, int] = {}
         alphas: dict[str, TaskInstance] = dict(self.network.alpha)
-        events = _cons_list(node.events)
-        for event in events:
+        methods = {m.name: m for m in self.domain.methods}
+        for event in _cons_list(node.events):
             if event[0] == "d":
-                decompositions[event[1].label] = event[1]
-                alphas.update(event[2])
+                _, label, name, binding, at, fresh = event
+                method = methods[name]
+                children = tuple((s.label, fresh[s.label]) for s in method.subtasks)
+                decompositions[label] = Decomposition(label, name, tuple(sorted(binding.items())), at, children)
+                for s in method.subtasks:
+                    alphas[fresh[s.label]] = TaskInstance(s.task, tuple(binding.get(a, a) for a in s.args))
             else:
                 steps[event[1]] = event[2]
         actions = tuple(_cons_list(node.plan))
@@ -297,16 +389,31 @@ def _bind_head(method: Method, task: TaskInstance, var_types: Mapping[str, str],
     return binding
 
 
-def _remove(network: TaskNetwork, label: str) -> TaskNetwork:
-    alpha = dict(network.alpha)
-    del alpha[label]
-    return TaskNetwork(tuple(l for l in network.labels if l != label), alpha,
-                       frozenset(p for p in network.order if label not in p))
+def _fresh_labels(alpha: Mapping[str, TaskInstance], method: Method, next_id: int) -> tuple[dict[str, str], int]:
+    """Fresh task symbols ``label@id`` for the method's subtasks, unique on the branch (ids only grow).
+
+    Short symbols keep hashing and comparing them O(1) however deep the recursion goes (path-like symbols
+    such as `decompose`'s default ``g.rest.rest…`` grow with the depth)."""
+    out: dict[str, str] = {}
+    for sub in method.subtasks:
+        fresh = f"{sub.label}@{next_id}"
+        next_id += 1
+        while fresh in alpha:
+            fresh = f"{sub.label}@{next_id}"
+            next_id += 1
+        out[sub.label] = fresh
+    return out, next_id
 
 
-def _primitive_count(domain: Domain, network: TaskNetwork) -> int:
-    ops = domain.operator_map
-    return sum(1 for l in network.labels if network.alpha[l].name in ops)
+def _rank(label: str) -> tuple[int, str]:
+    """Creation order of a task symbol: generated ``x@id`` by id, the network's own symbols first, by name.
+
+    A subtask is always created after the task it refines, so decompositions sorted by rank are in a valid
+    order; `iter_plans` explores decompositions done at one state only in increasing rank."""
+    head, sep, tail = label.rpartition("@")
+    if sep and tail.isdigit():
+        return int(tail), label
+    return -1, label
 
 
 def _show_network(network: TaskNetwork) -> str:

@@ -1,0 +1,111 @@
+"""HTN planning: `dsl.htn.plan` on a `.mg` blocks-world encoding vs GTPyhop's own `blocks_htn` example.
+
+Both systems implement Gupta & Nau's algorithm, each in its own encoding (benchmarks/blocks_world.py), on the
+same initial and goal configurations of 5–40 blocks. Reported per problem: solved, planning time (CPU time,
+best of `REPEAT`: the machine is shared, wall-clock times are noise) — ours as returned by `dsl.htn.plan`,
+which includes the independent verification of the plan, and the search alone — and plan length in physical
+actions. The .mg file is parsed once, outside the timing. Both plans are replayed here on the problem's configuration and must reach the
+goal. Goal: faster than GTPyhop on every problem it solves.
+"""
+from __future__ import annotations
+
+import contextlib
+import io
+import platform
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import blocks_world as bw  # noqa: E402
+
+import dsl  # noqa: E402
+from dsl.htn import parse_task, plan, task_network  # noqa: E402
+from dsl.htn.search import Limits, _Search  # noqa: E402
+
+REPEAT = 7
+
+
+def replay(p: bw.Problem, actions) -> bool:
+    """Execute (name, args…) actions on the problem's configuration; True when the goal is reached."""
+    below, holding = dict(p.below), None
+    clear = {b: b not in p.below.values() for b in p.blocks}
+    for name, *args in actions:
+        x = args[0]
+        if name in ("pickup", "unstack"):
+            if holding or not clear[x] or (name == "pickup") != (below[x] == "table"):
+                return False
+            if name == "unstack":
+                clear[below[x]] = True
+            holding, below[x], clear[x] = x, "hand", False
+        elif name in ("putdown", "stack"):
+            if holding != x:
+                return False
+            target = "table" if name == "putdown" else args[1]
+            if target != "table":
+                if not clear[target]:
+                    return False
+                clear[target] = False
+            below[x], clear[x], holding = target, True, None
+    return holding is None and all(below[b] == p.goal[b] for b in p.blocks)
+
+
+def ours(p: bw.Problem):
+    domain = dsl.load(str(bw.path_of(p)))
+    network = task_network(domain, [parse_task("solve")])
+    best, search, found = float("inf"), float("inf"), None
+    for _ in range(REPEAT):
+        t0 = time.process_time()
+        found = plan(domain, network)
+        best = min(best, time.process_time() - t0)
+        t0 = time.process_time()
+        next(_Search(domain, network, Limits(), None).run(enumerate_all=False, max_length=None))
+        search = min(search, time.process_time() - t0)
+    actions = [(a.name, *a.args) for a in found.actions if a.name in bw.PHYSICAL]
+    return best, search, actions, found.verified
+
+
+def gtpyhop_plan(p: bw.Problem):
+    with contextlib.redirect_stdout(io.StringIO()):
+        import gtpyhop
+        import gtpyhop.examples.blocks_htn  # noqa: F401  (declares its domain and makes it current)
+        gtpyhop.set_verbose_level(0)
+    best, result = float("inf"), None
+    for _ in range(REPEAT):
+        state = gtpyhop.State("s")
+        state.pos = dict(p.below)
+        state.clear = {b: b not in p.below.values() for b in p.blocks}
+        state.holding = {"hand": False}
+        goal = gtpyhop.Multigoal("g")
+        goal.pos = dict(p.goal)
+        t0 = time.process_time()
+        result = gtpyhop.find_plan(state, [("achieve", goal)])
+        best = min(best, time.process_time() - t0)
+    return best, result
+
+
+def main() -> int:
+    print(f"machine: {platform.machine()}, Python {platform.python_version()}")
+    print(f"{'problem':<10} {'blocks':>6} | {'mgc solved':>10} {'plan ms':>8} {'search ms':>9} {'len':>4} | "
+          f"{'GTPyhop solved':>14} {'time ms':>8} {'len':>4} | {'speed-up':>8} {'search':>7}")
+    slower = []
+    for p in bw.problems():
+        t_ours, t_search, plan_ours, verified = ours(p)
+        ok_ours = verified and replay(p, plan_ours)
+        t_gt, plan_gt = gtpyhop_plan(p)
+        ok_gt = plan_gt is not None and plan_gt is not False and replay(p, plan_gt)
+        ratio = t_gt / t_ours if ok_ours and ok_gt else float("nan")
+        ratio_search = t_gt / t_search if ok_ours and ok_gt else float("nan")
+        if ok_gt and not (ok_ours and t_ours < t_gt):
+            slower.append(p.name)
+        print(f"{p.name:<10} {len(p.blocks):>6} | {str(ok_ours):>10} {1000 * t_ours:>8.2f} {1000 * t_search:>9.2f} "
+              f"{len(plan_ours):>4} | {str(ok_gt):>14} {1000 * t_gt:>8.2f} {len(plan_gt or []):>4} | "
+              f"{ratio:>7.2f}x {ratio_search:>6.2f}x")
+    if slower:
+        print("goal missed (not faster than GTPyhop) on: " + ", ".join(slower))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
