@@ -80,6 +80,18 @@ def unquote(token: str) -> str:
     return _ESCAPE.sub(lambda m: _ESCAPES.get(m.group(1), m.group(1)), token[1:-1])
 
 
+_BINARY = {"OR": 1, "AND": 2, "CMP": 4, "ADD": 5, "MUL": 6, "POW": 8}
+"""Binding strength of the binary operators of an expression chain (prefix `not` is 3, prefix `-` is 7)."""
+
+
+class _TooDeep(Exception):
+    """An expression chain nests deeper than MAX_NESTING_DEPTH (raised while building, reported as E005)."""
+
+    def __init__(self, span: Span):
+        super().__init__("expression too deep")
+        self.span = span
+
+
 class _Tag(NamedTuple):
     tag: str
     value: Any
@@ -99,8 +111,9 @@ class _Builder:
     def __init__(self, text: str, index: LineIndex):
         self.text = text
         self.index = index
+        self.heights: dict[int, int] = {}  # id(expression) → its height, for the nesting limit
         self.handlers = {name: getattr(self, name) for name in dir(type(self)) if not name.startswith("_")
-                         and name not in ("build", "text", "index", "handlers")}
+                         and name not in ("build", "text", "index", "handlers", "heights")}
 
     def build(self, root: Tree) -> tuple[Any, Tree | None]:
         """(value, None), or (None, the first subtree nested deeper than MAX_NESTING_DEPTH).
@@ -456,14 +469,49 @@ class _Builder:
         return self._dynamic("diamond", ">", meta, c)
 
     # -- expressions
-    def binop(self, meta, c):
-        return ir.BinOp(str(c[1]), c[0], c[2], self._span(meta))
+    def expr_chain(self, meta, c):
+        expr, _ = self._climb(c, 0, 0, 0)
+        return expr
 
-    def unop(self, meta, c):
-        return ir.UnOp(str(c[0]), c[1], self._span(meta))
+    def _climb(self, items: list, i: int, min_prec: int, depth: int) -> tuple[ir.Expr, int]:
+        """Precedence climbing over a flat chain: the expression starting at `items[i]` whose binary
+        operators bind at least as tightly as `min_prec`, and the index after it."""
+        if depth > MAX_NESTING_DEPTH:
+            item = items[i]
+            raise _TooDeep(self._tok(item) if isinstance(item, Token) else item.span)
+        first = items[i]
+        if isinstance(first, Token):  # a prefix operator: `not` (3) or unary `-` (7)
+            operand, i = self._climb(items, i + 1, 3 if first.type == "NOT" else 7, depth + 1)
+            left = ir.UnOp(str(first), operand, self._join(self._tok(first), operand.span))
+            height = self._height(operand) + 1
+        else:
+            left, i, height = first, i + 1, self._height(first)
+        while i < len(items):
+            op = items[i]
+            prec = _BINARY[op.type]
+            if prec < min_prec:
+                break
+            right, i = self._climb(items, i + 1, prec if op.type == "POW" else prec + 1, depth + 1)
+            height = max(height, self._height(right)) + 1
+            left = ir.BinOp(str(op), left, right, self._join(left.span, right.span))
+            if height > MAX_NESTING_DEPTH:
+                raise _TooDeep(self._tok(op))
+        if height > MAX_NESTING_DEPTH:
+            raise _TooDeep(left.span)
+        self.heights[id(left)] = height
+        return left, i
+
+    def _height(self, expr: ir.Expr) -> int:
+        return self.heights.get(id(expr), 1)
+
+    @staticmethod
+    def _join(a: Span, b: Span) -> Span:
+        return Span(a.file, a.line, a.column, b.end_line, b.end_column)
 
     def norm(self, meta, c):
-        return ir.UnOp("norm", c[0], self._span(meta))
+        out = ir.UnOp("norm", c[0], self._span(meta))
+        self.heights[id(out)] = self._height(c[0]) + 1
+        return out
 
     def num(self, meta, c):
         return ir.Num(float(str(c[0])), self._span(meta))
@@ -472,7 +520,9 @@ class _Builder:
         return ir.Name(str(c[0]), self._span(meta))
 
     def call(self, meta, c):
-        return ir.Call(str(c[0]), c[1], self._span(meta))
+        out = ir.Call(str(c[0]), c[1], self._span(meta))
+        self.heights[id(out)] = 1 + max((self._height(a) for a in c[1]), default=0)
+        return out
 
 
 # ----------------------------------------------------------------------------------------------- parsing one chunk
@@ -524,7 +574,10 @@ def _parse_chunk(source: Source, builder: _Builder, start: str):
     except LarkError as exc:  # pragma: no cover - Lark internals; report rather than crash
         return None, error(E_SYNTAX, f"cannot parse: {type(exc).__name__}",
                            builder.index.span(source.start, source.start))
-    value, too_deep = builder.build(tree)
+    try:
+        value, too_deep = builder.build(tree)
+    except _TooDeep as exc:
+        return None, error(E_NESTING, f"expression nested deeper than {MAX_NESTING_DEPTH} levels", exc.span)
     if too_deep is not None:
         first = next((t for t in too_deep.scan_values(lambda v: isinstance(v, Token))), None)
         at = first.start_pos if first is not None else source.start

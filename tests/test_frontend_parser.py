@@ -84,3 +84,45 @@ def test_expressions_and_regexes():
     r = parse_regex('("1.0-0→0.0-0" | b)* "c"?')
     assert isinstance(r, ast.RCat) and r.items[0].inner.items[0].symbol == "1.0-0→0.0-0"
     assert r.items[1].span.column == 22  # code points, not bytes (→ is 3 bytes)
+
+
+def _parenthesized(e) -> str:
+    if isinstance(e, ir.Num):
+        return repr(e.value)
+    if isinstance(e, ir.Name):
+        return e.name
+    if isinstance(e, ir.Call):
+        return e.name + "(" + ", ".join(_parenthesized(a) for a in e.args) + ")"
+    if isinstance(e, ir.UnOp):
+        return f"|{_parenthesized(e.operand)}|" if e.op == "norm" else f"({e.op} {_parenthesized(e.operand)})"
+    return f"({_parenthesized(e.left)} {e.op} {_parenthesized(e.right)})"
+
+
+@pytest.mark.parametrize("text, tree", [
+    ("a + b * c", "(a + (b * c))"), ("a * b + c", "((a * b) + c)"), ("a - b - c", "((a - b) - c)"),
+    ("a / b / c", "((a / b) / c)"), ("a ^ b ^ c", "(a ^ (b ^ c))"), ("-a ^ 2", "(- (a ^ 2.0))"),
+    ("a ^ -b", "(a ^ (- b))"), ("-a * b", "((- a) * b)"), ("- - a", "(- (- a))"),
+    ("not a < b", "(not (a < b))"), ("not a and b", "((not a) and b)"), ("a or b and c", "(a or (b and c))"),
+    ("a and not b or c", "((a and (not b)) or c)"), ("a < b + 1", "(a < (b + 1.0))"),
+    ("|x - x_r| < eps", "(|(x - x_r)| < eps)"),
+    ("x_0 + 0.5*a_m*t^2", "(x_0 + ((0.5 * a_m) * (t ^ 2.0)))"),
+    ("x_n - 0.5*a_m*(t_n - t)^2", "(x_n - ((0.5 * a_m) * ((t_n - t) ^ 2.0)))"),
+    ("f(a + b, -c) * 2", "(f((a + b), (- c)) * 2.0)"), ("2 ^ 3 * 4", "((2.0 ^ 3.0) * 4.0)"),
+    ("a - -b", "(a - (- b))"), ("not not a", "(not (not a))"), ("(a or b) and c", "((a or b) and c)"),
+    ("a == b or c != d", "((a == b) or (c != d))"), ("-(a + b)", "(- (a + b))"),
+    ("a * |b - c| ^ 2", "(a * (|(b - c)| ^ 2.0))"),
+])
+def test_expression_precedence(text, tree):
+    assert _parenthesized(parse_expr(text)) == tree
+
+
+def test_expression_spans_cover_the_operands():
+    e = parse_expr("x_0 + 0.5 * t")
+    assert (e.span.column, e.span.end_column) == (1, 14) and (e.right.span.column, e.right.span.end_column) == (7, 14)
+
+
+@pytest.mark.parametrize("text", ["x" + " + x" * 150, "-" * 150 + "x", "x" + " ^ x" * 150, "(" * 150 + "x" + ")" * 150])
+def test_long_operator_chains_hit_the_nesting_limit(text):
+    with pytest.raises(MgError) as info:
+        parse_expr(text)
+    assert info.value.diagnostics[0].code == "E005"
