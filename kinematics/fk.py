@@ -10,6 +10,8 @@ velocity of a point of the link and the angular velocity, both in world coordina
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .model import FIXED, PRISMATIC, REVOLUTE, Model
@@ -106,20 +108,18 @@ def _fk_one(model: Model, q: np.ndarray) -> np.ndarray:
     count = len(model.links)
     poses = np.empty((count, 4, 4))
     poses[0] = np.eye(4)
+    plan, q_index, scale, offset = model._fk_plan, model.q_index, model.scale, model.offset
     for i in range(1, count):
-        kind, p, g, slide, _ = model._fk_plan[i]
-        frame = poses[p] @ g
+        kind, p, g, slide, _ = plan[i]
+        frame = poses[i]
+        np.matmul(poses[p], g, out=frame)
         if kind == REVOLUTE:
-            angle = model.scale[i] * q[model.q_index[i]] + model.offset[i]
-            c, s = np.cos(angle), np.sin(angle)
-            col0 = frame[:3, 0].copy()
-            frame[:3, 0] = c * col0 + s * frame[:3, 1]
-            frame[:3, 1] = c * frame[:3, 1] - s * col0
+            angle = scale[i] * q[q_index[i]] + offset[i]
+            c, s = math.cos(angle), math.sin(angle)
+            frame[:3, :2] = frame[:3, :2] @ np.array(((c, -s), (s, c)))
         elif kind == PRISMATIC:
-            d = model.scale[i] * q[model.q_index[i]] + model.offset[i]
-            frame[:3, 3] += d * (poses[p][:3] @ slide)
-        poses[i] = frame
-    for i, step in enumerate(model._fk_plan):
+            frame[:3, 3] += (scale[i] * q[q_index[i]] + offset[i]) * (poses[p][:3] @ slide)
+    for i, step in enumerate(plan):
         if step is not None and step[4] is not None:
             poses[i, :3, :3] = poses[i, :3, :3] @ step[4]
     return poses

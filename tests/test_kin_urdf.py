@@ -91,7 +91,7 @@ def test_fk_batched_equals_one_at_a_time(tmp_path):
     batch = fk(m, q)
     assert batch.shape == (64, len(m.links), 4, 4)
     for k in (0, 17, 63):
-        np.testing.assert_array_equal(batch[k], fk(m, q[k]))
+        np.testing.assert_allclose(batch[k], fk(m, q[k]), atol=1e-14)  # the one-configuration path
     np.testing.assert_allclose(batch[:, :, 3], np.tile([0, 0, 0, 1.0], (64, len(m.links), 1)))
     rot = batch[:, :, :3, :3]
     np.testing.assert_allclose(rot @ np.swapaxes(rot, -1, -2), np.broadcast_to(np.eye(3), rot.shape), atol=1e-12)
