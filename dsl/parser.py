@@ -529,11 +529,18 @@ class _Builder:
 
 
 def _expected(names) -> str:
-    pretty = sorted({_TOKEN_NAMES.get(n, n.lower() if n.isupper() and not n.startswith("__") else n)
-                     for n in names if not n.startswith("__")})
+    """The terminals a parser state accepts, as a reader would write them: `'add'`, `':='`, `a name`."""
+    literals = _literals()
+    pretty = sorted({_TOKEN_NAMES.get(n) or (f"'{literals[n]}'" if n in literals else n.lower()) for n in names})
     if len(pretty) > 8:
         pretty = pretty[:8] + ["…"]
     return ", ".join(pretty)
+
+
+@lru_cache(maxsize=1)
+def _literals() -> dict[str, str]:
+    """Terminal name → its literal text, for the grammar's keyword and punctuation terminals."""
+    return {t.name: t.pattern.value for t in grammar().terminals if type(t.pattern).__name__ == "PatternStr"}
 
 
 _TOKEN_NAMES = {
