@@ -274,3 +274,21 @@ def test_fig12_profile_laws(distance, v_max, a_max):
     # no profile within the limits is faster: the time is the bang-bang (or bang-coast-bang) optimum
     optimal = 2 * np.sqrt(distance / a_max) if p.triangular else distance / v_max + v_max / a_max
     assert p.tn == pytest.approx(optimal)
+
+
+def test_damped_projector_leaks_into_the_task_exact_one_does_not(lwa3):
+    """Why Eq. (2) uses I − J⁺J: with I − J†J the null-space pull leaves a steady task error."""
+    q0 = np.array([0.3, 0.9, -0.4, 1.4, 0.6, 0.8, 0.3, 0.04])
+    tcp = lwa3.link_index("tcp")
+    goal = fk(lwa3, q0)[tcp]
+    steady = {}
+    for exact in (True, False):
+        q = q0.copy()
+        for _ in range(400):
+            e = pose_error(fk(lwa3, q)[tcp], goal)
+            jac = jacobian(lwa3, q, tcp)[:, :7]
+            damped = dls_inverse(jac, 0.01)
+            project = nullspace_projector(jac) if exact else np.eye(7) - damped @ jac
+            q[:7] += 0.01 * (damped @ (10.0 * e) - project @ (2.0 * q[:7]))
+        steady[exact] = np.linalg.norm(pose_error(fk(lwa3, q)[tcp], goal)[:3])
+    assert steady[True] < 1e-9 and steady[False] > 1e-3
