@@ -7,7 +7,8 @@ backward crossed composition, type raising; NLTK's substitution rules left out).
 
 For each length: our chart items, distinct logical forms and time (best of ``--repeat``), also without the
 pruning of `dsl.ccg.chart.build_chart` (which switches composition and raising off for lexicons where they
-cannot matter); NLTK's chart edges, derivations, distinct logical forms and time. NLTK builds every derivation; each NLTK run is a separate process stopped after
+cannot matter); NLTK's chart edges, the number of derivations in its chart (counted by dynamic programming),
+how many it enumerated, their distinct logical forms and the time. NLTK builds every derivation; each NLTK run is a separate process stopped after
 ``NLTK_TIME_LIMIT`` seconds (and NLTK stops itself at its MAX_PARSE_TREES node budget), and the table says
 where it stopped.
 
@@ -100,7 +101,7 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     domain = dsl.load(grammars.path("tabletop.mg"))
     print(f"{'conj':>4} {'words':>5} | {'items':>6} {'LFs':>3} {'ms':>8} | {'unpruned':>8} {'ms':>8} | "
-          f"{'nltk edges':>10} {'derivations':>11} {'LFs':>4} {'ms':>9}  status")
+          f"{'nltk edges':>10} {'derivations':>20} {'enumerated':>10} {'LFs':>4} {'ms':>9}  status")
     nltk_stopped = False
     for n in range(1, args.max_conjuncts + 1):
         text = command(n)
@@ -113,16 +114,17 @@ def main(argv: list[str] | None = None) -> int:
         else:
             status, derivations, nltk_forms, nltk_seconds = nltk_run(text, args.nltk_time_limit)
             nltk_stopped = status != "ok"
-        edges = _nltk_edges(text, args.nltk_time_limit)
+        edges, counted = _nltk_chart(text, args.nltk_time_limit)
         print(f"{n:>4} {words:>5} | {items:>6} {forms:>3} {seconds * 1000:>8.2f} | "
               f"{full_items:>8} {full_seconds * 1000:>8.2f} | "
-              f"{_show(edges):>10} {_show(derivations):>11} {_show(nltk_forms):>4} "
+              f"{_show(edges):>10} {_show(counted):>20} {_show(derivations):>10} {_show(nltk_forms):>4} "
               f"{nltk_seconds * 1000:>9.1f}  {status}", flush=True)
     return 0
 
 
-def _nltk_edges(text: str, limit: float) -> int | None:
-    """Edges of NLTK's chart (its packed structure before tree extraction), built with NLTK's own rules."""
+def _nltk_chart(text: str, limit: float) -> tuple[int | None, int | None]:
+    """Edges of NLTK's chart (its packed structure before tree extraction), built with NLTK's own rules, and
+    the number of derivations of S that NLTK's tree extraction enumerates (counted on the chart)."""
     from nltk.ccg import chart as nltk_chart
     from nltk.ccg import lexicon as nltk_lexicon
 
@@ -136,14 +138,30 @@ def _nltk_edges(text: str, limit: float) -> int | None:
     for span in range(2, chart.num_leaves() + 1):
         for start in range(chart.num_leaves() - span + 1):
             if time.perf_counter() > deadline:
-                return None
+                return None, None
             for mid in range(start + 1, start + span):
-                for left in list(chart.select(span=(start, mid))):
-                    for right in list(chart.select(span=(mid, start + span))):
+                for left in chart.select(span=(start, mid)):
+                    for right in chart.select(span=(mid, start + span)):
                         for rule in rules:
                             for _ in rule.apply(chart, lex, left, right):
                                 pass
-    return chart.num_edges()
+    memo: dict = {}
+
+    def count(edge) -> int:
+        if edge not in memo:
+            pointers = chart.child_pointer_lists(edge)
+            memo[edge] = sum(_product(count(c) for c in cpl) for cpl in pointers) if pointers else 1
+        return memo[edge]
+
+    roots = [e for e in chart.select(start=0, end=chart.num_leaves()) if str(e.categ()) == "S"]
+    return chart.num_edges(), sum(count(e) for e in roots)
+
+
+def _product(values) -> int:
+    out = 1
+    for v in values:
+        out *= v
+    return out
 
 
 def _show(value) -> str:
