@@ -127,7 +127,7 @@ def _check_type_hierarchy(scope: Scope) -> tuple[ir.TypeDecl, ...]:
     out = []
     if ROOT_TYPE not in scope.types or scope.types[ROOT_TYPE].parent is None:
         root = scope.types.get(ROOT_TYPE)
-        out.append(ir.TypeDecl(ROOT_TYPE, None, root.span if root else ir.NO_SPAN))
+        out.append(ir.TypeDecl(ROOT_TYPE, None, root.span if root else Span(scope.path, 1, 1, 1, 1)))
     for name, item in scope.types.items():
         if name == ROOT_TYPE and item.parent is None:
             continue
@@ -300,6 +300,7 @@ def check_module(module: ast.Module, base_dir: Path | None = None) -> tuple[ir.D
     _resolve_params(scope, decls)
 
     domain_name = None
+    domain_span = Span(module.path, 1, 1, 1, 1)
     objects, predicates, init, operators, tasks, methods = [], [], [], [], [], []
     method_names: dict[str, Span] = {}
     counters: dict[str, int] = {}
@@ -308,7 +309,7 @@ def check_module(module: ast.Module, base_dir: Path | None = None) -> tuple[ir.D
             if domain_name is not None:
                 scope.report("E105", f"duplicate domain declaration '{d.name.name}'", d.span)
             else:
-                domain_name = d.name.name
+                domain_name, domain_span = d.name.name, d.span
         elif isinstance(d, ast.ObjectsNode):
             for group in d.groups:
                 _require_type(scope, group.type)
@@ -343,5 +344,5 @@ def check_module(module: ast.Module, base_dir: Path | None = None) -> tuple[ir.D
         name=domain_name or Path(module.path).stem, types=types, objects=tuple(objects),
         predicates=tuple({p.name: p for p in reversed(predicates)}[n] for n in dict.fromkeys(p.name for p in predicates)),
         init=tuple(init), operators=tuple(operators), tasks=tuple(tasks), methods=tuple(methods),
-        source=module.path, **lang)
+        source=module.path, span=domain_span, **lang)
     return domain, diagnostics
