@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import re
 
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 import dsl
 import grammars
+from dsl.parser import DECLARATION_KEYWORDS, split_declarations
 from mgc.cli import main
 
 SHIPPED = [p.read_bytes() for p in grammars.shipped_grammars()]
@@ -96,3 +97,24 @@ def test_large_and_deep_inputs_stay_fast_and_located(tmp_path, capsys):
                  b'lexicon "a" : S := ' + b"f(" * 100_000,  # deep and truncated
                  b"grammar g <A> -> [" + b"(" * 50_000 + b"x" + b")" * 50_000 + b"] ;"):
         _check_cli(tmp_path, capsys, data)
+
+
+SYNTAX = {"E001", "E002", "E003", "E004", "E005"}
+PREFIX = grammars.path("pick_up.mg").read_text(encoding="utf-8")
+
+
+@FUZZ
+@given(data=mutated())
+def test_syntax_errors_are_local_to_their_declaration(data):
+    """Error recovery: a file's syntax errors do not change when other, valid declarations precede it."""
+    text = data.decode("utf-8", errors="replace")
+    starts = [s for s in split_declarations(text) if text.startswith(DECLARATION_KEYWORDS, s)]
+    assume(starts)
+    text = text[starts[0]:]  # from its first declaration on, so that nothing joins the prefix's last one
+    alone = [(d.code, d.span.line, d.span.column) for d in dsl.check_source(text, "f.mg")[1]
+             if d.code in SYNTAX]
+    shift = PREFIX.count("\n") + 1
+    joined = [(d.code, d.span.line - shift, d.span.column)
+              for d in dsl.check_source(PREFIX + "\n" + text, "f.mg")[1] if d.code in SYNTAX]
+    assume(len(alone) < 150)  # far from the diagnostics cap
+    assert joined == alone
