@@ -415,3 +415,9 @@ def test_normal_form_chart_keeps_every_reading_application_derives(name, exact):
         assert {e.sign.lf for e in pruned.complete("S")} == found  # pruning loses nothing
 
     check()
+
+
+def test_complete_parses_differing_only_in_features_are_one_reading():
+    domain = dsl.loads(DERIVATION_1 + '  "grab" : S[imp]/NP := \\y. grasp(y)\n  "grab" : S/NP := \\y. grasp(y)\n')
+    [(lf, _, count)] = parse_chart(domain, "grab the block").readings
+    assert format_term(lf) == "grasp(the(block))" and count == 2

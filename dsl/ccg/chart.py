@@ -123,9 +123,14 @@ class Forest:
         """Every normal-form derivation of `entry`; LimitExceeded when there are more than `limit`."""
         total = self.count(entry)
         if total > limit:
-            raise LimitExceeded(f"{total} derivations exceed the listing limit of {limit} (MAX_DERIVATIONS); "
-                                f"pass --max-derivations {total} to list them all", code="E612")
+            raise too_many_derivations(total, limit)
         return list(_all(entry, _NOTHING))
+
+
+def too_many_derivations(total: int, limit: int) -> LimitExceeded:
+    """The E612 error for a listing of `total` derivations past `limit`."""
+    return LimitExceeded(f"{total} derivations exceed the listing limit of {limit} (MAX_DERIVATIONS); "
+                         f"pass --max-derivations {total} to list them all", code="E612")
 
 
 def _first(entry: Entry, forbidden: frozenset[str], memo: dict) -> Derivation:

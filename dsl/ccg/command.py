@@ -16,7 +16,8 @@ from dsl.lam import Term, format_term, normalize_lf
 from dsl.network import TaskNetwork
 from dsl.translate import to_task_network
 
-from .chart import MAX_CHART_ITEMS, MAX_DERIVATIONS, Derivation, Forest, build_chart, fragments
+from .chart import (MAX_CHART_ITEMS, MAX_DERIVATIONS, Derivation, Forest, build_chart, fragments,
+                    too_many_derivations)
 from .render import paraphrase
 from .rules import Sign, raise_targets
 from .tokenize import COMMAND_FILE, Token, tokenize
@@ -93,7 +94,10 @@ def parse_chart(domain: Domain, text: str, max_chart_items: int = MAX_CHART_ITEM
     complete = forest.complete(start)
     if not complete:
         raise MgError(_no_parse(forest, tokens, text, start))
-    readings = tuple((e.sign.lf, forest.derivation(e), forest.count(e)) for e in complete)
+    by_lf: dict[Term, list] = {}  # S and S[f] entries with one meaning are one reading
+    for e in complete:
+        by_lf.setdefault(e.sign.lf, []).append(e)
+    readings = tuple((lf, forest.derivation(es[0]), sum(forest.count(e) for e in es)) for lf, es in by_lf.items())
     return ChartParse(tokens, forest, readings)
 
 
@@ -153,12 +157,12 @@ def parse_command(domain: Domain, text: str, *, reading: int | None = None, all_
     readings = []
     for lf, derivation, count in chart.readings:
         all_of = ()
-        entry = next(e for e in chart.forest.complete(start) if e.sign.lf == lf)
-        try:
-            if all_derivations:
-                all_of = tuple(chart.forest.derivations(entry, max_derivations))
-        except MgError as exc:
-            return CommandParse(text, chart.tokens, (), tuple(exc.diagnostics), chart.forest.items)
+        entries = [e for e in chart.forest.complete(start) if e.sign.lf == lf]
+        if all_derivations:
+            if count > max_derivations:
+                limit = too_many_derivations(count, max_derivations)
+                return CommandParse(text, chart.tokens, (), tuple(limit.diagnostics), chart.forest.items)
+            all_of = tuple(d for e in entries for d in chart.forest.derivations(e, max_derivations))
         try:
             network, problems = to_task_network(domain, lf, _phrases(derivation, chart.tokens), span), ()
         except MgError as exc:
