@@ -139,3 +139,16 @@ def test_scene_errors_are_located(tmp_path):
         load_scene(bad)
     d = info.value.diagnostics[0]
     assert d.code == "E412" and d.span.line == 3 and "xyz" in d.message
+
+
+@pytest.mark.parametrize("obj", ["red_big", "ball1"])  # a block turned by 0.3 rad about z; a sphere
+def test_pick_up_turned_block_and_sphere(model, obj):
+    scene = grammars.path("scenes", "tabletop.json")
+    start = load_scene(scene).objects[obj].pose
+    ex = execute(simulation(model, scene), plan(PICK_UP, obj), registry())
+    assert ex.succeeded and ex.final.grasped == obj
+    end = ex.final.objects[obj]
+    np.testing.assert_allclose(end[:3, 3], start[:3, 3] + [0, 0, 0.15], atol=2e-3)
+    np.testing.assert_allclose(end[:3, :3], start[:3, :3], atol=1e-2)   # carried without turning
+    others = [n for n in ex.final.objects if n != obj]
+    assert all(np.array_equal(ex.final.objects[n], load_scene(scene).objects[n].pose) for n in others)
