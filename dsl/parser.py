@@ -112,8 +112,6 @@ class _Builder:
         self.text = text
         self.index = index
         self.heights: dict[int, int] = {}  # id(expression) → its height, for the nesting limit
-        self.handlers = {name: getattr(self, name) for name in dir(type(self)) if not name.startswith("_")
-                         and name not in ("build", "text", "index", "handlers", "heights")}
 
     def build(self, root: Tree) -> tuple[Any, Tree | None]:
         """(value, None), or (None, the first subtree nested deeper than MAX_NESTING_DEPTH).
@@ -145,7 +143,7 @@ class _Builder:
                 if first is None:
                     first = lo
                 last = hi
-        return self.handlers[node.data](_Meta(first, last), kids), first, last
+        return _HANDLERS[node.data](self, _Meta(first, last), kids), first, last
 
     def _span(self, meta: _Meta) -> Span:
         if meta.start is None:
@@ -523,6 +521,11 @@ class _Builder:
         out = ir.Call(str(c[0]), c[1], self._span(meta))
         self.heights[id(out)] = 1 + max((self._height(a) for a in c[1]), default=0)
         return out
+
+
+_HANDLERS = {name: fn for name, fn in vars(_Builder).items() if not name.startswith("_") and name != "build"
+             and callable(fn)}
+"""Rule (or alias) name of mg.lark → the `_Builder` method that builds its value."""
 
 
 # ----------------------------------------------------------------------------------------------- parsing one chunk
