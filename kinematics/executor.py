@@ -268,6 +268,10 @@ def execute(sim: Simulation, actions: Sequence[Action], registry: Mapping[str, R
     `progress(i, n, text)` is called before each action and once more at the end with ``i == n``.
     """
     routines = bind(actions, registry)
+    if fail_at and not any(_matches(a, fail_at) for a in actions):
+        raise MgError(error("E421", f"--fail-at {fail_at} matches no action of the plan",
+                            Span.unknown("<command line>"),
+                            "plan: " + " ".join(f"{a.name}({','.join(a.args)})" for a in actions)))
     state = state or initial_state(sim)
     dt = 1.0 / sim.settings.rate
     times, qs, events, done, violations = [state.time], [state.q.copy()], [], [], []

@@ -90,6 +90,13 @@ def test_fail_at_stops_with_the_action_failed(model):
     assert [a.outcome for a in ex2.actions] == ["ok", "failed"]
 
 
+def test_fail_at_must_name_a_planned_action(model):
+    with pytest.raises(MgError) as info:
+        execute(simulation(model), plan(PICK_UP), registry(), fail_at="DANCE")
+    d = info.value.diagnostics[0]
+    assert d.code == "E421" and "DANCE" in d.message and "GO_TO(block1)" in d.notes[0]
+
+
 def test_closing_on_nothing_fails(model):
     ex = execute(simulation(model), plan(["GO_TO", "CLOSE_FINGERS"]), registry())
     assert [a.outcome for a in ex.actions] == ["ok", "failed"]
