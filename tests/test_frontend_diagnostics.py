@@ -170,3 +170,11 @@ def test_keywords_stay_names_where_no_keyword_is_expected():
     text = BASE + 'lexicon "x" : S := \\p. and(p, not(from(eps, goals)))\n'
     found = diagnostics(text)
     assert [(d.code, d.span.column) for d in found] == [("E111", 40), ("E111", 45)]  # eps, goals undeclared
+
+
+def test_docs_list_every_front_end_code():
+    from pathlib import Path
+    import re
+    text = (Path(__file__).resolve().parents[1] / "docs" / "language.md").read_text(encoding="utf-8")
+    table = text.split("### Diagnostic codes", 1)[1].split("\n## ", 1)[0].split("\n### ", 1)[0]
+    assert set(re.findall(r"^\| ([EW]\d{3}) \|", table, re.M)) == set(CODES)
