@@ -203,20 +203,25 @@ def substitute(t: Term, name: str, value: Term) -> Term:
 
 
 def _subst(t: Term, name: str, value: Term, value_free: frozenset[str]) -> Term:
+    """Substitution that returns `t` itself (not a copy) where nothing changes."""
     if isinstance(t, Var):
         return value if t.name == name else t
     if isinstance(t, Const):
         return t
     if isinstance(t, App):
-        return App(_subst(t.fn, name, value, value_free),
-                   tuple(_subst(a, name, value, value_free) for a in t.args))
+        fn = _subst(t.fn, name, value, value_free)
+        args = tuple(_subst(a, name, value, value_free) for a in t.args)
+        if fn is t.fn and all(x is y for x, y in zip(args, t.args)):
+            return t
+        return App(fn, args)
     if t.var == name:
         return t
     if t.var in value_free and name in free_vars(t.body):  # the binder would capture a free name of value
         new = fresh_name(t.var, names(t.body) | names(value) | {name})
         body = _subst(t.body, t.var, Var(new), frozenset((new,)))
         return Lam(new, _subst(body, name, value, value_free))
-    return Lam(t.var, _subst(t.body, name, value, value_free))
+    body = _subst(t.body, name, value, value_free)
+    return t if body is t.body else Lam(t.var, body)
 
 
 # ----------------------------------------------------------------------------------------------- β
@@ -232,21 +237,28 @@ def beta_normal(t: Term, max_steps: int = BETA_STEP_LIMIT) -> Term:
     try:
         return _normal(t, budget, max_steps)
     except RecursionError:
-        raise LimitExceeded(f"λ-term too deeply nested to normalize (more than Python's recursion limit); "
-                            f"term of {term_size(t)} nodes") from None
+        raise LimitExceeded("λ-term too deeply nested to normalize (deeper than Python's recursion limit)") \
+            from None
 
 
 def _normal(t: Term, budget: list[int], limit: int) -> Term:
+    """Normal-order reduction; returns `t` itself where it is already normal and canonically shaped."""
     if isinstance(t, (Var, Const)):
         return t
     if isinstance(t, Lam):
-        return Lam(t.var, _normal(t.body, budget, limit))
+        body = _normal(t.body, budget, limit)
+        return t if body is t.body else Lam(t.var, body)
     head: Term = t
     args: list[Term] = []
+    reshaped = False
     while True:
+        unwrapped = 0
         while isinstance(head, App):
             args[:0] = head.args
             head = head.fn
+            unwrapped += 1
+        if unwrapped > 1:
+            reshaped = True
         if isinstance(head, Lam) and args:
             if budget[0] <= 0:
                 raise LimitExceeded(
@@ -255,11 +267,15 @@ def _normal(t: Term, budget: list[int], limit: int) -> Term:
                     f"beta_normal to raise the limit")
             budget[0] -= 1
             head = substitute(head.body, head.var, args.pop(0))
+            reshaped = True
             continue
         break
     if not args:
         return _normal(head, budget, limit)
-    return App(head, tuple(_normal(a, budget, limit) for a in args))
+    new_args = tuple(_normal(a, budget, limit) for a in args)
+    if not reshaped and head is t.fn and all(x is y for x, y in zip(new_args, t.args)):
+        return t
+    return App(head, new_args)
 
 
 def is_beta_normal(t: Term) -> bool:
@@ -329,15 +345,20 @@ def canonical(t: Term) -> Term:
 
 def _canon(t: Term, env: dict[str, str], depth: int, avoid: frozenset[str], cache: dict[int, str]) -> Term:
     if isinstance(t, Var):
-        return Var(env.get(t.name, t.name))
+        name = env.get(t.name, t.name)
+        return t if name == t.name else Var(name)
     if isinstance(t, Const):
         return t
     if isinstance(t, Lam):
         if depth not in cache:
             cache[depth] = _level_name(depth, avoid)
         new = cache[depth]
-        return Lam(new, _canon(t.body, {**env, t.var: new}, depth + 1, avoid, cache))
-    return App(_canon(t.fn, env, depth, avoid, cache), tuple(_canon(a, env, depth, avoid, cache) for a in t.args))
+        body = _canon(t.body, {**env, t.var: new} if new != t.var or t.var in env else env, depth + 1, avoid,
+                      cache)
+        return t if new == t.var and body is t.body else Lam(new, body)
+    fn = _canon(t.fn, env, depth, avoid, cache)
+    args = tuple(_canon(a, env, depth, avoid, cache) for a in t.args)
+    return t if fn is t.fn and all(x is y for x, y in zip(args, t.args)) else App(fn, args)
 
 
 # ----------------------------------------------------------------------------------------------- logical forms
@@ -353,18 +374,19 @@ def _flatten(t: Term, ops: frozenset[str]) -> Term:
     if isinstance(t, (Var, Const)):
         return t
     if isinstance(t, Lam):
-        return Lam(t.var, _flatten(t.body, ops))
+        body = _flatten(t.body, ops)
+        return t if body is t.body else Lam(t.var, body)
     fn = _flatten(t.fn, ops)
     args = tuple(_flatten(a, ops) for a in t.args)
-    if isinstance(fn, Const) and fn.name in ops:
+    if isinstance(fn, Const) and fn.name in ops and any(isinstance(a, App) and a.fn == fn for a in args):
         spliced: list[Term] = []
         for a in args:
             if isinstance(a, App) and a.fn == fn:
                 spliced.extend(a.args)
             else:
                 spliced.append(a)
-        args = tuple(spliced)
-    return App(fn, args)
+        return App(fn, tuple(spliced))
+    return t if fn is t.fn and all(x is y for x, y in zip(args, t.args)) else App(fn, args)
 
 
 def normalize_lf(t: Term, associative: Iterable[str] = ASSOCIATIVE, max_steps: int = BETA_STEP_LIMIT) -> Term:
