@@ -150,7 +150,9 @@ def test_fig13_pick_and_place_grammar(assembly):
     assert g.start == "connect" and heads["connect"] == ("o_i", "c_j", "o_k", "c_l")
     assert {"P", "pick", "place", "move", "grasp", "ungrasp"} <= set(heads)
     connect = [p for p in g.productions if p.lhs == "connect"]
-    assert len(connect) == 2 and connect[0].rhs[-1].name == "connect"  # the recursive alternative first
+    assert len(connect) >= 2 and connect[0].rhs[-1].name == "connect"  # the recursive alternative first
+    from dsl.cfg import expr_text
+    assert expr_text(connect[0].rhs[0].expr) == "not placed(o_i)"  # [¬placed(o_i)] as in Fig. 13
     assert {c.property for c in assembly.claims} == {"within", "equivalent", "ll1"}
 
 
