@@ -147,15 +147,18 @@ def from_encoded(alphabet: Sequence[str], flat: np.ndarray, lengths: np.ndarray)
     child = node_t[ci + 1, cd]
     parent = node_t[ci, cd]
     sym = rows[cd, ci].astype(np.int64)
-    # edges grouped by (height of parent, parent, symbol); rank = position inside the parent's list
-    order = np.lexsort((sym, parent, height[parent]))
+    # the edges come out sorted by (parent, symbol): parents are numbered depth-major in word order and the
+    # words are sorted. Group them by the parent's height with a stable radix sort on a small integer key.
+    small = np.uint8 if width < 255 else np.int32
+    sorted_edges = parent, sym, child
+    order = np.argsort(height[parent].astype(small), kind="stable")
     parent, sym, child = parent[order], sym[order], child[order]
     first = np.concatenate([[True], parent[1:] != parent[:-1]]) if len(parent) else np.zeros(0, bool)
     starts = np.flatnonzero(first)
     rank = np.arange(len(parent)) - np.repeat(starts, np.diff(np.append(starts, len(parent))))
     degree = np.bincount(parent, minlength=n_nodes)
     edge_height = height[parent]
-    node_order = np.argsort(height, kind="stable")
+    node_order = np.argsort(height.astype(small), kind="stable")
     node_bounds = np.searchsorted(height[node_order], np.arange(width + 2))
     edge_bounds = np.searchsorted(edge_height, np.arange(width + 2))
     k = max(len(alphabet), 1)
@@ -177,11 +180,19 @@ def from_encoded(alphabet: Sequence[str], flat: np.ndarray, lengths: np.ndarray)
         classes = _intern(degree[nodes], sig)
         cls[nodes] = base + classes
         base += int(classes.max()) + 1
-    # the quotient: one state per class, the edges of one representative node each
-    _, rep = np.unique(cls, return_index=True)
+    # the quotient: one state per class, the edges of its first node; classes renumbered in the order of
+    # those nodes, so that the quotient's edges (in original node order) are already sorted for the CSR
+    first_node = np.empty(base, dtype=np.int64)
+    first_node[cls[::-1]] = np.arange(n_nodes - 1, -1, -1)  # reversed scatter: the first node wins
     is_rep = np.zeros(n_nodes, dtype=bool)
-    is_rep[rep] = True
+    is_rep[first_node] = True
+    renumber = np.cumsum(is_rep) - 1
+    state = renumber[first_node][cls]  # class id by first-node order, per node
+    parent, sym, child = sorted_edges
     mask = is_rep[parent]
-    quotient = Dfa.from_arrays(tuple(alphabet), int(cls[0]), final[rep], cls[parent[mask]],
-                               sym[mask].astype(np.int32), cls[child[mask]].astype(np.int32))
+    counts = np.bincount(state[parent[mask]], minlength=base)
+    offsets = np.zeros(base + 1, dtype=np.int64)
+    np.cumsum(counts, out=offsets[1:])
+    quotient = Dfa(tuple(alphabet), int(state[0]), final[np.flatnonzero(is_rep)], offsets,
+                   sym[mask].astype(np.int32), state[child[mask]].astype(np.int32))
     return canonical(quotient, trim=False)  # every class is reachable and reaches a final state

@@ -80,20 +80,38 @@ def coreachable(dfa: Dfa) -> np.ndarray:
     return alive
 
 
+def _segments(offsets: np.ndarray, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Edge indices of `states`, state after state (each state's edges in CSR order), and their counts."""
+    starts = offsets[states]
+    counts = offsets[states + 1] - starts
+    total = int(counts.sum())
+    idx = np.repeat(starts - np.cumsum(counts) + counts, counts) + np.arange(total)
+    return idx, counts
+
+
 def canonical(dfa: Dfa, trim: bool = True) -> Dfa:
     """Renumber canonically (BFS by ascending symbol), dropping unreachable states, and with `trim`
-    also the states that cannot reach acceptance. Does not merge states: see `minimize`."""
+    also the states that cannot reach acceptance. Does not merge states: see `minimize`.
+
+    No sorting: the new CSR rows are the old rows gathered in BFS order (symbols stay ascending).
+    """
     keep = coreachable(dfa) if trim else None
     if keep is not None:
         keep[dfa.start] = True
     order = _reachable_order(dfa, keep)
     new_id = np.full(dfa.n_states, -1, dtype=np.int64)
     new_id[order] = np.arange(len(order))
-    n = dfa.n_states
-    src = np.repeat(np.arange(n), np.diff(dfa.offsets))
-    mask = (new_id[src] >= 0) & (new_id[dfa.targets] >= 0)
-    return Dfa.from_arrays(dfa.alphabet, 0, dfa.final[order], new_id[src[mask]],
-                           dfa.symbols[mask], new_id[dfa.targets[mask]])
+    idx, counts = _segments(dfa.offsets, order)
+    targets = new_id[dfa.targets[idx]]
+    symbols = dfa.symbols[idx]
+    if len(targets) and targets.min() < 0:  # edges into dropped states
+        src = np.repeat(np.arange(len(order)), counts)
+        live = targets >= 0
+        targets, symbols = targets[live], symbols[live]
+        counts = np.bincount(src[live], minlength=len(order))
+    offsets = np.zeros(len(order) + 1, dtype=np.int64)
+    np.cumsum(counts, out=offsets[1:])
+    return Dfa(dfa.alphabet, 0, dfa.final[order], offsets, symbols, targets)
 
 
 def hopcroft(dfa: Dfa) -> Dfa:

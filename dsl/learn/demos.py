@@ -21,6 +21,8 @@ from ..automata.fa import Word
 from ..diagnostics import Diagnostic, MgError, Span, error
 
 _FAST = re.compile(r'^[^"#\s][^"]*$')
+_FIG8_LINE = re.compile(r'"[^"\\]*"(?: "[^"\\]*")*')  # quoted tokens, one space apart: Fig. 8 exactly
+_QUOTED_LINE = re.compile(r'\s*"[^"\\]*"(?:\s+"[^"\\]*")*\s*')  # only quoted tokens, no escapes: Fig. 8
 _TOKEN = re.compile(r'\s*(?:"((?:[^"\\]|\\.)*)"|([^\s"]+))')
 _ESCAPE = re.compile(r"\\(.)")
 
@@ -43,6 +45,10 @@ class Sample:
 def _parse_line(line: str, number: int, path: str) -> Word:
     if _FAST.match(line):
         return tuple(line.split()) if line.strip() != "-" else ()
+    if _FIG8_LINE.fullmatch(line):
+        return tuple(line[1:-1].split('" "'))
+    if _QUOTED_LINE.fullmatch(line):
+        return tuple(line.split('"')[1::2])
     tokens: list[str] = []
     pos, end = 0, len(line.rstrip())
     while pos < end:
