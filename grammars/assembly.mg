@@ -34,18 +34,24 @@ grammar trapezoid
   <T3> -> [t >= t2] {x_r = x_n - 0.5*a_m*(t_n - t)^2; v_r = v_m + a_m*(t2 - t)} <T4> ;
   <T4> -> [t >= t3] {x_r = x_n; v_r = 0} ;
 
-# Fig. 13: the pick-and-place grammar for the LWA3 arm and its hand. A connection symbol
-# <o_i, c_j, o_k, c_l> expands to trajectories: place o_i at the workspace position x_ws if it is not yet
-# placed, then pick o_k and place it at the position that makes the connection. Moves follow Fig. 12.
+# Fig. 13: the pick-and-place grammar for the LWA3 arm and its hand, as `mgc simulate` runs it. A connection
+# symbol <o_i, c_j, o_k, c_l> places o_i if it is not yet placed, then o_k; a connection between two parts
+# already in place (the last side of Fig. 8's triangle) is made by the placements themselves. Every part's
+# planned pose comes from the whole connection graph (Section VI.B, corrected: dsl.assembly.plan_layout), so
+# nothing is moved twice. Arguments are evaluated when their nonterminal is expanded: release(o) is computed
+# after o has been grasped. Moves follow Fig. 12: {trapezoid(x_g)} sets its constants and restarts the clock t.
+# The names (part, placed, grip, release, above, trapezoid, close, holding, open, released) are bound by the
+# application (mgc/bindings.py), never evaluated as Python.
 grammar pick_place
-  <connect(o_i, c_j, o_k, c_l)> -> [not placed(o_i)] <P(x_i, x_ws)> <connect(o_i, c_j, o_k, c_l)>
-                                 | [placed(o_i)] <P(x_k, x_i)> ;
-  <P(a, b)>     -> <pick(a)> <place(b)> ;
-  <pick(x)>     -> <move(x)> <grasp> ;
-  <place(x)>    -> <move(x)> <ungrasp> ;
-  <move(x)>     -> <T1> [|x - x_r| < eps] ;
-  <grasp>       -> {close} [|x - x_r| < eps] ;
-  <ungrasp>     -> {open} [|x - x_r| < eps] ;
+  <connect(o_i, c_j, o_k, c_l)> -> [not placed(o_i)] <P(o_i)> <connect(o_i, c_j, o_k, c_l)>
+                                 | [placed(o_i) and not placed(o_k)] <P(o_k)>
+                                 | [placed(o_i) and placed(o_k)] ;
+  <P(o)>            -> <pick(o, grip(o))> <place(o, release(o))> ;
+  <pick(o, x_o)>    -> <move(above(x_o))> <move(x_o)> <grasp(o)> <move(above(x_o))> ;
+  <place(o, x_ws)>  -> <move(above(x_ws))> <move(x_ws)> <ungrasp(o)> <move(above(x_ws))> ;
+  <move(x_g)>       -> {trapezoid(x_g)} <T1> [|x - x_r| < eps] ;
+  <grasp(o)>        -> {close(o)} [holding(o)] ;
+  <ungrasp(o)>      -> {open(o)} [released(o)] ;
   <T1> -> [t >= t0] {x_r = x_0 + 0.5*a_m*t^2; v_r = a_m*t} <T2> ;
   <T2> -> [t >= t1] {x_r = x_0 + 0.5*a_m*t1^2 + v_m*(t - t1); v_r = v_m} <T3> ;
   <T3> -> [t >= t2] {x_r = x_n - 0.5*a_m*(t_n - t)^2; v_r = v_m + a_m*(t2 - t)} <T4> ;

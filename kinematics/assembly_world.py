@@ -1,0 +1,305 @@
+"""The construction kit in the robot's world: part geometry, grasps, Eq. (2) on task coordinates, and the
+collision checks of placements and arm paths (seed 001, Section VI; DESIGN.md errata).
+
+Task coordinates. The pick-and-place grammar moves the tool centre point (TCP) top-down, so a Cartesian
+"position" of the Motion Grammar is the 4-vector ``x = (p_x, p_y, p_z, ψ · YAW_SCALE)``: the TCP position
+and its heading ψ about the vertical, scaled to metres so that Fig. 12's straight-line profiles and the guard
+``|x − x_r| < ε`` treat both alike. `pose_of` turns a 4-vector into the full 4×4 reference (z axis down),
+`eq2_velocity` applies the corrected Eq. (2) to it (orientation error ``log(R_r Rᵀ)``).
+
+Parts. A bar is a box lying on its underside; a screw is a cylinder as wide as its head, from the head's top
+down to the end of its shaft. A part's frame is the centre of a bar's underside (x along the bar), or the
+centre of a screw head's underside; `dsl.assembly.Pose.z` is that frame's height. Loose screws stand head up
+on the table (frame at the shaft's length).
+
+Collisions. `AssemblyWorld` holds one `CollisionWorld` with the arm, the table and every part. Allowed
+contacts: a part and the table (it rests on it; a screw's shaft goes through its bars into the table), a
+screw and the bars it joins, two bars joined by a screw (stacked), and the part being grasped or released
+with the fingers and palm. `check_placement` probes a part at its planned pose; `check_path` checks an arm
+path — with the carried part moving with the hand — at samples no more than `PATH_STEP` apart.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Iterable, Mapping, Sequence
+
+import numpy as np
+
+from dsl.assembly import BAR, SCREW, ConnectionGraph, Kit, ObjectId, Pose
+
+from .collision import CollisionWorld, Contact, PathCheck, densify, pair
+from .control import Gains, control_law, pose_error
+from .fk import fk, jacobian
+from .model import Geometry, Model, frozen_array
+from .profiles import Trapezoid
+from .tracking import limit_velocity
+
+YAW_SCALE = 0.1
+"""Metres per radian of TCP heading in task coordinates: a quarter turn weighs like 16 cm of travel, so
+turning the wrist takes about as long as moving across the table."""
+
+FINGERTIP_BELOW_TCP = 0.015
+"""How far the fingertips reach below the TCP along its (downward) z axis, from the LWA3 URDF: fingers end
+0.11 m below the palm frame, the TCP is 0.095 m below it."""
+
+TIP_CLEARANCE = 0.002
+"""Height of the fingertips above a part's underside when grasping it: close to the table, never on it."""
+
+HOVER = 0.06
+"""Height of the approach pose above a grasp or release pose (``above(x)``)."""
+
+
+def part_name(obj: ObjectId) -> str:
+    """``bar0``, ``screw2``: the collision world's name of an object."""
+    return f"{'bar' if obj.type == BAR else 'screw'}{obj.number}"
+
+
+def part_geometry(obj: ObjectId, kind: str, kit: Kit) -> Geometry:
+    """The collision shape of a part, placed in the part's frame (see the module docstring)."""
+    origin = np.eye(4)
+    if obj.type == BAR:
+        bar = kit.bar(kind)
+        origin[2, 3] = bar.thickness / 2
+        return Geometry("box", frozen_array(origin), (bar.length, bar.width, bar.thickness))
+    s = kit.screw
+    length = s.head_height + s.shaft_length
+    origin[2, 3] = (s.head_height - s.shaft_length) / 2
+    return Geometry("cylinder", frozen_array(origin), (s.head_diameter / 2, length))
+
+
+def part_transform(pose: Pose) -> np.ndarray:
+    """The 4×4 frame of a part lying at a planar `Pose` (heading about z, height `z`)."""
+    c, s = math.cos(pose.theta), math.sin(pose.theta)
+    out = np.eye(4)
+    out[:2, :2] = [[c, -s], [s, c]]
+    out[:3, 3] = (pose.x, pose.y, pose.z)
+    return out
+
+
+def planar_pose(transform: np.ndarray) -> Pose:
+    """The planar pose of a part frame (heading from its x axis)."""
+    return Pose(float(transform[0, 3]), float(transform[1, 3]),
+                float(math.atan2(transform[1, 0], transform[0, 0])), float(transform[2, 3]))
+
+
+def tilt(transform: np.ndarray) -> float:
+    """Angle (rad) between a part's z axis and the vertical."""
+    return float(math.acos(max(-1.0, min(1.0, float(transform[2, 2])))))
+
+
+def grip_height(obj: ObjectId, kit: Kit) -> float:
+    """Height of the TCP above the part frame when grasping it."""
+    if obj.type == BAR:
+        return TIP_CLEARANCE + FINGERTIP_BELOW_TCP
+    return kit.screw.head_height / 2 - 0.0015 + FINGERTIP_BELOW_TCP
+
+
+def grip_half_width(obj: ObjectId, kind: str, kit: Kit) -> float:
+    """Half the width the fingers close on: a bar's width, a screw head's diameter."""
+    return kit.bar(kind).width / 2 if obj.type == BAR else kit.screw.head_diameter / 2
+
+
+def heading_to_x4(position: Sequence[float], yaw: float) -> np.ndarray:
+    return np.array([position[0], position[1], position[2], yaw * YAW_SCALE], dtype=float)
+
+
+def tcp_yaw(pose: np.ndarray) -> float:
+    """Heading ψ of a top-down TCP pose ``Rz(ψ) · diag(−1, 1, −1)`` (its y axis is ``Rz(ψ) e_y``)."""
+    return float(math.atan2(-pose[0, 1], pose[1, 1]))
+
+
+def x4_of(pose: np.ndarray) -> np.ndarray:
+    """Task coordinates of a TCP pose."""
+    return heading_to_x4(pose[:3, 3], tcp_yaw(pose))
+
+
+def pose_of(x4: np.ndarray) -> np.ndarray:
+    """The top-down TCP pose of task coordinates."""
+    yaw = float(x4[3]) / YAW_SCALE
+    c, s = math.cos(yaw), math.sin(yaw)
+    out = np.eye(4)
+    out[:3, :3] = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ np.diag([-1.0, 1.0, -1.0])
+    out[:3, 3] = x4[:3]
+    return out
+
+
+def grasp_x4(part: np.ndarray, obj: ObjectId, kit: Kit, near_yaw: float = 0.0) -> np.ndarray:
+    """Task coordinates of the TCP grasping a part at frame `part`: above its frame by `grip_height`,
+    fingers across a bar (heading = the bar's, up to a half turn: the one nearest `near_yaw`), any heading
+    for a screw (`near_yaw` itself)."""
+    pos = part[:3, 3] + part[:3, 2] * grip_height(obj, kit)
+    if obj.type == BAR:
+        theta = math.atan2(part[1, 0], part[0, 0])
+        yaw = near_yaw + math.remainder(theta - near_yaw, math.pi)
+    else:
+        yaw = near_yaw
+    return heading_to_x4(pos, yaw)
+
+
+def eq2_velocity(model: Model, q: np.ndarray, tcp: int, arm: np.ndarray, x_r: np.ndarray, v_r: np.ndarray,
+                 gains: Gains, poses: np.ndarray | None = None) -> np.ndarray:
+    """Eq. (2), corrected, for task-coordinate reference `x_r` and velocity `v_r`: joint velocities of `arm`
+    (scaled into the URDF velocity limits)."""
+    poses = fk(model, q) if poses is None else poses
+    v_r = np.broadcast_to(np.asarray(v_r, dtype=float), (4,))
+    error = pose_error(poses[tcp], pose_of(x_r))
+    twist = np.array([v_r[0], v_r[1], v_r[2], 0.0, 0.0, v_r[3] / YAW_SCALE])
+    jac = jacobian(model, q, tcp, poses=poses)[:, arm]
+    return limit_velocity(control_law(jac, q[arm], error, twist, gains), model.velocity[arm])
+
+
+@dataclass(frozen=True)
+class MoveProfile:
+    """Fig. 12's constants for one straight move in task coordinates (what ``{trapezoid(x_g)}`` sets)."""
+
+    x_0: np.ndarray
+    x_n: np.ndarray
+    a_m: np.ndarray
+    v_m: np.ndarray
+    t1: float
+    t2: float
+    tn: float
+
+    @staticmethod
+    def plan(x_0: np.ndarray, x_n: np.ndarray, v_max: float, a_max: float) -> "MoveProfile":
+        delta = np.asarray(x_n, dtype=float) - np.asarray(x_0, dtype=float)
+        dist = float(np.linalg.norm(delta))
+        u = delta / dist if dist > 0 else np.zeros(4)
+        tr = Trapezoid.plan(dist, v_max, a_max)
+        return MoveProfile(np.array(x_0, dtype=float), np.array(x_n, dtype=float), a_max * u, tr.peak * u,
+                           tr.t1, tr.t2, tr.tn)
+
+    def variables(self, clock: float) -> dict:
+        """The names Fig. 12's grammar reads (t0 … t3, t_n, x_0, x_n, a_m, v_m) and the clock."""
+        return {"x_0": self.x_0, "x_n": self.x_n, "a_m": self.a_m, "v_m": self.v_m, "t0": 0.0, "t1": self.t1,
+                "t2": self.t2, "t3": self.tn, "t_n": self.tn, "clock": clock}
+
+    def sample(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """The reference at time t (the same closed forms as the grammar; used to predict the path)."""
+        if t < self.t1:
+            return self.x_0 + 0.5 * self.a_m * t * t, self.a_m * t
+        if t < self.t2:
+            return self.x_0 + 0.5 * self.a_m * self.t1 ** 2 + self.v_m * (t - self.t1), self.v_m
+        if t < self.tn:
+            return self.x_n - 0.5 * self.a_m * (self.tn - t) ** 2, self.a_m * (self.tn - t)
+        return self.x_n, np.zeros(4)
+
+
+PREDICTION_RATE = 25.0
+"""Control rate (Hz) of the path prediction checked before a move: coarse, since `check_path` inserts
+samples every `PATH_STEP` anyway; the prediction follows the same Eq. (2) as the controller."""
+
+
+def predict_path(model: Model, q0: np.ndarray, tcp: int, arm: np.ndarray, move: MoveProfile, gains: Gains,
+                 rate: float = PREDICTION_RATE, settle: float = 0.3) -> np.ndarray:
+    """The joint path (K, dof) the arm will follow for `move`, simulated with Eq. (2) at `rate`."""
+    dt = 1.0 / rate
+    q = np.array(q0, dtype=float)
+    out = [q.copy()]
+    for k in range(1, int(math.ceil((move.tn + settle) * rate)) + 1):
+        x_r, v_r = move.sample((k - 1) * dt)
+        q[arm] += eq2_velocity(model, q, tcp, arm, x_r, v_r, gains) * dt
+        out.append(q.copy())
+    return np.array(out)
+
+
+def allowed_contacts(graph: ConnectionGraph, table: str = "table") -> frozenset[tuple[str, str]]:
+    """Contacts by design: every part on the table, each screw with its bars, bars joined by a screw."""
+    out = {pair(part_name(o), table) for o, _ in graph.objects}
+    by_screw: dict[ObjectId, list[ObjectId]] = {}
+    for c in graph.connections:
+        out.add(pair(part_name(c.screw), part_name(c.bar)))
+        by_screw.setdefault(c.screw, []).append(c.bar)
+    for bars in by_screw.values():
+        for i, a in enumerate(bars):
+            for b in bars[i + 1:]:
+                out.add(pair(part_name(a), part_name(b)))
+    return frozenset(out)
+
+
+class AssemblyWorld:
+    """The arm and the kit's parts in one FCL world (see the module docstring)."""
+
+    def __init__(self, model: Model, graph: ConnectionGraph, kit: Kit, poses: Mapping[ObjectId, np.ndarray],
+                 hand_links: Iterable[str] = ()):
+        self.model, self.graph, self.kit = model, graph, kit
+        self.kinds = graph.kinds
+        self.geometry = {o: part_geometry(o, k, kit) for o, k in graph.objects}
+        self.names = {o: part_name(o) for o, _ in graph.objects}
+        self.allowed = allowed_contacts(graph)
+        self.hand_links = tuple(hand_links)
+        self.world = CollisionWorld(model, {self.names[o]: (self.geometry[o], np.asarray(poses[o]))
+                                            for o, _ in graph.objects}, allowed=self.allowed)
+        self.poses = {o: np.array(p, dtype=float) for o, p in poses.items()}
+
+    def set_part(self, obj: ObjectId, transform: np.ndarray) -> None:
+        self.poses[obj] = np.array(transform, dtype=float)
+        self.world.set_object_pose(self.names[obj], transform)
+
+    def hand_contacts(self, obj: ObjectId | None) -> frozenset[tuple[str, str]]:
+        return frozenset() if obj is None else frozenset(pair(self.names[obj], l) for l in self.hand_links)
+
+    def check_placement(self, obj: ObjectId, transform: np.ndarray) -> tuple[str, ...]:
+        """Names of the objects (parts, table, arm links) a part at `transform` would collide with, leaving
+        out its allowed contacts."""
+        name = self.names[obj]
+        hits = self.world.probe(self.geometry[obj], transform, allowed=(name,))
+        return tuple(h for h in hits if pair(name, h) not in self.allowed)
+
+    def check_path(self, path: np.ndarray, carried: tuple[ObjectId, np.ndarray] | None = None,
+                   touching: ObjectId | None = None) -> PathCheck:
+        """Check an arm path (K, dof); `carried` (part, TCP-to-part transform) moves with the hand;
+        `touching` is a part the fingers may touch (the one about to be grasped or just released)."""
+        samples, owner = densify(np.atleast_2d(np.asarray(path, dtype=float)))
+        poses = fk(self.model, samples)
+        tcp = self.model.link_index("tcp")
+        allowed = set(self.hand_contacts(touching))
+        if carried is not None:
+            allowed |= self.hand_contacts(carried[0])
+        name = self.names[carried[0]] if carried is not None else None
+        try:
+            for j in range(len(samples)):
+                self.world.set_link_poses(poses[j])
+                if carried is not None:
+                    self.world.set_object_pose(name, poses[j, tcp] @ carried[1])
+                contacts = self.world.collisions(allowed)
+                if contacts:
+                    return PathCheck(False, int(owner[j]), contacts, j + 1)
+            return PathCheck(True, None, (), len(samples))
+        finally:
+            if carried is not None:
+                self.world.set_object_pose(name, self.poses[carried[0]])
+
+
+def describe(contacts: Sequence[Contact]) -> str:
+    return "; ".join(f"{c.a} and {c.b}" for c in contacts)
+
+
+def placement_order(connections: Sequence) -> tuple[ObjectId, ...]:
+    """The order in which Fig. 13 places parts for a string of connections: for each symbol its screw o_i if
+    not yet placed, then its bar o_k if not yet placed."""
+    out: list[ObjectId] = []
+    for c in connections:
+        for o in (c.screw, c.bar):
+            if o not in out:
+                out.append(o)
+    return tuple(out)
+
+
+def check_placements(world: AssemblyWorld, order: Sequence[ObjectId],
+                     planned: Mapping[ObjectId, np.ndarray]) -> list[tuple[ObjectId, tuple[str, ...]]]:
+    """Place the parts at their planned poses one after another (the others where they lie) and report every
+    part whose placement collides, with the names it collides with. The world is restored afterwards."""
+    before = {o: p.copy() for o, p in world.poses.items()}
+    out = []
+    try:
+        for o in order:
+            hits = world.check_placement(o, planned[o])
+            if hits:
+                out.append((o, hits))
+            world.set_part(o, planned[o])
+    finally:
+        for o, p in before.items():
+            world.set_part(o, p)
+    return out

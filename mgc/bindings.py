@@ -1,0 +1,107 @@
+"""The registry that binds the names of the pick-and-place Motion Grammar to the simulated arm.
+
+`assembly_registry(plant)` returns a plain ``dict`` name → callable, handed to `dsl.mg.compile_grammar`;
+the `.mg` file only names these functions (never Python). What each name means (Fig. 13 with the Section
+VI.B geometry planned before the first move):
+
+=================  ===========================================================================================
+``part(p, q)``     the object ``p.q`` of a connection symbol (type 0 bar, 1 screw)
+``placed(o)``      o lies at its planned pose (within `PLACED_TOLERANCE`) and is not held
+``grip(o)``        task coordinates of the TCP grasping o where it lies now
+``release(o)``     task coordinates of the TCP that puts the held o at its planned pose; refuses (fault) when
+                   that placement would collide (`AssemblyWorld.check_placement`)
+``above(x)``       x raised by the approach height `kinematics.assembly_world.HOVER`
+``trapezoid(x)``   a Fig. 12 move from the current TCP to x: sets x_0, x_n, a_m, v_m, t0…t3, t_n and the clock;
+                   predicts the arm path with Eq. (2) and refuses it if it collides (carried part included)
+``close(o)``       close the fingers on o; ``holding(o)`` holds once they touch it (o is then grasped)
+``open(o)``        open the fingers; o is released at the gripper's forward-kinematics pose;
+                   ``released(o)`` holds once the fingers are open
+=================  ===========================================================================================
+"""
+from __future__ import annotations
+
+import math
+from typing import Any, Callable
+
+import numpy as np
+
+from dsl.assembly import ObjectId
+from dsl.mg import Refusal
+from kinematics.assembly_world import (HOVER, YAW_SCALE, MoveProfile, describe, grasp_x4, part_name,
+                                       predict_path, x4_of)
+
+PLACED_TOLERANCE = (0.002, math.radians(2.0))
+"""A part counts as placed when within 2 mm and 2° of its planned pose (the acceptance of the issue)."""
+
+
+def assembly_registry(plant: Any) -> dict[str, Callable[..., Any]]:
+    """Name → function for the pick-and-place grammar, bound to `plant` (a `mgc.simulate.AssemblyPlant`)."""
+
+    def part(p: float, q: float) -> ObjectId:
+        obj = ObjectId(int(p), int(q))
+        if obj not in plant.planned:
+            raise ValueError(f"no object {obj} in this assembly")
+        return obj
+
+    def placed(o: ObjectId) -> bool:
+        if plant.grasped == o:
+            return False
+        position, angle = plant.placement_error(o)
+        return position <= PLACED_TOLERANCE[0] and angle <= PLACED_TOLERANCE[1]
+
+    def grip(o: ObjectId) -> np.ndarray:
+        plant.focus = o
+        return grasp_x4(plant.parts[o], o, plant.kit, plant.yaw())
+
+    def release(o: ObjectId) -> np.ndarray:
+        if plant.grasped != o:
+            raise ValueError(f"release({o}): {part_name(o)} is not held")
+        plant.focus = o
+        target = plant.planned[o]
+        hits = plant.world.check_placement(o, target)
+        if hits:
+            plant.collisions.append({"kind": "placement", "objects": [part_name(o), *hits]})
+            raise Refusal(f"placing {part_name(o)} at its planned pose would collide with {', '.join(hits)}",
+                          (part_name(o), *hits))
+        tcp = target @ np.linalg.inv(plant.grasp)
+        x = x4_of(tcp)
+        here = plant.yaw() * YAW_SCALE
+        x[3] = here + math.remainder(x[3] - here, 2 * math.pi * YAW_SCALE)
+        return x
+
+    def above(x: np.ndarray) -> np.ndarray:
+        out = np.array(x, dtype=float)
+        out[2] += HOVER
+        return out
+
+    def trapezoid(x_g: np.ndarray) -> dict:
+        x_0 = plant.x()
+        goal = np.array(x_g, dtype=float)
+        goal[3] = x_0[3] + math.remainder(goal[3] - x_0[3], 2 * math.pi * YAW_SCALE)
+        s = plant.settings
+        move = MoveProfile.plan(x_0, goal, s.v_lin, s.a_lin)
+        path = predict_path(plant.model, plant.q, plant.tcp, plant.arm, move, s.gains)
+        carried = (plant.grasped, plant.grasp) if plant.grasped is not None else None
+        check = plant.world.check_path(path, carried, plant.focus)
+        plant.paths_checked += 1
+        if not check.free:
+            names = sorted({n for c in check.contacts for n in (c.a, c.b)})
+            plant.collisions.append({"kind": "path", "objects": names})
+            raise Refusal(f"the arm path to {np.round(goal[:3], 3).tolist()} collides: "
+                          f"{describe(check.contacts)}", names)
+        return move.variables(plant.time)
+
+    def close(o: ObjectId) -> None:
+        plant.command_close(o)
+
+    def holding(o: ObjectId) -> bool:
+        return plant.grasped == o
+
+    def open_(o: ObjectId) -> None:
+        plant.command_open(o)
+
+    def released(o: ObjectId) -> bool:
+        return plant.grasped != o and plant.fingers_open()
+
+    return {"part": part, "placed": placed, "grip": grip, "release": release, "above": above,
+            "trapezoid": trapezoid, "close": close, "holding": holding, "open": open_, "released": released}

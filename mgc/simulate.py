@@ -1,0 +1,455 @@
+"""`mgc simulate`: the arm reenacts an assembly — a string of the assembly DFA expanded by the
+pick-and-place Motion Grammar (Fig. 13) over Fig. 12's trapezoids, parsed online (`dsl.mg`).
+
+1. *load*: the `.mg` file's assembly automaton (its first, or ``automaton=``; a learned file works: it only
+   needs an automaton) and the pick-and-place grammar (the file's ``pick_place``, else the shipped one in
+   ``grammars/assembly.mg``); the string is the automaton's first word (shortest first) or ``string=``;
+2. *plan*: the connection graph of the string and every part's pose, all at once (`dsl.assembly.plan_layout`,
+   Section VI.B corrected); the loose parts lie in rows beside the assembly site;
+3. *check*: every placement, in the order the grammar makes them, collision-free (`check_placements`) before
+   the first move; each arm path is checked again by ``{trapezoid}`` before it starts;
+4. *run*: the DFA as a right-linear grammar over Fig. 13 (`dsl.mg.task_grammar`), compiled (LL(1)) against
+   the registry of `mgc.bindings`, drives the 7-DOF arm tick by tick through Eq. (2); a part moves only while
+   grasped and is released at the gripper's forward-kinematics pose;
+5. *judge*: each connection's screw and hole against the plan (2 mm, 2°), the final connection graph read
+   back from the part poses against the demonstrated one.
+"""
+from __future__ import annotations
+
+import math
+import time as _time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+
+import dsl
+import grammars
+from dsl.assembly import (BAR, SCREW, Connection, ConnectionGraph, ObjectId, Pose, format_symbol,
+                          graph_from_symbols, load_kit, parse_symbol, plan_layout)
+from dsl.automata import Dfa, from_strings, minimize, parse_regex, thompson, words
+from dsl.diagnostics import MgError, Span, error
+from dsl.ir import AutomatonDecl, Call, Domain, GrammarDecl, NonterminalRef, Num
+from dsl.mg import OnlineParser, Supervisor, TraceEntry, compile_grammar, task_grammar
+from kinematics import Gains, fk, load_urdf
+from kinematics.assembly_world import (AssemblyWorld, check_placements, eq2_velocity, part_geometry, part_name,
+                                       part_transform, placement_order, planar_pose, tcp_yaw, tilt, x4_of)
+
+from .bindings import PLACED_TOLERANCE, assembly_registry
+from .output import atomic_write
+
+E_NO_AUTOMATON = "E530"
+"""The file declares no automaton (or not the one asked for) to take the assembly string from."""
+E_NO_GRAMMAR = "E531"
+"""No pick-and-place grammar: neither in the file nor in the shipped grammars/assembly.mg."""
+E_STRING = "E532"
+"""The assembly string is empty or a symbol is not a connection symbol."""
+
+HOME = (0.0, 0.2258, 0.0, 1.1218, 0.0, 1.794, 0.0, 0.045)
+"""Start configuration: the TCP 0.4 m above the table at (0.4, 0), pointing down, fingers open."""
+
+ASSEMBLY_ORIGIN = Pose(0.45, -0.17, 0.0)
+"""Where the first bar of the assembly goes; the loose parts lie in rows at y ≥ 0.12 m."""
+
+MAX_TIME_PER_SYMBOL = 120.0
+"""Simulated seconds allowed per connection symbol before the run is stopped as stuck (a symbol takes
+about 25 s: two pick-and-places of eight moves)."""
+
+LOG_EVERY = 5
+"""Trajectory log decimation: one sample every this many control ticks (the trace keeps every event)."""
+
+
+@dataclass(frozen=True)
+class SimulateSettings:
+    """Control rate, speed limits of Fig. 12's profiles in task coordinates, ε of the guards, gains."""
+
+    rate: float = 100.0
+    v_lin: float = 0.3
+    a_lin: float = 0.8
+    eps: float = 5e-4
+    finger_speed: float = 0.06
+    gains: Gains = Gains(k_x=12.0, k_q=0.5, damping=1e-4)
+
+
+class AssemblyPlant:
+    """The simulated world the controller acts on: joints, parts, the grasp, and the collision world."""
+
+    def __init__(self, model, kit, graph: ConnectionGraph, planned: dict, start: dict, settings: SimulateSettings):
+        self.model, self.kit, self.graph, self.settings = model, kit, graph, settings
+        self.planned = planned
+        self.parts = {o: np.array(p, dtype=float) for o, p in start.items()}
+        self.tcp = model.link_index("tcp")
+        self.arm = model.chain_dofs(self.tcp)
+        self.finger = [d for d in range(model.dof) if d not in set(self.arm.tolist())][0]
+        fingers = tuple(model.links[i] for i in range(len(model.links)) if model.q_index[i] == self.finger)
+        left = model.geometries[model.link_index(fingers[0])][0]
+        self.finger_inner = abs(float(left.origin[1, 3])) - left.size[1] / 2
+        self.world = AssemblyWorld(model, graph, kit, self.parts, fingers + ("palm",))
+        self.q = np.array(HOME, dtype=float)
+        self.time = 0.0
+        self.grasped: ObjectId | None = None
+        self.grasp: np.ndarray | None = None
+        self.focus: ObjectId | None = None
+        self.finger_target = float(model.upper[self.finger])
+        self.closing: ObjectId | None = None
+        self.collisions: list[dict] = []
+        self.paths_checked = 0
+        self.poses = fk(model, self.q)
+
+    # sensors -------------------------------------------------------------------------------------------
+    def x(self) -> np.ndarray:
+        return x4_of(self.poses[self.tcp])
+
+    def yaw(self) -> float:
+        return tcp_yaw(self.poses[self.tcp])
+
+    def placement_error(self, o: ObjectId) -> tuple[float, float]:
+        now, plan = self.parts[o], self.planned[o]
+        position = float(np.linalg.norm(now[:3, 3] - plan[:3, 3]))
+        angle = tilt(now)
+        if o.type == BAR:
+            angle = max(angle, abs(math.remainder(planar_pose(now).theta - planar_pose(plan).theta, 2 * math.pi)))
+        return position, angle
+
+    def fingers_open(self) -> bool:
+        return self.q[self.finger] >= self.model.upper[self.finger] - 1e-9
+
+    # actuators -----------------------------------------------------------------------------------------
+    def command_close(self, o: ObjectId) -> None:
+        half = self.kit.bar(self.graph.kind(o)).width / 2 if o.type == BAR else self.kit.screw.head_diameter / 2
+        self.finger_target = max(float(self.model.lower[self.finger]), half - self.finger_inner)
+        self.closing = o
+
+    def command_open(self, o: ObjectId) -> None:
+        if self.grasped is not None:
+            self.parts[self.grasped] = self.poses[self.tcp] @ self.grasp  # released at the FK pose
+            self.world.set_part(self.grasped, self.parts[self.grasped])
+        self.grasped, self.grasp, self.closing = None, None, None
+        self.finger_target = float(self.model.upper[self.finger])
+
+    def step(self, qdot_arm: np.ndarray | None, dt: float) -> None:
+        if qdot_arm is not None:
+            self.q[self.arm] += qdot_arm * dt
+            f = self.q[self.finger]
+            move = float(np.clip(self.finger_target - f, -self.settings.finger_speed * dt,
+                                 self.settings.finger_speed * dt))
+            self.q[self.finger] = f + move
+            if self.closing is not None and abs(self.q[self.finger] - self.finger_target) < 1e-9:
+                self.poses = fk(self.model, self.q)
+                self.grasped, self.closing = self.closing, None
+                self.grasp = np.linalg.inv(self.poses[self.tcp]) @ self.parts[self.grasped]
+        self.time += dt
+        self.poses = fk(self.model, self.q)
+
+
+@dataclass(frozen=True, eq=False)
+class SimulationResult:
+    """Everything one reenactment produced; `summary()` is the JSON of ``mgc simulate --format json``."""
+
+    source: str
+    automaton: str
+    string: tuple[str, ...]
+    status: str
+    graph_matches: bool
+    connections: tuple[dict, ...]
+    collisions: tuple[dict, ...]
+    parts: dict
+    planned: dict
+    fault: dict | None
+    ticks: int
+    sim_time: float
+    wall_time: float
+    paths_checked: int
+    placements_checked: int
+    trace: tuple[TraceEntry, ...] = ()
+    log: dict = field(default_factory=dict)
+    files: dict = field(default_factory=dict)
+
+    @property
+    def completed(self) -> bool:
+        return self.status == "completed" and self.graph_matches and all(c["ok"] for c in self.connections)
+
+    def summary(self) -> dict:
+        return {"source": self.source, "automaton": self.automaton, "string": list(self.string),
+                "status": self.status, "completed": self.completed, "graph_matches": self.graph_matches,
+                "collisions": list(self.collisions), "connections": list(self.connections),
+                "parts": self.parts, "planned": self.planned, "fault": self.fault, "ticks": self.ticks,
+                "sim_time": round(self.sim_time, 4), "wall_time": round(self.wall_time, 3),
+                "paths_checked": self.paths_checked, "placements_checked": self.placements_checked,
+                "files": dict(self.files)}
+
+
+# ---------------------------------------------------------------------------------------------- loading
+
+
+def automaton_dfa(decl: AutomatonDecl, base: Path) -> Dfa:
+    """The minimum DFA of an automaton declaration (strings, a demonstrations file, or a regex)."""
+    if decl.source == "strings":
+        return from_strings(decl.strings)
+    if decl.source == "file":
+        from dsl.learn.demos import read_demonstrations
+
+        path = Path(decl.path or "")
+        if not path.is_absolute() and not path.exists():
+            path = base / path
+        return from_strings(read_demonstrations(path))
+    span = decl.regex_span or decl.span
+    return minimize(thompson(parse_regex(decl.regex or "", span.file, span.line, span.column)))
+
+
+def _pick_place(domain: Domain, name: str | None) -> GrammarDecl:
+    wanted = name or "pick_place"
+    if wanted in domain.grammar_map:
+        return domain.grammar_map[wanted]
+    if name is None:
+        shipped = dsl.load(grammars.path("assembly.mg"))
+        if wanted in shipped.grammar_map:
+            return shipped.grammar_map[wanted]
+    raise MgError(error(E_NO_GRAMMAR, f"no grammar {wanted!r} in {domain.source}", Span.unknown(domain.source)))
+
+
+def _automaton(domain: Domain, name: str | None) -> AutomatonDecl:
+    if name is not None:
+        if name not in domain.automaton_map:
+            raise MgError(error(E_NO_AUTOMATON, f"no automaton {name!r} in {domain.source} (it has "
+                                f"{', '.join(a.name for a in domain.automata) or 'none'})", Span.unknown(domain.source)))
+        return domain.automaton_map[name]
+    if not domain.automata:
+        raise MgError(error(E_NO_AUTOMATON, f"{domain.source} declares no automaton to take the assembly "
+                                            "string from", Span.unknown(domain.source)))
+    return domain.automata[0]
+
+
+def parse_string(text: str | Sequence[str]) -> tuple[Connection, ...]:
+    """``"1.0-0→0.0-0" "1.0-0→0.1-0"`` (quoted or bare, spaces or commas) or a list of symbols."""
+    items = text if not isinstance(text, str) else [t for t in text.replace(",", " ").replace('"', " ").split()]
+    if not items:
+        raise MgError(error(E_STRING, "the assembly string is empty", Span.unknown("--string")))
+    return tuple(parse_symbol(s, Span.unknown("--string")) for s in items)
+
+
+def connect_ref(symbol: str) -> NonterminalRef:
+    """``<connect(part(p, q), r, part(x, y), z)>`` for the symbol ``p.q-r→x.y-z``."""
+    c = parse_symbol(symbol)
+    s, b = c.source, c.target
+    return NonterminalRef("connect", (Call("part", (Num(s.obj.type), Num(s.obj.number))), Num(s.point),
+                                      Call("part", (Num(b.obj.type), Num(b.obj.number))), Num(b.point)))
+
+
+def loose_layout(graph: ConnectionGraph, kit) -> dict[ObjectId, np.ndarray]:
+    """Where the parts lie before the assembly: bars in a row along x at y = 0.22 m, screws standing head up
+    in a row at y = 0.12 m."""
+    out = {}
+    cursor = 0.33
+    for o, kind in graph.objects:
+        if o.type == BAR:
+            length = kit.bar(kind).length
+            out[o] = part_transform(Pose(cursor + length / 2, 0.22, 0.0, 0.0))
+            cursor += length + 0.035
+    for i, o in enumerate(sorted(o for o, _ in graph.objects if o.type == SCREW)):
+        out[o] = part_transform(Pose(0.40 + 0.045 * i, 0.12, 0.0, kit.screw.shaft_length))
+    return out
+
+
+# ---------------------------------------------------------------------------------------------- running
+
+
+def simulate(file: str | Path, string: str | Sequence[str] | None = None, *, automaton: str | None = None,
+             grammar: str | None = None, supervisor: str | None = None,
+             settings: SimulateSettings = SimulateSettings(), out: str | Path | None = None,
+             obstacles: Sequence[tuple[ObjectId, Pose]] = (), trace: bool = True) -> SimulationResult:
+    """Reenact an assembly (see the module docstring); `MgError` for bad input, never for a failed run."""
+    started = _time.perf_counter()
+    domain = dsl.load(str(file))
+    base = Path(str(file)).resolve().parent
+    decl = _automaton(domain, automaton)
+    dfa = automaton_dfa(decl, base)
+    if string is None:
+        first = next(iter(words(dfa, max_length=256, limit=1)), None)
+        if first is None:
+            raise MgError(error(E_STRING, f"automaton {decl.name} accepts no string", decl.span))
+        symbols = tuple(parse_symbol(s, decl.span) for s in first)
+    else:
+        symbols = parse_string(string)
+    texts = tuple(format_symbol(c) for c in symbols)
+    kit = load_kit()
+    graph = graph_from_symbols(symbols, kit)
+    layout = plan_layout(graph, kit, ASSEMBLY_ORIGIN)
+    planned = {o: part_transform(p) for o, p in layout.items()}
+    start = loose_layout(graph, kit)
+    for o, pose in obstacles:  # tests: a part left in the way
+        start[o] = part_transform(pose)
+    model = load_urdf(grammars.path("robots", "lwa3.urdf"))
+    plant = AssemblyPlant(model, kit, graph, planned, start, settings)
+    registry = assembly_registry(plant)
+    pick_place = _pick_place(domain, grammar)
+    top = task_grammar(dfa, pick_place, lambda s: connect_ref(s) if _is_symbol(s) else None, name=decl.name)
+    compiled = compile_grammar(top, registry)
+    sup = None
+    if supervisor is not None:
+        sdecl = _automaton(domain, supervisor)
+        sup = Supervisor(automaton_dfa(sdecl, base), sdecl.name)
+    parser = OnlineParser(compiled, constants={"eps": settings.eps}, supervisor=sup, trace=trace)
+    order = placement_order(symbols)
+    static = check_placements(plant.world, order, planned)
+    fault = None
+    status = "completed"
+    log_t, log_q = [plant.time], [plant.q.copy()]
+    dt = 1.0 / settings.rate
+    ticks = 0
+    if static:
+        for o, hits in static:
+            plant.collisions.append({"kind": "placement", "objects": [part_name(o), *hits]})
+        status = "refused"
+        fault = {"kind": "refused", "message": "planned placements collide before the first move: " +
+                 "; ".join(f"{part_name(o)} with {', '.join(h)}" for o, h in static), "stack": [], "tick": 0,
+                 "time": 0.0, "token": None, "expected": [], "objects": sorted({n for o, h in static
+                                                                                for n in (part_name(o), *h)})}
+    else:
+        remaining = list(texts)
+        limit = MAX_TIME_PER_SYMBOL * max(1, len(texts))
+        while parser.running:
+            events: tuple[str, ...] = ()
+            if parser.wants_event():
+                if remaining:
+                    events = (remaining.pop(0),)
+                else:
+                    parser.finish()
+            sensors = {"time": plant.time, "x": plant.x()}
+            outputs = parser.tick(sensors, events)
+            ticks += 1
+            if outputs is None:
+                plant.step(None, dt)  # fault: zero joint velocity
+            elif "x_r" in outputs and "v_r" in outputs and parser.running:
+                qdot = eq2_velocity(model, plant.q, plant.tcp, plant.arm, np.asarray(outputs["x_r"], dtype=float),
+                                    np.asarray(outputs["v_r"], dtype=float), settings.gains, plant.poses)
+                plant.step(qdot, dt)
+            else:
+                plant.step(np.zeros(len(plant.arm)), dt)
+            if ticks % LOG_EVERY == 0 or not parser.running:
+                log_t.append(plant.time)
+                log_q.append(plant.q.copy())
+            if plant.time > limit and parser.running:
+                status = "timeout"
+                break
+        if parser.fault is not None:
+            status = "fault"
+            fault = parser.fault.to_json()
+        elif status != "timeout" and parser.status != "accepted":
+            status = parser.status
+    connections = _judge(plant, graph, kit)
+    final = _read_graph(plant, graph, kit)
+    result = SimulationResult(
+        str(file), decl.name, texts, status, final == graph.connections, tuple(connections),
+        tuple(plant.collisions), {part_name(o): planar_pose(p).to_json() for o, p in sorted(plant.parts.items())},
+        {part_name(o): p.to_json() for o, p in sorted(layout.items())}, fault, ticks, plant.time,
+        _time.perf_counter() - started, plant.paths_checked, len(order), tuple(parser.trace),
+        {"joints": list(model.dof_names), "rate": settings.rate, "every": LOG_EVERY,
+         "samples": [{"time": round(float(t), 4), "q": [round(float(v), 6) for v in q]}
+                     for t, q in zip(log_t, log_q)]})
+    if out is not None:
+        result = _write(result, Path(out), plant, graph, kit)
+    return result
+
+
+def _is_symbol(text: str) -> bool:
+    try:
+        parse_symbol(text)
+        return True
+    except MgError:
+        return False
+
+
+def _judge(plant: AssemblyPlant, graph: ConnectionGraph, kit) -> list[dict]:
+    """Each connection's screw and bar hole against the plan: position error (mm) and angle error (°)."""
+    out = []
+    for c in sorted(graph.connections):
+        bar, screw = c.bar, c.screw
+        offset = np.array([kit.bar(graph.kind(bar)).holes[c.target.point], 0.0, 0.0, 1.0])
+        hole_now, hole_plan = (plant.parts[bar] @ offset)[:3], (plant.planned[bar] @ offset)[:3]
+        pos = max(float(np.linalg.norm(hole_now - hole_plan)),
+                  float(np.linalg.norm(plant.parts[screw][:3, 3] - plant.planned[screw][:3, 3])))
+        ang = max(plant.placement_error(bar)[1], tilt(plant.parts[screw]))
+        ok = pos <= PLACED_TOLERANCE[0] and ang <= PLACED_TOLERANCE[1]
+        out.append({"symbol": format_symbol(c), "position_error_mm": round(pos * 1000, 3),
+                    "angle_error_deg": round(math.degrees(ang), 3), "ok": ok})
+    return out
+
+
+def _read_graph(plant: AssemblyPlant, graph: ConnectionGraph, kit) -> frozenset[Connection]:
+    """The connections the final part poses make: a screw whose axis passes within 3 mm of a hole of a bar
+    it reaches down through."""
+    from dsl.assembly import PointRef
+
+    found = set()
+    screw = kit.screw
+    for s, _ in graph.objects:
+        if s.type != SCREW:
+            continue
+        ps = plant.parts[s]
+        top, bottom = ps[2, 3] + screw.head_height, ps[2, 3] - screw.shaft_length
+        for b, kind in graph.objects:
+            if b.type != BAR:
+                continue
+            pb = plant.parts[b]
+            bar = kit.bar(kind)
+            if not (bottom < pb[2, 3] + bar.thickness + 1e-3 and top > pb[2, 3] - 1e-3):
+                continue
+            for h, off in enumerate(bar.holes):
+                hole = (pb @ np.array([off, 0.0, 0.0, 1.0]))[:2]
+                if np.linalg.norm(hole - ps[:2, 3]) < 0.003:
+                    found.add(Connection(PointRef(s, 0), PointRef(b, h)))
+    return frozenset(found)
+
+
+def _write(result: SimulationResult, out: Path, plant: AssemblyPlant, graph: ConnectionGraph, kit) -> SimulationResult:
+    import json
+
+    out.mkdir(parents=True, exist_ok=True)
+    files = {"summary": str(out / "summary.json"), "trajectory": str(out / "trajectory.json"),
+             "plot": str(out / "assembly.png")}
+    if result.trace:
+        files["trace"] = str(out / "trace.json")
+        atomic_write(files["trace"], json.dumps([e.to_json() for e in result.trace], ensure_ascii=False))
+    atomic_write(files["trajectory"], json.dumps(result.log))
+    atomic_write(files["plot"], _plot(plant, graph, kit))
+    result = SimulationResult(**{**result.__dict__, "files": files})
+    atomic_write(files["summary"], json.dumps(result.summary(), ensure_ascii=False, indent=2))
+    return result
+
+
+def _plot(plant: AssemblyPlant, graph: ConnectionGraph, kit) -> bytes:
+    """Top view of the final assembly (filled) over the plan (dashed outlines), PNG bytes."""
+    import io
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Circle, Polygon
+
+    fig, ax = plt.subplots(figsize=(6, 6), dpi=100)
+    for o, kind in graph.objects:
+        for frame, style in ((plant.planned[o], dict(fill=False, ls="--", ec="grey")),
+                             (plant.parts[o], dict(fc="#c49254" if o.type == BAR else "#466ebe", ec="black",
+                                                   alpha=0.85))):
+            if o.type == BAR:
+                bar = kit.bar(kind)
+                corners = [(sx * bar.length / 2, sy * bar.width / 2) for sx, sy in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
+                pts = [(frame @ np.array([u, v, 0.0, 1.0]))[:2] for u, v in corners]
+                ax.add_patch(Polygon(pts, closed=True, **style))
+                for off in bar.holes:
+                    hx, hy = (frame @ np.array([off, 0.0, 0.0, 1.0]))[:2]
+                    ax.add_patch(Circle((hx, hy), bar.hole_diameter / 2, fc="white", ec="black", lw=0.5))
+            else:
+                ax.add_patch(Circle(tuple(frame[:2, 3]), kit.screw.head_diameter / 2, zorder=3, **style))
+        ax.annotate(part_name(o), tuple(plant.parts[o][:2, 3]), fontsize=7, ha="center", va="bottom")
+    ax.set_aspect("equal")
+    ax.autoscale_view()
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title("final assembly (filled) over the plan (dashed)")
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png")
+    plt.close(fig)
+    return buf.getvalue()
