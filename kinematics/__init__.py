@@ -6,7 +6,7 @@ trapezoidal profiles (Fig. 12), Cartesian tracking, IK, the FCL collision world,
     >>> poses = fk(model, model.random_configurations(10_000, rng))  # (10000, links, 4, 4)
 
 Modules: `model` (the values), `urdf` (loading), `fk`, `control`, `profiles`, `tracking`, `ik`,
-`collision`, `scene` (object poses for a `.mg` domain), `executor` and `routines` (primitive actions).
+`ik_batch`, `collision`, `scene` (object poses for a `.mg` domain), `executor` and `routines` (primitive actions).
 """
 from .collision import PATH_STEP, CollisionWorld, Contact, PathCheck
 from .control import Gains, control_law, dls_inverse, nullspace_projector, orientation_error, pose_error
@@ -14,6 +14,7 @@ from .executor import (Execution, ExecutedAction, MotionSettings, Segment, Simul
                        execute, initial_state, make_simulation)
 from .fk import fk, jacobian, link_pose
 from .ik import IkResult, solve_ik
+from .ik_batch import solve_ik_batch
 from .model import Geometry, Model
 from .profiles import CartesianProfile, Trapezoid
 from .scene import Scene, SceneObject, load_scene
@@ -25,5 +26,5 @@ __all__ = [
     "Geometry", "IkResult", "Model", "MotionSettings", "PathCheck", "Scene", "SceneObject", "Segment",
     "SimState", "Simulation", "Tracking", "Trapezoid", "Violation", "control_law", "dls_inverse", "execute",
     "fk", "initial_state", "jacobian", "link_pose", "load_scene", "load_urdf", "make_simulation",
-    "nullspace_projector", "orientation_error", "pose_error", "solve_ik", "track",
+    "nullspace_projector", "orientation_error", "pose_error", "solve_ik", "solve_ik_batch", "track",
 ]

@@ -10,7 +10,7 @@ from scipy.spatial.transform import Rotation
 
 import grammars
 from kinematics import (CartesianProfile, Gains, Trapezoid, control_law, dls_inverse, fk, jacobian, load_urdf,
-                        nullspace_projector, orientation_error, pose_error, solve_ik, track)
+                        nullspace_projector, orientation_error, pose_error, solve_ik, solve_ik_batch, track)
 
 LWA3 = grammars.path("robots", "lwa3.urdf")
 
@@ -292,3 +292,20 @@ def test_damped_projector_leaks_into_the_task_exact_one_does_not(lwa3):
             q[:7] += 0.01 * (damped @ (10.0 * e) - project @ (2.0 * q[:7]))
         steady[exact] = np.linalg.norm(pose_error(fk(lwa3, q)[tcp], goal)[:3])
     assert steady[True] < 1e-9 and steady[False] > 1e-3
+
+
+def test_ik_batch_solves_many_targets_at_once(lwa3):
+    rng = np.random.default_rng(9)
+    tcp = lwa3.link_index("tcp")
+    targets = fk(lwa3, lwa3.random_configurations(60, rng, margin=0.05))[:, tcp]
+    far = np.eye(4)
+    far[:3, 3] = [3.0, 0.0, 0.5]                       # out of reach: must fail after every attempt
+    results = solve_ik_batch(lwa3, np.concatenate([targets, far[None]]), "tcp", rng=rng, restarts=5)
+    assert len(results) == 61 and sum(r.success for r in results[:60]) >= 59
+    for r, t in zip(results[:60], targets):
+        if r.success:
+            np.testing.assert_allclose(fk(lwa3, r.q)[tcp], t, atol=1e-5)
+            assert lwa3.within_limits(r.q) and r.position_residual < 1e-6 and 1 <= r.attempts <= 6
+            assert r.q[7] == lwa3.zero()[7]            # the finger is not part of the chain
+    miss = results[60]
+    assert not miss.success and miss.attempts == 6 and miss.position_residual > 1.5
