@@ -421,3 +421,29 @@ def test_complete_parses_differing_only_in_features_are_one_reading():
     domain = dsl.loads(DERIVATION_1 + '  "grab" : S[imp]/NP := \\y. grasp(y)\n  "grab" : S/NP := \\y. grasp(y)\n')
     [(lf, _, count)] = parse_chart(domain, "grab the block").readings
     assert format_term(lf) == "grasp(the(block))" and count == 2
+
+
+def test_tokenizer_punctuation_and_code_point_columns():
+    from dsl.ccg.tokenize import tokenize
+    phrases = [("move", "to"), ("the", "block"), (",",), (";",), ("then",)]
+    tokens = tokenize("«Move  to» the block, then; the block!", phrases)
+    assert [t.phrase for t in tokens] == ["move to", "the block", ",", "then", ";", "the block"]
+    assert [(t.text, t.column, t.end_column) for t in tokens[:3]] == [("Move  to", 2, 10), ("the block", 12, 21),
+                                                                     (",", 21, 22)]
+    with pytest.raises(MgError) as info:
+        tokenize("move to the blöck", phrases)
+    first, second = info.value.diagnostics  # "the" starts a phrase that does not follow; "blöck" is unknown
+    assert (first.code, first.span.column, first.span.end_column) == ("E601", 9, 12)
+    assert "not a complete lexicon phrase" in first.message and "'the block'" in first.notes[0]
+    assert (second.code, second.span.column, second.span.end_column) == ("E601", 13, 18)
+
+
+def test_sequence_markers_comma_and_semicolon():
+    domain = dsl.load(grammars.path("tabletop.mg"))
+    result = parse_command(domain, "move to the blue block, search it; grasp it then lift up it")
+    assert result.ok
+    assert format_term(result.readings[0].lf) == "seq(GO_TO(the(and(blue, block))), SEARCH(it), grasp(it), " \
+                                                 "MOVE_HAND_UP(it))"
+    net = result.network
+    assert [str(net.alpha[l]) for l in net.labels] == ["GO_TO(blue_small)", "SEARCH(blue_small)",
+                                                       "grasp(blue_small)", "MOVE_HAND_UP(blue_small)"]
