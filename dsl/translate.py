@@ -151,7 +151,7 @@ def _check_args(ctx: _Context, term: Term, name: str, params: tuple[Param, ...],
             ok = False
         elif not ctx.domain.affords(decl.type, name):
             affording = sorted(a.type for a in ctx.domain.affordances if name in a.actions)
-            ctx.fail("E606", f"{obj} (a {decl.type}) does not afford {name}", term,
+            ctx.fail("E606", f"'{ctx.where(term)[0]}': {obj} (a {decl.type}) does not afford {name}", term,
                      f"{name} is afforded by: {', '.join(affording)}")
             ok = False
     return ok

@@ -72,7 +72,8 @@ def test_no_match_is_an_error_naming_phrase_and_candidates(capsys):
 def test_affordance_violation_names_object_and_action(capsys):
     code, out = run(capsys, TABLETOP, "lift up the ball")
     assert code == 1 and codes(out) == ["E606"]
-    assert "ball1" in out["errors"][0]["message"] and "MOVE_HAND_UP" in out["errors"][0]["message"]
+    assert out["errors"][0]["message"] == "'lift up the ball': ball1 (a ball) does not afford MOVE_HAND_UP"
+    assert out["errors"][0]["notes"] == ["MOVE_HAND_UP is afforded by: block"]
     code, out = run(capsys, TABLETOP, "move to the ball")  # GO_TO is not restricted by any affordance
     assert code == 0 and tasks(out["readings"][0]) == ["GO_TO(ball1)"]
 
