@@ -35,11 +35,11 @@ def test_json_list_and_object(tmp_path):
 
 
 @pytest.mark.parametrize("text, line, column, code", [
-    ('a b\n"x" "open\n', 2, 5, "E601"),
-    ('a\n  "x"y\n', 2, 6, "E602"),
-    ('[["a"], [1]]', 1, 1, "E604"),
-    ('{"positive": [["a"]], "bogus": []}', 1, 1, "E604"),
-    ('[["a"],\n  ["b"', 2, 7, "E603"),
+    ('a b\n"x" "open\n', 2, 5, "E541"),
+    ('a\n  "x"y\n', 2, 6, "E542"),
+    ('[["a"], [1]]', 1, 1, "E544"),
+    ('{"positive": [["a"]], "bogus": []}', 1, 1, "E544"),
+    ('[["a"],\n  ["b"', 2, 7, "E543"),
 ])
 def test_bad_demonstrations_are_located(text, line, column, code):
     with pytest.raises(MgError) as info:
@@ -59,4 +59,4 @@ def test_every_bad_line_is_reported(tmp_path):
 def test_missing_file_is_an_error_not_a_traceback(tmp_path):
     with pytest.raises(MgError) as info:
         read_sample(tmp_path / "nope.txt")
-    assert info.value.diagnostics[0].code == "E600"
+    assert info.value.diagnostics[0].code == "E540"

@@ -66,14 +66,14 @@ def test_cli_reports_bad_input_with_a_location(tmp_path, capsys):
     bad = tmp_path / "bad.txt"
     bad.write_text('a b\n"c\n', encoding="utf-8")
     assert main(["learn", str(bad)]) == 1
-    assert f"{bad}:2:1: error[E601]" in capsys.readouterr().err
+    assert f"{bad}:2:1: error[E541]" in capsys.readouterr().err
     assert main(["learn", str(tmp_path / "missing.txt")]) == 1
     neg = tmp_path / "neg.txt"
     neg.write_text("a b\n", encoding="utf-8")
-    assert main(["learn", str(neg), "--negative", str(neg), "--method", "rpni"]) == 1  # E605: contradiction
-    assert "E605" in capsys.readouterr().err
-    assert main(["learn", str(neg), "--negative", str(neg)]) == 1  # E606: negatives need rpni or edsm
-    assert main(["learn", str(neg), "--name", "check"]) == 1  # E607: a keyword cannot name the automaton
+    assert main(["learn", str(neg), "--negative", str(neg), "--method", "rpni"]) == 1  # E545: contradiction
+    assert "E545" in capsys.readouterr().err
+    assert main(["learn", str(neg), "--negative", str(neg)]) == 1  # E546: negatives need rpni or edsm
+    assert main(["learn", str(neg), "--name", "check"]) == 1  # E547: a keyword cannot name the automaton
 
 
 # ----------------------------------------------------------------------------------------------- Tomita

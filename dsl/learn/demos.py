@@ -57,13 +57,13 @@ def _parse_line(line: str, number: int, path: str) -> Word:
             column = pos + 1 + (len(line[pos:]) - len(line[pos:].lstrip()))
             quote = line.find('"', pos)
             message = "unterminated quoted symbol" if quote >= 0 else "unexpected character"
-            raise MgError(error("E601", f"demonstration: {message}",
+            raise MgError(error("E541", f"demonstration: {message}",
                                 Span(path, number, column, number, len(line) + 1)))
         if m.group(1) is not None:
             tokens.append(_ESCAPE.sub(r"\1", m.group(1)))
             after = m.end()
             if after < len(line) and not line[after].isspace():
-                raise MgError(error("E602", "demonstration: a quoted symbol must be followed by whitespace",
+                raise MgError(error("E542", "demonstration: a quoted symbol must be followed by whitespace",
                                     Span(path, number, after + 1, number, after + 2)))
         else:
             tokens.append(m.group(2))
@@ -100,13 +100,13 @@ def _parse_json(text: str, path: str) -> Sample:
     try:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
-        raise MgError(error("E603", f"demonstrations: invalid JSON: {exc.msg}",
+        raise MgError(error("E543", f"demonstrations: invalid JSON: {exc.msg}",
                             Span(path, exc.lineno, exc.colno, exc.lineno, exc.colno + 1))) from None
     at = Span(path, 1, 1, 1, 2)
     if isinstance(data, dict):
         unknown = set(data) - {"positive", "negative"}
         if unknown or "positive" not in data:
-            raise MgError(error("E604", 'demonstrations: a JSON object needs "positive" (and may have "negative"), '
+            raise MgError(error("E544", 'demonstrations: a JSON object needs "positive" (and may have "negative"), '
                                 f"not {sorted(unknown) or 'nothing'}", at))
         pos, neg = data["positive"], data.get("negative", [])
     else:
@@ -114,11 +114,11 @@ def _parse_json(text: str, path: str) -> Sample:
 
     def words(items, what: str) -> tuple[Word, ...]:
         if not isinstance(items, list):
-            raise MgError(error("E604", f"demonstrations: {what} must be a list of lists of strings", at))
+            raise MgError(error("E544", f"demonstrations: {what} must be a list of lists of strings", at))
         out = []
         for i, item in enumerate(items, start=1):
             if not isinstance(item, list) or not all(isinstance(s, str) for s in item):
-                raise MgError(error("E604", f"demonstrations: {what} demonstration {i} is not a list of strings",
+                raise MgError(error("E544", f"demonstrations: {what} demonstration {i} is not a list of strings",
                                     at))
             out.append(tuple(item))
         return tuple(out)
@@ -142,12 +142,12 @@ def _read(path: str | Path) -> Sample:
     try:
         text = Path(path).read_text(encoding="utf-8")
     except FileNotFoundError:
-        raise MgError(error("E600", f"demonstrations: no such file {name}", Span.unknown(name))) from None
+        raise MgError(error("E540", f"demonstrations: no such file {name}", Span.unknown(name))) from None
     except UnicodeDecodeError as exc:
-        raise MgError(error("E600", f"demonstrations: not UTF-8 text ({exc.reason} at byte {exc.start})",
+        raise MgError(error("E540", f"demonstrations: not UTF-8 text ({exc.reason} at byte {exc.start})",
                             Span.unknown(name))) from None
     except OSError as exc:
-        raise MgError(error("E600", f"demonstrations: cannot read {name}: {exc.strerror}",
+        raise MgError(error("E540", f"demonstrations: cannot read {name}: {exc.strerror}",
                             Span.unknown(name))) from None
     if name.endswith(".json"):
         return _parse_json(text, name)

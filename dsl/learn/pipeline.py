@@ -131,9 +131,9 @@ def learn(sample: Sample, method: str = "acyclic", *, k: int = 2, max_states: in
         word = min(clash)
         index = sample.negative.index(word)
         span = sample.negative_spans[index] if index < len(sample.negative_spans) else Span.unknown(sample.source)
-        raise MgError(error("E605", f"demonstration {' '.join(word) or '-'} is both positive and negative", span))
+        raise MgError(error("E545", f"demonstration {' '.join(word) or '-'} is both positive and negative", span))
     if negative and method not in ("rpni", "edsm"):
-        raise MgError(error("E606", f"negative demonstrations need --method rpni or edsm, not {method}",
+        raise MgError(error("E546", f"negative demonstrations need --method rpni or edsm, not {method}",
                             Span.unknown(sample.source)))
     alphabet = sample.alphabet
     built = None

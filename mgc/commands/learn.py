@@ -48,7 +48,7 @@ def register(subparsers) -> None:
 def _name(args) -> str:
     if args.name:
         if not is_valid_name(args.name):
-            raise MgError(error("E607", f"--name {args.name!r} is not an identifier or is a keyword of .mg",
+            raise MgError(error("E547", f"--name {args.name!r} is not an identifier or is a keyword of .mg",
                                 Span.unknown("<command line>")))
         return args.name
     stem = Path(args.output).stem if args.output else "learned"
