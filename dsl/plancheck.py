@@ -74,6 +74,8 @@ class _Checker:
         self.claimed: dict[int, str] = {}
         self._info: dict[int, tuple] = {}
         self.methods: dict[str, Method] = {m.name: m for m in domain.methods}
+        self._types: dict[str, frozenset[str]] = {}
+        self._affords: dict[tuple[str, str], bool] = {}
 
     def report(self, where: str, message: str) -> None:
         self.problems.append(Problem(where, message))
@@ -81,8 +83,19 @@ class _Checker:
     # ------------------------------------------------------------------ typing
 
     def well_typed(self, obj: Any, type_name: str) -> bool:
-        decl = self.domain.object_map.get(obj) if isinstance(obj, str) else None
-        return decl is not None and self.domain.is_subtype(decl.type, type_name)
+        types = self._types.get(obj) if isinstance(obj, str) else None
+        if types is None:
+            decl = self.domain.object_map.get(obj) if isinstance(obj, str) else None
+            if decl is None:
+                return False
+            types = self._types[obj] = frozenset(self.domain.supertypes(decl.type))
+        return type_name in types
+
+    def affords(self, obj_type: str, action: str) -> bool:
+        key = (obj_type, action)
+        if key not in self._affords:
+            self._affords[key] = self.domain.affords(obj_type, action)
+        return self._affords[key]
 
     def truth(self, state: set[Fact], atom: Atom, binding: Mapping[str, str]) -> bool:
         fact = (atom.predicate, tuple(binding.get(a, a) for a in atom.args))
@@ -139,7 +152,7 @@ class _Checker:
                 self.report(where, f"{text}: argument {p.name} must be an object of type {p.type}, got {a!r}")
         if args and args[0] in self.domain.object_map:
             obj_type = self.domain.object_map[args[0]].type
-            if not self.domain.affords(obj_type, name):
+            if not self.affords(obj_type, name):
                 self.report(where, f"{text}: {obj_type} {args[0]} does not afford {name}")
         for atom in op.pre:
             if not self.truth(state, atom, binding):

@@ -41,7 +41,6 @@ operator mark_done(x: block)            # bookkeeping: x and everything below it
 task solve
 task mark
 task achieve
-task take(x: block)
 
 method solve_1 = solve: m: mark, a: achieve
   order m < a
@@ -63,21 +62,23 @@ method mark_on_free = mark vars x: block, y: block pre on(x, y), done(y), free(x
 method mark_end = mark:
 
 # Gupta & Nau: move a clear block to its final place when that place is ready, ...
+# (one method per way of taking the block — from the table or from a block z — so that no `take` task is needed)
 method to_block = achieve vars x: block, y: block
-    pre clear(x), not done(x), goal_on(x, y), done(y), clear(y), handempty:
-  t: take(x), s: stack(x, y), m: mark_done(x), r: achieve
+    pre clear(x), not done(x), ontable(x), goal_on(x, y), done(y), clear(y), handempty:
+  t: pickup(x), s: stack(x, y), m: mark_done(x), r: achieve
   order t < s < m < r
-method to_table = achieve vars x: block pre clear(x), not done(x), goal_table(x), not ontable(x), handempty:
-  t: take(x), p: putdown(x), m: mark_done(x), r: achieve
+method to_block_from_block = achieve vars x: block, y: block, z: block
+    pre clear(x), not done(x), goal_on(x, y), done(y), clear(y), on(x, z), handempty:
+  t: unstack(x, z), s: stack(x, y), m: mark_done(x), r: achieve
+  order t < s < m < r
+method to_table = achieve vars x: block, z: block pre clear(x), not done(x), goal_table(x), on(x, z), handempty:
+  t: unstack(x, z), p: putdown(x), m: mark_done(x), r: achieve
   order t < p < m < r
-method free_to_table = achieve vars x: block pre clear(x), not done(x), free(x), not ontable(x), handempty:
-  t: take(x), p: putdown(x), m: mark_done(x), r: achieve
+method free_to_table = achieve vars x: block, z: block pre clear(x), not done(x), free(x), on(x, z), handempty:
+  t: unstack(x, z), p: putdown(x), m: mark_done(x), r: achieve
   order t < p < m < r
 # ... else move a clear block that waits for its place out of the way; when nothing moves, stop.
 method out_of_the_way = achieve vars x: block, z: block pre clear(x), not done(x), on(x, z), handempty:
-  t: take(x), p: putdown(x), r: achieve
+  t: unstack(x, z), p: putdown(x), r: achieve
   order t < p < r
 method achieved = achieve:
-
-method take_from_table = take(x) pre ontable(x): p: pickup(x)
-method take_from_block = take(x) vars y: block pre on(x, y): u: unstack(x, y)

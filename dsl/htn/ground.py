@@ -54,6 +54,7 @@ class Typing:
         self._joins: dict[tuple, tuple] = {}
 
     def join_plan(self, literals: tuple[Atom, ...], var_types: Mapping[str, str], bound: frozenset[str]) -> tuple:
+        """The compiled join for these literals and variables bound on entry (compiled once per search)."""
         key = (id(literals), id(var_types), bound)
         cached = self._joins.get(key)
         if cached is None or cached[0] is not literals or cached[1] is not var_types:
@@ -148,7 +149,8 @@ def _binding_getter(names: tuple[str, ...], var_types: Mapping[str, str]):
 def compile_join(literals: Sequence[Atom], var_types: Mapping[str, str], bound: frozenset[str]) -> tuple:
     """The steps by which `unify` tests the literals, given the variables bound on entry.
 
-    Positive literals go most-bound-first; negative ones as soon as they are ground; variables that no
+    Positive literals go most-bound-first, ties in the order written (so a domain author controls the join:
+    the most selective literal first), ground ones as tests; negative ones as soon as they are ground; variables that no
     positive literal binds are enumerated over their type, last. Steps:
 
     * ``("test", atom, predicate, getter, negated)`` — a ground literal;
@@ -156,6 +158,9 @@ def compile_join(literals: Sequence[Atom], var_types: Mapping[str, str], bound: 
       the state: look up by argument `key` (or scan when -1), compare the other bound arguments (`checks`:
       position and getter), bind `fresh` (position, variable, type) and compare repeated variables (`same`);
     * ``("enum", variable, type)``.
+
+    Every binding step ends with the ground tests that follow it, ``((index, test), …)``, so that a candidate
+    failing them costs no recursion.
     """
     bound_now = set(bound)
     positives = [a for a in literals if not a.negated]
@@ -205,14 +210,28 @@ def compile_join(literals: Sequence[Atom], var_types: Mapping[str, str], bound: 
             steps.append(("enum", var, var_types[var]))
             bound_now.add(var)
             flush_negatives()
-    return tuple(steps)
+    # Each binding step carries the ground tests that follow it, run inline on every candidate.
+    out: list[tuple] = []
+    i = 0
+    while i < len(steps):
+        step = steps[i]
+        i += 1
+        if step[0] == "test":
+            out.append(step)
+            continue
+        tests = []
+        while i < len(steps) and steps[i][0] == "test":
+            tests.append((i, steps[i]))
+            i += 1
+        out.append(step + (tuple(tests),))
+    return tuple(out)
 
 
 def _run(steps: tuple, i: int, state: State, typing: Typing, binding: dict[str, str],
          probe: Probe | None) -> Iterator[dict[str, str]]:
     n = len(steps)
     holds = state.holds
-    # Ground tests run inline until the next step that binds something.
+    # Ground tests at the start run inline.
     while i < n and steps[i][0] == "test":
         _, atom, pred, getter, negated = steps[i]
         if holds(pred, getter(binding)) == negated:
@@ -225,20 +244,52 @@ def _run(steps: tuple, i: int, state: State, typing: Typing, binding: dict[str, 
         return
     step = steps[i]
     if step[0] == "enum":
-        _, var, type_name = step
+        _, var, type_name, tests = step
+        after = i + 1
         for value in typing.objects_of_type(type_name):
             binding[var] = value
-            yield from _run(steps, i + 1, state, typing, binding, probe)
+            if _tests_hold(tests, holds, binding, probe):
+                if after == n:
+                    yield dict(binding)
+                else:
+                    yield from _run(steps, after, state, typing, binding, probe)
         del binding[var]
         return
-    _, atom, pred, key, key_getter, checks, fresh, same = step
+    _, atom, pred, key, key_getter, checks, fresh, same, tests = step
+    after = i + 1
     if key >= 0:
         candidates = typing.lookup(state, pred, key, key_getter(binding))
     else:
         candidates = typing.sorted_atoms(state, pred)
     arity = len(atom.args)
-    has_type = typing.has_type
+    object_types = typing.object_types
     matched = False
+    if len(fresh) == 1 and not checks and not same:
+        # The common case: one new variable, nothing else to compare.
+        pos, var, type_name = fresh[0]
+        for values in candidates:
+            if len(values) != arity:
+                continue
+            value = values[pos]
+            types = object_types.get(value)
+            if types is None or type_name not in types:
+                continue
+            binding[var] = value
+            matched = True
+            for index, (_, t_atom, t_pred, getter, negated) in tests:
+                if holds(t_pred, getter(binding)) == negated:
+                    if probe is not None:
+                        probe.note(index, t_atom, binding)
+                    break
+            else:
+                if after == n:
+                    yield dict(binding)
+                else:
+                    yield from _run(steps, after, state, typing, binding, probe)
+        binding.pop(var, None)
+        if not matched and probe is not None:
+            probe.note(i, atom, binding)
+        return
     for values in candidates:
         if len(values) != arity:
             continue
@@ -248,7 +299,8 @@ def _run(steps: tuple, i: int, state: State, typing: Typing, binding: dict[str, 
             continue
         ok = True
         for pos, var, type_name in fresh:
-            if not has_type(values[pos], type_name):
+            types = object_types.get(values[pos])
+            if types is None or type_name not in types:
                 ok = False
                 break
         if not ok:
@@ -256,11 +308,24 @@ def _run(steps: tuple, i: int, state: State, typing: Typing, binding: dict[str, 
         for pos, var, _ in fresh:
             binding[var] = values[pos]
         matched = True
-        yield from _run(steps, i + 1, state, typing, binding, probe)
+        if _tests_hold(tests, holds, binding, probe):
+            if after == n:
+                yield dict(binding)
+            else:
+                yield from _run(steps, after, state, typing, binding, probe)
     for _, var, _ in fresh:
         binding.pop(var, None)
     if not matched and probe is not None:
         probe.note(i, atom, binding)
+
+
+def _tests_hold(tests: tuple, holds, binding: dict[str, str], probe: Probe | None) -> bool:
+    for index, (_, atom, pred, getter, negated) in tests:
+        if holds(pred, getter(binding)) == negated:
+            if probe is not None:
+                probe.note(index, atom, binding)
+            return False
+    return True
 
 
 @dataclass(frozen=True)

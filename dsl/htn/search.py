@@ -74,7 +74,7 @@ class _Node:
     def __init__(self, state: State, labels: tuple, alpha: dict, order: frozenset, plan, length: int,
                  events, branch, nbranch: int, depth: int, last, next_id: int):
         self.state, self.labels, self.alpha, self.order = state, labels, alpha, order
-        self.plan = plan            # cons list (GroundAction, rest)
+        self.plan = plan            # cons list ((name, args), rest)
         self.length = length        # actions in `plan`
         self.events = events        # cons list of search events (for the tree)
         self.branch = branch        # cons list of "task by method" strings
@@ -181,7 +181,8 @@ class _Search:
 
     def _failure(self, node: _Node, kind: str, task: TaskInstance, message: str, **kw) -> Callable[[], Failure]:
         return lambda: Failure(kind, task, message, branch=tuple(_cons_list(node.branch)),
-                               done=tuple(_cons_list(node.plan)), depth=node.depth, **kw)
+                               done=tuple(GroundAction(n, a) for n, a in _cons_list(node.plan)), depth=node.depth,
+                               **kw)
 
     # ------------------------------------------------------------------ successors
 
@@ -218,9 +219,13 @@ class _Search:
             return
         alpha = dict(node.alpha)
         del alpha[label]
-        yield _Node(cop.apply(node.state, task.args), tuple(l for l in node.labels if l != label), alpha,
-                    frozenset(p for p in node.order if p[0] != label) if node.order else node.order,
-                    (GroundAction(task.name, task.args), node.plan), node.length + 1,
+        labels = node.labels
+        i = labels.index(label)
+        order = node.order
+        if order:
+            order = frozenset([p for p in order if p[0] != label])
+        yield _Node(cop.apply(node.state, task.args), labels[:i] + labels[i + 1:], alpha, order,
+                    ((task.name, task.args), node.plan), node.length + 1,
                     (("a", label, node.length), node.events), node.branch, node.nbranch, node.depth + 1, None,
                     node.next_id)
 
@@ -352,7 +357,7 @@ class _Search:
                     alphas[fresh[s.label]] = TaskInstance(s.task, tuple(binding.get(a, a) for a in s.args))
             else:
                 steps[event[1]] = event[2]
-        actions = tuple(_cons_list(node.plan))
+        actions = tuple(GroundAction(name, args) for name, args in _cons_list(node.plan))
         tree = build_tree(self.network, decompositions, steps, alphas)
         return Plan(actions, tree, self.network, False, self.nodes)
 

@@ -51,20 +51,32 @@ class State:
 
     def apply(self, delete: Iterable[GroundAtom] = (), add: Iterable[GroundAtom] = ()) -> "State":
         """``(s − del) ∪ add``: the STRIPS successor (an atom both deleted and added holds afterwards)."""
-        changes: dict[str, tuple[set, set]] = {}
+        dels: dict[str, list] = {}
+        adds: dict[str, list] = {}
         for pred, args in delete:
-            changes.setdefault(pred, (set(), set()))[0].add(args)
+            if pred in dels:
+                dels[pred].append(args)
+            else:
+                dels[pred] = [args]
         for pred, args in add:
-            changes.setdefault(pred, (set(), set()))[1].add(args)
-        if not changes:
+            if pred in adds:
+                adds[pred].append(args)
+            else:
+                adds[pred] = [args]
+        if not dels and not adds:
             return self
         facts = dict(self.facts)
-        for pred, (dels, adds) in changes.items():
-            new = (facts.get(pred, _EMPTY) - dels) | adds
+        for pred, gone in dels.items():
+            new = facts.get(pred, _EMPTY).difference(gone)
+            if pred in adds:
+                new = new.union(adds[pred])
             if new:
-                facts[pred] = frozenset(new)
+                facts[pred] = new
             else:
                 facts.pop(pred, None)
+        for pred, more in adds.items():
+            if pred not in dels:
+                facts[pred] = facts.get(pred, _EMPTY).union(more)
         return State(facts)
 
     def __hash__(self) -> int:
