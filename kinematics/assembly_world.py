@@ -49,6 +49,12 @@ TIP_CLEARANCE = 0.002
 HOVER = 0.06
 """Height of the approach pose above a grasp or release pose (``above(x)``)."""
 
+HOME = (0.0, 0.2258, 0.0, 1.1218, 0.0, 1.794, 0.0, 0.045)
+"""Start configuration: the TCP 0.4 m above the table at (0.4, 0), pointing down, fingers open."""
+
+ASSEMBLY_ORIGIN = Pose(0.45, -0.17, 0.0)
+"""Where the first bar of the assembly goes; the loose parts lie in rows at y ≥ 0.12 m."""
+
 
 def part_name(obj: ObjectId) -> str:
     """``bar0``, ``screw2``: the collision world's name of an object."""
@@ -303,3 +309,113 @@ def check_placements(world: AssemblyWorld, order: Sequence[ObjectId],
         for o, p in before.items():
             world.set_part(o, p)
     return out
+
+
+def loose_layout(graph: ConnectionGraph, kit) -> dict[ObjectId, np.ndarray]:
+    """Where the parts lie before the assembly: bars in a row along x at y = 0.22 m, screws standing head up
+    in a row at y = 0.12 m."""
+    out = {}
+    cursor = 0.33
+    for o, kind in graph.objects:
+        if o.type == BAR:
+            length = kit.bar(kind).length
+            out[o] = part_transform(Pose(cursor + length / 2, 0.22, 0.0, 0.0))
+            cursor += length + 0.035
+    for i, o in enumerate(sorted(o for o, _ in graph.objects if o.type == SCREW)):
+        out[o] = part_transform(Pose(0.40 + 0.045 * i, 0.12, 0.0, kit.screw.shaft_length))
+    return out
+
+
+@dataclass(frozen=True)
+class Finding:
+    """A collision found before anything moves: a `placement` of `part`, or the arm's `path` while handling
+    it (`move` says which of its moves), with the names of the objects in contact."""
+
+    kind: str
+    part: str
+    objects: tuple[str, ...]
+    move: str = ""
+
+    def to_json(self) -> dict:
+        return {"kind": self.kind, "part": self.part, "objects": list(self.objects), "move": self.move}
+
+    def __str__(self) -> str:
+        what = f"placing {self.part}" if self.kind == "placement" else f"the arm path ({self.move}) for {self.part}"
+        return f"{what} collides: {', '.join(self.objects)}"
+
+
+@dataclass(frozen=True)
+class StaticCheck:
+    findings: tuple[Finding, ...]
+    placements: int
+    paths: int
+
+    @property
+    def free(self) -> bool:
+        return not self.findings
+
+
+def static_check(model: Model, kit: Kit, connections: Sequence, gains: Gains, v_max: float, a_max: float,
+                 start: Mapping[ObjectId, np.ndarray] | None = None) -> StaticCheck:
+    """Every placement and every arm path of Fig. 13's expansion of `connections`, checked before anything
+    moves: the parts are placed in the grammar's order at the poses `plan_layout` gives; each object's eight
+    moves (above, down, grasp, up; above the goal, down, release, up) are predicted with Eq. (2)
+    (`predict_path`) and checked with the carried part moving with the hand. `start` overrides where the
+    loose parts lie (default `loose_layout`)."""
+    from dsl.assembly import graph_from_symbols, plan_layout
+
+    graph = graph_from_symbols(connections, kit)
+    planned = {o: part_transform(p) for o, p in plan_layout(graph, kit, ASSEMBLY_ORIGIN).items()}
+    poses = dict(loose_layout(graph, kit))
+    poses.update(start or {})
+    tcp = model.link_index("tcp")
+    arm = model.chain_dofs(tcp)
+    finger = [d for d in range(model.dof) if d not in set(arm.tolist())][0]
+    fingers = tuple(model.links[i] for i in range(len(model.links)) if model.q_index[i] == finger)
+    left = model.geometries[model.link_index(fingers[0])][0]
+    inner = abs(float(left.origin[1, 3])) - left.size[1] / 2
+    world = AssemblyWorld(model, graph, kit, poses, fingers + ("palm",))
+    order = placement_order(tuple(graph_connections_in_order(connections)))
+    findings = [Finding("placement", part_name(o), hits) for o, hits in check_placements(world, order, planned)]
+    q = np.array(HOME, dtype=float)
+    paths = 0
+
+    def move(goal: np.ndarray, part: ObjectId, label: str, carried=None) -> None:
+        nonlocal q, paths
+        x_0 = x4_of(fk(model, q)[tcp])
+        goal = np.array(goal, dtype=float)
+        goal[3] = x_0[3] + math.remainder(goal[3] - x_0[3], 2 * math.pi * YAW_SCALE)
+        path = predict_path(model, q, tcp, arm, MoveProfile.plan(x_0, goal, v_max, a_max), gains)
+        paths += 1
+        check = world.check_path(path, carried, part)
+        if not check.free:
+            findings.append(Finding("path", part_name(part), tuple(sorted({n for c in check.contacts
+                                                                           for n in (c.a, c.b)})), label))
+        q = path[-1].copy()
+
+    def lifted(x: np.ndarray) -> np.ndarray:
+        out = np.array(x, dtype=float)
+        out[2] += HOVER
+        return out
+
+    for o in order:
+        g = grasp_x4(world.poses[o], o, kit, tcp_yaw(fk(model, q)[tcp]))
+        move(lifted(g), o, "above the part")
+        move(g, o, "down to the grasp")
+        q[finger] = max(float(model.lower[finger]), grip_half_width(o, graph.kind(o), kit) - inner)
+        grasp = np.linalg.inv(fk(model, q)[tcp]) @ world.poses[o]
+        move(lifted(g), o, "lift", (o, grasp))
+        r = x4_of(planned[o] @ np.linalg.inv(grasp))
+        move(lifted(r), o, "above the goal", (o, grasp))
+        move(r, o, "down to the goal", (o, grasp))
+        world.set_part(o, fk(model, q)[tcp] @ grasp)
+        q[finger] = float(model.upper[finger])
+        move(lifted(r), o, "up from the goal")
+    return StaticCheck(tuple(findings), len(order), paths)
+
+
+def graph_connections_in_order(connections: Sequence):
+    """Connections as values (symbols parsed), in the given order."""
+    from dsl.assembly import parse_symbol
+
+    return [parse_symbol(c) if isinstance(c, str) else c for c in connections]

@@ -33,8 +33,9 @@ from dsl.diagnostics import MgError, Span, error
 from dsl.ir import AutomatonDecl, Call, Domain, GrammarDecl, NonterminalRef, Num
 from dsl.mg import OnlineParser, Supervisor, TraceEntry, compile_grammar, task_grammar
 from kinematics import Gains, fk, load_urdf
-from kinematics.assembly_world import (AssemblyWorld, check_placements, eq2_velocity, part_geometry, part_name,
-                                       part_transform, placement_order, planar_pose, tcp_yaw, tilt, x4_of)
+from kinematics.assembly_world import (ASSEMBLY_ORIGIN, HOME, AssemblyWorld, check_placements, eq2_velocity,
+                                       loose_layout, part_name, part_transform, placement_order, planar_pose,
+                                       tcp_yaw, tilt, x4_of)
 
 from .bindings import PLACED_TOLERANCE, assembly_registry
 from .output import atomic_write
@@ -45,12 +46,6 @@ E_NO_GRAMMAR = "E531"
 """No pick-and-place grammar: neither in the file nor in the shipped grammars/assembly.mg."""
 E_STRING = "E532"
 """The assembly string is empty or a symbol is not a connection symbol."""
-
-HOME = (0.0, 0.2258, 0.0, 1.1218, 0.0, 1.794, 0.0, 0.045)
-"""Start configuration: the TCP 0.4 m above the table at (0.4, 0), pointing down, fingers open."""
-
-ASSEMBLY_ORIGIN = Pose(0.45, -0.17, 0.0)
-"""Where the first bar of the assembly goes; the loose parts lie in rows at y ≥ 0.12 m."""
 
 MAX_TIME_PER_SYMBOL = 120.0
 """Simulated seconds allowed per connection symbol before the run is stopped as stuck (a symbol takes
@@ -235,21 +230,6 @@ def connect_ref(symbol: str) -> NonterminalRef:
     s, b = c.source, c.target
     return NonterminalRef("connect", (Call("part", (Num(s.obj.type), Num(s.obj.number))), Num(s.point),
                                       Call("part", (Num(b.obj.type), Num(b.obj.number))), Num(b.point)))
-
-
-def loose_layout(graph: ConnectionGraph, kit) -> dict[ObjectId, np.ndarray]:
-    """Where the parts lie before the assembly: bars in a row along x at y = 0.22 m, screws standing head up
-    in a row at y = 0.12 m."""
-    out = {}
-    cursor = 0.33
-    for o, kind in graph.objects:
-        if o.type == BAR:
-            length = kit.bar(kind).length
-            out[o] = part_transform(Pose(cursor + length / 2, 0.22, 0.0, 0.0))
-            cursor += length + 0.035
-    for i, o in enumerate(sorted(o for o, _ in graph.objects if o.type == SCREW)):
-        out[o] = part_transform(Pose(0.40 + 0.045 * i, 0.12, 0.0, kit.screw.shaft_length))
-    return out
 
 
 # ---------------------------------------------------------------------------------------------- running

@@ -13,7 +13,7 @@ from typing import Callable, Iterable
 
 from dsl.ir import Claim
 
-from . import automata, grammars, htn
+from . import automata, grammars, htn, placements
 from .context import Context
 from .result import Artefact, Result, Rule
 
@@ -37,5 +37,7 @@ AUTOMATA = PropertyProvider("automata", automata.RULES, automata.evaluate, autom
 GRAMMARS = PropertyProvider("grammars", grammars.RULES, grammars.evaluate, grammars.builtins, grammars.artefacts)
 HTN = PropertyProvider("htn", htn.RULES, htn.evaluate, htn.builtins, htn.artefacts)
 
-DEFAULT_PROVIDERS: tuple[PropertyProvider, ...] = (AUTOMATA, GRAMMARS, HTN)
+PLACEMENTS = PropertyProvider("placements", placements.RULES, placements.evaluate, placements.builtins)
+
+DEFAULT_PROVIDERS: tuple[PropertyProvider, ...] = (AUTOMATA, GRAMMARS, HTN, PLACEMENTS)
 """The providers `verify.run` consults, in order (the first that accepts a claim evaluates it)."""

@@ -1,0 +1,108 @@
+"""Collision-free placements and arm paths of an assembly, checked statically (seed 001, Section VI).
+
+For an automaton whose symbols are connection symbols (``p.q-r→x.y-z``), each word is an assembly plan: the
+pick-and-place grammar of Fig. 13 places its parts, in order, at the poses planned from the whole connection
+graph, and moves the arm along Fig. 12's profiles. `kinematics.assembly_world.static_check` runs exactly the
+checks `mgc simulate` makes before each move — every placement against the parts already there, every arm
+path (predicted with Eq. (2)) with the carried part — and a failure names the objects in contact.
+
+* claim ``check A collision_free [N]``: the first N words of A (default every word, at most
+  `MAX_ASSEMBLY_WORDS`);
+* built-in: the first word of the file's first assembly automaton (the string `mgc simulate` runs).
+"""
+from __future__ import annotations
+
+from typing import Iterable
+
+from dsl.assembly import load_kit, parse_symbol
+from dsl.automata import words
+from dsl.diagnostics import MgError
+from dsl.ir import AutomatonDecl, Claim
+
+from .context import Context, error_result, parse_bound, result
+from .result import Result, Rule
+
+MAX_ASSEMBLY_WORDS = 8
+"""Most words of an automaton checked by ``collision_free`` without a bound: each word costs a full static
+expansion (about 1–2 s for Fig. 8's six connections); ``check A collision_free N`` chooses N."""
+
+MAX_WORD_LENGTH = 64
+"""Longest word enumerated; an assembly of more connections than this is not a plan of the kit."""
+
+RULES = (
+    Rule("assembly.collision_free", "every placement and arm path of the assembly plan is collision-free "
+                                    "(parts joined by a screw may touch)", "check A collision_free [N]"),
+)
+
+
+def _is_assembly(decl: AutomatonDecl, ctx: Context) -> bool:
+    from .automata import stage
+
+    try:
+        dfa = stage(decl, "min", ctx)
+    except MgError:
+        return False
+    if not dfa.alphabet:
+        return False
+    try:
+        for s in dfa.alphabet:
+            parse_symbol(s)
+    except MgError:
+        return False
+    return True
+
+
+def _check_words(decl: AutomatonDecl, ctx: Context, limit: int, claim: Claim | None) -> Result:
+    from kinematics import Gains, load_urdf
+
+    import grammars
+    from kinematics.assembly_world import static_check
+
+    from .automata import stage
+
+    dfa = stage(decl, "min", ctx)
+    model = ctx.memo(("lwa3",), lambda: load_urdf(grammars.path("robots", "lwa3.urdf")))
+    kit = ctx.memo(("kit",), load_kit)
+    checked, placements, paths = 0, 0, 0
+    for word in words(dfa, MAX_WORD_LENGTH, limit):
+        report = static_check(model, kit, list(word), Gains(k_x=12.0, k_q=0.5, damping=1e-4), 0.3, 0.8)
+        checked += 1
+        placements += report.placements
+        paths += report.paths
+        if not report.free:
+            first = report.findings[0]
+            return result("assembly.collision_free", decl.name, False,
+                          f"{decl.name}: {first} (assembly {' '.join(word)})", claim.span if claim else decl.span,
+                          claim, list(word), findings=[f.to_json() for f in report.findings],
+                          objects=sorted({n for f in report.findings for n in f.objects}))
+    return result("assembly.collision_free", decl.name, True,
+                  f"{decl.name}: {placements} placements and {paths} arm paths of {checked} assembly "
+                  f"plan(s) are collision-free", claim.span if claim else decl.span, claim,
+                  words=checked, placements=placements, paths=paths)
+
+
+def evaluate(claim: Claim, ctx: Context) -> Result | None:
+    if claim.property != "collision_free":
+        return None
+    decl = ctx.domain.automaton_map.get(claim.subject)
+    if decl is None:
+        return None
+    bound = parse_bound(claim.argument, MAX_ASSEMBLY_WORDS)
+    if bound is None or bound < 1:
+        return error_result("assembly.collision_free", claim.subject,
+                            f"collision_free takes a number of words, not {claim.argument!r}", claim.span, claim)
+    if not _is_assembly(decl, ctx):
+        return error_result("assembly.collision_free", claim.subject,
+                            f"{claim.subject} is not an assembly automaton (its symbols are not p.q-r→x.y-z)",
+                            claim.span, claim)
+    return _check_words(decl, ctx, bound, claim)
+
+
+def builtins(ctx: Context) -> Iterable[Result]:
+    for decl in ctx.domain.automata:
+        if _is_assembly(decl, ctx):
+            try:
+                yield _check_words(decl, ctx, 1, None)
+            except MgError as exc:
+                yield error_result("assembly.collision_free", decl.name, exc, decl.span, None)
+            return
