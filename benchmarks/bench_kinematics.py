@@ -4,8 +4,9 @@ Measures, on the same URDF and the same configurations:
 - forward kinematics of every link for 1 configuration, and for 10,000 (ours batched, Pinocchio in a Python
   loop of `framesForwardKinematics`), with the largest difference of any link pose;
 - world-aligned frame Jacobians of the hand's TCP, 10,000 configurations, with the largest difference;
-- IK on 300 random reachable targets (ours: `kinematics.solve_ik`; Pinocchio: the same damped least squares
-  law and restart policy written with Pinocchio's FK and Jacobians), success rate and time per solve;
+- IK on 300 random reachable targets (ours: `kinematics.solve_ik` one target at a time, and
+  `kinematics.solve_ik_batch` all at once; Pinocchio: the same damped least squares law and restart policy
+  written with Pinocchio's FK and Jacobians), success rate and time per solve;
 - collision checks per second for a placement probe (a box) against 50 boxes on a table: our broad phase
   (`CollisionWorld.probe`, a DynamicAABBTree) and a naive loop of 50 narrow-phase checks.
 
@@ -20,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from kinematics import CollisionWorld, Geometry, fk, jacobian, load_urdf, solve_ik
+from kinematics import CollisionWorld, Geometry, fk, jacobian, load_urdf, solve_ik, solve_ik_batch
 from kinematics.fk import fk_buffer
 from kinematics.collision import fcl_geometry
 from kinematics.ik import IK_MAX_ITERATIONS, IK_RESTARTS, IK_STALL, IK_STEP
@@ -48,6 +49,15 @@ def best_of(fn, repeat: int = 3) -> float:
         fn()
         best = min(best, time.perf_counter() - t)
     return best
+
+
+def best_of_pair(ours, theirs, rounds: int = 9) -> tuple[float, float]:
+    """Best times of two functions measured in alternation, so that both see the same machine load."""
+    a = b = np.inf
+    for _ in range(rounds):
+        a = min(a, best_of(ours, 1))
+        b = min(b, best_of(theirs, 1))
+    return a, b
 
 
 def to_pin(model, pmodel, q: np.ndarray) -> np.ndarray:
@@ -120,12 +130,13 @@ def main() -> int:
     # ---------------------------------------------------------------------------------------- FK
     q1, pq1 = qs[0], pqs[0]
     reps = 2000
-    ours_1 = best_of(lambda: [fk(model, q1) for _ in range(reps)]) / reps
-    pin_1 = best_of(lambda: [pin.framesForwardKinematics(pmodel, pdata, pq1) for _ in range(reps)]) / reps
-    ours_n = best_of(lambda: fk(model, qs), 5)
+    ours_1, pin_1 = best_of_pair(lambda: [fk(model, q1) for _ in range(reps)],
+                                 lambda: [pin.framesForwardKinematics(pmodel, pdata, pq1) for _ in range(reps)], 5)
+    ours_1, pin_1 = ours_1 / reps, pin_1 / reps
     buffer = fk_buffer(model, N_BATCH)
-    ours_buf = best_of(lambda: fk(model, qs, out=buffer), 5)
-    pin_n = best_of(lambda: [pin.framesForwardKinematics(pmodel, pdata, q) for q in pqs], 5)
+    pin_loop = lambda: [pin.framesForwardKinematics(pmodel, pdata, q) for q in pqs]  # noqa: E731
+    ours_n, pin_n = best_of_pair(lambda: fk(model, qs), pin_loop)
+    ours_buf, _ = best_of_pair(lambda: fk(model, qs, out=buffer), pin_loop, 5)
     poses = fk(model, qs)
     worst = 0.0
     for k in range(0, N_BATCH, 10):
@@ -143,9 +154,9 @@ def main() -> int:
     # ---------------------------------------------------------------------------------------- Jacobians
     k_tcp = model.link_index(TCP)
     fid = pmodel.getFrameId(TCP)
-    ours_j = best_of(lambda: jacobian(model, qs, k_tcp), 5)
-    pin_j = best_of(lambda: [pin.computeFrameJacobian(pmodel, pdata, q, fid, pin.LOCAL_WORLD_ALIGNED)
-                             for q in pqs])
+    ours_j, pin_j = best_of_pair(lambda: jacobian(model, qs, k_tcp),
+                                 lambda: [pin.computeFrameJacobian(pmodel, pdata, q, fid, pin.LOCAL_WORLD_ALIGNED)
+                                          for q in pqs], 5)
     jacs = jacobian(model, qs, k_tcp)
     arm_v = [pmodel.joints[pmodel.getJointId(n)].idx_v for n in model.dof_names[:7]]
     worst_j = max(float(np.abs(pin.computeFrameJacobian(pmodel, pdata, pqs[k], fid, pin.LOCAL_WORLD_ALIGNED)
@@ -170,6 +181,12 @@ def main() -> int:
     print(f"{'IK, 300 random reachable targets: solved':44s} {ours_ok / N_IK:12.1%} {pin_ok / N_IK:12.1%}")
     print(f"{'IK, time per solve (ms)':44s} {ours_ik * 1e3:12.1f} {pin_ik_time * 1e3:12.1f} "
           f"{ours_ik / pin_ik_time:8.2f}")
+    t = time.perf_counter()
+    batch = solve_ik_batch(model, targets, k_tcp, rng=np.random.default_rng(2))
+    ours_batch = (time.perf_counter() - t) / N_IK
+    print(f"{'IK batched (solve_ik_batch): solved':44s} {sum(r.success for r in batch) / N_IK:12.1%}")
+    print(f"{'IK batched, time per target (ms)':44s} {ours_batch * 1e3:12.2f} {pin_ik_time * 1e3:12.1f} "
+          f"{ours_batch / pin_ik_time:8.2f}")
     print(f"{'IK, mean iterations':44s} {np.mean([r.iterations for r in results]):12.1f} "
           f"{np.mean([n for _, n in pin_results]):12.1f}")
 

@@ -64,10 +64,12 @@ def test_chain_structure(tmp_path):
         m.parent[0] = 5  # frozen arrays
 
 
-@pytest.mark.parametrize("theta,d,phi", [(0.0, 0.0, 0.0), (0.7, 0.3, -1.2), (-2.5, 0.45, 3.0)])
+@pytest.mark.parametrize("theta,d,phi", [(0.0, 0.0, 0.0), (0.7, 0.3, -1.2), (-2.5, 0.45, 3.0),
+                                         (np.pi, 0.1, 40.0), (-np.pi, 0.2, -1e3)])  # π, far-turned continuous
 def test_fk_matches_hand_computed_chain(tmp_path, theta, d, phi):
     m = load_urdf(write(tmp_path, CHAIN))
-    poses = fk(m, np.array([theta, d, phi]))
+    poses = fk(m, np.array([[theta, d, phi]] * 2))[1]   # the batched path (one configuration has its own)
+    np.testing.assert_allclose(fk(m, np.array([theta, d, phi])), poses, atol=1e-13)
     c, s = np.cos(theta), np.sin(theta)
     rz = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
     at = {name: poses[m.link_index(name)] for name in m.links}
