@@ -90,6 +90,7 @@ class AssemblyPlant:
         self.closing: ObjectId | None = None
         self.collisions: list[dict] = []
         self.paths_checked = 0
+        self.last_qdot = np.zeros(len(self.arm))
         self.poses = fk(model, self.q)
 
     # sensors -------------------------------------------------------------------------------------------
@@ -157,6 +158,7 @@ class SimulationResult:
     wall_time: float
     paths_checked: int
     placements_checked: int
+    final_qdot: tuple[float, ...] = ()
     trace: tuple[TraceEntry, ...] = ()
     log: dict = field(default_factory=dict)
     files: dict = field(default_factory=dict)
@@ -172,7 +174,7 @@ class SimulationResult:
                 "parts": self.parts, "planned": self.planned, "fault": self.fault, "ticks": self.ticks,
                 "sim_time": round(self.sim_time, 4), "wall_time": round(self.wall_time, 3),
                 "paths_checked": self.paths_checked, "placements_checked": self.placements_checked,
-                "files": dict(self.files)}
+                "final_joint_velocity": list(self.final_qdot), "files": dict(self.files)}
 
 
 # ---------------------------------------------------------------------------------------------- loading
@@ -238,8 +240,12 @@ def connect_ref(symbol: str) -> NonterminalRef:
 def simulate(file: str | Path, string: str | Sequence[str] | None = None, *, automaton: str | None = None,
              grammar: str | None = None, supervisor: str | None = None,
              settings: SimulateSettings = SimulateSettings(), out: str | Path | None = None,
-             obstacles: Sequence[tuple[ObjectId, Pose]] = (), trace: bool = True) -> SimulationResult:
-    """Reenact an assembly (see the module docstring); `MgError` for bad input, never for a failed run."""
+             obstacles: Sequence[tuple[ObjectId, Pose]] = (), trace: bool = True,
+             precheck: bool = True) -> SimulationResult:
+    """Reenact an assembly (see the module docstring); `MgError` for bad input, never for a failed run.
+
+    `obstacles` moves parts of the assembly to other start poses (a part left in the way); `precheck=False`
+    skips the placement check before the first move, leaving the checks each move makes before it starts."""
     started = _time.perf_counter()
     domain = dsl.load(str(file))
     base = Path(str(file)).resolve().parent
@@ -272,7 +278,7 @@ def simulate(file: str | Path, string: str | Sequence[str] | None = None, *, aut
         sup = Supervisor(automaton_dfa(sdecl, base), sdecl.name)
     parser = OnlineParser(compiled, constants={"eps": settings.eps}, supervisor=sup, trace=trace)
     order = placement_order(symbols)
-    static = check_placements(plant.world, order, planned)
+    static = check_placements(plant.world, order, planned) if precheck else []
     fault = None
     status = "completed"
     log_t, log_q = [plant.time], [plant.q.copy()]
@@ -300,12 +306,15 @@ def simulate(file: str | Path, string: str | Sequence[str] | None = None, *, aut
             outputs = parser.tick(sensors, events)
             ticks += 1
             if outputs is None:
+                plant.last_qdot = np.zeros(len(plant.arm))
                 plant.step(None, dt)  # fault: zero joint velocity
             elif "x_r" in outputs and "v_r" in outputs and parser.running:
                 qdot = eq2_velocity(model, plant.q, plant.tcp, plant.arm, np.asarray(outputs["x_r"], dtype=float),
                                     np.asarray(outputs["v_r"], dtype=float), settings.gains, plant.poses)
+                plant.last_qdot = qdot
                 plant.step(qdot, dt)
             else:
+                plant.last_qdot = np.zeros(len(plant.arm))
                 plant.step(np.zeros(len(plant.arm)), dt)
             if ticks % LOG_EVERY == 0 or not parser.running:
                 log_t.append(plant.time)
@@ -324,7 +333,8 @@ def simulate(file: str | Path, string: str | Sequence[str] | None = None, *, aut
         str(file), decl.name, texts, status, final == graph.connections, tuple(connections),
         tuple(plant.collisions), {part_name(o): planar_pose(p).to_json() for o, p in sorted(plant.parts.items())},
         {part_name(o): p.to_json() for o, p in sorted(layout.items())}, fault, ticks, plant.time,
-        _time.perf_counter() - started, plant.paths_checked, len(order), tuple(parser.trace),
+        _time.perf_counter() - started, plant.paths_checked, len(order),
+        tuple(float(v) for v in plant.last_qdot), tuple(parser.trace),
         {"joints": list(model.dof_names), "rate": settings.rate, "every": LOG_EVERY,
          "samples": [{"time": round(float(t), 4), "q": [round(float(v), 6) for v in q]}
                      for t, q in zip(log_t, log_q)]})

@@ -9,8 +9,9 @@ Values are floats, booleans, numpy vectors (positions) or whatever the applicati
   ``^`` is power; comparisons ``< <= > >= == !=`` compare scalars; ``and`` / ``or`` short-circuit and
   ``not`` negates (Python truthiness of a scalar or boolean).
 * ``|e|`` is the Euclidean norm of a vector and the absolute value of a scalar.
-* A name is looked up in the environment at evaluation time (`Scope.lookup`); an unbound name is an
-  `EvalError`, never a silent default.
+* A name is looked up in the environment at evaluation time (`Scope.lookup`); a name the environment
+  does not bind but the registry does is a call without arguments (``[closed]``); any other unbound name
+  is an `EvalError`, never a silent default.
 * ``f(a, b)`` calls ``functions["f"]`` — a registry the application passes in — with the evaluated
   arguments. A name missing from the registry is reported when the expression is compiled (`unbound`).
 
@@ -120,7 +121,16 @@ def compile_expr(expr: Expr, functions: Mapping[str, Callable[..., Any]]) -> Eva
         return lambda _s: value
     if isinstance(expr, Name):
         name = expr.name
-        return lambda s: s.lookup(name)
+        nullary = functions.get(name)
+        if nullary is None:
+            return lambda s: s.lookup(name)
+
+        def name_or_call(s: Scope) -> Any:  # ``[closed]``: a registry predicate without arguments
+            try:
+                return s.lookup(name)
+            except EvalError:
+                return nullary()
+        return name_or_call
     if isinstance(expr, UnOp):
         inner = compile_expr(expr.operand, functions)
         if expr.op == "norm":
