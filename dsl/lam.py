@@ -339,25 +339,31 @@ def canonical(t: Term) -> Term:
     Names of free variables and constants are avoided, and binders on one path get different names, so the
     result never shadows and prints unambiguously.
     """
-    avoid = free_vars(t) | constants(t) if not isinstance(t, Const) else frozenset((t.name,))
-    return _canon(t, {}, 0, avoid, {})
+    avoid: list[frozenset[str]] = []  # collected on the first binder only: most logical forms have none
+    level_names: dict[int, str] = {}
+
+    def name_at(depth: int) -> str:
+        if depth not in level_names:
+            if not avoid:
+                avoid.append(free_vars(t) | constants(t))
+            level_names[depth] = _level_name(depth, avoid[0])
+        return level_names[depth]
+
+    return _canon(t, {}, 0, name_at)
 
 
-def _canon(t: Term, env: dict[str, str], depth: int, avoid: frozenset[str], cache: dict[int, str]) -> Term:
+def _canon(t: Term, env: dict[str, str], depth: int, name_at) -> Term:
     if isinstance(t, Var):
         name = env.get(t.name, t.name)
         return t if name == t.name else Var(name)
     if isinstance(t, Const):
         return t
     if isinstance(t, Lam):
-        if depth not in cache:
-            cache[depth] = _level_name(depth, avoid)
-        new = cache[depth]
-        body = _canon(t.body, {**env, t.var: new} if new != t.var or t.var in env else env, depth + 1, avoid,
-                      cache)
+        new = name_at(depth)
+        body = _canon(t.body, {**env, t.var: new} if new != t.var or t.var in env else env, depth + 1, name_at)
         return t if new == t.var and body is t.body else Lam(new, body)
-    fn = _canon(t.fn, env, depth, avoid, cache)
-    args = tuple(_canon(a, env, depth, avoid, cache) for a in t.args)
+    fn = _canon(t.fn, env, depth, name_at)
+    args = tuple(_canon(a, env, depth, name_at) for a in t.args)
     return t if fn is t.fn and all(x is y for x, y in zip(args, t.args)) else App(fn, args)
 
 
