@@ -56,6 +56,15 @@ def test_no_plan_exits_1_with_the_explanation(capsys):
     assert doc["failure"]["kind"] == "affordance" and doc["diagnostics"][0]["code"] == "E302"
 
 
+def test_no_plan_points_at_the_failing_literal(capsys):
+    code, _, err = run(capsys, "plan", SEED, "--task", "GO_TO(block1)", "--task", "GO_TO(block1)")
+    lines = Path(SEED).read_text().splitlines()
+    line = next(i for i, text in enumerate(lines, start=1) if "pre not near(o)" in text)
+    column = lines[line - 1].index("not near(o)") + 1
+    assert code == 1 and f"{SEED}:{line}:{column}: error[E302]" in err
+    assert "precondition not near(block1) does not hold" in err and "actions before it: GO_TO(block1)" in err
+
+
 def test_node_limit_exits_1(capsys):
     code, _, err = run(capsys, "plan", str(HERE / "loop.mg"), "--task", "grow(x)", "--max-nodes", "30")
     assert code == 1 and "no plan within 30 nodes" in err and "--max-nodes" in err

@@ -18,6 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Mapping
 
+from ..diagnostics import Span
 from ..network import TaskInstance, TaskNetwork
 
 
@@ -103,6 +104,8 @@ class Failure:
     branch: tuple[str, ...] = ()
     done: tuple[GroundAction, ...] = ()
     depth: int = 0
+    span: Span | None = field(default=None, compare=False)
+    """Where in the .mg file: the failing literal, the method, or the affordance declaration."""
 
     def rank(self) -> tuple[int, int, int]:
         """Deeper is better: more actions executed, then more decompositions, then more search depth."""

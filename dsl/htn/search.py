@@ -237,21 +237,29 @@ class _Search:
         kind = "affordance" if "afford" in problem.reason else (
             "precondition" if problem.literal is not None else "argument")
         literal = problem.literal and show_literal(problem.literal, dict(zip((p.name for p in op.params), task.args)))
+        span = problem.literal.span if problem.literal is not None else (
+            self._affordance_span(op.name) if kind == "affordance" else op.span)
         self.fail(node, self._failure(node, kind, task, f"{task} is not applicable: {problem.reason}",
-                                      literal=literal))
+                                      literal=literal, span=span))
+
+    def _affordance_span(self, action: str) -> Span:
+        return next((a.span for a in self.domain.affordances if action in a.actions), self.domain.span)
 
     def _decompose(self, node: _Node, label: str, task: TaskInstance) -> Iterator[_Node]:
         methods = self.methods.get(task.name, ())
         if not methods:
             if self.deeper(node):
-                self.fail(node, self._failure(node, "no-method", task, f"no method decomposes {task}"))
+                decl = self.domain.task_map.get(task.name)
+                self.fail(node, self._failure(node, "no-method", task, f"no method decomposes {task}",
+                                              span=decl.span if decl else None))
             return
         for method in methods:
             var_types = self.var_types(method)
             head = _bind_head(method, task, var_types, self.typing)
             if isinstance(head, str):
                 if self.deeper(node):
-                    self.fail(node, self._failure(node, "argument", task, head, method=method.name))
+                    self.fail(node, self._failure(node, "argument", task, head, method=method.name,
+                                                  span=method.span))
                 continue
             probe = Probe() if self.deeper(node) else None
             found = False
@@ -260,7 +268,8 @@ class _Search:
                 refusal = self._affordance_refusal(method, binding)
                 if refusal is not None:
                     if self.deeper(node):
-                        self.fail(node, self._failure(node, "affordance", task, refusal, method=method.name))
+                        self.fail(node, self._failure(node, "affordance", task, refusal[0], method=method.name,
+                                                      span=refusal[1]))
                     continue
                 fresh, next_id = _fresh_labels(node.alpha, method, node.next_id)
                 labels, alpha, order = decompose_parts(node.labels, node.alpha, node.order, label, method,
@@ -275,9 +284,10 @@ class _Search:
                 why = f"precondition {text} of method {method.name} does not hold" if text else \
                     f"no binding of method {method.name}'s variables"
                 self.fail(node, self._failure(node, "method", task, f"{task} cannot use method {method.name}: {why}",
-                                              literal=text, method=method.name))
+                                              literal=text, method=method.name,
+                                              span=literal.span if literal is not None else method.span))
 
-    def _affordance_refusal(self, method: Method, binding: Mapping[str, str]) -> str | None:
+    def _affordance_refusal(self, method: Method, binding: Mapping[str, str]) -> tuple[str, Span] | None:
         if not self._restricted:
             return None
         for sub in method.subtasks:
@@ -286,7 +296,7 @@ class _Search:
                 if not self.typing.affords(sub.task, args):
                     kind = self.typing.object_type(args[0])
                     return (f"method {method.name} needs {sub.task}({', '.join(args)}), "
-                            f"but {kind} {args[0]} does not afford {sub.task}")
+                            f"but {kind} {args[0]} does not afford {sub.task}", sub.span)
         return None
 
     # ------------------------------------------------------------------ driver
@@ -371,9 +381,11 @@ class _Search:
         target = _show_network(self.network)
         if self.best is None:
             return NoPlan(f"no plan for {target}", None, span=Span.unknown(self.domain.source))
+        span = self.best.span if self.best.span is not None and self.best.span.file != "<unknown>" else \
+            Span.unknown(self.domain.source)
         prefix = f"no plan within depth {self.limits.max_depth} for {target} (raise it with --max-depth)" \
             if self.depth_cut and self.best.kind == "depth" else f"no plan for {target}"
-        return NoPlan(f"{prefix}: {self.best.describe()}", self.best, span=Span.unknown(self.domain.source))
+        return NoPlan(f"{prefix}: {self.best.describe()}", self.best, span=span)
 
 
 def _bind_head(method: Method, task: TaskInstance, var_types: Mapping[str, str],
