@@ -166,22 +166,34 @@ def jacobian(model: Model, q, link: str | int, point=None, poses: np.ndarray | N
         point = np.asarray(point, dtype=float)
         target = target + np.tensordot(point, block[k, :3, :3], axes=([0], [1]))
     jac = np.zeros((6, model.dof, n))
+    cross, tmp = np.empty((3, n)), np.empty(n)
+    z_axis = np.array([0.0, 0.0, 1.0])
     for i in model.ancestors(k):
         kind = model.joint_kind[i]
         if kind == FIXED:
             continue
         a = model.axis[i]
         rot = block[i, :3, :3]
-        z = a[0] * rot[:, 0] + a[1] * rot[:, 1] + a[2] * rot[:, 2]      # (3, N): the axis in the world
+        if np.array_equal(a, z_axis):
+            z = rot[:, 2]                                              # (3, N): the axis in the world
+        else:
+            z = a[0] * rot[:, 0] + a[1] * rot[:, 1] + a[2] * rot[:, 2]
         col, scale = model.q_index[i], model.scale[i]
         if kind == REVOLUTE:
             r = target - block[i, :3, 3]
-            jac[0, col] += scale * (z[1] * r[2] - z[2] * r[1])
-            jac[1, col] += scale * (z[2] * r[0] - z[0] * r[2])
-            jac[2, col] += scale * (z[0] * r[1] - z[1] * r[0])
-            jac[3:, col] += scale * z
+            for row, (u, v) in enumerate(((1, 2), (2, 0), (0, 1))):    # (z × r)[row] = z_u r_v − z_v r_u
+                np.multiply(z[u], r[v], out=cross[row])
+                np.multiply(z[v], r[u], out=tmp)
+                cross[row] -= tmp
+            linear, angular = cross, z
         else:
-            jac[:3, col] += scale * z
+            linear, angular = z, None
+        if scale != 1.0:
+            linear = scale * linear
+            angular = None if angular is None else scale * angular
+        jac[:3, col] += linear
+        if angular is not None:
+            jac[3:, col] += angular
     jac = jac.transpose(2, 0, 1)
     return jac[0] if single else jac
 
