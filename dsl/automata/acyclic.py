@@ -107,10 +107,18 @@ def _intern(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def from_encoded(alphabet: Sequence[str], flat: np.ndarray, lengths: np.ndarray) -> Dfa:
     """The ``"levels"`` construction on encoded input: word i is ``flat[sum(lengths[:i]):][:lengths[i]]``,
     its symbols indices into the sorted `alphabet`."""
-    n = len(lengths)
-    if n == 0:
+    if len(lengths) == 0:
         return Dfa.from_arrays(tuple(alphabet), 0, np.zeros(1, bool), np.zeros(0, np.int64),
                                np.zeros(0, np.int32), np.zeros(0, np.int32))
+    tree = _prefix_tree(flat, lengths)
+    cls = _classes(tree, max(len(alphabet), 1))
+    return _quotient(tree, cls, alphabet)
+
+
+def _prefix_tree(flat: np.ndarray, lengths: np.ndarray) -> dict[str, np.ndarray]:
+    """The prefix tree of the distinct words: per node `final` and `height`; per edge `parent`, `sym`,
+    `child`, sorted by (parent, sym). Nodes are numbered depth-major, in sorted-word order inside a depth."""
+    n = len(lengths)
     width = int(lengths.max())
     rows = np.full((n, width), -1, dtype=np.int32)
     rows[np.arange(width)[None, :] < lengths[:, None]] = flat
@@ -130,40 +138,46 @@ def from_encoded(alphabet: Sequence[str], flat: np.ndarray, lengths: np.ndarray)
     # new[i, d]: word i starts a new prefix-tree node at depth d
     new = (depth <= lengths[:, None]) & (depth > lcp[:, None])
     # node ids, depth-major so that ids grow with i inside a column; forward-fill along the words
-    ids_t = np.cumsum(new.T.ravel()).reshape(width + 1, n) - 1
+    ids_t = np.cumsum(new.T.ravel(), dtype=np.int32).reshape(width + 1, n) - 1
     node_t = np.maximum.accumulate(np.where(new.T, ids_t, -1), axis=1)
+    del ids_t
     n_nodes = int(new.sum())
-    node_depth = np.repeat(np.arange(width + 1), new.sum(axis=0))
     # height of a node: longest remaining word below it (max length over its contiguous rows, minus depth)
-    height = np.empty(n_nodes, dtype=np.int64)
+    height = np.empty(n_nodes, dtype=np.int32)
     for d in range(width + 1):
         starts = np.flatnonzero(new[:, d])
         if len(starts):
             height[node_t[d, starts]] = np.maximum.reduceat(lengths, starts) - d
     final = np.zeros(n_nodes, dtype=bool)
     final[node_t[lengths, np.arange(n)]] = True
-    # prefix-tree edges parent -sym-> child, one per non-root node
-    ci, cd = np.nonzero(new[:, 1:].T)  # (depth-1, word) of each new node at depth >= 1
-    child = node_t[ci + 1, cd]
-    parent = node_t[ci, cd]
-    sym = rows[cd, ci].astype(np.int64)
-    # the edges come out sorted by (parent, symbol): parents are numbered depth-major in word order and the
-    # words are sorted. Group them by the parent's height with a stable radix sort on a small integer key.
+    # edges parent -sym-> child, one per non-root node, in (depth, word) order: that is (parent, sym) order,
+    # since parents are numbered depth-major in word order and the words are sorted
+    ci, cd = np.nonzero(new[:, 1:].T)
+    return {"final": final, "height": height, "width": np.array(width),
+            "child": node_t[ci + 1, cd], "parent": node_t[ci, cd], "sym": rows[cd, ci]}
+
+
+def _classes(tree: dict[str, np.ndarray], k: int) -> np.ndarray:
+    """Right-language class of every node, level by level of height (successors are always lower)."""
+    final, height, width = tree["final"], tree["height"], int(tree["width"])
+    n_nodes = len(final)
+    # group the edges by the parent's height with a stable radix sort on a small integer key
     small = np.uint8 if width < 255 else np.int32
-    sorted_edges = parent, sym, child
-    order = np.argsort(height[parent].astype(small), kind="stable")
-    parent, sym, child = parent[order], sym[order], child[order]
+    order = np.argsort(height[tree["parent"]].astype(small), kind="stable")
+    parent, sym, child = tree["parent"][order], tree["sym"][order], tree["child"][order]
+    del order
     first = np.concatenate([[True], parent[1:] != parent[:-1]]) if len(parent) else np.zeros(0, bool)
     starts = np.flatnonzero(first)
-    rank = np.arange(len(parent)) - np.repeat(starts, np.diff(np.append(starts, len(parent))))
+    del first
+    rank = (np.arange(len(parent), dtype=np.int32)
+            - np.repeat(starts, np.diff(np.append(starts, len(parent)))).astype(np.int32))
+    del starts
     degree = np.bincount(parent, minlength=n_nodes)
-    edge_height = height[parent]
     node_order = np.argsort(height.astype(small), kind="stable")
     node_bounds = np.searchsorted(height[node_order], np.arange(width + 2))
-    edge_bounds = np.searchsorted(edge_height, np.arange(width + 2))
-    k = max(len(alphabet), 1)
+    edge_bounds = np.searchsorted(height[parent], np.arange(width + 2))
     cls = np.full(n_nodes, -1, dtype=np.int64)
-    local = np.zeros(n_nodes, dtype=np.int64)
+    local = np.zeros(n_nodes, dtype=np.int32)
     base = 0
     for h in range(width + 1):
         nodes = node_order[node_bounds[h]:node_bounds[h + 1]]
@@ -180,15 +194,20 @@ def from_encoded(alphabet: Sequence[str], flat: np.ndarray, lengths: np.ndarray)
         classes = _intern(degree[nodes], sig)
         cls[nodes] = base + classes
         base += int(classes.max()) + 1
-    # the quotient: one state per class, the edges of its first node; classes renumbered in the order of
-    # those nodes, so that the quotient's edges (in original node order) are already sorted for the CSR
+    return cls
+
+
+def _quotient(tree: dict[str, np.ndarray], cls: np.ndarray, alphabet: Sequence[str]) -> Dfa:
+    """One state per class with the edges of its first node. Classes are renumbered in the order of those
+    nodes, so the quotient's edges (taken in node order) are already sorted for the CSR arrays."""
+    parent, sym, child, final = tree["parent"], tree["sym"], tree["child"], tree["final"]
+    n_nodes = len(final)
+    base = int(cls.max()) + 1
     first_node = np.empty(base, dtype=np.int64)
     first_node[cls[::-1]] = np.arange(n_nodes - 1, -1, -1)  # reversed scatter: the first node wins
     is_rep = np.zeros(n_nodes, dtype=bool)
     is_rep[first_node] = True
-    renumber = np.cumsum(is_rep) - 1
-    state = renumber[first_node][cls]  # class id by first-node order, per node
-    parent, sym, child = sorted_edges
+    state = (np.cumsum(is_rep, dtype=np.int32) - 1)[first_node][cls]  # per node: its class's state
     mask = is_rep[parent]
     counts = np.bincount(state[parent[mask]], minlength=base)
     offsets = np.zeros(base + 1, dtype=np.int64)

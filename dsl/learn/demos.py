@@ -42,13 +42,20 @@ class Sample:
         return tuple(sorted({s for w in self.positive + self.negative for s in w}))
 
 
-def _parse_line(line: str, number: int, path: str) -> Word:
+def _parse_line(line: str, number: int, path: str, symbols: dict[str, str]) -> Word:
+    """One demonstration; `symbols` interns the tokens (a file of 10,000 lines has few distinct symbols)."""
     if _FAST.match(line):
-        return tuple(line.split()) if line.strip() != "-" else ()
-    if _FIG8_LINE.fullmatch(line):
-        return tuple(line[1:-1].split('" "'))
-    if _QUOTED_LINE.fullmatch(line):
-        return tuple(line.split('"')[1::2])
+        parts = line.split() if line.strip() != "-" else ()
+    elif _FIG8_LINE.fullmatch(line):
+        parts = line[1:-1].split('" "')
+    elif _QUOTED_LINE.fullmatch(line):
+        parts = line.split('"')[1::2]
+    else:
+        parts = _tokens(line, number, path)
+    return tuple(map(symbols.setdefault, parts, parts))
+
+
+def _tokens(line: str, number: int, path: str) -> list[str]:
     tokens: list[str] = []
     pos, end = 0, len(line.rstrip())
     while pos < end:
@@ -69,8 +76,8 @@ def _parse_line(line: str, number: int, path: str) -> Word:
             tokens.append(m.group(2))
         pos = m.end()
     if tokens == ["-"] and '"' not in line:
-        return ()
-    return tuple(tokens)
+        return []
+    return tokens
 
 
 def parse_demonstrations(text: str, path: str = "<string>") -> Sample:
@@ -78,15 +85,21 @@ def parse_demonstrations(text: str, path: str = "<string>") -> Sample:
     stripped = text.lstrip()
     if stripped.startswith(("[", "{")):
         return _parse_json(text, path)
+    return _parse_lines(text.splitlines(), path)
+
+
+def _parse_lines(lines, path: str) -> Sample:
     words: list[Word] = []
     spans: list[Span] = []
     diagnostics: list[Diagnostic] = []
-    for number, line in enumerate(text.splitlines(), start=1):
+    symbols: dict[str, str] = {}
+    for number, line in enumerate(lines, start=1):
+        line = line.rstrip("\r\n")
         body = line.strip()
         if not body or body.startswith("#"):
             continue
         try:
-            words.append(_parse_line(line, number, path))
+            words.append(_parse_line(line, number, path, symbols))
         except MgError as exc:
             diagnostics.extend(exc.diagnostics)
             continue
@@ -138,20 +151,25 @@ def read_sample(path: str | Path, negative: str | Path | None = None) -> Sample:
 
 
 def _read(path: str | Path) -> Sample:
+    """Text files are read line by line (no copy of the whole file); JSON files at once."""
     name = str(path)
     try:
-        text = Path(path).read_text(encoding="utf-8")
+        with open(path, encoding="utf-8", newline="") as fh:
+            head = fh.read(4096)
+            if name.endswith(".json") or head.lstrip().startswith(("[", "{")):
+                return _parse_json(head + fh.read(), name)
+            fh.seek(0)
+            return _parse_lines(fh, name)
     except FileNotFoundError:
         raise MgError(error("E540", f"demonstrations: no such file {name}", Span.unknown(name))) from None
     except UnicodeDecodeError as exc:
         raise MgError(error("E540", f"demonstrations: not UTF-8 text ({exc.reason} at byte {exc.start})",
                             Span.unknown(name))) from None
+    except IsADirectoryError:
+        raise MgError(error("E540", f"demonstrations: {name} is a directory", Span.unknown(name))) from None
     except OSError as exc:
         raise MgError(error("E540", f"demonstrations: cannot read {name}: {exc.strerror}",
                             Span.unknown(name))) from None
-    if name.endswith(".json"):
-        return _parse_json(text, name)
-    return parse_demonstrations(text, name)
 
 
 def read_demonstrations(path: str | Path) -> tuple[Word, ...]:
