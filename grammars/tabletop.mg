@@ -14,7 +14,7 @@ objects red_big: block; red_small: block; blue_small: block; green_big: block; b
         table1: table; ground: location
 
 predicates near(o: object), located(o: object), hand_empty, hand_at(o: object), grasped(o: object),
-           lifted(o: object), on(o: object, l: location),
+           lifted(o: object), stowed(o: object), on(o: object, l: location),
            red(o: object), blue(o: object), green(o: object), big(o: object), small(o: object)
 
 init red(red_big), big(red_big), on(red_big, table1),
@@ -45,12 +45,17 @@ operator MOVE_HAND_UP(o: object)
   pre grasped(o)
   add lifted(o)
 
+operator STOW(o: object)                 # put the lifted object into the robot's basket: the hand is free again
+  pre grasped(o), lifted(o)
+  add stowed(o), hand_empty
+  del grasped(o), hand_at(o)
+
 task pick_up(o: object)
 task grasp(o: object)
 
 method m_pickup = pick_up(o):
-  move_to: GO_TO(o), search: SEARCH(o), grasp: grasp(o), lift_up: MOVE_HAND_UP(o)
-  order move_to < grasp, search < grasp, grasp < lift_up
+  move_to: GO_TO(o), search: SEARCH(o), grasp: grasp(o), lift_up: MOVE_HAND_UP(o), stow: STOW(o)
+  order move_to < grasp, search < grasp, grasp < lift_up < stow
 
 method m_grasp = grasp(o):
   reach_out: MOVE_HAND_TO(o), close_fingers: CLOSE_FINGERS(o)
@@ -70,6 +75,7 @@ lexicon
   "grasp"         : S/NP       := \x. grasp(x)
   "close fingers" : S          := CLOSE_FINGERS
   "lift up"       : S/NP       := \x. MOVE_HAND_UP(x)
+  "stow"          : S/NP       := \x. STOW(x)
 
   "the"           : NP/N       := \p. the(p)
   "a"             : NP/N       := \p. a(p)
