@@ -12,7 +12,8 @@ connection symbols (``"1.i-0→0.k-l"``), written in Fig. 8's quoted format. Tim
   `PYFORMLANG_MAX` demonstrations: 20 s already at 100).
 
 All three must agree on the number of states. Peak memory by `tracemalloc` in a separate run. Reported:
-the median of 3 runs (1 for the slow outside libraries at the largest N).
+the median of 3 runs (1 for the slow outside libraries at the largest N), wall clock and, for ours, CPU
+time too (the reference machine is shared, so wall clock includes waiting for a core).
 
 Run: ``python benchmarks/bench_learn.py`` (``--quick`` for N ≤ 1,000).
 """
@@ -46,12 +47,12 @@ def write_fig8_format(words, path: Path) -> None:
     path.write_text("\n".join(" ".join(f'"{s}"' for s in w) for w in words) + "\n", encoding="utf-8")
 
 
-def timed(fn, repeat: int):
+def timed(fn, repeat: int, clock=time.perf_counter):
     times, out = [], None
     for _ in range(repeat):
-        t = time.perf_counter()
+        t = clock()
         out = fn()
-        times.append(time.perf_counter() - t)
+        times.append(clock() - t)
     return statistics.median(times), out
 
 
@@ -109,7 +110,7 @@ def main(argv: list[str]) -> int:
     except ImportError:
         have_pyformlang = False
         print("pyformlang not installed (pip install -e '.[bench]'): comparison skipped")
-    print(f"{'N':>7} {'states':>8} | {'ours (read+build)':>17} {'incremental':>11} {'automata-lib':>12} "
+    print(f"{'N':>7} {'states':>8} | {'ours (read+build)':>17} {'ours CPU':>8} {'incremental':>11} {'automata-lib':>12} "
           f"{'pyformlang':>10} | {'speed-up':>8} | {'ours MiB':>8} {'a-lib MiB':>9}")
     with tempfile.TemporaryDirectory() as tmp:
         for n in sizes:
@@ -117,6 +118,7 @@ def main(argv: list[str]) -> int:
             path = Path(tmp) / f"demos_{n}.txt"
             write_fig8_format(words, path)
             t_ours, dfa = timed(lambda: ours(path), 3)
+            cpu_ours, _ = timed(lambda: ours(path), 3, time.process_time)
             t_inc, inc = timed(lambda: from_strings(words, method="incremental"), 1 if n >= 10_000 else 3)
             assert inc == dfa, "the two constructions disagree"
             m_ours = peak_memory(lambda: ours(path))
@@ -130,7 +132,7 @@ def main(argv: list[str]) -> int:
                 t_pf, other = timed(lambda: pyformlang(words), 1)
                 assert len(other.states) == dfa.n_states, (len(other.states), dfa.n_states)
             speedup = t_alib / t_ours
-            print(f"{n:>7} {dfa.n_states:>8} | {t_ours:>16.3f}s {t_inc:>10.3f}s {t_alib:>11.3f}s "
+            print(f"{n:>7} {dfa.n_states:>8} | {t_ours:>16.3f}s {cpu_ours:>7.3f}s {t_inc:>10.3f}s {t_alib:>11.3f}s "
                   f"{t_pf:>9.3f}s | {speedup:>7.1f}× | {m_ours:>8.1f} {m_alib:>9.1f}", flush=True)
     return 0
 
