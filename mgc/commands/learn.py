@@ -1,6 +1,7 @@
 """``mgc learn DEMOS -o TASK.mg``: demonstrations → regex → NFA → minimum DFA, written as an automaton.
 
-Seed 001, Section V, plus generalization by state merging (``--method ktails|rpni|edsm|repetition``), each
+Seed 001, Section V (demonstrations from a file, or with ``--rgbd`` from RGBD recordings through
+`vision.symbols_from_recordings`, Section IV), plus generalization by state merging (``--method ktails|rpni|edsm|repetition``), each
 reporting the new strings it admits. JSON (``--format json``): ``{"states", "transitions", "accepting",
 "alphabet", "dfa", "method", "demonstrations", …}`` where ``states`` counts the trim minimum DFA
 (docs/cli.md).
@@ -12,7 +13,7 @@ from pathlib import Path
 
 from dsl.automata import format_regex, to_dot
 from dsl.diagnostics import MgError, Span, error
-from dsl.learn import METHODS, is_valid_name, learn, mg_document, read_sample, seed_stages
+from dsl.learn import METHODS, Sample, is_valid_name, learn, mg_document, read_sample, seed_stages
 from dsl.automata.construct import MAX_SUBSET_STATES
 
 from ..output import atomic_write, emit_json
@@ -23,7 +24,11 @@ def register(subparsers) -> None:
         "learn", help="learn a task automaton from demonstrations",
         description="Demonstration strings (one per line, Fig. 8's quoted tokens or bare tokens, or JSON) → "
                     "union regular expression → NFA → trim minimum DFA, written as a .mg automaton.")
-    p.add_argument("demos", metavar="DEMOS", help="demonstrations: text (one per line) or JSON")
+    p.add_argument("demos", metavar="DEMOS", nargs="?",
+                   help="demonstrations: text (one per line) or JSON (optional with --rgbd)")
+    p.add_argument("--rgbd", nargs="+", metavar="REC.npz", default=[],
+                   help="RGBD recordings: each one's connection symbols are a demonstration (seed 001, Sec. IV)")
+    p.add_argument("--jobs", type=int, help="processes for --rgbd (default: one per core)")
     p.add_argument("-o", "--output", metavar="TASK.mg", help="write the automaton as a .mg file (atomically)")
     p.add_argument("--name", help="automaton name in the .mg file (default: the output file's stem)")
     p.add_argument("--stage", choices=("regex", "nfa", "dfa"), default="dfa",
@@ -57,9 +62,28 @@ def _name(args) -> str:
     return name if is_valid_name(name) else f"{name}_automaton"
 
 
+def _sample(args) -> Sample:
+    """The demonstrations of DEMOS and of each --rgbd recording (in that order)."""
+    if not args.demos and not args.rgbd:
+        raise MgError(error("E540", "mgc learn needs a demonstrations file or --rgbd recordings",
+                            Span.unknown("<command line>")))
+    if args.demos:
+        sample = read_sample(args.demos, args.negative)
+    else:
+        sample = read_sample(args.negative) if args.negative else Sample(())
+        sample = Sample((), sample.positive, (), sample.positive_spans, "<recordings>")
+    if args.rgbd:
+        from vision import symbols_from_recordings
+        results = symbols_from_recordings(args.rgbd, jobs=args.jobs)
+        sample = Sample(sample.positive + tuple(r.symbols for r in results), sample.negative,
+                        sample.positive_spans + tuple(Span.unknown(r.path) for r in results),
+                        sample.negative_spans, sample.source)
+    return sample
+
+
 def run(args) -> int:
     name = _name(args)
-    sample = read_sample(args.demos, args.negative)
+    sample = _sample(args)
     need_stages = args.stage != "dfa"
     learned = learn(sample, args.method, k=args.k, max_states=args.max_states, stages=False,
                     report_length=args.report_length, report_limit=args.report_limit)
@@ -68,7 +92,8 @@ def run(args) -> int:
     if need_stages and stages is None:
         stages = seed_stages(sample.positive, "hopcroft", args.max_states)
     if args.output:
-        atomic_write(args.output, mg_document(name, dfa, args.demos, args.method, args.write_as))
+        source = " ".join(([args.demos] if args.demos else []) + list(args.rgbd))
+        atomic_write(args.output, mg_document(name, dfa, source, args.method, args.write_as))
     if args.dot:  # the regex stage is drawn as its Thompson NFA
         atomic_write(args.dot, to_dot(dfa if args.stage == "dfa" else stages.nfa, name))
     gen = learned.generalization
