@@ -70,3 +70,48 @@ def test_brzozowski_worst_case_hits_limit_hopcroft_does_not():
     with pytest.raises(LimitExceeded) as info:
         minimize(thompson(regex), method="brzozowski", max_states=500)
     assert "max_states" in str(info.value)
+
+
+def test_subset_construction_limit_names_its_option():
+    n = 8  # the reversal of (a|b)^n a (a|b)* needs 2^(n+1)-ish subsets
+    from dsl.automata import reverse
+    regex = parse_regex(" ".join(["(a | b)"] * n) + " a (a | b)*")
+    with pytest.raises(LimitExceeded) as info:
+        determinize(reverse(thompson(regex)), max_states=100)
+    assert "max_states" in str(info.value) and info.value.diagnostics[0].code == "E510"
+
+
+def test_equal_languages_print_identically():
+    from dsl.automata import to_dot
+    a = minimize(thompson(parse_regex("(a | b)*")))
+    b = minimize(thompson(parse_regex("(a* b*)*")), method="brzozowski")
+    assert a == b and a.to_json() == b.to_json() and to_dot(a) == to_dot(b)
+    assert hash(a) == hash(b)
+
+
+def test_empty_language_is_one_non_accepting_state():
+    empty = intersection(parse_regex("a"), parse_regex("b"))
+    assert (empty.n_states, empty.n_transitions, len(empty.accepting)) == (1, 0, 0)
+    assert is_empty(empty) and shortest_word(empty) is None
+    from dsl.automata import format_regex, to_regex
+    assert format_regex(to_regex(empty)) == "∅"
+
+
+def test_dot_output_draws_states_start_and_labels():
+    from dsl.automata import to_dot
+    text = to_dot(from_strings(FIG8[:1]), "fig8")
+    assert text.startswith('digraph "fig8" {') and text.count("doublecircle") == 1
+    assert 'label="1.0-0→0.0-0"' in text and "start0 -> 0;" in text
+    nfa_text = to_dot(thompson(parse_regex("a?")))
+    assert 'label="ε"' in nfa_text
+
+
+def test_regex_errors_are_located():
+    from dsl.diagnostics import MgError
+    with pytest.raises(MgError) as info:
+        parse_regex('a (b | "c', "f.mg", 3, 20)
+    d = info.value.diagnostics[0]
+    assert (d.span.file, d.span.line, d.span.column, d.code) == ("f.mg", 3, 27, "E501")
+    with pytest.raises(MgError) as info:
+        parse_regex("a (b | )", "f.mg", 1, 1)
+    assert (info.value.diagnostics[0].span.column, info.value.diagnostics[0].code) == (8, "E502")

@@ -142,3 +142,13 @@ def test_regex_print_parse_round_trip(r):
     text = format_regex(r)
     assert parse_regex(text) == r
     assert parse_regex(format_regex(r, quote_all=True)) == r
+
+
+@SETTINGS
+@given(regexes())
+def test_finiteness_agrees_with_pumping_bound(r):
+    from dsl.automata import is_finite
+    dfa = minimize(thompson(r))
+    n = dfa.n_states
+    if 2 * n <= MAX_LEN + 1:  # L is infinite iff it has a word of length in [n, 2n)
+        assert is_finite(dfa) == (not any(n <= len(w) < 2 * n for w in _language(r)))
