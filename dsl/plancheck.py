@@ -75,6 +75,8 @@ class _Checker:
         self._info: dict[int, tuple] = {}
         self.methods: dict[str, Method] = {m.name: m for m in domain.methods}
         self._types: dict[str, frozenset[str]] = {}
+        self._method_types: dict[str, dict[str, str]] = {}
+        self._closures: dict[tuple, list] = {}
         self._affords: dict[tuple[str, str], bool] = {}
 
     def report(self, where: str, message: str) -> None:
@@ -301,11 +303,14 @@ class _Checker:
 
     def check_binding(self, where: str, text: str, method: Method, binding: Mapping[str, str],
                       args: tuple[str, ...]) -> None:
-        types = {}
-        decl = self.domain.task_map.get(method.task)
-        if decl is not None:
-            types.update({v: p.type for v, p in zip(method.task_args, decl.params)})
-        types.update({p.name: p.type for p in method.params})
+        types = self._method_types.get(method.name)
+        if types is None:
+            types = {}
+            decl = self.domain.task_map.get(method.task)
+            if decl is not None:
+                types.update({v: p.type for v, p in zip(method.task_args, decl.params)})
+            types.update({p.name: p.type for p in method.params})
+            self._method_types[method.name] = types
         for var, type_name in types.items():
             if var not in binding:
                 self.report(where, f"{text}: binding gives no value to {var} of method {method.name}")
@@ -326,8 +331,11 @@ class _Checker:
     def ordered(self, leaves: Mapping[str, list[int]], order: list, where: str,
                 ready: int | None) -> dict[str, int]:
         """Check the (closed) order on the leaves; return, per task, the first step it may be decomposed at."""
-        closed = _closure(order)
-        for a, b in sorted(closed):
+        key = tuple(order)
+        closed = self._closures.get(key)
+        if closed is None:
+            closed = self._closures[key] = sorted(_closure(order))
+        for a, b in closed:
             if leaves.get(a) and leaves.get(b) and max(leaves[a]) >= min(leaves[b]):
                 self.report(where, f"ordering {a} < {b} violated: step {max(leaves[a])} of {a} is not before "
                                    f"step {min(leaves[b])} of {b}")

@@ -14,6 +14,7 @@ unrestricted, and actions without arguments are never restricted.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import lru_cache
 from operator import itemgetter
 from typing import Iterator, Mapping, Sequence
 
@@ -59,7 +60,8 @@ class Typing:
         cached = self._joins.get(key)
         if cached is None or cached[0] is not literals or cached[1] is not var_types:
             # keep the keyed objects alive so that their ids stay theirs
-            cached = self._joins[key] = (literals, var_types, compile_join(literals, var_types, bound))
+            compiled = _compile_cached(literals, tuple(var_types.items()), bound)
+            cached = self._joins[key] = (literals, var_types, compiled)
         return cached[2]
 
     def sorted_atoms(self, state: State, predicate: str) -> list[tuple[str, ...]]:
@@ -144,6 +146,13 @@ def _binding_getter(names: tuple[str, ...], var_types: Mapping[str, str]):
             return lambda b: (b[name],)
         return itemgetter(*names)
     return lambda b: tuple(b[a] if a in var_types else a for a in names)
+
+
+@lru_cache(maxsize=4096)
+def _compile_cached(literals: tuple[Atom, ...], var_items: tuple[tuple[str, str], ...], bound: frozenset[str]) -> tuple:
+    """`compile_join` memoized across searches: it is a pure function of its (hashable) arguments, and
+    compiling costs more than a small search (a bounded cache, like `re`'s)."""
+    return compile_join(literals, dict(var_items), bound)
 
 
 def compile_join(literals: Sequence[Atom], var_types: Mapping[str, str], bound: frozenset[str]) -> tuple:

@@ -313,7 +313,12 @@ class _Search:
         ops = self.ops
         max_nodes, max_depth = self.limits.max_nodes, self.limits.max_depth
 
-        def enter(node: _Node) -> None:
+        def enter(node: _Node, after_action: bool = False) -> None:
+            if after_action:
+                # Every loop of the search graph contains a decomposition (an action shrinks the network), so
+                # keying the nodes that follow decompositions is enough to cut every loop.
+                stack.append((node, self.successors(node, enumerate_all), None))
+                return
             if enumerate_all:
                 key = (node.length, node.state, parts_key(node.labels, node.alpha, node.order))
                 if key in on_path:
@@ -350,7 +355,7 @@ class _Search:
             if max_length is not None and \
                     child.length + sum(1 for t in child.alpha.values() if t.name in ops) > max_length:
                 continue
-            enter(child)
+            enter(child, child.last is None)
 
     def result(self, node: _Node) -> Plan:
         decompositions: dict[str, Decomposition] = {}
@@ -384,7 +389,7 @@ class _Search:
         span = self.best.span if self.best.span is not None and self.best.span.file != "<unknown>" else \
             Span.unknown(self.domain.source)
         prefix = f"no plan within depth {self.limits.max_depth} for {target} (raise it with --max-depth)" \
-            if self.depth_cut and self.best.kind == "depth" else f"no plan for {target}"
+            if self.depth_cut else f"no plan for {target}"
         return NoPlan(f"{prefix}: {self.best.describe()}", self.best, span=span)
 
 
