@@ -100,6 +100,13 @@ class Dfa:
         n = len(self.final)
         if len(self.offsets) != n + 1 or not 0 <= self.start < max(n, 1) or n == 0:
             raise ValueError("a Dfa needs at least one state, a start state and offsets of length n+1")
+        m = len(self.targets)
+        if (self.offsets[0] != 0 or self.offsets[-1] != m or len(self.symbols) != m
+                or np.any(np.diff(self.offsets) < 0)):
+            raise ValueError("Dfa offsets must rise from 0 to the number of transitions")
+        if m and (self.targets.min() < 0 or self.targets.max() >= n or self.symbols.min() < 0
+                  or self.symbols.max() >= len(self.alphabet)):
+            raise ValueError("a Dfa transition names a state or symbol that does not exist")
 
     # ------------------------------------------------------------------ construction
 

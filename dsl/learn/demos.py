@@ -133,6 +133,9 @@ def _parse_json(text: str, path: str) -> Sample:
             if not isinstance(item, list) or not all(isinstance(s, str) for s in item):
                 raise MgError(error("E544", f"demonstrations: {what} demonstration {i} is not a list of strings",
                                     at))
+            if any("\n" in s or "\r" in s for s in item):
+                raise MgError(error("E544", f"demonstrations: {what} demonstration {i} has a symbol with a line "
+                                    "break", at))
             out.append(tuple(item))
         return tuple(out)
 
