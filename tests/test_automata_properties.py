@@ -71,6 +71,9 @@ def test_three_minimizations_agree_and_match_the_language(r):
     hop = minimize(determinize(nfa))
     brz = brzozowski(nfa)
     assert hop == brz
+    from dsl.automata import is_finite
+    if is_finite(hop):  # the third construction, for finite languages: minimal acyclic DFA of its words
+        assert from_strings(list(words(hop, hop.n_states)), alphabet=ALPHABET) == hop
     lang = _language(r)
     assert {w for w in ALL_WORDS if accepts(hop, w)} == lang
     assert {w for w in ALL_WORDS if accepts(nfa, w)} == lang
