@@ -62,6 +62,14 @@ def _name(args) -> str:
     return name if is_valid_name(name) else f"{name}_automaton"
 
 
+def _show(word) -> str:
+    """A word as a line of a demonstrations file (symbols quoted when they need it; ``-`` for ε)."""
+    if not word:
+        return "-"
+    return " ".join(s if s and not re.search(r'[\s"\\]', s) else '"' + s.replace("\\", "\\\\")
+                    .replace('"', '\\"') + '"' for s in word)
+
+
 def _sample(args) -> Sample:
     """The demonstrations of DEMOS and of each --rgbd recording (in that order)."""
     if not args.demos and not args.rgbd:
@@ -132,7 +140,7 @@ def run(args) -> int:
         print(f"generalization admits {gen.count} new string{'s' * (gen.count != 1)} "
               f"of length ≤ {gen.bound}{shown}" + (":" if gen.admitted else ""))
         for w in gen.admitted:
-            print("  " + (" ".join(w) if w else "ε"))
+            print("  " + _show(w))
     if args.output:
         print(f"wrote automaton {name} to {args.output}")
     if args.dot:
