@@ -44,12 +44,17 @@ FINGERTIP_BELOW_TCP = 0.015
 0.11 m below the palm frame, the TCP is 0.095 m below it."""
 
 TIP_CLEARANCE = 0.002
-"""Height of the fingertips above a part's underside when grasping it: close to the table, never on it."""
+"""Height of the fingertips above a part's underside (a bar's, a screw head's) when grasping it: close to the
+table, never on it, and clear of the bar a screw head rests on."""
 
 HOVER = 0.06
 """Height of the approach pose above a grasp or release pose (``above(x)``)."""
 
-HOME = (0.0, 0.2258, 0.0, 1.1218, 0.0, 1.794, 0.0, 0.045)
+FINGER_OPEN = 0.025
+"""Finger joint value of the open hand (m from the centre): wide enough around every part of the kit (a bar is
+1.5 cm wide), narrow enough to miss the neighbours of a part in the loose rows (6 cm apart)."""
+
+HOME = (0.0, 0.2258, 0.0, 1.1218, 0.0, 1.794, 0.0, FINGER_OPEN)
 """Start configuration: the TCP 0.4 m above the table at (0.4, 0), pointing down, fingers open."""
 
 ASSEMBLY_ORIGIN = Pose(0.45, -0.17, 0.0)
@@ -98,7 +103,7 @@ def grip_height(obj: ObjectId, kit: Kit) -> float:
     """Height of the TCP above the part frame when grasping it."""
     if obj.type == BAR:
         return TIP_CLEARANCE + FINGERTIP_BELOW_TCP
-    return kit.screw.head_height / 2 - 0.0015 + FINGERTIP_BELOW_TCP
+    return min(TIP_CLEARANCE, kit.screw.head_height / 2) + FINGERTIP_BELOW_TCP  # the head's upper half
 
 
 def grip_half_width(obj: ObjectId, kind: str, kit: Kit) -> float:
@@ -311,18 +316,25 @@ def check_placements(world: AssemblyWorld, order: Sequence[ObjectId],
     return out
 
 
+LOOSE_BARS_PER_COLUMN = 4
+"""Loose bars lie side by side, this many per column, the columns one bar length (plus a gap) apart."""
+
+
 def loose_layout(graph: ConnectionGraph, kit) -> dict[ObjectId, np.ndarray]:
-    """Where the parts lie before the assembly: bars in a row along x at y = 0.22 m, screws standing head up
-    in a row at y = 0.12 m."""
+    """Where the parts lie before the assembly, well inside the arm's reach: bars along x, side by side at
+    6 cm spacing from (0.40, 0.16); screws standing head up in a row from (0.52, 0.12), 4.5 cm apart."""
     out = {}
-    cursor = 0.33
+    x, row, widest = 0.40, 0, 0.0
     for o, kind in graph.objects:
         if o.type == BAR:
             length = kit.bar(kind).length
-            out[o] = part_transform(Pose(cursor + length / 2, 0.22, 0.0, 0.0))
-            cursor += length + 0.035
+            if row == LOOSE_BARS_PER_COLUMN:
+                x, row, widest = x + widest + 0.04, 0, 0.0
+            widest = max(widest, length)
+            out[o] = part_transform(Pose(x, 0.16 + 0.06 * row, 0.0, 0.0))
+            row += 1
     for i, o in enumerate(sorted(o for o, _ in graph.objects if o.type == SCREW)):
-        out[o] = part_transform(Pose(0.40 + 0.045 * i, 0.12, 0.0, kit.screw.shaft_length))
+        out[o] = part_transform(Pose(0.52 + 0.045 * i, 0.12, 0.0, kit.screw.shaft_length))
     return out
 
 
@@ -358,8 +370,8 @@ class StaticCheck:
 def static_check(model: Model, kit: Kit, connections: Sequence, gains: Gains, v_max: float, a_max: float,
                  start: Mapping[ObjectId, np.ndarray] | None = None) -> StaticCheck:
     """Every placement and every arm path of Fig. 13's expansion of `connections`, checked before anything
-    moves: the parts are placed in the grammar's order at the poses `plan_layout` gives; each object's eight
-    moves (above, down, grasp, up; above the goal, down, release, up) are predicted with Eq. (2)
+    moves: the parts are placed in the grammar's order at the poses `plan_layout` gives; each object's six
+    moves (above, down, grasp; up, above the goal, down, release; up) are predicted with Eq. (2)
     (`predict_path`) and checked with the carried part moving with the hand. `start` overrides where the
     loose parts lie (default `loose_layout`)."""
     from dsl.assembly import graph_from_symbols, plan_layout
@@ -409,7 +421,7 @@ def static_check(model: Model, kit: Kit, connections: Sequence, gains: Gains, v_
         move(lifted(r), o, "above the goal", (o, grasp))
         move(r, o, "down to the goal", (o, grasp))
         world.set_part(o, fk(model, q)[tcp] @ grasp)
-        q[finger] = float(model.upper[finger])
+        q[finger] = FINGER_OPEN
         move(lifted(r), o, "up from the goal")
     return StaticCheck(tuple(findings), len(order), paths)
 

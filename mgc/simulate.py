@@ -33,7 +33,7 @@ from dsl.diagnostics import MgError, Span, error
 from dsl.ir import AutomatonDecl, Call, Domain, GrammarDecl, NonterminalRef, Num
 from dsl.mg import OnlineParser, Supervisor, TraceEntry, compile_grammar, task_grammar
 from kinematics import Gains, fk, load_urdf
-from kinematics.assembly_world import (ASSEMBLY_ORIGIN, HOME, AssemblyWorld, check_placements, eq2_velocity,
+from kinematics.assembly_world import (ASSEMBLY_ORIGIN, FINGER_OPEN, HOME, AssemblyWorld, check_placements, eq2_velocity,
                                        loose_layout, part_name, part_transform, placement_order, planar_pose,
                                        tcp_yaw, tilt, x4_of)
 
@@ -49,7 +49,7 @@ E_STRING = "E532"
 
 MAX_TIME_PER_SYMBOL = 120.0
 """Simulated seconds allowed per connection symbol before the run is stopped as stuck (a symbol takes
-about 25 s: two pick-and-places of eight moves)."""
+about 15 s: two pick-and-places of six moves each)."""
 
 LOG_EVERY = 5
 """Trajectory log decimation: one sample every this many control ticks (the trace keeps every event)."""
@@ -86,11 +86,12 @@ class AssemblyPlant:
         self.grasped: ObjectId | None = None
         self.grasp: np.ndarray | None = None
         self.focus: ObjectId | None = None
-        self.finger_target = float(model.upper[self.finger])
+        self.finger_target = FINGER_OPEN
         self.closing: ObjectId | None = None
         self.collisions: list[dict] = []
         self.paths_checked = 0
         self.last_qdot = np.zeros(len(self.arm))
+        self.handled: list[dict] = []
         self.poses = fk(model, self.q)
 
     # sensors -------------------------------------------------------------------------------------------
@@ -109,7 +110,7 @@ class AssemblyPlant:
         return position, angle
 
     def fingers_open(self) -> bool:
-        return self.q[self.finger] >= self.model.upper[self.finger] - 1e-9
+        return self.q[self.finger] >= FINGER_OPEN - 1e-9
 
     # actuators -----------------------------------------------------------------------------------------
     def command_close(self, o: ObjectId) -> None:
@@ -121,8 +122,9 @@ class AssemblyPlant:
         if self.grasped is not None:
             self.parts[self.grasped] = self.poses[self.tcp] @ self.grasp  # released at the FK pose
             self.world.set_part(self.grasped, self.parts[self.grasped])
+            self.handled[-1]["released"] = round(self.time, 4)
         self.grasped, self.grasp, self.closing = None, None, None
-        self.finger_target = float(self.model.upper[self.finger])
+        self.finger_target = FINGER_OPEN
 
     def step(self, qdot_arm: np.ndarray | None, dt: float) -> None:
         if qdot_arm is not None:
@@ -135,6 +137,8 @@ class AssemblyPlant:
                 self.poses = fk(self.model, self.q)
                 self.grasped, self.closing = self.closing, None
                 self.grasp = np.linalg.inv(self.poses[self.tcp]) @ self.parts[self.grasped]
+                self.handled.append({"part": part_name(self.grasped), "grasped": round(self.time, 4),
+                                     "released": None})
         self.time += dt
         self.poses = fk(self.model, self.q)
 
@@ -159,6 +163,7 @@ class SimulationResult:
     paths_checked: int
     placements_checked: int
     final_qdot: tuple[float, ...] = ()
+    handled: tuple[dict, ...] = ()
     trace: tuple[TraceEntry, ...] = ()
     log: dict = field(default_factory=dict)
     files: dict = field(default_factory=dict)
@@ -174,7 +179,8 @@ class SimulationResult:
                 "parts": self.parts, "planned": self.planned, "fault": self.fault, "ticks": self.ticks,
                 "sim_time": round(self.sim_time, 4), "wall_time": round(self.wall_time, 3),
                 "paths_checked": self.paths_checked, "placements_checked": self.placements_checked,
-                "final_joint_velocity": list(self.final_qdot), "files": dict(self.files)}
+                "final_joint_velocity": list(self.final_qdot), "handled": list(self.handled),
+                "files": dict(self.files)}
 
 
 # ---------------------------------------------------------------------------------------------- loading
@@ -334,7 +340,7 @@ def simulate(file: str | Path, string: str | Sequence[str] | None = None, *, aut
         tuple(plant.collisions), {part_name(o): planar_pose(p).to_json() for o, p in sorted(plant.parts.items())},
         {part_name(o): p.to_json() for o, p in sorted(layout.items())}, fault, ticks, plant.time,
         _time.perf_counter() - started, plant.paths_checked, len(order),
-        tuple(float(v) for v in plant.last_qdot), tuple(parser.trace),
+        tuple(float(v) for v in plant.last_qdot), tuple(plant.handled), tuple(parser.trace),
         {"joints": list(model.dof_names), "rate": settings.rate, "every": LOG_EVERY,
          "samples": [{"time": round(float(t), 4), "q": [round(float(v), 6) for v in q]}
                      for t, q in zip(log_t, log_q)]})
