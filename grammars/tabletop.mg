@@ -6,6 +6,7 @@
 #   mgc parse grammars/tabletop.mg "pick up the red block from the table"          # the one on the table
 #   mgc parse grammars/tabletop.mg "pick up the green block from the table"        # none: error
 #   mgc parse grammars/tabletop.mg "pick up the big red block and the small blue block"
+#   mgc plan  grammars/tabletop.mg "fetch the big red block and the small blue block"
 
 domain tabletop
 
@@ -52,10 +53,16 @@ operator STOW(o: object)                 # put the lifted object into the robot'
 
 task pick_up(o: object)
 task grasp(o: object)
+task fetch(o: object)
 
 method m_pickup = pick_up(o):
-  move_to: GO_TO(o), search: SEARCH(o), grasp: grasp(o), lift_up: MOVE_HAND_UP(o), stow: STOW(o)
-  order move_to < grasp, search < grasp, grasp < lift_up < stow
+  move_to: GO_TO(o), search: SEARCH(o), grasp: grasp(o), lift_up: MOVE_HAND_UP(o)
+  order move_to < grasp, search < grasp, grasp < lift_up
+
+# One hand holds one block: "pick up A and B" has no plan, "fetch A and B" stows each in the basket.
+method m_fetch = fetch(o):
+  take: pick_up(o), stow: STOW(o)
+  order take < stow
 
 method m_grasp = grasp(o):
   reach_out: MOVE_HAND_TO(o), close_fingers: CLOSE_FINGERS(o)
@@ -76,6 +83,7 @@ lexicon
   "close fingers" : S          := CLOSE_FINGERS
   "lift up"       : S/NP       := \x. MOVE_HAND_UP(x)
   "stow"          : S/NP       := \x. STOW(x)
+  "fetch"         : S/NP       := \x. fetch(x)
 
   "the"           : NP/N       := \p. the(p)
   "a"             : NP/N       := \p. a(p)
