@@ -14,6 +14,9 @@ the last rule) so that
   the wrong order);
 - one derivation per logical form can be read back (`Forest.derivation`), or all of them (`derivations`).
 
+`build_chart` also skips composition and raising when no word of the input takes a functor argument, as
+none of their results could then be part of a complete parse (its docstring gives the argument).
+
 Complete parses are the entries over the whole command whose category is the start category (``S``); their
 logical forms are the command's *distinct readings*.
 """
@@ -31,8 +34,8 @@ from .rules import BINARY_RULES, BACKWARD, FORWARD, RaiseTargets, Sign, backward
 MAX_CHART_ITEMS = 50_000
 """Most chart entries (span, category, logical form) one parse may build before it stops.
 
-With packing the chart grows polynomially in the command's length for the lexicons we ship (a 40-word
-coordination needs a few thousand entries), but a lexicon with many genuinely ambiguous entries can make the
+With packing the chart grows polynomially in the command's length for the lexicons we ship (a 42-word
+coordination needs 144 entries, 796 with composition and raising kept on; docs/benchmarks.md), but a lexicon with many genuinely ambiguous entries can make the
 number of distinct logical forms per span exponential. ``mgc parse --max-chart-items N`` raises the limit.
 """
 
