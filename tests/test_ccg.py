@@ -447,3 +447,30 @@ def test_sequence_markers_comma_and_semicolon():
     net = result.network
     assert [str(net.alpha[l]) for l in net.labels] == ["GO_TO(blue_small)", "SEARCH(blue_small)",
                                                        "grasp(blue_small)", "MOVE_HAND_UP(blue_small)"]
+
+
+def test_derivation_text_and_json_show_raising_and_composition(kitchen):
+    from dsl.ccg import derivation_to_json
+    chart = parse_chart(kitchen, "the bacon which i will cook", start="NP")
+    [(_, d, _)] = chart.readings
+    text = format_derivation(d, chart.tokens)
+    lines = text.splitlines()
+    assert lines[0].split() == ["the", "bacon", "which", "i", "will", "cook"]
+    assert ">T" in text and ">B" in text and lines[-1].strip() == "NP"
+    tree = derivation_to_json(d, chart.tokens)
+    assert (tree["rule"], tree["category"], tree["span"], tree["text"]) == (">", "NP", [0, 6],
+                                                                         "the bacon which i will cook")
+
+    def leaves(node):
+        return [node] if not node["children"] else [x for c in node["children"] for x in leaves(c)]
+
+    assert [(l["rule"], l["text"]) for l in leaves(tree)] == [("lex", w) for w in lines[0].split()]
+    rules = set()
+
+    def walk(node):
+        rules.add(node["rule"])
+        for c in node["children"]:
+            walk(c)
+
+    walk(tree)
+    assert {">T", ">B", ">", "<"} <= rules
