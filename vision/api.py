@@ -11,6 +11,7 @@ import os
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
+from multiprocessing import get_context
 from typing import Callable, Sequence
 
 from dsl.assembly import Kit, load_kit
@@ -99,7 +100,10 @@ def symbols_from_recordings(paths: Sequence[str | os.PathLike], jobs: int | None
     else:
         workers = min(jobs or os.cpu_count() or 1, total)
         try:
-            with ProcessPoolExecutor(workers, initializer=_init_worker) as pool:
+            # spawn, not fork: the parent may hold OpenCV's or a caller's threads, and a forked child can
+            # inherit their locks taken
+            with ProcessPoolExecutor(workers, mp_context=get_context("spawn"),
+                                     initializer=_init_worker) as pool:
                 futures = {pool.submit(_work, p, kit, options): i for i, p in enumerate(paths)}
                 for fut in as_completed(futures):
                     done(futures[fut], fut.result())

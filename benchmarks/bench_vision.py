@@ -1,0 +1,154 @@
+"""Vision benchmark (issue 8): accuracy of RGBD → symbols, and per-stage speed at 640×480 on one core.
+
+Accuracy: the three Fig. 8 demonstrations and `--random` random assemblies, each recorded once with the
+documented noise model and the hand (vision.noise and vision.scene, default options) and once without noise
+(with shorter phases, to save time); the strings
+must equal the ground truth (100 % without noise, ≥ 95 % with). Mismatches are listed.
+
+Speed: every frame of one noisy Fig. 8 recording through the pipeline, per stage, on one core (OpenCV and
+OpenMP limited to one thread), next to Open3D doing the same jobs on the same frames: `segment_plane`
+(RANSAC table plane) and `cluster_dbscan` (Euclidean clustering of the points off the plane).
+
+    .venv/bin/python benchmarks/bench_vision.py [--random 20] [--seed 0] [--json OUT.json]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import cv2  # noqa: E402
+import numpy as np  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from dsl.assembly import load_kit  # noqa: E402
+from vision import (NoiseModel, ScriptOptions, open_recording, random_sequence,  # noqa: E402
+                    symbols_from_recording, synthesize)
+from vision.pipeline import STAGES, Processor  # noqa: E402
+from vision.plane import grid_points  # noqa: E402
+
+FIG8 = [
+    "1.0-0→0.0-0 1.0-0→0.1-0 1.1-0→0.0-1 1.2-0→0.1-1 1.1-0→0.2-0 1.2-0→0.2-1".split(),
+    "1.0-0→0.0-0 1.1-0→0.0-1 1.2-0→0.1-0 1.0-0→0.1-1 1.1-0→0.2-0 1.2-0→0.2-1".split(),
+    "1.0-0→0.0-0 1.1-0→0.0-1 1.0-0→0.1-0 1.1-0→0.2-0 1.2-0→0.1-1 1.2-0→0.2-1".split(),
+]
+
+
+FAST = ScriptOptions(start_frames=2, approach_frames=1, carry_frames=2, retract_frames=1, idle_frames=2)
+
+
+def accuracy(sequences, noise: NoiseModel, folder: Path, label: str, timing: ScriptOptions | None = None
+             ) -> dict:
+    exact, frames, busy, mismatches = 0, 0, 0.0, []
+    for i, seq in enumerate(sequences):
+        path = folder / f"{label}{i}.npz"
+        opts = ScriptOptions(**{**(timing or ScriptOptions()).__dict__, "seed": i})
+        truth = synthesize(seq, path, seed=i, noise=noise, options=opts).symbols
+        result = symbols_from_recording(path)
+        frames += result.frames
+        busy += result.seconds
+        if result.symbols == truth:
+            exact += 1
+        else:
+            mismatches.append({"recording": i, "truth": list(truth), "found": list(result.symbols)})
+        path.unlink()
+        print(f"  {label} {i + 1}/{len(sequences)}: {'exact' if result.symbols == truth else 'MISMATCH'}",
+              file=sys.stderr)
+    return {"recordings": len(sequences), "exact": exact, "rate": exact / len(sequences), "frames": frames,
+            "pipeline_fps": frames / busy, "mismatches": mismatches}
+
+
+def speed(path: Path) -> dict:
+    kit = load_kit()
+    with open_recording(path) as rec:
+        frames = [rec.frame(i) for i in range(rec.frames)]
+        header = rec.header
+    best = None
+    for _ in range(2):                                    # the better of two passes (machine is shared)
+        proc = Processor(header, kit)
+        start = time.perf_counter()
+        for d, c in frames:
+            proc.process(d, c)
+        total = time.perf_counter() - start
+        if best is None or total < best[0]:
+            best = (total, dict(proc.stages))
+    total, stages = best
+    n = len(frames)
+    ours = {"frames": n, "fps": n / total, "ms_per_frame": 1000 * total / n,
+            "stages_ms": {s: 1000 * stages[s] / n for s in STAGES}}
+    return {"ours": ours, "open3d": _open3d(frames, header, proc)}
+
+
+def _open3d(frames, header, proc: Processor) -> dict:
+    try:
+        import open3d as o3d
+    except Exception as exc:  # the bench extra is missing, or a system library of it is
+        return {"error": f"open3d unavailable: {exc}"}
+    intr = header["intrinsics"]
+    rays = proc.rays
+    t_plane = t_plane_grid = t_dbscan = t_convert = 0.0
+    sample = frames[:: max(1, len(frames) // 12)]
+    for d, _ in sample:
+        depth = d.astype(np.float32) / 1000
+        t0 = time.perf_counter()
+        ok = depth > 0
+        pts = rays[ok] * depth[ok][:, None]
+        cloud = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(pts))
+        t1 = time.perf_counter()
+        model, inliers = cloud.segment_plane(distance_threshold=0.008, ransac_n=3, num_iterations=64)
+        t2 = time.perf_counter()
+        grid = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(grid_points(depth, rays)))
+        t3 = time.perf_counter()
+        grid.segment_plane(distance_threshold=0.008, ransac_n=3, num_iterations=64)
+        t4 = time.perf_counter()
+        a, b, c, e = model
+        n = np.array([a, b, c])
+        height = np.abs(pts @ n + e) / np.linalg.norm(n)
+        off = cloud.select_by_index(np.nonzero(height > 0.004)[0].tolist())
+        t5 = time.perf_counter()
+        off.cluster_dbscan(eps=0.01, min_points=8)
+        t6 = time.perf_counter()
+        t_convert += t1 - t0
+        t_plane += t2 - t1
+        t_plane_grid += t4 - t3
+        t_dbscan += t6 - t5
+    k = len(sample)
+    return {"frames": k, "points_to_cloud_ms": 1000 * t_convert / k, "segment_plane_full_ms": 1000 * t_plane / k,
+            "segment_plane_grid_ms": 1000 * t_plane_grid / k, "cluster_dbscan_ms": 1000 * t_dbscan / k,
+            "version": o3d.__version__}
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--random", type=int, default=20, help="random assemblies besides Fig. 8 (default 20)")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--json", help="also write the results to this file")
+    args = parser.parse_args()
+    cv2.setNumThreads(1)
+    kit = load_kit()
+    rng = np.random.default_rng(args.seed)
+    sequences = [list(s) for s in FIG8] + [list(random_sequence(rng, kit)) for _ in range(args.random)]
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        speed_path = folder / "speed.npz"
+        synthesize(FIG8[0], speed_path, seed=100)
+        results = {"machine": "2 cores shared, 24 GiB, Python %d.%d" % sys.version_info[:2],
+                   "speed": speed(speed_path)}
+        results["noisy"] = accuracy(sequences, NoiseModel(), folder, "noisy")
+        results["noise_free"] = accuracy(sequences, NoiseModel.none(), folder, "clean", FAST)
+    print(json.dumps(results, indent=2, ensure_ascii=False))
+    if args.json:
+        Path(args.json).write_text(json.dumps(results, indent=2, ensure_ascii=False), encoding="utf-8")
+    ok = results["noise_free"]["rate"] == 1.0 and results["noisy"]["rate"] >= 0.95
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,116 @@
+"""Section IV end to end: synthetic recordings → symbol strings, through the API and `mgc vision`.
+
+A small version of the accuracy requirement (benchmarks/bench_vision.py runs the full one): the three Fig. 8
+demonstrations and random assemblies, with the documented noise and the hand, give exactly the ground-truth
+strings; without noise too. Recordings are short (one or two frames per phase) and written into tmp_path.
+"""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from dsl.assembly import graph_from_symbols, load_kit, same_assembly
+from mgc.cli import main
+from vision import (NoiseModel, ScriptOptions, random_sequence, symbols_from_recording, symbols_from_recordings,
+                    synthesize)
+
+FIG8 = [
+    "1.0-0→0.0-0 1.0-0→0.1-0 1.1-0→0.0-1 1.2-0→0.1-1 1.1-0→0.2-0 1.2-0→0.2-1".split(),
+    "1.0-0→0.0-0 1.1-0→0.0-1 1.2-0→0.1-0 1.0-0→0.1-1 1.1-0→0.2-0 1.2-0→0.2-1".split(),
+    "1.0-0→0.0-0 1.1-0→0.0-1 1.0-0→0.1-0 1.1-0→0.2-0 1.2-0→0.1-1 1.2-0→0.2-1".split(),
+]
+FAST = dict(start_frames=2, approach_frames=1, carry_frames=1, retract_frames=1, idle_frames=2)
+
+
+@pytest.fixture(scope="module")
+def recordings(tmp_path_factory):
+    """The three Fig. 8 demonstrations and two random assemblies, with noise and the hand."""
+    folder = tmp_path_factory.mktemp("recordings")
+    kit = load_kit()
+    rng = np.random.default_rng(11)
+    sequences = [list(s) for s in FIG8] + [list(random_sequence(rng, kit)) for _ in range(2)]
+    out = []
+    for i, seq in enumerate(sequences):
+        path = folder / f"demo{i}.npz"
+        summary = synthesize(seq, path, seed=i, options=ScriptOptions(seed=i, **FAST))
+        out.append((path, summary.symbols))
+    return out
+
+
+def test_section_IV_fig8_recordings_give_the_fig8_strings(recordings):
+    for (path, truth), fig8 in zip(recordings[:3], FIG8):
+        assert truth == tuple(fig8)
+        result = symbols_from_recording(path)
+        assert result.symbols == tuple(fig8), path.name
+        assert result.frames > 20 and result.fps > 0
+        assert set(result.stages) == {"plane", "segmentation", "structure", "tracking", "connections"}
+
+
+def test_section_IV_D_symbols_are_renumbered_in_joining_order(recordings):
+    kit = load_kit()
+    path, truth = recordings[0]
+    result = symbols_from_recording(path)
+    raw = [e.symbol for e in result.events if e.made]
+    assert len(raw) == len(truth) and raw != list(truth)      # raw track numbers are not the paper's
+    assert same_assembly(graph_from_symbols(raw, kit), graph_from_symbols(truth, kit), kit)
+    frames = [e.frame for e in result.events]
+    assert frames == sorted(frames) and len(set(frames)) == len(frames)  # one new symbol per graph change
+
+
+def test_noisy_random_assemblies_and_parallel_processing(recordings):
+    paths = [p for p, _ in recordings]
+    seen = []
+    results = symbols_from_recordings(paths, jobs=2, progress=lambda p, done, total: seen.append((done, total)))
+    assert [r.path for r in results] == [str(p) for p in paths]
+    mismatches = [r.path for r, (_, truth) in zip(results, recordings) if r.symbols != truth]
+    assert mismatches == []
+    assert sorted(seen) == [(k, len(paths)) for k in range(1, len(paths) + 1)]
+
+
+def test_noise_free_recording_equals_ground_truth(tmp_path):
+    kit = load_kit()
+    seq = random_sequence(np.random.default_rng(5), kit, bars=(3, 4))
+    path = tmp_path / "clean.npz"
+    summary = synthesize(seq, path, seed=9, noise=NoiseModel.none(), options=ScriptOptions(seed=9, **FAST))
+    assert symbols_from_recording(path).symbols == summary.symbols == seq
+
+
+def test_dask_local_cluster(recordings):
+    distributed = pytest.importorskip("distributed")
+    paths = [p for p, _ in recordings[:2]]
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
+                                  dashboard_address=None) as cluster:
+        results = symbols_from_recordings(paths, cluster=cluster.scheduler_address)
+    assert [r.symbols for r in results] == [truth for _, truth in recordings[:2]]
+
+
+def test_recordings_errors_are_collected(recordings, tmp_path):
+    from dsl.diagnostics import MgError
+    bad = tmp_path / "bad.npz"
+    bad.write_bytes(b"not a zip")
+    with pytest.raises(MgError) as exc:
+        symbols_from_recordings([recordings[0][0], bad], jobs=1)
+    assert [d.span.file for d in exc.value.diagnostics] == [str(bad)]
+
+
+def test_cli_synth_then_vision_with_debug_images(tmp_path, capsys):
+    seq = tmp_path / "seq.txt"
+    seq.write_text('"' + '" "'.join(FIG8[2]) + '"\n', encoding="utf-8")
+    rec = tmp_path / "rec.npz"
+    assert main(["vision", "synth", str(seq), "-o", str(rec), "--seed", "4", "--format", "json",
+                 "--approach-frames", "1", "--carry-frames", "1", "--retract-frames", "1",
+                 "--idle-frames", "2", "--camera-height", "1.1", "--lighting", "0.1"]) == 0
+    made = json.loads(capsys.readouterr().out)
+    assert made["symbols"] == FIG8[2] and made["frames"] > 20
+    debug = tmp_path / "debug"
+    assert main(["vision", str(rec), "--format", "json", "--debug", str(debug)]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert list(out)[:3] == ["symbols", "frames", "fps"]
+    assert out["symbols"] == FIG8[2] and out["frames"] == made["frames"]
+    names = {p.name for p in debug.iterdir()}
+    for kind in ("segmentation", "clusters", "lines", "connections"):
+        assert sum(n.endswith(f"_{kind}.png") for n in names) == len(FIG8[2]) + 2   # first, last, each symbol
+    assert main(["vision", str(rec)]) == 0
+    assert capsys.readouterr().out.startswith('"1.0-0→0.0-0"')
