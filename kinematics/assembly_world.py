@@ -29,10 +29,12 @@ import numpy as np
 from dsl.assembly import BAR, SCREW, ConnectionGraph, Kit, ObjectId, Pose
 
 from .collision import CollisionWorld, Contact, PathCheck, densify, pair
-from .control import Gains, control_law, pose_error
+from .control import Gains
 from .fk import fk, jacobian
 from .model import Geometry, Model, frozen_array
 from .profiles import Trapezoid
+from .task_control import ArmChain, chain_jacobian, eq2
+from .task_control import pose_error as task_pose_error
 from .tracking import limit_velocity
 
 YAW_SCALE = 0.1
@@ -126,13 +128,10 @@ def x4_of(pose: np.ndarray) -> np.ndarray:
 
 
 def pose_of(x4: np.ndarray) -> np.ndarray:
-    """The top-down TCP pose of task coordinates."""
+    """The top-down TCP pose of task coordinates: ``Rz(ψ) · diag(−1, 1, −1)`` at the position."""
     yaw = float(x4[3]) / YAW_SCALE
     c, s = math.cos(yaw), math.sin(yaw)
-    out = np.eye(4)
-    out[:3, :3] = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ np.diag([-1.0, 1.0, -1.0])
-    out[:3, 3] = x4[:3]
-    return out
+    return np.array([[-c, -s, 0.0, x4[0]], [-s, c, 0.0, x4[1]], [0.0, 0.0, -1.0, x4[2]], [0.0, 0.0, 0.0, 1.0]])
 
 
 def grasp_x4(part: np.ndarray, obj: ObjectId, kit: Kit, near_yaw: float = 0.0) -> np.ndarray:
@@ -149,15 +148,17 @@ def grasp_x4(part: np.ndarray, obj: ObjectId, kit: Kit, near_yaw: float = 0.0) -
 
 
 def eq2_velocity(model: Model, q: np.ndarray, tcp: int, arm: np.ndarray, x_r: np.ndarray, v_r: np.ndarray,
-                 gains: Gains, poses: np.ndarray | None = None) -> np.ndarray:
+                 gains: Gains, poses: np.ndarray | None = None, chain: ArmChain | None = None) -> np.ndarray:
     """Eq. (2), corrected, for task-coordinate reference `x_r` and velocity `v_r`: joint velocities of `arm`
-    (scaled into the URDF velocity limits)."""
+    (scaled into the URDF velocity limits). Pass `poses` (from `fk`) and a prebuilt `chain`
+    (``ArmChain.build(model, tcp, arm)``) in a control loop."""
     poses = fk(model, q) if poses is None else poses
+    chain = ArmChain.build(model, tcp, arm) if chain is None else chain
     v_r = np.broadcast_to(np.asarray(v_r, dtype=float), (4,))
-    error = pose_error(poses[tcp], pose_of(x_r))
+    error = task_pose_error(poses[tcp], pose_of(x_r))
     twist = np.array([v_r[0], v_r[1], v_r[2], 0.0, 0.0, v_r[3] / YAW_SCALE])
-    jac = jacobian(model, q, tcp, poses=poses)[:, arm]
-    return limit_velocity(control_law(jac, q[arm], error, twist, gains), model.velocity[arm])
+    qdot = eq2(chain_jacobian(chain, poses), q[chain.dofs], error, twist, gains)
+    return limit_velocity(qdot, model.velocity[chain.dofs])
 
 
 @dataclass(frozen=True)
@@ -208,9 +209,10 @@ def predict_path(model: Model, q0: np.ndarray, tcp: int, arm: np.ndarray, move: 
     dt = 1.0 / rate
     q = np.array(q0, dtype=float)
     out = [q.copy()]
+    chain = ArmChain.build(model, tcp, arm)
     for k in range(1, int(math.ceil((move.tn + settle) * rate)) + 1):
         x_r, v_r = move.sample((k - 1) * dt)
-        q[arm] += eq2_velocity(model, q, tcp, arm, x_r, v_r, gains) * dt
+        q[arm] += eq2_velocity(model, q, tcp, arm, x_r, v_r, gains, chain=chain) * dt
         out.append(q.copy())
     return np.array(out)
 

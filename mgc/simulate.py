@@ -33,6 +33,7 @@ from dsl.diagnostics import MgError, Span, error
 from dsl.ir import AutomatonDecl, Call, Domain, GrammarDecl, NonterminalRef, Num
 from dsl.mg import OnlineParser, Supervisor, TraceEntry, compile_grammar, task_grammar
 from kinematics import Gains, fk, load_urdf
+from kinematics.task_control import ArmChain
 from kinematics.assembly_world import (ASSEMBLY_ORIGIN, FINGER_OPEN, HOME, AssemblyWorld, check_placements, eq2_velocity,
                                        loose_layout, part_name, part_transform, placement_order, planar_pose,
                                        tcp_yaw, tilt, x4_of)
@@ -76,6 +77,7 @@ class AssemblyPlant:
         self.parts = {o: np.array(p, dtype=float) for o, p in start.items()}
         self.tcp = model.link_index("tcp")
         self.arm = model.chain_dofs(self.tcp)
+        self.chain = ArmChain.build(model, self.tcp, self.arm)
         self.finger = [d for d in range(model.dof) if d not in set(self.arm.tolist())][0]
         fingers = tuple(model.links[i] for i in range(len(model.links)) if model.q_index[i] == self.finger)
         left = model.geometries[model.link_index(fingers[0])][0]
@@ -316,7 +318,8 @@ def simulate(file: str | Path, string: str | Sequence[str] | None = None, *, aut
                 plant.step(None, dt)  # fault: zero joint velocity
             elif "x_r" in outputs and "v_r" in outputs and parser.running:
                 qdot = eq2_velocity(model, plant.q, plant.tcp, plant.arm, np.asarray(outputs["x_r"], dtype=float),
-                                    np.asarray(outputs["v_r"], dtype=float), settings.gains, plant.poses)
+                                    np.asarray(outputs["v_r"], dtype=float), settings.gains, plant.poses,
+                                    plant.chain)
                 plant.last_qdot = qdot
                 plant.step(qdot, dt)
             else:
