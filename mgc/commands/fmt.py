@@ -1,0 +1,66 @@
+"""``mgc fmt FILE… [--check] [--stdout]``: the canonical layout of `.mg` files (`dsl.fmt`).
+
+Without `--check` each file that is not in the canonical layout is rewritten in place (atomically). With
+`--check` nothing is written and the exit code is 1 when any file would change (for CI). A file that does not
+parse is left alone and its syntax errors are printed; the exit code is then 1. JSON (``--format json``):
+``{"files": [{"path", "changed", "diagnostics": [...]}]}`` (docs/cli.md).
+"""
+from __future__ import annotations
+
+import sys
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("fmt", help="format .mg files in the canonical layout",
+                              description="Rewrite .mg files in the one canonical layout (comments kept).")
+    p.add_argument("files", nargs="+", metavar="FILE.mg")
+    p.add_argument("--check", action="store_true", help="write nothing; exit 1 if a file is not formatted")
+    p.add_argument("--stdout", action="store_true", help="print the formatted text instead of writing files")
+    p.add_argument("--format", choices=("text", "json"), default="text")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from dsl.diagnostics import MgError
+    from dsl.fmt import format_source
+    from dsl.loader import check_file, decode_source
+
+    from ..output import atomic_write, emit_json, format_diagnostic
+    from .check import diagnostic_json
+
+    rows = []
+    failed = False
+    for path in args.files:
+        try:
+            with open(path, "rb") as fh:
+                text, diagnostics = decode_source(fh.read(), path)
+        except OSError:
+            text, diagnostics = None, check_file(path)[1]
+        formatted = None
+        if text is not None:
+            try:
+                formatted = format_source(text, path)
+            except MgError as exc:
+                diagnostics = exc.diagnostics
+        changed = formatted is not None and formatted != text
+        if formatted is None:
+            failed = True
+        elif changed and args.check:
+            failed = True
+        elif args.stdout:
+            sys.stdout.write(formatted)
+        elif changed:
+            atomic_write(path, formatted)
+        rows.append((path, changed, diagnostics))
+    if args.format == "json":
+        emit_json({"files": [{"path": p, "changed": c, "diagnostics": [diagnostic_json(d) for d in ds]}
+                             for p, c, ds in rows]})
+    else:
+        for path, changed, diagnostics in rows:
+            for d in diagnostics:
+                sys.stderr.write(format_diagnostic(d) + "\n")
+            if changed and args.check:
+                print(f"{path}: not formatted")
+            elif changed and not args.stdout:
+                print(f"{path}: formatted")
+    return 1 if failed else 0
