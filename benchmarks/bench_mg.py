@@ -46,7 +46,7 @@ def main() -> None:
     dt = 1.0 / RATE
 
     # full controller: sensors → tokens → parse → rule → Eq. (2) → integrate
-    ticks, start = 0, time.perf_counter()
+    ticks, start, cpu = 0, time.perf_counter(), time.process_time()
     for _ in range(MOVES):
         q = q0.copy()
         parser = OnlineParser(compiled, constants=move.variables(0.0), trace=False)
@@ -56,19 +56,21 @@ def main() -> None:
             q[arm] += eq2_velocity(model, q, tcp, arm, out["x_r"], out["v_r"], gains, poses, chain) * dt
             ticks += 1
     full = ticks / (time.perf_counter() - start)
+    full_cpu = ticks / (time.process_time() - cpu)
     err = float(np.linalg.norm(x4_of(fk(model, q)[tcp]) - goal))
 
     # the parse alone
-    ticks, start = 0, time.perf_counter()
+    ticks, start, cpu = 0, time.perf_counter(), time.process_time()
     for _ in range(MOVES):
         parser = OnlineParser(compiled, constants=move.variables(0.0), trace=False)
         for k in range(n_ticks):
             parser.tick({"time": k * dt, "x": x0})
             ticks += 1
     parse_only = ticks / (time.perf_counter() - start)
+    parse_cpu = ticks / (time.process_time() - cpu)
 
     # Eq. (2) alone (with FK), references from the closed form
-    ticks, start = 0, time.perf_counter()
+    ticks, start, cpu = 0, time.perf_counter(), time.process_time()
     for _ in range(MOVES):
         q = q0.copy()
         for k in range(n_ticks):
@@ -77,31 +79,33 @@ def main() -> None:
             q[arm] += eq2_velocity(model, q, tcp, arm, x_r, v_r, gains, poses, chain) * dt
             ticks += 1
     eq2_only = ticks / (time.perf_counter() - start)
+    eq2_cpu = ticks / (time.process_time() - cpu)
 
     # the hand-written loop of kinematics.tracking (same move as a Cartesian profile)
     profile = CartesianProfile.plan(pose_of(x0), pose_of(goal), 0.3, 0.8, 3.0, 8.0)
-    ticks, start = 0, time.perf_counter()
+    ticks, start, cpu = 0, time.perf_counter(), time.process_time()
     for _ in range(MOVES):
         tr = track(model, q0, profile, tcp, gains=gains, rate=RATE, dofs=arm, eps=1e-4)
         ticks += len(tr.times)
     tracking = ticks / (time.perf_counter() - start)
+    tracking_cpu = ticks / (time.process_time() - cpu)
 
     # Fig. 4's assembly, reenacted end to end
     string = dsl.load(grammars.path("assembly.mg")).automaton_map["fig8"].strings[0]
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     result = simulate(grammars.path("assembly.mg"), list(string), trace=False)
     wall = time.perf_counter() - start
+    wall_cpu = time.process_time() - cpu
 
-    print(f"{'measure':58s} {'value':>14s}")
-    print(f"{'online parser + Eq. (2), ticks/s (trapezoid, 7 DOF)':58s} {full:14,.0f}")
-    print(f"{'  final task-space error after each move (m)':58s} {err:14.2e}")
-    print(f"{'online parser alone (tokens, parse, rule), ticks/s':58s} {parse_only:14,.0f}")
-    print(f"{'Eq. (2) alone with FK, ticks/s':58s} {eq2_only:14,.0f}")
-    print(f"{'kinematics.tracking.track (hand-written), ticks/s':58s} {tracking:14,.0f}")
-    print(f"{'Fig. 4 reenactment: wall time (s)':58s} {wall:14.2f}")
-    print(f"{'  simulated time (s) / control ticks at 100 Hz':58s} {result.sim_time:7.1f} / {result.ticks:5d}")
-    print(f"{'  completed, graph matches, paths checked':58s} "
-          f"{str(result.completed):>5s} {str(result.graph_matches):>5s} {result.paths_checked:3d}")
+    print(f"{'measure':56s} {'wall':>10s} {'CPU':>10s}")
+    print(f"{'online parser + Eq. (2), ticks/s (trapezoid, 7 DOF)':56s} {full:10,.0f} {full_cpu:10,.0f}")
+    print(f"{'online parser alone (tokens, parse, rule), ticks/s':56s} {parse_only:10,.0f} {parse_cpu:10,.0f}")
+    print(f"{'Eq. (2) alone with FK, ticks/s':56s} {eq2_only:10,.0f} {eq2_cpu:10,.0f}")
+    print(f"{'kinematics.tracking.track (hand-written), ticks/s':56s} {tracking:10,.0f} {tracking_cpu:10,.0f}")
+    print(f"{'Fig. 4 reenactment, s':56s} {wall:10.2f} {wall_cpu:10.2f}")
+    print(f"final task-space error after the move: {err:.2e} m; reenactment: {result.sim_time:.1f} s simulated, "
+          f"{result.ticks} ticks at 100 Hz, completed {result.completed}, graph matches {result.graph_matches}, "
+          f"{result.paths_checked} paths checked")
 
 
 if __name__ == "__main__":
