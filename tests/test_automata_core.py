@@ -115,3 +115,12 @@ def test_regex_errors_are_located():
     with pytest.raises(MgError) as info:
         parse_regex("a (b | )", "f.mg", 1, 1)
     assert (info.value.diagnostics[0].span.column, info.value.diagnostics[0].code) == (8, "E502")
+
+
+def test_state_elimination_limit_names_its_option():
+    from dsl.automata import to_regex
+    dense = minimize(thompson(parse_regex("((a | b) (a | b) (a | b))* a")))
+    with pytest.raises(LimitExceeded) as info:
+        to_regex(dense, max_size=5)
+    assert "max_size" in str(info.value) and info.value.diagnostics[0].code == "E512"
+    assert equivalent(to_regex(dense), dense) == (True, None)

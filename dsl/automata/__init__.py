@@ -36,8 +36,8 @@ Decisions (shortest, then least, counterexamples)
 Properties of a `Dfa`: ``is_trim``, ``is_complete(dfa, alphabet)``, ``is_minimal``;
 of an `Nfa`: ``is_deterministic``.
 
-Limits: `MAX_SUBSET_STATES` and `MAX_BRZOZOWSKI_STATES`; passing one raises
-`dsl.diagnostics.LimitExceeded` naming the ``max_states`` option.
+Limits: `MAX_SUBSET_STATES`, `MAX_BRZOZOWSKI_STATES` and `MAX_REGEX_SIZE`; passing one raises
+`dsl.diagnostics.LimitExceeded` naming the option that raises it (``max_states``, ``max_size``).
 
 >>> dfa = minimize(thompson(parse_regex("(a | b)* a b b")))
 >>> dfa.n_states, accepts(dfa, "b a b b".split()), accepts(dfa, ["a", "b"])
@@ -51,7 +51,7 @@ from .acyclic import from_strings
 from .construct import MAX_SUBSET_STATES, determinize, epsilon_closure, thompson
 from .decide import equivalent, included, is_empty, is_finite, shortest_word, words
 from .dot import to_dot
-from .eliminate import to_regex
+from .eliminate import MAX_REGEX_SIZE, to_regex
 from .fa import EPS, Dfa, Nfa, Word, accepts, dfa_to_nfa
 from .minimization import MAX_BRZOZOWSKI_STATES, brzozowski, canonical, coreachable, hopcroft, minimize, reverse
 from .ops import (as_dfa, complement, concatenate, difference, intersection, reversal, star,
@@ -89,7 +89,7 @@ def is_deterministic(nfa: Nfa) -> bool:
 
 
 __all__ = [
-    "Concat", "Dfa", "EPS", "Empty", "Eps", "MAX_BRZOZOWSKI_STATES", "MAX_SUBSET_STATES", "Nfa", "Optional",
+    "Concat", "Dfa", "EPS", "Empty", "Eps", "MAX_BRZOZOWSKI_STATES", "MAX_REGEX_SIZE", "MAX_SUBSET_STATES", "Nfa", "Optional",
     "Plus", "Regex", "Star", "Sym", "Union", "Word", "accepts", "as_dfa", "brzozowski", "canonical",
     "complement", "concatenate", "coreachable", "determinize", "dfa_to_nfa", "difference", "epsilon_closure",
     "equivalent", "format_regex", "format_symbol", "from_strings", "hopcroft", "included", "intersection",

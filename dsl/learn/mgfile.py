@@ -8,6 +8,7 @@ atomically (`mgc.output.atomic_write`).
 from __future__ import annotations
 
 from ..automata import Dfa, format_regex, is_finite, to_regex, words
+from ..automata.eliminate import MAX_REGEX_SIZE
 from ..automata.regex import IDENT, format_symbol
 
 RESERVED_NAMES = frozenset({"strings", "learned", "from", "regex", "eps"})
@@ -17,10 +18,11 @@ MAX_LISTED_STRINGS = 100_000
 """A finite language with more strings than this is written as a regular expression instead."""
 
 
-def automaton_block(name: str, dfa: Dfa, form: str = "auto") -> str:
+def automaton_block(name: str, dfa: Dfa, form: str = "auto", max_regex_size: int = MAX_REGEX_SIZE) -> str:
     """The ``automaton NAME strings …`` or ``automaton NAME regex …`` declaration for `dfa`.
 
-    `form` is ``"strings"``, ``"regex"`` or ``"auto"`` (strings when finite and not too many).
+    `form` is ``"strings"``, ``"regex"`` or ``"auto"`` (strings when finite and not too many);
+    `max_regex_size` bounds state elimination (`LimitExceeded`, E512).
     """
     if not is_valid_name(name):
         raise ValueError(f"automaton name {name!r} is not an identifier or is a keyword")
@@ -33,7 +35,7 @@ def automaton_block(name: str, dfa: Dfa, form: str = "auto") -> str:
         for w in words(dfa, dfa.n_states):
             lines.append("  [" + ", ".join(format_symbol(s, quote_all=True) for s in w) + "]")
         return "\n".join(lines) + "\n"
-    regex = to_regex(dfa)
+    regex = to_regex(dfa, max_size=max_regex_size)
     text = format_regex(regex, quote_all=True)
     if text == "∅":  # the empty language: a strings block with no string
         return f"automaton {name} strings\n"
@@ -53,9 +55,10 @@ def _few(dfa: Dfa) -> bool:
     return count <= MAX_LISTED_STRINGS
 
 
-def mg_document(name: str, dfa: Dfa, source: str = "", method: str = "", form: str = "auto") -> str:
+def mg_document(name: str, dfa: Dfa, source: str = "", method: str = "", form: str = "auto",
+                max_regex_size: int = MAX_REGEX_SIZE) -> str:
     """A complete `.mg` file holding the automaton, with a comment saying where it came from."""
     header = [f"# learned by `mgc learn`{f' from {source}' if source else ''}"
               f"{f' (method {method})' if method else ''}: trim minimum DFA of {dfa.n_states} states, "
               f"{dfa.n_transitions} transitions, {len(dfa.accepting)} accepting"]
-    return "\n".join(header) + "\n" + automaton_block(name, dfa, form)
+    return "\n".join(header) + "\n" + automaton_block(name, dfa, form, max_regex_size)

@@ -15,6 +15,7 @@ from dsl.automata import format_regex, to_dot
 from dsl.diagnostics import MgError, Span, error
 from dsl.learn import METHODS, Sample, is_valid_name, learn, mg_document, read_sample, seed_stages
 from dsl.automata.construct import MAX_SUBSET_STATES
+from dsl.automata.eliminate import MAX_REGEX_SIZE
 
 from ..output import atomic_write, emit_json
 
@@ -41,6 +42,8 @@ def register(subparsers) -> None:
     p.add_argument("-k", type=int, default=2, help="k for --method ktails (default 2)")
     p.add_argument("--max-states", type=int, default=MAX_SUBSET_STATES,
                    help=f"limit of subset construction and Brzozowski states (default {MAX_SUBSET_STATES})")
+    p.add_argument("--max-regex-size", type=int, default=MAX_REGEX_SIZE, metavar="N",
+                   help=f"limit of the regex written for an infinite language (default {MAX_REGEX_SIZE})")
     p.add_argument("--report-length", type=int, metavar="N",
                    help="list new strings a generalization admits up to length N (default: longest + 2)")
     p.add_argument("--report-limit", type=int, default=50, metavar="N", help="list at most N new strings")
@@ -101,7 +104,8 @@ def run(args) -> int:
         stages = seed_stages(sample.positive, "hopcroft", args.max_states)
     if args.output:
         source = " ".join(([args.demos] if args.demos else []) + list(args.rgbd))
-        atomic_write(args.output, mg_document(name, dfa, source, args.method, args.write_as))
+        atomic_write(args.output, mg_document(name, dfa, source, args.method, args.write_as,
+                                                  args.max_regex_size))
     if args.dot:  # the regex stage is drawn as its Thompson NFA
         atomic_write(args.dot, to_dot(dfa if args.stage == "dfa" else stages.nfa, name))
     gen = learned.generalization
