@@ -188,3 +188,42 @@ def test_task_grammar_parses_exactly_the_automaton_language():
     assert run(["a", "b"]) == "accepted" and run(["a", "c", "a"]) == "accepted"
     assert run(["a", "a"]) == "fault" and run(["b"]) == "fault"
     assert run(["a"]) == "fault"                                   # the input ended too early
+
+
+# ----------------------------------------------------------------------------------------------- laws
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from dsl.automata import accepts  # noqa: E402
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.floats(0.001, 1.0), st.floats(0.05, 0.5), st.floats(0.1, 2.0))
+def test_fig12_grammar_equals_the_closed_form_profile(distance, v_max, a_max):
+    profile = Trapezoid.plan(distance, v_max, a_max)
+    parser, times, outputs = run_profile(profile, profile.tn + 0.05)
+    want_x, want_v = profile.sample(times)
+    assert np.allclose([o["x_r"] for o in outputs], want_x, atol=1e-9)
+    assert np.allclose(np.array([o["v_r"] for o in outputs], dtype=float), want_v, atol=1e-9)
+    assert parser.status == "accepted"
+
+
+words_st = st.lists(st.lists(st.sampled_from("abc"), min_size=1, max_size=4), min_size=1, max_size=4)
+
+
+@settings(max_examples=40, deadline=None)
+@given(words_st, st.lists(st.sampled_from("abc"), max_size=5))
+def test_task_grammar_accepts_what_the_dfa_accepts(demos, word):
+    dfa = from_strings(demos)
+    expansion = dsl.loads("grammar g\n  <work> -> {step} ;\n").grammars[0]
+    compiled = compile_grammar(task_grammar(dfa, expansion, lambda s: NonterminalRef("work")),
+                               {"step": lambda: None})
+    parser = OnlineParser(compiled, trace=False)
+    for k, s in enumerate(word):
+        if parser.tick({"time": float(k)}, [s]) is None:
+            break
+    else:
+        parser.finish()
+        parser.tick({"time": float(len(word))})
+    assert (parser.status == "accepted") == accepts(dfa, word)

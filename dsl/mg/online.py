@@ -172,6 +172,9 @@ class OnlineParser:
 
     def tick(self, sensors: Mapping[str, Any], events: Iterable[str] = ()) -> dict[str, Any] | None:
         """One control tick; the controller's variables (rule outputs), or None once stopped."""
+        events = tuple(events)
+        if self.status == "accepted" and events:
+            self.status = "running"  # a token after the end of the input: _advance reports the fault
         if self.status != "running":
             return None if self.status == "fault" else self.variables
         self.ticks += 1
