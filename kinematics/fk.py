@@ -1,9 +1,11 @@
 """Batched forward kinematics and geometric Jacobians over a `Model`.
 
 ``fk(model, q[N, dof]) -> poses[N, links, 4, 4]``: one pass over the links in topological order, each step a
-single batched matrix product over all N configurations — the only Python loop is over the chain. Every
-revolute joint is made a rotation about z by a constant change of frame computed once per model, so its
-motion costs two scaled column sums instead of a general 3×3 product.
+single batched product over all N configurations — the only Python loop is over the chain. Every revolute
+joint is made a rotation about z by a constant change of frame computed once per model (`Model._fk_plan`),
+so a link costs one product with a constant 4×4 and a planar rotation of two columns. Poses are stored
+entry-major (links × 4 × 4 × N, see `fk_buffer`) so that every operation runs over contiguous memory; one
+configuration takes a separate path of small 4×4 products.
 
 The geometric Jacobian is the world-aligned one (Pinocchio's ``LOCAL_WORLD_ALIGNED``): rows are the linear
 velocity of a point of the link and the angular velocity, both in world coordinates, ``[v; ω] = J q̇``.
