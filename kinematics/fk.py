@@ -29,15 +29,6 @@ def _as_batch(model: Model, q) -> tuple[np.ndarray, bool]:
     return q, single
 
 
-def joint_values(model: Model, q) -> np.ndarray:
-    """(N, links) value of each link's joint: ``scale * q[q_index] + offset`` (mimic law; 0 when fixed)."""
-    q, _ = _as_batch(model, q)
-    padded = np.concatenate([q, np.zeros((q.shape[0], 1))], axis=1)  # q_index -1 reads the zero column
-    values = padded[:, model.q_index] * model.scale + model.offset
-    values[:, model.joint_kind == FIXED] = 0.0
-    return values
-
-
 def _cos_sin(angles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """cos and sin through the half-angle tangent, t = tan(θ/2): c = (1 − t²)/(1 + t²), s = 2t/(1 + t²).
 
