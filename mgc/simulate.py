@@ -278,7 +278,8 @@ def simulate(file: str | Path, string: str | Sequence[str] | None = None, *, aut
     plant = AssemblyPlant(model, kit, graph, planned, start, settings)
     registry = assembly_registry(plant)
     pick_place = _pick_place(domain, grammar)
-    top = task_grammar(dfa, pick_place, lambda s: connect_ref(s) if _is_symbol(s) else None, name=decl.name)
+    top = task_grammar(dfa, pick_place, lambda s: connect_ref(s) if _is_symbol(s) else None,
+                       name=f"{pick_place.name} under automaton {decl.name}")
     compiled = compile_grammar(top, registry)
     sup = None
     if supervisor is not None:

@@ -12,6 +12,7 @@ A supervisor is a value: `advance` returns the next one.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 from ..automata import Dfa
 
@@ -29,7 +30,7 @@ class Supervisor:
     def supervises(self, token: str) -> bool:
         return token in self._alphabet
 
-    @property
+    @cached_property
     def _alphabet(self) -> frozenset[str]:
         return frozenset(self.dfa.alphabet)
 
