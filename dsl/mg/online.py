@@ -165,10 +165,7 @@ class OnlineParser:
     def wants_event(self) -> bool:
         """True when the next token must be an event (a bare terminal), not a guard: the moment to feed
         the next symbol of a task string."""
-        for t in self.expected():
-            if t != END and not t.startswith("["):
-                return True
-        return False
+        return any(t != END and t not in self.grammar.guards for t in self.expected())
 
     def tick(self, sensors: Mapping[str, Any], events: Iterable[str] = ()) -> dict[str, Any] | None:
         """One control tick; the controller's variables (rule outputs), or None once stopped."""
@@ -239,7 +236,7 @@ class OnlineParser:
                                      f"(it allows {allowed})", token)
         self.supervisor = sup.advance(token)
 
-    def _consume(self, token: str, entry: tuple) -> None:
+    def _consume(self, token: str) -> None:
         self._supervise(token)
         self.stack.pop()
         self.tokens += 1
@@ -272,7 +269,7 @@ class OnlineParser:
                 continue
             if kind == TERM:
                 if pending and pending[0] == entry[1]:
-                    self._consume(pending.pop(0), entry)
+                    self._consume(pending.pop(0))
                     continue
                 if pending:
                     self._stop("unexpected_token", f"unexpected token {pending[0]}", pending[0])
@@ -284,7 +281,7 @@ class OnlineParser:
                 if pending:
                     self._stop("unexpected_token", f"unexpected token {pending[0]}", pending[0])
                 if self._holds(entry[2], entry[4], entry[1]):
-                    self._consume(entry[1], entry)
+                    self._consume(entry[1])
                     continue
                 self._waiting(entry)
                 return
@@ -300,7 +297,8 @@ class OnlineParser:
             if choice is None:
                 if pending:
                     self._stop("unexpected_token", f"unexpected token {pending[0]} for {entry[3]}", pending[0])
-                if self._ended and all(t.startswith("[") is False for t in self.expected()):
+                if self._ended and not any(t in g.guards for t in self.expected()):
+                    # only events could continue the parse, and none will come
                     self._stop("incomplete", f"the input ended where {entry[3]} needs more")
                 self._waiting(entry)
                 return
