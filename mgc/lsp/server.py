@@ -1,0 +1,302 @@
+"""`mgc lsp`: the language server (pygls 2, stdio) giving editors the compiler's knowledge of `.mg` files.
+
+Diagnostics come from `dsl.check_source` (every independent error, thanks to its error recovery), published
+with the document's version after open and after each change (debounced by `DEBOUNCE_SECONDS`), cleared on
+close; then, when the file checks and has `check` claims, the claims are verified with cheap bounds
+(`CLAIM_OPTIONS`) and the failing ones are added at the claim. Requests — hover, definition, references,
+prepareRename/rename, completion, document symbols, semantic tokens, folding ranges, formatting (`dsl.fmt`,
+refused when the file does not parse) — are answered from the file's `Index`. Positions: the project counts
+code points; `mgc.lsp.positions` converts to the negotiated encoding (UTF-16 unless the client offers UTF-8
+or UTF-32).
+"""
+from __future__ import annotations
+
+import asyncio
+import re
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+
+from lsprotocol import types as lsp
+from pygls.exceptions import JsonRpcInvalidParams
+from pygls.lsp.server import LanguageServer
+from pygls.uris import to_fs_path
+
+from dsl import ir
+from dsl.diagnostics import Diagnostic, MgError, Severity, Span
+from dsl.loader import check_source
+from dsl.parser import DECLARATION_KEYWORDS, parse_module
+
+from . import describe
+from .complete import complete
+from .index import Index, build_index, iter_lex_entries
+from .positions import Lines
+
+DEBOUNCE_SECONDS = 0.03
+"""Quiet time after a change before the file is checked again: a burst of keystrokes costs one check."""
+
+CLAIM_BOUNDS = {"plan_length": 8, "max_plans": 50, "max_instances": 8, "ambiguity_bound": 6}
+"""`verify.VerifyOptions` for claims checked while typing: small bounds so an answer comes in well under a
+second (`mgc verify` uses the full defaults)."""
+
+_SEVERITY = {Severity.ERROR: lsp.DiagnosticSeverity.Error, Severity.WARNING: lsp.DiagnosticSeverity.Warning,
+             Severity.NOTE: lsp.DiagnosticSeverity.Information}
+_RESERVED = set(DECLARATION_KEYWORDS)
+_IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+_COMPLETION_KIND = {"keyword": lsp.CompletionItemKind.Keyword, "type": lsp.CompletionItemKind.Class,
+                    "object": lsp.CompletionItemKind.Constant, "predicate": lsp.CompletionItemKind.Function,
+                    "action": lsp.CompletionItemKind.Method, "label": lsp.CompletionItemKind.Field,
+                    "category": lsp.CompletionItemKind.TypeParameter, "reccat": lsp.CompletionItemKind.Event,
+                    "nonterminal": lsp.CompletionItemKind.Struct, "automaton": lsp.CompletionItemKind.Module,
+                    "variable": lsp.CompletionItemKind.Variable}
+
+
+@dataclass
+class Analysis:
+    """One version of one document, checked; its AST and index are built when a request needs them."""
+
+    text: str
+    path: str
+    version: int | None
+    domain: ir.Domain | None
+    diagnostics: list[Diagnostic]
+    claims: list[Diagnostic] = field(default_factory=list)
+
+    @cached_property
+    def index(self) -> Index:
+        return build_index(parse_module(self.text, self.path)[0])
+
+
+def analyse(text: str, path: str, version: int | None) -> Analysis:
+    domain, diagnostics = check_source(text, path)
+    return Analysis(text, path, version, domain, diagnostics)
+
+
+def claim_diagnostics(domain: ir.Domain, base_dir: str | None) -> list[Diagnostic]:
+    """Failing `check` claims of a checked domain, as errors at the claim (cheap bounds, no built-ins)."""
+    import verify
+    options = verify.VerifyOptions(builtins=False, base_dir=base_dir, **CLAIM_BOUNDS)
+    try:
+        report = verify.run(domain, options)
+    except MgError as exc:
+        return list(exc.diagnostics)
+    out = []
+    for r in report.results:
+        if r.status == verify.Status.FAIL:
+            counter = f" (counterexample: {' '.join(r.counterexample)})" if r.counterexample else ""
+            out.append(Diagnostic(Severity.ERROR, r.rule, f"claim fails: {r.message}{counter}", r.span))
+    return out
+
+
+def _encoding(ls: LanguageServer) -> str:
+    enc = ls.workspace.position_encoding
+    return str(getattr(enc, "value", enc) or "utf-16")
+
+
+def _range(lines: Lines, span: Span) -> lsp.Range:
+    (l0, c0), (l1, c1) = lines.range(span)
+    return lsp.Range(lsp.Position(l0, c0), lsp.Position(l1, c1))
+
+
+def _path(uri: str) -> str:
+    return to_fs_path(uri) or uri
+
+
+class MgServer(LanguageServer):
+    """The `.mg` language server: per-document analyses, debounced checks, one thread for each kind of work."""
+
+    def __init__(self) -> None:
+        super().__init__("mgc-lsp", "0.1.0")
+        self.analyses: dict[str, Analysis] = {}
+        self.tasks: dict[str, asyncio.Task] = {}
+        self.check_pool = ThreadPoolExecutor(1, thread_name_prefix="mg-check")
+        self.verify_pool = ThreadPoolExecutor(1, thread_name_prefix="mg-verify")
+
+    # -- analyses
+    def current(self, uri: str) -> tuple[Analysis, Lines]:
+        """The analysis of the document's current text (re-checked now if a change has not been yet)."""
+        doc = self.workspace.get_text_document(uri)
+        a = self.analyses.get(uri)
+        if a is None or a.text != doc.source:
+            a = analyse(doc.source, _path(uri), doc.version)
+            self.analyses[uri] = a
+        return a, Lines.of(a.text, _encoding(self))
+
+    def schedule(self, uri: str, delay: float) -> None:
+        old = self.tasks.pop(uri, None)
+        if old is not None:
+            old.cancel()
+        self.tasks[uri] = asyncio.ensure_future(self.refresh(uri, delay))
+
+    async def refresh(self, uri: str, delay: float) -> None:
+        if delay:
+            await asyncio.sleep(delay)
+        if uri not in self.workspace.text_documents:
+            return
+        doc = self.workspace.get_text_document(uri)
+        text, version = doc.source, doc.version
+        loop = asyncio.get_running_loop()
+        a = await loop.run_in_executor(self.check_pool, analyse, text, _path(uri), version)
+        if not self._is_current(uri, version):
+            return
+        self.analyses[uri] = a
+        self.publish(uri, a)
+        if a.domain is not None and a.domain.claims:
+            base = str(Path(a.path).parent) if not a.path.startswith("<") else None
+            a.claims = await loop.run_in_executor(self.verify_pool, claim_diagnostics, a.domain, base)
+            if a.claims and self._is_current(uri, version):
+                self.publish(uri, a)
+
+    def _is_current(self, uri: str, version: int | None) -> bool:
+        return uri in self.workspace.text_documents and \
+            self.workspace.get_text_document(uri).version == version
+
+    def publish(self, uri: str, a: Analysis) -> None:
+        lines = Lines.of(a.text, _encoding(self))
+        diagnostics = [lsp.Diagnostic(range=_range(lines, d.span), message=d.message, severity=_SEVERITY[d.severity],
+                                      code=d.code, source="mgc") for d in a.diagnostics + a.claims]
+        self.text_document_publish_diagnostics(lsp.PublishDiagnosticsParams(uri, diagnostics, a.version))
+
+    def clear(self, uri: str) -> None:
+        task = self.tasks.pop(uri, None)
+        if task is not None:
+            task.cancel()
+        self.analyses.pop(uri, None)
+        self.text_document_publish_diagnostics(lsp.PublishDiagnosticsParams(uri, []))
+
+
+def make_server() -> MgServer:
+    """A server with every feature registered (one per process; tests start it with `mgc lsp`)."""
+    server = MgServer()
+
+    @server.feature(lsp.TEXT_DOCUMENT_DID_OPEN)
+    def did_open(ls: MgServer, params: lsp.DidOpenTextDocumentParams) -> None:
+        ls.schedule(params.text_document.uri, 0)
+
+    @server.feature(lsp.TEXT_DOCUMENT_DID_CHANGE)
+    def did_change(ls: MgServer, params: lsp.DidChangeTextDocumentParams) -> None:
+        ls.schedule(params.text_document.uri, DEBOUNCE_SECONDS)
+
+    @server.feature(lsp.TEXT_DOCUMENT_DID_SAVE)
+    def did_save(ls: MgServer, params: lsp.DidSaveTextDocumentParams) -> None:
+        ls.schedule(params.text_document.uri, 0)
+
+    @server.feature(lsp.TEXT_DOCUMENT_DID_CLOSE)
+    def did_close(ls: MgServer, params: lsp.DidCloseTextDocumentParams) -> None:
+        ls.clear(params.text_document.uri)
+
+    def locate(ls: MgServer, uri: str, pos: lsp.Position):
+        a, lines = ls.current(uri)
+        line, column = lines.from_position(pos.line, pos.character)
+        return a, lines, line, column, a.index.at(line, column)
+
+    @server.feature(lsp.TEXT_DOCUMENT_HOVER)
+    def hover(ls: MgServer, params: lsp.HoverParams) -> lsp.Hover | None:
+        a, lines, line, column, occ = locate(ls, params.text_document.uri, params.position)
+        if occ is not None:
+            text, span = describe.hover_text(a.index, occ, a.domain), occ.span
+        else:
+            found = [e for _, e in iter_lex_entries(a.index.module) if e.phrase_span.line == line
+                     and e.phrase_span.column <= column < e.phrase_span.end_column]
+            if not found:
+                return None
+            text, span = describe.lexicon_hover(found[0], a.domain), found[0].phrase_span
+        return lsp.Hover(lsp.MarkupContent(lsp.MarkupKind.Markdown, text), _range(lines, span))
+
+    @server.feature(lsp.TEXT_DOCUMENT_DEFINITION)
+    def definition(ls: MgServer, params: lsp.DefinitionParams) -> list[lsp.Location] | None:
+        a, lines, _, _, occ = locate(ls, params.text_document.uri, params.position)
+        if occ is None:
+            return None
+        return [lsp.Location(params.text_document.uri, _range(lines, o.span)) for o in a.index.definitions(occ)]
+
+    @server.feature(lsp.TEXT_DOCUMENT_REFERENCES)
+    def references(ls: MgServer, params: lsp.ReferenceParams) -> list[lsp.Location] | None:
+        a, lines, _, _, occ = locate(ls, params.text_document.uri, params.position)
+        if occ is None:
+            return None
+        keep = params.context.include_declaration
+        return [lsp.Location(params.text_document.uri, _range(lines, o.span)) for o in a.index.same(occ)
+                if keep or not o.definition]
+
+    @server.feature(lsp.TEXT_DOCUMENT_PREPARE_RENAME)
+    def prepare_rename(ls: MgServer, params: lsp.PrepareRenameParams):
+        _, lines, _, _, occ = locate(ls, params.text_document.uri, params.position)
+        if occ is None:
+            return None
+        return lsp.PrepareRenamePlaceholder(_range(lines, occ.span), occ.name)
+
+    @server.feature(lsp.TEXT_DOCUMENT_RENAME)
+    def rename(ls: MgServer, params: lsp.RenameParams) -> lsp.WorkspaceEdit | None:
+        a, lines, _, _, occ = locate(ls, params.text_document.uri, params.position)
+        if occ is None:
+            return None
+        new = params.new_name
+        if not _IDENT.match(new) or new in _RESERVED:
+            raise JsonRpcInvalidParams(f"{new!r} is not a name (letters, digits, '_'; not a declaration keyword)")
+        edits = [lsp.TextEdit(_range(lines, o.span), new) for o in a.index.same(occ)]
+        return lsp.WorkspaceEdit(changes={params.text_document.uri: edits})
+
+    @server.feature(lsp.TEXT_DOCUMENT_COMPLETION, lsp.CompletionOptions(trigger_characters=[":", "(", "<", " "]))
+    def completion(ls: MgServer, params: lsp.CompletionParams) -> lsp.CompletionList:
+        a, lines, line, column, _ = locate(ls, params.text_document.uri, params.position)
+        offset = sum(len(x) + 1 for x in lines.lines[:line - 1]) + column - 1
+        items = [lsp.CompletionItem(c.label, kind=_COMPLETION_KIND.get(c.kind), detail=c.detail or c.kind)
+                 for c in complete(a.text, offset, a.index)]
+        return lsp.CompletionList(is_incomplete=False, items=items)
+
+    @server.feature(lsp.TEXT_DOCUMENT_DOCUMENT_SYMBOL)
+    def symbols(ls: MgServer, params: lsp.DocumentSymbolParams) -> list[lsp.DocumentSymbol]:
+        a, lines = ls.current(params.text_document.uri)
+
+        def convert(s: describe.Symbol) -> lsp.DocumentSymbol:
+            whole = describe._cover(s.span, [s.selection])
+            return lsp.DocumentSymbol(s.name, lsp.SymbolKind[s.kind], _range(lines, whole),
+                                      _range(lines, s.selection), children=[convert(c) for c in s.children])
+        return [convert(s) for s in describe.document_symbols(a.index)]
+
+    @server.feature(lsp.TEXT_DOCUMENT_SEMANTIC_TOKENS_FULL,
+                    lsp.SemanticTokensLegend(token_types=list(describe.TOKEN_TYPES), token_modifiers=[]))
+    def semantic_tokens(ls: MgServer, params: lsp.SemanticTokensParams) -> lsp.SemanticTokens:
+        a, lines = ls.current(params.text_document.uri)
+        data: list[int] = []
+        last_line = last_char = 0
+        for line, column, length, kind in describe.semantic_tokens(a.index):
+            l0, c0 = lines.position(line, column)
+            _, c1 = lines.position(line, column + length)
+            data += [l0 - last_line, c0 - (last_char if l0 == last_line else 0), c1 - c0, kind, 0]
+            last_line, last_char = l0, c0
+        return lsp.SemanticTokens(data=data)
+
+    @server.feature(lsp.TEXT_DOCUMENT_FOLDING_RANGE)
+    def folding(ls: MgServer, params: lsp.FoldingRangeParams) -> list[lsp.FoldingRange]:
+        a, _ = ls.current(params.text_document.uri)
+        kinds = {"region": lsp.FoldingRangeKind.Region, "comment": lsp.FoldingRangeKind.Comment}
+        return [lsp.FoldingRange(start - 1, end - 1, kind=kinds[k])
+                for start, end, k in describe.folding_ranges(a.index, a.text)]
+
+    @server.feature(lsp.TEXT_DOCUMENT_FORMATTING)
+    def formatting(ls: MgServer, params: lsp.DocumentFormattingParams) -> list[lsp.TextEdit] | None:
+        from dsl.fmt import format_source
+        a, lines = ls.current(params.text_document.uri)
+        try:
+            new = format_source(a.text, a.path)
+        except MgError as exc:
+            first = exc.diagnostics[0]
+            ls.window_show_message(lsp.ShowMessageParams(
+                lsp.MessageType.Warning, f"not formatted: the file does not parse ({first})"))
+            return None
+        if new == a.text:
+            return []
+        end = lsp.Position(len(lines.lines) - 1, len(lines.lines[-1].encode("utf-16-le")) // 2
+                           if lines.encoding == "utf-16" else len(lines.lines[-1].encode())
+                           if lines.encoding == "utf-8" else len(lines.lines[-1]))
+        return [lsp.TextEdit(lsp.Range(lsp.Position(0, 0), end), new)]
+
+    return server
+
+
+def serve() -> None:
+    """Run the language server over stdio until the client exits it."""
+    make_server().start_io()
