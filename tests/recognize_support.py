@@ -36,24 +36,42 @@ def _interleavings(parts, before):
     return out
 
 
-def linearizations(domain: Domain, task: str, args: tuple[str, ...], max_len: int, depth: int = 0) -> set:
+def linearizations(domain: Domain, task: str, args: tuple[str, ...], max_len: int) -> set:
     """Every primitive sequence (``"A(x)"`` strings) of at most `max_len` actions that some decomposition of
-    ``task(args)`` linearizes to (Definition 5: orderings carry over to all descendants)."""
-    if task in domain.operator_map:
-        return {(f"{task}({', '.join(args)})",)} if max_len >= 1 else set()
-    if depth > 12:
+    ``task(args)`` linearizes to (Definition 5: orderings carry over to all descendants). Recursion is cut
+    by the length budget (no method here is empty) and, for a task reached again with the same budget, by
+    iterating to the least fixpoint."""
+    memo: dict = {}
+    while True:
+        before = {k: set(v) for k, v in memo.items()}
+        result = _lin(domain, task, args, max_len, memo, set())
+        if memo == before:
+            return result
+
+
+def _lin(domain, task, args, max_len, memo, visiting) -> set:
+    if max_len < 1:
         return set()
-    out = set()
+    if task in domain.operator_map:
+        return {(f"{task}({', '.join(args)})",)}
+    key = (task, args, max_len)
+    if key in visiting:
+        return set(memo.get(key, set()))
+    visiting.add(key)
+    out = set(memo.get(key, set()))
     for m in domain.methods_by_task.get(task, ()):
         env = dict(zip(m.task_args, args))
         labels = [s.label for s in m.subtasks]
         index = {l: i for i, l in enumerate(labels)}
         before = {(index[a], index[b]) for a, b in _closure(m.order)}
-        options = [sorted(linearizations(domain, s.task, tuple(env.get(a, a) for a in s.args), max_len,
-                                         depth + 1)) for s in m.subtasks]
+        budget = max_len - (len(m.subtasks) - 1)
+        options = [sorted(_lin(domain, s.task, tuple(env.get(a, a) for a in s.args), budget, memo, visiting))
+                   for s in m.subtasks]
         for choice in product(*options):
             if sum(len(c) for c in choice) <= max_len:
                 out |= _interleavings(list(choice), before)
+    visiting.discard(key)
+    memo[key] = out
     return out
 
 

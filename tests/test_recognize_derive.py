@@ -97,19 +97,41 @@ def test_non_series_parallel_order_is_reported_with_the_method_name():
     assert not any("t" == e.category.name for e in result.recognition.entries if hasattr(e.category, "name"))
 
 
-def test_recursion_in_last_position_is_reported():
+def test_recursion_in_last_position_becomes_a_rightward_argument():
     d = dsl.loads("""
 domain loop
 operator STEP()
+operator END()
 task loop
 method again = loop: s: STEP(), l: loop()
   order s < l
-method stop = loop: s: STEP()
+method stop = loop: s: STEP(), e: END()
+  order s < e
 """, path="loop.mg")
     result = derive(d)
-    assert [x.code for x in result.diagnostics] == ["W811"] and "again" in result.diagnostics[0].message
+    assert result.diagnostics == ()
+    assert "STEP() : loop/loop" in format_recognition(result.recognition)
     rec = Recognizer(d, result.recognition, beam=BIG_BEAM)
-    assert accepted(rec, ["STEP()"], 3, "loop") == {("STEP()",)}   # the base case is still recognised
+    expected = {("STEP()",) * n + ("END()",) for n in range(1, 5)}
+    assert accepted(rec, ["STEP()", "END()"], 5, "loop") == expected == linearizations(d, "loop", (), 5)
+
+
+def test_recursion_beside_other_subtasks_is_reported():
+    d = dsl.loads("""
+domain par
+operator A()
+operator B()
+task par
+method both = par: a: A(), l: par()
+method base = par: b: B()
+""", path="par.mg")
+    result = derive(d)
+    assert [x.code for x in result.diagnostics] == ["W811"] and "both" in result.diagnostics[0].message
+    rec = Recognizer(d, result.recognition, beam=BIG_BEAM)
+    got = accepted(rec, ["A()", "B()"], 3, "par")
+    # `A : par \ par` expresses the inner par before A; A before the inner par's B is what is lost
+    assert got < linearizations(d, "par", (), 3)
+    assert ("B()", "A()") in got and ("A()", "B()") not in got
 
 
 # ----------------------------------------------------------------------------------------------- hypothesis
@@ -123,7 +145,7 @@ def small_domains(draw):
     methods = []
     for i in range(n_tasks):
         for k in range(draw(st.integers(1, 2))):
-            pool = list(OPS) + [f"T{j}" for j in range(i + 1, n_tasks)]
+            pool = list(OPS) + [f"T{j}" for j in range(n_tasks)]          # recursion allowed
             names = draw(st.lists(st.sampled_from(pool), min_size=1, max_size=3))
             labels = [f"s{n}" for n in range(len(names))]
             pairs = [(labels[a], labels[b]) for a in range(len(names)) for b in range(a + 1, len(names))]
@@ -138,7 +160,8 @@ def small_domains(draw):
 @given(small_domains())
 def test_derived_lexicon_accepts_exactly_the_linearizations(d):
     """Both directions of the round trip, state aside: every linearization of a decomposition of a task is
-    recognised as that task complete, and every sequence recognised so is such a linearization."""
+    recognised as that task complete, and every sequence recognised so is such a linearization. Domains may
+    recurse; those the derivation reports (W811: recursion beside other subtasks) are left out."""
     result = derive(d)
     assume(not result.diagnostics)
     rec = Recognizer(d, result.recognition, beam=BIG_BEAM)

@@ -7,12 +7,15 @@ several entries: the lexical ambiguity ELEXIR uses). If m is an action A, the en
 first: a series-parallel order is a series of layers, a layer is a set of unordered parts, and a part that is
 itself a series gets an intermediate category (the seed's ``PreGrasp``) with entries of its own. If m is a
 compound task, it is replaced by each of its methods (Definition 5: what preceded m precedes all of its
-subtasks) and the maximal subtasks of that method anchor instead. Primitive subtasks that are not anchors get
+subtasks) and the maximal subtasks of that method anchor instead — unless that would recurse, in which case
+a recursive m that comes after all the other subtasks becomes a rightward argument of the entries anchored
+on the rest. Primitive subtasks that are not anchors get
 their own category ``A(x) : A(x)``; compound subtasks are the categories of their tasks.
 
 Not expressible, and reported as warnings naming the method (never approximated silently): orders that are
-not series-parallel (W810), recursion through a maximal subtask (W811, e.g. ``loop → step loop``: with
-leftward arguments only, the anchor would have to be unboundedly deep), and methods with no subtasks (W812).
+not series-parallel (W810), recursion through a maximal subtask that is not after all the method's other
+subtasks (W811; recursion after all of them, ``loop → step loop``, becomes a rightward argument:
+``STEP : loop / loop``), and methods with no subtasks (W812).
 """
 from __future__ import annotations
 
@@ -23,6 +26,10 @@ import networkx as nx
 from ..category import Atomic, Category, Functor, SetFunctor
 from ..diagnostics import Diagnostic, warning
 from ..ir import Domain, Method, Param, RecEntry, Recognition
+
+MAX_PARTS = 256
+"""Most intermediate categories one derivation creates. Parts are shared up to relabelling, which ends the
+unfolding of recursive tasks; the bound stops methods whose extra variables make every unfolding new."""
 
 Element = tuple[str, tuple[str, ...]]          # (task or action name, argument names)
 Tree = tuple                                     # ("leaf", label) | ("series"|"parallel", [Tree, …])
@@ -124,7 +131,7 @@ class _Deriver:
             return
         self._generate(Atomic(method.task, params=tuple(method.task_args)), elements, order, method, (), None)
 
-    def _generate(self, result: Atomic, elements: dict[str, Element], order: set[tuple[str, str]],
+    def _generate(self, result: Category, elements: dict[str, Element], order: set[tuple[str, str]],
                   origin: Method, chain: tuple[str, ...], anchors: set[str] | None) -> None:
         labels = list(elements)
         if series_parallel(labels, order) is None:
@@ -147,9 +154,15 @@ class _Deriver:
                 self._add(RecEntry(name, _build(result, layers), params, origin.span))
                 continue
             if name in chain or name == origin.task:
-                self._warn(origin, "W811", f"its maximal subtask {name}({', '.join(args)}) leads back to "
-                                           f"{name}; a recognition lexicon anchored on the last action cannot "
-                                           "express recursion in last position")
+                if rest and all((l, m) in order for l in rest):
+                    # recursion in last position, after everything else: the last of the rest anchors an
+                    # entry that waits for the recursive task on its right (``STEP : loop / loop``)
+                    self._generate(Functor(result, "/", Atomic(name, params=args)), rest, rest_order, origin,
+                                   chain, None)
+                else:
+                    self._warn(origin, "W811", f"its maximal subtask {name}({', '.join(args)}) leads back to "
+                                               f"{name} and is not after all its other subtasks; no lexicon "
+                                               "of this shape expresses that recursion")
                 continue
             for nu in self.domain.methods_by_task.get(name, ()):
                 if not nu.subtasks:
@@ -189,18 +202,30 @@ class _Deriver:
 
     def _intermediate(self, tree: Tree, elements: dict[str, Element], order: set[tuple[str, str]],
                       origin: Method) -> Atomic:
+        """The category of a series part; parts with the same subtasks and order (up to labels) share one,
+        which also ends the unfolding of recursive tasks through parts."""
         labels = _leaves(tree)
         sub = {l: elements[l] for l in labels}
         sub_order = {(a, b) for a, b in order if a in sub and b in sub}
-        key = (origin.name, tuple(sorted(sub.items())), frozenset(sub_order))
-        if key not in self._parts:
-            objects = self.domain.object_map
-            params = tuple(dict.fromkeys(a for _, args in sub.values() for a in args if a not in objects))
-            atom = Atomic(f"{origin.name}_part{sum(1 for k in self._parts if k[0] == origin.name) + 1}",
-                          params=params)
-            self._parts[key] = atom
-            self._generate(atom, sub, sub_order, origin, (), None)
-        return self._parts[key]
+        graph = nx.DiGraph()
+        for l, (name, args) in sub.items():
+            graph.add_node(l, content=f"{name}({','.join(args)})")
+        graph.add_edges_from(sub_order)
+        key = (origin.name, tuple(sorted(nx.get_node_attributes(graph, "content").values())), len(sub_order))
+        for other, atom in self._parts.get(key, ()):
+            if nx.is_isomorphic(graph, other, node_match=lambda a, b: a["content"] == b["content"]):
+                return atom
+        if sum(len(v) for v in self._parts.values()) >= MAX_PARTS:
+            self._warn(origin, "W811", f"its derivation needs more than {MAX_PARTS} intermediate categories "
+                                       "(recursion through its parts)")
+            return Atomic(f"{origin.name}_unexpressed")
+        objects = self.domain.object_map
+        params = tuple(dict.fromkeys(a for _, args in sub.values() for a in args if a not in objects))
+        count = sum(len(v) for k, v in self._parts.items() if k[0] == origin.name)
+        atom = Atomic(f"{origin.name}_part{count + 1}", params=params)
+        self._parts.setdefault(key, []).append((graph, atom))
+        self._generate(atom, sub, sub_order, origin, (), None)
+        return atom
 
 
 def _leaves(tree: Tree) -> list[str]:
