@@ -157,3 +157,18 @@ def test_static_check_names_the_objects_of_a_collision():
     first = report.findings[0]
     assert first.kind == "placement" and first.part == "bar0" and first.objects == ("screw2",)
     assert "placing bar0 collides: screw2" == str(first)
+
+
+def test_verify_claim_collision_free_through_the_cli(tmp_path, capsys):
+    source = tmp_path / "task.mg"
+    source.write_text('automaton one strings\n  ["1.0-0→0.0-0"]\n'
+                      'automaton words strings\n  ["a", "b"]\n'
+                      "check one collision_free 1\ncheck words collision_free\n", encoding="utf-8")
+    code = main(["verify", str(source), "--format", "json"])
+    report = json.loads(capsys.readouterr().out)
+    by = {(r["claim"], r["origin"]): r for r in report["results"]}
+    claim = by[("one collision_free 1", "claim")]
+    assert claim["status"] == "pass" and claim["details"]["placements"] == 2 and claim["details"]["paths"] == 12
+    assert by[("words collision_free", "claim")]["status"] == "error"      # not an assembly automaton
+    assert by[("one collision_free", "builtin")]["status"] == "pass"
+    assert code == 1                                                         # the undecidable claim fails the run

@@ -39,5 +39,7 @@ HTN = PropertyProvider("htn", htn.RULES, htn.evaluate, htn.builtins, htn.artefac
 
 PLACEMENTS = PropertyProvider("placements", placements.RULES, placements.evaluate, placements.builtins)
 
-DEFAULT_PROVIDERS: tuple[PropertyProvider, ...] = (AUTOMATA, GRAMMARS, HTN, PLACEMENTS)
-"""The providers `verify.run` consults, in order (the first that accepts a claim evaluates it)."""
+DEFAULT_PROVIDERS: tuple[PropertyProvider, ...] = (PLACEMENTS, AUTOMATA, GRAMMARS, HTN)
+"""The providers `verify.run` consults, in order (the first that accepts a claim evaluates it). PLACEMENTS
+comes first because it accepts only ``collision_free`` claims, whose subjects are automata (AUTOMATA would
+report the word as unknown)."""
