@@ -40,8 +40,8 @@ def test_text_report_and_derived_lexicon(capsys):
     assert "pending: pick_up(block1) (100%) missing MOVE_HAND_UP(block1); next MOVE_HAND_UP(block1)" in lines[-1]
 
 
-@pytest.mark.parametrize("action, code, column", [("FLY(block1)", "E804", 15), ("GO_TO(block1, ground)", "E805", 15),
-                                                  ("GO_TO(nothing)", "E805", 15)])
+@pytest.mark.parametrize("action, code, column", [("FLY(block1)", "E854", 15), ("GO_TO(block1, ground)", "E855", 15),
+                                                  ("GO_TO(nothing)", "E855", 15)])
 def test_bad_action_is_a_located_error(capsys, action, code, column):
     assert main(["recognize", PICK_UP, "GO_TO(block1)", action]) == 1
     captured = capsys.readouterr()
@@ -51,7 +51,7 @@ def test_bad_action_is_a_located_error(capsys, action, code, column):
 
 def test_bad_prior_and_beam(capsys):
     assert main(["recognize", PICK_UP, "GO_TO(block1)", "--prior", "Nope=1"]) == 1
-    assert "E806" in capsys.readouterr().err
+    assert "E856" in capsys.readouterr().err
     with pytest.raises(SystemExit):
         main(["recognize", PICK_UP, "GO_TO(block1)", "--beam", "0"])
 
@@ -70,7 +70,7 @@ def test_stdin_stream_reports_each_action_as_it_arrives():
         proc.stdin.close()
         assert proc.wait(timeout=60) == 1
         (diag,) = json.loads(proc.stdout.read())["diagnostics"]    # JSON format: diagnostics as JSON too
-        assert (diag["file"], diag["line"], diag["column"], diag["code"]) == ("<stdin>", 7, 1, "E805")
+        assert (diag["file"], diag["line"], diag["column"], diag["code"]) == ("<stdin>", 7, 1, "E855")
     finally:
         proc.kill()
     assert [s["observed"] for s in seen] == ["SEARCH(block1)", "GO_TO(block1)"] + SEED[2:]
@@ -97,6 +97,6 @@ def test_derived_lexicon_warnings_are_located_and_recognition_goes_on(tmp_path, 
     path.write_text(N_SHAPE, encoding="utf-8")
     assert main(["recognize", str(path), "A()", "B()", "--format", "json"]) == 0
     captured = capsys.readouterr()
-    assert f"{path}:8:1: warning[W810]: method n_shape:" in captured.err
+    assert f"{path}:8:1: warning[W861]: method n_shape:" in captured.err
     steps = json_lines(captured.out)
     assert [c["task"] for c in steps[-1]["completed"]] == ["u"]

@@ -92,7 +92,7 @@ def test_non_series_parallel_order_is_reported_with_the_method_name():
     d = load("a: A(), b: B(), c: C(), d: D()\n  order a < b, c < b, c < d", name="n_shape")
     result = derive(d)
     (diag,) = result.diagnostics
-    assert diag.code == "W810" and "n_shape" in diag.message
+    assert diag.code == "W861" and "n_shape" in diag.message
     assert diag.span.file == "shapes.mg" and diag.span.line == 8
     assert not any("t" == e.category.name for e in result.recognition.entries if hasattr(e.category, "name"))
 
@@ -126,7 +126,7 @@ method both = par: a: A(), l: par()
 method base = par: b: B()
 """, path="par.mg")
     result = derive(d)
-    assert [x.code for x in result.diagnostics] == ["W811"] and "both" in result.diagnostics[0].message
+    assert [x.code for x in result.diagnostics] == ["W862"] and "both" in result.diagnostics[0].message
     rec = Recognizer(d, result.recognition, beam=BIG_BEAM)
     got = accepted(rec, ["A()", "B()"], 3, "par")
     # `A : par \ par` expresses the inner par before A; A before the inner par's B is what is lost
@@ -161,7 +161,7 @@ def small_domains(draw):
 def test_derived_lexicon_accepts_exactly_the_linearizations(d):
     """Both directions of the round trip, state aside: every linearization of a decomposition of a task is
     recognised as that task complete, and every sequence recognised so is such a linearization. Domains may
-    recurse; those the derivation reports (W811: recursion beside other subtasks) are left out."""
+    recurse; those the derivation reports (W862: recursion beside other subtasks) are left out."""
     result = derive(d)
     assume(not result.diagnostics)
     rec = Recognizer(d, result.recognition, beam=BIG_BEAM)

@@ -121,8 +121,8 @@ def test_rejected_observation_is_left_out_and_recognition_goes_on(domain):
     assert completed(reports[-1])["PickUp(block1)"].goal
 
 
-@pytest.mark.parametrize("action, code", [("FLY(block1)", "E804"), ("GO_TO(block1, block1)", "E805"),
-                                          ("GO_TO(block7)", "E805"), ("GO_TO(block1", "E803")])
+@pytest.mark.parametrize("action, code", [("FLY(block1)", "E854"), ("GO_TO(block1, block1)", "E855"),
+                                          ("GO_TO(block7)", "E855"), ("GO_TO(block1", "E853")])
 def test_bad_observations_are_located_errors(domain, action, code):
     rec = Recognizer(domain)
     with pytest.raises(MgError) as info:

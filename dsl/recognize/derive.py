@@ -13,9 +13,9 @@ on the rest. Primitive subtasks that are not anchors get
 their own category ``A(x) : A(x)``; compound subtasks are the categories of their tasks.
 
 Not expressible, and reported as warnings naming the method (never approximated silently): orders that are
-not series-parallel (W810), recursion through a maximal subtask that is not after all the method's other
-subtasks (W811; recursion after all of them, ``loop → step loop``, becomes a rightward argument:
-``STEP : loop / loop``), and methods with no subtasks (W812).
+not series-parallel (W861), recursion through a maximal subtask that is not after all the method's other
+subtasks (W862; recursion after all of them, ``loop → step loop``, becomes a rightward argument:
+``STEP : loop / loop``), and methods with no subtasks (W863).
 """
 from __future__ import annotations
 
@@ -122,12 +122,12 @@ class _Deriver:
 
     def method(self, method: Method) -> None:
         if not method.subtasks:
-            self._warn(method, "W812", "has no subtasks, so no observed action can complete it")
+            self._warn(method, "W863", "has no subtasks, so no observed action can complete it")
             return
         elements = {s.label: (s.task, tuple(s.args)) for s in method.subtasks}
         order = _closure(elements, set(method.order))
         if order is None:
-            self._warn(method, "W810", "its order has a cycle")
+            self._warn(method, "W861", "its order has a cycle")
             return
         self._generate(Atomic(method.task, params=tuple(method.task_args)), elements, order, method, (), None)
 
@@ -135,7 +135,7 @@ class _Deriver:
                   origin: Method, chain: tuple[str, ...], anchors: set[str] | None) -> None:
         labels = list(elements)
         if series_parallel(labels, order) is None:
-            self._warn(origin, "W810", "its subtasks' order is not series-parallel (it contains an N: "
+            self._warn(origin, "W861", "its subtasks' order is not series-parallel (it contains an N: "
                                        "a<b, c<b, c<d without a<d), so no nesting of set arguments expresses it")
             return
         maxima = [l for l in labels if not any((l, x) in order for x in labels)]
@@ -160,7 +160,7 @@ class _Deriver:
                     self._generate(Functor(result, "/", Atomic(name, params=args)), rest, rest_order, origin,
                                    chain, None)
                 else:
-                    self._warn(origin, "W811", f"its maximal subtask {name}({', '.join(args)}) leads back to "
+                    self._warn(origin, "W862", f"its maximal subtask {name}({', '.join(args)}) leads back to "
                                                f"{name} and is not after all its other subtasks; no lexicon "
                                                "of this shape expresses that recursion")
                 continue
@@ -173,7 +173,7 @@ class _Deriver:
                 sub = {f"{m}.{s.label}": (s.task, tuple(rename.get(a, a) for a in s.args)) for s in nu.subtasks}
                 inner = _closure(sub, {(f"{m}.{a}", f"{m}.{b}") for a, b in nu.order})
                 if inner is None:
-                    self._warn(nu, "W810", "its order has a cycle")
+                    self._warn(nu, "W861", "its order has a cycle")
                     continue
                 merged = dict(rest)
                 merged.update(sub)
@@ -216,7 +216,7 @@ class _Deriver:
             if nx.is_isomorphic(graph, other, node_match=lambda a, b: a["content"] == b["content"]):
                 return atom
         if sum(len(v) for v in self._parts.values()) >= MAX_PARTS:
-            self._warn(origin, "W811", f"its derivation needs more than {MAX_PARTS} intermediate categories "
+            self._warn(origin, "W862", f"its derivation needs more than {MAX_PARTS} intermediate categories "
                                        "(recursion through its parts)")
             return Atomic(f"{origin.name}_unexpressed")
         objects = self.domain.object_map

@@ -122,7 +122,7 @@ def _layer(c: Functor | SetFunctor, entry: RecEntry, diags: list[Diagnostic]) ->
     out = []
     for m in members:
         if not isinstance(m, Atomic):
-            diags.append(error("E802", f"recognition entry for {entry.action}: argument {m} is not an atomic "
+            diags.append(error("E852", f"recognition entry for {entry.action}: argument {m} is not an atomic "
                                        "category (higher-order arguments are not recognised)", entry.span))
             return None
         out.append(m)
@@ -130,7 +130,7 @@ def _layer(c: Functor | SetFunctor, entry: RecEntry, diags: list[Diagnostic]) ->
 
 
 def compile_entry(entry: RecEntry, diags: list[Diagnostic]) -> CompiledEntry | None:
-    """Split an entry's category into layers; report categories outside the ELEXIR shape (E801, E802)."""
+    """Split an entry's category into layers; report categories outside the ELEXIR shape (E851, E852)."""
     left: list[tuple[Atomic, ...]] = []
     right: list[tuple[Atomic, ...]] = []
     c: Category = entry.category
@@ -142,7 +142,7 @@ def compile_entry(entry: RecEntry, diags: list[Diagnostic]) -> CompiledEntry | N
         c = c.result
     while isinstance(c, (Functor, SetFunctor)):
         if c.direction == "\\":
-            diags.append(error("E801", f"recognition entry for {entry.action}: leftward argument inside a "
+            diags.append(error("E851", f"recognition entry for {entry.action}: leftward argument inside a "
                                        f"rightward one in {entry.category}; write leftward arguments outermost, "
                                        "as in Result/{R}\\{L}", entry.span))
             return None
@@ -177,10 +177,10 @@ def compile_lexicon(domain: Domain, recognition: Recognition,
     unknown = [g for g in given if g not in goals]
     if unknown:
         raise MgError(f"prior given for {', '.join(unknown)}, which is not a goal (goals: {', '.join(goals)})",
-                      code="E806")
+                      code="E856")
     raw = {g: float(given.get(g, 1.0 if not given else 0.0)) for g in goals}
     if any(v < 0 for v in raw.values()) or (goals and sum(raw.values()) <= 0):
-        raise MgError("goal priors must be non-negative and not all zero", code="E806")
+        raise MgError("goal priors must be non-negative and not all zero", code="E856")
     total = sum(raw.values()) or 1.0
     arity: dict[str, int] = {}
     types: dict[str, tuple[str, ...]] = {}
@@ -199,17 +199,17 @@ def compile_lexicon(domain: Domain, recognition: Recognition,
 
 
 def parse_observation(text: str, index: int, span: Span) -> Observation:
-    """Parse ``NAME(arg, …)`` or a bare ``NAME``; raises a located `MgError` (E803) on bad syntax."""
+    """Parse ``NAME(arg, …)`` or a bare ``NAME``; raises a located `MgError` (E853) on bad syntax."""
     s = text.strip()
     name, args = s, ()
     if "(" in s:
         if not s.endswith(")"):
-            raise MgError(error("E803", f"cannot read observed action {s!r}: expected NAME(arg, ...)", span))
+            raise MgError(error("E853", f"cannot read observed action {s!r}: expected NAME(arg, ...)", span))
         name, inner = s[:-1].split("(", 1)
         name = name.strip()
         args = tuple(a.strip() for a in inner.split(",")) if inner.strip() else ()
     if not _identifier(name) or not all(_identifier(a) for a in args):
-        raise MgError(error("E803", f"cannot read observed action {s!r}: expected NAME(arg, ...)", span))
+        raise MgError(error("E853", f"cannot read observed action {s!r}: expected NAME(arg, ...)", span))
     return Observation(name, args, index, span)
 
 
@@ -239,7 +239,7 @@ def complete_arguments(domain: Domain, lexicon: Lexicon, obs: Observation) -> Ob
     for fits in per_param:
         combos = [c + (o,) for c in combos for o in fits]
         if len(combos) > MAX_BARE_ALTERNATIVES:
-            raise MgError(error("E805", f"{obs.action} without arguments stands for more than "
+            raise MgError(error("E855", f"{obs.action} without arguments stands for more than "
                                         f"{MAX_BARE_ALTERNATIVES} choices of objects; name them", obs.span
                                 or Span.unknown("<observations>")))
     if not combos:
@@ -248,25 +248,25 @@ def complete_arguments(domain: Domain, lexicon: Lexicon, obs: Observation) -> Ob
 
 
 def check_observation(domain: Domain, lexicon: Lexicon, obs: Observation) -> None:
-    """Unknown action (E804), wrong arity or unknown/mistyped object (E805) → located `MgError`."""
+    """Unknown action (E854), wrong arity or unknown/mistyped object (E855) → located `MgError`."""
     span = obs.span or Span.unknown("<observations>")
     arity = dict(lexicon.arity)
     if obs.action not in arity:
         known = ", ".join(sorted(arity)) or "none"
-        raise MgError(error("E804", f"unknown action {obs.action!r}", span, f"known actions: {known}"))
+        raise MgError(error("E854", f"unknown action {obs.action!r}", span, f"known actions: {known}"))
     if obs.alternatives and not obs.args:
         for reading in obs.readings():
             check_observation(domain, lexicon, reading)
         return
     if len(obs.args) != arity[obs.action]:
-        raise MgError(error("E805", f"{obs.action} takes {arity[obs.action]} argument(s), "
+        raise MgError(error("E855", f"{obs.action} takes {arity[obs.action]} argument(s), "
                                     f"observed {len(obs.args)} in {obs}", span))
     if not domain.objects:
         return
     for arg, typ in zip(obs.args, dict(lexicon.param_types).get(obs.action, ())):
         decl = domain.object_map.get(arg)
         if decl is None:
-            raise MgError(error("E805", f"unknown object {arg!r} in {obs}", span,
+            raise MgError(error("E855", f"unknown object {arg!r} in {obs}", span,
                                 f"declared objects: {', '.join(o.name for o in domain.objects)}"))
         if typ and domain.type_map and not domain.is_subtype(decl.type, typ):
-            raise MgError(error("E805", f"{arg} is a {decl.type}, but {obs.action} expects a {typ} here", span))
+            raise MgError(error("E855", f"{arg} is a {decl.type}, but {obs.action} expects a {typ} here", span))

@@ -150,7 +150,7 @@ class Recognizer:
             derivation = derive(domain)
             recognition, self.diagnostics = derivation.recognition, derivation.diagnostics
         if beam < 1:
-            raise MgError("the beam must keep at least one explanation", code="E806")
+            raise MgError("the beam must keep at least one explanation", code="E856")
         self.domain = domain
         self.recognition = recognition
         self.lexicon: Lexicon = compile_lexicon(domain, recognition, dict(priors or {}))

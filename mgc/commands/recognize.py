@@ -56,7 +56,7 @@ def _priors(items: list[str]) -> dict[str, float]:
             out[name.strip()] = float(value)
         except ValueError:
             raise MgError(f"--prior expects GOAL=NUMBER, got {item!r}", Span.unknown("<command line>"),
-                          code="E806") from None
+                          code="E856") from None
     return out
 
 
