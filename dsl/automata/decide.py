@@ -9,6 +9,10 @@ from __future__ import annotations
 from collections import deque
 from typing import Callable, Iterator
 
+import numpy as np
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import connected_components
+
 from .fa import Dfa, Word
 from .minimization import canonical
 from .ops import Automaton, as_dfa
@@ -84,23 +88,37 @@ def equivalent(a: Automaton, b: Automaton) -> tuple[bool, Word | None]:
 
 
 def is_finite(a: Automaton) -> bool:
-    """True when the language is finite: the trim automaton has no cycle."""
+    """True when the language is finite: the trim automaton has no cycle (no self-loop, and as many
+    strongly connected components as states; scipy's linear-time components)."""
     dfa = canonical(as_dfa(a))
-    table = dfa.table
-    indegree = [0] * dfa.n_states
-    for row in table:
-        for d in row.values():
-            indegree[d] += 1
-    ready = [q for q, k in enumerate(indegree) if k == 0]
-    done = 0
-    while ready:
-        q = ready.pop()
-        done += 1
-        for d in table[q].values():
-            indegree[d] -= 1
-            if indegree[d] == 0:
-                ready.append(d)
-    return done == dfa.n_states
+    n = dfa.n_states
+    src = np.repeat(np.arange(n), np.diff(dfa.offsets))
+    if np.any(src == dfa.targets):
+        return False
+    graph = csr_matrix((np.ones(len(src), dtype=np.int8), (src, dfa.targets)), shape=(n, n))
+    return connected_components(graph, directed=True, connection="strong")[0] == n
+
+
+def longest_word_length(a: Automaton) -> int | None:
+    """The length of the longest accepted word of a finite language (None when infinite or empty)."""
+    dfa = canonical(as_dfa(a))
+    if not is_finite(dfa) or not dfa.final.any():
+        return None
+    levels = _exact_levels(dfa, dfa.n_states)
+    return max(r for r, level in enumerate(levels) if level[dfa.start])
+
+
+def _exact_levels(dfa: Dfa, max_length: int) -> list[np.ndarray]:
+    """levels[r]: mask of states that accept some word of length exactly r (stops early when empty)."""
+    src = np.repeat(np.arange(dfa.n_states), np.diff(dfa.offsets))
+    levels = [dfa.final.copy()]
+    for _ in range(max_length):
+        nxt = np.zeros(dfa.n_states, dtype=bool)
+        nxt[src[levels[-1][dfa.targets]]] = True
+        if not nxt.any():
+            break
+        levels.append(nxt)
+    return levels
 
 
 def words(a: Automaton, max_length: int, limit: int | None = None) -> Iterator[Word]:
@@ -110,16 +128,13 @@ def words(a: Automaton, max_length: int, limit: int | None = None) -> Iterator[W
     the search only enters states that can still accept in exactly the remaining number of steps.
     """
     dfa = canonical(as_dfa(a))
-    table = dfa.table
-    rows = [sorted(row.items()) for row in table]
-    # exact[r]: states accepting some word of length exactly r
-    exact = [set(dfa.accepting)]
-    for _ in range(max_length):
-        prev = exact[-1]
-        exact.append({q for q, row in enumerate(rows) if any(d in prev for _, d in row)})
+    levels = _exact_levels(dfa, max_length)
+    off = dfa.offsets.tolist()
+    syms = [dfa.alphabet[i] for i in dfa.symbols.tolist()]
+    tgts = dfa.targets.tolist()
     count = 0
-    for length in range(max_length + 1):
-        if dfa.start not in exact[length]:
+    for length in range(min(max_length, len(levels) - 1) + 1):
+        if not levels[length][dfa.start]:
             continue
         stack: list[tuple[int, Word]] = [(dfa.start, ())]
         while stack:
@@ -131,5 +146,6 @@ def words(a: Automaton, max_length: int, limit: int | None = None) -> Iterator[W
                 if limit is not None and count >= limit:
                     return
                 continue
-            ok = exact[remaining - 1]
-            stack.extend((d, word + (sym,)) for sym, d in reversed(rows[q]) if d in ok)
+            ok = levels[remaining - 1]
+            stack.extend((tgts[e], word + (syms[e],)) for e in range(off[q + 1] - 1, off[q] - 1, -1)
+                         if ok[tgts[e]])

@@ -107,6 +107,6 @@ def to_regex(dfa: Dfa, max_size: int = MAX_REGEX_SIZE) -> Regex:
                 raise LimitExceeded(
                     f"state elimination passed {max_size} regex symbols and operators (MAX_REGEX_SIZE) with "
                     f"{len(remaining)} of {n} states left; raise the limit with max_size=… "
-                    f"(mgc learn --max-regex-size N) or write the automaton as strings", code="E512")
+                    f"(mgc learn --max-regex-size N), or generalize less", code="E512")
     result = out[start].get(end)
     return result[0] if result is not None else Empty()

@@ -29,10 +29,12 @@ def as_dfa(value: Automaton, max_states: int = MAX_SUBSET_STATES) -> Dfa:
 
 
 def product(a: Automaton, b: Automaton, accept: Callable[[bool, bool], bool],
-            complete: bool = False) -> Dfa:
+            complete: bool = False, minimal: bool = True) -> Dfa:
     """The reachable product of `a` and `b` over the union of their alphabets, accepting a pair when
     ``accept(in_a, in_b)``. With `complete`, pairs where one side is dead (None) are explored too (for
-    ∪, −, △); ``accept(False, False)`` must be False, since the pair of dead states is never stored."""
+    ∪, −, △); ``accept(False, False)`` must be False, since the pair of dead states is never stored.
+    With ``minimal=False`` the result is only trimmed and canonically numbered (no Hopcroft), which is
+    enough for enumerating and counting its words."""
     a, b = as_dfa(a), as_dfa(b)
     alpha = tuple(sorted(set(a.alphabet) | set(b.alphabet)))
     ta, tb = a.table, b.table
@@ -58,7 +60,8 @@ def product(a: Automaton, b: Automaton, accept: Callable[[bool, bool], bool],
             edges.append((ids[pair], sym, nid))
     accepting = [i for i, (p, q) in enumerate(order)
                  if accept(bool(p is not None and fa[p]), bool(q is not None and fb[q]))]
-    return hopcroft(Dfa.from_edges(alpha, len(order), 0, accepting, edges))
+    dfa = Dfa.from_edges(alpha, len(order), 0, accepting, edges)
+    return hopcroft(dfa) if minimal else canonical(dfa)
 
 
 def intersection(a: Automaton, b: Automaton) -> Dfa:
@@ -71,9 +74,9 @@ def union(a: Automaton, b: Automaton) -> Dfa:
     return product(a, b, lambda x, y: x or y, complete=True)
 
 
-def difference(a: Automaton, b: Automaton) -> Dfa:
-    """L(a) − L(b)."""
-    return product(a, b, lambda x, y: x and not y, complete=True)
+def difference(a: Automaton, b: Automaton, minimal: bool = True) -> Dfa:
+    """L(a) − L(b) (``minimal=False``: trim but not minimized, see `product`)."""
+    return product(a, b, lambda x, y: x and not y, complete=True, minimal=minimal)
 
 
 def symmetric_difference(a: Automaton, b: Automaton) -> Dfa:

@@ -8,6 +8,7 @@ atomically (`mgc.output.atomic_write`).
 from __future__ import annotations
 
 from ..automata import Dfa, format_regex, is_finite, to_regex, words
+from ..automata.decide import longest_word_length
 from ..automata.eliminate import MAX_REGEX_SIZE
 from ..automata.regex import IDENT, format_symbol
 
@@ -18,28 +19,39 @@ MAX_LISTED_STRINGS = 100_000
 """A finite language with more strings than this is written as a regular expression instead."""
 
 
-def automaton_block(name: str, dfa: Dfa, form: str = "auto", max_regex_size: int = MAX_REGEX_SIZE) -> str:
+def automaton_block(name: str, dfa: Dfa, form: str = "auto", max_regex_size: int = MAX_REGEX_SIZE,
+                    strings=None) -> str:
     """The ``automaton NAME strings …`` or ``automaton NAME regex …`` declaration for `dfa`.
 
     `form` is ``"strings"``, ``"regex"`` or ``"auto"`` (strings when finite and not too many);
-    `max_regex_size` bounds state elimination (`LimitExceeded`, E512).
+    `max_regex_size` bounds state elimination (`LimitExceeded`, E512). `strings`, when given, is the
+    language of `dfa` already known as a set of words (the demonstrations, for an exact method): it is
+    written sorted, without enumerating the automaton.
     """
     if not is_valid_name(name):
         raise ValueError(f"automaton name {name!r} is not an identifier or is a keyword")
-    if form == "auto":
-        form = "strings" if is_finite(dfa) and _few(dfa) else "regex"
-    if form == "strings":
-        if not is_finite(dfa):
-            raise ValueError("an infinite language cannot be written as strings")
-        lines = [f"automaton {name} strings"]
-        for w in words(dfa, dfa.n_states):
-            lines.append("  [" + ", ".join(format_symbol(s, quote_all=True) for s in w) + "]")
-        return "\n".join(lines) + "\n"
-    regex = to_regex(dfa, max_size=max_regex_size)
-    text = format_regex(regex, quote_all=True)
+    if strings is not None and form != "regex":
+        return _strings_block(name, sorted(set(map(tuple, strings)), key=lambda w: (len(w), w)))
+    listed = None
+    if form != "regex" and is_finite(dfa):
+        longest = longest_word_length(dfa) or 0
+        listed = list(words(dfa, longest, MAX_LISTED_STRINGS + 1))
+        if len(listed) > MAX_LISTED_STRINGS and form == "auto":
+            listed = None
+    if form == "strings" and listed is None:
+        raise ValueError("an infinite language cannot be written as strings")
+    if listed is not None:
+        return _strings_block(name, listed)
+    text = format_regex(to_regex(dfa, max_size=max_regex_size), quote_all=True)
     if text == "∅":  # the empty language: a strings block with no string
         return f"automaton {name} strings\n"
     return f"automaton {name} regex {text}\n"
+
+
+def _strings_block(name: str, listed) -> str:
+    lines = [f"automaton {name} strings"]
+    lines.extend("  [" + ", ".join(format_symbol(s, quote_all=True) for s in w) + "]" for w in listed)
+    return "\n".join(lines) + "\n"
 
 
 def is_valid_name(name: str) -> bool:
@@ -48,17 +60,10 @@ def is_valid_name(name: str) -> bool:
     return bool(IDENT.match(name)) and name not in RESERVED_NAMES and name not in DECLARATION_KEYWORDS
 
 
-def _few(dfa: Dfa) -> bool:
-    count = 0
-    for _ in words(dfa, dfa.n_states, MAX_LISTED_STRINGS + 1):
-        count += 1
-    return count <= MAX_LISTED_STRINGS
-
-
 def mg_document(name: str, dfa: Dfa, source: str = "", method: str = "", form: str = "auto",
-                max_regex_size: int = MAX_REGEX_SIZE) -> str:
+                max_regex_size: int = MAX_REGEX_SIZE, strings=None) -> str:
     """A complete `.mg` file holding the automaton, with a comment saying where it came from."""
     header = [f"# learned by `mgc learn`{f' from {source}' if source else ''}"
               f"{f' (method {method})' if method else ''}: trim minimum DFA of {dfa.n_states} states, "
               f"{dfa.n_transitions} transitions, {len(dfa.accepting)} accepting"]
-    return "\n".join(header) + "\n" + automaton_block(name, dfa, form, max_regex_size)
+    return "\n".join(header) + "\n" + automaton_block(name, dfa, form, max_regex_size, strings)

@@ -110,7 +110,7 @@ def count_words(dfa: Dfa, max_length: int) -> int:
 
 def generalization(learned: Dfa, demonstrations: Dfa, bound: int, limit: int = REPORT_LIMIT) -> Generalization:
     """The strings of length ≤ `bound` that `learned` accepts and `demonstrations` does not."""
-    new = difference(learned, demonstrations)
+    new = difference(learned, demonstrations, minimal=False)
     return Generalization(bound, count_words(new, bound), tuple(words(new, bound, limit)))
 
 

@@ -103,9 +103,10 @@ def run(args) -> int:
     if need_stages and stages is None:
         stages = seed_stages(sample.positive, "hopcroft", args.max_states)
     if args.output:
+        exact = sample.positive if args.method in ("acyclic", "hopcroft", "brzozowski") else None
         source = " ".join(([args.demos] if args.demos else []) + list(args.rgbd))
         atomic_write(args.output, mg_document(name, dfa, source, args.method, args.write_as,
-                                                  args.max_regex_size))
+                                                  args.max_regex_size, exact))
     if args.dot:  # the regex stage is drawn as its Thompson NFA
         atomic_write(args.dot, to_dot(dfa if args.stage == "dfa" else stages.nfa, name))
     gen = learned.generalization
