@@ -28,6 +28,8 @@ KNOWN_CLAIM_PROPERTIES = frozenset({
     "productive", "reachable", "nullable", "ll1", "left_recursion_free", "unambiguous",
     # HTN domain
     "methods", "acyclic", "typed", "decomposable", "recognized",
+    # assembly geometry (verify/placements.py)
+    "collision_free",
 })
 """Claim words the toolkit knows; others get warning W201 and are passed to the verifier unchanged."""
 
