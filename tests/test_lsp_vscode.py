@@ -67,7 +67,8 @@ def test_syntax_tests_cover_every_declaration_keyword():
     code = [line for line in text.split("\n") if not line.startswith("#")]
     for keyword in DECLARATION_KEYWORDS + ("pre", "add", "del", "vars", "order", "goals", "strings", "learned",
                                            "regex", "eps", "->", ":=", "λ"):
-        word = rf"(?<![A-Za-z_]){re.escape(keyword)}(?![A-Za-z_])" if keyword.isalpha() else re.escape(keyword)
+        word = rf"(?<![A-Za-z_]){re.escape(keyword)}(?![A-Za-z_])" if keyword.isascii() and keyword.isalpha() \
+            else re.escape(keyword)
         assert any(re.search(word, line) for line in code), keyword
 
 
