@@ -40,11 +40,11 @@ REPORT_LIMIT = 50
 
 @dataclass(frozen=True)
 class SeedStages:
-    """Every stage of seed 001's pipeline for one set of strings."""
+    """Every stage of seed 001's pipeline for one set of strings (`subset` None when it was not built)."""
 
     regex: Regex
     nfa: Nfa
-    subset: Dfa
+    subset: Dfa | None
     minimal: Dfa
 
 

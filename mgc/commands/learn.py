@@ -13,7 +13,8 @@ from pathlib import Path
 
 from dsl.automata import format_regex, to_dot
 from dsl.diagnostics import MgError, Span, error
-from dsl.learn import METHODS, Sample, is_valid_name, learn, mg_document, read_sample, seed_stages
+from dsl.automata import thompson
+from dsl.learn import METHODS, Sample, SeedStages, is_valid_name, learn, mg_document, read_sample, union_regex
 from dsl.automata.construct import MAX_SUBSET_STATES
 from dsl.automata.eliminate import MAX_REGEX_SIZE
 
@@ -100,8 +101,9 @@ def run(args) -> int:
                     report_length=args.report_length, report_limit=args.report_limit)
     dfa = learned.dfa
     stages = learned.stages
-    if need_stages and stages is None:
-        stages = seed_stages(sample.positive, "hopcroft", args.max_states)
+    if need_stages and stages is None:  # only the stages asked for: regex and NFA (no subset construction)
+        regex = union_regex(sample.positive)
+        stages = SeedStages(regex, thompson(regex), None, dfa)
     if args.output:
         exact = sample.positive if args.method in ("acyclic", "hopcroft", "brzozowski") else None
         source = " ".join(([args.demos] if args.demos else []) + list(args.rgbd))
@@ -138,8 +140,8 @@ def run(args) -> int:
     if args.stage == "regex":
         print(f"union regex: {format_regex(stages.regex)}")
     elif args.stage == "nfa":
-        print(f"Thompson NFA: {stages.nfa.n_states} states, {stages.nfa.n_transitions} transitions; "
-              f"subset construction: {stages.subset.n_states} states")
+        subset = f"; subset construction: {stages.subset.n_states} states" if stages.subset else ""
+        print(f"Thompson NFA: {stages.nfa.n_states} states, {stages.nfa.n_transitions} transitions{subset}")
     if gen is not None:
         shown = "" if gen.complete else f" (first {len(gen.admitted)} shown)"
         print(f"generalization admits {gen.count} new string{'s' * (gen.count != 1)} "
