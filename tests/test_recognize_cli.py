@@ -100,3 +100,10 @@ def test_derived_lexicon_warnings_are_located_and_recognition_goes_on(tmp_path, 
     assert f"{path}:8:1: warning[W861]: method n_shape:" in captured.err
     steps = json_lines(captured.out)
     assert [c["task"] for c in steps[-1]["completed"]] == ["u"]
+
+
+def test_rejected_observation_is_reported_not_fatal(capsys):
+    assert main(["recognize", PICK_UP, "MOVE_HAND_UP(block1)", "GO_TO(block1)", "--format", "json"]) == 0
+    first, second = json_lines(capsys.readouterr().out)
+    assert first["rejected"] and first["completed"] == [] and first["pending"] == []
+    assert not second["rejected"] and second["pending"][0]["goal"] == "PickUp(block1)"
