@@ -154,6 +154,24 @@ def term_size(t: Term) -> int:
     return 1 + term_size(t.fn) + sum(term_size(a) for a in t.args)
 
 
+def size_exceeds(t: Term, limit: int) -> bool:
+    """True when `t` has more than `limit` nodes; stops counting there, so it costs O(limit) even on a
+    term whose shared subterms would make a full traversal exponential."""
+    count = 0
+    stack = [t]
+    while stack:
+        node = stack.pop()
+        count += 1
+        if count > limit:
+            return True
+        if isinstance(node, Lam):
+            stack.append(node.body)
+        elif isinstance(node, App):
+            stack.append(node.fn)
+            stack.extend(node.args)
+    return False
+
+
 def fresh_name(base: str, avoid: Iterable[str]) -> str:
     """`base` itself if not in `avoid`, else `base` with the smallest numeric suffix that is: ``x`` → ``x1``."""
     taken = set(avoid)

@@ -156,6 +156,8 @@ lexicon
   "hello"  : S         := box
   "lift"   : S/NP      := \\x. LIFT(x)
   "do"     : (S/NP)/NP := \\f. \\y. f(y, y)
+  "go to"  : S/NP      := \\x. GO_TO(x)
+  "twice"  : S/S       := \\s. seq(s, s)
 """
 
 
@@ -175,6 +177,15 @@ def test_wrong_number_of_task_arguments(odd, capsys):
     code, out = run(capsys, odd, "do going box")
     assert code == 1 and codes(out) == ["E611"]
     assert out["readings"][0]["logical_form"] == "GO_TO(box, box)"
+
+
+def test_logical_form_size_limit(odd, capsys):
+    code, out = run(capsys, odd, "twice " * 3 + "go to box")
+    assert code == 0 and len(out["readings"][0]["task_network"]["tasks"]) == 8
+    code, out = run(capsys, odd, "twice " * 14 + "go to box")
+    assert code == 1 and codes(out) == ["E614"] and "--max-lf-size" in out["errors"][0]["message"]
+    code, out = run(capsys, odd, "twice " * 3 + "go to box", "--max-lf-size", "20")
+    assert code == 1 and codes(out) == ["E614"]
 
 
 def test_argument_type_mismatch(odd, capsys):

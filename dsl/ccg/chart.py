@@ -27,7 +27,7 @@ from typing import Iterator, Mapping, Sequence
 
 from dsl.category import Atomic, Category, SetFunctor
 from dsl.diagnostics import LimitExceeded
-from dsl.lam import Term
+from dsl.lam import Term, size_exceeds
 
 from .rules import BINARY_RULES, BACKWARD, FORWARD, RaiseTargets, Sign, backward_raise, forward_raise
 
@@ -37,6 +37,15 @@ MAX_CHART_ITEMS = 50_000
 With packing the chart grows polynomially in the command's length for the lexicons we ship (a 42-word
 coordination needs 144 entries, 796 with composition and raising kept on; docs/benchmarks.md), but a lexicon with many genuinely ambiguous entries can make the
 number of distinct logical forms per span exponential. ``mgc parse --max-chart-items N`` raises the limit.
+"""
+
+MAX_LF_SIZE = 5_000
+"""Most nodes of one chart entry's logical form.
+
+A lexicon term that uses its argument twice (``\\x. f(x, x)``) doubles the size of what it is composed with,
+so a few dozen words can ask for a logical form of billions of nodes; β-normalization alone would not stop
+that (its step limit counts reductions, not size). Operator commands need a few hundred nodes.
+``mgc parse --max-lf-size N`` raises the limit.
 """
 
 MAX_DERIVATIONS = 1_000
@@ -190,10 +199,11 @@ def takes_functor_argument(c: Category) -> bool:
 
 def build_chart(lexical: Sequence[Sequence[Sign]], targets: RaiseTargets,
                 max_items: int = MAX_CHART_ITEMS, rules: Sequence[str] = tuple(BINARY_RULES),
-                prune: bool = True) -> Forest:
+                prune: bool = True, max_lf_size: int = MAX_LF_SIZE) -> Forest:
     """Fill the chart for tokens whose lexical signs are `lexical[i]`; LimitExceeded past `max_items`.
 
     `rules` names the binary combinators to use (all by default); pass empty `targets` to disable raising.
+    LimitExceeded past `max_items` entries (E607) or a logical form of more than `max_lf_size` nodes (E614).
 
     With `prune`, composition and type raising are skipped when no lexical category of the input takes a
     functor argument, because then none of their results can be part of a complete parse of an atomic
@@ -212,6 +222,9 @@ def build_chart(lexical: Sequence[Sequence[Sign]], targets: RaiseTargets,
     counter = [0]
 
     def add(i: int, j: int, sign: Sign, back: _Back) -> None:
+        if size_exceeds(sign.lf, max_lf_size):
+            raise LimitExceeded(f"a logical form over tokens {i + 1}–{j} has more than {max_lf_size} nodes "
+                                f"(MAX_LF_SIZE); pass --max-lf-size to raise the limit", code="E614")
         cell = cells.setdefault((i, j), {})
         entry = cell.get(sign)
         if entry is None:

@@ -16,8 +16,8 @@ from dsl.lam import Term, format_term, normalize_lf
 from dsl.network import TaskNetwork
 from dsl.translate import to_task_network
 
-from .chart import (MAX_CHART_ITEMS, MAX_DERIVATIONS, Derivation, Forest, build_chart, fragments,
-                    too_many_derivations)
+from .chart import (MAX_CHART_ITEMS, MAX_DERIVATIONS, MAX_LF_SIZE, Derivation, Forest, build_chart,
+                    fragments, too_many_derivations)
 from .render import paraphrase
 from .rules import Sign, raise_targets
 from .tokenize import COMMAND_FILE, Token, tokenize
@@ -85,12 +85,13 @@ def command_span(text: str) -> Span:
 
 
 def parse_chart(domain: Domain, text: str, max_chart_items: int = MAX_CHART_ITEMS,
-                start: str = START, prune: bool = True) -> ChartParse:
+                start: str = START, prune: bool = True, max_lf_size: int = MAX_LF_SIZE) -> ChartParse:
     """Tokenize and chart-parse `text`; MgError for unknown words (E601) or no complete parse (E602)."""
     table = lexical_signs(domain)
     tokens = tokenize(text, [tuple(p.split(" ")) for p in table])
     targets = raise_targets([e.category for e in domain.lexicon], domain.raisable)
-    forest = build_chart([table[t.phrase] for t in tokens], targets, max_chart_items, prune=prune)
+    forest = build_chart([table[t.phrase] for t in tokens], targets, max_chart_items, prune=prune,
+                         max_lf_size=max_lf_size)
     complete = forest.complete(start)
     if not complete:
         raise MgError(_no_parse(forest, tokens, text, start))
@@ -143,7 +144,7 @@ def _phrases(d: Derivation, tokens: tuple[Token, ...]) -> dict[Term, tuple[str, 
 
 def parse_command(domain: Domain, text: str, *, reading: int | None = None, all_derivations: bool = False,
                   max_chart_items: int = MAX_CHART_ITEMS, max_derivations: int = MAX_DERIVATIONS,
-                  start: str = START) -> CommandParse:
+                  start: str = START, max_lf_size: int = MAX_LF_SIZE) -> CommandParse:
     """Parse an operator command into its distinct readings, each with a task network.
 
     `reading` (1-based) chooses among several readings; with one reading it is chosen by itself. Several
@@ -151,7 +152,7 @@ def parse_command(domain: Domain, text: str, *, reading: int | None = None, all_
     """
     span = command_span(text)
     try:
-        chart = parse_chart(domain, text, max_chart_items, start)
+        chart = parse_chart(domain, text, max_chart_items, start, max_lf_size=max_lf_size)
     except MgError as exc:
         return CommandParse(text, _tokens_or_empty(domain, text), (), tuple(exc.diagnostics))
     readings = []

@@ -9,7 +9,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from dsl.ccg import MAX_CHART_ITEMS, MAX_DERIVATIONS, CommandParse, derivation_to_json, format_derivation
+from dsl.ccg import MAX_CHART_ITEMS, MAX_DERIVATIONS, MAX_LF_SIZE, CommandParse, derivation_to_json
+from dsl.ccg import format_derivation
 from dsl.ccg import parse_command
 from dsl.ccg.tokenize import COMMAND_FILE
 from dsl.diagnostics import Diagnostic, MgError
@@ -32,6 +33,8 @@ def register(subparsers) -> None:
                    help=f"stop when the chart passes N items (default {MAX_CHART_ITEMS})")
     p.add_argument("--max-derivations", type=_positive, default=MAX_DERIVATIONS, metavar="N",
                    help=f"most derivations --all-derivations lists (default {MAX_DERIVATIONS})")
+    p.add_argument("--max-lf-size", type=_positive, default=MAX_LF_SIZE, metavar="N",
+                   help=f"most nodes of one logical form in the chart (default {MAX_LF_SIZE})")
     p.set_defaults(func=run)
 
 
@@ -53,7 +56,8 @@ def run(args: argparse.Namespace) -> int:
     except MgError as exc:
         return _render(args, CommandParse(args.text, (), (), tuple(exc.diagnostics)))
     result = parse_command(domain, args.text, reading=args.reading, all_derivations=args.all_derivations,
-                           max_chart_items=args.max_chart_items, max_derivations=args.max_derivations)
+                           max_chart_items=args.max_chart_items, max_derivations=args.max_derivations,
+                           max_lf_size=args.max_lf_size)
     return _render(args, result)
 
 
