@@ -1,44 +1,257 @@
-"""``mgc demo``: the product on the shipped defaults. For now it checks and compiles every shipped grammar
-(later steps add parsing, planning, recognition and simulation) and reports what it did."""
+"""``mgc demo``: both seed scenarios end to end on the shipped defaults, with a report.
+
+The demo is a chain of stages, each a plain function ``stage(ctx) -> dict`` (its key numbers and files)
+that raises `StageFailed` (or `MgError`) when it cannot do its job:
+
+* ``grammars`` — every shipped grammar checks clean and compiles (`dsl.check_file`);
+* teleoperation (seed 000, `mgc.demo_teleop`): ``command`` → ``plan`` → ``execution``;
+* assembly (seed 001, `mgc.demo_assembly`): ``recordings`` → ``vision`` → ``learning`` → ``verification``
+  → ``reenactment``.
+
+A stage runs only when the stages it depends on succeeded; otherwise it is marked ``skipped``. The
+summary (`DemoResult.summary()`, what ``--format json`` prints) lists every stage with its status, key
+numbers, message and files; the report directory (`mgc.report`) holds ``report.html``, ``summary.json`` and
+the JSON and PNG files behind them, all written atomically.
+"""
 from __future__ import annotations
 
 import json
-import sys
+import time
+import traceback
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any, Callable
 
 import grammars
 from dsl import check_file
-from dsl.diagnostics import Severity
+from dsl.diagnostics import MgError, Severity
 from dsl.serialize import domain_to_json
 
+from .demo_progress import Progress
 from .output import atomic_write, format_diagnostic
 
 DEFAULT_OUT = "mgc-demo"
 
+DEFAULT_FRAMES = 2
+"""Video frames per phase of each demonstrated move (start, approach, carry, retract, idle) of the synthetic
+recordings. The generator's own defaults (3, 2, 3, 2, 3) give 73–83 frames per demonstration; 2 gives about
+half as many, which the vision pipeline reads just as well, and keeps the demo well under two minutes on
+two cores (docs/cli.md, `mgc demo`)."""
 
-def check_and_compile_shipped(out_dir: str | Path = DEFAULT_OUT, stream=None) -> int:
-    """Check and compile each `grammars.shipped_grammars()` file into `out_dir`/NAME.json; 0 when all pass."""
-    stream = stream or sys.stdout
-    out = Path(out_dir)
-    failed = 0
-    files = grammars.shipped_grammars()
-    stream.write(f"mgc demo: checking and compiling the {len(files)} shipped grammars\n")
-    for path in files:
+FORMAT = "mgc-demo/1"
+
+
+class StageFailed(Exception):
+    """A stage could not do its job: `message` says why, `details` (shown with --verbose) say more."""
+
+    def __init__(self, message: str, details: list[str] | None = None, data: dict | None = None):
+        super().__init__(message)
+        self.message = message
+        self.details = list(details or [])
+        self.data = dict(data or {})
+
+
+@dataclass(frozen=True)
+class DemoOptions:
+    """What `run_demo` runs on: the report folder, the grammars folder, recordings and their frames."""
+
+    out: Path = Path(DEFAULT_OUT)
+    grammars_dir: Path | None = None
+    frames: int = DEFAULT_FRAMES
+    recordings: tuple[Path, ...] = ()
+    jobs: int | None = None
+    verbose: bool = False
+
+    def grammar(self, *parts: str) -> Path:
+        """A file of the grammars folder (`--grammars DIR`, else the shipped one)."""
+        return (self.grammars_dir / Path(*parts)) if self.grammars_dir is not None else grammars.path(*parts)
+
+    def grammar_files(self) -> list[Path]:
+        if self.grammars_dir is None:
+            return grammars.shipped_grammars()
+        return sorted(p for p in self.grammars_dir.iterdir() if p.suffix == ".mg")
+
+
+@dataclass(frozen=True)
+class StageOutcome:
+    """One stage's result: status ``ok``, ``failed`` or ``skipped``, its key numbers and files."""
+
+    name: str
+    part: str
+    title: str
+    status: str
+    seconds: float
+    data: dict = field(default_factory=dict)
+    message: str | None = None
+    details: tuple[str, ...] = ()
+
+    def to_json(self) -> dict:
+        out = {k: v for k, v in self.data.items() if not k.startswith("_")}
+        out.update(name=self.name, part=self.part, title=self.title, status=self.status,
+                   seconds=round(self.seconds, 3), message=self.message)
+        return out
+
+
+@dataclass(frozen=True)
+class Stage:
+    """A stage of the demo: its name, which part it belongs to, what it needs, and the function that runs it."""
+
+    name: str
+    part: str
+    title: str
+    needs: tuple[str, ...]
+    run: Callable[["DemoContext"], dict]
+
+
+@dataclass
+class DemoContext:
+    """What stages share while the demo runs: the options, the progress bars, earlier stages' results."""
+
+    options: DemoOptions
+    progress: Progress
+    results: dict[str, dict] = field(default_factory=dict)
+
+    @property
+    def out(self) -> Path:
+        return self.options.out
+
+    def write_json(self, relative: str, value: Any) -> str:
+        path = self.out / relative
+        atomic_write(path, json.dumps(value, ensure_ascii=False, indent=2) + "\n")
+        return str(path)
+
+
+@dataclass(frozen=True)
+class DemoResult:
+    """Every stage's outcome, the total time and the files written."""
+
+    options: DemoOptions
+    stages: tuple[StageOutcome, ...]
+    seconds: float
+    files: dict
+
+    @property
+    def ok(self) -> bool:
+        return all(s.status == "ok" for s in self.stages)
+
+    @property
+    def exit_code(self) -> int:
+        return 0 if self.ok else 1
+
+    def stage(self, name: str) -> StageOutcome:
+        return next(s for s in self.stages if s.name == name)
+
+    def summary(self) -> dict:
+        return {"format": FORMAT, "ok": self.ok, "out": str(self.options.out), "frames": self.options.frames,
+                "seconds": round(self.seconds, 2), "stages": [s.to_json() for s in self.stages],
+                "files": dict(self.files)}
+
+
+# ------------------------------------------------------------------------------------------ stage 0
+
+
+def stage_grammars(ctx: DemoContext) -> dict:
+    """Check and compile every grammar of the grammars folder into ``DIR/grammars/NAME.json``."""
+    files = ctx.options.grammar_files()
+    if not files:
+        raise StageFailed(f"no .mg file in {ctx.options.grammar()}")
+    checked, failed, details = [], [], []
+    bar = ctx.progress.bar("checking grammars")
+    for i, path in enumerate(files):
+        bar(i, len(files), path.name)
         domain, diagnostics = check_file(path)
-        for d in diagnostics:
-            sys.stderr.write(format_diagnostic(d) + "\n")
+        errors = [d for d in diagnostics if d.severity == Severity.ERROR]
+        details.extend(format_diagnostic(d) for d in diagnostics)
         if domain is None:
-            failed += 1
-            errors = sum(d.severity == Severity.ERROR for d in diagnostics)
-            stream.write(f"  {path.name}: {errors} error(s)\n")
+            failed.append({"file": str(path), "errors": len(errors),
+                           "first": format_diagnostic(errors[0]).splitlines()[0] if errors else None})
             continue
         doc = domain_to_json(domain)
-        target = out / f"{path.stem}.json"
-        atomic_write(target, json.dumps(doc, ensure_ascii=False, indent=2) + "\n")
-        stream.write(f"  {path.name}: checked, compiled to {target} ({len(doc['operators'])} operators, "
-                     f"{len(doc['methods'])} methods, {len(doc['lexicon'])} lexicon entries, "
-                     f"{len(doc['automata'])} automata, {len(doc['grammars'])} grammars, "
-                     f"{len(doc['claims'])} claims)\n")
-    stream.write("mgc demo: all shipped grammars check clean\n" if not failed else
-                 f"mgc demo: {failed} shipped grammar(s) failed\n")
-    return 1 if failed else 0
+        target = ctx.write_json(f"grammars/{path.stem}.json", doc)
+        checked.append({"file": str(path), "compiled": target, "operators": len(doc["operators"]),
+                        "methods": len(doc["methods"]), "lexicon": len(doc["lexicon"]),
+                        "automata": len(doc["automata"]), "grammars": len(doc["grammars"]),
+                        "claims": len(doc["claims"])})
+    bar(len(files), len(files), "done")
+    data = {"files": len(files), "checked": checked, "failed": failed}
+    if failed:
+        raise StageFailed(f"{len(failed)} of {len(files)} grammars do not check: "
+                          + "; ".join(f["first"] or f["file"] for f in failed), details, data)
+    return data
+
+
+def stages() -> tuple[Stage, ...]:
+    """The demo's stages in order, with their dependencies."""
+    from . import demo_assembly as asm
+    from . import demo_teleop as tele
+
+    return (
+        Stage("grammars", "setup", "Check and compile every shipped grammar", (), stage_grammars),
+        Stage("command", "teleoperation", "Parse the operator's command (CCG)", ("grammars",), tele.stage_command),
+        Stage("plan", "teleoperation", "Plan it (HTN, verified)", ("command",), tele.stage_plan),
+        Stage("execution", "teleoperation", "Execute on the simulated arm and recognize", ("plan",),
+              tele.stage_execution),
+        Stage("recordings", "assembly", "Record the three Fig. 8 demonstrations (synthetic RGBD)", ("grammars",),
+              asm.stage_recordings),
+        Stage("vision", "assembly", "Read connection symbols from the recordings", ("recordings",),
+              asm.stage_vision),
+        Stage("learning", "assembly", "Learn the task automaton (regex → NFA → minimum DFA)", ("vision",),
+              asm.stage_learning),
+        Stage("verification", "assembly", "Verify the learned automaton and the Motion Grammars",
+              ("learning",), asm.stage_verification),
+        Stage("reenactment", "assembly", "Reenact the assembly on the simulated arm", ("verification",),
+              asm.stage_reenactment),
+    )
+
+
+HINT = "run `mgc demo --verbose` to see more"
+
+
+def run_demo(options: DemoOptions, progress: Progress | None = None,
+             on_stage: Callable[[StageOutcome], None] | None = None) -> DemoResult:
+    """Run every stage (skipping those whose dependencies failed), then write the report directory."""
+    progress = progress or Progress(enabled=False)
+    ctx = DemoContext(options, progress)
+    started = time.perf_counter()
+    outcomes: list[StageOutcome] = []
+    status: dict[str, str] = {}
+    for stage in stages():
+        blocked = [n for n in stage.needs if status.get(n) != "ok"]
+        t0 = time.perf_counter()
+        if blocked:
+            outcome = StageOutcome(stage.name, stage.part, stage.title, "skipped", 0.0,
+                                   message=f"skipped: needs stage {', '.join(blocked)}")
+        else:
+            outcome = _run_stage(stage, ctx, t0)
+        status[stage.name] = outcome.status
+        if outcome.status == "ok":
+            ctx.results[stage.name] = outcome.data
+        outcomes.append(outcome)
+        if on_stage is not None:
+            on_stage(outcome)
+    seconds = time.perf_counter() - started
+    files = {"report": str(options.out / "report.html"), "summary": str(options.out / "summary.json")}
+    result = DemoResult(options, tuple(outcomes), seconds, files)
+    from .report import write_report
+
+    write_report(result, ctx.results)
+    return result
+
+
+def _run_stage(stage: Stage, ctx: DemoContext, t0: float) -> StageOutcome:
+    def failed(message: str, details: list[str], data: dict | None = None) -> StageOutcome:
+        return StageOutcome(stage.name, stage.part, stage.title, "failed", time.perf_counter() - t0,
+                            {k: v for k, v in (data or {}).items() if not k.startswith("_")},
+                            f"stage {stage.name} failed: {message} ({HINT})", tuple(details))
+
+    try:
+        data = stage.run(ctx)
+    except StageFailed as exc:
+        return failed(exc.message, exc.details, exc.data)
+    except MgError as exc:
+        lines = [format_diagnostic(d) for d in exc.diagnostics]
+        first = lines[0].splitlines()[0] if lines else str(exc)
+        return failed(first, lines)
+    except Exception as exc:  # a bug in a stage must not hide the others, nor reach the user as a traceback
+        return failed(f"internal error {type(exc).__name__}: {exc}", traceback.format_exc().splitlines())
+    return StageOutcome(stage.name, stage.part, stage.title, "ok", time.perf_counter() - t0, data)
