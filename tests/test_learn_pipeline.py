@@ -164,3 +164,16 @@ def test_written_regex_block_parses_back_to_the_same_language(tmp_path):
     assert minimize(thompson(parse_regex(decl.regex))) == dfa
     assert automaton_block("none", minimize(determinize(thompson(parse_regex("a"))), "hopcroft"),
                            form="strings") == 'automaton none strings\n  ["a"]\n'
+
+
+def test_cli_generalization_json_and_regex_output(tmp_path):
+    demos = tmp_path / "d.txt"
+    demos.write_text("a b\na a b\na a a b\n", encoding="utf-8")
+    code, text = _cli("learn", str(demos), "--method", "ktails", "-k", "1", "--report-length", "5",
+                      "-o", str(tmp_path / "loose.mg"), "--format", "json")
+    result = json.loads(text)
+    assert code == 0 and result["method"] == "ktails"
+    gen = result["generalization"]
+    assert gen["bound"] == 5 and gen["complete"] and gen["admitted"] == [["a", "a", "a", "a", "b"]]  # a+ b
+    (decl,) = dsl.load(str(tmp_path / "loose.mg")).automata
+    assert decl.source == "regex" and minimize(thompson(parse_regex(decl.regex))).n_states == 3
