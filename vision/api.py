@@ -15,7 +15,7 @@ from multiprocessing import get_context
 from typing import Callable, Sequence
 
 from dsl.assembly import Kit, load_kit
-from dsl.diagnostics import Diagnostic, MgError, Span, error
+from dsl.diagnostics import Diagnostic, MgError
 
 from .pipeline import PipelineOptions, Processor, Result
 from .recording import open_recording

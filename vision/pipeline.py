@@ -19,14 +19,16 @@ from dsl.assembly import (BAR, SCREW, SCREW_KIND, Connection, Kit, ObjectId, Poi
 
 from .plane import PlaneTracker, grid_points
 from .segment import Segmentation, segment
-from .structure import (CONNECT_TOLERANCE, BarFit, TableFrame, find_screws, fit_bars, infer_connections,
-                        screw_template)
+from .structure import (CONNECT_TOLERANCE, BarFit, TableFrame, explained, find_screws, fit_bars,
+                        infer_connections, screw_template)
 from .track import Detection, Track, update_tracks
 
 CACHE_BOX_PX = 2
 """A cluster whose bounding box moved by at most this many pixels…"""
 CACHE_AREA = 0.04
-"""…and whose area changed by at most this fraction keeps the bar fits of the last frame."""
+"""…and whose area changed by at most this fraction keeps the bar fits of the last frame…"""
+CACHE_EXPLAINED = 0.9
+"""…provided those fits covered at least this fraction of its points (a poor fit is tried again)."""
 
 STAGES = ("plane", "segmentation", "structure", "tracking", "connections")
 
@@ -167,7 +169,10 @@ class Processor:
             fits = self._cached(c)
             if fits is None:
                 fits = fit_bars(pts, self.kit, self.rng, density)
-            cache.append((c.bbox, c.area, fits))
+                if fits and explained(pts, fits, self.kit) >= CACHE_EXPLAINED:
+                    cache.append((c.bbox, c.area, fits))
+            else:
+                cache.append((c.bbox, c.area, fits))
             for bar in fits:
                 detections.append(Detection(BAR, bar.kind, bar.centre, bar.direction, bar.length, c.label))
         self.cache = cache

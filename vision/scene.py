@@ -15,7 +15,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from dsl.assembly import (BAR, SCREW, Connection, ConnectionGraph, Kit, ObjectId, Pose, canonical_symbols,
+from dsl.assembly import (BAR, SCREW, Connection, ConnectionGraph, Kit, ObjectId, PointRef, Pose,
+                          canonical_symbols,
                           format_symbol, graph_from_symbols, parse_symbol, plan_layout,
                           point_position)
 from dsl.assembly_layout import layout_conflicts
@@ -320,7 +321,6 @@ def random_sequence(rng: np.random.Generator, kit: Kit, bars: tuple[int, int] = 
     holes = len(kit.bar(kit.default_bar).holes)
     free = {b: list(range(holes)) for b in range(n)}
     conns: list[Connection] = []
-    from dsl.assembly import PointRef
     screw = 0
     for b in range(1, n):
         a = int(rng.integers(0, b))

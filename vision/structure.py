@@ -24,6 +24,8 @@ from .plane import Plane
 TEMPLATE_THRESHOLD = 0.5
 """Normalized correlation above which a template match is a screw."""
 LINE_ITERATIONS = 64
+CANDIDATES = 6
+"""RANSAC lines (by inlier count) whose longest unbroken run is compared before one is taken."""
 SEARCH_RETRIES = 3
 """RANSAC searches in one cluster that may find no bar before the search stops."""
 REFINE_ROUNDS = 3
@@ -35,6 +37,12 @@ leave less); a line that bridges from one bar to another across a crossing has l
 SEARCH_GAP = 0.03
 """The same while searching, before points are shared out: a bar crossed by an already found one has a
 gap of that bar's width."""
+MIN_COVERAGE = 0.8
+"""A run whose stretches are less often this full is not one long bar (it crosses from bar to bar)."""
+END_TRIM = 0.015
+"""Length (m) at each end of a bar left out when its direction is refit: joints sit at the end holes."""
+LENGTH_SLACK = 0.006
+"""A run longer than its bar kind by more than this (m) is cut back to the kind's length."""
 CONNECT_TOLERANCE = 0.012
 """Largest distance (m) between a screw and a hole it is in: well under the 0.045 m between holes."""
 
@@ -127,6 +135,24 @@ def _tls(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return centre, vt[0]
 
 
+def _trimmed_line(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Total least squares on a bar's points without its two ends, where screws and crossing bars sit."""
+    centre, direction = _tls(points)
+    t = (points - centre) @ direction
+    inner = (t > t.min() + END_TRIM) & (t < t.max() - END_TRIM)
+    if inner.sum() < 20:
+        return centre, direction
+    c2, u2 = _tls(points[inner])
+    return c2, (u2 if float(u2 @ direction) >= 0 else -u2)
+
+
+def _coverage(t: np.ndarray, per_metre: float, step: float = 0.005) -> float:
+    """Fraction of `step`-long stretches of a run holding at least half the points a bar puts there."""
+    edges = np.arange(t.min(), t.max() + step, step)
+    counts, _ = np.histogram(t, edges)
+    return float((counts >= 0.5 * per_metre * step).mean()) if len(counts) else 0.0
+
+
 def _run(t: np.ndarray, gap: float) -> np.ndarray:
     """Indices of the largest run of sorted projections `t` without a gap larger than `gap`."""
     order = np.argsort(t)
@@ -152,20 +178,23 @@ def _search_line(pts: np.ndarray, rng: np.random.Generator, shortest, band: floa
     normal = np.stack([-d[:, 1], d[:, 0]], axis=1)
     dist = np.abs(((pts[:, None, :] - base[None, :, :]) * normal[None, :, :]).sum(axis=2))
     counts = (dist < band).sum(axis=0)
-    best = int(np.argmax(counts))
-    inl = np.nonzero(dist[:, best] < band)[0]
-    if len(inl) < min_points:
-        return None
-    centre, direction = _tls(pts[inl])
-    for _ in range(2):
-        nrm = np.array([-direction[1], direction[0]])
-        inl = np.nonzero(np.abs((pts - centre) @ nrm) < band)[0]
-        inl = inl[_run((pts[inl] - centre) @ direction, SEARCH_GAP)]
+    best = None
+    for cand in np.argsort(-counts)[:CANDIDATES]:        # the most inliers may be a line across a junction:
+        inl = np.nonzero(dist[:, cand] < band)[0]         # keep the one with the longest unbroken run
+        if len(inl) < min_points:
+            break
         centre, direction = _tls(pts[inl])
-    t = (pts[inl] - centre) @ direction
-    if t.max() - t.min() < 0.6 * shortest.length or len(inl) < min_points:
-        return None
-    return centre, direction, inl
+        for _ in range(2):
+            nrm = np.array([-direction[1], direction[0]])
+            inl = np.nonzero(np.abs((pts - centre) @ nrm) < band)[0]
+            inl = inl[_run((pts[inl] - centre) @ direction, SEARCH_GAP)]
+            centre, direction = _tls(pts[inl])
+        t = (pts[inl] - centre) @ direction
+        if t.max() - t.min() < 0.6 * shortest.length or len(inl) < min_points:
+            continue
+        if best is None or len(inl) > len(best[2]):
+            best = (centre, direction, inl)
+    return best
 
 
 def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: float) -> list[BarFit]:
@@ -202,7 +231,7 @@ def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: fl
                 new.append((c, u))
                 continue
             run = mine[_run((points[mine] - c) @ u, GAP)]
-            new.append(_tls(points[run]))
+            new.append(_trimmed_line(points[run]))
         lines = new
     out = []
     dists = np.stack([np.abs((points - c) @ np.array([-u[1], u[0]])) for c, u in lines], axis=1)
@@ -213,16 +242,47 @@ def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: fl
         if len(mine) < min_points:
             continue
         run = mine[_run((points[mine] - c) @ u, GAP)]
-        t = (points[run] - c) @ u
-        lo, hi = float(t.min()), float(t.max())
-        length = hi - lo
-        centre = c + u * (lo + hi) / 2
-        kind = min(kinds, key=lambda b: abs(b.length - length))
-        if abs(kind.length - length) > 0.3 * kind.length:
+        for final in (False, True):
+            t = (points[run] - c) @ u
+            lo, hi = float(t.min()), float(t.max())
+            length = hi - lo
+            kind = min(kinds, key=lambda b: abs(b.length - length))
+            while kind is not kinds[0] and _coverage(t, kind.width * density) < MIN_COVERAGE:
+                kind = kinds[kinds.index(kind) - 1]   # a line through several bars: take the shorter kind
+            if length > kind.length + LENGTH_SLACK:
+                # the run reaches into a bar crossing this one's end: the bar is the densest stretch of its
+                # own length
+                ts = np.sort(t)
+                counts = np.searchsorted(ts, ts + kind.length, side="right") - np.arange(len(ts))
+                lo = float(ts[int(np.argmax(counts))])
+                hi = lo + kind.length
+                length = kind.length
+            if final:
+                break
+            inside = run[(t >= lo) & (t <= hi)]
+            c2, u2 = _trimmed_line(points[inside])
+            c, u = c2, (u2 if float(u2 @ u) >= 0 else -u2)
+        if length < 0.7 * kind.length:
             continue
+        centre = c + u * (lo + hi) / 2
         out.append(BarFit((float(centre[0]), float(centre[1])), (float(u[0]), float(u[1])), length, kind.name,
                           len(run)))
     return out
+
+
+def explained(points: np.ndarray, bars: list[BarFit], kit: Kit) -> float:
+    """Fraction of a cluster's points lying on one of its fitted bars (1.0 for a cluster with no points)."""
+    if len(points) == 0:
+        return 1.0
+    covered = np.zeros(len(points), bool)
+    for bar in bars:
+        c, u = np.array(bar.centre), np.array(bar.direction)
+        rel = points - c
+        t = rel @ u
+        v = rel @ np.array([-u[1], u[0]])
+        k = kit.bar(bar.kind)
+        covered |= (np.abs(v) < k.width / 2 + 0.003) & (np.abs(t) < bar.length / 2 + 0.003)
+    return float(covered.mean())
 
 
 def hole_positions(bar: BarFit, kit: Kit) -> np.ndarray:
