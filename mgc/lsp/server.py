@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import asyncio
 import re
+import threading
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -23,13 +24,13 @@ from pygls.exceptions import JsonRpcInvalidParams
 from pygls.lsp.server import LanguageServer
 from pygls.uris import to_fs_path
 
-from dsl import ir
+from dsl import ast, ir
 from dsl.diagnostics import Diagnostic, MgError, Severity, Span
-from dsl.loader import check_source
-from dsl.parser import DECLARATION_KEYWORDS, parse_module
+from dsl.parser import DECLARATION_KEYWORDS
 
 from . import describe
 from .complete import complete
+from .incremental import ParseCache, check_incremental
 from .index import Index, build_index, iter_lex_entries
 from .positions import Lines
 
@@ -59,18 +60,29 @@ class Analysis:
     text: str
     path: str
     version: int | None
+    module: ast.Module
     domain: ir.Domain | None
     diagnostics: list[Diagnostic]
     claims: list[Diagnostic] = field(default_factory=list)
 
     @cached_property
     def index(self) -> Index:
-        return build_index(parse_module(self.text, self.path)[0])
+        return build_index(self.module)
 
 
-def analyse(text: str, path: str, version: int | None) -> Analysis:
-    domain, diagnostics = check_source(text, path)
-    return Analysis(text, path, version, domain, diagnostics)
+@dataclass
+class Document:
+    """What the server keeps for one open document: its parse cache (one thread at a time) and analysis."""
+
+    cache: ParseCache = field(default_factory=ParseCache)
+    lock: threading.Lock = field(default_factory=threading.Lock)
+    analysis: Analysis | None = None
+
+    def analyse(self, text: str, path: str, version: int | None) -> Analysis:
+        """Check `text` (only the declarations that changed since the last call are parsed again)."""
+        with self.lock:
+            module, domain, diagnostics = check_incremental(text, path, self.cache)
+        return Analysis(text, path, version, module, domain, diagnostics)
 
 
 def claim_diagnostics(domain: ir.Domain, base_dir: str | None) -> list[Diagnostic]:
@@ -108,7 +120,7 @@ class MgServer(LanguageServer):
 
     def __init__(self) -> None:
         super().__init__("mgc-lsp", "0.1.0")
-        self.analyses: dict[str, Analysis] = {}
+        self.documents: dict[str, Document] = {}
         self.tasks: dict[str, asyncio.Task] = {}
         self.check_pool = ThreadPoolExecutor(1, thread_name_prefix="mg-check")
         self.verify_pool = ThreadPoolExecutor(1, thread_name_prefix="mg-verify")
@@ -117,10 +129,11 @@ class MgServer(LanguageServer):
     def current(self, uri: str) -> tuple[Analysis, Lines]:
         """The analysis of the document's current text (re-checked now if a change has not been yet)."""
         doc = self.workspace.get_text_document(uri)
-        a = self.analyses.get(uri)
+        state = self.documents.setdefault(uri, Document())
+        a = state.analysis
         if a is None or a.text != doc.source:
-            a = analyse(doc.source, _path(uri), doc.version)
-            self.analyses[uri] = a
+            a = state.analyse(doc.source, _path(uri), doc.version)
+            state.analysis = a
         return a, Lines.of(a.text, _encoding(self))
 
     def schedule(self, uri: str, delay: float) -> None:
@@ -137,10 +150,11 @@ class MgServer(LanguageServer):
         doc = self.workspace.get_text_document(uri)
         text, version = doc.source, doc.version
         loop = asyncio.get_running_loop()
-        a = await loop.run_in_executor(self.check_pool, analyse, text, _path(uri), version)
+        state = self.documents.setdefault(uri, Document())
+        a = await loop.run_in_executor(self.check_pool, state.analyse, text, _path(uri), version)
         if not self._is_current(uri, version):
             return
-        self.analyses[uri] = a
+        state.analysis = a
         self.publish(uri, a)
         if a.domain is not None and a.domain.claims:
             base = str(Path(a.path).parent) if not a.path.startswith("<") else None
@@ -162,7 +176,7 @@ class MgServer(LanguageServer):
         task = self.tasks.pop(uri, None)
         if task is not None:
             task.cancel()
-        self.analyses.pop(uri, None)
+        self.documents.pop(uri, None)
         self.text_document_publish_diagnostics(lsp.PublishDiagnosticsParams(uri, []))
 
 
