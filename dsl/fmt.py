@@ -132,7 +132,7 @@ def _space(prev: _Tok, cur: _Tok) -> bool:
         return False
     if cur.type in ("MUL", "POW") or (cur.type == "SLASH" and lexicon):
         return False
-    if c in ("(", "[") and cur.rule in _CALL_RULES:
+    if c in ("(", "[") and cur.rule in _CALL_RULES and prev.type in ("NAME", "RPAR"):
         return False
     return True
 

@@ -122,6 +122,12 @@ class _Walker:
             for a in lit.args:
                 self.arg(a, variables, scope)
 
+    def constraints(self, d, variables: set[str], scope: str) -> None:
+        """`x != y` / `x == y` in a precondition (when the language has them)."""
+        for c in getattr(d, "constraints", ()):
+            self.arg(c.left, variables, scope)
+            self.arg(c.right, variables, scope)
+
     def params(self, params: Iterable[ast.ParamNode], scope: str) -> set[str]:
         names = set()
         for p in params:
@@ -205,6 +211,10 @@ class _Walker:
             self.add(d.name, "action", True)
             variables = self.params(d.params, scope)
             self.literals(d.pre + d.add + d.delete, variables, scope)
+            self.constraints(d, variables, scope)
+            for q in getattr(d, "forall", ()):  # `add forall (x: t) p(x)`
+                inner = variables | self.params(q.params, f"{scope}@{q.span.line}:{q.span.column}")
+                self.literals(q.literals, inner, f"{scope}@{q.span.line}:{q.span.column}")
         elif isinstance(d, ast.TaskNode):
             self.add(d.name, "action", True)
             self.params(d.params, scope)
@@ -218,11 +228,21 @@ class _Walker:
                 variables.add(a.name)
             variables |= self.params(d.vars, scope)
             self.literals(d.pre, variables, scope)
+            self.constraints(d, variables, scope)
             for s in d.subtasks:
                 self.add(s.label, "label", True, scope)
                 self.add(s.task, "action")
                 for a in s.args:
                     self.arg(a, variables, scope)
+            for a, b in d.order:
+                self.add(a, "label", False, scope)
+                self.add(b, "label", False, scope)
+        elif type(d).__name__ == "InitTasksNode":  # `init tasks t1: deliver(p1, l2), … order t1 < t2`
+            for s in d.subtasks:
+                self.add(s.label, "label", True, scope)
+                self.add(s.task, "action")
+                for a in s.args:
+                    self.add(a, "object")
             for a, b in d.order:
                 self.add(a, "label", False, scope)
                 self.add(b, "label", False, scope)

@@ -28,6 +28,10 @@ operator GO_TO(o: object)
 # ^^^ keyword.other.clause.mg
   del located(o)
 # ^^^ keyword.other.clause.mg
+  add forall (x: object) near(x)
+#     ^^^^^^ keyword.other.clause.mg
+init tasks t1: pick_up(block1)
+#    ^^^^^ keyword.other.clause.mg
 task pick_up(o: object)
 # <---- keyword.declaration.mg
 #    ^^^^^^^ entity.name.function.mg
