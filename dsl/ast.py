@@ -207,6 +207,26 @@ class InitNode:
 
 
 @dataclass(frozen=True)
+class ConstraintNode:
+    """``x != y`` (`negated`) or ``x == y`` in a precondition."""
+
+    left: Ident
+    right: Ident
+    negated: bool = True
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class ForallNode:
+    """``add forall (x: t) p(x)`` / ``del forall (x: t) p(x)`` (`delete`) in an operator."""
+
+    params: tuple["ParamNode", ...]
+    literals: tuple[LiteralNode, ...]
+    delete: bool = False
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
 class ParamNode:
     name: Ident
     type: Ident
@@ -221,6 +241,8 @@ class OperatorNode:
     add: tuple[LiteralNode, ...] = ()
     delete: tuple[LiteralNode, ...] = ()
     span: Span = field(default=NO_SPAN, compare=False)
+    constraints: tuple[ConstraintNode, ...] = ()
+    forall: tuple[ForallNode, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -245,6 +267,16 @@ class MethodNode:
     args: tuple[Ident, ...] = ()
     vars: tuple[ParamNode, ...] = ()
     pre: tuple[LiteralNode, ...] = ()
+    subtasks: tuple[SubtaskNode, ...] = ()
+    order: tuple[tuple[Ident, Ident], ...] = ()
+    span: Span = field(default=NO_SPAN, compare=False)
+    constraints: tuple[ConstraintNode, ...] = ()
+
+
+@dataclass(frozen=True)
+class InitTasksNode:
+    """``init tasks t1: deliver(p1, l2), … order t1 < t2``: the initial task network (HDDL's ``:htn``)."""
+
     subtasks: tuple[SubtaskNode, ...] = ()
     order: tuple[tuple[Ident, Ident], ...] = ()
     span: Span = field(default=NO_SPAN, compare=False)

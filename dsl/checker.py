@@ -211,13 +211,89 @@ def _literals(scope, lits, env, where, allow_negative=True) -> tuple[ir.Atom, ..
     return tuple(_literal(scope, lit, env, where, allow_negative) for lit in lits)
 
 
+def _constraints(scope: Scope, nodes, env: dict[str, str]) -> tuple[ir.Constraint, ...]:
+    """``x != y`` / ``x == y``: each side a variable of `env` or an object (E104)."""
+    out = []
+    for c in nodes:
+        for side in (c.left, c.right):
+            if side.name not in env and side.name not in scope.objects:
+                scope.report("E104", f"constraint side '{side.name}' is neither a variable nor an object",
+                             side.span)
+        out.append(ir.Constraint(c.left.name, c.right.name, c.negated, c.span))
+    return tuple(out)
+
+
+def _forall(scope: Scope, node: ast.ForallNode, env: dict[str, str], owner: str) -> tuple[ir.ForallEffect, ...]:
+    """``add|del forall (x: t) p(x, …)``: variables must not shadow the operator's (E105)."""
+    params = _params(scope, node.params, f"a forall effect of {owner}")
+    for p, n in zip(params, node.params):
+        if p.name in env:
+            scope.report("E105", f"forall variable '{p.name}' shadows a parameter of {owner}", n.name.span)
+    inner = dict(env, **{p.name: p.type for p in params})
+    where = "a forall delete list" if node.delete else "a forall add list"
+    return tuple(ir.ForallEffect(params, atom, node.delete, node.span)
+                 for atom in _literals(scope, node.literals, inner, where, allow_negative=False))
+
+
 def _operator(scope: Scope, d: ast.OperatorNode) -> ir.Operator:
     params = scope.operators.get(d.name.name) or _params(scope, d.params, f"operator {d.name.name}")
     env = {p.name: p.type for p in params}
     return ir.Operator(d.name.name, params,
                        _literals(scope, d.pre, env, "a precondition"),
                        _literals(scope, d.add, env, "an add list", allow_negative=False),
-                       _literals(scope, d.delete, env, "a delete list", allow_negative=False), d.span)
+                       _literals(scope, d.delete, env, "a delete list", allow_negative=False), d.span,
+                       _constraints(scope, d.constraints, env),
+                       tuple(e for f in d.forall for e in _forall(scope, f, env, f"operator {d.name.name}")))
+
+
+def _init_tasks(scope: Scope, d: ast.InitTasksNode):
+    """``init tasks …``: the initial task network; ground tasks (objects only), labels and an acyclic order."""
+    from .network import TaskInstance, TaskNetwork
+
+    labels: dict[str, ast.SubtaskNode] = {}
+    items = []
+    for i, st in enumerate(d.subtasks, start=1):
+        label = st.label.name if st.label else f"t{i}"
+        if label in labels:
+            scope.report("E117", f"duplicate task label '{label}' in the initial task network",
+                         st.label.span if st.label else st.span)
+            continue
+        labels[label] = st
+        schema = scope.schema(st.task.name)
+        if schema is None:
+            scope.report("E103", f"undefined task or operator '{st.task.name}'", st.task.span)
+        else:
+            check_args(scope, st.task.name, schema, st.args, {}, st.span)
+        items.append((label, TaskInstance(st.task.name, tuple(a.name for a in st.args))))
+    order = _order(scope, d.order, labels, "the initial task network")
+    return TaskNetwork.build(items, order)
+
+
+def _order(scope: Scope, pairs, labels, owner: str) -> list[tuple[str, str]]:
+    """Ordering pairs over known labels (E109), without cycles (E110)."""
+    import networkx as nx
+
+    order = []
+    graph = nx.DiGraph()
+    for a, b in pairs:
+        ok = True
+        for ident in (a, b):
+            if ident.name not in labels:
+                scope.report("E109", f"order names '{ident.name}', which is not a task label of {owner}",
+                             ident.span)
+                ok = False
+        if ok:
+            order.append((a.name, b.name))
+            graph.add_edge(a.name, b.name, span=a.span)
+    try:
+        cycle = nx.find_cycle(graph)
+    except nx.NetworkXNoCycle:
+        cycle = None
+    if cycle:
+        names = [u for u, _ in cycle] + [cycle[0][0]]
+        first = min((graph.edges[u, v]["span"] for u, v in cycle), key=lambda s: (s.line, s.column))
+        scope.report("E110", f"ordering cycle in {owner}: {' < '.join(names)}", first)
+    return order
 
 
 def _method(scope: Scope, d: ast.MethodNode, name: str) -> ir.Method:
@@ -236,7 +312,13 @@ def _method(scope: Scope, d: ast.MethodNode, name: str) -> ir.Method:
         if a.name in seen:
             scope.report("E105", f"duplicate parameter '{a.name}' of method {name}", a.span)
         seen.add(a.name)
+    heads = {p.name: i for i, p in enumerate(params)}
     for v in _params(scope, d.vars, f"method {name}"):
+        if v.name in heads and v.name in seen and scope.known_type(v.type) \
+                and scope.is_subtype(v.type, params[heads[v.name]].type):
+            params[heads[v.name]] = v          # narrowing a task argument's type to a subtype (HDDL)
+            heads.pop(v.name)
+            continue
         if v.name in seen:
             scope.report("E105", f"duplicate parameter '{v.name}' of method {name}", v.span)
         seen.add(v.name)
@@ -282,7 +364,7 @@ def _method(scope: Scope, d: ast.MethodNode, name: str) -> ir.Method:
         first = min((graph.edges[u, v]["span"] for u, v in cycle), key=lambda s: (s.line, s.column))
         scope.report("E110", f"ordering cycle in method {name}: {' < '.join(names)}", first)
     return ir.Method(name, d.task.name, tuple(a.name for a in d.args), tuple(params), pre, tuple(subtasks),
-                     tuple(order), d.span)
+                     tuple(order), d.span, _constraints(scope, d.constraints, env))
 
 
 # ----------------------------------------------------------------------------------------------- driver
@@ -303,6 +385,7 @@ def check_module(module: ast.Module, base_dir: Path | None = None) -> tuple[ir.D
     domain_span = Span(module.path, 1, 1, 1, 1)
     objects, predicates, init, operators, tasks, methods = [], [], [], [], [], []
     method_names: dict[str, Span] = {}
+    network = None
     counters: dict[str, int] = {}
     for d in decls:
         if isinstance(d, ast.DomainNode):
@@ -319,6 +402,11 @@ def check_module(module: ast.Module, base_dir: Path | None = None) -> tuple[ir.D
                               for s in d.sigs)
         elif isinstance(d, ast.InitNode):
             init.extend(_literals(scope, d.literals, {}, "init", allow_negative=False))
+        elif isinstance(d, ast.InitTasksNode):
+            if network is not None:
+                scope.report("E105", "duplicate initial task network ('init tasks')", d.span)
+            else:
+                network = _init_tasks(scope, d)
         elif isinstance(d, ast.OperatorNode):
             operators.append(_operator(scope, d))
         elif isinstance(d, ast.TaskNode):
@@ -344,5 +432,5 @@ def check_module(module: ast.Module, base_dir: Path | None = None) -> tuple[ir.D
         name=domain_name or Path(module.path).stem, types=types, objects=tuple(objects),
         predicates=tuple({p.name: p for p in reversed(predicates)}[n] for n in dict.fromkeys(p.name for p in predicates)),
         init=tuple(init), operators=tuple(operators), tasks=tuple(tasks), methods=tuple(methods),
-        source=module.path, span=domain_span, **lang)
+        source=module.path, span=domain_span, network=network, **lang)
     return domain, diagnostics

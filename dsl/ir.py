@@ -12,6 +12,7 @@ from typing import Union
 from .category import Category
 from .diagnostics import Span
 from .lam import Term
+from .network import TaskNetwork
 
 NO_SPAN = Span.unknown()
 
@@ -66,8 +67,36 @@ class Atom:
 
 
 @dataclass(frozen=True)
+class Constraint:
+    """An equality ``x == y`` or inequality ``x != y`` (`negated`) between two variables or objects (HDDL's
+    ``(= ?x ?y)`` / ``(not (= ?x ?y))``), tested once both sides are bound."""
+
+    left: str
+    right: str
+    negated: bool = True
+    span: Span = field(default=NO_SPAN, compare=False)
+
+    def __str__(self) -> str:
+        return f"{self.left} {'!=' if self.negated else '=='} {self.right}"
+
+
+@dataclass(frozen=True)
+class ForallEffect:
+    """``add forall (x: t) p(x, y)`` / ``del forall …`` (`delete`): the atom for every object of the
+    variables' types (HDDL's ``(forall (?x - t) …)`` effects); the other arguments are the operator's."""
+
+    params: tuple[Param, ...]
+    atom: Atom
+    delete: bool = False
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
 class Operator:
-    """A STRIPS operator (seed 000, Definition 1) with typed parameters: ``(pre, add, del)``."""
+    """A STRIPS operator (seed 000, Definition 1) with typed parameters: ``(pre, add, del)``.
+
+    `constraints` are (in)equalities between its parameters, part of the precondition; `forall` effects
+    are applied after ``del`` and before ``add`` like the plain ones (``(s − del) ∪ add``)."""
 
     name: str
     params: tuple[Param, ...] = ()
@@ -75,6 +104,8 @@ class Operator:
     add: tuple[Atom, ...] = ()
     delete: tuple[Atom, ...] = ()
     span: Span = field(default=NO_SPAN, compare=False)
+    constraints: tuple[Constraint, ...] = ()
+    forall: tuple[ForallEffect, ...] = ()
 
 
 # ----------------------------------------------------------------------------------------------- HTN
@@ -115,6 +146,8 @@ class Method:
     subtasks: tuple[Subtask, ...] = ()
     order: tuple[tuple[str, str], ...] = ()
     span: Span = field(default=NO_SPAN, compare=False)
+    constraints: tuple[Constraint, ...] = ()
+    """(In)equalities between the method's variables (``pre x != y``), part of its precondition."""
 
 
 # ----------------------------------------------------------------------------------------------- CCG
@@ -338,6 +371,8 @@ class Domain:
     claims: tuple[Claim, ...] = ()
     source: str = "<memory>"
     span: Span = field(default=NO_SPAN, compare=False)
+    network: TaskNetwork | None = None
+    """The initial task network (``init tasks …``, HDDL's ``:htn``) planned when no task is given."""
 
     @cached_property
     def type_map(self) -> dict[str, TypeDecl]:

@@ -219,6 +219,19 @@ class _Builder:
     def init_decl(self, meta, c):
         return ast.InitNode(c[0] if c else (), self._span(meta))
 
+    def init_tasks_decl(self, meta, c):
+        fields = {child.tag: child.value for child in c if isinstance(child, _Tag)}
+        return ast.InitTasksNode(fields.get("subtasks", ()), fields.get("order", ()), self._span(meta))
+
+    def conditions(self, meta, c):
+        return tuple(c)
+
+    def neq_constraint(self, meta, c):
+        return ast.ConstraintNode(self._id(c[0]), self._id(c[1]), True, self._span(meta))
+
+    def eq_constraint(self, meta, c):
+        return ast.ConstraintNode(self._id(c[0]), self._id(c[1]), False, self._span(meta))
+
     def pre_clause(self, meta, c):
         return _Tag("pre", c[0])
 
@@ -228,16 +241,24 @@ class _Builder:
     def del_clause(self, meta, c):
         return _Tag("del", c[0])
 
+    def add_forall_clause(self, meta, c):
+        return _Tag("forall", (ast.ForallNode(c[0], c[1], False, self._span(meta)),))
+
+    def del_forall_clause(self, meta, c):
+        return _Tag("forall", (ast.ForallNode(c[0], c[1], True, self._span(meta)),))
+
     def operator_decl(self, meta, c):
         params: tuple = ()
-        clauses: dict[str, list] = {"pre": [], "add": [], "del": []}
+        clauses: dict[str, list] = {"pre": [], "add": [], "del": [], "forall": []}
         for child in c[1:]:
             if isinstance(child, _Tag):
                 clauses[child.tag].extend(child.value)
             else:
                 params = child
-        return ast.OperatorNode(self._id(c[0]), params, tuple(clauses["pre"]), tuple(clauses["add"]),
-                                tuple(clauses["del"]), self._span(meta))
+        pre = tuple(x for x in clauses["pre"] if isinstance(x, ast.LiteralNode))
+        constraints = tuple(x for x in clauses["pre"] if isinstance(x, ast.ConstraintNode))
+        return ast.OperatorNode(self._id(c[0]), params, pre, tuple(clauses["add"]),
+                                tuple(clauses["del"]), self._span(meta), constraints, tuple(clauses["forall"]))
 
     def task_decl(self, meta, c):
         return ast.TaskNode(self._id(c[0]), c[1] if len(c) > 1 else (), self._span(meta))
@@ -281,8 +302,11 @@ class _Builder:
                 task = self._id(child)
             else:
                 args = child
-        return ast.MethodNode(fields.get("name"), task, args, fields.get("vars", ()), fields.get("pre", ()),
-                              fields.get("subtasks", ()), fields.get("order", ()), self._span(meta))
+        pre = fields.get("pre", ())
+        return ast.MethodNode(fields.get("name"), task, args, fields.get("vars", ()),
+                              tuple(x for x in pre if isinstance(x, ast.LiteralNode)),
+                              fields.get("subtasks", ()), fields.get("order", ()), self._span(meta),
+                              tuple(x for x in pre if isinstance(x, ast.ConstraintNode)))
 
     # -- CCG
     def categories_decl(self, meta, c):

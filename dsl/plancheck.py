@@ -135,6 +135,11 @@ class _Checker:
                     shown = f"{atom.predicate}({', '.join(binding.get(a, a) for a in atom.args)})"
                     self.report(where, f"{text}: precondition {'not ' if atom.negated else ''}{shown} of "
                                        f"method {method.name} does not hold after {at} action(s)")
+            for c in method.constraints:
+                left, right = binding.get(c.left, c.left), binding.get(c.right, c.right)
+                if (left == right) == c.negated:
+                    self.report(where, f"{text}: constraint {left} {'!=' if c.negated else '=='} {right} of "
+                                       f"method {method.name} does not hold")
 
     def execute(self, i: int, name: str, args: tuple[str, ...], state: set[Fact]) -> None:
         if name == "?":
@@ -161,10 +166,21 @@ class _Checker:
                 shown = f"{atom.predicate}({', '.join(binding.get(a, a) for a in atom.args)})"
                 self.report(where, f"{text}: precondition {'not ' if atom.negated else ''}{shown} "
                                    f"does not hold after {i} action(s)")
-        for atom in op.delete:
-            state.discard((atom.predicate, tuple(binding.get(a, a) for a in atom.args)))
-        for atom in op.add:
-            state.add((atom.predicate, tuple(binding.get(a, a) for a in atom.args)))
+        for c in op.constraints:
+            left, right = binding.get(c.left, c.left), binding.get(c.right, c.right)
+            if (left == right) == c.negated:
+                self.report(where, f"{text}: constraint {left} {'!=' if c.negated else '=='} {right} does not hold")
+        deleted = [(atom.predicate, tuple(binding.get(a, a) for a in atom.args)) for atom in op.delete]
+        added = [(atom.predicate, tuple(binding.get(a, a) for a in atom.args)) for atom in op.add]
+        for effect in op.forall:      # every object of the forall variables' types, independently of the planner
+            names = [p.name for p in effect.params]
+            pools = [[o.name for o in self.domain.objects if self.well_typed(o.name, p.type)] for p in effect.params]
+            for values in _product(pools):
+                local = dict(binding, **dict(zip(names, values)))
+                fact = (effect.atom.predicate, tuple(local.get(a, a) for a in effect.atom.args))
+                (deleted if effect.delete else added).append(fact)
+        state.difference_update(deleted)
+        state.update(added)
 
     # ------------------------------------------------------------------ decomposition
 
@@ -245,7 +261,7 @@ class _Checker:
                 kids[label] = child
         if method is not None:
             self.check_binding(where, text, method, binding, args)
-            if at is not None and method.pre:
+            if at is not None and (method.pre or method.constraints):
                 self.pending.setdefault(at, []).append((where, text, method, binding))
             for label, sub in subs.items():
                 if label not in kids:
@@ -341,6 +357,13 @@ class _Checker:
                                    f"step {min(leaves[b])} of {b}")
         return {label: max([ready or 0] + [max(leaves[a]) + 1 for a, b in closed if b == label and leaves.get(a)])
                 for label in leaves}
+
+
+def _product(pools: list[list[str]]) -> Iterable[tuple[str, ...]]:
+    out: list[tuple[str, ...]] = [()]
+    for pool in pools:
+        out = [t + (v,) for t in out for v in pool]
+    return out
 
 
 def check_plan(domain: Domain, document: Mapping[str, Any]) -> list[Problem]:

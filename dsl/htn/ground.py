@@ -362,6 +362,10 @@ def check_action(state: State, typing: Typing, op: Operator, args: Sequence[str]
     for atom in op.pre:
         if not literal_holds(state, atom, binding):
             return ActionCheck(f"precondition {_show(atom, binding)} does not hold", atom)
+    for c in op.constraints:
+        left, right = binding.get(c.left, c.left), binding.get(c.right, c.right)
+        if (left == right) == c.negated:
+            return ActionCheck(f"constraint {left} {'!=' if c.negated else '=='} {right} does not hold")
     return None
 
 

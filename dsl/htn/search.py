@@ -108,9 +108,9 @@ def _getter(spec: tuple) -> Callable[[tuple], tuple]:
 class _CompiledOperator:
     """An operator with its literals turned into argument getters: applying it builds no binding dict."""
 
-    __slots__ = ("op", "types", "pre", "add", "delete")
+    __slots__ = ("op", "types", "pre", "add", "delete", "same", "forall")
 
-    def __init__(self, op: Operator):
+    def __init__(self, op: Operator, domain: Domain | None = None):
         index = {p.name: i for i, p in enumerate(op.params)}
         self.op = op
         self.types = tuple(p.type for p in op.params)
@@ -121,6 +121,11 @@ class _CompiledOperator:
         self.pre = compile_atoms(op.pre)
         self.add = compile_atoms(op.add)
         self.delete = compile_atoms(op.delete)
+        # (in)equality constraints: (getter of both sides, negated)
+        self.same = tuple((_getter((index.get(c.left, c.left), index.get(c.right, c.right))), c.negated)
+                          for c in op.constraints)
+        # forall effects expanded over the (fixed) objects: (delete?, predicate, [getter per value tuple])
+        self.forall = tuple(_expand_forall(e, index, domain) for e in op.forall) if domain is not None else ()
 
     def applicable(self, state: State, typing: Typing, args: tuple[str, ...]) -> bool:
         if len(args) != len(self.types):
@@ -133,11 +138,30 @@ class _CompiledOperator:
         for pred, get, negated in self.pre:
             if state.holds(pred, get(args)) == negated:
                 return False
+        for get, negated in self.same:
+            left, right = get(args)
+            if (left == right) == negated:
+                return False
         return True
 
     def apply(self, state: State, args: tuple[str, ...]) -> State:
-        return state.apply(delete=[(p, g(args)) for p, g, _ in self.delete],
-                           add=[(p, g(args)) for p, g, _ in self.add])
+        delete = [(p, g(args)) for p, g, _ in self.delete]
+        add = [(p, g(args)) for p, g, _ in self.add]
+        for is_delete, pred, getters in self.forall:
+            (delete if is_delete else add).extend((pred, g(args)) for g in getters)
+        return state.apply(delete=delete, add=add)
+
+
+def _expand_forall(effect, index: Mapping[str, int], domain: Domain) -> tuple:
+    """A forall effect as one argument getter per tuple of objects of its variables' types."""
+    from itertools import product
+
+    names = [p.name for p in effect.params]
+    getters = []
+    for values in product(*(domain.objects_of_type(p.type) for p in effect.params)):
+        local = dict(zip(names, values))
+        getters.append(_getter(tuple(local[x] if x in local else index.get(x, x) for x in effect.atom.args)))
+    return effect.delete, effect.atom.predicate, tuple(getters)
 
 
 class _Search:
@@ -155,7 +179,7 @@ class _Search:
         self._best_make: Callable[[], Failure] | None = None
         self._best: Failure | None = None
         self.depth_cut = False
-        self.ops = {o.name: _CompiledOperator(o) for o in domain.operators}
+        self.ops = {o.name: _CompiledOperator(o, domain) for o in domain.operators}
         self.methods = domain.methods_by_task
         restricted = {a for aff in domain.affordances for a in aff.actions}
         self._restricted = restricted
@@ -197,13 +221,22 @@ class _Search:
             self._var_types[method.name] = types
         return self._var_types[method.name]
 
-    def successors(self, node: _Node, canonical_order: bool) -> Iterator[_Node]:
+    def ready(self, node: _Node) -> tuple[list[str], list[str]]:
+        """The tasks without predecessor: (primitive ones, compound ones), in network order."""
         has_pred = {b for _, b in node.order}
         ops = self.ops
         alpha = node.alpha
-        ready = [l for l in node.labels if l not in has_pred]
-        primitive = [l for l in ready if alpha[l].name in ops]
-        compound = [l for l in ready if alpha[l].name not in ops]
+        primitive: list[str] = []
+        compound: list[str] = []
+        for l in node.labels:
+            if l not in has_pred:
+                (primitive if alpha[l].name in ops else compound).append(l)
+        return primitive, compound
+
+    def successors(self, node: _Node, canonical_order: bool,
+                   ready: tuple[list[str], list[str]] | None = None) -> Iterator[_Node]:
+        primitive, compound = ready if ready is not None else self.ready(node)
+        alpha = node.alpha
         for label in primitive:                     # primitives first
             yield from self._apply(node, label, alpha[label])
         for label in compound:
@@ -264,6 +297,8 @@ class _Search:
             probe = Probe() if self.deeper(node) else None
             found = False
             for binding in unify(node.state, self.typing, method.pre, var_types, head, probe):
+                if method.constraints and not _constraints_hold(method, binding):
+                    continue
                 found = True
                 refusal = self._affordance_refusal(method, binding)
                 if refusal is not None:
@@ -313,23 +348,50 @@ class _Search:
         ops = self.ops
         max_nodes, max_depth = self.limits.max_nodes, self.limits.max_depth
 
-        def enter(node: _Node, after_action: bool = False) -> None:
-            if after_action:
+        def admit(node: _Node) -> bool:
+            """Count the node and apply the limits; False when the branch ends here."""
+            self.nodes += 1
+            if self.nodes > max_nodes:
+                self.limit_exceeded()
+            if node.depth > max_depth:
+                self.depth_cut = True
+                self.fail(node, self._failure(node, "depth", TaskInstance("search"),
+                                              f"branch longer than {max_depth} steps"))
+                return False
+            if max_length is not None and \
+                    node.length + sum(1 for t in node.alpha.values() if t.name in ops) > max_length:
+                return False
+            return True
+
+        def enter(node: _Node) -> None:
+            while True:
+                key = None
                 # Every loop of the search graph contains a decomposition (an action shrinks the network), so
                 # keying the nodes that follow decompositions is enough to cut every loop.
-                stack.append((node, self.successors(node, enumerate_all), None))
+                if node.last is not None or node.depth == 0:
+                    if enumerate_all:
+                        key = (node.length, node.state, parts_key(node.labels, node.alpha, node.order))
+                        if key in on_path:
+                            return
+                    else:
+                        key = (node.state, parts_key(node.labels, node.alpha, node.order))
+                        if key in seen:
+                            return
+                        seen.add(key)
+                ready = self.ready(node)
+                primitive, compound = ready
+                if len(primitive) == 1 and not compound:
+                    # A forced step: one successor at most, so the node need not stay on the stack. (A loop
+                    # through it contains an action; iter_plans cuts only loops without one.)
+                    child = next(self._apply(node, primitive[0], node.alpha[primitive[0]]), None)
+                    if child is None or not admit(child):
+                        return
+                    node = child
+                    continue
+                if enumerate_all and key is not None:
+                    on_path[key] = True
+                stack.append((node, self.successors(node, enumerate_all, ready), key))
                 return
-            if enumerate_all:
-                key = (node.length, node.state, parts_key(node.labels, node.alpha, node.order))
-                if key in on_path:
-                    return
-                on_path[key] = True
-            else:
-                key = (node.state, parts_key(node.labels, node.alpha, node.order))
-                if key in seen:
-                    return
-                seen.add(key)
-            stack.append((node, self.successors(node, enumerate_all), key))
 
         enter(self.root())
         while stack:
@@ -344,18 +406,8 @@ class _Search:
                 stack.pop()
                 on_path.pop(key, None)
                 continue
-            self.nodes += 1
-            if self.nodes > max_nodes:
-                self.limit_exceeded()
-            if child.depth > max_depth:
-                self.depth_cut = True
-                self.fail(child, self._failure(child, "depth", TaskInstance("search"),
-                                               f"branch longer than {max_depth} steps"))
-                continue
-            if max_length is not None and \
-                    child.length + sum(1 for t in child.alpha.values() if t.name in ops) > max_length:
-                continue
-            enter(child, child.last is None)
+            if admit(child):
+                enter(child)
 
     def result(self, node: _Node) -> Plan:
         decompositions: dict[str, Decomposition] = {}
@@ -391,6 +443,12 @@ class _Search:
         prefix = f"no plan within depth {self.limits.max_depth} for {target} (raise it with --max-depth)" \
             if self.depth_cut else f"no plan for {target}"
         return NoPlan(f"{prefix}: {self.best.describe()}", self.best, span=span)
+
+
+def _constraints_hold(method: Method, binding: Mapping[str, str]) -> bool:
+    """Every ``x == y`` / ``x != y`` of the method under a complete binding."""
+    return all((binding.get(c.left, c.left) == binding.get(c.right, c.right)) != c.negated
+               for c in method.constraints)
 
 
 def _bind_head(method: Method, task: TaskInstance, var_types: Mapping[str, str],
