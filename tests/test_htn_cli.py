@@ -40,6 +40,14 @@ def test_plan_operator_command_through_the_translator(capsys):
     assert doc["verified"] is True
 
 
+def test_plan_the_files_initial_network(capsys):
+    code, out, _ = run(capsys, "plan", str(HERE / "interleave.mg"), "--format", "json")
+    assert code == 0
+    doc = json.loads(out)
+    assert [s["action"] for s in doc["plan"]] == ["a1", "b1", "a2", "b2"]
+    assert doc["network"]["tasks"] == [{"id": "g", "task": "both", "args": ["x"]}]
+
+
 def test_plan_text(capsys):
     code, out, _ = run(capsys, "plan", PICK_UP, "--task", "pick_up(block1)")
     assert code == 0
@@ -74,7 +82,7 @@ def test_bad_task_and_bad_arguments(capsys):
     code, _, err = run(capsys, "plan", SEED, "--task", "pick_up(nothing)")
     assert code == 1 and "E301" in err and "nothing is not an object" in err
     code, _, err = run(capsys, "plan", SEED)
-    assert code == 1 and "give a COMMAND or --task" in err
+    assert code == 1 and "give a COMMAND or --task" in err and "no `init tasks`" in err
 
 
 def test_check_round_trip_and_tampering(capsys, tmp_path):

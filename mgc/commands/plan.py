@@ -1,7 +1,8 @@
 """``mgc plan FILE.mg "COMMAND"`` / ``--task 'pick_up(block1)'``: an HTN plan and its decomposition tree.
 
 The command is translated with the file's CCG lexicon (`dsl.ccg.parse_command`, seed 000 Sections IV–V.C);
-``--task`` (repeatable, in sequence) names the tasks directly. The plan is verified by the independent checker
+``--task`` (repeatable, in sequence) names the tasks directly; with neither, the file's own initial network
+(``init tasks …``) is planned. The plan is verified by the independent checker
 (`dsl.plancheck`) before it is printed. ``--format json`` prints
 ``{"plan": [{"action", "args"}], "tree": [...], "network": {...}, "verified": true}`` (docs/cli.md).
 ``mgc plan --check PLAN.json FILE.mg`` checks a plan from anywhere against the domain instead.
@@ -86,7 +87,10 @@ def _network(domain, args: argparse.Namespace):
     if args.task:
         return task_network(domain, [parse_task(t) for t in args.task])
     if not args.command:
-        raise MgError(error("E301", "give a COMMAND or --task 'TASK(ARGS)'", Span.unknown("<command line>")))
+        if domain.network is not None:          # the file's own initial task network (``init tasks …``)
+            return domain.network
+        raise MgError(error("E301", "give a COMMAND or --task 'TASK(ARGS)' (the file has no `init tasks`)",
+                            Span.unknown("<command line>")))
     from dsl.ccg import parse_command
 
     parsed = parse_command(domain, args.command, reading=args.reading)
