@@ -2,33 +2,11 @@
 from __future__ import annotations
 
 import json
-import os
 import sys
-import tempfile
-from pathlib import Path
 from typing import Any, Iterable
 
 from dsl.diagnostics import Diagnostic
-
-
-def atomic_write(path: str | os.PathLike, data: str | bytes) -> None:
-    """Write `data` to `path` through a temporary file in the same folder, then rename: never half a file."""
-    target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    mode = "wb" if isinstance(data, bytes) else "w"
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
-    try:
-        with os.fdopen(fd, mode, **({} if mode == "wb" else {"encoding": "utf-8"})) as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, target)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
+from dsl.files import atomic_write  # noqa: F401  (re-exported: the CLI's one way to write files)
 
 
 def emit_json(value: Any, stream=None) -> None:
