@@ -218,8 +218,8 @@ class Recognizer:
         return State()
 
     def parse(self, text: str, index: int = 0, span: Span | None = None) -> Observation:
-        """Read and check one observed action ``NAME(arg, …)`` (a bare ``NAME`` takes the only fitting
-        objects); raises a located `MgError`."""
+        """Read and check one observed action ``NAME(arg, …)``; a bare ``NAME`` stands for every fitting
+        choice of objects (see `complete_arguments`). Raises a located `MgError`."""
         obs = parse_observation(text, index, span or Span("<observations>", 1, 1, 1, 1 + len(text)))
         obs = complete_arguments(self.domain, self.lexicon, obs)
         check_observation(self.domain, self.lexicon, obs)
