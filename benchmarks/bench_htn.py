@@ -13,6 +13,7 @@ import contextlib
 import io
 import platform
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -51,8 +52,8 @@ def replay(p: bw.Problem, actions) -> bool:
     return holding is None and all(below[b] == p.goal[b] for b in p.blocks)
 
 
-def ours(p: bw.Problem):
-    domain = dsl.load(str(bw.path_of(p)))
+def ours(p: bw.Problem, path: Path | None = None):
+    domain = dsl.load(str(path or bw.path_of(p)))
     network = task_network(domain, [parse_task("solve")])
     best, search, found = float("inf"), float("inf"), None
     for _ in range(REPEAT):
@@ -86,22 +87,31 @@ def gtpyhop_plan(p: bw.Problem):
 
 
 def main() -> int:
+    """``--large`` adds 60, 80 and 120 blocks (problem files generated in a temporary folder)."""
     print(f"machine: {platform.machine()}, Python {platform.python_version()}")
     print(f"{'problem':<10} {'blocks':>6} | {'mgc solved':>10} {'plan ms':>8} {'search ms':>9} {'len':>4} | "
           f"{'GTPyhop solved':>14} {'time ms':>8} {'len':>4} | {'speed-up':>8} {'search':>7}")
     slower = []
-    for p in bw.problems():
-        t_ours, t_search, plan_ours, verified = ours(p)
-        ok_ours = verified and replay(p, plan_ours)
-        t_gt, plan_gt = gtpyhop_plan(p)
-        ok_gt = plan_gt is not None and plan_gt is not False and replay(p, plan_gt)
-        ratio = t_gt / t_ours if ok_ours and ok_gt else float("nan")
-        ratio_search = t_gt / t_search if ok_ours and ok_gt else float("nan")
-        if ok_gt and not (ok_ours and t_ours < t_gt):
-            slower.append(p.name)
-        print(f"{p.name:<10} {len(p.blocks):>6} | {str(ok_ours):>10} {1000 * t_ours:>8.2f} {1000 * t_search:>9.2f} "
-              f"{len(plan_ours):>4} | {str(ok_gt):>14} {1000 * t_gt:>8.2f} {len(plan_gt or []):>4} | "
-              f"{ratio:>7.2f}x {ratio_search:>6.2f}x")
+    problems = [(p, None) for p in bw.problems()]
+    with tempfile.TemporaryDirectory() as tmp:
+        if "--large" in sys.argv[1:]:
+            for n in (60, 80, 120):
+                p = bw.problem(n, 1)
+                path = Path(tmp) / f"{p.name}.mg"
+                path.write_text(bw.mg_text(p), encoding="utf-8")
+                problems.append((p, path))
+        for p, path in problems:
+            t_ours, t_search, plan_ours, verified = ours(p, path)
+            ok_ours = verified and replay(p, plan_ours)
+            t_gt, plan_gt = gtpyhop_plan(p)
+            ok_gt = plan_gt is not None and plan_gt is not False and replay(p, plan_gt)
+            ratio = t_gt / t_ours if ok_ours and ok_gt else float("nan")
+            ratio_search = t_gt / t_search if ok_ours and ok_gt else float("nan")
+            if ok_gt and not (ok_ours and t_ours < t_gt):
+                slower.append(p.name)
+            print(f"{p.name:<10} {len(p.blocks):>6} | {str(ok_ours):>10} {1000 * t_ours:>8.2f} {1000 * t_search:>9.2f} "
+                  f"{len(plan_ours):>4} | {str(ok_gt):>14} {1000 * t_gt:>8.2f} {len(plan_gt or []):>4} | "
+                  f"{ratio:>7.2f}x {ratio_search:>6.2f}x")
     if slower:
         print("goal missed (not faster than GTPyhop) on: " + ", ".join(slower))
     return 0

@@ -117,6 +117,9 @@ def ground_atom(atom: Atom, binding: Mapping[str, str]) -> GroundAtom:
     return atom.predicate, ground_args(atom, binding)
 
 
+_EMPTY_FACTS: frozenset = frozenset()
+
+
 def literal_holds(state: State, atom: Atom, binding: Mapping[str, str]) -> bool:
     """Truth of a literal whose variables are all bound."""
     return state.holds(atom.predicate, ground_args(atom, binding)) != atom.negated
@@ -239,7 +242,11 @@ def compile_join(literals: Sequence[Atom], var_types: Mapping[str, str], bound: 
 def _run(steps: tuple, i: int, state: State, typing: Typing, binding: dict[str, str],
          probe: Probe | None) -> Iterator[dict[str, str]]:
     n = len(steps)
-    holds = state.holds
+    facts = state.facts
+    empty = _EMPTY_FACTS
+
+    def holds(pred: str, args: tuple) -> bool:
+        return args in facts.get(pred, empty)
     # Ground tests at the start run inline.
     while i < n and steps[i][0] == "test":
         _, atom, pred, getter, negated = steps[i]
@@ -286,7 +293,7 @@ def _run(steps: tuple, i: int, state: State, typing: Typing, binding: dict[str, 
             binding[var] = value
             matched = True
             for index, (_, t_atom, t_pred, getter, negated) in tests:
-                if holds(t_pred, getter(binding)) == negated:
+                if (getter(binding) in facts.get(t_pred, empty)) == negated:
                     if probe is not None:
                         probe.note(index, t_atom, binding)
                     break
