@@ -107,3 +107,14 @@ def test_rejected_observation_is_reported_not_fatal(capsys):
     first, second = json_lines(capsys.readouterr().out)
     assert first["rejected"] and first["completed"] == [] and first["pending"] == []
     assert not second["rejected"] and second["pending"][0]["goal"] == "PickUp(block1)"
+
+
+def test_lexicon_option_shows_the_derived_lexicon(capsys):
+    assert main(["recognize", PICK_UP, "--lexicon", "--derived"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("recognize\n")
+    assert r"MOVE_HAND_UP(o) : pick_up(o)\{GO_TO(o), SEARCH(o)}\grasp(o)" in out
+    assert main(["recognize", PICK_UP, "--lexicon", "--format", "json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["derived"] is False and doc["goals"] == ["PickUp"]
+    assert {"action": "MOVE_HAND_UP", "params": ["o"], "category": r"PickUp(o)\Grasp(o)"} in doc["entries"]

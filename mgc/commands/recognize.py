@@ -35,6 +35,8 @@ def register(subparsers) -> None:
                    help="use the lexicon derived from the methods even when the file has a recognize block")
     p.add_argument("--prior", action="append", default=[], metavar="GOAL=P",
                    help="prior weight of a goal category (repeatable; default uniform over the goals)")
+    p.add_argument("--lexicon", action="store_true",
+                   help="print the recognition lexicon in use (hand-written or derived) and exit")
     p.set_defaults(func=run)
 
 
@@ -77,7 +79,7 @@ def _observations(args: argparse.Namespace) -> Iterator[tuple[str, Span]]:
 
 def run(args: argparse.Namespace) -> int:
     import dsl
-    from dsl.recognize.derive import derive
+    from dsl.recognize.derive import derive, format_recognition
 
     domain = dsl.load(args.file)
     recognition = None
@@ -87,6 +89,15 @@ def run(args: argparse.Namespace) -> int:
         if derivation.diagnostics:
             print_diagnostics(derivation.diagnostics, fmt="text", stream=sys.stderr)
     recognizer = Recognizer(domain, recognition, priors=_priors(args.prior), beam=args.beam)
+    if args.lexicon:
+        rec = recognizer.recognition
+        if args.format == "json":
+            sys.stdout.write(json.dumps({"derived": rec.derived, "goals": list(rec.goals), "entries": [
+                {"action": e.action, "params": [p.name for p in e.params], "category": str(e.category)}
+                for e in rec.entries]}, ensure_ascii=False) + "\n")
+        else:
+            sys.stdout.write(format_recognition(rec) + "\n")
+        return 0
     state = recognizer.initial()
     for index, (text, span) in enumerate(_observations(args)):
         state = recognizer.observe(state, recognizer.parse(text, index, span))
