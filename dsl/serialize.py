@@ -62,6 +62,21 @@ def _automaton(a: ir.AutomatonDecl) -> dict:
     return out
 
 
+def _recognition(rec: ir.Recognition) -> dict:
+    return {"entries": [{"action": e.action, "params": _params(e.params), "category": str(e.category)}
+                        for e in rec.entries],
+            "goals": list(rec.goals), "derived": rec.derived}
+
+
+def _derived_recognition(domain: ir.Domain) -> dict:
+    """The recognition lexicon derived from the methods (the unified formalism), with what it cannot express."""
+    from .recognize import derive  # the recognizer package is heavier than the rest of serialization
+
+    derivation = derive(domain)
+    return dict(_recognition(derivation.recognition),
+                warnings=[dict(d.to_json(), file=d.span.file) for d in derivation.diagnostics])
+
+
 def domain_to_json(domain: ir.Domain) -> dict:
     """The JSON document of a checked Domain (key order is stable)."""
     rec = domain.recognition
@@ -86,10 +101,8 @@ def domain_to_json(domain: ir.Domain) -> dict:
         "raisable": list(domain.raisable),
         "lexicon": [{"phrase": e.text, "category": str(e.category),
                      "semantics": format_term(beta_normal(e.semantics))} for e in domain.lexicon],
-        "recognition": None if rec is None else {
-            "entries": [{"action": e.action, "params": _params(e.params), "category": str(e.category)}
-                        for e in rec.entries],
-            "goals": list(rec.goals), "derived": rec.derived},
+        "recognition": None if rec is None else _recognition(rec),
+        "derived_recognition": _derived_recognition(domain),
         "affordances": [{"type": a.type, "actions": list(a.actions)} for a in domain.affordances],
         "automata": [_automaton(a) for a in domain.automata],
         "grammars": [{"name": g.name, "start": g.start,
