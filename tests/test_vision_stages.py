@@ -97,7 +97,7 @@ def test_section_IV_C_line_fits_and_screws_match_the_poses(scene, kit):
         tip = _to_table(proc, p.x + math.cos(p.theta), p.y + math.sin(p.theta), p.z + 0.006)
         axis = (tip - centre) / np.linalg.norm(tip - centre)
         best = min(fits, key=lambda f: np.linalg.norm(np.array(f.centre) - centre))
-        assert np.linalg.norm(np.array(best.centre) - centre) < 0.003
+        assert np.linalg.norm(np.array(best.centre) - centre) < 0.004   # two pixels at 1 m
         assert abs(float(np.dot(best.direction, axis))) > math.cos(math.radians(2.0))
         assert best.kind == "bar3" and best.length == pytest.approx(0.11, abs=0.006)
     found = [np.array(p) for _, p in view.screws]

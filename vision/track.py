@@ -17,7 +17,10 @@ from scipy.optimize import linear_sum_assignment
 STATIONARY_GATE = 0.03
 """A detection within this distance (m) of a track's place is that track, unmoved."""
 MOVED_COST = 1.0
-"""Added to the distance when a detection is matched to a track that was picked up."""
+"""Added to the distance when a detection is matched to a track that was picked up (its place in view and
+empty since an earlier frame)."""
+MISSED_COST = 2.0
+"""Added when matched to a track seen in the last frame whose place is in view but empty only now."""
 HIDDEN_COST = 3.0
 """Added when matched to a track whose place is hidden: only when no picked-up track is left."""
 SMOOTHING = 0.5
@@ -89,9 +92,12 @@ def update_tracks(tracks: tuple[Track, ...], detections: list[Detection], hidden
         for j, t in enumerate(cands):
             near = dist[:, j] < STATIONARY_GATE
             if t.id in hidden:
-                cost[:, j] = np.where(near, dist[:, j], HIDDEN_COST + dist[:, j])
-            else:
-                cost[:, j] = np.where(near, dist[:, j], MOVED_COST + dist[:, j])
+                far = HIDDEN_COST
+            elif t.state == "lost":
+                far = MOVED_COST
+            else:                 # seen last frame, missed now: more likely a missed detection than picked up
+                far = MISSED_COST
+            cost[:, j] = np.where(near, dist[:, j], far + dist[:, j])
         # a track in view that is near no detection was picked up: only then may it match far away
         for j, t in enumerate(cands):
             if t.id not in hidden and (dist[:, j] < STATIONARY_GATE).any():
