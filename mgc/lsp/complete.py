@@ -70,11 +70,16 @@ def complete(text: str, offset: int, index: Index | None) -> list[Completion]:
         out += decl_keywords
     if "NAME" in accepts and index is not None:
         chunk = text[a:_chunk_end(text, a)]
-        out += _names(index, _context(stack), _variables(index, text, a, at) + _written_variables(prefix),
+        kinds = _context(stack)
+        out += _names(index, kinds, _variables(index, text, a, at) + _written_variables(prefix),
                       _NONTERMINAL.findall(chunk))
+        if "label" in kinds:  # the subtask labels of the method being written
+            actions = set(index.declared("action"))
+            out += [Completion(m.group(1), "label") for m in _LABEL.finditer(chunk) if m.group(2) in actions]
     return _unique(out)
 
 
+_LABEL = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)\s*:\s*([A-Za-z_][A-Za-z0-9_]*)")
 _NONTERMINAL = re.compile(r"<\s*([A-Za-z_][A-Za-z0-9_]*)\s*[(>]")
 _PARAMS = re.compile(r"^\s*(?:operator|task|method)\s+(?:[A-Za-z_]\w*\s*=\s*)?[A-Za-z_]\w*\s*\(([^)]*)\)")
 _VARS = re.compile(r"\bvars\s+(.*?)(?:\bpre\b|:\s*$|$)", re.S)
@@ -111,6 +116,8 @@ def _names(index: Index | None, kinds, variables: list[str] = (), nonterminals: 
         return []
     out = []
     for kind in kinds:
+        if kind == "label":
+            continue
         if kind == "variable":
             out += [Completion(v, "variable") for v in variables]
         elif kind.startswith("nonterminal:"):

@@ -143,6 +143,15 @@ class MgServer(LanguageServer):
         self.tasks[uri] = asyncio.ensure_future(self.refresh(uri, delay))
 
     async def refresh(self, uri: str, delay: float) -> None:
+        try:
+            await self._refresh(uri, delay)
+        except asyncio.CancelledError:
+            raise
+        except Exception as exc:  # noqa: BLE001 - a bug must not silence the server; the editor shows the log
+            self.window_log_message(lsp.LogMessageParams(lsp.MessageType.Error,
+                                                         f"mgc lsp: checking {uri} failed: {exc!r}"))
+
+    async def _refresh(self, uri: str, delay: float) -> None:
         if delay:
             await asyncio.sleep(delay)
         if uri not in self.workspace.text_documents:
