@@ -7,12 +7,14 @@
 
 domain put_on_table
 
+# The world (seed 000, Section V.B): nouns of the lexicon name types; objects are their instances.
 types object, block < object, location, table < location
 objects block1: block; table1: table
 predicates near(o: object), located(o: object), hand_empty, hand_at(o: object), grasped(o: object),
            lifted(o: object), on(o: object, l: location), on_ground(o: object)
 init on_ground(block1), hand_empty
 
+# Primitive actions: STRIPS operators whose names `mgc run` binds to motions of the arm.
 operator GO_TO(o: object)
   pre not near(o)
   add near(o)
@@ -40,6 +42,7 @@ operator PLACE(o: object, l: location)  # carry o above l, lower it, open the ha
   add on(o, l), hand_empty
   del grasped(o), lifted(o), hand_at(o)
 
+# Compound tasks and their methods: labelled subtasks and a partial order.
 task pick_up(o: object)
 task put_on(o: object, l: location)
 
@@ -51,6 +54,7 @@ method m_put_on = put_on(o, l):
   take: pick_up(o), place: PLACE(o, l)
   order take < place
 
+# The operator's controlled language: phrase : CCG category := λ-term.
 categories S, NP, N, PP
 
 lexicon
@@ -63,6 +67,7 @@ lexicon
   "table"   : N         := table
   "then"    : (S\S)/S   := \b. \a. seq(a, b)
 
+# What a block affords (Section V.D), and claims that `mgc verify` proves.
 affordance block: MOVE_HAND_TO, CLOSE_FINGERS, MOVE_HAND_UP, PLACE
 
 check [put_on(block1, table1)] on(block1, table1) and hand_empty

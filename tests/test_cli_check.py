@@ -96,10 +96,13 @@ def test_compile_bad_file_exits_1_and_writes_nothing(bad_file, tmp_path, capsys)
     assert "error[E102]" in capsys.readouterr().err and not out.exists()
 
 
-def test_demo_checks_and_compiles_every_shipped_grammar(tmp_path, capsys):
-    assert main(["demo", "--out", str(tmp_path)]) == 0
-    out = capsys.readouterr().out
+def test_demo_checks_and_compiles_every_shipped_grammar(tmp_path):
+    # the first stage of `mgc demo` (the whole demo is tests/test_demo.py)
+    from mgc.demo import DemoContext, DemoOptions, stage_grammars
+    from mgc.demo_progress import Progress
+
+    data = stage_grammars(DemoContext(DemoOptions(out=tmp_path), Progress(enabled=False)))
+    assert data["failed"] == [] and data["files"] == len(grammars.shipped_grammars())
     for path in grammars.shipped_grammars():
-        assert f"{path.name}: checked, compiled to" in out
-        assert json.loads((tmp_path / f"{path.stem}.json").read_text(encoding="utf-8"))["source"] == str(path)
-    assert "all shipped grammars check clean" in out
+        compiled = tmp_path / "grammars" / f"{path.stem}.json"
+        assert json.loads(compiled.read_text(encoding="utf-8"))["source"] == str(path)
