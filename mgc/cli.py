@@ -24,23 +24,34 @@ def _version() -> str:
         return "0+unknown"
 
 
-def build_parser() -> argparse.ArgumentParser:
+def _command_modules() -> dict[str, str]:
+    """Command name → module name, found without importing anything (``import_hddl`` → ``import-hddl``)."""
+    return {info.name.replace("_", "-"): info.name
+            for info in pkgutil.iter_modules(commands.__path__) if not info.name.startswith("_")}
+
+
+def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
+    """The argument parser; when `argv` names a command, only that command's module is imported.
+
+    Importing every command pulls in scipy, FCL and matplotlib; ``mgc check`` should not pay for them.
+    """
     parser = argparse.ArgumentParser(
         prog="mgc",
         description="motion-grammar: robot tasks as languages, from one .mg file.",
     )
     parser.add_argument("--version", action="version", version=f"mgc {_version()}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda m: m.name):
-        if info.name.startswith("_"):
-            continue
-        module = importlib.import_module(f"{commands.__name__}.{info.name}")
-        module.register(sub)
+    available = _command_modules()
+    first = next((a for a in (argv or []) if not a.startswith("-")), None)
+    chosen = [available[first]] if first in available else sorted(available.values())
+    for name in chosen:
+        importlib.import_module(f"{commands.__name__}.{name}").register(sub)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser(argv)
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
         parser.print_help()
