@@ -27,7 +27,9 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("plan", help="HTN plan for a command or task, verified before it is printed",
                               description="HTN planning (seed 000, Section V.B): partial-order forward "
                                           "decomposition of the command's task network into primitive actions.")
-    p.add_argument("file", metavar="FILE.mg")
+    p.add_argument("file", nargs="?", metavar="FILE.mg")
+    p.add_argument("--hddl", nargs=2, metavar=("DOMAIN.hddl", "PROBLEM.hddl"),
+                   help="plan an HDDL problem's :htn directly (instead of FILE.mg)")
     p.add_argument("command", nargs="?", metavar="COMMAND",
                    help="an operator command in the file's controlled language, e.g. \"pick up the block\"")
     p.add_argument("--task", action="append", default=[], metavar="TASK",
@@ -40,7 +42,8 @@ def register(subparsers) -> None:
     p.add_argument("--max-depth", type=_positive, default=MAX_DEPTH, metavar="N",
                    help=f"steps on one search branch before cutting it (default {MAX_DEPTH})")
     p.add_argument("-o", "--output", metavar="OUT.json", help="also write the plan's JSON to OUT.json")
-    p.add_argument("--format", choices=("text", "json"), default="text")
+    p.add_argument("--format", choices=("text", "json", "ipc"), default="text",
+                   help="ipc: the IPC 2020 HTN plan format (==> … <==)")
     p.set_defaults(func=run)
 
 
@@ -55,9 +58,9 @@ def _positive(text: str) -> int:
 
 
 def run(args: argparse.Namespace) -> int:
-    import dsl
+    from ..hddl_cli import load_domain, render_ipc
 
-    domain = dsl.load(args.file)
+    domain, imported = load_domain(args)
     if args.check:
         return _check(domain, args)
     network = _network(domain, args)
@@ -71,11 +74,13 @@ def run(args: argparse.Namespace) -> int:
         else:
             print_diagnostics(exc.diagnostics)
         return 1
-    document = found.to_json()
+    document = dict(found.to_json(), nodes=found.nodes)
     if args.output:
         atomic_write(args.output, json.dumps(document, ensure_ascii=False, indent=2) + "\n")
     if args.format == "json":
         emit_json(document)
+    elif args.format == "ipc":
+        sys.stdout.write(render_ipc(found, imported))
     else:
         _print_plan(found)
     return 0

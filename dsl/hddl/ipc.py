@@ -1,0 +1,314 @@
+"""The IPC 2020 HTN plan format (what the competition's verifier reads), written and read back.
+
+::
+
+    ==>
+    0 drive truck-0 depot city-a          primitive actions, in plan order, each with an id
+    …
+    root 8 9                              the ids of the initial network's tasks
+    8 deliver package-0 city-b -> m-deliver 10 11 12 13     one line per decomposition: id task args -> method child ids
+    <==
+
+`format_ipc(plan, hddl=…, hidden=…)` writes a `dsl.htn.Plan` (ids: actions 0…n−1 by plan step, compound tasks
+n, n+1, … in preorder; `hddl` maps `.mg` names to HDDL spellings; `hidden` actions, such as the goal action
+of an imported problem, are left out). `parse_ipc(text, file)` reads the format into an `IpcPlan` (E957 with
+file:line:col on malformed lines). `to_document(ipc, domain, …)` rebuilds the plan document of
+`mgc plan --format json` (subtask labels, bindings, and the state at which each method was applied, chosen
+as late as its preconditions allow) so that `dsl.plancheck.check_plan` can check a plan from any HTN planner.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable, Iterable, Mapping
+
+from ..diagnostics import MgError, Span, error
+from ..ir import Domain, Method
+from ..network import TaskNetwork
+
+
+@dataclass(frozen=True)
+class IpcStep:
+    id: int
+    name: str
+    args: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class IpcDecomposition:
+    id: int
+    task: str
+    args: tuple[str, ...]
+    method: str
+    children: tuple[int, ...]
+
+
+@dataclass(frozen=True)
+class IpcPlan:
+    """The parsed format: actions in plan order, root ids, and decompositions by id."""
+
+    actions: tuple[IpcStep, ...]
+    roots: tuple[int, ...]
+    decompositions: tuple[IpcDecomposition, ...]
+
+    def tree(self) -> list:
+        """The decomposition forest as nested ``(task, args, method | None, children)`` tuples."""
+        steps = {s.id: s for s in self.actions}
+        methods = {d.id: d for d in self.decompositions}
+
+        def node(i: int):
+            if i in methods:
+                d = methods[i]
+                return d.task, d.args, d.method, tuple(node(c) for c in d.children)
+            s = steps[i]
+            return s.name, s.args, None, ()
+
+        return [node(r) for r in self.roots]
+
+
+def format_ipc(plan, hddl: Callable[[str], str] = lambda n: n, hidden: Iterable[str] = ()) -> str:
+    """A verified `dsl.htn.Plan` in the IPC format (see the module docstring)."""
+    hidden = set(hidden)
+    step_id: dict[int, int] = {}
+    lines = ["==>"]
+    for i, action in enumerate(plan.actions):
+        if action.name in hidden:
+            continue
+        step_id[i] = len(step_id)
+        lines.append(" ".join([str(step_id[i]), hddl(action.name), *map(hddl, action.args)]))
+    next_id = len(step_id)
+    ids: dict[int, int] = {}
+    order: list = []
+
+    def number(node) -> None:
+        nonlocal next_id
+        if node.primitive:
+            return
+        ids[id(node)] = next_id
+        next_id += 1
+        order.append(node)
+        for child in node.children:
+            number(child)
+
+    def ident(node) -> int | None:
+        if node.primitive:
+            return step_id.get(node.step)
+        return ids[id(node)]
+
+    for root in plan.tree:
+        number(root)
+    roots = [ident(r) for r in plan.tree]
+    lines.append(" ".join(["root", *(str(r) for r in roots if r is not None)]))
+    for node in order:
+        kids = [ident(c) for c in node.children]
+        lines.append(" ".join([str(ids[id(node)]), hddl(node.task.name), *map(hddl, node.task.args), "->",
+                               hddl(node.method), *(str(k) for k in kids if k is not None)]))
+    lines.append("<==")
+    return "\n".join(lines) + "\n"
+
+
+def _fail(message: str, file: str, line: int, col: int = 1, width: int = 1) -> MgError:
+    return MgError(error("E957", message, Span(file, line, col, line, col + width)))
+
+
+def parse_ipc(text: str, file: str = "<plan>") -> IpcPlan:
+    """Read the IPC format (text before ``==>`` and after ``<==`` is ignored, as the verifier does)."""
+    lines = text.split("\n")
+    try:
+        start = next(i for i, l in enumerate(lines) if l.strip() == "==>")
+    except StopIteration:
+        raise _fail("no '==>' line: not an IPC plan", file, 1) from None
+    actions: list[IpcStep] = []
+    roots: tuple[int, ...] | None = None
+    decompositions: list[IpcDecomposition] = []
+    seen: set[int] = set()
+    ended = False
+
+    def number(word: str, line: int) -> int:
+        if not word.isdigit():
+            col = lines[line - 1].find(word) + 1
+            raise _fail(f"expected an id (a non-negative integer), got {word!r}", file, line, col, len(word))
+        return int(word)
+
+    for index in range(start + 1, len(lines)):
+        line_no = index + 1
+        raw = lines[index].split(";", 1)[0]
+        words = raw.split()
+        if not words:
+            continue
+        if words == ["<=="]:
+            ended = True
+            break
+        if words[0].lower() == "root":
+            if roots is not None:
+                raise _fail("a second 'root' line", file, line_no)
+            roots = tuple(number(w, line_no) for w in words[1:])
+            continue
+        ident = number(words[0], line_no)
+        if ident in seen:
+            raise _fail(f"id {ident} used twice", file, line_no)
+        seen.add(ident)
+        if len(words) < 2:
+            raise _fail("expected 'ID NAME ARGS…'", file, line_no)
+        if "->" in words:
+            arrow = words.index("->")
+            if arrow < 2 or arrow + 1 >= len(words):
+                raise _fail("expected 'ID TASK ARGS… -> METHOD CHILD-IDS…'", file, line_no)
+            decompositions.append(IpcDecomposition(ident, words[1], tuple(words[2:arrow]), words[arrow + 1],
+                                                   tuple(number(w, line_no) for w in words[arrow + 2:])))
+        else:
+            if roots is not None:
+                raise _fail("a primitive action after the 'root' line", file, line_no)
+            actions.append(IpcStep(ident, words[1], tuple(words[2:])))
+    if not ended:
+        raise _fail("no '<==' line: the plan is not closed", file, len(lines))
+    if roots is None:
+        raise _fail("no 'root' line", file, len(lines))
+    known = seen
+    for d in decompositions:
+        for c in d.children:
+            if c not in known:
+                raise _fail(f"decomposition {d.id} names child {c}, which no line defines", file, 1)
+    for r in roots:
+        if r not in known:
+            raise _fail(f"root {r} is defined by no line", file, 1)
+    return IpcPlan(tuple(actions), roots, tuple(decompositions))
+
+
+def to_document(ipc: IpcPlan, domain: Domain, network: TaskNetwork | None = None,
+                rename: Callable[[str], str] = lambda n: n, hidden: Iterable[str] = ()) -> dict:
+    """The plan document (`mgc plan --format json` shape) of a parsed IPC plan, for `dsl.plancheck`.
+
+    `rename` maps HDDL spellings to the domain's names; `hidden` actions of the network (an imported goal)
+    are appended at the end of the plan. Raises MgError E958 when the plan does not fit the domain."""
+    from .replay import states_of, complete_binding
+
+    network = network if network is not None else domain.network
+    hidden = set(hidden)
+    actions = [(rename(s.name), tuple(rename(a) for a in s.args)) for s in ipc.actions]
+    position = {s.id: i for i, s in enumerate(ipc.actions)}
+    hidden_labels = [l for l in (network.labels if network else ()) if network.alpha[l].name in hidden]
+    for l in hidden_labels:
+        position[("hidden", l)] = len(actions)
+        actions.append((network.alpha[l].name, network.alpha[l].args))
+    states = states_of(domain, actions)
+    methods = {m.name: m for m in domain.methods}
+    decomps = {d.id: d for d in ipc.decompositions}
+
+    def bad(message: str) -> MgError:
+        return MgError(error("E958", message, Span.unknown("<ipc plan>")))
+
+    def first_step(i: int) -> int | None:
+        if i not in decomps:
+            return position[i]
+        steps = [f for f in (first_step(c) for c in decomps[i].children) if f is not None]
+        return min(steps) if steps else None
+
+    def node(i: int, label: str, bound: int) -> tuple[dict, int]:
+        """(node json, earliest step under it); `bound` is the first step of any task ordered after it."""
+        if i not in decomps:
+            name, args = actions[position[i]]
+            return {"label": label, "task": name, "args": list(args), "step": position[i]}, position[i]
+        d = decomps[i]
+        method = methods.get(rename(d.method))
+        if method is None:
+            raise bad(f"decomposition {d.id}: {d.method} is not a method of domain {domain.name}")
+        args = tuple(rename(a) for a in d.args)
+        binding = dict(zip(method.task_args, args))
+        kids: list[tuple[str, int]] = []
+        free = list(d.children)
+        for sub in method.subtasks:
+            pick = _match(sub, free, binding, {p.name for p in method.params}, decomps, actions, position, rename)
+            if pick is None:
+                raise bad(f"decomposition {d.id}: no child for subtask {sub.label} of {method.name}")
+            free.remove(pick)
+            kids.append((sub.label, pick))
+        if free:
+            raise bad(f"decomposition {d.id}: children {free} are not subtasks of {method.name}")
+        children, firsts, ats = [], [], []
+        after = _closure(method.order)
+        starts = {sub_label: first_step(child) for sub_label, child in kids}
+        for sub_label, child in kids:
+            later = [starts[b] for a, b in after if a == sub_label and starts[b] is not None]
+            js, first = node(child, sub_label, min([bound] + later))
+            children.append(js)
+            if first is not None:
+                firsts.append(first)
+            if "at" in js:
+                ats.append(js["at"])
+        latest = min(firsts + ats + [bound])
+        found = complete_binding(domain, method, binding, states, latest)
+        if found is None:
+            raise bad(f"decomposition {d.id}: no binding of {method.name} satisfies its preconditions")
+        at, full = found
+        out = {"label": label, "task": rename(d.task), "args": list(args), "method": method.name,
+               "binding": full, "at": at, "children": children}
+        return out, min(firsts) if firsts else None
+
+    roots = list(ipc.roots)
+    root_after = _closure(network.order) if network is not None else set()
+    tree: list[dict] = []
+    labels: list[str] = []
+    pending: list[tuple[int, str]] = []
+    for r in roots:
+        task = (rename(decomps[r].task), tuple(rename(a) for a in decomps[r].args)) if r in decomps else actions[position[r]]
+        label = None
+        if network is not None:
+            label = next((l for l in network.labels if l not in labels and network.alpha[l].name == task[0]
+                          and tuple(network.alpha[l].args) == tuple(task[1])), None)
+            if label is None:
+                raise bad(f"root {r} ({task[0]} {' '.join(task[1])}) is not a task of the initial network")
+        label = label or f"t{len(labels) + 1}"
+        labels.append(label)
+        pending.append((r, label))
+    starts = {label: first_step(r) for r, label in pending}
+    for l in hidden_labels:
+        starts[l] = position[("hidden", l)]
+    for r, label in pending:
+        later = [starts[b] for a, b in root_after if a == label and starts.get(b) is not None]
+        tree.append(node(r, label, min([len(actions)] + later))[0])
+    for l in hidden_labels:
+        labels.append(l)
+        tree.append({"label": l, "task": network.alpha[l].name, "args": list(network.alpha[l].args),
+                     "step": position[("hidden", l)]})
+    if network is None:
+        network_json = {"tasks": [dict(id=l, task=t["task"], args=t["args"]) for l, t in zip(labels, tree)],
+                        "order": []}
+    else:
+        network_json = network.to_json()
+    return {"plan": [{"action": n, "args": list(a)} for n, a in actions], "network": network_json, "tree": tree}
+
+
+def _closure(pairs) -> set[tuple[str, str]]:
+    succ: dict[str, set[str]] = {}
+    for a, b in pairs:
+        succ.setdefault(a, set()).add(b)
+    out: set[tuple[str, str]] = set()
+    for start in list(succ):
+        todo = list(succ[start])
+        while todo:
+            n = todo.pop()
+            if (start, n) not in out:
+                out.add((start, n))
+                todo.extend(succ.get(n, ()))
+    return out
+
+
+def _match(sub, free: list[int], binding: dict, variables: set[str], decomps: Mapping, actions: list,
+           position: Mapping, rename: Callable[[str], str]) -> int | None:
+    for c in free:
+        if c in decomps:
+            name, args = rename(decomps[c].task), tuple(rename(a) for a in decomps[c].args)
+        else:
+            name, args = actions[position[c]]
+        if name != sub.task or len(args) != len(sub.args):
+            continue
+        trial = dict(binding)
+        ok = True
+        for var, value in zip(sub.args, args):
+            if (trial.setdefault(var, value) if var in variables else var) != value:
+                ok = False
+                break
+        if ok:
+            binding.update(trial)
+            return c
+    return None

@@ -1,0 +1,560 @@
+"""HDDL's IPC fragment (Höller et al., AAAI 2020) → the Domain IR, with the problem's `:htn` as its network.
+
+`import_hddl(domain_text, problem_text, domain_file, problem_file) -> Imported`. The fragment read:
+``:types`` (with supertypes), ``:constants``, ``:predicates``, ``:task``, ``:method`` (``:parameters``,
+``:task``, ``:precondition``, ``:subtasks`` / ``:tasks`` / ``:ordered-subtasks`` / ``:ordered-tasks``,
+``:ordering``, ``:constraints`` with ``=`` and ``not =``), ``:action`` (``:parameters``, ``:precondition``,
+``:effect`` with ``and``, ``not``, ``forall``), and the problem's ``:objects``, ``:htn`` (with its own
+``:ordering``), ``:init`` and optional ``:goal``. Anything else is MgError E952 naming the construct and its
+place; undefined or ill-typed references are E953–E955; a problem whose ``:domain`` names another domain is
+warning W961, not a failure.
+
+Mapping: constants and objects become objects; a method head that repeats a variable or names a constant
+gets a fresh variable and an ``==`` constraint; a method parameter typed more narrowly than its task's
+parameter becomes a narrowed method variable; the ``:goal`` becomes a final action `GOAL_ACTION` ordered
+after every task of the network (hidden from the IPC plan output).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .. import ir
+from ..diagnostics import Diagnostic, MgError, Span, error, warning
+from ..network import TaskInstance, TaskNetwork
+from .names import NameTable, VarScope, safe_name
+from .sexpr import Node, SList, Sym, read_sexpr
+
+GOAL_ACTION = "hddl_goal"
+"""The primitive action that stands for a problem's ``:goal`` (its precondition), last in the network."""
+
+ROOT = "object"
+
+_UNSUPPORTED_FORMULA = {"or", "imply", "exists", "forall", "when", "either", ">", "<", ">=", "<="}
+
+
+@dataclass(frozen=True)
+class Imported:
+    """The imported domain, warnings, and the HDDL spelling of each `.mg` name (for HDDL-facing output)."""
+
+    domain: ir.Domain
+    warnings: tuple[Diagnostic, ...] = ()
+    hddl_names: tuple[tuple[str, str], ...] = ()
+    goal_action: str | None = None
+
+    mg_names: tuple[tuple[str, str], ...] = ()
+    """(lower-cased HDDL symbol, `.mg` name) for every declared symbol."""
+
+    def hddl(self, name: str) -> str:
+        """The HDDL spelling of a `.mg` name (itself when it came from nowhere)."""
+        return dict(self.hddl_names).get(name, name)
+
+    def mg(self, symbol: str) -> str:
+        """The `.mg` name of an HDDL symbol, case-insensitively (itself when undeclared)."""
+        return dict(self.mg_names).get(symbol.lower(), symbol)
+
+
+def _err(code: str, message: str, node: Node) -> MgError:
+    return MgError(error(code, message, node.span))
+
+
+def _unsupported(what: str, node: Node) -> MgError:
+    return _err("E952", f"{what} is outside the HDDL fragment mgc reads (see docs/language.md, HDDL)", node)
+
+
+def _sym(node: Node, what: str) -> Sym:
+    if not isinstance(node, Sym):
+        raise _err("E952", f"expected {what}, got a list", node)
+    return node
+
+
+def _list(node: Node, what: str) -> SList:
+    if not isinstance(node, SList):
+        raise _err("E952", f"expected {what}, got {node.text!r}", node)
+    return node
+
+
+def _keywords(items: tuple[Node, ...], allowed: set[str], owner: str) -> dict[str, Node]:
+    """``:key value`` pairs; an unknown key is E952."""
+    out: dict[str, Node] = {}
+    i = 0
+    while i < len(items):
+        key = _sym(items[i], f"a keyword of {owner}")
+        if key.lower not in allowed:
+            raise _unsupported(f"{key.text} in {owner}", key)
+        if i + 1 >= len(items):
+            raise _err("E952", f"{key.text} without a value in {owner}", key)
+        out[key.lower] = items[i + 1]
+        i += 2
+    return out
+
+
+def _typed(items: tuple[Node, ...], what: str) -> list[tuple[Sym, Sym | None]]:
+    """``a b - t c`` → ``[(a, t), (b, t), (c, None)]``; ``(either …)`` is E952."""
+    out: list[tuple[Sym, Sym | None]] = []
+    pending: list[Sym] = []
+    i = 0
+    while i < len(items):
+        node = items[i]
+        if isinstance(node, Sym) and node.text == "-":
+            if i + 1 >= len(items):
+                raise _err("E952", f"'-' without a type in {what}", node)
+            t = items[i + 1]
+            if isinstance(t, SList):
+                raise _unsupported(f"({t.head() or '…'} …) as a type in {what}", t)
+            out.extend((p, t) for p in pending)
+            pending = []
+            i += 2
+            continue
+        pending.append(_sym(node, f"a name in {what}"))
+        i += 1
+    out.extend((p, None) for p in pending)
+    return out
+
+
+class _Importer:
+    def __init__(self) -> None:
+        self.names = NameTable()
+        self.types: dict[str, str | None] = {}          # mg type → mg parent
+        self.type_list: list[ir.TypeDecl] = []
+        self.objects: dict[str, str] = {}               # mg object → mg type
+        self.object_list: list[ir.ObjectDecl] = []
+        self.predicates: dict[str, tuple[ir.Param, ...]] = {}
+        self.predicate_list: list[ir.PredicateDecl] = []
+        self.schemas: dict[str, tuple[ir.Param, ...]] = {}   # tasks and actions
+        self.tasks: list[ir.TaskDecl] = []
+        self.operators: list[ir.Operator] = []
+        self.methods: list[ir.Method] = []
+        self.warnings: list[Diagnostic] = []
+
+    # ------------------------------------------------------------------ types and objects
+
+    def type_of(self, sym: Sym | None) -> str:
+        if sym is None or sym.lower == ROOT:
+            return ROOT
+        name = self.names.get("type", sym.text)
+        if name is None:
+            raise _err("E953", f"undefined type {sym.text}", sym)
+        return name
+
+    def is_subtype(self, sub: str, sup: str) -> bool:
+        seen: set[str] = set()
+        current: str | None = sub
+        while current is not None and current not in seen:
+            if current == sup or sup == ROOT:
+                return True
+            seen.add(current)
+            current = self.types.get(current)
+        return False
+
+    def read_types(self, node: SList) -> None:
+        entries = _typed(node.items[1:], ":types")
+        for sym, _ in entries:
+            if sym.lower != ROOT:
+                self.names.declare("type", sym.text)
+        for sym, parent in entries:
+            if sym.lower == ROOT:
+                continue
+            name = self.names.get("type", sym.text)
+            if parent is not None and parent.lower != ROOT and self.names.get("type", parent.text) is None:
+                self.names.declare("type", parent.text)          # a supertype only named after '-'
+                pname = self.names.get("type", parent.text)
+                self.types[pname] = None
+                self.type_list.append(ir.TypeDecl(pname, None, parent.span))
+            mg_parent = None if parent is None or parent.lower == ROOT else self.type_of(parent)
+            if name in self.types and self.types[name] is not None and self.types[name] != mg_parent:
+                raise _unsupported(f"type {sym.text} with two supertypes (multiple inheritance)", sym)
+            if name not in self.types:
+                self.type_list.append(ir.TypeDecl(name, mg_parent, sym.span))
+            else:
+                self.type_list = [ir.TypeDecl(name, mg_parent, sym.span) if t.name == name else t
+                                  for t in self.type_list]
+            self.types[name] = mg_parent
+        for name in self.types:
+            chain, current = set(), name
+            while current is not None:
+                if current in chain:
+                    raise _err("E953", f"cycle in the type hierarchy at {name}", node)
+                chain.add(current)
+                current = self.types.get(current)
+
+    def read_objects(self, items: tuple[Node, ...], what: str) -> None:
+        for sym, type_sym in _typed(items, what):
+            type_name = self.type_of(type_sym)
+            name = self.names.declare("object", sym.text)
+            if name in self.objects:
+                if self.objects[name] != type_name:
+                    raise _err("E953", f"object {sym.text} declared again with another type", sym)
+                continue
+            self.objects[name] = type_name
+            self.object_list.append(ir.ObjectDecl(name, type_name, sym.span))
+
+    # ------------------------------------------------------------------ signatures
+
+    def params(self, node: Node, scope: VarScope, owner: str) -> list[ir.Param]:
+        out = []
+        for sym, type_sym in _typed(_list(node, f"the parameters of {owner}").items, owner):
+            if not sym.text.startswith("?"):
+                raise _err("E952", f"parameter {sym.text} of {owner} is not a variable (?name)", sym)
+            type_name = self.type_of(type_sym)
+            name = scope.declare(sym.text, type_name)
+            if name is None:
+                raise _err("E953", f"duplicate parameter {sym.text} of {owner}", sym)
+            out.append(ir.Param(name, type_name, sym.span))
+        return out
+
+    def read_predicates(self, node: SList) -> None:
+        for sig in node.items[1:]:
+            sig = _list(sig, "a predicate signature (p ?x - t …)")
+            head = _sym(sig.items[0] if sig.items else sig, "a predicate name")
+            name = self.names.declare("predicate", head.text)
+            scope = VarScope(set())
+            params = tuple(self.params(SList(sig.items[1:], sig.span), scope, f"predicate {head.text}"))
+            self.predicates[name] = params
+            self.predicate_list.append(ir.PredicateDecl(name, params, sig.span))
+
+    def declare_schema(self, node: SList, kind: str) -> None:
+        head = _sym(node.items[1] if len(node.items) > 1 else node, f"the name of a {kind}")
+        if self.names.get("schema", head.text) is not None:
+            raise _err("E953", f"duplicate task or action {head.text}", head)
+        name = self.names.declare("schema", head.text)
+        keys = _keywords(node.items[2:], {":parameters"} if kind == ":task" else
+                         {":parameters", ":precondition", ":effect"}, f"{kind} {head.text}")
+        scope = VarScope(set(self.objects))
+        params = tuple(self.params(keys.get(":parameters", SList((), node.span)), scope, f"{kind} {head.text}"))
+        self.schemas[name] = params
+        if kind == ":task":
+            self.tasks.append(ir.TaskDecl(name, params, node.span))
+
+    # ------------------------------------------------------------------ formulas
+
+    def argument(self, sym: Node, scope: VarScope, owner: str) -> tuple[str, str]:
+        """``(name, type)`` of a variable or a constant."""
+        sym = _sym(sym, f"an argument in {owner}")
+        if sym.text.startswith("?"):
+            found = scope.get(sym.text)
+            if found is None:
+                raise _err("E954", f"undeclared variable {sym.text} in {owner}", sym)
+            return found
+        name = self.names.get("object", sym.text)
+        if name is None:
+            raise _err("E954", f"undefined constant or object {sym.text} in {owner}", sym)
+        return name, self.objects[name]
+
+    def check_args(self, what: str, params: tuple[ir.Param, ...], args: list[tuple[str, str]], node: Node) -> None:
+        if len(params) != len(args):
+            raise _err("E955", f"{what} takes {len(params)} argument(s), got {len(args)}", node)
+        for p, (a, t) in zip(params, args):
+            if not self.is_subtype(t, p.type):
+                raise _err("E955", f"{a} is a {t}, but {what} needs a {p.type}", node)
+
+    def atom(self, node: SList, scope: VarScope, owner: str, negated: bool = False) -> ir.Atom:
+        head = _sym(node.items[0], "a predicate") if node.items else node
+        if not isinstance(head, Sym):
+            raise _err("E952", f"expected a literal in {owner}", node)
+        name = self.names.get("predicate", head.text)
+        if name is None:
+            raise _err("E953", f"undefined predicate {head.text} in {owner}", head)
+        args = [self.argument(a, scope, owner) for a in node.items[1:]]
+        self.check_args(f"predicate {head.text}", self.predicates[name], args, node)
+        return ir.Atom(name, tuple(a for a, _ in args), negated, node.span)
+
+    def condition(self, node: Node, scope: VarScope, owner: str,
+                  atoms: list[ir.Atom], constraints: list[ir.Constraint]) -> None:
+        """A conjunction of literals and (in)equalities."""
+        node = _list(node, f"a formula in {owner}")
+        head = node.head()
+        if not node.items or (head == "and"):
+            for part in node.items[1:]:
+                self.condition(part, scope, owner, atoms, constraints)
+        elif head == "not":
+            inner = _list(node.items[1] if len(node.items) == 2 else node, f"(not (…)) in {owner}")
+            if inner.head() == "=":
+                constraints.append(self.equality(inner, scope, owner, True))
+            elif inner.head() in _UNSUPPORTED_FORMULA or inner.head() in ("and", "not"):
+                raise _unsupported(f"(not ({inner.head()} …)) in {owner}", inner)
+            else:
+                atoms.append(self.atom(inner, scope, owner, True))
+        elif head == "=":
+            constraints.append(self.equality(node, scope, owner, False))
+        elif head in _UNSUPPORTED_FORMULA:
+            raise _unsupported(f"({head} …) in {owner}", node)
+        else:
+            atoms.append(self.atom(node, scope, owner))
+
+    def equality(self, node: SList, scope: VarScope, owner: str, negated: bool) -> ir.Constraint:
+        if len(node.items) != 3:
+            raise _err("E952", f"(= a b) takes two arguments in {owner}", node)
+        (left, _), (right, _) = (self.argument(a, scope, owner) for a in node.items[1:])
+        return ir.Constraint(left, right, negated, node.span)
+
+    def effect(self, node: Node, scope: VarScope, owner: str, out: dict, params: tuple = ()) -> None:
+        node = _list(node, f"an effect in {owner}")
+        head = node.head()
+        if not node.items or head == "and":
+            for part in node.items[1:]:
+                self.effect(part, scope, owner, out, params)
+        elif head == "forall":
+            if len(node.items) != 3:
+                raise _err("E952", f"(forall (?x - t) effect) in {owner}", node)
+            inner = scope.child()
+            more = self.params(node.items[1], inner, f"a forall of {owner}")
+            self.effect(node.items[2], inner, owner, out, params + tuple(more))
+        elif head == "not":
+            inner = _list(node.items[1] if len(node.items) == 2 else node, f"(not (…)) in {owner}")
+            if inner.head() in _UNSUPPORTED_FORMULA or inner.head() in ("and", "not", "="):
+                raise _unsupported(f"(not ({inner.head()} …)) in the effect of {owner}", inner)
+            self._effect_atom(self.atom(inner, scope, owner), True, params, out, node)
+        elif head in _UNSUPPORTED_FORMULA or head == "=":
+            raise _unsupported(f"({head} …) in the effect of {owner}", node)
+        else:
+            self._effect_atom(self.atom(node, scope, owner), False, params, out, node)
+
+    @staticmethod
+    def _effect_atom(atom: ir.Atom, delete: bool, params: tuple, out: dict, node: Node) -> None:
+        if params:
+            out["forall"].append(ir.ForallEffect(params, atom, delete, node.span))
+        else:
+            out["del" if delete else "add"].append(atom)
+
+    # ------------------------------------------------------------------ actions, methods, networks
+
+    def read_action(self, node: SList) -> None:
+        head = _sym(node.items[1], "an action name")
+        name = self.names.get("schema", head.text)
+        keys = _keywords(node.items[2:], {":parameters", ":precondition", ":effect"}, f":action {head.text}")
+        scope = VarScope(set(self.objects))
+        params = self.params(keys.get(":parameters", SList((), node.span)), scope, f":action {head.text}")
+        owner = f"action {head.text}"
+        atoms: list[ir.Atom] = []
+        constraints: list[ir.Constraint] = []
+        if ":precondition" in keys:
+            self.condition(keys[":precondition"], scope, owner, atoms, constraints)
+        effects: dict[str, list] = {"add": [], "del": [], "forall": []}
+        if ":effect" in keys:
+            self.effect(keys[":effect"], scope, owner, effects)
+        self.operators.append(ir.Operator(name, tuple(params), tuple(atoms), tuple(effects["add"]),
+                                          tuple(effects["del"]), node.span, tuple(constraints),
+                                          tuple(effects["forall"])))
+
+    def subtasks(self, node: Node, scope: VarScope, owner: str, prefix: str) -> list[ir.Subtask]:
+        node = _list(node, f"the subtasks of {owner}")
+        parts = node.items[1:] if node.head() == "and" else ((node,) if node.items else ())
+        out = []
+        for i, part in enumerate(parts):
+            part = _list(part, f"a subtask of {owner}")
+            if len(part.items) == 2 and isinstance(part.items[0], Sym) and isinstance(part.items[1], SList):
+                label_sym, call = part.items[0], part.items[1]
+                label = safe_name(label_sym.text)
+            else:
+                label_sym, call = None, part
+                label = f"{prefix}{i}"
+            head = _sym(call.items[0] if call.items else call, f"a task name in {owner}")
+            task = self.names.get("schema", head.text)
+            if task is None:
+                raise _err("E953", f"undefined task or action {head.text} in {owner}", head)
+            args = [self.argument(a, scope, owner) for a in call.items[1:]]
+            self.check_args(head.text, self.schemas[task], args, call)
+            out.append(ir.Subtask(label, task, tuple(a for a, _ in args), part.span))
+        labels = [s.label for s in out]
+        while len(set(labels)) != len(labels) or any(l in ("order",) for l in labels):
+            raise _err("E953", f"duplicate subtask label in {owner}", node)
+        return out
+
+    def ordering(self, node: Node, labels: dict[str, str], owner: str) -> list[tuple[str, str]]:
+        node = _list(node, f"the ordering of {owner}")
+        parts = node.items[1:] if node.head() == "and" else ((node,) if node.items else ())
+        out = []
+        for part in parts:
+            part = _list(part, f"an ordering constraint (< a b) of {owner}")
+            if part.head() not in ("<", ">") or len(part.items) != 3:
+                raise _unsupported(f"ordering constraint ({part.head() or '…'} …) in {owner}", part)
+            a, b = (_sym(x, "a subtask label") for x in part.items[1:])
+            for x in (a, b):
+                if x.lower not in labels:
+                    raise _err("E954", f"ordering names {x.text}, which is not a subtask of {owner}", x)
+            pair = (labels[a.lower], labels[b.lower])
+            out.append(pair if part.head() == "<" else pair[::-1])
+        return out
+
+    def network_parts(self, keys: dict[str, Node], scope: VarScope, owner: str, node: Node):
+        sub_keys = [k for k in (":subtasks", ":tasks", ":ordered-subtasks", ":ordered-tasks") if k in keys]
+        if len(sub_keys) > 1:
+            raise _err("E952", f"{owner} has both {sub_keys[0]} and {sub_keys[1]}", node)
+        subtasks: list[ir.Subtask] = []
+        order: list[tuple[str, str]] = []
+        if sub_keys:
+            subtasks = self.subtasks(keys[sub_keys[0]], scope, owner, "task")
+            if sub_keys[0].startswith(":ordered"):
+                order = [(a.label, b.label) for a, b in zip(subtasks, subtasks[1:])]
+        if ":ordering" in keys:
+            if sub_keys and sub_keys[0].startswith(":ordered") and _list(keys[":ordering"], ":ordering").items:
+                raise _err("E952", f"{owner}: :ordering with ordered subtasks", keys[":ordering"])
+            labels = {s.label.lower(): s.label for s in subtasks}
+            order += self.ordering(keys[":ordering"], labels, owner)
+        return subtasks, order
+
+    def read_method(self, node: SList) -> None:
+        head = _sym(node.items[1] if len(node.items) > 1 else node, "a method name")
+        if self.names.get("method", head.text) is not None:
+            raise _err("E953", f"duplicate method {head.text}", head)
+        name = self.names.declare("method", head.text)
+        owner = f"method {head.text}"
+        keys = _keywords(node.items[2:], {":parameters", ":task", ":precondition", ":subtasks", ":tasks",
+                                          ":ordered-subtasks", ":ordered-tasks", ":ordering", ":constraints"},
+                         f":method {head.text}")
+        scope = VarScope(set(self.objects))
+        params = self.params(keys.get(":parameters", SList((), node.span)), scope, f":method {head.text}")
+        if ":task" not in keys:
+            raise _err("E952", f"{owner} has no :task", node)
+        call = _list(keys[":task"], f"the :task of {owner}")
+        task_sym = _sym(call.items[0] if call.items else call, "a task name")
+        task = self.names.get("schema", task_sym.text)
+        if task is None or task not in {t.name for t in self.tasks}:
+            raise _err("E953", f"{owner} decomposes {task_sym.text}, which is not a declared :task", task_sym)
+        task_params = self.schemas[task]
+        args = [self.argument(a, scope, owner) for a in call.items[1:]]
+        if len(args) != len(task_params):
+            raise _err("E955", f"task {task_sym.text} takes {len(task_params)} argument(s), got {len(args)}", call)
+        types = {p.name: p.type for p in params}
+        constraints: list[ir.Constraint] = []
+        head_vars: list[str] = []
+        for (a, t), p, sym in zip(args, task_params, call.items[1:]):
+            if a in types and a not in head_vars:
+                if self.is_subtype(t, p.type):
+                    types[a] = t                       # the method narrows the task's type
+                elif self.is_subtype(p.type, t):
+                    types[a] = p.type
+                else:
+                    self.warnings.append(warning("W962", f"{owner} can never apply: {sym.text} is a {t}, "
+                                                         f"the task needs a {p.type}", sym.span))
+                    return
+                head_vars.append(a)
+            else:                                      # a constant or a repeated variable in the head
+                fresh = scope.declare(f"?{p.name}_head", p.type)
+                types[fresh] = p.type
+                head_vars.append(fresh)
+                constraints.append(ir.Constraint(fresh, a, False, sym.span))
+        atoms: list[ir.Atom] = []
+        if ":precondition" in keys:
+            self.condition(keys[":precondition"], scope, owner, atoms, constraints)
+        if ":constraints" in keys:
+            extra: list[ir.Atom] = []
+            self.condition(keys[":constraints"], scope, owner, extra, constraints)
+            if extra:
+                raise _unsupported(f"a literal ({extra[0]}) in :constraints of {owner}", keys[":constraints"])
+        subtasks, order = self.network_parts(keys, scope, owner, node)
+        ordered_params = [ir.Param(v, types[v], node.span) for v in head_vars] + \
+            [p for p in params if p.name not in head_vars]
+        ordered_params = [ir.Param(p.name, types.get(p.name, p.type), p.span) for p in ordered_params]
+        self.methods.append(ir.Method(name, task, tuple(head_vars), tuple(ordered_params), tuple(atoms),
+                                      tuple(subtasks), tuple(order), node.span, tuple(constraints)))
+
+    # ------------------------------------------------------------------ files
+
+    def read_domain(self, root: SList) -> tuple[str, Span]:
+        if root.head() != "define" or len(root.items) < 2:
+            raise _err("E952", "expected (define (domain NAME) …)", root)
+        decl = _list(root.items[1], "(domain NAME)")
+        if decl.head() != "domain" or len(decl.items) != 2:
+            raise _err("E952", "expected (domain NAME) after define (is this a problem file?)", decl)
+        sections = [_list(s, "a domain section") for s in root.items[2:]]
+        order = {":requirements": 0, ":types": 1, ":constants": 2, ":predicates": 3, ":task": 4, ":action": 4,
+                 ":method": 5}
+        for s in sections:
+            if s.head() not in order:
+                raise _unsupported(f"({s.head() or '…'} …) in a domain", s)
+        for rank in range(6):
+            for s in sections:
+                if order[s.head()] != rank:
+                    continue
+                if s.head() == ":types":
+                    self.read_types(s)
+                elif s.head() == ":constants":
+                    self.read_objects(s.items[1:], ":constants")
+                elif s.head() == ":predicates":
+                    self.read_predicates(s)
+                elif s.head() in (":task", ":action"):
+                    self.declare_schema(s, s.head())
+                elif s.head() == ":method":
+                    self.read_method(s)
+        for s in sections:
+            if s.head() == ":action":
+                self.read_action(s)
+        return _sym(decl.items[1], "a domain name").text, decl.span
+
+    def read_problem(self, root: SList, domain_name: str) -> tuple[TaskNetwork, list[ir.Atom], list[ir.Atom]]:
+        if root.head() != "define" or len(root.items) < 2:
+            raise _err("E952", "expected (define (problem NAME) …)", root)
+        decl = _list(root.items[1], "(problem NAME)")
+        if decl.head() != "problem":
+            raise _err("E952", "expected (problem NAME) after define (is this a domain file?)", decl)
+        sections = [_list(s, "a problem section") for s in root.items[2:]]
+        known = {":domain", ":requirements", ":objects", ":htn", ":init", ":goal"}
+        for s in sections:
+            if s.head() not in known:
+                raise _unsupported(f"({s.head() or '…'} …) in a problem", s)
+        for s in sections:
+            if s.head() == ":domain":
+                named = _sym(s.items[1] if len(s.items) > 1 else s, "a domain name")
+                if named.lower != domain_name.lower():
+                    self.warnings.append(warning("W961", f"the problem is for domain {named.text}, the domain "
+                                                         f"file defines {domain_name}; reading it anyway",
+                                                 named.span))
+            elif s.head() == ":objects":
+                self.read_objects(s.items[1:], ":objects")
+        scope = VarScope(set(self.objects))
+        network = TaskNetwork.build([])
+        init: list[ir.Atom] = []
+        goal: list[ir.Atom] = []
+        for s in sections:
+            if s.head() == ":htn":
+                keys = _keywords(s.items[1:], {":parameters", ":subtasks", ":tasks", ":ordered-subtasks",
+                                               ":ordered-tasks", ":ordering", ":constraints"}, ":htn")
+                if ":parameters" in keys and _list(keys[":parameters"], ":parameters").items:
+                    raise _unsupported("an :htn with :parameters (a lifted initial network)", keys[":parameters"])
+                if ":constraints" in keys and _list(keys[":constraints"], ":constraints").items:
+                    raise _unsupported(":constraints in the problem's :htn", keys[":constraints"])
+                subtasks, order = self.network_parts(keys, scope, "the problem's :htn", s)
+                network = TaskNetwork.build([(t.label, TaskInstance(t.task, t.args)) for t in subtasks], order)
+            elif s.head() == ":init":
+                for fact in s.items[1:]:
+                    fact = _list(fact, "a ground atom in :init")
+                    if fact.head() in ("not", "=", "and") or fact.head() in _UNSUPPORTED_FORMULA:
+                        raise _unsupported(f"({fact.head()} …) in :init", fact)
+                    init.append(self.atom(fact, scope, ":init"))
+            elif s.head() == ":goal":
+                constraints: list[ir.Constraint] = []
+                self.condition(s.items[1] if len(s.items) > 1 else SList((), s.span), scope, ":goal", goal,
+                               constraints)
+                if constraints:
+                    raise _unsupported("(= …) in :goal", s)
+        return network, init, goal
+
+
+def import_hddl(domain_text: str, problem_text: str | None, domain_file: str = "<domain>",
+                problem_file: str = "<problem>") -> Imported:
+    """The Domain IR of an HDDL domain and (optionally) problem; MgError (located) outside the fragment."""
+    imp = _Importer()
+    name, span = imp.read_domain(read_sexpr(domain_text, domain_file))
+    network = None
+    init: list[ir.Atom] = []
+    goal_action = None
+    operators = list(imp.operators)
+    if problem_text is not None:
+        network, init, goal = imp.read_problem(read_sexpr(problem_text, problem_file), name)
+        if goal:
+            goal_action = imp.names.declare("schema", GOAL_ACTION)
+            operators.append(ir.Operator(goal_action, (), tuple(goal), (), (), goal[0].span))
+            label = "goal"
+            while label in network.alpha:
+                label += "_"
+            network = TaskNetwork.build([*network.alpha.items(), (label, TaskInstance(goal_action))],
+                                        [*network.order, *((l, label) for l in network.labels)])
+    domain = ir.Domain(safe_name(name), types=tuple(imp.type_list), objects=tuple(imp.object_list),
+                       predicates=tuple(imp.predicate_list), init=tuple(init), operators=tuple(operators),
+                       tasks=tuple(imp.tasks), methods=tuple(imp.methods), source=domain_file, span=span,
+                       network=network)
+    hddl_names = tuple((mg, text) for (kind, mg), text in imp.names.original.items()
+                       if kind in ("schema", "method", "object") and mg != text)
+    mg_names = tuple(sorted({lower: mg for (_, lower), mg in imp.names.by_lower().items()}.items()))
+    return Imported(domain, tuple(imp.warnings), hddl_names, goal_action, mg_names)
