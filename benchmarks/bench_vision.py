@@ -70,19 +70,21 @@ def speed(path: Path) -> dict:
     with open_recording(path) as rec:
         frames = [rec.frame(i) for i in range(rec.frames)]
         header = rec.header
-    best = None
-    for _ in range(2):                                    # the better of two passes (machine is shared)
-        proc = Processor(header, kit)
-        start = time.perf_counter()
-        for d, c in frames:
-            proc.process(d, c)
-        total = time.perf_counter() - start
-        if best is None or total < best[0]:
-            best = (total, dict(proc.stages))
-    total, stages = best
     n = len(frames)
-    ours = {"frames": n, "fps": n / total, "ms_per_frame": 1000 * total / n,
-            "stages_ms": {s: 1000 * stages[s] / n for s in STAGES}}
+    ours = {"frames": n}
+    for name, clock in (("wall", time.perf_counter), ("cpu", time.thread_time)):
+        best = None
+        for _ in range(2):                                # the better of two passes (the machine is shared)
+            proc = Processor(header, kit, clock=clock)
+            start = clock()
+            for d, c in frames:
+                proc.process(d, c)
+            total = clock() - start
+            if best is None or total < best[0]:
+                best = (total, dict(proc.stages))
+        total, stages = best
+        ours[name] = {"fps": n / total, "ms_per_frame": 1000 * total / n,
+                      "stages_ms": {s: 1000 * stages[s] / n for s in STAGES}}
     return {"ours": ours, "open3d": _open3d(frames, header, proc)}
 
 
@@ -95,32 +97,33 @@ def _open3d(frames, header, proc: Processor) -> dict:
     rays = proc.rays
     t_plane = t_plane_grid = t_dbscan = t_convert = 0.0
     sample = frames[:: max(1, len(frames) // 12)]
+    clock = time.thread_time                              # CPU time of this thread: OpenMP is held to one
     for d, _ in sample:
         depth = d.astype(np.float32) / 1000
-        t0 = time.perf_counter()
+        t0 = clock()
         ok = depth > 0
         pts = rays[ok] * depth[ok][:, None]
         cloud = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(pts))
-        t1 = time.perf_counter()
+        t1 = clock()
         model, inliers = cloud.segment_plane(distance_threshold=0.008, ransac_n=3, num_iterations=64)
-        t2 = time.perf_counter()
+        t2 = clock()
         grid = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(grid_points(depth, rays)))
-        t3 = time.perf_counter()
+        t3 = clock()
         grid.segment_plane(distance_threshold=0.008, ransac_n=3, num_iterations=64)
-        t4 = time.perf_counter()
+        t4 = clock()
         a, b, c, e = model
         n = np.array([a, b, c])
         height = np.abs(pts @ n + e) / np.linalg.norm(n)
         off = cloud.select_by_index(np.nonzero(height > 0.004)[0].tolist())
-        t5 = time.perf_counter()
+        t5 = clock()
         off.cluster_dbscan(eps=0.01, min_points=8)
-        t6 = time.perf_counter()
+        t6 = clock()
         t_convert += t1 - t0
         t_plane += t2 - t1
         t_plane_grid += t4 - t3
         t_dbscan += t6 - t5
     k = len(sample)
-    return {"frames": k, "points_to_cloud_ms": 1000 * t_convert / k, "segment_plane_full_ms": 1000 * t_plane / k,
+    return {"frames": k, "clock": "cpu", "off_plane_points": len(off.points), "points_to_cloud_ms": 1000 * t_convert / k, "segment_plane_full_ms": 1000 * t_plane / k,
             "segment_plane_grid_ms": 1000 * t_plane_grid / k, "cluster_dbscan_ms": 1000 * t_dbscan / k,
             "version": o3d.__version__}
 

@@ -114,3 +114,14 @@ def test_cli_synth_then_vision_with_debug_images(tmp_path, capsys):
         assert sum(n.endswith(f"_{kind}.png") for n in names) == len(FIG8[2]) + 2   # first, last, each symbol
     assert main(["vision", str(rec)]) == 0
     assert capsys.readouterr().out.startswith('"1.0-0→0.0-0"')
+
+
+def test_a_five_hole_bar_is_recognised_by_its_length(tmp_path):
+    from dsl.assembly import ObjectId
+    seq = ["1.0-0→0.0-1", "1.0-0→0.1-3", "1.1-0→0.1-1"]
+    path = tmp_path / "bar5.npz"
+    summary = synthesize(seq, path, seed=2, noise=NoiseModel.none(), options=ScriptOptions(seed=2, **FAST),
+                         kinds={ObjectId(0, 1): "bar5"})
+    assert summary.symbols == ("1.0-0→0.0-0", "1.0-0→0.1-2", "1.1-0→0.1-0")   # bar 0 turned, bar 5 turned
+    result = symbols_from_recording(path)
+    assert result.symbols == summary.symbols

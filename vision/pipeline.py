@@ -89,7 +89,10 @@ class FrameView:
 class Processor:
     """Holds the state carried from frame to frame: plane, tracks, graph and debounce counters."""
 
-    def __init__(self, header: dict, kit: Kit, options: PipelineOptions = PipelineOptions()):
+    def __init__(self, header: dict, kit: Kit, options: PipelineOptions = PipelineOptions(),
+                 clock=time.perf_counter):
+        """`clock` times the stages (wall time by default; a benchmark may pass ``time.thread_time``)."""
+        self.clock = clock
         intr = header["intrinsics"]
         self.fx, self.fy, self.cx, self.cy = (float(intr[k]) for k in ("fx", "fy", "cx", "cy"))
         self.h, self.w = int(header["height"]), int(header["width"])
@@ -113,12 +116,12 @@ class Processor:
         self.cache: list = []
 
     def _clock(self, stage: str, start: float) -> float:
-        now = time.perf_counter()
+        now = self.clock()
         self.stages[stage] += now - start
         return now
 
     def process(self, depth: np.ndarray, rgb: np.ndarray) -> FrameView:
-        t = time.perf_counter()
+        t = self.clock()
         depth_m = depth.astype(np.float32) * np.float32(0.001)
         plane, refit = self.planes.update(grid_points(depth_m, self.rays))
         if refit or self.table is None:

@@ -207,11 +207,12 @@ def _parts_area(objects, kit: Kit, view, rng) -> dict[ObjectId, Pose]:
 
 
 def script(sequence, kit: Kit, camera: CameraPose, intrinsics: Intrinsics,
-           options: ScriptOptions = ScriptOptions()) -> Scene:
-    """The frames of one scripted demonstration of `sequence` (connection symbols, in order)."""
+           options: ScriptOptions = ScriptOptions(), kinds=None) -> Scene:
+    """The frames of one scripted demonstration of `sequence` (connection symbols, in order); `kinds` maps
+    bars (`ObjectId`) to bar kinds other than the kit's default."""
     rng = np.random.default_rng(options.seed)
     conns = [parse_symbol(c) if isinstance(c, str) else c for c in sequence]
-    graph = graph_from_symbols(conns, kit)
+    graph = graph_from_symbols(conns, kit, kinds)
     view = camera.visible_table(intrinsics)
     xmin, xmax, ymin, ymax = view
     centre = ((xmin + 0.05 + xmax - 0.13) / 2, (ymin + 0.05 + ymax - 0.14) / 2)

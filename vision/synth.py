@@ -92,14 +92,16 @@ def _validate(noise: NoiseModel, camera: CameraPose, options: ScriptOptions) -> 
 def synthesize(sequence: Sequence[Connection | str], path: str | os.PathLike, *, seed: int = 0,
                noise: NoiseModel = NoiseModel(), camera: CameraPose = CameraPose(),
                options: ScriptOptions | None = None, kit: Kit | None = None,
-               intrinsics: Intrinsics = Intrinsics()) -> SynthSummary:
-    """Write a recording of one scripted demonstration of `sequence`; returns its ground-truth string."""
+               intrinsics: Intrinsics = Intrinsics(), kinds=None) -> SynthSummary:
+    """Write a recording of one scripted demonstration of `sequence`; returns its ground-truth string.
+
+    `kinds` maps bars (`dsl.assembly.ObjectId`) to kinds of the kit other than its default bar."""
     kit = kit or load_kit()
     options = options or ScriptOptions(seed=seed)
     _validate(noise, camera, options)
-    scene = script(sequence, kit, camera, intrinsics, options)
+    scene = script(sequence, kit, camera, intrinsics, options, kinds)
     renderer = Renderer.make(intrinsics, camera)
-    truth_symbols = canonical_symbols(scene.sequence, kit)
+    truth_symbols = canonical_symbols(scene.sequence, kit, dict(scene.objects))
     header = {
         "frames": len(scene.frames), "width": intrinsics.width, "height": intrinsics.height,
         "fps": RECORDING_FPS, "intrinsics": intrinsics.to_json(),
