@@ -20,15 +20,14 @@ init on(block1, ground), wooden(block1), hand_empty
 # ---------------------------------------------------------------------------------------------------------
 # The primitive tasks O of Section III.A as STRIPS operators (Definition 1).
 
-operator GO_TO(o: object)                # move the robot to near the object
+operator GO_TO(o: object)  # move the robot to near the object
   pre not near(o)
   add near(o)
 
-operator SEARCH(o: object)               # search the grasp point
-  pre near(o)
+operator SEARCH(o: object)  # search the grasp point (from anywhere: GO_TO and SEARCH are unordered, Section V)
   add located(o)
 
-operator MOVE_HAND_TO(o: object)         # reach out: move the (right) hand to the object
+operator MOVE_HAND_TO(o: object)  # reach out: move the (right) hand to the object
   pre near(o), located(o), hand_empty
   add hand_at(o)
 
@@ -37,7 +36,7 @@ operator CLOSE_FINGERS(o: object)
   add grasped(o)
   del hand_empty
 
-operator MOVE_HAND_UP(o: object)         # lift up: on the ground ⊸ in the air (Section V.D)
+operator MOVE_HAND_UP(o: object)  # lift up: on the ground ⊸ in the air (Section V.D)
   pre grasped(o)
   add lifted(o)
   del on(o, ground)
@@ -74,32 +73,32 @@ lexicon
   "move to"       : S/NP     := \x. GO_TO(x)
   "search"        : S/NP     := \x. SEARCH(x)
   "reach out"     : S/PP     := \x. MOVE_HAND_TO(x)
-  "close fingers" : S        := CLOSE_FINGERS       # Table I: λx.x@CLOSE_FINGERS; the object is implied
+  "close fingers" : S        := CLOSE_FINGERS  # Table I: λx.x@CLOSE_FINGERS; the object is implied
   "lift up"       : S/NP     := \x. MOVE_HAND_UP(x)
   "the block"     : S\(S/NP) := \x. x @ the(block)  # Table I: λx.x@block, the type-raised noun phrase
 
   # Level 0: "robot pick up the wooden block from the ground"
-  "robot"         : S/S      := \s. s
-  "pick up"       : S/NP     := \x. pick_up(x)
-  "the"           : NP/N     := \p. the(p)
-  "wooden"        : N/N      := \p. and(p, wooden)
-  "block"         : N        := block
-  "ground"        : N        := ground
-  "from"          : (NP\NP)/NP := \l. \x. from(x, l)
+  "robot"   : S/S        := \s. s
+  "pick up" : S/NP       := \x. pick_up(x)
+  "the"     : NP/N       := \p. the(p)
+  "wooden"  : N/N        := \p. and(p, wooden)
+  "block"   : N          := block
+  "ground"  : N          := ground
+  "from"    : (NP\NP)/NP := \l. \x. from(x, l)
 
   # Levels 1 and 2 (Section III.A): "move to the block then search the block then grasp the block then
   # lift up the block", "… then reach out to the block then close fingers then …"
-  "grasp"         : S/NP     := \x. grasp(x)
-  "then"          : (S\S)/S  := \b. \a. seq(a, b)
-  "to"            : PP/NP    := \x. x
-  "move to near"  : S/NP     := \x. GO_TO(x)
-  "move hand to"  : S/NP     := \x. MOVE_HAND_TO(x)
+  "grasp"        : S/NP    := \x. grasp(x)
+  "then"         : (S\S)/S := \b. \a. seq(a, b)
+  "to"           : PP/NP   := \x. x
+  "move to near" : S/NP    := \x. GO_TO(x)
+  "move hand to" : S/NP    := \x. MOVE_HAND_TO(x)
 
   # The sub-sentences of Section III.A: "Robot move to near the block. Then, robot search the grasp point.
   # Then, robot grasp the block. Then, robot lift up the block." and "Robot move (right) hand to the block.
   # Then, robot close fingers." ("." and the parentheses are ignored; "," after "then" is a pause.)
   ","                  : S/S      := \s. s
-  "the grasp point"    : S\(S/NP) := \x. x @ the(block)   # the block's grasp point: SEARCH looks on the block
+  "the grasp point"    : S\(S/NP) := \x. x @ the(block)  # the block's grasp point: SEARCH looks on the block
   "move right hand to" : S/NP     := \x. MOVE_HAND_TO(x)
 
 # ---------------------------------------------------------------------------------------------------------

@@ -73,12 +73,15 @@ def test_section_V_B_decomposition_tree():
 
 
 def test_shipped_pick_up_grammar_plans():
-    """grammars/pick_up.mg orders SEARCH after GO_TO (SEARCH needs near), so it has exactly one plan."""
+    """Section V: GO_TO and SEARCH are unordered, then MOVE_HAND_TO, CLOSE_FINGERS, MOVE_HAND_UP."""
     domain = dsl.load(str(grammars.path("pick_up.mg")))
     net = tasks(domain, "pick_up(block1)")
     plans = list(enumerate_plans(domain, net, 20))
-    assert [names(p) for p in plans] == [("GO_TO", "SEARCH", "MOVE_HAND_TO", "CLOSE_FINGERS", "MOVE_HAND_UP")]
-    assert final_state(domain, plans[0]).holds("lifted", ("block1",))
+    assert sorted(names(p) for p in plans) == [
+        ("GO_TO", "SEARCH", "MOVE_HAND_TO", "CLOSE_FINGERS", "MOVE_HAND_UP"),
+        ("SEARCH", "GO_TO", "MOVE_HAND_TO", "CLOSE_FINGERS", "MOVE_HAND_UP"),
+    ]
+    assert all(final_state(domain, p).holds("lifted", ("block1",)) for p in plans)
 
 
 # ------------------------------------------------------------------------------------------ interleaving
