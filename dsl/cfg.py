@@ -171,7 +171,7 @@ def cfg_from_grammar(grammar: GrammarDecl) -> Cfg:
     stay distinct. Raises `MgError` for an empty grammar.
     """
     if not grammar.productions:
-        raise MgError([error("E501", f"grammar {grammar.name!r} has no productions", grammar.span)])
+        raise MgError([error("E523", f"grammar {grammar.name!r} has no productions", grammar.span)])
     nts = _ordered([p.lhs for p in grammar.productions]
                    + [s.name for p in grammar.productions for s in p.rhs if isinstance(s, NonterminalRef)])
     nt_set = set(nts)
@@ -197,7 +197,7 @@ def cfg_from_grammar(grammar: GrammarDecl) -> Cfg:
         prods.append(CfgProduction(p.lhs, tuple(rhs), i, p.span))
     for t in terminals:
         if t in (EPSILON, END):
-            raise MgError([error("E502", f"terminal {t!r} is reserved in grammar {grammar.name!r}",
+            raise MgError([error("E524", f"terminal {t!r} is reserved in grammar {grammar.name!r}",
                                  grammar.span)])
     return Cfg(tuple(nts), tuple(_ordered(terminals)), tuple(prods), grammar.start, grammar.name, grammar.span)
 

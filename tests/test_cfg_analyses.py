@@ -266,3 +266,20 @@ def test_shortest_words_are_sentences_and_exist_iff_productive(cfg):
         short = _words(cfg, len(words[cfg.start]))
         assert words[cfg.start] in short
         assert min(len(w) for w in short) == len(words[cfg.start])
+
+
+def test_cfg_from_grammar_rejects_empty_and_reserved_with_their_own_codes():
+    """E523/E524 belong to the grammar algorithms (E501/E502 are the regular-expression reader's)."""
+    import pytest
+
+    from dsl.cfg import END, cfg_from_grammar
+    from dsl.diagnostics import MgError, Span
+    from dsl.ir import GrammarDecl, Production, Terminal
+
+    span = Span("g.mg", 4, 1, 4, 8)
+    with pytest.raises(MgError) as empty:
+        cfg_from_grammar(GrammarDecl("g", (), span))
+    assert [(d.code, d.span.line) for d in empty.value.diagnostics] == [("E523", 4)]
+    with pytest.raises(MgError) as reserved:
+        cfg_from_grammar(GrammarDecl("g", (Production("S", (), (Terminal(END),)),), span))
+    assert [d.code for d in reserved.value.diagnostics] == ["E524"]
