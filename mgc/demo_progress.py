@@ -31,10 +31,11 @@ class Progress:
         self._lock = threading.Lock()
 
     def _draw(self, text: str, final: bool = False) -> None:
+        """Redraw the line; a finished step's line is erased (the caller prints the step's result)."""
         if not self.enabled:
             return
         with self._lock:
-            self.stream.write("\r\x1b[K" + text + ("\n" if final else ""))
+            self.stream.write("\r\x1b[K" + ("" if final else text))
             self.stream.flush()
 
     def bar(self, label: str) -> Callable[[int, int, str], None]:
@@ -48,7 +49,7 @@ class Progress:
 
     @contextmanager
     def clock(self, label: str) -> Iterator[None]:
-        """While the body runs: ``label … 3.2 s``, redrawn; finished with the total time."""
+        """While the body runs: ``label | 3.2 s``, redrawn; erased when it ends."""
         if not self.enabled:
             yield
             return
@@ -69,4 +70,4 @@ class Progress:
         finally:
             stop.set()
             thread.join()
-            self._draw(f"  {label} done in {time.perf_counter() - start:.1f} s", final=True)
+            self._draw("", final=True)

@@ -198,3 +198,20 @@ def test_dfa_svg_layers_by_breadth_first_distance():
     svg = to_svg(4, 0, {3}, edges, "t")
     assert svg.count("<circle") == 5 and all(f">{s}<" in svg for s in "abcdef")
     assert to_svg(1, 0, set(), [(0, "<&>", 0)]).count("&lt;&amp;&gt;") == 1
+
+
+def test_progress_draws_only_when_enabled():
+    from mgc.demo_progress import Progress
+
+    quiet = io.StringIO()
+    Progress(quiet).bar("x")(1, 2, "a")  # a StringIO is no terminal: nothing drawn
+    assert quiet.getvalue() == ""
+    shown = io.StringIO()
+    bar = Progress(shown, enabled=True).bar("reading")
+    bar(1, 4, "demo0.npz")
+    assert shown.getvalue() == "\r\x1b[K  reading [######..................] 1/4 demo0.npz"
+    bar(4, 4, "done")
+    assert shown.getvalue().endswith("\r\x1b[K")  # the finished bar is erased
+    with Progress(shown, enabled=True).clock("waiting"):
+        pass
+    assert shown.getvalue().endswith("\r\x1b[K")
