@@ -121,6 +121,8 @@ def parse_ipc(text: str, file: str = "<plan>") -> IpcPlan:
     roots: tuple[int, ...] | None = None
     decompositions: list[IpcDecomposition] = []
     seen: set[int] = set()
+    where: dict[int, int] = {}
+    root_line = 1
     ended = False
 
     def number(word: str, line: int) -> int:
@@ -142,11 +144,13 @@ def parse_ipc(text: str, file: str = "<plan>") -> IpcPlan:
             if roots is not None:
                 raise _fail("a second 'root' line", file, line_no)
             roots = tuple(number(w, line_no) for w in words[1:])
+            root_line = line_no
             continue
         ident = number(words[0], line_no)
         if ident in seen:
             raise _fail(f"id {ident} used twice", file, line_no)
         seen.add(ident)
+        where[ident] = line_no
         if len(words) < 2:
             raise _fail("expected 'ID NAME ARGS…'", file, line_no)
         if "->" in words:
@@ -159,18 +163,18 @@ def parse_ipc(text: str, file: str = "<plan>") -> IpcPlan:
             if roots is not None:
                 raise _fail("a primitive action after the 'root' line", file, line_no)
             actions.append(IpcStep(ident, words[1], tuple(words[2:])))
+    last = max(1, len(text.rstrip("\n").split("\n")))
     if not ended:
-        raise _fail("no '<==' line: the plan is not closed", file, len(lines))
+        raise _fail("no '<==' line: the plan is not closed", file, last)
     if roots is None:
-        raise _fail("no 'root' line", file, len(lines))
-    known = seen
+        raise _fail("no 'root' line", file, last)
     for d in decompositions:
         for c in d.children:
-            if c not in known:
-                raise _fail(f"decomposition {d.id} names child {c}, which no line defines", file, 1)
+            if c not in seen:
+                raise _fail(f"decomposition {d.id} names child {c}, which no line defines", file, where[d.id])
     for r in roots:
-        if r not in known:
-            raise _fail(f"root {r} is defined by no line", file, 1)
+        if r not in seen:
+            raise _fail(f"root {r} is defined by no line", file, root_line)
     return IpcPlan(tuple(actions), roots, tuple(decompositions))
 
 

@@ -1,0 +1,82 @@
+"""The IPC 2020 HTN plan format: written from verified plans, parsed back into the same plan and tree, and
+rebuilt into a plan document that `dsl.plancheck` accepts; malformed files are located errors."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import dsl
+from dsl.diagnostics import MgError
+from dsl.hddl import format_ipc, parse_ipc, read_hddl, to_document
+from dsl.htn import enumerate_plans, plan, task_network
+from dsl.htn.tasks import parse_task
+from dsl.plancheck import check_plan
+
+ROOT = Path(__file__).parent.parent
+FIXTURES = Path(__file__).parent / "fixtures" / "hddl"
+
+
+def shape(node):
+    """A TreeNode as the IPC format sees it: task, args, method, children."""
+    if node.primitive:
+        return node.task.name, node.task.args, None, ()
+    return node.task.name, node.task.args, node.method, tuple(shape(c) for c in node.children)
+
+
+@pytest.mark.parametrize("name", ["transport", "interleave", "lights", "swap"])
+def test_ipc_output_parses_back_into_the_same_plan_and_tree(name):
+    imported = read_hddl(str(FIXTURES / f"{name}-domain.hddl"), str(FIXTURES / f"{name}-problem.hddl"))
+    domain = imported.domain
+    hidden = [imported.goal_action] if imported.goal_action else []
+    for found in enumerate_plans(domain, domain.network, 5):
+        text = format_ipc(found, imported.hddl, hidden)
+        ipc = parse_ipc(text, "plan.txt")
+        assert [(imported.mg(s.name), tuple(map(imported.mg, s.args))) for s in ipc.actions] == \
+            [(a.name, a.args) for a in found.actions if a.name not in hidden]
+        rename = imported.mg
+        parsed = [_renamed(t, rename) for t in ipc.tree()]
+        assert parsed == [shape(r) for r in found.tree if r.task.name not in hidden]
+        document = to_document(ipc, domain, rename=rename, hidden=hidden)
+        assert check_plan(domain, document) == []
+        assert [(s["action"], tuple(s["args"])) for s in document["plan"]] == [(a.name, a.args) for a in found.actions]
+
+
+def _renamed(t, rename):
+    task, args, method, kids = t
+    return rename(task), tuple(map(rename, args)), rename(method) if method else None, \
+        tuple(_renamed(k, rename) for k in kids)
+
+
+def test_section_V_B_seed_plan_in_the_ipc_format():
+    domain = dsl.load(str(ROOT / "grammars" / "pick_up.mg"))
+    network = task_network(domain, [parse_task("pick_up(block1)")])
+    for found in enumerate_plans(domain, network, 5):
+        text = format_ipc(found)
+        ipc = parse_ipc(text)
+        assert [shape(r) for r in found.tree] == ipc.tree()
+        assert check_plan(domain, to_document(ipc, domain, network)) == []
+
+
+def test_a_tampered_ipc_plan_is_rejected():
+    imported = read_hddl(str(FIXTURES / "swap-domain.hddl"), str(FIXTURES / "swap-problem.hddl"))
+    found = plan(imported.domain, imported.domain.network)
+    text = format_ipc(found, imported.hddl).replace("2 go x a c", "2 go x b c")
+    document = to_document(parse_ipc(text), imported.domain, rename=imported.mg)
+    assert check_plan(imported.domain, document)
+
+
+@pytest.mark.parametrize("text, line, needle", [
+    ("0 a\nroot 0\n<==\n", 1, "no '==>'"),
+    ("==>\n0 a\nroot 0\n", 3, "no '<=='"),
+    ("==>\n0 a\n<==\n", 3, "no 'root'"),
+    ("==>\nx a\nroot 0\n<==\n", 2, "expected an id"),
+    ("==>\n0 a\n0 b\nroot 0\n<==\n", 3, "used twice"),
+    ("==>\n0 a\nroot 0\n1 t -> m 7\n<==\n", 4, "child 7"),
+    ("==>\n0 a\nroot 0\n1 t ->\n<==\n", 4, "ID TASK ARGS… -> METHOD"),
+])
+def test_malformed_ipc_plans_are_located_errors(text, line, needle):
+    with pytest.raises(MgError) as info:
+        parse_ipc(text, "p.txt")
+    [d] = info.value.diagnostics
+    assert d.code == "E957" and d.span.file == "p.txt" and d.span.line == line and needle in d.message
