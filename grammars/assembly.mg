@@ -44,21 +44,21 @@ grammar trapezoid
 # application (mgc/bindings.py), never evaluated as Python.
 grammar pick_place
   <connect(o_i, c_j, o_k, c_l)> -> [not placed(o_i)] <P(o_i)> <connect(o_i, c_j, o_k, c_l)>
-                                 | [placed(o_i) and not placed(o_k)] <P(o_k)>
-                                 | [placed(o_i) and placed(o_k)] ;
-  <P(o)>            -> <pick(o, grip(o))> <place(o, release(o))> ;
-  <pick(o, x_o)>    -> <move(above(x_o))> <move(x_o)> <grasp(o)> <move(above(x_o))> ;
-  <place(o, x_ws)>  -> <move(above(x_ws))> <move(x_ws)> <ungrasp(o)> <move(above(x_ws))> ;
-  <move(x_g)>       -> {trapezoid(x_g)} <T1> [|x - x_r| < eps] ;
-  <grasp(o)>        -> {close(o)} [holding(o)] ;
-  <ungrasp(o)>      -> {open(o)} [released(o)] ;
-  <T1> -> [t >= t0] {x_r = x_0 + 0.5*a_m*t^2; v_r = a_m*t} <T2> ;
-  <T2> -> [t >= t1] {x_r = x_0 + 0.5*a_m*t1^2 + v_m*(t - t1); v_r = v_m} <T3> ;
-  <T3> -> [t >= t2] {x_r = x_n - 0.5*a_m*(t_n - t)^2; v_r = v_m + a_m*(t2 - t)} <T4> ;
-  <T4> -> [t >= t3] {x_r = x_n; v_r = 0} ;
+                                | [placed(o_i) and not placed(o_k)] <P(o_k)>
+                                | [placed(o_i) and placed(o_k)] ;
+  <P(o)>           -> <pick(o, grip(o))> <place(o, release(o))> ;
+  <pick(o, x_o)>   -> <move(above(x_o))> <move(x_o)> <grasp(o)> <move(above(x_o))> ;
+  <place(o, x_ws)> -> <move(above(x_ws))> <move(x_ws)> <ungrasp(o)> <move(above(x_ws))> ;
+  <move(x_g)>      -> {trapezoid(x_g)} <T1> [|x - x_r| < eps] ;
+  <grasp(o)>       -> {close(o)} [holding(o)] ;
+  <ungrasp(o)>     -> {open(o)} [released(o)] ;
+  <T1>             -> [t >= t0] {x_r = x_0 + 0.5*a_m*t^2; v_r = a_m*t} <T2> ;
+  <T2>             -> [t >= t1] {x_r = x_0 + 0.5*a_m*t1^2 + v_m*(t - t1); v_r = v_m} <T3> ;
+  <T3>             -> [t >= t2] {x_r = x_n - 0.5*a_m*(t_n - t)^2; v_r = v_m + a_m*(t2 - t)} <T4> ;
+  <T4>             -> [t >= t3] {x_r = x_n; v_r = 0} ;
 
 # Claims, evaluated by `mgc verify`.
-check fig8 within first_and_last          # every demonstrated assembly meets the specification
-check fig8 equivalent fig8_learned        # the file holds the same demonstrations as Fig. 8
-check trapezoid ll1                       # the profile runs online, one token of lookahead
+check fig8 within first_and_last    # every demonstrated assembly meets the specification
+check fig8 equivalent fig8_learned  # the file holds the same demonstrations as Fig. 8
+check trapezoid ll1                 # the profile runs online, one token of lookahead
 check pick_place ll1

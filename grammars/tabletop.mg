@@ -46,7 +46,7 @@ operator MOVE_HAND_UP(o: object)
   pre grasped(o)
   add lifted(o)
 
-operator STOW(o: object)                 # put the lifted object into the robot's basket: the hand is free again
+operator STOW(o: object)  # put the lifted object into the robot's basket: the hand is free again
   pre grasped(o), lifted(o)
   add stowed(o), hand_empty
   del grasped(o), hand_at(o)
@@ -74,36 +74,36 @@ categories S, NP, N
 # and(big, red, block) however the words group; "and"/"then"/","/";" are associative, so a chain of them
 # has one reading.
 lexicon
-  "robot"         : S/S        := \s. s
-  "pick up"       : S/NP       := \x. pick_up(x)
-  "move to"       : S/NP       := \x. GO_TO(x)
-  "search"        : S/NP       := \x. SEARCH(x)
-  "reach out to"  : S/NP       := \x. MOVE_HAND_TO(x)
-  "grasp"         : S/NP       := \x. grasp(x)
-  "close fingers" : S          := CLOSE_FINGERS
-  "lift up"       : S/NP       := \x. MOVE_HAND_UP(x)
-  "stow"          : S/NP       := \x. STOW(x)
-  "fetch"         : S/NP       := \x. fetch(x)
+  "robot"         : S/S  := \s. s
+  "pick up"       : S/NP := \x. pick_up(x)
+  "move to"       : S/NP := \x. GO_TO(x)
+  "search"        : S/NP := \x. SEARCH(x)
+  "reach out to"  : S/NP := \x. MOVE_HAND_TO(x)
+  "grasp"         : S/NP := \x. grasp(x)
+  "close fingers" : S    := CLOSE_FINGERS
+  "lift up"       : S/NP := \x. MOVE_HAND_UP(x)
+  "stow"          : S/NP := \x. STOW(x)
+  "fetch"         : S/NP := \x. fetch(x)
 
-  "the"           : NP/N       := \p. the(p)
-  "a"             : NP/N       := \p. a(p)
-  "it"            : NP         := it
-  "block"         : N          := block
-  "ball"          : N          := ball
-  "table"         : N          := table
-  "ground"        : N          := ground
-  "red"           : N/N        := \p. and(red, p)
-  "blue"          : N/N        := \p. and(blue, p)
-  "green"         : N/N        := \p. and(green, p)
-  "big"           : N/N        := \p. and(big, p)
-  "small"         : N/N        := \p. and(small, p)
-  "from"          : (NP\NP)/NP := \l. \x. from(x, l)
-  "on"            : (NP\NP)/NP := \l. \x. on(x, l)
+  "the"    : NP/N       := \p. the(p)
+  "a"      : NP/N       := \p. a(p)
+  "it"     : NP         := it
+  "block"  : N          := block
+  "ball"   : N          := ball
+  "table"  : N          := table
+  "ground" : N          := ground
+  "red"    : N/N        := \p. and(red, p)
+  "blue"   : N/N        := \p. and(blue, p)
+  "green"  : N/N        := \p. and(green, p)
+  "big"    : N/N        := \p. and(big, p)
+  "small"  : N/N        := \p. and(small, p)
+  "from"   : (NP\NP)/NP := \l. \x. from(x, l)
+  "on"     : (NP\NP)/NP := \l. \x. on(x, l)
 
-  "and"           : (NP\NP)/NP := \y. \x. and(x, y)
-  "and"           : (S\S)/S    := \b. \a. and(a, b)
-  "then"          : (S\S)/S    := \b. \a. seq(a, b)
-  ","             : (S\S)/S    := \b. \a. seq(a, b)
-  ";"             : (S\S)/S    := \b. \a. seq(a, b)
+  "and"  : (NP\NP)/NP := \y. \x. and(x, y)
+  "and"  : (S\S)/S    := \b. \a. and(a, b)
+  "then" : (S\S)/S    := \b. \a. seq(a, b)
+  ","    : (S\S)/S    := \b. \a. seq(a, b)
+  ";"    : (S\S)/S    := \b. \a. seq(a, b)
 
 affordance block: MOVE_HAND_TO, CLOSE_FINGERS, MOVE_HAND_UP
