@@ -44,7 +44,7 @@ def test_every_fixture_imports_to_a_checked_mg_with_the_same_plans(name):
 def test_typed_transport_with_supertypes_and_constants():
     imported, found = solve("transport")
     d = imported.domain
-    assert d.supertypes("truck") == ("truck", "vehicle", "locatable")
+    assert d.supertypes("truck") == ("truck", "vehicle", "locatable", "object")
     assert d.object_map["depot"].type == "location"                     # a :constants entry
     assert imported.hddl("package_0") == "package-0" and imported.mg("DEPOT") == "depot"
     assert found.network.alpha["task1"].args == ("package_1", "depot")  # DEPOT, case-insensitively

@@ -7,6 +7,7 @@ Public entry points:
     Domain IR whose ``network`` is the problem's ``:htn``; ``.warnings``; ``.hddl(name)`` the HDDL spelling).
 ``import_hddl(domain_text, problem_text, domain_file, problem_file) -> Imported`` — the same from text.
 ``write_mg(domain) -> str`` — `.mg` source (``mgc import-hddl``).
+``export_hddl(domain, strict=False) -> Exported`` — HDDL domain and problem text (``mgc export-hddl``).
 ``format_ipc(plan, hddl, hidden) -> str`` / ``parse_ipc(text, file) -> IpcPlan`` /
     ``to_document(ipc, domain, network, rename, hidden) -> dict`` — the IPC plan format and back to a plan
     document `dsl.plancheck.check_plan` checks.
@@ -16,12 +17,13 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..diagnostics import MgError, Span, error
+from .export import Exported, export_hddl
 from .ipc import IpcPlan, format_ipc, parse_ipc, to_document
 from .reader import GOAL_ACTION, Imported, import_hddl
 from .to_mg import write_mg
 
 __all__ = ["read_hddl", "import_hddl", "Imported", "GOAL_ACTION", "write_mg", "format_ipc", "parse_ipc",
-           "to_document", "IpcPlan"]
+           "to_document", "IpcPlan", "export_hddl", "Exported", "hddl_to_mg"]
 
 
 def _read(path: str) -> str:

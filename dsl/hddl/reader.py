@@ -482,7 +482,7 @@ class _Importer:
                 self.read_action(s)
         return _sym(decl.items[1], "a domain name").text, decl.span
 
-    def read_problem(self, root: SList, domain_name: str) -> tuple[TaskNetwork, list[ir.Atom], list[ir.Atom]]:
+    def read_problem(self, root: SList, domain_name: str) -> tuple[TaskNetwork | None, list[ir.Atom], list[ir.Atom]]:
         if root.head() != "define" or len(root.items) < 2:
             raise _err("E952", "expected (define (problem NAME) …)", root)
         decl = _list(root.items[1], "(problem NAME)")
@@ -503,7 +503,7 @@ class _Importer:
             elif s.head() == ":objects":
                 self.read_objects(s.items[1:], ":objects")
         scope = VarScope(set(self.objects))
-        network = TaskNetwork.build([])
+        network = None
         init: list[ir.Atom] = []
         goal: list[ir.Atom] = []
         for s in sections:
@@ -543,6 +543,7 @@ def import_hddl(domain_text: str, problem_text: str | None, domain_file: str = "
     if problem_text is not None:
         network, init, goal = imp.read_problem(read_sexpr(problem_text, problem_file), name)
         if goal:
+            network = network or TaskNetwork.build([])
             goal_action = imp.names.declare("schema", GOAL_ACTION)
             operators.append(ir.Operator(goal_action, (), tuple(goal), (), (), goal[0].span))
             label = "goal"
@@ -550,7 +551,9 @@ def import_hddl(domain_text: str, problem_text: str | None, domain_file: str = "
                 label += "_"
             network = TaskNetwork.build([*network.alpha.items(), (label, TaskInstance(goal_action))],
                                         [*network.order, *((l, label) for l in network.labels)])
-    domain = ir.Domain(safe_name(name), types=tuple(imp.type_list), objects=tuple(imp.object_list),
+    types = (ir.TypeDecl(ROOT, None, span),) + tuple(ir.TypeDecl(t.name, t.parent or ROOT, t.span)
+                                                      for t in imp.type_list)
+    domain = ir.Domain(safe_name(name), types=types, objects=tuple(imp.object_list),
                        predicates=tuple(imp.predicate_list), init=tuple(init), operators=tuple(operators),
                        tasks=tuple(imp.tasks), methods=tuple(imp.methods), source=domain_file, span=span,
                        network=network)

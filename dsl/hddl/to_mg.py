@@ -68,7 +68,7 @@ def write_mg(domain: ir.Domain, header: str = "") -> str:
     out.append(f"domain {domain.name}")
     types = [t for t in domain.types if t.name != ROOT]
     if types:
-        out.append("types " + ", ".join(f"{t.name} < {t.parent}" if t.parent else t.name for t in types))
+        out.append("types " + ", ".join(f"{t.name} < {t.parent}" if t.parent and t.parent != ROOT else t.name for t in types))
     if domain.objects:
         groups: dict[str, list[str]] = {}
         for o in domain.objects:

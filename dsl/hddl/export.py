@@ -1,0 +1,198 @@
+"""The planning part of a Domain IR as HDDL (a domain file and a problem file), for other HTN planners.
+
+`export_hddl(domain, strict=False) -> Exported`. Written: types with supertypes, the objects schemas name as
+``:constants`` (the rest as the problem's ``:objects``), predicates, tasks, methods (``:parameters`` with the
+narrowed types, ``:precondition``, ``:subtasks`` with their labels, ``:ordering`` pair by pair,
+``:constraints``), actions (preconditions with ``(not (= …))``, effects with ``forall``), and the problem's
+``:htn`` (the initial network), ``:init``.
+
+Affordances (seed 000, Section V.D) have no HDDL construct; they are compiled into a static predicate
+``affords_ACTION`` per restricted action — a precondition on the action's first argument, true in ``:init``
+for exactly the objects whose type affords the action — which admits the same plans. Constructs without
+planning meaning (lexicon, categories, recognition lexicon, automata, grammars, claims) are left out with
+warning W963 naming each (error E959 with ``strict``). Names that differ only in case, which HDDL cannot tell
+apart, are error E959.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .. import ir
+from ..diagnostics import Diagnostic, MgError, Span, error, warning
+
+ROOT = "object"
+AFFORDS = "affords_"
+"""Prefix of the static predicates that carry affordances into HDDL."""
+
+
+@dataclass(frozen=True)
+class Exported:
+    domain_text: str
+    problem_text: str
+    warnings: tuple[Diagnostic, ...] = ()
+
+
+def _var(name: str, variables: set[str]) -> str:
+    return f"?{name}" if name in variables else name
+
+
+def _atom(a: ir.Atom, variables: set[str]) -> str:
+    inner = " ".join([a.predicate, *(_var(x, variables) for x in a.args)])
+    return f"(not ({inner}))" if a.negated else f"({inner})"
+
+
+def _constraint(c: ir.Constraint, variables: set[str]) -> str:
+    inner = f"(= {_var(c.left, variables)} {_var(c.right, variables)})"
+    return f"(not {inner})" if c.negated else inner
+
+
+def _and(parts: list[str]) -> str:
+    return "()" if not parts else f"(and {' '.join(parts)})"
+
+
+def _params(params) -> str:
+    return "(" + " ".join(f"?{p.name} - {p.type}" for p in params) + ")"
+
+
+def _call(name: str, args, variables: set[str]) -> str:
+    return "(" + " ".join([name, *(_var(a, variables) for a in args)]) + ")"
+
+
+def _check_case(domain: ir.Domain) -> None:
+    groups = {"type": [t.name for t in domain.types], "object": [o.name for o in domain.objects],
+              "predicate": [p.name for p in domain.predicates],
+              "task or action": [o.name for o in domain.operators] + [t.name for t in domain.tasks],
+              "method": [m.name for m in domain.methods]}
+    problems = []
+    for kind, names in groups.items():
+        seen: dict[str, str] = {}
+        for n in names:
+            other = seen.setdefault(n.lower(), n)
+            if other != n:
+                problems.append(error("E959", f"{kind} names {other} and {n} differ only in case, which HDDL "
+                                              f"does not distinguish", Span.unknown(domain.source)))
+    if problems:
+        raise MgError(problems)
+
+
+def _left_out(domain: ir.Domain, strict: bool) -> list[Diagnostic]:
+    found: list[tuple[str, Span]] = []
+    if domain.lexicon:
+        found.append(("the lexicon", domain.lexicon[0].span))
+    if domain.categories:
+        found.append(("categories", domain.span))
+    if domain.recognition is not None and not domain.recognition.derived:
+        found.append(("the recognition lexicon (recognize)", domain.recognition.span))
+    for a in domain.automata:
+        found.append((f"automaton {a.name}", a.span))
+    for g in domain.grammars:
+        found.append((f"grammar {g.name}", g.span))
+    for c in domain.claims:
+        found.append((f"claim 'check {c.subject} …'", c.span))
+    make = error if strict else warning
+    code = "E959" if strict else "W963"
+    out = [make(code, f"{what} has no HDDL counterpart and is left out", span) for what, span in found]
+    if strict and out:
+        raise MgError(out)
+    return out
+
+
+def export_hddl(domain: ir.Domain, strict: bool = False) -> Exported:
+    """HDDL domain and problem text for `domain`; see the module docstring."""
+    _check_case(domain)
+    warnings = _left_out(domain, strict)
+    restricted: dict[str, list[str]] = {}
+    for aff in domain.affordances:
+        for action in aff.actions:
+            restricted.setdefault(action, []).append(aff.type)
+    variables_of: dict[str, set[str]] = {}
+    constants: set[str] = set()
+    objects = {o.name for o in domain.objects}
+
+    def note_constants(args, variables: set[str]) -> None:
+        constants.update(a for a in args if a not in variables and a in objects)
+
+    lines = [f"(define (domain {domain.name})",
+             "  (:requirements :negative-preconditions :hierarchy :typing :method-preconditions :equality "
+             ":universal-effects)"]
+    types = [t for t in domain.types if t.name != ROOT]
+    if types:
+        lines.append("  (:types " + " ".join(f"{t.name} - {t.parent or ROOT}" for t in types) + ")")
+    body: list[str] = []
+    for t in domain.tasks:
+        body.append(f"  (:task {t.name} :parameters {_params(t.params)})")
+    for m in domain.methods:
+        variables = {p.name for p in m.params}
+        pre = [_atom(a, variables) for a in m.pre]
+        for a in m.pre:
+            note_constants(a.args, variables)
+        note_constants(m.task_args, variables)
+        text = [f"  (:method {m.name}", f"    :parameters {_params(m.params)}",
+                f"    :task {_call(m.task, m.task_args, variables)}"]
+        if pre:
+            text.append(f"    :precondition {_and(pre)}")
+        subs = []
+        for s in m.subtasks:
+            note_constants(s.args, variables)
+            subs.append(f"({s.label} {_call(s.task, s.args, variables)})")
+        text.append(f"    :subtasks {_and(subs)}")
+        if m.order:
+            text.append("    :ordering " + _and([f"(< {a} {b})" for a, b in m.order]))
+        if m.constraints:
+            for c in m.constraints:
+                note_constants((c.left, c.right), variables)
+            text.append("    :constraints " + _and([_constraint(c, variables) for c in m.constraints]))
+        body.append("\n".join(text) + ")")
+    for op in domain.operators:
+        variables = {p.name for p in op.params}
+        pre = [_atom(a, variables) for a in op.pre] + [_constraint(c, variables) for c in op.constraints]
+        for a in (*op.pre, *op.add, *op.delete):
+            note_constants(a.args, variables)
+        for c in op.constraints:
+            note_constants((c.left, c.right), variables)
+        if op.name in restricted and op.params:
+            pre.append(f"({AFFORDS}{op.name} ?{op.params[0].name})")
+        effects = [_atom(a, variables) for a in op.add] + \
+            [_atom(ir.Atom(a.predicate, a.args, True), variables) for a in op.delete]
+        for e in op.forall:
+            inner = variables | {p.name for p in e.params}
+            note_constants(e.atom.args, inner)
+            literal = _atom(ir.Atom(e.atom.predicate, e.atom.args, e.delete), inner)
+            effects.append(f"(forall {_params(e.params)} {literal})")
+        text = [f"  (:action {op.name}", f"    :parameters {_params(op.params)}"]
+        if pre:
+            text.append(f"    :precondition {_and(pre)}")
+        text.append(f"    :effect {_and(effects)})")
+        body.append("\n".join(text))
+    const_decls = [o for o in domain.objects if o.name in constants]
+    if const_decls:
+        lines.append("  (:constants " + " ".join(f"{o.name} - {o.type}" for o in const_decls) + ")")
+    preds = [f"({p.name}{''.join(f' ?{q.name} - {q.type}' for q in p.params)})" for p in domain.predicates]
+    preds += [f"({AFFORDS}{a} ?o - {ROOT})" for a in restricted
+              if a in domain.operator_map and domain.operator_map[a].params]
+    lines.append("  (:predicates " + "\n               ".join(preds) + ")" if preds else "  (:predicates)")
+    lines.extend(body)
+    lines.append(")")
+
+    problem = [f"(define (problem {domain.name}_problem)", f"  (:domain {domain.name})"]
+    rest = [o for o in domain.objects if o.name not in constants]
+    if rest:
+        problem.append("  (:objects " + " ".join(f"{o.name} - {o.type}" for o in rest) + ")")
+    n = domain.network
+    if n is not None:
+        subs = [f"({l} {_call(n.alpha[l].name, n.alpha[l].args, set())})" for l in n.labels]
+        htn = ["  (:htn :parameters ()", f"    :subtasks {_and(subs)}"]
+        if n.order:
+            htn.append("    :ordering " + _and([f"(< {a} {b})" for a, b in sorted(n.order)]))
+        problem.append("\n".join(htn) + ")")
+    facts = [_atom(a, set()) for a in domain.init]
+    for action, types_ in restricted.items():
+        op = domain.operator_map.get(action)
+        if op is None or not op.params:
+            continue
+        for o in domain.objects:
+            if any(domain.is_subtype(o.type, t) for t in types_):
+                facts.append(f"({AFFORDS}{action} {o.name})")
+    problem.append("  (:init " + "\n         ".join(facts) + ")" if facts else "  (:init)")
+    problem.append(")")
+    return Exported("\n".join(lines) + "\n", "\n".join(problem) + "\n", tuple(warnings))
