@@ -242,7 +242,8 @@ def _run_stage(stage: Stage, ctx: DemoContext, t0: float) -> StageOutcome:
     def failed(message: str, details: list[str], data: dict | None = None) -> StageOutcome:
         return StageOutcome(stage.name, stage.part, stage.title, "failed", time.perf_counter() - t0,
                             {k: v for k, v in (data or {}).items() if not k.startswith("_")},
-                            f"stage {stage.name} failed: {message} ({HINT})", tuple(details))
+                            f"stage {stage.name} failed: {message} "
+                            f"({'details below' if ctx.options.verbose else HINT})", tuple(details))
 
     try:
         data = stage.run(ctx)

@@ -179,7 +179,7 @@ def test_demo_verbose_failure_shows_the_diagnostics(tmp_path):
     code, stdout, stderr = run_cli(["demo", "--out", str(tmp_path / "out"), "--verbose",
                                     "--recording", str(tmp_path / "missing.npz")])
     assert code == 1
-    assert "stage recordings failed: no such recording" in stdout
+    assert "stage recordings failed: no such recording" in stdout and "(details below)" in stdout
     assert "derivation:" in stdout  # --verbose prints the stages' details
 
 
