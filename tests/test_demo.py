@@ -171,6 +171,8 @@ def test_demo_corrupt_recording_fails_stage_vision_and_skips_the_rest(tmp_path):
     for name in ("learning", "verification", "reenactment"):
         assert re.search(rf"\[skipped\] assembly +{name} .*skipped: needs stage", stdout)
     assert "[ok     ] teleoperation execution" in stdout  # the other part does not depend on it
+    assert "      after CLOSE_FINGERS(block1): I have done: grasp the block. To pick up the block, next I will: " \
+           "lift up the block." in stdout  # the recognizer's running report, in controlled language
     assert "mgc demo: 5 of 9 stages ok, 1 failed, 3 skipped" in stdout
     assert "Traceback" not in stdout + stderr
 

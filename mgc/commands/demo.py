@@ -76,6 +76,9 @@ def show_stage(outcome: StageOutcome, verbose: bool) -> None:
     line = f"[{MARK[outcome.status]}] {outcome.part:<13} {outcome.name:<12} {outcome.seconds:6.1f} s  "
     line += outcome.message if outcome.status != "ok" else headline(outcome.name, outcome.data)
     print(line, flush=True)
+    if outcome.status == "ok" and outcome.name == "execution" and not verbose:
+        for t in outcome.data["_timeline"]:  # the recognizer's running report is the point of the stage
+            print(f"      after {t['action']}: {' '.join(t['sentences'])}")
     if verbose:
         stream = sys.stderr if outcome.status == "failed" else sys.stdout
         for d in outcome.details or outcome.data.get("_details", ()):
