@@ -87,6 +87,15 @@ async def test_utf8_client_columns_and_versions(client: LanguageClient):
             range=lsp.Range(lsp.Position(1, start), lsp.Position(1, start + len("nothing"))), text="object")]))
     await _wait(lambda: len(client.diagnostics.get(uri, ())) == 1)
     assert VERSIONS[uri][-1] == 8
+    # a burst of changes: diagnostics for the last version, and fewer checks than changes (debounced)
+    published = len(VERSIONS[uri])
+    for version in range(9, 14):
+        client.text_document_did_change(lsp.DidChangeTextDocumentParams(
+            text_document=lsp.VersionedTextDocumentIdentifier(uri=uri, version=version),
+            content_changes=[lsp.TextDocumentContentChangePartial(
+                range=lsp.Range(lsp.Position(2, 0), lsp.Position(2, 0)), text=" ")]))
+    await _wait(lambda: VERSIONS[uri][-1] == 13)
+    assert len(VERSIONS[uri]) - published < 5
     # hover on the object `b` after three arrows, in UTF-8 units
     line = text.split("\n")[3]
     h = await client.text_document_hover_async(lsp.HoverParams(

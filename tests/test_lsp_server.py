@@ -151,8 +151,9 @@ async def test_definition_references_and_rename(client: LanguageClient):
                               if w == "near"])
     renamed = apply(PICK_UP, edits)
     assert "near(" not in renamed.split("lexicon")[0] and check_source(renamed, "x.mg")[0] is not None
-    with pytest.raises(Exception):
-        await client.text_document_rename_async(lsp.RenameParams(doc, at(PICK_UP, "near(o)"), "lexicon"))
+    for bad in ("lexicon", "2x", "hand_at"):  # a keyword, not a name, an existing predicate
+        with pytest.raises(Exception):
+            await client.text_document_rename_async(lsp.RenameParams(doc, at(PICK_UP, "near(o)"), bad))
 
 
 def apply(text: str, edits: list[lsp.TextEdit]) -> str:

@@ -258,6 +258,8 @@ def make_server() -> MgServer:
         new = params.new_name
         if not _IDENT.match(new) or new in _RESERVED:
             raise JsonRpcInvalidParams(f"{new!r} is not a name (letters, digits, '_'; not a declaration keyword)")
+        if occ.kind != "variable" and new != occ.name and new in a.index.declared(occ.kind, occ.scope):
+            raise JsonRpcInvalidParams(f"{new!r} is already declared; renaming {occ.name!r} would merge them")
         edits = [lsp.TextEdit(_range(lines, o.span), new) for o in a.index.same(occ)]
         return lsp.WorkspaceEdit(changes={params.text_document.uri: edits})
 
