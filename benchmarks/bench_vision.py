@@ -123,7 +123,8 @@ def _open3d(frames, header, proc: Processor) -> dict:
         t_plane_grid += t4 - t3
         t_dbscan += t6 - t5
     k = len(sample)
-    return {"frames": k, "clock": "cpu", "off_plane_points": len(off.points), "points_to_cloud_ms": 1000 * t_convert / k, "segment_plane_full_ms": 1000 * t_plane / k,
+    return {"frames": k, "clock": "cpu", "off_plane_points": len(off.points),
+            "points_to_cloud_ms": 1000 * t_convert / k, "segment_plane_full_ms": 1000 * t_plane / k,
             "segment_plane_grid_ms": 1000 * t_plane_grid / k, "cluster_dbscan_ms": 1000 * t_dbscan / k,
             "version": o3d.__version__}
 
