@@ -137,3 +137,18 @@ def test_cli_check_write_and_json(tmp_path, capsys):
     report = json.loads(capsys.readouterr().out)
     assert report["files"][0]["diagnostics"][0]["code"] == "E003"
     assert bad.read_text() == "init on(\n"
+
+
+FIXTURES = sorted((Path(__file__).parent / "fixtures").rglob("*.mg")) + \
+    sorted((Path(__file__).parent.parent / "editors" / "vscode" / "tests" / "syntax").glob("*.mg"))
+
+
+@pytest.mark.parametrize("path", FIXTURES, ids=lambda p: p.name)
+def test_formatting_laws_on_every_fixture(path):
+    text = path.read_text(encoding="utf-8")
+    try:
+        once = format_source(text, str(path))
+    except MgError:
+        pytest.skip("does not parse (formatting is refused)")
+    assert format_source(once) == once
+    assert same_program(text, once)
