@@ -15,7 +15,8 @@ Shared by the vision pipeline (RGBD → symbols) and the simulation (symbols →
 * `renumber` numbers objects in the order they join the assembly and reverses bars (they are symmetric end to
   end) so that each bar's first non-central connection uses its lower-numbered end; `same_assembly` compares
   graphs up to that renumbering.
-* `Pose` is the planar pose model and `plan_layout` (in `dsl.assembly_layout`) solves where every part lies.
+* `Pose` is the planar pose model, `bar_pose` a bar's pose from its screws' positions, and `plan_layout` (in
+  `dsl.assembly_layout`) solves where every part lies once the graph is built.
 
 Example::
 
@@ -457,6 +458,34 @@ def point_position(pose: Pose, obj: ObjectId, point: int, kit: Kit, kind: str | 
     if obj.type == SCREW:
         return (pose.x, pose.y)
     return pose.apply(kit.bar(kind or kit.default_bar).holes[point])
+
+
+def bar_pose(bar: BarKind, holes: Mapping[int, tuple[float, float]], theta: float | None = None,
+             z: float = 0.0) -> Pose:
+    """The pose of a bar from where its screws are: ``holes`` maps hole numbers to table positions.
+
+    Two or more holes fix the pose (a least-squares rigid fit of the holes' offsets, so a measured set is
+    averaged); one hole needs the heading `theta`. Example: holes 0 and 1 of a bar3 at (0, 0) and (0.09, 0)
+    give the pose (0.045, 0, 0).
+    """
+    if not holes:
+        raise ValueError("bar_pose needs the position of at least one hole")
+    if len(holes) == 1:
+        if theta is None:
+            raise ValueError("one hole fixes a bar's pose only with its heading")
+        (r, (x, y)), = holes.items()
+        off = bar.holes[r]
+        return Pose(x - math.cos(theta) * off, y - math.sin(theta) * off, theta, z)
+    local = [(bar.holes[r], 0.0) for r in holes]
+    world = list(holes.values())
+    lx = sum(p[0] for p in local) / len(local)
+    wx = sum(p[0] for p in world) / len(world)
+    wy = sum(p[1] for p in world) / len(world)
+    sxx = sum((a[0] - lx) * (b[0] - wx) for a, b in zip(local, world))
+    sxy = sum((a[0] - lx) * (b[1] - wy) for a, b in zip(local, world))
+    heading = math.atan2(sxy, sxx)
+    c, s = math.cos(heading), math.sin(heading)
+    return Pose(wx - c * lx, wy - s * lx, heading, z)
 
 
 def plan_layout(graph: ConnectionGraph, kit: Kit, origin: Pose = Pose(0.0, 0.0)) -> dict[ObjectId, Pose]:

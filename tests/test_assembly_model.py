@@ -176,3 +176,30 @@ def test_loop_that_cannot_close_is_an_error(kit):
     g = graph_from_symbols(["1.0-0→0.0-0", "1.0-0→0.1-0", "1.1-0→0.0-2", "1.1-0→0.1-1"], kit)
     with pytest.raises(MgError, match="cannot be laid out flat"):
         plan_layout(g, kit)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.floats(-0.3, 0.3), st.floats(-0.3, 0.3), st.floats(-math.pi, math.pi),
+       st.sets(st.integers(0, 2), min_size=2, max_size=3))
+def test_bar_pose_from_its_screws_positions(x, y, theta, holes):
+    from dsl.assembly import Pose, bar_pose
+    kit = load_kit()
+    bar = kit.bar("bar3")
+    truth = Pose(x, y, theta)
+    pose = bar_pose(bar, {r: truth.apply(bar.holes[r]) for r in holes})
+    assert (pose.x, pose.y) == pytest.approx((x, y), abs=1e-9)
+    assert math.remainder(pose.theta - theta, 2 * math.pi) == pytest.approx(0.0, abs=1e-9)
+    one = bar_pose(bar, {0: truth.apply(bar.holes[0])}, theta=theta)
+    assert (one.x, one.y) == pytest.approx((x, y), abs=1e-9)
+    with pytest.raises(ValueError):
+        bar_pose(bar, {0: (0.0, 0.0)})
+
+
+def test_layout_places_each_bar_where_its_screws_are(kit):
+    from dsl.assembly import bar_pose
+    g = graph_from_symbols(FIG8[0], kit)
+    poses = plan_layout(g, kit)
+    for b in (o for o in poses if o.type == BAR):
+        holes = {c.target.point: (poses[c.screw].x, poses[c.screw].y) for c in g.connections if c.bar == b}
+        fit = bar_pose(kit.bar("bar3"), holes)
+        assert (fit.x, fit.y) == pytest.approx((poses[b].x, poses[b].y), abs=1e-6)
