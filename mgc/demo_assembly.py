@@ -39,26 +39,37 @@ def stage_recordings(ctx: DemoContext) -> dict:
             raise StageFailed(f"no such recording: {', '.join(missing)}")
         return {"synthesized": False, "paths": [str(p) for p in given], "truth": None, "frames": None,
                 "files": {"recordings": [str(p) for p in given]}}
-    import vision
-
     n = ctx.options.frames
     folder = ctx.out / "assembly" / "recordings"
+    folder.mkdir(parents=True, exist_ok=True)
+    jobs = [(word, str(folder / f"demo{i}.npz"), i, n) for i, word in enumerate(demos)]
     bar = ctx.progress.bar("synthesizing recordings")
+    bar(0, len(jobs), "")
+    summaries: dict[int, tuple] = {}
+    # one after another: in worker processes (spawned, as vision's) it was slower on a loaded 2-core machine
+    for i, job in enumerate(jobs):
+        summaries[i] = synthesize_demonstration(*job)
+        bar(len(summaries), len(jobs), Path(job[1]).name)
     paths, frames = [], []
     for i, word in enumerate(demos):
-        bar(i, len(demos), f"demonstration {i + 1}")
-        path = folder / f"demo{i}.npz"
-        options = vision.ScriptOptions(seed=i, start_frames=n, approach_frames=n, carry_frames=n,
-                                       retract_frames=n, idle_frames=n)
-        summary = vision.synthesize(word, path, seed=i, options=options)
-        if list(summary.symbols) != word:
-            raise StageFailed(f"the generator's ground truth {list(summary.symbols)} differs from "
+        symbols, count = summaries[i]
+        if list(symbols) != word:
+            raise StageFailed(f"the generator's ground truth {list(symbols)} differs from "
                               f"demonstration {i + 1} {word}")
-        paths.append(str(path))
-        frames.append(summary.frames)
-    bar(len(demos), len(demos), "done")
+        paths.append(jobs[i][1])
+        frames.append(count)
     return {"synthesized": True, "paths": paths, "truth": demos, "frames": frames,
             "frames_per_phase": n, "files": {"recordings": paths}}
+
+
+def synthesize_demonstration(word: list[str], path: str, seed: int, frames: int) -> tuple[tuple[str, ...], int]:
+    """One synthetic recording of `word` (`frames` per phase of each move); its ground truth and length."""
+    import vision
+
+    options = vision.ScriptOptions(seed=seed, start_frames=frames, approach_frames=frames, carry_frames=frames,
+                                   retract_frames=frames, idle_frames=frames)
+    summary = vision.synthesize(word, path, seed=seed, options=options)
+    return tuple(summary.symbols), summary.frames
 
 
 def stage_vision(ctx: DemoContext) -> dict:
