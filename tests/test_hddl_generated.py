@@ -1,0 +1,31 @@
+"""The benchmark's generated HDDL problems (benchmarks/hddl_gen.py) are well-formed and plannable: small
+instances of each family and order, plans verified and IPC output read back."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "benchmarks"))
+
+import hddl_gen as gen  # noqa: E402
+
+from dsl.hddl import format_ipc, import_hddl, parse_ipc, to_document  # noqa: E402
+from dsl.htn import plan  # noqa: E402
+from dsl.plancheck import check_plan  # noqa: E402
+
+
+@pytest.mark.parametrize("problem", [gen.blocks(6), gen.blocks(6, ordered=False), gen.blocks(6, with_goal=True),
+                                     gen.transport(3), gen.transport(3, ordered=False)], ids=lambda p: p.name)
+def test_generated_problem_plans_and_reads_back(problem):
+    imported = import_hddl(problem.domain_text, problem.problem_text, "d.hddl", "p.hddl")
+    found = plan(imported.domain, imported.domain.network)
+    hidden = [imported.goal_action] if imported.goal_action else []
+    document = to_document(parse_ipc(format_ipc(found, imported.hddl, hidden)), imported.domain,
+                           rename=imported.mg, hidden=hidden)
+    assert check_plan(imported.domain, document) == []
+    if problem.family == "transport":
+        goals = {(t.args[0], t.args[1]) for t in imported.domain.network.alpha.values()}
+        drops = {(a.args[2], a.args[1]) for a in found.actions if a.name == "drop"}
+        assert goals <= drops
