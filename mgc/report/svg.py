@@ -16,6 +16,8 @@ LAYER_GAP = 150
 ROW_GAP = 70
 RADIUS = 16
 MARGIN = 40
+HALO = 'paint-order="stroke" stroke="#fff" stroke-width="3"'
+"""Edge labels get a white outline so that they stay readable where they cross a line."""
 
 
 def layers(n_states: int, start: int, edges: Iterable[tuple[int, str, int]]) -> dict[int, tuple[int, int]]:
@@ -60,7 +62,7 @@ def to_svg(n_states: int, start: int, accepting: Iterable[int], edges: Iterable[
     width = MARGIN * 2 + 60 + max((l for l, _ in where.values()), default=0) * LAYER_GAP
     height = MARGIN * 2 + 40 + (tallest - 1) * ROW_GAP
     out = [f'<svg xmlns="http://www.w3.org/2000/svg" class="dfa" width="{width:.0f}" height="{height:.0f}" '
-           f'viewBox="0 0 {width:.0f} {height:.0f}" role="img" aria-label="{escape(title or "automaton")}">',
+           f'viewBox="0 0 {width:.0f} {height:.0f}" font-family="sans-serif" font-size="10" role="img" aria-label="{escape(title or "automaton")}">',
            '<defs><marker id="arrow" viewBox="0 0 10 10" refX="10" refY="5" markerWidth="7" markerHeight="7" '
            'orient="auto-start-reverse"><path d="M 0 0 L 10 5 L 0 10 z" fill="#333"/></marker></defs>']
     # merge parallel edges into one labelled edge
@@ -74,7 +76,7 @@ def to_svg(n_states: int, start: int, accepting: Iterable[int], edges: Iterable[
             out.append(f'<path d="M {x1 - 8:.1f} {y1 - RADIUS + 2:.1f} C {x1 - 25:.1f} {y1 - 55:.1f} '
                        f'{x1 + 25:.1f} {y1 - 55:.1f} {x1 + 8:.1f} {y1 - RADIUS + 2:.1f}" fill="none" '
                        f'stroke="#333" marker-end="url(#arrow)"/>')
-            out.append(f'<text x="{x1:.1f}" y="{y1 - 50:.1f}" text-anchor="middle">{label}</text>')
+            out.append(f'<text x="{x1:.1f}" y="{y1 - 50:.1f}" text-anchor="middle" {HALO}>{label}</text>')
             continue
         dx, dy = x2 - x1, y2 - y1
         length = max((dx * dx + dy * dy) ** 0.5, 1e-9)
@@ -84,14 +86,15 @@ def to_svg(n_states: int, start: int, accepting: Iterable[int], edges: Iterable[
         if straight:
             out.append(f'<line x1="{sx:.1f}" y1="{sy:.1f}" x2="{ex:.1f}" y2="{ey:.1f}" stroke="#333" '
                        f'marker-end="url(#arrow)"/>')
-            mx, my = sx + 0.4 * (ex - sx), sy + 0.4 * (ey - sy) - 4  # not the middle: crossing edges
+            f = 0.35 if dy >= 0 else 0.65  # not the middle, where two crossing edges would share it
+            mx, my = sx + f * (ex - sx), sy + f * (ey - sy) - 4
         else:
             bend = 0.25 * length + 20
             cx, cy = (sx + ex) / 2 + uy * bend, (sy + ey) / 2 - ux * bend
             out.append(f'<path d="M {sx:.1f} {sy:.1f} Q {cx:.1f} {cy:.1f} {ex:.1f} {ey:.1f}" fill="none" '
                        f'stroke="#333" marker-end="url(#arrow)"/>')
             mx, my = (sx + 2 * cx + ex) / 4, (sy + 2 * cy + ey) / 4 - 4
-        out.append(f'<text x="{mx:.1f}" y="{my:.1f}" text-anchor="middle">{label}</text>')
+        out.append(f'<text x="{mx:.1f}" y="{my:.1f}" text-anchor="middle" {HALO}>{label}</text>')
     for q in range(n_states):
         x, y = pos(q)
         out.append(f'<circle cx="{x:.1f}" cy="{y:.1f}" r="{RADIUS}" fill="#fff" stroke="#222"/>')
