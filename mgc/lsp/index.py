@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from bisect import bisect_right
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Iterable, Iterator
 
 from dsl import ast, ir
@@ -52,10 +53,13 @@ class Index:
     module: ast.Module
     occurrences: tuple[Occurrence, ...]  # sorted by position
 
+    @cached_property
+    def _starts(self) -> list[tuple[int, int]]:
+        return [(o.span.line, o.span.column) for o in self.occurrences]
+
     def at(self, line: int, column: int) -> Occurrence | None:
         """The occurrence under (line, column), the character before it counting too (a cursor after a name)."""
-        keys = [(o.span.line, o.span.column) for o in self.occurrences]
-        i = bisect_right(keys, (line, column))
+        i = bisect_right(self._starts, (line, column))
         for o in self.occurrences[max(0, i - 2):i + 1]:
             if o.contains(line, column):
                 return o

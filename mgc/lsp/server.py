@@ -14,6 +14,7 @@ from __future__ import annotations
 import asyncio
 import re
 import threading
+import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -35,7 +36,8 @@ from .index import Index, build_index, iter_lex_entries
 from .positions import Lines
 
 DEBOUNCE_SECONDS = 0.03
-"""Quiet time after a change before the file is checked again: a burst of keystrokes costs one check."""
+"""Quiet time after a change before the file is checked again. The first change after a quiet period is
+checked at once (leading edge); the changes of a burst wait, so a burst of keystrokes costs two checks."""
 
 CLAIM_BOUNDS = {"plan_length": 8, "max_plans": 50, "max_instances": 8, "ambiguity_bound": 6}
 """`verify.VerifyOptions` for claims checked while typing: small bounds so an answer comes in well under a
@@ -122,6 +124,7 @@ class MgServer(LanguageServer):
         super().__init__("mgc-lsp", "0.1.0")
         self.documents: dict[str, Document] = {}
         self.tasks: dict[str, asyncio.Task] = {}
+        self.last_change: dict[str, float] = {}
         self.check_pool = ThreadPoolExecutor(1, thread_name_prefix="mg-check")
         self.verify_pool = ThreadPoolExecutor(1, thread_name_prefix="mg-verify")
 
@@ -186,6 +189,7 @@ class MgServer(LanguageServer):
         if task is not None:
             task.cancel()
         self.documents.pop(uri, None)
+        self.last_change.pop(uri, None)
         self.text_document_publish_diagnostics(lsp.PublishDiagnosticsParams(uri, []))
 
 
@@ -199,7 +203,12 @@ def make_server() -> MgServer:
 
     @server.feature(lsp.TEXT_DOCUMENT_DID_CHANGE)
     def did_change(ls: MgServer, params: lsp.DidChangeTextDocumentParams) -> None:
-        ls.schedule(params.text_document.uri, DEBOUNCE_SECONDS)
+        uri = params.text_document.uri
+        now = time.monotonic()
+        busy = uri in ls.tasks and not ls.tasks[uri].done()
+        quiet = now - ls.last_change.get(uri, float("-inf")) > DEBOUNCE_SECONDS
+        ls.last_change[uri] = now
+        ls.schedule(uri, 0 if quiet and not busy else DEBOUNCE_SECONDS)
 
     @server.feature(lsp.TEXT_DOCUMENT_DID_SAVE)
     def did_save(ls: MgServer, params: lsp.DidSaveTextDocumentParams) -> None:
