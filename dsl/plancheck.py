@@ -63,6 +63,18 @@ def _closure(pairs: Iterable[tuple[str, str]]) -> set[tuple[str, str]]:
     return out
 
 
+def _domain_tables(domain: Domain) -> dict[str, dict]:
+    """The checker's look-up tables for `domain`, kept on the (frozen, immutable) domain value the way
+    `functools.cached_property` keeps `Domain.object_map` — in the instance's ``__dict__`` — so that checking
+    many plans against one domain computes them once. Every entry is a pure function of the domain."""
+    tables = domain.__dict__.get("_plancheck_tables")
+    if tables is None or tables["domain"] is not domain:
+        tables = {"domain": domain, "methods": {m.name: m for m in domain.methods}, "types": {},
+                  "method_types": {}, "closures": {}, "affords": {}}
+        domain.__dict__["_plancheck_tables"] = tables
+    return tables
+
+
 class _Checker:
     def __init__(self, domain: Domain, document: Mapping[str, Any]):
         self.domain = domain
@@ -73,11 +85,14 @@ class _Checker:
         self.actions: list[tuple[str, tuple[str, ...]]] = []
         self.claimed: dict[int, str] = {}
         self._info: dict[int, tuple] = {}
-        self.methods: dict[str, Method] = {m.name: m for m in domain.methods}
-        self._types: dict[str, frozenset[str]] = {}
-        self._method_types: dict[str, dict[str, str]] = {}
-        self._closures: dict[tuple, list] = {}
-        self._affords: dict[tuple[str, str], bool] = {}
+        # Facts of the domain alone (methods by name, type closures, method variable types, closed orders,
+        # affordances), filled on demand and kept with the domain for the next check (see `_domain_tables`).
+        tables = _domain_tables(domain)
+        self.methods: dict[str, Method] = tables["methods"]
+        self._types: dict[str, frozenset[str]] = tables["types"]
+        self._method_types: dict[str, dict[str, str]] = tables["method_types"]
+        self._closures: dict[tuple, list] = tables["closures"]
+        self._affords: dict[tuple[str, str], bool] = tables["affords"]
 
     def report(self, where: str, message: str) -> None:
         self.problems.append(Problem(where, message))

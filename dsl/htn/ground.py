@@ -391,3 +391,91 @@ def _show(atom: Atom, binding: Mapping[str, str]) -> str:
 def show_literal(atom: Atom, binding: Mapping[str, str]) -> str:
     """The literal with its bound variables replaced: ``not near(block1)``."""
     return _show(atom, binding)
+
+
+def run_join(steps: tuple, i: int, state: State, typing: Typing, binding: dict[str, str]) -> Iterator[dict[str, str]]:
+    """`_run` without a probe, for the search's inner loop: the same steps in the same order, so the same
+    bindings in the same order (the probe is only needed to describe a failure, and the search re-runs the
+    join with one when it reports it). `binding` is extended in place and restored; copies are yielded."""
+    n = len(steps)
+    facts = state.facts
+    empty = _EMPTY_FACTS
+    while i < n:
+        step = steps[i]
+        if step[0] != "test":
+            break
+        if (step[3](binding) in facts.get(step[2], empty)) == step[4]:
+            return
+        i += 1
+    if i == n:
+        yield dict(binding)
+        return
+    after = i + 1
+    last = after == n
+    if step[0] == "enum":
+        _, var, type_name, tests = step
+        for value in typing.objects_of_type(type_name):
+            binding[var] = value
+            for _, (_, _, t_pred, getter, negated) in tests:
+                if (getter(binding) in facts.get(t_pred, empty)) == negated:
+                    break
+            else:
+                if last:
+                    yield dict(binding)
+                else:
+                    yield from run_join(steps, after, state, typing, binding)
+        binding.pop(var, None)
+        return
+    _, atom, pred, key, key_getter, checks, fresh, same, tests = step
+    if key >= 0:
+        candidates = typing.lookup(state, pred, key, key_getter(binding))
+    else:
+        candidates = typing.sorted_atoms(state, pred)
+    if not candidates:
+        return
+    arity = len(atom.args)
+    object_types = typing.object_types
+    if len(fresh) == 1 and not checks and not same:
+        pos, var, type_name = fresh[0]
+        for values in candidates:
+            if len(values) != arity:
+                continue
+            value = values[pos]
+            types = object_types.get(value)
+            if types is None or type_name not in types:
+                continue
+            binding[var] = value
+            for _, (_, _, t_pred, getter, negated) in tests:
+                if (getter(binding) in facts.get(t_pred, empty)) == negated:
+                    break
+            else:
+                if last:
+                    yield dict(binding)
+                else:
+                    yield from run_join(steps, after, state, typing, binding)
+        binding.pop(var, None)
+        return
+    for values in candidates:
+        if len(values) != arity:
+            continue
+        if checks and any(values[pos] != get(binding) for pos, get in checks):
+            continue
+        if same and any(values[a] != values[b] for a, b in same):
+            continue
+        for pos, var, type_name in fresh:
+            types = object_types.get(values[pos])
+            if types is None or type_name not in types:
+                break
+        else:
+            for pos, var, _ in fresh:
+                binding[var] = values[pos]
+            for _, (_, _, t_pred, getter, negated) in tests:
+                if (getter(binding) in facts.get(t_pred, empty)) == negated:
+                    break
+            else:
+                if last:
+                    yield dict(binding)
+                else:
+                    yield from run_join(steps, after, state, typing, binding)
+    for _, var, _ in fresh:
+        binding.pop(var, None)

@@ -18,7 +18,6 @@ of distinct tasks at one state commute.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from operator import itemgetter
 from typing import Callable, Iterator, Mapping
 
 from ..diagnostics import LimitExceeded, MgError, Span, error
@@ -26,7 +25,8 @@ from ..ir import Atom, Domain, Method, Operator
 from ..network import TaskInstance, TaskNetwork
 from .canon import parts_key
 from .decompose import decompose_parts
-from .ground import Probe, Typing, check_action, show_literal, unify
+from .compiled import CompiledOperator, compile_domain
+from .ground import Probe, _run, check_action, run_join, show_literal
 from .result import Decomposition, Failure, GroundAction, Plan, build_tree
 from .state import State
 
@@ -77,7 +77,7 @@ class _Node:
         self.plan = plan            # cons list ((name, args), rest)
         self.length = length        # actions in `plan`
         self.events = events        # cons list of search events (for the tree)
-        self.branch = branch        # cons list of "task by method" strings
+        self.branch = branch        # cons list of (task, method name): "task by method" in failures
         self.nbranch = nbranch      # length of `branch`
         self.depth = depth
         self.last = last            # `_rank` of the task decomposed at this same state (canonical order)
@@ -93,97 +93,35 @@ def _cons_list(cons: tuple | None) -> list:
     return out
 
 
-def _getter(spec: tuple) -> Callable[[tuple], tuple]:
-    """Builds an atom's argument tuple from an action's arguments: `spec[i]` is a parameter index or a constant."""
-    if all(isinstance(x, int) for x in spec):
-        if not spec:
-            return lambda args: ()
-        if len(spec) == 1:
-            i = spec[0]
-            return lambda args: (args[i],)
-        return itemgetter(*spec)
-    return lambda args: tuple(args[x] if isinstance(x, int) else x for x in spec)
+_CompiledOperator = CompiledOperator     # the name this module used to define
 
 
-class _CompiledOperator:
-    """An operator with its literals turned into argument getters: applying it builds no binding dict."""
-
-    __slots__ = ("op", "types", "pre", "add", "delete", "same", "forall")
-
-    def __init__(self, op: Operator, domain: Domain | None = None):
-        index = {p.name: i for i, p in enumerate(op.params)}
-        self.op = op
-        self.types = tuple(p.type for p in op.params)
-
-        def compile_atoms(atoms: tuple[Atom, ...]) -> tuple:
-            return tuple((a.predicate, _getter(tuple(index.get(x, x) for x in a.args)), a.negated) for a in atoms)
-
-        self.pre = compile_atoms(op.pre)
-        self.add = compile_atoms(op.add)
-        self.delete = compile_atoms(op.delete)
-        # (in)equality constraints: (getter of both sides, negated)
-        self.same = tuple((_getter((index.get(c.left, c.left), index.get(c.right, c.right))), c.negated)
-                          for c in op.constraints)
-        # forall effects expanded over the (fixed) objects: (delete?, predicate, [getter per value tuple])
-        self.forall = tuple(_expand_forall(e, index, domain) for e in op.forall) if domain is not None else ()
-
-    def applicable(self, state: State, typing: Typing, args: tuple[str, ...]) -> bool:
-        if len(args) != len(self.types):
-            return False
-        for a, t in zip(args, self.types):
-            if not typing.has_type(a, t):
-                return False
-        if not typing.affords(self.op.name, args):
-            return False
-        for pred, get, negated in self.pre:
-            if state.holds(pred, get(args)) == negated:
-                return False
-        for get, negated in self.same:
-            left, right = get(args)
-            if (left == right) == negated:
-                return False
-        return True
-
-    def apply(self, state: State, args: tuple[str, ...]) -> State:
-        delete = [(p, g(args)) for p, g, _ in self.delete]
-        add = [(p, g(args)) for p, g, _ in self.add]
-        for is_delete, pred, getters in self.forall:
-            (delete if is_delete else add).extend((pred, g(args)) for g in getters)
-        return state.apply(delete=delete, add=add)
-
-
-def _expand_forall(effect, index: Mapping[str, int], domain: Domain) -> tuple:
-    """A forall effect as one argument getter per tuple of objects of its variables' types."""
-    from itertools import product
-
-    names = [p.name for p in effect.params]
-    getters = []
-    for values in product(*(domain.objects_of_type(p.type) for p in effect.params)):
-        local = dict(zip(names, values))
-        getters.append(_getter(tuple(local[x] if x in local else index.get(x, x) for x in effect.atom.args)))
-    return effect.delete, effect.atom.predicate, tuple(getters)
+_NO_PRUNE = (-2, "")
+"""`_Node.last` after a decomposition by a method without subtasks: the node is keyed like any node after a
+decomposition, but no task is skipped by the canonical order, because such a decomposition can make ready a
+task that was not ready before it (its successors lose their last predecessor), and the commutation argument
+of the canonical order holds only for tasks that were already ready."""
 
 
 class _Search:
     """One search over one problem; scratch state lives here, never at module level."""
 
     def __init__(self, domain: Domain, network: TaskNetwork, limits: Limits, init: State | None):
+        compiled = compile_domain(domain)
         self.domain = domain
         self.network = network
         self.limits = limits
-        self.typing = Typing(domain)
-        self.init = init if init is not None else State.from_atoms(
-            (a.predicate, tuple(a.args)) for a in domain.init if not a.negated)
+        self.typing = compiled.typing
+        self.init = init if init is not None else compiled.init
         self.nodes = 0
         self._best_rank: tuple[int, int, int] | None = None
         self._best_make: Callable[[], Failure] | None = None
         self._best: Failure | None = None
         self.depth_cut = False
-        self.ops = {o.name: _CompiledOperator(o, domain) for o in domain.operators}
-        self.methods = domain.methods_by_task
-        restricted = {a for aff in domain.affordances for a in aff.actions}
-        self._restricted = restricted
-        self._var_types: dict[str, dict[str, str]] = {}
+        self.ops = compiled.ops
+        self.methods = compiled.methods
+        self.method_map = compiled.method_map
+        self._restricted = compiled.restricted
 
     # ------------------------------------------------------------------ failures
 
@@ -204,32 +142,25 @@ class _Search:
         return self._best
 
     def _failure(self, node: _Node, kind: str, task: TaskInstance, message: str, **kw) -> Callable[[], Failure]:
-        return lambda: Failure(kind, task, message, branch=tuple(_cons_list(node.branch)),
+        return lambda: Failure(kind, task, message, branch=tuple(f"{t} by {m}" for t, m in _cons_list(node.branch)),
                                done=tuple(GroundAction(n, a) for n, a in _cons_list(node.plan)), depth=node.depth,
                                **kw)
 
     # ------------------------------------------------------------------ successors
 
-    def var_types(self, method: Method) -> dict[str, str]:
-        if method.name not in self._var_types:
-            types: dict[str, str] = {}
-            decl = self.domain.task_map.get(method.task)
-            if decl is not None:
-                for var, p in zip(method.task_args, decl.params):
-                    types[var] = p.type
-            types.update({p.name: p.type for p in method.params})
-            self._var_types[method.name] = types
-        return self._var_types[method.name]
-
     def ready(self, node: _Node) -> tuple[list[str], list[str]]:
         """The tasks without predecessor: (primitive ones, compound ones), in network order."""
-        has_pred = {b for _, b in node.order}
         ops = self.ops
         alpha = node.alpha
         primitive: list[str] = []
         compound: list[str] = []
-        for l in node.labels:
-            if l not in has_pred:
+        if node.order:
+            has_pred = {b for _, b in node.order}
+            for l in node.labels:
+                if l not in has_pred:
+                    (primitive if alpha[l].name in ops else compound).append(l)
+        else:
+            for l in node.labels:
                 (primitive if alpha[l].name in ops else compound).append(l)
         return primitive, compound
 
@@ -238,29 +169,38 @@ class _Search:
         primitive, compound = ready if ready is not None else self.ready(node)
         alpha = node.alpha
         for label in primitive:                     # primitives first
-            yield from self._apply(node, label, alpha[label])
+            child = self._step(node, label, alpha[label])
+            if child is not None:
+                yield child
         for label in compound:
             if canonical_order and node.last is not None and _rank(label) <= node.last:
                 continue
             yield from self._decompose(node, label, alpha[label])
 
     def _apply(self, node: _Node, label: str, task: TaskInstance) -> Iterator[_Node]:
+        child = self._step(node, label, task)
+        if child is not None:
+            yield child
+
+    def _step(self, node: _Node, label: str, task: TaskInstance) -> _Node | None:
+        """The node after executing primitive task `label`, or None (failure noted) when it is not applicable."""
         cop = self.ops[task.name]
         if not cop.applicable(node.state, self.typing, task.args):
             if self.deeper(node):
                 self._explain_action(node, task)
-            return
-        alpha = dict(node.alpha)
+            return None
+        alpha = node.alpha.copy()
         del alpha[label]
         labels = node.labels
         i = labels.index(label)
         order = node.order
         if order:
             order = frozenset([p for p in order if p[0] != label])
-        yield _Node(cop.apply(node.state, task.args), labels[:i] + labels[i + 1:], alpha, order,
-                    ((task.name, task.args), node.plan), node.length + 1,
-                    (("a", label, node.length), node.events), node.branch, node.nbranch, node.depth + 1, None,
-                    node.next_id)
+        length = node.length
+        return _Node(cop.apply(node.state, task.args), labels[:i] + labels[i + 1:], alpha, order,
+                     ((task.name, task.args), node.plan), length + 1,
+                     (("a", label, length), node.events), node.branch, node.nbranch, node.depth + 1, None,
+                     node.next_id)
 
     def _explain_action(self, node: _Node, task: TaskInstance) -> None:
         op = self.domain.operator_map[task.name]
@@ -286,41 +226,54 @@ class _Search:
                 self.fail(node, self._failure(node, "no-method", task, f"no method decomposes {task}",
                                               span=decl.span if decl else None))
             return
-        for method in methods:
-            var_types = self.var_types(method)
-            head = _bind_head(method, task, var_types, self.typing)
+        typing = self.typing
+        state = node.state
+        for cm in methods:
+            method = cm.method
+            head = cm.bind_head(task.args, typing)
             if isinstance(head, str):
                 if self.deeper(node):
                     self.fail(node, self._failure(node, "argument", task, head, method=method.name,
                                                   span=method.span))
                 continue
-            probe = Probe() if self.deeper(node) else None
             found = False
-            for binding in unify(node.state, self.typing, method.pre, var_types, head, probe):
+            for binding in run_join(cm.steps, 0, state, typing, head):
                 if method.constraints and not _constraints_hold(method, binding):
                     continue
                 found = True
-                refusal = self._affordance_refusal(method, binding)
-                if refusal is not None:
-                    if self.deeper(node):
-                        self.fail(node, self._failure(node, "affordance", task, refusal[0], method=method.name,
-                                                      span=refusal[1]))
-                    continue
+                if cm.restricted_subtasks:
+                    refusal = self._affordance_refusal(method, binding)
+                    if refusal is not None:
+                        if self.deeper(node):
+                            self.fail(node, self._failure(node, "affordance", task, refusal[0], method=method.name,
+                                                          span=refusal[1]))
+                        continue
                 fresh, next_id = _fresh_labels(node.alpha, method, node.next_id)
                 labels, alpha, order = decompose_parts(node.labels, node.alpha, node.order, label, method,
                                                        binding, fresh)
                 event = ("d", label, method.name, binding, node.length, fresh)
-                yield _Node(node.state, labels, alpha, order, node.plan, node.length, (event, node.events),
-                            (f"{task} by {method.name}", node.branch), node.nbranch + 1, node.depth + 1,
-                            _rank(label), next_id)
-            if not found and probe is not None and self.deeper(node):
-                literal = probe.literal
-                text = show_literal(literal, probe.binding) if literal is not None else None
-                why = f"precondition {text} of method {method.name} does not hold" if text else \
-                    f"no binding of method {method.name}'s variables"
-                self.fail(node, self._failure(node, "method", task, f"{task} cannot use method {method.name}: {why}",
-                                              literal=text, method=method.name,
-                                              span=literal.span if literal is not None else method.span))
+                yield _Node(state, labels, alpha, order, node.plan, node.length, (event, node.events),
+                            ((task, method.name), node.branch), node.nbranch + 1, node.depth + 1,
+                            _rank(label) if method.subtasks else _NO_PRUNE, next_id)
+            if not found and self.deeper(node):
+                self.fail(node, self._method_failure(node, task, cm, head))
+
+    def _method_failure(self, node: _Node, task: TaskInstance, cm, head: dict) -> Callable[[], Failure]:
+        """Why no binding of the method holds, found (when reported) by unifying again with a `Probe`: the state
+        is immutable, so the second unification sees what the first one saw."""
+        def make() -> Failure:
+            method = cm.method
+            probe = Probe()
+            for _ in _run(cm.steps, 0, node.state, self.typing, dict(head), probe):
+                pass
+            literal = probe.literal
+            text = show_literal(literal, probe.binding) if literal is not None else None
+            why = f"precondition {text} of method {method.name} does not hold" if text else \
+                f"no binding of method {method.name}'s variables"
+            return self._failure(node, "method", task, f"{task} cannot use method {method.name}: {why}",
+                                 literal=text, method=method.name,
+                                 span=literal.span if literal is not None else method.span)()
+        return make
 
     def _affordance_refusal(self, method: Method, binding: Mapping[str, str]) -> tuple[str, Span] | None:
         if not self._restricted:
@@ -383,7 +336,7 @@ class _Search:
                 if len(primitive) == 1 and not compound:
                     # A forced step: one successor at most, so the node need not stay on the stack. (A loop
                     # through it contains an action; iter_plans cuts only loops without one.)
-                    child = next(self._apply(node, primitive[0], node.alpha[primitive[0]]), None)
+                    child = self._step(node, primitive[0], node.alpha[primitive[0]])
                     if child is None or not admit(child):
                         return
                     node = child
@@ -413,7 +366,7 @@ class _Search:
         decompositions: dict[str, Decomposition] = {}
         steps: dict[str, int] = {}
         alphas: dict[str, TaskInstance] = dict(self.network.alpha)
-        methods = {m.name: m for m in self.domain.methods}
+        methods = self.method_map
         for event in _cons_list(node.events):
             if event[0] == "d":
                 _, label, name, binding, at, fresh = event
@@ -449,24 +402,6 @@ def _constraints_hold(method: Method, binding: Mapping[str, str]) -> bool:
     """Every ``x == y`` / ``x != y`` of the method under a complete binding."""
     return all((binding.get(c.left, c.left) == binding.get(c.right, c.right)) != c.negated
                for c in method.constraints)
-
-
-def _bind_head(method: Method, task: TaskInstance, var_types: Mapping[str, str],
-               typing: Typing) -> dict[str, str] | str:
-    """The binding of the method's head to the task's arguments, or why it does not match."""
-    if len(method.task_args) != len(task.args):
-        return f"method {method.name} takes {len(method.task_args)} argument(s), {task} has {len(task.args)}"
-    binding: dict[str, str] = {}
-    for var, value in zip(method.task_args, task.args):
-        if var in var_types:
-            if binding.get(var, value) != value:
-                return f"method {method.name} needs equal arguments for {var}"
-            if not typing.has_type(value, var_types[var]):
-                return f"method {method.name} needs {var}: {var_types[var]}, got {value!r}"
-            binding[var] = value
-        elif var != value:
-            return f"method {method.name} applies to {var}, not {value}"
-    return binding
 
 
 def _fresh_labels(alpha: Mapping[str, TaskInstance], method: Method, next_id: int) -> tuple[dict[str, str], int]:

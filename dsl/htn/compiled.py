@@ -1,0 +1,161 @@
+"""A domain compiled once for the search: typing tables, operators as argument getters, methods with their joins.
+
+`compile_domain(domain)` is what every `dsl.htn.plan` call starts from. It is a pure function of the (frozen,
+immutable) `Domain`, so its value is cached on the domain value itself, the way `functools.cached_property`
+caches `Domain.object_map` (an entry of the instance's ``__dict__``, invisible to ``==`` and ``hash``): a
+domain loaded once and planned on many times pays for the compilation once, and nothing at module level can
+go stale. The join caches inside `Typing` are keyed by the identity of the state's per-predicate frozensets,
+which they keep alive, so they stay valid across searches.
+"""
+from __future__ import annotations
+
+from itertools import product
+from operator import itemgetter
+from typing import Callable, Mapping
+
+from ..ir import Atom, Domain, Method, Operator
+from .ground import Typing
+from .state import State
+
+_CACHE_ATTRIBUTE = "_htn_compiled"
+
+
+def _getter(spec: tuple) -> Callable[[tuple], tuple]:
+    """Builds an atom's argument tuple from an action's arguments: `spec[i]` is a parameter index or a constant."""
+    if all(isinstance(x, int) for x in spec):
+        if not spec:
+            return lambda args: ()
+        if len(spec) == 1:
+            i = spec[0]
+            return lambda args: (args[i],)
+        return itemgetter(*spec)
+    return lambda args: tuple(args[x] if isinstance(x, int) else x for x in spec)
+
+
+class CompiledOperator:
+    """An operator with its literals turned into argument getters: applying it builds no binding dict."""
+
+    __slots__ = ("op", "types", "pre", "add", "delete", "same", "forall", "restricted")
+
+    def __init__(self, op: Operator, domain: Domain | None = None, restricted: bool = True):
+        index = {p.name: i for i, p in enumerate(op.params)}
+        self.op = op
+        self.types = tuple(p.type for p in op.params)
+        self.restricted = restricted   # named by some affordance (else `Typing.affords` is always True)
+
+        def compile_atoms(atoms: tuple[Atom, ...]) -> tuple:
+            return tuple((a.predicate, _getter(tuple(index.get(x, x) for x in a.args)), a.negated) for a in atoms)
+
+        self.pre = compile_atoms(op.pre)
+        self.add = compile_atoms(op.add)
+        self.delete = compile_atoms(op.delete)
+        # (in)equality constraints: (getter of both sides, negated)
+        self.same = tuple((_getter((index.get(c.left, c.left), index.get(c.right, c.right))), c.negated)
+                          for c in op.constraints)
+        # forall effects expanded over the (fixed) objects: (delete?, predicate, [getter per value tuple])
+        self.forall = tuple(_expand_forall(e, index, domain) for e in op.forall) if domain is not None else ()
+
+    def applicable(self, state: State, typing: Typing, args: tuple[str, ...]) -> bool:
+        if len(args) != len(self.types):
+            return False
+        object_types = typing.object_types
+        for a, t in zip(args, self.types):
+            types = object_types.get(a)
+            if types is None or t not in types:
+                return False
+        if self.restricted and not typing.affords(self.op.name, args):
+            return False
+        facts = state.facts
+        for pred, get, negated in self.pre:
+            f = facts.get(pred)
+            if (f is not None and get(args) in f) == negated:
+                return False
+        for get, negated in self.same:
+            left, right = get(args)
+            if (left == right) == negated:
+                return False
+        return True
+
+    def apply(self, state: State, args: tuple[str, ...]) -> State:
+        delete = [(p, g(args)) for p, g, _ in self.delete]
+        add = [(p, g(args)) for p, g, _ in self.add]
+        for is_delete, pred, getters in self.forall:
+            (delete if is_delete else add).extend((pred, g(args)) for g in getters)
+        return state.apply(delete=delete, add=add)
+
+
+def _expand_forall(effect, index: Mapping[str, int], domain: Domain) -> tuple:
+    """A forall effect as one argument getter per tuple of objects of its variables' types."""
+    names = [p.name for p in effect.params]
+    getters = []
+    for values in product(*(domain.objects_of_type(p.type) for p in effect.params)):
+        local = dict(zip(names, values))
+        getters.append(_getter(tuple(local[x] if x in local else index.get(x, x) for x in effect.atom.args)))
+    return effect.delete, effect.atom.predicate, tuple(getters)
+
+
+class CompiledMethod:
+    """A method with its variable types, its head matcher and its join compiled for the head's bound variables."""
+
+    __slots__ = ("method", "var_types", "head", "bound", "steps", "restricted_subtasks")
+
+    def __init__(self, method: Method, domain: Domain, typing: Typing, restricted: frozenset[str]):
+        self.method = method
+        types: dict[str, str] = {}
+        decl = domain.task_map.get(method.task)
+        if decl is not None:
+            for var, p in zip(method.task_args, decl.params):
+                types[var] = p.type
+        types.update({p.name: p.type for p in method.params})
+        self.var_types = types
+        # head: per task argument, (variable, its type) or (None, the constant it must equal)
+        self.head = tuple((v, types[v]) if v in types else (None, v) for v in method.task_args)
+        self.bound = frozenset(v for v in method.task_args if v in types)
+        self.steps = typing.join_plan(method.pre, types, self.bound)
+        self.restricted_subtasks = any(s.task in restricted for s in method.subtasks)
+
+    def bind_head(self, args: tuple[str, ...], typing: Typing) -> dict[str, str] | str:
+        """The binding of the method's head to the task's arguments, or why it does not match."""
+        method, head = self.method, self.head
+        if len(head) != len(args):
+            return f"method {method.name} takes {len(head)} argument(s), {_show(method.task, args)} has {len(args)}"
+        binding: dict[str, str] = {}
+        object_types = typing.object_types
+        for (var, type_name), value in zip(head, args):
+            if var is not None:
+                if binding.get(var, value) != value:
+                    return f"method {method.name} needs equal arguments for {var}"
+                types = object_types.get(value)
+                if types is None or type_name not in types:
+                    return f"method {method.name} needs {var}: {type_name}, got {value!r}"
+                binding[var] = value
+            elif type_name != value:
+                return f"method {method.name} applies to {type_name}, not {value}"
+        return binding
+
+
+def _show(name: str, args: tuple[str, ...]) -> str:
+    return f"{name}({', '.join(args)})"
+
+
+class CompiledDomain:
+    """Everything the search needs of one domain, computed once (see the module docstring)."""
+
+    def __init__(self, domain: Domain):
+        self.domain = domain
+        self.typing = Typing(domain)
+        self.restricted = frozenset(a for aff in domain.affordances for a in aff.actions)
+        self.ops = {o.name: CompiledOperator(o, domain, o.name in self.restricted) for o in domain.operators}
+        self.methods = {task: tuple(CompiledMethod(m, domain, self.typing, self.restricted) for m in ms)
+                        for task, ms in domain.methods_by_task.items()}
+        self.method_map = {m.name: m for m in domain.methods}
+        self.init = State.from_atoms((a.predicate, tuple(a.args)) for a in domain.init if not a.negated)
+
+
+def compile_domain(domain: Domain) -> CompiledDomain:
+    """The compiled domain, cached on the domain value (computed on first use)."""
+    cached = domain.__dict__.get(_CACHE_ATTRIBUTE)
+    if cached is None or cached.domain is not domain:
+        cached = CompiledDomain(domain)
+        domain.__dict__[_CACHE_ATTRIBUTE] = cached
+    return cached
