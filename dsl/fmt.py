@@ -86,7 +86,6 @@ def _tokens(tree: Tree) -> list[_Tok]:
             if first is not None:
                 firsts.add(first.start_pos)
     out: list[_Tok] = []
-    stack: list[Tree] = [tree]
     work: list = [tree]
     while work:
         node = work.pop()
@@ -98,7 +97,6 @@ def _tokens(tree: Tree) -> list[_Tok]:
         for i in range(len(node.children) - 1, -1, -1):
             child = node.children[i]
             work.append(child if isinstance(child, Tree) else (child, node, i))
-    del stack
     return out
 
 
