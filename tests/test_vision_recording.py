@@ -111,3 +111,14 @@ def test_cli_reports_corrupt_recording_without_traceback(recording, tmp_path, ca
     assert main(["vision", str(cut), "--format", "json"]) == 1
     out = json.loads(capsys.readouterr().out)
     assert out["diagnostics"][0]["code"] == "E810" and out["diagnostics"][0]["file"] == str(cut)
+
+
+def test_a_recording_without_a_table_is_a_clear_error(tmp_path, capsys):
+    path = tmp_path / "dark.npz"
+    frames = [(np.zeros((48, 64), np.uint16), np.zeros((48, 64, 3), np.uint8), None)]
+    header = {"frames": 1, "width": 64, "height": 48,
+              "intrinsics": {"fx": 52.5, "fy": 52.5, "cx": 31.5, "cy": 23.5}}
+    write_recording(path, header, frames)
+    assert main(["vision", str(path), "--format", "json"]) == 1
+    d = json.loads(capsys.readouterr().out)["diagnostics"][0]
+    assert d["code"] == "E815" and d["file"] == str(path) and "frame 0" in d["message"]

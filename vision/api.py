@@ -15,7 +15,7 @@ from multiprocessing import get_context
 from typing import Callable, Sequence
 
 from dsl.assembly import Kit, load_kit
-from dsl.diagnostics import Diagnostic, MgError
+from dsl.diagnostics import Diagnostic, MgError, Span, error
 
 from .pipeline import PipelineOptions, Processor, Result
 from .recording import open_recording
@@ -39,7 +39,11 @@ def symbols_from_recording(path: str | os.PathLike, *, kit: Kit | None = None,
         for i in range(rec.frames):
             depth, rgb = rec.frame(i)
             t0 = time.perf_counter()
-            view = proc.process(depth, rgb)
+            try:
+                view = proc.process(depth, rgb)
+            except MgError as exc:
+                raise MgError([error(d.code, d.message, Span.unknown(str(path))) for d in exc.diagnostics]) \
+                    from None
             busy += time.perf_counter() - t0
             if debug is not None:
                 debug.frame(view, rgb)

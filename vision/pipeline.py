@@ -17,7 +17,9 @@ import numpy as np
 from dsl.assembly import (BAR, SCREW, SCREW_KIND, Connection, Kit, ObjectId, PointRef, format_symbol,
                           parse_symbol, renumber)
 
-from .plane import PlaneTracker, grid_points
+from dsl.diagnostics import MgError
+
+from .plane import GRID_STEP, PlaneTracker, grid_points
 from .segment import Segmentation, segment
 from .structure import (CONNECT_TOLERANCE, BarFit, TableFrame, explained, find_screws, fit_bars,
                         infer_connections, screw_template)
@@ -29,6 +31,11 @@ CACHE_AREA = 0.04
 """…and whose area changed by at most this fraction keeps the bar fits of the last frame…"""
 CACHE_EXPLAINED = 0.9
 """…provided those fits covered at least this fraction of its points (a poor fit is tried again)."""
+
+MIN_PLANE_FRACTION = 0.05
+"""Fraction of the sparse plane grid with depth below which no table is sought (240 of 4,800 points)."""
+E_FRAME = "E815"
+"""A frame the pipeline cannot use (no table in view)."""
 
 STAGES = ("plane", "segmentation", "structure", "tracking", "connections")
 
@@ -64,7 +71,7 @@ class Result:
 
     @property
     def fps(self) -> float:
-        return self.frames / self.seconds if self.seconds > 0 else float("inf")
+        return self.frames / self.seconds if self.seconds > 0 else 0.0
 
     def to_json(self) -> dict:
         return {"path": self.path, "symbols": list(self.symbols), "frames": self.frames,
@@ -123,7 +130,15 @@ class Processor:
     def process(self, depth: np.ndarray, rgb: np.ndarray) -> FrameView:
         t = self.clock()
         depth_m = depth.astype(np.float32) * np.float32(0.001)
-        plane, refit = self.planes.update(grid_points(depth_m, self.rays))
+        grid = grid_points(depth_m, self.rays)
+        needed = max(20, int(MIN_PLANE_FRACTION * depth[::GRID_STEP, ::GRID_STEP].size))
+        if len(grid) < needed:
+            if self.planes.plane is None:
+                raise MgError(f"frame {self.frames}: too few pixels with depth to find the table "
+                              f"({len(grid)} of the {needed} needed on the sparse grid)", code=E_FRAME)
+            plane, refit = self.planes.plane, False   # a blank frame: keep the table of the last one
+        else:
+            plane, refit = self.planes.update(grid)
         if refit or self.table is None:
             self.table = TableFrame.make(plane, self.rays)
             self.template = None
