@@ -114,3 +114,14 @@ def test_completion_in_context(prefix, expected, unexpected):
     text = prefix + "\n" + PICK_UP
     labels = {c.label for c in complete(text, len(prefix), index_of(text))}
     assert expected <= labels and not unexpected & labels
+
+
+def test_completion_of_claims():
+    def labels(prefix: str) -> set[str]:
+        text = prefix + "\n" + ASSEMBLY
+        return {c.label for c in complete(text, len(prefix), index_of(text))}
+    assert {"fig8", "pick_place", "trapezoid"} <= labels("check ")
+    assert {"within", "equivalent", "deterministic", "ll1"} <= labels("check fig8 ") - {"fig8"}
+    assert {"fig8_learned", "first_and_last"} <= labels("check fig8 within ")
+    nonterminals = labels("grammar g2 <A> -> <B> ;\n  <B> -> <")  # this grammar's, not trapezoid's
+    assert {"A", "B"} <= nonterminals and "T1" not in nonterminals

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
+from functools import lru_cache
 
 from lark import Token
 from lark.exceptions import LarkError
@@ -118,6 +119,9 @@ def _names(index: Index | None, kinds, variables: list[str] = (), nonterminals: 
     for kind in kinds:
         if kind == "label":
             continue
+        if kind == "property":
+            out += [Completion(name, "keyword", summary) for name, summary in _properties()]
+            continue
         if kind == "variable":
             out += [Completion(v, "variable") for v in variables]
         elif kind.startswith("nonterminal:"):
@@ -128,6 +132,17 @@ def _names(index: Index | None, kinds, variables: list[str] = (), nonterminals: 
             if kind == "type" and "object" not in index.declared("type"):
                 out.append(Completion("object", "type", "built-in"))
     return out
+
+
+@lru_cache(maxsize=1)
+def _properties() -> tuple[tuple[str, str], ...]:
+    """The claim properties the verifier knows (`check SUBJECT PROPERTY`), with their summaries."""
+    from verify import DEFAULT_PROVIDERS  # imported on first use: it brings the kinematics in
+    seen: dict[str, str] = {}
+    for provider in DEFAULT_PROVIDERS:
+        for rule in provider.rules:
+            seen.setdefault(rule.id.split(".", 1)[-1], rule.summary)
+    return tuple(seen.items())
 
 
 def _variables(index: Index | None, text: str, a: int, b: int) -> list[str]:
@@ -199,7 +214,7 @@ def _context(stack: list) -> tuple[str, ...]:
             return ("automaton", "action")
         if any(t in ("RSQB", "MORETHAN") for t in types):
             return ("predicate", "object")
-        return ("automaton",)
+        return ("property",) if len(stack) == 2 else ("automaton",)
     if head == "GRAMMAR":
         if last_type == "LESSTHAN" and len(raw) > 1:
             return (f"nonterminal:{raw[1]}",)
