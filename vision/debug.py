@@ -8,6 +8,7 @@ and ``…_connections.png`` (screws, and a line from each screw to every hole it
 from __future__ import annotations
 
 import os
+import tempfile
 from pathlib import Path
 
 import cv2
@@ -26,7 +27,7 @@ def _write(path: Path, image_rgb: np.ndarray) -> None:
     ok, data = cv2.imencode(".png", np.ascontiguousarray(image_rgb[..., ::-1]))
     if not ok:
         raise OSError(f"cannot encode {path.name}")
-    fd, tmp = __import__("tempfile").mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
     with os.fdopen(fd, "wb") as fh:
         fh.write(data.tobytes())
     os.replace(tmp, path)
