@@ -27,7 +27,7 @@ from .canon import parts_key
 from .decompose import decompose_parts
 from .compiled import CompiledOperator, compile_domain
 from .ground import Probe, _run, check_action, run_join, show_literal
-from .result import Decomposition, Failure, GroundAction, Plan, build_tree
+from .result import Failure, GroundAction, Plan, TreeNode
 from .state import State
 
 MAX_NODES = 200_000
@@ -363,23 +363,33 @@ class _Search:
                 enter(child)
 
     def result(self, node: _Node) -> Plan:
-        decompositions: dict[str, Decomposition] = {}
+        """The plan and its decomposition tree, from the events of the branch that reached `node`."""
+        decompositions: dict[str, tuple] = {}
         steps: dict[str, int] = {}
-        alphas: dict[str, TaskInstance] = dict(self.network.alpha)
-        methods = self.method_map
-        for event in _cons_list(node.events):
+        events = node.events
+        while events is not None:
+            event = events[0]
             if event[0] == "d":
-                _, label, name, binding, at, fresh = event
-                method = methods[name]
-                children = tuple((s.label, fresh[s.label]) for s in method.subtasks)
-                decompositions[label] = Decomposition(label, name, tuple(sorted(binding.items())), at, children)
-                for s in method.subtasks:
-                    alphas[fresh[s.label]] = TaskInstance(s.task, tuple(binding.get(a, a) for a in s.args))
+                decompositions[event[1]] = event
             else:
                 steps[event[1]] = event[2]
-        actions = tuple(GroundAction(name, args) for name, args in _cons_list(node.plan))
-        tree = build_tree(self.network, decompositions, steps, alphas)
-        return Plan(actions, tree, self.network, False, self.nodes)
+            events = events[1]
+        methods = self.method_map
+
+        def tree(symbol: str, label: str, task: TaskInstance) -> TreeNode:
+            d = decompositions.get(symbol)
+            if d is None:
+                return TreeNode(label, task, step=steps[symbol])
+            _, _, name, binding, at, fresh = d
+            get = binding.get
+            kids = tuple(tree(fresh[s.label], s.label, TaskInstance(s.task, tuple([get(a, a) for a in s.args])))
+                         for s in methods[name].subtasks)
+            return TreeNode(label, task, name, tuple(sorted(binding.items())), at, None, kids)
+
+        network = self.network
+        roots = tuple(tree(l, l, network.alpha[l]) for l in network.labels)
+        actions = tuple([GroundAction(name, args) for name, args in _cons_list(node.plan)])
+        return Plan(actions, roots, network, False, self.nodes)
 
     def limit_exceeded(self) -> None:
         notes = (f"deepest failure: {self.best.describe()}",) if self.best else ()

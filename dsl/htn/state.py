@@ -25,10 +25,9 @@ class State:
     """A set of ground atoms; `facts` is never mutated (treat it as read-only), empty predicates are absent."""
 
     facts: Mapping[str, frozenset[tuple[str, ...]]]
-    _hash: int = field(init=False, repr=False, compare=False)
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "_hash", hash(frozenset(self.facts.items())))
+    _hash: int | None = field(init=False, repr=False, compare=False, default=None)
+    """Computed on first use: most states of a search are never hashed (only those after decompositions are
+    keyed for loop cutting)."""
 
     @staticmethod
     def from_atoms(atoms: Iterable[GroundAtom]) -> "State":
@@ -80,10 +79,14 @@ class State:
         return State(facts)
 
     def __hash__(self) -> int:
-        return self._hash
+        h = self._hash
+        if h is None:
+            h = hash(frozenset(self.facts.items()))
+            object.__setattr__(self, "_hash", h)
+        return h
 
     def __eq__(self, other: object) -> bool:
-        return isinstance(other, State) and self._hash == other._hash and self.facts == other.facts
+        return isinstance(other, State) and hash(self) == hash(other) and self.facts == other.facts
 
     def __len__(self) -> int:
         return sum(len(v) for v in self.facts.values())
