@@ -2,8 +2,8 @@
 
 Diagnostics come from `dsl.check_source` (every independent error, thanks to its error recovery), published
 with the document's version after open and after each change (debounced by `DEBOUNCE_SECONDS`), cleared on
-close; then, when the file checks and has `check` claims, the claims are verified with cheap bounds
-(`CLAIM_OPTIONS`) and the failing ones are added at the claim. Requests — hover, definition, references,
+close; then, when the file checks and has `check` claims and no change came for `CLAIM_DELAY_SECONDS`, the
+claims are verified with small bounds (`CLAIM_BOUNDS`) and the failing ones are added at the claim. Requests — hover, definition, references,
 prepareRename/rename, completion, document symbols, semantic tokens, folding ranges, formatting (`dsl.fmt`,
 refused when the file does not parse) — are answered from the file's `Index`. Positions: the project counts
 code points; `mgc.lsp.positions` converts to the negotiated encoding (UTF-16 unless the client offers UTF-8
@@ -38,6 +38,9 @@ from .positions import Lines
 DEBOUNCE_SECONDS = 0.03
 """Quiet time after a change before the file is checked again. The first change after a quiet period is
 checked at once (leading edge); the changes of a burst wait, so a burst of keystrokes costs two checks."""
+
+CLAIM_DELAY_SECONDS = 0.3
+"""Quiet time after a check before the claims are verified: typing does not start a verification per key."""
 
 CLAIM_BOUNDS = {"plan_length": 8, "max_plans": 50, "max_instances": 8, "ambiguity_bound": 6}
 """`verify.VerifyOptions` for claims checked while typing: small bounds so an answer comes in well under a
@@ -169,6 +172,7 @@ class MgServer(LanguageServer):
         state.analysis = a
         self.publish(uri, a)
         if a.domain is not None and a.domain.claims:
+            await asyncio.sleep(CLAIM_DELAY_SECONDS)
             base = str(Path(a.path).parent) if not a.path.startswith("<") else None
             a.claims = await loop.run_in_executor(self.verify_pool, claim_diagnostics, a.domain, base)
             if a.claims and self._is_current(uri, version):
