@@ -122,3 +122,13 @@ def test_a_recording_without_a_table_is_a_clear_error(tmp_path, capsys):
     assert main(["vision", str(path), "--format", "json"]) == 1
     d = json.loads(capsys.readouterr().out)["diagnostics"][0]
     assert d["code"] == "E815" and d["file"] == str(path) and "frame 0" in d["message"]
+
+
+def test_cli_unwritable_output_is_a_diagnostic(tmp_path, capsys):
+    seq = tmp_path / "seq.txt"
+    seq.write_text('"1.0-0→0.0-0"\n', encoding="utf-8")
+    blocker = tmp_path / "file"
+    blocker.write_text("", encoding="utf-8")
+    assert main(["vision", "synth", str(seq), "-o", str(blocker / "rec.npz"), "--format", "json"]) == 1
+    d = json.loads(capsys.readouterr().out)["diagnostics"][0]
+    assert d["code"] == "E816" and d["file"] == str(blocker / "rec.npz")

@@ -11,6 +11,8 @@ from __future__ import annotations
 import argparse
 import math
 
+from dsl.diagnostics import MgError, Span
+
 from ..output import emit_json
 
 USAGE = ("mgc vision REC.npz [--format {text,json}] [--debug DIR]\n"
@@ -102,10 +104,14 @@ def _analyse(path: str, opts) -> int:
 
     kit = load_kit()
     debug = None
-    if opts.debug:
-        with open_recording(path) as rec:
-            debug = DebugWriter(opts.debug, kit, rec.header["intrinsics"])
-    result = symbols_from_recording(path, kit=kit, debug=debug)
+    try:
+        if opts.debug:
+            with open_recording(path) as rec:
+                debug = DebugWriter(opts.debug, kit, rec.header["intrinsics"])
+        result = symbols_from_recording(path, kit=kit, debug=debug)
+    except OSError as exc:
+        raise MgError(f"cannot write debug images: {exc.strerror or exc}", Span.unknown(opts.debug or path),
+                      code="E816") from None
     if opts.format == "json":
         out = result.to_json()
         emit_json({"symbols": out["symbols"], "frames": out["frames"], "fps": out["fps"],
@@ -130,8 +136,12 @@ def _synth(opts) -> int:
     script = ScriptOptions(opts.seed, opts.start_frames, opts.approach_frames, opts.carry_frames,
                            opts.retract_frames, opts.idle_frames, not opts.no_hand)
     camera = CameraPose(opts.camera_height, math.radians(opts.camera_tilt))
-    summary = synthesize(read_sequence(opts.sequence), opts.output, seed=opts.seed, noise=noise,
-                         camera=camera, options=script)
+    try:
+        summary = synthesize(read_sequence(opts.sequence), opts.output, seed=opts.seed, noise=noise,
+                             camera=camera, options=script)
+    except OSError as exc:
+        raise MgError(f"cannot write the recording: {exc.strerror or exc}", Span.unknown(opts.output),
+                      code="E816") from None
     if opts.format == "json":
         emit_json(summary.to_json())
     else:
