@@ -1,13 +1,14 @@
 """`mgc lsp`: the language server (pygls 2, stdio) giving editors the compiler's knowledge of `.mg` files.
 
-Diagnostics come from `dsl.check_source` (every independent error, thanks to its error recovery), published
-with the document's version after open and after each change (debounced by `DEBOUNCE_SECONDS`), cleared on
-close; then, when the file checks and has `check` claims and no change came for `CLAIM_DELAY_SECONDS`, the
-claims are verified with small bounds (`CLAIM_BOUNDS`) and the failing ones are added at the claim. Requests — hover, definition, references,
-prepareRename/rename, completion, document symbols, semantic tokens, folding ranges, formatting (`dsl.fmt`,
-refused when the file does not parse) — are answered from the file's `Index`. Positions: the project counts
-code points; `mgc.lsp.positions` converts to the negotiated encoding (UTF-16 unless the client offers UTF-8
-or UTF-32).
+Diagnostics are those of `dsl.check_source` (every independent error, thanks to its error recovery; computed
+by `mgc.lsp.incremental`, which re-parses only the declarations that changed), published with the document's
+version after open and after each change (debounced: `DEBOUNCE_SECONDS`), cleared on close. When the file
+checks and has `check` claims and no change came for `CLAIM_DELAY_SECONDS`, the claims are verified with small
+bounds (`CLAIM_BOUNDS`) and the failing ones are added at the claim. Requests — hover, definition,
+references, prepareRename/rename, completion, document symbols, semantic tokens, folding ranges, formatting
+(`dsl.fmt`, refused when the file does not parse) — are answered from the file's `Index`. Positions: the
+project counts code points; `mgc.lsp.positions` converts to the negotiated encoding (UTF-16 unless the client
+offers UTF-8 or UTF-32).
 """
 from __future__ import annotations
 
