@@ -99,3 +99,12 @@ def test_cli_export_then_import_then_plan(tmp_path, capsys):
     capsys.readouterr()
     assert main(["plan", str(tmp_path / "back.mg"), "--format", "ipc"]) == 0
     assert "MOVE p a b" in capsys.readouterr().out
+
+
+def test_an_imported_goal_is_exported_as_goal_again():
+    imported = read_hddl(str(FIXTURES / "transport-domain.hddl"), str(FIXTURES / "transport-problem.hddl"))
+    exported = export_hddl(imported.domain)
+    assert "hddl_goal" not in exported.domain_text + exported.problem_text
+    assert "(:goal (and (at package_0 city_b)))" in exported.problem_text
+    back = import_hddl(exported.domain_text, exported.problem_text, "d.hddl", "p.hddl")
+    assert back.goal_action == "hddl_goal" and back.domain.network == imported.domain.network

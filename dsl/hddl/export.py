@@ -4,7 +4,8 @@
 ``:constants`` (the rest as the problem's ``:objects``), predicates, tasks, methods (``:parameters`` with the
 narrowed types, ``:precondition``, ``:subtasks`` with their labels, ``:ordering`` pair by pair,
 ``:constraints``), actions (preconditions with ``(not (= …))``, effects with ``forall``), and the problem's
-``:htn`` (the initial network), ``:init``.
+``:htn`` (the initial network), ``:init``, and ``:goal`` when the network ends with an imported goal action
+(`dsl.hddl.reader.GOAL_ACTION`).
 
 Affordances (seed 000, Section V.D) have no HDDL construct; they are compiled into a static predicate
 ``affords_ACTION`` per restricted action — a precondition on the action's first argument, true in ``:init``
@@ -97,9 +98,29 @@ def _left_out(domain: ir.Domain, strict: bool) -> list[Diagnostic]:
     return out
 
 
+def _goal_task(domain: ir.Domain) -> tuple[str, ir.Operator] | None:
+    """The network's imported goal (`GOAL_ACTION`, last, without parameters or effects), written back as
+    ``:goal``."""
+    from .reader import GOAL_ACTION
+
+    n = domain.network
+    op = domain.operator_map.get(GOAL_ACTION)
+    if n is None or op is None or op.params or op.add or op.delete or op.forall or op.constraints:
+        return None
+    labels = [l for l in n.labels if n.alpha[l].name == GOAL_ACTION]
+    if len(labels) != 1 or any(s.task == GOAL_ACTION for m in domain.methods for s in m.subtasks):
+        return None
+    goal = labels[0]
+    if {(l, goal) for l in n.labels if l != goal} != {p for p in n.order if p[1] == goal} or \
+            any(p[0] == goal for p in n.order):
+        return None
+    return goal, op
+
+
 def export_hddl(domain: ir.Domain, strict: bool = False) -> Exported:
     """HDDL domain and problem text for `domain`; see the module docstring."""
     _check_case(domain)
+    goal = _goal_task(domain)
     warnings = _left_out(domain, strict)
     restricted: dict[str, list[str]] = {}
     for aff in domain.affordances:
@@ -144,6 +165,8 @@ def export_hddl(domain: ir.Domain, strict: bool = False) -> Exported:
             text.append("    :constraints " + _and([_constraint(c, variables) for c in m.constraints]))
         body.append("\n".join(text) + ")")
     for op in domain.operators:
+        if goal is not None and op is goal[1]:
+            continue
         variables = {p.name for p in op.params}
         pre = [_atom(a, variables) for a in op.pre] + [_constraint(c, variables) for c in op.constraints]
         for a in (*op.pre, *op.add, *op.delete):
@@ -180,10 +203,12 @@ def export_hddl(domain: ir.Domain, strict: bool = False) -> Exported:
         problem.append("  (:objects " + " ".join(f"{o.name} - {o.type}" for o in rest) + ")")
     n = domain.network
     if n is not None:
-        subs = [f"({l} {_call(n.alpha[l].name, n.alpha[l].args, set())})" for l in n.labels]
+        labels = [l for l in n.labels if goal is None or l != goal[0]]
+        order = sorted(p for p in n.order if goal is None or goal[0] not in p)
+        subs = [f"({l} {_call(n.alpha[l].name, n.alpha[l].args, set())})" for l in labels]
         htn = ["  (:htn :parameters ()", f"    :subtasks {_and(subs)}"]
-        if n.order:
-            htn.append("    :ordering " + _and([f"(< {a} {b})" for a, b in sorted(n.order)]))
+        if order:
+            htn.append("    :ordering " + _and([f"(< {a} {b})" for a, b in order]))
         problem.append("\n".join(htn) + ")")
     facts = [_atom(a, set()) for a in domain.init]
     for action, types_ in restricted.items():
@@ -194,5 +219,7 @@ def export_hddl(domain: ir.Domain, strict: bool = False) -> Exported:
             if any(domain.is_subtype(o.type, t) for t in types_):
                 facts.append(f"({AFFORDS}{action} {o.name})")
     problem.append("  (:init " + "\n         ".join(facts) + ")" if facts else "  (:init)")
+    if goal is not None:
+        problem.append(f"  (:goal {_and([_atom(a, set()) for a in goal[1].pre])})")
     problem.append(")")
     return Exported("\n".join(lines) + "\n", "\n".join(problem) + "\n", tuple(warnings))
