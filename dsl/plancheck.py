@@ -115,8 +115,8 @@ class _Checker:
         return self._affords[key]
 
     def truth(self, state: set[Fact], atom: Atom, binding: Mapping[str, str]) -> bool:
-        fact = (atom.predicate, tuple(binding.get(a, a) for a in atom.args))
-        return (fact in state) != atom.negated
+        get = binding.get
+        return ((atom.predicate, tuple([get(a, a) for a in atom.args])) in state) != atom.negated
 
     # ------------------------------------------------------------------ execution
 
@@ -185,8 +185,9 @@ class _Checker:
             left, right = binding.get(c.left, c.left), binding.get(c.right, c.right)
             if (left == right) == c.negated:
                 self.report(where, f"{text}: constraint {left} {'!=' if c.negated else '=='} {right} does not hold")
-        deleted = [(atom.predicate, tuple(binding.get(a, a) for a in atom.args)) for atom in op.delete]
-        added = [(atom.predicate, tuple(binding.get(a, a) for a in atom.args)) for atom in op.add]
+        get = binding.get
+        deleted = [(atom.predicate, tuple([get(a, a) for a in atom.args])) for atom in op.delete]
+        added = [(atom.predicate, tuple([get(a, a) for a in atom.args])) for atom in op.add]
         for effect in op.forall:      # every object of the forall variables' types, independently of the planner
             names = [p.name for p in effect.params]
             pools = [[o.name for o in self.domain.objects if self.well_typed(o.name, p.type)] for p in effect.params]

@@ -18,6 +18,7 @@ from .ground import Typing
 from .state import State
 
 _CACHE_ATTRIBUTE = "_htn_compiled"
+_EMPTY: frozenset = frozenset()
 
 
 def _getter(spec: tuple) -> Callable[[tuple], tuple]:
@@ -35,7 +36,7 @@ def _getter(spec: tuple) -> Callable[[tuple], tuple]:
 class CompiledOperator:
     """An operator with its literals turned into argument getters: applying it builds no binding dict."""
 
-    __slots__ = ("op", "types", "pre", "add", "delete", "same", "forall", "restricted")
+    __slots__ = ("op", "types", "pre", "add", "delete", "same", "forall", "restricted", "effects")
 
     def __init__(self, op: Operator, domain: Domain | None = None, restricted: bool = True):
         index = {p.name: i for i, p in enumerate(op.params)}
@@ -54,6 +55,13 @@ class CompiledOperator:
                           for c in op.constraints)
         # forall effects expanded over the (fixed) objects: (delete?, predicate, [getter per value tuple])
         self.forall = tuple(_expand_forall(e, index, domain) for e in op.forall) if domain is not None else ()
+        # the effects grouped by predicate: (predicate, (delete getters, add getters))
+        grouped: dict[str, tuple[list, list]] = {}
+        for pred, get, _ in self.delete:
+            grouped.setdefault(pred, ([], []))[0].append(get)
+        for pred, get, _ in self.add:
+            grouped.setdefault(pred, ([], []))[1].append(get)
+        self.effects = tuple((p, (tuple(d), tuple(a))) for p, (d, a) in grouped.items())
 
     def applicable(self, state: State, typing: Typing, args: tuple[str, ...]) -> bool:
         if len(args) != len(self.types):
@@ -77,6 +85,23 @@ class CompiledOperator:
         return True
 
     def apply(self, state: State, args: tuple[str, ...]) -> State:
+        """``(s − del) ∪ add`` (what `State.apply` computes), touching only the effects' predicates."""
+        if self.forall:
+            return self._apply_general(state, args)
+        facts = dict(state.facts)
+        for pred, getters in self.effects:
+            old = facts.get(pred, _EMPTY)
+            dels, adds = getters
+            new = old.difference([g(args) for g in dels]) if dels else old
+            if adds:
+                new = new.union([g(args) for g in adds])
+            if new:
+                facts[pred] = new
+            elif pred in facts:
+                del facts[pred]
+        return State(facts)
+
+    def _apply_general(self, state: State, args: tuple[str, ...]) -> State:
         delete = [(p, g(args)) for p, g, _ in self.delete]
         add = [(p, g(args)) for p, g, _ in self.add]
         for is_delete, pred, getters in self.forall:

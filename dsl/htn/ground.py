@@ -235,7 +235,11 @@ def compile_join(literals: Sequence[Atom], var_types: Mapping[str, str], bound: 
         while i < len(steps) and steps[i][0] == "test":
             tests.append((i, steps[i]))
             i += 1
-        out.append(step + (tuple(tests),))
+        # For `run_join`: each test as (predicate, getter, negated, direct), `direct` when the test's arguments
+        # are just the one variable this step binds (then the argument tuple is ``(value,)``, no getter call).
+        single = step[6][0][1] if step[0] == "pos" and len(step[6]) == 1 else None
+        fast = tuple((t[2], t[3], t[4], single is not None and t[1].args == (single,)) for _, t in tests)
+        out.append(step + (tuple(tests), fast) if step[0] == "pos" else step + (tuple(tests),))
     return tuple(out)
 
 
@@ -271,7 +275,7 @@ def _run(steps: tuple, i: int, state: State, typing: Typing, binding: dict[str, 
                     yield from _run(steps, after, state, typing, binding, probe)
         del binding[var]
         return
-    _, atom, pred, key, key_getter, checks, fresh, same, tests = step
+    _, atom, pred, key, key_getter, checks, fresh, same, tests = step[:9]
     after = i + 1
     if key >= 0:
         candidates = typing.lookup(state, pred, key, key_getter(binding))
@@ -426,7 +430,7 @@ def run_join(steps: tuple, i: int, state: State, typing: Typing, binding: dict[s
                     yield from run_join(steps, after, state, typing, binding)
         binding.pop(var, None)
         return
-    _, atom, pred, key, key_getter, checks, fresh, same, tests = step
+    _, atom, pred, key, key_getter, checks, fresh, same, tests, fast = step
     if key >= 0:
         candidates = typing.lookup(state, pred, key, key_getter(binding))
     else:
@@ -435,6 +439,8 @@ def run_join(steps: tuple, i: int, state: State, typing: Typing, binding: dict[s
         return
     arity = len(atom.args)
     object_types = typing.object_types
+    # the tests' fact sets do not change during the loop: look them up once
+    checks_now = [(facts.get(t_pred, empty), getter, negated, direct) for t_pred, getter, negated, direct in fast]
     if len(fresh) == 1 and not checks and not same:
         pos, var, type_name = fresh[0]
         for values in candidates:
@@ -445,8 +451,9 @@ def run_join(steps: tuple, i: int, state: State, typing: Typing, binding: dict[s
             if types is None or type_name not in types:
                 continue
             binding[var] = value
-            for _, (_, _, t_pred, getter, negated) in tests:
-                if (getter(binding) in facts.get(t_pred, empty)) == negated:
+            one = (value,)
+            for t_facts, getter, negated, direct in checks_now:
+                if ((one if direct else getter(binding)) in t_facts) == negated:
                     break
             else:
                 if last:
@@ -469,8 +476,8 @@ def run_join(steps: tuple, i: int, state: State, typing: Typing, binding: dict[s
         else:
             for pos, var, _ in fresh:
                 binding[var] = values[pos]
-            for _, (_, _, t_pred, getter, negated) in tests:
-                if (getter(binding) in facts.get(t_pred, empty)) == negated:
+            for t_facts, getter, negated, _ in checks_now:
+                if (getter(binding) in t_facts) == negated:
                     break
             else:
                 if last:

@@ -46,6 +46,16 @@ class TreeNode:
     step: int | None = None
     children: tuple["TreeNode", ...] = ()
 
+    @staticmethod
+    def make(label: str, task: TaskInstance, method: str | None = None, binding: tuple = (), at: int | None = None,
+             step: int | None = None, children: tuple = ()) -> "TreeNode":
+        """`TreeNode(…)` for the planner's inner loop: the same frozen value, built without the frozen
+        dataclass's per-field ``object.__setattr__`` (a third of the cost; a plan has one node per task)."""
+        node = object.__new__(TreeNode)
+        node.__dict__.update(label=label, task=task, method=method, binding=binding, at=at, step=step,
+                             children=children)
+        return node
+
     @property
     def primitive(self) -> bool:
         return self.method is None

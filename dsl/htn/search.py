@@ -375,16 +375,17 @@ class _Search:
                 steps[event[1]] = event[2]
             events = events[1]
         methods = self.method_map
+        make = TreeNode.make
 
         def tree(symbol: str, label: str, task: TaskInstance) -> TreeNode:
             d = decompositions.get(symbol)
             if d is None:
-                return TreeNode(label, task, step=steps[symbol])
+                return make(label, task, None, (), None, steps[symbol], ())
             _, _, name, binding, at, fresh = d
             get = binding.get
             kids = tuple(tree(fresh[s.label], s.label, TaskInstance(s.task, tuple([get(a, a) for a in s.args])))
                          for s in methods[name].subtasks)
-            return TreeNode(label, task, name, tuple(sorted(binding.items())), at, None, kids)
+            return make(label, task, name, tuple(sorted(binding.items())), at, None, kids)
 
         network = self.network
         roots = tuple(tree(l, l, network.alpha[l]) for l in network.labels)
