@@ -6,7 +6,7 @@ Kept out of `mgc/commands/plan.py` so that the plan command stays thin: it asks 
 from __future__ import annotations
 
 from dsl.diagnostics import MgError, Span, error
-from dsl.hddl import Imported, format_ipc, read_hddl
+from dsl.hddl import Imported, format_ipc, parse_ipc, read_hddl, to_document
 
 from .output import print_diagnostics
 
@@ -33,3 +33,12 @@ def render_ipc(found, imported: Imported | None) -> str:
     if imported is None:
         return format_ipc(found)
     return format_ipc(found, imported.hddl, [imported.goal_action] if imported.goal_action else [])
+
+
+def ipc_document(text: str, path: str, domain, imported: Imported | None) -> dict:
+    """The plan document of an IPC-format plan file, for `mgc plan --check` (E957/E958 when it does not fit)."""
+    ipc = parse_ipc(text, path)
+    if imported is None:
+        return to_document(ipc, domain, file=path)
+    return to_document(ipc, domain, rename=imported.mg, hidden=[imported.goal_action] if imported.goal_action else [],
+                       file=path)

@@ -45,3 +45,27 @@ def test_plan_hddl_prints_the_ipc_format_that_parses_back(capsys):
 def test_plan_needs_a_file_or_hddl(capsys):
     assert main(["plan", "--task", "x"]) == 1
     assert "give FILE.mg or --hddl" in capsys.readouterr().err
+
+
+def test_plan_check_reads_ipc_plans(tmp_path, capsys):
+    assert main(["plan", "--hddl", DOMAIN, PROBLEM, "--format", "ipc"]) == 0
+    good = tmp_path / "plan.ipc"
+    good.write_text(capsys.readouterr().out, encoding="utf-8")
+    assert main(["plan", "--hddl", DOMAIN, PROBLEM, "--check", str(good), "--format", "json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report == {"valid": True, "actions": 8, "problems": []}
+    # the pick-up before the drive that gets the truck there: the decomposition fits, the STRIPS replay fails
+    bad = tmp_path / "bad.ipc"
+    text = good.read_text(encoding="utf-8")
+    first, second = "0 drive truck-0 depot city-a\n", "1 pick-up truck-0 city-a package-0\n"
+    assert first + second in text
+    bad.write_text(text.replace(first + second, second + first), encoding="utf-8")
+    assert main(["plan", "--hddl", DOMAIN, PROBLEM, "--check", str(bad)]) == 1
+    assert "E305" in capsys.readouterr().err
+    # a decomposition whose child is not the method's subtask is located in the IPC file
+    wrong = tmp_path / "wrong.ipc"
+    wrong.write_text(text.replace("-> m-drive-to 0", "-> m-drive-to 1"), encoding="utf-8")
+    assert main(["plan", "--hddl", DOMAIN, PROBLEM, "--check", str(wrong)]) == 1
+    err = capsys.readouterr().err
+    line = next(i for i, l in enumerate(text.split("\n"), start=1) if "-> m-drive-to 0" in l)
+    assert f"{wrong}:{line}:1: error[E958]" in err

@@ -18,7 +18,7 @@ as late as its preconditions allow) so that `dsl.plancheck.check_plan` can check
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Callable, Iterable, Mapping
 
 from ..diagnostics import MgError, Span, error
@@ -31,6 +31,7 @@ class IpcStep:
     id: int
     name: str
     args: tuple[str, ...]
+    line: int = field(default=0, compare=False)
 
 
 @dataclass(frozen=True)
@@ -40,6 +41,7 @@ class IpcDecomposition:
     args: tuple[str, ...]
     method: str
     children: tuple[int, ...]
+    line: int = field(default=0, compare=False)
 
 
 @dataclass(frozen=True)
@@ -158,11 +160,11 @@ def parse_ipc(text: str, file: str = "<plan>") -> IpcPlan:
             if arrow < 2 or arrow + 1 >= len(words):
                 raise _fail("expected 'ID TASK ARGS… -> METHOD CHILD-IDS…'", file, line_no)
             decompositions.append(IpcDecomposition(ident, words[1], tuple(words[2:arrow]), words[arrow + 1],
-                                                   tuple(number(w, line_no) for w in words[arrow + 2:])))
+                                                   tuple(number(w, line_no) for w in words[arrow + 2:]), line_no))
         else:
             if roots is not None:
                 raise _fail("a primitive action after the 'root' line", file, line_no)
-            actions.append(IpcStep(ident, words[1], tuple(words[2:])))
+            actions.append(IpcStep(ident, words[1], tuple(words[2:]), line_no))
     last = max(1, len(text.rstrip("\n").split("\n")))
     if not ended:
         raise _fail("no '<==' line: the plan is not closed", file, last)
@@ -179,7 +181,8 @@ def parse_ipc(text: str, file: str = "<plan>") -> IpcPlan:
 
 
 def to_document(ipc: IpcPlan, domain: Domain, network: TaskNetwork | None = None,
-                rename: Callable[[str], str] = lambda n: n, hidden: Iterable[str] = ()) -> dict:
+                rename: Callable[[str], str] = lambda n: n, hidden: Iterable[str] = (),
+                file: str = "<ipc plan>") -> dict:
     """The plan document (`mgc plan --format json` shape) of a parsed IPC plan, for `dsl.plancheck`.
 
     `rename` maps HDDL spellings to the domain's names; `hidden` actions of the network (an imported goal)
@@ -198,8 +201,8 @@ def to_document(ipc: IpcPlan, domain: Domain, network: TaskNetwork | None = None
     methods = {m.name: m for m in domain.methods}
     decomps = {d.id: d for d in ipc.decompositions}
 
-    def bad(message: str) -> MgError:
-        return MgError(error("E958", message, Span.unknown("<ipc plan>")))
+    def bad(message: str, line: int = 1) -> MgError:
+        return MgError(error("E958", message, Span(file, max(line, 1), 1, max(line, 1), 2)))
 
     def first_step(i: int) -> int | None:
         if i not in decomps:
@@ -215,7 +218,7 @@ def to_document(ipc: IpcPlan, domain: Domain, network: TaskNetwork | None = None
         d = decomps[i]
         method = methods.get(rename(d.method))
         if method is None:
-            raise bad(f"decomposition {d.id}: {d.method} is not a method of domain {domain.name}")
+            raise bad(f"decomposition {d.id}: {d.method} is not a method of domain {domain.name}", d.line)
         args = tuple(rename(a) for a in d.args)
         binding = dict(zip(method.task_args, args))
         kids: list[tuple[str, int]] = []
@@ -223,11 +226,11 @@ def to_document(ipc: IpcPlan, domain: Domain, network: TaskNetwork | None = None
         for sub in method.subtasks:
             pick = _match(sub, free, binding, {p.name for p in method.params}, decomps, actions, position, rename)
             if pick is None:
-                raise bad(f"decomposition {d.id}: no child for subtask {sub.label} of {method.name}")
+                raise bad(f"decomposition {d.id}: no child for subtask {sub.label} of {method.name}", d.line)
             free.remove(pick)
             kids.append((sub.label, pick))
         if free:
-            raise bad(f"decomposition {d.id}: children {free} are not subtasks of {method.name}")
+            raise bad(f"decomposition {d.id}: children {free} are not subtasks of {method.name}", d.line)
         children, firsts, ats = [], [], []
         after = _closure(method.order)
         starts = {sub_label: first_step(child) for sub_label, child in kids}
@@ -242,7 +245,7 @@ def to_document(ipc: IpcPlan, domain: Domain, network: TaskNetwork | None = None
         latest = min(firsts + ats + [bound])
         found = complete_binding(domain, method, binding, states, latest)
         if found is None:
-            raise bad(f"decomposition {d.id}: no binding of {method.name} satisfies its preconditions")
+            raise bad(f"decomposition {d.id}: no binding of {method.name} satisfies its preconditions", d.line)
         at, full = found
         out = {"label": label, "task": rename(d.task), "args": list(args), "method": method.name,
                "binding": full, "at": at, "children": children}

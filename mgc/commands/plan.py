@@ -62,7 +62,7 @@ def run(args: argparse.Namespace) -> int:
 
     domain, imported = load_domain(args)
     if args.check:
-        return _check(domain, args)
+        return _check(domain, args, imported)
     network = _network(domain, args)
     try:
         found = plan(domain, network, max_nodes=args.max_nodes, max_depth=args.max_depth)
@@ -125,8 +125,10 @@ def _print_plan(found: Plan) -> None:
         show(root, 0)
 
 
-def _check(domain, args: argparse.Namespace) -> int:
+def _check(domain, args: argparse.Namespace, imported=None) -> int:
     from dsl.plancheck import check_plan
+
+    from ..hddl_cli import ipc_document
 
     try:
         with open(args.check, encoding="utf-8") as fh:
@@ -134,7 +136,8 @@ def _check(domain, args: argparse.Namespace) -> int:
     except OSError as exc:
         raise MgError(error("E304", f"cannot read {args.check}: {exc.strerror}", Span.unknown(args.check))) from None
     try:
-        document = json.loads(text)
+        document = ipc_document(text, args.check, domain, imported) if text.lstrip().startswith("==>") \
+            else json.loads(text)          # the IPC 2020 plan format, or the JSON of --format json
     except json.JSONDecodeError as exc:
         raise MgError(error("E304", f"not JSON: {exc.msg}", Span(args.check, exc.lineno, exc.colno,
                                                                   exc.lineno, exc.colno + 1))) from None
@@ -148,5 +151,5 @@ def _check(domain, args: argparse.Namespace) -> int:
         diagnostics: list[Diagnostic] = [error("E305", str(p), Span.unknown(args.check)) for p in problems]
         print_diagnostics(diagnostics)
     else:
-        print(f"{args.check}: valid plan of {steps} actions for {args.file}")
+        print(f"{args.check}: valid plan of {steps} actions for {args.file or args.hddl[1]}")
     return 1 if problems else 0
