@@ -108,3 +108,23 @@ def test_an_imported_goal_is_exported_as_goal_again():
     assert "(:goal (and (at package_0 city_b)))" in exported.problem_text
     back = import_hddl(exported.domain_text, exported.problem_text, "d.hddl", "p.hddl")
     assert back.goal_action == "hddl_goal" and back.domain.network == imported.domain.network
+
+
+def test_exports_are_read_by_unified_planning(tmp_path):
+    """An outside HDDL reader (unified-planning's) accepts what export-hddl writes."""
+    reader = pytest.importorskip("unified_planning.io").PDDLReader
+    from tests.test_hddl_language import LANG
+
+    # (not pick_up.mg: unified-planning 1.3 cannot read a subtask label spelled like a task, `(search (SEARCH ?o))`)
+    for name, domain in (("lang", dsl.loads(LANG, "lang.mg")),
+                         ("transport", read_hddl(str(FIXTURES / "transport-domain.hddl"),
+                                                 str(FIXTURES / "transport-problem.hddl")).domain),
+                         ("swap", read_hddl(str(FIXTURES / "swap-domain.hddl"),
+                                            str(FIXTURES / "swap-problem.hddl")).domain)):
+        exported = export_hddl(domain)
+        d, p = tmp_path / f"{name}-d.hddl", tmp_path / f"{name}-p.hddl"
+        d.write_text(exported.domain_text, encoding="utf-8")
+        p.write_text(exported.problem_text, encoding="utf-8")
+        problem = reader().parse_problem(str(d), str(p))
+        assert len(problem.actions) == len(domain.operator_map) - (1 if "hddl_goal" in domain.operator_map else 0)
+        assert len(problem.methods) == len(domain.methods) and len(problem.tasks) == len(domain.tasks)

@@ -2,8 +2,8 @@
 
 `export_hddl(domain, strict=False) -> Exported`. Written: types with supertypes, the objects schemas name as
 ``:constants`` (the rest as the problem's ``:objects``), predicates, tasks, methods (``:parameters`` with the
-narrowed types, ``:precondition``, ``:subtasks`` with their labels, ``:ordering`` pair by pair,
-``:constraints``), actions (preconditions with ``(not (= …))``, effects with ``forall``), and the problem's
+narrowed types, ``:precondition`` including the (in)equality constraints as ``(not (= …))`` — which HDDL
+readers without ``:constraints`` accept too —, ``:subtasks`` with their labels, ``:ordering`` pair by pair), actions (preconditions with ``(not (= …))``, effects with ``forall``), and the problem's
 ``:htn`` (the initial network), ``:init``, and ``:goal`` when the network ends with an imported goal action
 (`dsl.hddl.reader.GOAL_ACTION`).
 
@@ -133,9 +133,12 @@ def export_hddl(domain: ir.Domain, strict: bool = False) -> Exported:
     def note_constants(args, variables: set[str]) -> None:
         constants.update(a for a in args if a not in variables and a in objects)
 
-    lines = [f"(define (domain {domain.name})",
-             "  (:requirements :negative-preconditions :hierarchy :typing :method-preconditions :equality "
-             ":universal-effects)"]
+    requirements = [":negative-preconditions", ":hierarchy", ":typing", ":method-preconditions"]
+    if any(m.constraints for m in domain.methods) or any(o.constraints for o in domain.operators):
+        requirements.append(":equality")
+    if any(o.forall for o in domain.operators):
+        requirements.append(":conditional-effects")       # PDDL's requirement that covers forall effects
+    lines = [f"(define (domain {domain.name})", f"  (:requirements {' '.join(requirements)})"]
     types = [t for t in domain.types if t.name != ROOT]
     if types:
         lines.append("  (:types " + " ".join(f"{t.name} - {t.parent or ROOT}" for t in types) + ")")
@@ -144,10 +147,13 @@ def export_hddl(domain: ir.Domain, strict: bool = False) -> Exported:
         body.append(f"  (:task {t.name} :parameters {_params(t.params)})")
     for m in domain.methods:
         variables = {p.name for p in m.params}
-        pre = [_atom(a, variables) for a in m.pre]
+        # constraints as equalities in the precondition (what :constraints means; more readers accept it)
+        pre = [_atom(a, variables) for a in m.pre] + [_constraint(c, variables) for c in m.constraints]
         for a in m.pre:
             note_constants(a.args, variables)
         note_constants(m.task_args, variables)
+        for c in m.constraints:
+            note_constants((c.left, c.right), variables)
         text = [f"  (:method {m.name}", f"    :parameters {_params(m.params)}",
                 f"    :task {_call(m.task, m.task_args, variables)}"]
         if pre:
@@ -159,10 +165,6 @@ def export_hddl(domain: ir.Domain, strict: bool = False) -> Exported:
         text.append(f"    :subtasks {_and(subs)}")
         if m.order:
             text.append("    :ordering " + _and([f"(< {a} {b})" for a, b in m.order]))
-        if m.constraints:
-            for c in m.constraints:
-                note_constants((c.left, c.right), variables)
-            text.append("    :constraints " + _and([_constraint(c, variables) for c in m.constraints]))
         body.append("\n".join(text) + ")")
     for op in domain.operators:
         if goal is not None and op is goal[1]:
