@@ -41,18 +41,20 @@ task achieve
 method solve_1 = solve: m: mark, a: achieve
   order m < a
 
+# Literals are joined most-bound first, ties in the order written: `free(x)` (a block without a goal position)
+# comes first where it occurs, since it is the rarest fact (none in these problems).
 # Blocks already in their final places, bottom-up (a block without a goal position is done when what is
 # below it is).
 method mark_table = mark vars x: block pre ontable(x), goal_table(x), not done(x):
   m: mark_done(x), r: mark
   order m < r
-method mark_table_free = mark vars x: block pre ontable(x), free(x), not done(x):
+method mark_table_free = mark vars x: block pre free(x), ontable(x), not done(x):
   m: mark_done(x), r: mark
   order m < r
 method mark_on = mark vars x: block, y: block pre on(x, y), done(y), goal_on(x, y), not done(x):
   m: mark_done(x), r: mark
   order m < r
-method mark_on_free = mark vars x: block, y: block pre on(x, y), done(y), free(x), not done(x):
+method mark_on_free = mark vars x: block, y: block pre free(x), on(x, y), done(y), not done(x):
   m: mark_done(x), r: mark
   order m < r
 method mark_end = mark:
@@ -70,7 +72,7 @@ method to_block_from_block = achieve vars x: block, y: block, z: block
 method to_table = achieve vars x: block, z: block pre clear(x), not done(x), goal_table(x), on(x, z), handempty:
   t: unstack(x, z), p: putdown(x), m: mark_done(x), r: achieve
   order t < p < m < r
-method free_to_table = achieve vars x: block, z: block pre clear(x), not done(x), free(x), on(x, z), handempty:
+method free_to_table = achieve vars x: block, z: block pre free(x), clear(x), not done(x), on(x, z), handempty:
   t: unstack(x, z), p: putdown(x), m: mark_done(x), r: achieve
   order t < p < m < r
 # ... else move a clear block that waits for its place out of the way; when nothing moves, stop.
