@@ -203,3 +203,13 @@ def test_cli_errors_have_no_traceback(tmp_path, capsys):
     assert not (tmp_path / "x.mg").exists()
     assert main(["import-hddl", str(tmp_path / "missing.hddl")]) == 1
     assert "E950" in capsys.readouterr().err
+
+
+def test_keywords_and_symbols_in_any_case():
+    upper = import_hddl(GOOD.upper(), PROBLEM.upper(), "d.hddl", "p.hddl")
+    lower = import_hddl(GOOD, PROBLEM, "d.hddl", "p.hddl")
+    a = plan(upper.domain, upper.domain.network)
+    b = plan(lower.domain, lower.domain.network)
+    assert [str(x).lower() for x in a.actions] == [str(x) for x in b.actions]
+    assert upper.hddl("CARRY") == "CARRY" and upper.mg("carry") == "CARRY"
+    assert upper.warnings == ()                                    # (:DOMAIN BASE) is the domain base
