@@ -152,3 +152,11 @@ def test_formatting_laws_on_every_fixture(path):
         pytest.skip("does not parse (formatting is refused)")
     assert format_source(once) == once
     assert same_program(text, once)
+
+
+def test_cli_standard_input(monkeypatch, capsys):
+    import io
+    import sys
+    monkeypatch.setattr(sys, "stdin", io.TextIOWrapper(io.BytesIO(b"objects  b1 :block\n")))
+    assert main(["fmt", "-"]) == 0
+    assert capsys.readouterr().out == "objects b1: block\n"

@@ -1,6 +1,7 @@
 """``mgc fmt FILE… [--check] [--stdout]``: the canonical layout of `.mg` files (`dsl.fmt`).
 
-Without `--check` each file that is not in the canonical layout is rewritten in place (atomically). With
+Without `--check` each file that is not in the canonical layout is rewritten in place (atomically); `-` reads
+standard input and prints the formatted text (for an editor's format program). With
 `--check` nothing is written and the exit code is 1 when any file would change (for CI). A file that does not
 parse is left alone and its syntax errors are printed; the exit code is then 1. JSON (``--format json``):
 ``{"files": [{"path", "changed", "diagnostics": [...]}]}`` (docs/cli.md).
@@ -13,7 +14,7 @@ import sys
 def register(subparsers) -> None:
     p = subparsers.add_parser("fmt", help="format .mg files in the canonical layout",
                               description="Rewrite .mg files in the one canonical layout (comments kept).")
-    p.add_argument("files", nargs="+", metavar="FILE.mg")
+    p.add_argument("files", nargs="+", metavar="FILE.mg", help="files to format ('-': standard input)")
     p.add_argument("--check", action="store_true", help="write nothing; exit 1 if a file is not formatted")
     p.add_argument("--stdout", action="store_true", help="print the formatted text instead of writing files")
     p.add_argument("--format", choices=("text", "json"), default="text")
@@ -32,14 +33,17 @@ def run(args) -> int:
     failed = False
     for path in args.files:
         try:
-            with open(path, "rb") as fh:
-                text, diagnostics = decode_source(fh.read(), path)
+            if path == "-":  # standard input to standard output (an editor's format program)
+                text, diagnostics = decode_source(sys.stdin.buffer.read(), "<stdin>")
+            else:
+                with open(path, "rb") as fh:
+                    text, diagnostics = decode_source(fh.read(), path)
         except OSError:
             text, diagnostics = None, check_file(path)[1]
         formatted = None
         if text is not None:
             try:
-                formatted = format_source(text, path)
+                formatted = format_source(text, "<stdin>" if path == "-" else path)
             except MgError as exc:
                 diagnostics = exc.diagnostics
         changed = formatted is not None and formatted != text
@@ -47,8 +51,9 @@ def run(args) -> int:
             failed = True
         elif changed and args.check:
             failed = True
-        elif args.stdout:
+        elif args.stdout or path == "-":
             sys.stdout.write(formatted)
+            changed = changed and path != "-"
         elif changed:
             atomic_write(path, formatted)
         rows.append((path, changed, diagnostics))
