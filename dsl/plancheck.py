@@ -91,7 +91,7 @@ class _Checker:
         self.methods: dict[str, Method] = tables["methods"]
         self._types: dict[str, frozenset[str]] = tables["types"]
         self._method_types: dict[str, dict[str, str]] = tables["method_types"]
-        self._closures: dict[tuple, list] = tables["closures"]
+        self._closures: dict[tuple, tuple] = tables["closures"]
         self._affords: dict[tuple[str, str], bool] = tables["affords"]
 
     def report(self, where: str, message: str) -> None:
@@ -159,32 +159,32 @@ class _Checker:
     def execute(self, i: int, name: str, args: tuple[str, ...], state: set[Fact]) -> None:
         if name == "?":
             return
-        where = f"plan[{i}]"
-        text = f"{name}({', '.join(args)})"
+        def say(message: str) -> None:      # the location and the action's text are formatted only for a report
+            self.report(f"plan[{i}]", f"{name}({', '.join(args)}): {message}")
+
         op = self.domain.operator_map.get(name)
         if op is None:
-            self.report(where, f"{text}: {name} is not an operator of the domain")
+            say(f"{name} is not an operator of the domain")
             return
         if len(args) != len(op.params):
-            self.report(where, f"{text}: {name} takes {len(op.params)} argument(s)")
+            say(f"{name} takes {len(op.params)} argument(s)")
             return
         binding = {p.name: a for p, a in zip(op.params, args)}
         for p, a in zip(op.params, args):
             if not self.well_typed(a, p.type):
-                self.report(where, f"{text}: argument {p.name} must be an object of type {p.type}, got {a!r}")
+                say(f"argument {p.name} must be an object of type {p.type}, got {a!r}")
         if args and args[0] in self.domain.object_map:
             obj_type = self.domain.object_map[args[0]].type
             if not self.affords(obj_type, name):
-                self.report(where, f"{text}: {obj_type} {args[0]} does not afford {name}")
+                say(f"{obj_type} {args[0]} does not afford {name}")
         for atom in op.pre:
             if not self.truth(state, atom, binding):
                 shown = f"{atom.predicate}({', '.join(binding.get(a, a) for a in atom.args)})"
-                self.report(where, f"{text}: precondition {'not ' if atom.negated else ''}{shown} "
-                                   f"does not hold after {i} action(s)")
+                say(f"precondition {'not ' if atom.negated else ''}{shown} does not hold after {i} action(s)")
         for c in op.constraints:
             left, right = binding.get(c.left, c.left), binding.get(c.right, c.right)
             if (left == right) == c.negated:
-                self.report(where, f"{text}: constraint {left} {'!=' if c.negated else '=='} {right} does not hold")
+                say(f"constraint {left} {'!=' if c.negated else '=='} {right} does not hold")
         get = binding.get
         deleted = [(atom.predicate, tuple([get(a, a) for a in atom.args])) for atom in op.delete]
         added = [(atom.predicate, tuple([get(a, a) for a in atom.args])) for atom in op.add]
@@ -242,10 +242,10 @@ class _Checker:
         if not isinstance(node, dict) or not isinstance(node.get("task"), str):
             self.report(where, "expected a node with label, task and args")
             return []
-        task, args = node["task"], tuple(str(a) for a in node.get("args", []))
-        text = f"{task}({', '.join(args)})"
+        task, args = node["task"], tuple(map(str, node.get("args", ())))
         if "method" not in node:
-            return self.leaf(node, where, task, args, text)
+            return self.leaf(node, path, task, args)
+        text = f"{task}({', '.join(args)})"
         children = node.get("children") if isinstance(node.get("children"), list) else []
         if not isinstance(node.get("children"), list):
             self.report(where, f"{text}: children missing")
@@ -316,21 +316,24 @@ class _Checker:
         for label, child in kids.items():
             self.timing(child, max(ready, child_ready.get(label, 0)), mine)
 
-    def leaf(self, node: Mapping, where: str, task: str, args: tuple[str, ...], text: str) -> list[int]:
+    def leaf(self, node: Mapping, path: str, task: str, args: tuple[str, ...]) -> list[int]:
+        def say(message: str) -> None:      # the location and the task's text are formatted only for a report
+            self.report(f"tree {path}", f"{task}({', '.join(args)}): {message}")
+
         if task not in self.domain.operator_map:
-            self.report(where, f"{text}: a leaf must be an operator, and {task} is not (no method given)")
+            say(f"a leaf must be an operator, and {task} is not (no method given)")
             return []
         step = node.get("step")
         if not isinstance(step, int) or isinstance(step, bool) or not 0 <= step < len(self.actions):
-            self.report(where, f"{text}: 'step' must index the plan (0..{len(self.actions) - 1})")
+            say(f"'step' must index the plan (0..{len(self.actions) - 1})")
             return []
         if step in self.claimed:
-            self.report(where, f"{text}: plan step {step} already belongs to {self.claimed[step]}")
+            say(f"plan step {step} already belongs to tree {self.claimed[step]}")
             return []
-        self.claimed[step] = where
+        self.claimed[step] = path
         if self.actions[step] != (task, args):
             name, got = self.actions[step]
-            self.report(where, f"{text}: plan step {step} is {name}({', '.join(got)})")
+            say(f"plan step {step} is {name}({', '.join(got)})")
         return [step]
 
     def check_binding(self, where: str, text: str, method: Method, binding: Mapping[str, str],
@@ -364,15 +367,29 @@ class _Checker:
                 ready: int | None) -> dict[str, int]:
         """Check the (closed) order on the leaves; return, per task, the first step it may be decomposed at."""
         key = tuple(order)
-        closed = self._closures.get(key)
-        if closed is None:
-            closed = self._closures[key] = sorted(_closure(order))
+        entry = self._closures.get(key)
+        if entry is None:
+            closed = sorted(_closure(order))
+            preds: dict[str, list[str]] = {}
+            for a, b in closed:
+                preds.setdefault(b, []).append(a)
+            entry = self._closures[key] = (closed, preds)
+        closed, preds = entry
+        # a subtree's leaves are [first, last] (or [step], or [] when it has none)
         for a, b in closed:
-            if leaves.get(a) and leaves.get(b) and max(leaves[a]) >= min(leaves[b]):
-                self.report(where, f"ordering {a} < {b} violated: step {max(leaves[a])} of {a} is not before "
-                                   f"step {min(leaves[b])} of {b}")
-        return {label: max([ready or 0] + [max(leaves[a]) + 1 for a, b in closed if b == label and leaves.get(a)])
-                for label in leaves}
+            la, lb = leaves.get(a), leaves.get(b)
+            if la and lb and la[-1] >= lb[0]:
+                self.report(where, f"ordering {a} < {b} violated: step {la[-1]} of {a} is not before "
+                                   f"step {lb[0]} of {b}")
+        out: dict[str, int] = {}
+        for label in leaves:
+            first = ready or 0
+            for a in preds.get(label, ()):
+                la = leaves.get(a)
+                if la and la[-1] + 1 > first:
+                    first = la[-1] + 1
+            out[label] = first
+        return out
 
 
 def _product(pools: list[list[str]]) -> Iterable[tuple[str, ...]]:
