@@ -77,6 +77,17 @@ def _derived_recognition(domain: ir.Domain) -> dict:
                 warnings=[dict(d.to_json(), file=d.span.file) for d in derivation.diagnostics])
 
 
+def _hddl_parts(schema) -> dict:
+    """``constraints`` (``[left, "!=" | "==", right]``) and ``forall`` effects, present only when used."""
+    out: dict = {}
+    if schema.constraints:
+        out["constraints"] = [[c.left, "!=" if c.negated else "==", c.right] for c in schema.constraints]
+    for e in getattr(schema, "forall", ()):
+        out.setdefault("forall", []).append({"params": _params(e.params), "atom": _atom(e.atom),
+                                             "delete": e.delete})
+    return out
+
+
 def domain_to_json(domain: ir.Domain) -> dict:
     """The JSON document of a checked Domain (key order is stable)."""
     rec = domain.recognition
@@ -89,14 +100,15 @@ def domain_to_json(domain: ir.Domain) -> dict:
         "predicates": [{"name": p.name, "params": _params(p.params)} for p in domain.predicates],
         "init": [_atom(a) for a in domain.init],
         "operators": [{"name": o.name, "params": _params(o.params), "pre": [_atom(a) for a in o.pre],
-                       "add": [_atom(a) for a in o.add], "del": [_atom(a) for a in o.delete]}
+                       "add": [_atom(a) for a in o.add], "del": [_atom(a) for a in o.delete], **_hddl_parts(o)}
                       for o in domain.operators],
         "tasks": [{"name": t.name, "params": _params(t.params)} for t in domain.tasks],
         "methods": [{"name": m.name, "task": m.task, "args": list(m.task_args), "params": _params(m.params),
                      "pre": [_atom(a) for a in m.pre],
                      "subtasks": [{"label": s.label, "task": s.task, "args": list(s.args)} for s in m.subtasks],
-                     "order": [list(pair) for pair in m.order]}
+                     "order": [list(pair) for pair in m.order], **_hddl_parts(m)}
                     for m in domain.methods],
+        **({"network": domain.network.to_json()} if domain.network is not None else {}),
         "categories": list(domain.categories),
         "raisable": list(domain.raisable),
         "lexicon": [{"phrase": e.text, "category": str(e.category),

@@ -90,3 +90,21 @@ def test_check_reports_bad_constructs(tmp_path, extra, code, needle):
         dsl.load(str(path))
     found = [(d.code, d.message, d.span.line) for d in info.value.diagnostics]
     assert any(c == code and needle in m and line == base.count("\n") + 1 for c, m, line in found), found
+
+
+def test_compile_json_carries_the_constructs(tmp_path, capsys):
+    import json
+
+    from mgc.cli import main
+
+    src = tmp_path / "lang.mg"
+    src.write_text(LANG, encoding="utf-8")
+    out = tmp_path / "lang.json"
+    assert main(["compile", str(src), "-o", str(out)]) == 0
+    doc = json.loads(out.read_text(encoding="utf-8"))
+    move = next(o for o in doc["operators"] if o["name"] == "MOVE")
+    assert move["constraints"] == [["f", "!=", "g"]]
+    assert move["forall"][0]["delete"] and move["forall"][0]["atom"]["predicate"] == "seen"
+    parcel = next(m for m in doc["methods"] if m["name"] == "go_parcel")
+    assert parcel["constraints"] == [["x", "==", "q"]]
+    assert doc["network"]["order"] == [["t1", "t2"]]
