@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings, strategies as st
 
 from dsl.loader import check_source
 from dsl.parser import parse_module
@@ -125,3 +126,25 @@ def test_completion_of_claims():
     assert {"fig8_learned", "first_and_last"} <= labels("check fig8 within ")
     nonterminals = labels("grammar g2 <A> -> <B> ;\n  <B> -> <")  # this grammar's, not trapezoid's
     assert {"A", "B"} <= nonterminals and "T1" not in nonterminals
+
+
+SNIPPETS = ["", "(", ")", ":", "$", "\"", "\\", "<", ">", "{", "lexicon ", "order ", "pre ", "→", "\n", "x, y"]
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.lists(st.tuples(st.integers(0, len(PICK_UP)), st.integers(0, 8), st.sampled_from(SNIPPETS)),
+                max_size=4), st.integers(0, len(PICK_UP)))
+def test_the_model_never_fails_on_edited_text(edits, cursor):
+    """Whatever the edits, every request's answer is computed without an exception."""
+    text = PICK_UP
+    for at, cut, snippet in edits:
+        text = text[:at] + snippet + text[at + cut:]
+    index = index_of(text)
+    domain, _ = check_source(text, "x.mg")
+    for occ in index.occurrences[::7]:
+        assert hover_text(index, occ, domain)
+        assert index.definitions(occ)
+    document_symbols(index)
+    folding_ranges(index, text)
+    semantic_tokens(index)
+    complete(text, min(cursor, len(text)), index)
