@@ -104,6 +104,9 @@ async def test_failing_claim_is_a_diagnostic_at_its_line(client: LanguageClient)
     (d,) = await diagnostics(client, uri, 1, timeout=60)
     assert d.range.start.line == text.count("\n") - 1
     assert "claim fails" in d.message
+    h = await client.text_document_hover_async(lsp.HoverParams(lsp.TextDocumentIdentifier(uri),
+                                                                lsp.Position(d.range.start.line, 2)))
+    assert "claim fail" in h.contents.value
 
 
 async def test_hover_operator_task_phrase_and_recognition_category(client: LanguageClient):

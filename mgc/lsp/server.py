@@ -70,6 +70,7 @@ class Analysis:
     domain: ir.Domain | None
     diagnostics: list[Diagnostic]
     claims: list[Diagnostic] = field(default_factory=list)
+    claim_results: list[tuple[Span, str, str]] = field(default_factory=list)  # (claim, status, message)
 
     @cached_property
     def index(self) -> Index:
@@ -91,20 +92,30 @@ class Document:
         return Analysis(text, path, version, module, domain, diagnostics)
 
 
-def claim_diagnostics(domain: ir.Domain, base_dir: str | None) -> list[Diagnostic]:
-    """Failing `check` claims of a checked domain, as errors at the claim (cheap bounds, no built-ins)."""
+def verify_claims(domain: ir.Domain, base_dir: str | None) -> tuple[list[Diagnostic], list[tuple[Span, str, str]]]:
+    """The `check` claims of a checked domain verified with small bounds (no built-ins): the failing ones as
+    errors at the claim, and every result as (claim span, status, message) for hovers."""
     import verify
     options = verify.VerifyOptions(builtins=False, base_dir=base_dir, **CLAIM_BOUNDS)
     try:
         report = verify.run(domain, options)
     except MgError as exc:
-        return list(exc.diagnostics)
+        return list(exc.diagnostics), []
     out = []
     for r in report.results:
         if r.status == verify.Status.FAIL:
             counter = f" (counterexample: {' '.join(r.counterexample)})" if r.counterexample else ""
             out.append(Diagnostic(Severity.ERROR, r.rule, f"claim fails: {r.message}{counter}", r.span))
-    return out
+    return out, [(r.span, r.status.value, r.message) for r in report.results]
+
+
+def _claim_hover(a: Analysis, span: Span) -> str:
+    results = [(status, message) for s, status, message in a.claim_results if (s.line, s.column) == (span.line,
+                                                                                                    span.column)]
+    if not results:
+        return "**claim** — not verified (the file has errors, or the verification has not finished)"
+    status, message = results[0]
+    return f"**claim {status}** (bounds: {', '.join(f'{k} {v}' for k, v in CLAIM_BOUNDS.items())})\n\n{message}"
 
 
 def _encoding(ls: LanguageServer) -> str:
@@ -175,7 +186,7 @@ class MgServer(LanguageServer):
         if a.domain is not None and a.domain.claims:
             await asyncio.sleep(CLAIM_DELAY_SECONDS)
             base = str(Path(a.path).parent) if not a.path.startswith("<") else None
-            a.claims = await loop.run_in_executor(self.verify_pool, claim_diagnostics, a.domain, base)
+            a.claims, a.claim_results = await loop.run_in_executor(self.verify_pool, verify_claims, a.domain, base)
             if a.claims and self._is_current(uri, version):
                 self.publish(uri, a)
 
@@ -236,9 +247,14 @@ def make_server() -> MgServer:
         else:
             found = [e for _, e in iter_lex_entries(a.index.module) if e.phrase_span.line == line
                      and e.phrase_span.column <= column < e.phrase_span.end_column]
-            if not found:
+            claims = [c for c in a.index.module.decls if isinstance(c, ast.ClaimNode)
+                      and c.span.line <= line <= c.span.end_line]
+            if found:
+                text, span = describe.lexicon_hover(found[0], a.domain), found[0].phrase_span
+            elif claims:
+                text, span = _claim_hover(a, claims[0].span), claims[0].span
+            else:
                 return None
-            text, span = describe.lexicon_hover(found[0], a.domain), found[0].phrase_span
         return lsp.Hover(lsp.MarkupContent(lsp.MarkupKind.Markdown, text), _range(lines, span))
 
     @server.feature(lsp.TEXT_DOCUMENT_DEFINITION)
