@@ -8,7 +8,7 @@ import pytest
 
 import dsl
 from dsl.diagnostics import MgError
-from dsl.hddl import hddl_to_mg, import_hddl, read_hddl
+from dsl.hddl import hddl_to_mg, import_hddl, read_hddl, write_mg
 from dsl.htn import enumerate_plans, plan
 from dsl.plancheck import check_plan
 from mgc.cli import main
@@ -213,3 +213,19 @@ def test_keywords_and_symbols_in_any_case():
     assert [str(x).lower() for x in a.actions] == [str(x) for x in b.actions]
     assert upper.hddl("CARRY") == "CARRY" and upper.mg("carry") == "CARRY"
     assert upper.warnings == ()                                    # (:DOMAIN BASE) is the domain base
+
+
+def test_subtask_labels_are_made_safe_unique_and_keep_their_ordering():
+    text = GOOD.replace(":ordered-subtasks (and (s1 (unlock ?b)) (s2 (carry ?b spot ?p)))",
+                        ":subtasks (and (ORDER (unlock ?b)) (s-2 (carry ?b spot ?p)) (s_2 (unlock ?b)))"
+                        " :ordering (and (< order S-2) (< s-2 s_2))")
+    imported = import_hddl(text, PROBLEM, "d.hddl", "p.hddl")
+    m = imported.domain.methods[0]
+    assert [s.label for s in m.subtasks] == ["ORDER", "s_2", "s_2_"]
+    assert m.order == (("ORDER", "s_2"), ("s_2", "s_2_"))
+    reloaded = dsl.loads(write_mg(imported.domain), "x.mg")          # `order` is a keyword only in lower case
+    assert reloaded.methods == imported.domain.methods
+    dup = text.replace("(s_2 (unlock ?b))", "(S-2 (unlock ?b))")
+    with pytest.raises(MgError) as info:
+        import_hddl(dup, None, "d.hddl")
+    assert "duplicate subtask label S-2" in info.value.diagnostics[0].message

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from .. import ir
 from ..diagnostics import Diagnostic, MgError, Span, error, warning
 from ..network import TaskInstance, TaskNetwork
-from .names import NameTable, VarScope, safe_name
+from .names import RESERVED, NameTable, VarScope, safe_name
 from .sexpr import Node, SList, Sym, read_sexpr
 
 GOAL_ACTION = "hddl_goal"
@@ -336,18 +336,30 @@ class _Importer:
                                           tuple(effects["del"]), node.span, tuple(constraints),
                                           tuple(effects["forall"])))
 
-    def subtasks(self, node: Node, scope: VarScope, owner: str, prefix: str) -> list[ir.Subtask]:
+    def subtasks(self, node: Node, scope: VarScope, owner: str,
+                 prefix: str) -> tuple[list[ir.Subtask], dict[str, str]]:
+        """The subtasks and ``lower-cased HDDL label → .mg label`` (labels made safe and unique; unlabelled
+        subtasks get `prefix` + their position)."""
         node = _list(node, f"the subtasks of {owner}")
         parts = node.items[1:] if node.head() == "and" else ((node,) if node.items else ())
         out = []
+        labels: dict[str, str] = {}
+        used: set[str] = set()
         for i, part in enumerate(parts):
             part = _list(part, f"a subtask of {owner}")
             if len(part.items) == 2 and isinstance(part.items[0], Sym) and isinstance(part.items[1], SList):
                 label_sym, call = part.items[0], part.items[1]
-                label = safe_name(label_sym.text)
+                if label_sym.lower in labels:
+                    raise _err("E953", f"duplicate subtask label {label_sym.text} in {owner}", label_sym)
+                text = label_sym.text
             else:
-                label_sym, call = None, part
-                label = f"{prefix}{i}"
+                label_sym, call, text = None, part, f"{prefix}{i}"
+            label = safe_name(text)
+            while label in used or label in RESERVED:
+                label += "_"
+            used.add(label)
+            if label_sym is not None:
+                labels[label_sym.lower] = label
             head = _sym(call.items[0] if call.items else call, f"a task name in {owner}")
             task = self.names.get("schema", head.text)
             if task is None:
@@ -355,10 +367,7 @@ class _Importer:
             args = [self.argument(a, scope, owner) for a in call.items[1:]]
             self.check_args(head.text, self.schemas[task], args, call)
             out.append(ir.Subtask(label, task, tuple(a for a, _ in args), part.span))
-        labels = [s.label for s in out]
-        while len(set(labels)) != len(labels) or any(l in ("order",) for l in labels):
-            raise _err("E953", f"duplicate subtask label in {owner}", node)
-        return out
+        return out, labels
 
     def ordering(self, node: Node, labels: dict[str, str], owner: str) -> list[tuple[str, str]]:
         node = _list(node, f"the ordering of {owner}")
@@ -381,15 +390,15 @@ class _Importer:
         if len(sub_keys) > 1:
             raise _err("E952", f"{owner} has both {sub_keys[0]} and {sub_keys[1]}", node)
         subtasks: list[ir.Subtask] = []
+        labels: dict[str, str] = {}
         order: list[tuple[str, str]] = []
         if sub_keys:
-            subtasks = self.subtasks(keys[sub_keys[0]], scope, owner, "task")
+            subtasks, labels = self.subtasks(keys[sub_keys[0]], scope, owner, "task")
             if sub_keys[0].startswith(":ordered"):
                 order = [(a.label, b.label) for a, b in zip(subtasks, subtasks[1:])]
         if ":ordering" in keys:
             if sub_keys and sub_keys[0].startswith(":ordered") and _list(keys[":ordering"], ":ordering").items:
                 raise _err("E952", f"{owner}: :ordering with ordered subtasks", keys[":ordering"])
-            labels = {s.label.lower(): s.label for s in subtasks}
             order += self.ordering(keys[":ordering"], labels, owner)
         return subtasks, order
 
