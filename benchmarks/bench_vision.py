@@ -147,6 +147,8 @@ def main() -> int:
                    "speed": speed(speed_path)}
         results["noisy"] = accuracy(sequences, NoiseModel(), folder, "noisy")
         results["noise_free"] = accuracy(sequences, NoiseModel.none(), folder, "clean", FAST)
+    import resource
+    results["peak_rss_mib"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(json.dumps(results, indent=2, ensure_ascii=False))
     if args.json:
         Path(args.json).write_text(json.dumps(results, indent=2, ensure_ascii=False), encoding="utf-8")
