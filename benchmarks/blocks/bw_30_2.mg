@@ -46,8 +46,9 @@ task achieve
 method solve_1 = solve: m: mark, a: achieve
   order m < a
 
-# Literals are joined most-bound first, ties in the order written: `free(x)` (a block without a goal position)
-# comes first where it occurs, since it is the rarest fact (none in these problems).
+# Literals are joined most-bound first, ties in the order written, so the rarest facts come first: `free(x)`
+# (a block without a goal position; none in these problems), and a clear done block `y` before the block `x`
+# whose final place it is (few blocks are both clear and done; most clear blocks are not done).
 # Blocks already in their final places, bottom-up (a block without a goal position is done when what is
 # below it is).
 method mark_table = mark vars x: block pre ontable(x), goal_table(x), not done(x):
@@ -67,11 +68,11 @@ method mark_end = mark:
 # Gupta & Nau: move a clear block to its final place when that place is ready, ...
 # (one method per way of taking the block — from the table or from a block z — so that no `take` task is needed)
 method to_block = achieve vars x: block, y: block
-    pre clear(x), not done(x), ontable(x), goal_on(x, y), done(y), clear(y), handempty:
+    pre clear(y), done(y), goal_on(x, y), clear(x), not done(x), ontable(x), handempty:
   t: pickup(x), s: stack(x, y), m: mark_done(x), r: achieve
   order t < s < m < r
 method to_block_from_block = achieve vars x: block, y: block, z: block
-    pre clear(x), not done(x), goal_on(x, y), done(y), clear(y), on(x, z), handempty:
+    pre clear(y), done(y), goal_on(x, y), clear(x), not done(x), on(x, z), handempty:
   t: unstack(x, z), s: stack(x, y), m: mark_done(x), r: achieve
   order t < s < m < r
 method to_table = achieve vars x: block, z: block pre clear(x), not done(x), goal_table(x), on(x, z), handempty:
