@@ -60,7 +60,21 @@ HOME = (0.0, 0.2258, 0.0, 1.1218, 0.0, 1.794, 0.0, FINGER_OPEN)
 """Start configuration: the TCP 0.4 m above the table at (0.4, 0), pointing down, fingers open."""
 
 ASSEMBLY_ORIGIN = Pose(0.45, -0.17, 0.0)
-"""Where the first bar of the assembly goes; the loose parts lie in rows at y ≥ 0.12 m."""
+"""Where the first bar of the assembly goes when the whole assembly then lies in the site (`site_layout`);
+the loose parts lie in rows at y ≥ 0.12 m."""
+
+REACH = (0.43, 0.66)
+"""Distances (m) from the arm's base axis between which the site's grasps lie. Top-down grasps at table height
+are reachable within the joint limits from 0.40 to 0.70 m (inverse kinematics over the table; closer in, the
+elbow `arm_4_joint` would have to fold past its 1.97 rad limit, farther out the arm is stretched); the margins
+leave room for the straight-line moves of Fig. 12 between them."""
+
+SITE_Y_MAX = 0.06
+"""The assembly site ends 6 cm before the row of loose screws (y = 0.12 m), so the hand never reaches for a
+loose part over the assembly."""
+
+E_REACH = "E805"
+"""An assembly the arm cannot build: a part's planned or start pose out of the LWA3's reach."""
 
 
 def part_name(obj: ObjectId) -> str:
@@ -134,6 +148,31 @@ def pose_of(x4: np.ndarray) -> np.ndarray:
     return np.array([[-c, -s, 0.0, x4[0]], [-s, c, 0.0, x4[1]], [0.0, 0.0, -1.0, x4[2]], [0.0, 0.0, 0.0, 1.0]])
 
 
+def neutral_yaw(position: Sequence[float]) -> float:
+    """The TCP heading at a table position with the wrist joint `arm_7_joint` near zero: the heading of `HOME`
+    (0 at (0.4, 0)) turned toward the position by the base joint (heading ≈ q1 − q7 for the top-down arm).
+    Headings chosen near it keep the wrist in the middle of its ±3.14 rad range wherever the hand goes."""
+    return math.atan2(float(position[1]), float(position[0]))
+
+
+def wrist_heading(yaw: float, position: Sequence[float]) -> float:
+    """The representative of heading `yaw` (mod 2π) nearest `neutral_yaw(position)`."""
+    n = neutral_yaw(position)
+    return n + math.remainder(yaw - n, 2 * math.pi)
+
+
+def bar_grasp_heading(part: np.ndarray, goal: np.ndarray) -> float:
+    """The TCP heading for grasping a bar at frame `part` that goes to frame `goal`: one of the two (the bar
+    is grasped across, either way round) whose turn from the wrist's neutral heading, at the grasp plus at the
+    release, is smallest — so carrying the bar through a half turn never winds the wrist to its limit."""
+    theta = math.atan2(part[1, 0], part[0, 0])
+    turn = math.atan2(goal[1, 0], goal[0, 0]) - theta
+    n_pick, n_place = neutral_yaw(part[:2, 3]), neutral_yaw(goal[:2, 3])
+    options = [wrist_heading(theta + k * math.pi, part[:2, 3]) for k in (0, 1)]
+    return min(options, key=lambda g: abs(math.remainder(g - n_pick, 2 * math.pi))
+               + abs(math.remainder(g + turn - n_place, 2 * math.pi)))
+
+
 def grasp_x4(part: np.ndarray, obj: ObjectId, kit: Kit, near_yaw: float = 0.0) -> np.ndarray:
     """Task coordinates of the TCP grasping a part at frame `part`: above its frame by `grip_height`,
     fingers across a bar (heading = the bar's, up to a half turn: the one nearest `near_yaw`), any heading
@@ -203,18 +242,53 @@ PREDICTION_RATE = 25.0
 samples every `PATH_STEP` anyway; the prediction follows the same Eq. (2) as the controller."""
 
 
+SETTLE_LIMIT = 5.0
+"""Seconds after a move's profile ends that `predict_path` (given ``until``) keeps settling the predicted arm
+toward the goal: a long move combined with a large wrist turn lags its reference by a few centimetres and
+settles in about a second; one still short after this long is stopped (a joint limit, out of reach)."""
+
+
 def predict_path(model: Model, q0: np.ndarray, tcp: int, arm: np.ndarray, move: MoveProfile, gains: Gains,
-                 rate: float = PREDICTION_RATE, settle: float = 0.3) -> np.ndarray:
-    """The joint path (K, dof) the arm will follow for `move`, simulated with Eq. (2) at `rate`."""
+                 rate: float = PREDICTION_RATE, settle: float = 0.3, until: float | None = None) -> np.ndarray:
+    """The joint path (K, dof) the arm will follow for `move`, simulated with Eq. (2) at `rate`; the joints
+    stop at their URDF limits, as the simulated arm's do. With `until` (m), the prediction goes on settling
+    after the profile (at most `SETTLE_LIMIT` s) until the TCP is within `until` of the goal in task
+    coordinates, as the controller waits on ``[|x − x_r| < ε]``."""
     dt = 1.0 / rate
     q = np.array(q0, dtype=float)
     out = [q.copy()]
     chain = ArmChain.build(model, tcp, arm)
-    for k in range(1, int(math.ceil((move.tn + settle) * rate)) + 1):
+    lo, hi = model.lower[arm], model.upper[arm]
+    steps = int(math.ceil((move.tn + settle) * rate))
+    extra = int(math.ceil(SETTLE_LIMIT * rate)) if until is not None else 0
+    for k in range(1, steps + extra + 1):
+        if k > steps:
+            x = x4_of(fk(model, q)[tcp])
+            x[3] = move.x_n[3] + math.remainder(x[3] - move.x_n[3], 2 * math.pi * YAW_SCALE)
+            if float(np.linalg.norm(x - move.x_n)) <= until:
+                break
         x_r, v_r = move.sample((k - 1) * dt)
-        q[arm] += eq2_velocity(model, q, tcp, arm, x_r, v_r, gains, chain=chain) * dt
+        q[arm] = np.clip(q[arm] + eq2_velocity(model, q, tcp, arm, x_r, v_r, gains, chain=chain) * dt, lo, hi)
         out.append(q.copy())
     return np.array(out)
+
+
+REACH_TOLERANCE = 0.005
+"""Largest distance (m, task coordinates: position and heading · `YAW_SCALE`) between a move's goal and where
+the predicted path ends for the goal to count as reached; the settling controller then closes the rest to ε.
+A path that ends farther away has run into a joint limit or out of the arm's reach."""
+
+
+def path_shortfall(model: Model, path: np.ndarray, tcp: int, arm: np.ndarray, goal: np.ndarray
+                   ) -> tuple[float, tuple[str, ...]]:
+    """How far (task coordinates) the end of a predicted `path` is from `goal`, and the joints of `arm`
+    that end at a limit (what stops the arm when it falls short)."""
+    end = path[-1]
+    x = x4_of(fk(model, end)[tcp])
+    x[3] = goal[3] + math.remainder(x[3] - goal[3], 2 * math.pi * YAW_SCALE)
+    at_limit = tuple(model.dof_names[d] for d in arm
+                     if end[d] <= model.lower[d] + 1e-6 or end[d] >= model.upper[d] - 1e-6)
+    return float(np.linalg.norm(x - goal)), at_limit
 
 
 def allowed_contacts(graph: ConnectionGraph, table: str = "table") -> frozenset[tuple[str, str]]:
@@ -372,14 +446,14 @@ class StaticCheck:
 def static_check(model: Model, kit: Kit, connections: Sequence, gains: Gains, v_max: float, a_max: float,
                  start: Mapping[ObjectId, np.ndarray] | None = None) -> StaticCheck:
     """Every placement and every arm path of Fig. 13's expansion of `connections`, checked before anything
-    moves: the parts are placed in the grammar's order at the poses `plan_layout` gives; each object's six
+    moves: the parts are placed in the grammar's order at the poses `site_layout` gives; each object's six
     moves (above, down, grasp; up, above the goal, down, release; up) are predicted with Eq. (2)
     (`predict_path`) and checked with the carried part moving with the hand. `start` overrides where the
     loose parts lie (default `loose_layout`)."""
-    from dsl.assembly import graph_from_symbols, plan_layout
+    from dsl.assembly import graph_from_symbols
 
     graph = graph_from_symbols(connections, kit)
-    planned = {o: part_transform(p) for o, p in plan_layout(graph, kit, ASSEMBLY_ORIGIN).items()}
+    planned = {o: part_transform(p) for o, p in site_layout(graph, kit).items()}
     poses = dict(loose_layout(graph, kit))
     poses.update(start or {})
     tcp = model.link_index("tcp")
@@ -433,3 +507,114 @@ def graph_connections_in_order(connections: Sequence):
     from dsl.assembly import parse_symbol
 
     return [parse_symbol(c) if isinstance(c, str) else c for c in connections]
+
+
+SITE_STEP = 0.005
+"""Grid step (m) of the translations `site_layout` tries; 161 × 161 translations per rotation, vectorized."""
+
+SITE_SHIFT = 0.4
+"""Largest translation (m, each axis) `site_layout` tries from `ASSEMBLY_ORIGIN`."""
+
+SITE_TURNS = tuple(sorted(range(-180, 181, 15), key=lambda d: (abs(d), d)))
+"""Rotations (degrees) of the whole assembly about its first bar that `site_layout` tries, smallest first."""
+
+
+def _site_points(layout: Mapping[ObjectId, Pose], graph: ConnectionGraph, kit: Kit):
+    """Grasp points (a part's frame: they must be within `REACH`) and outline points (bar ends and screws:
+    they must stay on the site's side of `SITE_Y_MAX`), with the part each belongs to."""
+    kinds = graph.kinds
+    grasp, outline = [], []
+    for o, p in sorted(layout.items()):
+        grasp.append((o, (p.x, p.y)))
+        if o.type == BAR:
+            half = kit.bar(kinds[o]).length / 2
+            outline.extend((o, p.apply(u)) for u in (-half, half))
+        else:
+            outline.append((o, (p.x, p.y)))
+    return grasp, outline
+
+
+def _site_violation(pts: np.ndarray, kind: np.ndarray) -> np.ndarray:
+    """(…, n) violation (m) of each point: grasp points outside the `REACH` annulus, any point past
+    `SITE_Y_MAX`."""
+    r = np.hypot(pts[..., 0], pts[..., 1])
+    reach = np.where(kind, np.maximum(REACH[0] - r, 0.0) + np.maximum(r - REACH[1], 0.0), 0.0)
+    return reach + np.maximum(pts[..., 1] - SITE_Y_MAX, 0.0)
+
+
+def site_layout(graph: ConnectionGraph, kit: Kit, span=None) -> dict[ObjectId, Pose]:
+    """Every part's planned pose (`dsl.assembly.plan_layout`) placed inside the arm's assembly site.
+
+    The layout is planned with the first bar at `ASSEMBLY_ORIGIN`; when a grasp point then lies outside the
+    `REACH` annulus or a part beyond `SITE_Y_MAX`, the whole assembly is moved rigidly — the smallest
+    rotation of `SITE_TURNS`, then the smallest translation — to where everything fits. An assembly that fits
+    nowhere is an `MgError` (E805) at `span` naming the parts that stay out of reach."""
+    from dsl.assembly import plan_layout
+    from dsl.diagnostics import MgError, Span, error
+
+    layout = plan_layout(graph, kit, ASSEMBLY_ORIGIN)
+    grasp, outline = _site_points(layout, graph, kit)
+    owners = [o for o, _ in grasp] + [o for o, _ in outline]
+    pts = np.array([p for _, p in grasp] + [p for _, p in outline], dtype=float)
+    kind = np.array([True] * len(grasp) + [False] * len(outline))
+    centre = np.array([ASSEMBLY_ORIGIN.x, ASSEMBLY_ORIGIN.y])
+    steps = np.arange(-SITE_SHIFT, SITE_SHIFT + 1e-9, SITE_STEP)
+    dx, dy = np.meshgrid(steps, steps, indexing="ij")
+    shifts = np.stack([dx.ravel(), dy.ravel()], axis=1)
+    order = np.argsort(np.hypot(shifts[:, 0], shifts[:, 1]), kind="stable")
+    shifts = shifts[order]
+    for deg in SITE_TURNS:
+        c, s_ = math.cos(math.radians(deg)), math.sin(math.radians(deg))
+        turned = (pts - centre) @ np.array([[c, s_], [-s_, c]]) + centre
+        bad = _site_violation(turned[None, :, :] + shifts[:, None, :], kind).max(axis=1)
+        ok = np.flatnonzero(bad <= 0.0)
+        if ok.size:
+            shift = shifts[ok[0]]
+            if deg == 0 and not shift.any():
+                return layout
+            turn = Pose(centre[0] + shift[0], centre[1] + shift[1], math.radians(deg))
+            return {o: _moved(turn, centre, p) for o, p in layout.items()}
+    worst = _site_violation(pts, kind)
+    out = sorted({part_name(o) for o, v in zip(owners, worst) if v > 0.0})
+    where = "; ".join(f"{part_name(o)} at ({p.x:.3f}, {p.y:.3f}) m, {math.hypot(p.x, p.y):.3f} m from the base"
+                      for o, p in sorted(layout.items()) if part_name(o) in out)
+    raise MgError(error(E_REACH, f"the assembly does not fit the arm's reach: no rigid placement keeps every "
+                        f"grasp {REACH[0]:.2f}–{REACH[1]:.2f} m from the LWA3's base and every part below "
+                        f"y = {SITE_Y_MAX:.2f} m (the loose parts' rows); out of reach as planned: {where}",
+                        span or Span.unknown()))
+
+
+def _moved(turn: Pose, centre: np.ndarray, p: Pose) -> Pose:
+    """`p` rotated by ``turn.theta`` about `centre` and then moved so that `centre` goes to ``turn``'s
+    position."""
+    c, s = math.cos(turn.theta), math.sin(turn.theta)
+    u, v = p.x - centre[0], p.y - centre[1]
+    return Pose(turn.x + c * u - s * v, turn.y + s * u + c * v, math.remainder(p.theta + turn.theta, 2 * math.pi),
+                p.z)
+
+
+REACH_IK_RESTARTS = 4
+"""Restarts of the inverse kinematics that checks each grasp before the first move (`reach_check`); a grasp
+inside `REACH` converges from `HOME` at once, so the restarts only matter for one that is not."""
+
+
+def reach_check(model: Model, kit: Kit, graph: ConnectionGraph, poses: Mapping[ObjectId, np.ndarray],
+                what: str) -> list[tuple[ObjectId, str]]:
+    """Every part of `poses` (4×4 frames; `what` says which: ``planned``, ``start``) whose top-down grasp, or
+    the approach `HOVER` above it, no configuration within the joint limits reaches: (part, description)."""
+    from .ik import solve_ik
+
+    out = []
+    q0 = np.array(HOME, dtype=float)
+    for o, frame in sorted(poses.items()):
+        g = grasp_x4(frame, o, kit, 0.0)
+        for lift in (0.0, HOVER):
+            x = g.copy()
+            x[2] += lift
+            if not solve_ik(model, pose_of(x), "tcp", q0, restarts=REACH_IK_RESTARTS, tol=1e-4,
+                            tol_rot=1e-3).success:
+                r = math.hypot(x[0], x[1])
+                out.append((o, f"{part_name(o)} {what} at ({frame[0, 3]:.3f}, {frame[1, 3]:.3f}) m: its grasp "
+                               f"{'approach ' if lift else ''}{r:.3f} m from the base is out of the arm's reach"))
+                break
+    return out

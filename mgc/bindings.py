@@ -7,12 +7,17 @@ VI.B geometry planned before the first move):
 =================  ===========================================================================================
 ``part(p, q)``     the object ``p.q`` of a connection symbol (type 0 bar, 1 screw)
 ``placed(o)``      o lies at its planned pose (within `PLACED_TOLERANCE`) and is not held
-``grip(o)``        task coordinates of the TCP grasping o where it lies now
-``release(o)``     task coordinates of the TCP that puts the held o at its planned pose; refuses (fault) when
-                   that placement would collide (`AssemblyWorld.check_placement`)
+``grip(o)``        task coordinates of the TCP grasping o where it lies now, at the heading that keeps the wrist
+                   nearest its neutral (`bar_grasp_heading`: a bar either way round; a screw at any heading)
+``release(o)``     task coordinates of the TCP that puts the held o at its planned pose (a screw turned about
+                   its axis to the wrist's neutral heading); refuses (fault) when that placement would collide
+                   (`AssemblyWorld.check_placement`)
 ``above(x)``       x raised by the approach height `kinematics.assembly_world.HOVER`
 ``trapezoid(x)``   a Fig. 12 move from the current TCP to x: sets x_0, x_n, a_m, v_m, t0…t3, t_n and the clock;
-                   predicts the arm path with Eq. (2) and refuses it if it collides (carried part included)
+                   predicts the arm path with Eq. (2) (joints stopping at their limits) — turning the wrist the
+                   other way round when the shorter turn runs into a limit — and refuses it (a fault naming
+                   the part and the joints at their limits) if it falls short of x, or if it collides
+                   (carried part included)
 ``close(o)``       close the fingers on o; ``holding(o)`` holds once they touch it (o is then grasped)
 ``open(o)``        open the fingers; o is released at the gripper's forward-kinematics pose;
                    ``released(o)`` holds once the fingers are open
@@ -27,8 +32,10 @@ import numpy as np
 
 from dsl.assembly import ObjectId
 from dsl.mg import Refusal
-from kinematics.assembly_world import (HOVER, YAW_SCALE, MoveProfile, describe, grasp_x4, part_name,
-                                       predict_path, x4_of)
+from dsl.assembly import BAR
+from kinematics.assembly_world import (HOVER, REACH_TOLERANCE, YAW_SCALE, MoveProfile, bar_grasp_heading, describe,
+                                       grasp_x4, neutral_yaw, part_name, path_shortfall, predict_path, tcp_yaw,
+                                       wrist_heading, x4_of)
 
 PLACED_TOLERANCE = (0.002, math.radians(2.0))
 """A part counts as placed when within 2 mm and 2° of its planned pose (the acceptance of the issue)."""
@@ -51,7 +58,12 @@ def assembly_registry(plant: Any) -> dict[str, Callable[..., Any]]:
 
     def grip(o: ObjectId) -> np.ndarray:
         plant.focus = o
-        return grasp_x4(plant.parts[o], o, plant.kit, plant.yaw())
+        here = plant.parts[o]
+        if o.type == BAR:
+            yaw = bar_grasp_heading(here, plant.planned[o])
+        else:  # a screw is round: grasped at the wrist's neutral heading
+            yaw = neutral_yaw(here[:2, 3])
+        return grasp_x4(here, o, plant.kit, yaw)
 
     def release(o: ObjectId) -> np.ndarray:
         if plant.grasped != o:
@@ -64,9 +76,15 @@ def assembly_registry(plant: Any) -> dict[str, Callable[..., Any]]:
             raise Refusal(f"placing {part_name(o)} at its planned pose would collide with {', '.join(hits)}",
                           (part_name(o), *hits))
         tcp = target @ np.linalg.inv(plant.grasp)
+        if o.type != BAR:  # a screw is round: released with the wrist at its neutral heading
+            turn = neutral_yaw(target[:2, 3]) - tcp_yaw(tcp)
+            spin = np.eye(4)
+            spin[:2, :2] = [[math.cos(turn), -math.sin(turn)], [math.sin(turn), math.cos(turn)]]
+            axis = np.eye(4)
+            axis[:3, 3] = target[:3, 3]
+            tcp = axis @ spin @ np.linalg.inv(axis) @ tcp
         x = x4_of(tcp)
-        here = plant.yaw() * YAW_SCALE
-        x[3] = here + math.remainder(x[3] - here, 2 * math.pi * YAW_SCALE)
+        x[3] = wrist_heading(x[3] / YAW_SCALE, x[:2]) * YAW_SCALE
         return x
 
     def above(x: np.ndarray) -> np.ndarray:
@@ -77,10 +95,28 @@ def assembly_registry(plant: Any) -> dict[str, Callable[..., Any]]:
     def trapezoid(x_g: np.ndarray) -> dict:
         x_0 = plant.x()
         goal = np.array(x_g, dtype=float)
-        goal[3] = x_0[3] + math.remainder(goal[3] - x_0[3], 2 * math.pi * YAW_SCALE)
+        goal[3] = wrist_heading(goal[3] / YAW_SCALE, goal[:2]) * YAW_SCALE
         s = plant.settings
-        move = MoveProfile.plan(x_0, goal, s.v_lin, s.a_lin)
-        path = predict_path(plant.model, plant.q, plant.tcp, plant.arm, move, s.gains)
+        turn = 2 * math.pi * YAW_SCALE
+        other = goal.copy()  # the same heading reached by turning the wrist the other way round
+        other[3] -= math.copysign(turn, goal[3] - x_0[3]) if goal[3] != x_0[3] else turn
+        short = None
+        for candidate in (goal, other):
+            move = MoveProfile.plan(x_0, candidate, s.v_lin, s.a_lin)
+            path = predict_path(plant.model, plant.q, plant.tcp, plant.arm, move, s.gains, until=REACH_TOLERANCE)
+            miss, stuck = path_shortfall(plant.model, path, plant.tcp, plant.arm, candidate)
+            if miss <= REACH_TOLERANCE:
+                goal = candidate
+                break
+            short = min(short, (miss, stuck)) if short else (miss, stuck)
+        else:
+            miss, stuck = short
+            what = f" handling {part_name(plant.focus)}" if plant.focus is not None else ""
+            names = (part_name(plant.focus),) if plant.focus is not None else ()
+            plant.collisions.append({"kind": "reach", "objects": [*names, *stuck]})
+            raise Refusal(f"the arm cannot reach {np.round(goal[:3], 3).tolist()}{what}: its path ends "
+                          f"{miss * 1000:.0f} mm short" + (f", {', '.join(stuck)} at the limit" if stuck else ""),
+                          (*names, *stuck))
         carried = (plant.grasped, plant.grasp) if plant.grasped is not None else None
         check = plant.world.check_path(path, carried, plant.focus)
         plant.paths_checked += 1

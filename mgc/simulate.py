@@ -5,7 +5,10 @@ pick-and-place Motion Grammar (Fig. 13) over Fig. 12's trapezoids, parsed online
    needs an automaton) and the pick-and-place grammar (the file's ``pick_place``, else the shipped one in
    ``grammars/assembly.mg``); the string is the automaton's first word (shortest first) or ``string=``;
 2. *plan*: the connection graph of the string and every part's pose, all at once (`dsl.assembly.plan_layout`,
-   Section VI.B corrected); the loose parts lie in rows beside the assembly site;
+   Section VI.B corrected), moved rigidly into the arm's reach (`kinematics.assembly_world.site_layout`); the
+   loose parts lie in rows beside the assembly site; every grasp, planned and loose, is checked reachable by
+   inverse kinematics within the joint limits (`reach_check`) — an assembly the arm cannot build is an
+   `MgError` (E805) naming the part, before anything moves;
 3. *check*: every placement, in the order the grammar makes them, collision-free (`check_placements`) before
    the first move; each arm path is checked again by ``{trapezoid}`` before it starts;
 4. *run*: the DFA as a right-linear grammar over Fig. 13 (`dsl.mg.task_grammar`), compiled (LL(1)) against
@@ -27,16 +30,16 @@ import numpy as np
 import dsl
 import grammars
 from dsl.assembly import (BAR, SCREW, Connection, ConnectionGraph, ObjectId, Pose, format_symbol,
-                          graph_from_symbols, load_kit, parse_symbol, plan_layout)
+                          graph_from_symbols, load_kit, parse_symbol)
 from dsl.automata import Dfa, from_strings, minimize, parse_regex, thompson, words
 from dsl.diagnostics import MgError, Span, error
 from dsl.ir import AutomatonDecl, Call, Domain, GrammarDecl, NonterminalRef, Num
 from dsl.mg import OnlineParser, Supervisor, TraceEntry, compile_grammar, task_grammar
 from kinematics import Gains, fk, load_urdf
 from kinematics.task_control import ArmChain
-from kinematics.assembly_world import (ASSEMBLY_ORIGIN, FINGER_OPEN, HOME, AssemblyWorld, check_placements, eq2_velocity,
-                                       loose_layout, part_name, part_transform, placement_order, planar_pose,
-                                       tcp_yaw, tilt, x4_of)
+from kinematics.assembly_world import (E_REACH, FINGER_OPEN, HOME, AssemblyWorld, check_placements, eq2_velocity,
+                                       loose_layout, reach_check, site_layout, part_name, part_transform, placement_order, planar_pose,
+                                       tcp_yaw, tilt, x4_of, YAW_SCALE)
 
 from .bindings import PLACED_TOLERANCE, assembly_registry
 from .output import atomic_write
@@ -94,14 +97,22 @@ class AssemblyPlant:
         self.paths_checked = 0
         self.last_qdot = np.zeros(len(self.arm))
         self.handled: list[dict] = []
+        self.lower, self.upper = model.lower[self.arm], model.upper[self.arm]
         self.poses = fk(model, self.q)
+        self.heading = tcp_yaw(self.poses[self.tcp])
 
     # sensors -------------------------------------------------------------------------------------------
     def x(self) -> np.ndarray:
-        return x4_of(self.poses[self.tcp])
+        """Task coordinates of the TCP with a continuous heading (see `yaw`)."""
+        x = x4_of(self.poses[self.tcp])
+        x[3] = self.heading * YAW_SCALE
+        return x
 
     def yaw(self) -> float:
-        return tcp_yaw(self.poses[self.tcp])
+        """The TCP heading, unwrapped from tick to tick: a wrist turning through ±π reads on continuously
+        (π + 0.1, not −π + 0.1), as the references of Fig. 12's profiles do, so the guard
+        ``|x − x_r| < ε`` compares like with like."""
+        return self.heading
 
     def placement_error(self, o: ObjectId) -> tuple[float, float]:
         now, plan = self.parts[o], self.planned[o]
@@ -130,7 +141,8 @@ class AssemblyPlant:
 
     def step(self, qdot_arm: np.ndarray | None, dt: float) -> None:
         if qdot_arm is not None:
-            self.q[self.arm] += qdot_arm * dt
+            # the joints stop at their URDF limits, as a real arm's do
+            self.q[self.arm] = np.clip(self.q[self.arm] + qdot_arm * dt, self.lower, self.upper)
             f = self.q[self.finger]
             move = float(np.clip(self.finger_target - f, -self.settings.finger_speed * dt,
                                  self.settings.finger_speed * dt))
@@ -143,6 +155,8 @@ class AssemblyPlant:
                                      "released": None})
         self.time += dt
         self.poses = fk(self.model, self.q)
+        raw = tcp_yaw(self.poses[self.tcp])
+        self.heading += math.remainder(raw - self.heading, 2 * math.pi)
 
 
 @dataclass(frozen=True, eq=False)
@@ -269,12 +283,16 @@ def simulate(file: str | Path, string: str | Sequence[str] | None = None, *, aut
     texts = tuple(format_symbol(c) for c in symbols)
     kit = load_kit()
     graph = graph_from_symbols(symbols, kit)
-    layout = plan_layout(graph, kit, ASSEMBLY_ORIGIN)
+    where = decl.span if string is None else Span.unknown("--string")
+    layout = site_layout(graph, kit, where)
     planned = {o: part_transform(p) for o, p in layout.items()}
     start = loose_layout(graph, kit)
     for o, pose in obstacles:  # tests: a part left in the way
         start[o] = part_transform(pose)
     model = load_urdf(grammars.path("robots", "lwa3.urdf"))
+    unreachable = reach_check(model, kit, graph, planned, "planned") + reach_check(model, kit, graph, start, "start")
+    if unreachable:
+        raise MgError([error(E_REACH, f"the arm cannot build this assembly: {why}", where) for _, why in unreachable])
     plant = AssemblyPlant(model, kit, graph, planned, start, settings)
     registry = assembly_registry(plant)
     pick_place = _pick_place(domain, grammar)
