@@ -80,3 +80,20 @@ def test_malformed_ipc_plans_are_located_errors(text, line, needle):
         parse_ipc(text, "p.txt")
     [d] = info.value.diagnostics
     assert d.code == "E957" and d.span.file == "p.txt" and d.span.line == line and needle in d.message
+
+
+def test_repeated_subtasks_listed_out_of_order_are_matched_by_plan_order():
+    text = """(define (domain twice) (:predicates (a) (b))
+      (:task t) (:method m :parameters () :task (t)
+        :subtasks (and (first (step)) (mid (mark)) (second (step))) :ordering (and (< first mid) (< mid second)))
+      (:action step :parameters () :effect (a))
+      (:action mark :parameters () :precondition (a) :effect (b)))"""
+    problem = "(define (problem p) (:domain twice) (:htn :parameters () :subtasks (t)) (:init))"
+    from dsl.hddl import import_hddl
+
+    imported = import_hddl(text, problem, "d.hddl", "p.hddl")
+    found = plan(imported.domain, imported.domain.network)
+    ipc_text = format_ipc(found).replace("-> m 0 1 2", "-> m 2 1 0")
+    assert "-> m 2 1 0" in ipc_text
+    document = to_document(parse_ipc(ipc_text), imported.domain)
+    assert check_plan(imported.domain, document) == []

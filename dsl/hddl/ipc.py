@@ -221,16 +221,14 @@ def to_document(ipc: IpcPlan, domain: Domain, network: TaskNetwork | None = None
             raise bad(f"decomposition {d.id}: {d.method} is not a method of domain {domain.name}", d.line)
         args = tuple(rename(a) for a in d.args)
         binding = dict(zip(method.task_args, args))
-        kids: list[tuple[str, int]] = []
-        free = list(d.children)
-        for sub in method.subtasks:
-            pick = _match(sub, free, binding, {p.name for p in method.params}, decomps, actions, position, rename)
-            if pick is None:
-                raise bad(f"decomposition {d.id}: no child for subtask {sub.label} of {method.name}", d.line)
-            free.remove(pick)
-            kids.append((sub.label, pick))
-        if free:
-            raise bad(f"decomposition {d.id}: children {free} are not subtasks of {method.name}", d.line)
+        # children tried in plan order, so that repeated subtasks (two `nop`s) match their ordering
+        free = sorted(d.children, key=lambda c: (first_step(c) is None, first_step(c) or 0))
+        picks = _assign(list(method.subtasks), free, binding, {p.name for p in method.params}, decomps, actions,
+                        position, rename)
+        if picks is None:
+            raise bad(f"decomposition {d.id}: its children {list(d.children)} are not the subtasks of "
+                      f"{method.name} under one binding", d.line)
+        kids = [(sub.label, c) for sub, c in zip(method.subtasks, picks)]
         children, firsts, ats = [], [], []
         after = _closure(method.order)
         starts = {sub_label: first_step(child) for sub_label, child in kids}
@@ -300,22 +298,46 @@ def _closure(pairs) -> set[tuple[str, str]]:
     return out
 
 
-def _match(sub, free: list[int], binding: dict, variables: set[str], decomps: Mapping, actions: list,
-           position: Mapping, rename: Callable[[str], str]) -> int | None:
-    for c in free:
+MAX_MATCH_STEPS = 100_000
+"""Attempts to match a decomposition's children to its method's subtasks (a backtracking search: subtasks
+with the same task differ only by the bindings they force). Methods have a handful of subtasks; the limit
+keeps a hostile plan file from taking exponential time."""
+
+
+def _assign(subs: list, free: list[int], binding: dict, variables: set[str], decomps: Mapping, actions: list,
+            position: Mapping, rename: Callable[[str], str]) -> list[int] | None:
+    """Children for the subtasks, in order, consistent with one extension of `binding` (updated in place)."""
+    budget = [MAX_MATCH_STEPS]
+
+    def task_of(c: int) -> tuple[str, tuple[str, ...]]:
         if c in decomps:
-            name, args = rename(decomps[c].task), tuple(rename(a) for a in decomps[c].args)
-        else:
-            name, args = actions[position[c]]
-        if name != sub.task or len(args) != len(sub.args):
-            continue
-        trial = dict(binding)
-        ok = True
-        for var, value in zip(sub.args, args):
-            if (trial.setdefault(var, value) if var in variables else var) != value:
-                ok = False
-                break
-        if ok:
-            binding.update(trial)
-            return c
-    return None
+            return rename(decomps[c].task), tuple(rename(a) for a in decomps[c].args)
+        return actions[position[c]]
+
+    def go(i: int, left: list[int], current: dict) -> list[int] | None:
+        if i == len(subs):
+            return [] if not left else None
+        sub = subs[i]
+        for c in left:
+            budget[0] -= 1
+            if budget[0] < 0:
+                raise MgError(error("E958", f"matching children to subtasks took over {MAX_MATCH_STEPS} steps",
+                                    Span.unknown("<ipc plan>")))
+            name, args = task_of(c)
+            if name != sub.task or len(args) != len(sub.args):
+                continue
+            trial = dict(current)
+            if all((trial.setdefault(var, value) if var in variables else var) == value
+                   for var, value in zip(sub.args, args)):
+                rest = go(i + 1, [x for x in left if x != c], trial)
+                if rest is not None:
+                    current.clear()
+                    current.update(trial)
+                    return [c] + rest
+        return None
+
+    scratch = dict(binding)
+    found = go(0, list(free), scratch)
+    if found is not None:
+        binding.update(scratch)
+    return found
