@@ -3,10 +3,11 @@ HDDL written back from `.mg`, and the IPC 2020 HTN plan format.
 
 Public entry points:
 
-``read_hddl(domain_path, problem_path=None) -> Imported`` — files → `Imported` (``.domain`` is a checked-shape
-    Domain IR whose ``network`` is the problem's ``:htn``; ``.warnings``; ``.hddl(name)`` the HDDL spelling).
+``read_hddl(domain_path, problem_path=None) -> Imported`` — files → `Imported` (``.domain`` is a Domain IR in
+    the shape the `.mg` checker builds, whose ``network`` is the problem's ``:htn``; ``.warnings``; ``.hddl(name)`` the HDDL spelling).
 ``import_hddl(domain_text, problem_text, domain_file, problem_file) -> Imported`` — the same from text.
-``write_mg(domain) -> str`` — `.mg` source (``mgc import-hddl``).
+``write_mg(domain) -> str`` — `.mg` source; ``hddl_to_mg(domain_path, problem_path)`` reads, writes and checks
+    it with the `.mg` front end (``mgc import-hddl``).
 ``export_hddl(domain, strict=False) -> Exported`` — HDDL domain and problem text (``mgc export-hddl``).
 ``format_ipc(plan, hddl, hidden) -> str`` / ``parse_ipc(text, file) -> IpcPlan`` /
     ``to_document(ipc, domain, network, rename, hidden) -> dict`` — the IPC plan format and back to a plan
