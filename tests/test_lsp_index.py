@@ -10,7 +10,7 @@ from hypothesis import given, settings, strategies as st
 from dsl.loader import check_source
 from dsl.parser import parse_module
 from mgc.lsp.complete import complete
-from mgc.lsp.describe import document_symbols, folding_ranges, hover_text, semantic_tokens
+from mgc.lsp.describe import TOKEN_TYPES, document_symbols, folding_ranges, hover_text, semantic_tokens
 from mgc.lsp.index import build_index
 
 GRAMMARS = Path(__file__).parent.parent / "grammars"
@@ -95,8 +95,14 @@ def test_outline_folding_and_tokens():
     assert [c.name for c in grammar.children][:3] == ["<connect>", "<P>", "<pick>"]
     folds = folding_ranges(index, ASSEMBLY)
     assert (1, 8, "comment") in folds
-    tokens = semantic_tokens(index)
+    tokens = semantic_tokens(index, ASSEMBLY)
     assert tokens == sorted(tokens) and all(length > 0 for _, _, length, _ in tokens)
+    ends = [(line, col + length) for line, col, length, _ in tokens]
+    assert all(ends[i] <= tokens[i + 1][:2] for i in range(len(tokens) - 1) if tokens[i][0] == tokens[i + 1][0])
+    lines = ASSEMBLY.split("\n")
+    shown = {(lines[ln - 1][col - 1:col - 1 + length], TOKEN_TYPES[k]) for ln, col, length, k in tokens}
+    assert {("grammar", "keyword"), ('"1.0-0→0.0-0"', "string"), ("0.5", "number"), ("T1", "struct"),
+            ("fig8", "namespace")} <= shown
 
 
 @pytest.mark.parametrize("prefix, expected, unexpected", [
@@ -146,5 +152,5 @@ def test_the_model_never_fails_on_edited_text(edits, cursor):
         assert index.definitions(occ)
     document_symbols(index)
     folding_ranges(index, text)
-    semantic_tokens(index)
+    semantic_tokens(index, text)
     complete(text, min(cursor, len(text)), index)

@@ -6,13 +6,14 @@ convention (1-based lines, code-point columns); `mgc.lsp.positions` converts the
 """
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 from dsl import ast, ir
 from dsl.category import Atomic, Functor, SetFunctor
 from dsl.diagnostics import Span
 from dsl.lam import format_term
-from dsl.parser import category_value, term_value
+from dsl.parser import DECLARATION_KEYWORDS, category_value, term_value
 
 from .index import Index, Occurrence
 
@@ -271,23 +272,36 @@ def folding_ranges(index: Index, text: str) -> list[tuple[int, int, str]]:
 
 
 TOKEN_TYPES = ("type", "enumMember", "function", "method", "class", "parameter", "struct", "label", "variable",
-               "namespace", "event")
-"""The semantic-token legend: what each kind of name is shown as."""
+               "namespace", "event", "keyword", "comment", "string", "number")
+"""The semantic-token legend: what each kind of name is shown as, then the lexical classes."""
+
+_LEXICAL = re.compile(r'(?P<string>"(?:[^"\\\n]|\\.)*")|(?P<comment>#[^\n]*)|(?P<number>(?<![A-Za-z0-9_])[0-9]+'
+                      r'(?:\.[0-9]+)?(?:[eE][+-]?[0-9]+)?)|(?P<keyword>(?<![A-Za-z0-9_])(?:'
+                      + "|".join(DECLARATION_KEYWORDS) + r')(?![A-Za-z0-9_]))')
+"""Strings, comments, numbers and the reserved declaration keywords (keywords everywhere, so safe to colour
+without the parser)."""
 
 _KIND_TOKEN = {"type": "type", "object": "enumMember", "predicate": "function", "action": "method",
                "method": "namespace", "label": "label", "category": "class", "reccat": "event",
                "nonterminal": "struct", "automaton": "namespace", "variable": "parameter"}
 
 
-def semantic_tokens(index: Index) -> list[tuple[int, int, int, int]]:
-    """(line, column, length, token type index) in code points, 1-based, sorted, one per name."""
-    out = []
-    last = None
+def semantic_tokens(index: Index, text: str = "") -> list[tuple[int, int, int, int]]:
+    """(line, column, length, token type index) in code points, 1-based, sorted, not overlapping: every name,
+    and (given the text) strings, comments, numbers and declaration keywords."""
+    out = {}
     for o in index.occurrences:
-        key = (o.span.line, o.span.column)
-        if key == last:
-            continue
-        last = key
-        out.append((o.span.line, o.span.column, o.span.end_column - o.span.column,
-                    TOKEN_TYPES.index(_KIND_TOKEN[o.kind])))
-    return out
+        out.setdefault((o.span.line, o.span.column), (o.span.end_column - o.span.column,
+                                                      TOKEN_TYPES.index(_KIND_TOKEN[o.kind])))
+    line, line_start = 1, 0
+    for m in _LEXICAL.finditer(text):
+        start = m.start()
+        while True:
+            nl = text.find("\n", line_start, start)
+            if nl < 0:
+                break
+            line, line_start = line + 1, nl + 1
+        column = start - line_start + 1
+        if (line, column) not in out:
+            out[(line, column)] = (m.end() - start, TOKEN_TYPES.index(m.lastgroup))
+    return [(ln, col, length, kind) for (ln, col), (length, kind) in sorted(out.items())]

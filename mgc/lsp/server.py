@@ -317,7 +317,7 @@ def make_server() -> MgServer:
         a, lines = ls.current(params.text_document.uri)
         data: list[int] = []
         last_line = last_char = 0
-        for line, column, length, kind in describe.semantic_tokens(a.index):
+        for line, column, length, kind in describe.semantic_tokens(a.index, a.text):
             l0, c0 = lines.position(line, column)
             _, c1 = lines.position(line, column + length)
             data += [l0 - last_line, c0 - (last_char if l0 == last_line else 0), c1 - c0, kind, 0]
