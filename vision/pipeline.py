@@ -163,36 +163,8 @@ class Processor:
                 hidden_px[y:y + h, x:x + w] |= seg.labels[y:y + h, x:x + w] == c.label
         cache: list = []
         for c in seg.clusters:
-            if c.occluded:
-                continue
-            x, y, w, h = c.bbox
-            sub = seg.labels[y:y + h, x:x + w] == c.label
-            vv, uu = np.nonzero(sub)
-            vv, uu = vv + y, uu + x
-            hts = height[vv, uu]
-            ok = valid[vv, uu]
-            med = float(np.median(hts[ok])) if ok.any() else 0.006
-            hts = np.clip(np.where(ok, hts, med), 0.0, 0.03)
-            pts = table.points(self.rays[vv, uu], hts.astype(np.float64))
-            for (su, sv, _) in find_screws(rgb, c.bbox, self.template):
-                iu, iv = int(round(su)), int(round(sv))
-                if not (0 <= iv < self.h and 0 <= iu < self.w) or seg.labels[iv, iu] != c.label:
-                    continue
-                win = height[max(0, iv - 1):iv + 2, max(0, iu - 1):iu + 2]
-                wok = valid[max(0, iv - 1):iv + 2, max(0, iu - 1):iu + 2]
-                sh = float(np.median(win[wok])) if wok.any() else med
-                ray = np.array([[(su - self.cx) / self.fx, (sv - self.cy) / self.fy, 1.0]])
-                p = table.points(ray, np.array([min(max(sh, 0.0), 0.03)]))[0]
-                detections.append(Detection(SCREW, SCREW_KIND, (float(p[0]), float(p[1])), cluster=c.label))
-            fits = self._cached(c)
-            if fits is None:
-                fits = fit_bars(pts, self.kit, self.rng, density)
-                if fits and explained(pts, fits, self.kit) >= CACHE_EXPLAINED:
-                    cache.append((c.bbox, c.area, fits))
-            else:
-                cache.append((c.bbox, c.area, fits))
-            for bar in fits:
-                detections.append(Detection(BAR, bar.kind, bar.centre, bar.direction, bar.length, c.label))
+            if not c.occluded:
+                detections += self._detect(c, seg, height, valid, rgb, density, cache)
         self.cache = cache
         t = self._clock("structure", t)
         hidden = set()
@@ -229,6 +201,40 @@ class Processor:
         view = FrameView(self.frames, seg, view_bars, view_screws, observed, new, table)
         self.frames += 1
         return view
+
+    def _detect(self, c, seg: Segmentation, height: np.ndarray, valid: np.ndarray, rgb: np.ndarray,
+                density: float, cache: list) -> list[Detection]:
+        """Screws (template matching) and bars (line fits, reused while the cluster is unchanged) of one
+        cluster in view, in table coordinates."""
+        table = self.table
+        x, y, w, h = c.bbox
+        vv, uu = np.nonzero(seg.labels[y:y + h, x:x + w] == c.label)
+        vv, uu = vv + y, uu + x
+        hts = height[vv, uu]
+        ok = valid[vv, uu]
+        med = float(np.median(hts[ok])) if ok.any() else 0.006
+        hts = np.clip(np.where(ok, hts, med), 0.0, 0.03)
+        pts = table.points(self.rays[vv, uu], hts.astype(np.float64))
+        out: list[Detection] = []
+        for (su, sv, _) in find_screws(rgb, c.bbox, self.template):
+            iu, iv = int(round(su)), int(round(sv))
+            if not (0 <= iv < self.h and 0 <= iu < self.w) or seg.labels[iv, iu] != c.label:
+                continue
+            win = height[max(0, iv - 1):iv + 2, max(0, iu - 1):iu + 2]
+            wok = valid[max(0, iv - 1):iv + 2, max(0, iu - 1):iu + 2]
+            sh = float(np.median(win[wok])) if wok.any() else med
+            ray = np.array([[(su - self.cx) / self.fx, (sv - self.cy) / self.fy, 1.0]])
+            p = table.points(ray, np.array([min(max(sh, 0.0), 0.03)]))[0]
+            out.append(Detection(SCREW, SCREW_KIND, (float(p[0]), float(p[1])), cluster=c.label))
+        fits = self._cached(c)
+        if fits is None:
+            fits = fit_bars(pts, self.kit, self.rng, density)
+            if fits and explained(pts, fits, self.kit) >= CACHE_EXPLAINED:
+                cache.append((c.bbox, c.area, fits))
+        else:
+            cache.append((c.bbox, c.area, fits))
+        out += [Detection(BAR, b.kind, b.centre, b.direction, b.length, c.label) for b in fits]
+        return out
 
     def _cached(self, c) -> list | None:
         """Bar fits of the same cluster in the last frame, if its box and area are unchanged: under the
