@@ -70,21 +70,24 @@ def decompose_parts(labels: tuple[str, ...], alpha: Mapping[str, TaskInstance], 
     `TaskNetwork` (the planner calls this directly, so both use one implementation)."""
     new_alpha = dict(alpha)
     del new_alpha[label]
-    subs = method.subtasks
-    new_labels = [fresh[s.label] for s in subs]
-    for sub, n in zip(subs, new_labels):
-        new_alpha[n] = TaskInstance(sub.task, tuple(binding.get(a, a) for a in sub.args))
-    before = [a for a, b in order if b == label]
-    after = [b for a, b in order if a == label]
+    get = binding.get
+    new_labels = []
+    for sub in method.subtasks:
+        n = fresh[sub.label]
+        new_labels.append(n)
+        new_alpha[n] = TaskInstance(sub.task, tuple([get(a, a) for a in sub.args]))
+    before = [a for a, b in order if b == label] if order else None
+    after = [b for a, b in order if a == label] if order else None
     if before or after:
-        new_order = {(a, b) for a, b in order if a != label and b != label}
+        new_order = [(a, b) for a, b in order if a != label and b != label]
+        for n in new_labels:
+            new_order.extend([(p, n) for p in before])
+            new_order.extend([(n, s) for s in after])
+        if not new_labels:
+            new_order.extend([(p, s) for p in before for s in after])
     else:
-        new_order = set(order)
-    new_order.update((fresh[a], fresh[b]) for a, b in method.order)
-    for n in new_labels:
-        new_order.update((p, n) for p in before)
-        new_order.update((n, s) for s in after)
-    if not new_labels:
-        new_order.update((p, s) for p in before for s in after)
+        new_order = list(order)
+    if method.order:
+        new_order.extend([(fresh[a], fresh[b]) for a, b in method.order])
     position = labels.index(label)
     return labels[:position] + tuple(new_labels) + labels[position + 1:], new_alpha, frozenset(new_order)
