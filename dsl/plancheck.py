@@ -70,7 +70,7 @@ def _domain_tables(domain: Domain) -> dict[str, dict]:
     tables = domain.__dict__.get("_plancheck_tables")
     if tables is None or tables["domain"] is not domain:
         tables = {"domain": domain, "methods": {m.name: m for m in domain.methods}, "types": {},
-                  "method_types": {}, "closures": {}, "affords": {}}
+                  "method_types": {}, "closures": {}, "affords": {}, "init": {}}
         domain.__dict__["_plancheck_tables"] = tables
     return tables
 
@@ -93,6 +93,7 @@ class _Checker:
         self._method_types: dict[str, dict[str, str]] = tables["method_types"]
         self._closures: dict[tuple, tuple] = tables["closures"]
         self._affords: dict[tuple[str, str], bool] = tables["affords"]
+        self._init: dict[str, frozenset] = tables["init"]
 
     def report(self, where: str, message: str) -> None:
         self.problems.append(Problem(where, message))
@@ -137,16 +138,24 @@ class _Checker:
 
     def replay(self) -> None:
         """STRIPS from init; the method preconditions the tree asks for are tested at their states on the way."""
-        state: set[Fact] = {(a.predicate, tuple(a.args)) for a in self.domain.init if not a.negated}
-        self.method_checks(0, state)
+        init = self._init.get("facts")
+        if init is None:
+            init = self._init["facts"] = frozenset((a.predicate, tuple(a.args)) for a in self.domain.init
+                                                   if not a.negated)
+        state: set[Fact] = set(init)
+        pending = self.pending
+        if 0 in pending:
+            self.method_checks(0, state)
         for i, (name, args) in enumerate(self.actions):
             self.execute(i, name, args, state)
-            self.method_checks(i + 1, state)
+            if i + 1 in pending:
+                self.method_checks(i + 1, state)
 
     def method_checks(self, at: int, state: set[Fact]) -> None:
         for where, text, method, binding in self.pending.get(at, ()):
+            get = binding.get
             for atom in method.pre:
-                if not self.truth(state, atom, binding):
+                if ((atom.predicate, tuple([get(a, a) for a in atom.args])) in state) == atom.negated:
                     shown = f"{atom.predicate}({', '.join(binding.get(a, a) for a in atom.args)})"
                     self.report(where, f"{text}: precondition {'not ' if atom.negated else ''}{shown} of "
                                        f"method {method.name} does not hold after {at} action(s)")
@@ -177,15 +186,15 @@ class _Checker:
             obj_type = self.domain.object_map[args[0]].type
             if not self.affords(obj_type, name):
                 say(f"{obj_type} {args[0]} does not afford {name}")
+        get = binding.get
         for atom in op.pre:
-            if not self.truth(state, atom, binding):
+            if ((atom.predicate, tuple([get(a, a) for a in atom.args])) in state) == atom.negated:
                 shown = f"{atom.predicate}({', '.join(binding.get(a, a) for a in atom.args)})"
                 say(f"precondition {'not ' if atom.negated else ''}{shown} does not hold after {i} action(s)")
         for c in op.constraints:
             left, right = binding.get(c.left, c.left), binding.get(c.right, c.right)
             if (left == right) == c.negated:
                 say(f"constraint {left} {'!=' if c.negated else '=='} {right} does not hold")
-        get = binding.get
         deleted = [(atom.predicate, tuple([get(a, a) for a in atom.args])) for atom in op.delete]
         added = [(atom.predicate, tuple([get(a, a) for a in atom.args])) for atom in op.add]
         for effect in op.forall:      # every object of the forall variables' types, independently of the planner
@@ -261,6 +270,7 @@ class _Checker:
             self.report(where, f"{text}: binding missing")
             binding = {}
         binding = {str(k): str(v) for k, v in binding.items()}
+        get = binding.get
         at = node.get("at")
         if not isinstance(at, int) or isinstance(at, bool) or not 0 <= at < self.n_states:
             self.report(where, f"{text}: 'at' must be a step number between 0 and {self.n_states - 1}")
@@ -284,15 +294,15 @@ class _Checker:
                     self.report(where, f"{text}: subtask {label} of method {method.name} missing")
                     continue
                 child = kids[label]
-                expect = (sub.task, tuple(binding.get(a, a) for a in sub.args))
-                got = (child.get("task"), tuple(str(a) for a in child.get("args", [])))
+                expect = (sub.task, tuple([get(a, a) for a in sub.args]))
+                got = (child.get("task"), tuple(map(str, child.get("args", ()))))
                 if got != expect:
                     self.report(f"{where}/{label}", f"is {got[0]}({', '.join(got[1])}) but method "
                                                     f"{method.name} gives {expect[0]}({', '.join(expect[1])})")
         leaves = {l: self.visit(c, f"{path}/{l}") for l, c in kids.items()}
         parts = [v for v in leaves.values() if v]
         steps = [min(v[0] for v in parts), max(v[-1] for v in parts)] if parts else []
-        order = list(method.order) if method is not None else []
+        order = method.order if method is not None else ()
         self._info[id(node)] = (where, text, at, kids, self.ordered(leaves, order, where, ready=None), steps)
         return steps
 
