@@ -251,7 +251,7 @@ class _Search:
                 fresh, next_id = _fresh_labels(node.alpha, method, node.next_id)
                 labels, alpha, order = decompose_parts(node.labels, node.alpha, node.order, label, method,
                                                        binding, fresh)
-                event = ("d", label, method.name, binding, node.length, fresh)
+                event = ("d", label, method.name, binding, node.length, fresh, alpha)
                 yield _Node(state, labels, alpha, order, node.plan, node.length, (event, node.events),
                             ((task, method.name), node.branch), node.nbranch + 1, node.depth + 1,
                             _rank(label) if method.subtasks else _NO_PRUNE, next_id)
@@ -381,10 +381,8 @@ class _Search:
             d = decompositions.get(symbol)
             if d is None:
                 return make(label, task, None, (), None, steps[symbol], ())
-            _, _, name, binding, at, fresh = d
-            get = binding.get
-            kids = tuple(tree(fresh[s.label], s.label, TaskInstance(s.task, tuple([get(a, a) for a in s.args])))
-                         for s in methods[name].subtasks)
+            _, _, name, binding, at, fresh, alpha = d      # `alpha`: the network right after it
+            kids = tuple([tree(fresh[s.label], s.label, alpha[fresh[s.label]]) for s in methods[name].subtasks])
             return make(label, task, name, tuple(sorted(binding.items())), at, None, kids)
 
         network = self.network
