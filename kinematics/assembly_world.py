@@ -576,8 +576,9 @@ def site_layout(graph: ConnectionGraph, kit: Kit, span=None) -> dict[ObjectId, P
             return {o: _moved(turn, centre, p) for o, p in layout.items()}
     worst = _site_violation(pts, kind)
     out = sorted({part_name(o) for o, v in zip(owners, worst) if v > 0.0})
-    where = "; ".join(f"{part_name(o)} at ({p.x:.3f}, {p.y:.3f}) m, {math.hypot(p.x, p.y):.3f} m from the base"
-                      for o, p in sorted(layout.items()) if part_name(o) in out)
+    listed = [f"{part_name(o)} at ({p.x:.3f}, {p.y:.3f}) m, {math.hypot(p.x, p.y):.3f} m from the base"
+              for o, p in sorted(layout.items()) if part_name(o) in out]
+    where = "; ".join(listed[:4]) + (f" and {len(listed) - 4} more" if len(listed) > 4 else "")
     raise MgError(error(E_REACH, f"the assembly does not fit the arm's reach: no rigid placement keeps every "
                         f"grasp {REACH[0]:.2f}–{REACH[1]:.2f} m from the LWA3's base and every part below "
                         f"y = {SITE_Y_MAX:.2f} m (the loose parts' rows); out of reach as planned: {where}",
