@@ -430,7 +430,15 @@ def check_module(module: ast.Module, base_dir: Path | None = None) -> tuple[ir.D
         return None, diagnostics
     domain = ir.Domain(
         name=domain_name or Path(module.path).stem, types=types, objects=tuple(objects),
-        predicates=tuple({p.name: p for p in reversed(predicates)}[n] for n in dict.fromkeys(p.name for p in predicates)),
+        predicates=_first_of_each_name(predicates),
         init=tuple(init), operators=tuple(operators), tasks=tuple(tasks), methods=tuple(methods),
         source=module.path, span=domain_span, network=network, **lang)
     return domain, diagnostics
+
+
+def _first_of_each_name(predicates: list) -> tuple:
+    """The first declaration of each predicate name, in declaration order (duplicates were reported)."""
+    first: dict[str, object] = {}
+    for p in predicates:
+        first.setdefault(p.name, p)
+    return tuple(first.values())

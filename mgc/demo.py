@@ -27,7 +27,7 @@ from dsl import check_file
 from dsl.diagnostics import MgError, Severity
 from dsl.serialize import domain_to_json
 
-from .demo_progress import Progress
+from .progress import Progress
 from .output import atomic_write, format_diagnostic
 
 DEFAULT_OUT = "mgc-demo"

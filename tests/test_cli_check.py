@@ -99,7 +99,7 @@ def test_compile_bad_file_exits_1_and_writes_nothing(bad_file, tmp_path, capsys)
 def test_demo_checks_and_compiles_every_shipped_grammar(tmp_path):
     # the first stage of `mgc demo` (the whole demo is tests/test_demo.py)
     from mgc.demo import DemoContext, DemoOptions, stage_grammars
-    from mgc.demo_progress import Progress
+    from mgc.progress import Progress
 
     data = stage_grammars(DemoContext(DemoOptions(out=tmp_path), Progress(enabled=False)))
     assert data["failed"] == [] and data["files"] == len(grammars.shipped_grammars())

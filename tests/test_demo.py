@@ -203,7 +203,7 @@ def test_dfa_svg_layers_by_breadth_first_distance():
 
 
 def test_progress_draws_only_when_enabled():
-    from mgc.demo_progress import Progress
+    from mgc.progress import Progress
 
     quiet = io.StringIO()
     Progress(quiet).bar("x")(1, 2, "a")  # a StringIO is no terminal: nothing drawn

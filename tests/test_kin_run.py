@@ -27,7 +27,7 @@ def test_run_command_end_to_end_writes_log_and_plot(capsys, tmp_path):
         (n, ["block1"], "ok") for n in ACTIONS]
     assert [r["observed"] for r in summary["recognition"]] == [f"{n}(block1)" for n in ACTIONS]
     assert summary["goals"]["completed"][0]["task"] == "PickUp(block1)" and summary["goals"]["pending"] == []
-    assert "5/5" in err  # the progress bar, on stderr
+    assert "[" not in err  # stderr is not a terminal here: no progress bar litters it
     log = json.loads((tmp_path / "out" / "trajectory.json").read_text())
     assert log["joints"][:2] == ["arm_1_joint", "arm_2_joint"] and log["collisions"] == []
     times = [s["time"] for s in log["samples"]]
@@ -91,3 +91,19 @@ def test_run_scene_must_place_every_object(capsys, tmp_path):
                  "--no-progress"]) == 1
     err = capsys.readouterr().err
     assert "block1" in err and "E416" in err
+
+
+def test_run_draws_a_progress_bar_on_a_terminal(monkeypatch, capsys):
+    import io
+    import sys
+
+    class Terminal(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    terminal = Terminal()
+    monkeypatch.setattr(sys, "stderr", terminal)
+    assert main(["run", PICK_UP, "--task", "pick_up(block1)", "--format", "json"]) == 0
+    drawn = terminal.getvalue()
+    assert "executing [" in drawn and "4/5 MOVE_HAND_UP" in drawn
+    capsys.readouterr()

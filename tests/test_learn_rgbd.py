@@ -19,13 +19,20 @@ FIG8 = [
 FAST = dict(start_frames=2, approach_frames=1, carry_frames=1, retract_frames=1, idle_frames=2)
 
 
-def test_section_IV_V_fig8_recordings_learn_the_fig11_dfa(tmp_path):
+@pytest.fixture(scope="module")
+def fig8_recordings(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("fig8")
     paths = []
     for i, seq in enumerate(FIG8):
-        path = tmp_path / f"demo{i}.npz"
+        path = folder / f"demo{i}.npz"
         vision.synthesize(seq, path, seed=i, noise=vision.NoiseModel.none(),
                           options=vision.ScriptOptions(seed=i, **FAST))
         paths.append(str(path))
+    return paths
+
+
+def test_section_IV_V_fig8_recordings_learn_the_fig11_dfa(tmp_path, fig8_recordings):
+    paths = fig8_recordings
     out = io.StringIO()
     with redirect_stdout(out):
         code = main(["learn", "--rgbd", *paths, "--jobs", "1", "-o", str(tmp_path / "fig8.mg"), "--format", "json"])
@@ -38,3 +45,25 @@ def test_section_IV_V_fig8_recordings_learn_the_fig11_dfa(tmp_path):
 def test_learn_needs_demonstrations_or_recordings(capsys):
     assert main(["learn"]) == 1
     assert "E540" in capsys.readouterr().err
+
+
+def test_rgbd_on_a_dask_cluster_with_a_progress_bar(tmp_path, fig8_recordings, monkeypatch, capsys):
+    """`--cluster ADDRESS` sends the recordings to Dask workers; a terminal sees one bar step per recording."""
+    import sys
+
+    distributed = pytest.importorskip("distributed")
+
+    class Terminal(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    terminal = Terminal()
+    monkeypatch.setattr(sys, "stderr", terminal)
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                                  dashboard_address=None) as cluster:
+        code = main(["learn", "--rgbd", *fig8_recordings, "--cluster", cluster.scheduler_address,
+                     "-o", str(tmp_path / "fig8.mg"), "--format", "json"])
+    assert code == 0
+    assert json.loads(capsys.readouterr().out)["states"] == 11
+    drawn = terminal.getvalue()  # the finished bar is erased: the command prints its own result
+    assert "recordings [" in drawn and "2/3 demo1.npz" in drawn and drawn.endswith("\r\x1b[K")

@@ -13,7 +13,7 @@ import sys
 from pathlib import Path
 
 from ..demo import DEFAULT_FRAMES, DEFAULT_OUT, DemoOptions, StageOutcome, run_demo
-from ..demo_progress import Progress
+from ..progress import Progress
 from ..output import emit_json
 
 MARK = {"ok": "ok     ", "failed": "FAILED ", "skipped": "skipped"}

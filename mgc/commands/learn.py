@@ -9,6 +9,7 @@ reporting the new strings it admits. JSON (``--format json``): ``{"states", "tra
 from __future__ import annotations
 
 import re
+import sys
 from pathlib import Path
 
 from dsl.automata import format_regex, to_dot
@@ -31,6 +32,10 @@ def register(subparsers) -> None:
     p.add_argument("--rgbd", nargs="+", metavar="REC.npz", default=[],
                    help="RGBD recordings: each one's connection symbols are a demonstration (seed 001, Sec. IV)")
     p.add_argument("--jobs", type=int, help="processes for --rgbd (default: one per core)")
+    p.add_argument("--cluster", metavar="ADDRESS",
+                   help="run the --rgbd recordings on the Dask distributed cluster at ADDRESS "
+                        "(e.g. tcp://scheduler:8786; needs the `distributed` extra)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar for --rgbd on stderr")
     p.add_argument("-o", "--output", metavar="TASK.mg", help="write the automaton as a .mg file (atomically)")
     p.add_argument("--name", help="automaton name in the .mg file (default: the output file's stem)")
     p.add_argument("--stage", choices=("regex", "nfa", "dfa"), default="dfa",
@@ -86,7 +91,12 @@ def _sample(args) -> Sample:
         sample = Sample((), sample.positive, (), sample.positive_spans, "<recordings>")
     if args.rgbd:
         from vision import symbols_from_recordings
-        results = symbols_from_recordings(args.rgbd, jobs=args.jobs)
+
+        from ..progress import Progress
+
+        bar = Progress(sys.stderr, enabled=False if args.no_progress else None).bar("recordings")
+        results = symbols_from_recordings(args.rgbd, jobs=args.jobs, cluster=args.cluster,
+                                          progress=lambda path, done, total: bar(done, total, Path(path).name))
         sample = Sample(sample.positive + tuple(r.symbols for r in results), sample.negative,
                         sample.positive_spans + tuple(Span.unknown(r.path) for r in results),
                         sample.negative_spans, sample.source)

@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from ..progress import Progress
 from ..output import emit_json
 from ..run import RunResult, run_pipeline
 
@@ -33,23 +34,9 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
-def _progress_bar(stream):
-    tty = stream.isatty()
-
-    def show(i: int, n: int, text: str) -> None:
-        width = 24
-        filled = width * i // max(n, 1)
-        bar = f"[{'#' * filled}{'.' * (width - filled)}] {i}/{n} {text}"
-        if tty:
-            stream.write("\r\x1b[K" + bar + ("\n" if i == n else ""))
-        else:
-            stream.write(bar + "\n")
-        stream.flush()
-    return show
-
-
 def run(args: argparse.Namespace) -> int:
-    progress = None if args.no_progress else _progress_bar(sys.stderr)
+    enabled = False if args.no_progress else None  # None: drawn only when stderr is a terminal
+    progress = Progress(sys.stderr, enabled=enabled).bar("executing")
     result = run_pipeline(args.file, args.text, args.task, scene_path=args.scene, out=args.out,
                           fail_at=args.fail_at, reading=args.reading, progress=progress)
     if args.format == "json":

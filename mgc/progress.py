@@ -1,4 +1,4 @@
-"""Progress bars for `mgc demo` on stderr: a bar for steps with a count, a clock for steps without one.
+"""Progress bars on stderr for every long step (`mgc demo`, `mgc run`, `mgc learn --rgbd`): a bar for steps with a count, a clock for steps without one.
 
 Bars are drawn only on a terminal (``stream.isatty()``) and never with ``--format json``; otherwise every
 call is a no-op, so logs and pipes stay clean. A step without a count of its own (a simulation that reports
