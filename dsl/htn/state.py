@@ -20,7 +20,7 @@ GroundAtom = tuple[str, tuple[str, ...]]
 _EMPTY: frozenset[tuple[str, ...]] = frozenset()
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, slots=True)
 class State:
     """A set of ground atoms; `facts` is never mutated (treat it as read-only), empty predicates are absent."""
 
