@@ -431,10 +431,19 @@ def run_join(steps: tuple, i: int, state: State, typing: Typing, binding: dict[s
         binding.pop(var, None)
         return
     _, atom, pred, key, key_getter, checks, fresh, same, tests, fast = step
+    # `Typing.lookup` / `Typing.sorted_atoms` with their cache hit inlined
+    pred_facts = facts.get(pred)
+    if not pred_facts:           # (a state keeps no empty predicate)
+        return
     if key >= 0:
-        candidates = typing.lookup(state, pred, key, key_getter(binding))
+        cached = typing._index.get((pred, key))
+        if cached is not None and cached[0] is pred_facts:
+            candidates = cached[1].get(key_getter(binding), ())
+        else:
+            candidates = typing.lookup(state, pred, key, key_getter(binding))
     else:
-        candidates = typing.sorted_atoms(state, pred)
+        cached = typing._sorted.get(pred)
+        candidates = cached[1] if cached is not None and cached[0] is pred_facts else typing.sorted_atoms(state, pred)
     if not candidates:
         return
     arity = len(atom.args)
