@@ -8,13 +8,13 @@ and ``…_connections.png`` (screws, and a line from each screw to every hole it
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 
 import cv2
 import numpy as np
 
 from dsl.assembly import Kit
+from dsl.files import atomic_write
 
 from .pipeline import FrameView
 from .structure import hole_positions
@@ -27,10 +27,7 @@ def _write(path: Path, image_rgb: np.ndarray) -> None:
     ok, data = cv2.imencode(".png", np.ascontiguousarray(image_rgb[..., ::-1]))
     if not ok:
         raise OSError(f"cannot encode {path.name}")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    with os.fdopen(fd, "wb") as fh:
-        fh.write(data.tobytes())
-    os.replace(tmp, path)
+    atomic_write(path, data.tobytes())
 
 
 class DebugWriter:

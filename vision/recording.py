@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 import zipfile
 import zlib
 from dataclasses import dataclass
@@ -19,6 +18,7 @@ from typing import Iterable, Iterator
 
 import numpy as np
 
+from dsl.files import atomic_open
 from dsl.diagnostics import MgError, Span
 
 FORMAT = "mgc-rgbd"
@@ -41,39 +41,26 @@ def write_recording(path: str | os.PathLike, header: dict,
                     frames: Iterable[tuple[np.ndarray, np.ndarray, np.ndarray | None]],
                     truth: list | None = None, compresslevel: int = 1) -> None:
     """Write a recording atomically: `frames` yields (depth uint16, rgb uint8, mask uint8 or None)."""
-    target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
     head = dict(header, format=FORMAT, version=VERSION)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            with zipfile.ZipFile(fh, "w", compression=zipfile.ZIP_DEFLATED, compresslevel=compresslevel,
-                                 allowZip64=True) as zf:
-                def put(name: str, array: np.ndarray) -> None:
-                    with zf.open(name + ".npy", "w", force_zip64=True) as member:
-                        np.lib.format.write_array(member, np.ascontiguousarray(array), allow_pickle=False)
+    with atomic_open(path) as fh:
+        with zipfile.ZipFile(fh, "w", compression=zipfile.ZIP_DEFLATED, compresslevel=compresslevel,
+                             allowZip64=True) as zf:
+            def put(name: str, array: np.ndarray) -> None:
+                with zf.open(name + ".npy", "w", force_zip64=True) as member:
+                    np.lib.format.write_array(member, np.ascontiguousarray(array), allow_pickle=False)
 
-                put("header", _json_array(head))
-                count = 0
-                for i, (depth, rgb, mask) in enumerate(frames):
-                    put(f"depth_{i:06d}", depth)
-                    put(f"rgb_{i:06d}", rgb)
-                    if mask is not None:
-                        put(f"mask_{i:06d}", mask)
-                    count += 1
-                if truth is not None:
-                    put("truth", _json_array(truth))
-            if count != head.get("frames"):
-                raise ValueError(f"header says {head.get('frames')} frames, {count} were written")
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, target)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
+            put("header", _json_array(head))
+            count = 0
+            for i, (depth, rgb, mask) in enumerate(frames):
+                put(f"depth_{i:06d}", depth)
+                put(f"rgb_{i:06d}", rgb)
+                if mask is not None:
+                    put(f"mask_{i:06d}", mask)
+                count += 1
+            if truth is not None:
+                put("truth", _json_array(truth))
+        if count != head.get("frames"):
+            raise ValueError(f"header says {head.get('frames')} frames, {count} were written")
 
 
 @dataclass
