@@ -30,7 +30,7 @@ from dsl.assembly import BAR, SCREW, ConnectionGraph, Kit, ObjectId, Pose
 
 from .collision import CollisionWorld, Contact, PathCheck, densify, pair
 from .control import Gains
-from .fk import fk, jacobian
+from .fk import fk
 from .model import Geometry, Model, frozen_array
 from .profiles import Trapezoid
 from .task_control import ArmChain, chain_jacobian, eq2
@@ -171,6 +171,30 @@ def bar_grasp_heading(part: np.ndarray, goal: np.ndarray) -> float:
     options = [wrist_heading(theta + k * math.pi, part[:2, 3]) for k in (0, 1)]
     return min(options, key=lambda g: abs(math.remainder(g - n_pick, 2 * math.pi))
                + abs(math.remainder(g + turn - n_place, 2 * math.pi)))
+
+
+def grasp_heading(part: np.ndarray, obj: ObjectId, goal: np.ndarray) -> float:
+    """The TCP heading for grasping `obj` at frame `part` on its way to frame `goal`: `bar_grasp_heading`
+    for a bar; a screw is round, grasped at the wrist's neutral heading."""
+    return bar_grasp_heading(part, goal) if obj.type == BAR else neutral_yaw(part[:2, 3])
+
+
+def release_x4(target: np.ndarray, grasp: np.ndarray, obj: ObjectId) -> np.ndarray:
+    """Task coordinates of the TCP that puts a part held with TCP-to-part transform `grasp` at frame
+    `target`; a screw (round) is turned about its axis so that the wrist releases it at its neutral heading.
+    The heading is the representative nearest the neutral (`wrist_heading`)."""
+    tcp = target @ np.linalg.inv(grasp)
+    if obj.type != BAR:
+        turn = neutral_yaw(target[:2, 3]) - tcp_yaw(tcp)
+        c, s = math.cos(turn), math.sin(turn)
+        spin = np.eye(4)
+        spin[:2, :2] = [[c, -s], [s, c]]
+        axis = np.eye(4)
+        axis[:3, 3] = target[:3, 3]
+        tcp = axis @ spin @ np.linalg.inv(axis) @ tcp
+    x = x4_of(tcp)
+    x[3] = wrist_heading(x[3] / YAW_SCALE, x[:2]) * YAW_SCALE
+    return x
 
 
 def grasp_x4(part: np.ndarray, obj: ObjectId, kit: Kit, near_yaw: float = 0.0) -> np.ndarray:
@@ -396,9 +420,15 @@ LOOSE_BARS_PER_COLUMN = 4
 """Loose bars lie side by side, this many per column, the columns one bar length (plus a gap) apart."""
 
 
+SCREWS_PER_ROW = 4
+"""Loose screws stand in rows of this many, 4.5 cm apart: the first row from (0.52, 0.12) ends at x = 0.655 m,
+inside the arm's reach (`REACH`); the next rows lie beyond the loose bars, from (0.31, 0.40) outward."""
+
+
 def loose_layout(graph: ConnectionGraph, kit) -> dict[ObjectId, np.ndarray]:
     """Where the parts lie before the assembly, well inside the arm's reach: bars along x, side by side at
-    6 cm spacing from (0.40, 0.16); screws standing head up in a row from (0.52, 0.12), 4.5 cm apart."""
+    6 cm spacing from (0.40, 0.16); screws standing head up in rows of `SCREWS_PER_ROW`, 4.5 cm apart, the
+    first from (0.52, 0.12), the others beyond the bars from (0.31, 0.40)."""
     out = {}
     x, row, widest = 0.40, 0, 0.0
     for o, kind in graph.objects:
@@ -410,7 +440,9 @@ def loose_layout(graph: ConnectionGraph, kit) -> dict[ObjectId, np.ndarray]:
             out[o] = part_transform(Pose(x, 0.16 + 0.06 * row, 0.0, 0.0))
             row += 1
     for i, o in enumerate(sorted(o for o, _ in graph.objects if o.type == SCREW)):
-        out[o] = part_transform(Pose(0.52 + 0.045 * i, 0.12, 0.0, kit.screw.shaft_length))
+        row, col = divmod(i, SCREWS_PER_ROW)
+        x, y = (0.52 + 0.045 * col, 0.12) if row == 0 else (0.31 + 0.045 * col, 0.40 + 0.045 * (row - 1))
+        out[o] = part_transform(Pose(x, y, 0.0, kit.screw.shaft_length))
     return out
 
 
@@ -472,7 +504,7 @@ def static_check(model: Model, kit: Kit, connections: Sequence, gains: Gains, v_
         nonlocal q, paths
         x_0 = x4_of(fk(model, q)[tcp])
         goal = np.array(goal, dtype=float)
-        goal[3] = x_0[3] + math.remainder(goal[3] - x_0[3], 2 * math.pi * YAW_SCALE)
+        goal[3] = wrist_heading(goal[3] / YAW_SCALE, goal[:2]) * YAW_SCALE
         path = predict_path(model, q, tcp, arm, MoveProfile.plan(x_0, goal, v_max, a_max), gains)
         paths += 1
         check = world.check_path(path, carried, part)
@@ -487,13 +519,13 @@ def static_check(model: Model, kit: Kit, connections: Sequence, gains: Gains, v_
         return out
 
     for o in order:
-        g = grasp_x4(world.poses[o], o, kit, tcp_yaw(fk(model, q)[tcp]))
+        g = grasp_x4(world.poses[o], o, kit, grasp_heading(world.poses[o], o, planned[o]))
         move(lifted(g), o, "above the part")
         move(g, o, "down to the grasp")
         q[finger] = max(float(model.lower[finger]), grip_half_width(o, graph.kind(o), kit) - inner)
         grasp = np.linalg.inv(fk(model, q)[tcp]) @ world.poses[o]
         move(lifted(g), o, "lift", (o, grasp))
-        r = x4_of(planned[o] @ np.linalg.inv(grasp))
+        r = release_x4(planned[o], grasp, o)
         move(lifted(r), o, "above the goal", (o, grasp))
         move(r, o, "down to the goal", (o, grasp))
         world.set_part(o, fk(model, q)[tcp] @ grasp)

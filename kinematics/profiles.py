@@ -60,7 +60,7 @@ class Trapezoid:
     def sample(self, t) -> tuple[np.ndarray, np.ndarray]:
         """Distance covered and velocity at each time (vectorized over `t`)."""
         t = np.asarray(t, dtype=float)
-        a, t1, t2, tn = self.a_max, self.t1, self.t2, self.tn
+        a, t1, tn = self.a_max, self.t1, self.tn
         peak = self.peak
         stage = self.stage(t)
         s = np.select(

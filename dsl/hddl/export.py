@@ -126,7 +126,6 @@ def export_hddl(domain: ir.Domain, strict: bool = False) -> Exported:
     for aff in domain.affordances:
         for action in aff.actions:
             restricted.setdefault(action, []).append(aff.type)
-    variables_of: dict[str, set[str]] = {}
     constants: set[str] = set()
     objects = {o.name for o in domain.objects}
 

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from typing import Callable, Iterable, Mapping
 
 from ..diagnostics import MgError, Span, error
-from ..ir import Domain, Method
+from ..ir import Domain
 from ..network import TaskNetwork
 
 

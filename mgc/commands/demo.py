@@ -12,21 +12,13 @@ import argparse
 import sys
 from pathlib import Path
 
+from ._args import positive_int
 from ..demo import DEFAULT_FRAMES, DEFAULT_OUT, DemoOptions, StageOutcome, run_demo
 from ..progress import Progress
 from ..output import emit_json
 
 MARK = {"ok": "ok     ", "failed": "FAILED ", "skipped": "skipped"}
 
-
-def _positive(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {value}")
-    return value
 
 
 def register(subparsers) -> None:
@@ -38,12 +30,12 @@ def register(subparsers) -> None:
     p.add_argument("--out", default=DEFAULT_OUT, metavar="DIR", help=f"report folder (default {DEFAULT_OUT}/)")
     p.add_argument("--format", choices=("text", "json"), default="text")
     p.add_argument("--verbose", action="store_true", help="print every stage's details, and why a stage failed")
-    p.add_argument("--frames", type=_positive, default=DEFAULT_FRAMES, metavar="N",
+    p.add_argument("--frames", type=positive_int, default=DEFAULT_FRAMES, metavar="N",
                    help=f"video frames per phase of each demonstrated move (default {DEFAULT_FRAMES})")
     p.add_argument("--grammars", metavar="DIR", help="the grammars folder (default: the shipped grammars/)")
     p.add_argument("--recording", action="append", default=[], metavar="REC.npz",
                    help="use this RGBD recording instead of synthesizing Fig. 8's (repeatable)")
-    p.add_argument("--jobs", type=_positive, metavar="N", help="processes for vision (default: one per core)")
+    p.add_argument("--jobs", type=positive_int, metavar="N", help="processes for vision (default: one per core)")
     p.set_defaults(func=run)
 
 

@@ -16,6 +16,7 @@ from dsl.ccg.tokenize import COMMAND_FILE
 from dsl.diagnostics import Diagnostic, MgError
 from dsl.lam import format_term
 
+from ._args import positive_int
 from ..output import emit_json, format_diagnostic
 
 
@@ -28,24 +29,15 @@ def register(subparsers) -> None:
     p.add_argument("--format", choices=("text", "json"), default="text")
     p.add_argument("--all-derivations", action="store_true",
                    help="list every normal-form derivation of each reading, not just one")
-    p.add_argument("--reading", type=_positive, metavar="N", help="choose reading N (1-based) when there are several")
-    p.add_argument("--max-chart-items", type=_positive, default=MAX_CHART_ITEMS, metavar="N",
+    p.add_argument("--reading", type=positive_int, metavar="N", help="choose reading N (1-based) when there are several")
+    p.add_argument("--max-chart-items", type=positive_int, default=MAX_CHART_ITEMS, metavar="N",
                    help=f"stop when the chart passes N items (default {MAX_CHART_ITEMS})")
-    p.add_argument("--max-derivations", type=_positive, default=MAX_DERIVATIONS, metavar="N",
+    p.add_argument("--max-derivations", type=positive_int, default=MAX_DERIVATIONS, metavar="N",
                    help=f"most derivations --all-derivations lists (default {MAX_DERIVATIONS})")
-    p.add_argument("--max-lf-size", type=_positive, default=MAX_LF_SIZE, metavar="N",
+    p.add_argument("--max-lf-size", type=positive_int, default=MAX_LF_SIZE, metavar="N",
                    help=f"most nodes of one logical form in the chart (default {MAX_LF_SIZE})")
     p.set_defaults(func=run)
 
-
-def _positive(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {value}")
-    return value
 
 
 def run(args: argparse.Namespace) -> int:

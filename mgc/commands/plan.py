@@ -20,6 +20,7 @@ import sys
 from dsl.diagnostics import Diagnostic, MgError, Span, error
 from dsl.htn import MAX_DEPTH, MAX_NODES, NoPlan, Plan, PlanLimitExceeded, TreeNode, parse_task, plan, task_network
 
+from ._args import positive_int
 from ..output import atomic_write, emit_json, print_diagnostics
 
 
@@ -36,25 +37,16 @@ def register(subparsers) -> None:
                    help="a task such as 'pick_up(block1)' instead of a command (repeatable: done in sequence)")
     p.add_argument("--check", metavar="PLAN.json",
                    help="check the plan in PLAN.json (the JSON of `mgc plan --format json`) instead of planning")
-    p.add_argument("--reading", type=_positive, metavar="N", help="reading N of an ambiguous command")
-    p.add_argument("--max-nodes", type=_positive, default=MAX_NODES, metavar="N",
+    p.add_argument("--reading", type=positive_int, metavar="N", help="reading N of an ambiguous command")
+    p.add_argument("--max-nodes", type=positive_int, default=MAX_NODES, metavar="N",
                    help=f"search nodes before giving up (default {MAX_NODES})")
-    p.add_argument("--max-depth", type=_positive, default=MAX_DEPTH, metavar="N",
+    p.add_argument("--max-depth", type=positive_int, default=MAX_DEPTH, metavar="N",
                    help=f"steps on one search branch before cutting it (default {MAX_DEPTH})")
     p.add_argument("-o", "--output", metavar="OUT.json", help="also write the plan's JSON to OUT.json")
     p.add_argument("--format", choices=("text", "json", "ipc"), default="text",
                    help="ipc: the IPC 2020 HTN plan format (==> … <==)")
     p.set_defaults(func=run)
 
-
-def _positive(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {value}")
-    return value
 
 
 def run(args: argparse.Namespace) -> int:

@@ -17,6 +17,7 @@ from typing import Iterator
 from dsl.diagnostics import MgError, Span
 from dsl.recognize import BEAM, Recognizer, Report
 
+from ._args import positive_int
 from ..output import print_diagnostics
 
 
@@ -29,7 +30,7 @@ def register(subparsers) -> None:
     p.add_argument("actions", nargs="*", metavar="ACTION",
                    help="observed ground actions such as 'GO_TO(block1)'; read from stdin when absent")
     p.add_argument("--format", choices=("text", "json"), default="text")
-    p.add_argument("--beam", type=_positive, default=BEAM, metavar="N",
+    p.add_argument("--beam", type=positive_int, default=BEAM, metavar="N",
                    help=f"most explanations kept after each action (default {BEAM})")
     p.add_argument("--derived", action="store_true",
                    help="use the lexicon derived from the methods even when the file has a recognize block")
@@ -39,15 +40,6 @@ def register(subparsers) -> None:
                    help="print the recognition lexicon in use (hand-written or derived) and exit")
     p.set_defaults(func=run)
 
-
-def _positive(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {value}")
-    return value
 
 
 def _priors(items: list[str]) -> dict[str, float]:
