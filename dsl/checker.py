@@ -269,8 +269,8 @@ def _init_tasks(scope: Scope, d: ast.InitTasksNode):
     return TaskNetwork.build(items, order)
 
 
-def _order(scope: Scope, pairs, labels, owner: str) -> list[tuple[str, str]]:
-    """Ordering pairs over known labels (E109), without cycles (E110)."""
+def _order(scope: Scope, pairs, labels, owner: str, label_kind: str = "task label") -> list[tuple[str, str]]:
+    """Ordering pairs over known labels (E109), without cycles (E110): methods and the initial network."""
     import networkx as nx
 
     order = []
@@ -279,7 +279,7 @@ def _order(scope: Scope, pairs, labels, owner: str) -> list[tuple[str, str]]:
         ok = True
         for ident in (a, b):
             if ident.name not in labels:
-                scope.report("E109", f"order names '{ident.name}', which is not a task label of {owner}",
+                scope.report("E109", f"order names '{ident.name}', which is not a {label_kind} of {owner}",
                              ident.span)
                 ok = False
         if ok:
@@ -341,28 +341,7 @@ def _method(scope: Scope, d: ast.MethodNode, name: str) -> ir.Method:
         else:
             check_args(scope, st.task.name, schema, st.args, env, st.span)
         subtasks.append(ir.Subtask(label, st.task.name, tuple(a.name for a in st.args), st.span))
-    import networkx as nx  # deferred: importing networkx costs more than checking a small file
-
-    order = []
-    graph = nx.DiGraph()
-    for a, b in d.order:
-        ok = True
-        for ident in (a, b):
-            if ident.name not in labels:
-                scope.report("E109", f"order names '{ident.name}', which is not a subtask label of method "
-                                     f"{name}", ident.span)
-                ok = False
-        if ok:
-            order.append((a.name, b.name))
-            graph.add_edge(a.name, b.name, span=a.span)
-    try:
-        cycle = nx.find_cycle(graph)
-    except nx.NetworkXNoCycle:
-        cycle = None
-    if cycle:
-        names = [u for u, _ in cycle] + [cycle[0][0]]
-        first = min((graph.edges[u, v]["span"] for u, v in cycle), key=lambda s: (s.line, s.column))
-        scope.report("E110", f"ordering cycle in method {name}: {' < '.join(names)}", first)
+    order = _order(scope, d.order, labels, f"method {name}", "subtask label")
     return ir.Method(name, d.task.name, tuple(a.name for a in d.args), tuple(params), pre, tuple(subtasks),
                      tuple(order), d.span, _constraints(scope, d.constraints, env))
 
