@@ -114,6 +114,15 @@ class Pending:
         return {"goal": self.goal, "missing": list(self.missing), "next": list(self.next),
                 "probability": round(self.probability, 6)}
 
+    def __str__(self) -> str:
+        """``pending: PickUp(block1) (100%) missing …; next …`` — the line `mgc recognize` and `mgc run` print."""
+        text = f"pending: {self.goal} ({self.probability:.0%})"
+        if self.missing:
+            text += " missing " + ", ".join(self.missing)
+        if self.next:
+            text += "; next " + ", ".join(self.next)
+        return text
+
 
 @dataclass(frozen=True)
 class Report:

@@ -111,13 +111,7 @@ def format_report(report: Report) -> str:
     if report.completed:
         parts.append("completed: " + ", ".join(
             c.task + ("" if c.probability > 0.9999 else f" ({c.probability:.0%})") for c in report.completed))
-    for p in report.pending:
-        text = f"pending: {p.goal} ({p.probability:.0%})"
-        if p.missing:
-            text += " missing " + ", ".join(p.missing)
-        if p.next:
-            text += "; next " + ", ".join(p.next)
-        parts.append(text)
+    parts.extend(str(p) for p in report.pending)
     if report.approximate:
         parts.append(f"probabilities approximate (beam cut, {report.explanations} explanations kept)")
     return " | ".join(parts)

@@ -63,13 +63,7 @@ def format_summary(result: RunResult) -> str:
         last = result.reports[-1]
         done = [c.task for c in last.completed if c.goal]
         lines.append("recognized: " + (", ".join(done) if done else "no goal completed"))
-        for p in last.pending:
-            text = f"pending: {p.goal} ({p.probability:.0%})"
-            if p.missing:
-                text += " missing " + ", ".join(p.missing)
-            if p.next:
-                text += "; next " + ", ".join(p.next)
-            lines.append(text)
+        lines.extend(str(p) for p in last.pending)
         for s in last.sentences:
             lines.append(s)
     lines.append(("completed" if result.completed else "stopped") + f" after {ex.times[-1]:.2f} s")
