@@ -626,6 +626,27 @@ def _moved(turn: Pose, centre: np.ndarray, p: Pose) -> Pose:
                 p.z)
 
 
+def stack_check(layout: Mapping[ObjectId, Pose], graph: ConnectionGraph, kit: Kit) -> list[str]:
+    """Screws of the planned layout whose shaft does not reach down into every bar they join: each bar lies
+    on the earlier bars it is screwed to (`dsl.assembly.plan_layout`), so a loop of many bars climbs, and the
+    screw closing it may stand too high above the first bar (a pentagon built around in order: 24 mm for a
+    20 mm shaft). One message per such screw."""
+    kinds = graph.kinds
+    out = []
+    by_screw: dict[ObjectId, list[ObjectId]] = {}
+    for c in sorted(graph.connections):
+        by_screw.setdefault(c.screw, []).append(c.bar)
+    for s, bars in sorted(by_screw.items()):
+        bottom = layout[s].z - kit.screw.shaft_length
+        for b in bars:
+            top = layout[b].z + kit.bar(kinds[b]).thickness
+            if bottom >= top:
+                out.append(f"{part_name(s)} cannot reach down into {part_name(b)}: it stands on the bars "
+                           f"stacked {(layout[s].z - layout[b].z) * 1000:.0f} mm above {part_name(b)}'s underside "
+                           f"and its shaft is {kit.screw.shaft_length * 1000:.0f} mm long")
+    return out
+
+
 REACH_IK_RESTARTS = 4
 """Restarts of the inverse kinematics that checks each grasp before the first move (`reach_check`); a grasp
 inside `REACH` converges from `HOME` at once, so the restarts only matter for one that is not."""

@@ -32,10 +32,9 @@ import numpy as np
 
 from dsl.assembly import ObjectId
 from dsl.mg import Refusal
-from dsl.assembly import BAR
-from kinematics.assembly_world import (HOVER, REACH_TOLERANCE, YAW_SCALE, MoveProfile, bar_grasp_heading, describe,
-                                       grasp_x4, neutral_yaw, part_name, path_shortfall, predict_path, tcp_yaw,
-                                       wrist_heading, x4_of)
+from kinematics.assembly_world import (HOVER, REACH_TOLERANCE, YAW_SCALE, MoveProfile, describe, grasp_heading,
+                                       grasp_x4, part_name, path_shortfall, predict_path, release_x4,
+                                       wrist_heading)
 
 PLACED_TOLERANCE = (0.002, math.radians(2.0))
 """A part counts as placed when within 2 mm and 2° of its planned pose (the acceptance of the issue)."""
@@ -59,11 +58,7 @@ def assembly_registry(plant: Any) -> dict[str, Callable[..., Any]]:
     def grip(o: ObjectId) -> np.ndarray:
         plant.focus = o
         here = plant.parts[o]
-        if o.type == BAR:
-            yaw = bar_grasp_heading(here, plant.planned[o])
-        else:  # a screw is round: grasped at the wrist's neutral heading
-            yaw = neutral_yaw(here[:2, 3])
-        return grasp_x4(here, o, plant.kit, yaw)
+        return grasp_x4(here, o, plant.kit, grasp_heading(here, o, plant.planned[o]))
 
     def release(o: ObjectId) -> np.ndarray:
         if plant.grasped != o:
@@ -75,17 +70,7 @@ def assembly_registry(plant: Any) -> dict[str, Callable[..., Any]]:
             plant.collisions.append({"kind": "placement", "objects": [part_name(o), *hits]})
             raise Refusal(f"placing {part_name(o)} at its planned pose would collide with {', '.join(hits)}",
                           (part_name(o), *hits))
-        tcp = target @ np.linalg.inv(plant.grasp)
-        if o.type != BAR:  # a screw is round: released with the wrist at its neutral heading
-            turn = neutral_yaw(target[:2, 3]) - tcp_yaw(tcp)
-            spin = np.eye(4)
-            spin[:2, :2] = [[math.cos(turn), -math.sin(turn)], [math.sin(turn), math.cos(turn)]]
-            axis = np.eye(4)
-            axis[:3, 3] = target[:3, 3]
-            tcp = axis @ spin @ np.linalg.inv(axis) @ tcp
-        x = x4_of(tcp)
-        x[3] = wrist_heading(x[3] / YAW_SCALE, x[:2]) * YAW_SCALE
-        return x
+        return release_x4(target, plant.grasp, o)
 
     def above(x: np.ndarray) -> np.ndarray:
         out = np.array(x, dtype=float)

@@ -38,7 +38,7 @@ from dsl.mg import OnlineParser, Supervisor, TraceEntry, compile_grammar, task_g
 from kinematics import Gains, fk, load_urdf
 from kinematics.task_control import ArmChain
 from kinematics.assembly_world import (E_REACH, FINGER_OPEN, HOME, AssemblyWorld, check_placements, eq2_velocity,
-                                       loose_layout, reach_check, site_layout, part_name, part_transform, placement_order, planar_pose,
+                                       loose_layout, reach_check, site_layout, stack_check, part_name, part_transform, placement_order, planar_pose,
                                        tcp_yaw, tilt, x4_of, YAW_SCALE)
 
 from .bindings import PLACED_TOLERANCE, assembly_registry
@@ -285,6 +285,9 @@ def simulate(file: str | Path, string: str | Sequence[str] | None = None, *, aut
     graph = graph_from_symbols(symbols, kit)
     where = decl.span if string is None else Span.unknown("--string")
     layout = site_layout(graph, kit, where)
+    too_high = stack_check(layout, graph, kit)
+    if too_high:
+        raise MgError([error(E_REACH, f"the kit cannot build this assembly flat: {why}", where) for why in too_high])
     planned = {o: part_transform(p) for o, p in layout.items()}
     start = loose_layout(graph, kit)
     for o, pose in obstacles:  # tests: a part left in the way

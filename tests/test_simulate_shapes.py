@@ -12,9 +12,9 @@ import pytest
 
 import dsl
 import grammars
-from dsl.assembly import graph_from_symbols, load_kit
+from dsl.assembly import ObjectId, graph_from_symbols, load_kit
 from kinematics import load_urdf
-from kinematics.assembly_world import ASSEMBLY_ORIGIN, REACH, SITE_Y_MAX, site_layout
+from kinematics.assembly_world import ASSEMBLY_ORIGIN, REACH, SITE_Y_MAX, loose_layout, site_layout
 from mgc.cli import main
 from mgc.simulate import AssemblyPlant, SimulateSettings, simulate
 
@@ -90,10 +90,38 @@ def test_an_assembly_out_of_reach_is_refused_up_front_naming_the_part(tmp_path, 
     symbols = ["1.0-0→0.0-0", "1.0-0→0.1-0"]
     for i in range(1, 11):
         symbols += [f"1.{i}-0→0.{i}-1", f"1.{i}-0→0.{i + 1}-0"]
-    source = tmp_path / "long.mg"
-    source.write_text("automaton long strings\n  [" + ", ".join(f'"{s}"' for s in symbols) + "]\n",
-                      encoding="utf-8")
-    assert main(["simulate", str(source), "--format", "json"]) == 1
+    source = _write_task(tmp_path / "long.mg", symbols)
+    assert main(["simulate", source, "--format", "json"]) == 1
     diags = json.loads(capsys.readouterr().out)["diagnostics"]
-    assert diags[0]["code"] == "E805" and diags[0]["file"] == str(source) and diags[0]["line"] == 1
+    assert diags[0]["code"] == "E805" and diags[0]["file"] == source and diags[0]["line"] == 1
     assert "out of reach" in diags[0]["message"] and "bar1 at (" in diags[0]["message"]
+
+
+def _write_task(path, symbols) -> str:
+    path.write_text("automaton shape strings\n  [" + ", ".join(f'"{s}"' for s in symbols) + "]\n",
+                    encoding="utf-8")
+    return str(path)
+
+
+def test_a_loop_too_high_for_its_closing_screw_is_refused_up_front(tmp_path, capsys):
+    # a pentagon built around in order: each bar lies on the one before, so the fifth screw would stand 30 mm
+    # above bar 0 with a 20 mm shaft
+    symbols = ["1.0-0→0.0-0", "1.0-0→0.1-0"]
+    for i in range(1, 5):
+        symbols += [f"1.{i}-0→0.{i}-1", f"1.{i}-0→0.{(i + 1) % 5}-{0 if i < 4 else 1}"]
+    source = _write_task(tmp_path / "pentagon.mg", symbols)
+    assert main(["simulate", source, "--format", "json"]) == 1
+    diags = json.loads(capsys.readouterr().out)["diagnostics"]
+    assert [d["code"] for d in diags] == ["E805"] and diags[0]["file"] == source
+    assert "screw4 cannot reach down into bar0" in diags[0]["message"]
+
+
+def test_a_chain_of_six_bars_takes_its_fifth_screw_from_the_second_row(tmp_path):
+    symbols = ["1.0-0→0.0-0", "1.0-0→0.1-0"]
+    for i in range(1, 5):
+        symbols += [f"1.{i}-0→0.{i}-1", f"1.{i}-0→0.{i + 1}-0"]
+    kit = load_kit()
+    start = loose_layout(graph_from_symbols(symbols, kit), kit)
+    assert start[ObjectId(1, 4)][1, 3] == pytest.approx(0.40)          # the first row holds four screws
+    result = simulate(_write_task(tmp_path / "six.mg", symbols), trace=False)
+    _assert_reenacted(result.summary(), symbols)
