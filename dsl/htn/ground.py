@@ -76,10 +76,12 @@ class Typing:
         facts = state.atoms_of(predicate)
         cached = self._index.get((predicate, position))
         if cached is None or cached[0] is not facts:
-            table: dict[str, list] = {}
-            for args in self.sorted_atoms(state, predicate):
-                if len(args) > position:
-                    table.setdefault(args[position], []).append(args)
+            table = _patched_index(cached, facts, position) if cached is not None else None
+            if table is None:
+                table = {}
+                for args in self.sorted_atoms(state, predicate):
+                    if len(args) > position:
+                        table.setdefault(args[position], []).append(args)
             cached = self._index[(predicate, position)] = (facts, table)
         return cached[1].get(value, [])
 
@@ -107,6 +109,35 @@ class Typing:
         if key not in self._affords:
             self._affords[key] = self.domain.affords(obj_type, action)
         return self._affords[key]
+
+
+INDEX_PATCH_LIMIT = 8
+"""An argument index is patched from the previous version of its predicate's facts when they differ by at most
+this many atoms (an action changes a few), else rebuilt; either way the same table."""
+
+
+def _patched_index(cached: tuple[frozenset, dict], facts: frozenset, position: int) -> dict | None:
+    """The index of `facts` by argument `position`, from the cached index of other facts of the same
+    predicate; None when they differ too much. The cached table and its lists are not changed (older states
+    may still be searched): changed entries get new lists, kept sorted."""
+    old_facts, old_table = cached
+    removed = old_facts - facts
+    added = facts - old_facts
+    if len(removed) + len(added) > INDEX_PATCH_LIMIT:
+        return None
+    table = dict(old_table)
+    for args in removed:
+        if len(args) > position:
+            rest = [a for a in table[args[position]] if a != args]
+            if rest:
+                table[args[position]] = rest
+            else:
+                del table[args[position]]
+    for args in added:
+        if len(args) > position:
+            entry = table.get(args[position])
+            table[args[position]] = [args] if entry is None else sorted(entry + [args])
+    return table
 
 
 def ground_args(atom: Atom, binding: Mapping[str, str]) -> tuple[str, ...]:
