@@ -324,6 +324,7 @@ def simulate(file: str | Path, string: str | Sequence[str] | None = None, *, aut
                                                                                 for n in (part_name(o), *h)})}
     else:
         remaining = list(texts)
+        reference = None
         limit = MAX_TIME_PER_SYMBOL * max(1, len(texts))
         while parser.running:
             events: tuple[str, ...] = ()
@@ -335,6 +336,8 @@ def simulate(file: str | Path, string: str | Sequence[str] | None = None, *, aut
             sensors = {"time": plant.time, "x": plant.x()}
             outputs = parser.tick(sensors, events)
             ticks += 1
+            if outputs is not None and "x_r" in outputs:
+                reference = np.asarray(outputs["x_r"], dtype=float)
             if outputs is None:
                 plant.last_qdot = np.zeros(len(plant.arm))
                 plant.step(None, dt)  # fault: zero joint velocity
@@ -356,6 +359,10 @@ def simulate(file: str | Path, string: str | Sequence[str] | None = None, *, aut
         if parser.fault is not None:
             status = "fault"
             fault = parser.fault.to_json()
+            if fault["kind"] == "timeout" and reference is not None:  # say where the arm got stuck
+                gap = float(np.linalg.norm(plant.x() - reference)) * 1000
+                part = f" handling {part_name(plant.focus)}" if plant.focus is not None else ""
+                fault["message"] += f"{part}: the TCP stopped {gap:.1f} mm (task coordinates) from x_r"
         elif status != "timeout" and parser.status != "accepted":
             status = parser.status
     connections = _judge(plant, graph, kit)

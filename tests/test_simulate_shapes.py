@@ -125,3 +125,13 @@ def test_a_chain_of_six_bars_takes_its_fifth_screw_from_the_second_row(tmp_path)
     assert start[ObjectId(1, 4)][1, 3] == pytest.approx(0.40)          # the first row holds four screws
     result = simulate(_write_task(tmp_path / "six.mg", symbols), trace=False)
     _assert_reenacted(result.summary(), symbols)
+
+
+def test_a_move_that_never_settles_is_a_timeout_fault_saying_where(tmp_path):
+    # ε = 0: no arm meets it: the guard |x − x_r| < ε never holds, and the fault says which part and how far
+    source = _write_task(tmp_path / "one.mg", ["1.0-0→0.0-0"])
+    result = simulate(source, settings=SimulateSettings(eps=0.0), trace=False)
+    f = result.fault
+    assert result.status == "fault" and f["kind"] == "timeout" and f["expected"] == ["[|x - x_r| < eps]"]
+    assert "handling screw0: the TCP stopped" in f["message"] and "mm (task coordinates) from x_r" in f["message"]
+    assert result.final_qdot == (0.0,) * 7
