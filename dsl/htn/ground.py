@@ -481,6 +481,18 @@ def run_join(steps: tuple, i: int, state: State, typing: Typing, binding: dict[s
     object_types = typing.object_types
     # the tests' fact sets do not change during the loop: look them up once
     checks_now = [(facts.get(t_pred, empty), getter, negated, direct) for t_pred, getter, negated, direct in fast]
+    # When the next step looks a literal up by a bound argument, an empty look-up (in the cached index) is seen
+    # here, before a nested join is started for nothing.
+    peek = None
+    if not last:
+        nxt = steps[after]
+        if nxt[0] == "pos" and nxt[3] >= 0:
+            next_facts = facts.get(nxt[2])
+            if not next_facts:
+                return
+            cached = typing._index.get((nxt[2], nxt[3]))
+            if cached is not None and cached[0] is next_facts:
+                peek = (cached[1], nxt[4])
     if len(fresh) == 1 and not checks and not same:
         pos, var, type_name = fresh[0]
         for values in candidates:
@@ -498,7 +510,7 @@ def run_join(steps: tuple, i: int, state: State, typing: Typing, binding: dict[s
             else:
                 if last:
                     yield dict(binding)
-                else:
+                elif peek is None or peek[1](binding) in peek[0]:
                     yield from run_join(steps, after, state, typing, binding)
         binding.pop(var, None)
         return
@@ -522,7 +534,7 @@ def run_join(steps: tuple, i: int, state: State, typing: Typing, binding: dict[s
             else:
                 if last:
                     yield dict(binding)
-                else:
+                elif peek is None or peek[1](binding) in peek[0]:
                     yield from run_join(steps, after, state, typing, binding)
     for _, var, _ in fresh:
         binding.pop(var, None)
