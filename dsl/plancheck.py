@@ -70,7 +70,7 @@ def _domain_tables(domain: Domain) -> dict[str, dict]:
     tables = domain.__dict__.get("_plancheck_tables")
     if tables is None or tables["domain"] is not domain:
         tables = {"domain": domain, "methods": {m.name: m for m in domain.methods}, "types": {},
-                  "method_types": {}, "closures": {}, "affords": {}, "init": {}}
+                  "method_types": {}, "closures": {}, "affords": {}, "init": {}, "subs": {}}
         domain.__dict__["_plancheck_tables"] = tables
     return tables
 
@@ -94,6 +94,7 @@ class _Checker:
         self._closures: dict[tuple, tuple] = tables["closures"]
         self._affords: dict[tuple[str, str], bool] = tables["affords"]
         self._init: dict[str, frozenset] = tables["init"]
+        self._subs: dict[str, dict] = tables["subs"]
 
     def report(self, where: str, message: str) -> None:
         self.problems.append(Problem(where, message))
@@ -247,13 +248,13 @@ class _Checker:
 
     def visit(self, node: Any, path: str) -> list[int]:
         """Check the subtree's structure; return ``[first, last]`` plan step of its leaves (``[]`` for none)."""
-        where = f"tree {path}"
         if not isinstance(node, dict) or not isinstance(node.get("task"), str):
-            self.report(where, "expected a node with label, task and args")
+            self.report(f"tree {path}", "expected a node with label, task and args")
             return []
         task, args = node["task"], tuple(map(str, node.get("args", ())))
         if "method" not in node:
             return self.leaf(node, path, task, args)
+        where = f"tree {path}"
         text = f"{task}({', '.join(args)})"
         children = node.get("children") if isinstance(node.get("children"), list) else []
         if not isinstance(node.get("children"), list):
@@ -275,7 +276,7 @@ class _Checker:
         if not isinstance(at, int) or isinstance(at, bool) or not 0 <= at < self.n_states:
             self.report(where, f"{text}: 'at' must be a step number between 0 and {self.n_states - 1}")
             at = None
-        subs = {s.label: s for s in method.subtasks} if method is not None else {}
+        subs = self._subtasks(method) if method is not None else {}
         kids: dict[str, Mapping] = {}
         for child in children:
             label = child.get("label") if isinstance(child, dict) else None
@@ -300,11 +301,26 @@ class _Checker:
                     self.report(f"{where}/{label}", f"is {got[0]}({', '.join(got[1])}) but method "
                                                     f"{method.name} gives {expect[0]}({', '.join(expect[1])})")
         leaves = {l: self.visit(c, f"{path}/{l}") for l, c in kids.items()}
-        parts = [v for v in leaves.values() if v]
-        steps = [min(v[0] for v in parts), max(v[-1] for v in parts)] if parts else []
+        steps: list[int] = []
+        for v in leaves.values():
+            if v:
+                if not steps:
+                    steps = [v[0], v[-1]]
+                else:
+                    if v[0] < steps[0]:
+                        steps[0] = v[0]
+                    if v[-1] > steps[1]:
+                        steps[1] = v[-1]
         order = method.order if method is not None else ()
         self._info[id(node)] = (where, text, at, kids, self.ordered(leaves, order, where, ready=None), steps)
         return steps
+
+    def _subtasks(self, method: Method) -> dict:
+        """The method's subtasks by label (kept with the domain's tables)."""
+        subs = self._subs.get(method.name)
+        if subs is None:
+            subs = self._subs[method.name] = {s.label: s for s in method.subtasks}
+        return subs
 
     def timing(self, node: Mapping, ready: int, parent_at: int) -> None:
         """A method is applied only when its task is available, and before the task's first action."""
