@@ -9,10 +9,13 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import dsl
 import grammars
-from dsl.assembly import ObjectId, graph_from_symbols, load_kit
+from dsl.assembly import ObjectId, graph_from_symbols, load_kit, plan_layout
+from dsl.diagnostics import MgError
 from kinematics import load_urdf
 from kinematics.assembly_world import ASSEMBLY_ORIGIN, REACH, SITE_Y_MAX, loose_layout, site_layout
 from mgc.cli import main
@@ -135,3 +138,34 @@ def test_a_move_that_never_settles_is_a_timeout_fault_saying_where(tmp_path):
     assert result.status == "fault" and f["kind"] == "timeout" and f["expected"] == ["[|x - x_r| < eps]"]
     assert "handling screw0: the TCP stopped" in f["message"] and "mm (task coordinates) from x_r" in f["message"]
     assert result.final_qdot == (0.0,) * 7
+
+
+@settings(max_examples=12, deadline=None)
+@given(st.lists(st.tuples(st.sampled_from([0, 1, 2]), st.sampled_from([0, 1, 2])), min_size=1, max_size=5))
+def test_site_layout_is_a_rigid_motion_into_the_site(joints):
+    # an open chain of bars, bar i's hole a joined to bar i+1's hole b by screw i (holes distinct per bar)
+    symbols, used = [], {0: set()}
+    for i, (a, b) in enumerate(joints):
+        if a in used[i]:
+            a = next(h for h in (0, 1, 2) if h not in used[i])
+        used[i].add(a)
+        used[i + 1] = {b}
+        symbols += [f"1.{i}-0→0.{i}-{a}", f"1.{i}-0→0.{i + 1}-{b}"]
+    kit = load_kit()
+    graph = graph_from_symbols(symbols, kit)
+    plan = plan_layout(graph, kit, ASSEMBLY_ORIGIN)
+    try:
+        site = site_layout(graph, kit)
+    except MgError as exc:
+        assert exc.diagnostics[0].code == "E805" and "out of reach" in exc.diagnostics[0].message
+        return
+    for o, p in site.items():
+        if o.type == 0 or any(c.screw == o for c in graph.connections):
+            assert REACH[0] - 1e-9 <= math.hypot(p.x, p.y) <= REACH[1] + 1e-9
+        assert p.y <= SITE_Y_MAX + 1e-9 and p.z == plan[o].z
+    names = sorted(plan)
+    for a, b in zip(names, names[1:]):                 # distances and relative headings kept: a rigid motion
+        assert math.dist((site[a].x, site[a].y), (site[b].x, site[b].y)) == pytest.approx(
+            math.dist((plan[a].x, plan[a].y), (plan[b].x, plan[b].y)), abs=1e-9)
+        assert math.remainder(site[a].theta - site[b].theta - plan[a].theta + plan[b].theta, 2 * math.pi) \
+            == pytest.approx(0.0, abs=1e-9)
