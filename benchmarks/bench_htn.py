@@ -26,7 +26,7 @@ import dsl  # noqa: E402
 from dsl.htn import parse_task, plan, task_network  # noqa: E402
 from dsl.htn.search import Limits, _Search  # noqa: E402
 
-REPEAT = 15
+REPEAT = 25
 """Rounds of interleaved runs per problem; the best time of each system is reported."""
 
 
