@@ -89,3 +89,15 @@ def test_ambiguous_objects_are_described_uniquely_or_not_at_all():
     assert renderer.phrase("PickUp", ("block2",)) is None
     actions = ["GO_TO(block1)", "GO_TO(block2)", "SEARCH(block2)", "SEARCH(block1)", "MOVE_HAND_TO(block1)"]
     assert check_round_trip(two, None, actions) >= 3
+
+
+def test_section_III_A_each_primitive_the_robot_completes_is_reported():
+    """After GO_TO the robot says it moved (the seed's MoveTo category is GO_TO's own), then what comes next."""
+    domain = dsl.load(str(grammars.path("pick_up.mg")))
+    rec = Recognizer(domain)
+    after_go_to = rec.observe(rec.initial(), rec.parse("GO_TO(block1)"))
+    after_search = rec.observe(after_go_to, rec.parse("SEARCH(block1)"))
+    first, second = rec.report(after_go_to, render=True), rec.report(after_search, render=True)
+    assert first.sentences[0] == "I have done: move to the block."
+    assert second.sentences[0] == "I have done: move to the block; search the block."
+    assert "next I will: reach out to the block" in second.sentences[1]

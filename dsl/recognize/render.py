@@ -5,13 +5,14 @@ A task term ``grasp(block1)`` is rendered as a command phrase of the lexicon ("g
 "the [adjective] noun" that describes the object uniquely. Every candidate is parsed back with `dsl.ccg` and
 translated, and only a phrase whose task network is exactly that one task is used — so what the operator reads
 is a command the robot would understand as the same task. Categories with no task of the same name (the
-seed's ``PreGrasp``) are not rendered. Results are cached on the instance.
+seed's ``PreGrasp``) are not rendered, except a category that one action completes on its own (``GO_TO(o) :
+MoveTo(o)``), which is rendered as that action. Results are cached on the instance.
 """
 from __future__ import annotations
 
 from itertools import product
 
-from ..category import Functor
+from ..category import Atomic, Functor
 from ..diagnostics import MgError
 from ..ir import Domain
 from ..lam import App, Const, Lam, Var
@@ -28,6 +29,10 @@ class Renderer:
     def __init__(self, domain: Domain):
         self.domain = domain
         self._tasks = {_key(n): n for n in list(domain.operator_map) + list(domain.task_map)}
+        # A recognition category that one action alone completes (``GO_TO(o) : MoveTo(o)``) stands for it.
+        for entry in (domain.recognition.entries if domain.recognition else ()):
+            if isinstance(entry.category, Atomic) and entry.action in domain.operator_map:
+                self._tasks.setdefault(_key(entry.category.name), entry.action)
         self._cache: dict[tuple[str, tuple[str, ...]], str | None] = {}
 
     def task_of(self, category: str) -> str | None:
