@@ -28,6 +28,11 @@ CLOSURE_TOLERANCE = 1e-6
 
 _HEADINGS = (90, -90, 60, -60, 120, -120, 45, -45, 135, -135, 30, -30, 150, -150)
 _COMPONENT_GAP = 0.05
+RIGHT_ANGLE_WEIGHT = 0.01
+"""Weight (metres of closure error per unit cosine) of the preference for right angles between joined bars.
+
+Rigid loops (Fig. 8's triangle) do not depend on it: the second, exact solve closes them. Loops that can flex
+(four or more bars) keep the shape nearest to right angles instead of wherever the first guess folded them."""
 _COLLINEAR_GAP = 0.06
 """Bars in line with a smaller gap between their ends look like one longer bar from above."""
 _LOOSE_SPACING = 0.03
@@ -183,9 +188,25 @@ def _solve_component(comp, graph, kit, by_screw, by_bar, attempt):
                     res.extend((p[0] - p0[0], p[1] - p0[1]))
             return np.array(res)
 
+        def right_angles(v):
+            """Small pull toward right angles between bars sharing a screw (see `RIGHT_ANGLE_WEIGHT`)."""
+            res = []
+            for s, att in loops:
+                t0 = pose_of(att[0][0], v).theta
+                res.extend(RIGHT_ANGLE_WEIGHT * math.cos(pose_of(b, v).theta - t0) for b, _ in att[1:])
+            return np.array(res)
+
         x0 = np.array([c for b in movable for c in (poses[b].x, poses[b].y, poses[b].theta)])
         if fun(x0).size:
-            sol = least_squares(fun, x0, method="trf", xtol=1e-14, ftol=1e-14, gtol=1e-14, max_nfev=2000)
+            # A loop of four or more bars can flex; first settle near right angles, then close the loops exactly
+            # from there, so a square of bars is laid out square rather than as a thin rhombus.
+            # The breadth-first placement already satisfies every tree connection exactly (and its headings
+            # were chosen to avoid layouts the camera misreads); only a loop it left open is reshaped.
+            start = x0
+            if np.max(np.abs(fun(x0))) > CLOSURE_TOLERANCE:
+                start = least_squares(lambda v: np.concatenate([fun(v), right_angles(v)]), x0, method="trf",
+                                      max_nfev=2000).x
+            sol = least_squares(fun, start, method="trf", xtol=1e-14, ftol=1e-14, gtol=1e-14, max_nfev=2000)
             residual = float(np.max(np.abs(sol.fun))) if sol.fun.size else 0.0
             for b in movable:
                 poses[b] = pose_of(b, sol.x)

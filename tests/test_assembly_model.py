@@ -203,3 +203,15 @@ def test_layout_places_each_bar_where_its_screws_are(kit):
         holes = {c.target.point: (poses[c.screw].x, poses[c.screw].y) for c in g.connections if c.bar == b}
         fit = bar_pose(kit.bar("bar3"), holes)
         assert (fit.x, fit.y) == pytest.approx((poses[b].x, poses[b].y), abs=1e-6)
+
+
+def test_section_VI_B_a_square_of_four_bars_is_laid_out_square(kit):
+    """Four bars joined at their end holes can flex; the layout keeps the right angles, not a thin rhombus."""
+    square = ["1.0-0→0.0-0", "1.0-0→0.1-0", "1.1-0→0.1-1", "1.1-0→0.2-0",
+              "1.2-0→0.2-1", "1.2-0→0.3-0", "1.3-0→0.3-1", "1.3-0→0.0-1"]
+    g = graph_from_symbols(square, kit)
+    poses = plan_layout(g, kit)
+    _assert_connections_coincide(g, poses, kit)
+    headings = [poses[ObjectId(0, k)].theta for k in range(4)]
+    for a, b in zip(headings, headings[1:] + headings[:1]):
+        assert abs(math.cos(a - b)) == pytest.approx(0.0, abs=1e-6)
