@@ -14,12 +14,8 @@ from dsl.assembly import (BAR, SCREW, Connection, ConnectionGraph, ObjectId, Poi
                           same_assembly)
 from dsl.assembly_layout import layout_conflicts
 from dsl.diagnostics import MgError
+from seed_fig8 import FIG8
 
-FIG8 = [
-    "1.0-0→0.0-0 1.0-0→0.1-0 1.1-0→0.0-1 1.2-0→0.1-1 1.1-0→0.2-0 1.2-0→0.2-1".split(),
-    "1.0-0→0.0-0 1.1-0→0.0-1 1.2-0→0.1-0 1.0-0→0.1-1 1.1-0→0.2-0 1.2-0→0.2-1".split(),
-    "1.0-0→0.0-0 1.1-0→0.0-1 1.0-0→0.1-0 1.1-0→0.2-0 1.2-0→0.1-1 1.2-0→0.2-1".split(),
-]
 
 
 @pytest.fixture(scope="module")

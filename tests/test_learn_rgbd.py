@@ -10,13 +10,9 @@ import pytest
 vision = pytest.importorskip("vision")
 
 from mgc.cli import main  # noqa: E402
+from seed_fig8 import FAST_SCRIPT, FIG8  # noqa: E402
 
-FIG8 = [
-    "1.0-0→0.0-0 1.0-0→0.1-0 1.1-0→0.0-1 1.2-0→0.1-1 1.1-0→0.2-0 1.2-0→0.2-1".split(),
-    "1.0-0→0.0-0 1.1-0→0.0-1 1.2-0→0.1-0 1.0-0→0.1-1 1.1-0→0.2-0 1.2-0→0.2-1".split(),
-    "1.0-0→0.0-0 1.1-0→0.0-1 1.0-0→0.1-0 1.1-0→0.2-0 1.2-0→0.1-1 1.2-0→0.2-1".split(),
-]
-FAST = dict(start_frames=2, approach_frames=1, carry_frames=1, retract_frames=1, idle_frames=2)
+FAST = FAST_SCRIPT
 
 
 @pytest.fixture(scope="module")

@@ -13,15 +13,11 @@ import pytest
 
 from dsl.assembly import graph_from_symbols, load_kit, same_assembly
 from mgc.cli import main
+from seed_fig8 import FAST_SCRIPT, FIG8
 from vision import (NoiseModel, ScriptOptions, random_sequence, symbols_from_recording, symbols_from_recordings,
                     synthesize)
 
-FIG8 = [
-    "1.0-0→0.0-0 1.0-0→0.1-0 1.1-0→0.0-1 1.2-0→0.1-1 1.1-0→0.2-0 1.2-0→0.2-1".split(),
-    "1.0-0→0.0-0 1.1-0→0.0-1 1.2-0→0.1-0 1.0-0→0.1-1 1.1-0→0.2-0 1.2-0→0.2-1".split(),
-    "1.0-0→0.0-0 1.1-0→0.0-1 1.0-0→0.1-0 1.1-0→0.2-0 1.2-0→0.1-1 1.2-0→0.2-1".split(),
-]
-FAST = dict(start_frames=2, approach_frames=1, carry_frames=1, retract_frames=1, idle_frames=2)
+FAST = FAST_SCRIPT
 
 
 @pytest.fixture(scope="module")
