@@ -26,6 +26,7 @@ valid. Valid means:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from operator import itemgetter
 from typing import Any, Iterable, Mapping
 
 from .ir import Atom, Domain, Method
@@ -70,7 +71,7 @@ def _domain_tables(domain: Domain) -> dict[str, dict]:
     tables = domain.__dict__.get("_plancheck_tables")
     if tables is None or tables["domain"] is not domain:
         tables = {"domain": domain, "methods": {m.name: m for m in domain.methods}, "types": {},
-                  "method_types": {}, "closures": {}, "affords": {}, "init": {}, "subs": {}}
+                  "method_types": {}, "closures": {}, "affords": {}, "init": {}, "subs": {}, "ops": {}}
         domain.__dict__["_plancheck_tables"] = tables
     return tables
 
@@ -95,6 +96,7 @@ class _Checker:
         self._affords: dict[tuple[str, str], bool] = tables["affords"]
         self._init: dict[str, frozenset] = tables["init"]
         self._subs: dict[str, dict] = tables["subs"]
+        self._ops: dict[str, tuple] = tables["ops"]
 
     def report(self, where: str, message: str) -> None:
         self.problems.append(Problem(where, message))
@@ -134,7 +136,7 @@ class _Checker:
                 self.report(f"plan[{i}]", 'expected {"action": NAME, "args": [OBJECT, …]}')
                 self.actions.append(("?", ()))
             else:
-                self.actions.append((step["action"], tuple(str(a) for a in step.get("args", []))))
+                self.actions.append((step["action"], tuple(map(str, step.get("args", [])))))
         self.n_states = len(self.actions) + 1
 
     def replay(self) -> None:
@@ -153,51 +155,91 @@ class _Checker:
                 self.method_checks(i + 1, state)
 
     def method_checks(self, at: int, state: set[Fact]) -> None:
-        for where, text, method, binding in self.pending.get(at, ()):
+        for say, method, binding in self.pending.get(at, ()):
             get = binding.get
             for atom in method.pre:
                 if ((atom.predicate, tuple([get(a, a) for a in atom.args])) in state) == atom.negated:
                     shown = f"{atom.predicate}({', '.join(binding.get(a, a) for a in atom.args)})"
-                    self.report(where, f"{text}: precondition {'not ' if atom.negated else ''}{shown} of "
+                    say(self, f"precondition {'not ' if atom.negated else ''}{shown} of "
                                        f"method {method.name} does not hold after {at} action(s)")
             for c in method.constraints:
                 left, right = binding.get(c.left, c.left), binding.get(c.right, c.right)
                 if (left == right) == c.negated:
-                    self.report(where, f"{text}: constraint {left} {'!=' if c.negated else '=='} {right} of "
+                    say(self, f"constraint {left} {'!=' if c.negated else '=='} {right} of "
                                        f"method {method.name} does not hold")
+
+    def _say_action(self, i: int, name: str, args: tuple[str, ...], message: str) -> None:
+        self.report(f"plan[{i}]", f"{name}({', '.join(args)}): {message}")
+
+    def _operator(self, name: str) -> tuple | None:
+        """The operator's replay table (kept with the domain's tables): its atoms as (predicate, getter,
+        negated), where the getter picks the atom's arguments out of ``args + constants`` in one C call."""
+        entry = self._ops.get(name)
+        if entry is None:
+            op = self.domain.operator_map.get(name)
+            if op is None:
+                return None
+            slots = {p.name: k for k, p in enumerate(op.params)}
+            consts: list[str] = []
+
+            def getter(atom: Atom):
+                idx = []
+                for a in atom.args:
+                    if a not in slots:
+                        slots[a] = len(op.params) + len(consts)
+                        consts.append(a)
+                    idx.append(slots[a])
+                if len(idx) > 1:
+                    return itemgetter(*idx)
+                if idx:
+                    k = idx[0]
+                    return lambda ext: (ext[k],)
+                return lambda ext: ()
+
+            pre = [(a.predicate, getter(a), a.negated) for a in op.pre]
+            dels = [(a.predicate, getter(a)) for a in op.delete]
+            adds = [(a.predicate, getter(a)) for a in op.add]
+            entry = self._ops[name] = (op, tuple(p.type for p in op.params), pre, dels, adds, tuple(consts))
+        return entry
 
     def execute(self, i: int, name: str, args: tuple[str, ...], state: set[Fact]) -> None:
         if name == "?":
             return
-        def say(message: str) -> None:      # the location and the action's text are formatted only for a report
-            self.report(f"plan[{i}]", f"{name}({', '.join(args)}): {message}")
-
-        op = self.domain.operator_map.get(name)
-        if op is None:
-            say(f"{name} is not an operator of the domain")
+        entry = self._operator(name)
+        if entry is None:
+            self._say_action(i, name, args, f"{name} is not an operator of the domain")
             return
-        if len(args) != len(op.params):
-            say(f"{name} takes {len(op.params)} argument(s)")
+        op, types, pre, dels, adds, consts = entry
+        if len(args) != len(types):
+            self._say_action(i, name, args, f"{name} takes {len(op.params)} argument(s)")
             return
-        binding = {p.name: a for p, a in zip(op.params, args)}
-        for p, a in zip(op.params, args):
-            if not self.well_typed(a, p.type):
-                say(f"argument {p.name} must be an object of type {p.type}, got {a!r}")
-        if args and args[0] in self.domain.object_map:
-            obj_type = self.domain.object_map[args[0]].type
-            if not self.affords(obj_type, name):
-                say(f"{obj_type} {args[0]} does not afford {name}")
-        get = binding.get
-        for atom in op.pre:
-            if ((atom.predicate, tuple([get(a, a) for a in atom.args])) in state) == atom.negated:
-                shown = f"{atom.predicate}({', '.join(binding.get(a, a) for a in atom.args)})"
-                say(f"precondition {'not ' if atom.negated else ''}{shown} does not hold after {i} action(s)")
-        for c in op.constraints:
-            left, right = binding.get(c.left, c.left), binding.get(c.right, c.right)
-            if (left == right) == c.negated:
-                say(f"constraint {left} {'!=' if c.negated else '=='} {right} does not hold")
-        deleted = [(atom.predicate, tuple([get(a, a) for a in atom.args])) for atom in op.delete]
-        added = [(atom.predicate, tuple([get(a, a) for a in atom.args])) for atom in op.add]
+        well_typed = self.well_typed
+        for a, t in zip(args, types):
+            if not well_typed(a, t):
+                for p, a in zip(op.params, args):
+                    if not well_typed(a, p.type):
+                        self._say_action(i, name, args, f"argument {p.name} must be an object of type {p.type}, "
+                                                        f"got {a!r}")
+                break
+        if args:
+            decl = self.domain.object_map.get(args[0])
+            if decl is not None and not self.affords(decl.type, name):
+                self._say_action(i, name, args, f"{decl.type} {args[0]} does not afford {name}")
+        ext = args + consts
+        for predicate, get_args, negated in pre:
+            if ((predicate, get_args(ext)) in state) == negated:
+                shown = f"{predicate}({', '.join(get_args(ext))})"
+                self._say_action(i, name, args, f"precondition {'not ' if negated else ''}{shown} does not hold "
+                                                f"after {i} action(s)")
+        if op.constraints or op.forall:
+            binding = {p.name: a for p, a in zip(op.params, args)}
+            for c in op.constraints:
+                left, right = binding.get(c.left, c.left), binding.get(c.right, c.right)
+                if (left == right) == c.negated:
+                    self._say_action(i, name, args, f"constraint {left} {'!=' if c.negated else '=='} {right} "
+                                                    f"does not hold")
+        deleted = [(predicate, get_args(ext)) for predicate, get_args in dels]
+        added = [(predicate, get_args(ext)) for predicate, get_args in adds]
         for effect in op.forall:      # every object of the forall variables' types, independently of the planner
             names = [p.name for p in effect.params]
             pools = [[o.name for o in self.domain.objects if self.well_typed(o.name, p.type)] for p in effect.params]
@@ -254,51 +296,50 @@ class _Checker:
         task, args = node["task"], tuple(map(str, node.get("args", ())))
         if "method" not in node:
             return self.leaf(node, path, task, args)
-        where = f"tree {path}"
-        text = f"{task}({', '.join(args)})"
+        say = _Say(path, task, args)        # the location and the task's text are formatted only for a report
         children = node.get("children") if isinstance(node.get("children"), list) else []
         if not isinstance(node.get("children"), list):
-            self.report(where, f"{text}: children missing")
+            self.report(say.where, f"{say.text}: children missing")
         method = self.methods.get(node["method"]) if isinstance(node["method"], str) else None
         if task not in self.domain.task_map:
-            self.report(where, f"{text}: {task} is not a compound task of the domain")
+            self.report(say.where, f"{say.text}: {task} is not a compound task of the domain")
         if method is None:
-            self.report(where, f"{text}: no method named {node['method']!r}")
+            self.report(say.where, f"{say.text}: no method named {node['method']!r}")
         elif method.task != task:
-            self.report(where, f"{text}: method {method.name} decomposes {method.task}, not {task}")
+            self.report(say.where, f"{say.text}: method {method.name} decomposes {method.task}, not {task}")
         binding = node.get("binding")
         if not isinstance(binding, dict):
-            self.report(where, f"{text}: binding missing")
+            self.report(say.where, f"{say.text}: binding missing")
             binding = {}
         binding = {str(k): str(v) for k, v in binding.items()}
         get = binding.get
         at = node.get("at")
         if not isinstance(at, int) or isinstance(at, bool) or not 0 <= at < self.n_states:
-            self.report(where, f"{text}: 'at' must be a step number between 0 and {self.n_states - 1}")
+            self.report(say.where, f"{say.text}: 'at' must be a step number between 0 and {self.n_states - 1}")
             at = None
         subs = self._subtasks(method) if method is not None else {}
         kids: dict[str, Mapping] = {}
         for child in children:
             label = child.get("label") if isinstance(child, dict) else None
             if method is not None and label not in subs:
-                self.report(where, f"{text}: child {label!r} is not a subtask of method {method.name}")
+                self.report(say.where, f"{say.text}: child {label!r} is not a subtask of method {method.name}")
             elif label in kids:
-                self.report(where, f"{text}: subtask {label} appears twice")
+                self.report(say.where, f"{say.text}: subtask {label} appears twice")
             else:
                 kids[label] = child
         if method is not None:
-            self.check_binding(where, text, method, binding, args)
+            self.check_binding(say, method, binding, args)
             if at is not None and (method.pre or method.constraints):
-                self.pending.setdefault(at, []).append((where, text, method, binding))
+                self.pending.setdefault(at, []).append((say, method, binding))
             for label, sub in subs.items():
                 if label not in kids:
-                    self.report(where, f"{text}: subtask {label} of method {method.name} missing")
+                    say(self, f"subtask {label} of method {method.name} missing")
                     continue
                 child = kids[label]
                 expect = (sub.task, tuple([get(a, a) for a in sub.args]))
                 got = (child.get("task"), tuple(map(str, child.get("args", ()))))
                 if got != expect:
-                    self.report(f"{where}/{label}", f"is {got[0]}({', '.join(got[1])}) but method "
+                    self.report(f"{say.where}/{label}", f"is {got[0]}({', '.join(got[1])}) but method "
                                                     f"{method.name} gives {expect[0]}({', '.join(expect[1])})")
         leaves = {l: self.visit(c, f"{path}/{l}") for l, c in kids.items()}
         steps: list[int] = []
@@ -312,7 +353,7 @@ class _Checker:
                     if v[-1] > steps[1]:
                         steps[1] = v[-1]
         order = method.order if method is not None else ()
-        self._info[id(node)] = (where, text, at, kids, self.ordered(leaves, order, where, ready=None), steps)
+        self._info[id(node)] = (say, at, kids, self.ordered(leaves, order, say, ready=None), steps)
         return steps
 
     def _subtasks(self, method: Method) -> dict:
@@ -327,42 +368,40 @@ class _Checker:
         info = self._info.get(id(node))
         if info is None:
             return
-        where, text, at, kids, child_ready, steps = info
+        say, at, kids, child_ready, steps = info
         if at is not None:
             if at < parent_at:
-                self.report(where, f"{text}: method applied after {at} action(s), before its parent's "
+                self.report(say.where, f"{say.text}: method applied after {at} action(s), before its parent's "
                                    f"decomposition (after {parent_at})")
             if at < ready:
-                self.report(where, f"{text}: method applied after {at} action(s), but a task ordered before it "
+                self.report(say.where, f"{say.text}: method applied after {at} action(s), but a task ordered before it "
                                    f"ends at step {ready - 1}")
             if steps and at > steps[0]:
-                self.report(where, f"{text}: method applied after {at} action(s), but its first action is "
+                self.report(say.where, f"{say.text}: method applied after {at} action(s), but its first action is "
                                    f"step {steps[0]}")
         mine = at if at is not None else parent_at
         for label, child in kids.items():
             self.timing(child, max(ready, child_ready.get(label, 0)), mine)
 
     def leaf(self, node: Mapping, path: str, task: str, args: tuple[str, ...]) -> list[int]:
-        def say(message: str) -> None:      # the location and the task's text are formatted only for a report
-            self.report(f"tree {path}", f"{task}({', '.join(args)}): {message}")
-
+        say = _Say(path, task, args)        # the location and the task's text are formatted only for a report
         if task not in self.domain.operator_map:
-            say(f"a leaf must be an operator, and {task} is not (no method given)")
+            say(self, f"a leaf must be an operator, and {task} is not (no method given)")
             return []
         step = node.get("step")
         if not isinstance(step, int) or isinstance(step, bool) or not 0 <= step < len(self.actions):
-            say(f"'step' must index the plan (0..{len(self.actions) - 1})")
+            say(self, f"'step' must index the plan (0..{len(self.actions) - 1})")
             return []
         if step in self.claimed:
-            say(f"plan step {step} already belongs to tree {self.claimed[step]}")
+            say(self, f"plan step {step} already belongs to tree {self.claimed[step]}")
             return []
         self.claimed[step] = path
         if self.actions[step] != (task, args):
             name, got = self.actions[step]
-            say(f"plan step {step} is {name}({', '.join(got)})")
+            say(self, f"plan step {step} is {name}({', '.join(got)})")
         return [step]
 
-    def check_binding(self, where: str, text: str, method: Method, binding: Mapping[str, str],
+    def check_binding(self, say: "_Say", method: Method, binding: Mapping[str, str],
                       args: tuple[str, ...]) -> None:
         types = self._method_types.get(method.name)
         if types is None:
@@ -374,22 +413,22 @@ class _Checker:
             self._method_types[method.name] = types
         for var, type_name in types.items():
             if var not in binding:
-                self.report(where, f"{text}: binding gives no value to {var} of method {method.name}")
+                self.report(say.where, f"{say.text}: binding gives no value to {var} of method {method.name}")
             elif not self.well_typed(binding[var], type_name):
-                self.report(where, f"{text}: binding {var} = {binding[var]!r} is not an object of type {type_name}")
+                self.report(say.where, f"{say.text}: binding {var} = {binding[var]!r} is not an object of type {type_name}")
         for var in binding:
             if var not in types:
-                self.report(where, f"{text}: {var} is not a variable of method {method.name}")
+                self.report(say.where, f"{say.text}: {var} is not a variable of method {method.name}")
         if len(method.task_args) != len(args):
-            self.report(where, f"{text}: method {method.name} takes {len(method.task_args)} argument(s)")
+            self.report(say.where, f"{say.text}: method {method.name} takes {len(method.task_args)} argument(s)")
         for var, value in zip(method.task_args, args):
             if binding.get(var, var) != value:
-                self.report(where, f"{text}: method head {method.task}({', '.join(method.task_args)}) "
+                self.report(say.where, f"{say.text}: method head {method.task}({', '.join(method.task_args)}) "
                                    f"does not match under the binding ({var} = {binding.get(var, var)})")
 
     # ------------------------------------------------------------------ order
 
-    def ordered(self, leaves: Mapping[str, list[int]], order: list, where: str,
+    def ordered(self, leaves: Mapping[str, list[int]], order: list, where: "str | _Say",
                 ready: int | None) -> dict[str, int]:
         """Check the (closed) order on the leaves; return, per task, the first step it may be decomposed at."""
         key = tuple(order)
@@ -405,7 +444,7 @@ class _Checker:
         for a, b in closed:
             la, lb = leaves.get(a), leaves.get(b)
             if la and lb and la[-1] >= lb[0]:
-                self.report(where, f"ordering {a} < {b} violated: step {la[-1]} of {a} is not before "
+                self.report(where if isinstance(where, str) else where.where, f"ordering {a} < {b} violated: step {la[-1]} of {a} is not before "
                                    f"step {lb[0]} of {b}")
         out: dict[str, int] = {}
         for label in leaves:
@@ -416,6 +455,26 @@ class _Checker:
                     first = la[-1] + 1
             out[label] = first
         return out
+
+
+class _Say:
+    """A tree node's location (``tree g/take``) and text (``take(b1)``), formatted only when a problem is reported."""
+
+    __slots__ = ("path", "task", "args")
+
+    def __init__(self, path: str, task: str, args: tuple[str, ...]):
+        self.path, self.task, self.args = path, task, args
+
+    @property
+    def where(self) -> str:
+        return f"tree {self.path}"
+
+    @property
+    def text(self) -> str:
+        return f"{self.task}({', '.join(self.args)})"
+
+    def __call__(self, checker: "_Checker", message: str) -> None:
+        checker.report(self.where, f"{self.text}: {message}")
 
 
 def _product(pools: list[list[str]]) -> Iterable[tuple[str, ...]]:
