@@ -7,8 +7,8 @@ pick-and-place Motion Grammar (Fig. 13) over Fig. 12's trapezoids, parsed online
 2. *plan*: the connection graph of the string and every part's pose, all at once (`dsl.assembly.plan_layout`,
    Section VI.B corrected), moved rigidly into the arm's reach (`kinematics.assembly_world.site_layout`); the
    loose parts lie in rows beside the assembly site; every grasp, planned and loose, is checked reachable by
-   inverse kinematics within the joint limits (`reach_check`) — an assembly the arm cannot build is an
-   `MgError` (E805) naming the part, before anything moves;
+   inverse kinematics within the joint limits (`up_front_reach`, which `mgc verify` runs too) — an assembly
+   the arm cannot build is an `MgError` (E805) naming the part, before anything moves;
 3. *check*: every placement, in the order the grammar makes them, collision-free (`check_placements`) before
    the first move; each arm path is checked again by ``{trapezoid}`` before it starts;
 4. *run*: the DFA as a right-linear grammar over Fig. 13 (`dsl.mg.task_grammar`), compiled (LL(1)) against
@@ -38,7 +38,7 @@ from dsl.mg import OnlineParser, Supervisor, TraceEntry, compile_grammar, task_g
 from kinematics import Gains, fk, load_urdf
 from kinematics.task_control import ArmChain
 from kinematics.assembly_world import (E_REACH, FINGER_OPEN, HOME, AssemblyWorld, check_placements, eq2_velocity,
-                                       loose_layout, reach_check, site_layout, stack_check, part_name, part_transform, placement_order, planar_pose,
+                                       loose_layout, site_layout, up_front_reach, part_name, part_transform, placement_order, planar_pose,
                                        tcp_yaw, tilt, x4_of, YAW_SCALE)
 
 from .bindings import PLACED_TOLERANCE, assembly_registry
@@ -285,17 +285,14 @@ def simulate(file: str | Path, string: str | Sequence[str] | None = None, *, aut
     graph = graph_from_symbols(symbols, kit)
     where = decl.span if string is None else Span.unknown("--string")
     layout = site_layout(graph, kit, where)
-    too_high = stack_check(layout, graph, kit)
-    if too_high:
-        raise MgError([error(E_REACH, f"the kit cannot build this assembly flat: {why}", where) for why in too_high])
     planned = {o: part_transform(p) for o, p in layout.items()}
     start = loose_layout(graph, kit)
     for o, pose in obstacles:  # tests: a part left in the way
         start[o] = part_transform(pose)
     model = load_urdf(grammars.path("robots", "lwa3.urdf"))
-    unreachable = reach_check(model, kit, graph, planned, "planned") + reach_check(model, kit, graph, start, "start")
+    unreachable = up_front_reach(model, kit, graph, layout, start)  # the same checks `mgc verify` makes
     if unreachable:
-        raise MgError([error(E_REACH, f"the arm cannot build this assembly: {why}", where) for _, why in unreachable])
+        raise MgError([error(E_REACH, p.message, where) for p in unreachable])
     plant = AssemblyPlant(model, kit, graph, planned, start, settings)
     registry = assembly_registry(plant)
     pick_place = _pick_place(domain, grammar)

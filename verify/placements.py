@@ -6,9 +6,15 @@ graph, and moves the arm along Fig. 12's profiles. `kinematics.assembly_world.st
 checks `mgc simulate` makes before each move — every placement against the parts already there, every arm
 path (predicted with Eq. (2)) with the carried part — and a failure names the objects in contact.
 
+Before that, each word gets the reach checks `mgc simulate` makes before anything moves
+(`kinematics.assembly_world.site_layout` and `up_front_reach`): the layout fits the arm's assembly site,
+every screw reaches into each bar it joins, and every planned and loose grasp has an IK solution within the
+joint limits; a failure names the part and the joint(s), as simulate's E805 does.
+
 * claim ``check A collision_free [N]``: the first N words of A (default every word, at most
-  `MAX_ASSEMBLY_WORDS`);
-* built-in: the first word of the file's first assembly automaton (the string `mgc simulate` runs).
+  `MAX_ASSEMBLY_WORDS`), each reachable and collision-free;
+* built-in: the first word of the file's first assembly automaton (the string `mgc simulate` runs):
+  ``assembly.reachable``, then ``assembly.collision_free``.
 """
 from __future__ import annotations
 
@@ -19,7 +25,7 @@ from dsl.automata import words
 from dsl.diagnostics import MgError
 from dsl.ir import AutomatonDecl, Claim
 
-from .context import Context, error_result, parse_bound, result
+from .context import Context, error_result, parse_bound, result, skipped_result
 from .result import Result, Rule
 
 MAX_ASSEMBLY_WORDS = 8
@@ -30,6 +36,9 @@ MAX_WORD_LENGTH = 64
 """Longest word enumerated; an assembly of more connections than this is not a plan of the kit."""
 
 RULES = (
+    Rule("assembly.reachable", "the arm can build the assembly plan: it fits the assembly site, every screw "
+                               "reaches into the bars it joins, every grasp has an IK solution within the "
+                               "joint limits (mgc simulate's E805)", "check A collision_free [N]"),
     Rule("assembly.collision_free", "every placement and arm path of the assembly plan is collision-free "
                                     "(parts joined by a screw may touch)", "check A collision_free [N]"),
 )
@@ -65,6 +74,9 @@ def _check_words(decl: AutomatonDecl, ctx: Context, limit: int, claim: Claim | N
     kit = ctx.memo(("kit",), load_kit)
     checked, placements, paths = 0, 0, 0
     for word in words(dfa, MAX_WORD_LENGTH, limit):
+        unreachable = _reach(decl, ctx, word, claim, "assembly.collision_free")
+        if unreachable is not None:
+            return unreachable
         report = static_check(model, kit, list(word), Gains(k_x=12.0, k_q=0.5, damping=1e-4), 0.3, 0.8)
         checked += 1
         placements += report.placements
@@ -79,6 +91,42 @@ def _check_words(decl: AutomatonDecl, ctx: Context, limit: int, claim: Claim | N
                   f"{decl.name}: {placements} placements and {paths} arm paths of {checked} assembly "
                   f"plan(s) are collision-free", claim.span if claim else decl.span, claim,
                   words=checked, placements=placements, paths=paths)
+
+
+def _reach(decl: AutomatonDecl, ctx: Context, word, claim: Claim | None, rule: str) -> Result | None:
+    """A failing `rule` result when the arm cannot build `word` (the reach checks `mgc simulate` makes up
+    front, by the same functions), else None."""
+    message, problems = ctx.memo(("reach", tuple(word)), lambda: _reach_outcome(ctx, word))
+    if message is None:
+        return None
+    span = claim.span if claim else decl.span
+    details = {"code": "E805", "parts": sorted({p.part for p in problems}),
+               "joints": sorted({j for p in problems for j in p.joints}),
+               "problems": [p.to_json() for p in problems]} if problems else {"code": "E805"}
+    return result(rule, decl.name, False, f"{decl.name}: {message} (assembly {' '.join(word)})", span, claim,
+                  list(word), **details)
+
+
+def _reach_outcome(ctx: Context, word) -> tuple[str | None, tuple]:
+    """(the first failure's message, every `ReachProblem`) of `word`; (None, ()) when the arm can build it.
+    An assembly that fits nowhere in the site is `site_layout`'s E805 message (naming the parts), with no
+    problems listed."""
+    import grammars
+    from dsl.assembly import graph_from_symbols
+    from kinematics import load_urdf
+    from kinematics.assembly_world import E_REACH, loose_layout, site_layout, up_front_reach
+
+    model = ctx.memo(("lwa3",), lambda: load_urdf(grammars.path("robots", "lwa3.urdf")))
+    kit = ctx.memo(("kit",), load_kit)
+    graph = graph_from_symbols(list(word), kit)
+    try:
+        layout = site_layout(graph, kit)
+    except MgError as exc:
+        if not all(d.code == E_REACH for d in exc.diagnostics):
+            raise
+        return "; ".join(d.message for d in exc.diagnostics), ()
+    problems = tuple(up_front_reach(model, kit, graph, layout, loose_layout(graph, kit)))
+    return (problems[0].message if problems else None), problems
 
 
 def evaluate(claim: Claim, ctx: Context) -> Result | None:
@@ -102,7 +150,27 @@ def builtins(ctx: Context) -> Iterable[Result]:
     for decl in ctx.domain.automata:
         if _is_assembly(decl, ctx):
             try:
+                first = next(iter(words(_stage(decl, ctx), MAX_WORD_LENGTH, 1)), None)
+                unreachable = None if first is None else _reach(decl, ctx, first, None, "assembly.reachable")
+            except MgError as exc:
+                yield error_result("assembly.reachable", decl.name, exc, decl.span, None)
+                return
+            if unreachable is not None:
+                yield unreachable
+                yield skipped_result("assembly.collision_free", decl.name, "the arm cannot build the assembly",
+                                     decl.span, None)
+                return
+            if first is not None:
+                yield result("assembly.reachable", decl.name, True, f"{decl.name}: every part of the assembly "
+                             f"is within the arm's reach (assembly {' '.join(first)})", decl.span, None)
+            try:
                 yield _check_words(decl, ctx, 1, None)
             except MgError as exc:
                 yield error_result("assembly.collision_free", decl.name, exc, decl.span, None)
             return
+
+
+def _stage(decl: AutomatonDecl, ctx: Context):
+    from .automata import stage
+
+    return stage(decl, "min", ctx)
