@@ -205,7 +205,7 @@ class _Checker:
     def execute(self, i: int, name: str, args: tuple[str, ...], state: set[Fact]) -> None:
         if name == "?":
             return
-        entry = self._operator(name)
+        entry = self._ops.get(name) or self._operator(name)
         if entry is None:
             self._say_action(i, name, args, f"{name} is not an operator of the domain")
             return
@@ -213,9 +213,9 @@ class _Checker:
         if len(args) != len(types):
             self._say_action(i, name, args, f"{name} takes {len(op.params)} argument(s)")
             return
-        well_typed = self.well_typed
+        well_typed, known = self.well_typed, self._types
         for a, t in zip(args, types):
-            if not well_typed(a, t):
+            if t not in known.get(a, ()) and not well_typed(a, t):
                 for p, a in zip(op.params, args):
                     if not well_typed(a, p.type):
                         self._say_action(i, name, args, f"argument {p.name} must be an object of type {p.type}, "
@@ -223,7 +223,7 @@ class _Checker:
                 break
         if args:
             decl = self.domain.object_map.get(args[0])
-            if decl is not None and not self.affords(decl.type, name):
+            if decl is not None and not (self._affords.get((decl.type, name)) or self.affords(decl.type, name)):
                 self._say_action(i, name, args, f"{decl.type} {args[0]} does not afford {name}")
         ext = args + consts
         for predicate, get_args, negated in pre:
@@ -380,10 +380,17 @@ class _Checker:
                 self.report(say.where, f"{say.text}: method applied after {at} action(s), but its first action is "
                                    f"step {steps[0]}")
         mine = at if at is not None else parent_at
+        infos = self._info
         for label, child in kids.items():
-            self.timing(child, max(ready, child_ready.get(label, 0)), mine)
+            if id(child) in infos:      # leaves have no method, so nothing to time
+                self.timing(child, max(ready, child_ready.get(label, 0)), mine)
 
     def leaf(self, node: Mapping, path: str, task: str, args: tuple[str, ...]) -> list[int]:
+        step = node.get("step")
+        if task in self.domain.operator_map and step.__class__ is int and 0 <= step < len(self.actions) \
+                and step not in self.claimed and self.actions[step] == (task, args):
+            self.claimed[step] = path       # the valid leaf, without building a reporter
+            return [step]
         say = _Say(path, task, args)        # the location and the task's text are formatted only for a report
         if task not in self.domain.operator_map:
             say(self, f"a leaf must be an operator, and {task} is not (no method given)")
@@ -411,14 +418,16 @@ class _Checker:
                 types.update({v: p.type for v, p in zip(method.task_args, decl.params)})
             types.update({p.name: p.type for p in method.params})
             self._method_types[method.name] = types
+        well_typed = self.well_typed
         for var, type_name in types.items():
             if var not in binding:
                 self.report(say.where, f"{say.text}: binding gives no value to {var} of method {method.name}")
-            elif not self.well_typed(binding[var], type_name):
+            elif not well_typed(binding[var], type_name):
                 self.report(say.where, f"{say.text}: binding {var} = {binding[var]!r} is not an object of type {type_name}")
-        for var in binding:
-            if var not in types:
-                self.report(say.where, f"{say.text}: {var} is not a variable of method {method.name}")
+        if not types.keys() >= binding.keys():      # one C-level comparison when the binding is clean
+            for var in binding:
+                if var not in types:
+                    self.report(say.where, f"{say.text}: {var} is not a variable of method {method.name}")
         if len(method.task_args) != len(args):
             self.report(say.where, f"{say.text}: method {method.name} takes {len(method.task_args)} argument(s)")
         for var, value in zip(method.task_args, args):
