@@ -71,7 +71,7 @@ def _domain_tables(domain: Domain) -> dict[str, dict]:
     tables = domain.__dict__.get("_plancheck_tables")
     if tables is None or tables["domain"] is not domain:
         tables = {"domain": domain, "methods": {m.name: m for m in domain.methods}, "types": {},
-                  "method_types": {}, "closures": {}, "affords": {}, "init": {}, "subs": {}, "ops": {}}
+                  "method_types": {}, "closures": {}, "affords": {}, "init": {}, "subs": {}, "ops": {}, "mpre": {}}
         domain.__dict__["_plancheck_tables"] = tables
     return tables
 
@@ -97,6 +97,7 @@ class _Checker:
         self._init: dict[str, frozenset] = tables["init"]
         self._subs: dict[str, dict] = tables["subs"]
         self._ops: dict[str, tuple] = tables["ops"]
+        self._mpre: dict[str, list] = tables["mpre"]
 
     def report(self, where: str, message: str) -> None:
         self.problems.append(Problem(where, message))
@@ -157,8 +158,14 @@ class _Checker:
     def method_checks(self, at: int, state: set[Fact]) -> None:
         for say, method, binding in self.pending.get(at, ()):
             get = binding.get
-            for atom in method.pre:
-                if ((atom.predicate, tuple([get(a, a) for a in atom.args])) in state) == atom.negated:
+            for atom, pick in self._method_pre(method):
+                try:        # a getter reads the method variables out of the binding in one C call
+                    fact = (atom.predicate, pick(binding)) if pick is not None else None
+                except KeyError:        # a variable without a value (reported with the binding): as below
+                    fact = None
+                if fact is None:
+                    fact = (atom.predicate, tuple([get(a, a) for a in atom.args]))
+                if (fact in state) == atom.negated:
                     shown = f"{atom.predicate}({', '.join(binding.get(a, a) for a in atom.args)})"
                     say(self, f"precondition {'not ' if atom.negated else ''}{shown} of "
                                        f"method {method.name} does not hold after {at} action(s)")
@@ -200,6 +207,26 @@ class _Checker:
             dels = [(a.predicate, getter(a)) for a in op.delete]
             adds = [(a.predicate, getter(a)) for a in op.add]
             entry = self._ops[name] = (op, tuple(p.type for p in op.params), pre, dels, adds, tuple(consts))
+        return entry
+
+    def _method_pre(self, method: Method) -> list[tuple[Atom, Any]]:
+        """The method's preconditions with, for those whose arguments are all variables of the method, a getter
+        of their values from the binding (kept with the domain's tables); None for the others."""
+        entry = self._mpre.get(method.name)
+        if entry is None:
+            variables = set(method.task_args) | {p.name for p in method.params}
+            entry = []
+            for atom in method.pre:
+                pick = None
+                if all(a in variables for a in atom.args):
+                    if len(atom.args) > 1:
+                        pick = itemgetter(*atom.args)
+                    elif atom.args:
+                        pick = (lambda name: lambda b: (b[name],))(atom.args[0])
+                    else:
+                        pick = lambda b: ()
+                entry.append((atom, pick))
+            self._mpre[method.name] = entry
         return entry
 
     def execute(self, i: int, name: str, args: tuple[str, ...], state: set[Fact]) -> None:
@@ -288,12 +315,13 @@ class _Checker:
             if step not in self.claimed:
                 self.report(f"plan[{step}]", "action belongs to no leaf of the tree")
 
-    def visit(self, node: Any, path: str) -> list[int]:
+    def visit(self, node: Any, path: str, known_args: tuple[str, ...] | None = None) -> list[int]:
         """Check the subtree's structure; return ``[first, last]`` plan step of its leaves (``[]`` for none)."""
         if not isinstance(node, dict) or not isinstance(node.get("task"), str):
             self.report(f"tree {path}", "expected a node with label, task and args")
             return []
-        task, args = node["task"], tuple(map(str, node.get("args", ())))
+        task = node["task"]
+        args = known_args if known_args is not None else tuple(map(str, node.get("args", ())))
         if "method" not in node:
             return self.leaf(node, path, task, args)
         say = _Say(path, task, args)        # the location and the task's text are formatted only for a report
@@ -319,6 +347,7 @@ class _Checker:
             at = None
         subs = self._subtasks(method) if method is not None else {}
         kids: dict[str, Mapping] = {}
+        kid_args: dict[str, tuple[str, ...]] = {}      # each child's arguments, read once for both checks
         for child in children:
             label = child.get("label") if isinstance(child, dict) else None
             if method is not None and label not in subs:
@@ -338,10 +367,11 @@ class _Checker:
                 child = kids[label]
                 expect = (sub.task, tuple([get(a, a) for a in sub.args]))
                 got = (child.get("task"), tuple(map(str, child.get("args", ()))))
+                kid_args[label] = got[1]
                 if got != expect:
                     self.report(f"{say.where}/{label}", f"is {got[0]}({', '.join(got[1])}) but method "
                                                     f"{method.name} gives {expect[0]}({', '.join(expect[1])})")
-        leaves = {l: self.visit(c, f"{path}/{l}") for l, c in kids.items()}
+        leaves = {l: self.visit(c, f"{path}/{l}", kid_args.get(l)) for l, c in kids.items()}
         steps: list[int] = []
         for v in leaves.values():
             if v:
