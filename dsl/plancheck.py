@@ -71,7 +71,7 @@ def _domain_tables(domain: Domain) -> dict[str, dict]:
     tables = domain.__dict__.get("_plancheck_tables")
     if tables is None or tables["domain"] is not domain:
         tables = {"domain": domain, "methods": {m.name: m for m in domain.methods}, "types": {},
-                  "method_types": {}, "closures": {}, "affords": {}, "init": {}, "subs": {}, "ops": {}, "mpre": {}}
+                  "method_types": {}, "closures": {}, "affords": {}, "init": {}, "subs": {}, "ops": {}, "mpre": {}, "picks": {}}
         domain.__dict__["_plancheck_tables"] = tables
     return tables
 
@@ -98,6 +98,7 @@ class _Checker:
         self._subs: dict[str, dict] = tables["subs"]
         self._ops: dict[str, tuple] = tables["ops"]
         self._mpre: dict[str, list] = tables["mpre"]
+        self._picks: dict[str, dict] = tables["picks"]
 
     def report(self, where: str, message: str) -> None:
         self.problems.append(Problem(where, message))
@@ -217,15 +218,7 @@ class _Checker:
             variables = set(method.task_args) | {p.name for p in method.params}
             entry = []
             for atom in method.pre:
-                pick = None
-                if all(a in variables for a in atom.args):
-                    if len(atom.args) > 1:
-                        pick = itemgetter(*atom.args)
-                    elif atom.args:
-                        pick = (lambda name: lambda b: (b[name],))(atom.args[0])
-                    else:
-                        pick = lambda b: ()
-                entry.append((atom, pick))
+                entry.append((atom, _picker(atom.args) if all(a in variables for a in atom.args) else None))
             self._mpre[method.name] = entry
         return entry
 
@@ -360,12 +353,19 @@ class _Checker:
             self.check_binding(say, method, binding, args)
             if at is not None and (method.pre or method.constraints):
                 self.pending.setdefault(at, []).append((say, method, binding))
+            picks = self._sub_picks(method)
             for label, sub in subs.items():
                 if label not in kids:
                     say(self, f"subtask {label} of method {method.name} missing")
                     continue
                 child = kids[label]
-                expect = (sub.task, tuple([get(a, a) for a in sub.args]))
+                pick = picks[label]
+                try:        # the subtask's arguments under the binding, in one C call when all are variables
+                    expect = (sub.task, pick(binding)) if pick is not None else None
+                except KeyError:        # a variable without a value (reported with the binding)
+                    expect = None
+                if expect is None:
+                    expect = (sub.task, tuple([get(a, a) for a in sub.args]))
                 got = (child.get("task"), tuple(map(str, child.get("args", ()))))
                 kid_args[label] = got[1]
                 if got != expect:
@@ -385,6 +385,16 @@ class _Checker:
         order = method.order if method is not None else ()
         self._info[id(node)] = (say, at, kids, self.ordered(leaves, order, say, ready=None), steps)
         return steps
+
+    def _sub_picks(self, method: Method) -> dict:
+        """Per subtask label, a getter of its arguments from the binding when all are method variables (else
+        None); kept with the domain's tables."""
+        picks = self._picks.get(method.name)
+        if picks is None:
+            variables = set(method.task_args) | {p.name for p in method.params}
+            picks = self._picks[method.name] = {
+                s.label: _picker(s.args) if all(a in variables for a in s.args) else None for s in method.subtasks}
+        return picks
 
     def _subtasks(self, method: Method) -> dict:
         """The method's subtasks by label (kept with the domain's tables)."""
@@ -494,6 +504,17 @@ class _Checker:
                     first = la[-1] + 1
             out[label] = first
         return out
+
+
+def _picker(names: tuple[str, ...] | list[str]):
+    """A function of a binding returning the tuple of its values for `names` (KeyError when one is unbound)."""
+    names = tuple(names)
+    if len(names) > 1:
+        return itemgetter(*names)
+    if names:
+        name = names[0]
+        return lambda binding: (binding[name],)
+    return lambda binding: ()
 
 
 class _Say:
