@@ -6,7 +6,9 @@ import sys
 from typing import Any, Iterable
 
 from dsl.diagnostics import Diagnostic
-from dsl.files import atomic_write  # noqa: F401  (re-exported: the CLI's one way to write files)
+from dsl.files import atomic_write
+
+__all__ = ["atomic_write", "emit_json", "format_diagnostic", "print_diagnostics"]
 
 
 def emit_json(value: Any, stream=None) -> None:

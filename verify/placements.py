@@ -61,17 +61,23 @@ def _is_assembly(decl: AutomatonDecl, ctx: Context) -> bool:
     return True
 
 
-def _check_words(decl: AutomatonDecl, ctx: Context, limit: int, claim: Claim | None) -> Result:
-    from kinematics import Gains, load_urdf
-
+def _robot_and_kit(ctx: Context):
+    """The shipped LWA3 model and the kit geometry, loaded once per verification run."""
     import grammars
+    from kinematics import load_urdf
+
+    return (ctx.memo(("lwa3",), lambda: load_urdf(grammars.path("robots", "lwa3.urdf"))),
+            ctx.memo(("kit",), load_kit))
+
+
+def _check_words(decl: AutomatonDecl, ctx: Context, limit: int, claim: Claim | None) -> Result:
+    from kinematics import Gains
     from kinematics.assembly_world import static_check
 
     from .automata import stage
 
     dfa = stage(decl, "min", ctx)
-    model = ctx.memo(("lwa3",), lambda: load_urdf(grammars.path("robots", "lwa3.urdf")))
-    kit = ctx.memo(("kit",), load_kit)
+    model, kit = _robot_and_kit(ctx)
     checked, placements, paths = 0, 0, 0
     for word in words(dfa, MAX_WORD_LENGTH, limit):
         unreachable = _reach(decl, ctx, word, claim, "assembly.collision_free")
@@ -111,13 +117,10 @@ def _reach_outcome(ctx: Context, word) -> tuple[str | None, tuple]:
     """(the first failure's message, every `ReachProblem`) of `word`; (None, ()) when the arm can build it.
     An assembly that fits nowhere in the site is `site_layout`'s E805 message (naming the parts), with no
     problems listed."""
-    import grammars
     from dsl.assembly import graph_from_symbols
-    from kinematics import load_urdf
     from kinematics.assembly_world import E_REACH, loose_layout, site_layout, up_front_reach
 
-    model = ctx.memo(("lwa3",), lambda: load_urdf(grammars.path("robots", "lwa3.urdf")))
-    kit = ctx.memo(("kit",), load_kit)
+    model, kit = _robot_and_kit(ctx)
     graph = graph_from_symbols(list(word), kit)
     try:
         layout = site_layout(graph, kit)
