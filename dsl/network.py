@@ -6,12 +6,14 @@ A `TaskNetwork` is the common currency of the translator (operator command → n
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Iterable, Mapping
+from typing import Iterable, Mapping, NamedTuple
 
 
-@dataclass(frozen=True)
-class TaskInstance:
-    """α(t): a task name with ground (or variable) arguments, ``pick_up(block1)``."""
+class TaskInstance(NamedTuple):
+    """α(t): a task name with ground (or variable) arguments, ``pick_up(block1)``.
+
+    A named tuple rather than a frozen dataclass: the planner builds one per subtask and hashes networks of
+    them for loop cutting, and a tuple is built, hashed and compared in C."""
 
     name: str
     args: tuple[str, ...] = ()

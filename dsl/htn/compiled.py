@@ -122,7 +122,8 @@ def _expand_forall(effect, index: Mapping[str, int], domain: Domain) -> tuple:
 class CompiledMethod:
     """A method with its variable types, its head matcher and its join compiled for the head's bound variables."""
 
-    __slots__ = ("method", "var_types", "head", "bound", "steps", "restricted_subtasks")
+    __slots__ = ("method", "var_types", "head", "bound", "steps", "restricted_subtasks", "sequence",
+                 "primitives")
 
     def __init__(self, method: Method, domain: Domain, typing: Typing, restricted: frozenset[str]):
         self.method = method
@@ -138,6 +139,14 @@ class CompiledMethod:
         self.bound = frozenset(v for v in method.task_args if v in types)
         self.steps = typing.join_plan(method.pre, types, self.bound)
         self.restricted_subtasks = any(s.task in restricted for s in method.subtasks)
+        # totally ordered subtasks, for `dsl.htn.sequential`: (declaration index, task name, argument getter
+        # from the binding) in the order they run, last first; None when the subtasks are not a chain
+        chain = chain_order([s.label for s in method.subtasks], method.order)
+        index = {s.label: k for k, s in enumerate(method.subtasks)}
+        self.sequence = None if chain is None else tuple(
+            (index[l], method.subtasks[index[l]].task, _binding_getter(method.subtasks[index[l]].args, types))
+            for l in reversed(chain))
+        self.primitives = 0             # subtasks that are actions (set by `CompiledDomain`)
 
     def bind_head(self, args: tuple[str, ...], typing: Typing) -> dict[str, str] | str:
         """The binding of the method's head to the task's arguments, or why it does not match."""
@@ -159,6 +168,41 @@ class CompiledMethod:
         return binding
 
 
+def _binding_getter(names: tuple[str, ...], variables: Mapping[str, str]) -> Callable[[Mapping], tuple]:
+    """The subtask's argument tuple under a binding of the method's variables (constants as written)."""
+    if all(a in variables for a in names):
+        if not names:
+            return lambda b: ()
+        if len(names) == 1:
+            name = names[0]
+            return lambda b: (b[name],)
+        return itemgetter(*names)
+    return lambda b: tuple([b.get(a, a) for a in names])
+
+
+def chain_order(labels: list[str], order) -> list[str] | None:
+    """The labels in the order ≺ fixes when ≺ (transitively closed) is a total order on them, else None."""
+    after: dict[str, set[str]] = {l: set() for l in labels}
+    for a, b in order:
+        if a in after and b in after:
+            after[a].add(b)
+    reach: dict[str, set[str]] = {}
+    for start in labels:
+        seen: set[str] = set()
+        todo = list(after[start])
+        while todo:
+            l = todo.pop()
+            if l not in seen:
+                seen.add(l)
+                todo.extend(after[l])
+        reach[start] = seen
+    ranked = sorted(labels, key=lambda l: -len(reach[l]))
+    for k, l in enumerate(ranked):
+        if l in reach[l] or len(reach[l]) != len(labels) - 1 - k:
+            return None          # a cycle, or two tasks left unordered
+    return ranked
+
+
 def _show(name: str, args: tuple[str, ...]) -> str:
     return f"{name}({', '.join(args)})"
 
@@ -174,6 +218,9 @@ class CompiledDomain:
         self.methods = {task: tuple(CompiledMethod(m, domain, self.typing, self.restricted) for m in ms)
                         for task, ms in domain.methods_by_task.items()}
         self.method_map = {m.name: m for m in domain.methods}
+        for compiled_methods in self.methods.values():
+            for cm in compiled_methods:
+                cm.primitives = sum(1 for s in cm.method.subtasks if s.task in self.ops)
         self.init = State.from_atoms((a.predicate, tuple(a.args)) for a in domain.init if not a.negated)
 
 

@@ -16,7 +16,6 @@ is the leaf's index in the plan.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Mapping
 
 from ..diagnostics import Span
 from ..network import TaskInstance, TaskNetwork
@@ -129,30 +128,3 @@ class Failure:
     def to_json(self) -> dict:
         return {"kind": self.kind, "task": str(self.task), "message": self.message, "literal": self.literal,
                 "method": self.method, "branch": list(self.branch), "done": [a.to_json() for a in self.done]}
-
-
-@dataclass(frozen=True)
-class Decomposition:
-    """One search event: `label` decomposed by `method` under `binding` after `at` actions, `children`
-    mapping each subtask label of the method to its fresh network symbol."""
-
-    label: str
-    method: str
-    binding: tuple[tuple[str, str], ...]
-    at: int
-    children: tuple[tuple[str, str], ...] = field(default=())
-
-
-def build_tree(network: TaskNetwork, decompositions: Mapping[str, Decomposition],
-               steps: Mapping[str, int], alphas: Mapping[str, TaskInstance]) -> tuple[TreeNode, ...]:
-    """The decomposition forest rooted at `network`'s tasks, from the search's events."""
-
-    def node(symbol: str, label: str) -> TreeNode:
-        task = alphas[symbol]
-        d = decompositions.get(symbol)
-        if d is None:
-            return TreeNode(label, task, step=steps[symbol])
-        kids = tuple(node(fresh, sub) for sub, fresh in d.children)
-        return TreeNode(label, task, d.method, d.binding, d.at, None, kids)
-
-    return tuple(node(l, l) for l in network.labels)

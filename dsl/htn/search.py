@@ -28,6 +28,7 @@ from .decompose import decompose_parts
 from .compiled import CompiledOperator, compile_domain
 from .ground import Probe, _run, check_action, run_join, show_literal
 from .result import Failure, GroundAction, Plan, TreeNode
+from .sequential import run_sequential, sequential_order
 from .state import State
 
 MAX_NODES = 200_000
@@ -106,8 +107,11 @@ of the canonical order holds only for tasks that were already ready."""
 class _Search:
     """One search over one problem; scratch state lives here, never at module level."""
 
-    def __init__(self, domain: Domain, network: TaskNetwork, limits: Limits, init: State | None):
+    def __init__(self, domain: Domain, network: TaskNetwork, limits: Limits, init: State | None,
+                 sequential: bool = True):
         compiled = compile_domain(domain)
+        # the totally ordered search (`dsl.htn.sequential`) when it applies and is not turned off
+        self.chain = sequential_order(compiled, network) if sequential else None
         self.domain = domain
         self.network = network
         self.limits = limits
@@ -177,11 +181,6 @@ class _Search:
                 continue
             yield from self._decompose(node, label, alpha[label])
 
-    def _apply(self, node: _Node, label: str, task: TaskInstance) -> Iterator[_Node]:
-        child = self._step(node, label, task)
-        if child is not None:
-            yield child
-
     def _step(self, node: _Node, label: str, task: TaskInstance) -> _Node | None:
         """The node after executing primitive task `label`, or None (failure noted) when it is not applicable."""
         cop = self.ops[task.name]
@@ -219,6 +218,21 @@ class _Search:
         return next((a.span for a in self.domain.affordances if action in a.actions), self.domain.span)
 
     def _decompose(self, node: _Node, label: str, task: TaskInstance) -> Iterator[_Node]:
+        state = node.state
+        for cm, binding in self.bindings(node, task):
+            method = cm.method
+            fresh, next_id = _fresh_labels(node.alpha, method, node.next_id)
+            labels, alpha, order = decompose_parts(node.labels, node.alpha, node.order, label, method,
+                                                   binding, fresh)
+            event = ("d", label, method.name, binding, node.length, fresh, alpha)
+            yield _Node(state, labels, alpha, order, node.plan, node.length, (event, node.events),
+                        ((task, method.name), node.branch), node.nbranch + 1, node.depth + 1,
+                        _rank(label) if method.subtasks else _NO_PRUNE, next_id)
+
+    def bindings(self, node, task: TaskInstance) -> Iterator[tuple]:
+        """``(compiled method, binding)`` for each way of decomposing `task` at `node`'s state, methods in
+        declaration order, bindings in join order; each failure on the way is noted (`fail`). Both search
+        loops (partial-order here, totally ordered in `dsl.htn.sequential`) decompose through this."""
         methods = self.methods.get(task.name, ())
         if not methods:
             if self.deeper(node):
@@ -248,13 +262,7 @@ class _Search:
                             self.fail(node, self._failure(node, "affordance", task, refusal[0], method=method.name,
                                                           span=refusal[1]))
                         continue
-                fresh, next_id = _fresh_labels(node.alpha, method, node.next_id)
-                labels, alpha, order = decompose_parts(node.labels, node.alpha, node.order, label, method,
-                                                       binding, fresh)
-                event = ("d", label, method.name, binding, node.length, fresh, alpha)
-                yield _Node(state, labels, alpha, order, node.plan, node.length, (event, node.events),
-                            ((task, method.name), node.branch), node.nbranch + 1, node.depth + 1,
-                            _rank(label) if method.subtasks else _NO_PRUNE, next_id)
+                yield cm, binding
             if not found and self.deeper(node):
                 self.fail(node, self._method_failure(node, task, cm, head))
 
@@ -295,6 +303,9 @@ class _Search:
 
     def run(self, enumerate_all: bool, max_length: int | None) -> Iterator[Plan]:
         """Depth-first search, yielding each plan found (as a `Plan` not yet verified)."""
+        if self.chain is not None:
+            yield from run_sequential(self, self.chain, enumerate_all, max_length)
+            return
         seen: set = set()
         on_path: dict = {}
         stack: list[tuple[_Node, Iterator[_Node], object]] = []
