@@ -30,6 +30,7 @@ from operator import itemgetter
 from typing import Any, Iterable, Mapping
 
 from .ir import Atom, Domain, Method
+from .plancheck_verdict import plan_is_valid
 
 Fact = tuple[str, tuple[str, ...]]
 
@@ -284,23 +285,35 @@ class _Checker:
         tasks = {}
         for t in network["tasks"]:
             if isinstance(t, dict) and isinstance(t.get("id"), str):
-                tasks[t["id"]] = (t.get("task"), tuple(t.get("args", [])))
+                args = _arg_list(t.get("args", []))
+                if args is None:
+                    self.report(f"network task {t['id']}", "args must be a list of objects")
+                tasks[t["id"]] = (t.get("task"), args or ())
         by_label: dict[str, Mapping] = {}
         for node in roots:
-            label = node.get("label") if isinstance(node, dict) else None
+            label = _label(node)
             if label not in tasks:
                 self.report(f"tree {label}", "root is not a task of the network")
             elif label in by_label:
                 self.report(f"tree {label}", "task decomposed twice")
             else:
                 by_label[label] = node
-                if (node.get("task"), tuple(node.get("args", []))) != tasks[label]:
+                if (node.get("task"), _arg_list(node.get("args", []))) != tasks[label]:
                     task, args = tasks[label]
                     self.report(f"tree {label}", f"root does not match network task {task}({', '.join(args)})")
         for label in tasks:
             if label not in by_label:
                 self.report(f"tree {label}", "network task missing from the tree")
-        order = [tuple(p) for p in network.get("order", []) if isinstance(p, list) and len(p) == 2]
+        order_json = network.get("order", [])
+        if not isinstance(order_json, list):
+            self.report("network", "order must be a list of [before, after] pairs of task ids")
+            order_json = []
+        order = []
+        for p in order_json:
+            if isinstance(p, list) and len(p) == 2 and all(isinstance(x, str) for x in p):
+                order.append(tuple(p))
+            else:
+                self.report("network", f"order: expected a pair of task ids, got {p!r}")
         leaves = {l: self.visit(n, l) for l, n in by_label.items()}
         for label, ready in self.ordered(leaves, order, "network", ready=0).items():
             self.timing(by_label[label], ready, parent_at=0)
@@ -314,7 +327,10 @@ class _Checker:
             self.report(f"tree {path}", "expected a node with label, task and args")
             return []
         task = node["task"]
-        args = known_args if known_args is not None else tuple(map(str, node.get("args", ())))
+        args = known_args if known_args is not None else _arg_list(node.get("args", []))
+        if args is None:
+            self.report(f"tree {path}", "args must be a list of objects")
+            args = ()
         if "method" not in node:
             return self.leaf(node, path, task, args)
         say = _Say(path, task, args)        # the location and the task's text are formatted only for a report
@@ -342,7 +358,7 @@ class _Checker:
         kids: dict[str, Mapping] = {}
         kid_args: dict[str, tuple[str, ...]] = {}      # each child's arguments, read once for both checks
         for child in children:
-            label = child.get("label") if isinstance(child, dict) else None
+            label = _label(child)
             if method is not None and label not in subs:
                 self.report(say.where, f"{say.text}: child {label!r} is not a subtask of method {method.name}")
             elif label in kids:
@@ -366,7 +382,10 @@ class _Checker:
                     expect = None
                 if expect is None:
                     expect = (sub.task, tuple([get(a, a) for a in sub.args]))
-                got = (child.get("task"), tuple(map(str, child.get("args", ()))))
+                got = (child.get("task"), _arg_list(child.get("args", [])))
+                if got[1] is None:
+                    self.report(f"{say.where}/{label}", "args must be a list of objects")
+                    got = (got[0], ())
                 kid_args[label] = got[1]
                 if got != expect:
                     self.report(f"{say.where}/{label}", f"is {got[0]}({', '.join(got[1])}) but method "
@@ -506,6 +525,17 @@ class _Checker:
         return out
 
 
+def _label(node: Any) -> str | None:
+    """A tree node's label when it is a string (anything else is reported as a missing label)."""
+    label = node.get("label") if isinstance(node, dict) else None
+    return label if isinstance(label, str) else None
+
+
+def _arg_list(value: Any) -> tuple[str, ...] | None:
+    """A JSON list of arguments as a tuple of strings; None when it is not a list."""
+    return tuple(map(str, value)) if isinstance(value, list) else None
+
+
 def _picker(names: tuple[str, ...] | list[str]):
     """A function of a binding returning the tuple of its values for `names` (KeyError when one is unbound)."""
     names = tuple(names)
@@ -547,8 +577,17 @@ def _product(pools: list[list[str]]) -> Iterable[tuple[str, ...]]:
 def check_plan(domain: Domain, document: Mapping[str, Any]) -> list[Problem]:
     """Every problem of the plan document against `domain`; empty when the plan is valid.
 
-    `document` is the parsed JSON of `mgc plan --format json` (or any plan in that shape).
+    `document` is the parsed JSON of `mgc plan --format json` (or any plan in that shape). A valid plan is
+    recognised by one lean pass (`dsl.plancheck_verdict`, which applies the same rules and reports nothing);
+    only a plan it does not accept goes through `diagnose_plan`, which says what is wrong and where.
     """
+    if plan_is_valid(domain, document):
+        return []
+    return diagnose_plan(domain, document)
+
+
+def diagnose_plan(domain: Domain, document: Mapping[str, Any]) -> list[Problem]:
+    """`check_plan` without the verdict first: every problem, by the diagnosing pass alone."""
     checker = _Checker(domain, document)
     checker.read_actions()
     checker.tree()

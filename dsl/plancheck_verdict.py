@@ -1,0 +1,366 @@
+"""The plan checker's verdict: is a plan document valid? — every rule of `dsl.plancheck`, no reporting.
+
+`check_plan` asks this first and runs its diagnosing pass (which says what is wrong, and where) only when the
+answer is no, so that checking the planner's own output — every `dsl.htn.plan` result is checked before it
+is returned — costs one lean pass. The verdict is **sound**: `plan_is_valid` returns True only for documents
+on which the diagnosing pass finds no problem. It may say False for a valid document it does not read the
+usual way (arguments that are not strings, malformed entries the diagnosing pass skips, duplicate network
+ids); the diagnosing pass then decides. A property test runs both on tampered documents.
+
+Like `dsl.plancheck`, it reads the domain alone and shares no code with the planner. The walk of the tree
+is iterative (an explicit stack), so a deep recursive decomposition is checked without Python recursion.
+"""
+from __future__ import annotations
+
+from operator import itemgetter
+from typing import Any, Mapping
+
+from .ir import Atom, Domain
+
+_TABLES = "_plancheck_verdict_tables"
+
+
+def _getter(positions: list[int]):
+    """Picks the values at `positions` out of a tuple, as a tuple, in one C call when there are several."""
+    if len(positions) > 1:
+        return itemgetter(*positions)
+    if positions:
+        k = positions[0]
+        return lambda values: (values[k],)
+    return lambda values: ()
+
+
+def _picker(names: tuple[str, ...], variables: set[str]):
+    """A getter of a literal's (or subtask's) arguments from a complete binding, constants as written."""
+    if all(a in variables for a in names):
+        if len(names) > 1:
+            return itemgetter(*names)
+        if names:
+            name = names[0]
+            return lambda binding: (binding[name],)
+        return lambda binding: ()
+    return lambda binding: tuple([binding.get(a, a) for a in names])
+
+
+def _closure(pairs) -> tuple[list, dict]:
+    """The transitive closure of `pairs` (sorted) and, per task, its predecessors in it."""
+    succ: dict[str, set[str]] = {}
+    for a, b in pairs:
+        succ.setdefault(a, set()).add(b)
+    closed = set()
+    for start in succ:
+        todo, seen = list(succ[start]), set()
+        while todo:
+            n = todo.pop()
+            if n not in seen:
+                seen.add(n)
+                closed.add((start, n))
+                todo.extend(succ.get(n, ()))
+    preds: dict[str, list[str]] = {}
+    for a, b in sorted(closed):
+        preds.setdefault(b, []).append(a)
+    return sorted(closed), preds
+
+
+class _Tables:
+    """What the verdict needs of one domain, computed once and kept on the (frozen) domain value."""
+
+    def __init__(self, domain: Domain):
+        self.domain = domain
+        self.types = {o.name: frozenset(domain.supertypes(o.type)) for o in domain.objects}
+        self.object_type = {o.name: o.type for o in domain.objects}
+        self.init = frozenset((a.predicate, tuple(a.args)) for a in domain.init if not a.negated)
+        self.compound = frozenset(domain.task_map)
+        self.ops: dict[str, tuple] = {}
+        for op in domain.operators:
+            self.ops[op.name] = self._operator(op)
+        self.methods = {m.name: self._method(m) for m in domain.methods}
+        self.closures: dict[tuple, tuple] = {}
+        self.affords: dict[tuple[str, str], bool] = {}
+
+    def _operator(self, op) -> tuple:
+        slots = {p.name: k for k, p in enumerate(op.params)}
+        consts: list[str] = []
+
+        def getter(atom: Atom):
+            positions = []
+            for a in atom.args:
+                if a not in slots:
+                    slots[a] = len(op.params) + len(consts)
+                    consts.append(a)
+                positions.append(slots[a])
+            return _getter(positions)
+
+        pre = tuple((a.predicate, getter(a), a.negated) for a in op.pre)
+        dels = tuple((a.predicate, getter(a)) for a in op.delete)
+        adds = tuple((a.predicate, getter(a)) for a in op.add)
+        names = [p.name for p in op.params]
+        constraints = tuple((c.left, c.right, c.negated) for c in op.constraints)
+        forall = []
+        for effect in op.forall:      # every object of the forall variables' types
+            pools = [[o.name for o in self.domain.objects if p.type in self.types[o.name]] for p in effect.params]
+            combos: list[tuple[str, ...]] = [()]
+            for pool in pools:
+                combos = [c + (v,) for c in combos for v in pool]
+            forall.append((effect.delete, effect.atom.predicate, tuple(p.name for p in effect.params),
+                           effect.atom.args, tuple(combos)))
+        return (tuple(p.type for p in op.params), pre, dels, adds, tuple(consts), names, constraints,
+                tuple(forall))
+
+    def _method(self, m) -> tuple:
+        types: dict[str, str] = {}
+        decl = self.domain.task_map.get(m.task)
+        if decl is not None:
+            types.update({v: p.type for v, p in zip(m.task_args, decl.params)})
+        types.update({p.name: p.type for p in m.params})
+        variables = set(types)
+        pre = tuple((a.predicate, _picker(a.args, variables), a.negated) for a in m.pre)
+        subs = tuple((s.label, s.task, _picker(s.args, variables)) for s in m.subtasks)
+        closed, preds = _closure(m.order)
+        return (m.task, m.task_args, tuple(types.items()), frozenset(types), pre,
+                tuple((c.left, c.right, c.negated) for c in m.constraints), subs,
+                frozenset(s.label for s in m.subtasks), closed, preds)
+
+    def closure(self, order: tuple) -> tuple:
+        entry = self.closures.get(order)
+        if entry is None:
+            entry = self.closures[order] = _closure(order)
+        return entry
+
+    def afford(self, obj_type: str, action: str) -> bool:
+        key = (obj_type, action)
+        value = self.affords.get(key)
+        if value is None:
+            value = self.affords[key] = self.domain.affords(obj_type, action)
+        return value
+
+
+def _tables(domain: Domain) -> _Tables:
+    tables = domain.__dict__.get(_TABLES)
+    if tables is None or tables.domain is not domain:
+        tables = domain.__dict__[_TABLES] = _Tables(domain)
+    return tables
+
+
+def _strings(value: Any) -> tuple[str, ...] | None:
+    """A JSON list of strings as a tuple; None for anything else."""
+    if type(value) is not list:
+        return None
+    for v in value:
+        if type(v) is not str:
+            return None
+    return tuple(value)
+
+
+def plan_is_valid(domain: Domain, document: Mapping[str, Any]) -> bool:
+    """True when the plan document is valid against `domain` (see the module docstring: sound, not complete)."""
+    t = _tables(domain)
+    if type(document) is not dict:
+        return False
+    plan, network, roots = document.get("plan"), document.get("network"), document.get("tree")
+    if type(plan) is not list or type(network) is not dict or type(roots) is not list:
+        return False
+    # ---- the actions
+    actions = []
+    for step in plan:
+        if type(step) is not dict or type(step.get("action")) is not str:
+            return False
+        args = _strings(step.get("args", []))
+        if args is None:
+            return False
+        actions.append((step["action"], args))
+    n_actions = len(actions)
+    # ---- the network and the roots
+    tasks_json = network.get("tasks")
+    if type(tasks_json) is not list:
+        return False
+    tasks: dict[str, tuple] = {}
+    for item in tasks_json:
+        if type(item) is not dict or type(item.get("id")) is not str or item["id"] in tasks:
+            return False
+        args = _strings(item.get("args", []))
+        if args is None:
+            return False
+        tasks[item["id"]] = (item.get("task"), args)
+    order_json = network.get("order", [])
+    if type(order_json) is not list:
+        return False
+    order = []
+    for pair in order_json:
+        if type(pair) is not list or len(pair) != 2 or type(pair[0]) is not str or type(pair[1]) is not str:
+            return False
+        order.append(tuple(pair))
+    if len(roots) != len(tasks):
+        return False
+    # ---- the tree, pre-order with an explicit stack
+    ops, methods, compound_tasks = t.ops, t.methods, t.compound
+    obj_types = t.types
+    claimed = bytearray(n_actions)
+    n_claimed = 0
+    pending: dict[int, list] = {}
+    # per compound node: [method entry, at, kid spans {label: (first, last)}, compound kids [(label, index)]]
+    nodes: list[list] = []
+    parent_of: list[int] = []
+    label_of: list[str] = []
+    top_spans: dict[str, tuple[int, int]] = {}
+    top_kids: list[tuple[str, int]] = []
+    stack: list[tuple] = []
+    seen_roots = set()
+    for node in roots:
+        if type(node) is not dict:
+            return False
+        label = node.get("label")
+        if type(label) is not str or label not in tasks or label in seen_roots:
+            return False
+        seen_roots.add(label)
+        args = _strings(node.get("args", []))
+        if args is None or (node.get("task"), args) != tasks[label]:
+            return False
+        stack.append((node, args, -1, label))
+    stack.reverse()
+    while stack:
+        node, args, parent, label = stack.pop()
+        task = node.get("task")
+        if type(task) is not str:
+            return False
+        spans = top_spans if parent < 0 else nodes[parent][2]
+        if "method" not in node:            # a leaf: one plan step, the same action
+            step = node.get("step")
+            if task not in ops or type(step) is not int or not 0 <= step < n_actions or claimed[step] \
+                    or actions[step] != (task, args):
+                return False
+            claimed[step] = 1
+            n_claimed += 1
+            spans[label] = (step, step)
+            continue
+        method = methods.get(node["method"]) if type(node["method"]) is str else None
+        if method is None or task not in compound_tasks:
+            return False
+        m_task, m_args, m_types, m_vars, m_pre, m_constraints, m_subs, m_labels, _, _ = method
+        children, binding, at = node.get("children"), node.get("binding"), node.get("at")
+        if m_task != task or type(children) is not list or type(binding) is not dict or type(at) is not int \
+                or not 0 <= at <= n_actions or len(children) != len(m_subs) or binding.keys() != m_vars:
+            return False
+        for var, type_name in m_types:
+            value = binding[var]
+            if type(value) is not str or type_name not in obj_types.get(value, ()):
+                return False
+        if len(m_args) != len(args):
+            return False
+        for var, value in zip(m_args, args):
+            if binding.get(var, var) != value:
+                return False
+        if m_pre or m_constraints:
+            pending.setdefault(at, []).append((method, binding))
+        index = len(nodes)
+        nodes.append([method, at, {}, []])
+        parent_of.append(parent)
+        label_of.append(label)
+        (top_kids if parent < 0 else nodes[parent][3]).append((label, index))
+        kids = {}
+        for child in children:
+            if type(child) is not dict or type(child.get("label")) is not str or child["label"] not in m_labels \
+                    or child["label"] in kids:
+                return False
+            kids[child["label"]] = child
+        pushed = []
+        for sub_label, sub_task, pick in m_subs:
+            child = kids[sub_label]
+            child_args = _strings(child.get("args", []))
+            if child_args is None or child.get("task") != sub_task or child_args != pick(binding):
+                return False
+            pushed.append((child, child_args, index, sub_label))
+        pushed.reverse()
+        stack.extend(pushed)
+    if n_claimed != n_actions:
+        return False
+    # ---- spans bottom-up, and the order of every method on them
+    node_span: list[tuple[int, int] | None] = [None] * len(nodes)
+    for i in range(len(nodes) - 1, -1, -1):
+        method, _, spans, _ = nodes[i]
+        first = last = None
+        for lo, hi in spans.values():
+            if first is None or lo < first:
+                first = lo
+            if last is None or hi > last:
+                last = hi
+        for a, b in method[8]:
+            sa, sb = spans.get(a), spans.get(b)
+            if sa is not None and sb is not None and sa[1] >= sb[0]:
+                return False
+        if first is not None:
+            node_span[i] = (first, last)
+            parent = parent_of[i]
+            (top_spans if parent < 0 else nodes[parent][2])[label_of[i]] = (first, last)
+    top_closed, top_preds = t.closure(tuple(order))
+    for a, b in top_closed:
+        sa, sb = top_spans.get(a), top_spans.get(b)
+        if sa is not None and sb is not None and sa[1] >= sb[0]:
+            return False
+    # ---- timing, top-down: a method is applied when its task is available, before its first action
+    todo = [(index, _earliest(label, top_preds, top_spans), 0) for label, index in top_kids]
+    while todo:
+        index, ready, parent_at = todo.pop()
+        method, at, spans, kids = nodes[index]
+        span = node_span[index]
+        if at < parent_at or at < ready or (span is not None and at > span[0]):
+            return False
+        preds = method[9]
+        for label, child in kids:
+            todo.append((child, max(ready, _earliest(label, preds, spans)), at))
+    # ---- replay from the initial state, method preconditions at their states
+    state = set(t.init)
+    if 0 in pending and not _methods_hold(pending[0], state):
+        return False
+    object_type, afford = t.object_type, t.afford
+    for i, (name, args) in enumerate(actions):
+        entry = ops[name]          # every action is a leaf's, and leaves are operators
+        types, pre, dels, adds, consts, names, constraints, forall = entry
+        if len(args) != len(types):
+            return False
+        for a, type_name in zip(args, types):
+            if type_name not in obj_types.get(a, ()):
+                return False
+        if args and not afford(object_type[args[0]], name):
+            return False
+        ext = args + consts
+        for predicate, get, negated in pre:
+            if ((predicate, get(ext)) in state) == negated:
+                return False
+        deleted = [(predicate, get(ext)) for predicate, get in dels]
+        added = [(predicate, get(ext)) for predicate, get in adds]
+        if constraints or forall:
+            binding = dict(zip(names, args))
+            for left, right, negated in constraints:
+                if (binding.get(left, left) == binding.get(right, right)) == negated:
+                    return False
+            for is_delete, predicate, variables, atom_args, combos in forall:
+                for values in combos:
+                    local = dict(binding, **dict(zip(variables, values)))
+                    (deleted if is_delete else added).append((predicate, tuple(local.get(a, a) for a in atom_args)))
+        state.difference_update(deleted)
+        state.update(added)
+        if i + 1 in pending and not _methods_hold(pending[i + 1], state):
+            return False
+    return True
+
+
+def _earliest(label: str, preds: Mapping[str, list[str]], spans: Mapping[str, tuple[int, int]]) -> int:
+    """The first step after every task ordered before `label` (0 when none has actions)."""
+    first = 0
+    for a in preds.get(label, ()):
+        span = spans.get(a)
+        if span is not None and span[1] + 1 > first:
+            first = span[1] + 1
+    return first
+
+
+def _methods_hold(checks: list, state: set) -> bool:
+    for method, binding in checks:
+        for predicate, pick, negated in method[4]:
+            if ((predicate, pick(binding)) in state) == negated:
+                return False
+        for left, right, negated in method[5]:
+            if (binding.get(left, left) == binding.get(right, right)) == negated:
+                return False
+    return True
