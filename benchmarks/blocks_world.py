@@ -123,7 +123,10 @@ def random_towers(blocks: list[str], rng: random.Random) -> dict:
 
 def problem(n: int, seed: int) -> Problem:
     rng = random.Random(1000 * n + seed)
-    blocks = [f"b{i}" for i in range(1, n + 1)]
+    # zero-padded names: sorted by name (the order in which our joins meet them) is the order GTPyhop's
+    # dictionaries keep (block order), so both systems consider the blocks in the same order
+    width = len(str(n))
+    blocks = [f"b{i:0{width}d}" for i in range(1, n + 1)]
     return Problem(f"bw_{n:02d}_{seed}", tuple(blocks), random_towers(blocks, rng), random_towers(blocks, rng))
 
 

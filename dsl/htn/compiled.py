@@ -89,12 +89,17 @@ class CompiledOperator:
         if self.forall:
             return self._apply_general(state, args)
         facts = dict(state.facts)
-        for pred, getters in self.effects:
+        for pred, (dels, adds) in self.effects:
             old = facts.get(pred, _EMPTY)
-            dels, adds = getters
-            new = old.difference([g(args) for g in dels]) if dels else old
+            # (one atom deleted or added is the common case: no list built for it)
+            if not dels:
+                new = old
+            elif len(dels) == 1:
+                new = old.difference((dels[0](args),))
+            else:
+                new = old.difference([g(args) for g in dels])
             if adds:
-                new = new.union([g(args) for g in adds])
+                new = new.union((adds[0](args),) if len(adds) == 1 else [g(args) for g in adds])
             if new:
                 facts[pred] = new
             elif pred in facts:
@@ -123,7 +128,7 @@ class CompiledMethod:
     """A method with its variable types, its head matcher and its join compiled for the head's bound variables."""
 
     __slots__ = ("method", "var_types", "head", "bound", "steps", "restricted_subtasks", "sequence",
-                 "primitives")
+                 "declared", "primitives")
 
     def __init__(self, method: Method, domain: Domain, typing: Typing, restricted: frozenset[str]):
         self.method = method
@@ -146,6 +151,9 @@ class CompiledMethod:
         self.sequence = None if chain is None else tuple(
             (index[l], method.subtasks[index[l]].task, _binding_getter(method.subtasks[index[l]].args, types))
             for l in reversed(chain))
+        # per subtask in declaration order: (index, label, its position in `sequence`), for the tree
+        self.declared = None if chain is None else tuple(
+            (k, s.label, len(chain) - 1 - chain.index(s.label)) for k, s in enumerate(method.subtasks))
         self.primitives = 0             # subtasks that are actions (set by `CompiledDomain`)
 
     def bind_head(self, args: tuple[str, ...], typing: Typing) -> dict[str, str] | str:
@@ -222,6 +230,24 @@ class CompiledDomain:
             for cm in compiled_methods:
                 cm.primitives = sum(1 for s in cm.method.subtasks if s.task in self.ops)
         self.init = State.from_atoms((a.predicate, tuple(a.args)) for a in domain.init if not a.negated)
+        self._chains: dict[frozenset[str], bool] = {}
+
+    def only_chains_below(self, tasks: frozenset[str]) -> bool:
+        """Is every method of every task reachable from `tasks` (through methods' subtasks) totally ordered?
+        (Memoized per set of task names: a pure function of the domain.)"""
+        answer = self._chains.get(tasks)
+        if answer is None:
+            answer, todo, seen = True, list(tasks), set()
+            while todo and answer:
+                name = todo.pop()
+                if name not in seen:
+                    seen.add(name)
+                    for cm in self.methods.get(name, ()):
+                        if cm.sequence is None:
+                            answer = False
+                        todo.extend(s.task for s in cm.method.subtasks)
+            self._chains[tasks] = answer
+        return answer
 
 
 def compile_domain(domain: Domain) -> CompiledDomain:

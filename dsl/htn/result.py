@@ -16,6 +16,7 @@ is the leaf's index in the plan.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any, Callable, Iterable, Mapping
 
 from ..diagnostics import Span
 from ..network import TaskInstance, TaskNetwork
@@ -60,18 +61,80 @@ class TreeNode:
         return self.method is None
 
     def leaves(self) -> tuple["TreeNode", ...]:
-        if self.primitive:
-            return (self,)
-        return tuple(leaf for c in self.children for leaf in c.leaves())
+        """The primitive nodes under this one, left to right (iterative: recursive plans make deep trees)."""
+        out, todo = [], [self]
+        while todo:
+            node = todo.pop()
+            if node.method is None:
+                out.append(node)
+            else:
+                todo.extend(reversed(node.children))
+        return tuple(out)
 
     def to_json(self) -> dict:
-        out: dict = {"label": self.label, "task": self.task.name, "args": list(self.task.args)}
-        if self.primitive:
-            out["step"] = self.step
-        else:
-            out.update(method=self.method, binding=dict(self.binding), at=self.at,
-                       children=[c.to_json() for c in self.children])
+        """The node in the JSON shape of the module docstring (built top-down without recursion)."""
+        out = _json_shell(self)
+        todo = [(self, out)]
+        while todo:
+            node, shell = todo.pop()
+            if node.method is not None:
+                kids = shell["children"]
+                for child in node.children:
+                    kid = _json_shell(child)
+                    kids.append(kid)
+                    todo.append((child, kid))
         return out
+
+
+def _json_shell(node: TreeNode) -> dict:
+    """The node's JSON without its children's (an empty list to fill)."""
+    task = node.task
+    if node.method is None:
+        return {"label": node.label, "task": task.name, "args": list(task.args), "step": node.step}
+    return {"label": node.label, "task": task.name, "args": list(task.args), "method": node.method,
+            "binding": dict(node.binding), "at": node.at, "children": []}
+
+
+def build_tree(roots: Iterable[tuple], expand: Callable[[Any], tuple | None],
+               steps: Mapping[Any, int]) -> tuple[TreeNode, ...]:
+    """The decomposition forest from a search's record of one branch, without recursion.
+
+    `roots` are ``(symbol, label, task)`` of the network's tasks; ``expand(symbol)`` is None for a task that was
+    executed (its plan step is ``steps[symbol]``) and ``(method, binding pairs, at, children)`` for one that
+    was decomposed, `children` as ``(symbol, label, task)`` in the method's order. Both searches
+    (`dsl.htn.search`, `dsl.htn.sequential`) build their trees through this."""
+    make = TreeNode.make
+    labels: list[str] = []
+    tasks: list[TaskInstance] = []
+    info: list = []
+    kids: list[list[int] | None] = []
+    top: list[int] = []
+    todo = [(symbol, label, task, -1) for symbol, label, task in reversed(list(roots))]
+    while todo:
+        symbol, label, task, parent = todo.pop()
+        index = len(labels)
+        labels.append(label)
+        tasks.append(task)
+        (top if parent < 0 else kids[parent]).append(index)
+        decomposition = expand(symbol)
+        if decomposition is None:
+            info.append(steps[symbol])
+            kids.append(None)
+        else:
+            name, binding, at, children = decomposition
+            info.append((name, binding, at))
+            kids.append([])
+            todo.extend([(s, l, t, index) for s, l, t in reversed(children)])
+    built: list = [None] * len(labels)
+    for index in range(len(labels) - 1, -1, -1):      # children before their parents
+        mine = kids[index]
+        if mine is None:
+            built[index] = make(labels[index], tasks[index], None, (), None, info[index], ())
+        else:
+            name, binding, at = info[index]
+            built[index] = make(labels[index], tasks[index], name, binding, at, None,
+                                tuple([built[k] for k in mine]))
+    return tuple([built[k] for k in top])
 
 
 @dataclass(frozen=True)

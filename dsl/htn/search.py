@@ -27,7 +27,7 @@ from .canon import parts_key
 from .decompose import decompose_parts
 from .compiled import CompiledOperator, compile_domain
 from .ground import Probe, _run, check_action, run_join, show_literal
-from .result import Failure, GroundAction, Plan, TreeNode
+from .result import Failure, GroundAction, Plan, build_tree
 from .sequential import run_sequential, sequential_order
 from .state import State
 
@@ -145,7 +145,9 @@ class _Search:
             self._best = self._best_make()
         return self._best
 
-    def _failure(self, node: _Node, kind: str, task: TaskInstance, message: str, **kw) -> Callable[[], Failure]:
+    @staticmethod
+    def _failure(node: _Node, kind: str, task: TaskInstance, message: str, **kw) -> Callable[[], Failure]:
+        """A maker of the failure at `node` (it refers to no search, so no reference cycle keeps one alive)."""
         return lambda: Failure(kind, task, message, branch=tuple(f"{t} by {m}" for t, m in _cons_list(node.branch)),
                                done=tuple(GroundAction(n, a) for n, a in _cons_list(node.plan)), depth=node.depth,
                                **kw)
@@ -244,7 +246,7 @@ class _Search:
         state = node.state
         for cm in methods:
             method = cm.method
-            head = cm.bind_head(task.args, typing)
+            head = {} if not cm.head and not task.args else cm.bind_head(task.args, typing)
             if isinstance(head, str):
                 if self.deeper(node):
                     self.fail(node, self._failure(node, "argument", task, head, method=method.name,
@@ -268,19 +270,22 @@ class _Search:
 
     def _method_failure(self, node: _Node, task: TaskInstance, cm, head: dict) -> Callable[[], Failure]:
         """Why no binding of the method holds, found (when reported) by unifying again with a `Probe`: the state
-        is immutable, so the second unification sees what the first one saw."""
+        is immutable, so the second unification sees what the first one saw. (The maker refers to the search's
+        typing, not to the search, which keeps it: no reference cycle.)"""
+        typing, failure = self.typing, self._failure
+
         def make() -> Failure:
             method = cm.method
             probe = Probe()
-            for _ in _run(cm.steps, 0, node.state, self.typing, dict(head), probe):
+            for _ in _run(cm.steps, 0, node.state, typing, dict(head), probe):
                 pass
             literal = probe.literal
             text = show_literal(literal, probe.binding) if literal is not None else None
             why = f"precondition {text} of method {method.name} does not hold" if text else \
                 f"no binding of method {method.name}'s variables"
-            return self._failure(node, "method", task, f"{task} cannot use method {method.name}: {why}",
-                                 literal=text, method=method.name,
-                                 span=literal.span if literal is not None else method.span)()
+            return failure(node, "method", task, f"{task} cannot use method {method.name}: {why}",
+                           literal=text, method=method.name,
+                           span=literal.span if literal is not None else method.span)()
         return make
 
     def _affordance_refusal(self, method: Method, binding: Mapping[str, str]) -> tuple[str, Span] | None:
@@ -386,18 +391,17 @@ class _Search:
                 steps[event[1]] = event[2]
             events = events[1]
         methods = self.method_map
-        make = TreeNode.make
 
-        def tree(symbol: str, label: str, task: TaskInstance) -> TreeNode:
+        def expand(symbol: str):
             d = decompositions.get(symbol)
             if d is None:
-                return make(label, task, None, (), None, steps[symbol], ())
+                return None
             _, _, name, binding, at, fresh, alpha = d      # `alpha`: the network right after it
-            kids = tuple([tree(fresh[s.label], s.label, alpha[fresh[s.label]]) for s in methods[name].subtasks])
-            return make(label, task, name, tuple(sorted(binding.items())), at, None, kids)
+            return name, tuple(sorted(binding.items())), at, \
+                [(fresh[s.label], s.label, alpha[fresh[s.label]]) for s in methods[name].subtasks]
 
         network = self.network
-        roots = tuple(tree(l, l, network.alpha[l]) for l in network.labels)
+        roots = build_tree([(l, l, network.alpha[l]) for l in network.labels], expand, steps)
         actions = tuple([GroundAction(name, args) for name, args in _cons_list(node.plan)])
         return Plan(actions, roots, network, False, self.nodes)
 

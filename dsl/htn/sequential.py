@@ -5,7 +5,8 @@ partial-order forward decomposition has one ready task at every node — the fir
 network is a sequence (SHOP's TFD, Nau et al. 2003; the "total-order" track of the IPC). This module runs
 that same search on a sequence instead of the general ``(T, α, ≺)``: the network is a tuple with its first
 task last (so that taking it off and putting a method's subtasks on are one slice and one concatenation),
-and subtask symbols are integers. Nothing else changes — successors in the same order, the same node
+tasks need no symbols, and one cons list records the branch (the tree is rebuilt from it when a plan is
+found, by replaying it on the sequence). Nothing else changes — successors in the same order, the same node
 counting and limits, the same loop cutting on (state, network) pairs, the same failures (through
 `_Search.bindings` and `_Search._explain_action`), the same tree — so both loops return identical plans; a
 property test runs them side by side.
@@ -16,45 +17,48 @@ from typing import Iterator
 
 from ..network import TaskInstance, TaskNetwork
 from .compiled import CompiledDomain, chain_order
-from .result import GroundAction, Plan, TreeNode
+from .result import GroundAction, Plan, build_tree
 
 
 class _SeqNode:
-    """A search node whose network is a sequence: `tasks` (TaskInstance) and `symbols`, first task last."""
+    """A search node whose network is a sequence: `tasks` (TaskInstance), first task last.
 
-    __slots__ = ("state", "symbols", "tasks", "prims", "plan", "length", "events", "branch", "nbranch",
-                 "depth", "keyed", "next_id")
+    `trail` is everything done on the branch, latest first, as a cons list ``(event, rest)``: an executed
+    action is its `TaskInstance`, a decomposition is ``(compiled method, binding, subtasks as in tasks)``.
+    Since a totally ordered search always works on the first task, the trail alone rebuilds the tree."""
 
-    def __init__(self, state, symbols: tuple, tasks: tuple, prims: int, plan, length: int, events, branch,
-                 nbranch: int, depth: int, keyed: bool, next_id: int):
-        self.state, self.symbols, self.tasks, self.prims = state, symbols, tasks, prims
-        self.plan = plan            # cons list ((name, args), rest), as `_Node.plan`
-        self.length = length        # actions in `plan`
-        self.events = events        # cons list: ("a", symbol, step) | ("d", symbol, method, binding, at, first id)
+    __slots__ = ("state", "tasks", "prims", "trail", "length", "branch", "nbranch", "depth", "keyed")
+
+    def __init__(self, state, tasks: tuple, prims: int, trail, length: int, branch, nbranch: int, depth: int,
+                 keyed: bool):
+        self.state, self.tasks, self.prims, self.trail = state, tasks, prims, trail
+        self.length = length        # actions in `trail`
         self.branch = branch        # cons list of (task, method name), as `_Node.branch`
         self.nbranch = nbranch
         self.depth = depth
         self.keyed = keyed          # right after a decomposition (or the root): keyed for loop cutting
-        self.next_id = next_id      # the subtasks of the next decomposition are next_id, next_id + 1, …
+
+    @property
+    def plan(self):
+        """The actions on the branch as `_Node.plan`'s cons list ((name, args), rest) (for failures)."""
+        actions = []
+        trail = self.trail
+        while trail is not None:
+            if type(trail[0]) is TaskInstance:
+                actions.append((trail[0].name, trail[0].args))
+            trail = trail[1]
+        plan = None
+        for action in reversed(actions):
+            plan = (action, plan)
+        return plan
 
 
 def sequential_order(compiled: CompiledDomain, network: TaskNetwork) -> list[str] | None:
     """The network's labels in order when the search can run on sequences (the network is a chain and so is
     every method of every task reachable from it), else None."""
     chain = chain_order(list(network.labels), network.order)
-    if chain is None:
+    if chain is None or not compiled.only_chains_below(frozenset(t.name for t in network.alpha.values())):
         return None
-    todo = [network.alpha[l].name for l in network.labels]
-    seen: set[str] = set()
-    while todo:
-        name = todo.pop()
-        if name in seen:
-            continue
-        seen.add(name)
-        for cm in compiled.methods.get(name, ()):
-            if cm.sequence is None:
-                return None
-            todo.extend(s.task for s in cm.method.subtasks)
     return chain
 
 
@@ -86,26 +90,17 @@ def run_sequential(search, chain: list[str], enumerate_all: bool, max_length: in
             if search.deeper(node):
                 search._explain_action(node, task)
             return None
-        length = node.length
-        return _SeqNode(cop.apply(node.state, task.args), node.symbols[:-1], node.tasks[:-1], node.prims - 1,
-                        ((task.name, task.args), node.plan), length + 1,
-                        (("a", node.symbols[-1], length), node.events), node.branch, node.nbranch,
-                        node.depth + 1, False, node.next_id)
+        return _SeqNode(cop.apply(node.state, task.args), node.tasks[:-1], node.prims - 1, (task, node.trail),
+                        node.length + 1, node.branch, node.nbranch, node.depth + 1, False)
 
     def decompositions(node: _SeqNode) -> Iterator[_SeqNode]:
         task = node.tasks[-1]
-        symbol = node.symbols[-1]
-        rest_symbols, rest_tasks = node.symbols[:-1], node.tasks[:-1]
-        state, next_id = node.state, node.next_id
+        rest = node.tasks[:-1]
         for cm, binding in search.bindings(node, task):
-            sequence = cm.sequence
-            name = cm.method.name
-            yield _SeqNode(state, rest_symbols + tuple([next_id + k for k, _, _ in sequence]),
-                           rest_tasks + tuple([TaskInstance(t, get(binding)) for _, t, get in sequence]),
-                           node.prims + cm.primitives, node.plan, node.length,
-                           (("d", symbol, name, binding, node.length, next_id), node.events),
-                           ((task, name), node.branch), node.nbranch + 1, node.depth + 1, True,
-                           next_id + len(sequence))
+            subtasks = tuple([TaskInstance(t, get(binding)) for _, t, get in cm.sequence])
+            yield _SeqNode(node.state, rest + subtasks, node.prims + cm.primitives,
+                           ((cm, binding, subtasks), node.trail), node.length,
+                           ((task, cm.method.name), node.branch), node.nbranch + 1, node.depth + 1, True)
 
     def enter(node: _SeqNode) -> None:
         while True:
@@ -132,14 +127,13 @@ def run_sequential(search, chain: list[str], enumerate_all: bool, max_length: in
             return
 
     tasks = tuple(network.alpha[l] for l in reversed(chain))
-    enter(_SeqNode(search.init, tuple(reversed(chain)), tasks, sum(1 for t in tasks if t.name in ops), None, 0,
-                   None, None, 0, 0, True, 0))
+    enter(_SeqNode(search.init, tasks, sum(1 for t in tasks if t.name in ops), None, 0, None, 0, 0, True))
     while stack:
         node, children, key = stack[-1]
         if children is None:
             stack.pop()
             on_path.pop(key, None)
-            yield _result(search, node)
+            yield _result(search, node, chain)
             continue
         child = next(children, None)
         if child is None:
@@ -150,37 +144,31 @@ def run_sequential(search, chain: list[str], enumerate_all: bool, max_length: in
             enter(child)
 
 
-def _result(search, node: _SeqNode) -> Plan:
-    """The plan and its decomposition tree from the events of the branch that reached `node`."""
-    decompositions: dict = {}
-    steps: dict = {}
-    events = node.events
-    while events is not None:
-        event = events[0]
-        if event[0] == "d":
-            decompositions[event[1]] = event
-        else:
-            steps[event[1]] = event[2]
-        events = events[1]
-    methods = search.method_map
-    make = TreeNode.make
-
-    def tree(symbol, label: str, task: TaskInstance) -> TreeNode:
-        d = decompositions.get(symbol)
-        if d is None:
-            return make(label, task, None, (), None, steps[symbol], ())
-        _, _, name, binding, at, first = d
-        get = binding.get
-        kids = tuple([tree(first + k, s.label, TaskInstance(s.task, tuple([get(a, a) for a in s.args])))
-                      for k, s in enumerate(methods[name].subtasks)])
-        return make(label, task, name, tuple(sorted(binding.items())), at, None, kids)
-
+def _result(search, node: _SeqNode, chain: list[str]) -> Plan:
+    """The plan and its decomposition tree, replaying the trail of the branch that reached `node` on the
+    sequence: each event works on the first task."""
+    trail, events = node.trail, []
+    while trail is not None:
+        events.append(trail[0])
+        trail = trail[1]
+    events.reverse()
     network = search.network
-    roots = tuple(tree(l, l, network.alpha[l]) for l in network.labels)
-    plan, actions = node.plan, []
-    while plan is not None:
-        actions.append(GroundAction(*plan[0]))
-        plan = plan[1]
-    actions.reverse()
+    sequence = list(reversed(chain))        # task ids still to work on, first last
+    expansions: dict = {}
+    steps: dict = {}
+    actions = []
+    next_id = 0
+    for event in events:
+        symbol = sequence.pop()
+        if type(event) is TaskInstance:
+            steps[symbol] = len(actions)
+            actions.append(GroundAction(event.name, event.args))
+            continue
+        cm, binding, subtasks = event
+        ids = [next_id + k for k in range(len(subtasks))]        # the subtasks' ids in sequence order
+        next_id += len(subtasks)
+        expansions[symbol] = (cm.method.name, tuple(sorted(binding.items())), len(actions),
+                              [(ids[position], label, subtasks[position]) for _, label, position in cm.declared])
+        sequence.extend(ids)
+    roots = build_tree([(l, l, network.alpha[l]) for l in network.labels], expansions.get, steps)
     return Plan(tuple(actions), roots, network, False, search.nodes)
-
