@@ -322,7 +322,25 @@ class _Checker:
                 self.report(f"plan[{step}]", "action belongs to no leaf of the tree")
 
     def visit(self, node: Any, path: str, known_args: tuple[str, ...] | None = None) -> list[int]:
-        """Check the subtree's structure; return ``[first, last]`` plan step of its leaves (``[]`` for none)."""
+        """Check the subtree's structure; return ``[first, last]`` plan step of its leaves (``[]`` for none).
+
+        Runs `_visit` on an explicit stack (a trampoline: each node's generator yields its children and is
+        sent their results), so a deep recursive decomposition is checked without Python recursion."""
+        stack = [self._visit(node, path, known_args)]
+        value = None
+        while stack:
+            try:
+                request = stack[-1].send(value)
+            except StopIteration as done:
+                stack.pop()
+                value = done.value
+                continue
+            stack.append(self._visit(*request))
+            value = None
+        return value
+
+    def _visit(self, node: Any, path: str, known_args: tuple[str, ...] | None):
+        """`visit` of one node: yields ``(child, path, args)`` for each child and receives its steps."""
         if not isinstance(node, dict) or not isinstance(node.get("task"), str):
             self.report(f"tree {path}", "expected a node with label, task and args")
             return []
@@ -390,7 +408,9 @@ class _Checker:
                 if got != expect:
                     self.report(f"{say.where}/{label}", f"is {got[0]}({', '.join(got[1])}) but method "
                                                     f"{method.name} gives {expect[0]}({', '.join(expect[1])})")
-        leaves = {l: self.visit(c, f"{path}/{l}", kid_args.get(l)) for l, c in kids.items()}
+        leaves = {}
+        for l, c in kids.items():
+            leaves[l] = yield (c, f"{path}/{l}", kid_args.get(l))
         steps: list[int] = []
         for v in leaves.values():
             if v:
@@ -423,26 +443,29 @@ class _Checker:
         return subs
 
     def timing(self, node: Mapping, ready: int, parent_at: int) -> None:
-        """A method is applied only when its task is available, and before the task's first action."""
-        info = self._info.get(id(node))
-        if info is None:
-            return
-        say, at, kids, child_ready, steps = info
-        if at is not None:
-            if at < parent_at:
-                self.report(say.where, f"{say.text}: method applied after {at} action(s), before its parent's "
-                                   f"decomposition (after {parent_at})")
-            if at < ready:
-                self.report(say.where, f"{say.text}: method applied after {at} action(s), but a task ordered before it "
-                                   f"ends at step {ready - 1}")
-            if steps and at > steps[0]:
-                self.report(say.where, f"{say.text}: method applied after {at} action(s), but its first action is "
-                                   f"step {steps[0]}")
-        mine = at if at is not None else parent_at
+        """A method is applied only when its task is available, and before the task's first action (the
+        subtree in pre-order, on an explicit stack)."""
         infos = self._info
-        for label, child in kids.items():
-            if id(child) in infos:      # leaves have no method, so nothing to time
-                self.timing(child, max(ready, child_ready.get(label, 0)), mine)
+        todo = [(node, ready, parent_at)]
+        while todo:
+            node, ready, parent_at = todo.pop()
+            info = infos.get(id(node))
+            if info is None:
+                continue
+            say, at, kids, child_ready, steps = info
+            if at is not None:
+                if at < parent_at:
+                    self.report(say.where, f"{say.text}: method applied after {at} action(s), before its parent's "
+                                           f"decomposition (after {parent_at})")
+                if at < ready:
+                    self.report(say.where, f"{say.text}: method applied after {at} action(s), but a task ordered "
+                                           f"before it ends at step {ready - 1}")
+                if steps and at > steps[0]:
+                    self.report(say.where, f"{say.text}: method applied after {at} action(s), but its first action "
+                                           f"is step {steps[0]}")
+            mine = at if at is not None else parent_at
+            todo.extend([(child, max(ready, child_ready.get(label, 0)), mine)      # (leaves have no info)
+                         for label, child in reversed(list(kids.items())) if id(child) in infos])
 
     def leaf(self, node: Mapping, path: str, task: str, args: tuple[str, ...]) -> list[int]:
         step = node.get("step")

@@ -1,20 +1,85 @@
 """Rendering shared by every subcommand: diagnostics (gcc style or JSON), JSON results, atomic files."""
 from __future__ import annotations
 
+import inspect
 import json
 import sys
+from contextlib import contextmanager
 from typing import Any, Iterable
 
-from dsl.diagnostics import Diagnostic
+from dsl.diagnostics import Diagnostic, MgError, Span, error
 from dsl.files import atomic_write
 
-__all__ = ["atomic_write", "emit_json", "format_diagnostic", "print_diagnostics"]
+__all__ = ["atomic_write", "emit_json", "format_diagnostic", "json_text", "print_diagnostics", "read_json"]
+
+
+PRETTY_DEPTH = 200
+"""JSON nested deeper than this (a recursive plan's decomposition tree nests two levels per decomposition) is
+written compactly: indented, its size would grow with the square of the depth (a 3,000-level tree is 90 MB)."""
+
+MAX_JSON_DEPTH = 40_000
+"""Nesting that JSON is read and written to at most (the tree of a branch of `dsl.htn.MAX_DEPTH` steps nests
+about 20,000 levels). Python's JSON encoder and decoder recurse once per level, within the interpreter's
+recursion limit, which is raised to this bound for them only; beyond it a document is refused with a clear
+message rather than risking the C stack."""
+
+
+@contextmanager
+def json_depth_allowed(depth: int = MAX_JSON_DEPTH):
+    """Let `json` recurse `depth` levels (plus the caller's own stack) for the duration of the block."""
+    old = sys.getrecursionlimit()
+    sys.setrecursionlimit(max(old, depth + 200 + len(inspect.stack(0))))
+    try:
+        yield
+    finally:
+        sys.setrecursionlimit(old)
+
+
+def json_nesting(value: Any) -> int:
+    """How deep lists and dicts nest in `value` (computed without recursion)."""
+    deepest, todo = 0, [(value, 1)]
+    while todo:
+        item, depth = todo.pop()
+        if isinstance(item, dict):
+            item = item.values()
+        elif not isinstance(item, list):
+            continue
+        deepest = max(deepest, depth)
+        todo.extend((v, depth + 1) for v in item if isinstance(v, (dict, list)))
+    return deepest
+
+
+def json_text(value: Any) -> str:
+    """`value` as JSON text (UTF-8, non-ASCII kept, key order as given): indented by two spaces, or compact
+    when it nests deeper than `PRETTY_DEPTH`. MgError (E010) when it nests deeper than `MAX_JSON_DEPTH`."""
+    depth = json_nesting(value)
+    if depth <= PRETTY_DEPTH:
+        return json.dumps(value, ensure_ascii=False, indent=2)
+    if depth > MAX_JSON_DEPTH:
+        raise MgError(error("E010", f"the result nests {depth} levels deep, more than JSON is written to "
+                                    f"({MAX_JSON_DEPTH})", Span.unknown("<output>")))
+    with json_depth_allowed():
+        return json.dumps(value, ensure_ascii=False, separators=(",", ":"))
+
+
+def read_json(text: str, where: str) -> Any:
+    """Parse JSON text read from `where`; MgError (E304) naming the place when it is not JSON, or nests deeper
+    than `MAX_JSON_DEPTH`."""
+    try:
+        with json_depth_allowed():
+            return json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise MgError(error("E304", f"not JSON: {exc.msg}", Span(where, exc.lineno, exc.colno, exc.lineno,
+                                                                  exc.colno + 1))) from None
+    except RecursionError:
+        raise MgError(error("E304", f"JSON nested more than {MAX_JSON_DEPTH} levels deep", Span.unknown(where))) \
+            from None
 
 
 def emit_json(value: Any, stream=None) -> None:
-    """Print `value` as JSON (UTF-8, non-ASCII kept, stable key order as given)."""
+    """Print `value` as JSON (`json_text`)."""
     stream = stream or sys.stdout
-    json.dump(value, stream, ensure_ascii=False, indent=2)
+    stream.write(json_text(value))
     stream.write("\n")
 
 

@@ -14,14 +14,13 @@ errors.
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 
 from dsl.diagnostics import Diagnostic, MgError, Span, error
 from dsl.htn import MAX_DEPTH, MAX_NODES, NoPlan, Plan, PlanLimitExceeded, TreeNode, parse_task, plan, task_network
 
 from ._args import positive_int
-from ..output import atomic_write, emit_json, print_diagnostics
+from ..output import atomic_write, emit_json, json_text, print_diagnostics, read_json
 
 
 def register(subparsers) -> None:
@@ -68,7 +67,7 @@ def run(args: argparse.Namespace) -> int:
         return 1
     document = dict(found.to_json(), nodes=found.nodes)
     if args.output:
-        atomic_write(args.output, json.dumps(document, ensure_ascii=False, indent=2) + "\n")
+        atomic_write(args.output, json_text(document) + "\n")
     if args.format == "json":
         emit_json(document)
     elif args.format == "ipc":
@@ -104,17 +103,21 @@ def _print_plan(found: Plan) -> None:
         out.write(f"  {i:>3}. {action}\n")
     out.write("decomposition:\n")
 
-    def show(node: TreeNode, depth: int) -> None:
-        pad = "  " * (depth + 1)
+    todo = [(root, 0) for root in reversed(found.tree)]      # depth first, without recursion
+    while todo:
+        node, depth = todo.pop()
+        # indentation shows the depth up to MAX_INDENT levels; deeper lines say it in words (recursive plans
+        # nest one level per decomposition, and indenting all of them would grow with the square of the depth)
+        pad = "  " * (min(depth, MAX_INDENT) + 1) + (f"[depth {depth}] " if depth > MAX_INDENT else "")
         if node.primitive:
             out.write(f"{pad}{node.label}: {node.task}  [step {node.step + 1}]\n")
         else:
             out.write(f"{pad}{node.label}: {node.task}  by {node.method}\n")
-            for child in node.children:
-                show(child, depth + 1)
+            todo.extend((child, depth + 1) for child in reversed(node.children))
 
-    for root in found.tree:
-        show(root, 0)
+
+MAX_INDENT = 40
+"""Tree levels the text rendering of a plan indents; deeper ones are labelled with their depth."""
 
 
 def _check(domain, args: argparse.Namespace, imported=None) -> int:
@@ -127,12 +130,8 @@ def _check(domain, args: argparse.Namespace, imported=None) -> int:
             text = fh.read()
     except OSError as exc:
         raise MgError(error("E304", f"cannot read {args.check}: {exc.strerror}", Span.unknown(args.check))) from None
-    try:
-        document = ipc_document(text, args.check, domain, imported) if text.lstrip().startswith("==>") \
-            else json.loads(text)          # the IPC 2020 plan format, or the JSON of --format json
-    except json.JSONDecodeError as exc:
-        raise MgError(error("E304", f"not JSON: {exc.msg}", Span(args.check, exc.lineno, exc.colno,
-                                                                  exc.lineno, exc.colno + 1))) from None
+    document = ipc_document(text, args.check, domain, imported) if text.lstrip().startswith("==>") \
+        else read_json(text, args.check)       # the IPC 2020 plan format, or the JSON of --format json
     if not isinstance(document, dict):
         raise MgError(error("E304", "expected a JSON object with plan, network and tree", Span(args.check, 1, 1, 1, 2)))
     problems = check_plan(domain, document)
