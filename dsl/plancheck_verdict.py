@@ -18,6 +18,7 @@ from typing import Any, Mapping
 from .ir import Atom, Domain
 
 _TABLES = "_plancheck_verdict_tables"
+_NONE: list = []        # a missing "args" (never changed)
 
 
 def _getter(positions: list[int]):
@@ -77,6 +78,7 @@ class _Tables:
         self.methods = {m.name: self._method(m) for m in domain.methods}
         self.closures: dict[tuple, tuple] = {}
         self.affords: dict[tuple[str, str], bool] = {}
+        self.restricted = frozenset(a for aff in domain.affordances for a in aff.actions)   # (others: always)
 
     def _operator(self, op) -> tuple:
         slots = {p.name: k for k, p in enumerate(op.params)}
@@ -161,14 +163,16 @@ def plan_is_valid(domain: Domain, document: Mapping[str, Any]) -> bool:
     if type(plan) is not list or type(network) is not dict or type(roots) is not list:
         return False
     # ---- the actions
+    # (an action's arguments are known to be strings once a leaf has claimed it: a leaf's arguments are its
+    # method's binding's, and every action must be claimed)
     actions = []
     for step in plan:
         if type(step) is not dict or type(step.get("action")) is not str:
             return False
-        args = _strings(step.get("args", []))
-        if args is None:
+        args = step.get("args", _NONE)
+        if type(args) is not list:
             return False
-        actions.append((step["action"], args))
+        actions.append((step["action"], tuple(args)))
     n_actions = len(actions)
     # ---- the network and the roots
     tasks_json = network.get("tasks")
@@ -266,8 +270,11 @@ def plan_is_valid(domain: Domain, document: Mapping[str, Any]) -> bool:
         pushed = []
         for sub_label, sub_task, pick in m_subs:
             child = kids[sub_label]
-            child_args = _strings(child.get("args", []))
-            if child_args is None or child.get("task") != sub_task or child_args != pick(binding):
+            child_args = child.get("args", _NONE)      # equal to the binding's strings, or rejected
+            if type(child_args) is not list or child.get("task") != sub_task:
+                return False
+            child_args = tuple(child_args)
+            if child_args != pick(binding):
                 return False
             pushed.append((child, child_args, index, sub_label))
         pushed.reverse()
@@ -307,12 +314,12 @@ def plan_is_valid(domain: Domain, document: Mapping[str, Any]) -> bool:
             return False
         preds = method[9]
         for label, child in kids:
-            todo.append((child, max(ready, _earliest(label, preds, spans)), at))
+            todo.append((child, max(ready, _earliest(label, preds, spans)) if label in preds else ready, at))
     # ---- replay from the initial state, method preconditions at their states
     state = set(t.init)
     if 0 in pending and not _methods_hold(pending[0], state):
         return False
-    object_type, afford = t.object_type, t.afford
+    object_type, afford, restricted = t.object_type, t.afford, t.restricted
     for i, (name, args) in enumerate(actions):
         entry = ops[name]          # every action is a leaf's, and leaves are operators
         types, pre, dels, adds, consts, names, constraints, forall = entry
@@ -321,12 +328,20 @@ def plan_is_valid(domain: Domain, document: Mapping[str, Any]) -> bool:
         for a, type_name in zip(args, types):
             if type_name not in obj_types.get(a, ()):
                 return False
-        if args and not afford(object_type[args[0]], name):
+        if args and name in restricted and not afford(object_type[args[0]], name):
             return False
         ext = args + consts
         for predicate, get, negated in pre:
             if ((predicate, get(ext)) in state) == negated:
                 return False
+        if not (constraints or forall):         # (s − del) ∪ add, one atom at a time
+            for predicate, get in dels:
+                state.discard((predicate, get(ext)))
+            for predicate, get in adds:
+                state.add((predicate, get(ext)))
+            if i + 1 in pending and not _methods_hold(pending[i + 1], state):
+                return False
+            continue
         deleted = [(predicate, get(ext)) for predicate, get in dels]
         added = [(predicate, get(ext)) for predicate, get in adds]
         if constraints or forall:

@@ -16,7 +16,7 @@ is the leaf's index in the plan.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Callable, Iterable, Mapping
+from typing import Any, Callable, Iterable, Mapping, NamedTuple
 
 from ..diagnostics import Span
 from ..network import TaskInstance, TaskNetwork
@@ -34,9 +34,10 @@ class GroundAction:
         return {"action": self.name, "args": list(self.args)}
 
 
-@dataclass(frozen=True)
-class TreeNode:
-    """A node of the decomposition tree: a compound task with its method, binding and children, or a leaf."""
+class TreeNode(NamedTuple):
+    """A node of the decomposition tree: a compound task with its method, binding and children, or a leaf.
+
+    A named tuple (like `TaskInstance`): the planner builds one per task of a plan, and a tuple is built in C."""
 
     label: str
     task: TaskInstance
@@ -49,12 +50,8 @@ class TreeNode:
     @staticmethod
     def make(label: str, task: TaskInstance, method: str | None = None, binding: tuple = (), at: int | None = None,
              step: int | None = None, children: tuple = ()) -> "TreeNode":
-        """`TreeNode(…)` for the planner's inner loop: the same frozen value, built without the frozen
-        dataclass's per-field ``object.__setattr__`` (a third of the cost; a plan has one node per task)."""
-        node = object.__new__(TreeNode)
-        node.__dict__.update(label=label, task=task, method=method, binding=binding, at=at, step=step,
-                             children=children)
-        return node
+        """`TreeNode(…)` with every field given by position (the planner's inner loop)."""
+        return _new_node(TreeNode, (label, task, method, binding, at, step, children))
 
     @property
     def primitive(self) -> bool:
@@ -84,6 +81,9 @@ class TreeNode:
                     kids.append(kid)
                     todo.append((child, kid))
         return out
+
+
+_new_node = tuple.__new__
 
 
 def _json_shell(node: TreeNode) -> dict:

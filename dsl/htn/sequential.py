@@ -17,14 +17,15 @@ from typing import Iterator
 
 from ..network import TaskInstance, TaskNetwork
 from .compiled import CompiledDomain, chain_order
-from .result import GroundAction, Plan, build_tree
+from .result import GroundAction, Plan, TreeNode
 
 
 class _SeqNode:
     """A search node whose network is a sequence: `tasks` (TaskInstance), first task last.
 
     `trail` is everything done on the branch, latest first, as a cons list ``(event, rest)``: an executed
-    action is its `TaskInstance`, a decomposition is ``(compiled method, binding, subtasks as in tasks)``.
+    action is its `TaskInstance`, a decomposition is ``(compiled method, binding, subtasks as in tasks, the task
+    decomposed)``.
     Since a totally ordered search always works on the first task, the trail alone rebuilds the tree."""
 
     __slots__ = ("state", "tasks", "prims", "trail", "length", "branch", "nbranch", "depth", "keyed")
@@ -99,7 +100,7 @@ def run_sequential(search, chain: list[str], enumerate_all: bool, max_length: in
         for cm, binding in search.bindings(node, task):
             subtasks = tuple([TaskInstance(t, get(binding)) for _, t, get in cm.sequence])
             yield _SeqNode(node.state, rest + subtasks, node.prims + cm.primitives,
-                           ((cm, binding, subtasks), node.trail), node.length,
+                           ((cm, binding, subtasks, task), node.trail), node.length,
                            ((task, cm.method.name), node.branch), node.nbranch + 1, node.depth + 1, True)
 
     def enter(node: _SeqNode) -> None:
@@ -145,30 +146,33 @@ def run_sequential(search, chain: list[str], enumerate_all: bool, max_length: in
 
 
 def _result(search, node: _SeqNode, chain: list[str]) -> Plan:
-    """The plan and its decomposition tree, replaying the trail of the branch that reached `node` on the
-    sequence: each event works on the first task."""
-    trail, events = node.trail, []
+    """The plan and its decomposition tree from the trail of the branch that reached `node`, in one pass.
+
+    Each event worked on the first task, so the trail (latest first) is the tree in reverse pre-order, the
+    children of a decomposition in chain order: walking it, an action is a leaf and a decomposition takes
+    its subtasks' subtrees off a stack — they are on top, last subtask deepest, which is the order of
+    `CompiledMethod.sequence`. Subtrees wait on the stack without their labels, which their parent gives."""
+    make = TreeNode.make
+    step = node.length
+    actions: list = [None] * step
+    built: list[tuple] = []         # (task, method, binding, at, step, children) of subtrees not yet placed
+    trail = node.trail
     while trail is not None:
-        events.append(trail[0])
-        trail = trail[1]
-    events.reverse()
-    network = search.network
-    sequence = list(reversed(chain))        # task ids still to work on, first last
-    expansions: dict = {}
-    steps: dict = {}
-    actions = []
-    next_id = 0
-    for event in events:
-        symbol = sequence.pop()
+        event, trail = trail
         if type(event) is TaskInstance:
-            steps[symbol] = len(actions)
-            actions.append(GroundAction(event.name, event.args))
+            step -= 1
+            actions[step] = GroundAction(event.name, event.args)
+            built.append((event, None, (), None, step, ()))
             continue
-        cm, binding, subtasks = event
-        ids = [next_id + k for k in range(len(subtasks))]        # the subtasks' ids in sequence order
-        next_id += len(subtasks)
-        expansions[symbol] = (cm.method.name, tuple(sorted(binding.items())), len(actions),
-                              [(ids[position], label, subtasks[position]) for _, label, position in cm.declared])
-        sequence.extend(ids)
-    roots = build_tree([(l, l, network.alpha[l]) for l in network.labels], expansions.get, steps)
+        cm, binding, subtasks, task = event
+        if subtasks:
+            parts = built[-len(subtasks):]
+            del built[-len(subtasks):]
+            children = tuple([make(label, *parts[position]) for _, label, position in cm.declared])
+        else:
+            children = ()
+        built.append((task, cm.method.name, tuple(sorted(binding.items())), step, None, children))
+    network = search.network
+    by_label = {label: built[-1 - i] for i, label in enumerate(chain)}
+    roots = tuple([make(label, *by_label[label]) for label in network.labels])
     return Plan(tuple(actions), roots, network, False, search.nodes)
