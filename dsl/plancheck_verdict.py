@@ -13,22 +13,12 @@ is iterative (an explicit stack), so a deep recursive decomposition is checked w
 from __future__ import annotations
 
 from operator import itemgetter
-from typing import Any, Mapping
+from typing import Any, Mapping, Sequence
 
 from .ir import Atom, Domain
 
 _TABLES = "_plancheck_verdict_tables"
 _NONE: list = []        # a missing "args" (never changed)
-
-
-def _getter(positions: list[int]):
-    """Picks the values at `positions` out of a tuple, as a tuple, in one C call when there are several."""
-    if len(positions) > 1:
-        return itemgetter(*positions)
-    if positions:
-        k = positions[0]
-        return lambda values: (values[k],)
-    return lambda values: ()
 
 
 def _picker(names: tuple[str, ...], variables: set[str]):
@@ -70,7 +60,8 @@ class _Tables:
         self.domain = domain
         self.types = {o.name: frozenset(domain.supertypes(o.type)) for o in domain.objects}
         self.object_type = {o.name: o.type for o in domain.objects}
-        self.init = frozenset((a.predicate, tuple(a.args)) for a in domain.init if not a.negated)
+        # the replayed state: a set of atoms as flat tuples ``(predicate, arg, …)``
+        self.init = frozenset((a.predicate,) + tuple(a.args) for a in domain.init if not a.negated)
         self.compound = frozenset(domain.task_map)
         self.ops: dict[str, tuple] = {}
         for op in domain.operators:
@@ -85,17 +76,22 @@ class _Tables:
         consts: list[str] = []
 
         def getter(atom: Atom):
+            """The atom ``(predicate, arg, …)`` from ``args + consts`` in one C call (the predicate's name is
+            one of the constants)."""
+            if not atom.args:
+                flat = (atom.predicate,)
+                return lambda ext: flat
             positions = []
-            for a in atom.args:
+            for a in (atom.predicate,) + tuple(atom.args):
                 if a not in slots:
                     slots[a] = len(op.params) + len(consts)
                     consts.append(a)
                 positions.append(slots[a])
-            return _getter(positions)
+            return itemgetter(*positions)
 
-        pre = tuple((a.predicate, getter(a), a.negated) for a in op.pre)
-        dels = tuple((a.predicate, getter(a)) for a in op.delete)
-        adds = tuple((a.predicate, getter(a)) for a in op.add)
+        pre = tuple((getter(a), a.negated) for a in op.pre)
+        dels = tuple(getter(a) for a in op.delete)
+        adds = tuple(getter(a) for a in op.add)
         names = [p.name for p in op.params]
         constraints = tuple((c.left, c.right, c.negated) for c in op.constraints)
         forall = []
@@ -156,44 +152,98 @@ def _strings(value: Any) -> tuple[str, ...] | None:
 
 def plan_is_valid(domain: Domain, document: Mapping[str, Any]) -> bool:
     """True when the plan document is valid against `domain` (see the module docstring: sound, not complete)."""
-    t = _tables(domain)
+    read = _read_document(document)
+    return read is not None and _valid(_tables(domain), *read)
+
+
+def result_is_valid(domain: Domain, actions: Sequence, tree: Sequence, network: Any) -> bool:
+    """`plan_is_valid` on a plan already in the checked shape — the planner's values: actions as ``(name,
+    args)`` tuples, tree nodes as ``(label, (task, args), method, binding pairs, at, step, children)`` tuples
+    (`dsl.htn.result`'s named tuples are), `network` with ``alpha`` (label → ``(task, args)``) and ``order``.
+    The planner's own code is not used: only the shape of its values."""
+    return _valid(_tables(domain), actions, tree, dict(network.alpha), network.order)
+
+
+def _read_document(document: Any) -> tuple | None:
+    """A JSON plan document in the checked shape (see `result_is_valid`), or None when anything in it is not
+    where and what the format says (the diagnosing pass then says what)."""
     if type(document) is not dict:
-        return False
+        return None
     plan, network, roots = document.get("plan"), document.get("network"), document.get("tree")
     if type(plan) is not list or type(network) is not dict or type(roots) is not list:
-        return False
-    # ---- the actions
-    # (an action's arguments are known to be strings once a leaf has claimed it: a leaf's arguments are its
-    # method's binding's, and every action must be claimed)
+        return None
     actions = []
     for step in plan:
         if type(step) is not dict or type(step.get("action")) is not str:
-            return False
-        args = step.get("args", _NONE)
-        if type(args) is not list:
-            return False
-        actions.append((step["action"], tuple(args)))
-    n_actions = len(actions)
-    # ---- the network and the roots
+            return None
+        args = _strings(step.get("args", _NONE))
+        if args is None:
+            return None
+        actions.append((step["action"], args))
     tasks_json = network.get("tasks")
     if type(tasks_json) is not list:
-        return False
+        return None
     tasks: dict[str, tuple] = {}
     for item in tasks_json:
         if type(item) is not dict or type(item.get("id")) is not str or item["id"] in tasks:
-            return False
-        args = _strings(item.get("args", []))
+            return None
+        args = _strings(item.get("args", _NONE))
         if args is None:
-            return False
+            return None
         tasks[item["id"]] = (item.get("task"), args)
-    order_json = network.get("order", [])
+    order_json = network.get("order", _NONE)
     if type(order_json) is not list:
-        return False
+        return None
     order = []
     for pair in order_json:
         if type(pair) is not list or len(pair) != 2 or type(pair[0]) is not str or type(pair[1]) is not str:
-            return False
+            return None
         order.append(tuple(pair))
+    tree = _read_nodes(roots)
+    return None if tree is None else (actions, tree, tasks, order)
+
+
+def _read_nodes(roots: list) -> tuple | None:
+    """JSON tree nodes as ``(label, (task, args), method, binding pairs, at, step, children)``, children first
+    (an explicit stack: deep trees are read without recursion)."""
+    order: list = []            # (node dict, its children's slots) in pre-order
+    todo = [(node, None) for node in reversed(roots)]
+    out: list = []
+    while todo:
+        node, parent = todo.pop()
+        if type(node) is not dict or type(node.get("label")) is not str or type(node.get("task")) is not str:
+            return None
+        args = _strings(node.get("args", _NONE))
+        if args is None:
+            return None
+        if "method" in node:
+            binding, children, at = node.get("binding"), node.get("children"), node.get("at")
+            if type(node["method"]) is not str or type(binding) is not dict or type(children) is not list \
+                    or type(at) is not int:
+                return None
+            for value in binding.values():
+                if type(value) is not str:
+                    return None
+            entry = [node["label"], (node["task"], args), node["method"], tuple(binding.items()), at, None, []]
+            todo.extend((child, entry) for child in reversed(children))
+        else:
+            step = node.get("step")
+            if type(step) is not int:
+                return None
+            entry = [node["label"], (node["task"], args), None, (), None, step, ()]
+        (out if parent is None else parent[6]).append(entry)
+        order.append(entry)
+    frozen: dict[int, tuple] = {}
+    for entry in reversed(order):           # children before parents: freeze each node
+        if entry[2] is not None:
+            entry[6] = tuple(frozen[id(child)] for child in entry[6])
+        frozen[id(entry)] = tuple(entry)
+    return tuple(frozen[id(entry)] for entry in out)
+
+
+def _valid(t: "_Tables", actions: Sequence, roots: Sequence, tasks: Mapping[str, tuple], order) -> bool:
+    """The rules, on a plan in the checked shape."""
+    n_actions = len(actions)
     if len(roots) != len(tasks):
         return False
     # ---- the tree, pre-order with an explicit stack
@@ -211,43 +261,30 @@ def plan_is_valid(domain: Domain, document: Mapping[str, Any]) -> bool:
     stack: list[tuple] = []
     seen_roots = set()
     for node in roots:
-        if type(node) is not dict:
-            return False
-        label = node.get("label")
-        if type(label) is not str or label not in tasks or label in seen_roots:
+        label = node[0]
+        if label not in tasks or label in seen_roots or node[1] != tasks[label]:
             return False
         seen_roots.add(label)
-        args = _strings(node.get("args", []))
-        if args is None or (node.get("task"), args) != tasks[label]:
-            return False
-        stack.append((node, args, -1, label))
+        stack.append((node, -1))
     stack.reverse()
     while stack:
-        node, args, parent, label = stack.pop()
-        task = node.get("task")
-        if type(task) is not str:
-            return False
-        spans = top_spans if parent < 0 else nodes[parent][2]
-        if "method" not in node:            # a leaf: one plan step, the same action
-            step = node.get("step")
-            if task not in ops or type(step) is not int or not 0 <= step < n_actions or claimed[step] \
-                    or actions[step] != (task, args):
+        (label, (task, args), method_name, pairs, at, step, children), parent = stack.pop()
+        if method_name is None:             # a leaf (only a root can be one: children are done below)
+            if task not in ops or not 0 <= step < n_actions or claimed[step] or actions[step] != (task, args):
                 return False
             claimed[step] = 1
             n_claimed += 1
-            spans[label] = (step, step)
+            top_spans[label] = (step, step)
             continue
-        method = methods.get(node["method"]) if type(node["method"]) is str else None
+        method = methods.get(method_name)
         if method is None or task not in compound_tasks:
             return False
         m_task, m_args, m_types, m_vars, m_pre, m_constraints, m_subs, m_labels, _, _ = method
-        children, binding, at = node.get("children"), node.get("binding"), node.get("at")
-        if m_task != task or type(children) is not list or type(binding) is not dict or type(at) is not int \
-                or not 0 <= at <= n_actions or len(children) != len(m_subs) or binding.keys() != m_vars:
+        binding = dict(pairs)
+        if m_task != task or not 0 <= at <= n_actions or len(children) != len(m_subs) or binding.keys() != m_vars:
             return False
         for var, type_name in m_types:
-            value = binding[var]
-            if type(value) is not str or type_name not in obj_types.get(value, ()):
+            if type_name not in obj_types.get(binding[var], ()):
                 return False
         if len(m_args) != len(args):
             return False
@@ -257,26 +294,39 @@ def plan_is_valid(domain: Domain, document: Mapping[str, Any]) -> bool:
         if m_pre or m_constraints:
             pending.setdefault(at, []).append((method, binding))
         index = len(nodes)
-        nodes.append([method, at, {}, []])
+        my_spans: dict[str, tuple[int, int]] = {}
+        nodes.append([method, at, my_spans, []])
         parent_of.append(parent)
         label_of.append(label)
         (top_kids if parent < 0 else nodes[parent][3]).append((label, index))
-        kids = {}
-        for child in children:
-            if type(child) is not dict or type(child.get("label")) is not str or child["label"] not in m_labels \
-                    or child["label"] in kids:
-                return False
-            kids[child["label"]] = child
+        # the children, in the method's order (as the planner writes them: no look-up needed), else by label
+        for child, (sub_label, _, _) in zip(children, m_subs):
+            if child[0] != sub_label:
+                break
+        else:
+            m_labels = None
+        if m_labels is not None:
+            kids = {}
+            for child in children:
+                if child[0] not in m_labels or child[0] in kids:
+                    return False
+                kids[child[0]] = child
+            children = [kids[sub_label] for sub_label, _, _ in m_subs]
         pushed = []
-        for sub_label, sub_task, pick in m_subs:
-            child = kids[sub_label]
-            child_args = child.get("args", _NONE)      # equal to the binding's strings, or rejected
-            if type(child_args) is not list or child.get("task") != sub_task:
+        for child, (sub_label, sub_task, pick) in zip(children, m_subs):
+            child_task = child[1]
+            if child_task[0] != sub_task or child_task[1] != pick(binding):
                 return False
-            child_args = tuple(child_args)
-            if child_args != pick(binding):
+            if child[2] is not None:
+                pushed.append((child, index))
+                continue
+            step = child[5]                 # a leaf: one plan step, the same action
+            if sub_task not in ops or not 0 <= step < n_actions or claimed[step] \
+                    or actions[step] != child_task:
                 return False
-            pushed.append((child, child_args, index, sub_label))
+            claimed[step] = 1
+            n_claimed += 1
+            my_spans[sub_label] = (step, step)
         pushed.reverse()
         stack.extend(pushed)
     if n_claimed != n_actions:
@@ -299,7 +349,7 @@ def plan_is_valid(domain: Domain, document: Mapping[str, Any]) -> bool:
             node_span[i] = (first, last)
             parent = parent_of[i]
             (top_spans if parent < 0 else nodes[parent][2])[label_of[i]] = (first, last)
-    top_closed, top_preds = t.closure(tuple(order))
+    top_closed, top_preds = t.closure(frozenset(order))
     for a, b in top_closed:
         sa, sb = top_spans.get(a), top_spans.get(b)
         if sa is not None and sb is not None and sa[1] >= sb[0]:
@@ -331,28 +381,27 @@ def plan_is_valid(domain: Domain, document: Mapping[str, Any]) -> bool:
         if args and name in restricted and not afford(object_type[args[0]], name):
             return False
         ext = args + consts
-        for predicate, get, negated in pre:
-            if ((predicate, get(ext)) in state) == negated:
+        for get, negated in pre:
+            if (get(ext) in state) == negated:
                 return False
         if not (constraints or forall):         # (s − del) ∪ add, one atom at a time
-            for predicate, get in dels:
-                state.discard((predicate, get(ext)))
-            for predicate, get in adds:
-                state.add((predicate, get(ext)))
+            for get in dels:
+                state.discard(get(ext))
+            for get in adds:
+                state.add(get(ext))
             if i + 1 in pending and not _methods_hold(pending[i + 1], state):
                 return False
             continue
-        deleted = [(predicate, get(ext)) for predicate, get in dels]
-        added = [(predicate, get(ext)) for predicate, get in adds]
-        if constraints or forall:
-            binding = dict(zip(names, args))
-            for left, right, negated in constraints:
-                if (binding.get(left, left) == binding.get(right, right)) == negated:
-                    return False
-            for is_delete, predicate, variables, atom_args, combos in forall:
-                for values in combos:
-                    local = dict(binding, **dict(zip(variables, values)))
-                    (deleted if is_delete else added).append((predicate, tuple(local.get(a, a) for a in atom_args)))
+        deleted = [get(ext) for get in dels]
+        added = [get(ext) for get in adds]
+        binding = dict(zip(names, args))
+        for left, right, negated in constraints:
+            if (binding.get(left, left) == binding.get(right, right)) == negated:
+                return False
+        for is_delete, predicate, variables, atom_args, combos in forall:
+            for values in combos:
+                local = dict(binding, **dict(zip(variables, values)))
+                (deleted if is_delete else added).append((predicate,) + tuple(local.get(a, a) for a in atom_args))
         state.difference_update(deleted)
         state.update(added)
         if i + 1 in pending and not _methods_hold(pending[i + 1], state):
@@ -373,7 +422,7 @@ def _earliest(label: str, preds: Mapping[str, list[str]], spans: Mapping[str, tu
 def _methods_hold(checks: list, state: set) -> bool:
     for method, binding in checks:
         for predicate, pick, negated in method[4]:
-            if ((predicate, pick(binding)) in state) == negated:
+            if (((predicate,) + pick(binding)) in state) == negated:
                 return False
         for left, right, negated in method[5]:
             if (binding.get(left, left) == binding.get(right, right)) == negated:

@@ -18,9 +18,10 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 
 import dsl
 from dsl.htn import parse_task, plan, task_network
-from dsl.ir import Atom, Domain, Method, Operator, PredicateDecl, Subtask, TaskDecl
+from dsl.ir import Atom, Domain, Method, ObjectDecl, Operator, Param, PredicateDecl, Subtask, TaskDecl, TypeDecl
 from dsl.plancheck import check_plan, diagnose_plan
-from dsl.plancheck_verdict import plan_is_valid
+from dsl.htn import Plan
+from dsl.plancheck_verdict import plan_is_valid, result_is_valid
 from tests.htn_domains import interleave_domain, stack_domain
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -43,30 +44,50 @@ def _window_domain() -> Domain:
                            Method("mj", "job", (), (), (Atom("p"),), (Subtask("s", "use"),))))
 
 
+_PLANS: list = []
+
+
+def _planned(domain, tasks, ordered=True):
+    found = plan(domain, task_network(domain, [parse_task(t) for t in tasks], ordered))
+    _PLANS.append(found)
+    return domain, found.to_json()
+
+
+def _touch_domain() -> Domain:
+    """`touch(o)` has no precondition and no effect: a leaf retargeted to another object (with its plan step)
+    is wrong only because the method's binding gives another argument."""
+    return Domain("touch", types=(TypeDecl("thing"),), objects=(ObjectDecl("a", "thing"), ObjectDecl("b", "thing")),
+                  operators=(Operator("touch", (Param("o", "thing"),)),),
+                  tasks=(TaskDecl("job", (Param("o", "thing"),)),),
+                  methods=(Method("m", "job", ("o",), (Param("o", "thing"),), (), (Subtask("s", "touch", ("o",)),)),))
+
+
 def _documents():
     out = []
+    touch = _touch_domain()
+    out.append(_planned(touch, ["job(a)", "job(b)"]))
     window = _window_domain()
-    out.append((window, plan(window, task_network(window, [parse_task("top")])).to_json()))
+    out.append(_planned(window, ["top"]))
     order_only = _order_only_domain()
-    out.append((order_only, plan(order_only, task_network(order_only, [parse_task("pair"), parse_task("pair")])).to_json()))
+    out.append(_planned(order_only, ["pair", "pair"]))
     seed = dsl.load(str(ROOT / "tests" / "fixtures" / "htn" / "seed.mg"))
-    out.append((seed, plan(seed, task_network(seed, [parse_task("pick_up(block1)")])).to_json()))
+    out.append(_planned(seed, ["pick_up(block1)"]))
     blocks = dsl.load(str(ROOT / "benchmarks" / "blocks" / "bw_05_2.mg"))
-    out.append((blocks, plan(blocks, task_network(blocks, [parse_task("solve")])).to_json()))
+    out.append(_planned(blocks, ["solve"]))
     stack = stack_domain(3)
-    out.append((stack, plan(stack, task_network(stack, [parse_task("clear_all"), parse_task("clear_all")])).to_json()))
+    out.append(_planned(stack, ["clear_all", "clear_all"]))
     both = interleave_domain()
-    out.append((both, plan(both, task_network(both, [parse_task("both(x)")])).to_json()))
+    out.append(_planned(both, ["both(x)"]))
     for name in ("tabletop.mg", "put_on_table.mg"):
         domain = dsl.load(str(ROOT / "grammars" / name))
         task = next(iter(domain.task_map.values()))
-        if task.params:
-            continue
-        out.append((domain, plan(domain, task_network(domain, [parse_task(task.name)])).to_json()))
+        if not task.params:
+            out.append(_planned(domain, [task.name]))
     return out
 
 
 DOCUMENTS = _documents()
+PLANS = {id(doc): found for (_, doc), found in zip(DOCUMENTS, _PLANS)}
 
 
 def _paths(value, prefix=()):
@@ -119,7 +140,7 @@ def tampered(draw):
         path = draw(st.sampled_from(paths))
         parent, key = _at(doc, path[:-1]), path[-1]
         old = parent[key]
-        edit = draw(st.sampled_from(["replace", "delete", "swap", "duplicate", "swap steps", "retime"]))
+        edit = draw(st.sampled_from(["replace", "delete", "swap", "duplicate", "swap steps", "retime", "retarget"]))
         nodes = list(_nodes(doc.get("tree")))
         leaves = [n for n in nodes if isinstance(n.get("step"), int) and "method" not in n]
         methods = [n for n in nodes if "method" in n]
@@ -130,6 +151,15 @@ def tampered(draw):
             if 0 <= i < len(plan_steps) and 0 <= j < len(plan_steps):
                 plan_steps[i], plan_steps[j] = plan_steps[j], plan_steps[i]
                 a["step"], b["step"] = j, i
+        elif edit == "retarget" and leaves:
+            # a leaf and its plan step both act on another object (of the same document)
+            leaf = draw(st.sampled_from(leaves))
+            objects = sorted({a for n in leaves if isinstance(n.get("args"), list) for a in n["args"]
+                              if isinstance(a, str)})
+            if objects and isinstance(leaf.get("args"), list) and leaf["args"] and 0 <= leaf["step"] < len(plan_steps):
+                leaf["args"] = [draw(st.sampled_from(objects))] + leaf["args"][1:]
+                if isinstance(plan_steps[leaf["step"]], dict):
+                    plan_steps[leaf["step"]]["args"] = list(leaf["args"])
         elif edit == "retime" and methods:
             draw(st.sampled_from(methods))["at"] = draw(st.integers(0, len(plan_steps)))
         elif edit == "replace":
@@ -158,8 +188,39 @@ def tampered(draw):
 @pytest.mark.parametrize("index", range(len(DOCUMENTS)))
 def test_planner_output_takes_the_lean_pass(index):
     domain, doc = DOCUMENTS[index]
+    found = PLANS[id(doc)]
     assert plan_is_valid(domain, doc)
+    assert result_is_valid(domain, found.actions, found.tree, found.network)   # the values, as `plan` checks them
     assert diagnose_plan(domain, doc) == []
+
+
+def _tampered_values(found):
+    """The planner's plan with one thing changed in its values (not its JSON): each must be refused."""
+    root = found.tree[0]
+    first_leaf = next(iter(root.leaves()))
+    yield found.actions[::-1], found.tree                                       # actions reversed
+    yield found.actions + found.actions[:1], found.tree                         # an unclaimed action
+    yield found.actions, (root._replace(at=len(found.actions)),) + found.tree[1:]    # applied too late
+    if root.method is not None:
+        pairs = tuple((var, "nothing") for var, _ in root.binding)
+        if pairs:
+            yield found.actions, (root._replace(binding=pairs),) + found.tree[1:]   # an unknown object
+        yield found.actions, (root._replace(children=root.children[1:]),) + found.tree[1:]  # a subtask dropped
+        moved = tuple(c._replace(step=(c.step + 1) % len(found.actions)) if c == first_leaf else c
+                      for c in root.children)
+        yield found.actions, (root._replace(children=moved),) + found.tree[1:]   # a leaf on another step
+
+
+@pytest.mark.parametrize("index", range(len(DOCUMENTS)))
+def test_verdict_on_values_refuses_tampered_plans(index):
+    domain, doc = DOCUMENTS[index]
+    found = PLANS[id(doc)]
+    refused = 0
+    for actions, tree in _tampered_values(found):
+        verdict = result_is_valid(domain, actions, tree, found.network)
+        assert verdict == (diagnose_plan(domain, Plan(actions, tree, found.network).to_json()) == []), (actions, tree)
+        refused += not verdict
+    assert refused >= 3
 
 
 @settings(max_examples=800, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -174,7 +235,7 @@ def test_verdict_accepts_only_what_the_diagnosis_accepts(case):
 
 def test_verdict_rejects_each_kind_of_tampering():
     """Spot checks that the lean pass itself says no (not only that the diagnosis does)."""
-    domain, original = DOCUMENTS[0]
+    domain, original = next((d, doc) for d, doc in DOCUMENTS if d.name == "seed")
     edits = [
         lambda d: d["plan"].reverse(),                                          # preconditions fail
         lambda d: d["tree"][0]["children"].pop(),                               # a subtask missing

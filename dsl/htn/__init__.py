@@ -46,9 +46,14 @@ __all__ = ["plan", "enumerate_plans", "decompose", "parse_task", "task_network",
 
 
 def _verified(domain: Domain, found: Plan) -> Plan:
-    from ..plancheck import check_plan  # the independent checker; shares no code with the search
+    # the independent checker (shares no code with the search): its verdict on the plan as it is, and, only
+    # if that is no, the diagnosis of the plan's JSON
+    from ..plancheck import check_plan
+    from ..plancheck_verdict import result_is_valid
 
-    problems = check_plan(domain, found.to_json())
+    if result_is_valid(domain, found.actions, found.tree, found.network):
+        return Plan(found.actions, found.tree, found.network, True, found.nodes)
+    problems = check_plan(domain, found.to_json())     # (the verdict may say no to what is valid: sound only)
     if problems:
         raise MgError([error("E309", f"internal error: the planner produced a plan the checker rejects: {p}",
                              Span.unknown(domain.source)) for p in problems])

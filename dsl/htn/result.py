@@ -22,8 +22,9 @@ from ..diagnostics import Span
 from ..network import TaskInstance, TaskNetwork
 
 
-@dataclass(frozen=True)
-class GroundAction:
+class GroundAction(NamedTuple):
+    """One action of a plan, ``GO_TO(block1)`` (a named tuple: ``(name, args)``)."""
+
     name: str
     args: tuple[str, ...] = ()
 
