@@ -1,11 +1,13 @@
-"""Lifted unification (`dsl.htn.ground.unify`) agrees with brute-force enumeration of typed bindings."""
+"""Lifted unification (`dsl.htn.ground.unify`) agrees with brute-force enumeration of typed bindings, and the
+search's join (`run_join`, which filters some scans by set algebra instead of testing each candidate) yields
+the same bindings in the same order."""
 from __future__ import annotations
 
 import itertools
 
 from hypothesis import given, settings, strategies as st
 
-from dsl.htn.ground import Typing, unify
+from dsl.htn.ground import Typing, run_join, unify
 from dsl.htn.state import State
 from dsl.ir import Atom, Domain, ObjectDecl, TypeDecl
 
@@ -14,7 +16,7 @@ DOMAIN = Domain("u", types=(TypeDecl("thing"), TypeDecl("block", "thing"), TypeD
                          ObjectDecl("d", "thing")))
 OBJECTS = ("a", "b", "c", "d")
 TERMS = ("x", "y", "z", "a", "c")
-PREDICATES = {"p": 1, "q": 2, "r": 2, "h": 0}
+PREDICATES = {"p": 1, "s": 1, "t": 1, "q": 2, "r": 2, "h": 0}
 
 atoms = st.sampled_from(sorted(PREDICATES)).flatmap(
     lambda p: st.tuples(st.just(p), st.tuples(*[st.sampled_from(OBJECTS)] * PREDICATES[p])))
@@ -32,8 +34,8 @@ def brute_force(state, literals, var_types, binding):
     return out
 
 
-@settings(max_examples=300, deadline=None)
-@given(st.sets(atoms, max_size=14), st.lists(literals, max_size=4),
+@settings(max_examples=500, deadline=None)
+@given(st.sets(atoms, max_size=16), st.lists(literals, max_size=4),
        st.fixed_dictionaries({"x": st.sampled_from(("thing", "block", "ball"))},
                              optional={"y": st.sampled_from(("thing", "block")), "z": st.just("thing")}),
        st.one_of(st.just({}), st.sampled_from(OBJECTS).map(lambda o: {"x": o})))
@@ -42,7 +44,22 @@ def test_unify_equals_brute_force(facts, lits, var_types, binding):
         binding = {}
     state = State.from_atoms(facts)
     lits = tuple(l for l in lits if all(a in var_types or a in OBJECTS for a in l.args))
-    got = list(unify(state, Typing(DOMAIN), lits, var_types, binding))
+    typing = Typing(DOMAIN)
+    got = list(unify(state, typing, lits, var_types, binding))
     want = brute_force(state, lits, var_types, binding)
+    steps = typing.join_plan(lits, var_types, frozenset(binding))
+    assert list(run_join(steps, 0, state, typing, dict(binding))) == got
     assert sorted(map(sorted, (g.items() for g in got))) == sorted(map(sorted, (w.items() for w in want)))
     assert len(got) == len({tuple(sorted(g.items())) for g in got})     # no binding twice
+
+
+def test_scan_filtered_by_set_algebra():
+    """``p(x), s(x), not t(x)``: the scan of p is filtered by s and t at once; the order is the sorted one."""
+    state = State.from_atoms([("p", (o,)) for o in OBJECTS] + [("s", ("a",)), ("s", ("b",)), ("s", ("d",)),
+                                                               ("t", ("b",))])
+    typing = Typing(DOMAIN)
+    lits = (Atom("p", ("x",)), Atom("s", ("x",)), Atom("t", ("x",), True))
+    steps = typing.join_plan(lits, {"x": "thing"}, frozenset())
+    assert steps[0][-1] == (("s",), ("t",))          # compiled as a filter
+    assert list(run_join(steps, 0, state, typing, {})) == [{"x": "a"}, {"x": "d"}]
+    assert list(run_join(steps, 0, state, typing, {})) == list(unify(state, typing, lits, {"x": "thing"}, {}))

@@ -270,7 +270,13 @@ def compile_join(literals: Sequence[Atom], var_types: Mapping[str, str], bound: 
         # are just the one variable this step binds (then the argument tuple is ``(value,)``, no getter call).
         single = step[6][0][1] if step[0] == "pos" and len(step[6]) == 1 else None
         fast = tuple((t[2], t[3], t[4], single is not None and t[1].args == (single,)) for _, t in tests)
-        out.append(step + (tuple(tests), fast) if step[0] == "pos" else step + (tuple(tests),))
+        # A scan of a one-argument literal whose tests are all on that same variable alone (``clear(y),
+        # done(y), not held(y)``) is set algebra on the facts: (predicates that must hold, that must not).
+        unary = None
+        if step[0] == "pos" and step[3] < 0 and len(step[1].args) == 1 and single is not None \
+                and all(direct for *_, direct in fast):
+            unary = (tuple(t[0] for t in fast if not t[2]), tuple(t[0] for t in fast if t[2]))
+        out.append(step + (tuple(tests), fast, unary) if step[0] == "pos" else step + (tuple(tests),))
     return tuple(out)
 
 
@@ -461,12 +467,24 @@ def run_join(steps: tuple, i: int, state: State, typing: Typing, binding: dict[s
                     yield from run_join(steps, after, state, typing, binding)
         binding.pop(var, None)
         return
-    _, atom, pred, key, key_getter, checks, fresh, same, tests, fast = step
+    _, atom, pred, key, key_getter, checks, fresh, same, tests, fast, unary = step
     # `Typing.lookup` / `Typing.sorted_atoms` with their cache hit inlined
     pred_facts = facts.get(pred)
     if not pred_facts:           # (a state keeps no empty predicate)
         return
-    if key >= 0:
+    if unary is not None and fast:
+        # the candidates that pass every test, found by intersections and differences of fact sets, in the
+        # order the loop below would meet them (sorted): the same bindings, without a test per candidate
+        passing = pred_facts
+        for t_pred in unary[0]:
+            passing = passing & facts.get(t_pred, empty)
+        for t_pred in unary[1]:
+            passing = passing - facts.get(t_pred, empty)
+        if not passing:
+            return
+        candidates = sorted(passing)
+        fast = ()
+    elif key >= 0:
         cached = typing._index.get((pred, key))
         if cached is not None and cached[0] is pred_facts:
             candidates = cached[1].get(key_getter(binding), ())

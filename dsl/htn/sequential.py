@@ -20,6 +20,10 @@ from .compiled import CompiledDomain, chain_order
 from .result import GroundAction, Plan, TreeNode
 
 
+_new = tuple.__new__
+"""Builds a named tuple from a tuple of its fields in C (the generated ``__new__`` is a Python call)."""
+
+
 class _SeqNode:
     """A search node whose network is a sequence: `tasks` (TaskInstance), first task last.
 
@@ -98,7 +102,7 @@ def run_sequential(search, chain: list[str], enumerate_all: bool, max_length: in
         task = node.tasks[-1]
         rest = node.tasks[:-1]
         for cm, binding in search.bindings(node, task):
-            subtasks = tuple([TaskInstance(t, get(binding)) for _, t, get in cm.sequence])
+            subtasks = tuple([_new(TaskInstance, (t, get(binding))) for _, t, get in cm.sequence])
             yield _SeqNode(node.state, rest + subtasks, node.prims + cm.primitives,
                            ((cm, binding, subtasks, task), node.trail), node.length,
                            ((task, cm.method.name), node.branch), node.nbranch + 1, node.depth + 1, True)
@@ -161,7 +165,7 @@ def _result(search, node: _SeqNode, chain: list[str]) -> Plan:
         event, trail = trail
         if type(event) is TaskInstance:
             step -= 1
-            actions[step] = GroundAction(event.name, event.args)
+            actions[step] = _new(GroundAction, event)        # (name, args), as the task
             built.append((event, None, (), None, step, ()))
             continue
         cm, binding, subtasks, task = event
