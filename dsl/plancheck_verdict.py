@@ -4,8 +4,13 @@
 answer is no, so that checking the planner's own output — every `dsl.htn.plan` result is checked before it
 is returned — costs one lean pass. The verdict is **sound**: `plan_is_valid` returns True only for documents
 on which the diagnosing pass finds no problem. It may say False for a valid document it does not read the
-usual way (arguments that are not strings, malformed entries the diagnosing pass skips, duplicate network
-ids); the diagnosing pass then decides. A property test runs both on tampered documents.
+usual way (a network listing one task id twice, which the diagnosing pass reads as its last entry); the
+diagnosing pass then decides. A property test runs both on tampered documents.
+
+Plans are checked in one shape, the planner's: actions ``(name, args)``, tree nodes ``(label, (task, args),
+method, binding pairs, at, step, children)``. `result_is_valid` takes the planner's values as they are (no
+JSON round trip: the planner's code is not called, only the shape of its values relied on); a JSON document
+is first read into that shape (`_read_document`), refusing anything not where and what the format says.
 
 Like `dsl.plancheck`, it reads the domain alone and shares no code with the planner. The walk of the tree
 is iterative (an explicit stack), so a deep recursive decomposition is checked without Python recursion.
