@@ -30,7 +30,7 @@ from operator import itemgetter
 from typing import Any, Iterable, Mapping
 
 from .ir import Atom, Domain, Method
-from .plancheck_verdict import plan_is_valid
+from .plancheck_verdict import closed_order, picker, plan_is_valid
 
 Fact = tuple[str, tuple[str, ...]]
 
@@ -47,22 +47,6 @@ class Problem:
 
     def to_json(self) -> dict:
         return {"where": self.where, "message": self.message}
-
-
-def _closure(pairs: Iterable[tuple[str, str]]) -> set[tuple[str, str]]:
-    succ: dict[str, set[str]] = {}
-    for a, b in pairs:
-        succ.setdefault(a, set()).add(b)
-    out: set[tuple[str, str]] = set()
-    for start in list(succ):
-        todo, seen = list(succ[start]), set()
-        while todo:
-            n = todo.pop()
-            if n not in seen:
-                seen.add(n)
-                out.add((start, n))
-                todo.extend(succ.get(n, ()))
-    return out
 
 
 def _domain_tables(domain: Domain) -> dict[str, dict]:
@@ -219,7 +203,7 @@ class _Checker:
             variables = set(method.task_args) | {p.name for p in method.params}
             entry = []
             for atom in method.pre:
-                entry.append((atom, _picker(atom.args) if all(a in variables for a in atom.args) else None))
+                entry.append((atom, picker(atom.args, variables) if all(a in variables for a in atom.args) else None))
             self._mpre[method.name] = entry
         return entry
 
@@ -432,7 +416,8 @@ class _Checker:
         if picks is None:
             variables = set(method.task_args) | {p.name for p in method.params}
             picks = self._picks[method.name] = {
-                s.label: _picker(s.args) if all(a in variables for a in s.args) else None for s in method.subtasks}
+                s.label: picker(s.args, variables) if all(a in variables for a in s.args) else None
+                for s in method.subtasks}
         return picks
 
     def _subtasks(self, method: Method) -> dict:
@@ -525,11 +510,7 @@ class _Checker:
         key = tuple(order)
         entry = self._closures.get(key)
         if entry is None:
-            closed = sorted(_closure(order))
-            preds: dict[str, list[str]] = {}
-            for a, b in closed:
-                preds.setdefault(b, []).append(a)
-            entry = self._closures[key] = (closed, preds)
+            entry = self._closures[key] = closed_order(order)
         closed, preds = entry
         # a subtree's leaves are [first, last] (or [step], or [] when it has none)
         for a, b in closed:
@@ -557,17 +538,6 @@ def _label(node: Any) -> str | None:
 def _arg_list(value: Any) -> tuple[str, ...] | None:
     """A JSON list of arguments as a tuple of strings; None when it is not a list."""
     return tuple(map(str, value)) if isinstance(value, list) else None
-
-
-def _picker(names: tuple[str, ...] | list[str]):
-    """A function of a binding returning the tuple of its values for `names` (KeyError when one is unbound)."""
-    names = tuple(names)
-    if len(names) > 1:
-        return itemgetter(*names)
-    if names:
-        name = names[0]
-        return lambda binding: (binding[name],)
-    return lambda binding: ()
 
 
 class _Say:

@@ -26,8 +26,9 @@ _TABLES = "_plancheck_verdict_tables"
 _NONE: list = []        # a missing "args" (never changed)
 
 
-def _picker(names: tuple[str, ...], variables: set[str]):
-    """A getter of a literal's (or subtask's) arguments from a complete binding, constants as written."""
+def picker(names: tuple[str, ...], variables: set[str]):
+    """A getter of a literal's (or subtask's) arguments from a binding, constants as written (when all are
+    variables: one C call, KeyError for an unbound one). Shared with the diagnosing pass."""
     if all(a in variables for a in names):
         if len(names) > 1:
             return itemgetter(*names)
@@ -38,8 +39,9 @@ def _picker(names: tuple[str, ...], variables: set[str]):
     return lambda binding: tuple([binding.get(a, a) for a in names])
 
 
-def _closure(pairs) -> tuple[list, dict]:
-    """The transitive closure of `pairs` (sorted) and, per task, its predecessors in it."""
+def closed_order(pairs) -> tuple[list, dict]:
+    """The transitive closure of `pairs` (sorted) and, per task, its predecessors in it (in that order).
+    Shared with the diagnosing pass."""
     succ: dict[str, set[str]] = {}
     for a, b in pairs:
         succ.setdefault(a, set()).add(b)
@@ -117,9 +119,9 @@ class _Tables:
             types.update({v: p.type for v, p in zip(m.task_args, decl.params)})
         types.update({p.name: p.type for p in m.params})
         variables = set(types)
-        pre = tuple((a.predicate, _picker(a.args, variables), a.negated) for a in m.pre)
-        subs = tuple((s.label, s.task, _picker(s.args, variables)) for s in m.subtasks)
-        closed, preds = _closure(m.order)
+        pre = tuple((a.predicate, picker(a.args, variables), a.negated) for a in m.pre)
+        subs = tuple((s.label, s.task, picker(s.args, variables)) for s in m.subtasks)
+        closed, preds = closed_order(m.order)
         return (m.task, m.task_args, tuple(types.items()), frozenset(types), pre,
                 tuple((c.left, c.right, c.negated) for c in m.constraints), subs,
                 frozenset(s.label for s in m.subtasks), closed, preds)
@@ -127,7 +129,7 @@ class _Tables:
     def closure(self, order: tuple) -> tuple:
         entry = self.closures.get(order)
         if entry is None:
-            entry = self.closures[order] = _closure(order)
+            entry = self.closures[order] = closed_order(order)
         return entry
 
     def afford(self, obj_type: str, action: str) -> bool:

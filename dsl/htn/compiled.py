@@ -14,7 +14,7 @@ from operator import itemgetter
 from typing import Callable, Mapping
 
 from ..ir import Atom, Domain, Method, Operator
-from .ground import Typing
+from .ground import Typing, binding_getter
 from .state import State
 
 _CACHE_ATTRIBUTE = "_htn_compiled"
@@ -149,7 +149,7 @@ class CompiledMethod:
         chain = chain_order([s.label for s in method.subtasks], method.order)
         index = {s.label: k for k, s in enumerate(method.subtasks)}
         self.sequence = None if chain is None else tuple(
-            (index[l], method.subtasks[index[l]].task, _binding_getter(method.subtasks[index[l]].args, types))
+            (index[l], method.subtasks[index[l]].task, binding_getter(method.subtasks[index[l]].args, types))
             for l in reversed(chain))
         # per subtask in declaration order: (index, label, its position in `sequence`), for the tree
         self.declared = None if chain is None else tuple(
@@ -174,18 +174,6 @@ class CompiledMethod:
             elif type_name != value:
                 return f"method {method.name} applies to {type_name}, not {value}"
         return binding
-
-
-def _binding_getter(names: tuple[str, ...], variables: Mapping[str, str]) -> Callable[[Mapping], tuple]:
-    """The subtask's argument tuple under a binding of the method's variables (constants as written)."""
-    if all(a in variables for a in names):
-        if not names:
-            return lambda b: ()
-        if len(names) == 1:
-            name = names[0]
-            return lambda b: (b[name],)
-        return itemgetter(*names)
-    return lambda b: tuple([b.get(a, a) for a in names])
 
 
 def chain_order(labels: list[str], order) -> list[str] | None:

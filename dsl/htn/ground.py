@@ -170,8 +170,9 @@ def unify(state: State, typing: Typing, literals: Sequence[Atom], var_types: Map
     yield from _run(steps, 0, state, typing, dict(binding), probe)
 
 
-def _binding_getter(names: tuple[str, ...], var_types: Mapping[str, str]):
-    """A function of the binding giving the atom's argument tuple (variables looked up, constants as written)."""
+def binding_getter(names: tuple[str, ...], var_types: Mapping[str, str]):
+    """A function of the binding giving an atom's (or a subtask's) argument tuple: variables looked up (in one
+    C call when all are), constants as written."""
     if all(a in var_types for a in names):
         if not names:
             return lambda b: ()
@@ -218,7 +219,7 @@ def compile_join(literals: Sequence[Atom], var_types: Mapping[str, str], bound: 
     def flush_negatives() -> None:
         for atom in list(negatives):
             if all(a in bound_now or a not in var_types for a in atom.args):
-                steps.append(("test", atom, atom.predicate, _binding_getter(atom.args, var_types), True))
+                steps.append(("test", atom, atom.predicate, binding_getter(atom.args, var_types), True))
                 negatives.remove(atom)
 
     flush_negatives()
@@ -228,7 +229,7 @@ def compile_join(literals: Sequence[Atom], var_types: Mapping[str, str], bound: 
         atom = min(positives, key=unbound)
         positives.remove(atom)
         if unbound(atom) == 0:
-            steps.append(("test", atom, atom.predicate, _binding_getter(atom.args, var_types), False))
+            steps.append(("test", atom, atom.predicate, binding_getter(atom.args, var_types), False))
             continue
         fresh, same, checks = [], [], []
         first: dict[str, int] = {}

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from typing import Callable, Iterator, Mapping
 
 from ..diagnostics import LimitExceeded, MgError, Span, error
-from ..ir import Atom, Domain, Method, Operator
+from ..ir import Domain, Method
 from ..network import TaskInstance, TaskNetwork
 from .canon import parts_key
 from .decompose import decompose_parts
@@ -306,6 +306,20 @@ class _Search:
         n = self.network
         return _Node(self.init, n.labels, dict(n.alpha), n.order, None, 0, None, None, 0, 0, None, 0)
 
+    def admit(self, node, max_length: int | None, primitives: Callable[[object], int]) -> bool:
+        """Count a new node and apply the limits; False when the branch ends at it (too deep, or — with
+        `max_length` — more actions done and still to do, ``primitives(node)``, than allowed). Both search
+        loops admit their nodes through this."""
+        self.nodes += 1
+        if self.nodes > self.limits.max_nodes:
+            self.limit_exceeded()
+        if node.depth > self.limits.max_depth:
+            self.depth_cut = True
+            self.fail(node, self._failure(node, "depth", TaskInstance("search"),
+                                          f"branch longer than {self.limits.max_depth} steps"))
+            return False
+        return max_length is None or node.length + primitives(node) <= max_length
+
     def run(self, enumerate_all: bool, max_length: int | None) -> Iterator[Plan]:
         """Depth-first search, yielding each plan found (as a `Plan` not yet verified)."""
         if self.chain is not None:
@@ -315,22 +329,12 @@ class _Search:
         on_path: dict = {}
         stack: list[tuple[_Node, Iterator[_Node], object]] = []
         ops = self.ops
-        max_nodes, max_depth = self.limits.max_nodes, self.limits.max_depth
+
+        def primitives(node: _Node) -> int:
+            return sum(1 for t in node.alpha.values() if t.name in ops)
 
         def admit(node: _Node) -> bool:
-            """Count the node and apply the limits; False when the branch ends here."""
-            self.nodes += 1
-            if self.nodes > max_nodes:
-                self.limit_exceeded()
-            if node.depth > max_depth:
-                self.depth_cut = True
-                self.fail(node, self._failure(node, "depth", TaskInstance("search"),
-                                              f"branch longer than {max_depth} steps"))
-                return False
-            if max_length is not None and \
-                    node.length + sum(1 for t in node.alpha.values() if t.name in ops) > max_length:
-                return False
-            return True
+            return self.admit(node, max_length, primitives)
 
         def enter(node: _Node) -> None:
             while True:

@@ -72,21 +72,12 @@ def run_sequential(search, chain: list[str], enumerate_all: bool, max_length: in
     ops = search.ops
     typing = search.typing
     network = search.network
-    max_nodes, max_depth = search.limits.max_nodes, search.limits.max_depth
     seen: set = set()
     on_path: dict = {}
     stack: list[tuple[_SeqNode, Iterator[_SeqNode] | None, object]] = []
 
     def admit(node: _SeqNode) -> bool:
-        search.nodes += 1
-        if search.nodes > max_nodes:
-            search.limit_exceeded()
-        if node.depth > max_depth:
-            search.depth_cut = True
-            search.fail(node, search._failure(node, "depth", TaskInstance("search"),
-                                              f"branch longer than {max_depth} steps"))
-            return False
-        return max_length is None or node.length + node.prims <= max_length
+        return search.admit(node, max_length, _primitives)
 
     def step(node: _SeqNode) -> _SeqNode | None:
         task = node.tasks[-1]
@@ -147,6 +138,10 @@ def run_sequential(search, chain: list[str], enumerate_all: bool, max_length: in
             continue
         if admit(child):
             enter(child)
+
+
+def _primitives(node: _SeqNode) -> int:
+    return node.prims
 
 
 def _result(search, node: _SeqNode, chain: list[str]) -> Plan:

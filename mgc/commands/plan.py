@@ -17,7 +17,7 @@ import argparse
 import sys
 
 from dsl.diagnostics import Diagnostic, MgError, Span, error
-from dsl.htn import MAX_DEPTH, MAX_NODES, NoPlan, Plan, PlanLimitExceeded, TreeNode, parse_task, plan, task_network
+from dsl.htn import MAX_DEPTH, MAX_NODES, NoPlan, Plan, PlanLimitExceeded, parse_task, plan, task_network
 
 from ._args import positive_int
 from ..output import atomic_write, emit_json, json_text, print_diagnostics, read_json
