@@ -28,6 +28,7 @@ from .decompose import decompose_parts
 from .compiled import CompiledOperator, compile_domain
 from .ground import Probe, _run, check_action, run_join, show_literal
 from .result import Failure, GroundAction, Plan, build_tree
+from .depth_first import depth_first
 from .sequential import run_sequential, sequential_order
 from .state import State
 
@@ -363,24 +364,11 @@ class _Search:
                     continue
                 if enumerate_all and key is not None:
                     on_path[key] = True
-                stack.append((node, self.successors(node, enumerate_all, ready), key))
+                stack.append((node, self.successors(node, enumerate_all, ready) if node.labels else None, key))
                 return
 
         enter(self.root())
-        while stack:
-            node, children, key = stack[-1]
-            if not node.labels:
-                stack.pop()
-                on_path.pop(key, None)
-                yield self.result(node)
-                continue
-            child = next(children, None)
-            if child is None:
-                stack.pop()
-                on_path.pop(key, None)
-                continue
-            if admit(child):
-                enter(child)
+        yield from depth_first(stack, on_path, admit, enter, self.result)
 
     def result(self, node: _Node) -> Plan:
         """The plan and its decomposition tree, from the events of the branch that reached `node`."""

@@ -17,6 +17,7 @@ from typing import Iterator
 
 from ..network import TaskInstance, TaskNetwork
 from .compiled import CompiledDomain, chain_order
+from .depth_first import depth_first
 from .result import GroundAction, Plan, TreeNode
 
 
@@ -124,20 +125,7 @@ def run_sequential(search, chain: list[str], enumerate_all: bool, max_length: in
 
     tasks = tuple(network.alpha[l] for l in reversed(chain))
     enter(_SeqNode(search.init, tasks, sum(1 for t in tasks if t.name in ops), None, 0, None, 0, 0, True))
-    while stack:
-        node, children, key = stack[-1]
-        if children is None:
-            stack.pop()
-            on_path.pop(key, None)
-            yield _result(search, node, chain)
-            continue
-        child = next(children, None)
-        if child is None:
-            stack.pop()
-            on_path.pop(key, None)
-            continue
-        if admit(child):
-            enter(child)
+    yield from depth_first(stack, on_path, admit, enter, lambda node: _result(search, node, chain))
 
 
 def _primitives(node: _SeqNode) -> int:
