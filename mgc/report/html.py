@@ -55,16 +55,25 @@ def _not_run(stage: dict) -> str:
 
 
 def _tree(nodes: list[dict], plan: list[dict]) -> str:
-    items = []
-    for n in nodes:
+    """The decomposition tree as nested lists (built on an explicit stack: recursive plans nest deeply)."""
+    out: list[str] = ["<ul class='tree'>"]
+    todo: list = [None] + [n for n in reversed(nodes)]       # None closes a list
+    while todo:
+        n = todo.pop()
+        if n is None:
+            out.append("</ul>")
+            continue
+        if isinstance(n, str):
+            out.append(n)
+            continue
         args = ", ".join(n["args"])
+        head = f"<li><b>{escape(n['label'])}</b>: {escape(n['task'])}({escape(args)}) "
         if "step" in n:
-            items.append(f"<li><b>{escape(n['label'])}</b>: {escape(n['task'])}({escape(args)}) "
-                         f"<span class='muted'>step {n['step'] + 1}</span></li>")
+            out.append(head + f"<span class='muted'>step {n['step'] + 1}</span></li>")
         else:
-            items.append(f"<li><b>{escape(n['label'])}</b>: {escape(n['task'])}({escape(args)}) "
-                         f"<span class='muted'>by {escape(n['method'])}</span>{_tree(n['children'], plan)}</li>")
-    return "<ul class='tree'>" + "".join(items) + "</ul>"
+            out.append(head + f"<span class='muted'>by {escape(n['method'])}</span><ul class='tree'>")
+            todo.extend(["</li>", None] + list(reversed(n["children"])))
+    return "".join(out)
 
 
 def _summary(summary: dict) -> str:
