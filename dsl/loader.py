@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import gc
 import os
+import re
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Iterator
@@ -16,6 +17,9 @@ from .codes import MAX_DIAGNOSTICS
 from .diagnostics import Diagnostic, MgError, Severity, Span, error
 from .ir import Domain
 from .parser import parse_module
+
+
+_LONE_CR = re.compile(r"\r(?!\n)")
 
 
 def decode_source(data: bytes, path: str) -> tuple[str | None, list[Diagnostic]]:
@@ -69,6 +73,10 @@ def check_source(text: str | bytes, path: str = "<string>",
         if decoded is None:
             return None, diagnostics
         text = decoded
+    # a lone carriage return (old Mac line ends) ends a line too, as editors and `open()` see it; one
+    # character for one, so every offset stays the same
+    if "\r" in text:
+        text = _LONE_CR.sub("\n", text)
     if base_dir is None:
         base_dir = Path(path).parent if not path.startswith("<") else Path.cwd()
     with _without_cyclic_gc():

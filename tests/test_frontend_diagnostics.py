@@ -161,6 +161,15 @@ def test_non_ascii_lines_before_an_error():
     assert [(d.code, d.span.line, d.span.column) for d in found] == [("E102", 3, 8)]
 
 
+@pytest.mark.parametrize("newline", ["\n", "\r\n", "\r"])
+def test_line_ends_of_every_kind_count_lines(newline):
+    """Unix, Windows and old Mac line ends: a comment ends with its line, and errors are on their line."""
+    text = newline.join(["# a comment", "types block", "objects b1: block", "  init far(b1)", ""])
+    found = diagnostics(text)
+    assert [(d.code, d.span.line, d.span.column) for d in found] == [("E102", 4, 8)]
+    assert diagnostics(text.encode("utf-8")) == found
+
+
 def test_declaration_order_does_not_matter():
     text = "init on(b1, g)\npredicates on(o: object, l: location)\nobjects b1: block; g: location\ntypes block, location\n"
     assert diagnostics(text) == []
