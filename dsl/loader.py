@@ -5,16 +5,14 @@ file that cannot be read (E007), syntax errors (E0xx) and semantic errors (E1xx)
 """
 from __future__ import annotations
 
-import gc
 import os
 import re
-from contextlib import contextmanager
 from pathlib import Path
-from typing import Iterator
 
 from .checker import check_module
 from .codes import MAX_DIAGNOSTICS
 from .diagnostics import Diagnostic, MgError, Severity, Span, error
+from .gcpause import cyclic_gc_paused
 from .ir import Domain
 from .parser import parse_module
 
@@ -45,23 +43,6 @@ def _limit(diagnostics: list[Diagnostic], path: str) -> list[Diagnostic]:
     return diagnostics[:MAX_DIAGNOSTICS] + [stop]
 
 
-@contextmanager
-def _without_cyclic_gc() -> Iterator[None]:
-    """Pause the cyclic garbage collector while a file is parsed and checked.
-
-    The front end allocates a few hundred thousand small acyclic objects (tokens, trees, AST and IR nodes)
-    for a 10,000-line file; the collector would walk them again and again (a third of the run time) while
-    they cannot be cyclic garbage. Reference counting still frees everything; collection resumes after.
-    """
-    enabled = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        if enabled:
-            gc.enable()
-
-
 def check_source(text: str | bytes, path: str = "<string>",
                  base_dir: str | os.PathLike | None = None) -> tuple[Domain | None, list[Diagnostic]]:
     """Parse and check `.mg` source. Returns the Domain (None if any error) and every diagnostic.
@@ -79,7 +60,7 @@ def check_source(text: str | bytes, path: str = "<string>",
         text = _LONE_CR.sub("\n", text)
     if base_dir is None:
         base_dir = Path(path).parent if not path.startswith("<") else Path.cwd()
-    with _without_cyclic_gc():
+    with cyclic_gc_paused():
         module, diagnostics = parse_module(text, path)
         domain, semantic = check_module(module, Path(base_dir))
     diagnostics = sorted(diagnostics + semantic, key=lambda d: (d.span.line, d.span.column, d.code))

@@ -32,6 +32,7 @@ from __future__ import annotations
 from typing import Iterator
 
 from ..diagnostics import MgError, Span, error
+from ..gcpause import cyclic_gc_paused
 from ..ir import Domain
 from ..network import TaskInstance, TaskNetwork
 from .decompose import decompose
@@ -65,8 +66,9 @@ def plan(domain: Domain, network: TaskNetwork, *, max_nodes: int = MAX_NODES,
     """The first plan for `network` in `domain`, verified; see the module docstring."""
     check_network(domain, network)
     search = _Search(domain, network, Limits(max_nodes, max_depth), None)
-    for found in search.run(enumerate_all=False, max_length=None):
-        return _verified(domain, found)
+    with cyclic_gc_paused():        # the search allocates many objects and no cycles (dsl.gcpause)
+        for found in search.run(enumerate_all=False, max_length=None):
+            return _verified(domain, found)
     raise search.no_plan()
 
 
