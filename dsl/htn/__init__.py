@@ -34,7 +34,7 @@ from typing import Iterator
 from ..diagnostics import MgError, Span, error
 from ..gcpause import cyclic_gc_paused
 from ..ir import Domain
-from ..network import TaskInstance, TaskNetwork
+from ..network import TaskNetwork
 from .decompose import decompose
 from .result import Failure, GroundAction, Plan, TreeNode
 from .search import MAX_DEPTH, MAX_NODES, Limits, NoPlan, PlanLimitExceeded, _Search
