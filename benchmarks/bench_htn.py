@@ -127,6 +127,8 @@ def main() -> int:
                   f"{ratio:>7.2f}x {ratio_search:>6.2f}x")
     if slower:
         print("goal missed (not faster than GTPyhop) on: " + ", ".join(slower))
+    else:
+        print("goal met: faster than GTPyhop on every problem it solves (verification included)")
     return 0
 
 
