@@ -144,9 +144,10 @@ recognize
 
 
 def test_beam_cut_is_flagged_and_probabilities_stay_normalised():
-    _, state, reports = run(AMBIGUOUS, ["A0"] * 4, beam=4)
+    # the beam bounds packed explanations: after n observations, one per number of P's (n + 1)
+    _, state, reports = run(AMBIGUOUS, ["A0"] * 4, beam=3)
     assert [r.approximate for r in reports] == [False, False, True, True]
-    assert len(state.explanations) == 4
+    assert len(state.explanations) == 3
     done, _ = probabilities(reports[-1])
     assert sum(done.values()) >= 1.0 - 1e-9
     _, _, exact = run(AMBIGUOUS, ["A0"] * 4)

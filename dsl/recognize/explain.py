@@ -10,7 +10,7 @@ waiting root or stands as a new root. Everything here is a value; `extend` retur
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable, Iterator, Union
+from typing import Callable, Iterator, Mapping, Union
 
 from ..category import Atomic
 from .lexicon import CompiledEntry, Observation, Subst, substitute, unify
@@ -90,40 +90,49 @@ def bind(entry: CompiledEntry, obs: Observation, constants: frozenset[str]) -> S
 
 
 def _assign(members: tuple[Atomic, ...], candidates: list[Node], subst: Subst, constants: frozenset[str],
-            used: tuple[Node, ...] = ()) -> Iterator[tuple[tuple[Node, ...], Subst]]:
+            used: tuple[Node, ...] = (), twins: Mapping[int, int] | None = None, eligible: frozenset[int] = frozenset(),
+            index: int = 0, mult: int = 1) -> Iterator[tuple[tuple[Node, ...], Subst, int]]:
     if not members:
-        yield used, subst
+        yield used, subst, mult
         return
     first, rest = members[0], members[1:]
+    skip = twins is not None and index in eligible
     for c in candidates:
         if any(c is u for u in used):
             continue
+        m = twins.get(id(c), 1) if skip else 1
+        if not m:
+            continue
         s = unify(first, c.category, subst, constants)
         if s is not None:
-            yield from _assign(rest, candidates, s, constants, used + (c,))
+            yield from _assign(rest, candidates, s, constants, used + (c,), twins, eligible, index + 1, mult * m)
 
 
 def consume(roots: tuple[Root, ...], layers: tuple[tuple[Atomic, ...], ...], subst: Subst, upper: int,
-            constants: frozenset[str]) -> Iterator[tuple[tuple[Node, ...], Subst]]:
-    """Every way to take the leftward `layers` (outermost first) from complete `roots`.
+            constants: frozenset[str], twins: Mapping[int, int] | None = None,
+            eligible: tuple[frozenset[int], ...] = ()) -> Iterator[tuple[tuple[Node, ...], Subst, int]]:
+    """Every way to take the leftward `layers` (outermost first) from complete `roots`, with its multiplicity.
 
     Layer j's nodes must all end before every node of layer j-1 starts (`upper`); members of one layer are
     unordered and may interleave. Different assignments of interchangeable members are yielded once.
+    With `twins` (packing, `pack.twins`): for the members listed in `eligible` (per layer), only the first node
+    of each run of twins is tried, counted as many times as the run has nodes (0: a twin that is not first).
     """
     if not layers:
-        yield (), subst
+        yield (), subst, 1
         return
     names = {m.name for m in layers[0]}
     candidates = [r for r in roots if isinstance(r, Node) and r.hi < upper and r.category.name in names]
     seen: set = set()
-    for chosen, s in _assign(layers[0], candidates, subst, constants):
+    for chosen, s, mult in _assign(layers[0], candidates, subst, constants, (), twins,
+                                   eligible[0] if eligible else frozenset()):
         key = (frozenset(id(c) for c in chosen), tuple(sorted(s.items())))
         if key in seen:
             continue
         seen.add(key)
         rest = tuple(r for r in roots if not any(r is c for c in chosen))
-        for more, s2 in consume(rest, layers[1:], s, min(c.lo for c in chosen), constants):
-            yield chosen + more, s2
+        for more, s2, m2 in consume(rest, layers[1:], s, min(c.lo for c in chosen), constants, twins, eligible[1:]):
+            yield chosen + more, s2, mult * m2
 
 
 def make_item(entry: CompiledEntry, subst: Subst, consumed: tuple[Node, ...], obs: Observation) -> Root:
@@ -177,13 +186,18 @@ def integrate(roots: tuple[Root, ...], item: Root, constants: frozenset[str], fi
 
 def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]], obs: Observation,
            constants: frozenset[str], inert: Callable[[Node], bool], log_weight: Callable[[Root], float],
-           log_p: float) -> Iterator[tuple[Explanation, float]]:
+           log_p: float, twins: Mapping[int, int] | None = None,
+           eligible: Callable[[CompiledEntry], tuple[frozenset[int], ...]] | None = None
+           ) -> Iterator[tuple[Explanation, float, int]]:
     """Every explanation of the observations so far plus `obs`, from one explanation of the earlier ones,
     with the change of its log weight: log 1/|C(a)| (`log_p`) plus the placed root's `log_weight`, minus
     those of the roots it consumed or filled. `inert(node)`: nothing can ever consume the node, which then
-    moves to `done` (its weight counted in `log_done`)."""
+    moves to `done` (its weight counted in `log_done`). The third value is the multiplicity: 1, except with
+    `twins` and `eligible` (packing: see `consume`), where it counts the twins the one yielded stands for."""
     for entry, subst in choices:
-        for consumed, s in consume(explanation.active, entry.left, subst, obs.index, constants):
+        layers = eligible(entry) if twins is not None and eligible is not None else ()
+        for consumed, s, mult in consume(explanation.active, entry.left, subst, obs.index, constants, twins,
+                                         layers):
             item = make_item(entry, s, consumed, obs)
             rest = tuple(r for r in explanation.active if not any(r is c for c in consumed))
             lost = sum(log_weight(c) for c in consumed)
@@ -192,7 +206,7 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
                 delta = log_p + gained - lost - sum(log_weight(w) for w in filled)
                 if isinstance(placed, Node) and inert(placed):
                     yield Explanation(others, explanation.done + (placed,), explanation.log_choice + log_p,
-                                      explanation.log_done + gained), delta
+                                      explanation.log_done + gained), delta, mult
                 else:
                     yield Explanation(others + (placed,), explanation.done, explanation.log_choice + log_p,
-                                      explanation.log_done), delta
+                                      explanation.log_done), delta, mult

@@ -107,9 +107,18 @@ class GoalAnalysis:
 
     def first(self, cat: Atomic, depth: int = 0) -> tuple[str, ...]:
         """Ground actions (unbound parameters as ``?name``) that can be the first observation of `cat`."""
+        return self._first_of(cat, depth, ())[0]
+
+    def _first_of(self, cat: Atomic, depth: int, stack: tuple[Atomic, ...]) -> tuple[tuple[str, ...], bool]:
+        """FIRST(cat) and whether it is final. A category met again on the path (recursion, ``P\\{P, R}``)
+        adds nothing the outer call does not find, so the path is cut there; results computed below such a
+        cut miss what the cut category brings and are not cached (the outermost call's result is exact)."""
         if cat in self._first:
-            return self._first[cat]
+            return self._first[cat], True
+        if cat in stack:
+            return (), False
         out: dict[str, None] = {}
+        final = True
         if depth < MAX_FIRST_DEPTH:
             for e in self.lexicon.entries:
                 s = unify(e.result, cat, {}, self.constants) if e.result.name == cat.name else None
@@ -119,12 +128,16 @@ class GoalAnalysis:
                     out[ground_action(e, s, self.constants)] = None
                     continue
                 for m in e.left[-1]:
-                    for a in self.first(_ground(m, s, self.constants), depth + 1):
+                    sub, ok = self._first_of(_ground(m, s, self.constants), depth + 1, stack + (cat,))
+                    final = final and ok
+                    for a in sub:
                         out[a] = None
+        else:
+            final = False
         result = tuple(out)
-        if depth == 0 or result:
+        if depth == 0 or final:
             self._first[cat] = result
-        return result
+        return result, final
 
     def remainder(self, path: GoalPath, available: list[Atomic]) -> tuple[list[str], list[str], int]:
         """(missing, next) along `path`: the other arguments each hop still needs (those not among the

@@ -24,6 +24,7 @@ from ..diagnostics import LimitExceeded, MgError, Span
 from ..ir import Domain, Recognition
 from .explain import Explanation, Node, Root, Waiting, bind, extend
 from .goals import GoalAnalysis
+from .pack import EXACT, grouping, signature, twins
 from .lexicon import (Lexicon, Observation, check_observation, compile_lexicon, complete_arguments,
                       parse_observation)
 
@@ -32,6 +33,10 @@ BEAM = 256
 explanations with every observation; past the beam the report's probabilities are marked approximate.
 Raise it with ``mgc recognize --beam N`` or ``Recognizer(..., beam=N)``."""
 
+
+_DIGITS = 9
+"""Probabilities closer than 1e-9 count as equal when pending goals are sorted and sentences chosen: sums of
+the same weights in another order (packed or not) differ in the last bits, and must not reorder a report."""
 
 MAX_JOINT = 100_000
 """Most joint explanations `State.explanations` builds from the independent components (inspection only)."""
@@ -49,6 +54,20 @@ class Component:
     objects: frozenset[str]
     explanations: tuple[tuple[float, Explanation], ...]
     approximate: bool = False
+    best: tuple[float, ...] = ()
+    counts: tuple[int, ...] = ()
+
+    def packed(self) -> tuple[tuple[float, Explanation, float, int], ...]:
+        """(log weight of the class, representative, the representative's own log weight, how many
+        explanations the class stands for) per kept explanation; unpacked ones stand for themselves."""
+        best = self.best or tuple(lw for lw, _ in self.explanations)
+        counts = self.counts or (1,) * len(self.explanations)
+        return tuple((lw, e, b, n) for (lw, e), b, n in zip(self.explanations, best, counts))
+
+    @property
+    def count(self) -> int:
+        """How many explanations (ELEXIR's, unpacked) the component stands for."""
+        return sum(self.counts) if self.counts else len(self.explanations)
 
 
 @dataclass(frozen=True)
@@ -66,31 +85,45 @@ class State:
 
     @property
     def count(self) -> int:
-        """How many joint explanations the components stand for."""
-        return math.prod(len(c.explanations) for c in self.components)
+        """How many joint explanations (ELEXIR's, unpacked) the components stand for."""
+        return math.prod(c.count for c in self.components)
 
     @property
     def explanations(self) -> tuple[tuple[float, Explanation], ...]:
-        """The joint explanations (products of the components'), most probable first; for inspection."""
-        if self.count > MAX_JOINT:
-            raise LimitExceeded(f"{self.count} joint explanations: more than MAX_JOINT = {MAX_JOINT}; "
+        """The joint (packed) explanations, products of the components'; for inspection."""
+        kept = math.prod(len(c.explanations) for c in self.components)
+        if kept > MAX_JOINT:
+            raise LimitExceeded(f"{kept} joint explanations: more than MAX_JOINT = {MAX_JOINT}; "
                                 "inspect State.components instead")
         joint = _merge(self.components)
         return joint.explanations if joint else ((0.0, Explanation()),)
 
 
 def _merge(components: Iterable[Component]) -> Component | None:
+    """The product of components. Pairs are ordered by the sum of their members' own log weights, then by
+    position (the order ELEXIR's unpacked product has; a packed pair's best member is the pair of bests)."""
     out: Component | None = None
     for c in components:
         if out is None:
             out = c
             continue
-        pairs = [(a + b, Explanation(x.active + y.active, x.done + y.done, x.log_choice + y.log_choice,
-                                     x.log_done + y.log_done))
-                 for a, x in out.explanations for b, y in c.explanations]
-        pairs.sort(key=lambda p: -p[0])
-        out = Component(out.objects | c.objects, tuple(pairs), out.approximate or c.approximate)
+        pairs = [((-(bx + by), i, j), ax + ay,
+                  Explanation(x.active + y.active, x.done + y.done, x.log_choice + y.log_choice,
+                              x.log_done + y.log_done), bx + by, nx * ny)
+                 for i, (ax, x, bx, nx) in enumerate(out.packed()) for j, (ay, y, by, ny) in enumerate(c.packed())]
+        pairs.sort(key=lambda p: p[0])
+        packed = bool(out.counts or c.counts)
+        out = Component(out.objects | c.objects, tuple((p[1], p[2]) for p in pairs),
+                        out.approximate or c.approximate,
+                        tuple(p[3] for p in pairs) if packed else (), tuple(p[4] for p in pairs) if packed else ())
     return out
+
+
+def _log_sum(logs: list[float]) -> float:
+    top = max(logs)
+    if len(logs) == 1 or top == -math.inf:
+        return top
+    return top + math.log(sum(math.exp(x - top) for x in logs))
 
 
 @dataclass(frozen=True)
@@ -150,7 +183,7 @@ class Recognizer:
     block, else the lexicon derived from the methods (whose warnings are then in `diagnostics`)."""
 
     def __init__(self, domain: Domain, recognition: Recognition | None = None,
-                 priors: Mapping[str, float] | None = None, beam: int = BEAM):
+                 priors: Mapping[str, float] | None = None, beam: int = BEAM, pack: bool = True):
         if recognition is None:
             recognition = domain.recognition
         self.diagnostics: tuple = ()
@@ -172,6 +205,9 @@ class Recognizer:
         self._weights: dict[tuple[Atomic, bool], float] = {}
         self._renderer = None
         self.factored = self._factorable()
+        self.pack = pack
+        self.grouping = grouping(self.lexicon, self.factored)
+        self._eligible_layers: dict[int, tuple[frozenset[int], ...]] = {}
         self._summaries: dict[int, tuple[Component, tuple[dict, dict]]] = {}
 
     def _factorable(self) -> bool:
@@ -244,26 +280,96 @@ class Recognizer:
         involved = [c for c in state.components if touched is None or c.objects & touched]
         others = tuple(c for c in state.components if not (touched is None or c.objects & touched))
         base = _merge(involved) or Component(frozenset(), ((0.0, Explanation()),))
-        if len(base.explanations) > self.beam:
-            base = Component(base.objects, base.explanations[: self.beam], True)
+        entries = base.packed()
+        approximate = base.approximate
+        if len(entries) > self.beam:
+            entries, approximate = self._cut(entries), True
         consts = self.lexicon.constants
         choices = [(reading, [(e, s) for e in self._by_action.get(obs.action, ())
                               if (s := bind(e, reading, consts)) is not None]) for reading in obs.readings()]
         count = sum(len(c) for _, c in choices)
-        out: list[tuple[float, Explanation]] = []
-        if count:
-            log_p = -math.log(count)
-            for (lw, expl), (reading, chosen) in ((x, c) for x in base.explanations for c in choices):
-                for new, delta in extend(expl, chosen, reading, consts, self._inert, self._log_weight, log_p):
-                    if delta > -math.inf:
-                        out.append((lw + delta, new))
-        if not out:
+        objects = base.objects | (touched or frozenset())
+        if not count:
             return State(state.components, observed, state.rejected + (obs.index,))
-        out.sort(key=lambda p: -p[0])
-        cut = len(out) > self.beam
-        merged = Component(base.objects | (touched or frozenset()), tuple(out[: self.beam]),
-                           base.approximate or cut)
+        log_p = -math.log(count)
+        runs = self.pack and self.grouping != EXACT and any(
+            any(self._eligible(e)) for _, chosen in choices for e, _ in chosen)
+        steps = ((lw, expl, best, n, new, delta, mult)
+                 for lw, expl, best, n in entries
+                 for tw in (twins(expl, self.grouping) if runs else None,) for reading, chosen in choices
+                 for new, delta, mult in extend(expl, chosen, reading, consts, self._inert, self._log_weight, log_p,
+                                                tw, self._eligible)
+                 if delta > -math.inf)
+        merged = self._packed(steps, objects, approximate) if self.pack else \
+            self._unpacked(steps, objects, approximate)
+        if merged is None:
+            return State(state.components, observed, state.rejected + (obs.index,))
         return State(others + (merged,), observed, state.rejected)
+
+    def _eligible(self, entry) -> tuple[frozenset[int], ...]:
+        """Per leftward layer of `entry`, the members for which one twin stands for its run (`pack.twins`): a
+        member whose name no other leftward member has, whose twin cannot become the placed root's `lo` —
+        it is not in the innermost layer (whose nodes end before the others start), or the entry places a
+        complete category nothing consumes leftward (it is finished, or it fills a waiting root, whose `lo`
+        stays)."""
+        key = id(entry)
+        if key not in self._eligible_layers:
+            names = [m.name for layer in entry.left for m in layer]
+            finished = not entry.right and not self.analysis.consumable(entry.result.name)
+            self._eligible_layers[key] = tuple(
+                frozenset(mi for mi, m in enumerate(layer) if names.count(m.name) == 1
+                          and (li < len(entry.left) - 1 or finished))
+                for li, layer in enumerate(entry.left))
+        return self._eligible_layers[key]
+
+    def _cut(self, entries):
+        """The `beam` heaviest (packed) explanations, in their order."""
+        if not self.pack:
+            return entries[: self.beam]
+        keep = sorted(range(len(entries)), key=lambda i: (-entries[i][0], i))[: self.beam]
+        return tuple(entries[i] for i in sorted(keep))
+
+    def _unpacked(self, steps, objects: frozenset[str], approximate: bool) -> Component | None:
+        """ELEXIR's explanations one by one, most probable first (the reference `pack=False` keeps)."""
+        out = [(lw + delta, new) for lw, _, _, _, new, delta, _ in steps]
+        if not out:
+            return None
+        out.sort(key=lambda p: -p[0])
+        return Component(objects, tuple(out[: self.beam]), approximate or len(out) > self.beam)
+
+    def _packed(self, steps, objects: frozenset[str], approximate: bool) -> Component | None:
+        """The new explanations merged into classes (`pack.signature`), weights summed. Each class keeps the
+        member ELEXIR's unpacked order would put first (its own log weight, then its parent's position, then
+        the order of extension) as representative, and the classes are kept in that order, so reports that
+        read "the first explanation where …" name the same one as unpacked recognition."""
+        classes: dict = {}
+        parent, pos, j = None, -1, 0
+        for lw, expl, best, n, new, delta, mult in steps:
+            if expl is not parent:
+                parent, pos, j = expl, pos + 1, 0
+            key = signature(new, self.grouping)
+            w = best + delta
+            rank = (-w, pos, j)
+            j += 1
+            c = classes.get(key)
+            lw_new = lw + delta if mult == 1 else lw + delta + math.log(mult)
+            if c is None:
+                classes[key] = [rank, new, w, [lw_new], n * mult]
+                continue
+            c[3].append(lw_new)
+            c[4] += n * mult
+            if rank < c[0]:
+                c[0], c[1], c[2] = rank, new, w
+        if not classes:
+            return None
+        kept = sorted(classes.values(), key=lambda c: c[0])
+        totals = [_log_sum(c[3]) for c in kept]
+        cut = len(kept) > self.beam
+        if cut:
+            order = sorted(range(len(kept)), key=lambda i: (-totals[i], i))[: self.beam]
+            kept, totals = [kept[i] for i in sorted(order)], [totals[i] for i in sorted(order)]
+        return Component(objects, tuple(zip(totals, (c[1] for c in kept))), approximate or cut,
+                         tuple(c[2] for c in kept), tuple(c[4] for c in kept))
 
     def run(self, actions: Iterable[str | Observation]) -> list[Report]:
         """Observe every action in turn; one `Report` after each."""
@@ -318,15 +424,16 @@ class Recognizer:
         self._summaries = cache
         comp = tuple(Completed(k, v[1], 1.0 - v[0]) for k, v in completed.items())
         pend = tuple(sorted((Pending(k, tuple(v[1]), tuple(v[2]), 1.0 - v[0]) for k, v in pending.items()),
-                            key=lambda x: -x.probability))
+                            key=lambda x: -round(x.probability, _DIGITS)))
         text: tuple[str, ...] = ()
         if render:
             if self._renderer is None:
                 from .render import Renderer
                 self._renderer = Renderer(self.domain)
             from .render import sentences
-            text = sentences(self._renderer, [c.task for c in comp if c.probability >= 0.5],
-                             [(p.goal, list(p.next)) for p in pend if p.probability >= 0.5])
+            half = 0.5 - 10 ** -_DIGITS
+            text = sentences(self._renderer, [c.task for c in comp if c.probability >= half],
+                             [(p.goal, list(p.next)) for p in pend if p.probability >= half])
         return Report(len(state.observed), str(last) if last else "",
                       bool(state.rejected and last and state.rejected[-1] == last.index),
                       comp, pend, state.count, state.approximate, text)

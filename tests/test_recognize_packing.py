@@ -1,0 +1,231 @@
+"""Exact packing (docs/recognition.md, "Packing"): packed recognition reports exactly what ELEXIR's unpacked
+explanations give (hypothesis), on the seed's lexicon, both lexicons derived from grammars/pick_up.mg and
+generated lexicons of each comparison grouping; the beam bounds packed explanations."""
+from __future__ import annotations
+
+import dataclasses
+import random
+
+import pytest
+from hypothesis import HealthCheck, example, given, settings
+from hypothesis import strategies as st
+
+import dsl
+import grammars
+from dsl.category import Atomic, Functor, SetFunctor
+from dsl.ir import Domain, ObjectDecl, Operator, Param, RecEntry, Recognition, TypeDecl
+from dsl.recognize import Recognizer, derive_recognition
+from dsl.recognize.pack import ALL, EXACT, OBJECT
+
+BLOCKS = ("block1", "block2", "block3")
+STEPS = ("GO_TO", "SEARCH", "MOVE_HAND_TO", "CLOSE_FINGERS", "MOVE_HAND_UP")
+
+
+def _pick_up(blocks=BLOCKS, methods=None):
+    text = grammars.path("pick_up.mg").read_text(encoding="utf-8")
+    d = dsl.loads(text.replace("objects block1: block;", f"objects {', '.join(blocks)}: block;"), path="p.mg")
+    if methods is not None:
+        d = dataclasses.replace(d, methods=tuple(m for m in d.methods if m.name in methods))
+    return d
+
+
+DOMAIN = _pick_up()
+SEED_ONLY = _pick_up(methods=("m_pickup", "m_grasp"))
+LEXICONS = {"hand-written": (DOMAIN, None), "derived, seed methods": (SEED_ONLY, derive_recognition(SEED_ONLY)),
+            "derived, all methods": (DOMAIN, derive_recognition(DOMAIN))}
+
+
+def snapshot(rec: Recognizer, state, report) -> tuple:
+    """Everything a report says, probabilities apart; and the probabilities."""
+    facts = (report.rejected, [(c.task, c.goal) for c in report.completed],
+             [(p.goal, p.missing, p.next) for p in report.pending], report.explanations, report.approximate,
+             report.sentences, sorted(rec.complete_as(state)))
+    return facts, [c.probability for c in report.completed] + [p.probability for p in report.pending]
+
+
+def assert_same(domain, recognition, actions, render=False, beam=1_000_000):
+    packed = Recognizer(domain, recognition, beam=beam)
+    plain = Recognizer(domain, recognition, beam=beam, pack=False)
+    assert packed.pack and not plain.pack
+    a, b = packed.initial(), plain.initial()
+    for i, text in enumerate(actions):
+        a = packed.observe(a, packed.parse(text, i))
+        b = plain.observe(b, plain.parse(text, i))
+        fa, pa = snapshot(packed, a, packed.report(a, render=render))
+        fb, pb = snapshot(plain, b, plain.report(b, render=render))
+        assert fa == fb, (actions[: i + 1], fa, fb)
+        assert pa == pytest.approx(pb, abs=1e-9, rel=0), actions[: i + 1]
+        assert a.count == b.count
+        assert sum(len(c.explanations) for c in a.components) <= sum(len(c.explanations) for c in b.components)
+    return a, b
+
+
+@st.composite
+def pick_up_streams(draw):
+    """Interleavings of whole or partial pick-ups (either first order, with or without GO_TO) of a few blocks,
+    with stray actions, bare action names (every block) and repeats, at most 10 actions."""
+    queues = []
+    for b in draw(st.lists(st.sampled_from(BLOCKS), min_size=1, max_size=3)):
+        first = draw(st.sampled_from([["GO_TO", "SEARCH"], ["SEARCH", "GO_TO"], ["SEARCH"]]))
+        steps = first + ["MOVE_HAND_TO", "CLOSE_FINGERS", "MOVE_HAND_UP"]
+        queues.append([f"{s}({b})" for s in steps[: draw(st.integers(1, len(steps)))]])
+    out = []
+    while any(queues) and len(out) < 10:
+        i = draw(st.sampled_from([i for i, q in enumerate(queues) if q]))
+        out.append(queues[i].pop(0))
+        if draw(st.integers(0, 5)) == 0:
+            stray = draw(st.sampled_from(STEPS))
+            out.insert(draw(st.integers(0, len(out))), stray if draw(st.booleans())
+                       else f"{stray}({draw(st.sampled_from(BLOCKS))})")
+    return out[:10]
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.sampled_from(sorted(LEXICONS)), pick_up_streams())
+def test_packed_reports_equal_unpacked_on_pick_up_lexicons(name, actions):
+    domain, recognition = LEXICONS[name]
+    assert_same(domain, recognition, actions, render=True)
+
+
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.sampled_from(sorted(LEXICONS)),
+       st.lists(st.tuples(st.sampled_from(STEPS), st.sampled_from(BLOCKS[:2])), min_size=1, max_size=9))
+def test_packed_reports_equal_unpacked_on_random_actions(name, actions):
+    domain, recognition = LEXICONS[name]
+    assert_same(domain, recognition, [f"{a}({b})" for a, b in actions])
+
+
+# ------------------------------------------------------------------------------ generated lexicons
+
+NAMES = ("P", "Q", "R")
+ACTIONS = ("a", "b", "c")
+OBJECTS = ("o1", "o2")
+
+
+@st.composite
+def categories(draw, params):
+    """An entry's category: a result, up to one rightward and two leftward layers (sets of 1–2 members)."""
+    def atom():
+        n = draw(st.sampled_from(NAMES))
+        if len(params) == 2:
+            return Atomic(n, (), draw(st.sampled_from([params[:1], params[1:], params])))
+        return Atomic(n, (), params)
+
+    cat = atom()
+    for direction, count in (("/", draw(st.integers(0, 1))), ("\\", draw(st.integers(0, 2)))):
+        for _ in range(count):
+            layer = tuple(atom() for _ in range(draw(st.integers(1, 2))))
+            cat = Functor(cat, direction, layer[0]) if len(layer) == 1 else SetFunctor(cat, direction, layer)
+    return cat
+
+
+@st.composite
+def generated(draw, arity):
+    """A domain whose actions take `arity` objects, with a generated recognition lexicon."""
+    params = ("x", "y")[:arity]
+    entries = []
+    for action in ACTIONS:
+        if draw(st.booleans()):
+            entries.append(RecEntry(action, Atomic(draw(st.sampled_from(NAMES)), (), params),
+                                    tuple(Param(p, "object") for p in params)))
+        for _ in range(draw(st.integers(1, 2))):
+            entries.append(RecEntry(action, draw(categories(params)), tuple(Param(p, "object") for p in params)))
+    goals = tuple(draw(st.lists(st.sampled_from(NAMES), min_size=1, max_size=2, unique=True)))
+    domain = Domain("gen", types=(TypeDecl("object"),), objects=tuple(ObjectDecl(o, "object") for o in OBJECTS),
+                    operators=tuple(Operator(a, tuple(Param(p, "object") for p in params)) for a in ACTIONS),
+                    recognition=Recognition(tuple(dict.fromkeys(entries)), goals))
+    args = [()] if arity == 0 else [(o,) for o in OBJECTS] if arity == 1 else [(o, p) for o in OBJECTS
+                                                                                 for p in OBJECTS]
+    actions = draw(st.lists(st.tuples(st.sampled_from(ACTIONS), st.sampled_from(args)), min_size=1, max_size=8))
+    return domain, [f"{a}({', '.join(xs)})" for a, xs in actions]
+
+
+def _free(*entries, goals=("G",)):
+    """A domain over actions a–d without parameters, with the given (action, category) entries."""
+    return Domain("free", operators=tuple(Operator(a) for a in "abcd"),
+                  recognition=Recognition(tuple(RecEntry(a, c) for a, c in entries), goals))
+
+
+P, R, G = Atomic("P"), Atomic("R"), Atomic("G")
+# c takes one of two P twins; which one is R's start, and d then needs a P before R starts
+SURVIVING = _free(("a", P), ("c", Functor(R, "\\", P)), ("d", Functor(Functor(G, "\\", P), "\\", R)))
+# the same with twins in an outer layer (never R's start) and a finished result
+OUTER = _free(("a", P), ("b", R), ("c", Functor(Functor(G, "\\", P), "\\", R)), ("d", Functor(R, "\\", P)),
+              goals=("G", "R"))
+
+
+@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.integers(0, 2).flatmap(generated))
+@example((SURVIVING, ["a()", "a()", "c()", "a()", "d()"]))
+@example((SURVIVING, ["a()", "a()", "a()", "c()", "a()", "d()", "c()"]))
+@example((OUTER, ["a()", "b()", "a()", "a()", "c()", "d()", "a()", "c()"]))
+@example((OUTER, ["a()", "a()", "d()", "a()", "b()", "c()", "c()"]))
+def test_packed_reports_equal_unpacked_on_generated_lexicons(case):
+    domain, actions = case
+    try:
+        rec = Recognizer(domain)
+    except dsl.MgError:          # a generated category the compiler rejects (E851/E852)
+        return
+    assert rec.grouping in (ALL, OBJECT, EXACT)
+    assert_same(domain, None, actions)
+
+
+def test_groupings_of_the_shipped_and_generated_lexicons():
+    for domain, recognition in LEXICONS.values():
+        assert Recognizer(domain, recognition).grouping == OBJECT
+    free = Domain("f", operators=(Operator("a"),), recognition=Recognition((RecEntry("a", Atomic("P")),), ("P",)))
+    assert Recognizer(free).grouping == ALL
+    two = Domain("t", types=(TypeDecl("object"),), objects=tuple(ObjectDecl(o, "object") for o in OBJECTS),
+                 operators=(Operator("a", (Param("x", "object"), Param("y", "object"))),),
+                 recognition=Recognition((RecEntry("a", Atomic("P", (), ("x", "y")),
+                                                   (Param("x", "object"), Param("y", "object"))),), ("P",)))
+    assert Recognizer(two).grouping == EXACT
+
+
+# ------------------------------------------------------------------------------ what packing buys
+
+
+def _interleaved(blocks, rounds, seed):
+    rng = random.Random(seed)
+    queues = [[f"{s}({b})" for s in (["GO_TO", "SEARCH"] if rng.random() < 0.5 else ["SEARCH", "GO_TO"])
+               + ["MOVE_HAND_TO", "CLOSE_FINGERS", "MOVE_HAND_UP"]] for _ in range(rounds) for b in blocks]
+    out = []
+    for r in range(rounds):
+        active = queues[r * len(blocks):(r + 1) * len(blocks)]
+        while any(active):
+            out.append(rng.choice([q for q in active if q]).pop(0))
+    return out
+
+
+def test_all_methods_lexicon_stays_exact_where_the_unpacked_beam_cuts():
+    """m_pickup_near leaves GO_TOs that later pick-ups may take: unpacked, the explanations multiply; packed,
+    the classes stay few, and the reports are those of the exact unpacked recognizer on the prefix it can
+    still hold."""
+    domain, recognition = LEXICONS["derived, all methods"]
+    actions = _interleaved(BLOCKS[:2], 6, 1)
+    packed = Recognizer(domain, recognition)
+    reports = packed.run(actions)
+    assert not any(r.approximate for r in reports)
+    assert reports[-1].explanations > 256 ** 2
+    state = packed.initial()
+    for i, a in enumerate(actions):
+        state = packed.observe(state, packed.parse(a, i))
+    assert max(len(c.explanations) for c in state.components) < 16
+    unpacked = Recognizer(domain, recognition, pack=False).run(actions)
+    assert any(r.approximate for r in unpacked)
+    exact = [i for i, r in enumerate(unpacked) if not r.approximate]
+    assert_same(domain, recognition, actions[: exact[-1] + 1])
+
+
+def test_beam_bounds_packed_explanations_and_flags_exactly_when_it_cuts():
+    domain, recognition = LEXICONS["derived, all methods"]
+    actions = _interleaved(BLOCKS[:2], 3, 2)
+    rec = Recognizer(domain, recognition)
+    state, most = rec.initial(), 0
+    for i, a in enumerate(actions):
+        state = rec.observe(state, rec.parse(a, i))
+        most = max(most, max(len(c.explanations) for c in state.components))
+    assert most > 1
+    assert not any(r.approximate for r in Recognizer(domain, recognition, beam=most).run(actions))
+    cut = Recognizer(domain, recognition, beam=most - 1).run(actions)
+    assert cut[-1].approximate and not cut[0].approximate
