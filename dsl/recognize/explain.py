@@ -98,7 +98,7 @@ def _assign(members: tuple[Atomic, ...], candidates: list[Node], subst: Subst, c
     first, rest = members[0], members[1:]
     skip = twins is not None and index in eligible
     for c in candidates:
-        if any(c is u for u in used):
+        if c in used:       # identity: nodes compare by identity
             continue
         m = twins.get(id(c), 1) if skip else 1
         if not m:
@@ -130,7 +130,7 @@ def consume(roots: tuple[Root, ...], layers: tuple[tuple[Atomic, ...], ...], sub
         if key in seen:
             continue
         seen.add(key)
-        rest = tuple(r for r in roots if not any(r is c for c in chosen))
+        rest = tuple(r for r in roots if r not in chosen)
         for more, s2, m2 in consume(rest, layers[1:], s, min(c.lo for c in chosen), constants, twins, eligible[1:]):
             yield chosen + more, s2, mult * m2
 
@@ -199,7 +199,7 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
         for consumed, s, mult in consume(explanation.active, entry.left, subst, obs.index, constants, twins,
                                          layers):
             item = make_item(entry, s, consumed, obs)
-            rest = tuple(r for r in explanation.active if not any(r is c for c in consumed))
+            rest = tuple(r for r in explanation.active if r not in consumed)
             lost = sum(log_weight(c) for c in consumed)
             for others, placed, filled in integrate(rest, item, constants):
                 gained = log_weight(placed)

@@ -47,34 +47,47 @@ def grouping(lexicon: Lexicon, factored: bool) -> str:
     return OBJECT
 
 
-def signature(e: Explanation, mode: str) -> Hashable:
-    """The class of `e` under the equivalence of `mode`: equal signatures ⇔ equivalent explanations."""
-    values: dict = {}
-    groups = []
-    for r in e.active:
-        cat = r.category if isinstance(r, Node) else r.result
-        g = cat.params[0] if mode == OBJECT else None
-        groups.append(g)
-        if mode != EXACT:
-            vs = values.setdefault(g, set())
-            vs.update((r.lo, r.hi) if isinstance(r, Node) else (r.lo, r.hi, r.bound, r.layer_hi))
-    ranks = {g: {v: i for i, v in enumerate(sorted(vs))} for g, vs in values.items()}
+def signature(e: Explanation, mode: str, cache: dict | None = None) -> Hashable:
+    """The class of `e` under the equivalence of `mode`: equal signatures ⇔ equivalent explanations.
+
+    Active roots are listed by (group, `lo`) — distinct roots cover distinct observations, so no two share a
+    `lo` — each with its kind, category, awaited layers and its indices replaced by their ranks among the
+    group's indices (kept as they are for ``"exact"``). `cache` keeps the finished roots' part per `done`
+    tuple (children share their parent's)."""
+    if mode == OBJECT:
+        keyed = sorted(((r.category if type(r) is Node else r.result).params[0], r.lo, i)
+                       for i, r in enumerate(e.active))
+    else:
+        keyed = sorted((None, r.lo, i) for i, r in enumerate(e.active))
+    active = e.active
     described = []
-    for r, g in zip(e.active, groups):
-        rank = ranks[g] if mode != EXACT else None
-        if isinstance(r, Node):
+    group, rank = (), None
+    for g, _, i in keyed:
+        r = active[i]
+        if mode != EXACT and (rank is None or g != group):
+            group, values = g, set()
+            for h, _, j in keyed:
+                if h == g:
+                    x = active[j]
+                    values.update((x.lo, x.hi) if type(x) is Node else (x.lo, x.hi, x.bound, x.layer_hi))
+            rank = {v: n for n, v in enumerate(sorted(values))}
+        if type(r) is Node:
             c = r.category
-            pos = (r.lo, r.hi) if rank is None else (rank[r.lo], rank[r.hi])
-            described.append((0, c.name, c.features, c.params, pos, ()))
+            pos = (r.lo, r.hi) if mode == EXACT else (rank[r.lo], rank[r.hi])
+            described.append((c.name, c.features, c.params, pos))
         else:
             c = r.result
-            pos = (r.lo, r.hi, r.bound, r.layer_hi) if rank is None else \
+            pos = (r.lo, r.hi, r.bound, r.layer_hi) if mode == EXACT else \
                 (rank[r.lo], rank[r.hi], rank[r.bound], rank[r.layer_hi])
-            layers = tuple(tuple((m.name, m.features, m.params) for m in layer) for layer in r.layers)
-            described.append((1, c.name, c.features, c.params, pos, layers))
-    described.sort()
-    done = sorted((n.category.name, n.category.features, n.category.params) for n in e.done)
-    return tuple(described), tuple(done)
+            described.append((c.name, c.features, c.params, pos, r.layers))
+    hit = cache.get(id(e.done)) if cache is not None else None
+    if hit is None or hit[0] is not e.done:
+        hit = (e.done, tuple(sorted((n.category.name, n.category.features, n.category.params) for n in e.done)))
+        if cache is not None:
+            if len(cache) > 4096:
+                cache.clear()
+            cache[id(e.done)] = hit
+    return tuple(described), hit[1]
 
 
 def twins(e: Explanation, mode: str) -> dict[int, int]:

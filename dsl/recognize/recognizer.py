@@ -38,6 +38,9 @@ _DIGITS = 9
 """Probabilities closer than 1e-9 count as equal when pending goals are sorted and sentences chosen: sums of
 the same weights in another order (packed or not) differ in the last bits, and must not reorder a report."""
 
+_CACHE = 4096
+"""Entries kept in the per-recognizer caches keyed by finished-root tuples before they are emptied."""
+
 MAX_JOINT = 100_000
 """Most joint explanations `State.explanations` builds from the independent components (inspection only)."""
 
@@ -208,6 +211,9 @@ class Recognizer:
         self.pack = pack
         self.grouping = grouping(self.lexicon, self.factored)
         self._eligible_layers: dict[int, tuple[frozenset[int], ...]] = {}
+        self._info: dict = {}
+        self._done: dict = {}
+        self._signatures: dict = {}
         self._summaries: dict[int, tuple[Component, tuple[dict, dict]]] = {}
 
     def _factorable(self) -> bool:
@@ -347,7 +353,7 @@ class Recognizer:
         for lw, expl, best, n, new, delta, mult in steps:
             if expl is not parent:
                 parent, pos, j = expl, pos + 1, 0
-            key = signature(new, self.grouping)
+            key = signature(new, self.grouping, self._signatures)
             w = best + delta
             rank = (-w, pos, j)
             j += 1
@@ -448,23 +454,20 @@ class Recognizer:
         for lw, e in component.explanations:
             p = math.exp(lw - top) / z
             seen: set[str] = set()
-            for r in e.roots:
-                if isinstance(r, Node):
-                    key = str(r.category)
-                    if key not in seen:
-                        seen.add(key)
-                        entry = completed.setdefault(key, [0.0, self.lexicon.is_goal(r.category.name)])
-                        entry[0] += p
             survive: dict[Atomic, float] = {}
             for r in e.active:
-                w = self.root_weight(r)
-                if w <= 0:
-                    continue
-                targets = self.goal_set(r)
-                if isinstance(r, Node) and self.lexicon.is_goal(r.category.name):
-                    targets = targets[1:]
-                for g in targets:
-                    survive[g] = survive.get(g, 1.0) * (1.0 - self._prior.get(g.name, 0.0) / w)
+                key, goal, factors = self._root_info(r)
+                if goal is not None and key not in seen:
+                    seen.add(key)
+                    entry = completed.setdefault(key, [0.0, goal])
+                    entry[0] += p
+                for g, f in factors:
+                    survive[g] = survive.get(g, 1.0) * f
+            for key, goal in self._done_keys(e.done):
+                if key not in seen:
+                    seen.add(key)
+                    entry = completed.setdefault(key, [0.0, goal])
+                    entry[0] += p
             for g, keep in survive.items():
                 key = str(g)
                 q = 1.0 - keep
@@ -476,6 +479,37 @@ class Recognizer:
                 pending[key][0] += p * q
         return ({k: (v[0], v[1]) for k, v in completed.items()},
                 {k: (v[0], v[1], v[2]) for k, v in pending.items()})
+
+    def _root_info(self, r: Root) -> tuple[str, bool | None, tuple[tuple[Atomic, float], ...]]:
+        """(category text, whether a goal — None for a waiting root —, (g, 1 − π(g)/w(r)) for g ∈ G'(r))."""
+        node = isinstance(r, Node)
+        cat = r.category if node else r.result
+        info = self._info.get((cat, node))
+        if info is None:
+            w = self.root_weight(r)
+            goal = self.lexicon.is_goal(cat.name)
+            targets = self.goal_set(r) if w > 0 else ()
+            if node and goal:
+                targets = targets[1:]
+            info = (str(cat), goal if node else None,
+                    tuple((g, 1.0 - self._prior.get(g.name, 0.0) / w) for g in targets))
+            self._info[(cat, node)] = info
+        return info
+
+    def _done_keys(self, done: tuple[Node, ...]) -> tuple[tuple[str, bool], ...]:
+        """The distinct categories of finished roots, in order (cached: children share their parent's)."""
+        hit = self._done.get(id(done))
+        if hit is not None and hit[0] is done:
+            return hit[1]
+        keys: dict[str, bool] = {}
+        for n in done:
+            key = str(n.category)
+            if key not in keys:
+                keys[key] = self.lexicon.is_goal(n.category.name)
+        if len(self._done) > _CACHE:
+            self._done.clear()
+        self._done[id(done)] = (done, tuple(keys.items()))
+        return self._done[id(done)][1]
 
     def _remainder(self, e: Explanation, goal: Atomic) -> tuple[list[str], list[str]]:
         """What `goal` still lacks in `e`, from the root that is furthest along: fewest missing categories,
