@@ -9,6 +9,7 @@ waiting root or stands as a new root. Everything here is a value; `extend` retur
 """
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass
 from typing import Callable, Iterator, Mapping, Union
 
@@ -69,6 +70,20 @@ class Explanation:
     done: tuple[Node, ...] = ()
     log_choice: float = 0.0
     log_done: float = 0.0
+    done_key: tuple = ()
+    """The finished roots' categories as sorted (name, features, params) tuples: all packing compares of them."""
+    done_names: tuple[tuple[str, bool], ...] = ()
+    """The finished roots' distinct categories (text, whether a goal) in order: what reports read of them."""
+
+    def finish(self, node: Node, active: tuple[Root, ...], log_p: float, gained: float, goal: bool) -> "Explanation":
+        """This explanation with `node` finished (moved to `done`), the other roots `active`."""
+        key = (node.category.name, node.category.features, node.category.params)
+        keys = list(self.done_key)
+        bisect.insort(keys, key)
+        name = str(node.category)
+        names = self.done_names if any(n == name for n, _ in self.done_names) else self.done_names + ((name, goal),)
+        return Explanation(active, self.done + (node,), self.log_choice + log_p, self.log_done + gained,
+                           tuple(keys), names)
 
     @property
     def roots(self) -> tuple[Root, ...]:
@@ -186,7 +201,7 @@ def integrate(roots: tuple[Root, ...], item: Root, constants: frozenset[str], fi
 
 def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]], obs: Observation,
            constants: frozenset[str], inert: Callable[[Node], bool], log_weight: Callable[[Root], float],
-           log_p: float, twins: Mapping[int, int] | None = None,
+           log_p: float, is_goal: Callable[[str], bool], twins: Mapping[int, int] | None = None,
            eligible: Callable[[CompiledEntry], tuple[frozenset[int], ...]] | None = None
            ) -> Iterator[tuple[Explanation, float, int]]:
     """Every explanation of the observations so far plus `obs`, from one explanation of the earlier ones,
@@ -205,8 +220,9 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
                 gained = log_weight(placed)
                 delta = log_p + gained - lost - sum(log_weight(w) for w in filled)
                 if isinstance(placed, Node) and inert(placed):
-                    yield Explanation(others, explanation.done + (placed,), explanation.log_choice + log_p,
-                                      explanation.log_done + gained), delta, mult
+                    yield explanation.finish(placed, others, log_p, gained, is_goal(placed.category.name)), \
+                        delta, mult
                 else:
                     yield Explanation(others + (placed,), explanation.done, explanation.log_choice + log_p,
-                                      explanation.log_done), delta, mult
+                                      explanation.log_done, explanation.done_key, explanation.done_names), \
+                        delta, mult

@@ -47,13 +47,12 @@ def grouping(lexicon: Lexicon, factored: bool) -> str:
     return OBJECT
 
 
-def signature(e: Explanation, mode: str, cache: dict | None = None) -> Hashable:
+def signature(e: Explanation, mode: str) -> Hashable:
     """The class of `e` under the equivalence of `mode`: equal signatures ⇔ equivalent explanations.
 
     Active roots are listed by (group, `lo`) — distinct roots cover distinct observations, so no two share a
     `lo` — each with its kind, category, awaited layers and its indices replaced by their ranks among the
-    group's indices (kept as they are for ``"exact"``). `cache` keeps the finished roots' part per `done`
-    tuple (children share their parent's)."""
+    group's indices (kept as they are for ``"exact"``); then the finished roots' categories, sorted."""
     if mode == OBJECT:
         keyed = sorted(((r.category if type(r) is Node else r.result).params[0], r.lo, i)
                        for i, r in enumerate(e.active))
@@ -80,14 +79,7 @@ def signature(e: Explanation, mode: str, cache: dict | None = None) -> Hashable:
             pos = (r.lo, r.hi, r.bound, r.layer_hi) if mode == EXACT else \
                 (rank[r.lo], rank[r.hi], rank[r.bound], rank[r.layer_hi])
             described.append((c.name, c.features, c.params, pos, r.layers))
-    hit = cache.get(id(e.done)) if cache is not None else None
-    if hit is None or hit[0] is not e.done:
-        hit = (e.done, tuple(sorted((n.category.name, n.category.features, n.category.params) for n in e.done)))
-        if cache is not None:
-            if len(cache) > 4096:
-                cache.clear()
-            cache[id(e.done)] = hit
-    return tuple(described), hit[1]
+    return tuple(described), e.done_key
 
 
 def twins(e: Explanation, mode: str) -> dict[int, int]:

@@ -38,9 +38,6 @@ _DIGITS = 9
 """Probabilities closer than 1e-9 count as equal when pending goals are sorted and sentences chosen: sums of
 the same weights in another order (packed or not) differ in the last bits, and must not reorder a report."""
 
-_CACHE = 4096
-"""Entries kept in the per-recognizer caches keyed by finished-root tuples before they are emptied."""
-
 MAX_JOINT = 100_000
 """Most joint explanations `State.explanations` builds from the independent components (inspection only)."""
 
@@ -112,7 +109,9 @@ def _merge(components: Iterable[Component]) -> Component | None:
             continue
         pairs = [((-(bx + by), i, j), ax + ay,
                   Explanation(x.active + y.active, x.done + y.done, x.log_choice + y.log_choice,
-                              x.log_done + y.log_done), bx + by, nx * ny)
+                              x.log_done + y.log_done, tuple(sorted(x.done_key + y.done_key)),
+                              x.done_names + tuple(n for n in y.done_names if n not in x.done_names)),
+                  bx + by, nx * ny)
                  for i, (ax, x, bx, nx) in enumerate(out.packed()) for j, (ay, y, by, ny) in enumerate(c.packed())]
         pairs.sort(key=lambda p: p[0])
         packed = bool(out.counts or c.counts)
@@ -212,8 +211,6 @@ class Recognizer:
         self.grouping = grouping(self.lexicon, self.factored)
         self._eligible_layers: dict[int, tuple[frozenset[int], ...]] = {}
         self._info: dict = {}
-        self._done: dict = {}
-        self._signatures: dict = {}
         self._summaries: dict[int, tuple[Component, tuple[dict, dict]]] = {}
 
     def _factorable(self) -> bool:
@@ -304,7 +301,7 @@ class Recognizer:
                  for lw, expl, best, n in entries
                  for tw in (twins(expl, self.grouping) if runs else None,) for reading, chosen in choices
                  for new, delta, mult in extend(expl, chosen, reading, consts, self._inert, self._log_weight, log_p,
-                                                tw, self._eligible)
+                                                self.lexicon.is_goal, tw, self._eligible)
                  if delta > -math.inf)
         merged = self._packed(steps, objects, approximate) if self.pack else \
             self._unpacked(steps, objects, approximate)
@@ -353,7 +350,7 @@ class Recognizer:
         for lw, expl, best, n, new, delta, mult in steps:
             if expl is not parent:
                 parent, pos, j = expl, pos + 1, 0
-            key = signature(new, self.grouping, self._signatures)
+            key = signature(new, self.grouping)
             w = best + delta
             rank = (-w, pos, j)
             j += 1
@@ -463,7 +460,7 @@ class Recognizer:
                     entry[0] += p
                 for g, f in factors:
                     survive[g] = survive.get(g, 1.0) * f
-            for key, goal in self._done_keys(e.done):
+            for key, goal in e.done_names:
                 if key not in seen:
                     seen.add(key)
                     entry = completed.setdefault(key, [0.0, goal])
@@ -495,21 +492,6 @@ class Recognizer:
                     tuple((g, 1.0 - self._prior.get(g.name, 0.0) / w) for g in targets))
             self._info[(cat, node)] = info
         return info
-
-    def _done_keys(self, done: tuple[Node, ...]) -> tuple[tuple[str, bool], ...]:
-        """The distinct categories of finished roots, in order (cached: children share their parent's)."""
-        hit = self._done.get(id(done))
-        if hit is not None and hit[0] is done:
-            return hit[1]
-        keys: dict[str, bool] = {}
-        for n in done:
-            key = str(n.category)
-            if key not in keys:
-                keys[key] = self.lexicon.is_goal(n.category.name)
-        if len(self._done) > _CACHE:
-            self._done.clear()
-        self._done[id(done)] = (done, tuple(keys.items()))
-        return self._done[id(done)][1]
 
     def _remainder(self, e: Explanation, goal: Atomic) -> tuple[list[str], list[str]]:
         """What `goal` still lacks in `e`, from the root that is furthest along: fewest missing categories,
