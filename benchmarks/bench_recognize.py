@@ -5,8 +5,10 @@ five actions in one of its two valid orders, the ten blocks' actions randomly in
 observation: `Recognizer.observe` alone, and observe plus the full report (completed, pending with missing
 and next, probabilities). The seed's hand-written lexicon; the lexicon derived from the seed's two methods;
 and the one derived from all three methods of grammars/pick_up.mg, where `m_pickup_near` (no GO_TO) makes
-every GO_TO also explainable as the start of another, unfinished pick-up — genuine ambiguity that fills the
-beam.
+every GO_TO also explainable as the start of another, unfinished pick-up — genuine ambiguity: unpacked, the
+explanations multiply past any beam; packed (docs/recognition.md, "Packing"), about one class per round.
+The last column is the most packed explanations of a component, and how many explanations the final state
+stands for (a power of ten); `--unpacked` adds the rows of `Recognizer(..., pack=False)`.
 Goal: under 1 ms per observation. No outside library does incremental CCG plan recognition, so there is no
 comparison column.
 """
@@ -64,38 +66,43 @@ def measure(rec: Recognizer, actions: list[str], report: bool) -> tuple[list[flo
 def main() -> int:
     d = domain()
     seed_only = dataclasses.replace(d, methods=tuple(m for m in d.methods if m.name in ("m_pickup", "m_grasp")))
-    rows = [  # label, lexicon, goal prefix, beam, streams
-        ("hand-written", d, None, "PickUp", BEAM, STREAMS),
-        ("derived, seed methods", seed_only, derive_recognition(seed_only), "pick_up", BEAM, STREAMS),
-        ("derived, all methods", d, derive_recognition(d), "pick_up", BEAM, 1),
-        ("derived, all methods", d, derive_recognition(d), "pick_up", 8, STREAMS),
+    rows = [  # label, lexicon, goal prefix, beam, streams, packed
+        ("hand-written", d, None, "PickUp", BEAM, STREAMS, True),
+        ("derived, seed methods", seed_only, derive_recognition(seed_only), "pick_up", BEAM, STREAMS, True),
+        ("derived, all methods", d, derive_recognition(d), "pick_up", BEAM, STREAMS, True),
+        ("derived, all methods", d, derive_recognition(d), "pick_up", 8, STREAMS, True),
     ]
+    if "--unpacked" in sys.argv[1:]:
+        rows += [("unpacked, all methods", d, derive_recognition(d), "pick_up", BEAM, 1, False),
+                 ("unpacked, all methods", d, derive_recognition(d), "pick_up", 8, STREAMS, False)]
     print(f"{'lexicon':<22} {'beam':>5} {'measured':<15} {'mean ms':>8} {'p50 ms':>8} {'p99 ms':>8} {'max ms':>8}"
-          "  goals done  explanations/component")
+          "  goals done  packed/component, explanations")
     worst = 0.0
-    for name, dom, lex, goal, beam, streams in rows:
+    for name, dom, lex, goal, beam, streams, pack in rows:
         for report in (False, True):
             times: list[float] = []
             done = []
             beams: list[int] = []
             approximate = False
             for s in range(streams):
-                rec = Recognizer(dom, lex, beam=beam)
+                rec = Recognizer(dom, lex, beam=beam, pack=pack)
                 t, state = measure(rec, stream(random.Random(s)), report)
                 times += t
                 best = [c.explanations[0][1] for c in state.components]     # one component per block
                 done.append(sum(1 for e in best for r in e.roots if str(getattr(r, "category", "")).startswith(goal)))
                 beams.append(max(len(c.explanations) for c in state.components))
                 approximate |= state.approximate
+                count = state.count
             ms = sorted(x * 1e3 for x in times)
             mean = statistics.fmean(ms)
-            if name == "hand-written":
+            if report and pack and beam == BEAM:
                 worst = max(worst, mean)
             label = "observe+report" if report else "observe"
             print(f"{name:<22} {beam:>5} {label:<15} {mean:8.3f} {ms[len(ms) // 2]:8.3f} {ms[int(len(ms) * 0.99)]:8.3f} "
-                  f"{ms[-1]:8.3f}  {min(done)}/{ROUNDS * BLOCKS}     {max(beams)}{' (beam cut)' if approximate else ''}")
-    print(f"goal < 1 ms per observation (seed lexicon, with report): {'met' if worst < 1.0 else 'NOT met'} "
-          f"({worst:.3f} ms)")
+                  f"{ms[-1]:8.3f}  {min(done)}/{ROUNDS * BLOCKS}     {max(beams)}, 1e{len(str(count)) - 1}"
+                  f"{' (beam cut)' if approximate else ''}")
+    print(f"goal < 1 ms per observation with report, every packed beam-256 row: "
+          f"{'met' if worst < 1.0 else 'NOT met'} (worst mean {worst:.3f} ms)")
     return 0
 
 

@@ -12,6 +12,10 @@ P(g pending | h) = Σ_E W(E)·(1 − Π_{r: g ∈ G'(r)} (1 − π(g)/w(r))) / Z
 
 When no entry can link categories on different objects, the state is kept as independent components (one
 per set of objects, each with its own beam) and combined as 1 − Π_c (1 − P_c).
+
+Explanations equivalent for every future and every report are packed into one, their weights summed
+(`pack`, docs/recognition.md "Packing"); `Recognizer(..., pack=False)` keeps ELEXIR's explanations one by one
+(the reference the packed reports are tested against).
 """
 from __future__ import annotations
 
@@ -44,7 +48,12 @@ MAX_JOINT = 100_000
 
 @dataclass(frozen=True)
 class Component:
-    """Explanations (log weight, explanation; most probable first) of the observations on one set of objects.
+    """Explanations (log weight, explanation) of the observations on one set of objects.
+
+    Packed, each is a class of equivalent explanations: its summed log weight and a representative, with
+    `best` (the representative's own log weight) and `counts` (how many explanations the class stands for).
+    They are in ELEXIR's order of the representatives — each the first of its class in the order unpacked
+    recognition keeps, most probable first — so reports that read "the first explanation where …" agree.
 
     When no lexicon entry can link categories on different objects (every category has parameters and all of
     them are the action's), goals on disjoint objects are independent: the explanations of the whole history
