@@ -36,11 +36,18 @@ LEXICONS = {"hand-written": (DOMAIN, None), "derived, seed methods": (SEED_ONLY,
 
 
 def snapshot(rec: Recognizer, state, report) -> tuple:
-    """Everything a report says, probabilities apart; and the probabilities."""
+    """Everything a report says, probabilities apart; and the probabilities. Pending goals are sorted by
+    probability, and rounding (packed sums add the same weights in another order) decides the order of goals
+    whose probabilities are equal: those are compared by name; sentences, which depend on that order and on
+    probabilities of exactly 1/2, only when there is no such tie."""
+    pending = sorted(report.pending, key=lambda p: (-round(p.probability, 9), p.goal))
+    probabilities = [c.probability for c in report.completed] + [p.probability for p in pending]
+    ties = any(abs(a.probability - b.probability) < 1e-9 for a, b in zip(pending, pending[1:])) or \
+        any(abs(p - 0.5) < 1e-9 for p in probabilities)
     facts = (report.rejected, [(c.task, c.goal) for c in report.completed],
-             [(p.goal, p.missing, p.next) for p in report.pending], report.explanations, report.approximate,
-             report.sentences, sorted(rec.complete_as(state)))
-    return facts, [c.probability for c in report.completed] + [p.probability for p in report.pending]
+             [(p.goal, p.missing, p.next) for p in pending], report.explanations, report.approximate,
+             None if ties else report.sentences, sorted(rec.complete_as(state)))
+    return facts, probabilities
 
 
 def assert_same(domain, recognition, actions, render=False, beam=1_000_000):

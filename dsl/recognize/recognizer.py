@@ -38,10 +38,6 @@ explanations with every observation; past the beam the report's probabilities ar
 Raise it with ``mgc recognize --beam N`` or ``Recognizer(..., beam=N)``."""
 
 
-_DIGITS = 9
-"""Probabilities closer than 1e-9 count as equal when pending goals are sorted and sentences chosen: sums of
-the same weights in another order (packed or not) differ in the last bits, and must not reorder a report."""
-
 MAX_JOINT = 100_000
 """Most joint explanations `State.explanations` builds from the independent components (inspection only)."""
 
@@ -436,16 +432,15 @@ class Recognizer:
         self._summaries = cache
         comp = tuple(Completed(k, v[1], 1.0 - v[0]) for k, v in completed.items())
         pend = tuple(sorted((Pending(k, tuple(v[1]), tuple(v[2]), 1.0 - v[0]) for k, v in pending.items()),
-                            key=lambda x: -round(x.probability, _DIGITS)))
+                            key=lambda x: -x.probability))
         text: tuple[str, ...] = ()
         if render:
             if self._renderer is None:
                 from .render import Renderer
                 self._renderer = Renderer(self.domain)
             from .render import sentences
-            half = 0.5 - 10 ** -_DIGITS
-            text = sentences(self._renderer, [c.task for c in comp if c.probability >= half],
-                             [(p.goal, list(p.next)) for p in pend if p.probability >= half])
+            text = sentences(self._renderer, [c.task for c in comp if c.probability >= 0.5],
+                             [(p.goal, list(p.next)) for p in pend if p.probability >= 0.5])
         return Report(len(state.observed), str(last) if last else "",
                       bool(state.rejected and last and state.rejected[-1] == last.index),
                       comp, pend, state.count, state.approximate, text)
