@@ -38,6 +38,9 @@ explanations with every observation; past the beam the report's probabilities ar
 Raise it with ``mgc recognize --beam N`` or ``Recognizer(..., beam=N)``."""
 
 
+_BY_OBJECT = 65_536
+"""Entries of the per-recognizer cache keyed by category objects before it is emptied (memory, not limits)."""
+
 MAX_JOINT = 100_000
 """Most joint explanations `State.explanations` builds from the independent components (inspection only)."""
 
@@ -216,6 +219,7 @@ class Recognizer:
         self.grouping = grouping(self.lexicon, self.factored)
         self._eligible_layers: dict[int, tuple[frozenset[int], ...]] = {}
         self._info: dict = {}
+        self._by_object: dict = {}
         self._summaries: dict[int, tuple[Component, tuple[dict, dict]]] = {}
 
     def _factorable(self) -> bool:
@@ -259,8 +263,21 @@ class Recognizer:
         return self._weights[key]
 
     def _log_weight(self, root: Root) -> float:
+        node = type(root) is Node
+        cat = root.category if node else root.result
+        hit = self._by_object.get((id(cat), node))
+        if hit is not None and hit[0] is cat:
+            return hit[1]
         w = self.root_weight(root)
-        return math.log(w) if w > 0 else -math.inf
+        lw = math.log(w) if w > 0 else -math.inf
+        self._remember((id(cat), node), (cat, lw))
+        return lw
+
+    def _remember(self, key: tuple, value: tuple) -> None:
+        """Cache by category object (roots keep theirs from step to step; hashing an `Atomic` costs more)."""
+        if len(self._by_object) > _BY_OBJECT:
+            self._by_object.clear()
+        self._by_object[key] = value
 
     def _inert(self, node: Node) -> bool:
         return not self.analysis.consumable(node.category.name)
@@ -483,8 +500,11 @@ class Recognizer:
 
     def _root_info(self, r: Root) -> tuple[str, bool | None, tuple[tuple[Atomic, float], ...]]:
         """(category text, whether a goal — None for a waiting root —, (g, 1 − π(g)/w(r)) for g ∈ G'(r))."""
-        node = isinstance(r, Node)
+        node = type(r) is Node
         cat = r.category if node else r.result
+        hit = self._by_object.get((id(cat), node, "info"))
+        if hit is not None and hit[0] is cat:
+            return hit[1]
         info = self._info.get((cat, node))
         if info is None:
             w = self.root_weight(r)
@@ -495,6 +515,7 @@ class Recognizer:
             info = (str(cat), goal if node else None,
                     tuple((g, 1.0 - self._prior.get(g.name, 0.0) / w) for g in targets))
             self._info[(cat, node)] = info
+        self._remember((id(cat), node, "info"), (cat, info))
         return info
 
     def _remainder(self, e: Explanation, goal: Atomic) -> tuple[list[str], list[str]]:
