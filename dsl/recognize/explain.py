@@ -137,14 +137,19 @@ def consume(roots: tuple[Root, ...], layers: tuple[tuple[Atomic, ...], ...], sub
         yield (), subst, 1
         return
     names = {m.name for m in layers[0]}
-    candidates = [r for r in roots if isinstance(r, Node) and r.hi < upper and r.category.name in names]
-    seen: set = set()
+    candidates = [r for r in roots if type(r) is Node and r.hi < upper and r.category.name in names]
+    # members with distinct names take distinct sets of nodes: only a repeated name can repeat a set
+    seen: set | None = set() if len(names) < len(layers[0]) else None
     for chosen, s, mult in _assign(layers[0], candidates, subst, constants, (), twins,
                                    eligible[0] if eligible else frozenset()):
-        key = (frozenset(id(c) for c in chosen), tuple(sorted(s.items())))
-        if key in seen:
+        if seen is not None:
+            key = (frozenset(id(c) for c in chosen), tuple(sorted(s.items())))
+            if key in seen:
+                continue
+            seen.add(key)
+        if len(layers) == 1:
+            yield chosen, s, mult
             continue
-        seen.add(key)
         rest = tuple(r for r in roots if r not in chosen)
         for more, s2, m2 in consume(rest, layers[1:], s, min(c.lo for c in chosen), constants, twins, eligible[1:]):
             yield chosen + more, s2, mult * m2
