@@ -118,3 +118,17 @@ def test_lexicon_option_shows_the_derived_lexicon(capsys):
     doc = json.loads(capsys.readouterr().out)
     assert doc["derived"] is False and doc["goals"] == ["PickUp"]
     assert {"action": "MOVE_HAND_UP", "params": ["o"], "category": r"PickUp(o)\Grasp(o)"} in doc["entries"]
+
+
+def test_beam_cut_is_said_with_a_readable_count(capsys):
+    """Packed explanations can stand for astronomically many: the text rounds the count, JSON keeps it exact."""
+    rounds = ["GO_TO(block1)", "SEARCH(block1)", "MOVE_HAND_TO(block1)", "CLOSE_FINGERS(block1)",
+              "MOVE_HAND_UP(block1)"] * 16
+    assert main(["recognize", PICK_UP, *rounds, "--derived", "--beam", "2", "--format", "json"]) == 0
+    last = json_lines(capsys.readouterr().out)[-1]
+    assert last["approximate"] is True and isinstance(last["explanations"], int)
+    assert main(["recognize", PICK_UP, *rounds, "--derived", "--beam", "2"]) == 0
+    said = capsys.readouterr().out.splitlines()[-1]
+    assert last["explanations"] >= 10 ** 6
+    assert f"probabilities approximate (beam cut, about 1e{len(str(last['explanations'])) - 1} explanations kept)" \
+        in said

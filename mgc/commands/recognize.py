@@ -113,5 +113,11 @@ def format_report(report: Report) -> str:
             c.task + ("" if c.probability > 0.9999 else f" ({c.probability:.0%})") for c in report.completed))
     parts.extend(str(p) for p in report.pending)
     if report.approximate:
-        parts.append(f"probabilities approximate (beam cut, {report.explanations} explanations kept)")
+        parts.append(f"probabilities approximate (beam cut, {_how_many(report.explanations)} explanations kept)")
     return " | ".join(parts)
+
+
+def _how_many(n: int) -> str:
+    """A count for a person: exact up to a million, else its order of magnitude (packed explanations stand
+    for astronomically many)."""
+    return str(n) if n < 10 ** 6 else f"about 1e{len(str(n)) - 1}"
