@@ -37,12 +37,9 @@ def _reachable_order(dfa: Dfa, keep: np.ndarray | None = None) -> np.ndarray:
     frontier = np.array([dfa.start], dtype=np.int64)
     layers = [frontier]
     while len(frontier):
-        starts, ends = off[frontier], off[frontier + 1]
-        counts = ends - starts
-        if counts.sum() == 0:
+        idx, _ = _segments(off, frontier)     # the frontier's edges, state by state, by ascending symbol
+        if not len(idx):
             break
-        # edge indices of the frontier, state by state, each state's edges by ascending symbol
-        idx = np.repeat(starts - np.cumsum(counts) + counts, counts) + np.arange(counts.sum())
         cand = tg[idx].astype(np.int64)
         if keep is not None:
             cand = cand[keep[cand]]
@@ -68,11 +65,9 @@ def coreachable(dfa: Dfa) -> np.ndarray:
     alive = dfa.final.copy()
     frontier = np.flatnonzero(alive)
     while len(frontier):
-        starts, ends = roff[frontier], roff[frontier + 1]
-        counts = ends - starts
-        if counts.sum() == 0:
+        idx, _ = _segments(roff, frontier)
+        if not len(idx):
             break
-        idx = np.repeat(starts - np.cumsum(counts) + counts, counts) + np.arange(counts.sum())
         cand = rdst[idx]
         cand = np.unique(cand[~alive[cand]])
         alive[cand] = True
