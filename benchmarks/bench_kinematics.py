@@ -17,6 +17,7 @@ from __future__ import annotations
 import sys
 import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -24,7 +25,7 @@ import numpy as np
 from kinematics import CollisionWorld, Geometry, fk, jacobian, load_urdf, solve_ik, solve_ik_batch
 from kinematics.fk import fk_buffer
 from kinematics.collision import fcl_geometry
-from kinematics.ik import IK_MAX_ITERATIONS, IK_RESTARTS, IK_STALL, IK_STEP
+from kinematics.ik import IK_GAINS, IK_MAX_ITERATIONS, IK_RESTARTS, IK_STALL, IK_STEP, _limited_step
 from kinematics.scene import pose_from
 
 N_BATCH = 10_000
@@ -71,8 +72,10 @@ def to_pin(model, pmodel, q: np.ndarray) -> np.ndarray:
 
 
 def pin_ik(pin, pmodel, pdata, fid, target, dofs_v, lo, hi, rng) -> tuple[bool, int]:
-    """The same algorithm as `kinematics.solve_ik` (DLS step, frozen limits, stall restarts) on Pinocchio."""
+    """The same algorithm as `kinematics.solve_ik` (its DLS step with frozen limits, the same stall restarts)
+    with Pinocchio's forward kinematics and Jacobians."""
     se3_target = pin.SE3(target[:3, :3], target[:3, 3])
+    gains, no_twist = replace(IK_GAINS, q_rest=tuple(np.zeros(len(dofs_v)))), np.zeros(6)
     q = np.clip(np.zeros(pmodel.nq), pmodel.lowerPositionLimit, pmodel.upperPositionLimit)
     iterations = 0
     for attempt in range(IK_RESTARTS + 1):
@@ -90,15 +93,7 @@ def pin_ik(pin, pmodel, pdata, fid, target, dofs_v, lo, hi, rng) -> tuple[bool, 
             iterations += 1
             jac = pin.computeFrameJacobian(pmodel, pdata, q, fid, pin.LOCAL_WORLD_ALIGNED)[:, dofs_v]
             qa = q[dofs_v]
-            free = np.ones(len(dofs_v), dtype=bool)
-            for _ in range(len(dofs_v)):
-                step = np.zeros(len(dofs_v))
-                jf = jac[:, free]
-                step[free] = jf.T @ np.linalg.solve(jf @ jf.T + 1e-6 * np.eye(6), err)
-                blocked = free & (((qa <= lo + 1e-12) & (step < 0)) | ((qa >= hi - 1e-12) & (step > 0)))
-                if not blocked.any():
-                    break
-                free &= ~blocked
+            step = _limited_step(jac, qa, lo, hi, err, no_twist, gains)     # our law, on Pinocchio's Jacobian
             norm = np.linalg.norm(step)
             if norm > IK_STEP:
                 step *= IK_STEP / norm
