@@ -1,7 +1,6 @@
 """Rendering shared by every subcommand: diagnostics (gcc style or JSON), JSON results, atomic files."""
 from __future__ import annotations
 
-import inspect
 import json
 import sys
 from contextlib import contextmanager
@@ -26,9 +25,10 @@ message rather than risking the C stack."""
 
 @contextmanager
 def json_depth_allowed(depth: int = MAX_JSON_DEPTH):
-    """Let `json` recurse `depth` levels (plus the caller's own stack) for the duration of the block."""
+    """Let `json` recurse `depth` levels beyond the caller's own stack (which is within the current limit)
+    for the duration of the block."""
     old = sys.getrecursionlimit()
-    sys.setrecursionlimit(max(old, depth + 200 + len(inspect.stack(0))))
+    sys.setrecursionlimit(old + depth)
     try:
         yield
     finally:

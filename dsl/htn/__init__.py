@@ -3,7 +3,8 @@
 Public entry points (plain functions over IR values):
 
 ``plan(domain, network, *, max_nodes=MAX_NODES, max_depth=MAX_DEPTH) -> Plan``
-    Partial-order forward decomposition with backtracking (`dsl.htn.search`). Returns the first plan found,
+    Partial-order forward decomposition with backtracking (`dsl.htn.search`; on sequences, `dsl.htn.sequential`,
+    when the network and its methods are totally ordered — the same search). Returns the first plan found,
     with its decomposition tree, **after `dsl.plancheck` has verified it** (``plan.verified`` is True). Raises
     `NoPlan` (an `MgError`, ``.failure`` = the deepest failure: which action or method, which precondition,
     which branch) when no plan exists, and `PlanLimitExceeded` (a `LimitExceeded`) when the node limit is
@@ -34,6 +35,8 @@ from typing import Iterator
 from ..diagnostics import MgError, Span, error
 from ..gcpause import cyclic_gc_paused
 from ..ir import Domain
+from ..plancheck import check_plan
+from ..plancheck_verdict import result_is_valid
 from ..network import TaskNetwork
 from .decompose import decompose
 from .result import Failure, GroundAction, Plan, TreeNode
@@ -49,9 +52,6 @@ __all__ = ["plan", "enumerate_plans", "decompose", "parse_task", "task_network",
 def _verified(domain: Domain, found: Plan) -> Plan:
     # the independent checker (shares no code with the search): its verdict on the plan as it is, and, only
     # if that is no, the diagnosis of the plan's JSON
-    from ..plancheck import check_plan
-    from ..plancheck_verdict import result_is_valid
-
     if result_is_valid(domain, found.actions, found.tree, found.network):
         return Plan(found.actions, found.tree, found.network, True, found.nodes)
     problems = check_plan(domain, found.to_json())     # (the verdict may say no to what is valid: sound only)
