@@ -25,10 +25,10 @@ message rather than risking the C stack."""
 
 @contextmanager
 def json_depth_allowed(depth: int = MAX_JSON_DEPTH):
-    """Let `json` recurse `depth` levels beyond the caller's own stack (which is within the current limit)
-    for the duration of the block."""
+    """Let `json` recurse `depth` levels (plus 1,000 for the caller's own stack) for the duration of the block —
+    and no further, whatever the limit was: deeper than about 65,000 levels the C stack overflows."""
     old = sys.getrecursionlimit()
-    sys.setrecursionlimit(old + depth)
+    sys.setrecursionlimit(depth + 1_000)
     try:
         yield
     finally:

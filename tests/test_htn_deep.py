@@ -63,3 +63,20 @@ def test_deep_plan_text_rendering(deep_domain, capsys):
     assert [l.strip() for l in deepest] == [f"[depth {STEPS}] s: act(a{STEPS - 1})  [step {STEPS}]",
                                             f"[depth {STEPS}] r: walk(a{STEPS})  by stop"]
     assert max(len(l) - len(l.lstrip()) for l in lines) <= 2 * 41     # indentation stops growing
+
+
+def test_json_deeper_than_the_bound_is_refused_not_a_crash():
+    from dsl.diagnostics import MgError
+    from mgc.output import MAX_JSON_DEPTH
+
+    with pytest.raises(MgError) as read:
+        read_json("[" * 60_000 + "]" * 60_000, "deep.json")
+    assert read.value.diagnostics[0].code == "E304" and "deep" in read.value.diagnostics[0].message
+    value: list = []
+    inner = value
+    for _ in range(MAX_JSON_DEPTH):
+        inner.append([])
+        inner = inner[0]
+    with pytest.raises(MgError) as written:
+        json_text(value)
+    assert written.value.diagnostics[0].code == "E010"
