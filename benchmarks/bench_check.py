@@ -15,7 +15,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from dsl import check_source  # noqa: E402
-from dsl.parser import grammar  # noqa: E402
+from dsl.frontend.parser import grammar  # noqa: E402
 
 
 def generate(lines: int) -> str:

@@ -24,7 +24,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import hddl_gen as gen  # noqa: E402
 
-from dsl.diagnostics import LimitExceeded, MgError  # noqa: E402
+from dsl.core.diagnostics import LimitExceeded, MgError  # noqa: E402
 from dsl.hddl import import_hddl  # noqa: E402
 from dsl.htn import plan  # noqa: E402
 

@@ -108,7 +108,7 @@ class Client:
 
 
 def bench(sizes: list[int], repeat: int) -> list[dict]:
-    from dsl.loader import check_source
+    from dsl.frontend.loader import check_source
     client = Client()
     rid = client.send("initialize", {"processId": os.getpid(), "rootUri": None, "capabilities": {}}, request=True)
     client.wait(lambda m: m.get("id") == rid)

@@ -2,7 +2,7 @@
 
 1. LL(1) table: `dsl.cfg.ll1_table` vs `pyformlang.cfg.LLOneParser.get_llone_parsing_table` on N copies of
    the dragon book's expression grammar chained together (F_i → ( E_i ) | x_i E_i+1) (5·N nonterminals, 8·N productions).
-2. L(G) ⊆ L(D): `dsl.cfg_regular.cfg_counterexample` (agenda-driven product, stops at the shortest
+2. L(G) ⊆ L(D): `dsl.cfg.regular.cfg_counterexample` (agenda-driven product, stops at the shortest
    counterexample) vs pyformlang's ``cfg.intersection(complement(D)).is_empty()`` for balanced parentheses
    against "nesting depth ≤ k" (k+2 states with the dead one), which fails at depth k+1.
 3. Bounded ambiguity of the dangling-else grammar up to length n (no outside library decides it).
@@ -19,9 +19,9 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from dsl.automata import Dfa  # noqa: E402
-from dsl.cfg import Cfg, ll1_table  # noqa: E402
-from dsl.cfg_ambiguity import find_ambiguity  # noqa: E402
-from dsl.cfg_regular import cfg_counterexample  # noqa: E402
+from dsl.cfg.grammar import Cfg, ll1_table  # noqa: E402
+from dsl.cfg.ambiguity import find_ambiguity  # noqa: E402
+from dsl.cfg.regular import cfg_counterexample  # noqa: E402
 
 
 def median_time(fn, repeat: int = 3) -> tuple[float, object]:

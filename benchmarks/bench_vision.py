@@ -28,7 +28,7 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from dsl.assembly import load_kit  # noqa: E402
+from dsl.assembly.model import load_kit  # noqa: E402
 from vision import (NoiseModel, ScriptOptions, open_recording, random_sequence,  # noqa: E402
                     symbols_from_recording, synthesize)
 from vision.pipeline import STAGES, Processor  # noqa: E402

@@ -8,18 +8,18 @@ trapezoidal profiles (Fig. 12), Cartesian tracking, IK, the FCL collision world,
 Modules: `model` (the values), `urdf` (loading), `fk`, `control`, `profiles`, `tracking`, `ik`,
 `ik_batch`, `collision`, `scene` (object poses for a `.mg` domain), `executor` and `routines` (primitive actions).
 """
-from .collision import PATH_STEP, CollisionWorld, Contact, PathCheck
-from .control import Gains, control_law, dls_inverse, nullspace_projector, orientation_error, pose_error
-from .executor import (Execution, ExecutedAction, MotionSettings, Segment, Simulation, SimState, Violation,
+from kinematics.collision import PATH_STEP, CollisionWorld, Contact, PathCheck
+from kinematics.control import Gains, control_law, dls_inverse, nullspace_projector, orientation_error, pose_error
+from kinematics.executor import (Execution, ExecutedAction, MotionSettings, Segment, Simulation, SimState, Violation,
                        execute, initial_state, make_simulation)
-from .fk import fk, jacobian, link_pose
-from .ik import IkResult, solve_ik
-from .ik_batch import solve_ik_batch
-from .model import Geometry, Model
-from .profiles import CartesianProfile, Trapezoid
-from .scene import Scene, SceneObject, load_scene
-from .tracking import Tracking, track
-from .urdf import load_urdf
+from kinematics.fk import fk, jacobian, link_pose
+from kinematics.ik import IkResult, solve_ik
+from kinematics.ik_batch import solve_ik_batch
+from kinematics.model import Geometry, Model
+from kinematics.profiles import CartesianProfile, Trapezoid
+from kinematics.scene import Scene, SceneObject, load_scene
+from kinematics.tracking import Tracking, track
+from kinematics.urdf import load_urdf
 
 __all__ = [
     "PATH_STEP", "CartesianProfile", "CollisionWorld", "Contact", "Execution", "ExecutedAction", "Gains",

@@ -18,8 +18,8 @@ from typing import Iterable, Mapping
 import fcl
 import numpy as np
 
-from .fk import fk
-from .model import Geometry, Model
+from kinematics.fk import fk
+from kinematics.model import Geometry, Model
 
 PATH_STEP = 0.01
 """Largest joint-space distance (max-norm over the coordinates, rad or m) between two configurations checked

@@ -18,18 +18,18 @@ from typing import Callable, Mapping, Protocol, Sequence
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from dsl.diagnostics import MgError, Span, error
+from dsl.core.diagnostics import MgError, Span, error
 
-from .collision import CollisionWorld, densify, pair
-from .control import Gains
-from .fk import fk
-from .model import PRISMATIC, Model
-from .scene import Scene
-from .tracking import CONTROL_RATE, EPS_ORIENTATION, EPS_POSITION
+from kinematics.collision import CollisionWorld, densify, pair
+from kinematics.control import Gains
+from kinematics.fk import fk
+from kinematics.model import PRISMATIC, Model
+from kinematics.scene import Scene
+from kinematics.tracking import CONTROL_RATE, EPS_ORIENTATION, EPS_POSITION
 
 
 class Action(Protocol):
-    """A ground primitive action (`dsl.htn.result.GroundAction`, `dsl.network.TaskInstance` fit)."""
+    """A ground primitive action (`dsl.htn.result.GroundAction`, `dsl.core.network.TaskInstance` fit)."""
 
     name: str
     args: tuple[str, ...]

@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from .model import FIXED, PRISMATIC, REVOLUTE, Model
+from kinematics.model import FIXED, PRISMATIC, REVOLUTE, Model
 
 
 def _as_batch(model: Model, q) -> tuple[np.ndarray, bool]:

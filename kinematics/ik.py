@@ -11,9 +11,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .control import Gains, control_law, pose_error
-from .fk import fk, jacobian
-from .model import Model
+from kinematics.control import Gains, control_law, pose_error
+from kinematics.fk import fk, jacobian
+from kinematics.model import Model
 
 IK_MAX_ITERATIONS = 100
 """Iterations per attempt; DLS converges in well under 30 from a reasonable start, so a longer run is stuck."""

@@ -12,10 +12,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .control import pose_error
-from .fk import fk, jacobian
-from .ik import IK_GAINS, IK_MAX_ITERATIONS, IK_RESTARTS, IK_STALL, IK_STEP, IkResult
-from .model import Model
+from kinematics.control import pose_error
+from kinematics.fk import fk, jacobian
+from kinematics.ik import IK_GAINS, IK_MAX_ITERATIONS, IK_RESTARTS, IK_STALL, IK_STEP, IkResult
+from kinematics.model import Model
 
 IK_SEEDS = 4
 """Attempts per target running side by side: enough that most targets need no restart, few enough that the

@@ -23,9 +23,9 @@ from typing import Callable
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from .executor import Segment, SimState, Simulation, grasp_contacts
-from .profiles import CartesianProfile
-from .tracking import track
+from kinematics.executor import Segment, SimState, Simulation, grasp_contacts
+from kinematics.profiles import CartesianProfile
+from kinematics.tracking import track
 
 FINGER_CONTACT_TOLERANCE = 0.003
 """A finger this close to the object (m) after closing counts as touching it: the grasp holds."""

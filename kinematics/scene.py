@@ -27,9 +27,9 @@ from typing import Mapping
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from dsl.diagnostics import MgError, Span, error
+from dsl.core.diagnostics import MgError, Span, error
 
-from .model import Geometry, frozen_array
+from kinematics.model import Geometry, frozen_array
 
 
 @dataclass(frozen=True, eq=False)

@@ -20,8 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from .control import Gains
-from .model import FIXED, REVOLUTE, Model, frozen_array
+from kinematics.control import Gains
+from kinematics.model import FIXED, REVOLUTE, Model, frozen_array
 
 RANK_TOLERANCE = 1e-10
 """Smallest determinant of J Jᵀ (relative to the cube of its squared trace) for which the Gram-matrix

@@ -12,10 +12,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .control import Gains, control_law, pose_error
-from .fk import fk, jacobian
-from .model import Model
-from .profiles import CartesianProfile
+from kinematics.control import Gains, control_law, pose_error
+from kinematics.fk import fk, jacobian
+from kinematics.model import Model
+from kinematics.profiles import CartesianProfile
 
 CONTROL_RATE = 100.0
 """Control ticks per second (Hz): a period of 10 ms, small against the arm's 1.2 rad/s joint speed."""

@@ -17,9 +17,9 @@ from typing import Iterable, Sequence
 import numpy as np
 from lxml import etree
 
-from dsl.diagnostics import MgError, Span, error
+from dsl.core.diagnostics import MgError, Span, error
 
-from .model import FIXED, PRISMATIC, REVOLUTE, Geometry, JointInfo, Model, frozen_array
+from kinematics.model import FIXED, PRISMATIC, REVOLUTE, Geometry, JointInfo, Model, frozen_array
 
 SUPPORTED_JOINTS = {"revolute": REVOLUTE, "continuous": REVOLUTE, "prismatic": PRISMATIC, "fixed": FIXED}
 """Joint types the model represents; floating and planar joints are rejected with a located error."""

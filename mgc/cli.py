@@ -11,10 +11,10 @@ import pkgutil
 import sys
 from importlib.metadata import PackageNotFoundError, version
 
-from dsl.diagnostics import MgError
+from dsl.core.diagnostics import MgError
 
-from . import commands
-from .output import print_diagnostics
+from mgc import commands
+from mgc.output import print_diagnostics
 
 
 def _version() -> str:

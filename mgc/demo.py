@@ -24,11 +24,11 @@ from typing import Any, Callable
 
 import grammars
 from dsl import check_file
-from dsl.diagnostics import MgError, Severity
-from dsl.serialize import domain_to_json
+from dsl.core.diagnostics import MgError, Severity
+from dsl.compiled.serialize import domain_to_json
 
-from .progress import Progress
-from .output import atomic_write, format_diagnostic
+from mgc.progress import Progress
+from mgc.output import atomic_write, format_diagnostic
 
 DEFAULT_OUT = "mgc-demo"
 
@@ -182,8 +182,8 @@ def stage_grammars(ctx: DemoContext) -> dict:
 
 def stages() -> tuple[Stage, ...]:
     """The demo's stages in order, with their dependencies."""
-    from . import demo_assembly as asm
-    from . import demo_teleop as tele
+    from mgc import demo_assembly as asm
+    from mgc import demo_teleop as tele
 
     return (
         Stage("grammars", "setup", "Check and compile every shipped grammar", (), stage_grammars),
@@ -232,7 +232,7 @@ def run_demo(options: DemoOptions, progress: Progress | None = None,
     seconds = time.perf_counter() - started
     files = {"report": str(options.out / "report.html"), "summary": str(options.out / "summary.json")}
     result = DemoResult(options, tuple(outcomes), seconds, files)
-    from .report import write_report
+    from mgc.report import write_report
 
     write_report(result, ctx.results)
     return result

@@ -19,10 +19,10 @@ from dsl import load
 from dsl.automata import equivalent, format_regex
 from dsl.learn import mg_document, read_demonstrations, seed_stages
 
-from .demo import DemoContext, StageFailed
-from .output import atomic_write
-from .report import dfa_svg
-from .simulate import automaton_dfa, simulate
+from mgc.demo import DemoContext, StageFailed
+from mgc.output import atomic_write
+from mgc.report import dfa_svg
+from mgc.simulate import automaton_dfa, simulate
 
 GRAMMAR = "assembly.mg"
 DEMONSTRATIONS = ("demos", "fig8.txt")

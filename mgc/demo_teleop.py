@@ -10,10 +10,10 @@ from __future__ import annotations
 from dsl import load
 from dsl.ccg import derivation_to_json, format_derivation, parse_command
 from dsl.htn import plan
-from dsl.lam import format_term
+from dsl.core.lam import format_term
 
-from .demo import DemoContext, StageFailed
-from .run import run_pipeline
+from mgc.demo import DemoContext, StageFailed
+from mgc.run import run_pipeline
 
 COMMAND = "robot pick up the wooden block from the ground"
 """The seed's example command (Section IV)."""

@@ -5,10 +5,10 @@ Kept out of `mgc/commands/plan.py` so that the plan command stays thin: it asks 
 """
 from __future__ import annotations
 
-from dsl.diagnostics import MgError, Span, error
+from dsl.core.diagnostics import MgError, Span, error
 from dsl.hddl import Imported, format_ipc, parse_ipc, read_hddl, to_document
 
-from .output import print_diagnostics
+from mgc.output import print_diagnostics
 
 
 def load_domain(args):

@@ -25,16 +25,16 @@ from typing import Callable, Sequence
 import dsl
 import grammars
 from dsl.ccg import parse_command
-from dsl.diagnostics import MgError, Span, error
+from dsl.core.diagnostics import MgError, Span, error
 from dsl.htn import Plan, parse_task, plan, task_network
-from dsl.ir import Domain
-from dsl.network import TaskNetwork
+from dsl.core.ir import Domain
+from dsl.core.network import TaskNetwork
 from dsl.recognize import Recognizer, Report
 from kinematics import Execution, execute, load_scene, load_urdf, make_simulation
 from kinematics import routines
 from kinematics.scene import Scene
 
-from .output import atomic_write
+from mgc.output import atomic_write
 
 
 def motion_registry() -> dict:

@@ -29,11 +29,11 @@ import numpy as np
 
 import dsl
 import grammars
-from dsl.assembly import (BAR, SCREW, Connection, ConnectionGraph, ObjectId, Pose, format_symbol,
+from dsl.assembly.model import (BAR, SCREW, Connection, ConnectionGraph, ObjectId, Pose, format_symbol,
                           graph_from_symbols, load_kit, parse_symbol)
 from dsl.automata import Dfa, from_strings, minimize, parse_regex, thompson, words
-from dsl.diagnostics import MgError, Span, error
-from dsl.ir import AutomatonDecl, Call, Domain, GrammarDecl, NonterminalRef, Num
+from dsl.core.diagnostics import MgError, Span, error
+from dsl.core.ir import AutomatonDecl, Call, Domain, GrammarDecl, NonterminalRef, Num
 from dsl.mg import OnlineParser, Supervisor, TraceEntry, compile_grammar, task_grammar
 from kinematics import Gains, fk, load_urdf
 from kinematics.task_control import ArmChain
@@ -41,8 +41,8 @@ from kinematics.assembly_world import (E_REACH, FINGER_OPEN, HOME, AssemblyWorld
                                        loose_layout, site_layout, up_front_reach, part_name, part_transform, placement_order, planar_pose,
                                        tcp_yaw, tilt, x4_of, YAW_SCALE)
 
-from .bindings import PLACED_TOLERANCE, assembly_registry
-from .output import atomic_write
+from mgc.bindings import PLACED_TOLERANCE, assembly_registry
+from mgc.output import atomic_write
 
 E_NO_AUTOMATON = "E530"
 """The file declares no automaton (or not the one asked for) to take the assembly string from."""
@@ -405,7 +405,7 @@ def _judge(plant: AssemblyPlant, graph: ConnectionGraph, kit) -> list[dict]:
 def _read_graph(plant: AssemblyPlant, graph: ConnectionGraph, kit) -> frozenset[Connection]:
     """The connections the final part poses make: a screw whose axis passes within 3 mm of a hole of a bar
     it reaches down through."""
-    from dsl.assembly import PointRef
+    from dsl.assembly.model import PointRef
 
     found = set()
     screw = kit.screw

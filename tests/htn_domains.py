@@ -2,9 +2,9 @@
 domain (Section V.B), an interleaving domain, a lifted multi-object domain and a recursive one."""
 from __future__ import annotations
 
-from dsl.ir import (Affordance, Atom, Domain, Method, ObjectDecl, Operator, Param, PredicateDecl, Subtask,
+from dsl.core.ir import (Affordance, Atom, Domain, Method, ObjectDecl, Operator, Param, PredicateDecl, Subtask,
                     TaskDecl, TypeDecl)
-from dsl.network import TaskInstance, TaskNetwork
+from dsl.core.network import TaskInstance, TaskNetwork
 
 
 def A(pred: str, *args: str, neg: bool = False) -> Atom:

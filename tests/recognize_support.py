@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from itertools import product
 
-from dsl.ir import Domain
+from dsl.core.ir import Domain
 from dsl.recognize import Recognizer
 
 

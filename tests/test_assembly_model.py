@@ -8,12 +8,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from dsl.assembly import (BAR, SCREW, Connection, ConnectionGraph, ObjectId, PointRef, canonical_symbols,
+from dsl.assembly.model import (BAR, SCREW, Connection, ConnectionGraph, ObjectId, PointRef, canonical_symbols,
                           diff_symbols, format_symbol, graph_diff, graph_edges, graph_from_symbols, graph_nodes,
                           load_kit, parse_symbol, parse_symbols, plan_layout, point_position, renumber,
                           same_assembly)
-from dsl.assembly_layout import layout_conflicts
-from dsl.diagnostics import MgError
+from dsl.assembly.layout import layout_conflicts
+from dsl.core.diagnostics import MgError
 from seed_fig8 import FIG8
 
 
@@ -156,7 +156,7 @@ def test_section_VI_B_layout_closes_the_fig8_triangle(kit):
 
 
 def test_layout_of_a_tree_and_an_origin(kit):
-    from dsl.assembly import Pose
+    from dsl.assembly.model import Pose
     g = graph_from_symbols(["1.0-0→0.0-0", "1.0-0→0.1-2", "1.1-0→0.1-1", "1.1-0→0.2-0"], kit)
     origin = Pose(0.2, -0.1, 0.5)
     poses = plan_layout(g, kit, origin)
@@ -178,7 +178,7 @@ def test_loop_that_cannot_close_is_an_error(kit):
 @given(st.floats(-0.3, 0.3), st.floats(-0.3, 0.3), st.floats(-math.pi, math.pi),
        st.sets(st.integers(0, 2), min_size=2, max_size=3))
 def test_bar_pose_from_its_screws_positions(x, y, theta, holes):
-    from dsl.assembly import Pose, bar_pose
+    from dsl.assembly.model import Pose, bar_pose
     kit = load_kit()
     bar = kit.bar("bar3")
     truth = Pose(x, y, theta)
@@ -192,7 +192,7 @@ def test_bar_pose_from_its_screws_positions(x, y, theta, holes):
 
 
 def test_layout_places_each_bar_where_its_screws_are(kit):
-    from dsl.assembly import bar_pose
+    from dsl.assembly.model import bar_pose
     g = graph_from_symbols(FIG8[0], kit)
     poses = plan_layout(g, kit)
     for b in (o for o in poses if o.type == BAR):

@@ -7,7 +7,7 @@ from dsl.automata import (accepts, brzozowski, complement, determinize, equivale
                           intersection, is_empty, minimize, parse_regex, shortest_word, thompson, word_regex,
                           words)
 from dsl.automata.regex import union as regex_union
-from dsl.diagnostics import LimitExceeded
+from dsl.core.diagnostics import LimitExceeded
 
 FIG8 = [
     ["1.0-0→0.0-0", "1.0-0→0.1-0", "1.1-0→0.0-1", "1.2-0→0.1-1", "1.1-0→0.2-0", "1.2-0→0.2-1"],
@@ -107,7 +107,7 @@ def test_dot_output_draws_states_start_and_labels():
 
 
 def test_regex_errors_are_located():
-    from dsl.diagnostics import MgError
+    from dsl.core.diagnostics import MgError
     with pytest.raises(MgError) as info:
         parse_regex('a (b | "c', "f.mg", 3, 20)
     d = info.value.diagnostics[0]

@@ -5,14 +5,14 @@ import pytest
 
 import dsl
 import grammars
-from dsl.category import Atomic, Functor, SetFunctor
+from dsl.core.category import Atomic, Functor, SetFunctor
 from dsl.ccg import format_derivation, parse_chart, parse_command, unify
 from dsl.ccg.chart import Derivation
 from dsl.ccg.rules import (Sign, backward_application, backward_composition, backward_crossed_composition,
                            forward_application, forward_composition, forward_raise, raise_targets)
-from dsl.diagnostics import MgError
-from dsl.lam import App, Const, Lam, Var, format_term
-from dsl.parser import parse_category, parse_term
+from dsl.core.diagnostics import MgError
+from dsl.core.lam import App, Const, Lam, Var, format_term
+from dsl.frontend.parser import parse_category, parse_term
 
 NP, N, S, PP = Atomic("NP"), Atomic("N"), Atomic("S"), Atomic("PP")
 
@@ -330,7 +330,7 @@ def test_lexicon_terms_are_applied_as_lambda_terms():
 from hypothesis import HealthCheck, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
-from dsl.category import Category  # noqa: E402
+from dsl.core.category import Category  # noqa: E402
 from dsl.ccg.chart import build_chart  # noqa: E402
 from dsl.ccg.command import lexical_signs  # noqa: E402
 from dsl.ccg.rules import RaiseTargets  # noqa: E402

@@ -1,4 +1,4 @@
-"""Bounded ambiguity (dsl.cfg_ambiguity) and inclusion of a CFG in a regular language (dsl.cfg_regular)."""
+"""Bounded ambiguity (dsl.cfg.ambiguity) and inclusion of a CFG in a regular language (dsl.cfg.regular)."""
 from __future__ import annotations
 
 import itertools
@@ -8,10 +8,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from dsl.automata.fa import Dfa, accepts
-from dsl.cfg import Cfg
-from dsl.cfg_ambiguity import ParseTree, find_ambiguity
-from dsl.cfg_regular import cfg_counterexample, cfg_intersection_word, cfg_within
-from dsl.diagnostics import LimitExceeded
+from dsl.cfg.grammar import Cfg
+from dsl.cfg.ambiguity import ParseTree, find_ambiguity
+from dsl.cfg.regular import cfg_counterexample, cfg_intersection_word, cfg_within
+from dsl.core.diagnostics import LimitExceeded
 
 
 def _leaves(tree) -> tuple[str, ...]:

@@ -6,11 +6,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from dsl.cfg import (END, EPSILON, Cfg, cfg_from_grammar, cyclic_nonterminals, first_follow, first_of,
+from dsl.cfg.grammar import (END, EPSILON, Cfg, cfg_from_grammar, cyclic_nonterminals, first_follow, first_of,
                      first_sets, guard_terminal, guards, left_recursion, ll1_table, nullable, productive, reachable,
                      shortest_words, trim, undefined)
-from dsl.diagnostics import MgError
-from dsl.ir import (Assign, BinOp, Call, GrammarDecl, Guard, Name, NonterminalRef, Num, Production,
+from dsl.core.diagnostics import MgError
+from dsl.core.ir import (Assign, BinOp, Call, GrammarDecl, Guard, Name, NonterminalRef, Num, Production,
                     SemanticAction, Terminal, UnOp)
 
 # The dragon book's grammar 4.28: E → T E', E' → + T E' | ε, T → F T', T' → * F T' | ε, F → ( E ) | id
@@ -272,9 +272,9 @@ def test_cfg_from_grammar_rejects_empty_and_reserved_with_their_own_codes():
     """E523/E524 belong to the grammar algorithms (E501/E502 are the regular-expression reader's)."""
     import pytest
 
-    from dsl.cfg import END, cfg_from_grammar
-    from dsl.diagnostics import MgError, Span
-    from dsl.ir import GrammarDecl, Production, Terminal
+    from dsl.cfg.grammar import END, cfg_from_grammar
+    from dsl.core.diagnostics import MgError, Span
+    from dsl.core.ir import GrammarDecl, Production, Terminal
 
     span = Span("g.mg", 4, 1, 4, 8)
     with pytest.raises(MgError) as empty:

@@ -41,5 +41,5 @@ def test_every_emitted_code_is_documented():
 def test_the_automata_and_grammar_packages_do_not_share_codes():
     """The two places that clashed once (regex reader and CFG algorithms) keep separate codes."""
     owners = emitted_codes()
-    shared = {c: o for c, o in owners.items() if {"dsl/automata", "dsl/cfg.py"} <= o}
+    shared = {c: o for c, o in owners.items() if {"dsl/automata", "dsl/cfg/grammar.py"} <= o}
     assert shared == {}

@@ -1,10 +1,10 @@
-"""dsl.files: a failed write never clobbers an earlier result, and files get ordinary permissions."""
+"""dsl.core.files: a failed write never clobbers an earlier result, and files get ordinary permissions."""
 import os
 import stat
 
 import pytest
 
-from dsl.files import atomic_open, atomic_write
+from dsl.core.files import atomic_open, atomic_write
 
 
 def test_atomic_write_replaces_with_ordinary_permissions(tmp_path):

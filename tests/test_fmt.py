@@ -1,4 +1,4 @@
-"""`dsl.fmt` and `mgc fmt`: one canonical layout that keeps every token and comment, idempotent."""
+"""`dsl.frontend.fmt` and `mgc fmt`: one canonical layout that keeps every token and comment, idempotent."""
 from __future__ import annotations
 
 import dataclasses
@@ -9,10 +9,10 @@ from pathlib import Path
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from dsl import ast
-from dsl.diagnostics import MgError
-from dsl.fmt import format_source, is_formatted
-from dsl.parser import parse_module
+from dsl.frontend import ast
+from dsl.core.diagnostics import MgError
+from dsl.frontend.fmt import format_source, is_formatted
+from dsl.frontend.parser import parse_module
 from mgc.cli import main
 
 GRAMMARS = sorted((Path(__file__).parent.parent / "grammars").glob("*.mg"))

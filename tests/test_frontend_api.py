@@ -4,9 +4,9 @@ from __future__ import annotations
 import pytest
 
 import dsl
-from dsl import ir
-from dsl.category import Atomic, Functor
-from dsl.lam import App, Const, Lam, Var
+from dsl.core import ir
+from dsl.core.category import Atomic, Functor
+from dsl.core.lam import App, Const, Lam, Var
 
 SMALL = r"""
 domain tiny

@@ -4,8 +4,8 @@ from __future__ import annotations
 import pytest
 
 import dsl
-from dsl.codes import CODES, MAX_DIAGNOSTICS
-from dsl.parser import MAX_NESTING_DEPTH
+from dsl.core.codes import CODES, MAX_DIAGNOSTICS
+from dsl.frontend.parser import MAX_NESTING_DEPTH
 
 BASE = """domain d
 types object, block < object, location

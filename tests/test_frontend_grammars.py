@@ -13,9 +13,9 @@ import pytest
 
 import dsl
 import grammars
-from dsl.lam import alpha_equal, beta_normal
-from dsl.parser import parse_regex, parse_term
-from dsl.serialize import domain_to_json
+from dsl.core.lam import alpha_equal, beta_normal
+from dsl.frontend.parser import parse_regex, parse_term
+from dsl.compiled.serialize import domain_to_json
 from mgc.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -134,7 +134,7 @@ def test_fig8_strings_inline_and_in_the_demonstration_file(assembly):
 
 
 def test_fig12_trapezoid_uses_the_corrected_acceleration_terms(assembly):
-    from dsl.cfg import expr_text
+    from dsl.cfg.grammar import expr_text
     g = assembly.grammar_map["trapezoid"]
     assert [p.lhs for p in g.productions] == ["T1", "T2", "T3", "T4"] and g.start == "T1"
     rules = {p.lhs: {i.target: expr_text(i.value) for s in p.rhs if hasattr(s, "items") for i in s.items}
@@ -151,7 +151,7 @@ def test_fig13_pick_and_place_grammar(assembly):
     assert {"P", "pick", "place", "move", "grasp", "ungrasp"} <= set(heads)
     connect = [p for p in g.productions if p.lhs == "connect"]
     assert len(connect) >= 2 and connect[0].rhs[-1].name == "connect"  # the recursive alternative first
-    from dsl.cfg import expr_text
+    from dsl.cfg.grammar import expr_text
     assert expr_text(connect[0].rhs[0].expr) == "not placed(o_i)"  # [¬placed(o_i)] as in Fig. 13
     assert {c.property for c in assembly.claims} == {"within", "equivalent", "ll1"}
 
@@ -196,4 +196,4 @@ def test_wheel_contains_the_shipped_grammars(tmp_path):
         pytest.skip(f"wheel build tooling unavailable here (offline?): {run.stderr.strip()[-300:]}")
     wheel_file = next((tmp_path / "dist").glob("motion_grammar-*.whl"))
     names = set(zipfile.ZipFile(wheel_file).namelist())
-    assert {"grammars/pick_up.mg", "grammars/assembly.mg", "grammars/demos/fig8.txt", "dsl/mg.lark"} <= names
+    assert {"grammars/pick_up.mg", "grammars/assembly.mg", "grammars/demos/fig8.txt", "dsl/frontend/mg.lark"} <= names

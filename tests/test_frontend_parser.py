@@ -1,13 +1,14 @@
-"""The λ-term and category parts of the `.mg` grammar (dsl.parser.parse_term / parse_category)."""
+"""The λ-term and category parts of the `.mg` grammar (dsl.frontend.parser.parse_term / parse_category)."""
 from __future__ import annotations
 
 import pytest
 
-from dsl.category import Atomic, Functor, SetFunctor
-from dsl.diagnostics import MgError
-from dsl.lam import App, Const, Lam, Var
-from dsl.parser import MAX_NESTING_DEPTH, parse_category, parse_expr, parse_regex, parse_term
-from dsl import ast, ir
+from dsl.core.category import Atomic, Functor, SetFunctor
+from dsl.core.diagnostics import MgError
+from dsl.core.lam import App, Const, Lam, Var
+from dsl.frontend.parser import MAX_NESTING_DEPTH, parse_category, parse_expr, parse_regex, parse_term
+from dsl.frontend import ast
+from dsl.core import ir
 
 
 def test_bound_names_are_vars_and_free_names_consts():

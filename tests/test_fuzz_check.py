@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 import dsl
 import grammars
-from dsl.parser import DECLARATION_KEYWORDS, split_declarations
+from dsl.frontend.parser import DECLARATION_KEYWORDS, split_declarations
 from mgc.cli import main
 
 SHIPPED = [p.read_bytes() for p in grammars.shipped_grammars()]

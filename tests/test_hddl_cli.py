@@ -6,7 +6,7 @@ from pathlib import Path
 
 import dsl
 from dsl.hddl import parse_ipc, read_hddl, to_document
-from dsl.plancheck import check_plan
+from dsl.htn.checker import check_plan
 from mgc.cli import main
 
 FIXTURES = Path(__file__).parent / "fixtures" / "hddl"

@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 
 import dsl
-from dsl.diagnostics import MgError
+from dsl.core.diagnostics import MgError
 from dsl.hddl import export_hddl, import_hddl, read_hddl, write_mg
 from dsl.hddl.export import AFFORDS
 from dsl.htn import enumerate_plans, task_network

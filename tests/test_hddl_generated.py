@@ -13,7 +13,7 @@ import hddl_gen as gen  # noqa: E402
 
 from dsl.hddl import format_ipc, import_hddl, parse_ipc, to_document  # noqa: E402
 from dsl.htn import plan  # noqa: E402
-from dsl.plancheck import check_plan  # noqa: E402
+from dsl.htn.checker import check_plan  # noqa: E402
 
 
 @pytest.mark.parametrize("problem", [gen.blocks(6), gen.blocks(6, ordered=False), gen.blocks(6, with_goal=True),

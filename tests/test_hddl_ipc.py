@@ -1,5 +1,5 @@
 """The IPC 2020 HTN plan format: written from verified plans, parsed back into the same plan and tree, and
-rebuilt into a plan document that `dsl.plancheck` accepts; malformed files are located errors."""
+rebuilt into a plan document that `dsl.htn.checker` accepts; malformed files are located errors."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -7,11 +7,11 @@ from pathlib import Path
 import pytest
 
 import dsl
-from dsl.diagnostics import MgError
+from dsl.core.diagnostics import MgError
 from dsl.hddl import format_ipc, parse_ipc, read_hddl, to_document
 from dsl.htn import enumerate_plans, plan, task_network
 from dsl.htn.tasks import parse_task
-from dsl.plancheck import check_plan
+from dsl.htn.checker import check_plan
 
 ROOT = Path(__file__).parent.parent
 FIXTURES = Path(__file__).parent / "fixtures" / "hddl"

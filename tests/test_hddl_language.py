@@ -3,9 +3,9 @@ the initial task network (``init tasks``) — checked by `mgc check`, honoured b
 from __future__ import annotations
 
 import dsl
-from dsl.diagnostics import MgError
+from dsl.core.diagnostics import MgError
 from dsl.htn import plan
-from dsl.plancheck import check_plan
+from dsl.htn.checker import check_plan
 
 import pytest
 

@@ -1,5 +1,5 @@
 """The HDDL reader: every construct of the IPC fragment on small domains of our own, plans checked by
-`dsl.plancheck`, and every error located (file:line:col) with the construct named."""
+`dsl.htn.checker`, and every error located (file:line:col) with the construct named."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -7,10 +7,10 @@ from pathlib import Path
 import pytest
 
 import dsl
-from dsl.diagnostics import MgError
+from dsl.core.diagnostics import MgError
 from dsl.hddl import hddl_to_mg, import_hddl, read_hddl, write_mg
 from dsl.htn import enumerate_plans, plan
-from dsl.plancheck import check_plan
+from dsl.htn.checker import check_plan
 from mgc.cli import main
 
 FIXTURES = Path(__file__).parent / "fixtures" / "hddl"

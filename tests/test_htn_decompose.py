@@ -6,8 +6,8 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from dsl.htn import decompose
-from dsl.ir import Method, Param, Subtask
-from dsl.network import TaskInstance, TaskNetwork
+from dsl.core.ir import Method, Param, Subtask
+from dsl.core.network import TaskInstance, TaskNetwork
 
 from htn_domains import method, network
 

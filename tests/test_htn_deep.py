@@ -66,7 +66,7 @@ def test_deep_plan_text_rendering(deep_domain, capsys):
 
 
 def test_json_deeper_than_the_bound_is_refused_not_a_crash():
-    from dsl.diagnostics import MgError
+    from dsl.core.diagnostics import MgError
     from mgc.output import MAX_JSON_DEPTH
 
     with pytest.raises(MgError) as read:

@@ -9,8 +9,8 @@ from __future__ import annotations
 from hypothesis import HealthCheck, given, settings, strategies as st
 
 from dsl.htn import enumerate_plans
-from dsl.ir import Atom, Domain, Method, Operator, PredicateDecl, Subtask, TaskDecl
-from dsl.network import TaskInstance, TaskNetwork
+from dsl.core.ir import Atom, Domain, Method, Operator, PredicateDecl, Subtask, TaskDecl
+from dsl.core.network import TaskInstance, TaskNetwork
 
 PROPS = ("p0", "p1", "p2")
 OPS = ("o0", "o1", "o2")

@@ -1,4 +1,4 @@
-"""The independent plan checker `dsl.plancheck`: valid plans pass, tampered plans and trees are rejected."""
+"""The independent plan checker `dsl.htn.checker`: valid plans pass, tampered plans and trees are rejected."""
 from __future__ import annotations
 
 import copy
@@ -6,8 +6,8 @@ from pathlib import Path
 
 import dsl
 from dsl.htn import parse_task, plan, task_network
-from dsl.ir import Domain, Method, Operator, Subtask, TaskDecl
-from dsl.plancheck import check_plan
+from dsl.core.ir import Domain, Method, Operator, Subtask, TaskDecl
+from dsl.htn.checker import check_plan
 
 HERE = Path(__file__).parent / "fixtures" / "htn"
 

@@ -11,8 +11,8 @@ import grammars
 from dsl.htn import (MAX_DEPTH, MAX_NODES, NoPlan, PlanLimitExceeded, State, enumerate_plans, parse_task, plan,
                      task_network)
 from dsl.htn.ground import apply_action
-from dsl.ir import ObjectDecl, TypeDecl, Affordance
-from dsl.diagnostics import MgError
+from dsl.core.ir import ObjectDecl, TypeDecl, Affordance
+from dsl.core.diagnostics import MgError
 
 from htn_domains import A, SEED_PLANS, interleave_domain, network, op, pick_up_domain, stack_domain
 

@@ -13,13 +13,13 @@ import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 
 import dsl
-from dsl.diagnostics import MgError
+from dsl.core.diagnostics import MgError
 from dsl.htn import parse_task, task_network
 from dsl.htn.compiled import chain_order, compile_domain
 from dsl.htn.search import Limits, _Search
 from dsl.htn.sequential import sequential_order
-from dsl.ir import Atom, Domain, Method, Operator, Param, PredicateDecl, Subtask, TaskDecl
-from dsl.network import TaskInstance, TaskNetwork
+from dsl.core.ir import Atom, Domain, Method, Operator, Param, PredicateDecl, Subtask, TaskDecl
+from dsl.core.network import TaskInstance, TaskNetwork
 from tests.htn_domains import loop_domain, pick_up_domain, stack_domain
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -154,7 +154,7 @@ def chain_domains(draw):
         for i in range(draw(st.integers(1, 2))):
             methods.append(draw(chain_method(f"{task}_{i}", task, ("o0", "o1", "o2") + tasks)))
     init = tuple(Atom(p, (o,)) for p, o in draw(st.sets(st.tuples(st.sampled_from(PROPS), st.sampled_from(OBJECTS)))))
-    from dsl.ir import ObjectDecl, TypeDecl
+    from dsl.core.ir import ObjectDecl, TypeDecl
     return Domain("chains", types=(TypeDecl("thing"),), objects=tuple(ObjectDecl(o, "thing") for o in OBJECTS),
                   predicates=tuple(PredicateDecl(p, (Param("o", "thing"),)) for p in PROPS), init=init,
                   operators=tuple(ops), tasks=tuple(TaskDecl(t) for t in tasks), methods=tuple(methods))

@@ -9,7 +9,7 @@ from hypothesis import given, settings, strategies as st
 
 from dsl.htn.ground import Typing, run_join, unify
 from dsl.htn.state import State
-from dsl.ir import Atom, Domain, ObjectDecl, TypeDecl
+from dsl.core.ir import Atom, Domain, ObjectDecl, TypeDecl
 
 DOMAIN = Domain("u", types=(TypeDecl("thing"), TypeDecl("block", "thing"), TypeDecl("ball", "thing")),
                 objects=(ObjectDecl("a", "block"), ObjectDecl("b", "block"), ObjectDecl("c", "ball"),

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 import grammars
-from dsl.diagnostics import MgError
-from dsl.network import TaskInstance
+from dsl.core.diagnostics import MgError
+from dsl.core.network import TaskInstance
 from kinematics import Segment, execute, load_scene, load_urdf, make_simulation
 from kinematics import routines as r
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import grammars
-from dsl.diagnostics import MgError
+from dsl.core.diagnostics import MgError
 from kinematics import fk, load_urdf
 from kinematics.urdf import resolve_filename
 

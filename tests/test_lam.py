@@ -7,8 +7,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from dsl.diagnostics import LimitExceeded
-from dsl.lam import (BETA_STEP_LIMIT, App, Const, Lam, Var, alpha_equal, apply, beta_normal, canonical,
+from dsl.core.diagnostics import LimitExceeded
+from dsl.core.lam import (BETA_STEP_LIMIT, App, Const, Lam, Var, alpha_equal, apply, beta_normal, canonical,
                      flatten_apps, format_term, free_vars, is_beta_normal, names, normalize_lf, substitute)
 
 VAR_NAMES = ("x", "y", "z", "p")
@@ -202,13 +202,13 @@ def test_canonical_names_avoid_constants():
 
 def _parse_term():
     try:
-        module = importlib.import_module("dsl.parser")
+        module = importlib.import_module("dsl.frontend.parser")
     except ImportError:
         return None
     return getattr(module, "parse_term", None)
 
 
-@pytest.mark.skipif(_parse_term() is None, reason="dsl.parser.parse_term has not landed yet")
+@pytest.mark.skipif(_parse_term() is None, reason="dsl.frontend.parser.parse_term has not landed yet")
 @settings(max_examples=100, deadline=None)
 @given(terms())
 def test_format_then_parse_is_identity(t):

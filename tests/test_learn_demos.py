@@ -5,7 +5,7 @@ import json
 
 import pytest
 
-from dsl.diagnostics import MgError
+from dsl.core.diagnostics import MgError
 from dsl.learn import parse_demonstrations, read_demonstrations, read_sample
 from grammars import __file__ as grammars_init
 from pathlib import Path

@@ -150,7 +150,7 @@ def test_rpni_needs_negatives_to_stay_specific_and_rejects_contradictions():
     assert accepts(rpni(positive), tuple("ba"))  # no negatives: everything over the alphabet
     specific = rpni(positive, [tuple("a"), tuple("b"), tuple("ba"), tuple("aa"), tuple("bb")])
     assert accepts(specific, tuple("ababab")) and not accepts(specific, tuple("ba"))
-    from dsl.diagnostics import MgError
+    from dsl.core.diagnostics import MgError
     with pytest.raises(MgError):
         learn(Sample((tuple("ab"),), (tuple("ab"),)), "rpni")
 

@@ -6,8 +6,8 @@ from pathlib import Path
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from dsl.loader import check_source
-from dsl.parser import parse_module
+from dsl.frontend.loader import check_source
+from dsl.frontend.parser import parse_module
 from mgc.lsp.incremental import MAX_SEPARATE_PARSES, ParseCache, check_incremental, parse_incremental
 
 GRAMMARS = sorted((Path(__file__).parent.parent / "grammars").glob("*.mg"))

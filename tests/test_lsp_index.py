@@ -7,8 +7,8 @@ from pathlib import Path
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from dsl.loader import check_source
-from dsl.parser import parse_module
+from dsl.frontend.loader import check_source
+from dsl.frontend.parser import parse_module
 from mgc.lsp.complete import complete
 from mgc.lsp.describe import TOKEN_TYPES, document_symbols, folding_ranges, hover_text, semantic_tokens
 from mgc.lsp.index import build_index

@@ -10,8 +10,8 @@ import pytest_lsp
 from lsprotocol import types as lsp
 from pytest_lsp import ClientServerConfig, LanguageClient, client_capabilities
 
-from dsl.fmt import format_source
-from dsl.loader import check_source
+from dsl.frontend.fmt import format_source
+from dsl.frontend.loader import check_source
 
 pytestmark = pytest.mark.asyncio(loop_scope="module")
 

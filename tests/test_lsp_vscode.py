@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from dsl.parser import DECLARATION_KEYWORDS
+from dsl.frontend.parser import DECLARATION_KEYWORDS
 
 VSCODE = Path(__file__).parent.parent / "editors" / "vscode"
 NPM_INSTALL_SECONDS = 240

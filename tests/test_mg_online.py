@@ -9,8 +9,8 @@ import pytest
 
 import dsl
 from dsl.automata import from_strings, parse_regex, thompson, minimize
-from dsl.diagnostics import MgError
-from dsl.ir import NonterminalRef
+from dsl.core.diagnostics import MgError
+from dsl.core.ir import NonterminalRef
 from dsl.mg import (E_ARITY, E_NOT_LL1, E_UNBOUND, OnlineParser, Refusal, Supervisor, compile_grammar,
                     run_offline, task_grammar)
 from kinematics.profiles import Trapezoid

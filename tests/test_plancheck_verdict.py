@@ -1,4 +1,4 @@
-"""The checker's verdict (`dsl.plancheck_verdict`) is sound: it accepts a plan only when the diagnosing pass
+"""The checker's verdict (`dsl.htn.verdict`) is sound: it accepts a plan only when the diagnosing pass
 finds nothing wrong with it, and it accepts what the planner produces (so that the lean pass is the one
 that runs on every `plan` call).
 
@@ -18,10 +18,10 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 
 import dsl
 from dsl.htn import parse_task, plan, task_network
-from dsl.ir import Atom, Domain, Method, ObjectDecl, Operator, Param, PredicateDecl, Subtask, TaskDecl, TypeDecl
-from dsl.plancheck import check_plan, diagnose_plan
+from dsl.core.ir import Atom, Domain, Method, ObjectDecl, Operator, Param, PredicateDecl, Subtask, TaskDecl, TypeDecl
+from dsl.htn.checker import check_plan, diagnose_plan
 from dsl.htn import Plan
-from dsl.plancheck_verdict import plan_is_valid, result_is_valid
+from dsl.htn.verdict import plan_is_valid, result_is_valid
 from tests.htn_domains import interleave_domain, stack_domain
 
 ROOT = Path(__file__).resolve().parents[1]

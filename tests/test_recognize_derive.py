@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 import dsl
 import grammars
-from dsl.ir import Domain, Method, Operator, Subtask, TaskDecl
+from dsl.core.ir import Domain, Method, Operator, Subtask, TaskDecl
 from dsl.recognize import Recognizer, derive, derive_recognition, format_recognition
 from recognize_support import accepted, ground_actions, linearizations
 

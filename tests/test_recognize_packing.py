@@ -12,8 +12,8 @@ from hypothesis import strategies as st
 
 import dsl
 import grammars
-from dsl.category import Atomic, Functor, SetFunctor
-from dsl.ir import Domain, ObjectDecl, Operator, Param, RecEntry, Recognition, TypeDecl
+from dsl.core.category import Atomic, Functor, SetFunctor
+from dsl.core.ir import Domain, ObjectDecl, Operator, Param, RecEntry, Recognition, TypeDecl
 from dsl.recognize import Recognizer, derive_recognition
 from dsl.recognize.pack import ALL, EXACT, OBJECT
 

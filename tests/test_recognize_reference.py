@@ -13,8 +13,8 @@ from itertools import product
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
-from dsl.category import Atomic, Functor, SetFunctor
-from dsl.ir import Domain, Operator, RecEntry, Recognition
+from dsl.core.category import Atomic, Functor, SetFunctor
+from dsl.core.ir import Domain, Operator, RecEntry, Recognition
 from dsl.recognize import Recognizer
 from dsl.recognize.lexicon import compile_entry
 

@@ -9,7 +9,7 @@ import pytest
 import dsl
 import grammars
 from dsl.ccg import parse_command
-from dsl.network import TaskInstance
+from dsl.core.network import TaskInstance
 from dsl.recognize import Recognizer, derive_recognition
 from dsl.recognize.render import Renderer
 

@@ -12,8 +12,8 @@ from hypothesis import strategies as st
 import dsl
 import grammars
 from dsl.htn import enumerate_plans, task_network
-from dsl.ir import Atom, Domain, Method, ObjectDecl, Operator, Param, Subtask, TaskDecl, TypeDecl
-from dsl.network import TaskInstance
+from dsl.core.ir import Atom, Domain, Method, ObjectDecl, Operator, Param, Subtask, TaskDecl, TypeDecl
+from dsl.core.network import TaskInstance
 from dsl.recognize import Recognizer, derive
 from recognize_support import accepted, linearizations
 

@@ -5,7 +5,7 @@ import pytest
 
 import dsl
 import grammars
-from dsl.diagnostics import MgError
+from dsl.core.diagnostics import MgError
 from dsl.recognize import Recognizer
 
 SEED = ["GO_TO(block1)", "SEARCH(block1)", "MOVE_HAND_TO(block1)", "CLOSE_FINGERS(block1)", "MOVE_HAND_UP(block1)"]

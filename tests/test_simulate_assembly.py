@@ -8,7 +8,7 @@ import pytest
 
 import dsl
 import verify
-from dsl.assembly import ObjectId, Pose, graph_from_symbols, load_kit
+from dsl.assembly.model import ObjectId, Pose, graph_from_symbols, load_kit
 from mgc.cli import main
 from mgc.simulate import simulate
 

@@ -14,8 +14,8 @@ from hypothesis import strategies as st
 
 import dsl
 import grammars
-from dsl.assembly import ObjectId, graph_from_symbols, load_kit, plan_layout
-from dsl.diagnostics import MgError
+from dsl.assembly.model import ObjectId, graph_from_symbols, load_kit, plan_layout
+from dsl.core.diagnostics import MgError
 from kinematics import load_urdf
 from kinematics.assembly_world import ASSEMBLY_ORIGIN, REACH, SITE_Y_MAX, loose_layout, site_layout
 from mgc.cli import main

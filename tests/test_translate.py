@@ -9,10 +9,10 @@ import pytest
 import dsl
 import grammars
 from dsl.ccg import parse_command
-from dsl.diagnostics import MgError
-from dsl.network import TaskInstance, TaskNetwork
-from dsl.parser import parse_term
-from dsl.translate import to_task_network
+from dsl.core.diagnostics import MgError
+from dsl.core.network import TaskInstance, TaskNetwork
+from dsl.frontend.parser import parse_term
+from dsl.ccg.translate import to_task_network
 
 
 @pytest.fixture(scope="module")

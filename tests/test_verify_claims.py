@@ -12,8 +12,8 @@ import pytest
 
 import dsl
 import verify
-from dsl.diagnostics import MgError
-from dsl.ir import (AutomatonDecl, Claim, Domain, GrammarDecl, Method, NonterminalRef, ObjectDecl, Operator,
+from dsl.core.diagnostics import MgError
+from dsl.core.ir import (AutomatonDecl, Claim, Domain, GrammarDecl, Method, NonterminalRef, ObjectDecl, Operator,
                     Param, Production, Subtask, TaskDecl, Terminal, TypeDecl)
 from verify import Status, VerifyOptions
 

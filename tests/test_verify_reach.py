@@ -8,7 +8,7 @@ import json
 import pytest
 
 import grammars
-from dsl.assembly import ObjectId, Pose, graph_from_symbols, load_kit
+from dsl.assembly.model import ObjectId, Pose, graph_from_symbols, load_kit
 from kinematics import load_urdf
 from kinematics.assembly_world import loose_layout, part_transform, site_layout, up_front_reach
 from mgc.cli import main

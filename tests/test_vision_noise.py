@@ -6,8 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from dsl.assembly import load_kit
-from dsl.diagnostics import MgError
+from dsl.assembly.model import load_kit
+from dsl.core.diagnostics import MgError
 from vision import CameraPose, Intrinsics, NoiseModel, ScriptOptions, read_sequence, synthesize
 from vision.noise import apply_noise
 from vision.render import HAND_ID, Renderer
@@ -80,7 +80,7 @@ def test_scene_ground_truth_follows_the_sequence():
 def test_random_assemblies_are_canonical_and_scriptable():
     kit = load_kit()
     rng = np.random.default_rng(3)
-    from dsl.assembly import canonical_symbols
+    from dsl.assembly.model import canonical_symbols
     for i in range(5):
         seq = random_sequence(rng, kit)
         assert canonical_symbols(seq, kit) == seq

@@ -11,7 +11,7 @@ import json
 import numpy as np
 import pytest
 
-from dsl.assembly import graph_from_symbols, load_kit, same_assembly
+from dsl.assembly.model import graph_from_symbols, load_kit, same_assembly
 from mgc.cli import main
 from seed_fig8 import FAST_SCRIPT, FIG8
 from vision import (NoiseModel, ScriptOptions, random_sequence, symbols_from_recording, symbols_from_recordings,
@@ -83,7 +83,7 @@ def test_dask_local_cluster(recordings):
 
 
 def test_recordings_errors_are_collected(recordings, tmp_path):
-    from dsl.diagnostics import MgError
+    from dsl.core.diagnostics import MgError
     bad = tmp_path / "bad.npz"
     bad.write_bytes(b"not a zip")
     with pytest.raises(MgError) as exc:
@@ -113,7 +113,7 @@ def test_cli_synth_then_vision_with_debug_images(tmp_path, capsys):
 
 
 def test_a_five_hole_bar_is_recognised_by_its_length(tmp_path):
-    from dsl.assembly import ObjectId
+    from dsl.assembly.model import ObjectId
     seq = ["1.0-0→0.0-1", "1.0-0→0.1-3", "1.1-0→0.1-1"]
     path = tmp_path / "bar5.npz"
     summary = synthesize(seq, path, seed=2, noise=NoiseModel.none(), options=ScriptOptions(seed=2, **FAST),

@@ -8,7 +8,7 @@ import zipfile
 import numpy as np
 import pytest
 
-from dsl.diagnostics import MgError
+from dsl.core.diagnostics import MgError
 from mgc.cli import main
 from vision.recording import FORMAT, VERSION, open_recording, write_recording
 

@@ -8,7 +8,7 @@ import cv2
 import numpy as np
 import pytest
 
-from dsl.assembly import BAR, SCREW, graph_from_symbols, load_kit, plan_layout
+from dsl.assembly.model import BAR, SCREW, graph_from_symbols, load_kit, plan_layout
 from vision import CameraPose, Intrinsics, NoiseModel, ScriptOptions
 from vision.noise import apply_noise
 from vision.pipeline import Processor

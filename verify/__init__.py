@@ -7,11 +7,11 @@ built-in properties), and renderers of a `Report`: ``render(report, fmt)`` with 
 """
 from __future__ import annotations
 
-from .context import VerifyOptions
-from .providers import DEFAULT_PROVIDERS, PropertyProvider
-from .render import FORMATS, render
-from .result import Artefact, Report, Result, Rule, Status
-from .run import run
+from verify.context import VerifyOptions
+from verify.providers import DEFAULT_PROVIDERS, PropertyProvider
+from verify.render import FORMATS, render
+from verify.result import Artefact, Report, Result, Rule, Status
+from verify.run import run
 
 __all__ = ["Artefact", "DEFAULT_PROVIDERS", "FORMATS", "PropertyProvider", "Report", "Result", "Rule", "Status",
            "VerifyOptions", "render", "run"]

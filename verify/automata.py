@@ -17,11 +17,11 @@ from dsl.automata import (Dfa, Nfa, Regex, accepts, determinize, equivalent, for
                           included, is_deterministic, is_minimal, minimize, parse_regex, shortest_word, thompson,
                           to_dot, word_regex, words)
 from dsl.automata.regex import union as regex_union
-from dsl.diagnostics import MgError, Span, error
-from dsl.ir import AutomatonDecl, Claim
+from dsl.core.diagnostics import MgError, Span, error
+from dsl.core.ir import AutomatonDecl, Claim
 
-from .context import Context, Unavailable, error_result, result
-from .result import Artefact, Result, Rule
+from verify.context import Context, Unavailable, error_result, result
+from verify.result import Artefact, Result, Rule
 
 STAGES = {"nfa": "NFA", "dfa": "DFA (subset construction)", "min": "minimum DFA", "minimal": "minimum DFA"}
 

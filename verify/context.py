@@ -10,12 +10,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
-from dsl.cfg_ambiguity import MAX_AMBIGUITY_ENTRIES
-from dsl.cfg_regular import MAX_PRODUCT_ITEMS
-from dsl.diagnostics import MgError, Span
-from dsl.ir import Claim, Domain
+from dsl.cfg.ambiguity import MAX_AMBIGUITY_ENTRIES
+from dsl.cfg.regular import MAX_PRODUCT_ITEMS
+from dsl.core.diagnostics import MgError, Span
+from dsl.core.ir import Claim, Domain
 
-from .result import Result, Status
+from verify.result import Result, Status
 
 DEFAULT_AMBIGUITY_BOUND = 8
 """Longest string the bounded ambiguity search tries when a claim gives no bound (``unambiguous``)."""

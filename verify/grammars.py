@@ -11,16 +11,16 @@ from __future__ import annotations
 from typing import Iterable
 
 from dsl.automata import Dfa, as_dfa
-from dsl.cfg import (END, EPSILON, Cfg, cfg_from_grammar, first_follow, left_recursion, ll1_table, nullable,
+from dsl.cfg.grammar import (END, EPSILON, Cfg, cfg_from_grammar, first_follow, left_recursion, ll1_table, nullable,
                      productive, reachable, shortest_words, undefined)
-from dsl.cfg_ambiguity import find_ambiguity
-from dsl.cfg_regular import cfg_counterexample
-from dsl.diagnostics import MgError, Span
-from dsl.ir import Claim, GrammarDecl
+from dsl.cfg.ambiguity import find_ambiguity
+from dsl.cfg.regular import cfg_counterexample
+from dsl.core.diagnostics import MgError, Span
+from dsl.core.ir import Claim, GrammarDecl
 
-from .automata import spec_automaton
-from .context import Context, error_result, parse_bound, result
-from .result import Artefact, Result, Rule
+from verify.automata import spec_automaton
+from verify.context import Context, error_result, parse_bound, result
+from verify.result import Artefact, Result, Rule
 
 RULES = (
     Rule("grammar.productive", "every nonterminal derives some string of terminals", "check G productive"),

@@ -9,7 +9,7 @@ import shutil
 import subprocess
 from html import escape
 
-from .result import Artefact, Report, Result, Status
+from verify.result import Artefact, Report, Result, Status
 
 DOT_TIMEOUT_S = 10
 """Seconds one `dot` call may take before the page falls back to a table for that automaton."""

@@ -19,12 +19,12 @@ from typing import Iterable, Iterator
 
 import networkx as nx
 
-from dsl.diagnostics import LimitExceeded, MgError, Span
-from dsl.ir import Atom, BinOp, Call, Claim, Domain, Expr, Method, Name, Param, UnOp
-from dsl.network import TaskInstance
+from dsl.core.diagnostics import LimitExceeded, MgError, Span
+from dsl.core.ir import Atom, BinOp, Call, Claim, Domain, Expr, Method, Name, Param, UnOp
+from dsl.core.network import TaskInstance
 
-from .context import Context, error_result, result, skipped_result
-from .result import Artefact, Result, Rule, Status
+from verify.context import Context, error_result, result, skipped_result
+from verify.result import Artefact, Result, Rule, Status
 
 RULES = (
     Rule("htn.methods", "every compound task has at least one method", "check TASK methods"),
@@ -367,7 +367,7 @@ def _modal(claim: Claim, ctx: Context) -> Result:
     if _planner() is None:
         return skipped_result(rule, program, "dynamic-logic claims need the HTN planner (dsl.htn), which is not "
                                              "available", claim.span, claim)
-    from dsl.parser import parse_expr
+    from dsl.frontend.parser import parse_expr
 
     formula = parse_expr(claim.argument or "", claim.span.file)
     check_formula(ctx.domain, formula)

@@ -20,13 +20,13 @@ from __future__ import annotations
 
 from typing import Iterable
 
-from dsl.assembly import load_kit, parse_symbol
+from dsl.assembly.model import load_kit, parse_symbol
 from dsl.automata import words
-from dsl.diagnostics import MgError
-from dsl.ir import AutomatonDecl, Claim
+from dsl.core.diagnostics import MgError
+from dsl.core.ir import AutomatonDecl, Claim
 
-from .context import Context, error_result, parse_bound, result, skipped_result
-from .result import Result, Rule
+from verify.context import Context, error_result, parse_bound, result, skipped_result
+from verify.result import Result, Rule
 
 MAX_ASSEMBLY_WORDS = 8
 """Most words of an automaton checked by ``collision_free`` without a bound: each word costs a full static
@@ -45,7 +45,7 @@ RULES = (
 
 
 def _is_assembly(decl: AutomatonDecl, ctx: Context) -> bool:
-    from .automata import stage
+    from verify.automata import stage
 
     try:
         dfa = stage(decl, "min", ctx)
@@ -74,7 +74,7 @@ def _check_words(decl: AutomatonDecl, ctx: Context, limit: int, claim: Claim | N
     from kinematics import Gains
     from kinematics.assembly_world import static_check
 
-    from .automata import stage
+    from verify.automata import stage
 
     dfa = stage(decl, "min", ctx)
     model, kit = _robot_and_kit(ctx)
@@ -117,7 +117,7 @@ def _reach_outcome(ctx: Context, word) -> tuple[str | None, tuple]:
     """(the first failure's message, every `ReachProblem`) of `word`; (None, ()) when the arm can build it.
     An assembly that fits nowhere in the site is `site_layout`'s E805 message (naming the parts), with no
     problems listed."""
-    from dsl.assembly import graph_from_symbols
+    from dsl.assembly.model import graph_from_symbols
     from kinematics.assembly_world import E_REACH, loose_layout, site_layout, up_front_reach
 
     model, kit = _robot_and_kit(ctx)
@@ -174,6 +174,6 @@ def builtins(ctx: Context) -> Iterable[Result]:
 
 
 def _stage(decl: AutomatonDecl, ctx: Context):
-    from .automata import stage
+    from verify.automata import stage
 
     return stage(decl, "min", ctx)

@@ -11,11 +11,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable, Iterable
 
-from dsl.ir import Claim
+from dsl.core.ir import Claim
 
-from . import automata, grammars, htn, placements
-from .context import Context
-from .result import Artefact, Result, Rule
+from verify import automata, grammars, htn, placements
+from verify.context import Context
+from verify.result import Artefact, Result, Rule
 
 
 def _none(_ctx: Context) -> Iterable:

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import json
 
-from .result import Report, Result, Status
+from verify.result import Report, Result, Status
 
 FORMATS = ("text", "json", "sarif", "html")
 
@@ -50,9 +50,9 @@ def render(report: Report, fmt: str = "text") -> str:
     if fmt == "json":
         return render_json(report)
     if fmt == "sarif":
-        from .sarif import render_sarif
+        from verify.sarif import render_sarif
         return render_sarif(report)
     if fmt == "html":
-        from .html import render_html
+        from verify.html import render_html
         return render_html(report)
     raise ValueError(f"unknown report format {fmt!r} (known: {', '.join(FORMATS)})")

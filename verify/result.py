@@ -11,8 +11,8 @@ from dataclasses import dataclass, field
 from enum import Enum
 from typing import Any, Mapping
 
-from dsl.diagnostics import Span
-from dsl.ir import Claim
+from dsl.core.diagnostics import Span
+from dsl.core.ir import Claim
 
 
 class Status(str, Enum):

@@ -3,12 +3,12 @@ from __future__ import annotations
 
 from typing import Sequence
 
-from dsl.diagnostics import MgError
-from dsl.ir import Claim, Domain
+from dsl.core.diagnostics import MgError
+from dsl.core.ir import Claim, Domain
 
-from .context import Context, VerifyOptions, error_result
-from .providers import DEFAULT_PROVIDERS, PropertyProvider
-from .result import Report, Result, Rule
+from verify.context import Context, VerifyOptions, error_result
+from verify.providers import DEFAULT_PROVIDERS, PropertyProvider
+from verify.result import Report, Result, Rule
 
 UNKNOWN_RULE = Rule("claim.unknown", "a claim whose subject or property the verifier does not know")
 
@@ -32,7 +32,7 @@ def run(domain: Domain, options: VerifyOptions | None = None,
     """Evaluate every claim of `domain` (in source order) and, unless ``options.builtins`` is False, every
     provider's built-in properties; collect the artefacts the reports show.
 
-    >>> from dsl.ir import AutomatonDecl, Claim, Domain
+    >>> from dsl.core.ir import AutomatonDecl, Claim, Domain
     >>> d = Domain("demo", automata=(AutomatonDecl("a", "regex", regex="x y*"),),
     ...            claims=(Claim("a", "infinite"),))
     >>> [(r.claim_text, r.status.value) for r in run(d).results]

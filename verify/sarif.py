@@ -13,7 +13,7 @@ from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path, PurePosixPath
 from urllib.parse import quote
 
-from .result import Report, Result, Status
+from verify.result import Report, Result, Status
 
 SARIF_SCHEMA = "https://json.schemastore.org/sarif-2.1.0.json"
 
@@ -48,7 +48,7 @@ def to_sarif(report: Report) -> dict:
     known = {r.id for r in rules}
     for res in report.results:  # a provider may report a rule it did not declare (an unknown property)
         if res.rule not in known:
-            from .result import Rule
+            from verify.result import Rule
             rules.append(Rule(res.rule, f"property {res.rule}"))
             known.add(res.rule)
     index = {r.id: i for i, r in enumerate(rules)}

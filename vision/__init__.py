@@ -8,13 +8,13 @@ Public API:
   with ground truth (`vision.synth`), `read_sequence(path)` for SEQUENCE.txt files.
 * `open_recording(path)` — the recording format (`vision.recording`, docs/recordings.md).
 """
-from .api import symbols_from_recording, symbols_from_recordings
-from .camera import CameraPose, Intrinsics
-from .noise import NoiseModel
-from .pipeline import PipelineOptions, Result
-from .recording import Recording, open_recording
-from .scene import ScriptOptions, random_sequence
-from .synth import SynthSummary, read_sequence, synthesize
+from vision.api import symbols_from_recording, symbols_from_recordings
+from vision.camera import CameraPose, Intrinsics
+from vision.noise import NoiseModel
+from vision.pipeline import PipelineOptions, Result
+from vision.recording import Recording, open_recording
+from vision.scene import ScriptOptions, random_sequence
+from vision.synth import SynthSummary, read_sequence, synthesize
 
 __all__ = [
     "CameraPose", "Intrinsics", "NoiseModel", "PipelineOptions", "Recording", "Result", "ScriptOptions",

@@ -14,11 +14,11 @@ from concurrent.futures.process import BrokenProcessPool
 from multiprocessing import get_context
 from typing import Callable, Sequence
 
-from dsl.assembly import Kit, load_kit
-from dsl.diagnostics import Diagnostic, MgError, Span, error
+from dsl.assembly.model import Kit, load_kit
+from dsl.core.diagnostics import Diagnostic, MgError, Span, error
 
-from .pipeline import PipelineOptions, Processor, Result
-from .recording import open_recording
+from vision.pipeline import PipelineOptions, Processor, Result
+from vision.recording import open_recording
 
 Progress = Callable[[str, int, int], None]
 """``progress(path, done, total)``: called after each recording is finished."""

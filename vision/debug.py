@@ -13,11 +13,11 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from dsl.assembly import Kit
-from dsl.files import atomic_write
+from dsl.assembly.model import Kit
+from dsl.core.files import atomic_write
 
-from .pipeline import FrameView
-from .structure import hole_positions
+from vision.pipeline import FrameView
+from vision.structure import hole_positions
 
 SCALE = 2
 """Debug images are drawn at twice the camera resolution so that 8-pixel bars stay legible."""

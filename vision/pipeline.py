@@ -14,16 +14,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from dsl.assembly import (BAR, SCREW, SCREW_KIND, Connection, Kit, ObjectId, PointRef, format_symbol,
+from dsl.assembly.model import (BAR, SCREW, SCREW_KIND, Connection, Kit, ObjectId, PointRef, format_symbol,
                           parse_symbol, renumber)
 
-from dsl.diagnostics import MgError
+from dsl.core.diagnostics import MgError
 
-from .plane import GRID_STEP, PlaneTracker, grid_points
-from .segment import Segmentation, segment
-from .structure import (CONNECT_TOLERANCE, BarFit, TableFrame, explained, find_screws, fit_bars,
+from vision.plane import GRID_STEP, PlaneTracker, grid_points
+from vision.segment import Segmentation, segment
+from vision.structure import (CONNECT_TOLERANCE, BarFit, TableFrame, explained, find_screws, fit_bars,
                         infer_connections, screw_template)
-from .track import Detection, Track, update_tracks
+from vision.track import Detection, Track, update_tracks
 
 CACHE_BOX_PX = 2
 """A cluster whose bounding box moved by at most this many pixels…"""

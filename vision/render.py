@@ -13,10 +13,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dsl.assembly import BAR, Kit, ObjectId
+from dsl.assembly.model import BAR, Kit, ObjectId
 
-from .camera import CameraPose, Intrinsics
-from .scene import FrameState
+from vision.camera import CameraPose, Intrinsics
+from vision.scene import FrameState
 
 HAND_ID = 255
 TABLE_COLOUR = (188, 196, 204)

@@ -15,14 +15,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from dsl.assembly import (BAR, SCREW, Connection, ConnectionGraph, Kit, ObjectId, PointRef, Pose,
+from dsl.assembly.model import (BAR, SCREW, Connection, ConnectionGraph, Kit, ObjectId, PointRef, Pose,
                           canonical_symbols,
                           format_symbol, graph_from_symbols, parse_symbol, plan_layout,
                           point_position)
-from dsl.assembly_layout import layout_conflicts
-from dsl.diagnostics import MgError
+from dsl.assembly.layout import layout_conflicts
+from dsl.core.diagnostics import MgError
 
-from .camera import CameraPose, Intrinsics
+from vision.camera import CameraPose, Intrinsics
 
 E_SCRIPT = "E811"
 """A sequence the scripted demonstrator cannot perform one connection at a time, or that does not fit in view."""

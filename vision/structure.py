@@ -17,9 +17,9 @@ import cv2
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from dsl.assembly import Kit
+from dsl.assembly.model import Kit
 
-from .plane import Plane
+from vision.plane import Plane
 
 TEMPLATE_THRESHOLD = 0.5
 """Normalized correlation above which a template match is a screw."""

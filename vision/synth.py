@@ -12,13 +12,13 @@ from typing import Iterator, Sequence
 
 import numpy as np
 
-from dsl.assembly import Connection, Kit, canonical_symbols, load_kit, parse_symbols
+from dsl.assembly.model import Connection, Kit, canonical_symbols, load_kit, parse_symbols
 
-from .camera import CameraPose, Intrinsics
-from .noise import NoiseModel, apply_noise
-from .recording import write_recording
-from .render import HAND_ID, Renderer
-from .scene import Scene, ScriptOptions, script
+from vision.camera import CameraPose, Intrinsics
+from vision.noise import NoiseModel, apply_noise
+from vision.recording import write_recording
+from vision.render import HAND_ID, Renderer
+from vision.scene import Scene, ScriptOptions, script
 
 RECORDING_FPS = 30.0
 
@@ -35,7 +35,7 @@ class SynthSummary:
 
 def read_sequence(path: str | os.PathLike) -> tuple[Connection, ...]:
     """The demonstration in a SEQUENCE.txt file (symbols in the Fig. 8 format, one line)."""
-    from dsl.diagnostics import MgError, Span, error
+    from dsl.core.diagnostics import MgError, Span, error
 
     try:
         text = open(path, encoding="utf-8").read()
@@ -68,7 +68,7 @@ E_OPTION = "E814"
 
 
 def _validate(noise: NoiseModel, camera: CameraPose, options: ScriptOptions) -> None:
-    from dsl.diagnostics import MgError
+    from dsl.core.diagnostics import MgError
 
     checks = [
         (options.start_frames >= 0, "--start-frames must be 0 or more"),

@@ -37,7 +37,7 @@ Properties of a `Dfa`: ``is_trim``, ``is_complete(dfa, alphabet)``, ``is_minimal
 of an `Nfa`: ``is_deterministic``.
 
 Limits: `MAX_SUBSET_STATES`, `MAX_BRZOZOWSKI_STATES` and `MAX_REGEX_SIZE`; passing one raises
-`dsl.diagnostics.LimitExceeded` naming the option that raises it (``max_states``, ``max_size``).
+`dsl.core.diagnostics.LimitExceeded` naming the option that raises it (``max_states``, ``max_size``).
 
 >>> dfa = minimize(thompson(parse_regex("(a | b)* a b b")))
 >>> dfa.n_states, accepts(dfa, "b a b b".split()), accepts(dfa, ["a", "b"])
@@ -47,16 +47,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from .acyclic import from_strings
-from .construct import MAX_SUBSET_STATES, determinize, epsilon_closure, thompson
-from .decide import equivalent, included, is_empty, is_finite, shortest_word, words
-from .dot import to_dot
-from .eliminate import MAX_REGEX_SIZE, to_regex
-from .fa import EPS, Dfa, Nfa, Word, accepts, dfa_to_nfa
-from .minimization import MAX_BRZOZOWSKI_STATES, brzozowski, canonical, coreachable, hopcroft, minimize, reverse
-from .ops import (as_dfa, complement, concatenate, difference, intersection, reversal, star,
+from dsl.automata.acyclic import from_strings
+from dsl.automata.construct import MAX_SUBSET_STATES, determinize, epsilon_closure, thompson
+from dsl.automata.decide import equivalent, included, is_empty, is_finite, shortest_word, words
+from dsl.automata.dot import to_dot
+from dsl.automata.eliminate import MAX_REGEX_SIZE, to_regex
+from dsl.automata.fa import EPS, Dfa, Nfa, Word, accepts, dfa_to_nfa
+from dsl.automata.minimization import MAX_BRZOZOWSKI_STATES, brzozowski, canonical, coreachable, hopcroft, minimize, reverse
+from dsl.automata.ops import (as_dfa, complement, concatenate, difference, intersection, reversal, star,
                   symmetric_difference, union, with_alphabet)
-from .regex import (Concat, Empty, Eps, Optional, Plus, Regex, Star, Sym, Union, format_regex,
+from dsl.automata.regex import (Concat, Empty, Eps, Optional, Plus, Regex, Star, Sym, Union, format_regex,
                     format_symbol, parse_regex, word_regex)
 
 

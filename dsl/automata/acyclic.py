@@ -18,8 +18,8 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
-from .fa import Dfa
-from .minimization import canonical
+from dsl.automata.fa import Dfa
+from dsl.automata.minimization import canonical
 
 
 def _encode(words: Sequence[Sequence[str]], alphabet: Iterable[str] = ()) -> tuple[tuple[str, ...], np.ndarray, np.ndarray]:

@@ -9,9 +9,9 @@ from typing import Iterable
 
 import numpy as np
 
-from ..diagnostics import LimitExceeded
-from .fa import EPS, Dfa, Nfa
-from .regex import Concat, Empty, Eps, Optional, Plus, Regex, Star, Sym, Union, symbols_of
+from dsl.core.diagnostics import LimitExceeded
+from dsl.automata.fa import EPS, Dfa, Nfa
+from dsl.automata.regex import Concat, Empty, Eps, Optional, Plus, Regex, Star, Sym, Union, symbols_of
 
 MAX_SUBSET_STATES = 200_000
 """Most DFA states a subset construction may create. A DFA of an n-state NFA can need 2^n states;

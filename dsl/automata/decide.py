@@ -13,9 +13,9 @@ import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import connected_components
 
-from .fa import Dfa, Word
-from .minimization import canonical
-from .ops import Automaton, as_dfa
+from dsl.automata.fa import Dfa, Word
+from dsl.automata.minimization import canonical
+from dsl.automata.ops import Automaton, as_dfa
 
 
 def _bfs_pairs(a: Dfa, b: Dfa | None, bad: Callable[[int | None, int | None], bool],

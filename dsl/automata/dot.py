@@ -1,7 +1,7 @@
 """Graphviz DOT text for automata (Fig. 10 and Fig. 11 of seed 001 are drawn this way)."""
 from __future__ import annotations
 
-from .fa import Dfa, Nfa
+from dsl.automata.fa import Dfa, Nfa
 
 
 def _quote(text: str) -> str:

@@ -8,10 +8,10 @@ of states, hence `MAX_REGEX_SIZE`.
 """
 from __future__ import annotations
 
-from ..diagnostics import LimitExceeded
-from .fa import Dfa
-from .minimization import canonical
-from .regex import Empty, Eps, Regex, Star, Sym, Union, concat, union
+from dsl.core.diagnostics import LimitExceeded
+from dsl.automata.fa import Dfa
+from dsl.automata.minimization import canonical
+from dsl.automata.regex import Empty, Eps, Regex, Star, Sym, Union, concat, union
 
 MAX_REGEX_SIZE = 100_000
 """Most symbols and operators the expressions on the edges may hold together while states are eliminated.

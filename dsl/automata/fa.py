@@ -215,7 +215,7 @@ class Dfa:
 def accepts(automaton: "Dfa | Nfa", word: Iterable[str]) -> bool:
     """True when the automaton accepts `word` (a sequence of symbols)."""
     if isinstance(automaton, Nfa):
-        from .construct import epsilon_closure
+        from dsl.automata.construct import epsilon_closure
         current = epsilon_closure(automaton, automaton.starts)
         succ = automaton.successors
         for sym in word:

@@ -11,9 +11,9 @@ from collections import deque
 
 import numpy as np
 
-from ..diagnostics import LimitExceeded
-from .construct import determinize
-from .fa import Dfa, Nfa, dfa_to_nfa
+from dsl.core.diagnostics import LimitExceeded
+from dsl.automata.construct import determinize
+from dsl.automata.fa import Dfa, Nfa, dfa_to_nfa
 
 MAX_BRZOZOWSKI_STATES = 200_000
 """Most states either determinization of Brzozowski's double reversal may create. Reversal can blow a
@@ -215,6 +215,6 @@ def minimize(automaton: Dfa | Nfa, method: str = "hopcroft", max_states: int | N
     if method != "hopcroft":
         raise ValueError(f"unknown minimization method {method!r} (hopcroft, brzozowski)")
     if isinstance(automaton, Nfa):
-        from .construct import MAX_SUBSET_STATES
+        from dsl.automata.construct import MAX_SUBSET_STATES
         automaton = determinize(automaton, max_states=max_states or MAX_SUBSET_STATES)
     return hopcroft(automaton)

@@ -11,10 +11,10 @@ from typing import Callable, Iterable, Union as _U
 
 import numpy as np
 
-from .construct import MAX_SUBSET_STATES, determinize, thompson
-from .fa import EPS, Dfa, Nfa, dfa_to_nfa
-from .minimization import canonical, hopcroft, reverse
-from .regex import Regex
+from dsl.automata.construct import MAX_SUBSET_STATES, determinize, thompson
+from dsl.automata.fa import EPS, Dfa, Nfa, dfa_to_nfa
+from dsl.automata.minimization import canonical, hopcroft, reverse
+from dsl.automata.regex import Regex
 
 Automaton = _U[Dfa, Nfa, Regex]
 

@@ -15,7 +15,7 @@ import re
 from dataclasses import dataclass
 from typing import Union as _U
 
-from ..diagnostics import MgError, Span, error
+from dsl.core.diagnostics import MgError, Span, error
 
 
 @dataclass(frozen=True)

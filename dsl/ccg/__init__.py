@@ -5,10 +5,10 @@ and a task network each, diagnostics). The pieces live in private-by-convention 
 with features and set arguments), `rules` (the combinators and their λ-terms), `tokenize`, `chart` (CKY with
 normal-form constraints and packing), `render` (derivations as text and JSON) and `command` (the pipeline).
 """
-from .chart import MAX_CHART_ITEMS, MAX_DERIVATIONS, MAX_LF_SIZE, Derivation
-from .command import CommandParse, Reading, parse_chart, parse_command
-from .render import derivation_to_json, format_derivation, paraphrase
-from .unify import unify
+from dsl.ccg.chart import MAX_CHART_ITEMS, MAX_DERIVATIONS, MAX_LF_SIZE, Derivation
+from dsl.ccg.command import CommandParse, Reading, parse_chart, parse_command
+from dsl.ccg.render import derivation_to_json, format_derivation, paraphrase
+from dsl.ccg.unify import unify
 
 __all__ = ["MAX_CHART_ITEMS", "MAX_DERIVATIONS", "MAX_LF_SIZE", "CommandParse", "Derivation", "Reading", "derivation_to_json",
            "format_derivation", "paraphrase", "parse_chart", "parse_command", "unify"]

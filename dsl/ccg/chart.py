@@ -25,11 +25,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Iterator, Mapping, Sequence
 
-from dsl.category import Atomic, Category, SetFunctor
-from dsl.diagnostics import LimitExceeded
-from dsl.lam import Term, size_exceeds
+from dsl.core.category import Atomic, Category, SetFunctor
+from dsl.core.diagnostics import LimitExceeded
+from dsl.core.lam import Term, size_exceeds
 
-from .rules import BINARY_RULES, BACKWARD, FORWARD, RaiseTargets, Sign, backward_raise, forward_raise
+from dsl.ccg.rules import BINARY_RULES, BACKWARD, FORWARD, RaiseTargets, Sign, backward_raise, forward_raise
 
 MAX_CHART_ITEMS = 50_000
 """Most chart entries (span, category, logical form) one parse may build before it stops.

@@ -2,26 +2,26 @@
 
 `parse_command` tokenizes the command against the domain's lexicon, fills the packed CCG chart, reads one
 derivation per distinct logical form, and translates each logical form into a `TaskNetwork`
-(`dsl.translate`). It never raises for bad commands: every problem is a `Diagnostic` in the result, so the
+(`dsl.ccg.translate`). It never raises for bad commands: every problem is a `Diagnostic` in the result, so the
 CLI can render the tokens, readings and errors together.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from dsl.category import Category
-from dsl.diagnostics import Diagnostic, MgError, Span, error
-from dsl.ir import Domain
-from dsl.lam import Term, format_term, normalize_lf
-from dsl.network import TaskNetwork
-from dsl.translate import to_task_network
+from dsl.core.category import Category
+from dsl.core.diagnostics import Diagnostic, MgError, Span, error
+from dsl.core.ir import Domain
+from dsl.core.lam import Term, format_term, normalize_lf
+from dsl.core.network import TaskNetwork
+from dsl.ccg.translate import to_task_network
 
-from .chart import (MAX_CHART_ITEMS, MAX_DERIVATIONS, MAX_LF_SIZE, Derivation, Forest, build_chart,
+from dsl.ccg.chart import (MAX_CHART_ITEMS, MAX_DERIVATIONS, MAX_LF_SIZE, Derivation, Forest, build_chart,
                     fragments, too_many_derivations)
-from .render import paraphrase
-from .rules import Sign, raise_targets
-from .tokenize import COMMAND_FILE, Token, tokenize
-from .unify import normal_category
+from dsl.ccg.render import paraphrase
+from dsl.ccg.rules import Sign, raise_targets
+from dsl.ccg.tokenize import COMMAND_FILE, Token, tokenize
+from dsl.ccg.unify import normal_category
 
 START = "S"
 """The category of a complete command."""

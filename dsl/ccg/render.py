@@ -16,10 +16,10 @@ from __future__ import annotations
 
 from typing import Sequence
 
-from dsl.lam import format_term
+from dsl.core.lam import format_term
 
-from .chart import Derivation
-from .tokenize import Token
+from dsl.ccg.chart import Derivation
+from dsl.ccg.tokenize import Token
 
 _GAP = 2
 

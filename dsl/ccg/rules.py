@@ -28,10 +28,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Iterable
 
-from dsl.category import Atomic, Category, Functor, SetFunctor
-from dsl.lam import App, Lam, Term, Var, apply, fresh_name, names, normalize_lf
+from dsl.core.category import Atomic, Category, Functor, SetFunctor
+from dsl.core.lam import App, Lam, Term, Var, apply, fresh_name, names, normalize_lf
 
-from .unify import normal_category, result_chain, unify
+from dsl.ccg.unify import normal_category, result_chain, unify
 
 FORWARD, BACKWARD = "/", "\\"
 

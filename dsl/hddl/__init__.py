@@ -11,17 +11,17 @@ Public entry points:
 ``export_hddl(domain, strict=False) -> Exported`` — HDDL domain and problem text (``mgc export-hddl``).
 ``format_ipc(plan, hddl, hidden) -> str`` / ``parse_ipc(text, file) -> IpcPlan`` /
     ``to_document(ipc, domain, network, rename, hidden) -> dict`` — the IPC plan format and back to a plan
-    document `dsl.plancheck.check_plan` checks.
+    document `dsl.htn.checker.check_plan` checks.
 """
 from __future__ import annotations
 
 from pathlib import Path
 
-from ..diagnostics import MgError, Span, error
-from .export import Exported, export_hddl
-from .ipc import IpcPlan, format_ipc, parse_ipc, to_document
-from .reader import GOAL_ACTION, Imported, import_hddl
-from .to_mg import write_mg
+from dsl.core.diagnostics import MgError, Span, error
+from dsl.hddl.export import Exported, export_hddl
+from dsl.hddl.ipc import IpcPlan, format_ipc, parse_ipc, to_document
+from dsl.hddl.reader import GOAL_ACTION, Imported, import_hddl
+from dsl.hddl.to_mg import write_mg
 
 __all__ = ["read_hddl", "import_hddl", "Imported", "GOAL_ACTION", "write_mg", "format_ipc", "parse_ipc",
            "to_document", "IpcPlan", "export_hddl", "Exported", "hddl_to_mg"]
@@ -45,7 +45,7 @@ def read_hddl(domain_path: str, problem_path: str | None = None) -> Imported:
 def hddl_to_mg(domain_path: str, problem_path: str | None = None) -> tuple[str, Imported]:
     """`.mg` source for an HDDL domain and problem, already checked by the `.mg` front end (`dsl.loads`),
     with the import's warnings; what ``mgc import-hddl`` writes."""
-    from ..loader import loads
+    from dsl.frontend.loader import loads
 
     imported = read_hddl(domain_path, problem_path)
     sources = f"{domain_path}" + (f" and {problem_path}" if problem_path else "")

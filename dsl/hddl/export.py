@@ -18,8 +18,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .. import ir
-from ..diagnostics import Diagnostic, MgError, Span, error, warning
+from dsl.core import ir
+from dsl.core.diagnostics import Diagnostic, MgError, Span, error, warning
 
 ROOT = "object"
 AFFORDS = "affords_"
@@ -101,7 +101,7 @@ def _left_out(domain: ir.Domain, strict: bool) -> list[Diagnostic]:
 def _goal_task(domain: ir.Domain) -> tuple[str, ir.Operator] | None:
     """The network's imported goal (`GOAL_ACTION`, last, without parameters or effects), written back as
     ``:goal``."""
-    from .reader import GOAL_ACTION
+    from dsl.hddl.reader import GOAL_ACTION
 
     n = domain.network
     op = domain.operator_map.get(GOAL_ACTION)

@@ -14,16 +14,16 @@ n, n+1, … in preorder; `hddl` maps `.mg` names to HDDL spellings; `hidden` act
 of an imported problem, are left out). `parse_ipc(text, file)` reads the format into an `IpcPlan` (E957 with
 file:line:col on malformed lines). `to_document(ipc, domain, …)` rebuilds the plan document of
 `mgc plan --format json` (subtask labels, bindings, and the state at which each method was applied, chosen
-as late as its preconditions allow) so that `dsl.plancheck.check_plan` can check a plan from any HTN planner.
+as late as its preconditions allow) so that `dsl.htn.checker.check_plan` can check a plan from any HTN planner.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 from typing import Callable, Iterable, Mapping
 
-from ..diagnostics import MgError, Span, error
-from ..ir import Domain
-from ..network import TaskNetwork
+from dsl.core.diagnostics import MgError, Span, error
+from dsl.core.ir import Domain
+from dsl.core.network import TaskNetwork
 
 
 @dataclass(frozen=True)
@@ -183,11 +183,11 @@ def parse_ipc(text: str, file: str = "<plan>") -> IpcPlan:
 def to_document(ipc: IpcPlan, domain: Domain, network: TaskNetwork | None = None,
                 rename: Callable[[str], str] = lambda n: n, hidden: Iterable[str] = (),
                 file: str = "<ipc plan>") -> dict:
-    """The plan document (`mgc plan --format json` shape) of a parsed IPC plan, for `dsl.plancheck`.
+    """The plan document (`mgc plan --format json` shape) of a parsed IPC plan, for `dsl.htn.checker`.
 
     `rename` maps HDDL spellings to the domain's names; `hidden` actions of the network (an imported goal)
     are appended at the end of the plan. Raises MgError E958 when the plan does not fit the domain."""
-    from .replay import states_of, complete_binding
+    from dsl.hddl.replay import states_of, complete_binding
 
     network = network if network is not None else domain.network
     hidden = set(hidden)

@@ -18,11 +18,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .. import ir
-from ..diagnostics import Diagnostic, MgError, Span, error, warning
-from ..network import TaskInstance, TaskNetwork
-from .names import RESERVED, NameTable, VarScope, safe_name
-from .sexpr import Node, SList, Sym, read_sexpr
+from dsl.core import ir
+from dsl.core.diagnostics import Diagnostic, MgError, Span, error, warning
+from dsl.core.network import TaskInstance, TaskNetwork
+from dsl.hddl.names import RESERVED, NameTable, VarScope, safe_name
+from dsl.hddl.sexpr import Node, SList, Sym, read_sexpr
 
 GOAL_ACTION = "hddl_goal"
 """The primitive action that stands for a problem's ``:goal`` (its precondition), last in the network."""

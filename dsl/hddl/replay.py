@@ -2,7 +2,7 @@
 
 The IPC format names each method and its children but not the values of variables that occur only in the
 method's precondition, nor the state in which it was applied; `complete_binding` finds both, as late as
-possible before the method's first step. (The result is then checked by `dsl.plancheck`, which shares no
+possible before the method's first step. (The result is then checked by `dsl.htn.checker`, which shares no
 code with this module or the planner.)
 """
 from __future__ import annotations
@@ -10,9 +10,9 @@ from __future__ import annotations
 from itertools import product
 from typing import Mapping, Sequence
 
-from ..htn.ground import Typing, unify
-from ..htn.state import State
-from ..ir import Domain, Method
+from dsl.htn.ground import Typing, unify
+from dsl.htn.state import State
+from dsl.core.ir import Domain, Method
 
 
 def states_of(domain: Domain, actions: Sequence[tuple[str, tuple[str, ...]]]) -> list[State]:

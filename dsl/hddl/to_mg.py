@@ -6,7 +6,7 @@ network (``init tasks``); `dsl.load` of the text gives back an equal domain (spa
 """
 from __future__ import annotations
 
-from .. import ir
+from dsl.core import ir
 
 ROOT = "object"
 

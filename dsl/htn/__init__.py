@@ -5,7 +5,7 @@ Public entry points (plain functions over IR values):
 ``plan(domain, network, *, max_nodes=MAX_NODES, max_depth=MAX_DEPTH) -> Plan``
     Partial-order forward decomposition with backtracking (`dsl.htn.search`; on sequences, `dsl.htn.sequential`,
     when the network and its methods are totally ordered — the same search). Returns the first plan found,
-    with its decomposition tree, **after `dsl.plancheck` has verified it** (``plan.verified`` is True). Raises
+    with its decomposition tree, **after `dsl.htn.checker` has verified it** (``plan.verified`` is True). Raises
     `NoPlan` (an `MgError`, ``.failure`` = the deepest failure: which action or method, which precondition,
     which branch) when no plan exists, and `PlanLimitExceeded` (a `LimitExceeded`) when the node limit is
     reached first ("no plan within N nodes").
@@ -32,17 +32,17 @@ from __future__ import annotations
 
 from typing import Iterator
 
-from ..diagnostics import MgError, Span, error
-from ..gcpause import cyclic_gc_paused
-from ..ir import Domain
-from ..plancheck import check_plan
-from ..plancheck_verdict import result_is_valid
-from ..network import TaskNetwork
-from .decompose import decompose
-from .result import Failure, GroundAction, Plan, TreeNode
-from .search import MAX_DEPTH, MAX_NODES, Limits, NoPlan, PlanLimitExceeded, _Search
-from .state import State
-from .tasks import check_network, parse_task, task_network
+from dsl.core.diagnostics import MgError, Span, error
+from dsl.core.gcpause import cyclic_gc_paused
+from dsl.core.ir import Domain
+from dsl.htn.checker import check_plan
+from dsl.htn.verdict import result_is_valid
+from dsl.core.network import TaskNetwork
+from dsl.htn.decompose import decompose
+from dsl.htn.result import Failure, GroundAction, Plan, TreeNode
+from dsl.htn.search import MAX_DEPTH, MAX_NODES, Limits, NoPlan, PlanLimitExceeded, _Search
+from dsl.htn.state import State
+from dsl.htn.tasks import check_network, parse_task, task_network
 
 __all__ = ["plan", "enumerate_plans", "decompose", "parse_task", "task_network", "check_network",
            "State", "Plan", "TreeNode", "GroundAction", "Failure", "NoPlan", "PlanLimitExceeded",
@@ -66,7 +66,7 @@ def plan(domain: Domain, network: TaskNetwork, *, max_nodes: int = MAX_NODES,
     """The first plan for `network` in `domain`, verified; see the module docstring."""
     check_network(domain, network)
     search = _Search(domain, network, Limits(max_nodes, max_depth), None)
-    with cyclic_gc_paused():        # the search allocates many objects and no cycles (dsl.gcpause)
+    with cyclic_gc_paused():        # the search allocates many objects and no cycles (dsl.core.gcpause)
         for found in search.run(enumerate_all=False, max_length=None):
             return _verified(domain, found)
     raise search.no_plan()

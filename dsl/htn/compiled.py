@@ -13,9 +13,9 @@ from itertools import product
 from operator import itemgetter
 from typing import Callable, Mapping
 
-from ..ir import Atom, Domain, Method, Operator
-from .ground import Typing, binding_getter
-from .state import State
+from dsl.core.ir import Atom, Domain, Method, Operator
+from dsl.htn.ground import Typing, binding_getter
+from dsl.htn.state import State
 
 _CACHE_ATTRIBUTE = "_htn_compiled"
 _EMPTY: frozenset = frozenset()

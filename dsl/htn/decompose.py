@@ -15,8 +15,8 @@ result restricted to the old tasks always equals the closure of the input restri
 New symbols are ``<t>.<subtask label>`` (``g.take``), so the labels of a decomposition say where they came
 from; a clash with an existing symbol gets a ``#n`` suffix.
 
->>> from dsl.network import TaskInstance, TaskNetwork
->>> from dsl.ir import Method, Param, Subtask
+>>> from dsl.core.network import TaskInstance, TaskNetwork
+>>> from dsl.core.ir import Method, Param, Subtask
 >>> tn = TaskNetwork.build([("g", TaskInstance("grasp", ("b",))), ("up", TaskInstance("UP", ("b",)))], [("g", "up")])
 >>> m = Method("grasp_1", "grasp", ("o",), (Param("o", "block"),),
 ...            subtasks=(Subtask("reach", "REACH", ("o",)), Subtask("close", "CLOSE", ("o",))),
@@ -28,8 +28,8 @@ from __future__ import annotations
 
 from typing import Mapping
 
-from ..ir import Method
-from ..network import TaskInstance, TaskNetwork
+from dsl.core.ir import Method
+from dsl.core.network import TaskInstance, TaskNetwork
 
 
 def subtask_labels(network: TaskNetwork, label: str, method: Method) -> dict[str, str]:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Callable, Iterator
 
-from .result import Plan
+from dsl.htn.result import Plan
 
 
 def depth_first(stack: list, on_path: dict, admit: Callable, enter: Callable, result: Callable) -> Iterator[Plan]:

@@ -18,8 +18,8 @@ from functools import lru_cache
 from operator import itemgetter
 from typing import Iterator, Mapping, Sequence
 
-from ..ir import Atom, Domain, Operator
-from .state import GroundAtom, State
+from dsl.core.ir import Atom, Domain, Operator
+from dsl.htn.state import GroundAtom, State
 
 
 @dataclass

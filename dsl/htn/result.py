@@ -1,6 +1,6 @@
 """Values the planner returns: ground actions, the decomposition tree, the plan, and failure explanations.
 
-JSON shapes (documented in docs/cli.md, read back by `dsl.plancheck`)::
+JSON shapes (documented in docs/cli.md, read back by `dsl.htn.checker`)::
 
     plan:  {"plan": [{"action": "GO_TO", "args": ["block1"]}, …],
             "network": {"tasks": [{"id", "task", "args"}], "order": [[a, b], …]},
@@ -18,8 +18,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Callable, Iterable, Mapping, NamedTuple
 
-from ..diagnostics import Span
-from ..network import TaskInstance, TaskNetwork
+from dsl.core.diagnostics import Span
+from dsl.core.network import TaskInstance, TaskNetwork
 
 
 class GroundAction(NamedTuple):
@@ -142,7 +142,7 @@ def build_tree(roots: Iterable[tuple], expand: Callable[[Any], tuple | None],
 class Plan:
     """A plan (the ground actions in order) with its decomposition tree and the network it solves.
 
-    `verified` is True once `dsl.plancheck` has accepted it; `nodes` is the number of search nodes used.
+    `verified` is True once `dsl.htn.checker` has accepted it; `nodes` is the number of search nodes used.
     """
 
     actions: tuple[GroundAction, ...]

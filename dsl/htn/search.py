@@ -20,17 +20,17 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable, Iterator, Mapping
 
-from ..diagnostics import LimitExceeded, MgError, Span, error
-from ..ir import Domain, Method
-from ..network import TaskInstance, TaskNetwork
-from .canon import parts_key
-from .decompose import decompose_parts
-from .compiled import CompiledOperator, compile_domain
-from .ground import Probe, _run, check_action, run_join, show_literal
-from .result import Failure, GroundAction, Plan, build_tree
-from .depth_first import depth_first
-from .sequential import run_sequential, sequential_order
-from .state import State
+from dsl.core.diagnostics import LimitExceeded, MgError, Span, error
+from dsl.core.ir import Domain, Method
+from dsl.core.network import TaskInstance, TaskNetwork
+from dsl.htn.canon import parts_key
+from dsl.htn.decompose import decompose_parts
+from dsl.htn.compiled import CompiledOperator, compile_domain
+from dsl.htn.ground import Probe, _run, check_action, run_join, show_literal
+from dsl.htn.result import Failure, GroundAction, Plan, build_tree
+from dsl.htn.depth_first import depth_first
+from dsl.htn.sequential import run_sequential, sequential_order
+from dsl.htn.state import State
 
 MAX_NODES = 200_000
 """Search nodes (actions applied plus decompositions made) before the search gives up with "no plan within

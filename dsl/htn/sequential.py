@@ -15,10 +15,10 @@ from __future__ import annotations
 
 from typing import Iterator
 
-from ..network import TaskInstance, TaskNetwork
-from .compiled import CompiledDomain, chain_order
-from .depth_first import depth_first
-from .result import GroundAction, Plan, TreeNode
+from dsl.core.network import TaskInstance, TaskNetwork
+from dsl.htn.compiled import CompiledDomain, chain_order
+from dsl.htn.depth_first import depth_first
+from dsl.htn.result import GroundAction, Plan, TreeNode
 
 
 _new = tuple.__new__

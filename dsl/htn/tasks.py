@@ -1,6 +1,6 @@
 """Task terms from text (``pick_up(block1)``) and the check of a network against a domain.
 
-`mgc plan --task` uses these; the translator (`dsl.translate`) builds networks itself and they are checked
+`mgc plan --task` uses these; the translator (`dsl.ccg.translate`) builds networks itself and they are checked
 the same way before planning.
 """
 from __future__ import annotations
@@ -8,9 +8,9 @@ from __future__ import annotations
 import re
 from typing import Iterable
 
-from ..diagnostics import MgError, Span, error
-from ..ir import Domain
-from ..network import TaskInstance, TaskNetwork
+from dsl.core.diagnostics import MgError, Span, error
+from dsl.core.ir import Domain
+from dsl.core.network import TaskInstance, TaskNetwork
 
 _TASK = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*(?:\(\s*(.*?)\s*\))?\s*$")
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")

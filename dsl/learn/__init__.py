@@ -19,12 +19,12 @@ Writing
 """
 from __future__ import annotations
 
-from .demos import Sample, parse_demonstrations, read_demonstrations, read_sample
-from .merging import edsm, k_tails, prefix_tree, rpni
-from .mgfile import MAX_LISTED_STRINGS, automaton_block, is_valid_name, mg_document
-from .pipeline import (GENERALIZING, METHODS, REPORT_LIMIT, Generalization, Learned, SeedStages, count_words,
+from dsl.learn.demos import Sample, parse_demonstrations, read_demonstrations, read_sample
+from dsl.learn.merging import edsm, k_tails, prefix_tree, rpni
+from dsl.learn.mgfile import MAX_LISTED_STRINGS, automaton_block, is_valid_name, mg_document
+from dsl.learn.pipeline import (GENERALIZING, METHODS, REPORT_LIMIT, Generalization, Learned, SeedStages, count_words,
                        generalization, learn, seed_stages, union_regex)
-from .repetition import repetition_regex, repetitions
+from dsl.learn.repetition import repetition_regex, repetitions
 
 __all__ = [
     "GENERALIZING", "Generalization", "Learned", "MAX_LISTED_STRINGS", "METHODS", "REPORT_LIMIT", "Sample",

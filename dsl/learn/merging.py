@@ -18,8 +18,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..automata import Dfa, Nfa, determinize, minimize
-from ..automata.fa import Word
+from dsl.automata import Dfa, Nfa, determinize, minimize
+from dsl.automata.fa import Word
 
 UNKNOWN, ACCEPT, REJECT = 0, 1, 2
 

@@ -21,15 +21,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..automata import (Dfa, Nfa, Regex, determinize, difference, from_strings, minimize, thompson, word_regex,
+from dsl.automata import (Dfa, Nfa, Regex, determinize, difference, from_strings, minimize, thompson, word_regex,
                         words)
-from ..automata.construct import MAX_SUBSET_STATES
-from ..automata.fa import Word
-from ..automata.regex import union
-from ..diagnostics import MgError, Span, error
-from .demos import Sample
-from .merging import edsm, k_tails, rpni
-from .repetition import repetitions
+from dsl.automata.construct import MAX_SUBSET_STATES
+from dsl.automata.fa import Word
+from dsl.automata.regex import union
+from dsl.core.diagnostics import MgError, Span, error
+from dsl.learn.demos import Sample
+from dsl.learn.merging import edsm, k_tails, rpni
+from dsl.learn.repetition import repetitions
 
 METHODS = ("acyclic", "hopcroft", "brzozowski", "ktails", "rpni", "edsm", "repetition")
 GENERALIZING = ("ktails", "rpni", "edsm", "repetition")

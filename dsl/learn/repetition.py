@@ -6,8 +6,8 @@ taken with its whole run. The generalization is the union of the rewritten demon
 """
 from __future__ import annotations
 
-from ..automata.fa import Word
-from ..automata.regex import Plus, Regex, Sym, concat, union
+from dsl.automata.fa import Word
+from dsl.automata.regex import Plus, Regex, Sym, concat, union
 
 
 def repetition_regex(word: Word, min_repeats: int = 2, max_block: int = 8) -> Regex:

@@ -9,11 +9,11 @@ events and whose productions carry the semantic rules that compute the control i
 * `task_grammar(dfa, expansion, expand)` — a task automaton as a right-linear grammar on top of a Motion
   Grammar (the assembly DFA over the pick-and-place grammar of Fig. 13).
 """
-from .compile import E_ARITY, E_NOT_LL1, E_UNBOUND, CompiledGrammar, compile_grammar, production_text
-from .compose import task_grammar
-from .expr import EvalError, Scope, compile_expr, evaluate
-from .online import GUARD_TIMEOUT, MAX_STEPS_PER_TICK, Fault, OnlineParser, Refusal, TraceEntry, run_offline
-from .supervisor import Supervisor
+from dsl.mg.compile import E_ARITY, E_NOT_LL1, E_UNBOUND, CompiledGrammar, compile_grammar, production_text
+from dsl.mg.compose import task_grammar
+from dsl.mg.expr import EvalError, Scope, compile_expr, evaluate
+from dsl.mg.online import GUARD_TIMEOUT, MAX_STEPS_PER_TICK, Fault, OnlineParser, Refusal, TraceEntry, run_offline
+from dsl.mg.supervisor import Supervisor
 
 __all__ = [
     "E_ARITY", "E_NOT_LL1", "E_UNBOUND", "GUARD_TIMEOUT", "MAX_STEPS_PER_TICK", "CompiledGrammar", "EvalError",

@@ -1,6 +1,6 @@
 """The expression language of Motion Grammar guards and semantic rules, evaluated without `eval`.
 
-`compile_expr(expr, functions)` turns a `dsl.ir` expression into a plain Python closure once, so that the
+`compile_expr(expr, functions)` turns a `dsl.core.ir` expression into a plain Python closure once, so that the
 online parser evaluates guards and Fig. 12's rules every control tick at the cost of a few function calls.
 Values are floats, booleans, numpy vectors (positions) or whatever the application's functions return
 (object identities). Semantics:
@@ -15,7 +15,7 @@ Values are floats, booleans, numpy vectors (positions) or whatever the applicati
 * ``f(a, b)`` calls ``functions["f"]`` — a registry the application passes in — with the evaluated
   arguments. A name missing from the registry is reported when the expression is compiled (`unbound`).
 
->>> from dsl.ir import BinOp, Name, Num
+>>> from dsl.core.ir import BinOp, Name, Num
 >>> f = compile_expr(BinOp("+", Name("x_0"), BinOp("*", Num(0.5), BinOp("^", Name("t"), Num(2.0)))), {})
 >>> f(Scope({"x_0": 1.0, "t": 2.0}))
 3.0
@@ -28,7 +28,7 @@ from typing import Any, Callable, Iterator, Mapping
 
 import numpy as np
 
-from ..ir import BinOp, Call, Expr, Name, Num, UnOp
+from dsl.core.ir import BinOp, Call, Expr, Name, Num, UnOp
 
 Evaluator = Callable[["Scope"], Any]
 

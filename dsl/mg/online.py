@@ -27,10 +27,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Iterable, Mapping, Sequence
 
-from ..cfg import END
-from .compile import ACTION, GUARD, NT, TERM, CompiledAction, CompiledGrammar
-from .expr import EvalError, Scope, is_finite
-from .supervisor import Supervisor
+from dsl.cfg.grammar import END
+from dsl.mg.compile import ACTION, GUARD, NT, TERM, CompiledAction, CompiledGrammar
+from dsl.mg.expr import EvalError, Scope, is_finite
+from dsl.mg.supervisor import Supervisor
 
 GUARD_TIMEOUT = 20.0
 """Seconds the parser waits for an expected guard before it reports a fault: a stage of Fig. 12 lasts a few

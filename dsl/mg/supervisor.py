@@ -14,7 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import cached_property
 
-from ..automata import Dfa
+from dsl.automata import Dfa
 
 
 @dataclass(frozen=True, eq=False)

@@ -5,9 +5,9 @@ Public entry points: `Recognizer` (stepping `State` values, one `Report` per obs
 """
 from __future__ import annotations
 
-from .derive import Derivation, derive, derive_recognition, format_recognition
-from .lexicon import Observation
-from .recognizer import BEAM, Completed, Pending, Recognizer, Report, State
+from dsl.recognize.derive import Derivation, derive, derive_recognition, format_recognition
+from dsl.recognize.lexicon import Observation
+from dsl.recognize.recognizer import BEAM, Completed, Pending, Recognizer, Report, State
 
 
 def recognize(domain, actions, **options) -> list[Report]:

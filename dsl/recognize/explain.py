@@ -13,8 +13,8 @@ import bisect
 from dataclasses import dataclass
 from typing import Callable, Iterator, Mapping, Union
 
-from ..category import Atomic
-from .lexicon import CompiledEntry, Observation, Subst, substitute, unify
+from dsl.core.category import Atomic
+from dsl.recognize.lexicon import CompiledEntry, Observation, Subst, substitute, unify
 
 
 @dataclass(frozen=True, eq=False)

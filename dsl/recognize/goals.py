@@ -9,8 +9,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..category import Atomic
-from .lexicon import CompiledEntry, Lexicon, Subst, unify
+from dsl.core.category import Atomic
+from dsl.recognize.lexicon import CompiledEntry, Lexicon, Subst, unify
 
 MAX_GOAL_DEPTH = 16
 """Longest chain of consuming entries followed from a root to a goal. The chain is finite for any lexicon

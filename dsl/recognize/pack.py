@@ -28,8 +28,8 @@ from __future__ import annotations
 
 from typing import Hashable
 
-from .explain import Explanation, Node
-from .lexicon import Lexicon
+from dsl.recognize.explain import Explanation, Node
+from dsl.recognize.lexicon import Lexicon
 
 OBJECT, ALL, EXACT = "object", "all", "exact"
 

@@ -23,13 +23,13 @@ import math
 from dataclasses import dataclass, field
 from typing import Iterable, Mapping
 
-from ..category import Atomic
-from ..diagnostics import LimitExceeded, MgError, Span
-from ..ir import Domain, Recognition
-from .explain import Explanation, Node, Root, Waiting, bind, extend
-from .goals import GoalAnalysis
-from .pack import EXACT, grouping, signature, twins
-from .lexicon import (Lexicon, Observation, check_observation, compile_lexicon, complete_arguments,
+from dsl.core.category import Atomic
+from dsl.core.diagnostics import LimitExceeded, MgError, Span
+from dsl.core.ir import Domain, Recognition
+from dsl.recognize.explain import Explanation, Node, Root, Waiting, bind, extend
+from dsl.recognize.goals import GoalAnalysis
+from dsl.recognize.pack import EXACT, grouping, signature, twins
+from dsl.recognize.lexicon import (Lexicon, Observation, check_observation, compile_lexicon, complete_arguments,
                       parse_observation)
 
 BEAM = 256
@@ -198,7 +198,7 @@ class Recognizer:
             recognition = domain.recognition
         self.diagnostics: tuple = ()
         if recognition is None:
-            from .derive import derive
+            from dsl.recognize.derive import derive
             derivation = derive(domain)
             recognition, self.diagnostics = derivation.recognition, derivation.diagnostics
         if beam < 1:
@@ -453,9 +453,9 @@ class Recognizer:
         text: tuple[str, ...] = ()
         if render:
             if self._renderer is None:
-                from .render import Renderer
+                from dsl.recognize.render import Renderer
                 self._renderer = Renderer(self.domain)
-            from .render import sentences
+            from dsl.recognize.render import sentences
             text = sentences(self._renderer, [c.task for c in comp if c.probability >= 0.5],
                              [(p.goal, list(p.next)) for p in pend if p.probability >= 0.5])
         return Report(len(state.observed), str(last) if last else "",

@@ -12,11 +12,11 @@ from __future__ import annotations
 
 from itertools import product
 
-from ..category import Atomic, Functor
-from ..diagnostics import MgError
-from ..ir import Domain
-from ..lam import App, Const, Lam, Var
-from ..network import TaskInstance
+from dsl.core.category import Atomic, Functor
+from dsl.core.diagnostics import MgError
+from dsl.core.ir import Domain
+from dsl.core.lam import App, Const, Lam, Var
+from dsl.core.network import TaskInstance
 
 
 def _key(name: str) -> str:
@@ -110,7 +110,7 @@ class Renderer:
         return out
 
     def _parses_to(self, text: str, task: TaskInstance) -> bool:
-        from ..ccg import parse_command
+        from dsl.ccg import parse_command
         try:
             result = parse_command(self.domain, text)
         except MgError:

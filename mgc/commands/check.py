@@ -9,9 +9,9 @@ from __future__ import annotations
 import sys
 
 from dsl import check_file
-from dsl.diagnostics import Diagnostic, Severity
+from dsl.core.diagnostics import Diagnostic, Severity
 
-from ..output import emit_json, format_diagnostic
+from mgc.output import emit_json, format_diagnostic
 
 JSON_KEYS = ("severity", "code", "message", "line", "column", "end_line", "end_column")
 

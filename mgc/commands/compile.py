@@ -1,4 +1,4 @@
-"""``mgc compile FILE.mg [-o OUT.json]``: the checked Domain IR as JSON (dsl.serialize; docs/cli.md).
+"""``mgc compile FILE.mg [-o OUT.json]``: the checked Domain IR as JSON (dsl.compiled.serialize; docs/cli.md).
 
 Without ``-o`` the JSON goes to stdout. The output file is written atomically. Exit 1 when the file has
 errors (they are printed as by ``mgc check``), 2 for usage errors.
@@ -9,10 +9,10 @@ import json
 import sys
 
 from dsl import check_file
-from dsl.diagnostics import MgError, Severity
-from dsl.serialize import domain_to_json
+from dsl.core.diagnostics import MgError, Severity
+from dsl.compiled.serialize import domain_to_json
 
-from ..output import atomic_write, emit_json, format_diagnostic
+from mgc.output import atomic_write, emit_json, format_diagnostic
 
 
 def register(subparsers) -> None:

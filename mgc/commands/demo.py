@@ -12,10 +12,10 @@ import argparse
 import sys
 from pathlib import Path
 
-from ._args import positive_int
-from ..demo import DEFAULT_FRAMES, DEFAULT_OUT, DemoOptions, StageOutcome, run_demo
-from ..progress import Progress
-from ..output import emit_json
+from mgc.commands._args import positive_int
+from mgc.demo import DEFAULT_FRAMES, DEFAULT_OUT, DemoOptions, StageOutcome, run_demo
+from mgc.progress import Progress
+from mgc.output import emit_json
 
 MARK = {"ok": "ok     ", "failed": "FAILED ", "skipped": "skipped"}
 

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from dsl.hddl import export_hddl
 
-from ..output import atomic_write, emit_json, print_diagnostics
+from mgc.output import atomic_write, emit_json, print_diagnostics
 
 
 def register(subparsers) -> None:

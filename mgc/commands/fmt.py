@@ -1,4 +1,4 @@
-"""``mgc fmt FILE… [--check] [--stdout]``: the canonical layout of `.mg` files (`dsl.fmt`).
+"""``mgc fmt FILE… [--check] [--stdout]``: the canonical layout of `.mg` files (`dsl.frontend.fmt`).
 
 Without `--check` each file that is not in the canonical layout is rewritten in place (atomically); `-` reads
 standard input and prints the formatted text (for an editor's format program). With
@@ -22,12 +22,12 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
-    from dsl.diagnostics import MgError
-    from dsl.fmt import format_source
-    from dsl.loader import check_file, decode_source
+    from dsl.core.diagnostics import MgError
+    from dsl.frontend.fmt import format_source
+    from dsl.frontend.loader import check_file, decode_source
 
-    from ..output import atomic_write, emit_json, format_diagnostic
-    from .check import diagnostic_json
+    from mgc.output import atomic_write, emit_json, format_diagnostic
+    from mgc.commands.check import diagnostic_json
 
     rows = []
     failed = False

@@ -12,7 +12,7 @@ import sys
 
 from dsl.hddl import hddl_to_mg
 
-from ..output import atomic_write, emit_json, print_diagnostics
+from mgc.output import atomic_write, emit_json, print_diagnostics
 
 
 def register(subparsers) -> None:

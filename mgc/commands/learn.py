@@ -13,13 +13,13 @@ import sys
 from pathlib import Path
 
 from dsl.automata import format_regex, to_dot
-from dsl.diagnostics import MgError, Span, error
+from dsl.core.diagnostics import MgError, Span, error
 from dsl.automata import thompson
 from dsl.learn import METHODS, Sample, SeedStages, is_valid_name, learn, mg_document, read_sample, union_regex
 from dsl.automata.construct import MAX_SUBSET_STATES
 from dsl.automata.eliminate import MAX_REGEX_SIZE
 
-from ..output import atomic_write, emit_json
+from mgc.output import atomic_write, emit_json
 
 
 def register(subparsers) -> None:
@@ -92,7 +92,7 @@ def _sample(args) -> Sample:
     if args.rgbd:
         from vision import symbols_from_recordings
 
-        from ..progress import Progress
+        from mgc.progress import Progress
 
         bar = Progress(sys.stderr, enabled=False if args.no_progress else None).bar("recordings")
         results = symbols_from_recordings(args.rgbd, jobs=args.jobs, cluster=args.cluster,

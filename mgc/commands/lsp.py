@@ -10,6 +10,6 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
-    from ..lsp.server import serve
+    from mgc.lsp.server import serve
     serve()
     return 0

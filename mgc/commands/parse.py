@@ -13,11 +13,11 @@ from dsl.ccg import MAX_CHART_ITEMS, MAX_DERIVATIONS, MAX_LF_SIZE, CommandParse,
 from dsl.ccg import format_derivation
 from dsl.ccg import parse_command
 from dsl.ccg.tokenize import COMMAND_FILE
-from dsl.diagnostics import Diagnostic, MgError
-from dsl.lam import format_term
+from dsl.core.diagnostics import Diagnostic, MgError
+from dsl.core.lam import format_term
 
-from ._args import positive_int
-from ..output import emit_json, format_diagnostic
+from mgc.commands._args import positive_int
+from mgc.output import emit_json, format_diagnostic
 
 
 def register(subparsers) -> None:

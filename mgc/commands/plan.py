@@ -3,7 +3,7 @@
 The command is translated with the file's CCG lexicon (`dsl.ccg.parse_command`, seed 000 Sections IV–V.C);
 ``--task`` (repeatable, in sequence) names the tasks directly; with neither, the file's own initial network
 (``init tasks …``) is planned. The plan is verified by the independent checker
-(`dsl.plancheck`) before it is printed. ``--format json`` prints
+(`dsl.htn.checker`) before it is printed. ``--format json`` prints
 ``{"plan": [{"action", "args"}], "tree": [...], "network": {...}, "verified": true}`` (docs/cli.md).
 ``mgc plan --check PLAN.json FILE.mg`` checks a plan from anywhere against the domain instead.
 
@@ -16,11 +16,11 @@ from __future__ import annotations
 import argparse
 import sys
 
-from dsl.diagnostics import Diagnostic, MgError, Span, error
+from dsl.core.diagnostics import Diagnostic, MgError, Span, error
 from dsl.htn import MAX_DEPTH, MAX_NODES, NoPlan, Plan, PlanLimitExceeded, parse_task, plan, task_network
 
-from ._args import positive_int
-from ..output import atomic_write, emit_json, json_text, print_diagnostics, read_json
+from mgc.commands._args import positive_int
+from mgc.output import atomic_write, emit_json, json_text, print_diagnostics, read_json
 
 
 def register(subparsers) -> None:
@@ -49,7 +49,7 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..hddl_cli import load_domain, render_ipc
+    from mgc.hddl_cli import load_domain, render_ipc
 
     domain, imported = load_domain(args)
     if args.check:
@@ -121,9 +121,9 @@ MAX_INDENT = 40
 
 
 def _check(domain, args: argparse.Namespace, imported=None) -> int:
-    from dsl.plancheck import check_plan
+    from dsl.htn.checker import check_plan
 
-    from ..hddl_cli import ipc_document
+    from mgc.hddl_cli import ipc_document
 
     try:
         with open(args.check, encoding="utf-8") as fh:

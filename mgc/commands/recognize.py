@@ -14,11 +14,11 @@ import json
 import sys
 from typing import Iterator
 
-from dsl.diagnostics import MgError, Span
+from dsl.core.diagnostics import MgError, Span
 from dsl.recognize import BEAM, Recognizer, Report
 
-from ._args import positive_int
-from ..output import print_diagnostics
+from mgc.commands._args import positive_int
+from mgc.output import print_diagnostics
 
 
 def register(subparsers) -> None:

@@ -10,9 +10,9 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..progress import Progress
-from ..output import emit_json
-from ..run import RunResult, run_pipeline
+from mgc.progress import Progress
+from mgc.output import emit_json
+from mgc.run import RunResult, run_pipeline
 
 
 def register(subparsers) -> None:

@@ -10,8 +10,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..output import emit_json
-from ..simulate import SimulateSettings, SimulationResult, simulate
+from mgc.output import emit_json
+from mgc.simulate import SimulateSettings, SimulationResult, simulate
 
 
 def register(subparsers) -> None:

@@ -8,7 +8,7 @@ import sys
 import dsl
 import verify
 
-from ..output import atomic_write
+from mgc.output import atomic_write
 
 
 def register(subparsers) -> None:

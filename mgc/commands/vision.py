@@ -11,9 +11,9 @@ from __future__ import annotations
 import argparse
 import math
 
-from dsl.diagnostics import MgError, Span
+from dsl.core.diagnostics import MgError, Span
 
-from ..output import emit_json
+from mgc.output import emit_json
 
 USAGE = ("mgc vision REC.npz [--format {text,json}] [--debug DIR]\n"
          "       mgc vision synth SEQUENCE.txt -o REC.npz [--seed N] [options]")
@@ -98,7 +98,7 @@ def run(args) -> int:
 
 
 def _analyse(path: str, opts) -> int:
-    from dsl.assembly import load_kit
+    from dsl.assembly.model import load_kit
     from vision import open_recording, symbols_from_recording
     from vision.debug import DebugWriter
 

@@ -1,7 +1,7 @@
 """Completion: the keywords the grammar accepts at the cursor, and the declared names that fit there.
 
 The declaration around the cursor is fed, up to the word being typed, to the LALR parser of the language
-(Lark's interactive parser over `dsl.parser.grammar()`): the terminals it accepts next are exactly the
+(Lark's interactive parser over `dsl.frontend.parser.grammar()`): the terminals it accepts next are exactly the
 keywords that may follow. Its value stack (the tokens not yet reduced into a rule) says where the cursor is —
 in a parameter list after `:` (a type), in a subtask list (a task or operator), after `pre` (a predicate),
 inside a literal's parentheses (a variable or object)… — and the file's `Index` supplies the names.
@@ -15,10 +15,10 @@ from functools import lru_cache
 from lark import Token
 from lark.exceptions import LarkError
 
-from dsl.lexer import LexError, Source
-from dsl.parser import DECLARATION_KEYWORDS, _literals, grammar, split_declarations
+from dsl.frontend.lexer import LexError, Source
+from dsl.frontend.parser import DECLARATION_KEYWORDS, _literals, grammar, split_declarations
 
-from .index import Index
+from mgc.lsp.index import Index
 
 _WORD_BEFORE = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 

@@ -9,13 +9,14 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from dsl import ast, ir
-from dsl.category import Atomic, Functor, SetFunctor
-from dsl.diagnostics import Span
-from dsl.lam import format_term
-from dsl.parser import DECLARATION_KEYWORDS, category_value, term_value
+from dsl.frontend import ast
+from dsl.core import ir
+from dsl.core.category import Atomic, Functor, SetFunctor
+from dsl.core.diagnostics import Span
+from dsl.core.lam import format_term
+from dsl.frontend.parser import DECLARATION_KEYWORDS, category_value, term_value
 
-from .index import Index, Occurrence
+from mgc.lsp.index import Index, Occurrence
 
 
 def _params(params) -> str:

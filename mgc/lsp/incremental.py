@@ -1,6 +1,6 @@
 """Re-parse only the declarations an edit touched: the language server's check in tens of milliseconds.
 
-`dsl.parser.parse_module` already parses a file declaration by declaration (split at the declaration
+`dsl.frontend.parser.parse_module` already parses a file declaration by declaration (split at the declaration
 keywords); a keystroke changes one of them. `ParseCache` keeps, for every declaration of the last version,
 its text and where it starts (line, column) with the AST nodes and diagnostics it gave; a declaration of the
 new version with the same text at the same place is taken from there, the others are parsed on their own —
@@ -16,12 +16,12 @@ from bisect import bisect_right
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from dsl import ast
-from dsl.checker import check_module
-from dsl.codes import MAX_DIAGNOSTICS
-from dsl.diagnostics import Diagnostic, Severity
-from dsl.ir import Domain
-from dsl.parser import parse_module, split_declarations
+from dsl.frontend import ast
+from dsl.frontend.checker import check_module
+from dsl.core.codes import MAX_DIAGNOSTICS
+from dsl.core.diagnostics import Diagnostic, Severity
+from dsl.core.ir import Domain
+from dsl.frontend.parser import parse_module, split_declarations
 
 MAX_SEPARATE_PARSES = 16
 """Changed declarations parsed one by one; beyond this many the whole file is parsed (each separate parse
@@ -104,7 +104,7 @@ def check_incremental(text: str, path: str, cache: ParseCache,
     if base_dir is None:
         base_dir = Path(path).parent if not path.startswith("<") else Path.cwd()
     enabled = gc.isenabled()
-    gc.disable()  # as dsl.loader does: the front end's many small objects are acyclic
+    gc.disable()  # as dsl.frontend.loader does: the front end's many small objects are acyclic
     try:
         module, syntax = parse_incremental(text, path, cache)
         domain, semantic = check_module(module, Path(base_dir))

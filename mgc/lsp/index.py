@@ -1,6 +1,6 @@
 """Every name of a parsed `.mg` file, where it is defined and where it is used: the language server's model.
 
-`build_index(module)` walks the AST of `dsl.parser.parse_module` (which exists even when the file has errors:
+`build_index(module)` walks the AST of `dsl.frontend.parser.parse_module` (which exists even when the file has errors:
 declarations that parsed are kept) and records an `Occurrence` for every name — types, objects, predicates,
 operators and tasks (one namespace, "action"), method names, subtask labels (per method), CCG categories,
 recognition categories, grammar nonterminals (per grammar), automata and grammars (one namespace), and the
@@ -14,8 +14,9 @@ from dataclasses import dataclass
 from functools import cached_property
 from typing import Iterable, Iterator
 
-from dsl import ast, ir
-from dsl.diagnostics import Span
+from dsl.frontend import ast
+from dsl.core import ir
+from dsl.core.diagnostics import Span
 
 KINDS = ("type", "object", "predicate", "action", "method", "label", "category", "reccat", "nonterminal",
          "automaton", "variable")

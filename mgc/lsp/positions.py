@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from dsl.diagnostics import Span
+from dsl.core.diagnostics import Span
 
 ENCODINGS = ("utf-16", "utf-8", "utf-32")
 

@@ -6,7 +6,7 @@ version after open and after each change (debounced: `DEBOUNCE_SECONDS`), cleare
 checks and has `check` claims and no change came for `CLAIM_DELAY_SECONDS`, the claims are verified with small
 bounds (`CLAIM_BOUNDS`) and the failing ones are added at the claim. Requests — hover, definition,
 references, prepareRename/rename, completion, document symbols, semantic tokens, folding ranges, formatting
-(`dsl.fmt`, refused when the file does not parse) — are answered from the file's `Index`. Positions: the
+(`dsl.frontend.fmt`, refused when the file does not parse) — are answered from the file's `Index`. Positions: the
 project counts code points; `mgc.lsp.positions` converts to the negotiated encoding (UTF-16 unless the client
 offers UTF-8 or UTF-32).
 """
@@ -26,15 +26,16 @@ from pygls.exceptions import JsonRpcInvalidParams
 from pygls.lsp.server import LanguageServer
 from pygls.uris import to_fs_path
 
-from dsl import ast, ir
-from dsl.diagnostics import Diagnostic, MgError, Severity, Span
-from dsl.parser import DECLARATION_KEYWORDS
+from dsl.frontend import ast
+from dsl.core import ir
+from dsl.core.diagnostics import Diagnostic, MgError, Severity, Span
+from dsl.frontend.parser import DECLARATION_KEYWORDS
 
-from . import describe
-from .complete import complete
-from .incremental import ParseCache, check_incremental
-from .index import Index, build_index, iter_lex_entries
-from .positions import Lines
+from mgc.lsp import describe
+from mgc.lsp.complete import complete
+from mgc.lsp.incremental import ParseCache, check_incremental
+from mgc.lsp.index import Index, build_index, iter_lex_entries
+from mgc.lsp.positions import Lines
 
 DEBOUNCE_SECONDS = 0.03
 """Quiet time after a change before the file is checked again. The first change after a quiet period is
@@ -333,7 +334,7 @@ def make_server() -> MgServer:
 
     @server.feature(lsp.TEXT_DOCUMENT_FORMATTING)
     def formatting(ls: MgServer, params: lsp.DocumentFormattingParams) -> list[lsp.TextEdit] | None:
-        from dsl.fmt import format_source
+        from dsl.frontend.fmt import format_source
         a, lines = ls.current(params.text_document.uri)
         try:
             new = format_source(a.text, a.path)

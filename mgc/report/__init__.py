@@ -10,9 +10,9 @@ import json
 import shutil
 import subprocess
 
-from ..output import atomic_write
-from .html import render_page
-from .svg import to_svg
+from mgc.output import atomic_write
+from mgc.report.html import render_page
+from mgc.report.svg import to_svg
 
 __all__ = ["dfa_svg", "render_page", "to_svg", "write_report"]
 

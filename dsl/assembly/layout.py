@@ -16,8 +16,8 @@ from collections import deque
 import numpy as np
 from scipy.optimize import least_squares
 
-from .assembly import (BAR, E_LAYOUT, SCREW, ConnectionGraph, Kit, ObjectId, Pose, point_position)
-from .diagnostics import MgError
+from dsl.assembly.model import (BAR, E_LAYOUT, SCREW, ConnectionGraph, Kit, ObjectId, Pose, point_position)
+from dsl.core.diagnostics import MgError
 
 LAYOUT_ATTEMPTS = 14
 """Different start headings tried before the layout with the fewest conflicts is returned; each attempt is

@@ -9,7 +9,7 @@ runtime can go from an LL(1) table entry back to the semantic rules it must run.
 
 Analyses (each a function): `nullable`, `productive`, `reachable`, `first_sets`, `follow_sets`, `first_of`,
 `ll1_table` (with its conflicts naming the clashing productions), `left_recursion` (direct and indirect).
-Bounded ambiguity lives in `dsl.cfg_ambiguity`, inclusion in a regular language in `dsl.cfg_regular`.
+Bounded ambiguity lives in `dsl.cfg.ambiguity`, inclusion in a regular language in `dsl.cfg.regular`.
 
 >>> g = Cfg.build("S", [("S", ("a", "S")), ("S", ())])
 >>> sorted(first_sets(g)["S"])
@@ -22,8 +22,8 @@ from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Iterable, Mapping
 
-from .diagnostics import MgError, Span, error
-from .ir import BinOp, Call, Expr, GrammarDecl, Guard, Name, NonterminalRef, Num, SemanticAction, Terminal, UnOp
+from dsl.core.diagnostics import MgError, Span, error
+from dsl.core.ir import BinOp, Call, Expr, GrammarDecl, Guard, Name, NonterminalRef, Num, SemanticAction, Terminal, UnOp
 
 EPSILON = "ε"
 """The empty string in FIRST sets (as in the dragon book); never a terminal of a `Cfg`."""

@@ -1,8 +1,8 @@
 """The typed syntax tree of a `.mg` file: what was written, where, before any name is resolved.
 
-`dsl.parser` turns Lark trees into these values at once (Lark objects never leave the parser); `dsl.checker`
-resolves names and builds the `dsl.ir.Domain`. Every node carries the `Span` of its source text, so every
-diagnostic can point at the exact place. Expressions and Motion Grammar productions are already `dsl.ir`
+`dsl.frontend.parser` turns Lark trees into these values at once (Lark objects never leave the parser); `dsl.frontend.checker`
+resolves names and builds the `dsl.core.ir.Domain`. Every node carries the `Span` of its source text, so every
+diagnostic can point at the exact place. Expressions and Motion Grammar productions are already `dsl.core.ir`
 values (they carry spans and need no resolution beyond name checks).
 """
 from __future__ import annotations
@@ -10,8 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Union
 
-from . import ir
-from .diagnostics import Span
+from dsl.core import ir
+from dsl.core.diagnostics import Span
 
 NO_SPAN = Span.unknown()
 

@@ -1,4 +1,4 @@
-"""The plan checker's verdict: is a plan document valid? — every rule of `dsl.plancheck`, no reporting.
+"""The plan checker's verdict: is a plan document valid? — every rule of `dsl.htn.checker`, no reporting.
 
 `check_plan` asks this first and runs its diagnosing pass (which says what is wrong, and where) only when the
 answer is no, so that checking the planner's own output — every `dsl.htn.plan` result is checked before it
@@ -12,7 +12,7 @@ method, binding pairs, at, step, children)``. `result_is_valid` takes the planne
 JSON round trip: the planner's code is not called, only the shape of its values relied on); a JSON document
 is first read into that shape (`_read_document`), refusing anything not where and what the format says.
 
-Like `dsl.plancheck`, it reads the domain alone and shares no code with the planner. The walk of the tree
+Like `dsl.htn.checker`, it reads the domain alone and shares no code with the planner. The walk of the tree
 is iterative (an explicit stack), so a deep recursive decomposition is checked without Python recursion.
 """
 from __future__ import annotations
@@ -20,7 +20,7 @@ from __future__ import annotations
 from operator import itemgetter
 from typing import Any, Mapping, Sequence
 
-from .ir import Atom, Domain
+from dsl.core.ir import Atom, Domain
 
 _TABLES = "_plancheck_verdict_tables"
 _NONE: list = []        # a missing "args" (never changed)

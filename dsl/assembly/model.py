@@ -16,7 +16,7 @@ Shared by the vision pipeline (RGBD → symbols) and the simulation (symbols →
   end) so that each bar's first non-central connection uses its lower-numbered end; `same_assembly` compares
   graphs up to that renumbering.
 * `Pose` is the planar pose model, `bar_pose` a bar's pose from its screws' positions, and `plan_layout` (in
-  `dsl.assembly_layout`) solves where every part lies once the graph is built.
+  `dsl.assembly.layout`) solves where every part lies once the graph is built.
 
 Example::
 
@@ -33,7 +33,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Iterable, Mapping, Sequence
 
-from .diagnostics import MgError, Span, error
+from dsl.core.diagnostics import MgError, Span, error
 
 BAR = 0
 SCREW = 1
@@ -114,7 +114,7 @@ class Kit:
 
 def default_kit_path() -> Path:
     """`grammars/kit.json` next to the `dsl` package (source tree and installs alike)."""
-    return Path(__file__).resolve().parents[1] / "grammars" / "kit.json"
+    return Path(__file__).resolve().parents[2] / "grammars" / "kit.json"
 
 
 def load_kit(path: str | Path | None = None) -> Kit:
@@ -489,7 +489,7 @@ def bar_pose(bar: BarKind, holes: Mapping[int, tuple[float, float]], theta: floa
 
 
 def plan_layout(graph: ConnectionGraph, kit: Kit, origin: Pose = Pose(0.0, 0.0)) -> dict[ObjectId, Pose]:
-    """Where each part lies once `graph` is built; see `dsl.assembly_layout.plan_layout`."""
-    from .assembly_layout import plan_layout as _plan
+    """Where each part lies once `graph` is built; see `dsl.assembly.layout.plan_layout`."""
+    from dsl.assembly.layout import plan_layout as _plan
 
     return _plan(graph, kit, origin)

@@ -9,10 +9,10 @@ from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Union
 
-from .category import Category
-from .diagnostics import Span
-from .lam import Term
-from .network import TaskNetwork
+from dsl.core.category import Category
+from dsl.core.diagnostics import Span
+from dsl.core.lam import Term
+from dsl.core.network import TaskNetwork
 
 NO_SPAN = Span.unknown()
 

@@ -7,9 +7,9 @@ from __future__ import annotations
 
 from typing import Any
 
-from . import ir
-from .cfg import expr_text
-from .lam import beta_normal, format_term
+from dsl.core import ir
+from dsl.cfg.grammar import expr_text
+from dsl.core.lam import beta_normal, format_term
 
 FORMAT = "mgc-domain/1"
 """The `format` field of the JSON document; bumped when a field changes meaning."""
@@ -70,7 +70,7 @@ def _recognition(rec: ir.Recognition) -> dict:
 
 def _derived_recognition(domain: ir.Domain) -> dict:
     """The recognition lexicon derived from the methods (the unified formalism), with what it cannot express."""
-    from .recognize import derive  # the recognizer package is heavier than the rest of serialization
+    from dsl.recognize import derive  # the recognizer package is heavier than the rest of serialization
 
     derivation = derive(domain)
     return dict(_recognition(derivation.recognition),

@@ -29,8 +29,8 @@ from dataclasses import dataclass
 from operator import itemgetter
 from typing import Any, Iterable, Mapping
 
-from .ir import Atom, Domain, Method
-from .plancheck_verdict import closed_order, picker, plan_is_valid
+from dsl.core.ir import Atom, Domain, Method
+from dsl.htn.verdict import closed_order, picker, plan_is_valid
 
 Fact = tuple[str, tuple[str, ...]]
 
@@ -571,7 +571,7 @@ def check_plan(domain: Domain, document: Mapping[str, Any]) -> list[Problem]:
     """Every problem of the plan document against `domain`; empty when the plan is valid.
 
     `document` is the parsed JSON of `mgc plan --format json` (or any plan in that shape). A valid plan is
-    recognised by one lean pass (`dsl.plancheck_verdict`, which applies the same rules and reports nothing);
+    recognised by one lean pass (`dsl.htn.verdict`, which applies the same rules and reports nothing);
     only a plan it does not accept goes through `diagnose_plan`, which says what is wrong and where.
     """
     if plan_is_valid(domain, document):

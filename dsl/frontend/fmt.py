@@ -26,9 +26,9 @@ from dataclasses import dataclass, field
 
 from lark import Token, Tree
 
-from .diagnostics import MgError, Severity
-from .lexer import Source
-from .parser import grammar, parse_module, split_declarations
+from dsl.core.diagnostics import MgError, Severity
+from dsl.frontend.lexer import Source
+from dsl.frontend.parser import grammar, parse_module, split_declarations
 
 _GAP = re.compile(r"#[^\n]*|\n")
 """Comments and newlines in the text between two tokens (the rest there is spaces and tabs)."""

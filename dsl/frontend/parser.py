@@ -1,4 +1,4 @@
-"""The `.mg` parser: Lark LALR trees → the typed AST of `dsl.ast`, with spans, and syntax diagnostics.
+"""The `.mg` parser: Lark LALR trees → the typed AST of `dsl.frontend.ast`, with spans, and syntax diagnostics.
 
 One Lark grammar (`mg.lark`) with several start symbols serves the whole language and its pieces:
 `parse_term` (λ-terms), `parse_category` (CCG categories), `parse_expr` and `parse_regex` parse a fragment;
@@ -17,12 +17,13 @@ from typing import Any, NamedTuple
 from lark import Lark, Token, Tree
 from lark.exceptions import LarkError, UnexpectedInput, UnexpectedToken
 
-from . import ast, ir
-from .category import Atomic, Category, Functor, SetFunctor
-from .codes import MAX_DIAGNOSTICS
-from .diagnostics import Diagnostic, MgError, Span, error
-from .lexer import LexError, LineIndex, MgLexer, Source
-from .lam import App, Const, Lam, Term, Var
+from dsl.frontend import ast
+from dsl.core import ir
+from dsl.core.category import Atomic, Category, Functor, SetFunctor
+from dsl.core.codes import MAX_DIAGNOSTICS
+from dsl.core.diagnostics import Diagnostic, MgError, Span, error
+from dsl.frontend.lexer import LexError, LineIndex, MgLexer, Source
+from dsl.core.lam import App, Const, Lam, Term, Var
 
 MAX_NESTING_DEPTH = 100
 """Deepest nesting (parse-tree levels inside one declaration, or λ-binders/applications inside one term)
@@ -53,7 +54,7 @@ _ESCAPES = {"n": "\n", "t": "\t"}
 
 @lru_cache(maxsize=1)
 def grammar() -> Lark:
-    """The one Lark LALR parser of the language (built once per process), fed by `dsl.lexer.MgLexer`."""
+    """The one Lark LALR parser of the language (built once per process), fed by `dsl.frontend.lexer.MgLexer`."""
     text = (Path(__file__).with_name("mg.lark")).read_text(encoding="utf-8")
     return Lark(text, parser="lalr", lexer=MgLexer, start=_START, keep_all_tokens=True,
                 maybe_placeholders=False)
@@ -101,7 +102,7 @@ class _Tag(NamedTuple):
 
 
 class _Builder:
-    """Turns Lark trees of one file into `dsl.ast` values with spans.
+    """Turns Lark trees of one file into `dsl.frontend.ast` values with spans.
 
     Each rule (or alias) of mg.lark has a method ``rule(meta, children)`` where `meta` holds the node's
     offsets and `children` are the built children and the kept tokens; `build` calls them bottom-up without
@@ -720,7 +721,7 @@ def _fragment(text: str, path: str, start: str):
 
 
 def term_value(node: ast.TermNode, bound: frozenset[str] = frozenset(), depth: int = 0) -> Term:
-    """The `dsl.lam` term of a syntax tree: names bound by an enclosing λ become `Var`, others `Const`.
+    """The `dsl.core.lam` term of a syntax tree: names bound by an enclosing λ become `Var`, others `Const`.
 
     ``\\x y. t`` becomes ``Lam(x, Lam(y, t))``. Raises `MgError` (E005) past `MAX_NESTING_DEPTH`.
     """
@@ -742,7 +743,7 @@ def term_value(node: ast.TermNode, bound: frozenset[str] = frozenset(), depth: i
 
 
 def category_value(node: ast.CategoryNode) -> Category:
-    """The `dsl.category` value of a syntax tree (features already sorted by the parser)."""
+    """The `dsl.core.category` value of a syntax tree (features already sorted by the parser)."""
     if isinstance(node, ast.CAtomic):
         return Atomic(node.name, tuple(f.name for f in node.features), tuple(p.name for p in node.params))
     if isinstance(node, ast.CFunctor):

@@ -9,12 +9,12 @@ import os
 import re
 from pathlib import Path
 
-from .checker import check_module
-from .codes import MAX_DIAGNOSTICS
-from .diagnostics import Diagnostic, MgError, Severity, Span, error
-from .gcpause import cyclic_gc_paused
-from .ir import Domain
-from .parser import parse_module
+from dsl.frontend.checker import check_module
+from dsl.core.codes import MAX_DIAGNOSTICS
+from dsl.core.diagnostics import Diagnostic, MgError, Severity, Span, error
+from dsl.core.gcpause import cyclic_gc_paused
+from dsl.core.ir import Domain
+from dsl.frontend.parser import parse_module
 
 
 _LONE_CR = re.compile(r"\r(?!\n)")

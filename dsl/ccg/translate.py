@@ -30,10 +30,10 @@ from dataclasses import dataclass, field
 from itertools import product
 from typing import Mapping
 
-from .diagnostics import Diagnostic, MgError, Span, error
-from .ir import Domain, Param
-from .lam import App, Const, Term, format_term
-from .network import TaskInstance, TaskNetwork
+from dsl.core.diagnostics import Diagnostic, MgError, Span, error
+from dsl.core.ir import Domain, Param
+from dsl.core.lam import App, Const, Term, format_term
+from dsl.core.network import TaskInstance, TaskNetwork
 
 DEFINITE = ("the",)
 INDEFINITE = ("a", "an", "some")

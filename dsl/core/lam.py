@@ -2,7 +2,7 @@
 
 Terms: variables, constants, abstraction ``\\x. t``, application ``f(a, b)`` and ``t @ s``.
 
-Concrete syntax (what `format_term` prints; the parser is `dsl.parser.parse_term`)::
+Concrete syntax (what `format_term` prints; the parser is `dsl.frontend.parser.parse_term`)::
 
     term := "\\" NAME "." term            # the body extends as far right as possible
           | term "@" app                 # application, left-associative: t @ s @ u = (t @ s) @ u
@@ -26,7 +26,7 @@ import itertools
 from dataclasses import dataclass
 from typing import Iterable, Union
 
-from .diagnostics import LimitExceeded
+from dsl.core.diagnostics import LimitExceeded
 
 
 @dataclass(frozen=True)

@@ -1,65 +1,21 @@
-"""The semantic checker: a parsed `dsl.ast.Module` → a checked `dsl.ir.Domain` and every diagnostic.
+"""The semantic checker: a parsed `dsl.frontend.ast.Module` → a checked `dsl.core.ir.Domain` and every diagnostic.
 
 Two passes. The first collects every declared name (types, objects, predicates, operators, tasks,
 categories, automata, grammars), reporting duplicates; the second resolves every reference against those
 tables and builds the IR, so declaration order never matters. Each check reports and carries on: one run
-gives every independent error. Codes are in `dsl.codes` and docs/language.md. The CCG, recognition,
-automata, grammar and claim checks live in `dsl.checker_lang`.
+gives every independent error. Codes are in `dsl.core.codes` and docs/language.md. The CCG, recognition,
+automata, grammar and claim checks live in `dsl.frontend.check_language`; the symbol tables both
+share are `dsl.frontend.scope.Scope`.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import ast, ir
-from .diagnostics import Diagnostic, Severity, Span, error
-
-ROOT_TYPE = "object"
-"""The root type, always declared (a file may still list it in `types`); a type declared without a
-supertype is a subtype of it, as in PDDL."""
-
-
-@dataclass
-class Scope:
-    """The symbol tables of one file while it is being checked (local to one `check_module` call)."""
-
-    path: str
-    diagnostics: list[Diagnostic] = field(default_factory=list)
-    types: dict[str, ast.TypeItem] = field(default_factory=dict)
-    objects: dict[str, ast.Ident] = field(default_factory=dict)       # object name → its type ident
-    predicates: dict[str, tuple[ir.Param, ...]] = field(default_factory=dict)
-    operators: dict[str, tuple[ir.Param, ...]] = field(default_factory=dict)
-    tasks: dict[str, tuple[ir.Param, ...]] = field(default_factory=dict)
-    categories: dict[str, ast.Ident] = field(default_factory=dict)
-    automata: dict[str, ast.Ident] = field(default_factory=dict)
-    grammars: dict[str, ast.Ident] = field(default_factory=dict)
-
-    def report(self, code: str, message: str, span: Span, *notes: str) -> None:
-        self.diagnostics.append(error(code, message, span, *notes))
-
-    def warn(self, code: str, message: str, span: Span) -> None:
-        self.diagnostics.append(Diagnostic(Severity.WARNING, code, message, span))
-
-    def known_type(self, name: str) -> bool:
-        return name == ROOT_TYPE or name in self.types
-
-    def is_subtype(self, sub: str, sup: str) -> bool:
-        seen: set[str] = set()
-        current: str | None = sub
-        while current is not None and current not in seen:
-            if current == sup:
-                return True
-            seen.add(current)
-            item = self.types.get(current)
-            current = item.parent.name if item and item.parent else (ROOT_TYPE if current != ROOT_TYPE else None)
-        return False
-
-    def schema(self, name: str) -> tuple[ir.Param, ...] | None:
-        """Parameters of a task or operator, None when neither is declared."""
-        if name in self.tasks:
-            return self.tasks[name]
-        return self.operators.get(name)
-
+from dsl.frontend import ast
+from dsl.core import ir
+from dsl.core.diagnostics import Diagnostic, Severity, Span
+from dsl.frontend.check_language import check_language
+from dsl.frontend.scope import ROOT_TYPE, Scope, check_args
 
 # ----------------------------------------------------------------------------------------------- pass 1
 
@@ -174,27 +130,6 @@ def _resolve_params(scope: Scope, decls) -> None:
 # ----------------------------------------------------------------------------------------------- references
 
 
-def check_args(scope: Scope, what: str, params: tuple[ir.Param, ...], args: tuple[ast.Ident, ...],
-               env: dict[str, str], span: Span) -> None:
-    """Arity (E106), each argument a variable of `env` or an object (E104), types (E107, with subtyping)."""
-    if len(args) != len(params):
-        scope.report("E106", f"{what} takes {len(params)} argument{'s' * (len(params) != 1)}, "
-                             f"got {len(args)}", span)
-        return
-    for arg, param in zip(args, params):
-        if arg.name in env:
-            arg_type = env[arg.name]
-        elif arg.name in scope.objects:
-            arg_type = scope.objects[arg.name].name
-        else:
-            scope.report("E104", f"undefined object or variable '{arg.name}'", arg.span)
-            continue
-        if (scope.known_type(arg_type) and scope.known_type(param.type)
-                and not scope.is_subtype(arg_type, param.type)):
-            scope.report("E107", f"'{arg.name}' has type {arg_type}, but parameter {param.name} of {what} "
-                                 f"has type {param.type}", arg.span)
-
-
 def _literal(scope: Scope, lit: ast.LiteralNode, env: dict[str, str], where: str,
              allow_negative: bool) -> ir.Atom:
     if lit.negated and not allow_negative:
@@ -248,7 +183,7 @@ def _operator(scope: Scope, d: ast.OperatorNode) -> ir.Operator:
 
 def _init_tasks(scope: Scope, d: ast.InitTasksNode):
     """``init tasks …``: the initial task network; ground tasks (objects only), labels and an acyclic order."""
-    from .network import TaskInstance, TaskNetwork
+    from dsl.core.network import TaskInstance, TaskNetwork
 
     labels: dict[str, ast.SubtaskNode] = {}
     items = []
@@ -352,8 +287,6 @@ def _method(scope: Scope, d: ast.MethodNode, name: str) -> ir.Method:
 def check_module(module: ast.Module, base_dir: Path | None = None) -> tuple[ir.Domain | None, list[Diagnostic]]:
     """Check a parsed file. Returns the Domain (None when there is any error) and every diagnostic, sorted
     by position. `base_dir` is the folder against which `learned from "file"` paths resolve."""
-    from . import checker_lang  # the CCG/automata/grammar half; imported here to keep the modules acyclic
-
     scope = Scope(module.path)
     decls = module.decls
     _collect(scope, decls)
@@ -403,7 +336,7 @@ def check_module(module: ast.Module, base_dir: Path | None = None) -> tuple[ir.D
 
     seen_objects: set[str] = set()
     objects = [o for o in objects if not (o.name in seen_objects or seen_objects.add(o.name))]
-    lang = checker_lang.check_language(scope, decls, base_dir)
+    lang = check_language(scope, decls, base_dir)
     diagnostics = sorted(scope.diagnostics, key=lambda x: (x.span.line, x.span.column, x.code))
     if any(x.severity == Severity.ERROR for x in diagnostics):
         return None, diagnostics

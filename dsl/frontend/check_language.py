@@ -1,15 +1,16 @@
 """Checks of the language-level declarations: categories, lexicon, recognition lexicon, affordances,
-automata, Motion Grammars and claims (the second half of `dsl.checker`, sharing its `Scope`)."""
+automata, Motion Grammars and claims (the second half of the checker, `dsl.frontend.checker`, sharing its `Scope`)."""
 from __future__ import annotations
 
 from pathlib import Path
 from typing import Iterator
 
-from . import ast, ir
-from .checker import Scope, check_args
-from .diagnostics import LimitExceeded, MgError
-from .lam import BETA_STEP_LIMIT, beta_normal
-from .parser import category_value, term_value
+from dsl.frontend import ast
+from dsl.core import ir
+from dsl.frontend.scope import Scope, check_args
+from dsl.core.diagnostics import LimitExceeded, MgError
+from dsl.core.lam import BETA_STEP_LIMIT, beta_normal
+from dsl.frontend.parser import category_value, term_value
 
 BUILTIN_CONSTANTS = frozenset({
     "seq", "par", "and", "or", "not", "if", "the", "a", "an", "some", "every", "all", "it",

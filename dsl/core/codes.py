@@ -34,7 +34,7 @@ CODES: dict[str, str] = {
     "E118": "recognition category that no recognition entry produces",
     "E119": "demonstration file not found",
     "E120": "empty lexicon phrase",
-    "E121": "λ-term without a β-normal form within the step limit (dsl.lam.BETA_STEP_LIMIT)",
+    "E121": "λ-term without a β-normal form within the step limit (dsl.core.lam.BETA_STEP_LIMIT)",
     "W201": "unknown claim property (passed on to the verifier unchanged)",
 }
 

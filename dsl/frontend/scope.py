@@ -1,0 +1,76 @@
+"""The symbol tables of one file while it is checked (`Scope`) and the argument check every declaration
+kind shares (`check_args`); used by `dsl.frontend.checker` and `dsl.frontend.check_language`."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from dsl.frontend import ast
+from dsl.core import ir
+from dsl.core.diagnostics import Diagnostic, Severity, Span, error
+
+ROOT_TYPE = "object"
+"""The root type, always declared (a file may still list it in `types`); a type declared without a
+supertype is a subtype of it, as in PDDL."""
+
+
+@dataclass
+class Scope:
+    """The symbol tables of one file while it is being checked (local to one `check_module` call)."""
+
+    path: str
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+    types: dict[str, ast.TypeItem] = field(default_factory=dict)
+    objects: dict[str, ast.Ident] = field(default_factory=dict)       # object name → its type ident
+    predicates: dict[str, tuple[ir.Param, ...]] = field(default_factory=dict)
+    operators: dict[str, tuple[ir.Param, ...]] = field(default_factory=dict)
+    tasks: dict[str, tuple[ir.Param, ...]] = field(default_factory=dict)
+    categories: dict[str, ast.Ident] = field(default_factory=dict)
+    automata: dict[str, ast.Ident] = field(default_factory=dict)
+    grammars: dict[str, ast.Ident] = field(default_factory=dict)
+
+    def report(self, code: str, message: str, span: Span, *notes: str) -> None:
+        self.diagnostics.append(error(code, message, span, *notes))
+
+    def warn(self, code: str, message: str, span: Span) -> None:
+        self.diagnostics.append(Diagnostic(Severity.WARNING, code, message, span))
+
+    def known_type(self, name: str) -> bool:
+        return name == ROOT_TYPE or name in self.types
+
+    def is_subtype(self, sub: str, sup: str) -> bool:
+        seen: set[str] = set()
+        current: str | None = sub
+        while current is not None and current not in seen:
+            if current == sup:
+                return True
+            seen.add(current)
+            item = self.types.get(current)
+            current = item.parent.name if item and item.parent else (ROOT_TYPE if current != ROOT_TYPE else None)
+        return False
+
+    def schema(self, name: str) -> tuple[ir.Param, ...] | None:
+        """Parameters of a task or operator, None when neither is declared."""
+        if name in self.tasks:
+            return self.tasks[name]
+        return self.operators.get(name)
+
+
+def check_args(scope: Scope, what: str, params: tuple[ir.Param, ...], args: tuple[ast.Ident, ...],
+               env: dict[str, str], span: Span) -> None:
+    """Arity (E106), each argument a variable of `env` or an object (E104), types (E107, with subtyping)."""
+    if len(args) != len(params):
+        scope.report("E106", f"{what} takes {len(params)} argument{'s' * (len(params) != 1)}, "
+                             f"got {len(args)}", span)
+        return
+    for arg, param in zip(args, params):
+        if arg.name in env:
+            arg_type = env[arg.name]
+        elif arg.name in scope.objects:
+            arg_type = scope.objects[arg.name].name
+        else:
+            scope.report("E104", f"undefined object or variable '{arg.name}'", arg.span)
+            continue
+        if (scope.known_type(arg_type) and scope.known_type(param.type)
+                and not scope.is_subtype(arg_type, param.type)):
+            scope.report("E107", f"'{arg.name}' has type {arg_type}, but parameter {param.name} of {what} "
+                                 f"has type {param.type}", arg.span)
