@@ -28,11 +28,14 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from dsl.assembly.model import load_kit  # noqa: E402
+import grammars  # noqa: E402
+from dsl.assembly import load_kit  # noqa: E402
 from vision import (NoiseModel, ScriptOptions, open_recording, random_sequence,  # noqa: E402
                     symbols_from_recording, synthesize)
 from vision.pipeline import STAGES, Processor  # noqa: E402
 from vision.plane import grid_points  # noqa: E402
+
+KIT = load_kit(grammars.path("kit.json"))
 
 FIG8 = [
     "1.0-0→0.0-0 1.0-0→0.1-0 1.1-0→0.0-1 1.2-0→0.1-1 1.1-0→0.2-0 1.2-0→0.2-1".split(),
@@ -50,8 +53,8 @@ def accuracy(sequences, noise: NoiseModel, folder: Path, label: str, timing: Scr
     for i, seq in enumerate(sequences):
         path = folder / f"{label}{i}.npz"
         opts = ScriptOptions(**{**(timing or ScriptOptions()).__dict__, "seed": i})
-        truth = synthesize(seq, path, seed=i, noise=noise, options=opts).symbols
-        result = symbols_from_recording(path)
+        truth = synthesize(seq, path, seed=i, noise=noise, options=opts, kit=KIT).symbols
+        result = symbols_from_recording(path, kit=KIT)
         frames += result.frames
         busy += result.seconds
         if result.symbols == truth:
@@ -66,7 +69,7 @@ def accuracy(sequences, noise: NoiseModel, folder: Path, label: str, timing: Scr
 
 
 def speed(path: Path) -> dict:
-    kit = load_kit()
+    kit = load_kit(grammars.path("kit.json"))
     with open_recording(path) as rec:
         frames = [rec.frame(i) for i in range(rec.frames)]
         header = rec.header
@@ -136,13 +139,13 @@ def main() -> int:
     parser.add_argument("--json", help="also write the results to this file")
     args = parser.parse_args()
     cv2.setNumThreads(1)
-    kit = load_kit()
+    kit = load_kit(grammars.path("kit.json"))
     rng = np.random.default_rng(args.seed)
     sequences = [list(s) for s in FIG8] + [list(random_sequence(rng, kit)) for _ in range(args.random)]
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         speed_path = folder / "speed.npz"
-        synthesize(FIG8[0], speed_path, seed=100)
+        synthesize(FIG8[0], speed_path, seed=100, kit=KIT)
         results = {"machine": "2 cores shared, 24 GiB, Python %d.%d" % sys.version_info[:2],
                    "speed": speed(speed_path)}
         results["noisy"] = accuracy(sequences, NoiseModel(), folder, "noisy")

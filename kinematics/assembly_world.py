@@ -26,7 +26,7 @@ from typing import Iterable, Mapping, Sequence
 
 import numpy as np
 
-from dsl.assembly.model import BAR, SCREW, ConnectionGraph, Kit, ObjectId, Pose
+from dsl.assembly import BAR, SCREW, ConnectionGraph, Kit, ObjectId, Pose
 
 from kinematics.collision import CollisionWorld, Contact, PathCheck, densify, pair
 from kinematics.control import Gains
@@ -482,7 +482,7 @@ def static_check(model: Model, kit: Kit, connections: Sequence, gains: Gains, v_
     moves (above, down, grasp; up, above the goal, down, release; up) are predicted with Eq. (2)
     (`predict_path`) and checked with the carried part moving with the hand. `start` overrides where the
     loose parts lie (default `loose_layout`)."""
-    from dsl.assembly.model import graph_from_symbols
+    from dsl.assembly import graph_from_symbols
 
     graph = graph_from_symbols(connections, kit)
     planned = {o: part_transform(p) for o, p in site_layout(graph, kit).items()}
@@ -536,7 +536,7 @@ def static_check(model: Model, kit: Kit, connections: Sequence, gains: Gains, v_
 
 def graph_connections_in_order(connections: Sequence):
     """Connections as values (symbols parsed), in the given order."""
-    from dsl.assembly.model import parse_symbol
+    from dsl.assembly import parse_symbol
 
     return [parse_symbol(c) if isinstance(c, str) else c for c in connections]
 
@@ -581,8 +581,8 @@ def site_layout(graph: ConnectionGraph, kit: Kit, span=None) -> dict[ObjectId, P
     `REACH` annulus or a part beyond `SITE_Y_MAX`, the whole assembly is moved rigidly — the smallest
     rotation of `SITE_TURNS`, then the smallest translation — to where everything fits. An assembly that fits
     nowhere is an `MgError` (E805) at `span` naming the parts that stay out of reach."""
-    from dsl.assembly.model import plan_layout
-    from dsl.core.diagnostics import MgError, Span, error
+    from dsl.assembly import plan_layout
+    from dsl.core import MgError, Span, error
 
     layout = plan_layout(graph, kit, ASSEMBLY_ORIGIN)
     grasp, outline = _site_points(layout, graph, kit)

@@ -18,7 +18,7 @@ from typing import Callable, Mapping, Protocol, Sequence
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from dsl.core.diagnostics import MgError, Span, error
+from dsl.core import MgError, Span, error
 
 from kinematics.collision import CollisionWorld, densify, pair
 from kinematics.control import Gains

@@ -27,7 +27,7 @@ from typing import Mapping
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from dsl.core.diagnostics import MgError, Span, error
+from dsl.core import MgError, Span, error
 
 from kinematics.model import Geometry, frozen_array
 

@@ -17,7 +17,7 @@ from typing import Iterable, Sequence
 import numpy as np
 from lxml import etree
 
-from dsl.core.diagnostics import MgError, Span, error
+from dsl.core import MgError, Span, error
 
 from kinematics.model import FIXED, PRISMATIC, REVOLUTE, Geometry, JointInfo, Model, frozen_array
 

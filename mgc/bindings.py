@@ -30,9 +30,9 @@ from typing import Any, Callable
 
 import numpy as np
 
-from dsl.assembly.model import ObjectId
+from dsl.assembly import ObjectId
 from dsl.mg import Refusal
-from kinematics.assembly_world import (HOVER, REACH_TOLERANCE, YAW_SCALE, MoveProfile, describe, grasp_heading,
+from kinematics import (HOVER, REACH_TOLERANCE, YAW_SCALE, MoveProfile, describe, grasp_heading,
                                        grasp_x4, part_name, path_shortfall, predict_path, release_x4,
                                        wrist_heading)
 

@@ -11,7 +11,7 @@ import pkgutil
 import sys
 from importlib.metadata import PackageNotFoundError, version
 
-from dsl.core.diagnostics import MgError
+from dsl.core import MgError
 
 from mgc import commands
 from mgc.output import print_diagnostics

@@ -24,8 +24,8 @@ from typing import Any, Callable
 
 import grammars
 from dsl import check_file
-from dsl.core.diagnostics import MgError, Severity
-from dsl.compiled.serialize import domain_to_json
+from dsl.core import MgError, Severity
+from dsl.compiled import domain_to_json
 
 from mgc.progress import Progress
 from mgc.output import atomic_write, format_diagnostic

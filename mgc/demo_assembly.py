@@ -19,6 +19,7 @@ from dsl import load
 from dsl.automata import equivalent, format_regex
 from dsl.learn import mg_document, read_demonstrations, seed_stages
 
+from mgc import shipped
 from mgc.demo import DemoContext, StageFailed
 from mgc.output import atomic_write
 from mgc.report import dfa_svg
@@ -68,7 +69,7 @@ def synthesize_demonstration(word: list[str], path: str, seed: int, frames: int)
 
     options = vision.ScriptOptions(seed=seed, start_frames=frames, approach_frames=frames, carry_frames=frames,
                                    retract_frames=frames, idle_frames=frames)
-    summary = vision.synthesize(word, path, seed=seed, options=options)
+    summary = vision.synthesize(word, path, seed=seed, options=options, kit=shipped.kit())
     return tuple(summary.symbols), summary.frames
 
 
@@ -78,7 +79,7 @@ def stage_vision(ctx: DemoContext) -> dict:
     rec = ctx.results["recordings"]
     bar = ctx.progress.bar("reading the recordings")
     bar(0, len(rec["paths"]), "")
-    results = symbols_from_recordings(rec["paths"], jobs=ctx.options.jobs,
+    results = symbols_from_recordings(rec["paths"], jobs=ctx.options.jobs, kit=shipped.kit(),
                                       progress=lambda path, done, total: bar(done, total, Path(path).name))
     strings = [list(r.symbols) for r in results]
     document = [r.to_json() for r in results]
@@ -143,7 +144,7 @@ def stage_verification(ctx: DemoContext) -> dict:
     reports = {}
     for i, (name, path) in enumerate((("learned", learned_path), ("assembly", assembly_path))):
         bar(i, 2, Path(path).name)
-        reports[name] = verify.run(load(path), verify.VerifyOptions())
+        reports[name] = verify.run(load(path), shipped.verify_options())
     bar(2, 2, "done")
     files = {}
     for name, report in reports.items():

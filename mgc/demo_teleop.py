@@ -10,7 +10,7 @@ from __future__ import annotations
 from dsl import load
 from dsl.ccg import derivation_to_json, format_derivation, parse_command
 from dsl.htn import plan
-from dsl.core.lam import format_term
+from dsl.core import format_term
 
 from mgc.demo import DemoContext, StageFailed
 from mgc.run import run_pipeline

@@ -5,7 +5,7 @@ Kept out of `mgc/commands/plan.py` so that the plan command stays thin: it asks 
 """
 from __future__ import annotations
 
-from dsl.core.diagnostics import MgError, Span, error
+from dsl.core import MgError, Span, error
 from dsl.hddl import Imported, format_ipc, parse_ipc, read_hddl, to_document
 
 from mgc.output import print_diagnostics

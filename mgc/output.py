@@ -6,8 +6,8 @@ import sys
 from contextlib import contextmanager
 from typing import Any, Iterable
 
-from dsl.core.diagnostics import Diagnostic, MgError, Span, error
-from dsl.core.files import atomic_write
+from dsl.core import Diagnostic, MgError, Span, error
+from dsl.core import atomic_write
 
 __all__ = ["atomic_write", "emit_json", "format_diagnostic", "json_text", "print_diagnostics", "read_json"]
 

@@ -25,14 +25,14 @@ from typing import Callable, Sequence
 import dsl
 import grammars
 from dsl.ccg import parse_command
-from dsl.core.diagnostics import MgError, Span, error
+from dsl.core import MgError, Span, error
 from dsl.htn import Plan, parse_task, plan, task_network
-from dsl.core.ir import Domain
-from dsl.core.network import TaskNetwork
+from dsl.core import Domain
+from dsl.core import TaskNetwork
 from dsl.recognize import Recognizer, Report
 from kinematics import Execution, execute, load_scene, load_urdf, make_simulation
 from kinematics import routines
-from kinematics.scene import Scene
+from kinematics import Scene
 
 from mgc.output import atomic_write
 

@@ -29,15 +29,16 @@ import numpy as np
 
 import dsl
 import grammars
-from dsl.assembly.model import (BAR, SCREW, Connection, ConnectionGraph, ObjectId, Pose, format_symbol,
-                          graph_from_symbols, load_kit, parse_symbol)
+from mgc import shipped
+from dsl.assembly import (BAR, SCREW, Connection, ConnectionGraph, ObjectId, Pose, format_symbol,
+                          graph_from_symbols, parse_symbol)
 from dsl.automata import Dfa, from_strings, minimize, parse_regex, thompson, words
-from dsl.core.diagnostics import MgError, Span, error
-from dsl.core.ir import AutomatonDecl, Call, Domain, GrammarDecl, NonterminalRef, Num
+from dsl.core import MgError, Span, error
+from dsl.core import AutomatonDecl, Call, Domain, GrammarDecl, NonterminalRef, Num
 from dsl.mg import OnlineParser, Supervisor, TraceEntry, compile_grammar, task_grammar
 from kinematics import Gains, fk, load_urdf
-from kinematics.task_control import ArmChain
-from kinematics.assembly_world import (E_REACH, FINGER_OPEN, HOME, AssemblyWorld, check_placements, eq2_velocity,
+from kinematics import ArmChain
+from kinematics import (E_REACH, FINGER_OPEN, HOME, AssemblyWorld, check_placements, eq2_velocity,
                                        loose_layout, site_layout, up_front_reach, part_name, part_transform, placement_order, planar_pose,
                                        tcp_yaw, tilt, x4_of, YAW_SCALE)
 
@@ -207,7 +208,7 @@ def automaton_dfa(decl: AutomatonDecl, base: Path) -> Dfa:
     if decl.source == "strings":
         return from_strings(decl.strings)
     if decl.source == "file":
-        from dsl.learn.demos import read_demonstrations
+        from dsl.learn import read_demonstrations
 
         path = Path(decl.path or "")
         if not path.is_absolute() and not path.exists():
@@ -222,9 +223,9 @@ def _pick_place(domain: Domain, name: str | None) -> GrammarDecl:
     if wanted in domain.grammar_map:
         return domain.grammar_map[wanted]
     if name is None:
-        shipped = dsl.load(grammars.path("assembly.mg"))
-        if wanted in shipped.grammar_map:
-            return shipped.grammar_map[wanted]
+        shipped_domain = dsl.load(grammars.path("assembly.mg"))
+        if wanted in shipped_domain.grammar_map:
+            return shipped_domain.grammar_map[wanted]
     raise MgError(error(E_NO_GRAMMAR, f"no grammar {wanted!r} in {domain.source}", Span.unknown(domain.source)))
 
 
@@ -281,7 +282,7 @@ def simulate(file: str | Path, string: str | Sequence[str] | None = None, *, aut
     else:
         symbols = parse_string(string)
     texts = tuple(format_symbol(c) for c in symbols)
-    kit = load_kit()
+    kit = shipped.kit()
     graph = graph_from_symbols(symbols, kit)
     where = decl.span if string is None else Span.unknown("--string")
     layout = site_layout(graph, kit, where)
@@ -405,7 +406,7 @@ def _judge(plant: AssemblyPlant, graph: ConnectionGraph, kit) -> list[dict]:
 def _read_graph(plant: AssemblyPlant, graph: ConnectionGraph, kit) -> frozenset[Connection]:
     """The connections the final part poses make: a screw whose axis passes within 3 mm of a hole of a bar
     it reaches down through."""
-    from dsl.assembly.model import PointRef
+    from dsl.assembly import PointRef
 
     found = set()
     screw = kit.screw

@@ -8,11 +8,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from dsl.assembly.model import (BAR, SCREW, Connection, ConnectionGraph, ObjectId, PointRef, canonical_symbols,
+import grammars
+from dsl.assembly import (BAR, SCREW, Connection, ConnectionGraph, ObjectId, PointRef, canonical_symbols,
                           diff_symbols, format_symbol, graph_diff, graph_edges, graph_from_symbols, graph_nodes,
                           load_kit, parse_symbol, parse_symbols, plan_layout, point_position, renumber,
                           same_assembly)
-from dsl.assembly.layout import layout_conflicts
+from dsl.assembly import layout_conflicts
 from dsl.core.diagnostics import MgError
 from seed_fig8 import FIG8
 
@@ -20,7 +21,7 @@ from seed_fig8 import FIG8
 
 @pytest.fixture(scope="module")
 def kit():
-    return load_kit()
+    return load_kit(grammars.path("kit.json"))
 
 
 def test_section_III_D_symbol_names_screw_hole_and_bar():
@@ -94,7 +95,7 @@ def test_fig8_strings_are_canonical_and_the_same_triangle(kit):
 @settings(max_examples=60, deadline=None)
 @given(st.data())
 def test_section_IV_D_renumbering_undoes_any_numbering_and_bar_reversal(data):
-    kit = load_kit()
+    kit = load_kit(grammars.path("kit.json"))
     original = [parse_symbol(s) for s in data.draw(st.sampled_from(FIG8))]
     screws = data.draw(st.permutations(range(3)))
     bars = data.draw(st.permutations([5, 7, 9]))
@@ -156,7 +157,7 @@ def test_section_VI_B_layout_closes_the_fig8_triangle(kit):
 
 
 def test_layout_of_a_tree_and_an_origin(kit):
-    from dsl.assembly.model import Pose
+    from dsl.assembly import Pose
     g = graph_from_symbols(["1.0-0→0.0-0", "1.0-0→0.1-2", "1.1-0→0.1-1", "1.1-0→0.2-0"], kit)
     origin = Pose(0.2, -0.1, 0.5)
     poses = plan_layout(g, kit, origin)
@@ -178,8 +179,8 @@ def test_loop_that_cannot_close_is_an_error(kit):
 @given(st.floats(-0.3, 0.3), st.floats(-0.3, 0.3), st.floats(-math.pi, math.pi),
        st.sets(st.integers(0, 2), min_size=2, max_size=3))
 def test_bar_pose_from_its_screws_positions(x, y, theta, holes):
-    from dsl.assembly.model import Pose, bar_pose
-    kit = load_kit()
+    from dsl.assembly import Pose, bar_pose
+    kit = load_kit(grammars.path("kit.json"))
     bar = kit.bar("bar3")
     truth = Pose(x, y, theta)
     pose = bar_pose(bar, {r: truth.apply(bar.holes[r]) for r in holes})
@@ -192,7 +193,7 @@ def test_bar_pose_from_its_screws_positions(x, y, theta, holes):
 
 
 def test_layout_places_each_bar_where_its_screws_are(kit):
-    from dsl.assembly.model import bar_pose
+    from dsl.assembly import bar_pose
     g = graph_from_symbols(FIG8[0], kit)
     poses = plan_layout(g, kit)
     for b in (o for o in poses if o.type == BAR):

@@ -12,6 +12,11 @@ vision = pytest.importorskip("vision")
 from mgc.cli import main  # noqa: E402
 from seed_fig8 import FAST_SCRIPT, FIG8  # noqa: E402
 
+import grammars  # noqa: E402
+from dsl.assembly import load_kit  # noqa: E402
+
+KIT = load_kit(grammars.path("kit.json"))
+
 FAST = FAST_SCRIPT
 
 
@@ -22,7 +27,7 @@ def fig8_recordings(tmp_path_factory):
     for i, seq in enumerate(FIG8):
         path = folder / f"demo{i}.npz"
         vision.synthesize(seq, path, seed=i, noise=vision.NoiseModel.none(),
-                          options=vision.ScriptOptions(seed=i, **FAST))
+                          options=vision.ScriptOptions(seed=i, **FAST), kit=KIT)
         paths.append(str(path))
     return paths
 

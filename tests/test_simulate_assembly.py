@@ -6,9 +6,11 @@ import json
 
 import pytest
 
+import grammars
 import dsl
+from mgc import shipped
 import verify
-from dsl.assembly.model import ObjectId, Pose, graph_from_symbols, load_kit
+from dsl.assembly import ObjectId, Pose, graph_from_symbols, load_kit
 from mgc.cli import main
 from mgc.simulate import simulate
 
@@ -135,7 +137,7 @@ def test_learned_mg_file_is_reenacted(tmp_path, capsys):
 
 
 def test_verify_reports_collision_free_placements_and_paths():
-    report = verify.run(dsl.load("grammars/assembly.mg"))
+    report = verify.run(dsl.load("grammars/assembly.mg"), shipped.verify_options())
     found = [r for r in report.results if r.rule == "assembly.collision_free"]
     assert len(found) == 1 and found[0].status.value == "pass" and found[0].subject == "fig8"
     assert found[0].details["placements"] == 6 and found[0].details["paths"] == 36
@@ -145,8 +147,7 @@ def test_static_check_names_the_objects_of_a_collision():
     from kinematics import Gains, load_urdf
     from kinematics.assembly_world import loose_layout, part_transform, static_check
 
-    import grammars
-    kit = load_kit()
+    kit = load_kit(grammars.path("kit.json"))
     string = list(FIG8[0])
     graph = graph_from_symbols(string, kit)
     start = dict(loose_layout(graph, kit))

@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 
 import dsl
 import grammars
-from dsl.assembly.model import ObjectId, graph_from_symbols, load_kit, plan_layout
+from dsl.assembly import ObjectId, graph_from_symbols, load_kit, plan_layout
 from dsl.core.diagnostics import MgError
 from kinematics import load_urdf
 from kinematics.assembly_world import ASSEMBLY_ORIGIN, REACH, SITE_Y_MAX, loose_layout, site_layout
@@ -63,7 +63,7 @@ def test_shipped_square_grammar_keeps_the_joints_within_their_limits():
 def test_tcp_heading_reads_on_through_a_half_turn():
     # the root cause of the reported timeouts: the heading wrapped from +π to −π, so after a half turn of the
     # wrist the guard |x − x_r| < ε compared −π·YAW_SCALE with the reference's +π·YAW_SCALE for ever
-    kit = load_kit()
+    kit = load_kit(grammars.path("kit.json"))
     graph = graph_from_symbols(CHAIN, kit)
     plant = AssemblyPlant(MODEL, kit, graph, {}, {o: np.eye(4) for o, _ in graph.objects}, SimulateSettings())
     start = plant.yaw()
@@ -81,7 +81,7 @@ def test_tcp_heading_reads_on_through_a_half_turn():
 
 
 def test_site_layout_keeps_an_assembly_that_fits_where_it_was_planned():
-    kit = load_kit()
+    kit = load_kit(grammars.path("kit.json"))
     fig8 = dsl.load("grammars/assembly.mg").automaton_map["fig8"].strings[0]
     layout = site_layout(graph_from_symbols(fig8, kit), kit)
     bar0 = [p for o, p in layout.items() if (o.type, o.number) == (0, 0)][0]
@@ -123,7 +123,7 @@ def test_a_chain_of_six_bars_takes_its_fifth_screw_from_the_second_row(tmp_path)
     symbols = ["1.0-0→0.0-0", "1.0-0→0.1-0"]
     for i in range(1, 5):
         symbols += [f"1.{i}-0→0.{i}-1", f"1.{i}-0→0.{i + 1}-0"]
-    kit = load_kit()
+    kit = load_kit(grammars.path("kit.json"))
     start = loose_layout(graph_from_symbols(symbols, kit), kit)
     assert start[ObjectId(1, 4)][1, 3] == pytest.approx(0.40)          # the first row holds four screws
     result = simulate(_write_task(tmp_path / "six.mg", symbols), trace=False)
@@ -151,7 +151,7 @@ def test_site_layout_is_a_rigid_motion_into_the_site(joints):
         used[i].add(a)
         used[i + 1] = {b}
         symbols += [f"1.{i}-0→0.{i}-{a}", f"1.{i}-0→0.{i + 1}-{b}"]
-    kit = load_kit()
+    kit = load_kit(grammars.path("kit.json"))
     graph = graph_from_symbols(symbols, kit)
     plan = plan_layout(graph, kit, ASSEMBLY_ORIGIN)
     try:

@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 import dsl
+from mgc import shipped
 import verify
 from dsl.core.diagnostics import MgError
 from dsl.core.ir import (AutomatonDecl, Claim, Domain, GrammarDecl, Method, NonterminalRef, ObjectDecl, Operator,
@@ -212,7 +213,7 @@ def test_formulas_must_name_declared_predicates():
 
 
 def test_section_VI_shipped_assembly_claims():
-    report = verify.run(dsl.load("grammars/assembly.mg"), VerifyOptions(builtins=False))
+    report = verify.run(dsl.load("grammars/assembly.mg"), shipped.verify_options(builtins=False))
     by = {r.claim_text: r for r in report.results}
     assert by["trapezoid ll1"].status is Status.PASS and by["pick_place ll1"].status is Status.PASS
     assert by["fig8 within first_and_last"].status is Status.PASS

@@ -8,7 +8,7 @@ import json
 import pytest
 
 import grammars
-from dsl.assembly.model import ObjectId, Pose, graph_from_symbols, load_kit
+from dsl.assembly import ObjectId, Pose, graph_from_symbols, load_kit
 from kinematics import load_urdf
 from kinematics.assembly_world import loose_layout, part_transform, site_layout, up_front_reach
 from mgc.cli import main
@@ -80,7 +80,7 @@ def test_sarif_reports_the_reach_failure_at_the_claim(capsys):
 
 
 def test_up_front_reach_names_a_loose_part_no_arm_configuration_reaches_and_the_joints_at_their_limits():
-    kit = load_kit()
+    kit = load_kit(grammars.path("kit.json"))
     model = load_urdf(grammars.path("robots", "lwa3.urdf"))
     graph = graph_from_symbols(["1.0-0→0.0-0", "1.0-0→0.1-0"], kit)
     layout = site_layout(graph, kit)

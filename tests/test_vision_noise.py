@@ -6,12 +6,15 @@ import math
 import numpy as np
 import pytest
 
-from dsl.assembly.model import load_kit
+import grammars
+from dsl.assembly import load_kit
 from dsl.core.diagnostics import MgError
 from vision import CameraPose, Intrinsics, NoiseModel, ScriptOptions, read_sequence, synthesize
 from vision.noise import apply_noise
 from vision.render import HAND_ID, Renderer
 from vision.scene import random_sequence, script
+
+KIT = load_kit(grammars.path("kit.json"))
 
 FIG8_1 = "1.0-0→0.0-0 1.0-0→0.1-0 1.1-0→0.0-1 1.2-0→0.1-1 1.1-0→0.2-0 1.2-0→0.2-1".split()
 
@@ -61,7 +64,7 @@ def test_lighting_changes_over_the_recording():
 
 
 def test_scene_ground_truth_follows_the_sequence():
-    kit = load_kit()
+    kit = load_kit(grammars.path("kit.json"))
     scene = script(FIG8_1, kit, CameraPose(), Intrinsics(), ScriptOptions(seed=2))
     made = [f.symbol for f in scene.frames if f.symbol]
     assert made == FIG8_1
@@ -78,9 +81,9 @@ def test_scene_ground_truth_follows_the_sequence():
 
 
 def test_random_assemblies_are_canonical_and_scriptable():
-    kit = load_kit()
+    kit = load_kit(grammars.path("kit.json"))
     rng = np.random.default_rng(3)
-    from dsl.assembly.model import canonical_symbols
+    from dsl.assembly import canonical_symbols
     for i in range(5):
         seq = random_sequence(rng, kit)
         assert canonical_symbols(seq, kit) == seq
@@ -100,12 +103,12 @@ def test_sequence_file_and_option_errors(tmp_path):
         read_sequence(bad)
     assert (exc.value.diagnostics[0].span.line, exc.value.diagnostics[0].span.column) == (1, 15)
     with pytest.raises(MgError, match="camera-height"):
-        synthesize(FIG8_1, tmp_path / "x.npz", camera=CameraPose(height=5.0))
+        synthesize(FIG8_1, tmp_path / "x.npz", camera=CameraPose(height=5.0), kit=KIT)
     with pytest.raises(MgError, match="probabilities"):
-        synthesize(FIG8_1, tmp_path / "x.npz", noise=NoiseModel(dropout=2.0))
+        synthesize(FIG8_1, tmp_path / "x.npz", noise=NoiseModel(dropout=2.0), kit=KIT)
     assert not (tmp_path / "x.npz").exists()
     with pytest.raises(MgError, match="joins a screw"):
-        synthesize(["0.0-0→0.1-0"], tmp_path / "x.npz")
+        synthesize(["0.0-0→0.1-0"], tmp_path / "x.npz", kit=KIT)
 
 
 def test_camera_height_changes_the_view():

@@ -11,11 +11,14 @@ import json
 import numpy as np
 import pytest
 
-from dsl.assembly.model import graph_from_symbols, load_kit, same_assembly
+import grammars
+from dsl.assembly import graph_from_symbols, load_kit, same_assembly
 from mgc.cli import main
 from seed_fig8 import FAST_SCRIPT, FIG8
 from vision import (NoiseModel, ScriptOptions, random_sequence, symbols_from_recording, symbols_from_recordings,
                     synthesize)
+
+KIT = load_kit(grammars.path("kit.json"))
 
 FAST = FAST_SCRIPT
 
@@ -24,13 +27,13 @@ FAST = FAST_SCRIPT
 def recordings(tmp_path_factory):
     """The three Fig. 8 demonstrations and two random assemblies, with noise and the hand."""
     folder = tmp_path_factory.mktemp("recordings")
-    kit = load_kit()
+    kit = load_kit(grammars.path("kit.json"))
     rng = np.random.default_rng(11)
     sequences = [list(s) for s in FIG8] + [list(random_sequence(rng, kit)) for _ in range(2)]
     out = []
     for i, seq in enumerate(sequences):
         path = folder / f"demo{i}.npz"
-        summary = synthesize(seq, path, seed=i, options=ScriptOptions(seed=i, **FAST))
+        summary = synthesize(seq, path, seed=i, options=ScriptOptions(seed=i, **FAST), kit=KIT)
         out.append((path, summary.symbols))
     return out
 
@@ -38,16 +41,16 @@ def recordings(tmp_path_factory):
 def test_section_IV_fig8_recordings_give_the_fig8_strings(recordings):
     for (path, truth), fig8 in zip(recordings[:3], FIG8):
         assert truth == tuple(fig8)
-        result = symbols_from_recording(path)
+        result = symbols_from_recording(path, kit=KIT)
         assert result.symbols == tuple(fig8), path.name
         assert result.frames > 20 and result.fps > 0
         assert set(result.stages) == {"plane", "segmentation", "structure", "tracking", "connections"}
 
 
 def test_section_IV_D_symbols_are_renumbered_in_joining_order(recordings):
-    kit = load_kit()
+    kit = load_kit(grammars.path("kit.json"))
     path, truth = recordings[0]
-    result = symbols_from_recording(path)
+    result = symbols_from_recording(path, kit=KIT)
     raw = [e.symbol for e in result.events if e.made]
     assert len(raw) == len(truth) and raw != list(truth)      # raw track numbers are not the paper's
     assert same_assembly(graph_from_symbols(raw, kit), graph_from_symbols(truth, kit), kit)
@@ -58,7 +61,7 @@ def test_section_IV_D_symbols_are_renumbered_in_joining_order(recordings):
 def test_noisy_random_assemblies_and_parallel_processing(recordings):
     paths = [p for p, _ in recordings]
     seen = []
-    results = symbols_from_recordings(paths, jobs=2, progress=lambda p, done, total: seen.append((done, total)))
+    results = symbols_from_recordings(paths, jobs=2, progress=lambda p, done, total: seen.append((done, total)), kit=KIT)
     assert [r.path for r in results] == [str(p) for p in paths]
     mismatches = [r.path for r, (_, truth) in zip(results, recordings) if r.symbols != truth]
     assert mismatches == []
@@ -66,11 +69,11 @@ def test_noisy_random_assemblies_and_parallel_processing(recordings):
 
 
 def test_noise_free_recording_equals_ground_truth(tmp_path):
-    kit = load_kit()
+    kit = load_kit(grammars.path("kit.json"))
     seq = random_sequence(np.random.default_rng(5), kit, bars=(3, 4))
     path = tmp_path / "clean.npz"
-    summary = synthesize(seq, path, seed=9, noise=NoiseModel.none(), options=ScriptOptions(seed=9, **FAST))
-    assert symbols_from_recording(path).symbols == summary.symbols == seq
+    summary = synthesize(seq, path, seed=9, noise=NoiseModel.none(), options=ScriptOptions(seed=9, **FAST), kit=KIT)
+    assert symbols_from_recording(path, kit=KIT).symbols == summary.symbols == seq
 
 
 def test_dask_local_cluster(recordings):
@@ -78,7 +81,7 @@ def test_dask_local_cluster(recordings):
     paths = [p for p, _ in recordings[:2]]
     with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
                                   dashboard_address=None) as cluster:
-        results = symbols_from_recordings(paths, cluster=cluster.scheduler_address)
+        results = symbols_from_recordings(paths, cluster=cluster.scheduler_address, kit=KIT)
     assert [r.symbols for r in results] == [truth for _, truth in recordings[:2]]
 
 
@@ -87,7 +90,7 @@ def test_recordings_errors_are_collected(recordings, tmp_path):
     bad = tmp_path / "bad.npz"
     bad.write_bytes(b"not a zip")
     with pytest.raises(MgError) as exc:
-        symbols_from_recordings([recordings[0][0], bad], jobs=1)
+        symbols_from_recordings([recordings[0][0], bad], jobs=1, kit=KIT)
     assert [d.span.file for d in exc.value.diagnostics] == [str(bad)]
 
 
@@ -113,11 +116,11 @@ def test_cli_synth_then_vision_with_debug_images(tmp_path, capsys):
 
 
 def test_a_five_hole_bar_is_recognised_by_its_length(tmp_path):
-    from dsl.assembly.model import ObjectId
+    from dsl.assembly import ObjectId
     seq = ["1.0-0→0.0-1", "1.0-0→0.1-3", "1.1-0→0.1-1"]
     path = tmp_path / "bar5.npz"
     summary = synthesize(seq, path, seed=2, noise=NoiseModel.none(), options=ScriptOptions(seed=2, **FAST),
-                         kinds={ObjectId(0, 1): "bar5"})
+                         kinds={ObjectId(0, 1): "bar5"}, kit=KIT)
     assert summary.symbols == ("1.0-0→0.0-0", "1.0-0→0.1-2", "1.1-0→0.1-0")   # bar 0 turned, bar 5 turned
-    result = symbols_from_recording(path)
+    result = symbols_from_recording(path, kit=KIT)
     assert result.symbols == summary.symbols

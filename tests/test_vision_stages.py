@@ -8,7 +8,8 @@ import cv2
 import numpy as np
 import pytest
 
-from dsl.assembly.model import BAR, SCREW, graph_from_symbols, load_kit, plan_layout
+import grammars
+from dsl.assembly import BAR, SCREW, graph_from_symbols, load_kit, plan_layout
 from vision import CameraPose, Intrinsics, NoiseModel, ScriptOptions
 from vision.noise import apply_noise
 from vision.pipeline import Processor
@@ -24,7 +25,7 @@ INTR = Intrinsics()
 
 @pytest.fixture(scope="module")
 def kit():
-    return load_kit()
+    return load_kit(grammars.path("kit.json"))
 
 
 @pytest.fixture(scope="module")

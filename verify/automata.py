@@ -16,9 +16,9 @@ from typing import Callable, Iterable
 from dsl.automata import (Dfa, Nfa, Regex, accepts, determinize, equivalent, format_regex, from_strings,
                           included, is_deterministic, is_minimal, minimize, parse_regex, shortest_word, thompson,
                           to_dot, word_regex, words)
-from dsl.automata.regex import union as regex_union
-from dsl.core.diagnostics import MgError, Span, error
-from dsl.core.ir import AutomatonDecl, Claim
+from dsl.automata import regex_union
+from dsl.core import MgError, Span, error
+from dsl.core import AutomatonDecl, Claim
 
 from verify.context import Context, Unavailable, error_result, result
 from verify.result import Artefact, Result, Rule
@@ -72,7 +72,7 @@ def _read_demonstrations(decl: AutomatonDecl, ctx: Context) -> tuple[tuple[str, 
     if not path.is_absolute() and not path.exists():  # the checker resolves paths; IR built by hand may not
         path = ctx.base_dir / path
     try:  # the learning engineer's reader (Fig. 8's format, or JSON)
-        from dsl.learn.demos import read_demonstrations
+        from dsl.learn import read_demonstrations
     except ImportError:
         raise Unavailable([error("E701", f"automaton {decl.name}: reading demonstration files needs dsl.learn, "
                                          "which is not available", decl.span)]) from None

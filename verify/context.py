@@ -10,10 +10,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
-from dsl.cfg.ambiguity import MAX_AMBIGUITY_ENTRIES
-from dsl.cfg.regular import MAX_PRODUCT_ITEMS
-from dsl.core.diagnostics import MgError, Span
-from dsl.core.ir import Claim, Domain
+from dsl.cfg import MAX_AMBIGUITY_ENTRIES
+from dsl.cfg import MAX_PRODUCT_ITEMS
+from dsl.core import MgError, Span
+from dsl.core import Claim, Domain
 
 from verify.result import Result, Status
 
@@ -45,6 +45,12 @@ class VerifyOptions:
     builtins: bool = True
     strict: bool = False
     base_dir: str | None = None
+    robot: Any = None
+    """The arm (a `kinematics.Model`) for the placement and reach properties; without it and `kit` they are
+    not evaluated. ``mgc verify`` passes the shipped LWA3."""
+    kit: Any = None
+    """The construction kit (a `dsl.assembly.Kit`) for the placement properties; ``mgc verify`` passes the
+    shipped one."""
 
 
 @dataclass

@@ -11,12 +11,12 @@ from __future__ import annotations
 from typing import Iterable
 
 from dsl.automata import Dfa, as_dfa
-from dsl.cfg.grammar import (END, EPSILON, Cfg, cfg_from_grammar, first_follow, left_recursion, ll1_table, nullable,
+from dsl.cfg import (END, EPSILON, Cfg, cfg_from_grammar, first_follow, left_recursion, ll1_table, nullable,
                      productive, reachable, shortest_words, undefined)
-from dsl.cfg.ambiguity import find_ambiguity
-from dsl.cfg.regular import cfg_counterexample
-from dsl.core.diagnostics import MgError, Span
-from dsl.core.ir import Claim, GrammarDecl
+from dsl.cfg import find_ambiguity
+from dsl.cfg import cfg_counterexample
+from dsl.core import MgError, Span
+from dsl.core import Claim, GrammarDecl
 
 from verify.automata import spec_automaton
 from verify.context import Context, error_result, parse_bound, result

@@ -19,9 +19,9 @@ from typing import Iterable, Iterator
 
 import networkx as nx
 
-from dsl.core.diagnostics import LimitExceeded, MgError, Span
-from dsl.core.ir import Atom, BinOp, Call, Claim, Domain, Expr, Method, Name, Param, UnOp
-from dsl.core.network import TaskInstance
+from dsl.core import LimitExceeded, MgError, Span
+from dsl.core import Atom, BinOp, Call, Claim, Domain, Expr, Method, Name, Param, UnOp
+from dsl.core import TaskInstance
 
 from verify.context import Context, error_result, result, skipped_result
 from verify.result import Artefact, Result, Rule, Status
@@ -191,8 +191,8 @@ def _planner():
     """`dsl.htn.enumerate_plans` and friends, or None while the planner is not available."""
     try:
         from dsl.htn import enumerate_plans, task_network
-        from dsl.htn.ground import apply_action
-        from dsl.htn.state import State
+        from dsl.htn import apply_action
+        from dsl.htn import State
     except ImportError:
         return None
     return enumerate_plans, task_network, apply_action, State
@@ -367,7 +367,7 @@ def _modal(claim: Claim, ctx: Context) -> Result:
     if _planner() is None:
         return skipped_result(rule, program, "dynamic-logic claims need the HTN planner (dsl.htn), which is not "
                                              "available", claim.span, claim)
-    from dsl.frontend.parser import parse_expr
+    from dsl.frontend import parse_expr
 
     formula = parse_expr(claim.argument or "", claim.span.file)
     check_formula(ctx.domain, formula)

@@ -20,12 +20,12 @@ from __future__ import annotations
 
 from typing import Iterable
 
-from dsl.assembly.model import load_kit, parse_symbol
+from dsl.assembly import parse_symbol
 from dsl.automata import words
-from dsl.core.diagnostics import MgError
-from dsl.core.ir import AutomatonDecl, Claim
+from dsl.core import MgError, Span, error
+from dsl.core import AutomatonDecl, Claim
 
-from verify.context import Context, error_result, parse_bound, result, skipped_result
+from verify.context import Context, Unavailable, error_result, parse_bound, result, skipped_result
 from verify.result import Result, Rule
 
 MAX_ASSEMBLY_WORDS = 8
@@ -62,17 +62,19 @@ def _is_assembly(decl: AutomatonDecl, ctx: Context) -> bool:
 
 
 def _robot_and_kit(ctx: Context):
-    """The shipped LWA3 model and the kit geometry, loaded once per verification run."""
-    import grammars
-    from kinematics import load_urdf
-
-    return (ctx.memo(("lwa3",), lambda: load_urdf(grammars.path("robots", "lwa3.urdf"))),
-            ctx.memo(("kit",), load_kit))
+    """The arm model and the kit geometry of the run's options; `Unavailable` (the property is not evaluated)
+    when either is missing."""
+    robot, kit = ctx.options.robot, ctx.options.kit
+    if robot is None or kit is None:
+        raise Unavailable([error("E701", "placements need the arm and the construction kit: pass "
+                                         "VerifyOptions(robot=…, kit=…) (`mgc verify` passes the shipped ones)",
+                                 Span.unknown(ctx.domain.source))])
+    return robot, kit
 
 
 def _check_words(decl: AutomatonDecl, ctx: Context, limit: int, claim: Claim | None) -> Result:
     from kinematics import Gains
-    from kinematics.assembly_world import static_check
+    from kinematics import static_check
 
     from verify.automata import stage
 
@@ -117,8 +119,8 @@ def _reach_outcome(ctx: Context, word) -> tuple[str | None, tuple]:
     """(the first failure's message, every `ReachProblem`) of `word`; (None, ()) when the arm can build it.
     An assembly that fits nowhere in the site is `site_layout`'s E805 message (naming the parts), with no
     problems listed."""
-    from dsl.assembly.model import graph_from_symbols
-    from kinematics.assembly_world import E_REACH, loose_layout, site_layout, up_front_reach
+    from dsl.assembly import graph_from_symbols
+    from kinematics import E_REACH, loose_layout, site_layout, up_front_reach
 
     model, kit = _robot_and_kit(ctx)
     graph = graph_from_symbols(list(word), kit)

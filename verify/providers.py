@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable, Iterable
 
-from dsl.core.ir import Claim
+from dsl.core import Claim
 
 from verify import automata, grammars, htn, placements
 from verify.context import Context

@@ -11,8 +11,8 @@ from dataclasses import dataclass, field
 from enum import Enum
 from typing import Any, Mapping
 
-from dsl.core.diagnostics import Span
-from dsl.core.ir import Claim
+from dsl.core import Span
+from dsl.core import Claim
 
 
 class Status(str, Enum):

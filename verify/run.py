@@ -3,8 +3,8 @@ from __future__ import annotations
 
 from typing import Sequence
 
-from dsl.core.diagnostics import MgError
-from dsl.core.ir import Claim, Domain
+from dsl.core import MgError
+from dsl.core import Claim, Domain
 
 from verify.context import Context, VerifyOptions, error_result
 from verify.providers import DEFAULT_PROVIDERS, PropertyProvider

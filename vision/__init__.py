@@ -7,17 +7,38 @@ Public API:
 * `synthesize(sequence, path, seed=…, noise=…, camera=…, options=…)` — synthetic Kinect-like recordings
   with ground truth (`vision.synth`), `read_sequence(path)` for SEQUENCE.txt files.
 * `open_recording(path)` — the recording format (`vision.recording`, docs/recordings.md).
+
+Public names:
+
+- `CameraPose`: Where the camera hangs
+- `Intrinsics`: Pinhole intrinsics in pixels (the Kinect's by default) and the image size
+- `NoiseModel`: NoiseModel(depth_sigma
+- `PipelineOptions`: Tuning of the pipeline (never of the noise model)
+- `Recording`: An open recording
+- `Result`: Symbols of one recording, with how long each stage took
+- `ScriptOptions`: Timing of the scripted demonstration, in frames, and the seed of its random placements
+- `SynthSummary`: SynthSummary(path
+- `open_recording`: Open and check a recording
+- `random_sequence`: A random connected assembly of `bars` (inclusive range) default bars as a canonical symbol string
+- `read_sequence`: The demonstration in a SEQUENCE.txt file (symbols in the Fig
+- `symbols_from_recording`: Run the pipeline over every frame of a recording
+- `symbols_from_recordings`: Symbols of many recordings, in parallel
+- `synthesize`: Write a recording of one scripted demonstration of `sequence`
+- `DebugWriter`: Receives every frame's view
 """
-from vision.api import symbols_from_recording, symbols_from_recordings
-from vision.camera import CameraPose, Intrinsics
-from vision.noise import NoiseModel
-from vision.pipeline import PipelineOptions, Result
-from vision.recording import Recording, open_recording
-from vision.scene import ScriptOptions, random_sequence
-from vision.synth import SynthSummary, read_sequence, synthesize
+from __future__ import annotations
+
+from .api import symbols_from_recording, symbols_from_recordings
+from .camera import CameraPose, Intrinsics
+from .debug import DebugWriter
+from .noise import NoiseModel
+from .pipeline import PipelineOptions, Result
+from .recording import open_recording, Recording
+from .scene import random_sequence, ScriptOptions
+from .synth import read_sequence, synthesize, SynthSummary
 
 __all__ = [
-    "CameraPose", "Intrinsics", "NoiseModel", "PipelineOptions", "Recording", "Result", "ScriptOptions",
-    "SynthSummary", "open_recording", "random_sequence", "read_sequence", "symbols_from_recording",
-    "symbols_from_recordings", "synthesize",
+    "CameraPose", "DebugWriter", "Intrinsics", "NoiseModel", "open_recording", "PipelineOptions",
+    "random_sequence", "read_sequence", "Recording", "Result", "ScriptOptions", "symbols_from_recording",
+    "symbols_from_recordings", "synthesize", "SynthSummary",
 ]

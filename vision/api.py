@@ -14,8 +14,8 @@ from concurrent.futures.process import BrokenProcessPool
 from multiprocessing import get_context
 from typing import Callable, Sequence
 
-from dsl.assembly.model import Kit, load_kit
-from dsl.core.diagnostics import Diagnostic, MgError, Span, error
+from dsl.assembly import Kit
+from dsl.core import Diagnostic, MgError, Span, error
 
 from vision.pipeline import PipelineOptions, Processor, Result
 from vision.recording import open_recording
@@ -24,15 +24,15 @@ Progress = Callable[[str, int, int], None]
 """``progress(path, done, total)``: called after each recording is finished."""
 
 
-def symbols_from_recording(path: str | os.PathLike, *, kit: Kit | None = None,
+def symbols_from_recording(path: str | os.PathLike, *, kit: Kit,
                            options: PipelineOptions = PipelineOptions(), debug=None) -> Result:
-    """Run the pipeline over every frame of a recording.
+    """Run the pipeline over every frame of a recording, reading parts with the geometry of `kit`
+    (`dsl.assembly.load_kit`; the shipped kit is ``grammars/kit.json``).
 
     `debug` (a `vision.debug.DebugWriter`) receives each frame's view. A bad recording raises `MgError`
     (E810) naming the file and the damaged member. ``Result.fps`` counts processing time only (not reading
     and decompressing the file).
     """
-    kit = kit or load_kit()
     with open_recording(path) as rec:
         proc = Processor(rec.header, kit, options)
         busy = 0.0
@@ -67,11 +67,10 @@ def _work(path: str, kit: Kit, options: PipelineOptions):
 
 
 def symbols_from_recordings(paths: Sequence[str | os.PathLike], jobs: int | None = None,
-                            cluster=None, progress: Progress | None = None, *, kit: Kit | None = None,
+                            cluster=None, progress: Progress | None = None, *, kit: Kit,
                             options: PipelineOptions = PipelineOptions()) -> list[Result]:
     """Symbols of many recordings, in parallel: `jobs` processes (default: one per core), or the workers
     of the Dask cluster at `cluster` (an address such as ``tcp://host:8786``, or a cluster object)."""
-    kit = kit or load_kit()
     paths = [str(p) for p in paths]
     total = len(paths)
     outcome: dict[int, tuple] = {}

@@ -13,8 +13,8 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from dsl.assembly.model import Kit
-from dsl.core.files import atomic_write
+from dsl.assembly import Kit
+from dsl.core import atomic_write
 
 from vision.pipeline import FrameView
 from vision.structure import hole_positions

@@ -14,10 +14,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from dsl.assembly.model import (BAR, SCREW, SCREW_KIND, Connection, Kit, ObjectId, PointRef, format_symbol,
+from dsl.assembly import (BAR, SCREW, SCREW_KIND, Connection, Kit, ObjectId, PointRef, format_symbol,
                           parse_symbol, renumber)
 
-from dsl.core.diagnostics import MgError
+from dsl.core import MgError
 
 from vision.plane import GRID_STEP, PlaneTracker, grid_points
 from vision.segment import Segmentation, segment

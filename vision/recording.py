@@ -17,8 +17,8 @@ from typing import Iterable, Iterator
 
 import numpy as np
 
-from dsl.core.files import atomic_open
-from dsl.core.diagnostics import MgError, Span
+from dsl.core import atomic_open
+from dsl.core import MgError, Span
 
 FORMAT = "mgc-rgbd"
 VERSION = 1

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dsl.assembly.model import BAR, Kit, ObjectId
+from dsl.assembly import BAR, Kit, ObjectId
 
 from vision.camera import CameraPose, Intrinsics
 from vision.scene import FrameState

@@ -15,12 +15,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from dsl.assembly.model import (BAR, SCREW, Connection, ConnectionGraph, Kit, ObjectId, PointRef, Pose,
+from dsl.assembly import (BAR, SCREW, Connection, ConnectionGraph, Kit, ObjectId, PointRef, Pose,
                           canonical_symbols,
                           format_symbol, graph_from_symbols, parse_symbol, plan_layout,
                           point_position)
-from dsl.assembly.layout import layout_conflicts
-from dsl.core.diagnostics import MgError
+from dsl.assembly import layout_conflicts
+from dsl.core import MgError
 
 from vision.camera import CameraPose, Intrinsics
 

@@ -17,7 +17,7 @@ import cv2
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from dsl.assembly.model import Kit
+from dsl.assembly import Kit
 
 from vision.plane import Plane
 

@@ -12,7 +12,7 @@ from typing import Iterator, Sequence
 
 import numpy as np
 
-from dsl.assembly.model import Connection, Kit, canonical_symbols, load_kit, parse_symbols
+from dsl.assembly import Connection, Kit, canonical_symbols, parse_symbols
 
 from vision.camera import CameraPose, Intrinsics
 from vision.noise import NoiseModel, apply_noise
@@ -35,7 +35,7 @@ class SynthSummary:
 
 def read_sequence(path: str | os.PathLike) -> tuple[Connection, ...]:
     """The demonstration in a SEQUENCE.txt file (symbols in the Fig. 8 format, one line)."""
-    from dsl.core.diagnostics import MgError, Span, error
+    from dsl.core import MgError, Span, error
 
     try:
         text = open(path, encoding="utf-8").read()
@@ -68,7 +68,7 @@ E_OPTION = "E814"
 
 
 def _validate(noise: NoiseModel, camera: CameraPose, options: ScriptOptions) -> None:
-    from dsl.core.diagnostics import MgError
+    from dsl.core import MgError
 
     checks = [
         (options.start_frames >= 0, "--start-frames must be 0 or more"),
@@ -91,12 +91,11 @@ def _validate(noise: NoiseModel, camera: CameraPose, options: ScriptOptions) -> 
 
 def synthesize(sequence: Sequence[Connection | str], path: str | os.PathLike, *, seed: int = 0,
                noise: NoiseModel = NoiseModel(), camera: CameraPose = CameraPose(),
-               options: ScriptOptions | None = None, kit: Kit | None = None,
+               options: ScriptOptions | None = None, kit: Kit,
                intrinsics: Intrinsics = Intrinsics(), kinds=None) -> SynthSummary:
     """Write a recording of one scripted demonstration of `sequence`; returns its ground-truth string.
 
     `kinds` maps bars (`dsl.assembly.ObjectId`) to kinds of the kit other than its default bar."""
-    kit = kit or load_kit()
     options = options or ScriptOptions(seed=seed)
     _validate(noise, camera, options)
     scene = script(sequence, kit, camera, intrinsics, options, kinds)

@@ -12,12 +12,75 @@ from __future__ import annotations
 
 import math
 from collections import deque
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import least_squares
 
-from dsl.assembly.model import (BAR, E_LAYOUT, SCREW, ConnectionGraph, Kit, ObjectId, Pose, point_position)
-from dsl.core.diagnostics import MgError
+from typing import Mapping
+
+from dsl.assembly.graph import ConnectionGraph, ObjectId
+from dsl.assembly.kit import BAR, E_LAYOUT, SCREW, BarKind, Kit
+from dsl.core import MgError
+
+@dataclass(frozen=True)
+class Pose:
+    """Planar pose of a part lying on the table: centre (x, y), heading `theta` of the bar's +x axis, and
+    `z`, the height of the part's underside above the table (bars stack at screws)."""
+
+    x: float
+    y: float
+    theta: float = 0.0
+    z: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("x", "y", "theta", "z"):
+            object.__setattr__(self, name, float(getattr(self, name)))
+
+    def apply(self, u: float, v: float = 0.0) -> tuple[float, float]:
+        """The table position of the point at local coordinates (u, v)."""
+        c, s = math.cos(self.theta), math.sin(self.theta)
+        return (self.x + c * u - s * v, self.y + s * u + c * v)
+
+    def to_json(self) -> dict:
+        return {"x": self.x, "y": self.y, "theta": self.theta, "z": self.z}
+
+
+def point_position(pose: Pose, obj: ObjectId, point: int, kit: Kit, kind: str | None = None
+                   ) -> tuple[float, float]:
+    """Where connection point `point` of an object at `pose` lies on the table."""
+    if obj.type == SCREW:
+        return (pose.x, pose.y)
+    return pose.apply(kit.bar(kind or kit.default_bar).holes[point])
+
+
+def bar_pose(bar: BarKind, holes: Mapping[int, tuple[float, float]], theta: float | None = None,
+             z: float = 0.0) -> Pose:
+    """The pose of a bar from where its screws are: ``holes`` maps hole numbers to table positions.
+
+    Two or more holes fix the pose (a least-squares rigid fit of the holes' offsets, so a measured set is
+    averaged); one hole needs the heading `theta`. Example: holes 0 and 1 of a bar3 at (0, 0) and (0.09, 0)
+    give the pose (0.045, 0, 0).
+    """
+    if not holes:
+        raise ValueError("bar_pose needs the position of at least one hole")
+    if len(holes) == 1:
+        if theta is None:
+            raise ValueError("one hole fixes a bar's pose only with its heading")
+        (r, (x, y)), = holes.items()
+        off = bar.holes[r]
+        return Pose(x - math.cos(theta) * off, y - math.sin(theta) * off, theta, z)
+    local = [(bar.holes[r], 0.0) for r in holes]
+    world = list(holes.values())
+    lx = sum(p[0] for p in local) / len(local)
+    wx = sum(p[0] for p in world) / len(world)
+    wy = sum(p[1] for p in world) / len(world)
+    sxx = sum((a[0] - lx) * (b[0] - wx) for a, b in zip(local, world))
+    sxy = sum((a[0] - lx) * (b[1] - wy) for a, b in zip(local, world))
+    heading = math.atan2(sxy, sxx)
+    c, s = math.cos(heading), math.sin(heading)
+    return Pose(wx - c * lx, wy - s * lx, heading, z)
+
 
 LAYOUT_ATTEMPTS = 14
 """Different start headings tried before the layout with the fewest conflicts is returned; each attempt is

@@ -42,58 +42,92 @@ Limits: `MAX_SUBSET_STATES`, `MAX_BRZOZOWSKI_STATES` and `MAX_REGEX_SIZE`; passi
 >>> dfa = minimize(thompson(parse_regex("(a | b)* a b b")))
 >>> dfa.n_states, accepts(dfa, "b a b b".split()), accepts(dfa, ["a", "b"])
 (4, True, False)
+
+Public names:
+
+- `Concat`: Concat(items
+- `Dfa`: A partial deterministic automaton
+- `EPS`: The label of an ε-transition in an `Nfa`
+- `Empty`: The empty language ∅ (written ``∅``)
+- `Eps`: The empty word ε (written ``eps``)
+- `MAX_BRZOZOWSKI_STATES`: Most states either determinization of Brzozowski's double reversal may create
+- `MAX_REGEX_SIZE`: Most symbols and operators the expressions on the edges may hold together while states are eliminated
+- `MAX_SUBSET_STATES`: Most DFA states a subset construction may create
+- `Nfa`: A nondeterministic automaton with ε-moves
+- `Optional`: Optional(item
+- `Plus`: Plus(item
+- `Regex`: TODO
+- `Star`: Star(item
+- `Sym`: One symbol (an opaque token)
+- `Union`: Union(items
+- `Word`: A word (string of the language)
+- `accepts`: True when the automaton accepts `word` (a sequence of symbols)
+- `as_dfa`: A `Dfa` for a `Dfa` (itself), an `Nfa` (subset construction) or a `Regex` (Thompson, then subset)
+- `brzozowski`: Brzozowski's double reversal, the seed's algorithm
+- `canonical`: Renumber canonically (BFS by ascending symbol), dropping unreachable states, and with `trim` also the states that cannot reach acceptance
+- `complement`: Σ* − L(a), where Σ is `alphabet` together with the automaton's own alphabet
+- `concatenate`: L(a)·L(b)
+- `coreachable`: Boolean mask of states from which an accepting state can be reached
+- `determinize`: The subset construction
+- `dfa_to_nfa`: The same automaton seen as an `Nfa` (one start state, no ε)
+- `difference`: L(a) − L(b) (``minimal=False``
+- `epsilon_closure`: The states reachable from `states` by ε-moves alone (including `states`)
+- `equivalent`: Whether L(a) = L(b)
+- `format_regex`: The text of `regex`, with the fewest parentheses the precedence needs
+- `format_symbol`: A symbol as written in a regex or `.mg` file
+- `from_strings`: The canonical trim minimal DFA accepting exactly `strings` (each a sequence of symbols)
+- `hopcroft`: Hopcroft's O(k·n·log n) partition refinement
+- `included`: Whether L(a) ⊆ L(b)
+- `intersection`: L(a) ∩ L(b)
+- `is_complete`: Every state has a move on every symbol of the alphabet (with `alphabet` added)
+- `is_deterministic`: One start state, no ε-move and at most one move per state and symbol
+- `is_empty`: True when the automaton accepts nothing
+- `is_finite`: True when the language is finite
+- `is_minimal`: No smaller partial DFA has the same language (the trim minimal DFA has as many states)
+- `is_trim`: Every state reachable from the start and (but the start) able to reach acceptance
+- `minimize`: The canonical trim minimal DFA of `automaton` by ``"hopcroft"`` (default) or ``"brzozowski"``
+- `parse_regex`: Parse `text` into a normal-form `Regex`
+- `reversal`: The reversed language {w reversed | w ∈ L(a)}
+- `reverse`: The reversal
+- `shortest_word`: The shortest (then least) accepted word, or None when the language is empty
+- `star`: L(a)*
+- `symmetric_difference`: L(a) △ L(b)
+- `thompson`: The McNaughton–Yamada–Thompson NFA of `regex`
+- `to_dot`: DOT text
+- `to_regex`: A regular expression for the language of `dfa` (∅ for the empty language)
+- `union`: L(a) ∪ L(b)
+- `regex_union`: Union in normal form (the regex constructor behind `union_regex`)
+- `with_alphabet`: The same automaton over a larger alphabet (symbol indices renumbered)
+- `word_regex`: The regular expression of one word
+- `words`: The accepted words of length ≤ `max_length` in length-then-lexicographic order (at most `limit`)
+- `IDENT`: TODO
+- `regex_concat`: Concatenation in normal form (nested concatenations flattened
+- `longest_word_length`: The length of the longest accepted word of a finite language (None when infinite or empty)
 """
 from __future__ import annotations
 
-import numpy as np
-
-from dsl.automata.acyclic import from_strings
-from dsl.automata.construct import MAX_SUBSET_STATES, determinize, epsilon_closure, thompson
-from dsl.automata.decide import equivalent, included, is_empty, is_finite, shortest_word, words
-from dsl.automata.dot import to_dot
-from dsl.automata.eliminate import MAX_REGEX_SIZE, to_regex
-from dsl.automata.fa import EPS, Dfa, Nfa, Word, accepts, dfa_to_nfa
-from dsl.automata.minimization import MAX_BRZOZOWSKI_STATES, brzozowski, canonical, coreachable, hopcroft, minimize, reverse
-from dsl.automata.ops import (as_dfa, complement, concatenate, difference, intersection, reversal, star,
-                  symmetric_difference, union, with_alphabet)
-from dsl.automata.regex import (Concat, Empty, Eps, Optional, Plus, Regex, Star, Sym, Union, format_regex,
-                    format_symbol, parse_regex, word_regex)
-
-
-def is_trim(dfa: Dfa) -> bool:
-    """Every state reachable from the start and (but the start) able to reach acceptance; no dead state."""
-    return canonical(dfa).n_states == dfa.n_states
-
-
-def is_complete(dfa: Dfa, alphabet=()) -> bool:
-    """Every state has a move on every symbol of the alphabet (with `alphabet` added)."""
-    k = len(set(dfa.alphabet) | set(alphabet))
-    return bool(np.all(np.diff(dfa.offsets) == k))
-
-
-def is_minimal(dfa: Dfa) -> bool:
-    """No smaller partial DFA has the same language (the trim minimal DFA has as many states)."""
-    return hopcroft(dfa).n_states == canonical(dfa).n_states == dfa.n_states
-
-
-def is_deterministic(nfa: Nfa) -> bool:
-    """One start state, no ε-move and at most one move per state and symbol."""
-    if len(nfa.starts) != 1:
-        return False
-    seen = set()
-    for q, s, _ in nfa.transitions:
-        if s is EPS or (q, s) in seen:
-            return False
-        seen.add((q, s))
-    return True
-
+from .acyclic import from_strings
+from .construct import determinize, MAX_SUBSET_STATES, thompson
+from .decide import equivalent, included, is_empty, is_finite, longest_word_length, shortest_word, words
+from .dot import to_dot
+from .eliminate import MAX_REGEX_SIZE, to_regex
+from .fa import accepts, epsilon_closure, Dfa, dfa_to_nfa, EPS, Nfa, Word
+from .minimization import brzozowski, canonical, coreachable, hopcroft, MAX_BRZOZOWSKI_STATES, minimize, reverse
+from .properties import is_complete, is_deterministic, is_minimal, is_trim
+from .ops import (as_dfa, complement, concatenate, difference, intersection, reversal, star, symmetric_difference,
+    union, with_alphabet)
+from .regex import (Concat, Empty, Eps, format_regex, format_symbol, IDENT, Optional, parse_regex, Plus,
+    Regex, Star, Sym, Union, word_regex)
+from .regex import concat as regex_concat, union as regex_union
 
 __all__ = [
-    "Concat", "Dfa", "EPS", "Empty", "Eps", "MAX_BRZOZOWSKI_STATES", "MAX_REGEX_SIZE", "MAX_SUBSET_STATES", "Nfa", "Optional",
-    "Plus", "Regex", "Star", "Sym", "Union", "Word", "accepts", "as_dfa", "brzozowski", "canonical",
-    "complement", "concatenate", "coreachable", "determinize", "dfa_to_nfa", "difference", "epsilon_closure",
-    "equivalent", "format_regex", "format_symbol", "from_strings", "hopcroft", "included", "intersection",
-    "is_complete", "is_deterministic", "is_empty", "is_finite", "is_minimal", "is_trim", "minimize",
-    "parse_regex", "reversal", "reverse", "shortest_word", "star", "symmetric_difference", "thompson",
-    "to_dot", "to_regex", "union", "with_alphabet", "word_regex", "words",
+    "regex_concat", "regex_union",
+    "accepts", "as_dfa", "brzozowski", "canonical", "complement", "Concat", "concatenate",
+    "coreachable", "determinize", "Dfa", "dfa_to_nfa", "difference", "Empty", "EPS", "Eps", "epsilon_closure",
+    "equivalent", "format_regex", "format_symbol", "from_strings", "hopcroft", "IDENT", "included",
+    "intersection", "is_complete", "is_deterministic", "is_empty", "is_finite", "is_minimal", "is_trim",
+    "longest_word_length", "MAX_BRZOZOWSKI_STATES", "MAX_REGEX_SIZE", "MAX_SUBSET_STATES", "minimize", "Nfa",
+    "Optional", "parse_regex", "Plus", "Regex", "reversal", "reverse", "shortest_word", "Star", "star", "Sym",
+    "symmetric_difference", "thompson", "to_dot", "to_regex", "Union", "union", "with_alphabet", "Word",
+    "word_regex", "words",
 ]

@@ -9,8 +9,8 @@ from typing import Iterable
 
 import numpy as np
 
-from dsl.core.diagnostics import LimitExceeded
-from dsl.automata.fa import EPS, Dfa, Nfa
+from dsl.core import LimitExceeded
+from dsl.automata.fa import EPS, Dfa, Nfa, epsilon_closure
 from dsl.automata.regex import Concat, Empty, Eps, Optional, Plus, Regex, Star, Sym, Union, symbols_of
 
 MAX_SUBSET_STATES = 200_000
@@ -75,20 +75,6 @@ def thompson(regex: Regex, alphabet: Iterable[str] = ()) -> Nfa:
     start, final = build(regex)
     alpha = tuple(sorted(symbols_of(regex) | set(alphabet)))
     return Nfa(counter[0], alpha, frozenset({start}), frozenset({final}), tuple(edges))
-
-
-def epsilon_closure(nfa: Nfa, states: Iterable[int]) -> frozenset[int]:
-    """The states reachable from `states` by ε-moves alone (including `states`)."""
-    succ = nfa.successors
-    seen = set(states)
-    stack = list(seen)
-    while stack:
-        q = stack.pop()
-        for d in succ[q].get(EPS, ()):
-            if d not in seen:
-                seen.add(d)
-                stack.append(d)
-    return frozenset(seen)
 
 
 def determinize(nfa: Nfa, max_states: int = MAX_SUBSET_STATES) -> Dfa:

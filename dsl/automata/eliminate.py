@@ -8,7 +8,7 @@ of states, hence `MAX_REGEX_SIZE`.
 """
 from __future__ import annotations
 
-from dsl.core.diagnostics import LimitExceeded
+from dsl.core import LimitExceeded
 from dsl.automata.fa import Dfa
 from dsl.automata.minimization import canonical
 from dsl.automata.regex import Empty, Eps, Regex, Star, Sym, Union, concat, union

@@ -212,10 +212,23 @@ class Dfa:
                 f"accepting={len(self.accepting)}, alphabet={len(self.alphabet)})")
 
 
+def epsilon_closure(nfa: Nfa, states: Iterable[int]) -> frozenset[int]:
+    """The states reachable from `states` by ε-moves alone (including `states`)."""
+    succ = nfa.successors
+    seen = set(states)
+    stack = list(seen)
+    while stack:
+        q = stack.pop()
+        for d in succ[q].get(EPS, ()):
+            if d not in seen:
+                seen.add(d)
+                stack.append(d)
+    return frozenset(seen)
+
+
 def accepts(automaton: "Dfa | Nfa", word: Iterable[str]) -> bool:
     """True when the automaton accepts `word` (a sequence of symbols)."""
     if isinstance(automaton, Nfa):
-        from dsl.automata.construct import epsilon_closure
         current = epsilon_closure(automaton, automaton.starts)
         succ = automaton.successors
         for sym in word:

@@ -11,7 +11,7 @@ from collections import deque
 
 import numpy as np
 
-from dsl.core.diagnostics import LimitExceeded
+from dsl.core import LimitExceeded
 from dsl.automata.construct import determinize
 from dsl.automata.fa import Dfa, Nfa, dfa_to_nfa
 

@@ -15,7 +15,7 @@ import re
 from dataclasses import dataclass
 from typing import Union as _U
 
-from dsl.core.diagnostics import MgError, Span, error
+from dsl.core import MgError, Span, error
 
 
 @dataclass(frozen=True)

@@ -4,11 +4,33 @@ One entry point: `parse_command(domain, text)` → `CommandParse` (tokens, disti
 and a task network each, diagnostics). The pieces live in private-by-convention modules: `unify` (categories
 with features and set arguments), `rules` (the combinators and their λ-terms), `tokenize`, `chart` (CKY with
 normal-form constraints and packing), `render` (derivations as text and JSON) and `command` (the pipeline).
-"""
-from dsl.ccg.chart import MAX_CHART_ITEMS, MAX_DERIVATIONS, MAX_LF_SIZE, Derivation
-from dsl.ccg.command import CommandParse, Reading, parse_chart, parse_command
-from dsl.ccg.render import derivation_to_json, format_derivation, paraphrase
-from dsl.ccg.unify import unify
 
-__all__ = ["MAX_CHART_ITEMS", "MAX_DERIVATIONS", "MAX_LF_SIZE", "CommandParse", "Derivation", "Reading", "derivation_to_json",
-           "format_derivation", "paraphrase", "parse_chart", "parse_command", "unify"]
+Public names:
+
+- `MAX_CHART_ITEMS`: Most chart entries (span, category, logical form) one parse may build before it stops
+- `MAX_DERIVATIONS`: Most derivations listed by ``--all-derivations`` (their number can grow like the Catalan numbers)
+- `MAX_LF_SIZE`: Most nodes of one chart entry's logical form
+- `CommandParse`: What `parse_command` found
+- `Derivation`: One derivation tree
+- `Reading`: One distinct logical form
+- `derivation_to_json`: ``{"rule", "category", "logical_form", "span"
+- `format_derivation`: The derivation as text in the seed's fraction style (see the module docstring)
+- `paraphrase`: The command with its constituents bracketed as this derivation groups them
+- `parse_chart`: Tokenize and chart-parse `text`
+- `parse_command`: Parse an operator command into its distinct readings, each with a task network
+- `unify`: The most specific category both `a` and `b` describe, or None when they clash
+- `COMMAND_FILE`: The file name of spans located in the command text
+"""
+from __future__ import annotations
+
+from .chart import Derivation, MAX_CHART_ITEMS, MAX_DERIVATIONS, MAX_LF_SIZE
+from .command import CommandParse, parse_chart, parse_command, Reading
+from .render import derivation_to_json, format_derivation, paraphrase
+from .tokenize import COMMAND_FILE
+from .unify import unify
+
+__all__ = [
+    "COMMAND_FILE", "CommandParse", "Derivation", "derivation_to_json", "format_derivation",
+    "MAX_CHART_ITEMS", "MAX_DERIVATIONS", "MAX_LF_SIZE", "paraphrase", "parse_chart", "parse_command", "Reading",
+    "unify",
+]

@@ -25,9 +25,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Iterator, Mapping, Sequence
 
-from dsl.core.category import Atomic, Category, SetFunctor
-from dsl.core.diagnostics import LimitExceeded
-from dsl.core.lam import Term, size_exceeds
+from dsl.core import Atomic, Category, SetFunctor
+from dsl.core import LimitExceeded
+from dsl.core import Term, size_exceeds
 
 from dsl.ccg.rules import BINARY_RULES, BACKWARD, FORWARD, RaiseTargets, Sign, backward_raise, forward_raise
 

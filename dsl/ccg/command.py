@@ -9,11 +9,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from dsl.core.category import Category
-from dsl.core.diagnostics import Diagnostic, MgError, Span, error
-from dsl.core.ir import Domain
-from dsl.core.lam import Term, format_term, normalize_lf
-from dsl.core.network import TaskNetwork
+from dsl.core import Category
+from dsl.core import Diagnostic, MgError, Span, error
+from dsl.core import Domain
+from dsl.core import Term, format_term, normalize_lf
+from dsl.core import TaskNetwork
 from dsl.ccg.translate import to_task_network
 
 from dsl.ccg.chart import (MAX_CHART_ITEMS, MAX_DERIVATIONS, MAX_LF_SIZE, Derivation, Forest, build_chart,

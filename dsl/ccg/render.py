@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from typing import Sequence
 
-from dsl.core.lam import format_term
+from dsl.core import format_term
 
 from dsl.ccg.chart import Derivation
 from dsl.ccg.tokenize import Token

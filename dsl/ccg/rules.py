@@ -28,8 +28,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Iterable
 
-from dsl.core.category import Atomic, Category, Functor, SetFunctor
-from dsl.core.lam import App, Lam, Term, Var, apply, fresh_name, names, normalize_lf
+from dsl.core import Atomic, Category, Functor, SetFunctor
+from dsl.core import App, Lam, Term, Var, apply, fresh_name, names, normalize_lf
 
 from dsl.ccg.unify import normal_category, result_chain, unify
 

@@ -12,7 +12,7 @@ import re
 from dataclasses import dataclass
 from typing import Iterable
 
-from dsl.core.diagnostics import Diagnostic, MgError, Span, error
+from dsl.core import Diagnostic, MgError, Span, error
 
 WORD = re.compile(r"\w+(?:['’-]\w+)*|[,;]")
 """A word (letters, digits, underscores, inner apostrophes and hyphens) or one of the token punctuations."""

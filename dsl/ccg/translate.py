@@ -30,10 +30,10 @@ from dataclasses import dataclass, field
 from itertools import product
 from typing import Mapping
 
-from dsl.core.diagnostics import Diagnostic, MgError, Span, error
-from dsl.core.ir import Domain, Param
-from dsl.core.lam import App, Const, Term, format_term
-from dsl.core.network import TaskInstance, TaskNetwork
+from dsl.core import Diagnostic, MgError, Span, error
+from dsl.core import Domain, Param
+from dsl.core import App, Const, Term, format_term
+from dsl.core import TaskInstance, TaskNetwork
 
 DEFINITE = ("the",)
 INDEFINITE = ("a", "an", "some")

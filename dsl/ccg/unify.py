@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from itertools import permutations
 
-from dsl.core.category import Atomic, Category, Functor, SetFunctor
+from dsl.core import Atomic, Category, Functor, SetFunctor
 
 
 def normal_category(c: Category) -> Category:

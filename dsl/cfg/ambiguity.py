@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from typing import Union
 
 from dsl.cfg.grammar import Cfg, CfgProduction, cyclic_nonterminals, nullable, shortest_words, trim
-from dsl.core.diagnostics import LimitExceeded
+from dsl.core import LimitExceeded
 
 MAX_AMBIGUITY_ENTRIES = 200_000
 """How many (nonterminal, string) entries the bounded search may hold. The number of strings up to length n

@@ -22,8 +22,8 @@ from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Iterable, Mapping
 
-from dsl.core.diagnostics import MgError, Span, error
-from dsl.core.ir import BinOp, Call, Expr, GrammarDecl, Guard, Name, NonterminalRef, Num, SemanticAction, Terminal, UnOp
+from dsl.core import MgError, Span, error
+from dsl.core import BinOp, Call, Expr, GrammarDecl, Guard, Name, NonterminalRef, Num, SemanticAction, Terminal, UnOp
 
 EPSILON = "ε"
 """The empty string in FIRST sets (as in the dragon book); never a terminal of a `Cfg`."""

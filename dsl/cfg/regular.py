@@ -21,9 +21,9 @@ from __future__ import annotations
 import heapq
 from typing import Iterable
 
-from dsl.automata.fa import Dfa
+from dsl.automata import Dfa
 from dsl.cfg.grammar import Cfg
-from dsl.core.diagnostics import LimitExceeded
+from dsl.core import LimitExceeded
 
 MAX_PRODUCT_ITEMS = 2_000_000
 """How many product items ``(symbol or production prefix, p, q)`` the inclusion check may derive. Their

@@ -7,51 +7,52 @@ from __future__ import annotations
 
 from typing import Any
 
-from dsl.core import ir
-from dsl.cfg.grammar import expr_text
-from dsl.core.lam import beta_normal, format_term
+from dsl.core import (Assign, Atom, AutomatonDecl, Call, Domain, Expr, Guard, Name, NonterminalRef, Num, Param,
+    Recognition, Symbol, Terminal, UnOp)
+from dsl.cfg import expr_text
+from dsl.core import beta_normal, format_term
 
 FORMAT = "mgc-domain/1"
 """The `format` field of the JSON document; bumped when a field changes meaning."""
 
 
-def _params(params: tuple[ir.Param, ...]) -> list[dict]:
+def _params(params: tuple[Param, ...]) -> list[dict]:
     return [{"name": p.name, "type": p.type} for p in params]
 
 
-def _atom(a: ir.Atom) -> dict:
+def _atom(a: Atom) -> dict:
     return {"predicate": a.predicate, "args": list(a.args), "negated": a.negated}
 
 
-def _expr(e: ir.Expr) -> Any:
-    if isinstance(e, ir.Num):
+def _expr(e: Expr) -> Any:
+    if isinstance(e, Num):
         return {"num": e.value}
-    if isinstance(e, ir.Name):
+    if isinstance(e, Name):
         return {"name": e.name}
-    if isinstance(e, ir.Call):
+    if isinstance(e, Call):
         return {"call": e.name, "args": [_expr(a) for a in e.args]}
-    if isinstance(e, ir.UnOp):
+    if isinstance(e, UnOp):
         return {"op": e.op, "args": [_expr(e.operand)]}
     return {"op": e.op, "args": [_expr(e.left), _expr(e.right)]}
 
 
-def _symbol(s: ir.Symbol) -> dict:
-    if isinstance(s, ir.NonterminalRef):
+def _symbol(s: Symbol) -> dict:
+    if isinstance(s, NonterminalRef):
         return {"kind": "nonterminal", "name": s.name, "args": [expr_text(a) for a in s.args]}
-    if isinstance(s, ir.Terminal):
+    if isinstance(s, Terminal):
         return {"kind": "terminal", "name": s.name}
-    if isinstance(s, ir.Guard):
+    if isinstance(s, Guard):
         return {"kind": "guard", "text": expr_text(s.expr), "expr": _expr(s.expr)}
     items = []
     for item in s.items:
-        if isinstance(item, ir.Assign):
+        if isinstance(item, Assign):
             items.append({"assign": item.target, "text": expr_text(item.value), "expr": _expr(item.value)})
         else:
             items.append({"call": item.name, "args": [expr_text(a) for a in item.args]})
     return {"kind": "action", "items": items}
 
 
-def _automaton(a: ir.AutomatonDecl) -> dict:
+def _automaton(a: AutomatonDecl) -> dict:
     out: dict[str, Any] = {"name": a.name, "source": a.source}
     if a.source == "strings":
         out["strings"] = [list(s) for s in a.strings]
@@ -62,13 +63,13 @@ def _automaton(a: ir.AutomatonDecl) -> dict:
     return out
 
 
-def _recognition(rec: ir.Recognition) -> dict:
+def _recognition(rec: Recognition) -> dict:
     return {"entries": [{"action": e.action, "params": _params(e.params), "category": str(e.category)}
                         for e in rec.entries],
             "goals": list(rec.goals), "derived": rec.derived}
 
 
-def _derived_recognition(domain: ir.Domain) -> dict:
+def _derived_recognition(domain: Domain) -> dict:
     """The recognition lexicon derived from the methods (the unified formalism), with what it cannot express."""
     from dsl.recognize import derive  # the recognizer package is heavier than the rest of serialization
 
@@ -88,7 +89,7 @@ def _hddl_parts(schema) -> dict:
     return out
 
 
-def domain_to_json(domain: ir.Domain) -> dict:
+def domain_to_json(domain: Domain) -> dict:
     """The JSON document of a checked Domain (key order is stable)."""
     rec = domain.recognition
     return {

@@ -1,0 +1,78 @@
+"""The `.mg` front end: source text → lexer → Lark grammar (`mg.lark`) → AST with spans (`dsl.frontend.ast`)
+→ checker → the Domain IR; the formatter (`mgc fmt`) and the loader (`dsl.load`, `dsl.check_source`).
+
+    >>> domain, diagnostics = check_source("domain d\\ntypes block\\nobjects b1: block\\n", "<doc>")
+    >>> (domain.name, [o.name for o in domain.objects], diagnostics)
+    ('d', ['b1'], [])
+
+Public names:
+
+- `AffordanceNode`: AffordanceNode(type
+- `AutomatonNode`: `source` is ``"strings"``, ``"file"`` or ``"regex"``
+- `CAtomic`: CAtomic(name
+- `CFunctor`: CFunctor(result
+- `CategoryNode`: TODO
+- `ClaimNode`: ``check SUBJECT PROPERTY [ARG]`` (kind ``"property"``) or ``check [prog] φ`` / ``check <prog> φ`` (kind ``"box"`` / ``"diamond"``, with the program's calls and the formula as an expression)
+- `DECLARATION_KEYWORDS`: Reserved words that start a top-level declaration
+- `Decl`: TODO
+- `DomainNode`: DomainNode(name
+- `GrammarNode`: GrammarNode(name
+- `Ident`: A name as written, with its place
+- `InitNode`: InitNode(literals
+- `LexEntryNode`: LexEntryNode(phrase
+- `LexError`: A character that starts no token, at code-point offset `pos`
+- `LexiconNode`: LexiconNode(entries
+- `LiteralNode`: LiteralNode(name
+- `MethodNode`: MethodNode(name
+- `Module`: A parsed file
+- `NamesNode`: ``categories S, NP`` (kind ``"categories"``) or ``raisable NP`` (kind ``"raisable"``)
+- `ObjectsNode`: ObjectsNode(groups
+- `OperatorNode`: OperatorNode(name
+- `ParamNode`: ParamNode(name
+- `PredicatesNode`: PredicatesNode(sigs
+- `RecEntryNode`: RecEntryNode(action
+- `RecGoalsNode`: RecGoalsNode(names
+- `RecognizeNode`: RecognizeNode(items
+- `Source`: The part ``text[start:end]`` of a file that one parse reads (no copy is made)
+- `TLam`: ``\\x y
+- `TName`: TName(name
+- `TaskNode`: TaskNode(name
+- `TermNode`: TODO
+- `TypesNode`: TypesNode(items
+- `grammar_literals`: Terminal name → its literal text, for the grammar's keyword and punctuation terminals
+- `category_value`: The `dsl.core.category` value of a syntax tree (features already sorted by the parser)
+- `check_file`: `check_source` on a file's bytes
+- `check_module`: Check a parsed file
+- `check_source`: Parse and check `.mg` source
+- `decode_source`: UTF-8 text of `data` (a leading BOM dropped), or E006 at the first byte that is not UTF-8
+- `format_source`: The canonical layout of `text`
+- `grammar`: The one Lark LALR parser of the language (built once per process), fed by `dsl.frontend.lexer.MgLexer`
+- `load`: The checked Domain of a `.mg` file
+- `loads`: The checked Domain of `.mg` source text
+- `parse_expr`: Parse a guard/rule expression
+- `parse_module`: Parse a whole file
+- `split_declarations`: Offsets where top-level declarations start (a declaration keyword outside strings and comments)
+- `term_value`: The `dsl.core.lam` term of a syntax tree
+"""
+from __future__ import annotations
+
+from .ast import (AffordanceNode, AutomatonNode, CategoryNode, CAtomic, CFunctor, ClaimNode, Decl, DomainNode,
+    GrammarNode, Ident, InitNode, LexEntryNode, LexiconNode, LiteralNode, MethodNode, Module, NamesNode,
+    ObjectsNode, OperatorNode, ParamNode, PredicatesNode, RecEntryNode, RecGoalsNode, RecognizeNode, TaskNode,
+    TermNode, TLam, TName, TypesNode)
+from .checker import check_module
+from .fmt import format_source
+from .lexer import LexError, Source
+from .loader import check_file, check_source, decode_source, load, loads
+from .parser import (category_value, DECLARATION_KEYWORDS, grammar, grammar_literals, parse_expr, parse_module,
+    split_declarations, term_value)
+
+__all__ = [
+    "AffordanceNode", "AutomatonNode", "category_value", "CategoryNode", "CAtomic",
+    "CFunctor", "check_file", "check_module", "check_source", "ClaimNode", "Decl", "DECLARATION_KEYWORDS",
+    "decode_source", "DomainNode", "format_source", "grammar", "grammar_literals", "GrammarNode", "Ident", "InitNode", "LexEntryNode",
+    "LexError", "LexiconNode", "LiteralNode", "load", "loads", "MethodNode", "Module", "NamesNode", "ObjectsNode",
+    "OperatorNode", "ParamNode", "parse_expr", "parse_module", "PredicatesNode", "RecEntryNode", "RecGoalsNode",
+    "RecognizeNode", "Source", "split_declarations", "TaskNode", "term_value", "TermNode", "TLam", "TName",
+    "TypesNode",
+]

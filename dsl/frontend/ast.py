@@ -10,8 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Union
 
-from dsl.core import ir
-from dsl.core.diagnostics import Span
+from dsl.core import Expr, Production
+from dsl.core import Span
 
 NO_SPAN = Span.unknown()
 
@@ -351,7 +351,7 @@ class AutomatonNode:
 @dataclass(frozen=True)
 class GrammarNode:
     name: Ident
-    productions: tuple[ir.Production, ...]
+    productions: tuple[Production, ...]
     span: Span = field(default=NO_SPAN, compare=False)
 
 
@@ -373,7 +373,7 @@ class ClaimNode:
     argument: Ident | None = None
     program: tuple[TaskCall, ...] = ()
     program_text: str = ""
-    formula: ir.Expr | None = None
+    formula: Expr | None = None
     formula_text: str = ""
     span: Span = field(default=NO_SPAN, compare=False)
 

@@ -6,10 +6,11 @@ from pathlib import Path
 from typing import Iterator
 
 from dsl.frontend import ast
-from dsl.core import ir
+from dsl.core import (Affordance, AutomatonDecl, BinOp, Call, Claim, Expr, GrammarDecl, LexEntry, Name,
+    NonterminalRef, Param, RecEntry, Recognition, UnOp)
 from dsl.frontend.scope import Scope, check_args
-from dsl.core.diagnostics import LimitExceeded, MgError
-from dsl.core.lam import BETA_STEP_LIMIT, beta_normal
+from dsl.core import LimitExceeded, MgError
+from dsl.core import BETA_STEP_LIMIT, beta_normal
 from dsl.frontend.parser import category_value, term_value
 
 BUILTIN_CONSTANTS = frozenset({
@@ -117,7 +118,7 @@ def _result_atom(node: ast.CategoryNode) -> ast.CAtomic:
     return node
 
 
-def _lexicon(scope: Scope, decls) -> tuple[ir.LexEntry, ...]:
+def _lexicon(scope: Scope, decls) -> tuple[LexEntry, ...]:
     entries = []
     known = frozenset(scope.objects.keys() | scope.types.keys() | scope.predicates.keys()
                       | scope.operators.keys() | scope.tasks.keys() | {"object"})
@@ -134,11 +135,11 @@ def _lexicon(scope: Scope, decls) -> tuple[ir.LexEntry, ...]:
                                          f"`categories`)", atom.span)
             term = _check_term(scope, e.term, known)
             if words and term is not None:
-                entries.append(ir.LexEntry(words, category_value(e.category), term, e.span))
+                entries.append(LexEntry(words, category_value(e.category), term, e.span))
     return tuple(entries)
 
 
-def _recognition(scope: Scope, decls) -> ir.Recognition | None:
+def _recognition(scope: Scope, decls) -> Recognition | None:
     blocks = [d for d in decls if isinstance(d, ast.RecognizeNode)]
     if not blocks:
         return None
@@ -154,7 +155,7 @@ def _recognition(scope: Scope, decls) -> ir.Recognition | None:
             goal_idents.extend(item.names)
             continue
         op_params = scope.operators.get(item.action.name)
-        params: tuple[ir.Param, ...] = ()
+        params: tuple[Param, ...] = ()
         if op_params is None:
             scope.report("E103", f"undefined operator '{item.action.name}' in the recognition lexicon",
                          item.action.span)
@@ -162,7 +163,7 @@ def _recognition(scope: Scope, decls) -> ir.Recognition | None:
             scope.report("E106", f"{item.action.name} takes {len(op_params)} argument"
                                  f"{'s' * (len(op_params) != 1)}, got {len(item.args)}", item.action.span)
         else:
-            params = tuple(ir.Param(a.name, p.type, a.span) for a, p in zip(item.args, op_params))
+            params = tuple(Param(a.name, p.type, a.span) for a, p in zip(item.args, op_params))
         variables = {a.name for a in item.args}
         for atom in _atoms(item.category):
             if atom.name not in produced:
@@ -171,17 +172,17 @@ def _recognition(scope: Scope, decls) -> ir.Recognition | None:
             for p in atom.params:
                 if p.name not in variables and p.name not in scope.objects:
                     scope.report("E104", f"undefined object or variable '{p.name}' in category", p.span)
-        entries.append(ir.RecEntry(item.action.name, category_value(item.category), params, item.span))
+        entries.append(RecEntry(item.action.name, category_value(item.category), params, item.span))
     for g in goal_idents:
         if g.name not in produced:
             scope.report("E118", f"goal category '{g.name}' is produced by no recognition entry", g.span)
-    return ir.Recognition(tuple(entries), tuple(g.name for g in goal_idents), False, blocks[0].span)
+    return Recognition(tuple(entries), tuple(g.name for g in goal_idents), False, blocks[0].span)
 
 
 # ----------------------------------------------------------------------------------------------- the rest
 
 
-def _affordances(scope: Scope, decls) -> tuple[ir.Affordance, ...]:
+def _affordances(scope: Scope, decls) -> tuple[Affordance, ...]:
     out = []
     for d in decls:
         if isinstance(d, ast.AffordanceNode):
@@ -190,11 +191,11 @@ def _affordances(scope: Scope, decls) -> tuple[ir.Affordance, ...]:
             for a in d.actions:
                 if scope.schema(a.name) is None:
                     scope.report("E103", f"undefined task or operator '{a.name}'", a.span)
-            out.append(ir.Affordance(d.type.name, tuple(a.name for a in d.actions), d.span))
+            out.append(Affordance(d.type.name, tuple(a.name for a in d.actions), d.span))
     return tuple(out)
 
 
-def _automata(scope: Scope, decls, base_dir: Path | None) -> tuple[ir.AutomatonDecl, ...]:
+def _automata(scope: Scope, decls, base_dir: Path | None) -> tuple[AutomatonDecl, ...]:
     out = []
     for d in decls:
         if not isinstance(d, ast.AutomatonNode):
@@ -205,16 +206,16 @@ def _automata(scope: Scope, decls, base_dir: Path | None) -> tuple[ir.AutomatonD
                 target = base_dir / target
             if not target.is_file():
                 scope.report("E119", f"demonstration file not found: {target}", d.path_span or d.span)
-            out.append(ir.AutomatonDecl(d.name.name, "file", path=str(target), span=d.span))
+            out.append(AutomatonDecl(d.name.name, "file", path=str(target), span=d.span))
         elif d.source == "regex":
-            out.append(ir.AutomatonDecl(d.name.name, "regex", regex=d.regex_text, regex_span=d.regex_span,
+            out.append(AutomatonDecl(d.name.name, "regex", regex=d.regex_text, regex_span=d.regex_span,
                                         span=d.span))
         else:
-            out.append(ir.AutomatonDecl(d.name.name, "strings", strings=d.strings, span=d.span))
+            out.append(AutomatonDecl(d.name.name, "strings", strings=d.strings, span=d.span))
     return tuple(out)
 
 
-def _grammar(scope: Scope, g: ast.GrammarNode) -> ir.GrammarDecl:
+def _grammar(scope: Scope, g: ast.GrammarNode) -> GrammarDecl:
     arity: dict[str, int] = {}
     for p in g.productions:
         if p.lhs in arity and arity[p.lhs] != len(p.params):
@@ -223,29 +224,29 @@ def _grammar(scope: Scope, g: ast.GrammarNode) -> ir.GrammarDecl:
         arity.setdefault(p.lhs, len(p.params))
     for p in g.productions:
         for sym in p.rhs:
-            if isinstance(sym, ir.NonterminalRef):
+            if isinstance(sym, NonterminalRef):
                 if sym.name not in arity:
                     scope.report("E114", f"nonterminal <{sym.name}> has no production in grammar "
                                          f"{g.name.name}", sym.span)
                 elif arity[sym.name] != len(sym.args):
                     scope.report("E106", f"<{sym.name}> takes {arity[sym.name]} argument"
                                          f"{'s' * (arity[sym.name] != 1)}, got {len(sym.args)}", sym.span)
-    return ir.GrammarDecl(g.name.name, g.productions, g.span)
+    return GrammarDecl(g.name.name, g.productions, g.span)
 
 
-def _formula_atoms(e: ir.Expr) -> Iterator[ir.Expr]:
+def _formula_atoms(e: Expr) -> Iterator[Expr]:
     stack = [e]
     while stack:
         n = stack.pop()
-        if isinstance(n, ir.BinOp) and n.op in ("and", "or"):
+        if isinstance(n, BinOp) and n.op in ("and", "or"):
             stack.extend((n.right, n.left))
-        elif isinstance(n, ir.UnOp) and n.op == "not":
+        elif isinstance(n, UnOp) and n.op == "not":
             stack.append(n.operand)
         else:
             yield n
 
 
-def _claim(scope: Scope, c: ast.ClaimNode) -> ir.Claim:
+def _claim(scope: Scope, c: ast.ClaimNode) -> Claim:
     if c.kind == "property":
         subject, prop = c.subject, c.property
         if subject.name not in scope.automata and subject.name not in scope.grammars and \
@@ -259,7 +260,7 @@ def _claim(scope: Scope, c: ast.ClaimNode) -> ir.Claim:
         if prop.name in REFERENCE_PROPERTIES and arg is not None and arg.name not in scope.automata \
                 and arg.name not in scope.grammars:
             scope.report("E113", f"undefined automaton or grammar '{arg.name}'", arg.span)
-        return ir.Claim(subject.name, prop.name, arg.name if arg else None, c.span)
+        return Claim(subject.name, prop.name, arg.name if arg else None, c.span)
     for call in c.program:
         schema = scope.schema(call.name.name)
         if schema is None:
@@ -267,9 +268,9 @@ def _claim(scope: Scope, c: ast.ClaimNode) -> ir.Claim:
         else:
             check_args(scope, call.name.name, schema, call.args, {}, call.span)
     for atom in _formula_atoms(c.formula):
-        if isinstance(atom, ir.Call):
+        if isinstance(atom, Call):
             name, args = atom.name, atom.args
-        elif isinstance(atom, ir.Name):
+        elif isinstance(atom, Name):
             name, args = atom.name, ()
         else:
             continue
@@ -279,13 +280,13 @@ def _claim(scope: Scope, c: ast.ClaimNode) -> ir.Claim:
             continue
         idents = []
         for a in args:
-            if isinstance(a, ir.Name):
+            if isinstance(a, Name):
                 idents.append(ast.Ident(a.name, a.span))
             else:
                 scope.report("E104", "predicate arguments in a claim must be object names", a.span)
         if len(idents) == len(args):
             check_args(scope, f"predicate {name}", params, tuple(idents), {}, atom.span)
-    return ir.Claim(c.program_text, c.kind, c.formula_text, c.span)
+    return Claim(c.program_text, c.kind, c.formula_text, c.span)
 
 
 def check_language(scope: Scope, decls, base_dir: Path | None) -> dict:

@@ -12,8 +12,9 @@ from __future__ import annotations
 from pathlib import Path
 
 from dsl.frontend import ast
-from dsl.core import ir
-from dsl.core.diagnostics import Diagnostic, Severity, Span
+from dsl.core import (Atom, Constraint, Domain, ForallEffect, Method, ObjectDecl, Operator, Param, PredicateDecl,
+    Subtask, TaskDecl, TypeDecl)
+from dsl.core import Diagnostic, Severity, Span
 from dsl.frontend.check_language import check_language
 from dsl.frontend.scope import ROOT_TYPE, Scope, check_args
 
@@ -33,16 +34,16 @@ def _declare(scope: Scope, table: dict, ident: ast.Ident, value, what: str, *oth
     return True
 
 
-def _params(scope: Scope, params, owner: str) -> tuple[ir.Param, ...]:
+def _params(scope: Scope, params, owner: str) -> tuple[Param, ...]:
     """Typed parameters; undefined types (E101) and repeated names (E105) are reported."""
-    out: list[ir.Param] = []
+    out: list[Param] = []
     seen: set[str] = set()
     for p in params:
         if p.name.name in seen:
             scope.report("E105", f"duplicate parameter '{p.name.name}' of {owner}", p.name.span)
         seen.add(p.name.name)
         _require_type(scope, p.type)
-        out.append(ir.Param(p.name.name, p.type.name, p.span))
+        out.append(Param(p.name.name, p.type.name, p.span))
     return tuple(out)
 
 
@@ -79,18 +80,18 @@ def _collect(scope: Scope, decls) -> None:
             _declare(scope, scope.grammars, d.name, d.name, "grammar", (scope.automata, "an automaton"))
 
 
-def _check_type_hierarchy(scope: Scope) -> tuple[ir.TypeDecl, ...]:
+def _check_type_hierarchy(scope: Scope) -> tuple[TypeDecl, ...]:
     out = []
     if ROOT_TYPE not in scope.types or scope.types[ROOT_TYPE].parent is None:
         root = scope.types.get(ROOT_TYPE)
-        out.append(ir.TypeDecl(ROOT_TYPE, None, root.span if root else Span(scope.path, 1, 1, 1, 1)))
+        out.append(TypeDecl(ROOT_TYPE, None, root.span if root else Span(scope.path, 1, 1, 1, 1)))
     for name, item in scope.types.items():
         if name == ROOT_TYPE and item.parent is None:
             continue
         parent = item.parent.name if item.parent else ROOT_TYPE  # as in PDDL, every type is an object
         if item.parent is not None:
             _require_type(scope, item.parent)
-        out.append(ir.TypeDecl(name, parent, item.span))
+        out.append(TypeDecl(name, parent, item.span))
     for name, item in scope.types.items():
         seen = [name]
         current = item.parent.name if item.parent else None
@@ -119,7 +120,7 @@ def _resolve_params(scope: Scope, decls) -> None:
                 params = []
                 for i, p in enumerate(sig.params, start=1):
                     _require_type(scope, p.type)
-                    params.append(ir.Param(p.name.name if p.name else f"a{i}", p.type.name, p.span))
+                    params.append(Param(p.name.name if p.name else f"a{i}", p.type.name, p.span))
                 scope.predicates[sig.name.name] = tuple(params)
         elif isinstance(d, ast.OperatorNode) and scope.operators.get(d.name.name) == ():
             scope.operators[d.name.name] = _params(scope, d.params, f"operator {d.name.name}")
@@ -131,7 +132,7 @@ def _resolve_params(scope: Scope, decls) -> None:
 
 
 def _literal(scope: Scope, lit: ast.LiteralNode, env: dict[str, str], where: str,
-             allow_negative: bool) -> ir.Atom:
+             allow_negative: bool) -> Atom:
     if lit.negated and not allow_negative:
         scope.report("E115", f"negative literal 'not {lit.name.name}' is not allowed in {where}", lit.span)
     params = scope.predicates.get(lit.name.name)
@@ -139,14 +140,14 @@ def _literal(scope: Scope, lit: ast.LiteralNode, env: dict[str, str], where: str
         scope.report("E102", f"undefined predicate '{lit.name.name}'", lit.name.span)
     else:
         check_args(scope, f"predicate {lit.name.name}", params, lit.args, env, lit.span)
-    return ir.Atom(lit.name.name, tuple(a.name for a in lit.args), lit.negated, lit.span)
+    return Atom(lit.name.name, tuple(a.name for a in lit.args), lit.negated, lit.span)
 
 
-def _literals(scope, lits, env, where, allow_negative=True) -> tuple[ir.Atom, ...]:
+def _literals(scope, lits, env, where, allow_negative=True) -> tuple[Atom, ...]:
     return tuple(_literal(scope, lit, env, where, allow_negative) for lit in lits)
 
 
-def _constraints(scope: Scope, nodes, env: dict[str, str]) -> tuple[ir.Constraint, ...]:
+def _constraints(scope: Scope, nodes, env: dict[str, str]) -> tuple[Constraint, ...]:
     """``x != y`` / ``x == y``: each side a variable of `env` or an object (E104)."""
     out = []
     for c in nodes:
@@ -154,11 +155,11 @@ def _constraints(scope: Scope, nodes, env: dict[str, str]) -> tuple[ir.Constrain
             if side.name not in env and side.name not in scope.objects:
                 scope.report("E104", f"constraint side '{side.name}' is neither a variable nor an object",
                              side.span)
-        out.append(ir.Constraint(c.left.name, c.right.name, c.negated, c.span))
+        out.append(Constraint(c.left.name, c.right.name, c.negated, c.span))
     return tuple(out)
 
 
-def _forall(scope: Scope, node: ast.ForallNode, env: dict[str, str], owner: str) -> tuple[ir.ForallEffect, ...]:
+def _forall(scope: Scope, node: ast.ForallNode, env: dict[str, str], owner: str) -> tuple[ForallEffect, ...]:
     """``add|del forall (x: t) p(x, …)``: variables must not shadow the operator's (E105)."""
     params = _params(scope, node.params, f"a forall effect of {owner}")
     for p, n in zip(params, node.params):
@@ -166,14 +167,14 @@ def _forall(scope: Scope, node: ast.ForallNode, env: dict[str, str], owner: str)
             scope.report("E105", f"forall variable '{p.name}' shadows a parameter of {owner}", n.name.span)
     inner = dict(env, **{p.name: p.type for p in params})
     where = "a forall delete list" if node.delete else "a forall add list"
-    return tuple(ir.ForallEffect(params, atom, node.delete, node.span)
+    return tuple(ForallEffect(params, atom, node.delete, node.span)
                  for atom in _literals(scope, node.literals, inner, where, allow_negative=False))
 
 
-def _operator(scope: Scope, d: ast.OperatorNode) -> ir.Operator:
+def _operator(scope: Scope, d: ast.OperatorNode) -> Operator:
     params = scope.operators.get(d.name.name) or _params(scope, d.params, f"operator {d.name.name}")
     env = {p.name: p.type for p in params}
-    return ir.Operator(d.name.name, params,
+    return Operator(d.name.name, params,
                        _literals(scope, d.pre, env, "a precondition"),
                        _literals(scope, d.add, env, "an add list", allow_negative=False),
                        _literals(scope, d.delete, env, "a delete list", allow_negative=False), d.span,
@@ -183,7 +184,7 @@ def _operator(scope: Scope, d: ast.OperatorNode) -> ir.Operator:
 
 def _init_tasks(scope: Scope, d: ast.InitTasksNode):
     """``init tasks …``: the initial task network; ground tasks (objects only), labels and an acyclic order."""
-    from dsl.core.network import TaskInstance, TaskNetwork
+    from dsl.core import TaskInstance, TaskNetwork
 
     labels: dict[str, ast.SubtaskNode] = {}
     items = []
@@ -231,9 +232,9 @@ def _order(scope: Scope, pairs, labels, owner: str, label_kind: str = "task labe
     return order
 
 
-def _method(scope: Scope, d: ast.MethodNode, name: str) -> ir.Method:
+def _method(scope: Scope, d: ast.MethodNode, name: str) -> Method:
     task_params = scope.tasks.get(d.task.name)
-    params: list[ir.Param] = []
+    params: list[Param] = []
     if task_params is None:
         hint = " (it is an operator; methods decompose compound tasks)" if d.task.name in scope.operators else ""
         scope.report("E108", f"method for undeclared task '{d.task.name}'{hint}", d.task.span)
@@ -241,7 +242,7 @@ def _method(scope: Scope, d: ast.MethodNode, name: str) -> ir.Method:
         scope.report("E106", f"task {d.task.name} takes {len(task_params)} argument"
                              f"{'s' * (len(task_params) != 1)}, got {len(d.args)}", d.task.span)
     else:
-        params = [ir.Param(a.name, p.type, a.span) for a, p in zip(d.args, task_params)]
+        params = [Param(a.name, p.type, a.span) for a, p in zip(d.args, task_params)]
     seen = set()
     for a in d.args:
         if a.name in seen:
@@ -275,16 +276,16 @@ def _method(scope: Scope, d: ast.MethodNode, name: str) -> ir.Method:
             scope.report("E103", f"undefined task or operator '{st.task.name}'", st.task.span)
         else:
             check_args(scope, st.task.name, schema, st.args, env, st.span)
-        subtasks.append(ir.Subtask(label, st.task.name, tuple(a.name for a in st.args), st.span))
+        subtasks.append(Subtask(label, st.task.name, tuple(a.name for a in st.args), st.span))
     order = _order(scope, d.order, labels, f"method {name}", "subtask label")
-    return ir.Method(name, d.task.name, tuple(a.name for a in d.args), tuple(params), pre, tuple(subtasks),
+    return Method(name, d.task.name, tuple(a.name for a in d.args), tuple(params), pre, tuple(subtasks),
                      tuple(order), d.span, _constraints(scope, d.constraints, env))
 
 
 # ----------------------------------------------------------------------------------------------- driver
 
 
-def check_module(module: ast.Module, base_dir: Path | None = None) -> tuple[ir.Domain | None, list[Diagnostic]]:
+def check_module(module: ast.Module, base_dir: Path | None = None) -> tuple[Domain | None, list[Diagnostic]]:
     """Check a parsed file. Returns the Domain (None when there is any error) and every diagnostic, sorted
     by position. `base_dir` is the folder against which `learned from "file"` paths resolve."""
     scope = Scope(module.path)
@@ -308,9 +309,9 @@ def check_module(module: ast.Module, base_dir: Path | None = None) -> tuple[ir.D
         elif isinstance(d, ast.ObjectsNode):
             for group in d.groups:
                 _require_type(scope, group.type)
-                objects.extend(ir.ObjectDecl(n.name, group.type.name, n.span) for n in group.names)
+                objects.extend(ObjectDecl(n.name, group.type.name, n.span) for n in group.names)
         elif isinstance(d, ast.PredicatesNode):
-            predicates.extend(ir.PredicateDecl(s.name.name, scope.predicates.get(s.name.name, ()), s.span)
+            predicates.extend(PredicateDecl(s.name.name, scope.predicates.get(s.name.name, ()), s.span)
                               for s in d.sigs)
         elif isinstance(d, ast.InitNode):
             init.extend(_literals(scope, d.literals, {}, "init", allow_negative=False))
@@ -322,7 +323,7 @@ def check_module(module: ast.Module, base_dir: Path | None = None) -> tuple[ir.D
         elif isinstance(d, ast.OperatorNode):
             operators.append(_operator(scope, d))
         elif isinstance(d, ast.TaskNode):
-            tasks.append(ir.TaskDecl(d.name.name, scope.tasks.get(d.name.name, ()), d.span))
+            tasks.append(TaskDecl(d.name.name, scope.tasks.get(d.name.name, ()), d.span))
         elif isinstance(d, ast.MethodNode):
             if d.name is not None:
                 name = d.name.name
@@ -340,7 +341,7 @@ def check_module(module: ast.Module, base_dir: Path | None = None) -> tuple[ir.D
     diagnostics = sorted(scope.diagnostics, key=lambda x: (x.span.line, x.span.column, x.code))
     if any(x.severity == Severity.ERROR for x in diagnostics):
         return None, diagnostics
-    domain = ir.Domain(
+    domain = Domain(
         name=domain_name or Path(module.path).stem, types=types, objects=tuple(objects),
         predicates=_first_of_each_name(predicates),
         init=tuple(init), operators=tuple(operators), tasks=tuple(tasks), methods=tuple(methods),

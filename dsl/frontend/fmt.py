@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 
 from lark import Token, Tree
 
-from dsl.core.diagnostics import MgError, Severity
+from dsl.core import MgError, Severity
 from dsl.frontend.lexer import Source
 from dsl.frontend.parser import grammar, parse_module, split_declarations
 

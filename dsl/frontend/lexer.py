@@ -18,7 +18,7 @@ from typing import Iterator, NamedTuple
 from lark import Token
 from lark.lexer import Lexer
 
-from dsl.core.diagnostics import Span
+from dsl.core import Span
 
 _TOKEN = re.compile(r"""
    (?P<ws>(?:[ \t\r\n\f]+|\#[^\n]*)+)

@@ -10,10 +10,10 @@ import re
 from pathlib import Path
 
 from dsl.frontend.checker import check_module
-from dsl.core.codes import MAX_DIAGNOSTICS
-from dsl.core.diagnostics import Diagnostic, MgError, Severity, Span, error
-from dsl.core.gcpause import cyclic_gc_paused
-from dsl.core.ir import Domain
+from dsl.core import MAX_DIAGNOSTICS
+from dsl.core import Diagnostic, MgError, Severity, Span, error
+from dsl.core import cyclic_gc_paused
+from dsl.core import Domain
 from dsl.frontend.parser import parse_module
 
 

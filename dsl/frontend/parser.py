@@ -18,12 +18,13 @@ from lark import Lark, Token, Tree
 from lark.exceptions import LarkError, UnexpectedInput, UnexpectedToken
 
 from dsl.frontend import ast
-from dsl.core import ir
-from dsl.core.category import Atomic, Category, Functor, SetFunctor
-from dsl.core.codes import MAX_DIAGNOSTICS
-from dsl.core.diagnostics import Diagnostic, MgError, Span, error
+from dsl.core import (Assign, BinOp, Call, Expr, Guard, Name, NonterminalRef, Num, Production, SemanticAction,
+    Terminal, UnOp)
+from dsl.core import Atomic, Category, Functor, SetFunctor
+from dsl.core import MAX_DIAGNOSTICS
+from dsl.core import Diagnostic, MgError, Span, error
 from dsl.frontend.lexer import LexError, LineIndex, MgLexer, Source
-from dsl.core.lam import App, Const, Lam, Term, Var
+from dsl.core import App, Const, Lam, Term, Var
 
 MAX_NESTING_DEPTH = 100
 """Deepest nesting (parse-tree levels inside one declaration, or λ-binders/applications inside one term)
@@ -434,7 +435,7 @@ class _Builder:
         for rhs, span in c[1:]:
             start = head_span
             end = span or head_span
-            out.append(ir.Production(name, params, rhs, Span(start.file, start.line, start.column,
+            out.append(Production(name, params, rhs, Span(start.file, start.line, start.column,
                                                                   end.end_line, end.end_column)))
         return tuple(out)
 
@@ -442,23 +443,23 @@ class _Builder:
         return tuple(c)
 
     def nt_ref(self, meta, c):
-        return ir.NonterminalRef(str(c[0]), c[1] if len(c) > 1 else (), self._span(meta))
+        return NonterminalRef(str(c[0]), c[1] if len(c) > 1 else (), self._span(meta))
 
     def terminal(self, meta, c):
         tok = c[0]
-        return ir.Terminal(unquote(str(tok)) if tok.type == "STRING" else str(tok), self._span(meta))
+        return Terminal(unquote(str(tok)) if tok.type == "STRING" else str(tok), self._span(meta))
 
     def guard(self, meta, c):
-        return ir.Guard(c[0], self._span(meta))
+        return Guard(c[0], self._span(meta))
 
     def action(self, meta, c):
-        return ir.SemanticAction(tuple(c), self._span(meta))
+        return SemanticAction(tuple(c), self._span(meta))
 
     def assign(self, meta, c):
-        return ir.Assign(str(c[0]), c[1], self._span(meta))
+        return Assign(str(c[0]), c[1], self._span(meta))
 
     def action_call(self, meta, c):
-        return ir.Call(str(c[0]), c[1] if len(c) > 1 else (), self._span(meta))
+        return Call(str(c[0]), c[1] if len(c) > 1 else (), self._span(meta))
 
     # -- claims
     def check_decl(self, meta, c):
@@ -496,7 +497,7 @@ class _Builder:
         expr, _ = self._climb(c, 0, 0, 0)
         return expr
 
-    def _climb(self, items: list, i: int, min_prec: int, depth: int) -> tuple[ir.Expr, int]:
+    def _climb(self, items: list, i: int, min_prec: int, depth: int) -> tuple[Expr, int]:
         """Precedence climbing over a flat chain: the expression starting at `items[i]` whose binary
         operators bind at least as tightly as `min_prec`, and the index after it."""
         if depth > MAX_NESTING_DEPTH:
@@ -505,7 +506,7 @@ class _Builder:
         first = items[i]
         if isinstance(first, Token):  # a prefix operator: `not` (3) or unary `-` (7)
             operand, i = self._climb(items, i + 1, 3 if first.type == "NOT" else 7, depth + 1)
-            left = ir.UnOp(str(first), operand, self._join(self._tok(first), operand.span))
+            left = UnOp(str(first), operand, self._join(self._tok(first), operand.span))
             height = self._height(operand) + 1
         else:
             left, i, height = first, i + 1, self._height(first)
@@ -516,7 +517,7 @@ class _Builder:
                 break
             right, i = self._climb(items, i + 1, prec if op.type == "POW" else prec + 1, depth + 1)
             height = max(height, self._height(right)) + 1
-            left = ir.BinOp(str(op), left, right, self._join(left.span, right.span))
+            left = BinOp(str(op), left, right, self._join(left.span, right.span))
             if height > MAX_NESTING_DEPTH:
                 raise _TooDeep(self._tok(op))
         if height > MAX_NESTING_DEPTH:
@@ -524,7 +525,7 @@ class _Builder:
         self.heights[id(left)] = height
         return left, i
 
-    def _height(self, expr: ir.Expr) -> int:
+    def _height(self, expr: Expr) -> int:
         return self.heights.get(id(expr), 1)
 
     @staticmethod
@@ -532,18 +533,18 @@ class _Builder:
         return Span(a.file, a.line, a.column, b.end_line, b.end_column)
 
     def norm(self, meta, c):
-        out = ir.UnOp("norm", c[0], self._span(meta))
+        out = UnOp("norm", c[0], self._span(meta))
         self.heights[id(out)] = self._height(c[0]) + 1
         return out
 
     def num(self, meta, c):
-        return ir.Num(float(str(c[0])), self._span(meta))
+        return Num(float(str(c[0])), self._span(meta))
 
     def name(self, meta, c):
-        return ir.Name(str(c[0]), self._span(meta))
+        return Name(str(c[0]), self._span(meta))
 
     def call(self, meta, c):
-        out = ir.Call(str(c[0]), c[1], self._span(meta))
+        out = Call(str(c[0]), c[1], self._span(meta))
         self.heights[id(out)] = 1 + max((self._height(a) for a in c[1]), default=0)
         return out
 
@@ -558,7 +559,7 @@ _HANDLERS = {name: fn for name, fn in vars(_Builder).items() if not name.startsw
 
 def _expected(names) -> str:
     """The terminals a parser state accepts, as a reader would write them: `'add'`, `':='`, `a name`."""
-    literals = _literals()
+    literals = grammar_literals()
     pretty = sorted({_TOKEN_NAMES.get(n) or (f"'{literals[n]}'" if n in literals else n.lower()) for n in names})
     if len(pretty) > 8:
         pretty = pretty[:8] + ["…"]
@@ -566,7 +567,7 @@ def _expected(names) -> str:
 
 
 @lru_cache(maxsize=1)
-def _literals() -> dict[str, str]:
+def grammar_literals() -> dict[str, str]:
     """Terminal name → its literal text, for the grammar's keyword and punctuation terminals."""
     return {t.name: t.pattern.value for t in grammar().terminals if type(t.pattern).__name__ == "PatternStr"}
 
@@ -775,7 +776,7 @@ def parse_category(text: str, path: str = "<string>") -> Category:
     return category_value(_fragment(text, path, "category_input"))
 
 
-def parse_expr(text: str, path: str = "<string>") -> ir.Expr:
+def parse_expr(text: str, path: str = "<string>") -> Expr:
     """Parse a guard/rule expression: ``|x - x_r| < eps``, ``x_0 + 0.5*a_m*t^2``."""
     return _fragment(text, path, "expr_input")
 

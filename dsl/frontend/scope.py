@@ -5,8 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from dsl.frontend import ast
-from dsl.core import ir
-from dsl.core.diagnostics import Diagnostic, Severity, Span, error
+from dsl.core import Param
+from dsl.core import Diagnostic, Severity, Span, error
 
 ROOT_TYPE = "object"
 """The root type, always declared (a file may still list it in `types`); a type declared without a
@@ -21,9 +21,9 @@ class Scope:
     diagnostics: list[Diagnostic] = field(default_factory=list)
     types: dict[str, ast.TypeItem] = field(default_factory=dict)
     objects: dict[str, ast.Ident] = field(default_factory=dict)       # object name → its type ident
-    predicates: dict[str, tuple[ir.Param, ...]] = field(default_factory=dict)
-    operators: dict[str, tuple[ir.Param, ...]] = field(default_factory=dict)
-    tasks: dict[str, tuple[ir.Param, ...]] = field(default_factory=dict)
+    predicates: dict[str, tuple[Param, ...]] = field(default_factory=dict)
+    operators: dict[str, tuple[Param, ...]] = field(default_factory=dict)
+    tasks: dict[str, tuple[Param, ...]] = field(default_factory=dict)
     categories: dict[str, ast.Ident] = field(default_factory=dict)
     automata: dict[str, ast.Ident] = field(default_factory=dict)
     grammars: dict[str, ast.Ident] = field(default_factory=dict)
@@ -48,14 +48,14 @@ class Scope:
             current = item.parent.name if item and item.parent else (ROOT_TYPE if current != ROOT_TYPE else None)
         return False
 
-    def schema(self, name: str) -> tuple[ir.Param, ...] | None:
+    def schema(self, name: str) -> tuple[Param, ...] | None:
         """Parameters of a task or operator, None when neither is declared."""
         if name in self.tasks:
             return self.tasks[name]
         return self.operators.get(name)
 
 
-def check_args(scope: Scope, what: str, params: tuple[ir.Param, ...], args: tuple[ast.Ident, ...],
+def check_args(scope: Scope, what: str, params: tuple[Param, ...], args: tuple[ast.Ident, ...],
                env: dict[str, str], span: Span) -> None:
     """Arity (E106), each argument a variable of `env` or an object (E104), types (E107, with subtyping)."""
     if len(args) != len(params):

@@ -12,43 +12,31 @@ Public entry points:
 ``format_ipc(plan, hddl, hidden) -> str`` / ``parse_ipc(text, file) -> IpcPlan`` /
     ``to_document(ipc, domain, network, rename, hidden) -> dict`` — the IPC plan format and back to a plan
     document `dsl.htn.checker.check_plan` checks.
+
+Public names:
+
+- `read_hddl`: Read an HDDL domain file and (optionally) a problem file
+- `import_hddl`: The Domain IR of an HDDL domain and (optionally) problem
+- `Imported`: The imported domain, warnings, and the HDDL spelling of each `.mg` name (for HDDL-facing output)
+- `GOAL_ACTION`: The primitive action that stands for a problem's ``:goal`` (its precondition), last in the network
+- `write_mg`: `.mg` source for the domain's STRIPS/HTN declarations (and its initial network)
+- `format_ipc`: A verified `dsl.htn.Plan` in the IPC format (see the module docstring)
+- `parse_ipc`: Read the IPC format (text before ``==>`` and after ``<==`` is ignored, as the verifier does)
+- `to_document`: The plan document (`mgc plan --format json` shape) of a parsed IPC plan, for `dsl.htn.checker`
+- `IpcPlan`: The parsed format
+- `export_hddl`: HDDL domain and problem text for `domain`
+- `Exported`: Exported(domain_text
+- `hddl_to_mg`: `.mg` source for an HDDL domain and problem, already checked by the `.mg` front end (`dsl.loads`), with the import's warnings
 """
 from __future__ import annotations
 
-from pathlib import Path
+from .export import export_hddl, Exported
+from .files import hddl_to_mg, read_hddl
+from .ipc import format_ipc, IpcPlan, parse_ipc, to_document
+from .reader import GOAL_ACTION, import_hddl, Imported
+from .to_mg import write_mg
 
-from dsl.core.diagnostics import MgError, Span, error
-from dsl.hddl.export import Exported, export_hddl
-from dsl.hddl.ipc import IpcPlan, format_ipc, parse_ipc, to_document
-from dsl.hddl.reader import GOAL_ACTION, Imported, import_hddl
-from dsl.hddl.to_mg import write_mg
-
-__all__ = ["read_hddl", "import_hddl", "Imported", "GOAL_ACTION", "write_mg", "format_ipc", "parse_ipc",
-           "to_document", "IpcPlan", "export_hddl", "Exported", "hddl_to_mg"]
-
-
-def _read(path: str) -> str:
-    try:
-        return Path(path).read_text(encoding="utf-8")
-    except OSError as exc:
-        raise MgError(error("E950", f"cannot read {path}: {exc.strerror}", Span.unknown(path))) from None
-    except UnicodeDecodeError:
-        raise MgError(error("E950", f"{path} is not valid UTF-8", Span.unknown(path))) from None
-
-
-def read_hddl(domain_path: str, problem_path: str | None = None) -> Imported:
-    """Read an HDDL domain file and (optionally) a problem file; see `import_hddl`."""
-    problem = _read(problem_path) if problem_path is not None else None
-    return import_hddl(_read(domain_path), problem, str(domain_path), str(problem_path or "<problem>"))
-
-
-def hddl_to_mg(domain_path: str, problem_path: str | None = None) -> tuple[str, Imported]:
-    """`.mg` source for an HDDL domain and problem, already checked by the `.mg` front end (`dsl.loads`),
-    with the import's warnings; what ``mgc import-hddl`` writes."""
-    from dsl.frontend.loader import loads
-
-    imported = read_hddl(domain_path, problem_path)
-    sources = f"{domain_path}" + (f" and {problem_path}" if problem_path else "")
-    text = write_mg(imported.domain, header=f"imported from HDDL: {sources} (mgc import-hddl)")
-    loads(text, f"<import of {domain_path}>")        # the output must pass `mgc check`
-    return text, imported
+__all__ = [
+    "export_hddl", "Exported", "format_ipc", "GOAL_ACTION", "hddl_to_mg", "import_hddl", "Imported",
+    "IpcPlan", "parse_ipc", "read_hddl", "to_document", "write_mg",
+]

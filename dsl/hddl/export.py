@@ -18,8 +18,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from dsl.core import ir
-from dsl.core.diagnostics import Diagnostic, MgError, Span, error, warning
+from dsl.core import Atom, Constraint, Domain, Operator
+from dsl.core import Diagnostic, MgError, Span, error, warning
 
 ROOT = "object"
 AFFORDS = "affords_"
@@ -37,12 +37,12 @@ def _var(name: str, variables: set[str]) -> str:
     return f"?{name}" if name in variables else name
 
 
-def _atom(a: ir.Atom, variables: set[str]) -> str:
+def _atom(a: Atom, variables: set[str]) -> str:
     inner = " ".join([a.predicate, *(_var(x, variables) for x in a.args)])
     return f"(not ({inner}))" if a.negated else f"({inner})"
 
 
-def _constraint(c: ir.Constraint, variables: set[str]) -> str:
+def _constraint(c: Constraint, variables: set[str]) -> str:
     inner = f"(= {_var(c.left, variables)} {_var(c.right, variables)})"
     return f"(not {inner})" if c.negated else inner
 
@@ -59,7 +59,7 @@ def _call(name: str, args, variables: set[str]) -> str:
     return "(" + " ".join([name, *(_var(a, variables) for a in args)]) + ")"
 
 
-def _check_case(domain: ir.Domain) -> None:
+def _check_case(domain: Domain) -> None:
     groups = {"type": [t.name for t in domain.types], "object": [o.name for o in domain.objects],
               "predicate": [p.name for p in domain.predicates],
               "task or action": [o.name for o in domain.operators] + [t.name for t in domain.tasks],
@@ -76,7 +76,7 @@ def _check_case(domain: ir.Domain) -> None:
         raise MgError(problems)
 
 
-def _left_out(domain: ir.Domain, strict: bool) -> list[Diagnostic]:
+def _left_out(domain: Domain, strict: bool) -> list[Diagnostic]:
     found: list[tuple[str, Span]] = []
     if domain.lexicon:
         found.append(("the lexicon", domain.lexicon[0].span))
@@ -98,7 +98,7 @@ def _left_out(domain: ir.Domain, strict: bool) -> list[Diagnostic]:
     return out
 
 
-def _goal_task(domain: ir.Domain) -> tuple[str, ir.Operator] | None:
+def _goal_task(domain: Domain) -> tuple[str, Operator] | None:
     """The network's imported goal (`GOAL_ACTION`, last, without parameters or effects), written back as
     ``:goal``."""
     from dsl.hddl.reader import GOAL_ACTION
@@ -117,7 +117,7 @@ def _goal_task(domain: ir.Domain) -> tuple[str, ir.Operator] | None:
     return goal, op
 
 
-def export_hddl(domain: ir.Domain, strict: bool = False) -> Exported:
+def export_hddl(domain: Domain, strict: bool = False) -> Exported:
     """HDDL domain and problem text for `domain`; see the module docstring."""
     _check_case(domain)
     goal = _goal_task(domain)
@@ -177,11 +177,11 @@ def export_hddl(domain: ir.Domain, strict: bool = False) -> Exported:
         if op.name in restricted and op.params:
             pre.append(f"({AFFORDS}{op.name} ?{op.params[0].name})")
         effects = [_atom(a, variables) for a in op.add] + \
-            [_atom(ir.Atom(a.predicate, a.args, True), variables) for a in op.delete]
+            [_atom(Atom(a.predicate, a.args, True), variables) for a in op.delete]
         for e in op.forall:
             inner = variables | {p.name for p in e.params}
             note_constants(e.atom.args, inner)
-            literal = _atom(ir.Atom(e.atom.predicate, e.atom.args, e.delete), inner)
+            literal = _atom(Atom(e.atom.predicate, e.atom.args, e.delete), inner)
             effects.append(f"(forall {_params(e.params)} {literal})")
         text = [f"  (:action {op.name}", f"    :parameters {_params(op.params)}"]
         if pre:

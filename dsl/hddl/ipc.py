@@ -21,9 +21,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Callable, Iterable, Mapping
 
-from dsl.core.diagnostics import MgError, Span, error
-from dsl.core.ir import Domain
-from dsl.core.network import TaskNetwork
+from dsl.core import MgError, Span, error
+from dsl.core import Domain
+from dsl.core import TaskNetwork
 
 
 @dataclass(frozen=True)

@@ -18,9 +18,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from dsl.core import ir
-from dsl.core.diagnostics import Diagnostic, MgError, Span, error, warning
-from dsl.core.network import TaskInstance, TaskNetwork
+from dsl.core import (Atom, Constraint, Domain, ForallEffect, Method, ObjectDecl, Operator, Param, PredicateDecl,
+    Subtask, TaskDecl, TypeDecl)
+from dsl.core import Diagnostic, MgError, Span, error, warning
+from dsl.core import TaskInstance, TaskNetwork
 from dsl.hddl.names import RESERVED, NameTable, VarScope, safe_name
 from dsl.hddl.sexpr import Node, SList, Sym, read_sexpr
 
@@ -36,7 +37,7 @@ _UNSUPPORTED_FORMULA = {"or", "imply", "exists", "forall", "when", "either", ">"
 class Imported:
     """The imported domain, warnings, and the HDDL spelling of each `.mg` name (for HDDL-facing output)."""
 
-    domain: ir.Domain
+    domain: Domain
     warnings: tuple[Diagnostic, ...] = ()
     hddl_names: tuple[tuple[str, str], ...] = ()
     goal_action: str | None = None
@@ -115,15 +116,15 @@ class _Importer:
     def __init__(self) -> None:
         self.names = NameTable()
         self.types: dict[str, str | None] = {}          # mg type → mg parent
-        self.type_list: list[ir.TypeDecl] = []
+        self.type_list: list[TypeDecl] = []
         self.objects: dict[str, str] = {}               # mg object → mg type
-        self.object_list: list[ir.ObjectDecl] = []
-        self.predicates: dict[str, tuple[ir.Param, ...]] = {}
-        self.predicate_list: list[ir.PredicateDecl] = []
-        self.schemas: dict[str, tuple[ir.Param, ...]] = {}   # tasks and actions
-        self.tasks: list[ir.TaskDecl] = []
-        self.operators: list[ir.Operator] = []
-        self.methods: list[ir.Method] = []
+        self.object_list: list[ObjectDecl] = []
+        self.predicates: dict[str, tuple[Param, ...]] = {}
+        self.predicate_list: list[PredicateDecl] = []
+        self.schemas: dict[str, tuple[Param, ...]] = {}   # tasks and actions
+        self.tasks: list[TaskDecl] = []
+        self.operators: list[Operator] = []
+        self.methods: list[Method] = []
         self.warnings: list[Diagnostic] = []
 
     # ------------------------------------------------------------------ types and objects
@@ -159,14 +160,14 @@ class _Importer:
                 self.names.declare("type", parent.text)          # a supertype only named after '-'
                 pname = self.names.get("type", parent.text)
                 self.types[pname] = None
-                self.type_list.append(ir.TypeDecl(pname, None, parent.span))
+                self.type_list.append(TypeDecl(pname, None, parent.span))
             mg_parent = None if parent is None or parent.lower == ROOT else self.type_of(parent)
             if name in self.types and self.types[name] is not None and self.types[name] != mg_parent:
                 raise _unsupported(f"type {sym.text} with two supertypes (multiple inheritance)", sym)
             if name not in self.types:
-                self.type_list.append(ir.TypeDecl(name, mg_parent, sym.span))
+                self.type_list.append(TypeDecl(name, mg_parent, sym.span))
             else:
-                self.type_list = [ir.TypeDecl(name, mg_parent, sym.span) if t.name == name else t
+                self.type_list = [TypeDecl(name, mg_parent, sym.span) if t.name == name else t
                                   for t in self.type_list]
             self.types[name] = mg_parent
         for name in self.types:
@@ -186,11 +187,11 @@ class _Importer:
                     raise _err("E953", f"object {sym.text} declared again with another type", sym)
                 continue
             self.objects[name] = type_name
-            self.object_list.append(ir.ObjectDecl(name, type_name, sym.span))
+            self.object_list.append(ObjectDecl(name, type_name, sym.span))
 
     # ------------------------------------------------------------------ signatures
 
-    def params(self, node: Node, scope: VarScope, owner: str) -> list[ir.Param]:
+    def params(self, node: Node, scope: VarScope, owner: str) -> list[Param]:
         out = []
         for sym, type_sym in _typed(_list(node, f"the parameters of {owner}").items, owner):
             if not sym.text.startswith("?"):
@@ -199,7 +200,7 @@ class _Importer:
             name = scope.declare(sym.text, type_name)
             if name is None:
                 raise _err("E953", f"duplicate parameter {sym.text} of {owner}", sym)
-            out.append(ir.Param(name, type_name, sym.span))
+            out.append(Param(name, type_name, sym.span))
         return out
 
     def read_predicates(self, node: SList) -> None:
@@ -210,7 +211,7 @@ class _Importer:
             scope = VarScope(set())
             params = tuple(self.params(SList(sig.items[1:], sig.span), scope, f"predicate {head.text}"))
             self.predicates[name] = params
-            self.predicate_list.append(ir.PredicateDecl(name, params, sig.span))
+            self.predicate_list.append(PredicateDecl(name, params, sig.span))
 
     def declare_schema(self, node: SList, kind: str) -> None:
         head = _sym(node.items[1] if len(node.items) > 1 else node, f"the name of a {kind}")
@@ -223,7 +224,7 @@ class _Importer:
         params = tuple(self.params(keys.get(":parameters", SList((), node.span)), scope, f"{kind} {head.text}"))
         self.schemas[name] = params
         if kind == ":task":
-            self.tasks.append(ir.TaskDecl(name, params, node.span))
+            self.tasks.append(TaskDecl(name, params, node.span))
 
     # ------------------------------------------------------------------ formulas
 
@@ -240,14 +241,14 @@ class _Importer:
             raise _err("E954", f"undefined constant or object {sym.text} in {owner}", sym)
         return name, self.objects[name]
 
-    def check_args(self, what: str, params: tuple[ir.Param, ...], args: list[tuple[str, str]], node: Node) -> None:
+    def check_args(self, what: str, params: tuple[Param, ...], args: list[tuple[str, str]], node: Node) -> None:
         if len(params) != len(args):
             raise _err("E955", f"{what} takes {len(params)} argument(s), got {len(args)}", node)
         for p, (a, t) in zip(params, args):
             if not self.is_subtype(t, p.type):
                 raise _err("E955", f"{a} is a {t}, but {what} needs a {p.type}", node)
 
-    def atom(self, node: SList, scope: VarScope, owner: str, negated: bool = False) -> ir.Atom:
+    def atom(self, node: SList, scope: VarScope, owner: str, negated: bool = False) -> Atom:
         head = _sym(node.items[0], "a predicate") if node.items else node
         if not isinstance(head, Sym):
             raise _err("E952", f"expected a literal in {owner}", node)
@@ -256,10 +257,10 @@ class _Importer:
             raise _err("E953", f"undefined predicate {head.text} in {owner}", head)
         args = [self.argument(a, scope, owner) for a in node.items[1:]]
         self.check_args(f"predicate {head.text}", self.predicates[name], args, node)
-        return ir.Atom(name, tuple(a for a, _ in args), negated, node.span)
+        return Atom(name, tuple(a for a, _ in args), negated, node.span)
 
     def condition(self, node: Node, scope: VarScope, owner: str,
-                  atoms: list[ir.Atom], constraints: list[ir.Constraint]) -> None:
+                  atoms: list[Atom], constraints: list[Constraint]) -> None:
         """A conjunction of literals and (in)equalities."""
         node = _list(node, f"a formula in {owner}")
         head = node.head()
@@ -281,11 +282,11 @@ class _Importer:
         else:
             atoms.append(self.atom(node, scope, owner))
 
-    def equality(self, node: SList, scope: VarScope, owner: str, negated: bool) -> ir.Constraint:
+    def equality(self, node: SList, scope: VarScope, owner: str, negated: bool) -> Constraint:
         if len(node.items) != 3:
             raise _err("E952", f"(= a b) takes two arguments in {owner}", node)
         (left, _), (right, _) = (self.argument(a, scope, owner) for a in node.items[1:])
-        return ir.Constraint(left, right, negated, node.span)
+        return Constraint(left, right, negated, node.span)
 
     def effect(self, node: Node, scope: VarScope, owner: str, out: dict, params: tuple = ()) -> None:
         node = _list(node, f"an effect in {owner}")
@@ -310,9 +311,9 @@ class _Importer:
             self._effect_atom(self.atom(node, scope, owner), False, params, out, node)
 
     @staticmethod
-    def _effect_atom(atom: ir.Atom, delete: bool, params: tuple, out: dict, node: Node) -> None:
+    def _effect_atom(atom: Atom, delete: bool, params: tuple, out: dict, node: Node) -> None:
         if params:
-            out["forall"].append(ir.ForallEffect(params, atom, delete, node.span))
+            out["forall"].append(ForallEffect(params, atom, delete, node.span))
         else:
             out["del" if delete else "add"].append(atom)
 
@@ -325,19 +326,19 @@ class _Importer:
         scope = VarScope(set(self.objects))
         params = self.params(keys.get(":parameters", SList((), node.span)), scope, f":action {head.text}")
         owner = f"action {head.text}"
-        atoms: list[ir.Atom] = []
-        constraints: list[ir.Constraint] = []
+        atoms: list[Atom] = []
+        constraints: list[Constraint] = []
         if ":precondition" in keys:
             self.condition(keys[":precondition"], scope, owner, atoms, constraints)
         effects: dict[str, list] = {"add": [], "del": [], "forall": []}
         if ":effect" in keys:
             self.effect(keys[":effect"], scope, owner, effects)
-        self.operators.append(ir.Operator(name, tuple(params), tuple(atoms), tuple(effects["add"]),
+        self.operators.append(Operator(name, tuple(params), tuple(atoms), tuple(effects["add"]),
                                           tuple(effects["del"]), node.span, tuple(constraints),
                                           tuple(effects["forall"])))
 
     def subtasks(self, node: Node, scope: VarScope, owner: str,
-                 prefix: str) -> tuple[list[ir.Subtask], dict[str, str]]:
+                 prefix: str) -> tuple[list[Subtask], dict[str, str]]:
         """The subtasks and ``lower-cased HDDL label → .mg label`` (labels made safe and unique; unlabelled
         subtasks get `prefix` + their position)."""
         node = _list(node, f"the subtasks of {owner}")
@@ -366,7 +367,7 @@ class _Importer:
                 raise _err("E953", f"undefined task or action {head.text} in {owner}", head)
             args = [self.argument(a, scope, owner) for a in call.items[1:]]
             self.check_args(head.text, self.schemas[task], args, call)
-            out.append(ir.Subtask(label, task, tuple(a for a, _ in args), part.span))
+            out.append(Subtask(label, task, tuple(a for a, _ in args), part.span))
         return out, labels
 
     def ordering(self, node: Node, labels: dict[str, str], owner: str) -> list[tuple[str, str]]:
@@ -389,7 +390,7 @@ class _Importer:
         sub_keys = [k for k in (":subtasks", ":tasks", ":ordered-subtasks", ":ordered-tasks") if k in keys]
         if len(sub_keys) > 1:
             raise _err("E952", f"{owner} has both {sub_keys[0]} and {sub_keys[1]}", node)
-        subtasks: list[ir.Subtask] = []
+        subtasks: list[Subtask] = []
         labels: dict[str, str] = {}
         order: list[tuple[str, str]] = []
         if sub_keys:
@@ -425,7 +426,7 @@ class _Importer:
         if len(args) != len(task_params):
             raise _err("E955", f"task {task_sym.text} takes {len(task_params)} argument(s), got {len(args)}", call)
         types = {p.name: p.type for p in params}
-        constraints: list[ir.Constraint] = []
+        constraints: list[Constraint] = []
         head_vars: list[str] = []
         for (a, t), p, sym in zip(args, task_params, call.items[1:]):
             if a in types and a not in head_vars:
@@ -442,20 +443,20 @@ class _Importer:
                 fresh = scope.declare(f"?{p.name}_head", p.type)
                 types[fresh] = p.type
                 head_vars.append(fresh)
-                constraints.append(ir.Constraint(fresh, a, False, sym.span))
-        atoms: list[ir.Atom] = []
+                constraints.append(Constraint(fresh, a, False, sym.span))
+        atoms: list[Atom] = []
         if ":precondition" in keys:
             self.condition(keys[":precondition"], scope, owner, atoms, constraints)
         if ":constraints" in keys:
-            extra: list[ir.Atom] = []
+            extra: list[Atom] = []
             self.condition(keys[":constraints"], scope, owner, extra, constraints)
             if extra:
                 raise _unsupported(f"a literal ({extra[0]}) in :constraints of {owner}", keys[":constraints"])
         subtasks, order = self.network_parts(keys, scope, owner, node)
-        ordered_params = [ir.Param(v, types[v], node.span) for v in head_vars] + \
+        ordered_params = [Param(v, types[v], node.span) for v in head_vars] + \
             [p for p in params if p.name not in head_vars]
-        ordered_params = [ir.Param(p.name, types.get(p.name, p.type), p.span) for p in ordered_params]
-        self.methods.append(ir.Method(name, task, tuple(head_vars), tuple(ordered_params), tuple(atoms),
+        ordered_params = [Param(p.name, types.get(p.name, p.type), p.span) for p in ordered_params]
+        self.methods.append(Method(name, task, tuple(head_vars), tuple(ordered_params), tuple(atoms),
                                       tuple(subtasks), tuple(order), node.span, tuple(constraints)))
 
     # ------------------------------------------------------------------ files
@@ -491,7 +492,7 @@ class _Importer:
                 self.read_action(s)
         return _sym(decl.items[1], "a domain name").text, decl.span
 
-    def read_problem(self, root: SList, domain_name: str) -> tuple[TaskNetwork | None, list[ir.Atom], list[ir.Atom]]:
+    def read_problem(self, root: SList, domain_name: str) -> tuple[TaskNetwork | None, list[Atom], list[Atom]]:
         if root.head() != "define" or len(root.items) < 2:
             raise _err("E952", "expected (define (problem NAME) …)", root)
         decl = _list(root.items[1], "(problem NAME)")
@@ -513,8 +514,8 @@ class _Importer:
                 self.read_objects(s.items[1:], ":objects")
         scope = VarScope(set(self.objects))
         network = None
-        init: list[ir.Atom] = []
-        goal: list[ir.Atom] = []
+        init: list[Atom] = []
+        goal: list[Atom] = []
         for s in sections:
             if s.head() == ":htn":
                 keys = _keywords(s.items[1:], {":parameters", ":subtasks", ":tasks", ":ordered-subtasks",
@@ -532,7 +533,7 @@ class _Importer:
                         raise _unsupported(f"({fact.head()} …) in :init", fact)
                     init.append(self.atom(fact, scope, ":init"))
             elif s.head() == ":goal":
-                constraints: list[ir.Constraint] = []
+                constraints: list[Constraint] = []
                 self.condition(s.items[1] if len(s.items) > 1 else SList((), s.span), scope, ":goal", goal,
                                constraints)
                 if constraints:
@@ -546,7 +547,7 @@ def import_hddl(domain_text: str, problem_text: str | None, domain_file: str = "
     imp = _Importer()
     name, span = imp.read_domain(read_sexpr(domain_text, domain_file))
     network = None
-    init: list[ir.Atom] = []
+    init: list[Atom] = []
     goal_action = None
     operators = list(imp.operators)
     if problem_text is not None:
@@ -554,15 +555,15 @@ def import_hddl(domain_text: str, problem_text: str | None, domain_file: str = "
         if goal:
             network = network or TaskNetwork.build([])
             goal_action = imp.names.declare("schema", GOAL_ACTION)
-            operators.append(ir.Operator(goal_action, (), tuple(goal), (), (), goal[0].span))
+            operators.append(Operator(goal_action, (), tuple(goal), (), (), goal[0].span))
             label = "goal"
             while label in network.alpha:
                 label += "_"
             network = TaskNetwork.build([*network.alpha.items(), (label, TaskInstance(goal_action))],
                                         [*network.order, *((l, label) for l in network.labels)])
-    types = (ir.TypeDecl(ROOT, None, span),) + tuple(ir.TypeDecl(t.name, t.parent or ROOT, t.span)
+    types = (TypeDecl(ROOT, None, span),) + tuple(TypeDecl(t.name, t.parent or ROOT, t.span)
                                                       for t in imp.type_list)
-    domain = ir.Domain(safe_name(name), types=types, objects=tuple(imp.object_list),
+    domain = Domain(safe_name(name), types=types, objects=tuple(imp.object_list),
                        predicates=tuple(imp.predicate_list), init=tuple(init), operators=tuple(operators),
                        tasks=tuple(imp.tasks), methods=tuple(imp.methods), source=domain_file, span=span,
                        network=network)

@@ -10,9 +10,9 @@ from __future__ import annotations
 from itertools import product
 from typing import Mapping, Sequence
 
-from dsl.htn.ground import Typing, unify
-from dsl.htn.state import State
-from dsl.core.ir import Domain, Method
+from dsl.htn import Typing, unify
+from dsl.htn import State
+from dsl.core import Domain, Method
 
 
 def states_of(domain: Domain, actions: Sequence[tuple[str, tuple[str, ...]]]) -> list[State]:

@@ -13,7 +13,7 @@ import re
 from dataclasses import dataclass
 from typing import Union
 
-from dsl.core.diagnostics import MgError, Span, error
+from dsl.core import MgError, Span, error
 
 MAX_SEXPR_DEPTH = 200
 """Deepest nesting of parentheses read: HDDL formulas are shallow (a few levels), and a deeper file is almost

@@ -6,17 +6,17 @@ network (``init tasks``); `dsl.load` of the text gives back an equal domain (spa
 """
 from __future__ import annotations
 
-from dsl.core import ir
+from dsl.core import Atom, Domain, Method, Operator, Param
 
 ROOT = "object"
 
 
-def _atom(a: ir.Atom) -> str:
+def _atom(a: Atom) -> str:
     text = f"{a.predicate}({', '.join(a.args)})" if a.args else a.predicate
     return f"not {text}" if a.negated else text
 
 
-def _params(params: tuple[ir.Param, ...]) -> str:
+def _params(params: tuple[Param, ...]) -> str:
     return "(" + ", ".join(f"{p.name}: {p.type}" for p in params) + ")"
 
 
@@ -28,7 +28,7 @@ def _chains(order: tuple[tuple[str, str], ...] | frozenset) -> str:
     return ", ".join(f"{a} < {b}" for a, b in sorted(order) if True)
 
 
-def _operator(op: ir.Operator) -> str:
+def _operator(op: Operator) -> str:
     lines = [f"operator {op.name}{_params(op.params)}"]
     pre = [_atom(a) for a in op.pre] + [str(c) for c in op.constraints]
     if pre:
@@ -42,7 +42,7 @@ def _operator(op: ir.Operator) -> str:
     return "\n".join(lines)
 
 
-def _method(domain: ir.Domain, m: ir.Method) -> str:
+def _method(domain: Domain, m: Method) -> str:
     task = domain.task_map.get(m.task)
     head_types = {v: p.type for v, p in zip(m.task_args, task.params)} if task else {}
     extra = [p for p in m.params if p.name not in head_types or head_types[p.name] != p.type]
@@ -60,7 +60,7 @@ def _method(domain: ir.Domain, m: ir.Method) -> str:
     return text
 
 
-def write_mg(domain: ir.Domain, header: str = "") -> str:
+def write_mg(domain: Domain, header: str = "") -> str:
     """`.mg` source for the domain's STRIPS/HTN declarations (and its initial network)."""
     out: list[str] = []
     if header:

@@ -27,63 +27,43 @@ Public entry points (plain functions over IR values):
 
 Values: `State`, `Plan`, `TreeNode`, `GroundAction`, `Failure` (all with ``to_json``). Semantics, limits and
 affordances are described in docs/language.md, section "HTN planning".
+
+Public names:
+
+- `plan`: The first plan for `network` in `domain`, verified
+- `enumerate_plans`: Up to `limit` verified plans with distinct action sequences
+- `decompose`: Replace task symbol `label` of `network` by `method`'s subtasks under `binding` (Definition 5)
+- `parse_task`: ``name(arg, …)`` or a bare ``name`` → `TaskInstance`
+- `task_network`: A network of the tasks with symbols ``t1, t2, …``, in sequence (``ordered``) or unordered
+- `check_network`: MgError (E301) listing every task that names nothing, has the wrong arity or ill-typed arguments
+- `State`: A set of ground atoms
+- `Plan`: A plan (the ground actions in order) with its decomposition tree and the network it solves
+- `TreeNode`: A node of the decomposition tree
+- `GroundAction`: One action of a plan, ``GO_TO(block1)`` (a named tuple
+- `Failure`: Why one branch of the search failed
+- `NoPlan`: No plan exists within the search (or none at all)
+- `PlanLimitExceeded`: The node limit was reached before a plan was found
+- `MAX_NODES`: Search nodes (actions applied plus decompositions made) before the search gives up with "no plan within N nodes"
+- `MAX_DEPTH`: Steps on one branch (actions plus decompositions)
+- `Limits`: Limits(max_nodes
+- `Typing`: Type facts of one domain, precomputed once per search (objects' type closures, objects by type)
+- `apply_action`: The STRIPS successor of an applicable ground action
+- `check_plan`: Every problem of the plan document against `domain`
+- `unify`: Every extension of `binding` to all of `var_types` under which every literal holds in `state`
 """
 from __future__ import annotations
 
-from typing import Iterator
+from .checker import check_plan
+from .decompose import decompose
+from .ground import apply_action, Typing, unify
+from .result import Failure, GroundAction, Plan, TreeNode
+from .planner import enumerate_plans, plan
+from .search import Limits, MAX_DEPTH, MAX_NODES, NoPlan, PlanLimitExceeded
+from .state import State
+from .tasks import check_network, parse_task, task_network
 
-from dsl.core.diagnostics import MgError, Span, error
-from dsl.core.gcpause import cyclic_gc_paused
-from dsl.core.ir import Domain
-from dsl.htn.checker import check_plan
-from dsl.htn.verdict import result_is_valid
-from dsl.core.network import TaskNetwork
-from dsl.htn.decompose import decompose
-from dsl.htn.result import Failure, GroundAction, Plan, TreeNode
-from dsl.htn.search import MAX_DEPTH, MAX_NODES, Limits, NoPlan, PlanLimitExceeded, _Search
-from dsl.htn.state import State
-from dsl.htn.tasks import check_network, parse_task, task_network
-
-__all__ = ["plan", "enumerate_plans", "decompose", "parse_task", "task_network", "check_network",
-           "State", "Plan", "TreeNode", "GroundAction", "Failure", "NoPlan", "PlanLimitExceeded",
-           "MAX_NODES", "MAX_DEPTH", "Limits"]
-
-
-def _verified(domain: Domain, found: Plan) -> Plan:
-    # the independent checker (shares no code with the search): its verdict on the plan as it is, and, only
-    # if that is no, the diagnosis of the plan's JSON
-    if result_is_valid(domain, found.actions, found.tree, found.network):
-        return Plan(found.actions, found.tree, found.network, True, found.nodes)
-    problems = check_plan(domain, found.to_json())     # (the verdict may say no to what is valid: sound only)
-    if problems:
-        raise MgError([error("E309", f"internal error: the planner produced a plan the checker rejects: {p}",
-                             Span.unknown(domain.source)) for p in problems])
-    return Plan(found.actions, found.tree, found.network, True, found.nodes)
-
-
-def plan(domain: Domain, network: TaskNetwork, *, max_nodes: int = MAX_NODES,
-         max_depth: int = MAX_DEPTH) -> Plan:
-    """The first plan for `network` in `domain`, verified; see the module docstring."""
-    check_network(domain, network)
-    search = _Search(domain, network, Limits(max_nodes, max_depth), None)
-    with cyclic_gc_paused():        # the search allocates many objects and no cycles (dsl.core.gcpause)
-        for found in search.run(enumerate_all=False, max_length=None):
-            return _verified(domain, found)
-    raise search.no_plan()
-
-
-def enumerate_plans(domain: Domain, network: TaskNetwork, limit: int, *, max_length: int | None = None,
-                    max_nodes: int = MAX_NODES, max_depth: int = MAX_DEPTH) -> Iterator[Plan]:
-    """Up to `limit` verified plans with distinct action sequences; see the module docstring."""
-    check_network(domain, network)
-    if limit <= 0:
-        return
-    search = _Search(domain, network, Limits(max_nodes, max_depth), None)
-    seen: set[tuple[GroundAction, ...]] = set()
-    for found in search.run(enumerate_all=True, max_length=max_length):
-        if found.actions in seen:
-            continue
-        seen.add(found.actions)
-        yield _verified(domain, found)
-        if len(seen) >= limit:
-            return
+__all__ = [
+    "apply_action", "check_network", "check_plan", "decompose", "enumerate_plans", "Failure",
+    "GroundAction", "Limits", "MAX_DEPTH", "MAX_NODES", "NoPlan", "parse_task", "Plan", "plan",
+    "PlanLimitExceeded", "State", "task_network", "TreeNode", "Typing", "unify",
+]

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from typing import Hashable, Mapping
 
-from dsl.core.network import TaskInstance, TaskNetwork
+from dsl.core import TaskInstance, TaskNetwork
 
 
 REFINEMENT_ROUNDS = 4

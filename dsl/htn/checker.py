@@ -29,7 +29,7 @@ from dataclasses import dataclass
 from operator import itemgetter
 from typing import Any, Iterable, Mapping
 
-from dsl.core.ir import Atom, Domain, Method
+from dsl.core import Atom, Domain, Method
 from dsl.htn.verdict import closed_order, picker, plan_is_valid
 
 Fact = tuple[str, tuple[str, ...]]

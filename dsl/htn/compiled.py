@@ -13,7 +13,7 @@ from itertools import product
 from operator import itemgetter
 from typing import Callable, Mapping
 
-from dsl.core.ir import Atom, Domain, Method, Operator
+from dsl.core import Atom, Domain, Method, Operator
 from dsl.htn.ground import Typing, binding_getter
 from dsl.htn.state import State
 

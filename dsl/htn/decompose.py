@@ -28,8 +28,8 @@ from __future__ import annotations
 
 from typing import Mapping
 
-from dsl.core.ir import Method
-from dsl.core.network import TaskInstance, TaskNetwork
+from dsl.core import Method
+from dsl.core import TaskInstance, TaskNetwork
 
 
 def subtask_labels(network: TaskNetwork, label: str, method: Method) -> dict[str, str]:

@@ -18,7 +18,7 @@ from functools import lru_cache
 from operator import itemgetter
 from typing import Iterator, Mapping, Sequence
 
-from dsl.core.ir import Atom, Domain, Operator
+from dsl.core import Atom, Domain, Operator
 from dsl.htn.state import GroundAtom, State
 
 

@@ -18,8 +18,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Callable, Iterable, Mapping, NamedTuple
 
-from dsl.core.diagnostics import Span
-from dsl.core.network import TaskInstance, TaskNetwork
+from dsl.core import Span
+from dsl.core import TaskInstance, TaskNetwork
 
 
 class GroundAction(NamedTuple):

@@ -20,9 +20,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable, Iterator, Mapping
 
-from dsl.core.diagnostics import LimitExceeded, MgError, Span, error
-from dsl.core.ir import Domain, Method
-from dsl.core.network import TaskInstance, TaskNetwork
+from dsl.core import LimitExceeded, MgError, Span, error
+from dsl.core import Domain, Method
+from dsl.core import TaskInstance, TaskNetwork
 from dsl.htn.canon import parts_key
 from dsl.htn.decompose import decompose_parts
 from dsl.htn.compiled import CompiledOperator, compile_domain

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from typing import Iterator
 
-from dsl.core.network import TaskInstance, TaskNetwork
+from dsl.core import TaskInstance, TaskNetwork
 from dsl.htn.compiled import CompiledDomain, chain_order
 from dsl.htn.depth_first import depth_first
 from dsl.htn.result import GroundAction, Plan, TreeNode

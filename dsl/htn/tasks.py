@@ -8,9 +8,9 @@ from __future__ import annotations
 import re
 from typing import Iterable
 
-from dsl.core.diagnostics import MgError, Span, error
-from dsl.core.ir import Domain
-from dsl.core.network import TaskInstance, TaskNetwork
+from dsl.core import MgError, Span, error
+from dsl.core import Domain
+from dsl.core import TaskInstance, TaskNetwork
 
 _TASK = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*(?:\(\s*(.*?)\s*\))?\s*$")
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")

@@ -20,7 +20,7 @@ from __future__ import annotations
 from operator import itemgetter
 from typing import Any, Mapping, Sequence
 
-from dsl.core.ir import Atom, Domain
+from dsl.core import Atom, Domain
 
 _TABLES = "_plancheck_verdict_tables"
 _NONE: list = []        # a missing "args" (never changed)

@@ -16,19 +16,47 @@ Learning and generalizing
 
 Writing
     ``automaton_block(name, dfa)`` / ``mg_document(name, dfa, …)``: `.mg` source text.
+
+Public names:
+
+- `GENERALIZING`: TODO
+- `Generalization`: What a generalization admits beyond the demonstrations, up to strings of length `bound`
+- `Learned`: The learned automaton (canonical trim minimal DFA), with the seed stages when they were built
+- `MAX_LISTED_STRINGS`: A finite language with more strings than this is written as a regular expression instead
+- `METHODS`: TODO
+- `REPORT_LIMIT`: Most new strings a generalization report lists (their total number is always exact)
+- `Sample`: Positive (and optionally negative) demonstrations, each with the span of its line
+- `SeedStages`: Every stage of seed 001's pipeline for one set of strings (`subset` None when it was not built)
+- `automaton_block`: The ``automaton NAME strings …`` or ``automaton NAME regex …`` declaration for `dfa`
+- `count_words`: The exact number of accepted strings of length ≤ `max_length` (dynamic programming over lengths)
+- `edsm`: Blue-fringe EDSM
+- `generalization`: The strings of length ≤ `bound` that `learned` accepts and `demonstrations` does not
+- `is_valid_name`: True when `name` can follow ``automaton``
+- `k_tails`: Merge prefix-tree states with equal k-tails
+- `learn`: Learn the canonical trim minimal DFA from `sample` by `method` (see the module docstring)
+- `mg_document`: A complete `.mg` file holding the automaton, with a comment saying where it came from
+- `parse_demonstrations`: Demonstrations from text (or JSON when it starts with ``[`` or ``{``)
+- `prefix_tree`: Nodes numbered in length-lexicographic order of their prefixes (breadth first by sorted symbol)
+- `read_demonstrations`: The positive demonstrations of a file, each a tuple of symbols (the verifier's entry point)
+- `read_sample`: Read a file of demonstrations (and optionally a file of negative ones)
+- `repetition_regex`: `word` with every back-to-back run (≥ `min_repeats` copies of a block ≤ `max_block` long) as ``+``
+- `repetitions`: The union of the demonstrations with their repetitions generalized
+- `rpni`: RPNI
+- `seed_stages`: Regex, Thompson NFA, subset-construction DFA and minimum DFA (by `method`)
+- `union_regex`: Section V.A
 """
 from __future__ import annotations
 
-from dsl.learn.demos import Sample, parse_demonstrations, read_demonstrations, read_sample
-from dsl.learn.merging import edsm, k_tails, prefix_tree, rpni
-from dsl.learn.mgfile import MAX_LISTED_STRINGS, automaton_block, is_valid_name, mg_document
-from dsl.learn.pipeline import (GENERALIZING, METHODS, REPORT_LIMIT, Generalization, Learned, SeedStages, count_words,
-                       generalization, learn, seed_stages, union_regex)
-from dsl.learn.repetition import repetition_regex, repetitions
+from .demos import parse_demonstrations, read_demonstrations, read_sample, Sample
+from .merging import edsm, k_tails, prefix_tree, rpni
+from .mgfile import automaton_block, is_valid_name, MAX_LISTED_STRINGS, mg_document
+from .pipeline import (count_words, Generalization, generalization, GENERALIZING, learn, Learned, METHODS,
+    REPORT_LIMIT, seed_stages, SeedStages, union_regex)
+from .repetition import repetition_regex, repetitions
 
 __all__ = [
-    "GENERALIZING", "Generalization", "Learned", "MAX_LISTED_STRINGS", "METHODS", "REPORT_LIMIT", "Sample",
-    "SeedStages", "automaton_block", "count_words", "edsm", "generalization", "is_valid_name", "k_tails", "learn", "mg_document",
+    "automaton_block", "count_words", "edsm", "Generalization", "generalization", "GENERALIZING",
+    "is_valid_name", "k_tails", "learn", "Learned", "MAX_LISTED_STRINGS", "METHODS", "mg_document",
     "parse_demonstrations", "prefix_tree", "read_demonstrations", "read_sample", "repetition_regex",
-    "repetitions", "rpni", "seed_stages", "union_regex",
+    "repetitions", "REPORT_LIMIT", "rpni", "Sample", "seed_stages", "SeedStages", "union_regex",
 ]

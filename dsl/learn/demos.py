@@ -17,8 +17,8 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from dsl.automata.fa import Word
-from dsl.core.diagnostics import Diagnostic, MgError, Span, error
+from dsl.automata import Word
+from dsl.core import Diagnostic, MgError, Span, error
 
 _FAST = re.compile(r'^[^"#\s][^"]*$')
 _FIG8_LINE = re.compile(r'"[^"\\]*"(?: "[^"\\]*")*')  # quoted tokens, one space apart: Fig. 8 exactly

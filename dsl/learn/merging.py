@@ -19,7 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from dsl.automata import Dfa, Nfa, determinize, minimize
-from dsl.automata.fa import Word
+from dsl.automata import Word
 
 UNKNOWN, ACCEPT, REJECT = 0, 1, 2
 

@@ -8,9 +8,9 @@ atomically (`mgc.output.atomic_write`).
 from __future__ import annotations
 
 from dsl.automata import Dfa, format_regex, is_finite, to_regex, words
-from dsl.automata.decide import longest_word_length
-from dsl.automata.eliminate import MAX_REGEX_SIZE
-from dsl.automata.regex import IDENT, format_symbol
+from dsl.automata import longest_word_length
+from dsl.automata import MAX_REGEX_SIZE
+from dsl.automata import IDENT, format_symbol
 
 RESERVED_NAMES = frozenset({"strings", "learned", "from", "regex", "eps"})
 """Words after ``automaton NAME`` that would read as part of the declaration (with the declaration keywords)."""
@@ -56,7 +56,7 @@ def _strings_block(name: str, listed) -> str:
 
 def is_valid_name(name: str) -> bool:
     """True when `name` can follow ``automaton``: an identifier and not a keyword of the language."""
-    from dsl.frontend.parser import DECLARATION_KEYWORDS
+    from dsl.frontend import DECLARATION_KEYWORDS
     return bool(IDENT.match(name)) and name not in RESERVED_NAMES and name not in DECLARATION_KEYWORDS
 
 

@@ -23,10 +23,10 @@ from dataclasses import dataclass
 
 from dsl.automata import (Dfa, Nfa, Regex, determinize, difference, from_strings, minimize, thompson, word_regex,
                         words)
-from dsl.automata.construct import MAX_SUBSET_STATES
-from dsl.automata.fa import Word
-from dsl.automata.regex import union
-from dsl.core.diagnostics import MgError, Span, error
+from dsl.automata import MAX_SUBSET_STATES
+from dsl.automata import Word
+from dsl.automata import regex_union
+from dsl.core import MgError, Span, error
 from dsl.learn.demos import Sample
 from dsl.learn.merging import edsm, k_tails, rpni
 from dsl.learn.repetition import repetitions
@@ -79,7 +79,7 @@ class Learned:
 
 def union_regex(strings) -> Regex:
     """Section V.A: the union of the demonstrations as a regular expression."""
-    return union(*(word_regex(w) for w in dict.fromkeys(tuple(w) for w in strings)))
+    return regex_union(*(word_regex(w) for w in dict.fromkeys(tuple(w) for w in strings)))
 
 
 def seed_stages(strings, method: str = "brzozowski", max_states: int = MAX_SUBSET_STATES) -> SeedStages:

@@ -6,8 +6,8 @@ taken with its whole run. The generalization is the union of the rewritten demon
 """
 from __future__ import annotations
 
-from dsl.automata.fa import Word
-from dsl.automata.regex import Plus, Regex, Sym, concat, union
+from dsl.automata import Word
+from dsl.automata import Plus, Regex, Sym, regex_concat, regex_union
 
 
 def repetition_regex(word: Word, min_repeats: int = 2, max_block: int = 8) -> Regex:
@@ -21,15 +21,15 @@ def repetition_regex(word: Word, min_repeats: int = 2, max_block: int = 8) -> Re
             while word[i + count * m:i + (count + 1) * m] == block:
                 count += 1
             if count >= min_repeats:
-                items.append(Plus(concat(*map(Sym, block))))
+                items.append(Plus(regex_concat(*map(Sym, block))))
                 i += count * m
                 break
         else:
             items.append(Sym(word[i]))
             i += 1
-    return concat(*items)
+    return regex_concat(*items)
 
 
 def repetitions(words: list[Word], min_repeats: int = 2, max_block: int = 8) -> Regex:
     """The union of the demonstrations with their repetitions generalized."""
-    return union(*(repetition_regex(w, min_repeats, max_block) for w in words))
+    return regex_union(*(repetition_regex(w, min_repeats, max_block) for w in words))

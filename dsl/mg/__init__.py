@@ -8,15 +8,39 @@ events and whose productions carry the semantic rules that compute the control i
 * `Supervisor` — a DFA that refuses tokens it forbids (MGK's supervised parser);
 * `task_grammar(dfa, expansion, expand)` — a task automaton as a right-linear grammar on top of a Motion
   Grammar (the assembly DFA over the pick-and-place grammar of Fig. 13).
+
+Public names:
+
+- `E_ARITY`: A nonterminal used with a different number of arguments than its head declares, or never defined
+- `E_NOT_LL1`: A Motion Grammar whose LL(1) table has a conflict
+- `E_UNBOUND`: A function or action the grammar names is not in the application's registry
+- `GUARD_TIMEOUT`: Seconds the parser waits for an expected guard before it reports a fault
+- `MAX_STEPS_PER_TICK`: Parse steps (expansions, actions, tokens) within one tick before a fault
+- `CompiledGrammar`: A Motion Grammar ready to run
+- `EvalError`: An expression could not be evaluated (unbound name, a vector compared with <, a failing call)
+- `Fault`: Why the parser stopped
+- `OnlineParser`: The controller of one Motion Grammar run (see the module docstring)
+- `Refusal`: Raised by a registry action that will not do what it is asked (a colliding placement or path)
+- `Scope`: Name look-up through a chain of mappings, innermost first (production parameters, the controller's variables, the sensor readings, the constants)
+- `Supervisor`: Supervisor(dfa
+- `TraceEntry`: One parse event
+- `compile_expr`: A closure ``f(scope) -> value`` computing `expr`
+- `compile_grammar`: Check and compile `grammar` against `registry`
+- `evaluate`: Evaluate once (compiles on the fly
+- `production_text`: TODO
+- `run_offline`: Feed a sequence of sensor readings (each may carry ``"events"``) and collect the outputs
+- `task_grammar`: The combined grammar (see the module docstring)
 """
-from dsl.mg.compile import E_ARITY, E_NOT_LL1, E_UNBOUND, CompiledGrammar, compile_grammar, production_text
-from dsl.mg.compose import task_grammar
-from dsl.mg.expr import EvalError, Scope, compile_expr, evaluate
-from dsl.mg.online import GUARD_TIMEOUT, MAX_STEPS_PER_TICK, Fault, OnlineParser, Refusal, TraceEntry, run_offline
-from dsl.mg.supervisor import Supervisor
+from __future__ import annotations
+
+from .compile import compile_grammar, CompiledGrammar, E_ARITY, E_NOT_LL1, E_UNBOUND, production_text
+from .compose import task_grammar
+from .expr import compile_expr, EvalError, evaluate, Scope
+from .online import Fault, GUARD_TIMEOUT, MAX_STEPS_PER_TICK, OnlineParser, Refusal, run_offline, TraceEntry
+from .supervisor import Supervisor
 
 __all__ = [
-    "E_ARITY", "E_NOT_LL1", "E_UNBOUND", "GUARD_TIMEOUT", "MAX_STEPS_PER_TICK", "CompiledGrammar", "EvalError",
-    "Fault", "OnlineParser", "Refusal", "Scope", "Supervisor", "TraceEntry", "compile_expr", "compile_grammar",
-    "evaluate", "production_text", "run_offline", "task_grammar",
+    "compile_expr", "compile_grammar", "CompiledGrammar", "E_ARITY", "E_NOT_LL1", "E_UNBOUND",
+    "EvalError", "evaluate", "Fault", "GUARD_TIMEOUT", "MAX_STEPS_PER_TICK", "OnlineParser", "production_text",
+    "Refusal", "run_offline", "Scope", "Supervisor", "task_grammar", "TraceEntry",
 ]

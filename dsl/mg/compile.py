@@ -19,9 +19,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Callable, Mapping
 
-from dsl.cfg.grammar import END, Cfg, cfg_from_grammar, expr_text, guard_terminal, ll1_table
-from dsl.core.diagnostics import Diagnostic, MgError, error
-from dsl.core.ir import Assign, Call, GrammarDecl, Guard, NonterminalRef, Production, SemanticAction, Terminal
+from dsl.cfg import END, Cfg, cfg_from_grammar, expr_text, guard_terminal, ll1_table
+from dsl.core import Diagnostic, MgError, error
+from dsl.core import Assign, Call, GrammarDecl, Guard, NonterminalRef, Production, SemanticAction, Terminal
 from dsl.mg.expr import Evaluator, compile_expr, unbound
 
 E_NOT_LL1 = "E520"

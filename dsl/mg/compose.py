@@ -12,7 +12,7 @@ from __future__ import annotations
 from typing import Callable
 
 from dsl.automata import Dfa
-from dsl.core.ir import GrammarDecl, NonterminalRef, Production, Terminal
+from dsl.core import GrammarDecl, NonterminalRef, Production, Terminal
 
 
 def task_grammar(dfa: Dfa, expansion: GrammarDecl, expand: Callable[[str], NonterminalRef | None],

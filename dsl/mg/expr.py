@@ -28,7 +28,7 @@ from typing import Any, Callable, Iterator, Mapping
 
 import numpy as np
 
-from dsl.core.ir import BinOp, Call, Expr, Name, Num, UnOp
+from dsl.core import BinOp, Call, Expr, Name, Num, UnOp
 
 Evaluator = Callable[["Scope"], Any]
 

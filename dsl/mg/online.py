@@ -27,7 +27,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Iterable, Mapping, Sequence
 
-from dsl.cfg.grammar import END
+from dsl.cfg import END
 from dsl.mg.compile import ACTION, GUARD, NT, TERM, CompiledAction, CompiledGrammar
 from dsl.mg.expr import EvalError, Scope, is_finite
 from dsl.mg.supervisor import Supervisor

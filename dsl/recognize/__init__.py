@@ -2,18 +2,29 @@
 
 Public entry points: `Recognizer` (stepping `State` values, one `Report` per observation), `recognize`
 (a whole sequence at once) and `derive_recognition` (the recognition lexicon derived from the methods).
+
+Public names:
+
+- `BEAM`: Most explanations kept after each observation (the most probable ones)
+- `Completed`: Completed(task
+- `Derivation`: The derived lexicon and the warnings for the methods it cannot express
+- `Observation`: One observed ground action ``GO_TO(block1)``
+- `Pending`: Pending(goal
+- `Recognizer`: Plan recognition over one domain's recognition lexicon
+- `Report`: What the recognizer says after one observation (the `--format json` object of `mgc recognize`)
+- `State`: The recognizer's state after some observations
+- `derive`: Derive the recognition lexicon
+- `derive_recognition`: The recognition lexicon derived from `domain`'s methods (see `derive` for the warnings)
+- `format_recognition`: The lexicon as a `recognize` block, one entry per line (what `mgc compile` shows)
+- `recognize`: One `Report` after each of `actions` (texts such as ``"GO_TO(block1)"``)
 """
 from __future__ import annotations
 
-from dsl.recognize.derive import Derivation, derive, derive_recognition, format_recognition
-from dsl.recognize.lexicon import Observation
-from dsl.recognize.recognizer import BEAM, Completed, Pending, Recognizer, Report, State
+from .derivation import Derivation, derive, derive_recognition, format_recognition
+from .lexicon import Observation
+from .recognizer import BEAM, Completed, Pending, recognize, Recognizer, Report, State
 
-
-def recognize(domain, actions, **options) -> list[Report]:
-    """One `Report` after each of `actions` (texts such as ``"GO_TO(block1)"``); options go to `Recognizer`."""
-    return Recognizer(domain, **options).run(actions)
-
-
-__all__ = ["BEAM", "Completed", "Derivation", "Observation", "Pending", "Recognizer", "Report", "State",
-           "derive", "derive_recognition", "format_recognition", "recognize"]
+__all__ = [
+    "BEAM", "Completed", "Derivation", "derive", "derive_recognition", "format_recognition",
+    "Observation", "Pending", "recognize", "Recognizer", "Report", "State",
+]

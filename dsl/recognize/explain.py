@@ -13,7 +13,7 @@ import bisect
 from dataclasses import dataclass
 from typing import Callable, Iterator, Mapping, Union
 
-from dsl.core.category import Atomic
+from dsl.core import Atomic
 from dsl.recognize.lexicon import CompiledEntry, Observation, Subst, substitute, unify
 
 

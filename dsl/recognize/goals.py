@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from dsl.core.category import Atomic
+from dsl.core import Atomic
 from dsl.recognize.lexicon import CompiledEntry, Lexicon, Subst, unify
 
 MAX_GOAL_DEPTH = 16

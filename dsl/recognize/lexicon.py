@@ -13,9 +13,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from dsl.core.category import Atomic, Category, Functor, SetFunctor
-from dsl.core.diagnostics import Diagnostic, MgError, Span, error
-from dsl.core.ir import Domain, RecEntry, Recognition
+from dsl.core import Atomic, Category, Functor, SetFunctor
+from dsl.core import Diagnostic, MgError, Span, error
+from dsl.core import Domain, RecEntry, Recognition
 
 Subst = dict[str, str]
 

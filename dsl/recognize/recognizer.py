@@ -23,9 +23,9 @@ import math
 from dataclasses import dataclass, field
 from typing import Iterable, Mapping
 
-from dsl.core.category import Atomic
-from dsl.core.diagnostics import LimitExceeded, MgError, Span
-from dsl.core.ir import Domain, Recognition
+from dsl.core import Atomic
+from dsl.core import LimitExceeded, MgError, Span
+from dsl.core import Domain, Recognition
 from dsl.recognize.explain import Explanation, Node, Root, Waiting, bind, extend
 from dsl.recognize.goals import GoalAnalysis
 from dsl.recognize.pack import EXACT, grouping, signature, twins
@@ -198,7 +198,7 @@ class Recognizer:
             recognition = domain.recognition
         self.diagnostics: tuple = ()
         if recognition is None:
-            from dsl.recognize.derive import derive
+            from dsl.recognize.derivation import derive
             derivation = derive(domain)
             recognition, self.diagnostics = derivation.recognition, derivation.diagnostics
         if beam < 1:
@@ -544,3 +544,8 @@ class Recognizer:
             if best is None or key < best[0]:
                 best = (key, cand[0], cand[1])
         return (best[1], best[2]) if best else ([], [])
+
+
+def recognize(domain: Domain, actions, **options) -> list[Report]:
+    """One `Report` after each of `actions` (texts such as ``"GO_TO(block1)"``); options go to `Recognizer`."""
+    return Recognizer(domain, **options).run(actions)

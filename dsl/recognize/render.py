@@ -12,11 +12,11 @@ from __future__ import annotations
 
 from itertools import product
 
-from dsl.core.category import Atomic, Functor
-from dsl.core.diagnostics import MgError
-from dsl.core.ir import Domain
-from dsl.core.lam import App, Const, Lam, Var
-from dsl.core.network import TaskInstance
+from dsl.core import Atomic, Functor
+from dsl.core import MgError
+from dsl.core import Domain
+from dsl.core import App, Const, Lam, Var
+from dsl.core import TaskInstance
 
 
 def _key(name: str) -> str:

@@ -9,7 +9,7 @@ from __future__ import annotations
 import sys
 
 from dsl import check_file
-from dsl.core.diagnostics import Diagnostic, Severity
+from dsl.core import Diagnostic, Severity
 
 from mgc.output import emit_json, format_diagnostic
 

@@ -9,8 +9,8 @@ import json
 import sys
 
 from dsl import check_file
-from dsl.core.diagnostics import MgError, Severity
-from dsl.compiled.serialize import domain_to_json
+from dsl.core import MgError, Severity
+from dsl.compiled import domain_to_json
 
 from mgc.output import atomic_write, emit_json, format_diagnostic
 

@@ -22,9 +22,9 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
-    from dsl.core.diagnostics import MgError
-    from dsl.frontend.fmt import format_source
-    from dsl.frontend.loader import check_file, decode_source
+    from dsl.core import MgError
+    from dsl.frontend import format_source
+    from dsl.frontend import check_file, decode_source
 
     from mgc.output import atomic_write, emit_json, format_diagnostic
     from mgc.commands.check import diagnostic_json

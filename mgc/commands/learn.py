@@ -13,11 +13,11 @@ import sys
 from pathlib import Path
 
 from dsl.automata import format_regex, to_dot
-from dsl.core.diagnostics import MgError, Span, error
+from dsl.core import MgError, Span, error
 from dsl.automata import thompson
 from dsl.learn import METHODS, Sample, SeedStages, is_valid_name, learn, mg_document, read_sample, union_regex
-from dsl.automata.construct import MAX_SUBSET_STATES
-from dsl.automata.eliminate import MAX_REGEX_SIZE
+from dsl.automata import MAX_SUBSET_STATES
+from dsl.automata import MAX_REGEX_SIZE
 
 from mgc.output import atomic_write, emit_json
 
@@ -92,10 +92,11 @@ def _sample(args) -> Sample:
     if args.rgbd:
         from vision import symbols_from_recordings
 
+        from mgc import shipped
         from mgc.progress import Progress
 
         bar = Progress(sys.stderr, enabled=False if args.no_progress else None).bar("recordings")
-        results = symbols_from_recordings(args.rgbd, jobs=args.jobs, cluster=args.cluster,
+        results = symbols_from_recordings(args.rgbd, jobs=args.jobs, cluster=args.cluster, kit=shipped.kit(),
                                           progress=lambda path, done, total: bar(done, total, Path(path).name))
         sample = Sample(sample.positive + tuple(r.symbols for r in results), sample.negative,
                         sample.positive_spans + tuple(Span.unknown(r.path) for r in results),

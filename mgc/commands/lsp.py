@@ -10,6 +10,6 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
-    from mgc.lsp.server import serve
+    from mgc.lsp import serve
     serve()
     return 0

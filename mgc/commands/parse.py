@@ -12,9 +12,9 @@ import sys
 from dsl.ccg import MAX_CHART_ITEMS, MAX_DERIVATIONS, MAX_LF_SIZE, CommandParse, derivation_to_json
 from dsl.ccg import format_derivation
 from dsl.ccg import parse_command
-from dsl.ccg.tokenize import COMMAND_FILE
-from dsl.core.diagnostics import Diagnostic, MgError
-from dsl.core.lam import format_term
+from dsl.ccg import COMMAND_FILE
+from dsl.core import Diagnostic, MgError
+from dsl.core import format_term
 
 from mgc.commands._args import positive_int
 from mgc.output import emit_json, format_diagnostic

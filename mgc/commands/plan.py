@@ -16,7 +16,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from dsl.core.diagnostics import Diagnostic, MgError, Span, error
+from dsl.core import Diagnostic, MgError, Span, error
 from dsl.htn import MAX_DEPTH, MAX_NODES, NoPlan, Plan, PlanLimitExceeded, parse_task, plan, task_network
 
 from mgc.commands._args import positive_int
@@ -121,7 +121,7 @@ MAX_INDENT = 40
 
 
 def _check(domain, args: argparse.Namespace, imported=None) -> int:
-    from dsl.htn.checker import check_plan
+    from dsl.htn import check_plan
 
     from mgc.hddl_cli import ipc_document
 

@@ -14,7 +14,7 @@ import json
 import sys
 from typing import Iterator
 
-from dsl.core.diagnostics import MgError, Span
+from dsl.core import MgError, Span
 from dsl.recognize import BEAM, Recognizer, Report
 
 from mgc.commands._args import positive_int
@@ -71,7 +71,7 @@ def _observations(args: argparse.Namespace) -> Iterator[tuple[str, Span]]:
 
 def run(args: argparse.Namespace) -> int:
     import dsl
-    from dsl.recognize.derive import derive, format_recognition
+    from dsl.recognize import derive, format_recognition
 
     domain = dsl.load(args.file)
     recognition = None

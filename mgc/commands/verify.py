@@ -8,6 +8,7 @@ import sys
 import dsl
 import verify
 
+from mgc import shipped
 from mgc.output import atomic_write
 
 
@@ -37,7 +38,7 @@ def register(subparsers) -> None:
 
 def run(args) -> int:
     domain = dsl.load(args.file)
-    options = verify.VerifyOptions(
+    options = shipped.verify_options(
         ambiguity_bound=args.ambiguity_bound, ambiguity_limit=args.ambiguity_limit,
         product_limit=args.product_limit, plan_length=args.plan_length, max_plans=args.max_plans,
         builtins=not args.no_builtins, strict=args.strict)

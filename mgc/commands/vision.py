@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 import math
 
-from dsl.core.diagnostics import MgError, Span
+from dsl.core import MgError, Span
 
 from mgc.output import emit_json
 
@@ -98,11 +98,11 @@ def run(args) -> int:
 
 
 def _analyse(path: str, opts) -> int:
-    from dsl.assembly.model import load_kit
-    from vision import open_recording, symbols_from_recording
-    from vision.debug import DebugWriter
+    from vision import DebugWriter, open_recording, symbols_from_recording
 
-    kit = load_kit()
+    from mgc import shipped
+
+    kit = shipped.kit()
     debug = None
     try:
         if opts.debug:
@@ -127,6 +127,8 @@ def _analyse(path: str, opts) -> int:
 def _synth(opts) -> int:
     from vision import CameraPose, NoiseModel, ScriptOptions, read_sequence, synthesize
 
+    from mgc import shipped
+
     if opts.no_noise:
         noise = NoiseModel.none()
     else:
@@ -138,7 +140,7 @@ def _synth(opts) -> int:
     camera = CameraPose(opts.camera_height, math.radians(opts.camera_tilt))
     try:
         summary = synthesize(read_sequence(opts.sequence), opts.output, seed=opts.seed, noise=noise,
-                             camera=camera, options=script)
+                             camera=camera, options=script, kit=shipped.kit())
     except OSError as exc:
         raise MgError(f"cannot write the recording: {exc.strerror or exc}", Span.unknown(opts.output),
                       code="E816") from None

@@ -15,8 +15,8 @@ from functools import lru_cache
 from lark import Token
 from lark.exceptions import LarkError
 
-from dsl.frontend.lexer import LexError, Source
-from dsl.frontend.parser import DECLARATION_KEYWORDS, _literals, grammar, split_declarations
+from dsl.frontend import LexError, Source
+from dsl.frontend import DECLARATION_KEYWORDS, grammar_literals, grammar, split_declarations
 
 from mgc.lsp.index import Index
 
@@ -64,7 +64,7 @@ def complete(text: str, offset: int, index: Index | None) -> list[Completion]:
     if parsed is None:
         return decl_keywords + _names(index, ("type", "object", "predicate", "action"))
     accepts, stack = parsed
-    literals = _literals()
+    literals = grammar_literals()
     out = [Completion(literals[t], "keyword") for t in sorted(accepts)
            if t in literals and literals[t].isalpha() and literals[t] not in DECLARATION_KEYWORDS]
     if "$END" in accepts:

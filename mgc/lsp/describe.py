@@ -9,12 +9,14 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from dsl.frontend import ast
-from dsl.core import ir
-from dsl.core.category import Atomic, Functor, SetFunctor
-from dsl.core.diagnostics import Span
-from dsl.core.lam import format_term
-from dsl.frontend.parser import DECLARATION_KEYWORDS, category_value, term_value
+from dsl.frontend import (AffordanceNode, AutomatonNode, ClaimNode, Decl, DomainNode, GrammarNode, LexEntryNode,
+    LexiconNode, LiteralNode, MethodNode, NamesNode, ObjectsNode, OperatorNode, PredicatesNode, RecEntryNode,
+    RecGoalsNode, RecognizeNode, TaskNode, TypesNode)
+from dsl.core import Domain
+from dsl.core import Atomic, Functor, SetFunctor
+from dsl.core import Span
+from dsl.core import format_term
+from dsl.frontend import DECLARATION_KEYWORDS, category_value, term_value
 
 from mgc.lsp.index import Index, Occurrence
 
@@ -23,7 +25,7 @@ def _params(params) -> str:
     return ", ".join(f"{p.name.name}: {p.type.name}" for p in params)
 
 
-def _literal(lit: ast.LiteralNode) -> str:
+def _literal(lit: LiteralNode) -> str:
     args = f"({', '.join(a.name for a in lit.args)})" if lit.args else ""
     return ("not " if lit.negated else "") + lit.name.name + args
 
@@ -32,7 +34,7 @@ def _literals(lits) -> str:
     return ", ".join(_literal(x) for x in lits)
 
 
-def _method_text(m: ast.MethodNode) -> str:
+def _method_text(m: MethodNode) -> str:
     name = f"{m.name.name} = " if m.name else ""
     head = f"{name}{m.task.name}({', '.join(a.name for a in m.args)})"
     if m.vars:
@@ -57,20 +59,20 @@ def _code(text: str) -> str:
     return f"```mg\n{text}\n```"
 
 
-def hover_text(index: Index, occ: Occurrence, domain: ir.Domain | None) -> str:
+def hover_text(index: Index, occ: Occurrence, domain: Domain | None) -> str:
     """Markdown describing the name under the cursor."""
     decls = index.module.decls
     kind, name = occ.kind, occ.name
     if kind == "action":
         parts = []
         for d in decls:
-            if isinstance(d, ast.OperatorNode) and d.name.name == name:
+            if isinstance(d, OperatorNode) and d.name.name == name:
                 lines = [f"operator {name}({_params(d.params)})"]
                 for word, lits in (("pre", d.pre), ("add", d.add), ("del", d.delete)):
                     lines.append(f"  {word} {_literals(lits) if lits else '—'}")
                 parts.append(_code("\n".join(lines)))
-            elif isinstance(d, ast.TaskNode) and d.name.name == name:
-                methods = [m for m in decls if isinstance(m, ast.MethodNode) and m.task.name == name]
+            elif isinstance(d, TaskNode) and d.name.name == name:
+                methods = [m for m in decls if isinstance(m, MethodNode) and m.task.name == name]
                 text = f"task {name}({_params(d.params)})"
                 parts.append(_code(text))
                 parts.append(f"**{len(methods)} method{'s' * (len(methods) != 1)}**")
@@ -82,32 +84,32 @@ def hover_text(index: Index, occ: Occurrence, domain: ir.Domain | None) -> str:
         return "\n\n".join(parts) or f"`{name}`: undeclared task or operator"
     if kind == "method":
         for d in decls:
-            if isinstance(d, ast.MethodNode) and d.name and d.name.name == name:
+            if isinstance(d, MethodNode) and d.name and d.name.name == name:
                 return _code(_method_text(d))
     if kind == "label":
         d = index.decl_of(occ)
-        if isinstance(d, ast.MethodNode):
+        if isinstance(d, MethodNode):
             for s in d.subtasks:
                 if s.label and s.label.name == name:
                     args = f"({', '.join(a.name for a in s.args)})" if s.args else ""
                     return _code(f"{name}: {s.task.name}{args}") + f"\n\nsubtask of `{d.task.name}`"
     if kind == "predicate":
         for d in decls:
-            if isinstance(d, ast.PredicatesNode):
+            if isinstance(d, PredicatesNode):
                 for s in d.sigs:
                     if s.name.name == name:
                         ps = ", ".join((f"{p.name.name}: " if p.name else "") + p.type.name for p in s.params)
                         return _code(f"predicate {name}" + (f"({ps})" if s.params else ""))
     if kind == "type":
-        parent = next((t.parent.name for d in decls if isinstance(d, ast.TypesNode) for t in d.items
+        parent = next((t.parent.name for d in decls if isinstance(d, TypesNode) for t in d.items
                        if t.name.name == name and t.parent), None)
-        objs = [n.name for d in decls if isinstance(d, ast.ObjectsNode) for g in d.groups if g.type.name == name
+        objs = [n.name for d in decls if isinstance(d, ObjectsNode) for g in d.groups if g.type.name == name
                 for n in g.names]
         text = f"type {name}" + (f" < {parent}" if parent else "")
         return _code(text) + (f"\n\nobjects: {', '.join(objs)}" if objs else "")
     if kind == "object":
         for d in decls:
-            if isinstance(d, ast.ObjectsNode):
+            if isinstance(d, ObjectsNode):
                 for g in d.groups:
                     if any(n.name == name for n in g.names):
                         return _code(f"object {name}: {g.type.name}")
@@ -118,24 +120,24 @@ def hover_text(index: Index, occ: Occurrence, domain: ir.Domain | None) -> str:
         return _code(f"category {name}") + f"\n\natomic CCG category, used {uses} time{'s' * (uses != 1)}"
     if kind == "nonterminal":
         g = index.decl_of(occ)
-        if isinstance(g, ast.GrammarNode):
+        if isinstance(g, GrammarNode):
             n = sum(1 for p in g.productions if p.lhs == name)
             return _code(f"<{name}>") + f"\n\nnonterminal of grammar `{g.name.name}`, {n} alternative" + \
                 "s" * (n != 1)
     if kind == "automaton":
         for d in decls:
-            if isinstance(d, ast.AutomatonNode) and d.name.name == name:
+            if isinstance(d, AutomatonNode) and d.name.name == name:
                 what = {"strings": f"{len(d.strings)} demonstrations", "file": f"learned from {d.path!r}",
                         "regex": f"regex {d.regex_text}"}[d.source]
                 return _code(f"automaton {name}") + f"\n\n{what}"
-            if isinstance(d, ast.GrammarNode) and d.name.name == name:
+            if isinstance(d, GrammarNode) and d.name.name == name:
                 return _code(f"grammar {name}") + f"\n\n{len(d.productions)} productions"
     if kind == "variable":
         return _code(f"{name}") + "\n\nvariable"
     return f"`{name}`"
 
 
-def _derived(domain: ir.Domain | None, goal: str) -> list[str]:
+def _derived(domain: Domain | None, goal: str) -> list[str]:
     """The derived recognition entries whose result is `goal` (or one of its intermediate categories)."""
     if domain is None:
         return []
@@ -154,13 +156,13 @@ def _derived(domain: ir.Domain | None, goal: str) -> list[str]:
     return out
 
 
-def _reccat_text(index: Index, name: str, domain: ir.Domain | None) -> str:
+def _reccat_text(index: Index, name: str, domain: Domain | None) -> str:
     entries = []
     goal = False
     for d in index.module.decls:
-        if isinstance(d, ast.RecognizeNode):
+        if isinstance(d, RecognizeNode):
             for item in d.items:
-                if isinstance(item, ast.RecGoalsNode):
+                if isinstance(item, RecGoalsNode):
                     goal = goal or any(n.name == name for n in item.names)
                 elif _result_name(category_value(item.category)) == name:
                     args = ", ".join(a.name for a in item.args)
@@ -174,7 +176,7 @@ def _reccat_text(index: Index, name: str, domain: ir.Domain | None) -> str:
     return "\n\n".join(parts)
 
 
-def lexicon_hover(entry: ast.LexEntryNode, domain: ir.Domain | None) -> str:
+def lexicon_hover(entry: LexEntryNode, domain: Domain | None) -> str:
     """A lexicon phrase: its category and λ-term (β-normal, as compiled, when the file checks)."""
     category = category_value(entry.category)
     term = format_term(term_value(entry.term))
@@ -198,44 +200,44 @@ class Symbol:
     children: tuple["Symbol", ...] = ()
 
 
-def _decl_symbols(d: ast.Decl) -> list[Symbol]:
+def _decl_symbols(d: Decl) -> list[Symbol]:
     s = d.span
-    if isinstance(d, ast.DomainNode):
+    if isinstance(d, DomainNode):
         return [Symbol(d.name.name, "Module", s, d.name.span)]
-    if isinstance(d, ast.TypesNode):
+    if isinstance(d, TypesNode):
         return [Symbol(t.name.name, "Class", t.span, t.name.span) for t in d.items]
-    if isinstance(d, ast.ObjectsNode):
+    if isinstance(d, ObjectsNode):
         return [Symbol(n.name, "Constant", g.span, n.span) for g in d.groups for n in g.names]
-    if isinstance(d, ast.PredicatesNode):
+    if isinstance(d, PredicatesNode):
         return [Symbol(x.name.name, "Boolean", x.span, x.name.span) for x in d.sigs]
-    if isinstance(d, ast.OperatorNode):
+    if isinstance(d, OperatorNode):
         return [Symbol(d.name.name, "Function", s, d.name.span)]
-    if isinstance(d, ast.TaskNode):
+    if isinstance(d, TaskNode):
         return [Symbol(d.name.name, "Interface", s, d.name.span)]
-    if isinstance(d, ast.MethodNode):
+    if isinstance(d, MethodNode):
         label = d.name or d.task
         kids = tuple(Symbol(x.label.name, "Field", x.span, x.label.span) for x in d.subtasks if x.label)
         return [Symbol(label.name, "Method", s, label.span, kids)]
-    if isinstance(d, ast.NamesNode):
+    if isinstance(d, NamesNode):
         return [Symbol(n.name, "TypeParameter", n.span, n.span) for n in d.names]
-    if isinstance(d, ast.LexiconNode):
+    if isinstance(d, LexiconNode):
         kids = tuple(Symbol(f'"{e.phrase}"', "String", e.span, e.phrase_span) for e in d.entries)
         return [Symbol("lexicon", "Namespace", _cover(s, [e.span for e in d.entries]), s, kids)]
-    if isinstance(d, ast.RecognizeNode):
+    if isinstance(d, RecognizeNode):
         kids = tuple(Symbol(i.action.name, "Event", i.span, i.action.span) for i in d.items
-                     if isinstance(i, ast.RecEntryNode))
+                     if isinstance(i, RecEntryNode))
         return [Symbol("recognize", "Namespace", _cover(s, [i.span for i in d.items]), s, kids)]
-    if isinstance(d, ast.AffordanceNode):
+    if isinstance(d, AffordanceNode):
         return [Symbol(f"affordance {d.type.name}", "Property", s, d.type.span)]
-    if isinstance(d, ast.AutomatonNode):
+    if isinstance(d, AutomatonNode):
         return [Symbol(d.name.name, "Enum", s, d.name.span)]
-    if isinstance(d, ast.GrammarNode):
+    if isinstance(d, GrammarNode):
         seen: dict[str, Span] = {}
         for p in d.productions:
             seen.setdefault(p.lhs, p.span)
         kids = tuple(Symbol(f"<{n}>", "Struct", sp, sp) for n, sp in seen.items())
         return [Symbol(d.name.name, "Struct", s, d.name.span, kids)]
-    if isinstance(d, ast.ClaimNode):
+    if isinstance(d, ClaimNode):
         text = (f"{d.subject.name} {d.property.name}" if d.kind == "property" else
                 (f"[{d.program_text}] " if d.kind == "box" else f"<{d.program_text}> ") + d.formula_text)
         return [Symbol(f"check {text}", "Boolean", s, s)]
@@ -256,7 +258,7 @@ def folding_ranges(index: Index, text: str) -> list[tuple[int, int, str]]:
     out = []
     for d in index.module.decls:
         s = d.span
-        if isinstance(d, (ast.LexiconNode, ast.RecognizeNode)):
+        if isinstance(d, (LexiconNode, RecognizeNode)):
             s = _cover(s, [e.span for e in getattr(d, "entries", getattr(d, "items", ()))])
         if s.end_line > s.line:
             out.append((s.line, s.end_line, "region"))

@@ -16,12 +16,12 @@ from bisect import bisect_right
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from dsl.frontend import ast
-from dsl.frontend.checker import check_module
-from dsl.core.codes import MAX_DIAGNOSTICS
-from dsl.core.diagnostics import Diagnostic, Severity
-from dsl.core.ir import Domain
-from dsl.frontend.parser import parse_module, split_declarations
+from dsl.frontend import Decl, Module
+from dsl.frontend import check_module
+from dsl.core import MAX_DIAGNOSTICS
+from dsl.core import Diagnostic, Severity
+from dsl.core import Domain
+from dsl.frontend import parse_module, split_declarations
 
 MAX_SEPARATE_PARSES = 16
 """Changed declarations parsed one by one; beyond this many the whole file is parsed (each separate parse
@@ -34,7 +34,7 @@ Key = tuple[str, int, int]   # (declaration text, 1-based line, 1-based column)
 class ParseCache:
     """The declarations of the last parsed version of one document (not shared between threads)."""
 
-    chunks: dict[Key, tuple[tuple[ast.Decl, ...], tuple[Diagnostic, ...]]] = field(default_factory=dict)
+    chunks: dict[Key, tuple[tuple[Decl, ...], tuple[Diagnostic, ...]]] = field(default_factory=dict)
 
 
 def _keys(text: str) -> list[tuple[Key, int, int]]:
@@ -49,7 +49,7 @@ def _keys(text: str) -> list[tuple[Key, int, int]]:
     return out
 
 
-def parse_incremental(text: str, path: str, cache: ParseCache) -> tuple[ast.Module, list[Diagnostic]]:
+def parse_incremental(text: str, path: str, cache: ParseCache) -> tuple[Module, list[Diagnostic]]:
     """`parse_module(text, path)`, reusing the unchanged declarations of `cache` (which is then updated)."""
     keys = _keys(text)
     missing = [k for k, _, _ in keys if k not in cache.chunks]
@@ -57,8 +57,8 @@ def parse_incremental(text: str, path: str, cache: ParseCache) -> tuple[ast.Modu
         module, diagnostics = parse_module(text, path)
         cache.chunks = _distribute(keys, module, diagnostics)
         return module, diagnostics
-    new: dict[Key, tuple[tuple[ast.Decl, ...], tuple[Diagnostic, ...]]] = {}
-    decls: list[ast.Decl] = []
+    new: dict[Key, tuple[tuple[Decl, ...], tuple[Diagnostic, ...]]] = {}
+    decls: list[Decl] = []
     diagnostics: list[Diagnostic] = []
     for key, _, _ in keys:
         hit = cache.chunks.get(key)
@@ -75,10 +75,10 @@ def parse_incremental(text: str, path: str, cache: ParseCache) -> tuple[ast.Modu
             cache.chunks = _distribute(keys, module, diagnostics)
             return module, diagnostics
     cache.chunks = new
-    return ast.Module(path, tuple(decls)), diagnostics
+    return Module(path, tuple(decls)), diagnostics
 
 
-def _distribute(keys: list[tuple[Key, int, int]], module: ast.Module, diagnostics: list[Diagnostic]):
+def _distribute(keys: list[tuple[Key, int, int]], module: Module, diagnostics: list[Diagnostic]):
     """Assign the declarations and diagnostics of a whole-file parse to the declaration they start in."""
     starts = [(k[1], k[2]) for k, _, _ in keys]
     decls: list[list] = [[] for _ in keys]
@@ -98,7 +98,7 @@ def _distribute(keys: list[tuple[Key, int, int]], module: ast.Module, diagnostic
 
 
 def check_incremental(text: str, path: str, cache: ParseCache,
-                      base_dir: str | os.PathLike | None = None) -> tuple[ast.Module, Domain | None, list[Diagnostic]]:
+                      base_dir: str | os.PathLike | None = None) -> tuple[Module, Domain | None, list[Diagnostic]]:
     """What `dsl.check_source(text, path)` gives — the domain (None on any error) and the diagnostics, in
     order — with the AST as well, parsing only what changed since the last call with `cache`."""
     if base_dir is None:

@@ -14,9 +14,12 @@ from dataclasses import dataclass
 from functools import cached_property
 from typing import Iterable, Iterator
 
-from dsl.frontend import ast
-from dsl.core import ir
-from dsl.core.diagnostics import Span
+from dsl.frontend import (AffordanceNode, AutomatonNode, CAtomic, CFunctor, CategoryNode, ClaimNode, Decl,
+    GrammarNode, Ident, InitNode, LexEntryNode, LexiconNode, LiteralNode, MethodNode, Module, NamesNode,
+    ObjectsNode, OperatorNode, ParamNode, PredicatesNode, RecGoalsNode, RecognizeNode, TLam, TName, TaskNode,
+    TermNode, TypesNode)
+from dsl.core import BinOp, Call, Expr, Name, NonterminalRef, UnOp
+from dsl.core import Span
 
 KINDS = ("type", "object", "predicate", "action", "method", "label", "category", "reccat", "nonterminal",
          "automaton", "variable")
@@ -51,7 +54,7 @@ def name_span(span: Span, name: str, skip: int = 0) -> Span:
 
 @dataclass(frozen=True)
 class Index:
-    module: ast.Module
+    module: Module
     occurrences: tuple[Occurrence, ...]  # sorted by position
 
     @cached_property
@@ -81,12 +84,12 @@ class Index:
                 seen.setdefault(o.name)
         return list(seen)
 
-    def decl_of(self, occ: Occurrence) -> ast.Decl:
+    def decl_of(self, occ: Occurrence) -> Decl:
         return self.module.decls[occ.decl]
 
 
 class _Walker:
-    def __init__(self, module: ast.Module):
+    def __init__(self, module: Module):
         self.module = module
         self.out: list[Occurrence] = []
         self.decl = 0
@@ -96,18 +99,18 @@ class _Walker:
         self.actions: set[str] = set()
         self.automata: set[str] = set()
         for d in module.decls:  # names declared anywhere (declarations may come in any order)
-            if isinstance(d, ast.ObjectsNode):
+            if isinstance(d, ObjectsNode):
                 self.objects.update(n.name for g in d.groups for n in g.names)
-            elif isinstance(d, ast.TypesNode):
+            elif isinstance(d, TypesNode):
                 self.types.update(t.name.name for t in d.items)
-            elif isinstance(d, ast.PredicatesNode):
+            elif isinstance(d, PredicatesNode):
                 self.predicates.update(s.name.name for s in d.sigs)
-            elif isinstance(d, (ast.OperatorNode, ast.TaskNode)):
+            elif isinstance(d, (OperatorNode, TaskNode)):
                 self.actions.add(d.name.name)
-            elif isinstance(d, (ast.AutomatonNode, ast.GrammarNode)):
+            elif isinstance(d, (AutomatonNode, GrammarNode)):
                 self.automata.add(d.name.name)
 
-    def add(self, ident: ast.Ident | None, kind: str, definition: bool = False, scope: str = "") -> None:
+    def add(self, ident: Ident | None, kind: str, definition: bool = False, scope: str = "") -> None:
         if ident is not None and ident.name:
             self.out.append(Occurrence(ident.name, kind, scope, ident.span, definition, self.decl))
 
@@ -115,13 +118,13 @@ class _Walker:
                  skip: int = 0) -> None:
         self.out.append(Occurrence(name, kind, scope, name_span(span, name, skip), definition, self.decl))
 
-    def arg(self, ident: ast.Ident, variables: set[str], scope: str) -> None:
+    def arg(self, ident: Ident, variables: set[str], scope: str) -> None:
         if ident.name in variables:
             self.add(ident, "variable", scope=scope)
         else:
             self.add(ident, "object")
 
-    def literals(self, lits: Iterable[ast.LiteralNode], variables: set[str], scope: str) -> None:
+    def literals(self, lits: Iterable[LiteralNode], variables: set[str], scope: str) -> None:
         for lit in lits:
             self.add(lit.name, "predicate")
             for a in lit.args:
@@ -133,7 +136,7 @@ class _Walker:
             self.arg(c.left, variables, scope)
             self.arg(c.right, variables, scope)
 
-    def params(self, params: Iterable[ast.ParamNode], scope: str) -> set[str]:
+    def params(self, params: Iterable[ParamNode], scope: str) -> set[str]:
         names = set()
         for p in params:
             self.add(p.name, "variable", True, scope)
@@ -141,13 +144,13 @@ class _Walker:
             names.add(p.name.name)
         return names
 
-    def category(self, node: ast.CategoryNode, kind: str, scope: str, variables: set[str],
+    def category(self, node: CategoryNode, kind: str, scope: str, variables: set[str],
                  result_defines: bool = False) -> None:
-        if isinstance(node, ast.CAtomic):
+        if isinstance(node, CAtomic):
             self.add_name(node.name, node.span, kind, result_defines)
             for p in node.params:
                 self.arg(p, variables, scope)
-        elif isinstance(node, ast.CFunctor):
+        elif isinstance(node, CFunctor):
             self.category(node.result, kind, scope, variables, result_defines)
             self.category(node.argument, kind, scope, variables)
         else:
@@ -155,8 +158,8 @@ class _Walker:
             for a in node.arguments:
                 self.category(a, kind, scope, variables)
 
-    def term(self, node: ast.TermNode, bound: dict[str, str], scope: str) -> None:
-        if isinstance(node, ast.TName):
+    def term(self, node: TermNode, bound: dict[str, str], scope: str) -> None:
+        if isinstance(node, TName):
             if node.name in bound:
                 self.add_name(node.name, node.span, "variable", scope=bound[node.name])
                 return
@@ -165,7 +168,7 @@ class _Walker:
                 if node.name in names:
                     self.add_name(node.name, node.span, kind)
                     return
-        elif isinstance(node, ast.TLam):
+        elif isinstance(node, TLam):
             inner = dict(bound)
             for p in node.params:
                 s = f"{scope}@{p.span.line}:{p.span.column}"
@@ -177,42 +180,42 @@ class _Walker:
             for a in node.args:
                 self.term(a, bound, scope)
 
-    def expr(self, e: ir.Expr) -> None:
+    def expr(self, e: Expr) -> None:
         """A claim formula: calls name predicates, names are objects."""
-        if isinstance(e, ir.Call):
+        if isinstance(e, Call):
             if e.name in self.predicates:
                 self.add_name(e.name, e.span, "predicate")
             for a in e.args:
                 self.expr(a)
-        elif isinstance(e, ir.Name):
+        elif isinstance(e, Name):
             if e.name in self.objects:
                 self.add_name(e.name, e.span, "object")
-        elif isinstance(e, ir.BinOp):
+        elif isinstance(e, BinOp):
             self.expr(e.left)
             self.expr(e.right)
-        elif isinstance(e, ir.UnOp):
+        elif isinstance(e, UnOp):
             self.expr(e.operand)
 
-    def decl_node(self, d: ast.Decl) -> None:
+    def decl_node(self, d: Decl) -> None:
         scope = f"d{self.decl}"
-        if isinstance(d, ast.TypesNode):
+        if isinstance(d, TypesNode):
             for t in d.items:
                 self.add(t.name, "type", True)
                 self.add(t.parent, "type")
-        elif isinstance(d, ast.ObjectsNode):
+        elif isinstance(d, ObjectsNode):
             for g in d.groups:
                 for n in g.names:
                     self.add(n, "object", True)
                 self.add(g.type, "type")
-        elif isinstance(d, ast.PredicatesNode):
+        elif isinstance(d, PredicatesNode):
             for s in d.sigs:
                 self.add(s.name, "predicate", True)
                 for p in s.params:
                     self.add(p.name, "variable", True, f"{scope}:{s.name.name}")
                     self.add(p.type, "type")
-        elif isinstance(d, ast.InitNode):
+        elif isinstance(d, InitNode):
             self.literals(d.literals, set(), scope)
-        elif isinstance(d, ast.OperatorNode):
+        elif isinstance(d, OperatorNode):
             self.add(d.name, "action", True)
             variables = self.params(d.params, scope)
             self.literals(d.pre + d.add + d.delete, variables, scope)
@@ -220,10 +223,10 @@ class _Walker:
             for q in getattr(d, "forall", ()):  # `add forall (x: t) p(x)`
                 inner = variables | self.params(q.params, f"{scope}@{q.span.line}:{q.span.column}")
                 self.literals(q.literals, inner, f"{scope}@{q.span.line}:{q.span.column}")
-        elif isinstance(d, ast.TaskNode):
+        elif isinstance(d, TaskNode):
             self.add(d.name, "action", True)
             self.params(d.params, scope)
-        elif isinstance(d, ast.MethodNode):
+        elif isinstance(d, MethodNode):
             self.add(d.name, "method", True)
             self.add(d.task, "action")
             variables = set()
@@ -251,16 +254,16 @@ class _Walker:
             for a, b in d.order:
                 self.add(a, "label", False, scope)
                 self.add(b, "label", False, scope)
-        elif isinstance(d, ast.NamesNode):
+        elif isinstance(d, NamesNode):
             for n in d.names:
                 self.add(n, "category", d.kind == "categories")
-        elif isinstance(d, ast.LexiconNode):
+        elif isinstance(d, LexiconNode):
             for i, e in enumerate(d.entries):
                 self.category(e.category, "category", scope, set())
                 self.term(e.term, {}, f"{scope}.{i}")
-        elif isinstance(d, ast.RecognizeNode):
+        elif isinstance(d, RecognizeNode):
             for i, item in enumerate(d.items):
-                if isinstance(item, ast.RecGoalsNode):
+                if isinstance(item, RecGoalsNode):
                     for n in item.names:
                         self.add(n, "reccat")
                     continue
@@ -269,13 +272,13 @@ class _Walker:
                 for a in item.args:
                     self.add(a, "variable", True, s)
                 self.category(item.category, "reccat", s, {a.name for a in item.args}, result_defines=True)
-        elif isinstance(d, ast.AffordanceNode):
+        elif isinstance(d, AffordanceNode):
             self.add(d.type, "type")
             for a in d.actions:
                 self.add(a, "action")
-        elif isinstance(d, ast.AutomatonNode):
+        elif isinstance(d, AutomatonNode):
             self.add(d.name, "automaton", True)
-        elif isinstance(d, ast.GrammarNode):
+        elif isinstance(d, GrammarNode):
             self.add(d.name, "automaton", True)
             gscope = f"g:{d.name.name}"
             heads = set()
@@ -285,9 +288,9 @@ class _Walker:
                     heads.add(head)
                     self.add_name(p.lhs, p.span, "nonterminal", True, gscope, skip=1)
                 for sym in p.rhs:
-                    if isinstance(sym, ir.NonterminalRef):
+                    if isinstance(sym, NonterminalRef):
                         self.add_name(sym.name, sym.span, "nonterminal", False, gscope, skip=1)
-        elif isinstance(d, ast.ClaimNode):
+        elif isinstance(d, ClaimNode):
             if d.kind == "property":
                 for ident in (d.subject, d.argument):
                     if ident is None:
@@ -305,7 +308,7 @@ class _Walker:
                     self.expr(d.formula)
 
 
-def build_index(module: ast.Module) -> Index:
+def build_index(module: Module) -> Index:
     """The occurrences of every name in `module`, sorted by position."""
     w = _Walker(module)
     for i, d in enumerate(module.decls):
@@ -315,8 +318,8 @@ def build_index(module: ast.Module) -> Index:
     return Index(module, tuple(occ))
 
 
-def iter_lex_entries(module: ast.Module) -> Iterator[tuple[int, ast.LexEntryNode]]:
+def iter_lex_entries(module: Module) -> Iterator[tuple[int, LexEntryNode]]:
     for i, d in enumerate(module.decls):
-        if isinstance(d, ast.LexiconNode):
+        if isinstance(d, LexiconNode):
             for e in d.entries:
                 yield i, e

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from dsl.core.diagnostics import Span
+from dsl.core import Span
 
 ENCODINGS = ("utf-16", "utf-8", "utf-32")
 

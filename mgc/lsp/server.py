@@ -26,10 +26,10 @@ from pygls.exceptions import JsonRpcInvalidParams
 from pygls.lsp.server import LanguageServer
 from pygls.uris import to_fs_path
 
-from dsl.frontend import ast
-from dsl.core import ir
-from dsl.core.diagnostics import Diagnostic, MgError, Severity, Span
-from dsl.frontend.parser import DECLARATION_KEYWORDS
+from dsl.frontend import ClaimNode, Module
+from dsl.core import Domain
+from dsl.core import Diagnostic, MgError, Severity, Span
+from dsl.frontend import DECLARATION_KEYWORDS
 
 from mgc.lsp import describe
 from mgc.lsp.complete import complete
@@ -67,8 +67,8 @@ class Analysis:
     text: str
     path: str
     version: int | None
-    module: ast.Module
-    domain: ir.Domain | None
+    module: Module
+    domain: Domain | None
     diagnostics: list[Diagnostic]
     claims: list[Diagnostic] = field(default_factory=list)
     claim_results: list[tuple[Span, str, str]] = field(default_factory=list)  # (claim, status, message)
@@ -93,11 +93,14 @@ class Document:
         return Analysis(text, path, version, module, domain, diagnostics)
 
 
-def verify_claims(domain: ir.Domain, base_dir: str | None) -> tuple[list[Diagnostic], list[tuple[Span, str, str]]]:
+def verify_claims(domain: Domain, base_dir: str | None) -> tuple[list[Diagnostic], list[tuple[Span, str, str]]]:
     """The `check` claims of a checked domain verified with small bounds (no built-ins): the failing ones as
     errors at the claim, and every result as (claim span, status, message) for hovers."""
     import verify
-    options = verify.VerifyOptions(builtins=False, base_dir=base_dir, **CLAIM_BOUNDS)
+
+    from mgc import shipped
+
+    options = shipped.verify_options(builtins=False, base_dir=base_dir, **CLAIM_BOUNDS)
     try:
         report = verify.run(domain, options)
     except MgError as exc:
@@ -248,7 +251,7 @@ def make_server() -> MgServer:
         else:
             found = [e for _, e in iter_lex_entries(a.index.module) if e.phrase_span.line == line
                      and e.phrase_span.column <= column < e.phrase_span.end_column]
-            claims = [c for c in a.index.module.decls if isinstance(c, ast.ClaimNode)
+            claims = [c for c in a.index.module.decls if isinstance(c, ClaimNode)
                       and c.span.line <= line <= c.span.end_line]
             if found:
                 text, span = describe.lexicon_hover(found[0], a.domain), found[0].phrase_span
@@ -334,7 +337,7 @@ def make_server() -> MgServer:
 
     @server.feature(lsp.TEXT_DOCUMENT_FORMATTING)
     def formatting(ls: MgServer, params: lsp.DocumentFormattingParams) -> list[lsp.TextEdit] | None:
-        from dsl.frontend.fmt import format_source
+        from dsl.frontend import format_source
         a, lines = ls.current(params.text_document.uri)
         try:
             new = format_source(a.text, a.path)

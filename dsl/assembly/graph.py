@@ -1,4 +1,4 @@
-"""The assembly model of seed 001, Section III.D: objects, connection points, connection graphs, symbols.
+"""Connection graphs of seed 001, Section III.D: objects, connection points, connections and their symbols.
 
 Shared by the vision pipeline (RGBD → symbols) and the simulation (symbols → robot placements).
 
@@ -15,8 +15,6 @@ Shared by the vision pipeline (RGBD → symbols) and the simulation (symbols →
 * `renumber` numbers objects in the order they join the assembly and reverses bars (they are symmetric end to
   end) so that each bar's first non-central connection uses its lower-numbered end; `same_assembly` compares
   graphs up to that renumbering.
-* `Pose` is the planar pose model, `bar_pose` a bar's pose from its screws' positions, and `plan_layout` (in
-  `dsl.assembly.layout`) solves where every part lies once the graph is built.
 
 Example::
 
@@ -24,126 +22,13 @@ Example::
     >>> (c.source.obj, c.target.point, format_symbol(c))
     (ObjectId(type=1, number=0), 0, '1.0-0→0.0-0')
 """
-from __future__ import annotations
 
-import json
-import math
 import re
-from dataclasses import dataclass, field
-from pathlib import Path
+from dataclasses import dataclass
 from typing import Iterable, Mapping, Sequence
 
-from dsl.core.diagnostics import MgError, Span, error
-
-BAR = 0
-SCREW = 1
-TYPE_NAMES = {BAR: "bar", SCREW: "screw"}
-SCREW_KIND = "screw"
-
-E_SYMBOL = "E801"
-"""A connection symbol that is not of the form ``p.q-r→x.y-z``."""
-E_CONNECTION = "E802"
-"""A connection the kit cannot make (wrong object types, hole out of range, hole already taken)."""
-E_KIT = "E803"
-"""A kit geometry file that is missing, not JSON, or lacks a field."""
-E_LAYOUT = "E804"
-"""A connection graph whose closed loops cannot be laid out flat."""
-
-
-# ----------------------------------------------------------------------------------------------- kit
-
-
-@dataclass(frozen=True)
-class BarKind:
-    """A bar: a flat wooden slat with holes at fixed offsets; `holes[r]` is hole r's offset (metres from the
-    centre along the bar's long axis)."""
-
-    name: str
-    length: float
-    width: float
-    thickness: float
-    holes: tuple[float, ...]
-    hole_diameter: float
-    colour: tuple[int, int, int]
-
-    def mirror(self, hole: int) -> int:
-        """The hole that `hole` becomes when the bar is turned end for end (the one at the opposite offset)."""
-        target = -self.holes[hole]
-        return min(range(len(self.holes)), key=lambda i: abs(self.holes[i] - target))
-
-    def along(self) -> tuple[int, ...]:
-        """Hole numbers in order along the bar, from negative to positive offset."""
-        return tuple(sorted(range(len(self.holes)), key=lambda i: self.holes[i]))
-
-
-@dataclass(frozen=True)
-class ScrewKind:
-    """A screw seen from above: a round head with a brightly coloured dot (Section III.C)."""
-
-    head_diameter: float
-    head_height: float
-    shaft_length: float
-    colour: tuple[int, int, int]
-    dot_diameter: float
-    dot_colour: tuple[int, int, int]
-
-
-@dataclass(frozen=True)
-class Kit:
-    """The construction set's geometry, loaded from `grammars/kit.json` by `load_kit`."""
-
-    bars: tuple[BarKind, ...]
-    screw: ScrewKind
-    default_bar: str
-    clearance: float
-    source: str = field(default="<memory>", compare=False)
-
-    def bar(self, name: str) -> BarKind:
-        for b in self.bars:
-            if b.name == name:
-                return b
-        raise MgError(f"unknown bar kind {name!r} (the kit has {', '.join(b.name for b in self.bars)})",
-                      Span.unknown(self.source), code=E_KIT)
-
-    def points(self, obj: "ObjectId", kind: str | None = None) -> int:
-        """How many connection points an object of this kind has."""
-        if obj.type == SCREW:
-            return 1
-        return len(self.bar(kind or self.default_bar).holes)
-
-
-def default_kit_path() -> Path:
-    """`grammars/kit.json` next to the `dsl` package (source tree and installs alike)."""
-    return Path(__file__).resolve().parents[2] / "grammars" / "kit.json"
-
-
-def load_kit(path: str | Path | None = None) -> Kit:
-    """Read the kit geometry; a missing field or a malformed file is an `MgError` naming the file."""
-    where = Path(path) if path is not None else default_kit_path()
-    span = Span.unknown(str(where))
-    try:
-        data = json.loads(where.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise MgError(f"cannot read kit file: {exc.strerror or exc}", span, code=E_KIT) from None
-    except json.JSONDecodeError as exc:
-        raise MgError([error(E_KIT, f"kit file is not JSON: {exc.msg}",
-                             Span(str(where), exc.lineno, exc.colno, exc.lineno, exc.colno + 1))]) from None
-    try:
-        bars = tuple(
-            BarKind(name, float(b["length"]), float(b["width"]), float(b["thickness"]),
-                    tuple(float(h) for h in b["holes"]), float(b["hole_diameter"]),
-                    tuple(int(c) for c in b["colour"]))  # type: ignore[arg-type]
-            for name, b in sorted(data["bars"].items()))
-        s = data["screw"]
-        screw = ScrewKind(float(s["head_diameter"]), float(s["head_height"]), float(s["shaft_length"]),
-                          tuple(int(c) for c in s["colour"]), float(s["dot_diameter"]),  # type: ignore[arg-type]
-                          tuple(int(c) for c in s["dot_colour"]))  # type: ignore[arg-type]
-        kit = Kit(bars, screw, str(data["default_bar"]), float(data["clearance"]), str(where))
-    except (KeyError, TypeError, ValueError, AttributeError) as exc:
-        raise MgError(f"kit file lacks or mistypes a field: {exc}", span, code=E_KIT) from None
-    kit.bar(kit.default_bar)
-    return kit
-
+from dsl.core import MgError, Span, error
+from dsl.assembly.kit import BAR, E_CONNECTION, E_SYMBOL, SCREW, SCREW_KIND, TYPE_NAMES, Kit
 
 # ----------------------------------------------------------------------------------------------- symbols
 
@@ -424,72 +309,3 @@ def canonical_symbols(connections: Sequence[Connection | str], kit: Kit,
                       kinds: Mapping[ObjectId, str] | None = None) -> tuple[str, ...]:
     """`renumber` as strings: the form in which demonstrations are compared."""
     return tuple(format_symbol(c) for c in renumber(connections, kit, kinds).symbols)
-
-
-# ----------------------------------------------------------------------------------------------- poses
-
-
-@dataclass(frozen=True)
-class Pose:
-    """Planar pose of a part lying on the table: centre (x, y), heading `theta` of the bar's +x axis, and
-    `z`, the height of the part's underside above the table (bars stack at screws)."""
-
-    x: float
-    y: float
-    theta: float = 0.0
-    z: float = 0.0
-
-    def __post_init__(self) -> None:
-        for name in ("x", "y", "theta", "z"):
-            object.__setattr__(self, name, float(getattr(self, name)))
-
-    def apply(self, u: float, v: float = 0.0) -> tuple[float, float]:
-        """The table position of the point at local coordinates (u, v)."""
-        c, s = math.cos(self.theta), math.sin(self.theta)
-        return (self.x + c * u - s * v, self.y + s * u + c * v)
-
-    def to_json(self) -> dict:
-        return {"x": self.x, "y": self.y, "theta": self.theta, "z": self.z}
-
-
-def point_position(pose: Pose, obj: ObjectId, point: int, kit: Kit, kind: str | None = None
-                   ) -> tuple[float, float]:
-    """Where connection point `point` of an object at `pose` lies on the table."""
-    if obj.type == SCREW:
-        return (pose.x, pose.y)
-    return pose.apply(kit.bar(kind or kit.default_bar).holes[point])
-
-
-def bar_pose(bar: BarKind, holes: Mapping[int, tuple[float, float]], theta: float | None = None,
-             z: float = 0.0) -> Pose:
-    """The pose of a bar from where its screws are: ``holes`` maps hole numbers to table positions.
-
-    Two or more holes fix the pose (a least-squares rigid fit of the holes' offsets, so a measured set is
-    averaged); one hole needs the heading `theta`. Example: holes 0 and 1 of a bar3 at (0, 0) and (0.09, 0)
-    give the pose (0.045, 0, 0).
-    """
-    if not holes:
-        raise ValueError("bar_pose needs the position of at least one hole")
-    if len(holes) == 1:
-        if theta is None:
-            raise ValueError("one hole fixes a bar's pose only with its heading")
-        (r, (x, y)), = holes.items()
-        off = bar.holes[r]
-        return Pose(x - math.cos(theta) * off, y - math.sin(theta) * off, theta, z)
-    local = [(bar.holes[r], 0.0) for r in holes]
-    world = list(holes.values())
-    lx = sum(p[0] for p in local) / len(local)
-    wx = sum(p[0] for p in world) / len(world)
-    wy = sum(p[1] for p in world) / len(world)
-    sxx = sum((a[0] - lx) * (b[0] - wx) for a, b in zip(local, world))
-    sxy = sum((a[0] - lx) * (b[1] - wy) for a, b in zip(local, world))
-    heading = math.atan2(sxy, sxx)
-    c, s = math.cos(heading), math.sin(heading)
-    return Pose(wx - c * lx, wy - s * lx, heading, z)
-
-
-def plan_layout(graph: ConnectionGraph, kit: Kit, origin: Pose = Pose(0.0, 0.0)) -> dict[ObjectId, Pose]:
-    """Where each part lies once `graph` is built; see `dsl.assembly.layout.plan_layout`."""
-    from dsl.assembly.layout import plan_layout as _plan
-
-    return _plan(graph, kit, origin)

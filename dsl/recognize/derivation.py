@@ -23,9 +23,9 @@ from dataclasses import dataclass, field
 
 import networkx as nx
 
-from dsl.core.category import Atomic, Category, Functor, SetFunctor
-from dsl.core.diagnostics import Diagnostic, warning
-from dsl.core.ir import Domain, Method, Param, RecEntry, Recognition
+from dsl.core import Atomic, Category, Functor, SetFunctor
+from dsl.core import Diagnostic, warning
+from dsl.core import Domain, Method, Param, RecEntry, Recognition
 
 MAX_PARTS = 256
 """Most intermediate categories one derivation creates. Parts are shared up to relabelling, which ends the
