@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Union
+from typing import Any, Callable, Union
 
 from dsl.core.category import Category
 from dsl.core.diagnostics import Span
@@ -349,6 +349,9 @@ class Claim:
 # ----------------------------------------------------------------------------------------------- domain
 
 
+_MISSING = object()
+
+
 @dataclass(frozen=True)
 class Domain:
     """Everything one `.mg` file declares, checked. Look-ups by name are cached properties."""
@@ -373,6 +376,25 @@ class Domain:
     span: Span = field(default=NO_SPAN, compare=False)
     network: TaskNetwork | None = None
     """The initial task network (``init tasks …``, HDDL's ``:htn``) planned when no task is given."""
+
+    def memo(self, key: str, build: Callable[["Domain"], Any]) -> Any:
+        """A value derived from this domain by `build`, computed on first use and kept on the (frozen) value the
+        way `functools.cached_property` keeps `object_map`: in the instance's ``__dict__``, invisible to ``==``
+        and ``hash``. `key` names the algorithm deriving it (``"htn.compiled"``); `build` must be a pure
+        function of the domain, so a cached value is never stale (a copy of the domain starts afresh).
+
+        >>> d = Domain("d")
+        >>> d.memo("name length", lambda domain: len(domain.name)), d.memo("name length", lambda domain: -1)
+        (1, 1)
+        """
+        slot = self.__dict__.get("_memo")
+        if slot is None or slot[0] is not self:        # (a `copy.copy` of a domain shares no derived values)
+            slot = self.__dict__["_memo"] = (self, {})
+        table = slot[1]
+        value = table.get(key, _MISSING)
+        if value is _MISSING:
+            value = table[key] = build(self)
+        return value
 
     @cached_property
     def type_map(self) -> dict[str, TypeDecl]:

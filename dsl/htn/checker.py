@@ -50,15 +50,11 @@ class Problem:
 
 
 def _domain_tables(domain: Domain) -> dict[str, dict]:
-    """The checker's look-up tables for `domain`, kept on the (frozen, immutable) domain value the way
-    `functools.cached_property` keeps `Domain.object_map` — in the instance's ``__dict__`` — so that checking
+    """The checker's look-up tables for `domain`, kept on the domain value (`Domain.memo`) so that checking
     many plans against one domain computes them once. Every entry is a pure function of the domain."""
-    tables = domain.__dict__.get("_plancheck_tables")
-    if tables is None or tables["domain"] is not domain:
-        tables = {"domain": domain, "methods": {m.name: m for m in domain.methods}, "types": {},
-                  "method_types": {}, "closures": {}, "affords": {}, "init": {}, "subs": {}, "ops": {}, "mpre": {}, "picks": {}}
-        domain.__dict__["_plancheck_tables"] = tables
-    return tables
+    return domain.memo("htn.checker", lambda d: {
+        "domain": d, "methods": {m.name: m for m in d.methods}, "types": {}, "method_types": {}, "closures": {},
+        "affords": {}, "init": {}, "subs": {}, "ops": {}, "mpre": {}, "picks": {}})
 
 
 class _Checker:

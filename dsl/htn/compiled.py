@@ -1,8 +1,7 @@
 """A domain compiled once for the search: typing tables, operators as argument getters, methods with their joins.
 
 `compile_domain(domain)` is what every `dsl.htn.plan` call starts from. It is a pure function of the (frozen,
-immutable) `Domain`, so its value is cached on the domain value itself, the way `functools.cached_property`
-caches `Domain.object_map` (an entry of the instance's ``__dict__``, invisible to ``==`` and ``hash``): a
+immutable) `Domain`, so its value is cached on the domain value itself (`Domain.memo`): a
 domain loaded once and planned on many times pays for the compilation once, and nothing at module level can
 go stale. The join caches inside `Typing` are keyed by the identity of the state's per-predicate frozensets,
 which they keep alive, so they stay valid across searches.
@@ -17,7 +16,6 @@ from dsl.core import Atom, Domain, Method, Operator
 from dsl.htn.ground import Typing, binding_getter
 from dsl.htn.state import State
 
-_CACHE_ATTRIBUTE = "_htn_compiled"
 _EMPTY: frozenset = frozenset()
 
 
@@ -240,8 +238,4 @@ class CompiledDomain:
 
 def compile_domain(domain: Domain) -> CompiledDomain:
     """The compiled domain, cached on the domain value (computed on first use)."""
-    cached = domain.__dict__.get(_CACHE_ATTRIBUTE)
-    if cached is None or cached.domain is not domain:
-        cached = CompiledDomain(domain)
-        domain.__dict__[_CACHE_ATTRIBUTE] = cached
-    return cached
+    return domain.memo("htn.compiled", CompiledDomain)

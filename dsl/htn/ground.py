@@ -16,10 +16,63 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from functools import lru_cache
 from operator import itemgetter
-from typing import Iterator, Mapping, Sequence
+from typing import Callable, Iterator, Mapping, NamedTuple, Sequence
 
 from dsl.core import Atom, Domain, Operator
 from dsl.htn.state import GroundAtom, State
+
+
+Getter = Callable[[Mapping[str, str]], tuple]
+"""A binding → a literal's argument tuple (or one argument's value), compiled once per literal."""
+
+
+class TestStep(NamedTuple):
+    """A literal whose variables are all bound when it is reached: look its argument tuple up in the state."""
+
+    kind: str                  # "test"
+    atom: Atom
+    predicate: str
+    args: Getter
+    negated: bool
+
+
+class FastTest(NamedTuple):
+    """A test after a binding step in the form the join loop reads it: its fact set is looked up once per
+    loop; `direct` when its arguments are just the one variable the step binds (no getter call)."""
+
+    predicate: str
+    args: Getter
+    negated: bool
+    direct: bool
+
+
+class MatchStep(NamedTuple):
+    """Match a positive literal against the state: look up by argument `key` (or scan when -1), compare the
+    other bound arguments (`checks`: position and getter), bind `fresh` (position, variable, type), compare
+    repeated variables (`same`); then the ground `tests` that follow (index, `TestStep`), also as `fast`;
+    `unary` = (predicates that must hold, that must not) when the step is a scan of a one-argument literal
+    whose tests are all on that variable alone (then it is set algebra on the facts)."""
+
+    kind: str                  # "pos"
+    atom: Atom
+    predicate: str
+    key: int
+    key_value: Callable | None
+    checks: tuple
+    fresh: tuple
+    same: tuple
+    tests: tuple
+    fast: tuple
+    unary: tuple | None
+
+
+class EnumStep(NamedTuple):
+    """A variable no positive literal binds: it ranges over the objects of its type, then the `tests`."""
+
+    kind: str                  # "enum"
+    variable: str
+    type: str
+    tests: tuple
 
 
 @dataclass
@@ -167,7 +220,7 @@ def unify(state: State, typing: Typing, literals: Sequence[Atom], var_types: Map
     """
     steps = typing.join_plan(literals if isinstance(literals, tuple) else tuple(literals), var_types,
                              frozenset(binding))
-    yield from _run(steps, 0, state, typing, dict(binding), probe)
+    yield from run_join(steps, 0, state, typing, dict(binding), probe)
 
 
 def binding_getter(names: tuple[str, ...], var_types: Mapping[str, str]):
@@ -197,14 +250,9 @@ def compile_join(literals: Sequence[Atom], var_types: Mapping[str, str], bound: 
     the most selective literal first), ground ones as tests; negative ones as soon as they are ground; variables that no
     positive literal binds are enumerated over their type, last. Steps:
 
-    * ``("test", atom, predicate, getter, negated)`` — a ground literal;
-    * ``("pos", atom, predicate, key, key_getter, checks, fresh, same)`` — match a positive literal against
-      the state: look up by argument `key` (or scan when -1), compare the other bound arguments (`checks`:
-      position and getter), bind `fresh` (position, variable, type) and compare repeated variables (`same`);
-    * ``("enum", variable, type)``.
-
-    Every binding step ends with the ground tests that follow it, ``((index, test), …)``, so that a candidate
-    failing them costs no recursion.
+    `TestStep` (a ground literal), `MatchStep` (a positive literal matched against the state) and `EnumStep`
+    (a variable ranging over its type). Every binding step ends with the ground tests that follow it,
+    ``((index, TestStep), …)``, so that a candidate failing them costs no recursion.
     """
     bound_now = set(bound)
     positives = [a for a in literals if not a.negated]
@@ -219,7 +267,7 @@ def compile_join(literals: Sequence[Atom], var_types: Mapping[str, str], bound: 
     def flush_negatives() -> None:
         for atom in list(negatives):
             if all(a in bound_now or a not in var_types for a in atom.args):
-                steps.append(("test", atom, atom.predicate, binding_getter(atom.args, var_types), True))
+                steps.append(TestStep("test", atom, atom.predicate, binding_getter(atom.args, var_types), True))
                 negatives.remove(atom)
 
     flush_negatives()
@@ -229,7 +277,7 @@ def compile_join(literals: Sequence[Atom], var_types: Mapping[str, str], bound: 
         atom = min(positives, key=unbound)
         positives.remove(atom)
         if unbound(atom) == 0:
-            steps.append(("test", atom, atom.predicate, binding_getter(atom.args, var_types), False))
+            steps.append(TestStep("test", atom, atom.predicate, binding_getter(atom.args, var_types), False))
             continue
         fresh, same, checks = [], [], []
         first: dict[str, int] = {}
@@ -269,121 +317,20 @@ def compile_join(literals: Sequence[Atom], var_types: Mapping[str, str], bound: 
             i += 1
         # For `run_join`: each test as (predicate, getter, negated, direct), `direct` when the test's arguments
         # are just the one variable this step binds (then the argument tuple is ``(value,)``, no getter call).
-        single = step[6][0][1] if step[0] == "pos" and len(step[6]) == 1 else None
-        fast = tuple((t[2], t[3], t[4], single is not None and t[1].args == (single,)) for _, t in tests)
+        if step[0] == "enum":
+            out.append(EnumStep(*step, tuple(tests)))
+            continue
+        _, atom, pred, key, key_getter, checks, fresh, same = step
+        single = fresh[0][1] if len(fresh) == 1 else None
+        fast = tuple(FastTest(t.predicate, t.args, t.negated, single is not None and t.atom.args == (single,))
+                     for _, t in tests)
         # A scan of a one-argument literal whose tests are all on that same variable alone (``clear(y),
         # done(y), not held(y)``) is set algebra on the facts: (predicates that must hold, that must not).
         unary = None
-        if step[0] == "pos" and step[3] < 0 and len(step[1].args) == 1 and single is not None \
-                and all(direct for *_, direct in fast):
-            unary = (tuple(t[0] for t in fast if not t[2]), tuple(t[0] for t in fast if t[2]))
-        out.append(step + (tuple(tests), fast, unary) if step[0] == "pos" else step + (tuple(tests),))
+        if key < 0 and len(atom.args) == 1 and single is not None and all(t.direct for t in fast):
+            unary = (tuple(t.predicate for t in fast if not t.negated), tuple(t.predicate for t in fast if t.negated))
+        out.append(MatchStep("pos", atom, pred, key, key_getter, checks, fresh, same, tuple(tests), fast, unary))
     return tuple(out)
-
-
-def _run(steps: tuple, i: int, state: State, typing: Typing, binding: dict[str, str],
-         probe: Probe | None) -> Iterator[dict[str, str]]:
-    n = len(steps)
-    facts = state.facts
-    empty = _EMPTY_FACTS
-
-    def holds(pred: str, args: tuple) -> bool:
-        return args in facts.get(pred, empty)
-    # Ground tests at the start run inline.
-    while i < n and steps[i][0] == "test":
-        _, atom, pred, getter, negated = steps[i]
-        if holds(pred, getter(binding)) == negated:
-            if probe is not None:
-                probe.note(i, atom, binding)
-            return
-        i += 1
-    if i == n:
-        yield dict(binding)
-        return
-    step = steps[i]
-    if step[0] == "enum":
-        _, var, type_name, tests = step
-        after = i + 1
-        for value in typing.objects_of_type(type_name):
-            binding[var] = value
-            if _tests_hold(tests, holds, binding, probe):
-                if after == n:
-                    yield dict(binding)
-                else:
-                    yield from _run(steps, after, state, typing, binding, probe)
-        del binding[var]
-        return
-    _, atom, pred, key, key_getter, checks, fresh, same, tests = step[:9]
-    after = i + 1
-    if key >= 0:
-        candidates = typing.lookup(state, pred, key, key_getter(binding))
-    else:
-        candidates = typing.sorted_atoms(state, pred)
-    arity = len(atom.args)
-    object_types = typing.object_types
-    matched = False
-    if len(fresh) == 1 and not checks and not same:
-        # The common case: one new variable, nothing else to compare.
-        pos, var, type_name = fresh[0]
-        for values in candidates:
-            if len(values) != arity:
-                continue
-            value = values[pos]
-            types = object_types.get(value)
-            if types is None or type_name not in types:
-                continue
-            binding[var] = value
-            matched = True
-            for index, (_, t_atom, t_pred, getter, negated) in tests:
-                if (getter(binding) in facts.get(t_pred, empty)) == negated:
-                    if probe is not None:
-                        probe.note(index, t_atom, binding)
-                    break
-            else:
-                if after == n:
-                    yield dict(binding)
-                else:
-                    yield from _run(steps, after, state, typing, binding, probe)
-        binding.pop(var, None)
-        if not matched and probe is not None:
-            probe.note(i, atom, binding)
-        return
-    for values in candidates:
-        if len(values) != arity:
-            continue
-        if checks and any(values[pos] != get(binding) for pos, get in checks):
-            continue
-        if same and any(values[a] != values[b] for a, b in same):
-            continue
-        ok = True
-        for pos, var, type_name in fresh:
-            types = object_types.get(values[pos])
-            if types is None or type_name not in types:
-                ok = False
-                break
-        if not ok:
-            continue
-        for pos, var, _ in fresh:
-            binding[var] = values[pos]
-        matched = True
-        if _tests_hold(tests, holds, binding, probe):
-            if after == n:
-                yield dict(binding)
-            else:
-                yield from _run(steps, after, state, typing, binding, probe)
-    for _, var, _ in fresh:
-        binding.pop(var, None)
-    if not matched and probe is not None:
-        probe.note(i, atom, binding)
-
-
-def _tests_hold(tests: tuple, holds, binding: dict[str, str], probe: Probe | None) -> bool:
-    for index, (_, atom, pred, getter, negated) in tests:
-        if holds(pred, getter(binding)) == negated:
-            if probe is not None:
-                probe.note(index, atom, binding)
-            return False
-    return True
 
 
 @dataclass(frozen=True)
@@ -435,10 +382,15 @@ def show_literal(atom: Atom, binding: Mapping[str, str]) -> str:
     return _show(atom, binding)
 
 
-def run_join(steps: tuple, i: int, state: State, typing: Typing, binding: dict[str, str]) -> Iterator[dict[str, str]]:
-    """`_run` without a probe, for the search's inner loop: the same steps in the same order, so the same
-    bindings in the same order (the probe is only needed to describe a failure, and the search re-runs the
-    join with one when it reports it). `binding` is extended in place and restored; copies are yielded."""
+def run_join(steps: tuple, i: int, state: State, typing: Typing, binding: dict[str, str],
+             probe: Probe | None = None) -> Iterator[dict[str, str]]:
+    """The join loop: every extension of `binding` by the steps from `i` on (`compile_join`), in a deterministic
+    order. `binding` is extended in place and restored; copies are yielded.
+
+    With a `probe`, the literal at which the join got furthest before failing is recorded (to explain a
+    failure); the shortcuts that skip candidates without testing each one (set algebra on one-argument scans,
+    the peek at the next look-up) are then off, so the probe sees every failure. The bindings, and their
+    order, are the same either way."""
     n = len(steps)
     facts = state.facts
     empty = _EMPTY_FACTS
@@ -446,7 +398,9 @@ def run_join(steps: tuple, i: int, state: State, typing: Typing, binding: dict[s
         step = steps[i]
         if step[0] != "test":
             break
-        if (step[3](binding) in facts.get(step[2], empty)) == step[4]:
+        if (step.args(binding) in facts.get(step.predicate, empty)) == step.negated:
+            if probe is not None:
+                probe.note(i, step.atom, binding)
             return
         i += 1
     if i == n:
@@ -458,22 +412,26 @@ def run_join(steps: tuple, i: int, state: State, typing: Typing, binding: dict[s
         _, var, type_name, tests = step
         for value in typing.objects_of_type(type_name):
             binding[var] = value
-            for _, (_, _, t_pred, getter, negated) in tests:
-                if (getter(binding) in facts.get(t_pred, empty)) == negated:
+            for index, test in tests:
+                if (test.args(binding) in facts.get(test.predicate, empty)) == test.negated:
+                    if probe is not None:
+                        probe.note(index, test.atom, binding)
                     break
             else:
                 if last:
                     yield dict(binding)
                 else:
-                    yield from run_join(steps, after, state, typing, binding)
+                    yield from run_join(steps, after, state, typing, binding, probe)
         binding.pop(var, None)
         return
     _, atom, pred, key, key_getter, checks, fresh, same, tests, fast, unary = step
     # `Typing.lookup` / `Typing.sorted_atoms` with their cache hit inlined
     pred_facts = facts.get(pred)
     if not pred_facts:           # (a state keeps no empty predicate)
+        if probe is not None:
+            probe.note(i, atom, binding)
         return
-    if unary is not None and fast:
+    if unary is not None and fast and probe is None:
         # the candidates that pass every test, found by intersections and differences of fact sets, in the
         # order the loop below would meet them (sorted): the same bindings, without a test per candidate
         passing = pred_facts
@@ -495,24 +453,30 @@ def run_join(steps: tuple, i: int, state: State, typing: Typing, binding: dict[s
         cached = typing._sorted.get(pred)
         candidates = cached[1] if cached is not None and cached[0] is pred_facts else typing.sorted_atoms(state, pred)
     if not candidates:
+        if probe is not None:
+            probe.note(i, atom, binding)
         return
     arity = len(atom.args)
     object_types = typing.object_types
-    # the tests' fact sets do not change during the loop: look them up once
-    checks_now = [(facts.get(t_pred, empty), getter, negated, direct) for t_pred, getter, negated, direct in fast]
+    # the tests' fact sets do not change during the loop: look them up once (with the test's index and literal,
+    # for the probe)
+    checks_now = [(facts.get(f.predicate, empty), f.args, f.negated, f.direct, index, test.atom)
+                  for f, (index, test) in zip(fast, tests)]
     # When the next step looks a literal up by a bound argument, an empty look-up (in the cached index) is seen
     # here, before a nested join is started for nothing.
     peek = None
-    if not last:
+    if not last and probe is None:
         nxt = steps[after]
-        if nxt[0] == "pos" and nxt[3] >= 0:
-            next_facts = facts.get(nxt[2])
+        if nxt[0] == "pos" and nxt.key >= 0:
+            next_facts = facts.get(nxt.predicate)
             if not next_facts:
                 return
-            cached = typing._index.get((nxt[2], nxt[3]))
+            cached = typing._index.get((nxt.predicate, nxt.key))
             if cached is not None and cached[0] is next_facts:
-                peek = (cached[1], nxt[4])
+                peek = (cached[1], nxt.key_value)
+    matched = False
     if len(fresh) == 1 and not checks and not same:
+        # the common case: one new variable, nothing else to compare
         pos, var, type_name = fresh[0]
         for values in candidates:
             if len(values) != arity:
@@ -522,38 +486,46 @@ def run_join(steps: tuple, i: int, state: State, typing: Typing, binding: dict[s
             if types is None or type_name not in types:
                 continue
             binding[var] = value
+            matched = True
             one = (value,)
-            for t_facts, getter, negated, direct in checks_now:
+            for t_facts, getter, negated, direct, index, t_atom in checks_now:
                 if ((one if direct else getter(binding)) in t_facts) == negated:
+                    if probe is not None:
+                        probe.note(index, t_atom, binding)
                     break
             else:
                 if last:
                     yield dict(binding)
                 elif peek is None or peek[1](binding) in peek[0]:
-                    yield from run_join(steps, after, state, typing, binding)
+                    yield from run_join(steps, after, state, typing, binding, probe)
         binding.pop(var, None)
-        return
-    for values in candidates:
-        if len(values) != arity:
-            continue
-        if checks and any(values[pos] != get(binding) for pos, get in checks):
-            continue
-        if same and any(values[a] != values[b] for a, b in same):
-            continue
-        for pos, var, type_name in fresh:
-            types = object_types.get(values[pos])
-            if types is None or type_name not in types:
-                break
-        else:
-            for pos, var, _ in fresh:
-                binding[var] = values[pos]
-            for t_facts, getter, negated, _ in checks_now:
-                if (getter(binding) in t_facts) == negated:
+    else:
+        for values in candidates:
+            if len(values) != arity:
+                continue
+            if checks and any(values[pos] != get(binding) for pos, get in checks):
+                continue
+            if same and any(values[a] != values[b] for a, b in same):
+                continue
+            for pos, var, type_name in fresh:
+                types = object_types.get(values[pos])
+                if types is None or type_name not in types:
                     break
             else:
-                if last:
-                    yield dict(binding)
-                elif peek is None or peek[1](binding) in peek[0]:
-                    yield from run_join(steps, after, state, typing, binding)
-    for _, var, _ in fresh:
-        binding.pop(var, None)
+                for pos, var, _ in fresh:
+                    binding[var] = values[pos]
+                matched = True
+                for t_facts, getter, negated, _, index, t_atom in checks_now:
+                    if (getter(binding) in t_facts) == negated:
+                        if probe is not None:
+                            probe.note(index, t_atom, binding)
+                        break
+                else:
+                    if last:
+                        yield dict(binding)
+                    elif peek is None or peek[1](binding) in peek[0]:
+                        yield from run_join(steps, after, state, typing, binding, probe)
+        for _, var, _ in fresh:
+            binding.pop(var, None)
+    if not matched and probe is not None:
+        probe.note(i, atom, binding)

@@ -26,7 +26,7 @@ from dsl.core import TaskInstance, TaskNetwork
 from dsl.htn.canon import parts_key
 from dsl.htn.decompose import decompose_parts
 from dsl.htn.compiled import CompiledOperator, compile_domain
-from dsl.htn.ground import Probe, _run, check_action, run_join, show_literal
+from dsl.htn.ground import Probe, check_action, run_join, show_literal
 from dsl.htn.result import Failure, GroundAction, Plan, build_tree
 from dsl.htn.depth_first import depth_first
 from dsl.htn.sequential import run_sequential, sequential_order
@@ -278,7 +278,7 @@ class _Search:
         def make() -> Failure:
             method = cm.method
             probe = Probe()
-            for _ in _run(cm.steps, 0, node.state, typing, dict(head), probe):
+            for _ in run_join(cm.steps, 0, node.state, typing, dict(head), probe):
                 pass
             literal = probe.literal
             text = show_literal(literal, probe.binding) if literal is not None else None

@@ -18,11 +18,10 @@ is iterative (an explicit stack), so a deep recursive decomposition is checked w
 from __future__ import annotations
 
 from operator import itemgetter
-from typing import Any, Mapping, Sequence
+from typing import Any, Mapping, NamedTuple, Sequence
 
 from dsl.core import Atom, Domain
 
-_TABLES = "_plancheck_verdict_tables"
 _NONE: list = []        # a missing "args" (never changed)
 
 
@@ -60,6 +59,52 @@ def closed_order(pairs) -> tuple[list, dict]:
     return sorted(closed), preds
 
 
+class OperatorRule(NamedTuple):
+    """An operator as the replay reads it: parameter types, preconditions ``(getter, negated)``, delete and
+    add getters (each builds a flat atom from ``args + constants``), the constants, parameter names, equality
+    constraints ``(left, right, negated)`` and forall effects ``(delete, predicate, variables, args, combos)``."""
+
+    types: tuple
+    pre: tuple
+    delete: tuple
+    add: tuple
+    constants: tuple
+    names: list
+    constraints: tuple
+    forall: tuple
+
+
+class MethodRule(NamedTuple):
+    """A method as the tree rules read it: its task and head variables, the variables' types, preconditions
+    ``(predicate, picker, negated)`` and constraints, subtasks ``(label, task, picker)``, the subtask labels,
+    and its order closed transitively with each label's predecessors (`closed_order`)."""
+
+    task: str
+    task_args: tuple
+    types: tuple
+    variables: frozenset
+    pre: tuple
+    constraints: tuple
+    subtasks: tuple
+    labels: frozenset
+    order: list
+    predecessors: dict
+
+
+class CheckedNode(NamedTuple):
+    """A tree node read from a JSON plan document, in the shape of the planner's `TreeNode` (so both are read
+    the same way, by position): label, (task, args), method (None for a leaf), binding pairs, at, step,
+    children."""
+
+    label: str
+    task: tuple
+    method: str | None
+    binding: tuple
+    at: int | None
+    step: int | None
+    children: tuple
+
+
 class _Tables:
     """What the verdict needs of one domain, computed once and kept on the (frozen) domain value."""
 
@@ -70,7 +115,7 @@ class _Tables:
         # the replayed state: a set of atoms as flat tuples ``(predicate, arg, …)``
         self.init = frozenset((a.predicate,) + tuple(a.args) for a in domain.init if not a.negated)
         self.compound = frozenset(domain.task_map)
-        self.ops: dict[str, tuple] = {}
+        self.ops: dict[str, OperatorRule] = {}
         for op in domain.operators:
             self.ops[op.name] = self._operator(op)
         self.methods = {m.name: self._method(m) for m in domain.methods}
@@ -78,7 +123,7 @@ class _Tables:
         self.affords: dict[tuple[str, str], bool] = {}
         self.restricted = frozenset(a for aff in domain.affordances for a in aff.actions)   # (others: always)
 
-    def _operator(self, op) -> tuple:
+    def _operator(self, op) -> OperatorRule:
         slots = {p.name: k for k, p in enumerate(op.params)}
         consts: list[str] = []
 
@@ -109,10 +154,10 @@ class _Tables:
                 combos = [c + (v,) for c in combos for v in pool]
             forall.append((effect.delete, effect.atom.predicate, tuple(p.name for p in effect.params),
                            effect.atom.args, tuple(combos)))
-        return (tuple(p.type for p in op.params), pre, dels, adds, tuple(consts), names, constraints,
-                tuple(forall))
+        return OperatorRule(tuple(p.type for p in op.params), pre, dels, adds, tuple(consts), names, constraints,
+                            tuple(forall))
 
-    def _method(self, m) -> tuple:
+    def _method(self, m) -> MethodRule:
         types: dict[str, str] = {}
         decl = self.domain.task_map.get(m.task)
         if decl is not None:
@@ -122,9 +167,9 @@ class _Tables:
         pre = tuple((a.predicate, picker(a.args, variables), a.negated) for a in m.pre)
         subs = tuple((s.label, s.task, picker(s.args, variables)) for s in m.subtasks)
         closed, preds = closed_order(m.order)
-        return (m.task, m.task_args, tuple(types.items()), frozenset(types), pre,
-                tuple((c.left, c.right, c.negated) for c in m.constraints), subs,
-                frozenset(s.label for s in m.subtasks), closed, preds)
+        return MethodRule(m.task, m.task_args, tuple(types.items()), frozenset(types), pre,
+                          tuple((c.left, c.right, c.negated) for c in m.constraints), subs,
+                          frozenset(s.label for s in m.subtasks), closed, preds)
 
     def closure(self, order: tuple) -> tuple:
         entry = self.closures.get(order)
@@ -141,10 +186,7 @@ class _Tables:
 
 
 def _tables(domain: Domain) -> _Tables:
-    tables = domain.__dict__.get(_TABLES)
-    if tables is None or tables.domain is not domain:
-        tables = domain.__dict__[_TABLES] = _Tables(domain)
-    return tables
+    return domain.memo("htn.verdict", _Tables)
 
 
 def _strings(value: Any) -> tuple[str, ...] | None:
@@ -244,7 +286,7 @@ def _read_nodes(roots: list) -> tuple | None:
     for entry in reversed(order):           # children before parents: freeze each node
         if entry[2] is not None:
             entry[6] = tuple(frozen[id(child)] for child in entry[6])
-        frozen[id(entry)] = tuple(entry)
+        frozen[id(entry)] = CheckedNode(*entry)
     return tuple(frozen[id(entry)] for entry in out)
 
 
@@ -348,7 +390,7 @@ def _valid(t: "_Tables", actions: Sequence, roots: Sequence, tasks: Mapping[str,
                 first = lo
             if last is None or hi > last:
                 last = hi
-        for a, b in method[8]:
+        for a, b in method.order:
             sa, sb = spans.get(a), spans.get(b)
             if sa is not None and sb is not None and sa[1] >= sb[0]:
                 return False
@@ -369,7 +411,7 @@ def _valid(t: "_Tables", actions: Sequence, roots: Sequence, tasks: Mapping[str,
         span = node_span[index]
         if at < parent_at or at < ready or (span is not None and at > span[0]):
             return False
-        preds = method[9]
+        preds = method.predecessors
         for label, child in kids:
             todo.append((child, max(ready, _earliest(label, preds, spans)) if label in preds else ready, at))
     # ---- replay from the initial state, method preconditions at their states
@@ -428,10 +470,10 @@ def _earliest(label: str, preds: Mapping[str, list[str]], spans: Mapping[str, tu
 
 def _methods_hold(checks: list, state: set) -> bool:
     for method, binding in checks:
-        for predicate, pick, negated in method[4]:
+        for predicate, pick, negated in method.pre:
             if (((predicate,) + pick(binding)) in state) == negated:
                 return False
-        for left, right, negated in method[5]:
+        for left, right, negated in method.constraints:
             if (binding.get(left, left) == binding.get(right, right)) == negated:
                 return False
     return True
