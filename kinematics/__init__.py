@@ -1,9 +1,10 @@
 """The robot: URDF → frozen numpy `Model`, batched FK and Jacobians, DLS control (seed 001, Eqs. 1–2),
 trapezoidal profiles (Fig. 12), Cartesian tracking, IK, the FCL collision world, and the executor of plans.
 
-    >>> from kinematics import load_urdf, fk                       # doctest: +SKIP
+    >>> import numpy as np, grammars                 # (the shipped arm; the application passes the path in)
     >>> model = load_urdf(grammars.path("robots", "lwa3.urdf"))
-    >>> poses = fk(model, model.random_configurations(10_000, rng))  # (10000, links, 4, 4)
+    >>> fk(model, model.random_configurations(10_000, np.random.default_rng(0))).shape[:2]
+    (10000, 14)
 
 Modules: `model` (the values), `urdf` (loading), `fk`, `control`, `profiles`, `tracking`, `ik`,
 `ik_batch`, `collision`, `scene` (object poses for a `.mg` domain), `executor` and `routines` (primitive actions).

@@ -162,7 +162,8 @@ def load_urdf(path: str | os.PathLike, package_dirs: Iterable[str | os.PathLike]
               load_meshes: bool = True) -> Model:
     """Read a URDF file into a frozen `Model`; raises `MgError` (file:line) on any problem.
 
-    >>> model = load_urdf(grammars.path("robots", "lwa3.urdf"))   # doctest: +SKIP
+    >>> import grammars
+    >>> model = load_urdf(grammars.path("robots", "lwa3.urdf"))
     >>> model.dof
     8
     """

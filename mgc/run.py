@@ -1,7 +1,8 @@
 """The `mgc run` pipeline: command → task network → plan → execution on the simulated arm → recognition.
 
-1. *translate*: the operator's command is parsed with the file's CCG lexicon (`dsl.ccg.parse_command`) into
-   a task network — or the network is given directly as tasks (``--task 'pick_up(block1)'``);
+1. *translate*: the operator's command is parsed with the file's CCG lexicon into a task network — or the
+   network is given directly as tasks (``--task 'pick_up(block1)'``), or, with neither, the file's own
+   ``init tasks`` are planned, as ``mgc plan`` does (`dsl.request.task_request`);
 2. *plan*: `dsl.htn.plan`, verified by the independent checker;
 3. *execute*: the primitive actions run on the LWA3 in simulation (`kinematics.execute`) through the motion
    registry below, with collision and joint-limit checks;
@@ -24,12 +25,10 @@ from typing import Callable, Sequence
 
 import dsl
 import grammars
-from dsl.ccg import parse_command
-from dsl.core import MgError, Span, error
-from dsl.htn import Plan, parse_task, plan, task_network
-from dsl.core import Domain
-from dsl.core import TaskNetwork
+from dsl.core import Domain, MgError, Span, TaskNetwork, error
+from dsl.htn import Plan, plan
 from dsl.recognize import Recognizer, Report
+from dsl.request import task_request
 from kinematics import Execution, execute, load_scene, load_urdf, make_simulation
 from kinematics import routines
 from kinematics import Scene
@@ -104,17 +103,6 @@ def find_scene(mg_path: str | Path, explicit: str | Path | None = None) -> Path:
                         "give one with --scene PATH (format: docs/cli.md, `mgc run`)"))
 
 
-def network_for(domain: Domain, command: str | None, tasks: Sequence[str], reading: int | None) -> TaskNetwork:
-    if tasks:
-        return task_network(domain, [parse_task(t) for t in tasks])
-    if not command:
-        raise MgError(error("E415", "give a command or --task", Span.unknown("<command line>")))
-    parsed = parse_command(domain, command, reading=reading)
-    if not parsed.ok:
-        raise MgError(list(parsed.errors))
-    return parsed.network
-
-
 def _check_scene_has_objects(found: Plan, scene: Scene) -> None:
     names = set(scene.objects) | set(scene.locations)
     missing = sorted({a for act in found.actions for a in act.args if a not in names})
@@ -129,7 +117,7 @@ def run_pipeline(mg_path: str | Path, command: str | None = None, tasks: Sequenc
                  progress: Callable[[int, int, str], None] | None = None) -> RunResult:
     """Translate, plan, execute and recognize; write the trajectory log and plot under `out` if given."""
     domain = dsl.load(mg_path)
-    network = network_for(domain, command, tasks, reading)
+    network = task_request(domain, command, tasks, reading=reading).require()
     found = plan(domain, network)
     scene = load_scene(find_scene(mg_path, scene_path))
     _check_scene_has_objects(found, scene)

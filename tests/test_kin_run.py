@@ -77,7 +77,7 @@ def test_run_text_summary(capsys):
 @pytest.mark.parametrize("argv,needle", [
     ([PICK_UP, "robot dance"], "dance"),
     ([PICK_UP, "--task", "pick_up(block1)", "--scene", "/nonexistent/scene.json"], "cannot read scene"),
-    ([PICK_UP], "give a command or --task"),
+    ([PICK_UP], "give a COMMAND or --task"),
 ])
 def test_run_errors_are_diagnostics(capsys, argv, needle):
     assert main(["run", *argv, "--no-progress"]) == 1

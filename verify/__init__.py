@@ -9,12 +9,12 @@ Public names:
 
 - `Artefact`: Something the report shows beside the results
 - `DEFAULT_PROVIDERS`: The providers `verify.run` consults, in order (the first that accepts a claim evaluates it)
-- `FORMATS`: TODO
+- `FORMATS`: the report formats: text, json, sarif, html
 - `PropertyProvider`: One family of properties
 - `Report`: Every result of one run, in order
 - `Result`: One property of one subject, decided (or not) with the evidence
 - `Rule`: A property the verifier knows, e.g
-- `Status`: TODO
+- `Status`: a result's status: pass, fail, error, skipped
 - `VerifyOptions`: Bounds and switches of a run
 - `render`: The report in format `fmt` (one of `FORMATS`)
 - `run`: Evaluate every claim of `domain` (in source order) and, unless ``options.builtins`` is False, every provider's built-in properties

@@ -12,12 +12,12 @@ Public names:
 
 - `CameraPose`: Where the camera hangs
 - `Intrinsics`: Pinhole intrinsics in pixels (the Kinect's by default) and the image size
-- `NoiseModel`: NoiseModel(depth_sigma
+- `NoiseModel`: the synthetic recordings' depth, colour and lighting noise
 - `PipelineOptions`: Tuning of the pipeline (never of the noise model)
-- `Recording`: An open recording
+- `Recording`: an open recording: header, frames, ground truth
 - `Result`: Symbols of one recording, with how long each stage took
 - `ScriptOptions`: Timing of the scripted demonstration, in frames, and the seed of its random placements
-- `SynthSummary`: SynthSummary(path
+- `SynthSummary`: what `synthesize` wrote: path, frames, the true symbols
 - `open_recording`: Open and check a recording
 - `random_sequence`: A random connected assembly of `bars` (inclusive range) default bars as a canonical symbol string
 - `read_sequence`: The demonstration in a SEQUENCE.txt file (symbols in the Fig

@@ -9,11 +9,11 @@ of a built graph (`dsl.assembly.layout`, Section VI.B in the corrected form).
 
 Public names:
 
-- `ARROW`: TODO
-- `BAR`: TODO
+- `ARROW`: the arrow of a connection symbol, ``→`` (``->`` is read too)
+- `BAR`: object type 0: a bar (Fig. 8's caption)
 - `bar_pose`: The pose of a bar from where its screws are
-- `BarKind`: A bar
-- `canonical_symbols`: `renumber` as strings
+- `BarKind`: a kind of bar: length, width, thickness, hole offsets, colour
+- `canonical_symbols`: `renumber`'s symbols as strings: the form in which demonstrations are compared
 - `CLOSURE_TOLERANCE`: Largest distance (m) between two holes one screw joins for a loop to count as closed
 - `Connection`: One connection symbol ``p.q-r→x.y-z``
 - `ConnectionGraph`: The assembly's connection graph (Section III.D) as a value
@@ -22,32 +22,32 @@ Public names:
 - `E_KIT`: A kit geometry file that is missing, not JSON, or lacks a field
 - `E_LAYOUT`: A connection graph whose closed loops cannot be laid out flat
 - `E_SYMBOL`: A connection symbol that is not of the form ``p.q-r→x.y-z``
-- `format_symbol`: TODO
+- `format_symbol`: a `Connection` as its symbol ``p.q-r→x.y-z``
 - `graph_diff`: Connections made and undone between two graphs over the same object identities
-- `graph_edges`: Section III.D edges
+- `graph_edges`: the Section III.D edges of a graph (object–point and connection edges)
 - `graph_from_symbols`: The graph after making every connection
-- `graph_nodes`: Section III.D nodes
-- `GraphDiff`: GraphDiff(added
+- `graph_nodes`: the Section III.D nodes of a graph (objects and connection points)
+- `GraphDiff`: the connections made and undone between two graphs
 - `Kit`: The construction set's geometry, loaded from `grammars/kit.json` by `load_kit`
 - `LAYOUT_ATTEMPTS`: Different start headings tried before the layout with the fewest conflicts is returned
 - `layout_conflicts`: Why a layout would be misread
-- `load_kit`: Read the kit geometry from `path` (the shipped one is ``grammars/kit.json``
-- `ObjectId`: ``p.q``
+- `load_kit`: read a kit geometry file (the shipped one is ``grammars/kit.json``)
+- `ObjectId`: ``p.q``: object type p and its number q among objects of that type
 - `parse_symbol`: ``"1.0-0→0.0-0"`` (or with ``->``) → `Connection`
 - `parse_symbols`: Every symbol of a demonstration
 - `plan_layout`: Poses of every object of `graph` when it is fully built, with the first bar's frame at `origin`
 - `point_position`: Where connection point `point` of an object at `pose` lies on the table
-- `PointRef`: ``p.q-r``
+- `PointRef`: ``p.q-r``: connection point r of object p.q
 - `Pose`: Planar pose of a part lying on the table
 - `renumber`: Number objects of each type in the order they join (Section IV.D) and fix each bar's direction
 - `Renumbering`: The result of `renumber`
 - `RIGHT_ANGLE_WEIGHT`: Weight (metres of closure error per unit cosine) of the preference for right angles between joined bars
 - `same_assembly`: Equality up to renumbering identical objects and turning bars end for end
-- `SCREW`: TODO
-- `SCREW_KIND`: TODO
+- `SCREW`: object type 1: a screw
+- `SCREW_KIND`: the kind name of every screw
 - `ScrewKind`: A screw seen from above
 - `to_networkx`: The graph as a `networkx.Graph` with ``label`` attributes on nodes and edges
-- `TYPE_NAMES`: TODO
+- `TYPE_NAMES`: object type → its name (``bar``, ``screw``)
 - `validate_connection`: Raise `MgError` unless `c` joins a screw's point 0 to an existing hole of a bar
 """
 from __future__ import annotations

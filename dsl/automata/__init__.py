@@ -45,7 +45,7 @@ Limits: `MAX_SUBSET_STATES`, `MAX_BRZOZOWSKI_STATES` and `MAX_REGEX_SIZE`; passi
 
 Public names:
 
-- `Concat`: Concat(items
+- `Concat`: regex concatenation of `items`
 - `Dfa`: A partial deterministic automaton
 - `EPS`: The label of an ε-transition in an `Nfa`
 - `Empty`: The empty language ∅ (written ``∅``)
@@ -54,53 +54,53 @@ Public names:
 - `MAX_REGEX_SIZE`: Most symbols and operators the expressions on the edges may hold together while states are eliminated
 - `MAX_SUBSET_STATES`: Most DFA states a subset construction may create
 - `Nfa`: A nondeterministic automaton with ε-moves
-- `Optional`: Optional(item
-- `Plus`: Plus(item
-- `Regex`: TODO
-- `Star`: Star(item
+- `Optional`: regex ``item?``
+- `Plus`: regex ``item+``
+- `Regex`: a regular expression over opaque symbols (any of the regex values)
+- `Star`: regex ``item*``
 - `Sym`: One symbol (an opaque token)
-- `Union`: Union(items
+- `Union`: regex union of `items`
 - `Word`: A word (string of the language)
 - `accepts`: True when the automaton accepts `word` (a sequence of symbols)
 - `as_dfa`: A `Dfa` for a `Dfa` (itself), an `Nfa` (subset construction) or a `Regex` (Thompson, then subset)
 - `brzozowski`: Brzozowski's double reversal, the seed's algorithm
 - `canonical`: Renumber canonically (BFS by ascending symbol), dropping unreachable states, and with `trim` also the states that cannot reach acceptance
 - `complement`: Σ* − L(a), where Σ is `alphabet` together with the automaton's own alphabet
-- `concatenate`: L(a)·L(b)
+- `concatenate`: the minimal DFA of L(a)·L(b)
 - `coreachable`: Boolean mask of states from which an accepting state can be reached
 - `determinize`: The subset construction
 - `dfa_to_nfa`: The same automaton seen as an `Nfa` (one start state, no ε)
-- `difference`: L(a) − L(b) (``minimal=False``
+- `difference`: the minimal DFA of L(a) − L(b)
 - `epsilon_closure`: The states reachable from `states` by ε-moves alone (including `states`)
-- `equivalent`: Whether L(a) = L(b)
+- `equivalent`: whether L(a) = L(b), with a shortest counterexample
 - `format_regex`: The text of `regex`, with the fewest parentheses the precedence needs
 - `format_symbol`: A symbol as written in a regex or `.mg` file
 - `from_strings`: The canonical trim minimal DFA accepting exactly `strings` (each a sequence of symbols)
 - `hopcroft`: Hopcroft's O(k·n·log n) partition refinement
-- `included`: Whether L(a) ⊆ L(b)
-- `intersection`: L(a) ∩ L(b)
+- `included`: whether L(a) ⊆ L(b), with a shortest counterexample
+- `intersection`: the minimal DFA of L(a) ∩ L(b)
 - `is_complete`: Every state has a move on every symbol of the alphabet (with `alphabet` added)
 - `is_deterministic`: One start state, no ε-move and at most one move per state and symbol
 - `is_empty`: True when the automaton accepts nothing
 - `is_finite`: True when the language is finite
 - `is_minimal`: No smaller partial DFA has the same language (the trim minimal DFA has as many states)
 - `is_trim`: Every state reachable from the start and (but the start) able to reach acceptance
-- `minimize`: The canonical trim minimal DFA of `automaton` by ``"hopcroft"`` (default) or ``"brzozowski"``
+- `minimize`: the canonical trim minimal DFA, by ``"hopcroft"`` (default) or ``"brzozowski"``
 - `parse_regex`: Parse `text` into a normal-form `Regex`
 - `reversal`: The reversed language {w reversed | w ∈ L(a)}
-- `reverse`: The reversal
+- `reverse`: the reversal of an automaton, as an NFA
 - `shortest_word`: The shortest (then least) accepted word, or None when the language is empty
-- `star`: L(a)*
-- `symmetric_difference`: L(a) △ L(b)
+- `star`: the minimal DFA of L(a)*
+- `symmetric_difference`: the minimal DFA of L(a) △ L(b)
 - `thompson`: The McNaughton–Yamada–Thompson NFA of `regex`
-- `to_dot`: DOT text
+- `to_dot`: an automaton as Graphviz DOT text
 - `to_regex`: A regular expression for the language of `dfa` (∅ for the empty language)
-- `union`: L(a) ∪ L(b)
+- `union`: the minimal DFA of L(a) ∪ L(b)
 - `regex_union`: Union in normal form (the regex constructor behind `union_regex`)
 - `with_alphabet`: The same automaton over a larger alphabet (symbol indices renumbered)
 - `word_regex`: The regular expression of one word
 - `words`: The accepted words of length ≤ `max_length` in length-then-lexicographic order (at most `limit`)
-- `IDENT`: TODO
+- `IDENT`: the pattern of a symbol written without quotes
 - `regex_concat`: Concatenation in normal form (nested concatenations flattened
 - `longest_word_length`: The length of the longest accepted word of a finite language (None when infinite or empty)
 """

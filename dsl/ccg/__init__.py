@@ -11,7 +11,7 @@ Public names:
 - `MAX_DERIVATIONS`: Most derivations listed by ``--all-derivations`` (their number can grow like the Catalan numbers)
 - `MAX_LF_SIZE`: Most nodes of one chart entry's logical form
 - `CommandParse`: What `parse_command` found
-- `Derivation`: One derivation tree
+- `Derivation`: one derivation tree of a reading (rule, children, category, λ-term)
 - `Reading`: One distinct logical form
 - `derivation_to_json`: ``{"rule", "category", "logical_form", "span"
 - `format_derivation`: The derivation as text in the seed's fraction style (see the module docstring)

@@ -2,74 +2,75 @@
 λ-terms (`dsl.core.lam`), CCG categories (`dsl.core.category`), task networks (`dsl.core.network`), the checked
 Domain IR (`dsl.core.ir`), and small utilities (the atomic writer, the collector pause).
 
-    >>> net = TaskNetwork.sequence([TaskInstance("pick_up", ("block1",))])
-    >>> str(net)
-    't1: pick_up(block1)'
+    >>> net = TaskNetwork.build([("t1", TaskInstance("pick_up", ("block1",)))])
+    >>> net.labels, str(net.alpha["t1"])
+    (('t1',), 'pick_up(block1)')
 
 Public names:
 
+- `DECLARATION_KEYWORDS`: the reserved words that start a top-level declaration
 - `Affordance`: The actions an object type affords (seed 000, Section V.D)
-- `App`: ``fn(args…)``
+- `App`: λ-term application ``fn(args…)``
 - `apply`: ``fn(args…)`` in canonical shape (flattened when the head is a name, curried otherwise)
-- `Assign`: Assign(target
-- `Atom`: A literal ``[not] p(a1, …)``
-- `Atomic`: An atomic category
+- `Assign`: a semantic rule's assignment ``target = expr``
+- `Atom`: a literal ``[not] p(a1, …)``
+- `Atomic`: an atomic CCG category, with optional features
 - `atomic_open`: A binary file that appears at `path` only when the ``with`` body finishes without an exception
 - `atomic_write`: Write `data` (text is UTF-8) to `path` atomically
 - `AutomatonDecl`: An automaton over opaque symbols, given as inline strings, a file of demonstrations, or a regex
 - `beta_normal`: The β-normal form of `t` by normal-order (leftmost-outermost) reduction, in canonical application shape
 - `BETA_STEP_LIMIT`: Most β-reductions `beta_normal` performs before giving up
-- `BinOp`: Arithmetic ``+ - * / ^``, comparison ``< <= > >= == !=``, logic ``and or``
+- `BinOp`: a binary expression: arithmetic, comparison or logic
 - `Call`: A call of a named function or predicate, resolved through a registry, never `eval`
-- `Category`: TODO
+- `Category`: a CCG category (any of the category values)
 - `Claim`: A verification claim ``check SUBJECT PROPERTY [ARGUMENT]``, evaluated by `verify`
-- `Const`: A constant
+- `Const`: a λ-term constant
 - `Constraint`: An equality ``x == y`` or inequality ``x != y`` (`negated`) between two variables or objects (HDDL's ``(= ?x ?y)`` / ``(not (= ?x ?y))``), tested once both sides are bound
 - `cyclic_gc_paused`: The block runs with the cyclic collector disabled (nested uses are fine)
 - `Diagnostic`: What went wrong and where
 - `Domain`: Everything one `.mg` file declares, checked
-- `error`: TODO
-- `Expr`: TODO
-- `ForallEffect`: ``add forall (x
+- `error`: an error `Diagnostic` with its code, message, span and notes
+- `Expr`: an expression of a Motion Grammar guard or rule (any of the expression values)
+- `ForallEffect`: an effect on every object of a type: ``add forall (x: t) p(x)``
 - `format_term`: The concrete syntax of `t` with minimal parentheses
 - `fresh_name`: `base` itself if not in `avoid`, else `base` with the smallest numeric suffix that is
 - `Functor`: ``result/argument`` (direction ``"/"``, looks right) or ``result\\argument`` (``"\\"``, looks left)
-- `GrammarDecl`: A Motion Grammar
-- `Guard`: ``[expr]``
-- `Lam`: Lam(var
-- `LexEntry`: A lexicon entry
+- `GrammarDecl`: a Motion Grammar declaration: its productions, guards and semantic actions
+- `Guard`: a guard ``[expr]`` of a production
+- `Lam`: a λ-abstraction ``\\x. body``
+- `LexEntry`: a lexicon entry: phrase, category and λ-term
 - `LimitExceeded`: An exponential algorithm passed its documented limit (states, chart items, search nodes, steps)
 - `MAX_DIAGNOSTICS`: At most this many diagnostics are reported for one file
 - `Method`: A method (Definition 4)
 - `MgError`: Raised by library entry points when input is bad
-- `Name`: Name(name
+- `Name`: a name in an expression (a sensor or a variable)
 - `names`: Every name written in `t`
 - `NonterminalRef`: ``<P(x_i, x_ws)>`` on the right of a production (or its head on the left, with parameter names)
 - `normalize_lf`: A logical form's normal form
-- `Num`: Num(value
-- `ObjectDecl`: ObjectDecl(name
+- `Num`: a number in an expression
+- `ObjectDecl`: an object and its type
 - `Operator`: A STRIPS operator (seed 000, Definition 1) with typed parameters
 - `Param`: A typed parameter of a predicate, operator, task or method variable
-- `PredicateDecl`: PredicateDecl(name
-- `Production`: Production(lhs
+- `PredicateDecl`: a predicate and its parameters
+- `Production`: a production of a Motion Grammar
 - `RecEntry`: A plan-recognition lexicon entry (seed 000, Section V.A)
 - `Recognition`: The recognition lexicon and its goal categories
 - `SemanticAction`: ``{close}``, ``{trapezoid(x0, xn)}`` (calls) or ``{x_r = …
-- `SetFunctor`: ``result\\{A, B}``
-- `Severity`: TODO
+- `SetFunctor`: a CCG category with set arguments ``result\\{A, B}``
+- `Severity`: error, warning or note
 - `size_exceeds`: True when `t` has more than `limit` nodes
 - `Span`: A region of a source file
 - `Subtask`: A labelled subtask of a method
-- `Symbol`: TODO
+- `Symbol`: a terminal or nonterminal of a production
 - `TaskDecl`: A compound task (seed 000, Definition 2)
-- `TaskInstance`: α(t)
+- `TaskInstance`: α(t): a task name and its arguments
 - `TaskNetwork`: T (the labels, in a stable order), α (label → `TaskInstance`) and ≺ (pairs of labels)
-- `Term`: TODO
+- `Term`: a λ-term (any of the term values)
 - `Terminal`: A token the sensors produce (a time event, an assembly symbol)
-- `TypeDecl`: A type
+- `TypeDecl`: a type and its supertype
 - `UnOp`: ``-e``, ``not e`` and the norm ``|e|`` (op ``"norm"``)
-- `Var`: Var(name
-- `warning`: TODO
+- `Var`: a λ-term variable
+- `warning`: a warning `Diagnostic`
 """
 from __future__ import annotations
 
@@ -85,8 +86,10 @@ from .ir import (Affordance, Assign, Atom, AutomatonDecl, BinOp, Call, Claim, Co
 from .lam import (App, apply, beta_normal, BETA_STEP_LIMIT, Const, format_term, fresh_name, Lam, names,
     normalize_lf, size_exceeds, Term, Var)
 from .network import TaskInstance, TaskNetwork
+from .keywords import DECLARATION_KEYWORDS
 
 __all__ = [
+    "DECLARATION_KEYWORDS",
     "Affordance", "App", "apply", "Assign", "Atom", "Atomic", "atomic_open", "atomic_write",
     "AutomatonDecl", "beta_normal", "BETA_STEP_LIMIT", "BinOp", "Call", "Category", "Claim", "Const",
     "Constraint", "cyclic_gc_paused", "Diagnostic", "Domain", "error", "Expr", "ForallEffect", "format_term",

@@ -7,42 +7,41 @@
 
 Public names:
 
-- `AffordanceNode`: AffordanceNode(type
+- `AffordanceNode`: an ``affordance TYPE: ACTION…`` declaration
 - `AutomatonNode`: `source` is ``"strings"``, ``"file"`` or ``"regex"``
-- `CAtomic`: CAtomic(name
-- `CFunctor`: CFunctor(result
-- `CategoryNode`: TODO
+- `CAtomic`: an atomic category as written
+- `CFunctor`: a slash category ``A/B`` or ``A\\B`` as written
+- `CategoryNode`: a category as written (any category node)
 - `ClaimNode`: ``check SUBJECT PROPERTY [ARG]`` (kind ``"property"``) or ``check [prog] φ`` / ``check <prog> φ`` (kind ``"box"`` / ``"diamond"``, with the program's calls and the formula as an expression)
-- `DECLARATION_KEYWORDS`: Reserved words that start a top-level declaration
-- `Decl`: TODO
-- `DomainNode`: DomainNode(name
-- `GrammarNode`: GrammarNode(name
+- `Decl`: a top-level declaration (any declaration node)
+- `DomainNode`: the ``domain NAME`` declaration
+- `GrammarNode`: a ``grammar NAME`` declaration with its productions
 - `Ident`: A name as written, with its place
-- `InitNode`: InitNode(literals
-- `LexEntryNode`: LexEntryNode(phrase
+- `InitNode`: an ``init`` declaration
+- `LexEntryNode`: a lexicon entry as written: phrase, category, λ-term
 - `LexError`: A character that starts no token, at code-point offset `pos`
-- `LexiconNode`: LexiconNode(entries
-- `LiteralNode`: LiteralNode(name
-- `MethodNode`: MethodNode(name
-- `Module`: A parsed file
+- `LexiconNode`: the ``lexicon`` block
+- `LiteralNode`: a literal ``[not] p(a, …)`` as written
+- `MethodNode`: a ``method`` declaration
+- `Module`: a parsed file: its declarations and syntax diagnostics
 - `NamesNode`: ``categories S, NP`` (kind ``"categories"``) or ``raisable NP`` (kind ``"raisable"``)
-- `ObjectsNode`: ObjectsNode(groups
-- `OperatorNode`: OperatorNode(name
-- `ParamNode`: ParamNode(name
-- `PredicatesNode`: PredicatesNode(sigs
-- `RecEntryNode`: RecEntryNode(action
-- `RecGoalsNode`: RecGoalsNode(names
-- `RecognizeNode`: RecognizeNode(items
+- `ObjectsNode`: an ``objects`` declaration
+- `OperatorNode`: an ``operator`` declaration
+- `ParamNode`: a typed parameter ``x: type``
+- `PredicatesNode`: a ``predicates`` declaration
+- `RecEntryNode`: a recognition lexicon entry ``ACTION : category``
+- `RecGoalsNode`: the ``goals`` line of a ``recognize`` block
+- `RecognizeNode`: the ``recognize`` block
 - `Source`: The part ``text[start:end]`` of a file that one parse reads (no copy is made)
-- `TLam`: ``\\x y
-- `TName`: TName(name
-- `TaskNode`: TaskNode(name
-- `TermNode`: TODO
-- `TypesNode`: TypesNode(items
+- `TLam`: a λ-abstraction ``\\x y. t`` as written
+- `TName`: a name in a λ-term as written
+- `TaskNode`: a ``task`` declaration
+- `TermNode`: a λ-term as written (any term node)
+- `TypesNode`: a ``types`` declaration
 - `grammar_literals`: Terminal name → its literal text, for the grammar's keyword and punctuation terminals
 - `category_value`: The `dsl.core.category` value of a syntax tree (features already sorted by the parser)
 - `check_file`: `check_source` on a file's bytes
-- `check_module`: Check a parsed file
+- `check_module`: check a parsed file: the Domain (None on errors) and every diagnostic
 - `check_source`: Parse and check `.mg` source
 - `decode_source`: UTF-8 text of `data` (a leading BOM dropped), or E006 at the first byte that is not UTF-8
 - `format_source`: The canonical layout of `text`
@@ -50,7 +49,7 @@ Public names:
 - `load`: The checked Domain of a `.mg` file
 - `loads`: The checked Domain of `.mg` source text
 - `parse_expr`: Parse a guard/rule expression
-- `parse_module`: Parse a whole file
+- `parse_module`: parse a whole file into a `Module` (every independent syntax error reported)
 - `split_declarations`: Offsets where top-level declarations start (a declaration keyword outside strings and comments)
 - `term_value`: The `dsl.core.lam` term of a syntax tree
 """
@@ -64,12 +63,12 @@ from .checker import check_module
 from .fmt import format_source
 from .lexer import LexError, Source
 from .loader import check_file, check_source, decode_source, load, loads
-from .parser import (category_value, DECLARATION_KEYWORDS, grammar, grammar_literals, parse_expr, parse_module,
+from .parser import (category_value, grammar, grammar_literals, parse_expr, parse_module,
     split_declarations, term_value)
 
 __all__ = [
     "AffordanceNode", "AutomatonNode", "category_value", "CategoryNode", "CAtomic",
-    "CFunctor", "check_file", "check_module", "check_source", "ClaimNode", "Decl", "DECLARATION_KEYWORDS",
+    "CFunctor", "check_file", "check_module", "check_source", "ClaimNode", "Decl",
     "decode_source", "DomainNode", "format_source", "grammar", "grammar_literals", "GrammarNode", "Ident", "InitNode", "LexEntryNode",
     "LexError", "LexiconNode", "LiteralNode", "load", "loads", "MethodNode", "Module", "NamesNode", "ObjectsNode",
     "OperatorNode", "ParamNode", "parse_expr", "parse_module", "PredicatesNode", "RecEntryNode", "RecGoalsNode",

@@ -23,9 +23,9 @@ Public names:
 - `format_ipc`: A verified `dsl.htn.Plan` in the IPC format (see the module docstring)
 - `parse_ipc`: Read the IPC format (text before ``==>`` and after ``<==`` is ignored, as the verifier does)
 - `to_document`: The plan document (`mgc plan --format json` shape) of a parsed IPC plan, for `dsl.htn.checker`
-- `IpcPlan`: The parsed format
+- `IpcPlan`: a plan in the IPC 2020 HTN format, parsed
 - `export_hddl`: HDDL domain and problem text for `domain`
-- `Exported`: Exported(domain_text
+- `Exported`: the HDDL domain and problem text of an export, with warnings
 - `hddl_to_mg`: `.mg` source for an HDDL domain and problem, already checked by the `.mg` front end (`dsl.loads`), with the import's warnings
 """
 from __future__ import annotations

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import re
 
-from dsl.frontend import DECLARATION_KEYWORDS
+from dsl.core import DECLARATION_KEYWORDS
 
 RESERVED = frozenset(DECLARATION_KEYWORDS) | {
     "pre", "add", "del", "vars", "order", "not", "forall", "tasks", "and", "or", "goals", "strings",

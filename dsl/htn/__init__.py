@@ -36,7 +36,7 @@ Public names:
 - `parse_task`: ``name(arg, …)`` or a bare ``name`` → `TaskInstance`
 - `task_network`: A network of the tasks with symbols ``t1, t2, …``, in sequence (``ordered``) or unordered
 - `check_network`: MgError (E301) listing every task that names nothing, has the wrong arity or ill-typed arguments
-- `State`: A set of ground atoms
+- `State`: a set of ground atoms (a STRIPS state)
 - `Plan`: A plan (the ground actions in order) with its decomposition tree and the network it solves
 - `TreeNode`: A node of the decomposition tree
 - `GroundAction`: One action of a plan, ``GO_TO(block1)`` (a named tuple
@@ -45,7 +45,7 @@ Public names:
 - `PlanLimitExceeded`: The node limit was reached before a plan was found
 - `MAX_NODES`: Search nodes (actions applied plus decompositions made) before the search gives up with "no plan within N nodes"
 - `MAX_DEPTH`: Steps on one branch (actions plus decompositions)
-- `Limits`: Limits(max_nodes
+- `Limits`: the search's node and depth limits
 - `Typing`: Type facts of one domain, precomputed once per search (objects' type closures, objects by type)
 - `apply_action`: The STRIPS successor of an applicable ground action
 - `check_plan`: Every problem of the plan document against `domain`

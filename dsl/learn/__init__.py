@@ -19,19 +19,19 @@ Writing
 
 Public names:
 
-- `GENERALIZING`: TODO
+- `GENERALIZING`: the learning methods that may accept strings beyond the sample
 - `Generalization`: What a generalization admits beyond the demonstrations, up to strings of length `bound`
 - `Learned`: The learned automaton (canonical trim minimal DFA), with the seed stages when they were built
 - `MAX_LISTED_STRINGS`: A finite language with more strings than this is written as a regular expression instead
-- `METHODS`: TODO
+- `METHODS`: every learning method `learn` accepts
 - `REPORT_LIMIT`: Most new strings a generalization report lists (their total number is always exact)
 - `Sample`: Positive (and optionally negative) demonstrations, each with the span of its line
 - `SeedStages`: Every stage of seed 001's pipeline for one set of strings (`subset` None when it was not built)
 - `automaton_block`: The ``automaton NAME strings …`` or ``automaton NAME regex …`` declaration for `dfa`
 - `count_words`: The exact number of accepted strings of length ≤ `max_length` (dynamic programming over lengths)
-- `edsm`: Blue-fringe EDSM
+- `edsm`: blue-fringe evidence-driven state merging (EDSM)
 - `generalization`: The strings of length ≤ `bound` that `learned` accepts and `demonstrations` does not
-- `is_valid_name`: True when `name` can follow ``automaton``
+- `is_valid_name`: whether `name` can follow ``automaton`` in a `.mg` file
 - `k_tails`: Merge prefix-tree states with equal k-tails
 - `learn`: Learn the canonical trim minimal DFA from `sample` by `method` (see the module docstring)
 - `mg_document`: A complete `.mg` file holding the automaton, with a comment saying where it came from
@@ -41,9 +41,9 @@ Public names:
 - `read_sample`: Read a file of demonstrations (and optionally a file of negative ones)
 - `repetition_regex`: `word` with every back-to-back run (≥ `min_repeats` copies of a block ≤ `max_block` long) as ``+``
 - `repetitions`: The union of the demonstrations with their repetitions generalized
-- `rpni`: RPNI
+- `rpni`: RPNI state merging from positive and negative strings
 - `seed_stages`: Regex, Thompson NFA, subset-construction DFA and minimum DFA (by `method`)
-- `union_regex`: Section V.A
+- `union_regex`: Section V.A: the union regex of the demonstration strings
 """
 from __future__ import annotations
 

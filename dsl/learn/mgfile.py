@@ -56,7 +56,7 @@ def _strings_block(name: str, listed) -> str:
 
 def is_valid_name(name: str) -> bool:
     """True when `name` can follow ``automaton``: an identifier and not a keyword of the language."""
-    from dsl.frontend import DECLARATION_KEYWORDS
+    from dsl.core import DECLARATION_KEYWORDS
     return bool(IDENT.match(name)) and name not in RESERVED_NAMES and name not in DECLARATION_KEYWORDS
 
 

@@ -22,12 +22,12 @@ Public names:
 - `OnlineParser`: The controller of one Motion Grammar run (see the module docstring)
 - `Refusal`: Raised by a registry action that will not do what it is asked (a colliding placement or path)
 - `Scope`: Name look-up through a chain of mappings, innermost first (production parameters, the controller's variables, the sensor readings, the constants)
-- `Supervisor`: Supervisor(dfa
-- `TraceEntry`: One parse event
+- `Supervisor`: a DFA that refuses the tokens it forbids (MGK's supervised parser)
+- `TraceEntry`: one parse event of the online parser (tick, token, production, rule)
 - `compile_expr`: A closure ``f(scope) -> value`` computing `expr`
 - `compile_grammar`: Check and compile `grammar` against `registry`
 - `evaluate`: Evaluate once (compiles on the fly
-- `production_text`: TODO
+- `production_text`: a production as `.mg` text
 - `run_offline`: Feed a sequence of sensor readings (each may carry ``"events"``) and collect the outputs
 - `task_grammar`: The combined grammar (see the module docstring)
 """

@@ -6,10 +6,10 @@ Public entry points: `Recognizer` (stepping `State` values, one `Report` per obs
 Public names:
 
 - `BEAM`: Most explanations kept after each observation (the most probable ones)
-- `Completed`: Completed(task
+- `Completed`: a task completed in some explanation, with its probability
 - `Derivation`: The derived lexicon and the warnings for the methods it cannot express
 - `Observation`: One observed ground action ``GO_TO(block1)``
-- `Pending`: Pending(goal
+- `Pending`: a goal started and incomplete in some explanation: probability, what it lacks, what may come next
 - `Recognizer`: Plan recognition over one domain's recognition lexicon
 - `Report`: What the recognizer says after one observation (the `--format json` object of `mgc recognize`)
 - `State`: The recognizer's state after some observations

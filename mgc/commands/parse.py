@@ -11,10 +11,10 @@ import sys
 
 from dsl.ccg import MAX_CHART_ITEMS, MAX_DERIVATIONS, MAX_LF_SIZE, CommandParse, derivation_to_json
 from dsl.ccg import format_derivation
-from dsl.ccg import parse_command
 from dsl.ccg import COMMAND_FILE
 from dsl.core import Diagnostic, MgError
 from dsl.core import format_term
+from dsl.request import task_request
 
 from mgc.commands._args import positive_int
 from mgc.output import emit_json, format_diagnostic
@@ -47,10 +47,10 @@ def run(args: argparse.Namespace) -> int:
         domain = dsl.load(args.file)
     except MgError as exc:
         return _render(args, CommandParse(args.text, (), (), tuple(exc.diagnostics)))
-    result = parse_command(domain, args.text, reading=args.reading, all_derivations=args.all_derivations,
+    request = task_request(domain, args.text, reading=args.reading, all_derivations=args.all_derivations,
                            max_chart_items=args.max_chart_items, max_derivations=args.max_derivations,
                            max_lf_size=args.max_lf_size)
-    return _render(args, result)
+    return _render(args, request.parse)
 
 
 def result_to_json(result: CommandParse, all_derivations: bool = False) -> dict:

@@ -17,7 +17,8 @@ import argparse
 import sys
 
 from dsl.core import Diagnostic, MgError, Span, error
-from dsl.htn import MAX_DEPTH, MAX_NODES, NoPlan, Plan, PlanLimitExceeded, parse_task, plan, task_network
+from dsl.htn import MAX_DEPTH, MAX_NODES, NoPlan, Plan, PlanLimitExceeded, plan
+from dsl.request import task_request
 
 from mgc.commands._args import positive_int
 from mgc.output import atomic_write, emit_json, json_text, print_diagnostics, read_json
@@ -78,22 +79,8 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _network(domain, args: argparse.Namespace):
-    if args.task and args.command:
-        raise MgError(error("E301", "give either a COMMAND or --task, not both", Span.unknown("<command line>")))
-    if args.task:
-        return task_network(domain, [parse_task(t) for t in args.task])
-    if not args.command:
-        if domain.network is not None:          # the file's own initial task network (``init tasks …``)
-            return domain.network
-        raise MgError(error("E301", "give a COMMAND or --task 'TASK(ARGS)' (the file has no `init tasks`)",
-                            Span.unknown("<command line>")))
-    from dsl.ccg import parse_command
-
-    parsed = parse_command(domain, args.command, reading=args.reading)
-    if not parsed.ok or parsed.network is None:
-        raise MgError(list(parsed.errors) or
-                      [error("E301", f"the command {args.command!r} gives no task network", Span.unknown("<command>"))])
-    return parsed.network
+    """The command, the --task terms, or the file's own ``init tasks`` (`dsl.request.task_request`)."""
+    return task_request(domain, args.command, args.task, reading=args.reading).require()
 
 
 def _print_plan(found: Plan) -> None:

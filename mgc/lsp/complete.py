@@ -16,7 +16,8 @@ from lark import Token
 from lark.exceptions import LarkError
 
 from dsl.frontend import LexError, Source
-from dsl.frontend import DECLARATION_KEYWORDS, grammar_literals, grammar, split_declarations
+from dsl.core import DECLARATION_KEYWORDS
+from dsl.frontend import grammar, grammar_literals, split_declarations
 
 from mgc.lsp.index import Index
 

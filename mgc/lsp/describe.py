@@ -16,7 +16,8 @@ from dsl.core import Domain
 from dsl.core import Atomic, Functor, SetFunctor
 from dsl.core import Span
 from dsl.core import format_term
-from dsl.frontend import DECLARATION_KEYWORDS, category_value, term_value
+from dsl.core import DECLARATION_KEYWORDS
+from dsl.frontend import category_value, term_value
 
 from mgc.lsp.index import Index, Occurrence
 

@@ -29,7 +29,7 @@ from pygls.uris import to_fs_path
 from dsl.frontend import ClaimNode, Module
 from dsl.core import Domain
 from dsl.core import Diagnostic, MgError, Severity, Span
-from dsl.frontend import DECLARATION_KEYWORDS
+from dsl.core import DECLARATION_KEYWORDS
 
 from mgc.lsp import describe
 from mgc.lsp.complete import complete

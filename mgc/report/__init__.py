@@ -3,42 +3,19 @@
 ``write_report(result, results)`` writes, atomically, the summary (`DemoResult.summary()`) and one
 self-contained HTML page (`mgc.report.html`) that embeds everything it shows — the PNG plots as base64, the
 DFA as inline SVG (`dfa_svg`, which the learning stage also writes as ``assembly/dfa.svg``).
+
+Public names:
+
+- `write_report`: write ``summary.json`` and ``report.html`` under the demo's output folder
+- `dfa_svg`: the DFA as SVG: Graphviz `dot` when it is on PATH, else the built-in layered drawing
+- `render_page`: the whole page from the demo's summary and the stages' results
+- `to_svg`: the built-in layered drawing of an automaton as SVG
+- `DOT_TIMEOUT`: seconds Graphviz may take to lay out the DFA before the built-in drawing is used instead
 """
 from __future__ import annotations
 
-import json
-import shutil
-import subprocess
+from .html import render_page
+from .svg import to_svg
+from .write import DOT_TIMEOUT, dfa_svg, write_report
 
-from mgc.output import atomic_write
-from mgc.report.html import render_page
-from mgc.report.svg import to_svg
-
-__all__ = ["dfa_svg", "render_page", "to_svg", "write_report"]
-
-DOT_TIMEOUT = 20.0
-"""Seconds Graphviz may take to lay out the DFA before the built-in drawing is used instead."""
-
-
-def dfa_svg(dfa, title: str = "") -> str:
-    """The DFA as SVG: Graphviz `dot` when it is on PATH, else the built-in layered drawing."""
-    dot = shutil.which("dot")
-    if dot is not None:
-        from dsl.automata import to_dot
-
-        try:
-            done = subprocess.run([dot, "-Tsvg"], input=to_dot(dfa, title or "dfa"), capture_output=True,
-                                  text=True, timeout=DOT_TIMEOUT, check=True)
-            text = done.stdout
-            return text[text.index("<svg"):]
-        except (OSError, subprocess.SubprocessError, ValueError):
-            pass
-    return to_svg(dfa.n_states, dfa.start, dfa.accepting, dfa.edges(), title)
-
-
-def write_report(result, results: dict) -> None:
-    """Write ``summary.json`` and ``report.html`` under the demo's output folder."""
-    out = result.options.out
-    summary = result.summary()
-    atomic_write(out / "summary.json", json.dumps(summary, ensure_ascii=False, indent=2) + "\n")
-    atomic_write(out / "report.html", render_page(summary, results))
+__all__ = ["DOT_TIMEOUT", "dfa_svg", "render_page", "to_svg", "write_report"]

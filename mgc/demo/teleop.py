@@ -12,7 +12,7 @@ from dsl.ccg import derivation_to_json, format_derivation, parse_command
 from dsl.htn import plan
 from dsl.core import format_term
 
-from mgc.demo import DemoContext, StageFailed
+from mgc.demo.context import DemoContext, StageFailed
 from mgc.run import run_pipeline
 
 COMMAND = "robot pick up the wooden block from the ground"

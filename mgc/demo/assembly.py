@@ -20,7 +20,7 @@ from dsl.automata import equivalent, format_regex
 from dsl.learn import mg_document, read_demonstrations, seed_stages
 
 from mgc import shipped
-from mgc.demo import DemoContext, StageFailed
+from mgc.demo.context import DemoContext, StageFailed
 from mgc.output import atomic_write
 from mgc.report import dfa_svg
 from mgc.simulate import automaton_dfa, simulate
