@@ -8,6 +8,7 @@ Domain IR (`dsl.core.ir`), and small utilities (the atomic writer, the collector
 
 Public names:
 
+- `CODES`: the front end's diagnostic codes with a one-line meaning each (a code never changes meaning)
 - `DECLARATION_KEYWORDS`: the reserved words that start a top-level declaration
 - `Affordance`: The actions an object type affords (seed 000, Section V.D)
 - `App`: λ-term application ``fn(args…)``
@@ -75,7 +76,7 @@ Public names:
 from __future__ import annotations
 
 from .category import Atomic, Category, Functor, SetFunctor
-from .codes import MAX_DIAGNOSTICS
+from .codes import CODES, MAX_DIAGNOSTICS
 from .diagnostics import Diagnostic, error, LimitExceeded, MgError, Severity, Span, warning
 from .files import atomic_open, atomic_write
 from .gcpause import cyclic_gc_paused
@@ -89,7 +90,7 @@ from .network import TaskInstance, TaskNetwork
 from .keywords import DECLARATION_KEYWORDS
 
 __all__ = [
-    "DECLARATION_KEYWORDS",
+    "CODES", "DECLARATION_KEYWORDS",
     "Affordance", "App", "apply", "Assign", "Atom", "Atomic", "atomic_open", "atomic_write",
     "AutomatonDecl", "beta_normal", "BETA_STEP_LIMIT", "BinOp", "Call", "Category", "Claim", "Const",
     "Constraint", "cyclic_gc_paused", "Diagnostic", "Domain", "error", "Expr", "ForallEffect", "format_term",

@@ -7,6 +7,10 @@
 
 Public names:
 
+- `parse_term`: a λ-term from text (``\\x. pick_up(x)``)
+- `parse_category`: a CCG category from text (``S/NP``, ``(S\\NP)\\{A, B}``)
+- `MAX_NESTING_DEPTH`: the deepest nesting accepted in one declaration or λ-term (E005)
+- `BUILTIN_CONSTANTS`: the λ-term constants every lexicon may use (``seq``, ``and``, ``the``, ``from``…)
 - `AffordanceNode`: an ``affordance TYPE: ACTION…`` declaration
 - `AutomatonNode`: `source` is ``"strings"``, ``"file"`` or ``"regex"``
 - `CAtomic`: an atomic category as written
@@ -63,10 +67,13 @@ from .checker import check_module
 from .fmt import format_source
 from .lexer import LexError, Source
 from .loader import check_file, check_source, decode_source, load, loads
-from .parser import (category_value, grammar, grammar_literals, parse_expr, parse_module,
-    split_declarations, term_value)
+from .parser import (category_value, grammar, grammar_literals, parse_category, parse_expr, parse_module,
+    parse_term, split_declarations, term_value)
+from .builder import MAX_NESTING_DEPTH
+from .check_language import BUILTIN_CONSTANTS
 
 __all__ = [
+    "BUILTIN_CONSTANTS", "MAX_NESTING_DEPTH", "parse_category", "parse_term",
     "AffordanceNode", "AutomatonNode", "category_value", "CategoryNode", "CAtomic",
     "CFunctor", "check_file", "check_module", "check_source", "ClaimNode", "Decl",
     "decode_source", "DomainNode", "format_source", "grammar", "grammar_literals", "GrammarNode", "Ident", "InitNode", "LexEntryNode",
