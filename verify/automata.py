@@ -10,17 +10,17 @@ do not depend on the stage. A specification is another automaton's name or a reg
 from __future__ import annotations
 
 from collections import deque
-from pathlib import Path
 from typing import Callable, Iterable
 
-from dsl.automata import (Dfa, Nfa, Regex, accepts, determinize, equivalent, format_regex, from_strings,
+from dsl.automata import (Dfa, Nfa, Regex, accepts, determinize, equivalent, format_regex,
                           included, is_deterministic, is_minimal, minimize, parse_regex, shortest_word, thompson,
                           to_dot, word_regex, words)
 from dsl.automata import regex_union
 from dsl.core import MgError, Span, error
 from dsl.core import AutomatonDecl, Claim
+from dsl.learn import automaton_dfa, automaton_strings
 
-from verify.context import Context, Unavailable, error_result, result
+from verify.context import Context, error_result, result
 from verify.result import Artefact, Result, Rule
 
 STAGES = {"nfa": "NFA", "dfa": "DFA (subset construction)", "min": "minimum DFA", "minimal": "minimum DFA"}
@@ -60,23 +60,8 @@ def decl_regex(decl: AutomatonDecl, ctx: Context) -> Regex:
 
 
 def decl_strings(decl: AutomatonDecl, ctx: Context) -> tuple[tuple[str, ...], ...]:
-    if decl.source == "strings":
-        return decl.strings
-    if decl.source == "file":
-        return ctx.memo(("strings", decl.name), lambda: _read_demonstrations(decl, ctx))
-    raise MgError([error("E701", f"automaton {decl.name} is a regular expression, not strings", decl.span)])
-
-
-def _read_demonstrations(decl: AutomatonDecl, ctx: Context) -> tuple[tuple[str, ...], ...]:
-    path = Path(decl.path or "")
-    if not path.is_absolute() and not path.exists():  # the checker resolves paths; IR built by hand may not
-        path = ctx.base_dir / path
-    try:  # the learning engineer's reader (Fig. 8's format, or JSON)
-        from dsl.learn import read_demonstrations
-    except ImportError:
-        raise Unavailable([error("E701", f"automaton {decl.name}: reading demonstration files needs dsl.learn, "
-                                         "which is not available", decl.span)]) from None
-    return tuple(tuple(w) for w in read_demonstrations(str(path)))
+    """The strings of a declaration (a demonstrations file read once per run; `dsl.learn.automaton_strings`)."""
+    return ctx.memo(("strings", decl.name), lambda: automaton_strings(decl, ctx.base_dir))
 
 
 def minimum(automaton: Dfa | Nfa) -> Dfa:
@@ -93,9 +78,7 @@ def stage(decl: AutomatonDecl, name: str, ctx: Context) -> Dfa | Nfa:
             return thompson(decl_regex(decl, ctx))
         if name == "dfa":
             return determinize(stage(decl, "nfa", ctx))
-        if decl.source != "regex":
-            return from_strings(decl_strings(decl, ctx))
-        return minimum(stage(decl, "nfa", ctx))
+        return automaton_dfa(decl, ctx.base_dir, method="hopcroft")
 
     return ctx.memo(("automaton", decl.name, name), build)
 

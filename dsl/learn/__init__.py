@@ -17,6 +17,10 @@ Learning and generalizing
 Writing
     ``automaton_block(name, dfa)`` / ``mg_document(name, dfa, …)``: `.mg` source text.
 
+Reading back
+    ``automaton_dfa(decl, base_dir=None, method="hopcroft") -> Dfa``: an ``automaton`` declaration's minimum
+    DFA (what `mgc simulate`, `mgc verify` and `mgc demo` run), ``automaton_strings(decl, base_dir)``.
+
 Public names:
 
 - `GENERALIZING`: the learning methods that may accept strings beyond the sample
@@ -28,6 +32,8 @@ Public names:
 - `Sample`: Positive (and optionally negative) demonstrations, each with the span of its line
 - `SeedStages`: Every stage of seed 001's pipeline for one set of strings (`subset` None when it was not built)
 - `automaton_block`: The ``automaton NAME strings …`` or ``automaton NAME regex …`` declaration for `dfa`
+- `automaton_dfa`: The canonical trim minimal DFA of an ``automaton`` declaration (strings, demonstrations, regex)
+- `automaton_strings`: The strings of a ``strings`` declaration, or the demonstrations of a ``learned from`` one
 - `count_words`: The exact number of accepted strings of length ≤ `max_length` (dynamic programming over lengths)
 - `edsm`: blue-fringe evidence-driven state merging (EDSM)
 - `generalization`: The strings of length ≤ `bound` that `learned` accepts and `demonstrations` does not
@@ -47,6 +53,7 @@ Public names:
 """
 from __future__ import annotations
 
+from .declaration import automaton_dfa, automaton_strings
 from .demos import parse_demonstrations, read_demonstrations, read_sample, Sample
 from .merging import edsm, k_tails, prefix_tree, rpni
 from .mgfile import automaton_block, is_valid_name, MAX_LISTED_STRINGS, mg_document
@@ -55,7 +62,8 @@ from .pipeline import (count_words, Generalization, generalization, GENERALIZING
 from .repetition import repetition_regex, repetitions
 
 __all__ = [
-    "automaton_block", "count_words", "edsm", "Generalization", "generalization", "GENERALIZING",
+    "automaton_block", "automaton_dfa", "automaton_strings", "count_words", "edsm", "Generalization",
+    "generalization", "GENERALIZING",
     "is_valid_name", "k_tails", "learn", "Learned", "MAX_LISTED_STRINGS", "METHODS", "mg_document",
     "parse_demonstrations", "prefix_tree", "read_demonstrations", "read_sample", "repetition_regex",
     "repetitions", "REPORT_LIMIT", "rpni", "Sample", "seed_stages", "SeedStages", "union_regex",

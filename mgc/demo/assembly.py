@@ -17,13 +17,13 @@ from pathlib import Path
 import verify
 from dsl import load
 from dsl.automata import equivalent, format_regex
-from dsl.learn import mg_document, read_demonstrations, seed_stages
+from dsl.learn import automaton_dfa, mg_document, read_demonstrations, seed_stages
 
 from mgc import shipped
 from mgc.demo.context import DemoContext, StageFailed
 from mgc.output import atomic_write
 from mgc.report import dfa_svg
-from mgc.simulate import automaton_dfa, simulate
+from mgc.simulate import simulate
 
 GRAMMAR = "assembly.mg"
 DEMONSTRATIONS = ("demos", "fig8.txt")
