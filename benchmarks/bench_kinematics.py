@@ -22,8 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from kinematics import CollisionWorld, Geometry, fk, jacobian, load_urdf, solve_ik, solve_ik_batch
-from kinematics.fk import fk_buffer
+from kinematics import CollisionWorld, Geometry, fk, fk_buffer, jacobian, load_urdf, solve_ik, solve_ik_batch
 from kinematics.collision import fcl_geometry
 from kinematics.ik import IK_GAINS, IK_MAX_ITERATIONS, IK_RESTARTS, IK_STALL, IK_STEP, _limited_step
 from kinematics.scene import pose_from

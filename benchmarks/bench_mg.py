@@ -21,7 +21,7 @@ import dsl
 import grammars
 from dsl.mg import OnlineParser, compile_grammar
 from kinematics import Gains, fk, load_urdf
-from kinematics.assembly_world import HOME, MoveProfile, eq2_velocity, pose_of, x4_of
+from kinematics.assembly import HOME, MoveProfile, eq2_velocity, pose_of, x4_of
 from kinematics.profiles import CartesianProfile
 from kinematics.task_control import ArmChain
 from kinematics.tracking import track

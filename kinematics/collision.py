@@ -18,7 +18,7 @@ from typing import Iterable, Mapping
 import fcl
 import numpy as np
 
-from kinematics.fk import fk
+from kinematics.forward import fk
 from kinematics.model import Geometry, Model
 
 PATH_STEP = 0.01
@@ -43,6 +43,15 @@ class Contact:
 
     def to_json(self) -> dict:
         return {"a": self.a, "b": self.b, "depth": self.depth, "point": list(self.point)}
+
+
+def format_contacts(contacts: Iterable[Contact]) -> str:
+    """The pairs in contact as one phrase, for a message: ``"bar0 and table; screw1 and finger_left"``.
+
+    >>> format_contacts([Contact("bar0", "table", 0.001, (0.0, 0.0, 0.0))])
+    'bar0 and table'
+    """
+    return "; ".join(f"{c.a} and {c.b}" for c in contacts)
 
 
 @dataclass(frozen=True)

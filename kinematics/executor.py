@@ -22,7 +22,7 @@ from dsl.core import MgError, Span, error
 
 from kinematics.collision import CollisionWorld, densify, pair
 from kinematics.control import Gains
-from kinematics.fk import fk
+from kinematics.forward import fk
 from kinematics.model import PRISMATIC, Model
 from kinematics.scene import Scene
 from kinematics.tracking import CONTROL_RATE, EPS_ORIENTATION, EPS_POSITION
@@ -114,6 +114,8 @@ def make_simulation(scene: Scene, model: Model, settings: MotionSettings = Motio
 
 
 def initial_state(sim: Simulation) -> SimState:
+    """The world before the first action: the arm at the scene's ``home`` (the zero pose when it names none),
+    every object at its scene pose, nothing grasped."""
     home = sim.model.zero() if sim.scene.home is None else np.asarray(sim.scene.home, dtype=float)
     if home.shape != (sim.model.dof,):
         raise MgError(error("E413", f"scene home has {home.size} joint values, robot {sim.model.name!r} has "

@@ -4,6 +4,15 @@ Each iteration is one step of ``q̇ = J† K_x (x_r − x) − (I − J⁺J) K_q
 clipped into the joint limits; a run that stalls starts again from a random configuration inside the limits.
 The null-space term pulls toward `q_rest` — the zero pose when the gains do not name one and the limits
 contain it, otherwise the middle of the limits.
+
+`solve_ik` solves one target; `solve_ik_batch` runs the same algorithm for many targets with every attempt
+in one batch: each target runs `seeds` attempts side by side (the first from `q0`, the others from random
+configurations inside the limits); one iteration advances every live attempt of every target with one
+batched `fk`, one batched `jacobian` and one batched damped least-squares solve (Eq. 1 with the law of Eq. 2
+at a constant reference, K_x = I, no null-space term). A coordinate on a limit that the step would push past
+it is frozen (its Jacobian column masked), as in `solve_ik`. An attempt that stalls for `IK_STALL`
+iterations or reaches `max_iterations` is replaced by a new random one while the target has attempts left
+(``restarts + 1`` in all); a target is done at its first attempt within tolerance.
 """
 from __future__ import annotations
 
@@ -12,7 +21,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from kinematics.control import Gains, control_law, pose_error
-from kinematics.fk import fk, jacobian
+from kinematics.forward import fk, jacobian
 from kinematics.model import Model
 
 IK_MAX_ITERATIONS = 100
@@ -31,6 +40,13 @@ IK_GAINS = Gains(k_x=1.0, k_q=0.0, damping=1e-6)
 """A unit task gain makes each iteration a (damped) Gauss-Newton step. No null-space pull by default: its
 second-order leak into the task turns the quadratic convergence into a linear one at tight tolerances; pass
 gains with ``k_q > 0`` to prefer solutions near `q_rest`."""
+
+IK_SEEDS = 4
+"""Attempts per target running side by side: enough that most targets need no restart, few enough that the
+batch does not carry many attempts of targets already solved."""
+
+FREEZE_PASSES = 3
+"""Rounds of freezing coordinates that a step pushes past their limits (each round re-solves the step)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -119,3 +135,100 @@ def solve_ik(model: Model, target: np.ndarray, link: str | int, q0: np.ndarray |
                 if stalled >= IK_STALL:
                     break
     return IkResult(False, best[1], iterations, restarts + 1, best[2], best[3])
+
+
+def _steps(jac: np.ndarray, error: np.ndarray, q: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+           damping: float) -> np.ndarray:
+    """Batched DLS steps ``J_fᵀ (J_f J_fᵀ + λI)⁻¹ e`` with frozen columns of J masked to zero."""
+    free = np.ones(q.shape, dtype=bool)
+    eye = np.eye(jac.shape[1])
+    step = np.zeros(q.shape)
+    for _ in range(FREEZE_PASSES):
+        masked = jac * free[:, None, :]
+        gram = masked @ np.swapaxes(masked, 1, 2) + damping * eye
+        step = np.einsum("bij,bi->bj", masked, np.linalg.solve(gram, error[..., None])[..., 0])
+        blocked = free & (((q <= lo + 1e-12) & (step < 0)) | ((q >= hi - 1e-12) & (step > 0)))
+        if not blocked.any():
+            break
+        free &= ~blocked
+    return np.where(free, step, 0.0)
+
+
+def solve_ik_batch(model: Model, targets: np.ndarray, link: str | int, q0: np.ndarray | None = None, *,
+                   seeds: int = IK_SEEDS, rng: np.random.Generator | None = None,
+                   restarts: int = IK_RESTARTS, max_iterations: int = IK_MAX_ITERATIONS, tol: float = 1e-6,
+                   tol_rot: float = 1e-6, damping: float = IK_GAINS.damping) -> list[IkResult]:
+    """One `IkResult` per 4×4 target of `targets` (M, 4, 4); coordinates outside `link`'s chain keep q0.
+
+    `iterations` of a result counts the steps of all its attempts; `attempts` how many were started.
+    """
+    targets = np.asarray(targets, dtype=float).reshape(-1, 4, 4)
+    m = len(targets)
+    k = model.link_index(link)
+    dofs = model.chain_dofs(k)
+    lo, hi = model.lower[dofs], model.upper[dofs]
+    rng = rng if rng is not None else np.random.default_rng(0)
+    base = model.zero() if q0 is None else np.array(q0, dtype=float)
+    seeds = max(1, min(seeds, restarts + 1))
+
+    owner = np.repeat(np.arange(m), seeds)                 # target of each attempt row
+    q = np.tile(base, (m * seeds, 1))
+    fresh = np.arange(m * seeds) % seeds != 0
+    q[np.ix_(fresh, dofs)] = model.random_configurations(int(fresh.sum()), rng)[:, dofs]
+    steps_taken = np.zeros(m * seeds, dtype=int)           # in the current attempt
+    best_attempt = np.full(m * seeds, np.inf)
+    stalled = np.zeros(m * seeds, dtype=int)
+    live = np.ones(m * seeds, dtype=bool)
+    started = np.full(m, seeds)
+    iterations = np.zeros(m, dtype=int)
+    done = np.zeros(m, dtype=bool)
+    best = [(np.inf, base.copy(), np.inf, np.inf)] * m
+    results: list[IkResult | None] = [None] * m
+
+    while live.any():
+        rows = np.flatnonzero(live)
+        poses = fk(model, q[rows])
+        error = pose_error(poses[:, k], targets[owner[rows]])
+        ep = np.linalg.norm(error[:, :3], axis=1)
+        eo = np.linalg.norm(error[:, 3:], axis=1)
+        for j, r in enumerate(rows):
+            t = owner[r]
+            if ep[j] + eo[j] < best[t][0]:
+                best[t] = (ep[j] + eo[j], q[r].copy(), float(ep[j]), float(eo[j]))
+        solved = (ep < tol) & (eo < tol_rot)
+        for j in np.flatnonzero(solved):
+            t = owner[rows[j]]
+            if not done[t]:
+                done[t] = True
+                results[t] = IkResult(True, q[rows[j]].copy(), int(iterations[t]), int(started[t]),
+                                      float(ep[j]), float(eo[j]))
+        live[rows[done[owner[rows]]]] = False
+        keep = ~done[owner[rows]]
+        rows, error, ep, eo = rows[keep], error[keep], ep[keep], eo[keep]
+        if len(rows) == 0:
+            break
+        np.add.at(iterations, owner[rows], 1)
+        jac = jacobian(model, q[rows], k, poses=poses[keep])[:, :, dofs]
+        step = _steps(jac, error, q[np.ix_(rows, dofs)], lo, hi, damping)
+        norm = np.linalg.norm(step, axis=1, keepdims=True)
+        step *= np.minimum(1.0, IK_STEP / np.maximum(norm, 1e-300))
+        q[np.ix_(rows, dofs)] = np.clip(q[np.ix_(rows, dofs)] + step, lo, hi)
+        progress = ep + eo < best_attempt[rows] - 1e-12
+        best_attempt[rows] = np.where(progress, ep + eo, best_attempt[rows])
+        stalled[rows] = np.where(progress, 0, stalled[rows] + 1)
+        steps_taken[rows] += 1
+        over = rows[(stalled[rows] >= IK_STALL) | (steps_taken[rows] >= max_iterations)]
+        for r in over:
+            t = owner[r]
+            if started[t] < restarts + 1:
+                started[t] += 1
+                q[r] = base
+                q[r, dofs] = model.random_configurations(1, rng)[0][dofs]
+                steps_taken[r], stalled[r], best_attempt[r] = 0, 0, np.inf
+            else:
+                live[r] = False
+    for t in range(m):
+        if results[t] is None:
+            _, q_best, ep_best, eo_best = best[t]
+            results[t] = IkResult(False, q_best, int(iterations[t]), int(started[t]), ep_best, eo_best)
+    return results

@@ -1,8 +1,9 @@
 """Motion routines for the primitive actions of seed 000 (and pick/place of seed 001, Fig. 13).
 
 Every routine has the signature ``routine(sim, state, args) -> Segment`` (see `kinematics.executor`) and is
-bound to an action name by the application's registry. Cartesian moves are trapezoidal profiles (Fig. 12)
-tracked with Eq. (2) and end on the guard ``|x − x_r| < ε``; finger moves are linear at a fixed speed.
+bound to an action name by the application's registry (`MOTION_ROUTINES` holds them by the action they
+perform). Cartesian moves are trapezoidal profiles (Fig. 12) tracked with Eq. (2) and end on the guard
+``|x − x_r| < ε``; finger moves are linear at a fixed speed.
 
     GO_TO(o)          the hand above o (a hover height above its top), fingers open  → near(o)
     SEARCH(o)         hold still for a moment and locate o in the scene               → located(o)
@@ -18,12 +19,12 @@ y axis, the TCP at the object's centre.
 """
 from __future__ import annotations
 
-from typing import Callable
+from typing import Callable, NamedTuple
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from kinematics.executor import Segment, SimState, Simulation, grasp_contacts
+from kinematics.executor import Routine, Segment, SimState, Simulation, grasp_contacts
 from kinematics.profiles import CartesianProfile
 from kinematics.tracking import track
 
@@ -223,3 +224,21 @@ def pick(sim: Simulation, state: SimState, args: tuple[str, ...]) -> Segment:
     """PICK(o): the whole pick-up of seed 000 as one routine."""
     return _chain(sim, state, [lambda s, f=f: f(sim, s, args)
                                for f in (go_to, search, move_hand_to, close_fingers, move_hand_up)])
+
+
+class MotionRoutines(NamedTuple):
+    """The motion routines, one field per primitive action of the module docstring: what an application binds
+    its action names to (``{"GO_TO": MOTION_ROUTINES.go_to, …}``, the registry `execute` takes)."""
+
+    go_to: Routine
+    search: Routine
+    move_hand_to: Routine
+    close_fingers: Routine
+    move_hand_up: Routine
+    open_fingers: Routine
+    place: Routine
+    pick: Routine
+
+
+MOTION_ROUTINES = MotionRoutines(go_to, search, move_hand_to, close_fingers, move_hand_up, open_fingers, place, pick)
+"""Every routine of this module, by the name of the primitive action it performs."""

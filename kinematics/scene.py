@@ -55,6 +55,9 @@ class SceneObject:
 
 @dataclass(frozen=True, eq=False)
 class Scene:
+    """A scene file read: the robot's URDF and TCP link, its home configuration (None: the zero pose), the
+    task objects, named locations, the contacts allowed by design, and the file it came from."""
+
     robot: Path
     tcp: str
     home: tuple[float, ...] | None

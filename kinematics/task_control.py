@@ -1,6 +1,6 @@
 """Eq. (2) for one configuration at control-loop speed: the serial chain of one link, precomputed once.
 
-`kinematics.control` and `kinematics.fk` are general (batched, any tree); a controller ticking at 1 kHz needs
+`kinematics.control` and `kinematics.forward` are general (batched, any tree); a controller ticking at 1 kHz needs
 the same quantities for one configuration with as little Python per tick as possible. `ArmChain` keeps the
 chain's joint indices, axes and Jacobian columns; `chain_jacobian` is the world-aligned Jacobian in a handful
 of vectorized operations; `rotation_log` is ``log(R)`` as a rotation vector (scipy only near π);

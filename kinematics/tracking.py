@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from kinematics.control import Gains, control_law, pose_error
-from kinematics.fk import fk, jacobian
+from kinematics.forward import fk, jacobian
 from kinematics.model import Model
 from kinematics.profiles import CartesianProfile
 

@@ -1,18 +1,19 @@
 """The registry that binds the names of the pick-and-place Motion Grammar to the simulated arm.
 
-`assembly_registry(plant)` returns a plain ``dict`` name → callable, handed to `dsl.mg.compile_grammar`;
-the `.mg` file only names these functions (never Python). What each name means (Fig. 13 with the Section
-VI.B geometry planned before the first move):
+`assembly_registry(plant, settings)` returns a plain ``dict`` name → callable, handed to
+`dsl.mg.compile_grammar`; the `.mg` file only names these functions (never Python). The plant and the geometry
+are `kinematics.assembly`'s; what each name means (Fig. 13 with the Section VI.B geometry planned before the
+first move):
 
 =================  ===========================================================================================
 ``part(p, q)``     the object ``p.q`` of a connection symbol (type 0 bar, 1 screw)
 ``placed(o)``      o lies at its planned pose (within `PLACED_TOLERANCE`) and is not held
 ``grip(o)``        task coordinates of the TCP grasping o where it lies now, at the heading that keeps the wrist
-                   nearest its neutral (`bar_grasp_heading`: a bar either way round; a screw at any heading)
+                   nearest its neutral (`grasp_heading`: a bar either way round; a screw at any heading)
 ``release(o)``     task coordinates of the TCP that puts the held o at its planned pose (a screw turned about
                    its axis to the wrist's neutral heading); refuses (fault) when that placement would collide
                    (`AssemblyWorld.check_placement`)
-``above(x)``       x raised by the approach height `kinematics.assembly_world.HOVER`
+``above(x)``       x raised by the approach height `kinematics.assembly.HOVER`
 ``trapezoid(x)``   a Fig. 12 move from the current TCP to x: sets x_0, x_n, a_m, v_m, t0…t3, t_n and the clock;
                    predicts the arm path with Eq. (2) (joints stopping at their limits) — turning the wrist the
                    other way round when the shorter turn runs into a limit — and refuses it (a fault naming
@@ -32,16 +33,17 @@ import numpy as np
 
 from dsl.assembly import ObjectId
 from dsl.mg import Refusal
-from kinematics import (HOVER, REACH_TOLERANCE, YAW_SCALE, MoveProfile, describe, grasp_heading,
-                                       grasp_x4, part_name, path_shortfall, predict_path, release_x4,
-                                       wrist_heading)
+from kinematics import format_contacts
+from kinematics.assembly import (REACH_TOLERANCE, YAW_SCALE, AssemblyPlant, MoveProfile, grasp_heading, grasp_x4,
+                                 hover_above, part_name, path_shortfall, predict_path, release_x4, wrist_heading)
 
 PLACED_TOLERANCE = (0.002, math.radians(2.0))
 """A part counts as placed when within 2 mm and 2° of its planned pose (the acceptance of the issue)."""
 
 
-def assembly_registry(plant: Any) -> dict[str, Callable[..., Any]]:
-    """Name → function for the pick-and-place grammar, bound to `plant` (a `mgc.simulate.AssemblyPlant`)."""
+def assembly_registry(plant: AssemblyPlant, settings: Any) -> dict[str, Callable[..., Any]]:
+    """Name → function for the pick-and-place grammar, bound to `plant`; ``trapezoid`` moves within the
+    speed, acceleration and gains of `settings` (a `mgc.simulate.SimulateSettings`)."""
 
     def part(p: float, q: float) -> ObjectId:
         obj = ObjectId(int(p), int(q))
@@ -72,16 +74,11 @@ def assembly_registry(plant: Any) -> dict[str, Callable[..., Any]]:
                           (part_name(o), *hits))
         return release_x4(target, plant.grasp, o)
 
-    def above(x: np.ndarray) -> np.ndarray:
-        out = np.array(x, dtype=float)
-        out[2] += HOVER
-        return out
-
     def trapezoid(x_g: np.ndarray) -> dict:
         x_0 = plant.x()
         goal = np.array(x_g, dtype=float)
         goal[3] = wrist_heading(goal[3] / YAW_SCALE, goal[:2]) * YAW_SCALE
-        s = plant.settings
+        s = settings
         turn = 2 * math.pi * YAW_SCALE
         other = goal.copy()  # the same heading reached by turning the wrist the other way round
         other[3] -= math.copysign(turn, goal[3] - x_0[3]) if goal[3] != x_0[3] else turn
@@ -109,7 +106,7 @@ def assembly_registry(plant: Any) -> dict[str, Callable[..., Any]]:
             names = sorted({n for c in check.contacts for n in (c.a, c.b)})
             plant.collisions.append({"kind": "path", "objects": names})
             raise Refusal(f"the arm path to {np.round(goal[:3], 3).tolist()} collides: "
-                          f"{describe(check.contacts)}", names)
+                          f"{format_contacts(check.contacts)}", names)
         return move.variables(plant.time)
 
     def close(o: ObjectId) -> None:
@@ -124,5 +121,5 @@ def assembly_registry(plant: Any) -> dict[str, Callable[..., Any]]:
     def released(o: ObjectId) -> bool:
         return plant.grasped != o and plant.fingers_open()
 
-    return {"part": part, "placed": placed, "grip": grip, "release": release, "above": above,
+    return {"part": part, "placed": placed, "grip": grip, "release": release, "above": hover_above,
             "trapezoid": trapezoid, "close": close, "holding": holding, "open": open_, "released": released}

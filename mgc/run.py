@@ -30,7 +30,7 @@ from dsl.htn import Plan, plan
 from dsl.recognize import Recognizer, Report
 from dsl.request import task_request
 from kinematics import Execution, execute, load_scene, load_urdf, make_simulation
-from kinematics import routines
+from kinematics import MOTION_ROUTINES as routines
 from kinematics import Scene
 
 from mgc.output import atomic_write

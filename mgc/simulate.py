@@ -5,7 +5,7 @@ pick-and-place Motion Grammar (Fig. 13) over Fig. 12's trapezoids, parsed online
    needs an automaton) and the pick-and-place grammar (the file's ``pick_place``, else the shipped one in
    ``grammars/assembly.mg``); the string is the automaton's first word (shortest first) or ``string=``;
 2. *plan*: the connection graph of the string and every part's pose, all at once (`dsl.assembly.plan_layout`,
-   Section VI.B corrected), moved rigidly into the arm's reach (`kinematics.assembly_world.site_layout`); the
+   Section VI.B corrected), moved rigidly into the arm's reach (`kinematics.assembly.site_layout`); the
    loose parts lie in rows beside the assembly site; every grasp, planned and loose, is checked reachable by
    inverse kinematics within the joint limits (`up_front_reach`, which `mgc verify` runs too) — an assembly
    the arm cannot build is an `MgError` (E805) naming the part, before anything moves;
@@ -32,15 +32,15 @@ import grammars
 from mgc import shipped
 from dsl.assembly import (BAR, SCREW, Connection, ConnectionGraph, ObjectId, Pose, format_symbol,
                           graph_from_symbols, parse_symbol)
-from dsl.automata import Dfa, from_strings, minimize, parse_regex, thompson, words
+from dsl.automata import words
 from dsl.core import MgError, Span, error
 from dsl.core import AutomatonDecl, Call, Domain, GrammarDecl, NonterminalRef, Num
+from dsl.learn import automaton_dfa
 from dsl.mg import OnlineParser, Supervisor, TraceEntry, compile_grammar, task_grammar
-from kinematics import Gains, fk, load_urdf
-from kinematics import ArmChain
-from kinematics import (E_REACH, FINGER_OPEN, HOME, AssemblyWorld, check_placements, eq2_velocity,
-                                       loose_layout, site_layout, up_front_reach, part_name, part_transform, placement_order, planar_pose,
-                                       tcp_yaw, tilt, x4_of, YAW_SCALE)
+from kinematics import Gains, load_urdf
+from kinematics.assembly import (E_REACH, FINGER_SPEED, AssemblyPlant, check_placements, loose_layout,
+                                 part_name, part_transform, placement_order, planar_pose, site_layout, tilt,
+                                 up_front_reach)
 
 from mgc.bindings import PLACED_TOLERANCE, assembly_registry
 from mgc.output import atomic_write
@@ -68,96 +68,8 @@ class SimulateSettings:
     v_lin: float = 0.3
     a_lin: float = 0.8
     eps: float = 5e-4
-    finger_speed: float = 0.06
+    finger_speed: float = FINGER_SPEED
     gains: Gains = Gains(k_x=12.0, k_q=0.5, damping=1e-4)
-
-
-class AssemblyPlant:
-    """The simulated world the controller acts on: joints, parts, the grasp, and the collision world."""
-
-    def __init__(self, model, kit, graph: ConnectionGraph, planned: dict, start: dict, settings: SimulateSettings):
-        self.model, self.kit, self.graph, self.settings = model, kit, graph, settings
-        self.planned = planned
-        self.parts = {o: np.array(p, dtype=float) for o, p in start.items()}
-        self.tcp = model.link_index("tcp")
-        self.arm = model.chain_dofs(self.tcp)
-        self.chain = ArmChain.build(model, self.tcp, self.arm)
-        self.finger = [d for d in range(model.dof) if d not in set(self.arm.tolist())][0]
-        fingers = tuple(model.links[i] for i in range(len(model.links)) if model.q_index[i] == self.finger)
-        left = model.geometries[model.link_index(fingers[0])][0]
-        self.finger_inner = abs(float(left.origin[1, 3])) - left.size[1] / 2
-        self.world = AssemblyWorld(model, graph, kit, self.parts, fingers + ("palm",))
-        self.q = np.array(HOME, dtype=float)
-        self.time = 0.0
-        self.grasped: ObjectId | None = None
-        self.grasp: np.ndarray | None = None
-        self.focus: ObjectId | None = None
-        self.finger_target = FINGER_OPEN
-        self.closing: ObjectId | None = None
-        self.collisions: list[dict] = []
-        self.paths_checked = 0
-        self.last_qdot = np.zeros(len(self.arm))
-        self.handled: list[dict] = []
-        self.lower, self.upper = model.lower[self.arm], model.upper[self.arm]
-        self.poses = fk(model, self.q)
-        self.heading = tcp_yaw(self.poses[self.tcp])
-
-    # sensors -------------------------------------------------------------------------------------------
-    def x(self) -> np.ndarray:
-        """Task coordinates of the TCP with a continuous heading (see `yaw`)."""
-        x = x4_of(self.poses[self.tcp])
-        x[3] = self.heading * YAW_SCALE
-        return x
-
-    def yaw(self) -> float:
-        """The TCP heading, unwrapped from tick to tick: a wrist turning through ±π reads on continuously
-        (π + 0.1, not −π + 0.1), as the references of Fig. 12's profiles do, so the guard
-        ``|x − x_r| < ε`` compares like with like."""
-        return self.heading
-
-    def placement_error(self, o: ObjectId) -> tuple[float, float]:
-        now, plan = self.parts[o], self.planned[o]
-        position = float(np.linalg.norm(now[:3, 3] - plan[:3, 3]))
-        angle = tilt(now)
-        if o.type == BAR:
-            angle = max(angle, abs(math.remainder(planar_pose(now).theta - planar_pose(plan).theta, 2 * math.pi)))
-        return position, angle
-
-    def fingers_open(self) -> bool:
-        return self.q[self.finger] >= FINGER_OPEN - 1e-9
-
-    # actuators -----------------------------------------------------------------------------------------
-    def command_close(self, o: ObjectId) -> None:
-        half = self.kit.bar(self.graph.kind(o)).width / 2 if o.type == BAR else self.kit.screw.head_diameter / 2
-        self.finger_target = max(float(self.model.lower[self.finger]), half - self.finger_inner)
-        self.closing = o
-
-    def command_open(self, o: ObjectId) -> None:
-        if self.grasped is not None:
-            self.parts[self.grasped] = self.poses[self.tcp] @ self.grasp  # released at the FK pose
-            self.world.set_part(self.grasped, self.parts[self.grasped])
-            self.handled[-1]["released"] = round(self.time, 4)
-        self.grasped, self.grasp, self.closing = None, None, None
-        self.finger_target = FINGER_OPEN
-
-    def step(self, qdot_arm: np.ndarray | None, dt: float) -> None:
-        if qdot_arm is not None:
-            # the joints stop at their URDF limits, as a real arm's do
-            self.q[self.arm] = np.clip(self.q[self.arm] + qdot_arm * dt, self.lower, self.upper)
-            f = self.q[self.finger]
-            move = float(np.clip(self.finger_target - f, -self.settings.finger_speed * dt,
-                                 self.settings.finger_speed * dt))
-            self.q[self.finger] = f + move
-            if self.closing is not None and abs(self.q[self.finger] - self.finger_target) < 1e-9:
-                self.poses = fk(self.model, self.q)
-                self.grasped, self.closing = self.closing, None
-                self.grasp = np.linalg.inv(self.poses[self.tcp]) @ self.parts[self.grasped]
-                self.handled.append({"part": part_name(self.grasped), "grasped": round(self.time, 4),
-                                     "released": None})
-        self.time += dt
-        self.poses = fk(self.model, self.q)
-        raw = tcp_yaw(self.poses[self.tcp])
-        self.heading += math.remainder(raw - self.heading, 2 * math.pi)
 
 
 @dataclass(frozen=True, eq=False)
@@ -201,21 +113,6 @@ class SimulationResult:
 
 
 # ---------------------------------------------------------------------------------------------- loading
-
-
-def automaton_dfa(decl: AutomatonDecl, base: Path) -> Dfa:
-    """The minimum DFA of an automaton declaration (strings, a demonstrations file, or a regex)."""
-    if decl.source == "strings":
-        return from_strings(decl.strings)
-    if decl.source == "file":
-        from dsl.learn import read_demonstrations
-
-        path = Path(decl.path or "")
-        if not path.is_absolute() and not path.exists():
-            path = base / path
-        return from_strings(read_demonstrations(path))
-    span = decl.regex_span or decl.span
-    return minimize(thompson(parse_regex(decl.regex or "", span.file, span.line, span.column)))
 
 
 def _pick_place(domain: Domain, name: str | None) -> GrammarDecl:
@@ -294,8 +191,8 @@ def simulate(file: str | Path, string: str | Sequence[str] | None = None, *, aut
     unreachable = up_front_reach(model, kit, graph, layout, start)  # the same checks `mgc verify` makes
     if unreachable:
         raise MgError([error(E_REACH, p.message, where) for p in unreachable])
-    plant = AssemblyPlant(model, kit, graph, planned, start, settings)
-    registry = assembly_registry(plant)
+    plant = AssemblyPlant(model, kit, graph, planned, start, settings.finger_speed)
+    registry = assembly_registry(plant, settings)
     pick_place = _pick_place(domain, grammar)
     top = task_grammar(dfa, pick_place, lambda s: connect_ref(s) if _is_symbol(s) else None,
                        name=f"{pick_place.name} under automaton {decl.name}")
@@ -340,9 +237,7 @@ def simulate(file: str | Path, string: str | Sequence[str] | None = None, *, aut
                 plant.last_qdot = np.zeros(len(plant.arm))
                 plant.step(None, dt)  # fault: zero joint velocity
             elif "x_r" in outputs and "v_r" in outputs and parser.running:
-                qdot = eq2_velocity(model, plant.q, plant.tcp, plant.arm, np.asarray(outputs["x_r"], dtype=float),
-                                    np.asarray(outputs["v_r"], dtype=float), settings.gains, plant.poses,
-                                    plant.chain)
+                qdot = plant.eq2_velocity(outputs["x_r"], outputs["v_r"], settings.gains)
                 plant.last_qdot = qdot
                 plant.step(qdot, dt)
             else:

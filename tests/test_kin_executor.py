@@ -10,7 +10,7 @@ import grammars
 from dsl.core.diagnostics import MgError
 from dsl.core.network import TaskInstance
 from kinematics import Segment, execute, load_scene, load_urdf, make_simulation
-from kinematics import routines as r
+from kinematics import MOTION_ROUTINES as r
 
 SCENE = grammars.path("scenes", "pick_up.json")
 PICK_UP = ["GO_TO", "SEARCH", "MOVE_HAND_TO", "CLOSE_FINGERS", "MOVE_HAND_UP"]

@@ -145,7 +145,7 @@ def test_verify_reports_collision_free_placements_and_paths():
 
 def test_static_check_names_the_objects_of_a_collision():
     from kinematics import Gains, load_urdf
-    from kinematics.assembly_world import loose_layout, part_transform, static_check
+    from kinematics.assembly import loose_layout, part_transform, static_check
 
     kit = load_kit(grammars.path("kit.json"))
     string = list(FIG8[0])

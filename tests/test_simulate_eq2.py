@@ -10,7 +10,7 @@ from scipy.spatial.transform import Rotation
 
 import grammars
 from kinematics import Gains, control_law, fk, jacobian, load_urdf, pose_error
-from kinematics.assembly_world import HOME, YAW_SCALE, pose_of, tcp_yaw, x4_of
+from kinematics.assembly import HOME, YAW_SCALE, pose_of, tcp_yaw, x4_of
 from kinematics.task_control import ArmChain, chain_jacobian, eq2, rotation_log
 from kinematics.task_control import pose_error as fast_pose_error
 

@@ -17,9 +17,9 @@ import grammars
 from dsl.assembly import ObjectId, graph_from_symbols, load_kit, plan_layout
 from dsl.core.diagnostics import MgError
 from kinematics import load_urdf
-from kinematics.assembly_world import ASSEMBLY_ORIGIN, REACH, SITE_Y_MAX, loose_layout, site_layout
+from kinematics.assembly import ASSEMBLY_ORIGIN, REACH, SITE_Y_MAX, AssemblyPlant, loose_layout, site_layout
 from mgc.cli import main
-from mgc.simulate import AssemblyPlant, SimulateSettings, simulate
+from mgc.simulate import SimulateSettings, simulate
 
 SQUARE = dsl.load("grammars/square.mg").automaton_map["square"].strings[0]
 CHAIN = dsl.load("grammars/chain.mg").automaton_map["chain"].strings[0]
@@ -65,7 +65,7 @@ def test_tcp_heading_reads_on_through_a_half_turn():
     # wrist the guard |x − x_r| < ε compared −π·YAW_SCALE with the reference's +π·YAW_SCALE for ever
     kit = load_kit(grammars.path("kit.json"))
     graph = graph_from_symbols(CHAIN, kit)
-    plant = AssemblyPlant(MODEL, kit, graph, {}, {o: np.eye(4) for o, _ in graph.objects}, SimulateSettings())
+    plant = AssemblyPlant(MODEL, kit, graph, {}, {o: np.eye(4) for o, _ in graph.objects})
     start = plant.yaw()
     qdot = np.zeros(7)
     qdot[0], qdot[6] = 0.5, -0.5                       # heading = q1 − q7 for the top-down arm

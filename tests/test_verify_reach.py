@@ -1,6 +1,6 @@
 """`mgc verify` makes `mgc simulate`'s up-front reach checks statically (issue 7; seed 001, Section VI): the
 layout fits the arm's site, every screw reaches into the bars it joins, every planned and loose grasp has an
-IK solution within the joint limits — by the same functions (`kinematics.assembly_world.up_front_reach`)."""
+IK solution within the joint limits — by the same functions (`kinematics.assembly.up_front_reach`)."""
 from __future__ import annotations
 
 import json
@@ -10,7 +10,7 @@ import pytest
 import grammars
 from dsl.assembly import ObjectId, Pose, graph_from_symbols, load_kit
 from kinematics import load_urdf
-from kinematics.assembly_world import loose_layout, part_transform, site_layout, up_front_reach
+from kinematics.assembly import loose_layout, part_transform, site_layout, up_front_reach
 from mgc.cli import main
 
 FIXTURES = "tests/fixtures/verify"

@@ -2,12 +2,12 @@
 
 For an automaton whose symbols are connection symbols (``p.q-r→x.y-z``), each word is an assembly plan: the
 pick-and-place grammar of Fig. 13 places its parts, in order, at the poses planned from the whole connection
-graph, and moves the arm along Fig. 12's profiles. `kinematics.assembly_world.static_check` runs exactly the
+graph, and moves the arm along Fig. 12's profiles. `kinematics.assembly.static_check` runs exactly the
 checks `mgc simulate` makes before each move — every placement against the parts already there, every arm
 path (predicted with Eq. (2)) with the carried part — and a failure names the objects in contact.
 
 Before that, each word gets the reach checks `mgc simulate` makes before anything moves
-(`kinematics.assembly_world.site_layout` and `up_front_reach`): the layout fits the arm's assembly site,
+(`kinematics.assembly.site_layout` and `up_front_reach`): the layout fits the arm's assembly site,
 every screw reaches into each bar it joins, and every planned and loose grasp has an IK solution within the
 joint limits; a failure names the part and the joint(s), as simulate's E805 does.
 
@@ -15,6 +15,9 @@ joint limits; a failure names the part and the joint(s), as simulate's E805 does
   `MAX_ASSEMBLY_WORDS`), each reachable and collision-free;
 * built-in: the first word of the file's first assembly automaton (the string `mgc simulate` runs):
   ``assembly.reachable``, then ``assembly.collision_free``.
+
+Both need the arm and the kit, passed in as ``VerifyOptions(robot=…, kit=…)`` (`mgc verify` passes the shipped
+LWA3 and kit); without them the properties are reported *not evaluated* (skipped), with the reason.
 """
 from __future__ import annotations
 
@@ -74,7 +77,7 @@ def _robot_and_kit(ctx: Context):
 
 def _check_words(decl: AutomatonDecl, ctx: Context, limit: int, claim: Claim | None) -> Result:
     from kinematics import Gains
-    from kinematics import static_check
+    from kinematics.assembly import static_check
 
     from verify.automata import stage
 
@@ -120,7 +123,7 @@ def _reach_outcome(ctx: Context, word) -> tuple[str | None, tuple]:
     An assembly that fits nowhere in the site is `site_layout`'s E805 message (naming the parts), with no
     problems listed."""
     from dsl.assembly import graph_from_symbols
-    from kinematics import E_REACH, loose_layout, site_layout, up_front_reach
+    from kinematics.assembly import E_REACH, loose_layout, site_layout, up_front_reach
 
     model, kit = _robot_and_kit(ctx)
     graph = graph_from_symbols(list(word), kit)
@@ -148,12 +151,21 @@ def evaluate(claim: Claim, ctx: Context) -> Result | None:
         return error_result("assembly.collision_free", claim.subject,
                             f"{claim.subject} is not an assembly automaton (its symbols are not p.q-r→x.y-z)",
                             claim.span, claim)
-    return _check_words(decl, ctx, bound, claim)
+    try:
+        return _check_words(decl, ctx, bound, claim)
+    except MgError as exc:  # the arm or kit not given (skipped), or an input the checks cannot decide
+        return error_result("assembly.collision_free", claim.subject, exc, claim.span, claim)
 
 
 def builtins(ctx: Context) -> Iterable[Result]:
     for decl in ctx.domain.automata:
         if _is_assembly(decl, ctx):
+            try:
+                _robot_and_kit(ctx)
+            except Unavailable as exc:
+                for rule in RULES:
+                    yield error_result(rule.id, decl.name, exc, decl.span, None)
+                return
             try:
                 first = next(iter(words(_stage(decl, ctx), MAX_WORD_LENGTH, 1)), None)
                 unreachable = None if first is None else _reach(decl, ctx, first, None, "assembly.reachable")
