@@ -160,17 +160,31 @@ def test_regex_specification_in_python_claims():
     assert "accepted by a but not" in equiv.message
 
 
-def test_without_the_planner_dynamic_logic_is_not_evaluated(monkeypatch):
-    import verify.htn
+PLACEMENTS_UNAVAILABLE = "not evaluated: placements need the arm and the construction kit"
 
-    monkeypatch.setattr(verify.htn, "_planner", lambda: None)
-    domain = dsl.load(str(FIXTURES / "htn_pass.mg"))
-    report = verify.run(domain, VerifyOptions(builtins=False))
-    by = {r.claim.property: r for r in report.results}
-    for prop in ("box", "diamond", "decomposable", "recognized"):
-        assert by[prop].status is Status.SKIPPED and by[prop].message.startswith("not evaluated:")
-    assert report.exit_code == 0
-    assert verify.run(domain, VerifyOptions(builtins=False, strict=True)).exit_code == 1
+
+def test_without_the_arm_and_kit_the_placement_properties_are_not_evaluated():
+    # verify is a library: the arm and the kit are passed in (`mgc verify` passes the shipped ones, so there the
+    # same file passes: tests/test_verify_reach.py), and without them nothing is claimed either way
+    domain = dsl.load(str(FIXTURES / "reach_pentagon_fail.mg"))
+    report = verify.run(domain)
+    placements = [r for r in report.results if r.rule.startswith("assembly.")]
+    assert {(r.rule, r.origin) for r in placements} == {("assembly.collision_free", "claim"),
+                                                        ("assembly.reachable", "builtin"),
+                                                        ("assembly.collision_free", "builtin")}
+    for r in placements:
+        assert r.status is Status.SKIPPED and r.message.startswith(PLACEMENTS_UNAVAILABLE), r
+        assert "VerifyOptions(robot=…, kit=…)" in r.message
+    assert report.exit_code == 0                               # not evaluated is neither a pass nor a failure
+    assert verify.run(domain, VerifyOptions(strict=True)).exit_code == 1
+    with_them = verify.run(domain, VerifyOptions(robot=shipped.robot(), kit=shipped.kit()))
+    assert {r.status for r in with_them.results if r.rule.startswith("assembly.")} == {Status.FAIL, Status.SKIPPED}
+    assert all(not r.message.startswith(PLACEMENTS_UNAVAILABLE) for r in with_them.results)
+
+
+def test_a_robot_without_a_kit_is_not_enough_for_the_placement_properties():
+    report = verify.run(dsl.load(str(FIXTURES / "reach_pentagon_fail.mg")), VerifyOptions(robot=shipped.robot()))
+    assert {r.status for r in report.results if r.rule.startswith("assembly.")} == {Status.SKIPPED}
 
 
 def test_builtin_properties_cover_every_declaration():

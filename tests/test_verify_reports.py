@@ -127,11 +127,9 @@ def test_sarif_columns_count_code_points(capsys):
     assert {r["kind"] for r in log["runs"][0]["results"]} == {"pass"}
 
 
-def test_skipped_results_in_sarif_are_not_applicable(monkeypatch):
-    import verify.htn
-
-    monkeypatch.setattr(verify.htn, "_planner", lambda: None)
-    report = verify.run(dsl.load(str(FIXTURES / "htn_pass.mg")), VerifyOptions(builtins=False))
+def test_skipped_results_in_sarif_are_not_applicable():
+    # without the arm and the kit the placement properties are not evaluated (verify/placements.py)
+    report = verify.run(dsl.load(str(FIXTURES / "reach_pentagon_fail.mg")), VerifyOptions())
     log = to_sarif(report)
     _check_sarif(log)
     skipped = [r for r in log["runs"][0]["results"] if r["properties"]["status"] == "skipped"]

@@ -82,8 +82,8 @@ def result(rule: str, subject: str, ok: bool, message: str, span: Span, claim: C
 
 
 class Unavailable(MgError):
-    """A part of the toolkit the property needs is not installed or not built yet (the planner, the
-    demonstration reader): the property is *not evaluated*, which is neither a pass nor an error."""
+    """What a property needs was not passed in (the arm and the kit of the placement properties, see
+    `VerifyOptions.robot`): the property is *not evaluated*, which is neither a pass nor an error."""
 
 
 def error_result(rule: str, subject: str, exc: MgError | str, span: Span, claim: Claim | None) -> Result:

@@ -23,7 +23,7 @@ from dsl.core import LimitExceeded, MgError, Span
 from dsl.core import Atom, BinOp, Call, Claim, Domain, Expr, Method, Name, Param, UnOp
 from dsl.core import TaskInstance
 
-from verify.context import Context, error_result, result, skipped_result
+from verify.context import Context, error_result, result
 from verify.result import Artefact, Result, Rule, Status
 
 RULES = (
@@ -187,27 +187,18 @@ def abstract_decomposable(domain: Domain) -> frozenset[str]:
 # ----------------------------------------------------------------------------------------------- the planner
 
 
-def _planner():
-    """`dsl.htn.enumerate_plans` and friends, or None while the planner is not available."""
-    try:
-        from dsl.htn import enumerate_plans, task_network
-        from dsl.htn import apply_action
-        from dsl.htn import State
-    except ImportError:
-        return None
-    return enumerate_plans, task_network, apply_action, State
-
-
 def _plans(ctx: Context, tasks: list[TaskInstance]) -> Iterator:
     """Every plan (up to ``max_plans + 1``) of the task sequence with at most ``plan_length`` actions."""
-    enumerate_plans, task_network, _, _ = _planner()
+    from dsl.htn import enumerate_plans, task_network  # the planner is loaded by the claims that search
+
     network = task_network(ctx.domain, tasks, ordered=True)
     yield from enumerate_plans(ctx.domain, network, ctx.options.max_plans + 1, max_length=ctx.options.plan_length)
 
 
 def final_state(domain: Domain, actions) -> object:
     """Replay the plan's actions from ``init`` (STRIPS semantics) and return the last state."""
-    _, _, apply_action, State = _planner()
+    from dsl.htn import State, apply_action
+
     state = State.from_atoms((a.predicate, a.args) for a in domain.init)
     for act in actions:
         state = apply_action(state, domain.operator_map[act.name], act.args)
@@ -306,10 +297,8 @@ def _decomposable(ctx: Context, task: str, claim: Claim | None, span: Span) -> R
     if task not in abstract_decomposable(d):
         return result(rule, task, False, f"task {task} cannot be decomposed into primitive actions by any "
                                          "method (whatever the state)", span, claim)
-    if _planner() is None:
-        return skipped_result(rule, task, "decomposition from init needs the HTN planner (dsl.htn), which is "
-                                          "not available", span, claim)
-    enumerate_plans, task_network, _, _ = _planner()
+    from dsl.htn import enumerate_plans, task_network
+
     instances = _instances(d, task, ctx.options.max_instances)
     undecided = 0
     for inst in instances:
@@ -332,12 +321,8 @@ def _decomposable(ctx: Context, task: str, claim: Claim | None, span: Span) -> R
 
 def _recognized(ctx: Context, task: str, claim: Claim | None, span: Span) -> Result:
     rule = "htn.recognized"
-    if _planner() is None:
-        return skipped_result(rule, task, "agreement needs the HTN planner (dsl.htn)", span, claim)
-    try:
-        from dsl.recognize import Recognizer
-    except ImportError:
-        return skipped_result(rule, task, "agreement needs the plan recognizer (dsl.recognize)", span, claim)
+    from dsl.recognize import Recognizer  # loaded only when a task's plans are recognized
+
     recognizer = Recognizer(ctx.domain)
     checked = 0
     for inst in _instances(ctx.domain, task, ctx.options.max_instances):
@@ -364,9 +349,6 @@ def _modal(claim: Claim, ctx: Context) -> Result:
     box = claim.property == "box"
     program = claim.subject
     shown = f"[{program}] {claim.argument}" if box else f"<{program}> {claim.argument}"
-    if _planner() is None:
-        return skipped_result(rule, program, "dynamic-logic claims need the HTN planner (dsl.htn), which is not "
-                                             "available", claim.span, claim)
     from dsl.frontend import parse_expr
 
     formula = parse_expr(claim.argument or "", claim.span.file)
