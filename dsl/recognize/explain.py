@@ -9,9 +9,9 @@ waiting root or stands as a new root. Everything here is a value; `extend` retur
 """
 from __future__ import annotations
 
-import bisect
+import math
 from dataclasses import dataclass
-from typing import Callable, Iterator, Mapping, Union
+from typing import Callable, Iterator, NamedTuple, Union
 
 from dsl.core import Atomic
 from dsl.recognize.lexicon import CompiledEntry, Observation, Subst, substitute, unify
@@ -61,33 +61,74 @@ class Waiting:
 Root = Union[Node, Waiting]
 
 
+class Done(NamedTuple):
+    """The finished roots, newest first, as a chain (appending is O(1), whatever the length of the stream)."""
+
+    node: Node
+    rest: "Done | None"
+
+
+@dataclass(frozen=True, eq=False)
+class Group:
+    """The active roots assigned to one goal instance, its canonical key (`instances.group_key`) and the log of
+    its weight w = Σ π(g) over the goal instances it can still become."""
+
+    roots: tuple[Root, ...]
+    key: tuple
+    log_weight: float
+
+
 @dataclass(frozen=True, eq=False)
 class Explanation:
-    """Active roots (which something may still consume or fill), finished goal roots nothing can consume,
-    and the log of the product of the lexical choice probabilities 1/|C(a_i)|."""
+    """Active roots grouped into goal instances, the finished goal roots nothing can consume, and the log of
+    the product of the lexical choice probabilities 1/|C(a_i)|."""
 
-    active: tuple[Root, ...] = ()
-    done: tuple[Node, ...] = ()
+    groups: tuple[Group, ...] = ()
+    done: Done | None = None
     log_choice: float = 0.0
     log_done: float = 0.0
     done_key: tuple = ()
-    """The finished roots' categories as sorted (name, features, params) tuples: all packing compares of them."""
+    """The finished roots' categories as a sorted multiset ((name, features, params), count): all packing
+    compares of them (its size is the number of distinct categories, not of finished roots)."""
     done_names: tuple[tuple[str, bool], ...] = ()
     """The finished roots' distinct categories (text, whether a goal) in order: what reports read of them."""
+    done_examples: tuple[Node, ...] = ()
+    """One finished root of each of `done_names`, in the same order (what the sentences describe)."""
 
-    def finish(self, node: Node, active: tuple[Root, ...], log_p: float, gained: float, goal: bool) -> "Explanation":
-        """This explanation with `node` finished (moved to `done`), the other roots `active`."""
+    def finish(self, node: Node, groups: tuple[Group, ...], log_p: float, gained: float,
+               goal: bool) -> "Explanation":
+        """This explanation with `node` finished (moved to `done`), the other groups `groups`."""
         key = (node.category.name, node.category.features, node.category.params)
-        keys = list(self.done_key)
-        bisect.insort(keys, key)
+        counts = dict(self.done_key)
+        counts[key] = counts.get(key, 0) + 1
         name = str(node.category)
-        names = self.done_names if any(n == name for n, _ in self.done_names) else self.done_names + ((name, goal),)
-        return Explanation(active, self.done + (node,), self.log_choice + log_p, self.log_done + gained,
-                           tuple(keys), names)
+        known = any(n == name for n, _ in self.done_names)
+        names = self.done_names if known else self.done_names + ((name, goal),)
+        examples = self.done_examples if known else self.done_examples + (node,)
+        return Explanation(groups, Done(node, self.done), self.log_choice + log_p, self.log_done + gained,
+                           tuple(sorted(counts.items())), names, examples)
+
+    @property
+    def active(self) -> tuple[Root, ...]:
+        return tuple(r for g in self.groups for r in g.roots)
+
+    @property
+    def finished(self) -> tuple[Node, ...]:
+        out = []
+        d = self.done
+        while d is not None:
+            out.append(d.node)
+            d = d.rest
+        return tuple(reversed(out))
 
     @property
     def roots(self) -> tuple[Root, ...]:
-        return self.active + self.done
+        return self.active + self.finished
+
+    @property
+    def log_weight(self) -> float:
+        """log W(E): the lexical choices, the finished goals' priors and every group's weight."""
+        return self.log_choice + self.log_done + sum(g.log_weight for g in self.groups)
 
 
 def bind(entry: CompiledEntry, obs: Observation, constants: frozenset[str]) -> Subst | None:
@@ -105,54 +146,45 @@ def bind(entry: CompiledEntry, obs: Observation, constants: frozenset[str]) -> S
 
 
 def _assign(members: tuple[Atomic, ...], candidates: list[Node], subst: Subst, constants: frozenset[str],
-            used: tuple[Node, ...] = (), twins: Mapping[int, int] | None = None, eligible: frozenset[int] = frozenset(),
-            index: int = 0, mult: int = 1) -> Iterator[tuple[tuple[Node, ...], Subst, int]]:
+            used: tuple[Node, ...] = ()) -> Iterator[tuple[tuple[Node, ...], Subst]]:
     if not members:
-        yield used, subst, mult
+        yield used, subst
         return
     first, rest = members[0], members[1:]
-    skip = twins is not None and index in eligible
     for c in candidates:
         if c in used:       # identity: nodes compare by identity
             continue
-        m = twins.get(id(c), 1) if skip else 1
-        if not m:
-            continue
         s = unify(first, c.category, subst, constants)
         if s is not None:
-            yield from _assign(rest, candidates, s, constants, used + (c,), twins, eligible, index + 1, mult * m)
+            yield from _assign(rest, candidates, s, constants, used + (c,))
 
 
 def consume(roots: tuple[Root, ...], layers: tuple[tuple[Atomic, ...], ...], subst: Subst, upper: int,
-            constants: frozenset[str], twins: Mapping[int, int] | None = None,
-            eligible: tuple[frozenset[int], ...] = ()) -> Iterator[tuple[tuple[Node, ...], Subst, int]]:
-    """Every way to take the leftward `layers` (outermost first) from complete `roots`, with its multiplicity.
+            constants: frozenset[str]) -> Iterator[tuple[tuple[Node, ...], Subst]]:
+    """Every way to take the leftward `layers` (outermost first) from complete `roots`.
 
     Layer j's nodes must all end before every node of layer j-1 starts (`upper`); members of one layer are
     unordered and may interleave. Different assignments of interchangeable members are yielded once.
-    With `twins` (packing, `pack.twins`): for the members listed in `eligible` (per layer), only the first node
-    of each run of twins is tried, counted as many times as the run has nodes (0: a twin that is not first).
     """
     if not layers:
-        yield (), subst, 1
+        yield (), subst
         return
     names = {m.name for m in layers[0]}
     candidates = [r for r in roots if type(r) is Node and r.hi < upper and r.category.name in names]
     # members with distinct names take distinct sets of nodes: only a repeated name can repeat a set
     seen: set | None = set() if len(names) < len(layers[0]) else None
-    for chosen, s, mult in _assign(layers[0], candidates, subst, constants, (), twins,
-                                   eligible[0] if eligible else frozenset()):
+    for chosen, s in _assign(layers[0], candidates, subst, constants):
         if seen is not None:
             key = (frozenset(id(c) for c in chosen), tuple(sorted(s.items())))
             if key in seen:
                 continue
             seen.add(key)
         if len(layers) == 1:
-            yield chosen, s, mult
+            yield chosen, s
             continue
         rest = tuple(r for r in roots if r not in chosen)
-        for more, s2, m2 in consume(rest, layers[1:], s, min(c.lo for c in chosen), constants, twins, eligible[1:]):
-            yield chosen + more, s2, mult * m2
+        for more, s2 in consume(rest, layers[1:], s, min(c.lo for c in chosen), constants):
+            yield chosen + more, s2
 
 
 def make_item(entry: CompiledEntry, subst: Subst, consumed: tuple[Node, ...], obs: Observation) -> Root:
@@ -204,30 +236,77 @@ def integrate(roots: tuple[Root, ...], item: Root, constants: frozenset[str], fi
             yield from integrate(others, fill(w, k, item, s), constants, filled + (w,))
 
 
+class Step(NamedTuple):
+    """One extension of an explanation: the new explanation, the change of its log weight, and how many
+    explanations it stands for (several when interchangeable groups would give equivalent ones)."""
+
+    explanation: "Explanation"
+    delta: float
+    multiplicity: int
+
+
 def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]], obs: Observation,
-           constants: frozenset[str], inert: Callable[[Node], bool], log_weight: Callable[[Root], float],
-           log_p: float, is_goal: Callable[[str], bool], twins: Mapping[int, int] | None = None,
-           eligible: Callable[[CompiledEntry], tuple[frozenset[int], ...]] | None = None
-           ) -> Iterator[tuple[Explanation, float, int]]:
-    """Every explanation of the observations so far plus `obs`, from one explanation of the earlier ones,
-    with the change of its log weight: log 1/|C(a)| (`log_p`) plus the placed root's `log_weight`, minus
-    those of the roots it consumed or filled. `inert(node)`: nothing can ever consume the node, which then
-    moves to `done` (its weight counted in `log_done`). The third value is the multiplicity: 1, except with
-    `twins` and `eligible` (packing: see `consume`), where it counts the twins the one yielded stands for."""
+           constants: frozenset[str], weigh: Callable[[tuple[Root, ...]], tuple[tuple, float]],
+           inert: Callable[[Node], bool], log_p: float, is_goal: Callable[[str], bool],
+           interchangeable: bool = True) -> Iterator[Step]:
+    """Every explanation of the observations so far plus `obs`, from one explanation of the earlier ones.
+
+    The observation's category (one of `choices`) consumes its leftward arguments from the roots of *one*
+    goal instance (a group) and may fill waiting roots of that same instance; a category that consumes and
+    fills nothing joins any instance or starts a new one. `weigh(roots)` gives a group's key and log weight
+    (−inf: no goal instance can hold those roots in that order, and the extension is dropped). The change of
+    log weight is log 1/|C(a)| (`log_p`) plus the new group's log weight minus the old one's. A complete root
+    nothing can consume (`inert`) is finished: it must be its instance's only root, and moves to `done`.
+    With `interchangeable`, of several groups with the same key only the first is extended, counted as many
+    times as there are (the explanations differ only by which of them was chosen: packing merges them).
+    """
+    groups = explanation.groups
+    firsts: list[tuple[int, int]] = []              # (position, how many groups share its key)
+    if interchangeable:
+        counts: dict[tuple, list[int]] = {}
+        for i, g in enumerate(groups):
+            counts.setdefault(g.key, []).append(i)
+        firsts = [(v[0], len(v)) for v in counts.values()]
+        firsts.sort()
+    else:
+        firsts = [(i, 1) for i in range(len(groups))]
     for entry, subst in choices:
-        layers = eligible(entry) if twins is not None and eligible is not None else ()
-        for consumed, s, mult in consume(explanation.active, entry.left, subst, obs.index, constants, twins,
-                                         layers):
-            item = make_item(entry, s, consumed, obs)
-            rest = tuple(r for r in explanation.active if r not in consumed)
-            lost = sum(log_weight(c) for c in consumed)
-            for others, placed, filled in integrate(rest, item, constants):
-                gained = log_weight(placed)
-                delta = log_p + gained - lost - sum(log_weight(w) for w in filled)
-                if isinstance(placed, Node) and inert(placed):
-                    yield explanation.finish(placed, others, log_p, gained, is_goal(placed.category.name)), \
-                        delta, mult
-                else:
-                    yield Explanation(others + (placed,), explanation.done, explanation.log_choice + log_p,
-                                      explanation.log_done, explanation.done_key, explanation.done_names), \
-                        delta, mult
+        if entry.left:
+            for gi, mult in firsts:
+                group = groups[gi]
+                for consumed, s in consume(group.roots, entry.left, subst, obs.index, constants):
+                    item = make_item(entry, s, consumed, obs)
+                    rest = tuple(r for r in group.roots if r not in consumed)
+                    for others, placed, _ in integrate(rest, item, constants):
+                        step = _place(explanation, gi, others, placed, weigh, inert, log_p, is_goal, mult)
+                        if step is not None:
+                            yield step
+            continue
+        item = make_item(entry, subst, (), obs)
+        step = _place(explanation, None, (), item, weigh, inert, log_p, is_goal, 1)
+        if step is not None:
+            yield step
+        for gi, mult in firsts:
+            for others, placed, _ in integrate(groups[gi].roots, item, constants):
+                step = _place(explanation, gi, others, placed, weigh, inert, log_p, is_goal, mult)
+                if step is not None:
+                    yield step
+
+
+def _place(explanation: Explanation, gi: int | None, others: tuple[Root, ...], placed: Root,
+           weigh: Callable[[tuple[Root, ...]], tuple[tuple, float]], inert: Callable[[Node], bool], log_p: float,
+           is_goal: Callable[[str], bool], mult: int) -> Step | None:
+    """The explanation with group `gi` (None: a new one) made of `others` and `placed`, if it is consistent."""
+    roots = others + (placed,)
+    key, lw = weigh(roots)
+    if lw == -math.inf:
+        return None
+    old = explanation.groups[gi].log_weight if gi is not None else 0.0
+    rest = explanation.groups if gi is None else explanation.groups[:gi] + explanation.groups[gi + 1:]
+    delta = log_p + lw - old
+    if not others and type(placed) is Node and inert(placed):
+        return Step(explanation.finish(placed, rest, log_p, lw, is_goal(placed.category.name)), delta, mult)
+    group = Group(roots, key, lw)
+    groups = rest + (group,) if gi is None else explanation.groups[:gi] + (group,) + explanation.groups[gi + 1:]
+    return Step(Explanation(groups, explanation.done, explanation.log_choice + log_p, explanation.log_done,
+                            explanation.done_key, explanation.done_names, explanation.done_examples), delta, mult)

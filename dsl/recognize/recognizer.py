@@ -1,21 +1,23 @@
 """The incremental plan recognizer: a `Recognizer` (domain + compiled lexicon) steps `State` values.
 
-Probability model (docs/recognition.md): each observation a_i picks one of its |C(a_i)| categories uniformly;
-each root r of an explanation E is explained by one goal from G(r) — itself if it is a complete goal, or a goal
-it can still become part of — with prior π(g). So, summing over those choices,
+Probability model (docs/recognition.md): an explanation E assigns every accepted observation to one goal
+instance — its category tree and the instance it belongs to (`explain.Group`). Each observation a_i picks one
+of its |C(a_i)| categories uniformly; each instance pays the prior of the goal it is, summed over the goal
+instances its roots can still become *given the observed order* (`instances`):
 
-    W(E) = Π_i 1/|C(a_i)| · Π_{r ∈ roots(E)} w(r),      w(r) = Σ_{g ∈ G(r)} π(g),
+    W(E) = Π_i 1/|C(a_i)| · Π_{groups G of E} w(G),      w(G) = Σ_{g ∈ goals(G)} π(g),
 
-and explanations with a root that can become no goal (w(r) = 0) are inconsistent. With Z = Σ_E W(E),
-P(g complete | h) = Σ_E W(E)·[g is a complete root of E] / Z and
-P(g pending | h) = Σ_E W(E)·(1 − Π_{r: g ∈ G'(r)} (1 − π(g)/w(r))) / Z, G'(r) = G(r) minus r's own completion.
+and an explanation with a group that can become no goal (w(G) = 0) is inconsistent. With Z = Σ_E W(E),
+P(x complete | h) = Σ_E W(E)·[x is a complete root of E] / Z and
+P(g pending | h) = Σ_E W(E)·(1 − Π_{G: g pending in G} (1 − π(g)/w(G))) / Z.
 
-When no entry can link categories on different objects, the state is kept as independent components (one
-per set of objects, each with its own beam) and combined as 1 − Π_c (1 − P_c).
+When the lexicon relates only roots of one object (every entry has one parameter, carried by all its
+categories), the state is kept as independent components (one per object, each with its own beam) and
+combined as 1 − Π_c (1 − P_c).
 
 Explanations equivalent for every future and every report are packed into one, their weights summed
-(`pack`, docs/recognition.md "Packing"); `Recognizer(..., pack=False)` keeps ELEXIR's explanations one by one
-(the reference the packed reports are tested against).
+(`pack`, docs/recognition.md "Packing"); `Recognizer(..., pack=False)` keeps them one by one (the reference
+the packed reports are tested against).
 """
 from __future__ import annotations
 
@@ -23,23 +25,18 @@ import math
 from dataclasses import dataclass, field
 from typing import Iterable, Mapping
 
-from dsl.core import Atomic
 from dsl.core import LimitExceeded, MgError, Span
 from dsl.core import Domain, Recognition
-from dsl.recognize.explain import Explanation, Node, Root, Waiting, bind, extend
-from dsl.recognize.goals import GoalAnalysis
-from dsl.recognize.pack import EXACT, grouping, signature, twins
+from dsl.recognize.explain import Done, Explanation, Node, Root, bind, extend
+from dsl.recognize.instances import InstanceAnalysis, InstanceInfo, group_key
+from dsl.recognize.pack import signature
 from dsl.recognize.lexicon import (Lexicon, Observation, check_observation, compile_lexicon, complete_arguments,
-                      parse_observation)
+                                   parse_observation)
 
 BEAM = 256
 """Most explanations kept after each observation (the most probable ones). Ambiguous lexicons multiply
 explanations with every observation; past the beam the report's probabilities are marked approximate.
 Raise it with ``mgc recognize --beam N`` or ``Recognizer(..., beam=N)``."""
-
-
-_BY_OBJECT = 65_536
-"""Entries of the per-recognizer cache keyed by category objects before it is emptied (memory, not limits)."""
 
 MAX_JOINT = 100_000
 """Most joint explanations `State.explanations` builds from the independent components (inspection only)."""
@@ -50,31 +47,26 @@ class Component:
     """Explanations (log weight, explanation) of the observations on one set of objects.
 
     Packed, each is a class of equivalent explanations: its summed log weight and a representative, with
-    `best` (the representative's own log weight) and `counts` (how many explanations the class stands for).
-    They are in ELEXIR's order of the representatives — each the first of its class in the order unpacked
-    recognition keeps, most probable first — so reports that read "the first explanation where …" agree.
+    `counts` (how many explanations the class stands for), most probable first.
 
-    When no lexicon entry can link categories on different objects (every category has parameters and all of
-    them are the action's), goals on disjoint objects are independent: the explanations of the whole history
-    are the products of the components' explanations, and each component keeps its own beam.
+    When the lexicon relates only roots of one object, goals on different objects are independent: the
+    explanations of the whole history are the products of the components' explanations, and each component
+    keeps its own beam.
     """
 
     objects: frozenset[str]
     explanations: tuple[tuple[float, Explanation], ...]
     approximate: bool = False
-    best: tuple[float, ...] = ()
     counts: tuple[int, ...] = ()
 
-    def packed(self) -> tuple[tuple[float, Explanation, float, int], ...]:
-        """(log weight of the class, representative, the representative's own log weight, how many
-        explanations the class stands for) per kept explanation; unpacked ones stand for themselves."""
-        best = self.best or tuple(lw for lw, _ in self.explanations)
+    def packed(self) -> tuple[tuple[float, Explanation, int], ...]:
+        """(log weight of the class, representative, how many explanations the class stands for)."""
         counts = self.counts or (1,) * len(self.explanations)
-        return tuple((lw, e, b, n) for (lw, e), b, n in zip(self.explanations, best, counts))
+        return tuple((lw, e, n) for (lw, e), n in zip(self.explanations, counts))
 
     @property
     def count(self) -> int:
-        """How many explanations (ELEXIR's, unpacked) the component stands for."""
+        """How many explanations (unpacked) the component stands for."""
         return sum(self.counts) if self.counts else len(self.explanations)
 
 
@@ -93,7 +85,7 @@ class State:
 
     @property
     def count(self) -> int:
-        """How many joint explanations (ELEXIR's, unpacked) the components stand for."""
+        """How many joint explanations (unpacked) the components stand for."""
         return math.prod(c.count for c in self.components)
 
     @property
@@ -107,25 +99,32 @@ class State:
         return joint.explanations if joint else ((0.0, Explanation()),)
 
 
+def _join(x: Explanation, y: Explanation) -> Explanation:
+    counts = dict(x.done_key)
+    for k, n in y.done_key:
+        counts[k] = counts.get(k, 0) + n
+    done = x.done
+    for node in y.finished:
+        done = Done(node, done)
+    fresh = [i for i, n in enumerate(y.done_names) if n not in x.done_names]
+    return Explanation(x.groups + y.groups, done, x.log_choice + y.log_choice, x.log_done + y.log_done,
+                       tuple(sorted(counts.items())), x.done_names + tuple(y.done_names[i] for i in fresh),
+                       x.done_examples + tuple(y.done_examples[i] for i in fresh))
+
+
 def _merge(components: Iterable[Component]) -> Component | None:
-    """The product of components. Pairs are ordered by the sum of their members' own log weights, then by
-    position (the order ELEXIR's unpacked product has; a packed pair's best member is the pair of bests)."""
+    """The product of components, most probable first."""
     out: Component | None = None
     for c in components:
         if out is None:
             out = c
             continue
-        pairs = [((-(bx + by), i, j), ax + ay,
-                  Explanation(x.active + y.active, x.done + y.done, x.log_choice + y.log_choice,
-                              x.log_done + y.log_done, tuple(sorted(x.done_key + y.done_key)),
-                              x.done_names + tuple(n for n in y.done_names if n not in x.done_names)),
-                  bx + by, nx * ny)
-                 for i, (ax, x, bx, nx) in enumerate(out.packed()) for j, (ay, y, by, ny) in enumerate(c.packed())]
-        pairs.sort(key=lambda p: p[0])
+        pairs = [(ax + ay, _join(x, y), nx * ny)
+                 for ax, x, nx in out.packed() for ay, y, ny in c.packed()]
+        pairs.sort(key=lambda p: -p[0])
         packed = bool(out.counts or c.counts)
-        out = Component(out.objects | c.objects, tuple((p[1], p[2]) for p in pairs),
-                        out.approximate or c.approximate,
-                        tuple(p[3] for p in pairs) if packed else (), tuple(p[4] for p in pairs) if packed else ())
+        out = Component(out.objects | c.objects, tuple((p[0], p[1]) for p in pairs),
+                        out.approximate or c.approximate, tuple(p[2] for p in pairs) if packed else ())
     return out
 
 
@@ -158,7 +157,7 @@ class Pending:
                 "probability": round(self.probability, 6)}
 
     def __str__(self) -> str:
-        """``pending: PickUp(block1) (100%) missing …; next …`` — the line `mgc recognize` and `mgc run` print."""
+        """``pending: PickUp(block1) (100%) missing …; next …`` — the line `mgc run` prints."""
         text = f"pending: {self.goal} ({self.probability:.0%})"
         if self.missing:
             text += " missing " + ", ".join(self.missing)
@@ -206,31 +205,26 @@ class Recognizer:
         self.domain = domain
         self.recognition = recognition
         self.lexicon: Lexicon = compile_lexicon(domain, recognition, dict(priors or {}))
-        self.analysis = GoalAnalysis(self.lexicon)
+        self.instances = InstanceAnalysis(self.lexicon)
         self.beam = beam
         self._by_action: dict[str, list] = {}
         for e in self.lexicon.entries:
             self._by_action.setdefault(e.action, []).append(e)
-        self._prior = dict(self.lexicon.priors)
-        self._weights: dict[tuple[Atomic, bool], float] = {}
         self._renderer = None
         self.factored = self._factorable()
         self.pack = pack
-        self.grouping = grouping(self.lexicon, self.factored)
-        self._eligible_layers: dict[int, tuple[frozenset[int], ...]] = {}
-        self._info: dict = {}
-        self._by_object: dict = {}
-        self._summaries: dict[int, tuple[Component, tuple[dict, dict]]] = {}
+        self._weights: dict[tuple, float] = {}
+        self._summaries: dict[int, tuple[Component, tuple[dict, dict, dict]]] = {}
 
     def _factorable(self) -> bool:
-        """Every category of every entry has parameters, all of them the action's (or objects): then no entry
-        links categories on different objects, and observations on disjoint objects are independent."""
+        """Every entry has one parameter, not a declared object, carried by each of its categories: then
+        every category of a goal instance's tree is on one object, and instances on different objects are
+        independent (an instance never holds roots of two objects, and no entry relates them)."""
         for e in self.lexicon.entries:
-            if not e.params:
+            if len(e.params) != 1 or e.params[0] in self.lexicon.constants:
                 return False
-            names = set(e.params) | self.lexicon.constants
             for a in (e.result,) + tuple(m for layer in e.left + e.right for m in layer):
-                if not a.params or not set(a.params) <= names:
+                if a.params != e.params:
                     return False
         return True
 
@@ -238,49 +232,26 @@ class Recognizer:
         """Objects the observation may involve (None: any component may be involved)."""
         if not self.factored:
             return None
-        objs = {a for r in obs.readings() for a in r.args}
-        for e in self._by_action.get(obs.action, ()):
-            for a in (e.result,) + tuple(m for layer in e.left + e.right for m in layer):
-                objs |= {p for p in a.params if p in self.lexicon.constants}
-        return frozenset(objs)
+        return frozenset(a for r in obs.readings() for a in r.args)
 
     # ------------------------------------------------------------------------------------------- weights
 
-    def goal_set(self, root: Root) -> tuple[Atomic, ...]:
-        """G(r): the goals root `r` can be explained by (itself first when it is a goal)."""
-        if isinstance(root, Node):
-            own = (root.category,) if self.lexicon.is_goal(root.category.name) else ()
-            return own + self.analysis.goals(root.category, True)
-        own = (root.result,) if self.lexicon.is_goal(root.result.name) else ()
-        return own + tuple(g for g in self.analysis.goals(root.result, False) if g != root.result)
+    def group_info(self, roots: tuple[Root, ...]) -> InstanceInfo:
+        """What the goal instance holding `roots` can still become (see `instances`)."""
+        return self.instances.analyze(group_key(roots))
 
-    def root_weight(self, root: Root) -> float:
-        """w(r) = Σ_{g ∈ G(r)} π(g); 0 for a root that can become no goal."""
-        cat = root.category if isinstance(root, Node) else root.result
-        key = (cat, isinstance(root, Node))
-        if key not in self._weights:
-            self._weights[key] = sum(self._prior.get(g.name, 0.0) for g in self.goal_set(root))
-        return self._weights[key]
-
-    def _log_weight(self, root: Root) -> float:
-        node = type(root) is Node
-        cat = root.category if node else root.result
-        hit = self._by_object.get((id(cat), node))
-        if hit is not None and hit[0] is cat:
-            return hit[1]
-        w = self.root_weight(root)
-        lw = math.log(w) if w > 0 else -math.inf
-        self._remember((id(cat), node), (cat, lw))
-        return lw
-
-    def _remember(self, key: tuple, value: tuple) -> None:
-        """Cache by category object (roots keep theirs from step to step; hashing an `Atomic` costs more)."""
-        if len(self._by_object) > _BY_OBJECT:
-            self._by_object.clear()
-        self._by_object[key] = value
+    def _weigh(self, roots: tuple[Root, ...]) -> tuple[tuple, float]:
+        """A group's key and log weight log w(G) (−inf when no goal instance can hold it)."""
+        key = group_key(roots)
+        lw = self._weights.get(key)
+        if lw is None:
+            w = self.instances.analyze(key).weight
+            lw = math.log(w) if w > 0 else -math.inf
+            self._weights[key] = lw
+        return key, lw
 
     def _inert(self, node: Node) -> bool:
-        return not self.analysis.consumable(node.category.name)
+        return not self.instances.consumable(node.category.name)
 
     # ------------------------------------------------------------------------------------------- stepping
 
@@ -317,84 +288,68 @@ class Recognizer:
         if not count:
             return State(state.components, observed, state.rejected + (obs.index,))
         log_p = -math.log(count)
-        runs = self.pack and self.grouping != EXACT and any(
-            any(self._eligible(e)) for _, chosen in choices for e, _ in chosen)
-        steps = ((lw, expl, best, n, new, delta, mult)
-                 for lw, expl, best, n in entries
-                 for tw in (twins(expl, self.grouping) if runs else None,) for reading, chosen in choices
-                 for new, delta, mult in extend(expl, chosen, reading, consts, self._inert, self._log_weight, log_p,
-                                                self.lexicon.is_goal, tw, self._eligible)
-                 if delta > -math.inf)
+        limited = [False]
+        steps = self._steps(entries, choices, consts, log_p, limited)
         merged = self._packed(steps, objects, approximate) if self.pack else \
             self._unpacked(steps, objects, approximate)
         if merged is None:
             return State(state.components, observed, state.rejected + (obs.index,))
+        if limited[0]:
+            merged = Component(merged.objects, merged.explanations, True, merged.counts)
         return State(others + (merged,), observed, state.rejected)
 
-    def _eligible(self, entry) -> tuple[frozenset[int], ...]:
-        """Per leftward layer of `entry`, the members for which one twin stands for its run (`pack.twins`): a
-        member whose name no other leftward member has, whose twin cannot become the placed root's `lo` —
-        it is not in the innermost layer (whose nodes end before the others start), or the entry places a
-        complete category nothing consumes leftward (it is finished, or it fills a waiting root, whose `lo`
-        stays)."""
-        key = id(entry)
-        if key not in self._eligible_layers:
-            names = [m.name for layer in entry.left for m in layer]
-            finished = not entry.right and not self.analysis.consumable(entry.result.name)
-            self._eligible_layers[key] = tuple(
-                frozenset(mi for mi, m in enumerate(layer) if names.count(m.name) == 1
-                          and (li < len(entry.left) - 1 or finished))
-                for li, layer in enumerate(entry.left))
-        return self._eligible_layers[key]
+    def _steps(self, entries, choices, consts, log_p: float, limited: list[bool]):
+        """(parent's class weight, parent's count, new explanation, delta, multiplicity) for every extension;
+        an extension past `instances.MAX_INSTANCE_ROOTS` is dropped and `limited` set."""
+        for lw, expl, n in entries:
+            for reading, chosen in choices:
+                it = extend(expl, chosen, reading, consts, self._weigh, self._inert, log_p, self.lexicon.is_goal,
+                            self.pack)
+                while True:
+                    try:
+                        step = next(it)
+                    except StopIteration:
+                        break
+                    except LimitExceeded:
+                        limited[0] = True
+                        break
+                    yield lw, n, step.explanation, step.delta, step.multiplicity
 
     def _cut(self, entries):
         """The `beam` heaviest (packed) explanations, in their order."""
-        if not self.pack:
-            return entries[: self.beam]
         keep = sorted(range(len(entries)), key=lambda i: (-entries[i][0], i))[: self.beam]
         return tuple(entries[i] for i in sorted(keep))
 
     def _unpacked(self, steps, objects: frozenset[str], approximate: bool) -> Component | None:
-        """ELEXIR's explanations one by one, most probable first (the reference `pack=False` keeps)."""
-        out = [(lw + delta, new) for lw, _, _, _, new, delta, _ in steps]
+        """The explanations one by one, most probable first (the reference `pack=False` keeps)."""
+        out = [(lw + delta, new) for lw, _, new, delta, _ in steps]
         if not out:
             return None
         out.sort(key=lambda p: -p[0])
         return Component(objects, tuple(out[: self.beam]), approximate or len(out) > self.beam)
 
     def _packed(self, steps, objects: frozenset[str], approximate: bool) -> Component | None:
-        """The new explanations merged into classes (`pack.signature`), weights summed. Each class keeps the
-        member ELEXIR's unpacked order would put first (its own log weight, then its parent's position, then
-        the order of extension) as representative, and the classes are kept in that order, so reports that
-        read "the first explanation where …" name the same one as unpacked recognition."""
+        """The new explanations merged into classes (`pack.signature`), weights and counts summed; the classes
+        most probable first (ties in the order they arose)."""
         classes: dict = {}
-        parent, pos, j = None, -1, 0
-        for lw, expl, best, n, new, delta, mult in steps:
-            if expl is not parent:
-                parent, pos, j = expl, pos + 1, 0
-            key = signature(new, self.grouping)
-            w = best + delta
-            rank = (-w, pos, j)
-            j += 1
+        for lw, n, new, delta, mult in steps:
+            key = signature(new)
             c = classes.get(key)
             lw_new = lw + delta if mult == 1 else lw + delta + math.log(mult)
             if c is None:
-                classes[key] = [rank, new, w, [lw_new], n * mult]
+                classes[key] = [new, [lw_new], n * mult]
                 continue
-            c[3].append(lw_new)
-            c[4] += n * mult
-            if rank < c[0]:
-                c[0], c[1], c[2] = rank, new, w
+            c[1].append(lw_new)
+            c[2] += n * mult
         if not classes:
             return None
-        kept = sorted(classes.values(), key=lambda c: c[0])
-        totals = [_log_sum(c[3]) for c in kept]
-        cut = len(kept) > self.beam
-        if cut:
-            order = sorted(range(len(kept)), key=lambda i: (-totals[i], i))[: self.beam]
-            kept, totals = [kept[i] for i in sorted(order)], [totals[i] for i in sorted(order)]
-        return Component(objects, tuple(zip(totals, (c[1] for c in kept))), approximate or cut,
-                         tuple(c[2] for c in kept), tuple(c[4] for c in kept))
+        kept = list(classes.values())
+        totals = [_log_sum(c[1]) for c in kept]
+        order = sorted(range(len(kept)), key=lambda i: (-totals[i], i))
+        cut = len(order) > self.beam
+        order = order[: self.beam]
+        return Component(objects, tuple((totals[i], kept[i][0]) for i in order), approximate or cut,
+                         tuple(kept[i][2] for i in order))
 
     def run(self, actions: Iterable[str | Observation]) -> list[Report]:
         """Observe every action in turn; one `Report` after each."""
@@ -427,123 +382,84 @@ class Recognizer:
         """Completed tasks and goals, pending goals with what they lack and what comes next, probabilities;
         with `render`, also `sentences` in the operator's controlled language (see `render`).
 
-        Components are independent, so across them P(x) = 1 − Π_c (1 − P_c(x)); what a pending goal lacks is
-        read from the most probable explanation of the component most sure of it."""
+        Components are independent, so across them P(x) = 1 − Π_c (1 − P_c(x)). A pending goal's `missing` is
+        the shortest remainder any explanation gives it, and `next` every action that some explanation allows
+        as its instance's next step."""
         last = state.observed[-1] if state.observed else None
         completed: dict[str, list] = {}
         pending: dict[str, list] = {}
+        nodes: dict[str, Node] = {}
         cache = {}
         for c in state.components:
             hit = self._summaries.get(id(c))
             summary = hit[1] if hit is not None and hit[0] is c else self._summarize(c)
             cache[id(c)] = (c, summary)
-            done, pend = summary
+            done, pend, examples = summary
             for key, (p, goal) in done.items():
                 entry = completed.setdefault(key, [1.0, goal])
                 entry[0] *= 1.0 - p
             for key, (p, missing, nxt) in pend.items():
-                entry = pending.setdefault(key, [1.0, missing, nxt, p])
+                entry = pending.setdefault(key, [1.0, missing, set()])
                 entry[0] *= 1.0 - p
-                if p > entry[3]:
-                    entry[1:] = [missing, nxt, p]
+                entry[1] = min(entry[1], missing, key=lambda m: (len(m), m))
+                entry[2] |= set(nxt)
+            for key, node in examples.items():
+                nodes.setdefault(key, node)
         self._summaries = cache
         comp = tuple(Completed(k, v[1], 1.0 - v[0]) for k, v in completed.items())
-        pend = tuple(sorted((Pending(k, tuple(v[1]), tuple(v[2]), 1.0 - v[0]) for k, v in pending.items()),
-                            key=lambda x: -x.probability))
+        pend = tuple(sorted((Pending(k, tuple(v[1]), tuple(sorted(v[2])), 1.0 - v[0]) for k, v in pending.items()),
+                            key=lambda x: (-round(x.probability, 12), x.goal)))
         text: tuple[str, ...] = ()
         if render:
             if self._renderer is None:
                 from dsl.recognize.render import Renderer
                 self._renderer = Renderer(self.domain)
             from dsl.recognize.render import sentences
-            text = sentences(self._renderer, [c.task for c in comp if c.probability >= 0.5],
-                             [(p.goal, list(p.next)) for p in pend if p.probability >= 0.5])
+            text = sentences(self._renderer, [nodes[c.task] for c in comp if c.probability >= 0.5],
+                             [(p.goal, list(p.next), list(p.missing)) for p in pend if p.probability >= 0.5])
         return Report(len(state.observed), str(last) if last else "",
                       bool(state.rejected and last and state.rejected[-1] == last.index),
                       comp, pend, state.count, state.approximate, text)
 
-    def _summarize(self, component: Component) -> tuple[dict, dict]:
-        """P_c(x complete) and P_c(g pending) with what g lacks, within one component."""
+    def _summarize(self, component: Component) -> tuple[dict, dict, dict]:
+        """P_c(x complete) and P_c(g pending) with what g lacks and may do next, within one component; and a
+        complete root of each completed category (for the sentences)."""
         weights = [lw for lw, _ in component.explanations]
         top = max(weights)
         z = sum(math.exp(w - top) for w in weights)
         completed: dict[str, list] = {}
         pending: dict[str, list] = {}
+        examples: dict[str, Node] = {}
         for lw, e in component.explanations:
             p = math.exp(lw - top) / z
             seen: set[str] = set()
-            survive: dict[Atomic, float] = {}
-            for r in e.active:
-                key, goal, factors = self._root_info(r)
-                if goal is not None and key not in seen:
-                    seen.add(key)
-                    entry = completed.setdefault(key, [0.0, goal])
-                    entry[0] += p
-                for g, f in factors:
-                    survive[g] = survive.get(g, 1.0) * f
-            for key, goal in e.done_names:
+            survive: dict[str, float] = {}
+            for g in e.groups:
+                info = self.instances.analyze(g.key)
+                for r in g.roots:
+                    if type(r) is Node:
+                        key = str(r.category)
+                        examples.setdefault(key, r)
+                        if key not in seen:
+                            seen.add(key)
+                            entry = completed.setdefault(key, [0.0, self.lexicon.is_goal(r.category.name)])
+                            entry[0] += p
+                for label in info.pending:
+                    survive[label.goal] = survive.get(label.goal, 1.0) * (1.0 - label.prior / info.weight)
+                    entry = pending.setdefault(label.goal, [0.0, label.missing, set()])
+                    entry[1] = min(entry[1], label.missing, key=lambda m: (len(m), m))
+                    entry[2].update(label.next)
+            for (key, goal), node in zip(e.done_names, e.done_examples):
+                examples.setdefault(key, node)
                 if key not in seen:
                     seen.add(key)
                     entry = completed.setdefault(key, [0.0, goal])
                     entry[0] += p
-            for g, keep in survive.items():
-                key = str(g)
-                q = 1.0 - keep
-                if q <= 0:
-                    continue
-                if key not in pending:
-                    missing, nxt = self._remainder(e, g)
-                    pending[key] = [0.0, missing, nxt]
-                pending[key][0] += p * q
+            for goal, keep in survive.items():
+                pending[goal][0] += p * (1.0 - keep)
         return ({k: (v[0], v[1]) for k, v in completed.items()},
-                {k: (v[0], v[1], v[2]) for k, v in pending.items()})
-
-    def _root_info(self, r: Root) -> tuple[str, bool | None, tuple[tuple[Atomic, float], ...]]:
-        """(category text, whether a goal — None for a waiting root —, (g, 1 − π(g)/w(r)) for g ∈ G'(r))."""
-        node = type(r) is Node
-        cat = r.category if node else r.result
-        hit = self._by_object.get((id(cat), node, "info"))
-        if hit is not None and hit[0] is cat:
-            return hit[1]
-        info = self._info.get((cat, node))
-        if info is None:
-            w = self.root_weight(r)
-            goal = self.lexicon.is_goal(cat.name)
-            targets = self.goal_set(r) if w > 0 else ()
-            if node and goal:
-                targets = targets[1:]
-            info = (str(cat), goal if node else None,
-                    tuple((g, 1.0 - self._prior.get(g.name, 0.0) / w) for g in targets))
-            self._info[(cat, node)] = info
-        self._remember((id(cat), node, "info"), (cat, info))
-        return info
-
-    def _remainder(self, e: Explanation, goal: Atomic) -> tuple[list[str], list[str]]:
-        """What `goal` still lacks in `e`, from the root that is furthest along: fewest missing categories,
-        then fewest missing items, then the most recent activity."""
-        best: tuple | None = None
-        complete = [r for r in e.active if isinstance(r, Node)]
-        for r in e.active:
-            if isinstance(r, Waiting):
-                awaited = [str(m) for m in r.awaited()]
-                first = [a for m in r.layers[0] for a in self.analysis.first(m)]
-                if r.result == goal:
-                    cand = (awaited, first, len(awaited))
-                else:
-                    path = next((p for p in self.analysis.paths(r.result, False) if p.goal == goal), None)
-                    if path is None:
-                        continue
-                    more, _, cats = self.analysis.remainder(path, [c.category for c in complete])
-                    cand = (awaited + more, first, len(awaited) + cats)
-            else:
-                path = next((p for p in self.analysis.paths(r.category, True) if p.goal == goal), None)
-                if path is None:
-                    continue
-                cand = self.analysis.remainder(path, [c.category for c in complete if c is not r])
-            key = (cand[2], len(cand[0]), -r.hi)
-            if best is None or key < best[0]:
-                best = (key, cand[0], cand[1])
-        return (best[1], best[2]) if best else ([], [])
+                {k: (v[0], v[1], tuple(sorted(v[2]))) for k, v in pending.items() if v[0] > 0},
+                examples)
 
 
 def recognize(domain: Domain, actions, **options) -> list[Report]:

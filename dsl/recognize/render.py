@@ -58,8 +58,6 @@ class Renderer:
 
     def _find(self, task: str, args: tuple[str, ...]) -> str | None:
         verbs = self._verbs(task, len(args))
-        if not verbs:
-            return None
         if not args:
             candidates = [v for v, _ in verbs]
         elif len(args) == 1:
@@ -69,6 +67,10 @@ class Renderer:
             return None
         for text in candidates:
             if self._parses_to(text, TaskInstance(task, args)):
+                return text
+        # a verb whose object is implied (Table I: "close fingers" := CLOSE_FINGERS)
+        for text, _ in (self._verbs(task, 0) if args else ()):
+            if self._parses_to(text, TaskInstance(task, ())):
                 return text
         return None
 
@@ -119,17 +121,57 @@ class Renderer:
         return net is not None and list(net.alpha.values()) == [task]
 
 
-def sentences(renderer: Renderer, completed: list[str], pending: list[tuple[str, list[str]]]) -> tuple[str, ...]:
-    """``I have done: grasp the block.`` and ``To pick up the block, next I will: lift up the block.``"""
+def _observed(text: str) -> bool:
+    """True for an observed action's text ``NAME(args)`` with no unbound parameter."""
+    return "(" in text and "?" not in text
+
+
+def describe(renderer: Renderer, node) -> list[tuple[int, str]]:
+    """What a complete root did, as (first observation, phrase) pairs: its category's phrase if it has one,
+    else those of its parts and of its own action (an action with no phrase as observed, ``GO_TO(block1)``);
+    intermediate categories such as the seed's ``PreGrasp`` are told by what they consist of."""
+    phrase = renderer.phrase_of(str(node.category))
+    if phrase:
+        return [(node.lo, phrase)]
+    out: list[tuple[int, str]] = []
+    for child in node.children:
+        out.extend(describe(renderer, child))
+    out.append((node.anchor, renderer.phrase_of(node.action) or node.action))
+    return sorted(out)
+
+
+def _step(renderer: Renderer, text: str) -> str | None:
+    """A step of what remains: its phrase, else the action as it would be observed; None for a category
+    that is no task (an intermediate one) or an action with an unknown parameter."""
+    phrase = renderer.phrase_of(text)
+    if phrase:
+        return phrase
+    name = text.partition("(")[0]
+    return text if _observed(text) and name in renderer.domain.operator_map else None
+
+
+def sentences(renderer: Renderer, completed: list, pending: list[tuple[str, list[str], list[str]]]
+              ) -> tuple[str, ...]:
+    """``I have done: grasp the block.``, ``To pick up the block, next I will: lift up the block.`` and, when
+    more remains, ``After that I still have to: …`` — from the complete roots (`completed`, nodes) and the
+    pending goals (goal, next, missing) given. A goal with no phrase (or an unknown parameter) is left out."""
     out = []
-    done = [p for p in (renderer.phrase_of(c) for c in completed) if p]
+    done: list[str] = []
+    for _, phrase in sorted(p for node in completed for p in describe(renderer, node)):
+        if phrase not in done:
+            done.append(phrase)
     if done:
         out.append("I have done: " + "; ".join(done) + ".")
-    for goal, nxt in pending:
+    for goal, nxt, missing in pending:
         g = renderer.phrase_of(goal)
-        steps = [p for p in (renderer.phrase_of(a) for a in nxt) if p]
-        if g and steps:
+        if not g:
+            continue
+        steps = list(dict.fromkeys(p for p in (_step(renderer, a) for a in nxt) if p))
+        later = list(dict.fromkeys(p for p in (_step(renderer, m) for m in missing) if p and p not in steps))
+        if steps:
             out.append(f"To {g}, next I will: " + " or ".join(steps) + ".")
-        elif g:
+        else:
             out.append(f"I am still to: {g}.")
+        if later:
+            out.append("After that I still have to: " + "; ".join(later) + ".")
     return tuple(out)

@@ -1,0 +1,385 @@
+"""Goal instances: which goals a group of roots can still become *given the observed order* (docs/recognition.md).
+
+An explanation assigns its roots to goal instances (`explain.Group`); this module answers, for one group, the
+question the probability model needs: for which goal instances g is there a derivation tree of g whose
+observed maximal subtrees are exactly the group's roots, every other node still to come (observed later, in
+an order the lexicon allows)? Such a tree has *future* nodes above and between the roots; its observed part
+must respect every order the categories encode, with the future placed after everything observed:
+
+- a future node ``e : Result / R… \\ L1 … \\ Lm`` has only future content in its rightward layers (they start
+  after its anchor); reading its leftward layers from the innermost (earliest) out, some layers hold only
+  complete roots (*observed*: each ends before every member of the next layer starts), then at most one
+  *mixed* layer (roots, future members, and members whose subtree is partly observed), then only future
+  layers — a layer with anything still to come ends after now, so every later layer starts after now;
+- a waiting root's remaining members of its current layer are future subtrees (a complete root that could
+  have filled one directly did so in another explanation: here it stays apart), starting after its `bound`;
+  its later layers are future.
+
+The analysis is bottom-up over the subsets of the group (`build`): the categories a subset can be the
+observed part of, each with what it still lacks (`missing`) and what may come next (`next`: the first actions
+of the members that can start now, or the anchor of a node whose leftward arguments are all observed). It
+depends only on the roots' categories and the order of their observation indices, so it is cached on the
+group's canonical key (`group_key`), which is also what packing compares.
+"""
+from __future__ import annotations
+
+from itertools import combinations
+from typing import NamedTuple
+
+from dsl.core import Atomic, LimitExceeded
+from dsl.recognize.explain import Node, Root
+from dsl.recognize.lexicon import CompiledEntry, Lexicon, Subst, unify
+
+MAX_INSTANCE_ROOTS = 12
+"""Most roots one goal instance may hold while its future is analysed. The analysis looks at the subsets of
+the roots (exponential in their number); an instance whose parts stay apart this long is rare (each part
+waits for a later observation to join it). Past the bound `analyze` raises `LimitExceeded`; the recognizer
+then drops that explanation and marks the report approximate."""
+
+MAX_CHAIN = 16
+"""Longest chain of future categories that each consume only the one below (``A\\B``, ``B\\C`` …) followed
+above one set of roots. Finite for any lexicon without cycles; the bound stops recursive ones (``L\\L``)."""
+
+MAX_FIRST_DEPTH = 16
+"""Deepest nesting followed when computing the actions that can begin a category (recursive lexicons)."""
+
+
+class Label(NamedTuple):
+    """One goal instance a group can still become: its text, prior, what it lacks, what may come next."""
+
+    goal: str
+    prior: float
+    missing: tuple[str, ...]
+    next: tuple[str, ...]
+
+
+class InstanceInfo(NamedTuple):
+    """A group's weight w = Σ π over the goal instances it can be (its own completion included), and the
+    pending ones (every label but the group's own completion)."""
+
+    weight: float
+    pending: tuple[Label, ...]
+    complete_goal: bool
+
+
+class _Root(NamedTuple):
+    """A root as the analysis sees it: kind, category or result, index ranks, awaited layers."""
+
+    complete: bool
+    category: Atomic
+    lo: int
+    hi: int
+    bound: int
+    layers: tuple[tuple[Atomic, ...], ...]
+
+
+class _Cand(NamedTuple):
+    missing: tuple[str, ...]
+    next: frozenset[str]
+
+
+def _atom_key(a: Atomic) -> tuple:
+    return (a.name, a.features, a.params)
+
+
+def group_key(roots: tuple[Root, ...]) -> tuple:
+    """The canonical description of a group: its roots by start, with kind, category, awaited layers and their
+    observation indices replaced by ranks among the group's own indices. Everything the recognizer does with a
+    group compares indices within it (or with a later observation's), so equal keys behave alike forever."""
+    values: set[int] = set()
+    for r in roots:
+        if type(r) is Node:
+            values.update((r.lo, r.hi))
+        else:
+            values.update((r.lo, r.hi, r.bound, r.layer_hi))
+    rank = {v: n for n, v in enumerate(sorted(values))}
+    out = []
+    for r in sorted(roots, key=lambda x: x.lo):
+        if type(r) is Node:
+            out.append((0, _atom_key(r.category), rank[r.lo], rank[r.hi]))
+        else:
+            out.append((1, _atom_key(r.result), rank[r.lo], rank[r.hi], rank[r.bound], rank[r.layer_hi],
+                        tuple(tuple(_atom_key(m) for m in layer) for layer in r.layers)))
+    return tuple(out)
+
+
+def _roots_of(key: tuple) -> list[_Root]:
+    out = []
+    for d in key:
+        if d[0] == 0:
+            out.append(_Root(True, Atomic(*d[1]), d[2], d[3], -1, ()))
+        else:
+            layers = tuple(tuple(Atomic(*m) for m in layer) for layer in d[6])
+            out.append(_Root(False, Atomic(*d[1]), d[2], d[3], d[4], layers))
+    return out
+
+
+def _ground(a: Atomic, subst: Subst, constants: frozenset[str]) -> Atomic:
+    return Atomic(a.name, a.features, tuple(p if p in constants else subst.get(p, "?" + p) for p in a.params))
+
+
+def _action(entry: CompiledEntry, subst: Subst, constants: frozenset[str]) -> str:
+    args = [p if p in constants else subst.get(p, "?" + p) for p in entry.params]
+    return f"{entry.action}({', '.join(args)})"
+
+
+def _merge(into: dict[Atomic, _Cand], atom: Atomic, cand: _Cand) -> bool:
+    """Keep, per category, the shortest remainder and the union of the next actions; True if that changed."""
+    old = into.get(atom)
+    if old is None:
+        into[atom] = cand
+        return True
+    missing = min(old.missing, cand.missing, key=lambda m: (len(m), m))
+    nxt = old.next | cand.next
+    if missing == old.missing and nxt == old.next:
+        return False
+    into[atom] = _Cand(missing, nxt)
+    return True
+
+
+class InstanceAnalysis:
+    """Goal instances of groups of roots over one lexicon; results cached per group key on the instance."""
+
+    def __init__(self, lexicon: Lexicon):
+        self.lexicon = lexicon
+        self.constants = lexicon.constants
+        self._prior = dict(lexicon.priors)
+        self._hosts: dict[str, list[CompiledEntry]] = {}     # member name → entries taking it leftward
+        for e in lexicon.entries:
+            for name in {m.name for layer in e.left for m in layer}:
+                self._hosts.setdefault(name, []).append(e)
+        self.productive = self._productive()
+        self._first: dict[Atomic, frozenset[str]] = {}
+        self._cache: dict[tuple, InstanceInfo] = {}
+
+    def consumable(self, name: str) -> bool:
+        """True when some entry takes a complete category of this name as a leftward argument."""
+        return name in self._hosts
+
+    def _productive(self) -> frozenset[str]:
+        """Category names some finite tree of entries derives (a member nothing derives blocks its entry)."""
+        out: set[str] = set()
+        changed = True
+        while changed:
+            changed = False
+            for e in self.lexicon.entries:
+                if e.result.name not in out and all(m.name in out for layer in e.left + e.right for m in layer):
+                    out.add(e.result.name)
+                    changed = True
+        return frozenset(out)
+
+    def _usable(self, e: CompiledEntry) -> bool:
+        return all(m.name in self.productive for layer in e.left + e.right for m in layer)
+
+    # ----------------------------------------------------------------------------------------- FIRST
+
+    def first(self, cat: Atomic) -> frozenset[str]:
+        """Ground actions (unbound parameters as ``?name``) that can be the first observation of `cat`."""
+        return self._first_of(cat, 0, ())[0]
+
+    def _first_of(self, cat: Atomic, depth: int, stack: tuple[Atomic, ...]) -> tuple[frozenset[str], bool]:
+        if cat in self._first:
+            return self._first[cat], True
+        if cat in stack or depth >= MAX_FIRST_DEPTH:
+            return frozenset(), False
+        out: set[str] = set()
+        final = True
+        for e in self.lexicon.entries:
+            if e.result.name != cat.name or not self._usable(e):
+                continue
+            s = unify(e.result, cat, {}, self.constants)
+            if s is None:
+                continue
+            if not e.left:
+                out.add(_action(e, s, self.constants))
+                continue
+            for m in e.left[-1]:
+                sub, ok = self._first_of(_ground(m, s, self.constants), depth + 1, stack + (cat,))
+                final = final and ok
+                out |= sub
+        result = frozenset(out)
+        if depth == 0 or final:
+            self._first[cat] = result
+        return result, final
+
+    # ----------------------------------------------------------------------------------------- groups
+
+    def analyze(self, key: tuple) -> InstanceInfo:
+        """The goal instances the group with this `group_key` can still become (cached)."""
+        info = self._cache.get(key)
+        if info is None:
+            info = self._analyze(key)
+            self._cache[key] = info
+        return info
+
+    def _analyze(self, key: tuple) -> InstanceInfo:
+        roots = _roots_of(key)
+        if len(roots) > MAX_INSTANCE_ROOTS:
+            raise LimitExceeded(f"a goal instance with {len(roots)} separate parts: more than MAX_INSTANCE_ROOTS = "
+                                f"{MAX_INSTANCE_ROOTS}")
+        full = (1 << len(roots)) - 1
+        built: dict[int, dict[Atomic, _Cand]] = {}
+        for size in range(1, len(roots) + 1):
+            for members in combinations(range(len(roots)), size):
+                mask = sum(1 << i for i in members)
+                built[mask] = self._build(roots, mask, built)
+        labels: dict[str, Label] = {}
+        weight = 0.0
+        own = len(roots) == 1 and roots[0].complete and self.lexicon.is_goal(roots[0].category.name)
+        if own:
+            weight += self._prior.get(roots[0].category.name, 0.0)
+        for atom, cand in built[full].items():
+            if not self.lexicon.is_goal(atom.name):
+                continue
+            prior = self._prior.get(atom.name, 0.0)
+            if prior <= 0:
+                continue
+            weight += prior
+            labels[str(atom)] = Label(str(atom), prior, cand.missing, tuple(sorted(cand.next)))
+        return InstanceInfo(weight, tuple(labels.values()), own)
+
+    def _build(self, roots: list[_Root], mask: int, built: dict[int, dict[Atomic, _Cand]]) -> dict[Atomic, _Cand]:
+        """Categories whose tree has exactly the roots of `mask` as its observed part and something to come."""
+        out: dict[Atomic, _Cand] = {}
+        members = [i for i in range(len(roots)) if mask >> i & 1]
+        for i in members:
+            if not roots[i].complete:
+                self._as_waiting_top(roots, i, mask & ~(1 << i), built, out)
+        names = {roots[i].category.name for i in members if roots[i].complete}
+        for sub, table in built.items():
+            if sub & mask == sub:
+                names.update(a.name for a in table)
+        names.update(a.name for a in out)
+        hosts = {id(e): e for n in names for e in self._hosts.get(n, ()) if self._usable(e)}
+        # unary chains (a future node whose one observed member is the whole mask) read `out` itself
+        built[mask] = out
+        for _ in range(MAX_CHAIN):
+            changed = False
+            for e in list(hosts.values()):
+                changed |= self._as_future_node(roots, e, mask, built, out)
+            if not changed:
+                break
+            hosts.update((id(e), e) for a in out for e in self._hosts.get(a.name, ()) if self._usable(e))
+        return out
+
+    def _as_waiting_top(self, roots: list[_Root], w: int, rest: int, built: dict[int, dict[Atomic, _Cand]],
+                        out: dict[Atomic, _Cand]) -> None:
+        """The waiting root `w` as the top: its current layer's members take the other roots as future
+        subtrees that start after its bound; its later layers are all to come."""
+        top = roots[w]
+        current, later = top.layers[0], top.layers[1:]
+        if not all(m.name in self.productive for layer in top.layers for m in layer):
+            return
+        for parts, s in self._distribute(roots, list(current), rest, {}, built, direct=False,
+                                         after=top.bound):
+            missing: list[str] = []
+            nxt: set[str] = set()
+            for m, part in zip(current, parts):
+                if part is None:
+                    g = _ground(m, s, self.constants)
+                    missing.append(str(g))
+                    nxt |= self.first(g)
+                else:
+                    missing.extend(part[1].missing)
+                    nxt |= part[1].next
+            missing.extend(str(_ground(m, s, self.constants)) for layer in later for m in layer)
+            _merge(out, _ground(top.category, s, self.constants), _Cand(tuple(missing), frozenset(nxt)))
+
+    def _as_future_node(self, roots: list[_Root], e: CompiledEntry, mask: int,
+                        built: dict[int, dict[Atomic, _Cand]], out: dict[Atomic, _Cand]) -> bool:
+        """A future node of entry `e` whose leftward members take the roots of `mask` (see the module
+        docstring for the layers); returns True when `out` changed."""
+        flat = [(li, m) for li, layer in enumerate(e.left) for m in layer]
+        changed = False
+        for parts, s in self._distribute(roots, [m for _, m in flat], mask, {}, built, direct=True, after=None):
+            shape = self._shape(roots, e, flat, parts)
+            if shape is None:
+                continue
+            mixed, future = shape
+            missing: list[str] = []
+            nxt: set[str] = set()
+            for li in range(len(e.left) - 1, -1, -1):          # innermost (earliest) first
+                for (lj, m), part in zip(flat, parts):
+                    if lj != li:
+                        continue
+                    if part is None:
+                        g = _ground(m, s, self.constants)
+                        missing.append(str(g))
+                        if li == mixed or (mixed is None and li == future):
+                            nxt |= self.first(g)
+                    elif part[0] == "part":
+                        missing.extend(part[1].missing)
+                        nxt |= part[1].next
+            anchor = _action(e, s, self.constants)
+            missing.append(anchor)
+            if mixed is None and future is None:
+                nxt.add(anchor)
+            missing.extend(str(_ground(m, s, self.constants)) for layer in e.right for m in layer)
+            changed |= _merge(out, _ground(e.result, s, self.constants), _Cand(tuple(missing), frozenset(nxt)))
+        return changed
+
+    def _shape(self, roots: list[_Root], e: CompiledEntry, flat: list, parts: list) -> tuple | None:
+        """Check the layers of a future node (observed*, mixed?, future*, from the innermost) and the order
+        between them; returns (the mixed layer, the innermost future layer), each None when absent."""
+        state = "observed"
+        previous_hi: int | None = None
+        mixed = future = None
+        for li in range(len(e.left) - 1, -1, -1):
+            kinds = [part for (lj, _), part in zip(flat, parts) if lj == li]
+            if all(p is None for p in kinds):
+                kind = "future"
+            elif all(p is not None and p[0] == "root" for p in kinds):
+                kind = "observed"
+            else:
+                kind = "mixed"
+            if state == "future" and kind != "future":
+                return None
+            if state == "mixed" and kind != "future":
+                return None
+            if kind != "future" and previous_hi is not None:
+                starts = [roots[p[1]].lo if p[0] == "root" else p[2] for p in kinds if p is not None]
+                if any(lo <= previous_hi for lo in starts):
+                    return None
+            if kind == "observed":
+                previous_hi = max(roots[p[1]].hi for p in kinds)
+            elif kind == "mixed":
+                mixed = li
+            elif future is None:
+                future = li
+            state = kind
+        return mixed, future
+
+    def _distribute(self, roots: list[_Root], members: list[Atomic], mask: int, subst: Subst,
+                    built: dict[int, dict[Atomic, _Cand]], direct: bool, after: int | None):
+        """Every way to give the roots of `mask` to `members`: each member open (None), a complete root
+        (``("root", i)``, when `direct`) or a subset's future subtree (``("part", cand, lo)``) — all of `mask`
+        used. With `after`, observed content must start after it. Yields (parts, substitution)."""
+        if not members:
+            if mask == 0:
+                yield [], subst
+            return
+        m, rest = members[0], members[1:]
+        if m.name in self.productive:
+            for parts, s in self._distribute(roots, rest, mask, subst, built, direct, after):
+                yield [None] + parts, s
+        if direct:
+            for i in range(len(roots)):
+                if mask >> i & 1 and roots[i].complete and roots[i].category.name == m.name:
+                    s = unify(m, roots[i].category, subst, self.constants)
+                    if s is not None:
+                        for parts, s2 in self._distribute(roots, rest, mask & ~(1 << i), s, built, direct, after):
+                            yield [("root", i)] + parts, s2
+        sub = mask
+        while sub:
+            table = built.get(sub)
+            if table:
+                lo = min(roots[i].lo for i in range(len(roots)) if sub >> i & 1)
+                if after is None or lo > after:
+                    for atom, cand in list(table.items()):
+                        if atom.name != m.name:
+                            continue
+                        s = unify(m, atom, subst, self.constants)
+                        if s is not None:
+                            for parts, s2 in self._distribute(roots, rest, mask & ~sub, s, built, direct, after):
+                                yield [("part", cand, lo)] + parts, s2
+            sub = (sub - 1) & mask

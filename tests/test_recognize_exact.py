@@ -1,0 +1,178 @@
+"""The exact semantics of recognition (DESIGN.md "Plan recognition", docs/recognition.md): the recognizer's
+rejected observations, completed categories, pending goals, their probabilities, the number of explanations
+and what may come next equal an exhaustive reference's (`recognize_oracle`) after every observation — on
+random lexicons written by hand (partial orders as set and layered arguments, rightward arguments, actions
+shared between goals) and on lexicons derived from random methods, over two or three objects, with random
+interleavings."""
+from __future__ import annotations
+
+import networkx as nx
+import pytest
+from hypothesis import HealthCheck, example, given, settings
+from hypothesis import strategies as st
+
+import dsl
+from dsl.core.category import Atomic, Functor, SetFunctor
+from dsl.core.ir import Domain, Method, ObjectDecl, Operator, Param, RecEntry, Recognition, Subtask, TaskDecl, TypeDecl
+from dsl.recognize import Recognizer, derive_recognition
+from recognize_oracle import Oracle, run as oracle_run
+
+OBJECTS = ("o1", "o2", "o3")
+ACTIONS = ("a", "b", "c", "d")
+X = (Param("x", "object"),)
+
+
+def _domain(entries, goals, objects, methods=(), tasks=()):
+    return Domain("exact", types=(TypeDecl("object"),), objects=tuple(ObjectDecl(o, "object") for o in objects),
+                  operators=tuple(Operator(a, X) for a in ACTIONS), tasks=tuple(tasks), methods=tuple(methods),
+                  recognition=Recognition(tuple(entries), tuple(goals)) if entries else None)
+
+
+def compare(domain, recognition, objects, actions):
+    """The recognizer's reports against the reference's, observation by observation."""
+    rec = Recognizer(domain, recognition, beam=1_000_000)
+    oracle = Oracle(rec.lexicon, objects)
+    expected = oracle_run(oracle, actions)
+    state = rec.initial()
+    for i, (a, want) in enumerate(zip(actions, expected)):
+        state = rec.observe(state, rec.parse(a, i))
+        got = rec.report(state)
+        where = (actions[: i + 1], rec.recognition.entries)
+        assert not got.approximate
+        assert got.rejected == want["rejected"], where
+        assert {c.task: c.probability for c in got.completed} == pytest.approx(want["completed"], abs=1e-9), where
+        assert {p.goal: p.probability for p in got.pending} == pytest.approx(want["pending"], abs=1e-9), where
+        assert got.explanations == want["explanations"], where
+        assert {p.goal: set(p.next) for p in got.pending} == want["next"], where
+
+
+# ---------------------------------------------------------------------------------------- hand-written
+
+NAMES = ("A", "B", "C", "D")        # an entry's arguments come before its result in this order: no recursion
+
+
+@st.composite
+def hand_written(draw):
+    entries = []
+    for action in ACTIONS:
+        for _ in range(draw(st.integers(1, 2))):
+            top = draw(st.integers(0, len(NAMES) - 1))
+            below = NAMES[:top]
+            cat = Atomic(NAMES[top], (), ("x",))
+            if below:
+                def layer():
+                    return tuple(Atomic(n, (), ("x",)) for n in draw(st.lists(st.sampled_from(below), min_size=1,
+                                                                                 max_size=2)))
+                right = [layer() for _ in range(draw(st.integers(0, 1)))]
+                left = [layer() for _ in range(draw(st.integers(0, 2)))]
+                for direction, group in (("/", list(reversed(right))), ("\\", list(reversed(left)))):
+                    for members in group:
+                        cat = Functor(cat, direction, members[0]) if len(members) == 1 else \
+                            SetFunctor(cat, direction, members)
+            entries.append(RecEntry(action, cat, X))
+    entries = tuple(dict.fromkeys(entries))
+    results = sorted({_result(e.category) for e in entries})
+    goals = draw(st.lists(st.sampled_from(results), min_size=1, max_size=2, unique=True))
+    objects = OBJECTS[: draw(st.integers(2, 3))]
+    return _domain(entries, goals, objects), objects
+
+
+def _result(c):
+    while not isinstance(c, Atomic):
+        c = c.result
+    return c.name
+
+
+# ---------------------------------------------------------------------------------------- methods
+
+@st.composite
+def partial_orders(draw, labels):
+    """A random strict partial order on `labels` (a random DAG along a random permutation, closed)."""
+    perm = draw(st.permutations(labels))
+    pairs = [(perm[i], perm[j]) for i in range(len(perm)) for j in range(i + 1, len(perm)) if draw(st.booleans())]
+    g = nx.DiGraph(pairs)
+    g.add_nodes_from(labels)
+    return tuple(sorted(nx.transitive_reduction(g).edges()))
+
+
+@st.composite
+def method_domains(draw):
+    """Two goals T1, T2 (and maybe a compound subtask S of T1) over shared actions, random partial orders."""
+    methods, tasks = [], [TaskDecl("T1", X), TaskDecl("T2", X)]
+    compound = draw(st.booleans())
+    if compound:
+        tasks.append(TaskDecl("S", X))
+        steps = draw(st.lists(st.sampled_from(ACTIONS), min_size=1, max_size=2))
+        labels = tuple(f"s{i}" for i in range(len(steps)))
+        methods.append(Method("m_s", "S", ("x",), X, (), tuple(Subtask(l, t, ("x",)) for l, t in zip(labels, steps)),
+                              draw(partial_orders(labels))))
+    for task in ("T1", "T2"):
+        for k in range(draw(st.integers(1, 2))):
+            steps = draw(st.lists(st.sampled_from(ACTIONS), min_size=1, max_size=3))
+            if task == "T1" and compound and k == 0:
+                steps = steps + ["S"]
+            labels = tuple(f"t{i}" for i in range(len(steps)))
+            methods.append(Method(f"m_{task}_{k}", task, ("x",), X, (),
+                                  tuple(Subtask(l, t, ("x",)) for l, t in zip(labels, steps)),
+                                  draw(partial_orders(labels))))
+    objects = OBJECTS[: draw(st.integers(2, 3))]
+    return _domain((), (), objects, methods, tasks), objects
+
+
+@st.composite
+def streams(draw, objects):
+    """Random interleavings of actions on the objects (prefixes of instances and strays alike)."""
+    return [f"{draw(st.sampled_from(ACTIONS))}({draw(st.sampled_from(objects))})"
+            for _ in range(draw(st.integers(1, 6)))]
+
+
+DELIVER = """
+domain deliver
+types object
+objects p, q: object
+operator WALK(o: object)
+operator GRAB(o: object)
+operator OPEN(o: object)
+operator DROP(o: object)
+recognize
+  WALK(o) : Walk(o)
+  GRAB(o) : Grab(o)
+  OPEN(o) : Open(o)
+  DROP(o) : (Deliver(o) \\ Walk(o)) \\ {Grab(o), Open(o)}
+  goals Deliver
+"""
+
+
+def test_issue_example_an_action_before_its_predecessor_is_rejected():
+    """WALK < GRAB, WALK < OPEN, GRAB < DROP, OPEN < DROP, observed GRAB WALK OPEN DROP: GRAB came before WALK,
+    so no Deliver(p) can use it — rejected; then DROP still lacks a GRAB and is rejected too."""
+    d = dsl.loads(DELIVER)
+    reports = Recognizer(d).run(["GRAB(p)", "WALK(p)", "OPEN(p)", "DROP(p)"])
+    assert [r.rejected for r in reports] == [True, False, False, True]
+    (pending,) = reports[2].pending
+    assert pending.goal == "Deliver(p)" and pending.next == ("GRAB(p)",)
+    assert pending.missing == ("Grab(p)", "DROP(p)")
+    compare(d, None, ("p", "q"), ["GRAB(p)", "WALK(p)", "OPEN(p)", "DROP(p)", "GRAB(p)", "DROP(p)"])
+
+
+def test_one_observation_never_serves_two_instances():
+    """Two WALKs and one GRAB: the GRAB belongs to one of the two Deliver instances, not both."""
+    d = dsl.loads(DELIVER)
+    compare(d, None, ("p",), ["WALK(p)", "WALK(p)", "GRAB(p)", "OPEN(p)", "DROP(p)"])
+    reports = Recognizer(d).run(["WALK(p)", "WALK(p)", "GRAB(p)", "OPEN(p)", "DROP(p)"])
+    assert {c.task for c in reports[-1].completed} >= {"Deliver(p)"}
+    assert [p.goal for p in reports[-1].pending] == ["Deliver(p)"]     # the other WALK's instance
+
+
+@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(st.data())
+def test_hand_written_lexicons_agree_with_the_reference(data):
+    domain, objects = data.draw(hand_written())
+    compare(domain, None, objects, data.draw(streams(objects)))
+
+
+@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(st.data())
+def test_derived_lexicons_agree_with_the_reference(data):
+    domain, objects = data.draw(method_domains())
+    compare(domain, derive_recognition(domain), objects, data.draw(streams(objects)))
