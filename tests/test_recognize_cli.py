@@ -31,13 +31,30 @@ def test_json_one_object_per_step(capsys):
     assert last["sentences"] == ["I have done: grasp the block.", "To pick up the block, next I will: lift up the block."]
 
 
-def test_text_report_and_derived_lexicon(capsys):
-    assert main(["recognize", PICK_UP, *SEED, "--derived"]) == 0
-    lines = capsys.readouterr().out.splitlines()
-    assert len(lines) == 4
-    assert lines[-1].startswith("4. CLOSE_FINGERS(block1)")
-    assert "completed: " in lines[-1] and "grasp(block1)" in lines[-1]
-    assert "pending: pick_up(block1) (100%) missing MOVE_HAND_UP(block1); next MOVE_HAND_UP(block1)" in lines[-1]
+def test_text_report_is_one_aligned_block_per_action(capsys):
+    assert main(["recognize", PICK_UP, *SEED]) == 0
+    blocks = capsys.readouterr().out.split("\n\n")
+    assert len(blocks) == 4
+    assert blocks[-1].splitlines() == [
+        "4. CLOSE_FINGERS(block1)",
+        "   done     Grasp(block1)",
+        "   pending  PickUp(block1)  100%  next MOVE_HAND_UP(block1)",
+        "                                  missing MOVE_HAND_UP(block1)",
+        "   says     I have done: grasp the block.",
+        "            To pick up the block, next I will: lift up the block."]
+    assert blocks[0].splitlines()[:2] == ["1. GO_TO(block1)", "   done     MoveTo(block1)"]
+
+
+def test_text_report_of_the_derived_lexicon_and_a_rejected_action(capsys):
+    assert main(["recognize", PICK_UP, "GO_TO(block1)", "CLOSE_FINGERS(block1)", *SEED[1:], "--derived"]) == 0
+    blocks = capsys.readouterr().out.split("\n\n")
+    assert blocks[1].splitlines() == ["2. CLOSE_FINGERS(block1)",
+                                      "   rejected no explanation absorbs it; the goals are as before"]
+    last = blocks[-1].splitlines()
+    assert last[0] == "5. CLOSE_FINGERS(block1)"
+    assert any(line.startswith("   pending  pick_up(block1)") and "next " in line for line in last)
+    assert any("I have done: " in line for line in last) and any("next I will: lift up the block" in line
+                                                                  for line in last)
 
 
 @pytest.mark.parametrize("action, code, column", [("FLY(block1)", "E854", 15), ("GO_TO(block1, ground)", "E855", 15),
@@ -46,7 +63,7 @@ def test_bad_action_is_a_located_error(capsys, action, code, column):
     assert main(["recognize", PICK_UP, "GO_TO(block1)", action]) == 1
     captured = capsys.readouterr()
     assert f"<command line>:1:{column}: error[{code}]" in captured.err
-    assert len(captured.out.splitlines()) == 1      # the first action was still reported
+    assert captured.out.startswith("1. GO_TO(block1)\n") and "\n2. " not in captured.out   # the first was reported
 
 
 def test_bad_prior_and_beam(capsys):
@@ -120,14 +137,25 @@ def test_lexicon_option_shows_the_derived_lexicon(capsys):
     assert {"action": "MOVE_HAND_UP", "params": ["o"], "category": r"PickUp(o)\Grasp(o)"} in doc["entries"]
 
 
-def test_beam_cut_is_said_with_a_readable_count(capsys):
+AMBIGUOUS = """
+domain amb
+operator A0()
+recognize
+  A0 : P
+  A0 : Q
+  goals P, Q
+"""
+
+
+def test_beam_cut_is_said_with_a_readable_count(tmp_path, capsys):
     """Packed explanations can stand for astronomically many: the text rounds the count, JSON keeps it exact."""
-    rounds = ["GO_TO(block1)", "SEARCH(block1)", "MOVE_HAND_TO(block1)", "CLOSE_FINGERS(block1)",
-              "MOVE_HAND_UP(block1)"] * 16
-    assert main(["recognize", PICK_UP, *rounds, "--derived", "--beam", "2", "--format", "json"]) == 0
+    path = tmp_path / "amb.mg"
+    path.write_text(AMBIGUOUS, encoding="utf-8")
+    actions = ["A0()"] * 36                       # every A0 a P or a Q: 2^36 explanations, 37 classes
+    assert main(["recognize", str(path), *actions, "--beam", "2", "--format", "json"]) == 0
     last = json_lines(capsys.readouterr().out)[-1]
     assert last["approximate"] is True and isinstance(last["explanations"], int)
-    assert main(["recognize", PICK_UP, *rounds, "--derived", "--beam", "2"]) == 0
+    assert main(["recognize", str(path), *actions, "--beam", "2"]) == 0
     said = capsys.readouterr().out.splitlines()[-1]
     assert last["explanations"] >= 10 ** 6
     assert f"probabilities approximate (beam cut, about 1e{len(str(last['explanations'])) - 1} explanations kept)" \

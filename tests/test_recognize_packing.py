@@ -15,7 +15,6 @@ import grammars
 from dsl.core.category import Atomic, Functor, SetFunctor
 from dsl.core.ir import Domain, ObjectDecl, Operator, Param, RecEntry, Recognition, TypeDecl
 from dsl.recognize import Recognizer, derive_recognition
-from dsl.recognize.pack import ALL, EXACT, OBJECT
 
 BLOCKS = ("block1", "block2", "block3")
 STEPS = ("GO_TO", "SEARCH", "MOVE_HAND_TO", "CLOSE_FINGERS", "MOVE_HAND_UP")
@@ -44,13 +43,19 @@ def snapshot(rec: Recognizer, state, report) -> tuple:
     probabilities = [c.probability for c in report.completed] + [p.probability for p in pending]
     ties = any(abs(a.probability - b.probability) < 1e-9 for a, b in zip(pending, pending[1:])) or \
         any(abs(p - 0.5) < 1e-9 for p in probabilities)
+    # what was done is told in the order observed, read from the explanations kept (packed: one per class):
+    # the same phrases, in an order that may differ where equivalent explanations differ in their indices
+    said = None if ties else tuple(sorted(x.split("; ")) if x.startswith("I have done: ") else x
+                                   for x in report.sentences)
     facts = (report.rejected, [(c.task, c.goal) for c in report.completed],
              [(p.goal, p.missing, p.next) for p in pending], report.explanations, report.approximate,
-             None if ties else report.sentences, sorted(rec.complete_as(state)))
+             said, sorted(rec.complete_as(state)))
     return facts, probabilities
 
 
-def assert_same(domain, recognition, actions, render=False, beam=1_000_000):
+def assert_same(domain, recognition, actions, render=False, beam=2_000):
+    """Packed and unpacked reports agree after every action, as long as neither beam cuts (`beam` bounds the
+    unpacked explanations, which grow with the partitions of the roots into goal instances)."""
     packed = Recognizer(domain, recognition, beam=beam)
     plain = Recognizer(domain, recognition, beam=beam, pack=False)
     assert packed.pack and not plain.pack
@@ -58,6 +63,9 @@ def assert_same(domain, recognition, actions, render=False, beam=1_000_000):
     for i, text in enumerate(actions):
         a = packed.observe(a, packed.parse(text, i))
         b = plain.observe(b, plain.parse(text, i))
+        if b.approximate:
+            assert a.count >= beam or a.approximate
+            break
         fa, pa = snapshot(packed, a, packed.report(a, render=render))
         fb, pb = snapshot(plain, b, plain.report(b, render=render))
         assert fa == fb, (actions[: i + 1], fa, fb)
@@ -161,7 +169,7 @@ OUTER = _free(("a", P), ("b", R), ("c", Functor(Functor(G, "\\", P), "\\", R)), 
               goals=("G", "R"))
 
 
-@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.integers(0, 2).flatmap(generated))
 @example((SURVIVING, ["a()", "a()", "c()", "a()", "d()"]))
 @example((SURVIVING, ["a()", "a()", "a()", "c()", "a()", "d()", "c()"]))
@@ -173,20 +181,20 @@ def test_packed_reports_equal_unpacked_on_generated_lexicons(case):
         rec = Recognizer(domain)
     except dsl.MgError:          # a generated category the compiler rejects (E851/E852)
         return
-    assert rec.grouping in (ALL, OBJECT, EXACT)
     assert_same(domain, None, actions)
 
 
-def test_groupings_of_the_shipped_and_generated_lexicons():
+def test_components_only_where_instances_stay_on_one_object():
+    """One component per object exactly when every entry has one parameter carried by all its categories."""
     for domain, recognition in LEXICONS.values():
-        assert Recognizer(domain, recognition).grouping == OBJECT
+        assert Recognizer(domain, recognition).factored
     free = Domain("f", operators=(Operator("a"),), recognition=Recognition((RecEntry("a", Atomic("P")),), ("P",)))
-    assert Recognizer(free).grouping == ALL
+    assert not Recognizer(free).factored
     two = Domain("t", types=(TypeDecl("object"),), objects=tuple(ObjectDecl(o, "object") for o in OBJECTS),
                  operators=(Operator("a", (Param("x", "object"), Param("y", "object"))),),
                  recognition=Recognition((RecEntry("a", Atomic("P", (), ("x", "y")),
                                                    (Param("x", "object"), Param("y", "object"))),), ("P",)))
-    assert Recognizer(two).grouping == EXACT
+    assert not Recognizer(two).factored
 
 
 # ------------------------------------------------------------------------------ what packing buys

@@ -15,7 +15,9 @@ from dsl.recognize.render import Renderer
 
 SEED = ["GO_TO(block1)", "SEARCH(block1)", "MOVE_HAND_TO(block1)", "CLOSE_FINGERS(block1)", "MOVE_HAND_UP(block1)"]
 TEMPLATES = [(re.compile(r"^I have done: (.*)\.$"), "done"), (re.compile(r"^To (.*), next I will: (.*)\.$"), "next"),
-             (re.compile(r"^I am still to: (.*)\.$"), "goal")]
+             (re.compile(r"^I am still to: (.*)\.$"), "goal"),
+             (re.compile(r"^After that I still have to: (.*)\.$"), "missing")]
+ACTION = re.compile(r"^[A-Za-z_]\w*\(.*\)$")
 
 
 def term(text, renderer):
@@ -27,8 +29,8 @@ def phrases(sentence):
     for pattern, kind in TEMPLATES:
         m = pattern.match(sentence)
         if m:
-            if kind == "done":
-                return [("done", p) for p in m.group(1).split("; ")]
+            if kind in ("done", "missing"):
+                return [(kind, p) for p in m.group(1).split("; ")]
             if kind == "next":
                 return [("goal", m.group(1))] + [("next", p) for p in m.group(2).split(" or ")]
             return [("goal", m.group(1))]
@@ -40,14 +42,22 @@ def check_round_trip(domain, recognition, actions):
     rec = Recognizer(domain, recognition)
     state = rec.initial()
     checked = 0
+    seen = []
     for a in actions:
         state = rec.observe(state, rec.parse(a))
+        seen.append(a)
         report = rec.report(state, render=True)
-        reported = {"done": {term(c.task, renderer) for c in report.completed},
+        observed = {term(x, renderer) for x in seen}
+        reported = {"done": {term(c.task, renderer) for c in report.completed} | observed,
                     "goal": {term(p.goal, renderer) for p in report.pending},
-                    "next": {term(n, renderer) for p in report.pending for n in p.next}}
+                    "next": {term(n, renderer) for p in report.pending for n in p.next},
+                    "missing": {term(n, renderer) for p in report.pending for n in p.missing}}
         for sentence in report.sentences:
             for kind, phrase in phrases(sentence):
+                if ACTION.match(phrase):       # an action the lexicon has no phrase for, as observed
+                    assert term(phrase, renderer) in reported[kind], (phrase, kind)
+                    checked += 1
+                    continue
                 parsed = parse_command(domain, phrase)
                 assert parsed.ok, phrase
                 (task,) = parsed.network.alpha.values()

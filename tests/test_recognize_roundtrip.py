@@ -43,7 +43,9 @@ def test_round_trip_every_task_of_every_shipped_domain(path):
     derivation = derive(d)
     assert derivation.diagnostics == ()
     rec = Recognizer(d, derivation.recognition, beam=BIG_BEAM)
-    assert rec.factored   # every category's parameters are its action's: a root's objects are its task's
+    # every category's parameters are its action's: a root's objects are its task's
+    assert all(set(a.params) <= set(e.params) for e in rec.lexicon.entries
+               for a in (e.result,) + tuple(m for layer in e.left + e.right for m in layer))
     checked_plans = 0
     for task in d.tasks:
         for args in instances(d, task):

@@ -384,11 +384,12 @@ class Recognizer:
 
         Components are independent, so across them P(x) = 1 − Π_c (1 − P_c(x)). A pending goal's `missing` is
         the shortest remainder any explanation gives it, and `next` every action that some explanation allows
-        as its instance's next step."""
+        as its instance's next step. The sentences speak of the most parsimonious explanations only (those
+        with the fewest goal instances): what they say comes next and remains is read from those."""
         last = state.observed[-1] if state.observed else None
         completed: dict[str, list] = {}
         pending: dict[str, list] = {}
-        nodes: dict[str, Node] = {}
+        nodes: dict[str, list[Node]] = {}
         cache = {}
         for c in state.components:
             hit = self._summaries.get(id(c))
@@ -398,15 +399,17 @@ class Recognizer:
             for key, (p, goal) in done.items():
                 entry = completed.setdefault(key, [1.0, goal])
                 entry[0] *= 1.0 - p
-            for key, (p, missing, nxt) in pend.items():
-                entry = pending.setdefault(key, [1.0, missing, set()])
+            for key, (p, missing, nxt, said) in pend.items():
+                entry = pending.setdefault(key, [1.0, missing, set(), said])
                 entry[0] *= 1.0 - p
                 entry[1] = min(entry[1], missing, key=lambda m: (len(m), m))
                 entry[2] |= set(nxt)
-            for key, node in examples.items():
-                nodes.setdefault(key, node)
+                entry[3] = said if said[0] < entry[3][0] else entry[3]
+            for key, found in examples.items():
+                nodes.setdefault(key, []).extend(found)
         self._summaries = cache
-        comp = tuple(Completed(k, v[1], 1.0 - v[0]) for k, v in completed.items())
+        comp = tuple(sorted((Completed(k, v[1], 1.0 - v[0]) for k, v in completed.items()),
+                            key=lambda x: (-round(x.probability, 12), x.task)))
         pend = tuple(sorted((Pending(k, tuple(v[1]), tuple(sorted(v[2])), 1.0 - v[0]) for k, v in pending.items()),
                             key=lambda x: (-round(x.probability, 12), x.goal)))
         text: tuple[str, ...] = ()
@@ -416,41 +419,49 @@ class Recognizer:
                 self._renderer = Renderer(self.domain)
             from dsl.recognize.render import sentences
             text = sentences(self._renderer, [nodes[c.task] for c in comp if c.probability >= 0.5],
-                             [(p.goal, list(p.next), list(p.missing)) for p in pend if p.probability >= 0.5])
+                             [(p.goal, sorted(pending[p.goal][3][2]), list(pending[p.goal][3][1]))
+                              for p in pend if p.probability >= 0.5])
         return Report(len(state.observed), str(last) if last else "",
                       bool(state.rejected and last and state.rejected[-1] == last.index),
                       comp, pend, state.count, state.approximate, text)
 
     def _summarize(self, component: Component) -> tuple[dict, dict, dict]:
-        """P_c(x complete) and P_c(g pending) with what g lacks and may do next, within one component; and a
-        complete root of each completed category (for the sentences)."""
+        """P_c(x complete) and P_c(g pending) with what g lacks and may do next, within one component; and the
+        complete roots of each completed category (for the sentences)."""
         weights = [lw for lw, _ in component.explanations]
         top = max(weights)
         z = sum(math.exp(w - top) for w in weights)
         completed: dict[str, list] = {}
         pending: dict[str, list] = {}
-        examples: dict[str, Node] = {}
+        examples: dict[str, list[Node]] = {}
         for lw, e in component.explanations:
             p = math.exp(lw - top) / z
             seen: set[str] = set()
             survive: dict[str, float] = {}
+            size = len(e.groups) + sum(n for _, n in e.done_key)
             for g in e.groups:
                 info = self.instances.analyze(g.key)
                 for r in g.roots:
                     if type(r) is Node:
                         key = str(r.category)
-                        examples.setdefault(key, r)
+                        examples.setdefault(key, []).append(r)
                         if key not in seen:
                             seen.add(key)
                             entry = completed.setdefault(key, [0.0, self.lexicon.is_goal(r.category.name)])
                             entry[0] += p
                 for label in info.pending:
                     survive[label.goal] = survive.get(label.goal, 1.0) * (1.0 - label.prior / info.weight)
-                    entry = pending.setdefault(label.goal, [0.0, label.missing, set()])
+                    entry = pending.setdefault(label.goal, [0.0, label.missing, set(), [size, label.missing, set()]])
                     entry[1] = min(entry[1], label.missing, key=lambda m: (len(m), m))
                     entry[2].update(label.next)
+                    said = entry[3]
+                    if size < said[0]:
+                        said[:] = [size, label.missing, set()]
+                    if size == said[0]:
+                        said[1] = min(said[1], label.missing, key=lambda m: (len(m), m))
+                        said[2].update(label.next)
             for (key, goal), node in zip(e.done_names, e.done_examples):
-                examples.setdefault(key, node)
+                examples.setdefault(key, []).append(node)
                 if key not in seen:
                     seen.add(key)
                     entry = completed.setdefault(key, [0.0, goal])
@@ -458,7 +469,8 @@ class Recognizer:
             for goal, keep in survive.items():
                 pending[goal][0] += p * (1.0 - keep)
         return ({k: (v[0], v[1]) for k, v in completed.items()},
-                {k: (v[0], v[1], tuple(sorted(v[2]))) for k, v in pending.items() if v[0] > 0},
+                {k: (v[0], v[1], tuple(sorted(v[2])), (v[3][0], v[3][1], frozenset(v[3][2])))
+                 for k, v in pending.items() if v[0] > 0},
                 examples)
 
 

@@ -1,12 +1,18 @@
 """Reports in the operator's controlled language, through the domain's own CCG lexicon (seed 000, Fig. 2).
 
 A task term ``grasp(block1)`` is rendered as a command phrase of the lexicon ("grasp the block"): a verb whose
-λ-term is ``\\x. grasp(x)`` (category S/NP, or S/PP with a PP/NP preposition such as "to"), and a noun phrase
-"the [adjective] noun" that describes the object uniquely. Every candidate is parsed back with `dsl.ccg` and
+λ-term is ``\\x. grasp(x)`` (category S/NP, or S/PP with a PP/NP preposition such as "to"; for two arguments
+``\\x. \\l. put_on(x, l)`` of category (S/PP)/NP, "put the block on the table"), and noun phrases
+"the [adjective] noun" that describe the objects uniquely. Every candidate is parsed back with `dsl.ccg` and
 translated, and only a phrase whose task network is exactly that one task is used — so what the operator reads
 is a command the robot would understand as the same task. Categories with no task of the same name (the
 seed's ``PreGrasp``) are not rendered, except a category that one action completes on its own (``GO_TO(o) :
 MoveTo(o)``), which is rendered as that action. Results are cached on the instance.
+
+The sentences (`sentences`) say what was done — a complete root's phrase, or, for an intermediate category,
+those of its parts — and what remains: the next steps and the rest of what is missing. An action the lexicon
+has no phrase for is given as it would be observed (``CLOSE_FINGERS(block1)``), so every shipped domain's
+report says both, whatever its lexicon covers.
 """
 from __future__ import annotations
 
@@ -58,19 +64,20 @@ class Renderer:
 
     def _find(self, task: str, args: tuple[str, ...]) -> str | None:
         verbs = self._verbs(task, len(args))
+        if not verbs:
+            return None
         if not args:
             candidates = [v for v, _ in verbs]
         elif len(args) == 1:
             nps = self._noun_phrases(args[0])
             candidates = [f"{v} {prep}{np}" for (v, prep), np in product(verbs, nps)]
+        elif len(args) == 2:
+            first, second = self._noun_phrases(args[0]), self._noun_phrases(args[1])
+            candidates = [f"{v} {a} {prep}{b}" for (v, prep), a, b in product(verbs, first, second)]
         else:
             return None
         for text in candidates:
             if self._parses_to(text, TaskInstance(task, args)):
-                return text
-        # a verb whose object is implied (Table I: "close fingers" := CLOSE_FINGERS)
-        for text, _ in (self._verbs(task, 0) if args else ()):
-            if self._parses_to(text, TaskInstance(task, ())):
                 return text
         return None
 
@@ -89,6 +96,10 @@ class Renderer:
                     out.append((e.text, ""))
                 elif str(cat) == "S/PP":
                     out.extend((e.text, p + " ") for p in preps)
+            if arity == 2 and isinstance(sem, Lam) and isinstance(sem.body, Lam) \
+                    and isinstance(sem.body.body, App) and sem.body.body.fn == Const(task) \
+                    and sem.body.body.args == (Var(sem.var), Var(sem.body.var)) and str(cat) == "(S/PP)/NP":
+                out.extend((e.text, p + " ") for p in preps)      # "put" the block "on" the table
         return out
 
     def _noun_phrases(self, obj: str) -> list[str]:
@@ -127,15 +138,13 @@ def _observed(text: str) -> bool:
 
 
 def describe(renderer: Renderer, node) -> list[tuple[int, str]]:
-    """What a complete root did, as (first observation, phrase) pairs: its category's phrase if it has one,
-    else those of its parts and of its own action (an action with no phrase as observed, ``GO_TO(block1)``);
-    intermediate categories such as the seed's ``PreGrasp`` are told by what they consist of."""
+    """What a complete root did, as (observation index, phrase) in the order observed: its category's phrase
+    if it has one, else those of its parts and of its own action (an action with no phrase as observed,
+    ``GO_TO(block1)``); intermediate categories such as the seed's ``PreGrasp`` are told by their parts."""
     phrase = renderer.phrase_of(str(node.category))
     if phrase:
         return [(node.lo, phrase)]
-    out: list[tuple[int, str]] = []
-    for child in node.children:
-        out.extend(describe(renderer, child))
+    out = [p for c in node.children for p in describe(renderer, c)]
     out.append((node.anchor, renderer.phrase_of(node.action) or node.action))
     return sorted(out)
 
@@ -153,11 +162,14 @@ def _step(renderer: Renderer, text: str) -> str | None:
 def sentences(renderer: Renderer, completed: list, pending: list[tuple[str, list[str], list[str]]]
               ) -> tuple[str, ...]:
     """``I have done: grasp the block.``, ``To pick up the block, next I will: lift up the block.`` and, when
-    more remains, ``After that I still have to: …`` — from the complete roots (`completed`, nodes) and the
-    pending goals (goal, next, missing) given. A goal with no phrase (or an unknown parameter) is left out."""
+    more remains, ``After that I still have to: …`` — from the completed categories (`completed`: for each,
+    its complete roots in the explanations kept; the earliest description is used, and what was done is told
+    in the order observed) and the pending goals (goal, next, missing) given. A goal with no phrase (or an
+    unknown parameter) is left out."""
     out = []
     done: list[str] = []
-    for _, phrase in sorted(p for node in completed for p in describe(renderer, node)):
+    timed = [p for nodes in completed for p in min((describe(renderer, n) for n in nodes), default=[])]
+    for _, phrase in sorted(timed):
         if phrase not in done:
             done.append(phrase)
     if done:

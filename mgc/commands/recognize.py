@@ -97,24 +97,54 @@ def run(args: argparse.Namespace) -> int:
         if args.format == "json":
             sys.stdout.write(json.dumps(report.to_json(), ensure_ascii=False) + "\n")
         else:
-            sys.stdout.write(format_report(report) + "\n")
+            sys.stdout.write(("\n" if index else "") + format_report(report) + "\n")
         sys.stdout.flush()
     return 0
 
 
+LABEL = 9
+"""Width of the labels of a report block (``done``, ``pending``, ``says``), so the values line up."""
+
+
 def format_report(report: Report) -> str:
-    """One line per report: step, observed action, completed tasks, pending goals."""
-    parts = [f"{report.step}. {report.observed}" + (" (rejected: no explanation absorbs it)"
-                                                      if report.rejected else "")]
+    """One block per observation: the step and observed action, then aligned lines — what is done (complete
+    categories, with their probability when below 100%), each pending goal with its probability, next steps
+    and what it still misses, and the sentences in the domain's controlled language::
+
+        4. CLOSE_FINGERS(block1)
+           done     Grasp(block1)
+           pending  PickUp(block1)  100%  next MOVE_HAND_UP(block1)
+                                          missing MOVE_HAND_UP(block1)
+           says     I have done: grasp the block.
+                    To pick up the block, next I will: lift up the block.
+    """
+    head = f"{report.step}. {report.observed}"
+    pad = " " * (len(str(report.step)) + 2)
+    if report.rejected:
+        return head + "\n" + pad + "rejected".ljust(LABEL) + "no explanation absorbs it; the goals are as before"
+    lines = [head]
+
+    def field(label: str, values: list[str]) -> None:
+        for i, v in enumerate(values):
+            lines.append(pad + (label if i == 0 else "").ljust(LABEL) + v)
+
+    field("done", [", ".join(c.task + ("" if c.probability > 0.9999 else f" ({c.probability:.0%})")
+                             for c in report.completed)] if report.completed else ["nothing complete yet"])
+    if report.pending:
+        width = max(len(p.goal) for p in report.pending)
+        rows = []
+        for p in report.pending:
+            first = f"{p.goal.ljust(width)}  {p.probability:>4.0%}  "
+            rest = " " * len(first)
+            detail = (["next " + ", ".join(p.next)] if p.next else []) + \
+                (["missing " + ", ".join(p.missing)] if p.missing else [])
+            rows.extend([first + (detail[0] if detail else "")] + [rest + d for d in detail[1:]])
+        field("pending", rows)
     if report.sentences:
-        parts.append(" ".join(report.sentences))
-    if report.completed:
-        parts.append("completed: " + ", ".join(
-            c.task + ("" if c.probability > 0.9999 else f" ({c.probability:.0%})") for c in report.completed))
-    parts.extend(str(p) for p in report.pending)
+        field("says", list(report.sentences))
     if report.approximate:
-        parts.append(f"probabilities approximate (beam cut, {_how_many(report.explanations)} explanations kept)")
-    return " | ".join(parts)
+        field("note", [f"probabilities approximate (beam cut, {_how_many(report.explanations)} explanations kept)"])
+    return "\n".join(lines)
 
 
 def _how_many(n: int) -> str:
