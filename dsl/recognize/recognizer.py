@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Iterable, Mapping
+from typing import Iterable, Mapping, NamedTuple
 
 from dsl.core import LimitExceeded, MgError, Span
 from dsl.core import Domain, Recognition
@@ -70,13 +70,36 @@ class Component:
         return sum(self.counts) if self.counts else len(self.explanations)
 
 
+class _History(NamedTuple):
+    """The observations so far, newest first, as a chain (one more costs O(1), however long the stream)."""
+
+    last: Observation
+    before: "_History | None"
+
+
 @dataclass(frozen=True)
 class State:
     """The recognizer's state after some observations: independent components of explanations."""
 
     components: tuple[Component, ...] = ()
-    observed: tuple[Observation, ...] = ()
+    history: _History | None = None
+    size: int = 0
     rejected: tuple[int, ...] = ()
+
+    @property
+    def last(self) -> Observation | None:
+        """The latest observation (accepted or rejected)."""
+        return self.history.last if self.history else None
+
+    @property
+    def observed(self) -> tuple[Observation, ...]:
+        """Every observation so far, in order (for inspection: O(n))."""
+        out = []
+        h = self.history
+        while h is not None:
+            out.append(h.last)
+            h = h.before
+        return tuple(reversed(out))
 
     @property
     def approximate(self) -> bool:
@@ -270,8 +293,8 @@ class Recognizer:
         """The state after one more observation. An observation no explanation can absorb is *rejected*:
         it is recorded and left out, and the explanations stay as they were."""
         check_observation(self.domain, self.lexicon, obs)
-        obs = Observation(obs.action, obs.args, len(state.observed), obs.span, obs.alternatives)
-        observed = state.observed + (obs,)
+        obs = Observation(obs.action, obs.args, state.size, obs.span, obs.alternatives)
+        history = _History(obs, state.history)
         touched = self._touched(obs)
         involved = [c for c in state.components if touched is None or c.objects & touched]
         others = tuple(c for c in state.components if not (touched is None or c.objects & touched))
@@ -286,17 +309,17 @@ class Recognizer:
         count = sum(len(c) for _, c in choices)
         objects = base.objects | (touched or frozenset())
         if not count:
-            return State(state.components, observed, state.rejected + (obs.index,))
+            return State(state.components, history, state.size + 1, state.rejected + (obs.index,))
         log_p = -math.log(count)
         limited = [False]
         steps = self._steps(entries, choices, consts, log_p, limited)
         merged = self._packed(steps, objects, approximate) if self.pack else \
             self._unpacked(steps, objects, approximate)
         if merged is None:
-            return State(state.components, observed, state.rejected + (obs.index,))
+            return State(state.components, history, state.size + 1, state.rejected + (obs.index,))
         if limited[0]:
             merged = Component(merged.objects, merged.explanations, True, merged.counts)
-        return State(others + (merged,), observed, state.rejected)
+        return State(others + (merged,), history, state.size + 1, state.rejected)
 
     def _steps(self, entries, choices, consts, log_p: float, limited: list[bool]):
         """(parent's class weight, parent's count, new explanation, delta, multiplicity) for every extension;
@@ -365,9 +388,9 @@ class Recognizer:
 
     def complete_as(self, state: State) -> frozenset[str]:
         """Categories that explain *every* observation as one complete root (empty if any was rejected)."""
-        if state.rejected or not state.observed:
+        if state.rejected or not state.size:
             return frozenset()
-        n = len(state.observed)
+        n = state.size
         out = set()
         if len(state.components) != 1:
             return frozenset()
@@ -386,7 +409,7 @@ class Recognizer:
         the shortest remainder any explanation gives it, and `next` every action that some explanation allows
         as its instance's next step. The sentences speak of the most parsimonious explanations only (those
         with the fewest goal instances): what they say comes next and remains is read from those."""
-        last = state.observed[-1] if state.observed else None
+        last = state.last
         completed: dict[str, list] = {}
         pending: dict[str, list] = {}
         nodes: dict[str, list[Node]] = {}
@@ -421,7 +444,7 @@ class Recognizer:
             text = sentences(self._renderer, [nodes[c.task] for c in comp if c.probability >= 0.5],
                              [(p.goal, sorted(pending[p.goal][3][2]), list(pending[p.goal][3][1]))
                               for p in pend if p.probability >= 0.5])
-        return Report(len(state.observed), str(last) if last else "",
+        return Report(state.size, str(last) if last else "",
                       bool(state.rejected and last and state.rejected[-1] == last.index),
                       comp, pend, state.count, state.approximate, text)
 
