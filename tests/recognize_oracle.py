@@ -9,9 +9,10 @@ everything under Rj before everything under R(j+1).
 An *explanation* of the accepted observations is a set partition of them into blocks, each block embedded
 in a tree of some goal instance: every observation on a node with its action, the other nodes still to come
 — after every observation, so an order `x < y` with `x` to come and `y` observed rules the embedding out.
-Explanations are told apart by what has been observed: the partition, each observation's entry and the
-observed node it is a child of (with the slot's side and layer), and each block's goal instance and whether
-it is complete. Weight: Π_i 1/|C(a_i)| · Π_blocks π(goal). Nothing here is incremental or packed: every
+Explanations are told apart by what has been observed: the partition, each observation's entry and, once
+its subtree is complete, the observed node it is a child of (with the slot's side and layer) — the derivation
+built so far, as a chart joins a part to its parent when the part is complete — and each block's goal
+instance and whether it is complete. Weight: Π_i 1/|C(a_i)| · Π_blocks π(goal). Nothing here is incremental or packed: every
 partition and every embedding is enumerated afresh after every observation.
 """
 from __future__ import annotations
@@ -181,14 +182,15 @@ class Oracle:
                            for x, y in before):
                         continue
                     structure = []
-                    for n, (i, _) in zip(choice, block):
-                        entry, _, category, parent, side, layer, _ = nodes[n]
-                        structure.append((i, entry, at.get(parent), side if parent in at else None,
-                                          layer if parent in at else None))
                     roots = []
                     for n, (i, _) in zip(choice, block):
-                        if nodes[n][3] not in at:
-                            roots.append((str(nodes[n][2]), self._complete(n, nodes, at)))
+                        entry, _, category, parent, side, layer, _ = nodes[n]
+                        complete = self._complete(n, nodes, at)
+                        if parent in at and complete:      # a subtree joins its parent once complete
+                            structure.append((i, entry, at[parent], side, layer))
+                        else:
+                            structure.append((i, entry, None, None, None))
+                            roots.append((str(category), complete))
                     out.add((tuple(structure), tuple(sorted(roots)), str(goal), len(at) == len(nodes)))
         return out
 

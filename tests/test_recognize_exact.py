@@ -164,14 +164,14 @@ def test_one_observation_never_serves_two_instances():
     assert [p.goal for p in reports[-1].pending] == ["Deliver(p)"]     # the other WALK's instance
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(st.data())
 def test_hand_written_lexicons_agree_with_the_reference(data):
     domain, objects = data.draw(hand_written())
     compare(domain, None, objects, data.draw(streams(objects)))
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(st.data())
 def test_derived_lexicons_agree_with_the_reference(data):
     domain, objects = data.draw(method_domains())

@@ -9,6 +9,7 @@ waiting root or stands as a new root. Everything here is a value; `extend` retur
 """
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
 from typing import Callable, Iterator, NamedTuple, Union
@@ -70,12 +71,14 @@ class Done(NamedTuple):
 
 @dataclass(frozen=True, eq=False)
 class Group:
-    """The active roots assigned to one goal instance, its canonical key (`instances.group_key`) and the log of
-    its weight w = Σ π(g) over the goal instances it can still become."""
+    """The active roots assigned to one goal instance, its canonical key (`instances.group_key`), the log of
+    its weight w = Σ π(g) over the goal instances it can still become, and the key's number."""
 
     roots: tuple[Root, ...]
     key: tuple
     log_weight: float
+    kid: int = 0
+    """The key's number in the recognizer (equal keys, equal numbers)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -94,6 +97,8 @@ class Explanation:
     """The finished roots' distinct categories (text, whether a goal) in order: what reports read of them."""
     done_examples: tuple[Node, ...] = ()
     """One finished root of each of `done_names`, in the same order (what the sentences describe)."""
+    kinds: tuple[int, ...] = ()
+    """The groups' key numbers, sorted: the multiset packing compares and reports count over."""
 
     def finish(self, node: Node, groups: tuple[Group, ...], log_p: float, gained: float,
                goal: bool) -> "Explanation":
@@ -106,7 +111,7 @@ class Explanation:
         names = self.done_names if known else self.done_names + ((name, goal),)
         examples = self.done_examples if known else self.done_examples + (node,)
         return Explanation(groups, Done(node, self.done), self.log_choice + log_p, self.log_done + gained,
-                           tuple(sorted(counts.items())), names, examples)
+                           tuple(sorted(counts.items())), names, examples, _kinds(groups))
 
     @property
     def active(self) -> tuple[Root, ...]:
@@ -246,15 +251,16 @@ class Step(NamedTuple):
 
 
 def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]], obs: Observation,
-           constants: frozenset[str], weigh: Callable[[tuple[Root, ...]], tuple[tuple, float]],
+           constants: frozenset[str], weigh: Callable[[tuple[Root, ...]], tuple[tuple, float, int]],
            inert: Callable[[Node], bool], log_p: float, is_goal: Callable[[str], bool],
            interchangeable: bool = True) -> Iterator[Step]:
     """Every explanation of the observations so far plus `obs`, from one explanation of the earlier ones.
 
     The observation's category (one of `choices`) consumes its leftward arguments from the roots of *one*
     goal instance (a group) and may fill waiting roots of that same instance; a category that consumes and
-    fills nothing joins any instance or starts a new one. `weigh(roots)` gives a group's key and log weight
-    (−inf: no goal instance can hold those roots in that order, and the extension is dropped). The change of
+    fills nothing joins any instance or starts a new one. `weigh(roots)` gives a group's key, log weight
+    (−inf: no goal instance can hold those roots in that order, and the extension is dropped) and the key's
+    number. The change of
     log weight is log 1/|C(a)| (`log_p`) plus the new group's log weight minus the old one's. A complete root
     nothing can consume (`inert`) is finished: it must be its instance's only root, and moves to `done`.
     With `interchangeable`, of several groups with the same key only the first is extended, counted as many
@@ -263,9 +269,9 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
     groups = explanation.groups
     firsts: list[tuple[int, int]] = []              # (position, how many groups share its key)
     if interchangeable:
-        counts: dict[tuple, list[int]] = {}
+        counts: dict[int, list[int]] = {}
         for i, g in enumerate(groups):
-            counts.setdefault(g.key, []).append(i)
+            counts.setdefault(g.kid, []).append(i)
         firsts = [(v[0], len(v)) for v in counts.values()]
         firsts.sort()
     else:
@@ -294,11 +300,11 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
 
 
 def _place(explanation: Explanation, gi: int | None, others: tuple[Root, ...], placed: Root,
-           weigh: Callable[[tuple[Root, ...]], tuple[tuple, float]], inert: Callable[[Node], bool], log_p: float,
+           weigh: Callable[[tuple[Root, ...]], tuple[tuple, float, int]], inert: Callable[[Node], bool], log_p: float,
            is_goal: Callable[[str], bool], mult: int) -> Step | None:
     """The explanation with group `gi` (None: a new one) made of `others` and `placed`, if it is consistent."""
     roots = others + (placed,)
-    key, lw = weigh(roots)
+    key, lw, kid = weigh(roots)
     if lw == -math.inf:
         return None
     old = explanation.groups[gi].log_weight if gi is not None else 0.0
@@ -306,7 +312,16 @@ def _place(explanation: Explanation, gi: int | None, others: tuple[Root, ...], p
     delta = log_p + lw - old
     if not others and type(placed) is Node and inert(placed):
         return Step(explanation.finish(placed, rest, log_p, lw, is_goal(placed.category.name)), delta, mult)
-    group = Group(roots, key, lw)
+    group = Group(roots, key, lw, kid)
     groups = rest + (group,) if gi is None else explanation.groups[:gi] + (group,) + explanation.groups[gi + 1:]
+    kinds = list(explanation.kinds)
+    if gi is not None:
+        kinds.remove(explanation.groups[gi].kid)
+    bisect.insort(kinds, kid)
     return Step(Explanation(groups, explanation.done, explanation.log_choice + log_p, explanation.log_done,
-                            explanation.done_key, explanation.done_names, explanation.done_examples), delta, mult)
+                            explanation.done_key, explanation.done_names, explanation.done_examples, tuple(kinds)),
+                delta, mult)
+
+
+def _kinds(groups: tuple[Group, ...]) -> tuple[int, ...]:
+    return tuple(sorted(g.kid for g in groups))

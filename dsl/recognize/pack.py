@@ -13,8 +13,8 @@ changes, into equivalent explanations, and equal reports: the recognizer keeps o
 class with the summed weight (as a packed CKY chart keeps one item per span and category).
 
 The signature is the multiset of the groups' canonical keys (`instances.group_key`: roots by start, indices
-replaced by their ranks within the group) and the finished roots' multiset: equal signatures ⇔ equivalent
-explanations.
+replaced by their ranks within the group; compared by the number the recognizer gives each distinct key) and
+the finished roots' multiset: equal signatures ⇔ equivalent explanations.
 """
 from __future__ import annotations
 
@@ -25,4 +25,4 @@ from dsl.recognize.explain import Explanation
 
 def signature(e: Explanation) -> Hashable:
     """The class of `e`: equal signatures ⇔ equivalent explanations (see the module docstring)."""
-    return tuple(sorted(g.key for g in e.groups)), e.done_key
+    return e.kinds, e.done_key

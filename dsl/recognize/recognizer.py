@@ -25,7 +25,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Iterable, Mapping, NamedTuple
 
-from dsl.core import LimitExceeded, MgError, Span
+from dsl.core import Atomic, LimitExceeded, MgError, Span
 from dsl.core import Domain, Recognition
 from dsl.recognize.explain import Done, Explanation, Node, Root, bind, extend
 from dsl.recognize.instances import InstanceAnalysis, InstanceInfo, group_key
@@ -132,7 +132,8 @@ def _join(x: Explanation, y: Explanation) -> Explanation:
     fresh = [i for i, n in enumerate(y.done_names) if n not in x.done_names]
     return Explanation(x.groups + y.groups, done, x.log_choice + y.log_choice, x.log_done + y.log_done,
                        tuple(sorted(counts.items())), x.done_names + tuple(y.done_names[i] for i in fresh),
-                       x.done_examples + tuple(y.done_examples[i] for i in fresh))
+                       x.done_examples + tuple(y.done_examples[i] for i in fresh),
+                       tuple(sorted(x.kinds + y.kinds)))
 
 
 def _merge(components: Iterable[Component]) -> Component | None:
@@ -236,8 +237,10 @@ class Recognizer:
         self._renderer = None
         self.factored = self._factorable()
         self.pack = pack
-        self._weights: dict[tuple, float] = {}
-        self._summaries: dict[int, tuple[Component, tuple[dict, dict, dict]]] = {}
+        self._weights: dict[tuple, tuple[float, int]] = {}
+        self._kinds: list[tuple] = []
+        self._group_facts: dict[int, tuple] = {}
+        self._summaries: dict[int, tuple[Component, tuple[tuple, tuple]]] = {}
 
     def _factorable(self) -> bool:
         """Every entry has one parameter, not a declared object, carried by each of its categories: then
@@ -263,15 +266,17 @@ class Recognizer:
         """What the goal instance holding `roots` can still become (see `instances`)."""
         return self.instances.analyze(group_key(roots))
 
-    def _weigh(self, roots: tuple[Root, ...]) -> tuple[tuple, float]:
-        """A group's key and log weight log w(G) (−inf when no goal instance can hold it)."""
+    def _weigh(self, roots: tuple[Root, ...]) -> tuple[tuple, float, int]:
+        """A group's key, log weight log w(G) (−inf when no goal instance can hold it) and the key's number
+        (keys are numbered as they first appear, so explanations compare and look them up by a small int)."""
         key = group_key(roots)
-        lw = self._weights.get(key)
-        if lw is None:
+        hit = self._weights.get(key)
+        if hit is None:
             w = self.instances.analyze(key).weight
-            lw = math.log(w) if w > 0 else -math.inf
-            self._weights[key] = lw
-        return key, lw
+            hit = (math.log(w) if w > 0 else -math.inf, len(self._kinds))
+            self._weights[key] = hit
+            self._kinds.append(key)
+        return key, hit[0], hit[1]
 
     def _inert(self, node: Node) -> bool:
         return not self.instances.consumable(node.category.name)
@@ -412,89 +417,136 @@ class Recognizer:
         last = state.last
         completed: dict[str, list] = {}
         pending: dict[str, list] = {}
-        nodes: dict[str, list[Node]] = {}
         cache = {}
         for c in state.components:
             hit = self._summaries.get(id(c))
             summary = hit[1] if hit is not None and hit[0] is c else self._summarize(c)
             cache[id(c)] = (c, summary)
-            done, pend, examples = summary
-            for key, (p, goal) in done.items():
-                entry = completed.setdefault(key, [1.0, goal])
+            done, pend = summary
+            for key, p, goal in done:
+                entry = completed.get(key)
+                if entry is None:
+                    completed[key] = [1.0 - p, goal]
+                else:
+                    entry[0] *= 1.0 - p
+            for key, p, missing, nxt, said in pend:
+                entry = pending.get(key)
+                if entry is None:
+                    pending[key] = [1.0 - p, missing, nxt, said]
+                    continue
                 entry[0] *= 1.0 - p
-            for key, (p, missing, nxt, said) in pend.items():
-                entry = pending.setdefault(key, [1.0, missing, set(), said])
-                entry[0] *= 1.0 - p
-                entry[1] = min(entry[1], missing, key=lambda m: (len(m), m))
-                entry[2] |= set(nxt)
-                entry[3] = said if said[0] < entry[3][0] else entry[3]
-            for key, found in examples.items():
-                nodes.setdefault(key, []).extend(found)
+                entry[1] = min(entry[1], missing, key=_shortest)
+                entry[2] = tuple(sorted(set(entry[2]) | set(nxt)))
+                if said[0] < entry[3][0]:
+                    entry[3] = said
+                elif said[0] == entry[3][0]:
+                    entry[3] = (said[0], min(said[1], entry[3][1], key=_shortest), entry[3][2] | said[2])
         self._summaries = cache
-        comp = tuple(sorted((Completed(k, v[1], 1.0 - v[0]) for k, v in completed.items()),
-                            key=lambda x: (-round(x.probability, 12), x.task)))
-        pend = tuple(sorted((Pending(k, tuple(v[1]), tuple(sorted(v[2])), 1.0 - v[0]) for k, v in pending.items()),
-                            key=lambda x: (-round(x.probability, 12), x.goal)))
+        comp = tuple(Completed(k, v[1], 1.0 - v[0]) for k, v in
+                     sorted(completed.items(), key=lambda kv: (round(kv[1][0] - 1.0, 12), kv[0])))
+        pend = tuple(Pending(k, tuple(v[1]), v[2], 1.0 - v[0]) for k, v in
+                     sorted(pending.items(), key=lambda kv: (round(kv[1][0] - 1.0, 12), kv[0])))
         text: tuple[str, ...] = ()
         if render:
             if self._renderer is None:
                 from dsl.recognize.render import Renderer
                 self._renderer = Renderer(self.domain)
             from dsl.recognize.render import sentences
-            text = sentences(self._renderer, [nodes[c.task] for c in comp if c.probability >= 0.5],
+            shown = [c.task for c in comp if c.probability >= 0.5]
+            nodes = self._examples(state, set(shown))
+            text = sentences(self._renderer, [nodes[t] for t in shown],
                              [(p.goal, sorted(pending[p.goal][3][2]), list(pending[p.goal][3][1]))
                               for p in pend if p.probability >= 0.5])
         return Report(state.size, str(last) if last else "",
                       bool(state.rejected and last and state.rejected[-1] == last.index),
                       comp, pend, state.count, state.approximate, text)
 
-    def _summarize(self, component: Component) -> tuple[dict, dict, dict]:
-        """P_c(x complete) and P_c(g pending) with what g lacks and may do next, within one component; and the
-        complete roots of each completed category (for the sentences)."""
+    def _facts(self, kid: int) -> tuple[tuple[tuple[str, bool], ...], tuple, float]:
+        """Per group key (by number): its complete roots' (category, whether a goal), its pending labels, its
+        weight."""
+        hit = self._group_facts.get(kid)
+        if hit is None:
+            key = self._kinds[kid]
+            info = self.instances.analyze(key)
+            complete = tuple(dict.fromkeys((str(Atomic(*d[1])), self.lexicon.is_goal(d[1][0]))
+                                           for d in key if d[0] == 0))
+            hit = (complete, info.pending, info.weight)
+            self._group_facts[kid] = hit
+        return hit
+
+    def _summarize(self, component: Component) -> tuple[tuple, tuple]:
+        """P_c(x complete) and P_c(g pending) with what g lacks and may do next, within one component."""
         weights = [lw for lw, _ in component.explanations]
         top = max(weights)
         z = sum(math.exp(w - top) for w in weights)
         completed: dict[str, list] = {}
-        pending: dict[str, list] = {}
-        examples: dict[str, list[Node]] = {}
+        pending: dict[str, float] = {}
+        smallest: dict[int, int] = {}            # group key → fewest instances of an explanation holding it
         for lw, e in component.explanations:
             p = math.exp(lw - top) / z
-            seen: set[str] = set()
+            seen: dict[str, bool] = {}
             survive: dict[str, float] = {}
-            size = len(e.groups) + sum(n for _, n in e.done_key)
-            for g in e.groups:
-                info = self.instances.analyze(g.key)
-                for r in g.roots:
-                    if type(r) is Node:
-                        key = str(r.category)
-                        examples.setdefault(key, []).append(r)
-                        if key not in seen:
-                            seen.add(key)
-                            entry = completed.setdefault(key, [0.0, self.lexicon.is_goal(r.category.name)])
-                            entry[0] += p
-                for label in info.pending:
-                    survive[label.goal] = survive.get(label.goal, 1.0) * (1.0 - label.prior / info.weight)
-                    entry = pending.setdefault(label.goal, [0.0, label.missing, set(), [size, label.missing, set()]])
-                    entry[1] = min(entry[1], label.missing, key=lambda m: (len(m), m))
-                    entry[2].update(label.next)
-                    said = entry[3]
-                    if size < said[0]:
-                        said[:] = [size, label.missing, set()]
-                    if size == said[0]:
-                        said[1] = min(said[1], label.missing, key=lambda m: (len(m), m))
-                        said[2].update(label.next)
-            for (key, goal), node in zip(e.done_names, e.done_examples):
-                examples.setdefault(key, []).append(node)
-                if key not in seen:
-                    seen.add(key)
-                    entry = completed.setdefault(key, [0.0, goal])
+            kinds = e.kinds
+            size = len(kinds) + sum(n for _, n in e.done_key)
+            i = 0
+            while i < len(kinds):                 # equal groups side by side: each distinct one once
+                kid, j = kinds[i], i + 1
+                while j < len(kinds) and kinds[j] == kid:
+                    j += 1
+                complete, labels, weight = self._facts(kid)
+                for key, goal in complete:
+                    seen[key] = goal
+                for label in labels:
+                    survive[label.goal] = survive.get(label.goal, 1.0) * (1.0 - label.prior / weight) ** (j - i)
+                old = smallest.get(kid)
+                if old is None or size < old:
+                    smallest[kid] = size
+                i = j
+            for key, goal in e.done_names:
+                seen[key] = goal
+            for key, goal in seen.items():
+                entry = completed.get(key)
+                if entry is None:
+                    completed[key] = [p, goal]
+                else:
                     entry[0] += p
             for goal, keep in survive.items():
-                pending[goal][0] += p * (1.0 - keep)
-        return ({k: (v[0], v[1]) for k, v in completed.items()},
-                {k: (v[0], v[1], tuple(sorted(v[2])), (v[3][0], v[3][1], frozenset(v[3][2])))
-                 for k, v in pending.items() if v[0] > 0},
-                examples)
+                pending[goal] = pending.get(goal, 0.0) + p * (1.0 - keep)
+        facts: dict[str, list] = {}
+        for key, size in smallest.items():
+            for label in self._facts(key)[1]:
+                entry = facts.get(label.goal)
+                if entry is None:
+                    facts[label.goal] = [label.missing, set(label.next), size, label.missing, set(label.next)]
+                    continue
+                entry[0] = min(entry[0], label.missing, key=_shortest)
+                entry[1].update(label.next)
+                if size < entry[2]:
+                    entry[2:] = [size, label.missing, set(label.next)]
+                elif size == entry[2]:
+                    entry[3] = min(entry[3], label.missing, key=_shortest)
+                    entry[4].update(label.next)
+        return (tuple((k, v[0], v[1]) for k, v in completed.items()),
+                tuple((k, p, facts[k][0], tuple(sorted(facts[k][1])), (facts[k][2], facts[k][3], frozenset(facts[k][4])))
+                      for k, p in pending.items() if p > 0))
+
+    def _examples(self, state: State, keys: set[str]) -> dict[str, list[Node]]:
+        """The complete roots of the categories `keys` in the explanations kept (what the sentences tell)."""
+        out: dict[str, list[Node]] = {k: [] for k in keys}
+        for c in state.components:
+            for _, e in c.explanations:
+                for g in e.groups:
+                    for r in g.roots:
+                        if type(r) is Node and (k := str(r.category)) in out:
+                            out[k].append(r)
+                for (k, _), node in zip(e.done_names, e.done_examples):
+                    if k in out:
+                        out[k].append(node)
+        return out
+
+
+def _shortest(missing: tuple[str, ...]) -> tuple:
+    return len(missing), missing
 
 
 def recognize(domain: Domain, actions, **options) -> list[Report]:
