@@ -23,6 +23,7 @@ group's canonical key (`group_key`), which is also what packing compares.
 """
 from __future__ import annotations
 
+import re
 from itertools import combinations
 from typing import NamedTuple
 
@@ -39,6 +40,11 @@ then drops that explanation and marks the report approximate."""
 MAX_CHAIN = 16
 """Longest chain of future categories that each consume only the one below (``A\\B``, ``B\\C`` …) followed
 above one set of roots. Finite for any lexicon without cycles; the bound stops recursive ones (``L\\L``)."""
+
+_PLACEHOLDERS = 256
+"""Placeholder objects ``#0`` … available to the analysis (an instance names far fewer objects)."""
+
+_PLACEHOLDER = re.compile(r"#\d+")
 
 MAX_FIRST_DEPTH = 16
 """Deepest nesting followed when computing the actions that can begin a category (recursive lexicons)."""
@@ -78,39 +84,42 @@ class _Cand(NamedTuple):
     next: frozenset[str]
 
 
-def _atom_key(a: Atomic) -> tuple:
-    return (a.name, a.features, a.params)
-
-
 def group_key(roots: tuple[Root, ...]) -> tuple:
     """The canonical description of a group: its roots by start, with kind, category, awaited layers and their
     observation indices replaced by ranks among the group's own indices. Everything the recognizer does with a
     group compares indices within it (or with a later observation's), so equal keys behave alike forever."""
+    if len(roots) == 1:
+        r = roots[0]
+        if type(r) is Node:
+            return ((0, r.category, 0, 0 if r.hi == r.lo else 1),)
     values: set[int] = set()
     for r in roots:
         if type(r) is Node:
-            values.update((r.lo, r.hi))
+            values.add(r.lo)
+            values.add(r.hi)
         else:
             values.update((r.lo, r.hi, r.bound, r.layer_hi))
     rank = {v: n for n, v in enumerate(sorted(values))}
     out = []
-    for r in sorted(roots, key=lambda x: x.lo):
+    for r in sorted(roots, key=_start):
         if type(r) is Node:
-            out.append((0, _atom_key(r.category), rank[r.lo], rank[r.hi]))
+            out.append((0, r.category, rank[r.lo], rank[r.hi]))
         else:
-            out.append((1, _atom_key(r.result), rank[r.lo], rank[r.hi], rank[r.bound], rank[r.layer_hi],
-                        tuple(tuple(_atom_key(m) for m in layer) for layer in r.layers)))
+            out.append((1, r.result, rank[r.lo], rank[r.hi], rank[r.bound], rank[r.layer_hi], r.layers))
     return tuple(out)
+
+
+def _start(r: Root) -> int:
+    return r.lo
 
 
 def _roots_of(key: tuple) -> list[_Root]:
     out = []
     for d in key:
         if d[0] == 0:
-            out.append(_Root(True, Atomic(*d[1]), d[2], d[3], -1, ()))
+            out.append(_Root(True, d[1], d[2], d[3], -1, ()))
         else:
-            layers = tuple(tuple(Atomic(*m) for m in layer) for layer in d[6])
-            out.append(_Root(False, Atomic(*d[1]), d[2], d[3], d[4], layers))
+            out.append(_Root(False, d[1], d[2], d[3], d[4], d[6]))
     return out
 
 
@@ -149,6 +158,9 @@ class InstanceAnalysis:
             for name in {m.name for layer in e.left for m in layer}:
                 self._hosts.setdefault(name, []).append(e)
         self.productive = self._productive()
+        self._named = frozenset(p for e in lexicon.entries for a in (e.result,) + tuple(
+            m for layer in e.left + e.right for m in layer) for p in a.params + e.params if p in lexicon.constants)
+        self.constants = lexicon.constants | frozenset(f"#{i}" for i in range(_PLACEHOLDERS))
         self._first: dict[Atomic, frozenset[str]] = {}
         self._cache: dict[tuple, InstanceInfo] = {}
 
@@ -205,12 +217,44 @@ class InstanceAnalysis:
     # ----------------------------------------------------------------------------------------- groups
 
     def analyze(self, key: tuple) -> InstanceInfo:
-        """The goal instances the group with this `group_key` can still become (cached)."""
-        info = self._cache.get(key)
+        """The goal instances the group with this `group_key` can still become (cached). Objects the lexicon
+        does not name are only compared for equality, so the analysis is done once per pattern of objects
+        (each renamed ``#k`` in order of appearance, the results renamed back)."""
+        canonical, names = self._canonical(key)
+        info = self._cache.get(canonical)
         if info is None:
-            info = self._analyze(key)
-            self._cache[key] = info
-        return info
+            info = self._analyze(canonical)
+            self._cache[canonical] = info
+        if not names:
+            return info
+        back = dict(names)
+        rename = lambda text: _PLACEHOLDER.sub(lambda m: back[m.group(0)], text)   # noqa: E731
+        return InstanceInfo(info.weight, tuple(Label(rename(l.goal), l.prior, tuple(map(rename, l.missing)),
+                                                     tuple(sorted(map(rename, l.next)))) for l in info.pending),
+                            info.complete_goal)
+
+    def _canonical(self, key: tuple) -> tuple[tuple, tuple[tuple[str, str], ...]]:
+        names: dict[str, str] = {}
+
+        def atom(a: Atomic) -> Atomic:
+            if not a.params:
+                return a
+            out = []
+            for p in a.params:
+                if p in self.constants and p not in self._named:
+                    p = names.setdefault(p, f"#{len(names)}")
+                out.append(p)
+            return Atomic(a.name, a.features, tuple(out))
+
+        canonical = []
+        for d in key:
+            if d[0] == 0:
+                canonical.append((0, atom(d[1])) + d[2:])
+            else:
+                canonical.append((1, atom(d[1])) + d[2:6] + (tuple(tuple(atom(m) for m in layer) for layer in d[6]),))
+        if len(names) > _PLACEHOLDERS:
+            return key, ()
+        return tuple(canonical), tuple((v, k) for k, v in names.items())
 
     def _analyze(self, key: tuple) -> InstanceInfo:
         roots = _roots_of(key)

@@ -25,7 +25,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Iterable, Mapping, NamedTuple
 
-from dsl.core import Atomic, LimitExceeded, MgError, Span
+from dsl.core import LimitExceeded, MgError, Span
 from dsl.core import Domain, Recognition
 from dsl.recognize.explain import Done, Explanation, Node, Root, bind, extend
 from dsl.recognize.instances import InstanceAnalysis, InstanceInfo, group_key
@@ -468,8 +468,7 @@ class Recognizer:
         if hit is None:
             key = self._kinds[kid]
             info = self.instances.analyze(key)
-            complete = tuple(dict.fromkeys((str(Atomic(*d[1])), self.lexicon.is_goal(d[1][0]))
-                                           for d in key if d[0] == 0))
+            complete = tuple(dict.fromkeys((str(d[1]), self.lexicon.is_goal(d[1].name)) for d in key if d[0] == 0))
             hit = (complete, info.pending, info.weight)
             self._group_facts[kid] = hit
         return hit
