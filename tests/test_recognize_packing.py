@@ -1,6 +1,6 @@
 """Exact packing (docs/recognition.md, "Packing"): packed recognition reports exactly what ELEXIR's unpacked
 explanations give (hypothesis), on the seed's lexicon, both lexicons derived from grammars/pick_up.mg and
-generated lexicons of each comparison grouping; the beam bounds packed explanations."""
+generated lexicons with zero, one and two parameters per action; the beam bounds packed explanations."""
 from __future__ import annotations
 
 import dataclasses
@@ -162,9 +162,9 @@ def _free(*entries, goals=("G",)):
 
 
 P, R, G = Atomic("P"), Atomic("R"), Atomic("G")
-# c takes one of two P twins; which one is R's start, and d then needs a P before R starts
+# c takes one of two equal P roots; which one is R's start, and d then needs a P before R starts
 SURVIVING = _free(("a", P), ("c", Functor(R, "\\", P)), ("d", Functor(Functor(G, "\\", P), "\\", R)))
-# the same with twins in an outer layer (never R's start) and a finished result
+# the same with equal roots in an outer layer (never R's start) and a finished result
 OUTER = _free(("a", P), ("b", R), ("c", Functor(Functor(G, "\\", P), "\\", R)), ("d", Functor(R, "\\", P)),
               goals=("G", "R"))
 
