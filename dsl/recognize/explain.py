@@ -1,11 +1,14 @@
 """Explanations and the incremental ELEXIR step (seed 000, Section V.A; DESIGN.md "Plan recognition").
 
-An explanation is a multiset of root categories: complete ones (`Node`, with the interval of observations it
-covers and the tree of categories it consumed) and ones still waiting for rightward arguments (`Waiting`).
-Observing an action chooses one of its categories; the category consumes its leftward arguments from complete
-roots anywhere in the explanation (so interleaved goals work), subject to the order its layers encode on the
-intervals; then it waits for its rightward arguments, or, if it is complete, it fills an awaited argument of a
-waiting root or stands as a new root. Everything here is a value; `extend` returns new explanations.
+An explanation holds root categories — complete ones (`Node`, with the interval of observations it covers and
+the tree of categories it consumed) and ones still waiting for rightward arguments (`Waiting`) — grouped into
+goal instances (`Group`), and the finished goal roots nothing can consume. Observing an action chooses one of
+its categories; the category consumes its leftward arguments from complete roots of one instance (anywhere in
+the history, so interleaved goals work), subject to the order its layers encode on the intervals; then it
+waits for its rightward arguments, or, if it is complete, it fills an awaited argument of a waiting root of
+that instance or stands as a new root — of that instance, of another one, or of a new one. Whether an
+instance can still hold its roots in their order is `instances`' question, asked through `weigh`. Everything
+here is a value; `extend` returns new explanations.
 """
 from __future__ import annotations
 
