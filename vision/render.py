@@ -33,10 +33,13 @@ class Renderer:
     intrinsics: Intrinsics
     camera: CameraPose
     rays: np.ndarray  # (H, W, 3) float32, world frame, camera depth = ray parameter
+    table_colour: tuple[float, float, float] = TABLE_COLOUR
 
     @staticmethod
-    def make(intrinsics: Intrinsics, camera: CameraPose) -> "Renderer":
-        return Renderer(intrinsics, camera, camera.world_rays(intrinsics).astype(np.float32))
+    def make(intrinsics: Intrinsics, camera: CameraPose,
+             table_colour: tuple[float, float, float] = TABLE_COLOUR) -> "Renderer":
+        return Renderer(intrinsics, camera, camera.world_rays(intrinsics).astype(np.float32),
+                        tuple(float(c) for c in table_colour))
 
     def _box(self, x: float, y: float, z: float, radius: float):
         c = self.camera.project(self.intrinsics, np.array([[x, y, z]]))[0]
@@ -58,7 +61,7 @@ class Renderer:
         h, w = self.intrinsics.height, self.intrinsics.width
         depth = (-self.camera.height / self.rays[..., 2]).astype(np.float32)
         rgb = np.empty((h, w, 3), np.float32)
-        rgb[:] = TABLE_COLOUR
+        rgb[:] = self.table_colour
         ids = np.zeros((h, w), np.uint8)
 
         def draw(box, z, inside_fn, colour_fn, ident):

@@ -45,6 +45,9 @@ class ScriptOptions:
     retract_frames: int = 2
     idle_frames: int = 3
     hand: bool = True
+    parts_gap: float | None = None
+    """None: the parts area spreads the parts out; a number (m): bars lie side by side and screws in a row,
+    that far apart (touching parts, down to a few millimetres)."""
 
 
 @dataclass(frozen=True)
@@ -186,11 +189,36 @@ class _Planner:
             self.turn(moving, target, index, symbol)
 
 
-def _parts_area(objects, kit: Kit, view, rng) -> dict[ObjectId, Pose]:
+def _packed_parts(bars, screws, kinds, kit: Kit, view, gap: float, rng) -> dict[ObjectId, Pose]:
+    """Bars side by side across the far edge and screws in a row below them, `gap` metres apart."""
+    xmin, xmax, ymin, ymax = view
+    parts: dict[ObjectId, Pose] = {}
+    x = xmin + 0.06
+    longest = max((kit.bar(kinds[b]).length for b in bars), default=0.0)
+    for b in bars:
+        bar = kit.bar(kinds[b])
+        x += bar.width / 2
+        parts[b] = Pose(x, ymax - 0.03 - longest / 2, math.pi / 2 + rng.uniform(-0.005, 0.005))
+        x += bar.width / 2 + gap
+    d = kit.screw.head_diameter
+    x = xmin + 0.06 + d / 2
+    y = ymax - 0.06 - longest - d / 2
+    for s in screws:
+        parts[s] = Pose(x, y)
+        x += d + gap
+    if (bars and parts[bars[-1]].x > xmax - 0.05) or (screws and parts[screws[-1]].x > xmax - 0.05):
+        raise MgError(f"{len(bars)} bars and {len(screws)} screws do not fit along the parts row; raise "
+                      "--camera-height", code=E_SCRIPT)
+    return parts
+
+
+def _parts_area(objects, kit: Kit, view, rng, gap: float | None = None) -> dict[ObjectId, Pose]:
     xmin, xmax, ymin, ymax = view
     parts: dict[ObjectId, Pose] = {}
     bars = [o for o, _ in objects if o.type == BAR]
     screws = [o for o, _ in objects if o.type == SCREW]
+    if gap is not None:
+        return _packed_parts(bars, screws, dict(objects), kit, view, gap, rng)
     for i, b in enumerate(bars):
         x = xmin + 0.09 + i * 0.14
         stagger = -0.045 * (i % 2)   # neighbours never line up into what looks like one longer bar
@@ -230,7 +258,7 @@ def script(sequence, kit: Kit, camera: CameraPose, intrinsics: Intrinsics,
     if (hi - lo)[0] > (xmax - xmin) - 0.3 or (hi - lo)[1] > (ymax - ymin) - 0.3:
         raise MgError("the assembly does not fit in view; raise --camera-height", code=E_SCRIPT)
     final = {o: Pose(p.x + shift[0], p.y + shift[1], p.theta, p.z) for o, p in local.items()}
-    parts = _parts_area(graph.objects, kit, view, rng)
+    parts = _parts_area(graph.objects, kit, view, rng, options.parts_gap)
     planner = _Planner(graph, final, parts, kit)
     for i, c in enumerate(conns):
         planner.connect(i, c)

@@ -15,8 +15,9 @@ from dsl.core import MgError, Span
 
 from mgc.output import emit_json
 
-USAGE = ("mgc vision REC.npz [--format {text,json}] [--debug DIR]\n"
-         "       mgc vision synth SEQUENCE.txt -o REC.npz [--seed N] [options]")
+USAGE = ("mgc vision REC.npz [--format {text,json}] [--debug DIR] [--no-progress]\n"
+         "       mgc vision synth SEQUENCE.txt -o REC.npz [--seed N] [--noise PRESET] [options]\n"
+         "       mgc vision import SRC -o REC.npz [--intrinsics FX,FY,CX,CY] [--topics RGB,DEPTH[,INFO]]")
 
 
 def register(subparsers) -> None:
@@ -28,7 +29,7 @@ def register(subparsers) -> None:
                     "See `mgc vision synth --help` for the generator's options.")
     p.add_argument("--format", choices=("text", "json"), default=None, help=argparse.SUPPRESS)
     p.add_argument("--debug", metavar="DIR", default=None, help=argparse.SUPPRESS)
-    p.add_argument("target", metavar="REC.npz|synth", help="a recording, or `synth`")
+    p.add_argument("target", metavar="REC.npz|synth|import", help="a recording, `synth` or `import`")
     p.add_argument("rest", nargs=argparse.REMAINDER, help=argparse.SUPPRESS)
     p.set_defaults(func=run)
 
@@ -36,7 +37,26 @@ def register(subparsers) -> None:
 def _analyse_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="mgc vision REC.npz", description="Connection symbols of a recording.")
     p.add_argument("--format", choices=("text", "json"), default=None)
-    p.add_argument("--debug", metavar="DIR", help="write segmentation, cluster, line and connection PNGs")
+    p.add_argument("--debug", metavar="DIR", help="write per-stage PNGs (docs/cli.md)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    return p
+
+
+def _import_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="mgc vision import",
+                                description="Convert a real RGBD recording — a TUM RGB-D folder, a folder of "
+                                            "PNG pairs with a camera JSON, a ROS 1 .bag or a ROS 2 bag — into "
+                                            "the recording format (docs/recordings.md).")
+    p.add_argument("source", metavar="SRC")
+    p.add_argument("-o", "--output", required=True, metavar="REC.npz")
+    p.add_argument("--intrinsics", metavar="FX,FY,CX,CY", help="pinhole intrinsics in pixels (override the "
+                   "source's camera.json or CameraInfo)")
+    p.add_argument("--topics", metavar="RGB,DEPTH[,INFO]", help="bag topics of colour, registered depth and "
+                   "(optional) camera info (default: picked from the bag)")
+    p.add_argument("--max-dt", type=float, default=None, metavar="S",
+                   help="largest time between paired colour and depth images (default 0.02 s)")
+    p.add_argument("--format", choices=("text", "json"), default=None)
+    p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     return p
 
 
@@ -85,14 +105,14 @@ def _synth_parser() -> argparse.ArgumentParser:
 
 def run(args) -> int:
     """Dispatch on the first word; options may come before or after it."""
-    parser = _synth_parser() if args.target == "synth" else _analyse_parser()
+    parser = {"synth": _synth_parser, "import": _import_parser}.get(args.target, _analyse_parser)()
     opts = parser.parse_args(args.rest)
     opts.format = opts.format or args.format or "text"
     args.format = opts.format          # so that mgc.cli renders diagnostics in the same format
-    if args.target == "synth":
+    if args.target in ("synth", "import"):
         if args.debug:
             parser.error("--debug belongs to `mgc vision REC.npz`")
-        return _synth(opts)
+        return _synth(opts) if args.target == "synth" else _import(opts)
     opts.debug = opts.debug or args.debug
     return _analyse(args.target, opts)
 
@@ -121,6 +141,54 @@ def _analyse(path: str, opts) -> int:
         print(" ".join(f'"{s}"' for s in result.symbols))
         print(f"{result.frames} frames, {result.fps:.1f} frames/s", end="")
         print(f"; debug images in {opts.debug}" if debug else "")
+    return 0
+
+
+def _progress(opts, label: str):
+    """A progress update ``(done, total)`` on stderr (a terminal only; never with JSON or --no-progress)."""
+    import sys
+
+    from mgc.progress import Progress
+
+    enabled = False if (opts.no_progress or opts.format == "json") else None
+    bar = Progress(sys.stderr, enabled=enabled).bar(label)
+    return lambda done, total: bar(done, total, "frames")
+
+
+def _import(opts) -> int:
+    from vision import import_recording, parse_intrinsics
+
+    intrinsics = None
+    if opts.intrinsics is not None:
+        try:
+            intrinsics = parse_intrinsics(opts.intrinsics)
+        except ValueError as exc:
+            raise MgError(f"--intrinsics {opts.intrinsics!r}: {exc}", Span.unknown("<command line>"),
+                          code="E819") from None
+    topics = None
+    if opts.topics is not None:
+        topics = tuple(t.strip() for t in opts.topics.split(",") if t.strip())
+        if len(topics) not in (2, 3):
+            raise MgError(f"--topics {opts.topics!r}: expected RGB,DEPTH or RGB,DEPTH,INFO",
+                          Span.unknown("<command line>"), code="E819")
+    extra = {} if opts.max_dt is None else {"max_dt": opts.max_dt}
+    if opts.max_dt is not None and not (0 < opts.max_dt < 10):
+        raise MgError("--max-dt must be between 0 and 10 seconds", Span.unknown("<command line>"), code="E819")
+    try:
+        summary = import_recording(opts.source, opts.output, intrinsics=intrinsics, topics=topics,
+                                   progress=_progress(opts, "import"), **extra)
+    except OSError as exc:
+        raise MgError(f"cannot write the recording: {exc.strerror or exc}", Span.unknown(opts.output),
+                      code="E816") from None
+    if opts.format == "json":
+        emit_json(summary.to_json())
+    else:
+        k = summary.intrinsics
+        print(f"wrote {summary.path}: {summary.frames} frames ({summary.width}×{summary.height}, "
+              f"{summary.duration:.2f} s) from {summary.kind} {summary.source}"
+              + (f" [{', '.join(summary.topics)}]" if summary.topics else "")
+              + f"; fx={k['fx']:g} fy={k['fy']:g} cx={k['cx']:g} cy={k['cy']:g}"
+              + (f"; {summary.dropped} depth images without a colour partner dropped" if summary.dropped else ""))
     return 0
 
 
