@@ -84,11 +84,19 @@ def emit_json(value: Any, stream=None) -> None:
 
 
 def _source_line(path: str, line: int) -> str | None:
+    """Line `line` of a text file; None for a binary file (a NUL byte or bytes that are not UTF-8 in its
+    first 8 KiB, or in the line itself), so a diagnostic on an archive never prints raw bytes."""
     try:
-        with open(path, encoding="utf-8", errors="replace") as fh:
-            for number, text in enumerate(fh, start=1):
+        with open(path, "rb") as fh:
+            if b"\x00" in fh.read(8192):
+                return None
+            fh.seek(0)
+            for number, raw in enumerate(fh, start=1):
                 if number == line:
-                    return text.rstrip("\n")
+                    try:
+                        return raw.decode("utf-8").rstrip("\r\n")
+                    except UnicodeDecodeError:
+                        return None
     except OSError:
         return None
     return None

@@ -132,3 +132,82 @@ def test_cli_unwritable_output_is_a_diagnostic(tmp_path, capsys):
     assert main(["vision", "synth", str(seq), "-o", str(blocker / "rec.npz"), "--format", "json"]) == 1
     d = json.loads(capsys.readouterr().out)["diagnostics"][0]
     assert d["code"] == "E816" and d["file"] == str(blocker / "rec.npz")
+
+
+def _with_header(tmp_path, name, **changes):
+    path = tmp_path / name
+    header = dict(_header(1), **changes)
+    write_recording(path, header, _frames(1))
+    return path
+
+
+@pytest.mark.parametrize("change, text", [
+    ({"intrinsics": {"fx": 0.0, "fy": 10.0, "cx": 7.5, "cy": 5.5}}, "intrinsics.fx"),
+    ({"intrinsics": {"fx": 10.0, "fy": float("nan"), "cx": 7.5, "cy": 5.5}}, "intrinsics.fy"),
+    ({"intrinsics": {"fx": 10.0, "fy": 10.0, "cx": 1e9, "cy": 5.5}}, "intrinsics.cx"),
+    ({"width": 99999}, "'width'"),
+    ({"frames": -1}, "'frames'"),
+])
+def test_unusable_header_is_E817_before_anything_is_allocated(tmp_path, change, text, capsys):
+    path = tmp_path / "bad.npz"
+    header = dict(_header(1), format=FORMAT, version=VERSION, **change)
+    np.savez(path, header=np.frombuffer(json.dumps(header).encode(), np.uint8))
+    assert main(["vision", str(path), "--format", "json"]) == 1
+    d = json.loads(capsys.readouterr().out)["diagnostics"][0]
+    assert d["code"] == "E817" and text in d["message"] and d["file"] == str(path)
+
+
+def test_member_claiming_a_huge_array_is_E818_without_allocating(tmp_path, capsys):
+    """A depth member whose .npy header claims 99999 × 99999 (18.6 GiB) is refused from its header."""
+    path = tmp_path / "huge.npz"
+    header = dict(_header(1), format=FORMAT, version=VERSION)
+    fake = io.BytesIO()
+    np.lib.format.write_array_header_1_0(fake, {"descr": "<u2", "fortran_order": False, "shape": (99999, 99999)})
+    with zipfile.ZipFile(path, "w") as zf:
+        with zf.open("header.npy", "w") as fh:
+            np.lib.format.write_array(fh, np.frombuffer(json.dumps(header).encode(), np.uint8))
+        zf.writestr("depth_000000.npy", b"\x93NUMPY" + fake.getvalue()[6:] + b"\0" * 64)
+        with zf.open("rgb_000000.npy", "w") as fh:
+            np.lib.format.write_array(fh, np.zeros((H, W, 3), np.uint8))
+    assert main(["vision", str(path), "--format", "json"]) == 1
+    d = json.loads(capsys.readouterr().out)["diagnostics"][0]
+    assert d["code"] == "E818" and "depth_000000.npy" in d["message"] and "frame 0" in d["message"]
+    with open_recording(path) as rec:                      # the right shape and a wrong dtype: E818 too
+        assert rec.frames == 1
+    wrong = tmp_path / "wrong.npz"
+    with zipfile.ZipFile(wrong, "w") as zf:
+        with zf.open("header.npy", "w") as fh:
+            np.lib.format.write_array(fh, np.frombuffer(json.dumps(header).encode(), np.uint8))
+        for name, array in (("depth_000000", np.zeros((H, W), np.float64)), ("rgb_000000", np.zeros((H, W, 3), np.uint8))):
+            with zf.open(name + ".npy", "w") as fh:
+                np.lib.format.write_array(fh, array)
+    assert "float64" in _error_code(wrong, "E818")
+
+
+def _error_code(path, code) -> str:
+    with pytest.raises(MgError) as exc:
+        with open_recording(path) as rec:
+            rec.frame(0)
+    assert exc.value.diagnostics[0].code == code
+    return exc.value.diagnostics[0].message
+
+
+def test_text_diagnostics_on_a_binary_file_print_no_bytes(recording, tmp_path, capsys):
+    cut = tmp_path / "cut.npz"
+    cut.write_bytes(recording.read_bytes()[:200])
+    assert main(["vision", str(cut)]) == 1
+    err = capsys.readouterr().err
+    assert "error[E810]" in err and "PK" not in err and "\ufffd" not in err and len(err.splitlines()) == 1
+
+
+def test_learn_rgbd_reports_recordings_without_symbols(tmp_path, capsys):
+    path = tmp_path / "table.npz"
+    frames = [(np.full((120, 160), 1000, np.uint16), np.full((120, 160, 3), 180, np.uint8), None)] * 3
+    write_recording(path, {"frames": 3, "width": 160, "height": 120,
+                           "intrinsics": {"fx": 131.0, "fy": 131.0, "cx": 79.5, "cy": 59.5}}, frames)
+    assert main(["learn", "--rgbd", str(path), "--format", "json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert [w["code"] for w in out["warnings"]] == ["W820"] and out["warnings"][0]["file"] == str(path)
+    assert main(["learn", "--rgbd", str(path), "--strict", "--format", "json"]) == 1
+    d = json.loads(capsys.readouterr().out)["diagnostics"][0]
+    assert d["code"] == "E820" and d["file"] == str(path)

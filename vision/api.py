@@ -25,14 +25,23 @@ Progress = Callable[[str, int, int], None]
 
 
 def symbols_from_recording(path: str | os.PathLike, *, kit: Kit,
-                           options: PipelineOptions = PipelineOptions(), debug=None) -> Result:
+                           options: PipelineOptions = PipelineOptions(), debug=None,
+                           progress: Callable[[int, int], None] | None = None) -> Result:
     """Run the pipeline over every frame of a recording, reading parts with the geometry of `kit`
     (`dsl.assembly.load_kit`; the shipped kit is ``grammars/kit.json``).
 
-    `debug` (a `vision.debug.DebugWriter`) receives each frame's view. A bad recording raises `MgError`
-    (E810) naming the file and the damaged member. ``Result.fps`` counts processing time only (not reading
-    and decompressing the file).
+    `debug` (a `vision.debug.DebugWriter`) receives each frame's view; `progress(done, total)` is called
+    after each frame. A bad recording raises `MgError` (E810 naming the file and the damaged member, E817/E818
+    for unusable sizes); running out of memory is E818, never a `MemoryError`. ``Result.fps`` counts
+    processing time only (not reading and decompressing the file).
     """
+    try:
+        return _symbols(path, kit, options, debug, progress)
+    except MemoryError:
+        raise MgError("the recording does not fit in memory", Span.unknown(str(path)), code="E818") from None
+
+
+def _symbols(path, kit: Kit, options: PipelineOptions, debug, progress) -> Result:
     with open_recording(path) as rec:
         proc = Processor(rec.header, kit, options)
         busy = 0.0
@@ -47,6 +56,8 @@ def symbols_from_recording(path: str | os.PathLike, *, kit: Kit,
             busy += time.perf_counter() - t0
             if debug is not None:
                 debug.frame(view, rgb)
+            if progress is not None:
+                progress(i + 1, rec.frames)
         if debug is not None:
             debug.finish()
         return Result(str(path), proc.symbols(), rec.frames, busy, dict(proc.stages), tuple(proc.events),

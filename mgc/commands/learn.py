@@ -13,13 +13,13 @@ import sys
 from pathlib import Path
 
 from dsl.automata import format_regex, to_dot
-from dsl.core import MgError, Span, error
+from dsl.core import MgError, Span, error, warning
 from dsl.automata import thompson
 from dsl.learn import METHODS, Sample, SeedStages, is_valid_name, learn, mg_document, read_sample, union_regex
 from dsl.automata import MAX_SUBSET_STATES
 from dsl.automata import MAX_REGEX_SIZE
 
-from mgc.output import atomic_write, emit_json
+from mgc.output import atomic_write, emit_json, print_diagnostics
 
 
 def register(subparsers) -> None:
@@ -36,6 +36,8 @@ def register(subparsers) -> None:
                    help="run the --rgbd recordings on the Dask distributed cluster at ADDRESS "
                         "(e.g. tcp://scheduler:8786; needs the `distributed` extra)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar for --rgbd on stderr")
+    p.add_argument("--strict", action="store_true",
+                   help="an --rgbd recording that yields no symbol is an error (E820), not a warning (W820)")
     p.add_argument("-o", "--output", metavar="TASK.mg", help="write the automaton as a .mg file (atomically)")
     p.add_argument("--name", help="automaton name in the .mg file (default: the output file's stem)")
     p.add_argument("--stage", choices=("regex", "nfa", "dfa"), default="dfa",
@@ -79,8 +81,9 @@ def _show(word) -> str:
                     .replace('"', '\\"') + '"' for s in word)
 
 
-def _sample(args) -> Sample:
-    """The demonstrations of DEMOS and of each --rgbd recording (in that order)."""
+def _sample(args, warnings: list) -> Sample:
+    """The demonstrations of DEMOS and of each --rgbd recording (in that order); a recording that yields no
+    symbol is reported in `warnings` (W820), or raised with --strict (E820), never learned silently."""
     if not args.demos and not args.rgbd:
         raise MgError(error("E540", "mgc learn needs a demonstrations file or --rgbd recordings",
                             Span.unknown("<command line>")))
@@ -95,9 +98,20 @@ def _sample(args) -> Sample:
         from mgc import shipped
         from mgc.progress import Progress
 
-        bar = Progress(sys.stderr, enabled=False if args.no_progress else None).bar("recordings")
+        enabled = False if (args.no_progress or args.format == "json") else None
+        bar = Progress(sys.stderr, enabled=enabled).bar("recordings")
         results = symbols_from_recordings(args.rgbd, jobs=args.jobs, cluster=args.cluster, kit=shipped.kit(),
                                           progress=lambda path, done, total: bar(done, total, Path(path).name))
+        empty = [r for r in results if not r.symbols]
+        if empty:
+            make = error if args.strict else warning
+            found = [make("E820" if args.strict else "W820",
+                          f"the recording yields no connection symbol ({r.frames} frames): no screw was seen "
+                          "joining a bar, so it would be learned as the empty demonstration",
+                          Span.unknown(r.path)) for r in empty]
+            if args.strict:
+                raise MgError(found)
+            warnings.extend(found)
         sample = Sample(sample.positive + tuple(r.symbols for r in results), sample.negative,
                         sample.positive_spans + tuple(Span.unknown(r.path) for r in results),
                         sample.negative_spans, sample.source)
@@ -106,7 +120,8 @@ def _sample(args) -> Sample:
 
 def run(args) -> int:
     name = _name(args)
-    sample = _sample(args)
+    warnings: list = []
+    sample = _sample(args, warnings)
     need_stages = args.stage != "dfa"
     learned = learn(sample, args.method, k=args.k, max_states=args.max_states, stages=False,
                     report_length=args.report_length, report_limit=args.report_limit)
@@ -142,8 +157,11 @@ def run(args) -> int:
             out["nfa"] = stages.nfa.to_json()
         if gen is not None:
             out["generalization"] = gen.to_json()
+        if args.rgbd:
+            out["warnings"] = [dict(w.to_json(), file=w.span.file) for w in warnings]
         emit_json(out)
         return 0
+    print_diagnostics(warnings)
     print(f"{len(sample.positive)} demonstrations"
           f"{f', {len(sample.negative)} negative' if sample.negative else ''} over {len(dfa.alphabet)} symbols "
           f"→ trim minimum DFA: {dfa.n_states} states, {dfa.n_transitions} transitions, "

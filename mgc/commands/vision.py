@@ -9,6 +9,7 @@ The first word after ``vision`` selects the action: ``synth``, or the path of a 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 
 from dsl.core import MgError, Span
@@ -61,7 +62,7 @@ def _import_parser() -> argparse.ArgumentParser:
 
 
 def _synth_parser() -> argparse.ArgumentParser:
-    from vision import NoiseModel, ScriptOptions
+    from vision import PRESETS, NoiseModel, ScriptOptions
 
     noise, script = NoiseModel(), ScriptOptions()
     p = argparse.ArgumentParser(prog="mgc vision synth",
@@ -71,35 +72,59 @@ def _synth_parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--output", required=True, metavar="REC.npz")
     p.add_argument("--seed", type=int, default=0, help="seed of placements and noise (default 0)")
     p.add_argument("--format", choices=("text", "json"), default=None)
-    g = p.add_argument_group("noise")
-    g.add_argument("--no-noise", action="store_true", help="exact depth and colour")
-    g.add_argument("--depth-sigma", type=float, default=noise.depth_sigma,
-                   help="depth noise σ at 1 m in metres; grows with range² (default %(default)s)")
-    g.add_argument("--disparity-subpixel", type=float, default=noise.disparity_subpixel,
-                   help="disparity quantization steps per pixel, 0 for none (default %(default)s)")
-    g.add_argument("--edge-threshold", type=float, default=noise.edge_threshold,
-                   help="depth jump (m) in a 3×3 window that counts as an edge (default %(default)s)")
-    g.add_argument("--edge-dropout", type=float, default=noise.edge_dropout,
-                   help="probability that an edge pixel has no depth (default %(default)s)")
-    g.add_argument("--dropout", type=float, default=noise.dropout,
-                   help="probability that any pixel has no depth (default %(default)s)")
-    g.add_argument("--colour-sigma", type=float, default=noise.colour_sigma,
-                   help="colour noise σ on the 0–255 scale (default %(default)s)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    g = p.add_argument_group("noise (defaults: the `default` preset; options given override the preset's values)")
+    g.add_argument("--noise", choices=PRESETS, default="default",
+                   help="noise preset: default (the documented model), kinect-v1 (the fuller Kinect v1 model), "
+                        "none (default %(default)s)")
+    g.add_argument("--no-noise", action="store_true", help="exact depth and colour (= --noise none)")
+    g.add_argument("--depth-sigma", type=float, default=None,
+                   help="depth noise σ at 1 m in metres; grows with range² (default 0.0015)")
+    g.add_argument("--disparity-subpixel", type=float, default=None,
+                   help="disparity quantization steps per pixel, 0 for none (default 8)")
+    g.add_argument("--edge-threshold", type=float, default=None,
+                   help="depth jump (m) in a 3×3 window that counts as an edge (default 0.005)")
+    g.add_argument("--edge-dropout", type=float, default=None,
+                   help="probability that an edge pixel has no depth (default 0.6)")
+    g.add_argument("--dropout", type=float, default=None,
+                   help="probability that any pixel has no depth (default 0.002)")
+    g.add_argument("--colour-sigma", type=float, default=None,
+                   help="colour noise σ on the 0–255 scale (default 3)")
+    g.add_argument("--correlation-window", type=int, default=None, metavar="PX",
+                   help="depth noise correlated over PX × PX pixels, the block-matching window (default 1; "
+                        "kinect-v1 9)")
+    g.add_argument("--lateral-sigma", type=float, default=None, metavar="PX",
+                   help="lateral depth noise σ in pixels (default 0; kinect-v1 0.8)")
+    g.add_argument("--shadows", action=argparse.BooleanOptionalAction, default=None,
+                   help="one-sided projector shadows beside raised edges (default off; kinect-v1 on)")
+    g.add_argument("--min-range", type=float, default=None, metavar="M",
+                   help="no depth nearer than M metres (default 0: none; kinect-v1 0.8)")
+    g.add_argument("--max-range", type=float, default=None, metavar="M",
+                   help="no depth farther than M metres (default 0: none; kinect-v1 4.0)")
+    g.add_argument("--registration", default=None, metavar="DX,DY",
+                   help="colour shifted DX,DY pixels against depth (default 0,0; kinect-v1 3,2)")
+    g.add_argument("--colour-lag", type=int, default=None, metavar="N",
+                   help="colour N frames behind depth (default 0; kinect-v1 1)")
     g = p.add_argument_group("lighting")
-    g.add_argument("--lighting", type=float, default=noise.lighting,
-                   help="amplitude of the brightness change over the recording (default %(default)s)")
-    g.add_argument("--lighting-gradient", type=float, default=noise.lighting_gradient,
-                   help="brightness gradient across the image (default %(default)s)")
-    g.add_argument("--lighting-period", type=float, default=noise.lighting_period,
-                   help="frames per brightness cycle (default %(default)s)")
+    g.add_argument("--lighting", type=float, default=None,
+                   help="amplitude of the brightness change over the recording (default 0.15)")
+    g.add_argument("--lighting-gradient", type=float, default=None,
+                   help="brightness gradient across the image (default 0.1)")
+    g.add_argument("--lighting-period", type=float, default=None,
+                   help="frames per brightness cycle (default 90)")
     g = p.add_argument_group("occlusion and timing")
     g.add_argument("--no-hand", action="store_true", help="leave the hand and arm out (parts still move)")
+    g.add_argument("--parts-gap", type=float, default=None, metavar="M",
+                   help="lay the parts side by side M metres apart (default: spread out)")
     for name in ("start", "approach", "carry", "retract", "idle"):
         g.add_argument(f"--{name}-frames", type=int, default=getattr(script, f"{name}_frames"),
                        help=f"frames per {name} phase (default %(default)s)")
     g = p.add_argument_group("camera")
     g.add_argument("--camera-height", type=float, default=1.0, help="metres above the table (default 1.0)")
     g.add_argument("--camera-tilt", type=float, default=3.0, help="tilt in degrees (default 3.0)")
+    g = p.add_argument_group("scene")
+    g.add_argument("--table-colour", default="188,196,204", metavar="R,G,B",
+                   help="the table's colour (default 188,196,204, grey-blue)")
     return p
 
 
@@ -128,7 +153,7 @@ def _analyse(path: str, opts) -> int:
         if opts.debug:
             with open_recording(path) as rec:
                 debug = DebugWriter(opts.debug, kit, rec.header["intrinsics"])
-        result = symbols_from_recording(path, kit=kit, debug=debug)
+        result = symbols_from_recording(path, kit=kit, debug=debug, progress=_progress(opts, "vision"))
     except OSError as exc:
         raise MgError(f"cannot write debug images: {exc.strerror or exc}", Span.unknown(opts.debug or path),
                       code="E816") from None
@@ -197,18 +222,34 @@ def _synth(opts) -> int:
 
     from mgc import shipped
 
-    if opts.no_noise:
-        noise = NoiseModel.none()
-    else:
-        noise = NoiseModel(opts.depth_sigma, opts.disparity_subpixel, NoiseModel().baseline, opts.edge_threshold,
-                           opts.edge_dropout, opts.dropout, opts.lighting, opts.lighting_gradient,
-                           opts.lighting_period, opts.colour_sigma)
+    noise = NoiseModel.preset("none" if opts.no_noise else opts.noise)
+    given = {f: getattr(opts, f) for f in ("depth_sigma", "disparity_subpixel", "edge_threshold", "edge_dropout",
+                                           "dropout", "lighting", "lighting_gradient", "lighting_period",
+                                           "colour_sigma", "correlation_window", "lateral_sigma", "shadows",
+                                           "min_range", "max_range", "colour_lag")
+             if getattr(opts, f) is not None}
+    if opts.registration is not None:
+        try:
+            dx, dy = (float(v) for v in opts.registration.split(","))
+        except ValueError:
+            raise MgError(f"--registration {opts.registration!r}: expected DX,DY in pixels",
+                          Span.unknown("<command line>"), code="E814") from None
+        given["registration"] = (dx, dy)
+    noise = dataclasses.replace(noise, **given)
     script = ScriptOptions(opts.seed, opts.start_frames, opts.approach_frames, opts.carry_frames,
-                           opts.retract_frames, opts.idle_frames, not opts.no_hand)
+                           opts.retract_frames, opts.idle_frames, not opts.no_hand, opts.parts_gap)
     camera = CameraPose(opts.camera_height, math.radians(opts.camera_tilt))
     try:
+        table = tuple(float(v) for v in opts.table_colour.split(","))
+    except ValueError:
+        table = ()
+    if len(table) != 3:
+        raise MgError(f"--table-colour {opts.table_colour!r}: expected R,G,B (0–255)", Span.unknown("<command line>"),
+                      code="E814")
+    try:
         summary = synthesize(read_sequence(opts.sequence), opts.output, seed=opts.seed, noise=noise,
-                             camera=camera, options=script, kit=shipped.kit())
+                             camera=camera, options=script, kit=shipped.kit(), table_colour=table,
+                             progress=_progress(opts, "synth"))
     except OSError as exc:
         raise MgError(f"cannot write the recording: {exc.strerror or exc}", Span.unknown(opts.output),
                       code="E816") from None
