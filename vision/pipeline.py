@@ -9,8 +9,9 @@ are kept (stationarity). At the end the objects are renumbered in the order they
 """
 from __future__ import annotations
 
+import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -21,7 +22,7 @@ from dsl.core import MgError
 
 from vision.plane import GRID_STEP, PlaneTracker, grid_points
 from vision.segment import Segmentation, segment
-from vision.structure import (CONNECT_TOLERANCE, BarFit, TableFrame, explained, find_screws, fit_bars,
+from vision.structure import (CONNECT_TOLERANCE, BarFit, TableFrame, explained, find_screws_by_colour, fit_bars,
                         infer_connections, screw_template)
 from vision.track import Detection, Track, update_tracks
 
@@ -31,6 +32,15 @@ CACHE_AREA = 0.04
 """…and whose area changed by at most this fraction keeps the bar fits of the last frame…"""
 CACHE_EXPLAINED = 0.9
 """…provided those fits covered at least this fraction of its points (a poor fit is tried again)."""
+
+FOOTPRINT_SAMPLES = 7
+"""Points along a bar's outline tested to tell whether it is still where it was."""
+FOOTPRINT_FILLED = 0.85
+"""Fraction of those points on object pixels for the bar to count as unmoved."""
+ANCHOR_SLACK = 0.004
+"""A joined, unmoved bar whose fit moves further than this (m)…"""
+ANCHOR_TURN = 4.0
+"""…or turns more than this (degrees) keeps its old pose."""
 
 MIN_PLANE_FRACTION = 0.05
 """Fraction of the sparse plane grid with depth below which no table is sought (240 of 4,800 points)."""
@@ -173,7 +183,9 @@ class Processor:
             iu, iv = int(round(uv[0])), int(round(uv[1]))
             if not (0 <= iv < self.h and 0 <= iu < self.w) or hidden_px[iv, iu]:
                 hidden.add(tr.id)
+        before = {tr.id: tr for tr in self.tracks}
         self.tracks, ids, self.next_id = update_tracks(self.tracks, detections, hidden, self.next_id)
+        self.tracks, anchored = self._anchor(before, seg)
         t = self._clock("tracking", t)
         by_id = {tr.id: tr for tr in self.tracks}
         observed: set[tuple[int, int, int]] = set()
@@ -189,12 +201,15 @@ class Processor:
             for i, b, r in infer_connections([by_id[s].position for s in screws], fits, self.kit,
                                              self.options.tolerance):
                 observed.add((screws[i], bars[b], r))
-        for conn in self.observed:
+        for conn in self.observed | self.stable:
             s, b, _ = conn
             if by_id.get(s) is None or by_id.get(b) is None:
                 continue
             if by_id[s].state != "visible" or by_id[b].state != "visible":
                 observed.add(conn)
+            elif conn in self.stable and b in anchored and self._in_place(by_id[s], seg):
+                observed.add(conn)     # both parts where they were when it was made: a misfit, not a change
+        observed = self._consistent(observed)
         self.observed = observed
         new = self._debounce(observed)
         self._clock("connections", t)
@@ -216,7 +231,8 @@ class Processor:
         hts = np.clip(np.where(ok, hts, med), 0.0, 0.03)
         pts = table.points(self.rays[vv, uu], hts.astype(np.float64))
         out: list[Detection] = []
-        for (su, sv, _) in find_screws(rgb, c.bbox, self.template):
+        radius = self.fx * self.kit.screw.head_diameter / 2 / self.table.plane.offset
+        for (su, sv, _) in find_screws_by_colour(rgb, c.bbox, self.kit, radius):
             iu, iv = int(round(su)), int(round(sv))
             if not (0 <= iv < self.h and 0 <= iu < self.w) or seg.labels[iv, iu] != c.label:
                 continue
@@ -234,6 +250,61 @@ class Processor:
         else:
             cache.append((c.bbox, c.area, fits))
         out += [Detection(BAR, b.kind, b.centre, b.direction, b.length, c.label) for b in fits]
+        return out
+
+    def _covered(self, points_xy: np.ndarray, height: float, seg: Segmentation) -> float:
+        """Fraction of table points (N, 2) at `height` whose pixels are object or occluder pixels."""
+        uv = self.table.to_pixel(points_xy, height, self.fx, self.fy, self.cx, self.cy)
+        iu, iv = np.rint(uv[:, 0]).astype(int), np.rint(uv[:, 1]).astype(int)
+        inside = (iu >= 0) & (iu < self.w) & (iv >= 0) & (iv < self.h)
+        if not inside.any():
+            return 0.0
+        hit = seg.objects[iv[inside], iu[inside]] | seg.occluder[iv[inside], iu[inside]]
+        return float(hit.sum()) / len(iu)
+
+    def _footprint(self, tr: Track) -> np.ndarray:
+        """Points inside a bar track's outline (away from its edges), in table coordinates."""
+        kind = self.kit.bar(tr.kind)
+        c, u = np.array(tr.position), np.array(tr.direction)
+        n = np.array([-u[1], u[0]])
+        ts = np.linspace(-kind.length / 2 + kind.width / 2, kind.length / 2 - kind.width / 2, FOOTPRINT_SAMPLES)
+        return np.array([c + t * u + v * n for t in ts for v in (-kind.width / 4, kind.width / 4)])
+
+    def _anchor(self, before: dict, seg: Segmentation) -> tuple[tuple[Track, ...], set[int]]:
+        """Stationarity: a bar holding a confirmed connection whose old outline is still filled keeps its
+        old pose when this frame's fit moved it (a misfit at a junction, not a move). Returns the tracks and
+        the ids of such bars that stayed in place."""
+        joined = {b for _, b, _ in self.stable}
+        out, anchored = [], set()
+        for tr in self.tracks:
+            old = before.get(tr.id)
+            if tr.type == BAR and tr.id in joined and old is not None and tr.state == "visible":
+                thick = self.kit.bar(old.kind).thickness
+                if self._covered(self._footprint(old), thick, seg) >= FOOTPRINT_FILLED:
+                    anchored.add(tr.id)
+                    moved = np.hypot(tr.position[0] - old.position[0], tr.position[1] - old.position[1])
+                    turned = abs(float(np.dot(tr.direction, old.direction)))
+                    if moved > ANCHOR_SLACK or turned < math.cos(math.radians(ANCHOR_TURN)):
+                        tr = replace(tr, position=old.position, direction=old.direction, length=old.length)
+            out.append(tr)
+        return tuple(out), anchored
+
+    def _in_place(self, screw: Track, seg: Segmentation) -> bool:
+        """A screw track's place is still an object pixel (its head is there)."""
+        return self._covered(np.array([screw.position]), self.kit.screw.head_height, seg) > 0
+
+    def _consistent(self, observed: set) -> set:
+        """Drop observed connections the kit makes impossible next to confirmed ones: a hole holds one screw,
+        and a screw goes through one hole of a bar."""
+        taken = {(b, r): s for s, b, r in self.stable}
+        through = {(s, b): r for s, b, r in self.stable}
+        out = set()
+        for conn in observed:
+            s, b, r = conn
+            if conn in self.stable:
+                out.add(conn)
+            elif taken.get((b, r), s) == s and through.get((s, b), r) == r:
+                out.add(conn)
         return out
 
     def _cached(self, c) -> list | None:

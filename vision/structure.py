@@ -87,24 +87,84 @@ class BarFit:
 
 
 def screw_template(kit: Kit, fx: float, distance: float, background: tuple[float, float, float]
-                   ) -> np.ndarray:
-    """RGB template of a screw head with its dot seen from `distance` m, on a ring of `background` colour
-    (the mean of the table's and the bars' colours, so a screw matches on either)."""
+                   ) -> tuple[np.ndarray, ...]:
+    """RGB templates of a screw head with its dot seen from `distance` m, one on a ring of each colour it can
+    lie on: `background` (the table's, measured) and every bar kind's (the kit's)."""
     r_head = fx * kit.screw.head_diameter / 2 / distance
     r_dot = fx * kit.screw.dot_diameter / 2 / distance
-    half = int(math.ceil(r_head))
+    half = int(math.ceil(r_head)) + 1
     yy, xx = np.mgrid[-half:half + 1, -half:half + 1].astype(np.float32)
     rr = np.sqrt(xx * xx + yy * yy)
-    out = np.empty(rr.shape + (3,), np.float32)
-    out[:] = (np.asarray(background, np.float32) + np.asarray(kit.bar(kit.default_bar).colour, np.float32)) / 2
-    out[rr <= r_head] = kit.screw.colour
-    out[rr <= r_dot] = kit.screw.dot_colour
-    return cv2.GaussianBlur(out, (3, 3), 0.5).astype(np.uint8)
+    rings = [tuple(background)] + sorted({tuple(b.colour) for b in kit.bars})
+    out = []
+    for ring in rings:
+        t = np.empty(rr.shape + (3,), np.float32)
+        t[:] = np.asarray(ring, np.float32)
+        t[rr <= r_head] = kit.screw.colour
+        t[rr <= r_dot] = kit.screw.dot_colour
+        out.append(cv2.GaussianBlur(t, (3, 3), 0.5).astype(np.uint8))
+    return tuple(out)
 
 
-def find_screws(rgb: np.ndarray, bbox: tuple[int, int, int, int], template: np.ndarray,
+SCREW_FILL = 0.45
+"""Fraction of a head-sized disk that must have the screw's colours for a screw to be there."""
+
+
+def chromaticity(rgb: np.ndarray) -> np.ndarray:
+    """(r, g) / (r + g + b) per pixel (float32 (…, 2)): colour without brightness, so lighting changes and
+    gradients leave it alone."""
+    c = rgb.astype(np.float32)
+    total = c.sum(axis=-1, keepdims=True) + np.float32(1.0)
+    return c[..., :2] / total
+
+
+def screw_colour_mask(rgb: np.ndarray, kit: Kit) -> np.ndarray:
+    """Pixels (bool) whose chromaticity is nearer the screw head's or dot's than any bar kind's: halfway
+    between them is the boundary, so the test needs no tuning to the table."""
+    chroma = chromaticity(rgb)
+    screw = [chromaticity(np.array(kit.screw.colour, np.float32)), chromaticity(np.array(kit.screw.dot_colour,
+                                                                                          np.float32))]
+    bars = [chromaticity(np.array(b.colour, np.float32)) for b in kit.bars]
+    d_screw = np.min([((chroma - s) ** 2).sum(axis=-1) for s in screw], axis=0)
+    d_bar = np.min([((chroma - b) ** 2).sum(axis=-1) for b in bars], axis=0)
+    gap = min(float(((s - b) ** 2).sum()) for s in screw for b in bars)
+    return (d_screw < d_bar) & (d_screw < np.float32(gap / 4))
+
+
+def find_screws_by_colour(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit: Kit, radius_px: float,
+                          fill: float = SCREW_FILL) -> list[tuple[float, float, float]]:
+    """Screw centres (u, v, fill) in the region `bbox`: peaks of the fraction of screw-coloured pixels
+    (`screw_colour_mask`) in a disk of the head's radius, at least `fill`, one per head diameter."""
+    H, W = rgb.shape[:2]
+    x, y, w, h = bbox
+    pad = int(math.ceil(radius_px)) + 1
+    x0, y0, x1, y1 = max(0, x - pad), max(0, y - pad), min(W, x + w + pad), min(H, y + h + pad)
+    mask = screw_colour_mask(rgb[y0:y1, x0:x1], kit).astype(np.float32)
+    r = max(1, int(round(radius_px)))
+    yy, xx = np.mgrid[-r:r + 1, -r:r + 1]
+    disk = ((xx * xx + yy * yy) <= radius_px * radius_px + 0.5).astype(np.float32)
+    disk /= disk.sum()
+    score = cv2.filter2D(mask, -1, disk, borderType=cv2.BORDER_CONSTANT)
+    peaks = (score >= cv2.dilate(score, np.ones((2 * r + 1, 2 * r + 1), np.uint8))) & (score >= fill)
+    out = []
+    for v, u in zip(*np.nonzero(peaks)):
+        lo_v, lo_u = max(0, v - r), max(0, u - r)
+        win = mask[lo_v:v + r + 1, lo_u:u + r + 1]
+        gy, gx = np.mgrid[lo_v:lo_v + win.shape[0], lo_u:lo_u + win.shape[1]]
+        m = win.sum()
+        out.append((x0 + float((gx * win).sum() / m), y0 + float((gy * win).sum() / m), float(score[v, u])))
+    kept: list[tuple[float, float, float]] = []
+    for cand in sorted(out, key=lambda c: -c[2]):
+        if all((cand[0] - k[0]) ** 2 + (cand[1] - k[1]) ** 2 > (1.5 * radius_px) ** 2 for k in kept):
+            kept.append(cand)
+    return kept
+
+
+def find_screws(rgb: np.ndarray, bbox: tuple[int, int, int, int], templates: tuple[np.ndarray, ...],
                 threshold: float = TEMPLATE_THRESHOLD) -> list[tuple[float, float, float]]:
-    """Screw centres (u, v, score) in pixels found by `matchTemplate` in the region `bbox` (x, y, w, h)."""
+    """Screw centres (u, v, score) in pixels found by `matchTemplate` in the region `bbox` (x, y, w, h): the
+    best score over the templates at each place."""
+    template = templates[0]
     th, tw = template.shape[:2]
     x, y, w, h = bbox
     H, W = rgb.shape[:2]
@@ -112,7 +172,10 @@ def find_screws(rgb: np.ndarray, bbox: tuple[int, int, int, int], template: np.n
     x1, y1 = min(W, x + w + tw // 2), min(H, y + h + th // 2)
     if x1 - x0 < tw or y1 - y0 < th:
         return []
-    score = cv2.matchTemplate(rgb[y0:y1, x0:x1], template, cv2.TM_CCOEFF_NORMED)
+    region = rgb[y0:y1, x0:x1]
+    score = cv2.matchTemplate(region, template, cv2.TM_CCOEFF_NORMED)
+    for other in templates[1:]:
+        np.maximum(score, cv2.matchTemplate(region, other, cv2.TM_CCOEFF_NORMED), out=score)
     peaks = (score >= cv2.dilate(score, np.ones((tw, th), np.uint8))) & (score > threshold)
     out = []
     for v, u in zip(*np.nonzero(peaks)):
