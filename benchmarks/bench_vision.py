@@ -1,15 +1,18 @@
-"""Vision benchmark (issue 8): accuracy of RGBD → symbols, and per-stage speed at 640×480 on one core.
+"""Vision benchmark (issues 8 and 18): accuracy of RGBD → symbols, and per-stage speed at 640×480 on one core.
 
-Accuracy: the three Fig. 8 demonstrations and `--random` random assemblies, each recorded once with the
-documented noise model and the hand (vision.noise and vision.scene, default options) and once without noise
-(with shorter phases, to save time); the strings
-must equal the ground truth (100 % without noise, ≥ 95 % with). Mismatches are listed.
+Accuracy: the three Fig. 8 demonstrations (default scene), then `--random N` random assemblies from `--seed S`
+(`vision.evaluate`: 2–6 bars, screws at any hole, parts a few millimetres apart in half of them, random table
+colours, camera heights and lighting within the documented ranges), each recorded once with the `--noise`
+preset (default `kinect-v1`) and once without noise, the strings compared with the ground truth: the
+exact-string rate with the breakdown (missed, extra, misordered symbols). Goals: ≥ 98 % exact with kinect-v1,
+100 % without noise. Mismatches are listed with their conditions.
 
 Speed: every frame of one noisy Fig. 8 recording through the pipeline, per stage, on one core (OpenCV and
 OpenMP limited to one thread), next to Open3D doing the same jobs on the same frames: `segment_plane`
 (RANSAC table plane) and `cluster_dbscan` (Euclidean clustering of the points off the plane).
 
-    .venv/bin/python benchmarks/bench_vision.py [--random 20] [--seed 0] [--json OUT.json]
+    .venv/bin/python benchmarks/bench_vision.py [--random 100] [--seed 0] [--noise kinect-v1] [--fast]
+                                                [--json OUT.json]
 """
 from __future__ import annotations
 
@@ -30,8 +33,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import grammars  # noqa: E402
 from dsl.assembly import load_kit  # noqa: E402
-from vision import (NoiseModel, ScriptOptions, open_recording, random_sequence,  # noqa: E402
-                    symbols_from_recording, synthesize)
+from vision import (PRESETS, NoiseModel, ScriptOptions, evaluate, evaluation_summary,  # noqa: E402
+                    open_recording, symbols_from_recording, synthesize)
 from vision.pipeline import STAGES, Processor  # noqa: E402
 from vision.plane import grid_points  # noqa: E402
 
@@ -132,30 +135,45 @@ def _open3d(frames, header, proc: Processor) -> dict:
             "version": o3d.__version__}
 
 
+def random_accuracy(count: int, seed: int, noise: NoiseModel, label: str, timing: ScriptOptions) -> dict:
+    def report(outcome, done, total):
+        print(f"  {label} {done}/{total}: {'exact' if outcome.exact else 'MISMATCH'}", file=sys.stderr)
+
+    outcomes = evaluate(count, seed, kit=KIT, noise=noise, timing=timing, progress=report)
+    return evaluation_summary(outcomes, KIT)
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--random", type=int, default=20, help="random assemblies besides Fig. 8 (default 20)")
+    parser.add_argument("--random", type=int, default=100, help="random assemblies (default 100)")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--noise", choices=PRESETS, default="kinect-v1", help="noise preset of the random "
+                        "recordings (default kinect-v1); each is also recorded without noise")
+    parser.add_argument("--fast", action="store_true", help="short phases (1–2 frames) in the random recordings")
     parser.add_argument("--json", help="also write the results to this file")
     args = parser.parse_args()
     cv2.setNumThreads(1)
-    kit = load_kit(grammars.path("kit.json"))
-    rng = np.random.default_rng(args.seed)
-    sequences = [list(s) for s in FIG8] + [list(random_sequence(rng, kit)) for _ in range(args.random)]
+    timing = FAST if args.fast else ScriptOptions()
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         speed_path = folder / "speed.npz"
-        synthesize(FIG8[0], speed_path, seed=100, kit=KIT)
+        synthesize(FIG8[0], speed_path, seed=100, kit=KIT, noise=NoiseModel.preset(args.noise))
         results = {"machine": "2 cores shared, 24 GiB, Python %d.%d" % sys.version_info[:2],
+                   "load_average": os.getloadavg(), "noise": args.noise, "seed": args.seed,
                    "speed": speed(speed_path)}
-        results["noisy"] = accuracy(sequences, NoiseModel(), folder, "noisy")
-        results["noise_free"] = accuracy(sequences, NoiseModel.none(), folder, "clean", FAST)
+        results["fig8_default_noise"] = accuracy(FIG8, NoiseModel(), folder, "fig8")
+        results["random_" + args.noise.replace("-", "_")] = random_accuracy(args.random, args.seed,
+                                                                             NoiseModel.preset(args.noise),
+                                                                             args.noise, timing)
+        results["random_noise_free"] = random_accuracy(args.random, args.seed, NoiseModel.none(), "clean", timing)
     import resource
+    results["load_average_end"] = os.getloadavg()
     results["peak_rss_mib"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(json.dumps(results, indent=2, ensure_ascii=False))
     if args.json:
         Path(args.json).write_text(json.dumps(results, indent=2, ensure_ascii=False), encoding="utf-8")
-    ok = results["noise_free"]["rate"] == 1.0 and results["noisy"]["rate"] >= 0.95
+    noisy = results["random_" + args.noise.replace("-", "_")]["rate"]
+    ok = results["random_noise_free"]["rate"] == 1.0 and noisy >= 0.98
     return 0 if ok else 1
 
 

@@ -117,3 +117,58 @@ def test_camera_height_changes_the_view():
     assert small[1] == pytest.approx(319.5 / 525, rel=0.01)
     assert (large[1] - large[0]) / (small[1] - small[0]) == pytest.approx(1.5, rel=0.01)
     assert math.isclose(small[0], -small[1], rel_tol=1e-6)
+
+
+def test_default_model_is_unchanged_and_presets_are_named():
+    """The default stays the issue-8 model (recordings and numbers stay comparable); kinect-v1 turns the
+    fuller model on; none is noise-free."""
+    assert NoiseModel() == NoiseModel.preset("default")
+    old = NoiseModel(0.0015, 8.0, 0.075, 0.005, 0.6, 0.002, 0.15, 0.1, 90.0, 3.0)
+    assert NoiseModel() == old
+    k = NoiseModel.preset("kinect-v1")
+    assert (k.correlation_window, k.shadows, k.min_range, k.colour_lag) == (9, True, 0.8, 1)
+    assert NoiseModel.preset("none") == NoiseModel.none()
+    with pytest.raises(ValueError):
+        NoiseModel.preset("kinect-v9")
+
+
+def test_kinect_noise_is_correlated_over_the_matching_window():
+    rng = np.random.default_rng(0)
+    base = dict(disparity_subpixel=0, edge_dropout=0, dropout=0, lighting=0, lighting_gradient=0)
+    z = np.full((240, 240), 1.0, np.float32)
+    rgb = np.zeros((240, 240, 3), np.float32)
+    for window, correlated in ((1, False), (9, True)):
+        depth, _ = apply_noise(z, rgb, 0, 525.0, NoiseModel(correlation_window=window, **base), rng)
+        d = depth.astype(float) / 1000 - 1.0
+        assert np.std(d) == pytest.approx(0.0015, rel=0.2)
+        neighbour = np.corrcoef(d[:, :-1].ravel(), d[:, 1:].ravel())[0, 1]
+        assert (neighbour > 0.7) if correlated else (abs(neighbour) < 0.1)
+
+
+def test_projector_shadow_is_one_sided_and_range_limits_apply():
+    from vision.noise import projector_shadow
+
+    z = np.full((20, 100), 1.0, np.float32)
+    z[:, 50:70] = 0.9                                    # a 10 cm high block
+    shadow = projector_shadow(z, 525.0, 0.075)
+    expected = 525 * 0.075 * (1 / 0.9 - 1 / 1.0)         # ≈ 4.4 px
+    cols = np.nonzero(shadow[0])[0]
+    assert cols.max() < 50 and abs(len(cols) - expected) <= 1.5       # only on one side, the right width
+    model = NoiseModel.none()
+    near = NoiseModel(**{**model.to_json(), "registration": (0.0, 0.0), "min_range": 0.95})
+    depth, _ = apply_noise(z, np.zeros((20, 100, 3), np.float32), 0, 525.0, near, np.random.default_rng(0))
+    assert (depth[:, 50:70] == 0).all() and (depth[:, :50] == 1000).all()
+
+
+def test_registration_and_lag_in_a_recording(tmp_path):
+    from vision import open_recording
+
+    seq = ["1.0-0→0.0-0"]
+    opts = ScriptOptions(start_frames=1, approach_frames=1, carry_frames=1, retract_frames=1, idle_frames=1)
+    plain, shifted = tmp_path / "a.npz", tmp_path / "b.npz"
+    synthesize(seq, plain, noise=NoiseModel.none(), options=opts, kit=KIT)
+    synthesize(seq, shifted, noise=NoiseModel(**{**NoiseModel.none().to_json(), "registration": (4.0, 0.0),
+                                                 "colour_lag": 1}), options=opts, kit=KIT)
+    with open_recording(plain) as a, open_recording(shifted) as b:
+        assert np.array_equal(a.frame(3)[0], b.frame(3)[0])               # depth untouched
+        assert np.array_equal(a.frame(2)[1][:, 100:600], b.frame(3)[1][:, 104:604])  # colour late and shifted

@@ -124,3 +124,43 @@ def test_a_five_hole_bar_is_recognised_by_its_length(tmp_path):
     assert summary.symbols == ("1.0-0→0.0-0", "1.0-0→0.1-2", "1.1-0→0.1-0")   # bar 0 turned, bar 5 turned
     result = symbols_from_recording(path, kit=KIT)
     assert result.symbols == summary.symbols
+
+
+def test_random_evaluation_on_a_few_assemblies(tmp_path):
+    """The evaluation of benchmarks/bench_vision.py --random on two noise-free random scenes (any table colour,
+    camera height, lighting, packed parts) runs and its breakdown adds up (the rates are the benchmark's)."""
+    from vision import evaluate, evaluation_summary
+
+    outcomes = evaluate(2, 7, kit=KIT, noise=NoiseModel.none(), timing=ScriptOptions(**FAST), folder=tmp_path)
+    summary = evaluation_summary(outcomes, KIT)
+    assert summary["recordings"] == 2 and summary["frames"] > 0
+    assert summary["exact"] == sum(o.found == o.truth for o in outcomes) == 2 - len(summary["mismatches"])
+    for m in summary["mismatches"]:
+        assert m["missed"] + m["extra"] > 0 or m["misordered"] or m["error"]
+    assert all(1 <= len(o.truth) and 0.8 <= o.condition.camera_height <= 1.6 for o in outcomes)
+
+
+def test_centre_hole_joints(tmp_path):
+    """Bars joined at their centre holes (issue 18): a T and a cross, without noise."""
+    seq = ["1.0-0→0.0-2", "1.0-0→0.1-0", "1.1-0→0.1-2", "1.1-0→0.2-2"]
+    path = tmp_path / "centre.npz"
+    truth = synthesize(seq, path, seed=4, noise=NoiseModel.none(), options=ScriptOptions(seed=4, **FAST),
+                       kit=KIT).symbols
+    assert symbols_from_recording(path, kit=KIT).symbols == truth
+
+
+def test_synth_cli_noise_preset_and_scene_options(tmp_path, capsys):
+    seq = tmp_path / "seq.txt"
+    seq.write_text('"1.0-0→0.0-0" "1.0-0→0.1-0"\n', encoding="utf-8")
+    out = tmp_path / "k.npz"
+    assert main(["vision", "synth", str(seq), "-o", str(out), "--noise", "kinect-v1", "--registration", "2,1",
+                 "--table-colour", "150,110,70", "--parts-gap", "0.004", "--no-hand", "--carry-frames", "1",
+                 "--format", "json"]) == 0
+    assert json.loads(capsys.readouterr().out)["frames"] > 0
+    from vision import open_recording
+    with open_recording(out) as rec:
+        noise = rec.header["noise"]
+        assert noise["correlation_window"] == 9 and noise["registration"] == [2.0, 1.0]
+        assert rec.header["table_colour"] == [150.0, 110.0, 70.0]
+    assert main(["vision", "synth", str(seq), "-o", str(out), "--table-colour", "red", "--format", "json"]) == 1
+    assert json.loads(capsys.readouterr().out)["diagnostics"][0]["code"] == "E814"

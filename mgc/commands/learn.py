@@ -98,8 +98,7 @@ def _sample(args, warnings: list) -> Sample:
         from mgc import shipped
         from mgc.progress import Progress
 
-        enabled = False if (args.no_progress or args.format == "json") else None
-        bar = Progress(sys.stderr, enabled=enabled).bar("recordings")
+        bar = Progress(sys.stderr, enabled=False if args.no_progress else None).bar("recordings")
         results = symbols_from_recordings(args.rgbd, jobs=args.jobs, cluster=args.cluster, kit=shipped.kit(),
                                           progress=lambda path, done, total: bar(done, total, Path(path).name))
         empty = [r for r in results if not r.symbols]

@@ -170,12 +170,12 @@ def _analyse(path: str, opts) -> int:
 
 
 def _progress(opts, label: str):
-    """A progress update ``(done, total)`` on stderr (a terminal only; never with JSON or --no-progress)."""
+    """A progress update ``(done, total)`` on stderr (on a terminal, unless --no-progress), as `mgc learn`'s."""
     import sys
 
     from mgc.progress import Progress
 
-    enabled = False if (opts.no_progress or opts.format == "json") else None
+    enabled = False if opts.no_progress else None
     bar = Progress(sys.stderr, enabled=enabled).bar(label)
     return lambda done, total: bar(done, total, "frames")
 
