@@ -22,8 +22,9 @@ from dsl.core import MgError
 
 from vision.plane import GRID_STEP, PlaneTracker, grid_points
 from vision.segment import Segmentation, segment
+from vision.register import Registration
 from vision.structure import (CONNECT_TOLERANCE, BarFit, TableFrame, explained, find_screws_by_colour, fit_bars,
-                        infer_connections, screw_template)
+                              infer_connections)
 from vision.track import Detection, Track, update_tracks
 
 CACHE_BOX_PX = 2
@@ -41,6 +42,10 @@ ANCHOR_SLACK = 0.004
 """A joined, unmoved bar whose fit moves further than this (m)…"""
 ANCHOR_TURN = 4.0
 """…or turns more than this (degrees) keeps its old pose."""
+
+MAX_CLUSTER_BARS = 40
+"""A cluster covering more pixels than this many of the kit's default bars is not parts on the table (a hand
+seen only in colour, a shadow) and is set aside."""
 
 MIN_PLANE_FRACTION = 0.05
 """Fraction of the sparse plane grid with depth below which no table is sought (240 of 4,800 points)."""
@@ -120,7 +125,8 @@ class Processor:
         self.rng = np.random.default_rng(options.seed)
         self.planes = PlaneTracker(self.rng)
         self.table: TableFrame | None = None
-        self.template = None
+        self.registration = Registration()
+        self.last_occluder: np.ndarray | None = None
         self.tracks: tuple[Track, ...] = ()
         self.next_id = 0
         self.observed: set[tuple[int, int, int]] = set()
@@ -139,6 +145,7 @@ class Processor:
 
     def process(self, depth: np.ndarray, rgb: np.ndarray) -> FrameView:
         t = self.clock()
+        raw_rgb = rgb
         depth_m = depth.astype(np.float32) * np.float32(0.001)
         grid = grid_points(depth_m, self.rays)
         needed = max(20, int(MIN_PLANE_FRACTION * depth[::GRID_STEP, ::GRID_STEP].size))
@@ -151,18 +158,21 @@ class Processor:
             plane, refit = self.planes.update(grid)
         if refit or self.table is None:
             self.table = TableFrame.make(plane, self.rays)
-            self.template = None
         table = self.table
         height = depth_m * table.rays_dot_n
         height += np.float32(plane.offset)
         valid = depth > 0
         height[~valid] = 0.0
         t = self._clock("plane", t)
-        seg = segment(height, valid, rgb, self.options.threshold)
-        if self.template is None:
-            free = ~(seg.objects | seg.occluder)[::4, ::4]
-            background = rgb[::4, ::4][free].mean(axis=0) if free.any() else (180.0, 180.0, 180.0)
-            self.template = screw_template(self.kit, self.fx, plane.offset, tuple(background))
+        rgb = self.registration.apply(rgb)
+        biggest = int(MAX_CLUSTER_BARS * self.kit.bar(self.kit.default_bar).length
+                      * self.kit.bar(self.kit.default_bar).width * (self.fx / plane.offset) ** 2)
+        seg = segment(height, valid, rgb, self.options.threshold, self.last_occluder, biggest)
+        if not self.registration.settled and not seg.occluder.any():
+            if self.registration.observe(seg.height_z, seg.colour_d2):
+                rgb = self.registration.apply(raw_rgb)
+                seg = segment(height, valid, rgb, self.options.threshold, self.last_occluder, biggest)
+        self.last_occluder = seg.own_occluder
         t = self._clock("segmentation", t)
         detections: list[Detection] = []
         density = (self.fx / plane.offset) ** 2

@@ -1,12 +1,16 @@
-"""Segmentation and clustering (Section IV.A).
+"""Segmentation and clustering (Section IV.A) against a table model estimated from each frame's own data.
 
-Each pixel is a point x = [z h s]ᵀ: height above the table, hue and saturation. The table's mean and
-variance are estimated iteratively — start from the points near the plane by height, reject outliers
-beyond `OUTLIER_SIGMAS` in any coordinate, repeat — and every pixel's Mahalanobis distance
-``D_m = sqrt((x − μ)ᵀ E⁻¹ (x − μ))`` is computed with the diagonal weight matrix E of those variances.
-Pixels with D_m above the threshold and z above the table are objects; pixels higher than
-`OCCLUDER_HEIGHT` are the hand and arm. Objects are clustered by connected components on the organized
-image; a cluster touching the occluder is set aside (its parts may be in the hand or hidden).
+Each pixel is a point x = [z, log R, log G, log B]: height above the table plane and log colour. The table
+model is fitted per frame on a sparse grid of the pixels near the plane by height: its log colour as a
+linear function of the image position (a lighting gradient is a plane in log colour, a global brightness
+change an offset), refit twice without the outliers beyond `OUTLIER_SIGMAS`, with the spread of the
+residuals per channel (median absolute deviation). Height is smoothed over `HEIGHT_WINDOW` pixels (the
+depth noise is averaged, a bar's 6 mm stand out) and scaled by the spread of the smoothed table heights. A
+pixel's distance ``D² = Σ_c (r_c/σ_c)² + (z/σ_z)²`` (for z above the table) above the threshold makes it an
+object: a part of the table's own colour is still separated by height, and one too thin to measure by its
+colour. Pixels higher than `OCCLUDER_HEIGHT`, or in a large region with no depth (a hand nearer than the
+sensor's minimum range), are the hand and arm. Objects are clustered by connected components on the
+organized image; a cluster touching the occluder is set aside (its parts may be in the hand or hidden).
 """
 from __future__ import annotations
 
@@ -15,23 +19,41 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-STATS_ITERATIONS = 3
+TABLE_ITERATIONS = 3
 OUTLIER_SIGMAS = 3.0
 OCCLUDER_HEIGHT = 0.035
 """Higher than any stack of the kit (three bars and a screw head are 0.022 m) and lower than a hand."""
 OCCLUDER_MARGIN = 6
 """Pixels the occluder mask is grown by before clusters touching it are set aside."""
-MIN_CLUSTER_PIXELS = 12
-"""Smaller clusters are noise (a screw head alone is about 30 pixels at 1 m)."""
-MIN_SIGMA = (0.0008, 1.5, 2.0)
-"""Lower bounds of the table's standard deviation in (height m, hue, saturation): noise-free recordings
-have zero variance, which would make every pixel an outlier."""
+MIN_CLUSTER_PIXELS = 8
+"""Smaller clusters are noise (a screw head alone is about 12 pixels at 1.6 m)."""
+HEIGHT_WINDOW = 5
+"""Pixels (square) over which height is averaged before it is compared with the table's."""
+TABLE_BAND = 0.004
+"""Height (m) within which a grid pixel may be table when the colour model is fitted."""
+MIN_COLOUR_SIGMA = 0.01
+"""Lower bound of the table's log-colour spread (1 %): noise-free recordings have none."""
+MIN_HEIGHT_SIGMA = 0.0005
+"""Lower bound of the table's smoothed-height spread (m)."""
+MISSING_BLOB = 400
+"""A region without depth larger than this many pixels (after an opening that removes the thin shadows
+and edges) is something nearer than the sensor sees: an occluder."""
+
+_LOG = np.log1p(np.arange(256, dtype=np.float32)).astype(np.float32)
 
 
 @dataclass(frozen=True)
-class TableStats:
-    mean: tuple[float, float, float]
+class TableModel:
+    """The table's appearance in one frame: log colour ``a + b·u + c·v`` per channel (u, v in image
+    fractions), the residual spread per channel, and the spread of smoothed heights."""
+
+    coefficients: tuple[tuple[float, float, float], ...]
     sigma: tuple[float, float, float]
+    height_sigma: float
+
+    def colour(self, u: float, v: float) -> tuple[float, float, float]:
+        """The modelled table colour (0–255) at image fractions (u, v)."""
+        return tuple(float(np.expm1(a + b * u + c * v)) for a, b, c in self.coefficients)  # type: ignore
 
 
 @dataclass(frozen=True)
@@ -40,7 +62,10 @@ class Segmentation:
     occluder: np.ndarray    # bool (H, W): hand/arm pixels (grown by OCCLUDER_MARGIN)
     labels: np.ndarray      # int32 (H, W): cluster label, 0 background
     clusters: tuple["Cluster", ...]
-    stats: TableStats
+    stats: TableModel
+    colour_d2: np.ndarray | None = None   # float32 (H, W): the colour term of D² (for registration)
+    height_z: np.ndarray | None = None    # float32 (H, W): smoothed height over its spread
+    own_occluder: np.ndarray | None = None  # bool (H, W): this frame's occluder alone
 
 
 @dataclass(frozen=True)
@@ -51,67 +76,86 @@ class Cluster:
     occluded: bool
 
 
-def _hue_diff(h: np.ndarray, mean: float) -> np.ndarray:
-    return (h - np.float32(mean) + np.float32(90.0)) % np.float32(180.0) - np.float32(90.0)
+def smoothed_height(height: np.ndarray, valid: np.ndarray, window: int = HEIGHT_WINDOW) -> np.ndarray:
+    """Mean height of the valid pixels in a `window` × `window` neighbourhood (0 where none is valid)."""
+    w = valid.astype(np.float32)
+    num = cv2.boxFilter(height * w, -1, (window, window), normalize=False, borderType=cv2.BORDER_REPLICATE)
+    den = cv2.boxFilter(w, -1, (window, window), normalize=False, borderType=cv2.BORDER_REPLICATE)
+    return num / np.maximum(den, np.float32(1.0))
 
 
-def table_stats(height: np.ndarray, valid: np.ndarray, hue: np.ndarray, sat: np.ndarray,
-                step: int = 8) -> TableStats:
-    """Iterative estimate of the table's (z, h, s) mean and deviation on a sparse grid: start from the points
-    near the plane by height, reject outliers beyond `OUTLIER_SIGMAS` in any coordinate, repeat."""
+def _mad(x: np.ndarray) -> float:
+    return float(1.4826 * np.median(np.abs(x - np.median(x)))) if x.size else 0.0
+
+
+def table_model(log_rgb: np.ndarray, hs: np.ndarray, valid: np.ndarray, step: int = 8) -> TableModel:
+    """Fit the table's log colour (linear in the image position) and height spread on a sparse grid,
+    starting from the pixels near the plane and rejecting outliers in any channel, `TABLE_ITERATIONS` times."""
+    h, w = hs.shape
+    g = log_rgb[::step, ::step].reshape(-1, 3).astype(np.float64)
+    z = hs[::step, ::step].ravel().astype(np.float64)
     ok = valid[::step, ::step].ravel()
-    z = height[::step, ::step].ravel()[ok]
-    h = hue[::step, ::step].ravel()[ok]
-    s = sat[::step, ::step].ravel()[ok]
-    keep = np.abs(z) < 0.006
-    mean = np.array([0.0, 0.0, 0.0])
-    sigma = np.array(MIN_SIGMA)
-    for _ in range(STATS_ITERATIONS):
-        if keep.sum() < 10:
+    vv, uu = np.mgrid[0:h:step, 0:w:step]
+    design = np.stack([np.ones(z.size), uu.ravel() / w - 0.5, vv.ravel() / h - 0.5], axis=1)
+    keep = ok & (np.abs(z) < TABLE_BAND)
+    if keep.sum() < 12:
+        keep = np.abs(z) < TABLE_BAND
+    coef = np.zeros((3, 3))
+    sigma = np.full(3, MIN_COLOUR_SIGMA)
+    zsig = MIN_HEIGHT_SIGMA
+    for _ in range(TABLE_ITERATIONS):
+        if keep.sum() < 12:
             break
-        zk, hk, sk = z[keep], h[keep], s[keep]
-        ang = hk.astype(np.float64) * (np.pi / 90.0)
-        hmean = (np.degrees(np.arctan2(np.sin(ang).mean(), np.cos(ang).mean())) / 2.0) % 180.0
-        mean = np.array([zk.mean(), hmean, sk.mean()])
-        dh = _hue_diff(hk, hmean)
-        sigma = np.maximum([zk.std(), dh.std(), sk.std()], MIN_SIGMA)
-        keep = ((np.abs(z - mean[0]) < OUTLIER_SIGMAS * sigma[0])
-                & (np.abs(_hue_diff(h, mean[1])) < OUTLIER_SIGMAS * sigma[1])
-                & (np.abs(s - mean[2]) < OUTLIER_SIGMAS * sigma[2]))
-    return TableStats(tuple(float(v) for v in mean), tuple(float(v) for v in sigma))
+        coef = np.linalg.lstsq(design[keep], g[keep], rcond=None)[0].T
+        resid = g - design @ coef.T
+        sigma = np.maximum([_mad(resid[keep, c]) for c in range(3)], MIN_COLOUR_SIGMA)
+        zsig = max(_mad(z[keep & ok]), MIN_HEIGHT_SIGMA)
+        keep = (np.abs(resid) < OUTLIER_SIGMAS * sigma).all(axis=1) & (np.abs(z) < max(TABLE_BAND,
+                                                                                       OUTLIER_SIGMAS * zsig))
+    return TableModel(tuple(tuple(float(v) for v in row) for row in coef), tuple(float(s) for s in sigma),
+                      float(zsig))
 
 
-def mahalanobis_squared(height: np.ndarray, valid: np.ndarray, hue: np.ndarray, sat: np.ndarray,
-                        stats: TableStats) -> np.ndarray:
-    """D_m² per pixel with E = diag(σ²). A pixel without depth (height 0, the table's) is measured on hue
-    and saturation alone.
-
-    Hue and saturation are 8-bit, so their terms come from two 256-entry lookup tables.
-    """
-    (mz, mh, ms), (sz, sh, ss) = stats.mean, stats.sigma
-    levels = np.arange(256, dtype=np.float32)
-    lut_h = (_hue_diff(levels, mh) / np.float32(sh)) ** 2
-    lut_s = ((levels - np.float32(ms)) / np.float32(ss)) ** 2
-    d2 = height - np.float32(mz)   # the pipeline stores height 0 (the table) where depth is missing
-    d2 *= np.float32(1.0 / sz)
-    d2 *= d2
-    d2 += cv2.LUT(hue, lut_h)
-    d2 += cv2.LUT(sat, lut_s)
+def colour_distance(log_rgb: np.ndarray, model: TableModel) -> np.ndarray:
+    """Σ_c ((log c − table_c(u, v)) / σ_c)² per pixel (float32 (H, W))."""
+    h, w = log_rgb.shape[:2]
+    u = (np.arange(w, dtype=np.float32) / w - np.float32(0.5))[None, :]
+    v = (np.arange(h, dtype=np.float32) / h - np.float32(0.5))[:, None]
+    d2 = np.zeros((h, w), np.float32)
+    for c, ((a, b, cc), s) in enumerate(zip(model.coefficients, model.sigma)):
+        r = log_rgb[..., c] - (np.float32(a) + np.float32(b) * u + np.float32(cc) * v)
+        r *= np.float32(1.0 / s)
+        d2 += r * r
     return d2
 
 
-def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: float = 6.0) -> Segmentation:
-    """Objects, occluder and clusters of one frame; `height` is only meaningful where `valid`."""
-    hsv = cv2.cvtColor(rgb, cv2.COLOR_RGB2HSV)
-    hue, sat = hsv[..., 0], hsv[..., 1]
-    stats = table_stats(height, valid, hue, sat)
-    d2 = mahalanobis_squared(height, valid, hue, sat, stats)
-    above = (height > np.float32(stats.mean[0])) | ~valid
-    high = ((height > np.float32(OCCLUDER_HEIGHT)) & valid).astype(np.uint8)
+def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: float = 6.0,
+            previous_occluder: np.ndarray | None = None, max_cluster: int | None = None) -> Segmentation:
+    """Objects, occluder and clusters of one frame; `height` is only meaningful where `valid`.
+
+    `previous_occluder` (the last frame's) is part of this frame's occluder: a colour image up to one frame
+    behind the depth still shows the hand where it was. A cluster larger than `max_cluster` pixels is set
+    aside like an occluded one (no set of parts covers that much)."""
+    log_rgb = cv2.LUT(rgb, _LOG)
+    hs = smoothed_height(height, valid)
+    model = table_model(log_rgb, hs, valid)
+    cd2 = colour_distance(log_rgb, model)
+    hz = hs * np.float32(1.0 / model.height_sigma)
+    d2 = cd2 + np.where(hz > 0, hz * hz, np.float32(0.0))
     kernel = np.ones((3, 3), np.uint8)
+    high = ((height > np.float32(OCCLUDER_HEIGHT)) & valid).astype(np.uint8)
     high = cv2.morphologyEx(high, cv2.MORPH_OPEN, kernel)
+    missing = cv2.morphologyEx((~valid).astype(np.uint8), cv2.MORPH_OPEN, np.ones((5, 5), np.uint8))
+    n, lab, st, _ = cv2.connectedComponentsWithStats(missing, connectivity=8)
+    if n > 1:
+        big = np.nonzero(st[1:, cv2.CC_STAT_AREA] > MISSING_BLOB)[0] + 1
+        if big.size:
+            high |= np.isin(lab, big).astype(np.uint8)
     occluder = cv2.dilate(high, np.ones((2 * OCCLUDER_MARGIN + 1,) * 2, np.uint8)) > 0
-    objects = ((d2 > np.float32(threshold * threshold)) & above).astype(np.uint8)
+    now = occluder
+    if previous_occluder is not None and previous_occluder.shape == occluder.shape:
+        occluder = occluder | previous_occluder
+    objects = (d2 > np.float32(threshold * threshold)).astype(np.uint8)
     objects = cv2.morphologyEx(objects, cv2.MORPH_OPEN, np.ones((2, 2), np.uint8))
     objects = cv2.morphologyEx(objects, cv2.MORPH_CLOSE, kernel)
     n, labels, st, _ = cv2.connectedComponentsWithStatsWithAlgorithm(
@@ -122,5 +166,6 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
         x, y, w, h, area = (int(v) for v in st[i])
         if area < MIN_CLUSTER_PIXELS:
             continue
-        clusters.append(Cluster(i, (x, y, w, h), area, i in occluded_labels))
-    return Segmentation(objects.astype(bool) & ~occluder, occluder, labels, tuple(clusters), stats)
+        too_big = max_cluster is not None and area > max_cluster
+        clusters.append(Cluster(i, (x, y, w, h), area, i in occluded_labels or too_big))
+    return Segmentation(objects.astype(bool) & ~occluder, occluder, labels, tuple(clusters), model, cd2, hz, now)
