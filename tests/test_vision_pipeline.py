@@ -100,7 +100,7 @@ def test_cli_synth_then_vision_with_debug_images(tmp_path, capsys):
     rec = tmp_path / "rec.npz"
     assert main(["vision", "synth", str(seq), "-o", str(rec), "--seed", "4", "--format", "json",
                  "--approach-frames", "1", "--carry-frames", "1", "--retract-frames", "1",
-                 "--idle-frames", "2", "--camera-height", "1.1", "--lighting", "0.1"]) == 0
+                 "--idle-frames", "3", "--camera-height", "1.1", "--lighting", "0.1"]) == 0
     made = json.loads(capsys.readouterr().out)
     assert made["symbols"] == FIG8[2] and made["frames"] > 20
     debug = tmp_path / "debug"

@@ -71,7 +71,9 @@ def test_section_IV_A_segmentation_and_clusters_match_the_masks(scene, kit):
         for k in np.unique(ids[want]):
             part = want & (ids == k)
             assert (found & part).sum() / part.sum() > 0.6, (i, k)
-        close = cv2.dilate(want.astype(np.uint8), np.ones((5, 5), np.uint8)) > 0
+        # height is averaged over 5 × 5 pixels before it is compared with the table's: outlines may grow by
+        # up to 3 pixels, never more
+        close = cv2.dilate(want.astype(np.uint8), np.ones((7, 7), np.uint8)) > 0
         assert not (found & ~close).any()
         if i == hand:
             assert seg.occluder[ids == HAND_ID].mean() > 0.95

@@ -65,7 +65,7 @@ class Segmentation:
     stats: TableModel
     colour_d2: np.ndarray | None = None   # float32 (H, W): the colour term of D² (for registration)
     height_z: np.ndarray | None = None    # float32 (H, W): smoothed height over its spread
-    own_occluder: np.ndarray | None = None  # bool (H, W): this frame's occluder alone
+    own_occluder: np.ndarray | None = None  # bool (H, W): this frame's occluder without the last frame's
 
 
 @dataclass(frozen=True)
@@ -134,14 +134,15 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
     """Objects, occluder and clusters of one frame; `height` is only meaningful where `valid`.
 
     `previous_occluder` (the last frame's) is part of this frame's occluder: a colour image up to one frame
-    behind the depth still shows the hand where it was. A cluster larger than `max_cluster` pixels is set
-    aside like an occluded one (no set of parts covers that much)."""
+    behind the depth still shows the hand where it was (parts there are looked at one frame later). A cluster larger than `max_cluster` pixels is set aside like an occluded one (no set of parts covers
+    that much)."""
     log_rgb = cv2.LUT(rgb, _LOG)
     hs = smoothed_height(height, valid)
     model = table_model(log_rgb, hs, valid)
     cd2 = colour_distance(log_rgb, model)
     hz = hs * np.float32(1.0 / model.height_sigma)
-    d2 = cd2 + np.where(hz > 0, hz * hz, np.float32(0.0))
+    hz2 = np.where(hz > 0, hz * hz, np.float32(0.0))
+    d2 = cd2 + hz2
     kernel = np.ones((3, 3), np.uint8)
     high = ((height > np.float32(OCCLUDER_HEIGHT)) & valid).astype(np.uint8)
     high = cv2.morphologyEx(high, cv2.MORPH_OPEN, kernel)
@@ -152,7 +153,7 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
         if big.size:
             high |= np.isin(lab, big).astype(np.uint8)
     occluder = cv2.dilate(high, np.ones((2 * OCCLUDER_MARGIN + 1,) * 2, np.uint8)) > 0
-    now = occluder
+    own = occluder
     if previous_occluder is not None and previous_occluder.shape == occluder.shape:
         occluder = occluder | previous_occluder
     objects = (d2 > np.float32(threshold * threshold)).astype(np.uint8)
@@ -168,4 +169,4 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
             continue
         too_big = max_cluster is not None and area > max_cluster
         clusters.append(Cluster(i, (x, y, w, h), area, i in occluded_labels or too_big))
-    return Segmentation(objects.astype(bool) & ~occluder, occluder, labels, tuple(clusters), model, cd2, hz, now)
+    return Segmentation(objects.astype(bool) & ~occluder, occluder, labels, tuple(clusters), model, cd2, hz, own)
