@@ -47,7 +47,7 @@ FIG8 = [
 ]
 
 
-FAST = ScriptOptions(start_frames=2, approach_frames=1, carry_frames=2, retract_frames=1, idle_frames=2)
+FAST = ScriptOptions(start_frames=2, approach_frames=1, carry_frames=2, retract_frames=1, idle_frames=3)
 
 
 def accuracy(sequences, noise: NoiseModel, folder: Path, label: str, timing: ScriptOptions | None = None

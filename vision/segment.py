@@ -8,7 +8,7 @@ residuals per channel (median absolute deviation). Height is smoothed over `HEIG
 depth noise is averaged, a bar's 6 mm stand out) and scaled by the spread of the smoothed table heights. A
 pixel's distance ``D² = Σ_c (r_c/σ_c)² + (z/σ_z)²`` (for z above the table) above the threshold makes it an
 object: a part of the table's own colour is still separated by height, and one too thin to measure by its
-colour. Pixels higher than `OCCLUDER_HEIGHT`, or in a large region with no depth (a hand nearer than the
+colour. Pixels whose smoothed height exceeds `OCCLUDER_HEIGHT` (plus the noise), or in a large region with no depth (a hand nearer than the
 sensor's minimum range), are the hand and arm. Objects are clustered by connected components on the
 organized image; a cluster touching the occluder is set aside (its parts may be in the hand or hidden).
 """
@@ -23,6 +23,9 @@ TABLE_ITERATIONS = 3
 OUTLIER_SIGMAS = 3.0
 OCCLUDER_HEIGHT = 0.035
 """Higher than any stack of the kit (three bars and a screw head are 0.022 m) and lower than a hand."""
+OCCLUDER_SIGMAS = 4.0
+"""The occluder test adds this many of the table's smoothed-height spreads to `OCCLUDER_HEIGHT`, so a stack of
+parts seen through far, noisy depth is not taken for a hand."""
 OCCLUDER_MARGIN = 6
 """Pixels the occluder mask is grown by before clusters touching it are set aside."""
 MIN_CLUSTER_PIXELS = 8
@@ -144,7 +147,8 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
     hz2 = np.where(hz > 0, hz * hz, np.float32(0.0))
     d2 = cd2 + hz2
     kernel = np.ones((3, 3), np.uint8)
-    high = ((height > np.float32(OCCLUDER_HEIGHT)) & valid).astype(np.uint8)
+    occluder_height = OCCLUDER_HEIGHT + OCCLUDER_SIGMAS * model.height_sigma
+    high = ((hs > np.float32(occluder_height)) & valid).astype(np.uint8)
     high = cv2.morphologyEx(high, cv2.MORPH_OPEN, kernel)
     missing = cv2.morphologyEx((~valid).astype(np.uint8), cv2.MORPH_OPEN, np.ones((5, 5), np.uint8))
     n, lab, st, _ = cv2.connectedComponentsWithStats(missing, connectivity=8)
