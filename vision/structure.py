@@ -26,7 +26,7 @@ TEMPLATE_THRESHOLD = 0.5
 LINE_ITERATIONS = 64
 CANDIDATES = 6
 """RANSAC lines (by inlier count) whose longest unbroken run is compared before one is taken."""
-SEARCH_RETRIES = 5
+SEARCH_RETRIES = 10
 """RANSAC searches in one cluster that may find no bar before the search stops."""
 REFINE_ROUNDS = 3
 MAX_BARS_PER_CLUSTER = 12
