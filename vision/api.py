@@ -58,6 +58,7 @@ def _symbols(path, kit: Kit, options: PipelineOptions, debug, progress) -> Resul
                 debug.frame(view, rgb)
             if progress is not None:
                 progress(i + 1, rec.frames)
+        proc.finish()
         if debug is not None:
             debug.finish()
         return Result(str(path), proc.symbols(), rec.frames, busy, dict(proc.stages), tuple(proc.events),

@@ -263,13 +263,14 @@ class Processor:
         return out
 
     def _covered(self, points_xy: np.ndarray, height: float, seg: Segmentation) -> float:
-        """Fraction of table points (N, 2) at `height` whose pixels are object or occluder pixels."""
+        """Fraction of table points (N, 2) at `height` whose pixels are object pixels (an occluder's say
+        nothing about what lies under it)."""
         uv = self.table.to_pixel(points_xy, height, self.fx, self.fy, self.cx, self.cy)
         iu, iv = np.rint(uv[:, 0]).astype(int), np.rint(uv[:, 1]).astype(int)
         inside = (iu >= 0) & (iu < self.w) & (iv >= 0) & (iv < self.h)
         if not inside.any():
             return 0.0
-        hit = seg.objects[iv[inside], iu[inside]] | seg.occluder[iv[inside], iu[inside]]
+        hit = seg.objects[iv[inside], iu[inside]]
         return float(hit.sum()) / len(iu)
 
     def _footprint(self, tr: Track) -> np.ndarray:
@@ -360,6 +361,19 @@ class Processor:
     def _symbol(conn) -> str:
         s, b, r = conn
         return format_symbol(Connection(PointRef(ObjectId(SCREW, s), 0), PointRef(ObjectId(BAR, b), r)))
+
+    def finish(self) -> list[str]:
+        """The end of the recording: connections seen in its last frame but not yet for `confirm_frames`
+        frames are confirmed (no later frame can confirm them; the recording ends on the built assembly,
+        often with the colour stream's lag still hiding the hand's last place). Returns their symbols."""
+        new: list[str] = []
+        for conn in sorted(self.observed - self.stable, key=self._order):
+            if self.streak_in.get(conn, 0) >= 1:
+                self.stable.add(conn)
+                sym = self._symbol(conn)
+                self.events.append(Event(max(0, self.frames - 1), sym))
+                new.append(sym)
+        return new
 
     def symbols(self) -> tuple[str, ...]:
         """The demonstration's string: connections made (and kept), renumbered in joining order."""

@@ -106,7 +106,7 @@ def screw_template(kit: Kit, fx: float, distance: float, background: tuple[float
     return tuple(out)
 
 
-SCREW_FILL = 0.3
+SCREW_FILL = 0.4
 """Fraction of a head-sized disk that must have the screw's colours for a screw to be there."""
 
 
