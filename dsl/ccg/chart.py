@@ -19,17 +19,36 @@ none of their results could then be part of a complete parse (its docstring give
 
 Complete parses are the entries over the whole command whose category is the start category (``S``); their
 logical forms are the command's *distinct readings*.
+
+**Cost.** The work is the number of entries and of combinations of adjacent entries that succeed, each at a
+cost that does not grow with the command:
+
+- logical forms live in a `Semantics` — by default a `dsl.ccg.lf.TermStore`, where they are hash-consed
+  integers built already normal, so a combination builds only the nodes it changes and packing compares
+  integers (`rules.NamedSemantics`, which normalizes each combination's whole term, is the reference the
+  tests compare it with);
+- categories are numbered once per chart, and which combinators join two categories (with their result
+  categories) is computed once per pair of categories, not per pair of entries: two cells are joined
+  category group by category group, and only the pairs of entries whose categories combine are visited
+  (in the order of the entries, so the entries, their backpointers and hence the readings' order and the
+  derivation read back are what entry-by-entry combination gives);
+- a span is joined only at split points where both halves have entries (the cells starting at i and ending
+  at j are listed), so the empty cells of a long command cost nothing.
+
+A coordination of n clauses ("wash the cup then dry it then …") has O(n²) entries and O(n³) combinations;
+docs/benchmarks.md has the measurements (`benchmarks/bench_ccg.py`).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Iterator, Mapping, Sequence
+from operator import itemgetter
+from typing import Iterator, Mapping, NamedTuple, Sequence
 
 from dsl.core import Atomic, Category, SetFunctor
-from dsl.core import LimitExceeded
-from dsl.core import Term, size_exceeds
+from dsl.core import LimitExceeded, Term
 
-from dsl.ccg.rules import BINARY_RULES, BACKWARD, FORWARD, RaiseTargets, Sign, backward_raise, forward_raise
+from dsl.ccg.lf import TermStore
+from dsl.ccg.rules import BACKWARD, BINARY_OUTCOMES, FORWARD, Outcome, RaiseTargets, Semantics, Sign, raised_category
 
 MAX_CHART_ITEMS = 50_000
 """Most chart entries (span, category, logical form) one parse may build before it stops.
@@ -63,6 +82,7 @@ _PRIMARY = {
     "<B": (1, frozenset({"bc"}), frozenset()),
     "<Bx": (1, frozenset({"bc", "bt"}), frozenset({"ft"})),
 }
+_FORBIDDEN = frozenset(f for _, primary, secondary in _PRIMARY.values() for f in (primary, secondary))
 _KIND = {">": "app", "<": "app", ">B": "fc", "<B": "bc", "<Bx": "bc", ">T": "ft", "<T": "bt", "lex": "lex"}
 _NOTHING: frozenset[str] = frozenset()
 
@@ -79,30 +99,43 @@ class Derivation:
     children: tuple["Derivation", ...] = ()
 
 
-@dataclass(eq=False)
-class _Back:
+class _Back(NamedTuple):
     rule: str
     kind: str
     children: tuple["Entry", ...]
     forbids: tuple[frozenset[str], ...]
 
 
-@dataclass(eq=False)
 class Entry:
-    """A packed chart entry; `backs` are the ways it was built (filled only while its span is processed)."""
+    """A packed chart entry: one (span, `category`, logical form `lf`, a handle of the chart's `Semantics`);
+    `backs` are the ways it was built (filled only while its span is processed)."""
 
-    start: int
-    end: int
-    sign: Sign
-    backs: list[_Back] = field(default_factory=list)
-    kinds: frozenset[str] = frozenset()
-    looks: str = ""
+    __slots__ = ("start", "end", "category", "lf", "backs", "kinds", "looks", "group", "blocked", "_semantics")
+
+    def __init__(self, start: int, end: int, category: Category, group: int, lf: object,
+                 semantics: Semantics) -> None:
+        self.start, self.end, self.category, self.group, self.lf = start, end, category, group, lf
+        self._semantics = semantics
+        self.backs: list[_Back] = []
+        self.kinds: frozenset[str] = frozenset()
+        self.blocked: frozenset[frozenset[str]] = frozenset()
+        self.looks = category.direction if not isinstance(category, Atomic) else ""
+
+    @property
+    def logical_form(self) -> Term:
+        """The logical form as a `dsl.core` term."""
+        return self._semantics.term(self.lf)
+
+    @property
+    def sign(self) -> Sign:
+        """The category with the logical form as a `dsl.core` term."""
+        return Sign(self.category, self._semantics.term(self.lf))
 
     def seal(self) -> None:
-        """Record the kinds of rule that built this entry, once its span is complete."""
+        """Record the kinds of rule that built this entry, once its span is complete (and which of the
+        normal form's forbidden sets of kinds leave it no derivation)."""
         self.kinds = frozenset(b.kind for b in self.backs)
-        c = self.sign.category
-        self.looks = c.direction if not isinstance(c, Atomic) else ""
+        self.blocked = frozenset(f for f in _FORBIDDEN if not self.usable(f))
 
     def usable(self, forbidden: frozenset[str]) -> bool:
         return not self.kinds <= forbidden if self.kinds else any(b.kind not in forbidden for b in self.backs)
@@ -110,16 +143,17 @@ class Entry:
 
 @dataclass(frozen=True)
 class Forest:
-    """The packed chart of one command: ``cells[(i, j)]`` maps each sign over tokens i..j-1 to its entry."""
+    """The packed chart of one command: ``cells[(i, j)]`` maps each (category number, logical form) over
+    tokens i..j-1 to its entry."""
 
     length: int
-    cells: Mapping[tuple[int, int], Mapping[Sign, Entry]] = field(hash=False, compare=False)
+    cells: Mapping[tuple[int, int], Mapping[tuple[int, object], Entry]] = field(hash=False, compare=False)
     items: int = 0
 
     def complete(self, start: str = "S") -> list[Entry]:
         """Entries over the whole input whose category is the atomic `start` (any features)."""
         cell = self.cells.get((0, self.length), {})
-        return [e for e in cell.values() if isinstance(e.sign.category, Atomic) and e.sign.category.name == start]
+        return [e for e in cell.values() if isinstance(e.category, Atomic) and e.category.name == start]
 
     def derivation(self, entry: Entry, forbidden: frozenset[str] = _NOTHING) -> Derivation:
         """One normal-form derivation of `entry` (the first found)."""
@@ -150,7 +184,7 @@ def _first(entry: Entry, forbidden: frozenset[str], memo: dict) -> Derivation:
     if key not in memo:
         back = next(b for b in entry.backs if b.kind not in forbidden)
         children = tuple(_first(c, f, memo) for c, f in zip(back.children, back.forbids))
-        memo[key] = Derivation(back.rule, entry.sign.category, entry.sign.lf, entry.start, entry.end, children)
+        memo[key] = Derivation(back.rule, entry.category, entry.logical_form, entry.start, entry.end, children)
     return memo[key]
 
 
@@ -174,7 +208,7 @@ def _all(entry: Entry, forbidden: frozenset[str]) -> Iterator[Derivation]:
         if back.kind in forbidden:
             continue
         for children in _product([(c, f) for c, f in zip(back.children, back.forbids)]):
-            yield Derivation(back.rule, entry.sign.category, entry.sign.lf, entry.start, entry.end, children)
+            yield Derivation(back.rule, entry.category, entry.logical_form, entry.start, entry.end, children)
 
 
 def _product(parts: list[tuple[Entry, frozenset[str]]]) -> Iterator[tuple[Derivation, ...]]:
@@ -198,12 +232,13 @@ def takes_functor_argument(c: Category) -> bool:
 
 
 def build_chart(lexical: Sequence[Sequence[Sign]], targets: RaiseTargets,
-                max_items: int = MAX_CHART_ITEMS, rules: Sequence[str] = tuple(BINARY_RULES),
-                prune: bool = True, max_lf_size: int = MAX_LF_SIZE) -> Forest:
+                max_items: int = MAX_CHART_ITEMS, rules: Sequence[str] = tuple(BINARY_OUTCOMES),
+                prune: bool = True, max_lf_size: int = MAX_LF_SIZE, semantics: Semantics | None = None) -> Forest:
     """Fill the chart for tokens whose lexical signs are `lexical[i]`; LimitExceeded past `max_items`.
 
     `rules` names the binary combinators to use (all by default); pass empty `targets` to disable raising.
     LimitExceeded past `max_items` entries (E607) or a logical form of more than `max_lf_size` nodes (E614).
+    `semantics` builds the logical forms (a fresh `dsl.ccg.lf.TermStore` by default).
 
     With `prune`, composition and type raising are skipped when no lexical category of the input takes a
     functor argument, because then none of their results can be part of a complete parse of an atomic
@@ -216,78 +251,214 @@ def build_chart(lexical: Sequence[Sequence[Sign]], targets: RaiseTargets,
     if prune and not any(takes_functor_argument(s.category) for signs in lexical for s in signs):
         rules = tuple(r for r in rules if r in (">", "<"))
         targets = RaiseTargets({}, {})
-    active = tuple(r for r in BINARY_RULES if r in rules)
-    n = len(lexical)
-    cells: dict[tuple[int, int], dict[Sign, Entry]] = {}
-    counter = [0]
+    active = tuple(r for r in BINARY_OUTCOMES if r in rules)
+    filling = _Filling(len(lexical), targets, active, semantics if semantics is not None else TermStore(),
+                       max_items, max_lf_size)
+    return filling.run(lexical)
 
-    def add(i: int, j: int, sign: Sign, back: _Back) -> None:
-        if size_exceeds(sign.lf, max_lf_size):
-            raise LimitExceeded(f"a logical form over tokens {i + 1}–{j} has more than {max_lf_size} nodes "
-                                f"(MAX_LF_SIZE); pass --max-lf-size to raise the limit", code="E614")
-        cell = cells.setdefault((i, j), {})
-        entry = cell.get(sign)
-        if entry is None:
-            counter[0] += 1
-            if counter[0] > max_items:
-                raise LimitExceeded(f"the chart passed {max_items} items (MAX_CHART_ITEMS) over {n} tokens; "
-                                    f"pass --max-chart-items to raise the limit", code="E607")
-            entry = cell[sign] = Entry(i, j, sign)
-        entry.backs.append(back)
 
-    def raise_all(i: int, j: int) -> None:
-        for entry in list(cells.get((i, j), {}).values()):
-            for target in targets.for_category(entry.sign.category, FORWARD):
-                add(i, j, forward_raise(entry.sign, target), _Back(">T", "ft", (entry,), (_NOTHING,)))
-            for target in targets.for_category(entry.sign.category, BACKWARD):
-                add(i, j, backward_raise(entry.sign, target), _Back("<T", "bt", (entry,), (_NOTHING,)))
+class _Step(NamedTuple):
+    """One combinator result for a pair of categories, with its normal-form constraints."""
 
-    def close(i: int, j: int) -> None:
-        raise_all(i, j)
-        for entry in cells.get((i, j), {}).values():
-            entry.seal()
+    rule: str
+    kind: str
+    primary: int
+    forbidden: frozenset[str]
+    secondary_forbidden: frozenset[str]
+    forbids: tuple[frozenset[str], frozenset[str]]
+    outcome: Outcome
+    group: int
 
-    for i, signs in enumerate(lexical):
-        for sign in signs:
-            add(i, i + 1, sign, _Back("lex", "lex", (), ()))
-        close(i, i + 1)
-    for length in range(2, n + 1):
-        for i in range(0, n - length + 1):
-            j = i + length
-            for k in range(i + 1, j):
-                lefts = cells.get((i, k))
-                rights = cells.get((k, j))
+
+class _Raising(NamedTuple):
+    rule: str
+    kind: str
+    category: Category
+    group: int
+
+
+class _Cell(NamedTuple):
+    """A complete cell: its entries by category number, with their positions in the cell; `shape` numbers
+    the cell's list of category numbers, so that what two cells can combine is worked out once per pair of
+    shapes."""
+
+    groups: dict[int, list[tuple[int, Entry]]]
+    shape: int
+
+
+class _Source(NamedTuple):
+    """Category numbers of a left and a right cell that combine: the entries of `left` with those of
+    `right` (`phase` 0: `left` looks forward, 1: `right` looks backward) by `steps`."""
+
+    phase: int
+    left: int
+    right: int
+    steps: tuple[_Step, ...]
+
+
+_ORDER = itemgetter(0, 1, 2)
+
+
+class _Filling:
+    """The state of one `build_chart` run (see the module docstring for the order of the work)."""
+
+    def __init__(self, n: int, targets: RaiseTargets, active: tuple[str, ...], semantics: Semantics,
+                 max_items: int, max_lf_size: int) -> None:
+        self.n, self.targets, self.active, self.semantics = n, targets, active, semantics
+        self.max_items, self.max_lf_size = max_items, max_lf_size
+        self.cells: dict[tuple[int, int], dict[tuple[int, object], Entry]] = {}
+        self.starting: list[dict[int, _Cell]] = [{} for _ in range(n + 1)]  # [i][j]: the complete cell (i, j)
+        self.ending: list[dict[int, _Cell]] = [{} for _ in range(n + 1)]    # [j][i], i descending
+        self.group_of: dict[Category, int] = {}
+        self.categories: list[Category] = []
+        self.steps: dict[tuple[int, int], tuple[_Step, ...]] = {}
+        self.raisings: dict[int, tuple[_Raising, ...]] = {}
+        self.shapes: dict[tuple[int, ...], int] = {}
+        self.items = 0
+
+    def run(self, lexical: Sequence[Sequence[Sign]]) -> Forest:
+        semantics = self.semantics
+        for i, signs in enumerate(lexical):
+            for sign in signs:
+                self.add(i, i + 1, sign.category, self.group(sign.category), semantics.lexical(sign.lf),
+                         _Back("lex", "lex", (), ()))
+            self.close(i, i + 1)
+        starting, ending, cells = self.starting, self.ending, self.cells
+        plans: dict[tuple[int, int], tuple[_Source, ...]] = {}
+        n = self.n
+        for length in range(2, n + 1):
+            for i in range(0, n - length + 1):
+                j = i + length
+                lefts, rights = starting[i], ending[j]
                 if not lefts or not rights:
                     continue
-                forward = [e for e in lefts.values() if e.looks == FORWARD]
-                backward = [e for e in rights.values() if e.looks == BACKWARD]
-                if forward:
-                    for left in forward:
-                        for right in rights.values():
-                            _combine(i, j, left, right, add, active)
-                if backward:
-                    for left in lefts.values():
-                        if left.looks == FORWARD and forward:
-                            continue  # already tried above with every right entry
-                        for right in backward:
-                            _combine(i, j, left, right, add, active)
-            close(i, j)
-    return Forest(n, cells, counter[0])
+                if len(lefts) <= len(rights):  # split points ascending
+                    splits = [(lefts[k], rights[k]) for k in lefts if k in rights]
+                else:
+                    splits = [(lefts[k], rights[k]) for k in reversed(rights) if k in lefts]
+                for left, right in splits:
+                    sources = plans.get((left.shape, right.shape))
+                    if sources is None:
+                        sources = plans[(left.shape, right.shape)] = self._sources(tuple(left.groups),
+                                                                                   tuple(right.groups))
+                    if sources:
+                        self.join(left, right, sources, i, j)
+                if (i, j) in cells:
+                    self.close(i, j)
+        return Forest(n, self.cells, self.items)
 
+    def group(self, category: Category) -> int:
+        """The number of `category` in this chart."""
+        g = self.group_of.get(category)
+        if g is None:
+            g = self.group_of[category] = len(self.categories)
+            self.categories.append(category)
+        return g
 
-def _combine(i: int, j: int, left: Entry, right: Entry, add, rules: tuple[str, ...]) -> None:
-    for rule in rules:
-        combinator = BINARY_RULES[rule]
-        primary, forbidden, secondary_forbidden = _PRIMARY[rule]
-        pair = (left, right)
-        if not (pair[primary].usable(forbidden) and pair[1 - primary].usable(secondary_forbidden)):
-            continue
-        results = combinator(left.sign, right.sign)
-        if not results:
-            continue
-        forbids = (forbidden, secondary_forbidden) if primary == 0 else (secondary_forbidden, forbidden)
-        for sign in results:
-            add(i, j, sign, _Back(rule, _KIND[rule], (left, right), forbids))
+    def add(self, i: int, j: int, category: Category, group: int, lf: object, back: _Back) -> None:
+        if self.semantics.exceeds(lf, self.max_lf_size):
+            raise LimitExceeded(f"a logical form over tokens {i + 1}–{j} has more than {self.max_lf_size} nodes "
+                                f"(MAX_LF_SIZE); pass --max-lf-size to raise the limit", code="E614")
+        cell = self.cells.get((i, j))
+        if cell is None:
+            cell = self.cells[(i, j)] = {}
+        key = (group, lf)
+        entry = cell.get(key)
+        if entry is None:
+            self.items += 1
+            if self.items > self.max_items:
+                raise LimitExceeded(f"the chart passed {self.max_items} items (MAX_CHART_ITEMS) over {self.n} "
+                                    f"tokens; pass --max-chart-items to raise the limit", code="E607")
+            entry = cell[key] = Entry(i, j, category, group, lf, self.semantics)
+        entry.backs.append(back)
+
+    def close(self, i: int, j: int) -> None:
+        """Raise the entries of the complete cell (i, j), seal them and index them by category."""
+        cell = self.cells.get((i, j))
+        if not cell:
+            return
+        if self.targets.forward or self.targets.backward:
+            for entry in list(cell.values()):
+                raisings = self.raisings.get(entry.group)
+                if raisings is None:
+                    raisings = self.raisings[entry.group] = self._raisings(entry.category)
+                if raisings:
+                    lf = self.semantics.type_raise(entry.lf)
+                    for r in raisings:
+                        self.add(i, j, r.category, r.group, lf, _Back(r.rule, r.kind, (entry,), (_NOTHING,)))
+        groups: dict[int, list[tuple[int, Entry]]] = {}
+        for position, entry in enumerate(cell.values()):
+            entry.seal()
+            groups.setdefault(entry.group, []).append((position, entry))
+        layout = tuple(groups)
+        shape = self.shapes.get(layout)
+        if shape is None:
+            shape = self.shapes[layout] = len(self.shapes)
+        self.starting[i][j] = self.ending[j][i] = _Cell(groups, shape)
+
+    def _sources(self, left: tuple[int, ...], right: tuple[int, ...]) -> tuple[_Source, ...]:
+        """What cells with category numbers `left` and `right` combine, in the order entry-by-entry
+        combination visits them: every forward-looking left entry with every right entry, then the other
+        left entries with the backward-looking right ones (no other pair combines)."""
+        categories = self.categories
+        out = []
+        for lg in left:
+            forward = categories[lg].direction == FORWARD if not isinstance(categories[lg], Atomic) else False
+            for rg in right:
+                c = categories[rg]
+                if not forward and (isinstance(c, Atomic) or c.direction != BACKWARD):
+                    continue
+                steps = self.steps.get((lg, rg))
+                if steps is None:
+                    steps = self._steps(lg, rg)
+                if steps:
+                    out.append(_Source(0 if forward else 1, lg, rg, steps))
+        out.sort(key=lambda s: s.phase)  # stable: left groups in cell order inside each phase
+        return tuple(out)
+
+    def _raisings(self, category: Category) -> tuple[_Raising, ...]:
+        out = [_Raising(">T", "ft", c, self.group(c)) for c in
+               (raised_category(category, t, FORWARD) for t in self.targets.for_category(category, FORWARD))]
+        out += [_Raising("<T", "bt", c, self.group(c)) for c in
+                (raised_category(category, t, BACKWARD) for t in self.targets.for_category(category, BACKWARD))]
+        return tuple(out)
+
+    def _steps(self, left: int, right: int) -> tuple[_Step, ...]:
+        """Every combinator result for categories number `left` and `right`, in rule order."""
+        out = []
+        for rule in self.active:
+            primary, forbidden, secondary = _PRIMARY[rule]
+            forbids = (forbidden, secondary) if primary == 0 else (secondary, forbidden)
+            for outcome in BINARY_OUTCOMES[rule](self.categories[left], self.categories[right]):
+                out.append(_Step(rule, _KIND[rule], primary, forbidden, secondary, forbids, outcome,
+                                 self.group(outcome.category)))
+        steps = self.steps[(left, right)] = tuple(out)
+        return steps
+
+    def join(self, left_cell: _Cell, right_cell: _Cell, sources: tuple[_Source, ...], i: int, j: int) -> None:
+        """Combine the entries of two adjacent complete cells into (i, j) as `sources` says, pair by pair in
+        the order entry-by-entry combination would (left entry, then right entry, phase by phase)."""
+        lg, rg = left_cell.groups, right_cell.groups
+        if len(sources) == 1:
+            source = sources[0]
+            lefts, rights = lg[source.left], rg[source.right]
+            if len(lefts) == 1 and len(rights) == 1:
+                pairs = [(lefts[0][1], rights[0][1], source.steps)]
+            else:
+                pairs = [(left, right, source.steps) for _, left in lefts for _, right in rights]
+        else:
+            found = sorted(((s.phase, lpos, rpos, left, right, s.steps) for s in sources
+                            for lpos, left in lg[s.left] for rpos, right in rg[s.right]), key=_ORDER)
+            pairs = [(left, right, steps) for _, _, _, left, right, steps in found]
+        combine, add = self.semantics.combine, self.add
+        for left, right, steps in pairs:
+            pair = (left, right)
+            for step in steps:
+                if step.forbidden in pair[step.primary].blocked or \
+                        step.secondary_forbidden in pair[1 - step.primary].blocked:
+                    continue
+                add(i, j, step.outcome.category, step.group, combine(step.outcome, left.lf, right.lf),
+                    _Back(step.rule, step.kind, pair, step.forbids))
 
 
 def fragments(forest: Forest) -> list[tuple[int, int, list[Category]]]:
@@ -299,7 +470,7 @@ def fragments(forest: Forest) -> list[tuple[int, int, list[Category]]]:
         j = max(j for j in range(i + 1, forest.length + 1) if forest.cells.get((i, j)))
         entries = list(forest.cells[(i, j)].values())
         plain = [e for e in entries if any(b.kind in ("lex", "app") for b in e.backs)] or entries
-        cats = list(dict.fromkeys(e.sign.category for e in plain))
+        cats = list(dict.fromkeys(e.category for e in plain))
         out.append((i, j, cats))
         i = j
     return out

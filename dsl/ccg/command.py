@@ -16,7 +16,7 @@ from dsl.core import Term, format_term, normalize_lf
 from dsl.core import TaskNetwork
 from dsl.ccg.translate import to_task_network
 
-from dsl.ccg.chart import (MAX_CHART_ITEMS, MAX_DERIVATIONS, MAX_LF_SIZE, Derivation, Forest, build_chart,
+from dsl.ccg.chart import (MAX_CHART_ITEMS, MAX_DERIVATIONS, MAX_LF_SIZE, Derivation, Entry, Forest, build_chart,
                     fragments, too_many_derivations)
 from dsl.ccg.render import paraphrase
 from dsl.ccg.rules import Sign, raise_targets
@@ -29,11 +29,13 @@ START = "S"
 
 @dataclass(frozen=True)
 class ChartParse:
-    """Tokens, the packed chart, and the logical forms of the complete parses with one derivation each."""
+    """Tokens, the packed chart, and the logical forms of the complete parses with one derivation each
+    (and their number); `entries[n]` are the complete chart entries of reading n."""
 
     tokens: tuple[Token, ...]
     forest: Forest
     readings: tuple[tuple[Term, Derivation, int], ...]
+    entries: tuple[tuple[Entry, ...], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -95,11 +97,12 @@ def parse_chart(domain: Domain, text: str, max_chart_items: int = MAX_CHART_ITEM
     complete = forest.complete(start)
     if not complete:
         raise MgError(_no_parse(forest, tokens, text, start))
-    by_lf: dict[Term, list] = {}  # S and S[f] entries with one meaning are one reading
+    by_lf: dict[object, list[Entry]] = {}  # S and S[f] entries with one meaning are one reading
     for e in complete:
-        by_lf.setdefault(e.sign.lf, []).append(e)
-    readings = tuple((lf, forest.derivation(es[0]), sum(forest.count(e) for e in es)) for lf, es in by_lf.items())
-    return ChartParse(tokens, forest, readings)
+        by_lf.setdefault(e.lf, []).append(e)
+    readings = tuple((es[0].logical_form, forest.derivation(es[0]), sum(forest.count(e) for e in es))
+                     for es in by_lf.values())
+    return ChartParse(tokens, forest, readings, tuple(tuple(es) for es in by_lf.values()))
 
 
 def _no_parse(forest: Forest, tokens: tuple[Token, ...], text: str, start: str) -> Diagnostic:
@@ -156,9 +159,8 @@ def parse_command(domain: Domain, text: str, *, reading: int | None = None, all_
     except MgError as exc:
         return CommandParse(text, _tokens_or_empty(domain, text), (), tuple(exc.diagnostics))
     readings = []
-    for lf, derivation, count in chart.readings:
+    for (lf, derivation, count), entries in zip(chart.readings, chart.entries):
         all_of = ()
-        entries = [e for e in chart.forest.complete(start) if e.sign.lf == lf]
         if all_derivations:
             if count > max_derivations:
                 limit = too_many_derivations(count, max_derivations)

@@ -1,4 +1,9 @@
-"""The combinators of seed 000, Section IV, each building the λ-term of its result and β-normalizing it.
+"""The combinators of seed 000, Section IV: which categories they join (`BINARY_OUTCOMES`) and the λ-terms they build.
+
+Each combinator is a function on categories returning `Outcome`s (the result category and how its λ-term is
+made from the two signs'); `BINARY_RULES` are the same combinators on `Sign`s, with the λ-term built and
+β-normalized by `dsl.core.normalize_lf` (`NamedSemantics`). The chart combines categories once per pair
+and builds logical forms through a `Semantics` (by default the hash-consed `dsl.ccg.lf.TermStore`).
 
 =======  ==========================  ==============================  ==========================
 rule     left          right         result                          semantics
@@ -26,10 +31,10 @@ to plain functors only. Type raising is restricted to the lexicon's raisable cat
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Iterable
+from typing import Callable, Iterable, NamedTuple, Protocol, TypeVar
 
 from dsl.core import Atomic, Category, Functor, SetFunctor
-from dsl.core import App, Lam, Term, Var, apply, fresh_name, names, normalize_lf
+from dsl.core import App, Lam, Term, Var, apply, fresh_name, names, normalize_lf, size_exceeds
 
 from dsl.ccg.unify import normal_category, result_chain, unify
 
@@ -44,8 +49,32 @@ class Sign:
     lf: Term
 
 
-def _sign(category: Category, lf: Term) -> Sign:
-    return Sign(normal_category(category), normalize_lf(lf))
+class Outcome(NamedTuple):
+    """One way a binary combinator joins two categories: the result category, which sign's λ-term is the
+    function (`functor` 0: the left one, 1: the right one), and whether the λ-term is the composition
+    ``λz. f(g(z))`` or the application of the function to the other sign's λ-term (as member `index` of
+    `count`, for set arguments: `application_term`)."""
+
+    category: Category
+    functor: int
+    composition: bool = False
+    index: int = 0
+    count: int = 1
+
+
+H = TypeVar("H")
+
+
+class Semantics(Protocol[H]):
+    """How a chart builds, packs and measures logical forms: handles `H` equal exactly when the normalized
+    logical forms (`dsl.core.normalize_lf`) are. `NamedSemantics` normalizes whole `dsl.core` terms;
+    `dsl.ccg.lf.TermStore`, the chart's default, keeps them hash-consed and normalizes as it builds."""
+
+    def lexical(self, term: Term) -> H: ...
+    def combine(self, outcome: Outcome, left: H, right: H) -> H: ...
+    def type_raise(self, a: H) -> H: ...
+    def exceeds(self, lf: H, limit: int) -> bool: ...
+    def term(self, lf: H) -> Term: ...
 
 
 def _consume(functor: Category, direction: str, argument: Category) -> list[tuple[Category, int, int]]:
@@ -67,8 +96,9 @@ def _consume(functor: Category, direction: str, argument: Category) -> list[tupl
     return []
 
 
-def _apply_member(f: Term, a: Term, index: int, count: int) -> Term:
-    """``λv…. f(v_0, …, a, …, v_{count-1})`` with `a` in position `index`: the set functor's remaining λ."""
+def application_term(f: Term, a: Term, index: int = 0, count: int = 1) -> Term:
+    """``f(a)``, or ``λv…. f(v_0, …, a, …, v_{count-1})`` with `a` in position `index`: what is left of a set
+    functor of `count` members once one is consumed (not normalized)."""
     if count == 1:
         return apply(f, a)
     avoid = set(names(f) | names(a))
@@ -85,55 +115,121 @@ def _apply_member(f: Term, a: Term, index: int, count: int) -> Term:
     return body
 
 
-def forward_application(left: Sign, right: Sign) -> list[Sign]:
-    return [_sign(rest, _apply_member(left.lf, right.lf, i, n))
-            for rest, i, n in _consume(left.category, FORWARD, right.category)]
-
-
-def backward_application(left: Sign, right: Sign) -> list[Sign]:
-    return [_sign(rest, _apply_member(right.lf, left.lf, i, n))
-            for rest, i, n in _consume(right.category, BACKWARD, left.category)]
-
-
 _TEMP = "%z"
 """Binder of the λ a combinator builds. Not an identifier of the language, so it occurs in no normalized
 term (`normalize_lf` renames every binder canonically); it never survives normalization."""
 
 
-def _compose(f: Term, g: Term) -> Term:
+def composition_term(f: Term, g: Term) -> Term:
+    """``λz. f(g(z))`` (not normalized)."""
     return Lam(_TEMP, apply(f, apply(g, Var(_TEMP))))
 
 
-def forward_composition(left: Sign, right: Sign) -> list[Sign]:
+def forward_application_outcomes(x: Category, y: Category) -> list[Outcome]:
+    """``X/Y  Y ⇒ X``."""
+    return [Outcome(normal_category(rest), 0, False, i, n) for rest, i, n in _consume(x, FORWARD, y)]
+
+
+def backward_application_outcomes(y: Category, x: Category) -> list[Outcome]:
+    """``Y  X\\Y ⇒ X``."""
+    return [Outcome(normal_category(rest), 1, False, i, n) for rest, i, n in _consume(x, BACKWARD, y)]
+
+
+def forward_composition_outcomes(x: Category, y: Category) -> list[Outcome]:
     """``X/Y  Y/Z ⇒ X/Z``."""
-    x, y = left.category, right.category
     if not (isinstance(x, Functor) and x.direction == FORWARD and isinstance(y, Functor) and y.direction == FORWARD):
         return []
     if unify(x.argument, y.result) is None:
         return []
-    return [_sign(Functor(x.result, FORWARD, y.argument), _compose(left.lf, right.lf))]
+    return [Outcome(normal_category(Functor(x.result, FORWARD, y.argument)), 0, True)]
 
 
-def backward_composition(left: Sign, right: Sign) -> list[Sign]:
+def backward_composition_outcomes(y: Category, x: Category) -> list[Outcome]:
     """``Y\\Z  X\\Y ⇒ X\\Z``."""
-    y, x = left.category, right.category
     if not (isinstance(x, Functor) and x.direction == BACKWARD and isinstance(y, Functor)
             and y.direction == BACKWARD):
         return []
     if unify(x.argument, y.result) is None:
         return []
-    return [_sign(Functor(x.result, BACKWARD, y.argument), _compose(right.lf, left.lf))]
+    return [Outcome(normal_category(Functor(x.result, BACKWARD, y.argument)), 1, True)]
 
 
-def backward_crossed_composition(left: Sign, right: Sign) -> list[Sign]:
+def backward_crossed_composition_outcomes(y: Category, x: Category) -> list[Outcome]:
     """``Y/Z  X\\Y ⇒ X/Z``, only when Y is itself a functor (see the module docstring)."""
-    y, x = left.category, right.category
     if not (isinstance(x, Functor) and x.direction == BACKWARD and isinstance(y, Functor)
             and y.direction == FORWARD and not isinstance(x.argument, Atomic)):
         return []
     if unify(x.argument, y.result) is None:
         return []
-    return [_sign(Functor(x.result, FORWARD, y.argument), _compose(right.lf, left.lf))]
+    return [Outcome(normal_category(Functor(x.result, FORWARD, y.argument)), 1, True)]
+
+
+BINARY_OUTCOMES: dict[str, Callable[[Category, Category], list[Outcome]]] = {
+    ">": forward_application_outcomes,
+    "<": backward_application_outcomes,
+    ">B": forward_composition_outcomes,
+    "<B": backward_composition_outcomes,
+    "<Bx": backward_crossed_composition_outcomes,
+}
+"""Binary combinators by the seed's names, in the order the chart tries them, on categories."""
+
+
+def raised_category(category: Category, target: Category, direction: str) -> Category:
+    """``T/(T\\X)`` (forward) or ``T\\(T/X)`` (backward) for X = `category`."""
+    inner = BACKWARD if direction == FORWARD else FORWARD
+    return normal_category(Functor(target, direction, Functor(target, inner, category)))
+
+
+class NamedSemantics:
+    """Logical forms as `dsl.core` terms, each combination built whole and normalized by `normalize_lf`:
+    the definition the chart's `dsl.ccg.lf.TermStore` must agree with (the tests run both)."""
+
+    def lexical(self, term: Term) -> Term:
+        return normalize_lf(term)
+
+    def combine(self, outcome: Outcome, left: Term, right: Term) -> Term:
+        f, a = (left, right) if outcome.functor == 0 else (right, left)
+        if outcome.composition:
+            return normalize_lf(composition_term(f, a))
+        return normalize_lf(application_term(f, a, outcome.index, outcome.count))
+
+    def type_raise(self, a: Term) -> Term:
+        return normalize_lf(raise_term(a))
+
+    def exceeds(self, lf: Term, limit: int) -> bool:
+        return size_exceeds(lf, limit)
+
+    def term(self, lf: Term) -> Term:
+        return lf
+
+
+def _signs(rule: str, left: Sign, right: Sign) -> list[Sign]:
+    named = NamedSemantics()
+    return [Sign(o.category, named.combine(o, left.lf, right.lf))
+            for o in BINARY_OUTCOMES[rule](left.category, right.category)]
+
+
+def forward_application(left: Sign, right: Sign) -> list[Sign]:
+    return _signs(">", left, right)
+
+
+def backward_application(left: Sign, right: Sign) -> list[Sign]:
+    return _signs("<", left, right)
+
+
+def forward_composition(left: Sign, right: Sign) -> list[Sign]:
+    """``X/Y  Y/Z ⇒ X/Z``."""
+    return _signs(">B", left, right)
+
+
+def backward_composition(left: Sign, right: Sign) -> list[Sign]:
+    """``Y\\Z  X\\Y ⇒ X\\Z``."""
+    return _signs("<B", left, right)
+
+
+def backward_crossed_composition(left: Sign, right: Sign) -> list[Sign]:
+    """``Y/Z  X\\Y ⇒ X/Z``, only when Y is itself a functor (see the module docstring)."""
+    return _signs("<Bx", left, right)
 
 
 BINARY_RULES = {
@@ -143,21 +239,22 @@ BINARY_RULES = {
     "<B": backward_composition,
     "<Bx": backward_crossed_composition,
 }
-"""Binary combinators by the seed's names, in the order the chart tries them."""
+"""Binary combinators by the seed's names, in the order the chart tries them, on signs."""
 
 
-def _raise_term(a: Term) -> Term:
+def raise_term(a: Term) -> Term:
+    """``λF. F(a)`` (not normalized)."""
     return Lam(_TEMP, App(Var(_TEMP), (a,)))
 
 
 def forward_raise(sign: Sign, target: Category) -> Sign:
     """``X ⇒ T/(T\\X)``, ``λF. F(a)``."""
-    return _sign(Functor(target, FORWARD, Functor(target, BACKWARD, sign.category)), _raise_term(sign.lf))
+    return Sign(raised_category(sign.category, target, FORWARD), normalize_lf(raise_term(sign.lf)))
 
 
 def backward_raise(sign: Sign, target: Category) -> Sign:
     """``X ⇒ T\\(T/X)``, ``λF. F(a)``."""
-    return _sign(Functor(target, BACKWARD, Functor(target, FORWARD, sign.category)), _raise_term(sign.lf))
+    return Sign(raised_category(sign.category, target, BACKWARD), normalize_lf(raise_term(sign.lf)))
 
 
 @dataclass(frozen=True)

@@ -12,6 +12,7 @@ Public names:
 - `DECLARATION_KEYWORDS`: the reserved words that start a top-level declaration
 - `Affordance`: The actions an object type affords (seed 000, Section V.D)
 - `App`: λ-term application ``fn(args…)``
+- `ASSOCIATIVE`: the connectives whose nesting is immaterial (``seq``, ``and``): ``seq(seq(a, b), c)`` is ``seq(a, b, c)``
 - `apply`: ``fn(args…)`` in canonical shape (flattened when the head is a name, curried otherwise)
 - `Assign`: a semantic rule's assignment ``target = expr``
 - `Atom`: a literal ``[not] p(a1, …)``
@@ -84,14 +85,14 @@ from .ir import (Affordance, Assign, Atom, AutomatonDecl, BinOp, Call, Claim, Co
     ForallEffect, GrammarDecl, Guard, LexEntry, Method, Name, NonterminalRef, Num, ObjectDecl, Operator, Param,
     PredicateDecl, Production, RecEntry, Recognition, SemanticAction, Subtask, Symbol, TaskDecl, Terminal,
     TypeDecl, UnOp)
-from .lam import (App, apply, beta_normal, BETA_STEP_LIMIT, Const, format_term, fresh_name, Lam, names,
+from .lam import (App, apply, ASSOCIATIVE, beta_normal, BETA_STEP_LIMIT, Const, format_term, fresh_name, Lam, names,
     normalize_lf, size_exceeds, Term, Var)
 from .network import TaskInstance, TaskNetwork
 from .keywords import DECLARATION_KEYWORDS
 
 __all__ = [
     "CODES", "DECLARATION_KEYWORDS",
-    "Affordance", "App", "apply", "Assign", "Atom", "Atomic", "atomic_open", "atomic_write",
+    "Affordance", "App", "apply", "ASSOCIATIVE", "Assign", "Atom", "Atomic", "atomic_open", "atomic_write",
     "AutomatonDecl", "beta_normal", "BETA_STEP_LIMIT", "BinOp", "Call", "Category", "Claim", "Const",
     "Constraint", "cyclic_gc_paused", "Diagnostic", "Domain", "error", "Expr", "ForallEffect", "format_term",
     "fresh_name", "Functor", "GrammarDecl", "Guard", "Lam", "LexEntry", "LimitExceeded", "MAX_DIAGNOSTICS",
