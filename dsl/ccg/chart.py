@@ -32,8 +32,9 @@ cost that does not grow with the command:
   category group by category group, and only the pairs of entries whose categories combine are visited
   (in the order of the entries, so the entries, their backpointers and hence the readings' order and the
   derivation read back are what entry-by-entry combination gives);
-- a span is joined only at split points where both halves have entries (the cells starting at i and ending
-  at j are listed), so the empty cells of a long command cost nothing.
+- only spans with two adjacent complete cells are visited (each cell, once complete, lists the spans it
+  makes with its complete neighbours), and a span is joined only at split points where both halves have
+  entries, so the empty cells of a long command cost nothing.
 
 A coordination of n clauses ("wash the cup then dry it then …") has O(n²) entries and O(n³) combinations;
 docs/benchmarks.md has the measurements (`benchmarks/bench_ccg.py`).
@@ -83,6 +84,10 @@ _PRIMARY = {
     "<Bx": (1, frozenset({"bc", "bt"}), frozenset({"ft"})),
 }
 _FORBIDDEN = frozenset(f for _, primary, secondary in _PRIMARY.values() for f in (primary, secondary))
+_BLOCKED = {frozenset(kinds): frozenset(f for f in _FORBIDDEN if frozenset(kinds) <= f)
+            for kinds in ({"lex"}, {"app"}, {"fc"}, {"bc"}, {"ft"}, {"bt"})}
+"""The forbidden sets that leave an entry built only by one kind of rule without a derivation (the common
+case; other sets of kinds are worked out when they occur)."""
 _KIND = {">": "app", "<": "app", ">B": "fc", "<B": "bc", "<Bx": "bc", ">T": "ft", "<T": "bt", "lex": "lex"}
 _NOTHING: frozenset[str] = frozenset()
 
@@ -134,8 +139,9 @@ class Entry:
     def seal(self) -> None:
         """Record the kinds of rule that built this entry, once its span is complete (and which of the
         normal form's forbidden sets of kinds leave it no derivation)."""
-        self.kinds = frozenset(b.kind for b in self.backs)
-        self.blocked = frozenset(f for f in _FORBIDDEN if not self.usable(f))
+        self.kinds = kinds = frozenset([b.kind for b in self.backs])
+        blocked = _BLOCKED.get(kinds)
+        self.blocked = blocked if blocked is not None else frozenset(f for f in _FORBIDDEN if kinds <= f)
 
     def usable(self, forbidden: frozenset[str]) -> bool:
         return not self.kinds <= forbidden if self.kinds else any(b.kind not in forbidden for b in self.backs)
@@ -149,6 +155,8 @@ class Forest:
     length: int
     cells: Mapping[tuple[int, int], Mapping[tuple[int, object], Entry]] = field(hash=False, compare=False)
     items: int = 0
+    _counts: dict = field(default_factory=dict, hash=False, compare=False, repr=False)
+    _derivations: dict = field(default_factory=dict, hash=False, compare=False, repr=False)
 
     def complete(self, start: str = "S") -> list[Entry]:
         """Entries over the whole input whose category is the atomic `start` (any features)."""
@@ -157,13 +165,12 @@ class Forest:
 
     def derivation(self, entry: Entry, forbidden: frozenset[str] = _NOTHING) -> Derivation:
         """One normal-form derivation of `entry` (the first found)."""
-        memo: dict[tuple[int, frozenset[str]], Derivation] = {}
-        return _first(entry, forbidden, memo)
+        return _first(entry, forbidden, self._derivations)
 
     def count(self, entry: Entry, forbidden: frozenset[str] = _NOTHING) -> int:
-        """The exact number of normal-form derivations of `entry`, by dynamic programming on the forest."""
-        memo: dict[tuple[int, frozenset[str]], int] = {}
-        return _count(entry, forbidden, memo)
+        """The exact number of normal-form derivations of `entry`, by dynamic programming on the forest
+        (shared by every count on this forest)."""
+        return _count(entry, forbidden, self._counts)
 
     def derivations(self, entry: Entry, limit: int = MAX_DERIVATIONS) -> list[Derivation]:
         """Every normal-form derivation of `entry`; LimitExceeded when there are more than `limit`."""
@@ -179,28 +186,66 @@ def too_many_derivations(total: int, limit: int) -> LimitExceeded:
                          f"pass --max-derivations {total} to list them all", code="E612")
 
 
-def _first(entry: Entry, forbidden: frozenset[str], memo: dict) -> Derivation:
-    key = (id(entry), forbidden)
-    if key not in memo:
-        back = next(b for b in entry.backs if b.kind not in forbidden)
-        children = tuple(_first(c, f, memo) for c, f in zip(back.children, back.forbids))
+def _first(root: Entry, forbidden: frozenset[str], memo: dict) -> Derivation:
+    """The derivation through the first allowed backpointer of each entry, built bottom-up on an explicit
+    stack (a derivation can be deeper than Python's recursion limit)."""
+    stack = [(root, forbidden)]
+    while stack:
+        entry, f = stack[-1]
+        key = (id(entry), f)
+        if key in memo:
+            stack.pop()
+            continue
+        back = next(b for b in entry.backs if b.kind not in f)
+        parts = list(zip(back.children, back.forbids))
+        missing = [(c, cf) for c, cf in parts if (id(c), cf) not in memo]
+        if missing:
+            stack.extend(reversed(missing))
+            continue
+        children = tuple(memo[(id(c), cf)] for c, cf in parts)
         memo[key] = Derivation(back.rule, entry.category, entry.logical_form, entry.start, entry.end, children)
-    return memo[key]
+        stack.pop()
+    return memo[(id(root), forbidden)]
 
 
-def _count(entry: Entry, forbidden: frozenset[str], memo: dict) -> int:
-    key = (id(entry), forbidden)
-    if key not in memo:
+def _count(root: Entry, forbidden: frozenset[str], memo: dict) -> int:
+    """Normal-form derivations of `root` (the sum over allowed backpointers of the products of the
+    children's counts), bottom-up on an explicit stack."""
+    stack = [(root, forbidden)]
+    while stack:
+        entry, f = stack[-1]
+        key = (id(entry), f)
+        if key in memo:
+            stack.pop()
+            continue
+        backs = [b for b in entry.backs if b.kind not in f]
+        missing = [(c, cf) for b in backs for c, cf in zip(b.children, b.forbids) if (id(c), cf) not in memo]
+        if missing:
+            stack.extend(missing)
+            continue
         total = 0
-        for back in entry.backs:
-            if back.kind in forbidden:
-                continue
+        for back in backs:
             product = 1
-            for child, f in zip(back.children, back.forbids):
-                product *= _count(child, f, memo)
+            for child, cf in zip(back.children, back.forbids):
+                product *= memo[(id(child), cf)]
             total += product
         memo[key] = total
-    return memo[key]
+        stack.pop()
+    return memo[(id(root), forbidden)]
+
+
+def postorder(d: Derivation) -> list[Derivation]:
+    """The nodes of `d`, each after its children (left to right); iterative, for derivations of any depth."""
+    out: list[Derivation] = []
+    stack: list[tuple[Derivation, int]] = [(d, 0)]
+    while stack:
+        node, k = stack.pop()
+        if k < len(node.children):
+            stack.append((node, k + 1))
+            stack.append((node.children[k], 0))
+        else:
+            out.append(node)
+    return out
 
 
 def _all(entry: Entry, forbidden: frozenset[str]) -> Iterator[Derivation]:
@@ -309,6 +354,7 @@ class _Filling:
         self.cells: dict[tuple[int, int], dict[tuple[int, object], Entry]] = {}
         self.starting: list[dict[int, _Cell]] = [{} for _ in range(n + 1)]  # [i][j]: the complete cell (i, j)
         self.ending: list[dict[int, _Cell]] = [{} for _ in range(n + 1)]    # [j][i], i descending
+        self.pending: list[set[int]] = [set() for _ in range(n + 1)]  # [length]: i of spans with two adjacent cells
         self.group_of: dict[Category, int] = {}
         self.categories: list[Category] = []
         self.steps: dict[tuple[int, int], tuple[_Step, ...]] = {}
@@ -326,12 +372,11 @@ class _Filling:
         starting, ending, cells = self.starting, self.ending, self.cells
         plans: dict[tuple[int, int], tuple[_Source, ...]] = {}
         n = self.n
+        pending = self.pending
         for length in range(2, n + 1):
-            for i in range(0, n - length + 1):
+            for i in sorted(pending[length]):
                 j = i + length
                 lefts, rights = starting[i], ending[j]
-                if not lefts or not rights:
-                    continue
                 if len(lefts) <= len(rights):  # split points ascending
                     splits = [(lefts[k], rights[k]) for k in lefts if k in rights]
                 else:
@@ -395,6 +440,10 @@ class _Filling:
         if shape is None:
             shape = self.shapes[layout] = len(self.shapes)
         self.starting[i][j] = self.ending[j][i] = _Cell(groups, shape)
+        for end in self.starting[j]:      # spans this cell begins, joined with a complete cell to its right
+            self.pending[end - i].add(i)
+        for begin in self.ending[i]:      # … and with one to its left
+            self.pending[j - begin].add(begin)
 
     def _sources(self, left: tuple[int, ...], right: tuple[int, ...]) -> tuple[_Source, ...]:
         """What cells with category numbers `left` and `right` combine, in the order entry-by-entry

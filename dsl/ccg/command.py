@@ -17,7 +17,7 @@ from dsl.core import TaskNetwork
 from dsl.ccg.translate import to_task_network
 
 from dsl.ccg.chart import (MAX_CHART_ITEMS, MAX_DERIVATIONS, MAX_LF_SIZE, Derivation, Entry, Forest, build_chart,
-                    fragments, too_many_derivations)
+                    fragments, postorder, too_many_derivations)
 from dsl.ccg.render import paraphrase
 from dsl.ccg.rules import Sign, raise_targets
 from dsl.ccg.tokenize import COMMAND_FILE, Token, tokenize
@@ -133,15 +133,11 @@ def _no_parse(forest: Forest, tokens: tuple[Token, ...], text: str, start: str) 
 def _phrases(d: Derivation, tokens: tuple[Token, ...]) -> dict[Term, tuple[str, Span]]:
     """Sub-term → the smallest constituent of the derivation with that meaning, as (words, span)."""
     out: dict[Term, tuple[str, Span]] = {}
-
-    def walk(node: Derivation) -> None:
-        for child in node.children:
-            walk(child)
-        first, last = tokens[node.start], tokens[node.end - 1]
-        out.setdefault(node.lf, (" ".join(t.text for t in tokens[node.start:node.end]),
-                                 Span(COMMAND_FILE, 1, first.column, 1, last.end_column)))
-
-    walk(d)
+    for node in postorder(d):
+        if node.lf not in out:
+            first, last = tokens[node.start], tokens[node.end - 1]
+            out[node.lf] = (" ".join(t.text for t in tokens[node.start:node.end]),
+                            Span(COMMAND_FILE, 1, first.column, 1, last.end_column))
     return out
 
 

@@ -201,7 +201,10 @@ class TermStore:
         elif len(self._open[t]) == 1 and loose[node[1]] <= depth:  # one argument holds the variable
             head, args = node[1], node[2]
             p = self._open[t][0]
-            b = self._subst(args[p], depth, value, memo)
+            if self._nodes[args[p]] == (_VAR, depth):  # … as the argument itself: \\a. seq(a, …)
+                b = value if depth == 0 or not loose[value] else self._shift(value, depth, 0, {})
+            else:
+                b = self._subst(args[p], depth, value, memo)
             inner = self._nodes[b]
             if inner[0] == _APP and inner[1] == head and head in self._associative:
                 out = self._app_node(head, args[:p] + inner[2] + args[p + 1:])

@@ -18,7 +18,7 @@ from typing import Sequence
 
 from dsl.core import format_term
 
-from dsl.ccg.chart import Derivation
+from dsl.ccg.chart import Derivation, postorder
 from dsl.ccg.tokenize import Token
 
 _GAP = 2
@@ -26,16 +26,14 @@ _GAP = 2
 
 def _nodes(d: Derivation) -> list[tuple[Derivation, int]]:
     """Every internal node with its height (leaves are height 0), children before parents."""
+    height: dict[int, int] = {}
     out: list[tuple[Derivation, int]] = []
-
-    def walk(node: Derivation) -> int:
+    for node in postorder(d):
         if not node.children:
-            return 0
-        h = 1 + max(walk(c) for c in node.children)
+            height[id(node)] = 0
+            continue
+        h = height[id(node)] = 1 + max(height[id(c)] for c in node.children)
         out.append((node, h))
-        return h
-
-    walk(d)
     return out
 
 
@@ -79,29 +77,28 @@ def _row(cells: list[tuple[int, int, str]], total: int) -> str:
 
 
 def _leaves(d: Derivation) -> list[Derivation]:
-    if not d.children:
-        return [d]
-    out: list[Derivation] = []
-    for c in d.children:
-        out.extend(_leaves(c))
+    """The leaves left to right, one per token (a unary rule above a leaf shares its span)."""
     seen, unique = set(), []
-    for leaf in out:  # a unary rule above a leaf shares its span; keep one leaf per token
-        if leaf.start not in seen:
-            seen.add(leaf.start)
-            unique.append(leaf)
+    for node in postorder(d):
+        if not node.children and node.start not in seen:
+            seen.add(node.start)
+            unique.append(node)
     return unique
 
 
 def derivation_to_json(d: Derivation, tokens: Sequence[Token]) -> dict:
     """``{"rule", "category", "logical_form", "span": [i, j], "text", "children"}``, token indices end-exclusive."""
-    return {
-        "rule": d.rule,
-        "category": str(d.category),
-        "logical_form": format_term(d.lf),
-        "span": [d.start, d.end],
-        "text": " ".join(t.text for t in tokens[d.start:d.end]),
-        "children": [derivation_to_json(c, tokens) for c in d.children],
-    }
+    done: dict[int, dict] = {}
+    for node in postorder(d):
+        done[id(node)] = {
+            "rule": node.rule,
+            "category": str(node.category),
+            "logical_form": format_term(node.lf),
+            "span": [node.start, node.end],
+            "text": " ".join(t.text for t in tokens[node.start:node.end]),
+            "children": [done[id(c)] for c in node.children],
+        }
+    return done[id(d)]
 
 
 def paraphrase(d: Derivation, tokens: Sequence[Token], start: str = "S") -> str:
@@ -110,15 +107,21 @@ def paraphrase(d: Derivation, tokens: Sequence[Token], start: str = "S") -> str:
     Brackets surround every multi-word constituent of an atomic category other than `start`
     (``pick up [[the block] [on [the table]]]``).
     """
-    def walk(node: Derivation, top: bool) -> str:
+    inner: dict[int, str] = {}  # each node's text as a part of a larger constituent
+    for node in postorder(d):
         if not node.children:
-            return tokens[node.start].text
-        if len(node.children) == 1:
-            return walk(node.children[0], top)
-        text = " ".join(walk(c, False) for c in node.children)
-        name = getattr(node.category, "name", None)
-        if not top and name is not None and name != start and node.end - node.start > 1:
-            return f"[{text}]"
-        return text
-
-    return walk(d, True)
+            text = tokens[node.start].text
+        elif len(node.children) == 1:
+            text = inner[id(node.children[0])]
+        else:
+            text = " ".join(inner[id(c)] for c in node.children)
+            name = getattr(node.category, "name", None)
+            if name is not None and name != start and node.end - node.start > 1:
+                text = f"[{text}]"
+        inner[id(node)] = text
+    top = d
+    while len(top.children) == 1:  # unary rules above the whole command pass it on unbracketed
+        top = top.children[0]
+    if not top.children:
+        return tokens[top.start].text
+    return " ".join(inner[id(c)] for c in top.children)
