@@ -76,7 +76,7 @@ Public names:
 - `format_regex`: The text of `regex`, with the fewest parentheses the precedence needs
 - `format_symbol`: A symbol as written in a regex or `.mg` file
 - `from_strings`: The canonical trim minimal DFA accepting exactly `strings` (each a sequence of symbols)
-- `hopcroft`: Hopcroft's O(k·n·log n) partition refinement
+- `hopcroft`: Hopcroft's partition refinement, O(m log n) on the partial DFA (Valmari–Lehtinen)
 - `included`: whether L(a) ⊆ L(b), with a shortest counterexample
 - `intersection`: the minimal DFA of L(a) ∩ L(b)
 - `is_complete`: Every state has a move on every symbol of the alphabet (with `alphabet` added)

@@ -9,7 +9,7 @@ from typing import Iterable
 
 import numpy as np
 
-from dsl.core import LimitExceeded
+from dsl.core import LimitExceeded, cyclic_gc_paused
 from dsl.automata.fa import EPS, Dfa, Nfa, epsilon_closure
 from dsl.automata.regex import Concat, Empty, Eps, Optional, Plus, Regex, Star, Sym, Union, symbols_of
 
@@ -81,8 +81,15 @@ def determinize(nfa: Nfa, max_states: int = MAX_SUBSET_STATES) -> Dfa:
     """The subset construction: a partial DFA (no empty-set state) whose states are ε-closed NFA sets.
 
     States are numbered in breadth-first order by ascending symbol, so the result is reachable and
-    deterministic in its numbering. Raises `LimitExceeded` beyond `max_states` states.
+    deterministic in its numbering. Raises `LimitExceeded` beyond `max_states` states. The subsets are sets
+    of integers, never cyclic, so the cyclic collector is paused meanwhile (its passes over a growing heap
+    made the time to reach the limit grow faster than the limit).
     """
+    with cyclic_gc_paused():
+        return _determinize(nfa, max_states)
+
+
+def _determinize(nfa: Nfa, max_states: int) -> Dfa:
     succ = nfa.successors
     closures: dict[int, frozenset[int]] = {}
 

@@ -7,7 +7,7 @@ the canonical numbering makes automata of equal languages over the same alphabet
 """
 from __future__ import annotations
 
-from collections import deque
+from typing import Sequence
 
 import numpy as np
 
@@ -28,30 +28,58 @@ def reverse(automaton: Dfa | Nfa) -> Nfa:
                tuple((d, s, q) for q, s, d in nfa.transitions))
 
 
-def _reachable_order(dfa: Dfa, keep: np.ndarray | None = None) -> np.ndarray:
-    """States in canonical BFS order from the start (only through states where `keep` is True)."""
-    off, tg = dfa.offsets, dfa.targets
-    seen = np.zeros(dfa.n_states, dtype=bool)
-    position = np.zeros(dfa.n_states, dtype=np.int64)
-    seen[dfa.start] = True
-    frontier = np.array([dfa.start], dtype=np.int64)
-    layers = [frontier]
+_THIN = 64
+"""Frontiers of fewer states are expanded in Python, wider ones with numpy: a numpy step costs tens of
+microseconds whatever its size, so a chain of n states (one state per layer) would cost n of them."""
+
+
+def _search(offsets: np.ndarray, targets: np.ndarray, sources: Sequence[int], allowed: np.ndarray | None,
+            n: int) -> np.ndarray:
+    """The states reachable from `sources` (through states where `allowed`), breadth first: each layer in
+    the order of its states' edges (CSR order), each state where it first occurs."""
+    seen_bytes = bytearray(n)
+    seen = np.frombuffer(seen_bytes, dtype=np.bool_)  # one buffer, seen from Python and numpy alike
+    for q in sources:
+        seen_bytes[q] = 1
+    chunks: list[np.ndarray] = [np.asarray(sources, dtype=np.int64)]
+    frontier: list[int] | np.ndarray = list(sources)
+    lists = position = None
     while len(frontier):
-        idx, _ = _segments(off, frontier)     # the frontier's edges, state by state, by ascending symbol
-        if not len(idx):
-            break
-        cand = tg[idx].astype(np.int64)
-        if keep is not None:
-            cand = cand[keep[cand]]
+        if len(frontier) < _THIN:
+            if lists is None:
+                lists = (offsets.tolist(), targets.tolist(), None if allowed is None else allowed.tolist())
+            off, tg, ok = lists
+            layer = []
+            for q in (frontier.tolist() if isinstance(frontier, np.ndarray) else frontier):
+                for t in tg[off[q]:off[q + 1]]:
+                    if not seen_bytes[t] and (ok is None or ok[t]):
+                        seen_bytes[t] = 1
+                        layer.append(t)
+            frontier = layer
+            if layer:
+                chunks.append(np.array(layer, dtype=np.int64))
+            continue
+        frontier = np.asarray(frontier, dtype=np.int64)
+        idx, _ = _segments(offsets, frontier)     # the frontier's edges, state by state, in CSR order
+        cand = targets[idx].astype(np.int64)
+        if allowed is not None:
+            cand = cand[allowed[cand]]
         cand = cand[~seen[cand]]
         if not len(cand):
             break
         # keep the first occurrence of each state: scatter positions in reverse, so the first one wins
+        if position is None:
+            position = np.empty(n, dtype=np.int64)
         position[cand[::-1]] = np.arange(len(cand) - 1, -1, -1)
         frontier = cand[position[cand] == np.arange(len(cand))]
         seen[frontier] = True
-        layers.append(frontier)
-    return np.concatenate(layers)
+        chunks.append(frontier)
+    return np.concatenate(chunks)
+
+
+def _reachable_order(dfa: Dfa, keep: np.ndarray | None = None) -> np.ndarray:
+    """States in canonical BFS order from the start (only through states where `keep` is True)."""
+    return _search(dfa.offsets, dfa.targets, [dfa.start], keep, dfa.n_states)
 
 
 def coreachable(dfa: Dfa) -> np.ndarray:
@@ -62,16 +90,8 @@ def coreachable(dfa: Dfa) -> np.ndarray:
     rsrc, rdst = dfa.targets[order], src[order]
     roff = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(np.bincount(rsrc, minlength=n), out=roff[1:])
-    alive = dfa.final.copy()
-    frontier = np.flatnonzero(alive)
-    while len(frontier):
-        idx, _ = _segments(roff, frontier)
-        if not len(idx):
-            break
-        cand = rdst[idx]
-        cand = np.unique(cand[~alive[cand]])
-        alive[cand] = True
-        frontier = cand
+    alive = np.zeros(n, dtype=bool)
+    alive[_search(roff, rdst, np.flatnonzero(dfa.final).tolist(), None, n)] = True
     return alive
 
 
@@ -88,11 +108,14 @@ def canonical(dfa: Dfa, trim: bool = True) -> Dfa:
     """Renumber canonically (BFS by ascending symbol), dropping unreachable states, and with `trim`
     also the states that cannot reach acceptance. Does not merge states: see `minimize`.
 
-    No sorting: the new CSR rows are the old rows gathered in BFS order (symbols stay ascending).
+    No sorting: the new CSR rows are the old rows gathered in BFS order (symbols stay ascending). Trimmed,
+    the empty language is one non-accepting state without transitions (whatever loops its start had).
     """
     keep = coreachable(dfa) if trim else None
     if keep is not None:
-        keep[dfa.start] = True
+        if not keep[dfa.start]:
+            return Dfa(dfa.alphabet, 0, np.zeros(1, dtype=bool), np.zeros(2, dtype=np.int64),
+                       np.zeros(0, dtype=np.int32), np.zeros(0, dtype=np.int32))
     order = _reachable_order(dfa, keep)
     new_id = np.full(dfa.n_states, -1, dtype=np.int64)
     new_id[order] = np.arange(len(order))
@@ -109,81 +132,122 @@ def canonical(dfa: Dfa, trim: bool = True) -> Dfa:
     return Dfa(dfa.alphabet, 0, dfa.final[order], offsets, symbols, targets)
 
 
+class _RefinablePartition:
+    """A partition of ``0..n-1`` that splits in time proportional to what is marked (Valmari & Lehtinen 2008).
+
+    The elements of set s are ``elements[first[s]:past[s]]``; `mark` moves an element to the front of its set,
+    `split` cuts every set with marked elements into its marked and unmarked parts, the smaller part
+    becoming a new set (its number is the next one), and unmarks everything.
+    """
+
+    def __init__(self, n: int) -> None:
+        self.elements = list(range(n))
+        self.location = list(range(n))
+        self.set_of = [0] * n
+        self.first = [0] if n else []
+        self.past = [n] if n else []
+        self._marked = [0] if n else []
+        self._touched: list[int] = []
+
+    @property
+    def sets(self) -> int:
+        return len(self.first)
+
+    def mark(self, e: int) -> None:
+        s = self.set_of[e]
+        i, j = self.location[e], self.first[s] + self._marked[s]
+        elements, location = self.elements, self.location
+        elements[i] = other = elements[j]
+        location[other] = i
+        elements[j] = e
+        location[e] = j
+        if not self._marked[s]:
+            self._touched.append(s)
+        self._marked[s] += 1
+
+    def split(self) -> None:
+        first, past, marked, set_of, elements = self.first, self.past, self._marked, self.set_of, self.elements
+        while self._touched:
+            s = self._touched.pop()
+            j = first[s] + marked[s]
+            if j == past[s]:
+                marked[s] = 0
+                continue
+            if marked[s] <= past[s] - j:   # the marked part is the smaller: it becomes the new set
+                first.append(first[s])
+                past.append(j)
+                first[s] = j
+            else:                           # the unmarked part is
+                first.append(j)
+                past.append(past[s])
+                past[s] = j
+            z = len(first) - 1
+            for i in range(first[z], past[z]):
+                set_of[elements[i]] = z
+            marked[s] = 0
+            marked.append(0)
+
+
 def hopcroft(dfa: Dfa) -> Dfa:
-    """Hopcroft's O(k·n·log n) partition refinement; returns the canonical trim minimal DFA."""
+    """Hopcroft's partition refinement, in O(m log n) on the partial DFA; returns the canonical trim
+    minimal DFA.
+
+    Valmari & Lehtinen's form of it ("Efficient minimization of DFAs with partial transition functions",
+    STACS 2008; Valmari, "Fast brief practical DFA minimization", IPL 2012): besides the blocks of states,
+    the transitions are partitioned into *cords* (first by label); splitting blocks by the tails of a cord and
+    cords by the heads' block, each new (smaller) part once, costs O(m log n) for m transitions and n states,
+    with no dead state and no work per missing transition. (Completing the automaton with a dead state, as
+    textbook Hopcroft does, costs O(k·n) for k symbols: quadratic on a concatenation of distinct symbols.)
+    """
     dfa = canonical(dfa)
-    n, k = dfa.n_states, len(dfa.alphabet)
+    n, m = dfa.n_states, dfa.n_transitions
     if n == 1:
         return dfa
-    dead = n  # the implicit dead state completes the automaton
-    # inverse transitions: inv[a][t] = sources going to t on symbol a (dead state included)
-    src = np.repeat(np.arange(n), np.diff(dfa.offsets)).tolist()
-    sym = dfa.symbols.tolist()
-    tgt = dfa.targets.tolist()
-    inv: list[dict[int, list[int]]] = [{} for _ in range(k)]
-    has = [set() for _ in range(k)]
-    for s, a, t in zip(src, sym, tgt):
-        inv[a].setdefault(t, []).append(s)
-        has[a].add(s)
-    for a in range(k):
-        missing = [q for q in range(n + 1) if q not in has[a]]
-        inv[a][dead] = missing
-    final = set(dfa.accepting)
-    nonfinal = set(range(n + 1)) - final
-    blocks: list[set[int]] = [set(b) for b in (final, nonfinal) if b]
-    block_of = [0] * (n + 1)
-    for i, b in enumerate(blocks):
-        for q in b:
-            block_of[q] = i
-    smaller = min(range(len(blocks)), key=lambda i: len(blocks[i]))
-    work = {(smaller, a) for a in range(k)} if len(blocks) == 2 else set()
-    queue = deque(sorted(work))
-    while queue:
-        splitter, a = queue.popleft()
-        work.discard((splitter, a))
-        pre: set[int] = set()
-        inva = inv[a]
-        for t in blocks[splitter]:
-            pre.update(inva.get(t, ()))
-        touched: dict[int, list[int]] = {}
-        for q in pre:
-            touched.setdefault(block_of[q], []).append(q)
-        for b, members in touched.items():
-            if len(members) == len(blocks[b]):
-                continue
-            new = len(blocks)
-            part = set(members)
-            blocks[b] -= part
-            blocks.append(part)
-            for q in part:
-                block_of[q] = new
-            for c in range(k):
-                if (b, c) in work:
-                    item = (new, c)
-                else:
-                    item = (new, c) if len(part) <= len(blocks[b]) else (b, c)
-                work.add(item)
-                queue.append(item)
-    # quotient: one state per block, without the dead state's block
-    dead_block = block_of[dead]
-    rep = {}
-    for q in range(n):
-        rep.setdefault(block_of[q], q)
-    qsrc, qsym, qdst = [], [], []
-    for b, q in rep.items():
-        if b == dead_block:
-            continue
-        lo, hi = dfa.offsets[q], dfa.offsets[q + 1]
-        for a, t in zip(sym[lo:hi], tgt[lo:hi]):
-            if block_of[t] != dead_block:
-                qsrc.append(b)
-                qsym.append(a)
-                qdst.append(block_of[t])
-    final_mask = np.zeros(len(blocks), dtype=bool)
-    for b, q in rep.items():
-        final_mask[b] = q in final
-    quotient = Dfa.from_arrays(dfa.alphabet, block_of[dfa.start], final_mask, np.array(qsrc, dtype=np.int64),
-                               np.array(qsym, dtype=np.int32), np.array(qdst, dtype=np.int32))
+    tails = np.repeat(np.arange(n), np.diff(dfa.offsets))
+    labels = dfa.symbols
+    heads = dfa.targets
+    blocks = _RefinablePartition(n)
+    for q in np.flatnonzero(dfa.final).tolist():
+        blocks.mark(q)
+    blocks.split()
+    # cords: the transitions grouped by label, one cord per label
+    by_label = np.argsort(labels, kind="stable")
+    cords = _RefinablePartition(m)
+    cords.elements = by_label.tolist()
+    cords.location = np.argsort(by_label).tolist()
+    sorted_labels = labels[by_label]
+    cut = np.flatnonzero(sorted_labels[1:] != sorted_labels[:-1]) + 1
+    bounds = np.concatenate([[0], cut, [m]]).tolist()
+    cords.first, cords.past = bounds[:-1], bounds[1:]
+    cords._marked = [0] * (len(bounds) - 1)
+    cords.set_of = np.repeat(np.arange(len(bounds) - 1), np.diff(bounds)).astype(np.int64)[cords.location].tolist()
+    # incoming transitions of each state
+    order = np.argsort(heads, kind="stable")
+    incoming_off = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(np.bincount(heads, minlength=n), out=incoming_off[1:])
+    incoming, incoming_off = order.tolist(), incoming_off.tolist()
+    tail_of = tails.tolist()
+    b, c = 1, 0
+    block_elements, cord_elements = blocks.elements, cords.elements
+    while c < cords.sets:
+        for i in range(cords.first[c], cords.past[c]):
+            blocks.mark(tail_of[cord_elements[i]])
+        blocks.split()
+        c += 1
+        while b < blocks.sets:
+            for i in range(blocks.first[b], blocks.past[b]):
+                q = block_elements[i]
+                for t in incoming[incoming_off[q]:incoming_off[q + 1]]:
+                    cords.mark(t)
+            cords.split()
+            b += 1
+    # quotient: one state per block, the transitions of each block's first state
+    block_of = np.array(blocks.set_of, dtype=np.int64)
+    first_state = np.array([block_elements[f] for f in blocks.first], dtype=np.int64)
+    keep = first_state[block_of[tails]] == tails
+    final_mask = dfa.final[first_state]
+    quotient = Dfa.from_arrays(dfa.alphabet, int(block_of[dfa.start]), final_mask, block_of[tails[keep]],
+                               labels[keep], block_of[heads[keep]])
     return canonical(quotient)
 
 
