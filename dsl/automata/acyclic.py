@@ -14,7 +14,7 @@ Two constructions of the same automaton (both return the canonical trim minimal 
 from __future__ import annotations
 
 from itertools import chain
-from typing import Iterable, Sequence
+from typing import Iterable, NamedTuple, Sequence
 
 import numpy as np
 
@@ -30,7 +30,7 @@ def _encode(words: Sequence[Sequence[str]], alphabet: Iterable[str] = ()) -> tup
     alpha = tuple(sorted(symbols))
     index = {s: i for i, s in enumerate(alpha)}
     lengths = np.fromiter(map(len, words), dtype=np.int64, count=len(words))
-    flat = np.array(list(map(index.__getitem__, chain.from_iterable(words))), dtype=np.int32)
+    flat = np.fromiter(map(index.__getitem__, chain.from_iterable(words)), dtype=np.int32, count=int(lengths.sum()))
     return alpha, flat, lengths
 
 
@@ -110,51 +110,183 @@ def from_encoded(alphabet: Sequence[str], flat: np.ndarray, lengths: np.ndarray)
     if len(lengths) == 0:
         return Dfa.from_arrays(tuple(alphabet), 0, np.zeros(1, bool), np.zeros(0, np.int64),
                                np.zeros(0, np.int32), np.zeros(0, np.int32))
-    tree = _prefix_tree(flat, lengths)
-    cls = _classes(tree, max(len(alphabet), 1))
-    return _quotient(tree, cls, alphabet)
+    tree = _prefix_tree(flat, np.asarray(lengths, dtype=np.int64), len(alphabet))
+    return _minimize_tree(tree, alphabet)
 
 
-def _prefix_tree(flat: np.ndarray, lengths: np.ndarray) -> dict[str, np.ndarray]:
-    """The prefix tree of the distinct words: per node `final` and `height`; per edge `parent`, `sym`,
-    `child`, sorted by (parent, sym). Nodes are numbered depth-major, in sorted-word order inside a depth."""
+class _Tree(NamedTuple):
+    """A prefix tree: node 0 is the root; node v > 0 hangs from ``parent[v] < v`` by symbol ``symbol[v]``.
+    Nodes are numbered word after word (sorted words, each word's new nodes consecutively), so a node with
+    one child that is not the end of a word has the next number as its child."""
+
+    parent: np.ndarray
+    symbol: np.ndarray
+    final: np.ndarray
+
+
+def _stable_order(keys: np.ndarray) -> np.ndarray:
+    """``np.argsort(keys, kind="stable")`` for non-negative integer keys, by radix passes of 16 bits (numpy
+    sorts 16-bit keys by radix, wider ones by comparison)."""
+    top = int(keys.max()) if len(keys) else 0
+    if top < 1 << 16:
+        return np.argsort(keys.astype(np.uint16), kind="stable")
+    if top < 1 << 32:
+        keys = keys.astype(np.int64)
+        order = np.argsort((keys & 0xFFFF).astype(np.uint16), kind="stable")
+        return order[np.argsort((keys[order] >> 16).astype(np.uint16), kind="stable")]
+    return np.argsort(keys, kind="stable")
+
+
+def _sorted_strings(flat: np.ndarray, starts: np.ndarray, lengths: np.ndarray, k: int) -> np.ndarray:
+    """The order of the strings ``flat[starts[i]:][:lengths[i]]`` (lexicographic, a prefix first): Python's
+    sort of their bytes (big-endian symbols, so bytes order is symbol order), which compares in C."""
+    wide = ">u2" if k <= 1 << 16 else ">u4"
+    size = np.dtype(wide).itemsize
+    buffer = flat.astype(wide).tobytes()
+    keys = [buffer[size * a:size * (a + n)] for a, n in zip(starts.tolist(), lengths.tolist())]
+    return np.array(sorted(range(len(keys)), key=keys.__getitem__), dtype=np.int64)
+
+
+def _common_prefixes(flat: np.ndarray, starts: np.ndarray, lengths: np.ndarray) -> np.ndarray:
+    """``lcp[i]``: the length of the common prefix of strings i-1 and i (0 for the first), comparing at most
+    min(lengths) symbols per pair: O(total length) in all."""
     n = len(lengths)
-    width = int(lengths.max())
-    rows = np.full((n, width), -1, dtype=np.int32)
-    rows[np.arange(width)[None, :] < lengths[:, None]] = flat
-    # sort lexicographically (padding -1 sorts a prefix before its extensions) and drop duplicates
-    if width:
-        order = np.lexsort(rows.T[::-1])
-        rows, lengths = rows[order], lengths[order]
-        same = rows[1:] == rows[:-1]
-        keep = np.concatenate([[True], ~same.all(axis=1)])
-        rows, lengths, same = rows[keep], lengths[keep], same[keep[1:]]
-        n = len(rows)
-        lcp = np.concatenate([[-1], np.argmin(same, axis=1) if same.shape[0] else np.zeros(0, np.int64)])
-    else:
-        rows, lengths, n = rows[:1], lengths[:1], 1
-        lcp = np.array([-1])
-    depth = np.arange(width + 1)[None, :]
-    # new[i, d]: word i starts a new prefix-tree node at depth d
-    new = (depth <= lengths[:, None]) & (depth > lcp[:, None])
-    # node ids, depth-major so that ids grow with i inside a column; forward-fill along the words
-    ids_t = np.cumsum(new.T.ravel(), dtype=np.int32).reshape(width + 1, n) - 1
-    node_t = np.maximum.accumulate(np.where(new.T, ids_t, -1), axis=1)
-    del ids_t
-    n_nodes = int(new.sum())
-    # height of a node: longest remaining word below it (max length over its contiguous rows, minus depth)
-    height = np.empty(n_nodes, dtype=np.int32)
-    for d in range(width + 1):
-        starts = np.flatnonzero(new[:, d])
-        if len(starts):
-            height[node_t[d, starts]] = np.maximum.reduceat(lengths, starts) - d
+    lcp = np.zeros(n, dtype=np.int64)
+    if n < 2:
+        return lcp
+    span = np.minimum(lengths[1:], lengths[:-1])
+    total = int(span.sum())
+    if not total:
+        return lcp
+    pair = np.repeat(np.arange(1, n), span)
+    offset = np.arange(total) - np.repeat(np.cumsum(span) - span, span)
+    differ = flat[starts[pair - 1] + offset] != flat[starts[pair] + offset]
+    lcp[1:] = span
+    first = np.flatnonzero(differ)
+    if len(first):
+        pairs, at = np.unique(pair[first], return_index=True)   # each pair's first difference
+        lcp[pairs] = offset[first[at]]
+    return lcp
+
+
+def _prefix_nodes(lengths: np.ndarray, lcp: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """For sorted strings with these lengths and common prefixes: the prefix-tree node of every position
+    (string i, depth d in 1..lengths[i]; string after string) and whether the position creates its node.
+
+    Position (i, d) creates a node when d > lcp[i]; otherwise its node is that of (i-1, d). Nodes are
+    numbered 1, 2, … in the order they are created (0 is the root). The creator of (i, d) is the last
+    string j ≤ i that created depth d, found for all positions at once by a running maximum over the
+    positions grouped by depth."""
+    n = len(lengths)
+    total = int(lengths.sum())
+    owner = np.repeat(np.arange(n, dtype=np.int64), lengths)
+    begin = np.cumsum(lengths) - lengths
+    depth = np.arange(total, dtype=np.int64) - np.repeat(begin, lengths) + 1
+    creates = depth > lcp[owner]
+    created_id = np.cumsum(creates)                      # at a creating position: its node
+    by_depth = _stable_order(depth)                      # grouped by depth, strings in order within
+    mark = np.where(creates, depth * (n + 1) + owner, -1)[by_depth]
+    creator = np.maximum.accumulate(mark) % (n + 1)      # a depth's first position always creates
+    node = np.empty(total, dtype=np.int64)
+    node[by_depth] = created_id[begin[creator] + depth[by_depth] - 1]
+    return node, creates
+
+
+def _prefix_tree(flat: np.ndarray, lengths: np.ndarray, k: int) -> _Tree:
+    """The prefix tree of the words, in time and memory linear in their total length whatever their shape
+    (sorting aside: Python's sort of the words' bytes)."""
+    starts = np.cumsum(lengths) - lengths
+    order = _sorted_strings(flat, starts, lengths, k)
+    lengths, starts = lengths[order], starts[order]
+    symbols = flat[np.repeat(starts - np.cumsum(lengths) + lengths, lengths) + np.arange(int(lengths.sum()))]
+    begin = np.cumsum(lengths) - lengths
+    lcp = _common_prefixes(symbols, begin, lengths)
+    node, creates = _prefix_nodes(lengths, lcp)
+    n_nodes = int(creates.sum()) + 1
+    parent = np.zeros(n_nodes, dtype=np.int64)
+    symbol = np.zeros(n_nodes, dtype=np.int64)
+    at = np.flatnonzero(creates)
+    first_of_word = np.zeros(len(node), dtype=bool)
+    first_of_word[begin[lengths > 0]] = True
+    parent[node[at]] = np.where(first_of_word[at], 0, node[np.maximum(at - 1, 0)])
+    symbol[node[at]] = symbols[at]
     final = np.zeros(n_nodes, dtype=bool)
-    final[node_t[lengths, np.arange(n)]] = True
-    # edges parent -sym-> child, one per non-root node, in (depth, word) order: that is (parent, sym) order,
-    # since parents are numbered depth-major in word order and the words are sorted
-    ci, cd = np.nonzero(new[:, 1:].T)
-    return {"final": final, "height": height, "width": np.array(width),
-            "child": node_t[ci + 1, cd], "parent": node_t[ci, cd], "sym": rows[cd, ci]}
+    ends = lengths > 0
+    final[node[(begin + lengths - 1)[ends]]] = True
+    final[0] = bool((~ends).any())
+    return _Tree(parent, symbol, final)
+
+
+def _minimize_tree(tree: _Tree, alphabet: Sequence[str]) -> Dfa:
+    """The canonical trim minimal DFA of the finite language of a prefix tree.
+
+    Two nodes are equivalent when they agree on finality and, symbol by symbol, on the class of their
+    children (Revuz's bottom-up merging). Done level by level of height it costs one numpy pass per level —
+    a million levels for one demonstration of a million symbols — so unary chains are taken out first. A
+    *chain node* is neither final nor branching; its only child is the next node, and its right language is
+    its string down to the first other node X, followed by X's. Two chain nodes are therefore equivalent
+    exactly when these strings and the classes of their X are: the strings are numbered at once as the
+    nodes of the prefix tree of the chains' reversed strings. What remains, the other nodes joined by
+    edges labelled (symbol, chain string), is at most √(2·symbols) levels high (each level costs a word as
+    long as its depth), and is merged level by level as before.
+    """
+    parent, symbol, final = tree
+    n = len(final)
+    k = max(len(alphabet), 1)
+    degree = np.bincount(parent[1:], minlength=n)
+    kept = final | (degree != 1)
+    kept[0] = True
+    kept_ids = np.flatnonzero(kept)
+    bottom = kept_ids[np.searchsorted(kept_ids, np.arange(n))]   # the first kept node at or after each node
+    chain = ~kept
+    # chain strings: a chain runs from a node whose parent is kept down to the kept node after it
+    tops = np.flatnonzero(chain & kept[parent])
+    strid = np.full(n, -1, dtype=np.int64)
+    n_strings = 0
+    if len(tops):
+        ends = bottom[tops]
+        lengths = ends - tops                                # symbols of nodes top+1 … end
+        reversed_symbols = symbol[::-1]
+        starts = (n - 1) - ends                              # the reversed string begins at the end node
+        order = _sorted_strings(reversed_symbols, starts, lengths, k)
+        lengths_s, starts_s = lengths[order], starts[order]
+        rev = reversed_symbols[np.repeat(starts_s - np.cumsum(lengths_s) + lengths_s, lengths_s)
+                               + np.arange(int(lengths_s.sum()))]
+        begin = np.cumsum(lengths_s) - lengths_s
+        lcp = _common_prefixes(rev, begin, lengths_s)
+        node, _ = _prefix_nodes(lengths_s, lcp)
+        n_strings = int(node.max()) + 1 if len(node) else 0
+        # chain node u of chain c reads the reversed string's prefix of length end - u
+        members = np.flatnonzero(chain)
+        rank = np.empty(len(tops), dtype=np.int64)
+        rank[order] = np.arange(len(tops))
+        chain_of = np.searchsorted(tops, members, side="right") - 1
+        strid[members] = node[begin[rank[chain_of]] + (bottom[members] - members) - 1]
+    # the kept nodes, as a tree whose edges are labelled (symbol, chain string) and lead to kept nodes
+    index = np.cumsum(kept) - 1
+    child = np.arange(1, n)
+    from_kept = kept[parent[1:]]
+    child = child[from_kept]
+    by_parent = _stable_order(parent[child])                 # children in symbol order within a parent
+    child = child[by_parent]
+    label = symbol[child] * (n_strings + 1) + np.where(kept[child], 0, strid[child] + 1)
+    e_parent, e_child = index[parent[child]], index[bottom[child]]
+    m = len(kept_ids)
+    height = [0] * m
+    for p, c in zip(e_parent[::-1].tolist(), e_child[::-1].tolist()):   # children are numbered after parents
+        if height[c] + 1 > height[p]:
+            height[p] = height[c] + 1
+    height_a = np.array(height, dtype=np.int64)
+    compressed = {"final": final[kept_ids], "height": height_a, "width": np.array(int(height_a.max())),
+                  "parent": e_parent, "sym": label, "child": e_child}
+    kept_cls = _classes(compressed, k * (n_strings + 1))
+    n_kept_classes = int(kept_cls.max()) + 1
+    cls = np.empty(n, dtype=np.int64)
+    cls[kept_ids] = kept_cls
+    members = np.flatnonzero(chain)
+    if len(members):
+        cls[members] = n_kept_classes + _intern(strid[members], kept_cls[index[bottom[members]]])
+    return _quotient(parent, symbol, final, cls, alphabet)
 
 
 def _classes(tree: dict[str, np.ndarray], k: int) -> np.ndarray:
@@ -197,21 +329,20 @@ def _classes(tree: dict[str, np.ndarray], k: int) -> np.ndarray:
     return cls
 
 
-def _quotient(tree: dict[str, np.ndarray], cls: np.ndarray, alphabet: Sequence[str]) -> Dfa:
-    """One state per class with the edges of its first node. Classes are renumbered in the order of those
-    nodes, so the quotient's edges (taken in node order) are already sorted for the CSR arrays."""
-    parent, sym, child, final = tree["parent"], tree["sym"], tree["child"], tree["final"]
-    n_nodes = len(final)
+def _quotient(parent: np.ndarray, symbol: np.ndarray, final: np.ndarray, cls: np.ndarray,
+              alphabet: Sequence[str]) -> Dfa:
+    """One state per class with the edges of its first node, canonically numbered. States are numbered in
+    the order of their first nodes, and a node's children come in symbol order, so the edges taken parent
+    by parent are already in the order of the CSR arrays."""
+    n = len(final)
     base = int(cls.max()) + 1
     first_node = np.empty(base, dtype=np.int64)
-    first_node[cls[::-1]] = np.arange(n_nodes - 1, -1, -1)  # reversed scatter: the first node wins
-    is_rep = np.zeros(n_nodes, dtype=bool)
+    first_node[cls[::-1]] = np.arange(n - 1, -1, -1)  # reversed scatter: the first node wins
+    is_rep = np.zeros(n, dtype=bool)
     is_rep[first_node] = True
-    state = (np.cumsum(is_rep, dtype=np.int32) - 1)[first_node][cls]  # per node: its class's state
-    mask = is_rep[parent]
-    counts = np.bincount(state[parent[mask]], minlength=base)
-    offsets = np.zeros(base + 1, dtype=np.int64)
-    np.cumsum(counts, out=offsets[1:])
-    quotient = Dfa(tuple(alphabet), int(state[0]), final[np.flatnonzero(is_rep)], offsets,
-                   sym[mask].astype(np.int32), state[child[mask]].astype(np.int32))
+    state = (np.cumsum(is_rep) - 1)[first_node][cls]  # per node: its class's state
+    child = np.flatnonzero(is_rep[parent[1:]]) + 1
+    child = child[_stable_order(parent[child])]
+    quotient = Dfa.from_arrays(tuple(alphabet), int(state[0]), final[np.flatnonzero(is_rep)], state[parent[child]],
+                               symbol[child].astype(np.int32), state[child].astype(np.int32))
     return canonical(quotient, trim=False)  # every class is reachable and reaches a final state

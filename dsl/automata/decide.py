@@ -10,8 +10,6 @@ from collections import deque
 from typing import Callable, Iterator
 
 import numpy as np
-from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import connected_components
 
 from dsl.automata.fa import Dfa, Word
 from dsl.automata.minimization import canonical
@@ -89,7 +87,11 @@ def equivalent(a: Automaton, b: Automaton) -> tuple[bool, Word | None]:
 
 def is_finite(a: Automaton) -> bool:
     """True when the language is finite: the trim automaton has no cycle (no self-loop, and as many
-    strongly connected components as states; scipy's linear-time components)."""
+    strongly connected components as states; scipy's linear-time components, imported here: scipy.sparse
+    takes half a second to import, which every command that loads this module would pay)."""
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import connected_components
+
     dfa = canonical(as_dfa(a))
     n = dfa.n_states
     src = np.repeat(np.arange(n), np.diff(dfa.offsets))

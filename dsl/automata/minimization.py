@@ -29,37 +29,59 @@ def reverse(automaton: Dfa | Nfa) -> Nfa:
 
 
 _THIN = 64
-"""Frontiers of fewer states are expanded in Python, wider ones with numpy: a numpy step costs tens of
-microseconds whatever its size, so a chain of n states (one state per layer) would cost n of them."""
+"""While fewer states than this wait in the queue, they are expanded one by one in Python; more, all at
+once with numpy. A numpy step costs tens of microseconds whatever its size, so a chain of n states (one
+state waiting at a time) would cost n of them."""
 
 
 def _search(offsets: np.ndarray, targets: np.ndarray, sources: Sequence[int], allowed: np.ndarray | None,
             n: int) -> np.ndarray:
-    """The states reachable from `sources` (through states where `allowed`), breadth first: each layer in
-    the order of its states' edges (CSR order), each state where it first occurs."""
+    """The states reachable from `sources` (through states where `allowed`) in breadth-first order: the
+    order of a FIFO queue, each state's edges in CSR order, each state where it is first reached.
+
+    While the queue is short, states are expanded one by one in Python (reading rows from the arrays, or,
+    once that has been done for long, from lists of them); a long queue is expanded all at once in numpy.
+    Either way each state costs O(1) plus its edges."""
     seen_bytes = bytearray(n)
     seen = np.frombuffer(seen_bytes, dtype=np.bool_)  # one buffer, seen from Python and numpy alike
+    queue: list[int] = []
     for q in sources:
-        seen_bytes[q] = 1
-    chunks: list[np.ndarray] = [np.asarray(sources, dtype=np.int64)]
-    frontier: list[int] | np.ndarray = list(sources)
+        if not seen_bytes[q]:
+            seen_bytes[q] = 1
+            queue.append(q)
+    chunks: list[np.ndarray] = []
+    frontier: np.ndarray | None = None
+    recorded = 0                 # queue[:recorded] are already in chunks
     lists = position = None
-    while len(frontier):
-        if len(frontier) < _THIN:
-            if lists is None:
-                lists = (offsets.tolist(), targets.tolist(), None if allowed is None else allowed.tolist())
-            off, tg, ok = lists
-            layer = []
-            for q in (frontier.tolist() if isinstance(frontier, np.ndarray) else frontier):
-                for t in tg[off[q]:off[q + 1]]:
-                    if not seen_bytes[t] and (ok is None or ok[t]):
-                        seen_bytes[t] = 1
-                        layer.append(t)
-            frontier = layer
-            if layer:
-                chunks.append(np.array(layer, dtype=np.int64))
+    patience = len(targets) // 64 + 64   # Python-mode states before the arrays are worth converting
+    while True:
+        if frontier is None:     # Python mode on queue[head:]
+            head = 0
+            while head < len(queue) and len(queue) - head < _THIN:
+                q = queue[head]
+                head += 1
+                if lists is None:
+                    patience -= 1
+                    if patience < 0:
+                        lists = (offsets.tolist(), targets.tolist(), None if allowed is None else allowed.tolist())
+                if lists is None:
+                    row = targets[offsets[q]:offsets[q + 1]].tolist()
+                    ok = None if allowed is None else allowed[row].tolist() if row else []
+                    for i, t in enumerate(row):
+                        if not seen_bytes[t] and (ok is None or ok[i]):
+                            seen_bytes[t] = 1
+                            queue.append(t)
+                else:
+                    off, tg, allowed_list = lists
+                    for t in tg[off[q]:off[q + 1]]:
+                        if not seen_bytes[t] and (allowed_list is None or allowed_list[t]):
+                            seen_bytes[t] = 1
+                            queue.append(t)
+            chunks.append(np.array(queue[recorded:], dtype=np.int64))
+            if head == len(queue):
+                break
+            frontier = np.array(queue[head:], dtype=np.int64)
             continue
-        frontier = np.asarray(frontier, dtype=np.int64)
         idx, _ = _segments(offsets, frontier)     # the frontier's edges, state by state, in CSR order
         cand = targets[idx].astype(np.int64)
         if allowed is not None:
@@ -74,7 +96,9 @@ def _search(offsets: np.ndarray, targets: np.ndarray, sources: Sequence[int], al
         frontier = cand[position[cand] == np.arange(len(cand))]
         seen[frontier] = True
         chunks.append(frontier)
-    return np.concatenate(chunks)
+        if len(frontier) < _THIN:
+            queue, recorded, frontier = frontier.tolist(), len(frontier), None
+    return np.concatenate(chunks) if chunks else np.zeros(0, dtype=np.int64)
 
 
 def _reachable_order(dfa: Dfa, keep: np.ndarray | None = None) -> np.ndarray:
