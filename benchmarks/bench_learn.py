@@ -15,7 +15,14 @@ All three must agree on the number of states. Peak memory by `tracemalloc` in a 
 the median of 3 runs (1 for the slow outside libraries at the largest N), wall clock and, for ours, CPU
 time too (the reference machine is shared, so wall clock includes waiting for a core).
 
-Run: ``python benchmarks/bench_learn.py`` (``--quick`` for N ≤ 1,000).
+Then **the shape of the sample**: the same total of S symbols (S = 125,000 × 1, 2, 4, 8) as one
+demonstration, as S/50 demonstrations of 50, and as one demonstration of S/2 symbols beside S/100 of 50
+(a padded N × longest matrix would be S²/200 cells). Timed (CPU): `dsl.learn.read_sample` and
+`dsl.learn.learn` (method ``acyclic``); automata-lib's ``from_finite_language`` on the same words in its own
+process, stopped after ``OUTSIDE_LIMIT`` seconds; the fitted growth exponent per shape; the `tracemalloc` peak
+of reading and learning the largest single demonstration.
+
+Run: ``python benchmarks/bench_learn.py`` (``--quick`` for N ≤ 1,000 and S ≤ 250,000).
 """
 from __future__ import annotations
 
@@ -28,12 +35,16 @@ import tracemalloc
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from dsl.automata import from_strings  # noqa: E402
-from dsl.learn import read_sample  # noqa: E402
+from dsl.learn import learn, read_sample  # noqa: E402
+from growth import DOUBLINGS, cpu, exponent, fitted_exponent, limited, show  # noqa: E402
 
 LENGTH = 50
 SYMBOLS = [f"1.{i % 4}-0→0.{i // 4}-{i % 3}" for i in range(20)]
+OUTSIDE_LIMIT = 60.0
+"""Seconds one automata-lib run of the shape table may take before it is stopped."""
 PYFORMLANG_MAX = 100
 """pyformlang is run up to this many demonstrations (its minimize() takes 20 s at 100 and is far beyond a benchmark run at 1,000)."""
 
@@ -134,7 +145,68 @@ def main(argv: list[str]) -> int:
             speedup = t_alib / t_ours
             print(f"{n:>7} {dfa.n_states:>8} | {t_ours:>16.3f}s {cpu_ours:>7.3f}s {t_inc:>10.3f}s {t_alib:>11.3f}s "
                   f"{t_pf:>9.3f}s | {speedup:>7.1f}× | {m_ours:>8.1f} {m_alib:>9.1f}", flush=True)
+        shapes_table(Path(tmp), DOUBLINGS[:2] if "--quick" in argv else DOUBLINGS, have_automata)
     return 0
+
+
+def shaped(total: int, shape: str, seed: int = 7) -> list[tuple[str, ...]]:
+    """`total` random symbols as one demonstration, as demonstrations of 50, or as one half-length
+    demonstration beside demonstrations of 50."""
+    rng = random.Random(seed)
+
+    def word(n: int) -> tuple[str, ...]:
+        return tuple(rng.choice(SYMBOLS) for _ in range(n))
+
+    if shape == "one line":
+        return [word(total)]
+    if shape == "lines of 50":
+        return [word(LENGTH) for _ in range(total // LENGTH)]
+    return [word(total // 2)] + [word(LENGTH) for _ in range(total // 2 // LENGTH)]
+
+
+def _automata_lib_states(words) -> int:
+    return len(automata_lib(words).states)
+
+
+def _read_and_learn(path: Path):
+    return learn(read_sample(path))
+
+
+def shapes_table(tmp: Path, factors, have_automata: bool) -> None:
+    print("\nThe shape of the sample: S symbols in all (CPU seconds; read = read_sample, learn = dsl.learn.learn)")
+    print(f"{'shape':>12} {'S':>9} {'lines':>6} {'states':>9} | {'read':>7} {'learn':>7} {'total':>7} | "
+          f"{'automata-lib':>12}")
+    largest = None
+    for shape in ("one line", "lines of 50", "one half + 50s"):
+        sizes, totals, theirs, stopped = [], [], [], False
+        for f in factors:
+            total = 125_000 * f
+            words = shaped(total, shape)
+            path = tmp / f"shape_{shape.replace(' ', '_')}_{total}.txt"
+            write_fig8_format(words, path)
+            t_read, sample = cpu(lambda: read_sample(path), 1)
+            t_learn, learned = cpu(lambda: learn(sample), 1)
+            assert learned.dfa == from_strings(words, method="incremental") if total <= 250_000 else True
+            t_alib = None
+            if have_automata and not stopped:
+                status, states, t_alib = limited(_automata_lib_states, (words,), OUTSIDE_LIMIT)
+                if status != "ok":
+                    stopped = True
+                    print(f"    automata-lib: {status}; larger sizes skipped")
+                else:
+                    assert states == learned.dfa.n_states, (states, learned.dfa.n_states)
+            sizes.append(total)
+            totals.append(t_read + t_learn)
+            theirs.append(t_alib)
+            print(f"{shape:>12} {total:>9} {len(words):>6} {learned.dfa.n_states:>9} | {show(t_read, 7)} "
+                  f"{show(t_learn, 7)} {show(t_read + t_learn, 7)} | {show(t_alib, 12)}", flush=True)
+            if shape == "one line":
+                largest = path
+        print(f"growth exponent ({shape}): ours {exponent(fitted_exponent(sizes, totals))}, "
+              f"automata-lib {exponent(fitted_exponent(sizes, theirs))}")
+    if largest is not None:
+        print(f"peak memory (tracemalloc) reading and learning {largest.name}: "
+              f"{peak_memory(lambda: _read_and_learn(largest)):.0f} MiB")
 
 
 if __name__ == "__main__":

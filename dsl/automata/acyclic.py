@@ -186,7 +186,9 @@ def _prefix_nodes(lengths: np.ndarray, lcp: np.ndarray) -> tuple[np.ndarray, np.
     created_id = np.cumsum(creates)                      # at a creating position: its node
     by_depth = _stable_order(depth)                      # grouped by depth, strings in order within
     mark = np.where(creates, depth * (n + 1) + owner, -1)[by_depth]
+    del owner
     creator = np.maximum.accumulate(mark) % (n + 1)      # a depth's first position always creates
+    del mark
     node = np.empty(total, dtype=np.int64)
     node[by_depth] = created_id[begin[creator] + depth[by_depth] - 1]
     return node, creates
@@ -217,6 +219,40 @@ def _prefix_tree(flat: np.ndarray, lengths: np.ndarray, k: int) -> _Tree:
     return _Tree(parent, symbol, final)
 
 
+def _chain_strings(symbol: np.ndarray, parent: np.ndarray, kept: np.ndarray, bottom: np.ndarray,
+                   k: int) -> tuple[np.ndarray, int]:
+    """For each chain node, the number of its string (the symbols from it down to the next kept node;
+    -1 for kept nodes), equal numbers for equal strings; and how many numbers there are.
+
+    A chain runs from a node whose parent is kept down to the kept node after it; a node's string is a
+    suffix of its chain's, so the strings are the prefixes of the chains' reversed strings: the nodes of
+    their prefix tree."""
+    n = len(symbol)
+    strid = np.full(n, -1, dtype=np.int64)
+    chain = ~kept
+    tops = np.flatnonzero(chain & kept[parent])
+    if not len(tops):
+        return strid, 0
+    ends = bottom[tops]
+    lengths = ends - tops                                # symbols of nodes top+1 … end
+    reversed_symbols = symbol[::-1]
+    starts = (n - 1) - ends                              # the reversed string begins at the end node
+    order = _sorted_strings(reversed_symbols, starts, lengths, k)
+    lengths, starts = lengths[order], starts[order]
+    rev = reversed_symbols[np.repeat(starts - np.cumsum(lengths) + lengths, lengths)
+                           + np.arange(int(lengths.sum()))]
+    begin = np.cumsum(lengths) - lengths
+    node, _ = _prefix_nodes(lengths, _common_prefixes(rev, begin, lengths))
+    del rev
+    # chain node u of chain c reads the reversed string's prefix of length bottom[u] - u
+    members = np.flatnonzero(chain)
+    rank = np.empty(len(tops), dtype=np.int64)
+    rank[order] = np.arange(len(tops))
+    chain_of = np.searchsorted(tops, members, side="right") - 1
+    strid[members] = node[begin[rank[chain_of]] + (bottom[members] - members) - 1]
+    return strid, int(node.max()) + 1
+
+
 def _minimize_tree(tree: _Tree, alphabet: Sequence[str]) -> Dfa:
     """The canonical trim minimal DFA of the finite language of a prefix tree.
 
@@ -238,55 +274,36 @@ def _minimize_tree(tree: _Tree, alphabet: Sequence[str]) -> Dfa:
     kept[0] = True
     kept_ids = np.flatnonzero(kept)
     bottom = kept_ids[np.searchsorted(kept_ids, np.arange(n))]   # the first kept node at or after each node
-    chain = ~kept
-    # chain strings: a chain runs from a node whose parent is kept down to the kept node after it
-    tops = np.flatnonzero(chain & kept[parent])
-    strid = np.full(n, -1, dtype=np.int64)
-    n_strings = 0
-    if len(tops):
-        ends = bottom[tops]
-        lengths = ends - tops                                # symbols of nodes top+1 … end
-        reversed_symbols = symbol[::-1]
-        starts = (n - 1) - ends                              # the reversed string begins at the end node
-        order = _sorted_strings(reversed_symbols, starts, lengths, k)
-        lengths_s, starts_s = lengths[order], starts[order]
-        rev = reversed_symbols[np.repeat(starts_s - np.cumsum(lengths_s) + lengths_s, lengths_s)
-                               + np.arange(int(lengths_s.sum()))]
-        begin = np.cumsum(lengths_s) - lengths_s
-        lcp = _common_prefixes(rev, begin, lengths_s)
-        node, _ = _prefix_nodes(lengths_s, lcp)
-        n_strings = int(node.max()) + 1 if len(node) else 0
-        # chain node u of chain c reads the reversed string's prefix of length end - u
-        members = np.flatnonzero(chain)
-        rank = np.empty(len(tops), dtype=np.int64)
-        rank[order] = np.arange(len(tops))
-        chain_of = np.searchsorted(tops, members, side="right") - 1
-        strid[members] = node[begin[rank[chain_of]] + (bottom[members] - members) - 1]
-    # the kept nodes, as a tree whose edges are labelled (symbol, chain string) and lead to kept nodes
+    strid, n_strings = _chain_strings(symbol, parent, kept, bottom, k)
     index = np.cumsum(kept) - 1
-    child = np.arange(1, n)
-    from_kept = kept[parent[1:]]
-    child = child[from_kept]
-    by_parent = _stable_order(parent[child])                 # children in symbol order within a parent
-    child = child[by_parent]
-    label = symbol[child] * (n_strings + 1) + np.where(kept[child], 0, strid[child] + 1)
-    e_parent, e_child = index[parent[child]], index[bottom[child]]
-    m = len(kept_ids)
-    height = [0] * m
-    for p, c in zip(e_parent[::-1].tolist(), e_child[::-1].tolist()):   # children are numbered after parents
-        if height[c] + 1 > height[p]:
-            height[p] = height[c] + 1
-    height_a = np.array(height, dtype=np.int64)
-    compressed = {"final": final[kept_ids], "height": height_a, "width": np.array(int(height_a.max())),
-                  "parent": e_parent, "sym": label, "child": e_child}
-    kept_cls = _classes(compressed, k * (n_strings + 1))
+    kept_cls = _kept_classes(parent, symbol, final, kept, index, bottom, strid, n_strings, k)
     n_kept_classes = int(kept_cls.max()) + 1
     cls = np.empty(n, dtype=np.int64)
     cls[kept_ids] = kept_cls
-    members = np.flatnonzero(chain)
+    members = np.flatnonzero(~kept)
     if len(members):
         cls[members] = n_kept_classes + _intern(strid[members], kept_cls[index[bottom[members]]])
     return _quotient(parent, symbol, final, cls, alphabet)
+
+
+def _kept_classes(parent: np.ndarray, symbol: np.ndarray, final: np.ndarray, kept: np.ndarray,
+                  index: np.ndarray, bottom: np.ndarray, strid: np.ndarray, n_strings: int, k: int) -> np.ndarray:
+    """The classes of the kept nodes (by their number `index`), merged level by level of height in the tree
+    whose edges lead from a kept node through its chain, if any, to the next kept node, labelled by the
+    first symbol and the chain's string."""
+    child = np.arange(1, len(parent))
+    child = child[kept[parent[1:]]]
+    child = child[_stable_order(parent[child])]              # children in symbol order within a parent
+    label = symbol[child] * (n_strings + 1) + np.where(kept[child], 0, strid[child] + 1)
+    e_parent, e_child = index[parent[child]], index[bottom[child]]
+    height = [0] * (int(index[-1]) + 1)
+    for p, c in zip(e_parent[::-1].tolist(), e_child[::-1].tolist()):   # children are numbered after parents
+        if height[c] + 1 > height[p]:
+            height[p] = height[c] + 1
+    heights = np.array(height, dtype=np.int64)
+    compressed = {"final": final[kept], "height": heights, "width": np.array(int(heights.max())),
+                  "parent": e_parent, "sym": label, "child": e_child}
+    return _classes(compressed, k * (n_strings + 1))
 
 
 def _classes(tree: dict[str, np.ndarray], k: int) -> np.ndarray:
