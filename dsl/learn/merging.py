@@ -33,22 +33,35 @@ class _Tree:
 
 
 def prefix_tree(positive: list[Word], negative: list[Word] = ()) -> _Tree:
-    """Nodes numbered in length-lexicographic order of their prefixes (breadth first by sorted symbol)."""
-    words = sorted(set(positive) | set(negative), key=lambda w: (len(w), w))
-    prefixes = {w[:i] for w in words for i in range(len(w) + 1)} | {()}
-    ordered = sorted(prefixes, key=lambda w: (len(w), w))
-    index = {w: i for i, w in enumerate(ordered)}
-    trans: list[dict[str, int]] = [{} for _ in ordered]
-    for w, i in index.items():
-        if w:
-            trans[index[w[:-1]]][w[-1]] = i
-    label = [UNKNOWN] * len(ordered)
+    """Nodes numbered in length-lexicographic order of their prefixes (breadth first by sorted symbol).
+
+    Built by walking each word down a trie and numbering the trie breadth first: time linear in the
+    symbols (times the log of a node's branching), whatever the words' lengths."""
+    children: list[dict[str, int]] = [{}]
+    ends: dict[Word, int] = {}
+    for w in dict.fromkeys([*positive, *negative]):
+        node = 0
+        for s in w:
+            nxt = children[node].get(s)
+            if nxt is None:
+                nxt = children[node][s] = len(children)
+                children.append({})
+            node = nxt
+        ends[w] = node
+    order = [0]
+    renumber = {0: 0}
+    for node in order:  # breadth first, symbols ascending: length-lexicographic order of the prefixes
+        for s in sorted(children[node]):
+            renumber[children[node][s]] = len(order)
+            order.append(children[node][s])
+    trans: list[dict[str, int]] = [{s: renumber[d] for s, d in sorted(children[q].items())} for q in order]
+    label = [UNKNOWN] * len(order)
     for w in negative:
-        label[index[w]] = REJECT
+        label[renumber[ends[w]]] = REJECT
     for w in positive:
-        if label[index[w]] == REJECT:
+        if label[renumber[ends[w]]] == REJECT:
             raise ValueError(f"demonstration {' '.join(w) or 'ε'} is both positive and negative")
-        label[index[w]] = ACCEPT
+        label[renumber[ends[w]]] = ACCEPT
     return _Tree(trans, label)
 
 
