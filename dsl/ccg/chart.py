@@ -186,9 +186,10 @@ def too_many_derivations(total: int, limit: int) -> LimitExceeded:
                          f"pass --max-derivations {total} to list them all", code="E612")
 
 
-def _first(root: Entry, forbidden: frozenset[str], memo: dict) -> Derivation:
-    """The derivation through the first allowed backpointer of each entry, built bottom-up on an explicit
-    stack (a derivation can be deeper than Python's recursion limit)."""
+def _bottom_up(root: Entry, forbidden: frozenset[str], memo: dict, needs, make):
+    """``memo[(id(entry), f)]`` for `root` and all it depends on, dependencies first, on an explicit stack
+    (a derivation can be deeper than Python's recursion limit): `needs(entry, f)` lists the (child,
+    forbidden) pairs whose values ``make(entry, f)`` reads from `memo`."""
     stack = [(root, forbidden)]
     while stack:
         entry, f = stack[-1]
@@ -196,42 +197,50 @@ def _first(root: Entry, forbidden: frozenset[str], memo: dict) -> Derivation:
         if key in memo:
             stack.pop()
             continue
-        back = next(b for b in entry.backs if b.kind not in f)
-        parts = list(zip(back.children, back.forbids))
-        missing = [(c, cf) for c, cf in parts if (id(c), cf) not in memo]
+        missing = [(c, cf) for c, cf in needs(entry, f) if (id(c), cf) not in memo]
         if missing:
             stack.extend(reversed(missing))
             continue
-        children = tuple(memo[(id(c), cf)] for c, cf in parts)
-        memo[key] = Derivation(back.rule, entry.category, entry.logical_form, entry.start, entry.end, children)
+        memo[key] = make(entry, f)
         stack.pop()
     return memo[(id(root), forbidden)]
 
 
+def _first(root: Entry, forbidden: frozenset[str], memo: dict) -> Derivation:
+    """The derivation through the first allowed backpointer of each entry."""
+    def first_back(entry: Entry, f: frozenset[str]) -> _Back:
+        return next(b for b in entry.backs if b.kind not in f)
+
+    def needs(entry: Entry, f: frozenset[str]):
+        back = first_back(entry, f)
+        return zip(back.children, back.forbids)
+
+    def make(entry: Entry, f: frozenset[str]) -> Derivation:
+        back = first_back(entry, f)
+        children = tuple(memo[(id(c), cf)] for c, cf in zip(back.children, back.forbids))
+        return Derivation(back.rule, entry.category, entry.logical_form, entry.start, entry.end, children)
+
+    return _bottom_up(root, forbidden, memo, needs, make)
+
+
 def _count(root: Entry, forbidden: frozenset[str], memo: dict) -> int:
-    """Normal-form derivations of `root` (the sum over allowed backpointers of the products of the
-    children's counts), bottom-up on an explicit stack."""
-    stack = [(root, forbidden)]
-    while stack:
-        entry, f = stack[-1]
-        key = (id(entry), f)
-        if key in memo:
-            stack.pop()
-            continue
-        backs = [b for b in entry.backs if b.kind not in f]
-        missing = [(c, cf) for b in backs for c, cf in zip(b.children, b.forbids) if (id(c), cf) not in memo]
-        if missing:
-            stack.extend(missing)
-            continue
+    """Normal-form derivations of `root`: the sum over allowed backpointers of the products of the
+    children's counts."""
+    def needs(entry: Entry, f: frozenset[str]):
+        return [(c, cf) for b in entry.backs if b.kind not in f for c, cf in zip(b.children, b.forbids)]
+
+    def make(entry: Entry, f: frozenset[str]) -> int:
         total = 0
-        for back in backs:
+        for back in entry.backs:
+            if back.kind in f:
+                continue
             product = 1
             for child, cf in zip(back.children, back.forbids):
                 product *= memo[(id(child), cf)]
             total += product
-        memo[key] = total
-        stack.pop()
-    return memo[(id(root), forbidden)]
+        return total
+
+    return _bottom_up(root, forbidden, memo, needs, make)
 
 
 def postorder(d: Derivation) -> list[Derivation]:
