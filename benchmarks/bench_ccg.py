@@ -190,9 +190,9 @@ def coordinated(clauses: int) -> str:
 def coordination_table(args) -> None:
     domain = dsl.load(grammars.path("tabletop.mg"))
     print("\nA coordinated command: c clauses joined by 'then' (CPU seconds)")
-    print(f"{'c':>3} {'words':>5} | {'items':>6} {'LFs':>3} {'derivations':>22} | {'parse_chart':>11} "
-          f"{'parse_command':>13} | {'whole-term LFs':>14} | {'NLTK':>9}  status")
-    sizes, columns = [], {"parse_chart": [], "parse_command": [], "whole-term": []}
+    print(f"{'c':>3} {'words':>5} | {'items':>6} {'combinations':>12} {'LFs':>3} {'derivations':>22} | "
+          f"{'parse_chart':>11} {'µs/comb.':>8} {'parse_command':>13} | {'whole-term LFs':>14} | {'NLTK':>9}  status")
+    sizes, work, columns = [], [], {"parse_chart": [], "parse_command": [], "whole-term": []}
     reference_stopped = nltk_stopped = False
     for f in DOUBLINGS:
         c = 5 * f
@@ -214,11 +214,15 @@ def coordination_table(args) -> None:
         sizes.append(words)
         for name, t in (("parse_chart", t_chart), ("parse_command", t_command), ("whole-term", t_ref)):
             columns[name].append(t)
-        print(f"{c:>3} {words:>5} | {chart.forest.items:>6} {len(chart.readings):>3} {chart.readings[0][2]:>22} | "
-              f"{show(t_chart, 11)} {show(t_command, 13)} | {show(t_ref, 14)} | {show(nltk_seconds)}  {status}",
-              flush=True)
+        combinations = sum(len(e.backs) for cell in chart.forest.cells.values() for e in cell.values())
+        work.append(combinations)
+        print(f"{c:>3} {words:>5} | {chart.forest.items:>6} {combinations:>12} {len(chart.readings):>3} "
+              f"{chart.readings[0][2]:>22} | {show(t_chart, 11)} {t_chart / combinations * 1e6:>8.1f} "
+              f"{show(t_command, 13)} | {show(t_ref, 14)} | {show(nltk_seconds)}  {status}", flush=True)
     print("growth exponent in the words: " + ", ".join(f"{name} {exponent(fitted_exponent(sizes, ts))}"
-                                                       for name, ts in columns.items()))
+                                                       for name, ts in columns.items())
+          + f"; in the combinations (backpointers): parse_chart "
+            f"{exponent(fitted_exponent(work, columns['parse_chart']))}")
 
 
 def _whole_term_chart(domain, text: str) -> int:
