@@ -190,19 +190,17 @@ def _bottom_up(root: Entry, forbidden: frozenset[str], memo: dict, needs, make):
     """``memo[(id(entry), f)]`` for `root` and all it depends on, dependencies first, on an explicit stack
     (a derivation can be deeper than Python's recursion limit): `needs(entry, f)` lists the (child,
     forbidden) pairs whose values ``make(entry, f)`` reads from `memo`."""
-    stack = [(root, forbidden)]
+    stack = [(root, forbidden, False)]
     while stack:
-        entry, f = stack[-1]
+        entry, f, ready = stack.pop()
         key = (id(entry), f)
         if key in memo:
-            stack.pop()
             continue
-        missing = [(c, cf) for c, cf in needs(entry, f) if (id(c), cf) not in memo]
-        if missing:
-            stack.extend(reversed(missing))
+        if ready:  # everything it needs was above it on the stack, so it is done
+            memo[key] = make(entry, f)
             continue
-        memo[key] = make(entry, f)
-        stack.pop()
+        stack.append((entry, f, True))
+        stack.extend((c, cf, False) for c, cf in reversed(list(needs(entry, f))) if (id(c), cf) not in memo)
     return memo[(id(root), forbidden)]
 
 
