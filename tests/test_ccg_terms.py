@@ -136,8 +136,9 @@ def test_equal_handles_exactly_for_equal_normal_forms(s, t):
 def test_combination_shapes(f, a, composition):
     store, named = TermStore(), NamedSemantics()
     f, a = normalize_lf(parse_term(f)), normalize_lf(parse_term(a))
-    for outcome in ([Outcome(parse_category("S"), 0, True)] if composition else
-                    [Outcome(parse_category("S"), 0)] + [Outcome(parse_category("S"), 0, False, i, 3) for i in range(3)]):
+    s = parse_category("S")
+    outcomes = [Outcome(s, 0, True)] if composition else [Outcome(s, 0)] + [Outcome(s, 0, False, i, 3) for i in range(3)]
+    for outcome in outcomes:
         got = store.term(store.combine(outcome, store.lexical(f), store.lexical(a)))
         assert got == named.combine(outcome, f, a)
 

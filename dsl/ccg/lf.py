@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import itertools
 import re
-from typing import Sequence
+from typing import Callable, Sequence
 
 from dsl.core import ASSOCIATIVE, App, BETA_STEP_LIMIT, Const, Lam, Term, Var, normalize_lf
 
@@ -295,7 +295,9 @@ class TermStore:
         return self._guarded(lambda: self.lam(self._app_node(self.var(0), (self._shift(a, 1, 0, {}),))),
                              lambda: normalize_lf(raise_term(self.term(a))))
 
-    def _guarded(self, fast, reference) -> int:
+    def _guarded(self, fast: Callable[[], int], reference: Callable[[], Term]) -> int:
+        """`fast()`, or where it runs past the step or recursion limit the node of `reference()` (the term
+        normalized whole, in normal order: its result, or its error)."""
         self._steps = 0
         try:
             return fast()

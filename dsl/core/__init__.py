@@ -12,7 +12,7 @@ Public names:
 - `DECLARATION_KEYWORDS`: the reserved words that start a top-level declaration
 - `Affordance`: The actions an object type affords (seed 000, Section V.D)
 - `App`: λ-term application ``fn(args…)``
-- `ASSOCIATIVE`: the connectives whose nesting is immaterial (``seq``, ``and``): ``seq(seq(a, b), c)`` is ``seq(a, b, c)``
+- `ASSOCIATIVE`: the connectives whose nesting is immaterial: ``seq(seq(a, b), c)`` is ``seq(a, b, c)``
 - `apply`: ``fn(args…)`` in canonical shape (flattened when the head is a name, curried otherwise)
 - `Assign`: a semantic rule's assignment ``target = expr``
 - `Atom`: a literal ``[not] p(a1, …)``
