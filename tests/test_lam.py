@@ -4,10 +4,10 @@ from __future__ import annotations
 import importlib
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from dsl.core.diagnostics import LimitExceeded
+from dsl.core.diagnostics import LimitExceeded, MgError
 from dsl.core.lam import (BETA_STEP_LIMIT, App, Const, Lam, Var, alpha_equal, apply, beta_normal, canonical,
                      flatten_apps, format_term, free_vars, is_beta_normal, names, normalize_lf, substitute)
 
@@ -84,7 +84,17 @@ def test_substitution_never_captures(t, name, value):
 @settings(max_examples=100, deadline=None)
 @given(terms(closed=False), st.sampled_from(("q", "x")), terms(closed=False, depth=2))
 def test_substitution_agrees_with_beta(t, name, value):
-    assert alpha_equal(beta_normal(substitute(t, name, value)), beta_normal(App(Lam(name, t), (value,))))
+    substituted, reduced = _normal(substitute(t, name, value)), _normal(App(Lam(name, t), (value,)))
+    assume(substituted is not None and reduced is not None)   # terms without a normal form (within the limit)
+    assert alpha_equal(substituted, reduced)
+
+
+def _normal(term):
+    """β-normal form, or None when normalization stops at its step limit (the term may have none)."""
+    try:
+        return beta_normal(term)
+    except MgError:
+        return None
 
 
 def test_closed_combinators_normal_forms():
