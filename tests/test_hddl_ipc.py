@@ -82,7 +82,9 @@ def test_malformed_ipc_plans_are_located_errors(text, line, needle):
     assert d.code == "E957" and d.span.file == "p.txt" and d.span.line == line and needle in d.message
 
 
-def test_repeated_subtasks_listed_out_of_order_are_matched_by_plan_order():
+def test_repeated_subtasks_listed_against_the_ordering_are_refused():
+    """The competition's verifier reads a method's subtasks in their listed order: ``-> m 2 1 0`` against
+    ``first < mid < second`` is refused by it, and so by our checker; ``0 1 2`` is accepted."""
     text = """(define (domain twice) (:predicates (a) (b))
       (:task t) (:method m :parameters () :task (t)
         :subtasks (and (first (step)) (mid (mark)) (second (step))) :ordering (and (< first mid) (< mid second)))
@@ -93,7 +95,8 @@ def test_repeated_subtasks_listed_out_of_order_are_matched_by_plan_order():
 
     imported = import_hddl(text, problem, "d.hddl", "p.hddl")
     found = plan(imported.domain, imported.domain.network)
-    ipc_text = format_ipc(found).replace("-> m 0 1 2", "-> m 2 1 0")
-    assert "-> m 2 1 0" in ipc_text
-    document = to_document(parse_ipc(ipc_text), imported.domain)
-    assert check_plan(imported.domain, document) == []
+    ipc_text = format_ipc(found)
+    assert "-> m 0 1 2" in ipc_text
+    assert check_plan(imported.domain, to_document(parse_ipc(ipc_text), imported.domain)) == []
+    tampered = ipc_text.replace("-> m 0 1 2", "-> m 2 1 0")
+    assert check_plan(imported.domain, to_document(parse_ipc(tampered), imported.domain))

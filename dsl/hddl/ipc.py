@@ -10,7 +10,8 @@
     <==
 
 `format_ipc(plan, hddl=…, hidden=…)` writes a `dsl.htn.Plan` (ids: actions 0…n−1 by plan step, compound tasks
-n, n+1, … in preorder; `hddl` maps `.mg` names to HDDL spellings; `hidden` actions, such as the goal action
+n, n+1, … in preorder; the root line and each method line list their tasks in the plan tree's order, which
+the plan checkers require to be consistent with every ``:ordering`` — the verifier reads them so; `hddl` maps `.mg` names to HDDL spellings; `hidden` actions, such as the goal action
 of an imported problem, are left out). `parse_ipc(text, file)` reads the format into an `IpcPlan` (E957 with
 file:line:col on malformed lines). `to_document(ipc, domain, …)` rebuilds the plan document of
 `mgc plan --format json` (subtask labels, bindings, and the state at which each method was applied, chosen
@@ -24,6 +25,7 @@ from typing import Callable, Iterable, Mapping
 from dsl.core import MgError, Span, error
 from dsl.core import Domain
 from dsl.core import TaskNetwork
+from dsl.htn import linear_order
 
 
 @dataclass(frozen=True)
@@ -221,14 +223,17 @@ def to_document(ipc: IpcPlan, domain: Domain, network: TaskNetwork | None = None
             raise bad(f"decomposition {d.id}: {d.method} is not a method of domain {domain.name}", d.line)
         args = tuple(rename(a) for a in d.args)
         binding = dict(zip(method.task_args, args))
-        # children tried in plan order, so that repeated subtasks (two `nop`s) match their ordering
-        free = sorted(d.children, key=lambda c: (first_step(c) is None, first_step(c) or 0))
-        picks = _assign(list(method.subtasks), free, binding, {p.name for p in method.params}, decomps, actions,
+        # the subtasks in an order consistent with the method's, matched to the children in their listed order, so
+        # that repeated subtasks (two `nop`s) get labels in the listed order (which the checker then checks)
+        by_label = {sub.label: sub for sub in method.subtasks}
+        subs = [by_label[l] for l in linear_order([sub.label for sub in method.subtasks], method.order)]
+        picks = _assign(subs, list(d.children), binding, {p.name for p in method.params}, decomps, actions,
                         position, rename)
         if picks is None:
             raise bad(f"decomposition {d.id}: its children {list(d.children)} are not the subtasks of "
                       f"{method.name} under one binding", d.line)
-        kids = [(sub.label, c) for sub, c in zip(method.subtasks, picks)]
+        listed = {c: k for k, c in enumerate(d.children)}
+        kids = sorted([(sub.label, c) for sub, c in zip(subs, picks)], key=lambda kid: listed[kid[1]])
         children, firsts, ats = [], [], []
         after = _closure(method.order)
         starts = {sub_label: first_step(child) for sub_label, child in kids}
@@ -254,11 +259,12 @@ def to_document(ipc: IpcPlan, domain: Domain, network: TaskNetwork | None = None
     tree: list[dict] = []
     labels: list[str] = []
     pending: list[tuple[int, str]] = []
+    network_labels = linear_order(network.labels, network.order) if network is not None else ()
     for r in roots:
         task = (rename(decomps[r].task), tuple(rename(a) for a in decomps[r].args)) if r in decomps else actions[position[r]]
         label = None
         if network is not None:
-            label = next((l for l in network.labels if l not in labels and network.alpha[l].name == task[0]
+            label = next((l for l in network_labels if l not in labels and network.alpha[l].name == task[0]
                           and tuple(network.alpha[l].args) == tuple(task[1])), None)
             if label is None:
                 raise bad(f"root {r} ({task[0]} {' '.join(task[1])}) is not a task of the initial network")

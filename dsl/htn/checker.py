@@ -19,7 +19,8 @@ valid. Valid means:
   step with the same action, and every step is claimed once;
 * **order**: for every ordering constraint of the network and of every method (transitively closed), all the
   leaves under the earlier task come before all the leaves under the later one in the plan — this is exactly
-  the inherited ordering of Definition 5 (erratum included); and a method is applied only when its task was
+  the inherited ordering of Definition 5 (erratum included); the roots and every node's children are listed in
+  an order consistent with those orderings (the IPC plan format prints them in that order); and a method is applied only when its task was
   available: `at` is no earlier than its parent's `at` and than the last step of any task ordered before it or
   before an ancestor, and no later than its own first step.
 """
@@ -508,12 +509,16 @@ class _Checker:
         if entry is None:
             entry = self._closures[key] = closed_order(order)
         closed, preds = entry
-        # a subtree's leaves are [first, last] (or [step], or [] when it has none)
+        # a subtree's leaves are [first, last] (or [step], or [] when it has none); `leaves` is in listed order
+        listed = {label: k for k, label in enumerate(leaves)} if closed else {}
         for a, b in closed:
             la, lb = leaves.get(a), leaves.get(b)
             if la and lb and la[-1] >= lb[0]:
                 self.report(where if isinstance(where, str) else where.where, f"ordering {a} < {b} violated: step {la[-1]} of {a} is not before "
                                    f"step {lb[0]} of {b}")
+            elif a in listed and b in listed and listed[a] > listed[b]:
+                self.report(where if isinstance(where, str) else where.where,
+                            f"ordering {a} < {b} violated: {a} is listed after {b}")
         out: dict[str, int] = {}
         for label in leaves:
             first = ready or 0

@@ -149,9 +149,10 @@ class CompiledMethod:
         self.sequence = None if chain is None else tuple(
             (index[l], method.subtasks[index[l]].task, binding_getter(method.subtasks[index[l]].args, types))
             for l in reversed(chain))
-        # per subtask in declaration order: (index, label, its position in `sequence`), for the tree
+        # per subtask in the order they run (the order the tree lists them): (index, label, its position in
+        # `sequence`)
         self.declared = None if chain is None else tuple(
-            (k, s.label, len(chain) - 1 - chain.index(s.label)) for k, s in enumerate(method.subtasks))
+            (index[l], l, len(chain) - 1 - k) for k, l in enumerate(chain))
         self.primitives = 0             # subtasks that are actions (set by `CompiledDomain`)
 
     def bind_head(self, args: tuple[str, ...], typing: Typing) -> dict[str, str] | str:

@@ -11,10 +11,14 @@ JSON shapes (documented in docs/cli.md, read back by `dsl.htn.checker`)::
 
 `label` is the task symbol: the network's id for a root, the method's subtask label for a child. `at` is the
 number of plan actions executed when the method was applied (its preconditions hold in that state); `step`
-is the leaf's index in the plan.
+is the leaf's index in the plan. Roots and children are **listed in an order consistent with every ordering
+constraint** (of the network, of the node's method): `linear_order` fixes it, the plan checkers refuse any
+other, and the IPC plan format prints it (the competition's verifier reads a method's subtasks in the order
+they are listed).
 """
 from __future__ import annotations
 
+import heapq
 from dataclasses import dataclass, field
 from typing import Any, Callable, Iterable, Mapping, NamedTuple
 
@@ -85,6 +89,39 @@ class TreeNode(NamedTuple):
 
 
 _new_node = tuple.__new__
+
+
+def linear_order(labels: Iterable[str], order: Iterable[tuple[str, str]]) -> tuple[str, ...]:
+    """`labels` in an order consistent with `order` (pairs ``(a, b)``: a before b), ties in the given order;
+    labels on a cycle of `order` (never in a checked domain) are appended in the given order.
+
+    >>> linear_order(["t0", "t1", "t2"], [("t1", "t0")])
+    ('t1', 't0', 't2')
+    """
+    labels = list(labels)
+    rank = {l: k for k, l in enumerate(labels)}
+    preds: dict[str, int] = dict.fromkeys(labels, 0)
+    succs: dict[str, list[str]] = {l: [] for l in labels}
+    for a, b in set(order):
+        if a in rank and b in rank and a != b:
+            succs[a].append(b)
+            preds[b] += 1
+    if not any(preds.values()):
+        return tuple(labels)
+    ready = [(rank[l], l) for l in labels if preds[l] == 0]
+    heapq.heapify(ready)
+    out: list[str] = []
+    while ready:
+        _, l = heapq.heappop(ready)
+        out.append(l)
+        for b in succs[l]:
+            preds[b] -= 1
+            if preds[b] == 0:
+                heapq.heappush(ready, (rank[b], b))
+    if len(out) < len(labels):
+        done = set(out)
+        out.extend(l for l in labels if l not in done)
+    return tuple(out)
 
 
 def _json_shell(node: TreeNode) -> dict:

@@ -27,7 +27,7 @@ from dsl.htn.canon import parts_key
 from dsl.htn.decompose import decompose_parts
 from dsl.htn.compiled import CompiledOperator, compile_domain
 from dsl.htn.ground import Probe, check_action, run_join, show_literal
-from dsl.htn.result import Failure, GroundAction, Plan, build_tree
+from dsl.htn.result import Failure, GroundAction, Plan, build_tree, linear_order
 from dsl.htn.depth_first import depth_first
 from dsl.htn.sequential import run_sequential, sequential_order
 from dsl.htn.state import State
@@ -127,6 +127,7 @@ class _Search:
         self.methods = compiled.methods
         self.method_map = compiled.method_map
         self._restricted = compiled.restricted
+        self._listed: dict[str, tuple[str, ...]] = {}
 
     # ------------------------------------------------------------------ failures
 
@@ -390,10 +391,19 @@ class _Search:
                 return None
             _, _, name, binding, at, fresh, alpha = d      # `alpha`: the network right after it
             return name, tuple(sorted(binding.items())), at, \
-                [(fresh[s.label], s.label, alpha[fresh[s.label]]) for s in methods[name].subtasks]
+                [(fresh[label], label, alpha[fresh[label]]) for label in listed(name)]
+
+        def listed(name: str) -> tuple[str, ...]:
+            """The method's subtask labels in an order consistent with its ordering (as the tree lists them)."""
+            labels = self._listed.get(name)
+            if labels is None:
+                m = methods[name]
+                labels = self._listed[name] = linear_order([s.label for s in m.subtasks], m.order)
+            return labels
 
         network = self.network
-        roots = build_tree([(l, l, network.alpha[l]) for l in network.labels], expand, steps)
+        roots = build_tree([(l, l, network.alpha[l]) for l in linear_order(network.labels, network.order)],
+                           expand, steps)
         actions = tuple([GroundAction(name, args) for name, args in _cons_list(node.plan)])
         return Plan(actions, roots, network, False, self.nodes)
 

@@ -161,5 +161,5 @@ def _result(search, node: _SeqNode, chain: list[str]) -> Plan:
         built.append((task, cm.method.name, tuple(sorted(binding.items())), step, None, children))
     network = search.network
     by_label = {label: built[-1 - i] for i, label in enumerate(chain)}
-    roots = tuple([make(label, *by_label[label]) for label in network.labels])
+    roots = tuple([make(label, *by_label[label]) for label in chain])       # listed in the order they run
     return Plan(tuple(actions), roots, network, False, search.nodes)

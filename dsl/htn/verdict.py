@@ -7,6 +7,9 @@ on which the diagnosing pass finds no problem. It may say False for a valid docu
 usual way (a network listing one task id twice, which the diagnosing pass reads as its last entry); the
 diagnosing pass then decides. A property test runs both on tampered documents.
 
+Roots and children must be listed in an order consistent with the network's and their method's ordering
+(closed transitively), as `dsl.htn.checker` says.
+
 Plans are checked in one shape, the planner's: actions ``(name, args)``, tree nodes ``(label, (task, args),
 method, binding pairs, at, step, children)``. `result_is_valid` takes the planner's values as they are (no
 JSON round trip: the planner's code is not called, only the shape of its values relied on); a JSON document
@@ -89,6 +92,8 @@ class MethodRule(NamedTuple):
     labels: frozenset
     order: list
     predecessors: dict
+    declared_in_order: bool
+    """Is the declaration order of the subtasks consistent with `order`? (Then children listed in it are.)"""
 
 
 class CheckedNode(NamedTuple):
@@ -167,9 +172,11 @@ class _Tables:
         pre = tuple((a.predicate, picker(a.args, variables), a.negated) for a in m.pre)
         subs = tuple((s.label, s.task, picker(s.args, variables)) for s in m.subtasks)
         closed, preds = closed_order(m.order)
+        position = {s.label: k for k, s in enumerate(m.subtasks)}
         return MethodRule(m.task, m.task_args, tuple(types.items()), frozenset(types), pre,
                           tuple((c.left, c.right, c.negated) for c in m.constraints), subs,
-                          frozenset(s.label for s in m.subtasks), closed, preds)
+                          frozenset(s.label for s in m.subtasks), closed, preds,
+                          all(position[a] < position[b] for a, b in closed if a in position and b in position))
 
     def closure(self, order: tuple) -> tuple:
         entry = self.closures.get(order)
@@ -309,12 +316,17 @@ def _valid(t: "_Tables", actions: Sequence, roots: Sequence, tasks: Mapping[str,
     top_kids: list[tuple[str, int]] = []
     stack: list[tuple] = []
     seen_roots = set()
+    top_closed, top_preds = t.closure(frozenset(order))
+    listed: dict[str, int] = {}
     for node in roots:
         label = node[0]
         if label not in tasks or label in seen_roots or node[1] != tasks[label]:
             return False
         seen_roots.add(label)
+        listed[label] = len(listed)
         stack.append((node, -1))
+    if not _listed_in_order(listed, top_closed):
+        return False
     stack.reverse()
     while stack:
         (label, (task, args), method_name, pairs, at, step, children), parent = stack.pop()
@@ -328,7 +340,7 @@ def _valid(t: "_Tables", actions: Sequence, roots: Sequence, tasks: Mapping[str,
         method = methods.get(method_name)
         if method is None or task not in compound_tasks:
             return False
-        m_task, m_args, m_types, m_vars, m_pre, m_constraints, m_subs, m_labels, _, _ = method
+        m_task, m_args, m_types, m_vars, m_pre, m_constraints, m_subs, m_labels, m_order, _, m_listed = method
         binding = dict(pairs)
         if m_task != task or not 0 <= at <= n_actions or len(children) != len(m_subs) or binding.keys() != m_vars:
             return False
@@ -360,7 +372,11 @@ def _valid(t: "_Tables", actions: Sequence, roots: Sequence, tasks: Mapping[str,
                 if child[0] not in m_labels or child[0] in kids:
                     return False
                 kids[child[0]] = child
+            if m_order and not _listed_in_order({c[0]: k for k, c in enumerate(children)}, m_order):
+                return False        # the children are listed against the method's order
             children = [kids[sub_label] for sub_label, _, _ in m_subs]
+        elif not m_listed:
+            return False            # listed in declaration order, which is against the method's order
         pushed = []
         for child, (sub_label, sub_task, pick) in zip(children, m_subs):
             child_task = child[1]
@@ -398,7 +414,6 @@ def _valid(t: "_Tables", actions: Sequence, roots: Sequence, tasks: Mapping[str,
             node_span[i] = (first, last)
             parent = parent_of[i]
             (top_spans if parent < 0 else nodes[parent][2])[label_of[i]] = (first, last)
-    top_closed, top_preds = t.closure(frozenset(order))
     for a, b in top_closed:
         sa, sb = top_spans.get(a), top_spans.get(b)
         if sa is not None and sb is not None and sa[1] >= sb[0]:
@@ -454,6 +469,17 @@ def _valid(t: "_Tables", actions: Sequence, roots: Sequence, tasks: Mapping[str,
         state.difference_update(deleted)
         state.update(added)
         if i + 1 in pending and not _methods_hold(pending[i + 1], state):
+            return False
+    return True
+
+
+def _listed_in_order(position: Mapping[str, int], closed: Sequence[tuple[str, str]]) -> bool:
+    """Are the tasks listed (``position``: label → index in the list) in an order consistent with the closed
+    order? A task listed after one it must precede is refused, whatever the plan's steps (the IPC format
+    prints subtasks in their listed order, and an empty subtree has no steps to order)."""
+    for a, b in closed:
+        pa, pb = position.get(a), position.get(b)
+        if pa is not None and pb is not None and pa > pb:
             return False
     return True
 
