@@ -135,15 +135,17 @@ def test_head_constants_and_repeated_variables_become_equalities():
 
 ERRORS = [
     ("(define (domain d)\n  (:predicates (p)\n", "E951", 2, 3, "never closed"),
-    (GOOD.replace("(:constants", "(:functions (cost) - number)\n  (:constants"), "E952", 3, 3, ":functions"),
+    (GOOD.replace("(:constants", "(:derived (d) (p))\n  (:constants"), "E952", 3, 3, "(:derived …)"),
     (GOOD.replace("(and (not (open ?b)))", "(or (open ?b) (at ?b spot))"), "E952", 7, 19, "(or …)"),
     (GOOD.replace(":effect (open ?b)", ":effect (when (open ?b) (open ?b))"), "E952", 9, 52, "(when …)"),
     (GOOD.replace("(not (open ?b))", "(not (shut ?b))"), "E953", 7, 30, "undefined predicate shut"),
     (GOOD.replace("(unlock ?b)", "(unlock ?q)"), "E954", 8, 40, "undeclared variable ?q"),
     (GOOD.replace("(carry ?b spot ?p)", "(carry ?b spot)"), "E955", 8, 49, "carry takes 3"),
     (GOOD.replace("(carry ?b spot ?p)", "(carry spot ?b ?p)"), "E955", 8, 49, "spot is a place, but carry needs a thing"),
-    (GOOD.replace("(?t - thing ?from ?to - place)", "(?t - (either thing box) ?from ?to - place)"), "E952", 10, 36,
-     "(either …)"),
+    (GOOD.replace("(?t - thing ?from ?to - place)", "(?t - (union thing box) ?from ?to - place)"), "E952", 10, 36,
+     "(union …)"),
+    (GOOD.replace("(and (not (open ?b)))", "(forall (?x - box) (or (open ?x) (open ?b)))"), "E952", 7, 38, "(or …)"),
+    (GOOD.replace("(and (not (open ?b)))", "(not (forall (?x - box) (open ?x)))"), "E952", 7, 24, "(not (forall …))"),
     (GOOD.replace(":ordered-subtasks", ":ordering (< s1 s9) :subtasks"), "E954", 8, 21, "ordering names s9"),
     (GOOD.replace("(s2 (carry ?b spot ?p))))", "(s2 (carry ?b spot ?p))) :ordering (< s2 s1))"), "E952", 8, 80,
      ":ordering with ordered subtasks"),
@@ -181,10 +183,13 @@ def test_problem_constructs_and_errors():
     assert imported.warnings == ()
     found = plan(imported.domain, imported.domain.network)
     assert [str(a) for a in found.actions] == ["unlock(b1)", "carry(b1, spot, home)"]
-    lifted = PROBLEM.replace(":parameters ()", ":parameters (?x - box)")
-    with pytest.raises(MgError) as info:
-        import_hddl(GOOD, lifted, "d.hddl", "p.hddl")
-    assert info.value.diagnostics[0].span.line == 3 and "lifted initial network" in info.value.diagnostics[0].message
+    lifted = import_hddl(GOOD, PROBLEM.replace(":parameters ()", ":parameters (?x - box)")
+                         .replace("(fetch b1 home)", "(fetch ?x home)"), "d.hddl", "p.hddl")
+    top = lifted.domain.top_task
+    assert top == "__top" and [str(t) for t in lifted.domain.network.alpha.values()] == ["__top()"]
+    [method] = [m for m in lifted.domain.methods if m.task == top]
+    assert [(p.name, p.type) for p in method.params] == [("x", "box")]
+    assert [str(a) for a in plan(lifted.domain, lifted.domain.network).actions] == ["unlock(b1)", "carry(b1, spot, home)"]
     with pytest.raises(MgError) as info:
         import_hddl(PROBLEM, None, "p.hddl")
     assert "is this a problem file?" in info.value.diagnostics[0].message

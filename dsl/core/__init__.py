@@ -26,6 +26,7 @@ Public names:
 - `Category`: a CCG category (any of the category values)
 - `Claim`: A verification claim ``check SUBJECT PROPERTY [ARGUMENT]``, evaluated by `verify`
 - `Const`: a λ-term constant
+- `Condition`: One conjunct of a precondition (an `Atom`, a `Constraint` or a `Quantified`)
 - `Constraint`: An equality ``x == y`` or inequality ``x != y`` (`negated`) between two variables or objects (HDDL's ``(= ?x ?y)`` / ``(not (= ?x ?y))``), tested once both sides are bound
 - `cyclic_gc_paused`: The block runs with the cyclic collector disabled (nested uses are fine)
 - `Diagnostic`: What went wrong and where
@@ -54,6 +55,7 @@ Public names:
 - `Param`: A typed parameter of a predicate, operator, task or method variable
 - `PredicateDecl`: a predicate and its parameters
 - `Production`: a production of a Motion Grammar
+- `Quantified`: ``forall (x: t, …) (c1, …)`` / ``exists …`` in a precondition
 - `RecEntry`: A plan-recognition lexicon entry (seed 000, Section V.A)
 - `Recognition`: The recognition lexicon and its goal categories
 - `SemanticAction`: ``{close}``, ``{trapezoid(x0, xn)}`` (calls) or ``{x_r = …
@@ -80,9 +82,9 @@ from .codes import CODES, MAX_DIAGNOSTICS
 from .diagnostics import Diagnostic, error, LimitExceeded, MgError, Severity, Span, warning
 from .files import atomic_open, atomic_write
 from .gcpause import cyclic_gc_paused
-from .ir import (Affordance, Assign, Atom, AutomatonDecl, BinOp, Call, Claim, Constraint, Domain, Expr,
+from .ir import (Affordance, Assign, Atom, AutomatonDecl, BinOp, Call, Claim, Condition, Constraint, Domain, Expr,
     ForallEffect, GrammarDecl, Guard, LexEntry, Method, Name, NonterminalRef, Num, ObjectDecl, Operator, Param,
-    PredicateDecl, Production, RecEntry, Recognition, SemanticAction, Subtask, Symbol, TaskDecl, Terminal,
+    PredicateDecl, Production, Quantified, RecEntry, Recognition, SemanticAction, Subtask, Symbol, TaskDecl, Terminal,
     TypeDecl, UnOp)
 from .lam import (App, apply, beta_normal, BETA_STEP_LIMIT, Const, format_term, fresh_name, Lam, names,
     normalize_lf, size_exceeds, Term, Var)
@@ -92,11 +94,11 @@ from .keywords import DECLARATION_KEYWORDS
 __all__ = [
     "CODES", "DECLARATION_KEYWORDS",
     "Affordance", "App", "apply", "Assign", "Atom", "Atomic", "atomic_open", "atomic_write",
-    "AutomatonDecl", "beta_normal", "BETA_STEP_LIMIT", "BinOp", "Call", "Category", "Claim", "Const",
+    "AutomatonDecl", "beta_normal", "BETA_STEP_LIMIT", "BinOp", "Call", "Category", "Claim", "Condition", "Const",
     "Constraint", "cyclic_gc_paused", "Diagnostic", "Domain", "error", "Expr", "ForallEffect", "format_term",
     "fresh_name", "Functor", "GrammarDecl", "Guard", "Lam", "LexEntry", "LimitExceeded", "MAX_DIAGNOSTICS",
     "Method", "MgError", "Name", "names", "NonterminalRef", "normalize_lf", "Num", "ObjectDecl", "Operator",
-    "Param", "PredicateDecl", "Production", "RecEntry", "Recognition", "SemanticAction", "SetFunctor", "Severity",
+    "Param", "PredicateDecl", "Production", "Quantified", "RecEntry", "Recognition", "SemanticAction", "SetFunctor", "Severity",
     "size_exceeds", "Span", "Subtask", "Symbol", "TaskDecl", "TaskInstance", "TaskNetwork", "Term", "Terminal",
     "TypeDecl", "UnOp", "Var", "warning",
 ]

@@ -22,11 +22,19 @@ NO_SPAN = Span.unknown()
 
 @dataclass(frozen=True)
 class TypeDecl:
-    """A type; `parent` is its supertype (``block < object``), None for a root type."""
+    """A type; `parent` is its supertype (``block < object``), None for a root type; `more_parents` are further
+    direct supertypes of a type with several (``regular_truck < (regular_vehicle, truck)``, HDDL's type
+    declared under two parents)."""
 
     name: str
     parent: str | None = None
     span: Span = field(default=NO_SPAN, compare=False)
+    more_parents: tuple[str, ...] = ()
+
+    @property
+    def parents(self) -> tuple[str, ...]:
+        """Every direct supertype, `parent` first."""
+        return ((self.parent,) if self.parent is not None else ()) + self.more_parents
 
 
 @dataclass(frozen=True)
@@ -81,6 +89,27 @@ class Constraint:
 
 
 @dataclass(frozen=True)
+class Quantified:
+    """``forall (x: t, …) (c1, c2, …)`` / ``exists …`` in a precondition: the conditions (literals, (in)equalities,
+    nested quantified conditions; all must hold) hold for every / for some object of the variables' types
+    (HDDL's ``:universal-preconditions`` and ``:existential-preconditions``). The other names are the enclosing
+    schema's variables or objects."""
+
+    quantifier: str                     # "forall" | "exists"
+    params: tuple[Param, ...]
+    conditions: tuple["Condition", ...]
+    span: Span = field(default=NO_SPAN, compare=False)
+
+    def __str__(self) -> str:
+        inner = ", ".join(str(c) for c in self.conditions)
+        return f"{self.quantifier} ({', '.join(f'{p.name}: {p.type}' for p in self.params)}) ({inner})"
+
+
+Condition = Union[Atom, Constraint, Quantified]
+"""One conjunct of a precondition."""
+
+
+@dataclass(frozen=True)
 class ForallEffect:
     """``add forall (x: t) p(x, y)`` / ``del forall …`` (`delete`): the atom for every object of the
     variables' types (HDDL's ``(forall (?x - t) …)`` effects); the other arguments are the operator's."""
@@ -96,7 +125,8 @@ class Operator:
     """A STRIPS operator (seed 000, Definition 1) with typed parameters: ``(pre, add, del)``.
 
     `constraints` are (in)equalities between its parameters, part of the precondition; `forall` effects
-    are applied after ``del`` and before ``add`` like the plain ones (``(s − del) ∪ add``)."""
+    are applied after ``del`` and before ``add`` like the plain ones (``(s − del) ∪ add``); `quantified`
+    preconditions (forall / exists) are part of the precondition too."""
 
     name: str
     params: tuple[Param, ...] = ()
@@ -106,6 +136,7 @@ class Operator:
     span: Span = field(default=NO_SPAN, compare=False)
     constraints: tuple[Constraint, ...] = ()
     forall: tuple[ForallEffect, ...] = ()
+    quantified: tuple[Quantified, ...] = ()
 
 
 # ----------------------------------------------------------------------------------------------- HTN
@@ -148,6 +179,8 @@ class Method:
     span: Span = field(default=NO_SPAN, compare=False)
     constraints: tuple[Constraint, ...] = ()
     """(In)equalities between the method's variables (``pre x != y``), part of its precondition."""
+    quantified: tuple[Quantified, ...] = ()
+    """Quantified preconditions (``pre forall (x: t) (…)``), part of its precondition."""
 
 
 # ----------------------------------------------------------------------------------------------- CCG
@@ -376,6 +409,11 @@ class Domain:
     span: Span = field(default=NO_SPAN, compare=False)
     network: TaskNetwork | None = None
     """The initial task network (``init tasks …``, HDDL's ``:htn``) planned when no task is given."""
+    top_task: str | None = None
+    """When the initial network is lifted (``init tasks vars x: t : …``, HDDL's ``:htn :parameters``): the
+    compound task that stands for it, with one method binding the network's variables (both named here and
+    declared in `tasks` / `methods`); `network` is then that one task. None otherwise. Plan output for HDDL
+    tools lists the method's subtasks as the roots."""
 
     def memo(self, key: str, build: Callable[["Domain"], Any]) -> Any:
         """A value derived from this domain by `build`, computed on first use and kept on the (frozen) value the
@@ -432,15 +470,19 @@ class Domain:
         return {g.name: g for g in self.grammars}
 
     def supertypes(self, type_name: str) -> tuple[str, ...]:
-        """The type and its ancestors, nearest first: ``block`` → ``(block, object)``."""
-        chain: list[str] = []
-        seen: set[str] = set()
-        current: str | None = type_name
-        while current is not None and current not in seen:
-            chain.append(current)
-            seen.add(current)
-            decl = self.type_map.get(current)
-            current = decl.parent if decl else None
+        """The type and its ancestors, nearest first (breadth first over several parents): ``block`` →
+        ``(block, object)``."""
+        chain: list[str] = [type_name]
+        seen: set[str] = {type_name}
+        k = 0
+        while k < len(chain):
+            decl = self.type_map.get(chain[k])
+            k += 1
+            if decl is not None:
+                for parent in decl.parents:
+                    if parent not in seen:
+                        seen.add(parent)
+                        chain.append(parent)
         return tuple(chain)
 
     def is_subtype(self, sub: str, sup: str) -> bool:

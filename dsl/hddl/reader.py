@@ -17,20 +17,25 @@ after every task of the network (hidden from the IPC plan output).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Union
 
-from dsl.core import (Atom, Constraint, Domain, ForallEffect, Method, ObjectDecl, Operator, Param, PredicateDecl,
-    Subtask, TaskDecl, TypeDecl)
+from dsl.core import (Atom, Condition, Constraint, Domain, ForallEffect, Method, ObjectDecl, Operator, Param,
+    PredicateDecl, Quantified, Subtask, TaskDecl, TypeDecl)
 from dsl.core import Diagnostic, MgError, Span, error, warning
 from dsl.core import TaskInstance, TaskNetwork
 from dsl.hddl.names import RESERVED, NameTable, VarScope, safe_name
 from dsl.hddl.sexpr import Node, SList, Sym, read_sexpr
+
+TOP_TASK = "__top"
+"""The compound task standing for a lifted initial network (as PANDA's parser names it)."""
 
 GOAL_ACTION = "hddl_goal"
 """The primitive action that stands for a problem's ``:goal`` (its precondition), last in the network."""
 
 ROOT = "object"
 
-_UNSUPPORTED_FORMULA = {"or", "imply", "exists", "forall", "when", "either", ">", "<", ">=", "<="}
+_UNSUPPORTED_FORMULA = {"or", "imply", "exists", "forall", "when", "either", ">", "<", ">=", "<=", "increase",
+                        "decrease", "assign", "scale-up", "scale-down"}
 
 
 @dataclass(frozen=True)
@@ -89,18 +94,25 @@ def _keywords(items: tuple[Node, ...], allowed: set[str], owner: str) -> dict[st
     return out
 
 
-def _typed(items: tuple[Node, ...], what: str) -> list[tuple[Sym, Sym | None]]:
-    """``a b - t c`` → ``[(a, t), (b, t), (c, None)]``; ``(either …)`` is E952."""
-    out: list[tuple[Sym, Sym | None]] = []
+TypeRef = Union[Sym, SList, None]
+"""The type of a typed-list entry: a name, ``(either t1 t2 …)``, or None (untyped: ``object``)."""
+
+
+def _typed(items: tuple[Node, ...], what: str) -> list[tuple[Sym, TypeRef]]:
+    """``a b - t c`` → ``[(a, t), (b, t), (c, None)]``; a type may be ``(either t1 t2 …)``. The ``-`` may touch
+    the type (``?x -t``), as the official parser's lexer allows."""
+    out: list[tuple[Sym, TypeRef]] = []
     pending: list[Sym] = []
     i = 0
+    items = _split_dashes(items)
     while i < len(items):
         node = items[i]
         if isinstance(node, Sym) and node.text == "-":
             if i + 1 >= len(items):
                 raise _err("E952", f"'-' without a type in {what}", node)
             t = items[i + 1]
-            if isinstance(t, SList):
+            if isinstance(t, SList) and (t.head() != "either" or len(t.items) < 2
+                                         or not all(isinstance(x, Sym) for x in t.items[1:])):
                 raise _unsupported(f"({t.head() or '…'} …) as a type in {what}", t)
             out.extend((p, t) for p in pending)
             pending = []
@@ -112,11 +124,33 @@ def _typed(items: tuple[Node, ...], what: str) -> list[tuple[Sym, Sym | None]]:
     return out
 
 
+def _negate(c: Condition) -> Condition:
+    """The negation of a literal or an (in)equality."""
+    if isinstance(c, Atom):
+        return Atom(c.predicate, c.args, not c.negated, c.span)
+    return Constraint(c.left, c.right, not c.negated, c.span)
+
+
+def _split_dashes(items: tuple[Node, ...]) -> tuple[Node, ...]:
+    """``-t`` (a dash touching the type name) as ``-`` and ``t``."""
+    if not any(isinstance(x, Sym) and len(x.text) > 1 and x.text.startswith("-") for x in items):
+        return items
+    out: list[Node] = []
+    for x in items:
+        if isinstance(x, Sym) and len(x.text) > 1 and x.text.startswith("-"):
+            sp = x.span
+            out.append(Sym("-", Span(sp.file, sp.line, sp.column, sp.line, sp.column + 1)))
+            out.append(Sym(x.text[1:], Span(sp.file, sp.line, sp.column + 1, sp.end_line, sp.end_column)))
+        else:
+            out.append(x)
+    return tuple(out)
+
+
 class _Importer:
     def __init__(self) -> None:
         self.names = NameTable()
-        self.types: dict[str, str | None] = {}          # mg type → mg parent
-        self.type_list: list[TypeDecl] = []
+        self.types: dict[str, list[str]] = {}           # mg type → its direct supertypes (not ROOT)
+        self.type_spans: dict[str, Span] = {}
         self.objects: dict[str, str] = {}               # mg object → mg type
         self.object_list: list[ObjectDecl] = []
         self.predicates: dict[str, tuple[Param, ...]] = {}
@@ -126,57 +160,81 @@ class _Importer:
         self.operators: list[Operator] = []
         self.methods: list[Method] = []
         self.warnings: list[Diagnostic] = []
+        self.top: str | None = None                     # the task standing for a lifted initial network
 
     # ------------------------------------------------------------------ types and objects
 
-    def type_of(self, sym: Sym | None) -> str:
-        if sym is None or sym.lower == ROOT:
+    def type_of(self, ref: TypeRef) -> str:
+        """The `.mg` type of a typed-list entry's type; ``(either a b)`` is a union type, declared on first use as
+        a supertype of each member (so that an object of any member is one of the union)."""
+        if ref is None or (isinstance(ref, Sym) and ref.lower == ROOT):
             return ROOT
-        name = self.names.get("type", sym.text)
+        if isinstance(ref, SList):
+            members = sorted({self.type_of(m) for m in ref.items[1:]})
+            if ROOT in members:
+                return ROOT
+            if len(members) == 1:
+                return members[0]
+            name = self.names.declare("type", "either_" + "_".join(members))
+            if name not in self.types:
+                self.types[name] = []
+                self.type_spans[name] = ref.span
+                for m in members:
+                    self.types[m].append(name)
+            return name
+        name = self.names.get("type", ref.text)
         if name is None:
-            raise _err("E953", f"undefined type {sym.text}", sym)
+            raise _err("E953", f"undefined type {ref.text}", ref)
         return name
 
     def is_subtype(self, sub: str, sup: str) -> bool:
+        if sup == ROOT:
+            return True
         seen: set[str] = set()
-        current: str | None = sub
-        while current is not None and current not in seen:
-            if current == sup or sup == ROOT:
+        todo = [sub]
+        while todo:
+            current = todo.pop()
+            if current == sup:
                 return True
-            seen.add(current)
-            current = self.types.get(current)
+            if current not in seen:
+                seen.add(current)
+                todo.extend(self.types.get(current, ()))
         return False
 
     def read_types(self, node: SList) -> None:
+        """``:types`` entries; a type listed under several supertypes (``t - a`` and ``t - b``) has them all."""
         entries = _typed(node.items[1:], ":types")
         for sym, _ in entries:
             if sym.lower != ROOT:
-                self.names.declare("type", sym.text)
+                name = self.names.declare("type", sym.text)
+                if name not in self.types:
+                    self.types[name] = []
+                    self.type_spans[name] = sym.span
         for sym, parent in entries:
             if sym.lower == ROOT:
                 continue
             name = self.names.get("type", sym.text)
-            if parent is not None and parent.lower != ROOT and self.names.get("type", parent.text) is None:
-                self.names.declare("type", parent.text)          # a supertype only named after '-'
-                pname = self.names.get("type", parent.text)
-                self.types[pname] = None
-                self.type_list.append(TypeDecl(pname, None, parent.span))
-            mg_parent = None if parent is None or parent.lower == ROOT else self.type_of(parent)
-            if name in self.types and self.types[name] is not None and self.types[name] != mg_parent:
-                raise _unsupported(f"type {sym.text} with two supertypes (multiple inheritance)", sym)
-            if name not in self.types:
-                self.type_list.append(TypeDecl(name, mg_parent, sym.span))
-            else:
-                self.type_list = [TypeDecl(name, mg_parent, sym.span) if t.name == name else t
-                                  for t in self.type_list]
-            self.types[name] = mg_parent
+            if isinstance(parent, Sym) and parent.lower != ROOT and self.names.get("type", parent.text) is None:
+                pname = self.names.declare("type", parent.text)          # a supertype only named after '-'
+                self.types[pname] = []
+                self.type_spans[pname] = parent.span
+            mg_parent = self.type_of(parent)
+            if mg_parent != ROOT and mg_parent not in self.types[name]:
+                self.types[name].append(mg_parent)
         for name in self.types:
-            chain, current = set(), name
-            while current is not None:
-                if current in chain:
-                    raise _err("E953", f"cycle in the type hierarchy at {name}", node)
-                chain.add(current)
-                current = self.types.get(current)
+            if self.is_subtype_strict(name, name):
+                raise _err("E953", f"cycle in the type hierarchy at {name}", node)
+
+    def is_subtype_strict(self, sub: str, sup: str) -> bool:
+        """Is `sup` a proper ancestor of `sub`?"""
+        return any(self.is_subtype(p, sup) for p in self.types.get(sub, ()))
+
+    def type_decls(self, span: Span) -> tuple[TypeDecl, ...]:
+        """The root type and every declared type with its supertypes (the first as `parent`)."""
+        out = [TypeDecl(ROOT, None, span)]
+        for name, parents in self.types.items():
+            out.append(TypeDecl(name, parents[0] if parents else ROOT, self.type_spans[name], tuple(parents[1:])))
+        return tuple(out)
 
     def read_objects(self, items: tuple[Node, ...], what: str) -> None:
         for sym, type_sym in _typed(items, what):
@@ -259,28 +317,54 @@ class _Importer:
         self.check_args(f"predicate {head.text}", self.predicates[name], args, node)
         return Atom(name, tuple(a for a, _ in args), negated, node.span)
 
-    def condition(self, node: Node, scope: VarScope, owner: str,
-                  atoms: list[Atom], constraints: list[Constraint]) -> None:
-        """A conjunction of literals and (in)equalities."""
+    def condition(self, node: Node, scope: VarScope, owner: str, atoms: list[Atom], constraints: list[Constraint],
+                  quantified: list[Quantified]) -> None:
+        """A conjunction of literals, (in)equalities and quantified conditions (``forall`` / ``exists`` over
+        such conjunctions), sorted into the three lists."""
+        for c in self.conditions(node, scope, owner):
+            (atoms if isinstance(c, Atom) else constraints if isinstance(c, Constraint) else quantified).append(c)
+
+    def conditions(self, node: Node, scope: VarScope, owner: str) -> list[Condition]:
+        """The conjuncts of a precondition formula, in order."""
         node = _list(node, f"a formula in {owner}")
         head = node.head()
+        out: list[Condition] = []
         if not node.items or (head == "and"):
             for part in node.items[1:]:
-                self.condition(part, scope, owner, atoms, constraints)
+                out.extend(self.conditions(part, scope, owner))
         elif head == "not":
             inner = _list(node.items[1] if len(node.items) == 2 else node, f"(not (…)) in {owner}")
             if inner.head() == "=":
-                constraints.append(self.equality(inner, scope, owner, True))
+                out.append(self.equality(inner, scope, owner, True))
+            elif inner.head() == "exists":            # not exists x. φ  =  forall x. not φ, for one literal φ
+                body = self.quantified(inner, scope, owner)
+                if len(body.conditions) != 1 or isinstance(body.conditions[0], Quantified):
+                    raise _unsupported(f"(not (exists … (and …))) (a disjunction) in {owner}", inner)
+                out.append(Quantified("forall", body.params, (_negate(body.conditions[0]),), inner.span))
             elif inner.head() in _UNSUPPORTED_FORMULA or inner.head() in ("and", "not"):
                 raise _unsupported(f"(not ({inner.head()} …)) in {owner}", inner)
             else:
-                atoms.append(self.atom(inner, scope, owner, True))
+                out.append(self.atom(inner, scope, owner, True))
         elif head == "=":
-            constraints.append(self.equality(node, scope, owner, False))
+            out.append(self.equality(node, scope, owner, False))
+        elif head in ("forall", "exists"):
+            out.append(self.quantified(node, scope, owner))
         elif head in _UNSUPPORTED_FORMULA:
             raise _unsupported(f"({head} …) in {owner}", node)
         else:
-            atoms.append(self.atom(node, scope, owner))
+            out.append(self.atom(node, scope, owner))
+        return out
+
+    def quantified(self, node: SList, scope: VarScope, owner: str) -> Quantified:
+        """``(forall (?x - t …) φ)`` / ``(exists …)``, φ a conjunction (nested quantifiers allowed)."""
+        head = node.head()
+        if len(node.items) != 3:
+            raise _err("E952", f"({head} (?x - t) formula) in {owner}", node)
+        inner = scope.child()
+        params = self.params(node.items[1], inner, f"a {head} of {owner}")
+        if not params:
+            raise _err("E952", f"({head} ()) without variables in {owner}", node)
+        return Quantified(head, tuple(params), tuple(self.conditions(node.items[2], inner, owner)), node.span)
 
     def equality(self, node: SList, scope: VarScope, owner: str, negated: bool) -> Constraint:
         if len(node.items) != 3:
@@ -305,6 +389,8 @@ class _Importer:
             if inner.head() in _UNSUPPORTED_FORMULA or inner.head() in ("and", "not", "="):
                 raise _unsupported(f"(not ({inner.head()} …)) in the effect of {owner}", inner)
             self._effect_atom(self.atom(inner, scope, owner), True, params, out, node)
+        elif head in ("increase", "decrease"):
+            return          # action costs (``:action-costs``): they do not change what a plan is; not optimised
         elif head in _UNSUPPORTED_FORMULA or head == "=":
             raise _unsupported(f"({head} …) in the effect of {owner}", node)
         else:
@@ -328,14 +414,15 @@ class _Importer:
         owner = f"action {head.text}"
         atoms: list[Atom] = []
         constraints: list[Constraint] = []
+        quantified: list[Quantified] = []
         if ":precondition" in keys:
-            self.condition(keys[":precondition"], scope, owner, atoms, constraints)
+            self.condition(keys[":precondition"], scope, owner, atoms, constraints, quantified)
         effects: dict[str, list] = {"add": [], "del": [], "forall": []}
         if ":effect" in keys:
             self.effect(keys[":effect"], scope, owner, effects)
         self.operators.append(Operator(name, tuple(params), tuple(atoms), tuple(effects["add"]),
                                           tuple(effects["del"]), node.span, tuple(constraints),
-                                          tuple(effects["forall"])))
+                                          tuple(effects["forall"]), tuple(quantified)))
 
     def subtasks(self, node: Node, scope: VarScope, owner: str,
                  prefix: str) -> tuple[list[Subtask], dict[str, str]]:
@@ -445,11 +532,12 @@ class _Importer:
                 head_vars.append(fresh)
                 constraints.append(Constraint(fresh, a, False, sym.span))
         atoms: list[Atom] = []
+        quantified: list[Quantified] = []
         if ":precondition" in keys:
-            self.condition(keys[":precondition"], scope, owner, atoms, constraints)
+            self.condition(keys[":precondition"], scope, owner, atoms, constraints, quantified)
         if ":constraints" in keys:
             extra: list[Atom] = []
-            self.condition(keys[":constraints"], scope, owner, extra, constraints)
+            self.condition(keys[":constraints"], scope, owner, extra, constraints, quantified)
             if extra:
                 raise _unsupported(f"a literal ({extra[0]}) in :constraints of {owner}", keys[":constraints"])
         subtasks, order = self.network_parts(keys, scope, owner, node)
@@ -457,7 +545,8 @@ class _Importer:
             [p for p in params if p.name not in head_vars]
         ordered_params = [Param(p.name, types.get(p.name, p.type), p.span) for p in ordered_params]
         self.methods.append(Method(name, task, tuple(head_vars), tuple(ordered_params), tuple(atoms),
-                                      tuple(subtasks), tuple(order), node.span, tuple(constraints)))
+                                      tuple(subtasks), tuple(order), node.span, tuple(constraints),
+                                      tuple(quantified)))
 
     # ------------------------------------------------------------------ files
 
@@ -468,7 +557,7 @@ class _Importer:
         if decl.head() != "domain" or len(decl.items) != 2:
             raise _err("E952", "expected (domain NAME) after define (is this a problem file?)", decl)
         sections = [_list(s, "a domain section") for s in root.items[2:]]
-        order = {":requirements": 0, ":types": 1, ":constants": 2, ":predicates": 3, ":task": 4, ":action": 4,
+        order = {":requirements": 0, ":functions": 0, ":types": 1, ":constants": 2, ":predicates": 3, ":task": 4, ":action": 4,
                  ":method": 5}
         for s in sections:
             if s.head() not in order:
@@ -499,7 +588,7 @@ class _Importer:
         if decl.head() != "problem":
             raise _err("E952", "expected (problem NAME) after define (is this a domain file?)", decl)
         sections = [_list(s, "a problem section") for s in root.items[2:]]
-        known = {":domain", ":requirements", ":objects", ":htn", ":init", ":goal"}
+        known = {":domain", ":requirements", ":objects", ":htn", ":init", ":goal", ":metric"}
         for s in sections:
             if s.head() not in known:
                 raise _unsupported(f"({s.head() or '…'} …) in a problem", s)
@@ -515,17 +604,25 @@ class _Importer:
         scope = VarScope(set(self.objects))
         network = None
         init: list[Atom] = []
-        goal: list[Atom] = []
+        goal: list[Condition] = []
         for s in sections:
             if s.head() == ":htn":
                 keys = _keywords(s.items[1:], {":parameters", ":subtasks", ":tasks", ":ordered-subtasks",
                                                ":ordered-tasks", ":ordering", ":constraints"}, ":htn")
-                if ":parameters" in keys and _list(keys[":parameters"], ":parameters").items:
-                    raise _unsupported("an :htn with :parameters (a lifted initial network)", keys[":parameters"])
-                if ":constraints" in keys and _list(keys[":constraints"], ":constraints").items:
-                    raise _unsupported(":constraints in the problem's :htn", keys[":constraints"])
+                params = self.params(keys[":parameters"], scope, "the problem's :htn") if ":parameters" in keys else []
+                constraints: list[Constraint] = []
+                quantified: list[Quantified] = []
+                extra: list[Atom] = []
+                if ":constraints" in keys:
+                    self.condition(keys[":constraints"], scope, "the problem's :htn", extra, constraints, quantified)
+                    if extra or quantified:
+                        raise _unsupported(f"{extra[0] if extra else quantified[0]} in :constraints of the "
+                                           f"problem's :htn (only (= …) and (not (= …)))", keys[":constraints"])
                 subtasks, order = self.network_parts(keys, scope, "the problem's :htn", s)
-                network = TaskNetwork.build([(t.label, TaskInstance(t.task, t.args)) for t in subtasks], order)
+                if params or constraints:
+                    network = self.top_method(params, constraints, subtasks, order, s)
+                else:
+                    network = TaskNetwork.build([(t.label, TaskInstance(t.task, t.args)) for t in subtasks], order)
             elif s.head() == ":init":
                 for fact in s.items[1:]:
                     fact = _list(fact, "a ground atom in :init")
@@ -533,12 +630,21 @@ class _Importer:
                         raise _unsupported(f"({fact.head()} …) in :init", fact)
                     init.append(self.atom(fact, scope, ":init"))
             elif s.head() == ":goal":
-                constraints: list[Constraint] = []
-                self.condition(s.items[1] if len(s.items) > 1 else SList((), s.span), scope, ":goal", goal,
-                               constraints)
-                if constraints:
-                    raise _unsupported("(= …) in :goal", s)
+                goal.extend(self.conditions(s.items[1] if len(s.items) > 1 else SList((), s.span), scope, ":goal"))
         return network, init, goal
+
+    def top_method(self, params: list[Param], constraints: list[Constraint], subtasks: list[Subtask],
+                   order: list[tuple[str, str]], node: SList) -> TaskNetwork:
+        """A lifted initial network (``:htn :parameters …``) as a fresh compound task with one method whose
+        variables are the network's (the compilation of PANDA's parser): the network is that one task."""
+        task = self.names.declare("schema", TOP_TASK)
+        method = self.names.declare("method", TOP_TASK + "_method")
+        self.top = task
+        self.schemas[task] = ()
+        self.tasks.append(TaskDecl(task, (), node.span))
+        self.methods.append(Method(method, task, (), tuple(params), (), tuple(subtasks), tuple(order), node.span,
+                                   tuple(constraints)))
+        return TaskNetwork.build([("top", TaskInstance(task))])
 
 
 def import_hddl(domain_text: str, problem_text: str | None, domain_file: str = "<domain>",
@@ -555,18 +661,19 @@ def import_hddl(domain_text: str, problem_text: str | None, domain_file: str = "
         if goal:
             network = network or TaskNetwork.build([])
             goal_action = imp.names.declare("schema", GOAL_ACTION)
-            operators.append(Operator(goal_action, (), tuple(goal), (), (), goal[0].span))
+            operators.append(Operator(goal_action, (), tuple(g for g in goal if isinstance(g, Atom)), (), (),
+                                      goal[0].span, tuple(g for g in goal if isinstance(g, Constraint)), (),
+                                      tuple(g for g in goal if isinstance(g, Quantified))))
             label = "goal"
             while label in network.alpha:
                 label += "_"
             network = TaskNetwork.build([*network.alpha.items(), (label, TaskInstance(goal_action))],
                                         [*network.order, *((l, label) for l in network.labels)])
-    types = (TypeDecl(ROOT, None, span),) + tuple(TypeDecl(t.name, t.parent or ROOT, t.span)
-                                                      for t in imp.type_list)
+    types = imp.type_decls(span)
     domain = Domain(safe_name(name), types=types, objects=tuple(imp.object_list),
                        predicates=tuple(imp.predicate_list), init=tuple(init), operators=tuple(operators),
                        tasks=tuple(imp.tasks), methods=tuple(imp.methods), source=domain_file, span=span,
-                       network=network)
+                       network=network, top_task=imp.top)
     hddl_names = tuple((mg, text) for (kind, mg), text in imp.names.original.items()
                        if kind in ("schema", "method", "object") and mg != text)
     mg_names = tuple(sorted({lower: mg for (_, lower), mg in imp.names.by_lower().items()}.items()))

@@ -10,7 +10,7 @@ from __future__ import annotations
 from itertools import product
 from typing import Mapping, Sequence
 
-from dsl.htn import Typing, unify
+from dsl.htn import quantified_holds, Typing, unify
 from dsl.htn import State
 from dsl.core import Domain, Method
 
@@ -49,6 +49,7 @@ def complete_binding(domain: Domain, method: Method, binding: Mapping[str, str],
     types.update({p.name: p.type for p in method.params})
     for at in range(min(latest, len(states) - 1), -1, -1):
         for full in unify(states[at], typing, method.pre, types, dict(binding)):
-            if all((full.get(c.left, c.left) == full.get(c.right, c.right)) != c.negated for c in method.constraints):
+            if all((full.get(c.left, c.left) == full.get(c.right, c.right)) != c.negated for c in method.constraints) \
+                    and all(quantified_holds(q, states[at], typing, full) for q in method.quantified):
                 return at, full
     return None

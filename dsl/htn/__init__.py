@@ -49,6 +49,7 @@ Public names:
 - `Typing`: Type facts of one domain, precomputed once per search (objects' type closures, objects by type)
 - `apply_action`: The STRIPS successor of an applicable ground action
 - `linear_order`: Task labels in an order consistent with ordering pairs, ties in the given order
+- `quantified_holds`: Truth of a ``forall``/``exists`` precondition in a state under a binding
 - `check_plan`: Every problem of the plan document against `domain`
 - `unify`: Every extension of `binding` to all of `var_types` under which every literal holds in `state`
 """
@@ -56,7 +57,7 @@ from __future__ import annotations
 
 from .checker import check_plan
 from .decompose import decompose
-from .ground import apply_action, Typing, unify
+from .ground import apply_action, quantified_holds, Typing, unify
 from .result import Failure, GroundAction, linear_order, Plan, TreeNode
 from .planner import enumerate_plans, plan
 from .search import Limits, MAX_DEPTH, MAX_NODES, NoPlan, PlanLimitExceeded
@@ -66,5 +67,5 @@ from .tasks import check_network, parse_task, task_network
 __all__ = [
     "apply_action", "check_network", "check_plan", "decompose", "enumerate_plans", "Failure",
     "GroundAction", "Limits", "linear_order", "MAX_DEPTH", "MAX_NODES", "NoPlan", "parse_task", "Plan", "plan",
-    "PlanLimitExceeded", "State", "task_network", "TreeNode", "Typing", "unify",
+    "PlanLimitExceeded", "quantified_holds", "State", "task_network", "TreeNode", "Typing", "unify",
 ]

@@ -31,7 +31,7 @@ from operator import itemgetter
 from typing import Any, Iterable, Mapping
 
 from dsl.core import Atom, Domain, Method
-from dsl.htn.verdict import closed_order, picker, plan_is_valid
+from dsl.htn.verdict import closed_order, picker, plan_is_valid, quantified_true
 
 Fact = tuple[str, tuple[str, ...]]
 
@@ -96,6 +96,10 @@ class _Checker:
             types = self._types[obj] = frozenset(self.domain.supertypes(decl.type))
         return type_name in types
 
+    def pool(self, type_name: str) -> list[str]:
+        """The objects of a type (with its subtypes)."""
+        return [o.name for o in self.domain.objects if self.well_typed(o.name, type_name)]
+
     def affords(self, obj_type: str, action: str) -> bool:
         key = (obj_type, action)
         if key not in self._affords:
@@ -157,6 +161,9 @@ class _Checker:
                 if (left == right) == c.negated:
                     say(self, f"constraint {left} {'!=' if c.negated else '=='} {right} of "
                                        f"method {method.name} does not hold")
+            for q in method.quantified:
+                if not quantified_true(q, lambda p, a: (p, a) in state, self.pool, binding):
+                    say(self, f"precondition {q} of method {method.name} does not hold after {at} action(s)")
 
     def _say_action(self, i: int, name: str, args: tuple[str, ...], message: str) -> None:
         self.report(f"plan[{i}]", f"{name}({', '.join(args)}): {message}")
@@ -233,13 +240,16 @@ class _Checker:
                 shown = f"{predicate}({', '.join(get_args(ext))})"
                 self._say_action(i, name, args, f"precondition {'not ' if negated else ''}{shown} does not hold "
                                                 f"after {i} action(s)")
-        if op.constraints or op.forall:
+        if op.constraints or op.forall or op.quantified:
             binding = {p.name: a for p, a in zip(op.params, args)}
             for c in op.constraints:
                 left, right = binding.get(c.left, c.left), binding.get(c.right, c.right)
                 if (left == right) == c.negated:
                     self._say_action(i, name, args, f"constraint {left} {'!=' if c.negated else '=='} {right} "
                                                     f"does not hold")
+            for q in op.quantified:
+                if not quantified_true(q, lambda p, a: (p, a) in state, self.pool, binding):
+                    self._say_action(i, name, args, f"precondition {q} does not hold after {i} action(s)")
         deleted = [(predicate, get_args(ext)) for predicate, get_args in dels]
         added = [(predicate, get_args(ext)) for predicate, get_args in adds]
         for effect in op.forall:      # every object of the forall variables' types, independently of the planner
@@ -366,7 +376,7 @@ class _Checker:
                 kids[label] = child
         if method is not None:
             self.check_binding(say, method, binding, args)
-            if at is not None and (method.pre or method.constraints):
+            if at is not None and (method.pre or method.constraints or method.quantified):
                 self.pending.setdefault(at, []).append((say, method, binding))
             picks = self._sub_picks(method)
             for label, sub in subs.items():

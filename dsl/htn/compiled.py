@@ -13,7 +13,7 @@ from operator import itemgetter
 from typing import Callable, Mapping
 
 from dsl.core import Atom, Domain, Method, Operator
-from dsl.htn.ground import Typing, binding_getter
+from dsl.htn.ground import Typing, binding_getter, quantified_holds
 from dsl.htn.state import State
 
 _EMPTY: frozenset = frozenset()
@@ -80,6 +80,9 @@ class CompiledOperator:
             left, right = get(args)
             if (left == right) == negated:
                 return False
+        if self.op.quantified:
+            binding = {p.name: a for p, a in zip(self.op.params, args)}
+            return all(quantified_holds(q, state, typing, binding) for q in self.op.quantified)
         return True
 
     def apply(self, state: State, args: tuple[str, ...]) -> State:

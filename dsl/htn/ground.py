@@ -15,10 +15,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import lru_cache
+from itertools import product
 from operator import itemgetter
 from typing import Callable, Iterator, Mapping, NamedTuple, Sequence
 
-from dsl.core import Atom, Domain, Operator
+from dsl.core import Atom, Condition, Constraint, Domain, Operator, Quantified
 from dsl.htn.state import GroundAtom, State
 
 
@@ -362,7 +363,43 @@ def check_action(state: State, typing: Typing, op: Operator, args: Sequence[str]
         left, right = binding.get(c.left, c.left), binding.get(c.right, c.right)
         if (left == right) == c.negated:
             return ActionCheck(f"constraint {left} {'!=' if c.negated else '=='} {right} does not hold")
+    for q in op.quantified:
+        if not quantified_holds(q, state, typing, binding):
+            return ActionCheck(f"precondition {show_condition(q, binding)} does not hold")
     return None
+
+
+def quantified_holds(q: Quantified, state: State, typing: Typing, binding: Mapping[str, str]) -> bool:
+    """Truth of ``forall``/``exists (x: t, …) (c1, …)`` in `state` under a binding of the other variables: the
+    conditions over every (some) tuple of objects of the variables' types."""
+    names = [p.name for p in q.params]
+    forall = q.quantifier == "forall"
+    local = dict(binding)
+    for values in product(*(typing.objects_of_type(p.type) for p in q.params)):
+        local.update(zip(names, values))
+        if all(condition_holds(c, state, typing, local) for c in q.conditions) != forall:
+            return not forall
+    return forall
+
+
+def condition_holds(c: Condition, state: State, typing: Typing, binding: Mapping[str, str]) -> bool:
+    """Truth of one conjunct (a literal, an (in)equality, a quantified condition) under a complete binding."""
+    if isinstance(c, Atom):
+        return literal_holds(state, c, binding)
+    if isinstance(c, Constraint):
+        return (binding.get(c.left, c.left) == binding.get(c.right, c.right)) != c.negated
+    return quantified_holds(c, state, typing, binding)
+
+
+def show_condition(c: Condition, binding: Mapping[str, str]) -> str:
+    """A conjunct with the bound variables of the enclosing schema replaced (``forall (x: t) (not p(x, b1))``)."""
+    if isinstance(c, Atom):
+        return _show(c, binding)
+    if isinstance(c, Constraint):
+        return f"{binding.get(c.left, c.left)} {'!=' if c.negated else '=='} {binding.get(c.right, c.right)}"
+    inner = {k: v for k, v in binding.items() if k not in {p.name for p in c.params}}
+    return (f"{c.quantifier} ({', '.join(f'{p.name}: {p.type}' for p in c.params)}) "
+            f"({', '.join(show_condition(x, inner) for x in c.conditions)})")
 
 
 def apply_action(state: State, op: Operator, args: Sequence[str]) -> State:

@@ -26,7 +26,7 @@ from dsl.core import TaskInstance, TaskNetwork
 from dsl.htn.canon import parts_key
 from dsl.htn.decompose import decompose_parts
 from dsl.htn.compiled import CompiledOperator, compile_domain
-from dsl.htn.ground import Probe, check_action, run_join, show_literal
+from dsl.htn.ground import Probe, check_action, quantified_holds, run_join, show_condition, show_literal
 from dsl.htn.result import Failure, GroundAction, Plan, build_tree, linear_order
 from dsl.htn.depth_first import depth_first
 from dsl.htn.sequential import run_sequential, sequential_order
@@ -255,9 +255,21 @@ class _Search:
                                                   span=method.span))
                 continue
             found = False
+            refused = None              # a quantified precondition that refused a binding
             for binding in run_join(cm.steps, 0, state, typing, head):
                 if method.constraints and not _constraints_hold(method, binding):
                     continue
+                if method.quantified:
+                    refused = next((q for q in method.quantified if not quantified_holds(q, state, typing, binding)),
+                                   None)
+                    if refused is not None:
+                        if self.deeper(node):
+                            text = show_condition(refused, binding)
+                            self.fail(node, self._failure(
+                                node, "method", task, f"{task} cannot use method {method.name}: precondition "
+                                                      f"{text} does not hold", literal=text, method=method.name,
+                                span=refused.span))
+                        continue
                 found = True
                 if cm.restricted_subtasks:
                     refusal = self._affordance_refusal(method, binding)
@@ -267,7 +279,7 @@ class _Search:
                                                           span=refusal[1]))
                         continue
                 yield cm, binding
-            if not found and self.deeper(node):
+            if not found and refused is None and self.deeper(node):
                 self.fail(node, self._method_failure(node, task, cm, head))
 
     def _method_failure(self, node: _Node, task: TaskInstance, cm, head: dict) -> Callable[[], Failure]:

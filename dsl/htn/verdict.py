@@ -21,9 +21,9 @@ is iterative (an explicit stack), so a deep recursive decomposition is checked w
 from __future__ import annotations
 
 from operator import itemgetter
-from typing import Any, Mapping, NamedTuple, Sequence
+from typing import Any, Callable, Mapping, NamedTuple, Sequence
 
-from dsl.core import Atom, Domain
+from dsl.core import Atom, Constraint, Domain, Quantified
 
 _NONE: list = []        # a missing "args" (never changed)
 
@@ -65,7 +65,8 @@ def closed_order(pairs) -> tuple[list, dict]:
 class OperatorRule(NamedTuple):
     """An operator as the replay reads it: parameter types, preconditions ``(getter, negated)``, delete and
     add getters (each builds a flat atom from ``args + constants``), the constants, parameter names, equality
-    constraints ``(left, right, negated)`` and forall effects ``(delete, predicate, variables, args, combos)``."""
+    constraints ``(left, right, negated)``, forall effects ``(delete, predicate, variables, args, combos)`` and
+    quantified preconditions (the IR's `Quantified`, read by `quantified_true`)."""
 
     types: tuple
     pre: tuple
@@ -75,6 +76,7 @@ class OperatorRule(NamedTuple):
     names: list
     constraints: tuple
     forall: tuple
+    quantified: tuple
 
 
 class MethodRule(NamedTuple):
@@ -94,6 +96,7 @@ class MethodRule(NamedTuple):
     predecessors: dict
     declared_in_order: bool
     """Is the declaration order of the subtasks consistent with `order`? (Then children listed in it are.)"""
+    quantified: tuple
 
 
 class CheckedNode(NamedTuple):
@@ -125,6 +128,7 @@ class _Tables:
             self.ops[op.name] = self._operator(op)
         self.methods = {m.name: self._method(m) for m in domain.methods}
         self.closures: dict[tuple, tuple] = {}
+        self.pools: dict[str, list[str]] = {}
         self.affords: dict[tuple[str, str], bool] = {}
         self.restricted = frozenset(a for aff in domain.affordances for a in aff.actions)   # (others: always)
 
@@ -160,7 +164,7 @@ class _Tables:
             forall.append((effect.delete, effect.atom.predicate, tuple(p.name for p in effect.params),
                            effect.atom.args, tuple(combos)))
         return OperatorRule(tuple(p.type for p in op.params), pre, dels, adds, tuple(consts), names, constraints,
-                            tuple(forall))
+                            tuple(forall), op.quantified)
 
     def _method(self, m) -> MethodRule:
         types: dict[str, str] = {}
@@ -176,7 +180,15 @@ class _Tables:
         return MethodRule(m.task, m.task_args, tuple(types.items()), frozenset(types), pre,
                           tuple((c.left, c.right, c.negated) for c in m.constraints), subs,
                           frozenset(s.label for s in m.subtasks), closed, preds,
-                          all(position[a] < position[b] for a, b in closed if a in position and b in position))
+                          all(position[a] < position[b] for a, b in closed if a in position and b in position),
+                          m.quantified)
+
+    def pool(self, type_name: str) -> list[str]:
+        """The objects of a type (with its subtypes), in declaration order."""
+        found = self.pools.get(type_name)
+        if found is None:
+            found = self.pools[type_name] = [o.name for o in self.domain.objects if type_name in self.types[o.name]]
+        return found
 
     def closure(self, order: tuple) -> tuple:
         entry = self.closures.get(order)
@@ -340,7 +352,7 @@ def _valid(t: "_Tables", actions: Sequence, roots: Sequence, tasks: Mapping[str,
         method = methods.get(method_name)
         if method is None or task not in compound_tasks:
             return False
-        m_task, m_args, m_types, m_vars, m_pre, m_constraints, m_subs, m_labels, m_order, _, m_listed = method
+        m_task, m_args, m_types, m_vars, m_pre, m_constraints, m_subs, m_labels, m_order, _, m_listed, m_q = method
         binding = dict(pairs)
         if m_task != task or not 0 <= at <= n_actions or len(children) != len(m_subs) or binding.keys() != m_vars:
             return False
@@ -352,7 +364,7 @@ def _valid(t: "_Tables", actions: Sequence, roots: Sequence, tasks: Mapping[str,
         for var, value in zip(m_args, args):
             if binding.get(var, var) != value:
                 return False
-        if m_pre or m_constraints:
+        if m_pre or m_constraints or m_q:
             pending.setdefault(at, []).append((method, binding))
         index = len(nodes)
         my_spans: dict[str, tuple[int, int]] = {}
@@ -431,12 +443,16 @@ def _valid(t: "_Tables", actions: Sequence, roots: Sequence, tasks: Mapping[str,
             todo.append((child, max(ready, _earliest(label, preds, spans)) if label in preds else ready, at))
     # ---- replay from the initial state, method preconditions at their states
     state = set(t.init)
-    if 0 in pending and not _methods_hold(pending[0], state):
+
+    def holds(predicate: str, args: tuple) -> bool:
+        return (predicate,) + args in state
+
+    if 0 in pending and not _methods_hold(pending[0], state, holds, t.pool):
         return False
     object_type, afford, restricted = t.object_type, t.afford, t.restricted
     for i, (name, args) in enumerate(actions):
         entry = ops[name]          # every action is a leaf's, and leaves are operators
-        types, pre, dels, adds, consts, names, constraints, forall = entry
+        types, pre, dels, adds, consts, names, constraints, forall, quantified = entry
         if len(args) != len(types):
             return False
         for a, type_name in zip(args, types):
@@ -448,12 +464,12 @@ def _valid(t: "_Tables", actions: Sequence, roots: Sequence, tasks: Mapping[str,
         for get, negated in pre:
             if (get(ext) in state) == negated:
                 return False
-        if not (constraints or forall):         # (s − del) ∪ add, one atom at a time
+        if not (constraints or forall or quantified):         # (s − del) ∪ add, one atom at a time
             for get in dels:
                 state.discard(get(ext))
             for get in adds:
                 state.add(get(ext))
-            if i + 1 in pending and not _methods_hold(pending[i + 1], state):
+            if i + 1 in pending and not _methods_hold(pending[i + 1], state, holds, t.pool):
                 return False
             continue
         deleted = [get(ext) for get in dels]
@@ -462,13 +478,16 @@ def _valid(t: "_Tables", actions: Sequence, roots: Sequence, tasks: Mapping[str,
         for left, right, negated in constraints:
             if (binding.get(left, left) == binding.get(right, right)) == negated:
                 return False
+        for q in quantified:
+            if not quantified_true(q, holds, t.pool, binding):
+                return False
         for is_delete, predicate, variables, atom_args, combos in forall:
             for values in combos:
                 local = dict(binding, **dict(zip(variables, values)))
                 (deleted if is_delete else added).append((predicate,) + tuple(local.get(a, a) for a in atom_args))
         state.difference_update(deleted)
         state.update(added)
-        if i + 1 in pending and not _methods_hold(pending[i + 1], state):
+        if i + 1 in pending and not _methods_hold(pending[i + 1], state, holds, t.pool):
             return False
     return True
 
@@ -494,7 +513,7 @@ def _earliest(label: str, preds: Mapping[str, list[str]], spans: Mapping[str, tu
     return first
 
 
-def _methods_hold(checks: list, state: set) -> bool:
+def _methods_hold(checks: list, state: set, holds, pool) -> bool:
     for method, binding in checks:
         for predicate, pick, negated in method.pre:
             if (((predicate,) + pick(binding)) in state) == negated:
@@ -502,4 +521,36 @@ def _methods_hold(checks: list, state: set) -> bool:
         for left, right, negated in method.constraints:
             if (binding.get(left, left) == binding.get(right, right)) == negated:
                 return False
+        for q in method.quantified:
+            if not quantified_true(q, holds, pool, binding):
+                return False
     return True
+
+
+def quantified_true(q: Quantified, holds: Callable[[str, tuple], bool], pool: Callable[[str], Sequence[str]],
+                    binding: Mapping[str, str]) -> bool:
+    """Truth of a quantified precondition: ``holds(predicate, args)`` reads the state, ``pool(type)`` lists a
+    type's objects, `binding` gives the enclosing schema's variables. Shared with the diagnosing pass."""
+    names = [p.name for p in q.params]
+    forall = q.quantifier == "forall"
+    pools = [pool(p.type) for p in q.params]
+    local = dict(binding)
+    combos: list[tuple[str, ...]] = [()]
+    for objects in pools:
+        combos = [c + (o,) for c in combos for o in objects]
+    for values in combos:
+        local.update(zip(names, values))
+        ok = True
+        for c in q.conditions:
+            if isinstance(c, Atom):
+                truth = holds(c.predicate, tuple([local.get(a, a) for a in c.args])) != c.negated
+            elif isinstance(c, Constraint):
+                truth = (local.get(c.left, c.left) == local.get(c.right, c.right)) != c.negated
+            else:
+                truth = quantified_true(c, holds, pool, local)
+            if not truth:
+                ok = False
+                break
+        if ok != forall:
+            return not forall
+    return forall
