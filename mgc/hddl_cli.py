@@ -28,11 +28,12 @@ def load_domain(args):
     return dsl.load(args.file), None
 
 
-def render_ipc(found, imported: Imported | None) -> str:
+def render_ipc(found, imported: Imported | None, domain=None) -> str:
     """The plan in the IPC 2020 format, with HDDL spellings when the domain came from HDDL."""
     if imported is None:
-        return format_ipc(found)
-    return format_ipc(found, imported.hddl, [imported.goal_action] if imported.goal_action else [])
+        return format_ipc(found, top=domain.top_task if domain is not None else None)
+    return format_ipc(found, imported.hddl, [imported.goal_action] if imported.goal_action else [],
+                      imported.domain.top_task)
 
 
 def ipc_document(text: str, path: str, domain, imported: Imported | None) -> dict:

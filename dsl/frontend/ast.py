@@ -149,6 +149,8 @@ class TypeItem:
     name: Ident
     parent: Ident | None = None
     span: Span = field(default=NO_SPAN, compare=False)
+    more: tuple[Ident, ...] = ()
+    """Further supertypes: ``regular_truck < (regular_vehicle, truck)`` has `parent` regular_vehicle."""
 
 
 @dataclass(frozen=True)
@@ -217,6 +219,17 @@ class ConstraintNode:
 
 
 @dataclass(frozen=True)
+class QuantifiedNode:
+    """``forall (x: t) (c1, …)`` / ``exists (x: t) (c1, …)`` in a precondition; conditions are literals,
+    constraints and nested quantified conditions."""
+
+    quantifier: str
+    params: tuple["ParamNode", ...]
+    conditions: tuple[object, ...]
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
 class ForallNode:
     """``add forall (x: t) p(x)`` / ``del forall (x: t) p(x)`` (`delete`) in an operator."""
 
@@ -243,6 +256,7 @@ class OperatorNode:
     span: Span = field(default=NO_SPAN, compare=False)
     constraints: tuple[ConstraintNode, ...] = ()
     forall: tuple[ForallNode, ...] = ()
+    quantified: tuple[QuantifiedNode, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -271,15 +285,19 @@ class MethodNode:
     order: tuple[tuple[Ident, Ident], ...] = ()
     span: Span = field(default=NO_SPAN, compare=False)
     constraints: tuple[ConstraintNode, ...] = ()
+    quantified: tuple[QuantifiedNode, ...] = ()
 
 
 @dataclass(frozen=True)
 class InitTasksNode:
-    """``init tasks t1: deliver(p1, l2), … order t1 < t2``: the initial task network (HDDL's ``:htn``)."""
+    """``init tasks t1: deliver(p1, l2), … order t1 < t2``: the initial task network (HDDL's ``:htn``); with
+    ``vars x: t [pre x != y] :`` before the tasks, a lifted one (its variables are bound by the planner)."""
 
     subtasks: tuple[SubtaskNode, ...] = ()
     order: tuple[tuple[Ident, Ident], ...] = ()
     span: Span = field(default=NO_SPAN, compare=False)
+    vars: tuple["ParamNode", ...] = ()
+    constraints: tuple[ConstraintNode, ...] = ()
 
 
 @dataclass(frozen=True)

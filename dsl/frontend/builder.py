@@ -159,6 +159,9 @@ class AstBuilder:
     def type_item(self, meta, c):
         return ast.TypeItem(self._id(c[0]), self._id(c[1]) if len(c) > 1 else None, self._span(meta))
 
+    def multi_type_item(self, meta, c):
+        return ast.TypeItem(self._id(c[0]), self._id(c[1]), self._span(meta), tuple(self._id(t) for t in c[2:]))
+
     def types_decl(self, meta, c):
         return ast.TypesNode(tuple(c), self._span(meta))
 
@@ -184,7 +187,9 @@ class AstBuilder:
 
     def init_tasks_decl(self, meta, c):
         fields = {child.tag: child.value for child in c if isinstance(child, _Tag)}
-        return ast.InitTasksNode(fields.get("subtasks", ()), fields.get("order", ()), self._span(meta))
+        pre = fields.get("pre", ())
+        return ast.InitTasksNode(fields.get("subtasks", ()), fields.get("order", ()), self._span(meta),
+                                 fields.get("vars", ()), tuple(x for x in pre if isinstance(x, ast.ConstraintNode)))
 
     def conditions(self, meta, c):
         return tuple(c)
@@ -194,6 +199,12 @@ class AstBuilder:
 
     def eq_constraint(self, meta, c):
         return ast.ConstraintNode(self._id(c[0]), self._id(c[1]), False, self._span(meta))
+
+    def forall_condition(self, meta, c):
+        return ast.QuantifiedNode("forall", c[0], c[1], self._span(meta))
+
+    def exists_condition(self, meta, c):
+        return ast.QuantifiedNode("exists", c[0], c[1], self._span(meta))
 
     def pre_clause(self, meta, c):
         return _Tag("pre", c[0])
@@ -221,7 +232,8 @@ class AstBuilder:
         pre = tuple(x for x in clauses["pre"] if isinstance(x, ast.LiteralNode))
         constraints = tuple(x for x in clauses["pre"] if isinstance(x, ast.ConstraintNode))
         return ast.OperatorNode(self._id(c[0]), params, pre, tuple(clauses["add"]),
-                                tuple(clauses["del"]), self._span(meta), constraints, tuple(clauses["forall"]))
+                                tuple(clauses["del"]), self._span(meta), constraints, tuple(clauses["forall"]),
+                                tuple(x for x in clauses["pre"] if isinstance(x, ast.QuantifiedNode)))
 
     def task_decl(self, meta, c):
         return ast.TaskNode(self._id(c[0]), c[1] if len(c) > 1 else (), self._span(meta))
@@ -269,7 +281,8 @@ class AstBuilder:
         return ast.MethodNode(fields.get("name"), task, args, fields.get("vars", ()),
                               tuple(x for x in pre if isinstance(x, ast.LiteralNode)),
                               fields.get("subtasks", ()), fields.get("order", ()), self._span(meta),
-                              tuple(x for x in pre if isinstance(x, ast.ConstraintNode)))
+                              tuple(x for x in pre if isinstance(x, ast.ConstraintNode)),
+                              tuple(x for x in pre if isinstance(x, ast.QuantifiedNode)))
 
     # -- CCG
     def categories_decl(self, meta, c):

@@ -13,10 +13,13 @@ from pathlib import Path
 
 from dsl.frontend import ast
 from dsl.core import (Atom, Constraint, Domain, ForallEffect, Method, ObjectDecl, Operator, Param, PredicateDecl,
-    Subtask, TaskDecl, TypeDecl)
+    Quantified, Subtask, TaskDecl, TypeDecl)
 from dsl.core import Diagnostic, Severity, Span
 from dsl.frontend.check_language import check_language
 from dsl.frontend.scope import ROOT_TYPE, Scope, check_args
+
+LIFTED_TOP = "__top"
+"""The task standing for a lifted initial network (``init tasks vars …``), as HDDL's importer names it."""
 
 # ----------------------------------------------------------------------------------------------- pass 1
 
@@ -91,21 +94,37 @@ def _check_type_hierarchy(scope: Scope) -> tuple[TypeDecl, ...]:
         parent = item.parent.name if item.parent else ROOT_TYPE  # as in PDDL, every type is an object
         if item.parent is not None:
             _require_type(scope, item.parent)
-        out.append(TypeDecl(name, parent, item.span))
+        more = getattr(item, "more", ())
+        for extra in more:
+            _require_type(scope, extra)
+        out.append(TypeDecl(name, parent, item.span,
+                            tuple(dict.fromkeys(t.name for t in more if t.name not in (parent, ROOT_TYPE)))))
     for name, item in scope.types.items():
-        seen = [name]
-        current = item.parent.name if item.parent else None
-        while current is not None and current in scope.types:
-            if current == name:
-                scope.report("E116", f"type '{name}' is its own supertype ({' < '.join(seen + [name])})",
-                             item.name.span)
-                break
-            if current in seen:
-                break
-            seen.append(current)
-            nxt = scope.types[current].parent
-            current = nxt.name if nxt else None
+        cycle = _type_cycle(scope, name)
+        if cycle:
+            scope.report("E116", f"type '{name}' is its own supertype ({' < '.join(cycle)})", item.name.span)
     return tuple(out)
+
+
+def _type_cycle(scope: Scope, name: str) -> list[str] | None:
+    """A chain of supertypes from `name` back to itself, None when there is none (depth first over parents)."""
+    def parents(t: str) -> list[str]:
+        item = scope.types.get(t)
+        if item is None or item.parent is None:
+            return []
+        return [item.parent.name] + [m.name for m in getattr(item, "more", ())]
+
+    todo = [(p, [name, p]) for p in parents(name)]
+    seen: set[str] = set()
+    while todo:
+        current, path = todo.pop()
+        if current == name:
+            return path
+        if current in seen:
+            continue
+        seen.add(current)
+        todo.extend((p, path + [p]) for p in parents(current))
+    return None
 
 
 def _resolve_params(scope: Scope, decls) -> None:
@@ -159,6 +178,30 @@ def _constraints(scope: Scope, nodes, env: dict[str, str]) -> tuple[Constraint, 
     return tuple(out)
 
 
+def _quantified(scope: Scope, node: ast.QuantifiedNode, env: dict[str, str], owner: str) -> Quantified:
+    """``forall|exists (x: t, …) (conditions)``: variables must not shadow the enclosing schema's (E105); the
+    conditions are checked with them in scope."""
+    params = _params(scope, node.params, f"a {node.quantifier} condition of {owner}")
+    for p, n in zip(params, node.params):
+        if p.name in env:
+            scope.report("E105", f"{node.quantifier} variable '{p.name}' shadows a variable of {owner}", n.name.span)
+    inner = dict(env, **{p.name: p.type for p in params})
+    return Quantified(node.quantifier, params, _conditions(scope, node.conditions, inner, owner), node.span)
+
+
+def _conditions(scope: Scope, nodes, env: dict[str, str], owner: str) -> tuple:
+    """Literals, constraints and quantified conditions, in order."""
+    out = []
+    for c in nodes:
+        if isinstance(c, ast.LiteralNode):
+            out.append(_literal(scope, c, env, "a precondition", True))
+        elif isinstance(c, ast.ConstraintNode):
+            out.extend(_constraints(scope, (c,), env))
+        else:
+            out.append(_quantified(scope, c, env, owner))
+    return tuple(out)
+
+
 def _forall(scope: Scope, node: ast.ForallNode, env: dict[str, str], owner: str) -> tuple[ForallEffect, ...]:
     """``add|del forall (x: t) p(x, …)``: variables must not shadow the operator's (E105)."""
     params = _params(scope, node.params, f"a forall effect of {owner}")
@@ -179,12 +222,25 @@ def _operator(scope: Scope, d: ast.OperatorNode) -> Operator:
                        _literals(scope, d.add, env, "an add list", allow_negative=False),
                        _literals(scope, d.delete, env, "a delete list", allow_negative=False), d.span,
                        _constraints(scope, d.constraints, env),
-                       tuple(e for f in d.forall for e in _forall(scope, f, env, f"operator {d.name.name}")))
+                       tuple(e for f in d.forall for e in _forall(scope, f, env, f"operator {d.name.name}")),
+                       tuple(_quantified(scope, q, env, f"operator {d.name.name}") for q in d.quantified))
 
 
-def _init_tasks(scope: Scope, d: ast.InitTasksNode):
-    """``init tasks …``: the initial task network; ground tasks (objects only), labels and an acyclic order."""
+def _init_tasks(scope: Scope, d: ast.InitTasksNode, taken: set[str]):
+    """``init tasks …``: the initial task network: ``(network, None)`` for ground tasks (objects only), labels
+    and an acyclic order; for a lifted one (``vars …:``), ``(network of one task, (TaskDecl, Method))``: the
+    network's tasks become the subtasks of the one method of a fresh task (`LIFTED_TOP`, made unique against
+    `taken`), whose variables the planner binds (`Domain.top_task`)."""
     from dsl.core import TaskInstance, TaskNetwork
+
+    if d.vars:
+        top = LIFTED_TOP
+        while top in taken or f"{top}_method" in taken:
+            top += "_"
+        method = _method(scope, ast.MethodNode(ast.Ident(f"{top}_method", d.span), ast.Ident(top, d.span), (),
+                                               d.vars, (), d.subtasks, d.order, d.span, d.constraints),
+                         f"{top}_method", ())
+        return TaskNetwork.build([("top", TaskInstance(top))]), (TaskDecl(top, (), d.span), method)
 
     labels: dict[str, ast.SubtaskNode] = {}
     items = []
@@ -202,7 +258,7 @@ def _init_tasks(scope: Scope, d: ast.InitTasksNode):
             check_args(scope, st.task.name, schema, st.args, {}, st.span)
         items.append((label, TaskInstance(st.task.name, tuple(a.name for a in st.args))))
     order = _order(scope, d.order, labels, "the initial task network")
-    return TaskNetwork.build(items, order)
+    return TaskNetwork.build(items, order), None
 
 
 def _order(scope: Scope, pairs, labels, owner: str, label_kind: str = "task label") -> list[tuple[str, str]]:
@@ -232,8 +288,8 @@ def _order(scope: Scope, pairs, labels, owner: str, label_kind: str = "task labe
     return order
 
 
-def _method(scope: Scope, d: ast.MethodNode, name: str) -> Method:
-    task_params = scope.tasks.get(d.task.name)
+def _method(scope: Scope, d: ast.MethodNode, name: str, task_params: tuple[Param, ...] | None = None) -> Method:
+    task_params = scope.tasks.get(d.task.name) if task_params is None else task_params
     params: list[Param] = []
     if task_params is None:
         hint = " (it is an operator; methods decompose compound tasks)" if d.task.name in scope.operators else ""
@@ -279,7 +335,8 @@ def _method(scope: Scope, d: ast.MethodNode, name: str) -> Method:
         subtasks.append(Subtask(label, st.task.name, tuple(a.name for a in st.args), st.span))
     order = _order(scope, d.order, labels, f"method {name}", "subtask label")
     return Method(name, d.task.name, tuple(a.name for a in d.args), tuple(params), pre, tuple(subtasks),
-                     tuple(order), d.span, _constraints(scope, d.constraints, env))
+                     tuple(order), d.span, _constraints(scope, d.constraints, env),
+                     tuple(_quantified(scope, q, env, f"method {name}") for q in d.quantified))
 
 
 # ----------------------------------------------------------------------------------------------- driver
@@ -299,6 +356,7 @@ def check_module(module: ast.Module, base_dir: Path | None = None) -> tuple[Doma
     objects, predicates, init, operators, tasks, methods = [], [], [], [], [], []
     method_names: dict[str, Span] = {}
     network = None
+    lifted = None
     counters: dict[str, int] = {}
     for d in decls:
         if isinstance(d, ast.DomainNode):
@@ -319,7 +377,8 @@ def check_module(module: ast.Module, base_dir: Path | None = None) -> tuple[Doma
             if network is not None:
                 scope.report("E105", "duplicate initial task network ('init tasks')", d.span)
             else:
-                network = _init_tasks(scope, d)
+                network, lifted = _init_tasks(scope, d, set(scope.tasks) | set(scope.operators) |
+                                              {m.name.name for m in decls if isinstance(m, ast.MethodNode) and m.name})
         elif isinstance(d, ast.OperatorNode):
             operators.append(_operator(scope, d))
         elif isinstance(d, ast.TaskNode):
@@ -344,8 +403,9 @@ def check_module(module: ast.Module, base_dir: Path | None = None) -> tuple[Doma
     domain = Domain(
         name=domain_name or Path(module.path).stem, types=types, objects=tuple(objects),
         predicates=_first_of_each_name(predicates),
-        init=tuple(init), operators=tuple(operators), tasks=tuple(tasks), methods=tuple(methods),
-        source=module.path, span=domain_span, network=network, **lang)
+        init=tuple(init), operators=tuple(operators), tasks=tuple(tasks) + ((lifted[0],) if lifted else ()),
+        methods=tuple(methods) + ((lifted[1],) if lifted else ()),
+        source=module.path, span=domain_span, network=network, top_task=lifted[0].name if lifted else None, **lang)
     return domain, diagnostics
 
 

@@ -38,14 +38,22 @@ class Scope:
         return name == ROOT_TYPE or name in self.types
 
     def is_subtype(self, sub: str, sup: str) -> bool:
+        """`sup` is `sub` or one of its ancestors (over every supertype of a type with several)."""
         seen: set[str] = set()
-        current: str | None = sub
-        while current is not None and current not in seen:
+        todo = [sub]
+        while todo:
+            current = todo.pop()
             if current == sup:
                 return True
+            if current in seen:
+                continue
             seen.add(current)
             item = self.types.get(current)
-            current = item.parent.name if item and item.parent else (ROOT_TYPE if current != ROOT_TYPE else None)
+            if item is not None and item.parent is not None:
+                todo.append(item.parent.name)
+                todo.extend(t.name for t in getattr(item, "more", ()))
+            elif current != ROOT_TYPE:
+                todo.append(ROOT_TYPE)
         return False
 
     def schema(self, name: str) -> tuple[Param, ...] | None:

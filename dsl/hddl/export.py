@@ -1,10 +1,12 @@
 """The planning part of a Domain IR as HDDL (a domain file and a problem file), for other HTN planners.
 
-`export_hddl(domain, strict=False) -> Exported`. Written: types with supertypes, the objects schemas name as
+`export_hddl(domain, strict=False) -> Exported`. Written: types with supertypes (a type with several listed
+once under each), the objects schemas name as
 ``:constants`` (the rest as the problem's ``:objects``), predicates, tasks, methods (``:parameters`` with the
 narrowed types, ``:precondition`` including the (in)equality constraints as ``(not (= …))`` — which HDDL
-readers without ``:constraints`` accept too —, ``:subtasks`` with their labels, ``:ordering`` pair by pair), actions (preconditions with ``(not (= …))``, effects with ``forall``), and the problem's
-``:htn`` (the initial network), ``:init``, and ``:goal`` when the network ends with an imported goal action
+readers without ``:constraints`` accept too —, ``:subtasks`` with their labels, ``:ordering`` pair by pair), actions (preconditions with ``(not (= …))`` and ``forall`` / ``exists``, effects with ``forall``), and the
+problem's ``:htn`` (the initial network; a lifted one, `Domain.top_task`, with its ``:parameters`` and
+``:constraints``), ``:init``, and ``:goal`` when the network ends with an imported goal action
 (`dsl.hddl.reader.GOAL_ACTION`).
 
 Affordances (seed 000, Section V.D) have no HDDL construct; they are compiled into a static predicate
@@ -45,6 +47,30 @@ def _atom(a: Atom, variables: set[str]) -> str:
 def _constraint(c: Constraint, variables: set[str]) -> str:
     inner = f"(= {_var(c.left, variables)} {_var(c.right, variables)})"
     return f"(not {inner})" if c.negated else inner
+
+
+def _condition(c, variables: set[str]) -> str:
+    """A precondition conjunct as HDDL: a literal, ``(= …)`` / ``(not (= …))``, ``(forall|exists (…) (and …))``."""
+    if isinstance(c, Atom):
+        return _atom(c, variables)
+    if isinstance(c, Constraint):
+        return _constraint(c, variables)
+    inner = variables | {p.name for p in c.params}
+    return f"({c.quantifier} {_params(c.params)} {_and([_condition(x, inner) for x in c.conditions])})"
+
+
+def _quantified_names(c, variables: set[str]) -> list[str]:
+    """The names a quantified condition's literals and constraints use that are not variables (constants)."""
+    inner = variables | {p.name for p in c.params}
+    out: list[str] = []
+    for x in c.conditions:
+        if isinstance(x, Atom):
+            out.extend(a for a in x.args if a not in inner)
+        elif isinstance(x, Constraint):
+            out.extend(a for a in (x.left, x.right) if a not in inner)
+        else:
+            out.extend(_quantified_names(x, inner))
+    return out
 
 
 def _and(parts: list[str]) -> str:
@@ -105,7 +131,15 @@ def _goal_task(domain: Domain) -> tuple[str, Operator] | None:
 
     n = domain.network
     op = domain.operator_map.get(GOAL_ACTION)
-    if n is None or op is None or op.params or op.add or op.delete or op.forall or op.constraints:
+    if n is None or op is None or op.params or op.add or op.delete or op.forall:
+        return None
+    if domain.top_task is not None:       # a lifted network: the goal is its method's last subtask
+        top = next((m for m in domain.methods if m.task == domain.top_task), None)
+        subs = [sub.label for sub in top.subtasks if sub.task == GOAL_ACTION] if top is not None else []
+        if len(subs) == 1 and {(sub.label, subs[0]) for sub in top.subtasks if sub.label != subs[0]} == \
+                {p for p in top.order if p[1] == subs[0]} and not any(p[0] == subs[0] for p in top.order) and \
+                not any(sub.task == GOAL_ACTION for m in domain.methods if m is not top for sub in m.subtasks):
+            return subs[0], op
         return None
     labels = [l for l in n.labels if n.alpha[l].name == GOAL_ACTION]
     if len(labels) != 1 or any(s.task == GOAL_ACTION for m in domain.methods for s in m.subtasks):
@@ -137,17 +171,33 @@ def export_hddl(domain: Domain, strict: bool = False) -> Exported:
         requirements.append(":equality")
     if any(o.forall for o in domain.operators):
         requirements.append(":conditional-effects")       # PDDL's requirement that covers forall effects
+    quantifiers = {q.quantifier for x in (*domain.operators, *domain.methods) for q in x.quantified}
+    if "forall" in quantifiers:
+        requirements.append(":universal-preconditions")
+    if "exists" in quantifiers:
+        requirements.append(":existential-preconditions")
+    top = next((m for m in domain.methods if m.task == domain.top_task), None) if domain.top_task else None
     lines = [f"(define (domain {domain.name})", f"  (:requirements {' '.join(requirements)})"]
     types = [t for t in domain.types if t.name != ROOT]
     if types:
-        lines.append("  (:types " + " ".join(f"{t.name} - {t.parent or ROOT}" for t in types) + ")")
+        lines.append("  (:types " + " ".join(f"{t.name} - {p}" for t in types for p in (t.parents or (ROOT,)))
+                     + ")")
     body: list[str] = []
     for t in domain.tasks:
+        if top is not None and t.name == top.task:
+            continue
         body.append(f"  (:task {t.name} :parameters {_params(t.params)})")
     for m in domain.methods:
         variables = {p.name for p in m.params}
+        if m is top:
+            for sub in m.subtasks:
+                note_constants(sub.args, variables)
+            continue
         # constraints as equalities in the precondition (what :constraints means; more readers accept it)
-        pre = [_atom(a, variables) for a in m.pre] + [_constraint(c, variables) for c in m.constraints]
+        pre = [_atom(a, variables) for a in m.pre] + [_constraint(c, variables) for c in m.constraints] + \
+            [_condition(q, variables) for q in m.quantified]
+        for q in m.quantified:
+            note_constants(_quantified_names(q, variables), set())
         for a in m.pre:
             note_constants(a.args, variables)
         note_constants(m.task_args, variables)
@@ -169,7 +219,10 @@ def export_hddl(domain: Domain, strict: bool = False) -> Exported:
         if goal is not None and op is goal[1]:
             continue
         variables = {p.name for p in op.params}
-        pre = [_atom(a, variables) for a in op.pre] + [_constraint(c, variables) for c in op.constraints]
+        pre = [_atom(a, variables) for a in op.pre] + [_constraint(c, variables) for c in op.constraints] + \
+            [_condition(q, variables) for q in op.quantified]
+        for q in op.quantified:
+            note_constants(_quantified_names(q, variables), set())
         for a in (*op.pre, *op.add, *op.delete):
             note_constants(a.args, variables)
         for c in op.constraints:
@@ -203,7 +256,18 @@ def export_hddl(domain: Domain, strict: bool = False) -> Exported:
     if rest:
         problem.append("  (:objects " + " ".join(f"{o.name} - {o.type}" for o in rest) + ")")
     n = domain.network
-    if n is not None:
+    if top is not None:
+        variables = {p.name for p in top.params}
+        subs = [f"({sub.label} {_call(sub.task, sub.args, variables)})" for sub in top.subtasks
+                if goal is None or sub.label != goal[0]]
+        order = sorted(p for p in top.order if goal is None or goal[0] not in p)
+        htn = [f"  (:htn :parameters {_params(top.params)}", f"    :subtasks {_and(subs)}"]
+        if order:
+            htn.append("    :ordering " + _and([f"(< {a} {b})" for a, b in order]))
+        if top.constraints:
+            htn.append("    :constraints " + _and([_constraint(c, variables) for c in top.constraints]))
+        problem.append("\n".join(htn) + ")")
+    elif n is not None:
         labels = [l for l in n.labels if goal is None or l != goal[0]]
         order = sorted(p for p in n.order if goal is None or goal[0] not in p)
         subs = [f"({l} {_call(n.alpha[l].name, n.alpha[l].args, set())})" for l in labels]
@@ -221,6 +285,6 @@ def export_hddl(domain: Domain, strict: bool = False) -> Exported:
                 facts.append(f"({AFFORDS}{action} {o.name})")
     problem.append("  (:init " + "\n         ".join(facts) + ")" if facts else "  (:init)")
     if goal is not None:
-        problem.append(f"  (:goal {_and([_atom(a, set()) for a in goal[1].pre])})")
+        problem.append(f"  (:goal {_and([_atom(a, set()) for a in goal[1].pre] + [_constraint(c, set()) for c in goal[1].constraints] + [_condition(q, set()) for q in goal[1].quantified])})")
     problem.append(")")
     return Exported("\n".join(lines) + "\n", "\n".join(problem) + "\n", tuple(warnings))

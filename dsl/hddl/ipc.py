@@ -69,8 +69,11 @@ class IpcPlan:
         return [node(r) for r in self.roots]
 
 
-def format_ipc(plan, hddl: Callable[[str], str] = lambda n: n, hidden: Iterable[str] = ()) -> str:
-    """A verified `dsl.htn.Plan` in the IPC format (see the module docstring)."""
+def format_ipc(plan, hddl: Callable[[str], str] = lambda n: n, hidden: Iterable[str] = (),
+               top: str | None = None) -> str:
+    """A verified `dsl.htn.Plan` in the IPC format (see the module docstring); a root whose task is `top` (the
+    task standing for a lifted initial network, `Domain.top_task`) is replaced by its children, as the
+    problem file wrote them."""
     hidden = set(hidden)
     step_id: dict[int, int] = {}
     lines = ["==>"]
@@ -98,9 +101,11 @@ def format_ipc(plan, hddl: Callable[[str], str] = lambda n: n, hidden: Iterable[
             return step_id.get(node.step)
         return ids[id(node)]
 
-    for root in plan.tree:
+    tree = [kid for r in plan.tree for kid in (r.children if top is not None and r.method is not None
+                                              and r.task.name == top else (r,))]
+    for root in tree:
         number(root)
-    roots = [ident(r) for r in plan.tree]
+    roots = [ident(r) for r in tree]
     lines.append(" ".join(["root", *(str(r) for r in roots if r is not None)]))
     for node in order:
         kids = [ident(c) for c in node.children]
@@ -193,6 +198,8 @@ def to_document(ipc: IpcPlan, domain: Domain, network: TaskNetwork | None = None
 
     network = network if network is not None else domain.network
     hidden = set(hidden)
+    if domain.top_task is not None:
+        ipc = _with_top(ipc, domain, rename, hidden)
     actions = [(rename(s.name), tuple(rename(a) for a in s.args)) for s in ipc.actions]
     position = {s.id: i for i, s in enumerate(ipc.actions)}
     hidden_labels = [l for l in (network.labels if network else ()) if network.alpha[l].name in hidden]
@@ -287,6 +294,28 @@ def to_document(ipc: IpcPlan, domain: Domain, network: TaskNetwork | None = None
     else:
         network_json = network.to_json()
     return {"plan": [{"action": n, "args": list(a)} for n, a in actions], "network": network_json, "tree": tree}
+
+
+def _with_top(ipc: IpcPlan, domain: Domain, rename: Callable[[str], str], hidden: set[str]) -> IpcPlan:
+    """The plan with the task standing for a lifted initial network (`Domain.top_task`) put back as its one
+    root, decomposed by its method into the file's roots (and the hidden actions of that method, such as an
+    imported goal, appended to the plan); unchanged when the file already has it as its root."""
+    top = domain.top_task
+    decomps = {d.id: d for d in ipc.decompositions}
+    if len(ipc.roots) == 1 and ipc.roots[0] in decomps and rename(decomps[ipc.roots[0]].task) == top:
+        return ipc
+    method = next((m for m in domain.methods if m.task == top), None)
+    if method is None:
+        return ipc
+    used = [s.id for s in ipc.actions] + [d.id for d in ipc.decompositions]
+    fresh = max(used, default=-1) + 1
+    extra = []
+    for sub in method.subtasks:
+        if sub.task in hidden:
+            extra.append(IpcStep(fresh, sub.task, tuple(sub.args)))
+            fresh += 1
+    root = IpcDecomposition(fresh, top, (), method.name, tuple(ipc.roots) + tuple(s.id for s in extra))
+    return IpcPlan(ipc.actions + tuple(extra), (fresh,), ipc.decompositions + (root,))
 
 
 def _closure(pairs) -> set[tuple[str, str]]:

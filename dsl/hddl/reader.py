@@ -664,11 +664,21 @@ def import_hddl(domain_text: str, problem_text: str | None, domain_file: str = "
             operators.append(Operator(goal_action, (), tuple(g for g in goal if isinstance(g, Atom)), (), (),
                                       goal[0].span, tuple(g for g in goal if isinstance(g, Constraint)), (),
                                       tuple(g for g in goal if isinstance(g, Quantified))))
-            label = "goal"
-            while label in network.alpha:
-                label += "_"
-            network = TaskNetwork.build([*network.alpha.items(), (label, TaskInstance(goal_action))],
-                                        [*network.order, *((l, label) for l in network.labels)])
+            if imp.top is not None:         # a lifted network: the goal is the last subtask of its method
+                k, top = next((k, m) for k, m in enumerate(imp.methods) if m.task == imp.top)
+                label = "goal"
+                while label in {sub.label for sub in top.subtasks}:
+                    label += "_"
+                imp.methods[k] = Method(top.name, top.task, top.task_args, top.params, top.pre,
+                                        top.subtasks + (Subtask(label, goal_action, (), goal[0].span),),
+                                        top.order + tuple((sub.label, label) for sub in top.subtasks), top.span,
+                                        top.constraints, top.quantified)
+            else:
+                label = "goal"
+                while label in network.alpha:
+                    label += "_"
+                network = TaskNetwork.build([*network.alpha.items(), (label, TaskInstance(goal_action))],
+                                            [*network.order, *((l, label) for l in network.labels)])
     types = imp.type_decls(span)
     domain = Domain(safe_name(name), types=types, objects=tuple(imp.object_list),
                        predicates=tuple(imp.predicate_list), init=tuple(init), operators=tuple(operators),

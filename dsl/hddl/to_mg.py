@@ -1,12 +1,13 @@
 """The STRIPS/HTN part of a Domain IR as `.mg` source (what `mgc import-hddl` writes).
 
-`write_mg(domain)` covers types, objects, predicates, init, operators (with constraints and forall
-effects), tasks, methods (narrowed variables, constraints, labelled subtasks, order) and the initial task
-network (``init tasks``); `dsl.load` of the text gives back an equal domain (spans aside).
+`write_mg(domain)` covers types (several supertypes too), objects, predicates, init, operators (with
+constraints, quantified preconditions and forall effects), tasks, methods (narrowed variables, constraints,
+quantified preconditions, labelled subtasks, order) and the initial task network (``init tasks``, lifted
+with ``vars`` when `Domain.top_task` is set); `dsl.load` of the text gives back an equal domain (spans aside).
 """
 from __future__ import annotations
 
-from dsl.core import Atom, Domain, Method, Operator, Param
+from dsl.core import Atom, Domain, Method, Operator, Param, Quantified
 
 ROOT = "object"
 
@@ -24,13 +25,29 @@ def _call(name: str, args: tuple[str, ...]) -> str:
     return f"{name}({', '.join(args)})" if args else name
 
 
+def _type(t) -> str:
+    parents = [p for p in t.parents if p != ROOT] if t.more_parents else ([t.parent] if t.parent and t.parent != ROOT else [])
+    if not parents:
+        return t.name
+    return f"{t.name} < {parents[0]}" if len(parents) == 1 else f"{t.name} < ({', '.join(parents)})"
+
+
 def _chains(order: tuple[tuple[str, str], ...] | frozenset) -> str:
     return ", ".join(f"{a} < {b}" for a, b in sorted(order) if True)
 
 
+def _condition(c) -> str:
+    """A precondition conjunct in `.mg` syntax: a literal, ``x != y``, ``forall (x: t) (…)``."""
+    if isinstance(c, Atom):
+        return _atom(c)
+    if isinstance(c, Quantified):
+        return f"{c.quantifier} {_params(c.params)} ({', '.join(_condition(x) for x in c.conditions)})"
+    return str(c)
+
+
 def _operator(op: Operator) -> str:
     lines = [f"operator {op.name}{_params(op.params)}"]
-    pre = [_atom(a) for a in op.pre] + [str(c) for c in op.constraints]
+    pre = [_atom(a) for a in op.pre] + [str(c) for c in op.constraints] + [_condition(q) for q in op.quantified]
     if pre:
         lines.append("  pre " + ", ".join(pre))
     if op.add:
@@ -49,7 +66,7 @@ def _method(domain: Domain, m: Method) -> str:
     text = f"method {m.name} = {_call(m.task, m.task_args)}"
     if extra:
         text += " vars " + ", ".join(f"{p.name}: {p.type}" for p in extra)
-    pre = [_atom(a) for a in m.pre] + [str(c) for c in m.constraints]
+    pre = [_atom(a) for a in m.pre] + [str(c) for c in m.constraints] + [_condition(q) for q in m.quantified]
     if pre:
         text += "\n  pre " + ", ".join(pre)
     text += "\n  :"
@@ -68,7 +85,7 @@ def write_mg(domain: Domain, header: str = "") -> str:
     out.append(f"domain {domain.name}")
     types = [t for t in domain.types if t.name != ROOT]
     if types:
-        out.append("types " + ", ".join(f"{t.name} < {t.parent}" if t.parent and t.parent != ROOT else t.name for t in types))
+        out.append("types " + ", ".join(_type(t) for t in types))
     if domain.objects:
         groups: dict[str, list[str]] = {}
         for o in domain.objects:
@@ -82,14 +99,30 @@ def write_mg(domain: Domain, header: str = "") -> str:
     out.append("")
     for op in domain.operators:
         out.append(_operator(op))
-    if domain.tasks:
+    top = domain.top_task
+    top_method = next((m for m in domain.methods if m.task == top), None) if top else None
+    tasks = [t for t in domain.tasks if top_method is None or t.name != top]
+    if tasks:
         out.append("")
-    for t in domain.tasks:
+    for t in tasks:
         out.append(f"task {t.name}{_params(t.params) if t.params else ''}")
     for m in domain.methods:
+        if m is top_method:
+            continue
         out.append("")
         out.append(_method(domain, m))
-    if domain.network is not None:
+    if top_method is not None:             # a lifted initial network: its variables, constraints and tasks
+        out.append("")
+        text = "init tasks vars " + ", ".join(f"{p.name}: {p.type}" for p in top_method.params)
+        if top_method.constraints:
+            text += " pre " + ", ".join(str(c) for c in top_method.constraints)
+        text += " :"
+        if top_method.subtasks:
+            text += " " + ", ".join(f"{s.label}: {_call(s.task, s.args)}" for s in top_method.subtasks)
+        if top_method.order:
+            text += "\n  order " + _chains(top_method.order)
+        out.append(text)
+    elif domain.network is not None:
         n = domain.network
         out.append("")
         text = "init tasks"

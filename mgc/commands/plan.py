@@ -72,7 +72,7 @@ def run(args: argparse.Namespace) -> int:
     if args.format == "json":
         emit_json(document)
     elif args.format == "ipc":
-        sys.stdout.write(render_ipc(found, imported))
+        sys.stdout.write(render_ipc(found, imported, domain))
     else:
         _print_plan(found)
     return 0
