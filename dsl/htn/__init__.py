@@ -44,6 +44,8 @@ Public names:
 - `NoPlan`: No plan exists within the search (or none at all)
 - `PlanLimitExceeded`: The node limit was reached before a plan was found
 - `MAX_NODES`: Search nodes (actions applied plus decompositions made) before the search gives up with "no plan within N nodes"
+- `MAX_MEMORY_MB`: Resident memory (MiB) past which a search stops with E306
+- `STRATEGIES`: `plan`'s ``strategy`` values: portfolio, depth-first, progression
 - `MAX_DEPTH`: Steps on one branch (actions plus decompositions)
 - `Limits`: the search's node and depth limits
 - `Typing`: Type facts of one domain, precomputed once per search (objects' type closures, objects by type)
@@ -59,13 +61,13 @@ from .checker import check_plan
 from .decompose import decompose
 from .ground import apply_action, quantified_holds, Typing, unify
 from .result import Failure, GroundAction, linear_order, Plan, TreeNode
-from .planner import enumerate_plans, plan
-from .search import Limits, MAX_DEPTH, MAX_NODES, NoPlan, PlanLimitExceeded
+from .planner import enumerate_plans, plan, STRATEGIES
+from .search import Limits, MAX_DEPTH, MAX_MEMORY_MB, MAX_NODES, NoPlan, PlanLimitExceeded
 from .state import State
 from .tasks import check_network, parse_task, task_network
 
 __all__ = [
     "apply_action", "check_network", "check_plan", "decompose", "enumerate_plans", "Failure",
-    "GroundAction", "Limits", "linear_order", "MAX_DEPTH", "MAX_NODES", "NoPlan", "parse_task", "Plan", "plan",
-    "PlanLimitExceeded", "quantified_holds", "State", "task_network", "TreeNode", "Typing", "unify",
+    "GroundAction", "Limits", "linear_order", "MAX_DEPTH", "MAX_MEMORY_MB", "MAX_NODES", "NoPlan", "parse_task", "Plan", "plan",
+    "PlanLimitExceeded", "quantified_holds", "State", "STRATEGIES", "task_network", "TreeNode", "Typing", "unify",
 ]

@@ -179,7 +179,9 @@ def build_tree(roots: Iterable[tuple], expand: Callable[[Any], tuple | None],
 class Plan:
     """A plan (the ground actions in order) with its decomposition tree and the network it solves.
 
-    `verified` is True once `dsl.htn.checker` has accepted it; `nodes` is the number of search nodes used.
+    `verified` is True once `dsl.htn.checker` has accepted it; `nodes` is the number of search nodes used;
+    `search` the search of the portfolio that found it (``depth-first`` or ``progression``) and `ground` the
+    ground model's size when it was built (facts, actions, methods, tasks, seconds).
     """
 
     actions: tuple[GroundAction, ...]
@@ -187,12 +189,18 @@ class Plan:
     network: TaskNetwork
     verified: bool = False
     nodes: int = 0
+    search: str = "depth-first"
+    ground: Mapping[str, Any] | None = field(default=None, compare=False)
 
     def to_json(self) -> dict:
         return {"plan": [a.to_json() for a in self.actions],
                 "tree": [n.to_json() for n in self.tree],
                 "network": self.network.to_json(),
                 "verified": self.verified}
+
+
+TRAIL_SHOWN = 6
+"""Decompositions and actions a failure's description shows (the last ones; the others are counted)."""
 
 
 @dataclass(frozen=True)
@@ -222,8 +230,15 @@ class Failure:
         return len(self.done), len(self.branch), self.depth
 
     def describe(self) -> str:
-        where = " > ".join(self.branch) if self.branch else "the top-level network"
-        done = ", ".join(str(a) for a in self.done) or "none"
+        """The message with the branch and the actions before it — their last `TRAIL_SHOWN` only, the rest
+        counted, so that the note stays short however deep the failure."""
+        branch = list(self.branch)
+        where = " > ".join(branch[-TRAIL_SHOWN:]) if branch else "the top-level network"
+        if len(branch) > TRAIL_SHOWN:
+            where = f"{len(branch) - TRAIL_SHOWN} decompositions > " + where
+        done = ", ".join(str(a) for a in self.done[-TRAIL_SHOWN:]) or "none"
+        if len(self.done) > TRAIL_SHOWN:
+            done = f"{len(self.done)} actions, the last: " + done
         return f"{self.message} (branch: {where}; actions before it: {done})"
 
     def to_json(self) -> dict:

@@ -29,6 +29,7 @@ from dsl.htn.compiled import CompiledOperator, compile_domain
 from dsl.htn.ground import Probe, check_action, quantified_holds, run_join, show_condition, show_literal
 from dsl.htn.result import Failure, GroundAction, Plan, build_tree, linear_order
 from dsl.htn.depth_first import depth_first
+from dsl.htn.progression import CHECK_EVERY, BudgetExhausted, SearchBudget, check_budget
 from dsl.htn.sequential import run_sequential, sequential_order
 from dsl.htn.state import State
 
@@ -43,10 +44,21 @@ MAX_DEPTH = 10_000
 repeating a (state, network) pair. Also bounds the memory of one branch. ``--max-depth``."""
 
 
+MAX_MEMORY_MB = 4096
+"""Resident memory of the process (MiB) past which a search stops with E306, checked every few thousand nodes:
+well under a development machine's memory, so that two planners side by side never take it down, and far
+above what the IPC 2020 problems need. ``--max-memory``."""
+
+
 @dataclass(frozen=True)
 class Limits:
+    """The budget of one planning call: nodes, steps on a branch (the depth-first search), a deadline
+    (a `time.process_time()` value: CPU seconds, which a loaded machine does not eat; None: none) and a ceiling on the process's resident memory in bytes."""
+
     max_nodes: int = MAX_NODES
     max_depth: int = MAX_DEPTH
+    deadline: float | None = None
+    max_memory: int | None = MAX_MEMORY_MB << 20
 
 
 class NoPlan(MgError):
@@ -59,12 +71,18 @@ class NoPlan(MgError):
 
 
 class PlanLimitExceeded(LimitExceeded):
-    """The node limit was reached before a plan was found; `failure` is the deepest failure so far."""
+    """A limit was reached before a plan was found — `which` is ``"nodes"`` (E303), ``"memory"`` (E306) or
+    ``"time"`` (E307); `failure` is the deepest failure so far."""
 
     def __init__(self, message: str, failure: Failure | None, notes: tuple[str, ...] = (),
-                 span: Span | None = None):
+                 span: Span | None = None, which: str = "nodes"):
         self.failure = failure
-        super().__init__(error("E303", message, span or Span.unknown(), *notes))
+        self.which = which
+        super().__init__(error(LIMIT_CODES[which], message, span or Span.unknown(), *notes))
+
+
+LIMIT_CODES = {"nodes": "E303", "memory": "E306", "time": "E307"}
+"""The diagnostic code of each limit."""
 
 
 class _Node:
@@ -128,6 +146,8 @@ class _Search:
         self.method_map = compiled.method_map
         self._restricted = compiled.restricted
         self._listed: dict[str, tuple[str, ...]] = {}
+        self._next_check = CHECK_EVERY
+        self.pause_at = limits.max_nodes + 1       # (no pause unless a portfolio sets one)
 
     # ------------------------------------------------------------------ failures
 
@@ -327,6 +347,13 @@ class _Search:
         self.nodes += 1
         if self.nodes > self.limits.max_nodes:
             self.limit_exceeded()
+        if self.nodes >= self._next_check:
+            self._next_check = self.nodes + CHECK_EVERY
+            try:
+                check_budget(SearchBudget(self.limits.max_nodes, self.limits.deadline, self.limits.max_memory),
+                             self.nodes)
+            except BudgetExhausted as exc:
+                self.limit_exceeded(exc.which)
         if node.depth > self.limits.max_depth:
             self.depth_cut = True
             self.fail(node, self._failure(node, "depth", TaskInstance("search"),
@@ -334,8 +361,9 @@ class _Search:
             return False
         return max_length is None or node.length + primitives(node) <= max_length
 
-    def run(self, enumerate_all: bool, max_length: int | None) -> Iterator[Plan]:
-        """Depth-first search, yielding each plan found (as a `Plan` not yet verified)."""
+    def run(self, enumerate_all: bool, max_length: int | None) -> Iterator[Plan | None]:
+        """Depth-first search, yielding each plan found (as a `Plan` not yet verified), and None at each pause
+        (`paused`)."""
         if self.chain is not None:
             yield from run_sequential(self, self.chain, enumerate_all, max_length)
             return
@@ -381,7 +409,11 @@ class _Search:
                 return
 
         enter(self.root())
-        yield from depth_first(stack, on_path, admit, enter, self.result)
+        yield from depth_first(stack, on_path, admit, enter, self.result, self.paused)
+
+    def paused(self) -> bool:
+        """Has the search used the nodes of its slice (`pause_at`, set by a portfolio)? `run` then yields None."""
+        return self.nodes >= self.pause_at
 
     def result(self, node: _Node) -> Plan:
         """The plan and its decomposition tree, from the events of the branch that reached `node`."""
@@ -419,11 +451,10 @@ class _Search:
         actions = tuple([GroundAction(name, args) for name, args in _cons_list(node.plan)])
         return Plan(actions, roots, network, False, self.nodes)
 
-    def limit_exceeded(self) -> None:
+    def limit_exceeded(self, which: str = "nodes") -> None:
         notes = (f"deepest failure: {self.best.describe()}",) if self.best else ()
-        raise PlanLimitExceeded(
-            f"no plan within {self.limits.max_nodes} nodes for {_show_network(self.network)} "
-            f"(raise the limit with --max-nodes)", self.best, notes, Span.unknown(self.domain.source))
+        raise PlanLimitExceeded(limit_message(which, self.limits, self.network), self.best, notes,
+                                Span.unknown(self.domain.source), which)
 
     def no_plan(self) -> NoPlan:
         target = _show_network(self.network)
@@ -470,4 +501,21 @@ def _rank(label: str) -> tuple[int, str]:
 
 
 def _show_network(network: TaskNetwork) -> str:
-    return ", ".join(str(network.alpha[l]) for l in network.labels) or "the empty network"
+    shown = ", ".join(str(network.alpha[l]) for l in network.labels[:SHOWN_TASKS]) or "the empty network"
+    more = len(network.labels) - SHOWN_TASKS
+    return shown + (f" and {more} more task(s)" if more > 0 else "")
+
+
+SHOWN_TASKS = 8
+"""Tasks of the network a failure message names (the rest are counted): messages stay short."""
+
+
+def limit_message(which: str, limits: Limits, network: TaskNetwork) -> str:
+    """The message of a limit reached before any plan (E303, E306, E307), naming the option that raises it."""
+    target = _show_network(network)
+    if which == "memory":
+        mb = (limits.max_memory or 0) >> 20
+        return f"no plan within the memory limit of {mb} MiB for {target} (raise it with --max-memory)"
+    if which == "time":
+        return f"no plan within the time limit for {target} (raise it with --timeout)"
+    return f"no plan within {limits.max_nodes} nodes for {target} (raise the limit with --max-nodes)"

@@ -3,9 +3,9 @@
 When the task network is totally ordered and so is every method that can decompose a task reachable from it,
 partial-order forward decomposition has one ready task at every node — the first of the chain — and the
 network is a sequence (SHOP's TFD, Nau et al. 2003; the "total-order" track of the IPC). This module runs
-that same search on a sequence instead of the general ``(T, α, ≺)``: the network is a tuple with its first
-task last (so that taking it off and putting a method's subtasks on are one slice and one concatenation),
-tasks need no symbols, and one cons list records the branch (the tree is rebuilt from it when a plan is
+that same search on a sequence instead of the general ``(T, α, ≺)``: the network is a hash-consed cons list
+(`_Cells`: taking the first task off and putting a method's subtasks on share the rest, so memory grows
+linearly with the depth), tasks need no symbols, and one cons list records the branch (the tree is rebuilt from it when a plan is
 found, by replaying it on the sequence). Nothing else changes — successors in the same order, the same node
 counting and limits, the same loop cutting on (state, network) pairs, the same failures (through
 `_Search.bindings` and `_Search._explain_action`), the same tree — so both loops return identical plans; a
@@ -26,7 +26,8 @@ _new = tuple.__new__
 
 
 class _SeqNode:
-    """A search node whose network is a sequence: `tasks` (TaskInstance), first task last.
+    """A search node whose network is a sequence: `tasks` is a hash-consed cons cell (`_Cells`) whose task is
+    the first of the sequence (0: the empty sequence).
 
     `trail` is everything done on the branch, latest first, as a cons list ``(event, rest)``: an executed
     action is its `TaskInstance`, a decomposition is ``(compiled method, binding, subtasks as in tasks, the task
@@ -68,11 +69,36 @@ def sequential_order(compiled: CompiledDomain, network: TaskNetwork) -> list[str
     return chain
 
 
+class _Cells:
+    """Hash-consed cons cells of one search: cell ``c`` is ``(task[c], rest[c])``, made once per distinct pair,
+    so that a sequence is one int, a decomposition adds one cell per subtask and shares the rest, and a
+    (state, sequence) key costs O(1) to hash and to keep — memory linear in the depth of the search, not in
+    its square. Cell 0 is the empty sequence."""
+
+    __slots__ = ("task", "rest", "index")
+
+    def __init__(self) -> None:
+        self.task: list = [None]
+        self.rest: list[int] = [0]
+        self.index: dict[tuple, int] = {}
+
+    def cons(self, task: TaskInstance, rest: int) -> int:
+        key = (task, rest)
+        c = self.index.get(key)
+        if c is None:
+            c = self.index[key] = len(self.task)
+            self.task.append(task)
+            self.rest.append(rest)
+        return c
+
+
 def run_sequential(search, chain: list[str], enumerate_all: bool, max_length: int | None) -> Iterator[Plan]:
     """`_Search.run` on sequences (see the module docstring); `chain` is `sequential_order`'s value."""
     ops = search.ops
     typing = search.typing
     network = search.network
+    cells = _Cells()
+    cons, cell_task, cell_rest = cells.cons, cells.task, cells.rest
     seen: set = set()
     on_path: dict = {}
     stack: list[tuple[_SeqNode, Iterator[_SeqNode] | None, object]] = []
@@ -81,21 +107,24 @@ def run_sequential(search, chain: list[str], enumerate_all: bool, max_length: in
         return search.admit(node, max_length, _primitives)
 
     def step(node: _SeqNode) -> _SeqNode | None:
-        task = node.tasks[-1]
+        task = cell_task[node.tasks]
         cop = ops[task.name]
         if not cop.applicable(node.state, typing, task.args):
             if search.deeper(node):
                 search._explain_action(node, task)
             return None
-        return _SeqNode(cop.apply(node.state, task.args), node.tasks[:-1], node.prims - 1, (task, node.trail),
-                        node.length + 1, node.branch, node.nbranch, node.depth + 1, False)
+        return _SeqNode(cop.apply(node.state, task.args), cell_rest[node.tasks], node.prims - 1,
+                        (task, node.trail), node.length + 1, node.branch, node.nbranch, node.depth + 1, False)
 
     def decompositions(node: _SeqNode) -> Iterator[_SeqNode]:
-        task = node.tasks[-1]
-        rest = node.tasks[:-1]
+        task = cell_task[node.tasks]
+        rest = cell_rest[node.tasks]
         for cm, binding in search.bindings(node, task):
             subtasks = tuple([_new(TaskInstance, (t, get(binding))) for _, t, get in cm.sequence])
-            yield _SeqNode(node.state, rest + subtasks, node.prims + cm.primitives,
+            sequence = rest
+            for sub in subtasks:                # (last first: the first subtask ends up in front)
+                sequence = cons(sub, sequence)
+            yield _SeqNode(node.state, sequence, node.prims + cm.primitives,
                            ((cm, binding, subtasks, task), node.trail), node.length,
                            ((task, cm.method.name), node.branch), node.nbranch + 1, node.depth + 1, True)
 
@@ -112,7 +141,7 @@ def run_sequential(search, chain: list[str], enumerate_all: bool, max_length: in
                     seen.add((node.state, node.tasks))     # one hash of the key: added, or seen before
                     if len(seen) == size:
                         return
-            if node.tasks and node.tasks[-1].name in ops:
+            if node.tasks and cell_task[node.tasks].name in ops:
                 child = step(node)      # the only ready task is primitive: a forced step
                 if child is None or not admit(child):
                     return
@@ -123,9 +152,12 @@ def run_sequential(search, chain: list[str], enumerate_all: bool, max_length: in
             stack.append((node, decompositions(node) if node.tasks else None, key))
             return
 
-    tasks = tuple(network.alpha[l] for l in reversed(chain))
-    enter(_SeqNode(search.init, tasks, sum(1 for t in tasks if t.name in ops), None, 0, None, 0, 0, True))
-    yield from depth_first(stack, on_path, admit, enter, lambda node: _result(search, node, chain))
+    tasks = 0
+    for label in reversed(chain):
+        tasks = cons(network.alpha[label], tasks)
+    enter(_SeqNode(search.init, tasks, sum(1 for l in chain if network.alpha[l].name in ops), None, 0, None, 0, 0,
+                   True))
+    yield from depth_first(stack, on_path, admit, enter, lambda node: _result(search, node, chain), search.paused)
 
 
 def _primitives(node: _SeqNode) -> int:

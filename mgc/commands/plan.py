@@ -17,10 +17,10 @@ import argparse
 import sys
 
 from dsl.core import Diagnostic, MgError, Span, error
-from dsl.htn import MAX_DEPTH, MAX_NODES, NoPlan, Plan, PlanLimitExceeded, plan
+from dsl.htn import MAX_DEPTH, MAX_MEMORY_MB, MAX_NODES, NoPlan, Plan, PlanLimitExceeded, STRATEGIES, plan
 from dsl.request import task_request
 
-from mgc.commands._args import positive_int
+from mgc.commands._args import positive_float, positive_int
 from mgc.output import atomic_write, emit_json, json_text, print_diagnostics, read_json
 
 
@@ -41,7 +41,13 @@ def register(subparsers) -> None:
     p.add_argument("--max-nodes", type=positive_int, default=MAX_NODES, metavar="N",
                    help=f"search nodes before giving up (default {MAX_NODES})")
     p.add_argument("--max-depth", type=positive_int, default=MAX_DEPTH, metavar="N",
-                   help=f"steps on one search branch before cutting it (default {MAX_DEPTH})")
+                   help=f"steps on one branch of the depth-first search before cutting it (default {MAX_DEPTH})")
+    p.add_argument("--max-memory", type=positive_int, default=MAX_MEMORY_MB, metavar="MB",
+                   help=f"resident memory (MiB) past which planning stops with E306 (default {MAX_MEMORY_MB})")
+    p.add_argument("--timeout", type=positive_float, metavar="SECONDS",
+                   help="wall-clock seconds past which planning stops with E307 (default: none)")
+    p.add_argument("--search", choices=STRATEGIES, default="portfolio",
+                   help="portfolio (default): depth-first and heuristic progression search in turns; or one alone")
     p.add_argument("-o", "--output", metavar="OUT.json", help="also write the plan's JSON to OUT.json")
     p.add_argument("--format", choices=("text", "json", "ipc"), default="text",
                    help="ipc: the IPC 2020 HTN plan format (==> … <==)")
@@ -57,7 +63,8 @@ def run(args: argparse.Namespace) -> int:
         return _check(domain, args, imported)
     network = _network(domain, args)
     try:
-        found = plan(domain, network, max_nodes=args.max_nodes, max_depth=args.max_depth)
+        found = plan(domain, network, max_nodes=args.max_nodes, max_depth=args.max_depth,
+                     max_memory_mb=args.max_memory, timeout=args.timeout, strategy=args.search)
     except (NoPlan, PlanLimitExceeded) as exc:
         if args.format == "json":
             emit_json({"plan": None, "verified": False, "network": network.to_json(),
@@ -66,7 +73,7 @@ def run(args: argparse.Namespace) -> int:
         else:
             print_diagnostics(exc.diagnostics)
         return 1
-    document = dict(found.to_json(), nodes=found.nodes)
+    document = dict(found.to_json(), nodes=found.nodes, search=found.search, ground=found.ground)
     if args.output:
         atomic_write(args.output, json_text(document) + "\n")
     if args.format == "json":

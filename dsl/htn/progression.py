@@ -1,0 +1,365 @@
+"""Heuristic progression search on a ground model (`dsl.htn.grounding`): greedy best-first, visited pruning.
+
+A node is a state (an `int` of fact bits) and a task network. Progression (Höller et al., "HTN planning as
+heuristic progression search", JAIR 2020) works on the tasks without predecessor: a primitive one is
+executed, a compound one is decomposed by each of its applicable methods. When every method reachable from
+the network is totally ordered, the network is a sequence and only its first task is ready (SHOP's order);
+otherwise every ready primitive task is a branch, and so are the methods of **one** ready compound task (the
+one with fewest applicable methods): decompositions of different tasks commute, so this loses no plan.
+
+**Heuristic**: the task-decomposition-graph estimate (Bercher et al., IJCAI 2017): the sum, over the tasks
+of the network, of the fewest actions any decomposition of the task needs (`GroundModel.cost`). Greedy
+best-first on it, ties to the newest node (depth first on plateaus); a node whose (state, network) was seen
+before is not searched again, so the search ends on every finite space.
+
+**Memory linear in the depth**: a totally ordered network is a cons list of task ids, *hash-consed* — a cell
+``(task, rest)`` is an int made once, and a network is the int of its first cell — so a decomposition adds one
+cell per subtask, shares the rest with its parent, and a (state, network) key is two ints. Nodes are rows in
+flat lists (parent, event, state, network): the plan is read back from the parents. A partial-order network
+is a tuple of ``(id, task)`` with its ordering pairs (small in practice; copied per node).
+
+Limits: the node budget, a deadline and a memory ceiling are checked every `CHECK_EVERY` nodes
+(`SearchBudget`); past one of them `BudgetExhausted` says which.
+"""
+from __future__ import annotations
+
+import heapq
+import os
+import time
+from typing import Callable, NamedTuple
+
+from dsl.htn.grounding import INFINITE, GroundModel
+
+
+CHECK_EVERY = 2048
+"""Nodes between two looks at the clock and the process's memory (each look costs a system call)."""
+
+
+class SearchBudget(NamedTuple):
+    """What a search may spend: nodes, a deadline in CPU seconds of the process (a `time.process_time()` value;
+    None: no deadline), bytes of resident memory of the whole process (None: no ceiling), and steps on one
+    branch (a deeper node is cut, as in the depth-first search)."""
+
+    max_nodes: int
+    deadline: float | None = None
+    max_memory: int | None = None
+    max_depth: int | None = None
+
+
+class BudgetExhausted(Exception):
+    """The search stopped at a limit: `which` is ``"nodes"``, ``"time"`` or ``"memory"``."""
+
+    def __init__(self, which: str, nodes: int):
+        super().__init__(which)
+        self.which, self.nodes = which, nodes
+
+
+def resident_bytes() -> int | None:
+    """The process's resident memory now (Linux ``/proc/self/statm``), None where it cannot be read."""
+    try:
+        with open("/proc/self/statm", "rb") as fh:
+            return int(fh.read().split()[1]) * _PAGE
+    except (OSError, ValueError, IndexError):
+        return None
+
+
+try:
+    _PAGE = os.sysconf("SC_PAGE_SIZE")
+except (AttributeError, ValueError, OSError):       # (not a POSIX system: no memory ceiling is read)
+    _PAGE = 4096
+
+
+class Found(NamedTuple):
+    """A plan found by the search: its events in order (an action index ``a >= 0``, or ``~m`` for method m;
+    in a partial-order search ``(task id in the network, a or ~m, first new id)``), and the nodes used."""
+
+    events: list
+    nodes: int
+    totally_ordered: bool
+
+
+def check_budget(budget: SearchBudget, nodes: int) -> None:
+    """Raise `BudgetExhausted` when the nodes, the time or the memory is spent."""
+    if nodes > budget.max_nodes:
+        raise BudgetExhausted("nodes", nodes)
+    if budget.deadline is not None and time.process_time() > budget.deadline:
+        raise BudgetExhausted("time", nodes)
+    if budget.max_memory is not None:
+        used = resident_bytes()
+        if used is not None and used > budget.max_memory:
+            raise BudgetExhausted("memory", nodes)
+
+
+class Progression:
+    """One greedy best-first progression search on a model, run in slices: `run` yields None whenever the
+    search has used `pause_at` nodes (the caller raises it and resumes: a portfolio shares the budget this
+    way), then the `Found` plan, or ends without one when the whole (pruned) space holds no plan. `nodes`
+    counts the nodes generated; the `budget` is checked as it grows (`BudgetExhausted`)."""
+
+    def __init__(self, model: GroundModel, budget: SearchBudget):
+        self.model, self.budget = model, budget
+        self.nodes = 0
+        self.pause_at = budget.max_nodes
+        self.depth_cut = False          # a node was cut at the budget's max_depth (then "no plan" is not proved)
+
+    def run(self):
+        if any(t < 0 for t in self.model.root):
+            return                  # a task of the network is unreachable: grounding proved there is no plan
+        if self.model.totally_ordered:
+            yield from _sequential(self)
+        else:
+            yield from _partial_order(self)
+
+
+def search(model: GroundModel, budget: SearchBudget) -> Found | None:
+    """Greedy best-first progression on the model in one go; None when the whole space holds no plan."""
+    for found in Progression(model, budget).run():
+        if found is not None:
+            return found
+    return None
+
+
+def _sequential(run: Progression):
+    model, budget = run.model, run.budget
+    actions, methods, methods_of, action_of, cost = (model.actions, model.methods, model.methods_of,
+                                                     model.action_of, model.cost)
+    # hash-consed cons cells: cell 0 is the empty network
+    cell_task: list[int] = [-1]
+    cell_next: list[int] = [0]
+    cell_h: list[int] = [0]
+    intern: dict[int, int] = {}
+    shift = max(1, len(model.tasks)).bit_length()
+
+    def cons(task: int, rest: int) -> int:
+        key = (rest << shift) | task
+        c = intern.get(key)
+        if c is None:
+            c = intern[key] = len(cell_task)
+            cell_task.append(task)
+            cell_next.append(rest)
+            cell_h.append(cost[task] + cell_h[rest])
+        return c
+
+    net = 0
+    for t in reversed(model.root):
+        net = cons(t, net)
+    # node rows
+    parent: list[int] = [-1]
+    event: list[int] = [0]
+    n_state: list[int] = [model.init]
+    n_net: list[int] = [net]
+    n_depth: list[int] = [0]
+    max_depth = budget.max_depth if budget.max_depth is not None else INFINITE
+    seen: set[tuple[int, int]] = set()
+    heap: list[tuple[int, int]] = []
+    nodes = 0
+    next_check = nodes + CHECK_EVERY
+
+    def forced(node: int) -> int:
+        """Follow the primitive tasks at the front of the node's network; the node reached (-1: dead end)."""
+        nonlocal nodes
+        state, net, depth = n_state[node], n_net[node], n_depth[node]
+        if depth > max_depth:
+            run.depth_cut = True
+            return -1
+        while net:
+            task = cell_task[net]
+            a = action_of[task]
+            if a < 0:
+                break
+            action = actions[a]
+            if not (state & action.pre == action.pre and not state & action.neg) and not action.applicable(state):
+                return -1
+            depth += 1
+            if depth > max_depth:
+                run.depth_cut = True
+                return -1
+            state = (state & ~action.delete) | action.add
+            net = cell_next[net]
+            nodes += 1
+            parent.append(node)
+            event.append(a)
+            n_state.append(state)
+            n_net.append(net)
+            n_depth.append(depth)
+            node = len(parent) - 1
+        return node
+
+    start = forced(0)
+    if start < 0:
+        return
+    if not n_net[start]:
+        run.nodes = nodes
+        yield Found(_events(parent, event, start), nodes, True)
+        return
+    seen.add((n_state[start], n_net[start]))
+    heapq.heappush(heap, (cell_h[n_net[start]], -start))
+    while heap:
+        if nodes >= run.pause_at:
+            run.nodes = nodes
+            yield None
+        _, negative = heapq.heappop(heap)
+        node = -negative
+        state, net = n_state[node], n_net[node]
+        task, rest = cell_task[net], cell_next[net]
+        for k in methods_of[task]:
+            m = methods[k]
+            if state & m.pre != m.pre or state & m.neg:
+                continue
+            child_net = rest
+            for s in reversed(m.subtasks):
+                child_net = cons(s, child_net)
+            nodes += 1
+            parent.append(node)
+            event.append(~k)
+            n_state.append(state)
+            n_net.append(child_net)
+            n_depth.append(n_depth[node] + 1)
+            child = forced(len(parent) - 1)
+            if nodes >= next_check:
+                check_budget(budget, nodes)
+                next_check = nodes + CHECK_EVERY
+            if child < 0:
+                continue
+            key = (n_state[child], n_net[child])
+            if key in seen:
+                continue
+            seen.add(key)
+            if not n_net[child]:
+                run.nodes = nodes
+                yield Found(_events(parent, event, child), nodes, True)
+                return
+            heapq.heappush(heap, (cell_h[n_net[child]], -child))
+    run.nodes = nodes
+
+
+def _events(parent: list[int], event: list[int], node: int) -> list:
+    out = []
+    while node > 0:
+        out.append(event[node])
+        node = parent[node]
+    out.reverse()
+    return out
+
+
+class _PoNode(NamedTuple):
+    state: int
+    tasks: tuple            # ((id, task), …)
+    order: frozenset        # (id, id) pairs: the first before the second
+    next_id: int
+    parent: int
+    event: tuple | None
+    depth: int = 0
+
+
+def _partial_order(run: Progression):
+    model, budget = run.model, run.budget
+    actions, methods, methods_of, action_of, cost = (model.actions, model.methods, model.methods_of,
+                                                     model.action_of, model.cost)
+    tasks0 = tuple(enumerate(model.root))
+    order0 = frozenset(model.root_order)
+    rows: list[_PoNode] = [_PoNode(model.init, tasks0, order0, len(tasks0), -1, None)]
+    max_depth = budget.max_depth if budget.max_depth is not None else INFINITE
+    seen: set = set()
+    heap: list[tuple[int, int]] = []
+    nodes = 0
+    next_check = nodes + CHECK_EVERY
+
+    def key(n: _PoNode):
+        names = [t for _, t in n.tasks]
+        if len(set(names)) == len(names):
+            of = dict(n.tasks)
+            return n.state, frozenset(names), frozenset((of[a], of[b]) for a, b in n.order)
+        return n.state, n.tasks, n.order
+
+    def h(n: _PoNode) -> int:
+        return sum(cost[t] for _, t in n.tasks)
+
+    def admit(n: _PoNode) -> bool:
+        k = key(n)
+        if k in seen:
+            return False
+        seen.add(k)
+        return True
+
+    admit(rows[0])
+    heapq.heappush(heap, (h(rows[0]), 0))
+    if not tasks0:
+        yield Found([], nodes, False)
+        return
+    while heap:
+        if nodes >= run.pause_at:
+            run.nodes = nodes
+            yield None
+        _, negative = heapq.heappop(heap)
+        index = -negative
+        n = rows[index]
+        blocked = {b for _, b in n.order}
+        ready = [(i, t) for i, t in n.tasks if i not in blocked]
+        children: list[_PoNode] = []
+        best: list | None = None
+        for i, t in ready:
+            a = action_of[t]
+            if a >= 0:
+                action = actions[a]
+                if action.applicable(n.state):
+                    children.append(_PoNode((n.state & ~action.delete) | action.add,
+                                            tuple(x for x in n.tasks if x[0] != i),
+                                            frozenset(p for p in n.order if p[0] != i), n.next_id, index,
+                                            (i, a, n.next_id), n.depth + 1))
+            else:
+                usable = [k for k in methods_of[t] if n.state & methods[k].pre == methods[k].pre
+                          and not n.state & methods[k].neg]
+                if best is None or len(usable) < len(best[2]):
+                    best = [i, t, usable]
+        if best is not None:
+            i, t, usable = best
+            preds = [a for a, b in n.order if b == i]
+            succs = [b for a, b in n.order if a == i]
+            rest_order = [p for p in n.order if p[0] != i and p[1] != i]
+            rest_tasks = tuple(x for x in n.tasks if x[0] != i)
+            for k in usable:
+                m = methods[k]
+                first = n.next_id
+                new = tuple((first + j, s) for j, s in enumerate(m.subtasks))
+                order = list(rest_order)
+                if new:
+                    for uid, _ in new:
+                        order.extend((p, uid) for p in preds)
+                        order.extend((uid, s) for s in succs)
+                    order.extend((first + a, first + b) for a, b in m.order)
+                else:
+                    order.extend((p, s) for p in preds for s in succs)
+                children.append(_PoNode(n.state, rest_tasks + new, frozenset(order), first + len(new), index,
+                                        (i, ~k, first), n.depth + 1))
+        for child in children:
+            nodes += 1
+            if nodes >= next_check:
+                check_budget(budget, nodes)
+                next_check = nodes + CHECK_EVERY
+            if child.depth > max_depth:
+                run.depth_cut = True
+                continue
+            if not admit(child):
+                continue
+            rows.append(child)
+            if not child.tasks:
+                run.nodes = nodes
+                yield Found(_po_events(rows, len(rows) - 1), nodes, False)
+                return
+            heapq.heappush(heap, (h(child), -(len(rows) - 1)))
+    run.nodes = nodes
+
+
+def _po_events(rows: list[_PoNode], index: int) -> list:
+    out = []
+    while rows[index].event is not None:
+        out.append(rows[index].event)
+        index = rows[index].parent
+    out.reverse()
+    return out
+
+
+def infinite(model: GroundModel) -> Callable[[int], bool]:
+    """Is a task's cost infinite (no decomposition into actions)?"""
+    return lambda t: model.cost[t] >= INFINITE
