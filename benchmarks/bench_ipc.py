@@ -71,7 +71,7 @@ def run_one(domain: Path, problem: Path, args) -> dict:
         with open(plan_file, "w") as out, open(Path(tmp) / "err.txt", "w") as err:
             child = subprocess.Popen(command, stdout=out, stderr=err, preexec_fn=limit, cwd=ROOT)
             try:
-                _, status, usage = _wait(child, args.timeout + 30)
+                _, status, usage = _wait(child, max(4 * args.timeout, args.timeout + 60))
             except TimeoutError:
                 child.kill()
                 _, status, usage = os.wait4(child.pid, 0)

@@ -12,7 +12,8 @@ checker (`dsl.htn.verdict`, then `dsl.htn.checker` to diagnose), so that every p
    ground model (`dsl.htn.progression`). Its space is finite (visited states and networks are pruned), so when
    it is exhausted there is no plan.
 
-They take turns (`_Portfolio`): `FIRST_SLICE` nodes each, doubling every round, until one of them finds a
+They take turns (`_Portfolio`): `FIRST_SLICE` nodes or `FIRST_SLICE_SECONDS` of CPU time each, whichever
+comes first, both doubling every round, until one of them finds a
 plan or proves there is none, or the node budget (shared), the deadline or the memory ceiling is reached.
 A search that stops at its own limit (the depth-first search's ``max_depth``; grounding past
 `dsl.htn.grounding.MAX_GROUND`) leaves the turns to the other.
@@ -21,6 +22,7 @@ A search that stops at its own limit (the depth-first search's ``max_depth``; gr
 """
 from __future__ import annotations
 
+import gc
 import time
 from typing import Iterator
 
@@ -66,6 +68,10 @@ def plan(domain: Domain, network: TaskNetwork, *, max_nodes: int = MAX_NODES, ma
         return _Portfolio(domain, network, limits, strategy).run()
 
 
+FIRST_SLICE_SECONDS = 0.5
+"""CPU seconds of each search's first turn, if it uses its `FIRST_SLICE` nodes no sooner (the turns double):
+a search whose nodes are expensive (large partial-order networks) gives its turn up in time too."""
+
 FIRST_SLICE = 20_000
 """Nodes of each search's first turn in the portfolio (the turns double): the depth-first search solves what it solves
 at all (the shipped grammars, SHOP-style domains) well within it, so the plans of `.mg` domains stay the ones it
@@ -80,7 +86,11 @@ class _Portfolio:
     def __init__(self, domain: Domain, network: TaskNetwork, limits: Limits, strategy: str):
         self.domain, self.network, self.limits = domain, network, limits
         self.where = Span.unknown(domain.source)
-        self.first = _Search(domain, network, limits, None)
+        # the depth-first search may use a quarter of the memory: past it, it gives its turns up to the other
+        first_limits = limits if strategy != "portfolio" or limits.max_memory is None else \
+            Limits(limits.max_nodes, limits.max_depth, limits.deadline, limits.max_memory // 4)
+        self.first = _Search(domain, network, first_limits, None)
+        self.strategy = strategy
         self.depth_first = self.first.run(enumerate_all=False, max_length=None) if strategy != "progression" else None
         self.progression: Progression | None = None
         self.steps = None
@@ -92,12 +102,12 @@ class _Portfolio:
         return self.first.nodes + (self.progression.nodes if self.progression is not None else 0)
 
     def run(self) -> Plan:
-        slice_nodes = FIRST_SLICE
+        slice_nodes, slice_seconds = FIRST_SLICE, FIRST_SLICE_SECONDS
         while self.depth_first is not None or self.steps is not None or not self.grounded:
             if self.limits.max_nodes - self.used() <= 0:
                 break
             if self.depth_first is not None:
-                found = self.turn_depth_first(min(slice_nodes, self.limits.max_nodes - self.used()))
+                found = self.turn_depth_first(min(slice_nodes, self.limits.max_nodes - self.used()), slice_seconds)
                 if found is not None:
                     return _verified(self.domain, found)
             if self.limits.max_nodes - self.used() <= 0:
@@ -105,10 +115,11 @@ class _Portfolio:
             if not self.grounded:
                 self.ground()
             if self.steps is not None:
-                found = self.turn_progression(min(slice_nodes, self.limits.max_nodes - self.used()))
+                found = self.turn_progression(min(slice_nodes, self.limits.max_nodes - self.used()), slice_seconds)
                 if found is not None:
                     return found
             slice_nodes *= 2
+            slice_seconds *= 2
         if isinstance(self.stopped, NoPlan) and self.used() < self.limits.max_nodes:
             raise self.stopped          # the depth-first search cut at max_depth, and nothing else is left
         raise PlanLimitExceeded(limit_message("nodes", self.limits, self.network), self.first.best,
@@ -119,9 +130,10 @@ class _Portfolio:
             return (f"deepest failure: {self.first.best.describe()}",)
         return _notes(self.stopped) if self.stopped is not None else ()
 
-    def turn_depth_first(self, nodes: int) -> Plan | None:
+    def turn_depth_first(self, nodes: int, seconds: float) -> Plan | None:
         search = self.first
         search.pause_at = search.nodes + nodes
+        search.pause_time = time.process_time() + seconds if self.strategy == "portfolio" else None
         try:
             found = next(self.depth_first)
         except StopIteration:
@@ -131,10 +143,12 @@ class _Portfolio:
             self.stopped = search.no_plan()
             return None
         except PlanLimitExceeded as exc:
-            if exc.which != "nodes":
+            if exc.which == "time" or (exc.which == "memory" and self.strategy != "portfolio"):
                 raise
+            self.depth_first.close()        # (its stack and visited set are freed)
             self.depth_first = None
             self.stopped = exc
+            gc.collect()
             return None
         return found
 
@@ -154,9 +168,10 @@ class _Portfolio:
                                                            self.limits.max_memory, self.limits.max_depth))
         self.steps = self.progression.run()
 
-    def turn_progression(self, nodes: int) -> Plan | None:
+    def turn_progression(self, nodes: int, seconds: float) -> Plan | None:
         run = self.progression
         run.pause_at = run.nodes + nodes
+        run.pause_time = time.process_time() + seconds if self.strategy == "portfolio" else None
         try:
             found = next(self.steps)
         except StopIteration:

@@ -100,6 +100,7 @@ class Progression:
         self.model, self.budget = model, budget
         self.nodes = 0
         self.pause_at = budget.max_nodes
+        self.pause_time: float | None = None      # a `time.process_time()` value: pause past it too
         self.depth_cut = False          # a node was cut at the budget's max_depth (then "no plan" is not proved)
 
     def run(self):
@@ -194,10 +195,14 @@ def _sequential(run: Progression):
         return
     seen.add((n_state[start], n_net[start]))
     heapq.heappush(heap, (cell_h[n_net[start]], -start))
+    time_check = 0
     while heap:
-        if nodes >= run.pause_at:
+        if nodes >= run.pause_at or (nodes >= time_check and run.pause_time is not None
+                                     and time.process_time() >= run.pause_time):
             run.nodes = nodes
             yield None
+        if nodes >= time_check:
+            time_check = nodes + 64
         _, negative = heapq.heappop(heap)
         node = -negative
         state, net = n_state[node], n_net[node]
@@ -243,13 +248,14 @@ def _events(parent: list[int], event: list[int], node: int) -> list:
 
 
 class _PoNode(NamedTuple):
+    """An open node of the partial-order search (its row — parent and event — is kept apart, for the plan)."""
+
     state: int
     tasks: tuple            # ((id, task), …)
     order: frozenset        # (id, id) pairs: the first before the second
     next_id: int
-    parent: int
-    event: tuple | None
-    depth: int = 0
+    row: int
+    depth: int
 
 
 def _partial_order(run: Progression):
@@ -257,56 +263,55 @@ def _partial_order(run: Progression):
     actions, methods, methods_of, action_of, cost = (model.actions, model.methods, model.methods_of,
                                                      model.action_of, model.cost)
     tasks0 = tuple(enumerate(model.root))
-    order0 = frozenset(model.root_order)
-    rows: list[_PoNode] = [_PoNode(model.init, tasks0, order0, len(tasks0), -1, None)]
+    parent: list[int] = [-1]
+    event: list = [None]
     max_depth = budget.max_depth if budget.max_depth is not None else INFINITE
-    seen: set = set()
-    heap: list[tuple[int, int]] = []
+    seen: set[int] = set()
+    heap: list[tuple[int, int, _PoNode]] = []
     nodes = 0
     next_check = nodes + CHECK_EVERY
 
-    def key(n: _PoNode):
-        names = [t for _, t in n.tasks]
+    def admit(state: int, tasks: tuple, order) -> bool:
+        """First visit of this (state, network)? Networks are keyed without their ids when every task occurs
+        once (then the key is exact up to renaming); kept as 64-bit hashes (a collision only prunes)."""
+        names = [t for _, t in tasks]
         if len(set(names)) == len(names):
-            of = dict(n.tasks)
-            return n.state, frozenset(names), frozenset((of[a], of[b]) for a, b in n.order)
-        return n.state, n.tasks, n.order
-
-    def h(n: _PoNode) -> int:
-        return sum(cost[t] for _, t in n.tasks)
-
-    def admit(n: _PoNode) -> bool:
-        k = key(n)
+            of = dict(tasks)
+            k = hash((state, frozenset(names), frozenset([(of[a], of[b]) for a, b in order])))
+        else:
+            k = hash((state, tasks, order))
         if k in seen:
             return False
         seen.add(k)
         return True
 
-    admit(rows[0])
-    heapq.heappush(heap, (h(rows[0]), 0))
     if not tasks0:
         yield Found([], nodes, False)
         return
+    order0 = frozenset(model.root_order)
+    admit(model.init, tasks0, order0)
+    heapq.heappush(heap, (sum(cost[t] for _, t in tasks0), 0, _PoNode(model.init, tasks0, order0, len(tasks0), 0, 0)))
+    time_check = 0
     while heap:
-        if nodes >= run.pause_at:
+        if nodes >= run.pause_at or (nodes >= time_check and run.pause_time is not None
+                                     and time.process_time() >= run.pause_time):
             run.nodes = nodes
             yield None
-        _, negative = heapq.heappop(heap)
-        index = -negative
-        n = rows[index]
+        if nodes >= time_check:
+            time_check = nodes + 64
+        _, _, n = heapq.heappop(heap)
         blocked = {b for _, b in n.order}
-        ready = [(i, t) for i, t in n.tasks if i not in blocked]
-        children: list[_PoNode] = []
+        children: list[tuple] = []          # (state, tasks, order, next id, event)
         best: list | None = None
-        for i, t in ready:
+        for i, t in n.tasks:
+            if i in blocked:
+                continue
             a = action_of[t]
             if a >= 0:
                 action = actions[a]
                 if action.applicable(n.state):
-                    children.append(_PoNode((n.state & ~action.delete) | action.add,
-                                            tuple(x for x in n.tasks if x[0] != i),
-                                            frozenset(p for p in n.order if p[0] != i), n.next_id, index,
-                                            (i, a, n.next_id), n.depth + 1))
+                    children.append(((n.state & ~action.delete) | action.add, tuple(x for x in n.tasks if x[0] != i),
+                                     frozenset([p for p in n.order if p[0] != i]), n.next_id, (i, a, n.next_id)))
             else:
                 usable = [k for k in methods_of[t] if n.state & methods[k].pre == methods[k].pre
                           and not n.state & methods[k].neg]
@@ -330,32 +335,34 @@ def _partial_order(run: Progression):
                     order.extend((first + a, first + b) for a, b in m.order)
                 else:
                     order.extend((p, s) for p in preds for s in succs)
-                children.append(_PoNode(n.state, rest_tasks + new, frozenset(order), first + len(new), index,
-                                        (i, ~k, first), n.depth + 1))
-        for child in children:
+                children.append((n.state, rest_tasks + new, frozenset(order), first + len(new), (i, ~k, first)))
+        depth = n.depth + 1
+        for state, tasks, order, next_id, what in children:
             nodes += 1
             if nodes >= next_check:
                 check_budget(budget, nodes)
                 next_check = nodes + CHECK_EVERY
-            if child.depth > max_depth:
+            if depth > max_depth:
                 run.depth_cut = True
                 continue
-            if not admit(child):
+            if not admit(state, tasks, order):
                 continue
-            rows.append(child)
-            if not child.tasks:
+            parent.append(n.row)
+            event.append(what)
+            row = len(parent) - 1
+            if not tasks:
                 run.nodes = nodes
-                yield Found(_po_events(rows, len(rows) - 1), nodes, False)
+                yield Found(_po_events(parent, event, row), nodes, False)
                 return
-            heapq.heappush(heap, (h(child), -(len(rows) - 1)))
+            heapq.heappush(heap, (sum(cost[t] for _, t in tasks), -row, _PoNode(state, tasks, order, next_id, row, depth)))
     run.nodes = nodes
 
 
-def _po_events(rows: list[_PoNode], index: int) -> list:
+def _po_events(parent: list[int], event: list, row: int) -> list:
     out = []
-    while rows[index].event is not None:
-        out.append(rows[index].event)
-        index = rows[index].parent
+    while row > 0:
+        out.append(event[row])
+        row = parent[row]
     out.reverse()
     return out
 

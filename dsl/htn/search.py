@@ -10,13 +10,15 @@ going (`iter_plans`).
 Termination: HTN planning with recursion is undecidable in general, so the search is bounded by
 `MAX_NODES` and `MAX_DEPTH` (raised by the caller, ``--max-nodes`` / ``--max-depth``) and cuts loops of
 identical (state, network) pairs (`dsl.htn.canon.network_key`). `find_plan` keeps every pair it has expanded
-(graph search: a pair seen before either led to a plan or to none); `iter_plans` cuts only pairs repeated on
+(graph search: a pair seen before either led to a plan or to none), as a 64-bit hash of the pair (a network
+is as large as itself; a collision could only prune a branch, and every plan found is verified); `iter_plans` cuts only pairs repeated on
 the current branch without an action in between, so that distinct plans are not lost, and explores
 decompositions done at the same state in one canonical order (by task creation), since decompositions
 of distinct tasks at one state commute.
 """
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 from typing import Callable, Iterator, Mapping
 
@@ -48,6 +50,11 @@ MAX_MEMORY_MB = 4096
 """Resident memory of the process (MiB) past which a search stops with E306, checked every few thousand nodes:
 well under a development machine's memory, so that two planners side by side never take it down, and far
 above what the IPC 2020 problems need. ``--max-memory``."""
+
+
+COPIED_CHECK = 1_000_000
+"""Tasks and ordering pairs copied into new networks between two looks at the memory, besides every few
+hundred nodes (large partial-order networks make a few nodes take much memory)."""
 
 
 @dataclass(frozen=True)
@@ -147,7 +154,10 @@ class _Search:
         self._restricted = compiled.restricted
         self._listed: dict[str, tuple[str, ...]] = {}
         self._next_check = CHECK_EVERY
+        self._copied = 0
         self.pause_at = limits.max_nodes + 1       # (no pause unless a portfolio sets one)
+        self.pause_time: float | None = None
+        self._time_check = 0
 
     # ------------------------------------------------------------------ failures
 
@@ -248,6 +258,12 @@ class _Search:
             fresh, next_id = _fresh_labels(node.alpha, method, node.next_id)
             labels, alpha, order = decompose_parts(node.labels, node.alpha, node.order, label, method,
                                                    binding, fresh)
+            # a partial-order network is copied per node and can grow fast (every new subtask inherits every
+            # ordering of the task it refines): the memory is looked at when much has been copied
+            self._copied += len(order) + len(labels)
+            if self._copied > COPIED_CHECK:
+                self._copied = 0
+                self._next_check = self.nodes
             event = ("d", label, method.name, binding, node.length, fresh, alpha)
             yield _Node(state, labels, alpha, order, node.plan, node.length, (event, node.events),
                         ((task, method.name), node.branch), node.nbranch + 1, node.depth + 1,
@@ -348,7 +364,7 @@ class _Search:
         if self.nodes > self.limits.max_nodes:
             self.limit_exceeded()
         if self.nodes >= self._next_check:
-            self._next_check = self.nodes + CHECK_EVERY
+            self._next_check = self.nodes + CHECK_EVERY // 4      # (its nodes can be large: look more often)
             try:
                 check_budget(SearchBudget(self.limits.max_nodes, self.limits.deadline, self.limits.max_memory),
                              self.nodes)
@@ -389,7 +405,9 @@ class _Search:
                         if key in on_path:
                             return
                     else:
-                        key = (node.state, parts_key(node.labels, node.alpha, node.order))
+                        # (the key's 64-bit hash: a network's key is as large as the network, and a collision
+                        # could only prune a branch — every plan is still verified)
+                        key = hash((node.state, parts_key(node.labels, node.alpha, node.order)))
                         if key in seen:
                             return
                         seen.add(key)
@@ -412,8 +430,14 @@ class _Search:
         yield from depth_first(stack, on_path, admit, enter, self.result, self.paused)
 
     def paused(self) -> bool:
-        """Has the search used the nodes of its slice (`pause_at`, set by a portfolio)? `run` then yields None."""
-        return self.nodes >= self.pause_at
+        """Has the search used the nodes or the CPU time of its slice (`pause_at`, `pause_time`, set by a
+        portfolio)? `run` then yields None."""
+        if self.nodes >= self.pause_at:
+            return True
+        if self.pause_time is not None and self.nodes >= self._time_check:
+            self._time_check = self.nodes + 64
+            return time.process_time() >= self.pause_time
+        return False
 
     def result(self, node: _Node) -> Plan:
         """The plan and its decomposition tree, from the events of the branch that reached `node`."""
