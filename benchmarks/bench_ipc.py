@@ -9,7 +9,8 @@ DIR holds domain folders (``DIR/total-order/Transport/…`` or ``DIR/Transport/�
 whose name does not contain ``domain``, sorted; each takes ``<problem>-domain.hddl`` when there is one, else
 ``domain.hddl``. The first `--per-domain` problems of each folder run through ``mgc plan --hddl D P --format
 ipc --timeout T`` (a subprocess each, `--jobs` at a time), with an address-space ceiling twice `--max-memory`
-as a safety net under the planner's own E306 limit. With ``--verifier`` (``../shared/tools/verify-ipc-plan``)
+as a safety net under the planner's own E306 limit, and a wall-clock kill at `--wall-limit` (the planner's own
+``--timeout`` counts CPU seconds). With ``--verifier`` (``../shared/tools/verify-ipc-plan``)
 every plan printed is checked: *verified* counts the plans it accepts, *refused* those it does not.
 
 Per problem: the outcome (solved / E302 no plan / E303 nodes / E306 memory / E307 time / killed / error), the
@@ -71,7 +72,7 @@ def run_one(domain: Path, problem: Path, args) -> dict:
         with open(plan_file, "w") as out, open(Path(tmp) / "err.txt", "w") as err:
             child = subprocess.Popen(command, stdout=out, stderr=err, preexec_fn=limit, cwd=ROOT)
             try:
-                _, status, usage = _wait(child, max(4 * args.timeout, args.timeout + 60))
+                _, status, usage = _wait(child, args.wall_limit)
             except TimeoutError:
                 child.kill()
                 _, status, usage = os.wait4(child.pid, 0)
@@ -112,13 +113,18 @@ def _wait(child: subprocess.Popen, seconds: float):
         time.sleep(0.05)
 
 
+def _median(values: list[float]) -> str:
+    return f"{statistics.median(values):.2f}" if values else "–"
+
+
 def table(results: list[dict], verifier: bool) -> str:
     """The per-domain table (Markdown)."""
     by_domain: dict[str, list[dict]] = {}
     for r in results:
         by_domain.setdefault(r["track"] + "/" + r["domain"], []).append(r)
-    head = "| domain | problems | solved | verified | refused | median s (wall) | median s (CPU) | peak MB | median nodes | not solved |"
-    lines = [head, "|" + "---|" * head.count("|")[:-1] if False else "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |"]
+    lines = ["| domain | problems | solved | verified | refused | median s (wall) | median s (CPU) | peak MB | "
+             "median nodes | not solved |",
+             "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |"]
     for name, rs in sorted(by_domain.items()):
         solved = [r for r in rs if r["outcome"] == "solved"]
         verified = [r for r in solved if r.get("verifier") == "true"]
@@ -126,19 +132,19 @@ def table(results: list[dict], verifier: bool) -> str:
         others = ", ".join(f"{r['problem']}: {r['outcome']}" for r in rs if r["outcome"] != "solved")
         nodes = [r["nodes"] for r in solved if r.get("nodes") is not None]
         lines.append(f"| {name} | {len(rs)} | {len(solved)} | {len(verified) if verifier else '–'} | "
-                     f"{len(refused) if verifier else '–'} | "
-                     f"{statistics.median([r['wall'] for r in solved]) if solved else '–'} | "
-                     f"{statistics.median([r['cpu'] for r in solved]) if solved else '–'} | "
-                     f"{max(r['memory_mb'] for r in rs):.0f} | {int(statistics.median(nodes)) if nodes else '–'} | "
-                     f"{others} |")
+                     f"{len(refused) if verifier else '–'} | {_median([r['wall'] for r in solved])} | "
+                     f"{_median([r['cpu'] for r in solved])} | {max(r['memory_mb'] for r in rs):.0f} | "
+                     f"{int(statistics.median(nodes)) if nodes else '–'} | {others} |")
     total = len(results)
     solved = sum(r["outcome"] == "solved" for r in results)
     verified = sum(r.get("verifier") == "true" for r in results)
     refused = sum(1 for r in results if r["outcome"] == "solved" and verifier and r.get("verifier") != "true")
-    over = sum(r["outcome"] in ("E306", "killed") for r in results)
+    over = sum(r["outcome"] == "E306" for r in results)
+    killed = sum(r["outcome"] == "killed" for r in results)
     lines.append(f"| **all** | {total} | {solved} ({100 * solved / max(total, 1):.0f}%) | "
                  f"{verified if verifier else '–'} | {refused if verifier else '–'} | | | "
-                 f"{max((r['memory_mb'] for r in results), default=0):.0f} | | over the memory limit: {over} |")
+                 f"{max((r['memory_mb'] for r in results), default=0):.0f} | | over the memory limit (E306): {over}; "
+                 f"killed at --wall-limit: {killed} |")
     return "\n".join(lines)
 
 
@@ -151,6 +157,9 @@ def main() -> int:
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--max-memory", type=int, default=4096, help="MiB, passed to mgc plan --max-memory")
     parser.add_argument("--max-nodes", type=int, default=10_000_000)
+    parser.add_argument("--wall-limit", type=float, default=600.0,
+                        help="wall-clock seconds after which a run is killed (the planner's --timeout is CPU time; "
+                             "on a loaded machine wall time runs far ahead of it)")
     parser.add_argument("--only", action="append", default=[], help="run only domain folders with this in their path")
     parser.add_argument("--out", type=Path, help="write every result as JSON here")
     args = parser.parse_args()

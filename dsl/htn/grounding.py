@@ -27,13 +27,14 @@ search.
 """
 from __future__ import annotations
 
+import heapq
 import time
 from itertools import product
 from typing import Callable, Mapping, NamedTuple
 
 from dsl.core import Atom, Constraint, Domain, LimitExceeded, Method, Operator, Quantified, Span, TaskNetwork, error
 from dsl.htn.compiled import chain_order
-from dsl.htn.ground import Typing, unify
+from dsl.htn.ground import Typing, binding_getter, unify
 from dsl.htn.result import linear_order
 from dsl.htn.state import State
 
@@ -132,6 +133,48 @@ class _Instances:
             raise GroundingTooLarge(error("E308", "grounding passed its deadline", Span.unknown()))
 
 
+def _by_predicate(atoms) -> dict[str, list[tuple[str, ...]]]:
+    out: dict[str, list[tuple[str, ...]]] = {}
+    for predicate, args in atoms:
+        out.setdefault(predicate, []).append(args)
+    return out
+
+
+class _Join:
+    """The relaxed join of one schema's literals, evaluated semi-naively: in the first round against the whole
+    state; later, once per literal whose predicate gained atoms (`delta`), starting from each new atom (the
+    literal's variables bound from it) and joining the other literals against the whole state — every new
+    binding uses some new atom, so nothing is missed (a binding found twice is deduplicated by the caller).
+    Only literals whose predicate starts with `prefix` are grown (all positive ones when it is empty)."""
+
+    def __init__(self, schema, literals: tuple[Atom, ...], var_types: dict[str, str], prefix: str = ""):
+        self.schema, self.literals, self.var_types = schema, literals, var_types
+        self.growing = [(j, a, literals[:j] + literals[j + 1:]) for j, a in enumerate(literals)
+                        if not a.negated and a.predicate.startswith(prefix)]
+
+    def bindings(self, state: State, typing: Typing, delta: dict[str, list[tuple[str, ...]]] | None):
+        if delta is None:
+            yield from unify(state, typing, self.literals, self.var_types, {})
+            return
+        types = self.var_types
+        for _, atom, rest in self.growing:
+            new = delta.get(atom.predicate)
+            if not new:
+                continue
+            for values in new:
+                if len(values) != len(atom.args):
+                    continue
+                binding: dict[str, str] = {}
+                for name, value in zip(atom.args, values):
+                    if name in types:
+                        if binding.setdefault(name, value) != value or not typing.has_type(value, types[name]):
+                            break
+                    elif name != value:
+                        break
+                else:
+                    yield from unify(state, typing, rest, types, binding)
+
+
 def _static_predicates(domain: Domain) -> frozenset[str]:
     fluent = set()
     for op in domain.operators:
@@ -162,27 +205,26 @@ def _constraints_hold(constraints: tuple[Constraint, ...], binding: Mapping[str,
 def ground(domain: Domain, network: TaskNetwork, deadline: float | None = None) -> GroundModel:
     """The pruned ground model of `network` in `domain` (see the module docstring); `GroundingTooLarge` past
     `MAX_GROUND`, `MAX_ALTERNATIVES` or the `deadline` (a `time.process_time()` value: CPU seconds)."""
-    started = time.monotonic()
+    started = time.process_time()
     budget = _Instances(deadline)
     typing = Typing(domain)
     static = _static_predicates(domain)
     init_atoms = {(a.predicate, tuple(a.args)) for a in domain.init if not a.negated}
     restricted = frozenset(a for aff in domain.affordances for a in aff.actions)
 
-    # ---- pass 1: delete-relaxed reachability of facts and actions
+    # ---- pass 1: delete-relaxed reachability of facts and actions (semi-naive: after the first round, every
+    # join starts from an atom new in the last round)
     reached: set[tuple[str, tuple[str, ...]]] = set(init_atoms)
-    op_literals = {op.name: _relaxed_literals(op.pre, static) for op in domain.operators}
-    op_types = {op.name: {p.name: p.type for p in op.params} for op in domain.operators}
     instances: dict[tuple[str, tuple[str, ...]], Operator] = {}
-    changed: set[str] | None = None            # predicates that gained facts in the last round (None: all)
+    joins = [_Join(op, _relaxed_literals(op.pre, static), {p.name: p.type for p in op.params})
+             for op in domain.operators]
+    state = State.from_atoms(reached)
+    delta: dict[str, list[tuple[str, ...]]] | None = None
     while True:
-        state = State.from_atoms(reached)
         new: set[tuple[str, tuple[str, ...]]] = set()
-        for op in domain.operators:
-            lits = op_literals[op.name]
-            if changed is not None and not any(a.predicate in changed for a in lits if not a.negated):
-                continue
-            for binding in unify(state, typing, lits, op_types[op.name], {}):
+        for join in joins:
+            op = join.schema
+            for binding in join.bindings(state, typing, delta):
                 if op.constraints and not _constraints_hold(op.constraints, binding):
                     continue
                 args = tuple(binding[p.name] for p in op.params)
@@ -204,28 +246,21 @@ def ground(domain: Domain, network: TaskNetwork, deadline: float | None = None) 
         if not new:
             break
         reached |= new
-        changed = {p for p, _ in new}
+        state = state.apply(add=new)
+        delta = _by_predicate(new)
 
-    # ---- pass 2: bottom-up task reachability (method instances bind every variable by the join)
+    # ---- pass 2: bottom-up task reachability (method instances bind every variable by the join), semi-naive
     tasks_reached: set[tuple[str, tuple[str, ...]]] = set(instances)
-    atoms = set(reached) | {(TASK_PREFIX + name, args) for name, args in instances}
-    m_literals = {}
-    m_types = {}
-    for m in domain.methods:
-        m_types[m.name] = _method_types(domain, m)
-        m_literals[m.name] = _relaxed_literals(m.pre, static) + tuple(
-            Atom(TASK_PREFIX + s.task, s.args) for s in m.subtasks)
+    state = state.apply(add=[(TASK_PREFIX + name, args) for name, args in instances])
+    joins = [_Join(m, _relaxed_literals(m.pre, static) + tuple(Atom(TASK_PREFIX + s.task, s.args) for s in m.subtasks),
+                   _method_types(domain, m), TASK_PREFIX) for m in domain.methods]
     method_instances: dict[tuple[str, tuple], tuple[Method, dict[str, str]]] = {}
-    changed = None
+    delta = None
     while True:
-        state = State.from_atoms(atoms)
         new_tasks: set[tuple[str, tuple[str, ...]]] = set()
-        for m in domain.methods:
-            lits = m_literals[m.name]
-            if changed is not None and not any(a.predicate in changed for a in lits if a.predicate.startswith(TASK_PREFIX)):
-                continue
-            types = m_types[m.name]
-            for binding in unify(state, typing, lits, types, {}):
+        for join in joins:
+            m = join.schema
+            for binding in join.bindings(state, typing, delta):
                 if m.constraints and not _constraints_hold(m.constraints, binding):
                     continue
                 key = (m.name, tuple(sorted(binding.items())))
@@ -239,8 +274,9 @@ def ground(domain: Domain, network: TaskNetwork, deadline: float | None = None) 
         if not new_tasks:
             break
         tasks_reached |= new_tasks
-        atoms |= {(TASK_PREFIX + name, args) for name, args in new_tasks}
-        changed = {TASK_PREFIX + name for name, _ in new_tasks}
+        added = [(TASK_PREFIX + name, args) for name, args in new_tasks]
+        state = state.apply(add=added)
+        delta = _by_predicate(added)
 
     # ---- pass 3: precise instances over the reachable fluent facts
     fluent_facts = sorted(f for f in reached if f[0] not in static)
@@ -256,60 +292,41 @@ def ground(domain: Domain, network: TaskNetwork, deadline: float | None = None) 
 
     actions: list[ActionInstance] = []
     action_of: dict[int, int] = {}
+    op_shapes: dict[str, _Shape] = {}
     for (name, args), op in instances.items():
+        shape = op_shapes.get(name)
+        if shape is None:
+            shape = op_shapes[name] = _Shape(op, {p.name: p.type for p in op.params}, static, fact_id)
         binding = {p.name: a for p, a in zip(op.params, args)}
-        alternatives = truth.conjunction(op.pre + op.constraints + op.quantified, binding)
+        alternatives = shape.precondition(truth, binding)
         if not alternatives:
             continue
-        add = delete = 0
-        for a in op.add:
-            k = fact_id.get((a.predicate, tuple(binding.get(x, x) for x in a.args)))
-            if k is not None:
-                add |= 1 << k
-        for a in op.delete:
-            k = fact_id.get((a.predicate, tuple(binding.get(x, x) for x in a.args)))
-            if k is not None:
-                delete |= 1 << k
-        for e in op.forall:
-            for fact in _forall_facts(e, binding, typing):
-                k = fact_id.get(fact)
-                if k is not None:
-                    if e.delete:
-                        delete |= 1 << k
-                    else:
-                        add |= 1 << k
-        delete &= ~add          # (s − del) ∪ add: an atom both deleted and added holds afterwards
+        add, delete = shape.effects(binding, typing)
         action_of[task_id((name, args))] = len(actions)
         (pre, neg), more = alternatives[0], tuple(alternatives[1:])
         actions.append(ActionInstance(name, args, pre, neg, add, delete, more))
 
     methods: list[MethodInstance] = []
+    m_shapes: dict[str, _Shape] = {}
     for m, binding in method_instances.values():
-        alternatives = truth.conjunction(m.pre + m.constraints + m.quantified, binding)
+        shape = m_shapes.get(m.name)
+        if shape is None:
+            shape = m_shapes[m.name] = _Shape(m, _method_types(domain, m), static, fact_id)
+        alternatives = shape.precondition(truth, binding)
         if not alternatives:
             continue
-        labels = linear_order([s.label for s in m.subtasks], m.order)
-        by_label = {s.label: s for s in m.subtasks}
         subs = []
-        dead = False
-        for label in labels:
-            s = by_label[label]
-            task = (s.task, tuple(binding.get(x, x) for x in s.args))
+        for task in shape.subtasks(binding):
             if task not in tasks_reached:
-                dead = True
                 break
             subs.append(task_id(task))
-        if dead:
-            continue
-        position = {l: k for k, l in enumerate(labels)}
-        order = tuple(sorted({(position[a], position[b]) for a, b in m.order if a in position and b in position}))
-        chain = chain_order(list(labels), m.order) if len(labels) > 1 else list(labels)
-        head = task_id((m.task, tuple(binding.get(v, v) for v in m.task_args)))
-        pairs = tuple(sorted(binding.items()))
-        for pre, neg in alternatives:
-            budget.tick()
-            methods.append(MethodInstance(m.name, pairs, head, tuple(subs), tuple(labels), order, pre, neg,
-                                        chain is not None))
+        else:
+            head = task_id((m.task, tuple([binding.get(v, v) for v in m.task_args])))
+            pairs = tuple(sorted(binding.items()))
+            for pre, neg in alternatives:
+                budget.tick()
+                methods.append(MethodInstance(m.name, pairs, head, tuple(subs), shape.labels, shape.order, pre, neg,
+                                              shape.chain))
     root_labels = linear_order(network.labels, network.order)
     root = tuple(task_id((network.alpha[l].name, tuple(network.alpha[l].args))) for l in root_labels)
     position = {l: k for k, l in enumerate(root_labels)}
@@ -371,34 +388,40 @@ def ground(domain: Domain, network: TaskNetwork, deadline: float | None = None) 
     return GroundModel(tuple(fluent_facts), init, task_list, tuple(new_action_of), tuple(kept_actions),
                        tuple(kept_methods), tuple(tuple(ks) for ks in methods_of), tuple(root_labels),
                        tuple(new_task.get(t, -1) for t in root), root_order, tuple(new_cost),
-                       time.monotonic() - started, totally)
+                       time.process_time() - started, totally)
 
 
 def _costs(n_tasks: int, action_index: list[int], methods: list[MethodInstance]) -> list[int]:
-    """The minimum number of actions of a decomposition of each task (a fixpoint, Bellman–Ford style over the
-    methods: the task-decomposition-graph estimate of Bercher et al., exact when preconditions are ignored)."""
-    cost = [1 if action_index[t] >= 0 else INFINITE for t in range(n_tasks)]
+    """The minimum number of actions of a decomposition of each task: the task-decomposition-graph estimate
+    of Bercher et al. (exact when preconditions are ignored), by Knuth's generalisation of Dijkstra's
+    algorithm to AND/OR graphs — tasks are settled in increasing cost, a method is costed once all its
+    subtasks are settled — so each method is looked at once per subtask."""
+    cost = [INFINITE] * n_tasks
     users: list[list[int]] = [[] for _ in range(n_tasks)]
+    waiting = [0] * len(methods)
+    heap: list[tuple[int, int]] = []
     for k, gm in enumerate(methods):
-        for s in set(gm.subtasks):
-            users[s].append(k)
-    todo = list(range(len(methods)))
-    queued = [True] * len(methods)
-    while todo:
-        k = todo.pop()
-        queued[k] = False
-        gm = methods[k]
-        total = 0
+        waiting[k] = len(gm.subtasks)
         for s in gm.subtasks:
-            total += cost[s]
-            if total >= INFINITE:
-                break
-        if total < cost[gm.task]:
-            cost[gm.task] = total
-            for j in users[gm.task]:
-                if not queued[j]:
-                    queued[j] = True
-                    todo.append(j)
+            users[s].append(k)
+        if not gm.subtasks:
+            heapq.heappush(heap, (0, gm.task))
+    for t in range(n_tasks):
+        if action_index[t] >= 0:
+            heapq.heappush(heap, (1, t))
+    settled = [False] * n_tasks
+    while heap:
+        c, t = heapq.heappop(heap)
+        if settled[t]:
+            continue
+        settled[t] = True
+        cost[t] = c
+        for k in users[t]:              # (a task used twice by one method is listed twice: counted twice)
+            waiting[k] -= 1
+            if waiting[k] == 0:
+                gm = methods[k]
+                if not settled[gm.task]:
+                    heapq.heappush(heap, (sum(cost[s] for s in gm.subtasks), gm.task))
     return cost
 
 
@@ -408,6 +431,87 @@ def _forall_facts(e, binding: Mapping[str, str], typing: Typing):
         local = dict(binding)
         local.update(zip(names, values))
         yield e.atom.predicate, tuple(local.get(x, x) for x in e.atom.args)
+
+
+class _Shape:
+    """What pass 3 needs of one lifted operator or method, computed once: its plain literals as (predicate,
+    argument getter, negated, static), the rest of its precondition, effect getters, and (a method) its
+    subtasks in listed order with getters, the ordering on their positions, whether it is totally ordered."""
+
+    def __init__(self, schema, var_types: dict[str, str], static: frozenset[str], fact_id: Mapping):
+        self.fact_id = fact_id
+        pre = getattr(schema, "pre", ())
+        self.literals = tuple((a.predicate, binding_getter(a.args, var_types), a.negated, a.predicate in static)
+                              for a in pre)
+        self.rest = tuple(schema.constraints) + tuple(schema.quantified)
+        if isinstance(schema, Operator):
+            self.add = tuple((a.predicate, binding_getter(a.args, var_types)) for a in schema.add)
+            self.delete = tuple((a.predicate, binding_getter(a.args, var_types)) for a in schema.delete)
+            self.forall = schema.forall
+        else:
+            labels = linear_order([sub.label for sub in schema.subtasks], schema.order)
+            by_label = {sub.label: sub for sub in schema.subtasks}
+            self.labels = tuple(labels)
+            self.subs = tuple((by_label[l].task, binding_getter(by_label[l].args, var_types)) for l in labels)
+            position = {l: k for k, l in enumerate(labels)}
+            self.order = tuple(sorted({(position[a], position[b]) for a, b in schema.order
+                                       if a in position and b in position}))
+            self.chain = len(labels) < 2 or chain_order(list(labels), schema.order) is not None
+
+    def precondition(self, truth: "_Truth", binding: Mapping[str, str]) -> list[tuple[int, int]]:
+        """The instance's precondition as alternatives of (pre, neg) masks; [] when it can never hold."""
+        pre = neg = 0
+        fact_id, init = self.fact_id, truth.init
+        for predicate, get, negated, static in self.literals:
+            fact = (predicate, get(binding))
+            if static:
+                if (fact in init) == negated:
+                    return []
+                continue
+            k = fact_id.get(fact)
+            if k is None:
+                if not negated:
+                    return []
+                continue
+            if negated:
+                neg |= 1 << k
+            else:
+                pre |= 1 << k
+        if pre & neg:
+            return []
+        if not self.rest:
+            return [(pre, neg)]
+        out = []
+        for p, n in truth.conjunction(self.rest, binding):
+            if not ((p | pre) & (n | neg)):
+                out.append((p | pre, n | neg))
+        return out
+
+    def effects(self, binding: Mapping[str, str], typing: Typing) -> tuple[int, int]:
+        """(add, delete) masks of an action instance; an atom both deleted and added is added."""
+        fact_id = self.fact_id
+        add = delete = 0
+        for predicate, get in self.add:
+            k = fact_id.get((predicate, get(binding)))
+            if k is not None:
+                add |= 1 << k
+        for predicate, get in self.delete:
+            k = fact_id.get((predicate, get(binding)))
+            if k is not None:
+                delete |= 1 << k
+        for e in self.forall:
+            for fact in _forall_facts(e, binding, typing):
+                k = fact_id.get(fact)
+                if k is not None:
+                    if e.delete:
+                        delete |= 1 << k
+                    else:
+                        add |= 1 << k
+        return add, delete & ~add
+
+    def subtasks(self, binding: Mapping[str, str]):
+        for task, get in self.subs:
+            yield task, get(binding)
 
 
 class _Truth:
