@@ -1,8 +1,10 @@
 """Memory of `mgc plan` against the depth of a recursive decomposition (issue 22, row 5): sizes 1×, 2×, 4×, 8×.
 
-The domain is a tail-recursive walk along a chain of N objects (``walk(x) → act(x), walk(next)``, ended by a
-method whose precondition is ``last(x)``): the plan has N actions and its decomposition is N levels deep, so
-the search's branch is 2N steps long. Each size runs in a fresh ``mgc plan … --format json`` subprocess, for
+The domain is a tail-recursive walk along a chain of N objects (``walk(x) → move(x, next), walk(next)``, ended
+by a method whose precondition is ``last(x)``): the plan has N actions and its decomposition is N levels deep,
+so the search's branch is 2N steps long, while the state keeps one ``at`` fact (the memory measured is the
+search's, not a growing state's: the depth-first search keeps the state of every open choice point, so a
+state that itself grows with the depth costs the square of it there). Each size runs in a fresh ``mgc plan … --format json`` subprocess, for
 each search of the portfolio alone (``--search depth-first`` / ``progression``) and the default portfolio;
 the child's peak resident memory (``ru_maxrss``) less that of a 10-object run (the interpreter and the
 imports) is the memory the depth costs. The fitted exponent is the slope of log(memory above the baseline)
@@ -31,14 +33,15 @@ def chain_domain(n: int) -> str:
     return f"""domain chain
 types thing
 objects {objects}: thing
-predicates next(x: thing, y: thing), last(x: thing), seen(x: thing)
-init {links}, last(a{n})
-operator act(x: thing)
-  pre not seen(x)
-  add seen(x)
+predicates next(x: thing, y: thing), last(x: thing), at(x: thing)
+init {links}, last(a{n}), at(a0)
+operator move(x: thing, y: thing)
+  pre at(x), next(x, y)
+  del at(x)
+  add at(y)
 task walk(x: thing)
 method step = walk(x) vars x: thing, y: thing pre next(x, y):
-  s: act(x), r: walk(y)
+  s: move(x, y), r: walk(y)
   order s < r
 method stop = walk(x) vars x: thing pre last(x):
 init tasks t: walk(a0)

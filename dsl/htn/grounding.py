@@ -345,7 +345,7 @@ def ground(domain: Domain, network: TaskNetwork, deadline: float | None = None) 
             by_task[gm.task].append(k)
     keep_task = [False] * n_tasks
     keep_method: list[int] = []
-    todo = list(root)
+    todo = [t for t in root if cost[t] < INFINITE]          # (a root of infinite cost: no plan, root id -1)
     while todo:
         t = todo.pop()
         if keep_task[t]:

@@ -138,7 +138,9 @@ def run_sequential(search, chain: list[str], enumerate_all: bool, max_length: in
                         return
                 else:
                     size = len(seen)
-                    seen.add((node.state, node.tasks))     # one hash of the key: added, or seen before
+                    # one hash of the key: added, or seen before; the set keeps the hash, not the state (a
+                    # collision could only prune a branch — every plan is verified)
+                    seen.add(hash((node.state, node.tasks)))
                     if len(seen) == size:
                         return
             if node.tasks and cell_task[node.tasks].name in ops:
