@@ -1,18 +1,25 @@
 """HDDL's IPC fragment (Höller et al., AAAI 2020) → the Domain IR, with the problem's `:htn` as its network.
 
-`import_hddl(domain_text, problem_text, domain_file, problem_file) -> Imported`. The fragment read:
-``:types`` (with supertypes), ``:constants``, ``:predicates``, ``:task``, ``:method`` (``:parameters``,
-``:task``, ``:precondition``, ``:subtasks`` / ``:tasks`` / ``:ordered-subtasks`` / ``:ordered-tasks``,
-``:ordering``, ``:constraints`` with ``=`` and ``not =``), ``:action`` (``:parameters``, ``:precondition``,
-``:effect`` with ``and``, ``not``, ``forall``), and the problem's ``:objects``, ``:htn`` (with its own
-``:ordering``), ``:init`` and optional ``:goal``. Anything else is MgError E952 naming the construct and its
-place; undefined or ill-typed references are E953–E955; a problem whose ``:domain`` names another domain is
-warning W961, not a failure.
+`import_hddl(domain_text, problem_text, domain_file, problem_file) -> Imported`. The fragment read — every
+construct the IPC 2020 domains use: ``:types`` (a type listed under several supertypes has them all;
+``(either a b)`` as a type is a union type, a supertype of each member), ``:constants``, ``:predicates``,
+``:task``, ``:method`` (``:parameters``, ``:task``, ``:precondition``, ``:subtasks`` / ``:tasks`` /
+``:ordered-subtasks`` / ``:ordered-tasks``, ``:ordering``, ``:constraints`` with ``=`` and ``not =``),
+``:action`` (``:parameters``, ``:precondition`` — literals, (in)equalities, ``forall`` / ``exists`` over
+conjunctions, nested —, ``:effect`` with ``and``, ``not``, ``forall``; action costs (``increase``,
+``:functions``) read and ignored), and the problem's ``:objects``, ``:htn`` (with its own ``:ordering``; with
+``:parameters`` / ``:constraints`` a lifted network, compiled to the task `TOP_TASK` with one method, as
+PANDA's parser does), ``:init`` and optional ``:goal``. White space, case, comments and a ``-`` touching its
+type (``?x -t``) are as free as the official parser allows. Anything else — ``or``, ``imply``, ``when``,
+numeric conditions, ``:derived`` — is MgError E952 naming the construct and its place; undefined or
+ill-typed references are E953–E955; a problem whose ``:domain`` names another domain is warning W961, not a
+failure.
 
 Mapping: constants and objects become objects; a method head that repeats a variable or names a constant
 gets a fresh variable and an ``==`` constraint; a method parameter typed more narrowly than its task's
 parameter becomes a narrowed method variable; the ``:goal`` becomes a final action `GOAL_ACTION` ordered
-after every task of the network (hidden from the IPC plan output).
+after every task of the network (the last subtask of the top method for a lifted network), hidden from the
+IPC plan output.
 """
 from __future__ import annotations
 
