@@ -8,13 +8,13 @@ from dsl.htn.result import Plan
 
 
 def depth_first(stack: list, on_path: dict, admit: Callable, enter: Callable, result: Callable,
-                paused: Callable[[], bool] = lambda: False) -> Iterator[Plan | None]:
+                search=None) -> Iterator[Plan | None]:
     """The depth-first loop of both searches: `stack` holds ``(node, successors, key)``, successors None for a
     node whose network is empty (a plan: ``result(node)``); a child `admit` lets through is `enter`ed (which
-    pushes it, or follows its forced steps); `key` leaves `on_path` with its node. Whenever ``paused()`` is
-    true it yields None first (a pause: the caller resumes it later, or drops it)."""
+    pushes it, or follows its forced steps); `key` leaves `on_path` with its node. Whenever ``search.nodes``
+    reaches ``search.pause_at`` it yields None first (a pause: the caller resumes it later, or drops it)."""
     while stack:
-        if paused():
+        if search is not None and search.nodes >= search.pause_at:
             yield None
         node, children, key = stack[-1]
         if children is None:

@@ -86,10 +86,10 @@ class _Portfolio:
     def __init__(self, domain: Domain, network: TaskNetwork, limits: Limits, strategy: str):
         self.domain, self.network, self.limits = domain, network, limits
         self.where = Span.unknown(domain.source)
-        # the depth-first search may use a quarter of the memory: past it, it gives its turns up to the other
-        first_limits = limits if strategy != "portfolio" or limits.max_memory is None else \
-            Limits(limits.max_nodes, limits.max_depth, limits.deadline, limits.max_memory // 4)
-        self.first = _Search(domain, network, first_limits, None)
+        self.first = _Search(domain, network, limits, None)
+        if strategy == "portfolio" and limits.max_memory is not None:
+            # the depth-first search may use a quarter of the memory: past it, it gives its turns to the other
+            self.first.max_memory = limits.max_memory // 4
         self.strategy = strategy
         self.depth_first = self.first.run(enumerate_all=False, max_length=None) if strategy != "progression" else None
         self.progression: Progression | None = None

@@ -156,8 +156,8 @@ class _Search:
         self._next_check = CHECK_EVERY
         self._copied = 0
         self.pause_at = limits.max_nodes + 1       # (no pause unless a portfolio sets one)
-        self.pause_time: float | None = None
-        self._time_check = 0
+        self.pause_time: float | None = None      # a `time.process_time()` value: pause past it too
+        self.max_memory = limits.max_memory         # (a portfolio gives this search a part of it)
 
     # ------------------------------------------------------------------ failures
 
@@ -365,9 +365,10 @@ class _Search:
             self.limit_exceeded()
         if self.nodes >= self._next_check:
             self._next_check = self.nodes + CHECK_EVERY // 4      # (its nodes can be large: look more often)
+            if self.pause_time is not None and time.process_time() >= self.pause_time:
+                self.pause_at = self.nodes          # the slice's CPU time is spent: pause (see `run`)
             try:
-                check_budget(SearchBudget(self.limits.max_nodes, self.limits.deadline, self.limits.max_memory),
-                             self.nodes)
+                check_budget(SearchBudget(self.limits.max_nodes, self.limits.deadline, self.max_memory), self.nodes)
             except BudgetExhausted as exc:
                 self.limit_exceeded(exc.which)
         if node.depth > self.limits.max_depth:
@@ -378,8 +379,9 @@ class _Search:
         return max_length is None or node.length + primitives(node) <= max_length
 
     def run(self, enumerate_all: bool, max_length: int | None) -> Iterator[Plan | None]:
-        """Depth-first search, yielding each plan found (as a `Plan` not yet verified), and None at each pause
-        (`paused`)."""
+        """Depth-first search, yielding each plan found (as a `Plan` not yet verified), and None at each pause:
+        when `nodes` reaches `pause_at`, or `pause_time` has passed (looked at every few hundred nodes), both
+        set by a portfolio."""
         if self.chain is not None:
             yield from run_sequential(self, self.chain, enumerate_all, max_length)
             return
@@ -427,17 +429,9 @@ class _Search:
                 return
 
         enter(self.root())
-        yield from depth_first(stack, on_path, admit, enter, self.result, self.paused)
+        yield from depth_first(stack, on_path, admit, enter, self.result, self)
 
-    def paused(self) -> bool:
-        """Has the search used the nodes or the CPU time of its slice (`pause_at`, `pause_time`, set by a
-        portfolio)? `run` then yields None."""
-        if self.nodes >= self.pause_at:
-            return True
-        if self.pause_time is not None and self.nodes >= self._time_check:
-            self._time_check = self.nodes + 64
-            return time.process_time() >= self.pause_time
-        return False
+
 
     def result(self, node: _Node) -> Plan:
         """The plan and its decomposition tree, from the events of the branch that reached `node`."""
@@ -477,7 +471,9 @@ class _Search:
 
     def limit_exceeded(self, which: str = "nodes") -> None:
         notes = (f"deepest failure: {self.best.describe()}",) if self.best else ()
-        raise PlanLimitExceeded(limit_message(which, self.limits, self.network), self.best, notes,
+        limits = self.limits if self.max_memory == self.limits.max_memory else \
+            Limits(self.limits.max_nodes, self.limits.max_depth, self.limits.deadline, self.max_memory)
+        raise PlanLimitExceeded(limit_message(which, limits, self.network), self.best, notes,
                                 Span.unknown(self.domain.source), which)
 
     def no_plan(self) -> NoPlan:

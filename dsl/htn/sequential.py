@@ -98,7 +98,8 @@ def run_sequential(search, chain: list[str], enumerate_all: bool, max_length: in
     typing = search.typing
     network = search.network
     cells = _Cells()
-    cons, cell_task, cell_rest = cells.cons, cells.task, cells.rest
+    cons, cell_task, cell_rest, cell_index = cells.cons, cells.task, cells.rest, cells.index
+    index_get = cell_index.get
     seen: set = set()
     on_path: dict = {}
     stack: list[tuple[_SeqNode, Iterator[_SeqNode] | None, object]] = []
@@ -122,8 +123,14 @@ def run_sequential(search, chain: list[str], enumerate_all: bool, max_length: in
         for cm, binding in search.bindings(node, task):
             subtasks = tuple([_new(TaskInstance, (t, get(binding))) for _, t, get in cm.sequence])
             sequence = rest
-            for sub in subtasks:                # (last first: the first subtask ends up in front)
-                sequence = cons(sub, sequence)
+            for sub in subtasks:                # (last first: the first subtask ends up in front; `cons` inline)
+                key = (sub, sequence)
+                cell = index_get(key)
+                if cell is None:
+                    cell = cell_index[key] = len(cell_task)
+                    cell_task.append(sub)
+                    cell_rest.append(sequence)
+                sequence = cell
             yield _SeqNode(node.state, sequence, node.prims + cm.primitives,
                            ((cm, binding, subtasks, task), node.trail), node.length,
                            ((task, cm.method.name), node.branch), node.nbranch + 1, node.depth + 1, True)
@@ -159,7 +166,7 @@ def run_sequential(search, chain: list[str], enumerate_all: bool, max_length: in
         tasks = cons(network.alpha[label], tasks)
     enter(_SeqNode(search.init, tasks, sum(1 for l in chain if network.alpha[l].name in ops), None, 0, None, 0, 0,
                    True))
-    yield from depth_first(stack, on_path, admit, enter, lambda node: _result(search, node, chain), search.paused)
+    yield from depth_first(stack, on_path, admit, enter, lambda node: _result(search, node, chain), search)
 
 
 def _primitives(node: _SeqNode) -> int:
