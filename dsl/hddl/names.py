@@ -13,7 +13,7 @@ import re
 from dsl.core import DECLARATION_KEYWORDS
 
 RESERVED = frozenset(DECLARATION_KEYWORDS) | {
-    "pre", "add", "del", "vars", "order", "not", "forall", "tasks", "and", "or", "goals", "strings",
+    "pre", "add", "del", "vars", "order", "not", "forall", "exists", "tasks", "and", "or", "goals", "strings",
     "learned", "regex", "eps", "from"}
 """Words a `.mg` parser may read as keywords; imported names never take them."""
 

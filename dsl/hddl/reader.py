@@ -20,6 +20,9 @@ gets a fresh variable and an ``==`` constraint; a method parameter typed more na
 parameter becomes a narrowed method variable; the ``:goal`` becomes a final action `GOAL_ACTION` ordered
 after every task of the network (the last subtask of the top method for a lifted network), hidden from the
 IPC plan output.
+
+long module: one importer of one fragment — each construct is a method of `_Importer`, and all of them share
+its name tables, scopes and type hierarchy; split, they would pass that state around.
 """
 from __future__ import annotations
 

@@ -23,6 +23,10 @@ valid. Valid means:
   an order consistent with those orderings (the IPC plan format prints them in that order); and a method is applied only when its task was
   available: `at` is no earlier than its parent's `at` and than the last step of any task ordered before it or
   before an ancestor, and no later than its own first step.
+
+long module: the diagnosing pass is one walk (structure, then replay) whose rules each report with their
+place; they share the checker's state (claimed steps, pending method checks), and every rule has its lean
+twin in `dsl.htn.verdict`, which is why they stay together.
 """
 from __future__ import annotations
 
