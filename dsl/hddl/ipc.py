@@ -10,7 +10,8 @@
     <==
 
 `format_ipc(plan, hddl=…, hidden=…)` writes a `dsl.htn.Plan` (ids: actions 0…n−1 by plan step, compound tasks
-n, n+1, … in preorder; `hddl` maps `.mg` names to HDDL spellings; `hidden` actions, such as the goal action
+n, n+1, … in preorder; the root line and each method line list their tasks in the plan tree's order, which
+the plan checkers require to be consistent with every ``:ordering`` — the verifier reads them so; `hddl` maps `.mg` names to HDDL spellings; `hidden` actions, such as the goal action
 of an imported problem, are left out). `parse_ipc(text, file)` reads the format into an `IpcPlan` (E957 with
 file:line:col on malformed lines). `to_document(ipc, domain, …)` rebuilds the plan document of
 `mgc plan --format json` (subtask labels, bindings, and the state at which each method was applied, chosen
@@ -24,6 +25,7 @@ from typing import Callable, Iterable, Mapping
 from dsl.core import MgError, Span, error
 from dsl.core import Domain
 from dsl.core import TaskNetwork
+from dsl.htn import linear_order
 
 
 @dataclass(frozen=True)
@@ -67,8 +69,11 @@ class IpcPlan:
         return [node(r) for r in self.roots]
 
 
-def format_ipc(plan, hddl: Callable[[str], str] = lambda n: n, hidden: Iterable[str] = ()) -> str:
-    """A verified `dsl.htn.Plan` in the IPC format (see the module docstring)."""
+def format_ipc(plan, hddl: Callable[[str], str] = lambda n: n, hidden: Iterable[str] = (),
+               top: str | None = None) -> str:
+    """A verified `dsl.htn.Plan` in the IPC format (see the module docstring); a root whose task is `top` (the
+    task standing for a lifted initial network, `Domain.top_task`) is replaced by its children, as the
+    problem file wrote them."""
     hidden = set(hidden)
     step_id: dict[int, int] = {}
     lines = ["==>"]
@@ -96,9 +101,11 @@ def format_ipc(plan, hddl: Callable[[str], str] = lambda n: n, hidden: Iterable[
             return step_id.get(node.step)
         return ids[id(node)]
 
-    for root in plan.tree:
+    tree = [kid for r in plan.tree for kid in (r.children if top is not None and r.method is not None
+                                              and r.task.name == top else (r,))]
+    for root in tree:
         number(root)
-    roots = [ident(r) for r in plan.tree]
+    roots = [ident(r) for r in tree]
     lines.append(" ".join(["root", *(str(r) for r in roots if r is not None)]))
     for node in order:
         kids = [ident(c) for c in node.children]
@@ -191,6 +198,8 @@ def to_document(ipc: IpcPlan, domain: Domain, network: TaskNetwork | None = None
 
     network = network if network is not None else domain.network
     hidden = set(hidden)
+    if domain.top_task is not None:
+        ipc = _with_top(ipc, domain, rename, hidden)
     actions = [(rename(s.name), tuple(rename(a) for a in s.args)) for s in ipc.actions]
     position = {s.id: i for i, s in enumerate(ipc.actions)}
     hidden_labels = [l for l in (network.labels if network else ()) if network.alpha[l].name in hidden]
@@ -221,14 +230,17 @@ def to_document(ipc: IpcPlan, domain: Domain, network: TaskNetwork | None = None
             raise bad(f"decomposition {d.id}: {d.method} is not a method of domain {domain.name}", d.line)
         args = tuple(rename(a) for a in d.args)
         binding = dict(zip(method.task_args, args))
-        # children tried in plan order, so that repeated subtasks (two `nop`s) match their ordering
-        free = sorted(d.children, key=lambda c: (first_step(c) is None, first_step(c) or 0))
-        picks = _assign(list(method.subtasks), free, binding, {p.name for p in method.params}, decomps, actions,
+        # the subtasks in an order consistent with the method's, matched to the children in their listed order, so
+        # that repeated subtasks (two `nop`s) get labels in the listed order (which the checker then checks)
+        by_label = {sub.label: sub for sub in method.subtasks}
+        subs = [by_label[l] for l in linear_order([sub.label for sub in method.subtasks], method.order)]
+        picks = _assign(subs, list(d.children), binding, {p.name for p in method.params}, decomps, actions,
                         position, rename)
         if picks is None:
             raise bad(f"decomposition {d.id}: its children {list(d.children)} are not the subtasks of "
                       f"{method.name} under one binding", d.line)
-        kids = [(sub.label, c) for sub, c in zip(method.subtasks, picks)]
+        listed = {c: k for k, c in enumerate(d.children)}
+        kids = sorted([(sub.label, c) for sub, c in zip(subs, picks)], key=lambda kid: listed[kid[1]])
         children, firsts, ats = [], [], []
         after = _closure(method.order)
         starts = {sub_label: first_step(child) for sub_label, child in kids}
@@ -254,11 +266,12 @@ def to_document(ipc: IpcPlan, domain: Domain, network: TaskNetwork | None = None
     tree: list[dict] = []
     labels: list[str] = []
     pending: list[tuple[int, str]] = []
+    network_labels = linear_order(network.labels, network.order) if network is not None else ()
     for r in roots:
         task = (rename(decomps[r].task), tuple(rename(a) for a in decomps[r].args)) if r in decomps else actions[position[r]]
         label = None
         if network is not None:
-            label = next((l for l in network.labels if l not in labels and network.alpha[l].name == task[0]
+            label = next((l for l in network_labels if l not in labels and network.alpha[l].name == task[0]
                           and tuple(network.alpha[l].args) == tuple(task[1])), None)
             if label is None:
                 raise bad(f"root {r} ({task[0]} {' '.join(task[1])}) is not a task of the initial network")
@@ -281,6 +294,28 @@ def to_document(ipc: IpcPlan, domain: Domain, network: TaskNetwork | None = None
     else:
         network_json = network.to_json()
     return {"plan": [{"action": n, "args": list(a)} for n, a in actions], "network": network_json, "tree": tree}
+
+
+def _with_top(ipc: IpcPlan, domain: Domain, rename: Callable[[str], str], hidden: set[str]) -> IpcPlan:
+    """The plan with the task standing for a lifted initial network (`Domain.top_task`) put back as its one
+    root, decomposed by its method into the file's roots (and the hidden actions of that method, such as an
+    imported goal, appended to the plan); unchanged when the file already has it as its root."""
+    top = domain.top_task
+    decomps = {d.id: d for d in ipc.decompositions}
+    if len(ipc.roots) == 1 and ipc.roots[0] in decomps and rename(decomps[ipc.roots[0]].task) == top:
+        return ipc
+    method = next((m for m in domain.methods if m.task == top), None)
+    if method is None:
+        return ipc
+    used = [s.id for s in ipc.actions] + [d.id for d in ipc.decompositions]
+    fresh = max(used, default=-1) + 1
+    extra = []
+    for sub in method.subtasks:
+        if sub.task in hidden:
+            extra.append(IpcStep(fresh, sub.task, tuple(sub.args)))
+            fresh += 1
+    root = IpcDecomposition(fresh, top, (), method.name, tuple(ipc.roots) + tuple(s.id for s in extra))
+    return IpcPlan(ipc.actions + tuple(extra), (fresh,), ipc.decompositions + (root,))
 
 
 def _closure(pairs) -> set[tuple[str, str]]:

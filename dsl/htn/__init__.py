@@ -44,10 +44,14 @@ Public names:
 - `NoPlan`: No plan exists within the search (or none at all)
 - `PlanLimitExceeded`: The node limit was reached before a plan was found
 - `MAX_NODES`: Search nodes (actions applied plus decompositions made) before the search gives up with "no plan within N nodes"
+- `MAX_MEMORY_MB`: Resident memory (MiB) past which a search stops with E306
+- `STRATEGIES`: `plan`'s ``strategy`` values: portfolio, depth-first, progression
 - `MAX_DEPTH`: Steps on one branch (actions plus decompositions)
 - `Limits`: the search's node and depth limits
 - `Typing`: Type facts of one domain, precomputed once per search (objects' type closures, objects by type)
 - `apply_action`: The STRIPS successor of an applicable ground action
+- `linear_order`: Task labels in an order consistent with ordering pairs, ties in the given order
+- `quantified_holds`: Truth of a ``forall``/``exists`` precondition in a state under a binding
 - `check_plan`: Every problem of the plan document against `domain`
 - `unify`: Every extension of `binding` to all of `var_types` under which every literal holds in `state`
 """
@@ -55,15 +59,15 @@ from __future__ import annotations
 
 from .checker import check_plan
 from .decompose import decompose
-from .ground import apply_action, Typing, unify
-from .result import Failure, GroundAction, Plan, TreeNode
-from .planner import enumerate_plans, plan
-from .search import Limits, MAX_DEPTH, MAX_NODES, NoPlan, PlanLimitExceeded
+from .ground import apply_action, quantified_holds, Typing, unify
+from .result import Failure, GroundAction, linear_order, Plan, TreeNode
+from .planner import enumerate_plans, plan, STRATEGIES
+from .search import Limits, MAX_DEPTH, MAX_MEMORY_MB, MAX_NODES, NoPlan, PlanLimitExceeded
 from .state import State
 from .tasks import check_network, parse_task, task_network
 
 __all__ = [
     "apply_action", "check_network", "check_plan", "decompose", "enumerate_plans", "Failure",
-    "GroundAction", "Limits", "MAX_DEPTH", "MAX_NODES", "NoPlan", "parse_task", "Plan", "plan",
-    "PlanLimitExceeded", "State", "task_network", "TreeNode", "Typing", "unify",
+    "GroundAction", "Limits", "linear_order", "MAX_DEPTH", "MAX_MEMORY_MB", "MAX_NODES", "NoPlan", "parse_task", "Plan", "plan",
+    "PlanLimitExceeded", "quantified_holds", "State", "STRATEGIES", "task_network", "TreeNode", "Typing", "unify",
 ]

@@ -19,9 +19,14 @@ valid. Valid means:
   step with the same action, and every step is claimed once;
 * **order**: for every ordering constraint of the network and of every method (transitively closed), all the
   leaves under the earlier task come before all the leaves under the later one in the plan — this is exactly
-  the inherited ordering of Definition 5 (erratum included); and a method is applied only when its task was
+  the inherited ordering of Definition 5 (erratum included); the roots and every node's children are listed in
+  an order consistent with those orderings (the IPC plan format prints them in that order); and a method is applied only when its task was
   available: `at` is no earlier than its parent's `at` and than the last step of any task ordered before it or
   before an ancestor, and no later than its own first step.
+
+long module: the diagnosing pass is one walk (structure, then replay) whose rules each report with their
+place; they share the checker's state (claimed steps, pending method checks), and every rule has its lean
+twin in `dsl.htn.verdict`, which is why they stay together.
 """
 from __future__ import annotations
 
@@ -30,7 +35,7 @@ from operator import itemgetter
 from typing import Any, Iterable, Mapping
 
 from dsl.core import Atom, Domain, Method
-from dsl.htn.verdict import closed_order, picker, plan_is_valid
+from dsl.htn.verdict import closed_order, picker, plan_is_valid, quantified_true
 
 Fact = tuple[str, tuple[str, ...]]
 
@@ -95,6 +100,10 @@ class _Checker:
             types = self._types[obj] = frozenset(self.domain.supertypes(decl.type))
         return type_name in types
 
+    def pool(self, type_name: str) -> list[str]:
+        """The objects of a type (with its subtypes)."""
+        return [o.name for o in self.domain.objects if self.well_typed(o.name, type_name)]
+
     def affords(self, obj_type: str, action: str) -> bool:
         key = (obj_type, action)
         if key not in self._affords:
@@ -156,6 +165,9 @@ class _Checker:
                 if (left == right) == c.negated:
                     say(self, f"constraint {left} {'!=' if c.negated else '=='} {right} of "
                                        f"method {method.name} does not hold")
+            for q in method.quantified:
+                if not quantified_true(q, lambda p, a: (p, a) in state, self.pool, binding):
+                    say(self, f"precondition {q} of method {method.name} does not hold after {at} action(s)")
 
     def _say_action(self, i: int, name: str, args: tuple[str, ...], message: str) -> None:
         self.report(f"plan[{i}]", f"{name}({', '.join(args)}): {message}")
@@ -232,13 +244,16 @@ class _Checker:
                 shown = f"{predicate}({', '.join(get_args(ext))})"
                 self._say_action(i, name, args, f"precondition {'not ' if negated else ''}{shown} does not hold "
                                                 f"after {i} action(s)")
-        if op.constraints or op.forall:
+        if op.constraints or op.forall or op.quantified:
             binding = {p.name: a for p, a in zip(op.params, args)}
             for c in op.constraints:
                 left, right = binding.get(c.left, c.left), binding.get(c.right, c.right)
                 if (left == right) == c.negated:
                     self._say_action(i, name, args, f"constraint {left} {'!=' if c.negated else '=='} {right} "
                                                     f"does not hold")
+            for q in op.quantified:
+                if not quantified_true(q, lambda p, a: (p, a) in state, self.pool, binding):
+                    self._say_action(i, name, args, f"precondition {q} does not hold after {i} action(s)")
         deleted = [(predicate, get_args(ext)) for predicate, get_args in dels]
         added = [(predicate, get_args(ext)) for predicate, get_args in adds]
         for effect in op.forall:      # every object of the forall variables' types, independently of the planner
@@ -365,7 +380,7 @@ class _Checker:
                 kids[label] = child
         if method is not None:
             self.check_binding(say, method, binding, args)
-            if at is not None and (method.pre or method.constraints):
+            if at is not None and (method.pre or method.constraints or method.quantified):
                 self.pending.setdefault(at, []).append((say, method, binding))
             picks = self._sub_picks(method)
             for label, sub in subs.items():
@@ -508,12 +523,16 @@ class _Checker:
         if entry is None:
             entry = self._closures[key] = closed_order(order)
         closed, preds = entry
-        # a subtree's leaves are [first, last] (or [step], or [] when it has none)
+        # a subtree's leaves are [first, last] (or [step], or [] when it has none); `leaves` is in listed order
+        listed = {label: k for k, label in enumerate(leaves)} if closed else {}
         for a, b in closed:
             la, lb = leaves.get(a), leaves.get(b)
             if la and lb and la[-1] >= lb[0]:
                 self.report(where if isinstance(where, str) else where.where, f"ordering {a} < {b} violated: step {la[-1]} of {a} is not before "
                                    f"step {lb[0]} of {b}")
+            elif a in listed and b in listed and listed[a] > listed[b]:
+                self.report(where if isinstance(where, str) else where.where,
+                            f"ordering {a} < {b} violated: {a} is listed after {b}")
         out: dict[str, int] = {}
         for label in leaves:
             first = ready or 0

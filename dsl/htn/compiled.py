@@ -13,7 +13,7 @@ from operator import itemgetter
 from typing import Callable, Mapping
 
 from dsl.core import Atom, Domain, Method, Operator
-from dsl.htn.ground import Typing, binding_getter
+from dsl.htn.ground import Typing, binding_getter, quantified_holds
 from dsl.htn.state import State
 
 _EMPTY: frozenset = frozenset()
@@ -80,6 +80,9 @@ class CompiledOperator:
             left, right = get(args)
             if (left == right) == negated:
                 return False
+        if self.op.quantified:
+            binding = {p.name: a for p, a in zip(self.op.params, args)}
+            return all(quantified_holds(q, state, typing, binding) for q in self.op.quantified)
         return True
 
     def apply(self, state: State, args: tuple[str, ...]) -> State:
@@ -149,9 +152,10 @@ class CompiledMethod:
         self.sequence = None if chain is None else tuple(
             (index[l], method.subtasks[index[l]].task, binding_getter(method.subtasks[index[l]].args, types))
             for l in reversed(chain))
-        # per subtask in declaration order: (index, label, its position in `sequence`), for the tree
+        # per subtask in the order they run (the order the tree lists them): (index, label, its position in
+        # `sequence`)
         self.declared = None if chain is None else tuple(
-            (k, s.label, len(chain) - 1 - chain.index(s.label)) for k, s in enumerate(method.subtasks))
+            (index[l], l, len(chain) - 1 - k) for k, l in enumerate(chain))
         self.primitives = 0             # subtasks that are actions (set by `CompiledDomain`)
 
     def bind_head(self, args: tuple[str, ...], typing: Typing) -> dict[str, str] | str:

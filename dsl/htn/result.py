@@ -11,10 +11,14 @@ JSON shapes (documented in docs/cli.md, read back by `dsl.htn.checker`)::
 
 `label` is the task symbol: the network's id for a root, the method's subtask label for a child. `at` is the
 number of plan actions executed when the method was applied (its preconditions hold in that state); `step`
-is the leaf's index in the plan.
+is the leaf's index in the plan. Roots and children are **listed in an order consistent with every ordering
+constraint** (of the network, of the node's method): `linear_order` fixes it, the plan checkers refuse any
+other, and the IPC plan format prints it (the competition's verifier reads a method's subtasks in the order
+they are listed).
 """
 from __future__ import annotations
 
+import heapq
 from dataclasses import dataclass, field
 from typing import Any, Callable, Iterable, Mapping, NamedTuple
 
@@ -87,6 +91,39 @@ class TreeNode(NamedTuple):
 _new_node = tuple.__new__
 
 
+def linear_order(labels: Iterable[str], order: Iterable[tuple[str, str]]) -> tuple[str, ...]:
+    """`labels` in an order consistent with `order` (pairs ``(a, b)``: a before b), ties in the given order;
+    labels on a cycle of `order` (never in a checked domain) are appended in the given order.
+
+    >>> linear_order(["t0", "t1", "t2"], [("t1", "t0")])
+    ('t1', 't0', 't2')
+    """
+    labels = list(labels)
+    rank = {l: k for k, l in enumerate(labels)}
+    preds: dict[str, int] = dict.fromkeys(labels, 0)
+    succs: dict[str, list[str]] = {l: [] for l in labels}
+    for a, b in set(order):
+        if a in rank and b in rank and a != b:
+            succs[a].append(b)
+            preds[b] += 1
+    if not any(preds.values()):
+        return tuple(labels)
+    ready = [(rank[l], l) for l in labels if preds[l] == 0]
+    heapq.heapify(ready)
+    out: list[str] = []
+    while ready:
+        _, l = heapq.heappop(ready)
+        out.append(l)
+        for b in succs[l]:
+            preds[b] -= 1
+            if preds[b] == 0:
+                heapq.heappush(ready, (rank[b], b))
+    if len(out) < len(labels):
+        done = set(out)
+        out.extend(l for l in labels if l not in done)
+    return tuple(out)
+
+
 def _json_shell(node: TreeNode) -> dict:
     """The node's JSON without its children's (an empty list to fill)."""
     task = node.task
@@ -142,7 +179,9 @@ def build_tree(roots: Iterable[tuple], expand: Callable[[Any], tuple | None],
 class Plan:
     """A plan (the ground actions in order) with its decomposition tree and the network it solves.
 
-    `verified` is True once `dsl.htn.checker` has accepted it; `nodes` is the number of search nodes used.
+    `verified` is True once `dsl.htn.checker` has accepted it; `nodes` is the number of search nodes used;
+    `search` the search of the portfolio that found it (``depth-first`` or ``progression``) and `ground` the
+    ground model's size when it was built (facts, actions, methods, tasks, seconds).
     """
 
     actions: tuple[GroundAction, ...]
@@ -150,12 +189,18 @@ class Plan:
     network: TaskNetwork
     verified: bool = False
     nodes: int = 0
+    search: str = "depth-first"
+    ground: Mapping[str, Any] | None = field(default=None, compare=False)
 
     def to_json(self) -> dict:
         return {"plan": [a.to_json() for a in self.actions],
                 "tree": [n.to_json() for n in self.tree],
                 "network": self.network.to_json(),
                 "verified": self.verified}
+
+
+TRAIL_SHOWN = 6
+"""Decompositions and actions a failure's description shows (the last ones; the others are counted)."""
 
 
 @dataclass(frozen=True)
@@ -185,8 +230,15 @@ class Failure:
         return len(self.done), len(self.branch), self.depth
 
     def describe(self) -> str:
-        where = " > ".join(self.branch) if self.branch else "the top-level network"
-        done = ", ".join(str(a) for a in self.done) or "none"
+        """The message with the branch and the actions before it — their last `TRAIL_SHOWN` only, the rest
+        counted, so that the note stays short however deep the failure."""
+        branch = list(self.branch)
+        where = " > ".join(branch[-TRAIL_SHOWN:]) if branch else "the top-level network"
+        if len(branch) > TRAIL_SHOWN:
+            where = f"{len(branch) - TRAIL_SHOWN} decompositions > " + where
+        done = ", ".join(str(a) for a in self.done[-TRAIL_SHOWN:]) or "none"
+        if len(self.done) > TRAIL_SHOWN:
+            done = f"{len(self.done)} actions, the last: " + done
         return f"{self.message} (branch: {where}; actions before it: {done})"
 
     def to_json(self) -> dict:

@@ -10,13 +10,15 @@ going (`iter_plans`).
 Termination: HTN planning with recursion is undecidable in general, so the search is bounded by
 `MAX_NODES` and `MAX_DEPTH` (raised by the caller, ``--max-nodes`` / ``--max-depth``) and cuts loops of
 identical (state, network) pairs (`dsl.htn.canon.network_key`). `find_plan` keeps every pair it has expanded
-(graph search: a pair seen before either led to a plan or to none); `iter_plans` cuts only pairs repeated on
+(graph search: a pair seen before either led to a plan or to none), as a 64-bit hash of the pair (a network
+is as large as itself; a collision could only prune a branch, and every plan found is verified); `iter_plans` cuts only pairs repeated on
 the current branch without an action in between, so that distinct plans are not lost, and explores
 decompositions done at the same state in one canonical order (by task creation), since decompositions
 of distinct tasks at one state commute.
 """
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 from typing import Callable, Iterator, Mapping
 
@@ -26,9 +28,10 @@ from dsl.core import TaskInstance, TaskNetwork
 from dsl.htn.canon import parts_key
 from dsl.htn.decompose import decompose_parts
 from dsl.htn.compiled import CompiledOperator, compile_domain
-from dsl.htn.ground import Probe, check_action, run_join, show_literal
-from dsl.htn.result import Failure, GroundAction, Plan, build_tree
+from dsl.htn.ground import Probe, check_action, quantified_holds, run_join, show_condition, show_literal
+from dsl.htn.result import Failure, GroundAction, Plan, build_tree, linear_order
 from dsl.htn.depth_first import depth_first
+from dsl.htn.progression import CHECK_EVERY, BudgetExhausted, SearchBudget, check_budget
 from dsl.htn.sequential import run_sequential, sequential_order
 from dsl.htn.state import State
 
@@ -43,10 +46,26 @@ MAX_DEPTH = 10_000
 repeating a (state, network) pair. Also bounds the memory of one branch. ``--max-depth``."""
 
 
+MAX_MEMORY_MB = 4096
+"""Resident memory of the process (MiB) past which a search stops with E306, checked every few thousand nodes:
+well under a development machine's memory, so that two planners side by side never take it down, and far
+above what the IPC 2020 problems need. ``--max-memory``."""
+
+
+COPIED_CHECK = 1_000_000
+"""Tasks and ordering pairs copied into new networks between two looks at the memory, besides every few
+hundred nodes (large partial-order networks make a few nodes take much memory)."""
+
+
 @dataclass(frozen=True)
 class Limits:
+    """The budget of one planning call: nodes, steps on a branch (the depth-first search), a deadline
+    (a `time.process_time()` value: CPU seconds, which a loaded machine does not eat; None: none) and a ceiling on the process's resident memory in bytes."""
+
     max_nodes: int = MAX_NODES
     max_depth: int = MAX_DEPTH
+    deadline: float | None = None
+    max_memory: int | None = MAX_MEMORY_MB << 20
 
 
 class NoPlan(MgError):
@@ -59,12 +78,18 @@ class NoPlan(MgError):
 
 
 class PlanLimitExceeded(LimitExceeded):
-    """The node limit was reached before a plan was found; `failure` is the deepest failure so far."""
+    """A limit was reached before a plan was found — `which` is ``"nodes"`` (E303), ``"memory"`` (E306) or
+    ``"time"`` (E307); `failure` is the deepest failure so far."""
 
     def __init__(self, message: str, failure: Failure | None, notes: tuple[str, ...] = (),
-                 span: Span | None = None):
+                 span: Span | None = None, which: str = "nodes"):
         self.failure = failure
-        super().__init__(error("E303", message, span or Span.unknown(), *notes))
+        self.which = which
+        super().__init__(error(LIMIT_CODES[which], message, span or Span.unknown(), *notes))
+
+
+LIMIT_CODES = {"nodes": "E303", "memory": "E306", "time": "E307"}
+"""The diagnostic code of each limit."""
 
 
 class _Node:
@@ -127,6 +152,12 @@ class _Search:
         self.methods = compiled.methods
         self.method_map = compiled.method_map
         self._restricted = compiled.restricted
+        self._listed: dict[str, tuple[str, ...]] = {}
+        self._next_check = CHECK_EVERY
+        self._copied = 0
+        self.pause_at = limits.max_nodes + 1       # (no pause unless a portfolio sets one)
+        self.pause_time: float | None = None      # a `time.process_time()` value: pause past it too
+        self.max_memory = limits.max_memory         # (a portfolio gives this search a part of it)
 
     # ------------------------------------------------------------------ failures
 
@@ -227,6 +258,12 @@ class _Search:
             fresh, next_id = _fresh_labels(node.alpha, method, node.next_id)
             labels, alpha, order = decompose_parts(node.labels, node.alpha, node.order, label, method,
                                                    binding, fresh)
+            # a partial-order network is copied per node and can grow fast (every new subtask inherits every
+            # ordering of the task it refines): the memory is looked at when much has been copied
+            self._copied += len(order) + len(labels)
+            if self._copied > COPIED_CHECK:
+                self._copied = 0
+                self._next_check = self.nodes
             event = ("d", label, method.name, binding, node.length, fresh, alpha)
             yield _Node(state, labels, alpha, order, node.plan, node.length, (event, node.events),
                         ((task, method.name), node.branch), node.nbranch + 1, node.depth + 1,
@@ -254,9 +291,21 @@ class _Search:
                                                   span=method.span))
                 continue
             found = False
+            refused = None              # a quantified precondition that refused a binding
             for binding in run_join(cm.steps, 0, state, typing, head):
                 if method.constraints and not _constraints_hold(method, binding):
                     continue
+                if method.quantified:
+                    refused = next((q for q in method.quantified if not quantified_holds(q, state, typing, binding)),
+                                   None)
+                    if refused is not None:
+                        if self.deeper(node):
+                            text = show_condition(refused, binding)
+                            self.fail(node, self._failure(
+                                node, "method", task, f"{task} cannot use method {method.name}: precondition "
+                                                      f"{text} does not hold", literal=text, method=method.name,
+                                span=refused.span))
+                        continue
                 found = True
                 if cm.restricted_subtasks:
                     refusal = self._affordance_refusal(method, binding)
@@ -266,7 +315,7 @@ class _Search:
                                                           span=refusal[1]))
                         continue
                 yield cm, binding
-            if not found and self.deeper(node):
+            if not found and refused is None and self.deeper(node):
                 self.fail(node, self._method_failure(node, task, cm, head))
 
     def _method_failure(self, node: _Node, task: TaskInstance, cm, head: dict) -> Callable[[], Failure]:
@@ -314,6 +363,14 @@ class _Search:
         self.nodes += 1
         if self.nodes > self.limits.max_nodes:
             self.limit_exceeded()
+        if self.nodes >= self._next_check:
+            self._next_check = self.nodes + CHECK_EVERY // 4      # (its nodes can be large: look more often)
+            if self.pause_time is not None and time.process_time() >= self.pause_time:
+                self.pause_at = self.nodes          # the slice's CPU time is spent: pause (see `run`)
+            try:
+                check_budget(SearchBudget(self.limits.max_nodes, self.limits.deadline, self.max_memory), self.nodes)
+            except BudgetExhausted as exc:
+                self.limit_exceeded(exc.which)
         if node.depth > self.limits.max_depth:
             self.depth_cut = True
             self.fail(node, self._failure(node, "depth", TaskInstance("search"),
@@ -321,8 +378,10 @@ class _Search:
             return False
         return max_length is None or node.length + primitives(node) <= max_length
 
-    def run(self, enumerate_all: bool, max_length: int | None) -> Iterator[Plan]:
-        """Depth-first search, yielding each plan found (as a `Plan` not yet verified)."""
+    def run(self, enumerate_all: bool, max_length: int | None) -> Iterator[Plan | None]:
+        """Depth-first search, yielding each plan found (as a `Plan` not yet verified), and None at each pause:
+        when `nodes` reaches `pause_at`, or `pause_time` has passed (looked at every few hundred nodes), both
+        set by a portfolio."""
         if self.chain is not None:
             yield from run_sequential(self, self.chain, enumerate_all, max_length)
             return
@@ -348,7 +407,9 @@ class _Search:
                         if key in on_path:
                             return
                     else:
-                        key = (node.state, parts_key(node.labels, node.alpha, node.order))
+                        # (the key's 64-bit hash: a network's key is as large as the network, and a collision
+                        # could only prune a branch — every plan is still verified)
+                        key = hash((node.state, parts_key(node.labels, node.alpha, node.order)))
                         if key in seen:
                             return
                         seen.add(key)
@@ -368,7 +429,9 @@ class _Search:
                 return
 
         enter(self.root())
-        yield from depth_first(stack, on_path, admit, enter, self.result)
+        yield from depth_first(stack, on_path, admit, enter, self.result, self)
+
+
 
     def result(self, node: _Node) -> Plan:
         """The plan and its decomposition tree, from the events of the branch that reached `node`."""
@@ -390,18 +453,28 @@ class _Search:
                 return None
             _, _, name, binding, at, fresh, alpha = d      # `alpha`: the network right after it
             return name, tuple(sorted(binding.items())), at, \
-                [(fresh[s.label], s.label, alpha[fresh[s.label]]) for s in methods[name].subtasks]
+                [(fresh[label], label, alpha[fresh[label]]) for label in listed(name)]
+
+        def listed(name: str) -> tuple[str, ...]:
+            """The method's subtask labels in an order consistent with its ordering (as the tree lists them)."""
+            labels = self._listed.get(name)
+            if labels is None:
+                m = methods[name]
+                labels = self._listed[name] = linear_order([s.label for s in m.subtasks], m.order)
+            return labels
 
         network = self.network
-        roots = build_tree([(l, l, network.alpha[l]) for l in network.labels], expand, steps)
+        roots = build_tree([(l, l, network.alpha[l]) for l in linear_order(network.labels, network.order)],
+                           expand, steps)
         actions = tuple([GroundAction(name, args) for name, args in _cons_list(node.plan)])
         return Plan(actions, roots, network, False, self.nodes)
 
-    def limit_exceeded(self) -> None:
+    def limit_exceeded(self, which: str = "nodes") -> None:
         notes = (f"deepest failure: {self.best.describe()}",) if self.best else ()
-        raise PlanLimitExceeded(
-            f"no plan within {self.limits.max_nodes} nodes for {_show_network(self.network)} "
-            f"(raise the limit with --max-nodes)", self.best, notes, Span.unknown(self.domain.source))
+        limits = self.limits if self.max_memory == self.limits.max_memory else \
+            Limits(self.limits.max_nodes, self.limits.max_depth, self.limits.deadline, self.max_memory)
+        raise PlanLimitExceeded(limit_message(which, limits, self.network), self.best, notes,
+                                Span.unknown(self.domain.source), which)
 
     def no_plan(self) -> NoPlan:
         target = _show_network(self.network)
@@ -448,4 +521,21 @@ def _rank(label: str) -> tuple[int, str]:
 
 
 def _show_network(network: TaskNetwork) -> str:
-    return ", ".join(str(network.alpha[l]) for l in network.labels) or "the empty network"
+    shown = ", ".join(str(network.alpha[l]) for l in network.labels[:SHOWN_TASKS]) or "the empty network"
+    more = len(network.labels) - SHOWN_TASKS
+    return shown + (f" and {more} more task(s)" if more > 0 else "")
+
+
+SHOWN_TASKS = 8
+"""Tasks of the network a failure message names (the rest are counted): messages stay short."""
+
+
+def limit_message(which: str, limits: Limits, network: TaskNetwork) -> str:
+    """The message of a limit reached before any plan (E303, E306, E307), naming the option that raises it."""
+    target = _show_network(network)
+    if which == "memory":
+        mb = (limits.max_memory or 0) >> 20
+        return f"no plan within the memory limit of {mb} MiB for {target} (raise it with --max-memory)"
+    if which == "time":
+        return f"no plan within the time limit for {target} (raise it with --timeout)"
+    return f"no plan within {limits.max_nodes} nodes for {target} (raise the limit with --max-nodes)"

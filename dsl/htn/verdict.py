@@ -7,6 +7,9 @@ on which the diagnosing pass finds no problem. It may say False for a valid docu
 usual way (a network listing one task id twice, which the diagnosing pass reads as its last entry); the
 diagnosing pass then decides. A property test runs both on tampered documents.
 
+Roots and children must be listed in an order consistent with the network's and their method's ordering
+(closed transitively), as `dsl.htn.checker` says.
+
 Plans are checked in one shape, the planner's: actions ``(name, args)``, tree nodes ``(label, (task, args),
 method, binding pairs, at, step, children)``. `result_is_valid` takes the planner's values as they are (no
 JSON round trip: the planner's code is not called, only the shape of its values relied on); a JSON document
@@ -18,9 +21,9 @@ is iterative (an explicit stack), so a deep recursive decomposition is checked w
 from __future__ import annotations
 
 from operator import itemgetter
-from typing import Any, Mapping, NamedTuple, Sequence
+from typing import Any, Callable, Mapping, NamedTuple, Sequence
 
-from dsl.core import Atom, Domain
+from dsl.core import Atom, Constraint, Domain, Quantified
 
 _NONE: list = []        # a missing "args" (never changed)
 
@@ -62,7 +65,8 @@ def closed_order(pairs) -> tuple[list, dict]:
 class OperatorRule(NamedTuple):
     """An operator as the replay reads it: parameter types, preconditions ``(getter, negated)``, delete and
     add getters (each builds a flat atom from ``args + constants``), the constants, parameter names, equality
-    constraints ``(left, right, negated)`` and forall effects ``(delete, predicate, variables, args, combos)``."""
+    constraints ``(left, right, negated)``, forall effects ``(delete, predicate, variables, args, combos)`` and
+    quantified preconditions (the IR's `Quantified`, read by `quantified_true`)."""
 
     types: tuple
     pre: tuple
@@ -72,6 +76,7 @@ class OperatorRule(NamedTuple):
     names: list
     constraints: tuple
     forall: tuple
+    quantified: tuple
 
 
 class MethodRule(NamedTuple):
@@ -89,6 +94,9 @@ class MethodRule(NamedTuple):
     labels: frozenset
     order: list
     predecessors: dict
+    declared_in_order: bool
+    """Is the declaration order of the subtasks consistent with `order`? (Then children listed in it are.)"""
+    quantified: tuple
 
 
 class CheckedNode(NamedTuple):
@@ -120,6 +128,7 @@ class _Tables:
             self.ops[op.name] = self._operator(op)
         self.methods = {m.name: self._method(m) for m in domain.methods}
         self.closures: dict[tuple, tuple] = {}
+        self.pools: dict[str, list[str]] = {}
         self.affords: dict[tuple[str, str], bool] = {}
         self.restricted = frozenset(a for aff in domain.affordances for a in aff.actions)   # (others: always)
 
@@ -155,7 +164,7 @@ class _Tables:
             forall.append((effect.delete, effect.atom.predicate, tuple(p.name for p in effect.params),
                            effect.atom.args, tuple(combos)))
         return OperatorRule(tuple(p.type for p in op.params), pre, dels, adds, tuple(consts), names, constraints,
-                            tuple(forall))
+                            tuple(forall), op.quantified)
 
     def _method(self, m) -> MethodRule:
         types: dict[str, str] = {}
@@ -167,9 +176,19 @@ class _Tables:
         pre = tuple((a.predicate, picker(a.args, variables), a.negated) for a in m.pre)
         subs = tuple((s.label, s.task, picker(s.args, variables)) for s in m.subtasks)
         closed, preds = closed_order(m.order)
+        position = {s.label: k for k, s in enumerate(m.subtasks)}
         return MethodRule(m.task, m.task_args, tuple(types.items()), frozenset(types), pre,
                           tuple((c.left, c.right, c.negated) for c in m.constraints), subs,
-                          frozenset(s.label for s in m.subtasks), closed, preds)
+                          frozenset(s.label for s in m.subtasks), closed, preds,
+                          all(position[a] < position[b] for a, b in closed if a in position and b in position),
+                          m.quantified)
+
+    def pool(self, type_name: str) -> list[str]:
+        """The objects of a type (with its subtypes), in declaration order."""
+        found = self.pools.get(type_name)
+        if found is None:
+            found = self.pools[type_name] = [o.name for o in self.domain.objects if type_name in self.types[o.name]]
+        return found
 
     def closure(self, order: tuple) -> tuple:
         entry = self.closures.get(order)
@@ -309,12 +328,17 @@ def _valid(t: "_Tables", actions: Sequence, roots: Sequence, tasks: Mapping[str,
     top_kids: list[tuple[str, int]] = []
     stack: list[tuple] = []
     seen_roots = set()
+    top_closed, top_preds = t.closure(frozenset(order))
+    listed: dict[str, int] = {}
     for node in roots:
         label = node[0]
         if label not in tasks or label in seen_roots or node[1] != tasks[label]:
             return False
         seen_roots.add(label)
+        listed[label] = len(listed)
         stack.append((node, -1))
+    if not _listed_in_order(listed, top_closed):
+        return False
     stack.reverse()
     while stack:
         (label, (task, args), method_name, pairs, at, step, children), parent = stack.pop()
@@ -328,7 +352,7 @@ def _valid(t: "_Tables", actions: Sequence, roots: Sequence, tasks: Mapping[str,
         method = methods.get(method_name)
         if method is None or task not in compound_tasks:
             return False
-        m_task, m_args, m_types, m_vars, m_pre, m_constraints, m_subs, m_labels, _, _ = method
+        m_task, m_args, m_types, m_vars, m_pre, m_constraints, m_subs, m_labels, m_order, _, m_listed, m_q = method
         binding = dict(pairs)
         if m_task != task or not 0 <= at <= n_actions or len(children) != len(m_subs) or binding.keys() != m_vars:
             return False
@@ -340,7 +364,7 @@ def _valid(t: "_Tables", actions: Sequence, roots: Sequence, tasks: Mapping[str,
         for var, value in zip(m_args, args):
             if binding.get(var, var) != value:
                 return False
-        if m_pre or m_constraints:
+        if m_pre or m_constraints or m_q:
             pending.setdefault(at, []).append((method, binding))
         index = len(nodes)
         my_spans: dict[str, tuple[int, int]] = {}
@@ -360,7 +384,11 @@ def _valid(t: "_Tables", actions: Sequence, roots: Sequence, tasks: Mapping[str,
                 if child[0] not in m_labels or child[0] in kids:
                     return False
                 kids[child[0]] = child
+            if m_order and not _listed_in_order({c[0]: k for k, c in enumerate(children)}, m_order):
+                return False        # the children are listed against the method's order
             children = [kids[sub_label] for sub_label, _, _ in m_subs]
+        elif not m_listed:
+            return False            # listed in declaration order, which is against the method's order
         pushed = []
         for child, (sub_label, sub_task, pick) in zip(children, m_subs):
             child_task = child[1]
@@ -398,7 +426,6 @@ def _valid(t: "_Tables", actions: Sequence, roots: Sequence, tasks: Mapping[str,
             node_span[i] = (first, last)
             parent = parent_of[i]
             (top_spans if parent < 0 else nodes[parent][2])[label_of[i]] = (first, last)
-    top_closed, top_preds = t.closure(frozenset(order))
     for a, b in top_closed:
         sa, sb = top_spans.get(a), top_spans.get(b)
         if sa is not None and sb is not None and sa[1] >= sb[0]:
@@ -416,12 +443,16 @@ def _valid(t: "_Tables", actions: Sequence, roots: Sequence, tasks: Mapping[str,
             todo.append((child, max(ready, _earliest(label, preds, spans)) if label in preds else ready, at))
     # ---- replay from the initial state, method preconditions at their states
     state = set(t.init)
-    if 0 in pending and not _methods_hold(pending[0], state):
+
+    def holds(predicate: str, args: tuple) -> bool:
+        return (predicate,) + args in state
+
+    if 0 in pending and not _methods_hold(pending[0], state, holds, t.pool):
         return False
     object_type, afford, restricted = t.object_type, t.afford, t.restricted
     for i, (name, args) in enumerate(actions):
         entry = ops[name]          # every action is a leaf's, and leaves are operators
-        types, pre, dels, adds, consts, names, constraints, forall = entry
+        types, pre, dels, adds, consts, names, constraints, forall, quantified = entry
         if len(args) != len(types):
             return False
         for a, type_name in zip(args, types):
@@ -433,12 +464,12 @@ def _valid(t: "_Tables", actions: Sequence, roots: Sequence, tasks: Mapping[str,
         for get, negated in pre:
             if (get(ext) in state) == negated:
                 return False
-        if not (constraints or forall):         # (s − del) ∪ add, one atom at a time
+        if not (constraints or forall or quantified):         # (s − del) ∪ add, one atom at a time
             for get in dels:
                 state.discard(get(ext))
             for get in adds:
                 state.add(get(ext))
-            if i + 1 in pending and not _methods_hold(pending[i + 1], state):
+            if i + 1 in pending and not _methods_hold(pending[i + 1], state, holds, t.pool):
                 return False
             continue
         deleted = [get(ext) for get in dels]
@@ -447,13 +478,27 @@ def _valid(t: "_Tables", actions: Sequence, roots: Sequence, tasks: Mapping[str,
         for left, right, negated in constraints:
             if (binding.get(left, left) == binding.get(right, right)) == negated:
                 return False
+        for q in quantified:
+            if not quantified_true(q, holds, t.pool, binding):
+                return False
         for is_delete, predicate, variables, atom_args, combos in forall:
             for values in combos:
                 local = dict(binding, **dict(zip(variables, values)))
                 (deleted if is_delete else added).append((predicate,) + tuple(local.get(a, a) for a in atom_args))
         state.difference_update(deleted)
         state.update(added)
-        if i + 1 in pending and not _methods_hold(pending[i + 1], state):
+        if i + 1 in pending and not _methods_hold(pending[i + 1], state, holds, t.pool):
+            return False
+    return True
+
+
+def _listed_in_order(position: Mapping[str, int], closed: Sequence[tuple[str, str]]) -> bool:
+    """Are the tasks listed (``position``: label → index in the list) in an order consistent with the closed
+    order? A task listed after one it must precede is refused, whatever the plan's steps (the IPC format
+    prints subtasks in their listed order, and an empty subtree has no steps to order)."""
+    for a, b in closed:
+        pa, pb = position.get(a), position.get(b)
+        if pa is not None and pb is not None and pa > pb:
             return False
     return True
 
@@ -468,7 +513,7 @@ def _earliest(label: str, preds: Mapping[str, list[str]], spans: Mapping[str, tu
     return first
 
 
-def _methods_hold(checks: list, state: set) -> bool:
+def _methods_hold(checks: list, state: set, holds, pool) -> bool:
     for method, binding in checks:
         for predicate, pick, negated in method.pre:
             if (((predicate,) + pick(binding)) in state) == negated:
@@ -476,4 +521,36 @@ def _methods_hold(checks: list, state: set) -> bool:
         for left, right, negated in method.constraints:
             if (binding.get(left, left) == binding.get(right, right)) == negated:
                 return False
+        for q in method.quantified:
+            if not quantified_true(q, holds, pool, binding):
+                return False
     return True
+
+
+def quantified_true(q: Quantified, holds: Callable[[str, tuple], bool], pool: Callable[[str], Sequence[str]],
+                    binding: Mapping[str, str]) -> bool:
+    """Truth of a quantified precondition: ``holds(predicate, args)`` reads the state, ``pool(type)`` lists a
+    type's objects, `binding` gives the enclosing schema's variables. Shared with the diagnosing pass."""
+    names = [p.name for p in q.params]
+    forall = q.quantifier == "forall"
+    pools = [pool(p.type) for p in q.params]
+    local = dict(binding)
+    combos: list[tuple[str, ...]] = [()]
+    for objects in pools:
+        combos = [c + (o,) for c in combos for o in objects]
+    for values in combos:
+        local.update(zip(names, values))
+        ok = True
+        for c in q.conditions:
+            if isinstance(c, Atom):
+                truth = holds(c.predicate, tuple([local.get(a, a) for a in c.args])) != c.negated
+            elif isinstance(c, Constraint):
+                truth = (local.get(c.left, c.left) == local.get(c.right, c.right)) != c.negated
+            else:
+                truth = quantified_true(c, holds, pool, local)
+            if not truth:
+                ok = False
+                break
+        if ok != forall:
+            return not forall
+    return forall
