@@ -1,15 +1,20 @@
-"""Rendering shared by every subcommand: diagnostics (gcc style or JSON), JSON results, atomic files."""
+"""Rendering shared by every subcommand: diagnostics (gcc style or JSON), JSON results, and the one output
+writer (`dsl.core.atomic_write` / `ensure_folder`, re-exported here; its policy is in `dsl.core.files`)."""
 from __future__ import annotations
 
 import json
+import os
+import re
+import stat
 import sys
 from contextlib import contextmanager
-from typing import Any, Iterable
+from typing import Any, Iterable, Iterator
 
 from dsl.core import Diagnostic, MgError, Span, error
-from dsl.core import atomic_write
+from dsl.core import atomic_write, ensure_folder
 
-__all__ = ["atomic_write", "emit_json", "format_diagnostic", "json_text", "print_diagnostics", "read_json"]
+__all__ = ["atomic_write", "emit_json", "ensure_folder", "format_diagnostic", "format_diagnostics", "json_text",
+           "print_diagnostics", "read_json", "source_lines"]
 
 
 PRETTY_DEPTH = 200
@@ -83,43 +88,77 @@ def emit_json(value: Any, stream=None) -> None:
     stream.write("\n")
 
 
-def _source_line(path: str, line: int) -> str | None:
-    """Line `line` of a text file; None for a binary file (a NUL byte or bytes that are not UTF-8 in its
-    first 8 KiB, or in the line itself), so a diagnostic on an archive never prints raw bytes."""
+SOURCE_LINE_LIMIT = 400
+"""Longest source line shown under a diagnostic (a minified file's one line would flood the terminal)."""
+
+
+SOURCE_READ_LIMIT = 64 * 1024 * 1024
+"""Largest file whose lines are shown under its diagnostics (it is read once for all of them)."""
+
+_LINE_END = re.compile(r"\r\n|\r|\n")
+
+
+def source_lines(path: str) -> list[str] | None:
+    """The lines of the text file `path` as the front end counts them (``\\r\\n``, ``\\r`` and ``\\n`` end a line;
+    a BOM dropped), or None when it is not a readable regular file of UTF-8 text no larger than
+    `SOURCE_READ_LIMIT` (a FIFO would block, a device never end, and a binary recording has no lines)."""
     try:
+        info = os.stat(path)
+        if not stat.S_ISREG(info.st_mode) or info.st_size > SOURCE_READ_LIMIT:
+            return None
         with open(path, "rb") as fh:
-            if b"\x00" in fh.read(8192):
-                return None
-            fh.seek(0)
-            for number, raw in enumerate(fh, start=1):
-                if number == line:
-                    try:
-                        return raw.decode("utf-8").rstrip("\r\n")
-                    except UnicodeDecodeError:
-                        return None
-    except OSError:
+            data = fh.read(SOURCE_READ_LIMIT + 1)
+        if b"\0" in data:
+            return None
+        return _LINE_END.split(data.decode("utf-8-sig"))
+    except (OSError, ValueError):  # UnicodeDecodeError is a ValueError
         return None
-    return None
 
 
-def format_diagnostic(d: Diagnostic, source: str | None = None) -> str:
-    """``file:line:col: error[E101]: message`` followed by the source line and a caret under the span."""
+def _shows_source(d: Diagnostic) -> bool:
+    """A diagnostic points into a source text when its span is not the zero-width 1:1 that stands for a whole
+    file (a file that cannot be read, an output, a robot model that is not one, a recording)."""
+    s = d.span
+    return not (s.line == s.end_line == 1 and s.column == s.end_column == 1) and not s.file.startswith("<")
+
+
+def _shown(text: str) -> bool:
+    return len(text) <= SOURCE_LINE_LIMIT and not any(c < " " and c != "\t" or c == "\x7f" for c in text)
+
+
+def format_diagnostic(d: Diagnostic, source: str | list[str] | None = None) -> str:
+    """``file:line:col: error[E101]: message`` followed by the source line and a caret under the span.
+
+    The source line comes from `source` (the text, or its lines) or else from the file the span names — only
+    when the span points into a text (`_shows_source`) and the line is short and printable."""
     head = f"{d.span.file}:{d.span.line}:{d.span.column}: {d.severity.value}[{d.code}]: {d.message}"
     lines = [head]
     text = None
-    if source is not None:
-        all_lines = source.splitlines()
-        if 1 <= d.span.line <= len(all_lines):
-            text = all_lines[d.span.line - 1]
-    else:
-        text = _source_line(d.span.file, d.span.line)
-    if text is not None and len(text) <= 400:
+    if isinstance(source, str):
+        source = _LINE_END.split(source)
+    if source is None and _shows_source(d):
+        source = source_lines(d.span.file)
+    if source is not None and 1 <= d.span.line <= len(source):
+        text = source[d.span.line - 1]
+    if text is not None and _shown(text):
         width = max(1, (d.span.end_column - d.span.column) if d.span.end_line == d.span.line else 1)
         lines.append(f"  {text}")
         lines.append("  " + " " * (d.span.column - 1) + "^" + "~" * (width - 1))
     for note in d.notes:
         lines.append(f"  note: {note}")
     return "\n".join(lines)
+
+
+def format_diagnostics(diagnostics: Iterable[Diagnostic]) -> Iterator[str]:
+    """`format_diagnostic` of each, reading every source file once."""
+    cache: dict[str, list[str] | None] = {}
+    for d in diagnostics:
+        lines = None
+        if _shows_source(d):
+            if d.span.file not in cache:
+                cache[d.span.file] = source_lines(d.span.file)
+            lines = cache[d.span.file]
+        yield format_diagnostic(d, lines if lines is not None else [])
 
 
 def print_diagnostics(diagnostics: Iterable[Diagnostic], fmt: str = "text", stream=None) -> None:
@@ -130,5 +169,5 @@ def print_diagnostics(diagnostics: Iterable[Diagnostic], fmt: str = "text", stre
                   stream or sys.stdout)
         return
     stream = stream or sys.stderr
-    for d in diagnostics:
-        stream.write(format_diagnostic(d) + "\n")
+    for text in format_diagnostics(diagnostics):
+        stream.write(text + "\n")

@@ -43,7 +43,7 @@ from kinematics.assembly import (E_REACH, FINGER_SPEED, AssemblyPlant, check_pla
                                  up_front_reach)
 
 from mgc.bindings import PLACED_TOLERANCE, assembly_registry
-from mgc.output import atomic_write
+from mgc.output import atomic_write, ensure_folder
 
 E_NO_AUTOMATON = "E530"
 """The file declares no automaton (or not the one asked for) to take the assembly string from."""
@@ -327,7 +327,7 @@ def _read_graph(plant: AssemblyPlant, graph: ConnectionGraph, kit) -> frozenset[
 def _write(result: SimulationResult, out: Path, plant: AssemblyPlant, graph: ConnectionGraph, kit) -> SimulationResult:
     import json
 
-    out.mkdir(parents=True, exist_ok=True)
+    ensure_folder(out)
     files = {"summary": str(out / "summary.json"), "trajectory": str(out / "trajectory.json"),
              "plot": str(out / "assembly.png")}
     if result.trace:

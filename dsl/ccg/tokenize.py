@@ -3,16 +3,15 @@
 Case-insensitive longest match of (multi-word) lexicon phrases: "Move to the block" → ``move to`` ``the``
 ``block`` when ``move to`` is a phrase. ``,`` and ``;`` are tokens (a lexicon may give them categories, as
 sequence markers like ``then``); every other punctuation character is ignored. A word that starts no lexicon
-phrase is an error located at its column, with the nearest lexicon phrases (difflib) as suggestions.
+phrase is an error located at its column, with the nearest lexicon phrases (`dsl.core.nearest`) as suggestions.
 """
 from __future__ import annotations
 
-import difflib
 import re
 from dataclasses import dataclass
 from typing import Iterable
 
-from dsl.core import Diagnostic, MgError, Span, error
+from dsl.core import Diagnostic, MgError, Span, error, nearest
 
 WORD = re.compile(r"\w+(?:['’-]\w+)*|[,;]")
 """A word (letters, digits, underscores, inner apostrophes and hyphens) or one of the token punctuations."""
@@ -80,9 +79,9 @@ def tokenize(text: str, phrases: Iterable[tuple[str, ...]], file: str = COMMAND_
 
 def _unknown(word: Word, rest: list[str], table: set[tuple[str, ...]], file: str) -> Diagnostic:
     phrases = sorted(" ".join(p) for p in table)
-    nearest = difflib.get_close_matches(word.text.lower(), phrases, n=3, cutoff=0.6)
+    close = nearest(word.text.lower(), phrases, n=3)
     starting = [p for p in phrases if p.split(" ")[0] == rest[0]]
-    suggestions = list(dict.fromkeys(starting + nearest))[:4]
+    suggestions = list(dict.fromkeys(starting + close))[:4]
     notes = (f"did you mean: {', '.join(repr(s) for s in suggestions)}?",) if suggestions else ()
     message = (f"unknown word '{word.text}'" if not starting
                else f"'{word.text}' is not a complete lexicon phrase here")

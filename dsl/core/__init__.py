@@ -17,7 +17,7 @@ Public names:
 - `Atom`: a literal ``[not] p(a1, …)``
 - `Atomic`: an atomic CCG category, with optional features
 - `atomic_open`: A binary file that appears at `path` only when the ``with`` body finishes without an exception
-- `atomic_write`: Write `data` (text is UTF-8) to `path` atomically
+- `atomic_write`: Write `data` (text is UTF-8) to `path` atomically (the one output policy: links followed, non-regular targets refused, OS errors as E011)
 - `AutomatonDecl`: An automaton over opaque symbols, given as inline strings, a file of demonstrations, or a regex
 - `beta_normal`: The β-normal form of `t` by normal-order (leftmost-outermost) reduction, in canonical application shape
 - `BETA_STEP_LIMIT`: Most β-reductions `beta_normal` performs before giving up
@@ -29,7 +29,9 @@ Public names:
 - `Constraint`: An equality ``x == y`` or inequality ``x != y`` (`negated`) between two variables or objects (HDDL's ``(= ?x ?y)`` / ``(not (= ?x ?y))``), tested once both sides are bound
 - `cyclic_gc_paused`: The block runs with the cyclic collector disabled (nested uses are fine)
 - `Diagnostic`: What went wrong and where
+- `did_you_mean`: A note ``did you mean 'X'?`` for a misspelled name, or None when nothing is near
 - `Domain`: Everything one `.mg` file declares, checked
+- `ensure_folder`: Create an output folder (and its parents); E011 when it cannot be or is not a folder
 - `error`: an error `Diagnostic` with its code, message, span and notes
 - `Expr`: an expression of a Motion Grammar guard or rule (any of the expression values)
 - `ForallEffect`: an effect on every object of a type: ``add forall (x: t) p(x)``
@@ -46,10 +48,13 @@ Public names:
 - `MgError`: Raised by library entry points when input is bad
 - `Name`: a name in an expression (a sensor or a variable)
 - `names`: Every name written in `t`
+- `nearest`: The candidates nearest to a misspelled name (difflib, without case), best first
 - `NonterminalRef`: ``<P(x_i, x_ws)>`` on the right of a production (or its head on the left, with parameter names)
+- `output_error`: The `MgError` (E011) for an output path that cannot be written
 - `normalize_lf`: A logical form's normal form
 - `Num`: a number in an expression
 - `ObjectDecl`: an object and its type
+- `os_error_text`: What an operating-system error means for the user (its advice, or its own text)
 - `Operator`: A STRIPS operator (seed 000, Definition 1) with typed parameters
 - `Param`: A typed parameter of a predicate, operator, task or method variable
 - `PredicateDecl`: a predicate and its parameters
@@ -78,8 +83,9 @@ from __future__ import annotations
 from .category import Atomic, Category, Functor, SetFunctor
 from .codes import CODES, MAX_DIAGNOSTICS
 from .diagnostics import Diagnostic, error, LimitExceeded, MgError, Severity, Span, warning
-from .files import atomic_open, atomic_write
+from .files import atomic_open, atomic_write, ensure_folder, os_error_text, output_error
 from .gcpause import cyclic_gc_paused
+from .suggest import did_you_mean, nearest
 from .ir import (Affordance, Assign, Atom, AutomatonDecl, BinOp, Call, Claim, Constraint, Domain, Expr,
     ForallEffect, GrammarDecl, Guard, LexEntry, Method, Name, NonterminalRef, Num, ObjectDecl, Operator, Param,
     PredicateDecl, Production, RecEntry, Recognition, SemanticAction, Subtask, Symbol, TaskDecl, Terminal,
@@ -93,9 +99,9 @@ __all__ = [
     "CODES", "DECLARATION_KEYWORDS",
     "Affordance", "App", "apply", "Assign", "Atom", "Atomic", "atomic_open", "atomic_write",
     "AutomatonDecl", "beta_normal", "BETA_STEP_LIMIT", "BinOp", "Call", "Category", "Claim", "Const",
-    "Constraint", "cyclic_gc_paused", "Diagnostic", "Domain", "error", "Expr", "ForallEffect", "format_term",
+    "Constraint", "cyclic_gc_paused", "Diagnostic", "did_you_mean", "Domain", "ensure_folder", "error", "Expr", "ForallEffect", "format_term",
     "fresh_name", "Functor", "GrammarDecl", "Guard", "Lam", "LexEntry", "LimitExceeded", "MAX_DIAGNOSTICS",
-    "Method", "MgError", "Name", "names", "NonterminalRef", "normalize_lf", "Num", "ObjectDecl", "Operator",
+    "Method", "MgError", "Name", "names", "nearest", "NonterminalRef", "normalize_lf", "Num", "ObjectDecl", "Operator", "os_error_text", "output_error",
     "Param", "PredicateDecl", "Production", "RecEntry", "Recognition", "SemanticAction", "SetFunctor", "Severity",
     "size_exceeds", "Span", "Subtask", "Symbol", "TaskDecl", "TaskInstance", "TaskNetwork", "Term", "Terminal",
     "TypeDecl", "UnOp", "Var", "warning",

@@ -20,14 +20,29 @@ from dsl.frontend.parser import parse_module
 _LONE_CR = re.compile(r"\r(?!\n)")
 
 
+_BOM = b"\xef\xbb\xbf"
+_BYTE_LINE_END = re.compile(rb"\r\n|\r|\n")
+
+
 def decode_source(data: bytes, path: str) -> tuple[str | None, list[Diagnostic]]:
-    """UTF-8 text of `data` (a leading BOM dropped), or E006 at the first byte that is not UTF-8."""
+    r"""UTF-8 text of `data` (a leading BOM dropped), or E006 at the first byte that is not UTF-8.
+
+    The position of the bad byte is counted as the front end counts every position: lines end at ``\r\n``,
+    ``\r`` or ``\n``; columns are code points, the BOM not one of them.
+
+    >>> decode_source(b"\xef\xbb\xbfab\xff", "f.mg")[1][0].span.column
+    3
+    >>> decode_source(b"a\rb\rc\xff", "f.mg")[1][0].span.line
+    3
+    """
+    body = len(_BOM) if data.startswith(_BOM) else 0
     try:
-        return data.decode("utf-8-sig"), []
+        return data[body:].decode("utf-8"), []
     except UnicodeDecodeError as exc:
-        start = exc.start
-        line = data.count(b"\n", 0, start) + 1
-        line_start = data.rfind(b"\n", 0, start) + 1
+        start = exc.start + body  # an offset into the file, BOM included
+        ends = [m.end() for m in _BYTE_LINE_END.finditer(data, body, start)]
+        line_start = ends[-1] if ends else body
+        line = len(ends) + 1
         column = len(data[line_start:start].decode("utf-8", errors="replace")) + 1
         span = Span(path, line, column, line, column + 1)
         return None, [error("E006", f"file is not valid UTF-8 (byte 0x{data[start]:02x} at offset {start})",

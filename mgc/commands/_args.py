@@ -2,6 +2,9 @@
 from __future__ import annotations
 
 import argparse
+import os
+
+from dsl.core import MgError, Span, error
 
 
 def positive_int(text: str) -> int:
@@ -13,3 +16,14 @@ def positive_int(text: str) -> int:
     if value < 1:
         raise argparse.ArgumentTypeError(f"expected a positive integer, got {value}")
     return value
+
+
+def source_first(args: argparse.Namespace, file: str = "file", text: str = "text", usage: str = "") -> None:
+    """MgError (E014, at ``<command line>``) when the `.mg` file and the text after it look swapped: the file
+    argument names nothing on disk while the text names a file (``mgc parse "pick up the block" FILE.mg``)."""
+    path, words = getattr(args, file, None), getattr(args, text, None)
+    if not path or not words or os.path.exists(path) or not os.path.isfile(words):
+        return
+    hint = f"; write {usage}" if usage else ""
+    raise MgError(error("E014", f"the arguments look swapped: {words!r} is a file and {path!r} is not{hint}",
+                        Span.unknown("<command line>")))

@@ -12,7 +12,7 @@ from dsl import check_file
 from dsl.core import MgError, Severity
 from dsl.compiled import domain_to_json
 
-from mgc.output import atomic_write, emit_json, format_diagnostic
+from mgc.output import atomic_write, emit_json, format_diagnostics
 
 
 def register(subparsers) -> None:
@@ -37,8 +37,8 @@ def run(args) -> int:
     domain, diagnostics = check_file(args.file)
     if domain is None:
         raise MgError([d for d in diagnostics if d.severity == Severity.ERROR])
-    for d in diagnostics:
-        sys.stderr.write(format_diagnostic(d) + "\n")
+    for text in format_diagnostics(diagnostics):
+        sys.stderr.write(text + "\n")
     doc = domain_to_json(domain)
     if not args.output:
         emit_json(doc)

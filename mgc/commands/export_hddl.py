@@ -33,11 +33,11 @@ def run(args) -> int:
 
     exported = export_hddl(dsl.load(args.file), strict=args.strict)
     problem = args.problem
+    if args.output:  # first: a folder or device given as the output is refused (E011) before a name is derived
+        atomic_write(args.output, exported.domain_text)
     if args.output and not problem:
         out = Path(args.output)
         problem = str(out.with_name(f"{out.stem}-problem{out.suffix or '.hddl'}"))
-    if args.output:
-        atomic_write(args.output, exported.domain_text)
     if problem:
         atomic_write(problem, exported.problem_text)
     if args.format == "json":

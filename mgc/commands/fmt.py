@@ -26,7 +26,7 @@ def run(args) -> int:
     from dsl.frontend import format_source
     from dsl.frontend import check_file, decode_source
 
-    from mgc.output import atomic_write, emit_json, format_diagnostic
+    from mgc.output import atomic_write, emit_json, format_diagnostics
     from mgc.commands.check import diagnostic_json
 
     rows = []
@@ -62,8 +62,8 @@ def run(args) -> int:
                              for p, c, ds in rows]})
     else:
         for path, changed, diagnostics in rows:
-            for d in diagnostics:
-                sys.stderr.write(format_diagnostic(d) + "\n")
+            for text in format_diagnostics(diagnostics):
+                sys.stderr.write(text + "\n")
             if changed and args.check:
                 print(f"{path}: not formatted")
             elif changed and not args.stdout:

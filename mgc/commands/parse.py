@@ -16,7 +16,7 @@ from dsl.core import Diagnostic, MgError
 from dsl.core import format_term
 from dsl.request import task_request
 
-from mgc.commands._args import positive_int
+from mgc.commands._args import positive_int, source_first
 from mgc.output import emit_json, format_diagnostic
 
 
@@ -43,6 +43,7 @@ def register(subparsers) -> None:
 def run(args: argparse.Namespace) -> int:
     import dsl
 
+    source_first(args, usage='mgc parse FILE.mg "TEXT"')
     try:
         domain = dsl.load(args.file)
     except MgError as exc:

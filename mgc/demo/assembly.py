@@ -21,7 +21,7 @@ from dsl.learn import automaton_dfa, mg_document, read_demonstrations, seed_stag
 
 from mgc import shipped
 from mgc.demo.context import DemoContext, StageFailed
-from mgc.output import atomic_write
+from mgc.output import atomic_write, ensure_folder
 from mgc.report import dfa_svg
 from mgc.simulate import simulate
 
@@ -42,7 +42,7 @@ def stage_recordings(ctx: DemoContext) -> dict:
                 "files": {"recordings": [str(p) for p in given]}}
     n = ctx.options.frames
     folder = ctx.out / "assembly" / "recordings"
-    folder.mkdir(parents=True, exist_ok=True)
+    ensure_folder(folder)
     jobs = [(word, str(folder / f"demo{i}.npz"), i, n) for i, word in enumerate(demos)]
     bar = ctx.progress.bar("synthesizing recordings")
     bar(0, len(jobs), "")
