@@ -15,7 +15,7 @@ import pytest
 import grammars
 from mgc.cli import main
 from mgc.report.html import SECTIONS
-from mgc.report.svg import layers, to_svg
+from verify.drawing import layers, to_svg
 
 STAGES = ["grammars", "command", "plan", "execution", "recordings", "vision", "learning", "verification",
           "reenactment"]
@@ -112,7 +112,10 @@ def test_section_V_demo_learning_gives_fig11_dfa(demo):
     assert s["nfa"]["states"] > s["dfa"]["states"]
     assert "automaton demonstrated strings" in Path(s["files"]["learned"]).read_text("utf-8")
     svg = Path(s["files"]["svg"]).read_text("utf-8")
-    assert svg.startswith("<svg") and svg.count("<circle") == 11 + 1  # one more ring for the accepting state
+    assert svg.startswith("<svg") and "</svg>" in svg  # Graphviz's drawing or the built-in one: both are SVG
+    dfa = json.loads(Path(s["files"]["dfa"]).read_text("utf-8"))["dfa"]
+    builtin = to_svg(dfa["states"], dfa["start"], dfa["accepting"], [tuple(t) for t in dfa["transitions"]])
+    assert builtin.count("<circle") == 11 + 1  # one more ring for the accepting state
 
 
 def test_demo_verification_of_learned_automaton_and_motion_grammars(demo):

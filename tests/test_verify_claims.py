@@ -191,9 +191,12 @@ def test_builtin_properties_cover_every_declaration():
     report = verify.run(dsl.load(str(FIXTURES / "grammars_fail.mg")), VerifyOptions())
     builtins = [r for r in report.results if r.origin == "builtin"]
     rules = {(r.rule, r.subject) for r in builtins}
-    assert ("grammar.ll1", "dangling") in rules and ("automaton.nonempty", "two_ticks") in rules
+    claimed = {(r.rule, r.subject) for r in report.results if r.origin == "claim"}
+    assert ("grammar.ll1", "dangling") in claimed - rules  # the claim supersedes the built-in it restates
+    assert ("automaton.nonempty", "two_ticks") in rules
     failing = {(r.rule, r.subject) for r in builtins if r.status is Status.FAIL}
-    assert ("grammar.productive", "loop") in failing and ("grammar.reachable", "orphan") in failing
+    assert ("grammar.productive", "never") in failing and ("grammar.ll1", "expr") in failing
+    assert ("grammar.productive", "loop") in claimed - rules and ("grammar.reachable", "orphan") in claimed - rules
     assert ("grammar.ll1", "step") not in failing
 
 

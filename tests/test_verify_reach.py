@@ -48,7 +48,8 @@ def test_a_loop_too_high_for_its_closing_screw_fails_verify_naming_the_screw_and
     builtin = _one(report, "assembly.reachable", "builtin")
     assert builtin["status"] == "fail" and builtin["span"]["line"] == 2       # the automaton's span
     assert builtin["message"] == claim["message"]
-    assert _one(report, "assembly.collision_free", "builtin")["status"] == "skipped"
+    # the claim asks for collision_free itself: the built-in of the same rule is superseded, not repeated
+    assert not [r for r in report["results"] if r["rule"] == "assembly.collision_free" and r["origin"] == "builtin"]
 
 
 def test_verify_and_simulate_refuse_the_pentagon_with_the_same_message(capsys):

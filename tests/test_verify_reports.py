@@ -36,11 +36,14 @@ def test_exit_codes_follow_the_claims(capsys):
 def test_json_shape(capsys):
     code, data = _json(capsys, FAIL)
     assert code == 1 and data["ok"] is False
-    assert set(data) == {"domain", "source", "ok", "summary", "results", "artefacts"}
+    assert set(data) == {"domain", "source", "ok", "verdict", "summary", "failures", "warnings", "results",
+                         "artefacts"}
+    assert data["verdict"].startswith("FAILED (") and data["failures"] == sum(
+        r["verdict"] == "failure" for r in data["results"])
     assert set(data["summary"]) == {"pass", "fail", "error", "skipped"}
     first = data["results"][0]
     assert set(first) == {"rule", "origin", "claim", "subject", "status", "message", "counterexample", "span",
-                          "details"}
+                          "details", "verdict"}
     assert set(first["span"]) == {"file", "line", "column", "end_line", "end_column"}
     amb = next(r for r in data["results"] if r["rule"] == "grammar.unambiguous")
     assert amb["counterexample"] == ["id", "plus", "id", "plus", "id"] and amb["origin"] == "claim"
@@ -54,9 +57,11 @@ def test_json_shape(capsys):
 def test_no_builtins_and_strict(capsys):
     code, data = _json(capsys, FAIL, "--no-builtins")
     assert all(r["origin"] == "claim" for r in data["results"])
-    # the pass fixture's automaton `nothing` is empty on purpose: a failing built-in, fatal only with --strict
+    # the pass fixture's automaton `nothing` is empty on purpose, and claimed so: the built-in `nonempty` is
+    # superseded by the claim rather than failing
     assert main(["verify", PASS]) == 0
-    assert main(["verify", PASS, "--strict"]) == 1
+    assert "nothing nonempty" not in capsys.readouterr().out
+    assert main(["verify", PASS, "--strict"]) == 0
     assert main(["verify", str(FIXTURES / "grammars_pass.mg"), "--strict"]) == 0
     capsys.readouterr()
 
@@ -116,7 +121,14 @@ def test_sarif_is_structurally_valid_and_points_at_claims(capsys):
     assert region["startLine"] == 24 and region["startColumn"] == 1
     assert ll1["locations"][0]["physicalLocation"]["artifactLocation"]["uri"].endswith("grammars_fail.mg")
     builtin_fail = [r for r in results if r["properties"]["origin"] == "builtin" and r["kind"] == "fail"]
-    assert builtin_fail and all(r["level"] == "warning" for r in builtin_fail)
+    # a failed property is a failure whoever asked for it: the same level as in the text and HTML reports
+    assert builtin_fail and all(r["level"] == "error" and r["properties"]["verdict"] == "failure"
+                                for r in builtin_fail)
+    assert log["runs"][0]["originalUriBaseIds"]["SRCROOT"]["uri"].startswith("file:///")
+    amb = next(r for r in results if r["ruleId"] == "grammar.unambiguous")
+    [flow] = amb["codeFlows"]
+    steps = flow["threadFlows"][0]["locations"]
+    assert [s["location"]["message"]["text"] for s in steps] == ["1. id", "2. plus", "3. id", "4. plus", "5. id"]
 
 
 def test_sarif_columns_count_code_points(capsys):
@@ -141,16 +153,16 @@ def test_skipped_results_in_sarif_are_not_applicable():
 SECTIONS = ("summary", "claims", "builtins", "automata", "grammars", "htn")
 
 
-def test_html_has_every_section_and_tables_without_dot(tmp_path, monkeypatch, capsys):
+def test_html_has_every_section_tables_and_a_drawing_without_dot(tmp_path, monkeypatch, capsys):
     monkeypatch.setenv("PATH", str(tmp_path))  # no `dot` here
     out = tmp_path / "report.html"
     assert main(["verify", FAIL, "--format", "html", "-o", str(out)]) == 1
     page = out.read_text(encoding="utf-8")
     for section in SECTIONS:
         assert f'<section id="{section}">' in page
-    assert "<svg" not in page and "<th>symbol</th>" in page
+    assert '<svg xmlns="http://www.w3.org/2000/svg" class="dfa"' in page and "<th>symbol</th>" in page
     assert "FIRST" in page and "LL(1) table" in page and "S2 → else S | S2 → ε" in page
-    assert "http://" not in page and "https://" not in page  # self-contained
+    assert "http://" not in page.replace('xmlns="http://www.w3.org/2000/svg"', "") and "https://" not in page
     capsys.readouterr()
 
 

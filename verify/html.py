@@ -1,43 +1,32 @@
-"""One self-contained HTML page: summary, claims, built-in properties, automata, grammars, HTN domain.
+"""One self-contained HTML page: the verdict, claims and built-in properties (failures first, then warnings,
+then passes), automata, grammars, HTN domain.
 
-Automata are drawn as inline SVG when Graphviz's ``dot`` is on PATH, and shown as transition tables
-otherwise (and always, below the drawing). Nothing is loaded from outside the page.
+Every result is marked as it counts for the run (`Report.verdict`: pass, failure, warning), the same as the
+text and SARIF reports. A counterexample is shown with the states it goes through: for a word, the run of the
+subject's minimum DFA (state by state, and where it gets stuck); for a plan, the facts each action adds and
+deletes. Automata are drawn as inline SVG — Graphviz's ``dot`` when it is on PATH, else the built-in layered
+drawing (`verify.drawing`) — above their transition tables. Long regular expressions and words wrap. Nothing
+is loaded from outside the page.
 """
 from __future__ import annotations
 
-import shutil
-import subprocess
 from html import escape
 
+from verify.drawing import automaton_svg
 from verify.result import Artefact, Report, Result, Status
-
-DOT_TIMEOUT_S = 10
-"""Seconds one `dot` call may take before the page falls back to a table for that automaton."""
 
 _CSS = """
 body{font-family:system-ui,sans-serif;margin:2em;max-width:70em;color:#222}
-table{border-collapse:collapse;margin:.5em 0 1em}td,th{border:1px solid #bbb;padding:.2em .5em;text-align:left}
-th{background:#eee}.pass{color:#175c17}.fail{color:#a11}.error{color:#a60}.skipped{color:#666}
-code,pre{font-family:ui-monospace,monospace}pre{background:#f6f6f6;padding:.5em;overflow:auto}
-.svg svg{max-width:100%;height:auto}
+table{border-collapse:collapse;margin:.5em 0 1em;max-width:100%}
+td,th{border:1px solid #bbb;padding:.2em .5em;text-align:left;vertical-align:top;overflow-wrap:anywhere}
+th{background:#eee}.pass{color:#175c17}.failure{color:#a11;font-weight:bold}.warning{color:#a60}
+code,pre{font-family:ui-monospace,monospace}
+pre{background:#f6f6f6;padding:.5em;white-space:pre-wrap;overflow-wrap:anywhere;max-height:20em;overflow:auto}
+.svg{overflow-x:auto}.svg svg{max-width:100%;height:auto}
+ol.run{margin:.2em 0;padding-left:1.5em}ol.run li{margin:.1em 0}.stuck{color:#a11}
 """
 
-
-def svg_of(dot_text: str) -> str | None:
-    """The SVG Graphviz draws for `dot_text`, or None when `dot` is missing or fails."""
-    exe = shutil.which("dot")
-    if exe is None:
-        return None
-    try:
-        done = subprocess.run([exe, "-Tsvg"], input=dot_text.encode("utf-8"), capture_output=True,
-                              timeout=DOT_TIMEOUT_S, check=False)
-    except (OSError, subprocess.TimeoutExpired):
-        return None
-    if done.returncode != 0:
-        return None
-    text = done.stdout.decode("utf-8", errors="replace")
-    start = text.find("<svg")
-    return text[start:] if start >= 0 else None
+_MARK = {"pass": "pass", "failure": "FAIL", "warning": "warning"}
 
 
 def _table(head: list[str], rows: list[list[str]]) -> str:
@@ -48,29 +37,73 @@ def _table(head: list[str], rows: list[list[str]]) -> str:
     return "\n".join(out)
 
 
-def _results(results: list[Result]) -> str:
+def _dfa_run(dfa: dict, word: tuple[str, ...]) -> str:
+    """The run of the minimum DFA on `word`: each state with the symbol read, and where it is stuck or ends."""
+    table: dict[tuple[int, str], int] = {(s, sym): t for s, sym, t in dfa.get("transitions", ())}
+    accepting = set(dfa.get("accepting", ()))
+    q = dfa.get("start", 0)
+    steps = [f"<li>state {q} (start)</li>"]
+    for sym in word:
+        nxt = table.get((q, sym))
+        if nxt is None:
+            steps.append(f'<li class="stuck">no move on <code>{escape(sym)}</code> from state {q}: rejected '
+                         "here</li>")
+            return f'<ol class="run">{"".join(steps)}</ol>'
+        q = nxt
+        steps.append(f"<li><code>{escape(sym)}</code> → state {q}</li>")
+    steps.append(f"<li>ends in state {q}: {'accepting' if q in accepting else 'not accepting'}</li>")
+    return f'<ol class="run">{"".join(steps)}</ol>'
+
+
+def _plan_run(trace: list[dict]) -> str:
+    """A plan with the facts each action adds (+) and deletes (−)."""
+    items = []
+    for step in trace:
+        change = [f"+{a}" for a in step.get("add", ())] + [f"−{d}" for d in step.get("del", ())]
+        items.append(f"<li><code>{escape(step['action'])}</code>"
+                     + (f": {escape(', '.join(change))}" if change else "") + "</li>")
+    return f'<ol class="run">{"".join(items)}</ol>'
+
+
+def _evidence(r: Result, automata: dict[str, dict]) -> str:
+    if r.counterexample is None or r.status is not Status.FAIL:
+        return ""
+    word = tuple(r.counterexample)
+    shown = f"<code>{escape(' '.join(word) or 'ε')}</code>"
+    trace = r.details.get("trace") if isinstance(r.details, dict) or hasattr(r.details, "get") else None
+    if trace:
+        return shown + _plan_run(trace)
+    dfa = automata.get(r.subject)
+    if dfa and "transitions" in dfa:
+        return shown + _dfa_run(dfa, word)
+    return shown
+
+
+def _results(report: Report, results: list[Result], automata: dict[str, dict]) -> str:
     if not results:
         return "<p>None.</p>"
+    rank = {"failure": 0, "warning": 1, "pass": 2}
     rows = []
-    for r in results:
-        cex = "" if r.counterexample is None or r.status is not Status.FAIL else \
-            f"<code>{escape(' '.join(r.counterexample) or 'ε')}</code>"
-        rows.append([f'<span class="{r.status.value}">{r.status.value}</span>', f"<code>{escape(r.claim_text)}</code>",
-                     escape(r.message), cex, escape(f"{r.span.file}:{r.span.line}:{r.span.column}")])
-    return _table(["status", "claim", "message", "counterexample", "where"], rows)
+    for r in sorted(results, key=lambda x: rank[report.verdict(x)]):
+        verdict = report.verdict(r)
+        status = "" if r.status in (Status.PASS, Status.FAIL) else f" ({r.status.value})"
+        rows.append([f'<span class="{verdict}">{_MARK[verdict]}</span>{escape(status)}',
+                     f"<code>{escape(r.claim_text)}</code>", escape(r.message), _evidence(r, automata),
+                     escape(f"{r.span.file}:{r.span.line}:{r.span.column}")])
+    return _table(["verdict", "claim", "message", "counterexample", "where"], rows)
 
 
-def _automaton(a: Artefact) -> str:
+def _automaton(a: Artefact, graphviz: bool = True) -> str:
     d = a.data
     parts = [f"<h3>automaton {escape(a.name)}</h3>",
              f"<p>source: {escape(str(d.get('source')))}; NFA: {d['nfa']['states']} states, "
              f"{d['nfa']['transitions']} transitions</p>",
              f"<pre>{escape(str(d.get('regex', '')))}</pre>"]
     dfa = d.get("dfa", {})
-    svg = svg_of(d["dot"]) if d.get("dot") else None
-    if svg:
-        parts.append(f'<div class="svg">{svg}</div>')
     if "transitions" in dfa:
+        svg = automaton_svg(dfa["states"], dfa["start"], dfa["accepting"], [tuple(t) for t in dfa["transitions"]],
+                            a.name, dot_text=d.get("dot"), graphviz=graphviz)
+        parts.append(f'<div class="svg">{svg}</div>')
         parts.append(f"<p>minimum DFA: {dfa['states']} states, start {dfa['start']}, accepting "
                      f"{escape(', '.join(map(str, dfa['accepting'])))}</p>")
         parts.append(_table(["from", "symbol", "to"], [[str(s), f"<code>{escape(sym)}</code>", str(t)]
@@ -110,27 +143,34 @@ def _htn(a: Artefact) -> str:
                       f"<p>objects: {escape(', '.join(d['objects']))}</p>"])
 
 
-def render_html(report: Report) -> str:
+def render_html(report: Report, graphviz: bool = True) -> str:
+    """The page; `graphviz` False draws automata with the built-in drawing even where ``dot`` is installed."""
     s = report.summary()
     claims = [r for r in report.results if r.origin == "claim"]
     builtins = [r for r in report.results if r.origin == "builtin"]
     by_kind = {k: [a for a in report.artefacts if a.kind == k] for k in ("automaton", "grammar", "htn")}
-    verdict = "OK" if report.ok else "FAILED"
+    automata = {a.name: dict(a.data.get("dfa", {})) for a in by_kind["automaton"]}
+    failures = report.failures
     body = [
         f"<h1>Verification of {escape(report.domain)}</h1>",
         '<section id="summary"><h2>Summary</h2>',
-        f"<p>{escape(report.source)}: <b class=\"{'pass' if report.ok else 'fail'}\">{verdict}</b> — "
-        f"{s['pass']} passed, {s['fail']} failed, {s['error']} undecided, {s['skipped']} not evaluated.</p>"
+        f"<p>{escape(report.source)}: <b class=\"{'pass' if report.ok else 'failure'}\">"
+        f"{escape(report.headline())}</b> — {s['pass']} passed, {s['fail']} failed, {s['error']} undecided, "
+        f"{s['skipped']} not evaluated.</p>",
+        ("<ul>" + "".join(f'<li class="failure">{escape(r.claim_text)} — '
+                          f"{escape(f'{r.span.file}:{r.span.line}:{r.span.column}')}</li>" for r in failures)
+         + "</ul>") if failures else "",
         "</section>",
-        '<section id="claims"><h2>Claims</h2>', _results(claims), "</section>",
-        '<section id="builtins"><h2>Built-in properties</h2>', _results(builtins), "</section>",
+        '<section id="claims"><h2>Claims</h2>', _results(report, claims, automata), "</section>",
+        '<section id="builtins"><h2>Built-in properties</h2>', _results(report, builtins, automata), "</section>",
         '<section id="automata"><h2>Automata</h2>',
-        "\n".join(_automaton(a) for a in by_kind["automaton"]) or "<p>None.</p>", "</section>",
+        "\n".join(_automaton(a, graphviz) for a in by_kind["automaton"]) or "<p>None.</p>", "</section>",
         '<section id="grammars"><h2>Grammars</h2>',
         "\n".join(_grammar(a) for a in by_kind["grammar"]) or "<p>None.</p>", "</section>",
         '<section id="htn"><h2>HTN domain</h2>',
         "\n".join(_htn(a) for a in by_kind["htn"]) or "<p>None.</p>", "</section>",
     ]
     return ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+            "<meta name=\"viewport\" content=\"width=device-width\">"
             f"<title>mgc verify: {escape(report.domain)}</title><style>{_CSS}</style></head><body>\n"
             + "\n".join(body) + "\n</body></html>\n")

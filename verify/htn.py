@@ -8,7 +8,8 @@ argument's type compatible with the parameter it fills — two types are compati
 the other, since only then can one object have both).
 
 Bounded (by `VerifyOptions.plan_length` actions and `max_plans` plans): ``decomposable`` — some ground
-instance of the task has a plan from ``init``; ``recognized`` — the recognizer explains every plan of the task
+instance of the task has a plan from ``init``, or, for a task that methods use as a subtask, decomposes inside a
+plan of a task that uses it (``grasp`` needs ``GO_TO`` and ``SEARCH`` first, inside ``pick_up``); ``recognized`` — the recognizer explains every plan of the task
 as one complete goal; ``[t] φ`` — every plan of t ends in a state satisfying φ; ``<t> φ`` — some plan does. A
 bound that cuts the enumeration short makes the claim an error (undecided), never a pass.
 """
@@ -31,8 +32,8 @@ RULES = (
     Rule("htn.acyclic", "the ordering constraints of every method are acyclic", "check TASK acyclic"),
     Rule("htn.typed", "arities and argument types are consistent across tasks, methods, operators and "
                       "predicates", "check TASK typed"),
-    Rule("htn.decomposable", "some ground instance of the task has a plan from init within the bound",
-         "check TASK decomposable"),
+    Rule("htn.decomposable", "some ground instance of the task has a plan from init within the bound, or — for "
+                             "a subtask — decomposes inside a plan of a task that uses it", "check TASK decomposable"),
     Rule("htn.recognized", "the plan recognizer explains every plan of the task (within the bound) as one "
                            "complete goal", "check TASK recognized"),
     Rule("htn.box", "every plan of the program (within the bound) ends in a state satisfying φ", "check [t] φ"),
@@ -205,6 +206,21 @@ def final_state(domain: Domain, actions) -> object:
     return state
 
 
+def plan_trace(domain: Domain, actions) -> list[dict]:
+    """The plan replayed from ``init``: each action with the facts it adds and deletes (the states a
+    counterexample goes through, for the reports)."""
+    _, _, apply_action, State = _planner()
+    state = State.from_atoms((a.predicate, a.args) for a in domain.init)
+    out = []
+    for act in actions:
+        after = apply_action(state, domain.operator_map[act.name], act.args)
+        before_facts, after_facts = set(state.to_json()), set(after.to_json())
+        out.append({"action": str(act), "add": sorted(after_facts - before_facts),
+                    "del": sorted(before_facts - after_facts)})
+        state = after
+    return out
+
+
 def check_formula(domain: Domain, formula: Expr) -> None:
     """MgError (E901) when the formula names a predicate the domain does not declare, or uses a wrong arity:
     such a formula would be silently false in every state."""
@@ -310,13 +326,75 @@ def _decomposable(ctx: Context, task: str, claim: Claim | None, span: Span) -> R
                               instance=str(inst), plan=list(_show_plan(plan.actions)))
         except LimitExceeded:
             undecided += 1
-    if undecided:
-        return error_result(rule, task, f"no plan found for {task}; the search limit cut {undecided} of "
+    inside = _decomposed_inside(ctx, task, span, claim)
+    if inside is not None and inside.status is Status.PASS:
+        return inside
+    if undecided or inside is not None:
+        return error_result(rule, task, f"no plan found for {task}; the search limit cut "
+                                        f"{undecided or 'the plans of the tasks that use it'} of "
                                         f"{len(instances)} instance(s) short (raise --plan-length or the "
                                         "planner's --max-nodes)", span, claim)
+    users = sorted(_users(d).get(task, ()))
+    where = f", nor inside a plan of {', '.join(users)}, which use it" if users else ""
     return result(rule, task, False, f"no instance of {task} ({len(instances)} tried) has a plan of at most "
-                                     f"{ctx.options.plan_length} actions from init (it may still decompose later "
-                                     "in another task's plan)", span, claim)
+                                     f"{ctx.options.plan_length} actions from init{where}", span, claim)
+
+
+def _users(domain: Domain) -> dict[str, set[str]]:
+    """Task → the compound tasks whose methods have it as a subtask."""
+    out: dict[str, set[str]] = {}
+    for m in domain.methods:
+        for s in m.subtasks:
+            if s.task != m.task:
+                out.setdefault(s.task, set()).add(m.task)
+    return out
+
+
+def _decomposed_node(plan, task: str):
+    """The first compound node of `plan`'s tree that decomposes `task`, or None."""
+    todo = list(reversed(plan.tree))
+    while todo:
+        node = todo.pop()
+        if node.method is not None:
+            if node.task.name == task:
+                return node
+            todo.extend(reversed(node.children))
+    return None
+
+
+def _decomposed_inside(ctx: Context, task: str, span: Span, claim: Claim | None) -> Result | None:
+    """A subtask need not be plannable from init alone: SEARCH and GO_TO come before grasp in pick_up. Pass when
+    some plan of a task that uses `task` (nearest users first, at most ``max_plans`` plans in all) decomposes
+    it; an error result when a limit cut that search short; None when no such plan exists."""
+    d = ctx.domain
+    enumerate_plans, task_network, _, _ = _planner()
+    users = _users(d)
+    seen, level, budget, cut = {task}, sorted(users.get(task, ())), ctx.options.max_plans, False
+    while level and budget > 0:
+        for parent in level:
+            for inst in _instances(d, parent, ctx.options.max_instances):
+                try:
+                    for plan in enumerate_plans(d, task_network(d, [inst], ordered=True), budget,
+                                                max_length=ctx.options.plan_length):
+                        budget -= 1
+                        node = _decomposed_node(plan, task)
+                        if node is not None:
+                            return result("htn.decomposable", task, True,
+                                          f"{node.task} decomposes inside the plan of {inst} "
+                                          f"({', '.join(_show_plan(plan.actions))}); from init alone it has no "
+                                          "plan", span, claim, instance=str(node.task), inside=str(inst),
+                                          plan=list(_show_plan(plan.actions)))
+                        if budget <= 0:
+                            break
+                except LimitExceeded:
+                    cut = True
+                if budget <= 0:
+                    break
+        seen.update(level)
+        level = sorted({u for t in level for u in users.get(t, ())} - seen)
+    if cut or budget <= 0:
+        return error_result("htn.decomposable", task, "the search was cut short", span, claim)
+    return None
 
 
 def _recognized(ctx: Context, task: str, claim: Claim | None, span: Span) -> Result:
@@ -336,7 +414,8 @@ def _recognized(ctx: Context, task: str, claim: Claim | None, span: Span) -> Res
                 state = recognizer.observe(state, recognizer.parse(str(act), i))
             if not recognizer.complete_as(state):
                 return result(rule, task, False, f"the recognizer does not explain the plan of {inst} as one "
-                                                 "complete goal", span, claim, _show_plan(plan.actions))
+                                                 "complete goal", span, claim, _show_plan(plan.actions),
+                              trace=plan_trace(ctx.domain, plan.actions))
     if not checked:
         return result(rule, task, True, f"{task} has no plan of at most {ctx.options.plan_length} actions "
                                         "(nothing to disagree on)", span, claim)
@@ -367,7 +446,7 @@ def _modal(claim: Claim, ctx: Context) -> Result:
             if box and not ok:
                 return result(rule, program, False, f"{shown} fails: this plan ends where {claim.argument} is "
                                                     "false", claim.span, claim, _show_plan(plan.actions),
-                              final_state=state.to_json())
+                              final_state=state.to_json(), trace=plan_trace(ctx.domain, plan.actions))
             if not box and ok:
                 return result(rule, program, True, f"{shown} holds: a plan of {len(plan.actions)} action(s) "
                                                    f"reaches it", claim.span, claim, None,

@@ -7,12 +7,16 @@ from verify.result import Report, Result, Status
 
 FORMATS = ("text", "json", "sarif", "html")
 
-_MARK = {Status.PASS: "PASS", Status.FAIL: "FAIL", Status.ERROR: "ERROR", Status.SKIPPED: "SKIP"}
+_MARK = {"pass": "PASS", "failure": "FAIL", "warning": "WARN"}
+"""The mark of a result is how it counts for the run (`Report.verdict`): a line marked FAIL always makes the
+run FAILED, and a WARN line never does."""
+
+_STATUS = {Status.PASS: "", Status.FAIL: "", Status.ERROR: "undecided: ", Status.SKIPPED: "not evaluated: "}
 
 
-def _line(r: Result) -> list[str]:
+def _line(report: Report, r: Result) -> list[str]:
     where = f"{r.span.file}:{r.span.line}:{r.span.column}"
-    out = [f"{_MARK[r.status]:5} {where}: {r.claim_text}", f"      {r.message}"]
+    out = [f"{_MARK[report.verdict(r)]:5} {where}: {r.claim_text}", f"      {_STATUS[r.status]}{r.message}"]
     if r.counterexample is not None and r.status is Status.FAIL:
         shown = " ".join(r.counterexample) if r.counterexample else "ε (the empty string)"
         out.append(f"      counterexample: {shown}")
@@ -20,22 +24,22 @@ def _line(r: Result) -> list[str]:
 
 
 def render_text(report: Report) -> str:
-    """Claims first, then built-in properties; a summary line; failing built-ins do not fail the run
-    unless it is strict."""
+    """Claims first, then built-in properties (source order); each marked PASS, FAIL or WARN by how it counts
+    for the run; a summary line with the one verdict (`Report.headline`)."""
     lines = [f"verify {report.domain} ({report.source})"]
     claims = [r for r in report.results if r.origin == "claim"]
     builtins = [r for r in report.results if r.origin == "builtin"]
     if claims:
         lines.append("claims:")
         for r in claims:
-            lines += ["  " + x for x in _line(r)]
+            lines += ["  " + x for x in _line(report, r)]
     if builtins:
         lines.append("built-in properties:")
         for r in builtins:
-            lines += ["  " + x for x in _line(r)]
+            lines += ["  " + x for x in _line(report, r)]
     s = report.summary()
     lines.append(f"{len(report.results)} result(s): {s['pass']} passed, {s['fail']} failed, {s['error']} "
-                 f"undecided, {s['skipped']} not evaluated — {'OK' if report.ok else 'FAILED'}")
+                 f"undecided, {s['skipped']} not evaluated — {report.headline()}")
     return "\n".join(lines) + "\n"
 
 

@@ -106,17 +106,37 @@ class Report:
     def count(self, status: Status, origin: str | None = None) -> int:
         return sum(1 for r in self.results if r.status is status and (origin is None or r.origin == origin))
 
+    def fails_run(self, r: Result) -> bool:
+        """Whether `r` makes the run FAILED (exit 1): a property that fails — a claim or a built-in, for a failed
+        property is a failure, whoever asked for it —, a claim that cannot be decided, and with `strict` anything
+        not passing."""
+        if r.status is Status.FAIL:
+            return True
+        if r.status is Status.ERROR and r.origin == "claim":
+            return True
+        return self.strict and r.status is not Status.PASS
+
     @property
     def failures(self) -> tuple[Result, ...]:
-        """The results that make `mgc verify` exit 1: a claim that fails or cannot be decided; with `strict`
-        also failing built-ins and anything not evaluated."""
-        bad = []
-        for r in self.results:
-            if r.origin == "claim" and r.status in (Status.FAIL, Status.ERROR):
-                bad.append(r)
-            elif self.strict and r.status is not Status.PASS:
-                bad.append(r)
-        return tuple(bad)
+        """The results that make `mgc verify` exit 1 (`fails_run`)."""
+        return tuple(r for r in self.results if self.fails_run(r))
+
+    @property
+    def warnings(self) -> tuple[Result, ...]:
+        """The results that neither pass nor fail the run: built-in properties left undecided or not evaluated,
+        and claims not evaluated (``--strict`` makes them failures)."""
+        return tuple(r for r in self.results if r.status is not Status.PASS and not self.fails_run(r))
+
+    def verdict(self, r: Result) -> str:
+        """How `r` counts for the run: ``pass``, ``failure`` or ``warning`` (every format shows the same)."""
+        if self.fails_run(r):
+            return "failure"
+        return "pass" if r.status is Status.PASS else "warning"
+
+    def ordered(self) -> tuple[Result, ...]:
+        """The results with failures first, then warnings, then passes (source order within each)."""
+        rank = {"failure": 0, "warning": 1, "pass": 2}
+        return tuple(sorted(self.results, key=lambda r: rank[self.verdict(r)]))
 
     @property
     def ok(self) -> bool:
@@ -129,12 +149,22 @@ class Report:
     def summary(self) -> dict:
         return {s.value: self.count(s) for s in Status}
 
+    def headline(self) -> str:
+        """``OK``, ``OK (2 warnings)`` or ``FAILED (1 failure)``: the one verdict every format prints."""
+        f, w = len(self.failures), len(self.warnings)
+        if f:
+            return f"FAILED ({f} failure{'s' * (f != 1)}" + (f", {w} warning{'s' * (w != 1)})" if w else ")")
+        return "OK" + (f" ({w} warning{'s' * (w != 1)})" if w else "")
+
     def to_json(self) -> dict:
         return {
             "domain": self.domain,
             "source": self.source,
             "ok": self.ok,
+            "verdict": self.headline(),
             "summary": self.summary(),
-            "results": [r.to_json() for r in self.results],
+            "failures": len(self.failures),
+            "warnings": len(self.warnings),
+            "results": [dict(r.to_json(), verdict=self.verdict(r)) for r in self.results],
             "artefacts": [a.to_json() for a in self.artefacts],
         }

@@ -12,6 +12,17 @@ from verify.result import Report, Result, Rule
 
 UNKNOWN_RULE = Rule("claim.unknown", "a claim whose subject or property the verifier does not know")
 
+OPPOSITES = {"automaton.empty": "automaton.nonempty", "automaton.nonempty": "automaton.empty",
+             "automaton.finite": "automaton.infinite", "automaton.infinite": "automaton.finite"}
+"""Properties that contradict each other: a claim that an automaton is empty is the author's intent, and the
+built-in sanity check that it is not is then dropped rather than failing the run."""
+
+
+def superseded(builtin: Result, claims: Sequence[Result]) -> bool:
+    """A built-in result says nothing a claim on the same subject does not already say: the claim asks for the
+    same property, or for its opposite (`OPPOSITES`)."""
+    return any(c.subject == builtin.subject and builtin.rule in (c.rule, OPPOSITES.get(c.rule)) for c in claims)
+
 
 def _unclaimed(claim: Claim, domain: Domain) -> Result:
     kinds = []
@@ -30,7 +41,8 @@ def _unclaimed(claim: Claim, domain: Domain) -> Result:
 def run(domain: Domain, options: VerifyOptions | None = None,
         providers: Sequence[PropertyProvider] = DEFAULT_PROVIDERS) -> Report:
     """Evaluate every claim of `domain` (in source order) and, unless ``options.builtins`` is False, every
-    provider's built-in properties; collect the artefacts the reports show.
+    provider's built-in properties that no claim restates or contradicts (`superseded`); collect the artefacts
+    the reports show.
 
     >>> from dsl.core.ir import AutomatonDecl, Claim, Domain
     >>> d = Domain("demo", automata=(AutomatonDecl("a", "regex", regex="x y*"),),
@@ -53,9 +65,10 @@ def run(domain: Domain, options: VerifyOptions | None = None,
         else:
             results.append(_unclaimed(claim, domain))
     artefacts = []
+    claims = tuple(results)
     for provider in providers:
         if options.builtins:
-            results.extend(provider.builtins(ctx))
+            results.extend(r for r in provider.builtins(ctx) if not superseded(r, claims))
         artefacts.extend(provider.artefacts(ctx))
     rules = tuple(r for p in providers for r in p.rules) + (UNKNOWN_RULE,)
     return Report(domain.name, domain.source, tuple(results), rules, tuple(artefacts), options.strict)

@@ -1,6 +1,7 @@
 """``mgc verify FILE.mg [--format text|json|sarif|html] [-o OUT]``: evaluate every ``check`` claim and the
-built-in properties; exit 1 when a claim fails or cannot be decided (``--strict``: also failing built-ins and
-anything not evaluated). The JSON shape is documented in docs/cli.md."""
+built-in properties; exit 1 when any property fails (a claim or a built-in) or a claim cannot be decided
+(``--strict``: also anything undecided or not evaluated, which is otherwise a warning). The JSON shape is
+documented in docs/cli.md."""
 from __future__ import annotations
 
 import sys
@@ -32,7 +33,7 @@ def register(subparsers) -> None:
                    help=f"most plans enumerated per claim (default {defaults.max_plans})")
     p.add_argument("--no-builtins", action="store_true", help="evaluate only the `check` claims")
     p.add_argument("--strict", action="store_true",
-                   help="also fail on failing built-in properties and on anything not evaluated")
+                   help="also fail on built-in properties left undecided and on anything not evaluated")
     p.set_defaults(func=run)
 
 
@@ -47,7 +48,7 @@ def run(args) -> int:
     if args.output:
         atomic_write(args.output, text)
         if args.format != "json":
-            print(f"{args.output}: {'OK' if report.ok else 'FAILED'} ({report.summary()['fail']} failed)")
+            print(f"{args.output}: {report.headline()}")
     else:
         sys.stdout.write(text)
     return report.exit_code
