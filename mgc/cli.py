@@ -6,6 +6,7 @@ Each module in `mgc/commands/` defines ``register(subparsers)`` that adds its pa
 from __future__ import annotations
 
 import argparse
+from dataclasses import replace
 import importlib
 import os
 import pkgutil
@@ -13,7 +14,7 @@ import sys
 import traceback
 from importlib.metadata import PackageNotFoundError, version
 
-from dsl.core import Diagnostic, MgError, Span, did_you_mean, error, os_error_text
+from dsl.core import Diagnostic, LimitExceeded, MgError, Span, did_you_mean, error, os_error_text
 
 from mgc import commands
 from mgc.output import print_diagnostics
@@ -118,7 +119,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return int(args.func(args) or 0)
     except MgError as exc:
-        _report(exc.diagnostics, fmt)
+        _report(_located(exc), fmt)
         return 1
     except KeyboardInterrupt:
         print("mgc: interrupted", file=sys.stderr)
@@ -131,6 +132,15 @@ def main(argv: list[str] | None = None) -> int:
             traceback.print_exc()
         _report([_internal(exc)], fmt)
         return 1
+
+
+def _located(exc: MgError) -> list[Diagnostic]:
+    """The diagnostics of `exc`; a limit that no input place explains (``<unknown>``) is located at the
+    command line, whose option raises it."""
+    if not isinstance(exc, LimitExceeded):
+        return exc.diagnostics
+    return [replace(d, span=Span.unknown("<command line>")) if d.span.file == "<unknown>" else d
+            for d in exc.diagnostics]
 
 
 def _report(diagnostics, fmt: str) -> None:

@@ -16,7 +16,7 @@ from dsl.automata import (Dfa, Nfa, Regex, accepts, determinize, equivalent, for
                           included, is_deterministic, is_minimal, minimize, parse_regex, shortest_word, thompson,
                           to_dot, word_regex, words)
 from dsl.automata import regex_union
-from dsl.core import MgError, Span, error
+from dsl.core import LimitExceeded, MgError, Span, error
 from dsl.core import AutomatonDecl, Claim
 from dsl.learn import automaton_dfa, automaton_strings
 
@@ -69,16 +69,31 @@ def minimum(automaton: Dfa | Nfa) -> Dfa:
     return minimize(automaton, method="hopcroft")
 
 
+def _state_limit(exc: LimitExceeded, decl: AutomatonDecl, ctx: Context) -> LimitExceeded:
+    """A state limit passed while building `decl`, said with the option that raises it *here*."""
+    limit = ctx.options.max_states
+    return LimitExceeded([error(d.code, f"automaton {decl.name}: the subset construction needs more than {limit} "
+                                        "DFA states (MAX_SUBSET_STATES); raise the limit with mgc verify "
+                                        "--max-states N", decl.span) if d.code == "E510" else d
+                          for d in exc.diagnostics])
+
+
 def stage(decl: AutomatonDecl, name: str, ctx: Context) -> Dfa | Nfa:
-    """The automaton of `decl` at pipeline stage `name` (``nfa``, ``dfa``, ``min``), built once per run."""
+    """The automaton of `decl` at pipeline stage `name` (``nfa``, ``dfa``, ``min``), built once per run within
+    ``ctx.options.max_states``."""
     name = "min" if name == "minimal" else name
 
     def build():
         if name == "nfa":
             return thompson(decl_regex(decl, ctx))
-        if name == "dfa":
-            return determinize(stage(decl, "nfa", ctx))
-        return automaton_dfa(decl, ctx.base_dir, method="hopcroft")
+        try:
+            if name == "dfa":
+                return determinize(stage(decl, "nfa", ctx), max_states=ctx.options.max_states)
+            if decl.source == "regex":  # the memoized NFA, minimized within this run's state limit
+                return minimize(stage(decl, "nfa", ctx), method="hopcroft", max_states=ctx.options.max_states)
+            return automaton_dfa(decl, ctx.base_dir, method="hopcroft")
+        except LimitExceeded as exc:
+            raise _state_limit(exc, decl, ctx) from None
 
     return ctx.memo(("automaton", decl.name, name), build)
 

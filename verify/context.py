@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
+from dsl.automata import MAX_SUBSET_STATES
 from dsl.cfg import MAX_AMBIGUITY_ENTRIES
 from dsl.cfg import MAX_PRODUCT_ITEMS
 from dsl.core import MgError, Span
@@ -42,6 +43,8 @@ class VerifyOptions:
     plan_length: int = DEFAULT_PLAN_LENGTH
     max_plans: int = DEFAULT_MAX_PLANS
     max_instances: int = DEFAULT_MAX_INSTANCES
+    max_states: int = MAX_SUBSET_STATES
+    """Most DFA states a subset construction of an automaton may create (``mgc verify --max-states``)."""
     builtins: bool = True
     strict: bool = False
     base_dir: str | None = None

@@ -74,7 +74,8 @@ def _check_term(scope: Scope, node: ast.TermNode, known: frozenset[str]):
     for name, bound in _term_names(node):
         if not bound and name.name not in known and name.name not in BUILTIN_CONSTANTS:
             scope.report("E111", f"free name '{name.name}' in λ-term is not a declared object, type, predicate, "
-                                 f"task or operator, nor a built-in constant", name.span)
+                                 f"task or operator, nor a built-in constant", name.span,
+                         *scope.hint(name.name, known, BUILTIN_CONSTANTS))
     for app in _term_calls(node):
         head = app.fn.name
         params = scope.schema(head)
@@ -132,7 +133,7 @@ def _lexicon(scope: Scope, decls) -> tuple[LexEntry, ...]:
             for atom in _atoms(e.category):
                 if atom.name not in scope.categories:
                     scope.report("E112", f"undeclared atomic category '{atom.name}' (declare it in "
-                                         f"`categories`)", atom.span)
+                                         f"`categories`)", atom.span, *scope.hint(atom.name, scope.categories))
             term = _check_term(scope, e.term, known)
             if words and term is not None:
                 entries.append(LexEntry(words, category_value(e.category), term, e.span))
@@ -158,7 +159,7 @@ def _recognition(scope: Scope, decls) -> Recognition | None:
         params: tuple[Param, ...] = ()
         if op_params is None:
             scope.report("E103", f"undefined operator '{item.action.name}' in the recognition lexicon",
-                         item.action.span)
+                         item.action.span, *scope.hint(item.action.name, scope.operators))
         elif item.args and len(item.args) != len(op_params):
             scope.report("E106", f"{item.action.name} takes {len(op_params)} argument"
                                  f"{'s' * (len(op_params) != 1)}, got {len(item.args)}", item.action.span)
@@ -171,7 +172,8 @@ def _recognition(scope: Scope, decls) -> Recognition | None:
                              atom.span)
             for p in atom.params:
                 if p.name not in variables and p.name not in scope.objects:
-                    scope.report("E104", f"undefined object or variable '{p.name}' in category", p.span)
+                    scope.undefined("E104", "object or variable", p.name, p.span, variables, scope.objects,
+                                    suffix=" in category")
         entries.append(RecEntry(item.action.name, category_value(item.category), params, item.span))
     for g in goal_idents:
         if g.name not in produced:
@@ -187,12 +189,30 @@ def _affordances(scope: Scope, decls) -> tuple[Affordance, ...]:
     for d in decls:
         if isinstance(d, ast.AffordanceNode):
             if not scope.known_type(d.type.name):
-                scope.report("E101", f"undefined type '{d.type.name}'", d.type.span)
+                scope.undefined("E101", "type", d.type.name, d.type.span, scope.type_names())
             for a in d.actions:
                 if scope.schema(a.name) is None:
-                    scope.report("E103", f"undefined task or operator '{a.name}'", a.span)
+                    scope.undefined("E103", "task or operator", a.name, a.span, scope.tasks, scope.operators)
             out.append(Affordance(d.type.name, tuple(a.name for a in d.actions), d.span))
     return tuple(out)
+
+
+def _shown_path(path: Path, limit: int = 120) -> str:
+    text = "".join(c if c.isprintable() else f"\\x{ord(c):02x}" for c in str(path))
+    return text if len(text) <= limit else text[:limit // 2] + "…" + text[-limit // 2:]
+
+
+def _demonstration_problem(target: Path) -> str | None:
+    """Why a ``learned from`` file cannot be read (not found, a folder, a name the system refuses), or None.
+    Asking the file system may itself fail (a name too long, a loop of links): that is a problem too, never an
+    exception."""
+    try:
+        if target.is_file():
+            return None
+        return "is not a regular file" if target.exists() else "not found"
+    except (OSError, ValueError) as exc:  # ENAMETOOLONG, ELOOP, EACCES; ValueError: a NUL in the name
+        reason = getattr(exc, "strerror", None) or "a name the system cannot look up"
+        return f"cannot be looked up ({reason.lower()})"
 
 
 def _automata(scope: Scope, decls, base_dir: Path | None) -> tuple[AutomatonDecl, ...]:
@@ -204,8 +224,9 @@ def _automata(scope: Scope, decls, base_dir: Path | None) -> tuple[AutomatonDecl
             target = Path(d.path)
             if not target.is_absolute() and base_dir is not None:
                 target = base_dir / target
-            if not target.is_file():
-                scope.report("E119", f"demonstration file not found: {target}", d.path_span or d.span)
+            problem = _demonstration_problem(target)
+            if problem:
+                scope.report("E119", f"demonstration file {problem}: {_shown_path(target)}", d.path_span or d.span)
             out.append(AutomatonDecl(d.name.name, "file", path=str(target), span=d.span))
         elif d.source == "regex":
             out.append(AutomatonDecl(d.name.name, "regex", regex=d.regex_text, regex_span=d.regex_span,
@@ -227,7 +248,7 @@ def _grammar(scope: Scope, g: ast.GrammarNode) -> GrammarDecl:
             if isinstance(sym, NonterminalRef):
                 if sym.name not in arity:
                     scope.report("E114", f"nonterminal <{sym.name}> has no production in grammar "
-                                         f"{g.name.name}", sym.span)
+                                         f"{g.name.name}", sym.span, *scope.hint(sym.name, arity))
                 elif arity[sym.name] != len(sym.args):
                     scope.report("E106", f"<{sym.name}> takes {arity[sym.name]} argument"
                                          f"{'s' * (arity[sym.name] != 1)}, got {len(sym.args)}", sym.span)
@@ -251,20 +272,23 @@ def _claim(scope: Scope, c: ast.ClaimNode) -> Claim:
         subject, prop = c.subject, c.property
         if subject.name not in scope.automata and subject.name not in scope.grammars and \
                 scope.schema(subject.name) is None:
-            scope.report("E113", f"undefined automaton or grammar '{subject.name}'", subject.span)
+            scope.undefined("E113", "automaton or grammar", subject.name, subject.span, scope.automata,
+                            scope.grammars, scope.tasks, scope.operators)
         if prop.name not in KNOWN_CLAIM_PROPERTIES:
-            scope.warn("W201", f"unknown claim property '{prop.name}'", prop.span)
+            scope.warn("W201", f"unknown claim property '{prop.name}'", prop.span,
+                       *scope.hint(prop.name, KNOWN_CLAIM_PROPERTIES))
         arg = c.argument
         if prop.name in REFERENCE_PROPERTIES and arg is None:
             scope.report("E113", f"`{prop.name}` needs the name of an automaton or grammar", prop.span)
         if prop.name in REFERENCE_PROPERTIES and arg is not None and arg.name not in scope.automata \
                 and arg.name not in scope.grammars:
-            scope.report("E113", f"undefined automaton or grammar '{arg.name}'", arg.span)
+            scope.undefined("E113", "automaton or grammar", arg.name, arg.span, scope.automata, scope.grammars)
         return Claim(subject.name, prop.name, arg.name if arg else None, c.span)
     for call in c.program:
         schema = scope.schema(call.name.name)
         if schema is None:
-            scope.report("E103", f"undefined task or operator '{call.name.name}'", call.name.span)
+            scope.undefined("E103", "task or operator", call.name.name, call.name.span, scope.tasks,
+                            scope.operators)
         else:
             check_args(scope, call.name.name, schema, call.args, {}, call.span)
     for atom in _formula_atoms(c.formula):
@@ -276,7 +300,7 @@ def _claim(scope: Scope, c: ast.ClaimNode) -> Claim:
             continue
         params = scope.predicates.get(name)
         if params is None:
-            scope.report("E102", f"undefined predicate '{name}'", atom.span)
+            scope.undefined("E102", "predicate", name, atom.span, scope.predicates)
             continue
         idents = []
         for a in args:
@@ -297,7 +321,8 @@ def check_language(scope: Scope, decls, base_dir: Path | None) -> dict:
         if isinstance(d, ast.NamesNode) and d.kind == "raisable":
             for n in d.names:
                 if n.name not in scope.categories:
-                    scope.report("E112", f"undeclared atomic category '{n.name}'", n.span)
+                    scope.report("E112", f"undeclared atomic category '{n.name}'", n.span,
+                                 *scope.hint(n.name, scope.categories))
             raisable = (raisable or ()) + tuple(n.name for n in d.names)
     grammars = tuple(_grammar(scope, d) for d in decls if isinstance(d, ast.GrammarNode))
     claims = tuple(_claim(scope, d) for d in decls if isinstance(d, ast.ClaimNode))

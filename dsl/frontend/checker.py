@@ -49,7 +49,7 @@ def _params(scope: Scope, params, owner: str) -> tuple[Param, ...]:
 
 def _require_type(scope: Scope, ident: ast.Ident) -> None:
     if not scope.known_type(ident.name):
-        scope.report("E101", f"undefined type '{ident.name}'", ident.span)
+        scope.undefined("E101", "type", ident.name, ident.span, scope.type_names())
 
 
 def _collect(scope: Scope, decls) -> None:
@@ -137,7 +137,7 @@ def _literal(scope: Scope, lit: ast.LiteralNode, env: dict[str, str], where: str
         scope.report("E115", f"negative literal 'not {lit.name.name}' is not allowed in {where}", lit.span)
     params = scope.predicates.get(lit.name.name)
     if params is None:
-        scope.report("E102", f"undefined predicate '{lit.name.name}'", lit.name.span)
+        scope.undefined("E102", "predicate", lit.name.name, lit.name.span, scope.predicates)
     else:
         check_args(scope, f"predicate {lit.name.name}", params, lit.args, env, lit.span)
     return Atom(lit.name.name, tuple(a.name for a in lit.args), lit.negated, lit.span)
@@ -154,7 +154,7 @@ def _constraints(scope: Scope, nodes, env: dict[str, str]) -> tuple[Constraint, 
         for side in (c.left, c.right):
             if side.name not in env and side.name not in scope.objects:
                 scope.report("E104", f"constraint side '{side.name}' is neither a variable nor an object",
-                             side.span)
+                             side.span, *scope.hint(side.name, env, scope.objects))
         out.append(Constraint(c.left.name, c.right.name, c.negated, c.span))
     return tuple(out)
 
@@ -197,7 +197,7 @@ def _init_tasks(scope: Scope, d: ast.InitTasksNode):
         labels[label] = st
         schema = scope.schema(st.task.name)
         if schema is None:
-            scope.report("E103", f"undefined task or operator '{st.task.name}'", st.task.span)
+            scope.undefined("E103", "task or operator", st.task.name, st.task.span, scope.tasks, scope.operators)
         else:
             check_args(scope, st.task.name, schema, st.args, {}, st.span)
         items.append((label, TaskInstance(st.task.name, tuple(a.name for a in st.args))))
@@ -237,7 +237,8 @@ def _method(scope: Scope, d: ast.MethodNode, name: str) -> Method:
     params: list[Param] = []
     if task_params is None:
         hint = " (it is an operator; methods decompose compound tasks)" if d.task.name in scope.operators else ""
-        scope.report("E108", f"method for undeclared task '{d.task.name}'{hint}", d.task.span)
+        scope.report("E108", f"method for undeclared task '{d.task.name}'{hint}", d.task.span,
+                     *(() if hint else scope.hint(d.task.name, scope.tasks)))
     elif len(task_params) != len(d.args):
         scope.report("E106", f"task {d.task.name} takes {len(task_params)} argument"
                              f"{'s' * (len(task_params) != 1)}, got {len(d.args)}", d.task.span)
@@ -273,7 +274,7 @@ def _method(scope: Scope, d: ast.MethodNode, name: str) -> Method:
         labels[label] = st
         schema = scope.schema(st.task.name)
         if schema is None:
-            scope.report("E103", f"undefined task or operator '{st.task.name}'", st.task.span)
+            scope.undefined("E103", "task or operator", st.task.name, st.task.span, scope.tasks, scope.operators)
         else:
             check_args(scope, st.task.name, schema, st.args, env, st.span)
         subtasks.append(Subtask(label, st.task.name, tuple(a.name for a in st.args), st.span))

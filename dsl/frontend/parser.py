@@ -12,13 +12,13 @@ from __future__ import annotations
 import re
 from functools import lru_cache
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterator
 
 from lark import Lark, Token
 from lark.exceptions import LarkError, UnexpectedInput, UnexpectedToken
 
 from dsl.core import (DECLARATION_KEYWORDS, MAX_DIAGNOSTICS, App, Atomic, Category, Const, Diagnostic, Expr,
-                      Functor, Lam, MgError, SetFunctor, Term, Var, error)
+                      Functor, Lam, MgError, SetFunctor, Term, Var, error, nearest)
 from dsl.frontend import ast
 from dsl.frontend.builder import MAX_NESTING_DEPTH, AstBuilder, TooDeep
 from dsl.frontend.lexer import LexError, LineIndex, MgLexer, Source
@@ -136,72 +136,141 @@ def _meaningful(prefix: str) -> bool:
     return any(line.split("#", 1)[0].strip() for line in prefix.split("\n"))
 
 
-def _entry_starts(text: str, a: int, b: int, head: str) -> list[int]:
-    """Offsets of entry starts inside a lexicon (its phrase strings) or recognize block (line-initial items)."""
+def _entry_starts(text: str, a: int, b: int, head: str) -> Iterator[int]:
+    """Offsets of entry starts inside a lexicon (its phrase strings) or recognize block (line-initial items),
+    found lazily (the caller may stop early)."""
     if head == "lexicon":
-        return [m.start() for m in _LEX_SPLIT.finditer(text, a, b) if m.lastgroup == "str"]
-    out = []
-    for m in _REC_SPLIT.finditer(text, a, b):
-        at = m.start() + len(m.group(0)) - len(m.group(0).lstrip())
-        if at > a + len(head):
-            out.append(at)
-    return out
+        return (m.start() for m in _LEX_SPLIT.finditer(text, a, b) if m.lastgroup == "str")
+    return (at for m in _REC_SPLIT.finditer(text, a, b)
+            for at in (m.start() + len(m.group(0)) - len(m.group(0).lstrip()),) if at > a + len(head))
 
 
-def _parse_block(source: Source, builder: AstBuilder, head: str) -> tuple[Any, list[Diagnostic]]:
-    """Re-parse a failed lexicon/recognize block entry by entry so that each bad entry is reported."""
+def _parse_block(source: Source, builder: AstBuilder, head: str,
+                 budget: int = MAX_DIAGNOSTICS) -> tuple[Any, list[Diagnostic]]:
+    """Re-parse a failed lexicon/recognize block entry by entry so that each bad entry is reported — at most
+    `budget` of them, then E008 (a megabyte of ``"`` is half a million one-character entries)."""
     text, a, b = source
     start = "lex_entry" if head == "lexicon" else "rec_item"
     offsets = _entry_starts(text, a, b, head)
     diagnostics: list[Diagnostic] = []
     items = []
-    first = offsets[0] if offsets else b
-    if _meaningful(text[a + len(head):first]):
-        _, diag = _parse_chunk(Source(text, a + len(head), first), builder, start)
+    lo = next(offsets, b)
+    if _meaningful(text[a + len(head):lo]):
+        _, diag = _parse_chunk(Source(text, a + len(head), lo), builder, start)
         if diag:
             diagnostics.append(diag)
-    bounds = offsets + [b]
-    for lo, hi in zip(bounds, bounds[1:]):
+    while lo < b:
+        hi = next(offsets, b)
+        if len(diagnostics) >= budget:
+            diagnostics.append(error("E008", f"too many errors; stopped after {len(diagnostics)}",
+                                     builder.index.span(lo, lo)))
+            break
         value, diag = _parse_chunk(Source(text, lo, hi), builder, start)
         if diag:
             diagnostics.append(diag)
         else:
             items.append(value)
+        lo = hi
     span = builder.index.span(a, a + len(head))
     node = ast.LexiconNode(tuple(items), span) if head == "lexicon" else ast.RecognizeNode(tuple(items), span)
     return node, diagnostics
 
 
-def parse_module(text: str, path: str = "<string>") -> tuple[ast.Module, list[Diagnostic]]:
-    """Parse a whole file: every declaration that parses, and a diagnostic for every one that does not.
+_LINE_WORD = re.compile(r"(?m)^([A-Za-z_][A-Za-z0-9_]*)(?![A-Za-z0-9_])")
 
-    Parsing stops after `MAX_DIAGNOSTICS` syntax errors (a many-megabyte garbage file would otherwise take
-    minutes to report millions of errors).
-    """
-    builder = AstBuilder(text, LineIndex(text, path))
-    starts = split_declarations(text)
-    decls = []
-    diagnostics: list[Diagnostic] = []
-    for a, b in zip(starts, starts[1:] + [len(text)]):
-        if len(diagnostics) >= MAX_DIAGNOSTICS:
-            diagnostics.append(error("E008", f"too many errors; stopped after {len(diagnostics)}",
-                                     builder.index.span(a, a)))
-            break
+KEYWORD_CUTOFF = 0.75
+"""Least nearness (`dsl.core.nearest`) for a line-initial word to be taken as a misspelled declaration keyword:
+``operater``, ``lexicn`` and ``predicate`` are, ``order`` and ``located`` are not."""
+
+
+def _misspelled_keyword(text: str, a: int, b: int) -> tuple[int, str, str] | None:
+    """The first line-initial word of ``text[a:b]`` (after its first character) that is a near miss of a
+    declaration keyword: (offset, the word, the keyword), or None."""
+    for m in _LINE_WORD.finditer(text, a + 1, b):
+        word = m.group(1)
+        if word in DECLARATION_KEYWORDS:
+            continue
+        near = nearest(word, DECLARATION_KEYWORDS, n=1, cutoff=KEYWORD_CUTOFF)
+        if near:
+            return m.start(), word, near[0]
+    if a < b:  # the chunk itself may start with one (the first declaration of a file)
+        m = _LINE_WORD.match(text, a, b)
+        if m and m.group(1) not in DECLARATION_KEYWORDS:
+            near = nearest(m.group(1), DECLARATION_KEYWORDS, n=1, cutoff=KEYWORD_CUTOFF)
+            if near:
+                return a, m.group(1), near[0]
+    return None
+
+
+class _Parsed:
+    """What `parse_module` collects: the declarations and the syntax diagnostics."""
+
+    def __init__(self, text: str, path: str):
+        self.text, self.path = text, path
+        self.builder = AstBuilder(text, LineIndex(text, path))
+        self.decls: list = []
+        self.diagnostics: list[Diagnostic] = []
+
+    def chunk(self, a: int, b: int, recover: bool = True) -> None:
+        """Parse ``text[a:b]`` as one declaration; on failure, recover at a misspelled keyword or entry by
+        entry (lexicon, recognize)."""
+        text, builder = self.text, self.builder
         source = Source(text, a, b)
         value, diag = _parse_chunk(source, builder, "decl")
         if diag is None:
-            decls.append(value)
-            continue
+            self.decls.append(value)
+            return
+        cut = _misspelled_keyword(text, a, b) if recover and diag.code != E_NESTING else None
+        if cut is not None:
+            at, word, keyword = cut
+            if at > a and _meaningful(text[a:at]):
+                self.chunk(a, at, recover=False)
+            self.misspelled(at, b, word, keyword)
+            return
         head = text[a:a + 9]
         for block in ("lexicon", "recognize"):
             if head.startswith(block) and diag.code != E_NESTING:
-                value, diags = _parse_block(source, builder, block)
-                decls.append(value)
-                diagnostics.extend(diags or [diag])
-                break
-        else:
-            diagnostics.append(diag)
-    return ast.Module(path, tuple(decls)), diagnostics
+                value, diags = _parse_block(source, builder, block, max(1, MAX_DIAGNOSTICS - len(self.diagnostics)))
+                self.decls.append(value)
+                self.diagnostics.extend(diags or [diag])
+                return
+        self.diagnostics.append(diag)
+
+    def misspelled(self, a: int, b: int, word: str, keyword: str) -> None:
+        """``operater GO_TO(…)``: one error at the word, and the declaration read as the keyword's, so that what
+        it declares is known to the checker (no false 'undefined GO_TO' follows)."""
+        span = self.builder.index.span(a, a + len(word))
+        self.diagnostics.append(error(E_SYNTAX, f"unknown declaration keyword '{word}'", span,
+                                      f"did you mean '{keyword}'?"))
+        # the declaration with its keyword mended, after a stand-in prefix that puts it at the same line and
+        # column (columns after the word on its line shift by the length difference)
+        prefix = "\n" * (span.line - 1) + " " * (span.column - 1)
+        fixed = prefix + keyword + self.text[a + len(word):b]
+        builder = AstBuilder(fixed, LineIndex(fixed, self.path))
+        value, diag = _parse_chunk(Source(fixed, len(prefix), len(fixed)), builder, "decl")
+        if diag is None:
+            self.decls.append(value)
+        elif diag.code != E_SYNTAX or diag.span.line != span.line:
+            self.diagnostics.append(diag)
+
+
+def parse_module(text: str, path: str = "<string>") -> tuple[ast.Module, list[Diagnostic]]:
+    """Parse a whole file: every declaration that parses, and a diagnostic for every one that does not.
+
+    A declaration that does not parse is recovered where it can be: at a line that starts with a misspelled
+    declaration keyword (``operater``: one error with a did-you-mean, and the declaration read as meant), or
+    entry by entry in a lexicon or recognize block. Parsing stops after `MAX_DIAGNOSTICS` syntax errors (a
+    many-megabyte garbage file would otherwise take minutes to report millions of errors).
+    """
+    parsed = _Parsed(text, path)
+    starts = split_declarations(text)
+    for a, b in zip(starts, starts[1:] + [len(text)]):
+        if len(parsed.diagnostics) >= MAX_DIAGNOSTICS:
+            parsed.diagnostics.append(error("E008", f"too many errors; stopped after {len(parsed.diagnostics)}",
+                                            parsed.builder.index.span(a, a)))
+            break
+        parsed.chunk(a, b)
+    return ast.Module(path, tuple(parsed.decls)), parsed.diagnostics
 
 
 # ----------------------------------------------------------------------------------------------- fragments

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 from dsl.frontend import ast
 from dsl.core import Param
-from dsl.core import Diagnostic, Severity, Span, error
+from dsl.core import Diagnostic, Severity, Span, did_you_mean, error
 
 ROOT_TYPE = "object"
 """The root type, always declared (a file may still list it in `types`); a type declared without a
@@ -31,8 +31,20 @@ class Scope:
     def report(self, code: str, message: str, span: Span, *notes: str) -> None:
         self.diagnostics.append(error(code, message, span, *notes))
 
-    def warn(self, code: str, message: str, span: Span) -> None:
-        self.diagnostics.append(Diagnostic(Severity.WARNING, code, message, span))
+    def warn(self, code: str, message: str, span: Span, *notes: str) -> None:
+        self.diagnostics.append(Diagnostic(Severity.WARNING, code, message, span, tuple(notes)))
+
+    def hint(self, name: str, *pools) -> tuple[str, ...]:
+        """The did-you-mean note for a misspelled `name` among the names of `pools` (as a notes tuple)."""
+        note = did_you_mean(name, [n for pool in pools for n in pool])
+        return (note,) if note else ()
+
+    def undefined(self, code: str, what: str, name: str, span: Span, *pools, suffix: str = "") -> None:
+        """E1xx ``undefined WHAT 'NAME'`` with the nearest declared names of `pools` as a did-you-mean note."""
+        self.report(code, f"undefined {what} '{name}'{suffix}", span, *self.hint(name, *pools))
+
+    def type_names(self) -> list[str]:
+        return [ROOT_TYPE, *self.types]
 
     def known_type(self, name: str) -> bool:
         return name == ROOT_TYPE or name in self.types
@@ -68,7 +80,7 @@ def check_args(scope: Scope, what: str, params: tuple[Param, ...], args: tuple[a
         elif arg.name in scope.objects:
             arg_type = scope.objects[arg.name].name
         else:
-            scope.report("E104", f"undefined object or variable '{arg.name}'", arg.span)
+            scope.undefined("E104", "object or variable", arg.name, arg.span, env, scope.objects)
             continue
         if (scope.known_type(arg_type) and scope.known_type(param.type)
                 and not scope.is_subtype(arg_type, param.type)):

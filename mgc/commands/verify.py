@@ -31,6 +31,8 @@ def register(subparsers) -> None:
                    help=f"longest plan (actions) for dynamic-logic and HTN checks (default {defaults.plan_length})")
     p.add_argument("--max-plans", type=int, default=defaults.max_plans, metavar="N",
                    help=f"most plans enumerated per claim (default {defaults.max_plans})")
+    p.add_argument("--max-states", type=int, default=defaults.max_states, metavar="N",
+                   help=f"most DFA states a subset construction may create (default {defaults.max_states})")
     p.add_argument("--no-builtins", action="store_true", help="evaluate only the `check` claims")
     p.add_argument("--strict", action="store_true",
                    help="also fail on built-in properties left undecided and on anything not evaluated")
@@ -42,6 +44,7 @@ def run(args) -> int:
     options = shipped.verify_options(
         ambiguity_bound=args.ambiguity_bound, ambiguity_limit=args.ambiguity_limit,
         product_limit=args.product_limit, plan_length=args.plan_length, max_plans=args.max_plans,
+        max_states=args.max_states,
         builtins=not args.no_builtins, strict=args.strict)
     report = verify.run(domain, options)
     text = verify.render(report, args.format)
