@@ -67,6 +67,7 @@ Public names:
 - `size_exceeds`: True when `t` has more than `limit` nodes
 - `Span`: A region of a source file
 - `Subtask`: A labelled subtask of a method
+- `suggestions`: The names a did-you-mean note suggests (for editors' quick fixes)
 - `Symbol`: a terminal or nonterminal of a production
 - `TaskDecl`: A compound task (seed 000, Definition 2)
 - `TaskInstance`: α(t): a task name and its arguments
@@ -85,7 +86,7 @@ from .codes import CODES, MAX_DIAGNOSTICS
 from .diagnostics import Diagnostic, error, LimitExceeded, MgError, Severity, Span, warning
 from .files import atomic_open, atomic_write, ensure_folder, os_error_text, output_error
 from .gcpause import cyclic_gc_paused
-from .suggest import did_you_mean, nearest
+from .suggest import did_you_mean, nearest, suggestions
 from .ir import (Affordance, Assign, Atom, AutomatonDecl, BinOp, Call, Claim, Constraint, Domain, Expr,
     ForallEffect, GrammarDecl, Guard, LexEntry, Method, Name, NonterminalRef, Num, ObjectDecl, Operator, Param,
     PredicateDecl, Production, RecEntry, Recognition, SemanticAction, Subtask, Symbol, TaskDecl, Terminal,
@@ -103,6 +104,6 @@ __all__ = [
     "fresh_name", "Functor", "GrammarDecl", "Guard", "Lam", "LexEntry", "LimitExceeded", "MAX_DIAGNOSTICS",
     "Method", "MgError", "Name", "names", "nearest", "NonterminalRef", "normalize_lf", "Num", "ObjectDecl", "Operator", "os_error_text", "output_error",
     "Param", "PredicateDecl", "Production", "RecEntry", "Recognition", "SemanticAction", "SetFunctor", "Severity",
-    "size_exceeds", "Span", "Subtask", "Symbol", "TaskDecl", "TaskInstance", "TaskNetwork", "Term", "Terminal",
+    "size_exceeds", "Span", "Subtask", "suggestions", "Symbol", "TaskDecl", "TaskInstance", "TaskNetwork", "Term", "Terminal",
     "TypeDecl", "UnOp", "Var", "warning",
 ]

@@ -10,10 +10,13 @@ Nearness is difflib's ratio (matching blocks over length) on lower-cased names, 
     "did you mean 'located'?"
     >>> did_you_mean("zzz", ["near"]) is None
     True
+    >>> suggestions("did you mean 'SEARCH', 'SEARCH_ALL' or 'REACH'?")
+    ['SEARCH', 'SEARCH_ALL', 'REACH']
 """
 from __future__ import annotations
 
 import difflib
+import re
 from typing import Iterable
 
 SUGGESTION_CUTOFF = 0.6
@@ -40,3 +43,13 @@ def did_you_mean(word: str, candidates: Iterable[str], n: int = 3) -> str | None
     shown = [f"'{c}'" for c in found]
     text = shown[0] if len(shown) == 1 else ", ".join(shown[:-1]) + " or " + shown[-1]
     return f"did you mean {text}?"
+
+
+_QUOTED = re.compile(r"'([^']*)'")
+
+
+def suggestions(note: str) -> list[str]:
+    """The names a `did_you_mean` note suggests (empty for any other note): for quick fixes in editors."""
+    if not note.startswith("did you mean "):
+        return []
+    return _QUOTED.findall(note)

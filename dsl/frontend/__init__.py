@@ -52,6 +52,7 @@ Public names:
 - `grammar`: The one Lark LALR parser of the language (built once per process), fed by `dsl.frontend.lexer.MgLexer`
 - `load`: The checked Domain of a `.mg` file
 - `loads`: The checked Domain of `.mg` source text
+- `normalize_line_ends`: `text` with every lone carriage return made a line feed (offsets unchanged)
 - `parse_expr`: Parse a guard/rule expression
 - `parse_module`: parse a whole file into a `Module` (every independent syntax error reported)
 - `split_declarations`: Offsets where top-level declarations start (a declaration keyword outside strings and comments)
@@ -66,7 +67,7 @@ from .ast import (AffordanceNode, AutomatonNode, CategoryNode, CAtomic, CFunctor
 from .checker import check_module
 from .fmt import format_source
 from .lexer import LexError, Source
-from .loader import check_file, check_source, decode_source, load, loads
+from .loader import check_file, check_source, decode_source, load, loads, normalize_line_ends
 from .parser import (category_value, grammar, grammar_literals, parse_category, parse_expr, parse_module,
     parse_term, split_declarations, term_value)
 from .builder import MAX_NESTING_DEPTH
@@ -77,7 +78,7 @@ __all__ = [
     "AffordanceNode", "AutomatonNode", "category_value", "CategoryNode", "CAtomic",
     "CFunctor", "check_file", "check_module", "check_source", "ClaimNode", "Decl",
     "decode_source", "DomainNode", "format_source", "grammar", "grammar_literals", "GrammarNode", "Ident", "InitNode", "LexEntryNode",
-    "LexError", "LexiconNode", "LiteralNode", "load", "loads", "MethodNode", "Module", "NamesNode", "ObjectsNode",
+    "LexError", "LexiconNode", "LiteralNode", "load", "loads", "MethodNode", "normalize_line_ends", "Module", "NamesNode", "ObjectsNode",
     "OperatorNode", "ParamNode", "parse_expr", "parse_module", "PredicatesNode", "RecEntryNode", "RecGoalsNode",
     "RecognizeNode", "Source", "split_declarations", "TaskNode", "term_value", "TermNode", "TLam", "TName",
     "TypesNode",

@@ -49,6 +49,16 @@ def decode_source(data: bytes, path: str) -> tuple[str | None, list[Diagnostic]]
                             span)]
 
 
+def normalize_line_ends(text: str) -> str:
+    """`text` with every lone carriage return (old Mac line ends) made a line feed, as editors, `open()` and LSP
+    see it: one character for one, so every offset stays the same (``\\r\\n`` is left as it is).
+
+    >>> normalize_line_ends("a\\rb\\r\\nc")
+    'a\\nb\\r\\nc'
+    """
+    return _LONE_CR.sub("\n", text) if "\r" in text else text
+
+
 def _limit(diagnostics: list[Diagnostic], path: str) -> list[Diagnostic]:
     if len(diagnostics) <= MAX_DIAGNOSTICS or any(d.code == "E008" for d in diagnostics):
         return diagnostics[:MAX_DIAGNOSTICS + 1]
@@ -69,10 +79,7 @@ def check_source(text: str | bytes, path: str = "<string>",
         if decoded is None:
             return None, diagnostics
         text = decoded
-    # a lone carriage return (old Mac line ends) ends a line too, as editors and `open()` see it; one
-    # character for one, so every offset stays the same
-    if "\r" in text:
-        text = _LONE_CR.sub("\n", text)
+    text = normalize_line_ends(text)
     if base_dir is None:
         base_dir = Path(path).parent if not path.startswith("<") else Path.cwd()
     with cyclic_gc_paused():

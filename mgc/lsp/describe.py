@@ -20,6 +20,7 @@ from dsl.core import DECLARATION_KEYWORDS
 from dsl.frontend import category_value, term_value
 
 from mgc.lsp.index import Index, Occurrence
+from mgc.lsp.positions import LINE_END
 
 
 def _params(params) -> str:
@@ -264,7 +265,7 @@ def folding_ranges(index: Index, text: str) -> list[tuple[int, int, str]]:
         if s.end_line > s.line:
             out.append((s.line, s.end_line, "region"))
     start = None
-    lines = text.split("\n")
+    lines = LINE_END.split(text)
     for i, line in enumerate(lines + [""], 1):
         if line.lstrip().startswith("#"):
             start = start or i

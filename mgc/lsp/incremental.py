@@ -21,7 +21,7 @@ from dsl.frontend import check_module
 from dsl.core import MAX_DIAGNOSTICS
 from dsl.core import Diagnostic, Severity
 from dsl.core import Domain
-from dsl.frontend import parse_module, split_declarations
+from dsl.frontend import normalize_line_ends, parse_module, split_declarations
 
 MAX_SEPARATE_PARSES = 16
 """Changed declarations parsed one by one; beyond this many the whole file is parsed (each separate parse
@@ -103,6 +103,7 @@ def check_incremental(text: str, path: str, cache: ParseCache,
     order — with the AST as well, parsing only what changed since the last call with `cache`."""
     if base_dir is None:
         base_dir = Path(path).parent if not path.startswith("<") else Path.cwd()
+    text = normalize_line_ends(text)  # a lone CR ends a line, as for the whole-file checker and LSP
     enabled = gc.isenabled()
     gc.disable()  # as dsl.frontend.loader does: the front end's many small objects are acyclic
     try:

@@ -7,9 +7,13 @@ one UTF-16 unit and three UTF-8 bytes; a character outside the BMP (😋) is two
 """
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 from dsl.core import Span
+
+LINE_END = re.compile(r"\r\n|\r|\n")
+"""What ends a line, for LSP as for the front end: ``\\r\\n``, ``\\r`` and ``\\n``."""
 
 ENCODINGS = ("utf-16", "utf-8", "utf-32")
 
@@ -46,18 +50,28 @@ def from_client(line: str, character: int, encoding: str) -> int:
 
 @dataclass(frozen=True)
 class Lines:
-    """A text's lines, for position conversion."""
+    """A text's lines (ended as LSP ends them: ``\\r\\n``, ``\\r``, ``\\n``) and where each starts, for position
+    conversion."""
 
     lines: tuple[str, ...]
     encoding: str
+    starts: tuple[int, ...] = ()
 
     @staticmethod
     def of(text: str, encoding: str) -> "Lines":
-        return Lines(tuple(text.split("\n")), encoding)
+        """The lines of `text`, ended as LSP ends them (CR-only documents have lines too)."""
+        starts = (0, *(m.end() for m in LINE_END.finditer(text)))
+        return Lines(tuple(LINE_END.split(text)), encoding, starts)
 
     def line(self, n: int) -> str:
         """Line `n` (1-based), "" past the end."""
         return self.lines[n - 1] if 0 < n <= len(self.lines) else ""
+
+    def offset(self, line: int, column: int) -> int:
+        """The code-point offset into the text of 1-based (`line`, `column`)."""
+        if not self.starts:
+            return sum(len(x) + 1 for x in self.lines[:line - 1]) + column - 1
+        return self.starts[min(max(line, 1), len(self.starts)) - 1] + column - 1
 
     def position(self, line: int, column: int) -> tuple[int, int]:
         """(0-based line, client character)."""

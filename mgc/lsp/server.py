@@ -5,8 +5,10 @@ by `mgc.lsp.incremental`, which re-parses only the declarations that changed), p
 version after open and after each change (debounced: `DEBOUNCE_SECONDS`), cleared on close. When the file
 checks and has `check` claims and no change came for `CLAIM_DELAY_SECONDS`, the claims are verified with small
 bounds (`CLAIM_BOUNDS`) and the failing ones are added at the claim. Requests — hover, definition,
-references, prepareRename/rename, completion, document symbols, semantic tokens, folding ranges, formatting
-(`dsl.frontend.fmt`, refused when the file does not parse) — are answered from the file's `Index`. Positions: the
+references, prepareRename/rename (a refusal says why: a keyword, an existing name, not a name), code actions
+(quick fixes replacing a misspelled name by each did-you-mean suggestion of its diagnostic), completion,
+document symbols, semantic tokens, folding ranges, formatting (`dsl.frontend.fmt`, refused when the file does
+not parse) — are answered from the file's `Index`. Lines end at ``\\r\\n``, ``\\r`` or ``\\n``. Positions: the
 project counts code points; `mgc.lsp.positions` converts to the negotiated encoding (UTF-16 unless the client
 offers UTF-8 or UTF-32).
 """
@@ -26,9 +28,9 @@ from pygls.exceptions import JsonRpcInvalidParams
 from pygls.lsp.server import LanguageServer
 from pygls.uris import to_fs_path
 
-from dsl.frontend import ClaimNode, Module
+from dsl.frontend import BUILTIN_CONSTANTS, ClaimNode, Module, normalize_line_ends
 from dsl.core import Domain
-from dsl.core import Diagnostic, MgError, Severity, Span
+from dsl.core import Diagnostic, MgError, Severity, Span, error, suggestions
 from dsl.core import DECLARATION_KEYWORDS
 
 from mgc.lsp import describe
@@ -87,9 +89,17 @@ class Document:
     analysis: Analysis | None = None
 
     def analyse(self, text: str, path: str, version: int | None) -> Analysis:
-        """Check `text` (only the declarations that changed since the last call are parsed again)."""
-        with self.lock:
-            module, domain, diagnostics = check_incremental(text, path, self.cache)
+        """Check `text` (only the declarations that changed since the last call are parsed again; lone carriage
+        returns end lines). An unexpected failure of the checker is one diagnostic at 1:1, never silence."""
+        text = normalize_line_ends(text)
+        try:
+            with self.lock:
+                module, domain, diagnostics = check_incremental(text, path, self.cache)
+        except Exception as exc:  # noqa: BLE001 - the editor must still show something
+            self.cache = ParseCache()
+            problem = error("E012", f"internal error while checking: {type(exc).__name__} (a bug; please report "
+                                    "it with the file)", Span.unknown(path))
+            return Analysis(text, path, version, Module(path, ()), None, [problem])
         return Analysis(text, path, version, module, domain, diagnostics)
 
 
@@ -111,6 +121,26 @@ def verify_claims(domain: Domain, base_dir: str | None) -> tuple[list[Diagnostic
             counter = f" (counterexample: {' '.join(r.counterexample)})" if r.counterexample else ""
             out.append(Diagnostic(Severity.ERROR, r.rule, f"claim fails: {r.message}{counter}", r.span))
     return out, [(r.span, r.status.value, r.message) for r in report.results]
+
+
+_WORD = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+
+
+def _not_renamable(a: Analysis, line: int, column: int) -> str:
+    """Why nothing at (`line`, `column`) can be renamed."""
+    here = Lines.of(a.text, "utf-32").line(line)
+    name = next((m.group(0) for m in _WORD.finditer(here) if m.start() < column <= m.end() + 1), None)
+    before = re.sub(r'"(?:[^"\\]|\\.)*"', "", here[:column])  # strings hide their '#'
+    if "#" in before:
+        return "cannot rename inside a comment"
+    if name in _RESERVED:
+        return f"cannot rename {name!r}: it is a declaration keyword of the language"
+    if name in BUILTIN_CONSTANTS:
+        return f"cannot rename {name!r}: it is a built-in constant of λ-terms (docs/language.md)"
+    if name:
+        return (f"cannot rename {name!r}: it is not a name this file declares (a word of the syntax, or in a "
+                "declaration that does not parse)")
+    return "nothing to rename here: put the cursor on a name the file declares"
 
 
 def _claim_hover(a: Analysis, span: Span) -> str:
@@ -153,7 +183,7 @@ class MgServer(LanguageServer):
         doc = self.workspace.get_text_document(uri)
         state = self.documents.setdefault(uri, Document())
         a = state.analysis
-        if a is None or a.text != doc.source:
+        if a is None or a.text != normalize_line_ends(doc.source):
             a = state.analyse(doc.source, _path(uri), doc.version)
             state.analysis = a
         return a, Lines.of(a.text, _encoding(self))
@@ -200,8 +230,9 @@ class MgServer(LanguageServer):
 
     def publish(self, uri: str, a: Analysis) -> None:
         lines = Lines.of(a.text, _encoding(self))
-        diagnostics = [lsp.Diagnostic(range=_range(lines, d.span), message=d.message, severity=_SEVERITY[d.severity],
-                                      code=d.code, source="mgc") for d in a.diagnostics + a.claims]
+        diagnostics = [lsp.Diagnostic(range=_range(lines, d.span), message="\n".join((d.message, *d.notes)),
+                                      severity=_SEVERITY[d.severity], code=d.code, source="mgc")
+                       for d in a.diagnostics + a.claims]
         self.text_document_publish_diagnostics(lsp.PublishDiagnosticsParams(uri, diagnostics, a.version))
 
     def clear(self, uri: str) -> None:
@@ -279,28 +310,58 @@ def make_server() -> MgServer:
 
     @server.feature(lsp.TEXT_DOCUMENT_PREPARE_RENAME)
     def prepare_rename(ls: MgServer, params: lsp.PrepareRenameParams):
-        _, lines, _, _, occ = locate(ls, params.text_document.uri, params.position)
+        a, lines, line, column, occ = locate(ls, params.text_document.uri, params.position)
         if occ is None:
-            return None
+            raise JsonRpcInvalidParams(_not_renamable(a, line, column))
         return lsp.PrepareRenamePlaceholder(_range(lines, occ.span), occ.name)
 
     @server.feature(lsp.TEXT_DOCUMENT_RENAME)
     def rename(ls: MgServer, params: lsp.RenameParams) -> lsp.WorkspaceEdit | None:
-        a, lines, _, _, occ = locate(ls, params.text_document.uri, params.position)
+        a, lines, line, column, occ = locate(ls, params.text_document.uri, params.position)
         if occ is None:
-            return None
+            raise JsonRpcInvalidParams(_not_renamable(a, line, column))
         new = params.new_name
-        if not _IDENT.match(new) or new in _RESERVED:
-            raise JsonRpcInvalidParams(f"{new!r} is not a name (letters, digits, '_'; not a declaration keyword)")
+        if new in _RESERVED:
+            raise JsonRpcInvalidParams(f"cannot rename {occ.name!r} to {new!r}: {new!r} is a declaration keyword")
+        if not _IDENT.match(new):
+            raise JsonRpcInvalidParams(f"cannot rename {occ.name!r} to {new!r}: a name is a letter or '_' followed "
+                                       "by letters, digits and '_'")
         if occ.kind != "variable" and new != occ.name and new in a.index.declared(occ.kind, occ.scope):
-            raise JsonRpcInvalidParams(f"{new!r} is already declared; renaming {occ.name!r} would merge them")
+            raise JsonRpcInvalidParams(f"cannot rename {occ.name!r} to {new!r}: {new!r} is already declared "
+                                       f"(a {occ.kind}); renaming would merge the two")
         edits = [lsp.TextEdit(_range(lines, o.span), new) for o in a.index.same(occ)]
         return lsp.WorkspaceEdit(changes={params.text_document.uri: edits})
+
+    @server.feature(lsp.TEXT_DOCUMENT_CODE_ACTION,
+                    lsp.CodeActionOptions(code_action_kinds=[lsp.CodeActionKind.QuickFix]))
+    def code_action(ls: MgServer, params: lsp.CodeActionParams) -> list[lsp.CodeAction]:
+        """Quick fixes: replace a misspelled name by each name its did-you-mean note suggests."""
+        a, lines = ls.current(params.text_document.uri)
+        want = params.range
+        actions = []
+        for d in a.diagnostics:
+            names = [n for note in d.notes for n in suggestions(note)]
+            if not names:
+                continue
+            r = _range(lines, d.span)
+            if (r.end.line, r.end.character) < (want.start.line, want.start.character) or \
+                    (r.start.line, r.start.character) > (want.end.line, want.end.character):
+                continue
+            wrong = lines.line(d.span.line)[d.span.column - 1:d.span.end_column - 1] \
+                if d.span.line == d.span.end_line else ""
+            published = lsp.Diagnostic(range=r, message="\n".join((d.message, *d.notes)),
+                                       severity=_SEVERITY[d.severity], code=d.code, source="mgc")
+            for i, name in enumerate(names):
+                actions.append(lsp.CodeAction(
+                    title=f"Replace '{wrong}' with '{name}'" if wrong else f"Replace with '{name}'",
+                    kind=lsp.CodeActionKind.QuickFix, diagnostics=[published], is_preferred=i == 0,
+                    edit=lsp.WorkspaceEdit(changes={params.text_document.uri: [lsp.TextEdit(r, name)]})))
+        return actions
 
     @server.feature(lsp.TEXT_DOCUMENT_COMPLETION, lsp.CompletionOptions(trigger_characters=[":", "(", "<", " "]))
     def completion(ls: MgServer, params: lsp.CompletionParams) -> lsp.CompletionList:
         a, lines, line, column, _ = locate(ls, params.text_document.uri, params.position)
-        offset = sum(len(x) + 1 for x in lines.lines[:line - 1]) + column - 1
+        offset = lines.offset(line, column)
         items = [lsp.CompletionItem(c.label, kind=_COMPLETION_KIND.get(c.kind), detail=c.detail or c.kind)
                  for c in complete(a.text, offset, a.index)]
         return lsp.CompletionList(is_incomplete=False, items=items)
