@@ -11,7 +11,7 @@ import pytest_lsp
 from lsprotocol import types as lsp
 from pytest_lsp import ClientServerConfig, LanguageClient, client_capabilities
 
-from tests.test_lsp_server import apply, at, diagnostics, open_doc
+from test_lsp_server import apply, at, diagnostics, open_doc
 
 pytestmark = pytest.mark.asyncio(loop_scope="module")
 
