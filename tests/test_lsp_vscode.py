@@ -88,3 +88,38 @@ def test_textmate_syntax_tests_pass():
                          timeout=120)
     assert run.returncode == 0, run.stdout + run.stderr
     assert "constructs.mg run successfuly" in run.stdout or "successful" in run.stdout
+
+
+def packaged_files() -> list[str]:
+    """The files `vsce package` would ship: everything but node_modules (its production dependencies are
+    bundled by vsce itself) less the patterns of .vscodeignore."""
+    import fnmatch
+
+    ignore = [line.strip() for line in (VSCODE / ".vscodeignore").read_text("utf-8").splitlines()
+              if line.strip() and not line.startswith("#")]
+    out = []
+    for path in sorted(VSCODE.rglob("*")):
+        rel = path.relative_to(VSCODE).as_posix()
+        if path.is_dir() or rel.startswith("node_modules/") or rel == ".vscodeignore":
+            continue
+        if any(fnmatch.fnmatch(rel, pat) or fnmatch.fnmatch(rel, pat.replace("**/", "")) for pat in ignore):
+            continue
+        out.append(rel)
+    return out
+
+
+def test_the_package_ships_a_license_and_not_its_tests():
+    files = packaged_files()
+    assert "LICENSE" in files and "BSD 3-Clause" in (VSCODE / "LICENSE").read_text("utf-8")
+    assert load("package.json")["license"] == "BSD-3-Clause"
+    assert {"package.json", "extension.js", "language-configuration.json", "syntaxes/mg.tmLanguage.json"} <= set(files)
+    assert not [f for f in files if f.startswith("tests/")] and ".npmrc" not in files
+
+
+def test_eps_is_the_empty_word_in_a_regex_and_a_name_elsewhere():
+    grammar = load("syntaxes/mg.tmLanguage.json")
+    regex = grammar["repository"]["regex-clause"]
+    assert re.match(regex["begin"], "regex")
+    empty = next(p for p in regex["patterns"] if p.get("name") == "constant.language.empty.mg")
+    assert re.search(empty["match"], '("a" | b)* eps') and re.search(empty["match"], "∅")
+    assert not any(re.search(p.get("match", "^$"), "eps") for p in grammar["repository"]["constant"]["patterns"])

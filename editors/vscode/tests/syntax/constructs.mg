@@ -107,6 +107,7 @@ grammar trapezoid
 #                                                           ^^ entity.name.tag.nonterminal.mg
   <move(x)> -> <T1> [|x - x_r| < eps] | done ;
 #  ^^^^ entity.name.tag.nonterminal.mg
+#                                ^^^ variable.other.mg
 #                                       ^^^^ variable.other.mg
 check fig8 within spec
 # <----- keyword.declaration.mg
