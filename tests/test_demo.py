@@ -143,7 +143,12 @@ def test_demo_report_page_has_every_section_and_is_self_contained(demo):
     assert html.count("data:image/png;base64,") == 2  # trajectory and assembly plots embedded
     assert "<svg" in html and "S/NP" in html and "I have done: pick up the block." in html
     assert "grammar.ll1" in html and "11 states, 12 transitions" in html
-    assert not re.search(r'(src|href)="(?!data:)[^"#]', html)  # nothing loaded from elsewhere
+    assert not re.search(r'src="(?!data:)', html)  # nothing loaded from elsewhere
+    links = re.findall(r'href="([^"]+)"', html)
+    # every file the demo wrote is linked, relative to the page, and exists; no absolute path is shown
+    assert {"summary.json", "assembly/dfa.svg", "assembly/verify-learned.html", "assembly/learned.mg"} <= set(links)
+    assert all(not link.startswith(("/", "file:", "http")) and (demo[3] / link).is_file() for link in links)
+    assert str(demo[3]) not in html and str(grammars.path()) not in html
 
 
 def test_demo_broken_grammar_directory_fails_stage_grammars(tmp_path):

@@ -134,7 +134,7 @@ def stage_learning(ctx: DemoContext) -> dict:
 def _report_row(name: str, report) -> dict:
     return {"file": report.source, "ok": report.ok, "summary": report.summary(),
             "results": [{"rule": r.rule, "subject": r.subject, "origin": r.origin, "status": r.status.value,
-                         "message": r.message} for r in report.results]}
+                         "verdict": report.verdict(r), "message": r.message} for r in report.ordered()]}
 
 
 def stage_verification(ctx: DemoContext) -> dict:

@@ -4,17 +4,20 @@ Sections (each an ``<section id=…>``): ``summary`` (every stage with its statu
 derivation, λ-term and task network), ``plan`` (the decomposition tree), ``recognition`` (the recognizer's
 report after every executed action), ``trajectory`` (joints and TCP over time), ``vision`` (the strings
 read from the recordings), ``dfa`` (regex, NFA, the minimum DFA drawn and as a table), ``verification``
-(every property of both files), ``assembly`` (the reenacted assembly from above). A section whose stage did
-not run says so and why.
+(every property of both files), ``assembly`` (the reenacted assembly from above), ``files`` (a link to every
+file the demo wrote, by stage). A section whose stage did not run says so and why. Paths are shown and linked
+relative to the report's folder (the page and its files move together); a file outside it (a shipped
+grammar) is shown by its name.
 """
 from __future__ import annotations
 
 import base64
+import os
 from html import escape
 from pathlib import Path
 
 SECTIONS = ("summary", "derivation", "plan", "recognition", "trajectory", "vision", "dfa", "verification",
-            "assembly")
+            "assembly", "files")
 """The ids of the page's sections, in order (tests check that each is there)."""
 
 STYLE = """
@@ -23,10 +26,46 @@ h1{font-size:1.6em;margin-bottom:.2em} h2{border-bottom:1px solid #ccc;padding-b
 table{border-collapse:collapse;margin:.5em 0} td,th{border:1px solid #ddd;padding:3px 8px;text-align:left;
 vertical-align:top} th{background:#f4f4f4} pre{background:#f7f7f7;padding:.6em;overflow-x:auto;font-size:12px}
 .ok{color:#107010;font-weight:600} .failed{color:#b00020;font-weight:600} .skipped{color:#886600;font-weight:600}
-.pass{color:#107010} .fail{color:#b00020} .error{color:#b00020} .muted{color:#777}
+.pass{color:#107010} .fail,.failure{color:#b00020} .error{color:#b00020} .warning{color:#886600}
+.muted{color:#777}
 img{max-width:100%;border:1px solid #eee} svg.dfa{max-width:100%;height:auto;font:10px sans-serif}
 svg.dfa text.state{font-size:11px;font-weight:600} ul.tree{margin:.2em 0} .sent{font-style:italic}
 """
+
+
+def _relative(path: str, out: Path | None) -> str | None:
+    """`path` relative to the report's folder `out` (POSIX), or None when it lies outside."""
+    if out is None:
+        return None
+    try:
+        p, base = Path(path).resolve(), out.resolve()
+        return p.relative_to(base).as_posix() if p.is_relative_to(base) else None
+    except (OSError, ValueError):
+        return None
+
+
+def _shown(path: str, out: Path | None) -> str:
+    """`path` as the page shows it: relative to the report's folder, or its name when it lies outside."""
+    return _relative(path, out) or Path(path).name
+
+
+def _link(path: str, out: Path | None) -> str:
+    """A relative link to a file inside the report's folder; the name of one outside it."""
+    rel = _relative(path, out)
+    return f'<a href="{escape(rel)}">{escape(rel)}</a>' if rel else f"<code>{escape(Path(path).name)}</code>"
+
+
+def _files(summary: dict, out: Path | None) -> str:
+    rows = []
+    for stage in summary["stages"]:
+        files = stage.get("files")
+        for key, value in (files.items() if isinstance(files, dict) else ()):
+            for path in (value if isinstance(value, list) else [value]):
+                if isinstance(path, str):
+                    rows.append([escape(stage["name"]), escape(key), _link(path, out)])
+    for key, path in summary.get("files", {}).items():
+        rows.append(["report", escape(key), _link(path, out)])
+    return _table(["stage", "file", "path (relative to this page)"], rows) if rows else "<p>None.</p>"
 
 
 def _status(status: str) -> str:
@@ -85,14 +124,14 @@ def _summary(summary: dict) -> str:
             + _table(["part", "stage", "status", "time", "message"], rows))
 
 
-def _derivation(summary: dict, results: dict) -> str:
+def _derivation(summary: dict, results: dict, out: Path | None = None) -> str:
     stage = _stage(summary, "command")
     if "command" not in results:
         return _not_run(stage)
     doc = results["command"]["_document"]
     tasks = "; ".join(f"{t['id']}: {t['task']}({', '.join(t['args'])})" for t in doc["task_network"]["tasks"])
     order = ", ".join(f"{a} &lt; {b}" for a, b in doc["task_network"]["order"]) or "none"
-    return (f"<p>Command: <b>{escape(doc['command'])}</b> ({escape(doc['file'])}), "
+    return (f"<p>Command: <b>{escape(doc['command'])}</b> ({escape(_shown(doc['file'], out))}), "
             f"{doc['readings']} distinct reading(s).</p><pre>{escape(doc['derivation_text'])}</pre>"
             f"<p>λ-term: <code>{escape(doc['logical_form'])}</code></p>"
             f"<p>Task network: {escape(tasks)}; order: {order}</p>")
@@ -169,11 +208,12 @@ def _verification(summary: dict, results: dict) -> str:
     parts = []
     for name, rows in data["_rows"].items():
         s = rows["summary"]
-        parts.append(f"<h3>{escape(Path(rows['file']).name)} — {s['pass']} pass, {s['fail']} fail, "
-                     f"{s['error']} undecided, {s['skipped']} skipped</h3>")
-        parts.append(_table(["property", "subject", "origin", "status", "message"],
+        parts.append(f"<h3>{escape(Path(rows['file']).name)} — {'OK' if rows['ok'] else 'FAILED'}: {s['pass']} "
+                     f"pass, {s['fail']} fail, {s['error']} undecided, {s['skipped']} skipped</h3>")
+        parts.append(_table(["property", "subject", "origin", "verdict", "message"],
                             [[escape(r["rule"]), escape(r["subject"]), escape(r["origin"]),
-                              f"<span class='{escape(r['status'])}'>{escape(r['status'])}</span>",
+                              f"<span class='{escape(r.get('verdict', r['status']))}'>"
+                              f"{escape(r.get('verdict', r['status']))}</span>",
                               escape(r["message"])] for r in rows["results"]]))
     if data.get("learned_equals_fig8") is not None:
         parts.append(f"<p>The learned automaton accepts exactly Fig. 8's language: "
@@ -199,12 +239,14 @@ def _assembly(summary: dict, results: dict) -> str:
 
 def render_page(summary: dict, results: dict) -> str:
     """The whole page from the demo's summary and the stages' results (`mgc.demo.DemoContext.results`)."""
+    out = Path(summary["files"]["report"]).parent if summary.get("files", {}).get("report") else None
     titles = {"summary": "Summary", "derivation": "1. The operator's command: CCG derivation and λ-term",
               "plan": "2. The HTN plan", "recognition": "3. Execution and the recognizer's running report",
               "trajectory": "4. Trajectory of the arm", "vision": "5. Demonstrations read from RGBD recordings",
               "dfa": "6. The learned task automaton", "verification": "7. Verification",
-              "assembly": "8. The arm reenacts the assembly"}
-    render = {"summary": lambda: _summary(summary), "derivation": lambda: _derivation(summary, results),
+              "assembly": "8. The arm reenacts the assembly", "files": "Files"}
+    render = {"summary": lambda: _summary(summary), "derivation": lambda: _derivation(summary, results, out),
+              "files": lambda: _files(summary, out),
               "plan": lambda: _plan(summary, results), "recognition": lambda: _recognition(summary, results),
               "trajectory": lambda: _trajectory(summary, results), "vision": lambda: _vision(summary, results),
               "dfa": lambda: _dfa(summary, results), "verification": lambda: _verification(summary, results),
