@@ -15,7 +15,7 @@ import pytest
 import grammars
 from mgc.cli import main
 from mgc.report.html import SECTIONS
-from verify.drawing import layers, to_svg
+from dsl.core.drawing import automaton_drawing as to_svg, layers
 
 STAGES = ["grammars", "command", "plan", "execution", "recordings", "vision", "learning", "verification",
           "reenactment"]

@@ -1,4 +1,4 @@
-"""verify.drawing: every report has a picture of its automata, with or without Graphviz (a stand-in `dot` made
+"""dsl.core.drawing and verify.drawing: every report has a picture of its automata, with or without Graphviz (a stand-in `dot` made
 here plays the installed one), and the built-in drawing's labels never overlap one another or a state."""
 from __future__ import annotations
 
@@ -12,7 +12,8 @@ from hypothesis import strategies as st
 import grammars
 from dsl.automata import from_strings
 from dsl.learn import read_demonstrations
-from verify import automaton_svg, draw_svg, drawing_layout
+from dsl.core import automaton_drawing as draw_svg, automaton_layout as drawing_layout
+from verify import automaton_svg
 
 
 def _no_overlaps(lay) -> None:

@@ -8,7 +8,7 @@ built-in properties), and renderers of a `Report`: ``render(report, fmt)`` with 
 Public names:
 
 - `Artefact`: Something the report shows beside the results
-- `automaton_svg`: An automaton as SVG: Graphviz's drawing when available, else the built-in layered one
+- `automaton_svg`: An automaton as SVG: Graphviz's drawing when available, else `dsl.core.automaton_drawing`
 - `DEFAULT_PROVIDERS`: The providers `verify.run` consults, in order (the first that accepts a claim evaluates it)
 - `FORMATS`: the report formats: text, json, sarif, html
 - `PropertyProvider`: One family of properties
@@ -17,21 +17,19 @@ Public names:
 - `Rule`: A property the verifier knows, e.g
 - `Status`: a result's status: pass, fail, error, skipped
 - `VerifyOptions`: Bounds and switches of a run
-- `draw_svg`: The built-in layered drawing of an automaton as SVG (no Graphviz needed; labels never overlap)
-- `drawing_layout`: Where the built-in drawing puts states and labels (for tests and other renderers)
 - `render`: The report in format `fmt` (one of `FORMATS`)
 - `run`: Evaluate every claim of `domain` (in source order) and, unless ``options.builtins`` is False, every provider's built-in properties
 """
 from __future__ import annotations
 
 from .context import VerifyOptions
-from .drawing import automaton_svg, layout as drawing_layout, to_svg as draw_svg
+from .drawing import automaton_svg
 from .providers import DEFAULT_PROVIDERS, PropertyProvider
 from .render import FORMATS, render
 from .result import Artefact, Report, Result, Rule, Status
 from .run import run
 
 __all__ = [
-    "Artefact", "automaton_svg", "DEFAULT_PROVIDERS", "draw_svg", "drawing_layout", "FORMATS", "PropertyProvider", "render", "Report", "Result",
+    "Artefact", "automaton_svg", "DEFAULT_PROVIDERS", "FORMATS", "PropertyProvider", "render", "Report", "Result",
     "Rule", "run", "Status", "VerifyOptions",
 ]

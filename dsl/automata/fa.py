@@ -16,6 +16,8 @@ from typing import Iterable, Iterator, Sequence
 
 import numpy as np
 
+from dsl.core import automaton_drawing
+
 Word = tuple[str, ...]
 """A word (string of the language): a tuple of symbols."""
 
@@ -29,6 +31,10 @@ def _frozen(array: np.ndarray, dtype) -> np.ndarray:
         out = out.copy()
     out.flags.writeable = False
     return out
+
+
+SVG_STATES = 60
+"""Largest automaton a notebook draws (past it the drawing is no easier to read than the transition table)."""
 
 
 @dataclass(frozen=True)
@@ -63,6 +69,17 @@ class Nfa:
         for src, sym, dst in self.transitions:
             table[src].setdefault(sym, []).append(dst)
         return tuple({k: tuple(v) for k, v in row.items()} for row in table)
+
+    def __repr__(self) -> str:
+        return (f"Nfa(states={self.n_states}, transitions={self.n_transitions}, starts={len(self.starts)}, "
+                f"accepting={len(self.accepting)}, alphabet={len(self.alphabet)})")
+
+    def _repr_svg_(self) -> str | None:
+        """The notebook display: the automaton drawn (ε-moves labelled ε), up to `SVG_STATES` states."""
+        if self.n_states > SVG_STATES or not self.starts:
+            return None
+        edges = [(s, "ε" if sym is None else sym, d) for s, sym, d in self.transitions]
+        return automaton_drawing(self.n_states, min(self.starts), self.accepting, edges)
 
     def to_json(self) -> dict:
         return {
@@ -210,6 +227,12 @@ class Dfa:
     def __repr__(self) -> str:
         return (f"Dfa(states={self.n_states}, transitions={self.n_transitions}, "
                 f"accepting={len(self.accepting)}, alphabet={len(self.alphabet)})")
+
+    def _repr_svg_(self) -> str | None:
+        """The notebook display: the automaton drawn (`dsl.core.automaton_drawing`), up to `SVG_STATES`."""
+        if self.n_states > SVG_STATES:
+            return None
+        return automaton_drawing(self.n_states, self.start, self.accepting, self.edges())
 
 
 def epsilon_closure(nfa: Nfa, states: Iterable[int]) -> frozenset[int]:

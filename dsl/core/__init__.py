@@ -16,6 +16,8 @@ Public names:
 - `Assign`: a semantic rule's assignment ``target = expr``
 - `Atom`: a literal ``[not] p(a1, …)``
 - `Atomic`: an atomic CCG category, with optional features
+- `automaton_drawing`: An automaton as a standalone SVG element, drawn in layers without Graphviz
+- `automaton_layout`: Where `automaton_drawing` puts states and labels (no two labels overlap)
 - `atomic_open`: A binary file that appears at `path` only when the ``with`` body finishes without an exception
 - `atomic_write`: Write `data` (text is UTF-8) to `path` atomically (the one output policy: links followed, non-regular targets refused, OS errors as E011)
 - `AutomatonDecl`: An automaton over opaque symbols, given as inline strings, a file of demonstrations, or a regex
@@ -83,6 +85,7 @@ from __future__ import annotations
 
 from .category import Atomic, Category, Functor, SetFunctor
 from .codes import CODES, MAX_DIAGNOSTICS
+from .drawing import automaton_drawing, automaton_layout
 from .diagnostics import Diagnostic, error, LimitExceeded, MgError, Severity, Span, warning
 from .files import atomic_open, atomic_write, ensure_folder, os_error_text, output_error
 from .gcpause import cyclic_gc_paused
@@ -98,7 +101,8 @@ from .keywords import DECLARATION_KEYWORDS
 
 __all__ = [
     "CODES", "DECLARATION_KEYWORDS",
-    "Affordance", "App", "apply", "Assign", "Atom", "Atomic", "atomic_open", "atomic_write",
+    "Affordance", "App", "apply", "Assign", "Atom", "Atomic", "atomic_open", "atomic_write", "automaton_drawing",
+    "automaton_layout",
     "AutomatonDecl", "beta_normal", "BETA_STEP_LIMIT", "BinOp", "Call", "Category", "Claim", "Const",
     "Constraint", "cyclic_gc_paused", "Diagnostic", "did_you_mean", "Domain", "ensure_folder", "error", "Expr", "ForallEffect", "format_term",
     "fresh_name", "Functor", "GrammarDecl", "Guard", "Lam", "LexEntry", "LimitExceeded", "MAX_DIAGNOSTICS",

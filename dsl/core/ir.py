@@ -352,6 +352,10 @@ class Claim:
 _MISSING = object()
 
 
+REPR_NAMES = 12
+"""Names listed per kind in a domain's notebook display before ``… (N more)``."""
+
+
 @dataclass(frozen=True)
 class Domain:
     """Everything one `.mg` file declares, checked. Look-ups by name are cached properties."""
@@ -376,6 +380,42 @@ class Domain:
     span: Span = field(default=NO_SPAN, compare=False)
     network: TaskNetwork | None = None
     """The initial task network (``init tasks …``, HDDL's ``:htn``) planned when no task is given."""
+
+    def counts(self) -> dict[str, int]:
+        """How many of each kind of declaration the domain holds (its short description)."""
+        return {"types": len(self.types), "objects": len(self.objects), "predicates": len(self.predicates),
+                "operators": len(self.operators), "tasks": len(self.tasks), "methods": len(self.methods),
+                "lexicon": len(self.lexicon), "automata": len(self.automata), "grammars": len(self.grammars),
+                "claims": len(self.claims)}
+
+    def __repr__(self) -> str:
+        """A one-line summary (the dataclass's own repr of a real domain runs to tens of thousands of
+        characters).
+
+        >>> Domain("d", source="d.mg")
+        <Domain d (d.mg): nothing declared>
+        """
+        counts = ", ".join(f"{n} {k}" for k, n in self.counts().items() if n)
+        return f"<Domain {self.name} ({self.source}): {counts or 'nothing declared'}>"
+
+    def _repr_html_(self) -> str:
+        """The notebook display: what the domain declares, by kind, each list cut at `REPR_NAMES` names."""
+        from html import escape
+
+        def names(values) -> str:
+            shown = [str(getattr(v, "name", None) or getattr(v, "phrase", v)) for v in values]
+            more = len(shown) - REPR_NAMES
+            text = ", ".join(shown[:REPR_NAMES]) + (f", … ({more} more)" if more > 0 else "")
+            return escape(text) or "—"
+
+        rows = [("types", self.types), ("objects", self.objects), ("predicates", self.predicates),
+                ("operators", self.operators), ("tasks", self.tasks), ("methods", self.methods),
+                ("lexicon", self.lexicon), ("automata", self.automata), ("grammars", self.grammars),
+                ("claims", [f"{c.subject} {c.property}" for c in self.claims])]
+        body = "".join(f"<tr><th style='text-align:left'>{k}</th><td>{len(v)}</td><td>{names(v)}</td></tr>"
+                       for k, v in rows if v)
+        return (f"<div><b>domain {escape(self.name)}</b> <code>{escape(self.source)}</code>"
+                f"<table>{body}</table></div>")
 
     def memo(self, key: str, build: Callable[["Domain"], Any]) -> Any:
         """A value derived from this domain by `build`, computed on first use and kept on the (frozen) value the

@@ -151,6 +151,22 @@ class Plan:
     verified: bool = False
     nodes: int = 0
 
+    def __repr__(self) -> str:
+        """One line: the length, whether it is verified, and its first actions (a plan's tree is long)."""
+        shown = ", ".join(map(str, self.actions[:4])) + (", …" if len(self.actions) > 4 else "")
+        return f"<Plan: {len(self.actions)} actions{', verified' if self.verified else ''}: {shown or 'empty'}>"
+
+    def _repr_html_(self) -> str:
+        """The notebook display: the actions in order, and the decomposition tree's roots with their methods."""
+        from html import escape
+
+        steps = "".join(f"<li><code>{escape(str(a))}</code></li>" for a in self.actions[:200])
+        more = f"<p>… {len(self.actions) - 200} more</p>" if len(self.actions) > 200 else ""
+        roots = ", ".join(f"{escape(n.label)}: {escape(str(n.task))}" + (f" by {escape(n.method)}" if n.method else "")
+                          for n in self.tree)
+        return (f"<div><b>plan</b> of {len(self.actions)} actions"
+                f"{' (verified)' if self.verified else ''}<ol>{steps}</ol>{more}<p>{roots}</p></div>")
+
     def to_json(self) -> dict:
         return {"plan": [a.to_json() for a in self.actions],
                 "tree": [n.to_json() for n in self.tree],

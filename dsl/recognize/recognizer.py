@@ -203,6 +203,28 @@ class Report:
     approximate: bool
     sentences: tuple[str, ...] = field(default=())
 
+    def __repr__(self) -> str:
+        """One line: the observation, what is completed and the most probable pending goal."""
+        done = ", ".join(c.task for c in self.completed[:3]) + (", …" if len(self.completed) > 3 else "")
+        pending = f"; pending {self.pending[0].goal} ({self.pending[0].probability:.0%})" if self.pending else ""
+        more = f" and {len(self.pending) - 1} more" if len(self.pending) > 1 else ""
+        state = "rejected" if self.rejected else f"completed {done or 'nothing'}{pending}{more}"
+        return f"<Report {self.step}. {self.observed}: {state}>"
+
+    def _repr_html_(self) -> str:
+        """The notebook display: the sentences, then the completed and pending goals as tables."""
+        from html import escape
+
+        said = "".join(f"<p><i>{escape(t)}</i></p>" for t in self.sentences)
+        done = "".join(f"<tr><td>{escape(c.task)}</td><td>{c.probability:.0%}</td></tr>" for c in self.completed)
+        pending = "".join(f"<tr><td>{escape(p.goal)}</td><td>{p.probability:.0%}</td>"
+                          f"<td>{escape(', '.join(p.missing))}</td><td>{escape(', '.join(p.next))}</td></tr>"
+                          for p in self.pending)
+        return (f"<div><b>{self.step}. {escape(self.observed)}</b>{' (rejected)' if self.rejected else ''}{said}"
+                + (f"<table><tr><th>completed</th><th>P</th></tr>{done}</table>" if done else "")
+                + (f"<table><tr><th>pending</th><th>P</th><th>missing</th><th>next</th></tr>{pending}</table>"
+                   if pending else "") + "</div>")
+
     def to_json(self) -> dict:
         return {"step": self.step, "observed": self.observed, "rejected": self.rejected,
                 "completed": [c.to_json() for c in self.completed],
