@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 from mgc.output import emit_json
 from mgc.simulate import SimulateSettings, SimulationResult, simulate
@@ -31,6 +32,8 @@ def register(subparsers) -> None:
     p.add_argument("--out", metavar="DIR", help="write summary.json, trajectory.json, trace.json, assembly.png")
     p.add_argument("--trace", action="store_true", help="print the online parser's trace")
     p.add_argument("--format", choices=("text", "json"), default="text")
+    p.add_argument("--no-progress", action="store_true",
+                   help="no elapsed-time clock on stderr (there is none with --format json or off a terminal)")
     p.set_defaults(func=run)
 
 
@@ -38,8 +41,12 @@ def run(args: argparse.Namespace) -> int:
     if not args.rate > 0:
         print("mgc simulate: --rate must be positive", file=sys.stderr)
         return 2
-    result = simulate(args.file, args.string, automaton=args.automaton, grammar=args.grammar,
-                      supervisor=args.supervisor, settings=SimulateSettings(rate=args.rate), out=args.out)
+    from mgc.progress import Progress
+
+    progress = Progress(enabled=False if args.format == "json" or args.no_progress else None)
+    with progress.clock(f"reenacting {Path(args.file).name} at {args.rate:g} Hz"):
+        result = simulate(args.file, args.string, automaton=args.automaton, grammar=args.grammar,
+                          supervisor=args.supervisor, settings=SimulateSettings(rate=args.rate), out=args.out)
     if args.trace and args.format == "text":
         for entry in result.trace:
             print(entry)
