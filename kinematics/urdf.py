@@ -116,7 +116,9 @@ def _parse(path: Path, file: str):
         root = etree.fromstring(data, parser=etree.XMLParser(remove_comments=True))
     except etree.XMLSyntaxError as exc:
         line, column = (exc.position if exc.position else (exc.lineno or 1, 1))
+        at_start = (line or 1, max(1, column or 1)) == (1, 1)  # not XML at all: the file as a whole, no line shown
         raise MgError(error("E401", f"URDF is not well-formed XML: {exc.msg}",
+                            Span.unknown(file) if at_start else
                             _span(file, line=line or 1, column=max(1, column or 1)))) from None
     if root.tag != "robot":
         raise _fail(file, "E402", f"root element is <{root.tag}>, expected <robot>", root)

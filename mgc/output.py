@@ -74,6 +74,8 @@ def read_json(text: str, where: str) -> Any:
         with json_depth_allowed():
             return json.loads(text)
     except json.JSONDecodeError as exc:
+        if exc.pos == 0:  # not JSON at all: the file as a whole (its first line is not shown)
+            raise MgError(error("E304", f"not JSON: {exc.msg}", Span.unknown(where))) from None
         raise MgError(error("E304", f"not JSON: {exc.msg}", Span(where, exc.lineno, exc.colno, exc.lineno,
                                                                   exc.colno + 1))) from None
     except RecursionError:

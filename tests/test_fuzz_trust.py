@@ -297,3 +297,19 @@ def test_verify_names_its_own_state_limit(tmp_path):
     path.write_text('domain d\nautomaton a regex ("a"|"b")* "a" ("a"|"b") ("a"|"b") ("a"|"b") ("a"|"b")\n', "utf-8")
     code, out, _ = _cli(["verify", str(path), "--max-states", "8"])
     assert "raise the limit with mgc verify --max-states N" in out and "mgc learn" not in out
+
+
+def test_a_scene_naming_a_file_that_is_no_urdf_shows_none_of_its_lines(tmp_path):
+    """A scene whose robot is some other file (/etc/passwd in the report; a stand-in here): one whole-file
+    diagnostic, and not a line of that file on the screen."""
+    secret = tmp_path / "passwd"
+    secret.write_text("root:x:0:0:root:/root:/bin/bash\n", "utf-8")
+    scene = json.loads(grammars.path("scenes", "put_on_table.json").read_text("utf-8"))
+    scene["robot"] = str(secret)
+    (tmp_path / "scene.json").write_text(json.dumps(scene), "utf-8")
+    code, _, err = _cli(["run", str(grammars.path("put_on_table.mg")), "--task", "put_on(block1, table1)",
+                         "--scene", str(tmp_path / "scene.json"), "--no-progress"])
+    assert code == 1 and f"{secret}:1:1: error[E401]" in err and "root:x" not in err
+    (tmp_path / "plan.json").write_text("root:x:0:0\n", "utf-8")
+    code, _, err = _cli(["plan", "--check", str(tmp_path / "plan.json"), str(grammars.path("pick_up.mg"))])
+    assert code == 1 and "E304" in err and "root:x" not in err
