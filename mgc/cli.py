@@ -115,11 +115,10 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
-    fmt = getattr(args, "format", "text")
     try:
         return int(args.func(args) or 0)
     except MgError as exc:
-        _report(_located(exc), fmt)
+        _report(_located(exc), _format(args))
         return 1
     except KeyboardInterrupt:
         print("mgc: interrupted", file=sys.stderr)
@@ -130,8 +129,13 @@ def main(argv: list[str] | None = None) -> int:
     except Exception as exc:  # noqa: BLE001 - the last line of defence: no traceback reaches the user
         if os.environ.get("MGC_TRACEBACK"):
             traceback.print_exc()
-        _report([_internal(exc)], fmt)
+        _report([_internal(exc)], _format(args))
         return 1
+
+
+def _format(args: argparse.Namespace) -> str:
+    """The output format of the command, read after it ran (a command may settle it itself: `mgc vision`)."""
+    return "json" if getattr(args, "format", None) == "json" else "text"
 
 
 def _located(exc: MgError) -> list[Diagnostic]:
@@ -145,7 +149,7 @@ def _located(exc: MgError) -> list[Diagnostic]:
 
 def _report(diagnostics, fmt: str) -> None:
     try:
-        print_diagnostics(diagnostics, fmt=fmt if fmt == "json" else "text")
+        print_diagnostics(diagnostics, fmt=fmt)
     except BrokenPipeError:
         _quiet_stdout()
 

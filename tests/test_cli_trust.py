@@ -8,6 +8,7 @@ import errno
 import json
 import os
 import re
+from pathlib import Path
 
 import pytest
 
@@ -16,6 +17,7 @@ from mgc.cli import main
 
 PICK_UP = str(grammars.path("pick_up.mg"))
 ASSEMBLY = str(grammars.path("assembly.mg"))
+HDDL = Path(__file__).parent / "fixtures" / "hddl"
 LOCATED = re.compile(r"^\S.*:\d+:\d+: error\[E\d{3}\]: .+$", re.M)
 
 
@@ -28,7 +30,8 @@ def writers(out: str) -> list[list[str]]:
             ["learn", demos, "-o", out],
             ["learn", demos, "--dot", out],
             ["plan", PICK_UP, "--task", "pick_up(block1)", "-o", out],
-            ["export-hddl", PICK_UP, "--problem", out]]
+            ["export-hddl", PICK_UP, "--problem", out],
+            ["import-hddl", str(HDDL / "lights-domain.hddl"), str(HDDL / "lights-problem.hddl"), "-o", out]]
 
 
 def _run(capsys, argv):

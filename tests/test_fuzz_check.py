@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 
 import dsl
 import grammars
+from dsl.frontend import normalize_line_ends
 from dsl.frontend.parser import DECLARATION_KEYWORDS, split_declarations
 from mgc.cli import main
 
@@ -57,7 +58,7 @@ def _check_locations(data: bytes) -> None:
     errors = [d for d in found if d.severity.value == "error"]
     assert (domain is None) == bool(errors)
     try:
-        lines = data.decode("utf-8-sig").split("\n")
+        lines = normalize_line_ends(data.decode("utf-8-sig")).split("\n")  # a lone CR ends a line too
     except UnicodeDecodeError:
         assert [d.code for d in found] == ["E006"]
         return

@@ -171,5 +171,6 @@ def test_verify_claim_collision_free_through_the_cli(tmp_path, capsys):
     claim = by[("one collision_free 1", "claim")]
     assert claim["status"] == "pass" and claim["details"]["placements"] == 2 and claim["details"]["paths"] == 12
     assert by[("words collision_free", "claim")]["status"] == "error"      # not an assembly automaton
-    assert by[("one collision_free", "builtin")]["status"] == "pass"
+    assert ("one collision_free", "builtin") not in by  # the claim asks for it: the built-in is superseded
+    assert by[("one reachable", "builtin")]["status"] == "pass"
     assert code == 1                                                         # the undecidable claim fails the run

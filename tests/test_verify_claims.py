@@ -169,16 +169,16 @@ def test_without_the_arm_and_kit_the_placement_properties_are_not_evaluated():
     domain = dsl.load(str(FIXTURES / "reach_pentagon_fail.mg"))
     report = verify.run(domain)
     placements = [r for r in report.results if r.rule.startswith("assembly.")]
+    # the claim `shape collision_free` supersedes the built-in of the same rule (verify.run)
     assert {(r.rule, r.origin) for r in placements} == {("assembly.collision_free", "claim"),
-                                                        ("assembly.reachable", "builtin"),
-                                                        ("assembly.collision_free", "builtin")}
+                                                        ("assembly.reachable", "builtin")}
     for r in placements:
         assert r.status is Status.SKIPPED and r.message.startswith(PLACEMENTS_UNAVAILABLE), r
         assert "VerifyOptions(robot=…, kit=…)" in r.message
     assert report.exit_code == 0                               # not evaluated is neither a pass nor a failure
     assert verify.run(domain, VerifyOptions(strict=True)).exit_code == 1
     with_them = verify.run(domain, VerifyOptions(robot=shipped.robot(), kit=shipped.kit()))
-    assert {r.status for r in with_them.results if r.rule.startswith("assembly.")} == {Status.FAIL, Status.SKIPPED}
+    assert {r.status for r in with_them.results if r.rule.startswith("assembly.")} == {Status.FAIL}
     assert all(not r.message.startswith(PLACEMENTS_UNAVAILABLE) for r in with_them.results)
 
 

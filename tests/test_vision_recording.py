@@ -131,7 +131,7 @@ def test_cli_unwritable_output_is_a_diagnostic(tmp_path, capsys):
     blocker.write_text("", encoding="utf-8")
     assert main(["vision", "synth", str(seq), "-o", str(blocker / "rec.npz"), "--format", "json"]) == 1
     d = json.loads(capsys.readouterr().out)["diagnostics"][0]
-    assert d["code"] == "E816" and d["file"] == str(blocker / "rec.npz")
+    assert d["code"] == "E011" and d["file"] == str(blocker / "rec.npz")  # the one writer's code for outputs
 
 
 def _with_header(tmp_path, name, **changes):

@@ -209,7 +209,8 @@ def final_state(domain: Domain, actions) -> object:
 def plan_trace(domain: Domain, actions) -> list[dict]:
     """The plan replayed from ``init``: each action with the facts it adds and deletes (the states a
     counterexample goes through, for the reports)."""
-    _, _, apply_action, State = _planner()
+    from dsl.htn import State, apply_action
+
     state = State.from_atoms((a.predicate, a.args) for a in domain.init)
     out = []
     for act in actions:
@@ -367,7 +368,8 @@ def _decomposed_inside(ctx: Context, task: str, span: Span, claim: Claim | None)
     some plan of a task that uses `task` (nearest users first, at most ``max_plans`` plans in all) decomposes
     it; an error result when a limit cut that search short; None when no such plan exists."""
     d = ctx.domain
-    enumerate_plans, task_network, _, _ = _planner()
+    from dsl.htn import enumerate_plans, task_network
+
     users = _users(d)
     seen, level, budget, cut = {task}, sorted(users.get(task, ())), ctx.options.max_plans, False
     while level and budget > 0:
