@@ -83,3 +83,16 @@ def test_an_undecided_builtin_is_a_warning_never_a_failure(monkeypatch, capsys):
     assert code == 0 and "WARN " in text and "FAIL " not in text and text.rstrip().endswith("OK (2 warnings)")
     assert main(["verify", str(grammars.path("pick_up.mg")), "--strict"]) == 1
     assert capsys.readouterr().out.rstrip().endswith("FAILED (2 failures)")
+
+
+def test_html_counterexamples_show_the_states_they_go_through(tmp_path, capsys):
+    out = tmp_path / "report.html"
+    main(["verify", "tests/fixtures/verify/automata_fail.mg", "--format", "html", "-o", str(out)])
+    capsys.readouterr()
+    page = out.read_text("utf-8")
+    assert "state 0 (start of the minimum DFA of fig8)" in page and "rejected here" in page
+    out = tmp_path / "htn.html"
+    main(["verify", FAIL, "--format", "html", "-o", str(out)])
+    capsys.readouterr()
+    page = out.read_text("utf-8")
+    assert '<ol class="run">' in page and "+near(" in page  # a plan's actions with the facts they add

@@ -19,7 +19,7 @@ _CSS = """
 body{font-family:system-ui,sans-serif;margin:2em;max-width:70em;color:#222}
 table{border-collapse:collapse;margin:.5em 0 1em;max-width:100%}
 td,th{border:1px solid #bbb;padding:.2em .5em;text-align:left;vertical-align:top;overflow-wrap:anywhere}
-th{background:#eee}.pass{color:#175c17}.failure{color:#a11;font-weight:bold}.warning{color:#a60}
+th{background:#eee;white-space:nowrap}.pass{color:#175c17}.failure{color:#a11;font-weight:bold}.warning{color:#a60}
 code,pre{font-family:ui-monospace,monospace}
 pre{background:#f6f6f6;padding:.5em;white-space:pre-wrap;overflow-wrap:anywhere;max-height:20em;overflow:auto}
 .svg{overflow-x:auto}.svg svg{max-width:100%;height:auto}
@@ -37,12 +37,12 @@ def _table(head: list[str], rows: list[list[str]]) -> str:
     return "\n".join(out)
 
 
-def _dfa_run(dfa: dict, word: tuple[str, ...]) -> str:
+def _dfa_run(dfa: dict, word: tuple[str, ...], name: str) -> str:
     """The run of the minimum DFA on `word`: each state with the symbol read, and where it is stuck or ends."""
     table: dict[tuple[int, str], int] = {(s, sym): t for s, sym, t in dfa.get("transitions", ())}
     accepting = set(dfa.get("accepting", ()))
     q = dfa.get("start", 0)
-    steps = [f"<li>state {q} (start)</li>"]
+    steps = [f"<li>state {q} (start of the minimum DFA of {escape(name)})</li>"]
     for sym in word:
         nxt = table.get((q, sym))
         if nxt is None:
@@ -75,7 +75,7 @@ def _evidence(r: Result, automata: dict[str, dict]) -> str:
         return shown + _plan_run(trace)
     dfa = automata.get(r.subject)
     if dfa and "transitions" in dfa:
-        return shown + _dfa_run(dfa, word)
+        return shown + _dfa_run(dfa, word, r.subject)
     return shown
 
 
