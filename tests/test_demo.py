@@ -15,7 +15,7 @@ import pytest
 import grammars
 from mgc.cli import main
 from mgc.report.html import SECTIONS
-from mgc.report.svg import layers, to_svg
+from dsl.core.drawing import automaton_drawing as to_svg, layers
 
 STAGES = ["grammars", "command", "plan", "execution", "recordings", "vision", "learning", "verification",
           "reenactment"]
@@ -112,7 +112,10 @@ def test_section_V_demo_learning_gives_fig11_dfa(demo):
     assert s["nfa"]["states"] > s["dfa"]["states"]
     assert "automaton demonstrated strings" in Path(s["files"]["learned"]).read_text("utf-8")
     svg = Path(s["files"]["svg"]).read_text("utf-8")
-    assert svg.startswith("<svg") and svg.count("<circle") == 11 + 1  # one more ring for the accepting state
+    assert svg.startswith("<svg") and "</svg>" in svg  # Graphviz's drawing or the built-in one: both are SVG
+    dfa = json.loads(Path(s["files"]["dfa"]).read_text("utf-8"))["dfa"]
+    builtin = to_svg(dfa["states"], dfa["start"], dfa["accepting"], [tuple(t) for t in dfa["transitions"]])
+    assert builtin.count("<circle") == 11 + 1  # one more ring for the accepting state
 
 
 def test_demo_verification_of_learned_automaton_and_motion_grammars(demo):
@@ -140,7 +143,12 @@ def test_demo_report_page_has_every_section_and_is_self_contained(demo):
     assert html.count("data:image/png;base64,") == 2  # trajectory and assembly plots embedded
     assert "<svg" in html and "S/NP" in html and "I have done: pick up the block." in html
     assert "grammar.ll1" in html and "11 states, 12 transitions" in html
-    assert not re.search(r'(src|href)="(?!data:)[^"#]', html)  # nothing loaded from elsewhere
+    assert not re.search(r'src="(?!data:)', html)  # nothing loaded from elsewhere
+    links = re.findall(r'href="([^"]+)"', html)
+    # every file the demo wrote is linked, relative to the page, and exists; no absolute path is shown
+    assert {"summary.json", "assembly/dfa.svg", "assembly/verify-learned.html", "assembly/learned.mg"} <= set(links)
+    assert all(not link.startswith(("/", "file:", "http")) and (demo[3] / link).is_file() for link in links)
+    assert str(demo[3]) not in html and str(grammars.path()) not in html
 
 
 def test_demo_broken_grammar_directory_fails_stage_grammars(tmp_path):

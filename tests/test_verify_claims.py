@@ -169,16 +169,16 @@ def test_without_the_arm_and_kit_the_placement_properties_are_not_evaluated():
     domain = dsl.load(str(FIXTURES / "reach_pentagon_fail.mg"))
     report = verify.run(domain)
     placements = [r for r in report.results if r.rule.startswith("assembly.")]
+    # the claim `shape collision_free` supersedes the built-in of the same rule (verify.run)
     assert {(r.rule, r.origin) for r in placements} == {("assembly.collision_free", "claim"),
-                                                        ("assembly.reachable", "builtin"),
-                                                        ("assembly.collision_free", "builtin")}
+                                                        ("assembly.reachable", "builtin")}
     for r in placements:
         assert r.status is Status.SKIPPED and r.message.startswith(PLACEMENTS_UNAVAILABLE), r
         assert "VerifyOptions(robot=…, kit=…)" in r.message
     assert report.exit_code == 0                               # not evaluated is neither a pass nor a failure
     assert verify.run(domain, VerifyOptions(strict=True)).exit_code == 1
     with_them = verify.run(domain, VerifyOptions(robot=shipped.robot(), kit=shipped.kit()))
-    assert {r.status for r in with_them.results if r.rule.startswith("assembly.")} == {Status.FAIL, Status.SKIPPED}
+    assert {r.status for r in with_them.results if r.rule.startswith("assembly.")} == {Status.FAIL}
     assert all(not r.message.startswith(PLACEMENTS_UNAVAILABLE) for r in with_them.results)
 
 
@@ -191,9 +191,12 @@ def test_builtin_properties_cover_every_declaration():
     report = verify.run(dsl.load(str(FIXTURES / "grammars_fail.mg")), VerifyOptions())
     builtins = [r for r in report.results if r.origin == "builtin"]
     rules = {(r.rule, r.subject) for r in builtins}
-    assert ("grammar.ll1", "dangling") in rules and ("automaton.nonempty", "two_ticks") in rules
+    claimed = {(r.rule, r.subject) for r in report.results if r.origin == "claim"}
+    assert ("grammar.ll1", "dangling") in claimed - rules  # the claim supersedes the built-in it restates
+    assert ("automaton.nonempty", "two_ticks") in rules
     failing = {(r.rule, r.subject) for r in builtins if r.status is Status.FAIL}
-    assert ("grammar.productive", "loop") in failing and ("grammar.reachable", "orphan") in failing
+    assert ("grammar.productive", "never") in failing and ("grammar.ll1", "expr") in failing
+    assert ("grammar.productive", "loop") in claimed - rules and ("grammar.reachable", "orphan") in claimed - rules
     assert ("grammar.ll1", "step") not in failing
 
 

@@ -8,6 +8,7 @@ built-in properties), and renderers of a `Report`: ``render(report, fmt)`` with 
 Public names:
 
 - `Artefact`: Something the report shows beside the results
+- `automaton_svg`: An automaton as SVG: Graphviz's drawing when available, else `dsl.core.automaton_drawing`
 - `DEFAULT_PROVIDERS`: The providers `verify.run` consults, in order (the first that accepts a claim evaluates it)
 - `FORMATS`: the report formats: text, json, sarif, html
 - `PropertyProvider`: One family of properties
@@ -22,12 +23,13 @@ Public names:
 from __future__ import annotations
 
 from .context import VerifyOptions
+from .drawing import automaton_svg
 from .providers import DEFAULT_PROVIDERS, PropertyProvider
 from .render import FORMATS, render
 from .result import Artefact, Report, Result, Rule, Status
 from .run import run
 
 __all__ = [
-    "Artefact", "DEFAULT_PROVIDERS", "FORMATS", "PropertyProvider", "render", "Report", "Result",
+    "Artefact", "automaton_svg", "DEFAULT_PROVIDERS", "FORMATS", "PropertyProvider", "render", "Report", "Result",
     "Rule", "run", "Status", "VerifyOptions",
 ]

@@ -17,8 +17,10 @@ Public names:
 - `Assign`: a semantic rule's assignment ``target = expr``
 - `Atom`: a literal ``[not] p(a1, …)``
 - `Atomic`: an atomic CCG category, with optional features
+- `automaton_drawing`: An automaton as a standalone SVG element, drawn in layers without Graphviz
+- `automaton_layout`: Where `automaton_drawing` puts states and labels (no two labels overlap)
 - `atomic_open`: A binary file that appears at `path` only when the ``with`` body finishes without an exception
-- `atomic_write`: Write `data` (text is UTF-8) to `path` atomically
+- `atomic_write`: Write `data` (text is UTF-8) to `path` atomically (the one output policy: links followed, non-regular targets refused, OS errors as E011)
 - `AutomatonDecl`: An automaton over opaque symbols, given as inline strings, a file of demonstrations, or a regex
 - `beta_normal`: The β-normal form of `t` by normal-order (leftmost-outermost) reduction, in canonical application shape
 - `BETA_STEP_LIMIT`: Most β-reductions `beta_normal` performs before giving up
@@ -31,7 +33,9 @@ Public names:
 - `Constraint`: An equality ``x == y`` or inequality ``x != y`` (`negated`) between two variables or objects (HDDL's ``(= ?x ?y)`` / ``(not (= ?x ?y))``), tested once both sides are bound
 - `cyclic_gc_paused`: The block runs with the cyclic collector disabled (nested uses are fine)
 - `Diagnostic`: What went wrong and where
+- `did_you_mean`: A note ``did you mean 'X'?`` for a misspelled name, or None when nothing is near
 - `Domain`: Everything one `.mg` file declares, checked
+- `ensure_folder`: Create an output folder (and its parents); E011 when it cannot be or is not a folder
 - `error`: an error `Diagnostic` with its code, message, span and notes
 - `Expr`: an expression of a Motion Grammar guard or rule (any of the expression values)
 - `ForallEffect`: an effect on every object of a type: ``add forall (x: t) p(x)``
@@ -48,10 +52,13 @@ Public names:
 - `MgError`: Raised by library entry points when input is bad
 - `Name`: a name in an expression (a sensor or a variable)
 - `names`: Every name written in `t`
+- `nearest`: The candidates nearest to a misspelled name (difflib, without case), best first
 - `NonterminalRef`: ``<P(x_i, x_ws)>`` on the right of a production (or its head on the left, with parameter names)
+- `output_error`: The `MgError` (E011) for an output path that cannot be written
 - `normalize_lf`: A logical form's normal form
 - `Num`: a number in an expression
 - `ObjectDecl`: an object and its type
+- `os_error_text`: What an operating-system error means for the user (its advice, or its own text)
 - `Operator`: A STRIPS operator (seed 000, Definition 1) with typed parameters
 - `Param`: A typed parameter of a predicate, operator, task or method variable
 - `PredicateDecl`: a predicate and its parameters
@@ -65,6 +72,7 @@ Public names:
 - `size_exceeds`: True when `t` has more than `limit` nodes
 - `Span`: A region of a source file
 - `Subtask`: A labelled subtask of a method
+- `suggestions`: The names a did-you-mean note suggests (for editors' quick fixes)
 - `Symbol`: a terminal or nonterminal of a production
 - `TaskDecl`: A compound task (seed 000, Definition 2)
 - `TaskInstance`: α(t): a task name and its arguments
@@ -80,9 +88,11 @@ from __future__ import annotations
 
 from .category import Atomic, Category, Functor, SetFunctor
 from .codes import CODES, MAX_DIAGNOSTICS
+from .drawing import automaton_drawing, automaton_layout
 from .diagnostics import Diagnostic, error, LimitExceeded, MgError, Severity, Span, warning
-from .files import atomic_open, atomic_write
+from .files import atomic_open, atomic_write, ensure_folder, os_error_text, output_error
 from .gcpause import cyclic_gc_paused
+from .suggest import did_you_mean, nearest, suggestions
 from .ir import (Affordance, Assign, Atom, AutomatonDecl, BinOp, Call, Claim, Condition, Constraint, Domain, Expr,
     ForallEffect, GrammarDecl, Guard, LexEntry, Method, Name, NonterminalRef, Num, ObjectDecl, Operator, Param,
     PredicateDecl, Production, Quantified, RecEntry, Recognition, SemanticAction, Subtask, Symbol, TaskDecl, Terminal,
@@ -95,11 +105,13 @@ from .keywords import DECLARATION_KEYWORDS
 __all__ = [
     "CODES", "DECLARATION_KEYWORDS",
     "Affordance", "App", "apply", "ASSOCIATIVE", "Assign", "Atom", "Atomic", "atomic_open", "atomic_write",
-    "AutomatonDecl", "beta_normal", "BETA_STEP_LIMIT", "BinOp", "Call", "Category", "Claim", "Condition", "Const",
-    "Constraint", "cyclic_gc_paused", "Diagnostic", "Domain", "error", "Expr", "ForallEffect", "format_term",
-    "fresh_name", "Functor", "GrammarDecl", "Guard", "Lam", "LexEntry", "LimitExceeded", "MAX_DIAGNOSTICS",
-    "Method", "MgError", "Name", "names", "NonterminalRef", "normalize_lf", "Num", "ObjectDecl", "Operator",
-    "Param", "PredicateDecl", "Production", "Quantified", "RecEntry", "Recognition", "SemanticAction", "SetFunctor", "Severity",
-    "size_exceeds", "Span", "Subtask", "Symbol", "TaskDecl", "TaskInstance", "TaskNetwork", "Term", "Terminal",
+    "automaton_drawing", "automaton_layout", "AutomatonDecl", "beta_normal", "BETA_STEP_LIMIT", "BinOp", "Call",
+    "Category", "Claim", "Condition", "Const", "Constraint", "cyclic_gc_paused", "Diagnostic", "did_you_mean",
+    "Domain", "ensure_folder", "error", "Expr", "ForallEffect", "format_term", "fresh_name", "Functor",
+    "GrammarDecl", "Guard", "Lam", "LexEntry", "LimitExceeded", "MAX_DIAGNOSTICS", "Method", "MgError", "Name",
+    "names", "nearest", "NonterminalRef", "normalize_lf", "Num", "ObjectDecl", "Operator", "os_error_text",
+    "output_error", "Param", "PredicateDecl", "Production", "Quantified", "RecEntry", "Recognition",
+    "SemanticAction", "SetFunctor", "Severity", "size_exceeds", "Span", "Subtask", "suggestions", "Symbol",
+    "TaskDecl", "TaskInstance", "TaskNetwork", "Term", "Terminal",
     "TypeDecl", "UnOp", "Var", "warning",
 ]

@@ -20,18 +20,43 @@ from dsl.frontend.parser import parse_module
 _LONE_CR = re.compile(r"\r(?!\n)")
 
 
+_BOM = b"\xef\xbb\xbf"
+_BYTE_LINE_END = re.compile(rb"\r\n|\r|\n")
+
+
 def decode_source(data: bytes, path: str) -> tuple[str | None, list[Diagnostic]]:
-    """UTF-8 text of `data` (a leading BOM dropped), or E006 at the first byte that is not UTF-8."""
+    r"""UTF-8 text of `data` (a leading BOM dropped), or E006 at the first byte that is not UTF-8.
+
+    The position of the bad byte is counted as the front end counts every position: lines end at ``\r\n``,
+    ``\r`` or ``\n``; columns are code points, the BOM not one of them.
+
+    >>> decode_source(b"\xef\xbb\xbfab\xff", "f.mg")[1][0].span.column
+    3
+    >>> decode_source(b"a\rb\rc\xff", "f.mg")[1][0].span.line
+    3
+    """
+    body = len(_BOM) if data.startswith(_BOM) else 0
     try:
-        return data.decode("utf-8-sig"), []
+        return data[body:].decode("utf-8"), []
     except UnicodeDecodeError as exc:
-        start = exc.start
-        line = data.count(b"\n", 0, start) + 1
-        line_start = data.rfind(b"\n", 0, start) + 1
+        start = exc.start + body  # an offset into the file, BOM included
+        ends = [m.end() for m in _BYTE_LINE_END.finditer(data, body, start)]
+        line_start = ends[-1] if ends else body
+        line = len(ends) + 1
         column = len(data[line_start:start].decode("utf-8", errors="replace")) + 1
         span = Span(path, line, column, line, column + 1)
         return None, [error("E006", f"file is not valid UTF-8 (byte 0x{data[start]:02x} at offset {start})",
                             span)]
+
+
+def normalize_line_ends(text: str) -> str:
+    """`text` with every lone carriage return (old Mac line ends) made a line feed, as editors, `open()` and LSP
+    see it: one character for one, so every offset stays the same (``\\r\\n`` is left as it is).
+
+    >>> normalize_line_ends("a\\rb\\r\\nc")
+    'a\\nb\\r\\nc'
+    """
+    return _LONE_CR.sub("\n", text) if "\r" in text else text
 
 
 def _limit(diagnostics: list[Diagnostic], path: str) -> list[Diagnostic]:
@@ -54,10 +79,7 @@ def check_source(text: str | bytes, path: str = "<string>",
         if decoded is None:
             return None, diagnostics
         text = decoded
-    # a lone carriage return (old Mac line ends) ends a line too, as editors and `open()` see it; one
-    # character for one, so every offset stays the same
-    if "\r" in text:
-        text = _LONE_CR.sub("\n", text)
+    text = normalize_line_ends(text)
     if base_dir is None:
         base_dir = Path(path).parent if not path.startswith("<") else Path.cwd()
     with cyclic_gc_paused():
