@@ -1,6 +1,12 @@
-"""kinematics next to Pinocchio on the Panda of example-robot-data (both from the `bench` extra).
+"""kinematics next to Pinocchio on example-robot-data (both from the `bench` extra): every arm, then the Panda.
 
-Measures, on the same URDF and the same configurations:
+Part 1, every arm of example-robot-data that both load (`arms`: a URDF whose longest root-to-leaf chain has at
+least `MIN_ARM_DOF` coordinates; that leaf is the tip), on the same random reachable targets (FK of random
+configurations 0.05 rad inside the limits): single-target IK with `kinematics.solve_ik` and the same
+algorithm on Pinocchio (`pin_ik`: Pinocchio's FK, frame Jacobian and log3, our `dls_step`, the same
+tolerances, iteration caps, stall rule and restart configurations), solve rate and time per solve; and FK +
+Jacobian of the tip for one configuration (`Chain.pose_jacobian` against ``computeJointJacobians`` +
+``updateFramePlacements`` + ``getFrameJacobian``), CPU µs per call. Part 2, on the Panda:
 - forward kinematics of every link for 1 configuration, and for 10,000 (ours batched, Pinocchio in a Python
   loop of `framesForwardKinematics`), with the largest difference of any link pose;
 - world-aligned frame Jacobians of the hand's TCP, 10,000 configurations, with the largest difference;
@@ -10,7 +16,9 @@ Measures, on the same URDF and the same configurations:
 - collision checks per second for a placement probe (a box) against 50 boxes on a table: our broad phase
   (`CollisionWorld.probe`, a DynamicAABBTree) and a naive loop of 50 narrow-phase checks.
 
-Run: ``.venv/bin/python benchmarks/bench_kinematics.py`` (after ``pip install -e '.[bench]'``).
+Run: ``.venv/bin/python benchmarks/bench_kinematics.py [N_TARGETS]`` (after ``pip install -e '.[bench]'``).
+Times are CPU time of this process (`time.process_time`), best of alternating rounds, so that a shared
+machine's load inflates both columns alike.
 """
 from __future__ import annotations
 
@@ -22,9 +30,10 @@ from pathlib import Path
 
 import numpy as np
 
-from kinematics import CollisionWorld, Geometry, fk, fk_buffer, jacobian, load_urdf, solve_ik, solve_ik_batch
+from kinematics import (Chain, CollisionWorld, dls_step, fk, fk_buffer, Geometry, jacobian, load_urdf, solve_ik,
+                        solve_ik_batch)
 from kinematics.collision import fcl_geometry
-from kinematics.ik import IK_GAINS, IK_MAX_ITERATIONS, IK_RESTARTS, IK_STALL, IK_STEP, _limited_step
+from kinematics.ik import IK_ERROR_DAMPING, IK_GAINS, IK_MAX_ITERATIONS, IK_RESTARTS, IK_STALL, IK_STEP
 from kinematics.scene import pose_from
 
 N_BATCH = 10_000
@@ -32,14 +41,27 @@ N_IK = 300
 N_OBJECTS = 50
 N_PROBES = 2_000
 TCP = "panda_hand_tcp"
+MIN_ARM_DOF = 6
+"""A chain with fewer coordinates (a leg, a finger, a pendulum) is not counted as an arm."""
 
 
-def panda_urdf() -> Path:
-    found = sorted(Path(sys.prefix).glob("lib/python*/site-packages/cmeel.prefix/share/example-robot-data/"
-                                         "robots/panda_description/urdf/panda.urdf"))
+def robots_dir() -> Path:
+    found = sorted(Path(sys.prefix).glob("lib/python*/site-packages/cmeel.prefix/share/example-robot-data/robots"))
     if not found:
         raise SystemExit("example-robot-data is not installed: pip install -e '.[bench]'")
     return found[0]
+
+
+def panda_urdf() -> Path:
+    return robots_dir() / "panda_description" / "urdf" / "panda.urdf"
+
+
+def cpu(fn, n: int) -> float:
+    """CPU seconds per call of `fn`, over `n` calls."""
+    t = time.process_time()
+    for _ in range(n):
+        fn()
+    return (time.process_time() - t) / n
 
 
 def best_of(fn, repeat: int = 3) -> float:
@@ -70,33 +92,72 @@ def to_pin(model, pmodel, q: np.ndarray) -> np.ndarray:
     return out
 
 
-def pin_ik(pin, pmodel, pdata, fid, target, dofs_v, lo, hi, rng) -> tuple[bool, int]:
-    """The same algorithm as `kinematics.solve_ik` (its DLS step with frozen limits, the same stall restarts)
-    with Pinocchio's forward kinematics and Jacobians."""
-    se3_target = pin.SE3(target[:3, :3], target[:3, 3])
-    gains, no_twist = replace(IK_GAINS, q_rest=tuple(np.zeros(len(dofs_v)))), np.zeros(6)
-    q = np.clip(np.zeros(pmodel.nq), pmodel.lowerPositionLimit, pmodel.upperPositionLimit)
+class PinArm:
+    """Pinocchio's model of the same URDF, and the map from our coordinates of a chain to its q."""
+
+    def __init__(self, pin, path: Path, model, tip: int):
+        self.pin = pin
+        self.pmodel = pin.buildModelFromUrdf(str(path))
+        self.pdata = self.pmodel.createData()
+        self.fid = self.pmodel.getFrameId(model.links[tip])
+        self.dofs = model.chain_dofs(tip)
+        by_name = {model.dof_names[d]: d for d in self.dofs}
+        self.idx_v = np.array([self.pmodel.joints[self.pmodel.getJointId(model.dof_names[d])].idx_v
+                               for d in self.dofs])
+        self.idx_q = np.array([self.pmodel.joints[self.pmodel.getJointId(model.dof_names[d])].idx_q
+                               for d in self.dofs])
+        self.unbounded = np.array([self.pmodel.joints[self.pmodel.getJointId(model.dof_names[d])].nq == 2
+                                   for d in self.dofs])
+        assert len(by_name) == len(self.dofs)
+        self.base = to_pin(model, self.pmodel, model.zero())
+
+    def q_of(self, qa: np.ndarray, out: np.ndarray) -> np.ndarray:
+        """Pinocchio's q for our chain coordinates `qa` (continuous joints as cos, sin)."""
+        if self.unbounded.any():
+            bounded = ~self.unbounded
+            out[self.idx_q[bounded]] = qa[bounded]
+            out[self.idx_q[self.unbounded]] = np.cos(qa[self.unbounded])
+            out[self.idx_q[self.unbounded] + 1] = np.sin(qa[self.unbounded])
+        else:
+            out[self.idx_q] = qa
+        return out
+
+    def pose_jacobian(self, q_pin: np.ndarray) -> tuple:
+        pin = self.pin
+        pin.computeJointJacobians(self.pmodel, self.pdata, q_pin)
+        pin.updateFramePlacements(self.pmodel, self.pdata)
+        return (self.pdata.oMf[self.fid],
+                pin.getFrameJacobian(self.pmodel, self.pdata, self.fid, pin.LOCAL_WORLD_ALIGNED))
+
+
+def pin_ik(arm: PinArm, model, target: np.ndarray, rng) -> tuple[bool, int]:
+    """`kinematics.solve_ik`'s algorithm on Pinocchio: its FK, frame Jacobian (LOCAL_WORLD_ALIGNED) and log3,
+    our `dls_step` (the same law, error-scaled damping and limit freezing), step cap, stall rule, tolerances and the same
+    random restart configurations (drawn from `rng` as `solve_ik` draws them)."""
+    pin = arm.pin
+    rot_t, pos_t = target[:3, :3], target[:3, 3]
+    lo, hi = model.lower[arm.dofs], model.upper[arm.dofs]
+    qa = model.zero()[arm.dofs]
+    q_pin = arm.base.copy()
     iterations = 0
     for attempt in range(IK_RESTARTS + 1):
         if attempt:
-            q = rng.uniform(pmodel.lowerPositionLimit, pmodel.upperPositionLimit)
+            qa = model.random_configurations(1, rng)[0][arm.dofs]
         best, stalled = np.inf, 0
         for _ in range(IK_MAX_ITERATIONS):
-            pin.framesForwardKinematics(pmodel, pdata, q)
-            current = pdata.oMf[fid]
-            err = np.concatenate([se3_target.translation - current.translation,
-                                  pin.log3(se3_target.rotation @ current.rotation.T)])
+            current, jac = arm.pose_jacobian(arm.q_of(qa, q_pin))
+            err = np.empty(6)
+            err[:3] = pos_t - current.translation
+            err[3:] = pin.log3(rot_t @ current.rotation.T)
             ep, eo = np.linalg.norm(err[:3]), np.linalg.norm(err[3:])
             if ep < 1e-6 and eo < 1e-6:
                 return True, iterations
             iterations += 1
-            jac = pin.computeFrameJacobian(pmodel, pdata, q, fid, pin.LOCAL_WORLD_ALIGNED)[:, dofs_v]
-            qa = q[dofs_v]
-            step = _limited_step(jac, qa, lo, hi, err, no_twist, gains)     # our law, on Pinocchio's Jacobian
+            step = dls_step(jac[:, arm.idx_v], qa, lo, hi, err, IK_GAINS.damping + IK_ERROR_DAMPING * (ep * ep + eo * eo))
             norm = np.linalg.norm(step)
             if norm > IK_STEP:
                 step *= IK_STEP / norm
-            q[dofs_v] = np.clip(qa + step, lo, hi)
+            qa = np.clip(qa + step, lo, hi)
             if ep + eo < best - 1e-12:
                 best, stalled = ep + eo, 0
             else:
@@ -106,9 +167,77 @@ def pin_ik(pin, pmodel, pdata, fid, target, dofs_v, lo, hi, rng) -> tuple[bool, 
     return False, iterations
 
 
+def arms(root: Path) -> list[tuple[Path, object, int]]:
+    """Every URDF of example-robot-data our loader reads whose longest chain has ≥ MIN_ARM_DOF coordinates:
+    (path, model, tip link index)."""
+    out = []
+    for path in sorted(root.rglob("*.urdf")):
+        try:
+            model = load_urdf(path, load_meshes=False)
+        except Exception as exc:  # noqa: BLE001 — reported and skipped
+            print(f"  (not loaded: {path.relative_to(root)}: {str(exc).splitlines()[0][-120:]})")
+            continue
+        leaves = [i for i in range(len(model.links)) if i not in set(model.parent.tolist())]
+        if not leaves:
+            continue
+        tip = max(leaves, key=lambda i: (len(model.chain_dofs(i)), -i))
+        if len(model.chain_dofs(tip)) >= MIN_ARM_DOF:
+            out.append((path, model, tip))
+    return out
+
+
+def every_arm(pin, n_targets: int) -> None:
+    """Part 1 (see the module docstring): one row per arm."""
+    root = robots_dir()
+    print(f"{'arm (example-robot-data)':44s} {'dof':>3s} {'solved ours':>11s} {'Pinocchio':>9s} "
+          f"{'ms/solve ours':>13s} {'Pinocchio':>9s} {'ratio':>5s} {'iter ours':>9s} {'Pin':>5s} "
+          f"{'FK+J µs ours':>12s} {'Pinocchio':>9s}")
+    worst_rate, ratios = 1.0, []
+    for path, model, tip in arms(root):
+        try:
+            arm = PinArm(pin, path, model, tip)
+        except Exception as exc:  # noqa: BLE001 — a URDF Pinocchio reads differently is reported, not compared
+            print(f"  (Pinocchio differs on {path.relative_to(root)}: {type(exc).__name__})")
+            continue
+        targets = fk(model, model.random_configurations(n_targets, np.random.default_rng(1), margin=0.05))[:, tip]
+        ours_t = pin_t = 0.0
+        ours, theirs = [], []
+        rng_ours, rng_pin = np.random.default_rng(2), np.random.default_rng(2)
+        for target in targets:                     # alternate target by target: both see the same load
+            t = time.process_time()
+            ours.append(solve_ik(model, target, tip, rng=rng_ours))
+            ours_t += time.process_time() - t
+            t = time.process_time()
+            theirs.append(pin_ik(arm, model, target, rng_pin))
+            pin_t += time.process_time() - t
+        chain = Chain(model, tip)
+        q1 = model.random_configurations(1, np.random.default_rng(3))[0]
+        q_pin = to_pin(model, arm.pmodel, q1)
+        fkj_ours = fkj_pin = np.inf
+        for _ in range(5):
+            fkj_ours = min(fkj_ours, cpu(lambda: chain.pose_jacobian(q1), 400))
+            fkj_pin = min(fkj_pin, cpu(lambda: arm.pose_jacobian(q_pin), 400))
+        ok_ours, ok_pin = sum(r.success for r in ours), sum(ok for ok, _ in theirs)
+        ratio = ours_t / pin_t
+        ratios.append(ratio)
+        worst_rate = min(worst_rate, ok_ours / n_targets)
+        name = str(path.relative_to(root)).replace("_description", "")
+        print(f"{name[:44]:44s} {len(arm.dofs):3d} {ok_ours / n_targets:11.1%} {ok_pin / n_targets:9.1%} "
+              f"{ours_t / n_targets * 1e3:13.2f} {pin_t / n_targets * 1e3:9.2f} {ratio:5.2f} "
+              f"{np.mean([r.iterations for r in ours]):9.1f} {np.mean([n for _, n in theirs]):5.1f} "
+              f"{fkj_ours * 1e6:12.1f} {fkj_pin * 1e6:9.1f}")
+    print(f"{len(ratios)} arms; time per solve ours / Pinocchio: median {np.median(ratios):.2f}, worst "
+          f"{max(ratios):.2f}; lowest solve rate (ours) {worst_rate:.1%}")
+
+
 def main() -> int:
     import pinocchio as pin
 
+    n_targets = int(sys.argv[1]) if len(sys.argv) > 1 else N_IK
+    print(f"Python {sys.version.split()[0]}, numpy {np.__version__}, pinocchio {pin.__version__}; "
+          f"{n_targets} targets per arm\n")
+    every_arm(pin, n_targets)
+    print()
     path = panda_urdf()
     model = load_urdf(path, load_meshes=False)
     pmodel = pin.buildModelFromUrdf(str(path))
@@ -124,9 +253,8 @@ def main() -> int:
     # ---------------------------------------------------------------------------------------- FK
     q1, pq1 = qs[0], pqs[0]
     reps = 2000
-    ours_1, pin_1 = best_of_pair(lambda: [fk(model, q1) for _ in range(reps)],
-                                 lambda: [pin.framesForwardKinematics(pmodel, pdata, pq1) for _ in range(reps)], 5)
-    ours_1, pin_1 = ours_1 / reps, pin_1 / reps
+    ours_1 = min(cpu(lambda: fk(model, q1), reps) for _ in range(5))
+    pin_1 = min(cpu(lambda: pin.framesForwardKinematics(pmodel, pdata, pq1), reps) for _ in range(5))
     buffer = fk_buffer(model, N_BATCH)
     pin_loop = lambda: [pin.framesForwardKinematics(pmodel, pdata, q) for q in pqs]  # noqa: E731
     ours_n, pin_n = best_of_pair(lambda: fk(model, qs), pin_loop)
@@ -161,28 +289,31 @@ def main() -> int:
 
     # ---------------------------------------------------------------------------------------- IK
     targets = fk(model, model.random_configurations(N_IK, np.random.default_rng(1), margin=0.05))[:, k_tcp]
+    arm = PinArm(pin, path, model, k_tcp)
     rng_ours, rng_pin = np.random.default_rng(2), np.random.default_rng(2)
-    t = time.perf_counter()
+    t = time.process_time()
     results = [solve_ik(model, target, k_tcp, rng=rng_ours) for target in targets]
-    ours_ik = (time.perf_counter() - t) / N_IK
-    ours_ok = sum(r.success for r in results)
-    dofs = model.chain_dofs(k_tcp)
-    lo, hi = model.lower[dofs], model.upper[dofs]
-    t = time.perf_counter()
-    pin_results = [pin_ik(pin, pmodel, pdata, fid, target, arm_v, lo, hi, rng_pin) for target in targets]
-    pin_ik_time = (time.perf_counter() - t) / N_IK
-    pin_ok = sum(ok for ok, _ in pin_results)
-    print(f"{'IK, 300 random reachable targets: solved':44s} {ours_ok / N_IK:12.1%} {pin_ok / N_IK:12.1%}")
-    print(f"{'IK, time per solve (ms)':44s} {ours_ik * 1e3:12.1f} {pin_ik_time * 1e3:12.1f} "
-          f"{ours_ik / pin_ik_time:8.2f}")
-    t = time.perf_counter()
+    ours_ik = (time.process_time() - t) / N_IK
+    t = time.process_time()
+    pin_results = [pin_ik(arm, model, target, rng_pin) for target in targets]
+    pin_ik_time = (time.process_time() - t) / N_IK
+    t = time.process_time()
     batch = solve_ik_batch(model, targets, k_tcp, rng=np.random.default_rng(2))
-    ours_batch = (time.perf_counter() - t) / N_IK
-    print(f"{'IK batched (solve_ik_batch): solved':44s} {sum(r.success for r in batch) / N_IK:12.1%}")
-    print(f"{'IK batched, time per target (ms)':44s} {ours_batch * 1e3:12.2f} {pin_ik_time * 1e3:12.1f} "
-          f"{ours_batch / pin_ik_time:8.2f}")
-    print(f"{'IK, mean iterations':44s} {np.mean([r.iterations for r in results]):12.1f} "
-          f"{np.mean([n for _, n in pin_results]):12.1f}")
+    ours_batch = (time.process_time() - t) / N_IK
+    print(f"{'IK, 300 targets one at a time (ms/solve)':44s} {ours_ik * 1e3:12.2f} {pin_ik_time * 1e3:12.2f} "
+          f"{ours_ik / pin_ik_time:8.2f}   (solved {sum(r.success for r in results)}, "
+          f"{sum(ok for ok, _ in pin_results)})")
+    print(f"{'IK batched (solve_ik_batch), ms/target':44s} {ours_batch * 1e3:12.2f} {pin_ik_time * 1e3:12.2f} "
+          f"{ours_batch / pin_ik_time:8.2f}   (solved {sum(r.success for r in batch)})")
+    chain = Chain(model, k_tcp)
+    q1 = qs[1]
+    fkj = min(cpu(lambda: chain.pose_jacobian(q1), 1000) for _ in range(5))
+    fkj_all = min(cpu(lambda: jacobian(model, q1, k_tcp, poses=fk(model, q1)), 1000) for _ in range(5))
+    fkj_pin = min(cpu(lambda: arm.pose_jacobian(pqs[1]), 1000) for _ in range(5))
+    print(f"{'FK + TCP Jacobian, 1 configuration (µs)':44s} {fkj * 1e6:12.1f} {fkj_pin * 1e6:12.1f} "
+          f"{fkj / fkj_pin:8.1f}   (Chain.pose_jacobian)")
+    print(f"{'fk (all links) + jacobian, 1 configuration (µs)':44s} {fkj_all * 1e6:12.1f} {fkj_pin * 1e6:12.1f} "
+          f"{fkj_all / fkj_pin:8.1f}")
 
     # ---------------------------------------------------------------------------------------- collisions
     import fcl

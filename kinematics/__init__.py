@@ -7,7 +7,8 @@ trapezoidal profiles (Fig. 12), Cartesian tracking, IK, the FCL collision world,
     (10000, 14)
 
 Modules: `model` (the values), `urdf` (loading), `forward` (FK and Jacobians), `control` (Eqs. 1–2),
-`task_control` (Eq. 2 at control-loop speed), `profiles`, `tracking`, `ik` (one target, or many in a batch),
+`chain` (one configuration: FK of every link, a link's pose and Jacobian), `task_control` (Eq. 2 at
+control-loop speed), `profiles`, `tracking`, `ik` (one target, or many in a batch),
 `collision`, `scene` (object poses for a `.mg` domain), `executor` and `routines` (primitive actions). The
 construction kit's assembly in the robot's world — coordinates, collision world, reach checks and the plant
 `mgc simulate` drives — is the subpackage `kinematics.assembly`, with its own door.
@@ -16,10 +17,12 @@ Public names:
 
 - `ArmChain`: The joints that move a link, precomputed once for Eq. (2) at control-loop speed
 - `CartesianProfile`: Reference pose and twist of a straight Cartesian move from `start` to `goal` (Fig. 12)
+- `Chain`: The movable joints that carry one link: its pose and Jacobian for one configuration at control-loop speed
 - `CollisionWorld`: FCL objects for a robot and named world objects, queried for collisions and distances
 - `Contact`: Two named objects in collision, with FCL's penetration depth and a contact point
 - `control_law`: Eq. (2), corrected: joint velocities from a Jacobian, a pose error and a reference twist
 - `dls_inverse`: Eq. (1): the damped least-squares inverse ``Jᵀ (J Jᵀ + λ I)⁻¹``
+- `dls_step`: One damped least-squares IK step with the coordinates a step would push past a limit frozen
 - `execute`: Run primitive actions in order on the simulated arm; stop at the first failure or violation
 - `ExecutedAction`: An action as executed: its outcome, start and end times
 - `Execution`: The executed actions, the trajectory (per control tick) and every violation that stopped the run
@@ -58,12 +61,13 @@ Public names:
 """
 from __future__ import annotations
 
+from .chain import Chain
 from .collision import CollisionWorld, Contact, format_contacts, PATH_STEP, PathCheck
 from .control import control_law, dls_inverse, Gains, nullspace_projector, orientation_error, pose_error
 from .executor import (execute, ExecutedAction, Execution, initial_state, make_simulation, MotionSettings,
     Segment, SimState, Simulation, Violation)
 from .forward import fk, fk_buffer, jacobian, link_pose
-from .ik import IkResult, solve_ik, solve_ik_batch
+from .ik import dls_step, IkResult, solve_ik, solve_ik_batch
 from .model import Geometry, Model
 from .profiles import CartesianProfile, Trapezoid
 from .routines import MOTION_ROUTINES, MotionRoutines
@@ -73,7 +77,7 @@ from .tracking import track, Tracking
 from .urdf import load_urdf
 
 __all__ = [
-    "ArmChain", "CartesianProfile", "CollisionWorld", "Contact", "control_law", "dls_inverse", "execute",
+    "ArmChain", "CartesianProfile", "Chain", "CollisionWorld", "Contact", "control_law", "dls_inverse", "dls_step", "execute",
     "ExecutedAction", "Execution", "fk", "fk_buffer", "format_contacts", "Gains", "Geometry", "IkResult",
     "initial_state", "jacobian", "link_pose", "load_scene", "load_urdf", "make_simulation", "Model",
     "MOTION_ROUTINES", "MotionRoutines", "MotionSettings", "nullspace_projector", "orientation_error", "PATH_STEP",

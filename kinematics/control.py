@@ -13,6 +13,7 @@ steady error of about a centimetre) and `q_rest` the zero pose of the paper unle
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -55,9 +56,34 @@ def orientation_error(rot: np.ndarray, rot_ref: np.ndarray) -> np.ndarray:
     return Rotation.from_matrix(rel, assume_valid=True).as_rotvec()
 
 
+def rotation_log(rot: np.ndarray) -> np.ndarray:
+    """The rotation vector (axis times angle) of one 3×3 rotation matrix, exact up to and at π (scipy's
+    `Rotation` only within 1e-3 rad of π, where the antisymmetric part vanishes).
+
+        >>> rotation_log(np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])).round(6).tolist()
+        [0.0, 0.0, 1.570796]
+    """
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rot.tolist()
+    cos = max(-1.0, min(1.0, (r00 + r11 + r22 - 1.0) / 2.0))
+    angle = math.acos(cos)
+    if angle < 1e-7:
+        scale = 0.5
+    elif angle < math.pi - 1e-3:
+        scale = angle / (2.0 * math.sin(angle))
+    else:
+        return Rotation.from_matrix(rot).as_rotvec()
+    return np.array([(r21 - r12) * scale, (r02 - r20) * scale, (r10 - r01) * scale])
+
+
 def pose_error(pose: np.ndarray, pose_ref: np.ndarray) -> np.ndarray:
-    """``x_r − x`` as a 6-vector: position difference, then `orientation_error` (batched over leading axes)."""
+    """``x_r − x`` as a 6-vector: position difference, then `orientation_error` (batched over leading axes;
+    one pose of each takes `rotation_log`'s fast path)."""
     pose, pose_ref = np.asarray(pose, dtype=float), np.asarray(pose_ref, dtype=float)
+    if pose.ndim == 2 and pose_ref.ndim == 2:
+        out = np.empty(6)
+        out[:3] = pose_ref[:3, 3] - pose[:3, 3]
+        out[3:] = rotation_log(pose_ref[:3, :3] @ pose[:3, :3].T)
+        return out
     linear = pose_ref[..., :3, 3] - pose[..., :3, 3]
     angular = orientation_error(pose[..., :3, :3], pose_ref[..., :3, :3])
     return np.concatenate([linear, angular], axis=-1)

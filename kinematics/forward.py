@@ -16,7 +16,10 @@ import math
 
 import numpy as np
 
+from kinematics.chain import chain_of, derived, fk_one
 from kinematics.model import FIXED, PRISMATIC, REVOLUTE, Model
+
+_I1, _I2 = np.array([1, 2, 0]), np.array([2, 0, 1])
 
 
 def _as_batch(model: Model, q) -> tuple[np.ndarray, bool]:
@@ -73,7 +76,7 @@ def fk(model: Model, q, out: np.ndarray | None = None) -> np.ndarray:
     n = q.shape[0]
     count = len(model.links)
     if n == 1 and out is None:                    # one configuration: small products beat the batch setup
-        poses = _fk_one(model, q[0])
+        poses = fk_one(model, q[0])
         return poses if single else poses[None]
     if out is None:
         poses = fk_buffer(model, n)
@@ -115,28 +118,6 @@ def fk(model: Model, q, out: np.ndarray | None = None) -> np.ndarray:
     return poses[0] if single else poses
 
 
-def _fk_one(model: Model, q: np.ndarray) -> np.ndarray:
-    """`fk` of a single configuration with 4×4 products (the same plan, the same results to rounding)."""
-    count = len(model.links)
-    poses = np.empty((count, 4, 4))
-    poses[0] = np.eye(4)
-    plan, q_index, scale, offset = model._fk_plan, model.q_index, model.scale, model.offset
-    for i in range(1, count):
-        kind, p, g, slide, _ = plan[i]
-        frame = poses[i]
-        np.matmul(poses[p], g, out=frame)
-        if kind == REVOLUTE:
-            angle = scale[i] * q[q_index[i]] + offset[i]
-            c, s = math.cos(angle), math.sin(angle)
-            frame[:3, :2] = frame[:3, :2] @ np.array(((c, -s), (s, c)))
-        elif kind == PRISMATIC:
-            frame[:3, 3] += (scale[i] * q[q_index[i]] + offset[i]) * (poses[p][:3] @ slide)
-    for i, step in enumerate(plan):
-        if step is not None and step[4] is not None:
-            poses[i, :3, :3] = poses[i, :3, :3] @ step[4]
-    return poses
-
-
 def jacobian(model: Model, q, link: str | int, point=None, poses: np.ndarray | None = None) -> np.ndarray:
     """Geometric Jacobian (N, 6, dof) of a point of `link` (its origin, or `point` in the link's frame).
 
@@ -148,8 +129,11 @@ def jacobian(model: Model, q, link: str | int, point=None, poses: np.ndarray | N
     n = q.shape[0]
     k = model.link_index(link)
     if n == 1:
-        one = fk(model, q[0]) if poses is None else (poses if poses.ndim == 3 else poses[0])
-        jac = _jacobian_one(model, one, k, point)
+        if poses is None and point is None:
+            jac = chain_of(model, k).pose_jacobian(q[0])[1]
+        else:
+            one = fk(model, q[0]) if poses is None else (poses if poses.ndim == 3 else poses[0])
+            jac = _jacobian_one(model, one, k, point)
         return jac if single else jac[None]
     if poses is None:
         poses = fk(model, q)
@@ -192,23 +176,29 @@ def jacobian(model: Model, q, link: str | int, point=None, poses: np.ndarray | N
 
 
 def _jacobian_one(model: Model, poses: np.ndarray, k: int, point) -> np.ndarray:
-    """`jacobian` of one configuration from its (links, 4, 4) poses."""
+    """`jacobian` of one configuration from its (links, 4, 4) poses, the chain's joints all at once."""
+    joints, axes_local, revolute, fold = derived(model, ("jacobian", k), lambda: _jacobian_plan(model, k))
     target = poses[k, :3, 3] if point is None else poses[k, :3, :3] @ np.asarray(point, dtype=float) + poses[k, :3, 3]
-    jac = np.zeros((6, model.dof))
-    for i in model.ancestors(k):
-        kind = model.joint_kind[i]
-        if kind == FIXED:
-            continue
-        z = poses[i, :3, :3] @ model.axis[i]
-        col, scale = model.q_index[i], model.scale[i]
-        if kind == REVOLUTE:
-            r = target - poses[i, :3, 3]
-            jac[:3, col] += scale * np.array([z[1] * r[2] - z[2] * r[1], z[2] * r[0] - z[0] * r[2],
-                                              z[0] * r[1] - z[1] * r[0]])
-            jac[3:, col] += scale * z
-        else:
-            jac[:3, col] += scale * z
-    return jac
+    if not len(joints):
+        return np.zeros((6, model.dof))
+    frames = poses[joints]
+    axes = (frames[:, :3, :3] @ axes_local)[:, :, 0]
+    lever = target - frames[:, :3, 3]
+    columns = np.empty((6, len(joints)))
+    columns[:3] = np.where(revolute, axes[:, _I1] * lever[:, _I2] - axes[:, _I2] * lever[:, _I1], axes).T
+    columns[3:] = np.where(revolute, axes, 0.0).T
+    return columns @ fold
+
+
+def _jacobian_plan(model: Model, k: int) -> tuple:
+    """Constants of `_jacobian_one` for link k: its movable ancestors, their axes (m, 3, 1), which are
+    revolute (m, 1), and the (m, dof) map of joint columns to dof columns (a mimic's scale included)."""
+    joints = np.array([i for i in model.ancestors(k) if model.joint_kind[i] != FIXED], dtype=int)
+    fold = np.zeros((len(joints), model.dof))
+    for j, i in enumerate(joints):
+        fold[j, model.q_index[i]] = model.scale[i]
+    return (joints, model.axis[joints].reshape(-1, 3, 1),
+            (model.joint_kind[joints] == REVOLUTE).reshape(-1, 1), fold)
 
 
 def link_pose(model: Model, q, link: str | int) -> np.ndarray:

@@ -16,10 +16,12 @@ iterations or reaches `max_iterations` is replaced by a new random one while the
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
 import numpy as np
 
+from kinematics.chain import chain_of
 from kinematics.control import Gains, control_law, pose_error
 from kinematics.forward import fk, jacobian
 from kinematics.model import Model
@@ -36,10 +38,17 @@ IK_STEP = 0.5
 IK_STALL = 8
 """Iterations without progress after which an attempt is abandoned for a restart."""
 
-IK_GAINS = Gains(k_x=1.0, k_q=0.0, damping=1e-6)
-"""A unit task gain makes each iteration a (damped) Gauss-Newton step. No null-space pull by default: its
+IK_GAINS = Gains(k_x=1.0, k_q=0.0, damping=1e-9)
+"""A unit task gain makes each iteration a (damped) Gauss-Newton step; the damping λ of Eq. (1) is this small
+bias plus `IK_ERROR_DAMPING` times the squared error. No null-space pull by default: its
 second-order leak into the task turns the quadratic convergence into a linear one at tight tolerances; pass
 gains with ``k_q > 0`` to prefer solutions near `q_rest`."""
+
+IK_ERROR_DAMPING = 0.01
+"""Levenberg–Marquardt damping that follows the error (Sugihara's rule, λ = λ₀ + w‖e‖², with e in m and
+rad): large far from the target, where a Gauss-Newton step overshoots, and vanishing near it, where the step
+must be exact. Against a constant λ = 1e-6 it halves the iterations on the arms of example-robot-data and
+solves the targets near singular wrists that a constant damping stalls on (docs/benchmarks.md)."""
 
 IK_SEEDS = 4
 """Attempts per target running side by side: enough that most targets need no restart, few enough that the
@@ -89,45 +98,85 @@ def _rest(model: Model, dofs: np.ndarray, gains: Gains) -> np.ndarray:
         return np.asarray(gains.q_rest, dtype=float)
     lo, hi = model.lower[dofs], model.upper[dofs]
     zero_inside = (lo <= 0) & (hi >= 0)
-    middle = np.where(np.isfinite(lo) & np.isfinite(hi), 0.5 * (lo + hi), 0.0)
+    finite = np.isfinite(lo) & np.isfinite(hi)
+    middle = np.where(finite, 0.5 * (np.where(finite, lo, 0.0) + np.where(finite, hi, 0.0)), 0.0)
     return np.where(zero_inside, 0.0, middle)
+
+
+def dls_step(jac: np.ndarray, q: np.ndarray, lo: np.ndarray, hi: np.ndarray, error: np.ndarray,
+             damping: float) -> np.ndarray:
+    """One damped least-squares step ``J_fᵀ (J_f J_fᵀ + λI)⁻¹ e`` (Eq. 1 with K_x = I and no null-space
+    term) for the coordinates `q` of the (6, n) Jacobian, with every coordinate that sits on a limit and
+    would be pushed past it frozen (its column of J zeroed, the step solved again) — plain clipping stalls on
+    the boundary. What `solve_ik` runs each iteration (and the benchmark's Pinocchio loop, on its Jacobian).
+
+        >>> import numpy as np
+        >>> dls_step(np.eye(6), np.zeros(6), -np.ones(6), np.ones(6), np.ones(6), 0.0).round(6).tolist()
+        [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+    """
+    eye = damping * np.eye(jac.shape[0])
+    step = jac.T @ np.linalg.solve(jac @ jac.T + eye, error)
+    at_lower, at_upper = q <= lo + 1e-12, q >= hi - 1e-12
+    if not (at_lower.any() or at_upper.any()):
+        return step
+    free = np.ones(len(q), dtype=bool)
+    for _ in range(len(q)):
+        blocked = free & ((at_lower & (step < 0)) | (at_upper & (step > 0)))
+        if not blocked.any():
+            return step
+        free &= ~blocked
+        masked = jac * free
+        step = masked.T @ np.linalg.solve(masked @ masked.T + eye, error)
+    return step
 
 
 def solve_ik(model: Model, target: np.ndarray, link: str | int, q0: np.ndarray | None = None, *,
              dofs: np.ndarray | None = None, rng: np.random.Generator | None = None,
              restarts: int = IK_RESTARTS, max_iterations: int = IK_MAX_ITERATIONS, tol: float = 1e-6,
              tol_rot: float = 1e-6, gains: Gains = IK_GAINS) -> IkResult:
-    """A configuration placing `link` at the 4×4 `target`; coordinates outside `dofs` keep their q0 values."""
+    """A configuration placing `link` at the 4×4 `target`; coordinates outside `dofs` keep their q0 values.
+
+    Each iteration costs one `kinematics.chain.Chain.pose_jacobian` (the link's chain, precomputed once per
+    model) and one `dls_step`; gains with a null-space pull (``k_q > 0``) or a task gain other than 1 take
+    the general law of Eq. (2) (`kinematics.control.control_law`) instead. When no attempt reaches the
+    tolerance the result carries the best configuration found and its residuals."""
     k = model.link_index(link)
     dofs = model.chain_dofs(k) if dofs is None else np.asarray(dofs, dtype=int)
     rng = rng if rng is not None else np.random.default_rng(0)
     gains = replace(gains, q_rest=tuple(_rest(model, dofs, gains)))
+    plain = gains.k_q == 0 and np.all(np.asarray(gains.k_x, dtype=float) == 1.0)
     lo, hi = model.lower[dofs], model.upper[dofs]
+    chain = chain_of(model, k)
     q = model.zero() if q0 is None else np.array(q0, dtype=float)
     target = np.asarray(target, dtype=float)
-    best = (np.inf, q.copy(), np.inf, np.inf)
+    best = (math.inf, q.copy(), math.inf, math.inf)
     iterations = 0
     zero_twist = np.zeros(6)
     for attempt in range(restarts + 1):
         if attempt > 0:
             q = q.copy()
             q[dofs] = model.random_configurations(1, rng)[0][dofs]
-        attempt_best, stalled = np.inf, 0
+        attempt_best, stalled = math.inf, 0
         for _ in range(max_iterations):
-            poses = fk(model, q)
-            error = pose_error(poses[k], target)
-            ep, eo = float(np.linalg.norm(error[:3])), float(np.linalg.norm(error[3:]))
+            pose, jac = chain.pose_jacobian(q)
+            error = pose_error(pose, target)
+            ex, ey, ez, rx, ry, rz = error.tolist()
+            ep, eo = math.sqrt(ex * ex + ey * ey + ez * ez), math.sqrt(rx * rx + ry * ry + rz * rz)
             if ep + eo < best[0]:
                 best = (ep + eo, q.copy(), ep, eo)
             if ep < tol and eo < tol_rot:
                 return IkResult(True, q.copy(), iterations, attempt + 1, ep, eo)
             iterations += 1
-            jac = jacobian(model, q, k, poses=poses)[:, dofs]
-            step = _limited_step(jac, q[dofs], lo, hi, error, zero_twist, gains)
-            norm = float(np.linalg.norm(step))
+            qa = q[dofs]
+            jac = jac[:, dofs]
+            if plain:
+                step = dls_step(jac, qa, lo, hi, error, gains.damping + IK_ERROR_DAMPING * (ep * ep + eo * eo))
+            else:
+                step = _limited_step(jac, qa, lo, hi, error, zero_twist, gains)
+            norm = math.sqrt(float(step @ step))
             if norm > IK_STEP:
                 step *= IK_STEP / norm
-            q[dofs] = np.clip(q[dofs] + step, lo, hi)
+            q[dofs] = np.clip(qa + step, lo, hi)
             if ep + eo < attempt_best - 1e-12:
                 attempt_best, stalled = ep + eo, 0
             else:
@@ -145,7 +194,7 @@ def _steps(jac: np.ndarray, error: np.ndarray, q: np.ndarray, lo: np.ndarray, hi
     step = np.zeros(q.shape)
     for _ in range(FREEZE_PASSES):
         masked = jac * free[:, None, :]
-        gram = masked @ np.swapaxes(masked, 1, 2) + damping * eye
+        gram = masked @ np.swapaxes(masked, 1, 2) + np.asarray(damping)[..., None, None] * eye
         step = np.einsum("bij,bi->bj", masked, np.linalg.solve(gram, error[..., None])[..., 0])
         blocked = free & (((q <= lo + 1e-12) & (step < 0)) | ((q >= hi - 1e-12) & (step > 0)))
         if not blocked.any():
@@ -209,7 +258,7 @@ def solve_ik_batch(model: Model, targets: np.ndarray, link: str | int, q0: np.nd
             break
         np.add.at(iterations, owner[rows], 1)
         jac = jacobian(model, q[rows], k, poses=poses[keep])[:, :, dofs]
-        step = _steps(jac, error, q[np.ix_(rows, dofs)], lo, hi, damping)
+        step = _steps(jac, error, q[np.ix_(rows, dofs)], lo, hi, damping + IK_ERROR_DAMPING * (ep * ep + eo * eo))
         norm = np.linalg.norm(step, axis=1, keepdims=True)
         step *= np.minimum(1.0, IK_STEP / np.maximum(norm, 1e-300))
         q[np.ix_(rows, dofs)] = np.clip(q[np.ix_(rows, dofs)] + step, lo, hi)

@@ -128,10 +128,12 @@ class Model:
     source: str = "<memory>"
     _index: dict = field(default=None, repr=False, compare=False)
     _fk_plan: tuple = field(default=None, repr=False, compare=False)
+    _derived: dict = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "_index", {name: i for i, name in enumerate(self.links)})
         object.__setattr__(self, "_fk_plan", _fk_plan(self))
+        object.__setattr__(self, "_derived", {})   # constants derived on first use (kinematics.chain.derived)
 
     @property
     def dof(self) -> int:

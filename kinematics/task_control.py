@@ -3,7 +3,7 @@
 `kinematics.control` and `kinematics.forward` are general (batched, any tree); a controller ticking at 1 kHz needs
 the same quantities for one configuration with as little Python per tick as possible. `ArmChain` keeps the
 chain's joint indices, axes and Jacobian columns; `chain_jacobian` is the world-aligned Jacobian in a handful
-of vectorized operations; `rotation_log` is ``log(R)`` as a rotation vector (scipy only near π);
+of vectorized operations; `rotation_log` and `pose_error` (from `kinematics.control`) are the one-pose error;
 `eq2` is the corrected law of DESIGN.md,
 
     q̇_r = J† (ẋ_r + K_x (x_r − x)) − (I − J⁺ J) K_q (q − q_rest),
@@ -14,13 +14,11 @@ exact pseudoinverse when J has full row rank; the SVD pseudoinverse otherwise). 
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
-from kinematics.control import Gains
+from kinematics.control import Gains, pose_error, rotation_log  # noqa: F401  (re-exported for Eq. 2 callers)
 from kinematics.model import FIXED, REVOLUTE, Model, frozen_array
 
 RANK_TOLERANCE = 1e-10
@@ -68,26 +66,6 @@ def chain_jacobian(chain: ArmChain, poses: np.ndarray) -> np.ndarray:
     keep = chain.columns >= 0
     np.add.at(jac, chain.columns[keep], cols[keep])
     return jac.T
-
-
-def rotation_log(rot: np.ndarray) -> np.ndarray:
-    """The rotation vector of a rotation matrix (axis times angle), exact up to and at π."""
-    cos = max(-1.0, min(1.0, (rot[0, 0] + rot[1, 1] + rot[2, 2] - 1.0) / 2.0))
-    vee = np.array([rot[2, 1] - rot[1, 2], rot[0, 2] - rot[2, 0], rot[1, 0] - rot[0, 1]])
-    angle = math.acos(cos)
-    if angle < 1e-7:
-        return 0.5 * vee
-    if angle < math.pi - 1e-3:
-        return vee * (angle / (2.0 * math.sin(angle)))
-    return Rotation.from_matrix(rot).as_rotvec()
-
-
-def pose_error(pose: np.ndarray, pose_ref: np.ndarray) -> np.ndarray:
-    """``x_r − x``: position difference and ``log(R_r Rᵀ)`` (as `kinematics.control.pose_error`)."""
-    out = np.empty(6)
-    out[:3] = pose_ref[:3, 3] - pose[:3, 3]
-    out[3:] = rotation_log(pose_ref[:3, :3] @ pose[:3, :3].T)
-    return out
 
 
 def eq2(jac: np.ndarray, q: np.ndarray, error: np.ndarray, twist_ref: np.ndarray, gains: Gains) -> np.ndarray:

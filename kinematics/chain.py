@@ -1,0 +1,207 @@
+"""One configuration at control-loop speed: FK of every link and the pose and Jacobian of one link's chain,
+with a fixed number of numpy calls whatever the robot (Pinocchio's `Data` idea: everything constant once).
+
+Every movable joint gets an *internal frame* whose z axis is the joint axis: ``F_i = T_i diag(Q_i, 1)`` with
+Q_i e_z = axis_i. Then a child's internal frame is ``F_c = F_p · G_c · M(q_c)`` with the constant
+``G_c = diag(Q_pᵀ, 1) · O_c · diag(Q_c, 1)`` (O_c the joint placement) and M a rotation about z (revolute)
+or a translation along z (prismatic). A rotation about z mixes only the first two columns of G, which is one
+complex product: with the columns as ``g0 + i g1``, ``(g0 + i g1) e^{−iθ} = (c g0 + s g1) + i (c g1 − s g0)``
+— the two new columns, real and imaginary parts side by side in memory, so a float view of the product *is*
+columns 0–1 of every local transform. All local transforms of a configuration thus take one ``exp``, one
+complex product and one concatenation (`local_transforms`); the tree is one 4×4 product per link, the only
+Python loop (`fk_one`), and link frames are ``T_i = F_i diag(Q_iᵀ, 1)``, one batched product.
+
+In internal frames the Jacobian needs no rotation of axes: the world axis of joint i is column 2 of F_i and
+its position column 3, so a revolute joint's column is ``[z_i × (p − p_i); z_i]`` read off the stacked
+frames (`Chain.pose_jacobian`). `Chain` precomputes this for the movable joints that carry one link, with
+every fixed joint folded into the constants — the pose and world-aligned Jacobian of one link in about
+twenty-five numpy calls, what inverse kinematics and Eq. (2) call once per iteration. Results agree with the
+batched `fk` and `jacobian` to rounding (tests).
+"""
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from kinematics.model import FIXED, PRISMATIC, REVOLUTE, Model, _z_to_axis, frozen_array
+
+_CROSS_A = np.array([1, 2, 0, 2, 0, 1])
+"""(a × b) = a[1 2 0]·b[2 0 1] − a[2 0 1]·b[1 2 0]: both products in one gather of each side."""
+_CROSS_B = np.array([2, 0, 1, 1, 2, 0])
+
+
+class LocalPlan(NamedTuple):
+    """Constants of `local_transforms` for a list of joints: ``L_j = G_j · M(value_j)``."""
+
+    g01: np.ndarray          # (n, 4) complex: columns 0 and 1 of G as g0 + i g1
+    g23: np.ndarray          # (n, 4, 2): columns 2 and 3 of G
+    columns: np.ndarray      # (n,) the coordinate each joint reads
+    scale: np.ndarray | None   # (n,) mimic multipliers and offsets, None when all are 1 and 0
+    offset: np.ndarray | None
+    revolute: np.ndarray | None  # (n,) 1.0 for revolute joints, None when every joint is revolute
+    slide: np.ndarray | None     # (n, 4): column 2 of G for prismatic joints (0 otherwise), None without any
+
+
+def _axis_frame(model: Model, i: int) -> np.ndarray:
+    """Q_i: the rotation whose z is the joint axis (the identity for fixed joints and the root)."""
+    return _z_to_axis(model.axis[i]) if i > 0 and model.joint_kind[i] != FIXED else np.eye(3)
+
+
+def local_plan(model: Model, joints, placements: np.ndarray, before: np.ndarray) -> LocalPlan:
+    """The constants for `joints` (link indices of movable or fixed joints) with joint placements
+    `placements` (n, 4, 4) given in the *internal* frame of what comes before each: `before` (n, 3, 3) are the
+    rotations Q of those frames."""
+    joints = [int(i) for i in joints]
+    n = len(joints)
+    g = np.zeros((n, 4, 4))
+    columns, scale, offset = np.zeros(n, dtype=int), np.ones(n), np.zeros(n)
+    revolute, slide = np.zeros(n), np.zeros((n, 4))
+    for j, i in enumerate(joints):
+        q_axis = _axis_frame(model, i)
+        g[j] = placements[j]
+        g[j, :3, :3] = before[j].T @ placements[j][:3, :3] @ q_axis
+        g[j, :3, 3] = before[j].T @ placements[j][:3, 3]
+        kind = int(model.joint_kind[i]) if i > 0 else FIXED
+        if kind != FIXED:
+            columns[j] = int(model.q_index[i])
+            scale[j], offset[j] = float(model.scale[i]), float(model.offset[i])
+        else:
+            scale[j] = 0.0                  # a fixed joint reads nothing: value 0
+        if kind == REVOLUTE:
+            revolute[j] = 1.0
+        elif kind == PRISMATIC:
+            slide[j] = g[j, :, 2]
+    simple = bool(np.all(scale == 1.0) and np.all(offset == 0.0))
+    return LocalPlan(frozen_array(g[:, :, 0] + 1j * g[:, :, 1], complex), frozen_array(g[:, :, 2:]),
+                     frozen_array(columns, int), None if simple else frozen_array(scale),
+                     None if simple else frozen_array(offset),
+                     None if bool(np.all(revolute == 1.0)) else frozen_array(revolute),
+                     frozen_array(slide) if bool(np.any(slide)) else None)
+
+
+def local_transforms(plan: LocalPlan, q: np.ndarray) -> np.ndarray:
+    """(n, 4, 4) local transforms ``G_j · M(value_j)`` of one configuration (see the module docstring)."""
+    values = q[plan.columns]
+    if plan.scale is not None:
+        values = values * plan.scale + plan.offset
+    angles = values if plan.revolute is None else values * plan.revolute
+    rotated = plan.g01 * np.exp(angles * -1j)[:, None]              # (n, 4) complex: new columns 0 and 1
+    local = np.concatenate((rotated.view(np.float64).reshape(-1, 4, 2), plan.g23), axis=2)
+    if plan.slide is not None:
+        local[:, :, 3] += (values - angles)[:, None] * plan.slide       # prismatic: along the internal z
+    return local
+
+
+def fk_one(model: Model, q: np.ndarray) -> np.ndarray:
+    """World poses (links, 4, 4) of every link for one configuration: `local_transforms`, one 4×4 product per
+    link down the tree in internal frames, then every link frame at once."""
+    plan, parent, to_link = derived(model, "one", lambda: one_plan(model))
+    local = list(local_transforms(plan, np.asarray(q, dtype=float)))
+    local[0] = np.eye(4)
+    for i in range(1, len(local)):
+        local[i] = local[parent[i]] @ local[i]
+    return np.array(local) @ to_link
+
+
+def derived(model: Model, key, make):
+    """A constant derived from `model`, made once by `make()` and kept in the model's own cache."""
+    cache = model._derived
+    if key not in cache:
+        cache[key] = make()
+    return cache[key]
+
+
+def chain_of(model: Model, link: int) -> "Chain":
+    """The `Chain` of a link of `model` (made once per model and link)."""
+    return derived(model, ("chain", link), lambda: Chain(model, link))
+
+
+def one_plan(model: Model) -> tuple[LocalPlan, tuple[int, ...], np.ndarray]:
+    """`fk_one`'s constants: every link's local plan, the parents as Python ints, and diag(Q_iᵀ, 1) per link
+    (internal frame → link frame)."""
+    n = len(model.links)
+    before = np.array([_axis_frame(model, int(model.parent[i])) if i > 0 else np.eye(3) for i in range(n)])
+    to_link = np.tile(np.eye(4), (n, 1, 1))
+    for i in range(n):
+        to_link[i, :3, :3] = _axis_frame(model, i).T
+    return (local_plan(model, range(n), np.asarray(model.origin), before),
+            tuple(int(p) for p in model.parent), frozen_array(to_link))
+
+
+class Chain:
+    """The movable joints that carry `link`, precomputed for one configuration at a time.
+
+    ``pose(q)`` is the link's world pose, ``pose_jacobian(q)`` the pose and its world-aligned Jacobian
+    (6, dof) at the link's origin (or at `point`, in the link's frame) — the same as
+    ``fk(model, q)[link]`` and ``jacobian(model, q, link, point)``, to rounding. Fixed joints are folded
+    into the neighbouring constants, so the cost grows with the movable joints only.
+
+        >>> import grammars
+        >>> from kinematics.urdf import load_urdf
+        >>> arm = load_urdf(grammars.path("robots", "lwa3.urdf"))
+        >>> chain = Chain(arm, "tcp")
+        >>> pose, jac = chain.pose_jacobian(arm.zero())
+        >>> jac.shape, len(chain.joints)
+        ((6, 8), 7)
+    """
+
+    def __init__(self, model: Model, link: str | int, point=None):
+        self.model = model
+        self.link = model.link_index(link)
+        path = list(reversed(model.ancestors(self.link)))[1:]     # the joints from the root down
+        self.joints = tuple(i for i in path if model.joint_kind[i] != FIXED)
+        # each movable joint's placement with the fixed joints before it folded in; the tip: the fixed joints
+        # after the last movable one, then the link frame (or the point) in the last internal frame
+        placements, pending = [], np.eye(4)
+        for i in path:
+            if model.joint_kind[i] == FIXED:
+                pending = pending @ model.origin[i]
+            else:
+                placements.append(pending @ model.origin[i])
+                pending = np.eye(4)
+        if point is not None:
+            pending[:3, 3] += pending[:3, :3] @ np.asarray(point, dtype=float)
+        before = [np.eye(3)] + [_axis_frame(model, i) for i in self.joints[:-1]]
+        last = _axis_frame(model, self.joints[-1]) if self.joints else np.eye(3)
+        tip = pending.copy()
+        tip[:3, :3] = last.T @ pending[:3, :3]
+        tip[:3, 3] = last.T @ pending[:3, 3]
+        self._tip = frozen_array(tip)
+        self._plan = local_plan(model, self.joints, np.array(placements).reshape(-1, 4, 4),
+                                np.array(before).reshape(-1, 3, 3))
+        kinds = [int(model.joint_kind[i]) for i in self.joints]
+        self._prismatic = frozen_array([[k == PRISMATIC] for k in kinds], bool) if PRISMATIC in kinds else None
+        # joint columns → dof columns, times each joint's scale (a mimic joint adds to the one it follows)
+        fold = np.zeros((model.dof, len(self.joints)))
+        for j, i in enumerate(self.joints):
+            fold[int(model.q_index[i]), j] += float(model.scale[i])
+        self._fold = frozen_array(fold)
+
+    def _frames(self, q: np.ndarray) -> list[np.ndarray]:
+        """The internal frames of the chain's joints (after their motion), root side first."""
+        frames = list(local_transforms(self._plan, np.asarray(q, dtype=float)))
+        for j in range(1, len(frames)):
+            frames[j] = frames[j - 1] @ frames[j]
+        return frames
+
+    def pose(self, q: np.ndarray) -> np.ndarray:
+        """World pose (4, 4) of the chain's link (or point)."""
+        frames = self._frames(q)
+        return frames[-1] @ self._tip if frames else self._tip.copy()
+
+    def pose_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """World pose (4, 4) and world-aligned Jacobian (6, dof) ``[v; ω] = J q̇`` of the chain's point."""
+        frames = self._frames(q)
+        if not frames:
+            return self._tip.copy(), np.zeros((6, self.model.dof))
+        pose = frames[-1] @ self._tip
+        stacked = np.array(frames)                                   # (m, 4, 4) internal frames
+        lever = pose[_CROSS_B, 3] - stacked[:, _CROSS_B, 3]          # p − p_j, permuted for the cross product
+        both = stacked[:, _CROSS_A, 2] * lever
+        axes = stacked[:, :3, 2]
+        linear = both[:, :3] - both[:, 3:]                           # z_j × (p − p_j)
+        if self._prismatic is not None:
+            linear = np.where(self._prismatic, axes, linear)
+            axes = np.where(self._prismatic, 0.0, axes)
+        return pose, (self._fold @ np.concatenate((linear, axes), axis=1)).T
