@@ -18,8 +18,10 @@ Public names:
 - `ArmChain`: The joints that move a link, precomputed once for Eq. (2) at control-loop speed
 - `CartesianProfile`: Reference pose and twist of a straight Cartesian move from `start` to `goal` (Fig. 12)
 - `Chain`: The movable joints that carry one link: its pose and Jacobian for one configuration at control-loop speed
+- `check_reach`: Every target pose that a link cannot reach (IK within the limits, optionally the path between)
 - `CollisionWorld`: FCL objects for a robot and named world objects, queried for collisions and distances
-- `Contact`: Two named objects in collision, with FCL's penetration depth and a contact point
+- `Contact`: Two named objects in contact, with FCL's penetration depth, a contact point, and whether it is allowed
+- `CONTACT_TOLERANCE`: Deepest penetration (0.5 mm) at which an allowed contact is touching; deeper is a collision
 - `control_law`: Eq. (2), corrected: joint velocities from a Jacobian, a pose error and a reference twist
 - `dls_inverse`: Eq. (1): the damped least-squares inverse ``Jᵀ (J Jᵀ + λ I)⁻¹``
 - `dls_step`: One damped least-squares IK step with the coordinates a step would push past a limit frozen
@@ -46,7 +48,9 @@ Public names:
 - `orientation_error`: Rotation vector of ``R_r Rᵀ`` (world frame)
 - `PATH_STEP`: Largest joint-space distance between two configurations checked along a path
 - `PathCheck`: The result of checking a path: free, or the first colliding sample and its contacts
+- `plan_reach`: `check_reach` of every TCP pose a plan's motion routines will drive to, before anything moves
 - `pose_error`: ``x_r − x`` as a 6-vector: position difference, then `orientation_error`
+- `ReachTarget`: A pose a link must reach, the object it is for, and what it is ("the grasp")
 - `Scene`: A scene file read: robot and TCP, home configuration, task objects, locations, allowed contacts
 - `SceneObject`: A task object: its collision shape and its initial 4×4 pose in the world
 - `Segment`: What a motion routine produced: configurations, the state it ends in, allowed contacts, outcome
@@ -57,12 +61,13 @@ Public names:
 - `track`: Follow a Cartesian profile with the pose of a link, by Eq. (2) at the control rate
 - `Tracking`: A tracked move: per tick the time, configuration, actual and reference pose, and errors
 - `Trapezoid`: A scalar trapezoidal (or triangular) velocity profile from 0 to a distance (Fig. 12)
+- `Unreachable`: A target no configuration reaches: object, pose, best residual, joints at a limit
 - `Violation`: A collision or joint-limit violation that stopped an execution
 """
 from __future__ import annotations
 
 from .chain import Chain
-from .collision import CollisionWorld, Contact, format_contacts, PATH_STEP, PathCheck
+from .collision import CollisionWorld, Contact, CONTACT_TOLERANCE, format_contacts, PATH_STEP, PathCheck
 from .control import control_law, dls_inverse, Gains, nullspace_projector, orientation_error, pose_error
 from .executor import (execute, ExecutedAction, Execution, initial_state, make_simulation, MotionSettings,
     Segment, SimState, Simulation, Violation)
@@ -70,17 +75,18 @@ from .forward import fk, fk_buffer, jacobian, link_pose
 from .ik import dls_step, IkResult, solve_ik, solve_ik_batch
 from .model import Geometry, Model
 from .profiles import CartesianProfile, Trapezoid
-from .routines import MOTION_ROUTINES, MotionRoutines
+from .reach import check_reach, ReachTarget, Unreachable
+from .routines import MOTION_ROUTINES, MotionRoutines, plan_reach
 from .scene import load_scene, Scene, SceneObject
 from .task_control import ArmChain
 from .tracking import track, Tracking
 from .urdf import load_urdf
 
 __all__ = [
-    "ArmChain", "CartesianProfile", "Chain", "CollisionWorld", "Contact", "control_law", "dls_inverse", "dls_step", "execute",
+    "ArmChain", "CartesianProfile", "Chain", "check_reach", "CollisionWorld", "Contact", "CONTACT_TOLERANCE", "control_law", "dls_inverse", "dls_step", "execute",
     "ExecutedAction", "Execution", "fk", "fk_buffer", "format_contacts", "Gains", "Geometry", "IkResult",
     "initial_state", "jacobian", "link_pose", "load_scene", "load_urdf", "make_simulation", "Model",
     "MOTION_ROUTINES", "MotionRoutines", "MotionSettings", "nullspace_projector", "orientation_error", "PATH_STEP",
-    "PathCheck", "pose_error", "Scene", "SceneObject", "Segment", "SimState", "Simulation", "solve_ik",
-    "solve_ik_batch", "track", "Tracking", "Trapezoid", "Violation",
+    "PathCheck", "plan_reach", "pose_error", "ReachTarget", "Scene", "SceneObject", "Segment", "SimState", "Simulation", "solve_ik",
+    "solve_ik_batch", "track", "Tracking", "Trapezoid", "Unreachable", "Violation",
 ]

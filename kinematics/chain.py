@@ -82,7 +82,7 @@ def local_plan(model: Model, joints, placements: np.ndarray, before: np.ndarray)
 
 def local_transforms(plan: LocalPlan, q: np.ndarray) -> np.ndarray:
     """(n, 4, 4) local transforms ``G_j · M(value_j)`` of one configuration (see the module docstring)."""
-    values = q[plan.columns]
+    values = q[plan.columns] if len(q) else np.zeros(len(plan.columns))   # a robot without joints reads nothing
     if plan.scale is not None:
         values = values * plan.scale + plan.offset
     angles = values if plan.revolute is None else values * plan.revolute

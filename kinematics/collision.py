@@ -6,9 +6,12 @@ narrow phase. python-fcl hands the callback fresh wrapper objects, so names are 
 `id()`.
 
 Pairs never reported: two geometries of the same link; adjacent links (parent and child in the kinematic
-tree, looking through links without geometry); and the *allowed contacts*, pairs that touch by design
-(objects joined by a screw, DESIGN.md errata; an object resting on the table; a grasped object and the
-fingers pinching it).
+tree, looking through links without geometry); and *joined* pairs, which interpenetrate by design (a screw
+through the bars it joins; DESIGN.md errata). An *allowed contact* — a pair that touches by design: an object
+resting on the table, a grasped object and the fingers pinching it, two bars stacked under a screw — is a
+contact, not a collision, while it presses in no deeper than `CONTACT_TOLERANCE` (FCL's penetration depth,
+exact for boxes, cylinders and spheres); deeper, it is a collision like any other (`CollisionWorld.collisions`).
+`CollisionWorld.contacts` lists every pair in contact, allowed or not, with its depth.
 """
 from __future__ import annotations
 
@@ -27,6 +30,12 @@ along a path. At the LWA3's reach of about 1.05 m, 0.01 rad moves no point of th
 than the thinnest collision geometry (1 cm fingers), so a collision cannot slip between two samples."""
 
 
+CONTACT_TOLERANCE = 5e-4
+"""Deepest penetration (m) at which an allowed contact is still *touching*: 0.5 mm, the guard ε of a
+placement (`kinematics.tracking`, `mgc simulate`) — an object put down by a controller that stops within
+ε of its goal touches the surface within it. Deeper is a collision, and fails the run."""
+
+
 def pair(a: str, b: str) -> tuple[str, str]:
     """The canonical (sorted) form of an unordered pair of names."""
     return (a, b) if a <= b else (b, a)
@@ -34,24 +43,36 @@ def pair(a: str, b: str) -> tuple[str, str]:
 
 @dataclass(frozen=True)
 class Contact:
-    """Two named objects in collision; `depth` is FCL's penetration depth, `point` a contact point (world)."""
+    """Two named objects in contact; `depth` is FCL's penetration depth (m), `point` a contact point (world),
+    `allowed` whether the pair is an allowed contact (touching by design)."""
 
     a: str
     b: str
     depth: float
     point: tuple[float, float, float]
+    allowed: bool = False
 
     def to_json(self) -> dict:
-        return {"a": self.a, "b": self.b, "depth": self.depth, "point": list(self.point)}
+        return {"a": self.a, "b": self.b, "depth": self.depth, "point": list(self.point), "allowed": self.allowed}
+
+    @property
+    def collides(self) -> bool:
+        """A collision: not an allowed contact, or one pressed in deeper than `CONTACT_TOLERANCE`."""
+        return not self.allowed or self.depth > CONTACT_TOLERANCE
 
 
 def format_contacts(contacts: Iterable[Contact]) -> str:
-    """The pairs in contact as one phrase, for a message: ``"bar0 and table; screw1 and finger_left"``.
+    """The pairs in contact as one phrase, for a message: ``"bar0 and table; screw1 and finger_left"``; an
+    allowed contact pressed in too deep says how deep.
 
-    >>> format_contacts([Contact("bar0", "table", 0.001, (0.0, 0.0, 0.0))])
-    'bar0 and table'
+    >>> format_contacts([Contact("bar0", "table", 0.0012, (0.0, 0.0, 0.0), allowed=True),
+    ...                  Contact("palm", "wall", 0.001, (0.0, 0.0, 0.0))])
+    'bar0 and table (1.2 mm deep, more than the 0.5 mm an allowed contact may press in); palm and wall'
     """
-    return "; ".join(f"{c.a} and {c.b}" for c in contacts)
+    return "; ".join(f"{c.a} and {c.b}" + (f" ({c.depth * 1000:.1f} mm deep, more than the "
+                                           f"{CONTACT_TOLERANCE * 1000:.1f} mm an allowed contact may press in)"
+                                           if c.allowed and c.depth > CONTACT_TOLERANCE else "")
+                     for c in contacts)
 
 
 @dataclass(frozen=True)
@@ -122,13 +143,14 @@ class CollisionWorld:
     """
 
     def __init__(self, model: Model, objects: Mapping[str, tuple[Geometry, np.ndarray]] = (),
-                 allowed: Iterable[tuple[str, str]] = ()):
+                 allowed: Iterable[tuple[str, str]] = (), joined: Iterable[tuple[str, str]] = ()):
         self.model = model
         self._names: dict[int, str] = {}          # id(fcl geometry) → object name
         self._keep: list = []                     # geometries kept alive so that their ids stay unique
         self._link_objects: list[tuple[int, fcl.CollisionObject, np.ndarray]] = []
         self._objects: dict[str, list[tuple[fcl.CollisionObject, np.ndarray]]] = {}
         self.allowed: set[tuple[str, str]] = {pair(a, b) for a, b in allowed}
+        self.joined: set[tuple[str, str]] = {pair(a, b) for a, b in joined}
         self.adjacent = adjacent_links(model)
         self.manager = fcl.DynamicAABBTreeCollisionManager()
         for i, geoms in enumerate(model.geometries):
@@ -183,29 +205,39 @@ class CollisionWorld:
     # ------------------------------------------------------------------------------------------ queries
 
     def excluded(self, a: str, b: str, allowed: Iterable[tuple[str, str]] = ()) -> bool:
-        """True for pairs never reported: one object, adjacent links, allowed contacts (also the extra ones)."""
+        """True for pairs that never collide: one object, adjacent links, joined pairs, and allowed contacts
+        (also the extra ones) — the last only while they press in no deeper than `CONTACT_TOLERANCE`."""
         p = pair(a, b)
-        return a == b or p in self.adjacent or p in self.allowed or p in {pair(*x) for x in allowed}
+        return (a == b or p in self.adjacent or p in self.joined or p in self.allowed
+                or p in {pair(*x) for x in allowed})
 
-    def collisions(self, allowed: Iterable[tuple[str, str]] = ()) -> tuple[Contact, ...]:
-        """Every colliding pair of names (robot links and objects) not excluded, each pair once, sorted."""
+    def contacts(self, allowed: Iterable[tuple[str, str]] = ()) -> tuple[Contact, ...]:
+        """Every pair in contact (robot links and objects), each pair once, sorted, with its depth: allowed
+        contacts (the world's and the extra `allowed`) marked so; adjacent links, one object's own
+        geometries and joined pairs left out."""
         extra = {pair(*x) for x in allowed}
         request = fcl.CollisionRequest(num_max_contacts=1, enable_contact=True)
         found: dict[tuple[str, str], Contact] = {}
+        names, adjacent, joined, allowed_pairs = self._names, self.adjacent, self.joined, self.allowed
 
         def callback(o1, o2, _data) -> bool:
             result = fcl.CollisionResult()
             if fcl.collide(o1, o2, request, result):
                 for c in result.contacts:
-                    a, b = self._names[id(c.o1)], self._names[id(c.o2)]
+                    a, b = names[id(c.o1)], names[id(c.o2)]
                     key = pair(a, b)
-                    if key not in found and not self.excluded(a, b) and key not in extra:
+                    if a != b and key not in found and key not in adjacent and key not in joined:
                         found[key] = Contact(key[0], key[1], float(c.penetration_depth),
-                                             tuple(float(v) for v in c.pos))
+                                             tuple(float(v) for v in c.pos), key in allowed_pairs or key in extra)
             return False  # keep going: report every pair
 
         self.manager.collide(None, callback)
         return tuple(found[k] for k in sorted(found))
+
+    def collisions(self, allowed: Iterable[tuple[str, str]] = ()) -> tuple[Contact, ...]:
+        """The contacts that are collisions (`Contact.collides`): pairs not allowed, and allowed contacts
+        pressed in deeper than `CONTACT_TOLERANCE`."""
+        return tuple(c for c in self.contacts(allowed) if c.collides)
 
     def in_collision(self, allowed: Iterable[tuple[str, str]] = ()) -> bool:
         return bool(self.collisions(allowed))
@@ -226,6 +258,18 @@ class CollisionWorld:
                 d = fcl.distance(oa, ob, fcl.DistanceRequest(), fcl.DistanceResult())
                 best = min(best, float(d))
         return best
+
+    def depth_at(self, name: str, geom: Geometry, pose: np.ndarray) -> float:
+        """How deep a shape at `pose` presses into the named object (0 when they do not touch)."""
+        shape = fcl_geometry(geom)
+        obj = fcl.CollisionObject(shape, _transform(np.asarray(pose) @ np.asarray(geom.origin)))
+        request = fcl.CollisionRequest(num_max_contacts=1, enable_contact=True)
+        deepest = 0.0
+        for other in self._objects_named(name):
+            result = fcl.CollisionResult()
+            if fcl.collide(obj, other, request, result):
+                deepest = max(deepest, max(float(c.penetration_depth) for c in result.contacts))
+        return deepest
 
     def probe(self, geom: Geometry, pose: np.ndarray, allowed: Iterable[str] = ()) -> tuple[str, ...]:
         """Names of the objects a shape at `pose` would touch (a placement probe; the shape is not added)."""

@@ -20,10 +20,10 @@ from scipy.spatial.transform import Rotation
 
 from dsl.core import MgError, Span, error
 
-from kinematics.collision import CollisionWorld, densify, pair
+from kinematics.collision import CONTACT_TOLERANCE, CollisionWorld, densify, pair
 from kinematics.control import Gains
 from kinematics.forward import fk
-from kinematics.model import PRISMATIC, Model
+from kinematics.model import PRISMATIC, Geometry, Model
 from kinematics.scene import Scene
 from kinematics.tracking import CONTROL_RATE, EPS_ORIENTATION, EPS_POSITION
 
@@ -123,6 +123,52 @@ def initial_state(sim: Simulation) -> SimState:
     return SimState(0.0, home, {n: np.asarray(o.pose) for n, o in sim.scene.objects.items()})
 
 
+E_BELOW_SURFACE = "E417"
+"""A scene location lies below a support surface (inside an object or the table) deeper than the contact
+tolerance: an object put down there would be pressed into it."""
+
+E_INTERPENETRATE = "E418"
+"""Objects of the scene (or the arm at its home) interpenetrate at the start."""
+
+E_UNREACHABLE = "E419"
+"""A target pose of the plan that no configuration within the joint limits reaches (found before moving)."""
+
+LOCATION_PROBE = 1e-6
+"""Radius (m) of the sphere that probes whether a location lies inside something."""
+
+
+def check_start(sim: Simulation, state: SimState) -> list:
+    """Diagnostics for a scene that cannot start: every location below a support surface (E417) and every
+    pair that collides in the initial state — objects interpenetrating, or an allowed contact pressed in
+    deeper than `kinematics.CONTACT_TOLERANCE` (E418) — each at its line of the scene file."""
+
+    world, scene = sim.world, sim.scene
+    out = []
+    probe = Geometry("sphere", np.eye(4), (LOCATION_PROBE,))
+    objects = set(state.objects)
+    for name, xyz in scene.locations.items():
+        pose = np.eye(4)
+        pose[:3, 3] = xyz
+        for hit in world.probe(probe, pose):
+            depth = world.depth_at(hit, probe, pose) - LOCATION_PROBE
+            if depth > CONTACT_TOLERANCE:
+                what = "the table" if hit == "table" else hit
+                out.append(error(E_BELOW_SURFACE, f"location {name} at ({xyz[0]:.3f}, {xyz[1]:.3f}, {xyz[2]:.3f}) m "
+                                 f"is {depth * 1000:.1f} mm inside {what}, below its surface",
+                                 scene.span(name), "a location is a point on a support surface; an object put "
+                                 f"down there may press in at most {CONTACT_TOLERANCE * 1000:.1f} mm"))
+    world.set_configuration(state.q)
+    for name, pose in state.objects.items():
+        world.set_object_pose(name, pose)
+    for c in world.collisions():
+        where = c.a if c.a in objects else c.b
+        how = (f"{c.depth * 1000:.1f} mm deep, more than the {CONTACT_TOLERANCE * 1000:.1f} mm an allowed contact "
+               "may press in" if c.allowed else f"{c.depth * 1000:.1f} mm deep")
+        out.append(error(E_INTERPENETRATE, f"at the start {c.a} and {c.b} interpenetrate ({how})",
+                         scene.span(where) if where in objects else Span.unknown(scene.source)))
+    return out
+
+
 # ---------------------------------------------------------------------------------------------- results
 
 
@@ -156,15 +202,68 @@ class Violation:
     links: tuple[str, ...]
     joints: tuple[str, ...] = ()
     depth: float = 0.0
+    allowed: bool = False
 
     def to_json(self) -> dict:
         return {"kind": self.kind, "time": self.time, "action": self.action, "links": list(self.links),
-                "joints": list(self.joints), "depth": self.depth}
+                "joints": list(self.joints), "depth": self.depth, "allowed": self.allowed}
 
     def __str__(self) -> str:
-        what = (f"collision between {' and '.join(self.links)}" if self.kind == "collision"
+        deep = (f" ({self.depth * 1000:.1f} mm deep, more than the {CONTACT_TOLERANCE * 1000:.1f} mm an allowed "
+                "contact may press in)") if self.allowed else ""
+        what = (f"collision between {' and '.join(self.links)}{deep}" if self.kind == "collision"
                 else f"joint limit of {', '.join(self.joints)} (link {', '.join(self.links)})")
         return f"{what} at t = {self.time:.2f} s during {self.action}"
+
+
+@dataclass(frozen=True)
+class ContactSpan:
+    """Two objects in contact from `start` to `end` (s), pressed in at most `depth` (m); `allowed` when the
+    pair touches by design (an allowed contact deeper than `kinematics.CONTACT_TOLERANCE` is also a
+    collision, in the violations)."""
+
+    a: str
+    b: str
+    start: float
+    end: float
+    depth: float
+    allowed: bool
+
+    def to_json(self) -> dict:
+        return {"a": self.a, "b": self.b, "start": round(self.start, 4), "end": round(self.end, 4), "depth": self.depth,
+                "allowed": self.allowed}
+
+
+class ContactLog:
+    """Every contact of an execution as spans of time: `observe` the contacts of each checked sample."""
+
+    def __init__(self) -> None:
+        self._open: dict[tuple[str, str], list] = {}
+        self.spans: list[ContactSpan] = []
+
+    def observe(self, time: float, contacts) -> None:
+        """The contacts found at `time`; pairs seen before and now gone are closed at their last time."""
+        seen = set()
+        for c in contacts:
+            key = (c.a, c.b)
+            seen.add(key)
+            span = self._open.get(key)
+            if span is None:
+                self._open[key] = [time, time, c.depth, c.allowed]
+            else:
+                span[1], span[2] = time, max(span[2], c.depth)
+        for key in [k for k in self._open if k not in seen]:
+            self._close(key)
+
+    def _close(self, key) -> None:
+        start, end, depth, allowed = self._open.pop(key)
+        self.spans.append(ContactSpan(key[0], key[1], start, end, depth, allowed))
+
+    def finish(self) -> tuple[ContactSpan, ...]:
+        """Close every open span; all spans, in order of their start."""
+        for key in list(self._open):
+            self._close(key)
+        return tuple(sorted(self.spans, key=lambda s: (s.start, s.a, s.b)))
 
 
 @dataclass(frozen=True)
@@ -190,6 +289,7 @@ class Execution:
     violations: tuple[Violation, ...]
     final: SimState
     dof_names: tuple[str, ...] = field(default=())
+    contacts: tuple[ContactSpan, ...] = ()
 
     @property
     def succeeded(self) -> bool:
@@ -207,6 +307,7 @@ class Execution:
             "actions": [a.to_json() for a in self.actions],
             "collisions": [v.to_json() for v in self.violations if v.kind == "collision"],
             "violations": [v.to_json() for v in self.violations],
+            "contacts": [c.to_json() for c in self.contacts],
         }
 
 
@@ -218,8 +319,10 @@ def grasp_contacts(sim: Simulation, obj: str | None) -> frozenset:
     return frozenset() if obj is None else frozenset(pair(obj, link) for link in sim.hand_links)
 
 
-def check_segment(sim: Simulation, start: SimState, segment: Segment, action: str) -> tuple[int | None, Violation | None]:
-    """First sample index of `segment.q` at which a joint limit or a collision is violated (with its report)."""
+def check_segment(sim: Simulation, start: SimState, segment: Segment, action: str,
+                  log: ContactLog | None = None) -> tuple[int | None, Violation | None]:
+    """First sample index of `segment.q` at which a joint limit or a collision is violated (with its report);
+    the contacts of every sample checked go to `log`."""
     model, world = sim.model, sim.world
     samples, owner = densify(segment.q)
     allowed = set(segment.allowed) | set(grasp_contacts(sim, start.grasped))
@@ -238,10 +341,13 @@ def check_segment(sim: Simulation, start: SimState, segment: Segment, action: st
         world.set_link_poses(poses[j])
         if start.grasped is not None:
             world.set_object_pose(start.grasped, poses[j, sim.tcp] @ start.grasp)
-        contacts = world.collisions(allowed)
-        if contacts:
-            c = contacts[0]
-            return int(owner[j]), Violation("collision", t, action, (c.a, c.b), (), c.depth)
+        contacts = world.contacts(allowed)
+        if log is not None:
+            log.observe(t, contacts)
+        hits = [c for c in contacts if c.collides]
+        if hits:
+            c = hits[0]
+            return int(owner[j]), Violation("collision", t, action, (c.a, c.b), (), c.depth, c.allowed)
     return None, None
 
 
@@ -263,8 +369,14 @@ def bind(actions: Sequence[Action], registry: Mapping[str, Routine], source: str
 
 def execute(sim: Simulation, actions: Sequence[Action], registry: Mapping[str, Routine], *,
             fail_at: str | None = None, state: SimState | None = None,
-            progress: Callable[[int, int, str], None] | None = None) -> Execution:
+            progress: Callable[[int, int, str], None] | None = None,
+            reach: Callable | None = None) -> Execution:
     """Run `actions` in order; stop at the first failure, collision or joint-limit violation.
+
+    Before anything moves: the scene's start is checked (`check_start`: E417, E418) and, with `reach`
+    (``reach(sim, actions, registry, state) -> [Unreachable]``, e.g. `kinematics.routines.plan_reach`), every
+    target pose of the plan — an unreachable one is E419, naming the object, the pose, the best residual and
+    the joints at a limit.
 
     `fail_at` (an action name, or ``NAME(arg,…)``) makes that action fail in simulation without moving.
     `progress(i, n, text)` is called before each action and once more at the end with ``i == n``.
@@ -275,6 +387,17 @@ def execute(sim: Simulation, actions: Sequence[Action], registry: Mapping[str, R
                             Span.unknown("<command line>"),
                             "plan: " + " ".join(f"{a.name}({','.join(a.args)})" for a in actions)))
     state = state or initial_state(sim)
+    problems = check_start(sim, state)
+    if problems:
+        raise MgError(problems)
+    if reach is not None:
+        unreachable = reach(sim, actions, registry, state)
+        if unreachable:
+            raise MgError([error(E_UNREACHABLE, u.message,
+                                 sim.scene.span(u.object) if u.object in sim.scene.lines else Span.unknown(sim.scene.source),
+                                 "checked by inverse kinematics before the arm moved (kinematics.check_reach)")
+                           for u in unreachable])
+    log = ContactLog()
     dt = 1.0 / sim.settings.rate
     times, qs, events, done, violations = [state.time], [state.q.copy()], [], [], []
     total = len(actions)
@@ -290,7 +413,7 @@ def execute(sim: Simulation, actions: Sequence[Action], registry: Mapping[str, R
             events.append(Event(state.time, label, "failed", message))
             break
         segment = routine(sim, state, tuple(action.args))
-        stop, violation = check_segment(sim, state, segment, label)
+        stop, violation = check_segment(sim, state, segment, label, log)
         keep = segment.q if stop is None else segment.q[:stop + 1]
         new_times = state.time + dt * np.arange(1, len(keep))
         times.extend(new_times.tolist())
@@ -315,7 +438,7 @@ def execute(sim: Simulation, actions: Sequence[Action], registry: Mapping[str, R
     q = np.array(qs)
     tcp = fk(sim.model, q)[:, sim.tcp]
     return Execution(tuple(done), np.array(times), q, tcp, tuple(events), tuple(violations), state,
-                     sim.model.dof_names)
+                     sim.model.dof_names, log.finish())
 
 
 def _moved(sim: Simulation, state: SimState, q: np.ndarray) -> dict:

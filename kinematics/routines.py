@@ -26,6 +26,7 @@ from scipy.spatial.transform import Rotation
 
 from kinematics.executor import Routine, Segment, SimState, Simulation, grasp_contacts
 from kinematics.profiles import CartesianProfile
+from kinematics.reach import ReachTarget, check_reach
 from kinematics.tracking import track
 
 FINGER_CONTACT_TOLERANCE = 0.003
@@ -114,6 +115,24 @@ def _grasp_pose(obj_pose: np.ndarray) -> np.ndarray:
     return pose
 
 
+def _hover_pose(sim: Simulation, obj_pose: np.ndarray, name: str) -> np.ndarray:
+    """GO_TO's target: the grasp pose raised by the object's half height and the hover height."""
+    target = _grasp_pose(obj_pose)
+    target[2, 3] += _height(sim, name) + sim.settings.hover
+    return target
+
+
+def _place_poses(sim: Simulation, obj_pose: np.ndarray, grasp: np.ndarray, name: str,
+                 spot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """PLACE's targets: the TCP above the spot and the TCP that rests the held object on it."""
+    obj_goal = np.asarray(obj_pose).copy()
+    obj_goal[:3, 3] = spot[:3, 3] + np.array([0.0, 0.0, _height(sim, name)])
+    down = obj_goal @ np.linalg.inv(grasp)
+    above = down.copy()
+    above[2, 3] += sim.settings.hover
+    return above, down
+
+
 def _height(sim: Simulation, name: str) -> float:
     obj = sim.scene.objects.get(name)
     return obj.half_height if obj is not None else 0.0
@@ -123,8 +142,7 @@ def go_to(sim: Simulation, state: SimState, args: tuple[str, ...]) -> Segment:
     """GO_TO(o): the hand to the hover pose above o, fingers opened first."""
     if not args or _obj_pose(sim, state, args[0]) is None:
         return _fail(state, f"GO_TO: unknown object {args[0] if args else '(none)'!r} in the scene")
-    target = _grasp_pose(_obj_pose(sim, state, args[0]))
-    target[2, 3] += _height(sim, args[0]) + sim.settings.hover
+    target = _hover_pose(sim, _obj_pose(sim, state, args[0]), args[0])
     return _chain(sim, state, [lambda s: _open_if_needed(sim, s),
                                lambda s: _cartesian(sim, s, target, f"near {args[0]}")])
 
@@ -209,11 +227,7 @@ def place(sim: Simulation, state: SimState, args: tuple[str, ...]) -> Segment:
     spot = _obj_pose(sim, state, args[1])
     if spot is None:
         return _fail(state, f"PLACE: unknown location {args[1]!r}")
-    obj_goal = np.asarray(state.objects[args[0]]).copy()
-    obj_goal[:3, 3] = spot[:3, 3] + np.array([0.0, 0.0, _height(sim, args[0])])
-    down = obj_goal @ np.linalg.inv(state.grasp)
-    above = down.copy()
-    above[2, 3] += sim.settings.hover
+    above, down = _place_poses(sim, state.objects[args[0]], state.grasp, args[0], spot)
     return _chain(sim, state, [lambda s: _cartesian(sim, s, above, f"above {args[1]}"),
                                lambda s: _cartesian(sim, s, down, f"{args[0]} on {args[1]}"),
                                lambda s: open_fingers(sim, s, args[:1]),
@@ -224,6 +238,58 @@ def pick(sim: Simulation, state: SimState, args: tuple[str, ...]) -> Segment:
     """PICK(o): the whole pick-up of seed 000 as one routine."""
     return _chain(sim, state, [lambda s, f=f: f(sim, s, args)
                                for f in (go_to, search, move_hand_to, close_fingers, move_hand_up)])
+
+
+def plan_targets(sim: Simulation, state: SimState, actions) -> list[ReachTarget]:
+    """The TCP poses the routines of `actions` (name, args; names as the routines are called: ``GO_TO``,
+    ``PICK``…) will drive to, in order, from `state` — computed by the same functions the routines use,
+    with a grasped object following the hand — for `kinematics.check_reach` before anything moves. Actions
+    this module has no routine for (or whose objects the scene does not place) add no target."""
+    objects = {n: np.asarray(p) for n, p in state.objects.items()}
+    held, grasp = state.grasped, state.grasp
+    tcp = sim.tcp_pose(state.q)
+    out: list[ReachTarget] = []
+
+    def pose_of(name: str) -> np.ndarray | None:
+        return _obj_pose(sim, SimState(0.0, state.q, objects), name)
+
+    def visit(name: str, args: tuple[str, ...]) -> None:
+        nonlocal tcp, held, grasp
+        pose = pose_of(args[0]) if args else None
+        if name == "PICK":
+            for step in ("GO_TO", "MOVE_HAND_TO", "CLOSE_FINGERS", "MOVE_HAND_UP"):
+                visit(step, args)
+        elif name == "GO_TO" and pose is not None:
+            tcp = _hover_pose(sim, pose, args[0])
+            out.append(ReachTarget(args[0], f"the approach above {args[0]}", tcp))
+        elif name == "MOVE_HAND_TO" and pose is not None:
+            tcp = _grasp_pose(pose)
+            out.append(ReachTarget(args[0], f"the grasp of {args[0]}", tcp))
+        elif name == "CLOSE_FINGERS" and args and args[0] in objects:
+            held, grasp = args[0], np.linalg.inv(tcp) @ objects[args[0]]
+        elif name == "MOVE_HAND_UP":
+            tcp = tcp.copy()
+            tcp[2, 3] += sim.settings.lift
+            what = held or (args[0] if args else "")
+            out.append(ReachTarget(what, f"the lift of {what}" if what else "the lift", tcp))
+        elif name in ("PLACE", "PUT_DOWN") and len(args) >= 2 and held == args[0] and pose_of(args[1]) is not None:
+            above, down = _place_poses(sim, objects[held], grasp, held, pose_of(args[1]))
+            out.append(ReachTarget(held, f"the approach above {args[1]} with {held}", above))
+            out.append(ReachTarget(held, f"the put-down of {held} on {args[1]}", down))
+            objects[held] = down @ grasp
+            held, grasp = None, None
+            tcp = down.copy()
+            tcp[2, 3] += sim.settings.lift
+            out.append(ReachTarget(args[0], f"the lift from {args[1]}", tcp))
+            return
+        elif name == "OPEN_FINGERS" and held is not None:
+            held, grasp = None, None
+        if held is not None and grasp is not None:
+            objects[held] = tcp @ grasp
+
+    for action in actions:
+        visit(action[0], tuple(action[1]))
+    return out
 
 
 class MotionRoutines(NamedTuple):
@@ -242,3 +308,19 @@ class MotionRoutines(NamedTuple):
 
 MOTION_ROUTINES = MotionRoutines(go_to, search, move_hand_to, close_fingers, move_hand_up, open_fingers, place, pick)
 """Every routine of this module, by the name of the primitive action it performs."""
+
+
+def plan_reach(sim: Simulation, actions, registry, state: SimState, *, check_paths: bool = False) -> list:
+    """`kinematics.check_reach` of every TCP pose the plan's routines will drive to (`plan_targets`), from
+    `state`, through `registry` (action name → routine; routines of `MOTION_ROUTINES` are recognised
+    whatever the action is called). With `check_paths`, the joint-space path between consecutive poses is
+    checked against the scene too (the hand may touch every object) — off by default: the routines move in
+    straight Cartesian lines, which the executor checks sample by sample as each segment is planned, and a
+    joint-space interpolation can cross an obstacle the Cartesian path does not."""
+    kinds = {id(routine): field.upper() for field, routine in zip(MotionRoutines._fields, MOTION_ROUTINES)}
+    steps = [(kinds[id(registry[a.name])], tuple(a.args)) for a in actions
+             if a.name in registry and id(registry[a.name]) in kinds]
+    targets = plan_targets(sim, state, steps)
+    allowed = [(o, link) for o in sim.scene.objects for link in sim.hand_links]
+    return check_reach(sim.model, sim.tcp, targets, state.q, world=sim.world if check_paths else None,
+                       allowed=allowed)

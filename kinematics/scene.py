@@ -14,13 +14,15 @@ The Domain IR has objects but no coordinates; a small JSON file next to the gram
 
 Objects are boxes (``box``: full edge lengths), cylinders (``cylinder``: [radius, length]) or spheres
 (``sphere``: [radius]); ``xyz`` is the centre in metres, ``rpy`` roll-pitch-yaw in radians. Locations are
-points on a support surface where an object may be put down. Errors name the file and line.
+points on a support surface where an object may be put down: one below a surface (inside the table, say,
+deeper than `kinematics.CONTACT_TOLERANCE`) is refused before anything moves (E417), as are objects that
+interpenetrate at the start (E418; `kinematics.executor.check_start`). Errors name the file and line.
 """
 from __future__ import annotations
 
 import json
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Mapping
 
@@ -65,6 +67,12 @@ class Scene:
     locations: Mapping[str, np.ndarray]
     allowed_contacts: tuple[tuple[str, str], ...]
     source: str
+    lines: Mapping[str, int] = field(default_factory=dict)
+
+    def span(self, name: str) -> Span:
+        """Where object or location `name` is declared in the scene file (its line)."""
+        line = self.lines.get(name, 1)
+        return Span(self.source, line, 1, line, 2)
 
 
 def pose_from(xyz, rpy=(0.0, 0.0, 0.0)) -> np.ndarray:
@@ -143,5 +151,6 @@ def load_scene(path: str | os.PathLike) -> Scene:
     if home is not None and not (isinstance(home, list) and all(isinstance(v, (int, float)) for v in home)):
         raise fail_at('"home"')("\"home\" must be a list of joint values")
     tcp = data.get("tcp", "tcp")
+    lines = {name: _line_of(text, f'"{name}"') for name in (*objects, *locations)}
     return Scene((path.parent / robot), str(tcp), None if home is None else tuple(float(v) for v in home),
-                 objects, locations, tuple(allowed), file)
+                 objects, locations, tuple(allowed), file, lines)

@@ -29,7 +29,7 @@ from dsl.core import Domain, MgError, Span, TaskNetwork, error
 from dsl.htn import Plan, plan
 from dsl.recognize import Recognizer, Report
 from dsl.request import task_request
-from kinematics import Execution, execute, load_scene, load_urdf, make_simulation
+from kinematics import Execution, execute, load_scene, load_urdf, make_simulation, plan_reach
 from kinematics import MOTION_ROUTINES as routines
 from kinematics import Scene
 
@@ -82,6 +82,7 @@ class RunResult:
             "duration": float(ex.times[-1]) if len(ex.times) else 0.0,
             "collisions": [v.to_json() for v in ex.violations if v.kind == "collision"],
             "violations": [v.to_json() for v in ex.violations],
+            "contacts": [c.to_json() for c in ex.contacts],
             "recognition": [r.to_json() for r in self.reports],
             "goals": {"completed": [c.to_json() for c in last.completed if c.goal] if last else [],
                       "pending": [p.to_json() for p in last.pending] if last else []},
@@ -122,7 +123,8 @@ def run_pipeline(mg_path: str | Path, command: str | None = None, tasks: Sequenc
     scene = load_scene(find_scene(mg_path, scene_path))
     _check_scene_has_objects(found, scene)
     sim = make_simulation(scene, load_urdf(scene.robot))
-    execution = execute(sim, found.actions, motion_registry(), fail_at=fail_at, progress=progress)
+    execution = execute(sim, found.actions, motion_registry(), fail_at=fail_at, progress=progress,
+                        reach=plan_reach)
     executed = [f"{a.name}({', '.join(a.args)})" for a in execution.actions if a.outcome == "ok"]
     reports = tuple(recognize_executed(domain, executed))
     files: dict = {}

@@ -92,6 +92,7 @@ class SimulationResult:
     paths_checked: int
     placements_checked: int
     final_qdot: tuple[float, ...] = ()
+    contacts: tuple[dict, ...] = ()
     handled: tuple[dict, ...] = ()
     trace: tuple[TraceEntry, ...] = ()
     log: dict = field(default_factory=dict)
@@ -99,12 +100,13 @@ class SimulationResult:
 
     @property
     def completed(self) -> bool:
-        return self.status == "completed" and self.graph_matches and all(c["ok"] for c in self.connections)
+        return (self.status == "completed" and self.graph_matches and all(c["ok"] for c in self.connections)
+                and not self.collisions)
 
     def summary(self) -> dict:
         return {"source": self.source, "automaton": self.automaton, "string": list(self.string),
                 "status": self.status, "completed": self.completed, "graph_matches": self.graph_matches,
-                "collisions": list(self.collisions), "connections": list(self.connections),
+                "collisions": list(self.collisions), "contacts": list(self.contacts), "connections": list(self.connections),
                 "parts": self.parts, "planned": self.planned, "fault": self.fault, "ticks": self.ticks,
                 "sim_time": round(self.sim_time, 4), "wall_time": round(self.wall_time, 3),
                 "paths_checked": self.paths_checked, "placements_checked": self.placements_checked,
@@ -258,6 +260,8 @@ def simulate(file: str | Path, string: str | Sequence[str] | None = None, *, aut
                 fault["message"] += f"{part}: the TCP stopped {gap:.1f} mm (task coordinates) from x_r"
         elif status != "timeout" and parser.status != "accepted":
             status = parser.status
+    if status == "completed" and any(c["kind"] == "contact" for c in plant.collisions):
+        status = "collision"        # a part released pressed into another deeper than the contact tolerance
     connections = _judge(plant, graph, kit)
     final = _read_graph(plant, graph, kit)
     result = SimulationResult(
@@ -265,7 +269,7 @@ def simulate(file: str | Path, string: str | Sequence[str] | None = None, *, aut
         tuple(plant.collisions), {part_name(o): planar_pose(p).to_json() for o, p in sorted(plant.parts.items())},
         {part_name(o): p.to_json() for o, p in sorted(layout.items())}, fault, ticks, plant.time,
         _time.perf_counter() - started, plant.paths_checked, len(order),
-        tuple(float(v) for v in plant.last_qdot), tuple(plant.handled), tuple(parser.trace),
+        tuple(float(v) for v in plant.last_qdot), tuple(plant.contacts), tuple(plant.handled), tuple(parser.trace),
         {"joints": list(model.dof_names), "rate": settings.rate, "every": LOG_EVERY,
          "samples": [{"time": round(float(t), 4), "q": [round(float(v), 6) for v in q]}
                      for t, q in zip(log_t, log_q)]})

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import grammars
-from kinematics import PATH_STEP, CollisionWorld, Geometry, load_urdf
+from kinematics import CONTACT_TOLERANCE, PATH_STEP, CollisionWorld, Geometry, load_urdf
 from kinematics.collision import adjacent_links, densify
 from kinematics.scene import pose_from
 
@@ -61,12 +61,27 @@ def test_names_are_recovered_among_many(empty):
     assert world.probe(shape("sphere", 0.01), at(0.15)) == ()
 
 
-def test_allowed_contacts_are_not_reported(empty):
+def test_joined_pairs_are_never_reported_and_allowed_contacts_only_within_the_tolerance(empty):
     objects = {"bar": (shape("box", 0.2, 0.02, 0.02), at(0)), "screw": (shape("cylinder", 0.005, 0.05), at(0.1))}
     assert len(CollisionWorld(empty, objects).collisions()) == 1
-    world = CollisionWorld(empty, objects, allowed=[("screw", "bar")])
-    assert world.collisions() == ()
-    assert CollisionWorld(empty, objects).collisions(allowed=[("bar", "screw")]) == ()
+    assert CollisionWorld(empty, objects, joined=[("screw", "bar")]).collisions() == ()
+    assert CollisionWorld(empty, objects, joined=[("screw", "bar")]).contacts() == ()
+    # the screw presses 5 mm into the bar: an allowed contact that deep is a collision
+    deep = CollisionWorld(empty, objects, allowed=[("screw", "bar")]).collisions()
+    assert [(c.a, c.b, c.allowed) for c in deep] == [("bar", "screw", True)] and deep[0].depth == pytest.approx(0.005, abs=1e-6)
+
+
+@pytest.mark.parametrize("depth", [0.0, 1e-5, 0.0004, 0.0006, 0.0092])
+def test_an_allowed_contact_is_touching_within_the_tolerance(empty, depth):
+    """A box resting on a slab, pressed `depth` into it: a contact while depth ≤ CONTACT_TOLERANCE (0.5 mm)."""
+    slab = (shape("box", 1.0, 1.0, 0.04), at(0.0, 0.0, -0.02))
+    block = (shape("box", 0.05, 0.05, 0.05), at(0.1, 0.0, 0.025 - depth))
+    world = CollisionWorld(empty, {"table": slab, "block": block}, allowed=[("block", "table")])
+    (contact,) = world.contacts()
+    assert contact.allowed and contact.depth == pytest.approx(depth, abs=1e-9)
+    assert bool(world.collisions()) == (depth > CONTACT_TOLERANCE)
+    lifted = CollisionWorld(empty, {"table": slab, "block": (block[0], at(0.1, 0.0, 0.0252))}, allowed=[("block", "table")])
+    assert lifted.contacts() == ()
 
 
 def test_adjacent_links_skip_links_without_geometry(lwa3):

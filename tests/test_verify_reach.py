@@ -91,5 +91,6 @@ def test_up_front_reach_names_a_loose_part_no_arm_configuration_reaches_and_the_
     assert [p.part for p in problems] == ["screw0"]
     assert "screw0 start at (0.000, 0.900) m" in problems[0].message
     assert "out of the arm's reach" in problems[0].message
-    assert problems[0].joints and all(j in model.dof_names for j in problems[0].joints)
+    assert "missed by" in problems[0].message          # the best residual of the closest configuration
+    assert all(j in model.dof_names for j in problems[0].joints)   # a stretched arm need not sit at a limit
     assert all(j in problems[0].message for j in problems[0].joints)

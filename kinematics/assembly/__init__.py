@@ -11,7 +11,7 @@ the arm (`kinematics.Model`) are passed in.
 
 Public names:
 
-- `allowed_contacts`: Contacts by design: every part on the table, each screw with its bars, bars joined by a screw
+- `allowed_contacts`: Contacts by design that touch (within the tolerance): every bar on the table, bars joined by a screw
 - `ASSEMBLY_ORIGIN`: Where the first bar of the assembly goes before the assembly is moved into the site
 - `AssemblyPlant`: The simulated arm, parts and grasp that `mgc simulate`'s controller acts on, tick by tick
 - `AssemblyWorld`: The arm, the table and the kit's parts in one FCL world, with the allowed contacts
@@ -27,6 +27,7 @@ Public names:
 - `HOME`: Start configuration of the LWA3: the TCP 0.4 m above the table, pointing down, fingers open
 - `HOVER`: Height of the approach pose above a grasp or release pose (``above(x)``)
 - `hover_above`: Task coordinates raised by `HOVER` (the approach pose)
+- `joined_contacts`: Pairs that interpenetrate by design: each screw with the bars it joins and with the table
 - `loose_layout`: Where the parts lie before the assembly: rows beside the site, well inside the arm's reach
 - `MoveProfile`: Fig. 12's constants for one straight move in task coordinates (what ``{trapezoid(x_g)}`` sets)
 - `part_geometry`: The collision shape of a part, in the part's frame
@@ -63,12 +64,12 @@ from .plant import AssemblyPlant, FINGER_SPEED
 from .reach import E_REACH, reach_check, ReachProblem, stack_check, up_front_reach
 from .site import ASSEMBLY_ORIGIN, loose_layout, REACH, site_layout, SITE_Y_MAX
 from .static import Finding, static_check, StaticCheck
-from .world import allowed_contacts, AssemblyWorld, check_placements, Gripper, placement_order
+from .world import allowed_contacts, AssemblyWorld, check_placements, Gripper, joined_contacts, placement_order
 
 __all__ = [
     "allowed_contacts", "ASSEMBLY_ORIGIN", "AssemblyPlant", "AssemblyWorld", "check_placements", "E_REACH",
     "eq2_velocity", "Finding", "FINGER_OPEN", "FINGER_SPEED", "grasp_heading", "grasp_x4", "Gripper", "HOME",
-    "HOVER", "hover_above", "loose_layout", "MoveProfile", "part_geometry", "part_name", "part_transform",
+    "HOVER", "hover_above", "joined_contacts", "loose_layout", "MoveProfile", "part_geometry", "part_name", "part_transform",
     "path_shortfall", "placement_order", "planar_pose", "pose_of", "predict_path", "REACH", "reach_check",
     "REACH_TOLERANCE", "ReachProblem", "release_x4", "site_layout", "SITE_Y_MAX", "stack_check", "static_check",
     "StaticCheck", "tcp_yaw", "tilt", "up_front_reach", "wrist_heading", "x4_of", "YAW_SCALE",

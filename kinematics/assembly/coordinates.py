@@ -157,10 +157,20 @@ def grasp_heading(part: np.ndarray, obj: ObjectId, goal: np.ndarray) -> float:
     return bar_grasp_heading(part, goal) if obj.type == BAR else neutral_yaw(part[:2, 3])
 
 
+RELEASE_CLEARANCE = 0.001
+"""Height (m) above its planned frame at which a part is let go; it then drops onto what it rests on
+(`AssemblyPlant`). The arm's path to the release pose may dip below its goal by about a millimetre while
+Eq. (2) settles, and a part pressed into the table deeper than `kinematics.CONTACT_TOLERANCE` is a
+collision: a careful hand lets go just above the surface."""
+
+
 def release_x4(target: np.ndarray, grasp: np.ndarray, obj: ObjectId) -> np.ndarray:
     """Task coordinates of the TCP that puts a part held with TCP-to-part transform `grasp` at frame
-    `target`; a screw (round) is turned about its axis so that the wrist releases it at its neutral heading.
-    The heading is the representative nearest the neutral (`wrist_heading`)."""
+    `target` (`RELEASE_CLEARANCE` above it); a screw (round) is turned about its axis so that the wrist
+    releases it at its neutral heading. The heading is the representative nearest the neutral
+    (`wrist_heading`)."""
+    target = np.array(target, dtype=float)
+    target[2, 3] += RELEASE_CLEARANCE
     tcp = target @ np.linalg.inv(grasp)
     if obj.type != BAR:
         turn = neutral_yaw(target[:2, 3]) - tcp_yaw(tcp)

@@ -21,6 +21,7 @@ from dsl.assembly import BAR, ConnectionGraph, Kit, ObjectId
 from kinematics.assembly.coordinates import FINGER_OPEN, HOME, YAW_SCALE, part_name, planar_pose, tcp_yaw, tilt, x4_of
 from kinematics.assembly.motion import eq2_velocity
 from kinematics.assembly.world import AssemblyWorld, Gripper
+from kinematics.collision import CONTACT_TOLERANCE  # noqa: F401  (named in the docstrings)
 from kinematics.control import Gains
 from kinematics.forward import fk
 from kinematics.model import Model
@@ -28,6 +29,11 @@ from kinematics.task_control import ArmChain
 
 FINGER_SPEED = 0.06
 """Speed (m/s) at which each finger opens and closes: a grasp of a bar from the open hand takes about 0.3 s."""
+
+
+DROP_LIMIT = 0.005
+"""Farthest (m) a released part falls onto its support: it is let go `RELEASE_CLEARANCE` above it, and the
+arm's settling error is within a millimetre; a part let go higher stays where it was released."""
 
 
 class AssemblyPlant:
@@ -55,6 +61,7 @@ class AssemblyPlant:
         self.finger_target = FINGER_OPEN
         self.closing: ObjectId | None = None
         self.collisions: list[dict] = []
+        self.contacts: list[dict] = []
         self.paths_checked = 0
         self.last_qdot = np.zeros(len(self.arm))
         self.handled: list[dict] = []
@@ -107,8 +114,48 @@ class AssemblyPlant:
             self.parts[self.grasped] = self.poses[self.tcp] @ self.grasp  # released at the FK pose
             self.world.set_part(self.grasped, self.parts[self.grasped])
             self.handled[-1]["released"] = round(self.time, 4)
+            self._settle(self.grasped)
         self.grasped, self.grasp, self.closing = None, None, None
         self.finger_target = FINGER_OPEN
+
+    def _settle(self, o: ObjectId) -> None:
+        """The part just released comes to rest: every contact it makes (the hand's left out) is recorded
+        with its depth in `contacts` — one pressed deeper than `CONTACT_TOLERANCE`, or not allowed at all, is
+        a collision — and a part released pressed into what it rests on (within the tolerance, as a guard ε
+        allows) is pushed back up onto its surface."""
+        name = part_name(o)
+        hand = set(self.gripper.hand_links)
+        self._drop(o)
+        touching = [c for c in self.world.world.contacts()
+                    if name in (c.a, c.b) and not ({c.a, c.b} & hand)]
+        lift = 0.0
+        for c in touching:
+            other = c.b if c.a == name else c.a
+            self.contacts.append({"a": c.a, "b": c.b, "time": round(self.time, 4), "depth": c.depth,
+                                  "allowed": c.allowed})
+            if c.collides:
+                self.collisions.append({"kind": "contact", "objects": [name, other], "time": round(self.time, 4),
+                                        "depth": c.depth})
+            elif c.point[2] < self.parts[o][2, 3] + 1e-9:   # resting on what is below it
+                lift = max(lift, c.depth)
+        if lift > 0.0:
+            self.parts[o][2, 3] += lift
+            self.world.set_part(o, self.parts[o])
+
+    def _drop(self, o: ObjectId) -> None:
+        """A part let go above its support (by at most `DROP_LIMIT`) falls onto it: the table, or a bar it
+        may rest on (an allowed contact), whichever is nearest below."""
+        name = part_name(o)
+        world = self.world
+        supports = [b for a, b in (sorted(p) for p in world.allowed) if a == name] + \
+                   [a for a, b in (sorted(p) for p in world.allowed) if b == name]
+        gaps = [world.world.distance(name, other) for other in supports
+                if other == "table" or self.parts[next(k for k, v in world.names.items() if v == other)][2, 3]
+                < self.parts[o][2, 3]]
+        gap = min(gaps, default=math.inf)
+        if 0.0 < gap <= DROP_LIMIT:
+            self.parts[o][2, 3] -= gap
+            world.set_part(o, self.parts[o])
 
     def step(self, qdot_arm: np.ndarray | None, dt: float) -> None:
         """Advance `dt` seconds: the arm at joint velocities `qdot_arm` (None: nothing moves, not even the

@@ -18,7 +18,7 @@ import numpy as np
 from dsl.assembly import ConnectionGraph, Kit, ObjectId, Pose
 
 from kinematics.assembly.coordinates import HOME, HOVER, grasp_x4, part_name, part_transform, pose_of
-from kinematics.ik import solve_ik
+from kinematics.reach import ReachTarget, check_reach
 from kinematics.model import Model
 
 E_REACH = "E805"
@@ -67,27 +67,26 @@ def reach_check(model: Model, kit: Kit, graph: ConnectionGraph, poses: Mapping[O
 def _ik_failures(model: Model, kit: Kit, poses: Mapping[ObjectId, np.ndarray],
                  what: str) -> list[tuple[ObjectId, tuple[str, ...], str]]:
     """`reach_check`'s failures as (part, the arm joints at a limit in the closest configuration found,
-    description)."""
+    description), by `kinematics.check_reach` — the one reach check of `mgc run`, `simulate` and `verify`."""
     out = []
     q0 = np.array(HOME, dtype=float)
-    arm = model.chain_dofs(model.link_index("tcp"))
     for o, frame in sorted(poses.items()):
         g = grasp_x4(frame, o, kit, 0.0)
+        targets = []
         for lift in (0.0, HOVER):
             x = g.copy()
             x[2] += lift
-            ik = solve_ik(model, pose_of(x), "tcp", q0, restarts=REACH_IK_RESTARTS, tol=1e-4, tol_rot=1e-3)
-            if not ik.success:
-                r = math.hypot(x[0], x[1])
-                span = model.upper[arm] - model.lower[arm]
-                at = np.minimum(ik.q[arm] - model.lower[arm], model.upper[arm] - ik.q[arm]) <= 1e-3 * span
-                joints = tuple(model.dof_names[d] for d, hit in zip(arm.tolist(), at.tolist()) if hit)
-                limits = (f" (closest: {', '.join(joints)} at {'its' if len(joints) == 1 else 'their'} limit"
-                          f"{'' if len(joints) == 1 else 's'})") if joints else ""
-                out.append((o, joints, f"{part_name(o)} {what} at ({frame[0, 3]:.3f}, {frame[1, 3]:.3f}) m: "
-                                       f"its grasp {'approach ' if lift else ''}{r:.3f} m from the base is out "
-                                       f"of the arm's reach{limits}"))
-                break
+            r = math.hypot(x[0], x[1])
+            targets.append(ReachTarget(part_name(o), f"{part_name(o)} {what} at ({frame[0, 3]:.3f}, "
+                                                      f"{frame[1, 3]:.3f}) m: its grasp {'approach ' if lift else ''}"
+                                                      f"{r:.3f} m from the base", pose_of(x)))
+        for miss in check_reach(model, "tcp", targets, q0, restarts=REACH_IK_RESTARTS, first_only=True):
+            limits = (f", closest with {', '.join(miss.joints_at_limit)} at "
+                      f"{'its limit' if len(miss.joints_at_limit) == 1 else 'their limits'}"
+                      if miss.joints_at_limit else "")
+            out.append((o, miss.joints_at_limit,
+                        f"{miss.what} is out of the arm's reach (missed by {miss.position_residual * 1000:.0f} mm"
+                        f"{limits})"))
     return out
 
 

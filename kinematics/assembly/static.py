@@ -99,7 +99,7 @@ def static_check(model: Model, kit: Kit, connections: Sequence, gains: Gains, v_
         r = release_x4(planned[o], grasp, o)
         move(hover_above(r), o, "above the goal", (o, grasp))
         move(r, o, "down to the goal", (o, grasp))
-        world.set_part(o, fk(model, q)[tcp] @ grasp)
+        world.set_part(o, planned[o])    # let go RELEASE_CLEARANCE above its plan, it drops onto its support
         q[hand.finger] = FINGER_OPEN
         move(hover_above(r), o, "up from the goal")
     return StaticCheck(tuple(findings), len(order), paths)

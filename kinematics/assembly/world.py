@@ -1,9 +1,11 @@
 """The assembly's collision world: the arm, the table and the kit's parts in one FCL world (seed 001,
 Section VI; DESIGN.md errata: objects joined by a screw touch by design).
 
-Allowed contacts (`allowed_contacts`): a part and the table (it rests on it; a screw's shaft goes through its
-bars into the table), a screw and the bars it joins, two bars joined by a screw (stacked), and the part being
-grasped or released with the fingers and palm (`AssemblyWorld.hand_contacts`). `AssemblyWorld.check_placement`
+Allowed contacts (`allowed_contacts`, touching within `kinematics.CONTACT_TOLERANCE`): a bar and the table
+(it rests on it), two bars joined by a screw (stacked), and the part being grasped or released with the
+fingers and palm (`AssemblyWorld.hand_contacts`). Joined pairs (`joined_contacts`, any depth): a screw and
+the bars it joins (its shaft through their holes, which the boxes of the bars do not have) and a screw and the
+table (the shaft reaches below the bars). `AssemblyWorld.check_placement`
 probes a part at its planned pose; `AssemblyWorld.check_path` checks an arm path — with the carried part
 moving with the hand — at samples no more than `kinematics.PATH_STEP` apart. `check_placements` places the parts in
 Fig. 13's order (`placement_order`) and reports every placement that collides. `Gripper` is the hand that
@@ -16,7 +18,7 @@ from typing import Iterable, Mapping, Sequence
 
 import numpy as np
 
-from dsl.assembly import ConnectionGraph, Kit, ObjectId
+from dsl.assembly import SCREW, ConnectionGraph, Kit, ObjectId
 
 from kinematics.assembly.coordinates import grip_half_width, part_geometry, part_name
 from kinematics.collision import CollisionWorld, PathCheck, densify, pair
@@ -65,16 +67,23 @@ class Gripper:
 
 
 def allowed_contacts(graph: ConnectionGraph, table: str = "table") -> frozenset[tuple[str, str]]:
-    """Contacts by design: every part on the table, each screw with its bars, bars joined by a screw."""
-    out = {pair(part_name(o), table) for o, _ in graph.objects}
+    """Contacts by design that touch (within `kinematics.CONTACT_TOLERANCE`): every bar on the table, bars
+    joined by a screw (stacked)."""
+    out = {pair(part_name(o), table) for o, _ in graph.objects if o.type != SCREW}
     by_screw: dict[ObjectId, list[ObjectId]] = {}
     for c in graph.connections:
-        out.add(pair(part_name(c.screw), part_name(c.bar)))
         by_screw.setdefault(c.screw, []).append(c.bar)
     for bars in by_screw.values():
         for i, a in enumerate(bars):
             for b in bars[i + 1:]:
                 out.add(pair(part_name(a), part_name(b)))
+    return frozenset(out)
+
+
+def joined_contacts(graph: ConnectionGraph, table: str = "table") -> frozenset[tuple[str, str]]:
+    """Pairs that interpenetrate by design: each screw with the bars it joins and with the table."""
+    out = {pair(part_name(o), table) for o, _ in graph.objects if o.type == SCREW}
+    out |= {pair(part_name(c.screw), part_name(c.bar)) for c in graph.connections}
     return frozenset(out)
 
 
@@ -88,9 +97,10 @@ class AssemblyWorld:
         self.geometry = {o: part_geometry(o, k, kit) for o, k in graph.objects}
         self.names = {o: part_name(o) for o, _ in graph.objects}
         self.allowed = allowed_contacts(graph)
+        self.joined = joined_contacts(graph)
         self.hand_links = tuple(hand_links)
         self.world = CollisionWorld(model, {self.names[o]: (self.geometry[o], np.asarray(poses[o]))
-                                            for o, _ in graph.objects}, allowed=self.allowed)
+                                            for o, _ in graph.objects}, allowed=self.allowed, joined=self.joined)
         self.poses = {o: np.array(p, dtype=float) for o, p in poses.items()}
 
     def set_part(self, obj: ObjectId, transform: np.ndarray) -> None:
@@ -107,7 +117,7 @@ class AssemblyWorld:
         out its allowed contacts."""
         name = self.names[obj]
         hits = self.world.probe(self.geometry[obj], transform, allowed=(name,))
-        return tuple(h for h in hits if pair(name, h) not in self.allowed)
+        return tuple(h for h in hits if pair(name, h) not in self.allowed and pair(name, h) not in self.joined)
 
     def check_path(self, path: np.ndarray, carried: tuple[ObjectId, np.ndarray] | None = None,
                    touching: ObjectId | None = None) -> PathCheck:
