@@ -22,6 +22,7 @@ machine's load inflates both columns alike.
 """
 from __future__ import annotations
 
+import math
 import sys
 import tempfile
 import time
@@ -131,35 +132,40 @@ class PinArm:
 
 
 def pin_ik(arm: PinArm, model, target: np.ndarray, rng) -> tuple[bool, int]:
-    """`kinematics.solve_ik`'s algorithm on Pinocchio: its FK, frame Jacobian (LOCAL_WORLD_ALIGNED) and log3,
-    our `dls_step` (the same law, error-scaled damping and limit freezing), step cap, stall rule, tolerances and the same
-    random restart configurations (drawn from `rng` as `solve_ik` draws them)."""
+    """`kinematics.solve_ik`'s loop on Pinocchio: its FK, frame Jacobian (LOCAL_WORLD_ALIGNED) and log3 in
+    place of ours; the rest line for line the same — our `dls_step` (the same law, error-scaled damping and
+    limit freezing), step cap, stall rule, best-so-far bookkeeping, tolerances and the same random restart
+    configurations (drawn from `rng` as `solve_ik` draws them)."""
     pin = arm.pin
-    rot_t, pos_t = target[:3, :3], target[:3, 3]
+    rot_t = np.ascontiguousarray(target[:3, :3])
+    gx, gy, gz = target[:3, 3].tolist()
     lo, hi = model.lower[arm.dofs], model.upper[arm.dofs]
-    qa = model.zero()[arm.dofs]
     q_pin = arm.base.copy()
+    best, q_best = math.inf, None
     iterations = 0
     for attempt in range(IK_RESTARTS + 1):
-        if attempt:
-            qa = model.random_configurations(1, rng)[0][arm.dofs]
-        best, stalled = np.inf, 0
+        qa = model.zero()[arm.dofs] if attempt == 0 else model.random_configurations(1, rng)[0][arm.dofs]
+        attempt_best, stalled = math.inf, 0
         for _ in range(IK_MAX_ITERATIONS):
             current, jac = arm.pose_jacobian(arm.q_of(qa, q_pin))
-            err = np.empty(6)
-            err[:3] = pos_t - current.translation
-            err[3:] = pin.log3(rot_t @ current.rotation.T)
-            ep, eo = np.linalg.norm(err[:3]), np.linalg.norm(err[3:])
+            px, py, pz = current.translation.tolist()
+            ex, ey, ez = gx - px, gy - py, gz - pz
+            rx, ry, rz = pin.log3(rot_t @ current.rotation.T).tolist()
+            err = np.array((ex, ey, ez, rx, ry, rz))
+            ep, eo = math.sqrt(ex * ex + ey * ey + ez * ez), math.sqrt(rx * rx + ry * ry + rz * rz)
+            if ep + eo < best:
+                best, q_best = ep + eo, qa.copy()
             if ep < 1e-6 and eo < 1e-6:
                 return True, iterations
             iterations += 1
-            step = dls_step(jac[:, arm.idx_v], qa, lo, hi, err, IK_GAINS.damping + IK_ERROR_DAMPING * (ep * ep + eo * eo))
-            norm = np.linalg.norm(step)
+            step = dls_step(jac[:, arm.idx_v], qa, lo, hi, err,
+                            IK_GAINS.damping + IK_ERROR_DAMPING * (ep * ep + eo * eo))
+            norm = math.sqrt(float(step @ step))
             if norm > IK_STEP:
                 step *= IK_STEP / norm
-            qa = np.clip(qa + step, lo, hi)
-            if ep + eo < best - 1e-12:
-                best, stalled = ep + eo, 0
+            qa = np.minimum(np.maximum(qa + step, lo), hi)
+            if ep + eo < attempt_best - 1e-12:
+                attempt_best, stalled = ep + eo, 0
             else:
                 stalled += 1
                 if stalled >= IK_STALL:

@@ -8,8 +8,9 @@ or a translation along z (prismatic). A rotation about z mixes only the first tw
 complex product: with the columns as ``g0 + i g1``, ``(g0 + i g1) e^{−iθ} = (c g0 + s g1) + i (c g1 − s g0)``
 — the two new columns, real and imaginary parts side by side in memory, so a float view of the product *is*
 columns 0–1 of every local transform. All local transforms of a configuration thus take one ``exp``, one
-complex product and one concatenation (`local_transforms`); the tree is one 4×4 product per link, the only
-Python loop (`fk_one`), and link frames are ``T_i = F_i diag(Q_iᵀ, 1)``, one batched product.
+complex product and one concatenation (`local_transforms`); the tree's products are ⌈log₂ depth⌉ batched
+4×4 products by pointer jumping (`fk_one`; a chain's, by a prefix scan), and link frames are
+``T_i = F_i diag(Q_iᵀ, 1)``, one more batched product.
 
 In internal frames the Jacobian needs no rotation of axes: the world axis of joint i is column 2 of F_i and
 its position column 3, so a revolute joint's column is ``[z_i × (p − p_i); z_i]`` read off the stacked
@@ -29,6 +30,9 @@ from kinematics.model import FIXED, PRISMATIC, REVOLUTE, Model, _z_to_axis, froz
 _CROSS_A = np.array([1, 2, 0, 2, 0, 1])
 """(a × b) = a[1 2 0]·b[2 0 1] − a[2 0 1]·b[1 2 0]: both products in one gather of each side."""
 _CROSS_B = np.array([2, 0, 1, 1, 2, 0])
+_PICK = np.concatenate((_CROSS_A * 4 + 2, _CROSS_B * 4 + 3))
+"""Flat indices into a 4×4: column 2 (the joint axis) at rows `_CROSS_A`, then column 3 (its position) at
+rows `_CROSS_B` — both sides of the cross product in one gather."""
 
 
 class LocalPlan(NamedTuple):
@@ -41,6 +45,7 @@ class LocalPlan(NamedTuple):
     offset: np.ndarray | None
     revolute: np.ndarray | None  # (n,) 1.0 for revolute joints, None when every joint is revolute
     slide: np.ndarray | None     # (n, 4): column 2 of G for prismatic joints (0 otherwise), None without any
+    in_order: bool = False       # columns are 0, 1, …, n − 1
 
 
 def _axis_frame(model: Model, i: int) -> np.ndarray:
@@ -82,7 +87,10 @@ def local_plan(model: Model, joints, placements: np.ndarray, before: np.ndarray)
 
 def local_transforms(plan: LocalPlan, q: np.ndarray) -> np.ndarray:
     """(n, 4, 4) local transforms ``G_j · M(value_j)`` of one configuration (see the module docstring)."""
-    values = q[plan.columns] if len(q) else np.zeros(len(plan.columns))   # a robot without joints reads nothing
+    if plan.in_order and len(q) == len(plan.columns):
+        values = q                                              # the joints read q in order (a chain's dofs)
+    else:
+        values = q[plan.columns] if len(q) else np.zeros(len(plan.columns))   # no joints: nothing to read
     if plan.scale is not None:
         values = values * plan.scale + plan.offset
     angles = values if plan.revolute is None else values * plan.revolute
@@ -96,12 +104,12 @@ def local_transforms(plan: LocalPlan, q: np.ndarray) -> np.ndarray:
 def fk_one(model: Model, q: np.ndarray) -> np.ndarray:
     """World poses (links, 4, 4) of every link for one configuration: `local_transforms`, one 4×4 product per
     link down the tree in internal frames, then every link frame at once."""
-    plan, parent, to_link = derived(model, "one", lambda: one_plan(model))
-    local = list(local_transforms(plan, np.asarray(q, dtype=float)))
-    local[0] = np.eye(4)
-    for i in range(1, len(local)):
-        local[i] = local[parent[i]] @ local[i]
-    return np.array(local) @ to_link
+    plan, rounds, to_link = derived(model, "one", lambda: one_plan(model))
+    frames = local_transforms(plan, np.asarray(q, dtype=float))
+    frames[0] = np.eye(4)
+    for links, ancestors in rounds:          # pointer jumping: ⌈log₂ depth⌉ batched products
+        frames[links] = frames[ancestors] @ frames[links]
+    return frames @ to_link
 
 
 def derived(model: Model, key, make):
@@ -117,16 +125,23 @@ def chain_of(model: Model, link: int) -> "Chain":
     return derived(model, ("chain", link), lambda: Chain(model, link))
 
 
-def one_plan(model: Model) -> tuple[LocalPlan, tuple[int, ...], np.ndarray]:
-    """`fk_one`'s constants: every link's local plan, the parents as Python ints, and diag(Q_iᵀ, 1) per link
-    (internal frame → link frame)."""
+def one_plan(model: Model) -> tuple[LocalPlan, tuple, np.ndarray]:
+    """`fk_one`'s constants: every link's local plan; the rounds of pointer jumping — in each, the links
+    whose frame is still partial and the ancestor whose partial frame goes in front (after round r a frame
+    holds the product over 2^(r+1) generations) —; and diag(Q_iᵀ, 1) per link (internal → link frame)."""
     n = len(model.links)
     before = np.array([_axis_frame(model, int(model.parent[i])) if i > 0 else np.eye(3) for i in range(n)])
     to_link = np.tile(np.eye(4), (n, 1, 1))
     for i in range(n):
         to_link[i, :3, :3] = _axis_frame(model, i).T
-    return (local_plan(model, range(n), np.asarray(model.origin), before),
-            tuple(int(p) for p in model.parent), frozen_array(to_link))
+    pointer = np.array(model.parent, dtype=int)
+    pointer[0] = -1
+    rounds = []
+    while (pointer > 0).any():               # the root (0) holds the identity: nothing to put in front of it
+        links = np.flatnonzero(pointer > 0)
+        rounds.append((frozen_array(links, int), frozen_array(pointer[links], int)))
+        pointer = np.where(pointer > 0, pointer[np.maximum(pointer, 0)], pointer)
+    return (local_plan(model, range(n), np.asarray(model.origin), before), tuple(rounds), frozen_array(to_link))
 
 
 class Chain:
@@ -177,31 +192,55 @@ class Chain:
         for j, i in enumerate(self.joints):
             fold[int(model.q_index[i]), j] += float(model.scale[i])
         self._fold = frozen_array(fold)
+        # the same chain read from the values of `dofs` alone (what inverse kinematics iterates on)
+        self.dofs = model.chain_dofs(self.link)
+        where = {int(d): j for j, d in enumerate(self.dofs)}
+        columns = [where.get(int(c), 0) for c in self._plan.columns]
+        self._plan_dofs = self._plan._replace(columns=frozen_array(columns, int),
+                                              in_order=columns == list(range(len(columns))))
+        fold_dofs = fold[self.dofs]
+        self._fold_dofs = None if np.array_equal(fold_dofs, np.eye(len(self.joints))) else frozen_array(fold_dofs)
 
-    def _frames(self, q: np.ndarray) -> list[np.ndarray]:
-        """The internal frames of the chain's joints (after their motion), root side first."""
-        frames = list(local_transforms(self._plan, np.asarray(q, dtype=float)))
-        for j in range(1, len(frames)):
-            frames[j] = frames[j - 1] @ frames[j]
+    def _frames(self, q: np.ndarray, plan: LocalPlan | None = None) -> np.ndarray:
+        """The internal frames (m, 4, 4) of the chain's joints (after their motion), root side first: the
+        prefix products of the local transforms by a Hillis–Steele scan, ⌈log₂ m⌉ batched products."""
+        frames = local_transforms(plan or self._plan, np.asarray(q, dtype=float))
+        shift = 1
+        while shift < len(frames):
+            frames[shift:] = frames[:-shift] @ frames[shift:]
+            shift *= 2
         return frames
 
     def pose(self, q: np.ndarray) -> np.ndarray:
         """World pose (4, 4) of the chain's link (or point)."""
         frames = self._frames(q)
-        return frames[-1] @ self._tip if frames else self._tip.copy()
+        return frames[-1] @ self._tip if len(frames) else self._tip.copy()
 
     def pose_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """World pose (4, 4) and world-aligned Jacobian (6, dof) ``[v; ω] = J q̇`` of the chain's point."""
         frames = self._frames(q)
-        if not frames:
+        if not len(frames):
             return self._tip.copy(), np.zeros((6, self.model.dof))
-        pose = frames[-1] @ self._tip
-        stacked = np.array(frames)                                   # (m, 4, 4) internal frames
-        lever = pose[_CROSS_B, 3] - stacked[:, _CROSS_B, 3]          # p − p_j, permuted for the cross product
-        both = stacked[:, _CROSS_A, 2] * lever
+        pose, columns = self._pose_columns(frames)
+        return pose, (self._fold @ columns).T
+
+    def pose_jacobian_dofs(self, values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """`pose_jacobian` from the values of `dofs` alone (the coordinates that move the link), with the
+        Jacobian's columns for those coordinates only: (6, len(dofs))."""
+        frames = self._frames(values, self._plan_dofs)
+        if not len(frames):
+            return self._tip.copy(), np.zeros((6, 0))
+        pose, columns = self._pose_columns(frames)
+        return pose, (columns.T if self._fold_dofs is None else (self._fold_dofs @ columns).T)
+
+    def _pose_columns(self, stacked: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The point's pose and the (m, 6) Jacobian columns of the chain's joints, from their frames."""
+        pose = stacked[-1] @ self._tip
+        picked = stacked.reshape(-1, 16)[:, _PICK]                   # z_j permuted, then p_j permuted
+        both = picked[:, :6] * (pose.reshape(16)[_PICK[6:]] - picked[:, 6:])   # z_j ⊙ (p − p_j), permuted
         axes = stacked[:, :3, 2]
         linear = both[:, :3] - both[:, 3:]                           # z_j × (p − p_j)
         if self._prismatic is not None:
             linear = np.where(self._prismatic, axes, linear)
             axes = np.where(self._prismatic, 0.0, axes)
-        return pose, (self._fold @ np.concatenate((linear, axes), axis=1)).T
+        return pose, np.concatenate((linear, axes), axis=1)

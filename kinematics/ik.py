@@ -22,7 +22,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from kinematics.chain import chain_of
-from kinematics.control import Gains, control_law, pose_error
+from kinematics.control import Gains, control_law, pose_error, rotation_log
 from kinematics.forward import fk, jacobian
 from kinematics.model import Model
 
@@ -136,54 +136,82 @@ def solve_ik(model: Model, target: np.ndarray, link: str | int, q0: np.ndarray |
              tol_rot: float = 1e-6, gains: Gains = IK_GAINS) -> IkResult:
     """A configuration placing `link` at the 4×4 `target`; coordinates outside `dofs` keep their q0 values.
 
-    Each iteration costs one `kinematics.chain.Chain.pose_jacobian` (the link's chain, precomputed once per
-    model) and one `dls_step`; gains with a null-space pull (``k_q > 0``) or a task gain other than 1 take
-    the general law of Eq. (2) (`kinematics.control.control_law`) instead. When no attempt reaches the
+    Each iteration costs one `kinematics.chain.Chain` pose and Jacobian, one orientation error and one
+    `dls_step` on the coordinates that move the link; gains with a null-space pull (``k_q > 0``), a task
+    gain other than 1, or `dofs` other than the link's chain take the general law of Eq. (2)
+    (`kinematics.control.control_law`) on the full configuration instead. When no attempt reaches the
     tolerance the result carries the best configuration found and its residuals."""
     k = model.link_index(link)
-    dofs = model.chain_dofs(k) if dofs is None else np.asarray(dofs, dtype=int)
+    chain = chain_of(model, k)
+    dofs = chain.dofs if dofs is None else np.asarray(dofs, dtype=int)
     rng = rng if rng is not None else np.random.default_rng(0)
     gains = replace(gains, q_rest=tuple(_rest(model, dofs, gains)))
-    plain = gains.k_q == 0 and np.all(np.asarray(gains.k_x, dtype=float) == 1.0)
+    plain = (gains.k_q == 0 and bool(np.all(np.asarray(gains.k_x, dtype=float) == 1.0))
+             and np.array_equal(dofs, chain.dofs))
     lo, hi = model.lower[dofs], model.upper[dofs]
-    chain = chain_of(model, k)
     q = model.zero() if q0 is None else np.array(q0, dtype=float)
     target = np.asarray(target, dtype=float)
-    best = (math.inf, q.copy(), math.inf, math.inf)
+    goal_rot, goal_pos = np.ascontiguousarray(target[:3, :3]), target[:3, 3].tolist()
+    best = (math.inf, q[dofs].copy(), math.inf, math.inf)
     iterations = 0
     zero_twist = np.zeros(6)
+    damping = gains.damping
     for attempt in range(restarts + 1):
-        if attempt > 0:
-            q = q.copy()
-            q[dofs] = model.random_configurations(1, rng)[0][dofs]
+        qa = q[dofs].copy() if attempt == 0 else model.random_configurations(1, rng)[0][dofs]
         attempt_best, stalled = math.inf, 0
         for _ in range(max_iterations):
-            pose, jac = chain.pose_jacobian(q)
-            error = pose_error(pose, target)
-            ex, ey, ez, rx, ry, rz = error.tolist()
-            ep, eo = math.sqrt(ex * ex + ey * ey + ez * ez), math.sqrt(rx * rx + ry * ry + rz * rz)
-            if ep + eo < best[0]:
-                best = (ep + eo, q.copy(), ep, eo)
-            if ep < tol and eo < tol_rot:
-                return IkResult(True, q.copy(), iterations, attempt + 1, ep, eo)
-            iterations += 1
-            qa = q[dofs]
-            jac = jac[:, dofs]
             if plain:
-                step = dls_step(jac, qa, lo, hi, error, gains.damping + IK_ERROR_DAMPING * (ep * ep + eo * eo))
+                pose, jac = chain.pose_jacobian_dofs(qa)
+            else:
+                full = q.copy()
+                full[dofs] = qa
+                pose, jac = chain.pose_jacobian(full)
+                jac = jac[:, dofs]
+            error, ep, eo = _error(goal_pos, goal_rot, pose)
+            if ep + eo < best[0]:
+                best = (ep + eo, qa.copy(), ep, eo)
+            if ep < tol and eo < tol_rot:
+                return IkResult(True, _with(q, dofs, qa), iterations, attempt + 1, ep, eo)
+            iterations += 1
+            if plain:
+                step = dls_step(jac, qa, lo, hi, error, damping + IK_ERROR_DAMPING * (ep * ep + eo * eo))
             else:
                 step = _limited_step(jac, qa, lo, hi, error, zero_twist, gains)
             norm = math.sqrt(float(step @ step))
             if norm > IK_STEP:
                 step *= IK_STEP / norm
-            q[dofs] = np.clip(qa + step, lo, hi)
+            qa = np.minimum(np.maximum(qa + step, lo), hi)
             if ep + eo < attempt_best - 1e-12:
                 attempt_best, stalled = ep + eo, 0
             else:
                 stalled += 1
                 if stalled >= IK_STALL:
                     break
-    return IkResult(False, best[1], iterations, restarts + 1, best[2], best[3])
+    return IkResult(False, _with(q, dofs, best[1]), iterations, restarts + 1, best[2], best[3])
+
+
+def _with(q: np.ndarray, dofs: np.ndarray, values: np.ndarray) -> np.ndarray:
+    out = q.copy()
+    out[dofs] = values
+    return out
+
+
+def _error(goal_pos: list, goal_rot: np.ndarray, pose: np.ndarray) -> tuple[np.ndarray, float, float]:
+    """``x_r − x`` (`kinematics.control.pose_error`) for one pose, with its position and orientation norms,
+    in plain floats where numpy calls would cost more than the arithmetic."""
+    px, py, pz = pose[:3, 3].tolist()
+    ex, ey, ez = goal_pos[0] - px, goal_pos[1] - py, goal_pos[2] - pz
+    rot = goal_rot @ pose[:3, :3].T
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rot.tolist()
+    cos = max(-1.0, min(1.0, (r00 + r11 + r22 - 1.0) / 2.0))
+    angle = math.acos(cos)
+    if angle < math.pi - 1e-3:
+        scale = 0.5 if angle < 1e-7 else angle / (2.0 * math.sin(angle))
+        rx, ry, rz = (r21 - r12) * scale, (r02 - r20) * scale, (r10 - r01) * scale
+    else:
+        rx, ry, rz = rotation_log(rot).tolist()
+    return (np.array((ex, ey, ez, rx, ry, rz)), math.sqrt(ex * ex + ey * ey + ez * ez),
+            math.sqrt(rx * rx + ry * ry + rz * rz))
 
 
 def _steps(jac: np.ndarray, error: np.ndarray, q: np.ndarray, lo: np.ndarray, hi: np.ndarray,
