@@ -107,7 +107,8 @@ class Model:
     Per-link arrays (length ``len(links)``; entry 0 is the root, which has no joint): `parent` (index, -1 for
     the root), `origin` (4×4 joint placement in the parent's frame), `joint_kind`, `axis` (unit, joint frame),
     `q_index`, `scale`, `offset`. Per-dof arrays: `dof_names`, `lower`, `upper`, `velocity`.
-    `geometries[i]` are the collision geometries of link i.
+    `geometries[i]` are the collision geometries of link i. `notes` are the loader's warnings (a mesh not
+    found, a joint taken as unbounded) in words.
     """
 
     name: str
@@ -126,6 +127,7 @@ class Model:
     velocity: np.ndarray
     geometries: tuple[tuple[Geometry, ...], ...]
     source: str = "<memory>"
+    notes: tuple[str, ...] = ()
     _index: dict = field(default=None, repr=False, compare=False)
     _fk_plan: tuple = field(default=None, repr=False, compare=False)
     _derived: dict = field(default=None, repr=False, compare=False)

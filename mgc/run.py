@@ -63,6 +63,7 @@ class RunResult:
     execution: Execution
     reports: tuple[Report, ...]
     files: dict
+    warnings: tuple[str, ...] = ()
 
     @property
     def completed(self) -> bool:
@@ -87,6 +88,7 @@ class RunResult:
             "goals": {"completed": [c.to_json() for c in last.completed if c.goal] if last else [],
                       "pending": [p.to_json() for p in last.pending] if last else []},
             "files": dict(self.files),
+            "warnings": list(self.warnings),
         }
 
 
@@ -115,20 +117,23 @@ def _check_scene_has_objects(found: Plan, scene: Scene) -> None:
 def run_pipeline(mg_path: str | Path, command: str | None = None, tasks: Sequence[str] = (), *,
                  scene_path: str | Path | None = None, out: str | Path | None = None,
                  fail_at: str | None = None, reading: int | None = None,
-                 progress: Callable[[int, int, str], None] | None = None) -> RunResult:
-    """Translate, plan, execute and recognize; write the trajectory log and plot under `out` if given."""
+                 progress: Callable[[int, int, str], None] | None = None,
+                 package_dirs: Sequence[str | Path] = ()) -> RunResult:
+    """Translate, plan, execute and recognize; write the trajectory log and plot under `out` if given.
+    `package_dirs` are where the scene's robot (URDF or xacro) finds ``package://`` and ``$(find)``."""
     domain = dsl.load(mg_path)
     network = task_request(domain, command, tasks, reading=reading).require()
     found = plan(domain, network)
     scene = load_scene(find_scene(mg_path, scene_path))
     _check_scene_has_objects(found, scene)
-    sim = make_simulation(scene, load_urdf(scene.robot))
+    model = load_urdf(scene.robot, package_dirs)
+    sim = make_simulation(scene, model)
     execution = execute(sim, found.actions, motion_registry(), fail_at=fail_at, progress=progress,
                         reach=plan_reach)
     executed = [f"{a.name}({', '.join(a.args)})" for a in execution.actions if a.outcome == "ok"]
     reports = tuple(recognize_executed(domain, executed))
     files: dict = {}
-    result = RunResult(domain, command, network, found, scene, execution, reports, files)
+    result = RunResult(domain, command, network, found, scene, execution, reports, files, model.notes)
     if out is not None:
         out = Path(out)
         log = dict(execution.log_json(), robot=str(scene.robot), scene=scene.source, rate=sim.settings.rate)

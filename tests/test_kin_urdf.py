@@ -204,10 +204,169 @@ def located_error(path) -> str:
     return d
 
 
-def test_missing_mesh_names_file_and_line(tmp_path):
-    d = located_error(write(tmp_path, mesh_robot("meshes/nope.stl")))
-    assert d.span.file.endswith("robot.urdf") and d.span.line == 3 and d.code == "E403"
-    assert "nope.stl" in d.message and "not found" in d.message
+def test_missing_mesh_is_a_warning_naming_file_and_line_and_a_visual_primitive_stands_in(tmp_path):
+    m = load_urdf(write(tmp_path, mesh_robot("meshes/nope.stl")))
+    assert m.geometries[0] == () and len(m.notes) == 1
+    assert "nope.stl" in m.notes[0] and "not found" in m.notes[0] and "line 3" in m.notes[0]
+    with_visual = mesh_robot("package://absent_pkg/meshes/arm.stl").replace(
+        "<collision>", '<visual><geometry><cylinder radius="0.05" length="0.3"/></geometry></visual><collision>')
+    m = load_urdf(write(tmp_path, with_visual, "visual.urdf"))
+    (geom,) = m.geometries[0]
+    assert geom.kind == "cylinder" and geom.size == (0.05, 0.3) and "cylinder stands in" in m.notes[0]
+    # meshes not needed: nothing is looked up, nothing to warn about
+    assert load_urdf(write(tmp_path, mesh_robot("package://absent_pkg/x.stl"), "off.urdf"), load_meshes=False).notes == ()
+
+
+def test_convex_hull_collision(tmp_path):
+    (tmp_path / "meshes").mkdir()
+    (tmp_path / "meshes" / "tetra.obj").write_text(TETRA)
+    m = load_urdf(write(tmp_path, mesh_robot("meshes/tetra.obj")), mesh_collision="hull")
+    assert m.geometries[0][0].faces.shape == (4, 3)
+
+
+@pytest.mark.parametrize("geometry,needle", [
+    ('<box size="nan inf -1"/>', "size"), ('<box size="0.1 0.1 0"/>', "size"), ('<box size="0.1 0.1"/>', "3 numbers"),
+    ('<cylinder radius="-0.1" length="1"/>', "radius"), ('<cylinder radius="0.1" length="inf"/>', "length"),
+    ('<sphere radius="nan"/>', "radius"), ('<sphere/>', "radius"), ('<mesh filename="a.stl" scale="1 0 1"/>', "scale"),
+])
+def test_every_geometry_number_is_validated(tmp_path, geometry, needle):
+    text = f"""<robot name="g">
+  <link name="base">
+    <collision><geometry>{geometry}</geometry></collision>
+  </link>
+</robot>"""
+    d = located_error(write(tmp_path, text))
+    assert d.code == "E409" and needle in d.message and d.span.line == 3
+
+
+def test_a_mirrored_mesh_is_accepted(tmp_path):
+    (tmp_path / "meshes").mkdir()
+    (tmp_path / "meshes" / "tetra.obj").write_text(TETRA)
+    m = load_urdf(write(tmp_path, mesh_robot("meshes/tetra.obj", "1 -1 1")))
+    assert m.geometries[0][0].vertices[:, 1].min() == pytest.approx(-0.1)
+
+
+@pytest.mark.parametrize("attr,value", [("xyz", "0 nan 0"), ("rpy", "0 0 inf")])
+def test_origins_with_nan_or_inf_are_refused(tmp_path, attr, value):
+    text = CHAIN.replace('<origin xyz="1 0 0" rpy="0 0 0"/>', f'<origin {attr}="{value}"/>')
+    d = located_error(write(tmp_path, text))
+    assert d.code == "E409" and value in d.message
+
+
+def test_robot_without_a_name_is_named_after_its_file_and_one_without_links_is_refused(tmp_path):
+    m = load_urdf(write(tmp_path, CHAIN.replace('<robot name="chain">', "<robot>"), "my_arm.urdf"))
+    assert m.name == "my_arm" and any("no name" in n for n in m.notes)
+    d = located_error(write(tmp_path, "<robot/>", "empty.urdf"))
+    assert d.code == "E404" and "no links" in d.message and "KeyError" not in d.message
+
+
+def test_revolute_joint_without_limits_is_unbounded_as_pinocchio_reads_it(tmp_path):
+    text = CHAIN.replace('<limit lower="-3" upper="3" velocity="1"/>', "")
+    m = load_urdf(write(tmp_path, text))
+    j1 = m.dof_index("j1")
+    assert m.lower[j1] == -np.inf and m.upper[j1] == np.inf and any("'j1'" in n for n in m.notes)
+
+
+def test_chained_mimics_compose_and_a_cycle_is_refused(tmp_path):
+    text = CHAIN.replace("</robot>", """  <joint name="third" type="prismatic">
+    <parent link="l2"/><child link="l6"/><axis xyz="0 0 1"/>
+    <limit lower="0" upper="5" velocity="1"/>
+    <mimic joint="twin" multiplier="3" offset="0.5"/>
+  </joint>
+  <link name="l6"/>
+</robot>""")
+    m = load_urdf(write(tmp_path, text))
+    i = m.link_index("l6")
+    # third = 3 · twin + 0.5 = 3 · (2 · slide + 0.1) + 0.5 = 6 · slide + 0.8
+    assert m.q_index[i] == m.dof_index("slide") and m.scale[i] == pytest.approx(6.0) and m.offset[i] == pytest.approx(0.8)
+    q = m.zero()
+    q[m.dof_index("slide")] = 0.25
+    assert fk(m, q)[i][2, 3] == pytest.approx(6 * 0.25 + 0.8)
+    cycle = text.replace('<mimic joint="slide" multiplier="2" offset="0.1"/>', '<mimic joint="third"/>')
+    d = located_error(write(tmp_path, cycle, "cycle.urdf"))
+    assert d.code == "E407" and "cycle" in d.message
+
+
+def test_mimic_of_a_joint_the_robot_lacks_is_an_independent_joint(tmp_path):
+    m = load_urdf(write(tmp_path, CHAIN.replace('<mimic joint="slide"', '<mimic joint="ghost"')))
+    assert "twin" in m.dof_names and any("ghost" in n for n in m.notes)
+
+
+def test_continuous_joints_give_no_numpy_warning(tmp_path):
+    import warnings
+
+    from kinematics import solve_ik
+
+    m = load_urdf(write(tmp_path, CHAIN))
+    target = fk(m, np.array([0.3, 0.2, 0.5]))[m.link_index("l5")]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        result = solve_ik(m, target, "l5")
+    assert result.success
+
+
+# ------------------------------------------------------------------------------------------- xacro
+
+XACRO = """<?xml version="1.0"?>
+<robot xmlns:xacro="http://www.ros.org/wiki/xacro" name="two_link">
+  <xacro:property name="length" value="0.4"/>
+  <xacro:arg name="prefix" default="arm_"/>
+  <xacro:include filename="$(find my_description)/urdf/link.xacro"/>
+  <link name="$(arg prefix)base"/>
+  <xacro:segment name="$(arg prefix)upper" parent="$(arg prefix)base" offset="0"/>
+  <xacro:segment name="$(arg prefix)fore" parent="$(arg prefix)upper" offset="${length}"/>
+</robot>
+"""
+
+LINK_XACRO = """<?xml version="1.0"?>
+<robot xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <xacro:macro name="segment" params="name parent offset">
+    <joint name="${name}_joint" type="revolute">
+      <parent link="${parent}"/><child link="${name}"/>
+      <origin xyz="${offset} 0 0"/><axis xyz="0 0 1"/>
+      <limit lower="${-pi}" upper="${pi}" velocity="1"/>
+    </joint>
+    <link name="${name}">
+      <collision><geometry><mesh filename="package://my_description/meshes/tetra.obj"/></geometry></collision>
+    </link>
+  </xacro:macro>
+</robot>
+"""
+
+
+def xacro_package(tmp_path):
+    pkg = tmp_path / "ws" / "src" / "my_description"
+    (pkg / "urdf").mkdir(parents=True)
+    (pkg / "meshes").mkdir()
+    (pkg / "urdf" / "link.xacro").write_text(LINK_XACRO)
+    (pkg / "meshes" / "tetra.obj").write_text(TETRA)
+    robot = tmp_path / "elsewhere"
+    robot.mkdir()
+    (robot / "robot.urdf.xacro").write_text(XACRO)
+    return robot / "robot.urdf.xacro", tmp_path / "ws" / "src"
+
+
+def test_xacro_file_with_find_include_macro_and_package_meshes(tmp_path, monkeypatch):
+    path, src = xacro_package(tmp_path)
+    monkeypatch.delenv("ROS_PACKAGE_PATH", raising=False)
+    m = load_urdf(path, package_dirs=[src])
+    assert m.links == ("arm_base", "arm_upper", "arm_fore") and m.dof == 2
+    assert m.upper[0] == pytest.approx(np.pi) and m.origin[2][0, 3] == pytest.approx(0.4)
+    assert m.geometries[1][0].faces.shape == (4, 3)
+    monkeypatch.setenv("ROS_PACKAGE_PATH", str(src))             # the ROS way
+    assert load_urdf(path, xacro_args={"prefix": "r_"}).links[0] == "r_base"
+
+
+def test_xacro_errors_are_in_words(tmp_path, monkeypatch):
+    path, _ = xacro_package(tmp_path)
+    monkeypatch.delenv("ROS_PACKAGE_PATH", raising=False)
+    d = located_error(path)                                      # no package folder given
+    assert d.code == "E408" and "my_description" in d.message and "not found" in d.message
+    bad = tmp_path / "bad.urdf.xacro"
+    bad.write_text(XACRO.replace("${length}", "${__import__('os')}").replace(
+        '<xacro:include filename="$(find my_description)/urdf/link.xacro"/>', ""))
+    d = located_error(bad)
+    assert d.code == "E408" and "Traceback" not in d.message
 
 
 def test_bad_joint_type_names_joint_and_line(tmp_path):
@@ -224,7 +383,6 @@ def test_broken_xml_gives_line_and_column(tmp_path):
 
 @pytest.mark.parametrize("edit,code,needle", [
     (('<parent link="l2"/><child link="l3"/>', '<parent link="l9"/><child link="l3"/>'), "E404", "l9"),
-    (('<mimic joint="slide"', '<mimic joint="ghost"'), "E407", "ghost"),
     (('<limit lower="0" upper="0.5" velocity="1"/>\n  </joint>\n  <link name="l3"/>',
       '<limit lower="0.6" upper="0.5" velocity="1"/>\n  </joint>\n  <link name="l3"/>'), "E406", "lower limit"),
     (('<joint name="f" type="fixed">\n    <parent link="l1"/><child link="l2"/>',

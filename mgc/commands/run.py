@@ -28,6 +28,9 @@ def register(subparsers) -> None:
     p.add_argument("--scene", metavar="SCENE.json", help="object positions (default: scenes/<name>.json "
                                                           "next to the file, then the shipped one)")
     p.add_argument("--out", metavar="DIR", help="write trajectory.json, trajectory.png and summary.json here")
+    p.add_argument("--package-dir", action="append", default=[], metavar="DIR",
+                   help="where package:// and $(find PKG) of the robot's URDF or xacro are looked for "
+                        "(repeatable; then ROS_PACKAGE_PATH, then the folders above the file)")
     p.add_argument("--fail-at", metavar="ACTION", help="make this action (NAME or NAME(args)) fail in simulation")
     p.add_argument("--format", choices=("text", "json"), default="text")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
@@ -38,7 +41,10 @@ def run(args: argparse.Namespace) -> int:
     enabled = False if args.no_progress else None  # None: drawn only when stderr is a terminal
     progress = Progress(sys.stderr, enabled=enabled).bar("executing")
     result = run_pipeline(args.file, args.text, args.task, scene_path=args.scene, out=args.out,
-                          fail_at=args.fail_at, reading=args.reading, progress=progress)
+                          fail_at=args.fail_at, reading=args.reading, progress=progress,
+                          package_dirs=args.package_dir)
+    for note in result.warnings:
+        sys.stderr.write(f"{result.scene.robot}: warning: {note}\n")
     if args.format == "json":
         emit_json(result.summary())
     else:
