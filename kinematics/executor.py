@@ -266,6 +266,16 @@ class ContactLog:
         return tuple(sorted(self.spans, key=lambda s: (s.start, s.a, s.b)))
 
 
+@dataclass(frozen=True, eq=False)
+class Hold:
+    """Samples `first`…`last` of a trajectory during which `grasped` (or nothing) moved with the hand."""
+
+    first: int
+    last: int
+    grasped: str | None
+    grasp: np.ndarray | None
+
+
 @dataclass(frozen=True)
 class Event:
     time: float
@@ -290,6 +300,20 @@ class Execution:
     final: SimState
     dof_names: tuple[str, ...] = field(default=())
     contacts: tuple[ContactSpan, ...] = ()
+    holds: tuple["Hold", ...] = ()
+    start_objects: Mapping[str, np.ndarray] = field(default_factory=dict)
+
+    def object_poses(self, tcp_poses: np.ndarray | None = None) -> dict[str, np.ndarray]:
+        """Every object's pose at every sample (K, 4, 4): where it lay, or moving with the hand while held
+        (from the TCP poses of the trajectory)."""
+        tcp_poses = self.tcp if tcp_poses is None else tcp_poses
+        out = {n: np.repeat(np.asarray(p)[None], len(self.times), axis=0) for n, p in self.start_objects.items()}
+        for hold in self.holds:
+            if hold.grasped is not None and hold.grasped in out:
+                moving = tcp_poses[hold.first:hold.last + 1] @ hold.grasp
+                out[hold.grasped][hold.first:hold.last + 1] = moving
+                out[hold.grasped][hold.last + 1:] = moving[-1]
+        return out
 
     @property
     def succeeded(self) -> bool:
@@ -400,6 +424,8 @@ def execute(sim: Simulation, actions: Sequence[Action], registry: Mapping[str, R
     log = ContactLog()
     dt = 1.0 / sim.settings.rate
     times, qs, events, done, violations = [state.time], [state.q.copy()], [], [], []
+    holds: list[Hold] = []
+    start_objects = {n: np.asarray(p) for n, p in state.objects.items()}
     total = len(actions)
     for i, (action, routine) in enumerate(zip(actions, routines)):
         label = f"{action.name}({', '.join(action.args)})"
@@ -416,8 +442,10 @@ def execute(sim: Simulation, actions: Sequence[Action], registry: Mapping[str, R
         stop, violation = check_segment(sim, state, segment, label, log)
         keep = segment.q if stop is None else segment.q[:stop + 1]
         new_times = state.time + dt * np.arange(1, len(keep))
+        first = len(qs) - 1
         times.extend(new_times.tolist())
         qs.extend(keep[1:])
+        holds.append(Hold(first, len(qs) - 1, state.grasped, state.grasp))
         end_time = float(new_times[-1]) if len(new_times) else state.time
         if violation is not None:
             violations.append(violation)
@@ -438,7 +466,7 @@ def execute(sim: Simulation, actions: Sequence[Action], registry: Mapping[str, R
     q = np.array(qs)
     tcp = fk(sim.model, q)[:, sim.tcp]
     return Execution(tuple(done), np.array(times), q, tcp, tuple(events), tuple(violations), state,
-                     sim.model.dof_names, log.finish())
+                     sim.model.dof_names, log.finish(), tuple(holds), start_objects)
 
 
 def _moved(sim: Simulation, state: SimState, q: np.ndarray) -> dict:

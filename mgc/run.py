@@ -34,6 +34,7 @@ from kinematics import MOTION_ROUTINES as routines
 from kinematics import Scene
 
 from mgc.output import atomic_write
+from mgc.replay import Replay, ReplayObject, write_replay
 
 
 def motion_registry() -> dict:
@@ -140,9 +141,23 @@ def run_pipeline(mg_path: str | Path, command: str | None = None, tasks: Sequenc
         atomic_write(out / "trajectory.json", json.dumps(log, indent=1))
         atomic_write(out / "trajectory.png", plot_png(execution))
         files.update(trajectory=str(out / "trajectory.json"), plot=str(out / "trajectory.png"),
+                     replay=str(write_replay(run_replay(domain, scene, model, execution, package_dirs),
+                                             out / "replay.html")),
                      summary=str(out / "summary.json"))
         atomic_write(out / "summary.json", json.dumps(result.summary(), indent=2, ensure_ascii=False))
     return result
+
+
+def run_replay(domain: Domain, scene: Scene, model, execution: Execution,
+               package_dirs: Sequence[str | Path] = ()) -> Replay:
+    """The 3D replay of a run: the arm and its gripper, the scene's objects moving with the hand while held,
+    and the executed actions as the timeline."""
+    objects = {name: ReplayObject(scene.objects[name].geometry, poses)
+               for name, poses in execution.object_poses().items() if name in scene.objects}
+    timeline = [(a.start, a.end, f"{a}" + ("" if a.outcome == "ok" else f" — {a.outcome}"))
+                for a in execution.actions]
+    return Replay(model, scene.robot, execution.times, execution.q, objects, timeline,
+                  f"mgc run {Path(domain.source).name}", package_dirs)
 
 
 def recognize_executed(domain: Domain, actions: Sequence[str]) -> list[Report]:

@@ -39,11 +39,12 @@ from dsl.learn import automaton_dfa
 from dsl.mg import OnlineParser, Supervisor, TraceEntry, compile_grammar, task_grammar
 from kinematics import Gains, load_urdf
 from kinematics.assembly import (E_REACH, FINGER_SPEED, AssemblyPlant, check_placements, loose_layout,
-                                 part_name, part_transform, placement_order, planar_pose, site_layout, tilt,
-                                 up_front_reach)
+                                 part_geometry, part_name, part_transform, placement_order, planar_pose,
+                                 site_layout, tilt, up_front_reach)
 
 from mgc.bindings import PLACED_TOLERANCE, assembly_registry
 from mgc.output import atomic_write
+from mgc.replay import Replay, ReplayObject, write_replay
 
 E_NO_AUTOMATON = "E530"
 """The file declares no automaton (or not the one asked for) to take the assembly string from."""
@@ -209,6 +210,7 @@ def simulate(file: str | Path, string: str | Sequence[str] | None = None, *, aut
     fault = None
     status = "completed"
     log_t, log_q = [plant.time], [plant.q.copy()]
+    log_moved: list[dict] = [{}]       # per logged sample: the poses of parts held now or just let go
     dt = 1.0 / settings.rate
     ticks = 0
     if static:
@@ -248,6 +250,7 @@ def simulate(file: str | Path, string: str | Sequence[str] | None = None, *, aut
             if ticks % LOG_EVERY == 0 or not parser.running:
                 log_t.append(plant.time)
                 log_q.append(plant.q.copy())
+                log_moved.append(_moving_parts(plant, log_moved[-1]))
             if plant.time > limit and parser.running:
                 status = "timeout"
                 break
@@ -274,8 +277,42 @@ def simulate(file: str | Path, string: str | Sequence[str] | None = None, *, aut
          "samples": [{"time": round(float(t), 4), "q": [round(float(v), 6) for v in q]}
                      for t, q in zip(log_t, log_q)]})
     if out is not None:
-        result = _write(result, Path(out), plant, graph, kit)
+        result = _write(result, Path(out), plant, graph, kit, (start, log_moved, model))
     return result
+
+
+def _moving_parts(plant: AssemblyPlant, before: dict) -> dict:
+    """The poses of the part held now (moving with the hand) and of the parts held at the sample before
+    (where they came to rest)."""
+    out = {o: plant.parts[o].copy() for o in before}
+    if plant.grasped is not None:
+        out[plant.grasped] = plant.poses[plant.tcp] @ plant.grasp
+    return out
+
+
+def simulate_replay(result: SimulationResult, plant: AssemblyPlant, graph: ConnectionGraph, kit, start: dict,
+                    moved: list[dict], model) -> Replay:
+    """The 3D replay of a reenactment: the arm, every part (moving with the hand while held), and as the
+    timeline each connection symbol from the token that starts it and each part's pick-and-place."""
+    times = np.array([s["time"] for s in result.log["samples"]])
+    q = np.array([s["q"] for s in result.log["samples"]])
+    objects = {}
+    for o, kind in graph.objects:
+        poses = np.empty((len(times), 4, 4))
+        pose = np.asarray(start[o], dtype=float)
+        for k in range(len(times)):
+            pose = moved[k].get(o, pose) if k < len(moved) else pose
+            poses[k] = pose
+        colour = tuple(int(c) for c in (kit.bar(kind).colour if o.type == BAR else kit.screw.colour))
+        objects[part_name(o)] = ReplayObject(part_geometry(o, kind, kit), poses, colour)
+    end = float(times[-1]) if len(times) else 0.0
+    tokens = [(e.time, e.token) for e in result.trace if e.event == "token" and e.token and _is_symbol(e.token)]
+    timeline = [(t, tokens[i + 1][0] if i + 1 < len(tokens) else end, f"connect {tok}")
+                for i, (t, tok) in enumerate(tokens)]
+    timeline += [(h["grasped"], h["released"] if h["released"] is not None else end, f"{h['part']}: pick and place")
+                 for h in result.handled]
+    return Replay(model, grammars.path("robots", "lwa3.urdf"), times, q, objects, sorted(timeline),
+                  f"mgc simulate {Path(result.source).name}")
 
 
 def _is_symbol(text: str) -> bool:
@@ -328,12 +365,14 @@ def _read_graph(plant: AssemblyPlant, graph: ConnectionGraph, kit) -> frozenset[
     return frozenset(found)
 
 
-def _write(result: SimulationResult, out: Path, plant: AssemblyPlant, graph: ConnectionGraph, kit) -> SimulationResult:
+def _write(result: SimulationResult, out: Path, plant: AssemblyPlant, graph: ConnectionGraph, kit,
+           replay: tuple) -> SimulationResult:
     import json
 
     out.mkdir(parents=True, exist_ok=True)
     files = {"summary": str(out / "summary.json"), "trajectory": str(out / "trajectory.json"),
-             "plot": str(out / "assembly.png")}
+             "plot": str(out / "assembly.png"), "replay": str(out / "replay.html")}
+    write_replay(simulate_replay(result, plant, graph, kit, *replay), out / "replay.html")
     if result.trace:
         files["trace"] = str(out / "trace.json")
         atomic_write(files["trace"], json.dumps([e.to_json() for e in result.trace], ensure_ascii=False))

@@ -27,7 +27,7 @@ def register(subparsers) -> None:
     p.add_argument("--reading", type=int, metavar="N", help="choose reading N when the command is ambiguous")
     p.add_argument("--scene", metavar="SCENE.json", help="object positions (default: scenes/<name>.json "
                                                           "next to the file, then the shipped one)")
-    p.add_argument("--out", metavar="DIR", help="write trajectory.json, trajectory.png and summary.json here")
+    p.add_argument("--out", metavar="DIR", help="write trajectory.json, trajectory.png, summary.json and replay.html (3D) here")
     p.add_argument("--package-dir", action="append", default=[], metavar="DIR",
                    help="where package:// and $(find PKG) of the robot's URDF or xacro are looked for "
                         "(repeatable; then ROS_PACKAGE_PATH, then the folders above the file)")
@@ -74,5 +74,6 @@ def format_summary(result: RunResult) -> str:
             lines.append(s)
     lines.append(("completed" if result.completed else "stopped") + f" after {ex.times[-1]:.2f} s")
     if result.files:
-        lines.append(f"trajectory: {result.files['trajectory']}, plot: {result.files['plot']}")
+        lines.append(f"trajectory: {result.files['trajectory']}, plot: {result.files['plot']}, "
+                     f"replay: {result.files['replay']}")
     return "\n".join(lines) + "\n"

@@ -28,7 +28,7 @@ def register(subparsers) -> None:
                                                      "file, else the shipped grammars/assembly.mg)")
     p.add_argument("--supervisor", metavar="NAME", help="an automaton of the file that supervises the symbols")
     p.add_argument("--rate", type=float, default=SimulateSettings.rate, help="control rate in Hz (default 100)")
-    p.add_argument("--out", metavar="DIR", help="write summary.json, trajectory.json, trace.json, assembly.png")
+    p.add_argument("--out", metavar="DIR", help="write summary.json, trajectory.json, trace.json, assembly.png and replay.html (3D)")
     p.add_argument("--trace", action="store_true", help="print the online parser's trace")
     p.add_argument("--format", choices=("text", "json"), default="text")
     p.set_defaults(func=run)
