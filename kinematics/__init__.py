@@ -26,6 +26,7 @@ Public names:
 - `dls_inverse`: Eq. (1): the damped least-squares inverse ``Jᵀ (J Jᵀ + λ I)⁻¹``
 - `dls_step`: One damped least-squares IK step with the coordinates a step would push past a limit frozen
 - `execute`: Run primitive actions in order on the simulated arm; stop at the first failure or violation
+- `expand_xacro`: The URDF a ROS ``.xacro`` file expands to (the xacro package, packages found without ROS)
 - `ExecutedAction`: An action as executed: its outcome, start and end times
 - `Execution`: The executed actions, the trajectory (per control tick) and every violation that stopped the run
 - `fk`: World poses of every link, batched over configurations (N, dof) → (N, links, 4, 4)
@@ -51,6 +52,7 @@ Public names:
 - `plan_reach`: `check_reach` of every TCP pose a plan's motion routines will drive to, before anything moves
 - `pose_error`: ``x_r − x`` as a 6-vector: position difference, then `orientation_error`
 - `ReachTarget`: A pose a link must reach, the object it is for, and what it is ("the grasp")
+- `resolve_filename`: The file a URDF mesh name (relative, ``file://`` or ``package://``) refers to, or None
 - `Scene`: A scene file read: robot and TCP, home configuration, task objects, locations, allowed contacts
 - `SceneObject`: A task object: its collision shape and its initial 4×4 pose in the world
 - `Segment`: What a motion routine produced: configurations, the state it ends in, allowed contacts, outcome
@@ -80,13 +82,13 @@ from .routines import MOTION_ROUTINES, MotionRoutines, plan_reach
 from .scene import load_scene, Scene, SceneObject
 from .task_control import ArmChain
 from .tracking import track, Tracking
-from .urdf import load_urdf
+from .urdf import expand_xacro, load_urdf, resolve_filename
 
 __all__ = [
-    "ArmChain", "CartesianProfile", "Chain", "check_reach", "CollisionWorld", "Contact", "CONTACT_TOLERANCE", "control_law", "dls_inverse", "dls_step", "execute",
+    "ArmChain", "CartesianProfile", "Chain", "check_reach", "CollisionWorld", "Contact", "CONTACT_TOLERANCE", "control_law", "dls_inverse", "dls_step", "execute", "expand_xacro",
     "ExecutedAction", "Execution", "fk", "fk_buffer", "format_contacts", "Gains", "Geometry", "IkResult",
     "initial_state", "jacobian", "link_pose", "load_scene", "load_urdf", "make_simulation", "Model",
     "MOTION_ROUTINES", "MotionRoutines", "MotionSettings", "nullspace_projector", "orientation_error", "PATH_STEP",
-    "PathCheck", "plan_reach", "pose_error", "ReachTarget", "Scene", "SceneObject", "Segment", "SimState", "Simulation", "solve_ik",
+    "PathCheck", "plan_reach", "pose_error", "ReachTarget", "resolve_filename", "Scene", "SceneObject", "Segment", "SimState", "Simulation", "solve_ik",
     "solve_ik_batch", "track", "Tracking", "Trapezoid", "Unreachable", "Violation",
 ]

@@ -23,7 +23,7 @@ from typing import Sequence
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from kinematics import Geometry, Model, fk
+from kinematics import Geometry, Model, expand_xacro, fk, resolve_filename
 
 ROBOT_COLOUR = (170, 178, 190)
 """Links without a URDF material: aluminium grey."""
@@ -50,7 +50,6 @@ def _visuals(urdf_path: Path, package_dirs: Sequence[str | os.PathLike]) -> dict
     import trimesh
     import yourdfpy
 
-    from kinematics.urdf import expand_xacro, resolve_filename
 
     data = expand_xacro(urdf_path, package_dirs) if urdf_path.name.endswith(".xacro") else urdf_path.read_bytes()
     robot = yourdfpy.URDF.load(io.BytesIO(data), build_scene_graph=False, load_meshes=False,

@@ -107,3 +107,84 @@ def test_run_draws_a_progress_bar_on_a_terminal(monkeypatch, capsys):
     drawn = terminal.getvalue()
     assert "executing [" in drawn and "4/5 MOVE_HAND_UP" in drawn
     capsys.readouterr()
+
+
+# ------------------------------------------------------------------------------ contacts, reach (issue 19)
+
+PUT_ON = str(grammars.path("put_on_table.mg"))
+
+
+def scene_file(tmp_path, base: str, edit) -> str:
+    scene = json.loads(grammars.path("scenes", base).read_text())
+    scene["robot"] = str(grammars.path("robots", "lwa3.urdf"))
+    edit(scene)
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps(scene, indent=1))
+    return str(path)
+
+
+def diagnostics(capsys, *argv) -> list[dict]:
+    code = main(["run", *argv, "--format", "json", "--no-progress"])
+    assert code == 1
+    return json.loads(capsys.readouterr().out)["diagnostics"]
+
+
+def test_a_location_below_the_table_is_refused_at_its_line(capsys, tmp_path):
+    scene = scene_file(tmp_path, "put_on_table.json",
+                       lambda s: s["locations"]["table1"].update(xyz=[0.45, -0.2, -0.009]))
+    (d,) = diagnostics(capsys, PUT_ON, "--task", "put_on(block1, table1)", "--scene", scene)
+    lines = open(scene).read().splitlines()
+    assert d["code"] == "E417" and "9.0 mm inside the table" in d["message"]
+    assert d["file"] == scene and "\"table1\"" in lines[d["line"] - 1]
+
+
+def test_objects_interpenetrating_at_the_start_are_refused(capsys, tmp_path):
+    scene = scene_file(tmp_path, "put_on_table.json", lambda s: s["objects"]["block1"].update(xyz=[0.5, 0.15, 0.016]))
+    (d,) = diagnostics(capsys, PUT_ON, "--task", "put_on(block1, table1)", "--scene", scene)
+    assert d["code"] == "E418" and "block1 and table" in d["message"] and "9.0 mm deep" in d["message"]
+
+
+@pytest.mark.parametrize("x", [1.15, 3.0])
+def test_an_unreachable_block_is_diagnosed_before_the_arm_moves(capsys, tmp_path, x):
+    scene = scene_file(tmp_path, "pick_up.json", lambda s: s["objects"]["block1"].update(xyz=[x, 0.15, 0.025]))
+    found = diagnostics(capsys, PICK_UP, COMMAND, "--scene", scene)
+    assert {d["code"] for d in found} == {"E419"}
+    grasp = next(d for d in found if "the grasp of block1" in d["message"])
+    assert f"({x:.3f}, 0.150, 0.025) m" in grasp["message"] and "misses it by" in grasp["message"]
+
+
+def test_every_contact_is_listed_with_its_pair_time_and_depth(capsys):
+    code, summary, _ = run_json(capsys, PUT_ON, "--task", "put_on(block1, table1)", "--no-progress")
+    assert code == 0 and summary["collisions"] == []
+    on_table = [c for c in summary["contacts"] if {c["a"], c["b"]} == {"block1", "table"}]
+    assert len(on_table) == 2                                      # at the start, and after the put-down
+    assert on_table[0]["start"] == 0.0 and on_table[1]["start"] > on_table[0]["end"]
+    assert all(c["allowed"] and 0.0 <= c["depth"] <= 5e-4 for c in summary["contacts"])
+
+
+def test_an_allowed_contact_pressed_in_too_deep_is_a_collision(tmp_path):
+    """The executor's own check, below the scene refusal: a segment driving the held block 3 mm into the table."""
+    import numpy as np
+
+    from kinematics import execute, load_scene, load_urdf, make_simulation
+    from kinematics.executor import Segment, SimState, initial_state
+
+    sim = make_simulation(load_scene(grammars.path("scenes", "pick_up.json")),
+                          load_urdf(grammars.path("robots", "lwa3.urdf")))
+    start = initial_state(sim)
+
+    def press(sim, state, args):
+        objects = dict(state.objects)
+        pose = np.array(objects["block1"])
+        pose[2, 3] -= 0.003
+        objects["block1"] = pose
+        sim.world.set_object_pose("block1", pose)
+        return Segment(np.repeat(state.q[None], 3, axis=0), SimState(state.time + 0.02, state.q, objects))
+
+    class Act:
+        name, args = "PRESS", ("block1",)
+
+    ex = execute(sim, [Act()], {"PRESS": press}, state=start)
+    (v,) = ex.violations
+    assert v.kind == "collision" and set(v.links) == {"block1", "table"} and v.allowed
+    assert v.depth == pytest.approx(0.003, abs=1e-6) and "3.0 mm deep" in str(v)

@@ -40,6 +40,17 @@ def _png(path: str | None, alt: str) -> str:
     return f'<img alt="{escape(alt)}" src="data:image/png;base64,{data}">'
 
 
+def _replay(path: str | None, summary: dict) -> str:
+    """A link to a run's 3D replay (replay.html beside its outputs), relative to the report's folder."""
+    if not path or not Path(path).is_file():
+        return ""
+    import os
+
+    href = os.path.relpath(path, summary.get("out") or ".")
+    return (f'<p><a href="{escape(Path(href).as_posix())}">3D replay</a> of the arm (opens offline in a browser; '
+            f'<code>mgc replay {escape(str(Path(path).parent))}</code> serves it).</p>')
+
+
 def _table(head: list[str], rows: list[list[str]]) -> str:
     """A table; cells are HTML already escaped by the caller."""
     return ("<table><tr>" + "".join(f"<th>{escape(h)}</th>" for h in head) + "</tr>"
@@ -130,7 +141,8 @@ def _trajectory(summary: dict, results: dict) -> str:
     if data is None:
         return _not_run(_stage(summary, "execution"))
     return (f"<p>{data['executed']} actions in {data['duration']:.2f} s simulated at 100 Hz on the 7-DOF arm.</p>"
-            + _png(data["files"].get("plot"), "joint angles and TCP position over time"))
+            + _png(data["files"].get("plot"), "joint angles and TCP position over time")
+            + _replay(data["files"].get("replay"), summary))
 
 
 def _vision(summary: dict, results: dict) -> str:
@@ -194,6 +206,7 @@ def _assembly(summary: dict, results: dict) -> str:
             f"{s['placements_checked']} placements and {s['paths_checked']} arm paths checked collision-free, "
             f"{s['sim_time']:.1f} s simulated.</p>"
             + _png(s["files"].get("plot"), "the reenacted assembly from above")
+            + _replay(s["files"].get("replay"), summary)
             + _table(["connection", "position error (mm)", "angle error (°)", "within 2 mm, 2°"], rows))
 
 
