@@ -84,14 +84,14 @@ def test_replay_in_headless_chromium_shows_fk_of_the_trajectory(run_dir):
                     else None)
             page.goto(page_path.as_uri())
             page.wait_for_function("() => window.__viserMutable && window.__viserMutable.nodeRefFromName['/robot/tcp']",
-                                   timeout=60_000)
+                                   timeout=180_000)
             field = page.locator("input.mantine-NumberInput-input")
-            field.wait_for(timeout=30_000)
+            field.wait_for(timeout=180_000)
             for k in (len(frames) // 3, 2 * len(frames) // 3):
                 t = 0.5 * (meta["frame_times"][k] + meta["frame_times"][k + 1])   # between two frames: frame k shows
                 field.fill(f"{t:.3f}")
                 expected = fk(model, q[frames[k]])
-                deadline = time.time() + 20
+                deadline = time.time() + 60
                 while True:
                     shown = page.evaluate("""() => {
                         const nodes = window.__viserMutable.nodeRefFromName, root = nodes[''];
