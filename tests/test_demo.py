@@ -140,7 +140,10 @@ def test_demo_report_page_has_every_section_and_is_self_contained(demo):
     assert html.count("data:image/png;base64,") == 2  # trajectory and assembly plots embedded
     assert "<svg" in html and "S/NP" in html and "I have done: pick up the block." in html
     assert "grammar.ll1" in html and "11 states, 12 transitions" in html
-    assert not re.search(r'(src|href)="(?!data:)[^"#]', html)  # nothing loaded from elsewhere
+    assert not re.search(r'src="(?!data:)[^"#]', html)  # nothing loaded from elsewhere
+    assert not re.search(r'<link[^>]+href="(?!data:)[^"#]', html)
+    # the two 3D replays are linked (not loaded), beside the report
+    assert 'href="teleoperation/replay.html"' in html and 'href="assembly/reenactment/replay.html"' in html
 
 
 def test_demo_broken_grammar_directory_fails_stage_grammars(tmp_path):

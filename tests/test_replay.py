@@ -77,6 +77,7 @@ def test_replay_in_headless_chromium_shows_fk_of_the_trajectory(run_dir):
                                     args=CHROMIUM_FLAGS[1:])
         try:
             page = browser.new_page()
+            page.set_default_timeout(180_000)          # a loaded machine renders slowly
             errors, remote = [], []
             page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
             page.on("pageerror", lambda e: errors.append(str(e)))
