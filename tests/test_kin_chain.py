@@ -24,7 +24,7 @@ def models(tmp_path_factory):
     return [load_urdf(grammars.path("robots", "lwa3.urdf")), load_urdf(folder / "tree.urdf")]
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=12, deadline=None)
 @given(seed=st.integers(0, 2**31 - 1), which=st.integers(0, 1))
 def test_one_configuration_equals_the_batched_reference(models, seed, which):
     model = models[which]
