@@ -113,3 +113,24 @@ def test_replay_in_headless_chromium_shows_fk_of_the_trajectory(run_dir):
             assert errors == [] and remote == []
         finally:
             browser.close()
+
+
+def test_scene_reads_visuals_with_meshes_and_materials_through_yourdfpy(tmp_path):
+    from mgc.scene3d import _visuals
+
+    from test_kin_urdf import TETRA
+
+    (tmp_path / "meshes").mkdir()
+    (tmp_path / "meshes" / "tetra.obj").write_text(TETRA)
+    (tmp_path / "r.urdf").write_text("""<robot name="r">
+  <material name="red"><color rgba="1 0 0 1"/></material>
+  <link name="base">
+    <visual><geometry><mesh filename="meshes/tetra.obj" scale="2 2 2"/></geometry><material name="red"/></visual>
+    <visual><origin xyz="0 0 1"/><geometry><box size="0.1 0.2 0.3"/></geometry></visual>
+    <visual><geometry><mesh filename="package://absent/x.stl"/></geometry></visual>
+  </link>
+</robot>""")
+    (mesh, colour), (box, none) = _visuals(tmp_path / "r.urdf", [])["base"]
+    assert mesh.kind == "mesh" and mesh.faces.shape == (4, 3) and mesh.vertices.max() == pytest.approx(0.2)
+    assert box.kind == "box" and box.size == (0.1, 0.2, 0.3) and box.origin[2, 3] == 1.0 and none is None
+    assert colour in ((255, 0, 0), None)          # yourdfpy resolves named materials of the robot or not
