@@ -6,10 +6,11 @@ trapezoidal profiles (Fig. 12), Cartesian tracking, IK, the FCL collision world,
     >>> fk(model, model.random_configurations(10_000, np.random.default_rng(0))).shape[:2]
     (10000, 14)
 
-Modules: `model` (the values), `urdf` (loading), `forward` (FK and Jacobians), `control` (Eqs. 1–2),
-`chain` (one configuration: FK of every link, a link's pose and Jacobian), `task_control` (Eq. 2 at
-control-loop speed), `profiles`, `tracking`, `ik` (one target, or many in a batch),
-`collision`, `scene` (object poses for a `.mg` domain), `executor` and `routines` (primitive actions). The
+Modules: `model` (the values), `urdf` (loading URDF and xacro), `forward` (FK and Jacobians), `control`
+(Eqs. 1–2), `chain` (one configuration: FK of every link, a link's pose and Jacobian), `task_control` (Eq. 2
+at control-loop speed), `profiles`, `tracking`, `ik` (one target, or many in a batch), `reach` (every target
+of a plan by IK before the arm moves), `collision` (contacts with depth, the contact tolerance), `scene`
+(object poses for a `.mg` domain), `executor` and `routines` (primitive actions). The
 construction kit's assembly in the robot's world — coordinates, collision world, reach checks and the plant
 `mgc simulate` drives — is the subpackage `kinematics.assembly`, with its own door.
 
