@@ -12,6 +12,7 @@ from mgc import shipped
 import verify
 from dsl.assembly import ObjectId, Pose, graph_from_symbols, load_kit
 from mgc.cli import main
+from kinematics import CONTACT_TOLERANCE
 from mgc.simulate import simulate
 
 FIG8 = dsl.load("grammars/assembly.mg").automaton_map["fig8"].strings
@@ -41,6 +42,12 @@ def test_section_VI_B_fig8_strings_reenacted(index):
     assert all(h["released"] is not None and h["released"] > h["grasped"] for h in result.handled)
     assert handled[:2] == ["screw0", "bar0"]          # Fig. 13: o_i first, then o_k
     assert result.completed
+    # every part rests on what is below it within the contact tolerance (issue 19: the first bar lay 0.3 mm
+    # inside the table, hidden because bar/table was an allowed pair whatever the depth)
+    released = [c for c in result.contacts if c["time"] > 0.0]
+    assert any({c["a"], c["b"]} == {"bar0", "table"} for c in released)
+    assert all(c["allowed"] and c["depth"] <= CONTACT_TOLERANCE for c in result.contacts)
+    assert all(result.parts[b]["z"] >= -CONTACT_TOLERANCE for b in ("bar0", "bar1", "bar2"))
 
 
 def test_section_VI_B_single_pick_and_place_trace(one):

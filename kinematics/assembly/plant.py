@@ -68,6 +68,10 @@ class AssemblyPlant:
         self.lower, self.upper = model.lower[self.arm], model.upper[self.arm]
         self.poses = fk(model, self.q)
         self.heading = tcp_yaw(self.poses[self.tcp])
+        parts = set(self.world.names.values()) | {"table"}
+        for c in self.world.world.contacts():      # the parts as they lie at the start, on the table
+            if c.a in parts and c.b in parts:
+                self.contacts.append({"a": c.a, "b": c.b, "time": 0.0, "depth": c.depth, "allowed": c.allowed})
 
     # sensors -------------------------------------------------------------------------------------------
     def x(self) -> np.ndarray:
