@@ -29,11 +29,12 @@ from dsl.core import Domain, MgError, Span, TaskNetwork, error
 from dsl.htn import Plan, plan
 from dsl.recognize import Recognizer, Report
 from dsl.request import task_request
-from kinematics import Execution, execute, load_scene, load_urdf, make_simulation
+from kinematics import Execution, execute, load_scene, load_urdf, make_simulation, plan_reach
 from kinematics import MOTION_ROUTINES as routines
 from kinematics import Scene
 
 from mgc.output import atomic_write
+from mgc.replay import Replay, ReplayObject, write_replay
 
 
 def motion_registry() -> dict:
@@ -63,6 +64,7 @@ class RunResult:
     execution: Execution
     reports: tuple[Report, ...]
     files: dict
+    warnings: tuple[str, ...] = ()
 
     @property
     def completed(self) -> bool:
@@ -82,10 +84,12 @@ class RunResult:
             "duration": float(ex.times[-1]) if len(ex.times) else 0.0,
             "collisions": [v.to_json() for v in ex.violations if v.kind == "collision"],
             "violations": [v.to_json() for v in ex.violations],
+            "contacts": [c.to_json() for c in ex.contacts],
             "recognition": [r.to_json() for r in self.reports],
             "goals": {"completed": [c.to_json() for c in last.completed if c.goal] if last else [],
                       "pending": [p.to_json() for p in last.pending] if last else []},
             "files": dict(self.files),
+            "warnings": list(self.warnings),
         }
 
 
@@ -114,28 +118,46 @@ def _check_scene_has_objects(found: Plan, scene: Scene) -> None:
 def run_pipeline(mg_path: str | Path, command: str | None = None, tasks: Sequence[str] = (), *,
                  scene_path: str | Path | None = None, out: str | Path | None = None,
                  fail_at: str | None = None, reading: int | None = None,
-                 progress: Callable[[int, int, str], None] | None = None) -> RunResult:
-    """Translate, plan, execute and recognize; write the trajectory log and plot under `out` if given."""
+                 progress: Callable[[int, int, str], None] | None = None,
+                 package_dirs: Sequence[str | Path] = ()) -> RunResult:
+    """Translate, plan, execute and recognize; write the trajectory log and plot under `out` if given.
+    `package_dirs` are where the scene's robot (URDF or xacro) finds ``package://`` and ``$(find)``."""
     domain = dsl.load(mg_path)
     network = task_request(domain, command, tasks, reading=reading).require()
     found = plan(domain, network)
     scene = load_scene(find_scene(mg_path, scene_path))
     _check_scene_has_objects(found, scene)
-    sim = make_simulation(scene, load_urdf(scene.robot))
-    execution = execute(sim, found.actions, motion_registry(), fail_at=fail_at, progress=progress)
+    model = load_urdf(scene.robot, package_dirs)
+    sim = make_simulation(scene, model)
+    execution = execute(sim, found.actions, motion_registry(), fail_at=fail_at, progress=progress,
+                        reach=plan_reach)
     executed = [f"{a.name}({', '.join(a.args)})" for a in execution.actions if a.outcome == "ok"]
     reports = tuple(recognize_executed(domain, executed))
     files: dict = {}
-    result = RunResult(domain, command, network, found, scene, execution, reports, files)
+    result = RunResult(domain, command, network, found, scene, execution, reports, files, model.notes)
     if out is not None:
         out = Path(out)
         log = dict(execution.log_json(), robot=str(scene.robot), scene=scene.source, rate=sim.settings.rate)
         atomic_write(out / "trajectory.json", json.dumps(log, indent=1))
         atomic_write(out / "trajectory.png", plot_png(execution))
         files.update(trajectory=str(out / "trajectory.json"), plot=str(out / "trajectory.png"),
+                     replay=str(write_replay(run_replay(domain, scene, model, execution, package_dirs),
+                                             out / "replay.html")),
                      summary=str(out / "summary.json"))
         atomic_write(out / "summary.json", json.dumps(result.summary(), indent=2, ensure_ascii=False))
     return result
+
+
+def run_replay(domain: Domain, scene: Scene, model, execution: Execution,
+               package_dirs: Sequence[str | Path] = ()) -> Replay:
+    """The 3D replay of a run: the arm and its gripper, the scene's objects moving with the hand while held,
+    and the executed actions as the timeline."""
+    objects = {name: ReplayObject(scene.objects[name].geometry, poses)
+               for name, poses in execution.object_poses().items() if name in scene.objects}
+    timeline = [(a.start, a.end, f"{a}" + ("" if a.outcome == "ok" else f" — {a.outcome}"))
+                for a in execution.actions]
+    return Replay(model, scene.robot, execution.times, execution.q, objects, timeline,
+                  f"mgc run {Path(domain.source).name}", package_dirs)
 
 
 def recognize_executed(domain: Domain, actions: Sequence[str]) -> list[Report]:
