@@ -10,6 +10,7 @@ Public names:
 - `MAX_CHART_ITEMS`: Most chart entries (span, category, logical form) one parse may build before it stops
 - `MAX_DERIVATIONS`: Most derivations listed by ``--all-derivations`` (their number can grow like the Catalan numbers)
 - `MAX_LF_SIZE`: Most nodes of one chart entry's logical form
+- `Ambiguity`: A definite noun phrase several objects satisfy: its words, its column, the candidates
 - `CommandParse`: What `parse_command` found
 - `Derivation`: one derivation tree of a reading (rule, children, category, λ-term)
 - `Reading`: One distinct logical form
@@ -24,13 +25,14 @@ Public names:
 from __future__ import annotations
 
 from .chart import Derivation, MAX_CHART_ITEMS, MAX_DERIVATIONS, MAX_LF_SIZE
+from .translate import Ambiguity
 from .command import CommandParse, parse_chart, parse_command, Reading
 from .render import derivation_to_json, format_derivation, paraphrase
 from .tokenize import COMMAND_FILE
 from .unify import unify
 
 __all__ = [
-    "COMMAND_FILE", "CommandParse", "Derivation", "derivation_to_json", "format_derivation",
+    "Ambiguity", "COMMAND_FILE", "CommandParse", "Derivation", "derivation_to_json", "format_derivation",
     "MAX_CHART_ITEMS", "MAX_DERIVATIONS", "MAX_LF_SIZE", "paraphrase", "parse_chart", "parse_command", "Reading",
     "unify",
 ]

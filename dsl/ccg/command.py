@@ -8,13 +8,14 @@ CLI can render the tokens, readings and errors together.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Mapping
 
 from dsl.core import Category
 from dsl.core import Diagnostic, MgError, Span, error
 from dsl.core import Domain
 from dsl.core import Term, format_term, normalize_lf
 from dsl.core import TaskNetwork
-from dsl.ccg.translate import to_task_network
+from dsl.ccg.translate import Ambiguity, translate
 
 from dsl.ccg.chart import (MAX_CHART_ITEMS, MAX_DERIVATIONS, MAX_LF_SIZE, Derivation, Forest, build_chart,
                     fragments, too_many_derivations)
@@ -38,7 +39,8 @@ class ChartParse:
 
 @dataclass(frozen=True)
 class Reading:
-    """One distinct logical form: a derivation of it, how many normal-form derivations it has, its network."""
+    """One distinct logical form: a derivation of it, how many normal-form derivations it has, its network, and
+    the definite noun phrases that several objects satisfy (`Ambiguity`; each is also an E605 in `errors`)."""
 
     lf: Term
     derivation: Derivation
@@ -47,6 +49,7 @@ class Reading:
     network: TaskNetwork | None
     errors: tuple[Diagnostic, ...] = ()
     derivations: tuple[Derivation, ...] = ()
+    ambiguities: tuple[Ambiguity, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -144,11 +147,13 @@ def _phrases(d: Derivation, tokens: tuple[Token, ...]) -> dict[Term, tuple[str, 
 
 def parse_command(domain: Domain, text: str, *, reading: int | None = None, all_derivations: bool = False,
                   max_chart_items: int = MAX_CHART_ITEMS, max_derivations: int = MAX_DERIVATIONS,
-                  start: str = START, max_lf_size: int = MAX_LF_SIZE) -> CommandParse:
+                  start: str = START, max_lf_size: int = MAX_LF_SIZE,
+                  referents: Mapping[int, str] | None = None) -> CommandParse:
     """Parse an operator command into its distinct readings, each with a task network.
 
     `reading` (1-based) chooses among several readings; with one reading it is chosen by itself. Several
-    readings and no `reading` is error E603 listing each with a paraphrase.
+    readings and no `reading` is error E603 listing each with a paraphrase. `referents` (the start column of an
+    ambiguous definite noun phrase → the object meant, see `Reading.ambiguities`) settles noun phrases.
     """
     span = command_span(text)
     try:
@@ -164,12 +169,9 @@ def parse_command(domain: Domain, text: str, *, reading: int | None = None, all_
                 limit = too_many_derivations(count, max_derivations)
                 return CommandParse(text, chart.tokens, (), tuple(limit.diagnostics), chart.forest.items)
             all_of = tuple(d for e in entries for d in chart.forest.derivations(e, max_derivations))
-        try:
-            network, problems = to_task_network(domain, lf, _phrases(derivation, chart.tokens), span), ()
-        except MgError as exc:
-            network, problems = None, tuple(exc.diagnostics)
-        readings.append(Reading(lf, derivation, count, paraphrase(derivation, chart.tokens, start), network,
-                                problems, all_of))
+        found = translate(domain, lf, _phrases(derivation, chart.tokens), span, referents)
+        readings.append(Reading(lf, derivation, count, paraphrase(derivation, chart.tokens, start), found.network,
+                                found.problems, all_of, found.ambiguities))
     items = chart.forest.items
     if reading is not None:
         if not 1 <= reading <= len(readings):

@@ -21,14 +21,16 @@ Noun phrases are resolved against the domain's objects and ``init`` facts:
   conjoined np, ``R(o, x)`` for every x of it) and the built-in ``from(np)`` which means ``on(o, np)``
   ("from the ground").
 
-No match and several matches are errors naming the phrase and the candidates. Each task's arguments must fit
+No match and several matches are errors naming the phrase and the candidates; several matches for a definite
+noun phrase are also returned as an `Ambiguity` (the phrase, its column, the candidates) so that a front end can
+ask the operator, and `referents` (column → object) settles them when the command is translated again. Each task's arguments must fit
 its parameter types, and each object's type must afford the task (``affordance`` declarations, Section V.D).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 from itertools import product
-from typing import Mapping
+from typing import Mapping, NamedTuple
 
 from dsl.core import Diagnostic, MgError, Span, error
 from dsl.core import Domain, Param
@@ -41,13 +43,32 @@ UNIVERSAL = ("every", "all")
 PRONOUNS = ("it",)
 
 
+class Ambiguity(NamedTuple):
+    """A definite noun phrase that several objects satisfy: its words, the column where it starts in the command
+    (1-based, code points: the key of `referents`), and the matching objects in declaration order."""
+
+    phrase: str
+    column: int
+    candidates: tuple[str, ...]
+
+
+class Translation(NamedTuple):
+    """What `translate` found: the network (None when there are problems), every problem, every ambiguity."""
+
+    network: TaskNetwork | None
+    problems: tuple[Diagnostic, ...]
+    ambiguities: tuple[Ambiguity, ...]
+
+
 @dataclass
 class _Context:
     domain: Domain
     phrases: Mapping[Term, tuple[str, Span]]
     span: Span
+    referents: Mapping[int, str] = field(default_factory=dict)
     problems: list[Diagnostic] = field(default_factory=list)
     created: list[tuple[str, TaskInstance]] = field(default_factory=list)
+    ambiguities: list[Ambiguity] = field(default_factory=list)
 
     def where(self, term: Term) -> tuple[str, Span]:
         return self.phrases.get(term, (format_term(term), self.span))
@@ -69,13 +90,26 @@ def to_task_network(domain: Domain, lf: Term, phrases: Mapping[Term, tuple[str, 
 
     `phrases` maps sub-terms (noun phrases) to the words they came from and their span, for messages.
     """
-    ctx = _Context(domain, phrases or {}, span or Span.unknown("<command>"))
+    found = translate(domain, lf, phrases, span)
+    if found.network is None:
+        raise MgError(list(found.problems))
+    return found.network
+
+
+def translate(domain: Domain, lf: Term, phrases: Mapping[Term, tuple[str, Span]] | None = None,
+              span: Span | None = None, referents: Mapping[int, str] | None = None) -> Translation:
+    """`to_task_network` without raising: the network or the problems, and the ambiguous noun phrases.
+
+    `referents` maps the start column of an ambiguous definite noun phrase (`Ambiguity.column`) to the object
+    the operator chose among its candidates; a referent that is not a candidate leaves the phrase ambiguous.
+    """
+    ctx = _Context(domain, phrases or {}, span or Span.unknown("<command>"), dict(referents or {}))
     net = _network(ctx, lf)
+    if not ctx.problems and not net.labels:
+        ctx.fail("E608", f"the command asks for no task: {format_term(lf)}", None)
     if ctx.problems:
-        raise MgError(ctx.problems)
-    if not net.labels:
-        raise MgError(error("E608", f"the command asks for no task: {format_term(lf)}", ctx.span))
-    return TaskNetwork.build(ctx.created, net.order)
+        return Translation(None, tuple(ctx.problems), tuple(ctx.ambiguities))
+    return Translation(TaskNetwork.build(ctx.created, net.order), (), ())
 
 
 def _network(ctx: _Context, term: Term) -> _Net:
@@ -206,6 +240,11 @@ def _select(ctx: _Context, np: Term, description: Term, definite: bool) -> list[
         ctx.fail("E604", f"no object matches '{phrase}'", np, _candidates(ctx, description))
         return None
     if definite and len(matches) > 1:
+        column = ctx.where(np)[1].column
+        chosen = ctx.referents.get(column)
+        if chosen in matches:
+            return [chosen]
+        ctx.ambiguities.append(Ambiguity(phrase, column, tuple(matches)))
         ctx.fail("E605", f"'{phrase}' is ambiguous: {len(matches)} objects match ({', '.join(matches)})", np,
                  _candidates(ctx, description, matches), "add an adjective or a prepositional phrase to pick one")
         return None
