@@ -42,7 +42,8 @@ planned afresh from the current state."""
 class Request(NamedTuple):
     """What to deliberate: `kind` ``command`` or ``finish``; the text (for finish, the COMMAND naming the goal,
     or empty); the actions executed so far; for finish, the recognized goals (task terms); the operator's answers:
-    the reading chosen (1-based) and the objects chosen for ambiguous noun phrases (column, object)."""
+    the reading chosen (1-based) and the objects chosen for ambiguous noun phrases (column, object); `together`:
+    the goals are one interrupted command's tasks, finished in order (not alternatives to choose from)."""
 
     kind: str
     text: str
@@ -50,6 +51,7 @@ class Request(NamedTuple):
     goals: tuple[str, ...] = ()
     reading: int | None = None
     referents: tuple[tuple[int, str], ...] = ()
+    together: bool = False
 
 
 class Choice(NamedTuple):
@@ -64,7 +66,8 @@ class Decision(NamedTuple):
 
     `reading`: the reading event's fields (command, chosen reading, λ-term, derivation); `plan`: the plan event's
     fields; `actions`: ((name, args), origin) to execute, origin ``operator`` for a primitive the command named
-    itself and ``robot`` for the planner's choices; `question`/`choices`: the question; `errors`: diagnostics."""
+    itself and ``robot`` for the planner's choices; `goals`: the task terms of the network planned (what a later
+    "finish" resumes); `question`/`choices`: the question; `errors`: diagnostics."""
 
     kind: str
     reading: dict | None = None
@@ -73,6 +76,7 @@ class Decision(NamedTuple):
     question: str = ""
     choices: tuple[Choice, ...] = ()
     errors: tuple[dict, ...] = ()
+    goals: tuple[str, ...] = ()
 
 
 def state_after(domain: Domain, history: Iterable[tuple[str, Sequence[str]]]) -> State:
@@ -143,7 +147,8 @@ def _command(domain: Domain, request: Request) -> Decision:
     who = _origins(found)
     reading = _reading_fields(request, parsed)
     actions = tuple(((a.name, tuple(a.args)), who.get(i, "robot")) for i, a in enumerate(found.actions))
-    return Decision("plan", reading=reading, plan=_plan_fields(found, actions, ()), actions=actions)
+    return Decision("plan", reading=reading, plan=_plan_fields(found, actions, ()), actions=actions,
+                    goals=_goal_terms(asked.network))
 
 
 def _reading_fields(request: Request, parsed) -> dict:
@@ -152,6 +157,10 @@ def _reading_fields(request: Request, parsed) -> dict:
             "tokens": [t.text for t in parsed.tokens], "logical_form": format_term(r.lf),
             "derivation": format_derivation(r.derivation, parsed.tokens),
             "tree": derivation_to_json(r.derivation, parsed.tokens), "network": r.network.to_json()}
+
+
+def _goal_terms(network: TaskNetwork) -> tuple[str, ...]:
+    return tuple(f"{t.name}({', '.join(t.args)})" for t in (network.alpha[label] for label in network.labels))
 
 
 def _plan_fields(found: Plan, actions, done: Sequence[GroundAction], goal: str | None = None) -> dict:
@@ -183,10 +192,10 @@ def _finish(domain: Domain, request: Request) -> Decision:
         if not request.goals:
             return _error("E974", "nothing to finish: no goal is pending",
                           "give the task: finish COMMAND, or a command")
-        if len(request.goals) > 1:
+        if len(request.goals) > 1 and not request.together:
             return Decision("question", question="finish which goal?", choices=tuple(
                 Choice(g, request._replace(goals=(g,))) for g in request.goals))
-        network = task_network(domain, [parse_task(request.goals[0], "the recognized goal")])
+        network = task_network(domain, [parse_task(g, "the goal") for g in request.goals])
     return _finish_network(domain, request, network)
 
 
@@ -224,7 +233,8 @@ def _finish_network(domain: Domain, request: Request, network: TaskNetwork) -> D
             return _error("E975", f"{goal} is already done", "nothing remains to execute")
         found = dataclasses.replace(found, verified=_applicable(now, rest))
     actions = tuple(((a.name, tuple(a.args)), "robot") for a in rest)
-    return Decision("plan", reading=None, plan=_plan_fields(found, actions, done, goal), actions=actions)
+    return Decision("plan", reading=None, plan=_plan_fields(found, actions, done, goal), actions=actions,
+                    goals=_goal_terms(network))
 
 
 def _matched_prefix(planned: Sequence[GroundAction], executed: Sequence[GroundAction]) -> tuple[GroundAction, ...]:

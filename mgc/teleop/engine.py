@@ -84,6 +84,9 @@ class Session:
         self._motion: tuple[int, Motion] | None = None
         self._question: tuple[int, tuple] | None = None
         self._commands = 0
+        self.intent: tuple[str, ...] = ()
+        """The tasks of the last command that asked for a compound task (or of the last finish), until its plan
+        has run to the end: what "finish it" resumes after a stop or a failure, before the recognizer's goals."""
 
     # ------------------------------------------------------------------------------------------ state
 
@@ -111,6 +114,11 @@ class Session:
             return None
         cid, (text, choices) = self._question
         return {"id": cid, "question": text, "choices": [c.text for c in choices]}
+
+    def final_report(self) -> None:
+        """Emit the closing ``report``: the recognizer's report with ``"final": true`` and the world (joints,
+        object positions, what is held), which `--replay` compares."""
+        self._emit("report", id=None, final=True, world=self.world.snapshot(), **self.report())
 
     def report(self) -> dict:
         """The recognizer's report on everything executed so far (`mgc recognize --format json`'s object)."""
@@ -218,6 +226,8 @@ class Session:
 
     def _with_context(self, request: Request) -> Request:
         goals: tuple[str, ...] = ()
+        if request.kind == "finish" and not request.text and not request.goals and self.intent:
+            return request._replace(history=tuple(self.history), goals=self.intent, together=True)
         if request.kind == "finish" and not request.text and not request.goals:
             pending = self.recognizer.report(self.recognition).pending
             top = pending[0].probability if pending else 0.0
@@ -237,11 +247,21 @@ class Session:
             return
         if decision.reading is not None:
             self._emit("reading", id=cid, **decision.reading)
+        unbound = sorted({name for (name, _), _ in decision.actions if name not in self.world.registry})
+        if unbound:
+            self._error(cid, "E420", f"no motion routine bound to {', '.join(unbound)}: the plan is not executed",
+                        "plan: " + " ".join(decision.plan["actions"]),
+                        "bound actions: " + ", ".join(sorted(self.world.registry)))
+            return
         self._emit("plan", id=cid, **decision.plan)
+        if any(origin == "robot" for _, origin in decision.actions):
+            self.intent = decision.goals
         self._plan.extend((cid, action, origin) for action, origin in decision.actions)
+
 
     def _finished(self, cid: int, motion: Motion) -> None:
         self._motion = None
+        last = not self._plan
         self.world.commit(motion)
         result = motion.result
         ok = result is not None and result.outcome == "ok"
@@ -259,6 +279,8 @@ class Session:
                 observation = None
             if observation is not None:
                 self.recognition = self.recognizer.observe(self.recognition, observation)
+            if last and motion.origin == "robot":
+                self.intent = ()                        # the robot's plan ran to its end: nothing to resume
             self._emit("report", id=cid, **self.report())
         else:
             dropped = [_text(a) for _, a, _ in self._plan]
