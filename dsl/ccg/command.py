@@ -90,7 +90,7 @@ def command_span(text: str) -> Span:
 def parse_chart(domain: Domain, text: str, max_chart_items: int = MAX_CHART_ITEMS,
                 start: str = START, prune: bool = True, max_lf_size: int = MAX_LF_SIZE) -> ChartParse:
     """Tokenize and chart-parse `text`; MgError for unknown words (E601) or no complete parse (E602)."""
-    table = lexical_signs(domain)
+    table = domain.memo("ccg.lexical_signs", lexical_signs)   # normalizing every entry's λ-term is most of a parse
     tokens = tokenize(text, [tuple(p.split(" ")) for p in table])
     targets = raise_targets([e.category for e in domain.lexicon], domain.raisable)
     forest = build_chart([table[t.phrase] for t in tokens], targets, max_chart_items, prune=prune,
@@ -192,7 +192,7 @@ def parse_command(domain: Domain, text: str, *, reading: int | None = None, all_
 
 def _tokens_or_empty(domain: Domain, text: str) -> tuple[Token, ...]:
     try:
-        return tokenize(text, [tuple(p.split(" ")) for p in lexical_signs(domain)])
+        return tokenize(text, [tuple(p.split(" ")) for p in domain.memo("ccg.lexical_signs", lexical_signs)])
     except MgError:
         return ()
 

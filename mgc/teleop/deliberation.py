@@ -87,10 +87,23 @@ def state_after(domain: Domain, history: Iterable[tuple[str, Sequence[str]]]) ->
     return state
 
 
+STATE_DOMAINS = 8
+"""Domains at recent states kept per domain (`at_state`), so that commands at the same state share the parser's
+and planner's per-domain tables instead of rebuilding them."""
+
+
 def at_state(domain: Domain, state: State) -> Domain:
     """The domain with `state` as its ``init``: what the parser resolves noun phrases against and the planner
-    starts from."""
-    return dataclasses.replace(domain, init=tuple(Atom(p, tuple(args)) for p, args in state.atoms()))
+    starts from (the same object for the same state while it is among the last `STATE_DOMAINS`)."""
+    init = tuple(Atom(p, tuple(args)) for p, args in state.atoms())
+    recent: dict = domain.memo("teleop.at_state", lambda d: {})
+    found = recent.pop(init, None)
+    if found is None:
+        found = dataclasses.replace(domain, init=init)
+        if len(recent) >= STATE_DOMAINS:
+            del recent[next(iter(recent))]
+    recent[init] = found
+    return found
 
 
 def _errors(diagnostics: Iterable[Diagnostic]) -> tuple[dict, ...]:
