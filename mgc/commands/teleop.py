@@ -139,4 +139,4 @@ def run(args: argparse.Namespace) -> int:
         from mgc.teleop import serve_console
 
         return serve_console(session, args.file, host=args.host, port=args.port, link=_link_settings(args),
-                             log=printer if log is not None else None, speed=args.speed)
+                             log=printer, speed=args.speed)
