@@ -93,6 +93,7 @@ def test_a_browser_types_a_command_sees_the_report_and_the_arm_move(console):
                                                         args=CHROMIUM_FLAGS, viewport={"width": 1400, "height": 850})
         try:
             page = browser.new_page()
+            page.set_default_timeout(180_000)        # a loaded CI machine renders slowly
             page.goto(url)
             page.wait_for_selector("text=TCP at", timeout=180_000)
             before = page.inner_text("body")

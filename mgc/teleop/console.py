@@ -184,7 +184,8 @@ class Console:
             with folder:
                 row = {"folder": folder, "head": self.server.gui.add_markdown(""),
                        "reading": self.server.gui.add_markdown(""),
-                       "derivation_folder": self.server.gui.add_folder("derivation", expand_by_default=False),
+                       "derivation_folder": self.server.gui.add_folder("derivation", expand_by_default=False,
+                                                                       visible=False),
                        "plan": self.server.gui.add_markdown(""), "progress": self.server.gui.add_markdown(""),
                        "reports": self.server.gui.add_markdown(""), "done": 0, "total": 0, "lines": []}
             with row["derivation_folder"]:
@@ -223,6 +224,7 @@ class Console:
         elif kind == "reading":
             row["reading"].content = f"reading: `{e['logical_form']}`"
             row["derivation"].content = "```\n" + e["derivation"] + "\n```"
+            row["derivation_folder"].visible = True
         elif kind == "plan":
             row["total"] += len(e["actions"])
             done = f" (already done: {', '.join(e['done'])})" if e.get("done") else ""
