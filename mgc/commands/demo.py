@@ -121,4 +121,6 @@ def format_summary(summary: dict) -> str:
         if s["status"] == "failed":
             lines.append(f"  {s['message']}")
     lines.append(f"report: {summary['files']['report']} (data: {summary['files']['summary']})")
+    lines.append("live: mgc teleop grammars/pick_up.mg — the teleoperation stage as a conversation, command by "
+                 "command, in a browser or with --repl (docs/teleop.md)")
     return "\n".join(lines) + "\n"
