@@ -4,8 +4,8 @@ Modules: `vocabulary` (the session words: stop, finish, answers), `deliberation`
 or verified plan; finish's remaining subtasks), `worker` (deliberation inline or in a time-limited process),
 `world` (the arm and scene that persist, motions tick by tick), `engine` (the session), `link` (the simulated
 lossy link with sequenced, acknowledged messages), `bridge` (operator ⇄ link ⇄ session, and the clocks), `repl`
-(stdin/stdout, logs), `start` (opening a session on a file), `console` (the web console on viser) and `scene3d`
-(the arm and scene in viser's 3D view).
+(stdin/stdout, logs), `start` (opening a session on a file), `console` (the web console on viser), `gate` (who
+may connect: the token, Host and Origin) and `scene3d` (the arm and scene in viser's 3D view).
 
 Public names:
 

@@ -15,7 +15,7 @@ After ``finish``, a first word in ``-ing`` that the lexicon does not know is rep
 ("picking" → "pick", "moving" → "move", "putting" → "put"): the one inflection the session understands, so that
 "finish picking up the block" names the task "pick up the block" does.
 
-    >>> classify("Stop!", 0).kind, classify("finish it", 0).kind, classify("2", 0).choice
+    >>> classify("Stop!", 0).kind, classify("finish it", 0).kind, classify("2", 3).choice
     ('stop', 'finish', 2)
     >>> classify("pick up the block", 0).kind
     'command'
