@@ -118,3 +118,19 @@ COMMAND_BOX = "xpath=//label[normalize-space()='Command']/ancestor::div[contains
 def tcp_of(text: str) -> tuple[float, ...]:
     inside = text.split("TCP at (", 1)[1].split(")", 1)[0]
     return tuple(float(v) for v in inside.split(","))
+
+
+def test_garbage_on_the_websocket_closes_that_connection_only(console):
+    from websockets.sync.client import connect
+
+    c, _ = console
+    origin = f"http://127.0.0.1:{c.gate.port}"
+    with connect(f"ws://127.0.0.1:{c.gate.port}/{c.gate.token}", origin=origin, subprotocols=["viser-v1"],
+                 open_timeout=30) as ws:
+        for junk in (b"\x00\xff garbage", "not msgpack", b""):
+            try:
+                ws.send(junk)
+            except Exception:
+                break
+    assert request(c, f"/{c.gate.token}/")[0] == 200          # the console still serves
+    assert c.clock is not None and not c.clock.errors          # and the control loop runs on

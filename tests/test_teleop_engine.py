@@ -198,3 +198,62 @@ def test_log_and_replay_give_the_same_world(session):
     assert final["world"] == [e for e in logged if e.get("final")][-1]["world"]
     strip = lambda evs: [(e["action"], e["status"], e["start"], e["end"]) for e in of(evs, "action")]
     assert strip(replayed) == strip(logged)
+
+
+SLOW = """domain slow
+types thing
+objects """ + "; ".join(f"o{i}: thing" for i in range(1, 15)) + """
+predicates done(x: thing), never
+operator MARK(x: thing)
+  pre not done(x)
+  add done(x)
+operator FINISH
+  pre never
+task all
+method m_more = all vars y: thing pre not done(y):
+  m: MARK(y), a: all
+  order m < a
+method m_end = all:
+  f: FINISH
+categories S
+lexicon
+  "do everything" : S := all
+"""
+"""A domain whose planner visits every subset of 14 objects before it finds that no plan exists."""
+
+
+def test_a_command_past_the_time_limit_is_abandoned_and_the_worker_restarted(tmp_path):
+    from mgc.teleop import ProcessDeliberator, Request
+
+    path = tmp_path / "slow.mg"
+    path.write_text(SLOW)
+    deliberator = ProcessDeliberator(str(path), time_limit=0.5)
+    try:
+        decision = deliberator.submit(Request("command", "do everything")).result()
+        assert decision.kind == "error" and decision.errors[0]["code"] == "E972"
+        after = deliberator.submit(Request("command", "do nothing")).result()      # a fresh worker answers
+        assert after.errors[0]["code"] == "E601"
+    finally:
+        deliberator.close()
+
+
+def test_the_repl_in_real_time_sends_lines_as_typed(sims):
+    from mgc.teleop import run_lines
+
+    events: list[dict] = []
+    s = Session(dsl.load(PICK_UP), World(sims(PICK_UP), motion_registry()), events.append)
+    bridge = Bridge(s, events.append)
+    run_lines(bridge, ["search the block\n", "move to the block\n"], realtime=True, speed=20.0)
+    assert [e["action"] for e in of(events, "action")] == ["SEARCH(block1)", "GO_TO(block1)"]
+    assert of(events, "report")[-1]["final"]
+    s.close()
+
+
+def test_a_clients_malformed_message_crosses_the_link_and_comes_back_as_an_error(session):
+    s, events = session()
+    bridge = Bridge(s, events.append, LinkSettings(latency=0.1, drop=0.2, seed=5))
+    for raw in ({"cmd": "pick up"}, [1, 2, 3], 4.5, {"text": ["search"]}, object()):
+        bridge.send(raw)
+    run_script(bridge, ["search the block"])
+    assert [e["code"] for e in of(events, "error")] == ["E971"] * 5
+    assert of(events, "action")[-1]["action"] == "SEARCH(block1)"
