@@ -100,8 +100,8 @@ def _jsonable(value: object) -> object:
     try:
         json.dumps(value)
         return value
-    except (TypeError, ValueError):
-        return repr(value)[:200]
+    except (TypeError, ValueError):          # not data: it arrives as a malformed message, never as text
+        return {"unserializable": type(value).__name__}
 
 
 # ---------------------------------------------------------------------------------------------- drivers
