@@ -18,6 +18,7 @@ Public names:
 
 - `ArmChain`: The joints that move a link, precomputed once for Eq. (2) at control-loop speed
 - `CartesianProfile`: Reference pose and twist of a straight Cartesian move from `start` to `goal` (Fig. 12)
+- `check_start`: Diagnostics for a world that cannot start: locations below a surface (E417), interpenetration (E418)
 - `Chain`: The movable joints that carry one link: its pose and Jacobian for one configuration at control-loop speed
 - `check_reach`: Every target pose that a link cannot reach (IK within the limits, optionally the path between)
 - `CollisionWorld`: FCL objects for a robot and named world objects, queried for collisions and distances
@@ -72,7 +73,7 @@ from __future__ import annotations
 from .chain import Chain
 from .collision import CollisionWorld, Contact, CONTACT_TOLERANCE, format_contacts, PATH_STEP, PathCheck
 from .control import control_law, dls_inverse, Gains, nullspace_projector, orientation_error, pose_error
-from .executor import (execute, ExecutedAction, Execution, initial_state, make_simulation, MotionSettings,
+from .executor import (check_start, execute, ExecutedAction, Execution, initial_state, make_simulation, MotionSettings,
     Segment, SimState, Simulation, Violation)
 from .forward import fk, fk_buffer, jacobian, link_pose
 from .ik import dls_step, IkResult, solve_ik, solve_ik_batch
@@ -86,6 +87,7 @@ from .tracking import track, Tracking
 from .urdf import expand_xacro, load_urdf, resolve_filename
 
 __all__ = [
+    "check_start",
     "ArmChain", "CartesianProfile", "Chain", "check_reach", "CollisionWorld", "Contact", "CONTACT_TOLERANCE", "control_law", "dls_inverse", "dls_step", "execute", "expand_xacro",
     "ExecutedAction", "Execution", "fk", "fk_buffer", "format_contacts", "Gains", "Geometry", "IkResult",
     "initial_state", "jacobian", "link_pose", "load_scene", "load_urdf", "make_simulation", "Model",

@@ -139,8 +139,9 @@ LOCATION_PROBE = 1e-6
 
 def check_start(sim: Simulation, state: SimState) -> list:
     """Diagnostics for a scene that cannot start: every location below a support surface (E417) and every
-    pair that collides in the initial state — objects interpenetrating, or an allowed contact pressed in
-    deeper than `kinematics.CONTACT_TOLERANCE` (E418) — each at its line of the scene file."""
+    pair that collides in `state` — objects interpenetrating, or an allowed contact (the scene's, and the hand
+    on the object it holds) pressed in deeper than `kinematics.CONTACT_TOLERANCE` (E418) — each at its line of
+    the scene file."""
 
     world, scene = sim.world, sim.scene
     out = []
@@ -160,7 +161,9 @@ def check_start(sim: Simulation, state: SimState) -> list:
     world.set_configuration(state.q)
     for name, pose in state.objects.items():
         world.set_object_pose(name, pose)
-    for c in world.collisions():
+    if state.grasped is not None:
+        world.set_object_pose(state.grasped, sim.tcp_pose(state.q) @ state.grasp)
+    for c in world.collisions(grasp_contacts(sim, state.grasped)):
         where = c.a if c.a in objects else c.b
         how = (f"{c.depth * 1000:.1f} mm deep, more than the {CONTACT_TOLERANCE * 1000:.1f} mm an allowed contact "
                "may press in" if c.allowed else f"{c.depth * 1000:.1f} mm deep")
@@ -397,7 +400,8 @@ def execute(sim: Simulation, actions: Sequence[Action], registry: Mapping[str, R
             reach: Callable | None = None) -> Execution:
     """Run `actions` in order; stop at the first failure, collision or joint-limit violation.
 
-    Before anything moves: the scene's start is checked (`check_start`: E417, E418) and, with `reach`
+    Before anything moves: a run from the scene's start (no `state`) checks it (`check_start`: E417, E418; a
+    given `state` continues a run whose contacts were checked as they arose) and, with `reach`
     (``reach(sim, actions, registry, state) -> [Unreachable]``, e.g. `kinematics.routines.plan_reach`), every
     target pose of the plan — an unreachable one is E419, naming the object, the pose, the best residual and
     the joints at a limit.
@@ -410,10 +414,11 @@ def execute(sim: Simulation, actions: Sequence[Action], registry: Mapping[str, R
         raise MgError(error("E421", f"--fail-at {fail_at} matches no action of the plan",
                             Span.unknown("<command line>"),
                             "plan: " + " ".join(f"{a.name}({','.join(a.args)})" for a in actions)))
-    state = state or initial_state(sim)
-    problems = check_start(sim, state)
-    if problems:
-        raise MgError(problems)
+    if state is None:
+        state = initial_state(sim)
+        problems = check_start(sim, state)
+        if problems:
+            raise MgError(problems)
     if reach is not None:
         unreachable = reach(sim, actions, registry, state)
         if unreachable:

@@ -1,7 +1,7 @@
 """README.md's tour runs as written: its ```sh blocks run in order at the root of a fresh checkout (a folder
 holding the checkout's `grammars/` and `tests/`, writing only its own files), and each prints what the
 ```text block after it shows (tests/docsrun.py: `…` marks trimmed output). A ``sh long`` block runs with fewer
-video frames, the ``sh server`` block on a log that ends, the ``sh setup`` block as ``make -n``."""
+video frames, the ``sh server`` blocks on a log that ends or as the REPL on a script, the ``sh setup`` block as ``make -n``."""
 from __future__ import annotations
 
 import shutil
@@ -26,6 +26,9 @@ def scripted(block: docsrun.Block) -> str:
     if block.kind == "long":
         return block.script.replace(" -o demo.npz", f" -o demo.npz {FEW_FRAMES}") \
             .replace(' -o "demo$i.npz"', f' -o "demo$i.npz" {FEW_FRAMES}')
+    if block.script.startswith("mgc teleop "):  # the console, as the REPL on the same engine, on a script
+        command = block.script.split("#", 1)[0].strip()
+        return f"printf 'pick up the block\\n' | {command} --repl --format json | grep -c '\"event\": \"action\"'"
     assert block.script.startswith("tail -f actions.log | ")
     return block.script.replace("tail -f actions.log | ", "printf 'GO_TO\\nSEARCH\\nMOVE_HAND_TO\\n' | ")
 

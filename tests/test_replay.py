@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import json
 import re
-import shutil
 import time
 from pathlib import Path
 
 import numpy as np
 import pytest
+
+import browser  # tests/browser.py
 
 import grammars
 from kinematics import fk, load_urdf
@@ -18,9 +19,7 @@ from mgc.replay import FRAME_PERIOD, frame_indices
 
 PICK_UP = str(grammars.path("pick_up.mg"))
 COMMAND = "robot pick up the wooden block from the ground"
-CHROMIUM = "/usr/bin/chromium"
-CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                  "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+
 
 
 def replay_meta(page: str) -> dict:
@@ -54,16 +53,9 @@ def test_run_writes_a_self_contained_replay(run_dir):
     assert not re.search(r'<script[^>]+src="https?:', page) and not re.search(r'<link[^>]+href="https?:', page)
 
 
-def _browser():
-    playwright = pytest.importorskip("playwright.sync_api", reason="the playwright package is not installed")
-    if not Path(CHROMIUM).exists() and shutil.which("chromium") is None:
-        pytest.skip("no Chromium on this machine (.ci/run installs Debian's chromium)")
-    return playwright
-
-
 @pytest.mark.slow
 def test_replay_in_headless_chromium_shows_fk_of_the_trajectory(run_dir):
-    sync = _browser()
+    sync = browser.playwright_sync()
     page_path = run_dir / "replay.html"
     meta = replay_meta(page_path.read_text())
     log = json.loads((run_dir / "trajectory.json").read_text())
@@ -73,10 +65,10 @@ def test_replay_in_headless_chromium_shows_fk_of_the_trajectory(run_dir):
     frames = frame_indices(times)
     assert len(frames) == len(meta["frame_times"])
     with sync.sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=CHROMIUM if Path(CHROMIUM).exists() else shutil.which("chromium"),
-                                    args=CHROMIUM_FLAGS[1:])
+        window = p.chromium.launch(executable_path=browser.CHROMIUM,
+                                    args=browser.CHROMIUM_FLAGS)
         try:
-            page = browser.new_page()
+            page = window.new_page()
             page.set_default_timeout(180_000)          # a loaded machine renders slowly
             errors, remote = [], []
             page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
@@ -112,7 +104,7 @@ def test_replay_in_headless_chromium_shows_fk_of_the_trajectory(run_dir):
                 assert gap < 1e-5, f"link poses in the viewer at t = {t:.3f} s differ from FK by {gap:.2e}"
             assert errors == [] and remote == []
         finally:
-            browser.close()
+            window.close()
 
 
 def test_scene_reads_visuals_with_meshes_and_materials_through_yourdfpy(tmp_path):

@@ -5,12 +5,13 @@ from __future__ import annotations
 import base64
 import http.client
 import os
-import shutil
 import socket
 import tempfile
 import time
 
 import pytest
+
+import browser  # tests/browser.py
 
 import dsl
 import grammars
@@ -20,9 +21,7 @@ from mgc.teleop import Session, World
 from mgc.teleop.console import Console, completions
 
 PICK_UP = grammars.path("pick_up.mg")
-CHROMIUM = next((p for p in ("/usr/bin/chromium", "/usr/bin/chromium-browser") if os.path.exists(p)), None)
-CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                  "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+
 
 
 @pytest.fixture(scope="module")
@@ -84,15 +83,14 @@ def test_completions_come_from_the_lexicon():
 
 
 @pytest.mark.slow
-@pytest.mark.skipif(CHROMIUM is None, reason="headless Chromium is not installed (.ci/run installs it on CI)")
 def test_a_browser_types_a_command_sees_the_report_and_the_arm_move(console):
-    sync_api = pytest.importorskip("playwright.sync_api", reason="Playwright's Python package is not installed")
+    sync_api = browser.playwright_sync()
     c, url = console
     with sync_api.sync_playwright() as pw, tempfile.TemporaryDirectory() as profile:
-        browser = pw.chromium.launch_persistent_context(profile, executable_path=CHROMIUM, headless=True,
-                                                        args=CHROMIUM_FLAGS, viewport={"width": 1400, "height": 850})
+        window = pw.chromium.launch_persistent_context(profile, executable_path=browser.CHROMIUM, headless=True,
+                                                        args=browser.CHROMIUM_FLAGS, viewport={"width": 1400, "height": 850})
         try:
-            page = browser.new_page()
+            page = window.new_page()
             page.set_default_timeout(180_000)        # a loaded CI machine renders slowly
             page.goto(url)
             page.wait_for_selector("text=TCP at", timeout=180_000)
@@ -106,9 +104,9 @@ def test_a_browser_types_a_command_sees_the_report_and_the_arm_move(console):
             after = page.inner_text("body")
             assert "pick_up(the(block))" in after and "MOVE_HAND_UP(block1) ok" in after
             assert tcp_of(before) != tcp_of(after) and moving != tcp_of(before)
-            assert tcp_of(after)[2] > 0.2                                    # the hand is up, with the block
+            assert tcp_of(after)[2] > 0.15     # the hand is up with the block (it lay on the ground, its centre at 0.025 m)
         finally:
-            browser.close()
+            window.close()
 
 
 COMMAND_BOX = "xpath=//label[normalize-space()='Command']/ancestor::div[contains(@class, 'mantine-Flex-root')][1]//input"

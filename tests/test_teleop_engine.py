@@ -202,24 +202,31 @@ def test_log_and_replay_give_the_same_world(session):
 
 SLOW = """domain slow
 types thing
-objects """ + "; ".join(f"o{i}: thing" for i in range(1, 15)) + """
-predicates done(x: thing), never
+objects """ + "; ".join(f"o{i}: thing" for i in range(1, 201)) + """
+predicates done(x: thing), p, q
+init q
 operator MARK(x: thing)
   pre not done(x)
   add done(x)
+operator FLIP
+  pre q
+  add p
+  del q
 operator FINISH
-  pre never
+  pre p, q
 task all
 method m_more = all vars y: thing pre not done(y):
   m: MARK(y), a: all
   order m < a
 method m_end = all:
-  f: FINISH
+  f: FLIP, g: FINISH
+  order f < g
 categories S
 lexicon
   "do everything" : S := all
 """
-"""A domain whose planner visits every subset of 14 objects before it finds that no plan exists."""
+"""A domain that no reachability analysis refutes (FINISH is reachable when deletes are ignored) and whose
+search orders 200 objects' marks until its node limit: seconds of planning, far past the time limit."""
 
 
 def test_a_command_past_the_time_limit_is_abandoned_and_the_worker_restarted(tmp_path):

@@ -148,20 +148,3 @@ def test_link_delivers_every_message_once_in_order(seed, drop, latency, jitter, 
         link.advance(now)
     assert link.quiet
     assert got["robot"] == sent["operator"] and got["operator"] == sent["robot"]
-
-
-def test_the_readme_server_block_runs_in_scripted_form(tmp_path):
-    """README.md's ``sh server`` block for the console, run as the REPL on a script (the same session, no server)."""
-    import re
-    from pathlib import Path
-
-    readme = (Path(__file__).resolve().parent.parent / "README.md").read_text(encoding="utf-8")
-    [block] = [b for b in re.findall(r"```sh server\n(.*?)```", readme, re.S) if b.startswith("mgc teleop")]
-    command = block.split("#", 1)[0].split()
-    assert command[:3] == ["mgc", "teleop", "grammars/pick_up.mg"]
-    proc = subprocess.run([sys.executable, "-m", *command, "--repl", "--format", "json"],
-                          input="pick up the block\n", capture_output=True, text=True, timeout=240,
-                          cwd=Path(grammars.__file__).resolve().parent.parent)
-    assert proc.returncode == 0, proc.stderr
-    events = [json.loads(x) for x in proc.stdout.splitlines()]
-    assert of(events, "action")[-1]["action"] == "MOVE_HAND_UP(block1)"

@@ -79,15 +79,24 @@ def _png(path: str | None, alt: str) -> str:
     return f'<img alt="{escape(alt)}" src="data:image/png;base64,{data}">'
 
 
+def _report_folder(summary: dict) -> Path | None:
+    """The folder of the report page (links and shown paths are relative to it)."""
+    report = summary.get("files", {}).get("report")
+    return Path(report).parent if report else None
+
+
 def _replay(path: str | None, summary: dict) -> str:
-    """A link to a run's 3D replay (replay.html beside its outputs), relative to the report's folder."""
+    """A link to a run's 3D replay (replay.html beside its outputs), relative to the report's folder, and the
+    command that serves it, run from that folder."""
     if not path or not Path(path).is_file():
         return ""
-    import os
-
-    href = os.path.relpath(path, summary.get("out") or ".")
-    return (f'<p><a href="{escape(Path(href).as_posix())}">3D replay</a> of the arm (opens offline in a browser; '
-            f'<code>mgc replay {escape(str(Path(path).parent))}</code> serves it).</p>')
+    out = _report_folder(summary)
+    rel = _relative(path, out)
+    if rel is None:
+        return f'<p>3D replay: <code>{escape(Path(path).name)}</code> (outside this report\'s folder).</p>'
+    folder = Path(rel).parent.as_posix()
+    return (f'<p><a href="{escape(rel)}">3D replay</a> of the arm (opens offline in a browser; '
+            f'<code>mgc replay {escape(folder)}</code>, run in this page\'s folder, serves it).</p>')
 
 
 def _table(head: list[str], rows: list[list[str]]) -> str:
@@ -252,7 +261,7 @@ def _assembly(summary: dict, results: dict) -> str:
 
 def render_page(summary: dict, results: dict) -> str:
     """The whole page from the demo's summary and the stages' results (`mgc.demo.DemoContext.results`)."""
-    out = Path(summary["files"]["report"]).parent if summary.get("files", {}).get("report") else None
+    out = _report_folder(summary)
     titles = {"summary": "Summary", "derivation": "1. The operator's command: CCG derivation and λ-term",
               "plan": "2. The HTN plan", "recognition": "3. Execution and the recognizer's running report",
               "trajectory": "4. Trajectory of the arm", "vision": "5. Demonstrations read from RGBD recordings",

@@ -17,8 +17,9 @@ from typing import Mapping
 
 import numpy as np
 
+from dsl.core import MgError
 from dsl.htn import GroundAction
-from kinematics import ExecutedAction, Execution, SimState, Simulation, execute, fk, initial_state
+from kinematics import check_start, ExecutedAction, Execution, SimState, Simulation, execute, fk, initial_state
 
 
 @dataclass(eq=False)
@@ -63,6 +64,9 @@ class World:
 
     def __post_init__(self) -> None:
         self.state = initial_state(self.sim)
+        problems = check_start(self.sim, self.state)
+        if problems:
+            raise MgError(problems)
 
     def plan_motion(self, action: tuple[str, tuple[str, ...]], origin: str, now: float) -> Motion:
         """The motion of one primitive action from the current state, starting at session time `now`."""
