@@ -3,29 +3,13 @@ with quick fixes, CR-only documents get right positions, and a file the checker 
 `learned from` name of 300 characters) still gets its diagnostics."""
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import pytest
-import pytest_lsp
 from lsprotocol import types as lsp
-from pytest_lsp import ClientServerConfig, LanguageClient, client_capabilities
+from pytest_lsp import LanguageClient
 
-from test_lsp_server import apply, at, diagnostics, open_doc
+from test_lsp_server import apply, at, client, diagnostics, open_doc, PICK_UP  # noqa: F401 (client: the server fixture)
 
 pytestmark = pytest.mark.asyncio(loop_scope="module")
-
-ROOT = Path(__file__).parent.parent
-PICK_UP = (ROOT / "grammars" / "pick_up.mg").read_text(encoding="utf-8")
-SERVER = ClientServerConfig(server_command=[sys.executable, "-m", "mgc", "lsp"])
-
-
-@pytest_lsp.fixture(scope="module", config=SERVER)
-async def client(lsp_client: LanguageClient):
-    await lsp_client.initialize_session(lsp.InitializeParams(
-        capabilities=client_capabilities("visual-studio-code"), root_uri=ROOT.as_uri()))
-    yield
-    await lsp_client.shutdown_session()
 
 
 async def test_a_refused_rename_says_why(client: LanguageClient):
