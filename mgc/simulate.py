@@ -37,7 +37,7 @@ from dsl.core import MgError, Span, error
 from dsl.core import AutomatonDecl, Call, Domain, GrammarDecl, NonterminalRef, Num
 from dsl.learn import automaton_dfa
 from dsl.mg import OnlineParser, Supervisor, TraceEntry, compile_grammar, task_grammar
-from kinematics import Gains, load_urdf
+from kinematics import Gains
 from kinematics.assembly import (E_REACH, FINGER_SPEED, AssemblyPlant, check_placements, loose_layout,
                                  part_geometry, part_name, part_transform, placement_order, planar_pose,
                                  site_layout, tilt, up_front_reach)
@@ -190,7 +190,7 @@ def simulate(file: str | Path, string: str | Sequence[str] | None = None, *, aut
     start = loose_layout(graph, kit)
     for o, pose in obstacles:  # tests: a part left in the way
         start[o] = part_transform(pose)
-    model = load_urdf(grammars.path("robots", "lwa3.urdf"))
+    model = shipped.robot()
     unreachable = up_front_reach(model, kit, graph, layout, start)  # the same checks `mgc verify` makes
     if unreachable:
         raise MgError([error(E_REACH, p.message, where) for p in unreachable])
@@ -311,7 +311,7 @@ def simulate_replay(result: SimulationResult, plant: AssemblyPlant, graph: Conne
                 for i, (t, tok) in enumerate(tokens)]
     timeline += [(h["grasped"], h["released"] if h["released"] is not None else end, f"{h['part']}: pick and place")
                  for h in result.handled]
-    return Replay(model, grammars.path("robots", "lwa3.urdf"), times, q, objects, sorted(timeline),
+    return Replay(model, shipped.robot_path(), times, q, objects, sorted(timeline),
                   f"mgc simulate {Path(result.source).name}")
 
 
