@@ -2,16 +2,17 @@
 checked by the competition's own verifier.
 
 Usage: ``.venv/bin/python benchmarks/bench_ipc.py DIR [--verifier PATH] [--per-domain 3] [--timeout 30]
-[--jobs 2] [--max-memory 4096] [--only NAME] [--out results.json]``.
+[--jobs 2] [--cluster ADDRESS] [--results FOLDER] [--max-memory 4096] [--only NAME] [--out results.json]``.
 
 DIR holds domain folders (``DIR/total-order/Transport/…`` or ``DIR/Transport/…``; on the development machines
-``../shared/ipc2020/``, never copied into the project). In each folder the problems are the ``.hddl`` files
-whose name does not contain ``domain``, sorted; each takes ``<problem>-domain.hddl`` when there is one, else
-``domain.hddl``. The first `--per-domain` problems of each folder run through ``mgc plan --hddl D P --format
-ipc --timeout T`` (a subprocess each, `--jobs` at a time), with an address-space ceiling twice `--max-memory`
-as a safety net under the planner's own E306 limit, and a wall-clock kill at `--wall-limit` (the planner's own
-``--timeout`` counts CPU seconds). With ``--verifier`` (``../shared/tools/verify-ipc-plan``)
-every plan printed is checked: *verified* counts the plans it accepts, *refused* those it does not.
+``../shared/ipc2020/``, never copied into the project). The problems and their domains are found as
+``mgc plan --batch DIR`` finds them (`mgc.batch.find_problems`), and the first `--per-domain` problems of each
+folder run on the same batch runner (`mgc.batch.plan_problems`): each is ``mgc plan --hddl D P --format ipc``
+in a child process (`--jobs` at a time on a local Dask cluster, or on the one at `--cluster`), under the
+planner's ``--timeout`` (CPU seconds) and ``--max-memory`` (E306), an address-space ceiling as a safety net and
+a wall-clock kill at `--wall-limit`. With `--results FOLDER` the run is resumable (``results.jsonl``; plans in
+``plans/``). With ``--verifier`` (``../shared/tools/verify-ipc-plan``) every plan written is checked:
+*verified* counts the plans it accepts, *refused* those it does not.
 
 Per problem: the outcome (solved / E302 no plan / E303 nodes / E306 memory / E307 time / killed / error), the
 wall and CPU seconds, the peak resident memory (the child's ``ru_maxrss``), the search nodes, which search
@@ -25,92 +26,55 @@ import argparse
 import json
 import os
 import platform
-import resource
 import statistics
 import subprocess
 import sys
 import tempfile
-import time
+from collections import defaultdict
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-MGC = [sys.executable, "-m", "mgc"]
+sys.path.insert(0, str(ROOT))
+
+from mgc.batch import PlanLimits, Problem, find_problems, plan_problems  # noqa: E402  (the runner of mgc plan --batch)
+
+OUTCOME_COLUMN = {"no-plan": "E302", "node-limit": "E303", "memory": "E306"}
+"""How the table names the outcomes of `mgc.batch.plan_problem` (the planner's codes, as the table always did)."""
 
 
-def instances(folder: Path, per_domain: int) -> list[tuple[Path, Path]]:
-    """The first `per_domain` (domain, problem) pairs of a domain folder."""
-    problems = sorted(p for p in folder.glob("*.hddl") if "domain" not in p.name.lower())
-    out = []
-    for p in problems:
-        own = folder / f"{p.stem}-domain.hddl"
-        domain = own if own.exists() else folder / "domain.hddl"
-        if domain.exists():
-            out.append((domain, p))
-    return out[:per_domain]
+def selection(root: Path, per_domain: int, only: list[str]) -> list[Problem]:
+    """The first `per_domain` problems (with a domain) of every folder under `root`, as `mgc plan --batch`
+    finds them (`mgc.batch.find_problems`)."""
+    by_folder: dict[str, list[Problem]] = defaultdict(list)
+    for p in find_problems(root):
+        folder = p.key.rsplit("/", 1)[0] if "/" in p.key else ""
+        if p.domain is not None and (not only or any(o in p.problem for o in only)):
+            by_folder[folder].append(p)
+    return [p for folder in sorted(by_folder) for p in by_folder[folder][:per_domain]]
 
 
-def domain_folders(root: Path) -> list[Path]:
-    """Every folder under `root` that holds .hddl files (one level or two: ``track/domain``)."""
-    found = sorted({p.parent for p in root.glob("*/*.hddl")} | {p.parent for p in root.glob("*/*/*.hddl")})
-    return [f for f in found if instances(f, 1)]
+def _row(result: dict) -> dict:
+    """A batch result line in the table's terms: track, domain folder, problem file, outcome."""
+    parts = result["problem"].split("/")
+    outcome = result["outcome"]
+    if outcome == "timeout":
+        outcome = "killed" if result.get("code") == "E315" else "E307"
+    return dict(result, track=parts[-3] if len(parts) >= 3 else "", domain=parts[-2] if len(parts) >= 2 else "",
+                problem=parts[-1], outcome=OUTCOME_COLUMN.get(outcome, outcome))
 
 
-def run_one(domain: Path, problem: Path, args) -> dict:
-    """One problem through `mgc plan` in a subprocess: outcome, times, memory, nodes, verdict."""
-    with tempfile.TemporaryDirectory() as tmp:
-        plan_file, json_file = Path(tmp) / "plan.txt", Path(tmp) / "plan.json"
-        ceiling = 2 * args.max_memory << 20
+def verify(rows: list[dict], results: list[dict], root: Path, output: Path, verifier: str, jobs: int) -> None:
+    """Run the competition's verifier on every plan written (the verdict into each row)."""
+    def one(pair):
+        row, result = pair
+        verdict = subprocess.run([verifier, result["domain"], str(root / result["problem"]),
+                                  str(output / result["plan_file"])], capture_output=True, text=True)
+        row["verifier"] = verdict.stdout.strip()[:200]
 
-        def limit() -> None:                # (in the child) a safety net under the planner's own E306
-            resource.setrlimit(resource.RLIMIT_AS, (ceiling, ceiling))
-
-        command = MGC + ["plan", "--hddl", str(domain), str(problem), "--format", "ipc", "-o", str(json_file),
-                         "--timeout", str(args.timeout), "--max-memory", str(args.max_memory),
-                         "--max-nodes", str(args.max_nodes)]
-        started = time.monotonic()
-        with open(plan_file, "w") as out, open(Path(tmp) / "err.txt", "w") as err:
-            child = subprocess.Popen(command, stdout=out, stderr=err, preexec_fn=limit, cwd=ROOT)
-            try:
-                _, status, usage = _wait(child, args.wall_limit)
-            except TimeoutError:
-                child.kill()
-                _, status, usage = os.wait4(child.pid, 0)
-                status = -9
-        wall = time.monotonic() - started
-        code = os.waitstatus_to_exitcode(status) if status != -9 else -9
-        error_text = (Path(tmp) / "err.txt").read_text(errors="replace")
-        result = {"domain": domain.parent.name, "problem": problem.name, "wall": round(wall, 2),
-                  "cpu": round(usage.ru_utime + usage.ru_stime, 2), "memory_mb": round(usage.ru_maxrss / 1024, 1)}
-        if code == 0:
-            document = json.loads(json_file.read_text())
-            result.update(outcome="solved", nodes=document.get("nodes"), search=document.get("search"),
-                          length=len(document.get("plan") or []), ground=document.get("ground"))
-            if args.verifier:
-                verdict = subprocess.run([args.verifier, str(domain), str(problem), str(plan_file)],
-                                         capture_output=True, text=True)
-                result["verifier"] = verdict.stdout.strip()[:200]
-        elif code < 0:
-            result["outcome"] = "killed"
-        else:
-            found = next((c for c in ("E302", "E303", "E306", "E307", "E308", "E952", "E953") if c in error_text),
-                         None)
-            result["outcome"] = found or "error"
-            result["message"] = error_text.strip().splitlines()[0][:300] if error_text.strip() else ""
-        return result
-
-
-def _wait(child: subprocess.Popen, seconds: float):
-    """`os.wait4` of the child with a deadline (TimeoutError past it)."""
-    deadline = time.monotonic() + seconds
-    while True:
-        pid, status, usage = os.wait4(child.pid, os.WNOHANG)
-        if pid:
-            child.returncode = status
-            return pid, status, usage
-        if time.monotonic() > deadline:
-            raise TimeoutError
-        time.sleep(0.05)
+    solved = [(row, result) for row, result in zip(rows, results) if result.get("plan_file")]
+    with ThreadPoolExecutor(max_workers=jobs) as pool:
+        list(pool.map(one, solved))
 
 
 def _median(values: list[float]) -> str:
@@ -162,31 +126,33 @@ def main() -> int:
                              "on a loaded machine wall time runs far ahead of it)")
     parser.add_argument("--only", action="append", default=[], help="run only domain folders with this in their path")
     parser.add_argument("--out", type=Path, help="write every result as JSON here")
+    parser.add_argument("--cluster", help="a Dask scheduler's address (default: a local cluster of --jobs workers)")
+    parser.add_argument("--results", type=Path,
+                        help="the batch's output folder (results.jsonl and plans/), resumed by a re-run "
+                             "(default: a temporary folder)")
     args = parser.parse_args()
     load = subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip()
     print(f"machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}; load: {load}")
     print(f"{args.per_domain} problems per domain, {args.timeout:g} s each, {args.jobs} at a time, "
           f"--max-memory {args.max_memory} MiB, verifier: {args.verifier or 'none'}\n", flush=True)
-    jobs = []
-    for folder in domain_folders(args.dir):
-        if args.only and not any(o in str(folder) for o in args.only):
-            continue
-        for domain, problem in instances(folder, args.per_domain):
-            jobs.append((folder, domain, problem))
-    results = []
+    problems = selection(args.dir, args.per_domain, args.only)
+    limits = PlanLimits(timeout=args.timeout, max_memory=args.max_memory, max_nodes=args.max_nodes,
+                        wall_limit=args.wall_limit)
 
-    def work(job):
-        folder, domain, problem = job
-        r = run_one(domain, problem, args)
-        r["track"] = folder.parent.name if folder.parent != args.dir else ""
-        line = f"{r['track']}/{r['domain']}/{r['problem']}: {r['outcome']} wall {r['wall']}s cpu {r['cpu']}s " \
-               f"{r['memory_mb']} MB nodes {r.get('nodes')} {r.get('search', '')} {r.get('verifier', '')} " \
-               f"{r.get('message', '')[:160]}"
-        print(line, flush=True)
-        return r
+    def progress(done: int, total: int, text: str) -> None:
+        if text:
+            print(f"[{done}/{total}] {text}", flush=True)
 
-    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        results = list(pool.map(work, jobs))
+    with tempfile.TemporaryDirectory() as scratch:
+        output = args.results or Path(scratch)
+        batch = plan_problems(problems, output, limits, cluster=args.cluster, workers=args.jobs, progress=progress)
+        results = [_row(r) for r in batch.results]
+        if args.verifier:
+            verify(results, batch.results, args.dir.resolve(), output, args.verifier, args.jobs)
+    for r in results:
+        print(f"{r['track']}/{r['domain']}/{r['problem']}: {r['outcome']} wall {r['wall']}s cpu {r['cpu']}s "
+              f"{r['memory_mb']} MB nodes {r.get('nodes')} {r.get('search', '')} {r.get('verifier', '')} "
+              f"{r.get('message', '')[:160]}")
     print()
     print(table(results, bool(args.verifier)))
     load = subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip()

@@ -55,6 +55,7 @@ Public names:
 - `nearest`: The candidates nearest to a misspelled name (difflib, without case), best first
 - `NonterminalRef`: ``<P(x_i, x_ws)>`` on the right of a production (or its head on the left, with parameter names)
 - `output_error`: The `MgError` (E011) for an output path that cannot be written
+- `output_target`: The file an output at a path replaces (links followed), with its permission bits; E011 when refused
 - `normalize_lf`: A logical form's normal form
 - `Num`: a number in an expression
 - `ObjectDecl`: an object and its type
@@ -90,7 +91,7 @@ from .category import Atomic, Category, Functor, SetFunctor
 from .codes import CODES, MAX_DIAGNOSTICS
 from .drawing import automaton_drawing, automaton_layout
 from .diagnostics import Diagnostic, error, LimitExceeded, MgError, Severity, Span, warning
-from .files import atomic_open, atomic_write, ensure_folder, os_error_text, output_error
+from .files import atomic_open, atomic_write, ensure_folder, os_error_text, output_error, output_target
 from .gcpause import cyclic_gc_paused
 from .suggest import did_you_mean, nearest, suggestions
 from .ir import (Affordance, Assign, Atom, AutomatonDecl, BinOp, Call, Claim, Condition, Constraint, Domain, Expr,
@@ -110,7 +111,7 @@ __all__ = [
     "Domain", "ensure_folder", "error", "Expr", "ForallEffect", "format_term", "fresh_name", "Functor",
     "GrammarDecl", "Guard", "Lam", "LexEntry", "LimitExceeded", "MAX_DIAGNOSTICS", "Method", "MgError", "Name",
     "names", "nearest", "NonterminalRef", "normalize_lf", "Num", "ObjectDecl", "Operator", "os_error_text",
-    "output_error", "Param", "PredicateDecl", "Production", "Quantified", "RecEntry", "Recognition",
+    "output_error", "output_target", "Param", "PredicateDecl", "Production", "Quantified", "RecEntry", "Recognition",
     "SemanticAction", "SetFunctor", "Severity", "size_exceeds", "Span", "Subtask", "suggestions", "Symbol",
     "TaskDecl", "TaskInstance", "TaskNetwork", "Term", "Terminal",
     "TypeDecl", "UnOp", "Var", "warning",

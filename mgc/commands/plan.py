@@ -20,6 +20,7 @@ from dsl.core import Diagnostic, MgError, Span, error
 from dsl.htn import MAX_DEPTH, MAX_MEMORY_MB, MAX_NODES, NoPlan, Plan, PlanLimitExceeded, STRATEGIES, plan
 from dsl.request import task_request
 
+from mgc.batch import CONNECT_TIMEOUT
 from mgc.commands._args import positive_float, positive_int
 from mgc.output import atomic_write, emit_json, json_text, print_diagnostics, read_json
 
@@ -48,9 +49,23 @@ def register(subparsers) -> None:
                    help="wall-clock seconds past which planning stops with E307 (default: none)")
     p.add_argument("--search", choices=STRATEGIES, default="portfolio",
                    help="portfolio (default): depth-first and heuristic progression search in turns; or one alone")
-    p.add_argument("-o", "--output", metavar="OUT.json", help="also write the plan's JSON to OUT.json")
+    p.add_argument("-o", "--output", metavar="OUT.json",
+                   help="also write the plan's JSON to OUT.json; with --batch: the output folder (default mgc-batch)")
     p.add_argument("--format", choices=("text", "json", "ipc"), default="text",
                    help="ipc: the IPC 2020 HTN plan format (==> … <==)")
+    batch = p.add_argument_group("many problems at once (docs/cli.md, \"mgc plan --batch\")")
+    batch.add_argument("--batch", metavar="DIR",
+                       help="plan every problem under DIR (HDDL domain/problem pairs, .mg files with init tasks) "
+                            "into OUT/results.jsonl and OUT/plans/; a re-run skips the problems already done")
+    batch.add_argument("--cluster", metavar="ADDRESS",
+                       help="the Dask scheduler to run on (e.g. tcp://host:8786; default: a local cluster)")
+    batch.add_argument("--workers", type=positive_int, metavar="N",
+                       help="problems at a time on the local cluster (default: one per core)")
+    batch.add_argument("--wall-limit", type=positive_float, metavar="SECONDS",
+                       help="wall-clock seconds after which a problem is killed (default: twice --timeout plus 60)")
+    batch.add_argument("--connect-timeout", type=positive_float, default=CONNECT_TIMEOUT, metavar="SECONDS",
+                       help=f"seconds to wait for the scheduler at --cluster (default {CONNECT_TIMEOUT:g})")
+    batch.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     p.set_defaults(func=run)
 
 
@@ -58,6 +73,13 @@ def register(subparsers) -> None:
 def run(args: argparse.Namespace) -> int:
     from mgc.hddl_cli import load_domain, render_ipc
 
+    if args.batch is not None:
+        from mgc.commands._batch import run_batch_command
+
+        return run_batch_command(args)
+    if args.cluster or args.workers or args.wall_limit:
+        raise MgError(error("E301", "--cluster, --workers and --wall-limit go with --batch DIR",
+                            Span.unknown("<command line>")))
     domain, imported = load_domain(args)
     if args.check:
         return _check(domain, args, imported)
