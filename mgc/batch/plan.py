@@ -31,6 +31,9 @@ import time
 from pathlib import Path
 from typing import NamedTuple
 
+from dsl.core import MgError
+from dsl.hddl import parse_ipc
+
 from mgc.batch.problems import Problem
 
 E_NO_DOMAIN = "E311"
@@ -127,6 +130,45 @@ def _failure(text: str, problem: str) -> tuple[str | None, str, str]:
     return None, f"{problem}:1:1", (lines[-1] if lines else "no diagnostic")[:500]
 
 
+def failure_outcome(status: int, error_text: str, problem: str) -> dict:
+    """``{"outcome", "code", "where", "message"}`` of a child that ended with exit status `status` (negative: the
+    signal that killed it) and wrote `error_text` on stderr (module docstring's outcomes).
+
+    >>> failure_outcome(1, "p.hddl:3:4: error[E307]: no plan within 2 CPU seconds\\n", "p.hddl")["outcome"]
+    'timeout'
+    >>> failure_outcome(-9, "", "p.hddl")["message"]
+    'the planner was killed by SIGKILL'
+    """
+    if status < 0:
+        try:
+            name = signal.Signals(-status).name
+        except ValueError:
+            name = f"signal {-status}"
+        if -status == signal.SIGXCPU:
+            return {"outcome": "timeout", "code": "E307", "where": problem,
+                    "message": f"the planner was killed by {name} (the CPU-time ceiling)"}
+        return {"outcome": "crashed", "code": E_CRASHED, "where": problem,
+                "message": f"the planner was killed by {name}"}
+    found, where, message = _failure(error_text, problem)
+    if found in _OUTCOMES:
+        outcome = _OUTCOMES[found]
+    elif found == "E012" and "out of memory" in message or "MemoryError" in error_text:
+        outcome, found = "memory", found or "E306"
+    elif found == "E012" or found is None:
+        outcome, found = "crashed", found or E_CRASHED
+    else:
+        outcome = "error"
+    return {"outcome": outcome, "code": found, "where": where, "message": message}
+
+
+def _length(plan_text: str, document: dict) -> int:
+    """The plan's actions as the IPC file lists them (an HDDL goal's hidden action not counted)."""
+    try:
+        return len(parse_ipc(plan_text).actions)
+    except MgError:
+        return len(document.get("plan") or [])
+
+
 def plan_problem(problem: Problem, limits: PlanLimits) -> dict:
     """Plan `problem` in a child process within `limits`: its result line (module docstring), with the IPC
     plan text in ``plan_text`` when solved. Never raises for anything the problem does."""
@@ -161,24 +203,6 @@ def plan_problem(problem: Problem, limits: PlanLimits) -> dict:
                     document = json.load(fh)
             except (OSError, ValueError):
                 document = {}
-            return dict(result, outcome="solved", code=None, length=len(document.get("plan") or []),
+            return dict(result, outcome="solved", code=None, length=_length(plan_text, document),
                         nodes=document.get("nodes"), search=document.get("search"), plan_text=plan_text)
-        if code < 0:
-            try:
-                name = signal.Signals(-code).name
-            except ValueError:
-                name = f"signal {-code}"
-            outcome = "timeout" if -code == signal.SIGXCPU else "crashed"
-            return dict(result, outcome=outcome, code=E_CRASHED if outcome == "crashed" else "E307",
-                        where=problem.problem, message=f"the planner was killed by {name}"
-                                + (" (the CPU-time ceiling)" if outcome == "timeout" else ""))
-        found, where, message = _failure(error_text, problem.problem)
-        if found in _OUTCOMES:
-            outcome = _OUTCOMES[found]
-        elif found == "E012" and "out of memory" in message or "MemoryError" in error_text:
-            outcome, found = "memory", found or "E306"
-        elif found == "E012" or found is None:
-            outcome, found = "crashed", found or E_CRASHED
-        else:
-            outcome = "error"
-        return dict(result, outcome=outcome, code=found, where=where, message=message)
+        return dict(result, **failure_outcome(code, error_text, problem.problem))
