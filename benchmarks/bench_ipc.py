@@ -139,9 +139,9 @@ def main() -> int:
     limits = PlanLimits(timeout=args.timeout, max_memory=args.max_memory, max_nodes=args.max_nodes,
                         wall_limit=args.wall_limit)
 
-    def progress(done: int, total: int, text: str) -> None:
-        if text:
-            print(f"[{done}/{total}] {text}", flush=True)
+    def progress(done: int, total: int, result: dict | None) -> None:
+        if result:
+            print(f"[{done}/{total}] {result['problem']}: {result['outcome']}", flush=True)
 
     with tempfile.TemporaryDirectory() as scratch:
         output = args.results or Path(scratch)

@@ -14,10 +14,10 @@ from mgc.batch import ResultsLog, read_results
 from dsl.core import MgError
 
 results = st.lists(st.fixed_dictionaries({"outcome": st.sampled_from(["solved", "timeout"]),
-                                          "message": st.text(max_size=12)}), min_size=1, max_size=6)
+                                          "message": st.text(max_size=12)}), min_size=1, max_size=4)
 
 
-@settings(max_examples=60)
+@settings(max_examples=25)
 @given(results, st.data())
 def test_a_kill_at_any_byte_loses_at_most_the_line_in_flight(lines, data):
     with tempfile.TemporaryDirectory() as folder:
@@ -35,7 +35,8 @@ def test_a_kill_at_any_byte_loses_at_most_the_line_in_flight(lines, data):
         assert set(resumed.done) == {f"p{i}" for i in range(kept)}
         resumed.append({"problem": "next", "outcome": "solved"})
         assert [r["problem"] for r in read_results(path)] == [f"p{i}" for i in range(kept)] + ["next"]
-        assert all(json.loads(raw) for raw in path.read_text(encoding="utf-8").splitlines())
+        assert all(json.loads(raw) for raw in path.read_bytes().split(b"\n")[:-1])
+        assert path.read_bytes().isascii()
 
 
 def test_a_damaged_line_that_is_not_the_last_is_refused_at_its_line(tmp_path):

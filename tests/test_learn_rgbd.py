@@ -68,3 +68,32 @@ def test_rgbd_on_a_dask_cluster_with_a_progress_bar(tmp_path, fig8_recordings, m
     assert json.loads(capsys.readouterr().out)["states"] == 11
     drawn = terminal.getvalue()  # the finished bar is erased: the command prints its own result
     assert "recordings [" in drawn and "2/3 demo1.npz" in drawn and drawn.endswith("\r\x1b[K")
+
+
+def test_rgbd_results_file_resumes_and_retries_only_what_failed(tmp_path, fig8_recordings, monkeypatch, capsys):
+    """`--results FILE.jsonl` records each recording's symbols as it is read; a re-run reads none of the
+    recordings done, and reads again the one that failed (here: not a recording until it is replaced)."""
+    import shutil
+
+    import vision as vision_package
+
+    results = tmp_path / "symbols.jsonl"
+    late = tmp_path / "late.npz"
+    late.write_bytes(b"not a recording yet")
+    args = ["learn", "--rgbd", *fig8_recordings, str(late), "--workers", "1", "--results", str(results),
+            "--format", "json"]
+    assert main(args) == 1
+    assert "late.npz" in capsys.readouterr().out
+    lines = [json.loads(line) for line in results.read_text(encoding="utf-8").splitlines()]
+    assert [line["outcome"] for line in lines] == ["done", "done", "done", "error"]
+    assert lines[0]["symbols"] and lines[0]["frames"] > 0
+
+    shutil.copy(fig8_recordings[0], late)       # replaced: now a recording (the first demonstration again)
+    read = []
+    original = vision_package.symbols_from_recording
+    monkeypatch.setattr(vision_package, "symbols_from_recording",
+                        lambda path, **kw: read.append(path) or original(path, **kw))
+    assert main(args) == 0
+    assert read == [str(late)]                   # the three done are not read again
+    assert json.loads(capsys.readouterr().out)["demonstrations"] == 4
+    assert len(results.read_text(encoding="utf-8").splitlines()) == 5      # the retry's line appended

@@ -99,7 +99,7 @@ def test_a_rerun_skips_what_is_done_and_an_interrupted_run_resumes(problems, tmp
     original = planbatch.run_batch
 
     def interrupted(*args, progress=None, **kwargs):
-        def stop(done, total, text):
+        def stop(done, total, result):
             if done == 2:
                 raise KeyboardInterrupt
         return original(*args, progress=stop, **kwargs)
@@ -134,14 +134,16 @@ def test_text_output_shows_progress_on_a_terminal_and_a_summary(problems, tmp_pa
     assert main(["plan", "--batch", str(problems), "-o", str(tmp_path / "out"), "--workers", "1"]) == 0
     shown = capsys.readouterr().out
     assert "2 problems: 2 solved" in shown and "results.jsonl" in shown
-    assert "problems [" in terminal.getvalue() and "1/2 interleave.mg: solved" in terminal.getvalue()
+    drawn = terminal.getvalue()      # the finished bar is erased: the command prints its own summary
+    assert "problems [" in drawn and "1/2 interleave.mg: solved" in drawn and drawn.endswith("\r\x1b[K")
 
 
 def test_bad_problems_are_located_result_lines_and_exit_1(problems, tmp_path, capsys):
     """A problem without a domain file, one that is not UTF-8, a dangling link and a malformed one: each is
-    its own located error line; the others are planned; the batch exits 1 without a traceback."""
+    its own located error line; the other is planned; the batch exits 1 without a traceback."""
     shutil.rmtree(problems / "track")
     (problems / "stuck.mg").unlink()
+    (problems / "lights" / "lights-problem.hddl").unlink()
     shutil.copy(FIXTURES / "hddl" / "lights-domain.hddl", problems / "lights" / "domain.hddl")
     (problems / "orphan").mkdir()
     (problems / "orphan" / "p09.hddl").write_text("(define (problem p9))\n")
@@ -151,7 +153,7 @@ def test_bad_problems_are_located_result_lines_and_exit_1(problems, tmp_path, ca
     (problems / "lights" / "torn-domain.hddl").write_text((FIXTURES / "hddl" / "lights-domain.hddl").read_text())
     code, summary = _batch([str(problems), "-o", str(tmp_path / "out"), "--workers", "1"], capsys)
     assert code == 1
-    assert summary["outcomes"] == {"solved": 2, "error": 4}
+    assert summary["outcomes"] == {"solved": 1, "error": 4}
     by_file = {Path(d["file"]).name: d for d in summary["diagnostics"]}
     assert by_file["p09.hddl"]["code"] == "E311"
     assert by_file["torn-problem.hddl"]["code"] == "E951" and by_file["torn-problem.hddl"]["line"] == 1
@@ -211,3 +213,10 @@ def test_how_a_child_ended_is_its_outcome(status, stderr, outcome, code):
     assert (found["outcome"], found["code"]) == (outcome, code)
     if code == "E953":
         assert found["where"] == "p.hddl:3:7"
+
+
+def test_a_local_cluster_is_the_default_for_several_workers(problems, tmp_path, capsys):
+    (problems / "stuck.mg").unlink()
+    shutil.rmtree(problems / "track")
+    code, summary = _batch([str(problems), "-o", str(tmp_path / "out"), "--workers", "2"], capsys)
+    assert code == 0 and summary["outcomes"] == {"solved": 2}

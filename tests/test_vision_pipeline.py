@@ -76,12 +76,16 @@ def test_noise_free_recording_equals_ground_truth(tmp_path):
     assert symbols_from_recording(path, kit=KIT).symbols == summary.symbols == seq
 
 
-def test_dask_local_cluster(recordings):
-    distributed = pytest.importorskip("distributed")
+def test_recordings_on_a_dask_cluster_through_the_batch_runner(recordings):
+    """A Dask cluster is the application's (`mgc.batch.symbols_batch`): the same symbols as one by one."""
+    import distributed
+
+    from mgc.batch import symbols_batch
+
     paths = [p for p, _ in recordings[:2]]
     with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
                                   dashboard_address=None) as cluster:
-        results = symbols_from_recordings(paths, cluster=cluster.scheduler_address, kit=KIT)
+        results = symbols_batch(paths, cluster=cluster.scheduler_address, kit=KIT)
     assert [r.symbols for r in results] == [truth for _, truth in recordings[:2]]
 
 

@@ -2,7 +2,7 @@
 
 Public API:
 
-* `symbols_from_recording(path) -> Result` and `symbols_from_recordings(paths, jobs=None, cluster=None,
+* `symbols_from_recording(path) -> Result` and `symbols_from_recordings(paths, jobs=None,
   progress=None) -> list[Result]` — the pipeline (`vision.pipeline`).
 * `synthesize(sequence, path, seed=…, noise=…, camera=…, options=…)` — synthetic Kinect-like recordings
   with ground truth (`vision.synth`), `read_sequence(path)` for SEQUENCE.txt files.

@@ -1,9 +1,10 @@
 """Public entry points: one recording → its symbols, and many recordings in parallel.
 
 Recordings are independent, so `symbols_from_recordings` runs them on the machine's cores
-(`concurrent.futures.ProcessPoolExecutor`) or, given `cluster=ADDRESS`, on a Dask distributed cluster (the
-`distributed` extra). Results come back in the order of `paths`; a recording that cannot be read does not
-stop the others, and all such errors are raised together at the end as one `MgError`.
+(`concurrent.futures.ProcessPoolExecutor`). Results come back in the order of `paths`; a recording that cannot
+be read does not stop the others, and all such errors are raised together at the end as one `MgError`. A batch
+on a Dask cluster, resumable, is the application's (`mgc.batch.symbols_batch`, ``mgc learn --rgbd --cluster``):
+it runs `symbols_from_recording` on each worker.
 """
 from __future__ import annotations
 
@@ -79,10 +80,9 @@ def _work(path: str, kit: Kit, options: PipelineOptions):
 
 
 def symbols_from_recordings(paths: Sequence[str | os.PathLike], jobs: int | None = None,
-                            cluster=None, progress: Progress | None = None, *, kit: Kit,
+                            progress: Progress | None = None, *, kit: Kit,
                             options: PipelineOptions = PipelineOptions()) -> list[Result]:
-    """Symbols of many recordings, in parallel: `jobs` processes (default: one per core), or the workers
-    of the Dask cluster at `cluster` (an address such as ``tcp://host:8786``, or a cluster object)."""
+    """Symbols of many recordings, in parallel: `jobs` processes (default: one per core)."""
     paths = [str(p) for p in paths]
     total = len(paths)
     outcome: dict[int, tuple] = {}
@@ -92,24 +92,7 @@ def symbols_from_recordings(paths: Sequence[str | os.PathLike], jobs: int | None
         if progress is not None:
             progress(paths[i], len(outcome), total)
 
-    if cluster is not None:
-        try:
-            from distributed import Client, as_completed as dask_completed
-        except ImportError:
-            raise MgError("--cluster needs Dask distributed: pip install 'motion-grammar[distributed]'",
-                          code="E813") from None
-        try:
-            client = Client(cluster)
-        except (OSError, TimeoutError, ValueError) as exc:
-            raise MgError(f"cannot reach the Dask cluster at {cluster}: {exc}", code="E813") from None
-        try:
-            futures = [client.submit(_work, p, kit, options, pure=False) for p in paths]
-            index = {f.key: i for i, f in enumerate(futures)}
-            for fut in dask_completed(futures, loop=client.loop):
-                done(index[fut.key], fut.result())
-        finally:
-            client.close()
-    elif total <= 1 or (jobs or os.cpu_count() or 1) <= 1:
+    if total <= 1 or (jobs or os.cpu_count() or 1) <= 1:
         for i, p in enumerate(paths):
             done(i, _work(p, kit, options))
     else:

@@ -16,13 +16,17 @@ Public names:
 - `plan_problem`: plan one problem in a child process within its limits: its result line
 - `plan_batch`: plan every problem under a folder into a results file and IPC plan files
 - `plan_problems`: plan chosen problems into a results file and IPC plan files (a benchmark's selection)
+- `symbols_batch`: the connection symbols of many RGBD recordings on the runner, resumable (`mgc learn --rgbd`)
+- `RecordingSymbols`: one recording's symbols and frames, as the learner needs them
 - `PlanBatch`: what `plan_batch` did: the results, how many were skipped, the output folder
 """
 from mgc.batch.plan import PlanLimits, plan_problem
 from mgc.batch.planbatch import PlanBatch, plan_batch, plan_problems
 from mgc.batch.problems import Problem, find_problems, hddl_domain
+from mgc.batch.recordings import RecordingSymbols, symbols_batch
 from mgc.batch.results import ResultsLog, read_results
 from mgc.batch.runner import CONNECT_TIMEOUT, BatchRun, dask_client, run_batch
 
 __all__ = ["BatchRun", "CONNECT_TIMEOUT", "PlanBatch", "PlanLimits", "Problem", "ResultsLog", "dask_client",
-           "find_problems", "hddl_domain", "plan_batch", "plan_problem", "plan_problems", "read_results", "run_batch"]
+           "find_problems", "hddl_domain", "plan_batch", "plan_problem", "plan_problems", "read_results", "RecordingSymbols", "run_batch",
+           "symbols_batch"]

@@ -110,7 +110,8 @@ class ResultsLog:
         self.done[result[self.key]] = result
         if self._good < 0:
             return
-        line = (json.dumps(result, ensure_ascii=False, separators=(", ", ": ")) + "\n").encode("utf-8")
+        # ASCII (non-ASCII escaped): no reader can take U+2028 or NEL inside a message for a line end
+        line = (json.dumps(result, ensure_ascii=True, separators=(", ", ": ")) + "\n").encode("ascii")
         try:
             fd = os.open(self.path, os.O_WRONLY | os.O_CREAT | os.O_APPEND, 0o666)
             try:

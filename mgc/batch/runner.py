@@ -29,8 +29,9 @@ answers at all answers in well under a second; a wrong address should not keep t
 Task = Callable[[Any], dict]
 """A task: one item's argument → its result (a JSON-ready dict)."""
 
-Progress = Callable[[int, int, str], None]
-"""``progress(done, total, text)``: called once before the first item and after each item."""
+Progress = Callable[[int, int, "dict | None"], None]
+"""``progress(done, total, result)``: called once before the first item (`result` None) and after each item
+with the line recorded for it."""
 
 
 class BatchRun(NamedTuple):
@@ -85,11 +86,12 @@ def dask_client(cluster: str | None, workers: int, processes: bool = True,
 
 def run_batch(items: Sequence[tuple[str, Any]], task: Task, log: ResultsLog, *, cluster: str | None = None,
               workers: int | None = None, processes: bool = True, progress: Progress | None = None,
-              record: Callable[[dict], dict] | None = None,
+              record: Callable[[dict], dict] | None = None, redo: Callable[[dict], bool] | None = None,
               connect_timeout: float = CONNECT_TIMEOUT) -> BatchRun:
     """Run `task` on every ``(key, argument)`` of `items` whose key `log` has not recorded, on the cluster at
     `cluster` or a local one of `workers` (default: one per core); each result, passed through `record` (which
-    may write files and return the line to keep), is appended to `log` as soon as it arrives.
+    may write files and return the line to keep), is appended to `log` as soon as it arrives. A recorded result
+    for which `redo` is true is run again (its new line, appended later, is the one a re-run reads).
 
     >>> log = ResultsLog.open(None, key="n")
     >>> run = run_batch([("a", 2), ("b", 3)], lambda x: {"square": x * x}, log, workers=1)
@@ -101,11 +103,12 @@ def run_batch(items: Sequence[tuple[str, Any]], task: Task, log: ResultsLog, *, 
     keys = [key for key, _ in items]
     if len(set(keys)) != len(keys):
         raise ValueError("the keys of a batch's items must be distinct")
-    todo = [(key, argument) for key, argument in items if key not in log.done]
+    todo = [(key, argument) for key, argument in items
+            if key not in log.done or redo is not None and redo(log.done[key])]
     total, done = len(items), len(items) - len(todo)
     skipped = done
     if progress is not None:
-        progress(done, total, "")
+        progress(done, total, None)
 
     def finish(result: dict) -> None:
         nonlocal done
@@ -113,7 +116,7 @@ def run_batch(items: Sequence[tuple[str, Any]], task: Task, log: ResultsLog, *, 
         log.append(line)
         done += 1
         if progress is not None:
-            progress(done, total, f"{line[log.key]}: {line.get('outcome', 'done')}")
+            progress(done, total, line)
 
     workers = workers or os.cpu_count() or 1
     if todo and cluster is None and workers == 1:

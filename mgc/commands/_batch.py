@@ -54,8 +54,12 @@ def run_batch_command(args: argparse.Namespace) -> int:
                         wall_limit=args.wall_limit, search=args.search if args.search != "portfolio" else None)
     quiet = args.no_progress or args.format == "json"
     bar = Progress(sys.stderr, enabled=False if quiet else None).bar("problems")
+
+    def progress(done: int, total: int, result: dict | None) -> None:
+        bar(done, total, f"{result['problem']}: {result['outcome']}" if result else "")
+
     done = plan_batch(args.batch, args.output or DEFAULT_OUTPUT, limits, cluster=args.cluster,
-                      workers=args.workers, progress=bar, connect_timeout=args.connect_timeout)
+                      workers=args.workers, progress=progress, connect_timeout=args.connect_timeout)
     outcomes = Counter(r.get("outcome", "crashed") for r in done.results)
     failed = [r for r in done.results if r.get("outcome") in FAILED]
     results_file = done.output / "results.jsonl"
@@ -67,6 +71,7 @@ def run_batch_command(args: argparse.Namespace) -> int:
         print_diagnostics([_diagnostic(r) for r in failed])
         counts = ", ".join(f"{n} {o}" for o, n in outcomes.most_common())
         resumed = f" ({done.skipped} done before, skipped)" if done.skipped else ""
-        print(f"{len(done.results)} problems{resumed}: {counts}")
+        n = len(done.results)
+        print(f"{n} problem{'s' * (n != 1)}{resumed}: {counts}")
         print(f"results: {results_file}; plans: {done.output / 'plans'}")
     return 1 if failed else 0

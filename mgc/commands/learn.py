@@ -1,7 +1,7 @@
 """``mgc learn DEMOS -o TASK.mg``: demonstrations → regex → NFA → minimum DFA, written as an automaton.
 
 Seed 001, Section V (demonstrations from a file, or with ``--rgbd`` from RGBD recordings through
-`vision.symbols_from_recordings`, Section IV), plus generalization by state merging (``--method ktails|rpni|edsm|repetition``), each
+`mgc.batch.symbols_batch`, Section IV: on a Dask cluster, resumable with ``--results``), plus generalization by state merging (``--method ktails|rpni|edsm|repetition``), each
 reporting the new strings it admits. JSON (``--format json``): ``{"states", "transitions", "accepting",
 "alphabet", "dfa", "method", "demonstrations", …}`` where ``states`` counts the trim minimum DFA
 (docs/cli.md).
@@ -19,6 +19,8 @@ from dsl.learn import METHODS, Sample, SeedStages, is_valid_name, learn, mg_docu
 from dsl.automata import MAX_SUBSET_STATES
 from dsl.automata import MAX_REGEX_SIZE
 
+from mgc.batch import CONNECT_TIMEOUT
+from mgc.commands._args import positive_float, positive_int
 from mgc.output import atomic_write, emit_json, print_diagnostics
 
 
@@ -31,10 +33,16 @@ def register(subparsers) -> None:
                    help="demonstrations: text (one per line) or JSON (optional with --rgbd)")
     p.add_argument("--rgbd", nargs="+", metavar="REC.npz", default=[],
                    help="RGBD recordings: each one's connection symbols are a demonstration (seed 001, Sec. IV)")
-    p.add_argument("--jobs", type=int, help="processes for --rgbd (default: one per core)")
+    p.add_argument("--workers", "--jobs", type=positive_int, metavar="N", dest="workers",
+                   help="recordings at a time for --rgbd on a local Dask cluster (default: one per core; "
+                        "1: one after the other in this process)")
     p.add_argument("--cluster", metavar="ADDRESS",
-                   help="run the --rgbd recordings on the Dask distributed cluster at ADDRESS "
-                        "(e.g. tcp://scheduler:8786; needs the `distributed` extra)")
+                   help="run the --rgbd recordings on the Dask scheduler at ADDRESS (e.g. tcp://scheduler:8786)")
+    p.add_argument("--results", metavar="FILE.jsonl",
+                   help="record each --rgbd recording's symbols in FILE.jsonl as it is read; a re-run reads only "
+                        "the recordings not yet in it")
+    p.add_argument("--connect-timeout", type=positive_float, default=CONNECT_TIMEOUT, metavar="SECONDS",
+                   help=f"seconds to wait for the scheduler at --cluster (default {CONNECT_TIMEOUT:g})")
     p.add_argument("--no-progress", action="store_true", help="no progress bar for --rgbd on stderr")
     p.add_argument("--strict", action="store_true",
                    help="an --rgbd recording that yields no symbol is an error (E820), not a warning (W820)")
@@ -93,14 +101,17 @@ def _sample(args, warnings: list) -> Sample:
         sample = read_sample(args.negative) if args.negative else Sample(())
         sample = Sample((), sample.positive, (), sample.positive_spans, "<recordings>")
     if args.rgbd:
-        from vision import symbols_from_recordings
-
         from mgc import shipped
+        from mgc.batch import symbols_batch
         from mgc.progress import Progress
 
         bar = Progress(sys.stderr, enabled=False if args.no_progress else None).bar("recordings")
-        results = symbols_from_recordings(args.rgbd, jobs=args.jobs, cluster=args.cluster, kit=shipped.kit(),
-                                          progress=lambda path, done, total: bar(done, total, Path(path).name))
+
+        def progress(done: int, total: int, line: dict | None) -> None:
+            bar(done, total, Path(line["recording"]).name if line else "")
+
+        results = symbols_batch(args.rgbd, kit=shipped.kit(), results=args.results, cluster=args.cluster,
+                                workers=args.workers, progress=progress, connect_timeout=args.connect_timeout)
         empty = [r for r in results if not r.symbols]
         if empty:
             make = error if args.strict else warning
