@@ -220,3 +220,68 @@ def test_a_local_cluster_is_the_default_for_several_workers(problems, tmp_path, 
     shutil.rmtree(problems / "track")
     code, summary = _batch([str(problems), "-o", str(tmp_path / "out"), "--workers", "2"], capsys)
     assert code == 0 and summary["outcomes"] == {"solved": 2}
+
+
+@pytest.mark.slow
+def test_a_batch_killed_outright_keeps_its_lines_and_resumes(problems, tmp_path):
+    """SIGKILL of `mgc plan --batch` once a line is written: the lines written stay (a torn one would be
+    tolerated), and the re-run plans only the rest."""
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "out"
+    results = out / "results.jsonl"
+    batch = subprocess.Popen([sys.executable, "-m", "mgc", "plan", "--batch", str(problems), "-o", str(out),
+                              "--workers", "1", "--no-progress"], stdout=subprocess.DEVNULL,
+                             stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 240
+    while not (results.exists() and results.read_bytes().count(b"\n") >= 1) and time.monotonic() < deadline:
+        assert batch.poll() is None, "the batch ended before it could be killed"
+        time.sleep(0.02)
+    batch.kill()
+    batch.wait()
+    kept = read_results(results)
+    assert 1 <= len(kept) < len(KEYS)
+    assert main(["plan", "--batch", str(problems), "-o", str(out), "--workers", "1", "--no-progress"]) == 0
+    lines = read_results(results)
+    assert sorted(line["problem"] for line in lines) == KEYS and len(lines) == len(KEYS)
+
+
+STARTER = """
+import os, subprocess, sys
+child = subprocess.Popen([sys.executable, "-m", "mgc.batch.limited", "0", "0", "--", "lsp"],
+                         env=dict(os.environ, MGC_BATCH_PARENT=str(os.getpid())))
+print(child.pid, flush=True)
+child.wait()
+"""
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="PR_SET_PDEATHSIG is Linux's")
+def test_a_child_dies_with_the_process_that_started_it():
+    """The planner's child asks to be killed with its starter: a batch killed outright leaves none running.
+    The child here (the language server) would otherwise wait forever on the stdin the test keeps open."""
+    import subprocess
+    import sys
+    import time
+
+    starter = subprocess.Popen([sys.executable, "-c", STARTER], stdin=subprocess.PIPE, stdout=subprocess.PIPE)
+    child = int(starter.stdout.readline())
+    time.sleep(0.5)                              # the child has set its death signal by now, or is setting it
+    assert _alive(child)
+    starter.kill()
+    starter.wait()
+    deadline = time.monotonic() + 30
+    while _alive(child) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not _alive(child)
+    starter.stdin.close()
+
+
+def _alive(pid: int) -> bool:
+    """A live process (not gone, not a zombie), read from /proc."""
+    try:
+        with open(f"/proc/{pid}/stat", encoding="utf-8") as fh:
+            return fh.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False

@@ -180,7 +180,8 @@ def plan_problem(problem: Problem, limits: PlanLimits) -> dict:
                             "it, or domain.hddl in its folder or one above it)")
     with tempfile.TemporaryDirectory(prefix="mgc-batch-") as tmp:
         json_out = os.path.join(tmp, "plan.json")
-        environment = dict(os.environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", MKL_NUM_THREADS="1")
+        environment = dict(os.environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", MKL_NUM_THREADS="1",
+                           MGC_BATCH_PARENT=str(os.getpid()))
         environment.pop("MGC_TRACEBACK", None)
         started = time.monotonic()
         with open(os.path.join(tmp, "out"), "w+b") as out, open(os.path.join(tmp, "err"), "w+b") as err:
