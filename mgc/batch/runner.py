@@ -2,8 +2,8 @@
 ``--cluster ADDRESS``, or a `distributed.LocalCluster` of ``--workers N`` started for the batch — each result
 recorded in a `ResultsLog` as soon as it arrives, items already recorded skipped.
 
-One worker (and no address) runs the items one after the other in this process, without Dask: a small batch
-does not pay for starting a cluster. A task that raises, or whose worker dies (Dask's ``KilledWorker``), is a
+One worker (and no address) — or a single item left to run — runs the items one after the other in this
+process, without Dask: a small batch does not pay for starting a cluster. A task that raises, or whose worker dies (Dask's ``KilledWorker``), is a
 ``crashed`` result (E314), never the end of the batch. The items' files must be readable at the same paths on
 the workers (a shared file system), as for every Dask job that reads files.
 """
@@ -118,12 +118,12 @@ def run_batch(items: Sequence[tuple[str, Any]], task: Task, log: ResultsLog, *, 
         if progress is not None:
             progress(done, total, line)
 
-    workers = workers or os.cpu_count() or 1
+    workers = min(workers or os.cpu_count() or 1, max(len(todo), 1))
     if todo and cluster is None and workers == 1:
         for key, argument in todo:
             finish(_guarded(task, log.key, key, argument))
     elif todo:
-        with dask_client(cluster, min(workers, len(todo)), processes, connect_timeout) as client:
+        with dask_client(cluster, workers, processes, connect_timeout) as client:
             from distributed import as_completed
 
             futures = {client.submit(_guarded, task, log.key, key, argument, pure=False): key
