@@ -22,7 +22,7 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[dev,bench]'
-	$(PY) benchmarks/run_all.py
+	$(PY) benchmarks/run_all.py $(if $(IPC),--ipc $(IPC))
 
 clean:
 	rm -rf $(VENV) build *.egg-info mgc-demo

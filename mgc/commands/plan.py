@@ -46,7 +46,7 @@ def register(subparsers) -> None:
     p.add_argument("--max-memory", type=positive_int, default=MAX_MEMORY_MB, metavar="MB",
                    help=f"resident memory (MiB) past which planning stops with E306 (default {MAX_MEMORY_MB})")
     p.add_argument("--timeout", type=positive_float, metavar="SECONDS",
-                   help="wall-clock seconds past which planning stops with E307 (default: none)")
+                   help="CPU seconds of planning past which it stops with E307 (default: none)")
     p.add_argument("--search", choices=STRATEGIES, default="portfolio",
                    help="portfolio (default): depth-first and heuristic progression search in turns; or one alone")
     p.add_argument("-o", "--output", metavar="OUT.json",
