@@ -165,8 +165,8 @@ def test_mutated_plans_for_plan_check(tmp_path):
     plan = tmp_path / "plan.json"
     for data in _json_mutants(rng, PLAN, N_OTHER):
         plan.write_bytes(data)
-        code, _, _ = _cli(["plan", "--check", str(plan), str(grammars.path("pick_up.mg"))])
-        assert code in (0, 1)
+        code, _, err = _cli(["plan", "--check", str(plan), str(grammars.path("pick_up.mg"))])
+        assert code in (0, 1) and "E012" not in err and (code == 0 or err.startswith(f"{plan}:")), err[:500]
 
 
 def test_mutated_hddl_for_import(tmp_path):

@@ -34,7 +34,10 @@ Public names:
 - `enumerate_plans`: Up to `limit` verified plans with distinct action sequences
 - `decompose`: Replace task symbol `label` of `network` by `method`'s subtasks under `binding` (Definition 5)
 - `parse_task`: ``name(arg, …)`` or a bare ``name`` → `TaskInstance`
+- `read_task`: ``name(arg, …)`` → `TaskTerm` (the task with the columns of its names in the text)
+- `TaskTerm`: a task term read from text, with the columns where its name and each argument start
 - `task_network`: A network of the tasks with symbols ``t1, t2, …``, in sequence (``ordered``) or unordered
+- `typed_task_network`: The network of task terms a user typed, checked, every problem at the column of its name with a did-you-mean
 - `check_network`: MgError (E301) listing every task that names nothing, has the wrong arity or ill-typed arguments
 - `State`: a set of ground atoms (a STRIPS state)
 - `Plan`: A plan (the ground actions in order) with its decomposition tree and the network it solves
@@ -64,10 +67,11 @@ from .result import Failure, GroundAction, linear_order, Plan, TreeNode
 from .planner import enumerate_plans, plan, STRATEGIES
 from .search import Limits, MAX_DEPTH, MAX_MEMORY_MB, MAX_NODES, NoPlan, PlanLimitExceeded
 from .state import State
-from .tasks import check_network, parse_task, task_network
+from .tasks import check_network, parse_task, read_task, task_network, TaskTerm, typed_task_network
 
 __all__ = [
     "apply_action", "check_network", "check_plan", "decompose", "enumerate_plans", "Failure",
     "GroundAction", "Limits", "linear_order", "MAX_DEPTH", "MAX_MEMORY_MB", "MAX_NODES", "NoPlan", "parse_task", "Plan", "plan",
-    "PlanLimitExceeded", "quantified_holds", "State", "STRATEGIES", "task_network", "TreeNode", "Typing", "unify",
+    "PlanLimitExceeded", "quantified_holds", "read_task", "State", "STRATEGIES", "task_network", "TaskTerm", "TreeNode",
+    "typed_task_network", "Typing", "unify",
 ]

@@ -9,7 +9,7 @@ from typing import Sequence
 
 from dsl.ccg import CommandParse, parse_command
 from dsl.core import Diagnostic, Domain, MgError, Span, TaskNetwork, error
-from dsl.htn import parse_task, task_network
+from dsl.htn import typed_task_network
 
 COMMAND_LINE = "<command line>"
 """The place named by diagnostics about the request itself (both or neither of a command and tasks)."""
@@ -59,7 +59,7 @@ def task_request(domain: Domain, command: str | None = None, tasks: Sequence[str
             "E301", "give either a COMMAND or --task, not both", Span.unknown(COMMAND_LINE)),))
     if tasks:
         try:
-            return TaskRequest(task_network(domain, [parse_task(t) for t in tasks]), "tasks")
+            return TaskRequest(typed_task_network(domain, tasks, COMMAND_LINE), "tasks")
         except MgError as exc:
             return TaskRequest(None, "tasks", diagnostics=tuple(exc.diagnostics))
     if command:

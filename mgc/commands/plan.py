@@ -17,6 +17,7 @@ import argparse
 import sys
 
 from dsl.core import Diagnostic, MgError, Span, error
+from dsl.frontend import decode_source
 from dsl.htn import MAX_DEPTH, MAX_MEMORY_MB, MAX_NODES, NoPlan, Plan, PlanLimitExceeded, STRATEGIES, plan
 from dsl.request import task_request
 
@@ -142,16 +143,20 @@ def _check(domain, args: argparse.Namespace, imported=None) -> int:
     from mgc.hddl_cli import ipc_document
 
     try:
-        with open(args.check, encoding="utf-8") as fh:
-            text = fh.read()
+        with open(args.check, "rb") as fh:
+            data = fh.read()
     except OSError as exc:
         raise MgError(error("E304", f"cannot read {args.check}: {exc.strerror}", Span.unknown(args.check))) from None
+    text, problems = decode_source(data, args.check)      # E006 at the first byte that is not UTF-8
+    if text is None:
+        raise MgError(problems)
     document = ipc_document(text, args.check, domain, imported) if text.lstrip().startswith("==>") \
         else read_json(text, args.check)       # the IPC 2020 plan format, or the JSON of --format json
     if not isinstance(document, dict):
         raise MgError(error("E304", "expected a JSON object with plan, network and tree", Span(args.check, 1, 1, 1, 2)))
     problems = check_plan(domain, document)
-    steps = len(document.get("plan") or [])
+    listed = document.get("plan")
+    steps = len(listed) if isinstance(listed, list) else 0      # the checker reports any other shape
     if args.format == "json":
         emit_json({"valid": not problems, "actions": steps, "problems": [p.to_json() for p in problems]})
     elif problems:

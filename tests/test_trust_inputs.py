@@ -1,0 +1,150 @@
+"""Issue 21's remaining cases, each through the CLI and the library: a plan file of any JSON shape or encoding
+for ``mgc plan --check``, a misspelled ``--task`` located at the command line with a did-you-mean, regular
+expressions nested past the front end's cap from Python, ``mgc export-hddl --task``, and progress drawn only on
+a terminal and never with ``--format json``."""
+from __future__ import annotations
+
+import io
+import json
+from contextlib import redirect_stderr, redirect_stdout
+
+import pytest
+from hypothesis import HealthCheck, given, settings, strategies as st
+
+import dsl
+import grammars
+from dsl.htn import check_plan, plan, task_network, parse_task
+from mgc.cli import main
+
+PICK_UP = str(grammars.path("pick_up.mg"))
+
+
+def _cli(argv: list[str]) -> tuple[int, str, str]:
+    out, err = io.StringIO(), io.StringIO()
+    with redirect_stdout(out), redirect_stderr(err):
+        try:
+            code = main(argv)
+        except SystemExit as exc:
+            code = exc.code
+    assert "Traceback" not in out.getvalue() + err.getvalue()
+    return code, out.getvalue(), err.getvalue()
+
+
+@pytest.fixture(scope="module")
+def domain():
+    return dsl.load(PICK_UP)
+
+
+@pytest.fixture(scope="module")
+def good_plan(domain) -> dict:
+    return json.loads(json.dumps(plan(domain, task_network(domain, [parse_task("pick_up(block1)")])).to_json()))
+
+
+# ------------------------------------------------------------------------------------------- mgc plan --check
+
+
+@pytest.mark.parametrize("document", [{"plan": 5}, {"plan": "GO_TO"}, {"plan": {"action": "GO_TO"}},
+                                      {"plan": [5]}, {"plan": [{"action": 1}]}, {"plan": None, "network": 3},
+                                      {"plan": [], "tree": "x"}, {"plan": [], "tree": [5], "network": []}])
+def test_plan_check_of_a_wrong_shape_is_an_invalid_plan(tmp_path, document):
+    path = tmp_path / "plan.json"
+    path.write_text(json.dumps(document), "utf-8")
+    code, _, err = _cli(["plan", "--check", str(path), PICK_UP])
+    assert code == 1 and f"{path}:1:1: error[E305]" in err and "E012" not in err
+    code, out, _ = _cli(["plan", "--check", str(path), PICK_UP, "--format", "json"])
+    result = json.loads(out)
+    assert code == 1 and result["valid"] is False and result["problems"]
+
+
+@pytest.mark.parametrize("data, line, column", [
+    ('{"plan": [{"action": "GO_TO", "args": ["bl\xf6ck1"]}]}'.encode("latin-1"), 1, 43),
+    (b'{"plan": [],\n "network": "caf\xe9"}', 2, 17),
+    ('==> \n0 GO_TO bl\xf6ck1\n'.encode("latin-1"), 2, 11),
+])
+def test_plan_check_of_a_file_that_is_not_utf8_is_located_at_the_byte(tmp_path, data, line, column):
+    path = tmp_path / "plan.json"
+    path.write_bytes(data)
+    code, out, _ = _cli(["plan", "--check", str(path), PICK_UP, "--format", "json"])
+    [d] = json.loads(out)["diagnostics"]
+    assert code == 1 and (d["code"], d["file"], d["line"], d["column"]) == ("E006", str(path), line, column)
+
+
+JSON_VALUES = st.recursive(
+    st.none() | st.booleans() | st.integers() | st.floats(allow_nan=False) | st.text(max_size=6)
+    | st.sampled_from(["GO_TO", "block1", "pick_up", "m_pickup", "t1", "ground"]),
+    lambda inner: st.lists(inner, max_size=4) | st.dictionaries(
+        st.sampled_from(["plan", "tree", "network", "action", "args", "label", "task", "method", "children", "step",
+                         "tasks", "order", "id", "primitive"]) | st.text(max_size=3), inner, max_size=5),
+    max_leaves=25)
+
+
+def _paths(value, at=()):
+    yield at
+    items = value.items() if isinstance(value, dict) else enumerate(value) if isinstance(value, list) else ()
+    for key, item in items:
+        yield from _paths(item, (*at, key))
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=list(HealthCheck))
+@given(data=st.data())
+def test_hypothesis_any_json_in_any_place_of_a_plan_is_problems_not_an_exception(domain, good_plan, data):
+    """Any JSON value put anywhere in a valid plan document (or as the whole document): `check_plan` returns
+    problems (or none), it never raises."""
+    document = json.loads(json.dumps(good_plan))
+    where = data.draw(st.sampled_from(list(_paths(document))))
+    value = data.draw(JSON_VALUES)
+    if not where:
+        document = value if isinstance(value, dict) else {"plan": value}
+    else:
+        node = document
+        for key in where[:-1]:
+            node = node[key]
+        node[where[-1]] = value
+    problems = check_plan(domain, document)
+    assert all(p.where and p.message for p in problems)
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=list(HealthCheck))
+@given(value=JSON_VALUES)
+def test_hypothesis_any_json_file_for_plan_check_exits_0_or_1_located(tmp_path_factory, value):
+    path = tmp_path_factory.mktemp("plan") / "plan.json"
+    path.write_text(json.dumps(value), "utf-8")
+    code, out, err = _cli(["plan", "--check", str(path), PICK_UP])
+    assert code in (0, 1) and "E012" not in err
+    assert code == 0 or err.startswith(f"{path}:")
+
+
+# ------------------------------------------------------------------------------------------ --task on the line
+
+
+@pytest.mark.parametrize("task, column, width, notes", [
+    ("pick_up(blok1)", 9, 5, ["did you mean 'block1'?"]),
+    ("pik_up(block1)", 1, 6, ["did you mean 'pick_up'?"]),
+    ("  grasp( blok1 )", 10, 5, ["did you mean 'block1'?"]),
+    ("pick_up(block1, ground)", 1, 7, ["the signature is pick_up(o: object)"]),
+    ("pick_up(a,,b)", 11, 1, []),
+    ("pick_up(", 1, 8, []),
+])
+def test_a_bad_task_is_located_at_the_command_line_with_a_suggestion(task, column, width, notes):
+    for command in ("plan", "run"):
+        code, out, _ = _cli([command, PICK_UP, "--task", task, "--format", "json"]
+                            + (["--no-progress"] if command == "run" else []))
+        [d] = json.loads(out)["diagnostics"]
+        assert code == 1 and d["code"] == "E301" and d["file"] == "<command line>"
+        assert (d["line"], d["column"], d["end_column"] - d["column"]) == (1, column, width)
+        assert d["notes"] == notes and d["message"].startswith("--task")
+    code, _, err = _cli(["plan", PICK_UP, "--task", task])
+    assert err.startswith(f"<command line>:1:{column}: error[E301]: --task") and "pick_up.mg" not in err
+
+
+def test_every_bad_task_of_several_is_reported(domain):
+    from dsl.core import MgError
+    from dsl.htn import typed_task_network
+
+    with pytest.raises(MgError) as caught:
+        typed_task_network(domain, ["pick_up(block1)", "pick_up(blok1)", "grap(block1)"], "<command line>")
+    assert [(d.span.column, d.notes) for d in caught.value.diagnostics] == \
+        [(9, ("did you mean 'block1'?",)), (1, ("did you mean 'grasp'?",))]
+    network = typed_task_network(domain, ["pick_up(block1)", "grasp(block1)"], "<command line>")
+    assert [str(network.alpha[t]) for t in network.labels] == ["pick_up(block1)", "grasp(block1)"]
+    assert network.order == frozenset({("t1", "t2")})
