@@ -148,3 +148,42 @@ def test_every_bad_task_of_several_is_reported(domain):
     network = typed_task_network(domain, ["pick_up(block1)", "grasp(block1)"], "<command line>")
     assert [str(network.alpha[t]) for t in network.labels] == ["pick_up(block1)", "grasp(block1)"]
     assert network.order == frozenset({("t1", "t2")})
+
+
+# ------------------------------------------------------------------------------- regular expressions from Python
+
+REGEX_SHAPES = {"groups": lambda n: "(" * n + "a" + ")" * n, "stars": lambda n: "a" + "*" * n,
+                "starred groups": lambda n: "(" * n + "a" + ")*" * n, "unions": lambda n: "(b | " * n + "a" + ")" * n,
+                "unions in sequences": lambda n: "((b | " * n + "a" + ") c)" * n,
+                "unclosed": lambda n: "(" * n + "a"}
+
+
+@pytest.mark.parametrize("shape", sorted(REGEX_SHAPES))
+@pytest.mark.parametrize("depth", [300, 5000])
+def test_parse_regex_nested_past_the_cap_is_E005_not_a_recursion_error(shape, depth):
+    from dsl.automata import parse_regex
+    from dsl.core import MAX_NESTING_DEPTH, MgError
+
+    with pytest.raises(MgError) as caught:
+        parse_regex(REGEX_SHAPES[shape](depth), "spec.txt", 3, 5)
+    [d] = caught.value.diagnostics
+    assert d.code == "E005" and f"{MAX_NESTING_DEPTH} levels" in d.message
+    assert d.span.file == "spec.txt" and d.span.line == 3 and d.span.column > 5
+
+
+@pytest.mark.parametrize("shape", sorted(set(REGEX_SHAPES) - {"unclosed"}))
+def test_parse_regex_accepts_whatever_the_front_end_accepts(shape):
+    """The same cap: a regex nested as deep as a `.mg` file may hold it parses from Python too."""
+    from dsl.automata import format_regex, parse_regex, thompson
+    from dsl.core import MgError
+
+    make, accepted = REGEX_SHAPES[shape], 0
+    for depth in (1, 5, 12, 24, 48, 60, 97, 98):
+        try:
+            dsl.loads(f"domain d\nautomaton a regex {make(depth)}\n")
+        except MgError:
+            break
+        accepted = depth
+        regex = parse_regex(make(depth))
+        assert parse_regex(format_regex(regex)) == regex and thompson(regex).n_states
+    assert accepted >= 12

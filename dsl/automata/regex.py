@@ -15,7 +15,7 @@ import re
 from dataclasses import dataclass
 from typing import Union as _U
 
-from dsl.core import MgError, Span, error
+from dsl.core import MAX_NESTING_DEPTH, MgError, Span, error
 
 
 @dataclass(frozen=True)
@@ -178,28 +178,35 @@ def _unquote(text: str) -> str:
 def parse_regex(text: str, path: str = "<regex>", line: int = 1, column: int = 1) -> Regex:
     """Parse `text` into a normal-form `Regex`; errors are `MgError` located at ``path:line:column``.
 
-    `line` and `column` say where `text` starts in its file, so that diagnostics point into the `.mg`.
+    `line` and `column` say where `text` starts in its file, so that diagnostics point into the `.mg`. A regex
+    nested deeper than `dsl.core.MAX_NESTING_DEPTH` (groups, repeated postfix operators, unions inside
+    concatenations) is E005, as in a `.mg` file: the printer and the constructions recurse on its tree.
 
     >>> format_regex(parse_regex('("1.0-0→0.0-0" | b)* b'))
     '("1.0-0→0.0-0" | b)* b'
     """
     tokens = _tokenize(text, path, line, column)
     pos = 0
+    groups = 0      # parentheses open at `pos`: the parser's own recursion
 
-    def fail(message: str) -> MgError:
+    def fail(message: str, code: str = "E502") -> MgError:
         _, value, ln, col = tokens[pos]
-        return MgError(error("E502", f"regular expression: {message}",
+        return MgError(error(code, f"regular expression: {message}",
                              Span(path, ln, col, ln, col + max(1, len(value)))))
 
-    def parse_union() -> Regex:
+    def too_deep() -> MgError:
+        return fail(f"nested deeper than {MAX_NESTING_DEPTH} levels", "E005")
+
+    # Each parse function returns the node and the height of the syntax tree it read (a group is a level).
+    def parse_union() -> tuple[Regex, int]:
         nonlocal pos
         items = [parse_concat()]
         while tokens[pos][1] == "|" and tokens[pos][0] == "op":
             pos += 1
             items.append(parse_concat())
-        return union(*items)
+        return union(*(n for n, _ in items)), max(h for _, h in items) + (len(items) > 1)
 
-    def parse_concat() -> Regex:
+    def parse_concat() -> tuple[Regex, int]:
         items = []
         while True:
             kind, value, _, _ = tokens[pos]
@@ -210,34 +217,44 @@ def parse_regex(text: str, path: str = "<regex>", line: int = 1, column: int = 1
         if not items:
             found = "the end" if tokens[pos][0] == "end" else repr(tokens[pos][1])
             raise fail(f"expected a symbol, 'eps' or '(' but found {found}")
-        return concat(*items)
+        return concat(*(n for n, _ in items)), max(h for _, h in items) + (len(items) > 1)
 
-    def parse_postfix() -> Regex:
+    def parse_postfix() -> tuple[Regex, int]:
         nonlocal pos
-        node = parse_atom()
+        node, height = parse_atom()
         while tokens[pos][0] == "op" and tokens[pos][1] in "*+?":
-            node = {"*": Star, "+": Plus, "?": Optional}[tokens[pos][1]](node)
+            if height >= MAX_NESTING_DEPTH:
+                raise too_deep()
+            node, height = {"*": Star, "+": Plus, "?": Optional}[tokens[pos][1]](node), height + 1
             pos += 1
-        return node
+        return node, height
 
-    def parse_atom() -> Regex:
-        nonlocal pos
+    def parse_atom() -> tuple[Regex, int]:
+        nonlocal pos, groups
         kind, value, _, _ = tokens[pos]
         if kind == "op":  # "("
+            if groups >= MAX_NESTING_DEPTH:
+                raise too_deep()
             pos += 1
-            inner = parse_union()
+            groups += 1
+            inner, height = parse_union()
             if tokens[pos][1] != ")" or tokens[pos][0] != "op":
                 raise fail("expected ')'")
             pos += 1
-            return inner
+            groups -= 1
+            if height >= MAX_NESTING_DEPTH:
+                raise too_deep()
+            return inner, height + 1
         pos += 1
         if kind == "empty":
-            return Empty()
+            return Empty(), 1
         if kind == "ident":
-            return Eps() if value == "eps" else Sym(value)
-        return Sym(_unquote(value))
+            return (Eps() if value == "eps" else Sym(value)), 1
+        return Sym(_unquote(value)), 1
 
-    result = parse_union()
+    result, height = parse_union()
     if tokens[pos][0] != "end":
         raise fail(f"unexpected {tokens[pos][1]!r}")
+    if height > MAX_NESTING_DEPTH:
+        raise too_deep()
     return result

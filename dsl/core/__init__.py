@@ -48,6 +48,7 @@ Public names:
 - `LexEntry`: a lexicon entry: phrase, category and λ-term
 - `LimitExceeded`: An exponential algorithm passed its documented limit (states, chart items, search nodes, steps)
 - `MAX_DIAGNOSTICS`: At most this many diagnostics are reported for one file
+- `MAX_NESTING_DEPTH`: the deepest nesting accepted in one declaration, λ-term or regular expression (E005)
 - `Method`: A method (Definition 4)
 - `MgError`: Raised by library entry points when input is bad
 - `Name`: a name in an expression (a sensor or a variable)
@@ -88,7 +89,7 @@ Public names:
 from __future__ import annotations
 
 from .category import Atomic, Category, Functor, SetFunctor
-from .codes import CODES, MAX_DIAGNOSTICS
+from .codes import CODES, MAX_DIAGNOSTICS, MAX_NESTING_DEPTH
 from .drawing import automaton_drawing, automaton_layout
 from .diagnostics import Diagnostic, error, LimitExceeded, MgError, Severity, Span, warning
 from .files import atomic_open, atomic_write, ensure_folder, os_error_text, output_error, output_target
@@ -109,7 +110,7 @@ __all__ = [
     "automaton_drawing", "automaton_layout", "AutomatonDecl", "beta_normal", "BETA_STEP_LIMIT", "BinOp", "Call",
     "Category", "Claim", "Condition", "Const", "Constraint", "cyclic_gc_paused", "Diagnostic", "did_you_mean",
     "Domain", "ensure_folder", "error", "Expr", "ForallEffect", "format_term", "fresh_name", "Functor",
-    "GrammarDecl", "Guard", "Lam", "LexEntry", "LimitExceeded", "MAX_DIAGNOSTICS", "Method", "MgError", "Name",
+    "GrammarDecl", "Guard", "Lam", "LexEntry", "LimitExceeded", "MAX_DIAGNOSTICS", "MAX_NESTING_DEPTH", "Method", "MgError", "Name",
     "names", "nearest", "NonterminalRef", "normalize_lf", "Num", "ObjectDecl", "Operator", "os_error_text",
     "output_error", "output_target", "Param", "PredicateDecl", "Production", "Quantified", "RecEntry", "Recognition",
     "SemanticAction", "SetFunctor", "Severity", "size_exceeds", "Span", "Subtask", "suggestions", "Symbol",

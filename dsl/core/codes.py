@@ -38,6 +38,13 @@ CODES: dict[str, str] = {
     "W201": "unknown claim property (passed on to the verifier unchanged)",
 }
 
+MAX_NESTING_DEPTH = 100
+"""Deepest nesting (parse-tree levels inside one declaration, or λ-binders/applications inside one term)
+accepted. Every later stage (β-reduction, category unification, expression evaluation, the regex printer and
+Thompson's construction) walks these trees recursively; the limit keeps them far from Python's recursion
+limit. Exceeding it is error E005, in a `.mg` file (`dsl.frontend`) and in a regular expression given from
+Python (`dsl.automata.parse_regex`) alike."""
+
 MAX_DIAGNOSTICS = 200
 """At most this many diagnostics are reported for one file; a garbage file of many megabytes would otherwise
 produce millions of lines. The rest of the file is skipped (E008)."""

@@ -8,15 +8,11 @@ from typing import Any, NamedTuple
 
 from lark import Token, Tree
 
+from dsl.core import MAX_NESTING_DEPTH
 from dsl.core import (Assign, BinOp, Call, Expr, Guard, Name,
                       NonterminalRef, Num, Production, SemanticAction, Span, Terminal, UnOp)
 from dsl.frontend import ast
 from dsl.frontend.lexer import LineIndex
-
-MAX_NESTING_DEPTH = 100
-"""Deepest nesting (parse-tree levels inside one declaration, or λ-binders/applications inside one term)
-accepted. Every later stage (β-reduction, category unification, expression evaluation) walks these trees
-recursively; the limit keeps them far from Python's recursion limit. Exceeding it is error E005."""
 
 _ESCAPE = re.compile(r"\\(.)")
 _ESCAPES = {"n": "\n", "t": "\t"}
