@@ -1,7 +1,7 @@
 """Progress bars on stderr for every long step (`mgc demo`, `mgc run`, `mgc learn --rgbd`): a bar for steps with a count, a clock for steps without one.
 
-Bars are drawn only on a terminal (``stream.isatty()``) and never with ``--format json``; otherwise every
-call is a no-op, so logs and pipes stay clean. A step without a count of its own (a simulation that reports
+Bars are drawn only on a terminal (``stream.isatty()``) and never with ``--format json`` (`command_progress`
+decides it for every command); otherwise every call is a no-op, so logs and pipes stay clean. A step without a count of its own (a simulation that reports
 nothing until it returns) shows its elapsed seconds, redrawn by a daemon thread while the step runs.
 """
 from __future__ import annotations
@@ -17,6 +17,12 @@ BAR_WIDTH = 24
 
 CLOCK_PERIOD = 0.25
 """Seconds between redraws of a step without a count."""
+
+
+def command_progress(fmt: str | None = "text", no_progress: bool = False, stream: TextIO | None = None) -> "Progress":
+    """The progress of one command's long work: drawn only when `stream` (stderr) is a terminal, and never with
+    ``--format json`` (a program reads the output) or ``--no-progress``."""
+    return Progress(stream, enabled=False if no_progress or fmt == "json" else None)
 
 
 class Progress:

@@ -187,3 +187,63 @@ def test_parse_regex_accepts_whatever_the_front_end_accepts(shape):
         regex = parse_regex(make(depth))
         assert parse_regex(format_regex(regex)) == regex and thompson(regex).n_states
     assert accepted >= 12
+
+
+# ------------------------------------------------------------------------------------------------ progress
+
+
+class _Terminal(io.StringIO):
+    """A stderr that says it is a terminal."""
+
+    def isatty(self) -> bool:
+        return True
+
+
+def _with_stderr(argv: list[str], stderr: io.StringIO) -> tuple[int, str]:
+    out = io.StringIO()
+    with redirect_stdout(out), redirect_stderr(stderr):
+        code = main(argv)
+    assert "Traceback" not in stderr.getvalue()
+    return code, out.getvalue()
+
+
+SHORT = ["--start-frames", "1", "--approach-frames", "2", "--carry-frames", "2", "--retract-frames", "1",
+         "--idle-frames", "1"]
+
+
+@pytest.fixture(scope="module")
+def short_recording(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("progress")
+    (folder / "seq.txt").write_text('"1.0-0→0.0-0"\n', "utf-8")
+    code, _, err = _cli(["vision", "synth", str(folder / "seq.txt"), "-o", str(folder / "r.npz"), *SHORT])
+    assert code == 0, err
+    return folder
+
+
+@pytest.mark.parametrize("command", ["synth", "vision", "learn"])
+def test_progress_is_drawn_on_a_terminal_and_never_on_a_pipe_or_with_json(short_recording, command):
+    folder = short_recording
+    argv = {"synth": ["vision", "synth", str(folder / "seq.txt"), "-o", str(folder / "again.npz"), *SHORT],
+            "vision": ["vision", str(folder / "r.npz")],
+            "learn": ["learn", "--jobs", "1", "--rgbd", str(folder / "r.npz"), str(folder / "r.npz"), "-o",
+                      str(folder / "learned.mg")]}[command]     # a bar per recording: two show 1/2 first
+    terminal = _Terminal()
+    code, _ = _with_stderr(argv, terminal)
+    assert code == 0 and "\r\x1b[K" in terminal.getvalue() and "/" in terminal.getvalue()   # a bar: done/total
+    others = [(["--format", "json"], _Terminal())]
+    if command == "vision":     # the same `command_progress` decides for every command
+        others += [([], io.StringIO()), (["--no-progress"], _Terminal())]
+    for extra, stream in others:
+        code, out = _with_stderr(argv + extra, stream)
+        assert code == 0 and "\x1b[K" not in stream.getvalue() and "\r" not in stream.getvalue()
+        if extra == ["--format", "json"]:
+            json.loads(out)
+
+
+@pytest.mark.parametrize("command", [["run", str(grammars.path("put_on_table.mg")), "--task", "put_on(block1, table1)"],
+                                     ["simulate", str(grammars.path("assembly.mg"))]])
+def test_run_and_simulate_draw_nothing_with_json_on_a_terminal(command):
+    terminal = _Terminal()
+    code, out = _with_stderr(command + ["--format", "json"], terminal)
+    assert code == 0 and "\x1b[K" not in terminal.getvalue()
+    json.loads(out)

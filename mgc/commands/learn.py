@@ -103,9 +103,9 @@ def _sample(args, warnings: list) -> Sample:
     if args.rgbd:
         from mgc import shipped
         from mgc.batch import symbols_batch
-        from mgc.progress import Progress
+        from mgc.progress import command_progress
 
-        bar = Progress(sys.stderr, enabled=False if args.no_progress else None).bar("recordings")
+        bar = command_progress(args.format, args.no_progress, sys.stderr).bar("recordings")
 
         def progress(done: int, total: int, line: dict | None) -> None:
             bar(done, total, Path(line["recording"]).name if line else "")

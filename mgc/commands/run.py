@@ -10,7 +10,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from mgc.progress import Progress
+from mgc.progress import command_progress
 from mgc.output import emit_json
 from mgc.run import RunResult, run_pipeline
 
@@ -38,8 +38,7 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    enabled = False if args.no_progress else None  # None: drawn only when stderr is a terminal
-    progress = Progress(sys.stderr, enabled=enabled).bar("executing")
+    progress = command_progress(args.format, args.no_progress, sys.stderr).bar("executing")
     result = run_pipeline(args.file, args.text, args.task, scene_path=args.scene, out=args.out,
                           fail_at=args.fail_at, reading=args.reading, progress=progress,
                           package_dirs=args.package_dir)

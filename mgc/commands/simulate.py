@@ -41,9 +41,9 @@ def run(args: argparse.Namespace) -> int:
     if not args.rate > 0:
         print("mgc simulate: --rate must be positive", file=sys.stderr)
         return 2
-    from mgc.progress import Progress
+    from mgc.progress import command_progress
 
-    progress = Progress(enabled=False if args.format == "json" or args.no_progress else None)
+    progress = command_progress(args.format, args.no_progress)
     with progress.clock(f"reenacting {Path(args.file).name} at {args.rate:g} Hz"):
         result = simulate(args.file, args.string, automaton=args.automaton, grammar=args.grammar,
                           supervisor=args.supervisor, settings=SimulateSettings(rate=args.rate), out=args.out)

@@ -170,13 +170,13 @@ def _analyse(path: str, opts) -> int:
 
 
 def _progress(opts, label: str):
-    """A progress update ``(done, total)`` on stderr (on a terminal, unless --no-progress), as `mgc learn`'s."""
+    """A progress update ``(done, total)`` on stderr (on a terminal, never with --format json or --no-progress),
+    as `mgc learn`'s."""
     import sys
 
-    from mgc.progress import Progress
+    from mgc.progress import command_progress
 
-    enabled = False if opts.no_progress else None
-    bar = Progress(sys.stderr, enabled=enabled).bar(label)
+    bar = command_progress(opts.format, opts.no_progress, sys.stderr).bar(label)
     return lambda done, total: bar(done, total, "frames")
 
 
