@@ -247,3 +247,59 @@ def test_run_and_simulate_draw_nothing_with_json_on_a_terminal(command):
     code, out = _with_stderr(command + ["--format", "json"], terminal)
     assert code == 0 and "\x1b[K" not in terminal.getvalue()
     json.loads(out)
+
+
+# ------------------------------------------------------------------------------------------- export-hddl --task
+
+
+def _exported_network(domain_path, problem_path):
+    from dsl.hddl import read_hddl
+
+    imported = read_hddl(str(domain_path), str(problem_path))
+    n = imported.domain.network
+    return [(n.alpha[t].name, n.alpha[t].args) for t in n.labels], n.order
+
+
+def test_export_hddl_task_is_the_problems_htn_and_reads_back(tmp_path):
+    out = tmp_path / "pick_up.hddl"
+    code, _, err = _cli(["export-hddl", PICK_UP, "--task", "pick_up(block1)", "--task", "grasp(block1)",
+                         "-o", str(out)])
+    assert code == 0 and "W964" not in err
+    problem = tmp_path / "pick_up-problem.hddl"
+    assert ":htn" in problem.read_text("utf-8")
+    assert _exported_network(out, problem) == ([("pick_up", ("block1",)), ("grasp", ("block1",))],
+                                               frozenset({("t1", "t2")}))
+    code, hddl_plan, _ = _cli(["plan", "--hddl", str(out), str(problem), "--format", "json"])
+    code2, mg_plan, _ = _cli(["plan", PICK_UP, "--task", "pick_up(block1)", "--task", "grasp(block1)",
+                              "--format", "json"])
+    assert code == code2 and [s["action"] for s in json.loads(hddl_plan).get("plan") or []] == \
+        [s["action"] for s in json.loads(mg_plan).get("plan") or []]
+
+
+def test_export_hddl_defaults_to_init_tasks_and_warns_without_a_network(tmp_path):
+    source = (grammars.path("pick_up.mg").read_text("utf-8") + "\ninit tasks pick_up(block1)\n")
+    (tmp_path / "with_init.mg").write_text(source, "utf-8")
+    code, _, err = _cli(["export-hddl", str(tmp_path / "with_init.mg"), "-o", str(tmp_path / "a.hddl")])
+    assert code == 0 and "W964" not in err
+    assert _exported_network(tmp_path / "a.hddl", tmp_path / "a-problem.hddl")[0] == [("pick_up", ("block1",))]
+    code, out, _ = _cli(["export-hddl", PICK_UP, "--format", "json"])
+    result = json.loads(out)
+    assert code == 0 and ":htn" not in result["problem"] and "W964" in [w["code"] for w in result["warnings"]]
+    code, out, _ = _cli(["export-hddl", PICK_UP, "--task", "pick_up(blok1)", "--format", "json"])
+    [d] = json.loads(out)["diagnostics"]
+    assert code == 1 and (d["file"], d["column"], d["notes"]) == ("<command line>", 9, ["did you mean 'block1'?"])
+
+
+def test_an_export_whose_htn_would_not_read_back_is_E960(monkeypatch, domain):
+    import dsl.hddl.export as export
+    from dsl.core import MgError
+
+    real = export._export
+
+    def wrong_label(d, strict):
+        e = real(d, strict)
+        return export.Exported(e.domain_text, e.problem_text.replace("(t1 (pick_up", "(t9 (pick_up"), e.warnings)
+    monkeypatch.setattr(export, "_export", wrong_label)
+    with pytest.raises(MgError) as caught:
+        export.export_hddl(domain, network=task_network(domain, [parse_task("pick_up(block1)")]))
+    assert [d.code for d in caught.value.diagnostics] == ["E960"]

@@ -8,7 +8,8 @@ Public entry points:
 ``import_hddl(domain_text, problem_text, domain_file, problem_file) -> Imported`` — the same from text.
 ``write_mg(domain) -> str`` — `.mg` source; ``hddl_to_mg(domain_path, problem_path)`` reads, writes and checks
     it with the `.mg` front end (``mgc import-hddl``).
-``export_hddl(domain, strict=False) -> Exported`` — HDDL domain and problem text (``mgc export-hddl``).
+``export_hddl(domain, strict=False, network=None) -> Exported`` — HDDL domain and problem text, the problem's
+    ``:htn`` being `network` or the domain's ``init tasks``, read back before it is returned (``mgc export-hddl``).
 ``format_ipc(plan, hddl, hidden) -> str`` / ``parse_ipc(text, file) -> IpcPlan`` /
     ``to_document(ipc, domain, network, rename, hidden) -> dict`` — the IPC plan format and back to a plan
     document `dsl.htn.checker.check_plan` checks.

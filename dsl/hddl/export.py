@@ -18,9 +18,9 @@ apart, are error E959.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
-from dsl.core import Atom, Constraint, Domain, Operator
+from dsl.core import Atom, Constraint, Domain, Operator, TaskNetwork
 from dsl.core import Diagnostic, MgError, Span, error, warning
 
 ROOT = "object"
@@ -151,8 +151,61 @@ def _goal_task(domain: Domain) -> tuple[str, Operator] | None:
     return goal, op
 
 
-def export_hddl(domain: Domain, strict: bool = False) -> Exported:
-    """HDDL domain and problem text for `domain`; see the module docstring."""
+def export_hddl(domain: Domain, strict: bool = False, network: TaskNetwork | None = None) -> Exported:
+    """HDDL domain and problem text for `domain`; see the module docstring. The problem's ``:htn`` is `network`
+    (``mgc export-hddl --task``) or else the domain's initial network (``init tasks``); without either it has
+    none, with warning W964. The texts are read back with `dsl.hddl.import_hddl` before they are returned: a
+    problem whose ``:htn`` does not read back as the network written is error E960 (a bug of the exporter)."""
+    if network is not None:
+        domain = replace(domain, network=network, top_task=None)    # a lifted `init tasks` is then one more task
+    exported = _export(domain, strict)
+    if domain.network is None:
+        exported = replace(exported, warnings=(*exported.warnings, warning(
+            "W964", "the problem has no :htn, so HTN planners have nothing to do: give the file `init tasks …` "
+                    "or export with --task", Span.unknown(domain.source))))
+    _read_back(domain, exported)
+    return exported
+
+
+def _written_network(domain: Domain, goal: str | None) -> tuple[frozenset, frozenset] | None:
+    """The initial network as the problem's ``:htn`` lists it: (label, task, args) triples and orderings, the
+    goal task left out (it is the ``:goal``); the lifted network's method subtasks when there is one."""
+    top = next((m for m in domain.methods if m.task == domain.top_task), None) if domain.top_task else None
+    if top is not None:
+        tasks = {(s.label, s.task, tuple(s.args)) for s in top.subtasks if s.label != goal}
+        order = {p for p in top.order if goal not in p}
+    elif domain.network is not None:
+        n = domain.network
+        tasks = {(l, n.alpha[l].name, tuple(n.alpha[l].args)) for l in n.labels if l != goal}
+        order = {p for p in n.order if goal not in p}
+    else:
+        return None
+    return frozenset(tasks), frozenset(order)
+
+
+def _read_back(domain: Domain, exported: Exported) -> None:
+    """E960 unless the exported texts read back (`import_hddl`) with the network that was written."""
+    from dsl.hddl.reader import import_hddl
+
+    goal = _goal_task(domain)
+    try:
+        back = import_hddl(exported.domain_text, exported.problem_text, f"<export of {domain.source}>",
+                           f"<export of {domain.source}: problem>")
+    except MgError as exc:
+        first = exc.diagnostics[0] if exc.diagnostics else None
+        raise MgError(error("E960", f"the exported HDDL does not read back ({first}; a bug of the exporter, "
+                                    f"please report it)", Span.unknown(domain.source))) from None
+    back_goal = _goal_task(back.domain)
+    written, read = _written_network(domain, goal and goal[0]), _written_network(back.domain, back_goal and back_goal[0])
+    if written is not None and read is not None:
+        rename = back.mg
+        written = (frozenset((l, rename(t), tuple(rename(a) for a in args)) for l, t, args in written[0]), written[1])
+    if written != read or (goal is None) != (back_goal is None):
+        raise MgError(error("E960", "the exported problem's :htn does not read back as the network written (a bug "
+                                    "of the exporter, please report it)", Span.unknown(domain.source)))
+
+
+def _export(domain: Domain, strict: bool) -> Exported:
     _check_case(domain)
     goal = _goal_task(domain)
     warnings = _left_out(domain, strict)
