@@ -6,12 +6,13 @@
   agree.
 - **Careless files** (`N_FILES`): several edits at once, through `mgc check`, `mgc fmt --check` and
   `mgc compile` in-process: exit 0 or 1, no traceback, every error `file:line:col`.
-- **Other inputs** the issue names: plans for `mgc plan --check`, HDDL for `mgc import-hddl`, URDFs for
-  `kinematics.load_urdf`, recordings for `mgc vision`: no traceback, exit 0 or 1 (or `MgError`).
+- **Other inputs** the issue names: plans for `mgc plan --check` (JSON and the IPC format, some not UTF-8),
+  ``--task`` terms, HDDL for `mgc import-hddl`, URDFs for `kinematics.load_urdf`, recordings for `mgc vision`:
+  no traceback, no internal error (E012), exit 0 or 1 (or `MgError`), every error located.
 
 The mutations are plain `random.Random(SEED)` draws (not hypothesis: the same few thousand inputs every run).
 Every case the issue lists is a regression test here or in tests/test_cli_trust.py, tests/test_files.py,
-tests/test_lsp_trust.py and tests/test_verify_ok.py.
+tests/test_lsp_trust.py, tests/test_verify_ok.py and tests/test_trust_inputs.py.
 """
 from __future__ import annotations
 
@@ -167,6 +168,40 @@ def test_mutated_plans_for_plan_check(tmp_path):
         plan.write_bytes(data)
         code, _, err = _cli(["plan", "--check", str(plan), str(grammars.path("pick_up.mg"))])
         assert code in (0, 1) and "E012" not in err and (code == 0 or err.startswith(f"{plan}:")), err[:500]
+
+
+IPC_PLAN = ("==>\n0 GO_TO block1\n1 SEARCH block1\n2 MOVE_HAND_TO block1\n3 CLOSE_FINGERS block1\n"
+            "4 MOVE_HAND_UP block1\nroot 5\n5 pick_up block1 -> m_pickup 0 1 6 4\n6 grasp block1 -> m_grasp 2 3\n<==\n")
+
+
+def test_mutated_ipc_plans_for_plan_check(tmp_path):
+    rng = random.Random(SEED + 6)
+    plan = tmp_path / "plan.ipc"
+    pieces = ["->", " ", "\n", "root", "0", "-1", "9" * 30, "==>", "<==", "pick_up", "m_grasp", "\t", "\r", "é"]
+    for n in range(N_OTHER):
+        text = IPC_PLAN
+        for _ in range(rng.randint(1, 4)):
+            i = rng.randrange(len(text) + 1)
+            text = text[:i] + rng.choice(pieces) + text[i:] if rng.random() < 0.6 else text[:i] + text[i + 3:]
+        data = text.encode("utf-8") if n % 8 else text.encode("utf-8").replace(b"block1", b"bl\xf6ck1", 1)
+        plan.write_bytes(data)
+        code, _, err = _cli(["plan", "--check", str(plan), str(grammars.path("pick_up.mg"))])
+        assert code in (0, 1) and "E012" not in err and (code == 0 or err.startswith(f"{plan}:")), (text, err[:500])
+
+
+def test_careless_task_terms_are_located_on_the_command_line():
+    from dsl.htn import typed_task_network
+
+    rng = random.Random(SEED + 7)
+    domain = dsl.load(grammars.path("pick_up.mg"))
+    for _ in range(N_OTHER * 4):
+        text = mutate(rng, rng.choice(["pick_up(block1)", "grasp(block1)", "GO_TO(ground)"]), rng.randint(1, 3))
+        try:
+            typed_task_network(domain, [text], "<command line>")
+        except MgError as exc:
+            for d in exc.diagnostics:
+                assert d.code == "E301" and d.span.file == "<command line>" and d.span.line == 1
+                assert 1 <= d.span.column <= len(text) + 1 and d.span.end_column > d.span.column, (text, d)
 
 
 def test_mutated_hddl_for_import(tmp_path):
