@@ -1,7 +1,7 @@
 """Issue 21's remaining cases, each through the CLI and the library: a plan file of any JSON shape or encoding
 for ``mgc plan --check``, a misspelled ``--task`` located at the command line with a did-you-mean, regular
-expressions nested past the front end's cap from Python, ``mgc export-hddl --task``, and progress drawn only on
-a terminal and never with ``--format json``."""
+expressions nested past the front end's cap from Python, ``mgc export-hddl --task``, progress drawn only on
+a terminal and never with ``--format json``, and a language-server message that is not JSON logged in one line."""
 from __future__ import annotations
 
 import io
@@ -303,3 +303,20 @@ def test_an_export_whose_htn_would_not_read_back_is_E960(monkeypatch, domain):
     with pytest.raises(MgError) as caught:
         export.export_hddl(domain, network=task_network(domain, [parse_task("pick_up(block1)")]))
     assert [d.code for d in caught.value.diagnostics] == ["E960"]
+
+
+# ------------------------------------------------------------------------------------------------ mgc lsp
+
+
+def test_a_message_the_language_server_cannot_read_is_one_log_line_not_a_traceback():
+    import os
+    import subprocess
+    import sys
+
+    body = b'{"a":'
+    done = subprocess.run([sys.executable, "-m", "mgc", "lsp"], input=b"Content-Length: %d\r\n\r\n%s" % (len(body), body),
+                          capture_output=True, timeout=120,
+                          env={k: v for k, v in os.environ.items() if k != "MGC_TRACEBACK"})
+    err = done.stderr.decode("utf-8", "replace")
+    assert "Traceback" not in err and "mgc lsp: Unable to handle message (JSONDecodeError" in err
+    assert b"window/showMessage" in done.stdout       # the client is told

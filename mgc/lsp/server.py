@@ -15,7 +15,10 @@ offers UTF-8 or UTF-32).
 from __future__ import annotations
 
 import asyncio
+import logging
+import os
 import re
+import sys
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
@@ -417,6 +420,33 @@ def make_server() -> MgServer:
     return server
 
 
+class _OneLineFormatter(logging.Formatter):
+    """A log record in one line, ``mgc lsp: message (ExceptionType: text)``: no traceback (unless
+    ``MGC_TRACEBACK`` is set), as everywhere else in mgc."""
+
+    def format(self, record: logging.LogRecord) -> str:
+        text = f"mgc lsp: {record.getMessage()}"
+        if record.exc_info and record.exc_info[1] is not None:
+            if os.environ.get("MGC_TRACEBACK"):
+                return text + "\n" + self.formatException(record.exc_info)
+            exc = record.exc_info[1]
+            text += f" ({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''})"
+        return text
+
+
+def _log_to_stderr() -> None:
+    """pygls logs a message it cannot handle (a body that is not JSON) with its traceback through Python's
+    last-resort handler; the client is told in a window message already, so stderr (the editor's log) gets
+    one line per problem."""
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(_OneLineFormatter())
+    handler.setLevel(logging.WARNING)
+    log = logging.getLogger("pygls")
+    log.addHandler(handler)
+    log.propagate = False
+
+
 def serve() -> None:
     """Run the language server over stdio until the client exits it."""
+    _log_to_stderr()
     make_server().start_io()
