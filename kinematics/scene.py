@@ -30,6 +30,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from dsl.core import MgError, Span, error
+from dsl.frontend import decode_source
 
 from kinematics.model import Geometry, frozen_array
 
@@ -99,14 +100,20 @@ def load_scene(path: str | os.PathLike) -> Scene:
     path = Path(path)
     file = str(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        data = path.read_bytes()
     except OSError as exc:
         raise MgError(error("E410", f"cannot read scene: {exc.strerror or exc}", Span.unknown(file))) from None
+    text, problems = decode_source(data, file)         # E006 at the first byte that is not UTF-8
+    if text is None:
+        raise MgError(problems)
     try:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
-        raise MgError(error("E411", f"scene is not valid JSON: {exc.msg}",
-                            Span(file, exc.lineno, exc.colno, exc.lineno, exc.colno + 1))) from None
+        # not JSON at all (some other file named as the scene): the whole file, none of its lines shown
+        span = Span.unknown(file) if exc.pos == 0 else Span(file, exc.lineno, exc.colno, exc.lineno, exc.colno + 1)
+        raise MgError(error("E411", f"scene is not valid JSON: {exc.msg}", span)) from None
+    except RecursionError:
+        raise MgError(error("E411", "scene is JSON nested too deep", Span.unknown(file))) from None
 
     def fail_at(needle: str):
         line = _line_of(text, needle)

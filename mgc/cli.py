@@ -14,7 +14,7 @@ import sys
 import traceback
 from importlib.metadata import PackageNotFoundError, version
 
-from dsl.core import Diagnostic, LimitExceeded, MgError, Span, did_you_mean, error, os_error_text
+from dsl.core import Diagnostic, MgError, Span, did_you_mean, error, os_error_text
 
 from mgc import commands
 from mgc.output import print_diagnostics
@@ -139,10 +139,9 @@ def _format(args: argparse.Namespace) -> str:
 
 
 def _located(exc: MgError) -> list[Diagnostic]:
-    """The diagnostics of `exc`; a limit that no input place explains (``<unknown>``) is located at the
-    command line, whose option raises it."""
-    if not isinstance(exc, LimitExceeded):
-        return exc.diagnostics
+    """The diagnostics of `exc`; one that no input file explains (``<unknown>``: a limit, an option out of its
+    range checked by the library, such as ``--start-frames -5`` or a beam of 0) is located at the command line,
+    the only other input a command has."""
     return [replace(d, span=Span.unknown("<command line>")) if d.span.file == "<unknown>" else d
             for d in exc.diagnostics]
 

@@ -320,3 +320,55 @@ def test_a_message_the_language_server_cannot_read_is_one_log_line_not_a_traceba
     err = done.stderr.decode("utf-8", "replace")
     assert "Traceback" not in err and "mgc lsp: Unable to handle message (JSONDecodeError" in err
     assert b"window/showMessage" in done.stdout       # the client is told
+
+
+# ------------------------------------------------------------------------------- more of the attack list's files
+
+
+def test_teleop_repl_lines_that_are_not_utf8_are_reported_words(monkeypatch):
+    import sys
+
+    stdin = io.TextIOWrapper(io.BytesIO(b"pick up the bl\xf6ck\n"), encoding="utf-8", errors="surrogateescape")
+    monkeypatch.setattr(sys, "stdin", stdin)
+    code, out, err = _cli(["teleop", PICK_UP, "--repl", "--format", "json"])
+    events = [json.loads(line) for line in out.splitlines()]
+    assert code == 0 and "E012" not in out + err
+    assert any(e.get("code") == "E601" for e in events if e.get("event") == "error")
+
+
+@pytest.mark.parametrize("data, expect", [
+    (b"\xff\n", "s.jsonl:1:1: error[E006]"),
+    (b"root:x:0:0:root:/root:/bin/bash\n", "s.jsonl:1:1: error[E978]: not a session log"),
+    (b'{"event": "command", "text": "x", "time": 0}\n{"event"\n', "s.jsonl:2:1: error[E978]: not a JSON line"),
+    (b'{"event": "command"}\n', "s.jsonl:1:1: error[E978]: a command event needs"),
+])
+def test_teleop_replay_of_a_bad_log_is_located_at_its_line(tmp_path, monkeypatch, data, expect):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "s.jsonl").write_bytes(data)
+    code, _, err = _cli(["teleop", PICK_UP, "--replay", "s.jsonl"])
+    assert code == 1 and err.startswith(expect) and "root:x" not in err and "codec" not in err
+
+
+@pytest.mark.parametrize("data, expect", [
+    (b"\xff{}", "scene.json:1:1: error[E006]"),
+    (b"root:x:0:0:root:/root:/bin/bash\n", "scene.json:1:1: error[E411]"),
+    (b"[" * 100_000, "scene.json:1:1: error[E411]: scene is JSON nested too deep"),
+])
+def test_a_scene_that_is_not_json_text_is_a_whole_file_error(tmp_path, monkeypatch, data, expect):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "scene.json").write_bytes(data)
+    for argv in (["run", str(grammars.path("put_on_table.mg")), "--task", "put_on(block1, table1)", "--no-progress"],
+                 ["teleop", str(grammars.path("put_on_table.mg")), "--repl"]):
+        code, _, err = _cli([*argv, "--scene", "scene.json"])
+        assert code == 1 and err.startswith(expect) and "root:x" not in err, err
+
+
+def test_vision_synth_sequence_not_utf8_and_options_out_of_range_are_located(tmp_path):
+    (tmp_path / "seq.txt").write_bytes(b'"1.0-0\xe2\x86\x920.0-0" \xff\n')
+    code, _, err = _cli(["vision", "synth", str(tmp_path / "seq.txt"), "-o", str(tmp_path / "r.npz")])
+    assert code == 1 and err.startswith(f"{tmp_path / 'seq.txt'}:1:15: error[E006]")
+    (tmp_path / "seq.txt").write_text('"1.0-0→0.0-0"\n', "utf-8")
+    code, _, err = _cli(["vision", "synth", str(tmp_path / "seq.txt"), "-o", str(tmp_path / "r.npz"),
+                         "--start-frames", "-5"])
+    assert code == 1 and err.startswith("<command line>:1:1: error[E814]: --start-frames") and not \
+        (tmp_path / "r.npz").exists()

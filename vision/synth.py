@@ -36,12 +36,17 @@ class SynthSummary:
 def read_sequence(path: str | os.PathLike) -> tuple[Connection, ...]:
     """The demonstration in a SEQUENCE.txt file (symbols in the Fig. 8 format, one line)."""
     from dsl.core import MgError, Span, error
+    from dsl.frontend import decode_source
 
     try:
-        text = open(path, encoding="utf-8").read()
+        with open(path, "rb") as fh:
+            data = fh.read()
     except OSError as exc:
         raise MgError(f"cannot read sequence: {exc.strerror or exc}", Span.unknown(str(path)), code="E812") \
             from None
+    text, problems = decode_source(data, str(path))        # E006 at the first byte that is not UTF-8
+    if text is None:
+        raise MgError(problems)
     lines = [(n, line) for n, line in enumerate(text.splitlines(), 1) if line.split("#", 1)[0].strip()]
     if len(lines) > 1:
         n = lines[1][0]

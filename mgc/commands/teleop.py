@@ -12,7 +12,6 @@ import argparse
 import sys
 from contextlib import ExitStack
 
-from dsl.core import MgError, Span, error
 
 from mgc.commands._args import positive_int
 
@@ -111,12 +110,7 @@ def run(args: argparse.Namespace) -> int:
         log = stack.enter_context(open(args.log, "w", encoding="utf-8")) if args.log else None
         printer = Printer(sys.stdout, args.format, log)
         if args.replay:
-            try:
-                events = read_log(args.replay, lambda n: f"{args.replay}:{n}")
-            except OSError as exc:
-                raise MgError(error("E978", f"cannot read the log: {exc.strerror}", Span.unknown(args.replay)))
-            except ValueError as exc:
-                raise MgError(error("E978", str(exc), Span.unknown(args.replay)))
+            events = read_log(args.replay)
             session = open_session(args.file, args.scene, on_event=printer, **limits)
             stack.callback(session.close)
             replay(session, events)

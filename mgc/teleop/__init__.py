@@ -33,7 +33,7 @@ Public names:
 - `run_lines`: the REPL's loop: a script on simulated time, or lines as typed in real time
 - `Printer`: writes events as text or JSON lines, and to the log
 - `format_event`: an event as text for a person
-- `read_log`: the events of a ``--log`` file
+- `read_log`: the events of a ``--log`` file (MgError located at the line that is not an event)
 - `stdin_lines`: stdin's lines as they come
 - `serve_console`: serve the web console for a session (blocks until interrupted)
 - `EVENTS`: the kinds of event a session and its link emit

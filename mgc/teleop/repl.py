@@ -16,6 +16,9 @@ import sys
 import threading
 from typing import Callable, IO, Iterable
 
+from dsl.core import MgError, Span, error, os_error_text
+from dsl.frontend import decode_source, normalize_line_ends
+
 from mgc.teleop.bridge import Bridge, WallClock, run_script
 
 
@@ -114,26 +117,53 @@ def _wait_settled(bridge: Bridge, clock: WallClock) -> None:
         threading.Event().wait(0.02)
 
 
-def read_log(path: str, where: Callable[[int], str]) -> list[dict]:
-    """The events of a ``--log`` file; `MgError`-ready problems are raised as ValueError naming the line."""
+def read_log(path: str) -> list[dict]:
+    """The events of a ``--log`` file; MgError located at the line that is not an event (E978), at the byte
+    that is not UTF-8 (E006), or naming the file it cannot read (E978)."""
+    try:
+        with open(path, "rb") as handle:
+            data = handle.read()
+    except OSError as exc:
+        raise MgError(error("E978", f"cannot read the log: {os_error_text(exc)}", Span.unknown(path))) from None
+    text, problems = decode_source(data, path)
+    if text is None:
+        raise MgError(problems)
+
+    def fail(number: int, message: str) -> MgError:
+        return MgError(error("E978", message, Span(path, number, 1, number, 2)))
+
     events = []
-    with open(path, encoding="utf-8") as handle:
-        for number, line in enumerate(handle, start=1):
-            if not line.strip():
-                continue
-            try:
-                event = json.loads(line)
-            except ValueError as exc:
-                raise ValueError(f"{where(number)}: not a JSON line ({exc.msg})") from None
-            if not isinstance(event, dict) or "event" not in event:
-                raise ValueError(f"{where(number)}: not an event (an object with \"event\")")
-            if event["event"] == "command" and not (isinstance(event.get("text"), str)
-                                                    and isinstance(event.get("time"), (int, float))):
-                raise ValueError(f"{where(number)}: a command event needs \"text\" and \"time\"")
-            events.append(event)
+    for number, line in enumerate(normalize_line_ends(text).split("\n"), start=1):
+        if not line.strip():
+            continue
+        try:
+            event = json.loads(line)
+        except ValueError as exc:
+            if number == 1 and exc.pos == 0:     # not a log at all: the whole file (none of its lines shown)
+                raise MgError(error("E978", f"not a session log: {exc.msg}", Span.unknown(path))) from None
+            raise fail(number, f"not a JSON line ({exc.msg})") from None
+        except RecursionError:
+            raise fail(number, "a JSON line nested too deep") from None
+        if not isinstance(event, dict) or "event" not in event:
+            raise fail(number, 'not an event (an object with "event")')
+        if event["event"] == "command" and not (isinstance(event.get("text"), str)
+                                                and isinstance(event.get("time"), (int, float))):
+            raise fail(number, 'a command event needs "text" and "time"')
+        events.append(event)
     return events
 
 
 def stdin_lines() -> Iterable[str]:
-    """Lines of stdin as they come (not buffered ahead: a terminal's lines are sent when typed)."""
-    return iter(sys.stdin.readline, "")
+    """Lines of stdin as they come (not buffered ahead: a terminal's lines are sent when typed). Bytes that are
+    not UTF-8 (which stdin passes on as lone surrogates) become U+FFFD, so that the parser reports the word
+    they are in rather than the link failing to encode it."""
+    for line in iter(sys.stdin.readline, ""):
+        yield line.encode("utf-8", "surrogateescape").decode("utf-8", "replace") if _has_surrogates(line) else line
+
+
+def _has_surrogates(text: str) -> bool:
+    try:
+        text.encode("utf-8")
+        return False
+    except UnicodeEncodeError:
+        return True
