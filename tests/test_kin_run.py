@@ -103,7 +103,7 @@ def test_run_draws_a_progress_bar_on_a_terminal(monkeypatch, capsys):
 
     terminal = Terminal()
     monkeypatch.setattr(sys, "stderr", terminal)
-    assert main(["run", PICK_UP, "--task", "pick_up(block1)", "--format", "json"]) == 0
+    assert main(["run", PICK_UP, "--task", "pick_up(block1)"]) == 0     # with --format json it draws nothing
     drawn = terminal.getvalue()
     assert "executing [" in drawn and "4/5 MOVE_HAND_UP" in drawn
     capsys.readouterr()

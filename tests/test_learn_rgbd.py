@@ -63,9 +63,9 @@ def test_rgbd_on_a_dask_cluster_with_a_progress_bar(tmp_path, fig8_recordings, m
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
                                   dashboard_address=None) as cluster:
         code = main(["learn", "--rgbd", *fig8_recordings, "--cluster", cluster.scheduler_address,
-                     "-o", str(tmp_path / "fig8.mg"), "--format", "json"])
+                     "-o", str(tmp_path / "fig8.mg")])       # text: with --format json no bar is drawn
     assert code == 0
-    assert json.loads(capsys.readouterr().out)["states"] == 11
+    assert "minimum DFA: 11 states" in capsys.readouterr().out
     drawn = terminal.getvalue()  # the finished bar is erased: the command prints its own result
     assert "recordings [" in drawn and "2/3 demo1.npz" in drawn and drawn.endswith("\r\x1b[K")
 
