@@ -217,6 +217,7 @@ def short_recording(tmp_path_factory):
     (folder / "seq.txt").write_text('"1.0-0→0.0-0"\n', "utf-8")
     code, _, err = _cli(["vision", "synth", str(folder / "seq.txt"), "-o", str(folder / "r.npz"), *SHORT])
     assert code == 0, err
+    (folder / "r2.npz").write_bytes((folder / "r.npz").read_bytes())     # a second recording for learn
     return folder
 
 
@@ -225,7 +226,7 @@ def test_progress_is_drawn_on_a_terminal_and_never_on_a_pipe_or_with_json(short_
     folder = short_recording
     argv = {"synth": ["vision", "synth", str(folder / "seq.txt"), "-o", str(folder / "again.npz"), *SHORT],
             "vision": ["vision", str(folder / "r.npz")],
-            "learn": ["learn", "--jobs", "1", "--rgbd", str(folder / "r.npz"), str(folder / "r.npz"), "-o",
+            "learn": ["learn", "--jobs", "1", "--rgbd", str(folder / "r.npz"), str(folder / "r2.npz"), "-o",
                       str(folder / "learned.mg")]}[command]     # a bar per recording: two show 1/2 first
     terminal = _Terminal()
     code, _ = _with_stderr(argv, terminal)
