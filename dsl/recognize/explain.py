@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from typing import Callable, Iterator, NamedTuple, Union
 
 from dsl.core import Atomic
-from dsl.recognize.lexicon import CompiledEntry, Observation, Subst, substitute, unify
+from dsl.recognize.lexicon import CompiledEntry, Observation, Subst, freshen, substitute, unify
 
 
 @dataclass(frozen=True, eq=False)
@@ -96,8 +96,9 @@ class Explanation:
     done_key: tuple = ()
     """The finished roots' categories as a sorted multiset ((name, features, params), count): all packing
     compares of them (its size is the number of distinct categories, not of finished roots)."""
-    done_names: tuple[tuple[str, bool], ...] = ()
-    """The finished roots' distinct categories (text, whether a goal) in order: what reports read of them."""
+    done_names: tuple[tuple[Atomic, bool], ...] = ()
+    """The finished roots' distinct categories (open parameters renamed as by `lexicon.lemma`, whether a
+    goal) in order: what reports read of them."""
     done_examples: tuple[Node, ...] = ()
     """One finished root of each of `done_names`, in the same order (what the sentences describe)."""
     kinds: tuple[int, ...] = ()
@@ -106,10 +107,10 @@ class Explanation:
     def finish(self, node: Node, groups: tuple[Group, ...], log_p: float, gained: float,
                goal: bool) -> "Explanation":
         """This explanation with `node` finished (moved to `done`), the other groups `groups`."""
-        key = (node.category.name, node.category.features, node.category.params)
+        name = _closed(node.category)
+        key = (name.name, name.features, name.params)
         counts = dict(self.done_key)
         counts[key] = counts.get(key, 0) + 1
-        name = str(node.category)
         known = any(n == name for n, _ in self.done_names)
         names = self.done_names if known else self.done_names + ((name, goal),)
         examples = self.done_examples if known else self.done_examples + (node,)
@@ -195,14 +196,27 @@ def consume(roots: tuple[Root, ...], layers: tuple[tuple[Atomic, ...], ...], sub
             yield chosen + more, s2
 
 
-def make_item(entry: CompiledEntry, subst: Subst, consumed: tuple[Node, ...], obs: Observation) -> Root:
-    """The category the observation introduces, after its leftward arguments were consumed."""
+def _closed(a: Atomic) -> Atomic:
+    """A root's category with its open parameters (``?y.3``) renamed in order (`lexicon.lemma`)."""
+    if not any(p[0] == "?" for p in a.params):
+        return a
+    names: dict[str, str] = {}
+    return Atomic(a.name, a.features, tuple(names.setdefault(p, f"?_{len(names)}") if p[0] == "?" else p
+                                            for p in a.params))
+
+
+def make_item(entry: CompiledEntry, subst: Subst, consumed: tuple[Node, ...], obs: Observation,
+              constants: frozenset[str]) -> Root:
+    """The category the observation introduces, after its leftward arguments were consumed. A parameter
+    neither the observation nor the consumed roots bind stays open: a variable of this root (``?y.i``),
+    bound later by the category that consumes or fills it."""
     children = tuple(sorted(consumed, key=lambda n: n.lo))
     lo = min((c.lo for c in consumed), default=obs.index)
-    result = substitute(entry.result, subst)
+    i = obs.index
+    result = freshen(substitute(entry.result, subst), constants, i)
     if not entry.right:
-        return Node(result, lo, obs.index, obs.index, str(obs), children)
-    layers = tuple(tuple(substitute(m, subst) for m in layer) for layer in entry.right)
+        return Node(result, lo, i, i, str(obs), children)
+    layers = tuple(tuple(freshen(substitute(m, subst), constants, i) for m in layer) for layer in entry.right)
     return Waiting(result, layers, obs.index, obs.index, lo, obs.index, obs.index, str(obs), children)
 
 
@@ -284,14 +298,14 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
             for gi, mult in firsts:
                 group = groups[gi]
                 for consumed, s in consume(group.roots, entry.left, subst, obs.index, constants):
-                    item = make_item(entry, s, consumed, obs)
+                    item = make_item(entry, s, consumed, obs, constants)
                     rest = tuple(r for r in group.roots if r not in consumed)
                     for others, placed, _ in integrate(rest, item, constants):
                         step = _place(explanation, gi, others, placed, weigh, inert, log_p, is_goal, mult)
                         if step is not None:
                             yield step
             continue
-        item = make_item(entry, subst, (), obs)
+        item = make_item(entry, subst, (), obs, constants)
         step = _place(explanation, None, (), item, weigh, inert, log_p, is_goal, 1)
         if step is not None:
             yield step

@@ -29,7 +29,7 @@ from typing import NamedTuple
 
 from dsl.core import Atomic, LimitExceeded
 from dsl.recognize.explain import Node, Root
-from dsl.recognize.lexicon import CompiledEntry, Lexicon, Subst, unify
+from dsl.recognize.lexicon import CompiledEntry, Lexicon, Subst, instance_of, lemma, show, substitute, unify
 
 MAX_INSTANCE_ROOTS = 12
 """Most roots one goal instance may hold while its future is analysed. The analysis looks at the subsets of
@@ -86,12 +86,13 @@ class _Cand(NamedTuple):
 
 def group_key(roots: tuple[Root, ...]) -> tuple:
     """The canonical description of a group: its roots by start, with kind, category, awaited layers and their
-    observation indices replaced by ranks among the group's own indices. Everything the recognizer does with a
-    group compares indices within it (or with a later observation's), so equal keys behave alike forever."""
+    observation indices replaced by ranks among the group's own indices, open parameters renamed ``?_k`` in
+    order. Everything the recognizer does with a group compares indices within it (or with a later
+    observation's) and unifies its categories, so equal keys behave alike forever."""
     if len(roots) == 1:
         r = roots[0]
         if type(r) is Node:
-            return ((0, r.category, 0, 0 if r.hi == r.lo else 1),)
+            return ((0, _rename(r.category, {}), 0, 0 if r.hi == r.lo else 1),)
     values: set[int] = set()
     for r in roots:
         if type(r) is Node:
@@ -101,12 +102,22 @@ def group_key(roots: tuple[Root, ...]) -> tuple:
             values.update((r.lo, r.hi, r.bound, r.layer_hi))
     rank = {v: n for n, v in enumerate(sorted(values))}
     out = []
+    names: dict[str, str] = {}
     for r in sorted(roots, key=_start):
         if type(r) is Node:
-            out.append((0, r.category, rank[r.lo], rank[r.hi]))
+            out.append((0, _rename(r.category, names), rank[r.lo], rank[r.hi]))
         else:
-            out.append((1, r.result, rank[r.lo], rank[r.hi], rank[r.bound], rank[r.layer_hi], r.layers))
+            out.append((1, _rename(r.result, names), rank[r.lo], rank[r.hi], rank[r.bound], rank[r.layer_hi],
+                        tuple(tuple(_rename(m, names) for m in layer) for layer in r.layers)))
     return tuple(out)
+
+
+def _rename(a: Atomic, names: dict[str, str]) -> Atomic:
+    """A root's open parameters (``?y.3``) renamed ``?_k`` in order of appearance across the group."""
+    if not a.params or not any(p[0] == "?" for p in a.params):
+        return a
+    return Atomic(a.name, a.features, tuple(names.setdefault(p, f"?_{len(names)}") if p[0] == "?" else p
+                                            for p in a.params))
 
 
 def _start(r: Root) -> int:
@@ -123,13 +134,33 @@ def _roots_of(key: tuple) -> list[_Root]:
     return out
 
 
-def _ground(a: Atomic, subst: Subst, constants: frozenset[str]) -> Atomic:
-    return Atomic(a.name, a.features, tuple(p if p in constants else subst.get(p, "?" + p) for p in a.params))
+def _apart(a: Atomic, position: int) -> Atomic:
+    """A table's category (open parameters ``?_k``) renamed apart for one use as the member at `position`."""
+    if not a.params or not any(p[0] == "?" for p in a.params):
+        return a
+    return Atomic(a.name, a.features, tuple(f"?{position}:{p[2:]}" if p[0] == "?" else p for p in a.params))
 
 
-def _action(entry: CompiledEntry, subst: Subst, constants: frozenset[str]) -> str:
-    args = [p if p in constants else subst.get(p, "?" + p) for p in entry.params]
-    return f"{entry.action}({', '.join(args)})"
+def _most_general(goals: dict[Atomic, "_Cand"], constants: frozenset[str]) -> dict[Atomic, "_Cand"]:
+    """The goal instances of `goals` that are no instance of another (``T(b1, b1)`` goes when ``T(b1, ?y)`` is
+    there: it is that instance with its open parameter bound); what a dropped one lacks and may do next is
+    merged into the most general ones it instantiates."""
+    if len(goals) < 2:
+        return goals
+    atoms = list(goals)
+    out: dict[Atomic, _Cand] = {}
+    dropped = []
+    for a in atoms:
+        general = [b for b in atoms if b != a and instance_of(a, b, constants) and not instance_of(b, a, constants)]
+        if general:
+            dropped.append((a, general))
+        else:
+            out[a] = goals[a]
+    for a, general in dropped:
+        for b in general:
+            if b in out:
+                _merge(out, b, goals[a])
+    return out
 
 
 def _merge(into: dict[Atomic, _Cand], atom: Atomic, cand: _Cand) -> bool:
@@ -163,6 +194,19 @@ class InstanceAnalysis:
         self.constants = lexicon.constants | frozenset(f"#{i}" for i in range(_PLACEHOLDERS))
         self._first: dict[Atomic, frozenset[str]] = {}
         self._cache: dict[tuple, InstanceInfo] = {}
+        self._names = dict(lexicon.param_names)
+
+    def _show(self, a: Atomic, s: Subst) -> str:
+        return show(substitute(a, s), self.constants, self._names)
+
+    def _action(self, e: CompiledEntry, s: Subst) -> str:
+        """The entry's action as it would be observed, ``NAME(arg, …)``, open parameters ``?name``."""
+        if not e.params:
+            return f"{e.action}()"
+        return show(substitute(Atomic(e.action, params=e.params), s), self.constants, self._names)
+
+    def _lemma(self, a: Atomic, s: Subst) -> Atomic:
+        return lemma(substitute(a, s), self.constants)
 
     def consumable(self, name: str) -> bool:
         """True when some entry takes a complete category of this name as a leftward argument."""
@@ -186,8 +230,8 @@ class InstanceAnalysis:
     # ----------------------------------------------------------------------------------------- FIRST
 
     def first(self, cat: Atomic) -> frozenset[str]:
-        """Ground actions (unbound parameters as ``?name``) that can be the first observation of `cat`."""
-        return self._first_of(cat, 0, ())[0]
+        """Actions (open parameters as ``?name``) that can be the first observation of `cat`."""
+        return self._first_of(lemma(cat, self.constants), 0, ())[0]
 
     def _first_of(self, cat: Atomic, depth: int, stack: tuple[Atomic, ...]) -> tuple[frozenset[str], bool]:
         if cat in self._first:
@@ -203,10 +247,10 @@ class InstanceAnalysis:
             if s is None:
                 continue
             if not e.left:
-                out.add(_action(e, s, self.constants))
+                out.add(self._action(e, s))
                 continue
             for m in e.left[-1]:
-                sub, ok = self._first_of(_ground(m, s, self.constants), depth + 1, stack + (cat,))
+                sub, ok = self._first_of(self._lemma(m, s), depth + 1, stack + (cat,))
                 final = final and ok
                 out |= sub
         result = frozenset(out)
@@ -267,20 +311,19 @@ class InstanceAnalysis:
             for members in combinations(range(len(roots)), size):
                 mask = sum(1 << i for i in members)
                 built[mask] = self._build(roots, mask, built)
-        labels: dict[str, Label] = {}
         weight = 0.0
         own = len(roots) == 1 and roots[0].complete and self.lexicon.is_goal(roots[0].category.name)
         if own:
             weight += self._prior.get(roots[0].category.name, 0.0)
-        for atom, cand in built[full].items():
-            if not self.lexicon.is_goal(atom.name):
-                continue
-            prior = self._prior.get(atom.name, 0.0)
-            if prior <= 0:
-                continue
+        goals = {a: c for a, c in built[full].items()
+                 if self.lexicon.is_goal(a.name) and self._prior.get(a.name, 0.0) > 0}
+        labels = []
+        for atom, cand in _most_general(goals, self.constants).items():
+            prior = self._prior[atom.name]
             weight += prior
-            labels[str(atom)] = Label(str(atom), prior, cand.missing, tuple(sorted(cand.next)))
-        return InstanceInfo(weight, tuple(labels.values()), own)
+            labels.append(Label(show(atom, self.constants, self._names), prior, cand.missing,
+                                tuple(sorted(cand.next))))
+        return InstanceInfo(weight, tuple(labels), own)
 
     def _build(self, roots: list[_Root], mask: int, built: dict[int, dict[Atomic, _Cand]]) -> dict[Atomic, _Cand]:
         """Categories whose tree has exactly the roots of `mask` as its observed part and something to come."""
@@ -320,14 +363,14 @@ class InstanceAnalysis:
             nxt: set[str] = set()
             for m, part in zip(current, parts):
                 if part is None:
-                    g = _ground(m, s, self.constants)
-                    missing.append(str(g))
+                    g = substitute(m, s)
+                    missing.append(self._show(g, {}))
                     nxt |= self.first(g)
                 else:
                     missing.extend(part[1].missing)
                     nxt |= part[1].next
-            missing.extend(str(_ground(m, s, self.constants)) for layer in later for m in layer)
-            _merge(out, _ground(top.category, s, self.constants), _Cand(tuple(missing), frozenset(nxt)))
+            missing.extend(self._show(m, s) for layer in later for m in layer)
+            _merge(out, self._lemma(top.category, s), _Cand(tuple(missing), frozenset(nxt)))
 
     def _as_future_node(self, roots: list[_Root], e: CompiledEntry, mask: int,
                         built: dict[int, dict[Atomic, _Cand]], out: dict[Atomic, _Cand]) -> bool:
@@ -347,19 +390,19 @@ class InstanceAnalysis:
                     if lj != li:
                         continue
                     if part is None:
-                        g = _ground(m, s, self.constants)
-                        missing.append(str(g))
+                        g = substitute(m, s)
+                        missing.append(self._show(g, {}))
                         if li == mixed or (mixed is None and li == future):
                             nxt |= self.first(g)
                     elif part[0] == "part":
                         missing.extend(part[1].missing)
                         nxt |= part[1].next
-            anchor = _action(e, s, self.constants)
+            anchor = self._action(e, s)
             missing.append(anchor)
             if mixed is None and future is None:
                 nxt.add(anchor)
-            missing.extend(str(_ground(m, s, self.constants)) for layer in e.right for m in layer)
-            changed |= _merge(out, _ground(e.result, s, self.constants), _Cand(tuple(missing), frozenset(nxt)))
+            missing.extend(self._show(m, s) for layer in e.right for m in layer)
+            changed |= _merge(out, self._lemma(e.result, s), _Cand(tuple(missing), frozenset(nxt)))
         return changed
 
     def _shape(self, roots: list[_Root], e: CompiledEntry, flat: list, parts: list) -> tuple | None:
@@ -422,7 +465,7 @@ class InstanceAnalysis:
                     for atom, cand in list(table.items()):
                         if atom.name != m.name:
                             continue
-                        s = unify(m, atom, subst, self.constants)
+                        s = unify(m, _apart(atom, len(members)), subst, self.constants)
                         if s is not None:
                             for parts, s2 in self._distribute(roots, rest, mask & ~sub, s, built, direct, after):
                                 yield [("part", cand, lo)] + parts, s2

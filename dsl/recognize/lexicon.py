@@ -68,6 +68,17 @@ class Lexicon:
     arity: tuple[tuple[str, int], ...]
     param_types: tuple[tuple[str, tuple[str, ...]], ...]
     derived: bool = False
+    param_names: tuple[tuple[str, tuple[str, ...]], ...] = ()
+    """Per category or action name, the names its parameters are shown by when open (``?y``)."""
+
+    def show(self, a: Atomic) -> str:
+        """`a` as reports print it: an open parameter as ``?name``, named after its first position.
+
+        >>> lex = Lexicon((), (), (), frozenset({"b1"}), (), (), param_names=(("on", ("x", "y")),))
+        >>> lex.show(Atomic("on", params=("b1", "?y.4"))), lex.show(Atomic("on", params=("?_0", "?_0")))
+        ('on(b1, ?y)', 'on(?x, ?x)')
+        """
+        return show(a, self.constants, dict(self.param_names))
 
     def by_action(self, action: str) -> tuple[CompiledEntry, ...]:
         return tuple(e for e in self.entries if e.action == action)
@@ -82,36 +93,114 @@ class Lexicon:
 # --------------------------------------------------------------------------------------------- unification
 
 
+def show(a: Atomic, constants: frozenset[str], names: dict[str, tuple[str, ...]]) -> str:
+    """`a` with every open parameter printed ``?name`` (`names`: per category, its parameters' names; a
+    variable is named after its first position, so ``on(?x, ?x)`` and ``on(?x, ?y)`` stay apart)."""
+    if not a.params or all(p in constants for p in a.params):
+        return str(a)
+    given = names.get(a.name, ())
+    seen: dict[str, str] = {}
+    out = []
+    for j, p in enumerate(a.params):
+        if p not in constants:
+            p = seen.setdefault(p, "?" + (given[j] if j < len(given) else str(j + 1)))
+        out.append(p)
+    return str(Atomic(a.name, a.features, tuple(out)))
+
+
 def is_variable(name: str, constants: frozenset[str]) -> bool:
     return name not in constants
 
 
+def walk(term: str, subst: Subst) -> str:
+    """What `term` stands for under `subst` (a variable bound to a variable is followed to the end)."""
+    while term in subst:
+        term = subst[term]
+    return term
+
+
 def unify(pattern: Atomic, ground: Atomic, subst: Subst, constants: frozenset[str]) -> Subst | None:
-    """Extend `subst` so that `pattern` equals `ground` (names, features and parameters), or None."""
+    """Extend `subst` so that `pattern` and `ground` are equal (names, features and parameters), or None.
+
+    Two-sided: a variable on either side may be bound, to a constant or to a variable of the other side (a
+    root's parameter that its own observations left open, ``?y.3``, is bound when a later category fixes it).
+    The two sides' variables must be distinct names (an entry's are identifiers, a root's begin with ``?``).
+
+    >>> unify(Atomic("P", params=("x", "b")), Atomic("P", params=("a", "?y.0")), {}, frozenset({"a", "b"}))
+    {'x': 'a', '?y.0': 'b'}
+    """
     if pattern.name != ground.name or len(pattern.params) != len(ground.params):
         return None
     if pattern.features != ground.features:
         return None
     out = subst
     for p, g in zip(pattern.params, ground.params):
-        if not is_variable(p, constants):
-            if p != g:
-                return None
+        if p in out:
+            p = walk(p, out)
+        if g in out:
+            g = walk(g, out)
+        if p == g:
             continue
-        bound = out.get(p)
-        if bound is None:
+        if p not in constants:
             if out is subst:
                 out = dict(subst)
             out[p] = g
-        elif bound != g:
+        elif g not in constants:
+            if out is subst:
+                out = dict(subst)
+            out[g] = p
+        else:
             return None
     return out
 
 
 def substitute(a: Atomic, subst: Subst) -> Atomic:
+    if not a.params or not subst:
+        return a
+    return Atomic(a.name, a.features, tuple(walk(p, subst) for p in a.params))
+
+
+def freshen(a: Atomic, constants: frozenset[str], index: int) -> Atomic:
+    """`a` with every entry variable (an identifier that is no declared object) renamed ``?name.index``: a
+    parameter the observation at `index` leaves open becomes a variable of the root it makes, distinct from
+    every other root's. Variables already renamed (``?…``) stay."""
     if not a.params:
         return a
-    return Atomic(a.name, a.features, tuple(subst.get(p, p) for p in a.params))
+    out = tuple(p if p in constants or p[0] == "?" else f"?{p}.{index}" for p in a.params)
+    return a if out == a.params else Atomic(a.name, a.features, out)
+
+
+def has_variables(a: Atomic, constants: frozenset[str]) -> bool:
+    return any(p not in constants for p in a.params)
+
+
+def lemma(a: Atomic, constants: frozenset[str], names: dict[str, str] | None = None) -> Atomic:
+    """`a` with its variables renamed ``?_0``, ``?_1`` … in order of appearance (`names` is extended with
+    the renaming when given, so several atoms can share one): equal up to the names of variables ⇔ equal."""
+    if not a.params:
+        return a
+    table = {} if names is None else names
+    out = []
+    for p in a.params:
+        if p not in constants:
+            p = table.setdefault(p, f"?_{len(table)}")
+        out.append(p)
+    return Atomic(a.name, a.features, tuple(out))
+
+
+def instance_of(special: Atomic, general: Atomic, constants: frozenset[str]) -> bool:
+    """`special` is `general` with some of its variables bound (the variables of `special` held fixed)."""
+    if special.name != general.name or len(special.params) != len(general.params) or \
+            special.features != general.features:
+        return False
+    match: dict[str, str] = {}
+    for s, g in zip(special.params, general.params):
+        if g in constants:
+            if s != g:
+                return False
+        elif match.setdefault(g, s) != s:
+            return False
+    return True
 
 
 # --------------------------------------------------------------------------------------------- compile
@@ -190,9 +279,27 @@ def compile_lexicon(domain: Domain, recognition: Recognition,
     for e in entries:
         arity.setdefault(e.action, len(e.params))
         types.setdefault(e.action, tuple(p.type for p in e.source.params))
-    return Lexicon(tuple(entries), goals, tuple((g, raw[g] / total) for g in goals),
-                   frozenset(o.name for o in domain.objects), tuple(arity.items()), tuple(types.items()),
-                   recognition.derived)
+    constants = frozenset(o.name for o in domain.objects)
+    return Lexicon(tuple(entries), goals, tuple((g, raw[g] / total) for g in goals), constants,
+                   tuple(arity.items()), tuple(types.items()), recognition.derived,
+                   _param_names(domain, entries, constants))
+
+
+def _param_names(domain: Domain, entries: list[CompiledEntry], constants: frozenset[str]
+                 ) -> tuple[tuple[str, tuple[str, ...]], ...]:
+    """Names for open parameters: a task's or operator's declared ones, else those of the first entry that
+    writes the category with distinct variables."""
+    out: dict[str, tuple[str, ...]] = {}
+    for t in domain.tasks:
+        out[t.name] = tuple(p.name for p in t.params)
+    for op in domain.operators:
+        out[op.name] = tuple(p.name for p in op.params)
+    for e in entries:
+        out.setdefault(e.action, e.params)
+        for a in (e.result,) + tuple(m for layer in e.left + e.right for m in layer):
+            if a.name not in out and len(set(a.params)) == len(a.params) and not set(a.params) & constants:
+                out[a.name] = a.params
+    return tuple(out.items())
 
 
 # --------------------------------------------------------------------------------------------- observations

@@ -263,6 +263,7 @@ class Recognizer:
         self._kinds: list[tuple] = []
         self._group_facts: dict[int, tuple] = {}
         self._summaries: dict[int, tuple[Component, tuple[tuple, tuple]]] = {}
+        self._show_cache: dict = {}
 
     def _factorable(self) -> bool:
         """Every entry has one parameter, not a declared object, carried by each of its categories: then
@@ -299,6 +300,13 @@ class Recognizer:
             self._weights[key] = hit
             self._kinds.append(key)
         return key, hit[0], hit[1]
+
+    def _shown(self, atom) -> str:
+        """A finished root's category as reports print it (cached: finished roots repeat)."""
+        text = self._show_cache.get(atom)
+        if text is None:
+            text = self._show_cache[atom] = self.lexicon.show(atom)
+        return text
 
     def _inert(self, node: Node) -> bool:
         return not self.instances.consumable(node.category.name)
@@ -425,7 +433,7 @@ class Recognizer:
             roots = e.roots
             if len(roots) == 1 and isinstance(roots[0], Node) and roots[0].lo == 0 and roots[0].hi == n - 1 \
                     and len(roots[0].observations()) == n:
-                out.add(str(roots[0].category))
+                out.add(self.lexicon.show(roots[0].category))
         return frozenset(out)
 
     def report(self, state: State, render: bool = False) -> Report:
@@ -490,7 +498,8 @@ class Recognizer:
         if hit is None:
             key = self._kinds[kid]
             info = self.instances.analyze(key)
-            complete = tuple(dict.fromkeys((str(d[1]), self.lexicon.is_goal(d[1].name)) for d in key if d[0] == 0))
+            show = self.lexicon.show
+            complete = tuple(dict.fromkeys((show(d[1]), self.lexicon.is_goal(d[1].name)) for d in key if d[0] == 0))
             hit = (complete, info.pending, info.weight)
             self._group_facts[kid] = hit
         return hit
@@ -523,8 +532,8 @@ class Recognizer:
                 if old is None or size < old:
                     smallest[kid] = size
                 i = j
-            for key, goal in e.done_names:
-                seen[key] = goal
+            for atom, goal in e.done_names:
+                seen[self._shown(atom)] = goal
             for key, goal in seen.items():
                 entry = completed.get(key)
                 if entry is None:
@@ -558,10 +567,10 @@ class Recognizer:
             for _, e in c.explanations:
                 for g in e.groups:
                     for r in g.roots:
-                        if type(r) is Node and (k := str(r.category)) in out:
+                        if type(r) is Node and (k := self.lexicon.show(r.category)) in out:
                             out[k].append(r)
-                for (k, _), node in zip(e.done_names, e.done_examples):
-                    if k in out:
+                for (atom, _), node in zip(e.done_names, e.done_examples):
+                    if (k := self._shown(atom)) in out:
                         out[k].append(node)
         return out
 
