@@ -29,7 +29,16 @@ import sys
 import time
 from pathlib import Path
 
-DEFAULT_ROOT = Path(__file__).resolve().parents[2] / "shared" / "ipc2020"
+def _default_root() -> Path:
+    """``shared/ipc2020`` beside the checkout or beside any folder above it (worktrees sit deeper)."""
+    here = Path(__file__).resolve().parents[1]
+    for folder in here.parents:
+        if (folder / "shared" / "ipc2020").is_dir():
+            return folder / "shared" / "ipc2020"
+    return here.parent / "shared" / "ipc2020"
+
+
+DEFAULT_ROOT = _default_root()
 FRACTIONS = (0.25, 0.5, 0.75, 1.0)
 
 

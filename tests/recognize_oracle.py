@@ -10,10 +10,18 @@ An *explanation* of the accepted observations is a set partition of them into bl
 in a tree of some goal instance: every observation on a node with its action, the other nodes still to come
 — after every observation, so an order `x < y` with `x` to come and `y` observed rules the embedding out.
 Explanations are told apart by what has been observed: the partition, each observation's entry and, once
-its subtree is complete, the observed node it is a child of (with the slot's side and layer) — the derivation
+its subtree is complete, the observed node it is a child of and the member it fills (side, layer, position:
+two equal members are two slots) — the derivation
 built so far, as a chart joins a part to its parent when the part is complete — and each block's goal
 instance and whether it is complete. Weight: Π_i 1/|C(a_i)| · Π_blocks π(goal). Nothing here is incremental or packed: every
 partition and every embedding is enumerated afresh after every observation.
+
+Parameters: a tree's are the most general solution of its equations (each node's entry renamed apart, an
+observed node's parameters equal to its action's arguments, a child's result equal to its parent's member).
+A parameter nothing fixes is *open* (printed ``?1``, ``?2`` … here): the goal instance is the most general
+one the tree allows, and a root's category is what its own observations determine. Of the goal instances
+one block's structure allows, one that is another with open parameters bound (``T(o1, o1)`` beside
+``T(o1, ?1)``) is that instance, not another one.
 """
 from __future__ import annotations
 
@@ -25,20 +33,22 @@ from dsl.recognize.lexicon import CompiledEntry, Lexicon, unify
 
 
 class Tree(NamedTuple):
-    """A goal instance's tree, as far as it matters: a node per entry instance, `observed` or still to come,
-    and its argument slots, each a subtree or None — a subtree with nothing observed in it, which only has to
-    exist (its category is derivable) and whose nodes all stand in the same order to every node outside it,
-    so one placeholder node stands for it."""
+    """A goal instance's tree, as far as it matters: a node per entry instance, `observed` (with the observed
+    action it stands on) or still to come, and its argument slots, each a subtree or None — a subtree with
+    nothing observed in it, which only has to exist (its category's name is derivable: the test lexicons name
+    no objects) and whose nodes all stand in the same order to every node outside it, so one placeholder node
+    stands for it. Parameters are not fixed here: they are the most general solution of the tree's equations
+    (`Oracle._solve`)."""
 
     entry: int
-    action: str
-    category: Atomic
+    action: str | None
     observed: bool
-    children: tuple[tuple[str, int, "Tree | None"], ...]     # (side, layer, subtree or placeholder)
+    children: tuple[tuple[str, int, int, "Tree | None"], ...]     # (side, layer, member, subtree or placeholder)
 
 
-def _ground(a: Atomic, s: dict) -> Atomic:
-    return Atomic(a.name, a.features, tuple(s.get(p, p) for p in a.params))
+def _args(action: str) -> tuple[str, tuple[str, ...]]:
+    name, _, rest = action.partition("(")
+    return name, tuple(a.strip() for a in rest.rstrip(")").split(",") if a.strip())
 
 
 def _sub_multisets(pool: tuple[str, ...]):
@@ -56,63 +66,99 @@ def _minus(pool: tuple[str, ...], part: tuple[str, ...]) -> tuple[str, ...]:
     return tuple(rest)
 
 
+class _Solver:
+    """Most general unifier by union-find over parameter names (constants: the declared objects)."""
+
+    def __init__(self, constants: frozenset[str]):
+        self.constants = constants
+        self.parent: dict[str, str] = {}
+
+    def find(self, x: str) -> str:
+        while x in self.parent:
+            x = self.parent[x]
+        return x
+
+    def equal(self, a: str, b: str) -> bool:
+        a, b = self.find(a), self.find(b)
+        if a == b:
+            return True
+        if a in self.constants and b in self.constants:
+            return False
+        if a in self.constants:
+            a, b = b, a
+        self.parent[a] = b
+        return True
+
+
+def canonical(a: Atomic, value, constants: frozenset[str]) -> Atomic:
+    """`a` under the solution `value`, open parameters renamed ``?1``, ``?2`` … in order of appearance."""
+    names: dict[str, str] = {}
+    out = []
+    for p in a.params:
+        v = value(p)
+        out.append(v if v in constants else names.setdefault(v, f"?{len(names) + 1}"))
+    return Atomic(a.name, a.features, tuple(out))
+
+
+def instance_of(special: Atomic, general: Atomic, constants: frozenset[str]) -> bool:
+    """`special` is `general` with some of its open parameters bound."""
+    if special.name != general.name or len(special.params) != len(general.params):
+        return False
+    match: dict[str, str] = {}
+    return all((s == g) if g in constants else match.setdefault(g, s) == s
+               for s, g in zip(special.params, general.params))
+
+
 class Oracle:
-    """Brute-force recognition over `lexicon` (compiled) for ground goal instances on `objects`."""
+    """Brute-force recognition over `lexicon` (compiled) for goal instances on `objects`."""
 
     def __init__(self, lexicon: Lexicon, objects: tuple[str, ...]):
         self.lexicon = lexicon
         self.entries: tuple[CompiledEntry, ...] = lexicon.entries
         self.constants = lexicon.constants
         self.prior = dict(lexicon.priors)
-        goals = []
-        for g in lexicon.goals:
-            arities = {len(e.result.params) for e in self.entries if e.result.name == g}
-            for n in arities:
-                goals.extend(Atomic(g, (), args) for args in product(objects, repeat=n))
-        self.goals = tuple(goals)
+        self.goals = tuple(g for g in lexicon.goals if self.prior.get(g, 0.0) > 0)
         self.actions = tuple(sorted({f"{e.action}({', '.join(args)})" for e in self.entries
                                      for args in product(objects, repeat=len(e.params))}))
         self._cache: dict[tuple, frozenset] = {}
-        self._derivable: dict[Atomic, bool] = {}
+        self._earlier: dict[tuple, set] = {}
+        self._kept: dict[tuple, dict] = {}
         self._trees: dict[tuple, tuple[Tree, ...]] = {}
+        derivable: set[str] = set()
+        changed = True
+        while changed:
+            changed = False
+            for e in self.entries:
+                if e.result.name not in derivable and all(m.name in derivable for l in e.left + e.right for m in l):
+                    derivable.add(e.result.name)
+                    changed = True
+        self.derivable = frozenset(derivable)
 
-    def _instances(self, cat: Atomic):
-        """(entry position, entry, ground action, slots) for every entry whose result is `cat`."""
-        for i, e in enumerate(self.entries):
-            if e.result.name != cat.name:
-                continue
-            s = unify(e.result, cat, {}, self.constants)
-            if s is None or set(e.params) - set(s):
-                continue
-            action = f"{e.action}({', '.join(s[p] for p in e.params)})"
-            slots = [("left", li, _ground(m, s)) for li, layer in enumerate(e.left) for m in layer] + \
-                    [("right", li, _ground(m, s)) for li, layer in enumerate(e.right) for m in layer]
-            yield i, e, action, slots
+    @staticmethod
+    def _slots(e: CompiledEntry):
+        return [("left", li, k, m) for li, layer in enumerate(e.left) for k, m in enumerate(layer)] + \
+               [("right", li, k, m) for li, layer in enumerate(e.right) for k, m in enumerate(layer)]
 
-    def derivable(self, cat: Atomic, depth: int = 0) -> bool:
-        """Some finite tree derives `cat`."""
+    def trees(self, name: str, pool: tuple[str, ...], depth: int = 0) -> tuple[Tree, ...]:
+        """Every tree of a category named `name` whose observed nodes' actions are exactly the multiset `pool`
+        (non-empty)."""
         assert depth < 12, "the reference needs a lexicon without recursion"
-        if cat not in self._derivable:
-            self._derivable[cat] = any(all(self.derivable(m, depth + 1) for _, _, m in slots)
-                                       for _, _, _, slots in self._instances(cat))
-        return self._derivable[cat]
-
-    def trees(self, cat: Atomic, pool: tuple[str, ...], depth: int = 0) -> tuple[Tree, ...]:
-        """Every tree of `cat` whose observed nodes' actions are exactly the multiset `pool` (non-empty)."""
-        assert depth < 12, "the reference needs a lexicon without recursion"
-        key = (cat, pool)
+        key = (name, pool)
         if key in self._trees:
             return self._trees[key]
         out = []
-        for i, _, action, slots in self._instances(cat):
-            for observed in (True, False):
-                if observed and action not in pool:
-                    continue
-                rest = _minus(pool, (action,)) if observed else pool
-                if not observed and not rest:
-                    continue
+        for i, e in enumerate(self.entries):
+            if e.result.name != name:
+                continue
+            slots = self._slots(e)
+            choices = [(None, pool)] if pool else []
+            for action in dict.fromkeys(pool):
+                a_name, args = _args(action)
+                if a_name == e.action and len(args) == len(e.params):
+                    choices.append((action, _minus(pool, (action,))))
+            for action, rest in choices:
                 for children in self._fill(slots, rest, depth):
-                    out.append(Tree(i, action, cat, observed, children))
+                    out.append(Tree(i, action, action is not None, children))
         self._trees[key] = tuple(out)
         return self._trees[key]
 
@@ -121,35 +167,69 @@ class Oracle:
             if not pool:
                 yield ()
             return
-        (side, li, m), more = slots[0], slots[1:]
+        (side, li, k, m), more = slots[0], slots[1:]
         for part in _sub_multisets(pool):
             if not part:
-                if self.derivable(m, depth + 1):
+                if m.name in self.derivable:
                     for rest in self._fill(more, pool, depth):
-                        yield ((side, li, None),) + rest
+                        yield ((side, li, k, None),) + rest
                 continue
-            for t in self.trees(m, part, depth + 1):
+            for t in self.trees(m.name, part, depth + 1):
                 for rest in self._fill(more, _minus(pool, part), depth):
-                    yield ((side, li, t),) + rest
+                    yield ((side, li, k, t),) + rest
+
+    # ------------------------------------------------------------------------------------------ equations
+
+    def _solve(self, nodes, keep, unobserved: int | None = None) -> "_Solver | None":
+        """The most general unifier of the equations of the nodes in `keep`: each node's parameters renamed
+        apart (``x#n``), an observed node's parameters equal to its action's arguments, a child's result equal
+        to its parent's member in that slot (`unobserved`: a node whose action is left out, as if still to
+        come). None if they have no solution."""
+        solver = _Solver(self.constants)
+
+        def term(n: int, p: str) -> str:
+            return p if p in self.constants else f"{p}#{n}"
+
+        for n in keep:
+            entry, action, _, parent, slot, _ = nodes[n][:6]
+            if entry is None:
+                continue
+            e = self.entries[entry]
+            if action is not None and n != unobserved:
+                for p, a in zip(e.params, _args(action)[1]):
+                    if not solver.equal(term(n, p), a):
+                        return None
+            if parent is not None and parent in keep:
+                pe = self.entries[nodes[parent][0]]
+                member = pe.left[slot[1]][slot[2]] if slot[0] == "left" else pe.right[slot[1]][slot[2]]
+                for p, q in zip(e.result.params, member.params):
+                    if not solver.equal(term(n, p), term(parent, q)):
+                        return None
+        solver.term = term
+        return solver
+
+    def _category(self, nodes, n: int, solver: _Solver) -> Atomic:
+        e = self.entries[nodes[n][0]]
+        return canonical(e.result, lambda p: solver.find(solver.term(n, p)), self.constants)
 
     # ------------------------------------------------------------------------------------------ one tree
 
     @staticmethod
     def _flatten(tree: Tree):
-        """Nodes (entry, action, category, parent position, side, layer, observed) — a placeholder is a node
-        with entry None — and the orders `x < y` of the tree."""
+        """Nodes (entry, action, observed, parent position, slot (side, layer, member), observed) — a
+        placeholder is a node with entry None — and the orders `x < y` of the tree."""
         nodes: list = []
         before: list[tuple[int, int]] = []
 
-        def walk(t: Tree | None, category, parent, side, layer) -> list[int]:
+        def walk(t: Tree | None, parent, slot) -> list[int]:
             me = len(nodes)
             if t is None:
-                nodes.append((None, None, category, parent, side, layer, False))
+                nodes.append((None, None, False, parent, slot, False))
                 return [me]
-            nodes.append((t.entry, t.action, t.category, parent, side, layer, t.observed))
+            nodes.append((t.entry, t.action, t.observed, parent, slot, t.observed))
             below: dict[tuple[str, int], list[int]] = {}
-            for s, li, child in t.children:
-                below.setdefault((s, li), []).extend(walk(child, None, me, s, li))
+            for s, li, k, child in t.children:
+                below.setdefault((s, li), []).extend(walk(child, me, (s, li, k)))
             for (s, li), xs in below.items():
                 for x in xs:
                     if s == "left":                  # L(li+1) before L(li); L0 before the node
@@ -162,17 +242,33 @@ class Oracle:
                         before.extend((x, y) for y in below.get(("right", li + 1), ()))
             return [me] + [n for v in below.values() for n in v]
 
-        walk(tree, tree.category, None, None, None)
+        walk(tree, None, None)
         return nodes, before
 
     def _embeddings(self, block: tuple[tuple[int, str], ...]):
-        """Every (structure, roots, goal, complete) a block of (index, action) observations can be in one tree."""
-        out = set()
+        """Every (structure, roots, goal, complete) a block of (index, action) observations can be in one tree:
+        the goal the most general instance the tree allows, the roots' categories as their own observations
+        determine them; of the goals one structure allows, only those no instance of another."""
+        found: dict[tuple, set] = {}
         pool = tuple(sorted(a for _, a in block))
         for goal in self.goals:
             for tree in self.trees(goal, pool):
                 nodes, before = self._flatten(tree)
-                observed = [n for n, node in enumerate(nodes) if node[6]]
+                whole = self._solve(nodes, range(len(nodes)))
+                if whole is None:
+                    continue
+                observed = [n for n, node in enumerate(nodes) if node[5]]
+                complete = {n: self._complete(n, nodes) for n in observed}
+                joined = {n for n in observed if nodes[n][3] is not None and nodes[nodes[n][3]][5] and complete[n]}
+                tops = [n for n in observed if n not in joined]
+                roots = []
+                for n in tops:
+                    part = self._subtree(n, nodes, joined)
+                    solver = self._solve(nodes, part)
+                    roots.append((str(self._category(nodes, n, solver)), complete[n]))
+                roots = tuple(sorted(roots))
+                label = self._category(nodes, 0, whole)
+                whole_done = len(observed) == len(nodes)
                 candidates = [[n for n in observed if nodes[n][1] == action] for _, action in block]
                 for choice in product(*candidates):
                     if len(set(choice)) != len(choice):
@@ -181,23 +277,61 @@ class Oracle:
                     if any((x not in at and y in at) or (x in at and y in at and at[x] >= at[y])
                            for x, y in before):
                         continue
+                    # the state this tree was in before its last observation (that node still to come)
+                    newest = next(n for n, i in at.items() if i == max(at.values()))
+                    earlier = self._before(nodes, block, choice, newest)
                     structure = []
-                    roots = []
                     for n, (i, _) in zip(choice, block):
-                        entry, _, category, parent, side, layer, _ = nodes[n]
-                        complete = self._complete(n, nodes, at)
-                        if parent in at and complete:      # a subtree joins its parent once complete
-                            structure.append((i, entry, at[parent], side, layer))
+                        entry, parent, slot = nodes[n][0], nodes[n][3], nodes[n][4]
+                        if n in joined:                     # a subtree joins its parent once complete
+                            structure.append((i, entry, at[parent]) + slot)
                         else:
                             structure.append((i, entry, None, None, None))
-                            roots.append((str(category), complete))
-                    out.add((tuple(structure), tuple(sorted(roots)), str(goal), len(at) == len(nodes)))
+                    found.setdefault((tuple(structure), roots, whole_done), {}).setdefault(label, set()).add(earlier)
+        out = set()
+        for (structure, roots, done), labels in found.items():
+            for g in labels:
+                general = [h for h in labels if h != g and instance_of(g, h, self.constants)
+                           and not instance_of(h, g, self.constants)]
+                if not general:
+                    out.add((structure, roots, g, done))
+                for h in general or [g]:
+                    self._earlier.setdefault((block, structure, roots, h, done), set()).update(labels[g])
+                    self._kept.setdefault((block, structure, roots, done), {}).setdefault(g, set()).add(h)
+        return out
+
+    def _before(self, nodes, block, choice, newest: int) -> tuple:
+        """The block without its newest observation, embedded in the same tree with that node still to come:
+        (the smaller block, its structure, roots and completeness, and the goal the tree then allows) — the
+        key under which that smaller block's report lists its goals (`_kept`)."""
+        seen = [node[:5] + (node[5] and n != newest,) for n, node in enumerate(nodes)]
+        observed = [n for n, node in enumerate(seen) if node[5]]
+        complete = {n: self._complete(n, seen) for n in observed}
+        joined = {n for n in observed if seen[n][3] is not None and seen[seen[n][3]][5] and complete[n]}
+        roots = []
+        for n in observed:
+            if n not in joined:
+                solver = self._solve(seen, self._subtree(n, seen, joined))
+                roots.append((str(self._category(seen, n, solver)), complete[n]))
+        at = {n: i for n, (i, _) in zip(choice, block) if n != newest}
+        smaller = tuple((i, a) for n, (i, a) in zip(choice, block) if n != newest)
+        structure = tuple((i, seen[n][0], at[seen[n][3]]) + seen[n][4] if n in joined else (i, seen[n][0], None, None, None)
+                          for n, (i, _) in zip(choice, block) if n != newest)
+        label = self._category(seen, 0, self._solve(seen, range(len(seen)), newest))
+        return smaller, structure, tuple(sorted(roots)), False, label
+
+    @staticmethod
+    def _subtree(n: int, nodes, joined) -> list[int]:
+        out = [n]
+        for k, node in enumerate(nodes):
+            if node[3] == n and k in joined:
+                out.extend(Oracle._subtree(k, nodes, joined))
         return out
 
     @staticmethod
-    def _complete(n: int, nodes, at) -> bool:
+    def _complete(n: int, nodes) -> bool:
         kids = [k for k, node in enumerate(nodes) if node[3] == n]
-        return all(k in at and Oracle._complete(k, nodes, at) for k in kids)
+        return all(nodes[k][5] and Oracle._complete(k, nodes) for k in kids)
 
     # ------------------------------------------------------------------------------------------ histories
 
@@ -215,7 +349,7 @@ class Oracle:
             for pick in product(*options):
                 w = choice
                 for _, _, goal, _ in pick:
-                    w *= self.prior[goal.partition("(")[0]]
+                    w *= self.prior[goal.name]
                 if w > 0:
                     out.append((w, pick))
         return out
@@ -247,14 +381,27 @@ class Oracle:
             for goal in {b[2] for b in blocks if not b[3]}:
                 pending[goal] = pending.get(goal, 0.0) + w / z
         count = len({tuple((b[0], b[1]) for b in blocks) for _, blocks in expls})
-        nxt = {g: set() for g in pending}
+        nxt: dict[Atomic, set] = {g: set() for g in pending}
         index = (history[-1][0] + 1) if history else 0
+        observed = dict(history)
         for action in self.actions:
             for w, blocks in self.explanations(history + ((index, action),)):
                 for b in blocks:
-                    if b[0][-1][0] == index and len(b[0]) > 1 and b[2] in nxt:
-                        nxt[b[2]].add(action)
-        return {"completed": completed, "pending": pending, "explanations": count, "next": nxt}
+                    if b[0][-1][0] != index or len(b[0]) == 1:
+                        continue
+                    # the instance it continues: what its tree was before this observation (a goal pending
+                    # now, or an instance of one with open parameters bound)
+                    block = tuple((i, observed.get(i, action)) for i, *_ in b[0])
+                    for before in self._earlier[(block,) + b]:
+                        self._embeddings_cached(before[0])
+                        # the goal the smaller block is reported as: the most general label of its structure
+                        # that this tree's label (with the new node still to come) is an instance of
+                        for g, kept in self._kept.get(before[:4], {}).items():
+                            if instance_of(before[4], g, self.constants):
+                                for h in kept & nxt.keys():
+                                    nxt[h].add(action)
+        return {"completed": completed, "pending": {str(g): p for g, p in pending.items()}, "explanations": count,
+                "next": {str(g): v for g, v in nxt.items()}}
 
 
 def _partitions(items: list):

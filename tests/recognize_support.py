@@ -38,22 +38,22 @@ def _interleavings(parts, before):
 
 def linearizations(domain: Domain, task: str, args: tuple[str, ...], max_len: int) -> set:
     """Every primitive sequence (``"A(x)"`` strings) of at most `max_len` actions that some decomposition of
-    ``task(args)`` linearizes to (Definition 5: orderings carry over to all descendants). Recursion is cut
-    by the length budget (no method here is empty) and, for a task reached again with the same budget, by
-    iterating to the least fixpoint."""
+    ``task(args)`` linearizes to (Definition 5: orderings carry over to all descendants); a method without
+    subtasks linearizes to nothing, and the empty sequence is left out of the result. Recursion is cut by the
+    length budget and, for a task reached again with the same budget, by iterating to the least fixpoint."""
     memo: dict = {}
     while True:
         before = {k: set(v) for k, v in memo.items()}
         result = _lin(domain, task, args, max_len, memo, set())
         if memo == before:
-            return result
+            return result - {()}
 
 
 def _lin(domain, task, args, max_len, memo, visiting) -> set:
-    if max_len < 1:
+    if max_len < 0:
         return set()
     if task in domain.operator_map:
-        return {(f"{task}({', '.join(args)})",)}
+        return {(f"{task}({', '.join(args)})",)} if max_len >= 1 else set()
     key = (task, args, max_len)
     if key in visiting:
         return set(memo.get(key, set()))
@@ -64,7 +64,7 @@ def _lin(domain, task, args, max_len, memo, visiting) -> set:
         labels = [s.label for s in m.subtasks]
         index = {l: i for i, l in enumerate(labels)}
         before = {(index[a], index[b]) for a, b in _closure(m.order)}
-        budget = max_len - (len(m.subtasks) - 1)
+        budget = max_len
         options = [sorted(_lin(domain, s.task, tuple(env.get(a, a) for a in s.args), budget, memo, visiting))
                    for s in m.subtasks]
         for choice in product(*options):

@@ -134,6 +134,49 @@ method base = par: b: B()
     assert ("B()", "A()") in got and ("A()", "B()") not in got
 
 
+def test_a_task_that_may_decompose_into_nothing_is_an_optional_subtask():
+    """``maybe`` has a method without subtasks (the IPC's "already achieved"): where it is a subtask it may
+    be left out, the order kept through it (A < maybe < B keeps A < B)."""
+    d = dsl.loads("""
+domain opt
+operator A()
+operator B()
+operator C()
+task t
+task maybe
+method m = t: a: A(), x: maybe(), b: B()
+  order a < x, x < b
+method done = maybe:
+method go = maybe: c: C()
+""", path="opt.mg")
+    result = derive(d)
+    assert result.diagnostics == ()
+    assert r"B() : t\A" in format_recognition(result.recognition)
+    rec = Recognizer(d, result.recognition, beam=BIG_BEAM)
+    expected = {("A()", "B()"), ("A()", "C()", "B()")}
+    assert accepted(rec, ["A()", "B()", "C()"], 4, "t") == expected == linearizations(d, "t", (), 4)
+
+
+def test_a_unit_recursion_unfolds_until_its_arguments_repeat():
+    """``swap = s(x, y): s(y, x)`` (the IPC's ``selectDirection`` shape): s(p, q) is done by A(p, q) or by
+    A(q, p); the unfolding stops when the pattern of arguments comes back."""
+    d = dsl.loads("""
+domain swap
+types thing
+objects p, q: thing
+operator A(x: thing, y: thing)
+task s(x: thing, y: thing)
+method base = s(x, y): a: A(x, y)
+method swap = s(x, y): r: s(y, x)
+""", path="swap.mg")
+    result = derive(d)
+    assert result.diagnostics == ()
+    rec = Recognizer(d, result.recognition, beam=BIG_BEAM)
+    alphabet = ["A(p, q)", "A(q, p)"]
+    assert accepted(rec, alphabet, 2, "s(p, q)") == {("A(p, q)",), ("A(q, p)",)} == \
+        linearizations(d, "s", ("p", "q"), 2)
+
+
 # ----------------------------------------------------------------------------------------------- hypothesis
 
 OPS = ("A0", "A1", "A2")
@@ -146,7 +189,7 @@ def small_domains(draw):
     for i in range(n_tasks):
         for k in range(draw(st.integers(1, 2))):
             pool = list(OPS) + [f"T{j}" for j in range(n_tasks)]          # recursion allowed
-            names = draw(st.lists(st.sampled_from(pool), min_size=1, max_size=3))
+            names = draw(st.lists(st.sampled_from(pool), min_size=0 if k else 1, max_size=3))   # maybe empty
             labels = [f"s{n}" for n in range(len(names))]
             pairs = [(labels[a], labels[b]) for a in range(len(names)) for b in range(a + 1, len(names))]
             order = tuple(p for p in pairs if draw(st.booleans()))
@@ -161,7 +204,9 @@ def small_domains(draw):
 def test_derived_lexicon_accepts_exactly_the_linearizations(d):
     """Both directions of the round trip, state aside: every linearization of a decomposition of a task is
     recognised as that task complete, and every sequence recognised so is such a linearization. Domains may
-    recurse; those the derivation reports (W862: recursion beside other subtasks) are left out."""
+    recurse (unit recursions ``T0 → T0`` among them) and have methods without subtasks (their tasks optional
+    where they are subtasks); those the derivation reports (W862: recursion beside other subtasks) are left
+    out."""
     result = derive(d)
     assume(not result.diagnostics)
     rec = Recognizer(d, result.recognition, beam=BIG_BEAM)

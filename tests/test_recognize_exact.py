@@ -6,6 +6,9 @@ shared between goals) and on lexicons derived from random methods, over two or t
 interleavings."""
 from __future__ import annotations
 
+import re
+from itertools import product
+
 import networkx as nx
 import pytest
 from hypothesis import HealthCheck, example, given, settings
@@ -28,6 +31,24 @@ def _domain(entries, goals, objects, methods=(), tasks=()):
                   recognition=Recognition(tuple(entries), tuple(goals)) if entries else None)
 
 
+def _norm(text: str) -> str:
+    """Open parameters renamed ``?1``, ``?2`` … in order (the recognizer prints ``?y``, the reference ``?1``)."""
+    names: dict[str, str] = {}
+    return re.sub(r"\?[\w.:]+", lambda m: names.setdefault(m.group(0), f"?{len(names) + 1}"), text)
+
+
+def _ground(action: str, objects) -> set[str]:
+    """Every ground action an action with open parameters (``e(o1, ?y)``) stands for."""
+    name, _, rest = action.partition("(")
+    args = [a.strip() for a in rest.rstrip(")").split(",") if a.strip()]
+    open_ = list(dict.fromkeys(a for a in args if a.startswith("?")))
+    out = set()
+    for values in product(objects, repeat=len(open_)):
+        v = dict(zip(open_, values))
+        out.add(f"{name}({', '.join(v.get(a, a) for a in args)})")
+    return out
+
+
 def compare(domain, recognition, objects, actions):
     """The recognizer's reports against the reference's, observation by observation."""
     rec = Recognizer(domain, recognition, beam=1_000_000)
@@ -37,13 +58,16 @@ def compare(domain, recognition, objects, actions):
     for i, (a, want) in enumerate(zip(actions, expected)):
         state = rec.observe(state, rec.parse(a, i))
         got = rec.report(state)
-        where = (actions[: i + 1], rec.recognition.entries)
+        where = (actions[: i + 1], [f"{e.action}({', '.join(p.name for p in e.params)}) : {e.category}"
+                                    for e in rec.recognition.entries], rec.lexicon.goals)
         assert not got.approximate
         assert got.rejected == want["rejected"], where
-        assert {c.task: c.probability for c in got.completed} == pytest.approx(want["completed"], abs=1e-9), where
-        assert {p.goal: p.probability for p in got.pending} == pytest.approx(want["pending"], abs=1e-9), where
+        completed = {_norm(c.task): c.probability for c in got.completed}
+        assert completed == pytest.approx(want["completed"], abs=1e-9), where
+        assert {_norm(p.goal): p.probability for p in got.pending} == pytest.approx(want["pending"], abs=1e-9), where
         assert got.explanations == want["explanations"], where
-        assert {p.goal: set(p.next) for p in got.pending} == want["next"], where
+        nxt = {_norm(p.goal): set().union(*(_ground(a, objects) for a in p.next)) for p in got.pending}
+        assert nxt == want["next"], where
 
 
 # ---------------------------------------------------------------------------------------- hand-written
@@ -176,3 +200,105 @@ def test_hand_written_lexicons_agree_with_the_reference(data):
 def test_derived_lexicons_agree_with_the_reference(data):
     domain, objects = data.draw(method_domains())
     compare(domain, derive_recognition(domain), objects, data.draw(streams(objects)))
+
+
+# ---------------------------------------------------------------------------------------- open parameters
+
+ARITY = {"A": 1, "B": 2, "C": 1, "D": 2}
+PARAMS = {1: (("x",), ("y",)), 2: (("x", "y"), ("y", "x"), ("x", "x"))}
+
+
+@st.composite
+def open_hand_written(draw):
+    """Lexicons whose categories carry a parameter `y` the observed action does not bind (``a(x) : B(x, y)``):
+    it stays open until a later category fixes it, or for good."""
+    entries = []
+    for action in ACTIONS[:3]:
+        for _ in range(draw(st.integers(1, 2))):
+            top = draw(st.integers(0, len(NAMES) - 1))
+            below = NAMES[:top]
+
+            def atom(name):
+                return Atomic(name, (), draw(st.sampled_from(PARAMS[ARITY[name]])))
+            cat = atom(NAMES[top])
+            if below:
+                def layer():
+                    return tuple(atom(n) for n in draw(st.lists(st.sampled_from(below), min_size=1, max_size=2)))
+                right = [layer() for _ in range(draw(st.integers(0, 1)))]
+                left = [layer() for _ in range(draw(st.integers(0, 2)))]
+                for direction, group in (("/", list(reversed(right))), ("\\", list(reversed(left)))):
+                    for members in group:
+                        cat = Functor(cat, direction, members[0]) if len(members) == 1 else \
+                            SetFunctor(cat, direction, members)
+            entries.append(RecEntry(action, cat, X))
+    entries = tuple(dict.fromkeys(entries))
+    results = sorted({_result(e.category) for e in entries})
+    goals = draw(st.lists(st.sampled_from(results), min_size=1, max_size=2, unique=True))
+    objects = OBJECTS[: draw(st.integers(2, 3))]
+    return _domain(entries, goals, objects), objects
+
+
+XY = (Param("x", "object"), Param("y", "object"))
+STEPS = (("a", ("x",)), ("b", ("x",)), ("c", ("y",)), ("e", ("x", "y")), ("e", ("y", "x")), ("S", ("y",)))
+
+
+@st.composite
+def open_method_domains(draw):
+    """Methods with a variable `y` of the method, not of its task, that some subtasks take: anchored on an
+    action without it, the derived category leaves `y` open (``a(x) : T1(x) \\ …`` or an intermediate part)."""
+    tasks = [TaskDecl("T1", X), TaskDecl("T2", XY), TaskDecl("S", X)]
+    methods = [Method("m_s", "S", ("x",), X, (), (Subtask("s0", draw(st.sampled_from(("a", "b"))), ("x",)),), ())]
+    for task, args in (("T1", ("x",)), ("T2", ("x", "y"))):
+        for k in range(draw(st.integers(1, 2))):
+            steps = draw(st.lists(st.sampled_from(STEPS), min_size=1, max_size=3))
+            labels = tuple(f"t{i}" for i in range(len(steps)))
+            methods.append(Method(f"m_{task}_{k}", task, args, XY, (),
+                                  tuple(Subtask(l, t, a) for l, (t, a) in zip(labels, steps)),
+                                  draw(partial_orders(labels))))
+    objects = OBJECTS[: draw(st.integers(2, 3))]
+    d = Domain("open", types=(TypeDecl("object"),), objects=tuple(ObjectDecl(o, "object") for o in objects),
+               operators=tuple(Operator(a, X) for a in ACTIONS[:3]) + (Operator("e", XY),), tasks=tuple(tasks),
+               methods=tuple(methods))
+    return d, objects
+
+
+@st.composite
+def open_streams(draw, objects):
+    acts = [f"{a}({draw(st.sampled_from(objects))})" for a in ACTIONS[:3]]
+    pairs = [f"e({x}, {y})" for x in objects for y in objects]
+    return [draw(st.sampled_from(acts + pairs)) for _ in range(draw(st.integers(1, 5)))]
+
+
+def _open_domain():
+    """``A(x) : Left(x, y)``, ``B(y) : Pair(x, y) \\ Left(x, y)`` — built as IR: a `.mg` file may not leave a
+    category's parameter unbound (E104), a lexicon derived from methods may."""
+    left, pair = Atomic("Left", (), ("x", "y")), Atomic("Pair", (), ("x", "y"))
+    entries = (RecEntry("A", left, (Param("x", "object"),)),
+               RecEntry("B", Functor(pair, "\\", left), (Param("y", "object"),)))
+    return Domain("open", types=(TypeDecl("object"),), objects=(ObjectDecl("p", "object"), ObjectDecl("q", "object")),
+                  operators=(Operator("A", X), Operator("B", X)),
+                  recognition=Recognition(entries, ("Pair", "Left")))
+
+
+def test_a_parameter_left_open_is_bound_by_a_later_category():
+    """``A(p)`` leaves Left's second parameter open (``Left(p, ?y)``); ``B(q)`` binds it: Pair(p, q)."""
+    d = _open_domain()
+    reports = Recognizer(d).run(["A(p)", "B(q)"])
+    assert [c.task for c in reports[0].completed] == ["Left(p, ?y)"]
+    assert [(p.goal, p.next) for p in reports[0].pending] == [("Pair(p, ?y)", ("B(?x)",))]
+    assert not reports[1].rejected and "Pair(p, q)" in [c.task for c in reports[1].completed]
+    compare(d, None, ("p", "q"), ["A(p)", "B(q)", "A(q)", "B(q)", "B(p)"])
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(st.data())
+def test_open_parameters_agree_with_the_reference(data):
+    domain, objects = data.draw(open_hand_written())
+    compare(domain, None, objects, data.draw(streams(objects[:2])))
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(st.data())
+def test_derived_lexicons_with_method_variables_agree_with_the_reference(data):
+    domain, objects = data.draw(open_method_domains())
+    compare(domain, derive_recognition(domain), objects, data.draw(open_streams(objects[:2])))

@@ -15,11 +15,18 @@ their own category ``A(x) : A(x)``; compound subtasks are the categories of thei
 Not expressible, and reported as warnings naming the method (never approximated silently): orders that are
 not series-parallel (W861), recursion through a maximal subtask that is not after all the method's other
 subtasks (W862; recursion after all of them, ``loop → step loop``, becomes a rightward argument:
-``STEP : loop / loop``), and methods with no subtasks (W863).
+``STEP : loop / loop``), and methods with more than `MAX_OPTIONAL` subtasks that may decompose into nothing
+(W863).
+
+A task with a method without subtasks (the IPC's "already achieved" methods) may leave no observation: where
+it is a subtask, each method is derived once per choice of such subtasks left out, the order kept through
+them. A unit recursion (the recursive task is all that is left of a method, ``s(x, y) → s(y, x)``) unfolds
+until its pattern of arguments repeats.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from itertools import combinations
 
 import networkx as nx
 
@@ -30,6 +37,12 @@ from dsl.core import Domain, Method, Param, RecEntry, Recognition
 MAX_PARTS = 256
 """Most intermediate categories one derivation creates. Parts are shared up to relabelling, which ends the
 unfolding of recursive tasks; the bound stops methods whose extra variables make every unfolding new."""
+
+MAX_OPTIONAL = 8
+"""Most subtasks of one method that may decompose into nothing (a task with a method without subtasks, the
+IPC's "already achieved" methods). Each such subtask may be left out, so a method gives one variant per
+subset of them: 2^8 = 256 at most; past the bound the method is reported (W863) and only its variant with
+every subtask present is derived."""
 
 Element = tuple[str, tuple[str, ...]]          # (task or action name, argument names)
 Tree = tuple                                     # ("leaf", label) | ("series"|"parallel", [Tree, …])
@@ -51,10 +64,25 @@ def derive_recognition(domain: Domain) -> Recognition:
 def derive(domain: Domain) -> Derivation:
     """Derive the recognition lexicon; methods it cannot express are reported, with their names and spans."""
     d = _Deriver(domain)
+    d.nullable = nullable_tasks(domain)
     for method in domain.methods:
         d.method(method)
     goals = tuple(t.name for t in domain.tasks if t.name in domain.methods_by_task)
     return Derivation(Recognition(tuple(d.entries), goals, derived=True, span=domain.span), tuple(d.diags))
+
+
+def nullable_tasks(domain: Domain) -> frozenset[str]:
+    """Tasks that can decompose into no action at all: a method without subtasks, or one whose subtasks all
+    can (a fixpoint). Such a task leaves no observation; where it is a subtask, it may be left out."""
+    out: set[str] = set()
+    changed = True
+    while changed:
+        changed = False
+        for m in domain.methods:
+            if m.task not in out and all(s.task in out for s in m.subtasks):
+                out.add(m.task)
+                changed = True
+    return frozenset(out)
 
 
 def series_parallel(labels: list[str], order: set[tuple[str, str]]) -> Tree | None:
@@ -90,6 +118,8 @@ class _Deriver:
     _seen: set = field(default_factory=set)
     _parts: dict = field(default_factory=dict)
     _reported: set = field(default_factory=set)
+    _units: set = field(default_factory=set)
+    nullable: frozenset[str] = frozenset()
 
     # ------------------------------------------------------------------------------------------ helpers
 
@@ -120,10 +150,35 @@ class _Deriver:
 
     # ------------------------------------------------------------------------------------------ methods
 
+    def variants(self, method: Method) -> list[Method]:
+        """The method with every choice of its nullable subtasks left out (the order restricted to what
+        remains, through what was left out: a < t < b keeps a < b); none without subtasks."""
+        optional = [s.label for s in method.subtasks if s.task in self.nullable]
+        if not optional:
+            return [method] if method.subtasks else []
+        if len(optional) > MAX_OPTIONAL:
+            self._warn(method, "W863", f"has {len(optional)} subtasks that may decompose into nothing, more "
+                                       f"than MAX_OPTIONAL = {MAX_OPTIONAL}: only the variant with all of them "
+                                       "is derived")
+            return [method]
+        elements = {s.label: (s.task, tuple(s.args)) for s in method.subtasks}
+        closed = _closure(elements, set(method.order))
+        if closed is None:
+            return [method]
+        out = []
+        for k in range(len(optional) + 1):
+            for left_out in combinations(optional, k):
+                kept = tuple(s for s in method.subtasks if s.label not in left_out)
+                if kept:
+                    out.append(replace(method, subtasks=kept, order=tuple(sorted(
+                        (a, b) for a, b in closed if a not in left_out and b not in left_out))))
+        return out
+
     def method(self, method: Method) -> None:
-        if not method.subtasks:
-            self._warn(method, "W863", "has no subtasks, so no observed action can complete it")
-            return
+        for variant in self.variants(method):
+            self._method(variant)
+
+    def _method(self, method: Method) -> None:
         elements = {s.label: (s.task, tuple(s.args)) for s in method.subtasks}
         order = _closure(elements, set(method.order))
         if order is None:
@@ -159,14 +214,16 @@ class _Deriver:
                     # entry that waits for the recursive task on its right (``STEP : loop / loop``)
                     self._generate(Functor(result, "/", Atomic(name, params=args)), rest, rest_order, origin,
                                    chain, None)
-                else:
-                    self._warn(origin, "W862", f"its maximal subtask {name}({', '.join(args)}) leads back to "
-                                               f"{name} and is not after all its other subtasks; no lexicon "
-                                               "of this shape expresses that recursion")
-                continue
-            for nu in self.domain.methods_by_task.get(name, ()):
-                if not nu.subtasks:
                     continue
+                if rest or not self._unfold(result, m, elements):
+                    if rest:
+                        self._warn(origin, "W862", f"its maximal subtask {name}({', '.join(args)}) leads back "
+                                                   f"to {name} and is not after all its other subtasks; no "
+                                                   "lexicon of this shape expresses that recursion")
+                    continue
+                # a unit recursion (the recursive task is all that is left: T → T' with other arguments)
+                # unfolds until its pattern of arguments repeats
+            for nu in (v for method in self.domain.methods_by_task.get(name, ()) for v in self.variants(method)):
                 rename = dict(zip(nu.task_args, args))
                 for v in self._variables(nu):
                     rename.setdefault(v, f"{v}_{m.replace('.', '_')}")
@@ -180,6 +237,24 @@ class _Deriver:
                 merged_order = set(rest_order) | inner
                 merged_order |= {(x, s) for x, y in order if y == m for s in sub}
                 self._generate(result, merged, merged_order, origin, chain + (name,), set(sub))
+
+    def _unfold(self, result: Category, label: str, elements: dict[str, Element]) -> bool:
+        """True the first time a category of `result`'s task is derived through the lone subtask `label` with
+        this pattern of arguments (variables renamed in order of appearance): unit recursions unfold until
+        the pattern repeats. The rightward arguments `result` already waits for are left out of the pattern,
+        or a tail recursion met while unfolding would make every round new."""
+        objects = self.domain.object_map
+        names: dict[str, int] = {}
+        atom = result
+        while isinstance(atom, (Functor, SetFunctor)):
+            atom = atom.result
+        pattern = tuple(a if a in objects else names.setdefault(a, len(names))
+                        for a in tuple(atom.params) + elements[label][1])
+        key = (atom.name, elements[label][0], pattern)
+        if key in self._units:
+            return False
+        self._units.add(key)
+        return True
 
     def _encode(self, elements: dict[str, Element], order: set[tuple[str, str]], origin: Method
                 ) -> list[tuple[Atomic, ...]] | None:

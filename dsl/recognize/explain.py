@@ -173,21 +173,15 @@ def consume(roots: tuple[Root, ...], layers: tuple[tuple[Atomic, ...], ...], sub
     """Every way to take the leftward `layers` (outermost first) from complete `roots`.
 
     Layer j's nodes must all end before every node of layer j-1 starts (`upper`); members of one layer are
-    unordered and may interleave. Different assignments of interchangeable members are yielded once.
+    unordered and may interleave. Each member is a slot of its own: two equal members taking two nodes give
+    two assignments (docs/recognition.md, "Explanations").
     """
     if not layers:
         yield (), subst
         return
     names = {m.name for m in layers[0]}
     candidates = [r for r in roots if type(r) is Node and r.hi < upper and r.category.name in names]
-    # members with distinct names take distinct sets of nodes: only a repeated name can repeat a set
-    seen: set | None = set() if len(names) < len(layers[0]) else None
     for chosen, s in _assign(layers[0], candidates, subst, constants):
-        if seen is not None:
-            key = (frozenset(id(c) for c in chosen), tuple(sorted(s.items())))
-            if key in seen:
-                continue
-            seen.add(key)
         if len(layers) == 1:
             yield chosen, s
             continue
@@ -246,11 +240,9 @@ def integrate(roots: tuple[Root, ...], item: Root, constants: frozenset[str], fi
     for w in roots:
         if not isinstance(w, Waiting) or item.lo <= w.bound:
             continue
-        tried: set[Atomic] = set()
         for k, member in enumerate(w.layers[0]):
-            if member in tried or member.name != item.category.name:
+            if member.name != item.category.name:
                 continue
-            tried.add(member)
             s = unify(member, item.category, {}, constants)
             if s is None:
                 continue
