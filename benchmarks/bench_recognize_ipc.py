@@ -2,17 +2,18 @@
 
 For every domain of the IPC 2020 HTN tracks (``../shared/ipc2020`` on the development machines; never copied
 into the project, never needed by the tests) and its first problems: read the HDDL (`dsl.hddl`), plan with
-our planner (`dsl.htn.plan`, in a child process with a wall-clock limit), derive the recognition lexicon
+our planner (`dsl.htn.plan`, in a child process, with a CPU limit), derive the recognition lexicon
 from the domain's methods (`dsl.recognize.derive`), and observe the plan's actions one by one
-(`Recognizer.observe` and the full report). Reported per problem: the plan's length, the time per
-observation (mean, p99), whether and where the beam cut, rejected observations, and the rank of each task of
-the problem's initial network among the goals by probability (its probability of being completed or
-pending; 1 = most probable) after 25/50/75/100% of the plan. A domain that does not import, a problem our
-planner does not solve within the limits, and a domain whose orders the derived lexicon cannot express
-(W861 orders that are not series-parallel, W862 recursion it cannot express, W863 methods without subtasks, whose
-tasks no observation can show) are reported with the reason and skipped.
+(`Recognizer.observe` and the full report) for at most `--recognize-cpu` CPU seconds. Reported per problem:
+how many of the plan's actions were observed within that budget, the CPU time per observation (mean, p99),
+whether and where the beam cut, rejected observations, and the rank of each task of the problem's initial
+network among the goals by probability (its probability of being completed or pending; 1 = most probable)
+after 25/50/75/100% of the plan (a checkpoint the budget did not reach is left out). A domain that does not
+import, a problem our planner does not solve within the limits, and a domain whose orders the derived lexicon
+cannot express (W861 orders that are not series-parallel, W862 recursion it cannot express, W863 more
+optional subtasks than `MAX_OPTIONAL`) are reported with the reason and skipped.
 
-    python benchmarks/bench_recognize_ipc.py [ROOT] [--problems N] [--plan-seconds S] [--json OUT]
+    python benchmarks/bench_recognize_ipc.py [ROOT] [--problems N] [--plan-cpu S] [--recognize-cpu S] [--json OUT]
 
 Re-run it as the HDDL reader and the planner improve: nothing here depends on which domains work today.
 """
@@ -60,8 +61,10 @@ def problems(folder: Path) -> list[tuple[Path, Path]]:
 # ------------------------------------------------------------------------------------------------ one problem
 
 
-def one(domain_file: str, problem_file: str, max_nodes: int, beam: int) -> dict:
-    """Everything measured on one problem (run in a child process)."""
+def one(domain_file: str, problem_file: str, max_nodes: int, beam: int, plan_cpu: float,
+        recognize_cpu: float) -> dict:
+    """Everything measured on one problem (run in a child process). Times are CPU times (the machine is
+    shared); recognition stops after `recognize_cpu` CPU seconds, and the result says how far it got."""
     from dsl.core import LimitExceeded, MgError
     from dsl.hddl import GOAL_ACTION, read_hddl
     from dsl.htn import plan
@@ -76,9 +79,9 @@ def one(domain_file: str, problem_file: str, max_nodes: int, beam: int) -> dict:
         return {"skipped": "import", "reason": "the problem has no initial task network"}
     t0 = time.process_time()
     try:
-        found = plan(domain, domain.network, max_nodes=max_nodes)
+        found = plan(domain, domain.network, max_nodes=max_nodes, timeout=plan_cpu)
     except LimitExceeded as e:
-        return {"skipped": "plan", "reason": f"no plan within {max_nodes} nodes"}
+        return {"skipped": "plan", "reason": str(e).splitlines()[0][:200]}
     except MgError as e:
         return {"skipped": "plan", "reason": str(e).splitlines()[0][:200]}
     planning = time.process_time() - t0
@@ -93,19 +96,23 @@ def one(domain_file: str, problem_file: str, max_nodes: int, beam: int) -> dict:
     checkpoints = {max(1, math.ceil(f * len(actions))): f for f in FRACTIONS}
     state = rec.initial()
     times, ranks, rejected, cut_at = [], {}, 0, None
+    spent = 0.0
     for i, text in enumerate(actions):
+        if spent > recognize_cpu:
+            break
         obs = rec.parse(text, i)
-        t = time.perf_counter()
+        t = time.process_time()
         state = rec.observe(state, obs)
         report = rec.report(state)
-        times.append(time.perf_counter() - t)
+        times.append(time.process_time() - t)
+        spent += times[-1]
         rejected += report.rejected
         if report.approximate and cut_at is None:
             cut_at = i + 1
         if i + 1 in checkpoints:
             ranks[str(checkpoints[i + 1])] = [rank(report, task) for task in tasks]
     ms = sorted(x * 1e3 for x in times)
-    return {"plan_length": len(actions), "planning_s": round(planning, 2), "tasks": tasks,
+    return {"plan_length": len(actions), "observed": len(times), "planning_s": round(planning, 2), "tasks": tasks,
             "entries": len(rec.lexicon.entries), "components": rec.factored,
             "mean_ms": statistics.fmean(ms) if ms else 0.0, "p99_ms": ms[int(len(ms) * 0.99)] if ms else 0.0,
             "beam_cut_at": cut_at, "rejected": rejected, "ranks": ranks}
@@ -142,15 +149,20 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("root", nargs="?", default=str(DEFAULT_ROOT), help=f"IPC 2020 folder (default {DEFAULT_ROOT})")
     ap.add_argument("--problems", type=int, default=2, help="first problems per domain (default 2)")
-    ap.add_argument("--plan-seconds", type=float, default=60.0, help="wall-clock limit per problem (default 60)")
-    ap.add_argument("--max-nodes", type=int, default=20_000, help="planner node budget (default 20,000)")
+    ap.add_argument("--plan-seconds", type=float, default=600.0,
+                    help="wall-clock limit per problem, planning and recognition (default 600)")
+    ap.add_argument("--max-nodes", type=int, default=1_000_000, help="planner node budget (default 1,000,000)")
+    ap.add_argument("--plan-cpu", type=float, default=30.0, help="planner CPU seconds (default 30)")
+    ap.add_argument("--recognize-cpu", type=float, default=30.0,
+                    help="CPU seconds of recognition per problem; the rest of the plan is not observed (default 30)")
     ap.add_argument("--beam", type=int, default=256)
     ap.add_argument("--only", default="", help="comma-separated domain names (default: all)")
     ap.add_argument("--json", default="", help="write every result to this file")
     ap.add_argument("--one", nargs=2, metavar=("DOMAIN", "PROBLEM"), help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.one:
-        print(json.dumps(one(args.one[0], args.one[1], args.max_nodes, args.beam)))
+        print(json.dumps(one(args.one[0], args.one[1], args.max_nodes, args.beam, args.plan_cpu,
+                             args.recognize_cpu)))
         return 0
     root = Path(args.root)
     if not root.is_dir():
@@ -158,8 +170,9 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     only = {n for n in args.only.split(",") if n}
     print(f"machine: {platform.machine()}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.1f}; "
-          f"plan limit {args.plan_seconds:.0f} s / {args.max_nodes} nodes, beam {args.beam}")
-    print(f"{'track/domain':<40} {'problem':<28} {'len':>4} {'mean ms':>8} {'p99 ms':>8} {'cut':>5} {'rej':>4}"
+          f"plan limit {args.plan_cpu:.0f} CPU s / {args.plan_seconds:.0f} s wall / {args.max_nodes} nodes, "
+          f"beam {args.beam}, recognition {args.recognize_cpu:.0f} CPU s per problem; times are CPU ms")
+    print(f"{'track/domain':<40} {'problem':<28} {'obs/len':>9} {'mean ms':>8} {'p99 ms':>8} {'cut':>5} {'rej':>4}"
           f"  ranks of the true tasks at 25/50/75/100%")
     results = []
     for track in sorted(p for p in root.iterdir() if p.is_dir()):
@@ -168,7 +181,8 @@ def main(argv: list[str] | None = None) -> int:
                 continue
             for d, p in problems(folder)[: args.problems]:
                 cmd = [sys.executable, __file__, "--one", str(d), str(p), "--max-nodes", str(args.max_nodes),
-                       "--beam", str(args.beam)]
+                       "--beam", str(args.beam), "--plan-cpu", str(args.plan_cpu),
+                       "--recognize-cpu", str(args.recognize_cpu)]
                 try:
                     done = subprocess.run(cmd, capture_output=True, text=True, timeout=args.plan_seconds)
                     r = json.loads(done.stdout.strip().splitlines()[-1]) if done.stdout.strip() else \
@@ -183,7 +197,8 @@ def main(argv: list[str] | None = None) -> int:
                     continue
                 ranks = " | ".join(",".join("-" if x is None else str(x) for x in r["ranks"].get(str(f), []))
                                    for f in FRACTIONS)
-                print(f"{name:<40} {p.name[:28]:<28} {r['plan_length']:>4} {r['mean_ms']:8.3f} {r['p99_ms']:8.3f}"
+                seen = f"{r['observed']}/{r['plan_length']}"
+                print(f"{name:<40} {p.name[:28]:<28} {seen:>9} {r['mean_ms']:8.3f} {r['p99_ms']:8.3f}"
                       f" {r['beam_cut_at'] or '-':>5} {r['rejected']:>4}  {ranks}", flush=True)
     ran = [r for r in results if "skipped" not in r]
     print(f"\n{len(ran)} of {len(results)} problems recognized; skipped: " + ", ".join(
@@ -191,6 +206,8 @@ def main(argv: list[str] | None = None) -> int:
     if ran:
         short = [r for r in ran if r["plan_length"] <= 200]
         first = [r for r in ran if all(x == 1 for x in r["ranks"].get("1.0", [None]))]
+        whole = [r for r in ran if r["observed"] == r["plan_length"]]
+        print(f"whole plan observed within the recognition budget in {len(whole)} of {len(ran)}")
         print(f"mean of the per-problem means {statistics.fmean(r['mean_ms'] for r in ran):.3f} ms; "
               f"plans of <= 200 actions: {len(short)}, worst mean "
               f"{max((r['mean_ms'] for r in short), default=0):.3f} ms; beam cut in "

@@ -144,10 +144,10 @@ def method_domains(draw):
 
 
 @st.composite
-def streams(draw, objects):
+def streams(draw, objects, longest: int = 6):
     """Random interleavings of actions on the objects (prefixes of instances and strays alike)."""
     return [f"{draw(st.sampled_from(ACTIONS))}({draw(st.sampled_from(objects))})"
-            for _ in range(draw(st.integers(1, 6)))]
+            for _ in range(draw(st.integers(1, longest)))]
 
 
 DELIVER = """
@@ -294,7 +294,8 @@ def test_a_parameter_left_open_is_bound_by_a_later_category():
 @given(st.data())
 def test_open_parameters_agree_with_the_reference(data):
     domain, objects = data.draw(open_hand_written())
-    compare(domain, None, objects, data.draw(streams(objects[:2])))
+    # open parameters multiply the reference's trees (every object may bind them): streams of up to 4
+    compare(domain, None, objects, data.draw(streams(objects[:2], 4)))
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])

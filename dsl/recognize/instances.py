@@ -112,6 +112,24 @@ def group_key(roots: tuple[Root, ...]) -> tuple:
     return tuple(out)
 
 
+def _sub_key(key: tuple, members: tuple[int, ...]) -> tuple:
+    """The `group_key` of the roots at `members` of the group `key`: their indices re-ranked among their own
+    (what the analysis of a subset compares), categories and object names as they are.
+
+    >>> from dsl.core import Atomic
+    >>> a, b = Atomic("A", params=("#0",)), Atomic("B", params=("#1",))
+    >>> _sub_key(((0, a, 0, 1), (0, b, 2, 4)), (1,))
+    ((0, Atomic(name='B', features=(), params=('#1',)), 0, 1),)
+    """
+    part = [key[i] for i in members]
+    values: set[int] = set()
+    for d in part:
+        values.update(d[2:4] if d[0] == 0 else d[2:6])
+    rank = {v: n for n, v in enumerate(sorted(values))}
+    return tuple((0, d[1], rank[d[2]], rank[d[3]]) if d[0] == 0 else
+                 (1, d[1], rank[d[2]], rank[d[3]], rank[d[4]], rank[d[5]], d[6]) for d in part)
+
+
 def _rename(a: Atomic, names: dict[str, str]) -> Atomic:
     """A root's open parameters (``?y.3``) renamed ``?_k`` in order of appearance across the group."""
     if not a.params or not any(p[0] == "?" for p in a.params):
@@ -195,15 +213,29 @@ class InstanceAnalysis:
         self._first: dict[Atomic, frozenset[str]] = {}
         self._cache: dict[tuple, InstanceInfo] = {}
         self._names = dict(lexicon.param_names)
+        self._texts: dict[Atomic, str] = {}
+        self._covers: dict[int, set[str]] = {}
+        self._tables: dict[tuple, dict[Atomic, _Cand]] = {}
+        self._aparts: dict[tuple[Atomic, int], Atomic] = {}
+        """Per subset of a group (its `_sub_key`), the categories its tree can be the observed part of: a
+        function of those roots alone, so a group that grew by one root reuses every subset without it."""
+        """Per mask of the group being analysed, the names that can take its first root (`_coverable`)."""
 
     def _show(self, a: Atomic, s: Subst) -> str:
-        return show(substitute(a, s), self.constants, self._names)
+        return self._shown(substitute(a, s))
+
+    def _shown(self, a: Atomic) -> str:
+        """`show(a)`, cached: the analysis prints the same few categories over and over."""
+        text = self._texts.get(a)
+        if text is None:
+            text = self._texts[a] = show(a, self.constants, self._names)
+        return text
 
     def _action(self, e: CompiledEntry, s: Subst) -> str:
         """The entry's action as it would be observed, ``NAME(arg, …)``, open parameters ``?name``."""
         if not e.params:
             return f"{e.action}()"
-        return show(substitute(Atomic(e.action, params=e.params), s), self.constants, self._names)
+        return self._shown(substitute(Atomic(e.action, params=e.params), s))
 
     def _lemma(self, a: Atomic, s: Subst) -> Atomic:
         return lemma(substitute(a, s), self.constants)
@@ -307,10 +339,15 @@ class InstanceAnalysis:
                                 f"{MAX_INSTANCE_ROOTS}")
         full = (1 << len(roots)) - 1
         built: dict[int, dict[Atomic, _Cand]] = {}
+        self._covers = {}
         for size in range(1, len(roots) + 1):
             for members in combinations(range(len(roots)), size):
                 mask = sum(1 << i for i in members)
-                built[mask] = self._build(roots, mask, built)
+                sub = _sub_key(key, members) if mask != full else key
+                table = self._tables.get(sub)
+                if table is None:
+                    table = self._tables[sub] = self._build(roots, mask, built)
+                built[mask] = table
         weight = 0.0
         own = len(roots) == 1 and roots[0].complete and self.lexicon.is_goal(roots[0].category.name)
         if own:
@@ -338,15 +375,18 @@ class InstanceAnalysis:
                 names.update(a.name for a in table)
         names.update(a.name for a in out)
         hosts = {id(e): e for n in names for e in self._hosts.get(n, ()) if self._usable(e)}
-        # unary chains (a future node whose one observed member is the whole mask) read `out` itself
+        # unary chains (a future node whose one observed member is the whole mask) read `out` itself; the
+        # proper subsets' tables are final, so after the first round only the hosts of a category that changed
+        # in `out` can give anything new (semi-naive iteration: the same fixpoint, each host rerun only then)
         built[mask] = out
         for _ in range(MAX_CHAIN):
-            changed = False
-            for e in list(hosts.values()):
-                changed |= self._as_future_node(roots, e, mask, built, out)
+            before = dict(out)
+            for e in hosts.values():
+                self._as_future_node(roots, e, mask, built, out)
+            changed = {a.name for a, c in out.items() if before.get(a) != c}
             if not changed:
                 break
-            hosts.update((id(e), e) for a in out for e in self._hosts.get(a.name, ()) if self._usable(e))
+            hosts = {id(e): e for n in changed for e in self._hosts.get(n, ()) if self._usable(e)}
         return out
 
     def _as_waiting_top(self, roots: list[_Root], w: int, rest: int, built: dict[int, dict[Atomic, _Cand]],
@@ -445,6 +485,8 @@ class InstanceAnalysis:
             if mask == 0:
                 yield [], subst
             return
+        if mask and not self._coverable(roots, members, mask, built):
+            return
         m, rest = members[0], members[1:]
         if m.name in self.productive:
             for parts, s in self._distribute(roots, rest, mask, subst, built, direct, after):
@@ -460,13 +502,39 @@ class InstanceAnalysis:
         while sub:
             table = built.get(sub)
             if table:
-                lo = min(roots[i].lo for i in range(len(roots)) if sub >> i & 1)
+                lo = roots[(sub & -sub).bit_length() - 1].lo          # roots are in order of their start
                 if after is None or lo > after:
                     for atom, cand in list(table.items()):
                         if atom.name != m.name:
                             continue
-                        s = unify(m, _apart(atom, len(members)), subst, self.constants)
+                        apart = self._aparts.get((atom, len(members)))
+                        if apart is None:
+                            apart = self._aparts[(atom, len(members))] = _apart(atom, len(members))
+                        s = unify(m, apart, subst, self.constants)
                         if s is not None:
                             for parts, s2 in self._distribute(roots, rest, mask & ~sub, s, built, direct, after):
                                 yield [("part", cand, lo)] + parts, s2
             sub = (sub - 1) & mask
+
+    def _coverable(self, roots: list[_Root], members: list[Atomic], mask: int,
+                   built: dict[int, dict[Atomic, _Cand]]) -> bool:
+        """False when no member can take the first root of `mask` (directly or in a subset's subtree), so
+        `_distribute` cannot use all of `mask`: a necessary condition only, which prunes without changing
+        what it yields. The names from proper subsets are final while `mask` is built and are cached."""
+        low = mask & -mask
+        names = self._covers.get(mask)
+        if names is None:
+            names = set()
+            first = roots[low.bit_length() - 1]
+            if first.complete:
+                names.add(first.category.name)
+            sub = (mask - 1) & mask
+            while sub:
+                if sub & low:
+                    names.update(a.name for a in built.get(sub, ()))
+                sub = (sub - 1) & mask
+            self._covers[mask] = names
+        if any(m.name in names for m in members):
+            return True
+        return any(a.name == m.name for a in built.get(mask, ()) for m in members)
+
