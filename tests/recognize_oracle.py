@@ -317,7 +317,13 @@ class Oracle:
         smaller = tuple((i, a) for n, (i, a) in zip(choice, block) if n != newest)
         structure = tuple((i, seen[n][0], at[seen[n][3]]) + seen[n][4] if n in joined else (i, seen[n][0], None, None, None)
                           for n, (i, _) in zip(choice, block) if n != newest)
-        label = self._category(seen, 0, self._solve(seen, range(len(seen)), newest))
+        # a subtree with nothing observed left in it is what `trees` makes a placeholder: no equations
+        alive: set[int] = set()
+        for n in observed:
+            while n is not None and n not in alive:
+                alive.add(n)
+                n = seen[n][3]
+        label = self._category(seen, 0, self._solve(seen, alive, newest))
         return smaller, structure, tuple(sorted(roots)), False, label
 
     @staticmethod

@@ -19,7 +19,9 @@ The analysis is bottom-up over the subsets of the group (`build`): the categorie
 observed part of, each with what it still lacks (`missing`) and what may come next (`next`: the first actions
 of the members that can start now, or the anchor of a node whose leftward arguments are all observed). It
 depends only on the roots' categories and the order of their observation indices, so it is cached on the
-group's canonical key (`group_key`), which is also what packing compares.
+group's canonical key (`group_key`), which is also what packing compares — and each subset's table depends
+only on that subset's roots, so it is cached on the subset's own key (`_sub_key`): a group that grew by one
+root recomputes only the subsets that hold it.
 """
 from __future__ import annotations
 
