@@ -242,7 +242,9 @@ class Processor:
         pts = table.points(self.rays[vv, uu], hts.astype(np.float64))
         out: list[Detection] = []
         radius = self.fx * self.kit.screw.head_diameter / 2 / self.table.plane.offset
-        for (su, sv, _) in find_screws_by_colour(rgb, c.bbox, self.kit, radius):
+        ground = seg.stats.colour((x + w / 2) / self.w - 0.5, (y + h / 2) / self.h - 0.5)
+        for (su, sv, _) in find_screws_by_colour(rgb, c.bbox, self.kit, radius, objects=seg.objects,
+                                                 table=ground):
             iu, iv = int(round(su)), int(round(sv))
             if not (0 <= iv < self.h and 0 <= iu < self.w) or seg.labels[iv, iu] != c.label:
                 continue

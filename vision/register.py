@@ -2,11 +2,17 @@
 
 A real RGBD camera's colour image is registered to its depth image only to a few pixels (factory
 calibration, or none). The shift is measured in the data: the depth's evidence of objects (smoothed height
-over its spread) and the colour's (distance from the table model) are two pictures of the same parts, and the
-phase correlation of the two (`cv2.phaseCorrelate`, Hanning-windowed) gives the translation between them.
-The evidence of the first `REGISTRATION_FRAMES` frames with no occluder in view is averaged (the parts lie
-still and the sensor's noise is independent from frame to frame) before the one estimate; the colour image
-is then shifted back onto the depth image in every frame.
+over its spread) and the colour's (distance from the table model) are two pictures of the same parts. The
+evidence of the first `REGISTRATION_FRAMES` frames with no occluder in view is averaged (the parts lie still
+and the sensor's noise is independent from frame to frame); then the depth evidence around the parts is slid
+over the colour evidence, every whole-pixel shift within `MAX_SHIFT` tried (`cv2.matchTemplate`, normalized
+correlation coefficient), and the best one refined to a fraction of a pixel by a parabola through its
+neighbours. The colour image is then shifted back onto the depth image in every frame.
+
+An exhaustive search over the small window of believable shifts, rather than phase correlation of the whole
+images: phase correlation whitens the spectrum, so in frames where the parts cover a few per cent of the
+image the sensor's noise and the lighting gradient decide its peak (shifts of 5–10 px were measured on
+recordings registered to 3 px, and on noise-free ones that needed none).
 """
 from __future__ import annotations
 
@@ -19,10 +25,19 @@ REGISTRATION_FRAMES = 4
 """Frames whose evidence is averaged before the shift is estimated."""
 REGISTRATION_ATTEMPTS = 40
 """Frames tried before the search stops (a table the colour of the parts gives no clear estimate)."""
-MIN_RESPONSE = 0.05
-"""Phase-correlation peak below which an estimate is not clear."""
-MAX_SHIFT = 16.0
-"""Largest shift (pixels) believed; anything larger is a false peak."""
+MIN_RESPONSE = 0.3
+"""Correlation of the best shift below which an estimate is not clear (the colour shows too little of the
+parts the depth shows)."""
+MAX_SHIFT = 16
+"""Largest shift (whole pixels, each way) searched: the colour/depth misregistration of uncalibrated
+RGBD cameras is a few pixels; a larger search only adds chances of a false peak (and cost: (2·16+1)² shifts)."""
+COLOUR_EVIDENCE = 6.0
+"""Colour evidence (√ of the colour term of D², the segmentation's threshold) above which a pixel is a part:
+the box around such pixels, grown by `MAX_SHIFT` + `TEMPLATE_MARGIN`, is the depth template."""
+TEMPLATE_MARGIN = 4
+"""Pixels added around that box so the parts' outlines are in the template whatever the shift."""
+MAX_TEMPLATE = 0.5
+"""A box over more than this fraction of the image is not parts on a table (the colour model failed)."""
 
 
 class Shift(NamedTuple):
@@ -31,16 +46,60 @@ class Shift(NamedTuple):
     response: float
 
 
-def estimate_shift(height_z: np.ndarray, colour_d2: np.ndarray, window: np.ndarray | None = None) -> Shift:
-    # one frame's estimate (for tests and debugging; `Registration` averages frames first)
-    """The translation (dx, dy) of the colour's object evidence relative to the depth's, with the
-    phase-correlation response."""
-    depth_map = np.clip(height_z, 0.0, 6.0)
-    colour_map = np.sqrt(np.clip(colour_d2, 0.0, 144.0))
-    if window is None:
-        window = cv2.createHanningWindow(depth_map.shape[::-1], cv2.CV_32F)
-    (dx, dy), response = cv2.phaseCorrelate(depth_map.astype(np.float32), colour_map.astype(np.float32), window)
-    return Shift(float(dx), float(dy), float(response))
+def _maps(height_z: np.ndarray, colour_d2: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    depth_map = np.clip(height_z, 0.0, 6.0).astype(np.float32)
+    colour_map = np.sqrt(np.clip(colour_d2, 0.0, 144.0)).astype(np.float32)
+    return depth_map, colour_map
+
+
+def _vertex(a: float, b: float, c: float) -> float:
+    """Offset (−0.5…0.5) of the top of the parabola through three equally spaced values, b the middle."""
+    den = a - 2 * b + c
+    return 0.0 if den >= 0 else float(np.clip(0.5 * (a - c) / den, -0.5, 0.5))
+
+
+def match_shift(depth_map: np.ndarray, colour_map: np.ndarray, max_shift: int = MAX_SHIFT) -> Shift:
+    """The translation (dx, dy) of the colour's object evidence relative to the depth's (colour content seen
+    at (u + dx, v + dy) is the depth's at (u, v)), with the correlation at that shift; response 0 when the
+    colour shows no part, or parts over most of the image.
+
+    The depth evidence around the parts the colour shows is the template: where the depth cannot see the
+    parts (6 mm bars are below a Kinect's depth step beyond about 1.4 m) it holds only noise, the
+    correlation stays low and no shift is believed.
+
+    >>> d = np.zeros((60, 80), np.float32); d[20:30, 30:50] = 6.0; d[30:40, 30:35] = 6.0
+    >>> c = np.roll(np.roll(d, 3, axis=1), -2, axis=0) * 2
+    >>> s = match_shift(d, c, 8); (round(s.dx, 2), round(s.dy, 2), s.response > 0.9)
+    (3.0, -2.0, True)
+    """
+    h, w = depth_map.shape
+    parts = cv2.morphologyEx((colour_map > COLOUR_EVIDENCE).astype(np.uint8), cv2.MORPH_OPEN,
+                             np.ones((3, 3), np.uint8))
+    vv, uu = np.nonzero(parts)
+    if len(vv) == 0:
+        return Shift(0.0, 0.0, 0.0)
+    s = int(max_shift)
+    grow = s + TEMPLATE_MARGIN
+    x0, x1 = max(0, int(uu.min()) - grow), min(w, int(uu.max()) + grow + 1)
+    y0, y1 = max(0, int(vv.min()) - grow), min(h, int(vv.max()) + grow + 1)
+    if (x1 - x0) * (y1 - y0) > MAX_TEMPLATE * h * w:
+        return Shift(0.0, 0.0, 0.0)
+    template = np.ascontiguousarray(depth_map[y0:y1, x0:x1])
+    padded = cv2.copyMakeBorder(colour_map, s, s, s, s, cv2.BORDER_REPLICATE)
+    region = np.ascontiguousarray(padded[y0:y1 + 2 * s, x0:x1 + 2 * s])
+    if float(template.std()) == 0.0 or float(region.std()) == 0.0:
+        return Shift(0.0, 0.0, 0.0)
+    score = np.nan_to_num(cv2.matchTemplate(region, template, cv2.TM_CCOEFF_NORMED), nan=-1.0)
+    j, i = np.unravel_index(int(np.argmax(score)), score.shape)
+    fx = _vertex(score[j, i - 1], score[j, i], score[j, i + 1]) if 0 < i < score.shape[1] - 1 else 0.0
+    fy = _vertex(score[j - 1, i], score[j, i], score[j + 1, i]) if 0 < j < score.shape[0] - 1 else 0.0
+    return Shift(float(i - s + fx), float(j - s + fy), float(score[j, i]))
+
+
+def estimate_shift(height_z: np.ndarray, colour_d2: np.ndarray) -> Shift:
+    """One frame's estimate (for tests and debugging; `Registration` averages frames first): the shift of
+    the colour's object evidence (`colour_d2`, the colour term of D²) relative to the depth's (`height_z`)."""
+    return match_shift(*_maps(height_z, colour_d2))
 
 
 class Registration:
@@ -65,8 +124,7 @@ class Registration:
         if self.settled:
             return False
         self.attempts += 1
-        depth_map = np.clip(height_z, 0.0, 6.0)
-        colour_map = np.sqrt(np.clip(colour_d2, 0.0, 144.0))
+        depth_map, colour_map = _maps(height_z, colour_d2)
         if self.depth_sum is None or self.depth_sum.shape != depth_map.shape:
             self.depth_sum, self.colour_sum, self.count = depth_map.copy(), colour_map.copy(), 1
         else:
@@ -75,12 +133,11 @@ class Registration:
             self.count += 1
         if self.count < REGISTRATION_FRAMES:
             return False
-        window = cv2.createHanningWindow(depth_map.shape[::-1], cv2.CV_32F)
-        (dx, dy), response = cv2.phaseCorrelate(self.depth_sum, self.colour_sum, window)
-        if response < MIN_RESPONSE or max(abs(dx), abs(dy)) > MAX_SHIFT:
+        found = match_shift(self.depth_sum / np.float32(self.count), self.colour_sum / np.float32(self.count))
+        if found.response < MIN_RESPONSE:
             self.depth_sum = None          # start again on the next frames
             return False
-        self.shift, self.response, self.done = (float(dx), float(dy)), float(response), True
+        self.shift, self.response, self.done = (found.dx, found.dy), found.response, True
         return True
 
     def apply(self, rgb: np.ndarray) -> np.ndarray:

@@ -118,9 +118,11 @@ def chromaticity(rgb: np.ndarray) -> np.ndarray:
     return c[..., :2] / total
 
 
-def screw_colour_mask(rgb: np.ndarray, kit: Kit) -> np.ndarray:
+def screw_colour_mask(rgb: np.ndarray, kit: Kit, table: tuple[float, float, float] | None = None) -> np.ndarray:
     """Pixels (bool) whose chromaticity is nearer the screw head's or dot's than any bar kind's: halfway
-    between them is the boundary, so the test needs no tuning to the table."""
+    between them is the boundary, so the test needs no tuning to the table. With `table` (the table's colour
+    as measured in this frame) a pixel must also be nearer a screw colour than the table's: on a table of
+    the dot's colour, the blend of bar and table at a bar's outline is not a screw."""
     chroma = chromaticity(rgb)
     screw = [chromaticity(np.array(kit.screw.colour, np.float32)), chromaticity(np.array(kit.screw.dot_colour,
                                                                                           np.float32))]
@@ -128,18 +130,31 @@ def screw_colour_mask(rgb: np.ndarray, kit: Kit) -> np.ndarray:
     d_screw = np.min([((chroma - s) ** 2).sum(axis=-1) for s in screw], axis=0)
     d_bar = np.min([((chroma - b) ** 2).sum(axis=-1) for b in bars], axis=0)
     gap = min(float(((s - b) ** 2).sum()) for s in screw for b in bars)
-    return (d_screw < d_bar) & (d_screw < np.float32(gap / 4))
+    mask = (d_screw < d_bar) & (d_screw < np.float32(gap / 4))
+    if table is not None:
+        t = chromaticity(np.array(table, np.float32))
+        mask &= d_screw < ((chroma - t) ** 2).sum(axis=-1)
+    return mask
 
 
 def find_screws_by_colour(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit: Kit, radius_px: float,
-                          fill: float = SCREW_FILL) -> list[tuple[float, float, float]]:
+                          fill: float = SCREW_FILL, objects: np.ndarray | None = None,
+                          table: tuple[float, float, float] | None = None) -> list[tuple[float, float, float]]:
     """Screw centres (u, v, fill) in the region `bbox`: peaks of the fraction of screw-coloured pixels
-    (`screw_colour_mask`) in a disk of the head's radius, at least `fill`, one per head diameter."""
+    (`screw_colour_mask`) in a disk of the head's radius, at least `fill`, one per head diameter.
+
+    With `objects` (bool (H, W), the segmentation's object pixels) only screw-coloured pixels that are not
+    table count: a table of the screw's or its dot's colour (a magenta one) then shows no screws between
+    the parts, while a head stands out from it by height. `table` is the table's colour
+    (`screw_colour_mask`)."""
     H, W = rgb.shape[:2]
     x, y, w, h = bbox
     pad = int(math.ceil(radius_px)) + 1
     x0, y0, x1, y1 = max(0, x - pad), max(0, y - pad), min(W, x + w + pad), min(H, y + h + pad)
-    mask = screw_colour_mask(rgb[y0:y1, x0:x1], kit).astype(np.float32)
+    mask = screw_colour_mask(rgb[y0:y1, x0:x1], kit, table)
+    if objects is not None:
+        mask &= objects[y0:y1, x0:x1]
+    mask = mask.astype(np.float32)
     r = max(1, int(round(radius_px)))
     yy, xx = np.mgrid[-r:r + 1, -r:r + 1]
     disk = ((xx * xx + yy * yy) <= radius_px * radius_px + 0.5).astype(np.float32)
@@ -152,6 +167,8 @@ def find_screws_by_colour(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit:
         win = mask[lo_v:v + r + 1, lo_u:u + r + 1]
         gy, gx = np.mgrid[lo_v:lo_v + win.shape[0], lo_u:lo_u + win.shape[1]]
         m = win.sum()
+        if m <= 0:
+            continue
         out.append((x0 + float((gx * win).sum() / m), y0 + float((gy * win).sum() / m), float(score[v, u])))
     kept: list[tuple[float, float, float]] = []
     for cand in sorted(out, key=lambda c: -c[2]):
