@@ -87,6 +87,20 @@ def smoothed_height(height: np.ndarray, valid: np.ndarray, window: int = HEIGHT_
     return num / np.maximum(den, np.float32(1.0))
 
 
+def open_2x2(mask: np.ndarray) -> np.ndarray:
+    """Morphological opening by a 2 × 2 square that leaves the mask where it was (uint8 in and out).
+
+    OpenCV's `MORPH_OPEN` with an even kernel erodes and dilates about the same anchor, which moves every
+    shape one pixel right and down; here the dilation uses the opposite anchor.
+
+    >>> m = np.zeros((1, 8), np.uint8); m[0, 2:6] = 1; m[0, 7] = 1
+    >>> open_2x2(m)[0].tolist()
+    [0, 0, 1, 1, 1, 1, 0, 0]
+    """
+    k = np.ones((2, 2), np.uint8)
+    return cv2.dilate(cv2.erode(mask, k, anchor=(1, 1)), k, anchor=(0, 0))
+
+
 def _mad(x: np.ndarray) -> float:
     return float(1.4826 * np.median(np.abs(x - np.median(x)))) if x.size else 0.0
 
@@ -161,7 +175,7 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
     if previous_occluder is not None and previous_occluder.shape == occluder.shape:
         occluder = occluder | previous_occluder
     objects = (d2 > np.float32(threshold * threshold)).astype(np.uint8)
-    objects = cv2.morphologyEx(objects, cv2.MORPH_OPEN, np.ones((2, 2), np.uint8))
+    objects = open_2x2(objects)
     objects = cv2.morphologyEx(objects, cv2.MORPH_CLOSE, kernel)
     n, labels, st, _ = cv2.connectedComponentsWithStatsWithAlgorithm(
         objects | occluder.astype(np.uint8), 8, cv2.CV_32S, cv2.CCL_SPAGHETTI)
