@@ -81,3 +81,21 @@ def test_a_table_of_the_dot_colour_is_not_read_as_screws(kit, noise, table):
     bars = [p for (o, _), p in zip(scene.objects, scene.frames[0].poses) if o.type == BAR]
     assert len(view.screws) == len(screws)
     assert len(view.bars) == len(bars)
+
+
+def test_object_pixels_lie_where_the_parts_are(kit):
+    """The object mask is not moved by its clean-up (a 2 × 2 opening moved it a pixel right and down, off
+    the colour's screws): it overlaps the parts' true pixels best where it is, not a pixel aside."""
+    camera = CameraPose(1.0)
+    scene = script(SEQ, kit, camera, INTR, ScriptOptions(seed=3))
+    depth, rgb, ids = Renderer.make(INTR, camera).render(scene.frames[0], scene.objects, kit, scene.shoulder)
+    d, c = apply_noise(depth, rgb, 0, INTR.fx, NoiseModel.none(), np.random.default_rng(0))
+    view = Processor(_header(), kit).process(d, c)
+    found = view.segmentation.objects
+    truth = (ids > 0) & (ids < 255)
+
+    def overlap(dv, du):
+        return int((np.roll(np.roll(found, dv, axis=0), du, axis=1) & truth).sum())
+
+    here = overlap(0, 0)
+    assert all(here > overlap(dv, du) for dv, du in ((1, 0), (-1, 0), (0, 1), (0, -1)))
