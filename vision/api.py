@@ -54,8 +54,8 @@ def _symbols(path, kit: Kit, options: PipelineOptions, debug, progress) -> Resul
                 raise MgError([error(d.code, d.message, Span.unknown(str(path))) for d in exc.diagnostics]) \
                     from None
             busy += time.perf_counter() - t0
-            if debug is not None:
-                debug.frame(view, rgb)
+            if debug is not None:            # drawn on the colour as the pipeline saw it (registered)
+                debug.frame(view, proc.registration.apply(rgb))
             if progress is not None:
                 progress(i + 1, rec.frames)
         proc.finish()
