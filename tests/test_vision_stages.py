@@ -15,6 +15,7 @@ from vision.noise import apply_noise
 from vision.pipeline import Processor
 from vision.render import HAND_ID, Renderer
 from vision.scene import script
+from vision.segment import MIN_CLUSTER_PIXELS
 from vision.structure import BarFit, infer_connections
 from vision.track import Detection, update_tracks
 
@@ -70,6 +71,8 @@ def test_section_IV_A_segmentation_and_clusters_match_the_masks(scene, kit):
         assert iou > 0.65, (i, iou)   # the closing also fills the 3-pixel holes of the bars
         for k in np.unique(ids[want]):
             part = want & (ids == k)
+            if part.sum() < MIN_CLUSTER_PIXELS:   # a sliver of a part beside the hand's margin
+                continue
             assert (found & part).sum() / part.sum() > 0.6, (i, k)
         # height is averaged over 5 × 5 pixels before it is compared with the table's: outlines may grow by
         # up to 3 pixels, never more
