@@ -7,16 +7,20 @@ Q_i e_z = axis_i. Then a child's internal frame is ``F_c = F_p · G_c · M(q_c)`
 or a translation along z (prismatic). A rotation about z mixes only the first two columns of G, which is one
 complex product: with the columns as ``g0 + i g1``, ``(g0 + i g1) e^{−iθ} = (c g0 + s g1) + i (c g1 − s g0)``
 — the two new columns, real and imaginary parts side by side in memory, so a float view of the product *is*
-columns 0–1 of every local transform. All local transforms of a configuration thus take one ``exp``, one
-complex product and one concatenation (`local_transforms`); the tree's products are ⌈log₂ depth⌉ batched
-4×4 products by pointer jumping (`fk_one`; a chain's, by a prefix scan), and link frames are
-``T_i = F_i diag(Q_iᵀ, 1)``, one more batched product.
+columns 0–1 of every local transform. All local transforms of a configuration thus take one ``exp`` and
+one complex product written in place into a copy of the constant G's (`local_transforms`); the tree's
+products are ⌈log₂ depth⌉ batched 4×4 products by pointer jumping (`fk_one`; a chain's, by a prefix scan
+with the link's constant tip as its last element, so the scan's last product is the link's pose), and link
+frames are ``T_i = F_i diag(Q_iᵀ, 1)``, one more batched product.
 
 In internal frames the Jacobian needs no rotation of axes: the world axis of joint i is column 2 of F_i and
 its position column 3, so a revolute joint's column is ``[z_i × (p − p_i); z_i]`` read off the stacked
-frames (`Chain.pose_jacobian`). `Chain` precomputes this for the movable joints that carry one link, with
-every fixed joint folded into the constants — the pose and world-aligned Jacobian of one link in about
-twenty-five numpy calls, what inverse kinematics and Eq. (2) call once per iteration. Results agree with the
+frames (`Chain.pose_jacobian`): one gather of 24 entries per joint (the axis, the axis and the lever arm
+permuted both ways for the cross product; a prismatic joint's entries point at the constant 0s and 1 of a
+homogeneous frame's last row, so its ``[z_i; 0]`` comes out of the same arithmetic), one subtraction, one
+product, one subtraction. `Chain` precomputes this for the movable joints that carry one link, with every
+fixed joint folded into the constants — the pose and world-aligned Jacobian of one link in about fifteen
+numpy calls whatever the chain, what inverse kinematics and Eq. (2) call once per iteration. Results agree with the
 batched `fk` and `jacobian` to rounding (tests).
 """
 from __future__ import annotations
@@ -27,19 +31,16 @@ import numpy as np
 
 from kinematics.model import FIXED, PRISMATIC, REVOLUTE, Model, _z_to_axis, frozen_array
 
-_CROSS_A = np.array([1, 2, 0, 2, 0, 1])
-"""(a × b) = a[1 2 0]·b[2 0 1] − a[2 0 1]·b[1 2 0]: both products in one gather of each side."""
-_CROSS_B = np.array([2, 0, 1, 1, 2, 0])
-_PICK = np.concatenate((_CROSS_A * 4 + 2, _CROSS_B * 4 + 3))
-"""Flat indices into a 4×4: column 2 (the joint axis) at rows `_CROSS_A`, then column 3 (its position) at
-rows `_CROSS_B` — both sides of the cross product in one gather."""
+_CROSS_A = (1, 2, 0)
+"""(a × b) = a[1 2 0] ⊙ b[2 0 1] − a[2 0 1] ⊙ b[1 2 0]: the two permutations of the cross product."""
+_CROSS_B = (2, 0, 1)
 
 
 class LocalPlan(NamedTuple):
-    """Constants of `local_transforms` for a list of joints: ``L_j = G_j · M(value_j)``."""
+    """Constants of `local_transforms` for a list of joints: ``L_j = G_j · M(value_j)``, then constant rows."""
 
     g01: np.ndarray          # (n, 4) complex: columns 0 and 1 of G as g0 + i g1
-    g23: np.ndarray          # (n, 4, 2): columns 2 and 3 of G
+    frame: np.ndarray        # (n + t, 4, 4): G of every joint (columns 0–1 rewritten per call), then t constants
     columns: np.ndarray      # (n,) the coordinate each joint reads
     scale: np.ndarray | None   # (n,) mimic multipliers and offsets, None when all are 1 and 0
     offset: np.ndarray | None
@@ -53,10 +54,11 @@ def _axis_frame(model: Model, i: int) -> np.ndarray:
     return _z_to_axis(model.axis[i]) if i > 0 and model.joint_kind[i] != FIXED else np.eye(3)
 
 
-def local_plan(model: Model, joints, placements: np.ndarray, before: np.ndarray) -> LocalPlan:
+def local_plan(model: Model, joints, placements: np.ndarray, before: np.ndarray,
+               tail: np.ndarray | None = None) -> LocalPlan:
     """The constants for `joints` (link indices of movable or fixed joints) with joint placements
     `placements` (n, 4, 4) given in the *internal* frame of what comes before each: `before` (n, 3, 3) are the
-    rotations Q of those frames."""
+    rotations Q of those frames. `tail` (t, 4, 4): constant transforms that `local_transforms` appends."""
     joints = [int(i) for i in joints]
     n = len(joints)
     g = np.zeros((n, 4, 4))
@@ -78,7 +80,8 @@ def local_plan(model: Model, joints, placements: np.ndarray, before: np.ndarray)
         elif kind == PRISMATIC:
             slide[j] = g[j, :, 2]
     simple = bool(np.all(scale == 1.0) and np.all(offset == 0.0))
-    return LocalPlan(frozen_array(g[:, :, 0] + 1j * g[:, :, 1], complex), frozen_array(g[:, :, 2:]),
+    frame = g if tail is None else np.concatenate((g, np.asarray(tail, dtype=float).reshape(-1, 4, 4)))
+    return LocalPlan(frozen_array(g[:, :, 0] + 1j * g[:, :, 1], complex), frozen_array(frame),
                      frozen_array(columns, int), None if simple else frozen_array(scale),
                      None if simple else frozen_array(offset),
                      None if bool(np.all(revolute == 1.0)) else frozen_array(revolute),
@@ -86,7 +89,9 @@ def local_plan(model: Model, joints, placements: np.ndarray, before: np.ndarray)
 
 
 def local_transforms(plan: LocalPlan, q: np.ndarray) -> np.ndarray:
-    """(n, 4, 4) local transforms ``G_j · M(value_j)`` of one configuration (see the module docstring)."""
+    """(n + t, 4, 4) local transforms ``G_j · M(value_j)`` of one configuration (see the module docstring),
+    then the plan's t constant rows: a copy of the plan's frames with columns 0–1 of the joints' rows
+    overwritten in place by the complex product (no concatenation)."""
     if plan.in_order and len(q) == len(plan.columns):
         values = q                                              # the joints read q in order (a chain's dofs)
     else:
@@ -94,10 +99,12 @@ def local_transforms(plan: LocalPlan, q: np.ndarray) -> np.ndarray:
     if plan.scale is not None:
         values = values * plan.scale + plan.offset
     angles = values if plan.revolute is None else values * plan.revolute
-    rotated = plan.g01 * np.exp(angles * -1j)[:, None]              # (n, 4) complex: new columns 0 and 1
-    local = np.concatenate((rotated.view(np.float64).reshape(-1, 4, 2), plan.g23), axis=2)
+    local = plan.frame.copy()
+    n = len(plan.g01)
+    # columns 0 and 1 of each joint's row read as one complex column c0 + i c1, written in place
+    np.multiply(plan.g01, np.exp(angles * -1j)[:, None], out=local.view(np.complex128)[:n, :, 0])
     if plan.slide is not None:
-        local[:, :, 3] += (values - angles)[:, None] * plan.slide       # prismatic: along the internal z
+        local[:n, :, 3] += (values - angles)[:, None] * plan.slide      # prismatic: along the internal z
     return local
 
 
@@ -182,16 +189,16 @@ class Chain:
         tip = pending.copy()
         tip[:3, :3] = last.T @ pending[:3, :3]
         tip[:3, 3] = last.T @ pending[:3, 3]
-        self._tip = frozen_array(tip)
+        # the tip is the scan's last row: its prefix product is the point's pose
         self._plan = local_plan(model, self.joints, np.array(placements).reshape(-1, 4, 4),
-                                np.array(before).reshape(-1, 3, 3))
+                                np.array(before).reshape(-1, 3, 3), tail=tip[None])
         kinds = [int(model.joint_kind[i]) for i in self.joints]
-        self._prismatic = frozen_array([[k == PRISMATIC] for k in kinds], bool) if PRISMATIC in kinds else None
+        self._gather = frozen_array(_jacobian_gather(kinds), int)
         # joint columns → dof columns, times each joint's scale (a mimic joint adds to the one it follows)
         fold = np.zeros((model.dof, len(self.joints)))
         for j, i in enumerate(self.joints):
             fold[int(model.q_index[i]), j] += float(model.scale[i])
-        self._fold = frozen_array(fold)
+        self._fold_t = frozen_array(fold.T)
         # the same chain read from the values of `dofs` alone (what inverse kinematics iterates on)
         self.dofs = model.chain_dofs(self.link)
         where = {int(d): j for j, d in enumerate(self.dofs)}
@@ -199,48 +206,70 @@ class Chain:
         self._plan_dofs = self._plan._replace(columns=frozen_array(columns, int),
                                               in_order=columns == list(range(len(columns))))
         fold_dofs = fold[self.dofs]
-        self._fold_dofs = None if np.array_equal(fold_dofs, np.eye(len(self.joints))) else frozen_array(fold_dofs)
+        self._fold_dofs_t = (None if np.array_equal(fold_dofs, np.eye(len(self.joints)))
+                             else frozen_array(fold_dofs.T))
 
     def _frames(self, q: np.ndarray, plan: LocalPlan | None = None) -> np.ndarray:
-        """The internal frames (m, 4, 4) of the chain's joints (after their motion), root side first: the
-        prefix products of the local transforms by a Hillis–Steele scan, ⌈log₂ m⌉ batched products."""
+        """The internal frames (m + 1, 4, 4) of the chain's joints (after their motion), root side first, then
+        the point's pose: the prefix products of the local transforms by a Hillis–Steele scan, ⌈log₂ (m + 1)⌉
+        batched products written in place."""
         frames = local_transforms(plan or self._plan, np.asarray(q, dtype=float))
-        shift = 1
-        while shift < len(frames):
-            frames[shift:] = frames[:-shift] @ frames[shift:]
+        shift, size = 1, len(frames)
+        while shift < size:
+            np.matmul(frames[:-shift], frames[shift:], out=frames[shift:])   # numpy buffers the overlap
             shift *= 2
         return frames
 
     def pose(self, q: np.ndarray) -> np.ndarray:
         """World pose (4, 4) of the chain's link (or point)."""
-        frames = self._frames(q)
-        return frames[-1] @ self._tip if len(frames) else self._tip.copy()
+        return self._frames(q)[-1]
 
     def pose_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """World pose (4, 4) and world-aligned Jacobian (6, dof) ``[v; ω] = J q̇`` of the chain's point."""
         frames = self._frames(q)
-        if not len(frames):
-            return self._tip.copy(), np.zeros((6, self.model.dof))
-        pose, columns = self._pose_columns(frames)
-        return pose, (self._fold @ columns).T
+        return frames[-1], self._columns(frames) @ self._fold_t
 
     def pose_jacobian_dofs(self, values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """`pose_jacobian` from the values of `dofs` alone (the coordinates that move the link), with the
         Jacobian's columns for those coordinates only: (6, len(dofs))."""
         frames = self._frames(values, self._plan_dofs)
-        if not len(frames):
-            return self._tip.copy(), np.zeros((6, 0))
-        pose, columns = self._pose_columns(frames)
-        return pose, (columns.T if self._fold_dofs is None else (self._fold_dofs @ columns).T)
+        columns = self._columns(frames)
+        return frames[-1], (columns if self._fold_dofs_t is None else columns @ self._fold_dofs_t)
 
-    def _pose_columns(self, stacked: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The point's pose and the (m, 6) Jacobian columns of the chain's joints, from their frames."""
-        pose = stacked[-1] @ self._tip
-        picked = stacked.reshape(-1, 16)[:, _PICK]                   # z_j permuted, then p_j permuted
-        both = picked[:, :6] * (pose.reshape(16)[_PICK[6:]] - picked[:, 6:])   # z_j ⊙ (p − p_j), permuted
-        axes = stacked[:, :3, 2]
-        linear = both[:, :3] - both[:, 3:]                           # z_j × (p − p_j)
-        if self._prismatic is not None:
-            linear = np.where(self._prismatic, axes, linear)
-            axes = np.where(self._prismatic, 0.0, axes)
-        return pose, np.concatenate((linear, axes), axis=1)
+    def _columns(self, frames: np.ndarray) -> np.ndarray:
+        """The (6, m) Jacobian columns of the chain's joints, from their frames and the point's pose: one
+        gather (`_jacobian_gather`), then ``z_j × (p − p_j)`` as two products of permuted components."""
+        picked = frames.take(self._gather)                       # (24, m); rows 0–2 are filled below
+        lever = np.subtract(picked[12:18], picked[18:])          # (p − p_j) permuted two ways
+        np.multiply(picked[6:12], lever, out=lever)              # z_j ⊙ (p − p_j), both permutations
+        np.subtract(lever[:3], lever[3:], out=picked[:3])        # z_j × (p − p_j)
+        return picked[:6]
+
+
+def _jacobian_gather(kinds: list[int]) -> np.ndarray:
+    """Flat indices into the stacked frames (m + 1, 4, 4) of a chain whose joints have `kinds`, arranged as
+    (24, m): per joint, rows 0–2 a placeholder (the linear part, computed), 3–5 the axis z_j, 6–8 and 9–11 z_j
+    permuted by `_CROSS_A` and `_CROSS_B`, 12–14 and 15–17 the point p permuted by `_CROSS_B` and `_CROSS_A`,
+    18–20 and 21–23 the joint's position p_j permuted the same way — so that
+    ``(z ⊙ (p − p_j))[A-part] − (…)[B-part] = z_j × (p − p_j)``. A prismatic joint's column is ``[z_j; 0]``:
+    its rows read the frames' constant entries instead (row 3 of a homogeneous frame is 0 0 0 1), so that the
+    same arithmetic gives ``z_j · 1 − 0``.
+
+        >>> _jacobian_gather([REVOLUTE])[:, 0].tolist()[3:9]
+        [2, 6, 10, 6, 10, 2]
+    """
+    m = len(kinds)
+    zero, one = 12, 15                                # flat entries (3, 0) and (3, 3) of a 4×4
+    axis = lambda order: [4 * r + 2 for r in order]            # noqa: E731 — column 2 of a frame, rows `order`
+    position = lambda order: [4 * r + 3 for r in order]        # noqa: E731 — column 3
+    out = np.zeros((24, m), dtype=int)
+    for j, kind in enumerate(kinds):
+        base, tip = 16 * j, 16 * m - 16 * j              # the joint's frame; the point's, relative to it
+        if kind == PRISMATIC:
+            column = [zero] * 6 + axis((0, 1, 2)) + [zero] * 3 + [one] * 3 + [zero] * 9
+        else:
+            column = ([zero] * 3 + axis((0, 1, 2)) + axis(_CROSS_A) + axis(_CROSS_B)
+                      + [tip + v for v in position(_CROSS_B)] + [tip + v for v in position(_CROSS_A)]
+                      + position(_CROSS_B) + position(_CROSS_A))
+        out[:, j] = base + np.asarray(column)
+    return out
