@@ -212,11 +212,11 @@ class Chain:
     def _frames(self, q: np.ndarray, plan: LocalPlan | None = None) -> np.ndarray:
         """The internal frames (m + 1, 4, 4) of the chain's joints (after their motion), root side first, then
         the point's pose: the prefix products of the local transforms by a Hillis–Steele scan, ⌈log₂ (m + 1)⌉
-        batched products written in place."""
+        batched products."""
         frames = local_transforms(plan or self._plan, np.asarray(q, dtype=float))
         shift, size = 1, len(frames)
-        while shift < size:
-            np.matmul(frames[:-shift], frames[shift:], out=frames[shift:])   # numpy buffers the overlap
+        while shift < size:       # (a fresh product then a copy costs less than matmul's buffered overlap)
+            frames[shift:] = frames[:-shift] @ frames[shift:]
             shift *= 2
         return frames
 

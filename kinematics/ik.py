@@ -151,7 +151,7 @@ def solve_ik(model: Model, target: np.ndarray, link: str | int, q0: np.ndarray |
     lo, hi = model.lower[dofs], model.upper[dofs]
     q = model.zero() if q0 is None else np.array(q0, dtype=float)
     target = np.asarray(target, dtype=float)
-    goal_rot, goal_pos = np.ascontiguousarray(target[:3, :3]), target[:3, 3].tolist()
+    goal_rot, goal_pos = target[:3, :3].ravel().tolist(), target[:3, 3].tolist()
     best = (math.inf, q[dofs].copy(), math.inf, math.inf)
     iterations = 0
     zero_twist = np.zeros(6)
@@ -196,20 +196,28 @@ def _with(q: np.ndarray, dofs: np.ndarray, values: np.ndarray) -> np.ndarray:
     return out
 
 
-def _error(goal_pos: list, goal_rot: np.ndarray, pose: np.ndarray) -> tuple[np.ndarray, float, float]:
-    """``x_r − x`` (`kinematics.control.pose_error`) for one pose, with its position and orientation norms,
-    in plain floats where numpy calls would cost more than the arithmetic."""
-    px, py, pz = pose[:3, 3].tolist()
+def _error(goal_pos: list, goal_rot: list, pose: np.ndarray) -> tuple[np.ndarray, float, float]:
+    """``x_r − x`` (`kinematics.control.pose_error`) for one pose, with its position and orientation norms;
+    `goal_pos` is the target's position (3 floats), `goal_rot` its rotation row by row (9 floats). In plain
+    floats (one `tolist` of the pose, ``R_r Rᵀ`` as 27 products): numpy calls on 3×3 cost more than the
+    arithmetic. Near π, where the antisymmetric part vanishes, `rotation_log` takes over."""
+    (r00, r01, r02, px), (r10, r11, r12, py), (r20, r21, r22, pz), _ = pose.tolist()
+    g00, g01, g02, g10, g11, g12, g20, g21, g22 = goal_rot
     ex, ey, ez = goal_pos[0] - px, goal_pos[1] - py, goal_pos[2] - pz
-    rot = goal_rot @ pose[:3, :3].T
-    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rot.tolist()
-    cos = max(-1.0, min(1.0, (r00 + r11 + r22 - 1.0) / 2.0))
+    # a_ij = (R_r Rᵀ)_ij = row i of R_r · row j of R: the trace and the antisymmetric part
+    a00 = g00 * r00 + g01 * r01 + g02 * r02
+    a11 = g10 * r10 + g11 * r11 + g12 * r12
+    a22 = g20 * r20 + g21 * r21 + g22 * r22
+    a01, a10 = g00 * r10 + g01 * r11 + g02 * r12, g10 * r00 + g11 * r01 + g12 * r02
+    a02, a20 = g00 * r20 + g01 * r21 + g02 * r22, g20 * r00 + g21 * r01 + g22 * r02
+    a12, a21 = g10 * r20 + g11 * r21 + g12 * r22, g20 * r10 + g21 * r11 + g22 * r12
+    cos = max(-1.0, min(1.0, (a00 + a11 + a22 - 1.0) / 2.0))
     angle = math.acos(cos)
     if angle < math.pi - 1e-3:
         scale = 0.5 if angle < 1e-7 else angle / (2.0 * math.sin(angle))
-        rx, ry, rz = (r21 - r12) * scale, (r02 - r20) * scale, (r10 - r01) * scale
+        rx, ry, rz = (a21 - a12) * scale, (a02 - a20) * scale, (a10 - a01) * scale
     else:
-        rx, ry, rz = rotation_log(rot).tolist()
+        rx, ry, rz = rotation_log(np.array(((a00, a01, a02), (a10, a11, a12), (a20, a21, a22)))).tolist()
     return (np.array((ex, ey, ez, rx, ry, rz)), math.sqrt(ex * ex + ey * ey + ez * ez),
             math.sqrt(rx * rx + ry * ry + rz * rz))
 

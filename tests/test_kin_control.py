@@ -251,6 +251,27 @@ def test_ik_random_reachable_targets(lwa3):
             assert lwa3.within_limits(r.q) and r.position_residual < 1e-6 and r.iterations >= 1
 
 
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1), near=st.sampled_from([None, 0.0, 1e-9, 1e-4, 2e-3, np.pi - 1e-2,
+                                                            np.pi - 5e-4, np.pi]))
+def test_ik_plain_float_pose_error_equals_pose_error(seed, near):
+    """`solve_ik`'s error in plain floats is `pose_error` (x_r − x) and its two norms, also at and near 0 and
+    π, where the rotation log changes formula (acos is ill-conditioned near π: 1e-9 there)."""
+    from kinematics.ik import _error
+    rng = np.random.default_rng(seed)
+    pose, target = np.eye(4), np.eye(4)
+    pose[:3, :3] = Rotation.random(random_state=rng).as_matrix()
+    pose[:3, 3] = rng.normal(size=3)
+    turn = (Rotation.random(random_state=rng) if near is None
+            else Rotation.from_rotvec(near * Rotation.random(random_state=rng).apply([1.0, 0, 0])))
+    target[:3, :3] = turn.as_matrix() @ pose[:3, :3]
+    target[:3, 3] = rng.normal(size=3)
+    error, ep, eo = _error(target[:3, 3].tolist(), target[:3, :3].ravel().tolist(), pose)
+    reference = pose_error(pose, target)
+    np.testing.assert_allclose(error, reference, atol=1e-9)
+    assert abs(ep - np.linalg.norm(reference[:3])) < 1e-12 and abs(eo - np.linalg.norm(reference[3:])) < 1e-9
+
+
 def test_ik_unreachable_target_reports_failure(lwa3):
     target = np.eye(4)
     target[:3, 3] = [3.0, 0, 0.5]
