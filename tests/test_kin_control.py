@@ -268,7 +268,12 @@ def test_ik_plain_float_pose_error_equals_pose_error(seed, near):
     target[:3, 3] = rng.normal(size=3)
     error, ep, eo = _error(target[:3, 3].tolist(), target[:3, :3].ravel().tolist(), pose)
     reference = pose_error(pose, target)
-    np.testing.assert_allclose(error, reference, atol=1e-9)
+    np.testing.assert_allclose(error[:3], reference[:3], atol=1e-12)
+    # at π the rotation vector is ±axis·π, both right: compare the rotations, and the vectors below π
+    np.testing.assert_allclose(Rotation.from_rotvec(error[3:]).as_matrix(),
+                               Rotation.from_rotvec(reference[3:]).as_matrix(), atol=1e-9)
+    if np.linalg.norm(reference[3:]) < np.pi - 1e-6:
+        np.testing.assert_allclose(error[3:], reference[3:], atol=1e-9)
     assert abs(ep - np.linalg.norm(reference[:3])) < 1e-12 and abs(eo - np.linalg.norm(reference[3:])) < 1e-9
 
 
