@@ -48,8 +48,9 @@ class FastTest(NamedTuple):
 
 
 class MatchStep(NamedTuple):
-    """Match a positive literal against the state: look up by argument `key` (or scan when -1), compare the
-    other bound arguments (`checks`: position and getter), bind `fresh` (position, variable, type), compare
+    """Match a positive literal against the state: look up by argument `key` (or scan when -1; a tuple of
+    positions when several arguments are bound: a composite index, `key_value` then gives the tuple), compare
+    the other bound arguments (`checks`: position and getter; empty since composite keys), bind `fresh` (position, variable, type), compare
     repeated variables (`same`); then the ground `tests` that follow (index, `TestStep`), also as `fast`;
     `unary` = (predicates that must hold, that must not) when the step is a scan of a one-argument literal
     whose tests are all on that variable alone (then it is set algebra on the facts)."""
@@ -125,17 +126,20 @@ class Typing:
             cached = self._sorted[predicate] = (facts, sorted(facts))
         return cached[1]
 
-    def lookup(self, state: State, predicate: str, position: int, value: str) -> list[tuple[str, ...]]:
-        """The atoms of `predicate` whose argument `position` is `value`, sorted."""
+    def lookup(self, state: State, predicate: str, position: "int | tuple[int, ...]", value) -> list[tuple[str, ...]]:
+        """The atoms of `predicate` whose argument `position` is `value`, sorted; with a tuple of positions
+        (a composite key: every argument the join has bound), those whose arguments there are the tuple
+        `value`."""
         facts = state.atoms_of(predicate)
         cached = self._index.get((predicate, position))
         if cached is None or cached[0] is not facts:
             table = _patched_index(cached, facts, position) if cached is not None else None
             if table is None:
                 table = {}
+                key_of, width = _key_reader(position)
                 for args in self.sorted_atoms(state, predicate):
-                    if len(args) > position:
-                        table.setdefault(args[position], []).append(args)
+                    if len(args) > width:
+                        table.setdefault(key_of(args), []).append(args)
             cached = self._index[(predicate, position)] = (facts, table)
         return cached[1].get(value, [])
 
@@ -170,27 +174,37 @@ INDEX_PATCH_LIMIT = 8
 this many atoms (an action changes a few), else rebuilt; either way the same table."""
 
 
-def _patched_index(cached: tuple[frozenset, dict], facts: frozenset, position: int) -> dict | None:
-    """The index of `facts` by argument `position`, from the cached index of other facts of the same
-    predicate; None when they differ too much. The cached table and its lists are not changed (older states
-    may still be searched): changed entries get new lists, kept sorted."""
+def _key_reader(position: "int | tuple[int, ...]"):
+    """(atom arguments → index key, the largest position read) for a position or a tuple of positions."""
+    if isinstance(position, tuple):
+        return itemgetter(*position), max(position)
+    return itemgetter(position), position
+
+
+def _patched_index(cached: tuple[frozenset, dict], facts: frozenset, position: "int | tuple[int, ...]") -> dict | None:
+    """The index of `facts` by argument `position` (or a tuple of positions), from the cached index of other
+    facts of the same predicate; None when they differ too much. The cached table and its lists are not changed
+    (older states may still be searched): changed entries get new lists, kept sorted."""
     old_facts, old_table = cached
     removed = old_facts - facts
     added = facts - old_facts
     if len(removed) + len(added) > INDEX_PATCH_LIMIT:
         return None
+    key_of, width = _key_reader(position)
     table = dict(old_table)
     for args in removed:
-        if len(args) > position:
-            rest = [a for a in table[args[position]] if a != args]
+        if len(args) > width:
+            key = key_of(args)
+            rest = [a for a in table[key] if a != args]
             if rest:
-                table[args[position]] = rest
+                table[key] = rest
             else:
-                del table[args[position]]
+                del table[key]
     for args in added:
-        if len(args) > position:
-            entry = table.get(args[position])
-            table[args[position]] = [args] if entry is None else sorted(entry + [args])
+        if len(args) > width:
+            key = key_of(args)
+            entry = table.get(key)
+            table[key] = [args] if entry is None else sorted(entry + [args])
     return table
 
 
@@ -295,6 +309,12 @@ def compile_join(literals: Sequence[Atom], var_types: Mapping[str, str], bound: 
             else:
                 checks.append((i, value_of(a)))
         key_getter = value_of(atom.args[key]) if key >= 0 else None
+        if checks:
+            # several bound arguments: look the literal up by all of them at once (a composite index), so that
+            # no candidate is fetched only to be thrown away by a comparison
+            positions = (key,) + tuple(pos for pos, _ in checks)
+            key, checks = positions, []
+            key_getter = binding_getter(tuple(atom.args[p] for p in positions), var_types)
         steps.append(("pos", atom, atom.predicate, key, key_getter, tuple(checks), tuple(fresh), tuple(same)))
         bound_now.update(first)
         flush_negatives()
@@ -328,7 +348,7 @@ def compile_join(literals: Sequence[Atom], var_types: Mapping[str, str], bound: 
         # A scan of a one-argument literal whose tests are all on that same variable alone (``clear(y),
         # done(y), not held(y)``) is set algebra on the facts: (predicates that must hold, that must not).
         unary = None
-        if key < 0 and len(atom.args) == 1 and single is not None and all(t.direct for t in fast):
+        if key == -1 and len(atom.args) == 1 and single is not None and all(t.direct for t in fast):
             unary = (tuple(t.predicate for t in fast if not t.negated), tuple(t.predicate for t in fast if t.negated))
         out.append(MatchStep("pos", atom, pred, key, key_getter, checks, fresh, same, tuple(tests), fast, unary))
     return tuple(out)
@@ -480,7 +500,7 @@ def run_join(steps: tuple, i: int, state: State, typing: Typing, binding: dict[s
             return
         candidates = sorted(passing)
         fast = ()
-    elif key >= 0:
+    elif key != -1:
         cached = typing._index.get((pred, key))
         if cached is not None and cached[0] is pred_facts:
             candidates = cached[1].get(key_getter(binding), ())
@@ -504,7 +524,7 @@ def run_join(steps: tuple, i: int, state: State, typing: Typing, binding: dict[s
     peek = None
     if not last and probe is None:
         nxt = steps[after]
-        if nxt[0] == "pos" and nxt.key >= 0:
+        if nxt[0] == "pos" and nxt.key != -1:
             next_facts = facts.get(nxt.predicate)
             if not next_facts:
                 return
