@@ -6,8 +6,8 @@ Usage: ``.venv/bin/python benchmarks/bench_ipc.py DIR [--verifier PATH] [--per-d
 
 DIR holds domain folders (``DIR/total-order/Transport/…`` or ``DIR/Transport/…``; on the development machines
 ``../shared/ipc2020/``, never copied into the project). In each folder the problems are the ``.hddl`` files
-whose name does not contain ``domain``, sorted; each takes ``<problem>-domain.hddl`` when there is one, else
-``domain.hddl``. The first `--per-domain` problems of each folder run through ``mgc plan --hddl D P --format
+whose name does not contain ``domain``, sorted with numbers as numbers (those of its subfolders when there are none beside its
+``domain.hddl``); each takes ``<problem>-domain.hddl`` when there is one, else the folder's ``domain.hddl``. The first `--per-domain` problems of each folder run through ``mgc plan --hddl D P --format
 ipc --timeout T`` (a subprocess each, `--jobs` at a time), with an address-space ceiling twice `--max-memory`
 as a safety net under the planner's own E306 limit, and a wall-clock kill at `--wall-limit` (the planner's own
 ``--timeout`` counts CPU seconds). With ``--verifier`` (``../shared/tools/verify-ipc-plan``)
@@ -25,6 +25,7 @@ import argparse
 import json
 import os
 import platform
+import re
 import resource
 import statistics
 import subprocess
@@ -38,12 +39,21 @@ ROOT = Path(__file__).resolve().parent.parent
 MGC = [sys.executable, "-m", "mgc"]
 
 
+def _natural(path: Path) -> list:
+    """Sort key: numbers in the path compared as numbers (``pfile_60_120`` before ``pfile_100_200``)."""
+    return [int(x) if x.isdigit() else x for x in re.split(r"(\d+)", str(path))]
+
+
 def instances(folder: Path, per_domain: int) -> list[tuple[Path, Path]]:
-    """The first `per_domain` (domain, problem) pairs of a domain folder."""
-    problems = sorted(p for p in folder.glob("*.hddl") if "domain" not in p.name.lower())
+    """The first `per_domain` (domain, problem) pairs of a domain folder. A folder with a domain file but no
+    problem beside it takes its problems from its subfolders (Robot keeps its instances in
+    ``further-instances-not-used-in-ipc/``), so that every domain counts."""
+    problems = sorted((p for p in folder.glob("*.hddl") if "domain" not in p.name.lower()), key=_natural)
+    if not problems and (folder / "domain.hddl").exists():
+        problems = sorted((p for p in folder.glob("*/**/*.hddl") if "domain" not in p.name.lower()), key=_natural)
     out = []
     for p in problems:
-        own = folder / f"{p.stem}-domain.hddl"
+        own = p.parent / f"{p.stem}-domain.hddl"
         domain = own if own.exists() else folder / "domain.hddl"
         if domain.exists():
             out.append((domain, p))
