@@ -7,8 +7,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from dsl.core import (Assign, Atom, AutomatonDecl, Call, Domain, Expr, Guard, Name, NonterminalRef, Num, Param,
-    Recognition, Symbol, Terminal, UnOp)
+from dsl.core import (Assign, Atom, AutomatonDecl, Call, Condition, Constraint, Domain, Expr, Guard, Name,
+    NonterminalRef, Num, Param, Recognition, Symbol, Terminal, TypeDecl, UnOp)
 from dsl.cfg import expr_text
 from dsl.core import beta_normal, format_term
 
@@ -78,14 +78,39 @@ def _derived_recognition(domain: Domain) -> dict:
                 warnings=[dict(d.to_json(), file=d.span.file) for d in derivation.diagnostics])
 
 
+def _constraint(c: Constraint) -> list:
+    return [c.left, "!=" if c.negated else "==", c.right]
+
+
+def _condition(c: Condition) -> dict:
+    """One conjunct of a precondition: a literal (as in ``pre``), ``{"constraint": [left, op, right]}`` or a
+    quantified condition ``{"quantifier": "forall" | "exists", "params", "conditions": [condition]}``."""
+    if isinstance(c, Atom):
+        return _atom(c)
+    if isinstance(c, Constraint):
+        return {"constraint": _constraint(c)}
+    return {"quantifier": c.quantifier, "params": _params(c.params), "conditions": [_condition(x) for x in c.conditions]}
+
+
 def _hddl_parts(schema) -> dict:
-    """``constraints`` (``[left, "!=" | "==", right]``) and ``forall`` effects, present only when used."""
+    """``constraints`` (``[left, "!=" | "==", right]``), ``quantified`` preconditions and ``forall`` effects,
+    present only when used."""
     out: dict = {}
     if schema.constraints:
-        out["constraints"] = [[c.left, "!=" if c.negated else "==", c.right] for c in schema.constraints]
+        out["constraints"] = [_constraint(c) for c in schema.constraints]
+    if schema.quantified:
+        out["quantified"] = [_condition(q) for q in schema.quantified]
     for e in getattr(schema, "forall", ()):
         out.setdefault("forall", []).append({"params": _params(e.params), "atom": _atom(e.atom),
                                              "delete": e.delete})
+    return out
+
+
+def _type(t: TypeDecl) -> dict:
+    """``{"name", "parent"}``, with ``more_parents`` for a type with several supertypes."""
+    out: dict[str, Any] = {"name": t.name, "parent": t.parent}
+    if t.more_parents:
+        out["more_parents"] = list(t.more_parents)
     return out
 
 
@@ -96,7 +121,7 @@ def domain_to_json(domain: Domain) -> dict:
         "format": FORMAT,
         "name": domain.name,
         "source": domain.source,
-        "types": [{"name": t.name, "parent": t.parent} for t in domain.types],
+        "types": [_type(t) for t in domain.types],
         "objects": [{"name": o.name, "type": o.type} for o in domain.objects],
         "predicates": [{"name": p.name, "params": _params(p.params)} for p in domain.predicates],
         "init": [_atom(a) for a in domain.init],
@@ -110,6 +135,7 @@ def domain_to_json(domain: Domain) -> dict:
                      "order": [list(pair) for pair in m.order], **_hddl_parts(m)}
                     for m in domain.methods],
         **({"network": domain.network.to_json()} if domain.network is not None else {}),
+        **({"top_task": domain.top_task} if domain.top_task is not None else {}),
         "categories": list(domain.categories),
         "raisable": list(domain.raisable),
         "lexicon": [{"phrase": e.text, "category": str(e.category),
