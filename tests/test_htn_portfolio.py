@@ -163,3 +163,33 @@ def test_a_lifted_network_is_grounded_through_its_top_method():
     for strategy in ("depth-first", "progression"):
         found = plan(imported.domain, imported.domain.network, strategy=strategy)
         assert [str(a) for a in found.actions] == ["step(b)"]
+
+
+STAGES = """(define (domain stages)
+  (:requirements :hierarchy :negative-preconditions)
+  (:predicates (ga) (fa) (gb) (done))
+  (:task pair) (:task inner) (:task finish)
+  (:method m_pair :parameters () :task (pair) :subtasks (and (x (inner)) (y (step_b))))
+  (:method m_inner :parameters () :task (inner) :subtasks (and (u (step_a)) (v (note))))
+  (:method m_finish :parameters () :task (finish) :subtasks (and (p (last)) (q (note))))
+  (:action step_a :parameters () :precondition (not (ga)) :effect (ga))
+  (:action free :parameters () :precondition (ga) :effect (fa))
+  (:action step_b :parameters () :precondition (fa) :effect (gb))
+  (:action note :parameters () :precondition () :effect ())
+  (:action last :parameters () :precondition (not (done)) :effect (done)))"""
+
+STAGES_PROBLEM = """(define (problem p) (:domain stages)
+  (:htn :subtasks (and (t1 (pair)) (t2 (finish)) (t3 (free))) :ordering (and (< t1 t2)))
+  (:init))"""
+
+
+def test_partial_order_decompositions_keep_the_successors_after_every_subtask():
+    """A decomposed task with successors and several subtasks stays as a marker between them: `finish` (and
+    both its subtasks) after all of `pair`'s, nested decompositions included, while `free` interleaves."""
+    d = import_hddl(STAGES, STAGES_PROBLEM, "stages-domain.hddl", "stages-problem.hddl").domain
+    found = plan(d, d.network, strategy="progression")
+    names = [a.name for a in found.actions]
+    assert found.verified and check_plan(d, json.loads(json.dumps(found.to_json()))) == []
+    assert names.index("step_a") < names.index("free") < names.index("step_b")
+    assert max(i for i, n in enumerate(names) if n in ("step_a", "step_b")) < names.index("last")
+    assert names.count("note") == 2 and names.index("note") < names.index("last")

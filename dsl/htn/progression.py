@@ -16,7 +16,9 @@ before is not searched again, so the search ends on every finite space.
 ``(task, rest)`` is an int made once, and a network is the int of its first cell — so a decomposition adds one
 cell per subtask, shares the rest with its parent, and a (state, network) key is two ints. Nodes are rows in
 flat lists (parent, event, state, network): the plan is read back from the parents. A partial-order network
-is a tuple of ``(id, task)`` with its ordering pairs (small in practice; copied per node).
+is a tuple of ``(id, task)`` with its ordering pairs, copied per node; a decomposed task with successors and
+several subtasks stays as a *marker* between them (subtasks before it, it before the successors) rather than
+each subtask getting every successor, so the pairs grow with the tasks, not with their square.
 
 Limits: the node budget, a deadline and a memory ceiling are checked every `CHECK_EVERY` nodes
 (`SearchBudget`); past one of them `BudgetExhausted` says which.
@@ -262,7 +264,7 @@ def _partial_order(run: Progression):
     model, budget = run.model, run.budget
     actions, methods, methods_of, action_of, cost = (model.actions, model.methods, model.methods_of,
                                                      model.action_of, model.cost)
-    tasks0 = tuple(enumerate(model.root))
+    tasks0 = tuple(enumerate(model.root))      # (id, task), a marker ``(id, ~task)`` (see `_without`)
     parent: list[int] = [-1]
     event: list = [None]
     max_depth = budget.max_depth if budget.max_depth is not None else INFINITE
@@ -304,14 +306,15 @@ def _partial_order(run: Progression):
         children: list[tuple] = []          # (state, tasks, order, next id, event)
         best: list | None = None
         for i, t in n.tasks:
-            if i in blocked:
+            if i in blocked or t < 0:
                 continue
             a = action_of[t]
             if a >= 0:
                 action = actions[a]
                 if action.applicable(n.state):
-                    children.append(((n.state & ~action.delete) | action.add, tuple(x for x in n.tasks if x[0] != i),
-                                     frozenset([p for p in n.order if p[0] != i]), n.next_id, (i, a, n.next_id)))
+                    tasks, order = _without(n.tasks, n.order, i)
+                    children.append(((n.state & ~action.delete) | action.add, tasks, order, n.next_id,
+                                     (i, a, n.next_id)))
             else:
                 usable = [k for k in methods_of[t] if n.state & methods[k].pre == methods[k].pre
                           and not n.state & methods[k].neg]
@@ -319,23 +322,23 @@ def _partial_order(run: Progression):
                     best = [i, t, usable]
         if best is not None:
             i, t, usable = best
-            preds = [a for a, b in n.order if b == i]
-            succs = [b for a, b in n.order if a == i]
-            rest_order = [p for p in n.order if p[0] != i and p[1] != i]
+            has_successors = any(a == i for a, _ in n.order)
             rest_tasks = tuple(x for x in n.tasks if x[0] != i)
             for k in usable:
                 m = methods[k]
                 first = n.next_id
                 new = tuple((first + j, s) for j, s in enumerate(m.subtasks))
-                order = list(rest_order)
-                if new:
-                    for uid, _ in new:
-                        order.extend((p, uid) for p in preds)
-                        order.extend((uid, s) for s in succs)
-                    order.extend((first + a, first + b) for a, b in m.order)
-                else:
-                    order.extend((p, s) for p in preds for s in succs)
-                children.append((n.state, rest_tasks + new, frozenset(order), first + len(new), (i, ~k, first)))
+                inner = [(first + a, first + b) for a, b in m.order]
+                if not new:
+                    tasks, order = _without(n.tasks, n.order, i)
+                elif not has_successors:
+                    tasks, order = rest_tasks + new, n.order.union(inner)
+                elif len(new) == 1:         # the one subtask takes the task's place in the ordering
+                    tasks, order = rest_tasks + new, frozenset([(first, b) if a == i else (a, b) for a, b in n.order])
+                else:                       # the task stays as a marker after its subtasks, before its successors
+                    tasks = rest_tasks + ((i, ~t),) + new
+                    order = n.order.union(inner, [(uid, i) for uid, _ in new])
+                children.append((n.state, tasks, order, first + len(new), (i, ~k, first)))
         depth = n.depth + 1
         for state, tasks, order, next_id, what in children:
             nodes += 1
@@ -354,8 +357,24 @@ def _partial_order(run: Progression):
                 run.nodes = nodes
                 yield Found(_po_events(parent, event, row), nodes, False)
                 return
-            heapq.heappush(heap, (sum(cost[t] for _, t in tasks), -row, _PoNode(state, tasks, order, next_id, row, depth)))
+            heapq.heappush(heap, (sum(cost[t] for _, t in tasks if t >= 0), -row,
+                                  _PoNode(state, tasks, order, next_id, row, depth)))
     run.nodes = nodes
+
+
+def _without(tasks: tuple, order: frozenset, i: int) -> tuple[tuple, frozenset]:
+    """The network without task `i` (which has no predecessor), and without the markers that no longer
+    follow anything (a marker — a decomposed task's id with a negative task, ``~t`` — only orders the
+    subtasks of ``t`` before the successors of ``t``; once they are all done it goes, in a cascade)."""
+    gone = {i}
+    while True:
+        rest = [p for p in order if p[0] not in gone]
+        freed = {b for a, b in order if a in gone} - {b for _, b in rest}
+        tasks = tuple(x for x in tasks if x[0] not in gone)
+        order = frozenset(rest)
+        gone = {x for x, t in tasks if t < 0 and x in freed}
+        if not gone:
+            return tasks, order
 
 
 def _po_events(parent: list[int], event: list, row: int) -> list:
