@@ -143,6 +143,7 @@ def _sequential(run: Progression):
             cell_h.append(cost[task] + cell_h[rest])
         return c
 
+    options: dict[int, tuple] = {}          # task → its methods as (index, pre, neg, subtasks last first)
     net = 0
     for t in reversed(model.root):
         net = cons(t, net)
@@ -209,13 +210,22 @@ def _sequential(run: Progression):
         node = -negative
         state, net = n_state[node], n_net[node]
         task, rest = cell_task[net], cell_next[net]
-        for k in methods_of[task]:
-            m = methods[k]
-            if state & m.pre != m.pre or state & m.neg:
+        choices = options.get(task)
+        if choices is None:
+            choices = options[task] = _options(methods, methods_of[task])
+        for k, pre, neg, backwards in choices:
+            if state & pre != pre or state & neg:
                 continue
             child_net = rest
-            for s in reversed(m.subtasks):
-                child_net = cons(s, child_net)
+            for s in backwards:         # `cons`, inlined
+                key = (child_net << shift) | s
+                c = intern.get(key)
+                if c is None:
+                    c = intern[key] = len(cell_task)
+                    cell_task.append(s)
+                    cell_next.append(child_net)
+                    cell_h.append(cost[s] + cell_h[child_net])
+                child_net = c
             nodes += 1
             parent.append(node)
             event.append(~k)
@@ -238,6 +248,11 @@ def _sequential(run: Progression):
                 return
             heapq.heappush(heap, (cell_h[n_net[child]], -child))
     run.nodes = nodes
+
+
+def _options(methods, indices) -> tuple:
+    """A task's methods in the form the sequential loop reads them (no attribute look-ups per test)."""
+    return tuple((k, methods[k].pre, methods[k].neg, tuple(reversed(methods[k].subtasks))) for k in indices)
 
 
 def _events(parent: list[int], event: list[int], node: int) -> list:
