@@ -44,14 +44,18 @@ OUTCOME_COLUMN = {"no-plan": "E302", "node-limit": "E303", "memory": "E306"}
 
 
 def selection(root: Path, per_domain: int, only: list[str]) -> list[Problem]:
-    """The first `per_domain` problems (with a domain) of every folder under `root`, as `mgc plan --batch`
-    finds them (`mgc.batch.find_problems`)."""
-    by_folder: dict[str, list[Problem]] = defaultdict(list)
+    """The first `per_domain` problems of every domain under `root`, as `mgc plan --batch` finds them
+    (`mgc.batch.find_problems`, numbers compared as numbers): grouped by the folder of their domain file, the
+    problems beside it first (a domain with none there, such as Robot, takes those of its subfolders)."""
+    by_domain: dict[str, list[Problem]] = defaultdict(list)
     for p in find_problems(root):
-        folder = p.key.rsplit("/", 1)[0] if "/" in p.key else ""
         if p.domain is not None and (not only or any(o in p.problem for o in only)):
-            by_folder[folder].append(p)
-    return [p for folder in sorted(by_folder) for p in by_folder[folder][:per_domain]]
+            by_domain[str(Path(p.domain).parent)].append(p)
+    chosen = []
+    for folder in sorted(by_domain):
+        beside = [p for p in by_domain[folder] if str(Path(p.problem).parent) == folder]
+        chosen += (beside or by_domain[folder])[:per_domain]
+    return chosen
 
 
 def _row(result: dict) -> dict:

@@ -10,8 +10,8 @@
   problem and is left out.
 
 Folders whose name starts with a dot are not entered; symbolic links to folders are not followed (a loop of
-links cannot make the walk endless). Problems are listed in sorted order of their path relative to DIR, which
-is their key in the results file.
+links cannot make the walk endless). Problems are listed in order of their path relative to DIR, which is their
+key in the results file, with numbers compared as numbers (``p2`` before ``p10``: `natural_key`).
 
     >>> import tempfile, pathlib
     >>> root = pathlib.Path(tempfile.mkdtemp())
@@ -24,6 +24,7 @@ is their key in the results file.
 from __future__ import annotations
 
 import os
+import re
 from pathlib import Path
 from typing import NamedTuple
 
@@ -31,6 +32,15 @@ from dsl.core import MgError, Span, error, os_error_text
 
 E_FOLDER = "E310"
 """``--batch DIR``: DIR is not a readable folder, or holds no problem."""
+
+
+def natural_key(text: str) -> tuple:
+    """Sort key comparing the runs of digits in `text` as numbers.
+
+    >>> sorted(["pfile_100_200", "pfile_60_120", "p10", "p9"], key=natural_key)
+    ['p9', 'p10', 'pfile_60_120', 'pfile_100_200']
+    """
+    return tuple((0, int(x), "") if x.isdigit() else (1, 0, x) for x in re.split(r"(\d+)", text) if x)
 
 
 class Problem(NamedTuple):
@@ -100,4 +110,4 @@ def find_problems(root: str | os.PathLike) -> list[Problem]:
             problems.append(Problem(key, "hddl", str(path), str(domain) if domain else None))
         elif name.endswith(".mg") and _has_initial_network(path):
             problems.append(Problem(key, "mg", str(path), None))
-    return sorted(problems)
+    return sorted(problems, key=lambda p: natural_key(p.key))
