@@ -348,3 +348,13 @@ def test_a_scene_naming_a_file_that_is_no_urdf_shows_none_of_its_lines(tmp_path)
     (tmp_path / "plan.json").write_text("root:x:0:0\n", "utf-8")
     code, _, err = _cli(["plan", "--check", str(tmp_path / "plan.json"), str(grammars.path("pick_up.mg"))])
     assert code == 1 and "E304" in err and "root:x" not in err
+
+
+@pytest.mark.parametrize("tail", ["typ", "typ a, b <", "predicat near(", "operater GO(x: t"])
+def test_a_cut_declaration_after_a_misspelled_keyword_is_located_inside_its_line(tail):
+    """The follow-on error of a declaration read with its keyword mended ('typ' → 'types') is placed in the
+    file as written, never past the end of its line (hypothesis found 'typ' at the end of a file: column 6)."""
+    text = "domain d\n\n# a comment\n" + tail
+    _, found = dsl.check_source(text, "cut.mg")
+    last = text.split("\n")[-1]
+    assert found and all(d.span.line == 4 and 1 <= d.span.column <= len(last) + 1 for d in found), found

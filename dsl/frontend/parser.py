@@ -9,6 +9,7 @@ further split into entries when they fail). Lark objects never leave this module
 """
 from __future__ import annotations
 
+import dataclasses
 import re
 from functools import lru_cache
 from pathlib import Path
@@ -18,7 +19,7 @@ from lark import Lark, Token
 from lark.exceptions import LarkError, UnexpectedInput, UnexpectedToken
 
 from dsl.core import (DECLARATION_KEYWORDS, MAX_DIAGNOSTICS, App, Atomic, Category, Const, Diagnostic, Expr,
-                      Functor, Lam, MgError, SetFunctor, Term, Var, error, nearest)
+                      Functor, Lam, MgError, SetFunctor, Span, Term, Var, error, nearest)
 from dsl.frontend import ast
 from dsl.frontend.builder import MAX_NESTING_DEPTH, AstBuilder, TooDeep
 from dsl.frontend.lexer import LexError, LineIndex, MgLexer, Source
@@ -251,7 +252,31 @@ class _Parsed:
         if diag is None:
             self.decls.append(value)
         elif diag.code != E_SYNTAX or diag.span.line != span.line:
-            self.diagnostics.append(diag)
+            self.diagnostics.append(_unmended(diag, span, len(keyword) - len(word)))
+
+
+def _unmended(diag: Diagnostic, word: Span, shift: int) -> Diagnostic:
+    """`diag`, found in a declaration whose misspelled keyword at `word` was mended into one `shift` characters
+    longer, placed back in the file as written: columns after the keyword on its line move back by `shift`,
+    columns inside it stay inside the word.
+
+    >>> from dsl.core import error
+    >>> at = Span("f.mg", 3, 1, 3, 4)                  # 'typ' mended into 'types'
+    >>> str(_unmended(error("E003", "x", Span("f.mg", 3, 6, 3, 6)), at, 2).span)
+    'f.mg:3:4'
+    """
+    start, keyword_end = word.column, word.column + (word.end_column - word.column) + shift
+
+    def back(line: int, column: int) -> int:
+        if line != word.line or column <= start:
+            return column
+        if column < keyword_end:                      # inside the mended keyword: inside the word
+            return min(column, word.end_column)
+        return column - shift
+
+    s = diag.span
+    moved = Span(s.file, s.line, back(s.line, s.column), s.end_line, back(s.end_line, s.end_column))
+    return dataclasses.replace(diag, span=moved)
 
 
 def parse_module(text: str, path: str = "<string>") -> tuple[ast.Module, list[Diagnostic]]:
