@@ -16,9 +16,11 @@ $(STAMP): pyproject.toml
 demo: $(STAMP)
 	$(VENV)/bin/mgc demo
 
-# pytest exits 5 when it collects no test; that is not a failure of the project.
+# pytest exits 5 when it collects no test; that is not a failure of the project. The tests run on every core
+# (pytest-xdist; TEST_JOBS=0 runs them in this one process).
+TEST_JOBS ?= auto
 test: $(STAMP)
-	@$(PY) -m pytest -q; rc=$$?; if [ $$rc -eq 5 ]; then echo "pytest collected no tests"; rc=0; fi; exit $$rc
+	@$(PY) -m pytest -q -n $(TEST_JOBS); rc=$$?; if [ $$rc -eq 5 ]; then echo "pytest collected no tests"; rc=0; fi; exit $$rc
 
 bench: $(STAMP)
 	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[dev,bench]'
