@@ -61,7 +61,7 @@ def test_rgbd_on_a_dask_cluster_with_a_progress_bar(tmp_path, fig8_recordings, m
     terminal = Terminal()
     monkeypatch.setattr(sys, "stderr", terminal)
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
-                                  dashboard_address=None) as cluster:
+                                  dashboard_address="127.0.0.1:0") as cluster:
         code = main(["learn", "--rgbd", *fig8_recordings, "--cluster", cluster.scheduler_address,
                      "-o", str(tmp_path / "fig8.mg")])       # text: with --format json no bar is drawn
     assert code == 0

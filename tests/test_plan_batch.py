@@ -71,7 +71,7 @@ def test_problems_are_found_as_the_ipc_lays_them_out(problems):
 def test_a_batch_on_a_local_cluster_writes_one_line_and_one_ipc_plan_per_problem(problems, tmp_path, capsys):
     out = tmp_path / "out"
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
-                                  dashboard_address=None) as cluster:
+                                  dashboard_address="127.0.0.1:0") as cluster:
         code, summary = _batch([str(problems), "-o", str(out), "--cluster", cluster.scheduler_address,
                                 "--timeout", "60"], capsys)
     assert code == 0, summary
@@ -285,3 +285,15 @@ def _alive(pid: int) -> bool:
             return fh.read().rsplit(")", 1)[1].split()[0] != "Z"
     except OSError:
         return False
+
+
+@pytest.mark.parametrize("processes", [False, True])
+def test_the_default_local_cluster_listens_on_this_machine_only(processes):
+    """The local cluster's scheduler (and the HTTP server it starts even without a dashboard) binds 127.0.0.1."""
+    from mgc.batch.runner import dask_client
+
+    with dask_client(None, 1, processes=processes) as client:
+        scheduler = client.cluster.scheduler
+        hosts = {s.getsockname()[0] for s in scheduler.http_server._sockets.values()}
+        assert hosts == {"127.0.0.1"}
+        assert not processes or scheduler.address.startswith("tcp://127.0.0.1:")

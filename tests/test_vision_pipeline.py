@@ -84,7 +84,7 @@ def test_recordings_on_a_dask_cluster_through_the_batch_runner(recordings):
 
     paths = [p for p, _ in recordings[:2]]
     with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
-                                  dashboard_address=None) as cluster:
+                                  dashboard_address="127.0.0.1:0") as cluster:
         results = symbols_batch(paths, cluster=cluster.scheduler_address, kit=KIT)
     assert [r.symbols for r in results] == [truth for _, truth in recordings[:2]]
 

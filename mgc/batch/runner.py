@@ -66,8 +66,11 @@ def dask_client(cluster: str | None, workers: int, processes: bool = True,
         raise MgError(error(E_CLUSTER, "a batch on several workers needs Dask distributed: "
                                        "pip install 'dask[distributed]'", Span.unknown("<command line>"))) from None
     if cluster is None:
-        with LocalCluster(n_workers=workers, threads_per_worker=1, processes=processes, dashboard_address=None,
-                          silence_logs=logging.ERROR) as local, Client(local) as client:
+        # the scheduler's HTTP server listens even with no dashboard: on this machine only, any free port
+        only_here = {"host": "127.0.0.1"} if processes else {}      # (in-process clusters have no sockets)
+        with LocalCluster(n_workers=workers, threads_per_worker=1, processes=processes,
+                          dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR, **only_here) as local, \
+                Client(local) as client:
             yield client
         return
     try:
