@@ -75,18 +75,18 @@ def compare(domain, recognition, objects, actions):
 NAMES = ("A", "B", "C", "D")        # an entry's arguments come before its result in this order: no recursion
 
 
-@st.composite
-def hand_written(draw):
+def _lexicon(draw, actions, atom):
+    """A random recognition lexicon over `actions` and the domain it makes: each entry's category has a result
+    of `NAMES` and arguments of the names before it (no recursion), each atom made by ``atom(name)``."""
     entries = []
-    for action in ACTIONS:
+    for action in actions:
         for _ in range(draw(st.integers(1, 2))):
             top = draw(st.integers(0, len(NAMES) - 1))
             below = NAMES[:top]
-            cat = Atomic(NAMES[top], (), ("x",))
+            cat = atom(NAMES[top])
             if below:
                 def layer():
-                    return tuple(Atomic(n, (), ("x",)) for n in draw(st.lists(st.sampled_from(below), min_size=1,
-                                                                                 max_size=2)))
+                    return tuple(atom(n) for n in draw(st.lists(st.sampled_from(below), min_size=1, max_size=2)))
                 right = [layer() for _ in range(draw(st.integers(0, 1)))]
                 left = [layer() for _ in range(draw(st.integers(0, 2)))]
                 for direction, group in (("/", list(reversed(right))), ("\\", list(reversed(left)))):
@@ -105,6 +105,11 @@ def _result(c):
     while not isinstance(c, Atomic):
         c = c.result
     return c.name
+
+
+@st.composite
+def hand_written(draw):
+    return _lexicon(draw, ACTIONS, lambda name: Atomic(name, (), ("x",)))
 
 
 # ---------------------------------------------------------------------------------------- methods
@@ -212,30 +217,7 @@ PARAMS = {1: (("x",), ("y",)), 2: (("x", "y"), ("y", "x"), ("x", "x"))}
 def open_hand_written(draw):
     """Lexicons whose categories carry a parameter `y` the observed action does not bind (``a(x) : B(x, y)``):
     it stays open until a later category fixes it, or for good."""
-    entries = []
-    for action in ACTIONS[:3]:
-        for _ in range(draw(st.integers(1, 2))):
-            top = draw(st.integers(0, len(NAMES) - 1))
-            below = NAMES[:top]
-
-            def atom(name):
-                return Atomic(name, (), draw(st.sampled_from(PARAMS[ARITY[name]])))
-            cat = atom(NAMES[top])
-            if below:
-                def layer():
-                    return tuple(atom(n) for n in draw(st.lists(st.sampled_from(below), min_size=1, max_size=2)))
-                right = [layer() for _ in range(draw(st.integers(0, 1)))]
-                left = [layer() for _ in range(draw(st.integers(0, 2)))]
-                for direction, group in (("/", list(reversed(right))), ("\\", list(reversed(left)))):
-                    for members in group:
-                        cat = Functor(cat, direction, members[0]) if len(members) == 1 else \
-                            SetFunctor(cat, direction, members)
-            entries.append(RecEntry(action, cat, X))
-    entries = tuple(dict.fromkeys(entries))
-    results = sorted({_result(e.category) for e in entries})
-    goals = draw(st.lists(st.sampled_from(results), min_size=1, max_size=2, unique=True))
-    objects = OBJECTS[: draw(st.integers(2, 3))]
-    return _domain(entries, goals, objects), objects
+    return _lexicon(draw, ACTIONS[:3], lambda name: Atomic(name, (), draw(st.sampled_from(PARAMS[ARITY[name]]))))
 
 
 XY = (Param("x", "object"), Param("y", "object"))
