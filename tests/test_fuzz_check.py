@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import re
 
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 
 import dsl
@@ -106,6 +106,7 @@ PREFIX = grammars.path("pick_up.mg").read_text(encoding="utf-8")
 
 @FUZZ
 @given(data=mutated())
+@example(data=b"lexiconlexicon")  # once read as a lexicon block holding 'lexicon'
 def test_syntax_errors_are_local_to_their_declaration(data):
     """Error recovery: a file's syntax errors do not change when other, valid declarations precede it."""
     text = data.decode("utf-8", errors="replace")

@@ -358,3 +358,12 @@ def test_a_cut_declaration_after_a_misspelled_keyword_is_located_inside_its_line
     _, found = dsl.check_source(text, "cut.mg")
     last = text.split("\n")[-1]
     assert found and all(d.span.line == 4 and 1 <= d.span.column <= len(last) + 1 for d in found), found
+
+
+@pytest.mark.parametrize("word", ["lexiconlexicon", "recognizeX", "lexicon_entries"])
+def test_a_word_that_only_begins_with_a_block_keyword_is_not_read_as_that_block(word):
+    """'lexiconlexicon' is one unknown word, not a lexicon block holding 'lexicon': it is reported once at its
+    own start, alone and after other declarations alike (hypothesis found 1:8 alone against 1:1 after a file)."""
+    alone = [(d.code, d.span.line, d.span.column) for d in dsl.check_source(word, "w.mg")[1]]
+    after = [(d.code, d.span.line - 1, d.span.column) for d in dsl.check_source("domain d\n" + word, "w.mg")[1]]
+    assert alone == after == [("E001", 1, 1)]

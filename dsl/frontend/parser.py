@@ -228,9 +228,9 @@ class _Parsed:
                 self.chunk(a, at, recover=False)
             self.misspelled(at, b, word, keyword)
             return
-        head = text[a:a + 9]
+        head = _LINE_WORD.match(text, a, b)
         for block in ("lexicon", "recognize"):
-            if head.startswith(block) and diag.code != E_NESTING:
+            if head and head.group(1) == block and diag.code != E_NESTING:
                 value, diags = _parse_block(source, builder, block, max(1, MAX_DIAGNOSTICS - len(self.diagnostics)))
                 self.decls.append(value)
                 self.diagnostics.extend(diags or [diag])
