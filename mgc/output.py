@@ -131,8 +131,9 @@ def _shown(text: str) -> bool:
 def format_diagnostic(d: Diagnostic, source: str | list[str] | None = None) -> str:
     """``file:line:col: error[E101]: message`` followed by the source line and a caret under the span.
 
-    The source line comes from `source` (the text, or its lines) or else from the file the span names — only
-    when the span points into a text (`_shows_source`) and the line is short and printable."""
+    The source line comes from `source` (the text, or its lines), or else from the file the span names (only
+    when the span points into a text, `_shows_source`), or else from the diagnostic itself (`Diagnostic.text`,
+    for a span into the command line); it is shown when it is short and printable."""
     head = f"{d.span.file}:{d.span.line}:{d.span.column}: {d.severity.value}[{d.code}]: {d.message}"
     lines = [head]
     text = None
@@ -140,8 +141,10 @@ def format_diagnostic(d: Diagnostic, source: str | list[str] | None = None) -> s
         source = _LINE_END.split(source)
     if source is None and _shows_source(d):
         source = source_lines(d.span.file)
-    if source is not None and 1 <= d.span.line <= len(source):
+    if source and 1 <= d.span.line <= len(source):
         text = source[d.span.line - 1]
+    elif d.text is not None:  # a span into text that is not a file (a --task term): the line travels with it
+        text = d.text
     if text is not None and _shown(text):
         width = max(1, (d.span.end_column - d.span.column) if d.span.end_line == d.span.line else 1)
         lines.append(f"  {text}")

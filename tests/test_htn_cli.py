@@ -85,6 +85,15 @@ def test_bad_task_and_bad_arguments(capsys):
     assert code == 1 and "give a COMMAND or --task" in err and "no `init tasks`" in err
 
 
+def test_a_bad_task_term_is_shown_with_a_caret_under_the_wrong_name(capsys):
+    """A --task term is not in a file, so the diagnostic carries its text: the term and a caret under the name."""
+    code, _, err = run(capsys, "plan", SEED, "--task", "pick_up(block1)", "--task", "pick_up( nothing )")
+    assert code == 1
+    assert "<command line>:1:10: error[E301]" in err and "\n  pick_up( nothing )\n           ^~~~~~~\n" in err
+    code, _, err = run(capsys, "plan", SEED, "--task", "pick_up(block1")
+    assert code == 1 and "\n  pick_up(block1\n  ^~~~~~~~~~~~~~\n" in err
+
+
 def test_check_round_trip_and_tampering(capsys, tmp_path):
     out_file = tmp_path / "plan.json"
     code, _, _ = run(capsys, "plan", SEED, "--task", "pick_up(block1)", "-o", str(out_file))

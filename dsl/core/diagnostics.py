@@ -42,6 +42,9 @@ class Diagnostic:
     message: str
     span: Span
     notes: tuple[str, ...] = field(default=())
+    text: str | None = field(default=None, compare=False)
+    """The line the span points into when it is not in a file (a ``--task`` term on ``<command line>``), so
+    that it can be shown with a caret; None for files (they are read when shown)."""
 
     def to_json(self) -> dict:
         return {

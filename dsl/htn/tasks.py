@@ -6,11 +6,10 @@ the same way before planning.
 from __future__ import annotations
 
 import re
+from dataclasses import replace
 from typing import Iterable, NamedTuple, Sequence
 
-from dsl.core import Diagnostic, MgError, Span, did_you_mean, error
-from dsl.core import Domain
-from dsl.core import TaskInstance, TaskNetwork
+from dsl.core import Diagnostic, Domain, MgError, Span, TaskInstance, TaskNetwork, did_you_mean, error
 
 _TASK = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*(?:\(\s*(.*?)\s*\))?\s*$")
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
@@ -51,8 +50,8 @@ def read_task(text: str, where: str = "--task", label: str | None = None) -> Tas
                 return TaskTerm(TaskInstance(match.group(1), tuple(args)), match.start(1) + 1, tuple(columns))
         else:
             return TaskTerm(TaskInstance(match.group(1), ()), match.start(1) + 1, ())
-    raise MgError(error("E301", f"{label or where}: expected a task like pick_up(block1), got {text!r}",
-                        Span(where, 1, column, 1, column + max(1, width))))
+    raise MgError(replace(error("E301", f"{label or where}: expected a task like pick_up(block1), got {text!r}",
+                                Span(where, 1, column, 1, column + max(1, width))), text=text))
 
 
 def parse_task(text: str, where: str = "--task") -> TaskInstance:
@@ -96,7 +95,8 @@ def typed_task_network(domain: Domain, texts: Sequence[str], where: str, option:
     for text, term in zip(texts, terms) if not problems else ():
         name_span = Span(where, 1, term.name_column, 1, term.name_column + len(term.task.name))
         arg_spans = [Span(where, 1, c, 1, c + len(a)) for c, a in zip(term.arg_columns, term.task.args)]
-        problems.extend(_task_problems(domain, term.task, f"{option} {text!r}", name_span, arg_spans))
+        problems.extend(replace(d, text=text)
+                        for d in _task_problems(domain, term.task, f"{option} {text!r}", name_span, arg_spans))
     if problems:
         raise MgError(problems)
     return _network((t.task for t in terms), ordered=True)
