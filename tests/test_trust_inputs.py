@@ -323,6 +323,24 @@ def test_a_message_the_language_server_cannot_read_is_one_log_line_not_a_traceba
     assert b"window/showMessage" in done.stdout       # the client is told
 
 
+@pytest.mark.parametrize("data, what", [
+    (b"Content-Length: 99999999999999\r\n\r\n{}", "announced a message of 99999999999999 bytes"),
+    (b"Content-Length: 2" + b"0" * 100_000 + b"\r\n\r\n{}", "header line longer than"),
+])
+def test_a_language_client_claiming_a_huge_message_ends_the_session_with_one_located_error(data, what):
+    """A body or a header over the bounds of `mgc.lsp.stream` is E015 at <stdin> and exit 1 (it was an
+    out-of-memory E012: the server tried to read what the client claimed)."""
+    import os
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-m", "mgc", "lsp"], input=data, capture_output=True, timeout=120,
+                          env={k: v for k, v in os.environ.items() if k != "MGC_TRACEBACK"})
+    err = done.stderr.decode("utf-8", "replace")
+    assert done.returncode == 1 and err.startswith("<stdin>:1:1: error[E015]: the language client ") and what in err
+    assert "Traceback" not in err and "E012" not in err
+
+
 # ------------------------------------------------------------------------------- more of the attack list's files
 
 

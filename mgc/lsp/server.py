@@ -41,6 +41,7 @@ from mgc.lsp.complete import complete
 from mgc.lsp.incremental import ParseCache, check_incremental
 from mgc.lsp.index import Index, build_index, iter_lex_entries
 from mgc.lsp.positions import Lines
+from mgc.lsp.stream import BoundedInput
 
 DEBOUNCE_SECONDS = 0.03
 """Quiet time after a change before the file is checked again. The first change after a quiet period is
@@ -447,6 +448,10 @@ def _log_to_stderr() -> None:
 
 
 def serve() -> None:
-    """Run the language server over stdio until the client exits it."""
+    """Run the language server over stdio until the client exits it; MgError (E015) when the client sent a
+    message over the bounds of `mgc.lsp.stream` (the session ends there)."""
     _log_to_stderr()
-    make_server().start_io()
+    stdin = BoundedInput(sys.stdin.buffer)
+    make_server().start_io(stdin)
+    if stdin.refused is not None:
+        raise MgError(stdin.refused)
