@@ -14,6 +14,10 @@ import pytest
 import docsrun
 
 ROOT = Path(__file__).resolve().parent.parent
+
+# The tour runs once, in the first test's set-up: 76 s on a quiet 2-core machine, over 300 s (the suite's
+# per-test timeout) at a load of 8; its own subprocess limit (600 s) should be what stops a tour that hangs.
+pytestmark = pytest.mark.timeout(900)
 README = ROOT / "README.md"
 FEW_FRAMES = "--start-frames 1 --approach-frames 1 --carry-frames 1 --retract-frames 1 --idle-frames 1"
 
