@@ -38,7 +38,8 @@ def _interleavings(parts, before):
 
 def linearizations(domain: Domain, task: str, args: tuple[str, ...], max_len: int) -> set:
     """Every primitive sequence (``"A(x)"`` strings) of at most `max_len` actions that some decomposition of
-    ``task(args)`` linearizes to (Definition 5: orderings carry over to all descendants); a method without
+    ``task(args)`` linearizes to (Definition 5: orderings carry over to all descendants; a method's variables
+    the task does not bind take every object of their type, the state ignored); a method without
     subtasks linearizes to nothing, and the empty sequence is left out of the result. Recursion is cut by the
     length budget and, for a task reached again with the same budget, by iterating to the least fixpoint."""
     memo: dict = {}
@@ -60,16 +61,20 @@ def _lin(domain, task, args, max_len, memo, visiting) -> set:
     visiting.add(key)
     out = set(memo.get(key, set()))
     for m in domain.methods_by_task.get(task, ()):
-        env = dict(zip(m.task_args, args))
         labels = [s.label for s in m.subtasks]
         index = {l: i for i, l in enumerate(labels)}
         before = {(index[a], index[b]) for a, b in _closure(m.order)}
-        budget = max_len
-        options = [sorted(_lin(domain, s.task, tuple(env.get(a, a) for a in s.args), budget, memo, visiting))
-                   for s in m.subtasks]
-        for choice in product(*options):
-            if sum(len(c) for c in choice) <= max_len:
-                out |= _interleavings(list(choice), before)
+        # the method's variables are its task's arguments and its parameters, whatever their names (one named
+        # like an object is still a variable); those the task does not bind range over the objects of their type
+        extra = [p for p in m.params if p.name not in m.task_args]
+        for values in product(*(domain.objects_of_type(p.type) for p in extra)):
+            env = dict(zip(m.task_args, args))
+            env.update((p.name, v) for p, v in zip(extra, values))
+            options = [sorted(_lin(domain, s.task, tuple(env.get(a, a) for a in s.args), max_len, memo, visiting))
+                       for s in m.subtasks]
+            for choice in product(*options):
+                if sum(len(c) for c in choice) <= max_len:
+                    out |= _interleavings(list(choice), before)
     visiting.discard(key)
     memo[key] = out
     return out

@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 import dsl
 import grammars
-from dsl.core.ir import Domain, Method, Operator, Subtask, TaskDecl
+from dsl.core.ir import Domain, Method, ObjectDecl, Operator, Param, Subtask, TaskDecl, TypeDecl
 from dsl.recognize import Recognizer, derive, derive_recognition, format_recognition
 from recognize_support import accepted, ground_actions, linearizations
 
@@ -213,3 +213,79 @@ def test_derived_lexicon_accepts_exactly_the_linearizations(d):
     alphabet = [f"{o}()" for o in OPS]
     for task in d.tasks:
         assert accepted(rec, alphabet, 4, task.name) == linearizations(d, task.name, (), 4)
+
+
+# ------------------------------------------------------------------------------- variables named like objects
+
+ARGS = ("v", "w", "o1", "o2")        # o1, o2 are objects: a variable when the method declares it, else constant
+THING = (Param("x", "thing"),)
+
+
+def _ir_domain(methods, tasks, objects=("o1", "o2")):
+    return Domain("named", types=(TypeDecl("thing"),), objects=tuple(ObjectDecl(o, "thing") for o in objects),
+                  operators=(Operator("A0", THING), Operator("A1", THING)), tasks=tuple(tasks),
+                  methods=tuple(methods))
+
+
+def test_a_method_variable_named_like_an_object_stays_a_variable():
+    """Hiking's methods have variables ``?car1``, ``?car2`` and its problems objects ``car1``, ``car2``: the
+    derived lexicon read them as the objects, so a trip by any other car (car3) was rejected at its first step.
+    A method's variables are variables whatever their names; a name it does not declare is a constant."""
+    tasks = [TaskDecl("trip", THING), TaskDecl("tour", THING)]
+    methods = [
+        # task argument named o1, extra variable named o2 (not bound by the task), constant o1 nowhere
+        Method("m_trip", "trip", ("o1",), (Param("o1", "thing"), Param("o2", "thing")), (),
+               (Subtask("a", "A0", ("o1",)), Subtask("b", "A1", ("o2",)), Subtask("c", "A0", ("o1",))),
+               (("a", "b"), ("b", "c"))),
+        # o2 undeclared: the object o2
+        Method("m_tour", "tour", ("v",), (Param("v", "thing"),), (),
+               (Subtask("a", "A1", ("v",)), Subtask("b", "A1", ("o2",))), (("a", "b"),)),
+    ]
+    d = _ir_domain(methods, tasks, ("o1", "o2", "o3"))
+    result = derive(d)
+    assert result.diagnostics == ()
+    rec = Recognizer(d, result.recognition, beam=BIG_BEAM)
+    reports = rec.run(["A0(o3)", "A1(o1)", "A0(o3)"])
+    assert not any(r.rejected for r in reports)
+    assert "trip(o3)" in {c.task for c in reports[-1].completed}
+    alphabet = ground_actions(d)
+    for task in ("trip", "tour"):
+        for o in ("o1", "o3"):
+            assert accepted(rec, alphabet, 3, f"{task}({o})") == linearizations(d, task, (o,), 3)
+
+
+@st.composite
+def named_like_objects(draw):
+    """One-parameter tasks whose methods name their variables — the task's and extra ones — from `ARGS`, some
+    of them names of objects; subtask arguments from the method's variables and the objects (an object's name
+    the method does not declare is that object). T0 may use T1."""
+    tasks = [TaskDecl("T0", THING), TaskDecl("T1", THING)]
+    methods = []
+    for task, pool in (("T1", ["A0", "A1"]), ("T0", ["A0", "A1", "T1"])):
+        for k in range(draw(st.integers(1, 2))):
+            own = draw(st.sampled_from(ARGS))
+            extra = draw(st.lists(st.sampled_from([a for a in ARGS if a != own]), max_size=1))
+            params = tuple(Param(v, "thing") for v in (own, *extra))
+            names = draw(st.lists(st.sampled_from(pool), min_size=1, max_size=3))
+            args = [own] + [draw(st.sampled_from([own, *extra, "o1", "o2"])) for _ in names[1:]]
+            labels = [f"s{n}" for n in range(len(names))]
+            pairs = [(labels[a], labels[b]) for a in range(len(names)) for b in range(a + 1, len(names))]
+            order = tuple(p for p in pairs if draw(st.booleans()))
+            methods.append(Method(f"{task}_{k}", task, (own,), params, (),
+                                  tuple(Subtask(l, n, (a,)) for l, n, a in zip(labels, names, args)), order))
+    return _ir_domain(methods, tasks)
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(named_like_objects())
+def test_derived_lexicon_with_variables_named_like_objects_accepts_exactly_the_linearizations(d):
+    """The round trip of `test_derived_lexicon_accepts_exactly_the_linearizations` with parameters: a
+    method's variables may have objects' names (the HDDL domains' ``?car1`` beside the object ``car1``) and a
+    subtask may name an object the method does not declare (a constant)."""
+    result = derive(d)
+    assume(not result.diagnostics)
+    rec = Recognizer(d, result.recognition, beam=BIG_BEAM)
+    alphabet = ground_actions(d)
+    for task in ("T0", "T1"):
+        for o in ("o1", "o2"):
+            assert accepted(rec, alphabet, 3, f"{task}({o})") == linearizations(d, task, (o,), 3)

@@ -126,14 +126,21 @@ def partial_orders(draw, labels):
 
 @st.composite
 def method_domains(draw):
-    """Two goals T1, T2 (and maybe a compound subtask S of T1) over shared actions, random partial orders."""
+    """Two goals T1, T2 (and maybe a compound subtask S of T1) over shared actions, random partial orders; a
+    method's variable may have an object's name (``o1``: still a variable, as the HDDL domains' ``?car1``)."""
     methods, tasks = [], [TaskDecl("T1", X), TaskDecl("T2", X)]
     compound = draw(st.booleans())
+
+    def var():
+        v = draw(st.sampled_from(("x", "o1")))
+        return (v,), (Param(v, "object"),)
+
     if compound:
         tasks.append(TaskDecl("S", X))
         steps = draw(st.lists(st.sampled_from(ACTIONS), min_size=1, max_size=2))
         labels = tuple(f"s{i}" for i in range(len(steps)))
-        methods.append(Method("m_s", "S", ("x",), X, (), tuple(Subtask(l, t, ("x",)) for l, t in zip(labels, steps)),
+        args, params = var()
+        methods.append(Method("m_s", "S", args, params, (), tuple(Subtask(l, t, args) for l, t in zip(labels, steps)),
                               draw(partial_orders(labels))))
     for task in ("T1", "T2"):
         for k in range(draw(st.integers(1, 2))):
@@ -141,8 +148,9 @@ def method_domains(draw):
             if task == "T1" and compound and k == 0:
                 steps = steps + ["S"]
             labels = tuple(f"t{i}" for i in range(len(steps)))
-            methods.append(Method(f"m_{task}_{k}", task, ("x",), X, (),
-                                  tuple(Subtask(l, t, ("x",)) for l, t in zip(labels, steps)),
+            args, params = var()
+            methods.append(Method(f"m_{task}_{k}", task, args, params, (),
+                                  tuple(Subtask(l, t, args) for l, t in zip(labels, steps)),
                                   draw(partial_orders(labels))))
     objects = OBJECTS[: draw(st.integers(2, 3))]
     return _domain((), (), objects, methods, tasks), objects

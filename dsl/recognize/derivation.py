@@ -65,7 +65,11 @@ def derive(domain: Domain) -> Derivation:
     """Derive the recognition lexicon; methods it cannot express are reported, with their names and spans."""
     d = _Deriver(domain)
     d.nullable = nullable_tasks(domain)
-    for method in domain.methods:
+    objects = frozenset(domain.object_map)
+    methods = tuple(variables_apart(m, objects) for m in domain.methods)
+    for m in methods:
+        d.methods_by_task.setdefault(m.task, []).append(m)
+    for method in methods:
         d.method(method)
     goals = tuple(t.name for t in domain.tasks if t.name in domain.methods_by_task)
     return Derivation(Recognition(tuple(d.entries), goals, derived=True, span=domain.span), tuple(d.diags))
@@ -83,6 +87,43 @@ def nullable_tasks(domain: Domain) -> frozenset[str]:
                 out.add(m.task)
                 changed = True
     return frozenset(out)
+
+
+def free_name(name: str, taken: frozenset[str] | set[str]) -> str:
+    """`name`, or `name` with ``_`` appended until it is none of `taken`.
+
+    >>> free_name("car1", {"car1", "car1_"}), free_name("x", {"car1"})
+    ('car1__', 'x')
+    """
+    while name in taken:
+        name += "_"
+    return name
+
+
+def variables_apart(method: Method, objects: frozenset[str]) -> Method:
+    """The method with every variable (its task's arguments and its parameters) that has a declared object's
+    name renamed apart. A method's variables are variables whatever their names (the planner binds them so);
+    in a recognition lexicon a declared object's name is a constant, so ``car1`` kept would only match the
+    object car1 (the HDDL domains name variables ``?car1`` beside objects ``car1``).
+
+    >>> from dsl.core import Param, Subtask
+    >>> m = Method("m", "t", ("car1",), (Param("car1", "car"),), (), (Subtask("s", "drive", ("car1", "p")),))
+    >>> variables_apart(m, frozenset({"car1", "p"})).subtasks[0].args
+    ('car1_', 'p')
+    """
+    own = set(method.task_args) | {p.name for p in method.params}
+    clash = own & objects
+    if not clash:
+        return method
+    taken = set(objects) | own | {a for s in method.subtasks for a in s.args}
+    rename: dict[str, str] = {}
+    for v in sorted(clash):
+        rename[v] = free_name(v, taken)
+        taken.add(rename[v])
+    return replace(method, task_args=tuple(rename.get(a, a) for a in method.task_args),
+                   params=tuple(replace(p, name=rename.get(p.name, p.name)) for p in method.params),
+                   subtasks=tuple(replace(s, args=tuple(rename.get(a, a) for a in s.args))
+                                  for s in method.subtasks))
 
 
 def series_parallel(labels: list[str], order: set[tuple[str, str]]) -> Tree | None:
@@ -120,6 +161,9 @@ class _Deriver:
     _reported: set = field(default_factory=set)
     _units: set = field(default_factory=set)
     nullable: frozenset[str] = frozenset()
+    methods_by_task: dict[str, list[Method]] = field(default_factory=dict)
+    """The domain's methods by task, each with its variables renamed apart from the objects
+    (`variables_apart`)."""
 
     # ------------------------------------------------------------------------------------------ helpers
 
@@ -135,17 +179,26 @@ class _Deriver:
             self.diags.append(warning(code, f"method {method.name}: {message}", method.span))
 
     def _variables(self, method: Method) -> set[str]:
+        """The method's variables: its task's arguments, its parameters, and any other name that is no
+        declared object."""
         objects = self.domain.object_map
         names = {p.name for p in method.params} | set(method.task_args)
         for s in method.subtasks:
-            names |= set(s.args)
-        return {n for n in names if n not in objects}
+            names |= {a for a in s.args if a not in objects}
+        return names
 
     def _atom(self, element: Element) -> Atomic:
         name, args = element
         op = self.domain.operator_map.get(name)
         if op is not None:
-            self._add(RecEntry(name, Atomic(name, params=tuple(p.name for p in op.params)), op.params))
+            # the operator's own parameters are variables: renamed apart from the objects, as a method's are
+            objects = frozenset(self.domain.object_map)
+            taken = set(objects)
+            params = []
+            for p in op.params:
+                params.append(replace(p, name=free_name(p.name, taken)))
+                taken.add(params[-1].name)
+            self._add(RecEntry(name, Atomic(name, params=tuple(p.name for p in params)), tuple(params)))
         return Atomic(name, params=args)
 
     # ------------------------------------------------------------------------------------------ methods
@@ -223,10 +276,12 @@ class _Deriver:
                     continue
                 # a unit recursion (the recursive task is all that is left: T → T' with other arguments)
                 # unfolds until its pattern of arguments repeats
-            for nu in (v for method in self.domain.methods_by_task.get(name, ()) for v in self.variants(method)):
+            for nu in (v for method in self.methods_by_task.get(name, ()) for v in self.variants(method)):
                 rename = dict(zip(nu.task_args, args))
+                objects = self.domain.object_map
                 for v in self._variables(nu):
-                    rename.setdefault(v, f"{v}_{m.replace('.', '_')}")
+                    if v not in rename:
+                        rename[v] = free_name(f"{v}_{m.replace('.', '_')}", objects)
                 sub = {f"{m}.{s.label}": (s.task, tuple(rename.get(a, a) for a in s.args)) for s in nu.subtasks}
                 inner = _closure(sub, {(f"{m}.{a}", f"{m}.{b}") for a, b in nu.order})
                 if inner is None:
