@@ -31,6 +31,17 @@ from typing import NamedTuple
 from dsl.core.category import Atomic
 from dsl.recognize.lexicon import CompiledEntry, Lexicon, unify
 
+WORK_LIMIT = 300_000
+"""Most units of work one `Oracle` spends (a tree built, a slot filled, an embedding tried, a partition or an
+explanation weighed) before it gives up with `TooMuchWork`. Brute force is exponential in the stream's length
+and the lexicon's ambiguity, and hypothesis, drawing at random, now and then draws a lexicon and a stream that
+would keep it busy for many minutes; at this bound a run takes a few CPU seconds at most, and the property tests
+reject such draws (`hypothesis.reject`) instead of waiting. Raise it with `Oracle(..., limit=N)`."""
+
+
+class TooMuchWork(Exception):
+    """The reference would spend more than its work limit on this lexicon and stream."""
+
 
 class Tree(NamedTuple):
     """A goal instance's tree, as far as it matters: a node per entry instance, `observed` (with the observed
@@ -112,7 +123,9 @@ def instance_of(special: Atomic, general: Atomic, constants: frozenset[str]) -> 
 class Oracle:
     """Brute-force recognition over `lexicon` (compiled) for goal instances on `objects`."""
 
-    def __init__(self, lexicon: Lexicon, objects: tuple[str, ...]):
+    def __init__(self, lexicon: Lexicon, objects: tuple[str, ...], limit: int = WORK_LIMIT):
+        self.limit = limit
+        self.work = 0
         self.lexicon = lexicon
         self.entries: tuple[CompiledEntry, ...] = lexicon.entries
         self.constants = lexicon.constants
@@ -133,6 +146,12 @@ class Oracle:
                     derivable.add(e.result.name)
                     changed = True
         self.derivable = frozenset(derivable)
+
+    def _spend(self, units: int = 1) -> None:
+        """Count work; past `limit`, give up (`TooMuchWork`)."""
+        self.work += units
+        if self.work > self.limit:
+            raise TooMuchWork(f"the reference spent more than {self.limit} units of work")
 
     @staticmethod
     def _slots(e: CompiledEntry):
@@ -158,6 +177,7 @@ class Oracle:
                     choices.append((action, _minus(pool, (action,))))
             for action, rest in choices:
                 for children in self._fill(slots, rest, depth):
+                    self._spend()
                     out.append(Tree(i, action, action is not None, children))
         self._trees[key] = tuple(out)
         return self._trees[key]
@@ -169,6 +189,7 @@ class Oracle:
             return
         (side, li, k, m), more = slots[0], slots[1:]
         for part in _sub_multisets(pool):
+            self._spend()
             if not part:
                 if m.name in self.derivable:
                     for rest in self._fill(more, pool, depth):
@@ -254,6 +275,7 @@ class Oracle:
         for goal in self.goals:
             for tree in self.trees(goal, pool):
                 nodes, before = self._flatten(tree)
+                self._spend(len(nodes))
                 whole = self._solve(nodes, range(len(nodes)))
                 if whole is None:
                     continue
@@ -271,6 +293,7 @@ class Oracle:
                 whole_done = len(observed) == len(nodes)
                 candidates = [[n for n in observed if nodes[n][1] == action] for _, action in block]
                 for choice in product(*candidates):
+                    self._spend()
                     if len(set(choice)) != len(choice):
                         continue
                     at = {n: i for n, (i, _) in zip(choice, block)}
@@ -351,8 +374,10 @@ class Oracle:
             choice /= n
         out = []
         for blocks in _partitions(list(history)):
+            self._spend()
             options = [list(self._embeddings_cached(tuple(b))) for b in blocks]
             for pick in product(*options):
+                self._spend()
                 w = choice
                 for _, _, goal, _ in pick:
                     w *= self.prior[goal.name]
@@ -399,6 +424,7 @@ class Oracle:
                     # now, or an instance of one with open parameters bound)
                     block = tuple((i, observed.get(i, action)) for i, *_ in b[0])
                     for before in self._earlier[(block,) + b]:
+                        self._spend()
                         self._embeddings_cached(before[0])
                         # the goal the smaller block is reported as: the most general label of its structure
                         # that this tree's label (with the new node still to come) is an instance of

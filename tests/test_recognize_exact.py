@@ -11,14 +11,14 @@ from itertools import product
 
 import networkx as nx
 import pytest
-from hypothesis import HealthCheck, example, given, settings
+from hypothesis import HealthCheck, currently_in_test_context, example, given, reject, settings
 from hypothesis import strategies as st
 
 import dsl
 from dsl.core.category import Atomic, Functor, SetFunctor
 from dsl.core.ir import Domain, Method, ObjectDecl, Operator, Param, RecEntry, Recognition, Subtask, TaskDecl, TypeDecl
 from dsl.recognize import Recognizer, derive_recognition
-from recognize_oracle import Oracle, run as oracle_run
+from recognize_oracle import Oracle, TooMuchWork, run as oracle_run
 
 OBJECTS = ("o1", "o2", "o3")
 ACTIONS = ("a", "b", "c", "d")
@@ -53,7 +53,14 @@ def compare(domain, recognition, objects, actions):
     """The recognizer's reports against the reference's, observation by observation."""
     rec = Recognizer(domain, recognition, beam=1_000_000)
     oracle = Oracle(rec.lexicon, objects)
-    expected = oracle_run(oracle, actions)
+    try:
+        expected = oracle_run(oracle, actions)
+    except TooMuchWork:
+        if not currently_in_test_context():
+            raise
+        # brute force past its bound (`recognize_oracle.WORK_LIMIT`, a few CPU seconds): hypothesis draws
+        # another example instead of waiting minutes for this one (rare: about 2% of the random draws)
+        reject()
     state = rec.initial()
     for i, (a, want) in enumerate(zip(actions, expected)):
         state = rec.observe(state, rec.parse(a, i))
@@ -293,3 +300,16 @@ def test_open_parameters_agree_with_the_reference(data):
 def test_derived_lexicons_with_method_variables_agree_with_the_reference(data):
     domain, objects = data.draw(open_method_domains())
     compare(domain, derive_recognition(domain), objects, data.draw(open_streams(objects[:2])))
+
+
+def test_the_reference_gives_up_past_its_work_limit():
+    """`Oracle(..., limit=N)` stops with `TooMuchWork` once it has spent N units (the property tests then
+    reject the draw); within the limit it answers as before."""
+    d = dsl.loads(DELIVER)
+    rec = Recognizer(d)
+    stream = ["WALK(p)", "GRAB(p)", "OPEN(p)", "DROP(p)"]
+    with pytest.raises(TooMuchWork):
+        oracle_run(Oracle(rec.lexicon, ("p", "q"), limit=10), stream)
+    roomy = Oracle(rec.lexicon, ("p", "q"))
+    assert oracle_run(roomy, stream)[-1]["completed"] == pytest.approx({"Deliver(p)": 1.0})
+    assert 10 < roomy.work <= roomy.limit
