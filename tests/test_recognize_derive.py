@@ -30,7 +30,7 @@ def test_derived_lexicon_of_the_seed_domain(domain):
     assert r"MOVE_HAND_UP(o) : pick_up(o)\{GO_TO(o), SEARCH(o)}\grasp(o)" in text
     assert r"MOVE_HAND_UP(o) : (pick_up(o)\SEARCH(o))\grasp(o)" in text         # m_pickup_near
     assert r"CLOSE_FINGERS(o) : grasp(o)\MOVE_HAND_TO(o)" in text
-    assert d.recognition.derived and set(d.recognition.goals) == {"pick_up", "grasp"}
+    assert d.recognition.derived and set(d.recognition.goals) == {"pick_up", "grasp"}     # both commandable
 
 
 def test_section_V_A_derived_lexicon_accepts_what_the_seeds_accepts(domain):
@@ -207,7 +207,7 @@ def test_derived_lexicon_accepts_exactly_the_linearizations(d):
     recurse (unit recursions ``T0 → T0`` among them) and have methods without subtasks (their tasks optional
     where they are subtasks); those the derivation reports (W862: recursion beside other subtasks) are left
     out."""
-    result = derive(d)
+    result = derive(d, goals=d.methods_by_task)           # every task a goal: each task's language
     assume(not result.diagnostics)
     rec = Recognizer(d, result.recognition, beam=BIG_BEAM)
     alphabet = [f"{o}()" for o in OPS]
@@ -282,7 +282,7 @@ def test_derived_lexicon_with_variables_named_like_objects_accepts_exactly_the_l
     """The round trip of `test_derived_lexicon_accepts_exactly_the_linearizations` with parameters: a
     method's variables may have objects' names (the HDDL domains' ``?car1`` beside the object ``car1``) and a
     subtask may name an object the method does not declare (a constant)."""
-    result = derive(d)
+    result = derive(d, goals=d.methods_by_task)
     assume(not result.diagnostics)
     rec = Recognizer(d, result.recognition, beam=BIG_BEAM)
     alphabet = ground_actions(d)

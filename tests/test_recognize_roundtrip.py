@@ -40,7 +40,7 @@ def test_there_are_shipped_domains_with_methods():
 @pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.name)
 def test_round_trip_every_task_of_every_shipped_domain(path):
     d = dsl.load(path)
-    derivation = derive(d)
+    derivation = derive(d, goals=d.methods_by_task)     # every task a goal: each task's language on its own
     assert derivation.diagnostics == ()
     rec = Recognizer(d, derivation.recognition, beam=BIG_BEAM)
     # every category's parameters are its action's: a root's objects are its task's
@@ -94,7 +94,7 @@ def small_domains(draw):
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(small_domains())
 def test_round_trip_on_generated_domains(d):
-    derivation = derive(d)
+    derivation = derive(d, goals=d.methods_by_task)
     assume(not derivation.diagnostics)
     rec = Recognizer(d, derivation.recognition, beam=BIG_BEAM)
     for task in d.tasks:

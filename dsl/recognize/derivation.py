@@ -27,12 +27,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 from itertools import combinations
+from typing import Iterable
 
 import networkx as nx
 
 from dsl.core import Atomic, Category, Functor, SetFunctor
 from dsl.core import Diagnostic, warning
 from dsl.core import Domain, Method, Param, RecEntry, Recognition
+from dsl.core import names
 
 MAX_PARTS = 256
 """Most intermediate categories one derivation creates. Parts are shared up to relabelling, which ends the
@@ -56,13 +58,16 @@ class Derivation:
     diagnostics: tuple[Diagnostic, ...] = ()
 
 
-def derive_recognition(domain: Domain) -> Recognition:
-    """The recognition lexicon derived from `domain`'s methods (see `derive` for the warnings)."""
-    return derive(domain).recognition
+def derive_recognition(domain: Domain, goals: Iterable[str] | None = None) -> Recognition:
+    """The recognition lexicon derived from `domain`'s methods (see `derive` for the warnings and `goals`)."""
+    return derive(domain, goals).recognition
 
 
-def derive(domain: Domain) -> Derivation:
-    """Derive the recognition lexicon; methods it cannot express are reported, with their names and spans."""
+def derive(domain: Domain, goals: Iterable[str] | None = None) -> Derivation:
+    """Derive the recognition lexicon; methods it cannot express are reported, with their names and spans.
+
+    Its goals are `goals` (task names; "every task with a method" is ``domain.methods_by_task``) or by default
+    the tasks an operator can ask for and those at the top of the hierarchy (`goal_tasks`)."""
     d = _Deriver(domain)
     d.nullable = nullable_tasks(domain)
     objects = frozenset(domain.object_map)
@@ -71,8 +76,36 @@ def derive(domain: Domain) -> Derivation:
         d.methods_by_task.setdefault(m.task, []).append(m)
     for method in methods:
         d.method(method)
-    goals = tuple(t.name for t in domain.tasks if t.name in domain.methods_by_task)
-    return Derivation(Recognition(tuple(d.entries), goals, derived=True, span=domain.span), tuple(d.diags))
+    chosen = goal_tasks(domain) if goals is None else tuple(goals)
+    return Derivation(Recognition(tuple(d.entries), chosen, derived=True, span=domain.span), tuple(d.diags))
+
+
+def goal_tasks(domain: Domain) -> tuple[str, ...]:
+    """The goals of a derived lexicon: the tasks (with methods) an operator can ask for — those the command
+    lexicon's λ-terms name (``"grasp" := \\x. grasp(x)``) — and those at the top of the hierarchy, which no
+    method of another task leads to (the source components of the task graph, an edge from each task to the
+    compound subtasks of its methods, so a recursive top task such as ``do_put_on → … do_put_on`` is one).
+    These are the intentions a plan may be for (on the IPC 2020 domains, which have no command lexicon,
+    every task of a problem's initial network is at the top). A task that is neither is only ever a part of
+    one: it is reported completed (``"goal": false``) where it is, never an instance of its own paying a goal's
+    prior — counting every sub-task as a goal let a plan split into many small instances whose summed weight
+    outweighed the plan's own goal. In declaration order.
+
+    >>> from dsl.core import Subtask, TaskDecl
+    >>> d = Domain("d", tasks=(TaskDecl("top"), TaskDecl("sub")), methods=(
+    ...     Method("m", "top", (), (), (), (Subtask("s", "sub", ()),)), Method("n", "sub", (), (), (), ())))
+    >>> goal_tasks(d)
+    ('top',)
+    """
+    graph = nx.DiGraph()
+    graph.add_nodes_from(domain.methods_by_task)
+    for m in domain.methods:
+        graph.add_edges_from((m.task, s.task) for s in m.subtasks if s.task in domain.methods_by_task)
+    components = nx.condensation(graph)
+    chosen = {t for c in components if components.in_degree(c) == 0 for t in components.nodes[c]["members"]}
+    for entry in domain.lexicon:
+        chosen |= names(entry.semantics) & graph.nodes
+    return tuple(t.name for t in domain.tasks if t.name in chosen)
 
 
 def nullable_tasks(domain: Domain) -> frozenset[str]:
