@@ -9,7 +9,7 @@ every GO_TO also explainable as the start of another, unfinished pick-up — gen
 explanations multiply past any beam; packed (docs/recognition.md, "Packing"), about one class per round.
 The last column is the most packed explanations of a component, and how many explanations the final state
 stands for (a power of ten); `--unpacked` adds the rows of `Recognizer(..., pack=False)`.
-Goal: under 1 ms per observation. No outside library does incremental CCG plan recognition, so there is no
+Times are CPU times (the machine is shared). Goal: under 1 ms per observation. No outside library does incremental CCG plan recognition, so there is no
 comparison column.
 """
 from __future__ import annotations
@@ -50,31 +50,41 @@ def stream(rng: random.Random) -> list[str]:
     return out
 
 
-def measure(rec: Recognizer, actions: list[str], report: bool) -> tuple[list[float], object]:
-    observations = [rec.parse(a) for a in actions]
+def measure(rec: Recognizer, actions: list[str], report: bool = True) -> tuple[list[float], object]:
+    """CPU seconds of each observation (`observe`, and with `report` the full report), and the final state."""
+    observations = [rec.parse(a, i) for i, a in enumerate(actions)]
     state = rec.initial()
     times = []
     for obs in observations:
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         state = rec.observe(state, obs)
         if report:
             rec.report(state)
-        times.append(time.perf_counter() - t0)
+        times.append(time.process_time() - t0)
     return times, state
+
+
+def lexicons(d) -> list[tuple[str, object, object]]:
+    """(label, domain, recognition lexicon) of the three lexicons measured on the seed's domain `d`: the
+    hand-written one, the one derived from the seed's two methods, the one derived from all three."""
+    seed_only = dataclasses.replace(d, methods=tuple(m for m in d.methods if m.name in ("m_pickup", "m_grasp")))
+    return [("hand-written", d, None), ("derived, seed methods", seed_only, derive_recognition(seed_only)),
+            ("derived, all methods", d, derive_recognition(d))]
 
 
 def main() -> int:
     d = domain()
-    seed_only = dataclasses.replace(d, methods=tuple(m for m in d.methods if m.name in ("m_pickup", "m_grasp")))
+    (hand, _, _), (seed, seed_only, seed_lex), (every, _, all_lex) = lexicons(d)
     rows = [  # label, lexicon, goal prefix, beam, streams, packed
-        ("hand-written", d, None, "PickUp", BEAM, STREAMS, True),
-        ("derived, seed methods", seed_only, derive_recognition(seed_only), "pick_up", BEAM, STREAMS, True),
-        ("derived, all methods", d, derive_recognition(d), "pick_up", BEAM, STREAMS, True),
-        ("derived, all methods", d, derive_recognition(d), "pick_up", 8, STREAMS, True),
+        (hand, d, None, "PickUp", BEAM, STREAMS, True),
+        (seed, seed_only, seed_lex, "pick_up", BEAM, STREAMS, True),
+        (every, d, all_lex, "pick_up", BEAM, STREAMS, True),
+        (every, d, all_lex, "pick_up", 8, STREAMS, True),
     ]
     if "--unpacked" in sys.argv[1:]:
-        rows += [("unpacked, all methods", d, derive_recognition(d), "pick_up", BEAM, 1, False),
-                 ("unpacked, all methods", d, derive_recognition(d), "pick_up", 8, STREAMS, False)]
+        rows += [("unpacked, all methods", d, all_lex, "pick_up", BEAM, 1, False),
+                 ("unpacked, all methods", d, all_lex, "pick_up", 8, STREAMS, False)]
+    print("CPU ms per observation")
     print(f"{'lexicon':<22} {'beam':>5} {'measured':<15} {'mean ms':>8} {'p50 ms':>8} {'p99 ms':>8} {'max ms':>8}"
           "  goals done  packed/component, explanations")
     worst = 0.0

@@ -14,16 +14,18 @@ so there is no comparison column.
 from __future__ import annotations
 
 import argparse
-import dataclasses
-import math
 import random
 import statistics
 import sys
-import time
+from pathlib import Path
 
-import dsl
-import grammars
-from dsl.recognize import Recognizer, derive_recognition
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import dsl  # noqa: E402
+import grammars  # noqa: E402
+from bench_recognize import lexicons, measure  # noqa: E402
+from dsl.recognize import Recognizer  # noqa: E402
+from growth import DOUBLINGS, fitted_exponent  # noqa: E402
 
 STEPS = ("MOVE_HAND_TO", "CLOSE_FINGERS", "MOVE_HAND_UP")
 
@@ -37,34 +39,14 @@ def stream(actions: int, seed: int) -> list[str]:
     return out[:actions]
 
 
-def per_observation(rec: Recognizer, actions: list[str]) -> tuple[list[float], object]:
-    observations = [rec.parse(a, i) for i, a in enumerate(actions)]
-    state = rec.initial()
-    times = []
-    for obs in observations:
-        t0 = time.perf_counter()
-        state = rec.observe(state, obs)
-        rec.report(state)
-        times.append(time.perf_counter() - t0)
-    return times, state
-
-
-def slope(xs: list[float], ys: list[float]) -> float:
-    lx, ly = [math.log(x) for x in xs], [math.log(y) for y in ys]
-    mx, my = statistics.fmean(lx), statistics.fmean(ly)
-    return sum((a - mx) * (b - my) for a, b in zip(lx, ly)) / sum((a - mx) ** 2 for a in lx)
-
-
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--base", type=int, default=250, help="actions at 1× (default 250: 50 pick-ups)")
     ap.add_argument("--repeat", type=int, default=2, help="streams per size (default 2)")
     args = ap.parse_args(argv)
-    d = dsl.load(grammars.path("pick_up.mg"))
-    seed_only = dataclasses.replace(d, methods=tuple(m for m in d.methods if m.name in ("m_pickup", "m_grasp")))
-    rows = [("hand-written", d, None), ("derived, seed methods", seed_only, derive_recognition(seed_only)),
-            ("derived, all methods", d, derive_recognition(d))]
-    sizes = [args.base * k for k in (1, 2, 4, 8)]
+    rows = lexicons(dsl.load(grammars.path("pick_up.mg")))
+    sizes = [args.base * k for k in DOUBLINGS]
+    print("CPU ms per observation")
     print(f"{'lexicon':<22} {'actions':>7} {'mean ms':>8} {'p99 ms':>8} {'total s':>8}  packed, beam cut")
     for name, dom, lex in rows:
         means = []
@@ -73,7 +55,7 @@ def main(argv: list[str] | None = None) -> int:
             packed, cut = 0, False
             for s in range(args.repeat):
                 rec = Recognizer(dom, lex)
-                t, state = per_observation(rec, stream(n, s))
+                t, state = measure(rec, stream(n, s))
                 times += t
                 packed = max(packed, max(len(c.explanations) for c in state.components))
                 cut |= state.approximate
@@ -82,7 +64,7 @@ def main(argv: list[str] | None = None) -> int:
             means.append(mean)
             print(f"{name:<22} {n:>7} {mean:8.3f} {ms[int(len(ms) * 0.99)]:8.3f} {sum(ms) / 1e3 / args.repeat:8.2f}"
                   f"  {packed}, {'yes' if cut else 'no'}")
-        print(f"{name:<22} fitted exponent of time per observation in the stream length: {slope(sizes, means):+.2f}"
+        print(f"{name:<22} fitted exponent of time per observation in the stream length: {fitted_exponent(sizes, means):+.2f}"
               f" (0 = flat; 8× the actions: {means[-1] / means[0]:.2f}× per observation)")
     return 0
 

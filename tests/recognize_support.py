@@ -7,6 +7,16 @@ from itertools import product
 from dsl.core.ir import Domain
 from dsl.recognize import Recognizer
 
+AMBIGUOUS = """
+domain amb
+operator A0()
+recognize
+  A0 : P
+  A0 : Q
+  goals P, Q
+"""
+"""Every A0 is a P or a Q: 2^n explanations of n observations in n + 1 packed classes (beam tests)."""
+
 
 def _closure(pairs):
     closed = set(pairs)

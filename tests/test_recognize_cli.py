@@ -9,6 +9,7 @@ import pytest
 
 import grammars
 from mgc.cli import main
+from recognize_support import AMBIGUOUS
 
 PICK_UP = str(grammars.path("pick_up.mg"))
 SEED = ["GO_TO(block1)", "SEARCH(block1)", "MOVE_HAND_TO(block1)", "CLOSE_FINGERS(block1)"]
@@ -135,16 +136,6 @@ def test_lexicon_option_shows_the_derived_lexicon(capsys):
     doc = json.loads(capsys.readouterr().out)
     assert doc["derived"] is False and doc["goals"] == ["PickUp"]
     assert {"action": "MOVE_HAND_UP", "params": ["o"], "category": r"PickUp(o)\Grasp(o)"} in doc["entries"]
-
-
-AMBIGUOUS = """
-domain amb
-operator A0()
-recognize
-  A0 : P
-  A0 : Q
-  goals P, Q
-"""
 
 
 def test_beam_cut_is_said_with_a_readable_count(tmp_path, capsys):

@@ -6,6 +6,7 @@ import pytest
 
 import dsl
 from dsl.recognize import Recognizer
+from recognize_support import AMBIGUOUS
 
 HAND = """
 domain hand
@@ -131,16 +132,6 @@ def test_waiting_category_reports_what_it_awaits():
     assert sorted(p.missing) == ["X", "Y"] and sorted(p.next) == ["X0()", "Y0()"]
     (p,) = [p for p in reports[1].pending if p.goal == "G" and p.probability > 0.5]
     assert p.missing == ("X",) and p.next == ("X0()",)
-
-
-AMBIGUOUS = """
-domain amb
-operator A0()
-recognize
-  A0 : P
-  A0 : Q
-  goals P, Q
-"""
 
 
 def test_beam_cut_is_flagged_and_probabilities_stay_normalised():
