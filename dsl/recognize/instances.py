@@ -22,11 +22,17 @@ depends only on the roots' categories and the order of their observation indices
 group's canonical key (`group_key`), which is also what packing compares — and each subset's table depends
 only on that subset's roots, so it is cached on the subset's own key (`_sub_key`): a group that grew by one
 root recomputes only the subsets that hold it.
+
+Goal-directed: a subset's table is built only when some member's subtree could hold it — every root's
+category among the names a tree of the member can hold (`below`) — and the rest of the roots can still go to
+the other members; a future node is tried only for entries whose leftward members' trees can hold every
+root. So a method with many subtasks observed one by one (Hiking's nine) asks for a handful of subsets, not
+2^n. These are necessary conditions only: what is computed is unchanged (the property tests compare it with
+the exhaustive reference).
 """
 from __future__ import annotations
 
 import re
-from itertools import combinations
 from typing import NamedTuple
 
 from dsl.core import Atomic, LimitExceeded
@@ -216,12 +222,17 @@ class InstanceAnalysis:
         self._cache: dict[tuple, InstanceInfo] = {}
         self._names = dict(lexicon.param_names)
         self._texts: dict[Atomic, str] = {}
-        self._covers: dict[int, set[str]] = {}
         self._tables: dict[tuple, dict[Atomic, _Cand]] = {}
-        self._aparts: dict[tuple[Atomic, int], Atomic] = {}
         """Per subset of a group (its `_sub_key`), the categories its tree can be the observed part of: a
         function of those roots alone, so a group that grew by one root reuses every subset without it."""
-        """Per mask of the group being analysed, the names that can take its first root (`_coverable`)."""
+        self._aparts: dict[tuple[Atomic, int], Atomic] = {}
+        self.below = self._below()
+        """Per category name, the names that can occur in a tree of it (itself included): a root can be in
+        a member's subtree only if its name is among the member's (`_Tables.allowed`, `_coverable`)."""
+        self._left_below = {id(e): frozenset().union(*(self.below.get(m.name, {m.name}) for layer in e.left
+                                                      for m in layer))
+                            for e in lexicon.entries if e.left and self._usable(e)}
+        self._host_cache: dict[frozenset[str], tuple[CompiledEntry, ...]] = {}
 
     def _show(self, a: Atomic, s: Subst) -> str:
         return self._shown(substitute(a, s))
@@ -257,6 +268,35 @@ class InstanceAnalysis:
                     out.add(e.result.name)
                     changed = True
         return frozenset(out)
+
+    def _below(self) -> dict[str, frozenset[str]]:
+        """Per category name, itself and every name a tree of it can hold (the members of its usable entries,
+        transitively)."""
+        direct: dict[str, set[str]] = {}
+        for e in self.lexicon.entries:
+            if self._usable(e):
+                direct.setdefault(e.result.name, set()).update(m.name for layer in e.left + e.right for m in layer)
+        names = set(direct) | {m for v in direct.values() for m in v}
+        graph = {n: direct.get(n, set()) for n in names}
+        out: dict[str, frozenset[str]] = {}
+        for n in names:
+            seen, todo = {n}, [n]
+            while todo:
+                for m in graph[todo.pop()]:
+                    if m not in seen:
+                        seen.add(m)
+                        todo.append(m)
+            out[n] = frozenset(seen)
+        return out
+
+    def _hosts_of(self, names: frozenset[str]) -> tuple[CompiledEntry, ...]:
+        """Usable entries with leftward members whose trees can hold roots of every one of `names` (a future
+        node of any other entry cannot have those roots as its observed part)."""
+        hit = self._host_cache.get(names)
+        if hit is None:
+            hit = self._host_cache[names] = tuple(e for e in self.lexicon.entries
+                                                  if id(e) in self._left_below and names <= self._left_below[id(e)])
+        return hit
 
     def _usable(self, e: CompiledEntry) -> bool:
         return all(m.name in self.productive for layer in e.left + e.right for m in layer)
@@ -340,21 +380,13 @@ class InstanceAnalysis:
             raise LimitExceeded(f"a goal instance with {len(roots)} separate parts: more than MAX_INSTANCE_ROOTS = "
                                 f"{MAX_INSTANCE_ROOTS}")
         full = (1 << len(roots)) - 1
-        built: dict[int, dict[Atomic, _Cand]] = {}
-        self._covers = {}
-        for size in range(1, len(roots) + 1):
-            for members in combinations(range(len(roots)), size):
-                mask = sum(1 << i for i in members)
-                sub = _sub_key(key, members) if mask != full else key
-                table = self._tables.get(sub)
-                if table is None:
-                    table = self._tables[sub] = self._build(roots, mask, built)
-                built[mask] = table
+        built = _Tables(self, roots, key)
+        built.get(full)
         weight = 0.0
         own = len(roots) == 1 and roots[0].complete and self.lexicon.is_goal(roots[0].category.name)
         if own:
             weight += self._prior.get(roots[0].category.name, 0.0)
-        goals = {a: c for a, c in built[full].items()
+        goals = {a: c for a, c in built.get(full).items()
                  if self.lexicon.is_goal(a.name) and self._prior.get(a.name, 0.0) > 0}
         labels = []
         for atom, cand in _most_general(goals, self.constants).items():
@@ -364,23 +396,22 @@ class InstanceAnalysis:
                                 tuple(sorted(cand.next))))
         return InstanceInfo(weight, tuple(labels), own)
 
-    def _build(self, roots: list[_Root], mask: int, built: dict[int, dict[Atomic, _Cand]]) -> dict[Atomic, _Cand]:
-        """Categories whose tree has exactly the roots of `mask` as its observed part and something to come."""
+    def _build(self, roots: list[_Root], mask: int, built: "_Tables") -> dict[Atomic, _Cand]:
+        """Categories whose tree has exactly the roots of `mask` as its observed part and something to come.
+
+        The tables of the proper subsets it needs are built on demand (`_Tables`): only subsets that can be
+        the observed part of a member's subtree are asked for, not all 2^n."""
         out: dict[Atomic, _Cand] = {}
         members = [i for i in range(len(roots)) if mask >> i & 1]
+        built[mask] = out
         for i in members:
             if not roots[i].complete:
                 self._as_waiting_top(roots, i, mask & ~(1 << i), built, out)
-        names = {roots[i].category.name for i in members if roots[i].complete}
-        for sub, table in built.items():
-            if sub & mask == sub:
-                names.update(a.name for a in table)
-        names.update(a.name for a in out)
-        hosts = {id(e): e for n in names for e in self._hosts.get(n, ()) if self._usable(e)}
+        allowed = self._hosts_of(frozenset(roots[i].category.name for i in members))
+        hosts = {id(e): e for e in allowed}
         # unary chains (a future node whose one observed member is the whole mask) read `out` itself; the
         # proper subsets' tables are final, so after the first round only the hosts of a category that changed
         # in `out` can give anything new (semi-naive iteration: the same fixpoint, each host rerun only then)
-        built[mask] = out
         for _ in range(MAX_CHAIN):
             before = dict(out)
             for e in hosts.values():
@@ -388,10 +419,11 @@ class InstanceAnalysis:
             changed = {a.name for a, c in out.items() if before.get(a) != c}
             if not changed:
                 break
-            hosts = {id(e): e for n in changed for e in self._hosts.get(n, ()) if self._usable(e)}
+            hosts = {id(e): e for n in changed for e in self._hosts.get(n, ()) if id(e) in self._left_below}
+            hosts = {k: e for k, e in hosts.items() if e in allowed}
         return out
 
-    def _as_waiting_top(self, roots: list[_Root], w: int, rest: int, built: dict[int, dict[Atomic, _Cand]],
+    def _as_waiting_top(self, roots: list[_Root], w: int, rest: int, built: "_Tables",
                         out: dict[Atomic, _Cand]) -> None:
         """The waiting root `w` as the top: its current layer's members take the other roots as future
         subtrees that start after its bound; its later layers are all to come."""
@@ -415,7 +447,7 @@ class InstanceAnalysis:
             _merge(out, self._lemma(top.category, s), _Cand(tuple(missing), frozenset(nxt)))
 
     def _as_future_node(self, roots: list[_Root], e: CompiledEntry, mask: int,
-                        built: dict[int, dict[Atomic, _Cand]], out: dict[Atomic, _Cand]) -> bool:
+                        built: "_Tables", out: dict[Atomic, _Cand]) -> bool:
         """A future node of entry `e` whose leftward members take the roots of `mask` (see the module
         docstring for the layers); returns True when `out` changed."""
         flat = [(li, m) for li, layer in enumerate(e.left) for m in layer]
@@ -479,15 +511,17 @@ class InstanceAnalysis:
         return mixed, future
 
     def _distribute(self, roots: list[_Root], members: list[Atomic], mask: int, subst: Subst,
-                    built: dict[int, dict[Atomic, _Cand]], direct: bool, after: int | None):
+                    built: "_Tables", direct: bool, after: int | None):
         """Every way to give the roots of `mask` to `members`: each member open (None), a complete root
         (``("root", i)``, when `direct`) or a subset's future subtree (``("part", cand, lo)``) — all of `mask`
-        used. With `after`, observed content must start after it. Yields (parts, substitution)."""
+        used. With `after`, observed content must start after it. Yields (parts, substitution). A subset's
+        table is asked for only when the subset can be in the member's subtree and the rest of `mask` can
+        still be given to the other members."""
         if not members:
             if mask == 0:
                 yield [], subst
             return
-        if mask and not self._coverable(roots, members, mask, built):
+        if mask and not self._coverable(roots, members, mask):
             return
         m, rest = members[0], members[1:]
         if m.name in self.productive:
@@ -500,43 +534,67 @@ class InstanceAnalysis:
                     if s is not None:
                         for parts, s2 in self._distribute(roots, rest, mask & ~(1 << i), s, built, direct, after):
                             yield [("root", i)] + parts, s2
-        sub = mask
+        allowed = mask & built.allowed(m.name)
+        sub = allowed
         while sub:
-            table = built.get(sub)
-            if table:
-                lo = roots[(sub & -sub).bit_length() - 1].lo          # roots are in order of their start
-                if after is None or lo > after:
-                    for atom, cand in list(table.items()):
-                        if atom.name != m.name:
-                            continue
-                        apart = self._aparts.get((atom, len(members)))
-                        if apart is None:
-                            apart = self._aparts[(atom, len(members))] = _apart(atom, len(members))
-                        s = unify(m, apart, subst, self.constants)
-                        if s is not None:
-                            for parts, s2 in self._distribute(roots, rest, mask & ~sub, s, built, direct, after):
-                                yield [("part", cand, lo)] + parts, s2
-            sub = (sub - 1) & mask
+            left = mask & ~sub
+            lo = roots[(sub & -sub).bit_length() - 1].lo          # roots are in order of their start
+            if (after is None or lo > after) and (not left or (rest and self._coverable(roots, rest, left))):
+                table = built.get(sub)
+                for atom, cand in list(table.items()):
+                    if atom.name != m.name:
+                        continue
+                    apart = self._aparts.get((atom, len(members)))
+                    if apart is None:
+                        apart = self._aparts[(atom, len(members))] = _apart(atom, len(members))
+                    s = unify(m, apart, subst, self.constants)
+                    if s is not None:
+                        for parts, s2 in self._distribute(roots, rest, left, s, built, direct, after):
+                            yield [("part", cand, lo)] + parts, s2
+            sub = (sub - 1) & allowed
 
-    def _coverable(self, roots: list[_Root], members: list[Atomic], mask: int,
-                   built: dict[int, dict[Atomic, _Cand]]) -> bool:
-        """False when no member can take the first root of `mask` (directly or in a subset's subtree), so
-        `_distribute` cannot use all of `mask`: a necessary condition only, which prunes without changing
-        what it yields. The names from proper subsets are final while `mask` is built and are cached."""
-        low = mask & -mask
-        names = self._covers.get(mask)
-        if names is None:
-            names = set()
-            first = roots[low.bit_length() - 1]
-            if first.complete:
-                names.add(first.category.name)
-            sub = (mask - 1) & mask
-            while sub:
-                if sub & low:
-                    names.update(a.name for a in built.get(sub, ()))
-                sub = (sub - 1) & mask
-            self._covers[mask] = names
-        if any(m.name in names for m in members):
-            return True
-        return any(a.name == m.name for a in built.get(mask, ()) for m in members)
+    def _coverable(self, roots: list[_Root], members: list[Atomic], mask: int) -> bool:
+        """False when no member can take the first root of `mask` (directly or in its subtree: the root's
+        name must be among those the member's trees can hold, `below`), so `_distribute` cannot use all of
+        `mask`: a necessary condition only, which prunes without changing what it yields."""
+        name = roots[(mask & -mask).bit_length() - 1].category.name
+        below = self.below
+        return any(name == m.name or name in below.get(m.name, ()) for m in members)
 
+
+class _Tables:
+    """The tables of one group's subsets (by mask), built on demand: `get(mask)` builds a subset's table the
+    first time it is asked for (or takes it from the analysis's cache by the subset's `_sub_key`), after the
+    tables of its own subsets that it asks for; while a subset's table is being built, `get` gives it as far
+    as it is (unary chains read their own table)."""
+
+    def __init__(self, analysis: InstanceAnalysis, roots: list[_Root], key: tuple):
+        self.analysis = analysis
+        self.roots = roots
+        self.key = key
+        self.full = (1 << len(roots)) - 1
+        self.done: dict[int, dict[Atomic, _Cand]] = {}
+        self._allowed: dict[str, int] = {}
+
+    def __setitem__(self, mask: int, table: dict[Atomic, _Cand]) -> None:
+        self.done[mask] = table
+
+    def get(self, mask: int) -> dict[Atomic, _Cand]:
+        table = self.done.get(mask)
+        if table is None:
+            a = self.analysis
+            members = tuple(i for i in range(len(self.roots)) if mask >> i & 1)
+            sub = self.key if mask == self.full else _sub_key(self.key, members)
+            table = a._tables.get(sub)
+            if table is None:
+                table = a._tables[sub] = a._build(self.roots, mask, self)
+            self.done[mask] = table
+        return table
+
+    def allowed(self, name: str) -> int:
+        """The roots (a mask) whose names a tree of `name` can hold."""
+        hit = self._allowed.get(name)
+        if hit is None:
+            below = self.analysis.below.get(name, frozenset((name,)))
+            hit = self._allowed[name] = sum(1 << i for i, r in enumerate(self.roots) if r.category.name in below)
+        return hit
