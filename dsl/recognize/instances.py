@@ -431,8 +431,8 @@ class InstanceAnalysis:
         current, later = top.layers[0], top.layers[1:]
         if not all(m.name in self.productive for layer in top.layers for m in layer):
             return
-        for parts, s in self._distribute(roots, list(current), rest, {}, built, direct=False,
-                                         after=top.bound):
+        for parts, s, _ in self._distribute(roots, list(current), rest, {}, built, direct=False,
+                                            after=top.bound):
             missing: list[str] = []
             nxt: set[str] = set()
             for m, part in zip(current, parts):
@@ -452,11 +452,7 @@ class InstanceAnalysis:
         docstring for the layers); returns True when `out` changed."""
         flat = [(li, m) for li, layer in enumerate(e.left) for m in layer]
         changed = False
-        for parts, s in self._distribute(roots, [m for _, m in flat], mask, {}, built, direct=True, after=None):
-            shape = self._shape(roots, e, flat, parts)
-            if shape is None:
-                continue
-            mixed, future = shape
+        for parts, s, mixed, future in self._layered(roots, e, mask, built):
             missing: list[str] = []
             nxt: set[str] = set()
             for li in range(len(e.left) - 1, -1, -1):          # innermost (earliest) first
@@ -479,79 +475,102 @@ class InstanceAnalysis:
             changed |= _merge(out, self._lemma(e.result, s), _Cand(tuple(missing), frozenset(nxt)))
         return changed
 
-    def _shape(self, roots: list[_Root], e: CompiledEntry, flat: list, parts: list) -> tuple | None:
-        """Check the layers of a future node (observed*, mixed?, future*, from the innermost) and the order
-        between them; returns (the mixed layer, the innermost future layer), each None when absent."""
-        state = "observed"
-        previous_hi: int | None = None
-        mixed = future = None
-        for li in range(len(e.left) - 1, -1, -1):
-            kinds = [part for (lj, _), part in zip(flat, parts) if lj == li]
-            if all(p is None for p in kinds):
-                kind = "future"
-            elif all(p is not None and p[0] == "root" for p in kinds):
-                kind = "observed"
-            else:
-                kind = "mixed"
-            if state == "future" and kind != "future":
-                return None
-            if state == "mixed" and kind != "future":
-                return None
-            if kind != "future" and previous_hi is not None:
-                starts = [roots[p[1]].lo if p[0] == "root" else p[2] for p in kinds if p is not None]
-                if any(lo <= previous_hi for lo in starts):
-                    return None
-            if kind == "observed":
-                previous_hi = max(roots[p[1]].hi for p in kinds)
-            elif kind == "mixed":
-                mixed = li
-            elif future is None:
-                future = li
-            state = kind
-        return mixed, future
-
     def _distribute(self, roots: list[_Root], members: list[Atomic], mask: int, subst: Subst,
-                    built: "_Tables", direct: bool, after: int | None):
+                    built: "_Tables", direct: bool, after: int | None, partial: bool = False, tag: int = 0):
         """Every way to give the roots of `mask` to `members`: each member open (None), a complete root
         (``("root", i)``, when `direct`) or a subset's future subtree (``("part", cand, lo)``) — all of `mask`
-        used. With `after`, observed content must start after it. Yields (parts, substitution). A subset's
-        table is asked for only when the subset can be in the member's subtree and the rest of `mask` can
-        still be given to the other members."""
+        used, or with `partial` any part of it. With `after`, observed content must start after it. Yields
+        (parts, substitution, the roots left). A subset's table is asked for only when the subset can be in
+        the member's subtree and (unless `partial`) the rest of `mask` can still go to the other members.
+        `tag` numbers the members apart from those of other calls for the same node (`_apart`)."""
         if not members:
-            if mask == 0:
-                yield [], subst
+            if mask == 0 or partial:
+                yield [], subst, mask
             return
-        if mask and not self._coverable(roots, members, mask):
+        if mask and not partial and not self._coverable(roots, members, mask):
             return
         m, rest = members[0], members[1:]
         if m.name in self.productive:
-            for parts, s in self._distribute(roots, rest, mask, subst, built, direct, after):
-                yield [None] + parts, s
+            for parts, s, left in self._distribute(roots, rest, mask, subst, built, direct, after, partial, tag):
+                yield [None] + parts, s, left
         if direct:
             for i in range(len(roots)):
                 if mask >> i & 1 and roots[i].complete and roots[i].category.name == m.name:
                     s = unify(m, roots[i].category, subst, self.constants)
                     if s is not None:
-                        for parts, s2 in self._distribute(roots, rest, mask & ~(1 << i), s, built, direct, after):
-                            yield [("root", i)] + parts, s2
+                        for parts, s2, left in self._distribute(roots, rest, mask & ~(1 << i), s, built, direct,
+                                                                after, partial, tag):
+                            yield [("root", i)] + parts, s2, left
         allowed = mask & built.allowed(m.name)
+        position = tag + len(members)
         sub = allowed
         while sub:
             left = mask & ~sub
             lo = roots[(sub & -sub).bit_length() - 1].lo          # roots are in order of their start
-            if (after is None or lo > after) and (not left or (rest and self._coverable(roots, rest, left))):
+            if (after is None or lo > after) and (partial or not left or (rest and self._coverable(roots, rest, left))):
                 table = built.get(sub)
                 for atom, cand in list(table.items()):
                     if atom.name != m.name:
                         continue
-                    apart = self._aparts.get((atom, len(members)))
+                    apart = self._aparts.get((atom, position))
                     if apart is None:
-                        apart = self._aparts[(atom, len(members))] = _apart(atom, len(members))
+                        apart = self._aparts[(atom, position)] = _apart(atom, position)
                     s = unify(m, apart, subst, self.constants)
                     if s is not None:
-                        for parts, s2 in self._distribute(roots, rest, left, s, built, direct, after):
-                            yield [("part", cand, lo)] + parts, s2
+                        for parts, s2, rest_left in self._distribute(roots, rest, left, s, built, direct, after,
+                                                                     partial, tag):
+                            yield [("part", cand, lo)] + parts, s2, rest_left
             sub = (sub - 1) & allowed
+
+    def _layered(self, roots: list[_Root], e: CompiledEntry, mask: int, built: "_Tables"):
+        """Every way to give the roots of `mask` to the leftward members of a future node of `e`, layer by
+        layer from the innermost (earliest): some layers of complete roots only, each starting after the one
+        before ends, then at most one mixed layer, then layers all to come (see the module docstring) —
+        pruned as it goes. Yields (parts in the members' order, outermost layer first, substitution, the
+        mixed layer, the innermost layer to come), each layer index None when there is none."""
+        layers = e.left
+        starts = []
+        count = 0
+        for layer in layers:
+            starts.append(count)
+            count += len(layer)
+
+        def go(li: int, mask: int, subst: Subst, phase: str, previous_hi: int | None, acc: tuple,
+               mixed: int | None, future: int | None):
+            if li < 0:
+                if mask == 0:
+                    yield [p for layer_parts in reversed(acc) for p in layer_parts], subst, mixed, future
+                return
+            if phase != "observed":                 # after a mixed or a future layer: only layers to come
+                if mask or not all(m.name in self.productive for layer in layers[:li + 1] for m in layer):
+                    return
+                rest = tuple([None] * len(layers[j]) for j in range(li, -1, -1))
+                yield ([p for layer_parts in reversed(acc + rest) for p in layer_parts], subst, mixed,
+                       li if future is None else future)
+                return
+            if mask and not self._coverable(roots, [m for layer in layers[:li + 1] for m in layer], mask):
+                return
+            members = list(layers[li])
+            tag = count - starts[li] - len(members)
+            for parts, s, left in self._distribute(roots, members, mask, subst, built, True, None, True, tag):
+                if all(p is None for p in parts):
+                    kind = "future"
+                elif all(p is not None and p[0] == "root" for p in parts):
+                    kind = "observed"
+                else:
+                    kind = "mixed"
+                if kind != "future" and previous_hi is not None:
+                    if any((roots[p[1]].lo if p[0] == "root" else p[2]) <= previous_hi for p in parts if p is not None):
+                        continue
+                if kind == "observed":
+                    yield from go(li - 1, left, s, "observed", max(roots[p[1]].hi for p in parts), acc + (parts,),
+                                  mixed, future)
+                elif kind == "mixed":
+                    yield from go(li - 1, left, s, "mixed", previous_hi, acc + (parts,), li, future)
+                else:
+                    yield from go(li - 1, left, s, "future", previous_hi, acc + (parts,), mixed, li)
+
+        yield from go(len(layers) - 1, mask, {}, "observed", None, (), None, None)
 
     def _coverable(self, roots: list[_Root], members: list[Atomic], mask: int) -> bool:
         """False when no member can take the first root of `mask` (directly or in its subtree: the root's
