@@ -232,7 +232,7 @@ class InstanceAnalysis:
         self._left_below = {id(e): frozenset().union(*(self.below.get(m.name, {m.name}) for layer in e.left
                                                       for m in layer))
                             for e in lexicon.entries if e.left and self._usable(e)}
-        self._host_cache: dict[frozenset[str], tuple[CompiledEntry, ...]] = {}
+        self._host_cache: dict[frozenset[str], dict[int, CompiledEntry]] = {}
 
     def _show(self, a: Atomic, s: Subst) -> str:
         return self._shown(substitute(a, s))
@@ -289,13 +289,13 @@ class InstanceAnalysis:
             out[n] = frozenset(seen)
         return out
 
-    def _hosts_of(self, names: frozenset[str]) -> tuple[CompiledEntry, ...]:
-        """Usable entries with leftward members whose trees can hold roots of every one of `names` (a future
-        node of any other entry cannot have those roots as its observed part)."""
+    def _hosts_of(self, names: frozenset[str]) -> dict[int, CompiledEntry]:
+        """Usable entries (by id) with leftward members whose trees can hold roots of every one of `names` (a
+        future node of any other entry cannot have those roots as its observed part)."""
         hit = self._host_cache.get(names)
         if hit is None:
-            hit = self._host_cache[names] = tuple(e for e in self.lexicon.entries
-                                                  if id(e) in self._left_below and names <= self._left_below[id(e)])
+            hit = self._host_cache[names] = {id(e): e for e in self.lexicon.entries
+                                             if id(e) in self._left_below and names <= self._left_below[id(e)]}
         return hit
 
     def _usable(self, e: CompiledEntry) -> bool:
@@ -408,7 +408,7 @@ class InstanceAnalysis:
             if not roots[i].complete:
                 self._as_waiting_top(roots, i, mask & ~(1 << i), built, out)
         allowed = self._hosts_of(frozenset(roots[i].category.name for i in members))
-        hosts = {id(e): e for e in allowed}
+        hosts = dict(allowed)
         # unary chains (a future node whose one observed member is the whole mask) read `out` itself; the
         # proper subsets' tables are final, so after the first round only the hosts of a category that changed
         # in `out` can give anything new (semi-naive iteration: the same fixpoint, each host rerun only then)
@@ -419,8 +419,7 @@ class InstanceAnalysis:
             changed = {a.name for a, c in out.items() if before.get(a) != c}
             if not changed:
                 break
-            hosts = {id(e): e for n in changed for e in self._hosts.get(n, ()) if id(e) in self._left_below}
-            hosts = {k: e for k, e in hosts.items() if e in allowed}
+            hosts = {id(e): e for n in changed for e in self._hosts.get(n, ()) if id(e) in allowed}
         return out
 
     def _as_waiting_top(self, roots: list[_Root], w: int, rest: int, built: "_Tables",
