@@ -205,14 +205,16 @@ def main(argv: list[str] | None = None) -> int:
         f"{k} {sum(1 for r in results if r.get('skipped') == k)}" for k in ("import", "plan", "lexicon", "error")))
     if ran:
         short = [r for r in ran if r["plan_length"] <= 200]
-        first = [r for r in ran if all(x == 1 for x in r["ranks"].get("1.0", [None]))]
         whole = [r for r in ran if r["observed"] == r["plan_length"]]
+        first = [r for r in whole if all(x == 1 for x in r["ranks"].get("1.0", [None]))]
+        fast = [r for r in short if r["mean_ms"] <= 1.0]
         print(f"whole plan observed within the recognition budget in {len(whole)} of {len(ran)}")
-        print(f"mean of the per-problem means {statistics.fmean(r['mean_ms'] for r in ran):.3f} ms; "
-              f"plans of <= 200 actions: {len(short)}, worst mean "
-              f"{max((r['mean_ms'] for r in short), default=0):.3f} ms; beam cut in "
-              f"{sum(1 for r in ran if r['beam_cut_at'])}; true tasks all first after the whole plan in "
-              f"{len(first)} of {len(ran)} ({100 * len(first) / len(ran):.0f}%)")
+        print(f"per-problem mean CPU ms per observation: median {statistics.median(r['mean_ms'] for r in ran):.3f}, "
+              f"mean {statistics.fmean(r['mean_ms'] for r in ran):.3f}; plans of <= 200 actions: {len(short)}, "
+              f"<= 1 ms in {len(fast)}, worst mean {max((r['mean_ms'] for r in short), default=0):.3f} ms; "
+              f"beam cut in {sum(1 for r in ran if r['beam_cut_at'])}")
+        print(f"true tasks all first after the whole plan in {len(first)} of the {len(whole)} runs that observed "
+              f"it ({100 * len(first) / max(1, len(whole)):.0f}%)")
     if args.json:
         Path(args.json).write_text(json.dumps(results, indent=1), encoding="utf-8")
     return 0
