@@ -29,6 +29,9 @@ the other members; a future node is tried only for entries whose leftward member
 root. So a method with many subtasks observed one by one (Hiking's nine) asks for a handful of subsets, not
 2^n. These are necessary conditions only: what is computed is unchanged (the property tests compare it with
 the exhaustive reference).
+
+long module: one analysis — the tables of a group's subsets, the layered distribution of roots over a future
+node's members and the actions that can begin a category all read and fill the same per-analysis state.
 """
 from __future__ import annotations
 
