@@ -45,12 +45,21 @@ def snapshot(rec: Recognizer, state, report) -> tuple:
         any(abs(p - 0.5) < 1e-9 for p in probabilities)
     # what was done is told in the order observed, read from the explanations kept (packed: one per class):
     # the same phrases, in an order that may differ where equivalent explanations differ in their indices
-    said = None if ties else tuple(sorted(x.split("; ")) if x.startswith("I have done: ") else x
-                                   for x in report.sentences)
+    said = None if ties else tuple(done_phrases(x) if x.startswith("I have done: ") else x for x in report.sentences)
     facts = (report.rejected, [(c.task, c.goal) for c in report.completed],
              [(p.goal, p.missing, p.next) for p in pending], report.explanations, report.approximate,
              said, sorted(rec.complete_as(state)))
     return facts, probabilities
+
+
+def done_phrases(sentence: str) -> tuple[str, ...]:
+    """The phrases of ``I have done: a; b.`` in sorted order (the sentence's prefix and full stop apart, so
+    ``a; b.`` and ``b; a.`` compare equal).
+
+    >>> done_phrases("I have done: pick up the block; move to the block.")
+    ('move to the block', 'pick up the block')
+    """
+    return tuple(sorted(sentence.removeprefix("I have done: ").removesuffix(".").split("; ")))
 
 
 def assert_same(domain, recognition, actions, render=False, beam=2_000):
@@ -97,6 +106,8 @@ def pick_up_streams(draw):
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.sampled_from(sorted(LEXICONS)), pick_up_streams())
+@example("derived, seed methods", ["GO_TO(block1)"] * 3 + ["SEARCH(block1)", "MOVE_HAND_TO(block1)",
+                                                         "CLOSE_FINGERS(block1)", "MOVE_HAND_UP(block1)"])
 def test_packed_reports_equal_unpacked_on_pick_up_lexicons(name, actions):
     domain, recognition = LEXICONS[name]
     assert_same(domain, recognition, actions, render=True)
