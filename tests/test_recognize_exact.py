@@ -287,6 +287,26 @@ def test_a_parameter_left_open_is_bound_by_a_later_category():
     compare(d, None, ("p", "q"), ["A(p)", "B(q)", "A(q)", "B(q)", "B(p)"])
 
 
+def test_what_comes_next_inside_a_subtree_is_bound_by_the_member_it_fills():
+    """``c(x) : B(x, x)\\A(y)`` after ``b(o1) : A(o1)`` can fill ``a(o2)``'s member ``B(o2, y)`` only as
+    ``c(o2)``: the subtree's next step is bound by the member it fills (it was offered as ``c(?x)``, every c,
+    before; random hypothesis found it)."""
+    def atom(name, *params):
+        return Atomic(name, (), params)
+    entries = (RecEntry("a", SetFunctor(Functor(atom("C", "x"), "/", atom("A", "x")), "\\",
+                                        (atom("A", "x"), atom("B", "x", "y"))), X),
+               RecEntry("a", Functor(atom("C", "x"), "\\", atom("A", "x")), X),
+               RecEntry("b", SetFunctor(Functor(Functor(atom("B", "x", "y"), "/", atom("A", "x")), "\\", atom("A", "x")),
+                                        "\\", (atom("A", "x"), atom("A", "x"))), X),
+               RecEntry("b", atom("A", "x"), X),
+               RecEntry("c", Functor(atom("B", "x", "x"), "\\", atom("A", "y")), X))
+    domain = _domain(entries, ("C",), OBJECTS)
+    report = Recognizer(domain).run(["b(o1)", "b(o2)"])[-1]
+    assert {p.goal: p.next for p in report.pending if p.goal in ("C(o1)", "C(o2)")} == \
+        {"C(o1)": ("c(o1)",), "C(o2)": ("c(o2)",)}
+    compare(domain, None, OBJECTS, ["b(o1)", "d(o1)", "d(o1)", "b(o2)"])
+
+
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(st.data())
 def test_open_parameters_agree_with_the_reference(data):

@@ -91,8 +91,12 @@ class _Root(NamedTuple):
 
 
 class _Cand(NamedTuple):
-    missing: tuple[str, ...]
-    next: frozenset[str]
+    """What a table's category lacks and may do next, as atoms over the category's own variables (``?_k``, as
+    `lemma` names them; any other variable is one nothing binds), so that a use of the category that binds
+    its variables binds them here too (`_used`); an action without parameters is kept as its text)."""
+
+    missing: tuple[Atomic | str, ...]
+    next: frozenset[Atomic | str]
 
 
 def group_key(roots: tuple[Root, ...]) -> tuple:
@@ -170,6 +174,12 @@ def _apart(a: Atomic, position: int) -> Atomic:
     return Atomic(a.name, a.features, tuple(f"?{position}:{p[2:]}" if p[0] == "?" else p for p in a.params))
 
 
+def _used(atoms, position: int, s: Subst):
+    """A table entry's atoms (`_Cand`) as the member at `position` uses it: renamed apart (`_apart`), then
+    under the substitution that unified the member with the entry's category."""
+    return [a if type(a) is str else substitute(_apart(a, position), s) for a in atoms]
+
+
 def _most_general(goals: dict[Atomic, "_Cand"], constants: frozenset[str]) -> dict[Atomic, "_Cand"]:
     """The goal instances of `goals` that are no instance of another (``T(b1, b1)`` goes when ``T(b1, ?y)`` is
     there: it is that instance with its open parameter bound); what a dropped one lacks and may do next is
@@ -192,13 +202,20 @@ def _most_general(goals: dict[Atomic, "_Cand"], constants: frozenset[str]) -> di
     return out
 
 
+def _shorter(a: tuple[Atomic, ...], b: tuple[Atomic, ...]) -> tuple[Atomic, ...]:
+    """The shorter remainder, ties broken by text (so the choice does not depend on the order of arrival)."""
+    if len(a) != len(b):
+        return a if len(a) < len(b) else b
+    return a if tuple(map(str, a)) <= tuple(map(str, b)) else b
+
+
 def _merge(into: dict[Atomic, _Cand], atom: Atomic, cand: _Cand) -> bool:
     """Keep, per category, the shortest remainder and the union of the next actions; True if that changed."""
     old = into.get(atom)
     if old is None:
         into[atom] = cand
         return True
-    missing = min(old.missing, cand.missing, key=lambda m: (len(m), m))
+    missing = old.missing if old.missing == cand.missing else _shorter(old.missing, cand.missing)
     nxt = old.next | cand.next
     if missing == old.missing and nxt == old.next:
         return False
@@ -240,21 +257,34 @@ class InstanceAnalysis:
     def _show(self, a: Atomic, s: Subst) -> str:
         return self._shown(substitute(a, s))
 
-    def _shown(self, a: Atomic) -> str:
-        """`show(a)`, cached: the analysis prints the same few categories over and over."""
+    def _shown(self, a: Atomic | str) -> str:
+        """`show(a)`, cached: the analysis prints the same few categories over and over (an action without
+        parameters is its text already)."""
+        if type(a) is str:
+            return a
         text = self._texts.get(a)
         if text is None:
             text = self._texts[a] = show(a, self.constants, self._names)
         return text
 
-    def _action(self, e: CompiledEntry, s: Subst) -> str:
-        """The entry's action as it would be observed, ``NAME(arg, …)``, open parameters ``?name``."""
+    def _action_atom(self, e: CompiledEntry, s: Subst) -> Atomic | str:
+        """The entry's action as it would be observed under `s` (unbound parameters stay variables); one
+        without parameters is its text already, ``NAME()``."""
         if not e.params:
             return f"{e.action}()"
-        return self._shown(substitute(Atomic(e.action, params=e.params), s))
+        return substitute(Atomic(e.action, params=e.params), s)
 
     def _lemma(self, a: Atomic, s: Subst) -> Atomic:
         return lemma(substitute(a, s), self.constants)
+
+    def _entry(self, result: Atomic, s: Subst, missing: list[Atomic], nxt: set[Atomic]) -> tuple[Atomic, _Cand]:
+        """The table entry of a node with this result: its lemma, and what it lacks and may do next over the
+        lemma's variables (the others renamed after them, apart from them)."""
+        names: dict[str, str] = {}
+        atom = lemma(substitute(result, s), self.constants, names)
+        constants = self.constants
+        return atom, _Cand(tuple(a if type(a) is str else lemma(a, constants, names) for a in missing),
+                           frozenset(a if type(a) is str else lemma(a, constants, names) for a in nxt))
 
     def consumable(self, name: str) -> bool:
         """True when some entry takes a complete category of this name as a leftward argument."""
@@ -306,16 +336,36 @@ class InstanceAnalysis:
 
     # ----------------------------------------------------------------------------------------- FIRST
 
-    def first(self, cat: Atomic) -> frozenset[str]:
-        """Actions (open parameters as ``?name``) that can be the first observation of `cat`."""
-        return self._first_of(lemma(cat, self.constants), 0, ())[0]
+    def first(self, cat: Atomic) -> frozenset[Atomic]:
+        """Actions that can be the first observation of `cat`, over `cat`'s own variables (any other variable,
+        ``?f:name``, is one nothing binds)."""
+        return self._first_over(cat, 0, ())[0]
 
-    def _first_of(self, cat: Atomic, depth: int, stack: tuple[Atomic, ...]) -> tuple[frozenset[str], bool]:
+    def _unbound(self, a: Atomic) -> Atomic:
+        """`a` with the entry variables `cat` does not bind (identifiers) renamed ``?f:name``: variables of no
+        category, which nothing binds later."""
+        constants = self.constants
+        if type(a) is str or all(p in constants or p[0] == "?" for p in a.params):
+            return a
+        return Atomic(a.name, a.features, tuple(p if p in constants or p[0] == "?" else "?f:" + p for p in a.params))
+
+    def _first_over(self, cat: Atomic, depth: int, stack: tuple[Atomic, ...]) -> tuple[frozenset[Atomic], bool]:
+        """`_first_of` the lemma of `cat`, its variables named back as `cat` names them."""
+        names: dict[str, str] = {}
+        general = lemma(cat, self.constants, names)
+        found, final = self._first_of(general, depth, stack)
+        if not names:
+            return found, final
+        back = {v: k for k, v in names.items()}
+        return frozenset(Atomic(a.name, a.features, tuple(back.get(p, p) for p in a.params))
+                         if type(a) is not str and a.params else a for a in found), final
+
+    def _first_of(self, cat: Atomic, depth: int, stack: tuple[Atomic, ...]) -> tuple[frozenset[Atomic], bool]:
         if cat in self._first:
             return self._first[cat], True
         if cat in stack or depth >= MAX_FIRST_DEPTH:
             return frozenset(), False
-        out: set[str] = set()
+        out: set[Atomic] = set()
         final = True
         for e in self.lexicon.entries:
             if e.result.name != cat.name or not self._usable(e):
@@ -324,12 +374,12 @@ class InstanceAnalysis:
             if s is None:
                 continue
             if not e.left:
-                out.add(self._action(e, s))
+                out.add(self._unbound(self._action_atom(e, s)))
                 continue
             for m in e.left[-1]:
-                sub, ok = self._first_of(self._lemma(m, s), depth + 1, stack + (cat,))
+                sub, ok = self._first_over(substitute(m, s), depth + 1, stack + (cat,))
                 final = final and ok
-                out |= sub
+                out.update(map(self._unbound, sub))
         result = frozenset(out)
         if depth == 0 or final:
             self._first[cat] = result
@@ -395,8 +445,9 @@ class InstanceAnalysis:
         for atom, cand in _most_general(goals, self.constants).items():
             prior = self._prior[atom.name]
             weight += prior
-            labels.append(Label(show(atom, self.constants, self._names), prior, cand.missing,
-                                tuple(sorted(cand.next))))
+            labels.append(Label(show(atom, self.constants, self._names), prior,
+                                tuple(self._shown(a) for a in cand.missing),
+                                tuple(sorted({self._shown(a) for a in cand.next}))))
         return InstanceInfo(weight, tuple(labels), own)
 
     def _build(self, roots: list[_Root], mask: int, built: "_Tables") -> dict[Atomic, _Cand]:
@@ -435,18 +486,18 @@ class InstanceAnalysis:
             return
         for parts, s, _ in self._distribute(roots, list(current), rest, {}, built, direct=False,
                                             after=top.bound):
-            missing: list[str] = []
-            nxt: set[str] = set()
+            missing: list[Atomic] = []
+            nxt: set[Atomic] = set()
             for m, part in zip(current, parts):
                 if part is None:
                     g = substitute(m, s)
-                    missing.append(self._show(g, {}))
+                    missing.append(g)
                     nxt |= self.first(g)
                 else:
-                    missing.extend(part[1].missing)
-                    nxt |= part[1].next
-            missing.extend(self._show(m, s) for layer in later for m in layer)
-            _merge(out, self._lemma(top.category, s), _Cand(tuple(missing), frozenset(nxt)))
+                    missing.extend(_used(part[1].missing, part[3], s))
+                    nxt.update(_used(part[1].next, part[3], s))
+            missing.extend(substitute(m, s) for layer in later for m in layer)
+            _merge(out, *self._entry(top.category, s, missing, nxt))
 
     def _as_future_node(self, roots: list[_Root], e: CompiledEntry, mask: int,
                         built: "_Tables", out: dict[Atomic, _Cand]) -> bool:
@@ -455,32 +506,33 @@ class InstanceAnalysis:
         flat = [(li, m) for li, layer in enumerate(e.left) for m in layer]
         changed = False
         for parts, s, mixed, future in self._layered(roots, e, mask, built):
-            missing: list[str] = []
-            nxt: set[str] = set()
+            missing: list[Atomic] = []
+            nxt: set[Atomic] = set()
             for li in range(len(e.left) - 1, -1, -1):          # innermost (earliest) first
                 for (lj, m), part in zip(flat, parts):
                     if lj != li:
                         continue
                     if part is None:
                         g = substitute(m, s)
-                        missing.append(self._show(g, {}))
+                        missing.append(g)
                         if li == mixed or (mixed is None and li == future):
                             nxt |= self.first(g)
                     elif part[0] == "part":
-                        missing.extend(part[1].missing)
-                        nxt |= part[1].next
-            anchor = self._action(e, s)
+                        missing.extend(_used(part[1].missing, part[3], s))
+                        nxt.update(_used(part[1].next, part[3], s))
+            anchor = self._action_atom(e, s)
             missing.append(anchor)
             if mixed is None and future is None:
                 nxt.add(anchor)
-            missing.extend(self._show(m, s) for layer in e.right for m in layer)
-            changed |= _merge(out, self._lemma(e.result, s), _Cand(tuple(missing), frozenset(nxt)))
+            missing.extend(substitute(m, s) for layer in e.right for m in layer)
+            changed |= _merge(out, *self._entry(e.result, s, missing, nxt))
         return changed
 
     def _distribute(self, roots: list[_Root], members: list[Atomic], mask: int, subst: Subst,
                     built: "_Tables", direct: bool, after: int | None, partial: bool = False, tag: int = 0):
         """Every way to give the roots of `mask` to `members`: each member open (None), a complete root
-        (``("root", i)``, when `direct`) or a subset's future subtree (``("part", cand, lo)``) — all of `mask`
+        (``("root", i)``, when `direct`) or a subset's future subtree (``("part", cand, lo, position)``, its
+        variables renamed apart by `position`) — all of `mask`
         used, or with `partial` any part of it. With `after`, observed content must start after it. Yields
         (parts, substitution, the roots left). A subset's table is asked for only when the subset can be in
         the member's subtree and (unless `partial`) the rest of `mask` can still go to the other members.
@@ -521,7 +573,7 @@ class InstanceAnalysis:
                     if s is not None:
                         for parts, s2, rest_left in self._distribute(roots, rest, left, s, built, direct, after,
                                                                      partial, tag):
-                            yield [("part", cand, lo)] + parts, s2, rest_left
+                            yield [("part", cand, lo, position)] + parts, s2, rest_left
             sub = (sub - 1) & allowed
 
     def _layered(self, roots: list[_Root], e: CompiledEntry, mask: int, built: "_Tables"):
