@@ -229,8 +229,8 @@ class Processor:
 
     def _detect(self, c, seg: Segmentation, height: np.ndarray, valid: np.ndarray, rgb: np.ndarray,
                 density: float, cache: list) -> list[Detection]:
-        """Screws (template matching) and bars (line fits, reused while the cluster is unchanged) of one
-        cluster in view, in table coordinates."""
+        """Screws (by the kit's colours) and bars (the bar model fitted, bars known from the tracks first; the
+        fits reused while the cluster is unchanged) of one cluster in view, in table coordinates."""
         table = self.table
         x, y, w, h = c.bbox
         vv, uu = np.nonzero(seg.labels[y:y + h, x:x + w] == c.label)
@@ -256,12 +256,28 @@ class Processor:
             out.append(Detection(SCREW, SCREW_KIND, (float(p[0]), float(p[1])), cluster=c.label))
         fits = self._cached(c)
         if fits is None:
-            fits = fit_bars(pts, self.kit, self.rng, density)
+            fits = fit_bars(pts, self.kit, self.rng, density, self._known(c, seg))
             if fits and explained(pts, fits, self.kit) >= CACHE_EXPLAINED:
                 cache.append((c.bbox, c.area, fits))
         else:
             cache.append((c.bbox, c.area, fits))
         out += [Detection(BAR, b.kind, b.centre, b.direction, b.length, c.label) for b in fits]
+        return out
+
+    def _known(self, c, seg: Segmentation) -> list[BarFit]:
+        """Bar tracks whose outline lies on this cluster's pixels (`FOOTPRINT_FILLED`), oldest first: under
+        stationarity they are still there, so the fit keeps them (and their kinds) before it looks for new
+        bars."""
+        out = []
+        for tr in self.tracks:
+            if tr.type != BAR:
+                continue
+            uv = self.table.to_pixel(self._footprint(tr), self.kit.bar(tr.kind).thickness, self.fx, self.fy,
+                                     self.cx, self.cy)
+            iu, iv = np.rint(uv[:, 0]).astype(int), np.rint(uv[:, 1]).astype(int)
+            inside = (iu >= 0) & (iu < self.w) & (iv >= 0) & (iv < self.h)
+            if inside.all() and (seg.labels[iv, iu] == c.label).mean() >= FOOTPRINT_FILLED:
+                out.append(BarFit(tr.position, tr.direction, tr.length, tr.kind, 0))
         return out
 
     def _covered(self, points_xy: np.ndarray, height: float, seg: Segmentation) -> float:

@@ -1,12 +1,18 @@
-"""Structure recognition (Section IV.C): screws by template matching, bars by iterative line fitting, and
+"""Structure recognition (Section IV.C): screws by the kit's colours, bars by fitting the kit's bar model, and
 the connections between them.
 
-Everything metric is in a 2-D frame on the table plane (`TableFrame`). Screws are found with OpenCV's
-`matchTemplate` on the RGB image within each cluster's region, with a template drawn from the kit at the
-table's distance. Bars are found by sequential RANSAC lines refined by clustering the points to their
-closest lines and refitting (total least squares) a few times; a line's extent gives the bar's centre and
-kind. Connections: an assignment of screws to bar holes (`linear_sum_assignment`), then the intersection
-test: where the lines of two bars cross at a screw, that screw joins both.
+Everything metric is in a 2-D frame on the table plane (`TableFrame`). Screws are found by colour: within
+each cluster's region, the fraction of pixels nearer the screw head's or dot's chromaticity than any bar
+kind's (and the table's) in a disk of the head's radius at the table's distance, one screw per peak
+(`find_screws_by_colour`; a correlation template was tried first and dropped: its ring mixed table and bar
+colours). Bars are fitted in two steps: bars already known from earlier frames (the tracks, under the
+stationarity assumption) claim the points inside their outline first, then sequential RANSAC lines find
+the new ones; the points are then shared out to their closest bar (known bars only within their own
+length, so a bar lying end to end with a known one stays a bar of its own) and every bar refit (total least
+squares) a few times, two fits of one bar (parallel, less than half a bar's width apart, overlapping) merged.
+A line's extent gives a new bar's centre and kind; a known bar keeps its kind. Connections: an assignment of
+screws to bar holes (`linear_sum_assignment`), then the intersection test: where the lines of two bars
+cross at a screw, that screw joins both.
 """
 from __future__ import annotations
 
@@ -21,8 +27,6 @@ from dsl.assembly import Kit
 
 from vision.plane import Plane
 
-TEMPLATE_THRESHOLD = 0.5
-"""Normalized correlation above which a template match is a screw."""
 LINE_ITERATIONS = 64
 CANDIDATES = 6
 """RANSAC lines (by inlier count) whose longest unbroken run is compared before one is taken."""
@@ -84,26 +88,6 @@ class BarFit:
     length: float
     kind: str
     points: int
-
-
-def screw_template(kit: Kit, fx: float, distance: float, background: tuple[float, float, float]
-                   ) -> tuple[np.ndarray, ...]:
-    """RGB templates of a screw head with its dot seen from `distance` m, one on a ring of each colour it can
-    lie on: `background` (the table's, measured) and every bar kind's (the kit's)."""
-    r_head = fx * kit.screw.head_diameter / 2 / distance
-    r_dot = fx * kit.screw.dot_diameter / 2 / distance
-    half = int(math.ceil(r_head)) + 1
-    yy, xx = np.mgrid[-half:half + 1, -half:half + 1].astype(np.float32)
-    rr = np.sqrt(xx * xx + yy * yy)
-    rings = [tuple(background)] + sorted({tuple(b.colour) for b in kit.bars})
-    out = []
-    for ring in rings:
-        t = np.empty(rr.shape + (3,), np.float32)
-        t[:] = np.asarray(ring, np.float32)
-        t[rr <= r_head] = kit.screw.colour
-        t[rr <= r_dot] = kit.screw.dot_colour
-        out.append(cv2.GaussianBlur(t, (3, 3), 0.5).astype(np.uint8))
-    return tuple(out)
 
 
 SCREW_FILL = 0.4
@@ -177,38 +161,6 @@ def find_screws_by_colour(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit:
     return kept
 
 
-def find_screws(rgb: np.ndarray, bbox: tuple[int, int, int, int], templates: tuple[np.ndarray, ...],
-                threshold: float = TEMPLATE_THRESHOLD) -> list[tuple[float, float, float]]:
-    """Screw centres (u, v, score) in pixels found by `matchTemplate` in the region `bbox` (x, y, w, h): the
-    best score over the templates at each place."""
-    template = templates[0]
-    th, tw = template.shape[:2]
-    x, y, w, h = bbox
-    H, W = rgb.shape[:2]
-    x0, y0 = max(0, x - tw // 2), max(0, y - th // 2)
-    x1, y1 = min(W, x + w + tw // 2), min(H, y + h + th // 2)
-    if x1 - x0 < tw or y1 - y0 < th:
-        return []
-    region = rgb[y0:y1, x0:x1]
-    score = cv2.matchTemplate(region, template, cv2.TM_CCOEFF_NORMED)
-    for other in templates[1:]:
-        np.maximum(score, cv2.matchTemplate(region, other, cv2.TM_CCOEFF_NORMED), out=score)
-    peaks = (score >= cv2.dilate(score, np.ones((tw, th), np.uint8))) & (score > threshold)
-    out = []
-    for v, u in zip(*np.nonzero(peaks)):
-        lo_v, lo_u = max(0, v - 1), max(0, u - 1)
-        win = np.clip(score[lo_v:v + 2, lo_u:u + 2], 0, None)
-        gy, gx = np.mgrid[lo_v:lo_v + win.shape[0], lo_u:lo_u + win.shape[1]]
-        s = win.sum()
-        out.append((x0 + float((gx * win).sum() / s) + tw // 2, y0 + float((gy * win).sum() / s) + th // 2,
-                    float(score[v, u])))
-    kept: list[tuple[float, float, float]] = []
-    for cand in sorted(out, key=lambda c: -c[2]):   # equal neighbouring maxima are one screw
-        if all((cand[0] - k[0]) ** 2 + (cand[1] - k[1]) ** 2 > (tw / 2) ** 2 for k in kept):
-            kept.append(cand)
-    return kept
-
-
 def _tls(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     centre = points.mean(axis=0)
     _, _, vt = np.linalg.svd(points - centre, full_matrices=False)
@@ -277,18 +229,187 @@ def _search_line(pts: np.ndarray, rng: np.random.Generator, shortest, band: floa
     return best
 
 
-def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: float) -> list[BarFit]:
-    """Bars in one cluster's 2-D points: sequential RANSAC lines, then closest-line clustering and refits.
+KNOWN_EXTENT = 0.8
+"""A bar known from earlier frames claims the points inside its outline only when they span at least this
+fraction of its kind's length (the bar is still all there, not picked up or covered)."""
+KNOWN_SLACK = 0.003
+"""Distance (m) beyond a known bar's ends within which points are still its own (its outline blurs)."""
+DUPLICATE_ANGLE = 10.0
+"""Two lines less than this many degrees apart…"""
+DUPLICATE_OVERLAP = 0.34
+"""…less than half a bar's width apart, whose runs of points overlap by more than this fraction of the
+shorter run are two fits of one bar (bars of the kit lie side by side, never one inside the other); the
+line with fewer points is dropped."""
+
+
+@dataclass(frozen=True)
+class _Line:
+    """A bar being fitted: a point and direction of its line; `kind` is set for a bar known from earlier
+    frames (its extent is then the kind's length about `centre`)."""
+
+    centre: np.ndarray
+    direction: np.ndarray
+    kind: str | None = None
+
+
+def _distances(points: np.ndarray, lines: list[_Line], kit: Kit) -> np.ndarray:
+    """Distance (N, L) of every point to every line; to a known bar only within its length (infinite beyond:
+    a bar lying end to end with it is another bar)."""
+    out = np.empty((len(points), len(lines)))
+    for k, ln in enumerate(lines):
+        rel = points - ln.centre
+        out[:, k] = np.abs(rel @ np.array([-ln.direction[1], ln.direction[0]]))
+        if ln.kind is not None:
+            half = kit.bar(ln.kind).length / 2 + KNOWN_SLACK
+            out[np.abs(rel @ ln.direction) > half, k] = np.inf
+    return out
+
+
+def _owners(points: np.ndarray, lines: list[_Line], kit: Kit, band: float) -> list[np.ndarray]:
+    """The indices of the points closest to each line and within `band` of it."""
+    dists = _distances(points, lines, kit)
+    owner = np.argmin(dists, axis=1)
+    near = dists[np.arange(len(points)), owner] < band
+    return [np.nonzero((owner == k) & near)[0] for k in range(len(lines))]
+
+
+def _merge_duplicates(points: np.ndarray, lines: list[_Line], mine: list[np.ndarray], width: float
+                      ) -> list[_Line]:
+    """`lines` without second fits of one bar (`DUPLICATE_OVERLAP`); a known bar wins over a new one, then the
+    line with more points."""
+    order = sorted(range(len(lines)), key=lambda k: (lines[k].kind is None, -len(mine[k])))
+    kept: list[int] = []
+    cos = math.cos(math.radians(DUPLICATE_ANGLE))
+    for k in order:
+        a = lines[k]
+        duplicate = False
+        for j in kept:
+            b = lines[j]
+            if abs(float(a.direction @ b.direction)) < cos or len(mine[k]) == 0 or len(mine[j]) == 0:
+                continue
+            nrm = np.array([-b.direction[1], b.direction[0]])
+            if abs(float((a.centre - b.centre) @ nrm)) >= width / 2:
+                continue
+            ta, tb = points[mine[k]] @ b.direction, points[mine[j]] @ b.direction
+            overlap = min(ta.max(), tb.max()) - max(ta.min(), tb.min())
+            if overlap > DUPLICATE_OVERLAP * min(ta.max() - ta.min(), tb.max() - tb.min()):
+                duplicate = True
+                break
+        if not duplicate:
+            kept.append(k)
+    return [lines[k] for k in sorted(kept)]
+
+
+def _claim_known(points: np.ndarray, remaining: np.ndarray, known, kit: Kit, band: float, min_points: float
+                 ) -> tuple[list[_Line], np.ndarray]:
+    """Bars known from earlier frames whose outline is still filled with points (`KNOWN_EXTENT`), each taking
+    the points inside it, in the order given (older bars first)."""
+    lines: list[_Line] = []
+    for bar in known:
+        c, u = np.array(bar.centre, float), np.array(bar.direction, float)
+        kind = kit.bar(bar.kind)
+        rel = points[remaining] - c
+        t = rel @ u
+        inside = (np.abs(rel @ np.array([-u[1], u[0]])) < band) & (np.abs(t) < kind.length / 2 + KNOWN_SLACK)
+        if inside.sum() < min_points or np.ptp(t[inside]) < KNOWN_EXTENT * kind.length:
+            continue
+        lines.append(_Line(c, u, bar.kind))
+        remaining = remaining[~inside]
+    return lines, remaining
+
+
+def _refit_known(points: np.ndarray, line: _Line, kit: Kit) -> _Line:
+    """A known bar refit on its own points: the direction by total least squares, the centre at the middle of
+    the points' extent when they span its length (else where it was, moved across to the new line)."""
+    c, u = _trimmed_line(points)
+    u = u if float(u @ line.direction) >= 0 else -u
+    t = (points - c) @ u
+    length = kit.bar(line.kind).length
+    if np.ptp(t) >= KNOWN_EXTENT * length:
+        centre = c + u * (t.max() + t.min()) / 2
+    else:
+        centre = c + u * float((line.centre - c) @ u)
+    return _Line(centre, u, line.kind)
+
+
+EXTENT_STEP = 0.005
+"""Length (m) of the stretches along a new bar in which its points are counted (`_exclusive_run`)."""
+MIN_PIECE = 0.015
+"""A stretch of a new bar's own points beyond a known bar it crosses counts only when at least this long (m):
+less is the blurred outline of the crossing, not the rest of the bar."""
+
+
+def _exclusive_run(points: np.ndarray, run: np.ndarray, c: np.ndarray, u: np.ndarray, known: list[_Line],
+                   kit: Kit, band: float, per_metre: float) -> np.ndarray:
+    """The part of a new bar's run that is its own: where the line crosses known bars the points inside their
+    outlines say nothing about this bar's extent, so the run is the longest chain of stretches filled with
+    points outside them (each piece at least `MIN_PIECE`), joined across the known bars and ending at most a
+    bar's width into one. Without known bars the run is returned as it is."""
+    t = (points[run] - c) @ u
+    inside = np.zeros(len(run), bool)
+    for ln in known:
+        rel = points[run] - ln.centre
+        inside |= (np.abs(rel @ np.array([-ln.direction[1], ln.direction[0]])) < band) & \
+            (np.abs(rel @ ln.direction) < kit.bar(ln.kind).length / 2 + KNOWN_SLACK)
+    if not inside.any() or inside.all():
+        return run
+    edges = np.arange(t.min(), t.max() + EXTENT_STEP, EXTENT_STEP)
+    if len(edges) < 2:
+        return run
+    own, _ = np.histogram(t[~inside], edges)
+    cov, _ = np.histogram(t[inside], edges)
+    filled = own >= 0.5 * per_metre * EXTENT_STEP
+    covered = ~filled & (cov > 0)
+    piece = int(math.ceil(MIN_PIECE / EXTENT_STEP - 1e-9))
+    pieces: list[tuple[int, int]] = []          # filled stretches [a, b) long enough to be this bar
+    k = 0
+    while k < len(filled):
+        if filled[k]:
+            b = k
+            while b < len(filled) and filled[b]:
+                b += 1
+            if b - k >= piece:
+                pieces.append((k, b))
+            k = b
+        else:
+            k += 1
+    if not pieces:
+        return run
+    best, chains = None, []
+    chain = list(pieces[0])
+    for a, b in pieces[1:]:
+        if covered[chain[1]:a].all():           # only known bars between: the same bar passing them
+            chain[1] = b
+        else:
+            chains.append(tuple(chain))
+            chain = [a, b]
+    chains.append(tuple(chain))
+    for a, b in chains:
+        n = int(own[a:b].sum())
+        if best is None or n > best[2]:
+            best = (a, b, n)
+    a, b, _ = best
+    lo_bin, hi_bin = a, b
+    while lo_bin > 0 and covered[lo_bin - 1] and a - lo_bin < piece:
+        lo_bin -= 1
+    while hi_bin < len(covered) and covered[hi_bin] and hi_bin - b < piece:
+        hi_bin += 1
+    return run[(t >= edges[lo_bin]) & (t <= edges[hi_bin])]
+
+
+def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: float,
+             known: tuple[BarFit, ...] | list[BarFit] = ()) -> list[BarFit]:
+    """Bars in one cluster's 2-D points: bars `known` from earlier frames first, then sequential RANSAC lines
+    for new ones, then closest-line clustering and refits (module docstring).
 
     `density` is the expected number of points per square metre (from the camera distance), used to tell a
-    bar from stray pixels.
+    bar from stray pixels. A known bar whose outline is no longer filled is left to the search.
     """
     kinds = sorted(kit.bars, key=lambda b: b.length)
     shortest = kinds[0]
     band = shortest.width / 2 + 0.002
     min_points = 0.35 * shortest.length * shortest.width * density
-    remaining = np.arange(len(points))
-    lines: list[tuple[np.ndarray, np.ndarray]] = []
+    lines, remaining = _claim_known(points, np.arange(len(points)), known, kit, band, min_points)
     failures = 0
     while len(remaining) >= min_points and len(lines) < MAX_BARS_PER_CLUSTER and failures < SEARCH_RETRIES:
         found = _search_line(points[remaining], rng, shortest, band, min_points)
@@ -296,32 +417,39 @@ def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: fl
             failures += 1
             continue
         centre, direction, inl = found
-        lines.append((centre, direction))
+        lines.append(_Line(centre, direction))
         remaining = np.setdiff1d(remaining, remaining[inl], assume_unique=True)
     if not lines:
         return []
     for _ in range(REFINE_ROUNDS):
-        dists = np.stack([np.abs((points - c) @ np.array([-u[1], u[0]])) for c, u in lines], axis=1)
-        owner = np.argmin(dists, axis=1)
-        near = dists[np.arange(len(points)), owner] < band
+        mine = _owners(points, lines, kit, band)
+        lines = _merge_duplicates(points, lines, mine, shortest.width)
+        mine = _owners(points, lines, kit, band)
         new = []
-        for k, (c, u) in enumerate(lines):
-            mine = np.nonzero((owner == k) & near)[0]
-            if len(mine) < min_points:
-                new.append((c, u))
-                continue
-            run = mine[_run((points[mine] - c) @ u, GAP)]
-            new.append(_trimmed_line(points[run]))
+        for ln, own in zip(lines, mine):
+            if len(own) < min_points:
+                new.append(ln)
+            elif ln.kind is not None:
+                new.append(_refit_known(points[own], ln, kit))
+            else:
+                c, u = _trimmed_line(points[own[_run((points[own] - ln.centre) @ ln.direction, GAP)]])
+                new.append(_Line(c, u))
         lines = new
+    mine = _owners(points, lines, kit, band)
+    lines = _merge_duplicates(points, lines, mine, shortest.width)
+    mine = _owners(points, lines, kit, band)
     out = []
-    dists = np.stack([np.abs((points - c) @ np.array([-u[1], u[0]])) for c, u in lines], axis=1)
-    owner = np.argmin(dists, axis=1)
-    near = dists[np.arange(len(points)), owner] < band
-    for k, (c, u) in enumerate(lines):
-        mine = np.nonzero((owner == k) & near)[0]
-        if len(mine) < min_points:
+    for ln, own in zip(lines, mine):
+        if len(own) < min_points:
             continue
-        run = mine[_run((points[mine] - c) @ u, GAP)]
+        c, u = ln.centre, ln.direction
+        if ln.kind is not None:
+            out.append(BarFit((float(c[0]), float(c[1])), (float(u[0]), float(u[1])), kit.bar(ln.kind).length,
+                              ln.kind, len(own)))
+            continue
+        run = own[_run((points[own] - c) @ u, GAP)]
+        run = _exclusive_run(points, run, c, u, [k for k in lines if k.kind is not None], kit, band,
+                             shortest.width * density)
         for final in (False, True):
             t = (points[run] - c) @ u
             lo, hi = float(t.min()), float(t.max())
