@@ -8,7 +8,9 @@ residuals per channel (median absolute deviation). Height is smoothed over `HEIG
 depth noise is averaged, a bar's 6 mm stand out) and scaled by the spread of the smoothed table heights. A
 pixel's distance ``D² = Σ_c (r_c/σ_c)² + (z/σ_z)²`` (for z above the table) above the threshold makes it an
 object: a part of the table's own colour is still separated by height, and one too thin to measure by its
-colour. Pixels whose smoothed height exceeds `OCCLUDER_HEIGHT` (plus the noise), or in a large region with no depth (a hand nearer than the
+colour. Where single pixels' depth is fine enough (measured on the table), a pixel at the table's height and
+of its colour stays table even when the smoothing or the closing of the mask made it object: parts a few
+millimetres apart stay apart. Pixels whose smoothed height exceeds `OCCLUDER_HEIGHT` (plus the noise), or in a large region with no depth (a hand nearer than the
 sensor's minimum range), are the hand and arm. Objects are clustered by connected components on the
 organized image; a cluster touching the occluder is set aside (its parts may be in the hand or hidden).
 """
@@ -38,6 +40,12 @@ MIN_COLOUR_SIGMA = 0.01
 """Lower bound of the table's log-colour spread (1 %): noise-free recordings have none."""
 MIN_HEIGHT_SIGMA = 0.0005
 """Lower bound of the table's smoothed-height spread (m)."""
+GAP_HEIGHT = 0.003
+"""Half the height of the kit's thinnest part (a bar is 6 mm): a pixel whose own depth puts it lower than this
+above the table, with the table's colour, is table, even where smoothing and closing made it object."""
+GAP_SIGMAS = 3.0
+"""Such pixels are carved out of the objects only when the depth of single pixels is this many times finer
+than `GAP_HEIGHT` (the spread of the table's unsmoothed heights, measured): noisy depth cannot tell them."""
 MISSING_BLOB = 400
 """A region without depth larger than this many pixels (after an opening that removes the thin shadows
 and edges) is something nearer than the sensor sees: an occluder."""
@@ -53,6 +61,7 @@ class TableModel:
     coefficients: tuple[tuple[float, float, float], ...]
     sigma: tuple[float, float, float]
     height_sigma: float
+    raw_height_sigma: float = 0.0
 
     def colour(self, u: float, v: float) -> tuple[float, float, float]:
         """The modelled table colour (0–255) at image fractions (u, v)."""
@@ -105,9 +114,11 @@ def _mad(x: np.ndarray) -> float:
     return float(1.4826 * np.median(np.abs(x - np.median(x)))) if x.size else 0.0
 
 
-def table_model(log_rgb: np.ndarray, hs: np.ndarray, valid: np.ndarray, step: int = 8) -> TableModel:
+def table_model(log_rgb: np.ndarray, hs: np.ndarray, valid: np.ndarray, step: int = 8,
+                raw: np.ndarray | None = None) -> TableModel:
     """Fit the table's log colour (linear in the image position) and height spread on a sparse grid,
-    starting from the pixels near the plane and rejecting outliers in any channel, `TABLE_ITERATIONS` times."""
+    starting from the pixels near the plane and rejecting outliers in any channel, `TABLE_ITERATIONS` times.
+    With `raw` (unsmoothed heights) the spread of those on the table pixels is measured too."""
     h, w = hs.shape
     g = log_rgb[::step, ::step].reshape(-1, 3).astype(np.float64)
     z = hs[::step, ::step].ravel().astype(np.float64)
@@ -129,8 +140,11 @@ def table_model(log_rgb: np.ndarray, hs: np.ndarray, valid: np.ndarray, step: in
         zsig = max(_mad(z[keep & ok]), MIN_HEIGHT_SIGMA)
         keep = (np.abs(resid) < OUTLIER_SIGMAS * sigma).all(axis=1) & (np.abs(z) < max(TABLE_BAND,
                                                                                        OUTLIER_SIGMAS * zsig))
+    raw_sigma = 0.0
+    if raw is not None and (keep & ok).sum() >= 12:
+        raw_sigma = _mad(raw[::step, ::step].ravel()[keep & ok].astype(np.float64))
     return TableModel(tuple(tuple(float(v) for v in row) for row in coef), tuple(float(s) for s in sigma),
-                      float(zsig))
+                      float(zsig), float(raw_sigma))
 
 
 def colour_distance(log_rgb: np.ndarray, model: TableModel) -> np.ndarray:
@@ -155,7 +169,7 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
     that much)."""
     log_rgb = cv2.LUT(rgb, _LOG)
     hs = smoothed_height(height, valid)
-    model = table_model(log_rgb, hs, valid)
+    model = table_model(log_rgb, hs, valid, raw=height)
     cd2 = colour_distance(log_rgb, model)
     hz = hs * np.float32(1.0 / model.height_sigma)
     hz2 = np.where(hz > 0, hz * hz, np.float32(0.0))
@@ -177,6 +191,11 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
     objects = (d2 > np.float32(threshold * threshold)).astype(np.uint8)
     objects = open_2x2(objects)
     objects = cv2.morphologyEx(objects, cv2.MORPH_CLOSE, kernel)
+    if GAP_SIGMAS * model.raw_height_sigma < GAP_HEIGHT:
+        # parts a few millimetres apart: the smoothed height and the closing bridge the gap, the pixel's own
+        # depth and colour show the table there
+        table_px = (cd2 < np.float32(threshold * threshold)) & valid & (np.abs(height) < np.float32(GAP_HEIGHT))
+        objects[table_px] = 0
     n, labels, st, _ = cv2.connectedComponentsWithStatsWithAlgorithm(
         objects | occluder.astype(np.uint8), 8, cv2.CV_32S, cv2.CCL_SPAGHETTI)
     clusters = []
