@@ -7,8 +7,8 @@ kind's (and the table's) in a disk of the head's radius at the table's distance,
 (`find_screws_by_colour`; a correlation template was tried first and dropped: its ring mixed table and bar
 colours). Bars are fitted in two steps: bars already known from earlier frames (the tracks, under the
 stationarity assumption) claim the points inside their outline first, then sequential RANSAC lines find
-the new ones; the points are then shared out to their closest bar (known bars only within their own
-length, so a bar lying end to end with a known one stays a bar of its own) and every bar refit (total least
+the new ones; the points are then shared out to their closest bar, each bar reaching only along its own
+extent (so two bars lying end to end on one line stay two bars) and every bar refit (total least
 squares) a few times, two fits of one bar (parallel, less than half a bar's width apart, overlapping) merged.
 A line's extent gives a new bar's centre and kind; a known bar keeps its kind. Connections: an assignment of
 screws to bar holes (`linear_sum_assignment`), then the intersection test: where the lines of two bars
@@ -237,31 +237,38 @@ KNOWN_SLACK = 0.003
 DUPLICATE_ANGLE = 10.0
 """Two lines less than this many degrees apart…"""
 DUPLICATE_OVERLAP = 0.34
-"""…less than half a bar's width apart, whose runs of points overlap by more than this fraction of the
-shorter run are two fits of one bar (bars of the kit lie side by side, never one inside the other); the
+"""…less than half a bar's width apart, whose extents overlap by more than this fraction of the shorter
+one are two fits of one bar (bars of the kit lie side by side, never one inside the other); the
 line with fewer points is dropped."""
 
 
 @dataclass(frozen=True)
 class _Line:
-    """A bar being fitted: a point and direction of its line; `kind` is set for a bar known from earlier
-    frames (its extent is then the kind's length about `centre`)."""
+    """A bar being fitted: the middle of its extent, its direction and half its length; `kind` is set for a
+    bar known from earlier frames (its extent is then its kind's)."""
 
     centre: np.ndarray
     direction: np.ndarray
+    half: float
     kind: str | None = None
 
 
+def _segment(points: np.ndarray, c: np.ndarray, u: np.ndarray, kind: str | None = None) -> _Line:
+    """The line through `c` along `u` spanning the projections of `points` (a new bar's run)."""
+    t = (points - c) @ u
+    return _Line(c + u * float(t.max() + t.min()) / 2, u, float(np.ptp(t)) / 2, kind)
+
+
 def _distances(points: np.ndarray, lines: list[_Line], kit: Kit) -> np.ndarray:
-    """Distance (N, L) of every point to every line; to a known bar only within its length (infinite beyond:
-    a bar lying end to end with it is another bar)."""
+    """Distance (N, L) of every point to every line, within the line's extent (a known bar's length, a new
+    bar's run and `GAP` more so it can grow to its length while refit) and infinite beyond: a bar lying end to
+    end with another is another bar, not part of the same line."""
     out = np.empty((len(points), len(lines)))
     for k, ln in enumerate(lines):
         rel = points - ln.centre
         out[:, k] = np.abs(rel @ np.array([-ln.direction[1], ln.direction[0]]))
-        if ln.kind is not None:
-            half = kit.bar(ln.kind).length / 2 + KNOWN_SLACK
-            out[np.abs(rel @ ln.direction) > half, k] = np.inf
+        reach = ln.half + (KNOWN_SLACK if ln.kind is not None else GAP)
+        out[np.abs(rel @ ln.direction) > reach, k] = np.inf
     return out
 
 
@@ -273,8 +280,7 @@ def _owners(points: np.ndarray, lines: list[_Line], kit: Kit, band: float) -> li
     return [np.nonzero((owner == k) & near)[0] for k in range(len(lines))]
 
 
-def _merge_duplicates(points: np.ndarray, lines: list[_Line], mine: list[np.ndarray], width: float
-                      ) -> list[_Line]:
+def _merge_duplicates(lines: list[_Line], mine: list[np.ndarray], width: float) -> list[_Line]:
     """`lines` without second fits of one bar (`DUPLICATE_OVERLAP`); a known bar wins over a new one, then the
     line with more points."""
     order = sorted(range(len(lines)), key=lambda k: (lines[k].kind is None, -len(mine[k])))
@@ -285,14 +291,14 @@ def _merge_duplicates(points: np.ndarray, lines: list[_Line], mine: list[np.ndar
         duplicate = False
         for j in kept:
             b = lines[j]
-            if abs(float(a.direction @ b.direction)) < cos or len(mine[k]) == 0 or len(mine[j]) == 0:
+            if abs(float(a.direction @ b.direction)) < cos:
                 continue
-            nrm = np.array([-b.direction[1], b.direction[0]])
-            if abs(float((a.centre - b.centre) @ nrm)) >= width / 2:
+            rel = a.centre - b.centre
+            if abs(float(rel @ np.array([-b.direction[1], b.direction[0]]))) >= width / 2:
                 continue
-            ta, tb = points[mine[k]] @ b.direction, points[mine[j]] @ b.direction
-            overlap = min(ta.max(), tb.max()) - max(ta.min(), tb.min())
-            if overlap > DUPLICATE_OVERLAP * min(ta.max() - ta.min(), tb.max() - tb.min()):
+            t = float(rel @ b.direction)
+            overlap = min(t + a.half, b.half) - max(t - a.half, -b.half)
+            if overlap > DUPLICATE_OVERLAP * 2 * min(a.half, b.half):
                 duplicate = True
                 break
         if not duplicate:
@@ -313,7 +319,7 @@ def _claim_known(points: np.ndarray, remaining: np.ndarray, known, kit: Kit, ban
         inside = (np.abs(rel @ np.array([-u[1], u[0]])) < band) & (np.abs(t) < kind.length / 2 + KNOWN_SLACK)
         if inside.sum() < min_points or np.ptp(t[inside]) < KNOWN_EXTENT * kind.length:
             continue
-        lines.append(_Line(c, u, bar.kind))
+        lines.append(_Line(c, u, kind.length / 2, bar.kind))
         remaining = remaining[~inside]
     return lines, remaining
 
@@ -329,7 +335,7 @@ def _refit_known(points: np.ndarray, line: _Line, kit: Kit) -> _Line:
         centre = c + u * (t.max() + t.min()) / 2
     else:
         centre = c + u * float((line.centre - c) @ u)
-    return _Line(centre, u, line.kind)
+    return _Line(centre, u, line.half, line.kind)
 
 
 EXTENT_STEP = 0.005
@@ -417,13 +423,13 @@ def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: fl
             failures += 1
             continue
         centre, direction, inl = found
-        lines.append(_Line(centre, direction))
+        lines.append(_segment(points[remaining[inl]], centre, direction))
         remaining = np.setdiff1d(remaining, remaining[inl], assume_unique=True)
     if not lines:
         return []
     for _ in range(REFINE_ROUNDS):
         mine = _owners(points, lines, kit, band)
-        lines = _merge_duplicates(points, lines, mine, shortest.width)
+        lines = _merge_duplicates(lines, mine, shortest.width)
         mine = _owners(points, lines, kit, band)
         new = []
         for ln, own in zip(lines, mine):
@@ -432,11 +438,12 @@ def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: fl
             elif ln.kind is not None:
                 new.append(_refit_known(points[own], ln, kit))
             else:
-                c, u = _trimmed_line(points[own[_run((points[own] - ln.centre) @ ln.direction, GAP)]])
-                new.append(_Line(c, u))
+                run = own[_run((points[own] - ln.centre) @ ln.direction, GAP)]
+                c, u = _trimmed_line(points[run])
+                new.append(_segment(points[run], c, u if float(u @ ln.direction) >= 0 else -u))
         lines = new
     mine = _owners(points, lines, kit, band)
-    lines = _merge_duplicates(points, lines, mine, shortest.width)
+    lines = _merge_duplicates(lines, mine, shortest.width)
     mine = _owners(points, lines, kit, band)
     out = []
     for ln, own in zip(lines, mine):
