@@ -99,3 +99,87 @@ def test_object_pixels_lie_where_the_parts_are(kit):
 
     here = overlap(0, 0)
     assert all(here > overlap(dv, du) for dv, du in ((1, 0), (-1, 0), (0, 1), (0, -1)))
+
+
+# --- issue 18, third pass: bars packed 3 mm apart, bars end to end, two fits of one bar -----------------------
+
+def _bar_points(kit, centre, angle, kind="bar3", spacing=0.0025):
+    """Table points on a grid of `spacing` m inside a bar's outline (what a cluster of its pixels gives)."""
+    bar = kit.bar(kind)
+    u = np.array([np.cos(angle), np.sin(angle)])
+    n = np.array([-u[1], u[0]])
+    ts = np.arange(-bar.length / 2, bar.length / 2 + 1e-9, spacing)
+    vs = np.arange(-bar.width / 2 + spacing / 2, bar.width / 2, spacing)
+    return np.array([np.asarray(centre) + t * u + v * n for t in ts for v in vs])
+
+
+def _kinds(fits):
+    return sorted(f.kind for f in fits)
+
+
+def test_two_bars_end_to_end_stay_two_bars_when_one_is_known(kit):
+    """Two bar3 on one line 4 mm apart have the extent of a bar5: the bar already tracked there keeps its
+    kind and the rest of the line is a bar of its own (the fit made one five-hole bar of them)."""
+    from vision.structure import BarFit, fit_bars
+    spacing = 0.0025
+    a = _bar_points(kit, (0.0, 0.0), 0.3)
+    u = np.array([np.cos(0.3), np.sin(0.3)])
+    b = _bar_points(kit, tuple(u * (kit.bar("bar3").length + 0.004)), 0.3)
+    known = [BarFit((0.0, 0.0), tuple(u), kit.bar("bar3").length, "bar3", 0)]
+    fits = fit_bars(np.vstack([a, b]), kit, np.random.default_rng(0), 1 / spacing ** 2, known)
+    assert _kinds(fits) == ["bar3", "bar3"]
+    centres = sorted(np.linalg.norm(f.centre) for f in fits)
+    assert centres[0] < 0.004 and abs(centres[1] - (kit.bar("bar3").length + 0.004)) < 0.006
+
+
+def test_a_new_bar_crossing_a_known_one_is_measured_on_its_own_points(kit):
+    """A bar joined at its end hole to the middle of a known bar: the line runs on across the known bar, but
+    the new bar's length (and kind) comes from its own points, not from the other bar's."""
+    from vision.structure import BarFit, fit_bars
+    spacing = 0.0025
+    bar3 = kit.bar("bar3")
+    base = _bar_points(kit, (0.0, 0.0), 0.0)
+    # the new bar's end hole (0.045 from its centre) on the known bar's centre hole, at 60°
+    u = np.array([np.cos(np.pi / 3), np.sin(np.pi / 3)])
+    new = _bar_points(kit, tuple(u * 0.045), np.pi / 3)
+    far = _bar_points(kit, tuple(-u * 0.075 + np.array([0.0, -0.03])), 0.0)   # a third bar further along
+    known = [BarFit((0.0, 0.0), (1.0, 0.0), bar3.length, "bar3", 0),
+             BarFit(tuple(-u * 0.075 + np.array([0.0, -0.03])), (1.0, 0.0), bar3.length, "bar3", 0)]
+    fits = fit_bars(np.vstack([base, new, far]), kit, np.random.default_rng(1), 1 / spacing ** 2, known)
+    assert _kinds(fits) == ["bar3", "bar3", "bar3"]
+    mid = [f for f in fits if abs(f.direction[0]) < 0.9]
+    assert len(mid) == 1 and np.linalg.norm(np.array(mid[0].centre) - u * 0.045) < 0.008
+
+
+def test_one_bar_is_fitted_once(kit):
+    """However the search splits a bar's points, one bar comes out (two fits of one bar were two tracks and
+    an extra symbol)."""
+    from vision.structure import fit_bars
+    spacing = 0.0025
+    for seed in range(8):
+        pts = _bar_points(kit, (0.01, -0.02), 0.7 + seed * 0.3)
+        fits = fit_bars(pts, kit, np.random.default_rng(seed), 1 / spacing ** 2)
+        assert _kinds(fits) == ["bar3"]
+
+
+def test_parts_packed_three_millimetres_apart_are_told_apart_without_noise(kit):
+    """Six bars and six screws packed 3 mm apart on a table of nearly the bars' colour, without noise: the
+    smoothed height and the closing bridged the 2-pixel gaps into one block (seven bars were fitted across
+    it); each pixel's own depth shows the table there, so every bar and screw is found."""
+    camera = CameraPose(0.9)
+    six = ("1.0-0→0.0-2 1.0-0→0.1-0 1.1-0→0.0-0 1.2-0→0.0-1 1.2-0→0.2-2 1.3-0→0.1-1 1.3-0→0.3-0 1.4-0→0.3-2 "
+           "1.5-0→0.3-1 1.5-0→0.4-0 1.4-0→0.5-2").split()
+    scene = script(six, kit, camera, INTR, ScriptOptions(seed=0, parts_gap=0.003, start_frames=1,
+                                                         approach_frames=1, carry_frames=1, retract_frames=1,
+                                                         idle_frames=1))
+    table = tuple(int(c) + d for c, d in zip(kit.bar(kit.default_bar).colour, (5, -14, 3)))
+    depth, rgb, _ = Renderer.make(INTR, camera, table).render(scene.frames[0], scene.objects, kit,
+                                                             scene.shoulder)
+    d, c = apply_noise(depth, rgb, 0, INTR.fx, NoiseModel.none(), np.random.default_rng(0))
+    proc = Processor(_header(), kit)
+    for _ in range(2):
+        view = proc.process(d, c)
+    bars = [o for o, _ in scene.objects if o.type == BAR]
+    screws = [o for o, _ in scene.objects if o.type == SCREW]
+    assert len(view.bars) == len(bars)
+    assert len(view.screws) == len(screws)

@@ -260,15 +260,16 @@ def _segment(points: np.ndarray, c: np.ndarray, u: np.ndarray, kind: str | None 
 
 
 def _distances(points: np.ndarray, lines: list[_Line], kit: Kit) -> np.ndarray:
-    """Distance (N, L) of every point to every line, within the line's extent (a known bar's length, a new
-    bar's run and `GAP` more so it can grow to its length while refit) and infinite beyond: a bar lying end to
-    end with another is another bar, not part of the same line."""
+    """Distance (N, L) of every point to every line's segment (its extent: a known bar's length, a new bar's
+    run), infinite beyond the extent and `GAP` more (a new bar grows to its length while refit): a bar lying
+    end to end with another is another bar, not part of the same line, and a point inside one bar's extent
+    is that bar's rather than a collinear neighbour's."""
     out = np.empty((len(points), len(lines)))
     for k, ln in enumerate(lines):
         rel = points - ln.centre
-        out[:, k] = np.abs(rel @ np.array([-ln.direction[1], ln.direction[0]]))
-        reach = ln.half + (KNOWN_SLACK if ln.kind is not None else GAP)
-        out[np.abs(rel @ ln.direction) > reach, k] = np.inf
+        along = np.abs(rel @ ln.direction)
+        out[:, k] = np.abs(rel @ np.array([-ln.direction[1], ln.direction[0]])) + np.maximum(along - ln.half, 0.0)
+        out[along > ln.half + (KNOWN_SLACK if ln.kind is not None else GAP), k] = np.inf
     return out
 
 
