@@ -367,6 +367,18 @@ def _exclusive_run(points: np.ndarray, run: np.ndarray, c: np.ndarray, u: np.nda
     cov, _ = np.histogram(t[inside], edges)
     filled = own >= 0.5 * per_metre * EXTENT_STEP
     covered = ~filled & (cov > 0)
+    hole = int(GAP / EXTENT_STEP) - 1               # a hole or a few missing pixels inside the bar
+    k = 0
+    while k < len(filled):
+        if not filled[k]:
+            b = k
+            while b < len(filled) and not filled[b]:
+                b += 1
+            if 0 < k and b < len(filled) and b - k <= hole and not covered[k:b].any():
+                filled[k:b] = True
+            k = b
+        else:
+            k += 1
     piece = int(math.ceil(MIN_PIECE / EXTENT_STEP - 1e-9))
     pieces: list[tuple[int, int]] = []          # filled stretches [a, b) long enough to be this bar
     k = 0
