@@ -122,6 +122,8 @@ class Processor:
         v = (np.arange(self.h) - self.cy) / self.fy
         self.rays = np.stack(np.broadcast_arrays(u[None, :], v[:, None], np.ones((1, 1))), axis=-1)
         self.kit, self.options = kit, options
+        self.part_colours = np.array([b.colour for b in kit.bars] + [kit.screw.colour, kit.screw.dot_colour],
+                                     np.float64)
         self.rng = np.random.default_rng(options.seed)
         self.planes = PlaneTracker(self.rng)
         self.table: TableFrame | None = None
@@ -167,11 +169,12 @@ class Processor:
         rgb = self.registration.apply(rgb)
         biggest = int(MAX_CLUSTER_BARS * self.kit.bar(self.kit.default_bar).length
                       * self.kit.bar(self.kit.default_bar).width * (self.fx / plane.offset) ** 2)
-        seg = segment(height, valid, rgb, self.options.threshold, self.last_occluder, biggest)
+        seg = segment(height, valid, rgb, self.options.threshold, self.last_occluder, biggest, self.part_colours)
         if not self.registration.settled and not seg.occluder.any():
             if self.registration.observe(seg.height_z, seg.colour_d2):
                 rgb = self.registration.apply(raw_rgb)
-                seg = segment(height, valid, rgb, self.options.threshold, self.last_occluder, biggest)
+                seg = segment(height, valid, rgb, self.options.threshold, self.last_occluder, biggest,
+                              self.part_colours)
         self.last_occluder = seg.own_occluder
         t = self._clock("segmentation", t)
         detections: list[Detection] = []

@@ -8,9 +8,9 @@ residuals per channel (median absolute deviation). Height is smoothed over `HEIG
 depth noise is averaged, a bar's 6 mm stand out) and scaled by the spread of the smoothed table heights. A
 pixel's distance ``D² = Σ_c (r_c/σ_c)² + (z/σ_z)²`` (for z above the table) above the threshold makes it an
 object: a part of the table's own colour is still separated by height, and one too thin to measure by its
-colour. Where single pixels' depth is fine enough (measured on the table), a pixel at the table's height and
-of its colour stays table even when the smoothing or the closing of the mask made it object: parts a few
-millimetres apart stay apart. Pixels whose smoothed height exceeds `OCCLUDER_HEIGHT` (plus the noise), or in a large region with no depth (a hand nearer than the
+colour. A pixel of the table's colour stays table even when the smoothing or the closing of the mask made it
+object, when no part of the kit can have that colour, or else when single pixels' depth is fine enough
+(measured on the table) and puts it at the table's height: parts a few millimetres apart stay apart. Pixels whose smoothed height exceeds `OCCLUDER_HEIGHT` (plus the noise), or in a large region with no depth (a hand nearer than the
 sensor's minimum range), are the hand and arm. Objects are clustered by connected components on the
 organized image; a cluster touching the occluder is set aside (its parts may be in the hand or hidden).
 """
@@ -46,6 +46,10 @@ above the table, with the table's colour, is table, even where smoothing and clo
 GAP_SIGMAS = 3.0
 """Such pixels are carved out of the objects only when the depth of single pixels is this many times finer
 than `GAP_HEIGHT` (the spread of the table's unsmoothed heights, measured): noisy depth cannot tell them."""
+COLOUR_APART = 2.0
+"""The parts' colours (any brightness) lie this many object thresholds from the table's: a pixel of the
+table's colour is then table, whatever the smoothed height says (the gap between parts a few millimetres
+apart)."""
 MISSING_BLOB = 400
 """A region without depth larger than this many pixels (after an opening that removes the thin shadows
 and edges) is something nearer than the sensor sees: an occluder."""
@@ -160,13 +164,32 @@ def colour_distance(log_rgb: np.ndarray, model: TableModel) -> np.ndarray:
     return d2
 
 
+def parts_apart(model: TableModel, part_colours: np.ndarray) -> float:
+    """The smallest colour distance (in the table's spreads, the D² units) of any part colour (N, 3) from the
+    table's at the image centre, over every brightness of the part (a common offset in log colour).
+
+    >>> m = TableModel(((np.log1p(100.0), 0, 0),) * 3, (0.02, 0.02, 0.02), 0.001)
+    >>> round(parts_apart(m, np.array([[50, 50, 50]])), 6)   # grey on grey: only darker
+    0.0
+    >>> parts_apart(m, np.array([[200, 100, 40]])) > 1000
+    True
+    """
+    a = np.array([row[0] for row in model.coefficients])
+    w = 1.0 / np.square(np.array(model.sigma))
+    d = np.log1p(np.asarray(part_colours, np.float64)) - a
+    b = -(d * w).sum(axis=1, keepdims=True) / w.sum()
+    return float(((d + b) ** 2 * w).sum(axis=1).min())
+
+
 def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: float = 6.0,
-            previous_occluder: np.ndarray | None = None, max_cluster: int | None = None) -> Segmentation:
+            previous_occluder: np.ndarray | None = None, max_cluster: int | None = None,
+            part_colours: np.ndarray | None = None) -> Segmentation:
     """Objects, occluder and clusters of one frame; `height` is only meaningful where `valid`.
 
     `previous_occluder` (the last frame's) is part of this frame's occluder: a colour image up to one frame
     behind the depth still shows the hand where it was (parts there are looked at one frame later). A cluster larger than `max_cluster` pixels is set aside like an occluded one (no set of parts covers
-    that much)."""
+    that much). With `part_colours` (RGB (N, 3): the kit's bars and screws), a pixel of the table's colour is
+    table when no part can have it (`COLOUR_APART`)."""
     log_rgb = cv2.LUT(rgb, _LOG)
     hs = smoothed_height(height, valid)
     model = table_model(log_rgb, hs, valid, raw=height)
@@ -191,11 +214,13 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
     objects = (d2 > np.float32(threshold * threshold)).astype(np.uint8)
     objects = open_2x2(objects)
     objects = cv2.morphologyEx(objects, cv2.MORPH_CLOSE, kernel)
-    if GAP_SIGMAS * model.raw_height_sigma < GAP_HEIGHT:
-        # parts a few millimetres apart: the smoothed height and the closing bridge the gap, the pixel's own
-        # depth and colour show the table there
-        table_px = (cd2 < np.float32(threshold * threshold)) & valid & (np.abs(height) < np.float32(GAP_HEIGHT))
-        objects[table_px] = 0
+    # parts a few millimetres apart: the smoothed height and the closing bridge the gap, while the pixel's own
+    # colour (when no part has the table's) or its own depth (when fine enough) shows the table there
+    table_colour = cd2 < np.float32(threshold * threshold)
+    if part_colours is not None and parts_apart(model, part_colours) > (COLOUR_APART * threshold) ** 2:
+        objects[table_colour] = 0
+    elif GAP_SIGMAS * model.raw_height_sigma < GAP_HEIGHT:
+        objects[table_colour & valid & (np.abs(height) < np.float32(GAP_HEIGHT))] = 0
     n, labels, st, _ = cv2.connectedComponentsWithStatsWithAlgorithm(
         objects | occluder.astype(np.uint8), 8, cv2.CV_32S, cv2.CCL_SPAGHETTI)
     clusters = []
