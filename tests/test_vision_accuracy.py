@@ -183,3 +183,24 @@ def test_parts_packed_three_millimetres_apart_are_told_apart_without_noise(kit):
     screws = [o for o, _ in scene.objects if o.type == SCREW]
     assert len(view.bars) == len(bars)
     assert len(view.screws) == len(screws)
+
+
+def test_parts_packed_a_few_millimetres_apart_are_told_apart_under_kinect_noise(kit):
+    """Six bars packed 4.8 mm apart on a green table with the kinect-v1 preset: the depth cannot see the
+    gaps, but their pixels have the table's colour, which no part of the kit has; lines were fitted
+    diagonally across the merged block (seven bars, one a bar5)."""
+    camera = CameraPose(0.94)
+    six = ("1.0-0→0.0-2 1.0-0→0.1-0 1.1-0→0.0-0 1.2-0→0.0-1 1.2-0→0.2-2 1.3-0→0.1-1 1.3-0→0.3-0 1.4-0→0.3-2 "
+           "1.5-0→0.3-1 1.5-0→0.4-0 1.4-0→0.5-2").split()
+    scene = script(six, kit, camera, INTR, ScriptOptions(seed=0, parts_gap=0.0048, start_frames=1,
+                                                         approach_frames=1, carry_frames=1, retract_frames=1,
+                                                         idle_frames=1))
+    depth, rgb, _ = Renderer.make(INTR, camera, (145, 209, 67)).render(scene.frames[0], scene.objects, kit,
+                                                                      scene.shoulder)
+    rng = np.random.default_rng(2)
+    proc = Processor(_header(), kit)
+    for i in range(4):
+        d, c = apply_noise(depth, rgb, i, INTR.fx, NoiseModel.kinect_v1(), rng)
+        view = proc.process(d, c)
+    kinds = sorted(proc.tracks[[t.id for t in proc.tracks].index(b)].kind for b, _ in view.bars)
+    assert kinds == ["bar3"] * sum(o.type == BAR for o, _ in scene.objects)
