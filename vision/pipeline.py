@@ -122,6 +122,8 @@ class Processor:
         v = (np.arange(self.h) - self.cy) / self.fy
         self.rays = np.stack(np.broadcast_arrays(u[None, :], v[:, None], np.ones((1, 1))), axis=-1)
         self.kit, self.options = kit, options
+        self.part_colours = np.array([b.colour for b in kit.bars] + [kit.screw.colour, kit.screw.dot_colour],
+                                     np.float64)
         self.rng = np.random.default_rng(options.seed)
         self.planes = PlaneTracker(self.rng)
         self.table: TableFrame | None = None
@@ -167,11 +169,12 @@ class Processor:
         rgb = self.registration.apply(rgb)
         biggest = int(MAX_CLUSTER_BARS * self.kit.bar(self.kit.default_bar).length
                       * self.kit.bar(self.kit.default_bar).width * (self.fx / plane.offset) ** 2)
-        seg = segment(height, valid, rgb, self.options.threshold, self.last_occluder, biggest)
+        seg = segment(height, valid, rgb, self.options.threshold, self.last_occluder, biggest, self.part_colours)
         if not self.registration.settled and not seg.occluder.any():
             if self.registration.observe(seg.height_z, seg.colour_d2):
                 rgb = self.registration.apply(raw_rgb)
-                seg = segment(height, valid, rgb, self.options.threshold, self.last_occluder, biggest)
+                seg = segment(height, valid, rgb, self.options.threshold, self.last_occluder, biggest,
+                              self.part_colours)
         self.last_occluder = seg.own_occluder
         t = self._clock("segmentation", t)
         detections: list[Detection] = []
@@ -229,8 +232,8 @@ class Processor:
 
     def _detect(self, c, seg: Segmentation, height: np.ndarray, valid: np.ndarray, rgb: np.ndarray,
                 density: float, cache: list) -> list[Detection]:
-        """Screws (template matching) and bars (line fits, reused while the cluster is unchanged) of one
-        cluster in view, in table coordinates."""
+        """Screws (by the kit's colours) and bars (the bar model fitted, bars known from the tracks first; the
+        fits reused while the cluster is unchanged) of one cluster in view, in table coordinates."""
         table = self.table
         x, y, w, h = c.bbox
         vv, uu = np.nonzero(seg.labels[y:y + h, x:x + w] == c.label)
@@ -256,12 +259,28 @@ class Processor:
             out.append(Detection(SCREW, SCREW_KIND, (float(p[0]), float(p[1])), cluster=c.label))
         fits = self._cached(c)
         if fits is None:
-            fits = fit_bars(pts, self.kit, self.rng, density)
+            fits = fit_bars(pts, self.kit, self.rng, density, self._known(c, seg))
             if fits and explained(pts, fits, self.kit) >= CACHE_EXPLAINED:
                 cache.append((c.bbox, c.area, fits))
         else:
             cache.append((c.bbox, c.area, fits))
         out += [Detection(BAR, b.kind, b.centre, b.direction, b.length, c.label) for b in fits]
+        return out
+
+    def _known(self, c, seg: Segmentation) -> list[BarFit]:
+        """Bar tracks whose outline lies on this cluster's pixels (`FOOTPRINT_FILLED`), oldest first: under
+        stationarity they are still there, so the fit keeps them (and their kinds) before it looks for new
+        bars."""
+        out = []
+        for tr in self.tracks:
+            if tr.type != BAR:
+                continue
+            uv = self.table.to_pixel(self._footprint(tr), self.kit.bar(tr.kind).thickness, self.fx, self.fy,
+                                     self.cx, self.cy)
+            iu, iv = np.rint(uv[:, 0]).astype(int), np.rint(uv[:, 1]).astype(int)
+            inside = (iu >= 0) & (iu < self.w) & (iv >= 0) & (iv < self.h)
+            if inside.all() and (seg.labels[iv, iu] == c.label).mean() >= FOOTPRINT_FILLED:
+                out.append(BarFit(tr.position, tr.direction, tr.length, tr.kind, 0))
         return out
 
     def _covered(self, points_xy: np.ndarray, height: float, seg: Segmentation) -> float:
