@@ -14,7 +14,8 @@ from dsl.htn import NoPlan, PlanLimitExceeded, STRATEGIES, parse_task, plan, tas
 from dsl.htn import planner
 from dsl.htn.checker import check_plan
 from dsl.htn.grounding import INFINITE, ground
-from dsl.htn.progression import SearchBudget, search
+from dsl.htn.budget import SearchBudget
+from dsl.htn.progression import search
 from mgc.cli import main
 
 HERE = Path(__file__).parent / "fixtures"

@@ -293,7 +293,9 @@ def ground(domain: Domain, network: TaskNetwork, deadline: float | None = None) 
     actions: list[ActionInstance] = []
     action_of: dict[int, int] = {}
     op_shapes: dict[str, _Shape] = {}
-    for (name, args), op in instances.items():
+    # (instances in a canonical order — actions by name and arguments, methods as declared and then by their
+    # bindings — so that the model and the searches on it do not depend on the hash seed of strings)
+    for (name, args), op in sorted(instances.items(), key=lambda item: item[0]):
         shape = op_shapes.get(name)
         if shape is None:
             shape = op_shapes[name] = _Shape(op, {p.name: p.type for p in op.params}, static, fact_id)
@@ -308,7 +310,8 @@ def ground(domain: Domain, network: TaskNetwork, deadline: float | None = None) 
 
     methods: list[MethodInstance] = []
     m_shapes: dict[str, _Shape] = {}
-    for m, binding in method_instances.values():
+    declared = {m.name: k for k, m in enumerate(domain.methods)}
+    for _, (m, binding) in sorted(method_instances.items(), key=lambda item: (declared[item[0][0]], item[0][1])):
         shape = m_shapes.get(m.name)
         if shape is None:
             shape = m_shapes[m.name] = _Shape(m, _method_types(domain, m), static, fact_id)

@@ -30,7 +30,8 @@ from dsl.core import Domain, MgError, Span, TaskNetwork, cyclic_gc_paused, error
 from dsl.htn.checker import check_plan
 from dsl.htn.ground_tree import plan_of
 from dsl.htn.grounding import GroundingTooLarge, ground
-from dsl.htn.progression import BudgetExhausted, Progression, SearchBudget
+from dsl.htn.budget import BudgetExhausted, SearchBudget
+from dsl.htn.progression import Progression
 from dsl.htn.result import GroundAction, Plan
 from dsl.htn.search import (MAX_DEPTH, MAX_MEMORY_MB, MAX_NODES, Limits, NoPlan, PlanLimitExceeded, _Search,
                             limit_message, _show_network)

@@ -16,59 +16,22 @@ before is not searched again, so the search ends on every finite space.
 ``(task, rest)`` is an int made once, and a network is the int of its first cell — so a decomposition adds one
 cell per subtask, shares the rest with its parent, and a (state, network) key is two ints. Nodes are rows in
 flat lists (parent, event, state, network): the plan is read back from the parents. A partial-order network
-is a tuple of ``(id, task)`` with its ordering pairs, copied per node; a decomposed task with successors and
-several subtasks stays as a *marker* between them (subtasks before it, it before the successors) rather than
-each subtask getting every successor, so the pairs grow with the tasks, not with their square.
+is a tuple of ``(id, task)`` with its ordering pairs, copied per node; a decomposed task with several subtasks
+and several successors stays as a *marker* between them (subtasks before it, it before the successors) where
+that saves pairs — k subtasks and s successors make k + s pairs through a marker, k·s without — so the pairs
+grow with the tasks, not with their square.
 
-Limits: the node budget, a deadline and a memory ceiling are checked every `CHECK_EVERY` nodes
-(`SearchBudget`); past one of them `BudgetExhausted` says which.
+Limits: the node budget, a deadline and a memory ceiling (`SearchBudget`) are watched by a `BudgetMeter` every
+`CHECK_EVERY` nodes (`dsl.htn.budget`); past one of them `BudgetExhausted` says which.
 """
 from __future__ import annotations
 
 import heapq
-import os
-import time
 from typing import Callable, NamedTuple
 
+from dsl.htn.budget import CHECK_EVERY, BudgetMeter, SearchBudget
 from dsl.htn.grounding import INFINITE, GroundModel
-
-
-CHECK_EVERY = 2048
-"""Nodes between two looks at the clock and the process's memory (each look costs a system call)."""
-
-
-class SearchBudget(NamedTuple):
-    """What a search may spend: nodes, a deadline in CPU seconds of the process (a `time.process_time()` value;
-    None: no deadline), bytes of resident memory of the whole process (None: no ceiling), and steps on one
-    branch (a deeper node is cut, as in the depth-first search)."""
-
-    max_nodes: int
-    deadline: float | None = None
-    max_memory: int | None = None
-    max_depth: int | None = None
-
-
-class BudgetExhausted(Exception):
-    """The search stopped at a limit: `which` is ``"nodes"``, ``"time"`` or ``"memory"``."""
-
-    def __init__(self, which: str, nodes: int):
-        super().__init__(which)
-        self.which, self.nodes = which, nodes
-
-
-def resident_bytes() -> int | None:
-    """The process's resident memory now (Linux ``/proc/self/statm``), None where it cannot be read."""
-    try:
-        with open("/proc/self/statm", "rb") as fh:
-            return int(fh.read().split()[1]) * _PAGE
-    except (OSError, ValueError, IndexError):
-        return None
-
-
-try:
-    _PAGE = os.sysconf("SC_PAGE_SIZE")
-except (AttributeError, ValueError, OSError):       # (not a POSIX system: no memory ceiling is read)
-    _PAGE = 4096
+from dsl.htn.relaxed import DEAD_END, goal_estimate, goal_tasks
 
 
 class Found(NamedTuple):
@@ -78,18 +41,6 @@ class Found(NamedTuple):
     events: list
     nodes: int
     totally_ordered: bool
-
-
-def check_budget(budget: SearchBudget, nodes: int) -> None:
-    """Raise `BudgetExhausted` when the nodes, the time or the memory is spent."""
-    if nodes > budget.max_nodes:
-        raise BudgetExhausted("nodes", nodes)
-    if budget.deadline is not None and time.process_time() > budget.deadline:
-        raise BudgetExhausted("time", nodes)
-    if budget.max_memory is not None:
-        used = resident_bytes()
-        if used is not None and used > budget.max_memory:
-            raise BudgetExhausted("memory", nodes)
 
 
 class Progression:
@@ -158,6 +109,7 @@ def _sequential(run: Progression):
     heap: list[tuple[int, int]] = []
     nodes = 0
     next_check = nodes + CHECK_EVERY
+    meter = BudgetMeter(budget)
 
     def forced(node: int) -> int:
         """Follow the primitive tasks at the front of the node's network; the node reached (-1: dead end)."""
@@ -196,23 +148,25 @@ def _sequential(run: Progression):
         run.nodes = nodes
         yield Found(_events(parent, event, start), nodes, True)
         return
+    goal = goal_estimate(model)         # (None without goal facts: the estimate is the decomposition cost alone)
     seen.add((n_state[start], n_net[start]))
-    heapq.heappush(heap, (cell_h[n_net[start]], -start))
-    time_check = 0
+    h = cell_h[n_net[start]] + (goal(n_state[start]) if goal is not None else 0)
+    if h >= DEAD_END:
+        return
+    heapq.heappush(heap, (h, -start))
+    due = False             # the meter said the turn's CPU time is over
     while heap:
-        if nodes >= run.pause_at or (nodes >= time_check and run.pause_time is not None
-                                     and time.process_time() >= run.pause_time):
+        if due or nodes >= run.pause_at:
+            due = False
             run.nodes = nodes
             yield None
-        if nodes >= time_check:
-            time_check = nodes + 64
         _, negative = heapq.heappop(heap)
         node = -negative
         state, net = n_state[node], n_net[node]
         task, rest = cell_task[net], cell_next[net]
         choices = options.get(task)
         if choices is None:
-            choices = options[task] = _options(methods, methods_of[task])
+            choices = options[task] = _options(model, methods_of[task])
         for k, pre, neg, backwards in choices:
             if state & pre != pre or state & neg:
                 continue
@@ -234,8 +188,8 @@ def _sequential(run: Progression):
             n_depth.append(n_depth[node] + 1)
             child = forced(len(parent) - 1)
             if nodes >= next_check:
-                check_budget(budget, nodes)
                 next_check = nodes + CHECK_EVERY
+                due = meter.check(nodes, run.pause_time)
             if child < 0:
                 continue
             key = (n_state[child], n_net[child])
@@ -246,13 +200,36 @@ def _sequential(run: Progression):
                 run.nodes = nodes
                 yield Found(_events(parent, event, child), nodes, True)
                 return
-            heapq.heappush(heap, (cell_h[n_net[child]], -child))
+            h = cell_h[n_net[child]]
+            if goal is not None:
+                h += goal(n_state[child])
+                if h >= DEAD_END:
+                    continue
+            heapq.heappush(heap, (h, -child))
     run.nodes = nodes
 
 
-def _options(methods, indices) -> tuple:
-    """A task's methods in the form the sequential loop reads them (no attribute look-ups per test)."""
-    return tuple((k, methods[k].pre, methods[k].neg, tuple(reversed(methods[k].subtasks))) for k in indices)
+def _options(model: GroundModel, indices) -> tuple:
+    """A task's methods in the form the sequential loop reads them (no attribute look-ups per test):
+    ``(index, pre, neg, subtasks last first)``.
+
+    On a sequence, a method's first subtask, when it is primitive, runs in the state the method is applied in
+    (a decomposition changes no fact): its precondition is folded into the method's, so that a method whose
+    first action could not run is not made into a node (the move of a robot from every room but the one it is
+    in). An action with alternative preconditions (``exists``) is left to the step that runs it."""
+    methods, actions, action_of = model.methods, model.actions, model.action_of
+    out = []
+    for k in indices:
+        m = methods[k]
+        pre, neg = m.pre, m.neg
+        if m.subtasks and action_of[m.subtasks[0]] >= 0:
+            first = actions[action_of[m.subtasks[0]]]
+            if not first.more:
+                pre, neg = pre | first.pre, neg | first.neg
+                if pre & neg:
+                    continue            # (never applicable)
+        out.append((k, pre, neg, tuple(reversed(m.subtasks))))
+    return tuple(out)
 
 
 def _events(parent: list[int], event: list[int], node: int) -> list:
@@ -287,6 +264,7 @@ def _partial_order(run: Progression):
     heap: list[tuple[int, int, _PoNode]] = []
     nodes = 0
     next_check = nodes + CHECK_EVERY
+    meter = BudgetMeter(budget)
 
     def admit(state: int, tasks: tuple, order) -> bool:
         """First visit of this (state, network)? Networks are keyed without their ids when every task occurs
@@ -305,17 +283,27 @@ def _partial_order(run: Progression):
     if not tasks0:
         yield Found([], nodes, False)
         return
+    goal = goal_estimate(model)
+    pending = frozenset(goal_tasks(model))      # while one of these is in the network, the goal counts
+
+    def estimate(state: int, tasks: tuple) -> int:
+        h = sum(cost[t] for _, t in tasks if t >= 0)
+        if goal is not None and any(i in pending for i, _ in tasks):
+            h += goal(state)
+        return h
+
     order0 = frozenset(model.root_order)
     admit(model.init, tasks0, order0)
-    heapq.heappush(heap, (sum(cost[t] for _, t in tasks0), 0, _PoNode(model.init, tasks0, order0, len(tasks0), 0, 0)))
-    time_check = 0
+    h = estimate(model.init, tasks0)
+    if h >= DEAD_END:
+        return
+    heapq.heappush(heap, (h, 0, _PoNode(model.init, tasks0, order0, len(tasks0), 0, 0)))
+    due = False             # the meter said the turn's CPU time is over
     while heap:
-        if nodes >= run.pause_at or (nodes >= time_check and run.pause_time is not None
-                                     and time.process_time() >= run.pause_time):
+        if due or nodes >= run.pause_at:
+            due = False
             run.nodes = nodes
             yield None
-        if nodes >= time_check:
-            time_check = nodes + 64
         _, _, n = heapq.heappop(heap)
         blocked = {b for _, b in n.order}
         children: list[tuple] = []          # (state, tasks, order, next id, event)
@@ -337,8 +325,10 @@ def _partial_order(run: Progression):
                     best = [i, t, usable]
         if best is not None:
             i, t, usable = best
-            has_successors = any(a == i for a, _ in n.order)
+            successors = [b for a, b in n.order if a == i]
             rest_tasks = tuple(x for x in n.tasks if x[0] != i)
+            if successors:
+                rest_order = frozenset([p for p in n.order if p[0] != i])
             for k in usable:
                 m = methods[k]
                 first = n.next_id
@@ -346,10 +336,12 @@ def _partial_order(run: Progression):
                 inner = [(first + a, first + b) for a, b in m.order]
                 if not new:
                     tasks, order = _without(n.tasks, n.order, i)
-                elif not has_successors:
+                elif not successors:
                     tasks, order = rest_tasks + new, n.order.union(inner)
-                elif len(new) == 1:         # the one subtask takes the task's place in the ordering
-                    tasks, order = rest_tasks + new, frozenset([(first, b) if a == i else (a, b) for a, b in n.order])
+                elif len(new) * len(successors) <= len(new) + len(successors):
+                    # every subtask inherits the task's successors: no more pairs than through a marker
+                    tasks = rest_tasks + new
+                    order = rest_order.union(inner, [(uid, b) for uid, _ in new for b in successors])
                 else:                       # the task stays as a marker after its subtasks, before its successors
                     tasks = rest_tasks + ((i, ~t),) + new
                     order = n.order.union(inner, [(uid, i) for uid, _ in new])
@@ -358,8 +350,8 @@ def _partial_order(run: Progression):
         for state, tasks, order, next_id, what in children:
             nodes += 1
             if nodes >= next_check:
-                check_budget(budget, nodes)
                 next_check = nodes + CHECK_EVERY
+                due = meter.check(nodes, run.pause_time)
             if depth > max_depth:
                 run.depth_cut = True
                 continue
@@ -372,8 +364,10 @@ def _partial_order(run: Progression):
                 run.nodes = nodes
                 yield Found(_po_events(parent, event, row), nodes, False)
                 return
-            heapq.heappush(heap, (sum(cost[t] for _, t in tasks if t >= 0), -row,
-                                  _PoNode(state, tasks, order, next_id, row, depth)))
+            h = estimate(state, tasks)
+            if h >= DEAD_END:
+                continue
+            heapq.heappush(heap, (h, -row, _PoNode(state, tasks, order, next_id, row, depth)))
     run.nodes = nodes
 
 

@@ -31,7 +31,7 @@ from dsl.htn.compiled import CompiledOperator, compile_domain
 from dsl.htn.ground import Probe, check_action, quantified_holds, run_join, show_condition, show_literal
 from dsl.htn.result import Failure, GroundAction, Plan, build_tree, linear_order
 from dsl.htn.depth_first import depth_first
-from dsl.htn.progression import CHECK_EVERY, BudgetExhausted, SearchBudget, check_budget
+from dsl.htn.budget import CHECK_EVERY, BudgetExhausted, BudgetMeter, SearchBudget
 from dsl.htn.sequential import run_sequential, sequential_order
 from dsl.htn.state import State
 
@@ -154,6 +154,7 @@ class _Search:
         self._restricted = compiled.restricted
         self._listed: dict[str, tuple[str, ...]] = {}
         self._next_check = CHECK_EVERY
+        self._meter: BudgetMeter | None = None      # (made at the first look: a portfolio sets max_memory first)
         self._copied = 0
         self.pause_at = limits.max_nodes + 1       # (no pause unless a portfolio sets one)
         self.pause_time: float | None = None      # a `time.process_time()` value: pause past it too
@@ -364,11 +365,12 @@ class _Search:
         if self.nodes > self.limits.max_nodes:
             self.limit_exceeded()
         if self.nodes >= self._next_check:
-            self._next_check = self.nodes + CHECK_EVERY // 4      # (its nodes can be large: look more often)
-            if self.pause_time is not None and time.process_time() >= self.pause_time:
-                self.pause_at = self.nodes          # the slice's CPU time is spent: pause (see `run`)
+            self._next_check = self.nodes + CHECK_EVERY
+            if self._meter is None:
+                self._meter = BudgetMeter(SearchBudget(self.limits.max_nodes, self.limits.deadline, self.max_memory))
             try:
-                check_budget(SearchBudget(self.limits.max_nodes, self.limits.deadline, self.max_memory), self.nodes)
+                if self._meter.check(self.nodes, self.pause_time):
+                    self.pause_at = self.nodes          # the slice's CPU time is spent: pause (see `run`)
             except BudgetExhausted as exc:
                 self.limit_exceeded(exc.which)
         if node.depth > self.limits.max_depth:
