@@ -194,3 +194,38 @@ def test_partial_order_decompositions_keep_the_successors_after_every_subtask():
     assert names.index("step_a") < names.index("free") < names.index("step_b")
     assert max(i for i, n in enumerate(names) if n in ("step_a", "step_b")) < names.index("last")
     assert names.count("note") == 2 and names.index("note") < names.index("last")
+
+
+WIDE = """(define (domain wide)
+  (:requirements :hierarchy)
+  (:predicates (x))
+  (:task big :parameters ()) (:task small :parameters ())
+  (:method m_big :parameters () :task (big) :subtasks (and (a (a1)) (b (a2)) (c (a3))))
+  (:method m_small :parameters () :task (small) :subtasks (and (a (s1)) (b (s2))))
+  (:action a1 :parameters () :precondition () :effect ())
+  (:action a2 :parameters () :precondition () :effect ())
+  (:action a3 :parameters () :precondition () :effect ())
+  (:action s1 :parameters () :precondition () :effect ())
+  (:action s2 :parameters () :precondition () :effect ())
+  (:action after1 :parameters () :precondition () :effect ())
+  (:action after2 :parameters () :precondition () :effect ())
+  (:action after3 :parameters () :precondition () :effect ())
+  (:action free :parameters () :precondition () :effect ()))"""
+
+WIDE_PROBLEM = """(define (problem p) (:domain wide)
+  (:htn :subtasks (and (t1 (big)) (t2 (after1)) (t3 (after2)) (t4 (small)) (t5 (after3)) (t6 (free)))
+   :ordering (and (< t1 t2) (< t1 t3) (< t4 t5)))
+  (:init))"""
+
+
+def test_partial_order_successors_follow_every_subtask_with_and_without_a_marker():
+    """`big` (three subtasks, two successors: a marker saves pairs) and `small` (two subtasks, one successor: each
+    subtask inherits it) — either way every subtask comes before every successor."""
+    d = import_hddl(WIDE, WIDE_PROBLEM, "wide-domain.hddl", "wide-problem.hddl").domain
+    found = plan(d, d.network, strategy="progression")
+    names = [a.name for a in found.actions]
+    assert found.verified and check_plan(d, json.loads(json.dumps(found.to_json()))) == []
+    assert sorted(names) == sorted(["a1", "a2", "a3", "s1", "s2", "after1", "after2", "after3", "free"])
+    big_done = max(names.index(a) for a in ("a1", "a2", "a3"))
+    assert big_done < names.index("after2") and big_done < names.index("after1")
+    assert max(names.index("s1"), names.index("s2")) < names.index("after3")

@@ -13,8 +13,9 @@ checker (`dsl.htn.verdict`, then `dsl.htn.checker` to diagnose), so that every p
    it is exhausted there is no plan.
 
 They take turns (`_Portfolio`): `FIRST_SLICE` nodes or `FIRST_SLICE_SECONDS` of CPU time each, whichever
-comes first, both doubling every round, until one of them finds a
-plan or proves there is none, or the node budget (shared), the deadline or the memory ceiling is reached.
+comes first, both doubling every round, the progression search's growing `PROGRESSION_GROWTH` times faster
+(it gets most of a long budget), until one of them finds a plan or proves there is none, or the node budget
+(shared), the deadline or the memory ceiling is reached.
 A search that stops at its own limit (the depth-first search's ``max_depth``; grounding past
 `dsl.htn.grounding.MAX_GROUND`) leaves the turns to the other.
 
@@ -79,6 +80,15 @@ at all (the shipped grammars, SHOP-style domains) well within it, so the plans o
 finds, and it costs a fraction of a second where the heuristic search is needed."""
 
 
+PROGRESSION_GROWTH = 2
+"""How much more the progression search's turns grow each round than the depth-first search's (both double;
+the progression search's are multiplied by this once more per round: 1, 2, 4, … times the depth-first turn).
+The depth-first search wins what it wins at all within its first turns (a domain whose methods say what to
+do); past them its chances fall — one wrong choice near the root is searched to exhaustion — while the
+heuristic search's grow with its budget, so it gets most of a long budget: about 0.5 + 1 + 2 + 4 CPU s of the
+depth-first search against 0.5 + 2 + 8 + 32 of the progression search."""
+
+
 class _Portfolio:
     """The searches of `plan`, run in turns on slices of the node budget that double each round (so that the
     nodes spent are at most about twice those of the search that wins), until one finds a plan, one proves
@@ -104,6 +114,7 @@ class _Portfolio:
 
     def run(self) -> Plan:
         slice_nodes, slice_seconds = FIRST_SLICE, FIRST_SLICE_SECONDS
+        share = 1                       # the progression search's turn, in depth-first turns (see PROGRESSION_GROWTH)
         while self.depth_first is not None or self.steps is not None or not self.grounded:
             if self.limits.max_nodes - self.used() <= 0:
                 break
@@ -116,9 +127,11 @@ class _Portfolio:
             if not self.grounded:
                 self.ground()
             if self.steps is not None:
-                found = self.turn_progression(min(slice_nodes, self.limits.max_nodes - self.used()), slice_seconds)
+                found = self.turn_progression(min(slice_nodes * share, self.limits.max_nodes - self.used()),
+                                              slice_seconds * share)
                 if found is not None:
                     return found
+                share *= PROGRESSION_GROWTH
             slice_nodes *= 2
             slice_seconds *= 2
         if isinstance(self.stopped, NoPlan) and self.used() < self.limits.max_nodes:
