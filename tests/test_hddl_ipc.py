@@ -100,3 +100,22 @@ def test_repeated_subtasks_listed_against_the_ordering_are_refused():
     assert check_plan(imported.domain, to_document(parse_ipc(ipc_text), imported.domain)) == []
     tampered = ipc_text.replace("-> m 0 1 2", "-> m 2 1 0")
     assert check_plan(imported.domain, to_document(parse_ipc(tampered), imported.domain))
+
+
+def test_a_decomposition_thousands_of_levels_deep_is_printed_without_recursion():
+    """A recursive domain's tree is as deep as its plan is long (`walk → step, walk`): the IPC output numbers
+    its methods with a stack, in the same pre-order."""
+    from dsl.core import TaskInstance
+    from dsl.htn import GroundAction, Plan, TreeNode
+
+    depth = 5000
+    node = TreeNode("t", TaskInstance("walk", ()), "stop", (), depth, None, ())
+    for i in reversed(range(depth)):
+        step = TreeNode("s", TaskInstance("step", (f"x{i}",)), None, (), i, i, ())
+        node = TreeNode("t", TaskInstance("walk", ()), "again", (), i, None, (step, node))
+    actions = tuple(GroundAction("step", (f"x{i}",)) for i in range(depth))
+    text = format_ipc(Plan(actions, (node,), None, True))
+    lines = text.splitlines()
+    assert lines[depth + 1] == f"root {depth}"
+    assert lines[depth + 2] == f"{depth} walk -> again 0 {depth + 1}"
+    assert lines[-2] == f"{2 * depth} walk -> stop"

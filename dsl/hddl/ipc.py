@@ -86,15 +86,19 @@ def format_ipc(plan, hddl: Callable[[str], str] = lambda n: n, hidden: Iterable[
     ids: dict[int, int] = {}
     order: list = []
 
-    def number(node) -> None:
+    def number(root) -> None:
+        """Number the compound nodes below `root` in pre-order (with a stack: trees of recursive domains are
+        thousands of levels deep)."""
         nonlocal next_id
-        if node.primitive:
-            return
-        ids[id(node)] = next_id
-        next_id += 1
-        order.append(node)
-        for child in node.children:
-            number(child)
+        stack = [root]
+        while stack:
+            node = stack.pop()
+            if node.primitive:
+                continue
+            ids[id(node)] = next_id
+            next_id += 1
+            order.append(node)
+            stack.extend(reversed(node.children))
 
     def ident(node) -> int | None:
         if node.primitive:
