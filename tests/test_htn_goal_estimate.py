@@ -317,3 +317,24 @@ def test_search_on_the_rooms_finds_plans_the_checker_accepts():
         assert found is not None
         result = plan(d, d.network, strategy="progression")
         assert result.verified and check_plan(d, json.loads(json.dumps(result.to_json()))) == []
+
+
+def test_a_goal_fact_that_holds_and_is_no_precondition_stays_reached():
+    """Two images to take, neither a precondition of anything: once one is taken, the estimate is the one
+    action of the other (the image taken must not count as an open goal reached again)."""
+    domain = """(define (domain photos) (:requirements :hierarchy :typing)
+      (:types target) (:predicates (ready) (image ?t - target))
+      (:task shoot :parameters (?t - target))
+      (:method m :parameters (?t - target) :task (shoot ?t) :ordered-subtasks (and (prepare) (snap ?t)))
+      (:action prepare :parameters () :precondition () :effect (ready))
+      (:action snap :parameters (?t - target) :precondition (ready) :effect (image ?t)))"""
+    problem = """(define (problem p) (:domain photos) (:objects a b - target)
+      (:htn :ordered-subtasks (and (t1 (shoot a)) (t2 (shoot b)))) (:init) (:goal (and (image a) (image b))))"""
+    d = import_hddl(domain, problem, "photos-domain.hddl", "photos-problem.hddl").domain
+    model = ground(d, d.network)
+    estimate = goal_estimate(model)
+    fact = {f: k for k, f in enumerate(model.facts)}
+    assert estimate(model.init) == 3
+    assert estimate(1 << fact[("ready", ())] | 1 << fact[("image", ("a",))]) == 1
+    assert estimate(1 << fact[("image", ("a",))]) == 2
+    assert estimate(1 << fact[("image", ("a",))] | 1 << fact[("image", ("b",))]) == 0

@@ -8,8 +8,11 @@ otherwise every ready primitive task is a branch, and so are the methods of **on
 one with fewest applicable methods): decompositions of different tasks commute, so this loses no plan.
 
 **Heuristic**: the task-decomposition-graph estimate (Bercher et al., IJCAI 2017): the sum, over the tasks
-of the network, of the fewest actions any decomposition of the task needs (`GroundModel.cost`). Greedy
-best-first on it, ties to the newest node (depth first on plateaus); a node whose (state, network) was seen
+of the network, of the fewest actions any decomposition of the task needs (`GroundModel.cost`); when the
+problem has a goal (`dsl.htn.relaxed`: the precondition of the network's last primitive task, an HDDL
+``:goal``) and that task is still to do, the larger of it and the length of FF's relaxed plan from the state
+to the goal (both estimate the actions still to come; their sum would count the goal's twice), and a state
+from which no relaxed plan reaches the goal is pruned. Greedy best-first on it, ties to the newest node (depth first on plateaus); a node whose (state, network) was seen
 before is not searched again, so the search ends on every finite space.
 
 **Memory linear in the depth**: a totally ordered network is a cons list of task ids, *hash-consed* — a cell
@@ -150,7 +153,7 @@ def _sequential(run: Progression):
         return
     goal = goal_estimate(model)         # (None without goal facts: the estimate is the decomposition cost alone)
     seen.add((n_state[start], n_net[start]))
-    h = cell_h[n_net[start]] + (goal(n_state[start]) if goal is not None else 0)
+    h = max(cell_h[n_net[start]], goal(n_state[start]) if goal is not None else 0)
     if h >= DEAD_END:
         return
     heapq.heappush(heap, (h, -start))
@@ -202,9 +205,11 @@ def _sequential(run: Progression):
                 return
             h = cell_h[n_net[child]]
             if goal is not None:
-                h += goal(n_state[child])
-                if h >= DEAD_END:
+                g = goal(n_state[child])
+                if g >= DEAD_END:
                     continue
+                if g > h:
+                    h = g
             heapq.heappush(heap, (h, -child))
     run.nodes = nodes
 
@@ -289,7 +294,8 @@ def _partial_order(run: Progression):
     def estimate(state: int, tasks: tuple) -> int:
         h = sum(cost[t] for _, t in tasks if t >= 0)
         if goal is not None and any(i in pending for i, _ in tasks):
-            h += goal(state)
+            g = goal(state)
+            return g if g > h else h
         return h
 
     order0 = frozenset(model.root_order)

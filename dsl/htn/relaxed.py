@@ -5,8 +5,9 @@ A task network says what to do; a ``:goal`` (`dsl.hddl` makes it a last primitiv
 the goal) says what must hold when it is done. When the methods leave the choice open ("move, open or pick up
 something, then recurse" — a recursion whose base case has no subtasks), the task-decomposition estimate is
 blind: every network costs about the same. As PANDA's progression search combines HTN and classical
-heuristics (Höller et al., JAIR 2020), `GoalEstimate` adds the length of a relaxed plan from the state to the
-*goal facts*: the positive preconditions of the initial network's primitive tasks that nothing follows.
+heuristics (Höller et al., JAIR 2020), `GoalEstimate` gives the length of a relaxed plan from the state to the
+*goal facts* (the positive preconditions of the initial network's primitive tasks that nothing follows), and
+the search takes the larger of it and the decomposition estimate.
 
 The relaxed plan is read off best supporters found by a Dijkstra search over facts with h_add costs (Keyder &
 Geffner 2008: FF's plan extraction on h_add supporters), restricted to the actions relevant to the goal
@@ -99,7 +100,9 @@ class GoalEstimate:
                 self.users[f].append(r)
         self.needed = [len(a.pre) for a in relevant]
         used = {f for a in relevant for f in a.pre}
-        self.tested = sum(1 << f for f in used if f < n)     # the state's facts the relaxation reads
+        # the state's facts the relaxation reads: the preconditions, and the goal (a goal fact that holds must
+        # be known to hold, or reaching it again would count as reaching an open goal)
+        self.tested = sum(1 << f for f in used if f < n) | goal
         # the complement facts the relevant actions test, as (fact, its complement's index)
         self.complements = tuple((f, n + j) for j, f in enumerate(complements) if n + j in used)
         self.unreached = [-1] * size
