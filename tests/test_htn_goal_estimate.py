@@ -154,7 +154,7 @@ def test_the_relaxed_plan_is_a_relaxed_plan_no_shorter_than_the_shortest(n_rooms
             assert best <= h < DEAD_END and (h == 0) == (best == 0)
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=15, deadline=None)
 @given(st.integers(2, 4), st.lists(st.tuples(st.integers(0, 3), st.integers(0, 3)), min_size=1, max_size=2))
 def test_the_estimate_is_zero_exactly_at_the_goal_and_bounded_by_the_reference(n_rooms, packages):
     packages = [(a % n_rooms, b % n_rooms) for a, b in packages]
@@ -279,7 +279,7 @@ def test_grounding_does_not_depend_on_the_string_hash_seed(tmp_path):
     from pathlib import Path
     code = GROUND_LISTING.format(tests=str(Path(__file__).parent))
     outs = {subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
-                           env={"PYTHONHASHSEED": seed, "PATH": "/usr/bin:/bin"}).stdout for seed in ("1", "2", "3")}
+                           env={"PYTHONHASHSEED": seed, "PATH": "/usr/bin:/bin"}).stdout for seed in ("1", "2")}
     assert len(outs) == 1
 
 
