@@ -154,8 +154,8 @@ def main() -> int:
         if args.verifier:
             verify(results, batch.results, args.dir.resolve(), output, args.verifier, args.jobs)
     for r in results:
-        print(f"{r['track']}/{r['domain']}/{r['problem']}: {r['outcome']} wall {r['wall']}s cpu {r['cpu']}s "
-              f"{r['memory_mb']} MB nodes {r.get('nodes')} {r.get('search', '')} {r.get('verifier', '')} "
+        print(f"{r['track']}/{r['domain']}/{r['problem']}: {r['outcome']} wall {r.get('wall')}s cpu {r.get('cpu')}s "
+              f"{r.get('memory_mb')} MB nodes {r.get('nodes')} {r.get('search', '')} {r.get('verifier', '')} "
               f"{r.get('message', '')[:160]}")
     print()
     print(table(results, bool(args.verifier)))

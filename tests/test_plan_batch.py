@@ -297,3 +297,25 @@ def test_the_default_local_cluster_listens_on_this_machine_only(processes):
         hosts = {s.getsockname()[0] for s in scheduler.http_server._sockets.values()}
         assert hosts == {"127.0.0.1"}
         assert not processes or scheduler.address.startswith("tcp://127.0.0.1:")
+
+
+def test_a_plan_whose_tree_is_past_the_json_nesting_limit_is_solved(tmp_path):
+    """A recursive domain's tree is as deep as its plan is long: 1,200 steps nest past what `json.load` reads
+    (it raises RecursionError). The child's plan is still a solved result, its length read from the IPC text."""
+    n = 1200
+    domain = tmp_path / "domain.hddl"
+    domain.write_text("""(define (domain walk) (:requirements :typing :hierarchy)
+      (:types spot) (:predicates (at ?x - spot) (next ?x ?y - spot) (end ?x - spot))
+      (:task walk :parameters ())
+      (:method again :parameters (?x ?y - spot) :task (walk) :precondition (and (at ?x) (next ?x ?y))
+        :ordered-subtasks (and (step ?x ?y) (walk)))
+      (:method stop :parameters (?x - spot) :task (walk) :precondition (and (at ?x) (end ?x)) :ordered-subtasks (and))
+      (:action step :parameters (?x ?y - spot) :precondition (and (at ?x) (next ?x ?y))
+        :effect (and (not (at ?x)) (at ?y))))""")
+    spots = " ".join(f"s{i}" for i in range(n + 1))
+    links = " ".join(f"(next s{i} s{i + 1})" for i in range(n))
+    problem = tmp_path / "p.hddl"
+    problem.write_text(f"""(define (problem p) (:domain walk) (:objects {spots} - spot)
+      (:htn :ordered-subtasks (and (t (walk)))) (:init (at s0) {links} (end s{n})))""")
+    result = plan_problem(Problem("p.hddl", "hddl", str(problem), str(domain)), PlanLimits(timeout=120))
+    assert result["outcome"] == "solved" and result["length"] == n and "wall" in result

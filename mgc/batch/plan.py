@@ -202,8 +202,8 @@ def plan_problem(problem: Problem, limits: PlanLimits) -> dict:
             try:
                 with open(json_out, encoding="utf-8") as fh:
                     document = json.load(fh)
-            except (OSError, ValueError):
-                document = {}
+            except (OSError, ValueError, RecursionError):
+                document = {}       # (a decomposition tree thousands of levels deep is past json's nesting limit)
             return dict(result, outcome="solved", code=None, length=_length(plan_text, document),
                         nodes=document.get("nodes"), search=document.get("search"), plan_text=plan_text)
         return dict(result, **failure_outcome(code, error_text, problem.problem))
