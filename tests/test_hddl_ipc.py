@@ -119,3 +119,32 @@ def test_a_decomposition_thousands_of_levels_deep_is_printed_without_recursion()
     assert lines[depth + 1] == f"root {depth}"
     assert lines[depth + 2] == f"{depth} walk -> again 0 {depth + 1}"
     assert lines[-2] == f"{2 * depth} walk -> stop"
+
+
+WALK = Path(__file__).parent / "fixtures" / "hddl" / "walk-domain.hddl"
+
+
+def _walk_problem(tmp_path: Path, steps: int) -> Path:
+    """A path of `steps` places to walk along: `go → step, go` recurses once per step."""
+    places = " ".join(f"p{i}" for i in range(steps + 1))
+    nexts = " ".join(f"(next p{i} p{i + 1})" for i in range(steps))
+    problem = tmp_path / "walk-problem.hddl"
+    problem.write_text(f"(define (problem walk-{steps}) (:domain walk)\n (:objects {places} - place)\n"
+                       f" (:htn :ordered-subtasks (and (go)))\n (:init (at p0) {nexts} (goal p{steps})))\n")
+    return problem
+
+
+def test_an_ipc_plan_thousands_of_levels_deep_is_checked_without_recursion(tmp_path, capsys):
+    """`mgc plan --check` reads an IPC plan whose tree is as deep as the plan is long (it was E012, recursion
+    too deep, past about a thousand levels), and a decomposition listed below itself is E958 at its line."""
+    from mgc.cli import main
+
+    problem = _walk_problem(tmp_path, 2500)
+    assert main(["plan", "--hddl", str(WALK), str(problem), "--format", "ipc", "-o", str(tmp_path / "p.ipc")]) == 0
+    capsys.readouterr()
+    assert main(["plan", "--hddl", str(WALK), str(problem), "--check", str(tmp_path / "p.ipc")]) == 0
+    assert "valid plan of 2500 actions" in capsys.readouterr().out
+    loop = tmp_path / "loop.ipc"
+    loop.write_text("==>\n0 step p0 p1\nroot 1\n1 go -> again 0 2\n2 go -> again 0 1\n<==\n")
+    assert main(["plan", "--hddl", str(WALK), str(problem), "--check", str(loop)]) == 1
+    assert f"{loop}:4:1: error[E958]: decomposition 1 is below itself" in capsys.readouterr().err

@@ -62,11 +62,14 @@ class IpcPlan:
         def node(i: int):
             if i in methods:
                 d = methods[i]
-                return d.task, d.args, d.method, tuple(node(c) for c in d.children)
+                children = []
+                for c in d.children:
+                    children.append((yield (c,)))
+                return d.task, d.args, d.method, tuple(children)
             s = steps[i]
             return s.name, s.args, None, ()
 
-        return [node(r) for r in self.roots]
+        return [_trampoline(node, (r,)) for r in self.roots]
 
 
 def format_ipc(plan, hddl: Callable[[str], str] = lambda n: n, hidden: Iterable[str] = (),
@@ -217,14 +220,44 @@ def to_document(ipc: IpcPlan, domain: Domain, network: TaskNetwork | None = None
     def bad(message: str, line: int = 1) -> MgError:
         return MgError(error("E958", message, Span(file, max(line, 1), 1, max(line, 1), 2)))
 
-    def first_step(i: int) -> int | None:
-        if i not in decomps:
-            return position[i]
-        steps = [f for f in (first_step(c) for c in decomps[i].children) if f is not None]
-        return min(steps) if steps else None
+    firsts_of: dict[int, int | None] = {}
 
-    def node(i: int, label: str, bound: int) -> tuple[dict, int]:
-        """(node json, earliest step under it); `bound` is the first step of any task ordered after it."""
+    def first_step(i: int) -> int | None:
+        """The earliest plan step below `i` (None for an empty decomposition), on an explicit stack: a
+        recursive domain's tree is as deep as its plan is long. A decomposition below itself is E958."""
+        if i not in decomps:
+            if i not in position:
+                raise bad(f"id {i} is neither an action of the plan nor a decomposition")
+            return position[i]
+        stack, open_ = [(i, False)], set()
+        while stack:
+            j, done = stack.pop()
+            if j in firsts_of or j not in decomps:
+                continue
+            if done:
+                open_.discard(j)
+                steps = [f for f in (position.get(c) if c not in decomps else firsts_of[c]
+                                     for c in decomps[j].children) if f is not None]
+                firsts_of[j] = min(steps) if steps else None
+                continue
+            if j in open_:
+                raise bad(f"decomposition {j} is below itself", decomps[j].line)
+            open_.add(j)
+            stack.append((j, True))
+            for c in decomps[j].children:
+                if c in decomps and c not in firsts_of:
+                    if c in open_:
+                        raise bad(f"decomposition {c} is below itself", decomps[c].line)
+                    stack.append((c, False))
+                elif c not in decomps and c not in position:
+                    raise bad(f"decomposition {j}: child {c} is neither an action of the plan nor a "
+                              "decomposition", decomps[j].line)
+        return firsts_of[i]
+
+    def node(i: int, label: str, bound: int):
+        """(node json, earliest step under it); `bound` is the first step of any task ordered after it. A
+        generator that yields each child's ``(id, label, bound)`` and is sent its result (`_trampoline`
+        runs it without recursion)."""
         if i not in decomps:
             name, args = actions[position[i]]
             return {"label": label, "task": name, "args": list(args), "step": position[i]}, position[i]
@@ -250,7 +283,7 @@ def to_document(ipc: IpcPlan, domain: Domain, network: TaskNetwork | None = None
         starts = {sub_label: first_step(child) for sub_label, child in kids}
         for sub_label, child in kids:
             later = [starts[b] for a, b in after if a == sub_label and starts[b] is not None]
-            js, first = node(child, sub_label, min([bound] + later))
+            js, first = yield child, sub_label, min([bound] + later)
             children.append(js)
             if first is not None:
                 firsts.append(first)
@@ -287,7 +320,7 @@ def to_document(ipc: IpcPlan, domain: Domain, network: TaskNetwork | None = None
         starts[l] = position[("hidden", l)]
     for r, label in pending:
         later = [starts[b] for a, b in root_after if a == label and starts.get(b) is not None]
-        tree.append(node(r, label, min([len(actions)] + later))[0])
+        tree.append(_trampoline(node, (r, label, min([len(actions)] + later)))[0])
     for l in hidden_labels:
         labels.append(l)
         tree.append({"label": l, "task": network.alpha[l].name, "args": list(network.alpha[l].args),
@@ -298,6 +331,23 @@ def to_document(ipc: IpcPlan, domain: Domain, network: TaskNetwork | None = None
     else:
         network_json = network.to_json()
     return {"plan": [{"action": n, "args": list(a)} for n, a in actions], "network": network_json, "tree": tree}
+
+
+def _trampoline(make, request: tuple):
+    """Run the generator `make(*request)` to its return value, running the generators of the requests it
+    yields the same way and sending each one's value back: recursion on an explicit stack."""
+    stack = [make(*request)]
+    value = None
+    while stack:
+        try:
+            request = stack[-1].send(value)
+        except StopIteration as done:
+            stack.pop()
+            value = done.value
+            continue
+        stack.append(make(*request))
+        value = None
+    return value
 
 
 def _with_top(ipc: IpcPlan, domain: Domain, rename: Callable[[str], str], hidden: set[str]) -> IpcPlan:
