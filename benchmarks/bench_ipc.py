@@ -59,12 +59,14 @@ def selection(root: Path, per_domain: int, only: list[str]) -> list[Problem]:
 
 
 def _row(result: dict) -> dict:
-    """A batch result line in the table's terms: track, domain folder, problem file, outcome."""
+    """A batch result line in the table's terms: track, domain folder (the folder of its domain file, so
+    Robot's problems in a subfolder count as Robot's), problem file, outcome."""
     parts = result["problem"].split("/")
+    home = Path(result["domain"]).parts if result.get("domain") else parts[:-1] + ["domain.hddl"]
     outcome = result["outcome"]
     if outcome == "timeout":
         outcome = "killed" if result.get("code") == "E315" else "E307"
-    return dict(result, track=parts[-3] if len(parts) >= 3 else "", domain=parts[-2] if len(parts) >= 2 else "",
+    return dict(result, track=home[-3] if len(home) >= 3 else "", domain=home[-2] if len(home) >= 2 else "",
                 problem=parts[-1], outcome=OUTCOME_COLUMN.get(outcome, outcome))
 
 
