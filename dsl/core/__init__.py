@@ -79,6 +79,7 @@ Public names:
 - `TaskDecl`: A compound task (seed 000, Definition 2)
 - `TaskInstance`: α(t): a task name and its arguments
 - `TaskNetwork`: T (the labels, in a stable order), α (label → `TaskInstance`) and ≺ (pairs of labels)
+- `trampoline`: Run a generator-written recursive walk on an explicit stack (trees as deep as their input is long)
 - `Term`: a λ-term (any of the term values)
 - `Terminal`: A token the sensors produce (a time event, an assembly symbol)
 - `TypeDecl`: a type and its supertype
@@ -102,6 +103,7 @@ from .ir import (Affordance, Assign, Atom, AutomatonDecl, BinOp, Call, Claim, Co
 from .lam import (App, apply, ASSOCIATIVE, beta_normal, BETA_STEP_LIMIT, Const, format_term, fresh_name, Lam, names,
     normalize_lf, size_exceeds, Term, Var)
 from .network import TaskInstance, TaskNetwork
+from .recursion import trampoline
 from .keywords import DECLARATION_KEYWORDS
 
 __all__ = [
@@ -114,6 +116,6 @@ __all__ = [
     "names", "nearest", "NonterminalRef", "normalize_lf", "Num", "ObjectDecl", "Operator", "os_error_text",
     "output_error", "output_target", "Param", "PredicateDecl", "Production", "Quantified", "RecEntry", "Recognition",
     "SemanticAction", "SetFunctor", "Severity", "size_exceeds", "Span", "Subtask", "suggestions", "Symbol",
-    "TaskDecl", "TaskInstance", "TaskNetwork", "Term", "Terminal",
+    "TaskDecl", "TaskInstance", "TaskNetwork", "Term", "Terminal", "trampoline",
     "TypeDecl", "UnOp", "Var", "warning",
 ]

@@ -22,7 +22,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Callable, Iterable, Mapping
 
-from dsl.core import MgError, Span, error
+from dsl.core import MgError, Span, error, trampoline
 from dsl.core import Domain
 from dsl.core import TaskNetwork
 from dsl.htn import linear_order
@@ -69,7 +69,7 @@ class IpcPlan:
             s = steps[i]
             return s.name, s.args, None, ()
 
-        return [_trampoline(node, (r,)) for r in self.roots]
+        return [trampoline(node, (r,)) for r in self.roots]
 
 
 def format_ipc(plan, hddl: Callable[[str], str] = lambda n: n, hidden: Iterable[str] = (),
@@ -256,7 +256,7 @@ def to_document(ipc: IpcPlan, domain: Domain, network: TaskNetwork | None = None
 
     def node(i: int, label: str, bound: int):
         """(node json, earliest step under it); `bound` is the first step of any task ordered after it. A
-        generator that yields each child's ``(id, label, bound)`` and is sent its result (`_trampoline`
+        generator that yields each child's ``(id, label, bound)`` and is sent its result (`trampoline`
         runs it without recursion)."""
         if i not in decomps:
             name, args = actions[position[i]]
@@ -320,7 +320,7 @@ def to_document(ipc: IpcPlan, domain: Domain, network: TaskNetwork | None = None
         starts[l] = position[("hidden", l)]
     for r, label in pending:
         later = [starts[b] for a, b in root_after if a == label and starts.get(b) is not None]
-        tree.append(_trampoline(node, (r, label, min([len(actions)] + later)))[0])
+        tree.append(trampoline(node, (r, label, min([len(actions)] + later)))[0])
     for l in hidden_labels:
         labels.append(l)
         tree.append({"label": l, "task": network.alpha[l].name, "args": list(network.alpha[l].args),
@@ -331,23 +331,6 @@ def to_document(ipc: IpcPlan, domain: Domain, network: TaskNetwork | None = None
     else:
         network_json = network.to_json()
     return {"plan": [{"action": n, "args": list(a)} for n, a in actions], "network": network_json, "tree": tree}
-
-
-def _trampoline(make, request: tuple):
-    """Run the generator `make(*request)` to its return value, running the generators of the requests it
-    yields the same way and sending each one's value back: recursion on an explicit stack."""
-    stack = [make(*request)]
-    value = None
-    while stack:
-        try:
-            request = stack[-1].send(value)
-        except StopIteration as done:
-            stack.pop()
-            value = done.value
-            continue
-        stack.append(make(*request))
-        value = None
-    return value
 
 
 def _with_top(ipc: IpcPlan, domain: Domain, rename: Callable[[str], str], hidden: set[str]) -> IpcPlan:

@@ -34,7 +34,7 @@ from dataclasses import dataclass
 from operator import itemgetter
 from typing import Any, Iterable, Mapping
 
-from dsl.core import Atom, Domain, Method
+from dsl.core import Atom, Domain, Method, trampoline
 from dsl.htn.verdict import closed_order, picker, plan_is_valid, quantified_true
 
 Fact = tuple[str, tuple[str, ...]]
@@ -321,18 +321,7 @@ class _Checker:
 
         Runs `_visit` on an explicit stack (a trampoline: each node's generator yields its children and is
         sent their results), so a deep recursive decomposition is checked without Python recursion."""
-        stack = [self._visit(node, path, known_args)]
-        value = None
-        while stack:
-            try:
-                request = stack[-1].send(value)
-            except StopIteration as done:
-                stack.pop()
-                value = done.value
-                continue
-            stack.append(self._visit(*request))
-            value = None
-        return value
+        return trampoline(self._visit, (node, path, known_args))
 
     def _visit(self, node: Any, path: str, known_args: tuple[str, ...] | None):
         """`visit` of one node: yields ``(child, path, args)`` for each child and receives its steps."""
