@@ -162,19 +162,26 @@ def test_one_bar_is_fitted_once(kit):
         assert _kinds(fits) == ["bar3"]
 
 
+SIX_BARS = ("1.0-0→0.0-2 1.0-0→0.1-0 1.1-0→0.0-0 1.2-0→0.0-1 1.2-0→0.2-2 1.3-0→0.1-1 1.3-0→0.3-0 1.4-0→0.3-2 "
+            "1.5-0→0.3-1 1.5-0→0.4-0 1.4-0→0.5-2").split()
+
+
+def _six_bars_packed(kit, camera, gap: float, table: tuple):
+    """Six bars and their screws laid out `gap` metres apart, rendered once on a table of colour `table`:
+    (scene, depth, colour) of its first frame."""
+    scene = script(SIX_BARS, kit, camera, INTR, ScriptOptions(seed=0, parts_gap=gap, start_frames=1,
+                                                              approach_frames=1, carry_frames=1, retract_frames=1,
+                                                              idle_frames=1))
+    depth, rgb, _ = Renderer.make(INTR, camera, table).render(scene.frames[0], scene.objects, kit, scene.shoulder)
+    return scene, depth, rgb
+
+
 def test_parts_packed_three_millimetres_apart_are_told_apart_without_noise(kit):
     """Six bars and six screws packed 3 mm apart on a table of nearly the bars' colour, without noise: the
     smoothed height and the closing bridged the 2-pixel gaps into one block (seven bars were fitted across
     it); each pixel's own depth shows the table there, so every bar and screw is found."""
-    camera = CameraPose(0.9)
-    six = ("1.0-0→0.0-2 1.0-0→0.1-0 1.1-0→0.0-0 1.2-0→0.0-1 1.2-0→0.2-2 1.3-0→0.1-1 1.3-0→0.3-0 1.4-0→0.3-2 "
-           "1.5-0→0.3-1 1.5-0→0.4-0 1.4-0→0.5-2").split()
-    scene = script(six, kit, camera, INTR, ScriptOptions(seed=0, parts_gap=0.003, start_frames=1,
-                                                         approach_frames=1, carry_frames=1, retract_frames=1,
-                                                         idle_frames=1))
     table = tuple(int(c) + d for c, d in zip(kit.bar(kit.default_bar).colour, (5, -14, 3)))
-    depth, rgb, _ = Renderer.make(INTR, camera, table).render(scene.frames[0], scene.objects, kit,
-                                                             scene.shoulder)
+    scene, depth, rgb = _six_bars_packed(kit, CameraPose(0.9), 0.003, table)
     d, c = apply_noise(depth, rgb, 0, INTR.fx, NoiseModel.none(), np.random.default_rng(0))
     proc = Processor(_header(), kit)
     for _ in range(2):
@@ -189,14 +196,7 @@ def test_parts_packed_a_few_millimetres_apart_are_told_apart_under_kinect_noise(
     """Six bars packed 4.8 mm apart on a green table with the kinect-v1 preset: the depth cannot see the
     gaps, but their pixels have the table's colour, which no part of the kit has; lines were fitted
     diagonally across the merged block (seven bars, one a bar5)."""
-    camera = CameraPose(0.94)
-    six = ("1.0-0→0.0-2 1.0-0→0.1-0 1.1-0→0.0-0 1.2-0→0.0-1 1.2-0→0.2-2 1.3-0→0.1-1 1.3-0→0.3-0 1.4-0→0.3-2 "
-           "1.5-0→0.3-1 1.5-0→0.4-0 1.4-0→0.5-2").split()
-    scene = script(six, kit, camera, INTR, ScriptOptions(seed=0, parts_gap=0.0048, start_frames=1,
-                                                         approach_frames=1, carry_frames=1, retract_frames=1,
-                                                         idle_frames=1))
-    depth, rgb, _ = Renderer.make(INTR, camera, (145, 209, 67)).render(scene.frames[0], scene.objects, kit,
-                                                                      scene.shoulder)
+    scene, depth, rgb = _six_bars_packed(kit, CameraPose(0.94), 0.0048, (145, 209, 67))
     rng = np.random.default_rng(2)
     proc = Processor(_header(), kit)
     for i in range(4):
