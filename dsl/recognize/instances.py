@@ -254,9 +254,6 @@ class InstanceAnalysis:
                             for e in lexicon.entries if e.left and self._usable(e)}
         self._host_cache: dict[frozenset[str], dict[int, CompiledEntry]] = {}
 
-    def _show(self, a: Atomic, s: Subst) -> str:
-        return self._shown(substitute(a, s))
-
     def _shown(self, a: Atomic | str) -> str:
         """`show(a)`, cached: the analysis prints the same few categories over and over (an action without
         parameters is its text already)."""
@@ -273,9 +270,6 @@ class InstanceAnalysis:
         if not e.params:
             return f"{e.action}()"
         return substitute(Atomic(e.action, params=e.params), s)
-
-    def _lemma(self, a: Atomic, s: Subst) -> Atomic:
-        return lemma(substitute(a, s), self.constants)
 
     def _entry(self, result: Atomic, s: Subst, missing: list[Atomic], nxt: set[Atomic]) -> tuple[Atomic, _Cand]:
         """The table entry of a node with this result: its lemma, and what it lacks and may do next over the

@@ -6,8 +6,10 @@ then waits for its rightward ones. Each layer is one argument or an unordered se
 leftward layer is consumed first and covers the *latest* observations, so in ``(A\\{B,C})\\D`` the observations
 of D all come after those of B and C; rightward layers are filled outermost first, in observation order.
 
-Parameters: names listed in an entry's `params` and any other name that is not a declared object are variables;
-a declared object name is a constant. Observed actions bind the entry's parameters positionally.
+Parameters: a name that is not a declared object is a variable; a declared object's name is a constant, in an
+entry's `params` too (`bind`: such a parameter must be observed as that object; the derived lexicon renames
+method variables named like objects, ``?car1`` → ``car1_``, so that this never happens by accident).
+Observed actions bind the entry's parameters positionally.
 """
 from __future__ import annotations
 
