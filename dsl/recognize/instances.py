@@ -238,7 +238,7 @@ class InstanceAnalysis:
         self._named = frozenset(p for e in lexicon.entries for a in (e.result,) + tuple(
             m for layer in e.left + e.right for m in layer) for p in a.params + e.params if p in lexicon.constants)
         self.constants = lexicon.constants | frozenset(f"#{i}" for i in range(_PLACEHOLDERS))
-        self._first: dict[Atomic, frozenset[str]] = {}
+        self._first: dict[Atomic, frozenset[Atomic | str]] = {}
         self._cache: dict[tuple, InstanceInfo] = {}
         self._names = dict(lexicon.param_names)
         self._texts: dict[Atomic, str] = {}
@@ -330,7 +330,7 @@ class InstanceAnalysis:
 
     # ----------------------------------------------------------------------------------------- FIRST
 
-    def first(self, cat: Atomic) -> frozenset[Atomic]:
+    def first(self, cat: Atomic) -> frozenset[Atomic | str]:
         """Actions that can be the first observation of `cat`, over `cat`'s own variables (any other variable,
         ``?f:name``, is one nothing binds)."""
         return self._first_over(cat, 0, ())[0]
@@ -343,7 +343,7 @@ class InstanceAnalysis:
             return a
         return Atomic(a.name, a.features, tuple(p if p in constants or p[0] == "?" else "?f:" + p for p in a.params))
 
-    def _first_over(self, cat: Atomic, depth: int, stack: tuple[Atomic, ...]) -> tuple[frozenset[Atomic], bool]:
+    def _first_over(self, cat: Atomic, depth: int, stack: tuple[Atomic, ...]) -> tuple[frozenset[Atomic | str], bool]:
         """`_first_of` the lemma of `cat`, its variables named back as `cat` names them."""
         names: dict[str, str] = {}
         general = lemma(cat, self.constants, names)
@@ -354,7 +354,7 @@ class InstanceAnalysis:
         return frozenset(Atomic(a.name, a.features, tuple(back.get(p, p) for p in a.params))
                          if type(a) is not str and a.params else a for a in found), final
 
-    def _first_of(self, cat: Atomic, depth: int, stack: tuple[Atomic, ...]) -> tuple[frozenset[Atomic], bool]:
+    def _first_of(self, cat: Atomic, depth: int, stack: tuple[Atomic, ...]) -> tuple[frozenset[Atomic | str], bool]:
         if cat in self._first:
             return self._first[cat], True
         if cat in stack or depth >= MAX_FIRST_DEPTH:
