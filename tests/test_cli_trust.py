@@ -178,3 +178,14 @@ def test_diagnostics_about_a_non_source_file_show_no_line_of_it(tmp_path, capsys
     fifo = tmp_path / "fifo"
     os.mkfifo(fifo)
     assert format_diagnostic(error("E007", "x", Span(str(fifo), 1, 2, 1, 3))).count("\n") == 0  # never blocks
+
+
+def test_an_empty_output_path_is_a_usage_error_not_stdout(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    for argv in writers("") + [["simulate", ASSEMBLY, "--out", ""], ["demo", "--out", ""]]:
+        with pytest.raises(SystemExit) as exit_:
+            main(argv)
+        out, err = capsys.readouterr()
+        assert exit_.value.code == 2 and out == "" and "Traceback" not in err, (argv, out, err)
+        assert "expected a path, got an empty one" in err, (argv, err)
+    assert list(tmp_path.iterdir()) == []

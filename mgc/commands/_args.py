@@ -29,6 +29,21 @@ def positive_float(text: str) -> float:
     return value
 
 
+def output_path(text: str) -> str:
+    """An output file or folder option value (``-o plan.json``, ``--out DIR``): anything but the empty string,
+    which would otherwise read as "no output" and send the result to stdout unasked.
+
+    >>> output_path("plan.json")
+    'plan.json'
+    >>> output_path("")
+    Traceback (most recent call last):
+    argparse.ArgumentTypeError: expected a path, got an empty one
+    """
+    if not text:
+        raise argparse.ArgumentTypeError("expected a path, got an empty one")
+    return text
+
+
 def source_first(args: argparse.Namespace, file: str = "file", text: str = "text", usage: str = "") -> None:
     """MgError (E014, at ``<command line>``) when the `.mg` file and the text after it look swapped: the file
     argument names nothing on disk while the text names a file (``mgc parse "pick up the block" FILE.mg``)."""

@@ -13,6 +13,7 @@ from dsl.core import MgError, Severity
 from dsl.compiled import domain_to_json
 
 from mgc.output import atomic_write, emit_json, format_diagnostics
+from mgc.commands._args import output_path
 
 
 def register(subparsers) -> None:
@@ -21,7 +22,7 @@ def register(subparsers) -> None:
                                           "lexicon in β-normal form, recognition lexicon, automata, grammars) "
                                           "as JSON.")
     p.add_argument("file", metavar="FILE.mg")
-    p.add_argument("-o", "--output", metavar="OUT.json", help="write here (atomically) instead of stdout")
+    p.add_argument("-o", "--output", type=output_path, metavar="OUT.json", help="write here (atomically) instead of stdout")
     p.add_argument("--format", choices=("text", "json"), default="text",
                    help="how to report: with -o, a summary line (text) or a JSON summary")
     p.set_defaults(func=run)

@@ -12,7 +12,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from mgc.commands._args import positive_int
+from mgc.commands._args import output_path, positive_int
 from mgc.demo import DEFAULT_FRAMES, DEFAULT_OUT, DemoOptions, StageOutcome, run_demo
 from mgc.progress import Progress
 from mgc.output import emit_json
@@ -27,7 +27,7 @@ def register(subparsers) -> None:
                                           "arm and recognized) and assembly (RGBD demonstrations → vision → "
                                           "minimum DFA → verification → reenactment) on the shipped grammars; "
                                           "writes an HTML report with its JSON and PNG files.")
-    p.add_argument("--out", default=DEFAULT_OUT, metavar="DIR", help=f"report folder (default {DEFAULT_OUT}/)")
+    p.add_argument("--out", type=output_path, default=DEFAULT_OUT, metavar="DIR", help=f"report folder (default {DEFAULT_OUT}/)")
     p.add_argument("--format", choices=("text", "json"), default="text")
     p.add_argument("--verbose", action="store_true", help="print every stage's details, and why a stage failed")
     p.add_argument("--frames", type=positive_int, default=DEFAULT_FRAMES, metavar="N",

@@ -17,14 +17,15 @@ from dsl.hddl import export_hddl
 from dsl.request import task_request
 
 from mgc.output import atomic_write, emit_json, print_diagnostics
+from mgc.commands._args import output_path
 
 
 def register(subparsers) -> None:
     p = subparsers.add_parser("export-hddl", help=".mg HTN domain → HDDL domain and problem files",
                               description="Export the HTN part of a .mg file as an HDDL domain and problem.")
     p.add_argument("file", metavar="FILE.mg")
-    p.add_argument("-o", "--output", metavar="DOMAIN.hddl", help="write the domain here")
-    p.add_argument("--problem", metavar="PROBLEM.hddl",
+    p.add_argument("-o", "--output", type=output_path, metavar="DOMAIN.hddl", help="write the domain here")
+    p.add_argument("--problem", type=output_path, metavar="PROBLEM.hddl",
                    help="write the problem here (default with -o: DOMAIN-problem.hddl next to it)")
     p.add_argument("--task", action="append", default=[], metavar="TASK",
                    help="the problem's :htn: a task such as 'pick_up(block1)' (repeatable: in sequence; "

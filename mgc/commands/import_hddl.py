@@ -13,6 +13,7 @@ import sys
 from dsl.hddl import hddl_to_mg
 
 from mgc.output import atomic_write, emit_json, print_diagnostics
+from mgc.commands._args import output_path
 
 
 def register(subparsers) -> None:
@@ -20,7 +21,7 @@ def register(subparsers) -> None:
                               description="Import an HDDL domain and problem (the IPC HTN fragment) as .mg.")
     p.add_argument("domain", metavar="DOMAIN.hddl")
     p.add_argument("problem", nargs="?", metavar="PROBLEM.hddl")
-    p.add_argument("-o", "--output", metavar="OUT.mg", help="write here (default: print the .mg text)")
+    p.add_argument("-o", "--output", type=output_path, metavar="OUT.mg", help="write here (default: print the .mg text)")
     p.add_argument("--format", choices=("text", "json"), default="text")
     p.set_defaults(func=run)
 

@@ -20,7 +20,7 @@ from dsl.automata import MAX_SUBSET_STATES
 from dsl.automata import MAX_REGEX_SIZE
 
 from mgc.batch import CONNECT_TIMEOUT
-from mgc.commands._args import positive_float, positive_int
+from mgc.commands._args import output_path, positive_float, positive_int
 from mgc.output import atomic_write, emit_json, print_diagnostics
 
 
@@ -46,11 +46,11 @@ def register(subparsers) -> None:
     p.add_argument("--no-progress", action="store_true", help="no progress bar for --rgbd on stderr")
     p.add_argument("--strict", action="store_true",
                    help="an --rgbd recording that yields no symbol is an error (E820), not a warning (W820)")
-    p.add_argument("-o", "--output", metavar="TASK.mg", help="write the automaton as a .mg file (atomically)")
+    p.add_argument("-o", "--output", type=output_path, metavar="TASK.mg", help="write the automaton as a .mg file (atomically)")
     p.add_argument("--name", help="automaton name in the .mg file (default: the output file's stem)")
     p.add_argument("--stage", choices=("regex", "nfa", "dfa"), default="dfa",
                    help="the pipeline stage to print and draw: union regex, Thompson NFA, or minimum DFA")
-    p.add_argument("--dot", metavar="FILE", help="write the chosen stage as Graphviz DOT")
+    p.add_argument("--dot", type=output_path, metavar="FILE", help="write the chosen stage as Graphviz DOT")
     p.add_argument("--method", choices=METHODS, default="acyclic",
                    help="acyclic (default), hopcroft, brzozowski (exact); ktails, rpni, edsm, repetition "
                         "(generalizing)")

@@ -22,7 +22,7 @@ from dsl.htn import MAX_DEPTH, MAX_MEMORY_MB, MAX_NODES, NoPlan, Plan, PlanLimit
 from dsl.request import task_request
 
 from mgc.batch import CONNECT_TIMEOUT
-from mgc.commands._args import positive_float, positive_int
+from mgc.commands._args import output_path, positive_float, positive_int
 from mgc.output import atomic_write, emit_json, json_text, print_diagnostics, read_json
 
 
@@ -50,7 +50,7 @@ def register(subparsers) -> None:
                    help="CPU seconds of planning past which it stops with E307 (default: none)")
     p.add_argument("--search", choices=STRATEGIES, default="portfolio",
                    help="portfolio (default): depth-first and heuristic progression search in turns; or one alone")
-    p.add_argument("-o", "--output", metavar="OUT.json",
+    p.add_argument("-o", "--output", type=output_path, metavar="OUT.json",
                    help="also write the plan's JSON to OUT.json; with --batch: the output folder (default mgc-batch)")
     p.add_argument("--format", choices=("text", "json", "ipc"), default="text",
                    help="ipc: the IPC 2020 HTN plan format (==> … <==)")

@@ -13,6 +13,7 @@ import sys
 from mgc.progress import command_progress
 from mgc.output import emit_json
 from mgc.run import RunResult, run_pipeline
+from mgc.commands._args import output_path
 
 
 def register(subparsers) -> None:
@@ -27,7 +28,7 @@ def register(subparsers) -> None:
     p.add_argument("--reading", type=int, metavar="N", help="choose reading N when the command is ambiguous")
     p.add_argument("--scene", metavar="SCENE.json", help="object positions (default: scenes/<name>.json "
                                                           "next to the file, then the shipped one)")
-    p.add_argument("--out", metavar="DIR", help="write trajectory.json, trajectory.png, summary.json and replay.html (3D) here")
+    p.add_argument("--out", type=output_path, metavar="DIR", help="write trajectory.json, trajectory.png, summary.json and replay.html (3D) here")
     p.add_argument("--package-dir", action="append", default=[], metavar="DIR",
                    help="where package:// and $(find PKG) of the robot's URDF or xacro are looked for "
                         "(repeatable; then ROS_PACKAGE_PATH, then the folders above the file)")

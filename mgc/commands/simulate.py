@@ -13,6 +13,7 @@ from pathlib import Path
 
 from mgc.output import emit_json
 from mgc.simulate import SimulateSettings, SimulationResult, simulate
+from mgc.commands._args import output_path
 
 
 def register(subparsers) -> None:
@@ -29,7 +30,7 @@ def register(subparsers) -> None:
                                                      "file, else the shipped grammars/assembly.mg)")
     p.add_argument("--supervisor", metavar="NAME", help="an automaton of the file that supervises the symbols")
     p.add_argument("--rate", type=float, default=SimulateSettings.rate, help="control rate in Hz (default 100)")
-    p.add_argument("--out", metavar="DIR", help="write summary.json, trajectory.json, trace.json, assembly.png and replay.html (3D)")
+    p.add_argument("--out", type=output_path, metavar="DIR", help="write summary.json, trajectory.json, trace.json, assembly.png and replay.html (3D)")
     p.add_argument("--trace", action="store_true", help="print the online parser's trace")
     p.add_argument("--format", choices=("text", "json"), default="text")
     p.add_argument("--no-progress", action="store_true",

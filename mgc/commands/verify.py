@@ -11,6 +11,7 @@ import verify
 
 from mgc import shipped
 from mgc.output import atomic_write
+from mgc.commands._args import output_path
 
 
 def register(subparsers) -> None:
@@ -19,7 +20,7 @@ def register(subparsers) -> None:
                                           "HTN domain) with counterexamples; exit 1 when a claim fails.")
     p.add_argument("file", metavar="FILE.mg")
     p.add_argument("--format", choices=verify.FORMATS, default="text")
-    p.add_argument("-o", "--output", metavar="OUT", help="write the report to OUT (atomically) instead of stdout")
+    p.add_argument("-o", "--output", type=output_path, metavar="OUT", help="write the report to OUT (atomically) instead of stdout")
     defaults = verify.VerifyOptions()
     p.add_argument("--ambiguity-bound", type=int, default=defaults.ambiguity_bound, metavar="N",
                    help=f"longest string for `unambiguous` without a bound (default {defaults.ambiguity_bound})")

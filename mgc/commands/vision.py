@@ -15,6 +15,7 @@ import math
 from dsl.core import MgError, Span
 
 from mgc.output import emit_json
+from mgc.commands._args import output_path
 
 USAGE = ("mgc vision REC.npz [--format {text,json}] [--debug DIR] [--no-progress]\n"
          "       mgc vision synth SEQUENCE.txt -o REC.npz [--seed N] [--noise PRESET] [options]\n"
@@ -29,7 +30,7 @@ def register(subparsers) -> None:
                     "(seed 001, Section IV), or, with `synth`, write a synthetic recording with ground truth. "
                     "See `mgc vision synth --help` for the generator's options.")
     p.add_argument("--format", choices=("text", "json"), default=None, help=argparse.SUPPRESS)
-    p.add_argument("--debug", metavar="DIR", default=None, help=argparse.SUPPRESS)
+    p.add_argument("--debug", type=output_path, metavar="DIR", default=None, help=argparse.SUPPRESS)
     p.add_argument("target", metavar="REC.npz|synth|import", help="a recording, `synth` or `import`")
     p.add_argument("rest", nargs=argparse.REMAINDER, help=argparse.SUPPRESS)
     p.set_defaults(func=run)
@@ -38,7 +39,7 @@ def register(subparsers) -> None:
 def _analyse_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="mgc vision REC.npz", description="Connection symbols of a recording.")
     p.add_argument("--format", choices=("text", "json"), default=None)
-    p.add_argument("--debug", metavar="DIR", help="write per-stage PNGs (docs/cli.md)")
+    p.add_argument("--debug", type=output_path, metavar="DIR", help="write per-stage PNGs (docs/cli.md)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     return p
 
@@ -49,7 +50,7 @@ def _import_parser() -> argparse.ArgumentParser:
                                             "PNG pairs with a camera JSON, a ROS 1 .bag or a ROS 2 bag — into "
                                             "the recording format (docs/recordings.md).")
     p.add_argument("source", metavar="SRC")
-    p.add_argument("-o", "--output", required=True, metavar="REC.npz")
+    p.add_argument("-o", "--output", type=output_path, required=True, metavar="REC.npz")
     p.add_argument("--intrinsics", metavar="FX,FY,CX,CY", help="pinhole intrinsics in pixels (override the "
                    "source's camera.json or CameraInfo)")
     p.add_argument("--topics", metavar="RGB,DEPTH[,INFO]", help="bag topics of colour, registered depth and "
@@ -69,7 +70,7 @@ def _synth_parser() -> argparse.ArgumentParser:
                                 description="Write a synthetic Kinect-like recording of one scripted "
                                             "demonstration (docs/recordings.md describes the noise model).")
     p.add_argument("sequence", metavar="SEQUENCE.txt", help="one line of symbols in the Fig. 8 format")
-    p.add_argument("-o", "--output", required=True, metavar="REC.npz")
+    p.add_argument("-o", "--output", type=output_path, required=True, metavar="REC.npz")
     p.add_argument("--seed", type=int, default=0, help="seed of placements and noise (default 0)")
     p.add_argument("--format", choices=("text", "json"), default=None)
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
