@@ -62,6 +62,22 @@ def _unknown_command(parser: argparse.ArgumentParser, argv: list[str], available
     parser.error(f"unknown command {first!r}" + (f"; {hint}" if hint else f" (commands: {', '.join(sorted(available))})"))
 
 
+def _intermixed(parser: argparse.ArgumentParser, args: argparse.Namespace, argv: list[str],
+                extras: list[str]) -> tuple[argparse.Namespace, list[str]]:
+    """The command's arguments read again with options allowed between its positionals, as users write them
+    (``mgc recognize FILE.mg --format json GO_TO(block1)``, ``mgc check a.mg --format json b.mg``): argparse
+    takes a command's positionals in one go, so words after an option were left over. Only when the
+    command takes no "the rest of the line" argument; what is still left over is then really unknown."""
+    target = getattr(parser, "mgc_commands", {}).get(getattr(args, "mgc_command", None))
+    if target is None or any(a.nargs in (argparse.REMAINDER, argparse.PARSER) for a in target._actions):
+        return args, extras
+    start = argv.index(args.mgc_command) + 1
+    again, extras = target.parse_known_intermixed_args(argv[start:])
+    for name, value in vars(again).items():
+        setattr(args, name, value)
+    return args, extras
+
+
 def _unrecognized(parser: argparse.ArgumentParser, args: argparse.Namespace, extras: list[str]) -> None:
     """Arguments the command does not take: *its* usage (not the top level's), with the nearest options."""
     target = getattr(parser, "mgc_commands", {}).get(getattr(args, "mgc_command", None)) or parser
@@ -110,6 +126,8 @@ def main(argv: list[str] | None = None) -> int:
     parser = build_parser(argv)
     _unknown_command(parser, argv, _command_modules())
     args, extras = parser.parse_known_args(argv)
+    if extras:
+        args, extras = _intermixed(parser, args, argv, extras)
     if extras:
         _unrecognized(parser, args, extras)
     if not getattr(args, "func", None):

@@ -189,3 +189,22 @@ def test_an_empty_output_path_is_a_usage_error_not_stdout(tmp_path, capsys, monk
         assert exit_.value.code == 2 and out == "" and "Traceback" not in err, (argv, out, err)
         assert "expected a path, got an empty one" in err, (argv, err)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_options_may_stand_between_a_commands_positionals(capsys):
+    """`mgc recognize FILE.mg --format json GO_TO(block1)` as users write it: argparse alone took the
+    positionals in one go and left the action over as "unrecognized"."""
+    tabletop = str(grammars.path("tabletop.mg"))
+    hddl = [str(HDDL / "lights-domain.hddl"), str(HDDL / "lights-problem.hddl")]
+    for argv, key in ((["recognize", PICK_UP, "--format", "json", "GO_TO(block1)"], "observed"),
+                      (["check", PICK_UP, "--format", "json", tabletop], "files"),
+                      (["import-hddl", hddl[0], "--format", "json", hddl[1]], "objects"),
+                      (["plan", PICK_UP, "--format", "json", "pick up the block"], "plan")):
+        code, out, err = _run(capsys, argv)
+        assert code == 0 and err == "", (argv, err)
+        first = json.loads(out.splitlines()[0]) if argv[0] == "recognize" else json.loads(out)
+        assert key in first, (argv, out)
+    # what is left over after the second reading is still refused, naming only the unknown words
+    with pytest.raises(SystemExit) as exit_:
+        main(["recognize", PICK_UP, "--format", "json", "GO_TO(block1)", "--bogus"])
+    assert exit_.value.code == 2 and "unrecognized argument: --bogus" in capsys.readouterr().err
