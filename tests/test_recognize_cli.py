@@ -70,6 +70,10 @@ def test_bad_action_is_a_located_error(capsys, action, code, column):
 def test_bad_prior_and_beam(capsys):
     assert main(["recognize", PICK_UP, "GO_TO(block1)", "--prior", "Nope=1"]) == 1
     assert "E856" in capsys.readouterr().err
+    goal = "PickUp"
+    for value in ("nan", "inf", "-1", "0"):  # nan and inf were taken and then rejected every observation
+        assert main(["recognize", PICK_UP, "GO_TO(block1)", "--prior", f"{goal}={value}"]) == 1, value
+        assert "error[E856]" in capsys.readouterr().err, value
     with pytest.raises(SystemExit):
         main(["recognize", PICK_UP, "GO_TO(block1)", "--beam", "0"])
 

@@ -13,6 +13,7 @@ Observed actions bind the entry's parameters positionally.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from dsl.core import Atomic, Category, Functor, SetFunctor
@@ -270,8 +271,8 @@ def compile_lexicon(domain: Domain, recognition: Recognition,
         raise MgError(f"prior given for {', '.join(unknown)}, which is not a goal (goals: {', '.join(goals)})",
                       code="E856")
     raw = {g: float(given.get(g, 1.0 if not given else 0.0)) for g in goals}
-    if any(v < 0 for v in raw.values()) or (goals and sum(raw.values()) <= 0):
-        raise MgError("goal priors must be non-negative and not all zero", code="E856")
+    if any(not 0 <= v < math.inf for v in raw.values()) or (goals and sum(raw.values()) <= 0):
+        raise MgError("goal priors must be finite, non-negative and not all zero", code="E856")
     total = sum(raw.values()) or 1.0
     arity: dict[str, int] = {}
     types: dict[str, tuple[str, ...]] = {}
