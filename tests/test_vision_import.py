@@ -85,6 +85,39 @@ def test_bad_sources_are_diagnostics(tmp_path):
     assert not (tmp_path / "o.npz").exists()
 
 
+def _png_claiming(path, width, height):
+    """A real 1×1 16-bit PNG whose IHDR then claims `width`×`height` (with a valid CRC, so only the size lies)."""
+    import struct
+    import zlib
+
+    import cv2
+    ok, data = cv2.imencode(".png", np.zeros((1, 1), np.uint16))
+    data = bytearray(data.tobytes())
+    ihdr = bytes(data[12:16]) + struct.pack(">II", width, height) + bytes(data[24:29])
+    data[12:29] = ihdr
+    data[29:33] = struct.pack(">I", zlib.crc32(ihdr) & 0xFFFFFFFF)
+    path.write_bytes(bytes(data))
+
+
+def test_an_image_header_claiming_a_huge_size_is_refused_before_decoding(tmp_path, capsys):
+    tum = tmp_path / "tum"
+    for sub in ("rgb", "depth"):
+        (tum / sub).mkdir(parents=True)
+    (tum / "rgb.txt").write_text("0.0 rgb/0.png\n", encoding="utf-8")
+    (tum / "depth.txt").write_text("0.0 depth/0.png\n", encoding="utf-8")
+    (tum / "camera.json").write_text('{"fx": 50, "fy": 50, "cx": 0.5, "cy": 0.5}', encoding="utf-8")
+    _png_claiming(tum / "rgb" / "0.png", 1, 1)
+    _png_claiming(tum / "depth" / "0.png", 30000, 30000)   # under OpenCV's own limit: it would allocate 1.8 GB
+    assert main(["vision", "import", str(tum), "-o", str(tmp_path / "o.npz")]) == 1
+    err = capsys.readouterr().err
+    assert "depth/0.png:1:1: error[E819]: its header claims" in err and "8192" in err
+    (tum / "depth" / "0.png").unlink()
+    assert main(["vision", "import", str(tum), "-o", str(tmp_path / "o.npz")]) == 1
+    err = capsys.readouterr().err
+    assert "no such image file" in err and "WARN" not in err        # no decoder noise on stderr
+    assert not (tmp_path / "o.npz").exists()
+
+
 def test_association_and_depth_units():
     assert associate([0.0, 0.033, 0.066, 0.1], [0.034, 0.002, 0.5]) == [(0, 1), (1, 0)]
     metres = np.array([[1.0, np.nan], [0.5, 2.0]], np.float32)

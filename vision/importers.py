@@ -19,16 +19,19 @@ registered (the same pixel grid): a size mismatch is refused with the topics to 
 """
 from __future__ import annotations
 
+import io
 import json
 import math
 import os
 import re
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Iterator, NamedTuple
 
 import cv2
 import numpy as np
+from PIL import Image, UnidentifiedImageError
 
 from dsl.core import MgError, Span
 
@@ -90,10 +93,31 @@ def depth_to_mm(depth: np.ndarray, per_metre: float) -> np.ndarray:
     return np.clip(np.rint(mm), 0, 65535).astype(np.uint16)
 
 
+def _check_encoded_size(source: Path | bytes, where) -> None:
+    """Refuse an encoded image whose header claims more than `MAX_SIDE` pixels a side *before* it is decoded
+    (a corrupt or hostile PNG/JPEG header would make the decoder allocate what it claims). Only the header is
+    read (Pillow opens lazily); a format Pillow does not know is left to the decoder to refuse."""
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", Image.DecompressionBombWarning)
+            with Image.open(io.BytesIO(source) if isinstance(source, bytes) else source) as image:
+                w, h = image.size
+    except Image.DecompressionBombError:
+        raise _fail(where, f"its header claims an image of more than {MAX_SIDE}×{MAX_SIDE} pixels: a corrupt "
+                           "image") from None
+    except (UnidentifiedImageError, OSError, ValueError, SyntaxError):
+        return
+    if not (0 < w <= MAX_SIDE and 0 < h <= MAX_SIDE):
+        raise _fail(where, f"its header claims {w}×{h} pixels (at most {MAX_SIDE} a side): a corrupt image")
+
+
 def _read_png(path: Path, depth: bool) -> np.ndarray:
+    if not path.is_file():
+        raise _fail(path, "no such image file" if not path.exists() else "not a regular file")
+    _check_encoded_size(path, path)
     image = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
     if image is None:
-        raise _fail(path, "cannot read this image (missing, or not PNG/JPEG)")
+        raise _fail(path, "cannot read this image (not PNG/JPEG, or damaged)")
     if depth:
         if image.ndim != 2 or image.dtype not in (np.uint16, np.float32):
             raise _fail(path, f"a depth image is one 16-bit channel; this one is {image.dtype} with "
@@ -329,6 +353,7 @@ def _image(msg, msgtype: str, depth: bool, where: str) -> np.ndarray:
         fmt = str(getattr(msg, "format", "")).lower()
         if depth and "compresseddepth" in fmt:
             data = data[12:]            # compressed_depth_image_transport's header precedes the PNG
+        _check_encoded_size(data.tobytes(), where)
         image = cv2.imdecode(data, cv2.IMREAD_UNCHANGED)
         if image is None:
             raise _fail(where, f"cannot decode a compressed image ({fmt or 'no format'})")
