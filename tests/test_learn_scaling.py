@@ -59,3 +59,22 @@ def test_empty_and_duplicate_demonstrations():
     dfa = learn(sample).dfa
     assert accepts(dfa, ()) and accepts(dfa, ("a",)) and not accepts(dfa, ("a", "b"))
     assert dfa == from_strings(sample.positive, method="incremental")
+
+
+@settings(max_examples=200, deadline=None, suppress_health_check=list(HealthCheck))
+@given(words)
+def test_longest_word_length_of_a_finite_language_is_its_longest_string(sample):
+    from dsl.automata import longest_word_length
+    dfa = from_strings(sample, method="incremental")
+    assert longest_word_length(dfa) == (max(map(len, sample)) if sample else None)
+
+
+def test_the_generalization_report_of_one_very_long_demonstration_is_not_quadratic():
+    """One demonstration of 50,000 symbols with the default report length (the demonstration's own): the
+    report used to keep one mask over every state per length, 50,000² booleans (2.5 GB)."""
+    from dsl.automata import parse_regex, words as accepted
+    assert list(accepted(parse_regex("a*"), 10**9, limit=3)) == [(), ("a",), ("a", "a")]
+    sample = Sample((("a",) * 50_000,))
+    for method in ("acyclic", "ktails", "rpni"):
+        learned = learn(sample, method=method)
+        assert accepts(learned.dfa, ("a",) * 50_000), method

@@ -102,25 +102,66 @@ def is_finite(a: Automaton) -> bool:
 
 
 def longest_word_length(a: Automaton) -> int | None:
-    """The length of the longest accepted word of a finite language (None when infinite or empty)."""
+    """The length of the longest accepted word of a finite language (None when infinite or empty).
+
+    Linear in the automaton: the trim automaton of a finite language is acyclic, so the longest path from
+    each state to a final one is found in one post-order walk (a chain of 100,000 demonstrated symbols takes
+    milliseconds; computed level by level it was quadratic in time and memory).
+
+    >>> from .regex import parse_regex
+    >>> longest_word_length(parse_regex("a b c | a"))
+    3
+    >>> longest_word_length(parse_regex("a b*")) is None
+    True
+    """
     dfa = canonical(as_dfa(a))
     if not is_finite(dfa) or not dfa.final.any():
         return None
-    levels = _exact_levels(dfa, dfa.n_states)
-    return max(r for r, level in enumerate(levels) if level[dfa.start])
+    off = dfa.offsets.tolist()
+    tgts = dfa.targets.tolist()
+    final = dfa.final.tolist()
+    longest: list[int | None] = [None] * dfa.n_states      # -1: no final state reachable
+    stack = [(dfa.start, False)]
+    while stack:                                            # iterative post-order walk of the DAG
+        q, expanded = stack.pop()
+        if expanded:
+            best = 0 if final[q] else -1
+            for e in range(off[q], off[q + 1]):
+                t = longest[tgts[e]]
+                if t is not None and t >= 0 and t + 1 > best:
+                    best = t + 1
+            longest[q] = best
+            continue
+        if longest[q] is not None:
+            continue
+        stack.append((q, True))
+        stack.extend((tgts[e], False) for e in range(off[q], off[q + 1]) if longest[tgts[e]] is None)
+    result = longest[dfa.start]
+    return None if result is None or result < 0 else result
 
 
-def _exact_levels(dfa: Dfa, max_length: int) -> list[np.ndarray]:
-    """levels[r]: mask of states that accept some word of length exactly r (stops early when empty)."""
-    src = np.repeat(np.arange(dfa.n_states), np.diff(dfa.offsets))
-    levels = [dfa.final.copy()]
-    for _ in range(max_length):
-        nxt = np.zeros(dfa.n_states, dtype=bool)
-        nxt[src[levels[-1][dfa.targets]]] = True
-        if not nxt.any():
-            break
-        levels.append(nxt)
-    return levels
+class _Levels:
+    """The masks of the states that accept a word of length exactly r, r = 0, 1, …, computed on demand:
+    `words` needs them only up to the lengths it reaches before its `limit`, and a mask per length over every
+    state is quadratic for long demonstrations."""
+
+    def __init__(self, dfa: Dfa):
+        self.src = np.repeat(np.arange(dfa.n_states), np.diff(dfa.offsets))
+        self.targets = dfa.targets
+        self.n = dfa.n_states
+        self.masks = [dfa.final.copy()]
+        self.exhausted = False
+
+    def extend_to(self, length: int) -> bool:
+        """Compute the masks up to `length`; False when there is none that long (every longer one is empty)."""
+        while len(self.masks) <= length and not self.exhausted:
+            nxt = np.zeros(self.n, dtype=bool)
+            nxt[self.src[self.masks[-1][self.targets]]] = True
+            if not nxt.any():
+                self.exhausted = True
+                break
+            self.masks.append(nxt)
+        return len(self.masks) > length
 
 
 def words(a: Automaton, max_length: int, limit: int | None = None) -> Iterator[Word]:
@@ -130,12 +171,15 @@ def words(a: Automaton, max_length: int, limit: int | None = None) -> Iterator[W
     the search only enters states that can still accept in exactly the remaining number of steps.
     """
     dfa = canonical(as_dfa(a))
-    levels = _exact_levels(dfa, max_length)
+    lazy = _Levels(dfa)
+    levels = lazy.masks
     off = dfa.offsets.tolist()
     syms = [dfa.alphabet[i] for i in dfa.symbols.tolist()]
     tgts = dfa.targets.tolist()
     count = 0
-    for length in range(min(max_length, len(levels) - 1) + 1):
+    for length in range(max_length + 1):
+        if not lazy.extend_to(length):
+            return
         if not levels[length][dfa.start]:
             continue
         stack: list[tuple[int, Word]] = [(dfa.start, ())]
