@@ -126,6 +126,16 @@ def test_chart_limit_is_a_clear_error(capsys):
     assert "--max-chart-items" in out["errors"][0]["message"]
 
 
+def test_a_long_ambiguous_coordination_stops_at_the_step_limit_at_the_command(capsys):
+    """Few entries but a number of ways to build them growing with the fourth power of the length: it took
+    half a minute under the entry limit; the step limit (STEPS_PER_ITEM × MAX_CHART_ITEMS) stops it."""
+    text = " and ".join(["pick up the block"] * 60)
+    code, out = run(capsys, TABLETOP, text, "--max-chart-items", "5000")  # 3,958 entries, 38,178 steps
+    assert code == 1 and codes(out) == ["E607"], out["errors"]
+    error = out["errors"][0]
+    assert "derivation steps" in error["message"] and error["file"] == "<command>" and error["line"] == 1
+
+
 def test_all_derivations_and_their_limit(capsys):
     text = "move to the block then search the block then lift up the block"
     code, out = run(capsys, PICK_UP, text, "--all-derivations")

@@ -59,6 +59,12 @@ coordination needs 144 entries, 796 with composition and raising kept on; docs/b
 number of distinct logical forms per span exponential. ``mgc parse --max-chart-items N`` raises the limit.
 """
 
+STEPS_PER_ITEM = 5
+"""Derivation steps (ways of building an entry, packed or new) allowed per chart entry of the limit: a long
+coordination has few entries but a number of ways to build them that grows with the fourth power of its
+length (804 tokens: 41,000 entries, 1.4 M steps, half a minute), so a parse also stops past
+``STEPS_PER_ITEM × MAX_CHART_ITEMS`` steps (E607), within seconds."""
+
 MAX_LF_SIZE = 5_000
 """Most nodes of one chart entry's logical form.
 
@@ -358,6 +364,7 @@ class _Filling:
                  max_items: int, max_lf_size: int) -> None:
         self.n, self.targets, self.active, self.semantics = n, targets, active, semantics
         self.max_items, self.max_lf_size = max_items, max_lf_size
+        self.max_steps, self.steps_taken = STEPS_PER_ITEM * max_items, 0
         self.cells: dict[tuple[int, int], dict[tuple[int, object], Entry]] = {}
         self.starting: list[dict[int, _Cell]] = [{} for _ in range(n + 1)]  # [i][j]: the complete cell (i, j)
         self.ending: list[dict[int, _Cell]] = [{} for _ in range(n + 1)]    # [j][i], i descending
@@ -416,6 +423,11 @@ class _Filling:
             cell = self.cells[(i, j)] = {}
         key = (group, lf)
         entry = cell.get(key)
+        self.steps_taken += 1
+        if self.steps_taken > self.max_steps:
+            raise LimitExceeded(f"the chart passed {self.max_steps} derivation steps ({STEPS_PER_ITEM} × "
+                                f"MAX_CHART_ITEMS) over {self.n} tokens (a very ambiguous command); pass "
+                                f"--max-chart-items to raise the limit", code="E607")
         if entry is None:
             self.items += 1
             if self.items > self.max_items:

@@ -7,7 +7,7 @@ CLI can render the tokens, readings and errors together.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Mapping
 
 from dsl.core import Category
@@ -157,8 +157,9 @@ def parse_command(domain: Domain, text: str, *, reading: int | None = None, all_
     span = command_span(text)
     try:
         chart = parse_chart(domain, text, max_chart_items, start, max_lf_size=max_lf_size)
-    except MgError as exc:
-        return CommandParse(text, _tokens_or_empty(domain, text), (), tuple(exc.diagnostics))
+    except MgError as exc:  # a limit of the whole parse (E607, E614) is located at the whole command
+        located = tuple(replace(d, span=span) if d.span.file == "<unknown>" else d for d in exc.diagnostics)
+        return CommandParse(text, _tokens_or_empty(domain, text), (), located)
     readings = []
     for (lf, derivation, count), entries in zip(chart.readings, chart.entries):
         all_of = ()
