@@ -208,3 +208,24 @@ def test_options_may_stand_between_a_commands_positionals(capsys):
     with pytest.raises(SystemExit) as exit_:
         main(["recognize", PICK_UP, "--format", "json", "GO_TO(block1)", "--bogus"])
     assert exit_.value.code == 2 and "unrecognized argument: --bogus" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("argv", [
+    ["verify", PICK_UP, "--plan-length", "-1"],       # was a run with three failed properties
+    ["verify", PICK_UP, "--max-plans", "0"],          # was "undecided"
+    ["verify", PICK_UP, "--max-states", "-2"],
+    ["learn", str(grammars.path("demos", "fig8.txt")), "--method", "ktails", "-k", "-3"],
+    ["learn", str(grammars.path("demos", "fig8.txt")), "--report-limit", "-1"],   # was "first 1 shown"
+    ["learn", str(grammars.path("demos", "fig8.txt")), "--report-length", "-5"],
+    ["learn", str(grammars.path("demos", "fig8.txt")), "--max-states", "-1"],
+    ["replay", "--port", "70000", "."],
+    ["run", PICK_UP, "pick up the block", "--reading", "0"],
+    ["vision", "synth", str(grammars.path("demos", "fig8.txt")), "-o", "x.npz", "--seed", "-1"],  # was E012
+])
+def test_a_numeric_option_out_of_its_range_is_a_usage_error(tmp_path, capsys, monkeypatch, argv):
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit) as exit_:
+        main(argv)
+    err = capsys.readouterr().err
+    assert exit_.value.code == 2 and "Traceback" not in err and "error: argument" in err, err
+    assert list(tmp_path.iterdir()) == []

@@ -20,7 +20,7 @@ from dsl.automata import MAX_SUBSET_STATES
 from dsl.automata import MAX_REGEX_SIZE
 
 from mgc.batch import CONNECT_TIMEOUT
-from mgc.commands._args import output_path, positive_float, positive_int
+from mgc.commands._args import non_negative_int, output_path, positive_float, positive_int
 from mgc.output import atomic_write, emit_json, print_diagnostics
 
 
@@ -38,7 +38,7 @@ def register(subparsers) -> None:
                         "1: one after the other in this process)")
     p.add_argument("--cluster", metavar="ADDRESS",
                    help="run the --rgbd recordings on the Dask scheduler at ADDRESS (e.g. tcp://scheduler:8786)")
-    p.add_argument("--results", metavar="FILE.jsonl",
+    p.add_argument("--results", type=output_path, metavar="FILE.jsonl",
                    help="record each --rgbd recording's symbols in FILE.jsonl as it is read; a re-run reads only "
                         "the recordings not yet in it")
     p.add_argument("--connect-timeout", type=positive_float, default=CONNECT_TIMEOUT, metavar="SECONDS",
@@ -55,14 +55,14 @@ def register(subparsers) -> None:
                    help="acyclic (default), hopcroft, brzozowski (exact); ktails, rpni, edsm, repetition "
                         "(generalizing)")
     p.add_argument("--negative", metavar="FILE", help="negative demonstrations (for rpni and edsm)")
-    p.add_argument("-k", type=int, default=2, help="k for --method ktails (default 2)")
-    p.add_argument("--max-states", type=int, default=MAX_SUBSET_STATES,
+    p.add_argument("-k", type=non_negative_int, default=2, help="k for --method ktails (default 2)")
+    p.add_argument("--max-states", type=positive_int, default=MAX_SUBSET_STATES,
                    help=f"limit of subset construction and Brzozowski states (default {MAX_SUBSET_STATES})")
-    p.add_argument("--max-regex-size", type=int, default=MAX_REGEX_SIZE, metavar="N",
+    p.add_argument("--max-regex-size", type=positive_int, default=MAX_REGEX_SIZE, metavar="N",
                    help=f"limit of the regex written for an infinite language (default {MAX_REGEX_SIZE})")
-    p.add_argument("--report-length", type=int, metavar="N",
+    p.add_argument("--report-length", type=non_negative_int, metavar="N",
                    help="list new strings a generalization admits up to length N (default: longest + 2)")
-    p.add_argument("--report-limit", type=int, default=50, metavar="N", help="list at most N new strings")
+    p.add_argument("--report-limit", type=non_negative_int, default=50, metavar="N", help="list at most N new strings")
     p.add_argument("--write-as", choices=("auto", "strings", "regex"), default="auto",
                    help="form of the .mg automaton (auto: strings when finite)")
     p.add_argument("--format", choices=("text", "json"), default="text")

@@ -11,6 +11,7 @@ import sys
 from pathlib import Path
 
 from mgc.replay import serve_replay
+from mgc.commands._args import port
 
 
 def register(subparsers) -> None:
@@ -18,7 +19,7 @@ def register(subparsers) -> None:
                               description="Serve DIR/replay.html (written by mgc run/simulate --out DIR) on "
                                           "127.0.0.1 and open it in a browser.")
     p.add_argument("dir", metavar="DIR")
-    p.add_argument("--port", type=int, default=0, help="port on 127.0.0.1 (default: any free one)")
+    p.add_argument("--port", type=port, default=0, help="port on 127.0.0.1 (default: any free one)")
     p.add_argument("--no-browser", action="store_true", help="only print the address")
     p.set_defaults(func=run)
 

@@ -13,7 +13,7 @@ import sys
 from mgc.progress import command_progress
 from mgc.output import emit_json
 from mgc.run import RunResult, run_pipeline
-from mgc.commands._args import output_path
+from mgc.commands._args import output_path, positive_int
 
 
 def register(subparsers) -> None:
@@ -25,7 +25,7 @@ def register(subparsers) -> None:
     p.add_argument("text", nargs="?", metavar="COMMAND", help="the operator's command")
     p.add_argument("--task", action="append", default=[], metavar="TASK",
                    help="plan these tasks (in order) instead of a command, e.g. 'pick_up(block1)'")
-    p.add_argument("--reading", type=int, metavar="N", help="choose reading N when the command is ambiguous")
+    p.add_argument("--reading", type=positive_int, metavar="N", help="choose reading N when the command is ambiguous")
     p.add_argument("--scene", metavar="SCENE.json", help="object positions (default: scenes/<name>.json "
                                                           "next to the file, then the shipped one)")
     p.add_argument("--out", type=output_path, metavar="DIR", help="write trajectory.json, trajectory.png, summary.json and replay.html (3D) here")

@@ -13,7 +13,7 @@ import sys
 from contextlib import ExitStack
 
 
-from mgc.commands._args import positive_int
+from mgc.commands._args import output_path, port, positive_int
 
 
 def _milliseconds(text: str) -> float:
@@ -66,7 +66,7 @@ def register(subparsers) -> None:
     p.add_argument("--scene", metavar="SCENE.json", help="object positions (default as for mgc run)")
     p.add_argument("--repl", action="store_true", help="read commands from stdin instead of serving the console")
     p.add_argument("--format", choices=("text", "json"), default="text", help="REPL output (json: one event a line)")
-    p.add_argument("--log", metavar="SESSION.jsonl", help="record every event as JSON lines")
+    p.add_argument("--log", type=output_path, metavar="SESSION.jsonl", help="record every event as JSON lines")
     p.add_argument("--replay", metavar="SESSION.jsonl", help="replay a log's commands and check the final world")
     clock = p.add_mutually_exclusive_group()
     clock.add_argument("--realtime", dest="realtime", action="store_true", default=None,
@@ -83,7 +83,7 @@ def register(subparsers) -> None:
     link.add_argument("--seed", type=int, default=0, help="random seed of the link (default 0)")
     web = p.add_argument_group("web console")
     web.add_argument("--host", default="127.0.0.1", help="address to bind (default 127.0.0.1: this machine only)")
-    web.add_argument("--port", type=positive_int, default=None, help="port (default: a free one)")
+    web.add_argument("--port", type=port, default=None, help="port (default: a free one)")
     limits = p.add_argument_group("limits")
     limits.add_argument("--time-limit", type=_seconds, default=None, metavar="S",
                         help="seconds one command may spend in the parser and planner (default 10)")

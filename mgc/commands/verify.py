@@ -11,7 +11,7 @@ import verify
 
 from mgc import shipped
 from mgc.output import atomic_write
-from mgc.commands._args import output_path
+from mgc.commands._args import output_path, positive_int
 
 
 def register(subparsers) -> None:
@@ -22,17 +22,17 @@ def register(subparsers) -> None:
     p.add_argument("--format", choices=verify.FORMATS, default="text")
     p.add_argument("-o", "--output", type=output_path, metavar="OUT", help="write the report to OUT (atomically) instead of stdout")
     defaults = verify.VerifyOptions()
-    p.add_argument("--ambiguity-bound", type=int, default=defaults.ambiguity_bound, metavar="N",
+    p.add_argument("--ambiguity-bound", type=positive_int, default=defaults.ambiguity_bound, metavar="N",
                    help=f"longest string for `unambiguous` without a bound (default {defaults.ambiguity_bound})")
-    p.add_argument("--ambiguity-limit", type=int, default=defaults.ambiguity_limit, metavar="N",
+    p.add_argument("--ambiguity-limit", type=positive_int, default=defaults.ambiguity_limit, metavar="N",
                    help="entries the bounded ambiguity search may hold")
-    p.add_argument("--product-limit", type=int, default=defaults.product_limit, metavar="N",
+    p.add_argument("--product-limit", type=positive_int, default=defaults.product_limit, metavar="N",
                    help="items of the grammar × automaton product for `within`")
-    p.add_argument("--plan-length", type=int, default=defaults.plan_length, metavar="N",
+    p.add_argument("--plan-length", type=positive_int, default=defaults.plan_length, metavar="N",
                    help=f"longest plan (actions) for dynamic-logic and HTN checks (default {defaults.plan_length})")
-    p.add_argument("--max-plans", type=int, default=defaults.max_plans, metavar="N",
+    p.add_argument("--max-plans", type=positive_int, default=defaults.max_plans, metavar="N",
                    help=f"most plans enumerated per claim (default {defaults.max_plans})")
-    p.add_argument("--max-states", type=int, default=defaults.max_states, metavar="N",
+    p.add_argument("--max-states", type=positive_int, default=defaults.max_states, metavar="N",
                    help=f"most DFA states a subset construction may create (default {defaults.max_states})")
     p.add_argument("--no-builtins", action="store_true", help="evaluate only the `check` claims")
     p.add_argument("--strict", action="store_true",

@@ -15,7 +15,7 @@ import math
 from dsl.core import MgError, Span
 
 from mgc.output import emit_json
-from mgc.commands._args import output_path
+from mgc.commands._args import non_negative_int, output_path
 
 USAGE = ("mgc vision REC.npz [--format {text,json}] [--debug DIR] [--no-progress]\n"
          "       mgc vision synth SEQUENCE.txt -o REC.npz [--seed N] [--noise PRESET] [options]\n"
@@ -71,7 +71,7 @@ def _synth_parser() -> argparse.ArgumentParser:
                                             "demonstration (docs/recordings.md describes the noise model).")
     p.add_argument("sequence", metavar="SEQUENCE.txt", help="one line of symbols in the Fig. 8 format")
     p.add_argument("-o", "--output", type=output_path, required=True, metavar="REC.npz")
-    p.add_argument("--seed", type=int, default=0, help="seed of placements and noise (default 0)")
+    p.add_argument("--seed", type=non_negative_int, default=0, help="seed of placements and noise (default 0)")
     p.add_argument("--format", choices=("text", "json"), default=None)
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     g = p.add_argument_group("noise (defaults: the `default` preset; options given override the preset's values)")
