@@ -7,37 +7,29 @@ import os
 from dsl.core import MgError, Span, error
 
 
-def positive_int(text: str) -> int:
-    """A positive integer option value: ``--max-nodes 5000``."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {value}")
-    return value
+def _integer(low: int, high: int | None, what: str):
+    """An argparse type for an integer from `low` to `high` (no upper bound when None), named `what`."""
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}") from None
+        if value < low or (high is not None and value > high):
+            raise argparse.ArgumentTypeError(f"expected {what}, got {value}")
+        return value
+    return parse
 
 
-def non_negative_int(text: str) -> int:
-    """A count that may be zero: ``--report-limit 0``, ``-k 0``."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {value}")
-    return value
+positive_int = _integer(1, None, "a positive integer")
+"""A positive integer option value: ``--max-nodes 5000``.
 
-
-def port(text: str) -> int:
-    """A TCP port, 0 for any free one: ``--port 8080``."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a port number, got {text!r}") from None
-    if not 0 <= value <= 65535:
-        raise argparse.ArgumentTypeError(f"expected a port number from 0 to 65535, got {value}")
-    return value
+>>> positive_int("5000")
+5000
+"""
+non_negative_int = _integer(0, None, "a non-negative integer")
+"""A count that may be zero: ``--report-limit 0``, ``-k 0``."""
+port = _integer(0, 65535, "a port number from 0 to 65535")
+"""A TCP port, 0 for any free one: ``--port 8080``."""
 
 
 def positive_float(text: str) -> float:
