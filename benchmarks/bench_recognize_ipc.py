@@ -14,6 +14,7 @@ cannot express (W861 orders that are not series-parallel, W862 recursion it cann
 optional subtasks than `MAX_OPTIONAL`) are reported with the reason and skipped.
 
     python benchmarks/bench_recognize_ipc.py [ROOT] [--problems N] [--plan-cpu S] [--recognize-cpu S] [--json OUT]
+                                             [--only DOMAIN,…] [--plans FOLDER]
 
 Re-run it as the HDDL reader and the planner improve: nothing here depends on which domains work today.
 """
@@ -62,10 +63,11 @@ def problems(folder: Path) -> list[tuple[Path, Path]]:
 
 
 def one(domain_file: str, problem_file: str, max_nodes: int, beam: int, plan_cpu: float,
-        recognize_cpu: float) -> dict:
+        recognize_cpu: float, plans: str = "") -> dict:
     """Everything measured on one problem (run in a child process). Times are CPU times (the machine is
-    shared); recognition stops after `recognize_cpu` CPU seconds, and the result says how far it got."""
-    from dsl.core import LimitExceeded, MgError
+    shared); recognition stops after `recognize_cpu` CPU seconds, and the result says how far it got. With
+    `plans` (a folder), the plan is read from there when an earlier run saved it, and saved otherwise."""
+    from dsl.core import LimitExceeded, MgError, atomic_write
     from dsl.hddl import GOAL_ACTION, read_hddl
     from dsl.htn import plan
     from dsl.recognize import Recognizer, derive
@@ -77,21 +79,31 @@ def one(domain_file: str, problem_file: str, max_nodes: int, beam: int, plan_cpu
     domain = imported.domain
     if domain.network is None:
         return {"skipped": "import", "reason": "the problem has no initial task network"}
+    saved = _saved_plan(plans, domain_file, problem_file)
     t0 = time.process_time()
-    try:
-        found = plan(domain, domain.network, max_nodes=max_nodes, timeout=plan_cpu)
-    except LimitExceeded as e:
-        return {"skipped": "plan", "reason": str(e).splitlines()[0][:200]}
-    except MgError as e:
-        return {"skipped": "plan", "reason": str(e).splitlines()[0][:200]}
+    if saved is not None and saved.exists():
+        known = json.loads(saved.read_text(encoding="utf-8"))
+        if "skipped" in known:
+            return known
+        actions = known["actions"]
+    else:
+        try:
+            found = plan(domain, domain.network, max_nodes=max_nodes, timeout=plan_cpu)
+        except (LimitExceeded, MgError) as e:
+            skipped = {"skipped": "plan", "reason": str(e).splitlines()[0][:200]}
+            if saved is not None:
+                atomic_write(saved, json.dumps(skipped))
+            return skipped
+        actions = [str(a) for a in found.actions if a.name != GOAL_ACTION]
+        if saved is not None:
+            atomic_write(saved, json.dumps({"actions": actions}))
     planning = time.process_time() - t0
     derivation = derive(domain)
     unexpressed = sorted({d.code for d in derivation.diagnostics if d.code in ("W861", "W862", "W863")})
     if unexpressed:
         return {"skipped": "lexicon", "reason": "orders the derived lexicon cannot express: "
-                + ", ".join(unexpressed), "plan_length": len(found.actions)}
+                + ", ".join(unexpressed), "plan_length": len(actions)}
     rec = Recognizer(domain, derivation.recognition, beam=beam)
-    actions = [str(a) for a in found.actions if a.name != GOAL_ACTION]
     tasks = [str(t) for t in domain.network.alpha.values() if t.name in domain.task_map]
     checkpoints = {max(1, math.ceil(f * len(actions))): f for f in FRACTIONS}
     state = rec.initial()
@@ -116,6 +128,16 @@ def one(domain_file: str, problem_file: str, max_nodes: int, beam: int, plan_cpu
             "entries": len(rec.lexicon.entries), "components": rec.factored,
             "mean_ms": statistics.fmean(ms) if ms else 0.0, "p99_ms": ms[int(len(ms) * 0.99)] if ms else 0.0,
             "beam_cut_at": cut_at, "rejected": rejected, "ranks": ranks}
+
+
+def _saved_plan(plans: str, domain_file: str, problem_file: str) -> Path | None:
+    """Where the plan of this problem is kept in the folder `plans` (None: no folder given)."""
+    if not plans:
+        return None
+    folder = Path(plans)
+    folder.mkdir(parents=True, exist_ok=True)
+    d, p = Path(domain_file), Path(problem_file)
+    return folder / f"{d.parent.parent.name}--{d.parent.name}--{p.stem}.json"
 
 
 def _matches(goal: str, task: str) -> bool:
@@ -158,11 +180,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--beam", type=int, default=256)
     ap.add_argument("--only", default="", help="comma-separated domain names (default: all)")
     ap.add_argument("--json", default="", help="write every result to this file")
+    ap.add_argument("--plans", default="", help="folder of saved plans: read a problem's plan from it when an "
+                    "earlier run saved one there, else plan and save it (for repeated runs of the recognition)")
     ap.add_argument("--one", nargs=2, metavar=("DOMAIN", "PROBLEM"), help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.one:
         print(json.dumps(one(args.one[0], args.one[1], args.max_nodes, args.beam, args.plan_cpu,
-                             args.recognize_cpu)))
+                             args.recognize_cpu, args.plans)))
         return 0
     root = Path(args.root)
     if not root.is_dir():
@@ -182,7 +206,7 @@ def main(argv: list[str] | None = None) -> int:
             for d, p in problems(folder)[: args.problems]:
                 cmd = [sys.executable, __file__, "--one", str(d), str(p), "--max-nodes", str(args.max_nodes),
                        "--beam", str(args.beam), "--plan-cpu", str(args.plan_cpu),
-                       "--recognize-cpu", str(args.recognize_cpu)]
+                       "--recognize-cpu", str(args.recognize_cpu), "--plans", args.plans]
                 try:
                     done = subprocess.run(cmd, capture_output=True, text=True, timeout=args.plan_seconds)
                     r = json.loads(done.stdout.strip().splitlines()[-1]) if done.stdout.strip() else \

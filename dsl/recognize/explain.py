@@ -262,7 +262,7 @@ class Step(NamedTuple):
 def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]], obs: Observation,
            constants: frozenset[str], weigh: Callable[[tuple[Root, ...]], tuple[tuple, float, int]],
            inert: Callable[[Node], bool], log_p: float, is_goal: Callable[[str], bool],
-           interchangeable: bool = True) -> Iterator[Step]:
+           interchangeable: bool = True, admits: Callable[[int], bool] | None = None) -> Iterator[Step]:
     """Every explanation of the observations so far plus `obs`, from one explanation of the earlier ones.
 
     The observation's category (one of `choices`) consumes its leftward arguments from the roots of *one*
@@ -274,6 +274,10 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
     nothing can consume (`inert`) is finished: it must be its instance's only root, and moves to `done`.
     With `interchangeable`, of several groups with the same key only the first is extended, counted as many
     times as there are (the explanations differ only by which of them was chosen: packing merges them).
+    `admits(kid)` (by the group's key number) says whether `obs` can be the group's next observation at all
+    (`instances.InstanceInfo.follow`); a group it rules out is not tried: every consistent extension of a
+    group has the observation among the group's next actions, so this drops only extensions `weigh` would
+    find inconsistent.
     """
     groups = explanation.groups
     firsts: list[tuple[int, int]] = []              # (position, how many groups share its key)
@@ -285,6 +289,8 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
         firsts.sort()
     else:
         firsts = [(i, 1) for i in range(len(groups))]
+    if admits is not None:
+        firsts = [(i, n) for i, n in firsts if admits(groups[i].kid)]
     for entry, subst in choices:
         if entry.left:
             for gi, mult in firsts:

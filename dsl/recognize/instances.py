@@ -71,12 +71,36 @@ class Label(NamedTuple):
 
 
 class InstanceInfo(NamedTuple):
-    """A group's weight w = Σ π over the goal instances it can be (its own completion included), and the
-    pending ones (every label but the group's own completion)."""
+    """A group's weight w = Σ π over the goal instances it can be (its own completion included), the pending
+    ones (every label but the group's own completion), and `follow`: every action that can be the group's
+    next observation, as (action name, parameters) with variables ``?…`` (the union of the pending labels'
+    `next`, as atoms)."""
 
     weight: float
     pending: tuple[Label, ...]
     complete_goal: bool
+    follow: frozenset[tuple[str, tuple[str, ...]]] = frozenset()
+
+
+def continues(follow: frozenset[tuple[str, tuple[str, ...]]], action: str, args: tuple[str, ...]) -> bool:
+    """True when the ground action ``action(args)`` is one of `follow` (variables ``?…`` stand for any object,
+    a repeated one for the same object).
+
+    >>> continues(frozenset({("drop", ("?_0", "shot1"))}), "drop", ("left", "shot1"))
+    True
+    >>> continues(frozenset({("drop", ("?_0", "?_0"))}), "drop", ("left", "shot1"))
+    False
+    """
+    for name, params in follow:
+        if name != action or len(params) != len(args):
+            continue
+        bound: dict[str, str] = {}
+        for p, a in zip(params, args):
+            if (bound.setdefault(p, a) if p[0] == "?" else p) != a:
+                break
+        else:
+            return True
+    return False
 
 
 class _Root(NamedTuple):
@@ -396,7 +420,8 @@ class InstanceAnalysis:
         rename = lambda text: _PLACEHOLDER.sub(lambda m: back[m.group(0)], text)   # noqa: E731
         return InstanceInfo(info.weight, tuple(Label(rename(l.goal), l.prior, tuple(map(rename, l.missing)),
                                                      tuple(sorted(map(rename, l.next)))) for l in info.pending),
-                            info.complete_goal)
+                            info.complete_goal,
+                            frozenset((a, tuple(back.get(p, p) for p in ps)) for a, ps in info.follow))
 
     def _canonical(self, key: tuple) -> tuple[tuple, tuple[tuple[str, str], ...]]:
         names: dict[str, str] = {}
@@ -435,6 +460,8 @@ class InstanceAnalysis:
             weight += self._prior.get(roots[0].category.name, 0.0)
         goals = {a: c for a, c in built.get(full).items()
                  if self.lexicon.is_goal(a.name) and self._prior.get(a.name, 0.0) > 0}
+        follow = frozenset((a[:-2], ()) if type(a) is str else (a.name, a.params)     # "NAME()": no parameters
+                           for cand in goals.values() for a in cand.next)
         labels = []
         for atom, cand in _most_general(goals, self.constants).items():
             prior = self._prior[atom.name]
@@ -442,7 +469,7 @@ class InstanceAnalysis:
             labels.append(Label(show(atom, self.constants, self._names), prior,
                                 tuple(self._shown(a) for a in cand.missing),
                                 tuple(sorted({self._shown(a) for a in cand.next}))))
-        return InstanceInfo(weight, tuple(labels), own)
+        return InstanceInfo(weight, tuple(labels), own, follow)
 
     def _build(self, roots: list[_Root], mask: int, built: "_Tables") -> dict[Atomic, _Cand]:
         """Categories whose tree has exactly the roots of `mask` as its observed part and something to come.

@@ -28,7 +28,7 @@ from typing import Iterable, Mapping, NamedTuple
 from dsl.core import LimitExceeded, MgError, Span
 from dsl.core import Domain, Recognition
 from dsl.recognize.explain import Done, Explanation, Node, Root, bind, extend
-from dsl.recognize.instances import InstanceAnalysis, InstanceInfo, group_key
+from dsl.recognize.instances import InstanceAnalysis, InstanceInfo, continues, group_key
 from dsl.recognize.pack import signature
 from dsl.recognize.lexicon import (Lexicon, Observation, check_observation, compile_lexicon, complete_arguments,
                                    parse_observation)
@@ -262,6 +262,7 @@ class Recognizer:
         self._weights: dict[tuple, tuple[float, int]] = {}
         self._kinds: list[tuple] = []
         self._group_facts: dict[int, tuple] = {}
+        self._follow: dict[int, frozenset] = {}
         self._summaries: dict[int, tuple[Component, tuple[tuple, tuple]]] = {}
         self._show_cache: dict = {}
 
@@ -300,6 +301,24 @@ class Recognizer:
             self._weights[key] = hit
             self._kinds.append(key)
         return key, hit[0], hit[1]
+
+    def _admits(self, obs: Observation):
+        """Whether `obs` can be the next observation of the group with key number `kid` (`InstanceInfo.follow`),
+        asked once per key and observation."""
+        seen: dict[int, bool] = {}
+        follow = self._follow
+        kinds = self._kinds
+        analyze = self.instances.analyze
+
+        def admits(kid: int) -> bool:
+            hit = seen.get(kid)
+            if hit is None:
+                f = follow.get(kid)
+                if f is None:
+                    f = follow[kid] = analyze(kinds[kid]).follow
+                hit = seen[kid] = continues(f, obs.action, obs.args)
+            return hit
+        return admits
 
     def _shown(self, atom) -> str:
         """A finished root's category as reports print it (cached: finished roots repeat)."""
@@ -359,10 +378,11 @@ class Recognizer:
     def _steps(self, entries, choices, consts, log_p: float, limited: list[bool]):
         """(parent's class weight, parent's count, new explanation, delta, multiplicity) for every extension;
         an extension past `instances.MAX_INSTANCE_ROOTS` is dropped and `limited` set."""
+        admitted = [self._admits(reading) for reading, _ in choices]
         for lw, expl, n in entries:
-            for reading, chosen in choices:
+            for (reading, chosen), admits in zip(choices, admitted):
                 it = extend(expl, chosen, reading, consts, self._weigh, self._inert, log_p, self.lexicon.is_goal,
-                            self.pack)
+                            self.pack, admits)
                 while True:
                     try:
                         step = next(it)
