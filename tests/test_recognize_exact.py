@@ -333,3 +333,35 @@ def test_the_reference_gives_up_past_its_work_limit():
     roomy = Oracle(rec.lexicon, ("p", "q"))
     assert oracle_run(roomy, stream)[-1]["completed"] == pytest.approx({"Deliver(p)": 1.0})
     assert 10 < roomy.work <= roomy.limit
+
+
+SHOTS = """
+domain shots
+types object
+objects s1, h1, h2: object
+operator wash(s: object)
+operator pick(h: object, s: object, d: object)
+operator fill(s: object, h: object)
+operator serve(s: object)
+recognize
+  wash(x_0) : Clean(x_0)
+  pick(x_0, x_1, x_4) : Hold(x_0, x_1)
+  fill(x_0, x_4) : Mid(x_0) \\ Hold(x_4, x_0)
+  serve(x_0) : (Full(x_0) \\ Clean(x_0)) \\ Mid(x_0)
+  goals Full
+"""
+
+
+def test_next_actions_keep_unbound_variables_of_two_entries_apart():
+    """Entries name their variables alike (the HDDL methods' ``x_0`` …): after ``wash(s1)`` the next step is a
+    ``pick`` of s1 by any hand from any place — ``pick(?h, s1, ?d)``, two variables, not one (the unbound
+    ``x_4`` of ``fill``, which begins ``Mid``, and the unbound ``x_4`` of ``pick``, which begins ``fill``'s
+    member, were once one variable: ``pick(?h, s1, ?h)``)."""
+    d = dsl.loads(SHOTS)
+    steps = ["wash(s1)", "pick(h1, s1, h2)", "fill(s1, h1)", "serve(s1)"]
+    reports = Recognizer(d).run(steps)
+    (pending,) = reports[0].pending
+    assert pending.next == ("pick(?h, s1, ?d)",)
+    assert [c.task for c in reports[3].completed if c.goal] == ["Full(s1)"]
+    compare(d, None, ("s1", "h1", "h2"), steps)
+    compare(d, None, ("s1", "h1", "h2"), ["wash(s1)", "pick(h2, h1, h2)", "pick(h1, s1, h1)", "fill(s1, h1)"])

@@ -247,6 +247,23 @@ def _merge(into: dict[Atomic, _Cand], atom: Atomic, cand: _Cand) -> bool:
     return True
 
 
+def _unbound(constants: frozenset[str], a: Atomic | str) -> Atomic | str:
+    """`a` with the entry variables its category does not bind (identifiers) and the unbound variables it
+    already has (``?f:…``, from the first actions of a member) renamed ``?f:0``, ``?f:1`` … in order: variables
+    of no category, which nothing binds later — distinct within the atom, because entries name their variables
+    alike (the HDDL methods' ``x_0`` …): a member's unbound ``x_4`` and its host's are two variables.
+
+    >>> _unbound(frozenset(), Atomic("fill", params=("?_0", "x_4", "?f:x_4", "x_4")))
+    Atomic(name='fill', features=(), params=('?_0', '?f:0', '?f:1', '?f:0'))
+    """
+    if type(a) is str or not a.params:
+        return a
+    names: dict[str, str] = {}
+    out = tuple(p if p in constants or (p[0] == "?" and not p.startswith("?f:"))
+                else names.setdefault(p, f"?f:{len(names)}") for p in a.params)
+    return a if out == a.params else Atomic(a.name, a.features, out)
+
+
 class InstanceAnalysis:
     """Goal instances of groups of roots over one lexicon; results cached per group key on the instance."""
 
@@ -359,14 +376,6 @@ class InstanceAnalysis:
         ``?f:name``, is one nothing binds)."""
         return self._first_over(cat, 0, ())[0]
 
-    def _unbound(self, a: Atomic) -> Atomic:
-        """`a` with the entry variables `cat` does not bind (identifiers) renamed ``?f:name``: variables of no
-        category, which nothing binds later."""
-        constants = self.constants
-        if type(a) is str or all(p in constants or p[0] == "?" for p in a.params):
-            return a
-        return Atomic(a.name, a.features, tuple(p if p in constants or p[0] == "?" else "?f:" + p for p in a.params))
-
     def _first_over(self, cat: Atomic, depth: int, stack: tuple[Atomic, ...]) -> tuple[frozenset[Atomic | str], bool]:
         """`_first_of` the lemma of `cat`, its variables named back as `cat` names them."""
         names: dict[str, str] = {}
@@ -392,12 +401,12 @@ class InstanceAnalysis:
             if s is None:
                 continue
             if not e.left:
-                out.add(self._unbound(self._action_atom(e, s)))
+                out.add(_unbound(self.constants, self._action_atom(e, s)))
                 continue
             for m in e.left[-1]:
                 sub, ok = self._first_over(substitute(m, s), depth + 1, stack + (cat,))
                 final = final and ok
-                out.update(map(self._unbound, sub))
+                out.update(_unbound(self.constants, a) for a in sub)
         result = frozenset(out)
         if depth == 0 or final:
             self._first[cat] = result
