@@ -264,6 +264,20 @@ def _unbound(constants: frozenset[str], a: Atomic | str) -> Atomic | str:
     return a if out == a.params else Atomic(a.name, a.features, out)
 
 
+def _loose(a: Atomic, own: frozenset[str]) -> Atomic:
+    """A table entry's atom (variables ``?_k``, as `lemma` names them) with every variable that is not one of
+    the category's (`own`) renamed ``?f:0``, ``?f:1`` … in order within the atom. Such a variable is bound by
+    nothing later and is shown by its position, so its name outside the atom means nothing; named per atom,
+    equal steps are one atom.
+
+    >>> _loose(Atomic("move", params=("?_0", "?_7", "?_9", "?_7")), frozenset({"?_0"}))
+    Atomic(name='move', features=(), params=('?_0', '?f:0', '?f:1', '?f:0'))
+    """
+    names: dict[str, str] = {}
+    out = tuple(names.setdefault(p, f"?f:{len(names)}") if p[0] == "?" and p not in own else p for p in a.params)
+    return a if out == a.params else Atomic(a.name, a.features, out)
+
+
 class InstanceAnalysis:
     """Goal instances of groups of roots over one lexicon; results cached per group key on the instance."""
 
@@ -314,12 +328,14 @@ class InstanceAnalysis:
 
     def _entry(self, result: Atomic, s: Subst, missing: list[Atomic], nxt: set[Atomic]) -> tuple[Atomic, _Cand]:
         """The table entry of a node with this result: its lemma, and what it lacks and may do next over the
-        lemma's variables (the others renamed after them, apart from them)."""
+        lemma's variables; any other variable is one nothing binds, so it is named within its own atom
+        (`_loose`): ``move(?f:0, ?f:1)`` once, not once per variable of every part that says it."""
         names: dict[str, str] = {}
         atom = lemma(substitute(result, s), self.constants, names)
+        own = frozenset(names.values())
         constants = self.constants
-        return atom, _Cand(tuple(a if type(a) is str else lemma(a, constants, names) for a in missing),
-                           frozenset(a if type(a) is str else lemma(a, constants, names) for a in nxt))
+        return atom, _Cand(tuple(a if type(a) is str else _loose(lemma(a, constants, names), own) for a in missing),
+                           frozenset(a if type(a) is str else _loose(lemma(a, constants, names), own) for a in nxt))
 
     def consumable(self, name: str) -> bool:
         """True when some entry takes a complete category of this name as a leftward argument."""
