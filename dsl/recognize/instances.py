@@ -308,6 +308,11 @@ class InstanceAnalysis:
                                                       for m in layer))
                             for e in lexicon.entries if e.left and self._usable(e)}
         self._host_cache: dict[frozenset[str], dict[int, CompiledEntry]] = {}
+        self._makers: dict[str, list[CompiledEntry]] = {}
+        """Per category name, the usable entries with that result (what `first` unfolds)."""
+        for e in lexicon.entries:
+            if self._usable(e):
+                self._makers.setdefault(e.result.name, []).append(e)
 
     def _shown(self, a: Atomic | str) -> str:
         """`show(a)`, cached: the analysis prints the same few categories over and over (an action without
@@ -410,9 +415,7 @@ class InstanceAnalysis:
             return frozenset(), False
         out: set[Atomic] = set()
         final = True
-        for e in self.lexicon.entries:
-            if e.result.name != cat.name or not self._usable(e):
-                continue
+        for e in self._makers.get(cat.name, ()):
             s = unify(e.result, cat, {}, self.constants)
             if s is None:
                 continue
