@@ -331,16 +331,26 @@ class InstanceAnalysis:
             return f"{e.action}()"
         return substitute(Atomic(e.action, params=e.params), s)
 
-    def _entry(self, result: Atomic, s: Subst, missing: list[Atomic], nxt: set[Atomic]) -> tuple[Atomic, _Cand]:
-        """The table entry of a node with this result: its lemma, and what it lacks and may do next over the
-        lemma's variables; any other variable is one nothing binds, so it is named within its own atom
-        (`_loose`): ``move(?f:0, ?f:1)`` once, not once per variable of every part that says it."""
+    def _add(self, out: dict[Atomic, _Cand], result: Atomic, s: Subst, missing: list[Atomic | str],
+             nxt: set[Atomic | str]) -> bool:
+        """Merge the table entry of a node with this result into `out` (`_merge`): its lemma, and what it lacks
+        and may do next over the lemma's variables; any other variable is one nothing binds, so it is named
+        within its own atom (`_loose`): ``move(?f:0, ?f:1)`` once, not once per variable of every part that
+        says it. True when `out` changed. A remainder longer than the one kept is not built (`_merge` keeps
+        the shorter)."""
         names: dict[str, str] = {}
-        atom = lemma(substitute(result, s), self.constants, names)
-        own = frozenset(names.values())
         constants = self.constants
-        return atom, _Cand(tuple(a if type(a) is str else _loose(lemma(a, constants, names), own) for a in missing),
-                           frozenset(a if type(a) is str else _loose(lemma(a, constants, names), own) for a in nxt))
+        atom = lemma(substitute(result, s), constants, names)
+        own = frozenset(names.values())
+        follow = frozenset(a if type(a) is str else _loose(lemma(a, constants, names), own) for a in nxt)
+        old = out.get(atom)
+        if old is not None and len(old.missing) < len(missing):
+            if follow <= old.next:
+                return False
+            out[atom] = _Cand(old.missing, old.next | follow)
+            return True
+        return _merge(out, atom, _Cand(tuple(a if type(a) is str else _loose(lemma(a, constants, names), own)
+                                             for a in missing), follow))
 
     def consumable(self, name: str) -> bool:
         """True when some entry takes a complete category of this name as a leftward argument."""
@@ -546,7 +556,7 @@ class InstanceAnalysis:
                     missing.extend(_used(part[1].missing, part[3], s))
                     nxt.update(_used(part[1].next, part[3], s))
             missing.extend(substitute(m, s) for layer in later for m in layer)
-            _merge(out, *self._entry(top.category, s, missing, nxt))
+            self._add(out, top.category, s, missing, nxt)
 
     def _as_future_node(self, roots: list[_Root], e: CompiledEntry, mask: int,
                         built: "_Tables", out: dict[Atomic, _Cand]) -> bool:
@@ -574,7 +584,7 @@ class InstanceAnalysis:
             if mixed is None and future is None:
                 nxt.add(anchor)
             missing.extend(substitute(m, s) for layer in e.right for m in layer)
-            changed |= _merge(out, *self._entry(e.result, s, missing, nxt))
+            changed |= self._add(out, e.result, s, missing, nxt)
         return changed
 
     def _distribute(self, roots: list[_Root], members: list[Atomic], mask: int, subst: Subst,
