@@ -365,3 +365,55 @@ def test_next_actions_keep_unbound_variables_of_two_entries_apart():
     assert [c.task for c in reports[3].completed if c.goal] == ["Full(s1)"]
     compare(d, None, ("s1", "h1", "h2"), steps)
     compare(d, None, ("s1", "h1", "h2"), ["wash(s1)", "pick(h2, h1, h2)", "pick(h1, s1, h1)", "fill(s1, h1)"])
+
+
+# ---------------------------------------------------------------------------------------- next-step index
+
+def _without_index(rec: Recognizer) -> Recognizer:
+    """`rec` trying every group with every observation (no `InstanceInfo.follow` index)."""
+    rec._admits = lambda obs: (lambda kid: True)
+    return rec
+
+
+def same_with_and_without_index(domain, recognition, actions):
+    """The recognizer that tries a group only with an observation among its next steps reports exactly what
+    one that tries every group does — the index drops only extensions no goal instance can hold — after every
+    observation, with the explanations it keeps (counts, classes and their weights)."""
+    fast, slow = Recognizer(domain, recognition, beam=1_000_000), _without_index(Recognizer(domain, recognition,
+                                                                                            beam=1_000_000))
+    a, b = fast.initial(), slow.initial()
+    for i, text in enumerate(actions):
+        a, b = fast.observe(a, fast.parse(text, i)), slow.observe(b, slow.parse(text, i))
+        assert fast.report(a).to_json() == slow.report(b).to_json(), actions[: i + 1]
+        assert sorted(round(lw, 9) for c in a.components for lw, _ in c.explanations) == \
+            sorted(round(lw, 9) for c in b.components for lw, _ in c.explanations), actions[: i + 1]
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(st.data())
+def test_the_next_step_index_drops_nothing_consistent(data):
+    kind = data.draw(st.sampled_from(("hand-written", "derived", "open", "open derived")))
+    if kind == "hand-written":
+        domain, objects = data.draw(hand_written())
+        actions = data.draw(streams(objects, 8))
+    elif kind == "derived":
+        domain, objects = data.draw(method_domains())
+        actions = data.draw(streams(objects, 8))
+    elif kind == "open":
+        domain, objects = data.draw(open_hand_written())
+        actions = data.draw(streams(objects[:2], 6))
+    else:
+        domain, objects = data.draw(open_method_domains())
+        actions = data.draw(open_streams(objects[:2]))
+    recognition = derive_recognition(domain) if kind.endswith("derived") else None
+    same_with_and_without_index(domain, recognition, actions)
+
+
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.lists(st.sampled_from(["wash(s1)", "wash(h1)", "pick(h1, s1, h2)", "pick(h2, s1, h2)", "pick(h1, h1, s1)",
+                                 "fill(s1, h1)", "fill(s1, h2)", "fill(h1, h1)", "serve(s1)", "serve(h1)"]),
+                min_size=1, max_size=7))
+@example(["wash(s1)", "pick(h1, s1, h2)", "fill(s1, h1)", "serve(s1)"])
+@example(["pick(h2, s1, h2)", "wash(s1)", "pick(h1, s1, h2)", "fill(s1, h2)", "fill(s1, h1)", "serve(s1)"])
+def test_the_next_step_index_with_several_unbound_variables(actions):
+    same_with_and_without_index(dsl.loads(SHOTS), None, actions)
