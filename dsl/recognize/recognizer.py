@@ -262,7 +262,6 @@ class Recognizer:
         self._weights: dict[tuple, tuple[float, int]] = {}
         self._kinds: list[tuple] = []
         self._group_facts: dict[int, tuple] = {}
-        self._follow: dict[int, frozenset] = {}
         self._summaries: dict[int, tuple[Component, tuple[tuple, tuple]]] = {}
         self._show_cache: dict = {}
 
@@ -306,17 +305,11 @@ class Recognizer:
         """Whether `obs` can be the next observation of the group with key number `kid` (`InstanceInfo.follow`),
         asked once per key and observation."""
         seen: dict[int, bool] = {}
-        follow = self._follow
-        kinds = self._kinds
-        analyze = self.instances.analyze
 
         def admits(kid: int) -> bool:
             hit = seen.get(kid)
             if hit is None:
-                f = follow.get(kid)
-                if f is None:
-                    f = follow[kid] = analyze(kinds[kid]).follow
-                hit = seen[kid] = continues(f, obs.action, obs.args)
+                hit = seen[kid] = continues(self._facts(kid)[3], obs.action, obs.args)
             return hit
         return admits
 
@@ -511,16 +504,16 @@ class Recognizer:
                       bool(state.rejected and last and state.rejected[-1] == last.index),
                       comp, pend, state.count, state.approximate, text)
 
-    def _facts(self, kid: int) -> tuple[tuple[tuple[str, bool], ...], tuple, float]:
+    def _facts(self, kid: int) -> tuple[tuple[tuple[str, bool], ...], tuple, float, frozenset]:
         """Per group key (by number): its complete roots' (category, whether a goal), its pending labels, its
-        weight."""
+        weight, its next steps (`InstanceInfo.follow`)."""
         hit = self._group_facts.get(kid)
         if hit is None:
             key = self._kinds[kid]
             info = self.instances.analyze(key)
             show = self.lexicon.show
             complete = tuple(dict.fromkeys((show(d[1]), self.lexicon.is_goal(d[1].name)) for d in key if d[0] == 0))
-            hit = (complete, info.pending, info.weight)
+            hit = (complete, info.pending, info.weight, info.follow)
             self._group_facts[kid] = hit
         return hit
 
@@ -543,7 +536,7 @@ class Recognizer:
                 kid, j = kinds[i], i + 1
                 while j < len(kinds) and kinds[j] == kid:
                     j += 1
-                complete, labels, weight = self._facts(kid)
+                complete, labels, weight, _ = self._facts(kid)
                 for key, goal in complete:
                     seen[key] = goal
                 for label in labels:
