@@ -4,7 +4,11 @@ Each pixel is a point x = [z, log R, log G, log B]: height above the table plane
 model is fitted per frame on a sparse grid of the pixels near the plane by height: its log colour as a
 linear function of the image position (a lighting gradient is a plane in log colour, a global brightness
 change an offset), refit twice without the outliers beyond `OUTLIER_SIGMAS`, with the spread of the
-residuals per channel (median absolute deviation). Height is smoothed over `HEIGHT_WINDOW` pixels (the
+residuals per channel (median absolute deviation). A channel at the sensor's top value (`SATURATED`) says
+only that the colour is at least that bright: such samples are censored — left out of that channel's fit and
+spread, and the modelled colour is clipped to the top value before it is compared — so a table lit into
+saturation (most of it at 255, noise clipped away, a darker corner still below) keeps the spread of the
+pixels that can show one, rather than the clipped ones' zero. Height is smoothed over `HEIGHT_WINDOW` pixels (the
 depth noise is averaged, a bar's 6 mm stand out) and scaled by the spread of the smoothed table heights. A
 pixel's distance ``D² = Σ_c (r_c/σ_c)² + (z/σ_z)²`` (for z above the table) above the threshold makes it an
 object: a part of the table's own colour is still separated by height, and one too thin to measure by its
@@ -50,11 +54,17 @@ COLOUR_APART = 2.0
 """The parts' colours (any brightness) lie this many object thresholds from the table's: a pixel of the
 table's colour is then table, whatever the smoothed height says (the gap between parts a few millimetres
 apart)."""
+SATURATED = 255
+"""The sensor's top value: a channel reading it is censored (the true colour is at least as bright)."""
+MIN_CHANNEL_SAMPLES = 12
+"""Fewest unsaturated table samples a channel's fit needs; with fewer the channel is taken as saturated over
+the whole table (its model the top value, its spread the floor)."""
 MISSING_BLOB = 400
 """A region without depth larger than this many pixels (after an opening that removes the thin shadows
 and edges) is something nearer than the sensor sees: an occluder."""
 
 _LOG = np.log1p(np.arange(256, dtype=np.float32)).astype(np.float32)
+_LOG_TOP = float(np.log1p(np.float32(SATURATED)))
 
 
 @dataclass(frozen=True)
@@ -68,8 +78,9 @@ class TableModel:
     raw_height_sigma: float = 0.0
 
     def colour(self, u: float, v: float) -> tuple[float, float, float]:
-        """The modelled table colour (0–255) at image fractions (u, v)."""
-        return tuple(float(np.expm1(a + b * u + c * v)) for a, b, c in self.coefficients)  # type: ignore
+        """The modelled table colour (0–255, clipped at the sensor's top value) at image fractions (u, v)."""
+        return tuple(float(np.expm1(min(a + b * u + c * v, _LOG_TOP)))  # type: ignore
+                     for a, b, c in self.coefficients)
 
 
 @dataclass(frozen=True)
@@ -122,13 +133,28 @@ def table_model(log_rgb: np.ndarray, hs: np.ndarray, valid: np.ndarray, step: in
                 raw: np.ndarray | None = None) -> TableModel:
     """Fit the table's log colour (linear in the image position) and height spread on a sparse grid,
     starting from the pixels near the plane and rejecting outliers in any channel, `TABLE_ITERATIONS` times.
-    With `raw` (unsmoothed heights) the spread of those on the table pixels is measured too."""
+    Saturated samples of a channel are left out of its fit and spread (censored), and residuals are taken
+    against the model clipped at the top value. With `raw` (unsmoothed heights) the spread of those on the
+    table pixels is measured too.
+
+    >>> rng = np.random.default_rng(0)
+    >>> u = np.linspace(0, 1, 64, dtype=np.float32)[None, :].repeat(48, 0)
+    >>> rgb = np.stack([100 + 0 * u, 220 + 80 * u, 60 + 0 * u], -1) + rng.normal(0, 3, (48, 64, 3))
+    >>> log = cv2.LUT(np.clip(np.round(rgb), 0, 255).astype(np.uint8), _LOG)
+    >>> flat = np.zeros((48, 64), np.float32)
+    >>> m = table_model(log, flat, flat == 0, step=2)
+    >>> 0.01 <= m.sigma[1] < 0.03    # green saturated over half the table: the spread of the rest
+    True
+    >>> bool(colour_distance(log, m).mean() < 3)
+    True
+    """
     h, w = hs.shape
     g = log_rgb[::step, ::step].reshape(-1, 3).astype(np.float64)
     z = hs[::step, ::step].ravel().astype(np.float64)
     ok = valid[::step, ::step].ravel()
     vv, uu = np.mgrid[0:h:step, 0:w:step]
     design = np.stack([np.ones(z.size), uu.ravel() / w - 0.5, vv.ravel() / h - 0.5], axis=1)
+    below = g < _LOG_TOP - 1e-6          # per channel: not censored by the sensor's top value
     keep = ok & (np.abs(z) < TABLE_BAND)
     if keep.sum() < 12:
         keep = np.abs(z) < TABLE_BAND
@@ -138,9 +164,14 @@ def table_model(log_rgb: np.ndarray, hs: np.ndarray, valid: np.ndarray, step: in
     for _ in range(TABLE_ITERATIONS):
         if keep.sum() < 12:
             break
-        coef = np.linalg.lstsq(design[keep], g[keep], rcond=None)[0].T
-        resid = g - design @ coef.T
-        sigma = np.maximum([_mad(resid[keep, c]) for c in range(3)], MIN_COLOUR_SIGMA)
+        for c in range(3):
+            fit = keep & below[:, c]
+            if fit.sum() >= MIN_CHANNEL_SAMPLES:
+                coef[c] = np.linalg.lstsq(design[fit], g[fit, c], rcond=None)[0]
+            else:
+                coef[c] = (_LOG_TOP, 0.0, 0.0)
+        resid = g - np.minimum(design @ coef.T, _LOG_TOP)
+        sigma = np.maximum([_mad(resid[keep & below[:, c], c]) for c in range(3)], MIN_COLOUR_SIGMA)
         zsig = max(_mad(z[keep & ok]), MIN_HEIGHT_SIGMA)
         keep = (np.abs(resid) < OUTLIER_SIGMAS * sigma).all(axis=1) & (np.abs(z) < max(TABLE_BAND,
                                                                                        OUTLIER_SIGMAS * zsig))
@@ -158,7 +189,10 @@ def colour_distance(log_rgb: np.ndarray, model: TableModel) -> np.ndarray:
     v = (np.arange(h, dtype=np.float32) / h - np.float32(0.5))[:, None]
     d2 = np.zeros((h, w), np.float32)
     for c, ((a, b, cc), s) in enumerate(zip(model.coefficients, model.sigma)):
-        r = log_rgb[..., c] - (np.float32(a) + np.float32(b) * u + np.float32(cc) * v)
+        pred = np.float32(a) + np.float32(b) * u + np.float32(cc) * v
+        if a + 0.5 * (abs(b) + abs(cc)) > _LOG_TOP:     # the plane's brightest corner is past the top value
+            pred = np.minimum(pred, np.float32(_LOG_TOP))
+        r = log_rgb[..., c] - pred
         r *= np.float32(1.0 / s)
         d2 += r * r
     return d2
@@ -174,7 +208,7 @@ def parts_apart(model: TableModel, part_colours: np.ndarray) -> float:
     >>> parts_apart(m, np.array([[200, 100, 40]])) > 1000
     True
     """
-    a = np.array([row[0] for row in model.coefficients])
+    a = np.minimum([row[0] for row in model.coefficients], _LOG_TOP)
     w = 1.0 / np.square(np.array(model.sigma))
     d = np.log1p(np.asarray(part_colours, np.float64)) - a
     b = -(d * w).sum(axis=1, keepdims=True) / w.sum()
