@@ -1,7 +1,9 @@
 """Regressions of the random-assembly evaluation (issue 18), each on a small generated scene of the kind that
 failed: colour/depth registration estimated wrongly (noise-free and noisy recordings alike), a table of the
-screws' dot colour read as screws, a bar fitted as a longer kind through a neighbour's end."""
+screws' dot colour read as screws, a bar fitted as a longer kind through a neighbour's end, a table lit into saturation."""
 from __future__ import annotations
+
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -204,3 +206,24 @@ def test_parts_packed_a_few_millimetres_apart_are_told_apart_under_kinect_noise(
         view = proc.process(d, c)
     kinds = sorted(proc.tracks[[t.id for t in proc.tracks].index(b)].kind for b, _ in view.bars)
     assert kinds == ["bar3"] * sum(o.type == BAR for o, _ in scene.objects)
+
+
+# --- issue 18, fourth pass: a table lit into saturation, the order of symbols ------------------------------
+
+@pytest.mark.parametrize("table", [(129, 206, 78), (153, 35, 217)])
+def test_a_table_lit_into_saturation_gives_no_junk_bars(kit, table):
+    """Strong light (gain 1.35, a 30 % gradient) drives one of the table's channels to 255 over most of the
+    image: the clipped pixels have no noise, so the channel's spread fell to its floor, and the darker corner
+    still below 255 became objects (9–17 bars fitted where 4–5 lay). The saturated samples are censored."""
+    noise = replace(NoiseModel.kinect_v1(), lighting=0.35, lighting_gradient=0.3)
+    scene = script(SEQ, kit, CameraPose(0.95), INTR, ScriptOptions(seed=3, start_frames=2, approach_frames=1,
+                                                                  carry_frames=1, retract_frames=1,
+                                                                  idle_frames=1))
+    depth, rgb, _ = Renderer.make(INTR, CameraPose(0.95), table).render(scene.frames[0], scene.objects, kit,
+                                                                       scene.shoulder)
+    rng = np.random.default_rng(5)
+    proc = Processor(_header(), kit)
+    for frame in range(20, 25):          # the gain's peak (period 90 frames)
+        d, c = apply_noise(depth, rgb, frame, INTR.fx, noise, rng)
+        view = proc.process(d, c)
+        assert len(view.bars) == sum(o.type == BAR for o, _ in scene.objects), frame
