@@ -1,6 +1,7 @@
 """Regressions of the random-assembly evaluation (issue 18), each on a small generated scene of the kind that
 failed: colour/depth registration estimated wrongly (noise-free and noisy recordings alike), a table of the
-screws' dot colour read as screws, a bar fitted as a longer kind through a neighbour's end, a table lit into saturation."""
+screws' dot colour read as screws, a bar fitted as a longer kind through a neighbour's end, a table lit into
+saturation, symbols emitted out of the order in which the parts were joined."""
 from __future__ import annotations
 
 from dataclasses import replace
@@ -31,12 +32,13 @@ def _header():
 
 
 def _still_frames(kit, *, camera=CameraPose(), table=(188, 196, 204), noise=NoiseModel.none(), shift=(0.0, 0.0),
-                  frames=5, seed=3):
-    """`frames` noisy frames of the first (still, hand-free) frame of a small scripted scene."""
+                  frames=5, seed=3, at=0):
+    """`frames` noisy frames of one still, hand-free frame (`at`: the script's first by default) of a small
+    scripted scene."""
     scene = script(SEQ, kit, camera, INTR, ScriptOptions(seed=seed, start_frames=2, approach_frames=1,
                                                          carry_frames=1, retract_frames=1, idle_frames=1))
     renderer = Renderer.make(INTR, camera, table)
-    depth, rgb, ids = renderer.render(scene.frames[0], scene.objects, kit, scene.shoulder)
+    depth, rgb, ids = renderer.render(scene.frames[at], scene.objects, kit, scene.shoulder)
     rng = np.random.default_rng(seed)
     out = []
     for i in range(frames):
@@ -227,3 +229,21 @@ def test_a_table_lit_into_saturation_gives_no_junk_bars(kit, table):
         d, c = apply_noise(depth, rgb, frame, INTR.fx, noise, rng)
         view = proc.process(d, c)
         assert len(view.bars) == sum(o.type == BAR for o, _ in scene.objects), frame
+
+
+def test_registration_is_estimated_while_the_parts_are_spread_over_the_table(kit):
+    """Half-way through an assembly (the assembly in the middle, the rest of the parts along the table's far
+    edge and right side) one box around all the parts covered most of the image and was refused: the
+    estimate waited until the parts were gathered, 20–40 frames into a recording, and every position found
+    by colour jumped by a centimetre then. Each group of parts is a template of its own."""
+    scene = script(SEQ, kit, CameraPose(1.3), INTR, ScriptOptions(seed=3, start_frames=2, approach_frames=1,
+                                                                  carry_frames=1, retract_frames=1,
+                                                                  idle_frames=1))
+    half = [i for i, f in enumerate(scene.frames) if f.hand is None and 0 < len(f.connections) < len(SEQ)]
+    _, frames = _still_frames(kit, camera=CameraPose(1.3), noise=NoiseModel.kinect_v1(), shift=(3.0, 2.0),
+                              frames=4, at=half[0])
+    proc = Processor(_header(), kit)
+    for d, c in frames:
+        proc.process(d, c)
+    assert proc.registration.done
+    assert proc.registration.shift == pytest.approx((3.0, 2.0), abs=0.6)

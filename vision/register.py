@@ -3,11 +3,19 @@
 A real RGBD camera's colour image is registered to its depth image only to a few pixels (factory
 calibration, or none). The shift is measured in the data: the depth's evidence of objects (smoothed height
 over its spread) and the colour's (distance from the table model) are two pictures of the same parts. The
-evidence of the first `REGISTRATION_FRAMES` frames with no occluder in view is averaged (the parts lie still
-and the sensor's noise is independent from frame to frame); then the depth evidence around the parts is slid
-over the colour evidence, every whole-pixel shift within `MAX_SHIFT` tried (`cv2.matchTemplate`, normalized
-correlation coefficient), and the best one refined to a fraction of a pixel by a parabola through its
-neighbours. The colour image is then shifted back onto the depth image in every frame.
+evidence of the frames with no occluder in view is averaged (the sensor's noise is independent from frame to
+frame; parts moved between two of them are averaged alike in both pictures), and from `REGISTRATION_FRAMES`
+such frames on, the depth evidence around each group of parts is slid over the colour evidence, every
+whole-pixel shift within `MAX_SHIFT` tried (`cv2.matchTemplate`, normalized correlation coefficient), the
+groups' correlation maps averaged (weighted by their parts' pixels), and the best shift refined to a
+fraction of a pixel by a parabola through its neighbours. Until a clear estimate is found the average keeps
+growing, so a far camera's faint depth evidence gains from every frame. The colour image is then shifted back
+onto the depth image in every frame.
+
+One template per group of parts, not one box around all of them: parts spread over the table (a parts area
+in one corner, the assembly in the middle) made a box over most of the image, refused as a failed colour
+model, and the estimate waited until the parts were gathered — 20 to 40 frames into a recording, with every
+colour-found position jumping by a centimetre when it came.
 
 An exhaustive search over the small window of believable shifts, rather than phase correlation of the whole
 images: phase correlation whitens the spectrum, so in frames where the parts cover a few per cent of the
@@ -33,11 +41,20 @@ MAX_SHIFT = 16
 RGBD cameras is a few pixels; a larger search only adds chances of a false peak (and cost: (2·16+1)² shifts)."""
 COLOUR_EVIDENCE = 6.0
 """Colour evidence (√ of the colour term of D², the segmentation's threshold) above which a pixel is a part:
-the box around such pixels, grown by `MAX_SHIFT` + `TEMPLATE_MARGIN`, is the depth template."""
+each group of such pixels (closer than 2 · `TEMPLATE_MARGIN` to each other), its box grown by
+`TEMPLATE_MARGIN` + `MAX_SHIFT`, gives a depth template."""
 TEMPLATE_MARGIN = 4
-"""Pixels added around that box so the parts' outlines are in the template whatever the shift."""
+"""Pixels added around a group's box so the parts' outlines are in the template whatever the shift."""
 MAX_TEMPLATE = 0.5
-"""A box over more than this fraction of the image is not parts on a table (the colour model failed)."""
+"""A group's box over more than this fraction of the image is not parts on a table (the colour model
+failed)."""
+MAX_EVIDENCE = 0.2
+"""Colour evidence over more than this fraction of the image is a failed colour model, not parts."""
+MAX_GROUPS = 16
+"""The largest groups of parts (by evidence pixels) whose correlation maps are averaged; more add little
+and cost a template match each."""
+MIN_GROUP = 8
+"""Evidence pixels below which a group is noise rather than a part."""
 
 
 class Shift(NamedTuple):
@@ -63,33 +80,51 @@ def match_shift(depth_map: np.ndarray, colour_map: np.ndarray, max_shift: int = 
     at (u + dx, v + dy) is the depth's at (u, v)), with the correlation at that shift; response 0 when the
     colour shows no part, or parts over most of the image.
 
-    The depth evidence around the parts the colour shows is the template: where the depth cannot see the
-    parts (6 mm bars are below a Kinect's depth step beyond about 1.4 m) it holds only noise, the
-    correlation stays low and no shift is believed.
+    The depth evidence around each group of parts the colour shows is a template (their correlation maps
+    averaged): where the depth cannot see the parts (6 mm bars are below a Kinect's depth step beyond about
+    1.4 m) it holds only noise, the correlation stays low and no shift is believed.
 
     >>> d = np.zeros((60, 80), np.float32); d[20:30, 30:50] = 6.0; d[30:40, 30:35] = 6.0
     >>> c = np.roll(np.roll(d, 3, axis=1), -2, axis=0) * 2
     >>> s = match_shift(d, c, 8); (round(s.dx, 2), round(s.dy, 2), s.response > 0.9)
     (3.0, -2.0, True)
+
+    Parts in opposite corners (one box around both would cover the whole image):
+
+    >>> d = np.zeros((240, 320), np.float32); d[10:16, 10:40] = 6.0; d[220:226, 280:310] = 6.0
+    >>> d[200:230, 300:305] = 6.0
+    >>> s = match_shift(d, np.roll(np.roll(d, 3, axis=1), 2, axis=0) * 2); (round(s.dx, 2), round(s.dy, 2))
+    (3.0, 2.0)
     """
     h, w = depth_map.shape
     parts = cv2.morphologyEx((colour_map > COLOUR_EVIDENCE).astype(np.uint8), cv2.MORPH_OPEN,
                              np.ones((3, 3), np.uint8))
-    vv, uu = np.nonzero(parts)
-    if len(vv) == 0:
+    if not parts.any() or parts.mean() > MAX_EVIDENCE:
         return Shift(0.0, 0.0, 0.0)
     s = int(max_shift)
-    grow = s + TEMPLATE_MARGIN
-    x0, x1 = max(0, int(uu.min()) - grow), min(w, int(uu.max()) + grow + 1)
-    y0, y1 = max(0, int(vv.min()) - grow), min(h, int(vv.max()) + grow + 1)
-    if (x1 - x0) * (y1 - y0) > MAX_TEMPLATE * h * w:
-        return Shift(0.0, 0.0, 0.0)
-    template = np.ascontiguousarray(depth_map[y0:y1, x0:x1])
+    near = cv2.dilate(parts, np.ones((2 * TEMPLATE_MARGIN + 1,) * 2, np.uint8))
+    n, labels, stats, _ = cv2.connectedComponentsWithStats(near, connectivity=8)
+    counts = np.bincount(labels[parts > 0], minlength=n)
+    groups = [i for i in np.argsort(-counts[1:])[:MAX_GROUPS] + 1 if counts[i] >= MIN_GROUP]
     padded = cv2.copyMakeBorder(colour_map, s, s, s, s, cv2.BORDER_REPLICATE)
-    region = np.ascontiguousarray(padded[y0:y1 + 2 * s, x0:x1 + 2 * s])
-    if float(template.std()) == 0.0 or float(region.std()) == 0.0:
+    total = np.zeros((2 * s + 1, 2 * s + 1), np.float64)
+    weight = 0.0
+    for g in groups:
+        x, y, bw, bh = (int(v) for v in stats[g, :4])     # the group's box, already grown by the margin
+        x0, x1 = max(0, x - s), min(w, x + bw + s)
+        y0, y1 = max(0, y - s), min(h, y + bh + s)
+        if (x1 - x0) * (y1 - y0) > MAX_TEMPLATE * h * w:
+            continue
+        template = np.ascontiguousarray(depth_map[y0:y1, x0:x1])
+        region = np.ascontiguousarray(padded[y0:y1 + 2 * s, x0:x1 + 2 * s])
+        if float(template.std()) == 0.0 or float(region.std()) == 0.0:
+            continue
+        score = np.nan_to_num(cv2.matchTemplate(region, template, cv2.TM_CCOEFF_NORMED), nan=-1.0)
+        total += float(counts[g]) * score
+        weight += float(counts[g])
+    if weight == 0.0:
         return Shift(0.0, 0.0, 0.0)
-    score = np.nan_to_num(cv2.matchTemplate(region, template, cv2.TM_CCOEFF_NORMED), nan=-1.0)
+    score = total / weight
     j, i = np.unravel_index(int(np.argmax(score)), score.shape)
     fx = _vertex(score[j, i - 1], score[j, i], score[j, i + 1]) if 0 < i < score.shape[1] - 1 else 0.0
     fy = _vertex(score[j - 1, i], score[j, i], score[j + 1, i]) if 0 < j < score.shape[0] - 1 else 0.0
@@ -103,8 +138,9 @@ def estimate_shift(height_z: np.ndarray, colour_d2: np.ndarray) -> Shift:
 
 
 class Registration:
-    """Averages the object evidence of the first frames with no occluder (the parts lie still, the sensor's
-    noise is independent from frame to frame), then estimates the shift once from the averages."""
+    """Averages the object evidence of the frames with no occluder (the sensor's noise is independent from
+    frame to frame), and estimates the shift from the averages once there are `REGISTRATION_FRAMES` of them,
+    again with each further frame until the estimate is clear."""
 
     def __init__(self):
         self.depth_sum: np.ndarray | None = None
@@ -135,8 +171,7 @@ class Registration:
             return False
         found = match_shift(self.depth_sum / np.float32(self.count), self.colour_sum / np.float32(self.count))
         if found.response < MIN_RESPONSE:
-            self.depth_sum = None          # start again on the next frames
-            return False
+            return False                   # not clear yet: the next frames add to the average
         self.shift, self.response, self.done = (found.dx, found.dy), found.response, True
         return True
 
