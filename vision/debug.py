@@ -1,9 +1,12 @@
 """Debug images of the pipeline (`mgc vision REC.npz --debug DIR`), so a person can see what went wrong.
 
-For the first frame, the last frame and every frame where a symbol was emitted, four PNGs are written:
-``frame_NNNNNN_segmentation.png`` (object pixels green, hand/arm red), ``…_clusters.png`` (one colour per
-cluster, set-aside clusters grey), ``…_lines.png`` (fitted bar lines with their holes, numbered by track)
-and ``…_connections.png`` (screws, and a line from each screw to every hole it is in).
+For the first frame, the last frame and every frame where a symbol was emitted, five PNGs are written:
+``frame_NNNNNN_evidence.png`` (what the segmentation weighed: red the colour's distance from the table model,
+green the height above the table, each at full brightness from the object threshold on; blue where a colour
+channel is saturated and so censored in the table model), ``…_segmentation.png`` (object pixels green,
+hand/arm red), ``…_clusters.png`` (one colour per cluster, set-aside clusters grey), ``…_lines.png`` (fitted
+bar lines with their holes, numbered by track) and ``…_connections.png`` (screws, and a line from each screw
+to every hole it is in).
 """
 from __future__ import annotations
 
@@ -17,10 +20,13 @@ from dsl.assembly import Kit
 from dsl.core import atomic_write
 
 from vision.pipeline import FrameView
+from vision.segment import SATURATED
 from vision.structure import hole_positions
 
 SCALE = 2
 """Debug images are drawn at twice the camera resolution so that 8-pixel bars stay legible."""
+EVIDENCE_FULL = 6.0
+"""Evidence (in the table model's spreads) drawn at full brightness: the pipeline's default object threshold."""
 
 
 def _write(path: Path, image_rgb: np.ndarray) -> None:
@@ -59,6 +65,7 @@ class DebugWriter:
         seg = view.segmentation
         stem = f"frame_{view.index:06d}"
 
+        self._evidence(seg, rgb, stem)
         img = base.copy()
         obj = cv2.resize(seg.objects.astype(np.uint8), None, fx=SCALE, fy=SCALE,
                          interpolation=cv2.INTER_NEAREST).astype(bool)
@@ -105,4 +112,15 @@ class DebugWriter:
         for k, sym in enumerate(view.new):
             cv2.putText(img, sym.replace("→", "->"), (8, 20 + 18 * k), cv2.FONT_HERSHEY_PLAIN, 1.2, (0, 0, 0), 2)
         _write(self.folder / f"{stem}_connections.png", img)
-        self.written += [f"{stem}_{n}.png" for n in ("segmentation", "clusters", "lines", "connections")]
+        self.written += [f"{stem}_{n}.png" for n in ("evidence", "segmentation", "clusters", "lines", "connections")]
+
+    def _evidence(self, seg, rgb: np.ndarray, stem: str) -> None:
+        """The colour and height evidence against the table model, and the saturated (censored) pixels."""
+        img = np.zeros(rgb.shape, np.uint8)
+        if seg.colour_d2 is not None:
+            img[..., 0] = np.clip(np.sqrt(np.maximum(seg.colour_d2, 0)) * (255 / EVIDENCE_FULL), 0, 255)
+        if seg.height_z is not None:
+            img[..., 1] = np.clip(seg.height_z * (255 / EVIDENCE_FULL), 0, 255)
+        img[..., 2] = np.where((rgb >= SATURATED).any(axis=2), 255, 0)
+        _write(self.folder / f"{stem}_evidence.png",
+               cv2.resize(img, None, fx=SCALE, fy=SCALE, interpolation=cv2.INTER_NEAREST))
