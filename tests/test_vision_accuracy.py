@@ -1,7 +1,7 @@
 """Regressions of the random-assembly evaluation (issue 18), each on a small generated scene of the kind that
 failed: colour/depth registration estimated wrongly (noise-free and noisy recordings alike), a table of the
 screws' dot colour read as screws, a bar fitted as a longer kind through a neighbour's end, a table lit into
-saturation, symbols emitted out of the order in which the parts were joined."""
+saturation, a registration that waited until the parts were gathered."""
 from __future__ import annotations
 
 from dataclasses import replace
@@ -210,7 +210,7 @@ def test_parts_packed_a_few_millimetres_apart_are_told_apart_under_kinect_noise(
     assert kinds == ["bar3"] * sum(o.type == BAR for o, _ in scene.objects)
 
 
-# --- issue 18, fourth pass: a table lit into saturation, the order of symbols ------------------------------
+# --- issue 18, fourth pass: a table lit into saturation, parts spread while the registration is sought ----
 
 @pytest.mark.parametrize("table", [(129, 206, 78), (153, 35, 217)])
 def test_a_table_lit_into_saturation_gives_no_junk_bars(kit, table):
