@@ -30,7 +30,10 @@ import cv2
 import numpy as np
 
 REGISTRATION_FRAMES = 4
-"""Frames whose evidence is averaged before the shift is estimated."""
+"""Frames whose evidence is averaged before the shift is first estimated."""
+RETRY_GROWTH = 1.5
+"""After an estimate that is not clear, the next is made once the average holds this many times as many
+frames (its noise has fallen by a fifth): a few template searches per recording, not one per frame."""
 REGISTRATION_ATTEMPTS = 40
 """Frames tried before the search stops (a table the colour of the parts gives no clear estimate)."""
 MIN_RESPONSE = 0.3
@@ -140,12 +143,13 @@ def estimate_shift(height_z: np.ndarray, colour_d2: np.ndarray) -> Shift:
 class Registration:
     """Averages the object evidence of the frames with no occluder (the sensor's noise is independent from
     frame to frame), and estimates the shift from the averages once there are `REGISTRATION_FRAMES` of them,
-    again with each further frame until the estimate is clear."""
+    again each time the average has grown by `RETRY_GROWTH` until the estimate is clear."""
 
     def __init__(self):
         self.depth_sum: np.ndarray | None = None
         self.colour_sum: np.ndarray | None = None
         self.count = 0
+        self.next_try = REGISTRATION_FRAMES
         self.attempts = 0
         self.shift = (0.0, 0.0)
         self.response = 0.0
@@ -167,11 +171,12 @@ class Registration:
             self.depth_sum += depth_map
             self.colour_sum += colour_map
             self.count += 1
-        if self.count < REGISTRATION_FRAMES:
+        if self.count < self.next_try:
             return False
         found = match_shift(self.depth_sum / np.float32(self.count), self.colour_sum / np.float32(self.count))
-        if found.response < MIN_RESPONSE:
-            return False                   # not clear yet: the next frames add to the average
+        if found.response < MIN_RESPONSE:  # not clear yet: the next frames add to the average
+            self.next_try = min(int(np.ceil(self.count * RETRY_GROWTH)), REGISTRATION_ATTEMPTS)
+            return False
         self.shift, self.response, self.done = (found.dx, found.dy), found.response, True
         return True
 
