@@ -8,9 +8,11 @@ frame; parts moved between two of them are averaged alike in both pictures), and
 such frames on, the depth evidence around each group of parts is slid over the colour evidence, every
 whole-pixel shift within `MAX_SHIFT` tried (`cv2.matchTemplate`, normalized correlation coefficient), the
 groups' correlation maps averaged (weighted by their parts' pixels), and the best shift refined to a
-fraction of a pixel by a parabola through its neighbours. Until a clear estimate is found the average keeps
-growing, so a far camera's faint depth evidence gains from every frame. The colour image is then shifted back
-onto the depth image in every frame.
+fraction of a pixel by a parabola through its neighbours. The colour image is shifted back onto the depth
+image in every frame from the first clear estimate on, and the average keeps growing over the first
+`REGISTRATION_ATTEMPTS` hand-free frames, estimated again each time it has grown by `RETRY_GROWTH`: an
+estimate from four frames of a far camera is off by up to 0.7 px, one from twenty by about 0.1 px (measured on
+kinect-v1 recordings at 1.1–1.6 m), and at 1.5 m a screw head is five pixels across.
 
 One template per group of parts, not one box around all of them: parts spread over the table (a parts area
 in one corner, the assembly in the middle) made a box over most of the image, refused as a failed colour
@@ -32,10 +34,11 @@ import numpy as np
 REGISTRATION_FRAMES = 4
 """Frames whose evidence is averaged before the shift is first estimated."""
 RETRY_GROWTH = 1.5
-"""After an estimate that is not clear, the next is made once the average holds this many times as many
-frames (its noise has fallen by a fifth): a few template searches per recording, not one per frame."""
+"""The shift is estimated again once the average holds this many times as many frames as at the last
+estimate (its noise has fallen by a fifth): six template searches per recording, not one per frame."""
 REGISTRATION_ATTEMPTS = 40
-"""Frames tried before the search stops (a table the colour of the parts gives no clear estimate)."""
+"""Hand-free frames averaged before the estimate is final (a table the colour of the parts may give no clear
+estimate at all: the colour is then left as it is)."""
 MIN_RESPONSE = 0.3
 """Correlation of the best shift below which an estimate is not clear (the colour shows too little of the
 parts the depth shows)."""
@@ -70,6 +73,11 @@ def _maps(height_z: np.ndarray, colour_d2: np.ndarray) -> tuple[np.ndarray, np.n
     depth_map = np.clip(height_z, 0.0, 6.0).astype(np.float32)
     colour_map = np.sqrt(np.clip(colour_d2, 0.0, 144.0)).astype(np.float32)
     return depth_map, colour_map
+
+
+def _negligible(dx: float, dy: float) -> bool:
+    """A shift under a quarter pixel each way is not applied."""
+    return abs(dx) < 0.25 and abs(dy) < 0.25
 
 
 def _vertex(a: float, b: float, c: float) -> float:
@@ -142,12 +150,16 @@ def estimate_shift(height_z: np.ndarray, colour_d2: np.ndarray) -> Shift:
 
 class Registration:
     """Averages the object evidence of the frames with no occluder (the sensor's noise is independent from
-    frame to frame), and estimates the shift from the averages once there are `REGISTRATION_FRAMES` of them,
-    again each time the average has grown by `RETRY_GROWTH` until the estimate is clear."""
+    frame to frame) and estimates the shift from the averages once there are `REGISTRATION_FRAMES` of them,
+    again each time the average has grown by `RETRY_GROWTH`, until `REGISTRATION_ATTEMPTS` frames.
+
+    Frames observed after an estimate come with their colour already shifted by it; their colour evidence is
+    summed apart and moved back by that shift before it joins the average of the unshifted evidence."""
 
     def __init__(self):
         self.depth_sum: np.ndarray | None = None
-        self.colour_sum: np.ndarray | None = None
+        self.colour_sum: np.ndarray | None = None     # unshifted colour evidence
+        self.shifted_sum: np.ndarray | None = None    # colour evidence observed under `self.shift`
         self.count = 0
         self.next_try = REGISTRATION_FRAMES
         self.attempts = 0
@@ -157,33 +169,50 @@ class Registration:
 
     @property
     def settled(self) -> bool:
-        return self.done or self.attempts >= REGISTRATION_ATTEMPTS
+        """No more frames are needed: the estimate is final."""
+        return self.attempts >= REGISTRATION_ATTEMPTS
 
     def observe(self, height_z: np.ndarray, colour_d2: np.ndarray) -> bool:
-        """Add one frame (its colour not yet shifted); True when the shift was estimated with this frame."""
+        """Add one hand-free frame (its colour shifted by the current estimate, as `apply` does); True when
+        the estimate changed with this frame (the frame is then to be looked at again)."""
         if self.settled:
             return False
         self.attempts += 1
         depth_map, colour_map = _maps(height_z, colour_d2)
         if self.depth_sum is None or self.depth_sum.shape != depth_map.shape:
-            self.depth_sum, self.colour_sum, self.count = depth_map.copy(), colour_map.copy(), 1
+            self.depth_sum, self.colour_sum, self.count = depth_map, np.zeros_like(colour_map), 0
+            self.shifted_sum = np.zeros_like(colour_map)
         else:
             self.depth_sum += depth_map
-            self.colour_sum += colour_map
-            self.count += 1
-        if self.count < self.next_try:
+        self.shifted_sum += colour_map
+        self.count += 1
+        if self.count < self.next_try and self.attempts < REGISTRATION_ATTEMPTS:
             return False
-        found = match_shift(self.depth_sum / np.float32(self.count), self.colour_sum / np.float32(self.count))
-        if found.response < MIN_RESPONSE:  # not clear yet: the next frames add to the average
-            self.next_try = min(int(np.ceil(self.count * RETRY_GROWTH)), REGISTRATION_ATTEMPTS)
-            return False
+        self.next_try = min(int(np.ceil(self.count * RETRY_GROWTH)), REGISTRATION_ATTEMPTS)
+        self.colour_sum += self._unshift(self.shifted_sum)
+        self.shifted_sum[:] = 0.0
+        n = np.float32(self.count)
+        found = match_shift(self.depth_sum / n, self.colour_sum / n)
+        if found.response < MIN_RESPONSE or found.response < 0.5 * self.response:
+            return False                   # not clear (yet): the next frames add to the average
+        changed = (found.dx, found.dy) != self.shift and \
+            not (_negligible(found.dx, found.dy) and _negligible(*self.shift))
         self.shift, self.response, self.done = (found.dx, found.dy), found.response, True
-        return True
+        return changed
+
+    def _unshift(self, colour_map: np.ndarray) -> np.ndarray:
+        """Evidence observed under the current shift, moved back to where the unshifted colour shows it."""
+        dx, dy = self.shift
+        if _negligible(dx, dy):
+            return colour_map
+        m = np.float32([[1, 0, dx], [0, 1, dy]])
+        return cv2.warpAffine(colour_map, m, (colour_map.shape[1], colour_map.shape[0]), flags=cv2.INTER_LINEAR,
+                              borderMode=cv2.BORDER_REPLICATE)
 
     def apply(self, rgb: np.ndarray) -> np.ndarray:
         """The colour image moved back onto the depth image."""
         dx, dy = self.shift
-        if abs(dx) < 0.25 and abs(dy) < 0.25:
+        if _negligible(dx, dy):
             return rgb
         m = np.float32([[1, 0, -dx], [0, 1, -dy]])
         return cv2.warpAffine(rgb, m, (rgb.shape[1], rgb.shape[0]), flags=cv2.INTER_LINEAR,
