@@ -247,3 +247,16 @@ def test_registration_is_estimated_while_the_parts_are_spread_over_the_table(kit
         proc.process(d, c)
     assert proc.registration.done
     assert proc.registration.shift == pytest.approx((3.0, 2.0), abs=0.6)
+
+
+@pytest.mark.parametrize("seed", [3, 4])
+def test_the_registration_is_refined_as_frames_add_up(kit, seed):
+    """A far camera (1.5 m, kinect-v1): four frames' evidence left the shift up to 0.7 px off, which loses
+    screw heads five pixels across; the estimate is made again as the average grows (21 frames here)."""
+    _, frames = _still_frames(kit, camera=CameraPose(1.5), noise=NoiseModel.kinect_v1(), shift=(3.0, 2.0),
+                              frames=21, seed=seed)
+    proc = Processor(_header(), kit)
+    for d, c in frames:
+        proc.process(d, c)
+    assert proc.registration.count == 21
+    assert proc.registration.shift == pytest.approx((3.0, 2.0), abs=0.3)
