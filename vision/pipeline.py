@@ -3,7 +3,8 @@
 Per frame: table plane (`vision.plane`), height above it, segmentation and clusters (`vision.segment`),
 screws and bars in every cluster in view (`vision.structure`), tracking (`vision.track`), connections
 between tracked parts, and symbol generation (Section IV.D): a connection seen in `confirm_frames`
-consecutive frames enters the graph and its symbol is emitted; connections of parts that are out of sight
+consecutive frames enters the graph and its symbol is emitted (several in one frame in an order in which the
+assembly can have grown, each joining a part already in it); connections of parts that are out of sight
 are kept (stationarity). At the end the objects are renumbered in the order they joined the assembly
 (`dsl.assembly.renumber`).
 """
@@ -356,13 +357,12 @@ class Processor:
                 self.streak_in[conn] = self.streak_in.get(conn, 0) + 1
             else:
                 self.streak_in.pop(conn, None)
-        for conn in sorted(observed - self.stable, key=self._order):
-            if self.streak_in.get(conn, 0) >= k:
-                self.stable.add(conn)
-                self.streak_out.pop(conn, None)
-                sym = self._symbol(conn)
-                self.events.append(Event(self.frames, sym))
-                new.append(sym)
+        for conn in self._joining_order([c for c in observed - self.stable if self.streak_in.get(c, 0) >= k]):
+            self.stable.add(conn)
+            self.streak_out.pop(conn, None)
+            sym = self._symbol(conn)
+            self.events.append(Event(self.frames, sym))
+            new.append(sym)
         for conn in sorted(self.stable - observed):
             self.streak_out[conn] = self.streak_out.get(conn, 0) + 1
             if self.streak_out[conn] >= k:
@@ -373,10 +373,26 @@ class Processor:
             self.streak_out.pop(conn, None)
         return new
 
-    def _order(self, conn):
+    def _joining_order(self, conns: list) -> list:
+        """Connections confirmed in the same frame, in the order the assembly can have grown: each next one
+        joins a part already in it (confirmed before, or earlier in this list) where one can, the oldest
+        tracks first. Connections seen late together (a screw found only once a later part covers its
+        neighbours) were emitted by track number alone, and a part that joined later was numbered first.
+
+        >>> p = Processor.__new__(Processor); p.stable = {(0, 5, 0)}
+        >>> p._joining_order([(2, 7, 1), (1, 6, 0), (2, 5, 2)])      # screw 2 joins bar 5, then bar 7 through it
+        [(2, 5, 2), (2, 7, 1), (1, 6, 0)]
+        """
         used = {c for s, b, _ in self.stable for c in ((SCREW, s), (BAR, b))}
-        s, b, r = conn
-        return (not ((SCREW, s) in used or (BAR, b) in used), s, b, r)
+        left = sorted(conns)
+        out = []
+        while left:
+            joined = [c for c in left if (SCREW, c[0]) in used or (BAR, c[1]) in used]
+            conn = joined[0] if joined else left[0]
+            left.remove(conn)
+            out.append(conn)
+            used |= {(SCREW, conn[0]), (BAR, conn[1])}
+        return out
 
     @staticmethod
     def _symbol(conn) -> str:
@@ -388,12 +404,11 @@ class Processor:
         frames are confirmed (no later frame can confirm them; the recording ends on the built assembly,
         often with the colour stream's lag still hiding the hand's last place). Returns their symbols."""
         new: list[str] = []
-        for conn in sorted(self.observed - self.stable, key=self._order):
-            if self.streak_in.get(conn, 0) >= 1:
-                self.stable.add(conn)
-                sym = self._symbol(conn)
-                self.events.append(Event(max(0, self.frames - 1), sym))
-                new.append(sym)
+        for conn in self._joining_order([c for c in self.observed - self.stable if self.streak_in.get(c, 0) >= 1]):
+            self.stable.add(conn)
+            sym = self._symbol(conn)
+            self.events.append(Event(max(0, self.frames - 1), sym))
+            new.append(sym)
         return new
 
     def symbols(self) -> tuple[str, ...]:
