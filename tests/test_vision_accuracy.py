@@ -8,6 +8,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from hypothesis import given, settings, strategies as st
 
 import grammars
 from dsl.assembly import BAR, SCREW, load_kit
@@ -260,3 +261,41 @@ def test_the_registration_is_refined_as_frames_add_up(kit, seed):
         proc.process(d, c)
     assert proc.registration.count == 21
     assert proc.registration.shift == pytest.approx((3.0, 2.0), abs=0.3)
+
+
+@st.composite
+def _grown_assembly(draw):
+    """A connected assembly as (screw, bar, hole) triples in joining order, split into the ones confirmed
+    before a frame and the ones confirmed together in it (shuffled)."""
+    conns = [(0, 0, draw(st.integers(0, 2)))]
+    for _ in range(draw(st.integers(1, 8))):
+        s, b, _ = draw(st.sampled_from(conns))
+        if draw(st.booleans()):          # a new screw into a part's bar, or a new bar onto a part's screw
+            conns.append((max(c[0] for c in conns) + 1, b, draw(st.integers(0, 2))))
+        else:
+            conns.append((s, max(c[1] for c in conns) + 1, draw(st.integers(0, 2))))
+    # track numbers come from the first sight of each part (the parts area), not from the joining order
+    screws = draw(st.permutations(range(max(c[0] for c in conns) + 1)))
+    bars = draw(st.permutations(range(max(c[1] for c in conns) + 1)))
+    conns = [(screws[s], bars[b], r) for s, b, r in conns]
+    cut = draw(st.integers(0, len(conns) - 2))
+    late = draw(st.permutations(conns[cut:]))
+    return set(conns[:cut]), list(late)
+
+
+@given(_grown_assembly())
+@settings(max_examples=200, deadline=None)
+def test_connections_confirmed_together_are_emitted_as_the_assembly_can_grow(case):
+    """Several connections confirmed in one frame (seen late together): each emitted one joins a part already
+    in the assembly, whatever order they were found in (they were emitted by track number, and a part that
+    joined later could be numbered first)."""
+    stable, late = case
+    proc = Processor.__new__(Processor)
+    proc.stable = stable
+    order = proc._joining_order(late)
+    assert sorted(order) == sorted(late)
+    used = {("s", s) for s, _, _ in stable} | {("b", b) for _, b, _ in stable}
+    for k, (s, b, _) in enumerate(order):
+        assert k == 0 and not stable or ("s", s) in used or ("b", b) in used
+        used |= {("s", s), ("b", b)}
+    assert proc._joining_order(list(reversed(late))) == order
