@@ -164,13 +164,19 @@ def table_model(log_rgb: np.ndarray, hs: np.ndarray, valid: np.ndarray, step: in
     for _ in range(TABLE_ITERATIONS):
         if keep.sum() < 12:
             break
-        for c in range(3):
-            fit = keep & below[:, c]
-            if fit.sum() >= MIN_CHANNEL_SAMPLES:
-                coef[c] = np.linalg.lstsq(design[fit], g[fit, c], rcond=None)[0]
-            else:
-                coef[c] = (_LOG_TOP, 0.0, 0.0)
-        resid = g - np.minimum(design @ coef.T, _LOG_TOP)
+        if below[keep].all():             # nothing censored: one fit of the three channels
+            coef = np.linalg.lstsq(design[keep], g[keep], rcond=None)[0].T
+        else:
+            for c in range(3):
+                fit = keep & below[:, c]
+                if fit.sum() >= MIN_CHANNEL_SAMPLES:
+                    coef[c] = np.linalg.lstsq(design[fit], g[fit, c], rcond=None)[0]
+                else:
+                    coef[c] = (_LOG_TOP, 0.0, 0.0)
+        model = design @ coef.T
+        if model.max() > _LOG_TOP:
+            model = np.minimum(model, _LOG_TOP)
+        resid = g - model
         sigma = np.maximum([_mad(resid[keep & below[:, c], c]) for c in range(3)], MIN_COLOUR_SIGMA)
         zsig = max(_mad(z[keep & ok]), MIN_HEIGHT_SIGMA)
         keep = (np.abs(resid) < OUTLIER_SIGMAS * sigma).all(axis=1) & (np.abs(z) < max(TABLE_BAND,
