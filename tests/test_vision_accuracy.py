@@ -1,10 +1,14 @@
 """Regressions of the random-assembly evaluation (issue 18), each on a small generated scene of the kind that
 failed: colour/depth registration estimated wrongly (noise-free and noisy recordings alike), a table of the
-screws' dot colour read as screws, a bar fitted as a longer kind through a neighbour's end."""
+screws' dot colour read as screws, a bar fitted as a longer kind through a neighbour's end, a table lit into
+saturation, a registration that waited until the parts were gathered."""
 from __future__ import annotations
+
+from dataclasses import replace
 
 import numpy as np
 import pytest
+from hypothesis import given, settings, strategies as st
 
 import grammars
 from dsl.assembly import BAR, SCREW, load_kit
@@ -29,12 +33,13 @@ def _header():
 
 
 def _still_frames(kit, *, camera=CameraPose(), table=(188, 196, 204), noise=NoiseModel.none(), shift=(0.0, 0.0),
-                  frames=5, seed=3):
-    """`frames` noisy frames of the first (still, hand-free) frame of a small scripted scene."""
+                  frames=5, seed=3, at=0):
+    """`frames` noisy frames of one still, hand-free frame (`at`: the script's first by default) of a small
+    scripted scene."""
     scene = script(SEQ, kit, camera, INTR, ScriptOptions(seed=seed, start_frames=2, approach_frames=1,
                                                          carry_frames=1, retract_frames=1, idle_frames=1))
     renderer = Renderer.make(INTR, camera, table)
-    depth, rgb, ids = renderer.render(scene.frames[0], scene.objects, kit, scene.shoulder)
+    depth, rgb, ids = renderer.render(scene.frames[at], scene.objects, kit, scene.shoulder)
     rng = np.random.default_rng(seed)
     out = []
     for i in range(frames):
@@ -204,3 +209,93 @@ def test_parts_packed_a_few_millimetres_apart_are_told_apart_under_kinect_noise(
         view = proc.process(d, c)
     kinds = sorted(proc.tracks[[t.id for t in proc.tracks].index(b)].kind for b, _ in view.bars)
     assert kinds == ["bar3"] * sum(o.type == BAR for o, _ in scene.objects)
+
+
+# --- issue 18, fourth pass: a table lit into saturation, parts spread while the registration is sought ----
+
+@pytest.mark.parametrize("table", [(129, 206, 78), (153, 35, 217)])
+def test_a_table_lit_into_saturation_gives_no_junk_bars(kit, table):
+    """Strong light (gain 1.35, a 30 % gradient) drives one of the table's channels to 255 over most of the
+    image: the clipped pixels have no noise, so the channel's spread fell to its floor, and the darker corner
+    still below 255 became objects (9–17 bars fitted where 4–5 lay). The saturated samples are censored."""
+    noise = replace(NoiseModel.kinect_v1(), lighting=0.35, lighting_gradient=0.3)
+    scene = script(SEQ, kit, CameraPose(0.95), INTR, ScriptOptions(seed=3, start_frames=2, approach_frames=1,
+                                                                  carry_frames=1, retract_frames=1,
+                                                                  idle_frames=1))
+    depth, rgb, _ = Renderer.make(INTR, CameraPose(0.95), table).render(scene.frames[0], scene.objects, kit,
+                                                                       scene.shoulder)
+    rng = np.random.default_rng(5)
+    proc = Processor(_header(), kit)
+    for frame in range(20, 25):          # the gain's peak (period 90 frames)
+        d, c = apply_noise(depth, rgb, frame, INTR.fx, noise, rng)
+        view = proc.process(d, c)
+        assert len(view.bars) == sum(o.type == BAR for o, _ in scene.objects), frame
+
+
+def test_registration_is_estimated_while_the_parts_are_spread_over_the_table(kit):
+    """Half-way through an assembly (the assembly in the middle, the rest of the parts along the table's far
+    edge and right side) one box around all the parts covered most of the image and was refused: the
+    estimate waited until the parts were gathered, 20–40 frames into a recording, and every position found
+    by colour jumped by a centimetre then. Each group of parts is a template of its own."""
+    scene = script(SEQ, kit, CameraPose(1.3), INTR, ScriptOptions(seed=3, start_frames=2, approach_frames=1,
+                                                                  carry_frames=1, retract_frames=1,
+                                                                  idle_frames=1))
+    half = [i for i, f in enumerate(scene.frames) if f.hand is None and 0 < len(f.connections) < len(SEQ)]
+    _, frames = _still_frames(kit, camera=CameraPose(1.3), noise=NoiseModel.kinect_v1(), shift=(3.0, 2.0),
+                              frames=4, at=half[0])
+    proc = Processor(_header(), kit)
+    for d, c in frames:
+        proc.process(d, c)
+    assert proc.registration.done
+    assert proc.registration.shift == pytest.approx((3.0, 2.0), abs=0.6)
+
+
+@pytest.mark.parametrize("seed", [3, 4])
+def test_the_registration_is_refined_as_frames_add_up(kit, seed):
+    """A far camera (1.5 m, kinect-v1): four frames' evidence left the shift up to 0.7 px off, which loses
+    screw heads five pixels across; the estimate is made again as the average grows (21 frames here)."""
+    _, frames = _still_frames(kit, camera=CameraPose(1.5), noise=NoiseModel.kinect_v1(), shift=(3.0, 2.0),
+                              frames=21, seed=seed)
+    proc = Processor(_header(), kit)
+    for d, c in frames:
+        proc.process(d, c)
+    assert proc.registration.count == 21
+    assert proc.registration.shift == pytest.approx((3.0, 2.0), abs=0.3)
+
+
+@st.composite
+def _grown_assembly(draw):
+    """A connected assembly as (screw, bar, hole) triples in joining order, split into the ones confirmed
+    before a frame and the ones confirmed together in it (shuffled)."""
+    conns = [(0, 0, draw(st.integers(0, 2)))]
+    for _ in range(draw(st.integers(1, 8))):
+        s, b, _ = draw(st.sampled_from(conns))
+        if draw(st.booleans()):          # a new screw into a part's bar, or a new bar onto a part's screw
+            conns.append((max(c[0] for c in conns) + 1, b, draw(st.integers(0, 2))))
+        else:
+            conns.append((s, max(c[1] for c in conns) + 1, draw(st.integers(0, 2))))
+    # track numbers come from the first sight of each part (the parts area), not from the joining order
+    screws = draw(st.permutations(range(max(c[0] for c in conns) + 1)))
+    bars = draw(st.permutations(range(max(c[1] for c in conns) + 1)))
+    conns = [(screws[s], bars[b], r) for s, b, r in conns]
+    cut = draw(st.integers(0, len(conns) - 2))
+    late = draw(st.permutations(conns[cut:]))
+    return set(conns[:cut]), list(late)
+
+
+@given(_grown_assembly())
+@settings(max_examples=200, deadline=None)
+def test_connections_confirmed_together_are_emitted_as_the_assembly_can_grow(case):
+    """Several connections confirmed in one frame (seen late together): each emitted one joins a part already
+    in the assembly, whatever order they were found in (they were emitted by track number, and a part that
+    joined later could be numbered first)."""
+    stable, late = case
+    proc = Processor.__new__(Processor)
+    proc.stable = stable
+    order = proc._joining_order(late)
+    assert sorted(order) == sorted(late)
+    used = {("s", s) for s, _, _ in stable} | {("b", b) for _, b, _ in stable}
+    for k, (s, b, _) in enumerate(order):
+        assert k == 0 and not stable or ("s", s) in used or ("b", b) in used
+        used |= {("s", s), ("b", b)}
+    assert proc._joining_order(list(reversed(late))) == order
