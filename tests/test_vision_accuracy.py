@@ -3,6 +3,8 @@ failed: colour/depth registration estimated wrongly (noise-free and noisy record
 screws' dot colour read as screws, a bar fitted as a longer kind through a neighbour's end."""
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -204,3 +206,62 @@ def test_parts_packed_a_few_millimetres_apart_are_told_apart_under_kinect_noise(
         view = proc.process(d, c)
     kinds = sorted(proc.tracks[[t.id for t in proc.tracks].index(b)].kind for b, _ in view.bars)
     assert kinds == ["bar3"] * sum(o.type == BAR for o, _ in scene.objects)
+
+
+# --- issue 18, fourth pass: screws in bars at a distance, a bar joined over a known one ------------------------
+
+def _assembled(kit, camera, table=(188, 196, 204)):
+    """(scene, depth, colour) of the last, hand-free frame of the small scene `SEQ`: every screw in its bars."""
+    scene = script(SEQ, kit, camera, INTR, ScriptOptions(seed=5, start_frames=1, approach_frames=1,
+                                                         carry_frames=1, retract_frames=1, idle_frames=2))
+    last = scene.frames[-1]
+    assert last.hand is None
+    depth, rgb, _ = Renderer.make(INTR, camera, table).render(last, scene.objects, kit, scene.shoulder)
+    return scene, depth, rgb
+
+
+@pytest.mark.parametrize("height, shift", [(1.45, (0.5, 0.5)), (1.5, (0.0, 0.5)), (1.0, (0.5, 0.0))])
+def test_screws_in_bars_are_found_when_their_heads_blend_into_the_bar(kit, height, shift):
+    """At 1.45–1.5 m a head is 4 pixels across; a colour image resampled by half a pixel (as the estimated
+    registration does) blends its edge pixels with the bar's, and a test of each pixel's colour found half
+    the head and no screw. The screw share of each pixel, summed over the head's area, finds every screw in
+    its bars, and only those."""
+    from vision.structure import find_screws_by_colour
+    camera = CameraPose(height)
+    scene, depth, rgb = _assembled(kit, camera)
+    rng = np.random.default_rng(4)
+    d, c = apply_noise(depth, rgb, 0, INTR.fx, replace(NoiseModel.kinect_v1(), lighting=0.3), rng)
+    c = shift_image(c, *shift)
+    proc = Processor(_header(), kit)
+    view = proc.process(d, c)
+    radius = INTR.fx * kit.screw.head_diameter / 2 / proc.table.plane.offset
+    found = []
+    for cl in view.segmentation.clusters:
+        ground = view.segmentation.stats.colour(0.0, 0.0)
+        found += find_screws_by_colour(c, cl.bbox, kit, radius, objects=view.segmentation.objects, table=ground)
+    poses = [p for (o, _), p in zip(scene.objects, scene.frames[-1].poses) if o.type == SCREW]
+    truth = camera.project(INTR, np.array([[p.x, p.y, p.z + kit.screw.head_height] for p in poses]))[:, :2]
+    truth += np.array(shift)          # where the colour shows the heads
+    assert len(found) == len(poses)
+    for u, v, _ in found:
+        assert np.min(np.linalg.norm(truth - np.array([u, v]), axis=1)) < 1.0
+
+
+def test_a_bar_laid_over_a_known_one_reaches_across_it(kit):
+    """A bar joined at its end hole over the middle of a known bar: its points over the known bar are that
+    bar's, so its own points stop at the known bar's edge, 10 mm short. The bar is then the kind's length
+    from its free end, not centred on what was measured (5.5 mm off: its centre hole missed the screw
+    there once the registration error added to it)."""
+    from vision.structure import BarFit, fit_bars
+    spacing = 0.0025
+    bar3 = kit.bar("bar3")
+    base = _bar_points(kit, (0.0, 0.0), 0.0)
+    for angle in (np.pi / 2, np.pi / 3, 2.2):
+        u = np.array([np.cos(angle), np.sin(angle)])
+        new = _bar_points(kit, tuple(u * 0.045), angle)
+        known = [BarFit((0.0, 0.0), (1.0, 0.0), bar3.length, "bar3", 0)]
+        fits = fit_bars(np.vstack([base, new]), kit, np.random.default_rng(0), 1 / spacing ** 2, known)
+        mid = [f for f in fits if abs(f.direction[0]) < 0.9]
+        assert len(mid) == 1 and mid[0].kind == "bar3"
+        assert np.linalg.norm(np.array(mid[0].centre) - u * 0.045) < 0.0015
+        assert mid[0].length == pytest.approx(bar3.length)

@@ -533,6 +533,7 @@ def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: fl
     mine = _owners(points, lines, kit, band)
     lines = _merge_duplicates(lines, mine, shortest.width)
     mine = _owners(points, lines, kit, band)
+    known_lines = [k for k in lines if k.kind is not None]
     out = []
     for ln, own in zip(lines, mine):
         if len(own) < min_points:
@@ -543,7 +544,7 @@ def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: fl
                               ln.kind, len(own)))
             continue
         run = own[_run((points[own] - c) @ u, GAP)]
-        run = _exclusive_run(points, run, c, u, [k for k in lines if k.kind is not None], kit, band,
+        run = _exclusive_run(points, run, c, u, known_lines, kit, band,
                              shortest.width * density)
         for final in (False, True):
             t = (points[run] - c) @ u
@@ -567,10 +568,44 @@ def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: fl
             c, u = c2, (u2 if float(u2 @ u) >= 0 else -u2)
         if length < 0.7 * kind.length:
             continue
+        if length < kind.length:
+            lo, hi = _completed(c, u, lo, hi, kind.length, known_lines, kit)
+            length = hi - lo
         centre = c + u * (lo + hi) / 2
         out.append(BarFit((float(centre[0]), float(centre[1])), (float(u[0]), float(u[1])), length, kind.name,
                           len(run)))
     return out
+
+
+ABUT_STEP = 0.004
+"""Distance (m) beyond a new bar's measured end at which a known bar's outline means the end lies over or
+under that bar (hidden among its points) rather than where the measurement stops."""
+
+
+def _inside_known(p: np.ndarray, known: list[_Line], kit: Kit) -> bool:
+    for ln in known:
+        rel = p - ln.centre
+        kind = kit.bar(ln.kind)
+        if abs(float(rel @ np.array([-ln.direction[1], ln.direction[0]]))) < kind.width / 2 + KNOWN_SLACK and \
+                abs(float(rel @ ln.direction)) < kind.length / 2 + KNOWN_SLACK:
+            return True
+    return False
+
+
+def _completed(c: np.ndarray, u: np.ndarray, lo: float, hi: float, length: float, known: list[_Line],
+               kit: Kit) -> tuple[float, float]:
+    """The extent (lo, hi) along `u` of a new bar measured shorter than its kind (`length`): when exactly one
+    measured end stops at a known bar's outline, the bar runs on over or under that bar (its points there
+    are the known bar's), so it is the kind's length from its other, free end; otherwise it is centred on
+    what was measured."""
+    at_lo = _inside_known(c + u * (lo - ABUT_STEP), known, kit)
+    at_hi = _inside_known(c + u * (hi + ABUT_STEP), known, kit)
+    if at_lo and not at_hi:
+        return hi - length, hi
+    if at_hi and not at_lo:
+        return lo, lo + length
+    mid = (lo + hi) / 2
+    return mid - length / 2, mid + length / 2
 
 
 def explained(points: np.ndarray, bars: list[BarFit], kit: Kit) -> float:
