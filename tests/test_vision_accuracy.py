@@ -226,7 +226,7 @@ def test_screws_in_bars_are_found_when_their_heads_blend_into_the_bar(kit, heigh
     registration does) blends its edge pixels with the bar's, and a test of each pixel's colour found half
     the head and no screw. The screw share of each pixel, summed over the head's area, finds every screw in
     its bars, and only those."""
-    from vision.structure import find_screws_by_colour
+    from vision.screws import find_screws_by_colour
     camera = CameraPose(height)
     scene, depth, rgb = _assembled(kit, camera)
     rng = np.random.default_rng(4)

@@ -23,8 +23,8 @@ from dsl.core import MgError
 from vision.plane import GRID_STEP, PlaneTracker, grid_points
 from vision.segment import Segmentation, segment
 from vision.register import Registration
-from vision.structure import (CONNECT_TOLERANCE, BarFit, TableFrame, explained, find_screws_by_colour, fit_bars,
-                              infer_connections)
+from vision.screws import find_screws_by_colour
+from vision.structure import CONNECT_TOLERANCE, BarFit, TableFrame, explained, fit_bars, infer_connections
 from vision.track import Detection, Track, update_tracks
 
 CACHE_BOX_PX = 2

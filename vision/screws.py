@@ -1,0 +1,163 @@
+"""Screws found by the kit's colours (Section IV.C): the least share of a screw that explains each pixel's
+colour, summed over a head-sized disk at the table's distance, one screw per peak.
+
+A pixel's chromaticity is a mixture of the colours seen through it (the screw head's and dot's, the bars',
+the table's), so the screw's share of a pixel is found by unmixing, not by a nearest-colour test: a head 4
+pixels across (1.4–1.6 m) whose edge pixels blend into the bar, or a colour image resampled by a fraction of
+a pixel by the registration, keeps the sum of its shares (a nearest-colour test lost half the head and every
+screw in a bar at 1.45 m). A correlation template was tried before the colours and dropped: its ring mixed
+table and bar colours.
+"""
+from __future__ import annotations
+
+import math
+
+import cv2
+import numpy as np
+
+from dsl.assembly import Kit
+
+SCREW_FILL = 0.5
+"""Fraction of a screw head's area (in pixels at the table's distance) that the screw's colours must fill,
+summed as screw fractions (`screw_fraction`) over a disk half a pixel wider than the head, for a screw to be
+there. The sum is kept by blur and by the sub-pixel resampling of the registration (a mixed pixel counts by
+its share), so a whole head scores about 1 at any camera height; a hole showing a table of the screw's
+colour is a quarter of a head's area."""
+SCREW_COLOUR_TOLERANCE = 0.04
+"""Chromaticity distance beyond every mixture of the kit's and the table's colours within which a pixel is
+still read as its nearest mixture (colour noise and clipping; 0.04 is about four of the Kinect's colour
+σ at a head's brightness): a colour farther away is neither screw nor part (a hand, a reflection)."""
+
+
+def chromaticity(rgb: np.ndarray) -> np.ndarray:
+    """(r, g) / (r + g + b) per pixel (float32 (…, 2)): colour without brightness, so lighting changes and
+    gradients leave it alone."""
+    c = rgb.astype(np.float32)
+    total = c.sum(axis=-1, keepdims=True) + np.float32(1.0)
+    return c[..., :2] / total
+
+
+def _unique(points: list[np.ndarray]) -> list[np.ndarray]:
+    out: list[np.ndarray] = []
+    for p in points:
+        if all(float(np.abs(p - q).max()) > 1e-6 for q in out):
+            out.append(p)
+    return out
+
+
+def screw_fraction(rgb: np.ndarray, kit: Kit, table: tuple[float, float, float] | None = None) -> np.ndarray:
+    """The least share of a screw in each pixel (float32 (…), 0–1) that explains its colour.
+
+    A pixel's chromaticity is a mixture of the colours seen through it: the screw head's and dot's, the bar
+    kinds' and, with `table` (its colour as measured in this frame), the table's. Mixtures of colours lie in
+    the convex hull of their chromaticities, and the least screw share of a mixture giving the pixel's
+    chromaticity is found on a triangle of three of those colours (a linear programme's basic solution): the
+    smallest screw weight over the triangles holding the pixel. Blends of bar and table are then no screw at
+    all; half a head blended into the bar by a sub-pixel shift is about half a screw, and a head's edge
+    pixels add up to the part of the head they hold. A pixel outside every mixture but within
+    `SCREW_COLOUR_TOLERANCE` of one is read as the nearest; farther ones are no screw.
+
+    Chromaticity has two dimensions, so four colours can explain one pixel in more than one way: a grey
+    table lies on the line from the head's colour to the bar's, and a half-head pixel is then also a blend
+    of bar and table. `find_screws_by_colour` therefore passes `table` only for pixels beside the table.
+
+    >>> from dsl.assembly import BarKind, Kit, ScrewKind
+    >>> kit = Kit((BarKind("bar3", 0.11, 0.015, 0.006, (-0.045, 0.045, 0.0), 0.006, (196, 146, 84)),),
+    ...           ScrewKind(0.012, 0.004, 0.02, (70, 110, 190), 0.006, (240, 40, 170)), "bar3", 0.02)
+    >>> head, bar, grey = np.array(kit.screw.colour, float), np.array(kit.bars[0].colour, float), (188, 196, 204)
+    >>> px = np.array([head, bar, (head + bar) / 2, (2 * bar + head) / 3])
+    >>> [round(float(s), 2) for s in screw_fraction(px, kit)]
+    [1.0, 0.0, 0.46, 0.3]
+    >>> [round(float(s), 2) for s in screw_fraction(px, kit, grey)]       # the blends are bar and table too
+    [1.0, 0.0, 0.05, 0.03]
+    """
+    shape = rgb.shape[:-1]
+    p = chromaticity(rgb).reshape(-1, 2)
+    screws = _unique([chromaticity(np.array(c, np.float32)) for c in (kit.screw.colour, kit.screw.dot_colour)])
+    grounds = [chromaticity(np.array(b.colour, np.float32)) for b in kit.bars]
+    if table is not None:
+        grounds.append(chromaticity(np.array(table, np.float32)))
+    grounds = [g for g in _unique(grounds) if all(float(np.abs(g - s).max()) > 1e-6 for s in screws)]
+    vertices = screws + grounds
+    weight = np.array([1.0] * len(screws) + [0.0] * len(grounds), np.float32)
+    lam = np.full(len(p), np.inf, np.float32)
+    n = len(vertices)
+    for i in range(n):
+        for j in range(i + 1, n):
+            for k in range(j + 1, n):
+                a, b, c = vertices[i], vertices[j], vertices[k]
+                e1, e2 = b - a, c - a
+                det = float(e1[0] * e2[1] - e1[1] * e2[0])
+                if abs(det) < 1e-9:
+                    continue
+                r = p - a
+                wb = (r[:, 0] * e2[1] - r[:, 1] * e2[0]) / np.float32(det)
+                wc = (e1[0] * r[:, 1] - e1[1] * r[:, 0]) / np.float32(det)
+                wa = 1.0 - wb - wc
+                inside = (wa >= 0) & (wb >= 0) & (wc >= 0)
+                share = wa * weight[i] + wb * weight[j] + wc * weight[k]
+                lam = np.where(inside, np.minimum(lam, share), lam)
+    out = np.where(np.isfinite(lam), lam, 0.0).astype(np.float32)
+    rest = np.nonzero(~np.isfinite(lam))[0]
+    if len(rest):
+        q = p[rest]
+        best = np.full(len(rest), np.inf, np.float32)
+        share = np.zeros(len(rest), np.float32)
+        for i in range(n):
+            for j in range(i + 1, n):
+                a, d = vertices[i], vertices[j] - vertices[i]
+                t = np.clip(((q - a) @ d) / np.float32(d @ d), 0.0, 1.0)
+                dist = np.linalg.norm(q - a - t[:, None] * d, axis=1)
+                closer = dist < best
+                best = np.where(closer, dist, best)
+                share = np.where(closer, weight[i] + t * (weight[j] - weight[i]), share)
+        out[rest] = np.where(best <= SCREW_COLOUR_TOLERANCE, share, 0.0)
+    return np.clip(out, 0.0, 1.0).reshape(shape)
+
+
+def find_screws_by_colour(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit: Kit, radius_px: float,
+                          fill: float = SCREW_FILL, objects: np.ndarray | None = None,
+                          table: tuple[float, float, float] | None = None) -> list[tuple[float, float, float]]:
+    """Screw centres (u, v, fill) in the region `bbox`: peaks of the screw share (`screw_fraction`) summed
+    over a disk half a pixel wider than the head (radius `radius_px`) and divided by the head's area, at
+    least `fill` (`SCREW_FILL`), one per head diameter and a half.
+
+    With `objects` (bool (H, W), the segmentation's object pixels) only pixels that are not table count: a
+    table of the screw's or its dot's colour (a magenta one) then shows no screws between the parts, while a
+    head stands out from it by height. `table` is the table's colour (`screw_fraction`)."""
+    H, W = rgb.shape[:2]
+    x, y, w, h = bbox
+    reach = radius_px + 0.5
+    pad = int(math.ceil(reach)) + 1
+    x0, y0, x1, y1 = max(0, x - pad), max(0, y - pad), min(W, x + w + pad), min(H, y + h + pad)
+    region = rgb[y0:y1, x0:x1]
+    if objects is None:
+        share = screw_fraction(region, kit, table)
+    else:
+        share = np.zeros((y1 - y0, x1 - x0), np.float32)
+        inner = objects[y0:y1, x0:x1]
+        edge = inner & ~cv2.erode(inner.astype(np.uint8), np.ones((3, 3), np.uint8),
+                                  borderType=cv2.BORDER_REPLICATE).astype(bool)
+        inner = inner & ~edge
+        share[inner] = screw_fraction(region[inner], kit)
+        share[edge] = screw_fraction(region[edge], kit, table)
+    r = max(1, int(math.ceil(reach)))
+    yy, xx = np.mgrid[-r:r + 1, -r:r + 1]
+    disk = ((xx * xx + yy * yy) <= reach * reach).astype(np.float32)
+    disk /= np.float32(math.pi * radius_px * radius_px)
+    score = cv2.filter2D(share, -1, disk, borderType=cv2.BORDER_CONSTANT)
+    peaks = (score >= cv2.dilate(score, np.ones((2 * r + 1, 2 * r + 1), np.uint8))) & (score >= fill)
+    out = []
+    for v, u in zip(*np.nonzero(peaks)):
+        lo_v, lo_u = max(0, v - r), max(0, u - r)
+        win = share[lo_v:v + r + 1, lo_u:u + r + 1]
+        gy, gx = np.mgrid[lo_v:lo_v + win.shape[0], lo_u:lo_u + win.shape[1]]
+        m = win.sum()
+        if m <= 0:
+            continue
+        out.append((x0 + float((gx * win).sum() / m), y0 + float((gy * win).sum() / m), float(score[v, u])))
+    kept: list[tuple[float, float, float]] = []
+    for cand in sorted(out, key=lambda c: -c[2]):
+        if all((cand[0] - k[0]) ** 2 + (cand[1] - k[1]) ** 2 > (1.5 * radius_px) ** 2 for k in kept):
+            kept.append(cand)
+    return kept
