@@ -113,7 +113,7 @@ def test_cli_synth_then_vision_with_debug_images(tmp_path, capsys):
     assert list(out)[:3] == ["symbols", "frames", "fps"]
     assert out["symbols"] == FIG8[2] and out["frames"] == made["frames"]
     names = {p.name for p in debug.iterdir()}
-    for kind in ("segmentation", "clusters", "lines", "connections"):
+    for kind in ("segmentation", "clusters", "screws", "lines", "connections"):
         assert sum(n.endswith(f"_{kind}.png") for n in names) == len(FIG8[2]) + 2   # first, last, each symbol
     assert main(["vision", str(rec)]) == 0
     assert capsys.readouterr().out.startswith('"1.0-0→0.0-0"')

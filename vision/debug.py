@@ -1,9 +1,11 @@
 """Debug images of the pipeline (`mgc vision REC.npz --debug DIR`), so a person can see what went wrong.
 
-For the first frame, the last frame and every frame where a symbol was emitted, four PNGs are written:
+For the first frame, the last frame and every frame where a symbol was emitted, five PNGs are written:
 ``frame_NNNNNN_segmentation.png`` (object pixels green, hand/arm red), ``…_clusters.png`` (one colour per
-cluster, set-aside clusters grey), ``…_lines.png`` (fitted bar lines with their holes, numbered by track)
-and ``…_connections.png`` (screws, and a line from each screw to every hole it is in).
+cluster, set-aside clusters grey), ``…_screws.png`` (each object pixel's screw share in grey, and every peak
+of the head-sized sum from `DEBUG_SCREW_SCORE` up with its score: green from `SCREW_FILL`, a screw; red
+below, why one was not found), ``…_lines.png`` (fitted bar lines with their holes, numbered by track) and
+``…_connections.png`` (screws, and a line from each screw to every hole it is in).
 """
 from __future__ import annotations
 
@@ -17,10 +19,13 @@ from dsl.assembly import Kit
 from dsl.core import atomic_write
 
 from vision.pipeline import FrameView
+from vision.screws import SCREW_FILL, find_screws_by_colour, screw_shares
 from vision.structure import hole_positions
 
 SCALE = 2
 """Debug images are drawn at twice the camera resolution so that 8-pixel bars stay legible."""
+DEBUG_SCREW_SCORE = 0.2
+"""Screw candidates scoring at least this (a fraction of a head's area) are drawn with their score."""
 
 
 def _write(path: Path, image_rgb: np.ndarray) -> None:
@@ -78,6 +83,8 @@ class DebugWriter:
         _write(self.folder / f"{stem}_clusters.png",
                cv2.resize(lab, None, fx=SCALE, fy=SCALE, interpolation=cv2.INTER_NEAREST))
 
+        self._screws(view, rgb, stem)
+
         img = base.copy()
         for tid, bar in view.bars:
             c, u = np.array(bar.centre), np.array(bar.direction)
@@ -105,4 +112,32 @@ class DebugWriter:
         for k, sym in enumerate(view.new):
             cv2.putText(img, sym.replace("→", "->"), (8, 20 + 18 * k), cv2.FONT_HERSHEY_PLAIN, 1.2, (0, 0, 0), 2)
         _write(self.folder / f"{stem}_connections.png", img)
-        self.written += [f"{stem}_{n}.png" for n in ("segmentation", "clusters", "lines", "connections")]
+        self.written += [f"{stem}_{n}.png" for n in ("segmentation", "clusters", "screws", "lines", "connections")]
+
+    def _screws(self, view: FrameView, rgb: np.ndarray, stem: str) -> None:
+        """The screw shares of the clusters in view and the candidates of the head-sized sum, as the pipeline
+        computes them (the head's radius at the table's distance, the table's colour at the cluster)."""
+        seg = view.segmentation
+        h, w = seg.labels.shape
+        fx = self.k[0]
+        radius = fx * self.kit.screw.head_diameter / 2 / view.frame.plane.offset
+        share = np.zeros((h, w), np.float32)
+        candidates = []
+        for c in seg.clusters:
+            if c.occluded:
+                continue
+            x, y, cw, ch = c.bbox
+            ground = seg.stats.colour((x + cw / 2) / w - 0.5, (y + ch / 2) / h - 0.5)
+            box = (x, y, x + cw, y + ch)
+            share[y:y + ch, x:x + cw] = np.maximum(share[y:y + ch, x:x + cw],
+                                                    screw_shares(rgb, box, self.kit, seg.objects, ground))
+            candidates += find_screws_by_colour(rgb, c.bbox, self.kit, radius, DEBUG_SCREW_SCORE, seg.objects,
+                                                ground)
+        grey = np.repeat((np.clip(share, 0, 1) * 255).astype(np.uint8)[..., None], 3, axis=2)
+        img = cv2.resize(grey, None, fx=SCALE, fy=SCALE, interpolation=cv2.INTER_NEAREST)
+        for u, v, score in candidates:
+            colour = (0, 220, 0) if score >= SCREW_FILL else (230, 0, 0)
+            centre = (int(round(u * SCALE)), int(round(v * SCALE)))
+            cv2.circle(img, centre, int(round(radius * SCALE)) + 2, colour, 1)
+            cv2.putText(img, f"{score:.2f}", (centre[0] + 8, centre[1] - 6), cv2.FONT_HERSHEY_PLAIN, 0.8, colour, 1)
+        _write(self.folder / f"{stem}_screws.png", img)

@@ -115,12 +115,31 @@ def screw_fraction(rgb: np.ndarray, kit: Kit, table: tuple[float, float, float] 
     return np.clip(out, 0.0, 1.0).reshape(shape)
 
 
+def screw_shares(rgb: np.ndarray, box: tuple[int, int, int, int], kit: Kit, objects: np.ndarray | None = None,
+                 table: tuple[float, float, float] | None = None) -> np.ndarray:
+    """The screw share (`screw_fraction`, float32) of every pixel of the image region `box` = (x0, y0, x1,
+    y1). With `objects` (bool (H, W)) pixels that are not objects have none, and the table's colour `table`
+    is a possible mixture only in object pixels beside a table pixel (`screw_fraction`)."""
+    x0, y0, x1, y1 = box
+    region = rgb[y0:y1, x0:x1]
+    if objects is None:
+        return screw_fraction(region, kit, table)
+    share = np.zeros((y1 - y0, x1 - x0), np.float32)
+    inner = objects[y0:y1, x0:x1]
+    edge = inner & ~cv2.erode(inner.astype(np.uint8), np.ones((3, 3), np.uint8),
+                              borderType=cv2.BORDER_REPLICATE).astype(bool)
+    inner = inner & ~edge
+    share[inner] = screw_fraction(region[inner], kit)
+    share[edge] = screw_fraction(region[edge], kit, table)
+    return share
+
+
 def find_screws_by_colour(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit: Kit, radius_px: float,
                           fill: float = SCREW_FILL, objects: np.ndarray | None = None,
                           table: tuple[float, float, float] | None = None) -> list[tuple[float, float, float]]:
-    """Screw centres (u, v, fill) in the region `bbox`: peaks of the screw share (`screw_fraction`) summed
-    over a disk half a pixel wider than the head (radius `radius_px`) and divided by the head's area, at
-    least `fill` (`SCREW_FILL`), one per head diameter and a half.
+    """Screw centres (u, v, fill) in the region `bbox` = (x, y, w, h): peaks of the screw share
+    (`screw_shares`) summed over a disk half a pixel wider than the head (radius `radius_px`) and divided by
+    the head's area, at least `fill` (`SCREW_FILL`), one per head diameter and a half.
 
     With `objects` (bool (H, W), the segmentation's object pixels) only pixels that are not table count: a
     table of the screw's or its dot's colour (a magenta one) then shows no screws between the parts, while a
@@ -130,17 +149,7 @@ def find_screws_by_colour(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit:
     reach = radius_px + 0.5
     pad = int(math.ceil(reach)) + 1
     x0, y0, x1, y1 = max(0, x - pad), max(0, y - pad), min(W, x + w + pad), min(H, y + h + pad)
-    region = rgb[y0:y1, x0:x1]
-    if objects is None:
-        share = screw_fraction(region, kit, table)
-    else:
-        share = np.zeros((y1 - y0, x1 - x0), np.float32)
-        inner = objects[y0:y1, x0:x1]
-        edge = inner & ~cv2.erode(inner.astype(np.uint8), np.ones((3, 3), np.uint8),
-                                  borderType=cv2.BORDER_REPLICATE).astype(bool)
-        inner = inner & ~edge
-        share[inner] = screw_fraction(region[inner], kit)
-        share[edge] = screw_fraction(region[edge], kit, table)
+    share = screw_shares(rgb, (x0, y0, x1, y1), kit, objects, table)
     r = max(1, int(math.ceil(reach)))
     yy, xx = np.mgrid[-r:r + 1, -r:r + 1]
     disk = ((xx * xx + yy * yy) <= reach * reach).astype(np.float32)
