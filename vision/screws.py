@@ -79,7 +79,8 @@ def screw_fraction(rgb: np.ndarray, kit: Kit, table: tuple[float, float, float] 
         grounds.append(chromaticity(np.array(table, np.float32)))
     grounds = [g for g in _unique(grounds) if all(float(np.abs(g - s).max()) > 1e-6 for s in screws)]
     vertices = screws + grounds
-    weight = np.array([1.0] * len(screws) + [0.0] * len(grounds), np.float32)
+    weight = [1.0] * len(screws) + [0.0] * len(grounds)
+    px, py = np.ascontiguousarray(p[:, 0]), np.ascontiguousarray(p[:, 1])
     lam = np.full(len(p), np.inf, np.float32)
     n = len(vertices)
     for i in range(n):
@@ -90,28 +91,30 @@ def screw_fraction(rgb: np.ndarray, kit: Kit, table: tuple[float, float, float] 
                 det = float(e1[0] * e2[1] - e1[1] * e2[0])
                 if abs(det) < 1e-9:
                     continue
-                r = p - a
-                wb = (r[:, 0] * e2[1] - r[:, 1] * e2[0]) / np.float32(det)
-                wc = (e1[0] * r[:, 1] - e1[1] * r[:, 0]) / np.float32(det)
+                rx, ry = px - a[0], py - a[1]
+                wb = (rx * (e2[1] / det) - ry * (e2[0] / det)).astype(np.float32)
+                wc = (ry * (e1[0] / det) - rx * (e1[1] / det)).astype(np.float32)
                 wa = 1.0 - wb - wc
                 inside = (wa >= 0) & (wb >= 0) & (wc >= 0)
                 share = wa * weight[i] + wb * weight[j] + wc * weight[k]
-                lam = np.where(inside, np.minimum(lam, share), lam)
+                np.minimum(lam, share, out=lam, where=inside)
     out = np.where(np.isfinite(lam), lam, 0.0).astype(np.float32)
     rest = np.nonzero(~np.isfinite(lam))[0]
     if len(rest):
-        q = p[rest]
+        qx, qy = px[rest], py[rest]
         best = np.full(len(rest), np.inf, np.float32)
         share = np.zeros(len(rest), np.float32)
         for i in range(n):
             for j in range(i + 1, n):
                 a, d = vertices[i], vertices[j] - vertices[i]
-                t = np.clip(((q - a) @ d) / np.float32(d @ d), 0.0, 1.0)
-                dist = np.linalg.norm(q - a - t[:, None] * d, axis=1)
-                closer = dist < best
-                best = np.where(closer, dist, best)
-                share = np.where(closer, weight[i] + t * (weight[j] - weight[i]), share)
-        out[rest] = np.where(best <= SCREW_COLOUR_TOLERANCE, share, 0.0)
+                rx, ry = qx - a[0], qy - a[1]
+                t = np.clip((rx * d[0] + ry * d[1]) / float(d @ d), 0.0, 1.0)
+                dx, dy = rx - t * d[0], ry - t * d[1]
+                dist2 = dx * dx + dy * dy
+                closer = dist2 < best
+                best[closer] = dist2[closer]
+                share[closer] = (weight[i] + t * (weight[j] - weight[i]))[closer]
+        out[rest] = np.where(best <= SCREW_COLOUR_TOLERANCE ** 2, share, 0.0)
     return np.clip(out, 0.0, 1.0).reshape(shape)
 
 
