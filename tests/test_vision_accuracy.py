@@ -265,3 +265,21 @@ def test_a_bar_laid_over_a_known_one_reaches_across_it(kit):
         assert len(mid) == 1 and mid[0].kind == "bar3"
         assert np.linalg.norm(np.array(mid[0].centre) - u * 0.045) < 0.0015
         assert mid[0].length == pytest.approx(bar3.length)
+
+
+@pytest.mark.parametrize("table", [(224, 223, 191), (186, 38, 127), (188, 96, 137)])
+def test_a_table_read_as_objects_shows_no_screws(kit, table):
+    """A lit table corner read as objects (the segmentation's failure, seen on three random scenes): a table
+    whose colour lies between the bars' and a screw's has a screw share of about a half everywhere, one of
+    the dot's colour a share of 1. Table-coloured pixels are table and a screw needs a pure screw pixel, so
+    only the real screws are found, even with every pixel an object."""
+    from vision.screws import find_screws_by_colour
+    camera = CameraPose(1.1)
+    scene, depth, rgb = _assembled(kit, camera, table)
+    d, c = apply_noise(depth, rgb, 0, INTR.fx, replace(NoiseModel.kinect_v1(), lighting_gradient=0.3),
+                       np.random.default_rng(1))
+    radius = INTR.fx * kit.screw.head_diameter / 2 / camera.height
+    everything = np.ones(c.shape[:2], bool)
+    found = find_screws_by_colour(c, (0, 0, INTR.width, INTR.height), kit, radius, objects=everything,
+                                  table=table)
+    assert len(found) == sum(o.type == SCREW for o, _ in scene.objects)

@@ -23,6 +23,14 @@ summed as screw fractions (`screw_fraction`) over a disk half a pixel wider than
 there. The sum is kept by blur and by the sub-pixel resampling of the registration (a mixed pixel counts by
 its share), so a whole head scores about 1 at any camera height; a hole showing a table of the screw's
 colour is a quarter of a head's area."""
+SCREW_CORE = 0.9
+"""A screw's head holds at least one pixel of this screw share (its middle, the dot and the head around it, is
+pure screw colour even when its edge blends): a table whose colour lies between the bars' and a screw's,
+read as objects (a lit corner), has shares about a half everywhere and none pure."""
+TABLE_TOLERANCE = 0.03
+"""Chromaticity distance from the table's colour within which a pixel is table, whatever its screw share (a
+table of the dot's colour, read as objects, is otherwise all screw). The table's own pixels lie within
+0.02 of it under the Kinect's noise and a lit corner's clipping; a head, even blended, 0.04 and more away."""
 SCREW_COLOUR_TOLERANCE = 0.04
 """Chromaticity distance beyond every mixture of the kit's and the table's colours within which a pixel is
 still read as its nearest mixture (colour noise and clipping; 0.04 is about four of the Kinect's colour
@@ -126,14 +134,18 @@ def screw_shares(rgb: np.ndarray, box: tuple[int, int, int, int], kit: Kit, obje
     x0, y0, x1, y1 = box
     region = rgb[y0:y1, x0:x1]
     if objects is None:
-        return screw_fraction(region, kit, table)
-    share = np.zeros((y1 - y0, x1 - x0), np.float32)
-    inner = objects[y0:y1, x0:x1]
-    edge = inner & ~cv2.erode(inner.astype(np.uint8), np.ones((3, 3), np.uint8),
-                              borderType=cv2.BORDER_REPLICATE).astype(bool)
-    inner = inner & ~edge
-    share[inner] = screw_fraction(region[inner], kit)
-    share[edge] = screw_fraction(region[edge], kit, table)
+        share = screw_fraction(region, kit, table)
+    else:
+        share = np.zeros((y1 - y0, x1 - x0), np.float32)
+        inner = objects[y0:y1, x0:x1]
+        edge = inner & ~cv2.erode(inner.astype(np.uint8), np.ones((3, 3), np.uint8),
+                                  borderType=cv2.BORDER_REPLICATE).astype(bool)
+        inner = inner & ~edge
+        share[inner] = screw_fraction(region[inner], kit)
+        share[edge] = screw_fraction(region[edge], kit, table)
+    if table is not None:
+        near = chromaticity(region) - chromaticity(np.array(table, np.float32))
+        share[(near * near).sum(axis=-1) < np.float32(TABLE_TOLERANCE ** 2)] = 0.0
     return share
 
 
@@ -142,7 +154,8 @@ def find_screws_by_colour(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit:
                           table: tuple[float, float, float] | None = None) -> list[tuple[float, float, float]]:
     """Screw centres (u, v, fill) in the region `bbox` = (x, y, w, h): peaks of the screw share
     (`screw_shares`) summed over a disk half a pixel wider than the head (radius `radius_px`) and divided by
-    the head's area, at least `fill` (`SCREW_FILL`), one per head diameter and a half.
+    the head's area, at least `fill` (`SCREW_FILL`) and holding a pure screw pixel (`SCREW_CORE`), one per
+    head diameter and a half.
 
     With `objects` (bool (H, W), the segmentation's object pixels) only pixels that are not table count: a
     table of the screw's or its dot's colour (a magenta one) then shows no screws between the parts, while a
@@ -163,10 +176,10 @@ def find_screws_by_colour(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit:
     for v, u in zip(*np.nonzero(peaks)):
         lo_v, lo_u = max(0, v - r), max(0, u - r)
         win = share[lo_v:v + r + 1, lo_u:u + r + 1]
+        if win.max() < SCREW_CORE:
+            continue
         gy, gx = np.mgrid[lo_v:lo_v + win.shape[0], lo_u:lo_u + win.shape[1]]
         m = win.sum()
-        if m <= 0:
-            continue
         out.append((x0 + float((gx * win).sum() / m), y0 + float((gy * win).sum() / m), float(score[v, u])))
     kept: list[tuple[float, float, float]] = []
     for cand in sorted(out, key=lambda c: -c[2]):
