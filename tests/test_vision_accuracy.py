@@ -283,3 +283,21 @@ def test_a_table_read_as_objects_shows_no_screws(kit, table):
     found = find_screws_by_colour(c, (0, 0, INTR.width, INTR.height), kit, radius, objects=everything,
                                   table=table)
     assert len(found) == sum(o.type == SCREW for o, _ in scene.objects)
+
+
+@pytest.mark.parametrize("noise", [NoiseModel.none(), NoiseModel.kinect_v1()])
+def test_screws_in_bars_on_a_table_of_the_heads_colour_are_found(kit, noise):
+    """A dark blue table of the heads' own chromaticity (a failing random scene): a head on a bar is a patch of
+    the table's colour the size of one head, not table, so the screws in the bars are found; the lit-corner
+    rule (large patches of the table's colour are table) leaves it alone."""
+    from vision.screws import find_screws_by_colour
+    camera = CameraPose(1.14)
+    table = (44, 66, 118)
+    scene, depth, rgb = _assembled(kit, camera, table)
+    d, c = apply_noise(depth, rgb, 0, INTR.fx, noise, np.random.default_rng(2))
+    view = Processor(_header(), kit).process(d, c)
+    radius = INTR.fx * kit.screw.head_diameter / 2 / camera.height
+    found = []
+    for cl in view.segmentation.clusters:
+        found += find_screws_by_colour(c, cl.bbox, kit, radius, objects=view.segmentation.objects, table=table)
+    assert len(found) == sum(o.type == SCREW for o, _ in scene.objects)

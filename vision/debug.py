@@ -130,7 +130,8 @@ class DebugWriter:
             ground = seg.stats.colour((x + cw / 2) / w - 0.5, (y + ch / 2) / h - 0.5)
             box = (x, y, x + cw, y + ch)
             share[y:y + ch, x:x + cw] = np.maximum(share[y:y + ch, x:x + cw],
-                                                    screw_shares(rgb, box, self.kit, seg.objects, ground))
+                                                    screw_shares(rgb, box, self.kit, seg.objects, ground,
+                                                                 radius))
             candidates += find_screws_by_colour(rgb, c.bbox, self.kit, radius, DEBUG_SCREW_SCORE, seg.objects,
                                                 ground)
         grey = np.repeat((np.clip(share, 0, 1) * 255).astype(np.uint8)[..., None], 3, axis=2)

@@ -28,9 +28,14 @@ SCREW_CORE = 0.9
 pure screw colour even when its edge blends): a table whose colour lies between the bars' and a screw's,
 read as objects (a lit corner), has shares about a half everywhere and none pure."""
 TABLE_TOLERANCE = 0.03
-"""Chromaticity distance from the table's colour within which a pixel is table, whatever its screw share (a
-table of the dot's colour, read as objects, is otherwise all screw). The table's own pixels lie within
-0.02 of it under the Kinect's noise and a lit corner's clipping; a head, even blended, 0.04 and more away."""
+"""Chromaticity distance from the table's colour within which a pixel has the table's colour: the table's own
+pixels lie within 0.02 of it under the Kinect's noise and a lit corner's clipping; a head, even blended, 0.04
+and more away unless the table has the head's colour."""
+TABLE_PATCH = 2.0
+"""Object pixels of the table's colour joined into a patch larger than this many heads (in pixels at the
+table's distance) are table, whatever their screw share: a table of the dot's colour read as objects (a lit
+corner) is otherwise all screw. A head of the table's own colour lying on a bar is one head's patch, and a
+bar's hole showing such a table a quarter of one, so both keep their shares."""
 SCREW_COLOUR_TOLERANCE = 0.04
 """Chromaticity distance beyond every mixture of the kit's and the table's colours within which a pixel is
 still read as its nearest mixture (colour noise and clipping; 0.04 is about four of the Kinect's colour
@@ -127,25 +132,31 @@ def screw_fraction(rgb: np.ndarray, kit: Kit, table: tuple[float, float, float] 
 
 
 def screw_shares(rgb: np.ndarray, box: tuple[int, int, int, int], kit: Kit, objects: np.ndarray | None = None,
-                 table: tuple[float, float, float] | None = None) -> np.ndarray:
+                 table: tuple[float, float, float] | None = None, radius_px: float | None = None) -> np.ndarray:
     """The screw share (`screw_fraction`, float32) of every pixel of the image region `box` = (x0, y0, x1,
     y1). With `objects` (bool (H, W)) pixels that are not objects have none, and the table's colour `table`
-    is a possible mixture only in object pixels beside a table pixel (`screw_fraction`)."""
+    is a possible mixture only in object pixels beside a table pixel (`screw_fraction`). Object pixels of the
+    table's colour (`TABLE_TOLERANCE`) in patches larger than `TABLE_PATCH` heads of radius `radius_px` (any
+    patch without it) have none."""
     x0, y0, x1, y1 = box
     region = rgb[y0:y1, x0:x1]
+    inner = np.ones((y1 - y0, x1 - x0), bool) if objects is None else objects[y0:y1, x0:x1]
+    share = np.zeros((y1 - y0, x1 - x0), np.float32)
+    edge = inner & ~cv2.erode(inner.astype(np.uint8), np.ones((3, 3), np.uint8),
+                              borderType=cv2.BORDER_REPLICATE).astype(bool)
     if objects is None:
-        share = screw_fraction(region, kit, table)
-    else:
-        share = np.zeros((y1 - y0, x1 - x0), np.float32)
-        inner = objects[y0:y1, x0:x1]
-        edge = inner & ~cv2.erode(inner.astype(np.uint8), np.ones((3, 3), np.uint8),
-                                  borderType=cv2.BORDER_REPLICATE).astype(bool)
-        inner = inner & ~edge
-        share[inner] = screw_fraction(region[inner], kit)
-        share[edge] = screw_fraction(region[edge], kit, table)
+        edge[:] = True
+    share[inner & ~edge] = screw_fraction(region[inner & ~edge], kit)
+    share[edge] = screw_fraction(region[edge], kit, table)
     if table is not None:
         near = chromaticity(region) - chromaticity(np.array(table, np.float32))
-        share[(near * near).sum(axis=-1) < np.float32(TABLE_TOLERANCE ** 2)] = 0.0
+        tabled = ((near * near).sum(axis=-1) < np.float32(TABLE_TOLERANCE ** 2)) & inner
+        if radius_px is not None and tabled.any():
+            n, labels, stats, _ = cv2.connectedComponentsWithStats(tabled.astype(np.uint8), connectivity=8)
+            big = stats[:, cv2.CC_STAT_AREA] > TABLE_PATCH * math.pi * radius_px * radius_px
+            big[0] = False
+            tabled = big[labels]
+        share[tabled] = 0.0
     return share
 
 
@@ -165,7 +176,7 @@ def find_screws_by_colour(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit:
     reach = radius_px + 0.5
     pad = int(math.ceil(reach)) + 1
     x0, y0, x1, y1 = max(0, x - pad), max(0, y - pad), min(W, x + w + pad), min(H, y + h + pad)
-    share = screw_shares(rgb, (x0, y0, x1, y1), kit, objects, table)
+    share = screw_shares(rgb, (x0, y0, x1, y1), kit, objects, table, radius_px)
     r = max(1, int(math.ceil(reach)))
     yy, xx = np.mgrid[-r:r + 1, -r:r + 1]
     disk = ((xx * xx + yy * yy) <= reach * reach).astype(np.float32)
