@@ -128,10 +128,8 @@ class DebugWriter:
                 continue
             x, y, cw, ch = c.bbox
             ground = seg.stats.colour((x + cw / 2) / w - 0.5, (y + ch / 2) / h - 0.5)
-            box = (x, y, x + cw, y + ch)
-            share[y:y + ch, x:x + cw] = np.maximum(share[y:y + ch, x:x + cw],
-                                                    screw_shares(rgb, box, self.kit, seg.objects, ground,
-                                                                 radius))
+            part = screw_shares(rgb, (x, y, x + cw, y + ch), self.kit, seg.objects, ground, radius)
+            share[y:y + ch, x:x + cw] = np.maximum(share[y:y + ch, x:x + cw], part)
             candidates += find_screws_by_colour(rgb, c.bbox, self.kit, radius, DEBUG_SCREW_SCORE, seg.objects,
                                                 ground)
         grey = np.repeat((np.clip(share, 0, 1) * 255).astype(np.uint8)[..., None], 3, axis=2)
