@@ -301,3 +301,17 @@ def test_screws_in_bars_on_a_table_of_the_heads_colour_are_found(kit, noise):
     for cl in view.segmentation.clusters:
         found += find_screws_by_colour(c, cl.bbox, kit, radius, objects=view.segmentation.objects, table=table)
     assert len(found) == sum(o.type == SCREW for o, _ in scene.objects)
+
+
+def test_the_gaps_between_packed_bars_on_a_table_of_nearly_the_heads_colour_are_not_screws(kit):
+    """Bars packed 6 mm apart on a blue table 0.04 in chromaticity from the heads (a failing random scene):
+    the gaps and the bars' holes are objects by the smoothed height and show the table, so their screw share
+    is high; pieces of gap and a hole filled 0.6 of a head's disk and were read as screws. A head fills
+    0.8 and more."""
+    scene, depth, rgb = _six_bars_packed(kit, CameraPose(1.19), 0.0061, (100, 123, 223))
+    rng = np.random.default_rng(3)
+    proc = Processor(_header(), kit)
+    for i in range(3):
+        d, c = apply_noise(depth, rgb, i, INTR.fx, NoiseModel.kinect_v1(), rng)
+        view = proc.process(d, c)
+    assert len(view.screws) == sum(o.type == SCREW for o, _ in scene.objects)

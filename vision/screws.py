@@ -17,12 +17,13 @@ import numpy as np
 
 from dsl.assembly import Kit
 
-SCREW_FILL = 0.5
+SCREW_FILL = 0.7
 """Fraction of a screw head's area (in pixels at the table's distance) that the screw's colours must fill,
 summed as screw fractions (`screw_fraction`) over a disk half a pixel wider than the head, for a screw to be
 there. The sum is kept by blur and by the sub-pixel resampling of the registration (a mixed pixel counts by
-its share), so a whole head scores about 1 at any camera height; a hole showing a table of the screw's
-colour is a quarter of a head's area."""
+its share), so a whole head scores 0.8–1.1 at any camera height (measured over the random scenes of seeds
+4242 and 8080, 1.0–1.6 m); a bar's hole and the gaps beside it, showing a table of nearly the head's colour,
+score up to 0.6."""
 SCREW_CORE = 0.9
 """A screw's head holds at least one pixel of this screw share (its middle, the dot and the head around it, is
 pure screw colour even when its edge blends): a table whose colour lies between the bars' and a screw's,
@@ -34,8 +35,11 @@ and more away unless the table has the head's colour."""
 TABLE_PATCH = 2.0
 """Object pixels of the table's colour joined into a patch larger than this many heads (in pixels at the
 table's distance) are table, whatever their screw share: a table of the dot's colour read as objects (a lit
-corner) is otherwise all screw. A head of the table's own colour lying on a bar is one head's patch, and a
-bar's hole showing such a table a quarter of one, so both keep their shares."""
+corner) is otherwise all screw, and a table near the head's colour seen in the gaps between packed bars
+(objects by the smoothed height) is otherwise a row of heads. A head of the table's own colour lying on a bar
+is one head's patch, and a bar's hole showing such a table a quarter of one, so both keep their shares.
+Patches are joined through pixels within twice `TABLE_TOLERANCE` (noise breaks a strip of table pixels into
+pieces smaller than a head) and must hold a pixel within it."""
 SCREW_COLOUR_TOLERANCE = 0.04
 """Chromaticity distance beyond every mixture of the kit's and the table's colours within which a pixel is
 still read as its nearest mixture (colour noise and clipping; 0.04 is about four of the Kinect's colour
@@ -150,10 +154,13 @@ def screw_shares(rgb: np.ndarray, box: tuple[int, int, int, int], kit: Kit, obje
     share[edge] = screw_fraction(region[edge], kit, table)
     if table is not None:
         near = chromaticity(region) - chromaticity(np.array(table, np.float32))
-        tabled = ((near * near).sum(axis=-1) < np.float32(TABLE_TOLERANCE ** 2)) & inner
+        d2 = (near * near).sum(axis=-1)
+        tabled = (d2 < np.float32(TABLE_TOLERANCE ** 2)) & inner
         if radius_px is not None and tabled.any():
-            n, labels, stats, _ = cv2.connectedComponentsWithStats(tabled.astype(np.uint8), connectivity=8)
+            joined = (d2 < np.float32((2 * TABLE_TOLERANCE) ** 2)) & inner
+            n, labels, stats, _ = cv2.connectedComponentsWithStats(joined.astype(np.uint8), connectivity=8)
             big = stats[:, cv2.CC_STAT_AREA] > TABLE_PATCH * math.pi * radius_px * radius_px
+            big &= np.bincount(labels[tabled], minlength=n) > 0
             big[0] = False
             tabled = big[labels]
         share[tabled] = 0.0
