@@ -5,8 +5,10 @@ A pixel's chromaticity is a mixture of the colours seen through it (the screw he
 the table's), so the screw's share of a pixel is found by unmixing, not by a nearest-colour test: a head 4
 pixels across (1.4–1.6 m) whose edge pixels blend into the bar, or a colour image resampled by a fraction of
 a pixel by the registration, keeps the sum of its shares (a nearest-colour test lost half the head and every
-screw in a bar at 1.45 m). A correlation template was tried before the colours and dropped: its ring mixed
-table and bar colours.
+screw in a bar at 1.45 m). Two checks keep the table out: a patch of the table's colour larger than two heads
+is table (a lit corner or the gaps between packed bars, read as objects), and a screw must fill most of its
+head's disk and hold a pixel of pure screw colour. A correlation template was tried before the colours and
+dropped: its ring mixed table and bar colours.
 """
 from __future__ import annotations
 
