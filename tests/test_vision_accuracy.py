@@ -178,6 +178,18 @@ def _six_bars_packed(kit, camera, gap: float, table: tuple):
     return scene, depth, rgb
 
 
+def _six_bars_read_with_kinect_noise(kit, camera, gap: float, table: tuple, frames: int, seed: int):
+    """`_six_bars_packed` read by the pipeline over `frames` frames of kinect-v1 noise: (scene, processor,
+    view of the last frame)."""
+    scene, depth, rgb = _six_bars_packed(kit, camera, gap, table)
+    rng = np.random.default_rng(seed)
+    proc = Processor(_header(), kit)
+    for i in range(frames):
+        d, c = apply_noise(depth, rgb, i, INTR.fx, NoiseModel.kinect_v1(), rng)
+        view = proc.process(d, c)
+    return scene, proc, view
+
+
 def test_parts_packed_three_millimetres_apart_are_told_apart_without_noise(kit):
     """Six bars and six screws packed 3 mm apart on a table of nearly the bars' colour, without noise: the
     smoothed height and the closing bridged the 2-pixel gaps into one block (seven bars were fitted across
@@ -198,12 +210,7 @@ def test_parts_packed_a_few_millimetres_apart_are_told_apart_under_kinect_noise(
     """Six bars packed 4.8 mm apart on a green table with the kinect-v1 preset: the depth cannot see the
     gaps, but their pixels have the table's colour, which no part of the kit has; lines were fitted
     diagonally across the merged block (seven bars, one a bar5)."""
-    scene, depth, rgb = _six_bars_packed(kit, CameraPose(0.94), 0.0048, (145, 209, 67))
-    rng = np.random.default_rng(2)
-    proc = Processor(_header(), kit)
-    for i in range(4):
-        d, c = apply_noise(depth, rgb, i, INTR.fx, NoiseModel.kinect_v1(), rng)
-        view = proc.process(d, c)
+    scene, proc, view = _six_bars_read_with_kinect_noise(kit, CameraPose(0.94), 0.0048, (145, 209, 67), 4, 2)
     kinds = sorted(proc.tracks[[t.id for t in proc.tracks].index(b)].kind for b, _ in view.bars)
     assert kinds == ["bar3"] * sum(o.type == BAR for o, _ in scene.objects)
 
@@ -308,10 +315,5 @@ def test_the_gaps_between_packed_bars_on_a_table_of_nearly_the_heads_colour_are_
     the gaps and the bars' holes are objects by the smoothed height and show the table, so their screw share
     is high; pieces of gap and a hole filled 0.6 of a head's disk and were read as screws. A head fills
     0.8 and more."""
-    scene, depth, rgb = _six_bars_packed(kit, CameraPose(1.19), 0.0061, (100, 123, 223))
-    rng = np.random.default_rng(3)
-    proc = Processor(_header(), kit)
-    for i in range(3):
-        d, c = apply_noise(depth, rgb, i, INTR.fx, NoiseModel.kinect_v1(), rng)
-        view = proc.process(d, c)
+    scene, _, view = _six_bars_read_with_kinect_noise(kit, CameraPose(1.19), 0.0061, (100, 123, 223), 3, 3)
     assert len(view.screws) == sum(o.type == SCREW for o, _ in scene.objects)
