@@ -181,6 +181,18 @@ def _six_bars_packed(kit, camera, gap: float, table: tuple):
     return scene, depth, rgb
 
 
+def _six_bars_read_with_kinect_noise(kit, camera, gap: float, table: tuple, frames: int, seed: int):
+    """`_six_bars_packed` read by the pipeline over `frames` frames of kinect-v1 noise: (scene, processor,
+    view of the last frame)."""
+    scene, depth, rgb = _six_bars_packed(kit, camera, gap, table)
+    rng = np.random.default_rng(seed)
+    proc = Processor(_header(), kit)
+    for i in range(frames):
+        d, c = apply_noise(depth, rgb, i, INTR.fx, NoiseModel.kinect_v1(), rng)
+        view = proc.process(d, c)
+    return scene, proc, view
+
+
 def test_parts_packed_three_millimetres_apart_are_told_apart_without_noise(kit):
     """Six bars and six screws packed 3 mm apart on a table of nearly the bars' colour, without noise: the
     smoothed height and the closing bridged the 2-pixel gaps into one block (seven bars were fitted across
@@ -201,12 +213,7 @@ def test_parts_packed_a_few_millimetres_apart_are_told_apart_under_kinect_noise(
     """Six bars packed 4.8 mm apart on a green table with the kinect-v1 preset: the depth cannot see the
     gaps, but their pixels have the table's colour, which no part of the kit has; lines were fitted
     diagonally across the merged block (seven bars, one a bar5)."""
-    scene, depth, rgb = _six_bars_packed(kit, CameraPose(0.94), 0.0048, (145, 209, 67))
-    rng = np.random.default_rng(2)
-    proc = Processor(_header(), kit)
-    for i in range(4):
-        d, c = apply_noise(depth, rgb, i, INTR.fx, NoiseModel.kinect_v1(), rng)
-        view = proc.process(d, c)
+    scene, proc, view = _six_bars_read_with_kinect_noise(kit, CameraPose(0.94), 0.0048, (145, 209, 67), 4, 2)
     kinds = sorted(proc.tracks[[t.id for t in proc.tracks].index(b)].kind for b, _ in view.bars)
     assert kinds == ["bar3"] * sum(o.type == BAR for o, _ in scene.objects)
 
@@ -299,3 +306,106 @@ def test_connections_confirmed_together_are_emitted_as_the_assembly_can_grow(cas
         assert k == 0 and not stable or ("s", s) in used or ("b", b) in used
         used |= {("s", s), ("b", b)}
     assert proc._joining_order(list(reversed(late))) == order
+
+# --- issue 18, fourth pass: screws in bars at a distance, a bar joined over a known one ------------------------
+
+def _assembled(kit, camera, table=(188, 196, 204)):
+    """(scene, depth, colour) of the last, hand-free frame of the small scene `SEQ`: every screw in its bars."""
+    scene = script(SEQ, kit, camera, INTR, ScriptOptions(seed=5, start_frames=1, approach_frames=1,
+                                                         carry_frames=1, retract_frames=1, idle_frames=2))
+    last = scene.frames[-1]
+    assert last.hand is None
+    depth, rgb, _ = Renderer.make(INTR, camera, table).render(last, scene.objects, kit, scene.shoulder)
+    return scene, depth, rgb
+
+
+@pytest.mark.parametrize("height, shift", [(1.45, (0.5, 0.5)), (1.5, (0.0, 0.5)), (1.0, (0.5, 0.0))])
+def test_screws_in_bars_are_found_when_their_heads_blend_into_the_bar(kit, height, shift):
+    """At 1.45–1.5 m a head is 4 pixels across; a colour image resampled by half a pixel (as the estimated
+    registration does) blends its edge pixels with the bar's, and a test of each pixel's colour found half
+    the head and no screw. The screw share of each pixel, summed over the head's area, finds every screw in
+    its bars, and only those."""
+    from vision.screws import find_screws_by_colour
+    camera = CameraPose(height)
+    scene, depth, rgb = _assembled(kit, camera)
+    rng = np.random.default_rng(4)
+    d, c = apply_noise(depth, rgb, 0, INTR.fx, replace(NoiseModel.kinect_v1(), lighting=0.3), rng)
+    c = shift_image(c, *shift)
+    proc = Processor(_header(), kit)
+    view = proc.process(d, c)
+    radius = INTR.fx * kit.screw.head_diameter / 2 / proc.table.plane.offset
+    found = []
+    for cl in view.segmentation.clusters:
+        ground = view.segmentation.stats.colour(0.0, 0.0)
+        found += find_screws_by_colour(c, cl.bbox, kit, radius, objects=view.segmentation.objects, table=ground)
+    poses = [p for (o, _), p in zip(scene.objects, scene.frames[-1].poses) if o.type == SCREW]
+    truth = camera.project(INTR, np.array([[p.x, p.y, p.z + kit.screw.head_height] for p in poses]))[:, :2]
+    truth += np.array(shift)          # where the colour shows the heads
+    assert len(found) == len(poses)
+    for u, v, _ in found:
+        assert np.min(np.linalg.norm(truth - np.array([u, v]), axis=1)) < 1.0
+
+
+def test_a_bar_laid_over_a_known_one_reaches_across_it(kit):
+    """A bar joined at its end hole over the middle of a known bar: its points over the known bar are that
+    bar's, so its own points stop at the known bar's edge, 10 mm short. The bar is then the kind's length
+    from its free end, not centred on what was measured (5.5 mm off: its centre hole missed the screw
+    there once the registration error added to it)."""
+    from vision.structure import BarFit, fit_bars
+    spacing = 0.0025
+    bar3 = kit.bar("bar3")
+    base = _bar_points(kit, (0.0, 0.0), 0.0)
+    for angle in (np.pi / 2, np.pi / 3, 2.2):
+        u = np.array([np.cos(angle), np.sin(angle)])
+        new = _bar_points(kit, tuple(u * 0.045), angle)
+        known = [BarFit((0.0, 0.0), (1.0, 0.0), bar3.length, "bar3", 0)]
+        fits = fit_bars(np.vstack([base, new]), kit, np.random.default_rng(0), 1 / spacing ** 2, known)
+        mid = [f for f in fits if abs(f.direction[0]) < 0.9]
+        assert len(mid) == 1 and mid[0].kind == "bar3"
+        assert np.linalg.norm(np.array(mid[0].centre) - u * 0.045) < 0.0015
+        assert mid[0].length == pytest.approx(bar3.length)
+
+
+@pytest.mark.parametrize("table", [(224, 223, 191), (186, 38, 127), (188, 96, 137)])
+def test_a_table_read_as_objects_shows_no_screws(kit, table):
+    """A lit table corner read as objects (the segmentation's failure, seen on three random scenes): a table
+    whose colour lies between the bars' and a screw's has a screw share of about a half everywhere, one of
+    the dot's colour a share of 1. Table-coloured pixels are table and a screw needs a pure screw pixel, so
+    only the real screws are found, even with every pixel an object."""
+    from vision.screws import find_screws_by_colour
+    camera = CameraPose(1.1)
+    scene, depth, rgb = _assembled(kit, camera, table)
+    d, c = apply_noise(depth, rgb, 0, INTR.fx, replace(NoiseModel.kinect_v1(), lighting_gradient=0.3),
+                       np.random.default_rng(1))
+    radius = INTR.fx * kit.screw.head_diameter / 2 / camera.height
+    everything = np.ones(c.shape[:2], bool)
+    found = find_screws_by_colour(c, (0, 0, INTR.width, INTR.height), kit, radius, objects=everything,
+                                  table=table)
+    assert len(found) == sum(o.type == SCREW for o, _ in scene.objects)
+
+
+@pytest.mark.parametrize("noise", [NoiseModel.none(), NoiseModel.kinect_v1()])
+def test_screws_in_bars_on_a_table_of_the_heads_colour_are_found(kit, noise):
+    """A dark blue table of the heads' own chromaticity (a failing random scene): a head on a bar is a patch of
+    the table's colour the size of one head, not table, so the screws in the bars are found; the lit-corner
+    rule (large patches of the table's colour are table) leaves it alone."""
+    from vision.screws import find_screws_by_colour
+    camera = CameraPose(1.14)
+    table = (44, 66, 118)
+    scene, depth, rgb = _assembled(kit, camera, table)
+    d, c = apply_noise(depth, rgb, 0, INTR.fx, noise, np.random.default_rng(2))
+    view = Processor(_header(), kit).process(d, c)
+    radius = INTR.fx * kit.screw.head_diameter / 2 / camera.height
+    found = []
+    for cl in view.segmentation.clusters:
+        found += find_screws_by_colour(c, cl.bbox, kit, radius, objects=view.segmentation.objects, table=table)
+    assert len(found) == sum(o.type == SCREW for o, _ in scene.objects)
+
+
+def test_the_gaps_between_packed_bars_on_a_table_of_nearly_the_heads_colour_are_not_screws(kit):
+    """Bars packed 6 mm apart on a blue table 0.04 in chromaticity from the heads (a failing random scene):
+    the gaps and the bars' holes are objects by the smoothed height and show the table, so their screw share
+    is high; pieces of gap and a hole filled 0.6 of a head's disk and were read as screws. A head fills
+    0.8 and more."""
+    scene, _, view = _six_bars_read_with_kinect_noise(kit, CameraPose(1.19), 0.0061, (100, 123, 223), 3, 3)
+    assert len(view.screws) == sum(o.type == SCREW for o, _ in scene.objects)

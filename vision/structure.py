@@ -1,25 +1,21 @@
-"""Structure recognition (Section IV.C): screws by the kit's colours, bars by fitting the kit's bar model, and
-the connections between them.
+"""Structure recognition (Section IV.C): bars by fitting the kit's bar model, and the connections between
+bars and the screws (`vision.screws` finds those by the kit's colours).
 
-Everything metric is in a 2-D frame on the table plane (`TableFrame`). Screws are found by colour: within
-each cluster's region, the fraction of pixels nearer the screw head's or dot's chromaticity than any bar
-kind's (and the table's) in a disk of the head's radius at the table's distance, one screw per peak
-(`find_screws_by_colour`; a correlation template was tried first and dropped: its ring mixed table and bar
-colours). Bars are fitted in two steps: bars already known from earlier frames (the tracks, under the
-stationarity assumption) claim the points inside their outline first, then sequential RANSAC lines find
-the new ones; the points are then shared out to their closest bar, each bar reaching only along its own
-extent (so two bars lying end to end on one line stay two bars) and every bar refit (total least
-squares) a few times, two fits of one bar (parallel, less than half a bar's width apart, overlapping) merged.
-A line's extent gives a new bar's centre and kind; a known bar keeps its kind. Connections: an assignment of
-screws to bar holes (`linear_sum_assignment`), then the intersection test: where the lines of two bars
-cross at a screw, that screw joins both.
+Everything metric is in a 2-D frame on the table plane (`TableFrame`). Bars are fitted in two steps: bars
+already known from earlier frames (the tracks, under the stationarity assumption) claim the points inside
+their outline first, then sequential RANSAC lines find the new ones; the points are then shared out to their
+closest bar, each bar reaching only along its own extent (so two bars lying end to end on one line stay two
+bars) and every bar refit (total least squares) a few times, two fits of one bar (parallel, less than half a
+bar's width apart, overlapping) merged. A line's extent gives a new bar's centre and kind (a new bar measured
+short where it runs over or under a known bar is the kind's length from its free end); a known bar keeps its
+kind. Connections: an assignment of screws to bar holes (`linear_sum_assignment`), then the intersection
+test: where the lines of two bars cross at a screw, that screw joins both.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
 
-import cv2
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
@@ -88,77 +84,6 @@ class BarFit:
     length: float
     kind: str
     points: int
-
-
-SCREW_FILL = 0.4
-"""Fraction of a head-sized disk that must have the screw's colours for a screw to be there."""
-
-
-def chromaticity(rgb: np.ndarray) -> np.ndarray:
-    """(r, g) / (r + g + b) per pixel (float32 (…, 2)): colour without brightness, so lighting changes and
-    gradients leave it alone."""
-    c = rgb.astype(np.float32)
-    total = c.sum(axis=-1, keepdims=True) + np.float32(1.0)
-    return c[..., :2] / total
-
-
-def screw_colour_mask(rgb: np.ndarray, kit: Kit, table: tuple[float, float, float] | None = None) -> np.ndarray:
-    """Pixels (bool) whose chromaticity is nearer the screw head's or dot's than any bar kind's: halfway
-    between them is the boundary, so the test needs no tuning to the table. With `table` (the table's colour
-    as measured in this frame) a pixel must also be nearer a screw colour than the table's: on a table of
-    the dot's colour, the blend of bar and table at a bar's outline is not a screw."""
-    chroma = chromaticity(rgb)
-    screw = [chromaticity(np.array(kit.screw.colour, np.float32)), chromaticity(np.array(kit.screw.dot_colour,
-                                                                                          np.float32))]
-    bars = [chromaticity(np.array(b.colour, np.float32)) for b in kit.bars]
-    d_screw = np.min([((chroma - s) ** 2).sum(axis=-1) for s in screw], axis=0)
-    d_bar = np.min([((chroma - b) ** 2).sum(axis=-1) for b in bars], axis=0)
-    gap = min(float(((s - b) ** 2).sum()) for s in screw for b in bars)
-    mask = (d_screw < d_bar) & (d_screw < np.float32(gap / 4))
-    if table is not None:
-        t = chromaticity(np.array(table, np.float32))
-        mask &= d_screw < ((chroma - t) ** 2).sum(axis=-1)
-    return mask
-
-
-def find_screws_by_colour(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit: Kit, radius_px: float,
-                          fill: float = SCREW_FILL, objects: np.ndarray | None = None,
-                          table: tuple[float, float, float] | None = None) -> list[tuple[float, float, float]]:
-    """Screw centres (u, v, fill) in the region `bbox`: peaks of the fraction of screw-coloured pixels
-    (`screw_colour_mask`) in a disk of the head's radius, at least `fill`, one per head diameter.
-
-    With `objects` (bool (H, W), the segmentation's object pixels) only screw-coloured pixels that are not
-    table count: a table of the screw's or its dot's colour (a magenta one) then shows no screws between
-    the parts, while a head stands out from it by height. `table` is the table's colour
-    (`screw_colour_mask`)."""
-    H, W = rgb.shape[:2]
-    x, y, w, h = bbox
-    pad = int(math.ceil(radius_px)) + 1
-    x0, y0, x1, y1 = max(0, x - pad), max(0, y - pad), min(W, x + w + pad), min(H, y + h + pad)
-    mask = screw_colour_mask(rgb[y0:y1, x0:x1], kit, table)
-    if objects is not None:
-        mask &= objects[y0:y1, x0:x1]
-    mask = mask.astype(np.float32)
-    r = max(1, int(round(radius_px)))
-    yy, xx = np.mgrid[-r:r + 1, -r:r + 1]
-    disk = ((xx * xx + yy * yy) <= radius_px * radius_px + 0.5).astype(np.float32)
-    disk /= disk.sum()
-    score = cv2.filter2D(mask, -1, disk, borderType=cv2.BORDER_CONSTANT)
-    peaks = (score >= cv2.dilate(score, np.ones((2 * r + 1, 2 * r + 1), np.uint8))) & (score >= fill)
-    out = []
-    for v, u in zip(*np.nonzero(peaks)):
-        lo_v, lo_u = max(0, v - r), max(0, u - r)
-        win = mask[lo_v:v + r + 1, lo_u:u + r + 1]
-        gy, gx = np.mgrid[lo_v:lo_v + win.shape[0], lo_u:lo_u + win.shape[1]]
-        m = win.sum()
-        if m <= 0:
-            continue
-        out.append((x0 + float((gx * win).sum() / m), y0 + float((gy * win).sum() / m), float(score[v, u])))
-    kept: list[tuple[float, float, float]] = []
-    for cand in sorted(out, key=lambda c: -c[2]):
-        if all((cand[0] - k[0]) ** 2 + (cand[1] - k[1]) ** 2 > (1.5 * radius_px) ** 2 for k in kept):
-            kept.append(cand)
-    return kept
 
 
 def _tls(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -458,6 +383,7 @@ def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: fl
     mine = _owners(points, lines, kit, band)
     lines = _merge_duplicates(lines, mine, shortest.width)
     mine = _owners(points, lines, kit, band)
+    known_lines = [k for k in lines if k.kind is not None]
     out = []
     for ln, own in zip(lines, mine):
         if len(own) < min_points:
@@ -468,7 +394,7 @@ def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: fl
                               ln.kind, len(own)))
             continue
         run = own[_run((points[own] - c) @ u, GAP)]
-        run = _exclusive_run(points, run, c, u, [k for k in lines if k.kind is not None], kit, band,
+        run = _exclusive_run(points, run, c, u, known_lines, kit, band,
                              shortest.width * density)
         for final in (False, True):
             t = (points[run] - c) @ u
@@ -492,10 +418,44 @@ def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: fl
             c, u = c2, (u2 if float(u2 @ u) >= 0 else -u2)
         if length < 0.7 * kind.length:
             continue
+        if length < kind.length:
+            lo, hi = _completed(c, u, lo, hi, kind.length, known_lines, kit)
+            length = hi - lo
         centre = c + u * (lo + hi) / 2
         out.append(BarFit((float(centre[0]), float(centre[1])), (float(u[0]), float(u[1])), length, kind.name,
                           len(run)))
     return out
+
+
+ABUT_STEP = 0.004
+"""Distance (m) beyond a new bar's measured end at which a known bar's outline means the end lies over or
+under that bar (hidden among its points) rather than where the measurement stops."""
+
+
+def _inside_known(p: np.ndarray, known: list[_Line], kit: Kit) -> bool:
+    for ln in known:
+        rel = p - ln.centre
+        kind = kit.bar(ln.kind)
+        if abs(float(rel @ np.array([-ln.direction[1], ln.direction[0]]))) < kind.width / 2 + KNOWN_SLACK and \
+                abs(float(rel @ ln.direction)) < kind.length / 2 + KNOWN_SLACK:
+            return True
+    return False
+
+
+def _completed(c: np.ndarray, u: np.ndarray, lo: float, hi: float, length: float, known: list[_Line],
+               kit: Kit) -> tuple[float, float]:
+    """The extent (lo, hi) along `u` of a new bar measured shorter than its kind (`length`): when exactly one
+    measured end stops at a known bar's outline, the bar runs on over or under that bar (its points there
+    are the known bar's), so it is the kind's length from its other, free end; otherwise it is centred on
+    what was measured."""
+    at_lo = _inside_known(c + u * (lo - ABUT_STEP), known, kit)
+    at_hi = _inside_known(c + u * (hi + ABUT_STEP), known, kit)
+    if at_lo and not at_hi:
+        return hi - length, hi
+    if at_hi and not at_lo:
+        return lo, lo + length
+    mid = (lo + hi) / 2
+    return mid - length / 2, mid + length / 2
 
 
 def explained(points: np.ndarray, bars: list[BarFit], kit: Kit) -> float:
