@@ -174,3 +174,32 @@ def test_section_IV_B_tracks_follow_the_parts_through_the_demonstration(scene, k
             k = min(gt, key=lambda g: np.linalg.norm(g[1] - np.array(t.position)))[0]
             assert owner.setdefault(t.id, k) == k, f"track {t.id} swapped at frame {i}"
     assert len(owner) == len(scene.objects)
+
+
+def test_a_stack_of_parts_higher_than_a_hand_is_not_an_occluder():
+    """Layers of bars joined by screws can rise above OCCLUDER_HEIGHT (six bars reach 4 cm); a small patch that
+    high, inside the view, is the top of a stack, and the cluster under it stays in sight. A patch as large as a
+    palm, or one reaching in from the border (an arm), is still a hand."""
+    from vision.segment import OCCLUDER_HEIGHT, segment
+    h, w = 120, 160
+    height = np.zeros((h, w), np.float32)
+    rng = np.random.default_rng(0)
+    height += rng.normal(0, 0.0005, (h, w)).astype(np.float32)
+    rgb = np.full((h, w, 3), (120, 120, 120), np.uint8)
+    rgb[50:60, 40:100] = (200, 60, 40)                 # a bar on the table
+    height[50:60, 40:100] = 0.012
+    rgb[45:65, 55:75] = (200, 60, 40)
+    height[45:65, 55:75] = 0.012
+    height[48:62, 58:72] = OCCLUDER_HEIGHT + 0.006    # the stack's top: 196 px
+    valid = np.ones((h, w), bool)
+    seg = segment(height, valid, rgb, max_stack=400)
+    assert not seg.occluder.any() and any(not c.occluded for c in seg.clusters)
+    before = segment(height, valid, rgb)               # without the rule: the stack is a hand
+    assert before.occluder.any() and all(c.occluded for c in before.clusters if c.area > 100)
+    arm = height.copy()
+    arm[0:20, 62:66] = OCCLUDER_HEIGHT + 0.05          # small, but reaching in from the border
+    arm[48:62, 58:72] = 0.012
+    assert segment(arm, valid, rgb, max_stack=400).occluder.any()
+    palm = height.copy()
+    palm[30:80, 20:120] = OCCLUDER_HEIGHT + 0.03       # larger than any part's footprint
+    assert segment(palm, valid, rgb, max_stack=400).occluder.any()

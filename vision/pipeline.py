@@ -170,12 +170,14 @@ class Processor:
         rgb = self.registration.apply(rgb)
         biggest = int(MAX_CLUSTER_BARS * self.kit.bar(self.kit.default_bar).length
                       * self.kit.bar(self.kit.default_bar).width * (self.fx / plane.offset) ** 2)
-        seg = segment(height, valid, rgb, self.options.threshold, self.last_occluder, biggest, self.part_colours)
+        stack = int(max(b.length * b.width for b in self.kit.bars) * (self.fx / plane.offset) ** 2)
+        seg = segment(height, valid, rgb, self.options.threshold, self.last_occluder, biggest, self.part_colours,
+                      stack)
         if not self.registration.settled and not seg.occluder.any():
             if self.registration.observe(seg.height_z, seg.colour_d2):
                 rgb = self.registration.apply(raw_rgb)
                 seg = segment(height, valid, rgb, self.options.threshold, self.last_occluder, biggest,
-                              self.part_colours)
+                              self.part_colours, stack)
         self.last_occluder = seg.own_occluder
         t = self._clock("segmentation", t)
         detections: list[Detection] = []

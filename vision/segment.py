@@ -221,15 +221,35 @@ def parts_apart(model: TableModel, part_colours: np.ndarray) -> float:
     return float(((d + b) ** 2 * w).sum(axis=1).min())
 
 
+def _not_stacks(high: np.ndarray, max_stack: int) -> np.ndarray:
+    """`high` (uint8 mask of pixels above `OCCLUDER_HEIGHT`) without its components that can be the top of a
+    stack of parts: no larger than `max_stack` pixels and away from the image's border. A hand is a palm and an
+    arm reaching in from outside the view; layers of bars joined by screws can rise above any fixed height
+    (six bars reach 4 cm), and taken for a hand such a stack hid its assembly from then on."""
+    n, lab, st, _ = cv2.connectedComponentsWithStats(high, connectivity=8)
+    if n <= 1:
+        return high
+    h, w = high.shape
+    x, y, bw, bh, area = (st[1:, k] for k in (cv2.CC_STAT_LEFT, cv2.CC_STAT_TOP, cv2.CC_STAT_WIDTH,
+                                              cv2.CC_STAT_HEIGHT, cv2.CC_STAT_AREA))
+    border = (x == 0) | (y == 0) | (x + bw == w) | (y + bh == h)
+    stacks = np.nonzero((area <= max_stack) & ~border)[0] + 1
+    if not stacks.size:
+        return high
+    return np.where(np.isin(lab, stacks), np.uint8(0), high).astype(np.uint8)
+
+
 def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: float = 6.0,
             previous_occluder: np.ndarray | None = None, max_cluster: int | None = None,
-            part_colours: np.ndarray | None = None) -> Segmentation:
+            part_colours: np.ndarray | None = None, max_stack: int | None = None) -> Segmentation:
     """Objects, occluder and clusters of one frame; `height` is only meaningful where `valid`.
 
     `previous_occluder` (the last frame's) is part of this frame's occluder: a colour image up to one frame
     behind the depth still shows the hand where it was (parts there are looked at one frame later). A cluster larger than `max_cluster` pixels is set aside like an occluded one (no set of parts covers
     that much). With `part_colours` (RGB (N, 3): the kit's bars and screws), a pixel of the table's colour is
-    table when no part can have it (`COLOUR_APART`)."""
+    table when no part can have it (`COLOUR_APART`). With `max_stack` (pixels: the footprint of the kit's
+    largest bar), a patch higher than `OCCLUDER_HEIGHT` that is no larger and does not reach the image's
+    border is the top of a stack of parts, not a hand (`_not_stacks`)."""
     log_rgb = cv2.LUT(rgb, _LOG)
     hs = smoothed_height(height, valid)
     model = table_model(log_rgb, hs, valid, raw=height)
@@ -241,6 +261,8 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
     occluder_height = OCCLUDER_HEIGHT + OCCLUDER_SIGMAS * model.height_sigma
     high = ((hs > np.float32(occluder_height)) & valid).astype(np.uint8)
     high = cv2.morphologyEx(high, cv2.MORPH_OPEN, kernel)
+    if max_stack is not None:
+        high = _not_stacks(high, max_stack)
     missing = cv2.morphologyEx((~valid).astype(np.uint8), cv2.MORPH_OPEN, np.ones((5, 5), np.uint8))
     n, lab, st, _ = cv2.connectedComponentsWithStats(missing, connectivity=8)
     if n > 1:
