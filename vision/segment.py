@@ -226,6 +226,8 @@ def _not_stacks(high: np.ndarray, max_stack: int) -> np.ndarray:
     stack of parts: no larger than `max_stack` pixels and away from the image's border. A hand is a palm and an
     arm reaching in from outside the view; layers of bars joined by screws can rise above any fixed height
     (six bars reach 4 cm), and taken for a hand such a stack hid its assembly from then on."""
+    if not cv2.countNonZero(high):                  # most frames: no hand, nothing that high
+        return high
     n, lab, st, _ = cv2.connectedComponentsWithStats(high, connectivity=8)
     if n <= 1:
         return high
@@ -264,7 +266,8 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
     if max_stack is not None:
         high = _not_stacks(high, max_stack)
     missing = cv2.morphologyEx((~valid).astype(np.uint8), cv2.MORPH_OPEN, np.ones((5, 5), np.uint8))
-    n, lab, st, _ = cv2.connectedComponentsWithStats(missing, connectivity=8)
+    n, lab, st, _ = (cv2.connectedComponentsWithStats(missing, connectivity=8) if cv2.countNonZero(missing)
+                     else (0, None, None, None))
     if n > 1:
         big = np.nonzero(st[1:, cv2.CC_STAT_AREA] > MISSING_BLOB)[0] + 1
         if big.size:
