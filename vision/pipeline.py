@@ -123,6 +123,9 @@ class Processor:
         v = (np.arange(self.h) - self.cy) / self.fy
         self.rays = np.stack(np.broadcast_arrays(u[None, :], v[:, None], np.ones((1, 1))), axis=-1)
         self.kit, self.options = kit, options
+        default = kit.bar(kit.default_bar)
+        self.bar_area = default.length * default.width
+        self.largest_bar_area = max(b.length * b.width for b in kit.bars)
         self.part_colours = np.array([b.colour for b in kit.bars] + [kit.screw.colour, kit.screw.dot_colour],
                                      np.float64)
         self.rng = np.random.default_rng(options.seed)
@@ -168,9 +171,9 @@ class Processor:
         height[~valid] = 0.0
         t = self._clock("plane", t)
         rgb = self.registration.apply(rgb)
-        biggest = int(MAX_CLUSTER_BARS * self.kit.bar(self.kit.default_bar).length
-                      * self.kit.bar(self.kit.default_bar).width * (self.fx / plane.offset) ** 2)
-        stack = int(max(b.length * b.width for b in self.kit.bars) * (self.fx / plane.offset) ** 2)
+        density = (self.fx / plane.offset) ** 2              # pixels per square metre of the table
+        biggest = int(MAX_CLUSTER_BARS * self.bar_area * density)
+        stack = int(self.largest_bar_area * density)
         seg = segment(height, valid, rgb, self.options.threshold, self.last_occluder, biggest, self.part_colours,
                       stack)
         if not self.registration.settled and not seg.occluder.any():
@@ -181,7 +184,6 @@ class Processor:
         self.last_occluder = seg.own_occluder
         t = self._clock("segmentation", t)
         detections: list[Detection] = []
-        density = (self.fx / plane.offset) ** 2
         hidden_px = seg.occluder.copy()
         for c in seg.clusters:
             if c.occluded:

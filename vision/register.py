@@ -142,12 +142,6 @@ def match_shift(depth_map: np.ndarray, colour_map: np.ndarray, max_shift: int = 
     return Shift(float(i - s + fx), float(j - s + fy), float(score[j, i]))
 
 
-def estimate_shift(height_z: np.ndarray, colour_d2: np.ndarray) -> Shift:
-    """One frame's estimate (for tests and debugging; `Registration` averages frames first): the shift of
-    the colour's object evidence (`colour_d2`, the colour term of D²) relative to the depth's (`height_z`)."""
-    return match_shift(*_maps(height_z, colour_d2))
-
-
 class Registration:
     """Averages the object evidence of the frames with no occluder (the sensor's noise is independent from
     frame to frame) and estimates the shift from the averages once there are `REGISTRATION_FRAMES` of them,

@@ -228,9 +228,7 @@ def _not_stacks(high: np.ndarray, max_stack: int) -> np.ndarray:
     (six bars reach 4 cm), and taken for a hand such a stack hid its assembly from then on."""
     if not cv2.countNonZero(high):                  # most frames: no hand, nothing that high
         return high
-    n, lab, st, _ = cv2.connectedComponentsWithStats(high, connectivity=8)
-    if n <= 1:
-        return high
+    _, lab, st, _ = cv2.connectedComponentsWithStats(high, connectivity=8)
     h, w = high.shape
     x, y, bw, bh, area = (st[1:, k] for k in (cv2.CC_STAT_LEFT, cv2.CC_STAT_TOP, cv2.CC_STAT_WIDTH,
                                               cv2.CC_STAT_HEIGHT, cv2.CC_STAT_AREA))
