@@ -247,35 +247,38 @@ def _merge(into: dict[Atomic, _Cand], atom: Atomic, cand: _Cand) -> bool:
     return True
 
 
+def _renamed_within(a: Atomic, bound) -> Atomic:
+    """`a` with every parameter that `bound` does not hold renamed ``?f:0``, ``?f:1`` … in order of first
+    appearance within the atom (a repeated one keeps one name): variables nothing binds later, shown by their
+    position, so their names outside the atom mean nothing."""
+    names: dict[str, str] = {}
+    out = tuple(p if bound(p) else names.setdefault(p, f"?f:{len(names)}") for p in a.params)
+    return a if out == a.params else Atomic(a.name, a.features, out)
+
+
 def _unbound(constants: frozenset[str], a: Atomic | str) -> Atomic | str:
     """`a` with the entry variables its category does not bind (identifiers) and the unbound variables it
-    already has (``?f:…``, from the first actions of a member) renamed ``?f:0``, ``?f:1`` … in order: variables
-    of no category, which nothing binds later — distinct within the atom, because entries name their variables
-    alike (the HDDL methods' ``x_0`` …): a member's unbound ``x_4`` and its host's are two variables.
+    already has (``?f:…``, from the first actions of a member) renamed within it (`_renamed_within`):
+    variables of no category, which nothing binds later — distinct within the atom, because entries name
+    their variables alike (the HDDL methods' ``x_0`` …): a member's unbound ``x_4`` and its host's are two
+    variables.
 
     >>> _unbound(frozenset(), Atomic("fill", params=("?_0", "x_4", "?f:x_4", "x_4")))
     Atomic(name='fill', features=(), params=('?_0', '?f:0', '?f:1', '?f:0'))
     """
     if type(a) is str or not a.params:
         return a
-    names: dict[str, str] = {}
-    out = tuple(p if p in constants or (p[0] == "?" and not p.startswith("?f:"))
-                else names.setdefault(p, f"?f:{len(names)}") for p in a.params)
-    return a if out == a.params else Atomic(a.name, a.features, out)
+    return _renamed_within(a, lambda p: p in constants or (p[0] == "?" and not p.startswith("?f:")))
 
 
 def _loose(a: Atomic, own: frozenset[str]) -> Atomic:
     """A table entry's atom (variables ``?_k``, as `lemma` names them) with every variable that is not one of
-    the category's (`own`) renamed ``?f:0``, ``?f:1`` … in order within the atom. Such a variable is bound by
-    nothing later and is shown by its position, so its name outside the atom means nothing; named per atom,
-    equal steps are one atom.
+    the category's (`own`) renamed within it (`_renamed_within`): named per atom, equal steps are one atom.
 
     >>> _loose(Atomic("move", params=("?_0", "?_7", "?_9", "?_7")), frozenset({"?_0"}))
     Atomic(name='move', features=(), params=('?_0', '?f:0', '?f:1', '?f:0'))
     """
-    names: dict[str, str] = {}
-    out = tuple(names.setdefault(p, f"?f:{len(names)}") if p[0] == "?" and p not in own else p for p in a.params)
-    return a if out == a.params else Atomic(a.name, a.features, out)
+    return _renamed_within(a, lambda p: p[0] != "?" or p in own)
 
 
 class InstanceAnalysis:
