@@ -215,6 +215,23 @@ def test_derived_lexicon_accepts_exactly_the_linearizations(d):
         assert accepted(rec, alphabet, 4, task.name) == linearizations(d, task.name, (), 4)
 
 
+@pytest.mark.xfail(strict=True, reason="known defect (issue 17): a unit recursion T1 → T0 under the left "
+                   "recursion T0 → T0 T1 loses the linearizations that go through it twice (A0 A1 A0)")
+def test_derived_lexicon_with_a_unit_recursion_under_a_left_recursion():
+    """Found by hypothesis in a random run of the property above (T0 → T0 T1 | A0, T1 → A1 | T0): every
+    linearization up to length 4 is recognised except those where T1 becomes T0 inside T0 → T0 T1 and that T0
+    is itself T0 T1, e.g. A0 A1 A0 = ((A0 A1) (A0)). Strict: the test fails once the defect is fixed."""
+    def method(name, task, subtasks, order=()):
+        return Method(name, task, (), (), (), tuple(Subtask(f"s{i}", t, ()) for i, t in enumerate(subtasks)), order)
+    d = Domain("gen", operators=tuple(Operator(o) for o in OPS), tasks=(TaskDecl("T0"), TaskDecl("T1")),
+               methods=(method("T0_0", "T0", ["T0", "T1"], (("s0", "s1"),)), method("T0_1", "T0", ["A0"]),
+                        method("T1_0", "T1", ["A1"]), method("T1_1", "T1", ["T0"])))
+    result = derive(d, goals=d.methods_by_task)
+    assert not result.diagnostics
+    rec = Recognizer(d, result.recognition, beam=BIG_BEAM)
+    assert accepted(rec, [f"{o}()" for o in OPS], 4, "T0") == linearizations(d, "T0", (), 4)
+
+
 # ------------------------------------------------------------------------------- variables named like objects
 
 ARGS = ("v", "w", "o1", "o2")        # o1, o2 are objects: a variable when the method declares it, else constant
