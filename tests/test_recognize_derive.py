@@ -215,21 +215,55 @@ def test_derived_lexicon_accepts_exactly_the_linearizations(d):
         assert accepted(rec, alphabet, 4, task.name) == linearizations(d, task.name, (), 4)
 
 
-@pytest.mark.xfail(strict=True, reason="known defect (issue 17): a unit recursion T1 → T0 under the left "
-                   "recursion T0 → T0 T1 loses the linearizations that go through it twice (A0 A1 A0)")
+def _unit_domain(methods):
+    """A domain of tasks T0…Tn over OPS from ``(name, task, subtasks)`` triples, each method's subtasks in
+    sequence."""
+    tasks = sorted({t for _, t, _ in methods})
+    return Domain("gen", operators=tuple(Operator(o) for o in OPS), tasks=tuple(TaskDecl(t) for t in tasks),
+                  methods=tuple(Method(n, t, (), (), (), tuple(Subtask(f"s{i}", x, ()) for i, x in enumerate(sub)),
+                                       tuple((f"s{i}", f"s{i + 1}") for i in range(len(sub) - 1)))
+                                for n, t, sub in methods))
+
+
 def test_derived_lexicon_with_a_unit_recursion_under_a_left_recursion():
-    """Found by hypothesis in a random run of the property above (T0 → T0 T1 | A0, T1 → A1 | T0): every
-    linearization up to length 4 is recognised except those where T1 becomes T0 inside T0 → T0 T1 and that T0
-    is itself T0 T1, e.g. A0 A1 A0 = ((A0 A1) (A0)). Strict: the test fails once the defect is fixed."""
-    def method(name, task, subtasks, order=()):
-        return Method(name, task, (), (), (), tuple(Subtask(f"s{i}", t, ()) for i, t in enumerate(subtasks)), order)
-    d = Domain("gen", operators=tuple(Operator(o) for o in OPS), tasks=(TaskDecl("T0"), TaskDecl("T1")),
-               methods=(method("T0_0", "T0", ["T0", "T1"], (("s0", "s1"),)), method("T0_1", "T0", ["A0"]),
-                        method("T1_0", "T1", ["A1"]), method("T1_1", "T1", ["T0"])))
+    """Found by hypothesis in a random run of the property above (T0 → T0 T1 | A0, T1 → A1 | T0): the
+    linearizations where T1 becomes T0 inside T0 → T0 T1 and that T0 is itself T0 T1 (A0 A1 A0 =
+    ((A0 A1) (A0))) were lost. The T0 that ends T0 → T0 T1 through T1 → T0 is now also read from the left
+    (``A0 : T0\\T0``); the right-branching reading alone would need a rightward argument per T1."""
+    d = _unit_domain([("T0_0", "T0", ["T0", "T1"]), ("T0_1", "T0", ["A0"]),
+                      ("T1_0", "T1", ["A1"]), ("T1_1", "T1", ["T0"])])
     result = derive(d, goals=d.methods_by_task)
     assert not result.diagnostics
+    assert r"A0() : T0\T0" in format_recognition(result.recognition)
     rec = Recognizer(d, result.recognition, beam=BIG_BEAM)
-    assert accepted(rec, [f"{o}()" for o in OPS], 4, "T0") == linearizations(d, "T0", (), 4)
+    for task in ("T0", "T1"):
+        assert accepted(rec, [f"{o}()" for o in OPS], 5, task) == linearizations(d, task, (), 5)
+
+
+CHAIN = [("T0_0", "T0", ["T0", "T1"]), ("T0_1", "T0", ["A0"]), ("T1_0", "T1", ["T2"]),
+         ("T2_0", "T2", ["A1"]), ("T2_1", "T2", ["T0"])]
+
+
+def test_a_unit_chain_under_a_left_recursion_for_the_left_recursive_task():
+    """The same through two units (T1 → T2 → T0): T0's own language is complete."""
+    d = _unit_domain(CHAIN)
+    result = derive(d, goals=d.methods_by_task)
+    rec = Recognizer(d, result.recognition, beam=BIG_BEAM)
+    assert accepted(rec, [f"{o}()" for o in OPS], 5, "T0") == linearizations(d, "T0", (), 5)
+
+
+@pytest.mark.xfail(strict=True, reason="known defect (issue 17): the left reading is unfolded only for the "
+                   "method's own task, so T1 and T2, which reach T0 → T0 T1 through units, lose A0 A0 A1 A0")
+@pytest.mark.parametrize("task", ["T1", "T2"])
+def test_a_unit_chain_under_a_left_recursion_for_the_tasks_above_it(task):
+    """Unfolding the left reading for every task on the way (each once on a path) is complete on these, but
+    it multiplied Minecraft-Player's derived lexicon by five (5,149 → 24,547 entries, 5 → 48 CPU s) and
+    without a bound on the paths did not end; a bounded or memoised unfolding is the next step. Strict: the
+    test fails once the defect is fixed."""
+    d = _unit_domain(CHAIN)
+    result = derive(d, goals=d.methods_by_task)
+    rec = Recognizer(d, result.recognition, beam=BIG_BEAM)
+    assert accepted(rec, [f"{o}()" for o in OPS], 5, task) == linearizations(d, task, (), 5)
 
 
 # ------------------------------------------------------------------------------- variables named like objects

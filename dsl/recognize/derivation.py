@@ -16,7 +16,10 @@ Not expressible, and reported as warnings naming the method (never approximated 
 not series-parallel (W861), recursion through a maximal subtask that is not after all the method's other
 subtasks (W862; recursion after all of them, ``loop → step loop``, becomes a rightward argument:
 ``STEP : loop / loop``), and methods with more than `MAX_OPTIONAL` subtasks that may decompose into nothing
-(W863).
+(W863). Where the recursive task is the method's own, reached through the unfolding of another task
+(``T → T T1, T1 → T``), it is also unfolded once more and read from the left (``T\\T``). Known gap, never
+accepting too much: a task that reaches such a left recursion through units of other tasks (``T1 → T2 → T``)
+loses some of its linearizations (the strict xfail in tests/test_recognize_derive.py).
 
 A task with a method without subtasks (the IPC's "already achieved" methods) may leave no observation: where
 it is a subtask, each method is derived once per choice of such subtasks left out, the order kept through
@@ -300,8 +303,13 @@ class _Deriver:
                     # entry that waits for the recursive task on its right (``STEP : loop / loop``)
                     self._generate(Functor(result, "/", Atomic(name, params=args)), rest, rest_order, origin,
                                    chain, None)
-                    continue
-                if rest or not self._unfold(result, m, elements):
+                    if not chain or name in chain:
+                        continue
+                    # the method's own task, reached again through the unfolding of another (T → T T1,
+                    # T1 → T): it also ends the method from the left, so it is unfolded once more (T1's T read
+                    # as T\T). The right-branching reading alone would need one more rightward argument for
+                    # every T1 before it: A0 A1 A1 A0 = T(T(T(A0) T1(A1)) T1(A1)) T1(T(A0))
+                elif rest or not self._unfold(result, m, elements):
                     if rest:
                         self._warn(origin, "W862", f"its maximal subtask {name}({', '.join(args)}) leads back "
                                                    f"to {name} and is not after all its other subtasks; no "
