@@ -340,3 +340,36 @@ def test_derived_lexicon_with_variables_named_like_objects_accepts_exactly_the_l
     for task in ("T0", "T1"):
         for o in ("o1", "o2"):
             assert accepted(rec, alphabet, 3, f"{task}({o})") == linearizations(d, task, (o,), 3)
+
+
+# ------------------------------------------------------------------------------------------------------ goals
+
+MUTUAL = """
+domain mutual
+types thing
+objects o: thing
+operator MOVE(x: thing)
+operator LOAD(x: thing)
+task at(x: thing)
+task inside(x: thing)
+method by_load = at(x): i: inside(x), m: MOVE(x)
+method done = at(x): m: MOVE(x)
+method load = inside(x): a: at(x), l: LOAD(x)
+"""
+
+
+def test_the_goals_are_the_tasks_the_initial_network_asks_for():
+    """``at`` and ``inside`` lead to each other, so both are the top of the hierarchy (one source component).
+    Without a problem both are goals; with an initial network asking for ``at``, only ``at`` is — the
+    asked-for task's sub-task no longer outranks it (Logistics' ACHIEVE_AT ↔ ACHIEVE_IN0)."""
+    d = dsl.loads(MUTUAL, path="mutual.mg")
+    assert derive(d).recognition.goals == ("at", "inside")
+    asked = dsl.loads(MUTUAL + "init tasks t: at(o)\n", path="mutual.mg")
+    assert derive(asked).recognition.goals == ("at",)
+    rec = Recognizer(asked, derive(asked).recognition, beam=BIG_BEAM)
+    state = rec.initial()
+    for i, action in enumerate(["MOVE(o)", "LOAD(o)", "MOVE(o)"]):
+        state = rec.observe(state, rec.parse(action, i))
+    report = rec.report(state)
+    assert {c.task for c in report.completed if c.goal} == {"at(o)"}
+    assert all(not c.goal for c in report.completed if c.task.startswith("inside"))

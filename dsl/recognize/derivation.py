@@ -85,14 +85,17 @@ def derive(domain: Domain, goals: Iterable[str] | None = None) -> Derivation:
 
 def goal_tasks(domain: Domain) -> tuple[str, ...]:
     """The goals of a derived lexicon: the tasks (with methods) an operator can ask for — those the command
-    lexicon's λ-terms name (``"grasp" := \\x. grasp(x)``) — and those at the top of the hierarchy, which no
-    method of another task leads to (the source components of the task graph, an edge from each task to the
-    compound subtasks of its methods, so a recursive top task such as ``do_put_on → … do_put_on`` is one).
-    These are the intentions a plan may be for (on the IPC 2020 domains, which have no command lexicon,
-    every task of a problem's initial network is at the top). A task that is neither is only ever a part of
-    one: it is reported completed (``"goal": false``) where it is, never an instance of its own paying a goal's
-    prior — counting every sub-task as a goal let a plan split into many small instances whose summed weight
-    outweighed the plan's own goal. In declaration order.
+    lexicon's λ-terms name (``"grasp" := \\x. grasp(x)``) — and the tasks a problem asks for: those of the
+    domain's initial task network (``init tasks``, HDDL's ``:htn``; of a lifted one, the subtasks of the task
+    standing for it), or without one, those at the top of the hierarchy, which no method of another task leads
+    to (the source components of the task graph, an edge from each task to the compound subtasks of its
+    methods, so a recursive top task such as ``do_put_on → … do_put_on`` is one). These are the intentions a
+    plan may be for. The initial network's tasks come first because a source component may hold several
+    tasks that lead to each other: Logistics' ``ACHIEVE_AT`` ↔ ``ACHIEVE_IN0`` made the sub-tasks goals whose
+    instances outranked the plan's own, and Freecell's asked-for ``ACHIEVE_HOME`` is below its top. A task that
+    is no goal is only ever a part of one: it is reported completed (``"goal": false``) where it is, never an
+    instance of its own paying a goal's prior — counting every sub-task as a goal let a plan split into many
+    small instances whose summed weight outweighed the plan's own goal. In declaration order.
 
     >>> from dsl.core import Subtask, TaskDecl
     >>> d = Domain("d", tasks=(TaskDecl("top"), TaskDecl("sub")), methods=(
@@ -104,11 +107,32 @@ def goal_tasks(domain: Domain) -> tuple[str, ...]:
     graph.add_nodes_from(domain.methods_by_task)
     for m in domain.methods:
         graph.add_edges_from((m.task, s.task) for s in m.subtasks if s.task in domain.methods_by_task)
-    components = nx.condensation(graph)
-    chosen = {t for c in components if components.in_degree(c) == 0 for t in components.nodes[c]["members"]}
+    chosen = set(asked_tasks(domain)) & graph.nodes
+    if not chosen:
+        components = nx.condensation(graph)
+        chosen = {t for c in components if components.in_degree(c) == 0 for t in components.nodes[c]["members"]}
     for entry in domain.lexicon:
         chosen |= names(entry.semantics) & graph.nodes
     return tuple(t.name for t in domain.tasks if t.name in chosen)
+
+
+def asked_tasks(domain: Domain) -> frozenset[str]:
+    """The names of the tasks the domain's initial task network asks for (none without one); a lifted network
+    stands for the subtasks of its one method.
+
+    >>> from dsl.core import TaskDecl, TaskInstance, TaskNetwork
+    >>> d = Domain("d", tasks=(TaskDecl("top"),), methods=(Method("m", "top", (), (), (), ()),),
+    ...            network=TaskNetwork.build([("t1", TaskInstance("top"))]))
+    >>> sorted(asked_tasks(d))
+    ['top']
+    """
+    if domain.network is None:
+        return frozenset()
+    asked = {t.name for t in domain.network.alpha.values()}
+    if domain.top_task in asked:
+        asked.discard(domain.top_task)
+        asked |= {s.task for m in domain.methods_by_task.get(domain.top_task, ()) for s in m.subtasks}
+    return frozenset(asked)
 
 
 def nullable_tasks(domain: Domain) -> frozenset[str]:
