@@ -86,8 +86,7 @@ def derive(domain: Domain, goals: Iterable[str] | None = None) -> Derivation:
 def goal_tasks(domain: Domain) -> tuple[str, ...]:
     """The goals of a derived lexicon: the tasks (with methods) an operator can ask for — those the command
     lexicon's λ-terms name (``"grasp" := \\x. grasp(x)``) — and the tasks a problem asks for: those of the
-    domain's initial task network (``init tasks``, HDDL's ``:htn``; of a lifted one, the subtasks of the task
-    standing for it), or without one, those at the top of the hierarchy, which no method of another task leads
+    domain's initial task network (``init tasks``, HDDL's ``:htn``), or without one, those at the top of the hierarchy, which no method of another task leads
     to (the source components of the task graph, an edge from each task to the compound subtasks of its
     methods, so a recursive top task such as ``do_put_on → … do_put_on`` is one). These are the intentions a
     plan may be for. The initial network's tasks come first because a source component may hold several
@@ -117,8 +116,8 @@ def goal_tasks(domain: Domain) -> tuple[str, ...]:
 
 
 def asked_tasks(domain: Domain) -> frozenset[str]:
-    """The names of the tasks the domain's initial task network asks for (none without one); a lifted network
-    stands for the subtasks of its one method.
+    """The names of the tasks the domain's initial task network asks for (none without one; a lifted network
+    is the one task standing for it, whose instance is the whole plan).
 
     >>> from dsl.core import TaskDecl, TaskInstance, TaskNetwork
     >>> d = Domain("d", tasks=(TaskDecl("top"),), methods=(Method("m", "top", (), (), (), ()),),
@@ -128,11 +127,7 @@ def asked_tasks(domain: Domain) -> frozenset[str]:
     """
     if domain.network is None:
         return frozenset()
-    asked = {t.name for t in domain.network.alpha.values()}
-    if domain.top_task in asked:
-        asked.discard(domain.top_task)
-        asked |= {s.task for m in domain.methods_by_task.get(domain.top_task, ()) for s in m.subtasks}
-    return frozenset(asked)
+    return frozenset(t.name for t in domain.network.alpha.values())
 
 
 def nullable_tasks(domain: Domain) -> frozenset[str]:
