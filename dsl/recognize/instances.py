@@ -310,7 +310,8 @@ class InstanceAnalysis:
         self._left_below = {id(e): frozenset().union(*(self.below.get(m.name, {m.name}) for layer in e.left
                                                       for m in layer))
                             for e in lexicon.entries if e.left and self._usable(e)}
-        self._host_cache: dict[frozenset[str], dict[int, CompiledEntry]] = {}
+        self._host_cache: dict[tuple[str, frozenset[str]], tuple[CompiledEntry, ...]] = {}
+        self._goal_names = tuple(g for g in lexicon.goals if self._prior.get(g, 0.0) > 0)
         self._makers: dict[str, list[CompiledEntry]] = {}
         """Per category name, the usable entries with that result (what `first` unfolds)."""
         for e in lexicon.entries:
@@ -390,15 +391,6 @@ class InstanceAnalysis:
                         todo.append(m)
             out[n] = frozenset(seen)
         return out
-
-    def _hosts_of(self, names: frozenset[str]) -> dict[int, CompiledEntry]:
-        """Usable entries (by id) with leftward members whose trees can hold roots of every one of `names` (a
-        future node of any other entry cannot have those roots as its observed part)."""
-        hit = self._host_cache.get(names)
-        if hit is None:
-            hit = self._host_cache[names] = {id(e): e for e in self.lexicon.entries
-                                             if id(e) in self._left_below and names <= self._left_below[id(e)]}
-        return hit
 
     def _usable(self, e: CompiledEntry) -> bool:
         return all(m.name in self.productive for layer in e.left + e.right for m in layer)
@@ -494,13 +486,14 @@ class InstanceAnalysis:
                                 f"{MAX_INSTANCE_ROOTS}")
         full = (1 << len(roots)) - 1
         built = _Tables(self, roots, key)
-        built.get(full)
         weight = 0.0
         own = len(roots) == 1 and roots[0].complete and self.lexicon.is_goal(roots[0].category.name)
         if own:
             weight += self._prior.get(roots[0].category.name, 0.0)
-        goals = {a: c for a, c in built.get(full).items()
-                 if self.lexicon.is_goal(a.name) and self._prior.get(a.name, 0.0) > 0}
+        goals: dict[Atomic, _Cand] = {}
+        for name in self._goal_names:
+            if built.allowed(name) == full:
+                goals.update(built.get(full, name))
         follow = frozenset((a[:-2], ()) if type(a) is str else (a.name, a.params)     # "NAME()": no parameters
                            for cand in goals.values() for a in cand.next)
         labels = []
@@ -512,40 +505,41 @@ class InstanceAnalysis:
                                 tuple(sorted({self._shown(a) for a in cand.next}))))
         return InstanceInfo(weight, tuple(labels), own, follow)
 
-    def _build(self, roots: list[_Root], mask: int, built: "_Tables") -> dict[Atomic, _Cand]:
-        """Categories whose tree has exactly the roots of `mask` as its observed part and something to come.
+    def _build(self, roots: list[_Root], mask: int, name: str, built: "_Tables", out: dict[Atomic, _Cand]) -> bool:
+        """One round of the categories named `name` whose tree has exactly the roots of `mask` as its observed
+        part and something to come, merged into `out`; True when `out` changed.
 
-        The tables of the proper subsets it needs are built on demand (`_Tables`): only subsets that can be
-        the observed part of a member's subtree are asked for, not all 2^n."""
-        out: dict[Atomic, _Cand] = {}
-        members = [i for i in range(len(roots)) if mask >> i & 1]
-        built[mask] = out
-        for i in members:
-            if not roots[i].complete:
-                self._as_waiting_top(roots, i, mask & ~(1 << i), built, out)
-        allowed = self._hosts_of(frozenset(roots[i].category.name for i in members))
-        hosts = dict(allowed)
-        # unary chains (a future node whose one observed member is the whole mask) read `out` itself; the
-        # proper subsets' tables are final, so after the first round only the hosts of a category that changed
-        # in `out` can give anything new (semi-naive iteration: the same fixpoint, each host rerun only then)
-        for _ in range(MAX_CHAIN):
-            before = dict(out)
-            for e in hosts.values():
-                self._as_future_node(roots, e, mask, built, out)
-            changed = {a.name for a, c in out.items() if before.get(a) != c}
-            if not changed:
-                break
-            hosts = {id(e): e for n in changed for e in self._hosts.get(n, ()) if id(e) in allowed}
-        return out
+        Demand-driven (top-down, as a chart parser's prediction step): only the entries with result `name`
+        are tried, and the tables of the subsets their members ask for — each for the one category name the
+        member needs — are built on demand (`_Tables.get`). A unary chain (a future node whose one observed
+        member is the whole mask) asks for another name at the same mask; `_Tables.get` iterates such cycles
+        to their least fixpoint."""
+        changed = False
+        for i in range(len(roots)):
+            if mask >> i & 1 and not roots[i].complete and roots[i].category.name == name:
+                changed |= self._as_waiting_top(roots, i, mask & ~(1 << i), built, out)
+        for e in self._hosts_named(name, built.names(mask)):
+            changed |= self._as_future_node(roots, e, mask, built, out)
+        return changed
+
+    def _hosts_named(self, name: str, names: frozenset[str]) -> tuple[CompiledEntry, ...]:
+        """Usable entries with result `name` and leftward members whose trees can hold roots of every one of
+        `names` (a future node of any other entry cannot have those roots as its observed part)."""
+        hit = self._host_cache.get((name, names))
+        if hit is None:
+            hit = self._host_cache[(name, names)] = tuple(
+                e for e in self._makers.get(name, ()) if id(e) in self._left_below and names <= self._left_below[id(e)])
+        return hit
 
     def _as_waiting_top(self, roots: list[_Root], w: int, rest: int, built: "_Tables",
-                        out: dict[Atomic, _Cand]) -> None:
+                        out: dict[Atomic, _Cand]) -> bool:
         """The waiting root `w` as the top: its current layer's members take the other roots as future
         subtrees that start after its bound; its later layers are all to come."""
         top = roots[w]
         current, later = top.layers[0], top.layers[1:]
         if not all(m.name in self.productive for layer in top.layers for m in layer):
-            return
+            return False
+        changed = False
         for parts, s, _ in self._distribute(roots, list(current), rest, {}, built, direct=False,
                                             after=top.bound):
             missing: list[Atomic] = []
@@ -559,7 +553,8 @@ class InstanceAnalysis:
                     missing.extend(_used(part[1].missing, part[3], s))
                     nxt.update(_used(part[1].next, part[3], s))
             missing.extend(substitute(m, s) for layer in later for m in layer)
-            self._add(out, top.category, s, missing, nxt)
+            changed |= self._add(out, top.category, s, missing, nxt)
+        return changed
 
     def _as_future_node(self, roots: list[_Root], e: CompiledEntry, mask: int,
                         built: "_Tables", out: dict[Atomic, _Cand]) -> bool:
@@ -624,10 +619,8 @@ class InstanceAnalysis:
             left = mask & ~sub
             lo = roots[(sub & -sub).bit_length() - 1].lo          # roots are in order of their start
             if (after is None or lo > after) and (partial or not left or (rest and self._coverable(roots, rest, left))):
-                table = built.get(sub)
+                table = built.get(sub, m.name)
                 for atom, cand in list(table.items()):
-                    if atom.name != m.name:
-                        continue
                     apart = self._aparts.get((atom, position))
                     if apart is None:
                         apart = self._aparts[(atom, position)] = _apart(atom, position)
@@ -698,33 +691,70 @@ class InstanceAnalysis:
 
 
 class _Tables:
-    """The tables of one group's subsets (by mask), built on demand: `get(mask)` builds a subset's table the
-    first time it is asked for (or takes it from the analysis's cache by the subset's `_sub_key`), after the
-    tables of its own subsets that it asks for; while a subset's table is being built, `get` gives it as far
-    as it is (unary chains read their own table)."""
+    """The tables of one group's subsets, per (mask, category name), built on demand: `get(mask, name)` builds
+    the categories named `name` that the subset can be the observed part of the first time they are asked for
+    (or takes them from the analysis's cache by the subset's `_sub_key`), after the tables of its own subsets
+    that it asks for. A table asked for while it is being built (a unary chain at the same mask, possibly
+    through other names: ``L\\L``) is given as far as it is; the table being built then goes round again until
+    nothing changes (at most `MAX_CHAIN` rounds), and a table that read an unfinished one further up is final
+    only once that one is: until then it is not cached and is built again when asked for. Every table only
+    grows (shorter remainders, more next steps), so this is the least fixpoint the bottom-up tables reached."""
 
     def __init__(self, analysis: InstanceAnalysis, roots: list[_Root], key: tuple):
         self.analysis = analysis
         self.roots = roots
         self.key = key
         self.full = (1 << len(roots)) - 1
-        self.done: dict[int, dict[Atomic, _Cand]] = {}
+        self.done: dict[tuple[int, str], dict[Atomic, _Cand]] = {}
+        self._partial: dict[tuple[int, str], dict[Atomic, _Cand]] = {}
+        self._active: dict[tuple[int, str], int] = {}
+        self._low = _NONE
         self._allowed: dict[str, int] = {}
+        self._names: dict[int, frozenset[str]] = {}
+        self._subs: dict[int, tuple] = {}
 
-    def __setitem__(self, mask: int, table: dict[Atomic, _Cand]) -> None:
-        self.done[mask] = table
+    def get(self, mask: int, name: str) -> dict[Atomic, _Cand]:
+        at = (mask, name)
+        table = self.done.get(at)
+        if table is not None:
+            return table
+        depth = self._active.get(at)
+        if depth is not None:                       # a cycle at this mask: the table as far as it is
+            self._low = min(self._low, depth)
+            return self._partial[at]
+        a = self.analysis
+        sub = self._subs.get(mask)
+        if sub is None:
+            sub = self._subs[mask] = self.key if mask == self.full else _sub_key(
+                self.key, tuple(i for i in range(len(self.roots)) if mask >> i & 1))
+        table = a._tables.get((sub, name))
+        if table is not None:
+            self.done[at] = table
+            return table
+        depth = len(self._active)
+        self._active[at] = depth
+        out = self._partial.setdefault(at, {})
+        outer, low = self._low, _NONE
+        for _ in range(MAX_CHAIN):
+            self._low = _NONE
+            changed = a._build(self.roots, mask, name, self, out)
+            low = min(low, self._low)
+            if not changed or low > depth:          # stable, or it read no table still being built
+                break
+        del self._active[at]
+        if low >= depth:                            # it read only itself unfinished (or nothing): final
+            self.done[at] = a._tables[(sub, name)] = out
+            del self._partial[at]
+            low = _NONE
+        self._low = min(outer, low)
+        return out
 
-    def get(self, mask: int) -> dict[Atomic, _Cand]:
-        table = self.done.get(mask)
-        if table is None:
-            a = self.analysis
-            members = tuple(i for i in range(len(self.roots)) if mask >> i & 1)
-            sub = self.key if mask == self.full else _sub_key(self.key, members)
-            table = a._tables.get(sub)
-            if table is None:
-                table = a._tables[sub] = a._build(self.roots, mask, self)
-            self.done[mask] = table
-        return table
+    def names(self, mask: int) -> frozenset[str]:
+        """The category names of the roots of `mask`."""
+        hit = self._names.get(mask)
+        if hit is None:
+            hit = self._names[mask] = frozenset(r.category.name for i, r in enumerate(self.roots) if mask >> i & 1)
+        return hit
 
     def allowed(self, name: str) -> int:
         """The roots (a mask) whose names a tree of `name` can hold."""
@@ -733,3 +763,7 @@ class _Tables:
             below = self.analysis.below.get(name, frozenset((name,)))
             hit = self._allowed[name] = sum(1 << i for i, r in enumerate(self.roots) if r.category.name in below)
         return hit
+
+
+_NONE = 1 << 30
+"""No table still being built was read (a depth larger than any)."""
