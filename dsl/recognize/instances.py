@@ -304,6 +304,8 @@ class InstanceAnalysis:
         """Per subset of a group (its `_sub_key`), the categories its tree can be the observed part of: a
         function of those roots alone, so a group that grew by one root reuses every subset without it."""
         self._aparts: dict[tuple[Atomic, int], Atomic] = {}
+        self._inner_first: dict[int, tuple[tuple[int, int, Atomic], ...]] = {}
+        """Per entry (by id), its leftward members (position, layer, member), innermost layer first."""
         self.below = self._below()
         """Per category name, the names that can occur in a tree of it (itself included): a root can be in
         a member's subtree only if its name is among the member's (`_Tables.allowed`, `_coverable`)."""
@@ -335,20 +337,24 @@ class InstanceAnalysis:
             return f"{e.action}()"
         return substitute(Atomic(e.action, params=e.params), s)
 
-    def _add(self, out: dict[Atomic, _Cand], result: Atomic, s: Subst, missing: list[Atomic | str],
-             nxt: set[Atomic | str]) -> bool:
-        """Merge the table entry of a node with this result into `out` (`_merge`): its lemma, and what it lacks
-        and may do next over the lemma's variables; any other variable is one nothing binds, so it is named
-        within its own atom (`_loose`): ``move(?f:0, ?f:1)`` once, not once per variable of every part that
-        says it. True when `out` changed. A remainder longer than the one kept is not built (`_merge` keeps
-        the shorter)."""
+    def _lemma(self, result: Atomic, s: Subst) -> tuple[Atomic, dict[str, str], frozenset[str]]:
+        """A node's table key: the lemma of its result under `s`, the lemma's renaming, its own variables."""
         names: dict[str, str] = {}
+        atom = lemma(substitute(result, s), self.constants, names)
+        return atom, names, frozenset(names.values())
+
+    def _add(self, out: dict[Atomic, _Cand], key: tuple[Atomic, dict[str, str], frozenset[str]],
+             missing: list[Atomic | str] | None, nxt: set[Atomic | str]) -> bool:
+        """Merge the table entry of a node into `out` (`_merge`) under its key (`_lemma`): what it lacks and may
+        do next over the lemma's variables; any other variable is one nothing binds, so it is named within
+        its own atom (`_loose`): ``move(?f:0, ?f:1)`` once, not once per variable of every part that says it.
+        True when `out` changed. `missing` is None when the caller found it longer than the remainder kept
+        (`_merge` keeps the shorter, so it is not built)."""
+        atom, names, own = key
         constants = self.constants
-        atom = lemma(substitute(result, s), constants, names)
-        own = frozenset(names.values())
         follow = frozenset(a if type(a) is str else _loose(lemma(a, constants, names), own) for a in nxt)
         old = out.get(atom)
-        if old is not None and len(old.missing) < len(missing):
+        if old is not None and (missing is None or len(old.missing) < len(missing)):
             if follow <= old.next:
                 return False
             out[atom] = _Cand(old.missing, old.next | follow)
@@ -553,36 +559,52 @@ class InstanceAnalysis:
                     missing.extend(_used(part[1].missing, part[3], s))
                     nxt.update(_used(part[1].next, part[3], s))
             missing.extend(substitute(m, s) for layer in later for m in layer)
-            changed |= self._add(out, top.category, s, missing, nxt)
+            changed |= self._add(out, self._lemma(top.category, s), missing, nxt)
         return changed
 
     def _as_future_node(self, roots: list[_Root], e: CompiledEntry, mask: int,
                         built: "_Tables", out: dict[Atomic, _Cand]) -> bool:
         """A future node of entry `e` whose leftward members take the roots of `mask` (see the module
-        docstring for the layers); returns True when `out` changed."""
-        flat = [(li, m) for li, layer in enumerate(e.left) for m in layer]
+        docstring for the layers); returns True when `out` changed. Its remainder is built only when it is
+        no longer than the one `out` keeps for the same category (its length is known from the parts)."""
+        order = self._inner_first.get(id(e))
+        if order is None:
+            flat = [(li, m) for li, layer in enumerate(e.left) for m in layer]
+            order = self._inner_first[id(e)] = tuple(
+                (k, li, m) for li in range(len(e.left) - 1, -1, -1) for k, (lj, m) in enumerate(flat) if lj == li)
+        tail = 1 + sum(len(layer) for layer in e.right)            # the anchor and the rightward members
         changed = False
         for parts, s, mixed, future in self._layered(roots, e, mask, built):
-            missing: list[Atomic] = []
+            key = self._lemma(e.result, s)
+            old = out.get(key[0])
+            if old is not None:
+                size = tail + sum(1 if p is None else len(p[1].missing) if p[0] == "part" else 0 for p in parts)
+                build = size <= len(old.missing)
+            else:
+                build = True
+            missing: list[Atomic] | None = [] if build else None
             nxt: set[Atomic] = set()
-            for li in range(len(e.left) - 1, -1, -1):          # innermost (earliest) first
-                for (lj, m), part in zip(flat, parts):
-                    if lj != li:
-                        continue
-                    if part is None:
+            for k, li, m in order:                                 # innermost (earliest) layer first
+                part = parts[k]
+                if part is None:
+                    if li == mixed or (mixed is None and li == future):
                         g = substitute(m, s)
-                        missing.append(g)
-                        if li == mixed or (mixed is None and li == future):
-                            nxt |= self.first(g)
-                    elif part[0] == "part":
+                        nxt |= self.first(g)
+                        if build:
+                            missing.append(g)
+                    elif build:
+                        missing.append(substitute(m, s))
+                elif part[0] == "part":
+                    if build:
                         missing.extend(_used(part[1].missing, part[3], s))
-                        nxt.update(_used(part[1].next, part[3], s))
+                    nxt.update(_used(part[1].next, part[3], s))
             anchor = self._action_atom(e, s)
-            missing.append(anchor)
             if mixed is None and future is None:
                 nxt.add(anchor)
-            missing.extend(substitute(m, s) for layer in e.right for m in layer)
-            changed |= self._add(out, e.result, s, missing, nxt)
+            if build:
+                missing.append(anchor)
+                missing.extend(substitute(m, s) for layer in e.right for m in layer)
+            changed |= self._add(out, key, missing, nxt)
         return changed
 
     def _distribute(self, roots: list[_Root], members: list[Atomic], mask: int, subst: Subst,
