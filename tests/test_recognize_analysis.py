@@ -1,0 +1,132 @@
+"""The instance analysis on recursive lexicons (`dsl.recognize.instances`, docs/recognition.md "The exact
+semantics"): tables are built on demand per (subset of a group's roots, category name), and a unary chain at
+one subset — ``B(o) : S(o)\\S(o)``, or through another name, ``D(o) : T(o)\\S(o)`` with ``E(o) : S(o)\\T(o)`` —
+asks for a table still being built. The exhaustive reference needs a lexicon without recursion, so here: a
+worked example checked by hand, and the property that what a group can become does not depend on which
+groups were analysed before it (tables cached across groups, including those that read an unfinished one, are
+the same as a fresh analysis's)."""
+from __future__ import annotations
+
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import dsl
+from dsl.core.category import Atomic, Functor, SetFunctor
+from dsl.core.ir import RecEntry
+from dsl.recognize import Recognizer
+from dsl.recognize.instances import InstanceAnalysis
+from test_recognize_exact import ACTIONS, X, _domain, streams
+
+LOOPS = """
+domain loops
+types object
+objects p, q: object
+operator A(o: object)
+operator B(o: object)
+operator C(o: object)
+operator D(o: object)
+operator E(o: object)
+recognize
+  A(o) : S(o)
+  B(o) : S(o) \\ S(o)
+  C(o) : G(o) \\ S(o)
+  D(o) : T(o) \\ S(o)
+  E(o) : S(o) \\ T(o)
+  goals G
+"""
+
+
+def _pending(report):
+    return [(p.goal, p.missing, p.next, round(p.probability, 9)) for p in report.pending]
+
+
+def test_unary_cycles_through_one_and_two_names():
+    """G → S C, S → A | S B | T E, T → S D: after A, an S is observed; what may come next is B (S → S B), C
+    (G's own anchor) and D — the last only through the cycle S → T → S (a future E node over a future D node
+    over the observed S). After A D it is E; after A D E the same as after A."""
+    rec = Recognizer(dsl.loads(LOOPS))
+    after_a = [("G(p)", ("C(p)",), ("B(p)", "C(p)", "D(p)"), 1.0)]
+    reports = rec.run(["A(p)", "D(p)", "E(p)", "B(p)", "C(p)"])
+    assert _pending(reports[0]) == after_a
+    assert _pending(reports[1]) == [("G(p)", ("E(p)", "C(p)"), ("E(p)",), 1.0)]
+    assert _pending(reports[2]) == after_a and _pending(reports[3]) == after_a
+    assert [c.task for c in reports[4].completed] == ["G(p)"] and not reports[4].pending
+    assert not any(r.rejected for r in reports) and all(r.explanations == 1 for r in reports)
+    assert Recognizer(dsl.loads(LOOPS)).run(["A(p)", "E(p)"])[1].rejected      # E needs a T before it
+
+
+CYCLE = """
+domain cycle
+types object
+objects p: object
+operator A(o: object)
+operator B(o: object)
+operator C(o: object)
+operator D(o: object)
+operator E(o: object)
+operator F(o: object)
+operator X(o: object)
+recognize
+  A(o) : S(o)
+  F(o) : S(o) \\ U(o)
+  B(o) : S(o) \\ S(o)
+  C(o) : G(o) \\ S(o)
+  D(o) : T(o) \\ S(o)
+  E(o) : U(o) \\ T(o)
+  X(o) : H(o) \\ T(o)
+  goals G, H
+"""
+
+
+def test_a_table_that_read_an_unfinished_one_is_built_again():
+    """S → A | U F | S B, T → S D, U → T E, G → S C, H → T X. Analysing G after A, the table of T (at the one
+    observed S) is first built while S's is unfinished — before S → S B is in it — so it must not be kept
+    as it is: H, asked for next, would then miss B (H → T X, T → S D, S → S B). Checked by hand; the code
+    before the demand-driven analysis (bottom-up over every category) gave the same."""
+    reports = Recognizer(dsl.loads(CYCLE)).run(["A(p)", "D(p)"])
+    assert _pending(reports[0]) == [("G(p)", ("C(p)",), ("B(p)", "C(p)", "D(p)"), 0.5),
+                                    ("H(p)", ("D(p)", "X(p)"), ("B(p)", "D(p)"), 0.5)]
+    assert _pending(reports[1]) == [("G(p)", ("E(p)", "F(p)", "C(p)"), ("E(p)",), 0.5),
+                                    ("H(p)", ("X(p)",), ("E(p)", "X(p)"), 0.5)]
+
+
+NAMES = ("A", "B", "C", "D")
+
+
+@st.composite
+def recursive_lexicons(draw):
+    """Random lexicons whose arguments may name any category some entry produces: self and mutual recursion,
+    unary chains (``A\\A``, ``A\\B`` with ``B\\A``) included."""
+    tops = [(a, draw(st.sampled_from(NAMES))) for a in ACTIONS for _ in range(draw(st.integers(1, 2)))]
+    made = sorted({t for _, t in tops})
+    entries = []
+    for action, top in tops:
+        cat = Atomic(top, (), ("x",))
+        if draw(st.integers(0, 3)) == 0:
+            cat = Functor(cat, "/", Atomic(draw(st.sampled_from(made)), (), ("x",)))
+        for _ in range(draw(st.integers(0, 2))):
+            members = tuple(Atomic(n, (), ("x",)) for n in draw(st.lists(st.sampled_from(made), min_size=1, max_size=2)))
+            cat = Functor(cat, "\\", members[0]) if len(members) == 1 else SetFunctor(cat, "\\", members)
+        entries.append(RecEntry(action, cat, X))
+    entries = tuple(dict.fromkeys(entries))
+    goals = draw(st.lists(st.sampled_from(made), min_size=1, max_size=2, unique=True))
+    objects = ("o1", "o2")[: draw(st.integers(1, 2))]
+    return _domain(entries, goals, objects), objects
+
+
+@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(st.data())
+def test_a_group_analysed_afresh_or_after_others_is_the_same(data):
+    domain, objects = data.draw(recursive_lexicons())
+    try:
+        rec = Recognizer(domain, beam=100_000)
+    except dsl.MgError:            # a lexicon the compiler refuses (E851 …): not what this test is about
+        return
+    actions = data.draw(streams(objects, 6))
+    rec.run(actions)
+    keys = list(rec._kinds)
+    backwards = InstanceAnalysis(rec.lexicon)
+    for key in reversed(keys):
+        assert backwards.analyze(key) == rec.instances.analyze(key), key
+    for key in keys:
+        assert InstanceAnalysis(rec.lexicon).analyze(key) == rec.instances.analyze(key), key
