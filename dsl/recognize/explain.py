@@ -260,16 +260,17 @@ class Step(NamedTuple):
 
 
 def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]], obs: Observation,
-           constants: frozenset[str], weigh: Callable[[tuple[Root, ...]], tuple[tuple, float, int]],
+           constants: frozenset[str], weigh: Callable[[tuple[Root, ...], int | None], tuple[tuple, float, int]],
            inert: Callable[[Node], bool], log_p: float, is_goal: Callable[[str], bool],
            interchangeable: bool = True, admits: Callable[[int], bool] | None = None) -> Iterator[Step]:
     """Every explanation of the observations so far plus `obs`, from one explanation of the earlier ones.
 
     The observation's category (one of `choices`) consumes its leftward arguments from the roots of *one*
     goal instance (a group) and may fill waiting roots of that same instance; a category that consumes and
-    fills nothing joins any instance or starts a new one. `weigh(roots)` gives a group's key, log weight
+    fills nothing joins any instance or starts a new one. `weigh(roots, joined)` gives a group's key, log weight
     (−inf: no goal instance can hold those roots in that order, and the extension is dropped) and the key's
-    number. The change of
+    number; `joined` is the key number of the group when `roots` are its roots as they were and a new leaf
+    (the latest observation) after them, else None. The change of
     log weight is log 1/|C(a)| (`log_p`) plus the new group's log weight minus the old one's. A complete root
     nothing can consume (`inert`) is finished: it must be its instance's only root, and moves to `done`.
     With `interchangeable`, of several groups with the same key only the first is extended, counted as many
@@ -315,11 +316,14 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
 
 
 def _place(explanation: Explanation, gi: int | None, others: tuple[Root, ...], placed: Root,
-           weigh: Callable[[tuple[Root, ...]], tuple[tuple, float, int]], inert: Callable[[Node], bool], log_p: float,
+           weigh: Callable[[tuple[Root, ...], int | None], tuple[tuple, float, int]], inert: Callable[[Node], bool], log_p: float,
            is_goal: Callable[[str], bool], mult: int) -> Step | None:
     """The explanation with group `gi` (None: a new one) made of `others` and `placed`, if it is consistent."""
     roots = others + (placed,)
-    key, lw, kid = weigh(roots)
+    if gi is not None and others is explanation.groups[gi].roots and type(placed) is Node and not placed.children:
+        key, lw, kid = weigh(roots, explanation.groups[gi].kid)      # a leaf joined the group as it was
+    else:
+        key, lw, kid = weigh(roots, None)
     if lw == -math.inf:
         return None
     old = explanation.groups[gi].log_weight if gi is not None else 0.0

@@ -260,6 +260,7 @@ class Recognizer:
         self.factored = self._factorable()
         self.pack = pack
         self._weights: dict[tuple, tuple[float, int]] = {}
+        self._joins: dict[tuple, tuple[tuple, float, int]] = {}
         self._kinds: list[tuple] = []
         self._group_facts: dict[int, tuple] = {}
         self._summaries: dict[int, tuple[Component, tuple[tuple, tuple]]] = {}
@@ -289,17 +290,38 @@ class Recognizer:
         """What the goal instance holding `roots` can still become (see `instances`)."""
         return self.instances.analyze(group_key(roots))
 
-    def _weigh(self, roots: tuple[Root, ...]) -> tuple[tuple, float, int]:
+    def _weigh(self, roots: tuple[Root, ...], joined: int | None = None) -> tuple[tuple, float, int]:
         """A group's key, log weight log w(G) (−inf when no goal instance can hold it) and the key's number
-        (keys are numbered as they first appear, so explanations compare and look them up by a small int)."""
+        (keys are numbered as they first appear, so explanations compare and look them up by a small int).
+
+        With `joined` (the key number of the group `roots[:-1]`, and `roots[-1]` a leaf of the latest
+        observation) the key is that group's with the leaf after its roots, at the next rank — what
+        `group_key` gives, since the latest observation's index is above every index of the group — found
+        once per (group key, leaf category)."""
+        if joined is not None:
+            leaf = roots[-1].category
+            memo = (joined, leaf)
+            hit = self._joins.get(memo)
+            if hit is not None:
+                return hit
+            if not any(p[0] == "?" for p in leaf.params):
+                old = self._kinds[joined]
+                top = 1 + max(max(d[2:4]) if d[0] == 0 else max(d[2:6]) for d in old)
+                key = old + ((0, leaf, top, top),)
+                hit = self._joins[memo] = (key,) + self._number(key)
+                return hit
         key = group_key(roots)
+        return (key,) + self._number(key)
+
+    def _number(self, key: tuple) -> tuple[float, int]:
+        """The log weight and number of a group key (numbered and analysed the first time it is seen)."""
         hit = self._weights.get(key)
         if hit is None:
             w = self.instances.analyze(key).weight
             hit = (math.log(w) if w > 0 else -math.inf, len(self._kinds))
             self._weights[key] = hit
             self._kinds.append(key)
-        return key, hit[0], hit[1]
+        return hit
 
     def _admits(self, obs: Observation):
         """Whether `obs` can be the next observation of the group with key number `kid` (`InstanceInfo.follow`),
