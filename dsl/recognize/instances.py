@@ -608,11 +608,13 @@ class InstanceAnalysis:
         return changed
 
     def _distribute(self, roots: list[_Root], members: list[Atomic], mask: int, subst: Subst,
-                    built: "_Tables", direct: bool, after: int | None, partial: bool = False, tag: int = 0):
+                    built: "_Tables", direct: bool, after: int | None, partial: bool = False, tag: int = 0,
+                    only_roots: bool = False):
         """Every way to give the roots of `mask` to `members`: each member open (None), a complete root
         (``("root", i)``, when `direct`) or a subset's future subtree (``("part", cand, lo, position)``, its
         variables renamed apart by `position`) — all of `mask`
-        used, or with `partial` any part of it. With `after`, observed content must start after it. Yields
+        used, or with `partial` any part of it; with `only_roots`, every member a complete root. With
+        `after`, observed content must start after it. Yields
         (parts, substitution, the roots left). A subset's table is asked for only when the subset can be in
         the member's subtree and (unless `partial`) the rest of `mask` can still go to the other members.
         `tag` numbers the members apart from those of other calls for the same node (`_apart`)."""
@@ -623,17 +625,20 @@ class InstanceAnalysis:
         if mask and not partial and not self._coverable(roots, members, mask):
             return
         m, rest = members[0], members[1:]
-        if m.name in self.productive:
+        if m.name in self.productive and not only_roots:
             for parts, s, left in self._distribute(roots, rest, mask, subst, built, direct, after, partial, tag):
                 yield [None] + parts, s, left
         if direct:
             for i in range(len(roots)):
-                if mask >> i & 1 and roots[i].complete and roots[i].category.name == m.name:
+                if mask >> i & 1 and roots[i].complete and roots[i].category.name == m.name and \
+                        (after is None or roots[i].lo > after):
                     s = unify(m, roots[i].category, subst, self.constants)
                     if s is not None:
                         for parts, s2, left in self._distribute(roots, rest, mask & ~(1 << i), s, built, direct,
-                                                                after, partial, tag):
+                                                                after, partial, tag, only_roots):
                             yield [("root", i)] + parts, s2, left
+        if only_roots:
+            return
         allowed = mask & built.allowed(m.name)
         position = tag + len(members)
         sub = allowed
@@ -683,23 +688,18 @@ class InstanceAnalysis:
                 return
             members = list(layers[li])
             tag = count - starts[li] - len(members)
-            for parts, s, left in self._distribute(roots, members, mask, subst, built, True, None, True, tag):
+            # a layer of complete roots only may leave roots to the layers inside it; a mixed or a future
+            # layer may not (every layer after it is to come): so only the former is distributed partially
+            # (without asking for any subset's table), the others with all of `mask` used
+            for parts, s, left in self._distribute(roots, members, mask, subst, built, True, previous_hi, True, tag,
+                                                   True):
+                yield from go(li - 1, left, s, "observed", max(roots[p[1]].hi for p in parts), acc + (parts,),
+                              mixed, future)
+            for parts, s, left in self._distribute(roots, members, mask, subst, built, True, previous_hi, False, tag):
                 if all(p is None for p in parts):
-                    kind = "future"
-                elif all(p is not None and p[0] == "root" for p in parts):
-                    kind = "observed"
-                else:
-                    kind = "mixed"
-                if kind != "future" and previous_hi is not None:
-                    if any((roots[p[1]].lo if p[0] == "root" else p[2]) <= previous_hi for p in parts if p is not None):
-                        continue
-                if kind == "observed":
-                    yield from go(li - 1, left, s, "observed", max(roots[p[1]].hi for p in parts), acc + (parts,),
-                                  mixed, future)
-                elif kind == "mixed":
-                    yield from go(li - 1, left, s, "mixed", previous_hi, acc + (parts,), li, future)
-                else:
                     yield from go(li - 1, left, s, "future", previous_hi, acc + (parts,), mixed, li)
+                elif any(p is None or p[0] != "root" for p in parts):
+                    yield from go(li - 1, left, s, "mixed", previous_hi, acc + (parts,), li, future)
 
         yield from go(len(layers) - 1, mask, {}, "observed", None, (), None, None)
 
