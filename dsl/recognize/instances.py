@@ -15,20 +15,26 @@ must respect every order the categories encode, with the future placed after eve
   have filled one directly did so in another explanation: here it stays apart), starting after its `bound`;
   its later layers are future.
 
-The analysis is bottom-up over the subsets of the group (`build`): the categories a subset can be the
-observed part of, each with what it still lacks (`missing`) and what may come next (`next`: the first actions
-of the members that can start now, or the anchor of a node whose leftward arguments are all observed). It
-depends only on the roots' categories and the order of their observation indices, so it is cached on the
-group's canonical key (`group_key`), which is also what packing compares — and each subset's table depends
-only on that subset's roots, so it is cached on the subset's own key (`_sub_key`): a group that grew by one
-root recomputes only the subsets that hold it.
+The analysis is demand-driven, from the goals down, as a chart parser's prediction step (`_Tables.get`):
+for a subset of the group's roots and a category name, the categories of that name the subset can be the
+observed part of, each with what it still lacks (`missing`) and what may come next (`next`: the first
+actions of the members that can start now, or the anchor of a node whose leftward arguments are all
+observed) — built when a member of that name asks for that subset, starting from the whole group and each
+goal. It depends only on the roots' categories and the order of their observation indices, so a group's
+result is cached on its canonical key (`group_key`), which is also what packing compares — and each
+(subset, name) table on the subset's own key (`_sub_key`) and the name: a group that grew by one root
+recomputes only the subsets that hold it. A unary chain at one subset (``S\\S``, or ``T\\S`` with
+``S\\T``) asks for a table still being built; `_Tables.get` iterates to the least fixpoint, and keeps a
+table that read an unfinished one only once that one is finished.
 
 Goal-directed: a subset's table is built only when some member's subtree could hold it — every root's
 category among the names a tree of the member can hold (`below`) — and the rest of the roots can still go to
 the other members; a future node is tried only for entries whose leftward members' trees can hold every
-root. So a method with many subtasks observed one by one (Hiking's nine) asks for a handful of subsets, not
-2^n. These are necessary conditions only: what is computed is unchanged (the property tests compare it with
-the exhaustive reference).
+root; a layer of complete roots only is distributed without asking for any subset's table, and a mixed or
+future layer only with every root left used (the layers after it are all to come). So a method with many
+subtasks observed one by one (Hiking's nine) asks for a handful of subsets, not 2^n. These are necessary
+conditions only: what is computed is unchanged (the property tests compare it with the exhaustive
+reference).
 
 long module: one analysis — the tables of a group's subsets, the layered distribution of roots over a future
 node's members and the actions that can begin a category all read and fill the same per-analysis state.
@@ -49,8 +55,9 @@ waits for a later observation to join it). Past the bound `analyze` raises `Limi
 then drops that explanation and marks the report approximate."""
 
 MAX_CHAIN = 16
-"""Longest chain of future categories that each consume only the one below (``A\\B``, ``B\\C`` …) followed
-above one set of roots. Finite for any lexicon without cycles; the bound stops recursive ones (``L\\L``)."""
+"""Most rounds one table of the analysis goes while a unary chain at its subset of roots asks for it
+unfinished (``L\\L``, or ``A\\B`` with ``B\\A``: recursive lexicons). Tables only grow and the categories
+of one subset are finitely many, so the rounds end; the bound keeps a deep recursion quick."""
 
 _PLACEHOLDERS = 256
 """Placeholder objects ``#0`` … available to the analysis (an instance names far fewer objects)."""
