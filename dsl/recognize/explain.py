@@ -262,7 +262,8 @@ class Step(NamedTuple):
 def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]], obs: Observation,
            constants: frozenset[str], weigh: Callable[[tuple[Root, ...], int | None], tuple[tuple, float, int]],
            inert: Callable[[Node], bool], log_p: float, is_goal: Callable[[str], bool],
-           interchangeable: bool = True, admits: Callable[[int], bool] | None = None) -> Iterator[Step]:
+           interchangeable: bool = True, admits: Callable[[int], bool] | None = None,
+           memo: dict | None = None) -> Iterator[Step]:
     """Every explanation of the observations so far plus `obs`, from one explanation of the earlier ones.
 
     The observation's category (one of `choices`) consumes its leftward arguments from the roots of *one*
@@ -278,7 +279,8 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
     `admits(kid)` (by the group's key number) says whether `obs` can be the group's next observation at all
     (`instances.InstanceInfo.follow`); a group it rules out is not tried: every consistent extension of a
     group has the observation among the group's next actions, so this drops only extensions `weigh` would
-    find inconsistent.
+    find inconsistent. `memo` (one dict per observation and its choices) keeps each group's changes
+    (`_placings`) for the other explanations that hold the same group.
     """
     groups = explanation.groups
     firsts: list[tuple[int, int]] = []              # (position, how many groups share its key)
@@ -292,40 +294,77 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
         firsts = [(i, 1) for i in range(len(groups))]
     if admits is not None:
         firsts = [(i, n) for i, n in firsts if admits(groups[i].kid)]
-    for entry, subst in choices:
+    if memo is None:
+        memo = {}
+    for k, (entry, subst) in enumerate(choices):
         if entry.left:
             for gi, mult in firsts:
-                group = groups[gi]
-                for consumed, s in consume(group.roots, entry.left, subst, obs.index, constants):
-                    item = make_item(entry, s, consumed, obs, constants)
-                    rest = tuple(r for r in group.roots if r not in consumed)
-                    for others, placed, _ in integrate(rest, item, constants):
-                        step = _place(explanation, gi, others, placed, weigh, inert, log_p, is_goal, mult)
-                        if step is not None:
-                            yield step
+                for placing in _placings(groups[gi], entry, subst, k, choices, obs, constants, weigh, memo):
+                    yield _place(explanation, gi, placing, inert, log_p, is_goal, mult)
             continue
-        item = make_item(entry, subst, (), obs, constants)
-        step = _place(explanation, None, (), item, weigh, inert, log_p, is_goal, 1)
-        if step is not None:
-            yield step
+        for placing in _placings(None, entry, subst, k, choices, obs, constants, weigh, memo):
+            yield _place(explanation, None, placing, inert, log_p, is_goal, 1)
         for gi, mult in firsts:
-            for others, placed, _ in integrate(groups[gi].roots, item, constants):
-                step = _place(explanation, gi, others, placed, weigh, inert, log_p, is_goal, mult)
-                if step is not None:
-                    yield step
+            for placing in _placings(groups[gi], entry, subst, k, choices, obs, constants, weigh, memo):
+                yield _place(explanation, gi, placing, inert, log_p, is_goal, mult)
 
 
-def _place(explanation: Explanation, gi: int | None, others: tuple[Root, ...], placed: Root,
-           weigh: Callable[[tuple[Root, ...], int | None], tuple[tuple, float, int]], inert: Callable[[Node], bool], log_p: float,
-           is_goal: Callable[[str], bool], mult: int) -> Step | None:
-    """The explanation with group `gi` (None: a new one) made of `others` and `placed`, if it is consistent."""
-    roots = others + (placed,)
-    if gi is not None and others is explanation.groups[gi].roots and type(placed) is Node and not placed.children:
-        key, lw, kid = weigh(roots, explanation.groups[gi].kid)      # a leaf joined the group as it was
+class _Placing(NamedTuple):
+    """One consistent way the observation's category changes one group: the group's roots after it (`others`
+    and the `placed` root), their key, log weight and key number."""
+
+    others: tuple[Root, ...]
+    placed: Root
+    roots: tuple[Root, ...]
+    key: tuple
+    log_weight: float
+    kid: int
+
+
+def _placings(group: Group | None, entry: CompiledEntry, subst: Subst, k: int, choices: list, obs: Observation,
+              constants: frozenset[str], weigh: Callable[[tuple[Root, ...], int | None], tuple[tuple, float, int]],
+              memo: dict) -> list[_Placing]:
+    """Every consistent way the category of choice `k` changes `group` (None: starts a new one) — consuming
+    from it and filling its waiting roots, or joining it — found once per group and choice, however many
+    explanations hold the group (`memo`, for one observation: explanations share their untouched groups).
+    A function of the group's roots, the choice and the observation alone."""
+    at = (id(group), id(choices), k)
+    hit = memo.get(at)
+    if hit is not None:
+        return hit
+    out: list[_Placing] = []
+    if entry.left:
+        for consumed, s in consume(group.roots, entry.left, subst, obs.index, constants):
+            item = make_item(entry, s, consumed, obs, constants)
+            rest = tuple(r for r in group.roots if r not in consumed)
+            for others, placed, _ in integrate(rest, item, constants):
+                _weighed(out, others, placed, None, weigh)
     else:
-        key, lw, kid = weigh(roots, None)
-    if lw == -math.inf:
-        return None
+        item = memo.get((None, id(choices), k, "item"))
+        if item is None:
+            item = memo[(None, id(choices), k, "item")] = make_item(entry, subst, (), obs, constants)
+        if group is None:
+            _weighed(out, (), item, None, weigh)
+        else:
+            for others, placed, _ in integrate(group.roots, item, constants):
+                joined = group.kid if others is group.roots and type(placed) is Node and not placed.children else None
+                _weighed(out, others, placed, joined, weigh)      # joined: a leaf after the group as it was
+    memo[at] = out
+    return out
+
+
+def _weighed(out: list[_Placing], others: tuple[Root, ...], placed: Root, joined: int | None,
+             weigh: Callable[[tuple[Root, ...], int | None], tuple[tuple, float, int]]) -> None:
+    roots = others + (placed,)
+    key, lw, kid = weigh(roots, joined)
+    if lw != -math.inf:
+        out.append(_Placing(others, placed, roots, key, lw, kid))
+
+
+def _place(explanation: Explanation, gi: int | None, placing: _Placing, inert: Callable[[Node], bool],
+           log_p: float, is_goal: Callable[[str], bool], mult: int) -> Step:
+    """The explanation with group `gi` (None: a new one) changed as `placing` says."""
+    others, placed, roots, key, lw, kid = placing
     old = explanation.groups[gi].log_weight if gi is not None else 0.0
     rest = explanation.groups if gi is None else explanation.groups[:gi] + explanation.groups[gi + 1:]
     delta = log_p + lw - old

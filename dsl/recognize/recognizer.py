@@ -394,10 +394,11 @@ class Recognizer:
         """(parent's class weight, parent's count, new explanation, delta, multiplicity) for every extension;
         an extension past `instances.MAX_INSTANCE_ROOTS` is dropped and `limited` set."""
         admitted = [self._admits(reading) for reading, _ in choices]
+        memo: dict = {}                 # each group's changes, for every explanation that holds it
         for lw, expl, n in entries:
             for (reading, chosen), admits in zip(choices, admitted):
                 it = extend(expl, chosen, reading, consts, self._weigh, self._inert, log_p, self.lexicon.is_goal,
-                            self.pack, admits)
+                            self.pack, admits, memo)
                 while True:
                     try:
                         step = next(it)
