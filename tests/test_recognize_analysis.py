@@ -17,23 +17,22 @@ from dsl.recognize import Recognizer
 from dsl.recognize.instances import InstanceAnalysis
 from test_recognize_exact import ACTIONS, X, _domain, streams
 
-LOOPS = """
-domain loops
-types object
-objects p, q: object
-operator A(o: object)
-operator B(o: object)
-operator C(o: object)
-operator D(o: object)
-operator E(o: object)
-recognize
-  A(o) : S(o)
-  B(o) : S(o) \\ S(o)
-  C(o) : G(o) \\ S(o)
-  D(o) : T(o) \\ S(o)
-  E(o) : S(o) \\ T(o)
-  goals G
-"""
+def _source(entries: str, goals: str) -> str:
+    """A domain over one kind of object whose operators are the actions the recognition `entries` name."""
+    actions = sorted({line.split("(")[0].strip() for line in entries.strip().splitlines()})
+    return ("domain loops\ntypes object\nobjects p, q: object\n"
+            + "".join(f"operator {a}(o: object)\n" for a in actions)
+            + "recognize\n" + "".join(f"  {line.strip()}\n" for line in entries.strip().splitlines())
+            + f"  goals {goals}\n")
+
+
+LOOPS = _source(r"""
+A(o) : S(o)
+B(o) : S(o) \ S(o)
+C(o) : G(o) \ S(o)
+D(o) : T(o) \ S(o)
+E(o) : S(o) \ T(o)
+""", "G")
 
 
 def _pending(report):
@@ -55,27 +54,15 @@ def test_unary_cycles_through_one_and_two_names():
     assert Recognizer(dsl.loads(LOOPS)).run(["A(p)", "E(p)"])[1].rejected      # E needs a T before it
 
 
-CYCLE = """
-domain cycle
-types object
-objects p: object
-operator A(o: object)
-operator B(o: object)
-operator C(o: object)
-operator D(o: object)
-operator E(o: object)
-operator F(o: object)
-operator X(o: object)
-recognize
-  A(o) : S(o)
-  F(o) : S(o) \\ U(o)
-  B(o) : S(o) \\ S(o)
-  C(o) : G(o) \\ S(o)
-  D(o) : T(o) \\ S(o)
-  E(o) : U(o) \\ T(o)
-  X(o) : H(o) \\ T(o)
-  goals G, H
-"""
+CYCLE = _source(r"""
+A(o) : S(o)
+F(o) : S(o) \ U(o)
+B(o) : S(o) \ S(o)
+C(o) : G(o) \ S(o)
+D(o) : T(o) \ S(o)
+E(o) : U(o) \ T(o)
+X(o) : H(o) \ T(o)
+""", "G, H")
 
 
 def test_a_table_that_read_an_unfinished_one_is_built_again():
