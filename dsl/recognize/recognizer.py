@@ -27,7 +27,8 @@ from typing import Iterable, Mapping, NamedTuple
 
 from dsl.core import LimitExceeded, MgError, Span
 from dsl.core import Domain, Recognition
-from dsl.recognize.explain import Done, Explanation, Node, Root, bind, extend
+from dsl.recognize.components import Component, product
+from dsl.recognize.explain import Explanation, Node, Root, bind, extend
 from dsl.recognize.instances import InstanceAnalysis, InstanceInfo, continues, group_key
 from dsl.recognize.pack import signature
 from dsl.recognize.lexicon import (Lexicon, Observation, check_observation, compile_lexicon, complete_arguments,
@@ -40,34 +41,6 @@ Raise it with ``mgc recognize --beam N`` or ``Recognizer(..., beam=N)``."""
 
 MAX_JOINT = 100_000
 """Most joint explanations `State.explanations` builds from the independent components (inspection only)."""
-
-
-@dataclass(frozen=True)
-class Component:
-    """Explanations (log weight, explanation) of the observations on one set of objects.
-
-    Packed, each is a class of equivalent explanations: its summed log weight and a representative, with
-    `counts` (how many explanations the class stands for), most probable first.
-
-    When the lexicon relates only roots of one object, goals on different objects are independent: the
-    explanations of the whole history are the products of the components' explanations, and each component
-    keeps its own beam.
-    """
-
-    objects: frozenset[str]
-    explanations: tuple[tuple[float, Explanation], ...]
-    approximate: bool = False
-    counts: tuple[int, ...] = ()
-
-    def packed(self) -> tuple[tuple[float, Explanation, int], ...]:
-        """(log weight of the class, representative, how many explanations the class stands for)."""
-        counts = self.counts or (1,) * len(self.explanations)
-        return tuple((lw, e, n) for (lw, e), n in zip(self.explanations, counts))
-
-    @property
-    def count(self) -> int:
-        """How many explanations (unpacked) the component stands for."""
-        return sum(self.counts) if self.counts else len(self.explanations)
 
 
 class _History(NamedTuple):
@@ -118,38 +91,8 @@ class State:
         if kept > MAX_JOINT:
             raise LimitExceeded(f"{kept} joint explanations: more than MAX_JOINT = {MAX_JOINT}; "
                                 "inspect State.components instead")
-        joint = _merge(self.components)
+        joint = product(self.components)
         return joint.explanations if joint else ((0.0, Explanation()),)
-
-
-def _join(x: Explanation, y: Explanation) -> Explanation:
-    counts = dict(x.done_key)
-    for k, n in y.done_key:
-        counts[k] = counts.get(k, 0) + n
-    done = x.done
-    for node in y.finished:
-        done = Done(node, done)
-    fresh = [i for i, n in enumerate(y.done_names) if n not in x.done_names]
-    return Explanation(x.groups + y.groups, done, x.log_choice + y.log_choice, x.log_done + y.log_done,
-                       tuple(sorted(counts.items())), x.done_names + tuple(y.done_names[i] for i in fresh),
-                       x.done_examples + tuple(y.done_examples[i] for i in fresh),
-                       tuple(sorted(x.kinds + y.kinds)))
-
-
-def _merge(components: Iterable[Component]) -> Component | None:
-    """The product of components, most probable first."""
-    out: Component | None = None
-    for c in components:
-        if out is None:
-            out = c
-            continue
-        pairs = [(ax + ay, _join(x, y), nx * ny)
-                 for ax, x, nx in out.packed() for ay, y, ny in c.packed()]
-        pairs.sort(key=lambda p: -p[0])
-        packed = bool(out.counts or c.counts)
-        out = Component(out.objects | c.objects, tuple((p[0], p[1]) for p in pairs),
-                        out.approximate or c.approximate, tuple(p[2] for p in pairs) if packed else ())
-    return out
 
 
 def _log_sum(logs: list[float]) -> float:
@@ -367,7 +310,7 @@ class Recognizer:
         touched = self._touched(obs)
         involved = [c for c in state.components if touched is None or c.objects & touched]
         others = tuple(c for c in state.components if not (touched is None or c.objects & touched))
-        base = _merge(involved) or Component(frozenset(), ((0.0, Explanation()),))
+        base = product(involved) or Component(frozenset(), ((0.0, Explanation()),))
         entries = base.packed()
         approximate = base.approximate
         if len(entries) > self.beam:
