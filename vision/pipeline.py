@@ -24,7 +24,7 @@ from dsl.core import MgError
 from vision.plane import GRID_STEP, PlaneTracker, grid_points
 from vision.segment import Segmentation, segment
 from vision.register import Registration
-from vision.screws import find_screws_by_colour
+from vision.screws import Relief, find_screws_by_colour
 from vision.structure import CONNECT_TOLERANCE, BarFit, TableFrame, explained, fit_bars, infer_connections
 from vision.track import Detection, Track, update_tracks
 
@@ -251,8 +251,9 @@ class Processor:
         out: list[Detection] = []
         radius = self.fx * self.kit.screw.head_diameter / 2 / self.table.plane.offset
         ground = seg.stats.colour((x + w / 2) / self.w - 0.5, (y + h / 2) / self.h - 0.5)
+        relief = Relief(height, valid) if self.registration.done else None   # depth on the colour's pixels
         for (su, sv, _) in find_screws_by_colour(rgb, c.bbox, self.kit, radius, objects=seg.objects,
-                                                 table=ground):
+                                                 table=ground, relief=relief):
             iu, iv = int(round(su)), int(round(sv))
             if not (0 <= iv < self.h and 0 <= iu < self.w) or seg.labels[iv, iu] != c.label:
                 continue

@@ -13,6 +13,7 @@ dropped: its ring mixed table and bar colours.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import cv2
 import numpy as np
@@ -144,6 +145,18 @@ def screw_shares(rgb: np.ndarray, box: tuple[int, int, int, int], kit: Kit, obje
     is a possible mixture only in object pixels beside a table pixel (`screw_fraction`). Object pixels of the
     table's colour (`TABLE_TOLERANCE`) in patches larger than `TABLE_PATCH` heads of radius `radius_px` (any
     patch without it) have none."""
+    share, tabled, _ = _shares(rgb, box, kit, objects, table, radius_px)
+    share[tabled] = 0.0
+    return share
+
+
+def _shares(rgb: np.ndarray, box: tuple[int, int, int, int], kit: Kit, objects: np.ndarray | None,
+            table: tuple[float, float, float] | None, radius_px: float | None, strict: bool = False
+            ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """`screw_shares` before the table's patches are cleared, those patches (bool, the region's shape) and,
+    with `strict`, the shares with the table's colour a possible mixture in every object pixel (not only
+    beside the table): what is left of a screw when a pixel may also be the table seen through a hole or a
+    gap (None without `table`)."""
     x0, y0, x1, y1 = box
     region = rgb[y0:y1, x0:x1]
     inner = np.ones((y1 - y0, x1 - x0), bool) if objects is None else objects[y0:y1, x0:x1]
@@ -154,6 +167,12 @@ def screw_shares(rgb: np.ndarray, box: tuple[int, int, int, int], kit: Kit, obje
         edge[:] = True
     share[inner & ~edge] = screw_fraction(region[inner & ~edge], kit)
     share[edge] = screw_fraction(region[edge], kit, table)
+    tabled = np.zeros(share.shape, bool)
+    least = None
+    if strict and table is not None:
+        least = share.copy()
+        some = inner & ~edge & (share > 0)       # a mixture more can only lower a share, never raise it
+        least[some] = screw_fraction(region[some], kit, table)
     if table is not None:
         near = chromaticity(region) - chromaticity(np.array(table, np.float32))
         d2 = (near * near).sum(axis=-1)
@@ -165,13 +184,70 @@ def screw_shares(rgb: np.ndarray, box: tuple[int, int, int, int], kit: Kit, obje
             big &= np.bincount(labels[tabled], minlength=n) > 0
             big[0] = False
             tabled = big[labels]
-        share[tabled] = 0.0
-    return share
+    return share, tabled, least
+
+
+class Relief(NamedTuple):
+    """The depth beside the colour: each pixel's height above the table (m, float (H, W), on the colour's
+    pixels once the registration has put the colour onto the depth) and whether it has depth (bool (H, W))."""
+
+    height: np.ndarray
+    valid: np.ndarray
+
+
+HEAD_TROUGH = 0.002
+"""A candidate whose head-sized middle lies more than this (m, half a head's height) below the ring around it
+is no screw: a head rises above whatever it rests on (a bar, the table), while a bar's hole showing the table
+and the gap between two packed bars lie below the bars around them. The heights are medians of the Kinect's
+quantized depth (steps of 2–7 mm at 0.8–1.6 m), so a head's measured rise is a whole number of steps, 0 or
+more; a hole's or a gap's is a step or more below."""
+HEAD_RISE = 0.002
+"""A candidate whose colour is explained only with pixels of the table's colour (a table near the heads'
+colour: `TABLE_PATCH` would clear them) is a screw when its middle rises at least this (m) above the ring
+around it: the table seen between packed parts does not rise above them, a head does."""
+RELIEF_INNER = 0.8
+"""The middle of a head whose height is measured: this fraction of its radius (its rim blurs into what is
+around it, laterally by about a pixel)."""
+RELIEF_RING = (1.0, 3.0)
+"""The ring around a head whose height is compared: from the head's radius plus the first to plus the second
+number of pixels (beyond the blur of its rim, within a head's width of a packed neighbour)."""
+RELIEF_PIXELS = 3
+"""Pixels with depth needed in the middle and in the ring for the rise to be measured; fewer (a head in a
+projector shadow) leave the colour's word alone."""
+
+
+def head_rise(relief: Relief, u: float, v: float, radius_px: float) -> float | None:
+    """How far (m) the middle of a head-sized disk at pixel (u, v) rises above the ring around it
+    (`RELIEF_INNER`, `RELIEF_RING`): the medians of their heights, None with too few pixels with depth.
+
+    >>> h = np.zeros((21, 21), np.float32); h[8:13, 8:13] = 0.004           # a head on the table
+    >>> round(head_rise(Relief(h, h >= 0), 10.0, 10.0, 2.5), 4)
+    0.004
+    >>> round(head_rise(Relief(0.006 - h * 1.5, h >= 0), 10.0, 10.0, 2.5), 4)   # a hole in a bar
+    -0.006
+    """
+    H, W = relief.height.shape
+    reach = radius_px + RELIEF_RING[1]
+    k = int(math.ceil(reach))
+    cu, cv = int(round(u)), int(round(v))
+    u0, v0, u1, v1 = max(0, cu - k), max(0, cv - k), min(W, cu + k + 1), min(H, cv + k + 1)
+    if u0 >= u1 or v0 >= v1:
+        return None
+    vv, uu = np.mgrid[v0:v1, u0:u1]
+    d2 = (uu - u) ** 2 + (vv - v) ** 2
+    ok = relief.valid[v0:v1, u0:u1]
+    hts = relief.height[v0:v1, u0:u1]
+    middle = ok & (d2 <= max(1.0, RELIEF_INNER * radius_px) ** 2)
+    ring = ok & (d2 >= (radius_px + RELIEF_RING[0]) ** 2) & (d2 <= reach * reach)
+    if middle.sum() < RELIEF_PIXELS or ring.sum() < RELIEF_PIXELS:
+        return None
+    return float(np.median(hts[middle])) - float(np.median(hts[ring]))
 
 
 def find_screws_by_colour(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit: Kit, radius_px: float,
                           fill: float = SCREW_FILL, objects: np.ndarray | None = None,
-                          table: tuple[float, float, float] | None = None) -> list[tuple[float, float, float]]:
+                          table: tuple[float, float, float] | None = None, relief: Relief | None = None
+                          ) -> list[tuple[float, float, float]]:
     """Screw centres (u, v, fill) in the region `bbox` = (x, y, w, h): peaks of the screw share
     (`screw_shares`) summed over a disk half a pixel wider than the head (radius `radius_px`) and divided by
     the head's area, at least `fill` (`SCREW_FILL`) and holding a pure screw pixel (`SCREW_CORE`), one per
@@ -179,18 +255,29 @@ def find_screws_by_colour(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit:
 
     With `objects` (bool (H, W), the segmentation's object pixels) only pixels that are not table count: a
     table of the screw's or its dot's colour (a magenta one) then shows no screws between the parts, while a
-    head stands out from it by height. `table` is the table's colour (`screw_fraction`)."""
+    head stands out from it by height. `table` is the table's colour (`screw_fraction`).
+
+    With `relief` (the depth on the colour's pixels) the head's height is a second, independent witness
+    (`head_rise`): a candidate lower than the ring around it (`HEAD_TROUGH`: a hole, a gap between bars) is
+    dropped, and the table's patches are not cleared but need it: a candidate that fills its disk only with
+    them is a screw when it rises above its ring (`HEAD_RISE`), so heads on a table of nearly their own
+    colour are found and the table between packed parts is not."""
     H, W = rgb.shape[:2]
     x, y, w, h = bbox
     reach = radius_px + 0.5
     pad = int(math.ceil(reach)) + 1
     x0, y0, x1, y1 = max(0, x - pad), max(0, y - pad), min(W, x + w + pad), min(H, y + h + pad)
-    share = screw_shares(rgb, (x0, y0, x1, y1), kit, objects, table, radius_px)
+    share, tabled, least = _shares(rgb, (x0, y0, x1, y1), kit, objects, table, radius_px, relief is not None)
+    if least is None:
+        share[tabled] = 0.0
+    else:
+        least[tabled] = 0.0
     r = max(1, int(math.ceil(reach)))
     yy, xx = np.mgrid[-r:r + 1, -r:r + 1]
     disk = ((xx * xx + yy * yy) <= reach * reach).astype(np.float32)
     disk /= np.float32(math.pi * radius_px * radius_px)
     score = cv2.filter2D(share, -1, disk, borderType=cv2.BORDER_CONSTANT)
+    sure = score if least is None else cv2.filter2D(least, -1, disk, borderType=cv2.BORDER_CONSTANT)
     peaks = (score >= cv2.dilate(score, np.ones((2 * r + 1, 2 * r + 1), np.uint8))) & (score >= fill)
     out = []
     for v, u in zip(*np.nonzero(peaks)):
@@ -200,7 +287,14 @@ def find_screws_by_colour(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit:
             continue
         gy, gx = np.mgrid[lo_v:lo_v + win.shape[0], lo_u:lo_u + win.shape[1]]
         m = win.sum()
-        out.append((x0 + float((gx * win).sum() / m), y0 + float((gy * win).sum() / m), float(score[v, u])))
+        cu, cv = x0 + float((gx * win).sum() / m), y0 + float((gy * win).sum() / m)
+        if relief is not None:
+            rise = head_rise(relief, cu, cv, radius_px)
+            if rise is not None and rise < -HEAD_TROUGH:
+                continue
+            if sure[v, u] < fill and (rise is None or rise < HEAD_RISE):
+                continue
+        out.append((cu, cv, float(score[v, u])))
     kept: list[tuple[float, float, float]] = []
     for cand in sorted(out, key=lambda c: -c[2]):
         if all((cand[0] - k[0]) ** 2 + (cand[1] - k[1]) ** 2 > (1.5 * radius_px) ** 2 for k in kept):
