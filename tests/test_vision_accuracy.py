@@ -409,3 +409,48 @@ def test_the_gaps_between_packed_bars_on_a_table_of_nearly_the_heads_colour_are_
     0.8 and more."""
     scene, _, view = _six_bars_read_with_kinect_noise(kit, CameraPose(1.19), 0.0061, (100, 123, 223), 3, 3)
     assert len(view.screws) == sum(o.type == SCREW for o, _ in scene.objects)
+
+
+# --- issue 18, fifth pass: screws told from a table of nearly their colour by the head's height ----------------
+
+def test_loose_screws_packed_on_a_table_of_nearly_the_heads_colour_are_found(kit):
+    """Screws in a row 3.5 mm apart on a dark blue table 0.04 in chromaticity from the heads (a failing random
+    scene): the heads and the table between them joined into one patch of the table's colour, cleared as
+    table, and no loose screw was ever found; a joined screw whose place the hand hid was then matched to
+    the first of them seen, and its identity was lost. Once the registration puts the colour on the depth, a
+    head explained only by the table's colour is a screw when it rises above the ring around it."""
+    scene, proc, view = _six_bars_read_with_kinect_noise(kit, CameraPose(0.97), 0.0035, (43, 56, 118), 7, 1)
+    assert proc.registration.done
+    assert sum(t.type == SCREW for t in proc.tracks) == sum(o.type == SCREW for o, _ in scene.objects)
+
+
+def test_a_bars_hole_showing_a_table_of_nearly_the_heads_colour_is_no_screw(kit):
+    """Bars packed 6.7 mm apart on a light blue table near the heads' colour, the colour half a pixel off the
+    depth (a failing random scene: one false screw in an end hole, 7 symbols for 6): inside a bar a hole
+    showing the table reads as a head's colour, and blends of it with the bar as screw. A hole lies below the
+    bar around it, a head above: the holes are not screws (19 screws were tracked), the loose screws are."""
+    from vision.noise import shift_image
+    scene, depth, rgb = _six_bars_packed(kit, CameraPose(1.18), 0.0067, (86, 134, 203))
+    rng = np.random.default_rng(1)
+    proc = Processor(_header(), kit)
+    for i in range(7):
+        d, c = apply_noise(depth, rgb, i, INTR.fx, NoiseModel.kinect_v1(), rng)
+        proc.process(d, shift_image(c, 0.5, 0.5))
+    assert proc.registration.done
+    assert sum(t.type == SCREW for t in proc.tracks) == sum(o.type == SCREW for o, _ in scene.objects)
+
+
+def test_a_head_rises_above_its_ring_and_a_hole_lies_below_it():
+    """`head_rise` on an exact height map: a head on a bar rises by the head's height above the bar, a hole
+    in a bar (the table seen through it) lies a bar's thickness below, and a pixel without depth is no
+    evidence either way."""
+    from vision.screws import Relief, head_rise
+    yy, xx = np.mgrid[0:41, 0:41]
+    near = (xx - 20) ** 2 + (yy - 20) ** 2
+    bar = np.where(np.abs(yy - 20) <= 6, 0.006, 0.0).astype(np.float32)
+    head = np.where(near <= 16, 0.010, bar).astype(np.float32)
+    hole = np.where(near <= 4, 0.0, bar).astype(np.float32)
+    ok = np.ones(bar.shape, bool)
+    assert head_rise(Relief(head, ok), 20.0, 20.0, 4.0) > 0.003
+    assert head_rise(Relief(hole, ok), 20.0, 20.0, 2.0) < -0.005
+    assert head_rise(Relief(head, np.zeros(bar.shape, bool)), 20.0, 20.0, 4.0) is None
