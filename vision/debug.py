@@ -6,7 +6,8 @@ green the height above the table, each at full brightness from the object thresh
 channel is saturated and so censored in the table model), ``…_segmentation.png`` (object pixels green,
 hand/arm red), ``…_clusters.png`` (one colour per cluster, set-aside clusters grey), ``…_screws.png`` (each
 object pixel's screw share in grey, and every peak of the head-sized sum from `DEBUG_SCREW_SCORE` up with its
-score: green from `SCREW_FILL`, a screw; red below, why one was not found), ``…_lines.png`` (fitted bar lines
+score and, once the colour is registered, its head's rise above the ring around it: green a screw, orange one
+the depth refused, red one too faint or without a pure screw pixel — why one was not found), ``…_lines.png`` (fitted bar lines
 with their holes, numbered by track) and ``…_connections.png`` (screws, and a line from each screw to every
 hole it is in).
 """
@@ -22,7 +23,7 @@ from dsl.assembly import Kit
 from dsl.core import atomic_write
 
 from vision.pipeline import FrameView
-from vision.screws import SCREW_FILL, find_screws_by_colour, screw_shares
+from vision.screws import screw_candidates, screw_shares
 from vision.segment import SATURATED
 from vision.structure import hole_positions
 
@@ -32,6 +33,9 @@ EVIDENCE_FULL = 6.0
 """Evidence (in the table model's spreads) drawn at full brightness: the pipeline's default object threshold."""
 DEBUG_SCREW_SCORE = 0.2
 """Screw candidates scoring at least this (a fraction of a head's area) are drawn with their score."""
+VERDICT_COLOURS = {"screw": (0, 220, 0), "trough": (255, 150, 0), "flat": (255, 150, 0)}
+"""Colours of the screw candidates by verdict (`vision.screws.Candidate`): green a screw, orange one the depth
+refused (its rise is drawn beside its score), red the rest (too faint, no pure screw pixel)."""
 
 
 def _write(path: Path, image_rgb: np.ndarray) -> None:
@@ -148,13 +152,14 @@ class DebugWriter:
             ground = seg.stats.colour((x + cw / 2) / w - 0.5, (y + ch / 2) / h - 0.5)
             part = screw_shares(rgb, (x, y, x + cw, y + ch), self.kit, seg.objects, ground, radius)
             share[y:y + ch, x:x + cw] = np.maximum(share[y:y + ch, x:x + cw], part)
-            candidates += find_screws_by_colour(rgb, c.bbox, self.kit, radius, DEBUG_SCREW_SCORE, seg.objects,
-                                                ground)
+            candidates += screw_candidates(rgb, c.bbox, self.kit, radius, objects=seg.objects, table=ground,
+                                           relief=view.relief, floor=DEBUG_SCREW_SCORE)
         grey = np.repeat((np.clip(share, 0, 1) * 255).astype(np.uint8)[..., None], 3, axis=2)
         img = cv2.resize(grey, None, fx=SCALE, fy=SCALE, interpolation=cv2.INTER_NEAREST)
-        for u, v, score in candidates:
-            colour = (0, 220, 0) if score >= SCREW_FILL else (230, 0, 0)
-            centre = (int(round(u * SCALE)), int(round(v * SCALE)))
+        for cand in candidates:
+            colour = VERDICT_COLOURS.get(cand.verdict, (230, 0, 0))
+            centre = (int(round(cand.u * SCALE)), int(round(cand.v * SCALE)))
             cv2.circle(img, centre, int(round(radius * SCALE)) + 2, colour, 1)
-            cv2.putText(img, f"{score:.2f}", (centre[0] + 8, centre[1] - 6), cv2.FONT_HERSHEY_PLAIN, 0.8, colour, 1)
+            label = f"{cand.score:.2f}" if cand.rise is None else f"{cand.score:.2f} {cand.rise * 1000:+.0f}mm"
+            cv2.putText(img, label, (centre[0] + 8, centre[1] - 6), cv2.FONT_HERSHEY_PLAIN, 0.8, colour, 1)
         _write(self.folder / f"{stem}_screws.png", img)

@@ -107,6 +107,7 @@ class FrameView:
     connections: set[tuple[int, int, int]]
     new: list[str]
     frame: TableFrame
+    relief: Relief | None = None     # the depth the screws' heads were checked against (once registered)
 
 
 class Processor:
@@ -190,9 +191,10 @@ class Processor:
                 x, y, w, h = c.bbox
                 hidden_px[y:y + h, x:x + w] |= seg.labels[y:y + h, x:x + w] == c.label
         cache: list = []
+        relief = Relief(height, valid) if self.registration.done else None   # depth on the colour's pixels
         for c in seg.clusters:
             if not c.occluded:
-                detections += self._detect(c, seg, height, valid, rgb, density, cache)
+                detections += self._detect(c, seg, height, valid, rgb, density, cache, relief)
         self.cache = cache
         t = self._clock("structure", t)
         hidden = set()
@@ -231,13 +233,13 @@ class Processor:
         self.observed = observed
         new = self._debounce(observed)
         self._clock("connections", t)
-        view = FrameView(self.frames, seg, view_bars, view_screws, observed, new, table)
+        view = FrameView(self.frames, seg, view_bars, view_screws, observed, new, table, relief)
         self.frames += 1
         return view
 
     def _detect(self, c, seg: Segmentation, height: np.ndarray, valid: np.ndarray, rgb: np.ndarray,
-                density: float, cache: list) -> list[Detection]:
-        """Screws (by the kit's colours) and bars (the bar model fitted, bars known from the tracks first; the
+                density: float, cache: list, relief: Relief | None = None) -> list[Detection]:
+        """Screws (by the kit's colours, their heads' height in `relief` a second witness) and bars (the bar model fitted, bars known from the tracks first; the
         fits reused while the cluster is unchanged) of one cluster in view, in table coordinates."""
         table = self.table
         x, y, w, h = c.bbox
@@ -251,7 +253,6 @@ class Processor:
         out: list[Detection] = []
         radius = self.fx * self.kit.screw.head_diameter / 2 / self.table.plane.offset
         ground = seg.stats.colour((x + w / 2) / self.w - 0.5, (y + h / 2) / self.h - 0.5)
-        relief = Relief(height, valid) if self.registration.done else None   # depth on the colour's pixels
         for (su, sv, _) in find_screws_by_colour(rgb, c.bbox, self.kit, radius, objects=seg.objects,
                                                  table=ground, relief=relief):
             iu, iv = int(round(su)), int(round(sv))

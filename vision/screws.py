@@ -244,14 +244,43 @@ def head_rise(relief: Relief, u: float, v: float, radius_px: float) -> float | N
     return float(np.median(hts[middle])) - float(np.median(hts[ring]))
 
 
+class Candidate(NamedTuple):
+    """A peak of the head-sized screw share (`screw_candidates`): its centre (u, v) in pixels, its score (the
+    fraction of a head's disk the screw's colours fill), its rise above the ring around it (m; None without
+    depth) and the verdict: "screw", or why not — "faint" (score below the fill), "no core" (no pure screw
+    pixel), "trough" (lower than its ring, `HEAD_TROUGH`), "flat" (explained only by the table's colour and
+    not rising, `HEAD_RISE`)."""
+
+    u: float
+    v: float
+    score: float
+    rise: float | None
+    verdict: str
+
+
 def find_screws_by_colour(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit: Kit, radius_px: float,
                           fill: float = SCREW_FILL, objects: np.ndarray | None = None,
                           table: tuple[float, float, float] | None = None, relief: Relief | None = None
                           ) -> list[tuple[float, float, float]]:
-    """Screw centres (u, v, fill) in the region `bbox` = (x, y, w, h): peaks of the screw share
-    (`screw_shares`) summed over a disk half a pixel wider than the head (radius `radius_px`) and divided by
-    the head's area, at least `fill` (`SCREW_FILL`) and holding a pure screw pixel (`SCREW_CORE`), one per
-    head diameter and a half.
+    """Screw centres (u, v, fill) in the region `bbox` = (x, y, w, h): the candidates of `screw_candidates`
+    whose verdict is "screw", one per head diameter and a half (the better scores first)."""
+    out = [c for c in screw_candidates(rgb, bbox, kit, radius_px, fill, objects, table, relief)
+           if c.verdict == "screw"]
+    kept: list[tuple[float, float, float]] = []
+    for cand in sorted(out, key=lambda c: -c.score):
+        if all((cand.u - k[0]) ** 2 + (cand.v - k[1]) ** 2 > (1.5 * radius_px) ** 2 for k in kept):
+            kept.append((cand.u, cand.v, cand.score))
+    return kept
+
+
+def screw_candidates(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit: Kit, radius_px: float,
+                     fill: float = SCREW_FILL, objects: np.ndarray | None = None,
+                     table: tuple[float, float, float] | None = None, relief: Relief | None = None,
+                     floor: float | None = None) -> list[Candidate]:
+    """Every peak of the screw share (`screw_shares`) summed over a disk half a pixel wider than the head
+    (radius `radius_px`) and divided by the head's area, from `floor` (default `fill`) up, in the region
+    `bbox` = (x, y, w, h), with its verdict: a screw fills at least `fill` (`SCREW_FILL`) of its disk and
+    holds a pure screw pixel (`SCREW_CORE`).
 
     With `objects` (bool (H, W), the segmentation's object pixels) only pixels that are not table count: a
     table of the screw's or its dot's colour (a magenta one) then shows no screws between the parts, while a
@@ -259,9 +288,11 @@ def find_screws_by_colour(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit:
 
     With `relief` (the depth on the colour's pixels) the head's height is a second, independent witness
     (`head_rise`): a candidate lower than the ring around it (`HEAD_TROUGH`: a hole, a gap between bars) is
-    dropped, and the table's patches are not cleared but need it: a candidate that fills its disk only with
-    them is a screw when it rises above its ring (`HEAD_RISE`), so heads on a table of nearly their own
-    colour are found and the table between packed parts is not."""
+    no screw, and the table's patches are not cleared but must be confirmed: a candidate that fills its disk
+    only with pixels the table's colour also explains (a patch of it, or a bar's hole showing it) is a screw
+    when it rises above its ring (`HEAD_RISE`). Heads on a table of nearly their own colour are then found,
+    and the table seen between packed parts or through a hole is not."""
+    floor = fill if floor is None else floor
     H, W = rgb.shape[:2]
     x, y, w, h = bbox
     reach = radius_px + 0.5
@@ -278,25 +309,27 @@ def find_screws_by_colour(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit:
     disk /= np.float32(math.pi * radius_px * radius_px)
     score = cv2.filter2D(share, -1, disk, borderType=cv2.BORDER_CONSTANT)
     sure = score if least is None else cv2.filter2D(least, -1, disk, borderType=cv2.BORDER_CONSTANT)
-    peaks = (score >= cv2.dilate(score, np.ones((2 * r + 1, 2 * r + 1), np.uint8))) & (score >= fill)
-    out = []
+    peaks = (score >= cv2.dilate(score, np.ones((2 * r + 1, 2 * r + 1), np.uint8))) & (score >= floor)
+    out: list[Candidate] = []
     for v, u in zip(*np.nonzero(peaks)):
         lo_v, lo_u = max(0, v - r), max(0, u - r)
         win = share[lo_v:v + r + 1, lo_u:u + r + 1]
-        if win.max() < SCREW_CORE:
-            continue
         gy, gx = np.mgrid[lo_v:lo_v + win.shape[0], lo_u:lo_u + win.shape[1]]
-        m = win.sum()
+        m = float(win.sum())
+        if m <= 0:
+            continue
         cu, cv = x0 + float((gx * win).sum() / m), y0 + float((gy * win).sum() / m)
-        if relief is not None:
-            rise = head_rise(relief, cu, cv, radius_px)
-            if rise is not None and rise < -HEAD_TROUGH:
-                continue
-            if sure[v, u] < fill and (rise is None or rise < HEAD_RISE):
-                continue
-        out.append((cu, cv, float(score[v, u])))
-    kept: list[tuple[float, float, float]] = []
-    for cand in sorted(out, key=lambda c: -c[2]):
-        if all((cand[0] - k[0]) ** 2 + (cand[1] - k[1]) ** 2 > (1.5 * radius_px) ** 2 for k in kept):
-            kept.append(cand)
-    return kept
+        rise = None
+        if score[v, u] < fill:
+            verdict = "faint"
+        elif win.max() < SCREW_CORE:
+            verdict = "no core"
+        elif relief is not None and (rise := head_rise(relief, cu, cv, radius_px)) is not None \
+                and rise < -HEAD_TROUGH:
+            verdict = "trough"
+        elif sure[v, u] < fill and (rise is None or rise < HEAD_RISE):
+            verdict = "flat"
+        else:
+            verdict = "screw"
+        out.append(Candidate(cu, cv, float(score[v, u]), rise, verdict))
+    return out
