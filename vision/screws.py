@@ -150,13 +150,19 @@ def screw_shares(rgb: np.ndarray, box: tuple[int, int, int, int], kit: Kit, obje
     return share
 
 
+class _Shares(NamedTuple):
+    """A region's screw shares before the table's patches are cleared (`screw_shares`), those patches, and
+    the object pixels away from the objects' edge (where the table's colour is not a mixture `screw_fraction`
+    was given)."""
+
+    share: np.ndarray
+    tabled: np.ndarray
+    interior: np.ndarray
+
+
 def _shares(rgb: np.ndarray, box: tuple[int, int, int, int], kit: Kit, objects: np.ndarray | None,
-            table: tuple[float, float, float] | None, radius_px: float | None, strict: bool = False
-            ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
-    """`screw_shares` before the table's patches are cleared, those patches (bool, the region's shape) and,
-    with `strict`, the shares with the table's colour a possible mixture in every object pixel (not only
-    beside the table): what is left of a screw when a pixel may also be the table seen through a hole or a
-    gap (None without `table`)."""
+            table: tuple[float, float, float] | None, radius_px: float | None) -> _Shares:
+    """`screw_shares` before the table's patches are cleared, with those patches (`_Shares`)."""
     x0, y0, x1, y1 = box
     region = rgb[y0:y1, x0:x1]
     inner = np.ones((y1 - y0, x1 - x0), bool) if objects is None else objects[y0:y1, x0:x1]
@@ -165,14 +171,10 @@ def _shares(rgb: np.ndarray, box: tuple[int, int, int, int], kit: Kit, objects: 
                               borderType=cv2.BORDER_REPLICATE).astype(bool)
     if objects is None:
         edge[:] = True
-    share[inner & ~edge] = screw_fraction(region[inner & ~edge], kit)
+    interior = inner & ~edge
+    share[interior] = screw_fraction(region[interior], kit)
     share[edge] = screw_fraction(region[edge], kit, table)
     tabled = np.zeros(share.shape, bool)
-    least = None
-    if strict and table is not None:
-        least = share.copy()
-        some = inner & ~edge & (share > 0)       # a mixture more can only lower a share, never raise it
-        least[some] = screw_fraction(region[some], kit, table)
     if table is not None:
         near = chromaticity(region) - chromaticity(np.array(table, np.float32))
         d2 = (near * near).sum(axis=-1)
@@ -184,7 +186,24 @@ def _shares(rgb: np.ndarray, box: tuple[int, int, int, int], kit: Kit, objects: 
             big &= np.bincount(labels[tabled], minlength=n) > 0
             big[0] = False
             tabled = big[labels]
-    return share, tabled, least
+    return _Shares(share, tabled, interior)
+
+
+def _table_free_score(shares: _Shares, region: np.ndarray, kit: Kit, table: tuple[float, float, float],
+                      v: int, u: int, disk: np.ndarray) -> float:
+    """The head-sized score at (v, u) of the region with the table's colour a possible mixture in every pixel
+    (not only beside the table) and its patches cleared: what is left of a screw when each pixel may also be
+    the table, seen through a hole or between parts. Computed for one disk (`disk`, (2r+1)², as the score's)."""
+    r = disk.shape[0] // 2
+    h, w = shares.share.shape
+    v0, v1, u0, u1 = max(0, v - r), min(h, v + r + 1), max(0, u - r), min(w, u + r + 1)
+    least = shares.share[v0:v1, u0:u1].copy()
+    some = shares.interior[v0:v1, u0:u1] & (least > 0)    # a mixture more only lowers a share, never raises it
+    if some.any():
+        least[some] = screw_fraction(region[v0:v1, u0:u1][some], kit, table)
+    least[shares.tabled[v0:v1, u0:u1]] = 0.0
+    weights = disk[v0 - (v - r):v1 - (v - r), u0 - (u - r):u1 - (u - r)]
+    return float((least * weights).sum())
 
 
 class Relief(NamedTuple):
@@ -298,17 +317,16 @@ def screw_candidates(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit: Kit,
     reach = radius_px + 0.5
     pad = int(math.ceil(reach)) + 1
     x0, y0, x1, y1 = max(0, x - pad), max(0, y - pad), min(W, x + w + pad), min(H, y + h + pad)
-    share, tabled, least = _shares(rgb, (x0, y0, x1, y1), kit, objects, table, radius_px, relief is not None)
-    if least is None:
-        share[tabled] = 0.0
-    else:
-        least[tabled] = 0.0
+    shares = _shares(rgb, (x0, y0, x1, y1), kit, objects, table, radius_px)
+    confirm = relief is not None and table is not None
+    share = shares.share.copy() if confirm else shares.share
+    if not confirm:
+        share[shares.tabled] = 0.0
     r = max(1, int(math.ceil(reach)))
     yy, xx = np.mgrid[-r:r + 1, -r:r + 1]
     disk = ((xx * xx + yy * yy) <= reach * reach).astype(np.float32)
     disk /= np.float32(math.pi * radius_px * radius_px)
     score = cv2.filter2D(share, -1, disk, borderType=cv2.BORDER_CONSTANT)
-    sure = score if least is None else cv2.filter2D(least, -1, disk, borderType=cv2.BORDER_CONSTANT)
     peaks = (score >= cv2.dilate(score, np.ones((2 * r + 1, 2 * r + 1), np.uint8))) & (score >= floor)
     out: list[Candidate] = []
     for v, u in zip(*np.nonzero(peaks)):
@@ -327,7 +345,8 @@ def screw_candidates(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit: Kit,
         elif relief is not None and (rise := head_rise(relief, cu, cv, radius_px)) is not None \
                 and rise < -HEAD_TROUGH:
             verdict = "trough"
-        elif sure[v, u] < fill and (rise is None or rise < HEAD_RISE):
+        elif confirm and (rise is None or rise < HEAD_RISE) and \
+                _table_free_score(shares, rgb[y0:y1, x0:x1], kit, table, v, u, disk) < fill:
             verdict = "flat"
         else:
             verdict = "screw"
