@@ -9,6 +9,13 @@ screw in a bar at 1.45 m). Two checks keep the table out: a patch of the table's
 is table (a lit corner or the gaps between packed bars, read as objects), and a screw must fill most of its
 head's disk and hold a pixel of pure screw colour. A correlation template was tried before the colours and
 dropped: its ring mixed table and bar colours.
+
+Colour alone cannot tell a head from a table of nearly its colour: the table seen through a bar's hole or
+between packed parts reads as a head, and a row of heads on such a table joins into one patch of the table's
+colour. Once the registration has put the colour on the depth, the depth is a second, independent witness
+(`head_rise`): a head rises above whatever it rests on (the bar it joins, the table for a loose screw) — a
+hole or a gap lies below the bars around it and is dropped, and a candidate the table's colour explains is
+kept only when it rises (`screw_candidates`). Before the registration, and without depth, colour decides.
 """
 from __future__ import annotations
 
@@ -42,7 +49,8 @@ corner) is otherwise all screw, and a table near the head's colour seen in the g
 (objects by the smoothed height) is otherwise a row of heads. A head of the table's own colour lying on a bar
 is one head's patch, and a bar's hole showing such a table a quarter of one, so both keep their shares.
 Patches are joined through pixels within twice `TABLE_TOLERANCE` (noise breaks a strip of table pixels into
-pieces smaller than a head) and must hold a pixel within it."""
+pieces smaller than a head) and must hold a pixel within it. With the depth (`screw_candidates`) a patch is
+not cleared but must rise: heads 3.5 mm apart on a table of nearly their colour are one such patch."""
 SCREW_COLOUR_TOLERANCE = 0.04
 """Chromaticity distance beyond every mixture of the kit's and the table's colours within which a pixel is
 still read as its nearest mixture (colour noise and clipping; 0.04 is about four of the Kinect's colour
@@ -252,15 +260,23 @@ def head_rise(relief: Relief, u: float, v: float, radius_px: float) -> float | N
     u0, v0, u1, v1 = max(0, cu - k), max(0, cv - k), min(W, cu + k + 1), min(H, cv + k + 1)
     if u0 >= u1 or v0 >= v1:
         return None
-    vv, uu = np.mgrid[v0:v1, u0:u1]
-    d2 = (uu - u) ** 2 + (vv - v) ** 2
+    dv = np.arange(v0, v1, dtype=np.float32)[:, None] - np.float32(v)
+    du = np.arange(u0, u1, dtype=np.float32)[None, :] - np.float32(u)
+    d2 = dv * dv + du * du
     ok = relief.valid[v0:v1, u0:u1]
     hts = relief.height[v0:v1, u0:u1]
-    middle = ok & (d2 <= max(1.0, RELIEF_INNER * radius_px) ** 2)
-    ring = ok & (d2 >= (radius_px + RELIEF_RING[0]) ** 2) & (d2 <= reach * reach)
-    if middle.sum() < RELIEF_PIXELS or ring.sum() < RELIEF_PIXELS:
+    middle = hts[ok & (d2 <= max(1.0, RELIEF_INNER * radius_px) ** 2)]
+    ring = hts[ok & (d2 >= (radius_px + RELIEF_RING[0]) ** 2) & (d2 <= reach * reach)]
+    if len(middle) < RELIEF_PIXELS or len(ring) < RELIEF_PIXELS:
         return None
-    return float(np.median(hts[middle])) - float(np.median(hts[ring]))
+    return _median(middle) - _median(ring)
+
+
+def _median(values: np.ndarray) -> float:
+    """The median of a few dozen values (`np.median` costs more in its checks than in the sort)."""
+    s = np.sort(values)
+    n = len(s)
+    return float(s[(n - 1) // 2] + s[n // 2]) / 2
 
 
 class Candidate(NamedTuple):
