@@ -7,9 +7,9 @@ channel is saturated and so censored in the table model), ``…_segmentation.png
 hand/arm red), ``…_clusters.png`` (one colour per cluster, set-aside clusters grey), ``…_screws.png`` (each
 object pixel's screw share in grey, and every peak of the head-sized sum from `DEBUG_SCREW_SCORE` up with its
 score and, once the colour is registered, its head's rise above the ring around it: green a screw, orange one
-the depth refused, red one too faint or without a pure screw pixel — why one was not found), ``…_lines.png`` (fitted bar lines
-with their holes, numbered by track) and ``…_connections.png`` (screws, and a line from each screw to every
-hole it is in).
+the depth refused, red one too faint or without a pure screw pixel — why one was not found), ``…_lines.png``
+(fitted bar lines with their holes, numbered by track) and ``…_connections.png`` (screws, and a line from each
+screw to every hole it is in).
 """
 from __future__ import annotations
 

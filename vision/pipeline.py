@@ -239,8 +239,9 @@ class Processor:
 
     def _detect(self, c, seg: Segmentation, height: np.ndarray, valid: np.ndarray, rgb: np.ndarray,
                 density: float, cache: list, relief: Relief | None = None) -> list[Detection]:
-        """Screws (by the kit's colours, their heads' height in `relief` a second witness) and bars (the bar model fitted, bars known from the tracks first; the
-        fits reused while the cluster is unchanged) of one cluster in view, in table coordinates."""
+        """Screws (by the kit's colours, their heads' height in `relief` a second witness) and bars (the bar
+        model fitted, bars known from the tracks first; the fits reused while the cluster is unchanged) of one
+        cluster in view, in table coordinates."""
         table = self.table
         x, y, w, h = c.bbox
         vv, uu = np.nonzero(seg.labels[y:y + h, x:x + w] == c.label)
