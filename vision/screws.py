@@ -9,10 +9,18 @@ screw in a bar at 1.45 m). Two checks keep the table out: a patch of the table's
 is table (a lit corner or the gaps between packed bars, read as objects), and a screw must fill most of its
 head's disk and hold a pixel of pure screw colour. A correlation template was tried before the colours and
 dropped: its ring mixed table and bar colours.
+
+Colour alone cannot tell a head from a table of nearly its colour: the table seen through a bar's hole or
+between packed parts reads as a head, and a row of heads on such a table joins into one patch of the table's
+colour. Once the registration has put the colour on the depth, the depth is a second, independent witness
+(`head_rise`): a head rises above whatever it rests on (the bar it joins, the table for a loose screw) — a
+hole or a gap lies below the bars around it and is dropped, and a candidate the table's colour explains is
+kept only when it rises (`screw_candidates`). Before the registration, and without depth, colour decides.
 """
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import cv2
 import numpy as np
@@ -41,7 +49,8 @@ corner) is otherwise all screw, and a table near the head's colour seen in the g
 (objects by the smoothed height) is otherwise a row of heads. A head of the table's own colour lying on a bar
 is one head's patch, and a bar's hole showing such a table a quarter of one, so both keep their shares.
 Patches are joined through pixels within twice `TABLE_TOLERANCE` (noise breaks a strip of table pixels into
-pieces smaller than a head) and must hold a pixel within it."""
+pieces smaller than a head) and must hold a pixel within it. With the depth (`screw_candidates`) a patch is
+not cleared but must rise: heads 3.5 mm apart on a table of nearly their colour are one such patch."""
 SCREW_COLOUR_TOLERANCE = 0.04
 """Chromaticity distance beyond every mixture of the kit's and the table's colours within which a pixel is
 still read as its nearest mixture (colour noise and clipping; 0.04 is about four of the Kinect's colour
@@ -144,6 +153,24 @@ def screw_shares(rgb: np.ndarray, box: tuple[int, int, int, int], kit: Kit, obje
     is a possible mixture only in object pixels beside a table pixel (`screw_fraction`). Object pixels of the
     table's colour (`TABLE_TOLERANCE`) in patches larger than `TABLE_PATCH` heads of radius `radius_px` (any
     patch without it) have none."""
+    share, tabled, _ = _shares(rgb, box, kit, objects, table, radius_px)
+    share[tabled] = 0.0
+    return share
+
+
+class _Shares(NamedTuple):
+    """A region's screw shares before the table's patches are cleared (`screw_shares`), those patches, and
+    the object pixels away from the objects' edge (where the table's colour is not a mixture `screw_fraction`
+    was given)."""
+
+    share: np.ndarray
+    tabled: np.ndarray
+    interior: np.ndarray
+
+
+def _shares(rgb: np.ndarray, box: tuple[int, int, int, int], kit: Kit, objects: np.ndarray | None,
+            table: tuple[float, float, float] | None, radius_px: float | None) -> _Shares:
+    """`screw_shares` before the table's patches are cleared, with those patches (`_Shares`)."""
     x0, y0, x1, y1 = box
     region = rgb[y0:y1, x0:x1]
     inner = np.ones((y1 - y0, x1 - x0), bool) if objects is None else objects[y0:y1, x0:x1]
@@ -152,8 +179,10 @@ def screw_shares(rgb: np.ndarray, box: tuple[int, int, int, int], kit: Kit, obje
                               borderType=cv2.BORDER_REPLICATE).astype(bool)
     if objects is None:
         edge[:] = True
-    share[inner & ~edge] = screw_fraction(region[inner & ~edge], kit)
+    interior = inner & ~edge
+    share[interior] = screw_fraction(region[interior], kit)
     share[edge] = screw_fraction(region[edge], kit, table)
+    tabled = np.zeros(share.shape, bool)
     if table is not None:
         near = chromaticity(region) - chromaticity(np.array(table, np.float32))
         d2 = (near * near).sum(axis=-1)
@@ -165,44 +194,177 @@ def screw_shares(rgb: np.ndarray, box: tuple[int, int, int, int], kit: Kit, obje
             big &= np.bincount(labels[tabled], minlength=n) > 0
             big[0] = False
             tabled = big[labels]
-        share[tabled] = 0.0
-    return share
+    return _Shares(share, tabled, interior)
+
+
+def _table_free_score(shares: _Shares, region: np.ndarray, kit: Kit, table: tuple[float, float, float],
+                      v: int, u: int, disk: np.ndarray) -> float:
+    """The head-sized score at (v, u) of the region with the table's colour a possible mixture in every pixel
+    (not only beside the table) and its patches cleared: what is left of a screw when each pixel may also be
+    the table, seen through a hole or between parts. Computed for one disk (`disk`, (2r+1)², as the score's)."""
+    r = disk.shape[0] // 2
+    h, w = shares.share.shape
+    v0, v1, u0, u1 = max(0, v - r), min(h, v + r + 1), max(0, u - r), min(w, u + r + 1)
+    least = shares.share[v0:v1, u0:u1].copy()
+    some = shares.interior[v0:v1, u0:u1] & (least > 0)    # a mixture more only lowers a share, never raises it
+    if some.any():
+        least[some] = screw_fraction(region[v0:v1, u0:u1][some], kit, table)
+    least[shares.tabled[v0:v1, u0:u1]] = 0.0
+    weights = disk[v0 - (v - r):v1 - (v - r), u0 - (u - r):u1 - (u - r)]
+    return float((least * weights).sum())
+
+
+class Relief(NamedTuple):
+    """The depth beside the colour: each pixel's height above the table (m, float (H, W), on the colour's
+    pixels once the registration has put the colour onto the depth) and whether it has depth (bool (H, W))."""
+
+    height: np.ndarray
+    valid: np.ndarray
+
+
+HEAD_TROUGH = 0.002
+"""A candidate whose head-sized middle lies more than this (m, half a head's height) below the ring around it
+is no screw: a head rises above whatever it rests on (a bar, the table), while a bar's hole showing the table
+and the gap between two packed bars lie below the bars around them. The heights are medians of the Kinect's
+quantized depth (steps of 2–7 mm at 0.8–1.6 m), so a head's measured rise is a whole number of steps, 0 or
+more; a hole's or a gap's is a step or more below."""
+HEAD_RISE = 0.002
+"""A candidate whose colour is explained only with pixels of the table's colour (a table near the heads'
+colour: `TABLE_PATCH` would clear them) is a screw when its middle rises at least this (m) above the ring
+around it: the table seen between packed parts does not rise above them, a head does."""
+RELIEF_INNER = 0.8
+"""The middle of a head whose height is measured: this fraction of its radius (its rim blurs into what is
+around it, laterally by about a pixel)."""
+RELIEF_RING = (1.0, 3.0)
+"""The ring around a head whose height is compared: from the head's radius plus the first to plus the second
+number of pixels (beyond the blur of its rim, within a head's width of a packed neighbour)."""
+RELIEF_PIXELS = 3
+"""Pixels with depth needed in the middle and in the ring for the rise to be measured; fewer (a head in a
+projector shadow) leave the colour's word alone."""
+
+
+def head_rise(relief: Relief, u: float, v: float, radius_px: float) -> float | None:
+    """How far (m) the middle of a head-sized disk at pixel (u, v) rises above the ring around it
+    (`RELIEF_INNER`, `RELIEF_RING`): the medians of their heights, None with too few pixels with depth.
+
+    >>> h = np.zeros((21, 21), np.float32); h[8:13, 8:13] = 0.004           # a head on the table
+    >>> round(head_rise(Relief(h, h >= 0), 10.0, 10.0, 2.5), 4)
+    0.004
+    >>> round(head_rise(Relief(0.006 - h * 1.5, h >= 0), 10.0, 10.0, 2.5), 4)   # a hole in a bar
+    -0.006
+    """
+    H, W = relief.height.shape
+    reach = radius_px + RELIEF_RING[1]
+    k = int(math.ceil(reach))
+    cu, cv = int(round(u)), int(round(v))
+    u0, v0, u1, v1 = max(0, cu - k), max(0, cv - k), min(W, cu + k + 1), min(H, cv + k + 1)
+    if u0 >= u1 or v0 >= v1:
+        return None
+    dv = np.arange(v0, v1, dtype=np.float32)[:, None] - np.float32(v)
+    du = np.arange(u0, u1, dtype=np.float32)[None, :] - np.float32(u)
+    d2 = dv * dv + du * du
+    ok = relief.valid[v0:v1, u0:u1]
+    hts = relief.height[v0:v1, u0:u1]
+    middle = hts[ok & (d2 <= max(1.0, RELIEF_INNER * radius_px) ** 2)]
+    ring = hts[ok & (d2 >= (radius_px + RELIEF_RING[0]) ** 2) & (d2 <= reach * reach)]
+    if len(middle) < RELIEF_PIXELS or len(ring) < RELIEF_PIXELS:
+        return None
+    return _median(middle) - _median(ring)
+
+
+def _median(values: np.ndarray) -> float:
+    """The median of a few dozen values (`np.median` costs more in its checks than in the sort)."""
+    s = np.sort(values)
+    n = len(s)
+    return float(s[(n - 1) // 2] + s[n // 2]) / 2
+
+
+class Candidate(NamedTuple):
+    """A peak of the head-sized screw share (`screw_candidates`): its centre (u, v) in pixels, its score (the
+    fraction of a head's disk the screw's colours fill), its rise above the ring around it (m; None without
+    depth) and the verdict: "screw", or why not — "faint" (score below the fill), "no core" (no pure screw
+    pixel), "trough" (lower than its ring, `HEAD_TROUGH`), "flat" (explained only by the table's colour and
+    not rising, `HEAD_RISE`)."""
+
+    u: float
+    v: float
+    score: float
+    rise: float | None
+    verdict: str
 
 
 def find_screws_by_colour(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit: Kit, radius_px: float,
                           fill: float = SCREW_FILL, objects: np.ndarray | None = None,
-                          table: tuple[float, float, float] | None = None) -> list[tuple[float, float, float]]:
-    """Screw centres (u, v, fill) in the region `bbox` = (x, y, w, h): peaks of the screw share
-    (`screw_shares`) summed over a disk half a pixel wider than the head (radius `radius_px`) and divided by
-    the head's area, at least `fill` (`SCREW_FILL`) and holding a pure screw pixel (`SCREW_CORE`), one per
-    head diameter and a half.
+                          table: tuple[float, float, float] | None = None, relief: Relief | None = None
+                          ) -> list[tuple[float, float, float]]:
+    """Screw centres (u, v, fill) in the region `bbox` = (x, y, w, h): the candidates of `screw_candidates`
+    whose verdict is "screw", one per head diameter and a half (the better scores first)."""
+    out = [c for c in screw_candidates(rgb, bbox, kit, radius_px, fill, objects, table, relief)
+           if c.verdict == "screw"]
+    kept: list[tuple[float, float, float]] = []
+    for cand in sorted(out, key=lambda c: -c.score):
+        if all((cand.u - k[0]) ** 2 + (cand.v - k[1]) ** 2 > (1.5 * radius_px) ** 2 for k in kept):
+            kept.append((cand.u, cand.v, cand.score))
+    return kept
+
+
+def screw_candidates(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit: Kit, radius_px: float,
+                     fill: float = SCREW_FILL, objects: np.ndarray | None = None,
+                     table: tuple[float, float, float] | None = None, relief: Relief | None = None,
+                     floor: float | None = None) -> list[Candidate]:
+    """Every peak of the screw share (`screw_shares`) summed over a disk half a pixel wider than the head
+    (radius `radius_px`) and divided by the head's area, from `floor` (default `fill`) up, in the region
+    `bbox` = (x, y, w, h), with its verdict: a screw fills at least `fill` (`SCREW_FILL`) of its disk and
+    holds a pure screw pixel (`SCREW_CORE`).
 
     With `objects` (bool (H, W), the segmentation's object pixels) only pixels that are not table count: a
     table of the screw's or its dot's colour (a magenta one) then shows no screws between the parts, while a
-    head stands out from it by height. `table` is the table's colour (`screw_fraction`)."""
+    head stands out from it by height. `table` is the table's colour (`screw_fraction`).
+
+    With `relief` (the depth on the colour's pixels) the head's height is a second, independent witness
+    (`head_rise`): a candidate lower than the ring around it (`HEAD_TROUGH`: a hole, a gap between bars) is
+    no screw, and the table's patches are not cleared but must be confirmed: a candidate that fills its disk
+    only with pixels the table's colour also explains (a patch of it, or a bar's hole showing it) is a screw
+    when it rises above its ring (`HEAD_RISE`). Heads on a table of nearly their own colour are then found,
+    and the table seen between packed parts or through a hole is not."""
+    floor = fill if floor is None else floor
     H, W = rgb.shape[:2]
     x, y, w, h = bbox
     reach = radius_px + 0.5
     pad = int(math.ceil(reach)) + 1
     x0, y0, x1, y1 = max(0, x - pad), max(0, y - pad), min(W, x + w + pad), min(H, y + h + pad)
-    share = screw_shares(rgb, (x0, y0, x1, y1), kit, objects, table, radius_px)
+    shares = _shares(rgb, (x0, y0, x1, y1), kit, objects, table, radius_px)
+    confirm = relief is not None and table is not None
+    share = shares.share.copy() if confirm else shares.share
+    if not confirm:
+        share[shares.tabled] = 0.0
     r = max(1, int(math.ceil(reach)))
     yy, xx = np.mgrid[-r:r + 1, -r:r + 1]
     disk = ((xx * xx + yy * yy) <= reach * reach).astype(np.float32)
     disk /= np.float32(math.pi * radius_px * radius_px)
     score = cv2.filter2D(share, -1, disk, borderType=cv2.BORDER_CONSTANT)
-    peaks = (score >= cv2.dilate(score, np.ones((2 * r + 1, 2 * r + 1), np.uint8))) & (score >= fill)
-    out = []
+    peaks = (score >= cv2.dilate(score, np.ones((2 * r + 1, 2 * r + 1), np.uint8))) & (score >= floor)
+    out: list[Candidate] = []
     for v, u in zip(*np.nonzero(peaks)):
         lo_v, lo_u = max(0, v - r), max(0, u - r)
         win = share[lo_v:v + r + 1, lo_u:u + r + 1]
-        if win.max() < SCREW_CORE:
-            continue
         gy, gx = np.mgrid[lo_v:lo_v + win.shape[0], lo_u:lo_u + win.shape[1]]
-        m = win.sum()
-        out.append((x0 + float((gx * win).sum() / m), y0 + float((gy * win).sum() / m), float(score[v, u])))
-    kept: list[tuple[float, float, float]] = []
-    for cand in sorted(out, key=lambda c: -c[2]):
-        if all((cand[0] - k[0]) ** 2 + (cand[1] - k[1]) ** 2 > (1.5 * radius_px) ** 2 for k in kept):
-            kept.append(cand)
-    return kept
+        m = float(win.sum())
+        if m <= 0:
+            continue
+        cu, cv = x0 + float((gx * win).sum() / m), y0 + float((gy * win).sum() / m)
+        rise = None
+        if score[v, u] < fill:
+            verdict = "faint"
+        elif win.max() < SCREW_CORE:
+            verdict = "no core"
+        elif relief is not None and (rise := head_rise(relief, cu, cv, radius_px)) is not None \
+                and rise < -HEAD_TROUGH:
+            verdict = "trough"
+        elif confirm and (rise is None or rise < HEAD_RISE) and \
+                _table_free_score(shares, rgb[y0:y1, x0:x1], kit, table, v, u, disk) < fill:
+            verdict = "flat"
+        else:
+            verdict = "screw"
+        out.append(Candidate(cu, cv, float(score[v, u]), rise, verdict))
+    return out
