@@ -271,6 +271,33 @@ MIN_PIECE = 0.015
 less is the blurred outline of the crossing, not the rest of the bar."""
 
 
+def _bridged(filled: np.ndarray, covered: np.ndarray, hole: int) -> np.ndarray:
+    """`filled` stretches with the short gaps inside one bar bridged: a gap of at most `hole` stretches
+    that are neither filled nor covered by a known bar, between a filled stretch and a filled or covered one
+    (a hole, a few missing pixels, or the stretch a known bar's outline cuts short, which holds only part of
+    its points: at 1.4 m a 5 mm stretch is two pixel rows).
+
+    >>> f = np.array([1, 1, 0, 1, 0, 0, 0, 1, 1, 0, 0, 0], bool)
+    >>> c = np.array([0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1], bool)
+    >>> _bridged(f, c, 2).astype(int).tolist()
+    [1, 1, 1, 1, 0, 0, 0, 1, 1, 1, 0, 0]
+    """
+    out = filled.copy()
+    solid = filled | covered
+    k, n = 0, len(filled)
+    while k < n:
+        if solid[k]:
+            k += 1
+            continue
+        b = k
+        while b < n and not solid[b]:
+            b += 1
+        if 0 < k and b < n and b - k <= hole and (filled[k - 1] or filled[b]):
+            out[k:b] = True
+        k = b
+    return out
+
+
 def _exclusive_run(points: np.ndarray, run: np.ndarray, c: np.ndarray, u: np.ndarray, known: list[_Line],
                    kit: Kit, band: float, per_metre: float) -> np.ndarray:
     """The part of a new bar's run that is its own: where the line crosses known bars the points inside their
@@ -292,18 +319,7 @@ def _exclusive_run(points: np.ndarray, run: np.ndarray, c: np.ndarray, u: np.nda
     cov, _ = np.histogram(t[inside], edges)
     filled = own >= 0.5 * per_metre * EXTENT_STEP
     covered = ~filled & (cov > 0)
-    hole = int(GAP / EXTENT_STEP) - 1               # a hole or a few missing pixels inside the bar
-    k = 0
-    while k < len(filled):
-        if not filled[k]:
-            b = k
-            while b < len(filled) and not filled[b]:
-                b += 1
-            if 0 < k and b < len(filled) and b - k <= hole and not covered[k:b].any():
-                filled[k:b] = True
-            k = b
-        else:
-            k += 1
+    filled = _bridged(filled, covered, int(GAP / EXTENT_STEP) - 1)
     piece = int(math.ceil(MIN_PIECE / EXTENT_STEP - 1e-9))
     pieces: list[tuple[int, int]] = []          # filled stretches [a, b) long enough to be this bar
     k = 0
