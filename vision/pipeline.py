@@ -14,6 +14,7 @@ import math
 import time
 from dataclasses import dataclass, field, replace
 
+import cv2
 import numpy as np
 
 from dsl.assembly import (BAR, SCREW, SCREW_KIND, Connection, Kit, ObjectId, PointRef, format_symbol,
@@ -22,7 +23,7 @@ from dsl.assembly import (BAR, SCREW, SCREW_KIND, Connection, Kit, ObjectId, Poi
 from dsl.core import MgError
 
 from vision.plane import GRID_STEP, PlaneTracker, grid_points
-from vision.segment import Segmentation, segment
+from vision.segment import Segmentation, segment, table_gaps
 from vision.register import Registration
 from vision.screws import find_screws_by_colour
 from vision.structure import CONNECT_TOLERANCE, BarFit, TableFrame, explained, fit_bars, infer_connections
@@ -109,6 +110,28 @@ class FrameView:
     frame: TableFrame
 
 
+SCREW_ROW = 0.5
+"""A fitted bar whose outline's points lie this much or more inside the heads of the screws found in its
+cluster is a row of loose screws, not a bar: a bar of the kit has at most one screw per hole, and its three
+to five heads cover a fifth to a third of it."""
+
+
+def _screw_row(bar: BarFit, points: np.ndarray, screws: np.ndarray, kit: Kit) -> bool:
+    """`bar`'s outline is mostly the heads of `screws` (table positions (N, 2)): `SCREW_ROW`."""
+    if not len(screws):
+        return False
+    c, u = np.array(bar.centre), np.array(bar.direction)
+    rel = points - c
+    inside = (np.abs(rel @ u) < bar.length / 2) & \
+        (np.abs(rel @ np.array([-u[1], u[0]])) < kit.bar(bar.kind).width / 2)
+    mine = points[inside]
+    if not len(mine):
+        return False
+    r = kit.screw.head_diameter / 2
+    d2 = ((mine[:, None, :] - screws[None, :, :]) ** 2).sum(axis=2).min(axis=1)
+    return bool((d2 < r * r).mean() >= SCREW_ROW)
+
+
 class Processor:
     """Holds the state carried from frame to frame: plane, tracks, graph and debounce counters."""
 
@@ -126,6 +149,7 @@ class Processor:
         default = kit.bar(kit.default_bar)
         self.bar_area = default.length * default.width
         self.largest_bar_area = max(b.length * b.width for b in kit.bars)
+        self.bar_colour = kit.bar(kit.default_bar).colour
         self.part_colours = np.array([b.colour for b in kit.bars] + [kit.screw.colour, kit.screw.dot_colour],
                                      np.float64)
         self.rng = np.random.default_rng(options.seed)
@@ -264,13 +288,39 @@ class Processor:
             out.append(Detection(SCREW, SCREW_KIND, (float(p[0]), float(p[1])), cluster=c.label))
         fits = self._cached(c)
         if fits is None:
-            fits = fit_bars(pts, self.kit, self.rng, density, self._known(c, seg))
+            known = self._known(c, seg)
+            fits = []
+            for piece in self._pieces(c, seg, rgb, vv, uu, ground):
+                fits += fit_bars(pts[piece], self.kit, self.rng, density, known)
+            screws = np.array([d.position for d in out], float).reshape(-1, 2)
+            fits = [b for b in fits if not _screw_row(b, pts, screws, self.kit)]
             if fits and explained(pts, fits, self.kit) >= CACHE_EXPLAINED:
                 cache.append((c.bbox, c.area, fits))
         else:
             cache.append((c.bbox, c.area, fits))
         out += [Detection(BAR, b.kind, b.centre, b.direction, b.length, c.label) for b in fits]
         return out
+
+    def _pieces(self, c, seg: Segmentation, rgb: np.ndarray, vv: np.ndarray, uu: np.ndarray,
+                ground: tuple[float, float, float]) -> list[np.ndarray]:
+        """The cluster's pixels (indices into `vv`, `uu`) in the pieces the table seen between them separates
+        (`vision.segment.table_gaps`; 4-connected, so a gap one pixel wide on a diagonal still parts them):
+        parts lying a few millimetres apart are joined into one cluster by the smoothed height, and a block
+        of packed bars as wide as it is long is otherwise fitted along its diagonal. The whole cluster is one
+        piece when colour shows no gaps."""
+        gaps = table_gaps(rgb[vv, uu], ground, seg.stats.sigma, self.bar_colour, self.kit.screw.colour)
+        if gaps is None or not gaps.any():
+            return [np.arange(len(vv))]
+        x, y, w, h = c.bbox
+        mask = np.zeros((h, w), np.uint8)
+        keep = ~gaps
+        mask[vv[keep] - y, uu[keep] - x] = 1
+        n, labels = cv2.connectedComponents(mask, connectivity=4)
+        lab = labels[vv - y, uu - x]
+        lab[gaps] = 0
+        order = np.argsort(lab, kind="stable")
+        bounds = np.searchsorted(lab[order], np.arange(1, n + 1))
+        return [p for p in np.split(order, bounds)[1:] if len(p)]
 
     def _known(self, c, seg: Segmentation) -> list[BarFit]:
         """Bar tracks whose outline lies on this cluster's pixels (`FOOTPRINT_FILLED`), oldest first: under

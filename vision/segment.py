@@ -295,3 +295,68 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
         too_big = max_cluster is not None and area > max_cluster
         clusters.append(Cluster(i, (x, y, w, h), area, i in occluded_labels or too_big))
     return Segmentation(objects.astype(bool) & ~occluder, occluder, labels, tuple(clusters), model, cd2, hz, own)
+
+
+GAP_SHARE = 0.5
+"""A pixel on the mixing line of the table's colour and the bars' whose table share is at least this shows
+the table between two parts (the gap of parts lying a few millimetres apart, or a bar's hole), not a part."""
+GAP_LINE = 0.25
+"""Distance (as a fraction of the bar–table colour difference) from that mixing line within which a pixel is
+a mixture of those two colours only (a screw's head, or its blend with the table, lies farther off)."""
+GAP_CONTRAST = 10.0
+"""The bar–table colour difference must be this many of the table's colour spreads for a pixel's table share
+to be read (its error is then at most a tenth); a table near the bars' colour shows no gaps in colour."""
+GAP_SCREW_LINE = 0.05
+"""Chromaticity distance of the table's colour from the mixing line of the bars' and the screw head's colours
+below which a blend of bar and head looks like table (a grey table): then no gaps are read from colour."""
+MIN_BAR_PIXELS = 20
+"""Fewest pixels of the bars' chromaticity in a cluster from which its bar colour (as lit) is measured."""
+
+
+def _chroma(rgb: np.ndarray) -> np.ndarray:
+    c = np.asarray(rgb, np.float32)
+    return c[..., :2] / (c.sum(axis=-1, keepdims=True) + np.float32(1.0))
+
+
+def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    d = b - a
+    t = float(np.clip((p - a) @ d / max(float(d @ d), 1e-12), 0.0, 1.0))
+    return float(np.linalg.norm(p - a - t * d))
+
+
+def table_gaps(pixels: np.ndarray, table: tuple[float, float, float], sigma: tuple[float, float, float],
+               bar_colour: tuple[float, float, float], screw_colour: tuple[float, float, float],
+               chroma_tolerance: float = 0.03) -> np.ndarray | None:
+    """Which of a cluster's pixels (RGB (N, 3)) show the table between parts: mixtures of the table's colour
+    `table` and the bars' (measured as lit on the cluster's own pixels of the bars' chromaticity) that are
+    mostly table (`GAP_SHARE`). Packed parts merged into one cluster by the smoothed height and the closing
+    are separated by these pixels (a gap of 3 mm is a line of one or two of them). None when colour cannot
+    show gaps: the cluster holds too few bar-coloured pixels, the table's colour is too near the bars'
+    (`GAP_CONTRAST`, with `sigma` the table's log-colour spreads), or a blend of bar and screw head looks
+    like the table (`GAP_SCREW_LINE`).
+
+    >>> T, B = (39, 34, 89), (196, 146, 84)
+    >>> px = np.array([B] * 30 + [T, (102, 79, 87), (157, 118, 85), (70, 110, 190)], float)
+    >>> table_gaps(px, T, (0.02,) * 3, B, (70, 110, 190))[-4:].tolist()   # table, 60 % table, 25 %, a screw
+    [True, True, False, False]
+    >>> table_gaps(px, (150, 110, 70), (0.02,) * 3, B, (70, 110, 190)) is None   # a wooden table
+    True
+    """
+    pixels = np.asarray(pixels, np.float32)
+    t = np.asarray(table, np.float32)
+    near = np.linalg.norm(_chroma(pixels) - _chroma(np.array(bar_colour, np.float32)), axis=1) < chroma_tolerance
+    if near.sum() < MIN_BAR_PIXELS:
+        return None
+    b = np.median(pixels[near], axis=0)
+    d = b - t
+    d2 = float(d @ d)
+    noise = float(np.linalg.norm(t * np.asarray(sigma, np.float32)))
+    if d2 < (GAP_CONTRAST * max(noise, 1.0)) ** 2:
+        return None
+    if _segment_distance(_chroma(t), _chroma(b), _chroma(np.array(screw_colour, np.float32))) < GAP_SCREW_LINE:
+        return None
+    rel = pixels - t
+    s = (rel @ d) / np.float32(d2)
+    off = rel - s[:, None] * d[None, :]
+    line = (off * off).sum(axis=1) < np.float32(GAP_LINE * GAP_LINE * d2)
+    return line & (s < np.float32(GAP_SHARE)) & (s > np.float32(-GAP_LINE))
