@@ -409,3 +409,65 @@ def test_the_gaps_between_packed_bars_on_a_table_of_nearly_the_heads_colour_are_
     0.8 and more."""
     scene, _, view = _six_bars_read_with_kinect_noise(kit, CameraPose(1.19), 0.0061, (100, 123, 223), 3, 3)
     assert len(view.screws) == sum(o.type == SCREW for o, _ in scene.objects)
+
+
+# --- issue 18, fifth pass: packed parts parted by the table between them, a bar laid end hole on end hole ----
+
+def test_six_bars_packed_as_a_square_are_fitted_along_their_length(kit):
+    """Six bar3 side by side 3.3 mm apart make a block as wide as it is long, merged into one cluster by the
+    smoothed height; its diagonal holds more points than any bar, so bars were fitted across the block (and
+    the row of loose screws 3.3 mm apart was fitted as a bar). The table seen between the parts (one or two
+    pixels of its colour) parts them, and a bar's outline must not be the heads of screws."""
+    scene, proc, view = _six_bars_read_with_kinect_noise(kit, CameraPose(1.06), 0.0033, (39, 34, 89), 3, 1)
+    poses = [p for (o, _), p in zip(scene.objects, scene.frames[0].poses) if o.type == BAR]
+    assert len(view.bars) == len(poses)
+    half = kit.bar("bar3").length / 2
+    top = kit.bar("bar3").thickness
+    truth = [CameraPose(1.06).project(INTR, np.array([[p.x + s * half * np.cos(p.theta), p.y + s * half * np.sin(p.theta),
+                                                       p.z + top] for s in (-1, 1)]))[:, :2] for p in poses]
+    for _, bar in view.bars:
+        c, u = np.array(bar.centre), np.array(bar.direction)
+        ends = proc.table.to_pixel(np.array([c - half * u, c + half * u]), top, proc.fx, proc.fy, proc.cx, proc.cy)
+        near = min(truth, key=lambda t: np.linalg.norm(t.mean(axis=0) - ends.mean(axis=0)))
+        assert np.linalg.norm(near.mean(axis=0) - ends.mean(axis=0)) < 5.0       # pixels: 1 cm at 1.06 m
+        a, b = near[1] - near[0], ends[1] - ends[0]
+        assert abs(a @ b) / np.linalg.norm(a) / np.linalg.norm(b) > np.cos(np.radians(5))
+
+
+def _grid_points(kit, centre, angle, pitch: float, phase: tuple[float, float], kind="bar3"):
+    """Table points of a camera's pixel grid (`pitch` m, offset by `phase`) inside a bar's outline: unlike
+    `_bar_points` the grid does not follow the bar, so stretches along it hold whole and partial pixel rows."""
+    bar = kit.bar(kind)
+    u = np.array([np.cos(angle), np.sin(angle)])
+    n = np.array([-u[1], u[0]])
+    r = bar.length / 2 + pitch
+    xs = np.arange(-r, r, pitch) + centre[0] + phase[0]
+    ys = np.arange(-r, r, pitch) + centre[1] + phase[1]
+    g = np.stack(np.meshgrid(xs, ys), -1).reshape(-1, 2)
+    rel = g - np.asarray(centre)
+    inside = (np.abs(rel @ u) <= bar.length / 2) & (np.abs(rel @ n) <= bar.width / 2)
+    return g[inside]
+
+
+def test_a_bar_laid_end_hole_on_a_known_bars_end_hole_is_centred(kit):
+    """A bar laid with its end hole on a known bar's end hole, seen at 1.39 m (a pixel is 2.65 mm, so a 5 mm
+    stretch along the bar holds one or two pixel rows). Beside the step up onto the known bar the depth is
+    noisy (the matching window straddles it) and the stretch there keeps half its points where they belong;
+    the known bar's outline, as tracked (1.3 mm and 1.2 degrees off), takes the first row. The stretch
+    between was too thin to count, the bar's own extent stopped short of the known bar, and it was centred
+    on what was measured: 10-15 mm off along its axis, so its connection was never seen."""
+    from vision.structure import BarFit, fit_bars
+    bar3 = kit.bar("bar3")
+    pitch = 0.00265
+    centre = np.array([-0.047, 0.0445])
+    known = [BarFit((0.0, 0.0013), (-0.99978, -0.0208), bar3.length, "bar3", 0)]
+    for i in range(0, 8, 2):
+        for j in range(0, 8, 2):
+            phase = (pitch * i / 8, pitch * j / 8)
+            new = _grid_points(kit, tuple(centre), -np.pi / 2, pitch, phase)
+            step = (new[:, 1] > 0.0085) & (new[:, 1] < 0.0145) & (np.arange(len(new)) % 2 == 0)
+            pts = np.vstack([_grid_points(kit, (0.0, 0.0), 0.0, pitch, phase), new[~step]])
+            fits = fit_bars(pts, kit, np.random.default_rng(i * 8 + j), 1 / pitch ** 2, known)
+            found = [f for f in fits if abs(f.direction[0]) < 0.9]
+            assert len(found) == 1 and found[0].kind == "bar3"
+            assert np.linalg.norm(np.array(found[0].centre) - centre) < 0.006, phase
