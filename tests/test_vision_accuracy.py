@@ -471,3 +471,30 @@ def test_a_bar_laid_end_hole_on_a_known_bars_end_hole_is_centred(kit):
             found = [f for f in fits if abs(f.direction[0]) < 0.9]
             assert len(found) == 1 and found[0].kind == "bar3"
             assert np.linalg.norm(np.array(found[0].centre) - centre) < 0.006, phase
+
+
+@pytest.mark.parametrize("table", [(59, 146, 201), (128, 128, 128), (39, 34, 89)])
+def test_screw_heads_are_never_read_as_the_table_between_parts(kit, table):
+    """Where the table's colour is close to the heads' (a light blue table) or a mixture of the bars' and
+    the heads' (grey), a head on a bar read as the table seen between parts: a bar crossing a known one at a
+    screw was cut there, its run stopped at the screw, and the bar was not fitted (its last connection
+    missed). No head pixel is a gap, and on a dark table (where heads and gaps differ) the gaps are read."""
+    from vision.segment import table_gaps
+    camera = CameraPose(1.05)
+    scene = script(SEQ, kit, camera, INTR, ScriptOptions(seed=5, start_frames=1, approach_frames=1,
+                                                         carry_frames=1, retract_frames=1, idle_frames=2))
+    depth, rgb, ids = Renderer.make(INTR, camera, table).render(scene.frames[-1], scene.objects, kit,
+                                                               scene.shoulder)
+    d, c = apply_noise(depth, rgb, 0, INTR.fx, NoiseModel.kinect_v1(), np.random.default_rng(3))
+    view = Processor(_header(), kit).process(d, c)
+    heads = np.isin(ids, [i + 1 for i, (o, _) in enumerate(scene.objects) if o.type == SCREW])
+    read = False
+    for cl in view.segmentation.clusters:
+        vv, uu = np.nonzero(view.segmentation.labels == cl.label)
+        colours = view.segmentation.stats.colours(uu / INTR.width - 0.5, vv / INTR.height - 0.5)
+        gaps = table_gaps(c[vv, uu], colours, view.segmentation.stats.sigma, kit.bar("bar3").colour,
+                          kit.screw.colour)
+        if gaps is not None:
+            read = read or bool(gaps.any())
+            assert not (gaps & heads[vv, uu]).any()
+    assert read == (table == (39, 34, 89))

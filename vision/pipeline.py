@@ -290,7 +290,7 @@ class Processor:
         if fits is None:
             known = self._known(c, seg)
             fits = []
-            for piece in self._pieces(c, seg, rgb, vv, uu, ground):
+            for piece in self._pieces(c, seg, rgb, vv, uu):
                 fits += fit_bars(pts[piece], self.kit, self.rng, density, known)
             screws = np.array([d.position for d in out], float).reshape(-1, 2)
             fits = [b for b in fits if not _screw_row(b, pts, screws, self.kit)]
@@ -301,14 +301,14 @@ class Processor:
         out += [Detection(BAR, b.kind, b.centre, b.direction, b.length, c.label) for b in fits]
         return out
 
-    def _pieces(self, c, seg: Segmentation, rgb: np.ndarray, vv: np.ndarray, uu: np.ndarray,
-                ground: tuple[float, float, float]) -> list[np.ndarray]:
+    def _pieces(self, c, seg: Segmentation, rgb: np.ndarray, vv: np.ndarray, uu: np.ndarray) -> list[np.ndarray]:
         """The cluster's pixels (indices into `vv`, `uu`) in the pieces the table seen between them separates
         (`vision.segment.table_gaps`; 4-connected, so a gap one pixel wide on a diagonal still parts them):
         parts lying a few millimetres apart are joined into one cluster by the smoothed height, and a block
         of packed bars as wide as it is long is otherwise fitted along its diagonal. The whole cluster is one
         piece when colour shows no gaps."""
-        gaps = table_gaps(rgb[vv, uu], ground, seg.stats.sigma, self.bar_colour, self.kit.screw.colour)
+        table = seg.stats.colours(uu / self.w - 0.5, vv / self.h - 0.5)
+        gaps = table_gaps(rgb[vv, uu], table, seg.stats.sigma, self.bar_colour, self.kit.screw.colour)
         if gaps is None or not gaps.any():
             return [np.arange(len(vv))]
         x, y, w, h = c.bbox

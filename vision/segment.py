@@ -82,6 +82,13 @@ class TableModel:
         return tuple(float(np.expm1(min(a + b * u + c * v, _LOG_TOP)))  # type: ignore
                      for a, b, c in self.coefficients)
 
+    def colours(self, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """`colour` at many image fractions (N,) each: (N, 3) float32."""
+        coef = np.asarray(self.coefficients, np.float32)
+        log = coef[:, 0][None, :] + np.asarray(u, np.float32)[:, None] * coef[:, 1][None, :] + \
+            np.asarray(v, np.float32)[:, None] * coef[:, 2][None, :]
+        return np.expm1(np.minimum(log, np.float32(_LOG_TOP)))
+
 
 @dataclass(frozen=True)
 class Segmentation:
@@ -300,17 +307,19 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
 GAP_SHARE = 0.5
 """A pixel on the mixing line of the table's colour and the bars' whose table share is at least this shows
 the table between two parts (the gap of parts lying a few millimetres apart, or a bar's hole), not a part."""
-GAP_LINE = 0.25
-"""Distance (as a fraction of the bar–table colour difference) from that mixing line within which a pixel is
-a mixture of those two colours only (a screw's head, or its blend with the table, lies farther off)."""
+GAP_NOISE = 4.0
+"""Distance from a mixing line, in the table's colour spreads, within which a pixel is that mixture."""
+MIN_GAP_NOISE = 2.0
+"""Floor of the table's colour spread (RGB units) for that test: rounding to 8 bits, and noise-free images."""
 GAP_CONTRAST = 10.0
-"""The bar–table colour difference must be this many of the table's colour spreads for a pixel's table share
-to be read (its error is then at most a tenth); a table near the bars' colour shows no gaps in colour."""
-GAP_SCREW_LINE = 0.05
-"""Chromaticity distance of the table's colour from the mixing line of the bars' and the screw head's colours
-below which a blend of bar and head looks like table (a grey table): then no gaps are read from colour."""
+"""The bar-table colour difference must be this many of the table's colour spreads for a pixel's table share
+to be read (its error is then at most a tenth), and their chromaticities twice `BAR_CHROMA` apart: a table
+near the bars' colour, or differing from it in brightness only (a bar in shade would read as table), shows no
+gaps in colour."""
 MIN_BAR_PIXELS = 20
 """Fewest pixels of the bars' chromaticity in a cluster from which its bar colour (as lit) is measured."""
+BAR_CHROMA = 0.03
+"""Chromaticity distance from the kit's bar colour within which a pixel is of the bars' colour (as lit)."""
 
 
 def _chroma(rgb: np.ndarray) -> np.ndarray:
@@ -318,45 +327,54 @@ def _chroma(rgb: np.ndarray) -> np.ndarray:
     return c[..., :2] / (c.sum(axis=-1, keepdims=True) + np.float32(1.0))
 
 
-def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+def _to_segment(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distance of points `p` (N, 3) from the segments from `a` to `b` ((3,) or (N, 3) each)."""
     d = b - a
-    t = float(np.clip((p - a) @ d / max(float(d @ d), 1e-12), 0.0, 1.0))
-    return float(np.linalg.norm(p - a - t * d))
+    t = np.clip(((p - a) * d).sum(axis=-1) / np.maximum((d * d).sum(axis=-1), np.float32(1e-6)), 0.0, 1.0)
+    return np.linalg.norm(p - a - t[..., None] * d, axis=-1)
 
 
-def table_gaps(pixels: np.ndarray, table: tuple[float, float, float], sigma: tuple[float, float, float],
-               bar_colour: tuple[float, float, float], screw_colour: tuple[float, float, float],
-               chroma_tolerance: float = 0.03) -> np.ndarray | None:
+def table_gaps(pixels: np.ndarray, table: np.ndarray, sigma: tuple[float, float, float],
+               bar_colour: tuple[float, float, float], screw_colour: tuple[float, float, float]
+               ) -> np.ndarray | None:
     """Which of a cluster's pixels (RGB (N, 3)) show the table between parts: mixtures of the table's colour
-    `table` and the bars' (measured as lit on the cluster's own pixels of the bars' chromaticity) that are
-    mostly table (`GAP_SHARE`). Packed parts merged into one cluster by the smoothed height and the closing
-    are separated by these pixels (a gap of 3 mm is a line of one or two of them). None when colour cannot
-    show gaps: the cluster holds too few bar-coloured pixels, the table's colour is too near the bars'
-    (`GAP_CONTRAST`, with `sigma` the table's log-colour spreads), or a blend of bar and screw head looks
-    like the table (`GAP_SCREW_LINE`).
+    there (`table`, (N, 3) or (3,), the table model's) and the bars' (measured as lit on the cluster's own
+    pixels of the bars' chromaticity) that are mostly table (`GAP_SHARE`), and that no mixture of the bars'
+    and the screw heads' colours (lit as the bars are) explains as well. Packed parts merged into one cluster
+    by the smoothed height and the closing are separated by these pixels (a gap of 3 mm is a line of one or
+    two of them). None when colour cannot show gaps: the cluster holds too few bar-coloured pixels, the
+    table's colour is too near the bars' (`GAP_CONTRAST`, with `sigma` the table's log-colour spreads), or
+    the table's colour is itself a mixture of the bars' and a head's (a blue or grey table, where a head
+    would read as a gap).
 
-    >>> T, B = (39, 34, 89), (196, 146, 84)
-    >>> px = np.array([B] * 30 + [T, (102, 79, 87), (157, 118, 85), (70, 110, 190)], float)
-    >>> table_gaps(px, T, (0.02,) * 3, B, (70, 110, 190))[-4:].tolist()   # table, 60 % table, 25 %, a screw
+    >>> T, B, S = (39, 34, 89), (196, 146, 84), (70, 110, 190)
+    >>> px = np.array([B] * 30 + [T, (102, 79, 87), (157, 118, 85), S], float)
+    >>> table_gaps(px, np.array(T, float), (0.02,) * 3, B, S)[-4:].tolist()   # table, 60 % table, 25 %, a head
     [True, True, False, False]
-    >>> table_gaps(px, (150, 110, 70), (0.02,) * 3, B, (70, 110, 190)) is None   # a wooden table
+    >>> table_gaps(px, np.array((150, 110, 70), float), (0.02,) * 3, B, S) is None   # a wooden table
+    True
+    >>> table_gaps(px, np.array((59, 146, 201), float), (0.02,) * 3, B, S) is None   # a table like the heads
     True
     """
     pixels = np.asarray(pixels, np.float32)
-    t = np.asarray(table, np.float32)
-    near = np.linalg.norm(_chroma(pixels) - _chroma(np.array(bar_colour, np.float32)), axis=1) < chroma_tolerance
+    t = np.broadcast_to(np.asarray(table, np.float32), pixels.shape)
+    near = np.linalg.norm(_chroma(pixels) - _chroma(np.array(bar_colour, np.float32)), axis=1) < BAR_CHROMA
     if near.sum() < MIN_BAR_PIXELS:
         return None
     b = np.median(pixels[near], axis=0)
+    head = np.asarray(screw_colour, np.float32) * b / np.maximum(np.asarray(bar_colour, np.float32), 1.0)
+    centre = np.median(t, axis=0)
+    noise = max(float(np.linalg.norm(centre * np.asarray(sigma, np.float32))), MIN_GAP_NOISE)
+    tol = GAP_NOISE * noise
+    if float(np.linalg.norm(b - centre)) < GAP_CONTRAST * noise or \
+            float(np.linalg.norm(_chroma(b) - _chroma(centre))) < 2 * BAR_CHROMA or \
+            float(_to_segment(centre[None], b, head)[0]) < 2 * tol:
+        return None
     d = b - t
-    d2 = float(d @ d)
-    noise = float(np.linalg.norm(t * np.asarray(sigma, np.float32)))
-    if d2 < (GAP_CONTRAST * max(noise, 1.0)) ** 2:
-        return None
-    if _segment_distance(_chroma(t), _chroma(b), _chroma(np.array(screw_colour, np.float32))) < GAP_SCREW_LINE:
-        return None
     rel = pixels - t
-    s = (rel @ d) / np.float32(d2)
-    off = rel - s[:, None] * d[None, :]
-    line = (off * off).sum(axis=1) < np.float32(GAP_LINE * GAP_LINE * d2)
-    return line & (s < np.float32(GAP_SHARE)) & (s > np.float32(-GAP_LINE))
+    s = (rel * d).sum(axis=1) / np.maximum((d * d).sum(axis=1), np.float32(1e-6))
+    off = np.linalg.norm(rel - s[:, None] * d, axis=1)
+    gap = (off < tol) & (s < GAP_SHARE) & (s > -GAP_SHARE)
+    if gap.any():
+        gap[gap] = _to_segment(pixels[gap], b, head) > tol
+    return gap
