@@ -498,3 +498,18 @@ def test_screw_heads_are_never_read_as_the_table_between_parts(kit, table):
             read = read or bool(gaps.any())
             assert not (gaps & heads[vv, uu]).any()
     assert read == (table == (39, 34, 89))
+
+
+def test_a_connection_is_confirmed_by_the_frames_it_was_seen_in(kit):
+    """A screw read once between packed bars while the hand passed (5151 #98) was lost in the next frame, and
+    a part out of sight keeps its connections, so the junk connection counted that frame too and was
+    confirmed: a symbol between two parts-area bars, and every number after it shifted. Frames a connection is
+    only carried over in neither confirm nor break its streak."""
+    from vision.pipeline import PipelineOptions
+    p = Processor.__new__(Processor)
+    p.options, p.stable, p.streak_in, p.streak_out, p.events, p.frames = PipelineOptions(), set(), {}, {}, [], 0
+    junk, real = (10, 1, 0), (6, 9, 2)
+    assert p._debounce({junk, real}, {junk, real}) == []
+    assert p._debounce({junk, real}, {real}) == ["1.6-0→0.9-2"]      # the junk screw lost, carried over
+    assert p._debounce({junk}, set()) == []
+    assert p._debounce({junk}, {junk}) == ["1.10-0→0.1-0"]            # seen a second time: confirmed

@@ -243,6 +243,7 @@ class Processor:
             for i, b, r in infer_connections([by_id[s].position for s in screws], fits, self.kit,
                                              self.options.tolerance):
                 observed.add((screws[i], bars[b], r))
+        seen = set(observed)
         for conn in self.observed | self.stable:
             s, b, _ = conn
             if by_id.get(s) is None or by_id.get(b) is None:
@@ -253,7 +254,7 @@ class Processor:
                 observed.add(conn)     # both parts where they were when it was made: a misfit, not a change
         observed = self._consistent(observed)
         self.observed = observed
-        new = self._debounce(observed)
+        new = self._debounce(observed, seen)
         self._clock("connections", t)
         view = FrameView(self.frames, seg, view_bars, view_screws, observed, new, table)
         self.frames += 1
@@ -403,12 +404,17 @@ class Processor:
                 return fits
         return None
 
-    def _debounce(self, observed: set) -> list[str]:
+    def _debounce(self, observed: set, seen: set) -> list[str]:
+        """Connections confirmed and withdrawn this frame. A connection enters the graph once it has been
+        `seen` (measured in this frame, not carried over) in `confirm_frames` frames while it stayed
+        `observed` (seen, or kept because a part of it is out of sight): a part found in one frame only (a
+        screw read between packed bars while the hand passed) and lost in the next no longer confirms its
+        connection on the strength of the frames it was missing in."""
         k = self.options.confirm_frames
         new: list[str] = []
         for conn in observed | set(self.streak_in):
             if conn in observed:
-                self.streak_in[conn] = self.streak_in.get(conn, 0) + 1
+                self.streak_in[conn] = self.streak_in.get(conn, 0) + (conn in seen)
             else:
                 self.streak_in.pop(conn, None)
         for conn in self._joining_order([c for c in observed - self.stable if self.streak_in.get(c, 0) >= k]):
