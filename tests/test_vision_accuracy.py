@@ -513,3 +513,32 @@ def test_a_connection_is_confirmed_by_the_frames_it_was_seen_in(kit):
     assert p._debounce({junk, real}, {real}) == ["1.6-0→0.9-2"]      # the junk screw lost, carried over
     assert p._debounce({junk}, set()) == []
     assert p._debounce({junk}, {junk}) == ["1.10-0→0.1-0"]            # seen a second time: confirmed
+
+
+def test_a_bars_hole_does_not_cut_it_in_two(kit):
+    """A bar's holes show the table too, and at 1.5 m the bar beside a hole is a pixel or two, blended: the
+    hole's pixels read as a gap cut a bar in two halves too short to be a bar (9317 #19: a bar laid on a
+    screw was not seen, one symbol missed). Only gaps `GAP_RUN` bar widths long part a cluster: a hole as
+    wide as the bar leaves it one piece, the table seen along two bars 3 mm apart parts them."""
+    from vision.segment import Cluster
+    camera = CameraPose(1.47)
+    table = (92, 92, 40)
+    _, depth, rgb = _assembled(kit, camera, table)
+    depth, _ = apply_noise(depth, rgb, 0, INTR.fx, NoiseModel.none(), np.random.default_rng(0))
+    proc = Processor(_header(), kit)
+    rgb = np.full((INTR.height, INTR.width, 3), table, np.uint8)
+    seg = proc.process(depth, rgb).segmentation
+    bar = np.array(kit.bar("bar3").colour, np.uint8)
+    y0, x0 = 200, 300
+    img = rgb.copy()
+    img[y0:y0 + 40, x0:x0 + 6] = bar                     # a bar 40 px long, 6 px wide (15 mm at 1.47 m)
+    img[y0 + 18:y0 + 21, x0:x0 + 6] = table              # a hole read as wide as the bar
+    img[y0:y0 + 40, x0 + 20:x0 + 26] = bar               # two bars with one pixel of table between them
+    img[y0:y0 + 40, x0 + 27:x0 + 33] = bar
+    box = np.zeros((40, 33), bool)
+    box[:, :6] = box[:, 20:] = True
+    vv, uu = np.nonzero(box)
+    vv, uu = vv + y0, uu + x0
+    cluster = Cluster(1, (x0, y0, 33, 40), len(vv), False)
+    sizes = sorted(len(p) for p in proc._pieces(cluster, seg, img, vv, uu))
+    assert sizes == [6 * 40, 6 * 40, 6 * 40]

@@ -110,6 +110,11 @@ class FrameView:
     frame: TableFrame
 
 
+GAP_RUN = 2.0
+"""Length (in the kit's bar widths, as pixels at the table's distance) a line of gap pixels must have to part
+a cluster into pieces: the gap between two packed parts runs along them, a bar's hole is narrower than the
+bar."""
+
 SCREW_ROW = 0.5
 """A fitted bar whose outline's points lie this much or more inside the heads of the screws found in its
 cluster is a row of loose screws, not a bar: a bar of the kit has at most one screw per hole, and its three
@@ -306,14 +311,24 @@ class Processor:
         """The cluster's pixels (indices into `vv`, `uu`) in the pieces the table seen between them separates
         (`vision.segment.table_gaps`; 4-connected, so a gap one pixel wide on a diagonal still parts them):
         parts lying a few millimetres apart are joined into one cluster by the smoothed height, and a block
-        of packed bars as wide as it is long is otherwise fitted along its diagonal. The whole cluster is one
-        piece when colour shows no gaps."""
+        of packed bars as wide as it is long is otherwise fitted along its diagonal. Only gaps at least
+        `GAP_RUN` bar widths long part pieces: a bar's hole shows the table too, and at 1.5 m the bar beside
+        it is a pixel or two. The whole cluster is one piece when colour shows no such gaps."""
         table = seg.stats.colours(uu / self.w - 0.5, vv / self.h - 0.5)
         gaps = table_gaps(rgb[vv, uu], table, seg.stats.sigma, self.bar_colour, self.kit.screw.colour)
         if gaps is None or not gaps.any():
             return [np.arange(len(vv))]
         x, y, w, h = c.bbox
         mask = np.zeros((h, w), np.uint8)
+        mask[vv[gaps] - y, uu[gaps] - x] = 1
+        n, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+        width_px = GAP_RUN * self.kit.bar(self.kit.default_bar).width * self.fx / self.table.plane.offset
+        long = np.maximum(stats[:, cv2.CC_STAT_WIDTH], stats[:, cv2.CC_STAT_HEIGHT]) >= width_px
+        long[0] = False
+        gaps = long[labels[vv - y, uu - x]]
+        if not gaps.any():
+            return [np.arange(len(vv))]
+        mask[:] = 0
         keep = ~gaps
         mask[vv[keep] - y, uu[keep] - x] = 1
         n, labels = cv2.connectedComponents(mask, connectivity=4)
