@@ -4,8 +4,9 @@ For the first frame, the last frame and every frame where a symbol was emitted, 
 ``frame_NNNNNN_evidence.png`` (what the segmentation weighed: red the colour's distance from the table model,
 green the height above the table, each at full brightness from the object threshold on; blue where a colour
 channel is saturated and so censored in the table model), ``…_segmentation.png`` (object pixels green,
-hand/arm red), ``…_clusters.png`` (one colour per cluster, set-aside clusters grey), ``…_screws.png`` (each
-object pixel's screw share in grey, and every peak of the head-sized sum from `DEBUG_SCREW_SCORE` up with its
+hand/arm red), ``…_clusters.png`` (one colour per cluster, set-aside clusters grey; in white the pixels
+showing the table between packed parts that parted a cluster into pieces fitted apart, where its bars were
+fitted anew), ``…_screws.png`` (each object pixel's screw share in grey, and every peak of the head-sized sum from `DEBUG_SCREW_SCORE` up with its
 score: green from `SCREW_FILL`, a screw; red below, why one was not found), ``…_lines.png`` (fitted bar lines
 with their holes, numbered by track) and ``…_connections.png`` (screws, and a line from each screw to every
 hole it is in).
@@ -87,6 +88,8 @@ class DebugWriter:
             if c.occluded:
                 palette[c.label] = 90
         lab = palette[seg.labels]
+        for rows, cols in view.gaps:                 # the table seen between parts, which parted a cluster
+            lab[rows, cols] = 255
         _write(self.folder / f"{stem}_clusters.png",
                cv2.resize(lab, None, fx=SCALE, fy=SCALE, interpolation=cv2.INTER_NEAREST))
 

@@ -108,6 +108,7 @@ class FrameView:
     connections: set[tuple[int, int, int]]
     new: list[str]
     frame: TableFrame
+    gaps: tuple = ()    # (rows, columns) of the pixels that parted clusters into pieces (`Processor._pieces`)
 
 
 GAP_RUN = 2.0
@@ -172,6 +173,7 @@ class Processor:
         self.stages = {s: 0.0 for s in STAGES}
         self.frames = 0
         self.cache: list = []
+        self.gaps: list = []
 
     def _clock(self, stage: str, start: float) -> float:
         now = self.clock()
@@ -219,6 +221,7 @@ class Processor:
                 x, y, w, h = c.bbox
                 hidden_px[y:y + h, x:x + w] |= seg.labels[y:y + h, x:x + w] == c.label
         cache: list = []
+        self.gaps: list = []
         for c in seg.clusters:
             if not c.occluded:
                 detections += self._detect(c, seg, height, valid, rgb, density, cache)
@@ -261,7 +264,7 @@ class Processor:
         self.observed = observed
         new = self._debounce(observed, seen)
         self._clock("connections", t)
-        view = FrameView(self.frames, seg, view_bars, view_screws, observed, new, table)
+        view = FrameView(self.frames, seg, view_bars, view_screws, observed, new, table, tuple(self.gaps))
         self.frames += 1
         return view
 
@@ -328,6 +331,7 @@ class Processor:
         gaps = long[labels[vv - y, uu - x]]
         if not gaps.any():
             return [np.arange(len(vv))]
+        self.gaps.append((vv[gaps], uu[gaps]))
         mask[:] = 0
         keep = ~gaps
         mask[vv[keep] - y, uu[keep] - x] = 1
