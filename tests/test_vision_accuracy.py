@@ -423,8 +423,9 @@ def test_six_bars_packed_as_a_square_are_fitted_along_their_length(kit):
     assert len(view.bars) == len(poses)
     half = kit.bar("bar3").length / 2
     top = kit.bar("bar3").thickness
-    truth = [CameraPose(1.06).project(INTR, np.array([[p.x + s * half * np.cos(p.theta), p.y + s * half * np.sin(p.theta),
-                                                       p.z + top] for s in (-1, 1)]))[:, :2] for p in poses]
+    truth = [CameraPose(1.06).project(INTR, np.array([[p.x + s * half * np.cos(p.theta),
+                                                       p.y + s * half * np.sin(p.theta), p.z + top]
+                                                      for s in (-1, 1)]))[:, :2] for p in poses]
     for _, bar in view.bars:
         c, u = np.array(bar.centre), np.array(bar.direction)
         ends = proc.table.to_pixel(np.array([c - half * u, c + half * u]), top, proc.fx, proc.fy, proc.cx, proc.cy)
@@ -518,8 +519,8 @@ def test_a_connection_is_confirmed_by_the_frames_it_was_seen_in(kit):
 def test_a_bars_hole_does_not_cut_it_in_two(kit):
     """A bar's holes show the table too, and at 1.5 m the bar beside a hole is a pixel or two, blended: the
     hole's pixels read as a gap cut a bar in two halves too short to be a bar (9317 #19: a bar laid on a
-    screw was not seen, one symbol missed). Only gaps `GAP_RUN` bar widths long part a cluster: a hole as
-    wide as the bar leaves it one piece, the table seen along two bars 3 mm apart parts them."""
+    screw was not seen, one symbol missed). Pieces that together are no wider than a bar are one bar's: a hole
+    as wide as the bar leaves it one piece (without the hole), the table seen along two bars parts them."""
     from vision.segment import Cluster
     camera = CameraPose(1.47)
     table = (92, 92, 40)
@@ -541,4 +542,4 @@ def test_a_bars_hole_does_not_cut_it_in_two(kit):
     vv, uu = vv + y0, uu + x0
     cluster = Cluster(1, (x0, y0, 33, 40), len(vv), False)
     sizes = sorted(len(p) for p in proc._pieces(cluster, seg, img, vv, uu))
-    assert sizes == [6 * 40, 6 * 40, 6 * 40]
+    assert sizes == [6 * 40 - 3 * 6, 6 * 40, 6 * 40]

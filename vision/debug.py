@@ -6,10 +6,10 @@ green the height above the table, each at full brightness from the object thresh
 channel is saturated and so censored in the table model), ``…_segmentation.png`` (object pixels green,
 hand/arm red), ``…_clusters.png`` (one colour per cluster, set-aside clusters grey; in white the pixels
 showing the table between packed parts that parted a cluster into pieces fitted apart, where its bars were
-fitted anew), ``…_screws.png`` (each object pixel's screw share in grey, and every peak of the head-sized sum from `DEBUG_SCREW_SCORE` up with its
-score: green from `SCREW_FILL`, a screw; red below, why one was not found), ``…_lines.png`` (fitted bar lines
-with their holes, numbered by track) and ``…_connections.png`` (screws, and a line from each screw to every
-hole it is in).
+fitted anew), ``…_screws.png`` (each object pixel's screw share in grey, and every peak of the head-sized
+sum from `DEBUG_SCREW_SCORE` up with its score: green from `SCREW_FILL`, a screw; red below, why one was not
+found), ``…_lines.png`` (fitted bar lines with their holes, numbered by track) and ``…_connections.png``
+(screws, and a line from each screw to every hole it is in).
 """
 from __future__ import annotations
 

@@ -111,10 +111,61 @@ class FrameView:
     gaps: tuple = ()    # (rows, columns) of the pixels that parted clusters into pieces (`Processor._pieces`)
 
 
-GAP_RUN = 2.0
-"""Length (in the kit's bar widths, as pixels at the table's distance) a line of gap pixels must have to part
-a cluster into pieces: the gap between two packed parts runs along them, a bar's hole is narrower than the
-bar."""
+PIECE_SLACK = 1.0
+"""Pixels beyond half a bar's width (at the table's distance) from a piece's axis within which another piece
+continues it (its edges blur); a neighbour lying 3 mm beside it starts farther out, even at 1.6 m."""
+
+
+def _continues(a: np.ndarray, b: np.ndarray, width: float) -> bool:
+    """Pixels `b` (N, 2) carry on the strip of pixels `a` beyond one of its ends: at least half a bar's
+    square (`width` pixels a side) of them within `PIECE_SLACK` of half a bar's width from `a`'s axis and no
+    farther than two widths past its end (a bar cut at a hole: its two halves, one maybe joined to a crossing
+    bar). A piece lying beside `a` (a packed neighbour) is alongside it, not past its ends."""
+    if len(a) < 3:
+        return False
+    centre = a.mean(axis=0)
+    _, _, vt = np.linalg.svd(a - centre, full_matrices=False)
+    t = (a - centre) @ vt[0]
+    rel = b - centre
+    tb, vb = rel @ vt[0], np.abs(rel @ vt[1])
+    band = vb <= width / 2 + PIECE_SLACK
+    beyond = ((tb > t.max()) & (tb < t.max() + 2 * width)) | ((tb < t.min()) & (tb > t.min() - 2 * width))
+    return int((band & beyond).sum()) >= 0.5 * width * width
+
+
+def _joined_pieces(labels: np.ndarray, pieces: list[np.ndarray], gap_rows: np.ndarray, gap_cols: np.ndarray,
+                   uv: np.ndarray, width: float) -> list[np.ndarray]:
+    """`pieces` (indices into `uv`, the pixels (N, 2); piece k has label k + 1 in `labels`) with those that
+    touch one patch of gap pixels and continue one another (`_continues`, `width` a bar's width in pixels)
+    joined: a union-find over the pairs."""
+    gap = np.zeros(labels.shape, np.uint8)
+    gap[gap_rows, gap_cols] = 1
+    _, patches = cv2.connectedComponents(gap, connectivity=8)
+    near = cv2.dilate(patches.astype(np.float32), np.ones((3, 3), np.uint8)).astype(np.int32)
+    touching = (labels > 0) & (near > 0)
+    incidences = {(int(g), int(k)) for g, k in zip(near[touching], labels[touching])}
+    by_patch: dict[int, set[int]] = {}
+    for g, k in incidences:
+        by_patch.setdefault(g, set()).add(k)
+    pairs = {(a, b) for ks in by_patch.values() for a in ks for b in ks if a < b}
+    parent = list(range(len(pieces) + 1))
+
+    def root(k: int) -> int:
+        while parent[k] != k:
+            parent[k] = parent[parent[k]]
+            k = parent[k]
+        return k
+
+    for a, b in sorted(pairs):
+        ra, rb = root(a), root(b)
+        if ra != rb and (_continues(uv[pieces[a - 1]], uv[pieces[b - 1]], width) or
+                         _continues(uv[pieces[b - 1]], uv[pieces[a - 1]], width)):
+            parent[rb] = ra
+    groups: dict[int, list[np.ndarray]] = {}
+    for k in range(1, len(pieces) + 1):
+        groups.setdefault(root(k), []).append(pieces[k - 1])
+    return [np.concatenate(g) for g in groups.values()]
+
 
 SCREW_ROW = 0.5
 """A fitted bar whose outline's points lie this much or more inside the heads of the screws found in its
@@ -314,33 +365,31 @@ class Processor:
         """The cluster's pixels (indices into `vv`, `uu`) in the pieces the table seen between them separates
         (`vision.segment.table_gaps`; 4-connected, so a gap one pixel wide on a diagonal still parts them):
         parts lying a few millimetres apart are joined into one cluster by the smoothed height, and a block
-        of packed bars as wide as it is long is otherwise fitted along its diagonal. Only gaps at least
-        `GAP_RUN` bar widths long part pieces: a bar's hole shows the table too, and at 1.5 m the bar beside
-        it is a pixel or two. The whole cluster is one piece when colour shows no such gaps."""
+        of packed bars as wide as it is long is otherwise fitted along its diagonal. A bar's hole shows the
+        table too, and at 1.5 m the bar beside it is a pixel or two: two pieces that touch across a gap, one
+        carrying on the other's strip past its end (`_continues`), are one bar's, and are joined again. The whole
+        cluster is one piece when colour shows no gaps."""
         table = seg.stats.colours(uu / self.w - 0.5, vv / self.h - 0.5)
         gaps = table_gaps(rgb[vv, uu], table, seg.stats.sigma, self.bar_colour, self.kit.screw.colour)
         if gaps is None or not gaps.any():
             return [np.arange(len(vv))]
         x, y, w, h = c.bbox
         mask = np.zeros((h, w), np.uint8)
-        mask[vv[gaps] - y, uu[gaps] - x] = 1
-        n, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
-        width_px = GAP_RUN * self.kit.bar(self.kit.default_bar).width * self.fx / self.table.plane.offset
-        long = np.maximum(stats[:, cv2.CC_STAT_WIDTH], stats[:, cv2.CC_STAT_HEIGHT]) >= width_px
-        long[0] = False
-        gaps = long[labels[vv - y, uu - x]]
-        if not gaps.any():
-            return [np.arange(len(vv))]
-        self.gaps.append((vv[gaps], uu[gaps]))
-        mask[:] = 0
         keep = ~gaps
         mask[vv[keep] - y, uu[keep] - x] = 1
         n, labels = cv2.connectedComponents(mask, connectivity=4)
+        if n <= 2:
+            return [np.arange(len(vv))[keep]]
         lab = labels[vv - y, uu - x]
         lab[gaps] = 0
         order = np.argsort(lab, kind="stable")
         bounds = np.searchsorted(lab[order], np.arange(1, n + 1))
-        return [p for p in np.split(order, bounds)[1:] if len(p)]
+        pieces = [p for p in np.split(order, bounds)[1:]]
+        width = self.kit.bar(self.kit.default_bar).width * self.fx / self.table.plane.offset
+        merged = _joined_pieces(labels, pieces, vv[gaps] - y, uu[gaps] - x,
+                                np.stack([uu, vv], axis=1).astype(np.float64), width)
+        self.gaps.append((vv[gaps], uu[gaps]))
+        return [p for p in merged if len(p)]
 
     def _known(self, c, seg: Segmentation) -> list[BarFit]:
         """Bar tracks whose outline lies on this cluster's pixels (`FOOTPRINT_FILLED`), oldest first: under
