@@ -454,3 +454,137 @@ def test_a_head_rises_above_its_ring_and_a_hole_lies_below_it():
     assert head_rise(Relief(head, ok), 20.0, 20.0, 4.0) > 0.003
     assert head_rise(Relief(hole, ok), 20.0, 20.0, 2.0) < -0.005
     assert head_rise(Relief(head, np.zeros(bar.shape, bool)), 20.0, 20.0, 4.0) is None
+
+
+# --- issue 18, fifth pass: packed parts parted by the table between them, a bar laid end hole on end hole ----
+
+def test_six_bars_packed_as_a_square_are_fitted_along_their_length(kit):
+    """Six bar3 side by side 3.3 mm apart make a block as wide as it is long, merged into one cluster by the
+    smoothed height; its diagonal holds more points than any bar, so bars were fitted across the block (and
+    the row of loose screws 3.3 mm apart was fitted as a bar). The table seen between the parts (one or two
+    pixels of its colour) parts them, and a bar's outline must not be the heads of screws."""
+    scene, proc, view = _six_bars_read_with_kinect_noise(kit, CameraPose(1.06), 0.0033, (39, 34, 89), 3, 1)
+    poses = [p for (o, _), p in zip(scene.objects, scene.frames[0].poses) if o.type == BAR]
+    assert len(view.bars) == len(poses)
+    half = kit.bar("bar3").length / 2
+    top = kit.bar("bar3").thickness
+    truth = [CameraPose(1.06).project(INTR, np.array([[p.x + s * half * np.cos(p.theta),
+                                                       p.y + s * half * np.sin(p.theta), p.z + top]
+                                                      for s in (-1, 1)]))[:, :2] for p in poses]
+    for _, bar in view.bars:
+        c, u = np.array(bar.centre), np.array(bar.direction)
+        ends = proc.table.to_pixel(np.array([c - half * u, c + half * u]), top, proc.fx, proc.fy, proc.cx, proc.cy)
+        near = min(truth, key=lambda t: np.linalg.norm(t.mean(axis=0) - ends.mean(axis=0)))
+        assert np.linalg.norm(near.mean(axis=0) - ends.mean(axis=0)) < 5.0       # pixels: 1 cm at 1.06 m
+        a, b = near[1] - near[0], ends[1] - ends[0]
+        assert abs(a @ b) / np.linalg.norm(a) / np.linalg.norm(b) > np.cos(np.radians(5))
+
+
+def _grid_points(kit, centre, angle, pitch: float, phase: tuple[float, float], kind="bar3"):
+    """Table points of a camera's pixel grid (`pitch` m, offset by `phase`) inside a bar's outline: unlike
+    `_bar_points` the grid does not follow the bar, so stretches along it hold whole and partial pixel rows."""
+    bar = kit.bar(kind)
+    u = np.array([np.cos(angle), np.sin(angle)])
+    n = np.array([-u[1], u[0]])
+    r = bar.length / 2 + pitch
+    xs = np.arange(-r, r, pitch) + centre[0] + phase[0]
+    ys = np.arange(-r, r, pitch) + centre[1] + phase[1]
+    g = np.stack(np.meshgrid(xs, ys), -1).reshape(-1, 2)
+    rel = g - np.asarray(centre)
+    inside = (np.abs(rel @ u) <= bar.length / 2) & (np.abs(rel @ n) <= bar.width / 2)
+    return g[inside]
+
+
+def test_a_bar_laid_end_hole_on_a_known_bars_end_hole_is_centred(kit):
+    """A bar laid with its end hole on a known bar's end hole, seen at 1.39 m (a pixel is 2.65 mm, so a 5 mm
+    stretch along the bar holds one or two pixel rows). Beside the step up onto the known bar the depth is
+    noisy (the matching window straddles it) and the stretch there keeps half its points where they belong;
+    the known bar's outline, as tracked (1.3 mm and 1.2 degrees off), takes the first row. The stretch
+    between was too thin to count, the bar's own extent stopped short of the known bar, and it was centred
+    on what was measured: 10-15 mm off along its axis, so its connection was never seen."""
+    from vision.structure import BarFit, fit_bars
+    bar3 = kit.bar("bar3")
+    pitch = 0.00265
+    centre = np.array([-0.047, 0.0445])
+    known = [BarFit((0.0, 0.0013), (-0.99978, -0.0208), bar3.length, "bar3", 0)]
+    for i in range(0, 8, 2):
+        for j in range(0, 8, 2):
+            phase = (pitch * i / 8, pitch * j / 8)
+            new = _grid_points(kit, tuple(centre), -np.pi / 2, pitch, phase)
+            step = (new[:, 1] > 0.0085) & (new[:, 1] < 0.0145) & (np.arange(len(new)) % 2 == 0)
+            pts = np.vstack([_grid_points(kit, (0.0, 0.0), 0.0, pitch, phase), new[~step]])
+            fits = fit_bars(pts, kit, np.random.default_rng(i * 8 + j), 1 / pitch ** 2, known)
+            found = [f for f in fits if abs(f.direction[0]) < 0.9]
+            assert len(found) == 1 and found[0].kind == "bar3"
+            assert np.linalg.norm(np.array(found[0].centre) - centre) < 0.006, phase
+
+
+@pytest.mark.parametrize("table", [(59, 146, 201), (128, 128, 128), (39, 34, 89)])
+def test_screw_heads_are_never_read_as_the_table_between_parts(kit, table):
+    """Where the table's colour is close to the heads' (a light blue table) or a mixture of the bars' and
+    the heads' (grey), a head on a bar read as the table seen between parts: a bar crossing a known one at a
+    screw was cut there, its run stopped at the screw, and the bar was not fitted (its last connection
+    missed). No head pixel is a gap, and on a dark table (where heads and gaps differ) the gaps are read."""
+    from vision.segment import table_gaps
+    camera = CameraPose(1.05)
+    scene = script(SEQ, kit, camera, INTR, ScriptOptions(seed=5, start_frames=1, approach_frames=1,
+                                                         carry_frames=1, retract_frames=1, idle_frames=2))
+    depth, rgb, ids = Renderer.make(INTR, camera, table).render(scene.frames[-1], scene.objects, kit,
+                                                               scene.shoulder)
+    d, c = apply_noise(depth, rgb, 0, INTR.fx, NoiseModel.kinect_v1(), np.random.default_rng(3))
+    view = Processor(_header(), kit).process(d, c)
+    heads = np.isin(ids, [i + 1 for i, (o, _) in enumerate(scene.objects) if o.type == SCREW])
+    read = False
+    for cl in view.segmentation.clusters:
+        vv, uu = np.nonzero(view.segmentation.labels == cl.label)
+        colours = view.segmentation.stats.colours(uu / INTR.width - 0.5, vv / INTR.height - 0.5)
+        gaps = table_gaps(c[vv, uu], colours, view.segmentation.stats.sigma, kit.bar("bar3").colour,
+                          kit.screw.colour)
+        if gaps is not None:
+            read = read or bool(gaps.any())
+            assert not (gaps & heads[vv, uu]).any()
+    assert read == (table == (39, 34, 89))
+
+
+def test_a_connection_is_confirmed_by_the_frames_it_was_seen_in(kit):
+    """A screw read once between packed bars while the hand passed (5151 #98) was lost in the next frame, and
+    a part out of sight keeps its connections, so the junk connection counted that frame too and was
+    confirmed: a symbol between two parts-area bars, and every number after it shifted. Frames a connection is
+    only carried over in neither confirm nor break its streak."""
+    from vision.pipeline import PipelineOptions
+    p = Processor.__new__(Processor)
+    p.options, p.stable, p.streak_in, p.streak_out, p.events, p.frames = PipelineOptions(), set(), {}, {}, [], 0
+    junk, real = (10, 1, 0), (6, 9, 2)
+    assert p._debounce({junk, real}, {junk, real}) == []
+    assert p._debounce({junk, real}, {real}) == ["1.6-0→0.9-2"]      # the junk screw lost, carried over
+    assert p._debounce({junk}, set()) == []
+    assert p._debounce({junk}, {junk}) == ["1.10-0→0.1-0"]            # seen a second time: confirmed
+
+
+def test_a_bars_hole_does_not_cut_it_in_two(kit):
+    """A bar's holes show the table too, and at 1.5 m the bar beside a hole is a pixel or two, blended: the
+    hole's pixels read as a gap cut a bar in two halves too short to be a bar (9317 #19: a bar laid on a
+    screw was not seen, one symbol missed). Pieces that together are no wider than a bar are one bar's: a hole
+    as wide as the bar leaves it one piece (without the hole), the table seen along two bars parts them."""
+    from vision.segment import Cluster
+    camera = CameraPose(1.47)
+    table = (92, 92, 40)
+    _, depth, rgb = _assembled(kit, camera, table)
+    depth, _ = apply_noise(depth, rgb, 0, INTR.fx, NoiseModel.none(), np.random.default_rng(0))
+    proc = Processor(_header(), kit)
+    rgb = np.full((INTR.height, INTR.width, 3), table, np.uint8)
+    seg = proc.process(depth, rgb).segmentation
+    bar = np.array(kit.bar("bar3").colour, np.uint8)
+    y0, x0 = 200, 300
+    img = rgb.copy()
+    img[y0:y0 + 40, x0:x0 + 6] = bar                     # a bar 40 px long, 6 px wide (15 mm at 1.47 m)
+    img[y0 + 18:y0 + 21, x0:x0 + 6] = table              # a hole read as wide as the bar
+    img[y0:y0 + 40, x0 + 20:x0 + 26] = bar               # two bars with one pixel of table between them
+    img[y0:y0 + 40, x0 + 27:x0 + 33] = bar
+    box = np.zeros((40, 33), bool)
+    box[:, :6] = box[:, 20:] = True
+    vv, uu = np.nonzero(box)
+    vv, uu = vv + y0, uu + x0
+    cluster = Cluster(1, (x0, y0, 33, 40), len(vv), False)
+    sizes = sorted(len(p) for p in proc._pieces(cluster, seg, img, vv, uu))
+    assert sizes == [6 * 40 - 3 * 6, 6 * 40, 6 * 40]

@@ -4,12 +4,13 @@ For the first frame, the last frame and every frame where a symbol was emitted, 
 ``frame_NNNNNN_evidence.png`` (what the segmentation weighed: red the colour's distance from the table model,
 green the height above the table, each at full brightness from the object threshold on; blue where a colour
 channel is saturated and so censored in the table model), ``…_segmentation.png`` (object pixels green,
-hand/arm red), ``…_clusters.png`` (one colour per cluster, set-aside clusters grey), ``…_screws.png`` (each
-object pixel's screw share in grey, and every peak of the head-sized sum from `DEBUG_SCREW_SCORE` up with its
-score and, once the colour is registered, its head's rise above the ring around it: green a screw, orange one
-the depth refused, red one too faint or without a pure screw pixel — why one was not found), ``…_lines.png``
-(fitted bar lines with their holes, numbered by track) and ``…_connections.png`` (screws, and a line from each
-screw to every hole it is in).
+hand/arm red), ``…_clusters.png`` (one colour per cluster, set-aside clusters grey; in white the pixels
+showing the table between packed parts that parted a cluster into pieces fitted apart, where its bars were
+fitted anew), ``…_screws.png`` (each object pixel's screw share in grey, and every peak of the head-sized sum
+from `DEBUG_SCREW_SCORE` up with its score and, once the colour is registered, its head's rise above the ring
+around it: green a screw, orange one the depth refused, red one too faint or without a pure screw pixel — why
+one was not found), ``…_lines.png`` (fitted bar lines with their holes, numbered by track) and
+``…_connections.png`` (screws, and a line from each screw to every hole it is in).
 """
 from __future__ import annotations
 
@@ -91,6 +92,8 @@ class DebugWriter:
             if c.occluded:
                 palette[c.label] = 90
         lab = palette[seg.labels]
+        for rows, cols in view.gaps:                 # the table seen between parts, which parted a cluster
+            lab[rows, cols] = 255
         _write(self.folder / f"{stem}_clusters.png",
                cv2.resize(lab, None, fx=SCALE, fy=SCALE, interpolation=cv2.INTER_NEAREST))
 

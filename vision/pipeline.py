@@ -14,6 +14,7 @@ import math
 import time
 from dataclasses import dataclass, field, replace
 
+import cv2
 import numpy as np
 
 from dsl.assembly import (BAR, SCREW, SCREW_KIND, Connection, Kit, ObjectId, PointRef, format_symbol,
@@ -22,7 +23,7 @@ from dsl.assembly import (BAR, SCREW, SCREW_KIND, Connection, Kit, ObjectId, Poi
 from dsl.core import MgError
 
 from vision.plane import GRID_STEP, PlaneTracker, grid_points
-from vision.segment import Segmentation, segment
+from vision.segment import Segmentation, segment, table_gaps
 from vision.register import Registration
 from vision.screws import Relief, find_screws_by_colour
 from vision.structure import CONNECT_TOLERANCE, BarFit, TableFrame, explained, fit_bars, infer_connections
@@ -108,6 +109,85 @@ class FrameView:
     new: list[str]
     frame: TableFrame
     relief: Relief | None = None     # the depth the screws' heads were checked against (once registered)
+    gaps: tuple = ()    # (rows, columns) of the pixels that parted clusters into pieces (`Processor._pieces`)
+
+
+PIECE_SLACK = 1.0
+"""Pixels beyond half a bar's width (at the table's distance) from a piece's axis within which another piece
+continues it (its edges blur); a neighbour lying 3 mm beside it starts farther out, even at 1.6 m."""
+
+
+def _continues(a: np.ndarray, b: np.ndarray, width: float) -> bool:
+    """Pixels `b` (N, 2) carry on the strip of pixels `a` beyond one of its ends: at least half a bar's
+    square (`width` pixels a side) of them within `PIECE_SLACK` of half a bar's width from `a`'s axis and no
+    farther than two widths past its end (a bar cut at a hole: its two halves, one maybe joined to a crossing
+    bar). A piece lying beside `a` (a packed neighbour) is alongside it, not past its ends."""
+    if len(a) < 3:
+        return False
+    centre = a.mean(axis=0)
+    _, _, vt = np.linalg.svd(a - centre, full_matrices=False)
+    t = (a - centre) @ vt[0]
+    rel = b - centre
+    tb, vb = rel @ vt[0], np.abs(rel @ vt[1])
+    band = vb <= width / 2 + PIECE_SLACK
+    beyond = ((tb > t.max()) & (tb < t.max() + 2 * width)) | ((tb < t.min()) & (tb > t.min() - 2 * width))
+    return int((band & beyond).sum()) >= 0.5 * width * width
+
+
+def _joined_pieces(labels: np.ndarray, pieces: list[np.ndarray], gap_rows: np.ndarray, gap_cols: np.ndarray,
+                   uv: np.ndarray, width: float) -> list[np.ndarray]:
+    """`pieces` (indices into `uv`, the pixels (N, 2); piece k has label k + 1 in `labels`) with those that
+    touch one patch of gap pixels and continue one another (`_continues`, `width` a bar's width in pixels)
+    joined: a union-find over the pairs."""
+    gap = np.zeros(labels.shape, np.uint8)
+    gap[gap_rows, gap_cols] = 1
+    _, patches = cv2.connectedComponents(gap, connectivity=8)
+    near = cv2.dilate(patches.astype(np.float32), np.ones((3, 3), np.uint8)).astype(np.int32)
+    touching = (labels > 0) & (near > 0)
+    incidences = {(int(g), int(k)) for g, k in zip(near[touching], labels[touching])}
+    by_patch: dict[int, set[int]] = {}
+    for g, k in incidences:
+        by_patch.setdefault(g, set()).add(k)
+    pairs = {(a, b) for ks in by_patch.values() for a in ks for b in ks if a < b}
+    parent = list(range(len(pieces) + 1))
+
+    def root(k: int) -> int:
+        while parent[k] != k:
+            parent[k] = parent[parent[k]]
+            k = parent[k]
+        return k
+
+    for a, b in sorted(pairs):
+        ra, rb = root(a), root(b)
+        if ra != rb and (_continues(uv[pieces[a - 1]], uv[pieces[b - 1]], width) or
+                         _continues(uv[pieces[b - 1]], uv[pieces[a - 1]], width)):
+            parent[rb] = ra
+    groups: dict[int, list[np.ndarray]] = {}
+    for k in range(1, len(pieces) + 1):
+        groups.setdefault(root(k), []).append(pieces[k - 1])
+    return [np.concatenate(g) for g in groups.values()]
+
+
+SCREW_ROW = 0.5
+"""A fitted bar whose outline's points lie this much or more inside the heads of the screws found in its
+cluster is a row of loose screws, not a bar: a bar of the kit has at most one screw per hole, and its three
+to five heads cover a fifth to a third of it."""
+
+
+def _screw_row(bar: BarFit, points: np.ndarray, screws: np.ndarray, kit: Kit) -> bool:
+    """`bar`'s outline is mostly the heads of `screws` (table positions (N, 2)): `SCREW_ROW`."""
+    if not len(screws):
+        return False
+    c, u = np.array(bar.centre), np.array(bar.direction)
+    rel = points - c
+    inside = (np.abs(rel @ u) < bar.length / 2) & \
+        (np.abs(rel @ np.array([-u[1], u[0]])) < kit.bar(bar.kind).width / 2)
+    mine = points[inside]
+    if not len(mine):
+        return False
+    r = kit.screw.head_diameter / 2
+    d2 = ((mine[:, None, :] - screws[None, :, :]) ** 2).sum(axis=2).min(axis=1)
+    return bool((d2 < r * r).mean() >= SCREW_ROW)
 
 
 class Processor:
@@ -127,6 +207,7 @@ class Processor:
         default = kit.bar(kit.default_bar)
         self.bar_area = default.length * default.width
         self.largest_bar_area = max(b.length * b.width for b in kit.bars)
+        self.bar_colour = kit.bar(kit.default_bar).colour
         self.part_colours = np.array([b.colour for b in kit.bars] + [kit.screw.colour, kit.screw.dot_colour],
                                      np.float64)
         self.rng = np.random.default_rng(options.seed)
@@ -144,6 +225,7 @@ class Processor:
         self.stages = {s: 0.0 for s in STAGES}
         self.frames = 0
         self.cache: list = []
+        self.gaps: list = []
 
     def _clock(self, stage: str, start: float) -> float:
         now = self.clock()
@@ -192,6 +274,7 @@ class Processor:
                 hidden_px[y:y + h, x:x + w] |= seg.labels[y:y + h, x:x + w] == c.label
         cache: list = []
         relief = Relief(height, valid) if self.registration.done else None   # depth on the colour's pixels
+        self.gaps: list = []
         for c in seg.clusters:
             if not c.occluded:
                 detections += self._detect(c, seg, height, valid, rgb, density, cache, relief)
@@ -221,6 +304,7 @@ class Processor:
             for i, b, r in infer_connections([by_id[s].position for s in screws], fits, self.kit,
                                              self.options.tolerance):
                 observed.add((screws[i], bars[b], r))
+        seen = set(observed)
         for conn in self.observed | self.stable:
             s, b, _ = conn
             if by_id.get(s) is None or by_id.get(b) is None:
@@ -231,9 +315,10 @@ class Processor:
                 observed.add(conn)     # both parts where they were when it was made: a misfit, not a change
         observed = self._consistent(observed)
         self.observed = observed
-        new = self._debounce(observed)
+        new = self._debounce(observed, seen)
         self._clock("connections", t)
-        view = FrameView(self.frames, seg, view_bars, view_screws, observed, new, table, relief)
+        view = FrameView(self.frames, seg, view_bars, view_screws, observed, new, table, relief,
+                         tuple(self.gaps))
         self.frames += 1
         return view
 
@@ -267,13 +352,48 @@ class Processor:
             out.append(Detection(SCREW, SCREW_KIND, (float(p[0]), float(p[1])), cluster=c.label))
         fits = self._cached(c)
         if fits is None:
-            fits = fit_bars(pts, self.kit, self.rng, density, self._known(c, seg))
+            known = self._known(c, seg)
+            fits = []
+            for piece in self._pieces(c, seg, rgb, vv, uu):
+                fits += fit_bars(pts[piece], self.kit, self.rng, density, known)
+            screws = np.array([d.position for d in out], float).reshape(-1, 2)
+            fits = [b for b in fits if not _screw_row(b, pts, screws, self.kit)]
             if fits and explained(pts, fits, self.kit) >= CACHE_EXPLAINED:
                 cache.append((c.bbox, c.area, fits))
         else:
             cache.append((c.bbox, c.area, fits))
         out += [Detection(BAR, b.kind, b.centre, b.direction, b.length, c.label) for b in fits]
         return out
+
+    def _pieces(self, c, seg: Segmentation, rgb: np.ndarray, vv: np.ndarray, uu: np.ndarray) -> list[np.ndarray]:
+        """The cluster's pixels (indices into `vv`, `uu`) in the pieces the table seen between them separates
+        (`vision.segment.table_gaps`; 4-connected, so a gap one pixel wide on a diagonal still parts them):
+        parts lying a few millimetres apart are joined into one cluster by the smoothed height, and a block
+        of packed bars as wide as it is long is otherwise fitted along its diagonal. A bar's hole shows the
+        table too, and at 1.5 m the bar beside it is a pixel or two: two pieces that touch across a gap, one
+        carrying on the other's strip past its end (`_continues`), are one bar's, and are joined again. The whole
+        cluster is one piece when colour shows no gaps."""
+        table = seg.stats.colours(uu / self.w - 0.5, vv / self.h - 0.5)
+        gaps = table_gaps(rgb[vv, uu], table, seg.stats.sigma, self.bar_colour, self.kit.screw.colour)
+        if gaps is None or not gaps.any():
+            return [np.arange(len(vv))]
+        x, y, w, h = c.bbox
+        mask = np.zeros((h, w), np.uint8)
+        keep = ~gaps
+        mask[vv[keep] - y, uu[keep] - x] = 1
+        n, labels = cv2.connectedComponents(mask, connectivity=4)
+        if n <= 2:
+            return [np.arange(len(vv))[keep]]
+        lab = labels[vv - y, uu - x]
+        lab[gaps] = 0
+        order = np.argsort(lab, kind="stable")
+        bounds = np.searchsorted(lab[order], np.arange(1, n + 1))
+        pieces = [p for p in np.split(order, bounds)[1:]]
+        width = self.kit.bar(self.kit.default_bar).width * self.fx / self.table.plane.offset
+        merged = _joined_pieces(labels, pieces, vv[gaps] - y, uu[gaps] - x,
+                                np.stack([uu, vv], axis=1).astype(np.float64), width)
+        self.gaps.append((vv[gaps], uu[gaps]))
+        return [p for p in merged if len(p)]
 
     def _known(self, c, seg: Segmentation) -> list[BarFit]:
         """Bar tracks whose outline lies on this cluster's pixels (`FOOTPRINT_FILLED`), oldest first: under
@@ -356,12 +476,17 @@ class Processor:
                 return fits
         return None
 
-    def _debounce(self, observed: set) -> list[str]:
+    def _debounce(self, observed: set, seen: set) -> list[str]:
+        """Connections confirmed and withdrawn this frame. A connection enters the graph once it has been
+        `seen` (measured in this frame, not carried over) in `confirm_frames` frames while it stayed
+        `observed` (seen, or kept because a part of it is out of sight): a part found in one frame only (a
+        screw read between packed bars while the hand passed) and lost in the next no longer confirms its
+        connection on the strength of the frames it was missing in."""
         k = self.options.confirm_frames
         new: list[str] = []
         for conn in observed | set(self.streak_in):
             if conn in observed:
-                self.streak_in[conn] = self.streak_in.get(conn, 0) + 1
+                self.streak_in[conn] = self.streak_in.get(conn, 0) + (conn in seen)
             else:
                 self.streak_in.pop(conn, None)
         for conn in self._joining_order([c for c in observed - self.stable if self.streak_in.get(c, 0) >= k]):
