@@ -274,7 +274,7 @@ class Processor:
                 hidden_px[y:y + h, x:x + w] |= seg.labels[y:y + h, x:x + w] == c.label
         cache: list = []
         relief = Relief(height, valid) if self.registration.done else None   # depth on the colour's pixels
-        self.gaps: list = []
+        self.gaps = []
         for c in seg.clusters:
             if not c.occluded:
                 detections += self._detect(c, seg, height, valid, rgb, density, cache, relief)
