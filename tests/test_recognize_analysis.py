@@ -11,6 +11,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import dsl
+import grammars
 from dsl.core.category import Atomic, Functor, SetFunctor
 from dsl.core.ir import RecEntry
 from dsl.recognize import Recognizer
@@ -117,3 +118,26 @@ def test_a_group_analysed_afresh_or_after_others_is_the_same(data):
         assert backwards.analyze(key) == rec.instances.analyze(key), key
     for key in keys:
         assert InstanceAnalysis(rec.lexicon).analyze(key) == rec.instances.analyze(key), key
+
+
+def test_a_leaf_joined_to_a_group_gets_the_key_group_key_gives():
+    """`Recognizer._weigh` derives the key of a group with the latest observation's leaf after it from the
+    group's key (`key_with_leaf`) instead of ranking every root again; on the seed's domain and on the loops
+    above, every derived key equals `group_key` of the roots."""
+    from dsl.recognize.instances import group_key
+
+    checked = []
+
+    class Checking(Recognizer):
+        def _weigh(self, roots, joined=None):
+            out = super()._weigh(roots, joined)
+            if joined is not None:
+                assert out[0] == group_key(roots)
+                checked.append(out[0])
+            return out
+
+    Checking(dsl.loads(LOOPS)).run(["A(p)", "D(p)", "E(p)", "B(p)", "C(p)", "A(q)", "B(q)", "B(p)"])
+    seed = dsl.load(grammars.path("pick_up.mg"))
+    Checking(seed).run(["GO_TO(block1)", "SEARCH(block1)", "MOVE_HAND_TO(block1)", "CLOSE_FINGERS(block1)",
+                        "MOVE_HAND_UP(block1)"])
+    assert checked

@@ -158,6 +158,21 @@ def group_key(roots: tuple[Root, ...]) -> tuple:
     return tuple(out)
 
 
+def key_with_leaf(key: tuple, leaf: Atomic) -> tuple | None:
+    """The `group_key` of the group `key` with a leaf of a later observation after its roots (its index above
+    every index of the group: the next rank, last by start), without the roots; None when the leaf has open
+    parameters (their names depend on the group's, so only `group_key` can tell).
+
+    >>> a, b = Node(Atomic("A", params=("p",)), 1, 3, 3, "A"), Node(Atomic("B", params=("p",)), 7, 7, 7, "B")
+    >>> key_with_leaf(group_key((a,)), b.category) == group_key((a, b))
+    True
+    """
+    if any(p[0] == "?" for p in leaf.params):
+        return None
+    top = 1 + max(max(d[2:4]) if d[0] == 0 else max(d[2:6]) for d in key)
+    return key + ((0, leaf, top, top),)
+
+
 def _sub_key(key: tuple, members: tuple[int, ...]) -> tuple:
     """The `group_key` of the roots at `members` of the group `key`: their indices re-ranked among their own
     (what the analysis of a subset compares), categories and object names as they are.

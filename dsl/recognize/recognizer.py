@@ -29,7 +29,7 @@ from dsl.core import LimitExceeded, MgError, Span
 from dsl.core import Domain, Recognition
 from dsl.recognize.components import Component, product
 from dsl.recognize.explain import Explanation, Node, Root, bind, extend
-from dsl.recognize.instances import InstanceAnalysis, InstanceInfo, continues, group_key
+from dsl.recognize.instances import InstanceAnalysis, InstanceInfo, continues, group_key, key_with_leaf
 from dsl.recognize.pack import signature
 from dsl.recognize.lexicon import (Lexicon, Observation, check_observation, compile_lexicon, complete_arguments,
                                    parse_observation)
@@ -247,10 +247,8 @@ class Recognizer:
             hit = self._joins.get(memo)
             if hit is not None:
                 return hit
-            if not any(p[0] == "?" for p in leaf.params):
-                old = self._kinds[joined]
-                top = 1 + max(max(d[2:4]) if d[0] == 0 else max(d[2:6]) for d in old)
-                key = old + ((0, leaf, top, top),)
+            key = key_with_leaf(self._kinds[joined], leaf)
+            if key is not None:
                 hit = self._joins[memo] = (key,) + self._number(key)
                 return hit
         key = group_key(roots)
