@@ -330,8 +330,8 @@ def _placings(group: Group | None, entry: CompiledEntry, subst: Subst, k: int, c
     A function of the group's roots, the choice and the observation alone."""
     at = (id(group), id(choices), k)
     hit = memo.get(at)
-    if hit is not None:
-        return hit
+    if hit is not None and hit[0] is group:      # the group itself kept with it: an id is unique only while alive
+        return hit[1]
     out: list[_Placing] = []
     if entry.left:
         for consumed, s in consume(group.roots, entry.left, subst, obs.index, constants):
@@ -349,7 +349,7 @@ def _placings(group: Group | None, entry: CompiledEntry, subst: Subst, k: int, c
             for others, placed, _ in integrate(group.roots, item, constants):
                 joined = group.kid if others is group.roots and type(placed) is Node and not placed.children else None
                 _weighed(out, others, placed, joined, weigh)      # joined: a leaf after the group as it was
-    memo[at] = out
+    memo[at] = (group, out)
     return out
 
 
