@@ -148,6 +148,24 @@ def test_section_IV_B_tracking_identical_screws_through_an_occlusion():
     assert ids == [0, 1, 2] and all(t.state == "visible" for t in tracks)
 
 
+def test_a_hidden_track_takes_a_far_detection_only_when_no_track_in_view_can():
+    def det(x, y):
+        return Detection(SCREW, "screw", (x, y))
+
+    tracks, _, nxt = update_tracks((), [det(0.0, 0.0), det(0.05, 0.0)], set(), 0)
+    # screw 0 is under the hand; screw 1 is in view and picked up: a screw put down far away is screw 1
+    tracks, ids, nxt = update_tracks(tracks, [], {0}, nxt)
+    tracks, ids, nxt = update_tracks(tracks, [det(0.3, 0.3)], {0}, nxt)
+    assert ids == [1]
+    # with no lost track left, the hidden one is the part that was carried (any distance: it may be held)
+    tracks, ids, nxt = update_tracks(tracks, [det(0.3, 0.3), det(-0.4, 0.2)], {0}, nxt)
+    assert ids == [1, 0] and nxt == 2
+    # a detection at a hidden track's place is that track, not a new one
+    tracks, _, nxt = update_tracks((), [det(0.0, 0.0)], set(), 0)
+    tracks, ids, nxt = update_tracks(tracks, [det(0.001, 0.0)], {0}, nxt)
+    assert ids == [0] and nxt == 1
+
+
 def test_bars_crossing_at_their_centres_keep_their_identity():
     a = Detection(BAR, "bar3", (0.0, 0.0), (1.0, 0.0), 0.11)
     b = Detection(BAR, "bar3", (0.002, 0.0), (0.0, 1.0), 0.11)

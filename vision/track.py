@@ -2,10 +2,16 @@
 
 Most objects are stationary (the person has two hands), so detections of this frame are matched to the
 tracks of the last by `scipy.optimize.linear_sum_assignment` on centroid distances (for bars, the distance
-of their end points, which also tells apart two bars crossing at their centres). A track whose place is
-hidden (by the hand, or in a cluster set aside) keeps its state and takes no part in the matching; a track
-whose place is in view but empty has been picked up ("lost") and is the preferred match for a detection far
+of their end points, which also tells apart two bars crossing at their centres). A track whose place is in
+view but empty has been picked up ("lost") and is the preferred match for a detection far
 from every track. A bar keeps the sign of its direction from frame to frame so its hole numbers stay put.
+
+A track whose place is hidden (by the hand, or in a cluster set aside) keeps its state. A detection near
+its place is that track, as for any track; a far one is matched to it at the highest cost (`HIDDEN_COST`),
+so only when no lost or just-missed track in view can take it — a part taken from under the hand is still
+that part when it is put down elsewhere. The far
+match is not bounded by distance: while out of sight a held part may be carried anywhere and turned about its
+joint by 35–75°, so no gate in position or angle separates it from a new part.
 """
 from __future__ import annotations
 
