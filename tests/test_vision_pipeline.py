@@ -15,8 +15,9 @@ import grammars
 from dsl.assembly import graph_from_symbols, load_kit, same_assembly
 from mgc.cli import main
 from seed_fig8 import FAST_SCRIPT, FIG8
-from vision import (NoiseModel, ScriptOptions, random_sequence, symbols_from_recording, symbols_from_recordings,
-                    synthesize)
+from vision import (NoiseModel, ScriptOptions, open_recording, random_sequence, symbols_from_recording,
+                    symbols_from_recordings, synthesize)
+from vision.recording import write_recording
 
 KIT = load_kit(grammars.path("kit.json"))
 
@@ -151,6 +152,34 @@ def test_centre_hole_joints(tmp_path):
     truth = synthesize(seq, path, seed=4, noise=NoiseModel.none(), options=ScriptOptions(seed=4, **FAST),
                        kit=KIT).symbols
     assert symbols_from_recording(path, kit=KIT).symbols == truth
+
+
+def test_a_joined_bar_lost_by_the_segmentation_is_not_the_next_bar_put_down(tmp_path):
+    """A bar held by a confirmed screw that stays in place cannot have been picked up: when its pixels stop
+    showing (a bar of nearly the table's colour and height, far from the camera), the next bar put down is
+    still the bar that was picked up, and the first bar's connections stay. Here the first bar is painted out
+    of the frames (depth and colour of the empty table) from just after its first connection is confirmed."""
+    seq = ["1.0-0→0.0-0", "1.0-0→0.1-0", "1.1-0→0.1-1", "1.1-0→0.2-0"]
+    plain, doctored = tmp_path / "plain.npz", tmp_path / "doctored.npz"
+    truth = synthesize(seq, plain, seed=0, noise=NoiseModel.none(), options=ScriptOptions(seed=0, **FAST),
+                       kit=KIT).symbols
+    first = symbols_from_recording(plain, kit=KIT).events[0].frame
+    with open_recording(plain) as rec:
+        header = rec.header
+        bar = {o["id"]: o["mask_id"] for o in header["objects"]}["0.0"]
+        empty_depth, empty_rgb = rec.frame(0)
+        empty = rec.mask(0) == 0
+        frames = []
+        for i in range(rec.frames):
+            depth, rgb = rec.frame(i)
+            mask = rec.mask(i)
+            if i > first + 2:
+                gone = (mask == bar) & empty
+                depth, rgb = depth.copy(), rgb.copy()
+                depth[gone], rgb[gone] = empty_depth[gone], empty_rgb[gone]
+            frames.append((depth, rgb, mask))
+    write_recording(doctored, header, frames, truth=list(truth))
+    assert symbols_from_recording(doctored, kit=KIT).symbols == truth
 
 
 def test_synth_cli_noise_preset_and_scene_options(tmp_path, capsys):

@@ -286,6 +286,7 @@ class Processor:
             iu, iv = int(round(uv[0])), int(round(uv[1]))
             if not (0 <= iv < self.h and 0 <= iu < self.w) or hidden_px[iv, iu]:
                 hidden.add(tr.id)
+        hidden |= self._held(hidden, seg)
         before = {tr.id: tr for tr in self.tracks}
         self.tracks, ids, self.next_id = update_tracks(self.tracks, detections, hidden, self.next_id)
         self.tracks, anchored = self._anchor(before, seg)
@@ -448,6 +449,21 @@ class Processor:
                         tr = replace(tr, position=old.position, direction=old.direction, length=old.length)
             out.append(tr)
         return tuple(out), anchored
+
+    def _held(self, hidden: set[int], seg: Segmentation) -> set[int]:
+        """Bars that cannot have been picked up: each is joined by a confirmed connection to a screw whose
+        head is in view where it was (`_in_place`: an object pixel, not the hand's). Picking such a bar up would carry its screw along, so when
+        its detection fails the bar is out of sight, not gone: it is passed to the tracker as hidden, and a
+        part put down elsewhere is the one that was really picked up, not this one."""
+        by_id = {tr.id: tr for tr in self.tracks}
+        held = set()
+        for s, b, _ in self.stable:
+            screw = by_id.get(s)
+            if screw is None or b in hidden:
+                continue
+            if self._in_place(screw, seg):
+                held.add(b)
+        return held
 
     def _in_place(self, screw: Track, seg: Segmentation) -> bool:
         """A screw track's place is still an object pixel (its head is there)."""
