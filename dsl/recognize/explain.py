@@ -105,17 +105,16 @@ class Explanation:
     """The groups' key numbers, sorted: the multiset packing compares and reports count over."""
 
     def finish(self, node: Node, groups: tuple[Group, ...], log_p: float, gained: float,
-               goal: bool) -> "Explanation":
-        """This explanation with `node` finished (moved to `done`), the other groups `groups`."""
+               goal: bool, kinds: tuple[int, ...] | None = None) -> "Explanation":
+        """This explanation with `node` finished (moved to `done`), the other groups `groups` (whose sorted key
+        numbers are `kinds`, when known)."""
         name = _closed(node.category)
-        key = (name.name, name.features, name.params)
-        counts = dict(self.done_key)
-        counts[key] = counts.get(key, 0) + 1
         known = any(n == name for n, _ in self.done_names)
         names = self.done_names if known else self.done_names + ((name, goal),)
         examples = self.done_examples if known else self.done_examples + (node,)
         return Explanation(groups, Done(node, self.done), self.log_choice + log_p, self.log_done + gained,
-                           tuple(sorted(counts.items())), names, examples, _kinds(groups))
+                           done_key_after(self, node), names, examples,
+                           _kinds(groups) if kinds is None else kinds)
 
     @property
     def active(self) -> tuple[Root, ...]:
@@ -229,15 +228,16 @@ def fill(w: Waiting, k: int, node: Node, subst: Subst) -> Root:
     return Node(result, w.lo, hi, w.anchor, w.action, children)
 
 
-def integrate(roots: tuple[Root, ...], item: Root, constants: frozenset[str], filled: tuple[Root, ...] = ()
-              ) -> Iterator[tuple[tuple[Root, ...], Root, tuple[Root, ...]]]:
+def integrate(roots: tuple[Root, ...], item: Root, constants: frozenset[str], filled: tuple[tuple[int, int], ...] = ()
+              ) -> Iterator[tuple[tuple[Root, ...], Root, tuple[tuple[int, int], ...]]]:
     """Every way to place `item`: as a new root, or (if complete) filling an awaited argument of a waiting
     root that started before it — which may complete that root in turn. Yields (other roots, placed root,
-    the waiting roots it filled and so removed)."""
+    the fills: for each, the position of the waiting root among the roots left before it and the member
+    filled — what `_replay` repeats)."""
     yield roots, item, filled
     if not isinstance(item, Node):
         return
-    for w in roots:
+    for i, w in enumerate(roots):
         if not isinstance(w, Waiting) or item.lo <= w.bound:
             continue
         for k, member in enumerate(w.layers[0]):
@@ -246,25 +246,61 @@ def integrate(roots: tuple[Root, ...], item: Root, constants: frozenset[str], fi
             s = unify(member, item.category, {}, constants)
             if s is None:
                 continue
-            others = tuple(r for r in roots if r is not w)
-            yield from integrate(others, fill(w, k, item, s), constants, filled + (w,))
+            others = roots[:i] + roots[i + 1:]
+            yield from integrate(others, fill(w, k, item, s), constants, filled + ((i, k),))
 
 
-class Step(NamedTuple):
-    """One extension of an explanation: the new explanation, the change of its log weight, and how many
-    explanations it stands for (several when interchangeable groups would give equivalent ones)."""
+class Move(NamedTuple):
+    """One extension of an explanation, not yet built: group `gi` (None: a new one) changed as `placing` says,
+    standing for `multiplicity` explanations (several when interchangeable groups would give equivalent ones).
+    `build` makes the explanation; `pack.signature_after` tells its class without making it."""
 
-    explanation: "Explanation"
-    delta: float
+    gi: int | None
+    placing: "Placing"
     multiplicity: int
+
+    def delta(self, explanation: Explanation, log_p: float) -> float:
+        """The change of log weight: log 1/|C(a)| plus the new group's log weight minus the old one's."""
+        old = explanation.groups[self.gi].log_weight if self.gi is not None else 0.0
+        return log_p + self.placing.log_weight - old
+
+
+def finishes(placing: "Placing", inert: Callable[[Node], bool]) -> bool:
+    """The placed root is complete, nothing can consume it (`inert`) and it is its instance's only root: it is
+    finished (moved to `done`)."""
+    return not placing.others and type(placing.placed) is Node and inert(placing.placed)
+
+
+def kinds_after(explanation: Explanation, gi: int | None, kid: int | None) -> tuple[int, ...]:
+    """`explanation.kinds` with group `gi`'s key number (none when `gi` is None) replaced by `kid` (None: the
+    group is gone), still sorted.
+
+    >>> kinds_after(Explanation(kinds=(1, 3, 3, 5)), None, 4)
+    (1, 3, 3, 4, 5)
+    """
+    kinds = list(explanation.kinds)
+    if gi is not None:
+        kinds.remove(explanation.groups[gi].kid)
+    if kid is not None:
+        bisect.insort(kinds, kid)
+    return tuple(kinds)
+
+
+def done_key_after(explanation: Explanation, node: Node) -> tuple:
+    """`explanation.done_key` with `node` finished too."""
+    name = _closed(node.category)
+    key = (name.name, name.features, name.params)
+    counts = dict(explanation.done_key)
+    counts[key] = counts.get(key, 0) + 1
+    return tuple(sorted(counts.items()))
 
 
 def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]], obs: Observation,
            constants: frozenset[str], weigh: Callable[[tuple[Root, ...], int | None], tuple[tuple, float, int]],
-           inert: Callable[[Node], bool], log_p: float, is_goal: Callable[[str], bool],
            interchangeable: bool = True, admits: Callable[[int], bool] | None = None,
-           memo: dict | None = None) -> Iterator[Step]:
-    """Every explanation of the observations so far plus `obs`, from one explanation of the earlier ones.
+           memo: dict | None = None) -> Iterator[Move]:
+    """Every explanation of the observations so far plus `obs`, from one explanation of the earlier ones, as
+    `Move`s (`Move.build` makes each; the recognizer makes only the first of each class).
 
     The observation's category (one of `choices`) consumes its leftward arguments from the roots of *one*
     goal instance (a group) and may fill waiting roots of that same instance; a category that consumes and
@@ -272,8 +308,8 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
     (−inf: no goal instance can hold those roots in that order, and the extension is dropped) and the key's
     number; `joined` is the key number of the group when `roots` are its roots as they were and a new leaf
     (the latest observation) after them, else None. The change of
-    log weight is log 1/|C(a)| (`log_p`) plus the new group's log weight minus the old one's. A complete root
-    nothing can consume (`inert`) is finished: it must be its instance's only root, and moves to `done`.
+    log weight is log 1/|C(a)| plus the new group's log weight minus the old one's (`Move.delta`). A complete
+    root nothing can consume (`finishes`) is finished: it must be its instance's only root, and moves to `done`.
     With `interchangeable`, of several groups with the same key only the first is extended, counted as many
     times as there are (the explanations differ only by which of them was chosen: packing merges them).
     `admits(kid)` (by the group's key number) says whether `obs` can be the group's next observation at all
@@ -300,16 +336,16 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
         if entry.left:
             for gi, mult in firsts:
                 for placing in _placings(groups[gi], entry, subst, k, choices, obs, constants, weigh, memo):
-                    yield _place(explanation, gi, placing, inert, log_p, is_goal, mult)
+                    yield Move(gi, placing, mult)
             continue
         for placing in _placings(None, entry, subst, k, choices, obs, constants, weigh, memo):
-            yield _place(explanation, None, placing, inert, log_p, is_goal, 1)
+            yield Move(None, placing, 1)
         for gi, mult in firsts:
             for placing in _placings(groups[gi], entry, subst, k, choices, obs, constants, weigh, memo):
-                yield _place(explanation, gi, placing, inert, log_p, is_goal, mult)
+                yield Move(gi, placing, mult)
 
 
-class _Placing(NamedTuple):
+class Placing(NamedTuple):
     """One consistent way the observation's category changes one group: the group's roots after it (`others`
     and the `placed` root), their key, log weight and key number."""
 
@@ -321,64 +357,131 @@ class _Placing(NamedTuple):
     kid: int
 
 
+class _Recipe(NamedTuple):
+    """How one placing was made, by positions in the group's roots (`_replay` repeats it on a group with the same
+    key and the same order of roots): the roots consumed (None: the leaf joined), the fills (`integrate`), and
+    the result's key, log weight and key number."""
+
+    consumed: tuple[int, ...] | None
+    fills: tuple[tuple[int, int], ...]
+    key: tuple
+    log_weight: float
+    kid: int
+
+
+def _order(roots: tuple[Root, ...]) -> tuple[int, ...]:
+    """The positions of `roots` by start (their starts are distinct: a root's start is an observation of its
+    own): with the group's key number, what makes two groups' changes the same change by positions."""
+    if len(roots) == 1:
+        return (0,)
+    return tuple(sorted(range(len(roots)), key=[r.lo for r in roots].__getitem__))
+
+
 def _placings(group: Group | None, entry: CompiledEntry, subst: Subst, k: int, choices: list, obs: Observation,
               constants: frozenset[str], weigh: Callable[[tuple[Root, ...], int | None], tuple[tuple, float, int]],
-              memo: dict) -> list[_Placing]:
+              memo: dict) -> list[Placing]:
     """Every consistent way the category of choice `k` changes `group` (None: starts a new one) — consuming
-    from it and filling its waiting roots, or joining it — found once per group and choice, however many
-    explanations hold the group (`memo`, for one observation: explanations share their untouched groups).
-    A function of the group's roots, the choice and the observation alone."""
+    from it and filling its waiting roots, or joining it — in the order the search finds them. A function of
+    the group's roots, the choice and the observation alone, found once per group and choice however many
+    explanations hold the group (`memo`, for one observation: explanations share their untouched groups) —
+    and searched for once per group key, order of the roots and choice: another group with the same key whose
+    roots come in the same order by start is equivalent root by root (docs/recognition.md, "Packing": the
+    same categories up to open variables, indices in the same order), so its changes are the same changes by
+    positions, found in the same order, to the same keys; they are replayed on its own roots (`_replay`).
+    A key with no change for the choice has none whatever the order of its roots (`dead`)."""
+    if group is not None:
+        dead = (group.kid, id(choices), k)
+        if dead in memo:                         # no group with this key can take this choice
+            return []
     at = (id(group), id(choices), k)
     hit = memo.get(at)
     if hit is not None and hit[0] is group:      # the group itself kept with it: an id is unique only while alive
         return hit[1]
-    out: list[_Placing] = []
-    if entry.left:
-        for consumed, s in consume(group.roots, entry.left, subst, obs.index, constants):
-            item = make_item(entry, s, consumed, obs, constants)
-            rest = tuple(r for r in group.roots if r not in consumed)
-            for others, placed, _ in integrate(rest, item, constants):
-                _weighed(out, others, placed, None, weigh)
-    else:
+    item = None
+    if not entry.left:
         item = memo.get((None, id(choices), k, "item"))
         if item is None:
             item = memo[(None, id(choices), k, "item")] = make_item(entry, subst, (), obs, constants)
-        if group is None:
-            _weighed(out, (), item, None, weigh)
-        else:
-            for others, placed, _ in integrate(group.roots, item, constants):
-                joined = group.kid if others is group.roots and type(placed) is Node and not placed.children else None
-                _weighed(out, others, placed, joined, weigh)      # joined: a leaf after the group as it was
+    out: list[Placing] = []
+    if group is None:
+        _weighed(out, (), item, None, weigh)
+        memo[at] = (group, out)
+        return out
+    shape = (group.kid, _order(group.roots), id(choices), k)
+    recipes = memo.get(shape)
+    if recipes is not None:
+        out = [_replay(group.roots, r, entry, subst, item, obs, constants) for r in recipes]
+        memo[at] = (group, out)
+        return out
+    recipes = []
+    if entry.left:
+        roots = group.roots
+        for consumed, s in consume(roots, entry.left, subst, obs.index, constants):
+            made = make_item(entry, s, consumed, obs, constants)
+            rest = tuple(r for r in roots if r not in consumed)
+            positions = tuple(next(i for i, r in enumerate(roots) if r is c) for c in consumed)
+            for others, placed, fills in integrate(rest, made, constants):
+                if _weighed(out, others, placed, None, weigh):
+                    recipes.append(_Recipe(positions, fills, *out[-1][3:]))
+    else:
+        for others, placed, fills in integrate(group.roots, item, constants):
+            joined = group.kid if others is group.roots and type(placed) is Node and not placed.children else None
+            if _weighed(out, others, placed, joined, weigh):  # joined: a leaf after the group as it was
+                recipes.append(_Recipe(None, fills, *out[-1][3:]))
+    memo[shape] = recipes
+    if not recipes:
+        memo[dead] = True
+        return out
     memo[at] = (group, out)
     return out
 
 
-def _weighed(out: list[_Placing], others: tuple[Root, ...], placed: Root, joined: int | None,
-             weigh: Callable[[tuple[Root, ...], int | None], tuple[tuple, float, int]]) -> None:
+def _replay(roots: tuple[Root, ...], recipe: _Recipe, entry: CompiledEntry, subst: Subst, leaf: Root | None,
+            obs: Observation, constants: frozenset[str]) -> Placing:
+    """The placing `recipe` made, made again on `roots` (a group with the recipe's key and order of roots):
+    the same roots consumed, unified in the same order, the same waiting roots filled."""
+    if recipe.consumed is None:
+        item, others = leaf, roots
+    else:
+        consumed = tuple(roots[i] for i in recipe.consumed)
+        s = subst
+        for m, node in zip((m for layer in entry.left for m in layer), consumed):
+            s = unify(m, node.category, s, constants)
+        item = make_item(entry, s, consumed, obs, constants)
+        others = tuple(r for r in roots if r not in consumed)
+    for i, k in recipe.fills:
+        w = others[i]
+        item = fill(w, k, item, unify(w.layers[0][k], item.category, {}, constants))
+        others = others[:i] + others[i + 1:]
+    return Placing(others, item, others + (item,), recipe.key, recipe.log_weight, recipe.kid)
+
+
+def _weighed(out: list[Placing], others: tuple[Root, ...], placed: Root, joined: int | None,
+             weigh: Callable[[tuple[Root, ...], int | None], tuple[tuple, float, int]]) -> bool:
+    """Append the placing to `out` if some goal instance can hold its roots; True when it did."""
     roots = others + (placed,)
     key, lw, kid = weigh(roots, joined)
-    if lw != -math.inf:
-        out.append(_Placing(others, placed, roots, key, lw, kid))
+    if lw == -math.inf:
+        return False
+    out.append(Placing(others, placed, roots, key, lw, kid))
+    return True
 
 
-def _place(explanation: Explanation, gi: int | None, placing: _Placing, inert: Callable[[Node], bool],
-           log_p: float, is_goal: Callable[[str], bool], mult: int) -> Step:
-    """The explanation with group `gi` (None: a new one) changed as `placing` says."""
+def build(explanation: Explanation, move: Move, inert: Callable[[Node], bool], log_p: float,
+          is_goal: Callable[[str], bool]) -> Explanation:
+    """The explanation `move` makes of `explanation`: its group `gi` (None: a new one) changed as the placing
+    says, or finished (`finishes`)."""
+    gi, placing, _ = move
     others, placed, roots, key, lw, kid = placing
-    old = explanation.groups[gi].log_weight if gi is not None else 0.0
     rest = explanation.groups if gi is None else explanation.groups[:gi] + explanation.groups[gi + 1:]
-    delta = log_p + lw - old
-    if not others and type(placed) is Node and inert(placed):
-        return Step(explanation.finish(placed, rest, log_p, lw, is_goal(placed.category.name)), delta, mult)
+    if finishes(placing, inert):
+        return explanation.finish(placed, rest, log_p, lw, is_goal(placed.category.name),
+                                  kinds_after(explanation, gi, None))
     group = Group(roots, key, lw, kid)
     groups = rest + (group,) if gi is None else explanation.groups[:gi] + (group,) + explanation.groups[gi + 1:]
-    kinds = list(explanation.kinds)
-    if gi is not None:
-        kinds.remove(explanation.groups[gi].kid)
-    bisect.insort(kinds, kid)
-    return Step(Explanation(groups, explanation.done, explanation.log_choice + log_p, explanation.log_done,
-                            explanation.done_key, explanation.done_names, explanation.done_examples, tuple(kinds)),
-                delta, mult)
+    return Explanation(groups, explanation.done, explanation.log_choice + log_p, explanation.log_done,
+                       explanation.done_key, explanation.done_names, explanation.done_examples,
+                       kinds_after(explanation, gi, kid))
 
 
 def _kinds(groups: tuple[Group, ...]) -> tuple[int, ...]:

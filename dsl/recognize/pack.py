@@ -20,9 +20,18 @@ from __future__ import annotations
 
 from typing import Hashable
 
-from dsl.recognize.explain import Explanation
+from dsl.recognize.explain import done_key_after, Explanation, kinds_after, Move
 
 
 def signature(e: Explanation) -> Hashable:
     """The class of `e`: equal signatures ⇔ equivalent explanations (see the module docstring)."""
     return e.kinds, e.done_key
+
+
+def signature_after(e: Explanation, move: Move, finished: bool) -> Hashable:
+    """`signature(build(e, move, …))` without building it (`finished`: `explain.finishes` of the move): a
+    class the recognizer already has costs no new explanation."""
+    placing = move.placing
+    if finished:
+        return kinds_after(e, move.gi, None), done_key_after(e, placing.placed)
+    return kinds_after(e, move.gi, placing.kid), e.done_key

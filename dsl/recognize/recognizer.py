@@ -28,9 +28,9 @@ from typing import Iterable, Mapping, NamedTuple
 from dsl.core import LimitExceeded, MgError, Span
 from dsl.core import Domain, Recognition
 from dsl.recognize.components import Component, product
-from dsl.recognize.explain import Explanation, Node, Root, bind, extend
+from dsl.recognize.explain import bind, build, Explanation, extend, finishes, Node, Root
 from dsl.recognize.instances import InstanceAnalysis, InstanceInfo, continues, group_key, key_with_leaf
-from dsl.recognize.pack import signature
+from dsl.recognize.pack import signature_after
 from dsl.recognize.lexicon import (Lexicon, Observation, check_observation, compile_lexicon, complete_arguments,
                                    parse_observation)
 
@@ -323,8 +323,8 @@ class Recognizer:
         log_p = -math.log(count)
         limited = [False]
         steps = self._steps(entries, choices, consts, log_p, limited)
-        merged = self._packed(steps, objects, approximate) if self.pack else \
-            self._unpacked(steps, objects, approximate)
+        merged = self._packed(steps, objects, approximate, log_p) if self.pack else \
+            self._unpacked(steps, objects, approximate, log_p)
         if merged is None:
             return State(state.components, history, state.size + 1, state.rejected + (obs.index,))
         if limited[0]:
@@ -332,47 +332,53 @@ class Recognizer:
         return State(others + (merged,), history, state.size + 1, state.rejected)
 
     def _steps(self, entries, choices, consts, log_p: float, limited: list[bool]):
-        """(parent's class weight, parent's count, new explanation, delta, multiplicity) for every extension;
-        an extension past `instances.MAX_INSTANCE_ROOTS` is dropped and `limited` set."""
+        """(parent's class weight, parent's count, parent, `explain.Move`) for every extension; an extension
+        past `instances.MAX_INSTANCE_ROOTS` is dropped and `limited` set."""
         admitted = [self._admits(reading) for reading, _ in choices]
         memo: dict = {}                 # each group's changes, for every explanation that holds it
         for lw, expl, n in entries:
             for (reading, chosen), admits in zip(choices, admitted):
-                it = extend(expl, chosen, reading, consts, self._weigh, self._inert, log_p, self.lexicon.is_goal,
-                            self.pack, admits, memo)
+                it = extend(expl, chosen, reading, consts, self._weigh, self.pack, admits, memo)
                 while True:
                     try:
-                        step = next(it)
+                        move = next(it)
                     except StopIteration:
                         break
                     except LimitExceeded:
                         limited[0] = True
                         break
-                    yield lw, n, step.explanation, step.delta, step.multiplicity
+                    yield lw, n, expl, move
 
     def _cut(self, entries):
         """The `beam` heaviest (packed) explanations, in their order."""
         keep = sorted(range(len(entries)), key=lambda i: (-entries[i][0], i))[: self.beam]
         return tuple(entries[i] for i in sorted(keep))
 
-    def _unpacked(self, steps, objects: frozenset[str], approximate: bool) -> Component | None:
+    def _unpacked(self, steps, objects: frozenset[str], approximate: bool, log_p: float) -> Component | None:
         """The explanations one by one, most probable first (the reference `pack=False` keeps)."""
-        out = [(lw + delta, new) for lw, _, new, delta, _ in steps]
+        inert, is_goal = self._inert, self.lexicon.is_goal
+        out = [(lw + move.delta(parent, log_p), build(parent, move, inert, log_p, is_goal))
+               for lw, _, parent, move in steps]
         if not out:
             return None
         out.sort(key=lambda p: -p[0])
         return Component(objects, tuple(out[: self.beam]), approximate or len(out) > self.beam)
 
-    def _packed(self, steps, objects: frozenset[str], approximate: bool) -> Component | None:
-        """The new explanations merged into classes (`pack.signature`), weights and counts summed; the classes
-        most probable first (ties in the order they arose)."""
+    def _packed(self, steps, objects: frozenset[str], approximate: bool, log_p: float) -> Component | None:
+        """The new explanations merged into classes (`pack.signature_after`), weights and counts summed; the
+        classes most probable first (ties in the order they arose). Only the first explanation of each class
+        is built: it stands for the class."""
         classes: dict = {}
-        for lw, n, new, delta, mult in steps:
-            key = signature(new)
-            c = classes.get(key)
+        inert, is_goal = self._inert, self.lexicon.is_goal
+        for lw, n, parent, move in steps:
+            finished = finishes(move.placing, inert)
+            key = signature_after(parent, move, finished)
+            mult = move.multiplicity
+            delta = move.delta(parent, log_p)
             lw_new = lw + delta if mult == 1 else lw + delta + math.log(mult)
+            c = classes.get(key)
             if c is None:
-                classes[key] = [new, [lw_new], n * mult]
+                classes[key] = [build(parent, move, inert, log_p, is_goal), [lw_new], n * mult]
                 continue
             c[1].append(lw_new)
             c[2] += n * mult
