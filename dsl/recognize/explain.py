@@ -265,10 +265,10 @@ class Move(NamedTuple):
         return log_p + self.placing.log_weight - old
 
 
-def finishes(placing: "Placing", inert: Callable[[Node], bool]) -> bool:
-    """The placed root is complete, nothing can consume it (`inert`) and it is its instance's only root: it is
-    finished (moved to `done`)."""
-    return not placing.others and type(placing.placed) is Node and inert(placing.placed)
+def finishes(others: tuple[Root, ...], placed: Root, inert: Callable[[Node], bool]) -> bool:
+    """The placed root is complete, nothing can consume it (`inert`) and it is its instance's only root (no
+    `others`): it is finished (moved to `done`)."""
+    return not others and type(placed) is Node and inert(placed)
 
 
 def kinds_after(explanation: Explanation, gi: int | None, kid: int | None) -> tuple[int, ...]:
@@ -297,8 +297,8 @@ def done_key_after(explanation: Explanation, node: Node) -> tuple:
 
 def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]], obs: Observation,
            constants: frozenset[str], weigh: Callable[[tuple[Root, ...], int | None], tuple[tuple, float, int]],
-           interchangeable: bool = True, admits: Callable[[int], bool] | None = None,
-           memo: dict | None = None) -> Iterator[Move]:
+           inert: Callable[[Node], bool], interchangeable: bool = True, admits: Callable[[int], bool] | None = None,
+           memo: "StepMemo | None" = None) -> Iterator[Move]:
     """Every explanation of the observations so far plus `obs`, from one explanation of the earlier ones, as
     `Move`s (`Move.build` makes each; the recognizer makes only the first of each class).
 
@@ -315,39 +315,57 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
     `admits(kid)` (by the group's key number) says whether `obs` can be the group's next observation at all
     (`instances.InstanceInfo.follow`); a group it rules out is not tried: every consistent extension of a
     group has the observation among the group's next actions, so this drops only extensions `weigh` would
-    find inconsistent. `memo` (one dict per observation and its choices) keeps each group's changes
-    (`_placings`) for the other explanations that hold the same group.
+    find inconsistent. `memo` (one per observation) keeps each group's changes (`_placings`) for the other
+    explanations that hold the same group or a group with the same key.
     """
     groups = explanation.groups
-    firsts: list[tuple[int, int]] = []              # (position, how many groups share its key)
     if interchangeable:
         counts: dict[int, list[int]] = {}
         for i, g in enumerate(groups):
-            counts.setdefault(g.kid, []).append(i)
-        firsts = [(v[0], len(v)) for v in counts.values()]
-        firsts.sort()
+            c = counts.get(g.kid)
+            if c is None:
+                counts[g.kid] = [i, 1]
+            else:
+                c[1] += 1
+        firsts = list(counts.values())              # [position, how many groups share its key], by position
     else:
-        firsts = [(i, 1) for i in range(len(groups))]
+        firsts = [[i, 1] for i in range(len(groups))]
     if admits is not None:
-        firsts = [(i, n) for i, n in firsts if admits(groups[i].kid)]
+        firsts = [f for f in firsts if admits(groups[f[0]].kid)]
     if memo is None:
-        memo = {}
+        memo = StepMemo()
+    dead, cid = memo.dead, id(choices)
     for k, (entry, subst) in enumerate(choices):
-        if entry.left:
-            for gi, mult in firsts:
-                for placing in _placings(groups[gi], entry, subst, k, choices, obs, constants, weigh, memo):
-                    yield Move(gi, placing, mult)
-            continue
-        for placing in _placings(None, entry, subst, k, choices, obs, constants, weigh, memo):
-            yield Move(None, placing, 1)
+        if not entry.left:
+            for placing in _placings(None, entry, subst, k, choices, obs, constants, weigh, inert, memo):
+                yield Move(None, placing, 1)
         for gi, mult in firsts:
-            for placing in _placings(groups[gi], entry, subst, k, choices, obs, constants, weigh, memo):
+            group = groups[gi]
+            if (group.kid, cid, k) in dead:         # no group with this key can take this choice
+                continue
+            for placing in _placings(group, entry, subst, k, choices, obs, constants, weigh, inert, memo):
                 yield Move(gi, placing, mult)
+
+
+class StepMemo:
+    """What one observation's step has found, for every explanation it extends (`_placings`): per group object
+    and choice its placings (kept with the group itself: an id is unique only while its object lives), per
+    (group key, order of the roots, choice) how they were made (`_Recipe`), the (group key, choice) pairs with
+    none, and the leaf each choice without leftward arguments makes."""
+
+    __slots__ = ("placings", "recipes", "dead", "leaves")
+
+    def __init__(self) -> None:
+        self.placings: dict[tuple[int, int, int], tuple[Group | None, list[Placing]]] = {}
+        self.recipes: dict[tuple, list[_Recipe]] = {}
+        self.dead: set[tuple[int, int, int]] = set()
+        self.leaves: dict[tuple[int, int], Root] = {}
 
 
 class Placing(NamedTuple):
     """One consistent way the observation's category changes one group: the group's roots after it (`others`
-    and the `placed` root), their key, log weight and key number."""
+    and the `placed` root), their key, log weight and key number, and whether the placed root is finished
+    (`finishes`)."""
 
     others: tuple[Root, ...]
     placed: Root
@@ -355,18 +373,20 @@ class Placing(NamedTuple):
     key: tuple
     log_weight: float
     kid: int
+    finished: bool
 
 
 class _Recipe(NamedTuple):
     """How one placing was made, by positions in the group's roots (`_replay` repeats it on a group with the same
     key and the same order of roots): the roots consumed (None: the leaf joined), the fills (`integrate`), and
-    the result's key, log weight and key number."""
+    the result's key, log weight, key number and whether it is finished."""
 
     consumed: tuple[int, ...] | None
     fills: tuple[tuple[int, int], ...]
     key: tuple
     log_weight: float
     kid: int
+    finished: bool
 
 
 def _order(roots: tuple[Root, ...]) -> tuple[int, ...]:
@@ -379,7 +399,7 @@ def _order(roots: tuple[Root, ...]) -> tuple[int, ...]:
 
 def _placings(group: Group | None, entry: CompiledEntry, subst: Subst, k: int, choices: list, obs: Observation,
               constants: frozenset[str], weigh: Callable[[tuple[Root, ...], int | None], tuple[tuple, float, int]],
-              memo: dict) -> list[Placing]:
+              inert: Callable[[Node], bool], memo: StepMemo) -> list[Placing]:
     """Every consistent way the category of choice `k` changes `group` (None: starts a new one) — consuming
     from it and filling its waiting roots, or joining it — in the order the search finds them. A function of
     the group's roots, the choice and the observation alone, found once per group and choice however many
@@ -388,30 +408,27 @@ def _placings(group: Group | None, entry: CompiledEntry, subst: Subst, k: int, c
     roots come in the same order by start is equivalent root by root (docs/recognition.md, "Packing": the
     same categories up to open variables, indices in the same order), so its changes are the same changes by
     positions, found in the same order, to the same keys; they are replayed on its own roots (`_replay`).
-    A key with no change for the choice has none whatever the order of its roots (`dead`)."""
-    if group is not None:
-        dead = (group.kid, id(choices), k)
-        if dead in memo:                         # no group with this key can take this choice
-            return []
+    A key with no change for the choice has none whatever the order of its roots (`StepMemo.dead`: `extend`
+    skips it)."""
     at = (id(group), id(choices), k)
-    hit = memo.get(at)
+    hit = memo.placings.get(at)
     if hit is not None and hit[0] is group:      # the group itself kept with it: an id is unique only while alive
         return hit[1]
     item = None
     if not entry.left:
-        item = memo.get((None, id(choices), k, "item"))
+        item = memo.leaves.get(at[1:])
         if item is None:
-            item = memo[(None, id(choices), k, "item")] = make_item(entry, subst, (), obs, constants)
+            item = memo.leaves[at[1:]] = make_item(entry, subst, (), obs, constants)
     out: list[Placing] = []
     if group is None:
-        _weighed(out, (), item, None, weigh)
-        memo[at] = (group, out)
+        _weighed(out, (), item, None, weigh, inert)
+        memo.placings[at] = (group, out)
         return out
     shape = (group.kid, _order(group.roots), id(choices), k)
-    recipes = memo.get(shape)
+    recipes = memo.recipes.get(shape)
     if recipes is not None:
         out = [_replay(group.roots, r, entry, subst, item, obs, constants) for r in recipes]
-        memo[at] = (group, out)
+        memo.placings[at] = (group, out)
         return out
     recipes = []
     if entry.left:
@@ -421,18 +438,18 @@ def _placings(group: Group | None, entry: CompiledEntry, subst: Subst, k: int, c
             rest = tuple(r for r in roots if r not in consumed)
             positions = tuple(next(i for i, r in enumerate(roots) if r is c) for c in consumed)
             for others, placed, fills in integrate(rest, made, constants):
-                if _weighed(out, others, placed, None, weigh):
+                if _weighed(out, others, placed, None, weigh, inert):
                     recipes.append(_Recipe(positions, fills, *out[-1][3:]))
     else:
         for others, placed, fills in integrate(group.roots, item, constants):
             joined = group.kid if others is group.roots and type(placed) is Node and not placed.children else None
-            if _weighed(out, others, placed, joined, weigh):  # joined: a leaf after the group as it was
+            if _weighed(out, others, placed, joined, weigh, inert):  # joined: a leaf after the group as it was
                 recipes.append(_Recipe(None, fills, *out[-1][3:]))
-    memo[shape] = recipes
+    memo.recipes[shape] = recipes
     if not recipes:
-        memo[dead] = True
+        memo.dead.add((group.kid, id(choices), k))
         return out
-    memo[at] = (group, out)
+    memo.placings[at] = (group, out)
     return out
 
 
@@ -453,28 +470,28 @@ def _replay(roots: tuple[Root, ...], recipe: _Recipe, entry: CompiledEntry, subs
         w = others[i]
         item = fill(w, k, item, unify(w.layers[0][k], item.category, {}, constants))
         others = others[:i] + others[i + 1:]
-    return Placing(others, item, others + (item,), recipe.key, recipe.log_weight, recipe.kid)
+    return Placing(others, item, others + (item,), recipe.key, recipe.log_weight, recipe.kid, recipe.finished)
 
 
 def _weighed(out: list[Placing], others: tuple[Root, ...], placed: Root, joined: int | None,
-             weigh: Callable[[tuple[Root, ...], int | None], tuple[tuple, float, int]]) -> bool:
+             weigh: Callable[[tuple[Root, ...], int | None], tuple[tuple, float, int]],
+             inert: Callable[[Node], bool]) -> bool:
     """Append the placing to `out` if some goal instance can hold its roots; True when it did."""
     roots = others + (placed,)
     key, lw, kid = weigh(roots, joined)
     if lw == -math.inf:
         return False
-    out.append(Placing(others, placed, roots, key, lw, kid))
+    out.append(Placing(others, placed, roots, key, lw, kid, finishes(others, placed, inert)))
     return True
 
 
-def build(explanation: Explanation, move: Move, inert: Callable[[Node], bool], log_p: float,
-          is_goal: Callable[[str], bool]) -> Explanation:
+def build(explanation: Explanation, move: Move, log_p: float, is_goal: Callable[[str], bool]) -> Explanation:
     """The explanation `move` makes of `explanation`: its group `gi` (None: a new one) changed as the placing
     says, or finished (`finishes`)."""
     gi, placing, _ = move
-    others, placed, roots, key, lw, kid = placing
+    others, placed, roots, key, lw, kid, finished = placing
     rest = explanation.groups if gi is None else explanation.groups[:gi] + explanation.groups[gi + 1:]
-    if finishes(placing, inert):
+    if finished:
         return explanation.finish(placed, rest, log_p, lw, is_goal(placed.category.name),
                                   kinds_after(explanation, gi, None))
     group = Group(roots, key, lw, kid)

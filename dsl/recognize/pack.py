@@ -28,10 +28,10 @@ def signature(e: Explanation) -> Hashable:
     return e.kinds, e.done_key
 
 
-def signature_after(e: Explanation, move: Move, finished: bool) -> Hashable:
-    """`signature(build(e, move, …))` without building it (`finished`: `explain.finishes` of the move): a
-    class the recognizer already has costs no new explanation."""
+def signature_after(e: Explanation, move: Move) -> Hashable:
+    """`signature(build(e, move, …))` without building it: a class the recognizer already has costs no new
+    explanation."""
     placing = move.placing
-    if finished:
+    if placing.finished:
         return kinds_after(e, move.gi, None), done_key_after(e, placing.placed)
     return kinds_after(e, move.gi, placing.kid), e.done_key

@@ -28,7 +28,7 @@ from typing import Iterable, Mapping, NamedTuple
 from dsl.core import LimitExceeded, MgError, Span
 from dsl.core import Domain, Recognition
 from dsl.recognize.components import Component, product
-from dsl.recognize.explain import bind, build, Explanation, extend, finishes, Node, Root
+from dsl.recognize.explain import bind, build, Explanation, extend, Node, Root, StepMemo
 from dsl.recognize.instances import InstanceAnalysis, InstanceInfo, continues, group_key, key_with_leaf
 from dsl.recognize.pack import signature_after
 from dsl.recognize.lexicon import (Lexicon, Observation, check_observation, compile_lexicon, complete_arguments,
@@ -335,10 +335,10 @@ class Recognizer:
         """(parent's class weight, parent's count, parent, `explain.Move`) for every extension; an extension
         past `instances.MAX_INSTANCE_ROOTS` is dropped and `limited` set."""
         admitted = [self._admits(reading) for reading, _ in choices]
-        memo: dict = {}                 # each group's changes, for every explanation that holds it
+        memo = StepMemo()               # each group's changes, for every explanation that holds it
         for lw, expl, n in entries:
             for (reading, chosen), admits in zip(choices, admitted):
-                it = extend(expl, chosen, reading, consts, self._weigh, self.pack, admits, memo)
+                it = extend(expl, chosen, reading, consts, self._weigh, self._inert, self.pack, admits, memo)
                 while True:
                     try:
                         move = next(it)
@@ -356,8 +356,8 @@ class Recognizer:
 
     def _unpacked(self, steps, objects: frozenset[str], approximate: bool, log_p: float) -> Component | None:
         """The explanations one by one, most probable first (the reference `pack=False` keeps)."""
-        inert, is_goal = self._inert, self.lexicon.is_goal
-        out = [(lw + move.delta(parent, log_p), build(parent, move, inert, log_p, is_goal))
+        is_goal = self.lexicon.is_goal
+        out = [(lw + move.delta(parent, log_p), build(parent, move, log_p, is_goal))
                for lw, _, parent, move in steps]
         if not out:
             return None
@@ -369,16 +369,15 @@ class Recognizer:
         classes most probable first (ties in the order they arose). Only the first explanation of each class
         is built: it stands for the class."""
         classes: dict = {}
-        inert, is_goal = self._inert, self.lexicon.is_goal
+        is_goal = self.lexicon.is_goal
         for lw, n, parent, move in steps:
-            finished = finishes(move.placing, inert)
-            key = signature_after(parent, move, finished)
+            key = signature_after(parent, move)
             mult = move.multiplicity
             delta = move.delta(parent, log_p)
             lw_new = lw + delta if mult == 1 else lw + delta + math.log(mult)
             c = classes.get(key)
             if c is None:
-                classes[key] = [build(parent, move, inert, log_p, is_goal), [lw_new], n * mult]
+                classes[key] = [build(parent, move, log_p, is_goal), [lw_new], n * mult]
                 continue
             c[1].append(lw_new)
             c[2] += n * mult
