@@ -180,6 +180,10 @@ class Recognizer:
     """Plan recognition over one domain's recognition lexicon: `recognition`, else the domain's `recognize`
     block, else the lexicon derived from the methods (whose warnings are then in `diagnostics`)."""
 
+    step_memo = StepMemo
+    """What one observation's step shares between the explanations it extends (`explain.StepMemo`; the tests
+    put one in that replays nothing, to compare)."""
+
     def __init__(self, domain: Domain, recognition: Recognition | None = None,
                  priors: Mapping[str, float] | None = None, beam: int = BEAM, pack: bool = True):
         if recognition is None:
@@ -335,7 +339,7 @@ class Recognizer:
         """(parent's class weight, parent's count, parent, `explain.Move`) for every extension; an extension
         past `instances.MAX_INSTANCE_ROOTS` is dropped and `limited` set."""
         admitted = [self._admits(reading) for reading, _ in choices]
-        memo = StepMemo()               # each group's changes, for every explanation that holds it
+        memo = self.step_memo()         # each group's changes, for every explanation that holds it
         for lw, expl, n in entries:
             for (reading, chosen), admits in zip(choices, admitted):
                 it = extend(expl, chosen, reading, consts, self._weigh, self._inert, self.pack, admits, memo)

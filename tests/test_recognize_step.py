@@ -1,0 +1,158 @@
+"""One observation's step shared between explanations (docs/recognition.md, "Packing"): a group's changes
+searched for once per (group key, order of its roots, choice) and replayed on every other group with that key
+and order give exactly what searching each group gives — the same explanations, in the same order, with the
+same weights — and a class is told from its parent and the move exactly as from the explanation built."""
+from __future__ import annotations
+
+import random
+
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from dsl.recognize import Recognizer, derive_recognition
+from dsl.recognize.explain import build, Node, StepMemo
+from dsl.recognize.pack import signature, signature_after
+from test_recognize_exact import hand_written, method_domains, open_hand_written, open_method_domains, open_streams, \
+    streams
+from test_recognize_packing import DOMAIN, LEXICONS, STEPS
+
+
+class _NoRecipes(dict):
+    """A recipe store that keeps nothing: every group is searched."""
+
+    def __setitem__(self, key, value) -> None:
+        pass
+
+
+class _SearchEveryGroup(StepMemo):
+    __slots__ = ()
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.recipes = _NoRecipes()
+
+
+class _Checked(Recognizer):
+    """Checks, for every extension, that its class told from the parent and the move is the class of the
+    explanation built (`pack.signature_after`)."""
+
+    def _packed(self, steps, objects, approximate, log_p):
+        steps = list(steps)
+        for _, _, parent, move in steps:
+            assert signature_after(parent, move) == signature(build(parent, move, log_p, self.lexicon.is_goal))
+        return super()._packed(iter(steps), objects, approximate, log_p)
+
+
+def _shape(root) -> tuple:
+    """Everything of a root: kind, category, indices, awaited layers, and its tree."""
+    if type(root) is Node:
+        return (0, root.category, root.lo, root.hi, root.anchor, root.action, tuple(map(_shape, root.children)))
+    return (1, root.result, root.layers, root.bound, root.layer_hi, root.lo, root.hi, root.anchor, root.action,
+            tuple(map(_shape, root.children)))
+
+
+def _explanations(state) -> list:
+    """Every kept class in order: its weight and count, and its representative's groups and finished roots."""
+    out = []
+    for c in state.components:
+        for (lw, e), n in zip(c.explanations, c.counts or (1,) * len(c.explanations)):
+            out.append((lw, n, e.kinds, e.done_key, tuple(tuple(map(_shape, g.roots)) for g in e.groups),
+                        tuple(map(_shape, e.finished))))
+    return out
+
+
+def same_when_replayed(domain, recognition, actions, beam: int = 1_000_000) -> None:
+    fast = _Checked(domain, recognition, beam=beam)
+    slow = Recognizer(domain, recognition, beam=beam)
+    slow.step_memo = _SearchEveryGroup
+    a, b = fast.initial(), slow.initial()
+    for i, text in enumerate(actions):
+        a, b = fast.observe(a, fast.parse(text, i)), slow.observe(b, slow.parse(text, i))
+        assert _explanations(a) == _explanations(b), actions[: i + 1]
+        assert fast.report(a).to_json() == slow.report(b).to_json(), actions[: i + 1]
+
+
+def _interleaved(rng: random.Random, blocks, rounds: int) -> list[str]:
+    out = []
+    for _ in range(rounds):
+        queues = [[f"{s}({b})" for s in (STEPS if rng.random() < 0.5 else (STEPS[1], STEPS[0]) + STEPS[2:])]
+                  for b in blocks]
+        while any(queues):
+            out.append(rng.choice([q for q in queues if q]).pop(0))
+    return out
+
+
+def test_the_seed_streams_are_the_same_replayed():
+    """The lexicon derived from all three methods of grammars/pick_up.mg keeps many classes with groups of the
+    same key (dangling GO_TOs): replayed, and with a beam that cuts, the step is the same."""
+    domain, lexicon = LEXICONS["derived, all methods"]
+    for seed in range(3):
+        actions = _interleaved(random.Random(seed), ("block1", "block2", "block3"), 3)
+        same_when_replayed(domain, lexicon, actions)
+        same_when_replayed(domain, lexicon, actions, beam=4)
+    same_when_replayed(DOMAIN, None, _interleaved(random.Random(7), ("block1", "block2"), 2))
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(st.data())
+def test_replayed_changes_are_the_searched_ones(data):
+    kind = data.draw(st.sampled_from(("hand-written", "derived", "open", "open derived")))
+    if kind == "hand-written":
+        domain, objects = data.draw(hand_written())
+        actions = data.draw(streams(objects, 8))
+    elif kind == "derived":
+        domain, objects = data.draw(method_domains())
+        actions = data.draw(streams(objects, 8))
+    elif kind == "open":
+        domain, objects = data.draw(open_hand_written())
+        actions = data.draw(streams(objects[:2], 6))
+    else:
+        domain, objects = data.draw(open_method_domains())
+        actions = data.draw(open_streams(objects[:2]))
+    recognition = derive_recognition(domain) if kind.endswith("derived") else None
+    same_when_replayed(domain, recognition, actions, beam=data.draw(st.sampled_from((3, 1_000_000))))
+
+
+TWO_PARTS = """
+domain parts
+types object
+objects p: object
+operator A(o: object)
+operator B(o: object)
+operator C(o: object)
+operator D(o: object)
+recognize
+  A(o) : Ta(o)
+  B(o) : Tb(o)
+  C(o) : Tc(o) \\ Ta(o)
+  D(o) : Goal(o) \\ {Tc(o), Tb(o)}
+  goals Goal
+"""
+
+
+def test_a_group_with_the_same_key_and_its_roots_in_another_order_is_searched_not_replayed():
+    """Two groups with one key, their roots in opposite orders: the second's changes are its own (the recipe
+    of the first, by positions, would consume its `Tb` for the `Ta` that C takes)."""
+    import dsl
+    from dsl.core import Atomic
+    from dsl.recognize.explain import bind, Explanation, extend, Group
+
+    rec = Recognizer(dsl.loads(TWO_PARTS, path="parts.mg"), None)
+    ta = Node(Atomic("Ta", (), ("p",)), 0, 0, 0, "A(p)")
+    tb = Node(Atomic("Tb", (), ("p",)), 1, 1, 1, "B(p)")
+    obs = rec.parse("C(p)", 2)
+    choices = [(e, s) for e in rec._by_action["C"] if (s := bind(e, obs, rec.lexicon.constants)) is not None]
+
+    def explanation(roots):
+        return Explanation((Group(roots, *rec._weigh(roots)),))
+
+    def moves(e, memo):
+        return [(m.gi, m.multiplicity, tuple(map(_shape, m.placing.roots)), m.placing.kid)
+                for m in extend(e, choices, obs, rec.lexicon.constants, rec._weigh, rec._inert, True, None, memo)]
+
+    first, second = explanation((ta, tb)), explanation((tb, ta))
+    assert first.groups[0].kid == second.groups[0].kid
+    shared = StepMemo()
+    assert moves(first, shared) == moves(first, StepMemo())
+    assert moves(second, shared) == moves(second, StepMemo())
+    assert moves(second, StepMemo())                      # C consumes Ta: one change, found by searching
