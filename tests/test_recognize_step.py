@@ -38,8 +38,9 @@ class _Checked(Recognizer):
 
     def _packed(self, steps, objects, approximate, log_p):
         steps = list(steps)
-        for _, _, parent, move in steps:
-            assert signature_after(parent, move) == signature(build(parent, move, log_p, self.lexicon.is_goal))
+        for _, _, parent, moves in steps:
+            for move in moves:
+                assert signature_after(parent, move) == signature(build(parent, move, log_p, self.lexicon.is_goal))
         return super()._packed(iter(steps), objects, approximate, log_p)
 
 

@@ -326,7 +326,7 @@ class Recognizer:
             return State(state.components, history, state.size + 1, state.rejected + (obs.index,))
         log_p = -math.log(count)
         limited = [False]
-        steps = self._steps(entries, choices, consts, log_p, limited)
+        steps = self._steps(entries, choices, consts, limited)
         merged = self._packed(steps, objects, approximate, log_p) if self.pack else \
             self._unpacked(steps, objects, approximate, log_p)
         if merged is None:
@@ -335,23 +335,21 @@ class Recognizer:
             merged = Component(merged.objects, merged.explanations, True, merged.counts)
         return State(others + (merged,), history, state.size + 1, state.rejected)
 
-    def _steps(self, entries, choices, consts, log_p: float, limited: list[bool]):
-        """(parent's class weight, parent's count, parent, `explain.Move`) for every extension; an extension
-        past `instances.MAX_INSTANCE_ROOTS` is dropped and `limited` set."""
+    def _steps(self, entries, choices, consts, limited: list[bool]):
+        """(parent's class weight, parent's count, parent, its `explain.Move`s) for every kept explanation
+        and reading of the observation; an extension past `instances.MAX_INSTANCE_ROOTS` is dropped (with
+        every later one of that explanation and reading) and `limited` set."""
         admitted = [self._admits(reading) for reading, _ in choices]
         memo = self.step_memo()         # each group's changes, for every explanation that holds it
+        weigh, inert, pack = self._weigh, self._inert, self.pack
         for lw, expl, n in entries:
             for (reading, chosen), admits in zip(choices, admitted):
-                it = extend(expl, chosen, reading, consts, self._weigh, self._inert, self.pack, admits, memo)
-                while True:
-                    try:
-                        move = next(it)
-                    except StopIteration:
-                        break
-                    except LimitExceeded:
-                        limited[0] = True
-                        break
-                    yield lw, n, expl, move
+                moves: list = []
+                try:
+                    moves.extend(extend(expl, chosen, reading, consts, weigh, inert, pack, admits, memo))
+                except LimitExceeded:   # the moves found before it are kept
+                    limited[0] = True
+                yield lw, n, expl, moves
 
     def _cut(self, entries):
         """The `beam` heaviest (packed) explanations, in their order."""
@@ -362,7 +360,7 @@ class Recognizer:
         """The explanations one by one, most probable first (the reference `pack=False` keeps)."""
         is_goal = self.lexicon.is_goal
         out = [(lw + move.delta(parent, log_p), build(parent, move, log_p, is_goal))
-               for lw, _, parent, move in steps]
+               for lw, _, parent, moves in steps for move in moves]
         if not out:
             return None
         out.sort(key=lambda p: -p[0])
@@ -374,17 +372,19 @@ class Recognizer:
         is built: it stands for the class."""
         classes: dict = {}
         is_goal = self.lexicon.is_goal
-        for lw, n, parent, move in steps:
-            key = signature_after(parent, move)
-            mult = move.multiplicity
-            delta = move.delta(parent, log_p)
-            lw_new = lw + delta if mult == 1 else lw + delta + math.log(mult)
-            c = classes.get(key)
-            if c is None:
-                classes[key] = [build(parent, move, log_p, is_goal), [lw_new], n * mult]
-                continue
-            c[1].append(lw_new)
-            c[2] += n * mult
+        for lw, n, parent, moves in steps:
+            for move in moves:
+                key = signature_after(parent, move)
+                mult = move.multiplicity
+                lw_new = lw + move.delta(parent, log_p)
+                if mult != 1:
+                    lw_new += math.log(mult)
+                c = classes.get(key)
+                if c is None:
+                    classes[key] = [build(parent, move, log_p, is_goal), [lw_new], n * mult]
+                    continue
+                c[1].append(lw_new)
+                c[2] += n * mult
         if not classes:
             return None
         kept = list(classes.values())
@@ -477,16 +477,18 @@ class Recognizer:
                       bool(state.rejected and last and state.rejected[-1] == last.index),
                       comp, pend, state.count, state.approximate, text)
 
-    def _facts(self, kid: int) -> tuple[tuple[tuple[str, bool], ...], tuple, float, frozenset]:
+    def _facts(self, kid: int) -> tuple[tuple[tuple[str, bool], ...], tuple, float, frozenset, tuple]:
         """Per group key (by number): its complete roots' (category, whether a goal), its pending labels, its
-        weight, its next steps (`InstanceInfo.follow`)."""
+        weight, its next steps (`InstanceInfo.follow`), and per pending label (goal, 1 − π(goal)/w): the
+        chance that the group is not that instance."""
         hit = self._group_facts.get(kid)
         if hit is None:
             key = self._kinds[kid]
             info = self.instances.analyze(key)
             show = self.lexicon.show
             complete = tuple(dict.fromkeys((show(d[1]), self.lexicon.is_goal(d[1].name)) for d in key if d[0] == 0))
-            hit = (complete, info.pending, info.weight, info.follow)
+            hit = (complete, info.pending, info.weight, info.follow,
+                   tuple((label.goal, 1.0 - label.prior / info.weight) for label in info.pending))
             self._group_facts[kid] = hit
         return hit
 
@@ -509,11 +511,11 @@ class Recognizer:
                 kid, j = kinds[i], i + 1
                 while j < len(kinds) and kinds[j] == kid:
                     j += 1
-                complete, labels, weight, _ = self._facts(kid)
+                complete, _, _, _, apart = self._facts(kid)
                 for key, goal in complete:
                     seen[key] = goal
-                for label in labels:
-                    survive[label.goal] = survive.get(label.goal, 1.0) * (1.0 - label.prior / weight) ** (j - i)
+                for goal, keep in apart:
+                    survive[goal] = survive.get(goal, 1.0) * keep ** (j - i)
                 old = smallest.get(kid)
                 if old is None or size < old:
                     smallest[kid] = size
