@@ -389,9 +389,9 @@ def same_with_and_without_index(domain, recognition, actions):
             sorted(round(lw, 9) for c in b.components for lw, _ in c.explanations), actions[: i + 1]
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
-@given(st.data())
-def test_the_next_step_index_drops_nothing_consistent(data):
+def draw_case(data) -> tuple:
+    """(domain, recognition lexicon or None, actions): a random hand-written, derived, open-parameter or
+    derived open-parameter lexicon, and a random stream over its objects."""
     kind = data.draw(st.sampled_from(("hand-written", "derived", "open", "open derived")))
     if kind == "hand-written":
         domain, objects = data.draw(hand_written())
@@ -405,8 +405,13 @@ def test_the_next_step_index_drops_nothing_consistent(data):
     else:
         domain, objects = data.draw(open_method_domains())
         actions = data.draw(open_streams(objects[:2]))
-    recognition = derive_recognition(domain) if kind.endswith("derived") else None
-    same_with_and_without_index(domain, recognition, actions)
+    return domain, derive_recognition(domain) if kind.endswith("derived") else None, actions
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(st.data())
+def test_the_next_step_index_drops_nothing_consistent(data):
+    same_with_and_without_index(*draw_case(data))
 
 
 @settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])

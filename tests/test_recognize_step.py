@@ -9,11 +9,10 @@ import random
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from dsl.recognize import Recognizer, derive_recognition
+from dsl.recognize import Recognizer
 from dsl.recognize.explain import build, Node, StepMemo
 from dsl.recognize.pack import signature, signature_after
-from test_recognize_exact import hand_written, method_domains, open_hand_written, open_method_domains, open_streams, \
-    streams
+from test_recognize_exact import draw_case
 from test_recognize_packing import DOMAIN, LEXICONS, STEPS
 
 
@@ -97,20 +96,7 @@ def test_the_seed_streams_are_the_same_replayed():
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(st.data())
 def test_replayed_changes_are_the_searched_ones(data):
-    kind = data.draw(st.sampled_from(("hand-written", "derived", "open", "open derived")))
-    if kind == "hand-written":
-        domain, objects = data.draw(hand_written())
-        actions = data.draw(streams(objects, 8))
-    elif kind == "derived":
-        domain, objects = data.draw(method_domains())
-        actions = data.draw(streams(objects, 8))
-    elif kind == "open":
-        domain, objects = data.draw(open_hand_written())
-        actions = data.draw(streams(objects[:2], 6))
-    else:
-        domain, objects = data.draw(open_method_domains())
-        actions = data.draw(open_streams(objects[:2]))
-    recognition = derive_recognition(domain) if kind.endswith("derived") else None
+    domain, recognition, actions = draw_case(data)
     same_when_replayed(domain, recognition, actions, beam=data.draw(st.sampled_from((3, 1_000_000))))
 
 
