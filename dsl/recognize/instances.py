@@ -15,16 +15,16 @@ must respect every order the categories encode, with the future placed after eve
   have filled one directly did so in another explanation: here it stays apart), starting after its `bound`;
   its later layers are future.
 
-The analysis is demand-driven, from the goals down, as a chart parser's prediction step (`_Tables.get`):
+The analysis is demand-driven, from the goals down, as a chart parser's prediction step (`tables.Tables.get`):
 for a subset of the group's roots and a category name, the categories of that name the subset can be the
 observed part of, each with what it still lacks (`missing`) and what may come next (`next`: the first
 actions of the members that can start now, or the anchor of a node whose leftward arguments are all
 observed) — built when a member of that name asks for that subset, starting from the whole group and each
 goal. It depends only on the roots' categories and the order of their observation indices, so a group's
 result is cached on its canonical key (`group_key`), which is also what packing compares — and each
-(subset, name) table on the subset's own key (`_sub_key`) and the name: a group that grew by one root
+(subset, name) table on the subset's own key (`tables.sub_key`) and the name: a group that grew by one root
 recomputes only the subsets that hold it. A unary chain at one subset (``S\\S``, or ``T\\S`` with
-``S\\T``) asks for a table still being built; `_Tables.get` iterates to the least fixpoint, and keeps a
+``S\\T``) asks for a table still being built; `tables.Tables.get` iterates to the least fixpoint, and keeps a
 table that read an unfinished one only once that one is finished.
 
 Goal-directed: a subset's table is built only when some member's subtree could hold it — every root's
@@ -36,8 +36,9 @@ subtasks observed one by one (Hiking's nine) asks for a handful of subsets, not 
 conditions only: what is computed is unchanged (the property tests compare it with the exhaustive
 reference).
 
-long module: one analysis — the tables of a group's subsets, the layered distribution of roots over a future
-node's members and the actions that can begin a category all read and fill the same per-analysis state.
+The tables of one group's subsets and their fixpoint are `tables.Tables`. long module: what is left is one
+analysis — the layered distribution of roots over a future node's members, the goal instances made of it and
+the actions that can begin a category — all reading and filling the same per-analysis state.
 """
 from __future__ import annotations
 
@@ -47,17 +48,13 @@ from typing import NamedTuple
 from dsl.core import Atomic, LimitExceeded
 from dsl.recognize.explain import Node, Root
 from dsl.recognize.lexicon import CompiledEntry, Lexicon, Subst, instance_of, lemma, show, substitute, unify
+from dsl.recognize.tables import Tables
 
 MAX_INSTANCE_ROOTS = 12
 """Most roots one goal instance may hold while its future is analysed. The analysis looks at the subsets of
 the roots (exponential in their number); an instance whose parts stay apart this long is rare (each part
 waits for a later observation to join it). Past the bound `analyze` raises `LimitExceeded`; the recognizer
 then drops that explanation and marks the report approximate."""
-
-MAX_CHAIN = 16
-"""Most rounds one table of the analysis goes while a unary chain at its subset of roots asks for it
-unfinished (``L\\L``, or ``A\\B`` with ``B\\A``: recursive lexicons). Tables only grow and the categories
-of one subset are finitely many, so the rounds end; the bound keeps a deep recursion quick."""
 
 _PLACEHOLDERS = 256
 """Placeholder objects ``#0`` … available to the analysis (an instance names far fewer objects)."""
@@ -171,24 +168,6 @@ def key_with_leaf(key: tuple, leaf: Atomic) -> tuple | None:
         return None
     top = 1 + max(max(d[2:4]) if d[0] == 0 else max(d[2:6]) for d in key)
     return key + ((0, leaf, top, top),)
-
-
-def _sub_key(key: tuple, members: tuple[int, ...]) -> tuple:
-    """The `group_key` of the roots at `members` of the group `key`: their indices re-ranked among their own
-    (what the analysis of a subset compares), categories and object names as they are.
-
-    >>> from dsl.core import Atomic
-    >>> a, b = Atomic("A", params=("#0",)), Atomic("B", params=("#1",))
-    >>> _sub_key(((0, a, 0, 1), (0, b, 2, 4)), (1,))
-    ((0, Atomic(name='B', features=(), params=('#1',)), 0, 1),)
-    """
-    part = [key[i] for i in members]
-    values: set[int] = set()
-    for d in part:
-        values.update(d[2:4] if d[0] == 0 else d[2:6])
-    rank = {v: n for n, v in enumerate(sorted(values))}
-    return tuple((0, d[1], rank[d[2]], rank[d[3]]) if d[0] == 0 else
-                 (1, d[1], rank[d[2]], rank[d[3]], rank[d[4]], rank[d[5]], d[6]) for d in part)
 
 
 def _rename(a: Atomic, names: dict[str, str]) -> Atomic:
@@ -323,14 +302,14 @@ class InstanceAnalysis:
         self._names = dict(lexicon.param_names)
         self._texts: dict[Atomic, str] = {}
         self._tables: dict[tuple, dict[Atomic, _Cand]] = {}
-        """Per subset of a group (its `_sub_key`), the categories its tree can be the observed part of: a
+        """Per subset of a group (its `tables.sub_key`), the categories its tree can be the observed part of: a
         function of those roots alone, so a group that grew by one root reuses every subset without it."""
         self._aparts: dict[tuple[Atomic, int], Atomic] = {}
         self._inner_first: dict[int, tuple[tuple[int, int, Atomic], ...]] = {}
         """Per entry (by id), its leftward members (position, layer, member), innermost layer first."""
         self.below = self._below()
         """Per category name, the names that can occur in a tree of it (itself included): a root can be in
-        a member's subtree only if its name is among the member's (`_Tables.allowed`, `_coverable`)."""
+        a member's subtree only if its name is among the member's (`tables.Tables.allowed`, `_coverable`)."""
         self._left_below = {id(e): frozenset().union(*(self.below.get(m.name, {m.name}) for layer in e.left
                                                       for m in layer))
                             for e in lexicon.entries if e.left and self._usable(e)}
@@ -513,7 +492,7 @@ class InstanceAnalysis:
             raise LimitExceeded(f"a goal instance with {len(roots)} separate parts: more than MAX_INSTANCE_ROOTS = "
                                 f"{MAX_INSTANCE_ROOTS}")
         full = (1 << len(roots)) - 1
-        built = _Tables(self, roots, key)
+        built = Tables(self._build, self._tables, self.below, roots, key)
         weight = 0.0
         own = len(roots) == 1 and roots[0].complete and self.lexicon.is_goal(roots[0].category.name)
         if own:
@@ -533,14 +512,14 @@ class InstanceAnalysis:
                                 tuple(sorted({self._shown(a) for a in cand.next}))))
         return InstanceInfo(weight, tuple(labels), own, follow)
 
-    def _build(self, roots: list[_Root], mask: int, name: str, built: "_Tables", out: dict[Atomic, _Cand]) -> bool:
+    def _build(self, roots: list[_Root], mask: int, name: str, built: "Tables", out: dict[Atomic, _Cand]) -> bool:
         """One round of the categories named `name` whose tree has exactly the roots of `mask` as its observed
         part and something to come, merged into `out`; True when `out` changed.
 
         Demand-driven (top-down, as a chart parser's prediction step): only the entries with result `name`
         are tried, and the tables of the subsets their members ask for — each for the one category name the
-        member needs — are built on demand (`_Tables.get`). A unary chain (a future node whose one observed
-        member is the whole mask) asks for another name at the same mask; `_Tables.get` iterates such cycles
+        member needs — are built on demand (`tables.Tables.get`). A unary chain (a future node whose one observed
+        member is the whole mask) asks for another name at the same mask; `tables.Tables.get` iterates such cycles
         to their least fixpoint."""
         changed = False
         for i in range(len(roots)):
@@ -559,7 +538,7 @@ class InstanceAnalysis:
                 e for e in self._makers.get(name, ()) if id(e) in self._left_below and names <= self._left_below[id(e)])
         return hit
 
-    def _as_waiting_top(self, roots: list[_Root], w: int, rest: int, built: "_Tables",
+    def _as_waiting_top(self, roots: list[_Root], w: int, rest: int, built: "Tables",
                         out: dict[Atomic, _Cand]) -> bool:
         """The waiting root `w` as the top: its current layer's members take the other roots as future
         subtrees that start after its bound; its later layers are all to come."""
@@ -585,7 +564,7 @@ class InstanceAnalysis:
         return changed
 
     def _as_future_node(self, roots: list[_Root], e: CompiledEntry, mask: int,
-                        built: "_Tables", out: dict[Atomic, _Cand]) -> bool:
+                        built: "Tables", out: dict[Atomic, _Cand]) -> bool:
         """A future node of entry `e` whose leftward members take the roots of `mask` (see the module
         docstring for the layers); returns True when `out` changed. Its remainder is built only when it is
         no longer than the one `out` keeps for the same category (its length is known from the parts)."""
@@ -630,7 +609,7 @@ class InstanceAnalysis:
         return changed
 
     def _distribute(self, roots: list[_Root], members: list[Atomic], mask: int, subst: Subst,
-                    built: "_Tables", direct: bool, after: int | None, partial: bool = False, tag: int = 0,
+                    built: "Tables", direct: bool, after: int | None, partial: bool = False, tag: int = 0,
                     only_roots: bool = False):
         """Every way to give the roots of `mask` to `members`: each member open (None), a complete root
         (``("root", i)``, when `direct`) or a subset's future subtree (``("part", cand, lo, position)``, its
@@ -680,7 +659,7 @@ class InstanceAnalysis:
                             yield [("part", cand, lo, position)] + parts, s2, rest_left
             sub = (sub - 1) & allowed
 
-    def _layered(self, roots: list[_Root], e: CompiledEntry, mask: int, built: "_Tables"):
+    def _layered(self, roots: list[_Root], e: CompiledEntry, mask: int, built: "Tables"):
         """Every way to give the roots of `mask` to the leftward members of a future node of `e`, layer by
         layer from the innermost (earliest): some layers of complete roots only, each starting after the one
         before ends, then at most one mixed layer, then layers all to come (see the module docstring) —
@@ -732,82 +711,3 @@ class InstanceAnalysis:
         name = roots[(mask & -mask).bit_length() - 1].category.name
         below = self.below
         return any(name == m.name or name in below.get(m.name, ()) for m in members)
-
-
-class _Tables:
-    """The tables of one group's subsets, per (mask, category name), built on demand: `get(mask, name)` builds
-    the categories named `name` that the subset can be the observed part of the first time they are asked for
-    (or takes them from the analysis's cache by the subset's `_sub_key`), after the tables of its own subsets
-    that it asks for. A table asked for while it is being built (a unary chain at the same mask, possibly
-    through other names: ``L\\L``) is given as far as it is; the table being built then goes round again until
-    nothing changes (at most `MAX_CHAIN` rounds), and a table that read an unfinished one further up is final
-    only once that one is: until then it is not cached and is built again when asked for. Every table only
-    grows (shorter remainders, more next steps), so this is the least fixpoint the bottom-up tables reached."""
-
-    def __init__(self, analysis: InstanceAnalysis, roots: list[_Root], key: tuple):
-        self.analysis = analysis
-        self.roots = roots
-        self.key = key
-        self.full = (1 << len(roots)) - 1
-        self.done: dict[tuple[int, str], dict[Atomic, _Cand]] = {}
-        self._partial: dict[tuple[int, str], dict[Atomic, _Cand]] = {}
-        self._active: dict[tuple[int, str], int] = {}
-        self._low = _NONE
-        self._allowed: dict[str, int] = {}
-        self._names: dict[int, frozenset[str]] = {}
-        self._subs: dict[int, tuple] = {}
-
-    def get(self, mask: int, name: str) -> dict[Atomic, _Cand]:
-        at = (mask, name)
-        table = self.done.get(at)
-        if table is not None:
-            return table
-        depth = self._active.get(at)
-        if depth is not None:                       # a cycle at this mask: the table as far as it is
-            self._low = min(self._low, depth)
-            return self._partial[at]
-        a = self.analysis
-        sub = self._subs.get(mask)
-        if sub is None:
-            sub = self._subs[mask] = self.key if mask == self.full else _sub_key(
-                self.key, tuple(i for i in range(len(self.roots)) if mask >> i & 1))
-        table = a._tables.get((sub, name))
-        if table is not None:
-            self.done[at] = table
-            return table
-        depth = len(self._active)
-        self._active[at] = depth
-        out = self._partial.setdefault(at, {})
-        outer, low = self._low, _NONE
-        for _ in range(MAX_CHAIN):
-            self._low = _NONE
-            changed = a._build(self.roots, mask, name, self, out)
-            low = min(low, self._low)
-            if not changed or low > depth:          # stable, or it read no table still being built
-                break
-        del self._active[at]
-        if low >= depth:                            # it read only itself unfinished (or nothing): final
-            self.done[at] = a._tables[(sub, name)] = out
-            del self._partial[at]
-            low = _NONE
-        self._low = min(outer, low)
-        return out
-
-    def names(self, mask: int) -> frozenset[str]:
-        """The category names of the roots of `mask`."""
-        hit = self._names.get(mask)
-        if hit is None:
-            hit = self._names[mask] = frozenset(r.category.name for i, r in enumerate(self.roots) if mask >> i & 1)
-        return hit
-
-    def allowed(self, name: str) -> int:
-        """The roots (a mask) whose names a tree of `name` can hold."""
-        hit = self._allowed.get(name)
-        if hit is None:
-            below = self.analysis.below.get(name, frozenset((name,)))
-            hit = self._allowed[name] = sum(1 << i for i, r in enumerate(self.roots) if r.category.name in below)
-        return hit
-
-
-_NONE = 1 << 30
-"""No table still being built was read (a depth larger than any)."""

@@ -1,0 +1,113 @@
+"""The tables of one group's analysis (`instances`): per subset of the group's roots (a mask) and category name,
+the categories of that name the subset can be the observed part of, built on demand, and the least fixpoint
+of the unary chains that ask for a table still being built (docs/recognition.md, "The exact semantics")."""
+from __future__ import annotations
+
+from typing import Callable
+
+MAX_CHAIN = 16
+"""Most rounds one table of the analysis goes while a unary chain at its subset of roots asks for it
+unfinished (``L\\L``, or ``A\\B`` with ``B\\A``: recursive lexicons). Tables only grow and the categories
+of one subset are finitely many, so the rounds end; the bound keeps a deep recursion quick."""
+
+
+def sub_key(key: tuple, members: tuple[int, ...]) -> tuple:
+    """The `group_key` of the roots at `members` of the group `key`: their indices re-ranked among their own
+    (what the analysis of a subset compares), categories and object names as they are.
+
+    >>> from dsl.core import Atomic
+    >>> a, b = Atomic("A", params=("#0",)), Atomic("B", params=("#1",))
+    >>> sub_key(((0, a, 0, 1), (0, b, 2, 4)), (1,))
+    ((0, Atomic(name='B', features=(), params=('#1',)), 0, 1),)
+    """
+    part = [key[i] for i in members]
+    values: set[int] = set()
+    for d in part:
+        values.update(d[2:4] if d[0] == 0 else d[2:6])
+    rank = {v: n for n, v in enumerate(sorted(values))}
+    return tuple((0, d[1], rank[d[2]], rank[d[3]]) if d[0] == 0 else
+                 (1, d[1], rank[d[2]], rank[d[3]], rank[d[4]], rank[d[5]], d[6]) for d in part)
+
+
+_NONE = 1 << 30
+"""No table still being built was read (a depth larger than any)."""
+
+
+class Tables:
+    """The tables of one group's subsets, per (mask, category name), built on demand: `get(mask, name)` builds
+    the categories named `name` that the subset can be the observed part of the first time they are asked for
+    (or takes them from the analysis's cache by the subset's `sub_key`), after the tables of its own subsets
+    that it asks for. A table asked for while it is being built (a unary chain at the same mask, possibly
+    through other names: ``L\\L``) is given as far as it is; the table being built then goes round again until
+    nothing changes (at most `MAX_CHAIN` rounds), and a table that read an unfinished one further up is final
+    only once that one is: until then it is not cached and is built again when asked for. Every table only
+    grows (shorter remainders, more next steps), so this is the least fixpoint the bottom-up tables reached."""
+
+    def __init__(self, build: Callable[[list, int, str, "Tables", dict], bool], cache: dict[tuple, dict],
+                 below: dict[str, frozenset[str]], roots: list, key: tuple):
+        self.build = build
+        """One round of a table (`InstanceAnalysis._build`: roots, mask, name, these tables, the table so far →
+        whether it changed)."""
+        self.cache = cache
+        """The analysis's tables of every group, per (`sub_key`, name): a function of the subset's roots alone."""
+        self.below = below
+        self.roots = roots
+        self.key = key
+        self.full = (1 << len(roots)) - 1
+        self.done: dict[tuple[int, str], dict] = {}
+        self._partial: dict[tuple[int, str], dict] = {}
+        self._active: dict[tuple[int, str], int] = {}
+        self._low = _NONE
+        self._allowed: dict[str, int] = {}
+        self._names: dict[int, frozenset[str]] = {}
+        self._subs: dict[int, tuple] = {}
+
+    def get(self, mask: int, name: str) -> dict:
+        at = (mask, name)
+        table = self.done.get(at)
+        if table is not None:
+            return table
+        depth = self._active.get(at)
+        if depth is not None:                       # a cycle at this mask: the table as far as it is
+            self._low = min(self._low, depth)
+            return self._partial[at]
+        sub = self._subs.get(mask)
+        if sub is None:
+            sub = self._subs[mask] = self.key if mask == self.full else sub_key(
+                self.key, tuple(i for i in range(len(self.roots)) if mask >> i & 1))
+        table = self.cache.get((sub, name))
+        if table is not None:
+            self.done[at] = table
+            return table
+        depth = len(self._active)
+        self._active[at] = depth
+        out = self._partial.setdefault(at, {})
+        outer, low = self._low, _NONE
+        for _ in range(MAX_CHAIN):
+            self._low = _NONE
+            changed = self.build(self.roots, mask, name, self, out)
+            low = min(low, self._low)
+            if not changed or low > depth:          # stable, or it read no table still being built
+                break
+        del self._active[at]
+        if low >= depth:                            # it read only itself unfinished (or nothing): final
+            self.done[at] = self.cache[(sub, name)] = out
+            del self._partial[at]
+            low = _NONE
+        self._low = min(outer, low)
+        return out
+
+    def names(self, mask: int) -> frozenset[str]:
+        """The category names of the roots of `mask`."""
+        hit = self._names.get(mask)
+        if hit is None:
+            hit = self._names[mask] = frozenset(r.category.name for i, r in enumerate(self.roots) if mask >> i & 1)
+        return hit
+
+    def allowed(self, name: str) -> int:
+        """The roots (a mask) whose names a tree of `name` can hold."""
+        hit = self._allowed.get(name)
+        if hit is None:
+            below = self.below.get(name, frozenset((name,)))
+            hit = self._allowed[name] = sum(1 << i for i, r in enumerate(self.roots) if r.category.name in below)
+        return hit
