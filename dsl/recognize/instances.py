@@ -199,10 +199,19 @@ def _apart(a: Atomic, position: int) -> Atomic:
     return Atomic(a.name, a.features, tuple(f"?{position}:{p[2:]}" if p[0] == "?" else p for p in a.params))
 
 
-def _used(atoms, position: int, s: Subst):
-    """A table entry's atoms (`_Cand`) as the member at `position` uses it: renamed apart (`_apart`), then
-    under the substitution that unified the member with the entry's category."""
-    return [a if type(a) is str else substitute(_apart(a, position), s) for a in atoms]
+def _used(atoms, position: int, s: Subst, aparts: dict[tuple[Atomic, int], Atomic]):
+    """A table entry's atoms (`_Cand`) as the member at `position` uses it: renamed apart (`_apart`, cached in
+    `aparts`), then under the substitution that unified the member with the entry's category."""
+    out = []
+    for a in atoms:
+        if type(a) is str:
+            out.append(a)
+            continue
+        apart = aparts.get((a, position))
+        if apart is None:
+            apart = aparts[(a, position)] = _apart(a, position)
+        out.append(substitute(apart, s))
+    return out
 
 
 def _most_general(goals: dict[Atomic, "_Cand"], constants: frozenset[str]) -> dict[Atomic, "_Cand"]:
@@ -305,6 +314,7 @@ class InstanceAnalysis:
         """Per subset of a group (its `tables.sub_key`), the categories its tree can be the observed part of: a
         function of those roots alone, so a group that grew by one root reuses every subset without it."""
         self._aparts: dict[tuple[Atomic, int], Atomic] = {}
+        self._overs: dict[tuple[Atomic, tuple], Atomic] = {}
         self._inner_first: dict[int, tuple[tuple[int, int, Atomic], ...]] = {}
         """Per entry (by id), its leftward members (position, layer, member), innermost layer first."""
         self.below = self._below()
@@ -344,6 +354,16 @@ class InstanceAnalysis:
         atom = lemma(substitute(result, s), self.constants, names)
         return atom, names, frozenset(names.values())
 
+    def _over(self, a: Atomic, names: dict[str, str], tag: tuple, own: frozenset[str]) -> Atomic:
+        """`a` over a table key's variables (`_add`): its variables that the key's lemma renamed (`names`,
+        whose items are `tag`) as it renamed them, every other one named within the atom (`_loose`) — a
+        function of `a` and `tag` alone (the names `lemma` gives the others are renamed again by `_loose`),
+        so cached on them."""
+        hit = self._overs.get((a, tag))
+        if hit is None:
+            hit = self._overs[(a, tag)] = _loose(lemma(a, self.constants, dict(names)), own)
+        return hit
+
     def _add(self, out: dict[Atomic, _Cand], key: tuple[Atomic, dict[str, str], frozenset[str]],
              missing: list[Atomic | str] | None, nxt: set[Atomic | str]) -> bool:
         """Merge the table entry of a node into `out` (`_merge`) under its key (`_lemma`): what it lacks and may
@@ -352,15 +372,16 @@ class InstanceAnalysis:
         True when `out` changed. `missing` is None when the caller found it longer than the remainder kept
         (`_merge` keeps the shorter, so it is not built)."""
         atom, names, own = key
-        constants = self.constants
-        follow = frozenset(a if type(a) is str else _loose(lemma(a, constants, names), own) for a in nxt)
+        over = self._over
+        tag = tuple(names.items())
+        follow = frozenset(a if type(a) is str else over(a, names, tag, own) for a in nxt)
         old = out.get(atom)
         if old is not None and (missing is None or len(old.missing) < len(missing)):
             if follow <= old.next:
                 return False
             out[atom] = _Cand(old.missing, old.next | follow)
             return True
-        return _merge(out, atom, _Cand(tuple(a if type(a) is str else _loose(lemma(a, constants, names), own)
+        return _merge(out, atom, _Cand(tuple(a if type(a) is str else over(a, names, tag, own)
                                              for a in missing), follow))
 
     def consumable(self, name: str) -> bool:
@@ -557,8 +578,8 @@ class InstanceAnalysis:
                     missing.append(g)
                     nxt |= self.first(g)
                 else:
-                    missing.extend(_used(part[1].missing, part[3], s))
-                    nxt.update(_used(part[1].next, part[3], s))
+                    missing.extend(_used(part[1].missing, part[3], s, self._aparts))
+                    nxt.update(_used(part[1].next, part[3], s, self._aparts))
             missing.extend(substitute(m, s) for layer in later for m in layer)
             changed |= self._add(out, self._lemma(top.category, s), missing, nxt)
         return changed
@@ -597,8 +618,8 @@ class InstanceAnalysis:
                         missing.append(substitute(m, s))
                 elif part[0] == "part":
                     if build:
-                        missing.extend(_used(part[1].missing, part[3], s))
-                    nxt.update(_used(part[1].next, part[3], s))
+                        missing.extend(_used(part[1].missing, part[3], s, self._aparts))
+                    nxt.update(_used(part[1].next, part[3], s, self._aparts))
             anchor = self._action_atom(e, s)
             if mixed is None and future is None:
                 nxt.add(anchor)
