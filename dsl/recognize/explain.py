@@ -300,7 +300,7 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
            inert: Callable[[Node], bool], interchangeable: bool = True, admits: Callable[[int], bool] | None = None,
            memo: "StepMemo | None" = None) -> Iterator[Move]:
     """Every explanation of the observations so far plus `obs`, from one explanation of the earlier ones, as
-    `Move`s (`Move.build` makes each; the recognizer makes only the first of each class).
+    `Move`s (`build` makes each; the recognizer builds only the first of each class).
 
     The observation's category (one of `choices`) consumes its leftward arguments from the roots of *one*
     goal instance (a group) and may fill waiting roots of that same instance; a category that consumes and
