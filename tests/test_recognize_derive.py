@@ -252,18 +252,86 @@ def test_a_unit_chain_under_a_left_recursion_for_the_left_recursive_task():
     assert accepted(rec, [f"{o}()" for o in OPS], 5, "T0") == linearizations(d, "T0", (), 5)
 
 
-@pytest.mark.xfail(strict=True, reason="known defect (issue 17): the left reading is unfolded only for the "
-                   "method's own task, so T1 and T2, which reach T0 → T0 T1 through units, lose A0 A0 A1 A0")
 @pytest.mark.parametrize("task", ["T1", "T2"])
 def test_a_unit_chain_under_a_left_recursion_for_the_tasks_above_it(task):
-    """Unfolding the left reading for every task on the way (each once on a path) is complete on these, but
-    it multiplied Minecraft-Player's derived lexicon by five (5,149 → 24,547 entries, 5 → 48 CPU s) and
-    without a bound on the paths did not end; a bounded or memoised unfolding is the next step. Strict: the
-    test fails once the defect is fixed."""
+    """Once a strict xfail: T1 and T2 reach T0 → T0 T1 through units and lost A0 A0 A1 A0 (their unfolding of
+    T0 cut the recursion where T0's own did not). A unit is now its task's root entries under another name
+    (``A1() : T1\\T0`` from T0's ``A1() : T0\\T0``), so its language is the task's, whatever recursion that
+    went through; unfolding the left reading for every task on the path instead multiplied Minecraft-Player's
+    lexicon by five and without a bound did not end."""
     d = _unit_domain(CHAIN)
     result = derive(d, goals=d.methods_by_task)
+    assert not result.diagnostics
+    assert rf"A1() : {task}\T0" in format_recognition(result.recognition)
     rec = Recognizer(d, result.recognition, beam=BIG_BEAM)
     assert accepted(rec, [f"{o}()" for o in OPS], 5, task) == linearizations(d, task, (), 5)
+
+
+@pytest.mark.parametrize("above", [["T1", "A2"], ["A2", "T1"]])
+def test_a_method_ending_in_a_finished_task_takes_its_root_entries(above):
+    """T3 → A2 T1 over CHAIN: T1 is finished before T3 (it leads nowhere back to T3), so T3's method reads T1
+    from T1's root entries with A2 before them (``A1() : (T3\\A2)\\T0``) instead of unfolding T1's methods
+    again; T3 → T1 A2 keeps T1 as a leftward argument."""
+    d = _unit_domain(CHAIN + [("T3_0", "T3", above)])
+    result = derive(d, goals=d.methods_by_task)
+    assert not result.diagnostics
+    if above[0] == "A2":
+        assert r"A1() : (T3\A2)\T0" in format_recognition(result.recognition)
+    rec = Recognizer(d, result.recognition, beam=BIG_BEAM)
+    got = accepted_as_each(rec, [f"{o}()" for o in OPS], 5, ["T0", "T1", "T2", "T3"])
+    for task, sequences in got.items():
+        assert sequences == linearizations(d, task, (), 5), task
+
+
+@st.composite
+def unit_chains(draw):
+    """Two to four tasks over A0 and A1 whose methods have one or two subtasks in sequence, many of them
+    units (``Ti → Tj``) and left or right recursions: the shapes where a task reaches a recursion through
+    units of others."""
+    n_tasks = draw(st.integers(2, 4))
+    pool = ["A0", "A1"] + [f"T{j}" for j in range(n_tasks)]
+    methods = []
+    for i in range(n_tasks):
+        for k in range(draw(st.integers(1, 2))):
+            methods.append((f"T{i}_{k}", f"T{i}", draw(st.lists(st.sampled_from(pool), min_size=1, max_size=2))))
+    return _unit_domain(methods)
+
+
+def accepted_as_each(rec, alphabet, max_len, tasks):
+    """`accepted` for several categories at once (one enumeration of the sequences shared by all)."""
+    out = {t: set() for t in tasks}
+    observations = [rec.parse(a) for a in alphabet]
+
+    def go(state, seq):
+        if seq:
+            complete = rec.complete_as(state)
+            for t in tasks:
+                if t in complete:
+                    out[t].add(tuple(seq))
+        if len(seq) < max_len:
+            for text, obs in zip(alphabet, observations):
+                nxt = rec.observe(state, obs)
+                assert not nxt.approximate
+                if not nxt.rejected:
+                    go(nxt, seq + [text])
+
+    go(rec.initial(), [])
+    return out
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(unit_chains())
+def test_derived_lexicon_with_unit_chains_accepts_exactly_the_linearizations(d):
+    """For every task of a random recursive domain with unit chains, the sequences of at most five actions
+    the derived lexicon accepts as that task are exactly its linearizations (the `linearizations`
+    reference)."""
+    result = derive(d, goals=d.methods_by_task)
+    assume(not result.diagnostics)
+    rec = Recognizer(d, result.recognition, beam=BIG_BEAM)
+    tasks = [t.name for t in d.tasks]
+    got = accepted_as_each(rec, [f"{o}()" for o in OPS[:2]], 5, tasks)
+    for task in tasks:
+        assert got[task] == linearizations(d, task, (), 5), task
 
 
 # ------------------------------------------------------------------------------- variables named like objects

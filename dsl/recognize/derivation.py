@@ -77,8 +77,7 @@ def derive(domain: Domain, goals: Iterable[str] | None = None) -> Derivation:
     methods = tuple(variables_apart(m, objects) for m in domain.methods)
     for m in methods:
         d.methods_by_task.setdefault(m.task, []).append(m)
-    for method in methods:
-        d.method(method)
+    d.derive_all()
     chosen = goal_tasks(domain) if goals is None else tuple(goals)
     return Derivation(Recognition(tuple(d.entries), chosen, derived=True, span=domain.span), tuple(d.diags))
 
@@ -215,6 +214,11 @@ class _Deriver:
     _parts: dict = field(default_factory=dict)
     _reported: set = field(default_factory=set)
     _units: set = field(default_factory=set)
+    roots: dict[str, list[RecEntry]] = field(default_factory=dict)
+    """Each task's root entries (the innermost result is the task, derived from its own methods or units)."""
+    finished: set[str] = field(default_factory=set)
+    """Tasks whose lexicon is complete: a greatest subtask of one of them is composed from its root entries."""
+    _order: dict[int, int] = field(default_factory=dict)
     nullable: frozenset[str] = frozenset()
     methods_by_task: dict[str, list[Method]] = field(default_factory=dict)
     """The domain's methods by task, each with its variables renamed apart from the objects
@@ -222,11 +226,17 @@ class _Deriver:
 
     # ------------------------------------------------------------------------------------------ helpers
 
-    def _add(self, entry: RecEntry) -> None:
-        key = (entry.action, entry.category, tuple(p.name for p in entry.params))
-        if key not in self._seen:
-            self._seen.add(key)
-            self.entries.append(entry)
+    def _add(self, entry: RecEntry, root: str | None = None) -> bool:
+        """Add `entry` unless an entry equal up to the names of its variables is there; `root` is the task
+        whose root entry it is. True if it was added."""
+        key = _shape(entry, self.domain.object_map)
+        if key in self._seen:
+            return False
+        self._seen.add(key)
+        self.entries.append(entry)
+        if root is not None and _innermost(entry.category).name == root:
+            self.roots.setdefault(root, []).append(entry)
+        return True
 
     def _warn(self, method: Method, code: str, message: str) -> None:
         if (method.name, code) not in self._reported:
@@ -282,6 +292,81 @@ class _Deriver:
                         (a, b) for a, b in closed if a not in left_out and b not in left_out))))
         return out
 
+    def derive_all(self) -> None:
+        """Derive every method, a component of the task graph at a time, those a task composes first: a
+        method of a task is derived once the tasks it may end with are finished, unless they lead back to it.
+        Within a component, methods with more than a compound subtask are derived first; then the units
+        (``T → S``: the method is S under another name) take S's root entries, until nothing changes."""
+        graph = nx.DiGraph()
+        graph.add_nodes_from(self.methods_by_task)
+        variants = {t: [v for m in ms for v in self.variants(m)] for t, ms in self.methods_by_task.items()}
+        for task, vs in variants.items():
+            graph.add_edges_from((task, s) for v in vs for s in self._last_tasks(v))
+        components = nx.condensation(graph)
+        position = {t.name: i for i, t in enumerate(self.domain.tasks)}
+        for c in reversed(list(nx.topological_sort(components))):
+            members = sorted(components.nodes[c]["members"], key=lambda t: (position.get(t, len(position)), t))
+            units = []
+            for task in members:
+                for v in variants[task]:
+                    if self._unit(v):
+                        units.append(v)
+                    else:
+                        self._method(v)
+            changed = bool(units)
+            while changed:
+                changed = False
+                for v in units:
+                    (s,) = v.subtasks
+                    changed |= self._compose(Atomic(v.task, params=tuple(v.task_args)), [],
+                                             (s.task, tuple(s.args)), s.label, v)
+            self.finished.update(members)
+
+    def _unit(self, method: Method) -> bool:
+        """A method whose one subtask is a task (``T(x) → S(y)``): its language is S's."""
+        return len(method.subtasks) == 1 and method.subtasks[0].task in self.methods_by_task
+
+    def _last_tasks(self, method: Method) -> set[str]:
+        """The tasks the method's derivation may end with: those of the subtasks last in its order or in a
+        series part of it (an edge of the task graph the components follow)."""
+        elements = {s.label: (s.task, tuple(s.args)) for s in method.subtasks}
+        order = _closure(elements, set(method.order))
+        tree = None if order is None else series_parallel(list(elements), order)
+        if tree is None:
+            return {t for t, _ in elements.values() if t in self.methods_by_task}
+        return {elements[l][0] for l in _last_leaves(tree) if elements[l][0] in self.methods_by_task}
+
+    def _compose(self, result: Category, layers: list[tuple[Atomic, ...]], element: Element, label: str,
+                 origin: Method) -> bool:
+        """The entries of `result` for a sequence that is `layers` (innermost = earliest) and then the task
+        `element`, from that task's root entries (`roots`): each with its result replaced by `result`,
+        the layers innermost, its variables renamed apart and unified with the element's arguments. True
+        if an entry was added. A finished task's lexicon is complete, so this reads every one of its
+        decompositions, whatever recursion it went through, without deriving its methods again."""
+        name, args = element
+        objects = self.domain.object_map
+        base = _build(result, layers)
+        taken = set(objects) | _variables_of(base, objects) | {a for a in args if a not in objects}
+        added = False
+        for entry in list(self.roots.get(name, ())):
+            own = _variables_of(entry.category, objects) | {p.name for p in entry.params if p.name not in objects}
+            rename: dict[str, str] = {}
+            for v in sorted(own):
+                rename[v] = free_name(v, taken | set(rename.values()))
+            inner = _innermost(entry.category)
+            unified = _unify([rename.get(p, p) for p in inner.params], list(args), objects)
+            if unified is None:
+                continue
+            sub = {v: unified.get(w, w) for v, w in rename.items()}
+            outer = {v: w for v, w in unified.items() if v not in rename.values() and v != w}
+            # the entry's rightward arguments stay next to the result, the layers come inside its leftward ones
+            core, leftward = _leftward(_rename(entry.category, sub))
+            inner = _replace_innermost(core, _rename(result, outer))
+            wrapped = _build(inner, [tuple(_rename(a, outer) for a in layer) for layer in layers] + leftward)
+            params = tuple(Param(sub.get(p.name, p.name), p.type) for p in entry.params)
+            added |= self._add(RecEntry(entry.action, wrapped, params, origin.span), origin.task)
+        return added
+
     def method(self, method: Method) -> None:
         for variant in self.variants(method):
             self._method(variant)
@@ -314,7 +399,14 @@ class _Deriver:
                 if layers is None:
                     return
                 params = tuple(Param(a, p.type) for a, p in zip(args, op.params))
-                self._add(RecEntry(name, _build(result, layers), params, origin.span))
+                self._add(RecEntry(name, _build(result, layers), params, origin.span), origin.task)
+                continue
+            if name in self.finished and all((l, m) in order for l in rest):
+                # a finished task after everything else: its root entries, the rest before them
+                layers = self._encode(rest, rest_order, origin)
+                if layers is None:
+                    return
+                self._compose(result, layers, elements[m], m, origin)
                 continue
             if name in chain or name == origin.task:
                 if rest and all((l, m) in order for l in rest):
@@ -416,6 +508,122 @@ class _Deriver:
         self._parts.setdefault(key, []).append((graph, atom))
         self._generate(atom, sub, sub_order, origin, (), None)
         return atom
+
+
+def _last_leaves(tree: Tree, whole: bool = True) -> set[str]:
+    """The leaves an anchor may be: those last in `tree` (unless not `whole`) and those last in any series
+    part of it that is parallel to something (it gets an intermediate category of its own).
+
+    >>> sorted(_last_leaves(("series", [("parallel", [("series", [("leaf", "a"), ("leaf", "b")]),
+    ...                                              ("leaf", "c")]), ("leaf", "d")])))
+    ['b', 'd']
+    """
+    kind, children = tree
+    if kind == "leaf":
+        return {children} if whole else set()
+    if kind == "parallel":
+        return set().union(*(_last_leaves(c, whole or c[0] == "series") for c in children))
+    out = set().union(*(_last_leaves(c, False) for c in children[:-1]))
+    return out | _last_leaves(children[-1], whole)
+
+
+def _innermost(category: Category) -> Atomic:
+    """The atomic result a category ends in: ``T(x)`` of ``(T(x)/S(x))\\A(x)``."""
+    while isinstance(category, (Functor, SetFunctor)):
+        category = category.result
+    return category
+
+
+def _leftward(category: Category) -> tuple[Category, list[tuple[Category, ...]]]:
+    """A category split into what its leftward layers wrap and those layers, innermost first (`_build`
+    puts them back).
+
+    >>> core, layers = _leftward(Functor(Functor(Functor(Atomic("T"), "/", Atomic("R")), "\\", Atomic("A")),
+    ...                                  "\\", Atomic("B")))
+    >>> str(core), [tuple(map(str, l)) for l in layers]
+    ('T/R', [('A',), ('B',)])
+    """
+    layers: list[tuple[Category, ...]] = []
+    while isinstance(category, (Functor, SetFunctor)) and category.direction == "\\":
+        layers.append((category.argument,) if isinstance(category, Functor) else tuple(category.arguments))
+        category = category.result
+    return category, layers[::-1]
+
+
+def _replace_innermost(category: Category, new: Category) -> Category:
+    """`category` with its innermost result replaced by `new` (the arguments kept, in place)."""
+    if isinstance(category, Atomic):
+        return new
+    return replace(category, result=_replace_innermost(category.result, new))
+
+
+def _rename(category: Category, mapping: dict[str, str]) -> Category:
+    """`category` with every parameter renamed by `mapping` (names not in it kept)."""
+    if not mapping:
+        return category
+    if isinstance(category, Atomic):
+        return replace(category, params=tuple(mapping.get(p, p) for p in category.params))
+    if isinstance(category, Functor):
+        return replace(category, result=_rename(category.result, mapping),
+                       argument=_rename(category.argument, mapping))
+    return replace(category, result=_rename(category.result, mapping),
+                   arguments=tuple(_rename(a, mapping) for a in category.arguments))
+
+
+def _atoms(category: Category) -> list[Atomic]:
+    if isinstance(category, Atomic):
+        return [category]
+    if isinstance(category, Functor):
+        return _atoms(category.result) + _atoms(category.argument)
+    return _atoms(category.result) + [a for x in category.arguments for a in _atoms(x)]
+
+
+def _variables_of(category: Category, objects) -> set[str]:
+    return {p for a in _atoms(category) for p in a.params if p not in objects}
+
+
+def _unify(left: list[str], right: list[str], objects) -> dict[str, str] | None:
+    """The most general unifier of two argument lists, as a map from every name to its class's
+    representative (an object if the class has one, else the first of `right`'s variables in it, else
+    `left`'s), or None when two objects meet.
+
+    >>> _unify(["a", "b"], ["x", "x"], {"o"}) == {"a": "x", "b": "x", "x": "x"}
+    True
+    >>> _unify(["a", "o"], ["x", "p"], {"o", "p"}) is None
+    True
+    """
+    parent: dict[str, str] = {}
+
+    def find(v: str) -> str:
+        while parent.get(v, v) != v:
+            v = parent[v]
+        return v
+
+    rank = {v: (0 if v in objects else 1 if v in right else 2) for v in left + right}
+    for a, b in zip(left, right):
+        ra, rb = find(a), find(b)
+        if ra == rb:
+            continue
+        if ra in objects and rb in objects:
+            return None
+        first, second = sorted((ra, rb), key=lambda v: rank[v])
+        parent[second] = first
+    return {v: find(v) for v in rank}
+
+
+def _shape(entry: RecEntry, objects) -> tuple:
+    """An entry up to the names of its variables (renamed in order of appearance): two entries of one
+    shape accept the same observations."""
+    names: dict[str, str] = {}
+    for p in entry.params:
+        if p.name not in objects:
+            names.setdefault(p.name, f"?{len(names)}")
+    for a in _atoms(entry.category):
+        for p in a.params:
+            if p not in objects:
+                names.setdefault(p, f"?{len(names)}")
+    return (entry.action, str(_rename(entry.category, names)),
+            tuple((names.get(p.name, p.name), p.type) for p in entry.params))
 
 
 def _leaves(tree: Tree) -> list[str]:
