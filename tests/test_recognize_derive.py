@@ -88,6 +88,28 @@ def test_series_parallel_with_an_intermediate_category():
         ("A()", "B()", "C()", "D()"), ("A()", "C()", "B()", "D()"), ("C()", "A()", "B()", "D()")}
 
 
+def test_a_parallel_block_keeps_its_place_in_a_long_series():
+    """A < B < C < {D, E} < G < F: the series' blocks were sorted by the sum of their elements' predecessors,
+    which put the block {D, E} (3 + 3) after G (5), so the entry anchored on F read G before D and E (Monroe's
+    ``m_repair_line_with_tree``, where ``{clear_tree, remove_wire}`` came after ``turn_on_power``)."""
+    d = dsl.loads("""
+domain long
+operator A()
+operator B()
+operator C()
+operator D()
+operator E()
+operator F()
+operator G()
+task t
+method m = t: a: A(), b: B(), c: C(), d: D(), e: E(), g: G(), f: F()
+  order a < b, b < c, c < d, c < e, d < g, e < g, g < f
+""", path="long.mg")
+    assert r"F() : (((t\A)\B)\C)\{D, E}\G" in format_recognition(derive_recognition(d))
+    assert sequences(d, 7) == linearizations(d, "t", (), 7) == {
+        tuple(f"{x}()" for x in "ABCDEGF"), tuple(f"{x}()" for x in "ABCEDGF")}
+
+
 def test_non_series_parallel_order_is_reported_with_the_method_name():
     d = load("a: A(), b: B(), c: C(), d: D()\n  order a < b, c < b, c < d", name="n_shape")
     result = derive(d)

@@ -185,6 +185,11 @@ def series_parallel(labels: list[str], order: set[tuple[str, str]]) -> Tree | No
 
     Parallel parts are the weakly connected components of the order graph; series parts are the connected
     components of its incomparability graph, in order. An order that is neither (an "N") is not series-parallel.
+
+    >>> chain = ["a", "b", "c", "d", "e", "g"]
+    >>> before = {(x, y) for i, x in enumerate(chain) for y in chain[i + 1:] if {x, y} != {"d", "e"}}
+    >>> [t[1] if t[0] == "leaf" else "{d, e}" for t in series_parallel(chain, before)[1]]
+    ['a', 'b', 'c', '{d, e}', 'g']
     """
     if len(labels) == 1:
         return ("leaf", labels[0])
@@ -200,7 +205,9 @@ def series_parallel(labels: list[str], order: set[tuple[str, str]]) -> Tree | No
     blocks = [sorted(c, key=position.get) for c in nx.connected_components(incomparable)]
     if len(blocks) == 1:
         return None
-    blocks.sort(key=lambda c: sum(1 for x in labels for y in c if (x, y) in order))
+    # a block's earliest element has every element of the blocks before it as its predecessors and no other
+    # (the sum over a block's elements would put a block of two after a later block of one)
+    blocks.sort(key=lambda c: min(sum(1 for x in labels if (x, y) in order) for y in c))
     parts = [series_parallel(c, order) for c in blocks]
     return None if any(p is None for p in parts) else ("series", parts)
 
@@ -535,7 +542,7 @@ def _innermost(category: Category) -> Atomic:
 
 
 def _leftward(category: Category) -> tuple[Category, list[tuple[Category, ...]]]:
-    """A category split into what its leftward layers wrap and those layers, innermost first (`_build`
+    r"""A category split into what its leftward layers wrap and those layers, innermost first (`_build`
     puts them back).
 
     >>> core, layers = _leftward(Functor(Functor(Functor(Atomic("T"), "/", Atomic("R")), "\\", Atomic("A")),
