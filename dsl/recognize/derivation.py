@@ -17,14 +17,22 @@ not series-parallel (W861), recursion through a maximal subtask that is not afte
 subtasks (W862; recursion after all of them, ``loop → step loop``, becomes a rightward argument:
 ``STEP : loop / loop``), and methods with more than `MAX_OPTIONAL` subtasks that may decompose into nothing
 (W863). Where the recursive task is the method's own, reached through the unfolding of another task
-(``T → T T1, T1 → T``), it is also unfolded once more and read from the left (``T\\T``). Known gap, never
-accepting too much: a task that reaches such a left recursion through units of other tasks (``T1 → T2 → T``)
-loses some of its linearizations (the strict xfail in tests/test_recognize_derive.py).
+(``T → T T1, T1 → T``), it is also unfolded once more and read from the left (``T\\T``).
+
+Tasks are derived a component of the task graph at a time (an edge from a task to those its methods may end
+with), those a task may end with first. Once a task is *finished* its lexicon is complete, and a method that
+ends with it (after all its other subtasks) takes its *root entries* (those whose result is the task) with the
+rest before them, instead of unfolding its methods again in a context whose cuts would lose readings: ``T3 →
+A2 T1`` with T1's ``A1 : T1\\T0`` gives ``A1 : (T3\\A2)\\T0``. A unit ``T1 → T2`` (one subtask, a task) is
+T2's root entries under T1's name, also within a component (until nothing changes), so a task that reaches a
+left recursion through units of others (``T1 → T2 → T0``, ``T0 → T0 T1``) reads all of T0's language. Each
+task is derived once and shared, so the lexicon does not grow with the paths to it; entries are kept once up
+to the names of their variables.
 
 A task with a method without subtasks (the IPC's "already achieved" methods) may leave no observation: where
 it is a subtask, each method is derived once per choice of such subtasks left out, the order kept through
-them. A unit recursion (the recursive task is all that is left of a method, ``s(x, y) → s(y, x)``) unfolds
-until its pattern of arguments repeats.
+them. A unit recursion met while unfolding (the recursive task is all that is left, ``s(x, y) → s(y, x)``)
+unfolds until its pattern of arguments repeats.
 """
 from __future__ import annotations
 
@@ -38,6 +46,7 @@ from dsl.core import Atomic, Category, Functor, SetFunctor
 from dsl.core import Diagnostic, warning
 from dsl.core import Domain, Method, Param, RecEntry, Recognition
 from dsl.core import names
+from dsl.recognize.entry_terms import build, innermost, leftward, rename, replace_innermost, shape, unify, variables_of
 
 MAX_PARTS = 256
 """Most intermediate categories one derivation creates. Parts are shared up to relabelling, which ends the
@@ -236,12 +245,12 @@ class _Deriver:
     def _add(self, entry: RecEntry, root: str | None = None) -> bool:
         """Add `entry` unless an entry equal up to the names of its variables is there; `root` is the task
         whose root entry it is. True if it was added."""
-        key = _shape(entry, self.domain.object_map)
+        key = shape(entry, self.domain.object_map)
         if key in self._seen:
             return False
         self._seen.add(key)
         self.entries.append(entry)
-        if root is not None and _innermost(entry.category).name == root:
+        if root is not None and innermost(entry.category).name == root:
             self.roots.setdefault(root, []).append(entry)
         return True
 
@@ -326,7 +335,7 @@ class _Deriver:
                 for v in units:
                     (s,) = v.subtasks
                     changed |= self._compose(Atomic(v.task, params=tuple(v.task_args)), [],
-                                             (s.task, tuple(s.args)), s.label, v)
+                                             (s.task, tuple(s.args)), v)
             self.finished.update(members)
 
     def _unit(self, method: Method) -> bool:
@@ -343,40 +352,34 @@ class _Deriver:
             return {t for t, _ in elements.values() if t in self.methods_by_task}
         return {elements[l][0] for l in _last_leaves(tree) if elements[l][0] in self.methods_by_task}
 
-    def _compose(self, result: Category, layers: list[tuple[Atomic, ...]], element: Element, label: str,
+    def _compose(self, result: Category, layers: list[tuple[Atomic, ...]], element: Element,
                  origin: Method) -> bool:
         """The entries of `result` for a sequence that is `layers` (innermost = earliest) and then the task
         `element`, from that task's root entries (`roots`): each with its result replaced by `result`,
-        the layers innermost, its variables renamed apart and unified with the element's arguments. True
-        if an entry was added. A finished task's lexicon is complete, so this reads every one of its
-        decompositions, whatever recursion it went through, without deriving its methods again."""
+        the layers inside its leftward arguments, its variables renamed apart and unified with the element's
+        arguments. True if an entry was added. A finished task's lexicon is complete, so this reads every one
+        of its decompositions, whatever recursion it went through, without deriving its methods again."""
         name, args = element
         objects = self.domain.object_map
-        base = _build(result, layers)
-        taken = set(objects) | _variables_of(base, objects) | {a for a in args if a not in objects}
+        taken = set(objects) | variables_of(build(result, layers), objects) | {a for a in args if a not in objects}
         added = False
         for entry in list(self.roots.get(name, ())):
-            own = _variables_of(entry.category, objects) | {p.name for p in entry.params if p.name not in objects}
-            rename: dict[str, str] = {}
+            own = variables_of(entry.category, objects) | {p.name for p in entry.params if p.name not in objects}
+            apart: dict[str, str] = {}
             for v in sorted(own):
-                rename[v] = free_name(v, taken | set(rename.values()))
-            inner = _innermost(entry.category)
-            unified = _unify([rename.get(p, p) for p in inner.params], list(args), objects)
+                apart[v] = free_name(v, taken | set(apart.values()))
+            unified = unify([apart.get(p, p) for p in innermost(entry.category).params], list(args), objects)
             if unified is None:
                 continue
-            sub = {v: unified.get(w, w) for v, w in rename.items()}
-            outer = {v: w for v, w in unified.items() if v not in rename.values() and v != w}
+            sub = {v: unified.get(w, w) for v, w in apart.items()}
+            outer = {v: w for v, w in unified.items() if v not in apart.values() and v != w}
             # the entry's rightward arguments stay next to the result, the layers come inside its leftward ones
-            core, leftward = _leftward(_rename(entry.category, sub))
-            inner = _replace_innermost(core, _rename(result, outer))
-            wrapped = _build(inner, [tuple(_rename(a, outer) for a in layer) for layer in layers] + leftward)
+            core, own_layers = leftward(rename(entry.category, sub))
+            category = build(replace_innermost(core, rename(result, outer)),
+                             [tuple(rename(a, outer) for a in layer) for layer in layers] + own_layers)
             params = tuple(Param(sub.get(p.name, p.name), p.type) for p in entry.params)
-            added |= self._add(RecEntry(entry.action, wrapped, params, origin.span), origin.task)
+            added |= self._add(RecEntry(entry.action, category, params, origin.span), origin.task)
         return added
-
-    def method(self, method: Method) -> None:
-        for variant in self.variants(method):
-            self._method(variant)
 
     def _method(self, method: Method) -> None:
         elements = {s.label: (s.task, tuple(s.args)) for s in method.subtasks}
@@ -406,14 +409,14 @@ class _Deriver:
                 if layers is None:
                     return
                 params = tuple(Param(a, p.type) for a, p in zip(args, op.params))
-                self._add(RecEntry(name, _build(result, layers), params, origin.span), origin.task)
+                self._add(RecEntry(name, build(result, layers), params, origin.span), origin.task)
                 continue
             if name in self.finished and all((l, m) in order for l in rest):
                 # a finished task after everything else: its root entries, the rest before them
                 layers = self._encode(rest, rest_order, origin)
                 if layers is None:
                     return
-                self._compose(result, layers, elements[m], m, origin)
+                self._compose(result, layers, elements[m], origin)
                 continue
             if name in chain or name == origin.task:
                 if rest and all((l, m) in order for l in rest):
@@ -534,105 +537,6 @@ def _last_leaves(tree: Tree, whole: bool = True) -> set[str]:
     return out | _last_leaves(children[-1], whole)
 
 
-def _innermost(category: Category) -> Atomic:
-    """The atomic result a category ends in: ``T(x)`` of ``(T(x)/S(x))\\A(x)``."""
-    while isinstance(category, (Functor, SetFunctor)):
-        category = category.result
-    return category
-
-
-def _leftward(category: Category) -> tuple[Category, list[tuple[Category, ...]]]:
-    r"""A category split into what its leftward layers wrap and those layers, innermost first (`_build`
-    puts them back).
-
-    >>> core, layers = _leftward(Functor(Functor(Functor(Atomic("T"), "/", Atomic("R")), "\\", Atomic("A")),
-    ...                                  "\\", Atomic("B")))
-    >>> str(core), [tuple(map(str, l)) for l in layers]
-    ('T/R', [('A',), ('B',)])
-    """
-    layers: list[tuple[Category, ...]] = []
-    while isinstance(category, (Functor, SetFunctor)) and category.direction == "\\":
-        layers.append((category.argument,) if isinstance(category, Functor) else tuple(category.arguments))
-        category = category.result
-    return category, layers[::-1]
-
-
-def _replace_innermost(category: Category, new: Category) -> Category:
-    """`category` with its innermost result replaced by `new` (the arguments kept, in place)."""
-    if isinstance(category, Atomic):
-        return new
-    return replace(category, result=_replace_innermost(category.result, new))
-
-
-def _rename(category: Category, mapping: dict[str, str]) -> Category:
-    """`category` with every parameter renamed by `mapping` (names not in it kept)."""
-    if not mapping:
-        return category
-    if isinstance(category, Atomic):
-        return replace(category, params=tuple(mapping.get(p, p) for p in category.params))
-    if isinstance(category, Functor):
-        return replace(category, result=_rename(category.result, mapping),
-                       argument=_rename(category.argument, mapping))
-    return replace(category, result=_rename(category.result, mapping),
-                   arguments=tuple(_rename(a, mapping) for a in category.arguments))
-
-
-def _atoms(category: Category) -> list[Atomic]:
-    if isinstance(category, Atomic):
-        return [category]
-    if isinstance(category, Functor):
-        return _atoms(category.result) + _atoms(category.argument)
-    return _atoms(category.result) + [a for x in category.arguments for a in _atoms(x)]
-
-
-def _variables_of(category: Category, objects) -> set[str]:
-    return {p for a in _atoms(category) for p in a.params if p not in objects}
-
-
-def _unify(left: list[str], right: list[str], objects) -> dict[str, str] | None:
-    """The most general unifier of two argument lists, as a map from every name to its class's
-    representative (an object if the class has one, else the first of `right`'s variables in it, else
-    `left`'s), or None when two objects meet.
-
-    >>> _unify(["a", "b"], ["x", "x"], {"o"}) == {"a": "x", "b": "x", "x": "x"}
-    True
-    >>> _unify(["a", "o"], ["x", "p"], {"o", "p"}) is None
-    True
-    """
-    parent: dict[str, str] = {}
-
-    def find(v: str) -> str:
-        while parent.get(v, v) != v:
-            v = parent[v]
-        return v
-
-    rank = {v: (0 if v in objects else 1 if v in right else 2) for v in left + right}
-    for a, b in zip(left, right):
-        ra, rb = find(a), find(b)
-        if ra == rb:
-            continue
-        if ra in objects and rb in objects:
-            return None
-        first, second = sorted((ra, rb), key=lambda v: rank[v])
-        parent[second] = first
-    return {v: find(v) for v in rank}
-
-
-def _shape(entry: RecEntry, objects) -> tuple:
-    """An entry up to the names of its variables (renamed in order of appearance): two entries of one
-    shape accept the same observations."""
-    names: dict[str, str] = {}
-    for p in entry.params:
-        if p.name not in objects:
-            names.setdefault(p.name, f"?{len(names)}")
-    for a in _atoms(entry.category):
-        for p in a.params:
-            if p not in objects:
-                names.setdefault(p, f"?{len(names)}")
-    return (entry.action, str(_rename(entry.category, names)),
-            tuple((names.get(p.name, p.name), p.type) for p in entry.params))
-
-
 def _leaves(tree: Tree) -> list[str]:
     if tree[0] == "leaf":
         return [tree[1]]
@@ -646,13 +550,6 @@ def _closure(elements: dict[str, Element], order: set[tuple[str, str]]) -> set[t
     if not nx.is_directed_acyclic_graph(g):
         return None
     return set(nx.transitive_closure_dag(g).edges())
-
-
-def _build(result: Atomic, layers: list[tuple[Atomic, ...]]) -> Category:
-    cat: Category = result
-    for layer in layers:
-        cat = Functor(cat, "\\", layer[0]) if len(layer) == 1 else SetFunctor(cat, "\\", tuple(layer))
-    return cat
 
 
 def format_recognition(recognition: Recognition) -> str:
