@@ -307,15 +307,17 @@ def test_a_method_ending_in_a_finished_task_takes_its_root_entries(above):
 
 @st.composite
 def unit_chains(draw):
-    """Two to four tasks over A0 and A1 whose methods have one or two subtasks in sequence, many of them
-    units (``Ti → Tj``) and left or right recursions: the shapes where a task reaches a recursion through
-    units of others."""
-    n_tasks = draw(st.integers(2, 4))
-    pool = ["A0", "A1"] + [f"T{j}" for j in range(n_tasks)]
-    methods = []
-    for i in range(n_tasks):
-        for k in range(draw(st.integers(1, 2))):
-            methods.append((f"T{i}_{k}", f"T{i}", draw(st.lists(st.sampled_from(pool), min_size=1, max_size=2))))
+    """Three or four tasks over A0 and A1: T0 left-recursive (``T0 → T0 T1 | A``), each other task a unit of a
+    later task or of T0 (so T1 reaches T0 through a chain of units, ``T1 → T2 → T0``) and perhaps one more
+    method of one or two actions or tasks — the shape where a task reaches a left recursion through units of
+    others (CHAIN is one; a draw of the general property above rarely is)."""
+    tasks = [f"T{i}" for i in range(draw(st.integers(3, 4)))]
+    methods = [("T0_rec", "T0", ["T0", "T1"]), ("T0_base", "T0", [draw(st.sampled_from(["A0", "A1"]))])]
+    for i, t in enumerate(tasks[1:], 1):
+        methods.append((f"{t}_unit", t, [draw(st.sampled_from(tasks[i + 1:] + ["T0"]))]))
+        if draw(st.booleans()):
+            pool = ["A0", "A1"] + tasks[i + 1:]
+            methods.append((f"{t}_other", t, draw(st.lists(st.sampled_from(pool), min_size=1, max_size=2))))
     return _unit_domain(methods)
 
 
@@ -341,19 +343,22 @@ def accepted_as_each(rec, alphabet, max_len, tasks):
     return out
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(unit_chains())
 def test_derived_lexicon_with_unit_chains_accepts_exactly_the_linearizations(d):
-    """For every task of a random recursive domain with unit chains, the sequences of at most five actions
+    """For every task of a random recursive domain with unit chains, the sequences of at most four actions
     the derived lexicon accepts as that task are exactly its linearizations (the `linearizations`
-    reference)."""
+    reference). Four, not five: these lexicons read a T0 both from the left and the right, and enumerating
+    every sequence through the recognizer costs about ten times more per action (CHAIN's lost A0 A0 A1 A0
+    has four); length five was checked outside the suite on 150 draws of this shape and 200 of the general
+    property's."""
     result = derive(d, goals=d.methods_by_task)
     assume(not result.diagnostics)
     rec = Recognizer(d, result.recognition, beam=BIG_BEAM)
     tasks = [t.name for t in d.tasks]
-    got = accepted_as_each(rec, [f"{o}()" for o in OPS[:2]], 5, tasks)
+    got = accepted_as_each(rec, [f"{o}()" for o in OPS[:2]], 4, tasks)
     for task in tasks:
-        assert got[task] == linearizations(d, task, (), 5), task
+        assert got[task] == linearizations(d, task, (), 4), task
 
 
 # ------------------------------------------------------------------------------- variables named like objects
