@@ -75,8 +75,11 @@ def _distance(d: Detection, t: Track) -> float:
 
 
 def update_tracks(tracks: tuple[Track, ...], detections: list[Detection], hidden: set[int],
-                  next_id: int) -> tuple[tuple[Track, ...], list[int], int]:
-    """Match `detections` to `tracks`; `hidden` holds ids of tracks whose place is out of sight.
+                  next_id: int, pinned: frozenset[int] | set[int] = frozenset()
+                  ) -> tuple[tuple[Track, ...], list[int], int]:
+    """Match `detections` to `tracks`; `hidden` holds ids of tracks whose place is out of sight, `pinned` ids
+    of tracks that cannot have moved (a screw in the hole of a bar that is still where it was): they match
+    only detections within `STATIONARY_GATE` of their place, seen or hidden.
 
     Returns the new tracks, the track id of each detection, and the next free id. Unmatched detections
     become new tracks; unmatched tracks in view become "lost".
@@ -106,7 +109,7 @@ def update_tracks(tracks: tuple[Track, ...], detections: list[Detection], hidden
             cost[:, j] = np.where(near, dist[:, j], far + dist[:, j])
         # a track in view that is near no detection was picked up: only then may it match far away
         for j, t in enumerate(cands):
-            if t.id not in hidden and (dist[:, j] < STATIONARY_GATE).any():
+            if t.id in pinned or (t.id not in hidden and (dist[:, j] < STATIONARY_GATE).any()):
                 cost[dist[:, j] >= STATIONARY_GATE, j] = 1e6
         rows, cols = linear_sum_assignment(cost)
         for r, c in zip(rows, cols):
