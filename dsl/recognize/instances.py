@@ -319,11 +319,14 @@ class InstanceAnalysis:
         """Per entry (by id), its leftward members (position, layer, member), innermost layer first."""
         self.below = self._below()
         """Per category name, the names that can occur in a tree of it (itself included): a root can be in
-        a member's subtree only if its name is among the member's (`tables.Tables.allowed`, `_coverable`)."""
+        a member's subtree only if its name is among the member's (`tables.Tables.allowed`, `_covers`)."""
         self._left_below = {id(e): frozenset().union(*(self.below.get(m.name, {m.name}) for layer in e.left
                                                       for m in layer))
                             for e in lexicon.entries if e.left and self._usable(e)}
         self._host_cache: dict[tuple[str, frozenset[str]], tuple[CompiledEntry, ...]] = {}
+        self._cover_cache: dict[tuple[Atomic, ...], tuple[frozenset[str], ...]] = {}
+        self._layer_cache: dict[int, tuple] = {}
+        """Per entry (by id), `_layer_facts`."""
         self._goal_names = tuple(g for g in lexicon.goals if self._prior.get(g, 0.0) > 0)
         self._makers: dict[str, list[CompiledEntry]] = {}
         """Per category name, the usable entries with that result (what `first` unfolds)."""
@@ -568,8 +571,8 @@ class InstanceAnalysis:
         if not all(m.name in self.productive for layer in top.layers for m in layer):
             return False
         changed = False
-        for parts, s, _ in self._distribute(roots, list(current), rest, {}, built, direct=False,
-                                            after=top.bound):
+        for parts, s, _ in self._distribute(roots, current, rest, {}, built, False, top.bound,
+                                            self._covers(current)):
             missing: list[Atomic] = []
             nxt: set[Atomic] = set()
             for m, part in zip(current, parts):
@@ -629,56 +632,74 @@ class InstanceAnalysis:
             changed |= self._add(out, key, missing, nxt)
         return changed
 
-    def _distribute(self, roots: list[_Root], members: list[Atomic], mask: int, subst: Subst,
-                    built: "Tables", direct: bool, after: int | None, partial: bool = False, tag: int = 0,
-                    only_roots: bool = False):
-        """Every way to give the roots of `mask` to `members`: each member open (None), a complete root
+    def _distribute(self, roots: list[_Root], members: tuple[Atomic, ...], mask: int, subst: Subst,
+                    built: "Tables", direct: bool, after: int | None, covers: tuple[frozenset[str], ...],
+                    partial: bool = False, tag: int = 0, only_roots: bool = False, k: int = 0):
+        """Every way to give the roots of `mask` to `members[k:]`: each member open (None), a complete root
         (``("root", i)``, when `direct`) or a subset's future subtree (``("part", cand, lo, position)``, its
         variables renamed apart by `position`) — all of `mask`
         used, or with `partial` any part of it; with `only_roots`, every member a complete root. With
         `after`, observed content must start after it. Yields
         (parts, substitution, the roots left). A subset's table is asked for only when the subset can be in
-        the member's subtree and (unless `partial`) the rest of `mask` can still go to the other members.
-        `tag` numbers the members apart from those of other calls for the same node (`_apart`)."""
-        if not members:
+        the member's subtree and (unless `partial`) the rest of `mask` can still go to the other members
+        (`covers`, the members' `_covers`). `tag` numbers the members apart from those of other calls for the
+        same node (`_apart`)."""
+        if k == len(members):
             if mask == 0 or partial:
                 yield [], subst, mask
             return
-        if mask and not partial and not self._coverable(roots, members, mask):
+        if mask and not partial and mask & ~built.holding(covers[k]):
             return
-        m, rest = members[0], members[1:]
-        if m.name in self.productive and not only_roots:
-            for parts, s, left in self._distribute(roots, rest, mask, subst, built, direct, after, partial, tag):
+        m, after_k = members[k], k + 1
+        # a root of `mask` that no later member can take must go to this one (unless `partial`)
+        later = 0 if partial else mask & ~built.holding(covers[after_k])
+        if m.name in self.productive and not only_roots and not later:
+            for parts, s, left in self._distribute(roots, members, mask, subst, built, direct, after, covers,
+                                                   partial, tag, False, after_k):
                 yield [None] + parts, s, left
         if direct:
             for i in range(len(roots)):
                 if mask >> i & 1 and roots[i].complete and roots[i].category.name == m.name and \
-                        (after is None or roots[i].lo > after):
+                        not later & ~(1 << i) and (after is None or roots[i].lo > after):
                     s = unify(m, roots[i].category, subst, self.constants)
                     if s is not None:
-                        for parts, s2, left in self._distribute(roots, rest, mask & ~(1 << i), s, built, direct,
-                                                                after, partial, tag, only_roots):
+                        for parts, s2, left in self._distribute(roots, members, mask & ~(1 << i), s, built, direct,
+                                                                after, covers, partial, tag, only_roots, after_k):
                             yield [("root", i)] + parts, s2, left
         if only_roots:
             return
-        allowed = mask & built.allowed(m.name)
-        position = tag + len(members)
-        sub = allowed
-        while sub:
+        # the subsets this member's subtree may take, in decreasing order of their masks: within the roots its
+        # trees can hold (`allowed`), starting after `after` (roots are in order of their start, so a subset
+        # starts after it when all its roots do), and — unless `partial` — holding every root of `mask` that no
+        # later member can take (`forced`: left to them, it would be used by none)
+        free = mask & built.allowed(m.name)
+        forced = later
+        if after is not None:
+            free &= built.starting_after(after)
+        if forced & ~free:
+            return
+        free &= ~forced
+        position = tag + len(members) - k
+        t = free
+        while True:
+            sub = forced | t
+            if not sub:
+                break
             left = mask & ~sub
             lo = roots[(sub & -sub).bit_length() - 1].lo          # roots are in order of their start
-            if (after is None or lo > after) and (partial or not left or (rest and self._coverable(roots, rest, left))):
-                table = built.get(sub, m.name)
-                for atom, cand in list(table.items()):
-                    apart = self._aparts.get((atom, position))
-                    if apart is None:
-                        apart = self._aparts[(atom, position)] = _apart(atom, position)
-                    s = unify(m, apart, subst, self.constants)
-                    if s is not None:
-                        for parts, s2, rest_left in self._distribute(roots, rest, left, s, built, direct, after,
-                                                                     partial, tag):
-                            yield [("part", cand, lo, position)] + parts, s2, rest_left
-            sub = (sub - 1) & allowed
+            table = built.get(sub, m.name)
+            for atom, cand in list(table.items()):
+                apart = self._aparts.get((atom, position))
+                if apart is None:
+                    apart = self._aparts[(atom, position)] = _apart(atom, position)
+                s = unify(m, apart, subst, self.constants)
+                if s is not None:
+                    for parts, s2, rest_left in self._distribute(roots, members, left, s, built, direct, after,
+                                                                 covers, partial, tag, False, after_k):
+                        yield [("part", cand, lo, position)] + parts, s2, rest_left
+            if not t:
+                break
+            t = (t - 1) & free
 
     def _layered(self, roots: list[_Root], e: CompiledEntry, mask: int, built: "Tables"):
         """Every way to give the roots of `mask` to the leftward members of a future node of `e`, layer by
@@ -692,6 +713,7 @@ class InstanceAnalysis:
         for layer in layers:
             starts.append(count)
             count += len(layer)
+        inner_covers, inner_productive, layer_covers = self._layer_facts(e)
 
         def go(li: int, mask: int, subst: Subst, phase: str, previous_hi: int | None, acc: tuple,
                mixed: int | None, future: int | None):
@@ -700,24 +722,28 @@ class InstanceAnalysis:
                     yield [p for layer_parts in reversed(acc) for p in layer_parts], subst, mixed, future
                 return
             if phase != "observed":                 # after a mixed or a future layer: only layers to come
-                if mask or not all(m.name in self.productive for layer in layers[:li + 1] for m in layer):
+                if mask or not inner_productive[li]:
                     return
                 rest = tuple([None] * len(layers[j]) for j in range(li, -1, -1))
                 yield ([p for layer_parts in reversed(acc + rest) for p in layer_parts], subst, mixed,
                        li if future is None else future)
                 return
-            if mask and not self._coverable(roots, [m for layer in layers[:li + 1] for m in layer], mask):
+            if mask & ~built.holding(inner_covers[li]):
                 return
-            members = list(layers[li])
+            members = layers[li]
+            covers = layer_covers[li]
             tag = count - starts[li] - len(members)
             # a layer of complete roots only may leave roots to the layers inside it; a mixed or a future
             # layer may not (every layer after it is to come): so only the former is distributed partially
             # (without asking for any subset's table), the others with all of `mask` used
-            for parts, s, left in self._distribute(roots, members, mask, subst, built, True, previous_hi, True, tag,
-                                                   True):
+            for parts, s, left in self._distribute(roots, members, mask, subst, built, True, previous_hi, covers,
+                                                   True, tag, True):
                 yield from go(li - 1, left, s, "observed", max(roots[p[1]].hi for p in parts), acc + (parts,),
                               mixed, future)
-            for parts, s, left in self._distribute(roots, members, mask, subst, built, True, previous_hi, False, tag):
+            if mask & ~built.holding(covers[0]):    # a mixed or future layer uses all of `mask`
+                return
+            for parts, s, left in self._distribute(roots, members, mask, subst, built, True, previous_hi, covers,
+                                                   False, tag):
                 if all(p is None for p in parts):
                     yield from go(li - 1, left, s, "future", previous_hi, acc + (parts,), mixed, li)
                 elif any(p is None or p[0] != "root" for p in parts):
@@ -725,10 +751,31 @@ class InstanceAnalysis:
 
         yield from go(len(layers) - 1, mask, {}, "observed", None, (), None, None)
 
-    def _coverable(self, roots: list[_Root], members: list[Atomic], mask: int) -> bool:
-        """False when no member can take the first root of `mask` (directly or in its subtree: the root's
-        name must be among those the member's trees can hold, `below`), so `_distribute` cannot use all of
-        `mask`: a necessary condition only, which prunes without changing what it yields."""
-        name = roots[(mask & -mask).bit_length() - 1].category.name
-        below = self.below
-        return any(name == m.name or name in below.get(m.name, ()) for m in members)
+    def _covers(self, members: tuple[Atomic, ...]) -> tuple[frozenset[str], ...]:
+        """Per position k of `members` (and one past the last: empty), the names of the roots some member
+        from k on can take, directly or in its subtree (`below`): `_distribute` cannot use all of a mask whose
+        first root's name is not among them — a necessary condition only, which prunes without changing what
+        it yields. Cached per members."""
+        hit = self._cover_cache.get(members)
+        if hit is None:
+            out = [frozenset()]
+            for m in reversed(members):
+                out.append(out[-1] | {m.name} | self.below.get(m.name, frozenset()))
+            hit = self._cover_cache[members] = tuple(reversed(out))
+        return hit
+
+    def _layer_facts(self, e: CompiledEntry) -> tuple[tuple[frozenset[str], ...], tuple[bool, ...],
+                                                       tuple[tuple[frozenset[str], ...], ...]]:
+        """Per leftward layer li of `e` (innermost last): the names the members of layers 0…li can take
+        (`_covers` of them all), whether all those members are productive, and the layer's own `_covers`
+        (cached per entry: `_layered` asks at every layer of every distribution)."""
+        hit = self._layer_cache.get(id(e))
+        if hit is None:
+            inner, productive = [], []
+            for li in range(len(e.left)):
+                flat = tuple(m for layer in e.left[:li + 1] for m in layer)
+                inner.append(self._covers(flat)[0])
+                productive.append(all(m.name in self.productive for m in flat))
+            hit = self._layer_cache[id(e)] = (tuple(inner), tuple(productive),
+                                              tuple(self._covers(tuple(layer)) for layer in e.left))
+        return hit

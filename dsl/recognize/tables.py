@@ -59,6 +59,8 @@ class Tables:
         self._active: dict[tuple[int, str], int] = {}
         self._low = _NONE
         self._allowed: dict[str, int] = {}
+        self._holding: dict[frozenset[str], int] = {}
+        self._after: dict[int, int] = {}
         self._names: dict[int, frozenset[str]] = {}
         self._subs: dict[int, tuple] = {}
 
@@ -110,4 +112,18 @@ class Tables:
         if hit is None:
             below = self.below.get(name, frozenset((name,)))
             hit = self._allowed[name] = sum(1 << i for i, r in enumerate(self.roots) if r.category.name in below)
+        return hit
+
+    def holding(self, names: frozenset[str]) -> int:
+        """The roots (a mask) whose category names are among `names`."""
+        hit = self._holding.get(names)
+        if hit is None:
+            hit = self._holding[names] = sum(1 << i for i, r in enumerate(self.roots) if r.category.name in names)
+        return hit
+
+    def starting_after(self, bound: int) -> int:
+        """The roots (a mask) that start after the index rank `bound`."""
+        hit = self._after.get(bound)
+        if hit is None:
+            hit = self._after[bound] = sum(1 << i for i, r in enumerate(self.roots) if r.lo > bound)
         return hit
