@@ -14,9 +14,9 @@ import dsl
 import grammars
 from dsl.core.category import Atomic, Functor, SetFunctor
 from dsl.core.ir import RecEntry
-from dsl.recognize import Recognizer
+from dsl.recognize import Recognizer, derive_recognition
 from dsl.recognize.instances import InstanceAnalysis
-from test_recognize_exact import ACTIONS, X, _domain, streams
+from test_recognize_exact import ACTIONS, X, _domain, hand_written, method_domains, streams
 
 def _source(entries: str, goals: str) -> str:
     """A domain over one kind of object whose operators are the actions the recognition `entries` name."""
@@ -141,3 +141,52 @@ def test_a_leaf_joined_to_a_group_gets_the_key_group_key_gives():
     Checking(seed).run(["GO_TO(block1)", "SEARCH(block1)", "MOVE_HAND_TO(block1)", "CLOSE_FINGERS(block1)",
                         "MOVE_HAND_UP(block1)"])
     assert checked
+
+
+class _Everything(frozenset):
+    """A set of names that holds every name: the analysis's pruning by names (`_covers`) then cuts nothing."""
+
+    def __contains__(self, name) -> bool:
+        return True
+
+
+class _Unpruned(InstanceAnalysis):
+    """The analysis without its necessary conditions on names and layers (`_covers`, `_may_layer`): what it
+    computes is what the pruned analysis must compute."""
+
+    def _covers(self, members):
+        return (_Everything(),) * (len(members) + 1)
+
+    def _may_layer(self, e, kinds):
+        return True
+
+
+def _same_as_unpruned(rec, actions):
+    rec.run(actions)
+    plain = _Unpruned(rec.lexicon)
+    for key in rec._kinds:
+        assert plain.analyze(key) == rec.instances.analyze(key), key
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(st.data())
+def test_the_pruned_analysis_is_the_plain_one(data):
+    """The distribution's cuts (a root no later member can take, the subsets a member must and may take) and
+    the layers' fit (`_may_layer`) are necessary conditions only: on random recursive and hand-written
+    lexicons and on lexicons derived from random partially ordered methods, every group a run analysed gets
+    what the analysis without them gives."""
+    kind = data.draw(st.sampled_from(("recursive", "hand-written", "derived")))
+    if kind == "recursive":
+        domain, objects = data.draw(recursive_lexicons())
+        recognition = None
+    elif kind == "hand-written":
+        domain, objects = data.draw(hand_written())
+        recognition = None
+    else:
+        domain, objects = data.draw(method_domains())
+        recognition = derive_recognition(domain)
+    try:
+        rec = Recognizer(domain, recognition, beam=100_000)
+    except dsl.MgError:            # a lexicon the compiler refuses (E851 …): not what this test is about
+        return
+    _same_as_unpruned(rec, data.draw(streams(objects, 6)))

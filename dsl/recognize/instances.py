@@ -326,6 +326,8 @@ class InstanceAnalysis:
         self._host_cache: dict[tuple[str, frozenset[str]], tuple[CompiledEntry, ...]] = {}
         self._cover_cache: dict[tuple[Atomic, ...], tuple[frozenset[str], ...]] = {}
         self._layer_cache: dict[int, tuple] = {}
+        self._layer_fit: dict[tuple[int, tuple[tuple[str, bool], ...]], bool] = {}
+        """Per entry (by id) and kinds of roots, `_may_layer`."""
         """Per entry (by id), `_layer_facts`."""
         self._goal_names = tuple(g for g in lexicon.goals if self._prior.get(g, 0.0) > 0)
         self._makers: dict[str, list[CompiledEntry]] = {}
@@ -707,6 +709,8 @@ class InstanceAnalysis:
         before ends, then at most one mixed layer, then layers all to come (see the module docstring) —
         pruned as it goes. Yields (parts in the members' order, outermost layer first, substitution, the
         mixed layer, the innermost layer to come), each layer index None when there is none."""
+        if not self._may_layer(e, built.kinds(mask)):
+            return
         layers = e.left
         starts = []
         count = 0
@@ -762,6 +766,33 @@ class InstanceAnalysis:
             for m in reversed(members):
                 out.append(out[-1] | {m.name} | self.below.get(m.name, frozenset()))
             hit = self._cover_cache[members] = tuple(reversed(out))
+        return hit
+
+    def _may_layer(self, e: CompiledEntry, kinds: tuple[tuple[str, bool], ...]) -> bool:
+        """False when `_layered` can yield nothing for roots of these kinds (name, complete), in order of their
+        start: its layers of complete roots only have every member a root of the member's name, and each
+        ends before the next starts, so they take consecutive runs of the roots from the first, as many as
+        they have members; the roots after them all go to the one mixed layer that follows, in the trees of
+        its members (`_covers`), or there are none. A necessary condition only (objects, indices and the
+        layers to come are not looked at), cached per entry and kinds."""
+        at = (id(e), kinds)
+        hit = self._layer_fit.get(at)
+        if hit is None:
+            hit = False
+            covers = self._layer_facts(e)[2]
+            start = 0
+            for li in range(len(e.left) - 1, -1, -1):       # innermost (earliest) layer first
+                if all(k in covers[li][0] for k, _ in kinds[start:]):
+                    hit = True                              # the rest in this layer, as its mixed layer
+                    break
+                members = e.left[li]
+                run = kinds[start:start + len(members)]
+                if len(run) < len(members) or not all(c for _, c in run) or \
+                        sorted(k for k, _ in run) != sorted(m.name for m in members):
+                    break
+                start += len(members)
+            # (every layer observed needs no case of its own: the outermost layer's run passed the check above)
+            self._layer_fit[at] = hit
         return hit
 
     def _layer_facts(self, e: CompiledEntry) -> tuple[tuple[frozenset[str], ...], tuple[bool, ...],

@@ -61,6 +61,7 @@ class Tables:
         self._allowed: dict[str, int] = {}
         self._holding: dict[frozenset[str], int] = {}
         self._after: dict[int, int] = {}
+        self._kinds: dict[int, tuple[tuple[str, bool], ...]] = {}
         self._names: dict[int, frozenset[str]] = {}
         self._subs: dict[int, tuple] = {}
 
@@ -126,4 +127,12 @@ class Tables:
         hit = self._after.get(bound)
         if hit is None:
             hit = self._after[bound] = sum(1 << i for i, r in enumerate(self.roots) if r.lo > bound)
+        return hit
+
+    def kinds(self, mask: int) -> tuple[tuple[str, bool], ...]:
+        """The roots of `mask` in order of their start, as (category name, complete)."""
+        hit = self._kinds.get(mask)
+        if hit is None:
+            hit = self._kinds[mask] = tuple((r.category.name, r.complete) for i, r in enumerate(self.roots)
+                                            if mask >> i & 1)
         return hit
