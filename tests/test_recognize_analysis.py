@@ -157,6 +157,10 @@ class _Unpruned(InstanceAnalysis):
     def _covers(self, members):
         return (_Everything(),) * (len(members) + 1)
 
+    def _layer_facts(self, e):
+        inner, productive, own = super()._layer_facts(e)
+        return tuple(_Everything() for _ in inner), productive, own
+
     def _may_layer(self, e, kinds):
         return True
 

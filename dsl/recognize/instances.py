@@ -802,11 +802,15 @@ class InstanceAnalysis:
         (cached per entry: `_layered` asks at every layer of every distribution)."""
         hit = self._layer_cache.get(id(e))
         if hit is None:
-            inner, productive = [], []
-            for li in range(len(e.left)):
-                flat = tuple(m for layer in e.left[:li + 1] for m in layer)
-                inner.append(self._covers(flat)[0])
-                productive.append(all(m.name in self.productive for m in flat))
-            hit = self._layer_cache[id(e)] = (tuple(inner), tuple(productive),
-                                              tuple(self._covers(tuple(layer)) for layer in e.left))
+            inner, productive, own = [], [], []
+            names: frozenset[str] = frozenset()
+            usable = True
+            for layer in e.left:
+                covers = self._covers(tuple(layer))
+                names |= covers[0]
+                usable = usable and all(m.name in self.productive for m in layer)
+                inner.append(names)
+                productive.append(usable)
+                own.append(covers)
+            hit = self._layer_cache[id(e)] = (tuple(inner), tuple(productive), tuple(own))
         return hit
