@@ -32,9 +32,10 @@ category among the names a tree of the member can hold (`below`) — and the res
 the other members; a future node is tried only for entries whose leftward members' trees can hold every
 root; a layer of complete roots only is distributed without asking for any subset's table, and a mixed or
 future layer only with every root left used (the layers after it are all to come). So a method with many
-subtasks observed one by one (Hiking's nine) asks for a handful of subsets, not 2^n. These are necessary
-conditions only: what is computed is unchanged (the property tests compare it with the exhaustive
-reference).
+subtasks observed one by one (Hiking's nine) asks for a handful of subsets, not 2^n; a root that no later
+member can take goes to the current one (`_covers`), and a future node is tried only when the kinds of the
+roots can fit its layers (`_may_layer`). These are necessary conditions only: what is computed is unchanged
+(the property tests compare it with the exhaustive reference, and with the analysis without the last two).
 
 The tables of one group's subsets and their fixpoint are `tables.Tables`. long module: what is left is one
 analysis — the layered distribution of roots over a future node's members, the goal instances made of it and
