@@ -124,7 +124,7 @@ def test_a_leaf_joined_to_a_group_gets_the_key_group_key_gives():
     """`Recognizer._weigh` derives the key of a group with the latest observation's leaf after it from the
     group's key (`key_with_leaf`) instead of ranking every root again; on the seed's domain and on the loops
     above, every derived key equals `group_key` of the roots."""
-    from dsl.recognize.instances import group_key
+    from dsl.recognize.keys import group_key
 
     checked = []
 

@@ -74,7 +74,7 @@ class Done(NamedTuple):
 
 @dataclass(frozen=True, eq=False)
 class Group:
-    """The active roots assigned to one goal instance, its canonical key (`instances.group_key`), the log of
+    """The active roots assigned to one goal instance, its canonical key (`keys.group_key`), the log of
     its weight w = Σ π(g) over the goal instances it can still become, and the key's number."""
 
     roots: tuple[Root, ...]

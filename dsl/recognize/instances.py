@@ -21,7 +21,7 @@ observed part of, each with what it still lacks (`missing`) and what may come ne
 actions of the members that can start now, or the anchor of a node whose leftward arguments are all
 observed) — built when a member of that name asks for that subset, starting from the whole group and each
 goal. It depends only on the roots' categories and the order of their observation indices, so a group's
-result is cached on its canonical key (`group_key`), which is also what packing compares — and each
+result is cached on its canonical key (`keys.group_key`), which is also what packing compares — and each
 (subset, name) table on the subset's own key (`tables.sub_key`) and the name: a group that grew by one root
 recomputes only the subsets that hold it. A unary chain at one subset (``S\\S``, or ``T\\S`` with
 ``S\\T``) asks for a table still being built; `tables.Tables.get` iterates to the least fixpoint, and keeps a
@@ -37,9 +37,10 @@ member can take goes to the current one (`_covers`), and a future node is tried 
 roots can fit its layers (`_may_layer`). These are necessary conditions only: what is computed is unchanged
 (the property tests compare it with the exhaustive reference, and with the analysis without the last two).
 
-The tables of one group's subsets and their fixpoint are `tables.Tables`. long module: what is left is one
-analysis — the layered distribution of roots over a future node's members, the goal instances made of it and
-the actions that can begin a category — all reading and filling the same per-analysis state.
+The tables of one group's subsets and their fixpoint are `tables.Tables`, a group's key `keys.group_key`. A
+long module: what is left is one analysis — the layered distribution of roots over a future node's members, the
+goal instances made of it and the actions that can begin a category — all reading and filling the same
+per-analysis state.
 """
 from __future__ import annotations
 
@@ -47,7 +48,6 @@ import re
 from typing import NamedTuple
 
 from dsl.core import Atomic, LimitExceeded
-from dsl.recognize.explain import Node, Root
 from dsl.recognize.lexicon import CompiledEntry, Lexicon, Subst, instance_of, lemma, show, substitute, unify
 from dsl.recognize.tables import Tables
 
@@ -126,61 +126,6 @@ class _Cand(NamedTuple):
 
     missing: tuple[Atomic | str, ...]
     next: frozenset[Atomic | str]
-
-
-def group_key(roots: tuple[Root, ...]) -> tuple:
-    """The canonical description of a group: its roots by start, with kind, category, awaited layers and their
-    observation indices replaced by ranks among the group's own indices, open parameters renamed ``?_k`` in
-    order. Everything the recognizer does with a group compares indices within it (or with a later
-    observation's) and unifies its categories, so equal keys behave alike forever."""
-    if len(roots) == 1:
-        r = roots[0]
-        if type(r) is Node:
-            return ((0, _rename(r.category, {}), 0, 0 if r.hi == r.lo else 1),)
-    values: set[int] = set()
-    for r in roots:
-        if type(r) is Node:
-            values.add(r.lo)
-            values.add(r.hi)
-        else:
-            values.update((r.lo, r.hi, r.bound, r.layer_hi))
-    rank = {v: n for n, v in enumerate(sorted(values))}
-    out = []
-    names: dict[str, str] = {}
-    for r in sorted(roots, key=_start):
-        if type(r) is Node:
-            out.append((0, _rename(r.category, names), rank[r.lo], rank[r.hi]))
-        else:
-            out.append((1, _rename(r.result, names), rank[r.lo], rank[r.hi], rank[r.bound], rank[r.layer_hi],
-                        tuple(tuple(_rename(m, names) for m in layer) for layer in r.layers)))
-    return tuple(out)
-
-
-def key_with_leaf(key: tuple, leaf: Atomic) -> tuple | None:
-    """The `group_key` of the group `key` with a leaf of a later observation after its roots (its index above
-    every index of the group: the next rank, last by start), without the roots; None when the leaf has open
-    parameters (their names depend on the group's, so only `group_key` can tell).
-
-    >>> a, b = Node(Atomic("A", params=("p",)), 1, 3, 3, "A"), Node(Atomic("B", params=("p",)), 7, 7, 7, "B")
-    >>> key_with_leaf(group_key((a,)), b.category) == group_key((a, b))
-    True
-    """
-    if any(p[0] == "?" for p in leaf.params):
-        return None
-    top = 1 + max(max(d[2:4]) if d[0] == 0 else max(d[2:6]) for d in key)
-    return key + ((0, leaf, top, top),)
-
-
-def _rename(a: Atomic, names: dict[str, str]) -> Atomic:
-    """A root's open parameters (``?y.3``) renamed ``?_k`` in order of appearance across the group."""
-    if not a.params or not any(p[0] == "?" for p in a.params):
-        return a
-    return Atomic(a.name, a.features, tuple(names.setdefault(p, f"?_{len(names)}") if p[0] == "?" else p
-                                            for p in a.params))
-
-
-def _start(r: Root) -> int:
-    return r.lo
 
 
 def _roots_of(key: tuple) -> list[_Root]:
@@ -326,10 +271,11 @@ class InstanceAnalysis:
                             for e in lexicon.entries if e.left and self._usable(e)}
         self._host_cache: dict[tuple[str, frozenset[str]], tuple[CompiledEntry, ...]] = {}
         self._cover_cache: dict[tuple[Atomic, ...], tuple[frozenset[str], ...]] = {}
+        """Per tuple of members, `_covers`."""
         self._layer_cache: dict[int, tuple] = {}
+        """Per entry (by id), `_layer_facts`."""
         self._layer_fit: dict[tuple[int, tuple[tuple[str, bool], ...]], bool] = {}
         """Per entry (by id) and kinds of roots, `_may_layer`."""
-        """Per entry (by id), `_layer_facts`."""
         self._goal_names = tuple(g for g in lexicon.goals if self._prior.get(g, 0.0) > 0)
         self._makers: dict[str, list[CompiledEntry]] = {}
         """Per category name, the usable entries with that result (what `first` unfolds)."""
@@ -473,7 +419,7 @@ class InstanceAnalysis:
     # ----------------------------------------------------------------------------------------- groups
 
     def analyze(self, key: tuple) -> InstanceInfo:
-        """The goal instances the group with this `group_key` can still become (cached). Objects the lexicon
+        """The goal instances the group with this `keys.group_key` can still become (cached). Objects the lexicon
         does not name are only compared for equality, so the analysis is done once per pattern of objects
         (each renamed ``#k`` in order of appearance, the results renamed back)."""
         canonical, names = self._canonical(key)

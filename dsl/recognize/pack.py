@@ -12,7 +12,7 @@ explanations have, for every future observation, extensions that correspond one 
 changes, into equivalent explanations, and equal reports: the recognizer keeps one *packed* explanation per
 class with the summed weight (as a packed CKY chart keeps one item per span and category).
 
-The signature is the multiset of the groups' canonical keys (`instances.group_key`: roots by start, indices
+The signature is the multiset of the groups' canonical keys (`keys.group_key`: roots by start, indices
 replaced by their ranks within the group; compared by the number the recognizer gives each distinct key) and
 the finished roots' multiset: equal signatures ⇔ equivalent explanations.
 """

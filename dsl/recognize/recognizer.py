@@ -29,7 +29,8 @@ from dsl.core import LimitExceeded, MgError, Span
 from dsl.core import Domain, Recognition
 from dsl.recognize.components import Component, product
 from dsl.recognize.explain import bind, build, Explanation, extend, Node, Root, StepMemo
-from dsl.recognize.instances import InstanceAnalysis, InstanceInfo, continues, group_key, key_with_leaf
+from dsl.recognize.instances import InstanceAnalysis, InstanceInfo, continues
+from dsl.recognize.keys import group_key, key_with_leaf
 from dsl.recognize.pack import signature_after
 from dsl.recognize.lexicon import (Lexicon, Observation, check_observation, compile_lexicon, complete_arguments,
                                    parse_observation)
