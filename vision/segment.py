@@ -21,6 +21,7 @@ organized image; a cluster touching the occluder is set aside (its parts may be 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import cv2
 import numpy as np
@@ -132,8 +133,35 @@ def open_2x2(mask: np.ndarray) -> np.ndarray:
     return cv2.dilate(cv2.erode(mask, k, anchor=(1, 1)), k, anchor=(0, 0))
 
 
+def _median(x: np.ndarray) -> float:
+    """`np.median` of a 1-D float64 array without NaN, by partition alone (the same value: the middle one, or
+    the mean of the middle two): `np.median`'s checks cost more than its partition on a few thousand values.
+
+    >>> _median(np.array([3.0, 1.0, 2.0])), _median(np.array([4.0, 1.0, 3.0, 2.0]))
+    (2.0, 2.5)
+    """
+    n = x.size
+    k = n // 2
+    if n % 2:
+        return float(np.partition(x, k)[k])
+    p = np.partition(x, (k - 1, k))
+    return float((p[k - 1] + p[k]) / 2)
+
+
 def _mad(x: np.ndarray) -> float:
-    return float(1.4826 * np.median(np.abs(x - np.median(x)))) if x.size else 0.0
+    """Median absolute deviation scaled to a normal distribution's σ (0 for no values)."""
+    return float(1.4826 * _median(np.abs(x - _median(x)))) if x.size else 0.0
+
+
+def _plane_fit(design: np.ndarray, values: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """Least-squares coefficients of `values` ((k, N): k channels) on the rows of `design` ((3, N): 1, u, v)
+    where `mask`: (k, 3). The normal equations of three unknowns (a 3 × 3 system, solved by SVD so that a
+    degenerate grid — every sample on one row — gives the minimum-norm solution, as `np.linalg.lstsq` on the
+    samples does) rather than a factorization of the N × 3 sample matrix: the same plane to rounding, and
+    the grid's samples are summed once."""
+    weighted = design * mask
+    normal = weighted @ design.T
+    return np.linalg.lstsq(normal, weighted @ values.T, rcond=None)[0].T
 
 
 def table_model(log_rgb: np.ndarray, hs: np.ndarray, valid: np.ndarray, step: int = 8,
@@ -156,40 +184,42 @@ def table_model(log_rgb: np.ndarray, hs: np.ndarray, valid: np.ndarray, step: in
     True
     """
     h, w = hs.shape
-    g = log_rgb[::step, ::step].reshape(-1, 3).astype(np.float64)
+    g = np.ascontiguousarray(log_rgb[::step, ::step].reshape(-1, 3).T, dtype=np.float64)    # (3, N)
     z = hs[::step, ::step].ravel().astype(np.float64)
     ok = valid[::step, ::step].ravel()
-    vv, uu = np.mgrid[0:h:step, 0:w:step]
-    design = np.stack([np.ones(z.size), uu.ravel() / w - 0.5, vv.ravel() / h - 0.5], axis=1)
+    rows, cols = hs[::step, ::step].shape
+    design = np.stack([np.ones(z.size), np.tile(np.arange(0, w, step) / w - 0.5, rows),
+                       np.repeat(np.arange(0, h, step) / h - 0.5, cols)])                  # (3, N): 1, u, v
     below = g < _LOG_TOP - 1e-6          # per channel: not censored by the sensor's top value
+    uncensored = below.all(axis=0)
     keep = ok & (np.abs(z) < TABLE_BAND)
-    if keep.sum() < 12:
+    if np.count_nonzero(keep) < 12:
         keep = np.abs(z) < TABLE_BAND
     coef = np.zeros((3, 3))
     sigma = np.full(3, MIN_COLOUR_SIGMA)
     zsig = MIN_HEIGHT_SIGMA
     for _ in range(TABLE_ITERATIONS):
-        if keep.sum() < 12:
+        if np.count_nonzero(keep) < 12:
             break
-        if below[keep].all():             # nothing censored: one fit of the three channels
-            coef = np.linalg.lstsq(design[keep], g[keep], rcond=None)[0].T
+        if not np.any(keep & ~uncensored):      # nothing censored: one fit of the three channels
+            coef = _plane_fit(design, g, keep)
         else:
             for c in range(3):
-                fit = keep & below[:, c]
-                if fit.sum() >= MIN_CHANNEL_SAMPLES:
-                    coef[c] = np.linalg.lstsq(design[fit], g[fit, c], rcond=None)[0]
+                fit = keep & below[c]
+                if np.count_nonzero(fit) >= MIN_CHANNEL_SAMPLES:
+                    coef[c] = _plane_fit(design, g[c:c + 1], fit)[0]
                 else:
                     coef[c] = (_LOG_TOP, 0.0, 0.0)
-        model = design @ coef.T
+        model = coef @ design
         if model.max() > _LOG_TOP:
             model = np.minimum(model, _LOG_TOP)
         resid = g - model
-        sigma = np.maximum([_mad(resid[keep & below[:, c], c]) for c in range(3)], MIN_COLOUR_SIGMA)
+        sigma = np.maximum([_mad(resid[c][keep & below[c]]) for c in range(3)], MIN_COLOUR_SIGMA)
         zsig = max(_mad(z[keep & ok]), MIN_HEIGHT_SIGMA)
-        keep = (np.abs(resid) < OUTLIER_SIGMAS * sigma).all(axis=1) & (np.abs(z) < max(TABLE_BAND,
-                                                                                       OUTLIER_SIGMAS * zsig))
+        keep = (np.abs(resid) < OUTLIER_SIGMAS * sigma[:, None]).all(axis=0) & \
+            (np.abs(z) < max(TABLE_BAND, OUTLIER_SIGMAS * zsig))
     raw_sigma = 0.0
-    if raw is not None and (keep & ok).sum() >= 12:
+    if raw is not None and np.count_nonzero(keep & ok) >= 12:
         raw_sigma = _mad(raw[::step, ::step].ravel()[keep & ok].astype(np.float64))
     return TableModel(tuple(tuple(float(v) for v in row) for row in coef), tuple(float(s) for s in sigma),
                       float(zsig), float(raw_sigma))
@@ -228,6 +258,44 @@ def parts_apart(model: TableModel, part_colours: np.ndarray) -> float:
     return float(((d + b) ** 2 * w).sum(axis=1).min())
 
 
+class Components(NamedTuple):
+    """Connected components of a mask: `count` labels (0 the background), the label image (int32, the mask's
+    shape), one stats row per label (`cv2.CC_STAT_*` columns; row 0 is left zero) and the `box` (x0, y0, x1,
+    y1) outside which every label is 0."""
+
+    count: int
+    labels: np.ndarray
+    stats: np.ndarray
+    box: tuple[int, int, int, int]
+
+
+def components(mask: np.ndarray) -> Components:
+    """The 8-connected components of `mask` (uint8) with their stats: the labels and stats (rows 1…) of
+    ``cv2.connectedComponentsWithStatsWithAlgorithm(mask, 8, cv2.CV_32S, cv2.CCL_SPAGHETTI)``, computed on the
+    mask's bounding box only. OpenCV's statistics pass visits every pixel of its input, background included,
+    and costs several times the labelling; the parts and the hand cover a fraction of the image. The box's
+    corner is put on even coordinates: the labelling scans 2 × 2 blocks, so its labels are then numbered as on
+    the whole image (the clusters keep their order).
+
+    >>> m = np.zeros((6, 9), np.uint8); m[3, 4:7] = 1; m[5, 8] = 1
+    >>> c = components(m); c.count, c.box, c.stats[1:, cv2.CC_STAT_LEFT].tolist()
+    (3, (4, 2, 9, 6), [4, 8])
+    """
+    h, w = mask.shape
+    x, y, bw, bh = cv2.boundingRect(mask)
+    if bw == 0:
+        return Components(1, np.zeros((h, w), np.int32), np.zeros((1, 5), np.int32), (0, 0, 0, 0))
+    x0, y0, x1, y1 = x & ~1, y & ~1, x + bw, y + bh
+    n, sub, stats, _ = cv2.connectedComponentsWithStatsWithAlgorithm(
+        np.ascontiguousarray(mask[y0:y1, x0:x1]), 8, cv2.CV_32S, cv2.CCL_SPAGHETTI)
+    labels = np.zeros((h, w), np.int32)
+    labels[y0:y1, x0:x1] = sub
+    stats[1:, cv2.CC_STAT_LEFT] += x0
+    stats[1:, cv2.CC_STAT_TOP] += y0
+    stats[0] = 0
+    return Components(int(n), labels, stats, (x0, y0, x1, y1))
+
+
 def _not_stacks(high: np.ndarray, max_stack: int) -> np.ndarray:
     """`high` (uint8 mask of pixels above `OCCLUDER_HEIGHT`) without its components that can be the top of a
     stack of parts: no larger than `max_stack` pixels and away from the image's border. A hand is a palm and an
@@ -235,7 +303,8 @@ def _not_stacks(high: np.ndarray, max_stack: int) -> np.ndarray:
     (six bars reach 4 cm), and taken for a hand such a stack hid its assembly from then on."""
     if not cv2.countNonZero(high):                  # most frames: no hand, nothing that high
         return high
-    _, lab, st, _ = cv2.connectedComponentsWithStats(high, connectivity=8)
+    found = components(high)
+    st = found.stats
     h, w = high.shape
     x, y, bw, bh, area = (st[1:, k] for k in (cv2.CC_STAT_LEFT, cv2.CC_STAT_TOP, cv2.CC_STAT_WIDTH,
                                               cv2.CC_STAT_HEIGHT, cv2.CC_STAT_AREA))
@@ -243,7 +312,10 @@ def _not_stacks(high: np.ndarray, max_stack: int) -> np.ndarray:
     stacks = np.nonzero((area <= max_stack) & ~border)[0] + 1
     if not stacks.size:
         return high
-    return np.where(np.isin(lab, stacks), np.uint8(0), high).astype(np.uint8)
+    x0, y0, x1, y1 = found.box
+    out = high.copy()
+    out[y0:y1, x0:x1][np.isin(found.labels[y0:y1, x0:x1], stacks)] = 0
+    return out
 
 
 def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: float = 6.0,
@@ -271,12 +343,11 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
     if max_stack is not None:
         high = _not_stacks(high, max_stack)
     missing = cv2.morphologyEx((~valid).astype(np.uint8), cv2.MORPH_OPEN, np.ones((5, 5), np.uint8))
-    n, lab, st, _ = (cv2.connectedComponentsWithStats(missing, connectivity=8) if cv2.countNonZero(missing)
-                     else (0, None, None, None))
-    if n > 1:
-        big = np.nonzero(st[1:, cv2.CC_STAT_AREA] > MISSING_BLOB)[0] + 1
+    if cv2.countNonZero(missing) > MISSING_BLOB:     # else no region of it can be that large
+        gone = components(missing)
+        big = np.nonzero(gone.stats[1:, cv2.CC_STAT_AREA] > MISSING_BLOB)[0] + 1
         if big.size:
-            high |= np.isin(lab, big).astype(np.uint8)
+            high |= np.isin(gone.labels, big).astype(np.uint8)
     occluder = cv2.dilate(high, np.ones((2 * OCCLUDER_MARGIN + 1,) * 2, np.uint8)) > 0
     own = occluder
     if previous_occluder is not None and previous_occluder.shape == occluder.shape:
@@ -291,10 +362,9 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
         objects[table_colour] = 0
     elif GAP_SIGMAS * model.raw_height_sigma < GAP_HEIGHT:
         objects[table_colour & valid & (np.abs(height) < np.float32(GAP_HEIGHT))] = 0
-    n, labels, st, _ = cv2.connectedComponentsWithStatsWithAlgorithm(
-        objects | occluder.astype(np.uint8), 8, cv2.CV_32S, cv2.CCL_SPAGHETTI)
+    n, labels, st, (x0, y0, x1, y1) = components(objects | occluder.astype(np.uint8))
     clusters = []
-    occluded_labels = set(np.unique(labels[occluder]).tolist())
+    occluded_labels = set(np.unique(labels[y0:y1, x0:x1][occluder[y0:y1, x0:x1]]).tolist())
     for i in range(1, n):
         x, y, w, h, area = (int(v) for v in st[i])
         if area < MIN_CLUSTER_PIXELS:
