@@ -136,14 +136,16 @@ def open_2x2(mask: np.ndarray) -> np.ndarray:
 def _median(x: np.ndarray) -> float:
     """`np.median` of a 1-D float64 array without NaN, by partition alone (the same value: the middle one, or
     the mean of the middle two): `np.median`'s checks cost more than its partition on a few thousand values.
+    The partition is always asked for two places: with a single one NumPy takes another, slower selection
+    (three times as long on 4,800 values, NumPy 2.4).
 
-    >>> _median(np.array([3.0, 1.0, 2.0])), _median(np.array([4.0, 1.0, 3.0, 2.0]))
-    (2.0, 2.5)
+    >>> _median(np.array([3.0, 1.0, 2.0])), _median(np.array([4.0, 1.0, 3.0, 2.0])), _median(np.array([5.0]))
+    (2.0, 2.5, 5.0)
     """
     n = x.size
     k = n // 2
     if n % 2:
-        return float(np.partition(x, k)[k])
+        return float(np.partition(x, (k, k + 1))[k]) if n > 1 else float(x[0])
     p = np.partition(x, (k - 1, k))
     return float((p[k - 1] + p[k]) / 2)
 
