@@ -113,10 +113,12 @@ class Cluster:
 
 def smoothed_height(height: np.ndarray, valid: np.ndarray, window: int = HEIGHT_WINDOW) -> np.ndarray:
     """Mean height of the valid pixels in a `window` × `window` neighbourhood (0 where none is valid)."""
-    w = valid.astype(np.float32)
-    num = cv2.boxFilter(height * w, -1, (window, window), normalize=False, borderType=cv2.BORDER_REPLICATE)
-    den = cv2.boxFilter(w, -1, (window, window), normalize=False, borderType=cv2.BORDER_REPLICATE)
-    return num / np.maximum(den, np.float32(1.0))
+    num = cv2.boxFilter(height * valid, cv2.CV_32F, (window, window), normalize=False,
+                        borderType=cv2.BORDER_REPLICATE)
+    counts = np.ascontiguousarray(valid, dtype=bool).view(np.uint8)     # summed exactly in float32
+    den = cv2.boxFilter(counts, cv2.CV_32F, (window, window), normalize=False, borderType=cv2.BORDER_REPLICATE)
+    np.maximum(den, np.float32(1.0), out=den)
+    return np.divide(num, den, out=num)
 
 
 def open_2x2(mask: np.ndarray) -> np.ndarray:
@@ -228,18 +230,24 @@ def table_model(log_rgb: np.ndarray, hs: np.ndarray, valid: np.ndarray, step: in
 
 
 def colour_distance(log_rgb: np.ndarray, model: TableModel) -> np.ndarray:
-    """Σ_c ((log c − table_c(u, v)) / σ_c)² per pixel (float32 (H, W))."""
+    """Σ_c ((log c − table_c(u, v)) / σ_c)² per pixel (float32 (H, W)), summed over the channels in order
+    into one buffer (each channel's modelled plane, residual and square in a second)."""
     h, w = log_rgb.shape[:2]
     u = (np.arange(w, dtype=np.float32) / w - np.float32(0.5))[None, :]
     v = (np.arange(h, dtype=np.float32) / h - np.float32(0.5))[:, None]
-    d2 = np.zeros((h, w), np.float32)
+    d2 = np.empty((h, w), np.float32)
+    r = np.empty((h, w), np.float32)
     for c, ((a, b, cc), s) in enumerate(zip(model.coefficients, model.sigma)):
-        pred = np.float32(a) + np.float32(b) * u + np.float32(cc) * v
+        np.add(np.float32(a) + np.float32(b) * u, np.float32(cc) * v, out=r)
         if a + 0.5 * (abs(b) + abs(cc)) > _LOG_TOP:     # the plane's brightest corner is past the top value
-            pred = np.minimum(pred, np.float32(_LOG_TOP))
-        r = log_rgb[..., c] - pred
+            np.minimum(r, np.float32(_LOG_TOP), out=r)
+        np.subtract(log_rgb[..., c], r, out=r)
         r *= np.float32(1.0 / s)
-        d2 += r * r
+        if c == 0:
+            np.multiply(r, r, out=d2)
+        else:
+            np.multiply(r, r, out=r)
+            d2 += r
     return d2
 
 
@@ -336,8 +344,9 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
     model = table_model(log_rgb, hs, valid, raw=height)
     cd2 = colour_distance(log_rgb, model)
     hz = hs * np.float32(1.0 / model.height_sigma)
-    hz2 = np.where(hz > 0, hz * hz, np.float32(0.0))
-    d2 = cd2 + hz2
+    d2 = np.maximum(hz, np.float32(0.0))              # only heights above the table count
+    np.multiply(d2, d2, out=d2)
+    d2 += cd2
     kernel = np.ones((3, 3), np.uint8)
     occluder_height = OCCLUDER_HEIGHT + OCCLUDER_SIGMAS * model.height_sigma
     high = ((hs > np.float32(occluder_height)) & valid).astype(np.uint8)
