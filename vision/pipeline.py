@@ -23,7 +23,7 @@ from dsl.assembly import (BAR, SCREW, SCREW_KIND, Connection, Kit, ObjectId, Poi
 from dsl.core import MgError
 
 from vision.plane import GRID_STEP, PlaneTracker, grid_points
-from vision.segment import Segmentation, segment, table_gaps
+from vision.segment import Segmentation, TableModel, segment, table_gaps
 from vision.register import Registration
 from vision.screws import Relief, find_screws_by_colour
 from vision.structure import CONNECT_TOLERANCE, BarFit, TableFrame, explained, fit_bars, infer_connections
@@ -215,6 +215,7 @@ class Processor:
         self.table: TableFrame | None = None
         self.registration = Registration()
         self.last_occluder: np.ndarray | None = None
+        self.last_table: TableModel | None = None
         self.tracks: tuple[Track, ...] = ()
         self.next_id = 0
         self.observed: set[tuple[int, int, int]] = set()
@@ -257,14 +258,16 @@ class Processor:
         density = (self.fx / plane.offset) ** 2              # pixels per square metre of the table
         biggest = int(MAX_CLUSTER_BARS * self.bar_area * density)
         stack = int(self.largest_bar_area * density)
+        warm = None if refit else self.last_table      # a new plane: the camera or the table moved
         seg = segment(height, valid, rgb, self.options.threshold, self.last_occluder, biggest, self.part_colours,
-                      stack)
+                      stack, warm)
         if not self.registration.settled and not seg.occluder.any():
             if self.registration.observe(seg.height_z, seg.colour_d2):
                 rgb = self.registration.apply(raw_rgb)
                 seg = segment(height, valid, rgb, self.options.threshold, self.last_occluder, biggest,
-                              self.part_colours, stack)
+                              self.part_colours, stack, warm)
         self.last_occluder = seg.own_occluder
+        self.last_table = seg.stats
         t = self._clock("segmentation", t)
         detections: list[Detection] = []
         hidden_px = seg.occluder.copy()

@@ -27,6 +27,16 @@ import cv2
 import numpy as np
 
 TABLE_ITERATIONS = 3
+"""Fits of the table model from scratch: from the pixels near the plane by height, each without the last
+one's outliers."""
+WARM_ITERATIONS = 1
+"""Fits of the table model when it starts from the last frame's (the camera and the light unchanged): that
+model's inliers in this frame are where the from-scratch fits end, so one fit on them gives the model."""
+WARM_SHARE = 0.9
+"""The last frame's model starts this frame's fit only while it explains at least this share of the pixels
+it explained there (the inliers among the samples near the plane by height): a moved camera, a change of
+light or a new table leave far fewer (a doubled light, none) and the model is fitted from scratch. Parts
+laid down or a hand rise above the plane and are no samples either way."""
 OUTLIER_SIGMAS = 3.0
 OCCLUDER_HEIGHT = 0.035
 """Higher than any stack of the kit (three bars and a screw head are 0.022 m) and lower than a hand."""
@@ -77,6 +87,10 @@ class TableModel:
     sigma: tuple[float, float, float]
     height_sigma: float
     raw_height_sigma: float = 0.0
+    table_share: float = 0.0
+    """Share of the grid samples near the plane by height that are inliers of the model (0: unknown)."""
+    iterations: int = 0
+    """Fits made: `TABLE_ITERATIONS` from scratch, `WARM_ITERATIONS` from the last frame's model."""
 
     def colour(self, u: float, v: float) -> tuple[float, float, float]:
         """The modelled table colour (0–255, clipped at the sensor's top value) at image fractions (u, v)."""
@@ -168,13 +182,36 @@ def _plane_fit(design: np.ndarray, values: np.ndarray, mask: np.ndarray) -> np.n
     return np.linalg.lstsq(normal, weighted @ values.T, rcond=None)[0].T
 
 
+def _residuals(g: np.ndarray, design: np.ndarray, coef: np.ndarray) -> np.ndarray:
+    """Log colours `g` (3, N) less the model `coef` (3, 3) on the samples `design` (3, N), the model clipped
+    at the top value."""
+    model = coef @ design
+    if model.max() > _LOG_TOP:
+        model = np.minimum(model, _LOG_TOP)
+    return g - model
+
+
+def _inliers(resid: np.ndarray, z: np.ndarray, sigma: np.ndarray, zsig: float) -> np.ndarray:
+    """Samples within `OUTLIER_SIGMAS` spreads of the model in every channel and near the plane by height."""
+    return (np.abs(resid) < OUTLIER_SIGMAS * sigma[:, None]).all(axis=0) & (np.abs(z) < _near(zsig))
+
+
+def _near(zsig: float) -> float:
+    """Height within which a sample may be table, with the smoothed heights' spread `zsig`."""
+    return max(TABLE_BAND, OUTLIER_SIGMAS * zsig)
+
+
 def table_model(log_rgb: np.ndarray, hs: np.ndarray, valid: np.ndarray, step: int = 8,
-                raw: np.ndarray | None = None) -> TableModel:
+                raw: np.ndarray | None = None, previous: TableModel | None = None) -> TableModel:
     """Fit the table's log colour (linear in the image position) and height spread on a sparse grid,
     starting from the pixels near the plane and rejecting outliers in any channel, `TABLE_ITERATIONS` times.
     Saturated samples of a channel are left out of its fit and spread (censored), and residuals are taken
     against the model clipped at the top value. With `raw` (unsmoothed heights) the spread of those on the
     table pixels is measured too.
+
+    With `previous` (the last frame's model) the fit starts from that model's inliers in this frame and is
+    made `WARM_ITERATIONS` times, as long as they are at least `WARM_SHARE` of its share there; else (the
+    camera moved, the light changed) from scratch.
 
     >>> rng = np.random.default_rng(0)
     >>> u = np.linspace(0, 1, 64, dtype=np.float32)[None, :].repeat(48, 0)
@@ -186,6 +223,10 @@ def table_model(log_rgb: np.ndarray, hs: np.ndarray, valid: np.ndarray, step: in
     True
     >>> bool(colour_distance(log, m).mean() < 3)
     True
+    >>> table_model(log, flat, flat == 0, step=2, previous=m).iterations    # the same table: one fit
+    1
+    >>> table_model(np.float32(0.7) + log, flat, flat == 0, step=2, previous=m).iterations   # twice the light
+    3
     """
     h, w = hs.shape
     g = np.ascontiguousarray(log_rgb[::step, ::step].reshape(-1, 3).T, dtype=np.float64)    # (3, N)
@@ -199,10 +240,17 @@ def table_model(log_rgb: np.ndarray, hs: np.ndarray, valid: np.ndarray, step: in
     keep = ok & (np.abs(z) < TABLE_BAND)
     if np.count_nonzero(keep) < 12:
         keep = np.abs(z) < TABLE_BAND
+    iterations = TABLE_ITERATIONS
+    if previous is not None and previous.table_share > 0:
+        warm = _inliers(_residuals(g, design, np.array(previous.coefficients)), z, np.array(previous.sigma),
+                        previous.height_sigma)
+        near = np.count_nonzero(np.abs(z) < _near(previous.height_sigma))
+        if near and np.count_nonzero(warm) >= WARM_SHARE * previous.table_share * near:
+            keep, iterations = warm, WARM_ITERATIONS
     coef = np.zeros((3, 3))
     sigma = np.full(3, MIN_COLOUR_SIGMA)
     zsig = MIN_HEIGHT_SIGMA
-    for _ in range(TABLE_ITERATIONS):
+    for _ in range(iterations):
         if np.count_nonzero(keep) < 12:
             break
         if not np.any(keep & ~uncensored):      # nothing censored: one fit of the three channels
@@ -214,19 +262,17 @@ def table_model(log_rgb: np.ndarray, hs: np.ndarray, valid: np.ndarray, step: in
                     coef[c] = _plane_fit(design, g[c:c + 1], fit)[0]
                 else:
                     coef[c] = (_LOG_TOP, 0.0, 0.0)
-        model = coef @ design
-        if model.max() > _LOG_TOP:
-            model = np.minimum(model, _LOG_TOP)
-        resid = g - model
+        resid = _residuals(g, design, coef)
         sigma = np.maximum([_mad(resid[c][keep & below[c]]) for c in range(3)], MIN_COLOUR_SIGMA)
         zsig = max(_mad(z[keep & ok]), MIN_HEIGHT_SIGMA)
-        keep = (np.abs(resid) < OUTLIER_SIGMAS * sigma[:, None]).all(axis=0) & \
-            (np.abs(z) < max(TABLE_BAND, OUTLIER_SIGMAS * zsig))
+        keep = _inliers(resid, z, sigma, zsig)
     raw_sigma = 0.0
     if raw is not None and np.count_nonzero(keep & ok) >= 12:
         raw_sigma = _mad(raw[::step, ::step].ravel()[keep & ok].astype(np.float64))
+    near = np.count_nonzero(np.abs(z) < _near(zsig))
+    share = np.count_nonzero(keep) / near if near else 0.0
     return TableModel(tuple(tuple(float(v) for v in row) for row in coef), tuple(float(s) for s in sigma),
-                      float(zsig), float(raw_sigma))
+                      float(zsig), float(raw_sigma), float(share), iterations)
 
 
 def colour_distance(log_rgb: np.ndarray, model: TableModel) -> np.ndarray:
@@ -330,7 +376,8 @@ def _not_stacks(high: np.ndarray, max_stack: int) -> np.ndarray:
 
 def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: float = 6.0,
             previous_occluder: np.ndarray | None = None, max_cluster: int | None = None,
-            part_colours: np.ndarray | None = None, max_stack: int | None = None) -> Segmentation:
+            part_colours: np.ndarray | None = None, max_stack: int | None = None,
+            previous_table: TableModel | None = None) -> Segmentation:
     """Objects, occluder and clusters of one frame; `height` is only meaningful where `valid`.
 
     `previous_occluder` (the last frame's) is part of this frame's occluder: a colour image up to one frame
@@ -338,10 +385,11 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
     that much). With `part_colours` (RGB (N, 3): the kit's bars and screws), a pixel of the table's colour is
     table when no part can have it (`COLOUR_APART`). With `max_stack` (pixels: the footprint of the kit's
     largest bar), a patch higher than `OCCLUDER_HEIGHT` that is no larger and does not reach the image's
-    border is the top of a stack of parts, not a hand (`_not_stacks`)."""
+    border is the top of a stack of parts, not a hand (`_not_stacks`). With `previous_table` (the last
+    frame's table model) the table model starts from it while it still fits (`table_model`)."""
     log_rgb = cv2.LUT(rgb, _LOG)
     hs = smoothed_height(height, valid)
-    model = table_model(log_rgb, hs, valid, raw=height)
+    model = table_model(log_rgb, hs, valid, raw=height, previous=previous_table)
     cd2 = colour_distance(log_rgb, model)
     hz = hs * np.float32(1.0 / model.height_sigma)
     d2 = np.maximum(hz, np.float32(0.0))              # only heights above the table count
