@@ -91,7 +91,8 @@ def test_the_plane_by_normal_equations_equals_the_least_squares_fit(seed):
     assert m.iterations == TABLE_ITERATIONS
     np.testing.assert_allclose(m.coefficients, coef, rtol=0, atol=1e-9)
     np.testing.assert_allclose(m.sigma, sigma, rtol=1e-9, atol=0)
-    assert m.height_sigma == pytest.approx(zsig, rel=1e-12) and m.raw_height_sigma == pytest.approx(raw_sigma, rel=1e-12)
+    assert m.height_sigma == pytest.approx(zsig, rel=1e-12)
+    assert m.raw_height_sigma == pytest.approx(raw_sigma, rel=1e-12)
 
 
 @settings(max_examples=200, deadline=None)

@@ -236,7 +236,8 @@ class Processor:
     def process(self, depth: np.ndarray, rgb: np.ndarray) -> FrameView:
         t = self.clock()
         raw_rgb = rgb
-        depth_m = depth.astype(np.float32) * np.float32(0.001)
+        depth_m = depth.astype(np.float32)
+        depth_m *= np.float32(0.001)
         grid = grid_points(depth_m, self.rays)
         needed = max(20, int(MIN_PLANE_FRACTION * depth[::GRID_STEP, ::GRID_STEP].size))
         if len(grid) < needed:
@@ -249,7 +250,8 @@ class Processor:
         if refit or self.table is None:
             self.table = TableFrame.make(plane, self.rays)
         table = self.table
-        height = depth_m * table.rays_dot_n
+        height = depth_m                    # the depth in metres is not needed after the plane
+        height *= table.rays_dot_n
         height += np.float32(plane.offset)
         valid = depth > 0
         height[~valid] = 0.0

@@ -407,7 +407,10 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
         big = np.nonzero(gone.stats[1:, cv2.CC_STAT_AREA] > MISSING_BLOB)[0] + 1
         if big.size:
             high |= np.isin(gone.labels, big).astype(np.uint8)
-    occluder = cv2.dilate(high, np.ones((2 * OCCLUDER_MARGIN + 1,) * 2, np.uint8)) > 0
+    if cv2.countNonZero(high):
+        occluder = cv2.dilate(high, np.ones((2 * OCCLUDER_MARGIN + 1,) * 2, np.uint8)) > 0
+    else:                                           # most frames: no hand
+        occluder = np.zeros(high.shape, bool)
     own = occluder
     if previous_occluder is not None and previous_occluder.shape == occluder.shape:
         occluder = occluder | previous_occluder
