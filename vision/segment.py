@@ -4,7 +4,10 @@ Each pixel is a point x = [z, log R, log G, log B]: height above the table plane
 model is fitted per frame on a sparse grid of the pixels near the plane by height: its log colour as a
 linear function of the image position (a lighting gradient is a plane in log colour, a global brightness
 change an offset), refit twice without the outliers beyond `OUTLIER_SIGMAS`, with the spread of the
-residuals per channel (median absolute deviation). A channel at the sensor's top value (`SATURATED`) says
+residuals per channel (median absolute deviation). The camera is still between frames: while the last
+frame's model explains nearly the share of this frame's table it explained in its own (`WARM_SHARE`), the fit
+starts from its inliers and is made once; a change of light, another table or a moved camera (a new plane)
+leave it far fewer, and the model is fitted from scratch. A channel at the sensor's top value (`SATURATED`) says
 only that the colour is at least that bright: such samples are censored — left out of that channel's fit and
 spread, and the modelled colour is clipped to the top value before it is compared — so a table lit into
 saturation (most of it at 255, noise clipped away, a darker corner still below) keeps the spread of the
