@@ -458,9 +458,10 @@ class Processor:
 
     def _held(self, hidden: set[int], seg: Segmentation) -> set[int]:
         """Bars that cannot have been picked up: each is joined by a confirmed connection to a screw whose
-        head is in view where it was (`_in_place`: an object pixel, not the hand's). Picking such a bar up would carry its screw along, so when
-        its detection fails the bar is out of sight, not gone: it is passed to the tracker as hidden, and a
-        part put down elsewhere is the one that was really picked up, not this one."""
+        head is in view where it was (`_in_place`: an object pixel, not the hand's). Picking such a bar up
+        would carry its screw along, so when its detection fails the bar is out of sight, not gone: it is
+        passed to the tracker as hidden, and a part put down elsewhere is the one that was really picked up,
+        not this one."""
         by_id = {tr.id: tr for tr in self.tracks}
         held = set()
         for s, b, _ in self.stable:

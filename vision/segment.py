@@ -17,9 +17,10 @@ pixel's distance ``D² = Σ_c (r_c/σ_c)² + (z/σ_z)²`` (for z above the table
 object: a part of the table's own colour is still separated by height, and one too thin to measure by its
 colour. A pixel of the table's colour stays table even when the smoothing or the closing of the mask made it
 object, when no part of the kit can have that colour, or else when single pixels' depth is fine enough
-(measured on the table) and puts it at the table's height: parts a few millimetres apart stay apart. Pixels whose smoothed height exceeds `OCCLUDER_HEIGHT` (plus the noise), or in a large region with no depth (a hand nearer than the
-sensor's minimum range), are the hand and arm. Objects are clustered by connected components on the
-organized image; a cluster touching the occluder is set aside (its parts may be in the hand or hidden).
+(measured on the table) and puts it at the table's height: parts a few millimetres apart stay apart. Pixels
+whose smoothed height exceeds `OCCLUDER_HEIGHT` (plus the noise), or in a large region with no depth (a hand
+nearer than the sensor's minimum range), are the hand and arm. Objects are clustered by connected components
+on the organized image; a cluster touching the occluder is set aside (its parts may be in the hand or hidden).
 """
 from __future__ import annotations
 
@@ -383,13 +384,14 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
             previous_table: TableModel | None = None) -> Segmentation:
     """Objects, occluder and clusters of one frame; `height` is only meaningful where `valid`.
 
-    `previous_occluder` (the last frame's) is part of this frame's occluder: a colour image up to one frame
-    behind the depth still shows the hand where it was (parts there are looked at one frame later). A cluster larger than `max_cluster` pixels is set aside like an occluded one (no set of parts covers
-    that much). With `part_colours` (RGB (N, 3): the kit's bars and screws), a pixel of the table's colour is
-    table when no part can have it (`COLOUR_APART`). With `max_stack` (pixels: the footprint of the kit's
-    largest bar), a patch higher than `OCCLUDER_HEIGHT` that is no larger and does not reach the image's
-    border is the top of a stack of parts, not a hand (`_not_stacks`). With `previous_table` (the last
-    frame's table model) the table model starts from it while it still fits (`table_model`)."""
+    `previous_occluder` (the last frame's) is part of this frame's occluder: a colour image up to one frame behind
+    the depth still shows the hand where it was (parts there are looked at one frame later). A cluster larger than
+    `max_cluster` pixels is set aside like an occluded one (no set of parts covers that much). With `part_colours`
+    (RGB (N, 3): the kit's bars and screws), a pixel of the table's colour is table when no part can have it
+    (`COLOUR_APART`). With `max_stack` (pixels: the footprint of the kit's largest bar), a patch higher than
+    `OCCLUDER_HEIGHT` that is no larger and does not reach the image's border is the top of a stack of parts, not a
+    hand (`_not_stacks`). With `previous_table` (the last frame's table model) the table model starts from it while
+    it still fits (`table_model`)."""
     log_rgb = cv2.LUT(rgb, _LOG)
     hs = smoothed_height(height, valid)
     model = table_model(log_rgb, hs, valid, raw=height, previous=previous_table)

@@ -93,16 +93,16 @@ def derive(domain: Domain, goals: Iterable[str] | None = None) -> Derivation:
 
 def goal_tasks(domain: Domain) -> tuple[str, ...]:
     """The goals of a derived lexicon: the tasks (with methods) an operator can ask for — those the command
-    lexicon's λ-terms name (``"grasp" := \\x. grasp(x)``) — and the tasks a problem asks for: those of the
-    domain's initial task network (``init tasks``, HDDL's ``:htn``), or without one, those at the top of the hierarchy, which no method of another task leads
-    to (the source components of the task graph, an edge from each task to the compound subtasks of its
-    methods, so a recursive top task such as ``do_put_on → … do_put_on`` is one). These are the intentions a
-    plan may be for. The initial network's tasks come first because a source component may hold several
-    tasks that lead to each other: Logistics' ``ACHIEVE_AT`` ↔ ``ACHIEVE_IN0`` made the sub-tasks goals whose
-    instances outranked the plan's own, and Freecell's asked-for ``ACHIEVE_HOME`` is below its top. A task that
-    is no goal is only ever a part of one: it is reported completed (``"goal": false``) where it is, never an
-    instance of its own paying a goal's prior — counting every sub-task as a goal let a plan split into many
-    small instances whose summed weight outweighed the plan's own goal. In declaration order.
+    lexicon's λ-terms name (``"grasp" := \\x. grasp(x)``) — and the tasks a problem asks for: those of the domain's
+    initial task network (``init tasks``, HDDL's ``:htn``), or without one, those at the top of the hierarchy, which
+    no method of another task leads to (the source components of the task graph, an edge from each task to the
+    compound subtasks of its methods, so a recursive top task such as ``do_put_on → … do_put_on`` is one). These are
+    the intentions a plan may be for. The initial network's tasks come first because a source component may hold
+    several tasks that lead to each other: Logistics' ``ACHIEVE_AT`` ↔ ``ACHIEVE_IN0`` made the sub-tasks goals
+    whose instances outranked the plan's own, and Freecell's asked-for ``ACHIEVE_HOME`` is below its top. A task
+    that is no goal is only ever a part of one: it is reported completed (``"goal": false``) where it is, never an
+    instance of its own paying a goal's prior — counting every sub-task as a goal let a plan split into many small
+    instances whose summed weight outweighed the plan's own goal. In declaration order.
 
     >>> from dsl.core import Subtask, TaskDecl
     >>> d = Domain("d", tasks=(TaskDecl("top"), TaskDecl("sub")), methods=(
