@@ -166,22 +166,6 @@ def test_a_hidden_track_takes_a_far_detection_only_when_no_track_in_view_can():
     assert ids == [0] and nxt == 1
 
 
-def test_a_pinned_track_never_takes_a_far_detection():
-    """A screw in the hole of a bar that has not moved cannot have moved: hidden by the hand, it keeps its
-    place, and a screw put down elsewhere meanwhile is a new one, not it (it would be with `hidden` alone)."""
-    def det(x, y):
-        return Detection(SCREW, "screw", (x, y))
-
-    tracks, _, nxt = update_tracks((), [det(0.0, 0.0)], set(), 0)
-    _, ids, _ = update_tracks(tracks, [det(0.045, 0.0)], {0}, nxt)
-    assert ids == [0]
-    pinned_tracks, ids, nxt = update_tracks(tracks, [det(0.045, 0.0)], {0}, nxt, pinned={0})
-    assert ids == [1] and {t.id: (t.state, t.position) for t in pinned_tracks}[0] == ("hidden", (0.0, 0.0))
-    # near its place it is itself, seen or hidden
-    _, ids, _ = update_tracks(pinned_tracks, [det(0.0005, 0.0), det(0.045, 0.0)], {0}, nxt, pinned={0})
-    assert ids == [0, 1]
-
-
 def test_bars_crossing_at_their_centres_keep_their_identity():
     a = Detection(BAR, "bar3", (0.0, 0.0), (1.0, 0.0), 0.11)
     b = Detection(BAR, "bar3", (0.002, 0.0), (0.0, 1.0), 0.11)

@@ -291,10 +291,9 @@ class Processor:
             iu, iv = int(round(uv[0])), int(round(uv[1]))
             if not (0 <= iv < self.h and 0 <= iu < self.w) or hidden_px[iv, iu]:
                 hidden.add(tr.id)
-        pinned = self._pinned(hidden, seg)
         hidden |= self._held(hidden, seg)
         before = {tr.id: tr for tr in self.tracks}
-        self.tracks, ids, self.next_id = update_tracks(self.tracks, detections, hidden, self.next_id, pinned)
+        self.tracks, ids, self.next_id = update_tracks(self.tracks, detections, hidden, self.next_id)
         self.tracks, anchored = self._anchor(before, seg)
         t = self._clock("tracking", t)
         by_id = {tr.id: tr for tr in self.tracks}
@@ -471,22 +470,6 @@ class Processor:
             if self._in_place(screw, seg):
                 held.add(b)
         return held
-
-    def _pinned(self, hidden: set[int], seg: Segmentation) -> set[int]:
-        """Screws that cannot have moved: each is in the hole of a bar (a confirmed connection) that is in
-        view where it was (its outline filled, `FOOTPRINT_FILLED`). A screw moves only with the bars it
-        joins, so such a screw, seen or hidden, is never the part a far detection shows (a screw put down
-        while the hand still hides it is a new one)."""
-        by_id = {tr.id: tr for tr in self.tracks}
-        pinned = set()
-        for s, b, _ in self.stable:
-            bar = by_id.get(b)
-            if s in pinned or bar is None or b in hidden:
-                continue
-            thick = self.kit.bar(bar.kind).thickness
-            if self._covered(self._footprint(bar), thick, seg) >= FOOTPRINT_FILLED:
-                pinned.add(s)
-        return pinned
 
     def _in_place(self, screw: Track, seg: Segmentation) -> bool:
         """A screw track's place is still an object pixel (its head is there)."""

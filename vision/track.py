@@ -9,9 +9,12 @@ from every track. A bar keeps the sign of its direction from frame to frame so i
 A track whose place is hidden (by the hand, or in a cluster set aside) keeps its state. A detection near
 its place is that track, as for any track; a far one is matched to it at the highest cost (`HIDDEN_COST`),
 so only when no lost or just-missed track in view can take it — a part taken from under the hand is still
-that part when it is put down elsewhere. The far
-match is not bounded by distance: while out of sight a held part may be carried anywhere and turned about its
-joint by 35–75°, so no gate in position or angle separates it from a new part.
+that part when it is put down elsewhere. The far match is not bounded by distance: while out of sight a held
+part may be carried anywhere and turned about its joint by 35–75°, so no gate in position or angle separates
+it from a new part. The price: a hidden screw joined into the assembly can take the detection of a loose
+screw seen for the first time elsewhere (one that lay unseen on a table of its colour). Pinning joined screws
+whose bars are in view where they were (never matched far) was tried and withdrawn: a screw stolen while
+its bars were hidden could then no longer come back.
 """
 from __future__ import annotations
 
@@ -75,11 +78,8 @@ def _distance(d: Detection, t: Track) -> float:
 
 
 def update_tracks(tracks: tuple[Track, ...], detections: list[Detection], hidden: set[int],
-                  next_id: int, pinned: frozenset[int] | set[int] = frozenset()
-                  ) -> tuple[tuple[Track, ...], list[int], int]:
-    """Match `detections` to `tracks`; `hidden` holds ids of tracks whose place is out of sight, `pinned` ids
-    of tracks that cannot have moved (a screw in the hole of a bar that is still where it was): they match
-    only detections within `STATIONARY_GATE` of their place, seen or hidden.
+                  next_id: int) -> tuple[tuple[Track, ...], list[int], int]:
+    """Match `detections` to `tracks`; `hidden` holds ids of tracks whose place is out of sight.
 
     Returns the new tracks, the track id of each detection, and the next free id. Unmatched detections
     become new tracks; unmatched tracks in view become "lost".
@@ -109,7 +109,7 @@ def update_tracks(tracks: tuple[Track, ...], detections: list[Detection], hidden
             cost[:, j] = np.where(near, dist[:, j], far + dist[:, j])
         # a track in view that is near no detection was picked up: only then may it match far away
         for j, t in enumerate(cands):
-            if t.id in pinned or (t.id not in hidden and (dist[:, j] < STATIONARY_GATE).any()):
+            if t.id not in hidden and (dist[:, j] < STATIONARY_GATE).any():
                 cost[dist[:, j] >= STATIONARY_GATE, j] = 1e6
         rows, cols = linear_sum_assignment(cost)
         for r, c in zip(rows, cols):
