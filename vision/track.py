@@ -3,8 +3,8 @@
 Most objects are stationary (the person has two hands), so detections of this frame are matched to the
 tracks of the last by `scipy.optimize.linear_sum_assignment` on centroid distances (for bars, the distance
 of their end points, which also tells apart two bars crossing at their centres). A track whose place is in
-view but empty has been picked up ("lost") and is the preferred match for a detection far
-from every track. A bar keeps the sign of its direction from frame to frame so its hole numbers stay put.
+view but empty has been picked up ("lost") and is the preferred match for a detection far from every track.
+A bar keeps the sign of its direction from frame to frame so its hole numbers stay put.
 
 A track whose place is hidden (by the hand, or in a cluster set aside) keeps its state. A detection near
 its place is that track, as for any track; a far one is matched to it at the highest cost (`HIDDEN_COST`),
