@@ -65,6 +65,19 @@ def test_topics_and_intrinsics_options(generated, capsys):
     assert json.loads(capsys.readouterr().out)["diagnostics"][0]["file"] == "<command line>"
 
 
+@pytest.mark.parametrize("given", ["500,500,5000,240", "500,500,320,1e308", "1e9,500,320,240"])
+def test_intrinsics_the_reader_refuses_are_refused_at_import(generated, given, capsys):
+    """No import writes a recording that `open_recording` rejects (E817); an earlier output stays as it was."""
+    folder, path, _ = generated
+    source = export_tum(path, folder / f"tum-{given.replace(',', '_')}")
+    out = folder / "refused.npz"
+    out.write_bytes(b"earlier")
+    assert main(["vision", "import", str(source), "-o", str(out), "--intrinsics", given, "--format", "json"]) == 1
+    d = json.loads(capsys.readouterr().out)["diagnostics"][0]
+    assert (d["code"], d["file"]) == ("E817", "<command line>")
+    assert out.read_bytes() == b"earlier"
+
+
 def test_bad_sources_are_diagnostics(tmp_path):
     with pytest.raises(MgError, match="no such file"):
         import_recording(tmp_path / "missing", tmp_path / "o.npz")

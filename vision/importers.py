@@ -36,7 +36,7 @@ from PIL import Image, UnidentifiedImageError
 from dsl.core import MgError, Span
 
 from vision.camera import Intrinsics
-from vision.recording import MAX_SIDE, write_recording
+from vision.recording import MAX_SIDE, check_header, write_recording
 
 E_IMPORT = "E819"
 """A source `mgc vision import` cannot convert: unknown layout, unreadable image, unregistered streams."""
@@ -563,6 +563,7 @@ def import_recording(source: str | os.PathLike, output: str | os.PathLike, *,
 
     header = {"frames": count, "width": w, "height": h, "fps": round(fps, 6), "intrinsics": intr.to_json(),
               "generator": "mgc vision import", "source": {"kind": kind, "path": str(src), "topics": list(used)}}
+    check_header("<command line>" if intrinsics is not None else str(src), header)
     try:
         write_recording(output, header, all_frames(), stamps=[t - t0 for t in times])
     except MemoryError:

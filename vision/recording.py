@@ -61,6 +61,7 @@ def write_recording(path: str | os.PathLike, header: dict,
     """Write a recording atomically: `frames` yields (depth uint16, rgb uint8, mask uint8 or None); `stamps`
     (seconds from the first frame, one per frame) becomes ``stamps.npy``."""
     head = dict(header, format=FORMAT, version=VERSION)
+    check_header(os.fspath(path), head)
     with atomic_open(path) as fh:
         with zipfile.ZipFile(fh, "w", compression=zipfile.ZIP_DEFLATED, compresslevel=compresslevel,
                              allowZip64=True) as zf:
@@ -220,8 +221,17 @@ class Recording:
 _REQUIRED = {"frames": int, "width": int, "height": int, "intrinsics": dict}
 
 
-def _check_header(path: str, header: dict) -> None:
-    """Sizes and intrinsics of a header, before anything is allocated from them (E817)."""
+def check_header(path: str, header: dict) -> None:
+    """Sizes and intrinsics of a header, before anything is allocated from them (E817, located at `path`).
+
+    Readers call it before they allocate; writers before they write, so that no writer makes a recording its
+    reader refuses.
+
+    >>> check_header("cam.json", {"frames": 1, "width": 64, "height": 48,
+    ...                           "intrinsics": {"fx": 500, "fy": 500, "cx": 5000, "cy": 24}})
+    Traceback (most recent call last):
+    dsl.core.diagnostics.MgError: cam.json:1:1: error[E817]: intrinsics.cx is 5000: the principal point lies far outside the 64 × 48 image
+    """
     for key, kind in _REQUIRED.items():
         if not isinstance(header.get(key), kind) or isinstance(header.get(key), bool):
             raise _fail(path, f"header field {key!r} is missing or not a {kind.__name__}")
@@ -243,7 +253,8 @@ def _check_header(path: str, header: dict) -> None:
             raise bad(f"intrinsics.{key} is {value}: not a finite number")
     for key in ("fx", "fy"):
         if not 1e-3 <= intr[key] <= 1e6:
-            raise bad(f"intrinsics.{key} is {intr[key]}: a focal length is a positive number of pixels")
+            raise bad(f"intrinsics.{key} is {intr[key]}: a focal length is a positive number of pixels, "
+                      "0.001 to 1e6")
     for key, side in (("cx", header["width"]), ("cy", header["height"])):
         if not -side <= intr[key] <= 2 * side:
             raise bad(f"intrinsics.{key} is {intr[key]}: the principal point lies far outside the "
@@ -278,7 +289,7 @@ def open_recording(path: str | os.PathLike) -> Recording:
         version = header.get("version")
         if not isinstance(version, int) or version > VERSION:
             raise _fail(path, f"recording format version {version!r} is newer than this mgc reads ({VERSION})")
-        _check_header(path, header)
+        check_header(path, header)
         for i in (0, header["frames"] - 1):
             for name in (f"depth_{i:06d}", f"rgb_{i:06d}"):
                 if header["frames"] > 0 and name + ".npy" not in names:
