@@ -12,11 +12,9 @@ from hypothesis import strategies as st
 
 import dsl
 import grammars
-from dsl.core.category import Atomic, Functor, SetFunctor
-from dsl.core.ir import RecEntry
 from dsl.recognize import Recognizer, derive_recognition
 from dsl.recognize.instances import InstanceAnalysis
-from test_recognize_exact import ACTIONS, X, _domain, hand_written, method_domains, streams
+from recognize_strategies import hand_written, method_domains, recursive_lexicons, streams
 
 def _source(entries: str, goals: str) -> str:
     """A domain over one kind of object whose operators are the actions the recognition `entries` name."""
@@ -76,30 +74,6 @@ def test_a_table_that_read_an_unfinished_one_is_built_again():
                                     ("H(p)", ("D(p)", "X(p)"), ("B(p)", "D(p)"), 0.5)]
     assert _pending(reports[1]) == [("G(p)", ("E(p)", "F(p)", "C(p)"), ("E(p)",), 0.5),
                                     ("H(p)", ("X(p)",), ("E(p)", "X(p)"), 0.5)]
-
-
-NAMES = ("A", "B", "C", "D")
-
-
-@st.composite
-def recursive_lexicons(draw):
-    """Random lexicons whose arguments may name any category some entry produces: self and mutual recursion,
-    unary chains (``A\\A``, ``A\\B`` with ``B\\A``) included."""
-    tops = [(a, draw(st.sampled_from(NAMES))) for a in ACTIONS for _ in range(draw(st.integers(1, 2)))]
-    made = sorted({t for _, t in tops})
-    entries = []
-    for action, top in tops:
-        cat = Atomic(top, (), ("x",))
-        if draw(st.integers(0, 3)) == 0:
-            cat = Functor(cat, "/", Atomic(draw(st.sampled_from(made)), (), ("x",)))
-        for _ in range(draw(st.integers(0, 2))):
-            members = tuple(Atomic(n, (), ("x",)) for n in draw(st.lists(st.sampled_from(made), min_size=1, max_size=2)))
-            cat = Functor(cat, "\\", members[0]) if len(members) == 1 else SetFunctor(cat, "\\", members)
-        entries.append(RecEntry(action, cat, X))
-    entries = tuple(dict.fromkeys(entries))
-    goals = draw(st.lists(st.sampled_from(made), min_size=1, max_size=2, unique=True))
-    objects = ("o1", "o2")[: draw(st.integers(1, 2))]
-    return _domain(entries, goals, objects), objects
 
 
 @settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])

@@ -9,26 +9,17 @@ from __future__ import annotations
 import re
 from itertools import product
 
-import networkx as nx
 import pytest
 from hypothesis import HealthCheck, currently_in_test_context, example, given, reject, settings
 from hypothesis import strategies as st
 
 import dsl
 from dsl.core.category import Atomic, Functor, SetFunctor
-from dsl.core.ir import Domain, Method, ObjectDecl, Operator, Param, RecEntry, Recognition, Subtask, TaskDecl, TypeDecl
+from dsl.core.ir import Domain, ObjectDecl, Operator, Param, RecEntry, Recognition, TypeDecl
 from dsl.recognize import Recognizer, derive_recognition
 from recognize_oracle import Oracle, TooMuchWork, run as oracle_run
-
-OBJECTS = ("o1", "o2", "o3")
-ACTIONS = ("a", "b", "c", "d")
-X = (Param("x", "object"),)
-
-
-def _domain(entries, goals, objects, methods=(), tasks=()):
-    return Domain("exact", types=(TypeDecl("object"),), objects=tuple(ObjectDecl(o, "object") for o in objects),
-                  operators=tuple(Operator(a, X) for a in ACTIONS), tasks=tuple(tasks), methods=tuple(methods),
-                  recognition=Recognition(tuple(entries), tuple(goals)) if entries else None)
+from recognize_strategies import (OBJECTS, X, domain_of, draw_case, hand_written, method_domains, open_hand_written,
+                                  open_method_domains, open_streams, streams)
 
 
 def _norm(text: str) -> str:
@@ -75,99 +66,6 @@ def compare(domain, recognition, objects, actions):
         assert got.explanations == want["explanations"], where
         nxt = {_norm(p.goal): set().union(*(_ground(a, objects) for a in p.next)) for p in got.pending}
         assert nxt == want["next"], where
-
-
-# ---------------------------------------------------------------------------------------- hand-written
-
-NAMES = ("A", "B", "C", "D")        # an entry's arguments come before its result in this order: no recursion
-
-
-def _lexicon(draw, actions, atom):
-    """A random recognition lexicon over `actions` and the domain it makes: each entry's category has a result
-    of `NAMES` and arguments of the names before it (no recursion), each atom made by ``atom(name)``."""
-    entries = []
-    for action in actions:
-        for _ in range(draw(st.integers(1, 2))):
-            top = draw(st.integers(0, len(NAMES) - 1))
-            below = NAMES[:top]
-            cat = atom(NAMES[top])
-            if below:
-                def layer():
-                    return tuple(atom(n) for n in draw(st.lists(st.sampled_from(below), min_size=1, max_size=2)))
-                right = [layer() for _ in range(draw(st.integers(0, 1)))]
-                left = [layer() for _ in range(draw(st.integers(0, 2)))]
-                for direction, group in (("/", list(reversed(right))), ("\\", list(reversed(left)))):
-                    for members in group:
-                        cat = Functor(cat, direction, members[0]) if len(members) == 1 else \
-                            SetFunctor(cat, direction, members)
-            entries.append(RecEntry(action, cat, X))
-    entries = tuple(dict.fromkeys(entries))
-    results = sorted({_result(e.category) for e in entries})
-    goals = draw(st.lists(st.sampled_from(results), min_size=1, max_size=2, unique=True))
-    objects = OBJECTS[: draw(st.integers(2, 3))]
-    return _domain(entries, goals, objects), objects
-
-
-def _result(c):
-    while not isinstance(c, Atomic):
-        c = c.result
-    return c.name
-
-
-@st.composite
-def hand_written(draw):
-    return _lexicon(draw, ACTIONS, lambda name: Atomic(name, (), ("x",)))
-
-
-# ---------------------------------------------------------------------------------------- methods
-
-@st.composite
-def partial_orders(draw, labels):
-    """A random strict partial order on `labels` (a random DAG along a random permutation, closed)."""
-    perm = draw(st.permutations(labels))
-    pairs = [(perm[i], perm[j]) for i in range(len(perm)) for j in range(i + 1, len(perm)) if draw(st.booleans())]
-    g = nx.DiGraph(pairs)
-    g.add_nodes_from(labels)
-    return tuple(sorted(nx.transitive_reduction(g).edges()))
-
-
-@st.composite
-def method_domains(draw):
-    """Two goals T1, T2 (and maybe a compound subtask S of T1) over shared actions, random partial orders; a
-    method's variable may have an object's name (``o1``: still a variable, as the HDDL domains' ``?car1``)."""
-    methods, tasks = [], [TaskDecl("T1", X), TaskDecl("T2", X)]
-    compound = draw(st.booleans())
-
-    def var():
-        v = draw(st.sampled_from(("x", "o1")))
-        return (v,), (Param(v, "object"),)
-
-    if compound:
-        tasks.append(TaskDecl("S", X))
-        steps = draw(st.lists(st.sampled_from(ACTIONS), min_size=1, max_size=2))
-        labels = tuple(f"s{i}" for i in range(len(steps)))
-        args, params = var()
-        methods.append(Method("m_s", "S", args, params, (), tuple(Subtask(l, t, args) for l, t in zip(labels, steps)),
-                              draw(partial_orders(labels))))
-    for task in ("T1", "T2"):
-        for k in range(draw(st.integers(1, 2))):
-            steps = draw(st.lists(st.sampled_from(ACTIONS), min_size=1, max_size=3))
-            if task == "T1" and compound and k == 0:
-                steps = steps + ["S"]
-            labels = tuple(f"t{i}" for i in range(len(steps)))
-            args, params = var()
-            methods.append(Method(f"m_{task}_{k}", task, args, params, (),
-                                  tuple(Subtask(l, t, args) for l, t in zip(labels, steps)),
-                                  draw(partial_orders(labels))))
-    objects = OBJECTS[: draw(st.integers(2, 3))]
-    return _domain((), (), objects, methods, tasks), objects
-
-
-@st.composite
-def streams(draw, objects, longest: int = 6):
-    """Random interleavings of actions on the objects (prefixes of instances and strays alike)."""
-    return [f"{draw(st.sampled_from(ACTIONS))}({draw(st.sampled_from(objects))})"
-            for _ in range(draw(st.integers(1, longest)))]
 
 
 DELIVER = """
@@ -222,50 +120,6 @@ def test_derived_lexicons_agree_with_the_reference(data):
     compare(domain, derive_recognition(domain), objects, data.draw(streams(objects)))
 
 
-# ---------------------------------------------------------------------------------------- open parameters
-
-ARITY = {"A": 1, "B": 2, "C": 1, "D": 2}
-PARAMS = {1: (("x",), ("y",)), 2: (("x", "y"), ("y", "x"), ("x", "x"))}
-
-
-@st.composite
-def open_hand_written(draw):
-    """Lexicons whose categories carry a parameter `y` the observed action does not bind (``a(x) : B(x, y)``):
-    it stays open until a later category fixes it, or for good."""
-    return _lexicon(draw, ACTIONS[:3], lambda name: Atomic(name, (), draw(st.sampled_from(PARAMS[ARITY[name]]))))
-
-
-XY = (Param("x", "object"), Param("y", "object"))
-STEPS = (("a", ("x",)), ("b", ("x",)), ("c", ("y",)), ("e", ("x", "y")), ("e", ("y", "x")), ("S", ("y",)))
-
-
-@st.composite
-def open_method_domains(draw):
-    """Methods with a variable `y` of the method, not of its task, that some subtasks take: anchored on an
-    action without it, the derived category leaves `y` open (``a(x) : T1(x) \\ …`` or an intermediate part)."""
-    tasks = [TaskDecl("T1", X), TaskDecl("T2", XY), TaskDecl("S", X)]
-    methods = [Method("m_s", "S", ("x",), X, (), (Subtask("s0", draw(st.sampled_from(("a", "b"))), ("x",)),), ())]
-    for task, args in (("T1", ("x",)), ("T2", ("x", "y"))):
-        for k in range(draw(st.integers(1, 2))):
-            steps = draw(st.lists(st.sampled_from(STEPS), min_size=1, max_size=3))
-            labels = tuple(f"t{i}" for i in range(len(steps)))
-            methods.append(Method(f"m_{task}_{k}", task, args, XY, (),
-                                  tuple(Subtask(l, t, a) for l, (t, a) in zip(labels, steps)),
-                                  draw(partial_orders(labels))))
-    objects = OBJECTS[: draw(st.integers(2, 3))]
-    d = Domain("open", types=(TypeDecl("object"),), objects=tuple(ObjectDecl(o, "object") for o in objects),
-               operators=tuple(Operator(a, X) for a in ACTIONS[:3]) + (Operator("e", XY),), tasks=tuple(tasks),
-               methods=tuple(methods))
-    return d, objects
-
-
-@st.composite
-def open_streams(draw, objects):
-    acts = [f"{a}({draw(st.sampled_from(objects))})" for a in ACTIONS[:3]]
-    pairs = [f"e({x}, {y})" for x in objects for y in objects]
-    return [draw(st.sampled_from(acts + pairs)) for _ in range(draw(st.integers(1, 5)))]
-
-
 def _open_domain():
     """``A(x) : Left(x, y)``, ``B(y) : Pair(x, y) \\ Left(x, y)`` — built as IR: a `.mg` file may not leave a
     category's parameter unbound (E104), a lexicon derived from methods may."""
@@ -300,7 +154,7 @@ def test_what_comes_next_inside_a_subtree_is_bound_by_the_member_it_fills():
                                         "\\", (atom("A", "x"), atom("A", "x"))), X),
                RecEntry("b", atom("A", "x"), X),
                RecEntry("c", Functor(atom("B", "x", "x"), "\\", atom("A", "y")), X))
-    domain = _domain(entries, ("C",), OBJECTS)
+    domain = domain_of(entries, ("C",), OBJECTS)
     report = Recognizer(domain).run(["b(o1)", "b(o2)"])[-1]
     assert {p.goal: p.next for p in report.pending if p.goal in ("C(o1)", "C(o2)")} == \
         {"C(o1)": ("c(o1)",), "C(o2)": ("c(o2)",)}
@@ -388,24 +242,6 @@ def same_with_and_without_index(domain, recognition, actions):
         assert sorted(round(lw, 9) for c in a.components for lw, _ in c.explanations) == \
             sorted(round(lw, 9) for c in b.components for lw, _ in c.explanations), actions[: i + 1]
 
-
-def draw_case(data) -> tuple:
-    """(domain, recognition lexicon or None, actions): a random hand-written, derived, open-parameter or
-    derived open-parameter lexicon, and a random stream over its objects."""
-    kind = data.draw(st.sampled_from(("hand-written", "derived", "open", "open derived")))
-    if kind == "hand-written":
-        domain, objects = data.draw(hand_written())
-        actions = data.draw(streams(objects, 8))
-    elif kind == "derived":
-        domain, objects = data.draw(method_domains())
-        actions = data.draw(streams(objects, 8))
-    elif kind == "open":
-        domain, objects = data.draw(open_hand_written())
-        actions = data.draw(streams(objects[:2], 6))
-    else:
-        domain, objects = data.draw(open_method_domains())
-        actions = data.draw(open_streams(objects[:2]))
-    return domain, derive_recognition(domain) if kind.endswith("derived") else None, actions
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])

@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from dsl.recognize import Recognizer
 from dsl.recognize.explain import build, Node, StepMemo
 from dsl.recognize.pack import signature, signature_after
-from test_recognize_exact import draw_case
+from recognize_strategies import draw_case
 from test_recognize_packing import DOMAIN, LEXICONS, STEPS
 
 

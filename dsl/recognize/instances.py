@@ -37,10 +37,10 @@ member can take goes to the current one (`_covers`), and a future node is tried 
 roots can fit its layers (`_may_layer`). These are necessary conditions only: what is computed is unchanged
 (the property tests compare it with the exhaustive reference, and with the analysis without the last two).
 
-The tables of one group's subsets and their fixpoint are `tables.Tables`, a group's key `keys.group_key`. A
-long module: what is left is one analysis — the layered distribution of roots over a future node's members, the
-goal instances made of it and the actions that can begin a category — all reading and filling the same
-per-analysis state.
+The tables of one group's subsets and their fixpoint are `tables.Tables`, a group's key `keys.group_key`, the
+actions that can begin a category `first.FirstActions`. A long module: what is left is one analysis — the
+layered distribution of roots over a future node's members and the goal instances made of it — all reading and
+filling the same per-analysis state.
 """
 from __future__ import annotations
 
@@ -49,6 +49,7 @@ from typing import NamedTuple
 
 from dsl.core import Atomic, LimitExceeded
 from dsl.recognize.lexicon import CompiledEntry, Lexicon, Subst, instance_of, lemma, show, substitute, unify
+from dsl.recognize.first import FirstActions, action_atom, renamed_within
 from dsl.recognize.tables import Tables
 
 MAX_INSTANCE_ROOTS = 12
@@ -61,10 +62,6 @@ _PLACEHOLDERS = 256
 """Placeholder objects ``#0`` … available to the analysis (an instance names far fewer objects)."""
 
 _PLACEHOLDER = re.compile(r"#\d+")
-
-MAX_FIRST_DEPTH = 16
-"""Deepest nesting followed when computing the actions that can begin a category (recursive lexicons)."""
-
 
 class Label(NamedTuple):
     """One goal instance a group can still become: its text, prior, what it lacks, what may come next."""
@@ -203,38 +200,14 @@ def _merge(into: dict[Atomic, _Cand], atom: Atomic, cand: _Cand) -> bool:
     return True
 
 
-def _renamed_within(a: Atomic, bound) -> Atomic:
-    """`a` with every parameter that `bound` does not hold renamed ``?f:0``, ``?f:1`` … in order of first
-    appearance within the atom (a repeated one keeps one name): variables nothing binds later, shown by their
-    position, so their names outside the atom mean nothing."""
-    names: dict[str, str] = {}
-    out = tuple(p if bound(p) else names.setdefault(p, f"?f:{len(names)}") for p in a.params)
-    return a if out == a.params else Atomic(a.name, a.features, out)
-
-
-def _unbound(constants: frozenset[str], a: Atomic | str) -> Atomic | str:
-    """`a` with the entry variables its category does not bind (identifiers) and the unbound variables it
-    already has (``?f:…``, from the first actions of a member) renamed within it (`_renamed_within`):
-    variables of no category, which nothing binds later — distinct within the atom, because entries name
-    their variables alike (the HDDL methods' ``x_0`` …): a member's unbound ``x_4`` and its host's are two
-    variables.
-
-    >>> _unbound(frozenset(), Atomic("fill", params=("?_0", "x_4", "?f:x_4", "x_4")))
-    Atomic(name='fill', features=(), params=('?_0', '?f:0', '?f:1', '?f:0'))
-    """
-    if type(a) is str or not a.params:
-        return a
-    return _renamed_within(a, lambda p: p in constants or (p[0] == "?" and not p.startswith("?f:")))
-
-
 def _loose(a: Atomic, own: frozenset[str]) -> Atomic:
     """A table entry's atom (variables ``?_k``, as `lemma` names them) with every variable that is not one of
-    the category's (`own`) renamed within it (`_renamed_within`): named per atom, equal steps are one atom.
+    the category's (`own`) renamed within it (`first.renamed_within`): named per atom, equal steps are one atom.
 
     >>> _loose(Atomic("move", params=("?_0", "?_7", "?_9", "?_7")), frozenset({"?_0"}))
     Atomic(name='move', features=(), params=('?_0', '?f:0', '?f:1', '?f:0'))
     """
-    return _renamed_within(a, lambda p: p[0] != "?" or p in own)
+    return renamed_within(a, lambda p: p[0] != "?" or p in own)
 
 
 class InstanceAnalysis:
@@ -252,7 +225,6 @@ class InstanceAnalysis:
         self._named = frozenset(p for e in lexicon.entries for a in (e.result,) + tuple(
             m for layer in e.left + e.right for m in layer) for p in a.params + e.params if p in lexicon.constants)
         self.constants = lexicon.constants | frozenset(f"#{i}" for i in range(_PLACEHOLDERS))
-        self._first: dict[Atomic, frozenset[Atomic | str]] = {}
         self._cache: dict[tuple, InstanceInfo] = {}
         self._names = dict(lexicon.param_names)
         self._texts: dict[Atomic, str] = {}
@@ -282,6 +254,7 @@ class InstanceAnalysis:
         for e in lexicon.entries:
             if self._usable(e):
                 self._makers.setdefault(e.result.name, []).append(e)
+        self._first = FirstActions(self._makers, self.constants)
 
     def _shown(self, a: Atomic | str) -> str:
         """`show(a)`, cached: the analysis prints the same few categories over and over (an action without
@@ -292,13 +265,6 @@ class InstanceAnalysis:
         if text is None:
             text = self._texts[a] = show(a, self.constants, self._names)
         return text
-
-    def _action_atom(self, e: CompiledEntry, s: Subst) -> Atomic | str:
-        """The entry's action as it would be observed under `s` (unbound parameters stay variables); one
-        without parameters is its text already, ``NAME()``."""
-        if not e.params:
-            return f"{e.action}()"
-        return substitute(Atomic(e.action, params=e.params), s)
 
     def _lemma(self, result: Atomic, s: Subst) -> tuple[Atomic, dict[str, str], frozenset[str]]:
         """A node's table key: the lemma of its result under `s`, the lemma's renaming, its own variables."""
@@ -375,46 +341,10 @@ class InstanceAnalysis:
     def _usable(self, e: CompiledEntry) -> bool:
         return all(m.name in self.productive for layer in e.left + e.right for m in layer)
 
-    # ----------------------------------------------------------------------------------------- FIRST
-
     def first(self, cat: Atomic) -> frozenset[Atomic | str]:
         """Actions that can be the first observation of `cat`, over `cat`'s own variables (any other variable,
-        ``?f:name``, is one nothing binds)."""
-        return self._first_over(cat, 0, ())[0]
-
-    def _first_over(self, cat: Atomic, depth: int, stack: tuple[Atomic, ...]) -> tuple[frozenset[Atomic | str], bool]:
-        """`_first_of` the lemma of `cat`, its variables named back as `cat` names them."""
-        names: dict[str, str] = {}
-        general = lemma(cat, self.constants, names)
-        found, final = self._first_of(general, depth, stack)
-        if not names:
-            return found, final
-        back = {v: k for k, v in names.items()}
-        return frozenset(Atomic(a.name, a.features, tuple(back.get(p, p) for p in a.params))
-                         if type(a) is not str and a.params else a for a in found), final
-
-    def _first_of(self, cat: Atomic, depth: int, stack: tuple[Atomic, ...]) -> tuple[frozenset[Atomic | str], bool]:
-        if cat in self._first:
-            return self._first[cat], True
-        if cat in stack or depth >= MAX_FIRST_DEPTH:
-            return frozenset(), False
-        out: set[Atomic] = set()
-        final = True
-        for e in self._makers.get(cat.name, ()):
-            s = unify(e.result, cat, {}, self.constants)
-            if s is None:
-                continue
-            if not e.left:
-                out.add(_unbound(self.constants, self._action_atom(e, s)))
-                continue
-            for m in e.left[-1]:
-                sub, ok = self._first_over(substitute(m, s), depth + 1, stack + (cat,))
-                final = final and ok
-                out.update(_unbound(self.constants, a) for a in sub)
-        result = frozenset(out)
-        if depth == 0 or final:
-            self._first[cat] = result
-        return result, final
+        ``?f:name``, is one nothing binds): `first.FirstActions`."""
+        return self._first.of(cat)
 
     # ----------------------------------------------------------------------------------------- groups
 
@@ -572,7 +502,7 @@ class InstanceAnalysis:
                     if build:
                         missing.extend(_used(part[1].missing, part[3], s, self._aparts))
                     nxt.update(_used(part[1].next, part[3], s, self._aparts))
-            anchor = self._action_atom(e, s)
+            anchor = action_atom(e, s)
             if mixed is None and future is None:
                 nxt.add(anchor)
             if build:

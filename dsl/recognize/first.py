@@ -1,0 +1,138 @@
+"""The actions that can begin a category (`FirstActions`): what a goal instance's `next` names for a member still
+to come (docs/recognition.md, "Reports").
+
+An entry ``A : R / … \\ L1 … \\ Lm`` begins with the first actions of the members of its innermost leftward
+layer ``Lm`` (any of them: a set layer's members are unordered), or with its own action when it has no
+leftward argument. So the first actions of a category are the least fixpoint of
+
+    first(c) = ⋃ over entries e whose result unifies with c:  {e's action}                 if e has no leftward layer
+                                                              ⋃_{m ∈ innermost layer} first(m)   otherwise
+
+over the categories up to the names of their variables (`lexicon.lemma`): finitely many (their parameters are
+the lexicon's constants, placeholders, or variables in a pattern of equalities), each set finite (atoms over
+the category's own variables, constants and variables nothing binds, ``?f:k``). A recursive lexicon makes
+the system cyclic (``S(o) : S(o)\\S(o)``, or a unit recursion that swaps arguments: ``s(y, x)`` begins as
+``s(x, y)`` does, with its arguments swapped); the fixpoint is reached by a worklist over the categories
+reachable from the one asked for, each computed once and cached for the lexicon's life. (It was computed
+top-down with a category on the path cut off, and only the top's result kept: every category below a cycle
+was recomputed for every category above it — 943 of UM-Translog's 1,474 CPU ms of recognition — and the cut
+lost what a cycle adds when it moves arguments.)
+"""
+from __future__ import annotations
+
+from typing import Callable
+
+from dsl.core import Atomic
+from dsl.recognize.lexicon import CompiledEntry, Subst, lemma, substitute, unify
+
+
+def action_atom(e: CompiledEntry, s: Subst) -> Atomic | str:
+    """The entry's action as it would be observed under `s` (unbound parameters stay variables); one without
+    parameters is its text already, ``NAME()``."""
+    if not e.params:
+        return f"{e.action}()"
+    return substitute(Atomic(e.action, params=e.params), s)
+
+
+def renamed_within(a: Atomic, bound: Callable[[str], bool]) -> Atomic:
+    """`a` with every parameter that `bound` does not hold renamed ``?f:0``, ``?f:1`` … in order of first
+    appearance within the atom (a repeated one keeps one name): variables nothing binds later, shown by their
+    position, so their names outside the atom mean nothing."""
+    names: dict[str, str] = {}
+    out = tuple(p if bound(p) else names.setdefault(p, f"?f:{len(names)}") for p in a.params)
+    return a if out == a.params else Atomic(a.name, a.features, out)
+
+
+def unbound(constants: frozenset[str], a: Atomic | str) -> Atomic | str:
+    """`a` with the entry variables its category does not bind (identifiers) and the unbound variables it
+    already has (``?f:…``, from the first actions of a member) renamed within it (`renamed_within`):
+    variables of no category, which nothing binds later — distinct within the atom, because entries name
+    their variables alike (the HDDL methods' ``x_0`` …): a member's unbound ``x_4`` and its host's are two
+    variables.
+
+    >>> unbound(frozenset(), Atomic("fill", params=("?_0", "x_4", "?f:x_4", "x_4")))
+    Atomic(name='fill', features=(), params=('?_0', '?f:0', '?f:1', '?f:0'))
+    """
+    if type(a) is str or not a.params:
+        return a
+    return renamed_within(a, lambda p: p in constants or (p[0] == "?" and not p.startswith("?f:")))
+
+
+def _named_back(found: frozenset[Atomic | str], back: dict[str, str]) -> frozenset[Atomic | str]:
+    """Atoms over a lemma's variables (``?_k``) with those variables named back (`back`) as the category the
+    lemma was taken of names them."""
+    if not back:
+        return found
+    return frozenset(Atomic(a.name, a.features, tuple(back.get(p, p) for p in a.params))
+                     if type(a) is not str and a.params else a for a in found)
+
+
+class FirstActions:
+    """The actions that can be the first observation of a category, over the category's own variables (any
+    other variable, ``?f:k``, is one nothing binds); cached per category up to the names of its variables."""
+
+    def __init__(self, makers: dict[str, list[CompiledEntry]], constants: frozenset[str]):
+        self.makers = makers
+        """Per category name, the usable entries with that result."""
+        self.constants = constants
+        self._done: dict[Atomic, frozenset[Atomic | str]] = {}
+
+    def of(self, cat: Atomic) -> frozenset[Atomic | str]:
+        """The first actions of `cat`, its variables as `cat` names them."""
+        names: dict[str, str] = {}
+        general = lemma(cat, self.constants, names)
+        found = self._done.get(general)
+        if found is None:
+            found = self._solve(general)
+        return _named_back(found, {v: k for k, v in names.items()})
+
+    def _solve(self, top: Atomic) -> frozenset[Atomic | str]:
+        """The least fixpoint for `top` and every category reachable from it that is not yet known."""
+        consts = self.constants
+        base: dict[Atomic, set[Atomic | str]] = {}
+        edges: dict[Atomic, list[tuple[Atomic, dict[str, str]]]] = {}
+        parents: dict[Atomic, list[Atomic]] = {}
+        todo = [top]
+        while todo:
+            cat = todo.pop()
+            if cat in base:
+                continue
+            own: set[Atomic | str] = set()
+            out: list[tuple[Atomic, dict[str, str]]] = []
+            for e in self.makers.get(cat.name, ()):
+                s = unify(e.result, cat, {}, consts)
+                if s is None:
+                    continue
+                if not e.left:
+                    own.add(unbound(consts, action_atom(e, s)))
+                    continue
+                for m in e.left[-1]:
+                    names: dict[str, str] = {}
+                    child = lemma(substitute(m, s), consts, names)
+                    out.append((child, {v: k for k, v in names.items()}))
+                    if child not in self._done:
+                        parents.setdefault(child, []).append(cat)
+                        if child not in base:
+                            todo.append(child)
+            base[cat] = own
+            edges[cat] = out
+        value = {cat: set(own) for cat, own in base.items()}
+        work = list(base)
+        queued = set(work)
+        while work:
+            cat = work.pop()
+            queued.discard(cat)
+            mine = value[cat]
+            size = len(mine)
+            for child, back in edges[cat]:
+                known = self._done.get(child)
+                found = known if known is not None else value[child]
+                mine.update(unbound(consts, a) for a in _named_back(frozenset(found), back))
+            if len(mine) != size:
+                for parent in parents.get(cat, ()):
+                    if parent not in queued:
+                        queued.add(parent)
+                        work.append(parent)
+        for cat, found in value.items():
+            self._done[cat] = frozenset(found)
+        return self._done[top]
