@@ -211,6 +211,8 @@ class Recognizer:
         self._joins: dict[tuple, tuple[tuple, float, int]] = {}
         self._kinds: list[tuple] = []
         self._group_facts: dict[int, tuple] = {}
+        self._infos: dict[int, InstanceInfo] = {}
+        """The analysis of a key with a weight, by number, until `_facts` reads it (so it is renamed back once)."""
         self._summaries: dict[int, tuple[Component, tuple[tuple, tuple]]] = {}
         self._show_cache: dict = {}
 
@@ -263,8 +265,11 @@ class Recognizer:
         """The log weight and number of a group key (numbered and analysed the first time it is seen)."""
         hit = self._weights.get(key)
         if hit is None:
-            w = self.instances.analyze(key).weight
+            info = self.instances.analyze(key)
+            w = info.weight
             hit = (math.log(w) if w > 0 else -math.inf, len(self._kinds))
+            if w > 0:                       # a key some group may have: `_facts` reads its analysis once more
+                self._infos[hit[1]] = info
             self._weights[key] = hit
             self._kinds.append(key)
         return hit
@@ -485,7 +490,7 @@ class Recognizer:
         hit = self._group_facts.get(kid)
         if hit is None:
             key = self._kinds[kid]
-            info = self.instances.analyze(key)
+            info = self._infos.pop(kid, None) or self.instances.analyze(key)
             show = self.lexicon.show
             complete = tuple(dict.fromkeys((show(d[1]), self.lexicon.is_goal(d[1].name)) for d in key if d[0] == 0))
             hit = (complete, info.pending, info.weight, info.follow,
