@@ -158,9 +158,17 @@ def unify(pattern: Atomic, ground: Atomic, subst: Subst, constants: frozenset[st
 
 
 def substitute(a: Atomic, subst: Subst) -> Atomic:
+    """`a` with every parameter replaced by what it stands for under `subst` (`walk`); `a` itself when none is
+    bound (the analysis substitutes the same few atoms over and over, mostly under bindings of others)."""
     if not a.params or not subst:
         return a
-    return Atomic(a.name, a.features, tuple(walk(p, subst) for p in a.params))
+    params = a.params
+    for p in params:
+        if p in subst:
+            break
+    else:
+        return a
+    return Atomic(a.name, a.features, tuple([walk(p, subst) if p in subst else p for p in params]))
 
 
 def freshen(a: Atomic, constants: frozenset[str], index: int) -> Atomic:
