@@ -159,7 +159,14 @@ def unify(pattern: Atomic, ground: Atomic, subst: Subst, constants: frozenset[st
 
 def substitute(a: Atomic, subst: Subst) -> Atomic:
     """`a` with every parameter replaced by what it stands for under `subst` (`walk`); `a` itself when none is
-    bound (the analysis substitutes the same few atoms over and over, mostly under bindings of others)."""
+    bound (the analysis substitutes the same few atoms over and over, mostly under bindings of others).
+
+    >>> substitute(Atomic("P", params=("x", "b")), {"x": "y", "y": "a"})
+    Atomic(name='P', features=(), params=('a', 'b'))
+    >>> p = Atomic("P", params=("x",))
+    >>> substitute(p, {"y": "a"}) is p
+    True
+    """
     if not a.params or not subst:
         return a
     params = a.params
