@@ -43,6 +43,11 @@ Raise it with ``mgc recognize --beam N`` or ``Recognizer(..., beam=N)``."""
 MAX_JOINT = 100_000
 """Most joint explanations `State.explanations` builds from the independent components (inspection only)."""
 
+MAX_REMEMBERED = 4096
+"""Most observed action texts (and, apart, ground actions) a `Recognizer` remembers as read, checked and bound
+to its lexicon's entries, so that a stream's repeated actions are read once (a memory bound, not a limit on
+the input: past it the memory is emptied and refilled as the stream goes on)."""
+
 
 class _History(NamedTuple):
     """The observations so far, newest first, as a chain (one more costs O(1), however long the stream)."""
@@ -215,6 +220,16 @@ class Recognizer:
         """The analysis of a key with a weight, by number, until `_facts` reads it (so it is renamed back once)."""
         self._summaries: dict[int, tuple[Component, tuple[tuple, tuple]]] = {}
         self._show_cache: dict = {}
+        self._read: dict[str, tuple[str, tuple[str, ...], tuple]] = {}
+        """Per observed text that read and checked, its action, arguments and alternatives (`parse`)."""
+        self._checked: set[tuple] = set()
+        """The (action, arguments, alternatives) `check_observation` passed (`observe` checks each once)."""
+        self._bound: dict[tuple[str, tuple[str, ...]], list] = {}
+        """Per ground action, the lexicon's entries for it with their parameters bound (`bind`)."""
+        self._kinds_facts: dict[tuple[int, ...], tuple] = {}
+        """Per multiset of group keys (`Explanation.kinds`), what `_summarize` reads of it (`_kinds_summary`)."""
+        self._said: tuple[dict, dict] = ({}, {})
+        """The last report's `Completed` and `Pending` values by their fields, reused when they recur."""
 
     def _factorable(self) -> bool:
         """Every entry has one parameter, not a declared object, carried by each of its categories: then
@@ -304,15 +319,44 @@ class Recognizer:
     def parse(self, text: str, index: int = 0, span: Span | None = None) -> Observation:
         """Read and check one observed action ``NAME(arg, …)``; a bare ``NAME`` stands for every fitting
         choice of objects (see `complete_arguments`). Raises a located `MgError`."""
-        obs = parse_observation(text, index, span or Span("<observations>", 1, 1, 1, 1 + len(text)))
+        span = span or Span("<observations>", 1, 1, 1, 1 + len(text))
+        hit = self._read.get(text)
+        if hit is not None:                 # read and checked before: the same action, arguments, alternatives
+            return Observation(hit[0], hit[1], index, span, hit[2])
+        obs = parse_observation(text, index, span)
         obs = complete_arguments(self.domain, self.lexicon, obs)
-        check_observation(self.domain, self.lexicon, obs)
+        self._check(obs)
+        if len(self._read) >= MAX_REMEMBERED:
+            self._read.clear()
+        self._read[text] = (obs.action, obs.args, obs.alternatives)
         return obs
+
+    def _check(self, obs: Observation) -> None:
+        """`check_observation`, once per action, arguments and alternatives (all it reads but the span)."""
+        key = (obs.action, obs.args, obs.alternatives)
+        if key not in self._checked:
+            check_observation(self.domain, self.lexicon, obs)
+            if len(self._checked) >= MAX_REMEMBERED:
+                self._checked.clear()
+            self._checked.add(key)
+
+    def _choices(self, reading: Observation, constants: frozenset[str]) -> list:
+        """The lexicon's entries for a ground reading with their parameters bound (`bind`), as (entry, binding);
+        found once per action and arguments (the bindings are never changed: `unify` copies)."""
+        key = (reading.action, reading.args)
+        hit = self._bound.get(key)
+        if hit is None:
+            hit = [(e, s) for e in self._by_action.get(reading.action, ())
+                   if (s := bind(e, reading, constants)) is not None]
+            if len(self._bound) >= MAX_REMEMBERED:
+                self._bound.clear()
+            self._bound[key] = hit
+        return hit
 
     def observe(self, state: State, obs: Observation) -> State:
         """The state after one more observation. An observation no explanation can absorb is *rejected*:
         it is recorded and left out, and the explanations stay as they were."""
-        check_observation(self.domain, self.lexicon, obs)
+        self._check(obs)
         obs = Observation(obs.action, obs.args, state.size, obs.span, obs.alternatives)
         history = _History(obs, state.history)
         touched = self._touched(obs)
@@ -324,8 +368,7 @@ class Recognizer:
         if len(entries) > self.beam:
             entries, approximate = self._cut(entries), True
         consts = self.lexicon.constants
-        choices = [(reading, [(e, s) for e in self._by_action.get(obs.action, ())
-                              if (s := bind(e, reading, consts)) is not None]) for reading in obs.readings()]
+        choices = [(reading, self._choices(reading, consts)) for reading in obs.readings()]
         count = sum(len(c) for _, c in choices)
         objects = base.objects | (touched or frozenset())
         if not count:
@@ -464,10 +507,7 @@ class Recognizer:
                 elif said[0] == entry[3][0]:
                     entry[3] = (said[0], min(said[1], entry[3][1], key=_shortest), entry[3][2] | said[2])
         self._summaries = cache
-        comp = tuple(Completed(k, v[1], 1.0 - v[0]) for k, v in
-                     sorted(completed.items(), key=lambda kv: (round(kv[1][0] - 1.0, 12), kv[0])))
-        pend = tuple(Pending(k, tuple(v[1]), v[2], 1.0 - v[0]) for k, v in
-                     sorted(pending.items(), key=lambda kv: (round(kv[1][0] - 1.0, 12), kv[0])))
+        comp, pend = self._values(completed, pending)
         text: tuple[str, ...] = ()
         if render:
             if self._renderer is None:
@@ -482,6 +522,33 @@ class Recognizer:
         return Report(state.size, str(last) if last else "",
                       bool(state.rejected and last and state.rejected[-1] == last.index),
                       comp, pend, state.count, state.approximate, text)
+
+    def _values(self, completed: dict[str, list], pending: dict[str, list]
+                ) -> tuple[tuple[Completed, ...], tuple[Pending, ...]]:
+        """The report's `Completed` and `Pending` values, most probable first (ties by name), from the merged
+        (1 − P, …) entries; a value the last report had with the same fields is that report's object (most
+        goals are untouched by one observation)."""
+        was_done, was_pending = self._said
+        done_now: dict[tuple, Completed] = {}
+        pending_now: dict[tuple, Pending] = {}
+        comp = []
+        for k, v in sorted(completed.items(), key=lambda kv: (round(kv[1][0] - 1.0, 12), kv[0])):
+            fields = (k, v[1], 1.0 - v[0])
+            c = was_done.get(fields)
+            if c is None:
+                c = Completed(*fields)
+            done_now[fields] = c
+            comp.append(c)
+        pend = []
+        for k, v in sorted(pending.items(), key=lambda kv: (round(kv[1][0] - 1.0, 12), kv[0])):
+            fields = (k, tuple(v[1]), v[2], 1.0 - v[0])
+            p = was_pending.get(fields)
+            if p is None:
+                p = Pending(*fields)
+            pending_now[fields] = p
+            pend.append(p)
+        self._said = (done_now, pending_now)
+        return tuple(comp), tuple(pend)
 
     def _facts(self, kid: int) -> tuple[tuple[tuple[str, bool], ...], tuple, float, frozenset, tuple]:
         """Per group key (by number): its complete roots' (category, whether a goal), its pending labels, its
@@ -498,6 +565,27 @@ class Recognizer:
             self._group_facts[kid] = hit
         return hit
 
+    def _kinds_summary(self, kinds: tuple[int, ...]) -> tuple[dict[str, bool], dict[str, float], tuple[int, ...]]:
+        """What an explanation's groups say in `_summarize`, a function of their sorted key numbers alone: the
+        complete roots shown (whether a goal), per pending goal the chance that no group is that instance
+        (Π (1 − π(g)/w(G)), in the order of the groups), and the distinct key numbers."""
+        seen: dict[str, bool] = {}
+        survive: dict[str, float] = {}
+        distinct = []
+        i = 0
+        while i < len(kinds):                     # equal groups side by side: each distinct one once
+            kid, j = kinds[i], i + 1
+            while j < len(kinds) and kinds[j] == kid:
+                j += 1
+            complete, _, _, _, apart = self._facts(kid)
+            for key, goal in complete:
+                seen[key] = goal
+            for goal, keep in apart:
+                survive[goal] = survive.get(goal, 1.0) * keep ** (j - i)
+            distinct.append(kid)
+            i = j
+        return seen, survive, tuple(distinct)
+
     def _summarize(self, component: Component) -> tuple[tuple, tuple]:
         """P_c(x complete) and P_c(g pending) with what g lacks and may do next, within one component."""
         weights = [lw for lw, _ in component.explanations]
@@ -508,26 +596,22 @@ class Recognizer:
         smallest: dict[int, int] = {}            # group key → fewest instances of an explanation holding it
         for lw, e in component.explanations:
             p = math.exp(lw - top) / z
-            seen: dict[str, bool] = {}
-            survive: dict[str, float] = {}
             kinds = e.kinds
+            facts = self._kinds_facts.get(kinds)
+            if facts is None:
+                facts = self._kinds_facts[kinds] = self._kinds_summary(kinds)
+            complete, survive, distinct = facts
             size = len(kinds) + sum(n for _, n in e.done_key)
-            i = 0
-            while i < len(kinds):                 # equal groups side by side: each distinct one once
-                kid, j = kinds[i], i + 1
-                while j < len(kinds) and kinds[j] == kid:
-                    j += 1
-                complete, _, _, _, apart = self._facts(kid)
-                for key, goal in complete:
-                    seen[key] = goal
-                for goal, keep in apart:
-                    survive[goal] = survive.get(goal, 1.0) * keep ** (j - i)
+            for kid in distinct:
                 old = smallest.get(kid)
                 if old is None or size < old:
                     smallest[kid] = size
-                i = j
-            for atom, goal in e.done_names:
-                seen[self._shown(atom)] = goal
+            if e.done_names:
+                seen = dict(complete)
+                for atom, goal in e.done_names:
+                    seen[self._shown(atom)] = goal
+            else:
+                seen = complete
             for key, goal in seen.items():
                 entry = completed.get(key)
                 if entry is None:
