@@ -26,8 +26,8 @@ class _NoRecipes(dict):
 class _SearchEveryGroup(StepMemo):
     __slots__ = ()
 
-    def __init__(self) -> None:
-        super().__init__()
+    def __init__(self, lasting=None) -> None:
+        super().__init__()                          # the recognizer's lasting recipes are not used either
         self.recipes = _NoRecipes()
 
 

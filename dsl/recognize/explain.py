@@ -334,31 +334,51 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
         firsts = [f for f in firsts if admits(groups[f[0]].kid)]
     if memo is None:
         memo = StepMemo()
-    dead, cid = memo.dead, id(choices)
+    dead, act, args = memo.dead, obs.action, obs.args
     for k, (entry, subst) in enumerate(choices):
         if not entry.left:
             for placing in _placings(None, entry, subst, k, choices, obs, constants, weigh, inert, memo):
                 yield Move(None, placing, 1)
         for gi, mult in firsts:
             group = groups[gi]
-            if (group.kid, cid, k) in dead:         # no group with this key can take this choice
+            if (group.kid, act, args, k) in dead:   # no group with this key can take this choice
                 continue
             for placing in _placings(group, entry, subst, k, choices, obs, constants, weigh, inert, memo):
                 yield Move(gi, placing, mult)
+
+
+class Recipes:
+    """How groups change, kept from one observation to the next (`StepMemo`): per (group key, order of the
+    roots, observed action and arguments, choice) the changes found (`_Recipe`), and the (group key, action,
+    arguments, choice) with none.
+
+    Neither depends on which observation it is: the observation is always the latest, its index above every
+    index of the group, so consuming, filling and the group keys after compare the same ranks; open parameters
+    are renamed in the keys; and the choices of an action on given arguments are the lexicon's entries for it
+    bound by `bind`, in the lexicon's order. So the recipe found once for a group key is the recipe of every
+    later observation of the same action on the same objects, for every group with that key and order."""
+
+    __slots__ = ("recipes", "dead")
+
+    def __init__(self) -> None:
+        self.recipes: dict[tuple, list[_Recipe]] = {}
+        self.dead: set[tuple] = set()
 
 
 class StepMemo:
     """What one observation's step has found, for every explanation it extends (`_placings`): per group object
     and choice its placings (kept with the group itself: an id is unique only while its object lives), per
     (group key, order of the roots, choice) how they were made (`_Recipe`), the (group key, choice) pairs with
-    none, and the leaf each choice without leftward arguments makes."""
+    none, and the leaf each choice without leftward arguments makes. The recipes and the pairs with none are
+    `lasting`'s when given (`Recipes`: kept from one observation to the next; the choices must then be the
+    lexicon's entries bound by `bind`, as the recognizer makes them), else the step's own."""
 
     __slots__ = ("placings", "recipes", "dead", "leaves")
 
-    def __init__(self) -> None:
+    def __init__(self, lasting: Recipes | None = None) -> None:
         self.placings: dict[tuple[int, int, int], tuple[Group | None, list[Placing]]] = {}
-        self.recipes: dict[tuple, list[_Recipe]] = {}
-        self.dead: set[tuple[int, int, int]] = set()
+        self.recipes: dict[tuple, list[_Recipe]] = {} if lasting is None else lasting.recipes
+        self.dead: set[tuple] = set() if lasting is None else lasting.dead
         self.leaves: dict[tuple[int, int], Root] = {}
 
 
@@ -424,7 +444,7 @@ def _placings(group: Group | None, entry: CompiledEntry, subst: Subst, k: int, c
         _weighed(out, (), item, None, weigh, inert)
         memo.placings[at] = (group, out)
         return out
-    shape = (group.kid, _order(group.roots), id(choices), k)
+    shape = (group.kid, _order(group.roots), obs.action, obs.args, k)
     recipes = memo.recipes.get(shape)
     if recipes is not None:
         out = [_replay(group.roots, r, entry, subst, item, obs, constants) for r in recipes]
@@ -447,7 +467,7 @@ def _placings(group: Group | None, entry: CompiledEntry, subst: Subst, k: int, c
                 recipes.append(_Recipe(None, fills, *out[-1][3:]))
     memo.recipes[shape] = recipes
     if not recipes:
-        memo.dead.add((group.kid, id(choices), k))
+        memo.dead.add((group.kid, obs.action, obs.args, k))
         return out
     memo.placings[at] = (group, out)
     return out

@@ -28,12 +28,12 @@ from typing import Iterable, Mapping, NamedTuple
 from dsl.core import LimitExceeded, MgError, Span
 from dsl.core import Domain, Recognition
 from dsl.recognize.components import Component, product
-from dsl.recognize.explain import bind, build, Explanation, extend, Node, Root, StepMemo
+from dsl.recognize.explain import bind, build, Explanation, extend, Node, Recipes, Root, StepMemo
 from dsl.recognize.instances import InstanceAnalysis, InstanceInfo, continues
 from dsl.recognize.keys import group_key, key_with_leaf
 from dsl.recognize.pack import signature_after
 from dsl.recognize.lexicon import (Lexicon, Observation, check_observation, compile_lexicon, complete_arguments,
-                                   parse_observation)
+                                   parse_observation, show as show_atom)
 
 BEAM = 256
 """Most explanations kept after each observation (the most probable ones). Ambiguous lexicons multiply
@@ -187,8 +187,9 @@ class Recognizer:
     block, else the lexicon derived from the methods (whose warnings are then in `diagnostics`)."""
 
     step_memo = StepMemo
-    """What one observation's step shares between the explanations it extends (`explain.StepMemo`; the tests
-    put one in that replays nothing, to compare)."""
+    """What one observation's step shares between the explanations it extends (`explain.StepMemo`, made with
+    the recognizer's `explain.Recipes`, kept from one observation to the next; the tests put one in that
+    replays nothing, to compare)."""
 
     def __init__(self, domain: Domain, recognition: Recognition | None = None,
                  priors: Mapping[str, float] | None = None, beam: int = BEAM, pack: bool = True):
@@ -226,8 +227,14 @@ class Recognizer:
         """The (action, arguments, alternatives) `check_observation` passed (`observe` checks each once)."""
         self._bound: dict[tuple[str, tuple[str, ...]], list] = {}
         """Per ground action, the lexicon's entries for it with their parameters bound (`bind`)."""
+        self._recipes = Recipes()
+        """How groups change, per group key and ground action (`explain.Recipes`): found once per recognizer."""
         self._kinds_facts: dict[tuple[int, ...], tuple] = {}
         """Per multiset of group keys (`Explanation.kinds`), what `_summarize` reads of it (`_kinds_summary`)."""
+        self._told_cache: dict[int, tuple[Component, dict, dict]] = {}
+        """Per component of the last report (by id, kept with it), its complete roots by category and the
+        earliest description of those the sentences told (`_told`)."""
+        self._param_names = dict(self.lexicon.param_names)
         self._said: tuple[dict, dict] = ({}, {})
         """The last report's `Completed` and `Pending` values by their fields, reused when they recur."""
 
@@ -389,7 +396,7 @@ class Recognizer:
         and reading of the observation; an extension past `instances.MAX_INSTANCE_ROOTS` is dropped (with
         every later one of that explanation and reading) and `limited` set."""
         admitted = [self._admits(reading) for reading, _ in choices]
-        memo = self.step_memo()         # each group's changes, for every explanation that holds it
+        memo = self.step_memo(self._recipes)    # each group's changes, for every explanation that holds it
         weigh, inert, pack = self._weigh, self._inert, self.pack
         for lw, expl, n in entries:
             for (reading, chosen), admits in zip(choices, admitted):
@@ -515,8 +522,8 @@ class Recognizer:
                 self._renderer = Renderer(self.domain)
             from dsl.recognize.render import sentences
             shown = [c.task for c in comp if c.probability >= 0.5]
-            nodes = self._examples(state, set(shown))
-            text = sentences(self._renderer, [nodes[t] for t in shown],
+            told = self._told(state, shown)
+            text = sentences(self._renderer, [told[t] for t in shown],
                              [(p.goal, sorted(pending[p.goal][3][2]), list(pending[p.goal][3][1]))
                               for p in pend if p.probability >= 0.5])
         return Report(state.size, str(last) if last else "",
@@ -638,18 +645,44 @@ class Recognizer:
                 tuple((k, p, facts[k][0], tuple(sorted(facts[k][1])), (facts[k][2], facts[k][3], frozenset(facts[k][4])))
                       for k, p in pending.items() if p > 0))
 
-    def _examples(self, state: State, keys: set[str]) -> dict[str, list[Node]]:
-        """The complete roots of the categories `keys` in the explanations kept (what the sentences tell)."""
-        out: dict[str, list[Node]] = {k: [] for k in keys}
+    def _told(self, state: State, keys: list[str]) -> dict[str, list[tuple[int, str]]]:
+        """Per category of `keys`, the earliest description (`render.earliest`) of its complete roots in the
+        explanations kept — what the sentences say was done. The earliest of all the components' roots is the
+        earliest of each component's earliest, so each component's are found once, while it lives (one
+        observation changes one component)."""
+        from dsl.recognize.render import earliest
+
+        out: dict[str, list[tuple[int, str]]] = {}
+        cache = {}
         for c in state.components:
-            for _, e in c.explanations:
-                for g in e.groups:
-                    for r in g.roots:
-                        if type(r) is Node and (k := self.lexicon.show(r.category)) in out:
-                            out[k].append(r)
-                for (atom, _), node in zip(e.done_names, e.done_examples):
-                    if (k := self._shown(atom)) in out:
-                        out[k].append(node)
+            hit = self._told_cache.get(id(c))
+            if hit is None or hit[0] is not c:
+                hit = (c, self._examples(c), {})
+            cache[id(c)] = hit
+            _, examples, told = hit
+            for k in keys:
+                nodes = examples.get(k)
+                if nodes is None:
+                    continue
+                d = told.get(k)
+                if d is None:
+                    d = told[k] = earliest(self._renderer, nodes)
+                if k not in out or d < out[k]:
+                    out[k] = d
+        self._told_cache = cache
+        return {k: out.get(k, []) for k in keys}
+
+    def _examples(self, component: Component) -> dict[str, list[Node]]:
+        """The complete roots of the explanations of `component`, by category as reports show it, in order."""
+        out: dict[str, list[Node]] = {}
+        show, constants, names = show_atom, self.lexicon.constants, self._param_names
+        for _, e in component.explanations:
+            for g in e.groups:
+                for r in g.roots:
+                    if type(r) is Node:
+                        out.setdefault(show(r.category, constants, names), []).append(r)
+            for (atom, _), node in zip(e.done_names, e.done_examples):
+                out.setdefault(self._shown(atom), []).append(node)
         return out
 
 

@@ -25,6 +25,11 @@ from dsl.core import App, Const, Lam, Var
 from dsl.core import TaskInstance
 
 
+MAX_TEXTS = 4096
+"""Most report texts (``pick_up(block1)``) a `Renderer` remembers the phrase of (a memory bound: past it the
+memory is emptied and refilled)."""
+
+
 def _key(name: str) -> str:
     return name.replace("_", "").lower()
 
@@ -40,6 +45,7 @@ class Renderer:
             if isinstance(entry.category, Atomic) and entry.action in domain.operator_map:
                 self._tasks.setdefault(_key(entry.category.name), entry.action)
         self._cache: dict[tuple[str, tuple[str, ...]], str | None] = {}
+        self._by_text: dict[str, str | None] = {}
 
     def task_of(self, category: str) -> str | None:
         """The operator or task a recognition category stands for (``PickUp`` → ``pick_up``), if any."""
@@ -55,10 +61,18 @@ class Renderer:
         return self._cache[key]
 
     def phrase_of(self, text: str) -> str | None:
-        """Render ``Name(a, b)`` as given in reports."""
+        """Render ``Name(a, b)`` as given in reports (cached per text: reports repeat them)."""
+        try:
+            return self._by_text[text]
+        except KeyError:
+            pass
         name, _, rest = text.partition("(")
         args = tuple(a.strip() for a in rest.rstrip(")").split(",") if a.strip())
-        return self.phrase(name, args)
+        phrase = self.phrase(name, args)
+        if len(self._by_text) >= MAX_TEXTS:
+            self._by_text.clear()
+        self._by_text[text] = phrase
+        return phrase
 
     # -------------------------------------------------------------------------------------------------
 
@@ -149,6 +163,12 @@ def describe(renderer: Renderer, node) -> list[tuple[int, str]]:
     return sorted(out)
 
 
+def earliest(renderer: Renderer, nodes: list) -> list[tuple[int, str]]:
+    """The earliest of the descriptions (`describe`) of `nodes` — complete roots of one category — as the
+    sentences tell what was done ([] for none)."""
+    return min((describe(renderer, n) for n in nodes), default=[])
+
+
 def _step(renderer: Renderer, text: str) -> str | None:
     """A step of what remains: its phrase, else the action as it would be observed; None for a category
     that is no task (an intermediate one) or an action with an unknown parameter."""
@@ -159,16 +179,16 @@ def _step(renderer: Renderer, text: str) -> str | None:
     return text if _observed(text) and name in renderer.domain.operator_map else None
 
 
-def sentences(renderer: Renderer, completed: list, pending: list[tuple[str, list[str], list[str]]]
-              ) -> tuple[str, ...]:
+def sentences(renderer: Renderer, completed: list[list[tuple[int, str]]],
+              pending: list[tuple[str, list[str], list[str]]]) -> tuple[str, ...]:
     """``I have done: grasp the block.``, ``To pick up the block, next I will: lift up the block.`` and, when
     more remains, ``After that I still have to: …`` — from the completed categories (`completed`: for each,
-    its complete roots in the explanations kept; the earliest description is used, and what was done is told
+    the earliest description of its complete roots in the explanations kept, `earliest`; what was done is told
     in the order observed) and the pending goals (goal, next, missing) given. A goal with no phrase (or an
     unknown parameter) is left out."""
     out = []
     done: list[str] = []
-    timed = [p for nodes in completed for p in min((describe(renderer, n) for n in nodes), default=[])]
+    timed = [p for told in completed for p in told]
     for _, phrase in sorted(timed):
         if phrase not in done:
             done.append(phrase)
