@@ -22,7 +22,8 @@ from __future__ import annotations
 
 from .derivation import Derivation, derive, derive_recognition, format_recognition
 from .lexicon import Observation
-from .recognizer import BEAM, Completed, Pending, recognize, Recognizer, Report, State
+from .recognizer import BEAM, recognize, Recognizer, State
+from .report import Completed, Pending, Report
 
 __all__ = [
     "BEAM", "Completed", "Derivation", "derive", "derive_recognition", "format_recognition",

@@ -22,7 +22,7 @@ the packed reports are tested against).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Iterable, Mapping, NamedTuple
 
 from dsl.core import LimitExceeded, MgError, Span
@@ -32,6 +32,7 @@ from dsl.recognize.explain import bind, build, Explanation, extend, Node, Recipe
 from dsl.recognize.instances import InstanceAnalysis, InstanceInfo, continues
 from dsl.recognize.keys import group_key, key_with_leaf
 from dsl.recognize.pack import signature_after
+from dsl.recognize.report import Completed, Pending, Report
 from dsl.recognize.lexicon import (Lexicon, Observation, check_observation, compile_lexicon, complete_arguments,
                                    parse_observation, show as show_atom)
 
@@ -106,80 +107,6 @@ def _log_sum(logs: list[float]) -> float:
     if len(logs) == 1 or top == -math.inf:
         return top
     return top + math.log(sum(math.exp(x - top) for x in logs))
-
-
-@dataclass(frozen=True)
-class Completed:
-    task: str
-    goal: bool
-    probability: float
-
-    def to_json(self) -> dict:
-        return {"task": self.task, "goal": self.goal, "probability": round(self.probability, 6)}
-
-
-@dataclass(frozen=True)
-class Pending:
-    goal: str
-    missing: tuple[str, ...]
-    next: tuple[str, ...]
-    probability: float
-
-    def to_json(self) -> dict:
-        return {"goal": self.goal, "missing": list(self.missing), "next": list(self.next),
-                "probability": round(self.probability, 6)}
-
-    def __str__(self) -> str:
-        """``pending: PickUp(block1) (100%) missing …; next …`` — the line `mgc run` prints."""
-        text = f"pending: {self.goal} ({self.probability:.0%})"
-        if self.missing:
-            text += " missing " + ", ".join(self.missing)
-        if self.next:
-            text += "; next " + ", ".join(self.next)
-        return text
-
-
-@dataclass(frozen=True)
-class Report:
-    """What the recognizer says after one observation (the `--format json` object of `mgc recognize`)."""
-
-    step: int
-    observed: str
-    rejected: bool
-    completed: tuple[Completed, ...]
-    pending: tuple[Pending, ...]
-    explanations: int
-    approximate: bool
-    sentences: tuple[str, ...] = field(default=())
-
-    def __repr__(self) -> str:
-        """One line: the observation, what is completed and the most probable pending goal."""
-        done = ", ".join(c.task for c in self.completed[:3]) + (", …" if len(self.completed) > 3 else "")
-        pending = f"; pending {self.pending[0].goal} ({self.pending[0].probability:.0%})" if self.pending else ""
-        more = f" and {len(self.pending) - 1} more" if len(self.pending) > 1 else ""
-        state = "rejected" if self.rejected else f"completed {done or 'nothing'}{pending}{more}"
-        return f"<Report {self.step}. {self.observed}: {state}>"
-
-    def _repr_html_(self) -> str:
-        """The notebook display: the sentences, then the completed and pending goals as tables."""
-        from html import escape
-
-        said = "".join(f"<p><i>{escape(t)}</i></p>" for t in self.sentences)
-        done = "".join(f"<tr><td>{escape(c.task)}</td><td>{c.probability:.0%}</td></tr>" for c in self.completed)
-        pending = "".join(f"<tr><td>{escape(p.goal)}</td><td>{p.probability:.0%}</td>"
-                          f"<td>{escape(', '.join(p.missing))}</td><td>{escape(', '.join(p.next))}</td></tr>"
-                          for p in self.pending)
-        return (f"<div><b>{self.step}. {escape(self.observed)}</b>{' (rejected)' if self.rejected else ''}{said}"
-                + (f"<table><tr><th>completed</th><th>P</th></tr>{done}</table>" if done else "")
-                + (f"<table><tr><th>pending</th><th>P</th><th>missing</th><th>next</th></tr>{pending}</table>"
-                   if pending else "") + "</div>")
-
-    def to_json(self) -> dict:
-        return {"step": self.step, "observed": self.observed, "rejected": self.rejected,
-                "completed": [c.to_json() for c in self.completed],
-                "pending": [p.to_json() for p in self.pending],
-                "explanations": self.explanations, "approximate": self.approximate,
-                "sentences": list(self.sentences)}
 
 
 class Recognizer:
