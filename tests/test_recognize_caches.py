@@ -25,8 +25,8 @@ class _Forgetful(Recognizer):
     def _forget(self) -> None:
         self._read, self._checked, self._bound = {}, set(), {}
         self._recipes = Recipes()
-        self._kinds_facts, self._said, self._told_cache, self._summaries = {}, ({}, {}), {}, {}
-        self._renderer = None
+        self._kinds_facts, self._said, self._summaries = {}, ({}, {}), {}
+        self._renderer = self._told = None
 
     def parse(self, *args, **kwargs):
         self._forget()

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import partial
 from typing import Iterable, Mapping, NamedTuple
 
 from dsl.core import LimitExceeded, MgError, Span
@@ -138,6 +139,8 @@ class Recognizer:
         for e in self.lexicon.entries:
             self._by_action.setdefault(e.action, []).append(e)
         self._renderer = None
+        self._told = None
+        """What the sentences say was done, per component while it lives (`render.Told`), made with the renderer."""
         self.factored = self._factorable()
         self.pack = pack
         self._weights: dict[tuple, tuple[float, int]] = {}
@@ -158,10 +161,6 @@ class Recognizer:
         """How groups change, per group key and ground action (`explain.Recipes`): found once per recognizer."""
         self._kinds_facts: dict[tuple[int, ...], tuple] = {}
         """Per multiset of group keys (`Explanation.kinds`), what `_summarize` reads of it (`_kinds_summary`)."""
-        self._told_cache: dict[int, tuple[Component, dict, dict]] = {}
-        """Per component of the last report (by id, kept with it), its complete roots by category and the
-        earliest description of those the sentences told (`_told`)."""
-        self._param_names = dict(self.lexicon.param_names)
         self._said: tuple[dict, dict] = ({}, {})
         """The last report's `Completed` and `Pending` values by their fields, reused when they recur."""
 
@@ -445,11 +444,13 @@ class Recognizer:
         text: tuple[str, ...] = ()
         if render:
             if self._renderer is None:
-                from dsl.recognize.render import Renderer
+                from dsl.recognize.render import Renderer, Told
                 self._renderer = Renderer(self.domain)
+                self._told = Told(self._renderer, partial(show_atom, constants=self.lexicon.constants,
+                                                          names=dict(self.lexicon.param_names)), self._shown)
             from dsl.recognize.render import sentences
             shown = [c.task for c in comp if c.probability >= 0.5]
-            told = self._told(state, shown)
+            told = self._told(state.components, shown)
             text = sentences(self._renderer, [told[t] for t in shown],
                              [(p.goal, sorted(pending[p.goal][3][2]), list(pending[p.goal][3][1]))
                               for p in pend if p.probability >= 0.5])
@@ -571,47 +572,6 @@ class Recognizer:
         return (tuple((k, v[0], v[1]) for k, v in completed.items()),
                 tuple((k, p, facts[k][0], tuple(sorted(facts[k][1])), (facts[k][2], facts[k][3], frozenset(facts[k][4])))
                       for k, p in pending.items() if p > 0))
-
-    def _told(self, state: State, keys: list[str]) -> dict[str, list[tuple[int, str]]]:
-        """Per category of `keys`, the earliest description (`render.earliest`) of its complete roots in the
-        explanations kept — what the sentences say was done. The earliest of all the components' roots is the
-        earliest of each component's earliest, so each component's are found once, while it lives (one
-        observation changes one component)."""
-        from dsl.recognize.render import earliest
-
-        out: dict[str, list[tuple[int, str]]] = {}
-        cache = {}
-        for c in state.components:
-            hit = self._told_cache.get(id(c))
-            if hit is None or hit[0] is not c:
-                hit = (c, self._examples(c), {})
-            cache[id(c)] = hit
-            _, examples, told = hit
-            for k in keys:
-                nodes = examples.get(k)
-                if nodes is None:
-                    continue
-                d = told.get(k)
-                if d is None:
-                    d = told[k] = earliest(self._renderer, nodes)
-                if k not in out or d < out[k]:
-                    out[k] = d
-        self._told_cache = cache
-        return {k: out.get(k, []) for k in keys}
-
-    def _examples(self, component: Component) -> dict[str, list[Node]]:
-        """The complete roots of the explanations of `component`, by category as reports show it, in order."""
-        out: dict[str, list[Node]] = {}
-        show, constants, names = show_atom, self.lexicon.constants, self._param_names
-        for _, e in component.explanations:
-            for g in e.groups:
-                for r in g.roots:
-                    if type(r) is Node:
-                        out.setdefault(show(r.category, constants, names), []).append(r)
-            for (atom, _), node in zip(e.done_names, e.done_examples):
-                out.setdefault(self._shown(atom), []).append(node)
-        return out
-
 
 def _shortest(missing: tuple[str, ...]) -> tuple:
     return len(missing), missing

@@ -12,17 +12,20 @@ MoveTo(o)``), which is rendered as that action. Results are cached on the instan
 The sentences (`sentences`) say what was done — a complete root's phrase, or, for an intermediate category,
 those of its parts — and what remains: the next steps and the rest of what is missing. An action the lexicon
 has no phrase for is given as it would be observed (``CLOSE_FINGERS(block1)``), so every shipped domain's
-report says both, whatever its lexicon covers.
+report says both, whatever its lexicon covers. What was done is described once per component of the state
+(`Told`), a phrase found once per text.
 """
 from __future__ import annotations
 
 from itertools import product
+from typing import Callable
 
 from dsl.core import Atomic, Functor
 from dsl.core import MgError
 from dsl.core import Domain
 from dsl.core import App, Const, Lam, Var
 from dsl.core import TaskInstance
+from dsl.recognize.explain import Node
 
 
 MAX_TEXTS = 4096
@@ -167,6 +170,53 @@ def earliest(renderer: Renderer, nodes: list) -> list[tuple[int, str]]:
     """The earliest of the descriptions (`describe`) of `nodes` — complete roots of one category — as the
     sentences tell what was done ([] for none)."""
     return min((describe(renderer, n) for n in nodes), default=[])
+
+
+class Told:
+    """What the sentences say was done, per category: the earliest description (`earliest`) of its complete
+    roots in the explanations kept. The earliest of all the components' roots is the earliest of each
+    component's earliest, so each component's are found once, while it lives (one observation changes one
+    component). `show` prints a root's category as reports do, `shown` a finished root's."""
+
+    def __init__(self, renderer: Renderer, show: Callable[[Atomic], str], shown: Callable[[Atomic], str]):
+        self.renderer = renderer
+        self._show, self._shown = show, shown
+        self._cache: dict[int, tuple] = {}
+        """Per component of the last call (by id, kept with it): its complete roots by category, and the
+        earliest descriptions found of them."""
+
+    def __call__(self, components, keys: list[str]) -> dict[str, list[tuple[int, str]]]:
+        out: dict[str, list[tuple[int, str]]] = {}
+        cache = {}
+        for c in components:
+            hit = self._cache.get(id(c))
+            if hit is None or hit[0] is not c:
+                hit = (c, self._examples(c), {})
+            cache[id(c)] = hit
+            _, examples, told = hit
+            for k in keys:
+                nodes = examples.get(k)
+                if nodes is None:
+                    continue
+                d = told.get(k)
+                if d is None:
+                    d = told[k] = earliest(self.renderer, nodes)
+                if k not in out or d < out[k]:
+                    out[k] = d
+        self._cache = cache
+        return {k: out.get(k, []) for k in keys}
+
+    def _examples(self, component) -> dict[str, list[Node]]:
+        """The complete roots of the explanations of `component`, by category as reports show it, in order."""
+        out: dict[str, list[Node]] = {}
+        for _, e in component.explanations:
+            for g in e.groups:
+                for r in g.roots:
+                    if type(r) is Node:
+                        out.setdefault(self._show(r.category), []).append(r)
+            for (atom, _), node in zip(e.done_names, e.done_examples):
+                out.setdefault(self._shown(atom), []).append(node)
+        return out
 
 
 def _step(renderer: Renderer, text: str) -> str | None:
