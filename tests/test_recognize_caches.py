@@ -91,6 +91,24 @@ def test_the_seed_streams_are_reported_alike_with_and_without_memory(name):
     same_remembered(domain, lexicon, actions[:12], beam=3)
 
 
+def test_recipes_past_their_bound_are_forgotten_and_the_reports_stay(monkeypatch):
+    """`MAX_RECIPES` bounds the group changes kept between observations; past it they are found again."""
+    import dsl.recognize.recognizer as recognizer_module
+
+    domain, lexicon = LEXICONS["derived, seed methods"]
+    actions = _interleaved(random.Random(5), ("block1", "block2"), 2)
+    fresh = fresh_reports(domain, lexicon, actions, False, 1_000_000)
+    monkeypatch.setattr(recognizer_module, "MAX_RECIPES", 0)
+    rec = Recognizer(domain, lexicon, beam=1_000_000)
+    state, reports, sizes = rec.initial(), [], []
+    for i, text in enumerate(actions):
+        state = rec.observe(state, rec.parse(text, i))
+        reports.append(rec.report(state).to_json())
+        sizes.append(len(rec._recipes.recipes) + len(rec._recipes.dead))
+    assert reports == fresh
+    assert max(sizes) > 0 and any(b < a for a, b in zip(sizes, sizes[1:]))   # filled, then emptied
+
+
 def test_bare_and_rejected_observations_are_reported_alike_with_and_without_memory():
     """A bare action name (several readings) and an observation no explanation absorbs, remembered alike."""
     domain, lexicon = LEXICONS["hand-written"]

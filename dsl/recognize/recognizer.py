@@ -50,6 +50,11 @@ MAX_REMEMBERED = 4096
 to its lexicon's entries, so that a stream's repeated actions are read once (a memory bound, not a limit on
 the input: past it the memory is emptied and refilled as the stream goes on)."""
 
+MAX_RECIPES = 65_536
+"""Most group changes (`explain.Recipes`: recipes and groups found unchanged) a `Recognizer` keeps from one
+observation to the next. A memory bound for long streams over many objects, not a limit on the input: past it
+the recipes are forgotten and found again (the reports are the same either way)."""
+
 
 class _History(NamedTuple):
     """The observations so far, newest first, as a chain (one more costs O(1), however long the stream)."""
@@ -322,6 +327,8 @@ class Recognizer:
         and reading of the observation; an extension past `instances.MAX_INSTANCE_ROOTS` is dropped (with
         every later one of that explanation and reading) and `limited` set."""
         admitted = [self._admits(reading) for reading, _ in choices]
+        if len(self._recipes.recipes) + len(self._recipes.dead) > MAX_RECIPES:
+            self._recipes = Recipes()
         memo = self.step_memo(self._recipes)    # each group's changes, for every explanation that holds it
         weigh, inert, pack = self._weigh, self._inert, self.pack
         for lw, expl, n in entries:
