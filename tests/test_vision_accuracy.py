@@ -588,3 +588,27 @@ def test_a_bars_hole_does_not_cut_it_in_two(kit):
     cluster = Cluster(1, (x0, y0, 33, 40), len(vv), False)
     sizes = sorted(len(p) for p in proc._pieces(cluster, seg, img, vv, uu))
     assert sizes == [6 * 40 - 3 * 6, 6 * 40, 6 * 40]
+
+
+# --- issue 18, sixth pass: a head of the table's colour at a bar's end, a screw held by a bar in place ------------
+
+@pytest.mark.parametrize("height", [1.53, 1.6])
+def test_a_head_of_the_tables_colour_in_a_bars_end_hole_far_away_is_found(kit, height):
+    """A head of nearly the table's colour (a blue table, a failing random scene at 1.53 m) in a lone bar's end
+    hole reaches the bar's edge: its edge pixels read as a blend of bar and table, it filled 0.6-0.7 of its
+    disk and was too faint to be a screw, even without noise (3 of these 8 placements). It rises above the bar
+    around it: once the colour is on the depth, that rise and the colours without the table's make it one."""
+    seq = ["1.0-0→0.0-0", "1.0-0→0.1-0"]
+    camera = CameraPose(height)
+    for seed in range(4):
+        scene = script(seq, kit, camera, INTR, ScriptOptions(seed=seed, start_frames=1, approach_frames=1,
+                                                             carry_frames=1, retract_frames=1, idle_frames=2))
+        placed = next(f for f in scene.frames if f.hand is None and f.connections == (seq[0],))
+        depth, rgb, _ = Renderer.make(INTR, camera, (34, 103, 209)).render(placed, scene.objects, kit,
+                                                                         scene.shoulder)
+        proc = Processor(_header(), kit)
+        rng = np.random.default_rng(seed)
+        for i in range(7):
+            proc.process(*apply_noise(depth, rgb, i, INTR.fx, NoiseModel.none(), rng))
+        assert proc.registration.done
+        assert [t.state for t in proc.tracks if t.type == SCREW] == ["visible"], seed

@@ -26,8 +26,9 @@ from vision.plane import GRID_STEP, PlaneTracker, grid_points
 from vision.segment import Segmentation, TableModel, segment, table_gaps
 from vision.register import Registration
 from vision.screws import Relief, find_screws_by_colour
-from vision.structure import CONNECT_TOLERANCE, BarFit, TableFrame, explained, fit_bars, infer_connections
-from vision.track import Detection, Track, update_tracks
+from vision.structure import (CONNECT_TOLERANCE, BarFit, TableFrame, explained, fit_bars, hole_positions,
+                              infer_connections)
+from vision.track import Bound, Detection, Track, in_place, update_tracks
 
 CACHE_BOX_PX = 2
 """A cluster whose bounding box moved by at most this many pixels…"""
@@ -293,7 +294,8 @@ class Processor:
                 hidden.add(tr.id)
         hidden |= self._held(hidden, seg)
         before = {tr.id: tr for tr in self.tracks}
-        self.tracks, ids, self.next_id = update_tracks(self.tracks, detections, hidden, self.next_id)
+        self.tracks, ids, self.next_id = update_tracks(self.tracks, detections, hidden, self.next_id,
+                                                       self._joints(detections))
         self.tracks, anchored = self._anchor(before, seg)
         t = self._clock("tracking", t)
         by_id = {tr.id: tr for tr in self.tracks}
@@ -470,6 +472,38 @@ class Processor:
             if self._in_place(screw, seg):
                 held.add(b)
         return held
+
+    def _joints(self, detections: list[Detection]) -> Bound | None:
+        """What a joined part can have done while it was out of sight or missed (`vision.track.Bound`): it
+        moves only about the joints it shares with parts seen where they were (`in_place`, within
+        `CONNECT_TOLERANCE`). A screw in the hole of such a bar is still in that hole; a bar on such a screw
+        has that hole over the screw (turned about it, either end first). A part whose partners are all out of
+        sight or missed may have been carried with them anywhere. None without confirmed connections."""
+        if not self.stable:
+            return None
+        by_id = {tr.id: tr for tr in self.tracks}
+        still = in_place(self.tracks, detections, CONNECT_TOLERANCE)
+        kit, tol = self.kit, CONNECT_TOLERANCE
+        joints = [(by_id[s], by_id[b], r) for s, b, r in self.stable
+                  if s in by_id and b in by_id and (s in still or b in still)]
+        if not joints:
+            return None
+
+        def bound(track: Track, det: Detection) -> bool:
+            for screw, bar, r in joints:
+                if track.id == screw.id and bar.id in still:
+                    hole = hole_positions(BarFit(bar.position, bar.direction, bar.length, bar.kind, 0), kit)[r]
+                    if math.dist(det.position, hole) >= tol:
+                        return False
+                elif track.id == bar.id and screw.id in still:
+                    if all(math.dist(hole_positions(BarFit(det.position, (sign * det.direction[0],
+                                                                          sign * det.direction[1]),
+                                                           det.length, det.kind, 0), kit)[r],
+                                     screw.position) >= tol for sign in (1.0, -1.0)):
+                        return False
+            return True
+
+        return bound
 
     def _in_place(self, screw: Track, seg: Segmentation) -> bool:
         """A screw track's place is still an object pixel (its head is there)."""

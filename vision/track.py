@@ -19,6 +19,7 @@ its bars were hidden could then no longer come back.
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import Callable
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
@@ -77,9 +78,29 @@ def _distance(d: Detection, t: Track) -> float:
     return float(best)
 
 
+def in_place(tracks: tuple[Track, ...], detections: list[Detection], gate: float = STATIONARY_GATE) -> set[int]:
+    """Ids of the tracks with a detection of their type and kind within `gate` (m) of their place: parts
+    seen where they were (even if partly hidden).
+
+    >>> t = (Track(0, 1, "screw", (0.0, 0.0)), Track(1, 1, "screw", (0.1, 0.0)))
+    >>> sorted(in_place(t, [Detection(1, "screw", (0.001, 0.0))]))
+    [0]
+    """
+    return {t.id for t in tracks
+            if any(d.type == t.type and d.kind == t.kind and _distance(d, t) < gate for d in detections)}
+
+
+Bound = Callable[[Track, Detection], bool]
+"""``bound(track, detection)``: whether the part of `track` can physically be where `detection` shows a part
+of its kind, far from its place (`update_tracks`)."""
+
+
 def update_tracks(tracks: tuple[Track, ...], detections: list[Detection], hidden: set[int],
-                  next_id: int) -> tuple[tuple[Track, ...], list[int], int]:
-    """Match `detections` to `tracks`; `hidden` holds ids of tracks whose place is out of sight.
+                  next_id: int, bound: Bound | None = None) -> tuple[tuple[Track, ...], list[int], int]:
+    """Match `detections` to `tracks`; `hidden` holds ids of tracks whose place is out of sight. With `bound`
+    a detection far from a track's place (`STATIONARY_GATE` or more) is matched to it only when
+    ``bound(track, detection)`` holds (a part joined to parts that stayed where they were moves only about
+    its joints).
 
     Returns the new tracks, the track id of each detection, and the next free id. Unmatched detections
     become new tracks; unmatched tracks in view become "lost".
@@ -111,6 +132,10 @@ def update_tracks(tracks: tuple[Track, ...], detections: list[Detection], hidden
         for j, t in enumerate(cands):
             if t.id not in hidden and (dist[:, j] < STATIONARY_GATE).any():
                 cost[dist[:, j] >= STATIONARY_GATE, j] = 1e6
+            elif bound is not None:
+                for r, i in enumerate(idx):
+                    if dist[r, j] >= STATIONARY_GATE and not bound(t, detections[i]):
+                        cost[r, j] = 1e6
         rows, cols = linear_sum_assignment(cost)
         for r, c in zip(rows, cols):
             if cost[r, c] >= 1e6:
