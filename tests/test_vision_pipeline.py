@@ -182,6 +182,52 @@ def test_a_joined_bar_lost_by_the_segmentation_is_not_the_next_bar_put_down(tmp_
     assert symbols_from_recording(doctored, kit=KIT).symbols == truth
 
 
+def _paint(depth: np.ndarray, rgb: np.ndarray, mask: np.ndarray, part: int, under: int) -> None:
+    """The pixels of mask label `part` (and its blended rim) take the depth and colour of the pixels of
+    label `under` beside them (medians): the part is not seen, what lies under it is."""
+    region = mask == part
+    if not region.any():
+        return
+    vv, uu = np.nonzero(region)
+    yy, xx = np.mgrid[:mask.shape[0], :mask.shape[1]]
+    ring = (mask == under) & (np.abs(yy - vv.mean()) < 15) & (np.abs(xx - uu.mean()) < 15)
+    box = np.zeros_like(region)
+    box[max(vv.min() - 1, 0):vv.max() + 2, max(uu.min() - 1, 0):uu.max() + 2] = True
+    painted = region | (box & ~ring & (mask == under))
+    depth[painted] = np.median(depth[ring])
+    rgb[painted] = np.median(rgb[ring], axis=0)
+
+
+def test_a_joined_screw_missed_does_not_take_a_new_screw_far_away(tmp_path):
+    """A screw in the hole of a bar seen where it was cannot have moved (it would have to leave the hole):
+    when its detection fails just as a new screw appears elsewhere, the new one is a new screw, not the
+    joined one carried off (whose track would then come back as a third screw and its connections with it).
+    Here the loose screws are never seen (as on a table of their colour) and the first screw is painted out
+    (the bar's depth and colour) for three frames from the one the second screw is put in."""
+    seq = ["1.0-0→0.0-0", "1.0-0→0.1-0", "1.1-0→0.1-1", "1.1-0→0.2-0"]
+    plain, doctored = tmp_path / "plain.npz", tmp_path / "doctored.npz"
+    truth = synthesize(seq, plain, seed=0, noise=NoiseModel.none(), options=ScriptOptions(seed=0, **FAST),
+                       kit=KIT).symbols
+    with open_recording(plain) as rec:
+        header, frame_truth = rec.header, rec.truth()
+        ids = {o["id"]: o["mask_id"] for o in header["objects"]}
+        frames, placed = [], None
+        for i in range(rec.frames):
+            depth, rgb = (a.copy() for a in rec.frame(i))
+            mask = rec.mask(i)
+            joined = {c.split("→")[0].split("-")[0] for c in frame_truth[i]["connections"]}
+            for o in header["objects"]:
+                if o["kind"] == "screw" and o["id"] not in joined:
+                    _paint(depth, rgb, mask, o["mask_id"], 0)
+            if placed is None and seq[2] in frame_truth[i]["connections"]:
+                placed = i
+            if placed is not None and i <= placed + 2:
+                _paint(depth, rgb, mask, ids["1.0"], ids["0.1"])
+            frames.append((depth, rgb, mask))
+    write_recording(doctored, header, frames, truth=frame_truth)
+    assert symbols_from_recording(doctored, kit=KIT).symbols == truth     # main: 1.0-0→0.2-0 for the last two
+
+
 def test_synth_cli_noise_preset_and_scene_options(tmp_path, capsys):
     seq = tmp_path / "seq.txt"
     seq.write_text('"1.0-0→0.0-0" "1.0-0→0.1-0"\n', encoding="utf-8")

@@ -166,6 +166,28 @@ def test_a_hidden_track_takes_a_far_detection_only_when_no_track_in_view_can():
     assert ids == [0] and nxt == 1
 
 
+def test_a_joined_part_moves_only_about_its_joints():
+    """With a bound (`Processor._joints`: a screw in the hole of a bar seen in place stays in that hole) a far
+    detection goes to a hidden or missed track only where the bound lets that part be: elsewhere it is a new
+    part."""
+    def det(x, y):
+        return Detection(SCREW, "screw", (x, y))
+
+    def in_hole(track, d):
+        return track.id != 0 or math.dist(d.position, (0.0, 0.0)) < 0.012
+
+    tracks, _, nxt = update_tracks((), [det(0.0, 0.0)], set(), 0)
+    tracks, ids, nxt = update_tracks(tracks, [det(-0.4, 0.2)], {0}, nxt, in_hole)
+    assert ids == [1] and nxt == 2 and tracks[0].state == "hidden"
+    # missed in view, not hidden: the same
+    tracks, ids, nxt = update_tracks(tracks, [det(-0.4, 0.2), det(0.3, 0.3)], set(), nxt, in_hole)
+    assert ids == [1, 2] and tracks[0].state == "lost"
+    # where the bound lets it be (turned about its joint), far or near, it is that part
+    tracks, ids, nxt = update_tracks(tracks, [det(-0.4, 0.2), det(0.3, 0.3), det(0.0, 0.011)], set(), nxt,
+                                     in_hole)
+    assert ids == [1, 2, 0]
+
+
 def test_bars_crossing_at_their_centres_keep_their_identity():
     a = Detection(BAR, "bar3", (0.0, 0.0), (1.0, 0.0), 0.11)
     b = Detection(BAR, "bar3", (0.002, 0.0), (0.0, 1.0), 0.11)
