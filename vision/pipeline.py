@@ -224,6 +224,7 @@ class Processor:
         self.streak_in: dict = {}
         self.streak_out: dict = {}
         self.events: list[Event] = []
+        self.arrived: dict[int, int] = {}     # track id → the frame its part was first seen where it is
         self.stages = {s: 0.0 for s in STAGES}
         self.frames = 0
         self.cache: list = []
@@ -294,8 +295,13 @@ class Processor:
                 hidden.add(tr.id)
         hidden |= self._held(hidden, seg)
         before = {tr.id: tr for tr in self.tracks}
+        first = self.next_id
         self.tracks, ids, self.next_id = update_tracks(self.tracks, detections, hidden, self.next_id,
                                                        self._joints(detections))
+        moved = {tr.id for tr in self.tracks if tr.moved}
+        for tid in ids:
+            if tid >= first or tid in moved:
+                self.arrived[tid] = self.frames
         self.tracks, anchored = self._anchor(before, seg)
         t = self._clock("tracking", t)
         by_id = {tr.id: tr for tr in self.tracks}
@@ -566,17 +572,24 @@ class Processor:
         joins a part already in it (confirmed before, or earlier in this list) where one can, the oldest
         tracks first. Connections seen late together (a screw found only once a later part covers its
         neighbours) were emitted by track number alone, and a part that joined later was numbered first.
+        Where none joins the assembly, the one whose bar has lain longest where it is (`arrived`) comes first:
+        a screw goes into a bar lying there before the next bar is laid onto it, and a track's number says
+        when the part was first seen, not when it came to its place (a part put down may take the track of
+        one picked up earlier).
 
-        >>> p = Processor.__new__(Processor); p.stable = {(0, 5, 0)}
+        >>> p = Processor.__new__(Processor); p.stable = {(0, 5, 0)}; p.arrived = {}
         >>> p._joining_order([(2, 7, 1), (1, 6, 0), (2, 5, 2)])      # screw 2 joins bar 5, then bar 7 through it
         [(2, 5, 2), (2, 7, 1), (1, 6, 0)]
+        >>> p.stable = set(); p.arrived = {0: 20, 6: 6}               # bar 6 put down at frame 6, bar 0 at 20
+        >>> p._joining_order([(7, 0, 0), (7, 6, 1)])
+        [(7, 6, 1), (7, 0, 0)]
         """
         used = {c for s, b, _ in self.stable for c in ((SCREW, s), (BAR, b))}
         left = sorted(conns)
         out = []
         while left:
             joined = [c for c in left if (SCREW, c[0]) in used or (BAR, c[1]) in used]
-            conn = joined[0] if joined else left[0]
+            conn = joined[0] if joined else min(left, key=lambda c: (self.arrived.get(c[1], -1), c))
             left.remove(conn)
             out.append(conn)
             used |= {(SCREW, conn[0]), (BAR, conn[1])}
