@@ -11,10 +11,14 @@ its place is that track, as for any track; a far one is matched to it at the hig
 so only when no lost or just-missed track in view can take it — a part taken from under the hand is still
 that part when it is put down elsewhere. The far match is not bounded by distance: while out of sight a held
 part may be carried anywhere and turned about its joint by 35–75°, so no gate in position or angle separates
-it from a new part. The price: a hidden screw joined into the assembly can take the detection of a loose
-screw seen for the first time elsewhere (one that lay unseen on a table of its colour). Pinning joined screws
-whose bars are in view where they were (never matched far) was tried and withdrawn: a screw stolen while
-its bars were hidden could then no longer come back.
+it from a new part. What bounds it is what the part is joined to (`update_tracks`' `bound`, given by
+`vision.pipeline.Processor`): a part joined into the assembly moves only about its joints with parts seen
+where they were — a screw in the hole of a bar seen in place is still in that hole, and a bar on a screw seen
+in place still has that hole over it. Without it, a joined screw hidden or missed for a frame took the
+detection of a loose screw seen for the first time elsewhere (one that lay unseen on a table of its colour),
+and came back as a new screw. Pinning joined screws whose bars are in view (never matched far) was tried
+before and withdrawn: a screw taken while its bars were hidden too (nothing bounds it then) could no longer
+come back to its hole; the bound lets it, since its hole is where its bar holds it.
 """
 from __future__ import annotations
 
