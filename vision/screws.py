@@ -252,12 +252,13 @@ HEAD_FAINT = 0.5
 when it rises above its ring (`HEAD_RISE`) and the screw's colours fill its disk once the table's colour is
 no possible mixture on the objects' edge: a head of nearly the table's colour in a bar's end hole reaches
 the bar's edge at 1.5 m (its 12 mm in the bar's 15 mm width, the rest within the blur of a pixel), and its
-edge pixels then read as bar and table (0.6–0.7 of a disk): the head's chromaticity lies within 0.01 of a
-blend of such a table and the bar, and the least screw share of that blend is a tenth. A hole showing the
-table lies below its ring and a gap beside parts does not rise above them, so neither is taken. (Withdrawn
-once for a fresh assembly it made wrong; the candidate it took there was a real loose screw, 0.69 of its
-disk, and the string went wrong in the tracking, `vision.track`'s bound.) The floor only limits the peaks
-examined: the rule is the rise and the fill without the table's colour on the edge."""
+edge pixels then read as bar and table (0.6–0.7 of a disk): on a table of (34, 103, 209) the head's
+chromaticity lies within 0.01 of a blend of the table and the bar, and its least screw share with the table
+a possible mixture is 0.04, so only its middle pixels count. A hole showing the table lies below its ring
+and a gap beside parts does not rise above them, so neither is taken. (Withdrawn once for a fresh assembly
+it made wrong; the candidate it took there was a real loose screw, 0.69 of its disk, and the string went
+wrong in the tracking: `vision.track`'s bound.) The floor only limits the peaks examined; the rule is the
+rise and the fill without the table's colour on the edge."""
 RELIEF_INNER = 0.8
 """The middle of a head whose height is measured: this fraction of its radius (its rim blurs into what is
 around it, laterally by about a pixel)."""
