@@ -299,13 +299,16 @@ def test_connections_confirmed_together_are_emitted_as_the_assembly_can_grow(cas
     stable, late = case
     proc = Processor.__new__(Processor)
     proc.stable = stable
-    order = proc._joining_order(late)
-    assert sorted(order) == sorted(late)
-    used = {("s", s) for s, _, _ in stable} | {("b", b) for _, b, _ in stable}
-    for k, (s, b, _) in enumerate(order):
-        assert k == 0 and not stable or ("s", s) in used or ("b", b) in used
-        used |= {("s", s), ("b", b)}
-    assert proc._joining_order(list(reversed(late))) == order
+    bars = sorted({b for _, b, _ in late})
+    for arrived in ({}, {b: -b for b in bars}):      # whenever the bars came to their places
+        proc.arrived = arrived
+        order = proc._joining_order(late)
+        assert sorted(order) == sorted(late)
+        used = {("s", s) for s, _, _ in stable} | {("b", b) for _, b, _ in stable}
+        for k, (s, b, _) in enumerate(order):
+            assert k == 0 and not stable or ("s", s) in used or ("b", b) in used
+            used |= {("s", s), ("b", b)}
+        assert proc._joining_order(list(reversed(late))) == order
 
 # --- issue 18, fourth pass: screws in bars at a distance, a bar joined over a known one ------------------------
 
@@ -554,6 +557,7 @@ def test_a_connection_is_confirmed_by_the_frames_it_was_seen_in(kit):
     from vision.pipeline import PipelineOptions
     p = Processor.__new__(Processor)
     p.options, p.stable, p.streak_in, p.streak_out, p.events, p.frames = PipelineOptions(), set(), {}, {}, [], 0
+    p.arrived = {}
     junk, real = (10, 1, 0), (6, 9, 2)
     assert p._debounce({junk, real}, {junk, real}) == []
     assert p._debounce({junk, real}, {real}) == ["1.6-0→0.9-2"]      # the junk screw lost, carried over

@@ -101,16 +101,18 @@ def screw_fraction(rgb: np.ndarray, kit: Kit, table: tuple[float, float, float] 
     """
     shape = rgb.shape[:-1]
     p = chromaticity(rgb).reshape(-1, 2)
-    screws = _unique([chromaticity(np.array(c, np.float32)) for c in (kit.screw.colour, kit.screw.dot_colour)])
-    grounds = [chromaticity(np.array(b.colour, np.float32)) for b in kit.bars]
-    if table is not None:
-        grounds.append(chromaticity(np.array(table, np.float32)))
-    grounds = [g for g in _unique(grounds) if all(float(np.abs(g - s).max()) > 1e-6 for s in screws)]
+    colours = [kit.screw.colour, kit.screw.dot_colour] + [b.colour for b in kit.bars] + \
+        ([] if table is None else [table])
+    chroma = list(chromaticity(np.array(colours, np.float32)))
+    screws = _unique(chroma[:2])
+    grounds = [g for g in _unique(chroma[2:]) if all(float(np.abs(g - s).max()) > 1e-6 for s in screws)]
     vertices = screws + grounds
     weight = [1.0] * len(screws) + [0.0] * len(grounds)
     px, py = np.ascontiguousarray(p[:, 0]), np.ascontiguousarray(p[:, 1])
-    lam = np.full(len(p), np.inf, np.float32)
     n = len(vertices)
+    # every triangle at once (rows of (triangles, pixels)), each value by the same float32 operations as
+    # one triangle at a time: the shares are the same to the bit
+    rows = []
     for i in range(n):
         for j in range(i + 1, n):
             for k in range(j + 1, n):
@@ -119,30 +121,44 @@ def screw_fraction(rgb: np.ndarray, kit: Kit, table: tuple[float, float, float] 
                 det = float(e1[0] * e2[1] - e1[1] * e2[0])
                 if abs(det) < 1e-9:
                     continue
-                rx, ry = px - a[0], py - a[1]
-                wb = (rx * (e2[1] / det) - ry * (e2[0] / det)).astype(np.float32)
-                wc = (ry * (e1[0] / det) - rx * (e1[1] / det)).astype(np.float32)
-                wa = 1.0 - wb - wc
-                inside = (wa >= 0) & (wb >= 0) & (wc >= 0)
-                share = wa * weight[i] + wb * weight[j] + wc * weight[k]
-                np.minimum(lam, share, out=lam, where=inside)
+                rows.append((a[0], a[1], e2[1] / det, e2[0] / det, e1[0] / det, e1[1] / det,
+                             weight[i], weight[j], weight[k]))
+    if rows:
+        t = np.array(rows, np.float32).T[:, :, None]
+        rx, ry = px - t[0], py - t[1]
+        wb = rx * t[2]
+        wb -= ry * t[3]
+        wc = ry * t[4]
+        wc -= rx * t[5]
+        wa = 1.0 - wb
+        wa -= wc
+        share = wa * t[6]
+        share += wb * t[7]
+        share += wc * t[8]
+        share[(wa < 0) | (wb < 0) | (wc < 0)] = np.inf
+        lam = share.min(axis=0)
+    else:
+        lam = np.full(len(p), np.inf, np.float32)
     out = np.where(np.isfinite(lam), lam, 0.0).astype(np.float32)
     rest = np.nonzero(~np.isfinite(lam))[0]
     if len(rest):
-        qx, qy = px[rest], py[rest]
-        best = np.full(len(rest), np.inf, np.float32)
-        share = np.zeros(len(rest), np.float32)
-        for i in range(n):
-            for j in range(i + 1, n):
-                a, d = vertices[i], vertices[j] - vertices[i]
-                rx, ry = qx - a[0], qy - a[1]
-                t = np.clip((rx * d[0] + ry * d[1]) / float(d @ d), 0.0, 1.0)
-                dx, dy = rx - t * d[0], ry - t * d[1]
-                dist2 = dx * dx + dy * dy
-                closer = dist2 < best
-                best[closer] = dist2[closer]
-                share[closer] = (weight[i] + t * (weight[j] - weight[i]))[closer]
-        out[rest] = np.where(best <= SCREW_COLOUR_TOLERANCE ** 2, share, 0.0)
+        edges = [(vertices[i][0], vertices[i][1], *(vertices[j] - vertices[i]),
+                  float((vertices[j] - vertices[i]) @ (vertices[j] - vertices[i])), weight[i], weight[j] - weight[i])
+                 for i in range(n) for j in range(i + 1, n)]
+        e = np.array(edges, np.float32).T[:, :, None]
+        rx, ry = px[rest] - e[0], py[rest] - e[1]
+        t = rx * e[2]
+        t += ry * e[3]
+        t /= e[4]
+        np.clip(t, 0.0, 1.0, out=t)
+        dx, dy = rx - t * e[2], ry - t * e[3]
+        dist2 = dx * dx
+        dist2 += dy * dy
+        best = dist2.argmin(axis=0)              # the first nearest edge, as one edge at a time kept it
+        cols = np.arange(len(rest))
+        share = t * e[6]
+        share += e[5]
+        out[rest] = np.where(dist2[best, cols] <= SCREW_COLOUR_TOLERANCE ** 2, share[best, cols], 0.0)
     return np.clip(out, 0.0, 1.0).reshape(shape)
 
 
