@@ -26,8 +26,7 @@ from vision.plane import GRID_STEP, PlaneTracker, grid_points
 from vision.segment import Segmentation, TableModel, segment, table_gaps
 from vision.register import Registration
 from vision.screws import Relief, find_screws_by_colour
-from vision.structure import (CONNECT_TOLERANCE, BarFit, TableFrame, explained, fit_bars, hole_positions,
-                              infer_connections)
+from vision.structure import CONNECT_TOLERANCE, BarFit, TableFrame, explained, fit_bars, infer_connections
 from vision.track import Bound, Detection, Track, in_place, update_tracks
 
 CACHE_BOX_PX = 2
@@ -487,26 +486,33 @@ class Processor:
         sight or missed may have been carried with them anywhere. None without confirmed connections."""
         if not self.stable:
             return None
-        by_id = {tr.id: tr for tr in self.tracks}
-        still = in_place(self.tracks, detections, CONNECT_TOLERANCE)
-        kit, tol = self.kit, CONNECT_TOLERANCE
-        joints = [(by_id[s], by_id[b], r) for s, b, r in self.stable
-                  if s in by_id and b in by_id and (s in still or b in still)]
-        if not joints:
+        tol = CONNECT_TOLERANCE
+        joined = {s for s, _, _ in self.stable} | {b for _, b, _ in self.stable}
+        by_id = {tr.id: tr for tr in self.tracks if tr.id in joined}
+        still = in_place(tuple(by_id.values()), detections, tol)
+        holds: dict[int, list[tuple[float | None, tuple[float, float]]]] = {}   # (a bar's hole offset, point)
+        for s, b, r in self.stable:
+            screw, bar = by_id.get(s), by_id.get(b)
+            if screw is None or bar is None:
+                continue
+            if b in still:      # the screw is in that hole
+                offset = self.kit.bar(bar.kind).holes[r]
+                holds.setdefault(s, []).append((None, (bar.position[0] + offset * bar.direction[0],
+                                                       bar.position[1] + offset * bar.direction[1])))
+            if s in still:      # the bar has that hole over the screw
+                holds.setdefault(b, []).append((self.kit.bar(bar.kind).holes[r], screw.position))
+        if not holds:
             return None
 
         def bound(track: Track, det: Detection) -> bool:
-            for screw, bar, r in joints:
-                if track.id == screw.id and bar.id in still:
-                    hole = hole_positions(BarFit(bar.position, bar.direction, bar.length, bar.kind, 0), kit)[r]
-                    if math.dist(det.position, hole) >= tol:
+            for offset, point in holds.get(track.id, ()):
+                if offset is None:
+                    if math.dist(det.position, point) >= tol:
                         return False
-                elif track.id == bar.id and screw.id in still:
-                    if all(math.dist(hole_positions(BarFit(det.position, (sign * det.direction[0],
-                                                                          sign * det.direction[1]),
-                                                           det.length, det.kind, 0), kit)[r],
-                                     screw.position) >= tol for sign in (1.0, -1.0)):
-                        return False
+                elif all(math.dist((det.position[0] + sign * offset * det.direction[0],
+                                    det.position[1] + sign * offset * det.direction[1]), point) >= tol
+                         for sign in (1.0, -1.0)):
+                    return False
             return True
 
         return bound
