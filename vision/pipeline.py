@@ -27,7 +27,7 @@ from vision.segment import Segmentation, TableModel, segment, table_gaps
 from vision.register import Registration
 from vision.screws import Relief, find_screws_by_colour
 from vision.structure import CONNECT_TOLERANCE, BarFit, TableFrame, explained, fit_bars, infer_connections
-from vision.track import Bound, Detection, Track, in_place, update_tracks
+from vision.track import Detection, Track, joint_bound, update_tracks
 
 CACHE_BOX_PX = 2
 """A cluster whose bounding box moved by at most this many pixels…"""
@@ -208,6 +208,7 @@ class Processor:
         self.bar_area = default.length * default.width
         self.largest_bar_area = max(b.length * b.width for b in kit.bars)
         self.bar_colour = kit.bar(kit.default_bar).colour
+        self.holes = {b.name: b.holes for b in kit.bars}
         self.part_colours = np.array([b.colour for b in kit.bars] + [kit.screw.colour, kit.screw.dot_colour],
                                      np.float64)
         self.rng = np.random.default_rng(options.seed)
@@ -295,8 +296,8 @@ class Processor:
         hidden |= self._held(hidden, seg)
         before = {tr.id: tr for tr in self.tracks}
         first = self.next_id
-        self.tracks, ids, self.next_id = update_tracks(self.tracks, detections, hidden, self.next_id,
-                                                       self._joints(detections))
+        bound = joint_bound(self.tracks, self.stable, detections, self.holes, CONNECT_TOLERANCE)
+        self.tracks, ids, self.next_id = update_tracks(self.tracks, detections, hidden, self.next_id, bound)
         moved = {tr.id for tr in self.tracks if tr.moved}
         for tid in ids:
             if tid >= first or tid in moved:
@@ -477,45 +478,6 @@ class Processor:
             if self._in_place(screw, seg):
                 held.add(b)
         return held
-
-    def _joints(self, detections: list[Detection]) -> Bound | None:
-        """What a joined part can have done while it was out of sight or missed (`vision.track.Bound`): it
-        moves only about the joints it shares with parts seen where they were (`in_place`, within
-        `CONNECT_TOLERANCE`). A screw in the hole of such a bar is still in that hole; a bar on such a screw
-        has that hole over the screw (turned about it, either end first). A part whose partners are all out of
-        sight or missed may have been carried with them anywhere. None without confirmed connections."""
-        if not self.stable:
-            return None
-        tol = CONNECT_TOLERANCE
-        joined = {s for s, _, _ in self.stable} | {b for _, b, _ in self.stable}
-        by_id = {tr.id: tr for tr in self.tracks if tr.id in joined}
-        still = in_place(tuple(by_id.values()), detections, tol)
-        holds: dict[int, list[tuple[float | None, tuple[float, float]]]] = {}   # (a bar's hole offset, point)
-        for s, b, r in self.stable:
-            screw, bar = by_id.get(s), by_id.get(b)
-            if screw is None or bar is None:
-                continue
-            if b in still:      # the screw is in that hole
-                offset = self.kit.bar(bar.kind).holes[r]
-                holds.setdefault(s, []).append((None, (bar.position[0] + offset * bar.direction[0],
-                                                       bar.position[1] + offset * bar.direction[1])))
-            if s in still:      # the bar has that hole over the screw
-                holds.setdefault(b, []).append((self.kit.bar(bar.kind).holes[r], screw.position))
-        if not holds:
-            return None
-
-        def bound(track: Track, det: Detection) -> bool:
-            for offset, point in holds.get(track.id, ()):
-                if offset is None:
-                    if math.dist(det.position, point) >= tol:
-                        return False
-                elif all(math.dist((det.position[0] + sign * offset * det.direction[0],
-                                    det.position[1] + sign * offset * det.direction[1]), point) >= tol
-                         for sign in (1.0, -1.0)):
-                    return False
-            return True
-
-        return bound
 
     def _in_place(self, screw: Track, seg: Segmentation) -> bool:
         """A screw track's place is still an object pixel (its head is there)."""

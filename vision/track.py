@@ -11,8 +11,8 @@ its place is that track, as for any track; a far one is matched to it at the hig
 so only when no lost or just-missed track in view can take it — a part taken from under the hand is still
 that part when it is put down elsewhere. The far match is not bounded by distance: while out of sight a held
 part may be carried anywhere and turned about its joint by 35–75°, so no gate in position or angle separates
-it from a new part. What bounds it is what the part is joined to (`update_tracks`' `bound`, given by
-`vision.pipeline.Processor`): a part joined into the assembly moves only about its joints with parts seen
+it from a new part. What bounds it is what the part is joined to (`update_tracks`' `bound`, `joint_bound`
+from the pipeline's confirmed connections): a part joined into the assembly moves only about its joints with parts seen
 where they were — a screw in the hole of a bar seen in place is still in that hole, and a bar on a screw seen
 in place still has that hole over it. Without it, a joined screw hidden or missed for a frame took the
 detection of a loose screw seen for the first time elsewhere (one that lay unseen on a table of its colour),
@@ -22,8 +22,9 @@ come back to its hole; the bound lets it, since its hole is where its bar holds 
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
-from typing import Callable
+from typing import Callable, Mapping, Sequence
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
@@ -97,6 +98,52 @@ def in_place(tracks: tuple[Track, ...], detections: list[Detection], gate: float
 Bound = Callable[[Track, Detection], bool]
 """``bound(track, detection)``: whether the part of `track` can physically be where `detection` shows a part
 of its kind, far from its place (`update_tracks`)."""
+
+
+def joint_bound(tracks: tuple[Track, ...], joints: set[tuple[int, int, int]], detections: list[Detection],
+                holes: Mapping[str, Sequence[float]], tolerance: float) -> Bound | None:
+    """What a joined part can have done while it was out of sight or missed: it moves only about its joints
+    with parts seen where they were (`in_place` within `tolerance`, m). `joints` holds the confirmed
+    connections (screw track, bar track, hole), `holes` each bar kind's hole offsets along its axis. A screw
+    in the hole of a bar seen in place is still in that hole; a bar on a screw seen in place has that hole
+    over the screw (turned about it, either end first). A part whose partners are all out of sight or missed
+    may have been carried with them anywhere. None when nothing is held.
+
+    >>> t = (Track(0, 0, "bar3", (0.0, 0.0), (1.0, 0.0), 0.11), Track(1, 1, "screw", (-0.045, 0.0)))
+    >>> bound = joint_bound(t, {(1, 0, 0)}, [Detection(0, "bar3", (0.0, 0.0), (1.0, 0.0), 0.11)],
+    ...                     {"bar3": (-0.045, 0.045, 0.0)}, 0.012)
+    >>> bound(t[1], Detection(1, "screw", (-0.3, 0.2))), bound(t[1], Detection(1, "screw", (-0.046, 0.001)))
+    (False, True)
+    """
+    joined = {s for s, _, _ in joints} | {b for _, b, _ in joints}
+    by_id = {t.id: t for t in tracks if t.id in joined}
+    still = in_place(tuple(by_id.values()), detections, tolerance)
+    held: dict[int, list[tuple[float | None, tuple[float, float]]]] = {}     # (a bar's hole offset, point)
+    for s, b, r in joints:
+        screw, bar = by_id.get(s), by_id.get(b)
+        if screw is None or bar is None:
+            continue
+        if b in still:      # the screw is in that hole
+            offset = holes[bar.kind][r]
+            held.setdefault(s, []).append((None, (bar.position[0] + offset * bar.direction[0],
+                                                  bar.position[1] + offset * bar.direction[1])))
+        if s in still:      # the bar has that hole over the screw
+            held.setdefault(b, []).append((holes[bar.kind][r], screw.position))
+    if not held:
+        return None
+
+    def bound(track: Track, det: Detection) -> bool:
+        for offset, point in held.get(track.id, ()):
+            if offset is None:
+                if math.dist(det.position, point) >= tolerance:
+                    return False
+            elif all(math.dist((det.position[0] + sign * offset * det.direction[0],
+                                det.position[1] + sign * offset * det.direction[1]), point) >= tolerance
+                     for sign in (1.0, -1.0)):
+                return False
+        return True
+
+    return bound
 
 
 def update_tracks(tracks: tuple[Track, ...], detections: list[Detection], hidden: set[int],
