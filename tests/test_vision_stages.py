@@ -17,7 +17,7 @@ from vision.render import HAND_ID, Renderer
 from vision.scene import script
 from vision.segment import MIN_CLUSTER_PIXELS
 from vision.structure import BarFit, infer_connections
-from vision.track import Detection, update_tracks
+from vision.track import Detection, Track, joint_bound, update_tracks
 
 FIG8_1 = "1.0-0→0.0-0 1.0-0→0.1-0 1.1-0→0.0-1 1.2-0→0.1-1 1.1-0→0.2-0 1.2-0→0.2-1".split()
 CAMERA = CameraPose()
@@ -157,7 +157,8 @@ def test_a_hidden_track_takes_a_far_detection_only_when_no_track_in_view_can():
     tracks, ids, nxt = update_tracks(tracks, [], {0}, nxt)
     tracks, ids, nxt = update_tracks(tracks, [det(0.3, 0.3)], {0}, nxt)
     assert ids == [1]
-    # with no lost track left, the hidden one is the part that was carried (any distance: it may be held)
+    # with no lost track left, the hidden one is the part that was carried (any distance: it may be held;
+    # a part joined to parts seen in place is bounded: test_a_joined_part_moves_only_about_its_joints)
     tracks, ids, nxt = update_tracks(tracks, [det(0.3, 0.3), det(-0.4, 0.2)], {0}, nxt)
     assert ids == [1, 0] and nxt == 2
     # a detection at a hidden track's place is that track, not a new one
@@ -186,6 +187,23 @@ def test_a_joined_part_moves_only_about_its_joints():
     tracks, ids, nxt = update_tracks(tracks, [det(-0.4, 0.2), det(0.3, 0.3), det(0.0, 0.011)], set(), nxt,
                                      in_hole)
     assert ids == [1, 2, 0]
+
+
+def test_a_bar_on_a_screw_seen_in_place_turns_only_about_it():
+    """`joint_bound` for a bar: held by a screw detected at its place, the bar may be turned about that screw
+    (its hole over the screw, either end first) but not be anywhere else; with the screw missed, anywhere."""
+    holes = {"bar3": (-0.045, 0.045, 0.0)}
+    bar = Track(0, BAR, "bar3", (0.0, 0.0), (1.0, 0.0), 0.11)
+    screw = Track(1, SCREW, "screw", (-0.045, 0.0))
+    seen = [Detection(SCREW, "screw", (-0.0452, 0.0003))]
+    bound = joint_bound((bar, screw), {(1, 0, 0)}, seen, holes, 0.012)
+    a = math.radians(60)
+    turned = (-0.045 + 0.045 * math.cos(a), 0.045 * math.sin(a))
+    assert bound(bar, Detection(BAR, "bar3", turned, (math.cos(a), math.sin(a)), 0.11))
+    assert bound(bar, Detection(BAR, "bar3", turned, (-math.cos(a), -math.sin(a)), 0.11))   # the other end first
+    assert not bound(bar, Detection(BAR, "bar3", (0.3, 0.2), (1.0, 0.0), 0.11))
+    assert bound(screw, Detection(SCREW, "screw", (0.3, 0.2)))          # the bar was not seen: the screw is free
+    assert joint_bound((bar, screw), {(1, 0, 0)}, [], holes, 0.012) is None
 
 
 def test_bars_crossing_at_their_centres_keep_their_identity():
