@@ -302,8 +302,9 @@ def _exclusive_run(points: np.ndarray, run: np.ndarray, c: np.ndarray, u: np.nda
                    kit: Kit, band: float, per_metre: float) -> np.ndarray:
     """The part of a new bar's run that is its own: where the line crosses known bars the points inside their
     outlines say nothing about this bar's extent, so the run is the longest chain of stretches filled with
-    points outside them (each piece at least `MIN_PIECE`), joined across the known bars and ending at most a
-    bar's width into one. Without known bars the run is returned as it is."""
+    points outside them (each piece at least `MIN_PIECE`), joined across the known bars (where every stretch
+    between two pieces is covered by a known bar or holds its own points: a bar crossing a known one at a
+    slant shows short bits of itself beside the crossing) and ending at most a bar's width into one. Without known bars the run is returned as it is."""
     t = (points[run] - c) @ u
     inside = np.zeros(len(run), bool)
     for ln in known:
@@ -337,9 +338,10 @@ def _exclusive_run(points: np.ndarray, run: np.ndarray, c: np.ndarray, u: np.nda
         return run
     best, chains = None, []
     chain = list(pieces[0])
+    solid = filled | covered
     for a, b in pieces[1:]:
-        if covered[chain[1]:a].all():           # only known bars between: the same bar passing them
-            chain[1] = b
+        if solid[chain[1]:a].all():             # known bars (and bits of its own beside them) between, no
+            chain[1] = b                        # empty stretch: the same bar passing them
         else:
             chains.append(tuple(chain))
             chain = [a, b]
@@ -432,15 +434,31 @@ def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: fl
             inside = run[(t >= lo) & (t <= hi)]
             c2, u2 = _trimmed_line(points[inside])
             c, u = c2, (u2 if float(u2 @ u) >= 0 else -u2)
-        if length < 0.7 * kind.length:
-            continue
-        if length < kind.length:
+        if length < MIN_EXTENT * kind.length:
+            completed = _over_known(points, c, u, lo, hi, kind, known_lines, kit, density)
+            if completed is None:
+                continue
+            lo, hi = completed
+            length = hi - lo
+        elif length < kind.length:
             lo, hi = _completed(c, u, lo, hi, kind.length, known_lines, kit)
             length = hi - lo
         centre = c + u * (lo + hi) / 2
         out.append(BarFit((float(centre[0]), float(centre[1])), (float(u[0]), float(u[1])), length, kind.name,
                           len(run)))
     return out
+
+
+MIN_EXTENT = 0.7
+"""A new bar's own extent shorter than this fraction of its kind's length is no bar (a stub of a cluster)…"""
+OVER_KNOWN_EXTENT = 0.4
+"""…unless it is at least this fraction, one end stops at a known bar and the rest of its kind's length lies
+on the cluster's points (`_over_known`): a bar laid with its centre hole on a screw at a known bar's end
+can have its whole other half over known parts (a free half is 0.5 of the length, less the part of it inside
+the known bar's outline)."""
+OVER_KNOWN_FILLED = 0.9
+"""Fraction of the points sampled on a completed bar's outline (`_on_points`) that must have a point of the
+cluster near them (holes, and the blend at its edges, leave a few without)."""
 
 
 ABUT_STEP = 0.004
@@ -472,6 +490,45 @@ def _completed(c: np.ndarray, u: np.ndarray, lo: float, hi: float, length: float
         return lo, lo + length
     mid = (lo + hi) / 2
     return mid - length / 2, mid + length / 2
+
+
+def _on_points(points: np.ndarray, c: np.ndarray, u: np.ndarray, lo: float, hi: float, width: float,
+               density: float) -> float:
+    """Fraction of points sampled along the outline of the bar [lo, hi] along `u` from `c` (its axis and two
+    lines a quarter of its width beside it, every `EXTENT_STEP`) with a point of `points` within one and a
+    half pixels (from `density`, points per square metre)."""
+    n = np.array([-u[1], u[0]])
+    ts = np.arange(lo + EXTENT_STEP / 2, hi, EXTENT_STEP)
+    samples = np.array([c + t * u + v * n for t in ts for v in (-width / 4, 0.0, width / 4)]).reshape(-1, 2)
+    if not len(samples) or not len(points):
+        return 0.0
+    reach = 1.5 / math.sqrt(density)
+    box = (points[:, 0] > samples[:, 0].min() - reach) & (points[:, 0] < samples[:, 0].max() + reach) & \
+        (points[:, 1] > samples[:, 1].min() - reach) & (points[:, 1] < samples[:, 1].max() + reach)
+    near = points[box]
+    if not len(near):
+        return 0.0
+    d2 = ((samples[:, None, :] - near[None, :, :]) ** 2).sum(axis=2).min(axis=1)
+    return float((d2 < reach * reach).mean())
+
+
+def _over_known(points: np.ndarray, c: np.ndarray, u: np.ndarray, lo: float, hi: float, kind, known: list[_Line],
+                kit: Kit, density: float) -> tuple[float, float] | None:
+    """The extent of a new bar whose own points span less than `MIN_EXTENT` of its kind (`lo`, `hi` along `u`
+    from `c`) because the rest of it lies over (or under) known bars: at least `OVER_KNOWN_EXTENT` of its
+    length measured, exactly one end stopping at a known bar's outline (`_completed`), and the kind's length
+    from the free end on the cluster's `points` (`OVER_KNOWN_FILLED`; a stub whose completion would reach
+    onto the table is none). None when it is no bar."""
+    if hi - lo < OVER_KNOWN_EXTENT * kind.length:
+        return None
+    at_lo = _inside_known(c + u * (lo - ABUT_STEP), known, kit)
+    at_hi = _inside_known(c + u * (hi + ABUT_STEP), known, kit)
+    if at_lo == at_hi:
+        return None
+    lo, hi = (hi - kind.length, hi) if at_lo else (lo, lo + kind.length)
+    if _on_points(points, c, u, lo, hi, kind.width, density) < OVER_KNOWN_FILLED:
+        return None
+    return lo, hi
 
 
 def explained(points: np.ndarray, bars: list[BarFit], kit: Kit) -> float:
