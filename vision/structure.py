@@ -298,19 +298,27 @@ def _bridged(filled: np.ndarray, covered: np.ndarray, hole: int) -> np.ndarray:
     return out
 
 
+def _in_outlines(points: np.ndarray, known: list[_Line], kit: Kit, band: float) -> np.ndarray:
+    """Which of `points` (N, 2) lie inside a known bar's outline (within `band` of its axis, `KNOWN_SLACK`
+    beyond its ends)."""
+    inside = np.zeros(len(points), bool)
+    for ln in known:
+        rel = points - ln.centre
+        inside |= (np.abs(rel @ np.array([-ln.direction[1], ln.direction[0]])) < band) & \
+            (np.abs(rel @ ln.direction) < kit.bar(ln.kind).length / 2 + KNOWN_SLACK)
+    return inside
+
+
 def _exclusive_run(points: np.ndarray, run: np.ndarray, c: np.ndarray, u: np.ndarray, known: list[_Line],
                    kit: Kit, band: float, per_metre: float) -> np.ndarray:
     """The part of a new bar's run that is its own: where the line crosses known bars the points inside their
     outlines say nothing about this bar's extent, so the run is the longest chain of stretches filled with
     points outside them (each piece at least `MIN_PIECE`), joined across the known bars (where every stretch
     between two pieces is covered by a known bar or holds its own points: a bar crossing a known one at a
-    slant shows short bits of itself beside the crossing) and ending at most a bar's width into one. Without known bars the run is returned as it is."""
+    slant shows short bits of itself beside the crossing) and ending at most a bar's width into one. Without
+    known bars the run is returned as it is."""
     t = (points[run] - c) @ u
-    inside = np.zeros(len(run), bool)
-    for ln in known:
-        rel = points[run] - ln.centre
-        inside |= (np.abs(rel @ np.array([-ln.direction[1], ln.direction[0]])) < band) & \
-            (np.abs(rel @ ln.direction) < kit.bar(ln.kind).length / 2 + KNOWN_SLACK)
+    inside = _in_outlines(points[run], known, kit, band)
     if not inside.any() or inside.all():
         return run
     edges = np.arange(t.min(), t.max() + EXTENT_STEP, EXTENT_STEP)
@@ -435,10 +443,10 @@ def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: fl
             c2, u2 = _trimmed_line(points[inside])
             c, u = c2, (u2 if float(u2 @ u) >= 0 else -u2)
         if length < MIN_EXTENT * kind.length:
-            completed = _over_known(points, c, u, lo, hi, kind, known_lines, kit, density)
+            completed = _over_known(points, run, own, u, kind, known_lines, kit, band, density)
             if completed is None:
                 continue
-            lo, hi = completed
+            c, u, lo, hi = completed
             length = hi - lo
         elif length < kind.length:
             lo, hi = _completed(c, u, lo, hi, kind.length, known_lines, kit)
@@ -451,11 +459,12 @@ def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: fl
 
 MIN_EXTENT = 0.7
 """A new bar's own extent shorter than this fraction of its kind's length is no bar (a stub of a cluster)…"""
-OVER_KNOWN_EXTENT = 0.4
-"""…unless it is at least this fraction, one end stops at a known bar and the rest of its kind's length lies
-on the cluster's points (`_over_known`): a bar laid with its centre hole on a screw at a known bar's end
-can have its whole other half over known parts (a free half is 0.5 of the length, less the part of it inside
-the known bar's outline)."""
+OVER_KNOWN_EXTENT = 0.3
+"""…unless its points outside the known bars span at least this fraction, one end stops at a known bar and
+the rest of its kind's length lies on the cluster's points (`_over_known`): a bar laid with its centre hole
+on a screw at a known bar's end can have its whole other half over known parts, and its free half (0.5 of
+its length) loses up to a fifth of its length more inside the outline of the bar it joins, crossed at a
+slant."""
 OVER_KNOWN_FILLED = 0.9
 """Fraction of the points sampled on a completed bar's outline (`_on_points`) that must have a point of the
 cluster near them (holes, and the blend at its edges, leave a few without)."""
@@ -512,23 +521,81 @@ def _on_points(points: np.ndarray, c: np.ndarray, u: np.ndarray, lo: float, hi: 
     return float((d2 < reach * reach).mean())
 
 
-def _over_known(points: np.ndarray, c: np.ndarray, u: np.ndarray, lo: float, hi: float, kind, known: list[_Line],
-                kit: Kit, density: float) -> tuple[float, float] | None:
-    """The extent of a new bar whose own points span less than `MIN_EXTENT` of its kind (`lo`, `hi` along `u`
-    from `c`) because the rest of it lies over (or under) known bars: at least `OVER_KNOWN_EXTENT` of its
-    length measured, exactly one end stopping at a known bar's outline (`_completed`), and the kind's length
-    from the free end on the cluster's `points` (`OVER_KNOWN_FILLED`; a stub whose completion would reach
-    onto the table is none). None when it is no bar."""
+WHOLE_SECTION = 0.7
+"""A stretch of a bar's piece whose points span at least this fraction of the bar's width across it holds
+the bar's whole cross-section (both edges), not one cut by a crossing's outline (`_axis`)."""
+
+
+def _axis(points: np.ndarray, c: np.ndarray, u: np.ndarray, width: float) -> tuple[np.ndarray, np.ndarray]:
+    """The axis of a piece of a bar (its `points`, the line `c`, `u` a first guess) through the middles of
+    its whole cross-sections (`WHOLE_SECTION`, per `EXTENT_STEP` along it), fitted twice: where a known
+    bar's outline cuts the piece at a slant, the points' own principal axis tilts towards the cut (by up to
+    6 degrees on a free half bar), but the middle of a cross-section that still has both edges lies on the
+    bar's axis. The first guess when fewer than three stretches are whole.
+
+    >>> pts = np.array([(x, y) for x in np.arange(0, 0.04, 0.002) for y in np.arange(-0.007, 0.0071, 0.002)
+    ...                 if y > -0.007 + (0.012 - x) or x > 0.012])     # a bar's end cut at 45 degrees
+    >>> c, u = _axis(pts, np.array([0.02, 0.001]), np.array([0.995, 0.0998]), 0.015)
+    >>> bool(abs(u[1]) < 0.02 and abs(c[1]) < 0.001)
+    True
+    """
+    for _ in range(2):
+        n = np.array([-u[1], u[0]])
+        rel = points - c
+        t, v = rel @ u, rel @ n
+        k = np.floor((t - t.min()) / EXTENT_STEP).astype(np.int64)
+        order = np.argsort(k, kind="stable")
+        ks, vs, ts = k[order], v[order], t[order]
+        starts = np.concatenate([[0], np.nonzero(np.diff(ks))[0] + 1])
+        lo, hi = np.minimum.reduceat(vs, starts), np.maximum.reduceat(vs, starts)
+        whole = hi - lo >= WHOLE_SECTION * width
+        if whole.sum() < 3:
+            return c, u
+        mid_t = np.add.reduceat(ts, starts) / np.diff(np.concatenate([starts, [len(ks)]]))
+        slope, offset = np.polyfit(mid_t[whole], ((lo + hi) / 2)[whole], 1)
+        c = c + offset * n
+        u = (u + slope * n) / math.hypot(1.0, slope)
+    return c, u
+
+
+def _over_known(points: np.ndarray, run: np.ndarray, own: np.ndarray, u: np.ndarray, kind, known: list[_Line],
+                kit: Kit, band: float, density: float) -> tuple[np.ndarray, np.ndarray, float, float] | None:
+    """A new bar whose own points (`run`, indices into `points`: `_exclusive_run`) span less than
+    `MIN_EXTENT` of its kind because the rest of it lies over (or under) known bars: its axis through
+    the run's points outside the known bars' outlines (`_axis`; the points it shares with them lean towards
+    its own side), at least `OVER_KNOWN_EXTENT` of its length measured on them, exactly one end stopping at a
+    known bar's outline (`_completed`), and the kind's length from the free end on the cluster's `points`
+    (`OVER_KNOWN_FILLED`; a stub whose completion would reach onto the table is none). The free end is the
+    last of the line's `own` points there (the run stops at the last stretch filled by half). Returns
+    (centre, direction, lo, hi), the extent along the direction from the centre, or None when it is no
+    bar."""
+    free = points[run[~_in_outlines(points[run], known, kit, band)]]
+    if len(free) < 3:
+        return None
+    c, w = _tls(free)
+    c, w = _axis(free, c, w if float(w @ u) >= 0 else -w, kind.width)
+    t = (free - c) @ w
+    lo, hi = float(t.min()), float(t.max())
     if hi - lo < OVER_KNOWN_EXTENT * kind.length:
         return None
-    at_lo = _inside_known(c + u * (lo - ABUT_STEP), known, kit)
-    at_hi = _inside_known(c + u * (hi + ABUT_STEP), known, kit)
+    at_lo = _inside_known(c + w * (lo - ABUT_STEP), known, kit)
+    at_hi = _inside_known(c + w * (hi + ABUT_STEP), known, kit)
     if at_lo == at_hi:
         return None
-    lo, hi = (hi - kind.length, hi) if at_lo else (lo, lo + kind.length)
-    if _on_points(points, c, u, lo, hi, kind.width, density) < OVER_KNOWN_FILLED:
+    rel = points[own] - c
+    t_own = rel @ w
+    beside = np.abs(rel @ np.array([-w[1], w[0]])) < band
+    if at_lo:
+        beyond = t_own[beside & (t_own > hi) & (t_own <= hi + EXTENT_STEP)]
+        hi = float(beyond.max()) if len(beyond) else hi
+        lo = hi - kind.length
+    else:
+        beyond = t_own[beside & (t_own < lo) & (t_own >= lo - EXTENT_STEP)]
+        lo = float(beyond.min()) if len(beyond) else lo
+        hi = lo + kind.length
+    if _on_points(points, c, w, lo, hi, kind.width, density) < OVER_KNOWN_FILLED:
         return None
-    return lo, hi
+    return c, w, lo, hi
 
 
 def explained(points: np.ndarray, bars: list[BarFit], kit: Kit) -> float:

@@ -1,0 +1,109 @@
+"""Bar fitting among known bars (`vision.structure.fit_bars` with `known`): new bars laid across or beside
+parts already tracked, on table points of a camera's pixel grid (issue 18, seventh pass)."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import grammars
+from dsl.assembly import load_kit
+from vision.structure import BarFit, fit_bars
+
+
+@pytest.fixture(scope="module")
+def kit():
+    return load_kit(grammars.path("kit.json"))
+
+
+def _unit(angle: float) -> np.ndarray:
+    return np.array([np.cos(angle), np.sin(angle)])
+
+
+def _grid(kit, bars, pitch: float, phase=(0.0, 0.0)) -> np.ndarray:
+    """Table points of a camera's pixel grid (`pitch` m, offset by `phase`) inside the outline of any of
+    `bars` ((centre, angle) pairs of bar3): a cluster's points, each pixel once."""
+    bar = kit.bar("bar3")
+    cs = np.array([c for c, _ in bars], float)
+    lo, hi = cs.min(axis=0) - bar.length, cs.max(axis=0) + bar.length
+    xs = np.arange(lo[0], hi[0], pitch) + phase[0]
+    ys = np.arange(lo[1], hi[1], pitch) + phase[1]
+    g = np.stack(np.meshgrid(xs, ys), -1).reshape(-1, 2)
+    inside = np.zeros(len(g), bool)
+    for c, angle in bars:
+        u = _unit(angle)
+        rel = g - np.asarray(c, float)
+        inside |= (np.abs(rel @ u) <= bar.length / 2) & (np.abs(rel @ np.array([-u[1], u[0]])) <= bar.width / 2)
+    return g[inside]
+
+
+def _known(kit, bars) -> list[BarFit]:
+    return [BarFit(tuple(map(float, c)), tuple(map(float, _unit(a))), kit.bar("bar3").length, "bar3", 0)
+            for c, a in bars]
+
+
+def _new(fits, known):
+    """The fits that are none of the known bars."""
+    return [f for f in fits if all(np.hypot(f.centre[0] - k.centre[0], f.centre[1] - k.centre[1]) > 0.01 or
+                                   abs(np.dot(f.direction, k.direction)) < 0.99 for k in known)]
+
+
+@pytest.mark.parametrize("angle", [1.1, 1.35, 2.0])
+def test_a_bar_crossing_a_known_one_at_their_centre_holes_is_one_bar(kit, angle):
+    """A bar laid with its centre hole on a known bar's centre hole, at a slant (3737 #33: 0.96 m, a pixel
+    is 1.8 mm): both halves are its own points, but beside the crossing the known bar's outline takes part
+    of each stretch, and a short bit of the new bar there, too short to count as a piece, split it into two
+    half bars, each too short to be a bar: it was never fitted."""
+    pitch = 0.0018
+    base = ((0.0, 0.0), 0.0)
+    centre = np.array([0.002, -0.001])
+    for i in range(4):
+        phase = (pitch * i / 4, pitch * (3 - i) / 4)
+        pts = _grid(kit, [base, (centre, angle)], pitch, phase)
+        known = _known(kit, [base])
+        fits = fit_bars(pts, kit, np.random.default_rng(i), 1 / pitch ** 2, known)
+        new = _new(fits, known)
+        assert len(new) == 1 and new[0].kind == "bar3", (angle, phase)
+        assert np.linalg.norm(np.array(new[0].centre) - centre) < 0.004
+        assert abs(np.dot(new[0].direction, _unit(angle))) > np.cos(np.radians(3))
+
+
+def _over_known_parts(kit, angles=(0.73, 1.0, 0.35)):
+    """A new bar (centre (0, 0), along x) laid with its centre hole on a screw in a known bar's end hole,
+    its other half over two more known bars (3737 #24: the crossings at 42, 58 and 20 degrees)."""
+    a, b, c = angles
+    ends = [(-_unit(np.pi + a) * 0.045, np.pi + a),                       # its end hole 1 at (0, 0)
+            ((-0.025, 0.0), np.pi / 2 + b),                               # across the hidden half
+            ((-0.048, 0.0) - _unit(np.pi - c) * 0.04, np.pi - c)]         # its end under the new bar's end
+    return ends
+
+
+def test_a_bar_whose_other_half_lies_over_known_bars_is_completed_from_its_free_end(kit):
+    """Only the new bar's free half is its own; the rest of it lies over known bars, every pixel an object
+    pixel. It is the kind's length from its free end (it was dropped: its own extent, half a bar, was under
+    0.7 of its kind)."""
+    pitch = 0.0024
+    knowns = _over_known_parts(kit)
+    for i in range(4):
+        phase = (pitch * i / 4, pitch * (i % 2) / 2)
+        pts = _grid(kit, knowns + [((0.0, 0.0), 0.0)], pitch, phase)
+        known = _known(kit, knowns)
+        fits = fit_bars(pts, kit, np.random.default_rng(i), 1 / pitch ** 2, known)
+        new = _new(fits, known)
+        assert len(new) == 1 and new[0].kind == "bar3", phase
+        assert np.linalg.norm(np.array(new[0].centre)) < 0.004
+        assert abs(new[0].direction[0]) > np.cos(np.radians(5))
+        assert new[0].length == pytest.approx(kit.bar("bar3").length)
+
+
+def test_half_a_bar_beside_a_known_one_with_the_table_beyond_is_no_bar(kit):
+    """The same free half with only the first known bar at its end: its kind's length from the free end
+    reaches onto the table, where no points are, so it is no bar (a stub of a cluster)."""
+    pitch = 0.0024
+    knowns = _over_known_parts(kit)[:1]
+    bar = kit.bar("bar3")
+    half = [p for p in _grid(kit, [((0.0, 0.0), 0.0)], pitch) if p[0] > 0.0]
+    pts = np.vstack([_grid(kit, knowns, pitch), np.array(half)])
+    known = _known(kit, knowns)
+    for seed in range(4):
+        fits = fit_bars(pts, kit, np.random.default_rng(seed), 1 / pitch ** 2, known)
+        assert _new(fits, known) == [] or all(f.length < bar.length for f in _new(fits, known)) is False
