@@ -67,6 +67,27 @@ def test_a_bar_crossing_a_known_one_at_their_centre_holes_is_one_bar(kit, angle)
         assert abs(np.dot(new[0].direction, _unit(angle))) > np.cos(np.radians(3))
 
 
+@pytest.mark.parametrize("cross", [1.1, 1.35])
+def test_a_bar_laid_across_a_known_one_with_a_third_ones_end_under_its_side_is_one_bar(kit, cross):
+    """3737 #33 (0.96 m): the new bar crosses a known bar at their centre holes, and a third, known bar's end
+    lies under its side beside the crossing. The known outlines take all or part of the stretches there:
+    the bits of the new bar left between them split it into halves, each too short to be a bar (or its own
+    points showed a gap of 40 mm, longer than any a bar's holes leave, and no line was found at all)."""
+    pitch = 0.0018
+    for along in (-0.015, -0.02, -0.025, -0.03):
+        for side in (-0.004, 0.0, 0.004):
+            under = -2.35                       # the third bar comes from below, its end hole near the crossing
+            end = np.array([along, side])
+            knowns = [((0.0, 0.0), cross), (tuple(end - _unit(under) * 0.055), under)]
+            for i in range(2):
+                phase = (pitch * i / 2, pitch * (1 - i) / 3)
+                pts = _grid(kit, knowns + [((0.0, 0.0), 0.0)], pitch, phase)
+                known = _known(kit, knowns)
+                new = _new(fit_bars(pts, kit, np.random.default_rng(i), 1 / pitch ** 2, known), known)
+                assert len(new) == 1 and new[0].kind == "bar3", (along, side, phase)
+                assert np.linalg.norm(new[0].centre) < 0.004 and abs(new[0].direction[0]) > np.cos(np.radians(3))
+
+
 def _over_known_parts(kit, angles=(0.73, 1.0, 0.35)):
     """A new bar (centre (0, 0), along x) laid with its centre hole on a screw in a known bar's end hole,
     its other half over two more known bars (3737 #24: the crossings at 42, 58 and 20 degrees)."""
@@ -100,10 +121,8 @@ def test_half_a_bar_beside_a_known_one_with_the_table_beyond_is_no_bar(kit):
     reaches onto the table, where no points are, so it is no bar (a stub of a cluster)."""
     pitch = 0.0024
     knowns = _over_known_parts(kit)[:1]
-    bar = kit.bar("bar3")
     half = [p for p in _grid(kit, [((0.0, 0.0), 0.0)], pitch) if p[0] > 0.0]
     pts = np.vstack([_grid(kit, knowns, pitch), np.array(half)])
     known = _known(kit, knowns)
     for seed in range(4):
-        fits = fit_bars(pts, kit, np.random.default_rng(seed), 1 / pitch ** 2, known)
-        assert _new(fits, known) == [] or all(f.length < bar.length for f in _new(fits, known)) is False
+        assert _new(fit_bars(pts, kit, np.random.default_rng(seed), 1 / pitch ** 2, known), known) == []

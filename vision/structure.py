@@ -121,9 +121,34 @@ def _run(t: np.ndarray, gap: float) -> np.ndarray:
     return order[starts[best]:ends[best]]
 
 
-def _search_line(pts: np.ndarray, rng: np.random.Generator, shortest, band: float, min_points: float):
-    """One RANSAC line through the points with the most inliers, refit on its longest run; None when that
-    run is too short or too thin to be a bar."""
+def _run_over(t: np.ndarray, cover: np.ndarray, gap: float) -> np.ndarray:
+    """Indices of the run of a new bar's projections `t` holding most of them, its gaps (larger than `gap`)
+    measured over `t` and `cover` together, the projections of the points inside known bars' outlines on the
+    line: where the bar passes over or under known bars their points fill the gap between its own (a bar
+    laid across a known one at its centre hole, with a third one's end under its side, showed a gap of 40 mm).
+    Without `cover` it is `_run`.
+
+    >>> _run_over(np.array([0.0, 0.01, 0.06, 0.07]), np.array([0.02, 0.03, 0.04, 0.05]), 0.015).tolist()
+    [0, 1, 2, 3]
+    >>> _run_over(np.array([0.0, 0.01, 0.06, 0.07, 0.08]), np.array([0.02]), 0.015).tolist()
+    [2, 3, 4]
+    """
+    if not len(cover):
+        return _run(t, gap)
+    both = np.concatenate([t, cover])
+    order = np.argsort(both, kind="stable")
+    runs = np.concatenate([[0], np.cumsum(np.diff(both[order]) > gap)])
+    mine = order < len(t)
+    best = int(np.argmax(np.bincount(runs[mine], minlength=int(runs[-1]) + 1)))
+    return np.sort(order[mine & (runs == best)])
+
+
+def _search_line(pts: np.ndarray, rng: np.random.Generator, shortest, band: float, min_points: float,
+                 cover: np.ndarray | None = None):
+    """One RANSAC line through the points with the most inliers, refit on its longest run (its gaps filled
+    by the points of `cover` on it, those of the known bars: `_run_over`); None when that run is too short
+    or too thin to be a bar."""
+    cover = np.empty((0, 2)) if cover is None else cover
     pairs = rng.integers(0, len(pts), size=(LINE_ITERATIONS, 2))
     d = pts[pairs[:, 1]] - pts[pairs[:, 0]]
     norm = np.linalg.norm(d, axis=1)
@@ -144,7 +169,8 @@ def _search_line(pts: np.ndarray, rng: np.random.Generator, shortest, band: floa
         for _ in range(2):
             nrm = np.array([-direction[1], direction[0]])
             inl = np.nonzero(np.abs((pts - centre) @ nrm) < band)[0]
-            inl = inl[_run((pts[inl] - centre) @ direction, SEARCH_GAP)]
+            on = np.abs((cover - centre) @ nrm) < band
+            inl = inl[_run_over((pts[inl] - centre) @ direction, (cover[on] - centre) @ direction, SEARCH_GAP)]
             centre, direction = _tls(pts[inl])
         t = (pts[inl] - centre) @ direction
         if t.max() - t.min() < 0.6 * shortest.length or len(inl) < min_points:
@@ -367,6 +393,16 @@ def _exclusive_run(points: np.ndarray, run: np.ndarray, c: np.ndarray, u: np.nda
     return run[(t >= edges[lo_bin]) & (t <= edges[hi_bin])]
 
 
+def _covering(points: np.ndarray, in_known: np.ndarray, own: np.ndarray, c: np.ndarray, u: np.ndarray,
+              band: float) -> np.ndarray:
+    """Projections on the line `c`, `u` of the points within `band` of it that lie inside known bars'
+    outlines (`in_known`) and are not the line's `own`: what fills the gaps of its run (`_run_over`)."""
+    mask = in_known.copy()
+    mask[own] = False
+    rel = points[mask] - c
+    return (rel @ u)[np.abs(rel @ np.array([-u[1], u[0]])) < band]
+
+
 def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: float,
              known: tuple[BarFit, ...] | list[BarFit] = ()) -> list[BarFit]:
     """Bars in one cluster's 2-D points: bars `known` from earlier frames first, then sequential RANSAC lines
@@ -380,9 +416,11 @@ def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: fl
     band = shortest.width / 2 + 0.002
     min_points = 0.35 * shortest.length * shortest.width * density
     lines, remaining = _claim_known(points, np.arange(len(points)), known, kit, band, min_points)
+    in_known = _in_outlines(points, lines, kit, band)
+    cover = points[in_known]
     failures = 0
     while len(remaining) >= min_points and len(lines) < MAX_BARS_PER_CLUSTER and failures < SEARCH_RETRIES:
-        found = _search_line(points[remaining], rng, shortest, band, min_points)
+        found = _search_line(points[remaining], rng, shortest, band, min_points, cover)
         if found is None:
             failures += 1
             continue
@@ -402,7 +440,8 @@ def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: fl
             elif ln.kind is not None:
                 new.append(_refit_known(points[own], ln, kit))
             else:
-                run = own[_run((points[own] - ln.centre) @ ln.direction, GAP)]
+                run = own[_run_over((points[own] - ln.centre) @ ln.direction,
+                                    _covering(points, in_known, own, ln.centre, ln.direction, band), GAP)]
                 c, u = _trimmed_line(points[run])
                 new.append(_segment(points[run], c, u if float(u @ ln.direction) >= 0 else -u))
         lines = new
@@ -419,7 +458,7 @@ def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: fl
             out.append(BarFit((float(c[0]), float(c[1])), (float(u[0]), float(u[1])), kit.bar(ln.kind).length,
                               ln.kind, len(own)))
             continue
-        run = own[_run((points[own] - c) @ u, GAP)]
+        run = own[_run_over((points[own] - c) @ u, _covering(points, in_known, own, c, u, band), GAP)]
         run = _exclusive_run(points, run, c, u, known_lines, kit, band,
                              shortest.width * density)
         for final in (False, True):
