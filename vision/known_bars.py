@@ -1,0 +1,308 @@
+"""A new bar among the bars known from earlier frames (`vision.structure.fit_bars`): the known bars claim
+the points inside their outlines first, so a new bar laid over or under them has only part of its points.
+Its run is measured over their points on its line too (`vision.lines.run_over`, fed by `covering`), its
+extent is its own points chained across them (`exclusive_run`), and a bar measured short where it runs over
+a known bar is its kind's length from its free end (`completed_extent`), even when only its free half is its
+own (`over_known`).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from dsl.assembly import Kit
+
+from vision.lines import EXTENT_STEP, GAP, Line, tls, trimmed_line
+
+KNOWN_EXTENT = 0.8
+"""A bar known from earlier frames claims the points inside its outline only when they span at least this
+fraction of its kind's length (the bar is still all there, not picked up or covered)."""
+
+KNOWN_SLACK = 0.003
+"""Distance (m) beyond a known bar's ends within which points are still its own (its outline blurs)."""
+
+
+def claim_known(points: np.ndarray, remaining: np.ndarray, known, kit: Kit, band: float, min_points: float
+                ) -> tuple[list[Line], np.ndarray]:
+    """Bars known from earlier frames (`known`: `vision.lines.BarFit`s) whose outline is still filled with
+    points (`KNOWN_EXTENT`), each taking the points inside it, in the order given (older bars first)."""
+    lines: list[Line] = []
+    for bar in known:
+        c, u = np.array(bar.centre, float), np.array(bar.direction, float)
+        kind = kit.bar(bar.kind)
+        rel = points[remaining] - c
+        t = rel @ u
+        inside = (np.abs(rel @ np.array([-u[1], u[0]])) < band) & (np.abs(t) < kind.length / 2 + KNOWN_SLACK)
+        if inside.sum() < min_points or np.ptp(t[inside]) < KNOWN_EXTENT * kind.length:
+            continue
+        lines.append(Line(c, u, kind.length / 2, bar.kind))
+        remaining = remaining[~inside]
+    return lines, remaining
+
+
+def refit_known(points: np.ndarray, line: Line, kit: Kit) -> Line:
+    """A known bar refit on its own points: the direction by total least squares, the centre at the middle of
+    the points' extent when they span its length (else where it was, moved across to the new line)."""
+    c, u = trimmed_line(points)
+    u = u if float(u @ line.direction) >= 0 else -u
+    t = (points - c) @ u
+    length = kit.bar(line.kind).length
+    if np.ptp(t) >= KNOWN_EXTENT * length:
+        centre = c + u * (t.max() + t.min()) / 2
+    else:
+        centre = c + u * float((line.centre - c) @ u)
+    return Line(centre, u, line.half, line.kind)
+
+
+MIN_PIECE = 0.015
+"""A stretch of a new bar's own points beyond a known bar it crosses counts only when at least this long (m):
+less is the blurred outline of the crossing, not the rest of the bar."""
+
+
+def _bridged(filled: np.ndarray, covered: np.ndarray, hole: int) -> np.ndarray:
+    """`filled` stretches with the short gaps inside one bar bridged: a gap of at most `hole` stretches
+    that are neither filled nor covered by a known bar, between a filled stretch and a filled or covered one
+    (a hole, a few missing pixels, or the stretch a known bar's outline cuts short, which holds only part of
+    its points: at 1.4 m a 5 mm stretch is two pixel rows).
+
+    >>> f = np.array([1, 1, 0, 1, 0, 0, 0, 1, 1, 0, 0, 0], bool)
+    >>> c = np.array([0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1], bool)
+    >>> _bridged(f, c, 2).astype(int).tolist()
+    [1, 1, 1, 1, 0, 0, 0, 1, 1, 1, 0, 0]
+    """
+    out = filled.copy()
+    solid = filled | covered
+    k, n = 0, len(filled)
+    while k < n:
+        if solid[k]:
+            k += 1
+            continue
+        b = k
+        while b < n and not solid[b]:
+            b += 1
+        if 0 < k and b < n and b - k <= hole and (filled[k - 1] or filled[b]):
+            out[k:b] = True
+        k = b
+    return out
+
+
+def in_outlines(points: np.ndarray, known: list[Line], kit: Kit, band: float) -> np.ndarray:
+    """Which of `points` (N, 2) lie inside a known bar's outline (within `band` of its axis, `KNOWN_SLACK`
+    beyond its ends)."""
+    inside = np.zeros(len(points), bool)
+    for ln in known:
+        rel = points - ln.centre
+        inside |= (np.abs(rel @ np.array([-ln.direction[1], ln.direction[0]])) < band) & \
+            (np.abs(rel @ ln.direction) < kit.bar(ln.kind).length / 2 + KNOWN_SLACK)
+    return inside
+
+
+def exclusive_run(points: np.ndarray, run: np.ndarray, c: np.ndarray, u: np.ndarray, known: list[Line],
+                  kit: Kit, band: float, per_metre: float) -> np.ndarray:
+    """The part of a new bar's run that is its own: where the line crosses known bars the points inside their
+    outlines say nothing about this bar's extent, so the run is the longest chain of stretches filled with
+    points outside them (each piece at least `MIN_PIECE`), joined across the known bars (where every stretch
+    between two pieces is covered by a known bar or holds its own points: a bar crossing a known one at a
+    slant shows short bits of itself beside the crossing) and ending at most a bar's width into one. Without
+    known bars the run is returned as it is."""
+    t = (points[run] - c) @ u
+    inside = in_outlines(points[run], known, kit, band)
+    if not inside.any() or inside.all():
+        return run
+    edges = np.arange(t.min(), t.max() + EXTENT_STEP, EXTENT_STEP)
+    if len(edges) < 2:
+        return run
+    own, _ = np.histogram(t[~inside], edges)
+    cov, _ = np.histogram(t[inside], edges)
+    filled = own >= 0.5 * per_metre * EXTENT_STEP
+    covered = ~filled & (cov > 0)
+    filled = _bridged(filled, covered, int(GAP / EXTENT_STEP) - 1)
+    piece = int(math.ceil(MIN_PIECE / EXTENT_STEP - 1e-9))
+    pieces: list[tuple[int, int]] = []          # filled stretches [a, b) long enough to be this bar
+    k = 0
+    while k < len(filled):
+        if filled[k]:
+            b = k
+            while b < len(filled) and filled[b]:
+                b += 1
+            if b - k >= piece:
+                pieces.append((k, b))
+            k = b
+        else:
+            k += 1
+    if not pieces:
+        return run
+    best, chains = None, []
+    chain = list(pieces[0])
+    solid = filled | covered
+    for a, b in pieces[1:]:
+        if solid[chain[1]:a].all():             # known bars (and bits of its own beside them) between, no
+            chain[1] = b                        # empty stretch: the same bar passing them
+        else:
+            chains.append(tuple(chain))
+            chain = [a, b]
+    chains.append(tuple(chain))
+    for a, b in chains:
+        n = int(own[a:b].sum())
+        if best is None or n > best[2]:
+            best = (a, b, n)
+    a, b, _ = best
+    lo_bin, hi_bin = a, b
+    while lo_bin > 0 and covered[lo_bin - 1] and a - lo_bin < piece:
+        lo_bin -= 1
+    while hi_bin < len(covered) and covered[hi_bin] and hi_bin - b < piece:
+        hi_bin += 1
+    return run[(t >= edges[lo_bin]) & (t <= edges[hi_bin])]
+
+
+def covering(points: np.ndarray, in_known: np.ndarray, own: np.ndarray, c: np.ndarray, u: np.ndarray,
+             band: float) -> np.ndarray:
+    """Projections on the line `c`, `u` of the points within `band` of it that lie inside known bars'
+    outlines (`in_known`) and are not the line's `own`: what fills the gaps of its run (`run_over`)."""
+    mask = in_known.copy()
+    mask[own] = False
+    rel = points[mask] - c
+    return (rel @ u)[np.abs(rel @ np.array([-u[1], u[0]])) < band]
+
+
+MIN_EXTENT = 0.7
+"""A new bar's own extent shorter than this fraction of its kind's length is no bar (a stub of a cluster)…"""
+
+OVER_KNOWN_EXTENT = 0.3
+"""…unless its points outside the known bars span at least this fraction, one end stops at a known bar and
+the rest of its kind's length lies on the cluster's points (`over_known`): a bar laid with its centre hole
+on a screw at a known bar's end can have its whole other half over known parts, and its free half (0.5 of
+its length) loses up to a fifth of its length more inside the outline of the bar it joins, crossed at a
+slant."""
+
+OVER_KNOWN_FILLED = 0.9
+"""Fraction of the points sampled on a completed bar's outline (`_on_points`) that must have a point of the
+cluster near them (holes, and the blend at its edges, leave a few without)."""
+
+ABUT_STEP = 0.004
+"""Distance (m) beyond a new bar's measured end at which a known bar's outline means the end lies over or
+under that bar (hidden among its points) rather than where the measurement stops."""
+
+
+def _inside_known(p: np.ndarray, known: list[Line], kit: Kit) -> bool:
+    for ln in known:
+        rel = p - ln.centre
+        kind = kit.bar(ln.kind)
+        if abs(float(rel @ np.array([-ln.direction[1], ln.direction[0]]))) < kind.width / 2 + KNOWN_SLACK and \
+                abs(float(rel @ ln.direction)) < kind.length / 2 + KNOWN_SLACK:
+            return True
+    return False
+
+
+def completed_extent(c: np.ndarray, u: np.ndarray, lo: float, hi: float, length: float, known: list[Line],
+                     kit: Kit) -> tuple[float, float]:
+    """The extent (lo, hi) along `u` of a new bar measured shorter than its kind (`length`): when exactly one
+    measured end stops at a known bar's outline, the bar runs on over or under that bar (its points there
+    are the known bar's), so it is the kind's length from its other, free end; otherwise it is centred on
+    what was measured."""
+    at_lo = _inside_known(c + u * (lo - ABUT_STEP), known, kit)
+    at_hi = _inside_known(c + u * (hi + ABUT_STEP), known, kit)
+    if at_lo and not at_hi:
+        return hi - length, hi
+    if at_hi and not at_lo:
+        return lo, lo + length
+    mid = (lo + hi) / 2
+    return mid - length / 2, mid + length / 2
+
+
+def _on_points(points: np.ndarray, c: np.ndarray, u: np.ndarray, lo: float, hi: float, width: float,
+               density: float) -> float:
+    """Fraction of points sampled along the outline of the bar [lo, hi] along `u` from `c` (its axis and two
+    lines a quarter of its width beside it, every `EXTENT_STEP`) with a point of `points` within one and a
+    half pixels (from `density`, points per square metre)."""
+    n = np.array([-u[1], u[0]])
+    ts = np.arange(lo + EXTENT_STEP / 2, hi, EXTENT_STEP)
+    samples = np.array([c + t * u + v * n for t in ts for v in (-width / 4, 0.0, width / 4)]).reshape(-1, 2)
+    if not len(samples) or not len(points):
+        return 0.0
+    reach = 1.5 / math.sqrt(density)
+    box = (points[:, 0] > samples[:, 0].min() - reach) & (points[:, 0] < samples[:, 0].max() + reach) & \
+        (points[:, 1] > samples[:, 1].min() - reach) & (points[:, 1] < samples[:, 1].max() + reach)
+    near = points[box]
+    if not len(near):
+        return 0.0
+    d2 = ((samples[:, None, :] - near[None, :, :]) ** 2).sum(axis=2).min(axis=1)
+    return float((d2 < reach * reach).mean())
+
+
+WHOLE_SECTION = 0.7
+"""A stretch of a bar's piece whose points span at least this fraction of the bar's width across it holds
+the bar's whole cross-section (both edges), not one cut by a crossing's outline (`_axis`)."""
+
+
+def _axis(points: np.ndarray, c: np.ndarray, u: np.ndarray, width: float) -> tuple[np.ndarray, np.ndarray]:
+    """The axis of a piece of a bar (its `points`, the line `c`, `u` a first guess) through the middles of
+    its whole cross-sections (`WHOLE_SECTION`, per `EXTENT_STEP` along it), fitted twice: where a known
+    bar's outline cuts the piece at a slant, the points' own principal axis tilts towards the cut (by up to
+    6 degrees on a free half bar), but the middle of a cross-section that still has both edges lies on the
+    bar's axis. The first guess when fewer than three stretches are whole.
+
+    >>> pts = np.array([(x, y) for x in np.arange(0, 0.04, 0.002) for y in np.arange(-0.007, 0.0071, 0.002)
+    ...                 if y > -0.007 + (0.012 - x) or x > 0.012])     # a bar's end cut at 45 degrees
+    >>> c, u = _axis(pts, np.array([0.02, 0.001]), np.array([0.995, 0.0998]), 0.015)
+    >>> bool(abs(u[1]) < 0.02 and abs(c[1]) < 0.001)
+    True
+    """
+    for _ in range(2):
+        n = np.array([-u[1], u[0]])
+        rel = points - c
+        t, v = rel @ u, rel @ n
+        k = np.floor((t - t.min()) / EXTENT_STEP).astype(np.int64)
+        order = np.argsort(k, kind="stable")
+        ks, vs, ts = k[order], v[order], t[order]
+        starts = np.concatenate([[0], np.nonzero(np.diff(ks))[0] + 1])
+        lo, hi = np.minimum.reduceat(vs, starts), np.maximum.reduceat(vs, starts)
+        whole = hi - lo >= WHOLE_SECTION * width
+        if whole.sum() < 3:
+            return c, u
+        mid_t = np.add.reduceat(ts, starts) / np.diff(np.concatenate([starts, [len(ks)]]))
+        slope, offset = np.polyfit(mid_t[whole], ((lo + hi) / 2)[whole], 1)
+        c = c + offset * n
+        u = (u + slope * n) / math.hypot(1.0, slope)
+    return c, u
+
+
+def over_known(points: np.ndarray, run: np.ndarray, own: np.ndarray, u: np.ndarray, kind, known: list[Line],
+               kit: Kit, band: float, density: float) -> tuple[np.ndarray, np.ndarray, float, float] | None:
+    """A new bar whose own points (`run`, indices into `points`: `exclusive_run`) span less than
+    `MIN_EXTENT` of its kind because the rest of it lies over (or under) known bars: its axis through
+    the run's points outside the known bars' outlines (`_axis`; the points it shares with them lean towards
+    its own side), at least `OVER_KNOWN_EXTENT` of its length measured on them, exactly one end stopping at a
+    known bar's outline (`completed_extent`), and the kind's length from the free end on the cluster's `points`
+    (`OVER_KNOWN_FILLED`; a stub whose completion would reach onto the table is none). The free end is the
+    last of the line's `own` points there (the run stops at the last stretch filled by half). Returns
+    (centre, direction, lo, hi), the extent along the direction from the centre, or None when it is no
+    bar."""
+    free = points[run[~in_outlines(points[run], known, kit, band)]]
+    if len(free) < 3:
+        return None
+    c, w = tls(free)
+    c, w = _axis(free, c, w if float(w @ u) >= 0 else -w, kind.width)
+    t = (free - c) @ w
+    lo, hi = float(t.min()), float(t.max())
+    if hi - lo < OVER_KNOWN_EXTENT * kind.length:
+        return None
+    at_lo = _inside_known(c + w * (lo - ABUT_STEP), known, kit)
+    at_hi = _inside_known(c + w * (hi + ABUT_STEP), known, kit)
+    if at_lo == at_hi:
+        return None
+    rel = points[own] - c
+    t_own = rel @ w
+    beside = np.abs(rel @ np.array([-w[1], w[0]])) < band
+    if at_lo:
+        beyond = t_own[beside & (t_own > hi) & (t_own <= hi + EXTENT_STEP)]
+        hi = float(beyond.max()) if len(beyond) else hi
+        lo = hi - kind.length
+    else:
+        beyond = t_own[beside & (t_own < lo) & (t_own >= lo - EXTENT_STEP)]
+        lo = float(beyond.min()) if len(beyond) else lo
+        hi = lo + kind.length
+    if _on_points(points, c, w, lo, hi, kind.width, density) < OVER_KNOWN_FILLED:
+        return None
+    return c, w, lo, hi
