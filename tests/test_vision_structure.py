@@ -126,3 +126,20 @@ def test_half_a_bar_beside_a_known_one_with_the_table_beyond_is_no_bar(kit):
     known = _known(kit, knowns)
     for seed in range(4):
         assert _new(fit_bars(pts, kit, np.random.default_rng(seed), 1 / pitch ** 2, known), known) == []
+
+
+@pytest.mark.slow
+def test_a_bar_laid_with_its_centre_hole_on_a_screw_at_a_known_bars_end_is_read(kit, tmp_path):
+    """Seed 3737 #24 (released for development), recorded without noise: the last bar is laid with its
+    centre hole on a screw in a known bar's end hole, its other half over three known bars (1.33 m, a cyan
+    table, parts 5.6 mm apart). Five bars were found for six and the last symbol was missed."""
+    from vision import NoiseModel, ScriptOptions, symbols_from_recording
+    from vision.evaluate import Condition, record
+    sequence = ("1.0-0→0.0-0", "1.1-0→0.0-2", "1.0-0→0.1-0", "1.1-0→0.2-0", "1.2-0→0.2-2", "1.2-0→0.3-0",
+                "1.3-0→0.2-1", "1.3-0→0.4-2", "1.4-0→0.4-0", "1.4-0→0.5-2")
+    condition = Condition(373700024, sequence, 1.325, (106, 225, 224), 0.433, 0.011, 0.0056)
+    timing = ScriptOptions(start_frames=2, approach_frames=1, carry_frames=2, retract_frames=1, idle_frames=3)
+    path = tmp_path / "centre_hole_over_known.npz"
+    truth = record(condition, path, kit, NoiseModel.none(), timing)
+    assert truth == sequence
+    assert symbols_from_recording(path, kit=kit).symbols == truth
