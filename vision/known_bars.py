@@ -1,9 +1,8 @@
 """A new bar among the bars known from earlier frames (`vision.structure.fit_bars`): the known bars claim
 the points inside their outlines first, so a new bar laid over or under them has only part of its points.
-Its run is measured over their points on its line too (`vision.lines.run_over`, fed by `covering`), its
-extent is its own points chained across them (`exclusive_run`), and a bar measured short where it runs over
-a known bar is its kind's length from its free end (`completed_extent`), even when only its free half is its
-own (`over_known`).
+Its extent is its own points chained across them (`exclusive_run`), and a bar measured short where it runs
+over a known bar is its kind's length from its free end (`completed_extent`), even when only its free half is
+its own (`over_known`).
 """
 from __future__ import annotations
 
@@ -154,16 +153,6 @@ def exclusive_run(points: np.ndarray, run: np.ndarray, c: np.ndarray, u: np.ndar
     while hi_bin < len(covered) and covered[hi_bin] and hi_bin - b < piece:
         hi_bin += 1
     return run[(t >= edges[lo_bin]) & (t <= edges[hi_bin])]
-
-
-def covering(points: np.ndarray, in_known: np.ndarray, own: np.ndarray, c: np.ndarray, u: np.ndarray,
-             band: float) -> np.ndarray:
-    """Projections on the line `c`, `u` of the points within `band` of it that lie inside known bars'
-    outlines (`in_known`) and are not the line's `own`: what fills the gaps of its run (`run_over`)."""
-    mask = in_known.copy()
-    mask[own] = False
-    rel = points[mask] - c
-    return (rel @ u)[np.abs(rel @ np.array([-u[1], u[0]])) < band]
 
 
 MIN_EXTENT = 0.7

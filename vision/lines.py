@@ -1,6 +1,5 @@
 """Lines fitted to a bar's points on the table (`vision.structure`): the fitted bar, a bar being fitted,
-total least squares, and the runs of points along a line (a bar's holes and the bars it passes over leave
-gaps in them)."""
+total least squares, and the runs of points along a line (a bar's holes leave gaps in them)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -83,24 +82,3 @@ def run_of(t: np.ndarray, gap: float) -> np.ndarray:
     best = int(np.argmax(ends - starts))
     return order[starts[best]:ends[best]]
 
-
-def run_over(t: np.ndarray, cover: np.ndarray, gap: float) -> np.ndarray:
-    """Indices of the run of a new bar's projections `t` holding most of them, its gaps (larger than `gap`)
-    measured over `t` and `cover` together, the projections of the points inside known bars' outlines on the
-    line: where the bar passes over or under known bars their points fill the gap between its own (a bar
-    laid across a known one at its centre hole, with a third one's end under its side, showed a gap of 40 mm).
-    Without `cover` it is `run_of`.
-
-    >>> run_over(np.array([0.0, 0.01, 0.06, 0.07]), np.array([0.02, 0.03, 0.04, 0.05]), 0.015).tolist()
-    [0, 1, 2, 3]
-    >>> run_over(np.array([0.0, 0.01, 0.06, 0.07, 0.08]), np.array([0.02]), 0.015).tolist()
-    [2, 3, 4]
-    """
-    if not len(cover):
-        return run_of(t, gap)
-    both = np.concatenate([t, cover])
-    order = np.argsort(both, kind="stable")
-    runs = np.concatenate([[0], np.cumsum(np.diff(both[order]) > gap)])
-    mine = order < len(t)
-    best = int(np.argmax(np.bincount(runs[mine], minlength=int(runs[-1]) + 1)))
-    return np.sort(order[mine & (runs == best)])

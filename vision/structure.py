@@ -6,9 +6,8 @@ already known from earlier frames (the tracks, under the stationarity assumption
 their outline first, then sequential RANSAC lines find the new ones; the points are then shared out to their
 closest bar, each bar reaching only along its own extent (so two bars lying end to end on one line stay two
 bars) and every bar refit (total least squares) a few times, two fits of one bar (parallel, less than half a
-bar's width apart, overlapping) merged. A new bar passes over or under known bars: the gaps of its run are
-measured over their points on its line as well as its own (`run_over`), and its extent is its own points'
-chained across them (`exclusive_run`). A line's extent gives a new bar's centre and kind (a new bar measured
+bar's width apart, overlapping) merged. A new bar passes over or under known bars: its extent is its own
+points' chained across them (`exclusive_run`). A line's extent gives a new bar's centre and kind (a new bar measured
 short where it runs over or under a known bar is the kind's length from its free end, even when only its
 free half is its own: `over_known`); a known bar keeps its kind (`vision.known_bars` holds the rules for bars
 among known ones, `vision.lines` the line fitting). Connections: an assignment of screws to bar holes
@@ -25,9 +24,9 @@ from scipy.optimize import linear_sum_assignment
 
 from dsl.assembly import Kit
 
-from vision.known_bars import (KNOWN_SLACK, MIN_EXTENT, claim_known, completed_extent, covering, exclusive_run,
-                               in_outlines, over_known, refit_known)
-from vision.lines import GAP, BarFit, Line, coverage, run_over, spanning_line, tls, trimmed_line
+from vision.known_bars import (KNOWN_SLACK, MIN_EXTENT, claim_known, completed_extent, exclusive_run, over_known,
+                               refit_known)
+from vision.lines import GAP, BarFit, Line, coverage, run_of, spanning_line, tls, trimmed_line
 from vision.plane import Plane
 
 LINE_ITERATIONS = 64
@@ -87,12 +86,9 @@ class TableFrame:
         return np.stack([fx * p[:, 0] / p[:, 2] + cx, fy * p[:, 1] / p[:, 2] + cy], axis=1)
 
 
-def _search_line(pts: np.ndarray, rng: np.random.Generator, shortest, band: float, min_points: float,
-                 cover: np.ndarray | None = None):
-    """One RANSAC line through the points with the most inliers, refit on its longest run (its gaps filled
-    by the points of `cover` on it, those of the known bars: `run_over`); None when that run is too short
-    or too thin to be a bar."""
-    cover = np.empty((0, 2)) if cover is None else cover
+def _search_line(pts: np.ndarray, rng: np.random.Generator, shortest, band: float, min_points: float):
+    """One RANSAC line through the points with the most inliers, refit on its longest run; None when that
+    run is too short or too thin to be a bar."""
     pairs = rng.integers(0, len(pts), size=(LINE_ITERATIONS, 2))
     d = pts[pairs[:, 1]] - pts[pairs[:, 0]]
     norm = np.linalg.norm(d, axis=1)
@@ -113,8 +109,7 @@ def _search_line(pts: np.ndarray, rng: np.random.Generator, shortest, band: floa
         for _ in range(2):
             nrm = np.array([-direction[1], direction[0]])
             inl = np.nonzero(np.abs((pts - centre) @ nrm) < band)[0]
-            on = np.abs((cover - centre) @ nrm) < band
-            inl = inl[run_over((pts[inl] - centre) @ direction, (cover[on] - centre) @ direction, SEARCH_GAP)]
+            inl = inl[run_of((pts[inl] - centre) @ direction, SEARCH_GAP)]
             centre, direction = tls(pts[inl])
         t = (pts[inl] - centre) @ direction
         if t.max() - t.min() < 0.6 * shortest.length or len(inl) < min_points:
@@ -194,11 +189,9 @@ def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: fl
     band = shortest.width / 2 + 0.002
     min_points = 0.35 * shortest.length * shortest.width * density
     lines, remaining = claim_known(points, np.arange(len(points)), known, kit, band, min_points)
-    in_known = in_outlines(points, lines, kit, band)
-    cover = points[in_known]
     failures = 0
     while len(remaining) >= min_points and len(lines) < MAX_BARS_PER_CLUSTER and failures < SEARCH_RETRIES:
-        found = _search_line(points[remaining], rng, shortest, band, min_points, cover)
+        found = _search_line(points[remaining], rng, shortest, band, min_points)
         if found is None:
             failures += 1
             continue
@@ -218,8 +211,7 @@ def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: fl
             elif ln.kind is not None:
                 new.append(refit_known(points[own], ln, kit))
             else:
-                run = own[run_over((points[own] - ln.centre) @ ln.direction,
-                                   covering(points, in_known, own, ln.centre, ln.direction, band), GAP)]
+                run = own[run_of((points[own] - ln.centre) @ ln.direction, GAP)]
                 c, u = trimmed_line(points[run])
                 new.append(spanning_line(points[run], c, u if float(u @ ln.direction) >= 0 else -u))
         lines = new
@@ -236,7 +228,7 @@ def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: fl
             out.append(BarFit((float(c[0]), float(c[1])), (float(u[0]), float(u[1])), kit.bar(ln.kind).length,
                               ln.kind, len(own)))
             continue
-        run = own[run_over((points[own] - c) @ u, covering(points, in_known, own, c, u, band), GAP)]
+        run = own[run_of((points[own] - c) @ u, GAP)]
         run = exclusive_run(points, run, c, u, known_lines, kit, band,
                              shortest.width * density)
         for final in (False, True):
