@@ -15,7 +15,7 @@ from dsl.core import MgError
 from dsl.recognize import Recognizer
 from dsl.recognize.explain import Recipes
 from recognize_strategies import draw_case
-from test_recognize_packing import LEXICONS, STEPS
+from test_recognize_packing import interleaved, LEXICONS
 
 
 class _Forgetful(Recognizer):
@@ -71,22 +71,12 @@ def same_remembered(domain, recognition, actions, render: bool = True, beam: int
         assert kept == fresh, actions
 
 
-def _interleaved(rng: random.Random, blocks, rounds: int) -> list[str]:
-    out = []
-    for _ in range(rounds):
-        queues = [[f"{s}({b})" for s in (STEPS if rng.random() < 0.5 else (STEPS[1], STEPS[0]) + STEPS[2:])]
-                  for b in blocks]
-        while any(queues):
-            out.append(rng.choice([q for q in queues if q]).pop(0))
-    return out
-
-
 @pytest.mark.parametrize("name", sorted(LEXICONS))
 def test_the_seed_streams_are_reported_alike_with_and_without_memory(name):
     """The seed's domain, its three lexicons, two blocks interleaved over two rounds; sentences included, and
     with a beam that cuts."""
     domain, lexicon = LEXICONS[name]
-    actions = _interleaved(random.Random(3), ("block1", "block2"), 2)
+    actions = interleaved(random.Random(3), ("block1", "block2"), 2)
     same_remembered(domain, lexicon, actions)
     same_remembered(domain, lexicon, actions[:12], beam=3)
 
@@ -96,7 +86,7 @@ def test_recipes_past_their_bound_are_forgotten_and_the_reports_stay(monkeypatch
     import dsl.recognize.recognizer as recognizer_module
 
     domain, lexicon = LEXICONS["derived, seed methods"]
-    actions = _interleaved(random.Random(5), ("block1", "block2"), 2)
+    actions = interleaved(random.Random(5), ("block1", "block2"), 2)
     fresh = fresh_reports(domain, lexicon, actions, False, 1_000_000)
     monkeypatch.setattr(recognizer_module, "MAX_RECIPES", 0)
     rec = Recognizer(domain, lexicon, beam=1_000_000)

@@ -20,6 +20,18 @@ BLOCKS = ("block1", "block2", "block3")
 STEPS = ("GO_TO", "SEARCH", "MOVE_HAND_TO", "CLOSE_FINGERS", "MOVE_HAND_UP")
 
 
+def interleaved(rng: random.Random, blocks, rounds: int) -> list[str]:
+    """`rounds` rounds of the seed's pick-up steps for each of `blocks` (GO_TO and SEARCH in either order),
+    the blocks' streams interleaved at random."""
+    out = []
+    for _ in range(rounds):
+        queues = [[f"{s}({b})" for s in (STEPS if rng.random() < 0.5 else (STEPS[1], STEPS[0]) + STEPS[2:])]
+                  for b in blocks]
+        while any(queues):
+            out.append(rng.choice([q for q in queues if q]).pop(0))
+    return out
+
+
 def _pick_up(blocks=BLOCKS, methods=None):
     text = grammars.path("pick_up.mg").read_text(encoding="utf-8")
     d = dsl.loads(text.replace("objects block1: block;", f"objects {', '.join(blocks)}: block;"), path="p.mg")

@@ -13,7 +13,7 @@ from dsl.recognize import Recognizer
 from dsl.recognize.explain import build, Node, StepMemo
 from dsl.recognize.pack import signature, signature_after
 from recognize_strategies import draw_case
-from test_recognize_packing import DOMAIN, LEXICONS, STEPS
+from test_recognize_packing import DOMAIN, interleaved, LEXICONS
 
 
 class _NoRecipes(dict):
@@ -72,25 +72,15 @@ def same_when_replayed(domain, recognition, actions, beam: int = 1_000_000) -> N
         assert fast.report(a).to_json() == slow.report(b).to_json(), actions[: i + 1]
 
 
-def _interleaved(rng: random.Random, blocks, rounds: int) -> list[str]:
-    out = []
-    for _ in range(rounds):
-        queues = [[f"{s}({b})" for s in (STEPS if rng.random() < 0.5 else (STEPS[1], STEPS[0]) + STEPS[2:])]
-                  for b in blocks]
-        while any(queues):
-            out.append(rng.choice([q for q in queues if q]).pop(0))
-    return out
-
-
 def test_the_seed_streams_are_the_same_replayed():
     """The lexicon derived from all three methods of grammars/pick_up.mg keeps many classes with groups of the
     same key (dangling GO_TOs): replayed, and with a beam that cuts, the step is the same."""
     domain, lexicon = LEXICONS["derived, all methods"]
     for seed in range(3):
-        actions = _interleaved(random.Random(seed), ("block1", "block2", "block3"), 3)
+        actions = interleaved(random.Random(seed), ("block1", "block2", "block3"), 3)
         same_when_replayed(domain, lexicon, actions)
         same_when_replayed(domain, lexicon, actions, beam=4)
-    same_when_replayed(DOMAIN, None, _interleaved(random.Random(7), ("block1", "block2"), 2))
+    same_when_replayed(DOMAIN, None, interleaved(random.Random(7), ("block1", "block2"), 2))
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
