@@ -596,6 +596,9 @@ def test_a_bars_hole_does_not_cut_it_in_two(kit):
 
 # --- issue 18, sixth pass: a head of the table's colour at a bar's end, a screw held by a bar in place ------------
 
+@pytest.mark.xfail(strict=True, reason="open (issue 18): the faint-head rule (HEAD_FAINT) that found these heads "
+                   "took a false screw at 1.59 m on a fresh held-out assembly (2468 default #52) and was withdrawn; "
+                   "docs/benchmarks.md, 'Held-out measurement of the seventh pass'")
 @pytest.mark.parametrize("height", [1.53, 1.6])
 def test_a_head_of_the_tables_colour_in_a_bars_end_hole_far_away_is_found(kit, height):
     """A head of nearly the table's colour (a blue table, a failing random scene at 1.53 m) in a lone bar's end

@@ -169,20 +169,19 @@ def screw_shares(rgb: np.ndarray, box: tuple[int, int, int, int], kit: Kit, obje
     is a possible mixture only in object pixels beside a table pixel (`screw_fraction`). Object pixels of the
     table's colour (`TABLE_TOLERANCE`) in patches larger than `TABLE_PATCH` heads of radius `radius_px` (any
     patch without it) have none."""
-    share, tabled, _, _ = _shares(rgb, box, kit, objects, table, radius_px)
+    share, tabled, _ = _shares(rgb, box, kit, objects, table, radius_px)
     share[tabled] = 0.0
     return share
 
 
 class _Shares(NamedTuple):
-    """A region's screw shares before the table's patches are cleared (`screw_shares`), those patches, the
-    object pixels away from the objects' edge (where the table's colour is not a mixture `screw_fraction`
-    was given), and the object pixels on the edge (where it is)."""
+    """A region's screw shares before the table's patches are cleared (`screw_shares`), those patches, and
+    the object pixels away from the objects' edge (where the table's colour is not a mixture `screw_fraction`
+    was given)."""
 
     share: np.ndarray
     tabled: np.ndarray
     interior: np.ndarray
-    edge: np.ndarray
 
 
 def _shares(rgb: np.ndarray, box: tuple[int, int, int, int], kit: Kit, objects: np.ndarray | None,
@@ -211,7 +210,7 @@ def _shares(rgb: np.ndarray, box: tuple[int, int, int, int], kit: Kit, objects: 
             big &= np.bincount(labels[tabled], minlength=n) > 0
             big[0] = False
             tabled = big[labels]
-    return _Shares(share, tabled, interior, edge)
+    return _Shares(share, tabled, interior)
 
 
 def _table_free_score(shares: _Shares, region: np.ndarray, kit: Kit, table: tuple[float, float, float],
@@ -229,20 +228,6 @@ def _table_free_score(shares: _Shares, region: np.ndarray, kit: Kit, table: tupl
     least[shares.tabled[v0:v1, u0:u1]] = 0.0
     weights = disk[v0 - (v - r):v1 - (v - r), u0 - (u - r):u1 - (u - r)]
     return float((least * weights).sum())
-
-
-def _head_score(shares: _Shares, region: np.ndarray, kit: Kit, v: int, u: int, disk: np.ndarray) -> float:
-    """The head-sized score at (v, u) with the table's colour no possible mixture anywhere (not even on the
-    objects' edge): what the screw's colours fill of the disk when the depth has shown a head there."""
-    r = disk.shape[0] // 2
-    h, w = shares.share.shape
-    v0, v1, u0, u1 = max(0, v - r), min(h, v + r + 1), max(0, u - r), min(w, u + r + 1)
-    most = shares.share[v0:v1, u0:u1].copy()
-    edge = shares.edge[v0:v1, u0:u1]
-    if edge.any():
-        most[edge] = screw_fraction(region[v0:v1, u0:u1][edge], kit)
-    weights = disk[v0 - (v - r):v1 - (v - r), u0 - (u - r):u1 - (u - r)]
-    return float((most * weights).sum())
 
 
 class Relief(NamedTuple):
@@ -263,18 +248,6 @@ HEAD_RISE = 0.002
 """A candidate whose colour is explained only with pixels of the table's colour (a table near the heads'
 colour: `TABLE_PATCH` would clear them) is a screw when its middle rises at least this (m) above the ring
 around it: the table seen between packed parts does not rise above them, a head does."""
-HEAD_FAINT = 0.5
-"""With the depth, a candidate filling at least this fraction of its disk, but less than the fill, is a screw
-when it rises above its ring (`HEAD_RISE`) and the screw's colours fill its disk once the table's colour is
-no possible mixture on the objects' edge: a head of nearly the table's colour in a bar's end hole reaches
-the bar's edge at 1.5 m (its 12 mm in the bar's 15 mm width, the rest within the blur of a pixel), and its
-edge pixels then read as bar and table (0.6–0.7 of a disk): on a table of (34, 103, 209) the head's
-chromaticity lies within 0.01 of a blend of the table and the bar, and its least screw share with the table
-a possible mixture is 0.04, so only its middle pixels count. A hole showing the table lies below its ring
-and a gap beside parts does not rise above them, so neither is taken. (Withdrawn once for a fresh assembly
-it made wrong; the candidate it took there was a real loose screw, 0.69 of its disk, and the string went
-wrong in the tracking: `vision.track`'s bound.) The floor only limits the peaks examined; the rule is the
-rise and the fill without the table's colour on the edge."""
 RELIEF_INNER = 0.8
 """The middle of a head whose height is measured: this fraction of its radius (its rim blurs into what is
 around it, laterally by about a pixel)."""
@@ -369,9 +342,7 @@ def screw_candidates(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit: Kit,
     no screw, and the table's patches are not cleared but must be confirmed: a candidate that fills its disk
     only with pixels the table's colour also explains (a patch of it, or a bar's hole showing it) is a screw
     when it rises above its ring (`HEAD_RISE`). Heads on a table of nearly their own colour are then found,
-    and the table seen between packed parts or through a hole is not. A fainter candidate (from `HEAD_FAINT`)
-    that rises is a screw when its disk is filled without the table's colour as a mixture on the objects'
-    edge (a head at a bar's edge)."""
+    and the table seen between packed parts or through a hole is not."""
     floor = fill if floor is None else floor
     H, W = rgb.shape[:2]
     x, y, w, h = bbox
@@ -388,8 +359,7 @@ def screw_candidates(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit: Kit,
     disk = ((xx * xx + yy * yy) <= reach * reach).astype(np.float32)
     disk /= np.float32(math.pi * radius_px * radius_px)
     score = cv2.filter2D(share, -1, disk, borderType=cv2.BORDER_CONSTANT)
-    low = min(floor, HEAD_FAINT) if confirm else floor
-    peaks = (score >= cv2.dilate(score, np.ones((2 * r + 1, 2 * r + 1), np.uint8))) & (score >= low)
+    peaks = (score >= cv2.dilate(score, np.ones((2 * r + 1, 2 * r + 1), np.uint8))) & (score >= floor)
     out: list[Candidate] = []
     for v, u in zip(*np.nonzero(peaks)):
         lo_v, lo_u = max(0, v - r), max(0, u - r)
@@ -402,12 +372,6 @@ def screw_candidates(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit: Kit,
         rise = None
         if score[v, u] < fill:
             verdict = "faint"
-            if confirm and win.max() >= SCREW_CORE and \
-                    (rise := head_rise(relief, cu, cv, radius_px)) is not None and rise >= HEAD_RISE and \
-                    _head_score(shares, rgb[y0:y1, x0:x1], kit, v, u, disk) >= fill:
-                verdict = "screw"
-            elif score[v, u] < floor:
-                continue
         elif win.max() < SCREW_CORE:
             verdict = "no core"
         elif relief is not None and (rise := head_rise(relief, cu, cv, radius_px)) is not None \
