@@ -82,7 +82,8 @@ def test_the_seed_streams_are_reported_alike_with_and_without_memory(name):
 
 
 def test_recipes_past_their_bound_are_forgotten_and_the_reports_stay(monkeypatch):
-    """`MAX_RECIPES` bounds the group changes kept between observations; past it they are found again."""
+    """`MAX_RECIPES` bounds the group changes kept between observations and the reports' summaries of group
+    keys; past it they are found again."""
     import dsl.recognize.recognizer as recognizer_module
 
     domain, lexicon = LEXICONS["derived, seed methods"]
@@ -97,6 +98,7 @@ def test_recipes_past_their_bound_are_forgotten_and_the_reports_stay(monkeypatch
         sizes.append(len(rec._recipes.recipes) + len(rec._recipes.dead))
     assert reports == fresh
     assert max(sizes) > 0 and any(b < a for a, b in zip(sizes, sizes[1:]))   # filled, then emptied
+    assert len(rec._kinds_facts) <= 1                 # the reports' summaries are bounded alike
 
 
 def test_bare_and_rejected_observations_are_reported_alike_with_and_without_memory():

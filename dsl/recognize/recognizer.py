@@ -52,8 +52,9 @@ the input: past it the memory is emptied and refilled as the stream goes on)."""
 
 MAX_RECIPES = 65_536
 """Most group changes (`explain.Recipes`: recipes and groups found unchanged) a `Recognizer` keeps from one
-observation to the next. A memory bound for long streams over many objects, not a limit on the input: past it
-the recipes are forgotten and found again (the reports are the same either way)."""
+observation to the next, and apart most summaries of explanations' group keys it keeps for its reports. A
+memory bound for long streams over many objects, not a limit on the input: past it they are forgotten and
+found again (the reports are the same either way)."""
 
 
 class _History(NamedTuple):
@@ -541,6 +542,8 @@ class Recognizer:
             kinds = e.kinds
             facts = self._kinds_facts.get(kinds)
             if facts is None:
+                if len(self._kinds_facts) >= MAX_RECIPES:
+                    self._kinds_facts.clear()
                 facts = self._kinds_facts[kinds] = self._kinds_summary(kinds)
             complete, survive, distinct = facts
             size = len(kinds) + sum(n for _, n in e.done_key)
