@@ -1,5 +1,6 @@
 """Domain IR values for the HTN tests, built in Python (no .mg front end needed): the seed's pick-up
-domain (Section V.B), an interleaving domain, a lifted multi-object domain and a recursive one."""
+domain (Section V.B), an interleaving domain, a lifted multi-object domain and a recursive one; and, as `.mg`
+text, a domain with every construct HDDL needs (`HDDL_CONSTRUCTS`)."""
 from __future__ import annotations
 
 from dsl.core.ir import (Affordance, Atom, Domain, Method, ObjectDecl, Operator, Param, PredicateDecl, Subtask,
@@ -150,3 +151,18 @@ def loop_domain() -> Domain:
             method("grow_1", "grow", "o", "o: thing", "l: grow(o); r: grow(o); a: act(o)", "l < a, r < a"),
         ),
     )
+
+
+HDDL_CONSTRUCTS = """domain lang
+types loc, pkg, parcel < pkg
+objects a, b, c: loc; p: pkg; q: parcel
+predicates at(pkg, loc), seen(loc), moved(pkg)
+init at(p, a), at(q, a), seen(a), seen(b)
+operator MOVE(x: pkg, f: loc, g: loc) pre at(x, f), f != g add at(x, g), moved(x) del at(x, f) del forall (l: loc) seen(l)
+operator MARK(x: pkg) pre moved(x) add forall (l: loc) seen(l)
+task go(x: pkg, g: loc)
+method go_there = go(x, g) vars f: loc pre at(x, f), f != g : m: MOVE(x, f, g), k: MARK(x) order m < k
+method go_parcel = go(x, g) vars x: parcel, f: loc pre at(x, f), x == q : m: MOVE(x, f, g)
+init tasks t1: go(p, b), t2: go(q, c) order t1 < t2
+"""
+"""forall effects, (in)equality constraints, narrowed method variables and an initial task network."""

@@ -1,11 +1,16 @@
 """Test support for recognition: an independent enumerator of the action sequences of a task (every
-linearization of every decomposition, ignoring the state), and the sequences a recognizer accepts."""
+linearization of every decomposition, ignoring the state), the sequences a recognizer accepts, and the seed's
+pick-up domain over three blocks with its three lexicons and interleaved pick-up streams."""
 from __future__ import annotations
 
+import dataclasses
+import random
 from itertools import product
 
+import dsl
+import grammars
 from dsl.core.ir import Domain
-from dsl.recognize import Recognizer
+from dsl.recognize import derive_recognition, Recognizer
 
 AMBIGUOUS = """
 domain amb
@@ -119,3 +124,33 @@ def ground_actions(domain: Domain) -> list[str]:
         for args in product(*choices):
             out.append(f"{op.name}({', '.join(args)})")
     return out
+
+
+BLOCKS = ("block1", "block2", "block3")
+STEPS = ("GO_TO", "SEARCH", "MOVE_HAND_TO", "CLOSE_FINGERS", "MOVE_HAND_UP")
+
+
+def interleaved(rng: random.Random, blocks, rounds: int) -> list[str]:
+    """`rounds` rounds of the seed's pick-up steps for each of `blocks` (GO_TO and SEARCH in either order),
+    the blocks' streams interleaved at random."""
+    out = []
+    for _ in range(rounds):
+        queues = [[f"{s}({b})" for s in (STEPS if rng.random() < 0.5 else (STEPS[1], STEPS[0]) + STEPS[2:])]
+                  for b in blocks]
+        while any(queues):
+            out.append(rng.choice([q for q in queues if q]).pop(0))
+    return out
+
+
+def _pick_up(blocks=BLOCKS, methods=None):
+    text = grammars.path("pick_up.mg").read_text(encoding="utf-8")
+    d = dsl.loads(text.replace("objects block1: block;", f"objects {', '.join(blocks)}: block;"), path="p.mg")
+    if methods is not None:
+        d = dataclasses.replace(d, methods=tuple(m for m in d.methods if m.name in methods))
+    return d
+
+
+DOMAIN = _pick_up()
+SEED_ONLY = _pick_up(methods=("m_pickup", "m_grasp"))
+LEXICONS = {"hand-written": (DOMAIN, None), "derived, seed methods": (SEED_ONLY, derive_recognition(SEED_ONLY)),
+            "derived, all methods": (DOMAIN, derive_recognition(DOMAIN))}

@@ -12,6 +12,7 @@ from dsl.hddl.export import AFFORDS
 from dsl.htn import enumerate_plans, task_network
 from dsl.htn.tasks import parse_task
 from mgc.cli import main
+from tests.htn_domains import HDDL_CONSTRUCTS as LANG
 
 ROOT = Path(__file__).parent.parent
 FIXTURES = Path(__file__).parent / "fixtures" / "hddl"
@@ -64,7 +65,6 @@ def test_section_V_D_pick_up_round_trip_keeps_the_affordances_as_preconditions()
 
 
 def test_language_constructs_round_trip(tmp_path):
-    from tests.test_hddl_language import LANG
 
     domain = dsl.loads(LANG, "lang.mg")
     back = round_trip(domain)
@@ -91,7 +91,6 @@ def test_names_that_differ_only_in_case_are_refused():
 def test_cli_export_then_import_then_plan(tmp_path, capsys):
     out = tmp_path / "t.hddl"
     src = tmp_path / "lang.mg"
-    from tests.test_hddl_language import LANG
     src.write_text(LANG, encoding="utf-8")
     assert main(["export-hddl", str(src), "-o", str(out)]) == 0
     assert (tmp_path / "t-problem.hddl").exists()
@@ -113,7 +112,6 @@ def test_an_imported_goal_is_exported_as_goal_again():
 def test_exports_are_read_by_unified_planning(tmp_path):
     """An outside HDDL reader (unified-planning's) accepts what export-hddl writes."""
     reader = pytest.importorskip("unified_planning.io").PDDLReader
-    from tests.test_hddl_language import LANG
 
     # (not pick_up.mg: unified-planning 1.3 cannot read a subtask label spelled like a task, `(search (SEARCH ?o))`)
     for name, domain in (("lang", dsl.loads(LANG, "lang.mg")),

@@ -8,19 +8,7 @@ from dsl.htn import plan
 from dsl.htn.checker import check_plan
 
 import pytest
-
-LANG = """domain lang
-types loc, pkg, parcel < pkg
-objects a, b, c: loc; p: pkg; q: parcel
-predicates at(pkg, loc), seen(loc), moved(pkg)
-init at(p, a), at(q, a), seen(a), seen(b)
-operator MOVE(x: pkg, f: loc, g: loc) pre at(x, f), f != g add at(x, g), moved(x) del at(x, f) del forall (l: loc) seen(l)
-operator MARK(x: pkg) pre moved(x) add forall (l: loc) seen(l)
-task go(x: pkg, g: loc)
-method go_there = go(x, g) vars f: loc pre at(x, f), f != g : m: MOVE(x, f, g), k: MARK(x) order m < k
-method go_parcel = go(x, g) vars x: parcel, f: loc pre at(x, f), x == q : m: MOVE(x, f, g)
-init tasks t1: go(p, b), t2: go(q, c) order t1 < t2
-"""
+from tests.htn_domains import HDDL_CONSTRUCTS as LANG
 
 
 def load(tmp_path, text: str, name: str = "lang.mg"):

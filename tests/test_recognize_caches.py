@@ -15,7 +15,7 @@ from dsl.core import MgError
 from dsl.recognize import Recognizer
 from dsl.recognize.explain import Recipes
 from recognize_strategies import draw_case
-from test_recognize_packing import interleaved, LEXICONS
+from recognize_support import interleaved, LEXICONS
 
 
 class _Forgetful(Recognizer):

@@ -3,7 +3,6 @@ explanations give (hypothesis), on the seed's lexicon, both lexicons derived fro
 generated lexicons with zero, one and two parameters per action; the beam bounds packed explanations."""
 from __future__ import annotations
 
-import dataclasses
 import random
 
 import pytest
@@ -11,39 +10,10 @@ from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 import dsl
-import grammars
 from dsl.core.category import Atomic, Functor, SetFunctor
 from dsl.core.ir import Domain, ObjectDecl, Operator, Param, RecEntry, Recognition, TypeDecl
-from dsl.recognize import Recognizer, derive_recognition
-
-BLOCKS = ("block1", "block2", "block3")
-STEPS = ("GO_TO", "SEARCH", "MOVE_HAND_TO", "CLOSE_FINGERS", "MOVE_HAND_UP")
-
-
-def interleaved(rng: random.Random, blocks, rounds: int) -> list[str]:
-    """`rounds` rounds of the seed's pick-up steps for each of `blocks` (GO_TO and SEARCH in either order),
-    the blocks' streams interleaved at random."""
-    out = []
-    for _ in range(rounds):
-        queues = [[f"{s}({b})" for s in (STEPS if rng.random() < 0.5 else (STEPS[1], STEPS[0]) + STEPS[2:])]
-                  for b in blocks]
-        while any(queues):
-            out.append(rng.choice([q for q in queues if q]).pop(0))
-    return out
-
-
-def _pick_up(blocks=BLOCKS, methods=None):
-    text = grammars.path("pick_up.mg").read_text(encoding="utf-8")
-    d = dsl.loads(text.replace("objects block1: block;", f"objects {', '.join(blocks)}: block;"), path="p.mg")
-    if methods is not None:
-        d = dataclasses.replace(d, methods=tuple(m for m in d.methods if m.name in methods))
-    return d
-
-
-DOMAIN = _pick_up()
-SEED_ONLY = _pick_up(methods=("m_pickup", "m_grasp"))
-LEXICONS = {"hand-written": (DOMAIN, None), "derived, seed methods": (SEED_ONLY, derive_recognition(SEED_ONLY)),
-            "derived, all methods": (DOMAIN, derive_recognition(DOMAIN))}
+from dsl.recognize import Recognizer
+from recognize_support import BLOCKS, LEXICONS, STEPS
 
 
 def snapshot(rec: Recognizer, state, report) -> tuple:

@@ -13,7 +13,7 @@ from dsl.recognize import Recognizer
 from dsl.recognize.explain import build, Node, StepMemo
 from dsl.recognize.pack import signature, signature_after
 from recognize_strategies import draw_case
-from test_recognize_packing import DOMAIN, interleaved, LEXICONS
+from recognize_support import DOMAIN, interleaved, LEXICONS
 
 
 class _NoRecipes(dict):
