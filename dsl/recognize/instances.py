@@ -45,11 +45,14 @@ filling the same per-analysis state.
 from __future__ import annotations
 
 import re
+from collections import Counter
 from typing import NamedTuple
 
 from dsl.core import Atomic, LimitExceeded
 from dsl.recognize.lexicon import CompiledEntry, Lexicon, Subst, instance_of, lemma, show, substitute, unify
 from dsl.recognize.first import FirstActions, action_atom, renamed_within
+from dsl.recognize.frontier import NodeItem, Part, WaitItem, flat_member, frontier, layer_starts, localized, \
+    reclassified, spread
 from dsl.recognize.tables import Tables
 
 MAX_INSTANCE_ROOTS = 12
@@ -210,11 +213,28 @@ def _loose(a: Atomic, own: frozenset[str]) -> Atomic:
     return renamed_within(a, lambda p: p[0] != "?" or p in own)
 
 
+def _repeated(seen: set[tuple], node: int, parts: tuple, k: int) -> bool:
+    """Whether a derivation of the node `node` with these `parts` but for the part at `k`, which is refilled
+    as a whole, was met already (and note it): the derivations that differ only in that part's entry give
+    the same fillings."""
+    key = (node, k, parts[k].sub) + tuple(p if p is None or p[0] == "root" else (id(p.atom), id(p.cand))
+                                          for j, p in enumerate(parts) if j != k)
+    if key in seen:
+        return True
+    seen.add(key)
+    return False
+
+
 class InstanceAnalysis:
     """Goal instances of groups of roots over one lexicon; results cached per group key on the instance."""
 
-    def __init__(self, lexicon: Lexicon):
+    def __init__(self, lexicon: Lexicon, incremental: bool = True):
         self.lexicon = lexicon
+        self.incremental = incremental
+        """Build the tables of a subset whose latest root is a leaf from the derivations of the subset without it
+        (`_extend`); False searches every table afresh (the two give the same tables)."""
+        self.counts: Counter[str] = Counter()
+        """How many tables were derived (`_extend`) and how many searched, by why (`_build`)."""
         self.constants = lexicon.constants
         self._prior = dict(lexicon.priors)
         self._hosts: dict[str, list[CompiledEntry]] = {}     # member name → entries taking it leftward
@@ -231,6 +251,8 @@ class InstanceAnalysis:
         self._tables: dict[tuple, dict[Atomic, _Cand]] = {}
         """Per subset of a group (its `tables.sub_key`), the categories its tree can be the observed part of: a
         function of those roots alone, so a group that grew by one root reuses every subset without it."""
+        self._items: dict[tuple, list] = {}
+        """Per (subset, name) of a final table, its derivations (`tables.Tables.items`)."""
         self._aparts: dict[tuple[Atomic, int], Atomic] = {}
         self._overs: dict[tuple[Atomic, tuple], Atomic] = {}
         self._inner_first: dict[int, tuple[tuple[int, int, Atomic], ...]] = {}
@@ -395,7 +417,7 @@ class InstanceAnalysis:
             raise LimitExceeded(f"a goal instance with {len(roots)} separate parts: more than MAX_INSTANCE_ROOTS = "
                                 f"{MAX_INSTANCE_ROOTS}")
         full = (1 << len(roots)) - 1
-        built = Tables(self._build, self._tables, self.below, roots, key)
+        built = Tables(self._build, self._tables, self.below, roots, key, self._items)
         weight = 0.0
         own = len(roots) == 1 and roots[0].complete and self.lexicon.is_goal(roots[0].category.name)
         if own:
@@ -415,22 +437,128 @@ class InstanceAnalysis:
                                 tuple(sorted({self._shown(a) for a in cand.next}))))
         return InstanceInfo(weight, tuple(labels), own, follow)
 
-    def _build(self, roots: list[_Root], mask: int, name: str, built: "Tables", out: dict[Atomic, _Cand]) -> bool:
+    def _build(self, roots: list[_Root], mask: int, name: str, built: "Tables", out: dict[Atomic, _Cand],
+               records: list) -> bool:
         """One round of the categories named `name` whose tree has exactly the roots of `mask` as its observed
-        part and something to come, merged into `out`; True when `out` changed.
+        part and something to come, merged into `out`; True when `out` changed. Each derivation is kept in
+        `records` (`frontier`).
 
-        Demand-driven (top-down, as a chart parser's prediction step): only the entries with result `name`
-        are tried, and the tables of the subsets their members ask for — each for the one category name the
-        member needs — are built on demand (`tables.Tables.get`). A unary chain (a future node whose one observed
-        member is the whole mask) asks for another name at the same mask; `tables.Tables.get` iterates such cycles
-        to their least fixpoint."""
+        When the subset's last root is a complete leaf observed after everything else in it (and the
+        analysis is `incremental`), the table is built from the derivations of the subset without it
+        (`_extend`); otherwise, or when those are not kept, it is searched for (`_search`)."""
+        h = mask.bit_length() - 1
+        rest = mask & ~(1 << h)
+        if not self.incremental or not rest:
+            self.counts["searched: one root" if rest == 0 else "searched: switched off"] += 1
+        elif built.latest[h] is None or rest & ~built.latest[h]:
+            self.counts["searched: no latest leaf"] += 1
+        else:
+            done = self._extend(roots, mask, h, name, built, out, records)
+            if done is not None:
+                self.counts["derived"] += 1
+                return done
+            self.counts["searched: no derivations kept"] += 1
+        return self._search(roots, mask, name, built, out, records)
+
+    def _search(self, roots: list[_Root], mask: int, name: str, built: "Tables", out: dict[Atomic, _Cand],
+                records: list) -> bool:
+        """`_build` by search. Demand-driven (top-down, as a chart parser's prediction step): only the entries
+        with result `name` are tried, and the tables of the subsets their members ask for — each for the one
+        category name the member needs — are built on demand (`tables.Tables.get`). A unary chain (a future
+        node whose one observed member is the whole mask) asks for another name at the same mask;
+        `tables.Tables.get` iterates such cycles to their least fixpoint."""
         changed = False
+        at = built.local(mask)
         for i in range(len(roots)):
             if mask >> i & 1 and not roots[i].complete and roots[i].category.name == name:
-                changed |= self._as_waiting_top(roots, i, mask & ~(1 << i), built, out)
+                changed |= self._as_waiting_top(roots, i, mask & ~(1 << i), built, out, records, at)
         for e in self._hosts_named(name, built.names(mask)):
-            changed |= self._as_future_node(roots, e, mask, built, out)
+            changed |= self._as_future_node(roots, e, mask, built, out, records, at)
         return changed
+
+    def _extend(self, roots: list[_Root], mask: int, h: int, name: str, built: "Tables", out: dict[Atomic, _Cand],
+                records: list) -> bool | None:
+        """`_build` for a subset whose last root `h` is a complete leaf observed after everything else in it,
+        from the derivations of the subset without it (`frontier`): each with one member at its frontier
+        filled by the leaf (directly, at a future node's open member of its own name), by an entry of the
+        leaf's own table for the member's name (an open member), or by an entry of the table of a part's
+        subset with the leaf (a part). None when the derivations of the subset without it are not kept."""
+        prev = mask & ~(1 << h)
+        built.get(prev, name)
+        items = built.records(prev, name)
+        if items is None:
+            return None
+        bits = built.bits(mask)
+        n = len(bits) - 1                           # the leaf, within the subset
+        mine = [roots[i] for i in bits]
+        leaf = mine[n].category
+        changed = False
+        seen: set[tuple] = set()       # a part at the frontier: the derivations that differ in its entry alone
+        for item in items:
+            if type(item) is NodeItem:
+                e = item.entry
+                order, _, starts = self._node_facts(e)
+                count = starts[-1]
+                for k in frontier(item, starts):
+                    p = item.parts[k]
+                    if p is not None and (p[0] == "root" or _repeated(seen, id(e), item.parts, k)):
+                        continue
+                    for fill in self._fills(flat_member(e, starts, k), p, count - k, leaf, n, bits, h, built, roots):
+                        parts = item.parts[:k] + (fill,) + item.parts[k + 1:]
+                        s = self._unified(((m, parts[j]) for j, _, m in order), mine)
+                        if s is None:
+                            continue
+                        mixed, future = reclassified(item, starts, k, parts)
+                        records.append(NodeItem(e, parts, mixed, future))
+                        changed |= self._emit_node(e, parts, s, mixed, future, out)
+            else:
+                top = mine[item.top]
+                current = top.layers[0]
+                for k in frontier(item, None):
+                    if item.parts[k] is not None and _repeated(seen, -item.top - 1, item.parts, k):
+                        continue
+                    for fill in self._fills(current[k], item.parts[k], len(current) - k, None, n, bits, h, built,
+                                            roots):
+                        parts = item.parts[:k] + (fill,) + item.parts[k + 1:]
+                        s = self._unified(zip(current, parts), mine)
+                        if s is None:
+                            continue
+                        records.append(WaitItem(item.top, parts))
+                        changed |= self._emit_wait(top, parts, s, out)
+        return changed
+
+    def _fills(self, m: Atomic, part, position: int, leaf: Atomic | None, n: int, bits: list[int], h: int,
+               built: "Tables", roots: list[_Root]) -> list:
+        """What the latest leaf (`n` within the subset, `h` in the group) can put at a frontier member `m` that
+        is `part` (None: open): the leaf itself (when `leaf` is given, the member open and of its name), and
+        every entry of the table of the part's roots with the leaf (of the leaf alone, for an open member)."""
+        out: list = []
+        if leaf is not None and part is None and leaf.name == m.name:
+            out.append(("root", n))
+        sub = 1 << h if part is None else spread(part.sub, bits) | 1 << h
+        if not sub & ~built.allowed(m.name):
+            lo = roots[(sub & -sub).bit_length() - 1].lo
+            mine = 1 << n if part is None else part.sub | 1 << n
+            out.extend(Part("part", cand, lo, position, atom, mine) for atom, cand in list(built.get(sub, m.name).items()))
+        return out
+
+    def _unified(self, fills, mine: list[_Root]) -> Subst | None:
+        """The substitution of a derivation: each (member, fill) unified in turn — the order `_layered` and
+        `_distribute` take them in — a root's category or a part's atom renamed apart; None when one fails."""
+        s: Subst = {}
+        for m, p in fills:
+            if p is None:
+                continue
+            if p[0] == "root":
+                s = unify(m, mine[p[1]].category, s, self.constants)
+            else:
+                apart = self._aparts.get((p.atom, p.position))
+                if apart is None:
+                    apart = self._aparts[(p.atom, p.position)] = _apart(p.atom, p.position)
+                s = unify(m, apart, s, self.constants)
+            if s is None:
+                return None
+        return s
 
     def _hosts_named(self, name: str, names: frozenset[str]) -> tuple[CompiledEntry, ...]:
         """Usable entries with result `name` and leftward members whose trees can hold roots of every one of
@@ -442,81 +570,100 @@ class InstanceAnalysis:
         return hit
 
     def _as_waiting_top(self, roots: list[_Root], w: int, rest: int, built: "Tables",
-                        out: dict[Atomic, _Cand]) -> bool:
+                        out: dict[Atomic, _Cand], records: list, at: list[int]) -> bool:
         """The waiting root `w` as the top: its current layer's members take the other roots as future
-        subtrees that start after its bound; its later layers are all to come."""
+        subtrees that start after its bound; its later layers are all to come. Each derivation is kept in
+        `records` (a `frontier.WaitItem`, numbered within the subset: `at`)."""
         top = roots[w]
-        current, later = top.layers[0], top.layers[1:]
+        current = top.layers[0]
         if not all(m.name in self.productive for layer in top.layers for m in layer):
             return False
         changed = False
         for parts, s, _ in self._distribute(roots, current, rest, {}, built, False, top.bound,
                                             self._covers(current)):
-            missing: list[Atomic] = []
-            nxt: set[Atomic] = set()
-            for m, part in zip(current, parts):
-                if part is None:
-                    g = substitute(m, s)
-                    missing.append(g)
-                    nxt |= self.first(g)
-                else:
-                    missing.extend(_used(part[1].missing, part[3], s, self._aparts))
-                    nxt.update(_used(part[1].next, part[3], s, self._aparts))
-            missing.extend(substitute(m, s) for layer in later for m in layer)
-            changed |= self._add(out, self._lemma(top.category, s), missing, nxt)
+            records.append(WaitItem(at[w], localized(parts, at)))
+            changed |= self._emit_wait(top, parts, s, out)
         return changed
 
+    def _emit_wait(self, top: _Root, parts, s: Subst, out: dict[Atomic, _Cand]) -> bool:
+        """Merge one derivation with the waiting root `top` as the top into `out` (`_add`)."""
+        missing: list[Atomic] = []
+        nxt: set[Atomic] = set()
+        for m, part in zip(top.layers[0], parts):
+            if part is None:
+                g = substitute(m, s)
+                missing.append(g)
+                nxt |= self.first(g)
+            else:
+                missing.extend(_used(part[1].missing, part[3], s, self._aparts))
+                nxt.update(_used(part[1].next, part[3], s, self._aparts))
+        missing.extend(substitute(m, s) for layer in top.layers[1:] for m in layer)
+        return self._add(out, self._lemma(top.category, s), missing, nxt)
+
     def _as_future_node(self, roots: list[_Root], e: CompiledEntry, mask: int,
-                        built: "Tables", out: dict[Atomic, _Cand]) -> bool:
+                        built: "Tables", out: dict[Atomic, _Cand], records: list, at: list[int]) -> bool:
         """A future node of entry `e` whose leftward members take the roots of `mask` (see the module
-        docstring for the layers); returns True when `out` changed. Its remainder is built only when it is
-        no longer than the one `out` keeps for the same category (its length is known from the parts)."""
-        order = self._inner_first.get(id(e))
-        if order is None:
-            flat = [(li, m) for li, layer in enumerate(e.left) for m in layer]
-            order = self._inner_first[id(e)] = tuple(
-                (k, li, m) for li in range(len(e.left) - 1, -1, -1) for k, (lj, m) in enumerate(flat) if lj == li)
-        tail = 1 + sum(len(layer) for layer in e.right)            # the anchor and the rightward members
+        docstring for the layers); returns True when `out` changed. Each derivation is kept in `records` (a
+        `frontier.NodeItem`, numbered within the subset: `at`)."""
         changed = False
         for parts, s, mixed, future in self._layered(roots, e, mask, built):
-            key = self._lemma(e.result, s)
-            old = out.get(key[0])
-            if old is not None:
-                size = tail + sum(1 if p is None else len(p[1].missing) if p[0] == "part" else 0 for p in parts)
-                build = size <= len(old.missing)
-            else:
-                build = True
-            missing: list[Atomic] | None = [] if build else None
-            nxt: set[Atomic] = set()
-            for k, li, m in order:                                 # innermost (earliest) layer first
-                part = parts[k]
-                if part is None:
-                    if li == mixed or (mixed is None and li == future):
-                        g = substitute(m, s)
-                        nxt |= self.first(g)
-                        if build:
-                            missing.append(g)
-                    elif build:
-                        missing.append(substitute(m, s))
-                elif part[0] == "part":
-                    if build:
-                        missing.extend(_used(part[1].missing, part[3], s, self._aparts))
-                    nxt.update(_used(part[1].next, part[3], s, self._aparts))
-            anchor = action_atom(e, s)
-            if mixed is None and future is None:
-                nxt.add(anchor)
-            if build:
-                missing.append(anchor)
-                missing.extend(substitute(m, s) for layer in e.right for m in layer)
-            changed |= self._add(out, key, missing, nxt)
+            records.append(NodeItem(e, localized(parts, at), mixed, future))
+            changed |= self._emit_node(e, parts, s, mixed, future, out)
         return changed
+
+    def _node_facts(self, e: CompiledEntry) -> tuple[tuple[tuple[int, int, Atomic], ...], int, tuple[int, ...]]:
+        """Per entry (cached): its leftward members (flat index, layer, member), innermost layer first; the
+        anchor and the rightward members' count; `frontier.layer_starts`."""
+        hit = self._inner_first.get(id(e))
+        if hit is None:
+            flat = [(li, m) for li, layer in enumerate(e.left) for m in layer]
+            order = tuple((k, li, m) for li in range(len(e.left) - 1, -1, -1) for k, (lj, m) in enumerate(flat)
+                          if lj == li)
+            hit = self._inner_first[id(e)] = (order, 1 + sum(len(layer) for layer in e.right), layer_starts(e))
+        return hit
+
+    def _emit_node(self, e: CompiledEntry, parts, s: Subst, mixed: int | None, future: int | None,
+                   out: dict[Atomic, _Cand]) -> bool:
+        """Merge one derivation of a future node of `e` into `out` (`_add`): its remainder is built only when it
+        is no longer than the one `out` keeps for the same category (its length is known from the parts)."""
+        order, tail, _ = self._node_facts(e)
+        key = self._lemma(e.result, s)
+        old = out.get(key[0])
+        if old is not None:
+            size = tail + sum(1 if p is None else len(p[1].missing) if p[0] == "part" else 0 for p in parts)
+            build = size <= len(old.missing)
+        else:
+            build = True
+        missing: list[Atomic] | None = [] if build else None
+        nxt: set[Atomic] = set()
+        for k, li, m in order:                                 # innermost (earliest) layer first
+            part = parts[k]
+            if part is None:
+                if li == mixed or (mixed is None and li == future):
+                    g = substitute(m, s)
+                    nxt |= self.first(g)
+                    if build:
+                        missing.append(g)
+                elif build:
+                    missing.append(substitute(m, s))
+            elif part[0] == "part":
+                if build:
+                    missing.extend(_used(part[1].missing, part[3], s, self._aparts))
+                nxt.update(_used(part[1].next, part[3], s, self._aparts))
+        anchor = action_atom(e, s)
+        if mixed is None and future is None:
+            nxt.add(anchor)
+        if build:
+            missing.append(anchor)
+            missing.extend(substitute(m, s) for layer in e.right for m in layer)
+        return self._add(out, key, missing, nxt)
 
     def _distribute(self, roots: list[_Root], members: tuple[Atomic, ...], mask: int, subst: Subst,
                     built: "Tables", direct: bool, after: int | None, covers: tuple[frozenset[str], ...],
                     partial: bool = False, tag: int = 0, only_roots: bool = False, k: int = 0):
         """Every way to give the roots of `mask` to `members[k:]`: each member open (None), a complete root
-        (``("root", i)``, when `direct`) or a subset's future subtree (``("part", cand, lo, position)``, its
-        variables renamed apart by `position`) — all of `mask`
+        (``("root", i)``, when `direct`) or a subset's future subtree (a `frontier.Part`, its variables renamed
+        apart by `position`) — all of `mask`
         used, or with `partial` any part of it; with `only_roots`, every member a complete root. With
         `after`, observed content must start after it. Yields
         (parts, substitution, the roots left). A subset's table is asked for only when the subset can be in
@@ -575,7 +722,7 @@ class InstanceAnalysis:
                 if s is not None:
                     for parts, s2, rest_left in self._distribute(roots, members, left, s, built, direct, after,
                                                                  covers, partial, tag, False, after_k):
-                        yield [("part", cand, lo, position)] + parts, s2, rest_left
+                        yield [Part("part", cand, lo, position, atom, sub)] + parts, s2, rest_left
             if not t:
                 break
             t = (t - 1) & free

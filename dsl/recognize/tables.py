@@ -5,6 +5,8 @@ from __future__ import annotations
 
 from typing import Callable
 
+from dsl.recognize.frontier import local
+
 MAX_CHAIN = 16
 """Most rounds one table of the analysis goes while a unary chain at its subset of roots asks for it
 unfinished (``L\\L``, or ``A\\B`` with ``B\\A``: recursive lexicons). Tables only grow and the categories
@@ -43,13 +45,17 @@ class Tables:
     only once that one is: until then it is not cached and is built again when asked for. Every table only
     grows (shorter remainders, more next steps), so this is the least fixpoint the bottom-up tables reached."""
 
-    def __init__(self, build: Callable[[list, int, str, "Tables", dict], bool], cache: dict[tuple, dict],
-                 below: dict[str, frozenset[str]], roots: list, key: tuple):
+    def __init__(self, build: Callable[[list, int, str, "Tables", dict, list], bool], cache: dict[tuple, dict],
+                 below: dict[str, frozenset[str]], roots: list, key: tuple, items: dict[tuple, list] | None = None):
         self.build = build
-        """One round of a table (`InstanceAnalysis._build`: roots, mask, name, these tables, the table so far →
-        whether it changed)."""
+        """One round of a table (`InstanceAnalysis._build`: roots, mask, name, these tables, the table so far, a
+        list for the round's derivations → whether the table changed)."""
         self.cache = cache
         """The analysis's tables of every group, per (`sub_key`, name): a function of the subset's roots alone."""
+        self.items = {} if items is None else items
+        """Per (`sub_key`, name) of a final table, the derivations of its last round (`frontier.NodeItem`,
+        `frontier.WaitItem`, numbered within the subset): what the tables of the subset with a later leaf are
+        built from (`InstanceAnalysis._extend`)."""
         self.below = below
         self.roots = roots
         self.key = key
@@ -64,6 +70,42 @@ class Tables:
         self._kinds: dict[int, tuple[tuple[str, bool], ...]] = {}
         self._names: dict[int, frozenset[str]] = {}
         self._subs: dict[int, tuple] = {}
+        self._bits: dict[int, list[int]] = {}
+        self._local: dict[int, list[int]] = {}
+        self.latest = [self._before(h) for h in range(len(roots))]
+        """Per root h, when it is a complete leaf (one observation), the roots (a mask) that end, and wait, before
+        it starts — a subset of them with h is one whose latest observation is h — else None."""
+
+    def _before(self, h: int) -> int | None:
+        r = self.roots[h]
+        if not r.complete or r.lo != r.hi:
+            return None
+        return sum(1 << j for j in range(h) if max(self.roots[j].hi, self.roots[j].bound) < r.lo)
+
+    def _sub(self, mask: int) -> tuple:
+        sub = self._subs.get(mask)
+        if sub is None:
+            sub = self._subs[mask] = self.key if mask == self.full else sub_key(
+                self.key, tuple(i for i in range(len(self.roots)) if mask >> i & 1))
+        return sub
+
+    def records(self, mask: int, name: str) -> list | None:
+        """The derivations of the final table (mask, name) (`items`), None when they are not kept."""
+        return self.items.get((self._sub(mask), name))
+
+    def bits(self, mask: int) -> list[int]:
+        """The group indices of the roots of `mask`, in order (the subset's numbering: `frontier`)."""
+        hit = self._bits.get(mask)
+        if hit is None:
+            hit = self._bits[mask] = [i for i in range(len(self.roots)) if mask >> i & 1]
+        return hit
+
+    def local(self, mask: int) -> list[int]:
+        """Per root of the group, its index within the subset `mask` (`frontier.local`)."""
+        hit = self._local.get(mask)
+        if hit is None:
+            hit = self._local[mask] = local(mask, len(self.roots))
+        return hit
 
     def get(self, mask: int, name: str) -> dict:
         at = (mask, name)
@@ -74,10 +116,7 @@ class Tables:
         if depth is not None:                       # a cycle at this mask: the table as far as it is
             self._low = min(self._low, depth)
             return self._partial[at]
-        sub = self._subs.get(mask)
-        if sub is None:
-            sub = self._subs[mask] = self.key if mask == self.full else sub_key(
-                self.key, tuple(i for i in range(len(self.roots)) if mask >> i & 1))
+        sub = self._sub(mask)
         table = self.cache.get((sub, name))
         if table is not None:
             self.done[at] = table
@@ -86,15 +125,18 @@ class Tables:
         self._active[at] = depth
         out = self._partial.setdefault(at, {})
         outer, low = self._low, _NONE
+        records: list = []
         for _ in range(MAX_CHAIN):
             self._low = _NONE
-            changed = self.build(self.roots, mask, name, self, out)
+            records = []
+            changed = self.build(self.roots, mask, name, self, out, records)
             low = min(low, self._low)
             if not changed or low > depth:          # stable, or it read no table still being built
                 break
         del self._active[at]
         if low >= depth:                            # it read only itself unfinished (or nothing): final
             self.done[at] = self.cache[(sub, name)] = out
+            self.items[(sub, name)] = records
             del self._partial[at]
             low = _NONE
         self._low = min(outer, low)

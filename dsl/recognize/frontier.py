@@ -1,0 +1,167 @@
+"""The derivations behind a table of the instance analysis, and where a later leaf can join them (its frontier).
+
+A table of the analysis (`tables.Tables`: a subset S of a group's roots and a category name) merges, per
+category, what every *derivation* of it gives — a future node of one entry (or a waiting root as the top)
+whose leftward members are each open, a complete root, or a part (a future subtree holding a subset of S,
+one entry of that subset's own table). This module keeps those derivations, one `NodeItem` or `WaitItem` per
+derivation of the table's last round (Earley's items: a node, what fills each of its members), so that the
+table of S ∪ {L}, L a complete leaf observed after everything in S, is built from them instead of searched
+for afresh (`InstanceAnalysis._extend`, docs/recognition.md "The exact semantics"):
+
+in every tree of S ∪ {L} (S not empty), L sits at the *frontier* of the tree of S that is left when L's node
+is made future. At the lowest node N above L whose subtree holds part of S, L's member lies in N's mixed layer,
+or, when N has none, in its first layer to come (L is the latest observation: every layer outside L's starts
+after L ends, so it holds nothing observed; a layer outside one with content still to come is all to come),
+or in the current layer of a waiting root — and is, in the tree of S, an open member (L the member itself,
+directly — not for a waiting root's member — or the member's subtree with L its one observed part: an entry
+of the table of {L} for the member's name) or a part that holds L's subtree with some of S (an entry of the
+table of that part's subset with L, found the same way, one level down). Conversely each such filling of a
+derivation of S is a derivation of S ∪ {L}: L starts after every observed content, so every order the
+derivation keeps still holds. So the tables of S ∪ {L} are, per derivation of S's table and per member at its
+frontier (`frontier`), the derivation with that member filled, its layers classified again (`reclassified`):
+the same derivations the full analysis finds, merged by the same code.
+
+Roots and masks in an item are numbered within the table's own subset (the k-th root of the subset is its
+bit k), as the subset's `tables.sub_key` orders them: items are shared, like the tables, by every group that
+holds the same roots. `local` and `spread` translate between a group's numbering and a subset's.
+"""
+from __future__ import annotations
+
+from typing import NamedTuple
+
+from dsl.core import Atomic
+from dsl.recognize.lexicon import CompiledEntry
+
+
+class Part(NamedTuple):
+    """A member's future subtree holding the roots of `sub` (a mask): one entry (`atom`, `cand`) of that
+    subset's table for the member's name, its variables renamed apart by `position` (`instances._apart`)."""
+
+    kind: str                 # "part" (a direct root is ``("root", i)``)
+    cand: tuple               # instances._Cand
+    lo: int                   # the rank of the subset's first observation (in the numbering it was found in)
+    position: int
+    atom: Atomic
+    sub: int
+
+
+class NodeItem(NamedTuple):
+    """A derivation of a future node of `entry`: per leftward member (outermost layer first) None (to come),
+    ``("root", i)`` or a `Part`; the mixed layer and the innermost layer to come (None when there is none)."""
+
+    entry: CompiledEntry
+    parts: tuple
+    mixed: int | None
+    future: int | None
+
+
+class WaitItem(NamedTuple):
+    """A derivation with the waiting root `top` as the top: per member of its current layer None or a `Part`."""
+
+    top: int
+    parts: tuple
+
+
+def layer_starts(e: CompiledEntry) -> tuple[int, ...]:
+    """The flat index of each leftward layer's first member (outermost layer first), and one past the last."""
+    out = [0]
+    for layer in e.left:
+        out.append(out[-1] + len(layer))
+    return tuple(out)
+
+
+def frontier(item: NodeItem | WaitItem, starts: tuple[int, ...] | None) -> range:
+    """The members (flat indices) where a leaf observed after everything of the item's subset can join it: a
+    node's mixed layer, or its first layer to come when it has none (none when all its leftward layers are
+    observed: only its own action is to come); a waiting root's whole current layer. `starts` is
+    `layer_starts` of a node's entry.
+
+    >>> frontier(WaitItem(0, (None, None)), None)
+    range(0, 2)
+    """
+    if type(item) is WaitItem:
+        return range(len(item.parts))
+    layer = item.mixed if item.mixed is not None else item.future
+    if layer is None:
+        return range(0)
+    return range(starts[layer], starts[layer + 1])
+
+
+def reclassified(item: NodeItem, starts: tuple[int, ...], k: int, parts: tuple) -> tuple[int | None, int | None]:
+    """(mixed, future) of the item with its frontier member `k` filled (`parts`, the new members): the
+    frontier layer stays or becomes the mixed one, unless the fill was the last open member of a layer of
+    roots only — then it is observed and the next layer out is the first to come (none for the outermost:
+    the node's own action comes next).
+
+    >>> e = CompiledEntry("a", (), ((Atomic("B"),), (Atomic("C"),)), (), Atomic("A"), None)
+    >>> reclassified(NodeItem(e, (None, None), None, 1), (0, 1, 2), 1, (None, ("root", 0)))
+    (None, 0)
+    >>> reclassified(NodeItem(e, (None, None), None, 1), (0, 1, 2), 1, (None, Part("part", None, 0, 1, None, 1)))
+    (1, 0)
+    """
+    layer = item.mixed if item.mixed is not None else item.future
+    outer = layer - 1 if layer > 0 else None
+    for j in range(starts[layer], starts[layer + 1]):
+        p = parts[j]
+        if p is None or p[0] != "root":
+            return layer, outer
+    return None, outer
+
+
+def local(mask: int, n: int) -> list[int]:
+    """Per root of a group of `n` roots, its index within the subset `mask` (-1 when it is not in it).
+
+    >>> local(0b1101, 4)
+    [0, -1, 1, 2]
+    """
+    out, k = [], 0
+    for i in range(n):
+        if mask >> i & 1:
+            out.append(k)
+            k += 1
+        else:
+            out.append(-1)
+    return out
+
+
+def spread(sub: int, bits: list[int]) -> int:
+    """A mask within a subset (bit k: the subset's k-th root) as a mask of the group (`bits`: the group index of
+    each of the subset's roots).
+
+    >>> spread(0b101, [0, 2, 3])
+    9
+    """
+    out, k = 0, 0
+    while sub:
+        if sub & 1:
+            out |= 1 << bits[k]
+        sub >>= 1
+        k += 1
+    return out
+
+
+def localized(parts: list, at: list[int]) -> tuple:
+    """`parts` found in a group's numbering, in a subset's (`at`: `local` of the subset)."""
+    out = []
+    for p in parts:
+        if p is None:
+            out.append(None)
+        elif p[0] == "root":
+            out.append(("root", at[p[1]]))
+        else:
+            sub, bit, local_sub = p.sub, 0, 0
+            while sub:
+                if sub & 1:
+                    local_sub |= 1 << at[bit]
+                sub >>= 1
+                bit += 1
+            out.append(p._replace(sub=local_sub))
+    return tuple(out)
+
+
+def flat_member(e: CompiledEntry, starts: tuple[int, ...], k: int) -> Atomic:
+    """The leftward member of `e` at flat index `k` (outermost layer first)."""
+    li = 0
+    while starts[li + 1] <= k:
+        li += 1
+    return e.left[li][k - starts[li]]

@@ -1,0 +1,153 @@
+"""The incremental analysis (`dsl.recognize.frontier`, `InstanceAnalysis._extend`; docs/recognition.md "The exact
+semantics"): the tables of a subset of roots whose latest root is a leaf are built from the derivations of
+the subset without it, filling one member at their frontier; they must be the tables the search builds.
+Property tests over random recursive, hand-written, derived and open-parameter lexicons compare every table
+and every group's analysis with an analysis that searches every table; worked cases show the comparison
+fails when one frontier case is dropped or the layers are not classified again."""
+from __future__ import annotations
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import dsl
+import grammars
+import dsl.recognize.instances as instances
+from dsl.recognize import Recognizer, derive_recognition
+from dsl.recognize.instances import InstanceAnalysis, _roots_of
+from dsl.recognize.keys import key_with_leaf
+from dsl.recognize.tables import Tables
+from recognize_strategies import draw_case, recursive_lexicons, streams
+
+SEED_STREAMS = (
+    ["GO_TO(block1)", "SEARCH(block1)", "MOVE_HAND_TO(block1)", "CLOSE_FINGERS(block1)", "MOVE_HAND_UP(block1)"],
+    ["SEARCH(block1)", "GO_TO(block1)", "GO_TO(block2)", "MOVE_HAND_TO(block1)", "SEARCH(block2)",
+     "CLOSE_FINGERS(block1)", "MOVE_HAND_TO(block2)", "MOVE_HAND_UP(block1)", "CLOSE_FINGERS(block2)",
+     "MOVE_HAND_UP(block2)"],
+)
+
+
+def _seed() -> dsl.Domain:
+    """The seed's pick-up domain with two blocks."""
+    text = grammars.path("pick_up.mg").read_text(encoding="utf-8")
+    return dsl.loads(text.replace("objects block1: block;", "objects block1, block2: block;"), path="p.mg")
+
+
+def _searched(plain: InstanceAnalysis, sub: tuple, name: str) -> tuple[dict, int]:
+    """The table (sub, name) as the search builds it, and how many derivations its last round had."""
+    roots = _roots_of(sub)
+    built = Tables(plain._build, plain._tables, plain.below, roots, sub, plain._items)
+    table = built.get((1 << len(roots)) - 1, name)
+    return table, len(built.records((1 << len(roots)) - 1, name))
+
+
+def _differences_of(analysis: InstanceAnalysis, plain: InstanceAnalysis) -> list:
+    """Every table of `analysis` that `plain`, an analysis searching every table, builds otherwise (or with
+    another number of derivations)."""
+    out = []
+    for (sub, name), table in list(analysis._tables.items()):
+        theirs, derivations = _searched(plain, sub, name)
+        if theirs != table or derivations != len(analysis._items[(sub, name)]):
+            out.append((sub, name))
+    return out
+
+
+def _differences(rec: Recognizer) -> list:
+    """Every table and group analysis of `rec`'s run that an analysis searching every table gives otherwise."""
+    plain = InstanceAnalysis(rec.lexicon, incremental=False)
+    out = _differences_of(rec.instances, plain)
+    for key in rec._kinds:
+        if plain.analyze(key) != rec.instances.analyze(key):
+            out.append(key)
+    return out
+
+
+def test_the_seed_domain_derives_its_tables_and_they_are_the_searched_ones():
+    for lexicon in (None, derive_recognition(_seed())):
+        for actions in SEED_STREAMS:
+            rec = Recognizer(_seed(), lexicon)
+            rec.run(actions)
+            assert rec.instances.counts["derived"] > 0
+            assert not _differences(rec)
+
+
+def test_switched_off_it_searches_every_table():
+    rec = Recognizer(_seed())
+    rec.instances = InstanceAnalysis(rec.lexicon, incremental=False)
+    rec.run(SEED_STREAMS[1])
+    assert rec.instances.counts["derived"] == 0 and rec.instances.counts["searched: switched off"] > 0
+
+
+class _NoDirectLeaf(InstanceAnalysis):
+    """Made wrong on purpose: the leaf never fills an open member directly."""
+
+    def _fills(self, m, part, position, leaf, *rest):
+        return super()._fills(m, part, position, None, *rest)
+
+
+class _NoLeafSubtree(InstanceAnalysis):
+    """Made wrong on purpose: an open member never takes a subtree of the leaf alone."""
+
+    def _fills(self, m, part, *rest):
+        out = super()._fills(m, part, *rest)
+        return out if part is not None else [f for f in out if f[0] == "root"]
+
+
+class _NotReclassified(InstanceAnalysis):
+    """Made wrong on purpose: a layer the leaf completes stays the frontier (the next layer out never comes)."""
+
+    def _extend(self, *args):
+        real = instances.reclassified
+        instances.reclassified = lambda item, starts, k, parts: (
+            item.mixed if item.mixed is not None else item.future, None)
+        try:
+            return super()._extend(*args)
+        finally:
+            instances.reclassified = real
+
+
+@pytest.mark.parametrize("wrong", [_NoDirectLeaf, _NoLeafSubtree, _NotReclassified])
+def test_the_comparison_fails_when_the_derivation_is_made_wrong(wrong):
+    """Each frontier case is needed: without it some table of the seed's streams differs from the searched one."""
+    found = []
+    for lexicon in (None, derive_recognition(_seed())):
+        for actions in SEED_STREAMS:
+            rec = Recognizer(_seed(), lexicon)
+            rec.instances = wrong(rec.lexicon)
+            rec.run(actions)
+            found += _differences(rec)
+    assert found
+
+
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(st.data())
+def test_the_derived_tables_are_the_searched_ones(data):
+    """On random recursive, hand-written, derived and open-parameter lexicons' runs, every table the incremental
+    analysis built (derived or searched) equals the searched one, with as many derivations, and so does every
+    group's analysis — also when each key is analysed cold, last first (its tables derived from those of
+    its own subsets, not of the groups before it)."""
+    if data.draw(st.booleans()):
+        domain, objects = data.draw(recursive_lexicons())
+        recognition = None
+        actions = data.draw(streams(objects[: data.draw(st.integers(1, len(objects)))], 8))
+    else:
+        domain, recognition, actions = draw_case(data)
+    try:
+        rec = Recognizer(domain, recognition, beam=100_000)
+    except dsl.MgError:            # a lexicon the compiler refuses (E851 …): not what this test is about
+        return
+    rec.run(actions)
+    assert not _differences(rec)
+    cold = InstanceAnalysis(rec.lexicon)             # every key analysed first: its tables derived from scratch
+    plain = InstanceAnalysis(rec.lexicon, incremental=False)
+    leaves = list(dict.fromkeys(d[1] for key in rec._kinds for d in key if d[0] == 0 and d[2] == d[3]))
+    for key in reversed(rec._kinds):
+        assert cold.analyze(key) == plain.analyze(key), key
+    # and the groups with one more leaf after them, any leaf the run saw: what a key becomes is the analysis's
+    # function of the key alone, whether or not this stream leads to it
+    for key in rec._kinds[:60]:
+        for leaf in leaves[:6]:
+            grown = key_with_leaf(key, leaf)
+            if grown is not None and len(grown) <= 6:
+                assert cold.analyze(grown) == plain.analyze(grown), grown
+    assert not _differences_of(cold, plain)
