@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 
 import dsl
 import grammars
-import dsl.recognize.instances as instances
+import dsl.recognize.frontier as frontier
 from dsl.recognize import Recognizer, derive_recognition
 from dsl.recognize.instances import InstanceAnalysis, _roots_of
 from dsl.recognize.keys import key_with_leaf
@@ -97,13 +97,13 @@ class _NotReclassified(InstanceAnalysis):
     """Made wrong on purpose: a layer the leaf completes stays the frontier (the next layer out never comes)."""
 
     def _extend(self, *args):
-        real = instances.reclassified
-        instances.reclassified = lambda item, starts, k, parts: (
+        real = frontier.reclassified
+        frontier.reclassified = lambda item, starts, k, parts: (
             item.mixed if item.mixed is not None else item.future, None)
         try:
             return super()._extend(*args)
         finally:
-            instances.reclassified = real
+            frontier.reclassified = real
 
 
 @pytest.mark.parametrize("wrong", [_NoDirectLeaf, _NoLeafSubtree, _NotReclassified])

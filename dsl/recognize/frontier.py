@@ -23,14 +23,16 @@ the same derivations the full analysis finds, merged by the same code.
 
 Roots and masks in an item are numbered within the table's own subset (the k-th root of the subset is its
 bit k), as the subset's `tables.sub_key` orders them: items are shared, like the tables, by every group that
-holds the same roots. `local` and `spread` translate between a group's numbering and a subset's.
+holds the same roots. `tables.local`, `localized` and `spread` translate between a group's numbering and a subset's.
 """
 from __future__ import annotations
 
 from typing import NamedTuple
 
 from dsl.core import Atomic
-from dsl.recognize.lexicon import CompiledEntry
+from dsl.recognize.cands import apart
+from dsl.recognize.lexicon import CompiledEntry, Subst, unify
+from dsl.recognize.tables import Tables
 
 
 class Part(NamedTuple):
@@ -108,22 +110,6 @@ def reclassified(item: NodeItem, starts: tuple[int, ...], k: int, parts: tuple) 
     return None, outer
 
 
-def local(mask: int, n: int) -> list[int]:
-    """Per root of a group of `n` roots, its index within the subset `mask` (-1 when it is not in it).
-
-    >>> local(0b1101, 4)
-    [0, -1, 1, 2]
-    """
-    out, k = [], 0
-    for i in range(n):
-        if mask >> i & 1:
-            out.append(k)
-            k += 1
-        else:
-            out.append(-1)
-    return out
-
-
 def spread(sub: int, bits: list[int]) -> int:
     """A mask within a subset (bit k: the subset's k-th root) as a mask of the group (`bits`: the group index of
     each of the subset's roots).
@@ -165,3 +151,104 @@ def flat_member(e: CompiledEntry, starts: tuple[int, ...], k: int) -> Atomic:
     while starts[li + 1] <= k:
         li += 1
     return e.left[li][k - starts[li]]
+
+
+def _repeated(seen: set[tuple], node: int, parts: tuple, k: int) -> bool:
+    """Whether a derivation of the node `node` with these `parts` but for the part at `k`, which is refilled
+    as a whole, was met already (and note it): the derivations that differ only in that part's entry give
+    the same fillings."""
+    key = (node, k, parts[k].sub) + tuple(p if p is None or p[0] == "root" else (id(p.atom), id(p.cand))
+                                          for j, p in enumerate(parts) if j != k)
+    if key in seen:
+        return True
+    seen.add(key)
+    return False
+
+
+class Extending:
+    """The incremental analysis, a part of `instances.InstanceAnalysis` (whose tables, emitters and caches it
+    uses: `_node_facts`, `_emit_node`, `_emit_wait`, `_aparts`, `constants`)."""
+
+    def _extend(self, roots: list, mask: int, h: int, name: str, built: Tables, out: dict,
+                records: list) -> bool | None:
+        """`_build` for a subset whose last root `h` is a complete leaf observed after everything else in it,
+        from the derivations of the subset without it (`frontier`): each with one member at its frontier
+        filled by the leaf (directly, at a future node's open member of its own name), by an entry of the
+        leaf's own table for the member's name (an open member), or by an entry of the table of a part's
+        subset with the leaf (a part). None when the derivations of the subset without it are not kept."""
+        prev = mask & ~(1 << h)
+        built.get(prev, name)
+        items = built.records(prev, name)
+        if items is None:
+            return None
+        bits = built.bits(mask)
+        n = len(bits) - 1                           # the leaf, within the subset
+        mine = [roots[i] for i in bits]
+        leaf = mine[n].category
+        changed = False
+        seen: set[tuple] = set()       # a part at the frontier: the derivations that differ in its entry alone
+        for item in items:
+            if type(item) is NodeItem:
+                e = item.entry
+                order, _, starts = self._node_facts(e)
+                count = starts[-1]
+                for k in frontier(item, starts):
+                    p = item.parts[k]
+                    if p is not None and (p[0] == "root" or _repeated(seen, id(e), item.parts, k)):
+                        continue
+                    for fill in self._fills(flat_member(e, starts, k), p, count - k, leaf, n, bits, h, built, roots):
+                        parts = item.parts[:k] + (fill,) + item.parts[k + 1:]
+                        s = self._unified(((m, parts[j]) for j, _, m in order), mine)
+                        if s is None:
+                            continue
+                        mixed, future = reclassified(item, starts, k, parts)
+                        records.append(NodeItem(e, parts, mixed, future))
+                        changed |= self._emit_node(e, parts, s, mixed, future, out)
+            else:
+                top = mine[item.top]
+                current = top.layers[0]
+                for k in frontier(item, None):
+                    if item.parts[k] is not None and _repeated(seen, -item.top - 1, item.parts, k):
+                        continue
+                    for fill in self._fills(current[k], item.parts[k], len(current) - k, None, n, bits, h, built,
+                                            roots):
+                        parts = item.parts[:k] + (fill,) + item.parts[k + 1:]
+                        s = self._unified(zip(current, parts), mine)
+                        if s is None:
+                            continue
+                        records.append(WaitItem(item.top, parts))
+                        changed |= self._emit_wait(top, parts, s, out)
+        return changed
+
+    def _fills(self, m: Atomic, part, position: int, leaf: Atomic | None, n: int, bits: list[int], h: int,
+               built: Tables, roots: list) -> list:
+        """What the latest leaf (`n` within the subset, `h` in the group) can put at a frontier member `m` that
+        is `part` (None: open): the leaf itself (when `leaf` is given, the member open and of its name), and
+        every entry of the table of the part's roots with the leaf (of the leaf alone, for an open member)."""
+        out: list = []
+        if leaf is not None and part is None and leaf.name == m.name:
+            out.append(("root", n))
+        sub = 1 << h if part is None else spread(part.sub, bits) | 1 << h
+        if not sub & ~built.allowed(m.name):
+            lo = roots[(sub & -sub).bit_length() - 1].lo
+            mine = 1 << n if part is None else part.sub | 1 << n
+            out.extend(Part("part", cand, lo, position, atom, mine) for atom, cand in list(built.get(sub, m.name).items()))
+        return out
+
+    def _unified(self, fills, mine: list) -> Subst | None:
+        """The substitution of a derivation: each (member, fill) unified in turn — the order `_layered` and
+        `_distribute` take them in — a root's category or a part's atom renamed apart; None when one fails."""
+        s: Subst = {}
+        for m, p in fills:
+            if p is None:
+                continue
+            if p[0] == "root":
+                s = unify(m, mine[p[1]].category, s, self.constants)
+            else:
+                renamed = self._aparts.get((p.atom, p.position))
+                if renamed is None:
+                    renamed = self._aparts[(p.atom, p.position)] = apart(p.atom, p.position)
+                s = unify(m, renamed, s, self.constants)
+            if s is None:
+                return None
+        return s

@@ -49,10 +49,10 @@ from collections import Counter
 from typing import NamedTuple
 
 from dsl.core import Atomic, LimitExceeded
-from dsl.recognize.lexicon import CompiledEntry, Lexicon, Subst, instance_of, lemma, show, substitute, unify
-from dsl.recognize.first import FirstActions, action_atom, renamed_within
-from dsl.recognize.frontier import NodeItem, Part, WaitItem, flat_member, frontier, layer_starts, localized, \
-    reclassified, spread
+from dsl.recognize.cands import Cand, apart, loose, merge, most_general, used
+from dsl.recognize.lexicon import CompiledEntry, Lexicon, Subst, lemma, show, substitute, unify
+from dsl.recognize.first import FirstActions, action_atom
+from dsl.recognize.frontier import Extending, NodeItem, Part, WaitItem, layer_starts, localized
 from dsl.recognize.tables import Tables
 
 MAX_INSTANCE_ROOTS = 12
@@ -119,15 +119,6 @@ class _Root(NamedTuple):
     layers: tuple[tuple[Atomic, ...], ...]
 
 
-class _Cand(NamedTuple):
-    """What a table's category lacks and may do next, as atoms over the category's own variables (``?_k``, as
-    `lemma` names them; any other variable is one nothing binds), so that a use of the category that binds
-    its variables binds them here too (`_used`); an action without parameters is kept as its text)."""
-
-    missing: tuple[Atomic | str, ...]
-    next: frozenset[Atomic | str]
-
-
 def _roots_of(key: tuple) -> list[_Root]:
     out = []
     for d in key:
@@ -138,94 +129,7 @@ def _roots_of(key: tuple) -> list[_Root]:
     return out
 
 
-def _apart(a: Atomic, position: int) -> Atomic:
-    """A table's category (open parameters ``?_k``) renamed apart for one use as the member at `position`."""
-    if not a.params or not any(p[0] == "?" for p in a.params):
-        return a
-    return Atomic(a.name, a.features, tuple(f"?{position}:{p[2:]}" if p[0] == "?" else p for p in a.params))
-
-
-def _used(atoms, position: int, s: Subst, aparts: dict[tuple[Atomic, int], Atomic]):
-    """A table entry's atoms (`_Cand`) as the member at `position` uses it: renamed apart (`_apart`, cached in
-    `aparts`), then under the substitution that unified the member with the entry's category."""
-    out = []
-    for a in atoms:
-        if type(a) is str:
-            out.append(a)
-            continue
-        apart = aparts.get((a, position))
-        if apart is None:
-            apart = aparts[(a, position)] = _apart(a, position)
-        out.append(substitute(apart, s))
-    return out
-
-
-def _most_general(goals: dict[Atomic, "_Cand"], constants: frozenset[str]) -> dict[Atomic, "_Cand"]:
-    """The goal instances of `goals` that are no instance of another (``T(b1, b1)`` goes when ``T(b1, ?y)`` is
-    there: it is that instance with its open parameter bound); what a dropped one lacks and may do next is
-    merged into the most general ones it instantiates."""
-    if len(goals) < 2:
-        return goals
-    atoms = list(goals)
-    out: dict[Atomic, _Cand] = {}
-    dropped = []
-    for a in atoms:
-        general = [b for b in atoms if b != a and instance_of(a, b, constants) and not instance_of(b, a, constants)]
-        if general:
-            dropped.append((a, general))
-        else:
-            out[a] = goals[a]
-    for a, general in dropped:
-        for b in general:
-            if b in out:
-                _merge(out, b, goals[a])
-    return out
-
-
-def _shorter(a: tuple[Atomic, ...], b: tuple[Atomic, ...]) -> tuple[Atomic, ...]:
-    """The shorter remainder, ties broken by text (so the choice does not depend on the order of arrival)."""
-    if len(a) != len(b):
-        return a if len(a) < len(b) else b
-    return a if tuple(map(str, a)) <= tuple(map(str, b)) else b
-
-
-def _merge(into: dict[Atomic, _Cand], atom: Atomic, cand: _Cand) -> bool:
-    """Keep, per category, the shortest remainder and the union of the next actions; True if that changed."""
-    old = into.get(atom)
-    if old is None:
-        into[atom] = cand
-        return True
-    missing = old.missing if old.missing == cand.missing else _shorter(old.missing, cand.missing)
-    nxt = old.next | cand.next
-    if missing == old.missing and nxt == old.next:
-        return False
-    into[atom] = _Cand(missing, nxt)
-    return True
-
-
-def _loose(a: Atomic, own: frozenset[str]) -> Atomic:
-    """A table entry's atom (variables ``?_k``, as `lemma` names them) with every variable that is not one of
-    the category's (`own`) renamed within it (`first.renamed_within`): named per atom, equal steps are one atom.
-
-    >>> _loose(Atomic("move", params=("?_0", "?_7", "?_9", "?_7")), frozenset({"?_0"}))
-    Atomic(name='move', features=(), params=('?_0', '?f:0', '?f:1', '?f:0'))
-    """
-    return renamed_within(a, lambda p: p[0] != "?" or p in own)
-
-
-def _repeated(seen: set[tuple], node: int, parts: tuple, k: int) -> bool:
-    """Whether a derivation of the node `node` with these `parts` but for the part at `k`, which is refilled
-    as a whole, was met already (and note it): the derivations that differ only in that part's entry give
-    the same fillings."""
-    key = (node, k, parts[k].sub) + tuple(p if p is None or p[0] == "root" else (id(p.atom), id(p.cand))
-                                          for j, p in enumerate(parts) if j != k)
-    if key in seen:
-        return True
-    seen.add(key)
-    return False
-
-
-class InstanceAnalysis:
+class InstanceAnalysis(Extending):
     """Goal instances of groups of roots over one lexicon; results cached per group key on the instance."""
 
     def __init__(self, lexicon: Lexicon, incremental: bool = True):
@@ -248,7 +152,7 @@ class InstanceAnalysis:
         self._cache: dict[tuple, InstanceInfo] = {}
         self._names = dict(lexicon.param_names)
         self._texts: dict[Atomic, str] = {}
-        self._tables: dict[tuple, dict[Atomic, _Cand]] = {}
+        self._tables: dict[tuple, dict[Atomic, Cand]] = {}
         """Per subset of a group (its `tables.sub_key`), the categories its tree can be the observed part of: a
         function of those roots alone, so a group that grew by one root reuses every subset without it."""
         self._items: dict[tuple, list] = {}
@@ -296,21 +200,21 @@ class InstanceAnalysis:
 
     def _over(self, a: Atomic, names: dict[str, str], tag: tuple, own: frozenset[str]) -> Atomic:
         """`a` over a table key's variables (`_add`): its variables that the key's lemma renamed (`names`,
-        whose items are `tag`) as it renamed them, every other one named within the atom (`_loose`) — a
-        function of `a` and `tag` alone (the names `lemma` gives the others are renamed again by `_loose`),
+        whose items are `tag`) as it renamed them, every other one named within the atom (`loose`) — a
+        function of `a` and `tag` alone (the names `lemma` gives the others are renamed again by `loose`),
         so cached on them."""
         hit = self._overs.get((a, tag))
         if hit is None:
-            hit = self._overs[(a, tag)] = _loose(lemma(a, self.constants, dict(names)), own)
+            hit = self._overs[(a, tag)] = loose(lemma(a, self.constants, dict(names)), own)
         return hit
 
-    def _add(self, out: dict[Atomic, _Cand], key: tuple[Atomic, dict[str, str], frozenset[str]],
+    def _add(self, out: dict[Atomic, Cand], key: tuple[Atomic, dict[str, str], frozenset[str]],
              missing: list[Atomic | str] | None, nxt: set[Atomic | str]) -> bool:
-        """Merge the table entry of a node into `out` (`_merge`) under its key (`_lemma`): what it lacks and may
+        """Merge the table entry of a node into `out` (`merge`) under its key (`_lemma`): what it lacks and may
         do next over the lemma's variables; any other variable is one nothing binds, so it is named within
-        its own atom (`_loose`): ``move(?f:0, ?f:1)`` once, not once per variable of every part that says it.
+        its own atom (`loose`): ``move(?f:0, ?f:1)`` once, not once per variable of every part that says it.
         True when `out` changed. `missing` is None when the caller found it longer than the remainder kept
-        (`_merge` keeps the shorter, so it is not built)."""
+        (`merge` keeps the shorter, so it is not built)."""
         atom, names, own = key
         over = self._over
         tag = tuple(names.items())
@@ -319,9 +223,9 @@ class InstanceAnalysis:
         if old is not None and (missing is None or len(old.missing) < len(missing)):
             if follow <= old.next:
                 return False
-            out[atom] = _Cand(old.missing, old.next | follow)
+            out[atom] = Cand(old.missing, old.next | follow)
             return True
-        return _merge(out, atom, _Cand(tuple(a if type(a) is str else over(a, names, tag, own)
+        return merge(out, atom, Cand(tuple(a if type(a) is str else over(a, names, tag, own)
                                              for a in missing), follow))
 
     def consumable(self, name: str) -> bool:
@@ -422,14 +326,14 @@ class InstanceAnalysis:
         own = len(roots) == 1 and roots[0].complete and self.lexicon.is_goal(roots[0].category.name)
         if own:
             weight += self._prior.get(roots[0].category.name, 0.0)
-        goals: dict[Atomic, _Cand] = {}
+        goals: dict[Atomic, Cand] = {}
         for name in self._goal_names:
             if built.allowed(name) == full:
                 goals.update(built.get(full, name))
         follow = frozenset((a[:-2], ()) if type(a) is str else (a.name, a.params)     # "NAME()": no parameters
                            for cand in goals.values() for a in cand.next)
         labels = []
-        for atom, cand in _most_general(goals, self.constants).items():
+        for atom, cand in most_general(goals, self.constants).items():
             prior = self._prior[atom.name]
             weight += prior
             labels.append(Label(show(atom, self.constants, self._names), prior,
@@ -437,7 +341,7 @@ class InstanceAnalysis:
                                 tuple(sorted({self._shown(a) for a in cand.next}))))
         return InstanceInfo(weight, tuple(labels), own, follow)
 
-    def _build(self, roots: list[_Root], mask: int, name: str, built: "Tables", out: dict[Atomic, _Cand],
+    def _build(self, roots: list[_Root], mask: int, name: str, built: "Tables", out: dict[Atomic, Cand],
                records: list) -> bool:
         """One round of the categories named `name` whose tree has exactly the roots of `mask` as its observed
         part and something to come, merged into `out`; True when `out` changed. Each derivation is kept in
@@ -460,7 +364,7 @@ class InstanceAnalysis:
             self.counts["searched: no derivations kept"] += 1
         return self._search(roots, mask, name, built, out, records)
 
-    def _search(self, roots: list[_Root], mask: int, name: str, built: "Tables", out: dict[Atomic, _Cand],
+    def _search(self, roots: list[_Root], mask: int, name: str, built: "Tables", out: dict[Atomic, Cand],
                 records: list) -> bool:
         """`_build` by search. Demand-driven (top-down, as a chart parser's prediction step): only the entries
         with result `name` are tried, and the tables of the subsets their members ask for — each for the one
@@ -476,90 +380,6 @@ class InstanceAnalysis:
             changed |= self._as_future_node(roots, e, mask, built, out, records, at)
         return changed
 
-    def _extend(self, roots: list[_Root], mask: int, h: int, name: str, built: "Tables", out: dict[Atomic, _Cand],
-                records: list) -> bool | None:
-        """`_build` for a subset whose last root `h` is a complete leaf observed after everything else in it,
-        from the derivations of the subset without it (`frontier`): each with one member at its frontier
-        filled by the leaf (directly, at a future node's open member of its own name), by an entry of the
-        leaf's own table for the member's name (an open member), or by an entry of the table of a part's
-        subset with the leaf (a part). None when the derivations of the subset without it are not kept."""
-        prev = mask & ~(1 << h)
-        built.get(prev, name)
-        items = built.records(prev, name)
-        if items is None:
-            return None
-        bits = built.bits(mask)
-        n = len(bits) - 1                           # the leaf, within the subset
-        mine = [roots[i] for i in bits]
-        leaf = mine[n].category
-        changed = False
-        seen: set[tuple] = set()       # a part at the frontier: the derivations that differ in its entry alone
-        for item in items:
-            if type(item) is NodeItem:
-                e = item.entry
-                order, _, starts = self._node_facts(e)
-                count = starts[-1]
-                for k in frontier(item, starts):
-                    p = item.parts[k]
-                    if p is not None and (p[0] == "root" or _repeated(seen, id(e), item.parts, k)):
-                        continue
-                    for fill in self._fills(flat_member(e, starts, k), p, count - k, leaf, n, bits, h, built, roots):
-                        parts = item.parts[:k] + (fill,) + item.parts[k + 1:]
-                        s = self._unified(((m, parts[j]) for j, _, m in order), mine)
-                        if s is None:
-                            continue
-                        mixed, future = reclassified(item, starts, k, parts)
-                        records.append(NodeItem(e, parts, mixed, future))
-                        changed |= self._emit_node(e, parts, s, mixed, future, out)
-            else:
-                top = mine[item.top]
-                current = top.layers[0]
-                for k in frontier(item, None):
-                    if item.parts[k] is not None and _repeated(seen, -item.top - 1, item.parts, k):
-                        continue
-                    for fill in self._fills(current[k], item.parts[k], len(current) - k, None, n, bits, h, built,
-                                            roots):
-                        parts = item.parts[:k] + (fill,) + item.parts[k + 1:]
-                        s = self._unified(zip(current, parts), mine)
-                        if s is None:
-                            continue
-                        records.append(WaitItem(item.top, parts))
-                        changed |= self._emit_wait(top, parts, s, out)
-        return changed
-
-    def _fills(self, m: Atomic, part, position: int, leaf: Atomic | None, n: int, bits: list[int], h: int,
-               built: "Tables", roots: list[_Root]) -> list:
-        """What the latest leaf (`n` within the subset, `h` in the group) can put at a frontier member `m` that
-        is `part` (None: open): the leaf itself (when `leaf` is given, the member open and of its name), and
-        every entry of the table of the part's roots with the leaf (of the leaf alone, for an open member)."""
-        out: list = []
-        if leaf is not None and part is None and leaf.name == m.name:
-            out.append(("root", n))
-        sub = 1 << h if part is None else spread(part.sub, bits) | 1 << h
-        if not sub & ~built.allowed(m.name):
-            lo = roots[(sub & -sub).bit_length() - 1].lo
-            mine = 1 << n if part is None else part.sub | 1 << n
-            out.extend(Part("part", cand, lo, position, atom, mine) for atom, cand in list(built.get(sub, m.name).items()))
-        return out
-
-    def _unified(self, fills, mine: list[_Root]) -> Subst | None:
-        """The substitution of a derivation: each (member, fill) unified in turn — the order `_layered` and
-        `_distribute` take them in — a root's category or a part's atom renamed apart; None when one fails."""
-        s: Subst = {}
-        for m, p in fills:
-            if p is None:
-                continue
-            if p[0] == "root":
-                s = unify(m, mine[p[1]].category, s, self.constants)
-            else:
-                apart = self._aparts.get((p.atom, p.position))
-                if apart is None:
-                    apart = self._aparts[(p.atom, p.position)] = _apart(p.atom, p.position)
-                s = unify(m, apart, s, self.constants)
-            if s is None:
-                return None
-        return s
-
     def _hosts_named(self, name: str, names: frozenset[str]) -> tuple[CompiledEntry, ...]:
         """Usable entries with result `name` and leftward members whose trees can hold roots of every one of
         `names` (a future node of any other entry cannot have those roots as its observed part)."""
@@ -570,7 +390,7 @@ class InstanceAnalysis:
         return hit
 
     def _as_waiting_top(self, roots: list[_Root], w: int, rest: int, built: "Tables",
-                        out: dict[Atomic, _Cand], records: list, at: list[int]) -> bool:
+                        out: dict[Atomic, Cand], records: list, at: list[int]) -> bool:
         """The waiting root `w` as the top: its current layer's members take the other roots as future
         subtrees that start after its bound; its later layers are all to come. Each derivation is kept in
         `records` (a `frontier.WaitItem`, numbered within the subset: `at`)."""
@@ -585,7 +405,7 @@ class InstanceAnalysis:
             changed |= self._emit_wait(top, parts, s, out)
         return changed
 
-    def _emit_wait(self, top: _Root, parts, s: Subst, out: dict[Atomic, _Cand]) -> bool:
+    def _emit_wait(self, top: _Root, parts, s: Subst, out: dict[Atomic, Cand]) -> bool:
         """Merge one derivation with the waiting root `top` as the top into `out` (`_add`)."""
         missing: list[Atomic] = []
         nxt: set[Atomic] = set()
@@ -595,13 +415,13 @@ class InstanceAnalysis:
                 missing.append(g)
                 nxt |= self.first(g)
             else:
-                missing.extend(_used(part[1].missing, part[3], s, self._aparts))
-                nxt.update(_used(part[1].next, part[3], s, self._aparts))
+                missing.extend(used(part[1].missing, part[3], s, self._aparts))
+                nxt.update(used(part[1].next, part[3], s, self._aparts))
         missing.extend(substitute(m, s) for layer in top.layers[1:] for m in layer)
         return self._add(out, self._lemma(top.category, s), missing, nxt)
 
     def _as_future_node(self, roots: list[_Root], e: CompiledEntry, mask: int,
-                        built: "Tables", out: dict[Atomic, _Cand], records: list, at: list[int]) -> bool:
+                        built: "Tables", out: dict[Atomic, Cand], records: list, at: list[int]) -> bool:
         """A future node of entry `e` whose leftward members take the roots of `mask` (see the module
         docstring for the layers); returns True when `out` changed. Each derivation is kept in `records` (a
         `frontier.NodeItem`, numbered within the subset: `at`)."""
@@ -623,7 +443,7 @@ class InstanceAnalysis:
         return hit
 
     def _emit_node(self, e: CompiledEntry, parts, s: Subst, mixed: int | None, future: int | None,
-                   out: dict[Atomic, _Cand]) -> bool:
+                   out: dict[Atomic, Cand]) -> bool:
         """Merge one derivation of a future node of `e` into `out` (`_add`): its remainder is built only when it
         is no longer than the one `out` keeps for the same category (its length is known from the parts)."""
         order, tail, _ = self._node_facts(e)
@@ -648,8 +468,8 @@ class InstanceAnalysis:
                     missing.append(substitute(m, s))
             elif part[0] == "part":
                 if build:
-                    missing.extend(_used(part[1].missing, part[3], s, self._aparts))
-                nxt.update(_used(part[1].next, part[3], s, self._aparts))
+                    missing.extend(used(part[1].missing, part[3], s, self._aparts))
+                nxt.update(used(part[1].next, part[3], s, self._aparts))
         anchor = action_atom(e, s)
         if mixed is None and future is None:
             nxt.add(anchor)
@@ -669,7 +489,7 @@ class InstanceAnalysis:
         (parts, substitution, the roots left). A subset's table is asked for only when the subset can be in
         the member's subtree and (unless `partial`) the rest of `mask` can still go to the other members
         (`covers`, the members' `_covers`). `tag` numbers the members apart from those of other calls for the
-        same node (`_apart`)."""
+        same node (`apart`)."""
         if k == len(members):
             if mask == 0 or partial:
                 yield [], subst, mask
@@ -715,10 +535,10 @@ class InstanceAnalysis:
             lo = roots[(sub & -sub).bit_length() - 1].lo          # roots are in order of their start
             table = built.get(sub, m.name)
             for atom, cand in list(table.items()):
-                apart = self._aparts.get((atom, position))
-                if apart is None:
-                    apart = self._aparts[(atom, position)] = _apart(atom, position)
-                s = unify(m, apart, subst, self.constants)
+                renamed = self._aparts.get((atom, position))
+                if renamed is None:
+                    renamed = self._aparts[(atom, position)] = apart(atom, position)
+                s = unify(m, renamed, subst, self.constants)
                 if s is not None:
                     for parts, s2, rest_left in self._distribute(roots, members, left, s, built, direct, after,
                                                                  covers, partial, tag, False, after_k):

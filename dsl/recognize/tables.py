@@ -5,8 +5,6 @@ from __future__ import annotations
 
 from typing import Callable
 
-from dsl.recognize.frontier import local
-
 MAX_CHAIN = 16
 """Most rounds one table of the analysis goes while a unary chain at its subset of roots asks for it
 unfinished (``L\\L``, or ``A\\B`` with ``B\\A``: recursive lexicons). Tables only grow and the categories
@@ -29,6 +27,22 @@ def sub_key(key: tuple, members: tuple[int, ...]) -> tuple:
     rank = {v: n for n, v in enumerate(sorted(values))}
     return tuple((0, d[1], rank[d[2]], rank[d[3]]) if d[0] == 0 else
                  (1, d[1], rank[d[2]], rank[d[3]], rank[d[4]], rank[d[5]], d[6]) for d in part)
+
+
+def local(mask: int, n: int) -> list[int]:
+    """Per root of a group of `n` roots, its index within the subset `mask` (-1 when it is not in it).
+
+    >>> local(0b1101, 4)
+    [0, -1, 1, 2]
+    """
+    out, k = [], 0
+    for i in range(n):
+        if mask >> i & 1:
+            out.append(k)
+            k += 1
+        else:
+            out.append(-1)
+    return out
 
 
 _NONE = 1 << 30
@@ -101,7 +115,7 @@ class Tables:
         return hit
 
     def local(self, mask: int) -> list[int]:
-        """Per root of the group, its index within the subset `mask` (`frontier.local`)."""
+        """Per root of the group, its index within the subset `mask` (`local`)."""
         hit = self._local.get(mask)
         if hit is None:
             hit = self._local[mask] = local(mask, len(self.roots))
