@@ -33,6 +33,22 @@ def _seed() -> dsl.Domain:
     return dsl.loads(text.replace("objects block1: block;", "objects block1, block2: block;"), path="p.mg")
 
 
+def _with_root(key: tuple, category, start: int) -> tuple:
+    """The group `key` with a complete root of `category` that starts at rank `start` (the ranks from it on move
+    up by one; past the last: a leaf) and ends after everything else."""
+    def up(v: int) -> int:
+        return v + 1 if v >= start else v
+    roots = [(0, d[1], up(d[2]), up(d[3])) if d[0] == 0 else (1, d[1]) + tuple(map(up, d[2:6])) + (d[6],)
+             for d in key]
+    top = max(max(d[2:4]) if d[0] == 0 else max(d[2:6]) for d in roots)
+    root = (0, category, start, start) if start > top else (0, category, start, top + 1)
+    return tuple(sorted(roots + [root], key=lambda d: d[2]))
+
+
+def _derived(analysis: InstanceAnalysis) -> int:
+    return sum(n for why, n in analysis.counts.items() if why.startswith("derived"))
+
+
 def _searched(plain: InstanceAnalysis, sub: tuple, name: str) -> tuple[dict, int]:
     """The table (sub, name) as the search builds it, and how many derivations its last round had."""
     roots = _roots_of(sub)
@@ -67,7 +83,7 @@ def test_the_seed_domain_derives_its_tables_and_they_are_the_searched_ones():
         for actions in SEED_STREAMS:
             rec = Recognizer(_seed(), lexicon)
             rec.run(actions)
-            assert rec.instances.counts["derived"] > 0
+            assert _derived(rec.instances) > 0
             assert not _differences(rec)
 
 
@@ -75,14 +91,14 @@ def test_switched_off_it_searches_every_table():
     rec = Recognizer(_seed())
     rec.instances = InstanceAnalysis(rec.lexicon, incremental=False)
     rec.run(SEED_STREAMS[1])
-    assert rec.instances.counts["derived"] == 0 and rec.instances.counts["searched: switched off"] > 0
+    assert _derived(rec.instances) == 0 and rec.instances.counts["searched: switched off"] > 0
 
 
 class _NoDirectLeaf(InstanceAnalysis):
     """Made wrong on purpose: the leaf never fills an open member directly."""
 
-    def _fills(self, m, part, position, leaf, *rest):
-        return super()._fills(m, part, position, None, *rest)
+    def _fills(self, m, part, position, direct, *rest):
+        return super()._fills(m, part, position, False, *rest)
 
 
 class _NoLeafSubtree(InstanceAnalysis):
@@ -140,14 +156,18 @@ def test_the_derived_tables_are_the_searched_ones(data):
     assert not _differences(rec)
     cold = InstanceAnalysis(rec.lexicon)             # every key analysed first: its tables derived from scratch
     plain = InstanceAnalysis(rec.lexicon, incremental=False)
-    leaves = list(dict.fromkeys(d[1] for key in rec._kinds for d in key if d[0] == 0 and d[2] == d[3]))
+    done = list(dict.fromkeys((d[1], d[2] == d[3]) for key in rec._kinds for d in key
+                              if d[0] == 0 and not any(p[0] == "?" for p in d[1].params)))
     for key in reversed(rec._kinds):
         assert cold.analyze(key) == plain.analyze(key), key
-    # and the groups with one more leaf after them, any leaf the run saw: what a key becomes is the analysis's
-    # function of the key alone, whether or not this stream leads to it
-    for key in rec._kinds[:60]:
-        for leaf in leaves[:6]:
-            grown = key_with_leaf(key, leaf)
-            if grown is not None and len(grown) <= 6:
-                assert cold.analyze(grown) == plain.analyze(grown), grown
+    # and the groups with one more complete root that ends after everything in them — a leaf, or a larger root
+    # that starts anywhere before — of any category the run saw complete: what a key becomes is the
+    # analysis's function of the key alone, whether or not this stream leads to it
+    for key in rec._kinds[:40]:
+        top = max(max(d[2:4]) if d[0] == 0 else max(d[2:6]) for d in key)
+        for category, leaf in done[:6]:
+            for start in ((top + 1,) if leaf else (0, top // 2 + 1, top)):
+                grown = _with_root(key, category, start)
+                if len(grown) <= 6:
+                    assert cold.analyze(grown) == plain.analyze(grown), grown
     assert not _differences_of(cold, plain)

@@ -145,6 +145,29 @@ def localized(parts: list, at: list[int]) -> tuple:
     return tuple(out)
 
 
+def shifted_index(j: int, r: int) -> int:
+    """A root's index within a subset without root `r`, within the subset with it."""
+    return j + 1 if j >= r else j
+
+
+def shifted(parts: tuple, r: int) -> tuple:
+    """`parts` numbered within a subset without its root `r`, within the subset with it (`shifted_index`).
+
+    >>> shifted((("root", 1), Part("part", None, 0, 1, None, 0b101), None), 1)
+    (('root', 2), Part(kind='part', cand=None, lo=0, position=1, atom=None, sub=9), None)
+    """
+    low = (1 << r) - 1
+    out = []
+    for p in parts:
+        if p is None:
+            out.append(None)
+        elif p[0] == "root":
+            out.append(("root", shifted_index(p[1], r)))
+        else:
+            out.append(p._replace(sub=(p.sub & low) | (p.sub & ~low) << 1))
+    return tuple(out)
+
+
 def flat_member(e: CompiledEntry, starts: tuple[int, ...], k: int) -> Atomic:
     """The leftward member of `e` at flat index `k` (outermost layer first)."""
     li = 0
@@ -182,21 +205,31 @@ class Extending:
         if items is None:
             return None
         bits = built.bits(mask)
-        n = len(bits) - 1                           # the leaf, within the subset
+        r = bits.index(h)                           # the latest root, within the subset
         mine = [roots[i] for i in bits]
-        leaf = mine[n].category
+        latest = mine[r]
         changed = False
         seen: set[tuple] = set()       # a part at the frontier: the derivations that differ in its entry alone
         for item in items:
+            if r != len(bits) - 1:                  # numbered within the subset without it: make room for it
+                item = item._replace(top=shifted_index(item.top, r)) if type(item) is WaitItem else item
+                item = item._replace(parts=shifted(item.parts, r))
             if type(item) is NodeItem:
                 e = item.entry
                 order, _, starts = self._node_facts(e)
                 count = starts[-1]
-                for k in frontier(item, starts):
+                at = frontier(item, starts)
+                if not at:
+                    continue
+                inner = item.mixed if item.mixed is not None else item.future
+                after = None if inner + 1 == len(e.left) else \
+                    max(mine[item.parts[j][1]].hi for j in range(starts[inner + 1], starts[inner + 2]))
+                for k in at:
                     p = item.parts[k]
                     if p is not None and (p[0] == "root" or _repeated(seen, id(e), item.parts, k)):
                         continue
-                    for fill in self._fills(flat_member(e, starts, k), p, count - k, leaf, n, bits, h, built, roots):
+                    for fill in self._fills(flat_member(e, starts, k), p, count - k, True, r, latest, after, bits, h,
+                                            built, roots):
                         parts = item.parts[:k] + (fill,) + item.parts[k + 1:]
                         s = self._unified(((m, parts[j]) for j, _, m in order), mine)
                         if s is None:
@@ -210,8 +243,8 @@ class Extending:
                 for k in frontier(item, None):
                     if item.parts[k] is not None and _repeated(seen, -item.top - 1, item.parts, k):
                         continue
-                    for fill in self._fills(current[k], item.parts[k], len(current) - k, None, n, bits, h, built,
-                                            roots):
+                    for fill in self._fills(current[k], item.parts[k], len(current) - k, False, r, latest, top.bound,
+                                            bits, h, built, roots):
                         parts = item.parts[:k] + (fill,) + item.parts[k + 1:]
                         s = self._unified(zip(current, parts), mine)
                         if s is None:
@@ -220,19 +253,22 @@ class Extending:
                         changed |= self._emit_wait(top, parts, s, out)
         return changed
 
-    def _fills(self, m: Atomic, part, position: int, leaf: Atomic | None, n: int, bits: list[int], h: int,
-               built: Tables, roots: list) -> list:
-        """What the latest leaf (`n` within the subset, `h` in the group) can put at a frontier member `m` that
-        is `part` (None: open): the leaf itself (when `leaf` is given, the member open and of its name), and
-        every entry of the table of the part's roots with the leaf (of the leaf alone, for an open member)."""
+    def _fills(self, m: Atomic, part, position: int, direct: bool, r: int, latest, after: int | None,
+               bits: list[int], h: int, built: Tables, roots: list) -> list:
+        """What the latest root (`r` within the subset, `h` in the group) can put at a frontier member `m` that is
+        `part` (None: open), starting after `after` (the layer inside ends then, or the waiting root's bound):
+        itself (when `direct`, the member open and of its name), and every entry of the table of the part's roots
+        with it (of it alone, for an open member)."""
         out: list = []
-        if leaf is not None and part is None and leaf.name == m.name:
-            out.append(("root", n))
+        if direct and part is None and latest.category.name == m.name and (after is None or latest.lo > after):
+            out.append(("root", r))
         sub = 1 << h if part is None else spread(part.sub, bits) | 1 << h
         if not sub & ~built.allowed(m.name):
             lo = roots[(sub & -sub).bit_length() - 1].lo
-            mine = 1 << n if part is None else part.sub | 1 << n
-            out.extend(Part("part", cand, lo, position, atom, mine) for atom, cand in list(built.get(sub, m.name).items()))
+            if after is None or lo > after:
+                mine = 1 << r if part is None else part.sub | 1 << r
+                out.extend(Part("part", cand, lo, position, atom, mine)
+                           for atom, cand in list(built.get(sub, m.name).items()))
         return out
 
     def _unified(self, fills, mine: list) -> Subst | None:

@@ -332,13 +332,12 @@ class InstanceAnalysis(Extending):
                 goals.update(built.get(full, name))
         follow = frozenset((a[:-2], ()) if type(a) is str else (a.name, a.params)     # "NAME()": no parameters
                            for cand in goals.values() for a in cand.next)
-        labels = []
-        for atom, cand in most_general(goals, self.constants).items():
-            prior = self._prior[atom.name]
-            weight += prior
-            labels.append(Label(show(atom, self.constants, self._names), prior,
-                                tuple(self._shown(a) for a in cand.missing),
-                                tuple(sorted({self._shown(a) for a in cand.next}))))
+        labels = sorted(Label(show(atom, self.constants, self._names), self._prior[atom.name],
+                              tuple(self._shown(a) for a in cand.missing),
+                              tuple(sorted({self._shown(a) for a in cand.next})))
+                        for atom, cand in most_general(goals, self.constants).items())
+        for label in labels:                # by goal: a function of the tables' contents, not of their order
+            weight += label.prior
         return InstanceInfo(weight, tuple(labels), own, follow)
 
     def _build(self, roots: list[_Root], mask: int, name: str, built: "Tables", out: dict[Atomic, Cand],
@@ -347,22 +346,35 @@ class InstanceAnalysis(Extending):
         part and something to come, merged into `out`; True when `out` changed. Each derivation is kept in
         `records` (`frontier`).
 
-        When the subset's last root is a complete leaf observed after everything else in it (and the
+        When one of the subset's roots is complete and ends after everything else in it ends (a leaf of
+        the latest observation, or what the latest observation completed: `tables.Tables.latest`; and the
         analysis is `incremental`), the table is built from the derivations of the subset without it
         (`_extend`); otherwise, or when those are not kept, it is searched for (`_search`)."""
-        h = mask.bit_length() - 1
-        rest = mask & ~(1 << h)
-        if not self.incremental or not rest:
-            self.counts["searched: one root" if rest == 0 else "searched: switched off"] += 1
-        elif built.latest[h] is None or rest & ~built.latest[h]:
-            self.counts["searched: no latest leaf"] += 1
+        if not self._may_build(roots, mask, name, built):
+            return False
+        if not self.incremental or not mask & (mask - 1):
+            self.counts["searched: one root" if mask & (mask - 1) == 0 else "searched: switched off"] += 1
         else:
-            done = self._extend(roots, mask, h, name, built, out, records)
-            if done is not None:
-                self.counts["derived"] += 1
-                return done
-            self.counts["searched: no derivations kept"] += 1
+            h = built.latest(mask)
+            if h < 0:
+                self.counts["searched: no latest complete root"] += 1
+            else:
+                done = self._extend(roots, mask, h, name, built, out, records)
+                if done is not None:
+                    self.counts["derived: a leaf" if roots[h].lo == roots[h].hi else "derived: a larger root"] += 1
+                    return done
+                self.counts["searched: no derivations kept"] += 1
         return self._search(roots, mask, name, built, out, records)
+
+    def _may_build(self, roots: list[_Root], mask: int, name: str, built: "Tables") -> bool:
+        """False when no derivation can have the roots of `mask` as its observed part under a node named `name`:
+        no waiting root of that name is among them and no entry of that result can layer them (`_hosts_named`,
+        `_may_layer`) — the necessary conditions `_search` starts from, asked before `_extend` builds the
+        table of the subset without its latest root."""
+        if any(mask >> i & 1 and not roots[i].complete and roots[i].category.name == name for i in range(len(roots))):
+            return True
+        kinds = built.kinds(mask)
+        return any(self._may_layer(e, kinds) for e in self._hosts_named(name, built.names(mask)))
 
     def _search(self, roots: list[_Root], mask: int, name: str, built: "Tables", out: dict[Atomic, Cand],
                 records: list) -> bool:

@@ -86,15 +86,21 @@ class Tables:
         self._subs: dict[int, tuple] = {}
         self._bits: dict[int, list[int]] = {}
         self._local: dict[int, list[int]] = {}
-        self.latest = [self._before(h) for h in range(len(roots))]
-        """Per root h, when it is a complete leaf (one observation), the roots (a mask) that end, and wait, before
-        it starts — a subset of them with h is one whose latest observation is h — else None."""
+        self._latest: dict[int, int] = {}
 
-    def _before(self, h: int) -> int | None:
-        r = self.roots[h]
-        if not r.complete or r.lo != r.hi:
-            return None
-        return sum(1 << j for j in range(h) if max(self.roots[j].hi, self.roots[j].bound) < r.lo)
+    def latest(self, mask: int) -> int:
+        """The root of `mask` (its group index) that is complete and ends after every other root of `mask` ends
+        and waits for (its `hi` above their `hi` and `bound`): the subset's latest observation is its last;
+        -1 when there is none."""
+        hit = self._latest.get(mask)
+        if hit is None:
+            bits = self.bits(mask)
+            h = max(bits, key=lambda i: self.roots[i].hi)
+            end = self.roots[h].hi
+            hit = h if self.roots[h].complete and all(
+                max(self.roots[j].hi, self.roots[j].bound) < end for j in bits if j != h) else -1
+            self._latest[mask] = hit
+        return hit
 
     def _sub(self, mask: int) -> tuple:
         sub = self._subs.get(mask)
