@@ -15,7 +15,6 @@ import grammars
 import dsl.recognize.frontier as frontier
 from dsl.recognize import Recognizer, derive_recognition
 from dsl.recognize.instances import InstanceAnalysis, _roots_of
-from dsl.recognize.keys import key_with_leaf
 from dsl.recognize.tables import Tables
 from recognize_strategies import draw_case, recursive_lexicons, streams
 
@@ -45,6 +44,18 @@ def _with_root(key: tuple, category, start: int) -> tuple:
     return tuple(sorted(roots + [root], key=lambda d: d[2]))
 
 
+def _derived_table(analysis: InstanceAnalysis, key: tuple, name: str) -> tuple[dict, int]:
+    """The table (key, name) with the table of the key without its latest complete root built first (when it
+    has one), so that it is derived from that table's derivations; and how many derivations it has."""
+    roots = _roots_of(key)
+    full = (1 << len(roots)) - 1
+    built = Tables(analysis._build, analysis._tables, analysis.below, roots, key, analysis._items)
+    h = built.latest(full)
+    if h >= 0 and len(roots) > 1:
+        built.get(full & ~(1 << h), name)
+    return built.get(full, name), len(built.records(full, name)[0])
+
+
 def _derived(analysis: InstanceAnalysis) -> int:
     return sum(n for why, n in analysis.counts.items() if why.startswith("derived"))
 
@@ -54,7 +65,7 @@ def _searched(plain: InstanceAnalysis, sub: tuple, name: str) -> tuple[dict, int
     roots = _roots_of(sub)
     built = Tables(plain._build, plain._tables, plain.below, roots, sub, plain._items)
     table = built.get((1 << len(roots)) - 1, name)
-    return table, len(built.records((1 << len(roots)) - 1, name))
+    return table, len(built.records((1 << len(roots)) - 1, name)[0])
 
 
 def _differences_of(analysis: InstanceAnalysis, plain: InstanceAnalysis) -> list:
@@ -63,7 +74,7 @@ def _differences_of(analysis: InstanceAnalysis, plain: InstanceAnalysis) -> list
     out = []
     for (sub, name), table in list(analysis._tables.items()):
         theirs, derivations = _searched(plain, sub, name)
-        if theirs != table or derivations != len(analysis._items[(sub, name)]):
+        if theirs != table or derivations != len(analysis._items[(sub, name)][0]):
             out.append((sub, name))
     return out
 
@@ -163,6 +174,7 @@ def test_the_derived_tables_are_the_searched_ones(data):
     # and the groups with one more complete root that ends after everything in them — a leaf, or a larger root
     # that starts anywhere before — of any category the run saw complete: what a key becomes is the
     # analysis's function of the key alone, whether or not this stream leads to it
+    names = sorted(set(rec.lexicon.goals) | {d[1].name for key in rec._kinds for d in key})[:4]
     for key in rec._kinds[:40]:
         top = max(max(d[2:4]) if d[0] == 0 else max(d[2:6]) for d in key)
         for category, leaf in done[:6]:
@@ -170,4 +182,7 @@ def test_the_derived_tables_are_the_searched_ones(data):
                 grown = _with_root(key, category, start)
                 if len(grown) <= 6:
                     assert cold.analyze(grown) == plain.analyze(grown), grown
+                    canonical = cold._canonical(grown)[0]
+                    for name in names:
+                        assert _derived_table(cold, canonical, name) == _searched(plain, canonical, name), name
     assert not _differences_of(cold, plain)

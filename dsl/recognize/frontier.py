@@ -21,9 +21,9 @@ derivation keeps still holds. So the tables of S ∪ {L} are, per derivation of 
 frontier (`frontier`), the derivation with that member filled, its layers classified again (`reclassified`):
 the same derivations the full analysis finds, merged by the same code.
 
-Roots and masks in an item are numbered within the table's own subset (the k-th root of the subset is its
-bit k), as the subset's `tables.sub_key` orders them: items are shared, like the tables, by every group that
-holds the same roots. `tables.local`, `localized` and `spread` translate between a group's numbering and a subset's.
+Roots and masks in an item are numbered as in the group whose analysis found it; items are shared, like the
+tables, by every group that holds the same roots (their `tables.sub_key`), kept with the group indices of
+the subset's roots (`tables.Tables.records`) and `renumbered` for a group that numbers them otherwise.
 """
 from __future__ import annotations
 
@@ -110,62 +110,30 @@ def reclassified(item: NodeItem, starts: tuple[int, ...], k: int, parts: tuple) 
     return None, outer
 
 
-def spread(sub: int, bits: list[int]) -> int:
-    """A mask within a subset (bit k: the subset's k-th root) as a mask of the group (`bits`: the group index of
-    each of the subset's roots).
+def renumbered(items: list, theirs: list[int], ours: list[int]) -> list:
+    """Derivations of a subset found in a group where its roots are `theirs` (group indices, in order), in a
+    group where they are `ours`.
 
-    >>> spread(0b101, [0, 2, 3])
-    9
+    >>> renumbered([WaitItem(2, (Part("part", None, 0, 1, None, 0b1001), None))], [0, 2, 3], [1, 4, 5])
+    [WaitItem(top=4, parts=(Part(kind='part', cand=None, lo=0, position=1, atom=None, sub=34), None))]
     """
-    out, k = 0, 0
-    while sub:
-        if sub & 1:
-            out |= 1 << bits[k]
-        sub >>= 1
-        k += 1
-    return out
+    index = {g: o for g, o in zip(theirs, ours)}
 
+    def mask(sub: int) -> int:
+        out, g = 0, 0
+        while sub:
+            if sub & 1:
+                out |= 1 << index[g]
+            sub >>= 1
+            g += 1
+        return out
 
-def localized(parts: list, at: list[int]) -> tuple:
-    """`parts` found in a group's numbering, in a subset's (`at`: `local` of the subset)."""
-    out = []
-    for p in parts:
-        if p is None:
-            out.append(None)
-        elif p[0] == "root":
-            out.append(("root", at[p[1]]))
-        else:
-            sub, bit, local_sub = p.sub, 0, 0
-            while sub:
-                if sub & 1:
-                    local_sub |= 1 << at[bit]
-                sub >>= 1
-                bit += 1
-            out.append(p._replace(sub=local_sub))
-    return tuple(out)
+    def parts(ps: tuple) -> tuple:
+        return tuple(p if p is None else ("root", index[p[1]]) if p[0] == "root" else p._replace(sub=mask(p.sub))
+                     for p in ps)
 
-
-def shifted_index(j: int, r: int) -> int:
-    """A root's index within a subset without root `r`, within the subset with it."""
-    return j + 1 if j >= r else j
-
-
-def shifted(parts: tuple, r: int) -> tuple:
-    """`parts` numbered within a subset without its root `r`, within the subset with it (`shifted_index`).
-
-    >>> shifted((("root", 1), Part("part", None, 0, 1, None, 0b101), None), 1)
-    (('root', 2), Part(kind='part', cand=None, lo=0, position=1, atom=None, sub=9), None)
-    """
-    low = (1 << r) - 1
-    out = []
-    for p in parts:
-        if p is None:
-            out.append(None)
-        elif p[0] == "root":
-            out.append(("root", shifted_index(p[1], r)))
-        else:
-            out.append(p._replace(sub=(p.sub & low) | (p.sub & ~low) << 1))
-    return tuple(out)
+    return [NodeItem(i.entry, parts(i.parts), i.mixed, i.future) if type(i) is NodeItem else
+            WaitItem(index[i.top], parts(i.parts)) for i in items]
 
 
 def flat_member(e: CompiledEntry, starts: tuple[int, ...], k: int) -> Atomic:
@@ -194,84 +162,82 @@ class Extending:
 
     def _extend(self, roots: list, mask: int, h: int, name: str, built: Tables, out: dict,
                 records: list) -> bool | None:
-        """`_build` for a subset whose last root `h` is a complete leaf observed after everything else in it,
-        from the derivations of the subset without it (`frontier`): each with one member at its frontier
-        filled by the leaf (directly, at a future node's open member of its own name), by an entry of the
-        leaf's own table for the member's name (an open member), or by an entry of the table of a part's
-        subset with the leaf (a part). None when the derivations of the subset without it are not kept."""
+        """`_build` for a subset whose root `h` is complete and ends after everything else in it (a leaf of the
+        latest observation, or what it completed), from the derivations of the subset without it: each with
+        one member at its frontier filled by `h` itself (directly, at a future node's open member of its name,
+        starting after the layer inside ends), by an entry of `h`'s own table for the member's name (an open
+        member), or by an entry of the table of a part's roots with `h` (a part) — the part starting after the
+        layer inside ends, or after a waiting root's bound. None when the table of the subset without it was
+        not built (the search then builds this one: asking for that table too would build tables the search
+        never needs — Factories' chain of waiting roots: twice the tables) or its derivations are not kept."""
         prev = mask & ~(1 << h)
-        built.get(prev, name)
-        items = built.records(prev, name)
-        if items is None:
+        kept = built.records(prev, name)
+        if kept is None:
             return None
-        bits = built.bits(mask)
-        r = bits.index(h)                           # the latest root, within the subset
-        mine = [roots[i] for i in bits]
-        latest = mine[r]
+        items, theirs = kept
+        ours = built.bits(prev)
+        if theirs != ours:                          # found in another group: in this one's numbering
+            items = renumbered(items, theirs, ours)
+        latest = roots[h]
         changed = False
         seen: set[tuple] = set()       # a part at the frontier: the derivations that differ in its entry alone
         for item in items:
-            if r != len(bits) - 1:                  # numbered within the subset without it: make room for it
-                item = item._replace(top=shifted_index(item.top, r)) if type(item) is WaitItem else item
-                item = item._replace(parts=shifted(item.parts, r))
             if type(item) is NodeItem:
                 e = item.entry
                 order, _, starts = self._node_facts(e)
-                count = starts[-1]
                 at = frontier(item, starts)
                 if not at:
                     continue
-                inner = item.mixed if item.mixed is not None else item.future
-                after = None if inner + 1 == len(e.left) else \
-                    max(mine[item.parts[j][1]].hi for j in range(starts[inner + 1], starts[inner + 2]))
+                inner = (item.mixed if item.mixed is not None else item.future) + 1
+                after = None if inner == len(e.left) else \
+                    max(roots[item.parts[j][1]].hi for j in range(starts[inner], starts[inner + 1]))
                 for k in at:
                     p = item.parts[k]
                     if p is not None and (p[0] == "root" or _repeated(seen, id(e), item.parts, k)):
                         continue
-                    for fill in self._fills(flat_member(e, starts, k), p, count - k, True, r, latest, after, bits, h,
+                    for fill in self._fills(flat_member(e, starts, k), p, starts[-1] - k, True, h, latest, after,
                                             built, roots):
                         parts = item.parts[:k] + (fill,) + item.parts[k + 1:]
-                        s = self._unified(((m, parts[j]) for j, _, m in order), mine)
+                        s = self._unified(((m, parts[j]) for j, _, m in order), roots)
                         if s is None:
                             continue
                         mixed, future = reclassified(item, starts, k, parts)
                         records.append(NodeItem(e, parts, mixed, future))
                         changed |= self._emit_node(e, parts, s, mixed, future, out)
             else:
-                top = mine[item.top]
+                top = roots[item.top]
                 current = top.layers[0]
                 for k in frontier(item, None):
                     if item.parts[k] is not None and _repeated(seen, -item.top - 1, item.parts, k):
                         continue
-                    for fill in self._fills(current[k], item.parts[k], len(current) - k, False, r, latest, top.bound,
-                                            bits, h, built, roots):
+                    for fill in self._fills(current[k], item.parts[k], len(current) - k, False, h, latest, top.bound,
+                                            built, roots):
                         parts = item.parts[:k] + (fill,) + item.parts[k + 1:]
-                        s = self._unified(zip(current, parts), mine)
+                        s = self._unified(zip(current, parts), roots)
                         if s is None:
                             continue
                         records.append(WaitItem(item.top, parts))
                         changed |= self._emit_wait(top, parts, s, out)
         return changed
 
-    def _fills(self, m: Atomic, part, position: int, direct: bool, r: int, latest, after: int | None,
-               bits: list[int], h: int, built: Tables, roots: list) -> list:
-        """What the latest root (`r` within the subset, `h` in the group) can put at a frontier member `m` that is
-        `part` (None: open), starting after `after` (the layer inside ends then, or the waiting root's bound):
-        itself (when `direct`, the member open and of its name), and every entry of the table of the part's roots
-        with it (of it alone, for an open member)."""
+    def _fills(self, m: Atomic, part, position: int, direct: bool, h: int, latest, after: int | None,
+               built: Tables, roots: list) -> list:
+        """What the latest root `h` can put at a frontier member `m` that is `part` (None: open), starting after
+        `after` (the layer inside ends then, or the waiting root's bound): itself (when `direct`, the member
+        open and of its name), and every entry of the table of the part's roots with it (of it alone, for an
+        open member)."""
         out: list = []
         if direct and part is None and latest.category.name == m.name and (after is None or latest.lo > after):
-            out.append(("root", r))
-        sub = 1 << h if part is None else spread(part.sub, bits) | 1 << h
+            out.append(("root", h))
+        sub = 1 << h if part is None else part.sub | 1 << h
         if not sub & ~built.allowed(m.name):
             lo = roots[(sub & -sub).bit_length() - 1].lo
             if after is None or lo > after:
-                mine = 1 << r if part is None else part.sub | 1 << r
-                out.extend(Part("part", cand, lo, position, atom, mine)
+                out.extend(Part("part", cand, lo, position, atom, sub)
                            for atom, cand in list(built.get(sub, m.name).items()))
         return out
 
-    def _unified(self, fills, mine: list) -> Subst | None:
+    def _unified(self, fills, roots: list) -> Subst | None:
         """The substitution of a derivation: each (member, fill) unified in turn — the order `_layered` and
         `_distribute` take them in — a root's category or a part's atom renamed apart; None when one fails."""
         s: Subst = {}
@@ -279,7 +245,7 @@ class Extending:
             if p is None:
                 continue
             if p[0] == "root":
-                s = unify(m, mine[p[1]].category, s, self.constants)
+                s = unify(m, roots[p[1]].category, s, self.constants)
             else:
                 renamed = self._aparts.get((p.atom, p.position))
                 if renamed is None:

@@ -52,7 +52,7 @@ from dsl.core import Atomic, LimitExceeded
 from dsl.recognize.cands import Cand, apart, loose, merge, most_general, used
 from dsl.recognize.lexicon import CompiledEntry, Lexicon, Subst, lemma, show, substitute, unify
 from dsl.recognize.first import FirstActions, action_atom
-from dsl.recognize.frontier import Extending, NodeItem, Part, WaitItem, layer_starts, localized
+from dsl.recognize.frontier import Extending, NodeItem, Part, WaitItem, layer_starts
 from dsl.recognize.tables import Tables
 
 MAX_INSTANCE_ROOTS = 12
@@ -350,8 +350,6 @@ class InstanceAnalysis(Extending):
         the latest observation, or what the latest observation completed: `tables.Tables.latest`; and the
         analysis is `incremental`), the table is built from the derivations of the subset without it
         (`_extend`); otherwise, or when those are not kept, it is searched for (`_search`)."""
-        if not self._may_build(roots, mask, name, built):
-            return False
         if not self.incremental or not mask & (mask - 1):
             self.counts["searched: one root" if mask & (mask - 1) == 0 else "searched: switched off"] += 1
         else:
@@ -363,18 +361,8 @@ class InstanceAnalysis(Extending):
                 if done is not None:
                     self.counts["derived: a leaf" if roots[h].lo == roots[h].hi else "derived: a larger root"] += 1
                     return done
-                self.counts["searched: no derivations kept"] += 1
+                self.counts["searched: the subset without it not analysed"] += 1
         return self._search(roots, mask, name, built, out, records)
-
-    def _may_build(self, roots: list[_Root], mask: int, name: str, built: "Tables") -> bool:
-        """False when no derivation can have the roots of `mask` as its observed part under a node named `name`:
-        no waiting root of that name is among them and no entry of that result can layer them (`_hosts_named`,
-        `_may_layer`) — the necessary conditions `_search` starts from, asked before `_extend` builds the
-        table of the subset without its latest root."""
-        if any(mask >> i & 1 and not roots[i].complete and roots[i].category.name == name for i in range(len(roots))):
-            return True
-        kinds = built.kinds(mask)
-        return any(self._may_layer(e, kinds) for e in self._hosts_named(name, built.names(mask)))
 
     def _search(self, roots: list[_Root], mask: int, name: str, built: "Tables", out: dict[Atomic, Cand],
                 records: list) -> bool:
@@ -384,12 +372,11 @@ class InstanceAnalysis(Extending):
         node whose one observed member is the whole mask) asks for another name at the same mask;
         `tables.Tables.get` iterates such cycles to their least fixpoint."""
         changed = False
-        at = built.local(mask)
         for i in range(len(roots)):
             if mask >> i & 1 and not roots[i].complete and roots[i].category.name == name:
-                changed |= self._as_waiting_top(roots, i, mask & ~(1 << i), built, out, records, at)
+                changed |= self._as_waiting_top(roots, i, mask & ~(1 << i), built, out, records)
         for e in self._hosts_named(name, built.names(mask)):
-            changed |= self._as_future_node(roots, e, mask, built, out, records, at)
+            changed |= self._as_future_node(roots, e, mask, built, out, records)
         return changed
 
     def _hosts_named(self, name: str, names: frozenset[str]) -> tuple[CompiledEntry, ...]:
@@ -402,10 +389,10 @@ class InstanceAnalysis(Extending):
         return hit
 
     def _as_waiting_top(self, roots: list[_Root], w: int, rest: int, built: "Tables",
-                        out: dict[Atomic, Cand], records: list, at: list[int]) -> bool:
+                        out: dict[Atomic, Cand], records: list) -> bool:
         """The waiting root `w` as the top: its current layer's members take the other roots as future
         subtrees that start after its bound; its later layers are all to come. Each derivation is kept in
-        `records` (a `frontier.WaitItem`, numbered within the subset: `at`)."""
+        `records` (a `frontier.WaitItem`)."""
         top = roots[w]
         current = top.layers[0]
         if not all(m.name in self.productive for layer in top.layers for m in layer):
@@ -413,7 +400,7 @@ class InstanceAnalysis(Extending):
         changed = False
         for parts, s, _ in self._distribute(roots, current, rest, {}, built, False, top.bound,
                                             self._covers(current)):
-            records.append(WaitItem(at[w], localized(parts, at)))
+            records.append(WaitItem(w, tuple(parts)))
             changed |= self._emit_wait(top, parts, s, out)
         return changed
 
@@ -433,13 +420,13 @@ class InstanceAnalysis(Extending):
         return self._add(out, self._lemma(top.category, s), missing, nxt)
 
     def _as_future_node(self, roots: list[_Root], e: CompiledEntry, mask: int,
-                        built: "Tables", out: dict[Atomic, Cand], records: list, at: list[int]) -> bool:
+                        built: "Tables", out: dict[Atomic, Cand], records: list) -> bool:
         """A future node of entry `e` whose leftward members take the roots of `mask` (see the module
         docstring for the layers); returns True when `out` changed. Each derivation is kept in `records` (a
-        `frontier.NodeItem`, numbered within the subset: `at`)."""
+        `frontier.NodeItem`)."""
         changed = False
         for parts, s, mixed, future in self._layered(roots, e, mask, built):
-            records.append(NodeItem(e, localized(parts, at), mixed, future))
+            records.append(NodeItem(e, tuple(parts), mixed, future))
             changed |= self._emit_node(e, parts, s, mixed, future, out)
         return changed
 

@@ -29,22 +29,6 @@ def sub_key(key: tuple, members: tuple[int, ...]) -> tuple:
                  (1, d[1], rank[d[2]], rank[d[3]], rank[d[4]], rank[d[5]], d[6]) for d in part)
 
 
-def local(mask: int, n: int) -> list[int]:
-    """Per root of a group of `n` roots, its index within the subset `mask` (-1 when it is not in it).
-
-    >>> local(0b1101, 4)
-    [0, -1, 1, 2]
-    """
-    out, k = [], 0
-    for i in range(n):
-        if mask >> i & 1:
-            out.append(k)
-            k += 1
-        else:
-            out.append(-1)
-    return out
-
-
 _NONE = 1 << 30
 """No table still being built was read (a depth larger than any)."""
 
@@ -68,8 +52,8 @@ class Tables:
         """The analysis's tables of every group, per (`sub_key`, name): a function of the subset's roots alone."""
         self.items = {} if items is None else items
         """Per (`sub_key`, name) of a final table, the derivations of its last round (`frontier.NodeItem`,
-        `frontier.WaitItem`, numbered within the subset): what the tables of the subset with a later leaf are
-        built from (`InstanceAnalysis._extend`)."""
+        `frontier.WaitItem`) and the group indices of the subset's roots in the group that found them: what the
+        tables of the subset with a root that ends later are built from (`InstanceAnalysis._extend`)."""
         self.below = below
         self.roots = roots
         self.key = key
@@ -85,7 +69,6 @@ class Tables:
         self._names: dict[int, frozenset[str]] = {}
         self._subs: dict[int, tuple] = {}
         self._bits: dict[int, list[int]] = {}
-        self._local: dict[int, list[int]] = {}
         self._latest: dict[int, int] = {}
 
     def latest(self, mask: int) -> int:
@@ -109,8 +92,10 @@ class Tables:
                 self.key, tuple(i for i in range(len(self.roots)) if mask >> i & 1))
         return sub
 
-    def records(self, mask: int, name: str) -> list | None:
-        """The derivations of the final table (mask, name) (`items`), None when they are not kept."""
+    def records(self, mask: int, name: str) -> tuple[list, list[int]] | None:
+        """The derivations of the final table (mask, name) (`items`) and the group indices of the subset's
+        roots in the group they were found in (their numbering: `frontier.renumbered`); None when they are not
+        kept."""
         return self.items.get((self._sub(mask), name))
 
     def bits(self, mask: int) -> list[int]:
@@ -118,13 +103,6 @@ class Tables:
         hit = self._bits.get(mask)
         if hit is None:
             hit = self._bits[mask] = [i for i in range(len(self.roots)) if mask >> i & 1]
-        return hit
-
-    def local(self, mask: int) -> list[int]:
-        """Per root of the group, its index within the subset `mask` (`local`)."""
-        hit = self._local.get(mask)
-        if hit is None:
-            hit = self._local[mask] = local(mask, len(self.roots))
         return hit
 
     def get(self, mask: int, name: str) -> dict:
@@ -156,7 +134,7 @@ class Tables:
         del self._active[at]
         if low >= depth:                            # it read only itself unfinished (or nothing): final
             self.done[at] = self.cache[(sub, name)] = out
-            self.items[(sub, name)] = records
+            self.items[(sub, name)] = (records, self.bits(mask))
             del self._partial[at]
             low = _NONE
         self._low = min(outer, low)
