@@ -49,10 +49,11 @@ class Part(NamedTuple):
 
 class NodeItem(NamedTuple):
     """A derivation of a future node of `entry`: per leftward member (outermost layer first) None (to come),
-    ``("root", i)`` or a `Part`; the mixed layer and the innermost layer to come (None when there is none)."""
+    ``("root", i)`` or a `Part` (a list, as the search found it); the mixed layer and the innermost layer to
+    come (None when there is none)."""
 
     entry: CompiledEntry
-    parts: tuple
+    parts: list
     mixed: int | None
     future: int | None
 
@@ -61,7 +62,7 @@ class WaitItem(NamedTuple):
     """A derivation with the waiting root `top` as the top: per member of its current layer None or a `Part`."""
 
     top: int
-    parts: tuple
+    parts: list
 
 
 def layer_starts(e: CompiledEntry) -> tuple[int, ...]:
@@ -115,7 +116,7 @@ def renumbered(items: list, theirs: list[int], ours: list[int]) -> list:
     group where they are `ours`.
 
     >>> renumbered([WaitItem(2, (Part("part", None, 0, 1, None, 0b1001), None))], [0, 2, 3], [1, 4, 5])
-    [WaitItem(top=4, parts=(Part(kind='part', cand=None, lo=0, position=1, atom=None, sub=34), None))]
+    [WaitItem(top=4, parts=[Part(kind='part', cand=None, lo=0, position=1, atom=None, sub=34), None])]
     """
     index = {g: o for g, o in zip(theirs, ours)}
 
@@ -128,9 +129,9 @@ def renumbered(items: list, theirs: list[int], ours: list[int]) -> list:
             g += 1
         return out
 
-    def parts(ps: tuple) -> tuple:
-        return tuple(p if p is None else ("root", index[p[1]]) if p[0] == "root" else p._replace(sub=mask(p.sub))
-                     for p in ps)
+    def parts(ps: list) -> list:
+        return [p if p is None else ("root", index[p[1]]) if p[0] == "root" else p._replace(sub=mask(p.sub))
+                for p in ps]
 
     return [NodeItem(i.entry, parts(i.parts), i.mixed, i.future) if type(i) is NodeItem else
             WaitItem(index[i.top], parts(i.parts)) for i in items]
@@ -197,7 +198,7 @@ class Extending:
                         continue
                     for fill in self._fills(flat_member(e, starts, k), p, starts[-1] - k, True, h, latest, after,
                                             built, roots):
-                        parts = item.parts[:k] + (fill,) + item.parts[k + 1:]
+                        parts = [*item.parts[:k], fill, *item.parts[k + 1:]]
                         s = self._unified(((m, parts[j]) for j, _, m in order), roots)
                         if s is None:
                             continue
@@ -212,7 +213,7 @@ class Extending:
                         continue
                     for fill in self._fills(current[k], item.parts[k], len(current) - k, False, h, latest, top.bound,
                                             built, roots):
-                        parts = item.parts[:k] + (fill,) + item.parts[k + 1:]
+                        parts = [*item.parts[:k], fill, *item.parts[k + 1:]]
                         s = self._unified(zip(current, parts), roots)
                         if s is None:
                             continue

@@ -66,6 +66,10 @@ _PLACEHOLDERS = 256
 
 _PLACEHOLDER = re.compile(r"#\d+")
 
+_new = tuple.__new__
+"""Builds a `frontier.NodeItem` or `WaitItem` from its fields without the NamedTuple's own `__new__` (the search
+keeps one per derivation: Minecraft's analyses make hundreds of thousands)."""
+
 class Label(NamedTuple):
     """One goal instance a group can still become: its text, prior, what it lacks, what may come next."""
 
@@ -400,7 +404,7 @@ class InstanceAnalysis(Extending):
         changed = False
         for parts, s, _ in self._distribute(roots, current, rest, {}, built, False, top.bound,
                                             self._covers(current)):
-            records.append(WaitItem(w, tuple(parts)))
+            records.append(_new(WaitItem, (w, parts)))
             changed |= self._emit_wait(top, parts, s, out)
         return changed
 
@@ -426,7 +430,7 @@ class InstanceAnalysis(Extending):
         `frontier.NodeItem`)."""
         changed = False
         for parts, s, mixed, future in self._layered(roots, e, mask, built):
-            records.append(NodeItem(e, tuple(parts), mixed, future))
+            records.append(_new(NodeItem, (e, parts, mixed, future)))
             changed |= self._emit_node(e, parts, s, mixed, future, out)
         return changed
 
