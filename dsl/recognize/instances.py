@@ -48,7 +48,7 @@ import re
 from collections import Counter
 from typing import NamedTuple
 
-from dsl.core import Atomic, LimitExceeded
+from dsl.core import Atomic, LimitExceeded, cyclic_gc_paused
 from dsl.recognize.cands import Cand, apart, loose, merge, most_general, used
 from dsl.recognize.lexicon import CompiledEntry, Lexicon, Subst, lemma, show, substitute, unify
 from dsl.recognize.first import FirstActions, action_atom
@@ -285,7 +285,8 @@ class InstanceAnalysis(Extending):
         canonical, names = self._canonical(key)
         info = self._cache.get(canonical)
         if info is None:
-            info = self._analyze(canonical)
+            with cyclic_gc_paused():        # many objects kept (tables, derivations), no cycles: dsl.core.gcpause
+                info = self._analyze(canonical)
             self._cache[canonical] = info
         if not names:
             return info
