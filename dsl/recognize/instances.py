@@ -37,10 +37,14 @@ member can take goes to the current one (`_covers`), and a future node is tried 
 roots can fit its layers (`_may_layer`). These are necessary conditions only: what is computed is unchanged
 (the property tests compare it with the exhaustive reference, and with the analysis without the last two).
 
-The tables of one group's subsets and their fixpoint are `tables.Tables`, a group's key `keys.group_key`, the
-actions that can begin a category `first.FirstActions`. A long module: what is left is one analysis — the
-layered distribution of roots over a future node's members and the goal instances made of it — all reading and
-filling the same per-analysis state.
+Incremental: every table keeps its derivations, and a table of a subset whose last-ending root is complete is
+built from the derivations of the subset without it, filling one member at their frontier (`frontier`,
+`_build`); the rest is searched (`_search`). The same tables either way (`tests/test_recognize_incremental.py`).
+
+The tables of one group's subsets and their fixpoint are `tables.Tables`, what a table keeps per category
+`cands`, a group's key `keys.group_key`, the actions that can begin a category `first.FirstActions`. A long
+module: what is left is one analysis — the layered distribution of roots over a future node's members and the
+goal instances made of it — all reading and filling the same per-analysis state.
 """
 from __future__ import annotations
 
