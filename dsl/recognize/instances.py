@@ -42,9 +42,10 @@ built from the derivations of the subset without it, filling one member at their
 `_build`); the rest is searched (`_search`). The same tables either way (`tests/test_recognize_incremental.py`).
 
 The tables of one group's subsets and their fixpoint are `tables.Tables`, what a table keeps per category
-`cands`, a group's key `keys.group_key`, the actions that can begin a category `first.FirstActions`. A long
-module: what is left is one analysis — the layered distribution of roots over a future node's members and the
-goal instances made of it — all reading and filling the same per-analysis state.
+`cands`, a group's key `keys.group_key`, the actions that can begin a category `first.FirstActions`.
+
+A long module: what is left is one analysis — the layered distribution of roots over a future node's members
+and the goal instances made of it — all reading and filling the same per-analysis state.
 """
 from __future__ import annotations
 
