@@ -12,18 +12,23 @@ only that the colour is at least that bright: such samples are censored — left
 spread, and the modelled colour is clipped to the top value before it is compared — so a table lit into
 saturation (most of it at 255, noise clipped away, a darker corner still below) keeps the spread of the
 pixels that can show one, rather than the clipped ones' zero. Height is smoothed over `HEIGHT_WINDOW` pixels (the
-depth noise is averaged, a bar's 6 mm stand out) and scaled by the spread of the smoothed table heights. A
-pixel's distance ``D² = Σ_c (r_c/σ_c)² + (z/σ_z)²`` (for z above the table) above the threshold makes it an
-object: a part of the table's own colour is still separated by height, and one too thin to measure by its
-colour. A pixel of the table's colour stays table even when the smoothing or the closing of the mask made it
-object, when no part of the kit can have that colour, or else when single pixels' depth is fine enough
-(measured on the table) and puts it at the table's height: parts a few millimetres apart stay apart. Pixels
+depth noise is averaged, a bar's 6 mm stand out) and scaled by the spread of the smoothed table heights; colour
+is pooled too, as the median of `COLOUR_WINDOW` pixels (`pooled_colour`: the colour noise is each pixel's own,
+and a median keeps the parts' edges), and scaled by the spread of the same median on the table's pixels
+(`TableModel.pooled_sigma`). A pixel's distance ``D² = Σ_c (r_c/σ_c)² + (z/σ_z)²`` (for z above the table)
+above the threshold makes it an object: a part of the table's own colour is still separated by height, one
+too thin to measure by its colour, and a bar of nearly the table's colour (a wooden table) by the colour of
+its neighbourhood where a single pixel's colour and height are both within the noise. A pixel whose own colour
+is the table's stays table even when the pooling, the smoothing or the closing of the mask made it object,
+when no part of the kit can have that colour, or else when single pixels' depth is fine enough (measured on
+the table) and puts it at the table's height: parts a few millimetres apart stay apart. Pixels
 whose smoothed height exceeds `OCCLUDER_HEIGHT` (plus the noise), or in a large region with no depth (a hand
 nearer than the sensor's minimum range), are the hand and arm. Objects are clustered by connected components
 on the organized image; a cluster touching the occluder is set aside (its parts may be in the hand or hidden).
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -78,6 +83,20 @@ MISSING_BLOB = 400
 """A region without depth larger than this many pixels (after an opening that removes the thin shadows
 and edges) is something nearer than the sensor sees: an occluder."""
 
+COLOUR_WINDOW = 3
+"""Pixels (square) of the median that pools a pixel's colour before it is compared with the table's: the
+smallest window that pools (the median of nine pixels has 0.4 of one pixel's noise; on 4848 kinect-v1 #73
+a bar's colour distance, D² 21 in one pixel, under the object threshold of 36, is 55 in the median's, the
+spread's floor `MIN_COLOUR_SIGMA` holding it there) and keeps the parts' straight edges and corners to a
+pixel; the gaps of parts lying a few millimetres apart (a pixel or two) are then carved by each pixel's own
+colour."""
+
+
+def pooled_colour(rgb: np.ndarray) -> np.ndarray:
+    """The colour image with each channel the median of its `COLOUR_WINDOW` neighbourhood (uint8)."""
+    return cv2.medianBlur(rgb, COLOUR_WINDOW)
+
+
 _LOG = np.log1p(np.arange(256, dtype=np.float32)).astype(np.float32)
 _LOG_TOP = float(np.log1p(np.float32(SATURATED)))
 
@@ -95,6 +114,9 @@ class TableModel:
     """Share of the grid samples near the plane by height that are inliers of the model (0: unknown)."""
     iterations: int = 0
     """Fits made: `TABLE_ITERATIONS` from scratch, `WARM_ITERATIONS` from the last frame's model."""
+    pooled_sigma: tuple[float, float, float] | None = None
+    """The residual spread per channel of the colour pooled over `COLOUR_WINDOW` (`pooled_colour`) on the
+    same table pixels (None: not measured)."""
 
     def colour(self, u: float, v: float) -> tuple[float, float, float]:
         """The modelled table colour (0–255, clipped at the sensor's top value) at image fractions (u, v)."""
@@ -116,9 +138,15 @@ class Segmentation:
     labels: np.ndarray      # int32 (H, W): cluster label, 0 background
     clusters: tuple["Cluster", ...]
     stats: TableModel
-    colour_d2: np.ndarray | None = None   # float32 (H, W): the colour term of D² (for registration)
     height_z: np.ndarray | None = None    # float32 (H, W): smoothed height over its spread
     own_occluder: np.ndarray | None = None  # bool (H, W): this frame's occluder without the last frame's
+    log_rgb: np.ndarray | None = None     # float32 (H, W, 3): the frame's log colour
+
+    @functools.cached_property
+    def colour_d2(self) -> np.ndarray | None:
+        """float32 (H, W): each pixel's own colour distance from the table (`colour_distance`, for the
+        registration and the debug images), computed when first asked for."""
+        return None if self.log_rgb is None else colour_distance(self.log_rgb, self.stats)
 
 
 @dataclass(frozen=True)
@@ -206,7 +234,8 @@ def _near(zsig: float) -> float:
 
 
 def table_model(log_rgb: np.ndarray, hs: np.ndarray, valid: np.ndarray, step: int = 8,
-                raw: np.ndarray | None = None, previous: TableModel | None = None) -> TableModel:
+                raw: np.ndarray | None = None, previous: TableModel | None = None,
+                pooled: np.ndarray | None = None) -> TableModel:
     """Fit the table's log colour (linear in the image position) and height spread on a sparse grid,
     starting from the pixels near the plane and rejecting outliers in any channel, `TABLE_ITERATIONS` times.
     Saturated samples of a channel are left out of its fit and spread (censored), and residuals are taken
@@ -273,21 +302,51 @@ def table_model(log_rgb: np.ndarray, hs: np.ndarray, valid: np.ndarray, step: in
     raw_sigma = 0.0
     if raw is not None and np.count_nonzero(keep & ok) >= 12:
         raw_sigma = _mad(raw[::step, ::step].ravel()[keep & ok].astype(np.float64))
+    pooled_sigma = None
+    if pooled is not None:
+        gp = np.ascontiguousarray(pooled[::step, ::step].reshape(-1, 3).T, dtype=np.float64)
+        resid = _residuals(gp, design, coef)
+        below_p = gp < _LOG_TOP - 1e-6
+        pooled_sigma = tuple(max(_mad(resid[c][keep & below_p[c]]), MIN_COLOUR_SIGMA) for c in range(3))
     near = np.count_nonzero(np.abs(z) < _near(zsig))
     share = np.count_nonzero(keep) / near if near else 0.0
     return TableModel(tuple(tuple(float(v) for v in row) for row in coef), tuple(float(s) for s in sigma),
-                      float(zsig), float(raw_sigma), float(share), iterations)
+                      float(zsig), float(raw_sigma), float(share), iterations, pooled_sigma)
 
 
-def colour_distance(log_rgb: np.ndarray, model: TableModel) -> np.ndarray:
+def colour_distance(log_rgb: np.ndarray, model: TableModel,
+                    sigma: tuple[float, float, float] | None = None) -> np.ndarray:
     """Σ_c ((log c − table_c(u, v)) / σ_c)² per pixel (float32 (H, W)), summed over the channels in order
-    into one buffer (each channel's modelled plane, residual and square in a second)."""
+    into one buffer (each channel's modelled plane, residual and square in a second); σ the table model's
+    per-pixel spreads unless `sigma` is given (those of the pooled colour)."""
     h, w = log_rgb.shape[:2]
     u = (np.arange(w, dtype=np.float32) / w - np.float32(0.5))[None, :]
     v = (np.arange(h, dtype=np.float32) / h - np.float32(0.5))[:, None]
-    d2 = np.empty((h, w), np.float32)
-    r = np.empty((h, w), np.float32)
-    for c, ((a, b, cc), s) in enumerate(zip(model.coefficients, model.sigma)):
+    return _distance(log_rgb, model, sigma or model.sigma, u, v, (h, w))
+
+
+def colour_distance_at(log_rgb: np.ndarray, model: TableModel, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
+    """`colour_distance` (the per-pixel spreads) at the pixels (`rows`, `cols`) only: (N,) float32, the same
+    values.
+
+    >>> m = TableModel(((4.0, 0.5, -0.2), (4.5, 0.0, 0.1), (3.0, 0.0, 0.0)), (0.02, 0.03, 0.05), 0.001)
+    >>> log = cv2.LUT(np.random.default_rng(1).integers(0, 256, (6, 8, 3)).astype(np.uint8), _LOG)
+    >>> r, c = np.nonzero(np.ones((6, 8), bool))
+    >>> bool((colour_distance_at(log, m, r, c) == colour_distance(log, m)[r, c]).all())
+    True
+    """
+    h, w = log_rgb.shape[:2]
+    u = cols.astype(np.float32) / np.float32(w) - np.float32(0.5)
+    v = rows.astype(np.float32) / np.float32(h) - np.float32(0.5)
+    return _distance(log_rgb[rows, cols], model, model.sigma, u, v, (len(rows),))
+
+
+def _distance(log_rgb: np.ndarray, model: TableModel, sigma, u: np.ndarray, v: np.ndarray,
+              shape: tuple) -> np.ndarray:
+    """`colour_distance` of log colours (shape + (3,)) at image fractions `u`, `v` (broadcast to `shape`)."""
+    d2 = np.empty(shape, np.float32)
+    r = np.empty(shape, np.float32)
+    for c, ((a, b, cc), s) in enumerate(zip(model.coefficients, sigma)):
         np.add(np.float32(a) + np.float32(b) * u, np.float32(cc) * v, out=r)
         if a + 0.5 * (abs(b) + abs(cc)) > _LOG_TOP:     # the plane's brightest corner is past the top value
             np.minimum(r, np.float32(_LOG_TOP), out=r)
@@ -394,12 +453,12 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
     it still fits (`table_model`)."""
     log_rgb = cv2.LUT(rgb, _LOG)
     hs = smoothed_height(height, valid)
-    model = table_model(log_rgb, hs, valid, raw=height, previous=previous_table)
-    cd2 = colour_distance(log_rgb, model)
+    log_pooled = cv2.LUT(pooled_colour(rgb), _LOG)
+    model = table_model(log_rgb, hs, valid, raw=height, previous=previous_table, pooled=log_pooled)
     hz = hs * np.float32(1.0 / model.height_sigma)
     d2 = np.maximum(hz, np.float32(0.0))              # only heights above the table count
     np.multiply(d2, d2, out=d2)
-    d2 += cd2
+    d2 += colour_distance(log_pooled, model, model.pooled_sigma)
     kernel = np.ones((3, 3), np.uint8)
     occluder_height = OCCLUDER_HEIGHT + OCCLUDER_SIGMAS * model.height_sigma
     high = ((hs > np.float32(occluder_height)) & valid).astype(np.uint8)
@@ -424,11 +483,14 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
     objects = cv2.morphologyEx(objects, cv2.MORPH_CLOSE, kernel)
     # parts a few millimetres apart: the smoothed height and the closing bridge the gap, while the pixel's own
     # colour (when no part has the table's) or its own depth (when fine enough) shows the table there
-    table_colour = cd2 < np.float32(threshold * threshold)
-    if part_colours is not None and parts_apart(model, part_colours) > (COLOUR_APART * threshold) ** 2:
-        objects[table_colour] = 0
-    elif GAP_SIGMAS * model.raw_height_sigma < GAP_HEIGHT:
-        objects[table_colour & valid & (np.abs(height) < np.float32(GAP_HEIGHT))] = 0
+    carve_colour = part_colours is not None and parts_apart(model, part_colours) > (COLOUR_APART * threshold) ** 2
+    carve_depth = not carve_colour and GAP_SIGMAS * model.raw_height_sigma < GAP_HEIGHT
+    if carve_colour or carve_depth:
+        rows, cols = np.nonzero(objects)
+        table = colour_distance_at(log_rgb, model, rows, cols) < np.float32(threshold * threshold)
+        if carve_depth:
+            table &= valid[rows, cols] & (np.abs(height[rows, cols]) < np.float32(GAP_HEIGHT))
+        objects[rows[table], cols[table]] = 0
     n, labels, st, (x0, y0, x1, y1) = components(objects | occluder.astype(np.uint8))
     clusters = []
     occluded_labels = set(np.unique(labels[y0:y1, x0:x1][occluder[y0:y1, x0:x1]]).tolist())
@@ -438,7 +500,8 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
             continue
         too_big = max_cluster is not None and area > max_cluster
         clusters.append(Cluster(i, (x, y, w, h), area, i in occluded_labels or too_big))
-    return Segmentation(objects.astype(bool) & ~occluder, occluder, labels, tuple(clusters), model, cd2, hz, own)
+    return Segmentation(objects.astype(bool) & ~occluder, occluder, labels, tuple(clusters), model, hz, own,
+                        log_rgb)
 
 
 GAP_SHARE = 0.5
