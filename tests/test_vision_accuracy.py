@@ -594,6 +594,50 @@ def test_a_bars_hole_does_not_cut_it_in_two(kit):
     assert sizes == [6 * 40 - 3 * 6, 6 * 40, 6 * 40]
 
 
+@pytest.mark.parametrize("corner", [False, True])
+def test_a_bars_end_cut_off_at_its_end_hole_is_joined_again(kit, corner):
+    """4848 kinect-v1 #51 (1.29 m): the last bar's end beyond its end hole was a piece of its own (22 px), its
+    own bar joined at its other end to two more (one piece of three bars). The end is never half a bar's
+    square (the kit's end beyond the hole is 7 mm of the bar's 15), and the piece of three bars has no axis
+    of this bar, so the end was dropped, and the bar, measured from there, was completed 11 mm into the joint
+    at its other end: a symbol missed. The end carries on the strip of its piece's pixels next to it; it may
+    touch it only at a corner, with no gap pixel between (4-connectivity parts them there)."""
+    from vision.segment import Cluster
+    camera = CameraPose(1.29)
+    table = (49, 111, 88)
+    _, depth, rgb = _assembled(kit, camera, table)
+    depth, _ = apply_noise(depth, rgb, 0, INTR.fx, NoiseModel.none(), np.random.default_rng(0))
+    proc = Processor(_header(), kit)
+    rgb = np.full((INTR.height, INTR.width, 3), table, np.uint8)
+    seg = proc.process(depth, rgb).segmentation
+    bar = np.array(kit.bar("bar3").colour, np.uint8)
+    y0, x0 = 200, 300
+    box = np.zeros((46, 46), bool)
+    box[40:46, 0:40] = True                  # a bar along u, 6 px wide (15 mm at 1.29 m), its end hole at u 40
+    box[0:40, 0:6] = True                    # a second bar joined at its other end (at u = 0)
+    box[40:46, 42:45] = True                 # its end beyond the hole: 3 x 6 px
+    img = rgb.copy()
+    img[y0:y0 + 46, x0:x0 + 46][box] = bar
+    if corner:                               # the end touches the bar only at a corner; a gap pixel elsewhere
+        box[40:46, 40:42] = False
+        box[40:45, 40] = True
+        box[45, 41] = True
+        box[44, 41] = False
+        box[41:46, 42] = False
+        box[45, 42] = True
+        img[y0 + 20, x0 + 3] = table         # one pixel of the second bar's middle hole
+    else:                                    # the hole shows the table across the bar
+        box[40:46, 40:42] = True
+        img[y0 + 40:y0 + 46, x0 + 40:x0 + 42] = table
+    vv, uu = np.nonzero(box)
+    vv, uu = vv + y0, uu + x0
+    cluster = Cluster(1, (x0, y0, 46, 46), len(vv), False)
+    pieces = proc._pieces(cluster, seg, img, vv, uu)
+    end = {(v, u) for v in range(y0 + 40, y0 + 46) for u in range(x0 + 43, x0 + 45)}
+    holding = [p for p in pieces if end & set(zip(vv[p].tolist(), uu[p].tolist()))]
+    assert len(holding) == 1 and len(holding[0]) > 200, sorted(len(p) for p in pieces)
+
+
 # --- issue 18, sixth pass: a head of the table's colour at a bar's end, a screw held by a bar in place ------------
 
 @pytest.mark.xfail(strict=True, reason="open (issue 18): the faint-head rule (HEAD_FAINT) that found these heads "

@@ -116,29 +116,50 @@ PIECE_SLACK = 1.0
 """Pixels beyond half a bar's width (at the table's distance) from a piece's axis within which another piece
 continues it (its edges blur); a neighbour lying 3 mm beside it starts farther out, even at 1.6 m."""
 
+PIECE_REACH = 2.0
+"""Bar widths around a piece within which the pixels of the piece it touches are the strip it may carry on
+(`_continues`): that piece's own bar there, even when the piece holds several bars joined at a junction."""
 
-def _continues(a: np.ndarray, b: np.ndarray, width: float) -> bool:
+
+def _continues(a: np.ndarray, b: np.ndarray, width: float, tip: float = 0.0) -> bool:
     """Pixels `b` (N, 2) carry on the strip of pixels `a` beyond one of its ends: at least half a bar's
     square (`width` pixels a side) of them within `PIECE_SLACK` of half a bar's width from `a`'s axis and no
     farther than two widths past its end (a bar cut at a hole: its two halves, one maybe joined to a crossing
-    bar). A piece lying beside `a` (a packed neighbour) is alongside it, not past its ends."""
-    if len(a) < 3:
-        return False
-    centre = a.mean(axis=0)
-    _, _, vt = np.linalg.svd(a - centre, full_matrices=False)
-    t = (a - centre) @ vt[0]
-    rel = b - centre
-    tb, vb = rel @ vt[0], np.abs(rel @ vt[1])
-    band = vb <= width / 2 + PIECE_SLACK
-    beyond = ((tb > t.max()) & (tb < t.max() + 2 * width)) | ((tb < t.min()) & (tb > t.min() - 2 * width))
-    return int((band & beyond).sum()) >= 0.5 * width * width
+    bar). A piece lying beside `a` (a packed neighbour) is alongside it, not past its ends. With `tip` (the
+    pixels of the smallest piece a hole cuts off a bar of the kit: its end beyond the end hole), also when
+    half that many of them lie so beyond the strip of `a`'s pixels within `PIECE_REACH` widths of `b` (the
+    end of a bar cut off at its end hole: a few pixels, while `a` may hold the bars joined at its other end).
+
+    >>> bar = [(u, v) for u in range(40) for v in range(6)]                        # 40 x 6 px, along u
+    >>> ell = np.array(bar + [(u, v) for u in range(6) for v in range(6, 40)], float)  # a second bar at u = 0
+    >>> end = np.array([(u, v) for u in range(42, 44) for v in range(6)], float)  # 2 x 6 px past the first's end
+    >>> _continues(ell, end, 6.0), _continues(ell, end, 6.0, tip=0.47 * 36)
+    (False, True)
+    >>> _continues(ell, end + (0, 9), 6.0, tip=0.47 * 36)                         # beside the strip: no
+    False
+    """
+    for strip, least in ((a, 0.5 * width * width), (a[np.hypot(*(a - b.mean(axis=0)).T) < PIECE_REACH * width]
+                                                    if tip and len(b) else a[:0], 0.5 * tip)):
+        if len(strip) < 3:
+            continue
+        centre = strip.mean(axis=0)
+        _, _, vt = np.linalg.svd(strip - centre, full_matrices=False)
+        t = (strip - centre) @ vt[0]
+        rel = b - centre
+        tb, vb = rel @ vt[0], np.abs(rel @ vt[1])
+        band = vb <= width / 2 + PIECE_SLACK
+        beyond = ((tb > t.max()) & (tb < t.max() + 2 * width)) | ((tb < t.min()) & (tb > t.min() - 2 * width))
+        if int((band & beyond).sum()) >= least:
+            return True
+    return False
 
 
 def _joined_pieces(labels: np.ndarray, pieces: list[np.ndarray], gap_rows: np.ndarray, gap_cols: np.ndarray,
-                   uv: np.ndarray, width: float) -> list[np.ndarray]:
+                   uv: np.ndarray, width: float, tip: float = 0.0) -> list[np.ndarray]:
     """`pieces` (indices into `uv`, the pixels (N, 2); piece k has label k + 1 in `labels`) with those that
-    touch one patch of gap pixels and continue one another (`_continues`, `width` a bar's width in pixels)
-    joined: a union-find over the pairs."""
+    touch one patch of gap pixels, or touch at a corner (4-connectivity parts them there), and continue one
+    another (`_continues`, `width` a bar's width and `tip` its end's area in pixels) joined: a union-find over
+    the pairs."""
     gap = np.zeros(labels.shape, np.uint8)
     gap[gap_rows, gap_cols] = 1
     _, patches = cv2.connectedComponents(gap, connectivity=8)
@@ -149,6 +170,9 @@ def _joined_pieces(labels: np.ndarray, pieces: list[np.ndarray], gap_rows: np.nd
     for g, k in incidences:
         by_patch.setdefault(g, set()).add(k)
     pairs = {(a, b) for ks in by_patch.values() for a in ks for b in ks if a < b}
+    for p, q in ((labels[:-1, :-1], labels[1:, 1:]), (labels[:-1, 1:], labels[1:, :-1])):
+        corner = (p > 0) & (q > 0) & (p != q)
+        pairs |= {(min(a, b), max(a, b)) for a, b in zip(p[corner].tolist(), q[corner].tolist())}
     parent = list(range(len(pieces) + 1))
 
     def root(k: int) -> int:
@@ -159,8 +183,8 @@ def _joined_pieces(labels: np.ndarray, pieces: list[np.ndarray], gap_rows: np.nd
 
     for a, b in sorted(pairs):
         ra, rb = root(a), root(b)
-        if ra != rb and (_continues(uv[pieces[a - 1]], uv[pieces[b - 1]], width) or
-                         _continues(uv[pieces[b - 1]], uv[pieces[a - 1]], width)):
+        if ra != rb and (_continues(uv[pieces[a - 1]], uv[pieces[b - 1]], width, tip) or
+                         _continues(uv[pieces[b - 1]], uv[pieces[a - 1]], width, tip)):
             parent[rb] = ra
     groups: dict[int, list[np.ndarray]] = {}
     for k in range(1, len(pieces) + 1):
@@ -209,6 +233,9 @@ class Processor:
         self.largest_bar_area = max(b.length * b.width for b in kit.bars)
         self.bar_colour = kit.bar(kit.default_bar).colour
         self.holes = {b.name: b.holes for b in kit.bars}
+        # the smallest piece a hole cuts off a bar (m²): its end beyond the end hole's edge, the bar's width wide
+        self.tip_area = min((b.length / 2 - max(abs(h) for h in b.holes) - b.hole_diameter / 2) * b.width
+                            for b in kit.bars if b.holes)
         self.part_colours = np.array([b.colour for b in kit.bars] + [kit.screw.colour, kit.screw.dot_colour],
                                      np.float64)
         self.rng = np.random.default_rng(options.seed)
@@ -403,9 +430,10 @@ class Processor:
         order = np.argsort(lab, kind="stable")
         bounds = np.searchsorted(lab[order], np.arange(1, n + 1))
         pieces = [p for p in np.split(order, bounds)[1:]]
-        width = self.kit.bar(self.kit.default_bar).width * self.fx / self.table.plane.offset
+        px = self.fx / self.table.plane.offset                  # pixels per metre on the table
+        width = self.kit.bar(self.kit.default_bar).width * px
         merged = _joined_pieces(labels, pieces, vv[gaps] - y, uu[gaps] - x,
-                                np.stack([uu, vv], axis=1).astype(np.float64), width)
+                                np.stack([uu, vv], axis=1).astype(np.float64), width, self.tip_area * px * px)
         self.gaps.append((vv[gaps], uu[gaps]))
         return [p for p in merged if len(p)]
 
