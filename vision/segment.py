@@ -29,7 +29,7 @@ on the organized image; a cluster touching the occluder is set aside (its parts 
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import NamedTuple
 
 import cv2
@@ -141,12 +141,15 @@ class Segmentation:
     height_z: np.ndarray | None = None    # float32 (H, W): smoothed height over its spread
     own_occluder: np.ndarray | None = None  # bool (H, W): this frame's occluder without the last frame's
     log_rgb: np.ndarray | None = None     # float32 (H, W, 3): the frame's log colour
+    own_d2: np.ndarray | None = None      # float32 (H, W): `colour_d2` when the segmentation computed it
 
     @functools.cached_property
     def colour_d2(self) -> np.ndarray | None:
         """float32 (H, W): each pixel's own colour distance from the table (`colour_distance`, for the
-        registration and the debug images), computed when first asked for."""
-        return None if self.log_rgb is None else colour_distance(self.log_rgb, self.stats)
+        registration and the debug images), computed when first asked for if the segmentation did not."""
+        if self.own_d2 is not None or self.log_rgb is None:
+            return self.own_d2
+        return colour_distance(self.log_rgb, self.stats)
 
 
 @dataclass(frozen=True)
@@ -234,8 +237,7 @@ def _near(zsig: float) -> float:
 
 
 def table_model(log_rgb: np.ndarray, hs: np.ndarray, valid: np.ndarray, step: int = 8,
-                raw: np.ndarray | None = None, previous: TableModel | None = None,
-                pooled: np.ndarray | None = None) -> TableModel:
+                raw: np.ndarray | None = None, previous: TableModel | None = None) -> TableModel:
     """Fit the table's log colour (linear in the image position) and height spread on a sparse grid,
     starting from the pixels near the plane and rejecting outliers in any channel, `TABLE_ITERATIONS` times.
     Saturated samples of a channel are left out of its fit and spread (censored), and residuals are taken
@@ -265,9 +267,7 @@ def table_model(log_rgb: np.ndarray, hs: np.ndarray, valid: np.ndarray, step: in
     g = np.ascontiguousarray(log_rgb[::step, ::step].reshape(-1, 3).T, dtype=np.float64)    # (3, N)
     z = hs[::step, ::step].ravel().astype(np.float64)
     ok = valid[::step, ::step].ravel()
-    rows, cols = hs[::step, ::step].shape
-    design = np.stack([np.ones(z.size), np.tile(np.arange(0, w, step) / w - 0.5, rows),
-                       np.repeat(np.arange(0, h, step) / h - 0.5, cols)])                  # (3, N): 1, u, v
+    design = _grid((h, w), step)                                                            # (3, N): 1, u, v
     below = g < _LOG_TOP - 1e-6          # per channel: not censored by the sensor's top value
     uncensored = below.all(axis=0)
     keep = ok & (np.abs(z) < TABLE_BAND)
@@ -302,43 +302,63 @@ def table_model(log_rgb: np.ndarray, hs: np.ndarray, valid: np.ndarray, step: in
     raw_sigma = 0.0
     if raw is not None and np.count_nonzero(keep & ok) >= 12:
         raw_sigma = _mad(raw[::step, ::step].ravel()[keep & ok].astype(np.float64))
-    pooled_sigma = None
-    if pooled is not None:
-        gp = np.ascontiguousarray(pooled[::step, ::step].reshape(-1, 3).T, dtype=np.float64)
-        resid = _residuals(gp, design, coef)
-        below_p = gp < _LOG_TOP - 1e-6
-        pooled_sigma = tuple(max(_mad(resid[c][keep & below_p[c]]), MIN_COLOUR_SIGMA) for c in range(3))
     near = np.count_nonzero(np.abs(z) < _near(zsig))
     share = np.count_nonzero(keep) / near if near else 0.0
     return TableModel(tuple(tuple(float(v) for v in row) for row in coef), tuple(float(s) for s in sigma),
-                      float(zsig), float(raw_sigma), float(share), iterations, pooled_sigma)
+                      float(zsig), float(raw_sigma), float(share), iterations)
 
 
-def colour_distance(log_rgb: np.ndarray, model: TableModel,
-                    sigma: tuple[float, float, float] | None = None) -> np.ndarray:
+def _grid(shape: tuple[int, int], step: int) -> np.ndarray:
+    """The design (3, N) of the sparse grid's samples: 1, u, v (image fractions less a half)."""
+    h, w = shape
+    rows, cols = len(range(0, h, step)), len(range(0, w, step))
+    return np.stack([np.ones(rows * cols), np.tile(np.arange(0, w, step) / w - 0.5, rows),
+                     np.repeat(np.arange(0, h, step) / h - 0.5, cols)])
+
+
+def pooled_spread(model: TableModel, log_rgb: np.ndarray, log_pooled: np.ndarray, hs: np.ndarray,
+                  step: int = 8) -> TableModel:
+    """`model` with `pooled_sigma`: the spread per channel of the pooled log colour `log_pooled` about the
+    model on the model's own table pixels of the sparse grid (its inliers, in `log_rgb` and the smoothed
+    heights `hs`), floored like the per-pixel spread.
+
+    >>> rng = np.random.default_rng(0)
+    >>> rgb = np.clip(np.round(120 + rng.normal(0, 3, (48, 64, 3))), 0, 255).astype(np.uint8)
+    >>> flat = np.zeros((48, 64), np.float32)
+    >>> m = table_model(cv2.LUT(rgb, _LOG), flat, flat == 0, step=2)
+    >>> p = pooled_spread(m, cv2.LUT(rgb, _LOG), cv2.LUT(pooled_colour(rgb), _LOG), flat, step=2)
+    >>> bool(all(0.3 < q / s < 0.6 for q, s in zip(p.pooled_sigma, p.sigma)))   # the median's spread
+    True
+    """
+    design = _grid(hs.shape, step)
+    coef = np.array(model.coefficients)
+    g = np.ascontiguousarray(log_rgb[::step, ::step].reshape(-1, 3).T, dtype=np.float64)
+    z = hs[::step, ::step].ravel().astype(np.float64)
+    keep = _inliers(_residuals(g, design, coef), z, np.array(model.sigma), model.height_sigma)
+    gp = np.ascontiguousarray(log_pooled[::step, ::step].reshape(-1, 3).T, dtype=np.float64)
+    resid = _residuals(gp, design, coef)
+    below = gp < _LOG_TOP - 1e-6
+    return replace(model, pooled_sigma=tuple(max(_mad(resid[c][keep & below[c]]), MIN_COLOUR_SIGMA)
+                                             for c in range(3)))
+
+
+def colour_distance(log_rgb: np.ndarray, model: TableModel, sigma: tuple[float, float, float] | None = None,
+                    box: tuple[int, int, int, int] | None = None) -> np.ndarray:
     """Σ_c ((log c − table_c(u, v)) / σ_c)² per pixel (float32 (H, W)), summed over the channels in order
     into one buffer (each channel's modelled plane, residual and square in a second); σ the table model's
-    per-pixel spreads unless `sigma` is given (those of the pooled colour)."""
-    h, w = log_rgb.shape[:2]
-    u = (np.arange(w, dtype=np.float32) / w - np.float32(0.5))[None, :]
-    v = (np.arange(h, dtype=np.float32) / h - np.float32(0.5))[:, None]
-    return _distance(log_rgb, model, sigma or model.sigma, u, v, (h, w))
-
-
-def colour_distance_at(log_rgb: np.ndarray, model: TableModel, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
-    """`colour_distance` (the per-pixel spreads) at the pixels (`rows`, `cols`) only: (N,) float32, the same
-    values.
+    per-pixel spreads unless `sigma` is given (those of the pooled colour). With `box` = (x, y, w, h) only
+    the pixels in it ((h, w), the same values).
 
     >>> m = TableModel(((4.0, 0.5, -0.2), (4.5, 0.0, 0.1), (3.0, 0.0, 0.0)), (0.02, 0.03, 0.05), 0.001)
     >>> log = cv2.LUT(np.random.default_rng(1).integers(0, 256, (6, 8, 3)).astype(np.uint8), _LOG)
-    >>> r, c = np.nonzero(np.ones((6, 8), bool))
-    >>> bool((colour_distance_at(log, m, r, c) == colour_distance(log, m)[r, c]).all())
+    >>> bool((colour_distance(log, m, box=(2, 1, 5, 4)) == colour_distance(log, m)[1:5, 2:7]).all())
     True
     """
     h, w = log_rgb.shape[:2]
-    u = cols.astype(np.float32) / np.float32(w) - np.float32(0.5)
-    v = rows.astype(np.float32) / np.float32(h) - np.float32(0.5)
-    return _distance(log_rgb[rows, cols], model, model.sigma, u, v, (len(rows),))
+    x0, y0, bw, bh = (0, 0, w, h) if box is None else box
+    u = (np.arange(x0, x0 + bw, dtype=np.float32) / w - np.float32(0.5))[None, :]
+    v = (np.arange(y0, y0 + bh, dtype=np.float32) / h - np.float32(0.5))[:, None]
+    return _distance(log_rgb[y0:y0 + bh, x0:x0 + bw], model, sigma or model.sigma, u, v, (bh, bw))
 
 
 def _distance(log_rgb: np.ndarray, model: TableModel, sigma, u: np.ndarray, v: np.ndarray,
@@ -453,12 +473,18 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
     it still fits (`table_model`)."""
     log_rgb = cv2.LUT(rgb, _LOG)
     hs = smoothed_height(height, valid)
-    log_pooled = cv2.LUT(pooled_colour(rgb), _LOG)
-    model = table_model(log_rgb, hs, valid, raw=height, previous=previous_table, pooled=log_pooled)
+    model = table_model(log_rgb, hs, valid, raw=height, previous=previous_table)
     hz = hs * np.float32(1.0 / model.height_sigma)
     d2 = np.maximum(hz, np.float32(0.0))              # only heights above the table count
     np.multiply(d2, d2, out=d2)
-    d2 += colour_distance(log_pooled, model, model.pooled_sigma)
+    limit = np.float32(threshold * threshold)
+    apart = part_colours is not None and parts_apart(model, part_colours) > (COLOUR_APART * threshold) ** 2
+    if apart:                                       # each pixel's own colour tells every part from the table
+        cd2 = colour_distance(log_rgb, model)
+        d2 += cd2
+    else:
+        cd2 = None
+        model = _pooled_evidence(d2, rgb, log_rgb, hs, model, limit)
     kernel = np.ones((3, 3), np.uint8)
     occluder_height = OCCLUDER_HEIGHT + OCCLUDER_SIGMAS * model.height_sigma
     high = ((hs > np.float32(occluder_height)) & valid).astype(np.uint8)
@@ -483,14 +509,15 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
     objects = cv2.morphologyEx(objects, cv2.MORPH_CLOSE, kernel)
     # parts a few millimetres apart: the smoothed height and the closing bridge the gap, while the pixel's own
     # colour (when no part has the table's) or its own depth (when fine enough) shows the table there
-    carve_colour = part_colours is not None and parts_apart(model, part_colours) > (COLOUR_APART * threshold) ** 2
-    carve_depth = not carve_colour and GAP_SIGMAS * model.raw_height_sigma < GAP_HEIGHT
-    if carve_colour or carve_depth:
-        rows, cols = np.nonzero(objects)
-        table = colour_distance_at(log_rgb, model, rows, cols) < np.float32(threshold * threshold)
-        if carve_depth:
-            table &= valid[rows, cols] & (np.abs(height[rows, cols]) < np.float32(GAP_HEIGHT))
-        objects[rows[table], cols[table]] = 0
+    if apart:
+        objects[cd2 < limit] = 0
+    elif GAP_SIGMAS * model.raw_height_sigma < GAP_HEIGHT:
+        box = cv2.boundingRect(objects)              # each pixel's own colour, on the objects' box only
+        if box[2]:
+            x, y, w, h = box
+            table = (colour_distance(log_rgb, model, box=box) < limit) & valid[y:y + h, x:x + w] & \
+                (np.abs(height[y:y + h, x:x + w]) < np.float32(GAP_HEIGHT))
+            objects[y:y + h, x:x + w][table] = 0
     n, labels, st, (x0, y0, x1, y1) = components(objects | occluder.astype(np.uint8))
     clusters = []
     occluded_labels = set(np.unique(labels[y0:y1, x0:x1][occluder[y0:y1, x0:x1]]).tolist())
@@ -501,7 +528,31 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
         too_big = max_cluster is not None and area > max_cluster
         clusters.append(Cluster(i, (x, y, w, h), area, i in occluded_labels or too_big))
     return Segmentation(objects.astype(bool) & ~occluder, occluder, labels, tuple(clusters), model, hz, own,
-                        log_rgb)
+                        log_rgb, cd2)
+
+
+def _pooled_evidence(d2: np.ndarray, rgb: np.ndarray, log_rgb: np.ndarray, hs: np.ndarray, model: TableModel,
+                     limit: np.float32) -> TableModel:
+    """Add to `d2` (the height term, (H, W)) the colour term of a frame whose table is near a part's colour:
+    the pooled colour's distance (`pooled_colour`, against its own spread on the table: `pooled_spread`),
+    where a pixel's own colour lies nearer its neighbourhood's (pooled) colour than the table's; else the
+    pixel's own distance. Next to a part, a table pixel's neighbourhood holds the part and its median leans
+    towards it (three of nine pixels: the fifth of six table values), while its own colour is the table's: the
+    parts keep their outlines, and the table seen between packed parts is not made object. The pixels' own
+    colours are looked at only in the box of the pixels the pooled colour makes objects. Returns the model
+    with its pooled spread."""
+    log_pooled = cv2.LUT(pooled_colour(rgb), _LOG)
+    model = pooled_spread(model, log_rgb, log_pooled, hs)
+    colour = colour_distance(log_pooled, model, model.pooled_sigma)
+    x, y, w, h = cv2.boundingRect(((d2 + colour) > limit).view(np.uint8))
+    if w:
+        own = colour_distance(log_rgb, model, box=(x, y, w, h))
+        diff = (log_rgb[y:y + h, x:x + w] - log_pooled[y:y + h, x:x + w]) / np.asarray(model.sigma, np.float32)
+        near = np.einsum("ijc,ijc->ij", diff, diff)
+        sub = colour[y:y + h, x:x + w]
+        np.copyto(sub, own, where=near >= own)
+    d2 += colour
+    return model
 
 
 GAP_SHARE = 0.5
