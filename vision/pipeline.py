@@ -23,7 +23,8 @@ from dsl.assembly import (BAR, SCREW, SCREW_KIND, Connection, Kit, ObjectId, Poi
 from dsl.core import MgError
 
 from vision.plane import GRID_STEP, PlaneTracker, grid_points
-from vision.segment import Segmentation, TableModel, segment, table_gaps
+from vision.pieces import joined_pieces, table_gaps
+from vision.segment import Segmentation, TableModel, segment
 from vision.register import Registration
 from vision.screws import Relief, find_screws_by_colour
 from vision.structure import CONNECT_TOLERANCE, BarFit, TableFrame, explained, fit_bars, infer_connections
@@ -110,86 +111,6 @@ class FrameView:
     frame: TableFrame
     relief: Relief | None = None     # the depth the screws' heads were checked against (once registered)
     gaps: tuple = ()    # (rows, columns) of the pixels that parted clusters into pieces (`Processor._pieces`)
-
-
-PIECE_SLACK = 1.0
-"""Pixels beyond half a bar's width (at the table's distance) from a piece's axis within which another piece
-continues it (its edges blur); a neighbour lying 3 mm beside it starts farther out, even at 1.6 m."""
-
-PIECE_REACH = 2.0
-"""Bar widths around a piece within which the pixels of the piece it touches are the strip it may carry on
-(`_continues`): that piece's own bar there, even when the piece holds several bars joined at a junction."""
-
-
-def _continues(a: np.ndarray, b: np.ndarray, width: float, tip: float = 0.0) -> bool:
-    """Pixels `b` (N, 2) carry on the strip of pixels `a` beyond one of its ends: at least half a bar's
-    square (`width` pixels a side) of them within `PIECE_SLACK` of half a bar's width from `a`'s axis and no
-    farther than two widths past its end (a bar cut at a hole: its two halves, one maybe joined to a crossing
-    bar). A piece lying beside `a` (a packed neighbour) is alongside it, not past its ends. With `tip` (the
-    pixels of the smallest piece a hole cuts off a bar of the kit: its end beyond the end hole), also when
-    half that many of them lie so beyond the strip of `a`'s pixels within `PIECE_REACH` widths of `b` (the
-    end of a bar cut off at its end hole: a few pixels, while `a` may hold the bars joined at its other end).
-
-    >>> bar = [(u, v) for u in range(40) for v in range(6)]                        # 40 x 6 px, along u
-    >>> ell = np.array(bar + [(u, v) for u in range(6) for v in range(6, 40)], float)  # a second bar at u = 0
-    >>> end = np.array([(u, v) for u in range(42, 44) for v in range(6)], float)  # 2 x 6 px past the first's end
-    >>> _continues(ell, end, 6.0), _continues(ell, end, 6.0, tip=0.47 * 36)
-    (False, True)
-    >>> _continues(ell, end + (0, 9), 6.0, tip=0.47 * 36)                         # beside the strip: no
-    False
-    """
-    for strip, least in ((a, 0.5 * width * width), (a[np.hypot(*(a - b.mean(axis=0)).T) < PIECE_REACH * width]
-                                                    if tip and len(b) else a[:0], 0.5 * tip)):
-        if len(strip) < 3:
-            continue
-        centre = strip.mean(axis=0)
-        _, _, vt = np.linalg.svd(strip - centre, full_matrices=False)
-        t = (strip - centre) @ vt[0]
-        rel = b - centre
-        tb, vb = rel @ vt[0], np.abs(rel @ vt[1])
-        band = vb <= width / 2 + PIECE_SLACK
-        beyond = ((tb > t.max()) & (tb < t.max() + 2 * width)) | ((tb < t.min()) & (tb > t.min() - 2 * width))
-        if int((band & beyond).sum()) >= least:
-            return True
-    return False
-
-
-def _joined_pieces(labels: np.ndarray, pieces: list[np.ndarray], gap_rows: np.ndarray, gap_cols: np.ndarray,
-                   uv: np.ndarray, width: float, tip: float = 0.0) -> list[np.ndarray]:
-    """`pieces` (indices into `uv`, the pixels (N, 2); piece k has label k + 1 in `labels`) with those that
-    touch one patch of gap pixels, or touch at a corner (4-connectivity parts them there), and continue one
-    another (`_continues`, `width` a bar's width and `tip` its end's area in pixels) joined: a union-find over
-    the pairs."""
-    gap = np.zeros(labels.shape, np.uint8)
-    gap[gap_rows, gap_cols] = 1
-    _, patches = cv2.connectedComponents(gap, connectivity=8)
-    near = cv2.dilate(patches.astype(np.float32), np.ones((3, 3), np.uint8)).astype(np.int32)
-    touching = (labels > 0) & (near > 0)
-    incidences = {(int(g), int(k)) for g, k in zip(near[touching], labels[touching])}
-    by_patch: dict[int, set[int]] = {}
-    for g, k in incidences:
-        by_patch.setdefault(g, set()).add(k)
-    pairs = {(a, b) for ks in by_patch.values() for a in ks for b in ks if a < b}
-    for p, q in ((labels[:-1, :-1], labels[1:, 1:]), (labels[:-1, 1:], labels[1:, :-1])):
-        corner = (p > 0) & (q > 0) & (p != q)
-        pairs |= {(min(a, b), max(a, b)) for a, b in zip(p[corner].tolist(), q[corner].tolist())}
-    parent = list(range(len(pieces) + 1))
-
-    def root(k: int) -> int:
-        while parent[k] != k:
-            parent[k] = parent[parent[k]]
-            k = parent[k]
-        return k
-
-    for a, b in sorted(pairs):
-        ra, rb = root(a), root(b)
-        if ra != rb and (_continues(uv[pieces[a - 1]], uv[pieces[b - 1]], width, tip) or
-                         _continues(uv[pieces[b - 1]], uv[pieces[a - 1]], width, tip)):
-            parent[rb] = ra
-    groups: dict[int, list[np.ndarray]] = {}
-    for k in range(1, len(pieces) + 1):
-        groups.setdefault(root(k), []).append(pieces[k - 1])
-    return [np.concatenate(g) for g in groups.values()]
 
 
 SCREW_ROW = 0.5
@@ -408,12 +329,13 @@ class Processor:
 
     def _pieces(self, c, seg: Segmentation, rgb: np.ndarray, vv: np.ndarray, uu: np.ndarray) -> list[np.ndarray]:
         """The cluster's pixels (indices into `vv`, `uu`) in the pieces the table seen between them separates
-        (`vision.segment.table_gaps`; 4-connected, so a gap one pixel wide on a diagonal still parts them):
+        (`vision.pieces.table_gaps`; 4-connected, so a gap one pixel wide on a diagonal still parts them):
         parts lying a few millimetres apart are joined into one cluster by the smoothed height, and a block
         of packed bars as wide as it is long is otherwise fitted along its diagonal. A bar's hole shows the
-        table too, and at 1.5 m the bar beside it is a pixel or two: two pieces that touch across a gap, one
-        carrying on the other's strip past its end (`_continues`), are one bar's, and are joined again. The whole
-        cluster is one piece when colour shows no gaps."""
+        table too, and at 1.5 m the bar beside it is a pixel or two: two pieces that touch across a gap or at a
+        corner, one carrying on the other's strip past its end (`vision.pieces.joined_pieces`; a bar's end cut
+        off at its end hole is a few pixels), are one bar's, and are joined again. The whole cluster is one
+        piece when colour shows no gaps."""
         table = seg.stats.colours(uu / self.w - 0.5, vv / self.h - 0.5)
         gaps = table_gaps(rgb[vv, uu], table, seg.stats.sigma, self.bar_colour, self.kit.screw.colour)
         if gaps is None or not gaps.any():
@@ -432,7 +354,7 @@ class Processor:
         pieces = [p for p in np.split(order, bounds)[1:]]
         px = self.fx / self.table.plane.offset                  # pixels per metre on the table
         width = self.kit.bar(self.kit.default_bar).width * px
-        merged = _joined_pieces(labels, pieces, vv[gaps] - y, uu[gaps] - x,
+        merged = joined_pieces(labels, pieces, vv[gaps] - y, uu[gaps] - x,
                                 np.stack([uu, vv], axis=1).astype(np.float64), width, self.tip_area * px * px)
         self.gaps.append((vv[gaps], uu[gaps]))
         return [p for p in merged if len(p)]

@@ -12,16 +12,18 @@ only that the colour is at least that bright: such samples are censored — left
 spread, and the modelled colour is clipped to the top value before it is compared — so a table lit into
 saturation (most of it at 255, noise clipped away, a darker corner still below) keeps the spread of the
 pixels that can show one, rather than the clipped ones' zero. Height is smoothed over `HEIGHT_WINDOW` pixels (the
-depth noise is averaged, a bar's 6 mm stand out) and scaled by the spread of the smoothed table heights; colour
-is pooled too, as the median of `COLOUR_WINDOW` pixels (`pooled_colour`: the colour noise is each pixel's own,
-and a median keeps the parts' edges), and scaled by the spread of the same median on the table's pixels
-(`TableModel.pooled_sigma`). A pixel's distance ``D² = Σ_c (r_c/σ_c)² + (z/σ_z)²`` (for z above the table)
-above the threshold makes it an object: a part of the table's own colour is still separated by height, one
-too thin to measure by its colour, and a bar of nearly the table's colour (a wooden table) by the colour of
-its neighbourhood where a single pixel's colour and height are both within the noise. A pixel whose own colour
-is the table's stays table even when the pooling, the smoothing or the closing of the mask made it object,
-when no part of the kit can have that colour, or else when single pixels' depth is fine enough (measured on
-the table) and puts it at the table's height: parts a few millimetres apart stay apart. Pixels
+depth noise is averaged, a bar's 6 mm stand out) and scaled by the spread of the smoothed table heights. A
+pixel's distance ``D² = Σ_c (r_c/σ_c)² + (z/σ_z)²`` (for z above the table) above the threshold makes it an
+object: a part of the table's own colour is still separated by height, and one too thin to measure by its
+colour. Where a part's colour is near the table's (`parts_apart`: a wooden table, one of the heads' colour),
+the colour term is pooled too, as the median of `COLOUR_WINDOW` pixels (`pooled_colour`: the colour noise is
+each pixel's own, and a median keeps the parts' edges) against the spread of the same median on the table's
+pixels (`pooled_spread`), wherever a pixel's own colour lies nearer that median than the table's
+(`_pooled_evidence`): a bar of nearly the table's colour, whose single pixels' colour and height are both
+within the noise, is found by its neighbourhood, and a table pixel beside a part keeps its own colour's word.
+A pixel whose own colour is the table's stays table even when the smoothing or the closing of the mask made it
+object, when no part of the kit can have that colour, or else when single pixels' depth is fine enough
+(measured on the table) and puts it at the table's height: parts a few millimetres apart stay apart. Pixels
 whose smoothed height exceeds `OCCLUDER_HEIGHT` (plus the noise), or in a large region with no depth (a hand
 nearer than the sensor's minimum range), are the hand and arm. Objects are clustered by connected components
 on the organized image; a cluster touching the occluder is set aside (its parts may be in the hand or hidden).
@@ -84,12 +86,12 @@ MISSING_BLOB = 400
 and edges) is something nearer than the sensor sees: an occluder."""
 
 COLOUR_WINDOW = 3
-"""Pixels (square) of the median that pools a pixel's colour before it is compared with the table's: the
-smallest window that pools (the median of nine pixels has 0.4 of one pixel's noise; on 4848 kinect-v1 #73
-a bar's colour distance, D² 21 in one pixel, under the object threshold of 36, is 55 in the median's, the
-spread's floor `MIN_COLOUR_SIGMA` holding it there) and keeps the parts' straight edges and corners to a
-pixel; the gaps of parts lying a few millimetres apart (a pixel or two) are then carved by each pixel's own
-colour."""
+"""Pixels (square) of the median that pools a pixel's colour before it is compared with the table's, where a
+part's colour is near the table's (`_pooled_evidence`): the smallest window that pools (the median of nine
+pixels has 0.4 of one pixel's noise; on 4848 kinect-v1 #73 a bar's colour distance, D² 21 in one pixel, under
+the object threshold of 36, is 55 in the median's, the spread's floor `MIN_COLOUR_SIGMA` holding it there) and
+keeps the parts' straight edges and corners to a pixel; beside a part, and in the gap of parts lying a few millimetres apart (a pixel or two), each pixel's own
+colour decides."""
 
 
 def pooled_colour(rgb: np.ndarray) -> np.ndarray:
@@ -553,79 +555,3 @@ def _pooled_evidence(d2: np.ndarray, rgb: np.ndarray, log_rgb: np.ndarray, hs: n
         np.copyto(sub, own, where=near >= own)
     d2 += colour
     return model
-
-
-GAP_SHARE = 0.5
-"""A pixel on the mixing line of the table's colour and the bars' whose table share is at least this shows
-the table between two parts (the gap of parts lying a few millimetres apart, or a bar's hole), not a part."""
-GAP_NOISE = 4.0
-"""Distance from a mixing line, in the table's colour spreads, within which a pixel is that mixture."""
-MIN_GAP_NOISE = 2.0
-"""Floor of the table's colour spread (RGB units) for that test: rounding to 8 bits, and noise-free images."""
-GAP_CONTRAST = 10.0
-"""The bar-table colour difference must be this many of the table's colour spreads for a pixel's table share
-to be read (its error is then at most a tenth), and their chromaticities twice `BAR_CHROMA` apart: a table
-near the bars' colour, or differing from it in brightness only (a bar in shade would read as table), shows no
-gaps in colour."""
-MIN_BAR_PIXELS = 20
-"""Fewest pixels of the bars' chromaticity in a cluster from which its bar colour (as lit) is measured."""
-BAR_CHROMA = 0.03
-"""Chromaticity distance from the kit's bar colour within which a pixel is of the bars' colour (as lit)."""
-
-
-def _chroma(rgb: np.ndarray) -> np.ndarray:
-    c = np.asarray(rgb, np.float32)
-    return c[..., :2] / (c.sum(axis=-1, keepdims=True) + np.float32(1.0))
-
-
-def _to_segment(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Distance of points `p` (N, 3) from the segments from `a` to `b` ((3,) or (N, 3) each)."""
-    d = b - a
-    t = np.clip(((p - a) * d).sum(axis=-1) / np.maximum((d * d).sum(axis=-1), np.float32(1e-6)), 0.0, 1.0)
-    return np.linalg.norm(p - a - t[..., None] * d, axis=-1)
-
-
-def table_gaps(pixels: np.ndarray, table: np.ndarray, sigma: tuple[float, float, float],
-               bar_colour: tuple[float, float, float], screw_colour: tuple[float, float, float]
-               ) -> np.ndarray | None:
-    """Which of a cluster's pixels (RGB (N, 3)) show the table between parts: mixtures of the table's colour
-    there (`table`, (N, 3) or (3,), the table model's) and the bars' (measured as lit on the cluster's own
-    pixels of the bars' chromaticity) that are mostly table (`GAP_SHARE`), and that no mixture of the bars'
-    and the screw heads' colours (lit as the bars are) explains as well. Packed parts merged into one cluster
-    by the smoothed height and the closing are separated by these pixels (a gap of 3 mm is a line of one or
-    two of them). None when colour cannot show gaps: the cluster holds too few bar-coloured pixels, the
-    table's colour is too near the bars' (`GAP_CONTRAST`, with `sigma` the table's log-colour spreads), or
-    the table's colour is itself a mixture of the bars' and a head's (a blue or grey table, where a head
-    would read as a gap).
-
-    >>> T, B, S = (39, 34, 89), (196, 146, 84), (70, 110, 190)
-    >>> px = np.array([B] * 30 + [T, (102, 79, 87), (157, 118, 85), S], float)
-    >>> table_gaps(px, np.array(T, float), (0.02,) * 3, B, S)[-4:].tolist()   # table, 60 % table, 25 %, a head
-    [True, True, False, False]
-    >>> table_gaps(px, np.array((150, 110, 70), float), (0.02,) * 3, B, S) is None   # a wooden table
-    True
-    >>> table_gaps(px, np.array((59, 146, 201), float), (0.02,) * 3, B, S) is None   # a table like the heads
-    True
-    """
-    pixels = np.asarray(pixels, np.float32)
-    t = np.broadcast_to(np.asarray(table, np.float32), pixels.shape)
-    near = np.linalg.norm(_chroma(pixels) - _chroma(np.array(bar_colour, np.float32)), axis=1) < BAR_CHROMA
-    if near.sum() < MIN_BAR_PIXELS:
-        return None
-    b = np.median(pixels[near], axis=0)
-    head = np.asarray(screw_colour, np.float32) * b / np.maximum(np.asarray(bar_colour, np.float32), 1.0)
-    centre = np.median(t, axis=0)
-    noise = max(float(np.linalg.norm(centre * np.asarray(sigma, np.float32))), MIN_GAP_NOISE)
-    tol = GAP_NOISE * noise
-    if float(np.linalg.norm(b - centre)) < GAP_CONTRAST * noise or \
-            float(np.linalg.norm(_chroma(b) - _chroma(centre))) < 2 * BAR_CHROMA or \
-            float(_to_segment(centre[None], b, head)[0]) < 2 * tol:
-        return None
-    d = b - t
-    rel = pixels - t
-    s = (rel * d).sum(axis=1) / np.maximum((d * d).sum(axis=1), np.float32(1e-6))
-    off = np.linalg.norm(rel - s[:, None] * d, axis=1)
-    gap = (off < tol) & (s < GAP_SHARE) & (s > -GAP_SHARE)
-    if gap.any():
-        gap[gap] = _to_segment(pixels[gap], b, head) > tol
-    return gap
