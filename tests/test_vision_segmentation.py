@@ -89,3 +89,29 @@ def test_the_colour_distance_on_a_box_and_the_lazy_per_pixel_map_equal_the_whole
     seg = segment(flat, flat == 0, rgb)
     assert (seg.colour_d2 == colour_distance(log, seg.stats)).all()
     assert isinstance(seg.stats, TableModel)
+
+
+TIMING = ScriptOptions(start_frames=2, approach_frames=1, carry_frames=2, retract_frames=1, idle_frames=3)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("preset, index, sequence, height, table, lighting, gradient, gap", [
+    # 4848 kinect-v1 #73: the bars on a wooden table of nearly their colour were never fitted (one symbol for two)
+    ("kinect-v1", 484800073, ("1.0-0→0.0-2", "1.0-0→0.1-0"), 1.081477946873646, (200, 152, 92),
+     0.092553935768822, 0.2878913754821597, 0.0061),
+    # 2468 default #70: on a table of the heads' colour the colour pooled without the pixel's own word made the
+    # table between two packed bars object, read as screws joined to a bar fitted there (two symbols extra)
+    ("default", 246800070, ("1.0-0→0.0-0", "1.1-0→0.0-2", "1.1-0→0.1-2"), 1.1613378700903265, (63, 64, 136),
+     0.2444682354600551, 0.15723663260355955, 0.0077),
+])
+def test_development_assemblies_of_the_pooled_colours_class_are_read(kit, tmp_path, preset, index, sequence,
+                                                                     height, table, lighting, gradient, gap):
+    """Seeds 4848 and 2468 (released for development), recorded again as `bench_vision.py --random --fast`
+    recorded them."""
+    from vision import symbols_from_recording
+    from vision.evaluate import Condition, record
+    condition = Condition(index, sequence, height, table, lighting, gradient, gap)
+    path = tmp_path / f"{index}.npz"
+    truth = record(condition, path, kit, NoiseModel.preset(preset), TIMING)
+    assert truth == sequence
+    assert symbols_from_recording(path, kit=kit).symbols == truth
