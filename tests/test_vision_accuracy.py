@@ -528,7 +528,7 @@ def test_screw_heads_are_never_read_as_the_table_between_parts(kit, table):
     the heads' (grey), a head on a bar read as the table seen between parts: a bar crossing a known one at a
     screw was cut there, its run stopped at the screw, and the bar was not fitted (its last connection
     missed). No head pixel is a gap, and on a dark table (where heads and gaps differ) the gaps are read."""
-    from vision.gaps import table_gaps
+    from vision.pieces import table_gaps
     camera = CameraPose(1.05)
     scene = script(SEQ, kit, camera, INTR, ScriptOptions(seed=5, start_frames=1, approach_frames=1,
                                                          carry_frames=1, retract_frames=1, idle_frames=2))
