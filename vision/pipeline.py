@@ -157,6 +157,7 @@ class Processor:
         # the smallest piece a hole cuts off a bar (m²): its end beyond the end hole's edge, the bar's width wide
         self.tip_area = min((b.length / 2 - max(abs(h) for h in b.holes) - b.hole_diameter / 2) * b.width
                             for b in kit.bars if b.holes)
+        self.bar_colours = np.array([b.colour for b in kit.bars], np.float64)
         self.part_colours = np.array([b.colour for b in kit.bars] + [kit.screw.colour, kit.screw.dot_colour],
                                      np.float64)
         self.rng = np.random.default_rng(options.seed)
@@ -212,12 +213,12 @@ class Processor:
         stack = int(self.largest_bar_area * density)
         warm = None if refit else self.last_table      # a new plane: the camera or the table moved
         seg = segment(height, valid, rgb, self.options.threshold, self.last_occluder, biggest, self.part_colours,
-                      stack, warm)
+                      stack, warm, self.bar_colours)
         if not self.registration.settled and not seg.occluder.any():
             if self.registration.observe(seg.height_z, seg.colour_d2):
                 rgb = self.registration.apply(raw_rgb)
                 seg = segment(height, valid, rgb, self.options.threshold, self.last_occluder, biggest,
-                              self.part_colours, stack, warm)
+                              self.part_colours, stack, warm, self.bar_colours)
         self.last_occluder = seg.own_occluder
         self.last_table = seg.stats
         t = self._clock("segmentation", t)

@@ -462,7 +462,7 @@ def _not_stacks(high: np.ndarray, max_stack: int) -> np.ndarray:
 def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: float = 6.0,
             previous_occluder: np.ndarray | None = None, max_cluster: int | None = None,
             part_colours: np.ndarray | None = None, max_stack: int | None = None,
-            previous_table: TableModel | None = None) -> Segmentation:
+            previous_table: TableModel | None = None, bar_colours: np.ndarray | None = None) -> Segmentation:
     """Objects, occluder and clusters of one frame; `height` is only meaningful where `valid`.
 
     `previous_occluder` (the last frame's) is part of this frame's occluder: a colour image up to one frame behind
@@ -481,8 +481,8 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
     np.multiply(d2, d2, out=d2)
     limit = np.float32(threshold * threshold)
     apart = part_colours is not None and parts_apart(model, part_colours) > (COLOUR_APART * threshold) ** 2
-    if apart:                                       # each pixel's own colour tells every part from the table
-        cd2 = colour_distance(log_rgb, model)
+    if apart or bar_colours is None or parts_apart(model, bar_colours) > (COLOUR_APART * threshold) ** 2:
+        cd2 = colour_distance(log_rgb, model)      # each pixel's own colour tells the bars from the table
         d2 += cd2
     else:
         cd2 = None
@@ -513,6 +513,8 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
     # colour (when no part has the table's) or its own depth (when fine enough) shows the table there
     if apart:
         objects[cd2 < limit] = 0
+    elif GAP_SIGMAS * model.raw_height_sigma < GAP_HEIGHT and cd2 is not None:
+        objects[(cd2 < limit) & valid & (np.abs(height) < np.float32(GAP_HEIGHT))] = 0
     elif GAP_SIGMAS * model.raw_height_sigma < GAP_HEIGHT:
         box = cv2.boundingRect(objects)              # each pixel's own colour, on the objects' box only
         if box[2]:
