@@ -100,7 +100,8 @@ TIMING = ScriptOptions(start_frames=2, approach_frames=1, carry_frames=2, retrac
     ("kinect-v1", 484800073, ("1.0-0→0.0-2", "1.0-0→0.1-0"), 1.081477946873646, (200, 152, 92),
      0.092553935768822, 0.2878913754821597, 0.0061),
     # 2468 default #70: on a table of the heads' colour the colour pooled without the pixel's own word made the
-    # table between two packed bars object, read as screws joined to a bar fitted there (two symbols extra)
+    # table between two packed bars object, read as screws joined to a bar fitted there (two symbols extra);
+    # the bars' colour is far from this table's, so each pixel's own colour decides
     ("default", 246800070, ("1.0-0→0.0-0", "1.1-0→0.0-2", "1.1-0→0.1-2"), 1.1613378700903265, (63, 64, 136),
      0.2444682354600551, 0.15723663260355955, 0.0077),
 ])

@@ -15,12 +15,14 @@ pixels that can show one, rather than the clipped ones' zero. Height is smoothed
 depth noise is averaged, a bar's 6 mm stand out) and scaled by the spread of the smoothed table heights. A
 pixel's distance ``D² = Σ_c (r_c/σ_c)² + (z/σ_z)²`` (for z above the table) above the threshold makes it an
 object: a part of the table's own colour is still separated by height, and one too thin to measure by its
-colour. Where a part's colour is near the table's (`parts_apart`: a wooden table, one of the heads' colour),
+colour. Where the bars' colour is near the table's (`parts_apart` of the kit's bar colours: a wooden table),
 the colour term is pooled too, as the median of `COLOUR_WINDOW` pixels (`pooled_colour`: the colour noise is
 each pixel's own, and a median keeps the parts' edges) against the spread of the same median on the table's
 pixels (`pooled_spread`), wherever a pixel's own colour lies nearer that median than the table's
 (`_pooled_evidence`): a bar of nearly the table's colour, whose single pixels' colour and height are both
-within the noise, is found by its neighbourhood, and a table pixel beside a part keeps its own colour's word.
+within the noise, is found by its neighbourhood, and a table pixel beside a part keeps its own colour's word
+(a head, 12 mm across, is found by its colour shares and height in `vision.screws`, which read each pixel's
+own colour; on a table of the heads' colour the pooled mask doubled a loose screw, 3737 kinect-v1 #0).
 A pixel whose own colour is the table's stays table even when the smoothing or the closing of the mask made it
 object, when no part of the kit can have that colour, or else when single pixels' depth is fine enough
 (measured on the table) and puts it at the table's height: parts a few millimetres apart stay apart. Pixels
@@ -86,12 +88,12 @@ MISSING_BLOB = 400
 and edges) is something nearer than the sensor sees: an occluder."""
 
 COLOUR_WINDOW = 3
-"""Pixels (square) of the median that pools a pixel's colour before it is compared with the table's, where a
-part's colour is near the table's (`_pooled_evidence`): the smallest window that pools (the median of nine
+"""Pixels (square) of the median that pools a pixel's colour before it is compared with the table's, where the
+bars' colour is near the table's (`_pooled_evidence`): the smallest window that pools (the median of nine
 pixels has 0.4 of one pixel's noise; on 4848 kinect-v1 #73 a bar's colour distance, D² 21 in one pixel, under
 the object threshold of 36, is 55 in the median's, the spread's floor `MIN_COLOUR_SIGMA` holding it there) and
-keeps the parts' straight edges and corners to a pixel; beside a part, and in the gap of parts lying a few millimetres apart (a pixel or two), each pixel's own
-colour decides."""
+keeps the parts' straight edges and corners to a pixel; beside a part, and in the gap of parts lying a few
+millimetres apart (a pixel or two), each pixel's own colour decides."""
 
 
 def pooled_colour(rgb: np.ndarray) -> np.ndarray:
@@ -472,7 +474,8 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
     (`COLOUR_APART`). With `max_stack` (pixels: the footprint of the kit's largest bar), a patch higher than
     `OCCLUDER_HEIGHT` that is no larger and does not reach the image's border is the top of a stack of parts, not a
     hand (`_not_stacks`). With `previous_table` (the last frame's table model) the table model starts from it while
-    it still fits (`table_model`)."""
+    it still fits (`table_model`). With `bar_colours` (RGB (N, 3): the kit's bars) the colour is pooled where the
+    bars' colour is near the table's (`_pooled_evidence`)."""
     log_rgb = cv2.LUT(rgb, _LOG)
     hs = smoothed_height(height, valid)
     model = table_model(log_rgb, hs, valid, raw=height, previous=previous_table)
@@ -537,7 +540,7 @@ def segment(height: np.ndarray, valid: np.ndarray, rgb: np.ndarray, threshold: f
 
 def _pooled_evidence(d2: np.ndarray, rgb: np.ndarray, log_rgb: np.ndarray, hs: np.ndarray, model: TableModel,
                      limit: np.float32) -> TableModel:
-    """Add to `d2` (the height term, (H, W)) the colour term of a frame whose table is near a part's colour:
+    """Add to `d2` (the height term, (H, W)) the colour term of a frame whose table is near the bars' colour:
     the pooled colour's distance (`pooled_colour`, against its own spread on the table: `pooled_spread`),
     where a pixel's own colour lies nearer its neighbourhood's (pooled) colour than the table's; else the
     pixel's own distance. Next to a part, a table pixel's neighbourhood holds the part and its median leans
