@@ -18,7 +18,9 @@ in place still has that hole over it. Without it, a joined screw hidden or misse
 detection of a loose screw seen for the first time elsewhere (one that lay unseen on a table of its colour),
 and came back as a new screw. Pinning joined screws whose bars are in view (never matched far) was tried
 before and withdrawn: a screw taken while its bars were hidden too (nothing bounds it then) could no longer
-come back to its hole; the bound lets it, since its hole is where its bar holds it.
+come back to its hole; the bound lets it, since its hole is where its bar holds it. The same bound tells a
+misfit near a part's place from a move: a bar on a screw seen in place that is fitted where that hole is not
+over the screw (slid along its axis over a partly seen outline) keeps its pose.
 """
 from __future__ import annotations
 
@@ -151,7 +153,8 @@ def update_tracks(tracks: tuple[Track, ...], detections: list[Detection], hidden
     """Match `detections` to `tracks`; `hidden` holds ids of tracks whose place is out of sight. With `bound`
     a detection far from a track's place (`STATIONARY_GATE` or more) is matched to it only when
     ``bound(track, detection)`` holds (a part joined to parts that stayed where they were moves only about
-    its joints).
+    its joints); a near one where the bound does not hold is the part seen at its place, misfitted (a bar
+    fitted along its axis to a partly seen outline), and the track keeps its pose.
 
     Returns the new tracks, the track id of each detection, and the next free id. Unmatched detections
     become new tracks; unmatched tracks in view become "lost".
@@ -196,6 +199,10 @@ def update_tracks(tracks: tuple[Track, ...], detections: list[Detection], hidden
         if assigned[i] >= 0:
             old = by_id[assigned[i]]
             moved = _distance(d, old) >= STATIONARY_GATE
+            if not moved and bound is not None and not bound(old, d):
+                # seen at its place, but where its joints with parts seen in place do not allow: a misfit
+                new_tracks[old.id] = replace(old, state="visible", moved=False)
+                continue
             direction = d.direction
             if float(np.dot(direction, old.direction)) < 0:
                 direction = (-direction[0], -direction[1])

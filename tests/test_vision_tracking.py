@@ -1,0 +1,79 @@
+"""Parts followed over frames (issue 18, eighth pass): the tracker (`vision.track`) and the `Processor`'s
+rules that carry what was seen from frame to frame, on synthetic detections and rendered scenes."""
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+import grammars
+from dsl.assembly import BAR, SCREW, load_kit
+from vision import CameraPose, Intrinsics, NoiseModel, ScriptOptions
+from vision.noise import apply_noise
+from vision.pipeline import Processor
+from vision.render import Renderer
+from vision.scene import script
+from vision.track import Detection, Track, joint_bound, update_tracks
+
+HOLES = {"bar3": (-0.045, 0.045, 0.0)}
+
+
+@pytest.fixture(scope="module")
+def kit():
+    return load_kit(grammars.path("kit.json"))
+
+
+def test_a_joined_bar_fitted_off_its_screw_near_its_place_keeps_its_pose():
+    """Seed 4848 #90 (1.21 m, a table of nearly the bars' colour): the first bar, only partly segmented, was
+    fitted 25 mm along its axis once the cluster changed; near its place, so the track took the fit, and its
+    confirmed connection to the screw seen in its hole was withdrawn. A bar on a screw seen in place has that
+    hole over the screw: a fit that breaks the joint is a misfit, and the track keeps its pose. A fit that
+    keeps it (the bar turned about the screw) is taken."""
+    bar = Track(0, BAR, "bar3", (0.0, 0.0), (1.0, 0.0), 0.11)
+    screw = Track(1, SCREW, "screw", (-0.045, 0.0))
+    seen_screw = Detection(SCREW, "screw", (-0.0451, 0.0002))
+    slid = Detection(BAR, "bar3", (0.02, 0.0), (1.0, 0.0), 0.11)
+    dets = [seen_screw, slid]
+    bound = joint_bound((bar, screw), {(1, 0, 0)}, dets, HOLES, 0.012)
+    tracks, ids, nxt = update_tracks((bar, screw), dets, set(), 2, bound)
+    assert ids == [1, 0] and nxt == 2
+    kept = {t.id: t for t in tracks}[0]
+    assert kept.position == bar.position and kept.direction == bar.direction and kept.state == "visible"
+    # turned by 10 degrees about the screw: its hole stays over it, so the fit is taken
+    a = np.radians(10.0)
+    turned = Detection(BAR, "bar3", (-0.045 + 0.045 * np.cos(a), 0.045 * np.sin(a)), (np.cos(a), np.sin(a)), 0.11)
+    bound = joint_bound((bar, screw), {(1, 0, 0)}, [seen_screw, turned], HOLES, 0.012)
+    tracks, ids, _ = update_tracks((bar, screw), [seen_screw, turned], set(), 2, bound)
+    assert ids == [1, 0]
+    assert np.hypot(*np.subtract({t.id: t for t in tracks}[0].position, turned.position)) < 1e-9
+    # without a bound (nothing confirmed) a near fit is the part, as before
+    tracks, _, _ = update_tracks((bar, screw), dets, set(), 2)
+    assert {t.id: t for t in tracks}[0].position == slid.position
+
+
+def test_a_row_of_loose_screws_one_of_them_missed_is_no_bar(kit):
+    """Seed 4848 #80 (1.48 m): six loose screws lie in a row 4–6 mm apart, as long as a bar. The row test
+    (`SCREW_ROW`) told it from a bar only while nearly all its heads were found; with one missed in a frame
+    a bar was read along the row, and a hidden bar of the assembly took its detection, with two false
+    connections. A bar has at most one screw per hole, so a bar with more screws inside its outline than it
+    has holes is a row of screws. Here one head shows no screw colour (as under glare) in the last frames."""
+    seq = ["1.0-0→0.0-0", "1.0-0→0.1-0", "1.1-0→0.0-1", "1.2-0→0.0-2", "1.3-0→0.1-1", "1.4-0→0.1-2",
+           "1.4-0→0.2-0", "1.5-0→0.2-1"]
+    camera, intr = CameraPose(height=1.48), Intrinsics()
+    scene = script(seq, kit, camera, intr, ScriptOptions(seed=1, parts_gap=0.004))
+    renderer = Renderer.make(intr, camera, (50.0, 42.0, 42.0))
+    depth, rgb, ids = renderer.render(scene.frames[0], scene.objects, kit, scene.shoulder)
+    noise = replace(NoiseModel.preset("kinect-v1"), registration=(0.0, 0.0), colour_lag=0)
+    depth, rgb = apply_noise(depth, rgb, 0, intr.fx, noise, np.random.default_rng(0))
+    screws = [i + 1 for i, (o, _) in enumerate(scene.objects) if o.type == SCREW]
+    head = ids == screws[2]
+    glare = rgb.copy()
+    glare[np.pad(head, 1)[2:, 1:-1] | np.pad(head, 1)[:-2, 1:-1] | np.pad(head, 1)[1:-1, 2:] |
+          np.pad(head, 1)[1:-1, :-2] | head] = kit.bar("bar3").colour
+    proc = Processor({"intrinsics": intr.to_json(), "width": intr.width, "height": intr.height}, kit)
+    for frame in range(5):
+        view = proc.process(depth, rgb if frame < 2 else glare)
+        row_y = np.median([p[1] for _, p in view.screws])
+        assert len([b for b in view.bars]) == 3, frame
+        assert all(abs(fit.centre[1] - row_y) > 0.02 for _, fit in view.bars), frame     # main: a bar at frame 3
