@@ -77,3 +77,19 @@ def test_a_row_of_loose_screws_one_of_them_missed_is_no_bar(kit):
         row_y = np.median([p[1] for _, p in view.screws])
         assert len([b for b in view.bars]) == 3, frame
         assert all(abs(fit.centre[1] - row_y) > 0.02 for _, fit in view.bars), frame     # main: a bar at frame 3
+
+
+def test_a_part_seen_in_the_last_frame_and_hidden_now_is_not_elsewhere_in_view():
+    """Seed 4848 #80: a bar of the assembly, seen in place in frame 17 and hidden in frame 18 as the hand laid
+    the next bar beside it, took a detection at the far edge of the view (a row of loose screws read as a
+    bar) at `HIDDEN_COST`, since its screw was hidden too and nothing bounded it. Whatever hides it is over
+    its place, and no hand can have carried it elsewhere in between: the detection is a new part. Hidden
+    for a second frame, it may have been taken from under the hand, and a far detection may be it."""
+    def bar(x, y):
+        return Detection(BAR, "bar3", (x, y), (1.0, 0.0), 0.11)
+
+    tracks, _, nxt = update_tracks((), [bar(0.0, 0.0)], set(), 0)
+    tracks, ids, nxt = update_tracks(tracks, [bar(-0.4, 0.5)], {0}, nxt)
+    assert ids == [1] and {t.id: t.state for t in tracks} == {0: "hidden", 1: "visible"}
+    tracks, ids, nxt = update_tracks(tracks, [bar(-0.4, 0.5), bar(0.3, -0.2)], {0}, nxt)
+    assert ids == [1, 0] and nxt == 2

@@ -9,7 +9,10 @@ A bar keeps the sign of its direction from frame to frame so its hole numbers st
 A track whose place is hidden (by the hand, or in a cluster set aside) keeps its state. A detection near
 its place is that track, as for any track; a far one is matched to it at the highest cost (`HIDDEN_COST`),
 so only when no lost or just-missed track in view can take it — a part taken from under the hand is still
-that part when it is put down elsewhere. The far match is not bounded by distance: while out of sight a held
+that part when it is put down elsewhere. Not in the frame its place is first hidden, though, when it was
+seen there in the last: whatever hides it now is over its place, and no hand can have carried it elsewhere
+in between (seed 4848 #80: a bar of the assembly, hidden as the next bar was laid beside it, took a row of
+loose screws read as a bar at the far edge of the view). The far match is not bounded by distance: while out of sight a held
 part may be carried anywhere and turned about its joint by 35–75°, so no gate in position or angle separates
 it from a new part. What bounds it is what the part is joined to (`update_tracks`' `bound`, `joint_bound`
 from the pipeline's confirmed connections): a part joined into the assembly moves only about its joints with parts seen
@@ -182,9 +185,11 @@ def update_tracks(tracks: tuple[Track, ...], detections: list[Detection], hidden
             else:                 # seen last frame, missed now: more likely a missed detection than picked up
                 far = MISSED_COST
             cost[:, j] = np.where(near, dist[:, j], far + dist[:, j])
-        # a track in view that is near no detection was picked up: only then may it match far away
+        # a track in view that is near no detection was picked up: only then may it match far away; one
+        # seen in the last frame and hidden in this one is under the hand, not elsewhere in view
         for j, t in enumerate(cands):
-            if t.id not in hidden and (dist[:, j] < STATIONARY_GATE).any():
+            if (t.id not in hidden and (dist[:, j] < STATIONARY_GATE).any()) or \
+                    (t.id in hidden and t.state == "visible"):
                 cost[dist[:, j] >= STATIONARY_GATE, j] = 1e6
             elif bound is not None:
                 for r, i in enumerate(idx):
