@@ -93,3 +93,24 @@ def test_a_part_seen_in_the_last_frame_and_hidden_now_is_not_elsewhere_in_view()
     assert ids == [1] and {t.id: t.state for t in tracks} == {0: "hidden", 1: "visible"}
     tracks, ids, nxt = update_tracks(tracks, [bar(-0.4, 0.5), bar(0.3, -0.2)], {0}, nxt)
     assert ids == [1, 0] and nxt == 2
+
+
+def test_a_packed_part_picked_up_is_the_part_put_down_although_its_neighbour_lies_within_the_gate():
+    """Packed bars lie 15–27 mm apart, closer than `STATIONARY_GATE` (30 mm). A track in view with any
+    detection within the gate was never matched far, so the lost track of a bar taken from between its
+    neighbours could not take the detection where it was put down (seed 4848 #80: the first bar became a
+    new track, and so did the first screw). Whether a track may move is now told by whether it was seen in
+    the last frame: the neighbour's detection is the neighbour's."""
+    def bar(x, y):
+        return Detection(BAR, "bar3", (x, y), (0.0, 1.0), 0.11)
+
+    pile = [bar(-0.8 + 0.021 * k, 0.68) for k in range(4)]
+    tracks, _, nxt = update_tracks((), pile, set(), 0)
+    tracks, _, nxt = update_tracks(tracks, pile[1:], {0}, nxt)            # the hand over the first
+    tracks, _, nxt = update_tracks(tracks, pile[1:], set(), nxt)          # taken: its place seen empty
+    assert {t.id: t.state for t in tracks}[0] == "lost"
+    tracks, ids, nxt = update_tracks(tracks, pile[1:] + [bar(-0.1, 0.08)], set(), nxt)
+    assert ids == [1, 2, 3, 0] and nxt == 4
+    # a part seen in the last frame and missed in this one is not the new part seen far away
+    tracks, ids, nxt = update_tracks(tracks, pile[1:3] + [bar(-0.1, 0.08), bar(0.2, -0.3)], set(), nxt)
+    assert ids == [1, 2, 0, 4] and {t.id: t.state for t in tracks}[3] == "lost"

@@ -6,13 +6,19 @@ of their end points, which also tells apart two bars crossing at their centres).
 view but empty has been picked up ("lost") and is the preferred match for a detection far from every track.
 A bar keeps the sign of its direction from frame to frame so its hole numbers stay put.
 
+A track seen in the last frame takes no far detection: a part is picked up under the hand, so its place is
+hidden, or seen empty, for a frame before it can be put down elsewhere. Its place may be hidden now (the
+hand is over it) or empty (its detection failed, or it has just been taken): either way it is not elsewhere
+in view yet (seed 4848 #80: a bar of the assembly, hidden as the next bar was laid beside it, took a row of
+loose screws read as a bar at the far edge of the view). Whether a track may be matched far depends on that
+alone, not on detections near its place: packed parts lie 15–27 mm apart, closer than `STATIONARY_GATE`, so a
+neighbour's detection within the gate once kept the picked-up part's lost track from the detection where it
+was put down (it became a new track, and the stale one took the next part put down).
+
 A track whose place is hidden (by the hand, or in a cluster set aside) keeps its state. A detection near
 its place is that track, as for any track; a far one is matched to it at the highest cost (`HIDDEN_COST`),
-so only when no lost or just-missed track in view can take it — a part taken from under the hand is still
-that part when it is put down elsewhere. Not in the frame its place is first hidden, though, when it was
-seen there in the last: whatever hides it now is over its place, and no hand can have carried it elsewhere
-in between (seed 4848 #80: a bar of the assembly, hidden as the next bar was laid beside it, took a row of
-loose screws read as a bar at the far edge of the view). The far match is not bounded by distance: while out of sight a held
+so only when no lost or just-uncovered track in view can take it — a part taken from under the hand is still
+that part when it is put down elsewhere. The far match is not bounded by distance: while out of sight a held
 part may be carried anywhere and turned about its joint by 35–75°, so no gate in position or angle separates
 it from a new part. What bounds it is what the part is joined to (`update_tracks`' `bound`, `joint_bound`
 from the pipeline's confirmed connections): a part joined into the assembly moves only about its joints with parts seen
@@ -40,7 +46,8 @@ MOVED_COST = 1.0
 """Added to the distance when a detection is matched to a track that was picked up (its place in view and
 empty since an earlier frame)."""
 MISSED_COST = 2.0
-"""Added when matched to a track seen in the last frame whose place is in view but empty only now."""
+"""Added when matched to a track hidden in the last frame whose place is in view but empty only now (taken from
+under the hand, or its detection failed as the hand left)."""
 HIDDEN_COST = 3.0
 """Added when matched to a track whose place is hidden: only when no picked-up track is left."""
 SMOOTHING = 0.5
@@ -182,14 +189,13 @@ def update_tracks(tracks: tuple[Track, ...], detections: list[Detection], hidden
                 far = HIDDEN_COST
             elif t.state == "lost":
                 far = MOVED_COST
-            else:                 # seen last frame, missed now: more likely a missed detection than picked up
+            else:                 # hidden in the last frame, its place empty now: taken from under the hand
                 far = MISSED_COST
             cost[:, j] = np.where(near, dist[:, j], far + dist[:, j])
-        # a track in view that is near no detection was picked up: only then may it match far away; one
-        # seen in the last frame and hidden in this one is under the hand, not elsewhere in view
+        # a track seen in the last frame is where it was, or under the hand: not elsewhere in view (a part is
+        # picked up under the hand, so its place is hidden or seen empty a frame before it can be put down)
         for j, t in enumerate(cands):
-            if (t.id not in hidden and (dist[:, j] < STATIONARY_GATE).any()) or \
-                    (t.id in hidden and t.state == "visible"):
+            if t.state == "visible":
                 cost[dist[:, j] >= STATIONARY_GATE, j] = 1e6
             elif bound is not None:
                 for r, i in enumerate(idx):
