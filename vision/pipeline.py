@@ -25,6 +25,7 @@ from dsl.core import MgError
 from vision.plane import GRID_STEP, PlaneTracker, grid_points
 from vision.segment import Segmentation, TableModel, segment, table_gaps
 from vision.register import Registration
+from vision.rows import distinct_heads, screw_row
 from vision.screws import Relief, find_screws_by_colour
 from vision.structure import CONNECT_TOLERANCE, BarFit, TableFrame, explained, fit_bars, infer_connections
 from vision.track import Detection, Track, joint_bound, update_tracks
@@ -166,49 +167,6 @@ def _joined_pieces(labels: np.ndarray, pieces: list[np.ndarray], gap_rows: np.nd
     for k in range(1, len(pieces) + 1):
         groups.setdefault(root(k), []).append(pieces[k - 1])
     return [np.concatenate(g) for g in groups.values()]
-
-
-SCREW_ROW = 0.5
-"""A fitted bar whose outline's points lie this much or more inside the heads of the screws in its cluster is
-a row of loose screws, not a bar: a bar of the kit has at most one screw per hole, and its three to five
-heads cover a fifth to a third of it. So is one with more screws inside its outline than it has holes (a row
-with one of its screws missed: 0.47 at 1.48 m, seed 4848 #80)."""
-
-
-def distinct_heads(found: np.ndarray, known: np.ndarray, diameter: float) -> np.ndarray:
-    """The screws `found` in a frame (table positions (N, 2)) and those of `known` (M, 2) that none of them is
-    within a head's `diameter` of: two heads cannot overlap, so one nearer is the same screw.
-
-    >>> distinct_heads(np.array([[0.0, 0.0]]), np.array([[0.005, 0.0], [0.02, 0.0]]), 0.012).tolist()
-    [[0.0, 0.0], [0.02, 0.0]]
-    """
-    found, known = found.reshape(-1, 2), known.reshape(-1, 2)
-    if not len(found) or not len(known):
-        return np.concatenate([found, known])
-    d2 = ((known[:, None, :] - found[None, :, :]) ** 2).sum(axis=2).min(axis=1)
-    return np.concatenate([found, known[d2 >= diameter * diameter]])
-
-
-def _screw_row(bar: BarFit, points: np.ndarray, screws: np.ndarray, kit: Kit) -> bool:
-    """`bar`'s outline is mostly the heads of `screws` (distinct, table positions (N, 2)), or holds more of
-    them than the bar has holes: `SCREW_ROW`."""
-    if not len(screws):
-        return False
-    c, u = np.array(bar.centre), np.array(bar.direction)
-    n = np.array([-u[1], u[0]])
-    half_width = kit.bar(bar.kind).width / 2
-    rel = screws - c
-    held = (np.abs(rel @ u) < bar.length / 2) & (np.abs(rel @ n) < half_width)
-    if int(held.sum()) > len(kit.bar(bar.kind).holes):
-        return True
-    rel = points - c
-    inside = (np.abs(rel @ u) < bar.length / 2) & (np.abs(rel @ n) < half_width)
-    mine = points[inside]
-    if not len(mine):
-        return False
-    r = kit.screw.head_diameter / 2
-    d2 = ((mine[:, None, :] - screws[None, :, :]) ** 2).sum(axis=2).min(axis=1)
-    return bool((d2 < r * r).mean() >= SCREW_ROW)
 
 
 class Processor:
@@ -393,7 +351,7 @@ class Processor:
                 fits += fit_bars(pts[piece], self.kit, self.rng, density, known)
             screws = distinct_heads(np.array([d.position for d in out], float),
                                     np.array(self._known_screws(c, seg), float), self.kit.screw.head_diameter)
-            fits = [b for b in fits if not _screw_row(b, pts, screws, self.kit)]
+            fits = [b for b in fits if not screw_row(b, pts, screws, self.kit)]
             if fits and explained(pts, fits, self.kit) >= CACHE_EXPLAINED:
                 cache.append((c.bbox, c.area, fits))
         else:
@@ -450,7 +408,7 @@ class Processor:
     def _known_screws(self, c, seg: Segmentation) -> list[tuple[float, float]]:
         """Places of the screw tracks not seen gone (visible or hidden in the last frame) whose head lies on
         this cluster's pixels: under stationarity they are still there, found in this frame or not, so a row
-        of loose screws one of which was missed in this frame is still told from a bar (`SCREW_ROW`)."""
+        of loose screws one of which was missed in this frame is still told from a bar (`vision.rows`)."""
         mine = [tr for tr in self.tracks if tr.type == SCREW and tr.state != "lost"]
         if not mine:
             return []
