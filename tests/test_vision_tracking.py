@@ -9,9 +9,12 @@ import pytest
 
 import grammars
 from dsl.assembly import BAR, SCREW, load_kit
-from vision import CameraPose, Intrinsics, NoiseModel, ScriptOptions
+from seed_fig8 import FAST_SCRIPT
+from vision import (CameraPose, Intrinsics, NoiseModel, ScriptOptions, open_recording, symbols_from_recording,
+                    synthesize)
 from vision.noise import apply_noise
 from vision.pipeline import Processor
+from vision.recording import write_recording
 from vision.render import Renderer
 from vision.scene import script
 from vision.track import Detection, Track, joint_bound, update_tracks
@@ -114,3 +117,33 @@ def test_a_packed_part_picked_up_is_the_part_put_down_although_its_neighbour_lie
     # a part seen in the last frame and missed in this one is not the new part seen far away
     tracks, ids, nxt = update_tracks(tracks, pile[1:3] + [bar(-0.1, 0.08), bar(0.2, -0.3)], set(), nxt)
     assert ids == [1, 2, 0, 4] and {t.id: t.state for t in tracks}[3] == "lost"
+
+
+def test_a_connection_confirmed_at_the_end_takes_its_place_where_it_was_first_seen(kit, tmp_path):
+    """Seed 4848 #73 (a table of the bars' colour): the first bar was seen on its screw in one frame only,
+    then not at all; its connection, kept while the bar was out of sight, was confirmed at the end of the
+    recording and came after the second bar's, made later: the parts were numbered in another order. Here
+    the first bar is painted out (the empty table's depth and colour) from the frame its connection would
+    have been confirmed in."""
+    seq = ["1.0-0→0.0-2", "1.0-0→0.1-0"]
+    plain, doctored = tmp_path / "plain.npz", tmp_path / "doctored.npz"
+    truth = synthesize(seq, plain, seed=0, noise=NoiseModel.none(), options=ScriptOptions(seed=0, **FAST_SCRIPT),
+                       kit=kit).symbols
+    first = symbols_from_recording(plain, kit=kit).events[0].frame
+    with open_recording(plain) as rec:
+        header = rec.header
+        bar = {o["id"]: o["mask_id"] for o in header["objects"]}["0.0"]
+        empty_depth, empty_rgb = rec.frame(0)
+        empty = rec.mask(0) == 0
+        frames = []
+        for i in range(rec.frames):
+            depth, rgb = (a.copy() for a in rec.frame(i))
+            mask = rec.mask(i)
+            if i >= first:
+                gone = (mask == bar) & empty
+                depth[gone], rgb[gone] = empty_depth[gone], empty_rgb[gone]
+            frames.append((depth, rgb, mask))
+    write_recording(doctored, header, frames, truth=list(truth))
+    result = symbols_from_recording(doctored, kit=kit)
+    assert result.symbols == truth                       # main: 1.0-0→0.0-0 1.0-0→0.1-2
+    assert result.events[0].frame < first                 # the first bar's, at the frame it was first seen

@@ -10,6 +10,7 @@ are kept (stationarity). At the end the objects are renumbered in the order they
 """
 from __future__ import annotations
 
+import bisect
 import math
 import time
 from dataclasses import dataclass, field, replace
@@ -70,7 +71,7 @@ class PipelineOptions:
 
 @dataclass(frozen=True)
 class Event:
-    frame: int
+    frame: int        # confirmed then (or, confirmed at the recording's end, first seen then: `Processor.finish`)
     symbol: str       # in the recording's track numbering (before renumbering)
     made: bool = True
 
@@ -201,6 +202,7 @@ class Processor:
         self.observed: set[tuple[int, int, int]] = set()
         self.stable: set[tuple[int, int, int]] = set()
         self.streak_in: dict = {}
+        self.since: dict = {}     # connection → the frame its current streak began (it was first seen)
         self.streak_out: dict = {}
         self.events: list[Event] = []
         self.arrived: dict[int, int] = {}     # track id → the frame its part was first seen where it is
@@ -509,9 +511,12 @@ class Processor:
         new: list[str] = []
         for conn in observed | set(self.streak_in):
             if conn in observed:
+                if conn not in self.streak_in:
+                    self.since[conn] = self.frames
                 self.streak_in[conn] = self.streak_in.get(conn, 0) + (conn in seen)
             else:
                 self.streak_in.pop(conn, None)
+                self.since.pop(conn, None)
         for conn in self._joining_order([c for c in observed - self.stable if self.streak_in.get(c, 0) >= k]):
             self.stable.add(conn)
             self.streak_out.pop(conn, None)
@@ -564,12 +569,28 @@ class Processor:
     def finish(self) -> list[str]:
         """The end of the recording: connections seen in its last frame but not yet for `confirm_frames`
         frames are confirmed (no later frame can confirm them; the recording ends on the built assembly,
-        often with the colour stream's lag still hiding the hand's last place). Returns their symbols."""
+        often with the colour stream's lag still hiding the hand's last place). Returns their symbols.
+
+        Each takes its place among the symbols at the frame it was first seen (its event's `frame`), not
+        after every connection confirmed since: it has been there from then on, and only frames without its
+        parts in sight kept it from confirmation (seed 4848 #73: the first bar, on a table of its colour, was
+        seen on its screw in one frame only, and the second bar's connection, made later, came first).
+
+        >>> p = Processor.__new__(Processor); p.frames = 23; p.stable = {(0, 1, 1)}; p.arrived = {}
+        >>> p.events = [Event(21, Processor._symbol((0, 1, 1)))]
+        >>> p.observed = {(0, 1, 1), (0, 2, 2)}; p.streak_in = {(0, 2, 2): 1}; p.since = {(0, 2, 2): 16}
+        >>> p.finish(), [(e.frame, e.symbol) for e in p.events]
+        (['1.0-0→0.2-2'], [(16, '1.0-0→0.2-2'), (21, '1.0-0→0.1-1')])
+        """
         new: list[str] = []
+        last = max(0, self.frames - 1)
+        earliest = 0
         for conn in self._joining_order([c for c in self.observed - self.stable if self.streak_in.get(c, 0) >= 1]):
             self.stable.add(conn)
             sym = self._symbol(conn)
-            self.events.append(Event(max(0, self.frames - 1), sym))
+            earliest = max(earliest, min(self.since.get(conn, last), last))     # kept in joining order
+            at = bisect.bisect_right([e.frame for e in self.events], earliest)
+            self.events.insert(at, Event(earliest, sym))
             new.append(sym)
         return new
 
