@@ -557,7 +557,7 @@ def test_a_connection_is_confirmed_by_the_frames_it_was_seen_in(kit):
     from vision.pipeline import PipelineOptions
     p = Processor.__new__(Processor)
     p.options, p.stable, p.streak_in, p.streak_out, p.events, p.frames = PipelineOptions(), set(), {}, {}, [], 0
-    p.arrived = {}
+    p.arrived, p.since = {}, {}
     junk, real = (10, 1, 0), (6, 9, 2)
     assert p._debounce({junk, real}, {junk, real}) == []
     assert p._debounce({junk, real}, {real}) == ["1.6-0→0.9-2"]      # the junk screw lost, carried over
