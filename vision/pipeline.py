@@ -5,7 +5,9 @@ screws and bars in every cluster in view (`vision.structure`), tracking (`vision
 between tracked parts, and symbol generation (Section IV.D): a connection seen in `confirm_frames`
 consecutive frames enters the graph and its symbol is emitted (several in one frame in an order in which the
 assembly can have grown, each joining a part already in it); connections of parts that are out of sight
-are kept (stationarity). At the end the objects are renumbered in the order they joined the assembly
+are kept (stationarity), but one not yet confirmed is dropped when a part of it is seen elsewhere (3737
+kinect-v1 #0: a loose screw read once on a packed bar was carried while that bar's track was lost, through
+the screw's move into the assembly, and confirmed at the end). At the end the objects are renumbered in the order they joined the assembly
 (`dsl.assembly.renumber`).
 """
 from __future__ import annotations
@@ -249,6 +251,8 @@ class Processor:
             s, b, _ = conn
             if by_id.get(s) is None or by_id.get(b) is None:
                 continue
+            if conn not in self.stable and (by_id[s].moved or by_id[b].moved):
+                continue               # not confirmed, and a part of it is seen elsewhere: it is not there
             if by_id[s].state != "visible" or by_id[b].state != "visible":
                 observed.add(conn)
             elif conn in self.stable and b in anchored and self._in_place(by_id[s], seg):
