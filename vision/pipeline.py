@@ -7,8 +7,8 @@ consecutive frames enters the graph and its symbol is emitted (several in one fr
 assembly can have grown, each joining a part already in it); connections of parts that are out of sight
 are kept (stationarity), but one not yet confirmed is dropped when a part of it is seen elsewhere (3737
 kinect-v1 #0: a loose screw read once on a packed bar was carried while that bar's track was lost, through
-the screw's move into the assembly, and confirmed at the end). At the end the objects are renumbered in the order they joined the assembly
-(`dsl.assembly.renumber`).
+the screw's move into the assembly, and confirmed at the end). At the end the objects are renumbered in the
+order they joined the assembly (`dsl.assembly.renumber`).
 """
 from __future__ import annotations
 
@@ -247,16 +247,7 @@ class Processor:
                                              self.options.tolerance):
                 observed.add((screws[i], bars[b], r))
         seen = set(observed)
-        for conn in self.observed | self.stable:
-            s, b, _ = conn
-            if by_id.get(s) is None or by_id.get(b) is None:
-                continue
-            if conn not in self.stable and (by_id[s].moved or by_id[b].moved):
-                continue               # not confirmed, and a part of it is seen elsewhere: it is not there
-            if by_id[s].state != "visible" or by_id[b].state != "visible":
-                observed.add(conn)
-            elif conn in self.stable and b in anchored and self._in_place(by_id[s], seg):
-                observed.add(conn)     # both parts where they were when it was made: a misfit, not a change
+        observed |= self._carried(by_id, anchored, seg)
         observed = self._consistent(observed)
         self.observed = observed
         new = self._debounce(observed, seen)
@@ -265,6 +256,33 @@ class Processor:
                          tuple(self.gaps))
         self.frames += 1
         return view
+
+    def _carried(self, by_id: dict, anchored: set[int], seg: Segmentation) -> set:
+        """Connections of the last frame (observed or confirmed) kept without being seen in this one: a part
+        of it is out of sight or seen gone (stationarity), or both its parts are where they were when it was
+        confirmed (a misfit, not a change). One not yet confirmed is not kept once a part of it is seen
+        elsewhere (3737 kinect-v1 #0: a screw read once on a packed bar whose track was then lost was carried
+        through the screw's move into the assembly, and confirmed at the recording's end).
+
+        >>> p = Processor.__new__(Processor); p.observed, p.stable = {(1, 0, 0)}, set()
+        >>> bar, screw = Track(0, BAR, "bar3", (0.0, 0.0), state="lost"), Track(1, SCREW, "screw", (-0.045, 0.0))
+        >>> p._carried({0: bar, 1: screw}, set(), None)                   # the bar out of sight or gone
+        {(1, 0, 0)}
+        >>> p._carried({0: bar, 1: replace(screw, moved=True)}, set(), None)   # the screw seen elsewhere
+        set()
+        """
+        out = set()
+        for conn in self.observed | self.stable:
+            s, b, _ = conn
+            if by_id.get(s) is None or by_id.get(b) is None:
+                continue
+            if conn not in self.stable and (by_id[s].moved or by_id[b].moved):
+                continue               # not confirmed, and a part of it is seen elsewhere: it is not there
+            if by_id[s].state != "visible" or by_id[b].state != "visible":
+                out.add(conn)
+            elif conn in self.stable and b in anchored and self._in_place(by_id[s], seg):
+                out.add(conn)          # both parts where they were when it was made: a misfit, not a change
+        return out
 
     def _detect(self, c, seg: Segmentation, height: np.ndarray, valid: np.ndarray, rgb: np.ndarray,
                 density: float, cache: list, relief: Relief | None = None) -> list[Detection]:
