@@ -5,11 +5,14 @@ screws and bars in every cluster in view (`vision.structure`), tracking (`vision
 between tracked parts, and symbol generation (Section IV.D): a connection seen in `confirm_frames`
 consecutive frames enters the graph and its symbol is emitted (several in one frame in an order in which the
 assembly can have grown, each joining a part already in it); connections of parts that are out of sight
-are kept (stationarity). At the end the objects are renumbered in the order they joined the assembly
-(`dsl.assembly.renumber`).
+are kept (stationarity), but one not yet confirmed is dropped when a part of it is seen elsewhere (3737
+kinect-v1 #0: a loose screw read once on a packed bar was carried while that bar's track was lost, through
+the screw's move into the assembly, and confirmed at the end). At the end the objects are renumbered in the
+order they joined the assembly (`dsl.assembly.renumber`).
 """
 from __future__ import annotations
 
+import bisect
 import math
 import time
 from dataclasses import dataclass, field, replace
@@ -26,6 +29,7 @@ from vision.plane import GRID_STEP, PlaneTracker, grid_points
 from vision.pieces import joined_pieces, table_gaps
 from vision.segment import Segmentation, TableModel, segment
 from vision.register import Registration
+from vision.rows import distinct_heads, screw_row
 from vision.screws import Relief, find_screws_by_colour
 from vision.structure import CONNECT_TOLERANCE, BarFit, TableFrame, explained, fit_bars, infer_connections
 from vision.track import Detection, Track, joint_bound, update_tracks
@@ -70,7 +74,7 @@ class PipelineOptions:
 
 @dataclass(frozen=True)
 class Event:
-    frame: int
+    frame: int        # confirmed then (or, confirmed at the recording's end, first seen then: `Processor.finish`)
     symbol: str       # in the recording's track numbering (before renumbering)
     made: bool = True
 
@@ -113,28 +117,6 @@ class FrameView:
     gaps: tuple = ()    # (rows, columns) of the pixels that parted clusters into pieces (`Processor._pieces`)
 
 
-SCREW_ROW = 0.5
-"""A fitted bar whose outline's points lie this much or more inside the heads of the screws found in its
-cluster is a row of loose screws, not a bar: a bar of the kit has at most one screw per hole, and its three
-to five heads cover a fifth to a third of it."""
-
-
-def _screw_row(bar: BarFit, points: np.ndarray, screws: np.ndarray, kit: Kit) -> bool:
-    """`bar`'s outline is mostly the heads of `screws` (table positions (N, 2)): `SCREW_ROW`."""
-    if not len(screws):
-        return False
-    c, u = np.array(bar.centre), np.array(bar.direction)
-    rel = points - c
-    inside = (np.abs(rel @ u) < bar.length / 2) & \
-        (np.abs(rel @ np.array([-u[1], u[0]])) < kit.bar(bar.kind).width / 2)
-    mine = points[inside]
-    if not len(mine):
-        return False
-    r = kit.screw.head_diameter / 2
-    d2 = ((mine[:, None, :] - screws[None, :, :]) ** 2).sum(axis=2).min(axis=1)
-    return bool((d2 < r * r).mean() >= SCREW_ROW)
-
-
 class Processor:
     """Holds the state carried from frame to frame: plane, tracks, graph and debounce counters."""
 
@@ -171,6 +153,7 @@ class Processor:
         self.observed: set[tuple[int, int, int]] = set()
         self.stable: set[tuple[int, int, int]] = set()
         self.streak_in: dict = {}
+        self.since: dict = {}     # connection → the frame its current streak began (it was first seen)
         self.streak_out: dict = {}
         self.events: list[Event] = []
         self.arrived: dict[int, int] = {}     # track id → the frame its part was first seen where it is
@@ -268,14 +251,7 @@ class Processor:
                                              self.options.tolerance):
                 observed.add((screws[i], bars[b], r))
         seen = set(observed)
-        for conn in self.observed | self.stable:
-            s, b, _ = conn
-            if by_id.get(s) is None or by_id.get(b) is None:
-                continue
-            if by_id[s].state != "visible" or by_id[b].state != "visible":
-                observed.add(conn)
-            elif conn in self.stable and b in anchored and self._in_place(by_id[s], seg):
-                observed.add(conn)     # both parts where they were when it was made: a misfit, not a change
+        observed |= self._carried(by_id, anchored, seg)
         observed = self._consistent(observed)
         self.observed = observed
         new = self._debounce(observed, seen)
@@ -284,6 +260,33 @@ class Processor:
                          tuple(self.gaps))
         self.frames += 1
         return view
+
+    def _carried(self, by_id: dict, anchored: set[int], seg: Segmentation) -> set:
+        """Connections of the last frame (observed or confirmed) kept without being seen in this one: a part
+        of it is out of sight or seen gone (stationarity), or both its parts are where they were when it was
+        confirmed (a misfit, not a change). One not yet confirmed is not kept once a part of it is seen
+        elsewhere (3737 kinect-v1 #0: a screw read once on a packed bar whose track was then lost was carried
+        through the screw's move into the assembly, and confirmed at the recording's end).
+
+        >>> p = Processor.__new__(Processor); p.observed, p.stable = {(1, 0, 0)}, set()
+        >>> bar, screw = Track(0, BAR, "bar3", (0.0, 0.0), state="lost"), Track(1, SCREW, "screw", (-0.045, 0.0))
+        >>> p._carried({0: bar, 1: screw}, set(), None)                   # the bar out of sight or gone
+        {(1, 0, 0)}
+        >>> p._carried({0: bar, 1: replace(screw, moved=True)}, set(), None)   # the screw seen elsewhere
+        set()
+        """
+        out = set()
+        for conn in self.observed | self.stable:
+            s, b, _ = conn
+            if by_id.get(s) is None or by_id.get(b) is None:
+                continue
+            if conn not in self.stable and (by_id[s].moved or by_id[b].moved):
+                continue               # not confirmed, and a part of it is seen elsewhere: it is not there
+            if by_id[s].state != "visible" or by_id[b].state != "visible":
+                out.add(conn)
+            elif conn in self.stable and b in anchored and self._in_place(by_id[s], seg):
+                out.add(conn)          # both parts where they were when it was made: a misfit, not a change
+        return out
 
     def _detect(self, c, seg: Segmentation, height: np.ndarray, valid: np.ndarray, rgb: np.ndarray,
                 density: float, cache: list, relief: Relief | None = None) -> list[Detection]:
@@ -319,8 +322,9 @@ class Processor:
             fits = []
             for piece in self._pieces(c, seg, rgb, vv, uu):
                 fits += fit_bars(pts[piece], self.kit, self.rng, density, known)
-            screws = np.array([d.position for d in out], float).reshape(-1, 2)
-            fits = [b for b in fits if not _screw_row(b, pts, screws, self.kit)]
+            screws = distinct_heads(np.array([d.position for d in out], float),
+                                    np.array(self._known_screws(c, seg), float), self.kit.screw.head_diameter)
+            fits = [b for b in fits if not screw_row(b, pts, screws, self.kit)]
             if fits and explained(pts, fits, self.kit) >= CACHE_EXPLAINED:
                 cache.append((c.bbox, c.area, fits))
         else:
@@ -375,6 +379,19 @@ class Processor:
             if inside.all() and (seg.labels[iv, iu] == c.label).mean() >= FOOTPRINT_FILLED:
                 out.append(BarFit(tr.position, tr.direction, tr.length, tr.kind, 0))
         return out
+
+    def _known_screws(self, c, seg: Segmentation) -> list[tuple[float, float]]:
+        """Places of the screw tracks not seen gone (visible or hidden in the last frame) whose head lies on
+        this cluster's pixels: under stationarity they are still there, found in this frame or not, so a row
+        of loose screws one of which was missed in this frame is still told from a bar (`vision.rows`)."""
+        mine = [tr for tr in self.tracks if tr.type == SCREW and tr.state != "lost"]
+        if not mine:
+            return []
+        uv = self.table.to_pixel(np.array([tr.position for tr in mine]), self.kit.screw.head_height, self.fx,
+                                 self.fy, self.cx, self.cy)
+        iu, iv = np.rint(uv[:, 0]).astype(int), np.rint(uv[:, 1]).astype(int)
+        inside = (iu >= 0) & (iu < self.w) & (iv >= 0) & (iv < self.h)
+        return [tr.position for tr, ok, u, v in zip(mine, inside, iu, iv) if ok and seg.labels[v, u] == c.label]
 
     def _covered(self, points_xy: np.ndarray, height: float, seg: Segmentation) -> float:
         """Fraction of table points (N, 2) at `height` whose pixels are object pixels (an occluder's say
@@ -467,9 +484,12 @@ class Processor:
         new: list[str] = []
         for conn in observed | set(self.streak_in):
             if conn in observed:
+                if conn not in self.streak_in:
+                    self.since[conn] = self.frames
                 self.streak_in[conn] = self.streak_in.get(conn, 0) + (conn in seen)
             else:
                 self.streak_in.pop(conn, None)
+                self.since.pop(conn, None)
         for conn in self._joining_order([c for c in observed - self.stable if self.streak_in.get(c, 0) >= k]):
             self.stable.add(conn)
             self.streak_out.pop(conn, None)
@@ -522,12 +542,28 @@ class Processor:
     def finish(self) -> list[str]:
         """The end of the recording: connections seen in its last frame but not yet for `confirm_frames`
         frames are confirmed (no later frame can confirm them; the recording ends on the built assembly,
-        often with the colour stream's lag still hiding the hand's last place). Returns their symbols."""
+        often with the colour stream's lag still hiding the hand's last place). Returns their symbols.
+
+        Each takes its place among the symbols at the frame it was first seen (its event's `frame`), not
+        after every connection confirmed since: it has been there from then on, and only frames without its
+        parts in sight kept it from confirmation (seed 4848 #73: the first bar, on a table of its colour, was
+        seen on its screw in one frame only, and the second bar's connection, made later, came first).
+
+        >>> p = Processor.__new__(Processor); p.frames = 23; p.stable = {(0, 1, 1)}; p.arrived = {}
+        >>> p.events = [Event(21, Processor._symbol((0, 1, 1)))]
+        >>> p.observed = {(0, 1, 1), (0, 2, 2)}; p.streak_in = {(0, 2, 2): 1}; p.since = {(0, 2, 2): 16}
+        >>> p.finish(), [(e.frame, e.symbol) for e in p.events]
+        (['1.0-0→0.2-2'], [(16, '1.0-0→0.2-2'), (21, '1.0-0→0.1-1')])
+        """
         new: list[str] = []
+        last = max(0, self.frames - 1)
+        earliest = 0
         for conn in self._joining_order([c for c in self.observed - self.stable if self.streak_in.get(c, 0) >= 1]):
             self.stable.add(conn)
             sym = self._symbol(conn)
-            self.events.append(Event(max(0, self.frames - 1), sym))
+            earliest = max(earliest, min(self.since.get(conn, last), last))     # kept in joining order
+            at = bisect.bisect_right([e.frame for e in self.events], earliest)
+            self.events.insert(at, Event(earliest, sym))
             new.append(sym)
         return new
 

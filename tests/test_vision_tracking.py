@@ -1,0 +1,149 @@
+"""Parts followed over frames (issue 18, eighth pass): the tracker (`vision.track`) and the `Processor`'s
+rules that carry what was seen from frame to frame, on synthetic detections and rendered scenes."""
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+import grammars
+from dsl.assembly import BAR, SCREW, load_kit
+from seed_fig8 import FAST_SCRIPT
+from vision import (CameraPose, Intrinsics, NoiseModel, ScriptOptions, open_recording, symbols_from_recording,
+                    synthesize)
+from vision.noise import apply_noise
+from vision.pipeline import Processor
+from vision.recording import write_recording
+from vision.render import Renderer
+from vision.scene import script
+from vision.track import Detection, Track, joint_bound, update_tracks
+
+HOLES = {"bar3": (-0.045, 0.045, 0.0)}
+
+
+@pytest.fixture(scope="module")
+def kit():
+    return load_kit(grammars.path("kit.json"))
+
+
+def test_a_joined_bar_fitted_off_its_screw_near_its_place_keeps_its_pose():
+    """Seed 4848 #90 (1.21 m, a table of nearly the bars' colour): the first bar, only partly segmented, was
+    fitted 25 mm along its axis once the cluster changed; near its place, so the track took the fit, and its
+    confirmed connection to the screw seen in its hole was withdrawn. A bar on a screw seen in place has that
+    hole over the screw: a fit that breaks the joint is a misfit, and the track keeps its pose. A fit that
+    keeps it (the bar turned about the screw) is taken."""
+    bar = Track(0, BAR, "bar3", (0.0, 0.0), (1.0, 0.0), 0.11)
+    screw = Track(1, SCREW, "screw", (-0.045, 0.0))
+    seen_screw = Detection(SCREW, "screw", (-0.0451, 0.0002))
+    slid = Detection(BAR, "bar3", (0.02, 0.0), (1.0, 0.0), 0.11)
+    dets = [seen_screw, slid]
+    bound = joint_bound((bar, screw), {(1, 0, 0)}, dets, HOLES, 0.012)
+    tracks, ids, nxt = update_tracks((bar, screw), dets, set(), 2, bound)
+    assert ids == [1, 0] and nxt == 2
+    kept = {t.id: t for t in tracks}[0]
+    assert kept.position == bar.position and kept.direction == bar.direction and kept.state == "visible"
+    # turned by 10 degrees about the screw: its hole stays over it, so the fit is taken
+    a = np.radians(10.0)
+    turned = Detection(BAR, "bar3", (-0.045 + 0.045 * np.cos(a), 0.045 * np.sin(a)), (np.cos(a), np.sin(a)), 0.11)
+    bound = joint_bound((bar, screw), {(1, 0, 0)}, [seen_screw, turned], HOLES, 0.012)
+    tracks, ids, _ = update_tracks((bar, screw), [seen_screw, turned], set(), 2, bound)
+    assert ids == [1, 0]
+    assert np.hypot(*np.subtract({t.id: t for t in tracks}[0].position, turned.position)) < 1e-9
+    # without a bound (nothing confirmed) a near fit is the part, as before
+    tracks, _, _ = update_tracks((bar, screw), dets, set(), 2)
+    assert {t.id: t for t in tracks}[0].position == slid.position
+
+
+def test_a_row_of_loose_screws_one_of_them_missed_is_no_bar(kit):
+    """Seed 4848 #80 (1.48 m): six loose screws lie in a row 4–6 mm apart, as long as a bar. The row test
+    (`SCREW_ROW`) told it from a bar only while nearly all its heads were found; with one missed in a frame
+    a bar was read along the row, and a hidden bar of the assembly took its detection, with two false
+    connections. A bar has at most one screw per hole, so a bar with more screws inside its outline than it
+    has holes is a row of screws. Here one head shows no screw colour (as under glare) in the last frames."""
+    seq = ["1.0-0→0.0-0", "1.0-0→0.1-0", "1.1-0→0.0-1", "1.2-0→0.0-2", "1.3-0→0.1-1", "1.4-0→0.1-2",
+           "1.4-0→0.2-0", "1.5-0→0.2-1"]
+    camera, intr = CameraPose(height=1.48), Intrinsics()
+    scene = script(seq, kit, camera, intr, ScriptOptions(seed=1, parts_gap=0.004))
+    renderer = Renderer.make(intr, camera, (50.0, 42.0, 42.0))
+    depth, rgb, ids = renderer.render(scene.frames[0], scene.objects, kit, scene.shoulder)
+    noise = replace(NoiseModel.preset("kinect-v1"), registration=(0.0, 0.0), colour_lag=0)
+    depth, rgb = apply_noise(depth, rgb, 0, intr.fx, noise, np.random.default_rng(0))
+    screws = [i + 1 for i, (o, _) in enumerate(scene.objects) if o.type == SCREW]
+    head = ids == screws[2]
+    glare = rgb.copy()
+    glare[np.pad(head, 1)[2:, 1:-1] | np.pad(head, 1)[:-2, 1:-1] | np.pad(head, 1)[1:-1, 2:] |
+          np.pad(head, 1)[1:-1, :-2] | head] = kit.bar("bar3").colour
+    proc = Processor({"intrinsics": intr.to_json(), "width": intr.width, "height": intr.height}, kit)
+    for frame in range(5):
+        view = proc.process(depth, rgb if frame < 2 else glare)
+        row_y = np.median([p[1] for _, p in view.screws])
+        assert len([b for b in view.bars]) == 3, frame
+        assert all(abs(fit.centre[1] - row_y) > 0.02 for _, fit in view.bars), frame     # main: a bar at frame 3
+
+
+def test_a_part_seen_in_the_last_frame_and_hidden_now_is_not_elsewhere_in_view():
+    """Seed 4848 #80: a bar of the assembly, seen in place in frame 17 and hidden in frame 18 as the hand laid
+    the next bar beside it, took a detection at the far edge of the view (a row of loose screws read as a
+    bar) at `HIDDEN_COST`, since its screw was hidden too and nothing bounded it. Whatever hides it is over
+    its place, and no hand can have carried it elsewhere in between: the detection is a new part. Hidden
+    for a second frame, it may have been taken from under the hand, and a far detection may be it."""
+    def bar(x, y):
+        return Detection(BAR, "bar3", (x, y), (1.0, 0.0), 0.11)
+
+    tracks, _, nxt = update_tracks((), [bar(0.0, 0.0)], set(), 0)
+    tracks, ids, nxt = update_tracks(tracks, [bar(-0.4, 0.5)], {0}, nxt)
+    assert ids == [1] and {t.id: t.state for t in tracks} == {0: "hidden", 1: "visible"}
+    tracks, ids, nxt = update_tracks(tracks, [bar(-0.4, 0.5), bar(0.3, -0.2)], {0}, nxt)
+    assert ids == [1, 0] and nxt == 2
+
+
+def test_a_packed_part_picked_up_is_the_part_put_down_although_its_neighbour_lies_within_the_gate():
+    """Packed bars lie 15–27 mm apart, closer than `STATIONARY_GATE` (30 mm). A track in view with any
+    detection within the gate was never matched far, so the lost track of a bar taken from between its
+    neighbours could not take the detection where it was put down (seed 4848 #80: the first bar became a
+    new track, and so did the first screw). Whether a track may move is now told by whether it was seen in
+    the last frame: the neighbour's detection is the neighbour's."""
+    def bar(x, y):
+        return Detection(BAR, "bar3", (x, y), (0.0, 1.0), 0.11)
+
+    pile = [bar(-0.8 + 0.021 * k, 0.68) for k in range(4)]
+    tracks, _, nxt = update_tracks((), pile, set(), 0)
+    tracks, _, nxt = update_tracks(tracks, pile[1:], {0}, nxt)            # the hand over the first
+    tracks, _, nxt = update_tracks(tracks, pile[1:], set(), nxt)          # taken: its place seen empty
+    assert {t.id: t.state for t in tracks}[0] == "lost"
+    tracks, ids, nxt = update_tracks(tracks, pile[1:] + [bar(-0.1, 0.08)], set(), nxt)
+    assert ids == [1, 2, 3, 0] and nxt == 4
+    # a part seen in the last frame and missed in this one is not the new part seen far away
+    tracks, ids, nxt = update_tracks(tracks, pile[1:3] + [bar(-0.1, 0.08), bar(0.2, -0.3)], set(), nxt)
+    assert ids == [1, 2, 0, 4] and {t.id: t.state for t in tracks}[3] == "lost"
+
+
+def test_a_connection_confirmed_at_the_end_takes_its_place_where_it_was_first_seen(kit, tmp_path):
+    """Seed 4848 #73 (a table of the bars' colour): the first bar was seen on its screw in one frame only,
+    then not at all; its connection, kept while the bar was out of sight, was confirmed at the end of the
+    recording and came after the second bar's, made later: the parts were numbered in another order. Here
+    the first bar is painted out (the empty table's depth and colour) from the frame its connection would
+    have been confirmed in."""
+    seq = ["1.0-0→0.0-2", "1.0-0→0.1-0"]
+    plain, doctored = tmp_path / "plain.npz", tmp_path / "doctored.npz"
+    truth = synthesize(seq, plain, seed=0, noise=NoiseModel.none(), options=ScriptOptions(seed=0, **FAST_SCRIPT),
+                       kit=kit).symbols
+    first = symbols_from_recording(plain, kit=kit).events[0].frame
+    with open_recording(plain) as rec:
+        header = rec.header
+        bar = {o["id"]: o["mask_id"] for o in header["objects"]}["0.0"]
+        empty_depth, empty_rgb = rec.frame(0)
+        empty = rec.mask(0) == 0
+        frames = []
+        for i in range(rec.frames):
+            depth, rgb = (a.copy() for a in rec.frame(i))
+            mask = rec.mask(i)
+            if i >= first:
+                gone = (mask == bar) & empty
+                depth[gone], rgb[gone] = empty_depth[gone], empty_rgb[gone]
+            frames.append((depth, rgb, mask))
+    write_recording(doctored, header, frames, truth=list(truth))
+    result = symbols_from_recording(doctored, kit=kit)
+    assert result.symbols == truth                       # main: 1.0-0→0.0-0 1.0-0→0.1-2
+    assert result.events[0].frame < first                 # the first bar's, at the frame it was first seen
