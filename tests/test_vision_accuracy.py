@@ -312,6 +312,18 @@ def test_connections_confirmed_together_are_emitted_as_the_assembly_can_grow(cas
 
 # --- issue 18, fourth pass: screws in bars at a distance, a bar joined over a known one ------------------------
 
+def _pieces_setting(kit, height: float, table):
+    """What a test of `Processor._pieces` paints its pieces into: a processor that has seen the assembled scene
+    (noise-free depth) at `height` m on a plain table of colour `table`, that frame's segmentation, an image of
+    the bare table and the bar's colour (uint8)."""
+    _, depth, rgb = _assembled(kit, CameraPose(height), table)
+    depth, _ = apply_noise(depth, rgb, 0, INTR.fx, NoiseModel.none(), np.random.default_rng(0))
+    proc = Processor(_header(), kit)
+    rgb = np.full((INTR.height, INTR.width, 3), table, np.uint8)
+    seg = proc.process(depth, rgb).segmentation
+    return proc, seg, rgb, np.array(kit.bar("bar3").colour, np.uint8)
+
+
 def _assembled(kit, camera, table=(188, 196, 204)):
     """(scene, depth, colour) of the last, hand-free frame of the small scene `SEQ`: every screw in its bars."""
     scene = script(SEQ, kit, camera, INTR, ScriptOptions(seed=5, start_frames=1, approach_frames=1,
@@ -571,14 +583,8 @@ def test_a_bars_hole_does_not_cut_it_in_two(kit):
     screw was not seen, one symbol missed). Pieces that together are no wider than a bar are one bar's: a hole
     as wide as the bar leaves it one piece (without the hole), the table seen along two bars parts them."""
     from vision.segment import Cluster
-    camera = CameraPose(1.47)
     table = (92, 92, 40)
-    _, depth, rgb = _assembled(kit, camera, table)
-    depth, _ = apply_noise(depth, rgb, 0, INTR.fx, NoiseModel.none(), np.random.default_rng(0))
-    proc = Processor(_header(), kit)
-    rgb = np.full((INTR.height, INTR.width, 3), table, np.uint8)
-    seg = proc.process(depth, rgb).segmentation
-    bar = np.array(kit.bar("bar3").colour, np.uint8)
+    proc, seg, rgb, bar = _pieces_setting(kit, 1.47, table)
     y0, x0 = 200, 300
     img = rgb.copy()
     img[y0:y0 + 40, x0:x0 + 6] = bar                     # a bar 40 px long, 6 px wide (15 mm at 1.47 m)
@@ -603,14 +609,8 @@ def test_a_bars_end_cut_off_at_its_end_hole_is_joined_again(kit, corner):
     at its other end: a symbol missed. The end carries on the strip of its piece's pixels next to it; it may
     touch it only at a corner, with no gap pixel between (4-connectivity parts them there)."""
     from vision.segment import Cluster
-    camera = CameraPose(1.29)
     table = (49, 111, 88)
-    _, depth, rgb = _assembled(kit, camera, table)
-    depth, _ = apply_noise(depth, rgb, 0, INTR.fx, NoiseModel.none(), np.random.default_rng(0))
-    proc = Processor(_header(), kit)
-    rgb = np.full((INTR.height, INTR.width, 3), table, np.uint8)
-    seg = proc.process(depth, rgb).segmentation
-    bar = np.array(kit.bar("bar3").colour, np.uint8)
+    proc, seg, rgb, bar = _pieces_setting(kit, 1.29, table)
     y0, x0 = 200, 300
     box = np.zeros((46, 46), bool)
     box[40:46, 0:40] = True                  # a bar along u, 6 px wide (15 mm at 1.29 m), its end hole at u 40

@@ -14,6 +14,7 @@ import pytest
 import grammars
 from dsl.assembly import graph_from_symbols, load_kit, same_assembly
 from mgc.cli import main
+from recording_edits import paint_out
 from seed_fig8 import FAST_SCRIPT, FIG8
 from vision import (NoiseModel, ScriptOptions, open_recording, random_sequence, symbols_from_recording,
                     symbols_from_recordings, synthesize)
@@ -164,21 +165,7 @@ def test_a_joined_bar_lost_by_the_segmentation_is_not_the_next_bar_put_down(tmp_
     truth = synthesize(seq, plain, seed=0, noise=NoiseModel.none(), options=ScriptOptions(seed=0, **FAST),
                        kit=KIT).symbols
     first = symbols_from_recording(plain, kit=KIT).events[0].frame
-    with open_recording(plain) as rec:
-        header = rec.header
-        bar = {o["id"]: o["mask_id"] for o in header["objects"]}["0.0"]
-        empty_depth, empty_rgb = rec.frame(0)
-        empty = rec.mask(0) == 0
-        frames = []
-        for i in range(rec.frames):
-            depth, rgb = rec.frame(i)
-            mask = rec.mask(i)
-            if i > first + 2:
-                gone = (mask == bar) & empty
-                depth, rgb = depth.copy(), rgb.copy()
-                depth[gone], rgb[gone] = empty_depth[gone], empty_rgb[gone]
-            frames.append((depth, rgb, mask))
-    write_recording(doctored, header, frames, truth=list(truth))
+    paint_out(plain, doctored, "0.0", first + 3, truth)
     assert symbols_from_recording(doctored, kit=KIT).symbols == truth
 
 

@@ -9,12 +9,12 @@ import pytest
 
 import grammars
 from dsl.assembly import BAR, SCREW, load_kit
+from recording_edits import paint_out
 from seed_fig8 import FAST_SCRIPT
-from vision import (CameraPose, Intrinsics, NoiseModel, ScriptOptions, open_recording, symbols_from_recording,
+from vision import (CameraPose, Intrinsics, NoiseModel, ScriptOptions, symbols_from_recording,
                     synthesize)
 from vision.noise import apply_noise
 from vision.pipeline import Processor
-from vision.recording import write_recording
 from vision.render import Renderer
 from vision.scene import script
 from vision.track import Detection, Track, joint_bound, update_tracks
@@ -130,20 +130,7 @@ def test_a_connection_confirmed_at_the_end_takes_its_place_where_it_was_first_se
     truth = synthesize(seq, plain, seed=0, noise=NoiseModel.none(), options=ScriptOptions(seed=0, **FAST_SCRIPT),
                        kit=kit).symbols
     first = symbols_from_recording(plain, kit=kit).events[0].frame
-    with open_recording(plain) as rec:
-        header = rec.header
-        bar = {o["id"]: o["mask_id"] for o in header["objects"]}["0.0"]
-        empty_depth, empty_rgb = rec.frame(0)
-        empty = rec.mask(0) == 0
-        frames = []
-        for i in range(rec.frames):
-            depth, rgb = (a.copy() for a in rec.frame(i))
-            mask = rec.mask(i)
-            if i >= first:
-                gone = (mask == bar) & empty
-                depth[gone], rgb[gone] = empty_depth[gone], empty_rgb[gone]
-            frames.append((depth, rgb, mask))
-    write_recording(doctored, header, frames, truth=list(truth))
+    paint_out(plain, doctored, "0.0", first, truth)
     result = symbols_from_recording(doctored, kit=kit)
     assert result.symbols == truth                       # main: 1.0-0→0.0-0 1.0-0→0.1-2
     assert result.events[0].frame < first                 # the first bar's, at the frame it was first seen
