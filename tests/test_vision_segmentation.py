@@ -15,7 +15,7 @@ from vision.noise import apply_noise
 from vision.pipeline import Processor
 from vision.render import HAND_ID, Renderer
 from vision.scene import script
-from vision.segment import (COLOUR_WINDOW, TableModel, colour_distance, pooled_colour, pooled_spread, segment,
+from vision.segment import (TableModel, colour_distance, pooled_colour, pooled_spread, segment,
                             table_model, _LOG)
 
 FIG8_1 = "1.0-0→0.0-0 1.0-0→0.1-0 1.1-0→0.0-1 1.2-0→0.1-1 1.1-0→0.2-0 1.2-0→0.2-1".split()
@@ -73,7 +73,6 @@ def test_each_pixels_own_colour_still_parts_packed_parts(kit):
     assert seg.objects[21:27, 12:68].all() and seg.objects[31:37, 12:68].all()
     pooled = pooled_colour(rgb)
     assert (pooled[28:30, 12:68] != rgb[28:30, 12:68]).any()          # the median alone would fill it
-    assert COLOUR_WINDOW == 3
 
 
 def test_the_colour_distance_on_a_box_and_the_lazy_per_pixel_map_equal_the_whole_image_one():
