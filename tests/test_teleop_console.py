@@ -63,7 +63,8 @@ def test_the_console_binds_this_machine_and_asks_for_its_token(console):
     status, body = request(c, "/")
     assert status == 403 and b"token" in body
     assert request(c, "/not-the-token/")[0] == 403
-    assert request(c, f"/{c.gate.token[:-1]}x/")[0] == 403
+    wrong_last = "y" if c.gate.token.endswith("x") else "x"     # a token one character off
+    assert request(c, f"/{c.gate.token[:-1]}{wrong_last}/")[0] == 403
 
 
 def test_requests_from_another_origin_or_host_are_refused(console):
