@@ -58,6 +58,7 @@ from dsl.recognize.cands import Cand, apart, loose, merge, most_general, used
 from dsl.recognize.lexicon import CompiledEntry, Lexicon, Subst, lemma, show, substitute, unify
 from dsl.recognize.first import FirstActions, action_atom
 from dsl.recognize.frontier import Extending, NodeItem, Part, WaitItem, layer_starts
+from dsl.recognize.prefixes import Prefixes, filling, shared
 from dsl.recognize.tables import Tables
 
 MAX_INSTANCE_ROOTS = 12
@@ -176,7 +177,7 @@ class InstanceAnalysis(Extending):
         self._left_below = {id(e): frozenset().union(*(self.below.get(m.name, {m.name}) for layer in e.left
                                                       for m in layer))
                             for e in lexicon.entries if e.left and self._usable(e)}
-        self._host_cache: dict[tuple[str, frozenset[str]], tuple[CompiledEntry, ...]] = {}
+        self._host_cache: dict[tuple[str, tuple], tuple[CompiledEntry, ...]] = {}
         self._cover_cache: dict[tuple[Atomic, ...], tuple[frozenset[str], ...]] = {}
         """Per tuple of members, `_covers`."""
         self._layer_cache: dict[int, tuple] = {}
@@ -190,6 +191,7 @@ class InstanceAnalysis(Extending):
             if self._usable(e):
                 self._makers.setdefault(e.result.name, []).append(e)
         self._first = FirstActions(self._makers, self.constants)
+        self._prefixes = Prefixes(self.constants)
 
     def _shown(self, a: Atomic | str) -> str:
         """`show(a)`, cached: the analysis prints the same few categories over and over (an action without
@@ -385,17 +387,27 @@ class InstanceAnalysis(Extending):
         for i in range(len(roots)):
             if mask >> i & 1 and not roots[i].complete and roots[i].category.name == name:
                 changed |= self._as_waiting_top(roots, i, mask & ~(1 << i), built, out, records)
-        for e in self._hosts_named(name, built.names(mask)):
-            changed |= self._as_future_node(roots, e, mask, built, out, records)
+        shared_ways = built.shared
+        for inner, hosts in self._hosts_named(name, built.names(mask), built.kinds(mask)):
+            for e in hosts:
+                if shared_ways.get((mask, inner, True)) == [] and shared_ways.get((mask, inner, False)) == []:
+                    break                   # no way to fill their common innermost layer: none of them fits
+                changed |= self._as_future_node(roots, e, mask, built, out, records)
         return changed
 
-    def _hosts_named(self, name: str, names: frozenset[str]) -> tuple[CompiledEntry, ...]:
+    def _hosts_named(self, name: str, names: frozenset[str], kinds: tuple[tuple[str, bool], ...]
+                     ) -> tuple[tuple[int, tuple[CompiledEntry, ...]], ...]:
         """Usable entries with result `name` and leftward members whose trees can hold roots of every one of
-        `names` (a future node of any other entry cannot have those roots as its observed part)."""
-        hit = self._host_cache.get((name, names))
+        `names` (a future node of any other entry cannot have those roots as its observed part), and whose
+        layers roots of these `kinds` can fit (`_may_layer`), by their innermost layer (`prefixes.shared`:
+        (its number, the entries)); cached per name and kinds."""
+        hit = self._host_cache.get((name, kinds))
         if hit is None:
-            hit = self._host_cache[(name, names)] = tuple(
-                e for e in self._makers.get(name, ()) if id(e) in self._left_below and names <= self._left_below[id(e)])
+            by_inner: dict[int, list[CompiledEntry]] = {}
+            for e in self._makers.get(name, ()):
+                if id(e) in self._left_below and names <= self._left_below[id(e)] and self._may_layer(e, kinds):
+                    by_inner.setdefault(self._prefixes.innermost(e), []).append(e)
+            hit = self._host_cache[(name, kinds)] = tuple((k, tuple(v)) for k, v in by_inner.items())
         return hit
 
     def _as_waiting_top(self, roots: list[_Root], w: int, rest: int, built: "Tables",
@@ -454,8 +466,21 @@ class InstanceAnalysis(Extending):
     def _emit_node(self, e: CompiledEntry, parts, s: Subst, mixed: int | None, future: int | None,
                    out: dict[Atomic, Cand]) -> bool:
         """Merge one derivation of a future node of `e` into `out` (`_add`): its remainder is built only when it
-        is no longer than the one `out` keeps for the same category (its length is known from the parts)."""
-        order, tail, _ = self._node_facts(e)
+        is no longer than the one `out` keeps for the same category (its length is known from the parts).
+        A derivation of the same prefix class, filled alike, merged into `out` before gives the category and
+        the next actions, and the remainder's head (`prefixes`): then nothing is computed unless the tail makes
+        the remainder no longer than the one kept."""
+        order, tail, starts = self._node_facts(e)
+        front = mixed if mixed is not None else future
+        memo = None if front is None else getattr(out, "emitted", None)
+        if memo is not None:
+            cid, outer = self._prefixes.of(e, front)
+            seen = (cid, mixed is None) + filling(parts[starts[front]:])
+            hit = memo.get(seen)
+            if hit is not None:
+                if hit[1] + outer + tail > len(out[hit[0]].missing):
+                    return False
+                memo = None
         key = self._lemma(e.result, s)
         old = out.get(key[0])
         if old is not None:
@@ -485,7 +510,11 @@ class InstanceAnalysis(Extending):
         if build:
             missing.append(anchor)
             missing.extend(substitute(m, s) for layer in e.right for m in layer)
-        return self._add(out, key, missing, nxt)
+        changed = self._add(out, key, missing, nxt)
+        if memo is not None:
+            head = sum(1 if p is None else len(p[1].missing) if p[0] == "part" else 0 for p in parts[starts[front]:])
+            memo[seen] = (key[0], head, parts)
+        return changed
 
     def _distribute(self, roots: list[_Root], members: tuple[Atomic, ...], mask: int, subst: Subst,
                     built: "Tables", direct: bool, after: int | None, covers: tuple[frozenset[str], ...],
@@ -593,20 +622,23 @@ class InstanceAnalysis(Extending):
             # a layer of complete roots only may leave roots to the layers inside it; a mixed or a future
             # layer may not (every layer after it is to come): so only the former is distributed partially
             # (without asking for any subset's table), the others with all of `mask` used
-            for parts, s, left in self._distribute(roots, members, mask, subst, built, True, previous_hi, covers,
-                                                   True, tag, True):
+            inner = li == innermost
+            for parts, s, left in shared(built, (mask, inner_id, True), inner, self._distribute(
+                    roots, members, mask, subst, built, True, previous_hi, covers, True, tag, True)):
                 yield from go(li - 1, left, s, "observed", max(roots[p[1]].hi for p in parts), acc + (parts,),
                               mixed, future)
             if mask & ~built.holding(covers[0]):    # a mixed or future layer uses all of `mask`
                 return
-            for parts, s, left in self._distribute(roots, members, mask, subst, built, True, previous_hi, covers,
-                                                   False, tag):
+            for parts, s, left in shared(built, (mask, inner_id, False), inner, self._distribute(
+                    roots, members, mask, subst, built, True, previous_hi, covers, False, tag)):
                 if all(p is None for p in parts):
                     yield from go(li - 1, left, s, "future", previous_hi, acc + (parts,), mixed, li)
                 elif any(p is None or p[0] != "root" for p in parts):
                     yield from go(li - 1, left, s, "mixed", previous_hi, acc + (parts,), li, future)
 
-        yield from go(len(layers) - 1, mask, {}, "observed", None, (), None, None)
+        innermost = len(layers) - 1
+        inner_id = self._prefixes.innermost(e)
+        yield from go(innermost, mask, {}, "observed", None, (), None, None)
 
     def _covers(self, members: tuple[Atomic, ...]) -> tuple[frozenset[str], ...]:
         """Per position k of `members` (and one past the last: empty), the names of the roots some member

@@ -33,6 +33,35 @@ _NONE = 1 << 30
 """No table still being built was read (a depth larger than any)."""
 
 
+class Writes:
+    """How many times any table of one group's analysis still being built has changed: a shared counter."""
+
+    __slots__ = ("count",)
+
+    def __init__(self) -> None:
+        self.count = 0
+
+
+class _Table(dict):
+    """A table (category → `cands.Cand`) that counts its writes on the analysis's `Writes` — a table that read
+    unfinished ones is built again when asked for only if some table has changed since (`Tables.get`) — and
+    keeps what its derivations merged per prefix class and filling (`emitted`: `prefixes`)."""
+
+    __slots__ = ("writes", "emitted")
+
+    def __init__(self, writes: Writes):
+        super().__init__()
+        self.writes = writes
+        self.emitted: dict[tuple, tuple] = {}
+        """Per (prefix class, whether the frontier layer is mixed, filling of the layers up to it): the category
+        merged, the length of the remainder's head, and the filling (kept alive: `prefixes.filling` keys by
+        identity) — `instances.InstanceAnalysis._emit_node`."""
+
+    def __setitem__(self, key, value) -> None:
+        self.writes.count += 1
+        dict.__setitem__(self, key, value)
+
+
 class Tables:
     """The tables of one group's subsets, per (mask, category name), built on demand: `get(mask, name)` builds
     the categories named `name` that the subset can be the observed part of the first time they are asked for
@@ -61,6 +90,19 @@ class Tables:
         self.done: dict[tuple[int, str], dict] = {}
         self._partial: dict[tuple[int, str], dict] = {}
         self._active: dict[tuple[int, str], int] = {}
+        self._stack: list[tuple[int, str]] = []
+        """The tables being built, outermost first (`_active` gives each one's depth here)."""
+        self._writes = Writes()
+        self._settled: dict[tuple[int, str], tuple[int, int, tuple[int, str]]] = {}
+        """Per table that read an unfinished one and is not final: the `Writes` count when its last round began
+        (a round that changed no table at all), the depth of the unfinished table it read that is lowest on the
+        stack, and that table (see `get`)."""
+        self.rounds = 0
+        """How many rounds of tables were built (`build` calls)."""
+        self.unfinished = 0
+        """How many times a table still being built (or not final) was given (`prefixes.shared`)."""
+        self.shared: dict[tuple, list] = {}
+        """Per (mask, innermost layer, kind), the ways to fill it (`prefixes.shared`)."""
         self._low = _NONE
         self._allowed: dict[str, int] = {}
         self._holding: dict[frozenset[str], int] = {}
@@ -106,6 +148,14 @@ class Tables:
         return hit
 
     def get(self, mask: int, name: str) -> dict:
+        """The table (mask, name): final (cached), as far as it is when it is being built (a cycle), or built.
+
+        A table that read one still being built lower on the stack is not final: it is built again when asked
+        for — unless its last round changed no table at all (`Writes`), no table has changed since, and the
+        unfinished table it read lowest is still being built at the same depth: a round then reads exactly
+        what it read and finds exactly what it found (the rounds are deterministic in the tables they read),
+        so the table is given as it is. Within one round of a cycle the same unfinished table is asked for by
+        many members (Factories-simple: 18 rounds per final table without this)."""
         at = (mask, name)
         table = self.done.get(at)
         if table is not None:
@@ -113,7 +163,16 @@ class Tables:
         depth = self._active.get(at)
         if depth is not None:                       # a cycle at this mask: the table as far as it is
             self._low = min(self._low, depth)
+            self.unfinished += 1
             return self._partial[at]
+        settled = self._settled.get(at)
+        if settled is not None:
+            count, low, below = settled
+            if count == self._writes.count and low < len(self._stack) and self._stack[low] == below:
+                self._low = min(self._low, low)
+                self.unfinished += 1
+                return self._partial[at]
+            del self._settled[at]
         sub = self._sub(mask)
         table = self.cache.get((sub, name))
         if table is not None:
@@ -121,22 +180,31 @@ class Tables:
             return table
         depth = len(self._active)
         self._active[at] = depth
-        out = self._partial.setdefault(at, {})
+        self._stack.append(at)
+        out = self._partial.get(at)
+        if out is None:
+            out = self._partial[at] = _Table(self._writes)
         outer, low = self._low, _NONE
         records: list = []
+        start = -1
         for _ in range(MAX_CHAIN):
             self._low = _NONE
             records = []
+            start = self._writes.count
+            self.rounds += 1
             changed = self.build(self.roots, mask, name, self, out, records)
             low = min(low, self._low)
             if not changed or low > depth:          # stable, or it read no table still being built
                 break
         del self._active[at]
+        self._stack.pop()
         if low >= depth:                            # it read only itself unfinished (or nothing): final
             self.done[at] = self.cache[(sub, name)] = out
             self.items[(sub, name)] = (records, self.bits(mask))
             del self._partial[at]
             low = _NONE
+        elif start == self._writes.count:           # its last round changed nothing anywhere
+            self._settled[at] = (start, low, self._stack[low])
         self._low = min(outer, low)
         return out
 
