@@ -224,8 +224,8 @@ def test_next_actions_keep_unbound_variables_of_two_entries_apart():
 # ---------------------------------------------------------------------------------------- next-step index
 
 def _without_index(rec: Recognizer) -> Recognizer:
-    """`rec` trying every group with every observation (no `InstanceInfo.follow` index)."""
-    rec._admits = lambda obs: (lambda kid: True)
+    """`rec` trying every group with every observation and choice (no `InstanceInfo.follow` index: any category)."""
+    rec._admits = lambda obs: (lambda kid: frozenset({None}))
     return rec
 
 

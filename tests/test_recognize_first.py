@@ -152,8 +152,9 @@ def test_a_recursion_that_swaps_arguments_begins_both_ways():
     asks for S(?v, p), a category of its own), so the recognizer saw both there."""
     rec = Recognizer(dsl.loads(SWAP))
     u, v = "?u", "?v"
-    assert rec.instances.first(Atomic("S", (), (u, v))) == {Atomic("a", (), (u, v)), Atomic("a", (), (v, u))}
-    assert rec.instances.first(Atomic("S", (), ("p", v))) == {Atomic("a", (), ("p", v)), Atomic("a", (), (v, "p"))}
+    made = ("S",)                   # the category the entry of the action makes (`first.action_atom`)
+    assert rec.instances.first(Atomic("S", (), (u, v))) == {Atomic("a", made, (u, v)), Atomic("a", made, (v, u))}
+    assert rec.instances.first(Atomic("S", (), ("p", v))) == {Atomic("a", made, ("p", v)), Atomic("a", made, (v, "p"))}
     reports = rec.run(["h(p)", "a(q, p)", "c(p, q)", "g(p, q)"])
     assert not any(r.rejected for r in reports)
     assert [c.task for c in reports[-1].completed] == ["G(p, q)"] and not reports[-1].pending

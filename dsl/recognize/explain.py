@@ -297,7 +297,8 @@ def done_key_after(explanation: Explanation, node: Node) -> tuple:
 
 def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]], obs: Observation,
            constants: frozenset[str], weigh: Callable[[tuple[Root, ...], int | None], tuple[tuple, float, int]],
-           inert: Callable[[Node], bool], interchangeable: bool = True, admits: Callable[[int], bool] | None = None,
+           inert: Callable[[Node], bool], interchangeable: bool = True,
+           admits: Callable[[int], frozenset[str | None]] | None = None,
            memo: "StepMemo | None" = None) -> Iterator[Move]:
     """Every explanation of the observations so far plus `obs`, from one explanation of the earlier ones, as
     `Move`s (`build` makes each; the recognizer builds only the first of each class).
@@ -312,10 +313,11 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
     root nothing can consume (`finishes`) is finished: it must be its instance's only root, and moves to `done`.
     With `interchangeable`, of several groups with the same key only the first is extended, counted as many
     times as there are (the explanations differ only by which of them was chosen: packing merges them).
-    `admits(kid)` (by the group's key number) says whether `obs` can be the group's next observation at all
-    (`instances.InstanceInfo.follow`); a group it rules out is not tried: every consistent extension of a
-    group has the observation among the group's next actions, so this drops only extensions `weigh` would
-    find inconsistent. `memo` (one per observation) keeps each group's changes (`_placings`) for the other
+    `admits(kid)` (by the group's key number) gives the names of the categories `obs` can make as the group's
+    next observation (`instances.InstanceInfo.follow`; None among them: any); a group it rules out is not
+    tried, nor a choice whose category has another name: every consistent extension of a group has the
+    observation among the group's next actions, made by the entry of the choice (the next actions carry the
+    name of their entry's category), so this drops only extensions `weigh` would find inconsistent. `memo` (one per observation) keeps each group's changes (`_placings`) for the other
     explanations that hold the same group or a group with the same key.
     """
     groups = explanation.groups
@@ -330,8 +332,11 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
         firsts = list(counts.values())              # [position, how many groups share its key], by position
     else:
         firsts = [[i, 1] for i in range(len(groups))]
+    made: dict[int, frozenset[str | None]] = {}
     if admits is not None:
-        firsts = [f for f in firsts if admits(groups[f[0]].kid)]
+        for f in firsts:
+            made[f[0]] = admits(groups[f[0]].kid)
+        firsts = [f for f in firsts if made[f[0]]]
     if memo is None:
         memo = StepMemo()
     dead, act, args = memo.dead, obs.action, obs.args
@@ -339,10 +344,13 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
         if not entry.left:
             for placing in _placings(None, entry, subst, k, choices, obs, constants, weigh, inert, memo):
                 yield Move(None, placing, 1)
+        name = entry.result.name
         for gi, mult in firsts:
             group = groups[gi]
             if (group.kid, act, args, k) in dead:   # no group with this key can take this choice
                 continue
+            if made and name not in made[gi] and None not in made[gi]:
+                continue                            # not a category the group's next observation can take
             for placing in _placings(group, entry, subst, k, choices, obs, constants, weigh, inert, memo):
                 yield Move(gi, placing, mult)
 

@@ -26,12 +26,14 @@ from dsl.core import Atomic
 from dsl.recognize.lexicon import CompiledEntry, Subst, lemma, substitute, unify
 
 
-def action_atom(e: CompiledEntry, s: Subst) -> Atomic | str:
-    """The entry's action as it would be observed under `s` (unbound parameters stay variables); one without
-    parameters is its text already, ``NAME()``."""
+def action_atom(e: CompiledEntry, s: Subst, made: bool = True) -> Atomic | str:
+    """The entry's action as it would be observed under `s` (unbound parameters stay variables), with `made` its
+    feature the name of the category the entry makes — so a group's next actions say which categories the
+    next observation can take (`instances.InstanceInfo.follow`; the reports print the action without it);
+    one without parameters is its text already, ``NAME()``."""
     if not e.params:
         return f"{e.action}()"
-    return substitute(Atomic(e.action, params=e.params), s)
+    return substitute(Atomic(e.action, (e.result.name,) if made else (), e.params), s)
 
 
 def renamed_within(a: Atomic, bound: Callable[[str], bool]) -> Atomic:

@@ -88,34 +88,39 @@ class Label(NamedTuple):
 class InstanceInfo(NamedTuple):
     """A group's weight w = Σ π over the goal instances it can be (its own completion included), the pending
     ones (every label but the group's own completion), and `follow`: every action that can be the group's
-    next observation, as (action name, parameters) with variables ``?…`` (the union of the pending labels'
-    `next`, as atoms)."""
+    next observation, as (action name, parameters with variables ``?…``, the name of the category its entry
+    makes — None for an action without parameters: any), the union of the pending labels' `next` as atoms,
+    which carry that name (`first.action_atom`)."""
 
     weight: float
     pending: tuple[Label, ...]
     complete_goal: bool
-    follow: frozenset[tuple[str, tuple[str, ...]]] = frozenset()
+    follow: frozenset[tuple[str, tuple[str, ...], str | None]] = frozenset()
 
 
-def continues(follow: frozenset[tuple[str, tuple[str, ...]]], action: str, args: tuple[str, ...]) -> bool:
-    """True when the ground action ``action(args)`` is one of `follow` (variables ``?…`` stand for any object,
-    a repeated one for the same object).
+def continuing(follow: frozenset[tuple[str, tuple[str, ...], str | None]], action: str,
+               args: tuple[str, ...]) -> frozenset[str | None]:
+    """The names of the categories the ground action ``action(args)`` can make as one of `follow` (variables
+    ``?…`` stand for any object, a repeated one for the same object; None: any category); empty when it is
+    none of them.
 
-    >>> continues(frozenset({("drop", ("?_0", "shot1"))}), "drop", ("left", "shot1"))
-    True
-    >>> continues(frozenset({("drop", ("?_0", "?_0"))}), "drop", ("left", "shot1"))
-    False
+    >>> sorted(continuing(frozenset({("drop", ("?_0", "shot1"), "D"), ("drop", ("?_0", "?_1"), "E")}), "drop",
+    ...                   ("left", "shot1")))
+    ['D', 'E']
+    >>> continuing(frozenset({("drop", ("?_0", "?_0"), "D")}), "drop", ("left", "shot1"))
+    frozenset()
     """
-    for name, params in follow:
-        if name != action or len(params) != len(args):
+    out = set()
+    for name, params, made in follow:
+        if name != action or len(params) != len(args) or made in out:
             continue
         bound: dict[str, str] = {}
         for p, a in zip(params, args):
             if (bound.setdefault(p, a) if p[0] == "?" else p) != a:
                 break
         else:
-            return True
-    return False
+            out.add(made)
+    return frozenset(out)
 
 
 class _Root(NamedTuple):
@@ -142,11 +147,15 @@ def _roots_of(key: tuple) -> list[_Root]:
 class InstanceAnalysis(Extending):
     """Goal instances of groups of roots over one lexicon; results cached per group key on the instance."""
 
-    def __init__(self, lexicon: Lexicon, incremental: bool = True):
+    def __init__(self, lexicon: Lexicon, incremental: bool = True, shortcuts: bool = True):
         self.lexicon = lexicon
         self.incremental = incremental
         """Build the tables of a subset whose latest root is a leaf from the derivations of the subset without it
         (`_extend`); False searches every table afresh (the two give the same tables)."""
+        self.shortcuts = shortcuts
+        """Skip the work that cannot change a table (`prefixes`: a derivation of a prefix class merged before,
+        an innermost layer distributed before; `tables.Tables.get`: an unfinished table asked for again while
+        nothing changed); False does it all (the same tables, with the same derivations)."""
         self.counts: Counter[str] = Counter()
         """How many tables were derived (`_extend`) and how many searched, by why (`_build`)."""
         self.constants = lexicon.constants
@@ -202,6 +211,12 @@ class InstanceAnalysis(Extending):
         if text is None:
             text = self._texts[a] = show(a, self.constants, self._names)
         return text
+
+    def _action(self, a: Atomic | str) -> str:
+        """A next action as reports print it: without the name of the category its entry makes (`first.action_atom`)."""
+        if type(a) is str or not a.features:
+            return self._shown(a)
+        return self._shown(Atomic(a.name, (), a.params))
 
     def _lemma(self, result: Atomic, s: Subst) -> tuple[Atomic, dict[str, str], frozenset[str]]:
         """A node's table key: the lemma of its result under `s`, the lemma's renaming, its own variables."""
@@ -302,7 +317,7 @@ class InstanceAnalysis(Extending):
         return InstanceInfo(info.weight, tuple(Label(rename(l.goal), l.prior, tuple(map(rename, l.missing)),
                                                      tuple(sorted(map(rename, l.next)))) for l in info.pending),
                             info.complete_goal,
-                            frozenset((a, tuple(back.get(p, p) for p in ps)) for a, ps in info.follow))
+                            frozenset((a, tuple(back.get(p, p) for p in ps), made) for a, ps, made in info.follow))
 
     def _canonical(self, key: tuple) -> tuple[tuple, tuple[tuple[str, str], ...]]:
         names: dict[str, str] = {}
@@ -333,7 +348,7 @@ class InstanceAnalysis(Extending):
             raise LimitExceeded(f"a goal instance with {len(roots)} separate parts: more than MAX_INSTANCE_ROOTS = "
                                 f"{MAX_INSTANCE_ROOTS}")
         full = (1 << len(roots)) - 1
-        built = Tables(self._build, self._tables, self.below, roots, key, self._items)
+        built = Tables(self._build, self._tables, self.below, roots, key, self._items, self.shortcuts)
         weight = 0.0
         own = len(roots) == 1 and roots[0].complete and self.lexicon.is_goal(roots[0].category.name)
         if own:
@@ -342,11 +357,12 @@ class InstanceAnalysis(Extending):
         for name in self._goal_names:
             if built.allowed(name) == full:
                 goals.update(built.get(full, name))
-        follow = frozenset((a[:-2], ()) if type(a) is str else (a.name, a.params)     # "NAME()": no parameters
+        follow = frozenset((a[:-2], (), None) if type(a) is str else       # "NAME()": no parameters
+                           (a.name, a.params, a.features[0] if a.features else None)
                            for cand in goals.values() for a in cand.next)
         labels = sorted(Label(show(atom, self.constants, self._names), self._prior[atom.name],
                               tuple(self._shown(a) for a in cand.missing),
-                              tuple(sorted({self._shown(a) for a in cand.next})))
+                              tuple(sorted({self._action(a) for a in cand.next})))
                         for atom, cand in most_general(goals, self.constants).items())
         for label in labels:                # by goal: a function of the tables' contents, not of their order
             weight += label.prior
@@ -472,7 +488,7 @@ class InstanceAnalysis(Extending):
         the remainder no longer than the one kept."""
         order, tail, starts = self._node_facts(e)
         front = mixed if mixed is not None else future
-        memo = None if front is None else getattr(out, "emitted", None)
+        memo = None if front is None or not self.shortcuts else getattr(out, "emitted", None)
         if memo is not None:
             cid, outer = self._prefixes.of(e, front)
             seen = (cid, mixed is None) + filling(parts[starts[front]:])
@@ -504,11 +520,10 @@ class InstanceAnalysis(Extending):
                 if build:
                     missing.extend(used(part[1].missing, part[3], s, self._aparts))
                 nxt.update(used(part[1].next, part[3], s, self._aparts))
-        anchor = action_atom(e, s)
         if mixed is None and future is None:
-            nxt.add(anchor)
+            nxt.add(action_atom(e, s))
         if build:
-            missing.append(anchor)
+            missing.append(action_atom(e, s, False))
             missing.extend(substitute(m, s) for layer in e.right for m in layer)
         changed = self._add(out, key, missing, nxt)
         if memo is not None:
@@ -622,7 +637,7 @@ class InstanceAnalysis(Extending):
             # a layer of complete roots only may leave roots to the layers inside it; a mixed or a future
             # layer may not (every layer after it is to come): so only the former is distributed partially
             # (without asking for any subset's table), the others with all of `mask` used
-            inner = li == innermost
+            inner = li == innermost and self.shortcuts
             for parts, s, left in shared(built, (mask, inner_id, True), inner, self._distribute(
                     roots, members, mask, subst, built, True, previous_hi, covers, True, tag, True)):
                 yield from go(li - 1, left, s, "observed", max(roots[p[1]].hi for p in parts), acc + (parts,),

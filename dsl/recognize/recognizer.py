@@ -30,7 +30,7 @@ from dsl.core import LimitExceeded, MgError, Span
 from dsl.core import Domain, Recognition
 from dsl.recognize.components import Component, product
 from dsl.recognize.explain import bind, build, Explanation, extend, Node, Recipes, Root, StepMemo
-from dsl.recognize.instances import InstanceAnalysis, InstanceInfo, continues
+from dsl.recognize.instances import InstanceAnalysis, InstanceInfo, continuing
 from dsl.recognize.keys import group_key, key_with_leaf
 from dsl.recognize.pack import signature_after
 from dsl.recognize.report import Completed, Pending, Report
@@ -229,14 +229,15 @@ class Recognizer:
         return hit
 
     def _admits(self, obs: Observation):
-        """Whether `obs` can be the next observation of the group with key number `kid` (`InstanceInfo.follow`),
-        asked once per key and observation."""
-        seen: dict[int, bool] = {}
+        """The names of the categories `obs` can make as the next observation of the group with key number `kid`
+        (`InstanceInfo.follow`; None among them: any; empty: it cannot be its next observation), asked once
+        per key and observation."""
+        seen: dict[int, frozenset[str | None]] = {}
 
-        def admits(kid: int) -> bool:
+        def admits(kid: int) -> frozenset[str | None]:
             hit = seen.get(kid)
             if hit is None:
-                hit = seen[kid] = continues(self._facts(kid)[3], obs.action, obs.args)
+                hit = seen[kid] = continuing(self._facts(kid)[3], obs.action, obs.args)
             return hit
         return admits
 

@@ -73,7 +73,8 @@ class Tables:
     grows (shorter remainders, more next steps), so this is the least fixpoint the bottom-up tables reached."""
 
     def __init__(self, build: Callable[[list, int, str, "Tables", dict, list], bool], cache: dict[tuple, dict],
-                 below: dict[str, frozenset[str]], roots: list, key: tuple, items: dict[tuple, list] | None = None):
+                 below: dict[str, frozenset[str]], roots: list, key: tuple, items: dict[tuple, list] | None = None,
+                 settle: bool = True):
         self.build = build
         """One round of a table (`InstanceAnalysis._build`: roots, mask, name, these tables, the table so far, a
         list for the round's derivations → whether the table changed)."""
@@ -93,6 +94,8 @@ class Tables:
         self._stack: list[tuple[int, str]] = []
         """The tables being built, outermost first (`_active` gives each one's depth here)."""
         self._writes = Writes()
+        self.settle = settle
+        """Give an unfinished table asked for again as it is while nothing changed (False: build it again)."""
         self._settled: dict[tuple[int, str], tuple[int, int, tuple[int, str]]] = {}
         """Per table that read an unfinished one and is not final: the `Writes` count when its last round began
         (a round that changed no table at all), the depth of the unfinished table it read that is lowest on the
@@ -203,7 +206,7 @@ class Tables:
             self.items[(sub, name)] = (records, self.bits(mask))
             del self._partial[at]
             low = _NONE
-        elif start == self._writes.count:           # its last round changed nothing anywhere
+        elif self.settle and start == self._writes.count:      # its last round changed nothing anywhere
             self._settled[at] = (start, low, self._stack[low])
         self._low = min(outer, low)
         return out

@@ -1,0 +1,208 @@
+"""The analysis's shortcuts (`dsl.recognize.prefixes`, `tables.Tables.get`; docs/recognition.md "Cost"): work
+skipped because it cannot change a table — a derivation of a prefix class merged before (`_emit_node`), an
+innermost layer's ways found before (`prefixes.shared`), an unfinished table asked for again while no table
+has changed (`Tables.get`). They must leave every table, its derivations and every group's analysis as the
+analysis without them builds them. Property tests over random recursive, hand-written, derived and
+open-parameter lexicons compare the two; worked cases show the comparison fails when a shortcut is made
+wrong on purpose."""
+from __future__ import annotations
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import dsl
+import dsl.recognize.instances as instances
+import dsl.recognize.prefixes as prefixes
+import dsl.recognize.tables as tables
+from dsl.recognize import Recognizer, derive_recognition
+from dsl.recognize.instances import InstanceAnalysis
+from recognize_strategies import draw_case, recursive_lexicons, streams
+from test_recognize_incremental import SEED_STREAMS, _seed
+
+
+def _run(domain, recognition, actions, analysis=InstanceAnalysis, **options) -> Recognizer:
+    rec = Recognizer(domain, recognition, beam=100_000)
+    rec.instances = analysis(rec.lexicon, **options)
+    rec.run(actions)
+    return rec
+
+
+def _differences(domain, recognition, actions, analysis=InstanceAnalysis) -> list:
+    """What the run of `analysis` (shortcuts on) gives otherwise than the run without the shortcuts: tables
+    (their contents or numbers of derivations), group analyses, reports."""
+    fast = Recognizer(domain, recognition, beam=100_000)
+    fast.instances = analysis(fast.lexicon)
+    fast_reports = [r.to_json() for r in fast.run(actions)]
+    slow = Recognizer(domain, recognition, beam=100_000)
+    slow.instances = InstanceAnalysis(slow.lexicon, shortcuts=False)
+    slow_reports = [r.to_json() for r in slow.run(actions)]
+    out: list = [i for i, (a, b) in enumerate(zip(fast_reports, slow_reports)) if a != b]
+    mine, theirs = fast.instances, slow.instances
+    for at in set(mine._tables) | set(theirs._tables):
+        if mine._tables.get(at) != theirs._tables.get(at) or \
+                len(mine._items.get(at, ((),))[0]) != len(theirs._items.get(at, ((),))[0]):
+            out.append(at)
+    for key in slow._kinds:
+        if mine.analyze(key) != theirs.analyze(key):
+            out.append(key)
+    return out
+
+
+def _domain(recognize: str, objects: str = "o1") -> dsl.Domain:
+    """A domain over one kind of object with the actions a, b, c, d (one parameter) and this lexicon."""
+    return dsl.loads(f"domain worked\ntypes object\nobjects {objects}: object\n" + "".join(
+        f"operator {a}(x: object)\n" for a in "abcd") + "recognize\n" + recognize)
+
+
+PREFIXES = _domain("""
+  a(x) : B(x)
+  b(x) : C(x)
+  c(x) : D(x)
+  d(x) : (T(x)\\B(x))\\C(x)
+  d(x) : ((T(x)\\B(x))\\D(x))\\C(x)
+  d(x) : (T(x)/D(x))\\B(x)
+  goals T
+""", "o1, o2")
+"""Entries of one result that begin alike (B first: the innermost layer), then go on with layers of other
+members and tails of other lengths — Minecraft's ``buildhouse`` in small: after ``a(o1)`` the next step is
+``b(o1)``, ``c(o1)`` (from the longer entry only) or ``d(o1)``."""
+
+CASES = (
+    (PREFIXES, ["a(o1)"]), (PREFIXES, ["a(o1)", "a(o2)", "c(o1)", "c(o2)", "b(o1)", "d(o1)"]),
+    # found by the property test with a shortcut made wrong (hypothesis `find`, shrunk)
+    (_domain("""
+  a(x) : A(x)
+  a(x) : A(x)\\A(x)
+  b(x) : A(x)/B(x)
+  b(x) : B(x)
+  c(x) : A(x)/A(x)
+  d(x) : (B(x)/A(x))\\{B(x), A(x)}
+  goals A, B
+"""), ["a(o1)", "a(o1)", "a(o1)", "c(o1)", "a(o1)", "a(o1)", "a(o1)", "a(o1)"]),
+    (_domain("""
+  a(x) : A(x)
+  b(x) : A(x)\\C(x)
+  b(x) : A(x)/A(x)
+  c(x) : (C(x)/A(x))\\A(x)
+  c(x) : (A(x)/A(x))\\{A(x), A(x)}
+  d(x) : A(x)/A(x)
+  d(x) : B(x)/A(x)
+  goals A
+"""), ["a(o1)", "a(o1)"]),
+    (_domain("""
+  a(x) : A(x)\\{A(x), A(x)}
+  b(x) : A(x)
+  c(x) : A(x)/A(x)
+  d(x) : B(x)/A(x)
+  goals A
+"""), ["b(o1)"]),
+)
+
+
+def _cases():
+    yield _seed(), None, SEED_STREAMS[1]
+    yield _seed(), derive_recognition(_seed()), SEED_STREAMS[1]
+    for domain, actions in CASES:
+        yield domain, None, actions
+
+
+def test_the_worked_cases_are_the_same_with_and_without_the_shortcuts():
+    for domain, recognition, actions in _cases():
+        assert not _differences(domain, recognition, actions)
+
+
+def test_the_shortcuts_skip_work():
+    """In the small Minecraft the derivations of a prefix class are merged once per filling, and after
+    ``a(o1)`` the next step of T(o1) is ``b(o1)``, ``c(o1)`` (from the longer entry only) or ``d(o1)``."""
+    rec = Recognizer(PREFIXES)
+    (report,) = rec.run(["a(o1)"])
+    assert any(getattr(t, "emitted", None) for t in rec.instances._tables.values())
+    (pending,) = report.pending
+    assert pending.goal == "T(o1)" and set(pending.next) == {"b(o1)", "c(o1)", "d(o1)"}
+
+
+class _AnyFilling(InstanceAnalysis):
+    """Made wrong on purpose: a derivation of a prefix class counts as merged before whatever fills it."""
+
+    def _emit_node(self, *args):
+        real = instances.filling
+        instances.filling = lambda parts: ()
+        try:
+            return super()._emit_node(*args)
+        finally:
+            instances.filling = real
+
+
+class _InnermostClass(InstanceAnalysis):
+    """Made wrong on purpose: the prefix class is the result and the innermost layer, whatever the frontier."""
+
+    def __init__(self, lexicon, **options):
+        super().__init__(lexicon, **options)
+        real = self._prefixes.of
+        self._prefixes.of = lambda e, layer: (real(e, len(e.left) - 1)[0], real(e, layer)[1])
+
+
+class _NoWrites:
+    """A `tables.Writes` that never counts: every table looks unchanged."""
+
+    __slots__ = ()
+    count = property(lambda self: 0, lambda self, value: None)
+
+
+_WRITES = tables.Writes
+
+
+class _SettledRegardless(InstanceAnalysis):
+    """Made wrong on purpose: an unfinished table is given as it is when asked for again, changed or not."""
+
+    def _analyze(self, key):
+        tables.Writes = _NoWrites
+        try:
+            return super()._analyze(key)
+        finally:
+            tables.Writes = _WRITES
+
+
+class _WaysRegardless(InstanceAnalysis):
+    """Made wrong on purpose: an innermost layer's ways are kept even when they read an unfinished table."""
+
+    def _analyze(self, key):
+        real = prefixes._recorded
+
+        def recorded(built, at, ways):
+            found = list(ways)
+            built.shared[at] = found
+            return iter(found)
+        prefixes._recorded = recorded
+        try:
+            return super()._analyze(key)
+        finally:
+            prefixes._recorded = real
+
+
+@pytest.mark.parametrize("wrong", [_AnyFilling, _InnermostClass, _SettledRegardless, _WaysRegardless])
+def test_the_comparison_fails_when_a_shortcut_is_made_wrong(wrong):
+    found = []
+    for domain, recognition, actions in _cases():
+        found += _differences(domain, recognition, actions, wrong)
+    assert found
+
+
+@settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(st.data())
+def test_the_shortcuts_change_no_table(data):
+    """On random recursive (unary cycles: the unfinished tables), hand-written, derived and open-parameter
+    lexicons' runs, every table, its number of derivations, every group's analysis and every report are
+    those of the analysis without the shortcuts."""
+    if data.draw(st.booleans()):
+        domain, objects = data.draw(recursive_lexicons())
+        recognition = None
+        actions = data.draw(streams(objects[: data.draw(st.integers(1, len(objects)))], 8))
+    else:
+        domain, recognition, actions = draw_case(data)
+    try:
+        Recognizer(domain, recognition)
+    except dsl.MgError:            # a lexicon the compiler refuses (E851 …): not what this test is about
+        return
+    assert not _differences(domain, recognition, actions)
