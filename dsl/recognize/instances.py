@@ -98,31 +98,6 @@ class InstanceInfo(NamedTuple):
     follow: frozenset[tuple[str, tuple[str, ...], str | None]] = frozenset()
 
 
-def continuing(follow: frozenset[tuple[str, tuple[str, ...], str | None]], action: str,
-               args: tuple[str, ...]) -> frozenset[str | None]:
-    """The names of the categories the ground action ``action(args)`` can make as one of `follow` (variables
-    ``?…`` stand for any object, a repeated one for the same object; None: any category); empty when it is
-    none of them.
-
-    >>> sorted(continuing(frozenset({("drop", ("?_0", "shot1"), "D"), ("drop", ("?_0", "?_1"), "E")}), "drop",
-    ...                   ("left", "shot1")))
-    ['D', 'E']
-    >>> continuing(frozenset({("drop", ("?_0", "?_0"), "D")}), "drop", ("left", "shot1"))
-    frozenset()
-    """
-    out = set()
-    for name, params, made in follow:
-        if name != action or len(params) != len(args) or made in out:
-            continue
-        bound: dict[str, str] = {}
-        for p, a in zip(params, args):
-            if (bound.setdefault(p, a) if p[0] == "?" else p) != a:
-                break
-        else:
-            out.add(made)
-    return frozenset(out)
-
-
 class _Root(NamedTuple):
     """A root as the analysis sees it: kind, category or result, index ranks, awaited layers."""
 

@@ -30,7 +30,8 @@ from dsl.core import LimitExceeded, MgError, Span
 from dsl.core import Domain, Recognition
 from dsl.recognize.components import Component, product
 from dsl.recognize.explain import bind, build, Explanation, extend, Node, Recipes, Root, StepMemo
-from dsl.recognize.instances import InstanceAnalysis, InstanceInfo, continuing
+from dsl.recognize.follow import by_action, continuing
+from dsl.recognize.instances import InstanceAnalysis, InstanceInfo
 from dsl.recognize.keys import group_key, key_with_leaf
 from dsl.recognize.pack import signature_after
 from dsl.recognize.report import Completed, Pending, Report
@@ -237,7 +238,7 @@ class Recognizer:
         def admits(kid: int) -> frozenset[str | None]:
             hit = seen.get(kid)
             if hit is None:
-                hit = seen[kid] = continuing(self._facts(kid)[3], obs.action, obs.args)
+                hit = seen[kid] = continuing(self._facts(kid)[3].get(obs.action, ()), obs.args)
             return hit
         return admits
 
@@ -494,9 +495,9 @@ class Recognizer:
         self._said = (done_now, pending_now)
         return tuple(comp), tuple(pend)
 
-    def _facts(self, kid: int) -> tuple[tuple[tuple[str, bool], ...], tuple, float, frozenset, tuple]:
+    def _facts(self, kid: int) -> tuple[tuple[tuple[str, bool], ...], tuple, float, dict, tuple]:
         """Per group key (by number): its complete roots' (category, whether a goal), its pending labels, its
-        weight, its next steps (`InstanceInfo.follow`), and per pending label (goal, 1 − π(goal)/w): the
+        weight, its next steps (`InstanceInfo.follow`, `follow.by_action`), and per pending label (goal, 1 − π(goal)/w): the
         chance that the group is not that instance."""
         hit = self._group_facts.get(kid)
         if hit is None:
@@ -504,7 +505,7 @@ class Recognizer:
             info = self._infos.pop(kid, None) or self.instances.analyze(key)
             show = self.lexicon.show
             complete = tuple(dict.fromkeys((show(d[1]), self.lexicon.is_goal(d[1].name)) for d in key if d[0] == 0))
-            hit = (complete, info.pending, info.weight, info.follow,
+            hit = (complete, info.pending, info.weight, by_action(info.follow),
                    tuple((label.goal, 1.0 - label.prior / info.weight) for label in info.pending))
             self._group_facts[kid] = hit
         return hit
