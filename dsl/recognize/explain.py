@@ -317,8 +317,9 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
     next observation (`instances.InstanceInfo.follow`; None among them: any); a group it rules out is not
     tried, nor a choice whose category has another name: every consistent extension of a group has the
     observation among the group's next actions, made by the entry of the choice (the next actions carry the
-    name of their entry's category), so this drops only extensions `weigh` would find inconsistent. `memo` (one per observation) keeps each group's changes (`_placings`) for the other
-    explanations that hold the same group or a group with the same key.
+    name of their entry's category), so this drops only extensions `weigh` would find inconsistent. `memo`
+    (one per observation) keeps each group's changes (`_placings`) for the other explanations that hold the
+    same group or a group with the same key.
     """
     groups = explanation.groups
     if interchangeable:

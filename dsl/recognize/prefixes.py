@@ -16,8 +16,9 @@ variables (one *prefix class*), filled alike, give the same category and the sam
 the same up to those names, and the table names its variables after the category's), and remainders of the
 same head. A table keeps per category the shortest remainder and the union of the next actions
 (`cands.merge`): once one derivation of a class and filling is merged, another adds nothing when its
-remainder is longer than the one the table keeps for that category, and is not built (`tables._Table.emitted`). Exact: what
-is merged is unchanged, only the work of finding that it changes nothing is skipped. Minecraft-Player's 3,096
+remainder is longer than the one the table keeps for that category, and is not built (what was merged is
+kept with the table). Exact: what is merged is unchanged, only the work of finding that it changes nothing
+is skipped. Minecraft-Player's 3,096
 entries of ``buildhouse`` (the lexicon derived from its methods) are a few classes: 2,730 begin with
 ``buildwall``, and a table of one root inside a wall had 2,730 derivations to build, each emitted in full.
 """

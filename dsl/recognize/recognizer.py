@@ -497,8 +497,8 @@ class Recognizer:
 
     def _facts(self, kid: int) -> tuple[tuple[tuple[str, bool], ...], tuple, float, dict, tuple]:
         """Per group key (by number): its complete roots' (category, whether a goal), its pending labels, its
-        weight, its next steps (`InstanceInfo.follow`, `follow.by_action`), and per pending label (goal, 1 − π(goal)/w): the
-        chance that the group is not that instance."""
+        weight, its next steps (`InstanceInfo.follow`, by action: `follow.by_action`), and per pending label
+        (goal, 1 − π(goal)/w): the chance that the group is not that instance."""
         hit = self._group_facts.get(kid)
         if hit is None:
             key = self._kinds[kid]
