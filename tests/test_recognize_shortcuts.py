@@ -61,6 +61,7 @@ PREFIXES = _domain("""
   c(x) : D(x)
   d(x) : (T(x)\\B(x))\\C(x)
   d(x) : ((T(x)\\B(x))\\D(x))\\C(x)
+  d(x) : ((T(x)\\B(x))\\C(x))\\D(x)
   d(x) : (T(x)/D(x))\\B(x)
   goals T
 """, "o1, o2")
@@ -71,6 +72,22 @@ members and tails of other lengths — Minecraft's ``buildhouse`` in small: afte
 CASES = (
     (PREFIXES, ["a(o1)"]), (PREFIXES, ["a(o1)", "a(o2)", "c(o1)", "c(o2)", "b(o1)", "d(o1)"]),
     # found by the property test with a shortcut made wrong (hypothesis `find`, shrunk)
+    (_domain("""
+  a(x) : A(x)
+  b(x) : B(x)
+  c(x) : A(x)\\{B(x), A(x)}
+  d(x) : (A(x)/A(x))\\{B(x), A(x)}
+  goals A
+"""), ["a(o1)"]),
+    (_domain("""
+  a(x) : A(x)/A(x)
+  b(x) : (A(x)/A(x))\\{A(x), A(x)}
+  b(x) : A(x)/B(x)
+  c(x) : A(x)
+  c(x) : A(x)\\{A(x), A(x)}
+  d(x) : (B(x)/A(x))\\A(x)
+  goals A
+"""), ["b(o1)", "a(o1)"]),
     (_domain("""
   a(x) : A(x)
   a(x) : A(x)\\A(x)
@@ -101,10 +118,10 @@ CASES = (
 
 
 def _cases():
-    yield _seed(), None, SEED_STREAMS[1]
-    yield _seed(), derive_recognition(_seed()), SEED_STREAMS[1]
     for domain, actions in CASES:
         yield domain, None, actions
+    yield _seed(), None, SEED_STREAMS[1]
+    yield _seed(), derive_recognition(_seed()), SEED_STREAMS[1]
 
 
 def test_the_worked_cases_are_the_same_with_and_without_the_shortcuts():
@@ -140,7 +157,7 @@ class _InnermostClass(InstanceAnalysis):
     def __init__(self, lexicon, **options):
         super().__init__(lexicon, **options)
         real = self._prefixes.of
-        self._prefixes.of = lambda e, layer: (real(e, len(e.left) - 1)[0], real(e, layer)[1])
+        self._prefixes.of = lambda e, layer: (real(e, len(e.left) - 1)[0], real(e, layer)[1], True)
 
 
 class _NoWrites:
@@ -183,13 +200,10 @@ class _WaysRegardless(InstanceAnalysis):
 
 @pytest.mark.parametrize("wrong", [_AnyFilling, _InnermostClass, _SettledRegardless, _WaysRegardless])
 def test_the_comparison_fails_when_a_shortcut_is_made_wrong(wrong):
-    found = []
-    for domain, recognition, actions in _cases():
-        found += _differences(domain, recognition, actions, wrong)
-    assert found
+    assert any(_differences(domain, recognition, actions, wrong) for domain, recognition, actions in _cases())
 
 
-@settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(st.data())
 def test_the_shortcuts_change_no_table(data):
     """On random recursive (unary cycles: the unfinished tables), hand-written, derived and open-parameter

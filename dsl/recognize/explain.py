@@ -338,6 +338,7 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
         for f in firsts:
             made[f[0]] = admits(groups[f[0]].kid)
         firsts = [f for f in firsts if made[f[0]]]
+    chosen: dict[str, list[list[int]]] = {}         # per name of a choice's category, the groups it may enter
     if memo is None:
         memo = StepMemo()
     dead, act, args = memo.dead, obs.action, obs.args
@@ -346,12 +347,14 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
             for placing in _placings(None, entry, subst, k, choices, obs, constants, weigh, inert, memo):
                 yield Move(None, placing, 1)
         name = entry.result.name
-        for gi, mult in firsts:
+        admitted = chosen.get(name)
+        if admitted is None:                        # not a category the others' next observation can take
+            admitted = chosen[name] = [f for f in firsts if name in made[f[0]] or None in made[f[0]]] if made \
+                else firsts
+        for gi, mult in admitted:
             group = groups[gi]
             if (group.kid, act, args, k) in dead:   # no group with this key can take this choice
                 continue
-            if made and name not in made[gi] and None not in made[gi]:
-                continue                            # not a category the group's next observation can take
             for placing in _placings(group, entry, subst, k, choices, obs, constants, weigh, inert, memo):
                 yield Move(gi, placing, mult)
 

@@ -175,7 +175,7 @@ class InstanceAnalysis(Extending):
             if self._usable(e):
                 self._makers.setdefault(e.result.name, []).append(e)
         self._first = FirstActions(self._makers, self.constants)
-        self._prefixes = Prefixes(self.constants)
+        self._prefixes = Prefixes(self.constants, [e for es in self._makers.values() for e in es])
 
     def _shown(self, a: Atomic | str) -> str:
         """`show(a)`, cached: the analysis prints the same few categories over and over (an action without
@@ -397,7 +397,7 @@ class InstanceAnalysis(Extending):
             by_inner: dict[int, list[CompiledEntry]] = {}
             for e in self._makers.get(name, ()):
                 if id(e) in self._left_below and names <= self._left_below[id(e)] and self._may_layer(e, kinds):
-                    by_inner.setdefault(self._prefixes.innermost(e), []).append(e)
+                    by_inner.setdefault(self._prefixes.innermost(e)[0], []).append(e)
             hit = self._host_cache[(name, kinds)] = tuple((k, tuple(v)) for k, v in by_inner.items())
         return hit
 
@@ -465,13 +465,16 @@ class InstanceAnalysis(Extending):
         front = mixed if mixed is not None else future
         memo = None if front is None or not self.shortcuts else getattr(out, "emitted", None)
         if memo is not None:
-            cid, outer = self._prefixes.of(e, front)
-            seen = (cid, mixed is None) + filling(parts[starts[front]:])
-            hit = memo.get(seen)
-            if hit is not None:
-                if hit[1] + outer + tail > len(out[hit[0]].missing):
-                    return False
+            cid, outer, many = self._prefixes.of(e, front)
+            if not many:                    # no other entry of its class: nothing to skip
                 memo = None
+            else:
+                seen = (cid, mixed is None) + filling(parts[starts[front]:])
+                hit = memo.get(seen)
+                if hit is not None:
+                    if hit[1] + outer + tail > len(out[hit[0]].missing):
+                        return False
+                    memo = None
         key = self._lemma(e.result, s)
         old = out.get(key[0])
         if old is not None:
@@ -612,7 +615,7 @@ class InstanceAnalysis(Extending):
             # a layer of complete roots only may leave roots to the layers inside it; a mixed or a future
             # layer may not (every layer after it is to come): so only the former is distributed partially
             # (without asking for any subset's table), the others with all of `mask` used
-            inner = li == innermost and self.shortcuts
+            inner = li == innermost and many and self.shortcuts
             for parts, s, left in shared(built, (mask, inner_id, True), inner, self._distribute(
                     roots, members, mask, subst, built, True, previous_hi, covers, True, tag, True)):
                 yield from go(li - 1, left, s, "observed", max(roots[p[1]].hi for p in parts), acc + (parts,),
@@ -627,7 +630,7 @@ class InstanceAnalysis(Extending):
                     yield from go(li - 1, left, s, "mixed", previous_hi, acc + (parts,), li, future)
 
         innermost = len(layers) - 1
-        inner_id = self._prefixes.innermost(e)
+        inner_id, many = self._prefixes.innermost(e)
         yield from go(innermost, mask, {}, "observed", None, (), None, None)
 
     def _covers(self, members: tuple[Atomic, ...]) -> tuple[frozenset[str], ...]:

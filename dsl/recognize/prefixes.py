@@ -29,49 +29,64 @@ from dsl.recognize.lexicon import CompiledEntry
 
 
 class Prefixes:
-    """The prefix class of an entry at each of its leftward layers, numbered as they are first met (cached per
-    entry and layer for the lexicon's life)."""
+    """The prefix class of an entry at each of its leftward layers, numbered as they are first met, and how many
+    of the lexicon's `entries` share it (the work is kept only where some share it); cached per entry and
+    layer for the lexicon's life."""
 
-    def __init__(self, constants: frozenset[str]):
+    def __init__(self, constants: frozenset[str], entries=()):
         self.constants = constants
         self._ids: dict[tuple, int] = {}
-        self._of: dict[tuple[int, int], tuple[int, int]] = {}
+        self._of: dict[tuple[int, int], tuple[int, int, bool]] = {}
         self._layers: dict[tuple[Atomic, ...], int] = {}
-        self._innermost: dict[int, int] = {}
+        self._innermost: dict[int, tuple[int, bool]] = {}
+        self._members: dict[int, int] = {}
+        self._begun: dict[int, int] = {}
+        for e in entries:
+            for layer in range(len(e.left)):
+                cid = self._class(e, layer)
+                self._members[cid] = self._members.get(cid, 0) + 1
+            if e.left:
+                k = self._layers.setdefault(e.left[-1], len(self._layers))
+                self._begun[k] = self._begun.get(k, 0) + 1
 
-    def innermost(self, e: CompiledEntry) -> int:
-        """A number for `e`'s innermost leftward layer: entries whose innermost layers are equal have equal
-        numbers (cached per entry)."""
+    def innermost(self, e: CompiledEntry) -> tuple[int, bool]:
+        """A number for `e`'s innermost leftward layer (entries whose innermost layers are equal have equal
+        numbers), and whether another of `entries` begins with it too (cached per entry)."""
         hit = self._innermost.get(id(e))
         if hit is None:
-            hit = self._innermost[id(e)] = self._layers.setdefault(e.left[-1], len(self._layers))
+            k = self._layers.setdefault(e.left[-1], len(self._layers))
+            hit = self._innermost[id(e)] = (k, self._begun.get(k, 0) > 1)
         return hit
 
-    def of(self, e: CompiledEntry, layer: int) -> tuple[int, int]:
+    def _class(self, e: CompiledEntry, layer: int) -> int:
+        names: dict[str, int] = {}
+
+        def canonical(a: Atomic) -> tuple:
+            return a.name, a.features, tuple(p if p in self.constants else names.setdefault(p, len(names))
+                                             for p in a.params)
+
+        form = (canonical(e.result),) + tuple(tuple(canonical(m) for m in e.left[li])
+                                              for li in range(len(e.left) - 1, layer - 1, -1))
+        return self._ids.setdefault(form, len(self._ids))
+
+    def of(self, e: CompiledEntry, layer: int) -> tuple[int, int, bool]:
         """(the class of `e`'s result and leftward layers from the innermost out to `layer` (outermost 0), up to
-        the names of their variables; how many members the layers outside `layer` have).
+        the names of their variables; how many members the layers outside `layer` have; whether another of
+        `entries` is of that class too).
 
         >>> from dsl.recognize.lexicon import CompiledEntry
         >>> A, B, C = (lambda *p: Atomic("A", params=p)), (lambda *p: Atomic("B", params=p)), Atomic("C")
         >>> e1 = CompiledEntry("a", ("x",), ((C,), (B("x"),)), (), A("x"), None)
         >>> e2 = CompiledEntry("a", ("y",), ((B("y"), C), (B("y"),)), (), A("y"), None)
-        >>> p = Prefixes(frozenset())
-        >>> p.of(e1, 1)[0] == p.of(e2, 1)[0], p.of(e1, 0)[0] == p.of(e2, 0)[0], p.of(e2, 1)[1]
-        (True, False, 2)
+        >>> p = Prefixes(frozenset(), (e1, e2))
+        >>> p.of(e1, 1), p.of(e2, 1), p.of(e1, 0)[0] == p.of(e2, 0)[0], p.of(e2, 0)
+        ((0, 1, True), (0, 2, True), False, (2, 0, False))
         """
         at = (id(e), layer)
         hit = self._of.get(at)
         if hit is None:
-            names: dict[str, int] = {}
-
-            def canonical(a: Atomic) -> tuple:
-                return a.name, a.features, tuple(p if p in self.constants else names.setdefault(p, len(names))
-                                                 for p in a.params)
-
-            form = (canonical(e.result),) + tuple(tuple(canonical(m) for m in e.left[li])
-                                                  for li in range(len(e.left) - 1, layer - 1, -1))
-            cid = self._ids.setdefault(form, len(self._ids))
-            hit = self._of[at] = (cid, sum(len(e.left[li]) for li in range(layer)))
+            cid = self._class(e, layer)
+            hit = self._of[at] = (cid, sum(len(e.left[li]) for li in range(layer)), self._members.get(cid, 0) > 1)
         return hit
 
 
