@@ -40,6 +40,8 @@ roots can fit its layers (`_may_layer`). These are necessary conditions only: wh
 Incremental: every table keeps its derivations, and a table of a subset whose last-ending root is complete is
 built from the derivations of the subset without it, filling one member at their frontier (`frontier`,
 `_build`); the rest is searched (`_search`). The same tables either way (`tests/test_recognize_incremental.py`).
+Work that cannot change a table is skipped (`prefixes`: entries that begin alike; `tables.Tables.get`: an
+unfinished table asked for again while nothing changed; `tests/test_recognize_shortcuts.py`).
 
 The tables of one group's subsets and their fixpoint are `tables.Tables`, what a table keeps per category
 `cands`, a group's key `keys.group_key`, the actions that can begin a category `first.FirstActions`.
