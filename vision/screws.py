@@ -259,15 +259,33 @@ RELIEF_PIXELS = 3
 projector shadow) leave the colour's word alone."""
 
 
-def head_rise(relief: Relief, u: float, v: float, radius_px: float) -> float | None:
+HEAD_PIXEL = 0.5
+"""A pixel whose screw share (`screw_fraction`) is at least this is one of the head's own pixels: where the
+colour says the head is, and so where the depth must show it (`head_rise` with `head`)."""
+
+
+def head_rise(relief: Relief, u: float, v: float, radius_px: float,
+              head: tuple[np.ndarray, np.ndarray] | None = None) -> float | None:
     """How far (m) the middle of a head-sized disk at pixel (u, v) rises above the ring around it
     (`RELIEF_INNER`, `RELIEF_RING`): the medians of their heights, None with too few pixels with depth.
+
+    With `head` (the rows and columns of the pixels of the screw's colour, `HEAD_PIXEL`) the middle is those
+    pixels within the head's radius: the colour and the depth must witness the same pixels. A head's own
+    pixels are its top; the table of nearly the head's colour seen through a bar's hole or beside a bar's
+    edge (9753 default #53) lies below the bar around it, though the disk's middle, on the bar, rises above
+    the table in the ring. Too few such pixels with depth: the disk's middle, as without `head`.
 
     >>> h = np.zeros((21, 21), np.float32); h[8:13, 8:13] = 0.004           # a head on the table
     >>> round(head_rise(Relief(h, h >= 0), 10.0, 10.0, 2.5), 4)
     0.004
     >>> round(head_rise(Relief(0.006 - h * 1.5, h >= 0), 10.0, 10.0, 2.5), 4)   # a hole in a bar
     -0.006
+    >>> bar = np.zeros((21, 21), np.float32); bar[:, 9:14] = 0.006           # a bar's edge, the table beside it
+    >>> round(head_rise(Relief(bar, bar >= 0), 10.0, 10.0, 2.5), 4)        # the middle, on the bar, rises
+    0.006
+    >>> table = (np.repeat(np.arange(6, 15), 2), np.tile([7, 8], 9))        # but what has the head's colour is table
+    >>> round(head_rise(Relief(bar, bar >= 0), 10.0, 10.0, 2.5, table), 4)
+    0.0
     """
     H, W = relief.height.shape
     reach = radius_px + RELIEF_RING[1]
@@ -283,6 +301,13 @@ def head_rise(relief: Relief, u: float, v: float, radius_px: float) -> float | N
     hts = relief.height[v0:v1, u0:u1]
     middle = hts[ok & (d2 <= max(1.0, RELIEF_INNER * radius_px) ** 2)]
     ring = hts[ok & (d2 >= (radius_px + RELIEF_RING[0]) ** 2) & (d2 <= reach * reach)]
+    if head is not None:
+        rows, cols = head
+        near = (rows - np.float32(v)) ** 2 + (cols - np.float32(u)) ** 2 <= radius_px * radius_px
+        rows, cols = rows[near], cols[near]
+        own = relief.height[rows, cols][relief.valid[rows, cols]]
+        if len(own) >= RELIEF_PIXELS:
+            middle = own
     if len(middle) < RELIEF_PIXELS or len(ring) < RELIEF_PIXELS:
         return None
     return _median(middle) - _median(ring)
@@ -293,6 +318,13 @@ def _median(values: np.ndarray) -> float:
     s = np.sort(values)
     n = len(s)
     return float(s[(n - 1) // 2] + s[n // 2]) / 2
+
+
+def _head_pixels(win: np.ndarray, top: int, left: int) -> tuple[np.ndarray, np.ndarray]:
+    """The image rows and columns of the pixels of the screw's colour (`HEAD_PIXEL`) in the share window
+    `win` whose first pixel is at image (`top`, `left`)."""
+    rows, cols = np.nonzero(win >= HEAD_PIXEL)
+    return rows + top, cols + left
 
 
 class Candidate(NamedTuple):
@@ -377,7 +409,8 @@ def screw_candidates(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit: Kit,
         elif relief is not None and (rise := head_rise(relief, cu, cv, radius_px)) is not None \
                 and rise < -HEAD_TROUGH:
             verdict = "trough"
-        elif confirm and (rise is None or rise < HEAD_RISE) and \
+        elif confirm and ((rise := head_rise(relief, cu, cv, radius_px, _head_pixels(win, lo_v + y0, lo_u + x0)))
+                          is None or rise < HEAD_RISE) and \
                 _table_free_score(shares, rgb[y0:y1, x0:x1], kit, table, v, u, disk) < fill:
             verdict = "flat"
         else:
