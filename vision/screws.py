@@ -273,7 +273,8 @@ def head_rise(relief: Relief, u: float, v: float, radius_px: float,
     pixels within the head's radius: the colour and the depth must witness the same pixels. A head's own
     pixels are its top; the table of nearly the head's colour seen through a bar's hole or beside a bar's
     edge (9753 default #53) lies below the bar around it, though the disk's middle, on the bar, rises above
-    the table in the ring. Too few such pixels with depth: the disk's middle, as without `head`.
+    the table in the ring (and the Kinect drops the depth at the bar's edge, so what is left of the middle is
+    the bar).
 
     >>> h = np.zeros((21, 21), np.float32); h[8:13, 8:13] = 0.004           # a head on the table
     >>> round(head_rise(Relief(h, h >= 0), 10.0, 10.0, 2.5), 4)
@@ -305,9 +306,7 @@ def head_rise(relief: Relief, u: float, v: float, radius_px: float,
         rows, cols = head
         near = (rows - np.float32(v)) ** 2 + (cols - np.float32(u)) ** 2 <= radius_px * radius_px
         rows, cols = rows[near], cols[near]
-        own = relief.height[rows, cols][relief.valid[rows, cols]]
-        if len(own) >= RELIEF_PIXELS:
-            middle = own
+        middle = relief.height[rows, cols][relief.valid[rows, cols]]
     if len(middle) < RELIEF_PIXELS or len(ring) < RELIEF_PIXELS:
         return None
     return _median(middle) - _median(ring)
