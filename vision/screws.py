@@ -15,7 +15,10 @@ between packed parts reads as a head, and a row of heads on such a table joins i
 colour. Once the registration has put the colour on the depth, the depth is a second, independent witness
 (`head_rise`): a head rises above whatever it rests on (the bar it joins, the table for a loose screw) — a
 hole or a gap lies below the bars around it and is dropped, and a candidate the table's colour explains is
-kept only when it rises (`screw_candidates`). Before the registration, and without depth, colour decides.
+kept only when it rises on its own pixels, those of the screw's colour (`screw_candidates`): the table of that
+colour seen in a bar's hole or beside its edge, where the Kinect drops the depth, leaves the bar as the disk's
+middle, risen above the table around it, while the pixels of the head's colour lie on the table (9753 default
+#53). Before the registration, and without depth, colour decides.
 """
 from __future__ import annotations
 
@@ -246,8 +249,9 @@ quantized depth (steps of 2–7 mm at 0.8–1.6 m), so a head's measured rise is
 more; a hole's or a gap's is a step or more below."""
 HEAD_RISE = 0.002
 """A candidate whose colour is explained only with pixels of the table's colour (a table near the heads'
-colour: `TABLE_PATCH` would clear them) is a screw when its middle rises at least this (m) above the ring
-around it: the table seen between packed parts does not rise above them, a head does."""
+colour: `TABLE_PATCH` would clear them) is a screw when its own pixels (`HEAD_PIXEL`) rise at least this (m)
+above the ring around it: the table seen between packed parts, in a bar's hole or beside its edge does not
+rise above them, a head does."""
 RELIEF_INNER = 0.8
 """The middle of a head whose height is measured: this fraction of its radius (its rim blurs into what is
 around it, laterally by about a pixel)."""
@@ -372,7 +376,8 @@ def screw_candidates(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit: Kit,
     (`head_rise`): a candidate lower than the ring around it (`HEAD_TROUGH`: a hole, a gap between bars) is
     no screw, and the table's patches are not cleared but must be confirmed: a candidate that fills its disk
     only with pixels the table's colour also explains (a patch of it, or a bar's hole showing it) is a screw
-    when it rises above its ring (`HEAD_RISE`). Heads on a table of nearly their own colour are then found,
+    when its own pixels, those of the screw's colour, rise above its ring (`HEAD_RISE`; `head_rise` with
+    `head`); its `rise` is then theirs. Heads on a table of nearly their own colour are then found,
     and the table seen between packed parts or through a hole is not."""
     floor = fill if floor is None else floor
     H, W = rgb.shape[:2]
