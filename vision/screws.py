@@ -18,7 +18,10 @@ hole or a gap lies below the bars around it and is dropped, and a candidate the 
 kept only when it rises on its own pixels, those of the screw's colour (`screw_candidates`): the table of that
 colour seen in a bar's hole or beside its edge, where the Kinect drops the depth, leaves the bar as the disk's
 middle, risen above the table around it, while the pixels of the head's colour lie on the table (9753 default
-#53). Before the registration, and without depth, colour decides.
+#53). Before the registration, and without depth, colour decides, except on a table of the heads' own colour
+(`heads_of_the_tables_colour`): there a candidate that the table's colour explains waits for the depth (a bar's
+hole in the parts area, read by colour alone in the first frames, was confirmed into a connection before the
+registration was done).
 """
 from __future__ import annotations
 
@@ -233,6 +236,25 @@ def _table_free_score(shares: _Shares, region: np.ndarray, kit: Kit, table: tupl
     return float((least * weights).sum())
 
 
+HEAD_TABLE = 2 * TABLE_TOLERANCE
+"""A table whose chromaticity lies within this of the screw head's has the heads' colour: its own pixels (within
+`TABLE_TOLERANCE` of it) and a head's, blended or not, overlap under the Kinect's colour noise, so the table
+seen in a bar's hole or between packed parts reads as a head, and only the depth can tell them."""
+
+
+def heads_of_the_tables_colour(kit: Kit, table: tuple[float, float, float]) -> bool:
+    """Whether the table's colour (`table`, RGB) is the screw heads' as far as colour can tell (`HEAD_TABLE`).
+
+    >>> from dsl.assembly import BarKind, Kit, ScrewKind
+    >>> kit = Kit((BarKind("bar3", 0.11, 0.015, 0.006, (-0.045, 0.045, 0.0), 0.006, (196, 146, 84)),),
+    ...           ScrewKind(0.012, 0.004, 0.02, (70, 110, 190), 0.006, (240, 40, 170)), "bar3", 0.02)
+    >>> heads_of_the_tables_colour(kit, (67, 97, 162)), heads_of_the_tables_colour(kit, (188, 196, 204))
+    (True, False)
+    """
+    d = chromaticity(np.array([table, kit.screw.colour], np.float32))
+    return float(np.linalg.norm(d[0] - d[1])) < HEAD_TABLE
+
+
 class Relief(NamedTuple):
     """The depth beside the colour: each pixel's height above the table (m, float (H, W), on the colour's
     pixels once the registration has put the colour onto the depth) and whether it has depth (bool (H, W))."""
@@ -335,7 +357,8 @@ class Candidate(NamedTuple):
     fraction of a head's disk the screw's colours fill), its rise above the ring around it (m; None without
     depth) and the verdict: "screw", or why not — "faint" (score below the fill), "no core" (no pure screw
     pixel), "trough" (lower than its ring, `HEAD_TROUGH`), "flat" (explained only by the table's colour and
-    not rising, `HEAD_RISE`)."""
+    not rising, `HEAD_RISE`), "unconfirmed" (explained only by a table of the heads' colour, and no depth to
+    confirm it yet)."""
 
     u: float
     v: float
@@ -378,7 +401,9 @@ def screw_candidates(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit: Kit,
     only with pixels the table's colour also explains (a patch of it, or a bar's hole showing it) is a screw
     when its own pixels, those of the screw's colour, rise above its ring (`HEAD_RISE`; `head_rise` with
     `head`); its `rise` is then theirs. Heads on a table of nearly their own colour are then found,
-    and the table seen between packed parts or through a hole is not."""
+    and the table seen between packed parts or through a hole is not. Without `relief`, on a table of the
+    heads' own colour (`heads_of_the_tables_colour`), a candidate the table's colour explains is no screw yet
+    ("unconfirmed"): colour alone cannot tell it from the table in a bar's hole."""
     floor = fill if floor is None else floor
     H, W = rgb.shape[:2]
     x, y, w, h = bbox
@@ -387,6 +412,7 @@ def screw_candidates(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit: Kit,
     x0, y0, x1, y1 = max(0, x - pad), max(0, y - pad), min(W, x + w + pad), min(H, y + h + pad)
     shares = _shares(rgb, (x0, y0, x1, y1), kit, objects, table, radius_px)
     confirm = relief is not None and table is not None
+    ambiguous = table is not None and heads_of_the_tables_colour(kit, table)
     share = shares.share.copy() if confirm else shares.share
     if not confirm:
         share[shares.tabled] = 0.0
@@ -417,6 +443,9 @@ def screw_candidates(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit: Kit,
                           is None or rise < HEAD_RISE) and \
                 _table_free_score(shares, rgb[y0:y1, x0:x1], kit, table, v, u, disk) < fill:
             verdict = "flat"
+        elif relief is None and ambiguous and \
+                _table_free_score(shares, rgb[y0:y1, x0:x1], kit, table, v, u, disk) < fill:
+            verdict = "unconfirmed"
         else:
             verdict = "screw"
         out.append(Candidate(cu, cv, float(score[v, u]), rise, verdict))
