@@ -55,3 +55,35 @@ def test_the_table_of_the_heads_colour_at_a_bars_hole_is_no_head_but_the_head_on
     at_hole = [c for c in screw_candidates(rgb, (0, 0, 48, 48), kit, 2.71, objects=objects, table=table,
                                            relief=relief) if abs(c.v - 31) < 3 and c.score >= 0.7]
     assert at_hole and all(c.verdict == "flat" for c in at_hole)
+
+
+
+def test_before_the_registration_the_table_between_packed_bars_of_the_heads_colour_waits_for_the_depth(kit):
+    """Without depth on the colour's pixels (before the registration) colour decides alone; on a table of
+    the heads' own colour it cannot tell the table between two packed bars, where the object mask bridges
+    the gap, from a head (probe 1010 default #8: such a piece of gap in the parts area read as a screw in the
+    first frames, and its connection to a bar was confirmed before the registration was done). There a
+    candidate that the table's colour explains waits for the depth; on a grey table nothing changes, and a
+    head on a bar, whose colour the table does not explain, is found at once."""
+    from vision.screws import heads_of_the_tables_colour
+    yy, xx = np.mgrid[0:40, 0:40]
+    objects = (xx >= 8) & (xx <= 30) & (yy >= 2) & (yy <= 37)
+    bars = objects & ((xx <= 16) | (xx >= 20))
+    bridge = objects & ~bars & (yy >= 14) & (yy <= 22)       # the closing bridges the gap here
+    near = (xx - 12) ** 2 + (yy - 30) ** 2
+    for table, verdict in (((67, 97, 162), "unconfirmed"), ((188, 196, 204), "screw")):
+        rgb = np.empty((40, 40, 3), np.uint8)
+        rgb[:] = table
+        rgb[bars] = kit.bars[0].colour
+        rgb[near <= 2.7 ** 2] = kit.screw.colour
+        rgb[near <= 1.4 ** 2] = kit.screw.dot_colour
+        assert heads_of_the_tables_colour(kit, table) == (verdict == "unconfirmed")
+        cands = screw_candidates(rgb, (0, 0, 40, 40), kit, 2.71, objects=bars | bridge | (near <= 2.7 ** 2),
+                                 table=table)
+        heads = [c for c in cands if c.verdict == "screw" and abs(c.u - 12) < 2.71 and abs(c.v - 30) < 2.71]
+        gap = [c for c in cands if abs(c.u - 18) < 2 and abs(c.v - 18) < 3]
+        assert heads, table
+        if verdict == "unconfirmed":
+            assert gap and all(c.verdict == "unconfirmed" for c in gap), gap
+        else:
+            assert all(c.verdict != "screw" for c in gap)
