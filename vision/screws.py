@@ -15,7 +15,13 @@ between packed parts reads as a head, and a row of heads on such a table joins i
 colour. Once the registration has put the colour on the depth, the depth is a second, independent witness
 (`head_rise`): a head rises above whatever it rests on (the bar it joins, the table for a loose screw) — a
 hole or a gap lies below the bars around it and is dropped, and a candidate the table's colour explains is
-kept only when it rises (`screw_candidates`). Before the registration, and without depth, colour decides.
+kept only when it rises on its own pixels, those of the screw's colour (`screw_candidates`): the table of that
+colour seen in a bar's hole or beside its edge, where the Kinect drops the depth, leaves the bar as the disk's
+middle, risen above the table around it, while the pixels of the head's colour lie on the table (9753 default
+#53). Before the registration, and without depth, colour decides, except on a table of the heads' own colour
+(`heads_of_the_tables_colour`): there a candidate that the table's colour explains waits for the depth (a bar's
+hole in the parts area, read by colour alone in the first frames, was confirmed into a connection before the
+registration was done).
 """
 from __future__ import annotations
 
@@ -230,6 +236,25 @@ def _table_free_score(shares: _Shares, region: np.ndarray, kit: Kit, table: tupl
     return float((least * weights).sum())
 
 
+HEAD_TABLE = 2 * TABLE_TOLERANCE
+"""A table whose chromaticity lies within this of the screw head's has the heads' colour: its own pixels (within
+`TABLE_TOLERANCE` of it) and a head's, blended or not, overlap under the Kinect's colour noise, so the table
+seen in a bar's hole or between packed parts reads as a head, and only the depth can tell them."""
+
+
+def heads_of_the_tables_colour(kit: Kit, table: tuple[float, float, float]) -> bool:
+    """Whether the table's colour (`table`, RGB) is the screw heads' as far as colour can tell (`HEAD_TABLE`).
+
+    >>> from dsl.assembly import BarKind, Kit, ScrewKind
+    >>> kit = Kit((BarKind("bar3", 0.11, 0.015, 0.006, (-0.045, 0.045, 0.0), 0.006, (196, 146, 84)),),
+    ...           ScrewKind(0.012, 0.004, 0.02, (70, 110, 190), 0.006, (240, 40, 170)), "bar3", 0.02)
+    >>> heads_of_the_tables_colour(kit, (67, 97, 162)), heads_of_the_tables_colour(kit, (188, 196, 204))
+    (True, False)
+    """
+    d = chromaticity(np.array([table, kit.screw.colour], np.float32))
+    return float(np.linalg.norm(d[0] - d[1])) < HEAD_TABLE
+
+
 class Relief(NamedTuple):
     """The depth beside the colour: each pixel's height above the table (m, float (H, W), on the colour's
     pixels once the registration has put the colour onto the depth) and whether it has depth (bool (H, W))."""
@@ -246,8 +271,9 @@ quantized depth (steps of 2–7 mm at 0.8–1.6 m), so a head's measured rise is
 more; a hole's or a gap's is a step or more below."""
 HEAD_RISE = 0.002
 """A candidate whose colour is explained only with pixels of the table's colour (a table near the heads'
-colour: `TABLE_PATCH` would clear them) is a screw when its middle rises at least this (m) above the ring
-around it: the table seen between packed parts does not rise above them, a head does."""
+colour: `TABLE_PATCH` would clear them) is a screw when its own pixels (`HEAD_PIXEL`) rise at least this (m)
+above the ring around it: the table seen between packed parts, in a bar's hole or beside its edge does not
+rise above them, a head does."""
 RELIEF_INNER = 0.8
 """The middle of a head whose height is measured: this fraction of its radius (its rim blurs into what is
 around it, laterally by about a pixel)."""
@@ -259,15 +285,34 @@ RELIEF_PIXELS = 3
 projector shadow) leave the colour's word alone."""
 
 
-def head_rise(relief: Relief, u: float, v: float, radius_px: float) -> float | None:
+HEAD_PIXEL = 0.5
+"""A pixel whose screw share (`screw_fraction`) is at least this is one of the head's own pixels: where the
+colour says the head is, and so where the depth must show it (`head_rise` with `head`)."""
+
+
+def head_rise(relief: Relief, u: float, v: float, radius_px: float,
+              head: tuple[np.ndarray, np.ndarray] | None = None) -> float | None:
     """How far (m) the middle of a head-sized disk at pixel (u, v) rises above the ring around it
     (`RELIEF_INNER`, `RELIEF_RING`): the medians of their heights, None with too few pixels with depth.
+
+    With `head` (the rows and columns of the pixels of the screw's colour, `HEAD_PIXEL`) the middle is those
+    pixels within the head's radius: the colour and the depth must witness the same pixels. A head's own
+    pixels are its top; the table of nearly the head's colour seen through a bar's hole or beside a bar's
+    edge (9753 default #53) lies below the bar around it, though the disk's middle, on the bar, rises above
+    the table in the ring (and the Kinect drops the depth at the bar's edge, so what is left of the middle is
+    the bar).
 
     >>> h = np.zeros((21, 21), np.float32); h[8:13, 8:13] = 0.004           # a head on the table
     >>> round(head_rise(Relief(h, h >= 0), 10.0, 10.0, 2.5), 4)
     0.004
     >>> round(head_rise(Relief(0.006 - h * 1.5, h >= 0), 10.0, 10.0, 2.5), 4)   # a hole in a bar
     -0.006
+    >>> bar = np.zeros((21, 21), np.float32); bar[:, 9:14] = 0.006           # a bar's edge, the table beside it
+    >>> round(head_rise(Relief(bar, bar >= 0), 10.0, 10.0, 2.5), 4)        # the middle, on the bar, rises
+    0.006
+    >>> table = (np.repeat(np.arange(6, 15), 2), np.tile([7, 8], 9))        # but what has the head's colour is table
+    >>> round(head_rise(Relief(bar, bar >= 0), 10.0, 10.0, 2.5, table), 4)
+    0.0
     """
     H, W = relief.height.shape
     reach = radius_px + RELIEF_RING[1]
@@ -283,6 +328,11 @@ def head_rise(relief: Relief, u: float, v: float, radius_px: float) -> float | N
     hts = relief.height[v0:v1, u0:u1]
     middle = hts[ok & (d2 <= max(1.0, RELIEF_INNER * radius_px) ** 2)]
     ring = hts[ok & (d2 >= (radius_px + RELIEF_RING[0]) ** 2) & (d2 <= reach * reach)]
+    if head is not None:
+        rows, cols = head
+        near = (rows - np.float32(v)) ** 2 + (cols - np.float32(u)) ** 2 <= radius_px * radius_px
+        rows, cols = rows[near], cols[near]
+        middle = relief.height[rows, cols][relief.valid[rows, cols]]
     if len(middle) < RELIEF_PIXELS or len(ring) < RELIEF_PIXELS:
         return None
     return _median(middle) - _median(ring)
@@ -295,12 +345,20 @@ def _median(values: np.ndarray) -> float:
     return float(s[(n - 1) // 2] + s[n // 2]) / 2
 
 
+def _head_pixels(win: np.ndarray, top: int, left: int) -> tuple[np.ndarray, np.ndarray]:
+    """The image rows and columns of the pixels of the screw's colour (`HEAD_PIXEL`) in the share window
+    `win` whose first pixel is at image (`top`, `left`)."""
+    rows, cols = np.nonzero(win >= HEAD_PIXEL)
+    return rows + top, cols + left
+
+
 class Candidate(NamedTuple):
     """A peak of the head-sized screw share (`screw_candidates`): its centre (u, v) in pixels, its score (the
     fraction of a head's disk the screw's colours fill), its rise above the ring around it (m; None without
     depth) and the verdict: "screw", or why not — "faint" (score below the fill), "no core" (no pure screw
     pixel), "trough" (lower than its ring, `HEAD_TROUGH`), "flat" (explained only by the table's colour and
-    not rising, `HEAD_RISE`)."""
+    not rising, `HEAD_RISE`), "unconfirmed" (explained only by a table of the heads' colour, and no depth to
+    confirm it yet)."""
 
     u: float
     v: float
@@ -341,8 +399,11 @@ def screw_candidates(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit: Kit,
     (`head_rise`): a candidate lower than the ring around it (`HEAD_TROUGH`: a hole, a gap between bars) is
     no screw, and the table's patches are not cleared but must be confirmed: a candidate that fills its disk
     only with pixels the table's colour also explains (a patch of it, or a bar's hole showing it) is a screw
-    when it rises above its ring (`HEAD_RISE`). Heads on a table of nearly their own colour are then found,
-    and the table seen between packed parts or through a hole is not."""
+    when its own pixels, those of the screw's colour, rise above its ring (`HEAD_RISE`; `head_rise` with
+    `head`); its `rise` is then theirs. Heads on a table of nearly their own colour are then found,
+    and the table seen between packed parts or through a hole is not. Without `relief`, on a table of the
+    heads' own colour (`heads_of_the_tables_colour`), a candidate the table's colour explains is no screw yet
+    ("unconfirmed"): colour alone cannot tell it from the table in a bar's hole."""
     floor = fill if floor is None else floor
     H, W = rgb.shape[:2]
     x, y, w, h = bbox
@@ -351,6 +412,7 @@ def screw_candidates(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit: Kit,
     x0, y0, x1, y1 = max(0, x - pad), max(0, y - pad), min(W, x + w + pad), min(H, y + h + pad)
     shares = _shares(rgb, (x0, y0, x1, y1), kit, objects, table, radius_px)
     confirm = relief is not None and table is not None
+    ambiguous = table is not None and heads_of_the_tables_colour(kit, table)
     share = shares.share.copy() if confirm else shares.share
     if not confirm:
         share[shares.tabled] = 0.0
@@ -377,9 +439,13 @@ def screw_candidates(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit: Kit,
         elif relief is not None and (rise := head_rise(relief, cu, cv, radius_px)) is not None \
                 and rise < -HEAD_TROUGH:
             verdict = "trough"
-        elif confirm and (rise is None or rise < HEAD_RISE) and \
+        elif confirm and ((rise := head_rise(relief, cu, cv, radius_px, _head_pixels(win, lo_v + y0, lo_u + x0)))
+                          is None or rise < HEAD_RISE) and \
                 _table_free_score(shares, rgb[y0:y1, x0:x1], kit, table, v, u, disk) < fill:
             verdict = "flat"
+        elif relief is None and ambiguous and \
+                _table_free_score(shares, rgb[y0:y1, x0:x1], kit, table, v, u, disk) < fill:
+            verdict = "unconfirmed"
         else:
             verdict = "screw"
         out.append(Candidate(cu, cv, float(score[v, u]), rise, verdict))
