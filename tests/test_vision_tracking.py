@@ -9,7 +9,7 @@ import pytest
 
 import grammars
 from dsl.assembly import BAR, SCREW, load_kit
-from recording_edits import paint_out
+from recording_edits import paint_in, paint_out
 from seed_fig8 import FAST_SCRIPT
 from vision import (CameraPose, Intrinsics, NoiseModel, ScriptOptions, symbols_from_recording,
                     synthesize)
@@ -134,3 +134,21 @@ def test_a_connection_confirmed_at_the_end_takes_its_place_where_it_was_first_se
     result = symbols_from_recording(doctored, kit=kit)
     assert result.symbols == truth                       # main: 1.0-0→0.0-0 1.0-0→0.1-2
     assert result.events[0].frame < first                 # the first bar's, at the frame it was first seen
+
+
+def test_a_head_read_once_in_a_bars_hole_whose_place_then_shows_none_makes_no_connection(kit, tmp_path):
+    """9753 default #53 (1.16 m, a blue table of nearly the screws' colour): one frame after a bar was laid,
+    the table seen through its centre hole was read as a head; the screw's track was lost in the next frame
+    (its place in view and empty) while the bar stayed in place, and the connection, carried because its
+    screw was "seen gone", was confirmed at the recording's end: one extra symbol. A screw does not leave the
+    hole of a bar that has not moved. Here a copy of the screw's head is painted into the last bar's centre
+    hole in the frame before the last; painted into the last frame it is seen there, and confirmed."""
+    seq = ["1.0-0→0.0-2", "1.0-0→0.1-0"]
+    plain, doctored = tmp_path / "plain.npz", tmp_path / "doctored.npz"
+    truth = synthesize(seq, plain, seed=0, noise=NoiseModel.none(), options=ScriptOptions(seed=0, **FAST_SCRIPT),
+                       kit=kit).symbols
+    frames = symbols_from_recording(plain, kit=kit).frames
+    paint_in(plain, doctored, "1.0", "0.1", frames - 2, truth)
+    assert symbols_from_recording(doctored, kit=kit).symbols == truth      # main: 1.1-0→0.1-2 as well
+    paint_in(plain, doctored, "1.0", "0.1", frames - 1, truth)
+    assert "1.1-0→0.1-2" in symbols_from_recording(doctored, kit=kit).symbols

@@ -7,8 +7,10 @@ consecutive frames enters the graph and its symbol is emitted (several in one fr
 assembly can have grown, each joining a part already in it); connections of parts that are out of sight
 are kept (stationarity), but one not yet confirmed is dropped when a part of it is seen elsewhere (3737
 kinect-v1 #0: a loose screw read once on a packed bar was carried while that bar's track was lost, through
-the screw's move into the assembly, and confirmed at the end). At the end the objects are renumbered in the
-order they joined the assembly (`dsl.assembly.renumber`).
+the screw's move into the assembly, and confirmed at the end), nor while its screw's place is in view and
+shows no screw with its bar seen where it was (9753 default #53: a screw does not leave the hole of a bar that
+has not moved). At the end the objects are renumbered in the order they joined the assembly
+(`dsl.assembly.renumber`).
 """
 from __future__ import annotations
 
@@ -266,13 +268,24 @@ class Processor:
         of it is out of sight or seen gone (stationarity), or both its parts are where they were when it was
         confirmed (a misfit, not a change). One not yet confirmed is not kept once a part of it is seen
         elsewhere (3737 kinect-v1 #0: a screw read once on a packed bar whose track was then lost was carried
-        through the screw's move into the assembly, and confirmed at the recording's end).
+        through the screw's move into the assembly, and confirmed at the recording's end), nor while its
+        screw's place is in view (not hidden: `hidden` in `process`, the hand's and set-aside clusters'
+        pixels) and shows no screw while its bar is seen where it was: a screw does not leave the hole of a
+        bar that has not moved, so it was never there (9753 default #53: the blue table seen through a bar's
+        centre hole was read as a head in one frame, and its connection, carried because its screw was "seen
+        gone", was confirmed at the end). A screw hidden by the hand, or by a bar laid over it, still keeps
+        it, and so does a bar out of sight with its screw seen in place (4848 #73).
 
         >>> p = Processor.__new__(Processor); p.observed, p.stable = {(1, 0, 0)}, set()
         >>> bar, screw = Track(0, BAR, "bar3", (0.0, 0.0), state="lost"), Track(1, SCREW, "screw", (-0.045, 0.0))
         >>> p._carried({0: bar, 1: screw}, set(), None)                   # the bar out of sight or gone
         {(1, 0, 0)}
         >>> p._carried({0: bar, 1: replace(screw, moved=True)}, set(), None)   # the screw seen elsewhere
+        set()
+        >>> bar = replace(bar, state="visible")                          # the bar seen where it was, and its
+        >>> p._carried({0: bar, 1: replace(screw, state="hidden")}, set(), None)    # screw under the hand
+        {(1, 0, 0)}
+        >>> p._carried({0: bar, 1: replace(screw, state="lost")}, set(), None)     # or its place seen empty
         set()
         """
         out = set()
@@ -282,6 +295,8 @@ class Processor:
                 continue
             if conn not in self.stable and (by_id[s].moved or by_id[b].moved):
                 continue               # not confirmed, and a part of it is seen elsewhere: it is not there
+            if conn not in self.stable and by_id[s].state == "lost" and by_id[b].state == "visible":
+                continue               # not confirmed, its screw's place in view and empty, its bar in place
             if by_id[s].state != "visible" or by_id[b].state != "visible":
                 out.add(conn)
             elif conn in self.stable and b in anchored and self._in_place(by_id[s], seg):
