@@ -152,3 +152,54 @@ def test_a_head_read_once_in_a_bars_hole_whose_place_then_shows_none_makes_no_co
     assert symbols_from_recording(doctored, kit=kit).symbols == truth      # main: 1.1-0→0.1-2 as well
     paint_in(plain, doctored, "1.0", "0.1", frames - 1, truth)
     assert "1.1-0→0.1-2" in symbols_from_recording(doctored, kit=kit).symbols
+
+
+def test_the_row_test_counts_the_screw_tracks_still_in_place(kit):
+    """Seed 4848 #80: six loose screws 18 mm apart, with four of them missed in a frame (glare), leave two
+    heads found inside the bar fitted along the row: a third of its outline, two screws for three holes, so
+    on this frame's heads alone the row is a bar. The screw tracks not seen gone whose heads lie there are
+    still in place (stationarity) and count, without counting a found one twice: six screws, a row."""
+    from vision.lines import BarFit
+    from vision.rows import distinct_heads, screw_row
+
+    centres = np.array([[0.018 * k - 0.045, 0.0] for k in range(6)])
+    grid = np.mgrid[-0.006:0.0061:0.001, -0.006:0.0061:0.001].reshape(2, -1).T
+    disk = grid[np.hypot(grid[:, 0], grid[:, 1]) < 0.006]
+    points = np.concatenate([c + disk for c in centres])
+    row = BarFit((0.0, 0.0), (1.0, 0.0), 0.11, "bar3", 0)
+    found = centres[[1, 4]] + 0.0005                      # two heads found this frame, a little off their tracks
+    assert not screw_row(row, points, found, kit)
+    heads = distinct_heads(found, centres, kit.screw.head_diameter)
+    assert len(heads) == 6
+    assert screw_row(row, points, heads, kit)
+
+
+@pytest.mark.parametrize("confirmed, screw, bar, anchored, kept", [
+    (False, "hidden", "visible", False, True),    # the screw under the hand (or a bar laid over it)
+    (False, "visible", "lost", False, True),      # the bar out of sight, its screw seen in place (4848 #73)
+    (False, "lost", "lost", False, True),         # both out of sight
+    (False, "lost", "visible", False, False),     # its screw's place in view and empty, the bar in place (#53)
+    (False, "visible", "visible", False, False),  # both in view: not seen means not there
+    (False, "moved", "lost", False, False),       # the screw seen elsewhere (3737 kinect-v1 #0)
+    (False, "hidden", "moved", False, False),     # the bar seen elsewhere
+    (True, "lost", "visible", True, True),        # confirmed: kept through a missed frame
+    (True, "visible", "visible", True, True),     # confirmed, both where they were: a misfit
+    (True, "visible", "visible", False, False),   # confirmed, the bar not where it was: a change
+    (True, "moved", "lost", False, True),         # confirmed: withdrawn only by `_debounce`'s streak
+])
+def test_which_connections_are_carried_over_a_frame_they_are_not_seen_in(confirmed, screw, bar, anchored,
+                                                                         kept):
+    """`Processor._carried`: a connection of the last frame not seen in this one is kept while a part of it
+    is out of sight (stationarity), one not yet confirmed never once a part is seen elsewhere or while its
+    screw's place is seen empty with its bar in place; a confirmed one also while both parts are where they
+    were (a misfit at a junction)."""
+    def track(tid, typ, kind, state):
+        return Track(tid, typ, kind, (0.0, 0.0), state="visible" if state == "moved" else state,
+                     moved=state == "moved")
+
+    conn = (1, 0, 2)
+    p = Processor.__new__(Processor)
+    p.observed, p.stable = ({conn}, {conn}) if confirmed else ({conn}, set())
+    p._in_place = lambda tr, seg: True
+    by_id = {0: track(0, BAR, "bar3", bar), 1: track(1, SCREW, "screw", screw)}
+    assert (conn in p._carried(by_id, {0} if anchored else set(), None)) == kept
