@@ -203,3 +203,38 @@ def test_which_connections_are_carried_over_a_frame_they_are_not_seen_in(confirm
     p._in_place = lambda tr, seg: True
     by_id = {0: track(0, BAR, "bar3", bar), 1: track(1, SCREW, "screw", screw)}
     assert (conn in p._carried(by_id, {0} if anchored else set(), None)) == kept
+
+
+def test_a_long_recording_with_bursts_of_junk_keeps_bounded_state():
+    """`Processor.tracks`, `arrived` and `last_seen` kept every track ever made. A lost track takes the next
+    far detection of its kind, so junk adds tracks only in bursts larger than any before (two frames' worth:
+    a track seen in the last frame takes no far detection); on a long recording with such bursts (a head read
+    in every hole of a pile, a shadow's edge) the state grew with them. Here 40 junk heads are read at new
+    places in each of 60 consecutive frames, beside a joined bar and screw (hidden under a set-aside cluster
+    for a while) and a loose bar: lost tracks beyond `LOST_KEPT` of a kind, seen longest ago, are forgotten
+    with their entries; a connection's parts never are, and the parts in view keep their tracks."""
+    from vision.track import LOST_KEPT
+
+    rng = np.random.default_rng(0)
+    p = Processor.__new__(Processor)
+    p.tracks, p.arrived, p.last_seen, p.frames = (), {}, {}, 0
+    p.stable, p.observed, p.streak_in, p.streak_out = {(1, 0, 2)}, {(1, 0, 2)}, {}, {}
+    parts = [Detection(BAR, "bar3", (0.0, 0.0), (1.0, 0.0), 0.11), Detection(SCREW, "screw", (0.0, 0.0)),
+             Detection(BAR, "bar3", (0.2, 0.1), (0.0, 1.0), 0.11)]
+    nxt = peak = 0
+    for frame in range(120):
+        burst = 40 if 20 <= frame < 80 else 0
+        junk = [Detection(SCREW, "screw", (float(x), float(y))) for x, y in rng.uniform(-0.4, 0.4, (burst, 2))]
+        hidden = {0, 1} if 85 <= frame < 100 else set()       # the joined parts under a set-aside cluster
+        dets = [d for d in parts if not hidden or d.position[0] > 0.1]
+        bound = joint_bound(p.tracks, p.stable, dets, HOLES, 0.012)
+        p.tracks, ids, nxt = update_tracks(p.tracks, dets + junk, hidden, nxt, bound)
+        for tid in ids:
+            p.arrived.setdefault(tid, frame)
+        p._forget(ids)
+        p.frames += 1
+        assert len([t for t in p.tracks if t.state == "lost"]) <= LOST_KEPT, frame
+        assert set(p.arrived) == set(p.last_seen) == {t.id for t in p.tracks}, frame
+        peak = max(peak, len(p.tracks))
+    assert peak <= len(parts) + LOST_KEPT + 40 and nxt > 2 * peak     # main: every track made was kept
+    assert {t.id: t.state for t in p.tracks if t.id < 3} == {0: "visible", 1: "visible", 2: "visible"}

@@ -34,7 +34,7 @@ from vision.register import Registration
 from vision.rows import distinct_heads, screw_row
 from vision.screws import Relief, find_screws_by_colour
 from vision.structure import CONNECT_TOLERANCE, BarFit, TableFrame, explained, fit_bars, infer_connections
-from vision.track import Detection, Track, joint_bound, update_tracks
+from vision.track import Detection, Track, forget_lost, joint_bound, update_tracks
 
 CACHE_BOX_PX = 2
 """A cluster whose bounding box moved by at most this many pixels…"""
@@ -159,6 +159,7 @@ class Processor:
         self.streak_out: dict = {}
         self.events: list[Event] = []
         self.arrived: dict[int, int] = {}     # track id → the frame its part was first seen where it is
+        self.last_seen: dict[int, int] = {}   # track id → the frame it was last matched (`_forget`)
         self.stages = {s: 0.0 for s in STAGES}
         self.frames = 0
         self.cache: list = []
@@ -237,6 +238,7 @@ class Processor:
             if tid >= first or tid in moved:
                 self.arrived[tid] = self.frames
         self.tracks, anchored = self._anchor(before, seg)
+        self._forget(ids)
         t = self._clock("tracking", t)
         by_id = {tr.id: tr for tr in self.tracks}
         observed: set[tuple[int, int, int]] = set()
@@ -302,6 +304,22 @@ class Processor:
             elif conn in self.stable and b in anchored and self._in_place(by_id[s], seg):
                 out.add(conn)          # both parts where they were when it was made: a misfit, not a change
         return out
+
+    def _forget(self, ids: list[int]) -> None:
+        """Bounded state over a long recording: lost tracks beyond `vision.track.LOST_KEPT` of a kind, seen
+        longest ago and in no connection (confirmed, observed or counting towards confirmation), are
+        forgotten, with their `arrived` and `last_seen` entries."""
+        for tid in ids:
+            self.last_seen[tid] = self.frames
+        keep = {i for conns in (self.stable, self.observed, self.streak_in, self.streak_out)
+                for s, b, _ in conns for i in (s, b)}
+        kept = forget_lost(self.tracks, keep, self.last_seen)
+        if len(kept) < len(self.tracks):
+            alive = {t.id for t in kept}
+            self.tracks = kept
+            for table in (self.arrived, self.last_seen):
+                for tid in [t for t in table if t not in alive]:
+                    del table[tid]
 
     def _detect(self, c, seg: Segmentation, height: np.ndarray, valid: np.ndarray, rgb: np.ndarray,
                 density: float, cache: list, relief: Relief | None = None) -> list[Detection]:

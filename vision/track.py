@@ -56,6 +56,16 @@ NOISE_GATE = (0.004, 0.07)
 """A measurement within this distance (m) and angle (rad) of its track is noise and is averaged in; a larger
 change (a bar turned about one of its screws) replaces the track's pose."""
 
+LOST_KEPT = 32
+"""Lost tracks kept of each type and kind of part, besides those of a connection: the ones seen last. A lost
+track is kept to take its part where it is put down again (a few frames after it was picked up), and takes the
+next far detection of its kind, so their number stays at the most detections of a kind read at once beyond the
+parts in view (on the development recordings: none left over, or one; 9753 default #53: the screw read once in
+a bar's centre hole). The limit bounds the state of a long recording in which bursts of junk (a head read in a
+hole, a shadow's edge) leave more than that; the tracks forgotten are the ones longest out of sight, never a
+part of a connection, so no symbol depends on them. Raise it only for scenes with more parts of one kind
+picked up at once."""
+
 
 @dataclass(frozen=True)
 class Track:
@@ -239,3 +249,24 @@ def update_tracks(tracks: tuple[Track, ...], detections: list[Detection], hidden
         if tid not in seen and tid not in hidden:
             new_tracks[tid] = replace(t, state="lost")
     return tuple(sorted(new_tracks.values(), key=lambda t: t.id)), assigned, next_id
+
+
+def forget_lost(tracks: tuple[Track, ...], keep: set[int], last_seen: Mapping[int, int],
+                limit: int = LOST_KEPT) -> tuple[Track, ...]:
+    """`tracks` with, of each type and kind, at most `limit` lost tracks besides those in `keep` (parts of a
+    connection): the ones seen last (`last_seen`: track id → the frame it was last matched), `LOST_KEPT`.
+
+    >>> lost = tuple(Track(i, 1, "screw", (0.01 * i, 0.0), state="lost") for i in range(5))
+    >>> [t.id for t in forget_lost(lost, {0}, {0: 1, 1: 9, 2: 4, 3: 7, 4: 2}, limit=2)]
+    [0, 1, 3]
+    """
+    ranked: dict[tuple[int, str], list[Track]] = {}
+    for t in tracks:
+        if t.state == "lost" and t.id not in keep:
+            ranked.setdefault((t.type, t.kind), []).append(t)
+    gone: set[int] = set()
+    for group in ranked.values():
+        if len(group) > limit:
+            group.sort(key=lambda t: (last_seen.get(t.id, -1), t.id), reverse=True)
+            gone |= {t.id for t in group[limit:]}
+    return tracks if not gone else tuple(t for t in tracks if t.id not in gone)
