@@ -269,14 +269,12 @@ class Processor:
         """Connections of the last frame (observed or confirmed) kept without being seen in this one: a part
         of it is out of sight or seen gone (stationarity), or both its parts are where they were when it was
         confirmed (a misfit, not a change). One not yet confirmed is not kept once a part of it is seen
-        elsewhere (3737 kinect-v1 #0: a screw read once on a packed bar whose track was then lost was carried
-        through the screw's move into the assembly, and confirmed at the recording's end), nor while its
-        screw's place is in view (not hidden: `hidden` in `process`, the hand's and set-aside clusters'
-        pixels) and shows no screw while its bar is seen where it was: a screw does not leave the hole of a
-        bar that has not moved, so it was never there (9753 default #53: the blue table seen through a bar's
-        centre hole was read as a head in one frame, and its connection, carried because its screw was "seen
-        gone", was confirmed at the end). A screw hidden by the hand, or by a bar laid over it, still keeps
-        it, and so does a bar out of sight with its screw seen in place (4848 #73).
+        elsewhere (3737 kinect-v1 #0: a screw read once on a packed bar, its track then lost, was carried
+        through the screw's move into the assembly), nor while its screw's place is in view (not `hidden`:
+        the hand's and set-aside clusters' pixels) with no screw found and its bar seen where it was: a screw
+        does not leave the hole of a bar that has not moved (9753 default #53: the table seen through a
+        bar's centre hole, read as a head once, was confirmed at the end). A screw under the hand, or a bar
+        out of sight with its screw in place (4848 #73), still keeps it.
 
         >>> p = Processor.__new__(Processor); p.observed, p.stable = {(1, 0, 0)}, set()
         >>> bar, screw = Track(0, BAR, "bar3", (0.0, 0.0), state="lost"), Track(1, SCREW, "screw", (-0.045, 0.0))
@@ -306,20 +304,17 @@ class Processor:
         return out
 
     def _forget(self, ids: list[int]) -> None:
-        """Bounded state over a long recording: lost tracks beyond `vision.track.LOST_KEPT` of a kind, seen
-        longest ago and in no connection (confirmed, observed or counting towards confirmation), are
-        forgotten, with their `arrived` and `last_seen` entries."""
+        """Bounded state: lost tracks in no connection beyond `vision.track.LOST_KEPT` of a kind (seen
+        longest ago first) are forgotten, with their `arrived` and `last_seen` entries."""
         for tid in ids:
             self.last_seen[tid] = self.frames
         keep = {i for conns in (self.stable, self.observed, self.streak_in, self.streak_out)
                 for s, b, _ in conns for i in (s, b)}
-        kept = forget_lost(self.tracks, keep, self.last_seen)
-        if len(kept) < len(self.tracks):
-            alive = {t.id for t in kept}
-            self.tracks = kept
-            for table in (self.arrived, self.last_seen):
-                for tid in [t for t in table if t not in alive]:
-                    del table[tid]
+        self.tracks = forget_lost(self.tracks, keep, self.last_seen)
+        if len(self.last_seen) > len(self.tracks):
+            alive = {t.id for t in self.tracks}
+            self.arrived = {t: f for t, f in self.arrived.items() if t in alive}
+            self.last_seen = {t: f for t, f in self.last_seen.items() if t in alive}
 
     def _detect(self, c, seg: Segmentation, height: np.ndarray, valid: np.ndarray, rgb: np.ndarray,
                 density: float, cache: list, relief: Relief | None = None) -> list[Detection]:
