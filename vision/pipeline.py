@@ -160,6 +160,7 @@ class Processor:
         self.events: list[Event] = []
         self.arrived: dict[int, int] = {}     # track id → the frame its part was first seen where it is
         self.last_seen: dict[int, int] = {}   # track id → the frame it was last matched (`_forget`)
+        self.last_hidden = np.full((self.h, self.w), -1, np.int32)   # pixel → the last frame it was hidden
         self.stages = {s: 0.0 for s in STAGES}
         self.frames = 0
         self.cache: list = []
@@ -232,7 +233,9 @@ class Processor:
         before = {tr.id: tr for tr in self.tracks}
         first = self.next_id
         bound = joint_bound(self.tracks, self.stable, detections, self.holes, CONNECT_TOLERANCE)
-        self.tracks, ids, self.next_id = update_tracks(self.tracks, detections, hidden, self.next_id, bound)
+        self.tracks, ids, self.next_id = update_tracks(self.tracks, detections, hidden, self.next_id, bound,
+                                                       self._put_down)
+        self.last_hidden[hidden_px] = self.frames
         moved = {tr.id for tr in self.tracks if tr.moved}
         for tid in ids:
             if tid >= first or tid in moved:
@@ -302,6 +305,17 @@ class Processor:
             elif conn in self.stable and b in anchored and self._in_place(by_id[s], seg):
                 out.add(conn)          # both parts where they were when it was made: a misfit, not a change
         return out
+
+    def _put_down(self, track: Track, det: Detection) -> bool:
+        """Whether the hand (or a cluster set aside) has hidden `det`'s place in a frame since `track` was last
+        seen: a part is put down by the hand, so a track matched far takes a part only where the hand has
+        been since (7101 default #6: a joined screw hidden with its bar took a loose screw seen again in the
+        parts area, its place in view all along; the screw in the bar came back as a new track)."""
+        uv = self.table.to_pixel(np.array([det.position]), 0.01, self.fx, self.fy, self.cx, self.cy)[0]
+        iu, iv = int(round(uv[0])), int(round(uv[1]))
+        if not (0 <= iv < self.h and 0 <= iu < self.w):
+            return True
+        return bool(self.last_hidden[iv, iu] > self.last_seen.get(track.id, -1))
 
     def _forget(self, ids: list[int]) -> None:
         """Bounded state: lost tracks in no connection beyond `vision.track.LOST_KEPT` of a kind (seen

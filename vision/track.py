@@ -169,12 +169,16 @@ def joint_bound(tracks: tuple[Track, ...], joints: set[tuple[int, int, int]], de
 
 
 def update_tracks(tracks: tuple[Track, ...], detections: list[Detection], hidden: set[int],
-                  next_id: int, bound: Bound | None = None) -> tuple[tuple[Track, ...], list[int], int]:
+                  next_id: int, bound: Bound | None = None,
+                  put_down: Bound | None = None) -> tuple[tuple[Track, ...], list[int], int]:
     """Match `detections` to `tracks`; `hidden` holds ids of tracks whose place is out of sight. With `bound`
     a detection far from a track's place (`STATIONARY_GATE` or more) is matched to it only when
     ``bound(track, detection)`` holds (a part joined to parts that stayed where they were moves only about
     its joints); a near one where the bound does not hold is the part seen at its place, misfitted (a bar
-    fitted along its axis to a partly seen outline), and the track keeps its pose.
+    fitted along its axis to a partly seen outline), and the track keeps its pose. With `put_down` a far
+    detection is matched to a track only when ``put_down(track, detection)`` holds: the hand has been over the
+    detection's place since the track was last seen (a part moves only in the hand, and is seen where it was
+    put down only after the hand has been there).
 
     Returns the new tracks, the track id of each detection, and the next free id. Unmatched detections
     become new tracks; unmatched tracks in view become "lost".
@@ -207,9 +211,10 @@ def update_tracks(tracks: tuple[Track, ...], detections: list[Detection], hidden
         for j, t in enumerate(cands):
             if t.state == "visible":
                 cost[dist[:, j] >= STATIONARY_GATE, j] = 1e6
-            elif bound is not None:
+            else:
                 for r, i in enumerate(idx):
-                    if dist[r, j] >= STATIONARY_GATE and not bound(t, detections[i]):
+                    if dist[r, j] >= STATIONARY_GATE and (bound is not None and not bound(t, detections[i]) or
+                                                          put_down is not None and not put_down(t, detections[i])):
                         cost[r, j] = 1e6
         rows, cols = linear_sum_assignment(cost)
         for r, c in zip(rows, cols):
