@@ -1,6 +1,7 @@
-"""Doctored recordings for the vision tests: a recording written again with one part painted out of its frames
-from a given frame on (the pixels where only that part lies take the empty table's depth and colour of the
-first frame), as a part the segmentation stops seeing (a bar of the table's colour, far from the camera), or
+"""Doctored recordings for the vision tests: a recording written again with one part painted out of a range of
+its frames (the pixels where only that part lies take the empty table's depth and colour of the first or the
+last frame), as a part the segmentation stops seeing (a bar of the table's colour, far from the camera) or
+does not see until it is found (a screw of the table's colour), or
 with a copy of a part painted in elsewhere in one frame, as a part read once where none is."""
 from __future__ import annotations
 
@@ -10,19 +11,22 @@ from vision import open_recording
 from vision.recording import write_recording
 
 
-def paint_out(source: Path, target: Path, object_id: str, start: int, truth: list[str]) -> None:
+def paint_out(source: Path, target: Path, object_id: str, start: int, truth: list[str],
+              end: int | None = None, empty: int = 0) -> None:
     """Write `source` to `target` with the object `object_id` (a header id such as ``"0.0"``) replaced by the
-    empty table in every frame from `start` on, where nothing else lay under it in the first frame."""
+    empty table in every frame from `start` on (up to `end`, excluded, if given), where nothing lay in frame
+    `empty` (the first; -1 for the last, where a part of the parts area has left its place)."""
     with open_recording(source) as rec:
         header = rec.header
         part = {o["id"]: o["mask_id"] for o in header["objects"]}[object_id]
-        empty_depth, empty_rgb = rec.frame(0)
-        empty = rec.mask(0) == 0
+        empty = empty % rec.frames
+        empty_depth, empty_rgb = rec.frame(empty)
+        empty = rec.mask(empty) == 0
         frames = []
         for i in range(rec.frames):
             depth, rgb = (a.copy() for a in rec.frame(i))
             mask = rec.mask(i)
-            if i >= start:
+            if i >= start and (end is None or i < end):
                 gone = (mask == part) & empty
                 depth[gone], rgb[gone] = empty_depth[gone], empty_rgb[gone]
             frames.append((depth, rgb, mask))

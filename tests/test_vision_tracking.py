@@ -2,6 +2,7 @@
 rules that carry what was seen from frame to frame, on synthetic detections and rendered scenes."""
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import numpy as np
@@ -11,8 +12,8 @@ import grammars
 from dsl.assembly import BAR, SCREW, load_kit
 from recording_edits import paint_in, paint_out
 from seed_fig8 import FAST_SCRIPT
-from vision import (CameraPose, Intrinsics, NoiseModel, ScriptOptions, symbols_from_recording,
-                    synthesize)
+from vision import (CameraPose, Intrinsics, NoiseModel, ScriptOptions, open_recording,
+                    symbols_from_recording, synthesize)
 from vision.noise import apply_noise
 from vision.pipeline import Processor
 from vision.render import Renderer
@@ -238,3 +239,28 @@ def test_a_long_recording_with_bursts_of_junk_keeps_bounded_state():
         peak = max(peak, len(p.tracks))
     assert peak <= len(parts) + LOST_KEPT + 40 and nxt > 2 * peak     # main: every track made was kept
     assert {t.id: t.state for t in p.tracks if t.id < 3} == {0: "visible", 1: "visible", 2: "visible"}
+
+
+def test_a_joined_screw_hidden_with_its_bar_does_not_take_a_loose_screw_found_elsewhere(kit, tmp_path):
+    """7101 default #6 (0.91 m, a table near the screws' colour): a screw in a bar, hidden with the bar under
+    the hand for a second frame while the next bar was laid on it, took the detection of a loose screw found
+    again in the parts area (nothing bounds a joined part whose partners are out of sight, and no lost track
+    was left to take it); the screw in the bar came back as a new track, and the next bar's connection was
+    made with it. A part moves only in the hand: a track is matched far only where the hand has been since it
+    was last seen. Here the second loose screw is painted out of the frames before the screw in the bar is
+    hidden a second time."""
+    seq = ["1.0-0→0.0-0", "1.0-0→0.1-0", "1.1-0→0.1-1"]
+    plain, doctored = tmp_path / "plain.npz", tmp_path / "doctored.npz"
+    truth = synthesize(seq, plain, seed=0, noise=NoiseModel.none(), options=ScriptOptions(seed=0, **FAST_SCRIPT),
+                       kit=kit).symbols
+    with open_recording(plain) as rec:
+        proc = Processor(rec.header, kit)
+        hidden = 0
+        for i in range(rec.frames):
+            proc.process(*rec.frame(i))
+            screw = [t for t in proc.tracks if t.type == SCREW and math.hypot(*t.position) < 0.1]
+            hidden = hidden + 1 if screw and screw[0].state == "hidden" else 0
+            if hidden == 2:
+                break
+    paint_out(plain, doctored, "1.1", 0, truth, end=i, empty=-1)
+    assert symbols_from_recording(doctored, kit=kit).symbols == truth     # main: 1.0-0→0.0-0 1.1-0→0.1-0 …
