@@ -13,7 +13,12 @@ in view yet (seed 4848 #80: a bar of the assembly, hidden as the next bar was la
 loose screws read as a bar at the far edge of the view). Whether a track may be matched far depends on that
 alone, not on detections near its place: packed parts lie 15–27 mm apart, closer than `STATIONARY_GATE`, so a
 neighbour's detection within the gate once kept the picked-up part's lost track from the detection where it
-was put down (it became a new track, and the stale one took the next part put down).
+was put down (it became a new track, and the stale one took the next part put down). More generally, a part
+is seen where it was put down only after the hand has been there: a track is matched far only to a detection
+whose place was hidden (under the hand, or in a cluster set aside) in a frame since the track was last seen
+(`update_tracks`' `put_down`, from the pipeline's record of hidden pixels; the rule above is its case of a
+track seen in the last frame). Without it, a screw in a bar hidden with its bar for a second frame took a
+loose screw found again in the parts area, its place in view all along (7101 default #6).
 
 A track whose place is hidden (by the hand, or in a cluster set aside) keeps its state. A detection near
 its place is that track, as for any track; a far one is matched to it at the highest cost (`HIDDEN_COST`),
@@ -30,6 +35,9 @@ before and withdrawn: a screw taken while its bars were hidden too (nothing boun
 come back to its hole; the bound lets it, since its hole is where its bar holds it. The same bound tells a
 misfit near a part's place from a move: a bar on a screw seen in place that is fitted where that hole is not
 over the screw (slid along its axis over a partly seen outline) keeps its pose.
+
+Lost tracks in no connection beyond `LOST_KEPT` of a kind, seen longest ago, are forgotten (`forget_lost`),
+so the state of a long recording stays bounded.
 """
 from __future__ import annotations
 
