@@ -43,7 +43,8 @@ from .debug import DebugWriter
 from .evaluate import evaluate, Outcome, summary as evaluation_summary
 from .importers import import_recording, ImportSummary, parse_intrinsics
 from .noise import NoiseModel, PRESETS
-from .pipeline import PipelineOptions, Result
+from .pipeline import PipelineOptions
+from .result import Result
 from .recording import open_recording, Recording
 from .scene import random_sequence, ScriptOptions
 from .synth import read_sequence, synthesize, SynthSummary

@@ -18,7 +18,8 @@ from typing import Callable, Sequence
 from dsl.assembly import Kit
 from dsl.core import Diagnostic, MgError, Span, error
 
-from vision.pipeline import PipelineOptions, Processor, Result
+from vision.pipeline import PipelineOptions, Processor
+from vision.result import Result
 from vision.recording import open_recording
 
 Progress = Callable[[str, int, int], None]

@@ -17,7 +17,7 @@ from __future__ import annotations
 import bisect
 import math
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 
 import cv2
 import numpy as np
@@ -31,6 +31,7 @@ from vision.plane import GRID_STEP, PlaneTracker, grid_points
 from vision.pieces import joined_pieces, table_gaps
 from vision.segment import Segmentation, TableModel, segment
 from vision.register import Registration
+from vision.result import Event
 from vision.rows import distinct_heads, screw_row
 from vision.screws import Relief, find_screws_by_colour
 from vision.structure import CONNECT_TOLERANCE, BarFit, TableFrame, explained, fit_bars, infer_connections
@@ -72,36 +73,6 @@ class PipelineOptions:
     confirm_frames: int = 2
     tolerance: float = CONNECT_TOLERANCE
     seed: int = 0
-
-
-@dataclass(frozen=True)
-class Event:
-    frame: int        # confirmed then (or, confirmed at the recording's end, first seen then: `Processor.finish`)
-    symbol: str       # in the recording's track numbering (before renumbering)
-    made: bool = True
-
-
-@dataclass(frozen=True)
-class Result:
-    """Symbols of one recording, with how long each stage took."""
-
-    path: str
-    symbols: tuple[str, ...]
-    frames: int
-    seconds: float
-    stages: dict = field(default_factory=dict, compare=False)
-    events: tuple[Event, ...] = ()
-    plane_fits: int = 0
-
-    @property
-    def fps(self) -> float:
-        return self.frames / self.seconds if self.seconds > 0 else 0.0
-
-    def to_json(self) -> dict:
-        return {"path": self.path, "symbols": list(self.symbols), "frames": self.frames,
-                "fps": round(self.fps, 2), "seconds": round(self.seconds, 4),
-                "stages": {k: round(v, 4) for k, v in self.stages.items()}, "plane_fits": self.plane_fits,
-                "events": [{"frame": e.frame, "symbol": e.symbol, "made": e.made} for e in self.events]}
 
 
 @dataclass
