@@ -2,6 +2,7 @@
 rules that carry what was seen from frame to frame, on synthetic detections and rendered scenes."""
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import numpy as np
@@ -9,10 +10,10 @@ import pytest
 
 import grammars
 from dsl.assembly import BAR, SCREW, load_kit
-from recording_edits import paint_out
+from recording_edits import paint_in, paint_out
 from seed_fig8 import FAST_SCRIPT
-from vision import (CameraPose, Intrinsics, NoiseModel, ScriptOptions, symbols_from_recording,
-                    synthesize)
+from vision import (CameraPose, Intrinsics, NoiseModel, ScriptOptions, open_recording,
+                    symbols_from_recording, synthesize)
 from vision.noise import apply_noise
 from vision.pipeline import Processor
 from vision.render import Renderer
@@ -134,3 +135,132 @@ def test_a_connection_confirmed_at_the_end_takes_its_place_where_it_was_first_se
     result = symbols_from_recording(doctored, kit=kit)
     assert result.symbols == truth                       # main: 1.0-0→0.0-0 1.0-0→0.1-2
     assert result.events[0].frame < first                 # the first bar's, at the frame it was first seen
+
+
+def test_a_head_read_once_in_a_bars_hole_whose_place_then_shows_none_makes_no_connection(kit, tmp_path):
+    """9753 default #53 (1.16 m, a blue table of nearly the screws' colour): one frame after a bar was laid,
+    the table seen through its centre hole was read as a head; the screw's track was lost in the next frame
+    (its place in view and empty) while the bar stayed in place, and the connection, carried because its
+    screw was "seen gone", was confirmed at the recording's end: one extra symbol. A screw does not leave the
+    hole of a bar that has not moved. Here a copy of the screw's head is painted into the last bar's centre
+    hole in the frame before the last; painted into the last frame it is seen there, and confirmed."""
+    seq = ["1.0-0→0.0-2", "1.0-0→0.1-0"]
+    plain, doctored = tmp_path / "plain.npz", tmp_path / "doctored.npz"
+    truth = synthesize(seq, plain, seed=0, noise=NoiseModel.none(), options=ScriptOptions(seed=0, **FAST_SCRIPT),
+                       kit=kit).symbols
+    frames = symbols_from_recording(plain, kit=kit).frames
+    paint_in(plain, doctored, "1.0", "0.1", frames - 2, truth)
+    assert symbols_from_recording(doctored, kit=kit).symbols == truth      # main: 1.1-0→0.1-2 as well
+    paint_in(plain, doctored, "1.0", "0.1", frames - 1, truth)
+    assert "1.1-0→0.1-2" in symbols_from_recording(doctored, kit=kit).symbols
+
+
+def test_the_row_test_counts_the_screw_tracks_still_in_place(kit):
+    """Seed 4848 #80: six loose screws 18 mm apart, with four of them missed in a frame (glare), leave two
+    heads found inside the bar fitted along the row: a third of its outline, two screws for three holes, so
+    on this frame's heads alone the row is a bar. The screw tracks not seen gone whose heads lie there are
+    still in place (stationarity) and count, without counting a found one twice: six screws, a row."""
+    from vision.lines import BarFit
+    from vision.rows import distinct_heads, screw_row
+
+    centres = np.array([[0.018 * k - 0.045, 0.0] for k in range(6)])
+    grid = np.mgrid[-0.006:0.0061:0.001, -0.006:0.0061:0.001].reshape(2, -1).T
+    disk = grid[np.hypot(grid[:, 0], grid[:, 1]) < 0.006]
+    points = np.concatenate([c + disk for c in centres])
+    row = BarFit((0.0, 0.0), (1.0, 0.0), 0.11, "bar3", 0)
+    found = centres[[1, 4]] + 0.0005                      # two heads found this frame, a little off their tracks
+    assert not screw_row(row, points, found, kit)
+    heads = distinct_heads(found, centres, kit.screw.head_diameter)
+    assert len(heads) == 6
+    assert screw_row(row, points, heads, kit)
+
+
+@pytest.mark.parametrize("confirmed, screw, bar, anchored, kept", [
+    (False, "hidden", "visible", False, True),    # the screw under the hand (or a bar laid over it)
+    (False, "visible", "lost", False, True),      # the bar out of sight, its screw seen in place (4848 #73)
+    (False, "lost", "lost", False, True),         # both out of sight
+    (False, "lost", "visible", False, False),     # its screw's place in view and empty, the bar in place (#53)
+    (False, "visible", "visible", False, False),  # both in view: not seen means not there
+    (False, "moved", "lost", False, False),       # the screw seen elsewhere (3737 kinect-v1 #0)
+    (False, "hidden", "moved", False, False),     # the bar seen elsewhere
+    (True, "lost", "visible", True, True),        # confirmed: kept through a missed frame
+    (True, "visible", "visible", True, True),     # confirmed, both where they were: a misfit
+    (True, "visible", "visible", False, False),   # confirmed, the bar not where it was: a change
+    (True, "moved", "lost", False, True),         # confirmed: withdrawn only by `_debounce`'s streak
+])
+def test_which_connections_are_carried_over_a_frame_they_are_not_seen_in(confirmed, screw, bar, anchored,
+                                                                         kept):
+    """`Processor._carried`: a connection of the last frame not seen in this one is kept while a part of it
+    is out of sight (stationarity), one not yet confirmed never once a part is seen elsewhere or while its
+    screw's place is seen empty with its bar in place; a confirmed one also while both parts are where they
+    were (a misfit at a junction)."""
+    def track(tid, typ, kind, state):
+        return Track(tid, typ, kind, (0.0, 0.0), state="visible" if state == "moved" else state,
+                     moved=state == "moved")
+
+    conn = (1, 0, 2)
+    p = Processor.__new__(Processor)
+    p.observed, p.stable = ({conn}, {conn}) if confirmed else ({conn}, set())
+    p._in_place = lambda tr, seg: True
+    by_id = {0: track(0, BAR, "bar3", bar), 1: track(1, SCREW, "screw", screw)}
+    assert (conn in p._carried(by_id, {0} if anchored else set(), None)) == kept
+
+
+def test_a_long_recording_with_bursts_of_junk_keeps_bounded_state():
+    """`Processor.tracks`, `arrived` and `last_seen` kept every track ever made. A lost track takes the next
+    far detection of its kind, so junk adds tracks only in bursts larger than any before (two frames' worth:
+    a track seen in the last frame takes no far detection); on a long recording with such bursts (a head read
+    in every hole of a pile, a shadow's edge) the state grew with them. Here 40 junk heads are read at new
+    places in each of 60 consecutive frames, beside a joined bar and screw (hidden under a set-aside cluster
+    for a while) and a loose bar: lost tracks beyond `LOST_KEPT` of a kind, seen longest ago, are forgotten
+    with their entries; a connection's parts never are, and the parts in view keep their tracks."""
+    from vision.track import LOST_KEPT
+
+    rng = np.random.default_rng(0)
+    p = Processor.__new__(Processor)
+    p.tracks, p.arrived, p.last_seen, p.frames = (), {}, {}, 0
+    p.stable, p.observed, p.streak_in, p.streak_out = {(1, 0, 2)}, {(1, 0, 2)}, {}, {}
+    parts = [Detection(BAR, "bar3", (0.0, 0.0), (1.0, 0.0), 0.11), Detection(SCREW, "screw", (0.0, 0.0)),
+             Detection(BAR, "bar3", (0.2, 0.1), (0.0, 1.0), 0.11)]
+    nxt = peak = 0
+    for frame in range(120):
+        burst = 40 if 20 <= frame < 80 else 0
+        junk = [Detection(SCREW, "screw", (float(x), float(y))) for x, y in rng.uniform(-0.4, 0.4, (burst, 2))]
+        hidden = {0, 1} if 85 <= frame < 100 else set()       # the joined parts under a set-aside cluster
+        dets = [d for d in parts if not hidden or d.position[0] > 0.1]
+        bound = joint_bound(p.tracks, p.stable, dets, HOLES, 0.012)
+        p.tracks, ids, nxt = update_tracks(p.tracks, dets + junk, hidden, nxt, bound)
+        for tid in ids:
+            p.arrived.setdefault(tid, frame)
+        p._forget(ids)
+        p.frames += 1
+        assert len([t for t in p.tracks if t.state == "lost"]) <= LOST_KEPT, frame
+        assert set(p.arrived) == set(p.last_seen) == {t.id for t in p.tracks}, frame
+        peak = max(peak, len(p.tracks))
+    assert peak <= len(parts) + LOST_KEPT + 40 and nxt > 2 * peak     # main: every track made was kept
+    assert {t.id: t.state for t in p.tracks if t.id < 3} == {0: "visible", 1: "visible", 2: "visible"}
+
+
+def test_a_joined_screw_hidden_with_its_bar_does_not_take_a_loose_screw_found_elsewhere(kit, tmp_path):
+    """7101 default #6 (0.91 m, a table near the screws' colour): a screw in a bar, hidden with the bar under
+    the hand for a second frame while the next bar was laid on it, took the detection of a loose screw found
+    again in the parts area (nothing bounds a joined part whose partners are out of sight, and no lost track
+    was left to take it); the screw in the bar came back as a new track, and the next bar's connection was
+    made with it. A part moves only in the hand: a track is matched far only where the hand has been since it
+    was last seen. Here the second loose screw is painted out of the frames before the screw in the bar is
+    hidden a second time."""
+    seq = ["1.0-0→0.0-0", "1.0-0→0.1-0", "1.1-0→0.1-1"]
+    plain, doctored = tmp_path / "plain.npz", tmp_path / "doctored.npz"
+    truth = synthesize(seq, plain, seed=0, noise=NoiseModel.none(), options=ScriptOptions(seed=0, **FAST_SCRIPT),
+                       kit=kit).symbols
+    with open_recording(plain) as rec:
+        proc = Processor(rec.header, kit)
+        hidden = 0
+        for i in range(rec.frames):
+            proc.process(*rec.frame(i))
+            screw = [t for t in proc.tracks if t.type == SCREW and math.hypot(*t.position) < 0.1]
+            hidden = hidden + 1 if screw and screw[0].state == "hidden" else 0
+            if hidden == 2:
+                break
+    paint_out(plain, doctored, "1.1", 0, truth, end=i, empty=-1)
+    assert symbols_from_recording(doctored, kit=kit).symbols == truth     # main: 1.0-0→0.0-0 1.1-0→0.1-0 …

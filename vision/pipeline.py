@@ -7,15 +7,17 @@ consecutive frames enters the graph and its symbol is emitted (several in one fr
 assembly can have grown, each joining a part already in it); connections of parts that are out of sight
 are kept (stationarity), but one not yet confirmed is dropped when a part of it is seen elsewhere (3737
 kinect-v1 #0: a loose screw read once on a packed bar was carried while that bar's track was lost, through
-the screw's move into the assembly, and confirmed at the end). At the end the objects are renumbered in the
-order they joined the assembly (`dsl.assembly.renumber`).
+the screw's move into the assembly, and confirmed at the end), nor while its screw's place is in view and
+shows no screw with its bar seen where it was (9753 default #53: a screw does not leave the hole of a bar that
+has not moved). At the end the objects are renumbered in the order they joined the assembly
+(`dsl.assembly.renumber`).
 """
 from __future__ import annotations
 
 import bisect
 import math
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 
 import cv2
 import numpy as np
@@ -29,10 +31,11 @@ from vision.plane import GRID_STEP, PlaneTracker, grid_points
 from vision.pieces import joined_pieces, table_gaps
 from vision.segment import Segmentation, TableModel, segment
 from vision.register import Registration
+from vision.result import Event
 from vision.rows import distinct_heads, screw_row
 from vision.screws import Relief, find_screws_by_colour
 from vision.structure import CONNECT_TOLERANCE, BarFit, TableFrame, explained, fit_bars, infer_connections
-from vision.track import Detection, Track, joint_bound, update_tracks
+from vision.track import Detection, Track, forget_lost, joint_bound, update_tracks
 
 CACHE_BOX_PX = 2
 """A cluster whose bounding box moved by at most this many pixels…"""
@@ -70,36 +73,6 @@ class PipelineOptions:
     confirm_frames: int = 2
     tolerance: float = CONNECT_TOLERANCE
     seed: int = 0
-
-
-@dataclass(frozen=True)
-class Event:
-    frame: int        # confirmed then (or, confirmed at the recording's end, first seen then: `Processor.finish`)
-    symbol: str       # in the recording's track numbering (before renumbering)
-    made: bool = True
-
-
-@dataclass(frozen=True)
-class Result:
-    """Symbols of one recording, with how long each stage took."""
-
-    path: str
-    symbols: tuple[str, ...]
-    frames: int
-    seconds: float
-    stages: dict = field(default_factory=dict, compare=False)
-    events: tuple[Event, ...] = ()
-    plane_fits: int = 0
-
-    @property
-    def fps(self) -> float:
-        return self.frames / self.seconds if self.seconds > 0 else 0.0
-
-    def to_json(self) -> dict:
-        return {"path": self.path, "symbols": list(self.symbols), "frames": self.frames,
-                "fps": round(self.fps, 2), "seconds": round(self.seconds, 4),
-                "stages": {k: round(v, 4) for k, v in self.stages.items()}, "plane_fits": self.plane_fits,
-                "events": [{"frame": e.frame, "symbol": e.symbol, "made": e.made} for e in self.events]}
 
 
 @dataclass
@@ -157,6 +130,8 @@ class Processor:
         self.streak_out: dict = {}
         self.events: list[Event] = []
         self.arrived: dict[int, int] = {}     # track id → the frame its part was first seen where it is
+        self.last_seen: dict[int, int] = {}   # track id → the frame it was last matched (`_forget`)
+        self.last_hidden = np.full((self.h, self.w), -1, np.int32)   # pixel → the last frame it was hidden
         self.stages = {s: 0.0 for s in STAGES}
         self.frames = 0
         self.cache: list = []
@@ -229,12 +204,15 @@ class Processor:
         before = {tr.id: tr for tr in self.tracks}
         first = self.next_id
         bound = joint_bound(self.tracks, self.stable, detections, self.holes, CONNECT_TOLERANCE)
-        self.tracks, ids, self.next_id = update_tracks(self.tracks, detections, hidden, self.next_id, bound)
+        self.tracks, ids, self.next_id = update_tracks(self.tracks, detections, hidden, self.next_id, bound,
+                                                       self._put_down)
+        self.last_hidden[hidden_px] = self.frames
         moved = {tr.id for tr in self.tracks if tr.moved}
         for tid in ids:
             if tid >= first or tid in moved:
                 self.arrived[tid] = self.frames
         self.tracks, anchored = self._anchor(before, seg)
+        self._forget(ids)
         t = self._clock("tracking", t)
         by_id = {tr.id: tr for tr in self.tracks}
         observed: set[tuple[int, int, int]] = set()
@@ -265,14 +243,23 @@ class Processor:
         """Connections of the last frame (observed or confirmed) kept without being seen in this one: a part
         of it is out of sight or seen gone (stationarity), or both its parts are where they were when it was
         confirmed (a misfit, not a change). One not yet confirmed is not kept once a part of it is seen
-        elsewhere (3737 kinect-v1 #0: a screw read once on a packed bar whose track was then lost was carried
-        through the screw's move into the assembly, and confirmed at the recording's end).
+        elsewhere (3737 kinect-v1 #0: a screw read once on a packed bar, its track then lost, was carried
+        through the screw's move into the assembly), nor while its screw's place is in view (not `hidden`:
+        the hand's and set-aside clusters' pixels) with no screw found and its bar seen where it was: a screw
+        does not leave the hole of a bar that has not moved (9753 default #53: the table seen through a
+        bar's centre hole, read as a head once, was confirmed at the end). A screw under the hand, or a bar
+        out of sight with its screw in place (4848 #73), still keeps it.
 
         >>> p = Processor.__new__(Processor); p.observed, p.stable = {(1, 0, 0)}, set()
         >>> bar, screw = Track(0, BAR, "bar3", (0.0, 0.0), state="lost"), Track(1, SCREW, "screw", (-0.045, 0.0))
         >>> p._carried({0: bar, 1: screw}, set(), None)                   # the bar out of sight or gone
         {(1, 0, 0)}
         >>> p._carried({0: bar, 1: replace(screw, moved=True)}, set(), None)   # the screw seen elsewhere
+        set()
+        >>> bar = replace(bar, state="visible")                          # the bar seen where it was, and its
+        >>> p._carried({0: bar, 1: replace(screw, state="hidden")}, set(), None)    # screw under the hand
+        {(1, 0, 0)}
+        >>> p._carried({0: bar, 1: replace(screw, state="lost")}, set(), None)     # or its place seen empty
         set()
         """
         out = set()
@@ -282,11 +269,37 @@ class Processor:
                 continue
             if conn not in self.stable and (by_id[s].moved or by_id[b].moved):
                 continue               # not confirmed, and a part of it is seen elsewhere: it is not there
+            if conn not in self.stable and by_id[s].state == "lost" and by_id[b].state == "visible":
+                continue               # not confirmed, its screw's place in view and empty, its bar in place
             if by_id[s].state != "visible" or by_id[b].state != "visible":
                 out.add(conn)
             elif conn in self.stable and b in anchored and self._in_place(by_id[s], seg):
                 out.add(conn)          # both parts where they were when it was made: a misfit, not a change
         return out
+
+    def _put_down(self, track: Track, det: Detection) -> bool:
+        """Whether the hand (or a cluster set aside) has hidden `det`'s place in a frame since `track` was last
+        seen: a part is put down by the hand, so a track matched far takes a part only where the hand has
+        been since (7101 default #6: a joined screw hidden with its bar took a loose screw seen again in the
+        parts area, its place in view all along; the screw in the bar came back as a new track)."""
+        uv = self.table.to_pixel(np.array([det.position]), 0.01, self.fx, self.fy, self.cx, self.cy)[0]
+        iu, iv = int(round(uv[0])), int(round(uv[1]))
+        if not (0 <= iv < self.h and 0 <= iu < self.w):
+            return True
+        return bool(self.last_hidden[iv, iu] > self.last_seen.get(track.id, -1))
+
+    def _forget(self, ids: list[int]) -> None:
+        """Bounded state: lost tracks in no connection beyond `vision.track.LOST_KEPT` of a kind (seen
+        longest ago first) are forgotten, with their `arrived` and `last_seen` entries."""
+        for tid in ids:
+            self.last_seen[tid] = self.frames
+        keep = {i for conns in (self.stable, self.observed, self.streak_in, self.streak_out)
+                for s, b, _ in conns for i in (s, b)}
+        self.tracks = forget_lost(self.tracks, keep, self.last_seen)
+        if len(self.last_seen) > len(self.tracks):
+            alive = {t.id for t in self.tracks}
+            self.arrived = {t: f for t, f in self.arrived.items() if t in alive}
+            self.last_seen = {t: f for t, f in self.last_seen.items() if t in alive}
 
     def _detect(self, c, seg: Segmentation, height: np.ndarray, valid: np.ndarray, rgb: np.ndarray,
                 density: float, cache: list, relief: Relief | None = None) -> list[Detection]:

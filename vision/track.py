@@ -13,7 +13,12 @@ in view yet (seed 4848 #80: a bar of the assembly, hidden as the next bar was la
 loose screws read as a bar at the far edge of the view). Whether a track may be matched far depends on that
 alone, not on detections near its place: packed parts lie 15–27 mm apart, closer than `STATIONARY_GATE`, so a
 neighbour's detection within the gate once kept the picked-up part's lost track from the detection where it
-was put down (it became a new track, and the stale one took the next part put down).
+was put down (it became a new track, and the stale one took the next part put down). More generally, a part
+is seen where it was put down only after the hand has been there: a track is matched far only to a detection
+whose place was hidden (under the hand, or in a cluster set aside) in a frame since the track was last seen
+(`update_tracks`' `put_down`, from the pipeline's record of hidden pixels; the rule above is its case of a
+track seen in the last frame). Without it, a screw in a bar hidden with its bar for a second frame took a
+loose screw found again in the parts area, its place in view all along (7101 default #6).
 
 A track whose place is hidden (by the hand, or in a cluster set aside) keeps its state. A detection near
 its place is that track, as for any track; a far one is matched to it at the highest cost (`HIDDEN_COST`),
@@ -30,6 +35,9 @@ before and withdrawn: a screw taken while its bars were hidden too (nothing boun
 come back to its hole; the bound lets it, since its hole is where its bar holds it. The same bound tells a
 misfit near a part's place from a move: a bar on a screw seen in place that is fitted where that hole is not
 over the screw (slid along its axis over a partly seen outline) keeps its pose.
+
+Lost tracks in no connection beyond `LOST_KEPT` of a kind, seen longest ago, are forgotten (`forget_lost`),
+so the state of a long recording stays bounded.
 """
 from __future__ import annotations
 
@@ -55,6 +63,16 @@ SMOOTHING = 0.5
 NOISE_GATE = (0.004, 0.07)
 """A measurement within this distance (m) and angle (rad) of its track is noise and is averaged in; a larger
 change (a bar turned about one of its screws) replaces the track's pose."""
+
+LOST_KEPT = 32
+"""Lost tracks kept of each type and kind of part, besides those of a connection: the ones seen last. A lost
+track is kept to take its part where it is put down again (a few frames after it was picked up), and takes the
+next far detection of its kind, so their number stays at the most detections of a kind read at once beyond the
+parts in view (on the development recordings: none left over, or one; 9753 default #53: the screw read once in
+a bar's centre hole). The limit bounds the state of a long recording in which bursts of junk (a head read in a
+hole, a shadow's edge) leave more than that; the tracks forgotten are the ones longest out of sight, never a
+part of a connection, so no symbol depends on them. Raise it only for scenes with more parts of one kind
+picked up at once."""
 
 
 @dataclass(frozen=True)
@@ -159,12 +177,16 @@ def joint_bound(tracks: tuple[Track, ...], joints: set[tuple[int, int, int]], de
 
 
 def update_tracks(tracks: tuple[Track, ...], detections: list[Detection], hidden: set[int],
-                  next_id: int, bound: Bound | None = None) -> tuple[tuple[Track, ...], list[int], int]:
+                  next_id: int, bound: Bound | None = None,
+                  put_down: Bound | None = None) -> tuple[tuple[Track, ...], list[int], int]:
     """Match `detections` to `tracks`; `hidden` holds ids of tracks whose place is out of sight. With `bound`
     a detection far from a track's place (`STATIONARY_GATE` or more) is matched to it only when
     ``bound(track, detection)`` holds (a part joined to parts that stayed where they were moves only about
     its joints); a near one where the bound does not hold is the part seen at its place, misfitted (a bar
-    fitted along its axis to a partly seen outline), and the track keeps its pose.
+    fitted along its axis to a partly seen outline), and the track keeps its pose. With `put_down` a far
+    detection is matched to a track only when ``put_down(track, detection)`` holds: the hand has been over the
+    detection's place since the track was last seen (a part moves only in the hand, and is seen where it was
+    put down only after the hand has been there).
 
     Returns the new tracks, the track id of each detection, and the next free id. Unmatched detections
     become new tracks; unmatched tracks in view become "lost".
@@ -197,9 +219,10 @@ def update_tracks(tracks: tuple[Track, ...], detections: list[Detection], hidden
         for j, t in enumerate(cands):
             if t.state == "visible":
                 cost[dist[:, j] >= STATIONARY_GATE, j] = 1e6
-            elif bound is not None:
+            else:
                 for r, i in enumerate(idx):
-                    if dist[r, j] >= STATIONARY_GATE and not bound(t, detections[i]):
+                    if dist[r, j] >= STATIONARY_GATE and (bound is not None and not bound(t, detections[i]) or
+                                                          put_down is not None and not put_down(t, detections[i])):
                         cost[r, j] = 1e6
         rows, cols = linear_sum_assignment(cost)
         for r, c in zip(rows, cols):
@@ -239,3 +262,24 @@ def update_tracks(tracks: tuple[Track, ...], detections: list[Detection], hidden
         if tid not in seen and tid not in hidden:
             new_tracks[tid] = replace(t, state="lost")
     return tuple(sorted(new_tracks.values(), key=lambda t: t.id)), assigned, next_id
+
+
+def forget_lost(tracks: tuple[Track, ...], keep: set[int], last_seen: Mapping[int, int],
+                limit: int = LOST_KEPT) -> tuple[Track, ...]:
+    """`tracks` with, of each type and kind, at most `limit` lost tracks besides those in `keep` (parts of a
+    connection): the ones seen last (`last_seen`: track id → the frame it was last matched), `LOST_KEPT`.
+
+    >>> lost = tuple(Track(i, 1, "screw", (0.01 * i, 0.0), state="lost") for i in range(5))
+    >>> [t.id for t in forget_lost(lost, {0}, {0: 1, 1: 9, 2: 4, 3: 7, 4: 2}, limit=2)]
+    [0, 1, 3]
+    """
+    ranked: dict[tuple[int, str], list[Track]] = {}
+    for t in tracks:
+        if t.state == "lost" and t.id not in keep:
+            ranked.setdefault((t.type, t.kind), []).append(t)
+    gone: set[int] = set()
+    for group in ranked.values():
+        if len(group) > limit:
+            group.sort(key=lambda t: (last_seen.get(t.id, -1), t.id), reverse=True)
+            gone |= {t.id for t in group[limit:]}
+    return tracks if not gone else tuple(t for t in tracks if t.id not in gone)
