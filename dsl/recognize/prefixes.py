@@ -79,8 +79,10 @@ class Prefixes:
         >>> e1 = CompiledEntry("a", ("x",), ((C,), (B("x"),)), (), A("x"), None)
         >>> e2 = CompiledEntry("a", ("y",), ((B("y"), C), (B("y"),)), (), A("y"), None)
         >>> p = Prefixes(frozenset(), (e1, e2))
-        >>> p.of(e1, 1), p.of(e2, 1), p.of(e1, 0)[0] == p.of(e2, 0)[0], p.of(e2, 0)
-        ((0, 1, True), (0, 2, True), False, (2, 0, False))
+        >>> p.of(e1, 1)[0] == p.of(e2, 1)[0], p.of(e1, 1)[1:], p.of(e2, 1)[1:]    # one class at the innermost layer
+        (True, (1, True), (2, True))
+        >>> p.of(e1, 0)[0] == p.of(e2, 0)[0], p.of(e2, 0)[1:]                  # not out to the outermost
+        (False, (0, False))
         """
         at = (id(e), layer)
         hit = self._of.get(at)
