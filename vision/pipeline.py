@@ -305,7 +305,10 @@ class Processor:
                 density: float, cache: list, relief: Relief | None = None) -> list[Detection]:
         """Screws (by the kit's colours, their heads' height in `relief` a second witness) and bars (the bar
         model fitted, bars known from the tracks first; the fits reused while the cluster is unchanged) of one
-        cluster in view, in table coordinates."""
+        cluster in view, in table coordinates. A fit that is a row of the heads found (`vision.rows.screw_row`)
+        is no bar, reused or not: on a table of the heads' colour a row of loose screws is found by its depth
+        before the registration lets the colour confirm its heads, and, fitted then as a bar, it would be
+        reused with its heads in its holes as connections once they are seen."""
         table = self.table
         x, y, w, h = c.bbox
         vv, uu = np.nonzero(seg.labels[y:y + h, x:x + w] == c.label)
@@ -335,15 +338,21 @@ class Processor:
             fits = []
             for piece in self._pieces(c, seg, rgb, vv, uu):
                 fits += fit_bars(pts[piece], self.kit, self.rng, density, known)
-            screws = distinct_heads(np.array([d.position for d in out], float),
-                                    np.array(self._known_screws(c, seg), float), self.kit.screw.head_diameter)
-            fits = [b for b in fits if not screw_row(b, pts, screws, self.kit)]
+            fits = [b for b in fits if not screw_row(b, pts, self._heads(c, seg, out), self.kit)]
             if fits and explained(pts, fits, self.kit) >= CACHE_EXPLAINED:
                 cache.append((c.bbox, c.area, fits))
         else:
+            if out:        # heads seen now that the cached fits were made without: a row of them is no bar
+                fits = [b for b in fits if not screw_row(b, pts, self._heads(c, seg, out), self.kit)]
             cache.append((c.bbox, c.area, fits))
         out += [Detection(BAR, b.kind, b.centre, b.direction, b.length, c.label) for b in fits]
         return out
+
+    def _heads(self, c, seg: Segmentation, found: list[Detection]) -> np.ndarray:
+        """The distinct screw heads of cluster `c` (table positions (N, 2)): those `found` in this frame and the
+        screw tracks known in it."""
+        return distinct_heads(np.array([d.position for d in found], float),
+                              np.array(self._known_screws(c, seg), float), self.kit.screw.head_diameter)
 
     def _pieces(self, c, seg: Segmentation, rgb: np.ndarray, vv: np.ndarray, uu: np.ndarray) -> list[np.ndarray]:
         """The cluster's pixels (indices into `vv`, `uu`) in the pieces the table seen between them separates
