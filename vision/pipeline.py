@@ -306,9 +306,7 @@ class Processor:
         """Screws (by the kit's colours, their heads' height in `relief` a second witness) and bars (the bar
         model fitted, bars known from the tracks first; the fits reused while the cluster is unchanged) of one
         cluster in view, in table coordinates. A fit that is a row of the heads found (`vision.rows.screw_row`)
-        is no bar, reused or not: on a table of the heads' colour a row of loose screws is found by its depth
-        before the registration lets the colour confirm its heads, and, fitted then as a bar, it would be
-        reused with its heads in its holes as connections once they are seen."""
+        is no bar, reused or not (on a table of the heads' colour a row fitted before the registration)."""
         table = self.table
         x, y, w, h = c.bbox
         vv, uu = np.nonzero(seg.labels[y:y + h, x:x + w] == c.label)
@@ -349,8 +347,7 @@ class Processor:
         return out
 
     def _heads(self, c, seg: Segmentation, found: list[Detection]) -> np.ndarray:
-        """The distinct screw heads of cluster `c` (table positions (N, 2)): those `found` in this frame and the
-        screw tracks known in it."""
+        """Distinct heads of cluster `c` (table (N, 2)): those `found` now and the screw tracks known in it."""
         return distinct_heads(np.array([d.position for d in found], float),
                               np.array(self._known_screws(c, seg), float), self.kit.screw.head_diameter)
 
