@@ -133,3 +133,38 @@ def test_a_group_with_the_same_key_and_its_roots_in_another_order_is_searched_no
     assert moves(first, shared) == moves(first, StepMemo())
     assert moves(second, shared) == moves(second, StepMemo())
     assert moves(second, StepMemo())                      # C consumes Ta: one change, found by searching
+
+
+def test_the_step_and_the_report_run_with_the_cyclic_collector_paused(monkeypatch):
+    """`observe` and `report` pause the cyclic garbage collector (they allocate many objects and no cycles) and
+    resume it after; a collector the caller turned off stays off."""
+    import gc
+
+    rec = Recognizer(DOMAIN)
+    seen: list[tuple[str, bool]] = []
+    steps, summarize = Recognizer._steps, Recognizer._summarize
+
+    def spy_steps(self, *args):
+        seen.append(("step", gc.isenabled()))
+        return steps(self, *args)
+
+    def spy_summarize(self, *args):
+        seen.append(("report", gc.isenabled()))
+        return summarize(self, *args)
+
+    monkeypatch.setattr(Recognizer, "_steps", spy_steps)
+    monkeypatch.setattr(Recognizer, "_summarize", spy_summarize)
+    assert gc.isenabled()
+    state = rec.initial()
+    for i, text in enumerate(interleaved(random.Random(1), ("block1", "block2"), 2)[:4]):
+        state = rec.observe(state, rec.parse(text, i))
+        rec.report(state)
+        assert gc.isenabled()
+    assert {k for k, _ in seen} == {"step", "report"} and not any(on for _, on in seen)
+    gc.disable()
+    try:
+        rec.report(rec.observe(state, rec.parse("GO_TO(block1)", 4)))
+        assert not gc.isenabled()
+    finally:
+        gc.enable()
+

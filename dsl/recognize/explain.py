@@ -21,7 +21,7 @@ from dsl.core import Atomic
 from dsl.recognize.lexicon import CompiledEntry, Observation, Subst, freshen, substitute, unify
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, slots=True)
 class Node:
     """A complete category covering observations ``lo..hi`` (others' observations may interleave inside)."""
 
@@ -40,7 +40,7 @@ class Node:
         return frozenset(out)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, slots=True)
 class Waiting:
     """A category still waiting for rightward arguments; `layers[0]` holds the members of the current layer.
 
@@ -72,7 +72,7 @@ class Done(NamedTuple):
     rest: "Done | None"
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, slots=True)
 class Group:
     """The active roots assigned to one goal instance, its canonical key (`keys.group_key`), the log of
     its weight w = Σ π(g) over the goal instances it can still become, and the key's number."""
@@ -84,7 +84,7 @@ class Group:
     """The key's number in the recognizer (equal keys, equal numbers)."""
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, slots=True)
 class Explanation:
     """Active roots grouped into goal instances, the finished goal roots nothing can consume, and the log of
     the product of the lexical choice probabilities 1/|C(a_i)|."""

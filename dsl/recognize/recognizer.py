@@ -26,7 +26,7 @@ from dataclasses import dataclass
 from functools import partial
 from typing import Iterable, Mapping, NamedTuple
 
-from dsl.core import LimitExceeded, MgError, Span
+from dsl.core import LimitExceeded, MgError, Span, cyclic_gc_paused
 from dsl.core import Domain, Recognition
 from dsl.recognize.components import Component, product
 from dsl.recognize.explain import bind, build, Explanation, extend, Node, Recipes, Root, StepMemo
@@ -296,7 +296,15 @@ class Recognizer:
 
     def observe(self, state: State, obs: Observation) -> State:
         """The state after one more observation. An observation no explanation can absorb is *rejected*:
-        it is recorded and left out, and the explanations stay as they were."""
+        it is recorded and left out, and the explanations stay as they were.
+
+        The step runs with the cyclic garbage collector paused (`dsl.core.cyclic_gc_paused`): it allocates
+        many objects (moves, placings, explanations) and no cycles, and the collector would walk the live
+        ones again and again within the step; reference counting frees the rest as it goes."""
+        with cyclic_gc_paused():
+            return self._observe(state, obs)
+
+    def _observe(self, state: State, obs: Observation) -> State:
         self._check(obs)
         obs = Observation(obs.action, obs.args, state.size, obs.span, obs.alternatives)
         history = _History(obs, state.history)
@@ -421,7 +429,12 @@ class Recognizer:
         Components are independent, so across them P(x) = 1 − Π_c (1 − P_c(x)). A pending goal's `missing` is
         the shortest remainder any explanation gives it, and `next` every action that some explanation allows
         as its instance's next step. The sentences speak of the most parsimonious explanations only (those
-        with the fewest goal instances): what they say comes next and remains is read from those."""
+        with the fewest goal instances): what they say comes next and remains is read from those.
+        Like `observe`, it runs with the cyclic garbage collector paused."""
+        with cyclic_gc_paused():
+            return self._report(state, render)
+
+    def _report(self, state: State, render: bool) -> Report:
         last = state.last
         completed: dict[str, list] = {}
         pending: dict[str, list] = {}
