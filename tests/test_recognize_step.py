@@ -168,3 +168,24 @@ def test_the_step_and_the_report_run_with_the_cyclic_collector_paused(monkeypatc
     finally:
         gc.enable()
 
+
+def test_only_the_classes_the_beam_keeps_are_built(monkeypatch):
+    """Every A0 is a P or a Q, so n observations make n + 1 classes: with a beam of 2, each step builds the
+    representatives of the 2 classes kept, not of the 3 it found."""
+    import dsl
+    import dsl.recognize.recognizer as recognizer
+    from recognize_support import AMBIGUOUS
+
+    built = []
+
+    def counting(*args):
+        built.append(args[1])
+        return build(*args)
+
+    monkeypatch.setattr(recognizer, "build", counting)
+    rec = Recognizer(dsl.loads(AMBIGUOUS, path="amb.mg"), beam=2)
+    state = rec.initial()
+    for i in range(4):
+        built.clear()
+        state = rec.observe(state, rec.parse("A0", i))
+        assert len(built) == len(state.components[0].explanations) <= 2

@@ -369,9 +369,9 @@ class Recognizer:
     def _packed(self, steps, objects: frozenset[str], approximate: bool, log_p: float) -> Component | None:
         """The new explanations merged into classes (`pack.signature_after`), weights and counts summed; the
         classes most probable first (ties in the order they arose). Only the first explanation of each class
-        is built: it stands for the class."""
+        is built — it stands for the class — and only for the classes the beam keeps (`build` is a function of
+        the parent and the move alone, so building it after the cut gives the same explanation)."""
         classes: dict = {}
-        is_goal = self.lexicon.is_goal
         for lw, n, parent, moves in steps:
             for move in moves:
                 key = signature_after(parent, move)
@@ -381,19 +381,20 @@ class Recognizer:
                     lw_new += math.log(mult)
                 c = classes.get(key)
                 if c is None:
-                    classes[key] = [build(parent, move, log_p, is_goal), [lw_new], n * mult]
+                    classes[key] = [parent, move, [lw_new], n * mult]
                     continue
-                c[1].append(lw_new)
-                c[2] += n * mult
+                c[2].append(lw_new)
+                c[3] += n * mult
         if not classes:
             return None
         kept = list(classes.values())
-        totals = [_log_sum(c[1]) for c in kept]
+        totals = [_log_sum(c[2]) for c in kept]
         order = sorted(range(len(kept)), key=lambda i: (-totals[i], i))
         cut = len(order) > self.beam
         order = order[: self.beam]
-        return Component(objects, tuple((totals[i], kept[i][0]) for i in order), approximate or cut,
-                         tuple(kept[i][2] for i in order))
+        is_goal = self.lexicon.is_goal
+        return Component(objects, tuple((totals[i], build(kept[i][0], kept[i][1], log_p, is_goal)) for i in order),
+                         approximate or cut, tuple(kept[i][3] for i in order))
 
     def run(self, actions: Iterable[str | Observation]) -> list[Report]:
         """Observe every action in turn; one `Report` after each."""
