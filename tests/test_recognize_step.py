@@ -189,3 +189,25 @@ def test_only_the_classes_the_beam_keeps_are_built(monkeypatch):
         built.clear()
         state = rec.observe(state, rec.parse("A0", i))
         assert len(built) == len(state.components[0].explanations) <= 2
+
+
+def test_observing_and_reporting_leave_no_cyclic_garbage():
+    """Nothing the step, the report or the instance analysis allocates needs the cyclic collector to be freed
+    (with the collector paused around them, cycles would pile up until it resumes): after a run with it off,
+    a collection finds nothing unreachable. The analysis's recursive search (`InstanceAnalysis._layered`'s
+    `go`, which refers to itself through its closure cell) used to leave one cycle per call, holding the
+    tables and roots its cells referred to."""
+    import gc
+
+    for domain, lexicon in (LEXICONS["derived, all methods"], (DOMAIN, None)):
+        rec = Recognizer(domain, lexicon)
+        gc.collect()
+        gc.disable()
+        try:
+            state = rec.initial()
+            for i, text in enumerate(interleaved(random.Random(3), ("block1", "block2"), 2)):
+                state = rec.observe(state, rec.parse(text, i))
+                rec.report(state, render=True)
+            assert gc.collect() == 0
+        finally:
+            gc.enable()

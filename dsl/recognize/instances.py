@@ -633,7 +633,10 @@ class InstanceAnalysis(Extending):
 
         innermost = len(layers) - 1
         inner_id, many = self._prefixes.innermost(e)
-        yield from go(innermost, mask, {}, "observed", None, (), None, None)
+        try:
+            yield from go(innermost, mask, {}, "observed", None, (), None, None)
+        finally:        # `go` holds itself through its closure cell: a cycle (with the tables and roots its
+            go = None   # cells hold) only the cyclic collector would free; emptying the cell frees it now
 
     def _covers(self, members: tuple[Atomic, ...]) -> tuple[frozenset[str], ...]:
         """Per position k of `members` (and one past the last: empty), the names of the roots some member
