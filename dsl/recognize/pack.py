@@ -18,6 +18,7 @@ the finished roots' multiset: equal signatures ⇔ equivalent explanations.
 """
 from __future__ import annotations
 
+import math
 from typing import Hashable
 
 from dsl.recognize.explain import done_key_after, Explanation, kinds_after, Move
@@ -35,3 +36,16 @@ def signature_after(e: Explanation, move: Move) -> Hashable:
     if placing.finished:
         return kinds_after(e, move.gi, None), done_key_after(e, placing.placed)
     return kinds_after(e, move.gi, placing.kid), e.done_key
+
+
+def log_sum(logs: list[float]) -> float:
+    """log Σ exp(x) over `logs` (not empty): a class's log weight from its explanations' (the largest factored
+    out, so nothing overflows).
+
+    >>> round(log_sum([math.log(1.0), math.log(3.0)]), 12) == round(math.log(4.0), 12)
+    True
+    """
+    top = max(logs)
+    if len(logs) == 1 or top == -math.inf:
+        return top
+    return top + math.log(sum(math.exp(x - top) for x in logs))

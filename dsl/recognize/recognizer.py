@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import partial
+from functools import partial, update_wrapper
 from typing import Iterable, Mapping, NamedTuple
 
 from dsl.core import LimitExceeded, MgError, Span, cyclic_gc_paused
@@ -33,7 +33,7 @@ from dsl.recognize.explain import bind, build, Explanation, extend, Node, Recipe
 from dsl.recognize.follow import by_action, continuing
 from dsl.recognize.instances import InstanceAnalysis, InstanceInfo
 from dsl.recognize.keys import group_key, key_with_leaf
-from dsl.recognize.pack import signature_after
+from dsl.recognize.pack import log_sum, signature_after
 from dsl.recognize.report import Completed, Pending, Report
 from dsl.recognize.lexicon import (Lexicon, Observation, check_observation, compile_lexicon, complete_arguments,
                                    parse_observation, show as show_atom)
@@ -110,11 +110,13 @@ class State:
         return joint.explanations if joint else ((0.0, Explanation()),)
 
 
-def _log_sum(logs: list[float]) -> float:
-    top = max(logs)
-    if len(logs) == 1 or top == -math.inf:
-        return top
-    return top + math.log(sum(math.exp(x - top) for x in logs))
+def _collector_paused(method):
+    """The method runs with the cyclic garbage collector paused (`dsl.core.cyclic_gc_paused`): a step and a report
+    allocate many objects and no cycles, which the collector would walk again and again while they run."""
+    def paused(*args, **kwargs):
+        with cyclic_gc_paused():
+            return method(*args, **kwargs)
+    return update_wrapper(paused, method)
 
 
 class Recognizer:
@@ -294,17 +296,10 @@ class Recognizer:
             self._bound[key] = hit
         return hit
 
+    @_collector_paused
     def observe(self, state: State, obs: Observation) -> State:
         """The state after one more observation. An observation no explanation can absorb is *rejected*:
-        it is recorded and left out, and the explanations stay as they were.
-
-        The step runs with the cyclic garbage collector paused (`dsl.core.cyclic_gc_paused`): it allocates
-        many objects (moves, placings, explanations) and no cycles, and the collector would walk the live
-        ones again and again within the step; reference counting frees the rest as it goes."""
-        with cyclic_gc_paused():
-            return self._observe(state, obs)
-
-    def _observe(self, state: State, obs: Observation) -> State:
+        it is recorded and left out, and the explanations stay as they were (`_collector_paused`)."""
         self._check(obs)
         obs = Observation(obs.action, obs.args, state.size, obs.span, obs.alternatives)
         history = _History(obs, state.history)
@@ -369,8 +364,7 @@ class Recognizer:
     def _packed(self, steps, objects: frozenset[str], approximate: bool, log_p: float) -> Component | None:
         """The new explanations merged into classes (`pack.signature_after`), weights and counts summed; the
         classes most probable first (ties in the order they arose). Only the first explanation of each class
-        is built — it stands for the class — and only for the classes the beam keeps (`build` is a function of
-        the parent and the move alone, so building it after the cut gives the same explanation)."""
+        is built, after the cut and for the classes kept: it stands for the class (`build(parent, move)`)."""
         classes: dict = {}
         for lw, n, parent, moves in steps:
             for move in moves:
@@ -388,7 +382,7 @@ class Recognizer:
         if not classes:
             return None
         kept = list(classes.values())
-        totals = [_log_sum(c[2]) for c in kept]
+        totals = [log_sum(c[2]) for c in kept]
         order = sorted(range(len(kept)), key=lambda i: (-totals[i], i))
         cut = len(order) > self.beam
         order = order[: self.beam]
@@ -423,6 +417,7 @@ class Recognizer:
                 out.add(self.lexicon.show(roots[0].category))
         return frozenset(out)
 
+    @_collector_paused
     def report(self, state: State, render: bool = False) -> Report:
         """Completed tasks and goals, pending goals with what they lack and what comes next, probabilities;
         with `render`, also `sentences` in the operator's controlled language (see `render`).
@@ -430,12 +425,7 @@ class Recognizer:
         Components are independent, so across them P(x) = 1 − Π_c (1 − P_c(x)). A pending goal's `missing` is
         the shortest remainder any explanation gives it, and `next` every action that some explanation allows
         as its instance's next step. The sentences speak of the most parsimonious explanations only (those
-        with the fewest goal instances): what they say comes next and remains is read from those.
-        Like `observe`, it runs with the cyclic garbage collector paused."""
-        with cyclic_gc_paused():
-            return self._report(state, render)
-
-    def _report(self, state: State, render: bool) -> Report:
+        with the fewest goal instances): what they say comes next and remains is read from those."""
         last = state.last
         completed: dict[str, list] = {}
         pending: dict[str, list] = {}
