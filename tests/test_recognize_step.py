@@ -133,3 +133,81 @@ def test_a_group_with_the_same_key_and_its_roots_in_another_order_is_searched_no
     assert moves(first, shared) == moves(first, StepMemo())
     assert moves(second, shared) == moves(second, StepMemo())
     assert moves(second, StepMemo())                      # C consumes Ta: one change, found by searching
+
+
+def test_the_step_and_the_report_run_with_the_cyclic_collector_paused(monkeypatch):
+    """`observe` and `report` pause the cyclic garbage collector (they allocate many objects and no cycles) and
+    resume it after; a collector the caller turned off stays off."""
+    import gc
+
+    rec = Recognizer(DOMAIN)
+    seen: list[tuple[str, bool]] = []
+    steps, summarize = Recognizer._steps, Recognizer._summarize
+
+    def spy_steps(self, *args):
+        seen.append(("step", gc.isenabled()))
+        return steps(self, *args)
+
+    def spy_summarize(self, *args):
+        seen.append(("report", gc.isenabled()))
+        return summarize(self, *args)
+
+    monkeypatch.setattr(Recognizer, "_steps", spy_steps)
+    monkeypatch.setattr(Recognizer, "_summarize", spy_summarize)
+    assert gc.isenabled()
+    state = rec.initial()
+    for i, text in enumerate(interleaved(random.Random(1), ("block1", "block2"), 2)[:4]):
+        state = rec.observe(state, rec.parse(text, i))
+        rec.report(state)
+        assert gc.isenabled()
+    assert {k for k, _ in seen} == {"step", "report"} and not any(on for _, on in seen)
+    gc.disable()
+    try:
+        rec.report(rec.observe(state, rec.parse("GO_TO(block1)", 4)))
+        assert not gc.isenabled()
+    finally:
+        gc.enable()
+
+
+def test_only_the_classes_the_beam_keeps_are_built(monkeypatch):
+    """Every A0 is a P or a Q, so n observations make n + 1 classes: with a beam of 2, each step builds the
+    representatives of the 2 classes kept, not of the 3 it found."""
+    import dsl
+    import dsl.recognize.recognizer as recognizer
+    from recognize_support import AMBIGUOUS
+
+    built = []
+
+    def counting(*args):
+        built.append(args[1])
+        return build(*args)
+
+    monkeypatch.setattr(recognizer, "build", counting)
+    rec = Recognizer(dsl.loads(AMBIGUOUS, path="amb.mg"), beam=2)
+    state = rec.initial()
+    for i in range(4):
+        built.clear()
+        state = rec.observe(state, rec.parse("A0", i))
+        assert len(built) == len(state.components[0].explanations) <= 2
+
+
+def test_observing_and_reporting_leave_no_cyclic_garbage():
+    """Nothing the step, the report or the instance analysis allocates needs the cyclic collector to be freed
+    (with the collector paused around them, cycles would pile up until it resumes): after a run with it off,
+    a collection finds nothing unreachable. The analysis's recursive search (`InstanceAnalysis._layered`'s
+    `go`, which refers to itself through its closure cell) used to leave one cycle per call, holding the
+    tables and roots its cells referred to."""
+    import gc
+
+    for domain, lexicon in (LEXICONS["derived, all methods"], (DOMAIN, None)):
+        rec = Recognizer(domain, lexicon)
+        gc.collect()
+        gc.disable()
+        try:
+            state = rec.initial()
+            for i, text in enumerate(interleaved(random.Random(3), ("block1", "block2"), 2)):
+                state = rec.observe(state, rec.parse(text, i))
+                rec.report(state, render=True)
+            assert gc.collect() == 0
+        finally:
+            gc.enable()

@@ -23,17 +23,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import partial
+from functools import partial, update_wrapper
 from typing import Iterable, Mapping, NamedTuple
 
-from dsl.core import LimitExceeded, MgError, Span
+from dsl.core import LimitExceeded, MgError, Span, cyclic_gc_paused
 from dsl.core import Domain, Recognition
 from dsl.recognize.components import Component, product
 from dsl.recognize.explain import bind, build, Explanation, extend, Node, Recipes, Root, StepMemo
 from dsl.recognize.follow import by_action, continuing
 from dsl.recognize.instances import InstanceAnalysis, InstanceInfo
 from dsl.recognize.keys import group_key, key_with_leaf
-from dsl.recognize.pack import signature_after
+from dsl.recognize.pack import log_sum, signature_after
 from dsl.recognize.report import Completed, Pending, Report
 from dsl.recognize.lexicon import (Lexicon, Observation, check_observation, compile_lexicon, complete_arguments,
                                    parse_observation, show as show_atom)
@@ -110,11 +110,13 @@ class State:
         return joint.explanations if joint else ((0.0, Explanation()),)
 
 
-def _log_sum(logs: list[float]) -> float:
-    top = max(logs)
-    if len(logs) == 1 or top == -math.inf:
-        return top
-    return top + math.log(sum(math.exp(x - top) for x in logs))
+def _collector_paused(method):
+    """The method runs with the cyclic garbage collector paused (`dsl.core.cyclic_gc_paused`): a step and a report
+    allocate many objects and no cycles, which the collector would walk again and again while they run."""
+    def paused(*args, **kwargs):
+        with cyclic_gc_paused():
+            return method(*args, **kwargs)
+    return update_wrapper(paused, method)
 
 
 class Recognizer:
@@ -294,9 +296,10 @@ class Recognizer:
             self._bound[key] = hit
         return hit
 
+    @_collector_paused
     def observe(self, state: State, obs: Observation) -> State:
         """The state after one more observation. An observation no explanation can absorb is *rejected*:
-        it is recorded and left out, and the explanations stay as they were."""
+        it is recorded and left out, and the explanations stay as they were (`_collector_paused`)."""
         self._check(obs)
         obs = Observation(obs.action, obs.args, state.size, obs.span, obs.alternatives)
         history = _History(obs, state.history)
@@ -361,9 +364,8 @@ class Recognizer:
     def _packed(self, steps, objects: frozenset[str], approximate: bool, log_p: float) -> Component | None:
         """The new explanations merged into classes (`pack.signature_after`), weights and counts summed; the
         classes most probable first (ties in the order they arose). Only the first explanation of each class
-        is built: it stands for the class."""
+        is built, after the cut and for the classes kept: it stands for the class (`build(parent, move)`)."""
         classes: dict = {}
-        is_goal = self.lexicon.is_goal
         for lw, n, parent, moves in steps:
             for move in moves:
                 key = signature_after(parent, move)
@@ -373,19 +375,20 @@ class Recognizer:
                     lw_new += math.log(mult)
                 c = classes.get(key)
                 if c is None:
-                    classes[key] = [build(parent, move, log_p, is_goal), [lw_new], n * mult]
+                    classes[key] = [parent, move, [lw_new], n * mult]
                     continue
-                c[1].append(lw_new)
-                c[2] += n * mult
+                c[2].append(lw_new)
+                c[3] += n * mult
         if not classes:
             return None
         kept = list(classes.values())
-        totals = [_log_sum(c[1]) for c in kept]
+        totals = [log_sum(c[2]) for c in kept]
         order = sorted(range(len(kept)), key=lambda i: (-totals[i], i))
         cut = len(order) > self.beam
         order = order[: self.beam]
-        return Component(objects, tuple((totals[i], kept[i][0]) for i in order), approximate or cut,
-                         tuple(kept[i][2] for i in order))
+        is_goal = self.lexicon.is_goal
+        return Component(objects, tuple((totals[i], build(kept[i][0], kept[i][1], log_p, is_goal)) for i in order),
+                         approximate or cut, tuple(kept[i][3] for i in order))
 
     def run(self, actions: Iterable[str | Observation]) -> list[Report]:
         """Observe every action in turn; one `Report` after each."""
@@ -414,6 +417,7 @@ class Recognizer:
                 out.add(self.lexicon.show(roots[0].category))
         return frozenset(out)
 
+    @_collector_paused
     def report(self, state: State, render: bool = False) -> Report:
         """Completed tasks and goals, pending goals with what they lack and what comes next, probabilities;
         with `render`, also `sentences` in the operator's controlled language (see `render`).
