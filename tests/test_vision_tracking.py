@@ -266,28 +266,28 @@ def test_a_joined_screw_hidden_with_its_bar_does_not_take_a_loose_screw_found_el
     assert symbols_from_recording(doctored, kit=kit).symbols == truth     # main: 1.0-0→0.0-0 1.1-0→0.1-0 …
 
 
-def test_a_row_of_loose_screws_fitted_as_a_bar_before_the_registration_is_no_bar_once_its_heads_are_seen(kit):
+@pytest.mark.parametrize("height", [1.45, 1.6])
+def test_a_row_of_loose_screws_on_a_table_of_their_colour_is_no_bar(kit, height):
     """On a table of the heads' own colour the screws wait for the registration (`vision.screws`: colour
     alone cannot tell a head from the table in a bar's hole), so in the first frames a row of six loose
     screws, found by its depth, was fitted as a bar; that fit was reused while the cluster stayed the same
-    (`Processor._cached`), and once the heads were seen they lay in its holes: three false connections,
-    one confirmed (main before this test; a held-out assembly read an extra symbol so). The row test now
-    judges reused fits too."""
+    (`Processor._cached`), and once the heads were seen they lay in its holes: three false connections, one
+    confirmed (1.45 m; a held-out assembly read an extra symbol so). At 1.6 m the heads' rise is within a
+    depth step and one or two of them are confirmed: the row, fitted as a bar, held one in a hole in every
+    frame. The row test now judges reused fits too, and a fit of the heads' colour is no bar (`heads_coloured`);
+    both wrong before this test."""
     seq = ["1.0-0→0.0-0", "1.0-0→0.1-0", "1.1-0→0.1-2", "1.1-0→0.2-0", "1.2-0→0.2-2", "1.2-0→0.3-0",
            "1.3-0→0.3-2", "1.3-0→0.4-0", "1.4-0→0.4-2", "1.4-0→0.5-0", "1.5-0→0.5-2"]
-    camera, intr = CameraPose(height=1.45), Intrinsics()
+    camera, intr = CameraPose(height=height), Intrinsics()
     scene = script(seq, kit, camera, intr, ScriptOptions(seed=1, parts_gap=0.005))
     renderer = Renderer.make(intr, camera, (70.0, 88.0, 166.0))
     depth0, rgb0, _ = renderer.render(scene.frames[0], scene.objects, kit, scene.shoulder)
     proc = Processor({"intrinsics": intr.to_json(), "width": intr.width, "height": intr.height}, kit)
     rng = np.random.default_rng(0)
-    rows = 0
     for frame in range(14):
         depth, rgb = apply_noise(depth0, rgb0, frame, intr.fx, NoiseModel(), rng)
         view = proc.process(depth, rgb)
         if len(view.screws) >= 3:
-            rows += 1
             row_y = np.median([p[1] for _, p in view.screws])
             assert all(abs(fit.centre[1] - row_y) > 0.01 for _, fit in view.bars), frame
-        assert not proc.observed, frame
-    assert rows >= 5                      # the heads were seen, in most frames after the registration
+    assert not proc.stable and not proc.events

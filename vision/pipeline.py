@@ -32,8 +32,8 @@ from vision.pieces import joined_pieces, table_gaps
 from vision.segment import Segmentation, TableModel, segment
 from vision.register import Registration
 from vision.result import Event
-from vision.rows import distinct_heads, screw_row
-from vision.screws import Relief, find_screws_by_colour
+from vision.rows import distinct_heads, heads_coloured, screw_row
+from vision.screws import Relief, find_screws_by_colour, heads_of_the_tables_colour
 from vision.structure import CONNECT_TOLERANCE, BarFit, TableFrame, explained, fit_bars, infer_connections
 from vision.track import Detection, Track, forget_lost, joint_bound, update_tracks
 
@@ -306,7 +306,7 @@ class Processor:
         """Screws (by the kit's colours, their heads' height in `relief` a second witness) and bars (the bar
         model fitted, bars known from the tracks first; the fits reused while the cluster is unchanged) of one
         cluster in view, in table coordinates. A fit that is a row of the heads found (`vision.rows.screw_row`)
-        is no bar, reused or not (on a table of the heads' colour a row fitted before the registration)."""
+        is no bar, reused or not, nor on a table of the heads' colour one of their colour (`heads_coloured`)."""
         table = self.table
         x, y, w, h = c.bbox
         vv, uu = np.nonzero(seg.labels[y:y + h, x:x + w] == c.label)
@@ -343,6 +343,8 @@ class Processor:
             if out:        # heads seen now that the cached fits were made without: a row of them is no bar
                 fits = [b for b in fits if not screw_row(b, pts, self._heads(c, seg, out), self.kit)]
             cache.append((c.bbox, c.area, fits))
+        if relief is not None and heads_of_the_tables_colour(self.kit, ground):    # a row of the table's colour
+            fits = [b for b in fits if not heads_coloured(b, pts, rgb[vv, uu], self.kit)]
         out += [Detection(BAR, b.kind, b.centre, b.direction, b.length, c.label) for b in fits]
         return out
 
