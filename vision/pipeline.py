@@ -303,10 +303,9 @@ class Processor:
 
     def _detect(self, c, seg: Segmentation, height: np.ndarray, valid: np.ndarray, rgb: np.ndarray,
                 density: float, cache: list, relief: Relief | None = None) -> list[Detection]:
-        """Screws (by the kit's colours, their heads' height in `relief` a second witness) and bars (the bar
-        model fitted, bars known from the tracks first; the fits reused while the cluster is unchanged) of one
-        cluster in view, in table coordinates. A fit that is a row of the heads found (`vision.rows.screw_row`)
-        is no bar, reused or not, nor on a table of the heads' colour one of their colour (`heads_coloured`)."""
+        """Screws (their colours, their heads' height in `relief` a second witness) and bars (the bar model
+        fitted, known bars first, fits reused while the cluster is unchanged; no row of the heads found,
+        `vision.rows.screw_row`, nor, on a table of their colour, a fit of it: `heads_coloured`) of a cluster."""
         table = self.table
         x, y, w, h = c.bbox
         vv, uu = np.nonzero(seg.labels[y:y + h, x:x + w] == c.label)
