@@ -206,6 +206,37 @@ def test_which_connections_are_carried_over_a_frame_they_are_not_seen_in(confirm
     assert (conn in p._carried(by_id, {0} if anchored else set(), None)) == kept
 
 
+@pytest.mark.parametrize("other_bar_in_place, kept", [(True, True), (False, False)])
+def test_a_screw_held_by_a_bar_in_place_is_not_seen_gone_from_the_next_bar(other_bar_in_place, kept):
+    """`Processor._carried`: the last bar laid onto a joined screw (a probe of this pass: 1.39 m, kinect-v1, a
+    table (65, 122, 199) near the heads' colour) was seen on it in one frame, and in the last frame the head
+    was missed. The ninth pass's rule read that as the screw's place seen empty with the new bar in place,
+    dropped the connection, and the last symbol was lost. But the screw is held by its confirmed connection
+    to the bar below, seen where it was (`anchored`): it cannot have left, so not finding it is a miss, and
+    the connection is kept (the ninth pass's case, 9753 default #53, was a loose screw track: no bar held it)."""
+    conn, joint = (1, 0, 2), (1, 2, 0)
+    p = Processor.__new__(Processor)
+    p.observed, p.stable = {conn, joint}, {joint}
+    p._in_place = lambda tr, seg: True
+    by_id = {0: Track(0, BAR, "bar3", (0.0, 0.0)), 2: Track(2, BAR, "bar3", (0.045, 0.0)),
+             1: Track(1, SCREW, "screw", (0.045, 0.0), state="lost")}
+    assert (conn in p._carried(by_id, {2} if other_bar_in_place else set(), None)) == kept
+
+
+@pytest.mark.slow
+def test_the_last_bar_laid_onto_a_joined_screw_missed_in_the_last_frame_is_read(kit, tmp_path):
+    """The probe assembly of the test above, recorded again: `main` read nine symbols of ten."""
+    from vision.evaluate import Condition, record
+    condition = Condition(6135800002, ("1.0-0→0.0-0", "1.0-0→0.1-0", "1.1-0→0.1-2", "1.2-0→0.0-1", "1.1-0→0.2-2",
+                                       "1.3-0→0.1-1", "1.2-0→0.3-2", "1.3-0→0.4-0", "1.4-0→0.4-1", "1.4-0→0.5-2"),
+                          1.3908334247089358, (65, 122, 199), 0.3407028536309487, 0.1259832575765189, None)
+    path = tmp_path / "probe2.npz"
+    truth = record(condition, path, kit, NoiseModel.preset("kinect-v1"),
+                   ScriptOptions(start_frames=2, approach_frames=1, carry_frames=2, retract_frames=1, idle_frames=3))
+    assert truth == condition.sequence
+    assert symbols_from_recording(path, kit=kit).symbols == truth
+
+
 def test_a_long_recording_with_bursts_of_junk_keeps_bounded_state():
     """`Processor.tracks`, `arrived` and `last_seen` kept every track ever made. A lost track takes the next
     far detection of its kind, so junk adds tracks only in bursts larger than any before (two frames' worth:
