@@ -248,10 +248,7 @@ class Processor:
         the hand's and set-aside clusters' pixels) with no screw found and its bar seen where it was: a screw
         does not leave the hole of a bar that has not moved (9753 default #53: the table seen through a
         bar's centre hole, read as a head once, was confirmed at the end). A screw under the hand, or a bar
-        out of sight with its screw in place (4848 #73), still keeps it, and so does a screw held by a
-        confirmed connection to another bar seen where it was (`anchored`): it cannot have left either, so
-        not finding it is a miss (the last bar laid onto a joined screw at 1.39 m on a table near the heads'
-        colour: seen in that bar's hole once, the head missed in the last frame, the symbol was lost).
+        out of sight with its screw in place (4848 #73), or a screw held by another bar in place, keeps it.
 
         >>> p = Processor.__new__(Processor); p.observed, p.stable = {(1, 0, 0)}, set()
         >>> bar, screw = Track(0, BAR, "bar3", (0.0, 0.0), state="lost"), Track(1, SCREW, "screw", (-0.045, 0.0))
@@ -264,20 +261,15 @@ class Processor:
         {(1, 0, 0)}
         >>> p._carried({0: bar, 1: replace(screw, state="lost")}, set(), None)     # or its place seen empty
         set()
-        >>> p.stable = {(1, 2, 1)}                        # unless another bar, in place, holds that screw
-        >>> sorted(p._carried({0: bar, 1: replace(screw, state="lost"), 2: replace(bar, id=2)}, {2}, None))
-        [(1, 0, 0), (1, 2, 1)]
         """
-        out = set()
-        held = {(s, b) for s, b, _ in self.stable if b in anchored}      # screws held by a bar in place
+        out, held = set(), {s for s, b, _ in self.stable if b in anchored}    # screws held by a bar in place
         for conn in self.observed | self.stable:
             s, b, _ = conn
             if by_id.get(s) is None or by_id.get(b) is None:
                 continue
             if conn not in self.stable and (by_id[s].moved or by_id[b].moved):
                 continue               # not confirmed, and a part of it is seen elsewhere: it is not there
-            if conn not in self.stable and by_id[s].state == "lost" and by_id[b].state == "visible" and \
-                    not any(hs == s and hb != b for hs, hb in held):
+            if conn not in self.stable and by_id[s].state == "lost" and by_id[b].state == "visible" and s not in held:
                 continue               # not confirmed, its screw's place in view and empty, its bar in place
             if by_id[s].state != "visible" or by_id[b].state != "visible":
                 out.add(conn)

@@ -431,11 +431,12 @@ def screw_candidates(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit: Kit,
     only with pixels the table's colour also explains (a patch of it, or a bar's hole showing it) is a screw
     when its own pixels, those of the screw's colour, rise above its ring (`HEAD_RISE`; `head_rise` with
     `head`); its `rise` is then theirs. Heads on a table of nearly their own colour are then found,
-    and the table seen between packed parts or through a hole is not. A fainter candidate (from `HEAD_FAINT`) is a screw
-    when its own pixels rise so and its disk is filled without the table's colour as a mixture on the objects'
-    edge (a head of nearly the table's colour in a bar's end hole at 1.5 m, its edge blended into the table). Without `relief`, on a table of the
-    heads' own colour (`heads_of_the_tables_colour`), a candidate the table's colour explains is no screw yet
-    ("unconfirmed"): colour alone cannot tell it from the table in a bar's hole."""
+    and the table seen between packed parts or through a hole is not. A fainter candidate (from
+    `HEAD_FAINT`) is a screw when its own pixels rise so and its disk is filled without the table's colour as
+    a mixture on the objects' edge (a head of nearly the table's colour in a bar's end hole at 1.5 m, its
+    edge blended into the table). Without `relief`, on a table of the heads' own colour
+    (`heads_of_the_tables_colour`), a candidate the table's colour explains is no screw yet ("unconfirmed"):
+    colour alone cannot tell it from the table in a bar's hole."""
     floor = fill if floor is None else floor
     H, W = rgb.shape[:2]
     x, y, w, h = bbox
