@@ -640,13 +640,16 @@ def test_a_bars_end_cut_off_at_its_end_hole_is_joined_again(kit, corner):
 
 # --- issue 18, sixth pass: a head of the table's colour at a bar's end, a screw held by a bar in place ------------
 
+@pytest.mark.xfail(strict=True, reason="open (issue 18): the faint-head rule (HEAD_FAINT) that found these heads "
+                   "took a false screw on fresh held-out assemblies (2468 default #52 at 1.59 m; measured on the "
+                   "head's own pixels, 7919 kinect-v1 #091 at 1.47 m) and was withdrawn; docs/benchmarks.md, "
+                   "'Held-out measurement of the ninth and tenth passes'")
 @pytest.mark.parametrize("height", [1.53, 1.6])
 def test_a_head_of_the_tables_colour_in_a_bars_end_hole_far_away_is_found(kit, height):
     """A head of nearly the table's colour (a blue table, a failing random scene at 1.53 m) in a lone bar's end
     hole reaches the bar's edge: its edge pixels read as a blend of bar and table, it filled 0.6-0.7 of its
-    disk and was too faint to be a screw, even without noise (3 of these 8 placements; a strict xfail until
-    the tenth pass). Its own pixels, those of the screw's colour, rise above the bar around it: once the colour
-    is on the depth, that rise and the colours without the table's make it one (`HEAD_FAINT`)."""
+    disk and was too faint to be a screw, even without noise (3 of these 8 placements). It rises above the bar
+    around it: once the colour is on the depth, that rise and the colours without the table's make it one."""
     seq = ["1.0-0→0.0-0", "1.0-0→0.1-0"]
     camera = CameraPose(height)
     for seed in range(4):
@@ -661,42 +664,3 @@ def test_a_head_of_the_tables_colour_in_a_bars_end_hole_far_away_is_found(kit, h
             proc.process(*apply_noise(depth, rgb, i, INTR.fx, NoiseModel.none(), rng))
         assert proc.registration.done
         assert [t.state for t in proc.tracks if t.type == SCREW] == ["visible"], seed
-
-
-@pytest.mark.slow
-def test_a_faint_head_must_rise_on_its_own_pixels(kit, tmp_path, monkeypatch):
-    """2468 default #52 (1.59 m, a table (115, 116, 198) of nearly the heads' colour), recorded again as
-    `bench_vision.py --random --fast` recorded it: the first faint-head rule measured a faint candidate's rise on
-    the middle of its disk, and in frame 65 took one on the edge of bar 0.3 (half a disk of the table's colour
-    beside it; the middle, on the bar, rose 8 mm above the table in its ring), a false screw that ended in an
-    extra symbol then. Measured on the pixels of the screw's colour, which are table, it does not rise: no
-    screw is found in any frame where the recording's mask shows none."""
-    import vision.pipeline as pipeline
-    from vision import open_recording
-    from vision.evaluate import Condition, record
-    condition = Condition(246800052, ("1.0-0→0.0-0", "1.0-0→0.1-0", "1.1-0→0.1-2", "1.2-0→0.1-1", "1.2-0→0.2-2",
-                                      "1.3-0→0.2-0", "1.3-0→0.3-0", "1.4-0→0.2-1", "1.4-0→0.4-0"),
-                          1.5909400660402313, (115, 116, 198), 0.28099551483581914, 0.18615454122435207, None)
-    path = tmp_path / "52.npz"
-    truth = record(condition, path, kit, NoiseModel(), ScriptOptions(start_frames=2, approach_frames=1,
-                                                                     carry_frames=2, retract_frames=1,
-                                                                     idle_frames=3))
-    found: list = []
-    original = pipeline.find_screws_by_colour
-    monkeypatch.setattr(pipeline, "find_screws_by_colour", lambda *a, **k: found.extend(out := original(*a, **k))
-                        or out)
-    false = []
-    with open_recording(path) as rec:
-        screws = {o["mask_id"] for o in rec.header["objects"] if o["id"].startswith("1.")}
-        proc = Processor(rec.header, kit)
-        for i in range(rec.frames):
-            found.clear()
-            proc.process(*rec.frame(i))
-            mask = rec.mask(i)
-            for u, v, _ in found:
-                iu, iv = int(round(u)), int(round(v))
-                if not screws & set(mask[iv - 1:iv + 2, iu - 1:iu + 2].ravel().tolist()):
-                    false.append((i, iu, iv))
-        proc.finish()
-    assert false == []
-    assert proc.symbols() == truth

@@ -18,9 +18,7 @@ hole or a gap lies below the bars around it and is dropped, and a candidate the 
 kept only when it rises on its own pixels, those of the screw's colour (`screw_candidates`): the table of that
 colour seen in a bar's hole or beside its edge, where the Kinect drops the depth, leaves the bar as the disk's
 middle, risen above the table around it, while the pixels of the head's colour lie on the table (9753 default
-#53). The same witness lets a fainter candidate be a screw (`HEAD_FAINT`): a head of nearly the table's colour
-in a bar's end hole at 1.5 m, whose edge pixels read as a blend of bar and table. Before the registration,
-and without depth, colour decides, except on a table of the heads' own colour
+#53). Before the registration, and without depth, colour decides, except on a table of the heads' own colour
 (`heads_of_the_tables_colour`): there a candidate that the table's colour explains waits for the depth (a bar's
 hole in the parts area, read by colour alone in the first frames, was confirmed into a connection before the
 registration was done).
@@ -177,20 +175,19 @@ def screw_shares(rgb: np.ndarray, box: tuple[int, int, int, int], kit: Kit, obje
     is a possible mixture only in object pixels beside a table pixel (`screw_fraction`). Object pixels of the
     table's colour (`TABLE_TOLERANCE`) in patches larger than `TABLE_PATCH` heads of radius `radius_px` (any
     patch without it) have none."""
-    share, tabled, _, _ = _shares(rgb, box, kit, objects, table, radius_px)
+    share, tabled, _ = _shares(rgb, box, kit, objects, table, radius_px)
     share[tabled] = 0.0
     return share
 
 
 class _Shares(NamedTuple):
-    """A region's screw shares before the table's patches are cleared (`screw_shares`), those patches, the
-    object pixels away from the objects' edge (where the table's colour is not a mixture `screw_fraction`
-    was given), and the object pixels on the edge (where it is)."""
+    """A region's screw shares before the table's patches are cleared (`screw_shares`), those patches, and
+    the object pixels away from the objects' edge (where the table's colour is not a mixture `screw_fraction`
+    was given)."""
 
     share: np.ndarray
     tabled: np.ndarray
     interior: np.ndarray
-    edge: np.ndarray
 
 
 def _shares(rgb: np.ndarray, box: tuple[int, int, int, int], kit: Kit, objects: np.ndarray | None,
@@ -219,7 +216,7 @@ def _shares(rgb: np.ndarray, box: tuple[int, int, int, int], kit: Kit, objects: 
             big &= np.bincount(labels[tabled], minlength=n) > 0
             big[0] = False
             tabled = big[labels]
-    return _Shares(share, tabled, interior, edge)
+    return _Shares(share, tabled, interior)
 
 
 def _table_free_score(shares: _Shares, region: np.ndarray, kit: Kit, table: tuple[float, float, float],
@@ -237,20 +234,6 @@ def _table_free_score(shares: _Shares, region: np.ndarray, kit: Kit, table: tupl
     least[shares.tabled[v0:v1, u0:u1]] = 0.0
     weights = disk[v0 - (v - r):v1 - (v - r), u0 - (u - r):u1 - (u - r)]
     return float((least * weights).sum())
-
-
-def _head_score(shares: _Shares, region: np.ndarray, kit: Kit, v: int, u: int, disk: np.ndarray) -> float:
-    """The head-sized score at (v, u) with the table's colour no possible mixture anywhere (not even on the
-    objects' edge): what the screw's colours fill of the disk once the depth has shown a head there."""
-    r = disk.shape[0] // 2
-    h, w = shares.share.shape
-    v0, v1, u0, u1 = max(0, v - r), min(h, v + r + 1), max(0, u - r), min(w, u + r + 1)
-    most = shares.share[v0:v1, u0:u1].copy()
-    edge = shares.edge[v0:v1, u0:u1]
-    if edge.any():
-        most[edge] = screw_fraction(region[v0:v1, u0:u1][edge], kit)
-    weights = disk[v0 - (v - r):v1 - (v - r), u0 - (u - r):u1 - (u - r)]
-    return float((most * weights).sum())
 
 
 HEAD_TABLE = 2 * TABLE_TOLERANCE
@@ -291,18 +274,6 @@ HEAD_RISE = 0.002
 colour: `TABLE_PATCH` would clear them) is a screw when its own pixels (`HEAD_PIXEL`) rise at least this (m)
 above the ring around it: the table seen between packed parts, in a bar's hole or beside its edge does not
 rise above them, a head does."""
-HEAD_FAINT = 0.5
-"""With the depth, a candidate filling at least this fraction of its disk, but less than the fill, is a screw
-when its own pixels (`HEAD_PIXEL`) rise above the ring around it (`HEAD_RISE`; `head_rise` with `head`), and the
-screw's colours fill its disk once the table's colour is no possible mixture on the objects' edge: a head of
-nearly the table's colour in a bar's end hole reaches the bar's edge at 1.5 m (its 12 mm in the bar's 15 mm
-width, the rest within the blur of a pixel), and its edge pixels then read as bar and table (0.6–0.7 of a
-disk): on a table of (34, 103, 209) the head's chromaticity lies within 0.01 of a blend of the table and the
-bar, so only its middle pixels count. A hole showing the table lies below its ring, and the table seen beside
-a bar's edge lies on the table: measured on the middle of the disk instead, that rule took the bar beside the
-table's pixels for a head that rose 8 mm (2468 default #52, 1.59 m: a false screw, and the rule was withdrawn
-twice); measured on the pixels of the screw's colour it does not rise. The floor only limits the peaks
-examined; the rule is the rise and the fill without the table's colour on the edge."""
 RELIEF_INNER = 0.8
 """The middle of a head whose height is measured: this fraction of its radius (its rim blurs into what is
 around it, laterally by about a pixel)."""
@@ -384,8 +355,7 @@ def _head_pixels(win: np.ndarray, top: int, left: int) -> tuple[np.ndarray, np.n
 class Candidate(NamedTuple):
     """A peak of the head-sized screw share (`screw_candidates`): its centre (u, v) in pixels, its score (the
     fraction of a head's disk the screw's colours fill), its rise above the ring around it (m; None without
-    depth) and the verdict: "screw", or why not — "faint" (score below the fill, and not a faint head that
-    rises on its own pixels, `HEAD_FAINT`), "no core" (no pure screw
+    depth) and the verdict: "screw", or why not — "faint" (score below the fill), "no core" (no pure screw
     pixel), "trough" (lower than its ring, `HEAD_TROUGH`), "flat" (explained only by the table's colour and
     not rising, `HEAD_RISE`), "unconfirmed" (explained only by a table of the heads' colour, and no depth to
     confirm it yet)."""
@@ -431,12 +401,9 @@ def screw_candidates(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit: Kit,
     only with pixels the table's colour also explains (a patch of it, or a bar's hole showing it) is a screw
     when its own pixels, those of the screw's colour, rise above its ring (`HEAD_RISE`; `head_rise` with
     `head`); its `rise` is then theirs. Heads on a table of nearly their own colour are then found,
-    and the table seen between packed parts or through a hole is not. A fainter candidate (from
-    `HEAD_FAINT`) is a screw when its own pixels rise so and its disk is filled without the table's colour as
-    a mixture on the objects' edge (a head of nearly the table's colour in a bar's end hole at 1.5 m, its
-    edge blended into the table). Without `relief`, on a table of the heads' own colour
-    (`heads_of_the_tables_colour`), a candidate the table's colour explains is no screw yet ("unconfirmed"):
-    colour alone cannot tell it from the table in a bar's hole."""
+    and the table seen between packed parts or through a hole is not. Without `relief`, on a table of the
+    heads' own colour (`heads_of_the_tables_colour`), a candidate the table's colour explains is no screw yet
+    ("unconfirmed"): colour alone cannot tell it from the table in a bar's hole."""
     floor = fill if floor is None else floor
     H, W = rgb.shape[:2]
     x, y, w, h = bbox
@@ -454,8 +421,7 @@ def screw_candidates(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit: Kit,
     disk = ((xx * xx + yy * yy) <= reach * reach).astype(np.float32)
     disk /= np.float32(math.pi * radius_px * radius_px)
     score = cv2.filter2D(share, -1, disk, borderType=cv2.BORDER_CONSTANT)
-    low = min(floor, HEAD_FAINT) if confirm else floor
-    peaks = (score >= cv2.dilate(score, np.ones((2 * r + 1, 2 * r + 1), np.uint8))) & (score >= low)
+    peaks = (score >= cv2.dilate(score, np.ones((2 * r + 1, 2 * r + 1), np.uint8))) & (score >= floor)
     out: list[Candidate] = []
     for v, u in zip(*np.nonzero(peaks)):
         lo_v, lo_u = max(0, v - r), max(0, u - r)
@@ -468,13 +434,6 @@ def screw_candidates(rgb: np.ndarray, bbox: tuple[int, int, int, int], kit: Kit,
         rise = None
         if score[v, u] < fill:
             verdict = "faint"
-            if confirm and win.max() >= SCREW_CORE and \
-                    (rise := head_rise(relief, cu, cv, radius_px,
-                                       _head_pixels(win, lo_v + y0, lo_u + x0))) is not None and \
-                    rise >= HEAD_RISE and _head_score(shares, rgb[y0:y1, x0:x1], kit, v, u, disk) >= fill:
-                verdict = "screw"
-            elif score[v, u] < floor:
-                continue
         elif win.max() < SCREW_CORE:
             verdict = "no core"
         elif relief is not None and (rise := head_rise(relief, cu, cv, radius_px)) is not None \
