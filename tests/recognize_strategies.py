@@ -201,3 +201,12 @@ def recursive_lexicons(draw):
     goals = draw(st.lists(st.sampled_from(made), min_size=1, max_size=2, unique=True))
     objects = ("o1", "o2")[: draw(st.integers(1, 2))]
     return domain_of(entries, goals, objects), objects
+
+
+def draw_any_case(data) -> tuple:
+    """(domain, recognition lexicon or None, actions): half the time a recursive lexicon (`recursive_lexicons`:
+    unary cycles, so unfinished tables) with a stream over some of its objects, else `draw_case`."""
+    if data.draw(st.booleans()):
+        domain, objects = data.draw(recursive_lexicons())
+        return domain, None, data.draw(streams(objects[: data.draw(st.integers(1, len(objects)))], 8))
+    return draw_case(data)

@@ -16,7 +16,7 @@ import dsl.recognize.frontier as frontier
 from dsl.recognize import Recognizer, derive_recognition
 from dsl.recognize.instances import InstanceAnalysis, _roots_of
 from dsl.recognize.tables import Tables
-from recognize_strategies import draw_case, recursive_lexicons, streams
+from recognize_strategies import draw_any_case
 
 SEED_STREAMS = (
     ["GO_TO(block1)", "SEARCH(block1)", "MOVE_HAND_TO(block1)", "CLOSE_FINGERS(block1)", "MOVE_HAND_UP(block1)"],
@@ -153,12 +153,7 @@ def test_the_derived_tables_are_the_searched_ones(data):
     analysis built (derived or searched) equals the searched one, with as many derivations, and so does every
     group's analysis — also when each key is analysed cold, last first (its tables derived from those of
     its own subsets, not of the groups before it)."""
-    if data.draw(st.booleans()):
-        domain, objects = data.draw(recursive_lexicons())
-        recognition = None
-        actions = data.draw(streams(objects[: data.draw(st.integers(1, len(objects)))], 8))
-    else:
-        domain, recognition, actions = draw_case(data)
+    domain, recognition, actions = draw_any_case(data)
     try:
         rec = Recognizer(domain, recognition, beam=100_000)
     except dsl.MgError:            # a lexicon the compiler refuses (E851 …): not what this test is about

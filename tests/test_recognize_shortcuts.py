@@ -17,7 +17,7 @@ import dsl.recognize.prefixes as prefixes
 import dsl.recognize.tables as tables
 from dsl.recognize import Recognizer, derive_recognition
 from dsl.recognize.instances import InstanceAnalysis
-from recognize_strategies import draw_case, recursive_lexicons, streams
+from recognize_strategies import draw_any_case
 from test_recognize_incremental import SEED_STREAMS, _seed
 
 
@@ -209,12 +209,7 @@ def test_the_shortcuts_change_no_table(data):
     """On random recursive (unary cycles: the unfinished tables), hand-written, derived and open-parameter
     lexicons' runs, every table, its number of derivations, every group's analysis and every report are
     those of the analysis without the shortcuts."""
-    if data.draw(st.booleans()):
-        domain, objects = data.draw(recursive_lexicons())
-        recognition = None
-        actions = data.draw(streams(objects[: data.draw(st.integers(1, len(objects)))], 8))
-    else:
-        domain, recognition, actions = draw_case(data)
+    domain, recognition, actions = draw_any_case(data)
     try:
         Recognizer(domain, recognition)
     except dsl.MgError:            # a lexicon the compiler refuses (E851 …): not what this test is about
