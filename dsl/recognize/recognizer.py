@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import partial, update_wrapper
+from functools import partial
 from typing import Iterable, Mapping, NamedTuple
 
 from dsl.core import LimitExceeded, MgError, Span, cyclic_gc_paused
@@ -108,15 +108,6 @@ class State:
                                 "inspect State.components instead")
         joint = product(self.components)
         return joint.explanations if joint else ((0.0, Explanation()),)
-
-
-def _collector_paused(method):
-    """The method runs with the cyclic garbage collector paused (`dsl.core.cyclic_gc_paused`): a step and a report
-    allocate many objects and no cycles, which the collector would walk again and again while they run."""
-    def paused(*args, **kwargs):
-        with cyclic_gc_paused():
-            return method(*args, **kwargs)
-    return update_wrapper(paused, method)
 
 
 class Recognizer:
@@ -296,10 +287,10 @@ class Recognizer:
             self._bound[key] = hit
         return hit
 
-    @_collector_paused
+    @cyclic_gc_paused()     # a step and a report allocate many objects and no cycles (dsl.core.gcpause)
     def observe(self, state: State, obs: Observation) -> State:
         """The state after one more observation. An observation no explanation can absorb is *rejected*:
-        it is recorded and left out, and the explanations stay as they were (`_collector_paused`)."""
+        it is recorded and left out, and the explanations stay as they were."""
         self._check(obs)
         obs = Observation(obs.action, obs.args, state.size, obs.span, obs.alternatives)
         history = _History(obs, state.history)
@@ -417,7 +408,7 @@ class Recognizer:
                 out.add(self.lexicon.show(roots[0].category))
         return frozenset(out)
 
-    @_collector_paused
+    @cyclic_gc_paused()     # a step and a report allocate many objects and no cycles (dsl.core.gcpause)
     def report(self, state: State, render: bool = False) -> Report:
         """Completed tasks and goals, pending goals with what they lack and what comes next, probabilities;
         with `render`, also `sentences` in the operator's controlled language (see `render`).
