@@ -33,13 +33,17 @@ class _SearchEveryGroup(StepMemo):
 
 class _Checked(Recognizer):
     """Checks, for every extension, that its class told from the parent and the move is the class of the
-    explanation built (`pack.signature_after`)."""
+    explanation built (`pack.signature_after`, and as numbers, `pack.Signatures`, with a replayed placing's
+    finished category taken from its recipe)."""
 
     def _packed(self, steps, objects, approximate, log_p):
         steps = list(steps)
+        numbers = self._signatures
         for _, _, parent, moves in steps:
             for move in moves:
-                assert signature_after(parent, move) == signature(build(parent, move, log_p, self.lexicon.is_goal))
+                told = numbers.after(numbers.of(parent), parent, move)
+                built = signature(build(parent, move, log_p, self.lexicon.is_goal))
+                assert signature_after(parent, move) == built == (numbers.kinds[told[0]], numbers.dones[told[1]])
         return super()._packed(iter(steps), objects, approximate, log_p)
 
 

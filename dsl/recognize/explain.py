@@ -105,15 +105,15 @@ class Explanation:
     """The groups' key numbers, sorted: the multiset packing compares and reports count over."""
 
     def finish(self, node: Node, groups: tuple[Group, ...], log_p: float, gained: float,
-               goal: bool, kinds: tuple[int, ...] | None = None) -> "Explanation":
+               goal: bool, kinds: tuple[int, ...] | None = None, done_key: tuple | None = None) -> "Explanation":
         """This explanation with `node` finished (moved to `done`), the other groups `groups` (whose sorted key
-        numbers are `kinds`, when known)."""
+        numbers are `kinds`, and the finished roots' `done_key`, when known)."""
         name = _closed(node.category)
         known = any(n == name for n, _ in self.done_names)
         names = self.done_names if known else self.done_names + ((name, goal),)
         examples = self.done_examples if known else self.done_examples + (node,)
         return Explanation(groups, Done(node, self.done), self.log_choice + log_p, self.log_done + gained,
-                           done_key_after(self, node), names, examples,
+                           done_key_after(self, node) if done_key is None else done_key, names, examples,
                            _kinds(groups) if kinds is None else kinds)
 
     @property
@@ -286,12 +286,21 @@ def kinds_after(explanation: Explanation, gi: int | None, kid: int | None) -> tu
     return tuple(kinds)
 
 
+def done_item(node: Node) -> tuple:
+    """What `Explanation.done_key` counts of a finished root: its category, open parameters renamed."""
+    name = _closed(node.category)
+    return name.name, name.features, name.params
+
+
 def done_key_after(explanation: Explanation, node: Node) -> tuple:
     """`explanation.done_key` with `node` finished too."""
-    name = _closed(node.category)
-    key = (name.name, name.features, name.params)
-    counts = dict(explanation.done_key)
-    counts[key] = counts.get(key, 0) + 1
+    return done_key_with(explanation.done_key, done_item(node))
+
+
+def done_key_with(done_key: tuple, item: tuple) -> tuple:
+    """`done_key` with one more finished root counted as `item` (`done_item`)."""
+    counts = dict(done_key)
+    counts[item] = counts.get(item, 0) + 1
     return tuple(sorted(counts.items()))
 
 
@@ -394,24 +403,51 @@ class StepMemo:
         self.leaves: dict[tuple[int, int], Root] = {}
 
 
-class Placing(NamedTuple):
+class Placing:
     """One consistent way the observation's category changes one group: the group's roots after it (`others`
-    and the `placed` root), their key, log weight and key number, and whether the placed root is finished
-    (`finishes`)."""
+    and the `placed` root, `roots` both), their key, log weight and key number, whether the placed root is
+    finished (`finishes`) and then its category as `done_key` counts it (`closed`).
 
-    others: tuple[Root, ...]
-    placed: Root
-    roots: tuple[Root, ...]
-    key: tuple
-    log_weight: float
-    kid: int
-    finished: bool
+    A placing replayed from a recipe (`_replay`) makes its roots only when they are first asked for: most
+    placings stand for an explanation whose class another one already stands for, or that the beam cuts, and
+    are never built; the roots made later are the ones made at once (a replay is a function of the group's
+    roots, the recipe, the choice and the observation)."""
+
+    __slots__ = ("key", "log_weight", "kid", "finished", "closed", "_roots", "_others", "_placed", "_how")
+
+    def __init__(self, others: tuple[Root, ...] | None, placed: Root | None, key: tuple, log_weight: float,
+                 kid: int, finished: bool, closed: tuple | None, how: tuple | None = None) -> None:
+        self.key, self.log_weight, self.kid, self.finished, self.closed = key, log_weight, kid, finished, closed
+        self._others, self._placed, self._how = others, placed, how
+        self._roots = None if how is not None else others + (placed,)
+
+    def _make(self) -> None:
+        self._others, self._placed = _replayed(*self._how)
+        self._roots, self._how = self._others + (self._placed,), None
+
+    @property
+    def others(self) -> tuple[Root, ...]:
+        if self._how is not None:
+            self._make()
+        return self._others
+
+    @property
+    def placed(self) -> Root:
+        if self._how is not None:
+            self._make()
+        return self._placed
+
+    @property
+    def roots(self) -> tuple[Root, ...]:
+        if self._how is not None:
+            self._make()
+        return self._roots
 
 
 class _Recipe(NamedTuple):
     """How one placing was made, by positions in the group's roots (`_replay` repeats it on a group with the same
     key and the same order of roots): the roots consumed (None: the leaf joined), the fills (`integrate`), and
-    the result's key, log weight, key number and whether it is finished."""
+    the result's key, log weight, key number, whether it is finished and its `closed` category."""
 
     consumed: tuple[int, ...] | None
     fills: tuple[tuple[int, int], ...]
@@ -419,6 +455,7 @@ class _Recipe(NamedTuple):
     log_weight: float
     kid: int
     finished: bool
+    closed: tuple | None
 
 
 def _order(roots: tuple[Root, ...]) -> tuple[int, ...]:
@@ -471,12 +508,12 @@ def _placings(group: Group | None, entry: CompiledEntry, subst: Subst, k: int, c
             positions = tuple(next(i for i, r in enumerate(roots) if r is c) for c in consumed)
             for others, placed, fills in integrate(rest, made, constants):
                 if _weighed(out, others, placed, None, weigh, inert):
-                    recipes.append(_Recipe(positions, fills, *out[-1][3:]))
+                    recipes.append(_recipe(positions, fills, out[-1]))
     else:
         for others, placed, fills in integrate(group.roots, item, constants):
             joined = group.kid if others is group.roots and type(placed) is Node and not placed.children else None
             if _weighed(out, others, placed, joined, weigh, inert):  # joined: a leaf after the group as it was
-                recipes.append(_Recipe(None, fills, *out[-1][3:]))
+                recipes.append(_recipe(None, fills, out[-1]))
     memo.recipes[shape] = recipes
     if not recipes:
         memo.dead.add((group.kid, obs.action, obs.args, k))
@@ -485,10 +522,22 @@ def _placings(group: Group | None, entry: CompiledEntry, subst: Subst, k: int, c
     return out
 
 
+def _recipe(consumed: tuple[int, ...] | None, fills: tuple[tuple[int, int], ...], placing: Placing) -> _Recipe:
+    return _Recipe(consumed, fills, placing.key, placing.log_weight, placing.kid, placing.finished, placing.closed)
+
+
 def _replay(roots: tuple[Root, ...], recipe: _Recipe, entry: CompiledEntry, subst: Subst, leaf: Root | None,
             obs: Observation, constants: frozenset[str]) -> Placing:
     """The placing `recipe` made, made again on `roots` (a group with the recipe's key and order of roots):
-    the same roots consumed, unified in the same order, the same waiting roots filled."""
+    the same roots consumed, unified in the same order, the same waiting roots filled (`_replayed`, when the
+    placing's roots are first asked for)."""
+    return Placing(None, None, recipe.key, recipe.log_weight, recipe.kid, recipe.finished, recipe.closed,
+                   (roots, recipe, entry, subst, leaf, obs, constants))
+
+
+def _replayed(roots: tuple[Root, ...], recipe: _Recipe, entry: CompiledEntry, subst: Subst, leaf: Root | None,
+              obs: Observation, constants: frozenset[str]) -> tuple[tuple[Root, ...], Root]:
+    """The other roots and the placed root of `_replay`'s placing."""
     if recipe.consumed is None:
         item, others = leaf, roots
     else:
@@ -502,35 +551,36 @@ def _replay(roots: tuple[Root, ...], recipe: _Recipe, entry: CompiledEntry, subs
         w = others[i]
         item = fill(w, k, item, unify(w.layers[0][k], item.category, {}, constants))
         others = others[:i] + others[i + 1:]
-    return Placing(others, item, others + (item,), recipe.key, recipe.log_weight, recipe.kid, recipe.finished)
+    return others, item
 
 
 def _weighed(out: list[Placing], others: tuple[Root, ...], placed: Root, joined: int | None,
              weigh: Callable[[tuple[Root, ...], int | None], tuple[tuple, float, int]],
              inert: Callable[[Node], bool]) -> bool:
     """Append the placing to `out` if some goal instance can hold its roots; True when it did."""
-    roots = others + (placed,)
-    key, lw, kid = weigh(roots, joined)
+    key, lw, kid = weigh(others + (placed,), joined)
     if lw == -math.inf:
         return False
-    out.append(Placing(others, placed, roots, key, lw, kid, finishes(others, placed, inert)))
+    finished = finishes(others, placed, inert)
+    out.append(Placing(others, placed, key, lw, kid, finished, done_item(placed) if finished else None))
     return True
 
 
-def build(explanation: Explanation, move: Move, log_p: float, is_goal: Callable[[str], bool]) -> Explanation:
+def build(explanation: Explanation, move: Move, log_p: float, is_goal: Callable[[str], bool],
+          kinds: tuple[int, ...] | None = None, done_key: tuple | None = None) -> Explanation:
     """The explanation `move` makes of `explanation`: its group `gi` (None: a new one) changed as the placing
-    says, or finished (`finishes`)."""
-    gi, placing, _ = move
-    others, placed, roots, key, lw, kid, finished = placing
+    says, or finished (`finishes`). `kinds` and `done_key`, when given, are the new explanation's (as
+    `pack.Signatures` found them)."""
+    gi, placing = move.gi, move.placing
     rest = explanation.groups if gi is None else explanation.groups[:gi] + explanation.groups[gi + 1:]
-    if finished:
-        return explanation.finish(placed, rest, log_p, lw, is_goal(placed.category.name),
-                                  kinds_after(explanation, gi, None))
-    group = Group(roots, key, lw, kid)
+    if placing.finished:
+        return explanation.finish(placing.placed, rest, log_p, placing.log_weight, is_goal(placing.placed.category.name),
+                                  kinds_after(explanation, gi, None) if kinds is None else kinds, done_key)
+    group = Group(placing.roots, placing.key, placing.log_weight, placing.kid)
     groups = rest + (group,) if gi is None else explanation.groups[:gi] + (group,) + explanation.groups[gi + 1:]
     return Explanation(groups, explanation.done, explanation.log_choice + log_p, explanation.log_done,
                        explanation.done_key, explanation.done_names, explanation.done_examples,
-                       kinds_after(explanation, gi, kid))
+                       kinds_after(explanation, gi, placing.kid) if kinds is None else kinds)
 
 
 def _kinds(groups: tuple[Group, ...]) -> tuple[int, ...]:

@@ -21,7 +21,7 @@ from __future__ import annotations
 import math
 from typing import Hashable
 
-from dsl.recognize.explain import done_key_after, Explanation, kinds_after, Move
+from dsl.recognize.explain import done_key_after, done_key_with, Explanation, kinds_after, Move
 
 
 def signature(e: Explanation) -> Hashable:
@@ -36,6 +36,69 @@ def signature_after(e: Explanation, move: Move) -> Hashable:
     if placing.finished:
         return kinds_after(e, move.gi, None), done_key_after(e, placing.placed)
     return kinds_after(e, move.gi, placing.kid), e.done_key
+
+
+class Signatures:
+    """Signatures as pairs of numbers, and a signature after a move found from its parent's numbers: what the
+    recognizer's classes are keyed on (`Recognizer._packed`). Equal numbers ⇔ equal `signature`s: each
+    distinct multiset of group keys (`Explanation.kinds`) and of finished roots (`done_key`) is numbered the
+    first time it is seen, and what a move makes of a numbered multiset — a key number out, another in, or a
+    finished root more — is found once (`kinds_after`, `done_key_with`) and then looked up by numbers, so a
+    move costs no sorted tuple (a parent's multisets are the classes of the step before, and recur).
+
+    >>> sig = Signatures()
+    >>> sig.of(Explanation(kinds=(1, 3))) == sig.of(Explanation(kinds=(1, 3))) != sig.of(Explanation(kinds=(3,)))
+    True
+    """
+
+    __slots__ = ("kinds", "kinds_number", "dones", "done_number", "kinds_moves", "done_moves")
+
+    def __init__(self) -> None:
+        self.kinds: list[tuple[int, ...]] = []
+        self.kinds_number: dict[tuple[int, ...], int] = {}
+        self.dones: list[tuple] = []
+        self.done_number: dict[tuple, int] = {}
+        self.kinds_moves: dict[tuple[int, int | None, int | None], int] = {}
+        self.done_moves: dict[tuple[int, tuple], int] = {}
+
+    def __len__(self) -> int:
+        return len(self.kinds) + len(self.dones) + len(self.kinds_moves) + len(self.done_moves)
+
+    def _kinds(self, kinds: tuple[int, ...]) -> int:
+        n = self.kinds_number.get(kinds)
+        if n is None:
+            n = self.kinds_number[kinds] = len(self.kinds)
+            self.kinds.append(kinds)
+        return n
+
+    def _done(self, done_key: tuple) -> int:
+        n = self.done_number.get(done_key)
+        if n is None:
+            n = self.done_number[done_key] = len(self.dones)
+            self.dones.append(done_key)
+        return n
+
+    def of(self, e: Explanation) -> tuple[int, int]:
+        """The numbers of `signature(e)`."""
+        return self._kinds(e.kinds), self._done(e.done_key)
+
+    def after(self, numbers: tuple[int, int], e: Explanation, move: Move) -> tuple[int, int]:
+        """The numbers of `signature_after(e, move)`, where `numbers` are `of(e)`."""
+        placing = move.placing
+        old = None if move.gi is None else e.groups[move.gi].kid
+        new = None if placing.finished else placing.kid
+        kn, dn = numbers
+        at = (kn, old, new)
+        kinds = self.kinds_moves.get(at)
+        if kinds is None:
+            kinds = self.kinds_moves[at] = self._kinds(kinds_after(e, move.gi, new))
+        if not placing.finished:
+            return kinds, dn
+        at = (dn, placing.closed)
+        done = self.done_moves.get(at)
+        if done is None:
+            done = self.done_moves[at] = self._done(done_key_with(e.done_key, placing.closed))
+        return kinds, done
 
 
 def log_sum(logs: list[float]) -> float:

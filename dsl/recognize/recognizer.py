@@ -33,8 +33,8 @@ from dsl.recognize.explain import bind, build, Explanation, extend, Node, Recipe
 from dsl.recognize.follow import by_action, continuing
 from dsl.recognize.instances import InstanceAnalysis, InstanceInfo
 from dsl.recognize.keys import group_key, key_with_leaf
-from dsl.recognize.pack import log_sum, signature_after
-from dsl.recognize.report import Completed, Pending, Report
+from dsl.recognize.pack import log_sum, Signatures
+from dsl.recognize.report import Report, shortest as _shortest, values
 from dsl.recognize.lexicon import (Lexicon, Observation, check_observation, compile_lexicon, complete_arguments,
                                    parse_observation, show as show_atom)
 
@@ -53,7 +53,8 @@ the input: past it the memory is emptied and refilled as the stream goes on)."""
 
 MAX_RECIPES = 65_536
 """Most group changes (`explain.Recipes`: recipes and groups found unchanged) a `Recognizer` keeps from one
-observation to the next, and apart most summaries of explanations' group keys it keeps for its reports. A
+observation to the next, apart most numbered signatures and their moves (`pack.Signatures`), and apart most
+summaries of explanations' group keys it keeps for its reports. A
 memory bound for long streams over many objects, not a limit on the input: past it they are forgotten and
 found again (the reports are the same either way)."""
 
@@ -159,6 +160,8 @@ class Recognizer:
         """Per ground action, the lexicon's entries for it with their parameters bound (`bind`)."""
         self._recipes = Recipes()
         """How groups change, per group key and ground action (`explain.Recipes`): found once per recognizer."""
+        self._signatures = Signatures()
+        """The classes' signatures as numbers (`pack.Signatures`), kept from one observation to the next."""
         self._kinds_facts: dict[tuple[int, ...], tuple] = {}
         """Per multiset of group keys (`Explanation.kinds`), what `_summarize` reads of it (`_kinds_summary`)."""
         self._said: tuple[dict, dict] = ({}, {})
@@ -357,16 +360,23 @@ class Recognizer:
         classes most probable first (ties in the order they arose). Only the first explanation of each class
         is built, after the cut and for the classes kept: it stands for the class (`build(parent, move)`)."""
         classes: dict = {}
+        if len(self._signatures) > MAX_RECIPES:
+            self._signatures = Signatures()
+        signatures = self._signatures
+        after = signatures.after
         for lw, n, parent, moves in steps:
+            if not moves:
+                continue
+            numbers = signatures.of(parent)
             for move in moves:
-                key = signature_after(parent, move)
+                key = after(numbers, parent, move)
                 mult = move.multiplicity
                 lw_new = lw + move.delta(parent, log_p)
                 if mult != 1:
                     lw_new += math.log(mult)
                 c = classes.get(key)
                 if c is None:
-                    classes[key] = [parent, move, [lw_new], n * mult]
+                    classes[key] = [parent, move, [lw_new], n * mult, key]
                     continue
                 c[2].append(lw_new)
                 c[3] += n * mult
@@ -378,7 +388,10 @@ class Recognizer:
         cut = len(order) > self.beam
         order = order[: self.beam]
         is_goal = self.lexicon.is_goal
-        return Component(objects, tuple((totals[i], build(kept[i][0], kept[i][1], log_p, is_goal)) for i in order),
+        kinds, dones = signatures.kinds, signatures.dones
+        return Component(objects, tuple((totals[i], build(kept[i][0], kept[i][1], log_p, is_goal,
+                                                          kinds[kept[i][4][0]], dones[kept[i][4][1]]))
+                                        for i in order),
                          approximate or cut, tuple(kept[i][3] for i in order))
 
     def run(self, actions: Iterable[str | Observation]) -> list[Report]:
@@ -445,7 +458,7 @@ class Recognizer:
                 elif said[0] == entry[3][0]:
                     entry[3] = (said[0], min(said[1], entry[3][1], key=_shortest), entry[3][2] | said[2])
         self._summaries = cache
-        comp, pend = self._values(completed, pending)
+        comp, pend, self._said = values(completed, pending, self._said)
         text: tuple[str, ...] = ()
         if render:
             if self._renderer is None:
@@ -462,33 +475,6 @@ class Recognizer:
         return Report(state.size, str(last) if last else "",
                       bool(state.rejected and last and state.rejected[-1] == last.index),
                       comp, pend, state.count, state.approximate, text)
-
-    def _values(self, completed: dict[str, list], pending: dict[str, list]
-                ) -> tuple[tuple[Completed, ...], tuple[Pending, ...]]:
-        """The report's `Completed` and `Pending` values, most probable first (ties by name), from the merged
-        (1 − P, …) entries; a value the last report had with the same fields is that report's object (most
-        goals are untouched by one observation)."""
-        was_done, was_pending = self._said
-        done_now: dict[tuple, Completed] = {}
-        pending_now: dict[tuple, Pending] = {}
-        comp = []
-        for k, v in sorted(completed.items(), key=lambda kv: (round(kv[1][0] - 1.0, 12), kv[0])):
-            fields = (k, v[1], 1.0 - v[0])
-            c = was_done.get(fields)
-            if c is None:
-                c = Completed(*fields)
-            done_now[fields] = c
-            comp.append(c)
-        pend = []
-        for k, v in sorted(pending.items(), key=lambda kv: (round(kv[1][0] - 1.0, 12), kv[0])):
-            fields = (k, tuple(v[1]), v[2], 1.0 - v[0])
-            p = was_pending.get(fields)
-            if p is None:
-                p = Pending(*fields)
-            pending_now[fields] = p
-            pend.append(p)
-        self._said = (done_now, pending_now)
-        return tuple(comp), tuple(pend)
 
     def _facts(self, kid: int) -> tuple[tuple[tuple[str, bool], ...], tuple, float, dict, tuple]:
         """Per group key (by number): its complete roots' (category, whether a goal), its pending labels, its
@@ -579,10 +565,6 @@ class Recognizer:
         return (tuple((k, v[0], v[1]) for k, v in completed.items()),
                 tuple((k, p, facts[k][0], tuple(sorted(facts[k][1])), (facts[k][2], facts[k][3], frozenset(facts[k][4])))
                       for k, p in pending.items() if p > 0))
-
-def _shortest(missing: tuple[str, ...]) -> tuple:
-    return len(missing), missing
-
 
 def recognize(domain: Domain, actions, **options) -> list[Report]:
     """One `Report` after each of `actions` (texts such as ``"GO_TO(block1)"``); options go to `Recognizer`."""

@@ -81,3 +81,35 @@ class Report:
                 "pending": [p.to_json() for p in self.pending],
                 "explanations": self.explanations, "approximate": self.approximate,
                 "sentences": list(self.sentences)}
+
+
+def values(completed: dict[str, list], pending: dict[str, list], said: tuple[dict, dict]
+           ) -> tuple[tuple[Completed, ...], tuple[Pending, ...], tuple[dict, dict]]:
+    """A report's `Completed` and `Pending` values, most probable first (ties by name), from the merged
+    (1 − P, …) entries (`Recognizer.report`), and what to pass as `said` next time: a value the last report
+    had with the same fields (`said`) is that report's object (most goals are untouched by one observation)."""
+    was_done, was_pending = said
+    done_now: dict[tuple, Completed] = {}
+    pending_now: dict[tuple, Pending] = {}
+    comp = []
+    for k, v in sorted(completed.items(), key=lambda kv: (round(kv[1][0] - 1.0, 12), kv[0])):
+        fields = (k, v[1], 1.0 - v[0])
+        c = was_done.get(fields)
+        if c is None:
+            c = Completed(*fields)
+        done_now[fields] = c
+        comp.append(c)
+    pend = []
+    for k, v in sorted(pending.items(), key=lambda kv: (round(kv[1][0] - 1.0, 12), kv[0])):
+        fields = (k, tuple(v[1]), v[2], 1.0 - v[0])
+        p = was_pending.get(fields)
+        if p is None:
+            p = Pending(*fields)
+        pending_now[fields] = p
+        pend.append(p)
+    return tuple(comp), tuple(pend), (done_now, pending_now)
+
+
+def shortest(missing: tuple[str, ...]) -> tuple:
+    """The order in which remainders are compared: the shorter first, ties by text."""
+    return len(missing), missing
