@@ -33,7 +33,7 @@ from dsl.recognize.explain import bind, build, Explanation, extend, Node, Recipe
 from dsl.recognize.follow import by_action, continuing
 from dsl.recognize.instances import InstanceAnalysis, InstanceInfo
 from dsl.recognize.keys import group_key, key_with_leaf
-from dsl.recognize.pack import log_sum, Signatures
+from dsl.recognize.pack import Classes, log_sum, Signatures
 from dsl.recognize.report import Report, shortest as _shortest, values
 from dsl.recognize.lexicon import (Lexicon, Observation, check_observation, compile_lexicon, complete_arguments,
                                    parse_observation, show as show_atom)
@@ -359,11 +359,10 @@ class Recognizer:
         """The new explanations merged into classes (`pack.signature_after`), weights and counts summed; the
         classes most probable first (ties in the order they arose). Only the first explanation of each class
         is built, after the cut and for the classes kept: it stands for the class (`build(parent, move)`)."""
-        classes: dict = {}
         if len(self._signatures) > MAX_RECIPES:
             self._signatures = Signatures()
-        signatures = self._signatures
-        after = signatures.after
+        signatures, classes = self._signatures, Classes()
+        after, index, kept = signatures.after, classes.index, classes.kept
         for lw, n, parent, moves in steps:
             if not moves:
                 continue
@@ -374,23 +373,20 @@ class Recognizer:
                 lw_new = lw + move.delta(parent, log_p)
                 if mult != 1:
                     lw_new += math.log(mult)
-                c = classes.get(key)
-                if c is None:
-                    classes[key] = [parent, move, [lw_new], n * mult, key]
-                    continue
-                c[2].append(lw_new)
-                c[3] += n * mult
-        if not classes:
+                if key not in index:            # a new class (`Classes.add`, inlined)
+                    index[key] = len(kept)
+                    kept.append([parent, move, [lw_new], n * mult, None, key])
+                else:
+                    classes.add(key, parent, move, lw_new, n * mult)
+        if not kept:
             return None
-        kept = list(classes.values())
         totals = [log_sum(c[2]) for c in kept]
         order = sorted(range(len(kept)), key=lambda i: (-totals[i], i))
         cut = len(order) > self.beam
         order = order[: self.beam]
-        is_goal = self.lexicon.is_goal
-        kinds, dones = signatures.kinds, signatures.dones
-        return Component(objects, tuple((totals[i], build(kept[i][0], kept[i][1], log_p, is_goal,
-                                                          kinds[kept[i][4][0]], dones[kept[i][4][1]]))
+        is_goal, dones = self.lexicon.is_goal, signatures.dones
+        return Component(objects, tuple((totals[i], build(kept[i][0], kept[i][1], log_p, is_goal, kept[i][4],
+                                                          dones[kept[i][5][1]]))
                                         for i in order),
                          approximate or cut, tuple(kept[i][3] for i in order))
 
