@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from dsl.recognize import Recognizer
 from dsl.recognize.explain import build, Node, StepMemo
-from dsl.recognize.pack import kinds_of, signature, signature_after
+from dsl.recognize.pack import signature, signature_after
 from recognize_strategies import draw_case
 from recognize_support import DOMAIN, interleaved, LEXICONS
 
@@ -33,17 +33,14 @@ class _SearchEveryGroup(StepMemo):
 
 class _Checked(Recognizer):
     """Checks, for every extension, that its class told from the parent and the move is the class of the
-    explanation built (`pack.signature_after`), and its numbers found from the parent's those of the
-    explanation built (`pack.Signatures`; a replayed placing's finished category is its recipe's)."""
+    explanation built (`pack.signature_after`; a replayed placing's finished category is its recipe's, and
+    `build` recomputes both from the roots when not given them)."""
 
     def _packed(self, steps, objects, approximate, log_p):
         steps = list(steps)
-        numbers = self._signatures
         for _, _, parent, moves in steps:
             for move in moves:
-                built = build(parent, move, log_p, self.lexicon.is_goal)
-                assert signature_after(parent, move) == signature(built) == (kinds_of(parent, move), built.done_key)
-                assert numbers.after(numbers.of(parent), parent, move) == numbers.of(built)
+                assert signature_after(parent, move) == signature(build(parent, move, log_p, self.lexicon.is_goal))
         return super()._packed(iter(steps), objects, approximate, log_p)
 
 

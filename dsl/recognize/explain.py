@@ -351,10 +351,11 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
     if memo is None:
         memo = StepMemo()
     dead, act, args = memo.dead, obs.action, obs.args
+    found, at = memo.placings.get, id(choices)      # `_placings`' own lookup, inlined for a group it has
     for k, (entry, subst) in enumerate(choices):
         if not entry.left:
             for placing in _placings(None, entry, subst, k, choices, obs, constants, weigh, inert, memo):
-                yield Move(None, placing, 1)
+                yield _new(Move, (None, placing, 1))
         name = entry.result.name
         admitted = chosen.get(name)
         if admitted is None:                        # not a category the others' next observation can take
@@ -364,8 +365,14 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
             group = groups[gi]
             if (group.kid, act, args, k) in dead:   # no group with this key can take this choice
                 continue
-            for placing in _placings(group, entry, subst, k, choices, obs, constants, weigh, inert, memo):
-                yield Move(gi, placing, mult)
+            hit = found((id(group), at, k))
+            for placing in hit[1] if hit is not None and hit[0] is group else \
+                    _placings(group, entry, subst, k, choices, obs, constants, weigh, inert, memo):
+                yield _new(Move, (gi, placing, mult))
+
+
+_new = tuple.__new__
+"""A NamedTuple made without its generated `__new__`'s Python frame: ``_new(Move, (gi, placing, multiplicity))``."""
 
 
 class Recipes:
@@ -403,7 +410,7 @@ class StepMemo:
         self.leaves: dict[tuple[int, int], Root] = {}
 
 
-class Placing:
+class Placing(NamedTuple):
     """One consistent way the observation's category changes one group: the group's roots after it (`others`
     and the `placed` root, `roots` both), their key, log weight and key number, whether the placed root is
     finished (`finishes`) and then its category as `done_key` counts it (`closed`).
@@ -411,37 +418,37 @@ class Placing:
     A placing replayed from a recipe (`_replay`) makes its roots only when they are first asked for: most
     placings stand for an explanation whose class another one already stands for, or that the beam cuts, and
     are never built; the roots made later are the ones made at once (a replay is a function of the group's
-    roots, the recipe, the choice and the observation)."""
+    roots, the recipe, the choice and the observation). `made` is [others, placed, roots], or [what to replay]
+    until then."""
 
-    __slots__ = ("key", "log_weight", "kid", "finished", "closed", "_roots", "_others", "_placed", "_how")
-
-    def __init__(self, others: tuple[Root, ...] | None, placed: Root | None, key: tuple, log_weight: float,
-                 kid: int, finished: bool, closed: tuple | None, how: tuple | None = None) -> None:
-        self.key, self.log_weight, self.kid, self.finished, self.closed = key, log_weight, kid, finished, closed
-        self._others, self._placed, self._how = others, placed, how
-        self._roots = None if how is not None else others + (placed,)
-
-    def _make(self) -> None:
-        self._others, self._placed = _replayed(*self._how)
-        self._roots, self._how = self._others + (self._placed,), None
+    key: tuple
+    log_weight: float
+    kid: int
+    finished: bool
+    closed: tuple | None
+    made: list
 
     @property
     def others(self) -> tuple[Root, ...]:
-        if self._how is not None:
-            self._make()
-        return self._others
+        made = self.made
+        return (made if len(made) == 3 else _make(made))[0]
 
     @property
     def placed(self) -> Root:
-        if self._how is not None:
-            self._make()
-        return self._placed
+        made = self.made
+        return (made if len(made) == 3 else _make(made))[1]
 
     @property
     def roots(self) -> tuple[Root, ...]:
-        if self._how is not None:
-            self._make()
-        return self._roots
+        made = self.made
+        return (made if len(made) == 3 else _make(made))[2]
+
+
+def _make(made: list) -> list:
+    """A replayed placing's [others, placed, roots], made in place of what to replay."""
+    others, placed = _replayed(*made[0])
+    made[:] = [others, placed, others + (placed,)]
+    return made
 
 
 class _Recipe(NamedTuple):
@@ -531,8 +538,8 @@ def _replay(roots: tuple[Root, ...], recipe: _Recipe, entry: CompiledEntry, subs
     """The placing `recipe` made, made again on `roots` (a group with the recipe's key and order of roots):
     the same roots consumed, unified in the same order, the same waiting roots filled (`_replayed`, when the
     placing's roots are first asked for)."""
-    return Placing(None, None, recipe.key, recipe.log_weight, recipe.kid, recipe.finished, recipe.closed,
-                   (roots, recipe, entry, subst, leaf, obs, constants))
+    return _new(Placing, (recipe.key, recipe.log_weight, recipe.kid, recipe.finished, recipe.closed,
+                          [(roots, recipe, entry, subst, leaf, obs, constants)]))
 
 
 def _replayed(roots: tuple[Root, ...], recipe: _Recipe, entry: CompiledEntry, subst: Subst, leaf: Root | None,
@@ -558,11 +565,12 @@ def _weighed(out: list[Placing], others: tuple[Root, ...], placed: Root, joined:
              weigh: Callable[[tuple[Root, ...], int | None], tuple[tuple, float, int]],
              inert: Callable[[Node], bool]) -> bool:
     """Append the placing to `out` if some goal instance can hold its roots; True when it did."""
-    key, lw, kid = weigh(others + (placed,), joined)
+    roots = others + (placed,)
+    key, lw, kid = weigh(roots, joined)
     if lw == -math.inf:
         return False
     finished = finishes(others, placed, inert)
-    out.append(Placing(others, placed, key, lw, kid, finished, done_item(placed) if finished else None))
+    out.append(Placing(key, lw, kid, finished, done_item(placed) if finished else None, [others, placed, roots]))
     return True
 
 

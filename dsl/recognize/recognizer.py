@@ -33,7 +33,7 @@ from dsl.recognize.explain import bind, build, Explanation, extend, Node, Recipe
 from dsl.recognize.follow import by_action, continuing
 from dsl.recognize.instances import InstanceAnalysis, InstanceInfo
 from dsl.recognize.keys import group_key, key_with_leaf
-from dsl.recognize.pack import Classes, log_sum, Signatures
+from dsl.recognize.pack import log_sum, signature_after
 from dsl.recognize.report import Report, shortest as _shortest, values
 from dsl.recognize.lexicon import (Lexicon, Observation, check_observation, compile_lexicon, complete_arguments,
                                    parse_observation, show as show_atom)
@@ -53,8 +53,7 @@ the input: past it the memory is emptied and refilled as the stream goes on)."""
 
 MAX_RECIPES = 65_536
 """Most group changes (`explain.Recipes`: recipes and groups found unchanged) a `Recognizer` keeps from one
-observation to the next, apart most numbered signatures and their moves (`pack.Signatures`), and apart most
-summaries of explanations' group keys it keeps for its reports. A
+observation to the next, and apart most summaries of explanations' group keys it keeps for its reports. A
 memory bound for long streams over many objects, not a limit on the input: past it they are forgotten and
 found again (the reports are the same either way)."""
 
@@ -160,8 +159,6 @@ class Recognizer:
         """Per ground action, the lexicon's entries for it with their parameters bound (`bind`)."""
         self._recipes = Recipes()
         """How groups change, per group key and ground action (`explain.Recipes`): found once per recognizer."""
-        self._signatures = Signatures()
-        """The classes' signatures as numbers (`pack.Signatures`), kept from one observation to the next."""
         self._kinds_facts: dict[tuple[int, ...], tuple] = {}
         """Per multiset of group keys (`Explanation.kinds`), what `_summarize` reads of it (`_kinds_summary`)."""
         self._said: tuple[dict, dict] = ({}, {})
@@ -225,18 +222,11 @@ class Recognizer:
             self._kinds.append(key)
         return hit
 
-    def _admits(self, obs: Observation):
+    def _admits(self, obs: Observation) -> "_Admits":
         """The names of the categories `obs` can make as the next observation of the group with key number `kid`
         (`InstanceInfo.follow`; None among them: any; empty: it cannot be its next observation), asked once
-        per key and observation."""
-        seen: dict[int, frozenset[str | None]] = {}
-
-        def admits(kid: int) -> frozenset[str | None]:
-            hit = seen.get(kid)
-            if hit is None:
-                hit = seen[kid] = continuing(self._facts(kid)[3].get(obs.action, ()), obs.args)
-            return hit
-        return admits
+        per key and observation: ``admits(kid)``."""
+        return _Admits(self, obs)
 
     def _shown(self, atom) -> str:
         """A finished root's category as reports print it (cached: finished roots repeat)."""
@@ -359,34 +349,29 @@ class Recognizer:
         """The new explanations merged into classes (`pack.signature_after`), weights and counts summed; the
         classes most probable first (ties in the order they arose). Only the first explanation of each class
         is built, after the cut and for the classes kept: it stands for the class (`build(parent, move)`)."""
-        if len(self._signatures) > MAX_RECIPES:
-            self._signatures = Signatures()
-        signatures, classes = self._signatures, Classes()
-        after, index, kept = signatures.after, classes.index, classes.kept
+        classes: dict = {}
         for lw, n, parent, moves in steps:
-            if not moves:
-                continue
-            numbers = signatures.of(parent)
             for move in moves:
-                key = after(numbers, parent, move)
+                key = signature_after(parent, move)
                 mult = move.multiplicity
                 lw_new = lw + move.delta(parent, log_p)
                 if mult != 1:
                     lw_new += math.log(mult)
-                if key not in index:            # a new class (`Classes.add`, inlined)
-                    index[key] = len(kept)
-                    kept.append([parent, move, [lw_new], n * mult, None, key])
-                else:
-                    classes.add(key, parent, move, lw_new, n * mult)
-        if not kept:
+                c = classes.get(key)
+                if c is None:
+                    classes[key] = [parent, move, [lw_new], n * mult, key]
+                    continue
+                c[2].append(lw_new)
+                c[3] += n * mult
+        if not classes:
             return None
+        kept = list(classes.values())
         totals = [log_sum(c[2]) for c in kept]
         order = sorted(range(len(kept)), key=lambda i: (-totals[i], i))
         cut = len(order) > self.beam
         order = order[: self.beam]
-        is_goal, dones = self.lexicon.is_goal, signatures.dones
-        return Component(objects, tuple((totals[i], build(kept[i][0], kept[i][1], log_p, is_goal, kept[i][4],
-                                                          dones[kept[i][5][1]]))
+        is_goal = self.lexicon.is_goal
+        return Component(objects, tuple((totals[i], build(kept[i][0], kept[i][1], log_p, is_goal, *kept[i][4]))
                                         for i in order),
                          approximate or cut, tuple(kept[i][3] for i in order))
 
@@ -565,3 +550,20 @@ class Recognizer:
 def recognize(domain: Domain, actions, **options) -> list[Report]:
     """One `Report` after each of `actions` (texts such as ``"GO_TO(block1)"``); options go to `Recognizer`."""
     return Recognizer(domain, **options).run(actions)
+
+
+class _Admits(dict):
+    """`Recognizer._admits`: per key number, the names of the categories an observation can make as the group's
+    next observation, found the first time it is asked for (a call on a known key is a dict lookup)."""
+
+    __slots__ = ("recognizer", "obs")
+    __call__ = dict.__getitem__
+
+    def __init__(self, recognizer: Recognizer, obs: Observation) -> None:
+        super().__init__()
+        self.recognizer, self.obs = recognizer, obs
+
+    def __missing__(self, kid: int) -> frozenset[str | None]:
+        obs = self.obs
+        hit = self[kid] = continuing(self.recognizer._facts(kid)[3].get(obs.action, ()), obs.args)
+        return hit
