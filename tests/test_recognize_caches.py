@@ -25,7 +25,7 @@ class _Forgetful(Recognizer):
     def _forget(self) -> None:
         self._read, self._checked, self._bound = {}, set(), {}
         self._recipes = Recipes()
-        self._kinds_facts, self._said, self._summaries = {}, ({}, {}), {}
+        self._kinds_facts, self._said, self._summaries, self._shown_done = {}, ({}, {}), {}, {}
         self._renderer = self._told = None
 
     def parse(self, *args, **kwargs):
@@ -98,7 +98,7 @@ def test_recipes_past_their_bound_are_forgotten_and_the_reports_stay(monkeypatch
         sizes.append(len(rec._recipes.recipes) + len(rec._recipes.dead))
     assert reports == fresh
     assert max(sizes) > 0 and any(b < a for a, b in zip(sizes, sizes[1:]))   # filled, then emptied
-    assert len(rec._kinds_facts) <= 1                 # the reports' summaries are bounded alike
+    assert len(rec._kinds_facts) <= 1 and len(rec._shown_done) <= 1   # the reports' summaries are bounded alike
 
 
 def test_bare_and_rejected_observations_are_reported_alike_with_and_without_memory():

@@ -162,6 +162,8 @@ class Recognizer:
         self._kinds_facts: dict[tuple[int, ...], tuple] = {}
         """Per multiset of group keys (`Explanation.kinds`), what `_summarize` reads of it (`_kinds_summary`)."""
         self._said: tuple[dict, dict] = ({}, {})
+        self._shown_done: dict[int, tuple[tuple, tuple]] = {}
+        """Per `Explanation.done_names` (by id, the tuple kept with it), its categories as shown (`_done_shown`)."""
         """The last report's `Completed` and `Pending` values by their fields, reused when they recur."""
 
     def _factorable(self) -> bool:
@@ -479,19 +481,28 @@ class Recognizer:
         seen: dict[str, bool] = {}
         survive: dict[str, float] = {}
         distinct = []
-        i = 0
-        while i < len(kinds):                     # equal groups side by side: each distinct one once
+        known, n, i = self._group_facts, len(kinds), 0
+        while i < n:                              # equal groups side by side: each distinct one once
             kid, j = kinds[i], i + 1
-            while j < len(kinds) and kinds[j] == kid:
+            while j < n and kinds[j] == kid:
                 j += 1
-            complete, _, _, _, apart = self._facts(kid)
+            complete, _, _, _, apart = known.get(kid) or self._facts(kid)
             for key, goal in complete:
                 seen[key] = goal
             for goal, keep in apart:
-                survive[goal] = survive.get(goal, 1.0) * keep ** (j - i)
+                survive[goal] = survive.get(goal, 1.0) * (keep if j - i == 1 else keep ** (j - i))
             distinct.append(kid)
             i = j
         return seen, survive, tuple(distinct)
+
+    def _done_shown(self, names: tuple) -> tuple[tuple[str, bool], ...]:
+        """`Explanation.done_names` as reports show them, each shown once (kept per tuple while it lives)."""
+        hit = self._shown_done.get(id(names))
+        if hit is None or hit[0] is not names:
+            if len(self._shown_done) >= MAX_RECIPES:
+                self._shown_done.clear()
+            hit = self._shown_done[id(names)] = (names, tuple(dict((self._shown(a), g) for a, g in names).items()))
+        return hit[1]
 
     def _summarize(self, component: Component) -> tuple[tuple, tuple]:
         """P_c(x complete) and P_c(g pending) with what g lacks and may do next, within one component."""
@@ -501,32 +512,39 @@ class Recognizer:
         completed: dict[str, list] = {}
         pending: dict[str, float] = {}
         smallest: dict[int, int] = {}            # group key → fewest instances of an explanation holding it
+        summaries, finished = self._kinds_facts, {}
         for lw, e in component.explanations:
             p = math.exp(lw - top) / z
             kinds = e.kinds
-            facts = self._kinds_facts.get(kinds)
+            facts = summaries.get(kinds)
             if facts is None:
-                if len(self._kinds_facts) >= MAX_RECIPES:
-                    self._kinds_facts.clear()
-                facts = self._kinds_facts[kinds] = self._kinds_summary(kinds)
+                if len(summaries) >= MAX_RECIPES:
+                    summaries.clear()
+                facts = summaries[kinds] = self._kinds_summary(kinds)
             complete, survive, distinct = facts
-            size = len(kinds) + sum(n for _, n in e.done_key)
+            done = finished.get(id(e.done_key))    # per finished roots (shared by many explanations)
+            if done is None or done[0] is not e.done_key:
+                done = finished[id(e.done_key)] = (e.done_key, sum(n for _, n in e.done_key))
+            size = len(kinds) + done[1]
             for kid in distinct:
                 old = smallest.get(kid)
                 if old is None or size < old:
                     smallest[kid] = size
-            if e.done_names:
-                seen = dict(complete)
-                for atom, goal in e.done_names:
-                    seen[self._shown(atom)] = goal
-            else:
-                seen = complete
-            for key, goal in seen.items():
+            for key, goal in complete.items():
                 entry = completed.get(key)
                 if entry is None:
                     completed[key] = [p, goal]
                 else:
                     entry[0] += p
+            if e.done_names:                      # the finished roots' categories the groups do not show
+                for key, goal in self._done_shown(e.done_names):
+                    if key in complete:
+                        continue
+                    entry = completed.get(key)
+                    if entry is None:
+                        completed[key] = [p, goal]
+                    else:
+                        entry[0] += p
             for goal, keep in survive.items():
                 pending[goal] = pending.get(goal, 0.0) + p * (1.0 - keep)
         facts: dict[str, list] = {}
