@@ -577,12 +577,13 @@ def _weighed(out: list[Placing], others: tuple[Root, ...], placed: Root, joined:
 def build(explanation: Explanation, move: Move, log_p: float, is_goal: Callable[[str], bool],
           kinds: tuple[int, ...] | None = None, done_key: tuple | None = None) -> Explanation:
     """The explanation `move` makes of `explanation`: its group `gi` (None: a new one) changed as the placing
-    says, or finished (`finishes`). `kinds` and `done_key`, when given, are the new explanation's (as
-    `pack.Signatures` found them)."""
+    says, or finished (`finishes`). `kinds` and `done_key`, when given, are the new explanation's (its
+    signature, as `pack.signature_after` told it: they are not made again)."""
     gi, placing = move.gi, move.placing
     rest = explanation.groups if gi is None else explanation.groups[:gi] + explanation.groups[gi + 1:]
     if placing.finished:
-        return explanation.finish(placing.placed, rest, log_p, placing.log_weight, is_goal(placing.placed.category.name),
+        placed = placing.placed
+        return explanation.finish(placed, rest, log_p, placing.log_weight, is_goal(placed.category.name),
                                   kinds_after(explanation, gi, None) if kinds is None else kinds, done_key)
     group = Group(placing.roots, placing.key, placing.log_weight, placing.kid)
     groups = rest + (group,) if gi is None else explanation.groups[:gi] + (group,) + explanation.groups[gi + 1:]

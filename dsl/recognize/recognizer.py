@@ -565,6 +565,7 @@ class Recognizer:
                 tuple((k, p, facts[k][0], tuple(sorted(facts[k][1])), (facts[k][2], facts[k][3], frozenset(facts[k][4])))
                       for k, p in pending.items() if p > 0))
 
+
 def recognize(domain: Domain, actions, **options) -> list[Report]:
     """One `Report` after each of `actions` (texts such as ``"GO_TO(block1)"``); options go to `Recognizer`."""
     return Recognizer(domain, **options).run(actions)
