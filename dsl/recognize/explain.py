@@ -354,7 +354,9 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
     found, at = memo.placings.get, id(choices)      # `_placings`' own lookup, inlined for a group it has
     for k, (entry, subst) in enumerate(choices):
         if not entry.left:
-            for placing in _placings(None, entry, subst, k, choices, obs, constants, weigh, inert, memo):
+            hit = found((_NONE, at, k))
+            for placing in hit[1] if hit is not None and hit[0] is None else \
+                    _placings(None, entry, subst, k, choices, obs, constants, weigh, inert, memo):
                 yield _new(Move, (None, placing, 1))
         name = entry.result.name
         admitted = chosen.get(name)
@@ -370,6 +372,9 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
                     _placings(group, entry, subst, k, choices, obs, constants, weigh, inert, memo):
                 yield _new(Move, (gi, placing, mult))
 
+
+_NONE = id(None)
+"""What `_placings` keys a new group's placings by (the id of None)."""
 
 _new = tuple.__new__
 """A NamedTuple made without its generated `__new__`'s Python frame: ``_new(Move, (gi, placing, multiplicity))``."""
@@ -515,22 +520,18 @@ def _placings(group: Group | None, entry: CompiledEntry, subst: Subst, k: int, c
             positions = tuple(next(i for i, r in enumerate(roots) if r is c) for c in consumed)
             for others, placed, fills in integrate(rest, made, constants):
                 if _weighed(out, others, placed, None, weigh, inert):
-                    recipes.append(_recipe(positions, fills, out[-1]))
+                    recipes.append(_Recipe(positions, fills, *out[-1][:5]))
     else:
         for others, placed, fills in integrate(group.roots, item, constants):
             joined = group.kid if others is group.roots and type(placed) is Node and not placed.children else None
             if _weighed(out, others, placed, joined, weigh, inert):  # joined: a leaf after the group as it was
-                recipes.append(_recipe(None, fills, out[-1]))
+                recipes.append(_Recipe(None, fills, *out[-1][:5]))
     memo.recipes[shape] = recipes
     if not recipes:
         memo.dead.add((group.kid, obs.action, obs.args, k))
         return out
     memo.placings[at] = (group, out)
     return out
-
-
-def _recipe(consumed: tuple[int, ...] | None, fills: tuple[tuple[int, int], ...], placing: Placing) -> _Recipe:
-    return _Recipe(consumed, fills, placing.key, placing.log_weight, placing.kid, placing.finished, placing.closed)
 
 
 def _replay(roots: tuple[Root, ...], recipe: _Recipe, entry: CompiledEntry, subst: Subst, leaf: Root | None,

@@ -368,8 +368,8 @@ class Recognizer:
         if not classes:
             return None
         kept = list(classes.values())
-        totals = [log_sum(c[2]) for c in kept]
-        order = sorted(range(len(kept)), key=lambda i: (-totals[i], i))
+        totals = [c[2][0] if len(c[2]) == 1 else log_sum(c[2]) for c in kept]
+        order = sorted(range(len(kept)), key=totals.__getitem__, reverse=True)  # ties by arrival: sort is stable
         cut = len(order) > self.beam
         order = order[: self.beam]
         is_goal = self.lexicon.is_goal
