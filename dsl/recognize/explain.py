@@ -72,22 +72,22 @@ class Done(NamedTuple):
     rest: "Done | None"
 
 
-@dataclass(frozen=True, eq=False, slots=True)
-class Group:
+class Group(NamedTuple):
     """The active roots assigned to one goal instance, its canonical key (`keys.group_key`), the log of
-    its weight w = Σ π(g) over the goal instances it can still become, and the key's number."""
+    its weight w = Σ π(g) over the goal instances it can still become, and the key's number (compared by
+    identity, as the step's memos know it; a NamedTuple is made in C: `_new`)."""
 
     roots: tuple[Root, ...]
     key: tuple
     log_weight: float
     kid: int = 0
     """The key's number in the recognizer (equal keys, equal numbers)."""
+    __eq__, __ne__, __hash__ = object.__eq__, object.__ne__, object.__hash__
 
 
-@dataclass(frozen=True, eq=False, slots=True)
-class Explanation:
+class Explanation(NamedTuple):
     """Active roots grouped into goal instances, the finished goal roots nothing can consume, and the log of
-    the product of the lexical choice probabilities 1/|C(a_i)|."""
+    the product of the lexical choice probabilities 1/|C(a_i)| (compared by identity; made in C by `build`)."""
 
     groups: tuple[Group, ...] = ()
     done: Done | None = None
@@ -103,6 +103,7 @@ class Explanation:
     """One finished root of each of `done_names`, in the same order (what the sentences describe)."""
     kinds: tuple[int, ...] = ()
     """The groups' key numbers, sorted: the multiset packing compares and reports count over."""
+    __eq__, __ne__, __hash__ = object.__eq__, object.__ne__, object.__hash__
 
     def finish(self, node: Node, groups: tuple[Group, ...], log_p: float, gained: float,
                goal: bool, kinds: tuple[int, ...] | None = None, done_key: tuple | None = None) -> "Explanation":
@@ -112,9 +113,9 @@ class Explanation:
         known = any(n == name for n, _ in self.done_names)
         names = self.done_names if known else self.done_names + ((name, goal),)
         examples = self.done_examples if known else self.done_examples + (node,)
-        return Explanation(groups, Done(node, self.done), self.log_choice + log_p, self.log_done + gained,
-                           done_key_after(self, node) if done_key is None else done_key, names, examples,
-                           _kinds(groups) if kinds is None else kinds)
+        return _new(Explanation, (groups, Done(node, self.done), self.log_choice + log_p, self.log_done + gained,
+                                  done_key_after(self, node) if done_key is None else done_key, names, examples,
+                                  _kinds(groups) if kinds is None else kinds))
 
     @property
     def active(self) -> tuple[Root, ...]:
@@ -586,11 +587,11 @@ def build(explanation: Explanation, move: Move, log_p: float, is_goal: Callable[
         placed = placing.placed
         return explanation.finish(placed, rest, log_p, placing.log_weight, is_goal(placed.category.name),
                                   kinds_after(explanation, gi, None) if kinds is None else kinds, done_key)
-    group = Group(placing.roots, placing.key, placing.log_weight, placing.kid)
+    group = _new(Group, (placing.roots, placing.key, placing.log_weight, placing.kid))
     groups = rest + (group,) if gi is None else explanation.groups[:gi] + (group,) + explanation.groups[gi + 1:]
-    return Explanation(groups, explanation.done, explanation.log_choice + log_p, explanation.log_done,
-                       explanation.done_key, explanation.done_names, explanation.done_examples,
-                       kinds_after(explanation, gi, placing.kid) if kinds is None else kinds)
+    return _new(Explanation, (groups, explanation.done, explanation.log_choice + log_p, explanation.log_done,
+                              explanation.done_key, explanation.done_names, explanation.done_examples,
+                              kinds_after(explanation, gi, placing.kid) if kinds is None else kinds))
 
 
 def _kinds(groups: tuple[Group, ...]) -> tuple[int, ...]:
