@@ -162,9 +162,9 @@ class Recognizer:
         self._kinds_facts: dict[tuple[int, ...], tuple] = {}
         """Per multiset of group keys (`Explanation.kinds`), what `_summarize` reads of it (`_kinds_summary`)."""
         self._said: tuple[dict, dict] = ({}, {})
+        """The last report's `Completed` and `Pending` values by their fields, reused when they recur."""
         self._shown_done: dict[int, tuple[tuple, tuple]] = {}
         """Per `Explanation.done_names` (by id, the tuple kept with it), its categories as shown (`_done_shown`)."""
-        """The last report's `Completed` and `Pending` values by their fields, reused when they recur."""
 
     def _factorable(self) -> bool:
         """Every entry has one parameter, not a declared object, carried by each of its categories: then
