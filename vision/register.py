@@ -8,7 +8,10 @@ frame; parts moved between two of them are averaged alike in both pictures), and
 such frames on, the depth evidence around each group of parts is slid over the colour evidence, every
 whole-pixel shift within `MAX_SHIFT` tried (`cv2.matchTemplate`, normalized correlation coefficient), the
 groups' correlation maps averaged (weighted by their parts' pixels), and the best shift refined to a
-fraction of a pixel by a parabola through its neighbours. The colour image is shifted back onto the depth
+fraction of a pixel by a parabola through its neighbours. A best shift on the window's edge is no peak and no
+estimate: where the colour shows only some of the parts the depth shows (screws on a table of the bars'
+colour), sliding the colour's parts onto the depth's others can correlate better than leaving them in place,
+and rises towards the edge. The colour image is shifted back onto the depth
 image in every frame from the first clear estimate on, and the average keeps growing over the first
 `REGISTRATION_ATTEMPTS` hand-free frames, estimated again each time it has grown by `RETRY_GROWTH`: an
 estimate from four frames of a far camera is off by up to 0.7 px, one from twenty by about 0.1 px (measured on
@@ -93,7 +96,8 @@ def match_shift(depth_map: np.ndarray, colour_map: np.ndarray, max_shift: int = 
 
     The depth evidence around each group of parts the colour shows is a template (their correlation maps
     averaged): where the depth cannot see the parts (6 mm bars are below a Kinect's depth step beyond about
-    1.4 m) it holds only noise, the correlation stays low and no shift is believed.
+    1.4 m) it holds only noise, the correlation stays low and no shift is believed. Nor is a best shift on the
+    edge of the window (response 0): the true one may lie beyond it, or the colour shows only some of the parts.
 
     >>> d = np.zeros((60, 80), np.float32); d[20:30, 30:50] = 6.0; d[30:40, 30:35] = 6.0
     >>> c = np.roll(np.roll(d, 3, axis=1), -2, axis=0) * 2
@@ -137,8 +141,10 @@ def match_shift(depth_map: np.ndarray, colour_map: np.ndarray, max_shift: int = 
         return Shift(0.0, 0.0, 0.0)
     score = total / weight
     j, i = np.unravel_index(int(np.argmax(score)), score.shape)
-    fx = _vertex(score[j, i - 1], score[j, i], score[j, i + 1]) if 0 < i < score.shape[1] - 1 else 0.0
-    fy = _vertex(score[j - 1, i], score[j, i], score[j + 1, i]) if 0 < j < score.shape[0] - 1 else 0.0
+    if not (0 < i < 2 * s and 0 < j < 2 * s):
+        return Shift(0.0, 0.0, 0.0)    # the best shift on the window's edge: no peak within it, no estimate
+    fx = _vertex(score[j, i - 1], score[j, i], score[j, i + 1])
+    fy = _vertex(score[j - 1, i], score[j, i], score[j + 1, i])
     return Shift(float(i - s + fx), float(j - s + fy), float(score[j, i]))
 
 
