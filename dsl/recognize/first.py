@@ -12,8 +12,9 @@ over the categories up to the names of their variables (`lexicon.lemma`): finite
 the lexicon's constants, placeholders, or variables in a pattern of equalities), each set finite (atoms over
 the category's own variables, constants and variables nothing binds, ``?f:k``). A recursive lexicon makes
 the system cyclic (``S(o) : S(o)\\S(o)``, or a unit recursion that swaps arguments: ``s(y, x)`` begins as
-``s(x, y)`` does, with its arguments swapped); the fixpoint is reached by a worklist over the categories
-reachable from the one asked for, each computed once and cached for the lexicon's life. (It was computed
+``s(x, y)`` does, with its arguments swapped); the fixpoint is reached by a semi-naive worklist over the
+categories reachable from the one asked for (only the atoms new to a category are passed on to its hosts),
+each computed once and cached for the lexicon's life. (It was computed
 top-down with a category on the path cut off, and only the top's result kept: every category below a cycle
 was recomputed for every category above it — 943 of UM-Translog's 1,474 CPU ms of recognition — and the cut
 lost what a cycle adds when it moves arguments.)
@@ -89,18 +90,24 @@ class FirstActions:
         return _named_back(found, {v: k for k, v in names.items()})
 
     def _solve(self, top: Atomic) -> frozenset[Atomic | str]:
-        """The least fixpoint for `top` and every category reachable from it that is not yet known."""
+        """The least fixpoint for `top` and every category reachable from it that is not yet known.
+
+        Semi-naive: what a member's category begins with reaches its hosts atom by atom (each renamed back into
+        the host's variables, `unbound`, once per edge), so only the atoms new to a category are passed on to
+        the categories whose innermost members it is — not its whole set again whenever one of them grew
+        (UM-Translog: a quarter of its recognition time went to mapping the same sets again). Each atom is
+        mapped on its own, so the sets are those of the plain iteration (`tests/test_recognize_first.py`)."""
         consts = self.constants
         base: dict[Atomic, set[Atomic | str]] = {}
-        edges: dict[Atomic, list[tuple[Atomic, dict[str, str]]]] = {}
-        parents: dict[Atomic, list[Atomic]] = {}
+        hosts: dict[Atomic, list[tuple[Atomic, dict[str, str]]]] = {}
+        """Per category not yet known, the categories whose innermost members it is, with each edge's renaming."""
+        known_edges: list[tuple[Atomic, frozenset[Atomic | str], dict[str, str]]] = []
         todo = [top]
         while todo:
             cat = todo.pop()
             if cat in base:
                 continue
             own: set[Atomic | str] = set()
-            out: list[tuple[Atomic, dict[str, str]]] = []
             for e in self.makers.get(cat.name, ()):
                 s = unify(e.result, cat, {}, consts)
                 if s is None:
@@ -111,30 +118,33 @@ class FirstActions:
                 for m in e.left[-1]:
                     names: dict[str, str] = {}
                     child = lemma(substitute(m, s), consts, names)
-                    out.append((child, {v: k for k, v in names.items()}))
-                    if child not in self._done:
-                        parents.setdefault(child, []).append(cat)
+                    back = {v: k for k, v in names.items()}
+                    known = self._done.get(child)
+                    if known is not None:
+                        known_edges.append((cat, known, back))
+                    else:
+                        hosts.setdefault(child, []).append((cat, back))
                         if child not in base:
                             todo.append(child)
             base[cat] = own
-            edges[cat] = out
         value = {cat: set(own) for cat, own in base.items()}
-        work = list(base)
-        queued = set(work)
+        for cat, known, back in known_edges:        # what a known category begins with, once
+            value[cat].update(unbound(consts, a) for a in _named_back(known, back))
+        new = {cat: set(found) for cat, found in value.items() if found}
+        work = list(new)
         while work:
             cat = work.pop()
-            queued.discard(cat)
-            mine = value[cat]
-            size = len(mine)
-            for child, back in edges[cat]:
-                known = self._done.get(child)
-                found = known if known is not None else value[child]
-                mine.update(unbound(consts, a) for a in _named_back(frozenset(found), back))
-            if len(mine) != size:
-                for parent in parents.get(cat, ()):
-                    if parent not in queued:
-                        queued.add(parent)
-                        work.append(parent)
+            delta = frozenset(new.pop(cat))
+            for host, back in hosts.get(cat, ()):
+                mine = value[host]
+                grown = {a for a in (unbound(consts, b) for b in _named_back(delta, back)) if a not in mine}
+                if grown:
+                    mine |= grown
+                    if host in new:
+                        new[host] |= grown
+                    else:
+                        new[host] = grown
+                        work.append(host)
         for cat, found in value.items():
             self._done[cat] = frozenset(found)
         return self._done[top]
