@@ -42,7 +42,15 @@ def renamed_within(a: Atomic, bound: Callable[[str], bool]) -> Atomic:
     appearance within the atom (a repeated one keeps one name): variables nothing binds later, shown by their
     position, so their names outside the atom mean nothing."""
     names: dict[str, str] = {}
-    out = tuple(p if bound(p) else names.setdefault(p, f"?f:{len(names)}") for p in a.params)
+    out = []
+    for p in a.params:
+        if not bound(p):
+            q = names.get(p)
+            if q is None:
+                q = names[p] = f"?f:{len(names)}"
+            p = q
+        out.append(p)
+    out = tuple(out)
     return a if out == a.params else Atomic(a.name, a.features, out)
 
 
@@ -79,15 +87,20 @@ class FirstActions:
         """Per category name, the usable entries with that result."""
         self.constants = constants
         self._done: dict[Atomic, frozenset[Atomic | str]] = {}
+        self._of: dict[Atomic, frozenset[Atomic | str]] = {}
 
     def of(self, cat: Atomic) -> frozenset[Atomic | str]:
-        """The first actions of `cat`, its variables as `cat` names them."""
-        names: dict[str, str] = {}
-        general = lemma(cat, self.constants, names)
-        found = self._done.get(general)
-        if found is None:
-            found = self._solve(general)
-        return _named_back(found, {v: k for k, v in names.items()})
+        """The first actions of `cat`, its variables as `cat` names them (cached per category: the analysis
+        asks for the same members under the same bindings over and over)."""
+        hit = self._of.get(cat)
+        if hit is None:
+            names: dict[str, str] = {}
+            general = lemma(cat, self.constants, names)
+            found = self._done.get(general)
+            if found is None:
+                found = self._solve(general)
+            hit = self._of[cat] = _named_back(found, {v: k for k, v in names.items()})
+        return hit
 
     def _solve(self, top: Atomic) -> frozenset[Atomic | str]:
         """The least fixpoint for `top` and every category reachable from it that is not yet known.

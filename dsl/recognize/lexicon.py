@@ -201,9 +201,13 @@ def lemma(a: Atomic, constants: frozenset[str], names: dict[str, str] | None = N
     out = []
     for p in a.params:
         if p not in constants:
-            p = table.setdefault(p, f"?_{len(table)}")
+            q = table.get(p)
+            if q is None:
+                q = table[p] = f"?_{len(table)}"
+            p = q
         out.append(p)
-    return Atomic(a.name, a.features, tuple(out))
+    out = tuple(out)
+    return a if out == a.params else Atomic(a.name, a.features, out)     # (equal: the atom itself)
 
 
 def instance_of(special: Atomic, general: Atomic, constants: frozenset[str]) -> bool:
