@@ -198,9 +198,50 @@ class _WaysRegardless(InstanceAnalysis):
             prefixes._recorded = real
 
 
-@pytest.mark.parametrize("wrong", [_AnyFilling, _InnermostClass, _SettledRegardless, _WaysRegardless])
+class _UncountedTable(tables._Table):
+    """A `tables._Table` that never counts its own writes: every unfinished table it is looks unchanged."""
+
+    own = property(lambda self: 0, lambda self, value: None)
+
+
+class _ReadsRegardless(InstanceAnalysis):
+    """Made wrong on purpose: a round that changed its table is the last whatever the tables it read did."""
+
+    def _analyze(self, key):
+        real = tables._Table
+        tables._Table = _UncountedTable
+        try:
+            return super()._analyze(key)
+        finally:
+            tables._Table = real
+
+
+@pytest.mark.parametrize("wrong", [_AnyFilling, _InnermostClass, _SettledRegardless, _WaysRegardless, _ReadsRegardless])
 def test_the_comparison_fails_when_a_shortcut_is_made_wrong(wrong):
     assert any(_differences(domain, recognition, actions, wrong) for domain, recognition, actions in _cases())
+
+
+def _rounds(domain, recognition, actions, **options) -> int:
+    rec = _run(domain, recognition, [], **options)
+    count = [0]
+    build = rec.instances._build
+
+    def counted(*args):
+        count[0] += 1
+        return build(*args)
+    rec.instances._build = counted
+    rec.run(actions)
+    return count[0]
+
+
+def test_a_round_whose_unfinished_reads_stayed_as_they_were_is_the_last():
+    """A table of a unary cycle that read only tables which did not change after it read them (the cycle's
+    lowest member does not change while the tables above it are built) goes no second round to find that
+    out: one round instead of two for ``A`` below, and 2,888 instead of 3,551 over the eight observations of the
+    cycles through ``A/A`` and ``A\\A`` (the same tables: the worked cases above)."""
+    (one, _), (many, _) = CASES[2], CASES[4]
+    assert _rounds(one, None, ["a(o1)"]) == 1 < _rounds(one, None, ["a(o1)"], shortcuts=False) == 2
+    assert _rounds(many, None, CASES[4][1]) < _rounds(many, None, CASES[4][1], shortcuts=False)
 
 
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])

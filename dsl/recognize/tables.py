@@ -44,14 +44,16 @@ class Writes:
 
 class _Table(dict):
     """A table (category → `cands.Cand`) that counts its writes on the analysis's `Writes` — a table that read
-    unfinished ones is built again when asked for only if some table has changed since (`Tables.get`) — and
+    unfinished ones is built again when asked for only if some table has changed since (`Tables.get`) — and on
+    its own (`own`: a round whose unfinished reads all stayed as they were needs no other, `Tables.get`), and
     keeps what its derivations merged per prefix class and filling (`emitted`: `prefixes`)."""
 
-    __slots__ = ("writes", "emitted")
+    __slots__ = ("writes", "own", "emitted")
 
     def __init__(self, writes: Writes):
         super().__init__()
         self.writes = writes
+        self.own = 0
         self.emitted: dict[tuple, tuple] = {}
         """Per (prefix class, whether the frontier layer is mixed, filling of the layers up to it): the category
         merged, the length of the remainder's head, and the filling (kept alive: `prefixes.filling` keys by
@@ -59,7 +61,19 @@ class _Table(dict):
 
     def __setitem__(self, key, value) -> None:
         self.writes.count += 1
+        self.own += 1
         dict.__setitem__(self, key, value)
+
+
+def _fold(into: dict, read: dict, table: _Table) -> None:
+    """Add to a round's reads (`Tables._reads`) an unfinished `table` it read and what that table's last round
+    read, each with the fewest writes it was read at (a table only grows: the earliest read is the one that
+    may have missed something)."""
+    for key, entry in read.items():
+        had = into.get(key)
+        if had is None or entry[1] < had[1]:
+            into[key] = entry
+    into.setdefault(id(table), (table, table.own))
 
 
 class Tables:
@@ -96,10 +110,14 @@ class Tables:
         self._writes = Writes()
         self.settle = settle
         """Give an unfinished table asked for again as it is while nothing changed (False: build it again)."""
-        self._settled: dict[tuple[int, str], tuple[int, int, tuple[int, str]]] = {}
+        self._settled: dict[tuple[int, str], tuple[int, int, tuple[int, str], dict]] = {}
         """Per table that read an unfinished one and is not final: the `Writes` count when its last round began
         (a round that changed no table at all), the depth of the unfinished table it read that is lowest on the
-        stack, and that table (see `get`)."""
+        stack, that table, and what its last round read (`_reads`) (see `get`)."""
+        self._reads: list[dict[int, tuple[_Table, int]]] = []
+        """Per table being built (as `_stack`, with `settle`), every unfinished table its current round read —
+        directly, or through the tables it read that are not final — with its `own` writes when it was first
+        read (by `id`)."""
         self.rounds = 0
         """How many rounds of tables were built (`build` calls)."""
         self.unfinished = 0
@@ -158,7 +176,13 @@ class Tables:
         unfinished table it read lowest is still being built at the same depth: a round then reads exactly
         what it read and finds exactly what it found (the rounds are deterministic in the tables they read),
         so the table is given as it is. Within one round of a cycle the same unfinished table is asked for by
-        many members (Factories-simple: 18 rounds per final table without this)."""
+        many members (Factories-simple: 18 rounds per final table without this).
+
+        For the same reason a round that changed its table is the last one when every unfinished table it read
+        (directly, or through the tables it read that are not final: `_reads`) is still as it was when read —
+        the next round would read the same and find nothing new (with `settle`): then it counts as a round that
+        changed nothing, begun now. In a cycle the tables above its lowest member read that member, which does
+        not change while they are built: each of them went one round more only to find that out."""
         at = (mask, name)
         table = self.done.get(at)
         if table is not None:
@@ -167,14 +191,20 @@ class Tables:
         if depth is not None:                       # a cycle at this mask: the table as far as it is
             self._low = min(self._low, depth)
             self.unfinished += 1
-            return self._partial[at]
+            out = self._partial[at]
+            if self._reads:
+                self._reads[-1].setdefault(id(out), (out, out.own))
+            return out
         settled = self._settled.get(at)
         if settled is not None:
-            count, low, below = settled
+            count, low, below, read = settled
             if count == self._writes.count and low < len(self._stack) and self._stack[low] == below:
                 self._low = min(self._low, low)
                 self.unfinished += 1
-                return self._partial[at]
+                out = self._partial[at]
+                if self._reads:
+                    _fold(self._reads[-1], read, out)
+                return out
             del self._settled[at]
         sub = self._sub(mask)
         table = self.cache.get((sub, name))
@@ -190,14 +220,23 @@ class Tables:
         outer, low = self._low, _NONE
         records: list = []
         start = -1
+        read: dict[int, tuple[_Table, int]] = {}
         for _ in range(MAX_CHAIN):
             self._low = _NONE
             records = []
             start = self._writes.count
+            if self.settle:
+                read = {}
+                self._reads.append(read)
             self.rounds += 1
             changed = self.build(self.roots, mask, name, self, out, records)
+            if self.settle:
+                self._reads.pop()
             low = min(low, self._low)
             if not changed or low > depth:          # stable, or it read no table still being built
+                break
+            if self.settle and all(t.own == own for t, own in read.values()):
+                start = self._writes.count          # the next round would find nothing: as if it had begun now
                 break
         del self._active[at]
         self._stack.pop()
@@ -206,8 +245,11 @@ class Tables:
             self.items[(sub, name)] = (records, self.bits(mask))
             del self._partial[at]
             low = _NONE
-        elif self.settle and start == self._writes.count:      # its last round changed nothing anywhere
-            self._settled[at] = (start, low, self._stack[low])
+        else:
+            if self.settle and start == self._writes.count:     # its last round changed nothing anywhere
+                self._settled[at] = (start, low, self._stack[low], read)
+            if self._reads:
+                _fold(self._reads[-1], read, out)
         self._low = min(outer, low)
         return out
 
