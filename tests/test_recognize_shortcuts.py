@@ -12,7 +12,6 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import dsl
-import dsl.recognize.instances as instances
 import dsl.recognize.prefixes as prefixes
 import dsl.recognize.tables as tables
 from dsl.recognize import Recognizer, derive_recognition
@@ -142,13 +141,13 @@ def test_the_shortcuts_skip_work():
 class _AnyFilling(InstanceAnalysis):
     """Made wrong on purpose: a derivation of a prefix class counts as merged before whatever fills it."""
 
-    def _emit_node(self, *args):
-        real = instances.filling
-        instances.filling = lambda parts: ()
+    def _analyze(self, key):
+        real = prefixes.filling
+        prefixes.filling = lambda parts: ()
         try:
-            return super()._emit_node(*args)
+            return super()._analyze(key)
         finally:
-            instances.filling = real
+            prefixes.filling = real
 
 
 class _InnermostClass(InstanceAnalysis):

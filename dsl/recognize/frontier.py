@@ -32,6 +32,7 @@ from typing import NamedTuple
 from dsl.core import Atomic
 from dsl.recognize.cands import apart
 from dsl.recognize.lexicon import CompiledEntry, Subst, unify
+from dsl.recognize.prefixes import merged_before
 from dsl.recognize.tables import Tables
 
 
@@ -159,7 +160,7 @@ def _repeated(seen: set[tuple], node: int, parts: tuple, k: int) -> bool:
 
 class Extending:
     """The incremental analysis, a part of `instances.InstanceAnalysis` (whose tables, emitters and caches it
-    uses: `_node_facts`, `_emit_node`, `_emit_wait`, `_aparts`, `constants`)."""
+    uses: `_node_facts`, `_emit_node`, `_emit_wait`, `_aparts`, `_prefixes`, `shortcuts`, `constants`)."""
 
     def _extend(self, roots: list, mask: int, h: int, name: str, built: Tables, out: dict,
                 records: list) -> bool | None:
@@ -185,7 +186,7 @@ class Extending:
         for item in items:
             if type(item) is NodeItem:
                 e = item.entry
-                order, _, starts = self._node_facts(e)
+                order, tail, starts = self._node_facts(e)
                 at = frontier(item, starts)
                 if not at:
                     continue
@@ -199,10 +200,14 @@ class Extending:
                     for fill in self._fills(flat_member(e, starts, k), p, starts[-1] - k, True, h, latest, after,
                                             built, roots):
                         parts = [*item.parts[:k], fill, *item.parts[k + 1:]]
+                        mixed, future = reclassified(item, starts, k, parts)
+                        if self.shortcuts and merged_before(self._prefixes, e, parts, mixed, future, out, starts,
+                                                            tail)[0]:
+                            records.append(NodeItem(e, parts, mixed, future))     # it unifies, and adds nothing
+                            continue
                         s = self._unified(((m, parts[j]) for j, _, m in order), roots)
                         if s is None:
                             continue
-                        mixed, future = reclassified(item, starts, k, parts)
                         records.append(NodeItem(e, parts, mixed, future))
                         changed |= self._emit_node(e, parts, s, mixed, future, out)
             else:

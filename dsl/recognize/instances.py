@@ -60,7 +60,7 @@ from dsl.recognize.cands import Cand, apart, loose, merge, most_general, used
 from dsl.recognize.lexicon import CompiledEntry, Lexicon, Subst, lemma, show, substitute, unify
 from dsl.recognize.first import FirstActions, action_atom
 from dsl.recognize.frontier import Extending, NodeItem, Part, WaitItem, layer_starts
-from dsl.recognize.prefixes import Prefixes, filling, shared
+from dsl.recognize.prefixes import Prefixes, merged_before, shared
 from dsl.recognize.tables import Tables
 
 MAX_INSTANCE_ROOTS = 12
@@ -464,19 +464,11 @@ class InstanceAnalysis(Extending):
         the next actions, and the remainder's head (`prefixes`): then nothing is computed unless the tail makes
         the remainder no longer than the one kept."""
         order, tail, starts = self._node_facts(e)
-        front = mixed if mixed is not None else future
-        memo = None if front is None or not self.shortcuts else getattr(out, "emitted", None)
-        if memo is not None:
-            cid, outer, many = self._prefixes.of(e, front)
-            if not many:                    # no other entry of its class: nothing to skip
-                memo = None
-            else:
-                seen = (cid, mixed is None) + filling(parts[starts[front]:])
-                hit = memo.get(seen)
-                if hit is not None:
-                    if hit[1] + outer + tail > len(out[hit[0]].missing):
-                        return False
-                    memo = None
+        memo = None
+        if self.shortcuts:
+            skip, memo, seen = merged_before(self._prefixes, e, parts, mixed, future, out, starts, tail)
+            if skip:
+                return False
         key = self._lemma(e.result, s)
         old = out.get(key[0])
         if old is not None:
@@ -507,6 +499,7 @@ class InstanceAnalysis(Extending):
             missing.extend(substitute(m, s) for layer in e.right for m in layer)
         changed = self._add(out, key, missing, nxt)
         if memo is not None:
+            front = mixed if mixed is not None else future
             head = sum(1 if p is None else len(p[1].missing) if p[0] == "part" else 0 for p in parts[starts[front]:])
             memo[seen] = (key[0], head, parts)
         return changed

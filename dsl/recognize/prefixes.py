@@ -92,6 +92,29 @@ class Prefixes:
         return hit
 
 
+def merged_before(prefixes: Prefixes, e: CompiledEntry, parts, mixed: int | None, future: int | None,
+                  out: dict, starts: tuple[int, ...], tail: int) -> tuple[bool, dict | None, tuple]:
+    """Whether a derivation of a future node of `e` (`parts`, its mixed and first future layers) adds nothing
+    to the table `out` because one of its prefix class, filled alike, was merged into it before and this
+    one's remainder would be longer than the one kept (`instances.InstanceAnalysis._emit_node`); else the
+    table's record of merged classes to note it in once merged (None when there is nothing to note: no
+    frontier layer, or no other entry of its class) and its key there. The class and the filling fix the
+    unification of the layers up to the frontier (every layer outside it is open), so a derivation found to
+    add nothing needs no unification either (`frontier.Extending._extend`)."""
+    front = mixed if mixed is not None else future
+    memo = None if front is None else getattr(out, "emitted", None)
+    if memo is None:
+        return False, None, ()
+    cid, outer, many = prefixes.of(e, front)
+    if not many:                    # no other entry of its class: nothing to skip
+        return False, None, ()
+    seen = (cid, mixed is None) + filling(parts[starts[front]:])
+    hit = memo.get(seen)
+    if hit is None:
+        return False, memo, seen
+    return hit[1] + outer + tail > len(out[hit[0]].missing), None, seen
+
+
 def filling(parts) -> tuple:
     """What fills a derivation's members, as a key (a part by its subset, position and the identity of its
     table entry, which the caller keeps alive while the key is kept)."""
