@@ -201,15 +201,16 @@ class Extending:
                                             built, roots):
                         parts = [*item.parts[:k], fill, *item.parts[k + 1:]]
                         mixed, future = reclassified(item, starts, k, parts)
-                        if self.shortcuts and merged_before(self._prefixes, e, parts, mixed, future, out, starts,
-                                                            tail)[0]:
+                        noted = merged_before(self._prefixes, e, parts, mixed, future, out, starts, tail) \
+                            if self.shortcuts else None
+                        if noted and noted[0]:
                             records.append(NodeItem(e, parts, mixed, future))     # it unifies, and adds nothing
                             continue
                         s = self._unified(((m, parts[j]) for j, _, m in order), roots)
                         if s is None:
                             continue
                         records.append(NodeItem(e, parts, mixed, future))
-                        changed |= self._emit_node(e, parts, s, mixed, future, out)
+                        changed |= self._emit_node(e, parts, s, mixed, future, out, noted)
             else:
                 top = roots[item.top]
                 current = top.layers[0]

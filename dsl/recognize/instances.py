@@ -457,16 +457,17 @@ class InstanceAnalysis(Extending):
         return hit
 
     def _emit_node(self, e: CompiledEntry, parts, s: Subst, mixed: int | None, future: int | None,
-                   out: dict[Atomic, Cand]) -> bool:
+                   out: dict[Atomic, Cand], noted: tuple | None = None) -> bool:
         """Merge one derivation of a future node of `e` into `out` (`_add`): its remainder is built only when it
         is no longer than the one `out` keeps for the same category (its length is known from the parts).
         A derivation of the same prefix class, filled alike, merged into `out` before gives the category and
         the next actions, and the remainder's head (`prefixes`): then nothing is computed unless the tail makes
-        the remainder no longer than the one kept."""
+        the remainder no longer than the one kept (`noted`: what `prefixes.merged_before` said, when the caller
+        asked it)."""
         order, tail, starts = self._node_facts(e)
         memo = None
         if self.shortcuts:
-            skip, memo, seen = merged_before(self._prefixes, e, parts, mixed, future, out, starts, tail)
+            skip, memo, seen = noted or merged_before(self._prefixes, e, parts, mixed, future, out, starts, tail)
             if skip:
                 return False
         key = self._lemma(e.result, s)
