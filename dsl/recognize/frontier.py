@@ -66,6 +66,10 @@ class WaitItem(NamedTuple):
     parts: list
 
 
+_UNSET = object()
+"""Not computed yet."""
+
+
 def layer_starts(e: CompiledEntry) -> tuple[int, ...]:
     """The flat index of each leftward layer's first member (outermost layer first), and one past the last."""
     out = [0]
@@ -197,6 +201,8 @@ class Extending:
                     p = item.parts[k]
                     if p is not None and (p[0] == "root" or _repeated(seen, id(e), item.parts, k)):
                         continue
+                    pos = next(i for i, (j, _, _) in enumerate(order) if j == k)
+                    before = _UNSET     # the members unified before `k`'s: the same for every fill of `k`
                     for fill in self._fills(flat_member(e, starts, k), p, starts[-1] - k, True, h, latest, after,
                                             built, roots):
                         parts = [*item.parts[:k], fill, *item.parts[k + 1:]]
@@ -206,7 +212,11 @@ class Extending:
                         if noted and noted[0]:
                             records.append(NodeItem(e, parts, mixed, future))     # it unifies, and adds nothing
                             continue
-                        s = self._unified(((m, parts[j]) for j, _, m in order), roots)
+                        if before is _UNSET:
+                            before = self._unified(((m, parts[j]) for j, _, m in order[:pos]), roots)
+                        if before is None:
+                            continue
+                        s = self._unified(((m, parts[j]) for j, _, m in order[pos:]), roots, before)
                         if s is None:
                             continue
                         records.append(NodeItem(e, parts, mixed, future))
@@ -244,10 +254,11 @@ class Extending:
                            for atom, cand in list(built.get(sub, m.name).items()))
         return out
 
-    def _unified(self, fills, roots: list) -> Subst | None:
+    def _unified(self, fills, roots: list, s: Subst | None = None) -> Subst | None:
         """The substitution of a derivation: each (member, fill) unified in turn — the order `_layered` and
-        `_distribute` take them in — a root's category or a part's atom renamed apart; None when one fails."""
-        s: Subst = {}
+        `_distribute` take them in — a root's category or a part's atom renamed apart, from `s` (the members
+        before them unified: none by default); None when one fails."""
+        s = {} if s is None else s
         for m, p in fills:
             if p is None:
                 continue
