@@ -6,12 +6,20 @@ The combinators, unification and the chart parser live in `dsl.ccg`; this module
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Union
+from typing import NamedTuple, Union
 
 
-@dataclass(frozen=True)
-class Atomic:
-    """An atomic category; `features` are sorted, `params` are variable or object names (recognition)."""
+class Atomic(NamedTuple):
+    """An atomic category; `features` are sorted, `params` are variable or object names (recognition).
+
+    A named tuple, not a dataclass: plan recognition makes and hashes millions of these, and a tuple's
+    constructor, hash and equality run in C (a frozen dataclass's are Python calls, 4× the cost of building
+    one). Copies with changed fields are ``_replace``\ d; compared with an `Atomic` only (a plain tuple of the
+    same fields is equal to one, so the two are not mixed as keys).
+
+    >>> Atomic("Grasp", params=("o",)) == Atomic("Grasp", (), ("o",)), str(Atomic("NP", ("sg",)))
+    (True, 'NP[sg]')
+    """
 
     name: str
     features: tuple[str, ...] = ()

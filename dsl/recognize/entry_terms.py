@@ -43,7 +43,7 @@ def rename(category: Category, mapping: dict[str, str]) -> Category:
     if not mapping:
         return category
     if isinstance(category, Atomic):
-        return replace(category, params=tuple(mapping.get(p, p) for p in category.params))
+        return category._replace(params=tuple(mapping.get(p, p) for p in category.params))
     if isinstance(category, Functor):
         return replace(category, result=rename(category.result, mapping),
                        argument=rename(category.argument, mapping))
