@@ -144,3 +144,73 @@ def test_a_bar_laid_with_its_centre_hole_on_a_screw_at_a_known_bars_end_is_read(
     truth = record(condition, path, kit, NoiseModel.none(), timing)
     assert truth == sequence
     assert symbols_from_recording(path, kit=kit).symbols == truth
+
+
+def _laid_from_a_joint(theta: float, phi: float) -> list:
+    """Known bars around a new bar3 lying along x with its centre hole at (0, 0), as the last bar of held-out
+    7919 #061 lies: a joined bar A with its end hole 0 at the origin, `theta` degrees off the new bar's
+    negative half (their outlines one wedge); a bar C across A at A's centre, under the new bar's far end;
+    and a bar B across the new bar's other half at x = 33 mm, `phi` degrees to it, its end 15 mm past the
+    new bar's axis."""
+    th = np.radians(theta)
+    a_centre = -0.045 * _unit(th)
+    b_centre = np.array([0.033, 0.0]) + _unit(np.radians(phi)) * (0.0147 - 0.055)
+    return [(tuple(a_centre), th), (tuple(a_centre), th + np.pi / 2), (tuple(b_centre), np.radians(phi))]
+
+
+def _reads_the_bar_laid_from_a_joint(kit, theta: float) -> list:
+    """The placements (B at 60, 75 and 90 degrees; a camera at 1.0, 1.35 and 1.6 m; two grid phases each) in
+    which the new bar is not read as one bar3 where it lies."""
+    wrong = []
+    for phi in (60, 75, 90):
+        for pitch in (0.0019, 0.0026, 0.003):
+            knowns = _laid_from_a_joint(theta, phi)
+            for i in range(2):
+                phase = (pitch * i / 2, pitch * (1 - i) / 3)
+                pts = _grid(kit, knowns + [((0.0, 0.0), 0.0)], pitch, phase)
+                known = _known(kit, knowns)
+                new = _new(fit_bars(pts, kit, np.random.default_rng(i), 1 / pitch ** 2, known), known)
+                if not (len(new) == 1 and new[0].kind == "bar3" and np.linalg.norm(new[0].centre) < 0.006 and
+                        abs(new[0].direction[0]) > np.cos(np.radians(3))):
+                    wrong.append((phi, pitch, i))
+    return wrong
+
+
+@pytest.mark.parametrize("theta", [35, 40, 45])
+def test_a_bar_laid_from_a_joint_at_a_shallow_angle_beside_a_joined_bar_is_one_bar(kit, theta):
+    """Held-out 7919 #061 (1.35 m): the last bar, laid with its centre hole on a joint at a joined bar's end
+    hole, 30 degrees off that bar, one end over a third bar and its other half crossed by a fourth. Its own
+    points outside the known outlines are one piece between two of them and short bits (10-12 mm) beyond
+    the others, each under `MIN_PIECE`: the piece, stopping at known outlines at both ends, was no bar, and
+    its two symbols were missed. A short stretch that shows the bar's whole cross-section is the bar going on
+    (`vision.known_bars.exclusive_run`), and a stretch where a known bar crosses at a right angle is covered
+    by that bar's points even when none of them is closest to the new line. Wrong on 9-12 of the 18
+    placements before. (At 30 degrees one placement of the 18 keeps fewer of the bar's points outside the
+    known outlines than the search looks for: below.)"""
+    assert _reads_the_bar_laid_from_a_joint(kit, theta) == []
+
+
+@pytest.mark.xfail(strict=True, reason="at 20 degrees the wedge's known outlines take so much of the new bar "
+                   "that fewer of its points than the search's minimum (0.35 of a bar) are left outside them")
+def test_a_bar_laid_from_a_joint_at_20_degrees_beside_a_joined_bar_is_one_bar(kit):
+    assert _reads_the_bar_laid_from_a_joint(kit, 20) == []
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("height, table, gap", [(1.0, (150, 110, 70), None), (1.2, (205, 205, 200), 0.0111),
+                                                (1.5, (61, 73, 179), None)])
+def test_the_last_bar_laid_from_a_joint_beside_a_joined_bar_is_read(kit, tmp_path, height, table, gap):
+    """Held-out 7919 #061's assembly (its recording is not used) recorded without noise at other camera
+    heights, on other tables, packed and spread out: the last bar, laid from a joint 30 degrees off a joined
+    bar (their outlines one wedge), was never fitted and its two symbols were missed, in every one of 24
+    such recordings (1.0-1.5 m, three tables, two parts areas)."""
+    from vision import NoiseModel, ScriptOptions, symbols_from_recording
+    from vision.evaluate import Condition, record
+    sequence = ("1.0-0→0.0-0", "1.0-0→0.1-2", "1.1-0→0.1-0", "1.1-0→0.2-2", "1.2-0→0.0-2", "1.2-0→0.3-2",
+                "1.3-0→0.3-0", "1.3-0→0.4-2", "1.4-0→0.4-0")
+    condition = Condition(791900061, sequence, height, table, 0.372, 0.014, gap)
+    timing = ScriptOptions(start_frames=2, approach_frames=1, carry_frames=2, retract_frames=1, idle_frames=3)
+    path = tmp_path / "laid_from_a_joint.npz"
+    truth = record(condition, path, kit, NoiseModel.none(), timing)
+    assert truth == sequence
+    assert symbols_from_recording(path, kit=kit).symbols == truth

@@ -229,8 +229,7 @@ def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: fl
                               ln.kind, len(own)))
             continue
         run = own[run_of((points[own] - c) @ u, GAP)]
-        run = exclusive_run(points, run, c, u, known_lines, kit, band,
-                             shortest.width * density)
+        run = exclusive_run(points, run, c, u, known_lines, kit, band, shortest.width, density)
         for final in (False, True):
             t = (points[run] - c) @ u
             lo, hi = float(t.min()), float(t.max())
