@@ -531,10 +531,10 @@ class Processor:
         joins a part already in it (confirmed before, or earlier in this list) where one can, the oldest
         tracks first. Connections seen late together (a screw found only once a later part covers its
         neighbours) were emitted by track number alone, and a part that joined later was numbered first.
-        Where none joins the assembly, the one whose bar has lain longest where it is (`arrived`) comes first:
-        a screw goes into a bar lying there before the next bar is laid onto it, and a track's number says
-        when the part was first seen, not when it came to its place (a part put down may take the track of
-        one picked up earlier).
+        Where none joins the assembly, the one whose bar has lain longest where it is (`arrived`) comes first,
+        then (into one bar) the one whose screw has: a screw goes into a bar lying there before the next bar
+        is laid onto it, and a track's number says when the part was first seen, not when it came to its
+        place (a part put down may take the track of one picked up earlier).
 
         >>> p = Processor.__new__(Processor); p.stable = {(0, 5, 0)}; p.arrived = {}
         >>> p._joining_order([(2, 7, 1), (1, 6, 0), (2, 5, 2)])      # screw 2 joins bar 5, then bar 7 through it
@@ -544,11 +544,10 @@ class Processor:
         [(7, 6, 1), (7, 0, 0)]
         """
         used = {c for s, b, _ in self.stable for c in ((SCREW, s), (BAR, b))}
-        left = sorted(conns)
-        out = []
+        left, out, at = sorted(conns), [], self.arrived.get
         while left:
             joined = [c for c in left if (SCREW, c[0]) in used or (BAR, c[1]) in used]
-            conn = joined[0] if joined else min(left, key=lambda c: (self.arrived.get(c[1], -1), c))
+            conn = joined[0] if joined else min(left, key=lambda c: (at(c[1], -1), at(c[0], -1), c))
             left.remove(conn)
             out.append(conn)
             used |= {(SCREW, conn[0]), (BAR, conn[1])}
