@@ -24,7 +24,7 @@ from __future__ import annotations
 from typing import Callable
 
 from dsl.core import Atomic
-from dsl.recognize.lexicon import CompiledEntry, Subst, lemma, substitute, unify
+from dsl.recognize.lexicon import CompiledEntry, Subst, lemma, renamed_in_order, substitute, unify
 
 
 def action_atom(e: CompiledEntry, s: Subst, made: bool = True) -> Atomic | str:
@@ -41,17 +41,7 @@ def renamed_within(a: Atomic, bound: Callable[[str], bool]) -> Atomic:
     """`a` with every parameter that `bound` does not hold renamed ``?f:0``, ``?f:1`` … in order of first
     appearance within the atom (a repeated one keeps one name): variables nothing binds later, shown by their
     position, so their names outside the atom mean nothing."""
-    names: dict[str, str] = {}
-    out = []
-    for p in a.params:
-        if not bound(p):
-            q = names.get(p)
-            if q is None:
-                q = names[p] = f"?f:{len(names)}"
-            p = q
-        out.append(p)
-    out = tuple(out)
-    return a if out == a.params else Atomic(a.name, a.features, out)
+    return renamed_in_order(a, bound, "?f:", {})
 
 
 def unbound(constants: frozenset[str], a: Atomic | str) -> Atomic | str:

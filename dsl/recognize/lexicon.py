@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Callable
 
 from dsl.core import Atomic, Category, Functor, SetFunctor
 from dsl.core import Diagnostic, MgError, Span, error
@@ -197,13 +198,23 @@ def lemma(a: Atomic, constants: frozenset[str], names: dict[str, str] | None = N
     the renaming when given, so several atoms can share one): equal up to the names of variables ⇔ equal."""
     if not a.params:
         return a
-    table = {} if names is None else names
+    return renamed_in_order(a, constants.__contains__, "?_", {} if names is None else names)
+
+
+def renamed_in_order(a: Atomic, kept: Callable[[str], bool], prefix: str, table: dict[str, str]) -> Atomic:
+    """`a` with every parameter `kept` does not hold renamed `prefix` + 0, 1 … in order of first appearance
+    (`table`, extended, holds the renaming; a repeated parameter keeps one name); `a` itself when nothing
+    changes.
+
+    >>> renamed_in_order(Atomic("At", (), ("x", "home", "x", "y")), {"home"}.__contains__, "?_", {})
+    Atomic(name='At', features=(), params=('?_0', 'home', '?_0', '?_1'))
+    """
     out = []
     for p in a.params:
-        if p not in constants:
+        if not kept(p):
             q = table.get(p)
             if q is None:
-                q = table[p] = f"?_{len(table)}"
+                q = table[p] = f"{prefix}{len(table)}"
             p = q
         out.append(p)
     out = tuple(out)
