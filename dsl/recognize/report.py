@@ -88,26 +88,24 @@ def values(completed: dict[str, list], pending: dict[str, list], said: tuple[dic
     """A report's `Completed` and `Pending` values, most probable first (ties by name), from the merged
     (1 − P, …) entries (`Recognizer.report`), and what to pass as `said` next time: a value the last report
     had with the same fields (`said`) is that report's object (most goals are untouched by one observation)."""
-    was_done, was_pending = said
-    done_now: dict[tuple, Completed] = {}
-    pending_now: dict[tuple, Pending] = {}
-    comp = []
-    for k, v in sorted(completed.items(), key=lambda kv: (round(kv[1][0] - 1.0, 12), kv[0])):
-        fields = (k, v[1], 1.0 - v[0])
-        c = was_done.get(fields)
-        if c is None:
-            c = Completed(*fields)
-        done_now[fields] = c
-        comp.append(c)
-    pend = []
-    for k, v in sorted(pending.items(), key=lambda kv: (round(kv[1][0] - 1.0, 12), kv[0])):
-        fields = (k, tuple(v[1]), v[2], 1.0 - v[0])
-        p = was_pending.get(fields)
-        if p is None:
-            p = Pending(*fields)
-        pending_now[fields] = p
-        pend.append(p)
-    return tuple(comp), tuple(pend), (done_now, pending_now)
+    comp, done_now = _reused(completed, lambda k, v: (k, v[1], 1.0 - v[0]), Completed, said[0])
+    pend, pending_now = _reused(pending, lambda k, v: (k, tuple(v[1]), v[2], 1.0 - v[0]), Pending, said[1])
+    return comp, pend, (done_now, pending_now)
+
+
+def _reused(entries: dict[str, list], fields, make, was: dict) -> tuple[tuple, dict]:
+    """`make(*fields(k, v))` per entry, most probable first (ties by name), the object `was` holds for the
+    same fields where it has one; and the objects by their fields (the next call's `was`)."""
+    now: dict[tuple, object] = {}
+    out = []
+    for k, v in sorted(entries.items(), key=lambda kv: (round(kv[1][0] - 1.0, 12), kv[0])):
+        f = fields(k, v)
+        value = was.get(f)
+        if value is None:
+            value = make(*f)
+        now[f] = value
+        out.append(value)
+    return tuple(out), now
 
 
 def shortest(missing: tuple[str, ...]) -> tuple:
