@@ -391,7 +391,8 @@ class Placing(NamedTuple):
     placings stand for an explanation whose class another one already stands for, or that the beam cuts, and
     are never built; the roots made later are the ones made at once (a replay is a function of the group's
     roots, the recipe, the choice and the observation). `made` is [others, placed, roots], or [what to replay]
-    until then."""
+    until then; `build` appends the `Group` it makes of the placing, and every explanation built from the
+    placing holds that one group object (so the next step finds the group's changes once for all of them)."""
 
     key: tuple
     log_weight: float
@@ -403,17 +404,17 @@ class Placing(NamedTuple):
     @property
     def others(self) -> tuple[Root, ...]:
         made = self.made
-        return (made if len(made) == 3 else _make(made))[0]
+        return (made if len(made) != 1 else _make(made))[0]
 
     @property
     def placed(self) -> Root:
         made = self.made
-        return (made if len(made) == 3 else _make(made))[1]
+        return (made if len(made) != 1 else _make(made))[1]
 
     @property
     def roots(self) -> tuple[Root, ...]:
         made = self.made
-        return (made if len(made) == 3 else _make(made))[2]
+        return (made if len(made) != 1 else _make(made))[2]
 
 
 def _make(made: list) -> list:
@@ -553,7 +554,14 @@ def build(explanation: Explanation, move: Move, log_p: float, is_goal: Callable[
         placed = placing.placed
         return explanation.finish(placed, rest, log_p, placing.log_weight, is_goal(placed.category.name),
                                   kinds_after(explanation, gi, None) if kinds is None else kinds, done_key)
-    group = _new(Group, (placing.roots, placing.key, placing.log_weight, placing.kid))
+    made = placing.made
+    if len(made) == 4:                      # built before from this placing: the same group object
+        group = made[3]
+    else:
+        if len(made) == 1:
+            _make(made)
+        group = _new(Group, (made[2], placing.key, placing.log_weight, placing.kid))
+        made.append(group)
     groups = rest + (group,) if gi is None else explanation.groups[:gi] + (group,) + explanation.groups[gi + 1:]
     return _new(Explanation, (groups, explanation.done, explanation.log_choice + log_p, explanation.log_done,
                               explanation.done_key, explanation.done_names, explanation.done_examples,

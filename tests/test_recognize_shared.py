@@ -1,0 +1,31 @@
+"""Explanations built from one change of a group hold one group object (docs/recognition.md, "Packing"): the
+next step finds that group's changes once for all of them, as it does for the groups they left untouched."""
+from __future__ import annotations
+
+import random
+
+from dsl.recognize import Recognizer
+from recognize_support import interleaved, LEXICONS
+
+
+def _groups(state):
+    return [g for c in state.components for _, e in c.explanations for g in e.groups]
+
+
+def test_explanations_built_from_one_placing_share_its_group():
+    """Groups with the very same roots tuple (made once, by one placing) are one object; and it happens: some
+    step builds several explanations from one placing (without the sharing each got a group of its own)."""
+    domain, lexicon = LEXICONS["derived, all methods"]
+    shared = 0
+    for seed in range(4):
+        rec = Recognizer(domain, lexicon)
+        state = rec.initial()
+        for i, text in enumerate(interleaved(random.Random(seed), ("block1", "block2"), 3)):
+            state = rec.observe(state, rec.parse(text, i))
+            by_roots: dict[int, list] = {}
+            for g in _groups(state):
+                by_roots.setdefault(id(g.roots), []).append(g)
+            for gs in by_roots.values():
+                assert all(g is gs[0] for g in gs)
+                shared += len(gs) > 1
+    assert shared
