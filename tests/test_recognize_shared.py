@@ -29,3 +29,31 @@ def test_explanations_built_from_one_placing_share_its_group():
                 assert all(g is gs[0] for g in gs)
                 shared += len(gs) > 1
     assert shared
+
+
+def test_a_step_searches_an_explanation_only_when_it_holds_two_groups_not_seen_yet(monkeypatch):
+    """`classes.classes` gives an explanation whose groups the step has searched (all but one) its changes
+    from what it kept of them: `explain.blocks` runs for fewer explanations than the step extends (it ran for
+    each one before), and the classes are those of searching each one (`test_recognize_step`'s checked
+    recognizer compares them on every step)."""
+    import dsl.recognize.classes as classes
+
+    searched, extended = [], []
+    blocks, known = classes.blocks, classes._known
+
+    def counting_blocks(*args):
+        searched.append(1)
+        return blocks(*args)
+
+    def counting_known(*args):
+        extended.append(1)
+        return known(*args)
+
+    monkeypatch.setattr(classes, "blocks", counting_blocks)
+    monkeypatch.setattr(classes, "_known", counting_known)
+    domain, lexicon = LEXICONS["derived, all methods"]
+    rec = Recognizer(domain, lexicon)
+    state = rec.initial()
+    for i, text in enumerate(interleaved(random.Random(2), ("block1", "block2", "block3"), 3)):
+        state = rec.observe(state, rec.parse(text, i))
+    assert extended and len(searched) < len(extended) / 2

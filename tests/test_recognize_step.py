@@ -4,12 +4,14 @@ and order give exactly what searching each group gives — the same explanations
 same weights — and a class is told from its parent and the move exactly as from the explanation built."""
 from __future__ import annotations
 
+import math
 import random
 
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from dsl.recognize import Recognizer
+from dsl.recognize.classes import classes
 from dsl.recognize.explain import build, Node, StepMemo
 from dsl.recognize.pack import signature, signature_after
 from recognize_strategies import draw_case
@@ -34,14 +36,29 @@ class _SearchEveryGroup(StepMemo):
 class _Checked(Recognizer):
     """Checks, for every extension, that its class told from the parent and the move is the class of the
     explanation built (`pack.signature_after`; a replayed placing's finished category is its recipe's, and
-    `build` recomputes both from the roots when not given them)."""
+    `build` recomputes both from the roots when not given them); and that the step's classes as
+    `classes.classes` tells them while the moves are found are those of telling each move apart in turn —
+    the same classes in the same order, each with the same first parent and move, log weights and count."""
 
-    def _packed(self, steps, objects, approximate, log_p):
-        steps = list(steps)
-        for _, _, parent, moves in steps:
+    def _packed(self, entries, choices, consts, limited, objects, approximate, log_p):
+        reference: dict = {}
+        for lw, n, parent, moves in self._steps(entries, choices, consts, [False]):
             for move in moves:
-                assert signature_after(parent, move) == signature(build(parent, move, log_p, self.lexicon.is_goal))
-        return super()._packed(iter(steps), objects, approximate, log_p)
+                key = signature_after(parent, move)
+                assert key == signature(build(parent, move, log_p, self.lexicon.is_goal))
+                lw_new = lw + move.delta(parent, log_p)
+                if move.multiplicity != 1:
+                    lw_new += math.log(move.multiplicity)
+                c = reference.setdefault(key, [parent, move, [], 0])
+                c[2].append(lw_new)
+                c[3] += n * move.multiplicity
+        admitted, memo = self._sharing(choices)
+        told = classes(entries, choices, admitted, memo, consts, self._weigh, self._inert, True, log_p, [False])
+
+        def shown(key, c):
+            return key, id(c[0]), c[1].gi, c[1].multiplicity, c[1].placing.key, c[2], c[3]
+        assert [shown(c[4], c) for c in told.values()] == [shown(k, c) for k, c in reference.items()]
+        return super()._packed(entries, choices, consts, limited, objects, approximate, log_p)
 
 
 def _shape(root) -> tuple:
@@ -143,7 +160,7 @@ def test_the_step_and_the_report_run_with_the_cyclic_collector_paused(monkeypatc
 
     rec = Recognizer(DOMAIN)
     seen: list[tuple[str, bool]] = []
-    steps, summarize = Recognizer._steps, Recognizer._summarize
+    steps, summarize = Recognizer._packed, Recognizer._summarize
 
     def spy_steps(self, *args):
         seen.append(("step", gc.isenabled()))
@@ -153,7 +170,7 @@ def test_the_step_and_the_report_run_with_the_cyclic_collector_paused(monkeypatc
         seen.append(("report", gc.isenabled()))
         return summarize(self, *args)
 
-    monkeypatch.setattr(Recognizer, "_steps", spy_steps)
+    monkeypatch.setattr(Recognizer, "_packed", spy_steps)
     monkeypatch.setattr(Recognizer, "_summarize", spy_summarize)
     assert gc.isenabled()
     state = rec.initial()

@@ -17,7 +17,7 @@ import math
 from dataclasses import dataclass
 from typing import Callable, Iterator, NamedTuple, Union
 
-from dsl.core import Atomic
+from dsl.core import Atomic, LimitExceeded
 from dsl.recognize.lexicon import CompiledEntry, Observation, Subst, freshen, substitute, unify
 from dsl.recognize.memo import Recipes, StepMemo  # noqa: F401  (the step's memos, named here too)
 
@@ -332,6 +332,30 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
     (one per observation) keeps each group's changes (`_placings`) for the other explanations that hold the
     same group or a group with the same key.
     """
+    out: list = []
+    try:
+        blocks(explanation, choices, obs, constants, weigh, inert, interchangeable, admits, memo, out)
+    except LimitExceeded:                           # the moves found before it, then the limit
+        yield from _moves(out)
+        raise
+    yield from _moves(out)
+
+
+def _moves(found: list) -> Iterator[Move]:
+    for gi, mult, placings, _ in found:
+        for placing in placings:
+            yield _new(Move, (gi, placing, mult))
+
+
+def blocks(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]], obs: Observation,
+           constants: frozenset[str], weigh: Callable[[tuple[Root, ...], int | None], tuple[tuple, float, int]],
+           inert: Callable[[Node], bool], interchangeable: bool = True,
+           admits: Callable[[int], frozenset[str | None]] | None = None, memo: "StepMemo | None" = None,
+           out: list | None = None) -> list[tuple[int | None, int, list["Placing"], int]]:
+    """`extend`'s moves by group and choice, in the same order: (group position or None, multiplicity, the
+    placings, the choice), appended to `out` as found (a `LimitExceeded` leaves those before it there)."""
+    if out is None:
+        out = []
     groups = explanation.groups
     if interchangeable:
         counts: dict[int, list[int]] = {}
@@ -357,9 +381,10 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
     for k, (entry, subst) in enumerate(choices):
         if not entry.left:
             hit = found((_NONE, at, k))
-            for placing in hit[1] if hit is not None and hit[0] is None else \
-                    _placings(None, entry, subst, k, choices, obs, constants, weigh, inert, memo):
-                yield _new(Move, (None, placing, 1))
+            placings = hit[1] if hit is not None and hit[0] is None else \
+                _placings(None, entry, subst, k, choices, obs, constants, weigh, inert, memo)
+            if placings:
+                out.append((None, 1, placings, k))
         name = entry.result.name
         admitted = chosen.get(name)
         if admitted is None:                        # not a category the others' next observation can take
@@ -370,9 +395,11 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
             if (group.kid, act, args, k) in dead:   # no group with this key can take this choice
                 continue
             hit = found((id(group), at, k))
-            for placing in hit[1] if hit is not None and hit[0] is group else \
-                    _placings(group, entry, subst, k, choices, obs, constants, weigh, inert, memo):
-                yield _new(Move, (gi, placing, mult))
+            placings = hit[1] if hit is not None and hit[0] is group else \
+                _placings(group, entry, subst, k, choices, obs, constants, weigh, inert, memo)
+            if placings:
+                out.append((gi, mult, placings, k))
+    return out
 
 
 _NONE = id(None)

@@ -28,12 +28,13 @@ from typing import Iterable, Mapping, NamedTuple
 
 from dsl.core import LimitExceeded, MgError, Span, cyclic_gc_paused
 from dsl.core import Domain, Recognition
+from dsl.recognize.classes import classes as told
 from dsl.recognize.components import Component, product
 from dsl.recognize.explain import bind, build, Explanation, extend, Node, Recipes, Root, StepMemo
 from dsl.recognize.follow import by_action, continuing
 from dsl.recognize.instances import InstanceAnalysis, InstanceInfo
 from dsl.recognize.keys import group_key, key_with_leaf
-from dsl.recognize.pack import log_sum, signature_after
+from dsl.recognize.pack import log_sum
 from dsl.recognize.report import Report, shortest as _shortest, values
 from dsl.recognize.lexicon import (Lexicon, Observation, check_observation, compile_lexicon, complete_arguments,
                                    parse_observation, show as show_atom)
@@ -305,9 +306,8 @@ class Recognizer:
             return State(state.components, history, state.size + 1, state.rejected + (obs.index,))
         log_p = -math.log(count)
         limited = [False]
-        steps = self._steps(entries, choices, consts, limited)
-        merged = self._packed(steps, objects, approximate, log_p) if self.pack else \
-            self._unpacked(steps, objects, approximate, log_p)
+        merged = self._packed(entries, choices, consts, limited, objects, approximate, log_p) if self.pack else \
+            self._unpacked(self._steps(entries, choices, consts, limited), objects, approximate, log_p)
         if merged is None:
             return State(state.components, history, state.size + 1, state.rejected + (obs.index,))
         if limited[0]:
@@ -318,10 +318,7 @@ class Recognizer:
         """(parent's class weight, parent's count, parent, its `explain.Move`s) for every kept explanation
         and reading of the observation; an extension past `instances.MAX_INSTANCE_ROOTS` is dropped (with
         every later one of that explanation and reading) and `limited` set."""
-        admitted = [self._admits(reading) for reading, _ in choices]
-        if len(self._recipes.recipes) + len(self._recipes.dead) > MAX_RECIPES:
-            self._recipes = Recipes()
-        memo = self.step_memo(self._recipes)    # each group's changes, for every explanation that holds it
+        admitted, memo = self._sharing(choices)
         weigh, inert, pack = self._weigh, self._inert, self.pack
         for lw, expl, n in entries:
             for (reading, chosen), admits in zip(choices, admitted):
@@ -331,6 +328,14 @@ class Recognizer:
                 except LimitExceeded:   # the moves found before it are kept
                     limited[0] = True
                 yield lw, n, expl, moves
+
+    def _sharing(self, choices) -> tuple[list, StepMemo]:
+        """Each reading's `admits` and the step's memo of each group's changes, for every explanation that
+        holds the group (made with the recognizer's recipes, emptied past `MAX_RECIPES`)."""
+        admitted = [self._admits(reading) for reading, _ in choices]
+        if len(self._recipes.recipes) + len(self._recipes.dead) > MAX_RECIPES:
+            self._recipes = Recipes()
+        return admitted, self.step_memo(self._recipes)
 
     def _cut(self, entries):
         """The `beam` heaviest (packed) explanations, in their order."""
@@ -347,24 +352,14 @@ class Recognizer:
         out.sort(key=lambda p: -p[0])
         return Component(objects, tuple(out[: self.beam]), approximate or len(out) > self.beam)
 
-    def _packed(self, steps, objects: frozenset[str], approximate: bool, log_p: float) -> Component | None:
-        """The new explanations merged into classes (`pack.signature_after`), weights and counts summed; the
-        classes most probable first (ties in the order they arose). Only the first explanation of each class
-        is built, after the cut and for the classes kept: it stands for the class (`build(parent, move)`)."""
-        classes: dict = {}
-        for lw, n, parent, moves in steps:
-            for move in moves:
-                key = signature_after(parent, move)
-                mult = move.multiplicity
-                lw_new = lw + move.delta(parent, log_p)
-                if mult != 1:
-                    lw_new += math.log(mult)
-                c = classes.get(key)
-                if c is None:
-                    classes[key] = [parent, move, [lw_new], n * mult, key]
-                    continue
-                c[2].append(lw_new)
-                c[3] += n * mult
+    def _packed(self, entries, choices, consts, limited: list[bool], objects: frozenset[str], approximate: bool,
+                log_p: float) -> Component | None:
+        """The new explanations merged into classes (`classes.classes`: told as the moves are found, weights
+        and counts summed); the classes most probable first (ties in the order they arose). Only the first
+        explanation of each class is built, after the cut and for the classes kept: it stands for the class
+        (`build(parent, move)`)."""
+        admitted, memo = self._sharing(choices)
+        classes = told(entries, choices, admitted, memo, consts, self._weigh, self._inert, True, log_p, limited)
         if not classes:
             return None
         kept = list(classes.values())

@@ -1,0 +1,198 @@
+"""One observation's packed step: every kept explanation's extensions told into their classes as they are
+found, each shared group's changes gathered once for every explanation that holds it (docs/recognition.md,
+"Packing").
+
+*The changes.* What `explain.blocks` finds for an explanation — per choice of the observation's category,
+the new group's placings, then those of each group the choice may enter, by position (of several groups with
+one key the first, counted as many times) — is, for each group, a function of the group object, the choices
+and the observation: the choices it is tried with (`admits` of its key, the choice's category name), whether
+its key can take a choice at all (`StepMemo.dead`) and its placings (`StepMemo.placings`). So once one
+explanation holding a group was searched, the group's changes by choice are kept (`_Shared`), and another
+explanation whose groups all were is given its blocks without a search: the new group's and its own groups'
+changes merged in the same order (by choice, then by position). An explanation with a group not seen yet is
+searched as before (`explain.blocks`), in order, so keys are numbered and analysed in the same order.
+
+*The classes.* The class of an extension is the parent's signature with one group's key number replaced
+(`pack.signature_after`), and its weight the parent's plus the move's change (`explain.Move.delta`). Both are
+made here from what each parent and group give once — the parent's key numbers without the group, and its
+finished roots' multiset by number (equal multisets, equal numbers, so a class is looked up by a tuple of
+ints and one number, not by the multiset itself) — in the same order of moves and with the same arithmetic as
+telling each move apart, so the classes, their order, weights and counts are the same.
+"""
+from __future__ import annotations
+
+import math
+from bisect import bisect_left, bisect_right
+
+from dsl.core import LimitExceeded
+from dsl.recognize.explain import _placings, blocks, done_key_with, Move
+
+
+class _Shared:
+    """Per reading of one observation: each searched group's changes by choice ([(choice, placings)], kept
+    with the group object), the new group's, the key numbers whose `admits` was asked for and those some
+    choice may try; `off` once a search stopped at a limit (nothing is known from then on)."""
+
+    __slots__ = ("groups", "new", "checked", "live", "off")
+
+    def __init__(self) -> None:
+        self.groups: dict[int, tuple] = {}
+        self.new: list | None = None
+        self.checked: set[int] = set()
+        self.live: set[int] = set()
+        self.off = False
+
+
+def _searched(parent, found: list, admits, shared: _Shared) -> None:
+    """Keep what `explain.blocks` found for `parent`: for each first group of a key that a choice may try,
+    its changes by choice (the blocks at its position), and the new group's."""
+    if shared.new is None:
+        shared.new = [(b[3], b[2]) for b in found if b[0] is None]
+    known, checked, live, seen = shared.groups, shared.checked, shared.live, set()
+    for i, g in enumerate(parent.groups):
+        kid = g.kid
+        if kid in seen:
+            continue
+        seen.add(kid)
+        if kid not in checked:
+            checked.add(kid)
+            if admits(kid):
+                live.add(kid)
+        if kid in live and id(g) not in known:
+            known[id(g)] = (g, [(b[3], b[2]) for b in found if b[0] == i])
+
+
+def _changes(group, chosen, reading, constants, weigh, inert, admits, memo) -> list:
+    """One group's changes by choice, as `explain.blocks` finds them for it: [(choice, placings)]."""
+    made, kid, act, args, dead = admits(group.kid), group.kid, reading.action, reading.args, memo.dead
+    found, at, out = memo.placings.get, id(chosen), []
+    for k, (entry, subst) in enumerate(chosen):
+        name = entry.result.name
+        if name not in made and None not in made or (kid, act, args, k) in dead:
+            continue
+        hit = found((id(group), at, k))
+        placings = hit[1] if hit is not None and hit[0] is group else \
+            _placings(group, entry, subst, k, chosen, reading, constants, weigh, inert, memo)
+        if placings:
+            out.append((k, placings))
+    return out
+
+
+def _known(parent, chosen, reading, constants, weigh, inert, admits, memo, shared: _Shared) -> list | None:
+    """`explain.blocks`' result for `parent` from what `shared` keeps — searching one group not seen yet, whose
+    searches then come in the order `blocks` makes them — or None (two groups not seen yet, or a limit)."""
+    if shared.new is None or shared.off:
+        return None
+    kinds, groups = parent.kinds, parent.groups
+    checked, live = shared.checked, shared.live
+    if not checked.issuperset(kinds):       # `admits` asked in the order `blocks` asks it
+        for g in groups:
+            if g.kid not in checked:
+                checked.add(g.kid)
+                if admits(g.kid):
+                    live.add(g.kid)
+    hits = live.intersection(kinds)
+    new = shared.new
+    if not hits:
+        return [(None, 1, placings, k) for k, placings in new]
+    kids = [g.kid for g in groups]
+    known = shared.groups
+    out = [(k, -1, None, 1, placings) for k, placings in new]
+    unseen = None
+    for kid in hits:
+        gi = kids.index(kid)
+        hit = known.get(id(groups[gi]))
+        if hit is None or hit[0] is not groups[gi]:
+            if unseen is not None:
+                return None
+            unseen = gi
+            continue
+        mult = kinds.count(kid)
+        out.extend((k, gi, gi, mult, placings) for k, placings in hit[1])
+    if unseen is not None:
+        g = groups[unseen]
+        try:
+            changes = _changes(g, chosen, reading, constants, weigh, inert, admits, memo)
+        except LimitExceeded:               # searched again by `blocks`, which stops where this did
+            shared.off = True
+            return None
+        known[id(g)] = (g, changes)
+        mult = kinds.count(g.kid)
+        out.extend((k, unseen, unseen, mult, placings) for k, placings in changes)
+    if len(hits) > 1 or new:
+        out.sort(key=_by_choice)
+    return [(b[2], b[3], b[4], b[0]) for b in out]
+
+
+def _by_choice(block: tuple) -> tuple[int, int]:
+    return block[0], block[1]
+
+
+def classes(entries, choices, admitted, memo, constants, weigh, inert, interchangeable: bool, log_p: float,
+            limited: list[bool]) -> dict:
+    """The classes of the extensions of `entries` ((class log weight, parent, count), in order) by the
+    observation's `choices` ((reading, bound entries), `admitted` each reading's `admits`), in the order they
+    arise: per class [parent, move, [log weights], count, (kinds, done_key)] — the first extension's parent
+    and move, each extension's log weight (the parent's plus the change, plus log multiplicity), the summed
+    count and the class's signature (`pack.signature_after`). An extension past `instances.MAX_INSTANCE_ROOTS`
+    is dropped (with every later one of that parent and reading) and `limited` set."""
+    out: dict = {}
+    get = out.get
+    numbers: dict[tuple, int] = {}            # finished roots' multiset → its number in this step
+    by_id: dict[int, int] = {}                # a parent's multiset (by id: the parents live all step) → number
+    after: dict[tuple, tuple] = {}            # (number, closed category) → (multiset after, its number)
+    sharing = interchangeable and all(a is not None for a in admitted)
+    shared = [_Shared() for _ in choices]
+    log, new = math.log, tuple.__new__
+    for lw, parent, n in entries:
+        groups, kinds, done_key = parent.groups, parent.kinds, parent.done_key
+        dn = by_id.get(id(done_key))
+        if dn is None:
+            dn = by_id[id(done_key)] = numbers.setdefault(done_key, len(numbers))
+        rests: dict = {}                      # group position → (kinds without it, its log weight)
+        for (reading, chosen), admits, kept in zip(choices, admitted, shared):
+            found = None
+            if sharing:
+                found = _known(parent, chosen, reading, constants, weigh, inert, admits, memo, kept)
+            if found is None:
+                found = []
+                try:
+                    blocks(parent, chosen, reading, constants, weigh, inert, interchangeable, admits, memo, found)
+                    if sharing:
+                        _searched(parent, found, admits, kept)
+                except LimitExceeded:         # the moves found before it are kept
+                    limited[0] = kept.off = True
+            for gi, mult, placings, _ in found:
+                if gi is None:
+                    rest, old = kinds, 0.0
+                else:
+                    r = rests.get(gi)
+                    if r is None:
+                        g = groups[gi]
+                        i = bisect_left(kinds, g.kid)
+                        r = rests[gi] = (kinds[:i] + kinds[i + 1:], g.log_weight)
+                    rest, old = r
+                count = n * mult
+                for placing in placings:
+                    _, plw, kid, finished, closed, _ = placing
+                    lw_new = lw + (log_p + plw - old)
+                    if mult != 1:
+                        lw_new += log(mult)
+                    if finished:
+                        a = (dn, closed)
+                        hit = after.get(a)
+                        if hit is None:
+                            key_after = done_key_with(done_key, closed)
+                            hit = after[a] = (key_after, numbers.setdefault(key_after, len(numbers)))
+                        new_kinds, new_done, key = rest, hit[0], (rest, hit[1])
+                    else:
+                        i = bisect_right(rest, kid)
+                        new_kinds = rest[:i] + (kid,) + rest[i:]
+                        new_done, key = done_key, (new_kinds, dn)
+                    c = get(key)
+                    if c is None:
+                        out[key] = [parent, new(Move, (gi, placing, mult)), [lw_new], count, (new_kinds, new_done)]
+                    else:
+                        c[2].append(lw_new)
+                        c[3] += count
+    return out
