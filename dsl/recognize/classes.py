@@ -141,7 +141,7 @@ def classes(entries, choices, admitted, memo, constants, weigh, inert, interchan
     numbers: dict[tuple, int] = {}            # finished roots' multiset → its number in this step
     by_id: dict[int, int] = {}                # a parent's multiset (by id: the parents live all step) → number
     after: dict[tuple, tuple] = {}            # (number, closed category) → (multiset after, its number)
-    sharing = interchangeable and all(a is not None for a in admitted)
+    sharing = interchangeable and len(entries) > 1 and all(a is not None for a in admitted)
     shared = [_Shared() for _ in choices]
     log, new = math.log, tuple.__new__
     for lw, parent, n in entries:
