@@ -317,7 +317,8 @@ class Recognizer:
     def _steps(self, entries, choices, consts, limited: list[bool]):
         """(parent's class weight, parent's count, parent, its `explain.Move`s) for every kept explanation
         and reading of the observation; an extension past `instances.MAX_INSTANCE_ROOTS` is dropped (with
-        every later one of that explanation and reading) and `limited` set."""
+        every later one of that explanation and reading) and `limited` set. What `_unpacked` reads (and the
+        tests' reference for `classes.classes`, which `_packed` uses)."""
         admitted, memo = self._sharing(choices)
         weigh, inert, pack = self._weigh, self._inert, self.pack
         for lw, expl, n in entries:
