@@ -2,11 +2,6 @@
 of them from one observation to the next (docs/recognition.md, "Packing")."""
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
-if TYPE_CHECKING:
-    from dsl.recognize.explain import _Recipe, Group, Placing, Root
-
 
 class Recipes:
     """How groups change, kept from one observation to the next (`StepMemo`): per (group key, order of the
@@ -22,7 +17,7 @@ class Recipes:
     __slots__ = ("recipes", "dead")
 
     def __init__(self) -> None:
-        self.recipes: dict[tuple, list[_Recipe]] = {}
+        self.recipes: dict[tuple, list] = {}
         self.dead: set[tuple] = set()
 
 
@@ -37,7 +32,7 @@ class StepMemo:
     __slots__ = ("placings", "recipes", "dead", "leaves")
 
     def __init__(self, lasting: Recipes | None = None) -> None:
-        self.placings: dict[tuple[int, int, int], tuple[Group | None, list[Placing]]] = {}
-        self.recipes: dict[tuple, list[_Recipe]] = {} if lasting is None else lasting.recipes
+        self.placings: dict[tuple[int, int, int], tuple] = {}
+        self.recipes: dict[tuple, list] = {} if lasting is None else lasting.recipes
         self.dead: set[tuple] = set() if lasting is None else lasting.dead
-        self.leaves: dict[tuple[int, int], Root] = {}
+        self.leaves: dict[tuple[int, int], object] = {}
