@@ -1,0 +1,73 @@
+"""Two necessary conditions of the instance analysis's distribution (`instances.InstanceAnalysis._distribute`,
+`_layered`; docs/recognition.md "The exact semantics"): the names of the roots the members from a position on
+can take (`_covers`), and whether roots of given kinds can fit an entry's leftward layers at all
+(`_may_layer`) — both prune without changing what is computed (`tests/test_recognize_analysis.py`)."""
+from __future__ import annotations
+
+from dsl.core import Atomic
+from dsl.recognize.lexicon import CompiledEntry
+
+
+class Layering:
+    """A part of `instances.InstanceAnalysis` (whose caches it fills: `_cover_cache`, `_layer_cache`,
+    `_layer_fit`; and reads: `below`, `productive`)."""
+
+    def _covers(self, members: tuple[Atomic, ...]) -> tuple[frozenset[str], ...]:
+        """Per position k of `members` (and one past the last: empty), the names of the roots some member
+        from k on can take, directly or in its subtree (`below`): `_distribute` cannot use all of a mask whose
+        first root's name is not among them — a necessary condition only, which prunes without changing what
+        it yields. Cached per members."""
+        hit = self._cover_cache.get(members)
+        if hit is None:
+            out = [frozenset()]
+            for m in reversed(members):
+                out.append(out[-1] | {m.name} | self.below.get(m.name, frozenset()))
+            hit = self._cover_cache[members] = tuple(reversed(out))
+        return hit
+
+    def _may_layer(self, e: CompiledEntry, kinds: tuple[tuple[str, bool], ...]) -> bool:
+        """False when `_layered` can yield nothing for roots of these kinds (name, complete), in order of their
+        start: its layers of complete roots only have every member a root of the member's name, and each
+        ends before the next starts, so they take consecutive runs of the roots from the first, as many as
+        they have members; the roots after them all go to the one mixed layer that follows, in the trees of
+        its members (`_covers`), or there are none. A necessary condition only (objects, indices and the
+        layers to come are not looked at), cached per entry and kinds."""
+        at = (id(e), kinds)
+        hit = self._layer_fit.get(at)
+        if hit is None:
+            hit = False
+            covers = self._layer_facts(e)[2]
+            start = 0
+            for li in range(len(e.left) - 1, -1, -1):       # innermost (earliest) layer first
+                if all(k in covers[li][0] for k, _ in kinds[start:]):
+                    hit = True                              # the rest in this layer, as its mixed layer
+                    break
+                members = e.left[li]
+                run = kinds[start:start + len(members)]
+                if len(run) < len(members) or not all(c for _, c in run) or \
+                        sorted(k for k, _ in run) != sorted(m.name for m in members):
+                    break
+                start += len(members)
+            # (every layer observed needs no case of its own: the outermost layer's run passed the check above)
+            self._layer_fit[at] = hit
+        return hit
+
+    def _layer_facts(self, e: CompiledEntry) -> tuple[tuple[frozenset[str], ...], tuple[bool, ...],
+                                                       tuple[tuple[frozenset[str], ...], ...]]:
+        """Per leftward layer li of `e` (innermost last): the names the members of layers 0…li can take
+        (`_covers` of them all), whether all those members are productive, and the layer's own `_covers`
+        (cached per entry: `_layered` asks at every layer of every distribution)."""
+        hit = self._layer_cache.get(id(e))
+        if hit is None:
+            inner, productive, own = [], [], []
+            names: frozenset[str] = frozenset()
+            usable = True
+            for layer in e.left:
+                covers = self._covers(tuple(layer))
+                names |= covers[0]
+                usable = usable and all(m.name in self.productive for m in layer)
+                inner.append(names)
+                productive.append(usable)
+                own.append(covers)
+            hit = self._layer_cache[id(e)] = (tuple(inner), tuple(productive), tuple(own))
+        return hit
