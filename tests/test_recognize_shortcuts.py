@@ -7,6 +7,8 @@ open-parameter lexicons compare the two; worked cases show the comparison fails 
 wrong on purpose."""
 from __future__ import annotations
 
+from collections import Counter
+
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -40,12 +42,22 @@ def _differences(domain, recognition, actions, analysis=InstanceAnalysis) -> lis
     mine, theirs = fast.instances, slow.instances
     for at in set(mine._tables) | set(theirs._tables):
         if mine._tables.get(at) != theirs._tables.get(at) or \
-                len(mine._items.get(at, ((),))[0]) != len(theirs._items.get(at, ((),))[0]):
+                _derivations(mine._items.get(at)) != _derivations(theirs._items.get(at)):
             out.append(at)
     for key in slow._kinds:
         if mine.analyze(key) != theirs.analyze(key):
             out.append(key)
     return out
+
+
+def _derivations(kept) -> Counter:
+    """A final table's derivations (`tables.Tables.items`) as a multiset: the semi-naive rounds keep those an
+    earlier round found ahead of the last round's, so only their order may differ."""
+    if kept is None:
+        return Counter()
+    items, bits = kept
+    return Counter((str(item[0]) if type(item[0]) is not int else item[0], tuple(item.parts), *item[2:], tuple(bits))
+                   for item in items)
 
 
 def _domain(recognize: str, objects: str = "o1") -> dsl.Domain:
@@ -113,10 +125,40 @@ CASES = (
   d(x) : B(x)/A(x)
   goals A
 """), ["b(o1)"]),
+    # found by the property test with `_SettledRegardless` once the rounds were semi-naive (which keeps a
+    # derivation an earlier round found: the cases above then no longer tell it)
+    (_domain("""
+  a(x) : A(x)/A(x)
+  a(x) : A(x)\\{A(x), C(x)}
+  b(x) : A(x)/A(x)
+  b(x) : A(x)
+  c(x) : A(x)/A(x)
+  c(x) : (C(x)/A(x))\\A(x)
+  d(x) : A(x)/A(x)
+  d(x) : B(x)/A(x)
+  goals A
+"""), ["b(o1)", "a(o1)"]),
 )
 
 
+PRUNED = dsl.loads("domain pruned\ntypes object\nobjects o1: object\n" + "".join(
+    f"operator {a}(x: object)\n" for a in "abcdef") + """recognize
+  a(x) : A(x)\\A(x)
+  b(x) : X(x)
+  c(x) : A(x)\\{X(x), Y(x)}
+  d(x) : B(x)\\{X(x), Y(x)}
+  e(x) : X(x)\\X(x)
+  f(x) : Y(x)
+  goals A, B
+""")
+"""A semi-naive round that leaves ways out of a layer other entries begin with too: after ``b(o1)`` the second
+round of ``A`` (a unary cycle) needs none of the ways to fill ``{X, Y}`` (its first found them all), and
+reads no table still being built there (``X``'s cycle is over) — ``B``, which begins with that layer as well,
+needs them all."""
+
+
 def _cases():
+    yield PRUNED, None, ["b(o1)"]
     for domain, actions in CASES:
         yield domain, None, actions
     yield _seed(), None, SEED_STREAMS[1]
@@ -215,7 +257,38 @@ class _ReadsRegardless(InstanceAnalysis):
             tables._Table = real
 
 
-@pytest.mark.parametrize("wrong", [_AnyFilling, _InnermostClass, _SettledRegardless, _WaysRegardless, _ReadsRegardless])
+class _NothingFresh(InstanceAnalysis):
+    """Made wrong on purpose: a semi-naive round takes every table entry for one the round before it read."""
+
+    def _analyze(self, key):
+        real = tables.Tables.entry_fresh
+        tables.Tables.entry_fresh = lambda built, table, atom: False
+        try:
+            return super()._analyze(key)
+        finally:
+            tables.Tables.entry_fresh = real
+
+
+class _PrunedKept(InstanceAnalysis):
+    """Made wrong on purpose: an innermost layer's ways are kept even when a semi-naive round left some out."""
+
+    def _analyze(self, key):
+        real = prefixes._recorded
+
+        def recorded(built, at, ways):
+            reads, found = built.unfinished, list(ways)
+            if built.unfinished == reads:
+                built.shared[at] = found
+            return iter(found)
+        prefixes._recorded = recorded
+        try:
+            return super()._analyze(key)
+        finally:
+            prefixes._recorded = real
+
+
+@pytest.mark.parametrize("wrong", [_AnyFilling, _InnermostClass, _SettledRegardless, _WaysRegardless, _ReadsRegardless,
+                                   _NothingFresh, _PrunedKept])
 def test_the_comparison_fails_when_a_shortcut_is_made_wrong(wrong):
     assert any(_differences(domain, recognition, actions, wrong) for domain, recognition, actions in _cases())
 
@@ -241,6 +314,35 @@ def test_a_round_whose_unfinished_reads_stayed_as_they_were_is_the_last():
     (one, _), (many, _) = CASES[2], CASES[4]
     assert _rounds(one, None, ["a(o1)"]) == 1 < _rounds(one, None, ["a(o1)"], shortcuts=False) == 2
     assert _rounds(many, None, CASES[4][1]) < _rounds(many, None, CASES[4][1], shortcuts=False)
+
+
+def _emitted(domain, recognition, actions, naive: bool = False) -> int:
+    """How many derivations the run merges into tables (`_emit_node`, `_emit_wait`); `naive`: every round
+    derives every derivation again (every table entry taken for one written since the round before)."""
+    rec = _run(domain, recognition, [])
+    count = [0]
+    for name in ("_emit_node", "_emit_wait"):
+        def counted(*args, real=getattr(rec.instances, name), **options):
+            count[0] += 1
+            return real(*args, **options)
+        setattr(rec.instances, name, counted)
+    real = tables.Tables.entry_fresh
+    if naive:
+        tables.Tables.entry_fresh = lambda built, table, atom: True
+    try:
+        rec.run(actions)
+    finally:
+        tables.Tables.entry_fresh = real
+    return count[0]
+
+
+def test_a_round_after_the_first_derives_only_what_reads_an_entry_written_since():
+    """The semi-naive rounds (`tables.Tables.fresh`): a table searched again derives only the derivations that
+    read an entry written since its round before began — in the cycles through ``A/A`` and ``A\\A`` above,
+    and through ``A\\{A, C}`` and ``C\\A``, fewer than when every round derives everything again (the same
+    tables: the worked cases above)."""
+    for domain, actions in (CASES[4], CASES[7]):
+        assert _emitted(domain, None, actions) < _emitted(domain, None, actions, naive=True)
 
 
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])

@@ -376,8 +376,13 @@ class InstanceAnalysis(Layering, Extending):
         with result `name` are tried, and the tables of the subsets their members ask for — each for the one
         category name the member needs — are built on demand (`tables.Tables.get`). A unary chain (a future
         node whose one observed member is the whole mask) asks for another name at the same mask;
-        `tables.Tables.get` iterates such cycles to their least fixpoint."""
+        `tables.Tables.get` iterates such cycles to their least fixpoint. A table searched before is searched
+        semi-naively: only the derivations that read an entry written since that round began
+        (`tables.Tables.fresh`; the others are that round's)."""
         changed = False
+        last = getattr(out, "last", None) if self.shortcuts else None
+        built.delta = None if last is None else last[0]
+        start = built._writes.count
         for i in range(len(roots)):
             if mask >> i & 1 and not roots[i].complete and roots[i].category.name == name:
                 changed |= self._as_waiting_top(roots, i, mask & ~(1 << i), built, out, records)
@@ -387,6 +392,11 @@ class InstanceAnalysis(Layering, Extending):
                 if shared_ways.get((mask, inner, True)) == [] and shared_ways.get((mask, inner, False)) == []:
                     break                   # no way to fill their common innermost layer: none of them fits
                 changed |= self._as_future_node(roots, e, mask, built, out, records)
+        if last is not None:
+            built.delta = last[0]
+            records[:0] = [item for item in last[1] if not built.fresh(item.parts)]
+        if hasattr(out, "last"):
+            out.last = ((start, built.finals), records)
         return changed
 
     def _hosts_named(self, name: str, names: frozenset[str], kinds: tuple[tuple[str, bool], ...]
@@ -414,8 +424,11 @@ class InstanceAnalysis(Layering, Extending):
         if not all(m.name in self.productive for layer in top.layers for m in layer):
             return False
         changed = False
+        stale = built.delta is not None
         for parts, s, _ in self._distribute(roots, current, rest, {}, built, False, top.bound,
-                                            self._covers(current)):
+                                            self._covers(current), stale=stale, last_read=True):
+            if stale and not built.fresh(parts):
+                continue
             records.append(_new(WaitItem, (w, parts)))
             changed |= self._emit_wait(top, parts, s, out)
         return changed
@@ -441,7 +454,10 @@ class InstanceAnalysis(Layering, Extending):
         docstring for the layers); returns True when `out` changed. Each derivation is kept in `records` (a
         `frontier.NodeItem`)."""
         changed = False
-        for parts, s, mixed, future in self._layered(roots, e, mask, built):
+        stale = built.delta is not None
+        for parts, s, mixed, future in self._layered(roots, e, mask, built, stale):
+            if stale and not built.fresh(parts):
+                continue
             records.append(_new(NodeItem, (e, parts, mixed, future)))
             changed |= self._emit_node(e, parts, s, mixed, future, out)
         return changed
@@ -508,7 +524,8 @@ class InstanceAnalysis(Layering, Extending):
 
     def _distribute(self, roots: list[_Root], members: tuple[Atomic, ...], mask: int, subst: Subst,
                     built: "Tables", direct: bool, after: int | None, covers: tuple[frozenset[str], ...],
-                    partial: bool = False, tag: int = 0, only_roots: bool = False, k: int = 0):
+                    partial: bool = False, tag: int = 0, only_roots: bool = False, k: int = 0, stale: bool = False,
+                    last_read: bool = False):
         """Every way to give the roots of `mask` to `members[k:]`: each member open (None), a complete root
         (``("root", i)``, when `direct`) or a subset's future subtree (a `frontier.Part`, its variables renamed
         apart by `position`) — all of `mask`
@@ -517,7 +534,9 @@ class InstanceAnalysis(Layering, Extending):
         (parts, substitution, the roots left). A subset's table is asked for only when the subset can be in
         the member's subtree and (unless `partial`) the rest of `mask` can still go to the other members
         (`covers`, the members' `_covers`). `tag` numbers the members apart from those of other calls for the
-        same node (`apart`)."""
+        same node (`apart`). `stale`: the round is semi-naive (`tables.Tables.fresh`) and no part so far
+        reads a fresh entry; then at the last member, when no table is read after it (`last_read`), only the
+        fresh entries of a table still being built are tried — any other derivation is that round's."""
         if k == len(members):
             if mask == 0 or partial:
                 yield [], subst, mask
@@ -527,18 +546,22 @@ class InstanceAnalysis(Layering, Extending):
         m, after_k = members[k], k + 1
         # a root of `mask` that no later member can take must go to this one (unless `partial`)
         later = 0 if partial else mask & ~built.holding(covers[after_k])
-        if m.name in self.productive and not only_roots and not later:
+        only_fresh = stale and last_read and after_k == len(members)
+        if only_fresh:              # only a fresh table entry here makes a derivation that is not that round's
+            built.pruned += 1
+        if m.name in self.productive and not only_roots and not later and not only_fresh:
             for parts, s, left in self._distribute(roots, members, mask, subst, built, direct, after, covers,
-                                                   partial, tag, False, after_k):
+                                                   partial, tag, False, after_k, stale, last_read):
                 yield [None] + parts, s, left
-        if direct:
+        if direct and not only_fresh:
             for i in range(len(roots)):
                 if mask >> i & 1 and roots[i].complete and roots[i].category.name == m.name and \
                         not later & ~(1 << i) and (after is None or roots[i].lo > after):
                     s = unify(m, roots[i].category, subst, self.constants)
                     if s is not None:
                         for parts, s2, left in self._distribute(roots, members, mask & ~(1 << i), s, built, direct,
-                                                                after, covers, partial, tag, only_roots, after_k):
+                                                                after, covers, partial, tag, only_roots, after_k,
+                                                                stale, last_read):
                             yield [("root", i)] + parts, s2, left
         if only_roots:
             return
@@ -563,24 +586,29 @@ class InstanceAnalysis(Layering, Extending):
             lo = roots[(sub & -sub).bit_length() - 1].lo          # roots are in order of their start
             table = built.get(sub, m.name)
             for atom, cand in list(table.items()):
+                still = stale and not built.entry_fresh(table, atom)
+                if still and only_fresh:
+                    continue
                 renamed = self._aparts.get((atom, position))
                 if renamed is None:
                     renamed = self._aparts[(atom, position)] = apart(atom, position)
                 s = unify(m, renamed, subst, self.constants)
                 if s is not None:
                     for parts, s2, rest_left in self._distribute(roots, members, left, s, built, direct, after,
-                                                                 covers, partial, tag, False, after_k):
+                                                                 covers, partial, tag, False, after_k, still,
+                                                                 last_read):
                         yield [Part("part", cand, lo, position, atom, sub)] + parts, s2, rest_left
             if not t:
                 break
             t = (t - 1) & free
 
-    def _layered(self, roots: list[_Root], e: CompiledEntry, mask: int, built: "Tables"):
+    def _layered(self, roots: list[_Root], e: CompiledEntry, mask: int, built: "Tables", stale: bool = False):
         """Every way to give the roots of `mask` to the leftward members of a future node of `e`, layer by
         layer from the innermost (earliest): some layers of complete roots only, each starting after the one
         before ends, then at most one mixed layer, then layers all to come (see the module docstring) —
         pruned as it goes. Yields (parts in the members' order, outermost layer first, substitution, the
-        mixed layer, the innermost layer to come), each layer index None when there is none."""
+        mixed layer, the innermost layer to come), each layer index None when there is none. `stale`: the
+        round is semi-naive (`_distribute`)."""
         if not self._may_layer(e, built.kinds(mask)):
             return
         layers = e.left
@@ -620,7 +648,8 @@ class InstanceAnalysis(Layering, Extending):
             if mask & ~built.holding(covers[0]):    # a mixed or future layer uses all of `mask`
                 return
             for parts, s, left in shared(built, (mask, inner_id, False), inner, self._distribute(
-                    roots, members, mask, subst, built, True, previous_hi, covers, False, tag)):
+                    roots, members, mask, subst, built, True, previous_hi, covers, False, tag, stale=stale,
+                    last_read=True)):
                 if all(p is None for p in parts):
                     yield from go(li - 1, left, s, "future", previous_hi, acc + (parts,), mixed, li)
                 elif any(p is None or p[0] != "root" for p in parts):

@@ -127,7 +127,8 @@ def shared(built, key: tuple, innermost: bool, ways):
     layer, kind of distribution) for every other entry whose innermost layer is the same: with nothing bound
     yet and nothing before it, they depend on the layer's members and the roots alone — when every table they
     read was final (`tables.Tables.unfinished`: a table still being built may grow, so ways that read one are
-    found again). Other layers' ways (`innermost` False) are `ways` itself."""
+    found again), and none was left out by a semi-naive round (`tables.Tables.pruned`). Other layers' ways
+    (`innermost` False) are `ways` itself."""
     if not innermost:
         return ways
     hit = built.shared.get(key)
@@ -137,10 +138,10 @@ def shared(built, key: tuple, innermost: bool, ways):
 
 
 def _recorded(built, key: tuple, ways):
-    reads = built.unfinished
+    reads, pruned = built.unfinished, built.pruned
     found = []
     for way in ways:
         found.append(way)
         yield way
-    if built.unfinished == reads:
+    if built.unfinished == reads and built.pruned == pruned:
         built.shared[key] = found

@@ -46,9 +46,10 @@ class _Table(dict):
     """A table (category → `cands.Cand`) that counts its writes on the analysis's `Writes` — a table that read
     unfinished ones is built again when asked for only if some table has changed since (`Tables.get`) — and on
     its own (`own`: a round whose unfinished reads all stayed as they were needs no other, `Tables.get`), and
-    keeps what its derivations merged per prefix class and filling (`emitted`: `prefixes`)."""
+    keeps what its derivations merged per prefix class and filling (`emitted`: `prefixes`), when each of its
+    entries was last written (`stamp`) and its last round searched (`last`: `Tables.fresh`)."""
 
-    __slots__ = ("writes", "own", "emitted")
+    __slots__ = ("writes", "own", "emitted", "stamp", "last", "final")
 
     def __init__(self, writes: Writes):
         super().__init__()
@@ -58,10 +59,19 @@ class _Table(dict):
         """Per (prefix class, whether the frontier layer is mixed, filling of the layers up to it): the category
         merged, the length of the remainder's head, and the filling (kept alive: `prefixes.filling` keys by
         identity) — `instances.InstanceAnalysis._emit_node`."""
+        self.stamp: dict = {}
+        """Per category, the `Writes` count its entry was last written at."""
+        self.last: tuple[tuple[int, int], list] | None = None
+        """When its last round that searched for its derivations (`instances._search`) began (the `Writes`
+        count) and ended (`Tables.finals`), and that round's derivations; None when it was never searched (or
+        once it is final)."""
+        self.final = 0
+        """The `Tables.finals` count it was made final at (0: not final)."""
 
     def __setitem__(self, key, value) -> None:
         self.writes.count += 1
         self.own += 1
+        self.stamp[key] = self.writes.count
         dict.__setitem__(self, key, value)
 
 
@@ -108,6 +118,14 @@ class Tables:
         self._stack: list[tuple[int, str]] = []
         """The tables being built, outermost first (`_active` gives each one's depth here)."""
         self._writes = Writes()
+        self.delta: tuple[int, int] | None = None
+        """While a table whose derivations were searched before is searched again (with `settle`): when that
+        earlier round began and ended (`_Table.last`, `fresh`); None otherwise."""
+        self.finals = 0
+        """How many tables of this analysis were made final: a clock for `fresh`."""
+        self.pruned = 0
+        """How many distributions left out what a semi-naive round needs not derive (`instances._distribute`):
+        ways found then are not all the ways (`prefixes.shared` keeps none of them)."""
         self.settle = settle
         """Give an unfinished table asked for again as it is while nothing changed (False: build it again)."""
         self._settled: dict[tuple[int, str], tuple[int, int, tuple[int, str], dict]] = {}
@@ -217,7 +235,7 @@ class Tables:
         out = self._partial.get(at)
         if out is None:
             out = self._partial[at] = _Table(self._writes)
-        outer, low = self._low, _NONE
+        outer, low, delta = self._low, _NONE, self.delta
         records: list = []
         start = -1
         read: dict[int, tuple[_Table, int]] = {}
@@ -240,10 +258,14 @@ class Tables:
                 break
         del self._active[at]
         self._stack.pop()
+        self.delta = delta
         if low >= depth:                            # it read only itself unfinished (or nothing): final
             self.done[at] = self.cache[(sub, name)] = out
             self.items[(sub, name)] = (records, self.bits(mask))
             del self._partial[at]
+            out.last = None
+            self.finals += 1
+            out.final = self.finals
             low = _NONE
         else:
             if self.settle and start == self._writes.count:     # its last round changed nothing anywhere
@@ -252,6 +274,41 @@ class Tables:
                 _fold(self._reads[-1], read, out)
         self._low = min(outer, low)
         return out
+
+    def entry_fresh(self, table: dict, atom) -> bool:
+        """Whether `table`'s entry for `atom` may have been other when the round `delta` read it: a table still
+        being built, when the entry was written since that round began; a final one, when it was made final
+        since that round ended (a table that round read while it was not final read one that is still being
+        built — this table's cycle — and stays not final as long as this table is being built); a table of
+        another group's, final before this one's analysis began, never."""
+        if getattr(table, "writes", None) is not self._writes:
+            return False
+        if table.final:
+            return table.final > self.delta[1]
+        return table.stamp.get(atom, -1) >= self.delta[0]
+
+    def fresh(self, parts) -> bool:
+        """Whether a derivation (its `parts`) reads a table entry written since `delta`: the semi-naive rounds.
+
+        A round of a table that searched for its derivations before (`delta`: when that round began) needs only
+        the derivations that read an entry written since: any other reads entries that were as they are all
+        through that round, which found it (the search is a function of the roots and the tables' entries) and
+        merged it — a table only grows, and merging a derivation again changes nothing. So such a round skips
+        them (`instances.InstanceAnalysis._distribute` does not even try a table entry that is not fresh
+        where it is the last one a derivation would read) and keeps them from that round's derivations
+        (`instances._search`): the same writes in the same order, the same tables, the same derivations (in
+        another order). Factories-simple: the tables of its cycle ``get_resource`` ↔ ``construct_factory``
+        read the cycle's entries again in every round, most of them unchanged."""
+        done, partial = self.done, self._partial
+        for p in parts:
+            if p is not None and p[0] == "part":
+                at = (p.sub, p.atom.name)
+                table = done.get(at)
+                if table is None:
+                    table = partial.get(at)
+                if self.entry_fresh(table, p.atom):
+                    return True
+        return False
 
     def names(self, mask: int) -> frozenset[str]:
         """The category names of the roots of `mask`."""
