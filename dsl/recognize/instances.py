@@ -426,7 +426,7 @@ class InstanceAnalysis(Layering, Extending):
         changed = False
         stale = built.delta is not None
         for parts, s, _ in self._distribute(roots, current, rest, {}, built, False, top.bound,
-                                            self._covers(current), stale=stale, last_read=True):
+                                            self._covers(current), stale=2 * stale):
             if stale and not built.fresh(parts):
                 continue
             records.append(_new(WaitItem, (w, parts)))
@@ -524,8 +524,7 @@ class InstanceAnalysis(Layering, Extending):
 
     def _distribute(self, roots: list[_Root], members: tuple[Atomic, ...], mask: int, subst: Subst,
                     built: "Tables", direct: bool, after: int | None, covers: tuple[frozenset[str], ...],
-                    partial: bool = False, tag: int = 0, only_roots: bool = False, k: int = 0, stale: bool = False,
-                    last_read: bool = False):
+                    partial: bool = False, tag: int = 0, only_roots: bool = False, k: int = 0, stale: int = 0):
         """Every way to give the roots of `mask` to `members[k:]`: each member open (None), a complete root
         (``("root", i)``, when `direct`) or a subset's future subtree (a `frontier.Part`, its variables renamed
         apart by `position`) — all of `mask`
@@ -534,9 +533,9 @@ class InstanceAnalysis(Layering, Extending):
         (parts, substitution, the roots left). A subset's table is asked for only when the subset can be in
         the member's subtree and (unless `partial`) the rest of `mask` can still go to the other members
         (`covers`, the members' `_covers`). `tag` numbers the members apart from those of other calls for the
-        same node (`apart`). `stale`: the round is semi-naive (`tables.Tables.fresh`) and no part so far
-        reads a fresh entry; then at the last member, when no table is read after it (`last_read`), only the
-        fresh entries of a table still being built are tried — any other derivation is that round's."""
+        same node (`apart`). `stale`: the round is semi-naive (`tables.Tables.fresh`) and no part so far reads
+        a fresh entry (1; 0 otherwise) — and no table is read after these members (2: then at the last member
+        only the fresh entries are tried, any other derivation is the round before's)."""
         if k == len(members):
             if mask == 0 or partial:
                 yield [], subst, mask
@@ -546,12 +545,12 @@ class InstanceAnalysis(Layering, Extending):
         m, after_k = members[k], k + 1
         # a root of `mask` that no later member can take must go to this one (unless `partial`)
         later = 0 if partial else mask & ~built.holding(covers[after_k])
-        only_fresh = stale and last_read and after_k == len(members)
+        only_fresh = stale == 2 and after_k == len(members)
         if only_fresh:              # only a fresh table entry here makes a derivation that is not that round's
             built.pruned += 1
         if m.name in self.productive and not only_roots and not later and not only_fresh:
             for parts, s, left in self._distribute(roots, members, mask, subst, built, direct, after, covers,
-                                                   partial, tag, False, after_k, stale, last_read):
+                                                   partial, tag, False, after_k, stale):
                 yield [None] + parts, s, left
         if direct and not only_fresh:
             for i in range(len(roots)):
@@ -561,7 +560,7 @@ class InstanceAnalysis(Layering, Extending):
                     if s is not None:
                         for parts, s2, left in self._distribute(roots, members, mask & ~(1 << i), s, built, direct,
                                                                 after, covers, partial, tag, only_roots, after_k,
-                                                                stale, last_read):
+                                                                stale):
                             yield [("root", i)] + parts, s2, left
         if only_roots:
             return
@@ -586,7 +585,7 @@ class InstanceAnalysis(Layering, Extending):
             lo = roots[(sub & -sub).bit_length() - 1].lo          # roots are in order of their start
             table = built.get(sub, m.name)
             for atom, cand in list(table.items()):
-                still = stale and not built.entry_fresh(table, atom)
+                still = stale and (0 if built.entry_fresh(table, atom) else stale)
                 if still and only_fresh:
                     continue
                 renamed = self._aparts.get((atom, position))
@@ -595,8 +594,7 @@ class InstanceAnalysis(Layering, Extending):
                 s = unify(m, renamed, subst, self.constants)
                 if s is not None:
                     for parts, s2, rest_left in self._distribute(roots, members, left, s, built, direct, after,
-                                                                 covers, partial, tag, False, after_k, still,
-                                                                 last_read):
+                                                                 covers, partial, tag, False, after_k, still):
                         yield [Part("part", cand, lo, position, atom, sub)] + parts, s2, rest_left
             if not t:
                 break
@@ -648,8 +646,7 @@ class InstanceAnalysis(Layering, Extending):
             if mask & ~built.holding(covers[0]):    # a mixed or future layer uses all of `mask`
                 return
             for parts, s, left in shared(built, (mask, inner_id, False), inner, self._distribute(
-                    roots, members, mask, subst, built, True, previous_hi, covers, False, tag, stale=stale,
-                    last_read=True)):
+                    roots, members, mask, subst, built, True, previous_hi, covers, False, tag, stale=2 * stale)):
                 if all(p is None for p in parts):
                     yield from go(li - 1, left, s, "future", previous_hi, acc + (parts,), mixed, li)
                 elif any(p is None or p[0] != "root" for p in parts):
