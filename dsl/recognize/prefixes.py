@@ -41,9 +41,11 @@ class Prefixes:
         self._innermost: dict[int, tuple[int, bool]] = {}
         self._members: dict[int, int] = {}
         self._begun: dict[int, int] = {}
+        self._classes: dict[tuple[int, int], int] = {}
+        """Per (entry by id, layer), its class, as counting the members found it (`of` needs it again)."""
         for e in entries:
             for layer in range(len(e.left)):
-                cid = self._class(e, layer)
+                cid = self._classes[(id(e), layer)] = self._class(e, layer)
                 self._members[cid] = self._members.get(cid, 0) + 1
             if e.left:
                 k = self._layers.setdefault(e.left[-1], len(self._layers))
@@ -87,7 +89,9 @@ class Prefixes:
         at = (id(e), layer)
         hit = self._of.get(at)
         if hit is None:
-            cid = self._class(e, layer)
+            cid = self._classes.get(at)
+            if cid is None:
+                cid = self._class(e, layer)
             hit = self._of[at] = (cid, sum(len(e.left[li]) for li in range(layer)), self._members.get(cid, 0) > 1)
         return hit
 
