@@ -165,12 +165,7 @@ class InstanceAnalysis(Layering, Extending):
                                                       for m in layer))
                             for e in lexicon.entries if e.left and self._usable(e)}
         self._host_cache: dict[tuple[str, tuple], tuple[CompiledEntry, ...]] = {}
-        self._cover_cache: dict[tuple[Atomic, ...], tuple[frozenset[str], ...]] = {}
-        """Per tuple of members, `_covers`."""
-        self._layer_cache: dict[int, tuple] = {}
-        """Per entry (by id), `_layer_facts`."""
-        self._layer_fit: dict[tuple[int, tuple[tuple[str, bool], ...]], bool] = {}
-        """Per entry (by id) and kinds of roots, `_may_layer`."""
+        self._init_layering()
         self._goal_names = tuple(g for g in lexicon.goals if self._prior.get(g, 0.0) > 0)
         self._makers: dict[str, list[CompiledEntry]] = {}
         """Per category name, the usable entries with that result (what `first` unfolds)."""

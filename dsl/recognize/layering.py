@@ -9,8 +9,31 @@ from dsl.recognize.lexicon import CompiledEntry
 
 
 class Layering:
-    """A part of `instances.InstanceAnalysis` (whose caches it fills: `_cover_cache`, `_layer_cache`,
-    `_layer_fit`; and reads: `below`, `productive`)."""
+    """A part of `instances.InstanceAnalysis` (which reads `below` and `productive` for it, and calls
+    `_init_layering`). Both conditions are functions of the names of an entry's leftward members alone, layer
+    by layer — its *shape* — so they are computed once per shape (Minecraft-Player: 3,020 entries with leftward
+    layers, 54 shapes; UM-Translog: 478, 241) and cached per entry on top (`_layered` asks at every call)."""
+
+    def _init_layering(self) -> None:
+        self._cover_cache: dict[tuple[Atomic, ...], tuple[frozenset[str], ...]] = {}
+        """Per tuple of members, `_covers`."""
+        self._layer_cache: dict[int, tuple] = {}
+        """Per entry (by id), `_layer_facts`."""
+        self._layer_fit: dict[tuple[int, tuple[tuple[str, bool], ...]], bool] = {}
+        """Per entry (by id) and kinds of roots, `_may_layer`."""
+        self._shapes: dict[int, int] = {}
+        """Per entry (by id), the number of its shape (`_shape`)."""
+        self._shape_ids: dict[tuple[tuple[str, ...], ...], int] = {}
+        self._shape_facts: dict[int, tuple] = {}
+        self._shape_fit: dict[tuple[int, tuple[tuple[str, bool], ...]], bool] = {}
+
+    def _shape(self, e: CompiledEntry) -> int:
+        """A number for the names of `e`'s leftward members, layer by layer in order (cached per entry)."""
+        hit = self._shapes.get(id(e))
+        if hit is None:
+            names = tuple(tuple(m.name for m in layer) for layer in e.left)
+            hit = self._shapes[id(e)] = self._shape_ids.setdefault(names, len(self._shape_ids))
+        return hit
 
     def _covers(self, members: tuple[Atomic, ...]) -> tuple[frozenset[str], ...]:
         """Per position k of `members` (and one past the last: empty), the names of the roots some member
@@ -31,9 +54,16 @@ class Layering:
         ends before the next starts, so they take consecutive runs of the roots from the first, as many as
         they have members; the roots after them all go to the one mixed layer that follows, in the trees of
         its members (`_covers`), or there are none. A necessary condition only (objects, indices and the
-        layers to come are not looked at), cached per entry and kinds."""
+        layers to come are not looked at), cached per entry and kinds, and per shape and kinds."""
         at = (id(e), kinds)
         hit = self._layer_fit.get(at)
+        if hit is None:
+            hit = self._layer_fit[at] = self._shape_fits(e, kinds)
+        return hit
+
+    def _shape_fits(self, e: CompiledEntry, kinds: tuple[tuple[str, bool], ...]) -> bool:
+        at = (self._shape(e), kinds)
+        hit = self._shape_fit.get(at)
         if hit is None:
             hit = False
             covers = self._layer_facts(e)[2]
@@ -49,15 +79,21 @@ class Layering:
                     break
                 start += len(members)
             # (every layer observed needs no case of its own: the outermost layer's run passed the check above)
-            self._layer_fit[at] = hit
+            self._shape_fit[at] = hit
         return hit
 
     def _layer_facts(self, e: CompiledEntry) -> tuple[tuple[frozenset[str], ...], tuple[bool, ...],
                                                        tuple[tuple[frozenset[str], ...], ...]]:
         """Per leftward layer li of `e` (innermost last): the names the members of layers 0…li can take
         (`_covers` of them all), whether all those members are productive, and the layer's own `_covers`
-        (cached per entry: `_layered` asks at every layer of every distribution)."""
+        (cached per entry and per shape: `_layered` asks at every layer of every distribution)."""
         hit = self._layer_cache.get(id(e))
+        if hit is None:
+            hit = self._layer_cache[id(e)] = self._facts_of(e)
+        return hit
+
+    def _facts_of(self, e: CompiledEntry) -> tuple:
+        hit = self._shape_facts.get(self._shape(e))
         if hit is None:
             inner, productive, own = [], [], []
             names: frozenset[str] = frozenset()
@@ -69,5 +105,5 @@ class Layering:
                 inner.append(names)
                 productive.append(usable)
                 own.append(covers)
-            hit = self._layer_cache[id(e)] = (tuple(inner), tuple(productive), tuple(own))
+            hit = self._shape_facts[self._shape(e)] = (tuple(inner), tuple(productive), tuple(own))
         return hit
