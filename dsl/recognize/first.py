@@ -78,6 +78,16 @@ class FirstActions:
         self.constants = constants
         self._done: dict[Atomic, frozenset[Atomic | str]] = {}
         self._of: dict[Atomic, frozenset[Atomic | str]] = {}
+        self._unbound: dict[Atomic | str, Atomic | str] = {}
+        """`unbound`, cached per atom: the fixpoint maps the few atoms of a lexicon's first actions into every
+        host over and over (UM-Translog: 2,716 times, 105 atoms)."""
+
+    def unbound(self, a: Atomic | str) -> Atomic | str:
+        """`unbound(constants, a)`, cached."""
+        hit = self._unbound.get(a)
+        if hit is None:
+            hit = self._unbound[a] = unbound(self.constants, a)
+        return hit
 
     def of(self, cat: Atomic) -> frozenset[Atomic | str]:
         """The first actions of `cat`, its variables as `cat` names them (cached per category: the analysis
@@ -116,7 +126,7 @@ class FirstActions:
                 if s is None:
                     continue
                 if not e.left:
-                    own.add(unbound(consts, action_atom(e, s)))
+                    own.add(self.unbound(action_atom(e, s)))
                     continue
                 for m in e.left[-1]:
                     names: dict[str, str] = {}
@@ -132,7 +142,7 @@ class FirstActions:
             base[cat] = own
         value = {cat: set(own) for cat, own in base.items()}
         for cat, known, back in known_edges:        # what a known category begins with, once
-            value[cat].update(unbound(consts, a) for a in _named_back(known, back))
+            value[cat].update(map(self.unbound, _named_back(known, back)))
         new = {cat: set(found) for cat, found in value.items() if found}
         work = list(new)
         while work:
@@ -140,7 +150,7 @@ class FirstActions:
             delta = frozenset(new.pop(cat))
             for host, back in hosts.get(cat, ()):
                 mine = value[host]
-                grown = {a for a in (unbound(consts, b) for b in _named_back(delta, back)) if a not in mine}
+                grown = {a for a in map(self.unbound, _named_back(delta, back)) if a not in mine}
                 if grown:
                     mine |= grown
                     if host in new:
