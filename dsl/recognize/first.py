@@ -82,12 +82,28 @@ class FirstActions:
         """`unbound`, cached per atom: the fixpoint maps the few atoms of a lexicon's first actions into every
         host over and over (UM-Translog: 2,716 times, 105 atoms)."""
 
+        self._backs: dict[tuple, Atomic | str] = {}
+        """`_back`, cached per atom and renaming (UM-Translog: 2,759 atoms mapped, 255 distinct)."""
+
     def unbound(self, a: Atomic | str) -> Atomic | str:
         """`unbound(constants, a)`, cached."""
         hit = self._unbound.get(a)
         if hit is None:
             hit = self._unbound[a] = unbound(self.constants, a)
         return hit
+
+    def _back(self, found, back: dict[str, str], key: tuple) -> list[Atomic | str]:
+        """The atoms of `found` named back (`_named_back`: `back`, whose items are `key`) and then `unbound`:
+        what a member's first actions are in its host, cached per atom and renaming."""
+        memo, out = self._backs, []
+        for a in found:
+            hit = memo.get((a, key))
+            if hit is None:
+                named = Atomic(a.name, a.features, tuple(back.get(p, p) for p in a.params)) \
+                    if type(a) is not str and a.params else a
+                hit = memo[(a, key)] = self.unbound(named)
+            out.append(hit)
+        return out
 
     def of(self, cat: Atomic) -> frozenset[Atomic | str]:
         """The first actions of `cat`, its variables as `cat` names them (cached per category: the analysis
@@ -112,9 +128,10 @@ class FirstActions:
         mapped on its own, so the sets are those of the plain iteration (`tests/test_recognize_first.py`)."""
         consts = self.constants
         base: dict[Atomic, set[Atomic | str]] = {}
-        hosts: dict[Atomic, list[tuple[Atomic, dict[str, str]]]] = {}
-        """Per category not yet known, the categories whose innermost members it is, with each edge's renaming."""
-        known_edges: list[tuple[Atomic, frozenset[Atomic | str], dict[str, str]]] = []
+        hosts: dict[Atomic, list[tuple[Atomic, dict[str, str], tuple]]] = {}
+        """Per category not yet known, the categories whose innermost members it is, with each edge's renaming
+        (and its items)."""
+        known_edges: list[tuple[Atomic, frozenset[Atomic | str], dict[str, str], tuple]] = []
         todo = [top]
         while todo:
             cat = todo.pop()
@@ -132,25 +149,26 @@ class FirstActions:
                     names: dict[str, str] = {}
                     child = lemma(substitute(m, s), consts, names)
                     back = {v: k for k, v in names.items()}
+                    key = tuple(back.items())
                     known = self._done.get(child)
                     if known is not None:
-                        known_edges.append((cat, known, back))
+                        known_edges.append((cat, known, back, key))
                     else:
-                        hosts.setdefault(child, []).append((cat, back))
+                        hosts.setdefault(child, []).append((cat, back, key))
                         if child not in base:
                             todo.append(child)
             base[cat] = own
         value = {cat: set(own) for cat, own in base.items()}
-        for cat, known, back in known_edges:        # what a known category begins with, once
-            value[cat].update(map(self.unbound, _named_back(known, back)))
+        for cat, known, back, key in known_edges:       # what a known category begins with, once
+            value[cat].update(self._back(known, back, key))
         new = {cat: set(found) for cat, found in value.items() if found}
         work = list(new)
         while work:
             cat = work.pop()
             delta = frozenset(new.pop(cat))
-            for host, back in hosts.get(cat, ()):
+            for host, back, key in hosts.get(cat, ()):
                 mine = value[host]
-                grown = {a for a in map(self.unbound, _named_back(delta, back)) if a not in mine}
+                grown = {a for a in self._back(delta, back, key) if a not in mine}
                 if grown:
                     mine |= grown
                     if host in new:
