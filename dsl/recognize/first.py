@@ -27,6 +27,12 @@ from dsl.core import Atomic
 from dsl.recognize.lexicon import CompiledEntry, Subst, lemma, renamed_in_order, substitute, unify
 
 
+MAX_CACHED = 1 << 16
+"""Most entries each of `FirstActions`' caches of atoms as asked for (`of`, `unbound`, `_back`) keeps; one that
+is full is emptied (they are caches: what they hold is computed again when asked for). Their keys carry the
+objects of the categories asked for, so a long stream over many objects would grow them without bound."""
+
+
 def action_atom(e: CompiledEntry, s: Subst, made: bool = True) -> Atomic | str:
     """The entry's action as it would be observed under `s` (unbound parameters stay variables), with `made` its
     feature the name of the category the entry makes — so a group's next actions say which categories the
@@ -70,7 +76,8 @@ def _named_back(found: frozenset[Atomic | str], back: dict[str, str]) -> frozens
 
 class FirstActions:
     """The actions that can be the first observation of a category, over the category's own variables (any
-    other variable, ``?f:k``, is one nothing binds); cached per category up to the names of its variables."""
+    other variable, ``?f:k``, is one nothing binds); cached per category up to the names of its variables (the
+    fixpoint's results, `_done`), and as asked for (at most `MAX_CACHED` each)."""
 
     def __init__(self, makers: dict[str, list[CompiledEntry]], constants: frozenset[str]):
         self.makers = makers
@@ -89,6 +96,8 @@ class FirstActions:
         """`unbound(constants, a)`, cached."""
         hit = self._unbound.get(a)
         if hit is None:
+            if len(self._unbound) >= MAX_CACHED:
+                self._unbound.clear()
             hit = self._unbound[a] = unbound(self.constants, a)
         return hit
 
@@ -96,6 +105,8 @@ class FirstActions:
         """The atoms of `found` named back (`_named_back`: `back`, whose items are `key`) and then `unbound`:
         what a member's first actions are in its host, cached per atom and renaming."""
         memo, out = self._backs, []
+        if len(memo) >= MAX_CACHED:
+            memo.clear()
         for a in found:
             hit = memo.get((a, key))
             if hit is None:
@@ -110,6 +121,8 @@ class FirstActions:
         asks for the same members under the same bindings over and over)."""
         hit = self._of.get(cat)
         if hit is None:
+            if len(self._of) >= MAX_CACHED:
+                self._of.clear()
             names: dict[str, str] = {}
             general = lemma(cat, self.constants, names)
             found = self._done.get(general)
