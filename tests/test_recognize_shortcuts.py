@@ -17,6 +17,7 @@ import dsl
 import dsl.recognize.prefixes as prefixes
 import dsl.recognize.tables as tables
 from dsl.recognize import Recognizer, derive_recognition
+from dsl.recognize.frontier import renumbered
 from dsl.recognize.instances import InstanceAnalysis
 from recognize_strategies import draw_any_case
 from test_recognize_incremental import SEED_STREAMS, _seed
@@ -51,13 +52,16 @@ def _differences(domain, recognition, actions, analysis=InstanceAnalysis) -> lis
 
 
 def _derivations(kept) -> Counter:
-    """A final table's derivations (`tables.Tables.items`) as a multiset: the semi-naive rounds keep those an
-    earlier round found ahead of the last round's, so only their order may differ."""
+    """A final table's derivations (`tables.Tables.items`) as a multiset, numbered as the subset's own roots:
+    the semi-naive rounds keep those an earlier round found ahead of the last round's, so their order may
+    differ — and with it the order the tables are asked for in, and so the group a table is made final in (a
+    part's `lo`, the rank of its first root's start in that group, is left out: nothing reads it)."""
     if kept is None:
         return Counter()
     items, bits = kept
-    return Counter((str(item[0]) if type(item[0]) is not int else item[0], tuple(item.parts), *item[2:], tuple(bits))
-                   for item in items)
+    return Counter((str(item[0]) if type(item[0]) is not int else item[0],
+                    tuple(p if p is None or p[0] == "root" else p._replace(lo=None) for p in item.parts), *item[2:])
+                   for item in renumbered(items, bits, list(range(len(bits)))))
 
 
 def _domain(recognize: str, objects: str = "o1") -> dsl.Domain:
@@ -138,6 +142,18 @@ CASES = (
   d(x) : B(x)/A(x)
   goals A
 """), ["b(o1)", "a(o1)"]),
+    # found by the property test once the derivations were compared as multisets: a table made final in
+    # another group than without the shortcuts (its derivations numbered as that group's roots)
+    (_domain("""
+  a(x) : A(x)\\B(x)
+  a(x) : C(x)\\A(x)
+  b(x) : ((A(x)/A(x))\\C(x))\\A(x)
+  b(x) : A(x)/A(x)
+  c(x) : A(x)
+  c(x) : (B(x)/A(x))\\{C(x), A(x)}
+  d(x) : A(x)/A(x)
+  goals B
+"""), ["b(o1)", "b(o1)", "c(o1)"]),
 )
 
 
