@@ -14,7 +14,7 @@ class Atomic(NamedTuple):
 
     A named tuple, not a dataclass: plan recognition makes and hashes millions of these, and a tuple's
     constructor, hash and equality run in C (a frozen dataclass's are Python calls, 4× the cost of building
-    one). Copies with changed fields are ``_replace``\ d; compared with an `Atomic` only (a plain tuple of the
+    one). Copies with changed fields are made by ``_replace``; compared with an `Atomic` only (a plain tuple of the
     same fields is equal to one, so the two are not mixed as keys).
 
     >>> Atomic("Grasp", params=("o",)) == Atomic("Grasp", (), ("o",)), str(Atomic("NP", ("sg",)))
