@@ -119,8 +119,55 @@ def _whole_sections(points: np.ndarray, t: np.ndarray, c: np.ndarray, u: np.ndar
     return hi - lo >= WHOLE_SECTION * width - pixel
 
 
+LOWER = 0.75
+"""A new bar ends beside a known bar, not over or under it, when that bar's points just beyond its end lie
+at least this fraction of a bar's thickness below the new bar's own points at that end: passing over it, the
+new bar would be seen on top there; passing under it, that bar would be higher (`ends_beside`)."""
+
+BESIDE_REACH = 0.01
+"""How far (m) beyond a new bar's measured end, and before it, `ends_beside` compares heights, on the middle
+half of its width (a lower bar beside its edges, or beyond its real end, says nothing about whether it runs
+on over a known bar: its measured end may stop short of its real one where the known bar owns the points)."""
+
+
+def ends_beside(points: np.ndarray, heights: np.ndarray | None, c: np.ndarray, u: np.ndarray, end: float,
+                sign: int, known: list[Line], kit: Kit, band: float, width: float, thickness: float) -> bool:
+    """Whether the new bar on the line (`c`, `u`) ends at `end` (along `u`; `sign` +1 for its high end, -1
+    for its low one) beside a known bar lower than itself (`LOWER`): the median height (`heights`, one per
+    point) of the known bars' points on the middle half of its `width` within `BESIDE_REACH` beyond the end
+    against that of its own points (outside the known outlines) there within `BESIDE_REACH` before it. False
+    without heights or with fewer than three points either side.
+
+    >>> from dsl.assembly import BarKind, Kit, ScrewKind
+    >>> kit = Kit((BarKind("bar3", 0.11, 0.015, 0.006, (-0.045, 0.045, 0.0), 0.006, (196, 146, 84)),),
+    ...           ScrewKind(0.012, 0.004, 0.02, (70, 110, 190), 0.006, (240, 40, 170)), "bar3", 0.02)
+    >>> xs = np.arange(-0.06, 0.03, 0.002)
+    >>> pts = np.array([(x, y) for x in xs for y in (-0.004, 0.0, 0.004)])
+    >>> known = [Line(np.array([-0.0575, 0.0]), np.array([0.0, 1.0]), 0.055, "bar3")]   # across the line
+    >>> low = np.where(pts[:, 0] < -0.05, 0.012, 0.024)                 # the known bar a layer below
+    >>> ends_beside(pts, low, np.zeros(2), np.array([1.0, 0.0]), -0.05, -1, known, kit, 0.0095, 0.015, 0.006)
+    True
+    >>> ends_beside(pts, np.full(len(pts), 0.024), np.zeros(2), np.array([1.0, 0.0]), -0.05, -1, known,
+    ...             kit, 0.0095, 0.015, 0.006)       # the same height there: it may run on over the known bar
+    False
+    """
+    if heights is None or not known:
+        return False
+    rel = points - c
+    t = sign * (rel @ u - end)
+    on = (np.abs(rel @ np.array([-u[1], u[0]])) < width / 4) & (np.abs(t) <= BESIDE_REACH)
+    inside = in_outlines(points[on], known, kit, band)
+    h, t = heights[on], t[on]
+    beyond = h[inside & (t > 0)]
+    mine = h[~inside & (t <= 0)]
+    if len(beyond) < 3 or len(mine) < 3:
+        return False
+    return float(np.median(beyond)) < float(np.median(mine)) - LOWER * thickness
+
+
 def exclusive_run(points: np.ndarray, run: np.ndarray, c: np.ndarray, u: np.ndarray, known: list[Line],
-                  kit: Kit, band: float, width: float, density: float) -> np.ndarray:
+                  kit: Kit, band: float, width: float, density: float, heights: np.ndarray | None = None,
+                  thickness: float = 0.0) -> np.ndarray:
     """The part of a new bar's run that is its own: where the line crosses known bars the points inside their
     outlines say nothing about this bar's extent, so the run is the longest chain of stretches filled with
     points outside them (each piece at least `MIN_PIECE`, or shorter where it shows the bar's whole
@@ -128,7 +175,9 @@ def exclusive_run(points: np.ndarray, run: np.ndarray, c: np.ndarray, u: np.ndar
     their outlines, held-out 7919 #061), joined across the known bars (where every stretch between two pieces
     is covered by a known bar's points on the line, whichever line they are closest to, or holds its own
     points: a bar crossing a known one at a slant shows short bits of itself beside the crossing), holding at
-    least one piece of `MIN_PIECE`, and ending at most a bar's width into a known bar. `width` is the bar's,
+    least one piece of `MIN_PIECE`, and ending at most a bar's width into a known bar, not at all into one
+    lower than itself (`ends_beside`, with the points' `heights` and the bar's `thickness`: held-out 40961
+    #044, a bar laid over one known bar's end and beside another's edge). `width` is the bar's,
     `density` the points per square metre. Without known bars the run is returned as it is."""
     t = (points[run] - c) @ u
     inside = in_outlines(points[run], known, kit, band)
@@ -178,11 +227,18 @@ def exclusive_run(points: np.ndarray, run: np.ndarray, c: np.ndarray, u: np.ndar
             best = (a, b, n)
     a, b, _ = best
     lo_bin, hi_bin = a, b
-    while lo_bin > 0 and covered[lo_bin - 1] and a - lo_bin < piece:
+    beside = [ends_beside(points, heights, c, u, edges[k], sign, known, kit, band, width, thickness)
+              for k, sign in ((a, -1), (b, 1))]
+    while not beside[0] and lo_bin > 0 and covered[lo_bin - 1] and a - lo_bin < piece:
         lo_bin -= 1
-    while hi_bin < len(covered) and covered[hi_bin] and hi_bin - b < piece:
+    while not beside[1] and hi_bin < len(covered) and covered[hi_bin] and hi_bin - b < piece:
         hi_bin += 1
-    return run[(t >= edges[lo_bin]) & (t <= edges[hi_bin])]
+    keep = (t >= edges[lo_bin]) & (t <= edges[hi_bin])
+    if beside[0] and a > 0:                     # its own points in the stretch where it ends beside one
+        keep |= ~inside & (t >= edges[a - 1]) & (t <= edges[hi_bin])
+    if beside[1] and b < len(edges) - 1:
+        keep |= ~inside & (t <= edges[b + 1]) & (t >= edges[lo_bin])
+    return run[keep]
 
 
 MIN_EXTENT = 0.7
@@ -215,13 +271,13 @@ def _inside_known(p: np.ndarray, known: list[Line], kit: Kit) -> bool:
 
 
 def completed_extent(c: np.ndarray, u: np.ndarray, lo: float, hi: float, length: float, known: list[Line],
-                     kit: Kit) -> tuple[float, float]:
+                     kit: Kit, beside: tuple[bool, bool] = (False, False)) -> tuple[float, float]:
     """The extent (lo, hi) along `u` of a new bar measured shorter than its kind (`length`): when exactly one
     measured end stops at a known bar's outline, the bar runs on over or under that bar (its points there
     are the known bar's), so it is the kind's length from its other, free end; otherwise it is centred on
-    what was measured."""
-    at_lo = _inside_known(c + u * (lo - ABUT_STEP), known, kit)
-    at_hi = _inside_known(c + u * (hi + ABUT_STEP), known, kit)
+    what was measured. An end `beside` a lower known bar (`ends_beside`; for lo, hi) stops there."""
+    at_lo = not beside[0] and _inside_known(c + u * (lo - ABUT_STEP), known, kit)
+    at_hi = not beside[1] and _inside_known(c + u * (hi + ABUT_STEP), known, kit)
     if at_lo and not at_hi:
         return hi - length, hi
     if at_hi and not at_lo:

@@ -334,7 +334,7 @@ class Processor:
             known = self._known(c, seg)
             fits = []
             for piece in self._pieces(c, seg, rgb, vv, uu):
-                fits += fit_bars(pts[piece], self.kit, self.rng, density, known)
+                fits += fit_bars(pts[piece], self.kit, self.rng, density, known, hts[piece])
             fits = [b for b in fits if not screw_row(b, pts, self._heads(c, seg, out), self.kit)]
             if fits and explained(pts, fits, self.kit) >= CACHE_EXPLAINED:
                 cache.append((c.bbox, c.area, fits))

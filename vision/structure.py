@@ -24,8 +24,8 @@ from scipy.optimize import linear_sum_assignment
 
 from dsl.assembly import Kit
 
-from vision.known_bars import (KNOWN_SLACK, MIN_EXTENT, claim_known, completed_extent, exclusive_run, over_known,
-                               refit_known)
+from vision.known_bars import (KNOWN_SLACK, MIN_EXTENT, claim_known, completed_extent, ends_beside, exclusive_run,
+                               over_known, refit_known)
 from vision.lines import GAP, BarFit, Line, coverage, run_of, spanning_line, tls, trimmed_line
 from vision.plane import Plane
 
@@ -177,12 +177,14 @@ def _merge_duplicates(lines: list[Line], mine: list[np.ndarray], width: float) -
 
 
 def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: float,
-             known: tuple[BarFit, ...] | list[BarFit] = ()) -> list[BarFit]:
+             known: tuple[BarFit, ...] | list[BarFit] = (), heights: np.ndarray | None = None) -> list[BarFit]:
     """Bars in one cluster's 2-D points: bars `known` from earlier frames first, then sequential RANSAC lines
     for new ones, then closest-line clustering and refits (module docstring).
 
     `density` is the expected number of points per square metre (from the camera distance), used to tell a
-    bar from stray pixels. A known bar whose outline is no longer filled is left to the search.
+    bar from stray pixels. A known bar whose outline is no longer filled is left to the search. `heights`
+    (one per point, above the table) tell a new bar ending beside a lower known bar from one running on over
+    or under it (`vision.known_bars.ends_beside`).
     """
     kinds = sorted(kit.bars, key=lambda b: b.length)
     shortest = kinds[0]
@@ -229,7 +231,8 @@ def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: fl
                               ln.kind, len(own)))
             continue
         run = own[run_of((points[own] - c) @ u, GAP)]
-        run = exclusive_run(points, run, c, u, known_lines, kit, band, shortest.width, density)
+        run = exclusive_run(points, run, c, u, known_lines, kit, band, shortest.width, density, heights,
+                            shortest.thickness)
         for final in (False, True):
             t = (points[run] - c) @ u
             lo, hi = float(t.min()), float(t.max())
@@ -257,7 +260,9 @@ def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: fl
             c, u, lo, hi = completed
             length = hi - lo
         elif length < kind.length:
-            lo, hi = completed_extent(c, u, lo, hi, kind.length, known_lines, kit)
+            beside = tuple(ends_beside(points, heights, c, u, end, sign, known_lines, kit, band, kind.width,
+                                       kind.thickness) for end, sign in ((lo, -1), (hi, 1)))
+            lo, hi = completed_extent(c, u, lo, hi, kind.length, known_lines, kit, beside)
             length = hi - lo
         centre = c + u * (lo + hi) / 2
         out.append(BarFit((float(centre[0]), float(centre[1])), (float(u[0]), float(u[1])), length, kind.name,
