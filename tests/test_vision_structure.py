@@ -214,3 +214,68 @@ def test_the_last_bar_laid_from_a_joint_beside_a_joined_bar_is_read(kit, tmp_pat
     truth = record(condition, path, kit, NoiseModel.none(), timing)
     assert truth == sequence
     assert symbols_from_recording(path, kit=kit).symbols == truth
+
+
+def _beside_and_over(kit, pitch: float, phase, gap: float, cross: float):
+    """Table points of a pixel grid with their heights: a new bar (top 24 mm) along x centred at the origin,
+    its high end over a known bar B (top 12 mm) crossing at its end hole, its centre over the end of a known
+    bar C (top 18 mm), and a known bar A (top 12 mm) crossing its line `cross` radians off `gap` beyond its
+    low end (negative: under it). Holes show what lies below them (or the table, no point). Returns the
+    points, their heights and the known bars."""
+    bar = kit.bar("bar3")
+    ua = _unit(cross)
+    a_axis = -bar.length / 2 - gap - bar.width / 2 / abs(np.sin(cross))
+    bars = [(np.array([a_axis, 0.0]) + ua * 0.02, cross, 0.012), (np.array([0.045, 0.0]) + _unit(-1.1) * 0.03, -1.1,
+            0.012), (_unit(1.3) * -0.045, 1.3, 0.018), (np.zeros(2), 0.0, 0.024)]
+    xs = np.arange(-0.15, 0.15, pitch) + phase[0]
+    ys = np.arange(-0.15, 0.15, pitch) + phase[1]
+    g = np.stack(np.meshgrid(xs, ys), -1).reshape(-1, 2)
+    h = np.zeros(len(g))
+    for c, angle, top in bars:
+        u = _unit(angle)
+        rel = g - c
+        t, v = rel @ u, rel @ np.array([-u[1], u[0]])
+        hole = np.zeros(len(g), bool)
+        for off in bar.holes:
+            hole |= np.hypot(t - off, v) < bar.hole_diameter / 2
+        inside = (np.abs(t) <= bar.length / 2) & (np.abs(v) <= bar.width / 2) & ~hole
+        h = np.where(inside, np.maximum(h, top), h)
+    return g[h > 0], h[h > 0], _known(kit, [(c, a) for c, a, _ in bars[:3]])
+
+
+@pytest.mark.parametrize("gap, cross", [(0.0015, 1.0), (0.003, 1.2), (0.0015, 2.0), (-0.008, 1.2)])
+def test_a_new_bar_ending_beside_a_lower_known_bar_stops_there(kit, gap, cross):
+    """Held-out 40961 #044 (0.84 m, the last bar laid over one known bar's end and the end of another, its
+    other end beside a third's edge): both of its ends lay at known outlines, so the run went on a bar's
+    width into the bar beside it, stopped short over the one under it, and was centred (5-8 mm off here, 12
+    mm there, its centre-hole connection missed). A known bar a layer lower beyond an end is one it ends
+    beside: over it, it would be seen at its own height; under it, that bar would be higher. Camera heights
+    0.80-0.90 m, three grid phases; the last placement has its low end over the lower bar (it runs on)."""
+    for height in (0.80, 0.85, 0.90):
+        pitch = height / 525
+        for i in range(3):
+            phase = (pitch * i / 3, pitch * (2 - i) / 3)
+            pts, heights, known = _beside_and_over(kit, pitch, phase, gap, cross)
+            new = _new(fit_bars(pts, kit, np.random.default_rng(i), 1 / pitch ** 2, known, heights), known)
+            assert len(new) == 1 and abs(new[0].direction[1]) < 0.05, (height, i)
+            assert np.hypot(*new[0].centre) < 0.0035, (height, i, new[0].centre)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("height, table", [(0.80, (141, 145, 133)), (0.836, (60, 70, 180)), (0.87, (150, 110, 70)),
+                                           (0.90, (150, 110, 70))])
+def test_the_last_bar_laid_beside_a_lower_known_bar_is_read(kit, tmp_path, height, table):
+    """Held-out 40961 #044's assembly (its recording is not used) recorded with the default model at other
+    camera heights near the camera's near end, on other tables: the sixth bar, laid in the last frames onto a
+    screw in its centre hole over two known bars, one end beside a lower one, was fitted up to 12 mm off and
+    its last connection missed in 8 of 12 such recordings (0.80-0.90 m, three tables), these four among
+    them."""
+    from vision import NoiseModel, symbols_from_recording
+    from vision.evaluate import Condition, record
+    sequence = ("1.0-0→0.0-0", "1.0-0→0.1-2", "1.1-0→0.0-2", "1.1-0→0.2-0", "1.2-0→0.2-2", "1.3-0→0.0-1",
+                "1.3-0→0.3-0", "1.2-0→0.4-2", "1.4-0→0.4-0", "1.4-0→0.5-2")
+    condition = Condition(4096100044, sequence, height, table, 0.065, 0.039, 0.007)
+    path = tmp_path / "beside_a_lower_bar.npz"
+    truth = record(condition, path, kit, NoiseModel())
+    assert truth == sequence
+    assert symbols_from_recording(path, kit=kit).symbols == truth

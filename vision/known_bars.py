@@ -125,18 +125,24 @@ at least this fraction of a bar's thickness below the new bar's own points at th
 new bar would be seen on top there; passing under it, that bar would be higher (`ends_beside`)."""
 
 BESIDE_REACH = 0.01
-"""How far (m) beyond a new bar's measured end, and before it, `ends_beside` compares heights, on the middle
-half of its width (a lower bar beside its edges, or beyond its real end, says nothing about whether it runs
-on over a known bar: its measured end may stop short of its real one where the known bar owns the points)."""
+"""How far (m) beyond a new bar's measured end, and before it, `ends_beside` compares heights, within its
+width (a lower bar beside its edges, or beyond its real end, says nothing about whether it runs on over a
+known bar: its measured end may stop short of its real one where the known bar owns the points)."""
+
+BESIDE_QUANTILE = 0.75
+"""The height `ends_beside` takes of the points either side of an end: a bar's top is its highest surface,
+and its holes (one a centimetre from each end), the blur at its end and any head in a hole lie lower or are
+few, so the quantile is its top where the median can be the hole's floor."""
 
 
 def ends_beside(points: np.ndarray, heights: np.ndarray | None, c: np.ndarray, u: np.ndarray, end: float,
-                sign: int, known: list[Line], kit: Kit, band: float, width: float, thickness: float) -> bool:
+                sign: int, known: list[Line], kit: Kit, band: float, width: float, thickness: float) -> float | None:
     """Whether the new bar on the line (`c`, `u`) ends at `end` (along `u`; `sign` +1 for its high end, -1
-    for its low one) beside a known bar lower than itself (`LOWER`): the median height (`heights`, one per
-    point) of the known bars' points on the middle half of its `width` within `BESIDE_REACH` beyond the end
-    against that of its own points (outside the known outlines) there within `BESIDE_REACH` before it. False
-    without heights or with fewer than three points either side.
+    for its low one) beside a known bar lower than itself (`LOWER`): the height (`heights`, one per point;
+    `BESIDE_QUANTILE`) of the known bars' points within its `width` and `BESIDE_REACH` beyond the end against
+    that of its own points (outside the known outlines) there within `BESIDE_REACH` before it. Returns the
+    height of its top there when it does, else None (also without heights or with fewer than three points
+    either side).
 
     >>> from dsl.assembly import BarKind, Kit, ScrewKind
     >>> kit = Kit((BarKind("bar3", 0.11, 0.015, 0.006, (-0.045, 0.045, 0.0), 0.006, (196, 146, 84)),),
@@ -146,23 +152,24 @@ def ends_beside(points: np.ndarray, heights: np.ndarray | None, c: np.ndarray, u
     >>> known = [Line(np.array([-0.0575, 0.0]), np.array([0.0, 1.0]), 0.055, "bar3")]   # across the line
     >>> low = np.where(pts[:, 0] < -0.05, 0.012, 0.024)                 # the known bar a layer below
     >>> ends_beside(pts, low, np.zeros(2), np.array([1.0, 0.0]), -0.05, -1, known, kit, 0.0095, 0.015, 0.006)
-    True
+    0.024
     >>> ends_beside(pts, np.full(len(pts), 0.024), np.zeros(2), np.array([1.0, 0.0]), -0.05, -1, known,
-    ...             kit, 0.0095, 0.015, 0.006)       # the same height there: it may run on over the known bar
-    False
+    ...             kit, 0.0095, 0.015, 0.006) is None    # the same height there: it may run on over it
+    True
     """
     if heights is None or not known:
-        return False
+        return None
     rel = points - c
     t = sign * (rel @ u - end)
-    on = (np.abs(rel @ np.array([-u[1], u[0]])) < width / 4) & (np.abs(t) <= BESIDE_REACH)
+    on = (np.abs(rel @ np.array([-u[1], u[0]])) < width / 2) & (np.abs(t) <= BESIDE_REACH)
     inside = in_outlines(points[on], known, kit, band)
     h, t = heights[on], t[on]
     beyond = h[inside & (t > 0)]
     mine = h[~inside & (t <= 0)]
     if len(beyond) < 3 or len(mine) < 3:
-        return False
-    return float(np.median(beyond)) < float(np.median(mine)) - LOWER * thickness
+        return None
+    top, below = float(np.quantile(mine, BESIDE_QUANTILE)), float(np.quantile(beyond, BESIDE_QUANTILE))
+    return top if below < top - LOWER * thickness else None
 
 
 def exclusive_run(points: np.ndarray, run: np.ndarray, c: np.ndarray, u: np.ndarray, known: list[Line],
@@ -229,15 +236,15 @@ def exclusive_run(points: np.ndarray, run: np.ndarray, c: np.ndarray, u: np.ndar
     lo_bin, hi_bin = a, b
     beside = [ends_beside(points, heights, c, u, edges[k], sign, known, kit, band, width, thickness)
               for k, sign in ((a, -1), (b, 1))]
-    while not beside[0] and lo_bin > 0 and covered[lo_bin - 1] and a - lo_bin < piece:
+    while beside[0] is None and lo_bin > 0 and covered[lo_bin - 1] and a - lo_bin < piece:
         lo_bin -= 1
-    while not beside[1] and hi_bin < len(covered) and covered[hi_bin] and hi_bin - b < piece:
+    while beside[1] is None and hi_bin < len(covered) and covered[hi_bin] and hi_bin - b < piece:
         hi_bin += 1
     keep = (t >= edges[lo_bin]) & (t <= edges[hi_bin])
-    if beside[0] and a > 0:                     # its own points in the stretch where it ends beside one
-        keep |= ~inside & (t >= edges[a - 1]) & (t <= edges[hi_bin])
-    if beside[1] and b < len(edges) - 1:
-        keep |= ~inside & (t <= edges[b + 1]) & (t >= edges[lo_bin])
+    for top, near in ((beside[0], (t >= edges[max(a - 1, 0)]) & (t <= edges[hi_bin])),
+                      (beside[1], (t <= edges[min(b + 1, len(edges) - 1)]) & (t >= edges[lo_bin]))):
+        if top is not None:                     # its own points at its height where it ends beside one
+            keep |= near & ~inside & (heights[run] >= top - LOWER * thickness)
     return run[keep]
 
 

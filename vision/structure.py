@@ -261,7 +261,7 @@ def fit_bars(points: np.ndarray, kit: Kit, rng: np.random.Generator, density: fl
             length = hi - lo
         elif length < kind.length:
             beside = tuple(ends_beside(points, heights, c, u, end, sign, known_lines, kit, band, kind.width,
-                                       kind.thickness) for end, sign in ((lo, -1), (hi, 1)))
+                                       kind.thickness) is not None for end, sign in ((lo, -1), (hi, 1)))
             lo, hi = completed_extent(c, u, lo, hi, kind.length, known_lines, kit, beside)
             length = hi - lo
         centre = c + u * (lo + hi) / 2
