@@ -130,19 +130,26 @@ width (a lower bar beside its edges, or beyond its real end, says nothing about 
 known bar: its measured end may stop short of its real one where the known bar owns the points)."""
 
 BESIDE_QUANTILE = 0.75
-"""The height `ends_beside` takes of the points either side of an end: a bar's top is its highest surface,
-and its holes (one a centimetre from each end), the blur at its end and any head in a hole lie lower or are
-few, so the quantile is its top where the median can be the hole's floor."""
+"""The height `ends_beside` takes of a new bar's own points before an end for its top: a bar's top is its
+highest surface, and its holes (one a centimetre from each end), the blur at its end and any head in a hole
+lie lower or are few, so the quantile is its top where the median can be the hole's floor."""
+
+BESIDE_LEVEL = 0.3
+"""Fraction of the known bars' points beyond a new bar's end at its top's level (no more than `LOWER` of a
+thickness below it) under which the bar ends there (`ends_beside`). Where it runs on over a known bar, most
+of them are its own top (its end hole and the depth's noise take some); beside a bar a layer lower, only the
+blur of its end and that noise reach its level (at 1.6 m the depth's steps are 8 mm, more than a layer, so
+a fraction is steadier than comparing two quantiles)."""
 
 
 def ends_beside(points: np.ndarray, heights: np.ndarray | None, c: np.ndarray, u: np.ndarray, end: float,
                 sign: int, known: list[Line], kit: Kit, band: float, width: float, thickness: float) -> float | None:
     """Whether the new bar on the line (`c`, `u`) ends at `end` (along `u`; `sign` +1 for its high end, -1
-    for its low one) beside a known bar lower than itself (`LOWER`): the height (`heights`, one per point;
-    `BESIDE_QUANTILE`) of the known bars' points within its `width` and `BESIDE_REACH` beyond the end against
-    that of its own points (outside the known outlines) there within `BESIDE_REACH` before it. Returns the
-    height of its top there when it does, else None (also without heights or with fewer than three points
-    either side).
+    for its low one) beside a known bar lower than itself: fewer than `BESIDE_LEVEL` of the known bars'
+    points within its `width` and `BESIDE_REACH` beyond the end at its top's level (`LOWER`), its top the
+    `BESIDE_QUANTILE` of the `heights` (one per point) of its own points (outside the known outlines) within
+    `BESIDE_REACH` before it. Returns the height of its top there when it ends beside one, else None (also
+    without heights or with fewer than three points either side).
 
     >>> from dsl.assembly import BarKind, Kit, ScrewKind
     >>> kit = Kit((BarKind("bar3", 0.11, 0.015, 0.006, (-0.045, 0.045, 0.0), 0.006, (196, 146, 84)),),
@@ -168,8 +175,8 @@ def ends_beside(points: np.ndarray, heights: np.ndarray | None, c: np.ndarray, u
     mine = h[~inside & (t <= 0)]
     if len(beyond) < 3 or len(mine) < 3:
         return None
-    top, below = float(np.quantile(mine, BESIDE_QUANTILE)), float(np.quantile(beyond, BESIDE_QUANTILE))
-    return top if below < top - LOWER * thickness else None
+    top = float(np.quantile(mine, BESIDE_QUANTILE))
+    return top if float(np.mean(beyond >= top - LOWER * thickness)) < BESIDE_LEVEL else None
 
 
 def exclusive_run(points: np.ndarray, run: np.ndarray, c: np.ndarray, u: np.ndarray, known: list[Line],
