@@ -3,7 +3,8 @@ the points inside their outlines first, so a new bar laid over or under them has
 Its extent is its own points chained across them (`exclusive_run`; a short bit of it between their outlines
 counts where it shows the bar's whole width), and a bar measured short where it runs
 over a known bar is its kind's length from its free end (`completed_extent`), even when only its free half is
-its own (`over_known`).
+its own (`over_known`). An end beyond which a known bar lies a layer lower is a free end (`ends_beside`: the
+points' heights tell a bar ending beside a lower one from one running on over or under it).
 """
 from __future__ import annotations
 
@@ -121,8 +122,8 @@ def _whole_sections(points: np.ndarray, t: np.ndarray, c: np.ndarray, u: np.ndar
 
 LOWER = 0.75
 """A new bar ends beside a known bar, not over or under it, when that bar's points just beyond its end lie
-at least this fraction of a bar's thickness below the new bar's own points at that end: passing over it, the
-new bar would be seen on top there; passing under it, that bar would be higher (`ends_beside`)."""
+more than this fraction of a bar's thickness below the new bar's top at that end (`ends_beside`): passing
+over it, the new bar would be seen at its own height there; passing under it, that bar would be higher."""
 
 BESIDE_REACH = 0.01
 """How far (m) beyond a new bar's measured end, and before it, `ends_beside` compares heights, within its
