@@ -492,7 +492,7 @@ def _bag(source: Path, given, topics, max_dt: float):
                 while nxt in got_d and nxt in got_c:
                     stamp, depth = got_d.pop(nxt)
                     rgb = got_c.pop(nxt)
-                    _check_sizes(where, depth, rgb, f"record the depth registered to colour (for example "
+                    _check_sizes(where, depth, rgb, "record the depth registered to colour (for example "
                                  "/camera/aligned_depth_to_color/image_raw or /camera/depth_registered/image_raw)")
                     yield Frame(stamp, depth_to_mm(depth, 1000.0), rgb)
                     nxt += 1
