@@ -8,6 +8,7 @@ wrong on purpose."""
 from __future__ import annotations
 
 from collections import Counter
+from unittest import mock
 
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -196,16 +197,21 @@ def test_the_shortcuts_skip_work():
     assert pending.goal == "T(o1)" and set(pending.next) == {"b(o1)", "c(o1)", "d(o1)"}
 
 
-class _AnyFilling(InstanceAnalysis):
-    """Made wrong on purpose: a derivation of a prefix class counts as merged before whatever fills it."""
+class _Patched(InstanceAnalysis):
+    """An analysis made wrong on purpose by one attribute replaced while it analyses: `replaced` is the
+    object, the attribute's name and its stand-in."""
+
+    replaced: tuple = ()
 
     def _analyze(self, key):
-        real = prefixes.filling
-        prefixes.filling = lambda parts: ()
-        try:
+        with mock.patch.object(*self.replaced):
             return super()._analyze(key)
-        finally:
-            prefixes.filling = real
+
+
+class _AnyFilling(_Patched):
+    """Made wrong on purpose: a derivation of a prefix class counts as merged before whatever fills it."""
+
+    replaced = (prefixes, "filling", lambda parts: ())
 
 
 class _InnermostClass(InstanceAnalysis):
@@ -224,35 +230,23 @@ class _NoWrites:
     count = property(lambda self: 0, lambda self, value: None)
 
 
-_WRITES = tables.Writes
-
-
-class _SettledRegardless(InstanceAnalysis):
+class _SettledRegardless(_Patched):
     """Made wrong on purpose: an unfinished table is given as it is when asked for again, changed or not."""
 
-    def _analyze(self, key):
-        tables.Writes = _NoWrites
-        try:
-            return super()._analyze(key)
-        finally:
-            tables.Writes = _WRITES
+    replaced = (tables, "Writes", _NoWrites)
 
 
-class _WaysRegardless(InstanceAnalysis):
+def _ways_kept(built, at, ways):
+    """`prefixes._recorded` made wrong: an innermost layer's ways kept whatever they read."""
+    found = list(ways)
+    built.shared[at] = found
+    return iter(found)
+
+
+class _WaysRegardless(_Patched):
     """Made wrong on purpose: an innermost layer's ways are kept even when they read an unfinished table."""
 
-    def _analyze(self, key):
-        real = prefixes._recorded
-
-        def recorded(built, at, ways):
-            found = list(ways)
-            built.shared[at] = found
-            return iter(found)
-        prefixes._recorded = recorded
-        try:
-            return super()._analyze(key)
-        finally:
-            prefixes._recorded = real
+    replaced = (prefixes, "_recorded", _ways_kept)
 
 
 class _UncountedTable(tables._Table):
@@ -261,46 +255,31 @@ class _UncountedTable(tables._Table):
     own = property(lambda self: 0, lambda self, value: None)
 
 
-class _ReadsRegardless(InstanceAnalysis):
+class _ReadsRegardless(_Patched):
     """Made wrong on purpose: a round that changed its table is the last whatever the tables it read did."""
 
-    def _analyze(self, key):
-        real = tables._Table
-        tables._Table = _UncountedTable
-        try:
-            return super()._analyze(key)
-        finally:
-            tables._Table = real
+    replaced = (tables, "_Table", _UncountedTable)
 
 
-class _NothingFresh(InstanceAnalysis):
+class _NothingFresh(_Patched):
     """Made wrong on purpose: a semi-naive round takes every table entry for one the round before it read."""
 
-    def _analyze(self, key):
-        real = tables.Tables.entry_fresh
-        tables.Tables.entry_fresh = lambda built, table, atom: False
-        try:
-            return super()._analyze(key)
-        finally:
-            tables.Tables.entry_fresh = real
+    replaced = (tables.Tables, "entry_fresh", lambda built, table, atom: False)
 
 
-class _PrunedKept(InstanceAnalysis):
+def _ways_kept_unless_reads_changed(built, at, ways):
+    """`prefixes._recorded` made wrong: an innermost layer's ways kept unless what they read changed, even
+    when a semi-naive round left some out."""
+    reads, found = built.unfinished, list(ways)
+    if built.unfinished == reads:
+        built.shared[at] = found
+    return iter(found)
+
+
+class _PrunedKept(_Patched):
     """Made wrong on purpose: an innermost layer's ways are kept even when a semi-naive round left some out."""
 
-    def _analyze(self, key):
-        real = prefixes._recorded
-
-        def recorded(built, at, ways):
-            reads, found = built.unfinished, list(ways)
-            if built.unfinished == reads:
-                built.shared[at] = found
-            return iter(found)
-        prefixes._recorded = recorded
-        try:
-            return super()._analyze(key)
-        finally:
-            prefixes._recorded = real
+    replaced = (prefixes, "_recorded", _ways_kept_unless_reads_changed)
 
 
 @pytest.mark.parametrize("wrong", [_AnyFilling, _InnermostClass, _SettledRegardless, _WaysRegardless, _ReadsRegardless,
