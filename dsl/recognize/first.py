@@ -70,8 +70,13 @@ def _named_back(found: frozenset[Atomic | str], back: dict[str, str]) -> frozens
     lemma was taken of names them."""
     if not back:
         return found
-    return frozenset(Atomic(a.name, a.features, tuple(back.get(p, p) for p in a.params))
-                     if type(a) is not str and a.params else a for a in found)
+    return frozenset(_atom_named_back(a, back) for a in found)
+
+
+def _atom_named_back(a: Atomic | str, back: dict[str, str]) -> Atomic | str:
+    """One atom of `_named_back`."""
+    return Atomic(a.name, a.features, tuple(back.get(p, p) for p in a.params)) \
+        if type(a) is not str and a.params else a
 
 
 class FirstActions:
@@ -105,14 +110,12 @@ class FirstActions:
         """The atoms of `found` named back (`_named_back`: `back`, whose items are `key`) and then `unbound`:
         what a member's first actions are in its host, cached per atom and renaming."""
         memo, out = self._backs, []
-        if len(memo) >= MAX_CACHED:
-            memo.clear()
         for a in found:
             hit = memo.get((a, key))
             if hit is None:
-                named = Atomic(a.name, a.features, tuple(back.get(p, p) for p in a.params)) \
-                    if type(a) is not str and a.params else a
-                hit = memo[(a, key)] = self.unbound(named)
+                if len(memo) >= MAX_CACHED:
+                    memo.clear()
+                hit = memo[(a, key)] = self.unbound(_atom_named_back(a, back))
             out.append(hit)
         return out
 
