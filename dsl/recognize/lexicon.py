@@ -193,12 +193,44 @@ def has_variables(a: Atomic, constants: frozenset[str]) -> bool:
     return any(p not in constants for p in a.params)
 
 
+MAX_LEMMAS = 1 << 16
+"""Most atoms whose lemma `lemma` keeps (all sets of constants together); the cache is emptied when full."""
+
+_lemmas: dict[frozenset[str], dict[Atomic, tuple[Atomic, tuple[tuple[str, str], ...]]]] = {}
+_lemma_count = [0]
+
+
 def lemma(a: Atomic, constants: frozenset[str], names: dict[str, str] | None = None) -> Atomic:
     """`a` with its variables renamed ``?_0``, ``?_1`` … in order of appearance (`names` is extended with
-    the renaming when given, so several atoms can share one): equal up to the names of variables ⇔ equal."""
+    the renaming when given, so several atoms can share one): equal up to the names of variables ⇔ equal.
+
+    A function of `a` and `constants` alone when `names` is None or empty, so kept per (constants, atom) (at most
+    `MAX_LEMMAS`): the instance analysis asks for the lemma of the same few results over and over
+    (Minecraft-Regular: 39,528 lemmas of 782 atoms over its first three observations).
+
+    >>> names = {}
+    >>> lemma(Atomic("At", (), ("x", "home", "y")), frozenset({"home"}), names), names
+    (Atomic(name='At', features=(), params=('?_0', 'home', '?_1')), {'x': '?_0', 'y': '?_1'})
+    """
     if not a.params:
         return a
-    return renamed_in_order(a, constants.__contains__, "?_", {} if names is None else names)
+    if names:                                       # a renaming shared with other atoms: not kept
+        return renamed_in_order(a, constants.__contains__, "?_", names)
+    per = _lemmas.get(constants)
+    if per is None:
+        per = _lemmas[constants] = {}
+    hit = per.get(a)
+    if hit is None:
+        if _lemma_count[0] >= MAX_LEMMAS:
+            _lemmas.clear()
+            per = _lemmas[constants] = {}
+            _lemma_count[0] = 0
+        table: dict[str, str] = {}
+        hit = per[a] = (renamed_in_order(a, constants.__contains__, "?_", table), tuple(table.items()))
+        _lemma_count[0] += 1
+    if names is not None:
+        names.update(hit[1])
+    return hit[0]
 
 
 def renamed_in_order(a: Atomic, kept: Callable[[str], bool], prefix: str, table: dict[str, str]) -> Atomic:
