@@ -150,6 +150,21 @@ def flat_member(e: CompiledEntry, starts: tuple[int, ...], k: int) -> Atomic:
     return e.left[li][k - starts[li]]
 
 
+def _front_facts(node_facts: tuple, e: CompiledEntry, item: NodeItem) -> tuple:
+    """What `Extending._extend` needs of a derivation's entry and frontier layer (a function of the entry and
+    the item's (mixed, future) alone): per member at the frontier (flat index, member, its rank in the
+    innermost-first `order`, its position from the innermost end), the flat indices of the layer inside the
+    frontier one (None when it is the innermost), and `InstanceAnalysis._node_facts` (order, tail, starts)."""
+    order, tail, starts = node_facts
+    layer = item.mixed if item.mixed is not None else item.future
+    if layer is None:
+        return (), None, tail, starts, order
+    inner = None if layer + 1 == len(e.left) else range(starts[layer + 1], starts[layer + 2])
+    members = tuple((k, flat_member(e, starts, k), next(i for i, (j, _, _) in enumerate(order) if j == k),
+                     starts[-1] - k) for k in frontier(item, starts))
+    return members, inner, tail, starts, order
+
+
 def _repeated(seen: set[tuple], node: int, parts: tuple, k: int) -> bool:
     """Whether a derivation of the node `node` with these `parts` but for the part at `k`, which is refilled
     as a whole, was met already (and note it): the derivations that differ only in that part's entry give
@@ -187,24 +202,33 @@ class Extending:
         latest = roots[h]
         changed = False
         seen: set[tuple] = set()       # a part at the frontier: the derivations that differ in its entry alone
+        fills_of: dict[tuple, list] = {}
+        """What `_fills` gave per (member name, part's subset, position, direct, start bound) — all it reads
+        but the tables — when the table it read is final: the items of one table ask the same few questions
+        (Minecraft-Regular: 199,066 of 886 over its first three observations)."""
+        facts = self.__dict__.get("_frontier_facts")
+        if facts is None:
+            facts = self._frontier_facts = {}
         for item in items:
             if type(item) is NodeItem:
                 e = item.entry
-                order, tail, starts = self._node_facts(e)
-                at = frontier(item, starts)
-                if not at:
+                fact = facts.get((id(e), item.mixed, item.future))
+                if fact is None:
+                    fact = facts[(id(e), item.mixed, item.future)] = _front_facts(self._node_facts(e), e, item)
+                members, inner, tail, starts, order = fact
+                if not members:
                     continue
-                inner = (item.mixed if item.mixed is not None else item.future) + 1
-                after = None if inner == len(e.left) else \
-                    max(roots[item.parts[j][1]].hi for j in range(starts[inner], starts[inner + 1]))
-                for k in at:
+                after = None if inner is None else max(roots[item.parts[j][1]].hi for j in inner)
+                for k, m, pos, position in members:
                     p = item.parts[k]
                     if p is not None and (p[0] == "root" or _repeated(seen, id(e), item.parts, k)):
                         continue
-                    pos = next(i for i, (j, _, _) in enumerate(order) if j == k)
+                    ask = (m.name, None if p is None else p.sub, position, True, after)
+                    fills = fills_of.get(ask)
+                    if fills is None:
+                        fills = self._kept_fills(fills_of, ask, m, p, position, True, h, latest, after, built, roots)
                     before = _UNSET     # the members unified before `k`'s: the same for every fill of `k`
-                    for fill in self._fills(flat_member(e, starts, k), p, starts[-1] - k, True, h, latest, after,
-                                            built, roots):
+                    for fill in fills:
                         parts = [*item.parts[:k], fill, *item.parts[k + 1:]]
                         mixed, future = reclassified(item, starts, k, parts)
                         noted = merged_before(self._prefixes, e, parts, mixed, future, out, starts, tail) \
@@ -225,10 +249,16 @@ class Extending:
                 top = roots[item.top]
                 current = top.layers[0]
                 for k in frontier(item, None):
-                    if item.parts[k] is not None and _repeated(seen, -item.top - 1, item.parts, k):
+                    p = item.parts[k]
+                    if p is not None and _repeated(seen, -item.top - 1, item.parts, k):
                         continue
-                    for fill in self._fills(current[k], item.parts[k], len(current) - k, False, h, latest, top.bound,
-                                            built, roots):
+                    m, position = current[k], len(current) - k
+                    ask = (m.name, None if p is None else p.sub, position, False, top.bound)
+                    fills = fills_of.get(ask)
+                    if fills is None:
+                        fills = self._kept_fills(fills_of, ask, m, p, position, False, h, latest, top.bound, built,
+                                                 roots)
+                    for fill in fills:
                         parts = [*item.parts[:k], fill, *item.parts[k + 1:]]
                         s = self._unified(zip(current, parts), roots)
                         if s is None:
@@ -236,6 +266,16 @@ class Extending:
                         records.append(WaitItem(item.top, parts))
                         changed |= self._emit_wait(top, parts, s, out)
         return changed
+
+    def _kept_fills(self, kept: dict, ask: tuple, m: Atomic, part, position: int, direct: bool, h: int, latest,
+                    after: int | None, built: Tables, roots: list) -> list:
+        """`_fills`, kept in `kept` under `ask` when the table it read (if any) is final: a table still being
+        built — the subset's own, or one of its cycle — may grow while its items are extended."""
+        out = self._fills(m, part, position, direct, h, latest, after, built, roots)
+        sub = 1 << h if part is None else part.sub | 1 << h
+        if sub & ~built.allowed(m.name) or (sub, m.name) in built.done:
+            kept[ask] = out
+        return out
 
     def _fills(self, m: Atomic, part, position: int, direct: bool, h: int, latest, after: int | None,
                built: Tables, roots: list) -> list:
