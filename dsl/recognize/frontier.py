@@ -69,6 +69,9 @@ class WaitItem(NamedTuple):
 _UNSET = object()
 """Not computed yet."""
 
+_new = tuple.__new__
+"""A NamedTuple made without its generated `__new__`'s Python frame: ``_new(NodeItem, (entry, parts, mixed, fut))``."""
+
 
 def layer_starts(e: CompiledEntry) -> tuple[int, ...]:
     """The flat index of each leftward layer's first member (outermost layer first), and one past the last."""
@@ -169,8 +172,8 @@ def _repeated(seen: set[tuple], node: int, parts: tuple, k: int) -> bool:
     """Whether a derivation of the node `node` with these `parts` but for the part at `k`, which is refilled
     as a whole, was met already (and note it): the derivations that differ only in that part's entry give
     the same fillings."""
-    key = (node, k, parts[k].sub) + tuple(p if p is None or p[0] == "root" else (id(p.atom), id(p.cand))
-                                          for j, p in enumerate(parts) if j != k)
+    key = (node, k, parts[k].sub) + tuple([p if p is None or p[0] == "root" else (id(p.atom), id(p.cand))
+                                           for j, p in enumerate(parts) if j != k])
     if key in seen:
         return True
     seen.add(key)
@@ -234,7 +237,7 @@ class Extending:
                         noted = merged_before(self._prefixes, e, parts, mixed, future, out, starts, tail) \
                             if self.shortcuts else None
                         if noted and noted[0]:
-                            records.append(NodeItem(e, parts, mixed, future))     # it unifies, and adds nothing
+                            records.append(_new(NodeItem, (e, parts, mixed, future)))     # unifies, adds nothing
                             continue
                         if before is _UNSET:
                             before = self._unified(((m, parts[j]) for j, _, m in order[:pos]), roots)
@@ -243,7 +246,7 @@ class Extending:
                         s = self._unified(((m, parts[j]) for j, _, m in order[pos:]), roots, before)
                         if s is None:
                             continue
-                        records.append(NodeItem(e, parts, mixed, future))
+                        records.append(_new(NodeItem, (e, parts, mixed, future)))
                         changed |= self._emit_node(e, parts, s, mixed, future, out, noted)
             else:
                 top = roots[item.top]
@@ -263,7 +266,7 @@ class Extending:
                         s = self._unified(zip(current, parts), roots)
                         if s is None:
                             continue
-                        records.append(WaitItem(item.top, parts))
+                        records.append(_new(WaitItem, (item.top, parts)))
                         changed |= self._emit_wait(top, parts, s, out)
         return changed
 

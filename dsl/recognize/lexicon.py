@@ -23,6 +23,10 @@ from dsl.core import Domain, RecEntry, Recognition
 
 Subst = dict[str, str]
 
+_atom = tuple.__new__
+"""Builds an `Atomic` from its fields without the NamedTuple's own `__new__` (a Python frame per atom):
+``_atom(Atomic, (name, features, params))``."""
+
 
 @dataclass(frozen=True)
 class CompiledEntry:
@@ -139,10 +143,10 @@ def unify(pattern: Atomic, ground: Atomic, subst: Subst, constants: frozenset[st
         return None
     out = subst
     for p, g in zip(pattern.params, ground.params):
-        if p in out:
-            p = walk(p, out)
-        if g in out:
-            g = walk(g, out)
+        while p in out:                             # `walk`, inline
+            p = out[p]
+        while g in out:
+            g = out[g]
         if p == g:
             continue
         if p not in constants:
@@ -168,15 +172,20 @@ def substitute(a: Atomic, subst: Subst) -> Atomic:
     >>> substitute(p, {"y": "a"}) is p
     True
     """
-    if not a.params or not subst:
-        return a
     params = a.params
+    if not params or not subst:
+        return a
     for p in params:
         if p in subst:
             break
     else:
         return a
-    return Atomic(a.name, a.features, tuple([walk(p, subst) if p in subst else p for p in params]))
+    out = []
+    for p in params:
+        while p in subst:                           # `walk`, inline: called for every parameter of every atom
+            p = subst[p]
+        out.append(p)
+    return _atom(Atomic, (a.name, a.features, tuple(out)))
 
 
 def freshen(a: Atomic, constants: frozenset[str], index: int) -> Atomic:
@@ -250,7 +259,7 @@ def renamed_in_order(a: Atomic, kept: Callable[[str], bool], prefix: str, table:
             p = q
         out.append(p)
     out = tuple(out)
-    return a if out == a.params else Atomic(a.name, a.features, out)     # (equal: the atom itself)
+    return a if out == a.params else _atom(Atomic, (a.name, a.features, out))     # (equal: the atom itself)
 
 
 def instance_of(special: Atomic, general: Atomic, constants: frozenset[str]) -> bool:

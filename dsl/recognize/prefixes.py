@@ -109,7 +109,8 @@ def merged_before(prefixes: Prefixes, e: CompiledEntry, parts, mixed: int | None
     memo = None if front is None else getattr(out, "emitted", None)
     if memo is None:
         return False, None, ()
-    cid, outer, many = prefixes.of(e, front)
+    hit = prefixes._of.get((id(e), front))
+    cid, outer, many = prefixes.of(e, front) if hit is None else hit
     if not many:                    # no other entry of its class: nothing to skip
         return False, None, ()
     seen = (cid, mixed is None) + filling(parts[starts[front]:])
@@ -122,7 +123,7 @@ def merged_before(prefixes: Prefixes, e: CompiledEntry, parts, mixed: int | None
 def filling(parts) -> tuple:
     """What fills a derivation's members, as a key (a part by its subset, position and the identity of its
     table entry, which the caller keeps alive while the key is kept)."""
-    return tuple(p if p is None or p[0] == "root" else (p.sub, p.position, id(p.atom), id(p.cand)) for p in parts)
+    return tuple([p if p is None or p[0] == "root" else (p.sub, p.position, id(p.atom), id(p.cand)) for p in parts])
 
 
 def shared(built, key: tuple, innermost: bool, ways):
