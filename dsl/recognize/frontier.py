@@ -232,7 +232,8 @@ class Extending:
                         fills = self._kept_fills(fills_of, ask, m, p, position, True, h, latest, after, built, roots)
                     before = _UNSET     # the members unified before `k`'s: the same for every fill of `k`
                     for fill in fills:
-                        parts = [*item.parts[:k], fill, *item.parts[k + 1:]]
+                        parts = list(item.parts)
+                        parts[k] = fill
                         mixed, future = reclassified(item, starts, k, parts)
                         noted = merged_before(self._prefixes, e, parts, mixed, future, out, starts, tail) \
                             if self.shortcuts else None
@@ -262,7 +263,8 @@ class Extending:
                         fills = self._kept_fills(fills_of, ask, m, p, position, False, h, latest, top.bound, built,
                                                  roots)
                     for fill in fills:
-                        parts = [*item.parts[:k], fill, *item.parts[k + 1:]]
+                        parts = list(item.parts)
+                        parts[k] = fill
                         s = self._unified(zip(current, parts), roots)
                         if s is None:
                             continue
