@@ -4,6 +4,7 @@ their codes; every plan, whichever search found it, verified by the independent 
 from __future__ import annotations
 
 import json
+import time
 from pathlib import Path
 
 import pytest
@@ -13,7 +14,8 @@ from dsl.hddl import import_hddl, read_hddl
 from dsl.htn import NoPlan, PlanLimitExceeded, STRATEGIES, parse_task, plan, task_network
 from dsl.htn import planner
 from dsl.htn.checker import check_plan
-from dsl.htn.grounding import INFINITE, ground
+from dsl.core import Span, error
+from dsl.htn.grounding import INFINITE, GroundingTooLarge, ground
 from dsl.htn.budget import SearchBudget
 from dsl.htn.progression import search
 from mgc.cli import main
@@ -129,6 +131,36 @@ def test_limits_are_reached_quickly_with_their_codes():
         plan(domain, grow, max_nodes=10 ** 9, max_memory_mb=1, strategy="depth-first")
     [d] = info.value.diagnostics
     assert d.code == "E306" and "--max-memory" in d.message and "1 MiB" in d.message
+
+
+def test_a_search_stopped_early_is_not_reported_as_the_nodes_running_out(monkeypatch):
+    """With the node budget nearly untouched, the depth-first search stopped at its share of the memory and the
+    progression search never started (its ground model too large, or grounding passed the deadline): the
+    error says that (E306, E307), not E303 "no plan within N nodes". (An IPC problem, Entertainment pfile10 at
+    --max-nodes 50000000, printed E303 after 1.2 M nodes.)"""
+    domain = dsl.load(str(HERE / "htn" / "loop.mg"))
+    grow = task_network(domain, [parse_task("grow(x)")])
+
+    def too_large(domain, network, deadline):
+        raise GroundingTooLarge(error("E308", "grounding passed 1000000 instances", Span.unknown()))
+
+    monkeypatch.setattr(planner, "ground", too_large)
+    with pytest.raises(PlanLimitExceeded) as info:
+        plan(domain, grow, max_nodes=10 ** 9, max_memory_mb=1)
+    [d] = info.value.diagnostics
+    assert d.code == "E306" and info.value.which == "memory" and "--max-memory" in d.message, d.message
+    assert any("could not start: grounding passed 1000000 instances" in n for n in d.notes), d.notes
+
+    def past_deadline(domain, network, deadline):
+        while time.process_time() <= deadline:
+            pass
+        raise GroundingTooLarge(error("E308", "grounding passed its deadline", Span.unknown()))
+
+    monkeypatch.setattr(planner, "ground", past_deadline)
+    with pytest.raises(PlanLimitExceeded) as info:
+        plan(domain, grow, max_nodes=10 ** 9, max_memory_mb=1, timeout=0.3)
+    [d] = info.value.diagnostics
+    assert d.code == "E307" and info.value.which == "time" and "--timeout" in d.message, d.message
 
 
 def test_the_failure_note_stays_short():

@@ -108,6 +108,7 @@ class _Portfolio:
         self.grounded = strategy == "depth-first"       # (nothing to ground: the progression search is off)
         self.model = None
         self.stopped: MgError | None = None            # why the depth-first search stopped, for the notes
+        self.ungrounded: GroundingTooLarge | None = None  # why the progression search could not start
 
     def used(self) -> int:
         return self.first.nodes + (self.progression.nodes if self.progression is not None else 0)
@@ -134,10 +135,27 @@ class _Portfolio:
                 share *= PROGRESSION_GROWTH
             slice_nodes *= 2
             slice_seconds *= 2
-        if isinstance(self.stopped, NoPlan) and self.used() < self.limits.max_nodes:
-            raise self.stopped          # the depth-first search cut at max_depth, and nothing else is left
+        if self.used() < self.limits.max_nodes:
+            self.stopped_early()
         raise PlanLimitExceeded(limit_message("nodes", self.limits, self.network), self.first.best,
                                 self.notes(), self.where, "nodes")
+
+    def stopped_early(self) -> None:
+        """Both searches stopped with nodes of the budget left: raise what stopped them, not E303.
+
+        The depth-first search stops at a depth cut (E302, nothing else is left) or at its share of the memory
+        (E306); the progression search may never have started (its ground model too large, E308, said in a
+        note)."""
+        if isinstance(self.stopped, NoPlan):
+            raise self.stopped          # the depth-first search cut at max_depth, and nothing else is left
+        if isinstance(self.stopped, PlanLimitExceeded):
+            notes = self.notes()
+            if self.ungrounded is not None:
+                share = (self.first.max_memory or 0) >> 20
+                notes += (f"the depth-first search stopped at its share of the memory ({share} MiB); the heuristic "
+                          f"search could not start: {self.ungrounded.diagnostics[0].message}",)
+            raise PlanLimitExceeded(limit_message(self.stopped.which, self.limits, self.network), self.first.best,
+                                    notes, self.where, self.stopped.which)
 
     def notes(self) -> tuple[str, ...]:
         if self.first.best is not None:
@@ -170,7 +188,11 @@ class _Portfolio:
         self.grounded = True
         try:
             self.model = ground(self.domain, self.network, self.limits.deadline)
-        except GroundingTooLarge:
+        except GroundingTooLarge as exc:
+            if self.limits.deadline is not None and time.process_time() > self.limits.deadline:
+                raise PlanLimitExceeded(limit_message("time", self.limits, self.network), self.first.best,
+                                        self.notes(), self.where, "time") from None
+            self.ungrounded = exc       # (the depth-first search goes on alone)
             return
         model = self.model
         if any(t < 0 for t in model.root):
