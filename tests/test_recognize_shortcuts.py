@@ -42,8 +42,8 @@ def _differences(domain, recognition, actions, analysis=InstanceAnalysis) -> lis
     slow_reports = [r.to_json() for r in slow.run(actions)]
     out: list = [i for i, (a, b) in enumerate(zip(fast_reports, slow_reports)) if a != b]
     mine, theirs = fast.instances, slow.instances
-    for at in set(mine._tables) | set(theirs._tables):
-        if mine._tables.get(at) != theirs._tables.get(at) or \
+    for at in set(mine._tables) | set(theirs._tables):     # (a table never asked for is an empty one)
+        if (mine._tables.get(at) or {}) != (theirs._tables.get(at) or {}) or \
                 _derivations(mine._items.get(at)) != _derivations(theirs._items.get(at)):
             out.append(at)
     for key in slow._kinds:
@@ -338,6 +338,22 @@ def test_a_round_after_the_first_derives_only_what_reads_an_entry_written_since(
     tables: the worked cases above)."""
     for domain, actions in (CASES[4], CASES[7]):
         assert _emitted(domain, None, actions) < _emitted(domain, None, actions, naive=True)
+
+
+def test_a_table_the_shortcuts_never_ask_for_is_an_empty_one():
+    """A case hypothesis found: with the shortcuts, the empty table of D over both of o1's observations is never
+    asked for; without them it is built, empty. Nothing else differs."""
+    domain = _domain("""
+      a(x) : (B(x)/B(x))\\D(x)
+      a(x) : B(x)/B(x)
+      b(x) : (C(x)/B(x))\\B(x)
+      b(x) : C(x)\\{B(x), D(x)}
+      c(x) : D(x)
+      c(x) : B(x)\\C(x)
+      d(x) : B(x)
+      goals C
+    """, "o1, o2")
+    assert not _differences(domain, None, ["c(o2)", "a(o1)", "a(o1)", "c(o2)"])
 
 
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
