@@ -8,7 +8,11 @@ from the domain's methods (`dsl.recognize.derive`), and observe the plan's actio
 how many of the plan's actions were observed within that budget, the CPU time per observation (mean, p99),
 whether and where the beam cut, rejected observations, and the rank of each task of the problem's initial
 network among the goals by probability (its probability of being completed or pending; 1 = most probable)
-after 25/50/75/100% of the plan (a checkpoint the budget did not reach is left out). A domain that does not
+after 25/50/75/100% of the plan (a checkpoint the budget did not reach is left out). A task whose decomposition in
+the plan has no action (Multiarm-Blocksworld's second arm, done by an empty method) is *silent*: nothing observed
+belongs to it, so under the exact semantics no explanation starts it; its rank is shown as ``s`` and left out of
+"ranked first" (the count of silent tasks is printed; plans saved by an older run carry no tree, and all their
+tasks count). A domain that does not
 import, a problem our planner does not solve within the limits, and a domain whose orders the derived lexicon
 cannot express (W861 orders that are not series-parallel, W862 recursion it cannot express, W863 more
 optional subtasks than `MAX_OPTIONAL`) are reported with the reason and skipped.
@@ -85,7 +89,7 @@ def one(domain_file: str, problem_file: str, max_nodes: int, beam: int, plan_cpu
         known = json.loads(saved.read_text(encoding="utf-8"))
         if "skipped" in known:
             return known
-        actions = known["actions"]
+        actions, silent = known["actions"], set(known.get("silent", ()))
     else:
         try:
             found = plan(domain, domain.network, max_nodes=max_nodes, timeout=plan_cpu)
@@ -95,8 +99,10 @@ def one(domain_file: str, problem_file: str, max_nodes: int, beam: int, plan_cpu
                 atomic_write(saved, json.dumps(skipped))
             return skipped
         actions = [str(a) for a in found.actions if a.name != GOAL_ACTION]
+        silent = {str(root.task) for root in found.tree
+                  if not any(leaf.task.name != GOAL_ACTION for leaf in root.leaves())}
         if saved is not None:
-            atomic_write(saved, json.dumps({"actions": actions}))
+            atomic_write(saved, json.dumps({"actions": actions, "silent": sorted(silent)}))
     planning = time.process_time() - t0
     derivation = derive(domain)
     unexpressed = sorted({d.code for d in derivation.diagnostics if d.code in ("W861", "W862", "W863")})
@@ -122,7 +128,7 @@ def one(domain_file: str, problem_file: str, max_nodes: int, beam: int, plan_cpu
         if report.approximate and cut_at is None:
             cut_at = i + 1
         if i + 1 in checkpoints:
-            ranks[str(checkpoints[i + 1])] = [rank(report, task) for task in tasks]
+            ranks[str(checkpoints[i + 1])] = ["s" if task in silent else rank(report, task) for task in tasks]
     ms = sorted(x * 1e3 for x in times)
     return {"plan_length": len(actions), "observed": len(times), "planning_s": round(planning, 2), "tasks": tasks,
             "entries": len(rec.lexicon.entries), "components": rec.factored,
@@ -230,7 +236,9 @@ def main(argv: list[str] | None = None) -> int:
     if ran:
         short = [r for r in ran if r["plan_length"] <= 200]
         whole = [r for r in ran if r["observed"] == r["plan_length"]]
-        first = [r for r in whole if all(x == 1 for x in r["ranks"].get("1.0", [None]))]
+        first = [r for r in whole if all(x in (1, "s") for x in r["ranks"].get("1.0", [None]))
+                 and any(x == 1 for x in r["ranks"].get("1.0", []))]
+        silent = sum(r["ranks"].get("1.0", []).count("s") for r in whole)
         fast = [r for r in short if r["mean_ms"] <= 1.0]
         print(f"whole plan observed within the recognition budget in {len(whole)} of {len(ran)}")
         print(f"per-problem mean CPU ms per observation: median {statistics.median(r['mean_ms'] for r in ran):.3f}, "
@@ -238,7 +246,8 @@ def main(argv: list[str] | None = None) -> int:
               f"<= 1 ms in {len(fast)}, worst mean {max((r['mean_ms'] for r in short), default=0):.3f} ms; "
               f"beam cut in {sum(1 for r in ran if r['beam_cut_at'])}")
         print(f"true tasks all first after the whole plan in {len(first)} of the {len(whole)} runs that observed "
-              f"it ({100 * len(first) / max(1, len(whole)):.0f}%)")
+              f"it ({100 * len(first) / max(1, len(whole)):.0f}%); silent tasks (no action in the plan) left out: "
+              f"{silent}")
     if args.json:
         Path(args.json).write_text(json.dumps(results, indent=1), encoding="utf-8")
     return 0
