@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 from bisect import bisect_left, bisect_right
+from operator import itemgetter
 
 from dsl.core import LimitExceeded
 from dsl.recognize.explain import _placings, blocks, done_key_with, Move
@@ -31,9 +32,11 @@ from dsl.recognize.explain import _placings, blocks, done_key_with, Move
 class _Shared:
     """Per reading of one observation: each searched group's changes by choice ([(choice, placings)], kept
     with the group object), the new group's, the key numbers whose `admits` was asked for and those some
-    choice may try; `off` once a search stopped at a limit (nothing is known from then on)."""
+    choice may try; `off` once a search stopped at a limit (nothing is known from then on). `blocks` keeps,
+    per (group object, position, multiplicity), the group's changes as `_known` merges them (kept with the
+    group object), and `alone` the new group's, for the explanations that hold no group the choices enter."""
 
-    __slots__ = ("groups", "new", "checked", "live", "off")
+    __slots__ = ("groups", "new", "checked", "live", "off", "blocks", "alone")
 
     def __init__(self) -> None:
         self.groups: dict[int, tuple] = {}
@@ -41,6 +44,8 @@ class _Shared:
         self.checked: set[int] = set()
         self.live: set[int] = set()
         self.off = False
+        self.blocks: dict[tuple[int, int, int], tuple] = {}
+        self.alone: list = []
 
 
 def _searched(parent, found: list, admits, shared: _Shared) -> None:
@@ -48,6 +53,7 @@ def _searched(parent, found: list, admits, shared: _Shared) -> None:
     its changes by choice (the blocks at its position), and the new group's."""
     if shared.new is None:
         shared.new = [(b[3], b[2]) for b in found if b[0] is None]
+        shared.alone = [(k, -1, None, 1, placings) for k, placings in shared.new]
     known, checked, live, seen = shared.groups, shared.checked, shared.live, set()
     for i, g in enumerate(parent.groups):
         kid = g.kid
@@ -80,52 +86,70 @@ def _changes(group, chosen, reading, constants, weigh, inert, admits, memo) -> l
 
 def _known(parent, chosen, reading, constants, weigh, inert, admits, memo, shared: _Shared) -> list | None:
     """`explain.blocks`' result for `parent` from what `shared` keeps — searching one group not seen yet, whose
-    searches then come in the order `blocks` makes them — or None (two groups not seen yet, or a limit)."""
+    searches then come in the order `blocks` makes them — or None (two groups not seen yet, or a limit). The
+    blocks come as (choice, position or −1 for the new group, position or None, multiplicity, placings),
+    in the order `blocks` finds them: by choice, then the new group's, then by position (the pairs (choice,
+    position) are distinct, so a plain sort orders them)."""
     if shared.new is None or shared.off:
         return None
-    kinds, groups = parent.kinds, parent.groups
+    kinds = parent.kinds
     checked, live = shared.checked, shared.live
     if not checked.issuperset(kinds):       # `admits` asked in the order `blocks` asks it
-        for g in groups:
+        for g in parent.groups:
             if g.kid not in checked:
                 checked.add(g.kid)
                 if admits(g.kid):
                     live.add(g.kid)
     hits = live.intersection(kinds)
-    new = shared.new
     if not hits:
-        return [(None, 1, placings, k) for k, placings in new]
-    kids = [g.kid for g in groups]
-    known = shared.groups
-    out = [(k, -1, None, 1, placings) for k, placings in new]
+        return shared.alone
+    groups = parent.groups
+    kids = list(map(_KID, groups))
+    known, made = shared.groups, shared.blocks
+    parts = []
     unseen = None
     for kid in hits:
         gi = kids.index(kid)
-        hit = known.get(id(groups[gi]))
-        if hit is None or hit[0] is not groups[gi]:
+        g = groups[gi]
+        mult = kinds.count(kid)
+        at = (id(g), gi, mult)
+        hit = made.get(at)
+        if hit is not None and hit[0] is g:
+            parts.append(hit[1])
+            continue
+        hit = known.get(id(g))
+        if hit is None or hit[0] is not g:
             if unseen is not None:
                 return None
-            unseen = gi
+            unseen = gi, mult
             continue
-        mult = kinds.count(kid)
-        out.extend((k, gi, gi, mult, placings) for k, placings in hit[1])
+        part = [(k, gi, gi, mult, placings) for k, placings in hit[1]]
+        made[at] = (g, part)
+        parts.append(part)
     if unseen is not None:
-        g = groups[unseen]
+        gi, mult = unseen
+        g = groups[gi]
         try:
             changes = _changes(g, chosen, reading, constants, weigh, inert, admits, memo)
         except LimitExceeded:               # searched again by `blocks`, which stops where this did
             shared.off = True
             return None
         known[id(g)] = (g, changes)
-        mult = kinds.count(g.kid)
-        out.extend((k, unseen, unseen, mult, placings) for k, placings in changes)
-    if len(hits) > 1 or new:
-        out.sort(key=_by_choice)
-    return [(b[2], b[3], b[4], b[0]) for b in out]
+        part = [(k, gi, gi, mult, placings) for k, placings in changes]
+        made[(id(g), gi, mult)] = (g, part)
+        parts.append(part)
+    new = shared.alone
+    if len(parts) == 1 and not new:
+        return parts[0]
+    out = new + parts[0]
+    for part in parts[1:]:
+        out.extend(part)
+    out.sort()
+    return out
 
 
-def _by_choice(block: tuple) -> tuple[int, int]:
-    return block[0], block[1]
+_KID = itemgetter(3)
+"""A `Group`'s key number (`Group.kid`), read in C."""
 
 
 def classes(entries, choices, admitted, memo, constants, weigh, inert, interchangeable: bool, log_p: float,
@@ -162,7 +186,8 @@ def classes(entries, choices, admitted, memo, constants, weigh, inert, interchan
                         _searched(parent, found, admits, kept)
                 except LimitExceeded:         # the moves found before it are kept
                     limited[0] = kept.off = True
-            for gi, mult, placings, _ in found:
+                found = [(None, None, b[0], b[1], b[2]) for b in found]
+            for _, _, gi, mult, placings in found:
                 if gi is None:
                     rest, old = kinds, 0.0
                 else:
