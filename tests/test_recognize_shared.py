@@ -57,3 +57,39 @@ def test_a_step_searches_an_explanation_only_when_it_holds_two_groups_not_seen_y
     for i, text in enumerate(interleaved(random.Random(2), ("block1", "block2", "block3"), 3)):
         state = rec.observe(state, rec.parse(text, i))
     assert extended and len(searched) < len(extended) / 2
+
+
+def test_the_kept_changes_merged_are_the_search_of_each_explanation(monkeypatch):
+    """What `classes._known` gives an explanation — the new group's changes and each admitted group's, kept per
+    (group object, position, multiplicity) and merged by choice then position — is what `explain.blocks`
+    finds for it, block by block in the same order; and the kept blocks are reused (explanations holding one
+    group at one position share them). (Several admitted groups, merged by a sort, arise in the IPC domains;
+    `test_recognize_step`'s random lexicons compare the classes with searching each explanation there.)"""
+    import dsl.recognize.classes as classes
+
+    known = classes._known
+    compared, reused = [0], [0]
+
+    def shown(found):
+        return [(gi, mult, k, [(p.key, p.log_weight, p.kid, p.finished, p.closed) for p in placings])
+                for gi, mult, placings, k in found]
+
+    def checked_known(parent, chosen, reading, constants, weigh, inert, admits, memo, shared):
+        before = len(shared.blocks)
+        found = known(parent, chosen, reading, constants, weigh, inert, admits, memo, shared)
+        if found is not None:
+            reference = classes.blocks(parent, chosen, reading, constants, weigh, inert, True, admits, memo)
+            assert shown((b[2], b[3], b[4], b[0]) for b in found) == shown(reference)
+            compared[0] += 1
+            reused[0] += bool(found) and len(shared.blocks) == before and any(b[2] is not None for b in found)
+        return found
+
+    monkeypatch.setattr(classes, "_known", checked_known)
+    for name in ("derived, all methods", "hand-written"):
+        domain, lexicon = LEXICONS[name]
+        for seed in range(3):
+            rec = Recognizer(domain, lexicon)
+            state = rec.initial()
+            for i, text in enumerate(interleaved(random.Random(seed), ("block1", "block2", "block3"), 3)):
+                state = rec.observe(state, rec.parse(text, i))
+    assert compared[0] and reused[0]
