@@ -5,6 +5,7 @@ from __future__ import annotations
 import random
 
 from dsl.recognize import Recognizer
+from dsl.recognize.explain import Move
 from recognize_support import interleaved, LEXICONS
 
 
@@ -62,7 +63,7 @@ def test_a_step_searches_an_explanation_only_when_it_holds_two_groups_not_seen_y
 def test_the_kept_changes_merged_are_the_search_of_each_explanation(monkeypatch):
     """What `classes._known` gives an explanation — the new group's changes and each admitted group's, kept per
     (group object, position, multiplicity) and merged by choice then position — is what `explain.blocks`
-    finds for it, block by block in the same order; and the kept blocks are reused (explanations holding one
+    finds for it, block by block in the same order, each placing with its `Move.delta`; and the kept blocks are reused (explanations holding one
     group at one position share them). (Several admitted groups, merged by a sort, arise in the IPC domains;
     `test_recognize_step`'s random lexicons compare the classes with searching each explanation there.)"""
     import dsl.recognize.classes as classes
@@ -79,7 +80,8 @@ def test_the_kept_changes_merged_are_the_search_of_each_explanation(monkeypatch)
         found = known(parent, chosen, reading, constants, weigh, inert, admits, memo, shared)
         if found is not None:
             reference = classes.blocks(parent, chosen, reading, constants, weigh, inert, True, admits, memo)
-            assert shown((b[2], b[3], b[4], b[0]) for b in found) == shown(reference)
+            assert shown((b[2], b[3], [p for _, p in b[4]], b[0]) for b in found) == shown(reference)
+            assert all(d == Move(b[2], p, b[3]).delta(parent, shared.log_p) for b in found for d, p in b[4])
             compared[0] += 1
             reused[0] += bool(found) and len(shared.blocks) == before and any(b[2] is not None for b in found)
         return found

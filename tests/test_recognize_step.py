@@ -11,7 +11,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from dsl.recognize import Recognizer
-from dsl.recognize.classes import classes
+from dsl.recognize.classes import classes, move as told_move, weights as told_weights
 from dsl.recognize.explain import build, Node, StepMemo
 from dsl.recognize.pack import signature, signature_after
 from recognize_strategies import draw_case
@@ -55,9 +55,10 @@ class _Checked(Recognizer):
         admitted, memo = self._sharing(choices)
         told = classes(entries, choices, admitted, memo, consts, self._weigh, self._inert, True, log_p, [False])
 
-        def shown(key, c):
-            return key, id(c[0]), c[1].gi, c[1].multiplicity, c[1].placing.key, c[2], c[3]
-        assert [shown(c[4], c) for c in told.values()] == [shown(k, c) for k, c in reference.items()]
+        def shown(key, parent, move, lws, count):
+            return key, id(parent), move.gi, move.multiplicity, move.placing.key, lws, count
+        assert [shown((c[6], c[7]), c[0], told_move(c), told_weights(c), c[5]) for c in told.values()] == \
+            [shown(k, *c) for k, c in reference.items()]
         return super()._packed(entries, choices, consts, limited, objects, approximate, log_p)
 
 

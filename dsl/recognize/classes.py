@@ -34,11 +34,14 @@ class _Shared:
     with the group object), the new group's, the key numbers whose `admits` was asked for and those some
     choice may try; `off` once a search stopped at a limit (nothing is known from then on). `blocks` keeps,
     per (group object, position, multiplicity), the group's changes as `_known` merges them (kept with the
-    group object), and `alone` the new group's, for the explanations that hold no group the choices enter."""
+    group object), and `alone` the new group's, for the explanations that hold no group the choices enter;
+    each placing there with its change of log weight (`Move.delta`: the choice's `log_p` plus the placing's
+    log weight less the group's), the same for every explanation that holds the group."""
 
-    __slots__ = ("groups", "new", "checked", "live", "off", "blocks", "alone")
+    __slots__ = ("groups", "new", "checked", "live", "off", "blocks", "alone", "log_p")
 
-    def __init__(self) -> None:
+    def __init__(self, log_p: float = 0.0) -> None:
+        self.log_p = log_p
         self.groups: dict[int, tuple] = {}
         self.new: list | None = None
         self.checked: set[int] = set()
@@ -53,7 +56,7 @@ def _searched(parent, found: list, admits, shared: _Shared) -> None:
     its changes by choice (the blocks at its position), and the new group's."""
     if shared.new is None:
         shared.new = [(b[3], b[2]) for b in found if b[0] is None]
-        shared.alone = [(k, -1, None, 1, placings) for k, placings in shared.new]
+        shared.alone = [(k, -1, None, 1, _moved(placings, shared.log_p, 0.0)) for k, placings in shared.new]
     known, checked, live, seen = shared.groups, shared.checked, shared.live, set()
     for i, g in enumerate(parent.groups):
         kid = g.kid
@@ -123,7 +126,7 @@ def _known(parent, chosen, reading, constants, weigh, inert, admits, memo, share
                 return None
             unseen = gi, mult
             continue
-        part = [(k, gi, gi, mult, placings) for k, placings in hit[1]]
+        part = [(k, gi, gi, mult, _moved(placings, shared.log_p, g.log_weight)) for k, placings in hit[1]]
         made[at] = (g, part)
         parts.append(part)
     if unseen is not None:
@@ -135,7 +138,7 @@ def _known(parent, chosen, reading, constants, weigh, inert, admits, memo, share
             shared.off = True
             return None
         known[id(g)] = (g, changes)
-        part = [(k, gi, gi, mult, placings) for k, placings in changes]
+        part = [(k, gi, gi, mult, _moved(placings, shared.log_p, g.log_weight)) for k, placings in changes]
         made[(id(g), gi, mult)] = (g, part)
         parts.append(part)
     new = shared.alone
@@ -148,6 +151,11 @@ def _known(parent, chosen, reading, constants, weigh, inert, admits, memo, share
     return out
 
 
+def _moved(placings: list, log_p: float, old: float) -> list[tuple[float, tuple]]:
+    """Each placing with its change of log weight (`Move.delta`, the same sum: ``log_p + its − old``)."""
+    return [(log_p + p[1] - old, p) for p in placings]
+
+
 _KID = itemgetter(3)
 """A `Group`'s key number (`Group.kid`), read in C."""
 
@@ -156,9 +164,11 @@ def classes(entries, choices, admitted, memo, constants, weigh, inert, interchan
             limited: list[bool]) -> dict:
     """The classes of the extensions of `entries` ((class log weight, parent, count), in order) by the
     observation's `choices` ((reading, bound entries), `admitted` each reading's `admits`), in the order they
-    arise: per class [parent, move, [log weights], count, (kinds, done_key)] — the first extension's parent
-    and move, each extension's log weight (the parent's plus the change, plus log multiplicity), the summed
-    count and the class's signature (`pack.signature_after`). An extension past `instances.MAX_INSTANCE_ROOTS`
+    arise: per class [parent, gi, placing, multiplicity, log weights, count, kinds, done_key] — the first
+    extension's parent and move (`move` makes it: only the classes kept need one), each extension's log weight
+    (the parent's plus the change, plus log multiplicity; one float while there is one, a list from the
+    second: `weights`), the summed count and the class's signature (`pack.signature_after`). Most classes
+    have one extension and most are cut by the beam, so a class is one list until it is kept. An extension past `instances.MAX_INSTANCE_ROOTS`
     is dropped (with every later one of that parent and reading) and `limited` set."""
     out: dict = {}
     get = out.get
@@ -166,14 +176,14 @@ def classes(entries, choices, admitted, memo, constants, weigh, inert, interchan
     by_id: dict[int, int] = {}                # a parent's multiset (by id: the parents live all step) → number
     after: dict[tuple, tuple] = {}            # (number, closed category) → (multiset after, its number)
     sharing = interchangeable and len(entries) > 1 and all(a is not None for a in admitted)
-    shared = [_Shared() for _ in choices]
-    log, new = math.log, tuple.__new__
+    shared = [_Shared(log_p) for _ in choices]
+    log = math.log
     for lw, parent, n in entries:
         groups, kinds, done_key = parent.groups, parent.kinds, parent.done_key
         dn = by_id.get(id(done_key))
         if dn is None:
             dn = by_id[id(done_key)] = numbers.setdefault(done_key, len(numbers))
-        rests: dict = {}                      # group position → (kinds without it, its log weight)
+        rests: dict = {}                      # group position → kinds without it
         for (reading, chosen), admits, kept in zip(choices, admitted, shared):
             found = None
             if sharing:
@@ -186,21 +196,20 @@ def classes(entries, choices, admitted, memo, constants, weigh, inert, interchan
                         _searched(parent, found, admits, kept)
                 except LimitExceeded:         # the moves found before it are kept
                     limited[0] = kept.off = True
-                found = [(None, None, b[0], b[1], b[2]) for b in found]
-            for _, _, gi, mult, placings in found:
+                found = [(None, None, b[0], b[1],
+                          _moved(b[2], log_p, 0.0 if b[0] is None else groups[b[0]].log_weight)) for b in found]
+            for _, _, gi, mult, moved in found:
                 if gi is None:
-                    rest, old = kinds, 0.0
+                    rest = kinds
                 else:
-                    r = rests.get(gi)
-                    if r is None:
-                        g = groups[gi]
-                        i = bisect_left(kinds, g.kid)
-                        r = rests[gi] = (kinds[:i] + kinds[i + 1:], g.log_weight)
-                    rest, old = r
+                    rest = rests.get(gi)
+                    if rest is None:
+                        i = bisect_left(kinds, groups[gi].kid)
+                        rest = rests[gi] = kinds[:i] + kinds[i + 1:]
                 count = n * mult
-                for placing in placings:
-                    _, plw, kid, finished, closed, _ = placing
-                    lw_new = lw + (log_p + plw - old)
+                for delta, placing in moved:
+                    _, _, kid, finished, closed, _ = placing
+                    lw_new = lw + delta
                     if mult != 1:
                         lw_new += log(mult)
                     if finished:
@@ -216,8 +225,26 @@ def classes(entries, choices, admitted, memo, constants, weigh, inert, interchan
                         new_done, key = done_key, (new_kinds, dn)
                     c = get(key)
                     if c is None:
-                        out[key] = [parent, new(Move, (gi, placing, mult)), [lw_new], count, (new_kinds, new_done)]
+                        out[key] = [parent, gi, placing, mult, lw_new, count, new_kinds, new_done]
                     else:
-                        c[2].append(lw_new)
-                        c[3] += count
+                        lws = c[4]
+                        if type(lws) is float:
+                            c[4] = [lws, lw_new]
+                        else:
+                            lws.append(lw_new)
+                        c[5] += count
     return out
+
+
+def move(told: list) -> Move:
+    """A class's first move, as `classes` keeps it."""
+    return new_move(Move, (told[1], told[2], told[3]))
+
+
+def weights(told: list) -> list[float]:
+    """Each extension's log weight of a class, in the order they arose, as `classes` keeps them."""
+    lws = told[4]
+    return [lws] if type(lws) is float else lws
+
+
+new_move = tuple.__new__

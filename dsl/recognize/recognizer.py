@@ -28,7 +28,7 @@ from typing import Iterable, Mapping, NamedTuple
 
 from dsl.core import LimitExceeded, MgError, Span, cyclic_gc_paused
 from dsl.core import Domain, Recognition
-from dsl.recognize.classes import classes as told
+from dsl.recognize.classes import classes as told, move as told_move
 from dsl.recognize.components import Component, product
 from dsl.recognize.explain import bind, build, Explanation, extend, Node, Recipes, Root, StepMemo
 from dsl.recognize.follow import by_action, continuing
@@ -364,14 +364,14 @@ class Recognizer:
         if not classes:
             return None
         kept = list(classes.values())
-        totals = [c[2][0] if len(c[2]) == 1 else log_sum(c[2]) for c in kept]
+        totals = [c[4] if type(c[4]) is float else log_sum(c[4]) for c in kept]
         order = sorted(range(len(kept)), key=totals.__getitem__, reverse=True)  # ties by arrival: sort is stable
         cut = len(order) > self.beam
         order = order[: self.beam]
         is_goal = self.lexicon.is_goal
-        return Component(objects, tuple((totals[i], build(kept[i][0], kept[i][1], log_p, is_goal, *kept[i][4]))
-                                        for i in order),
-                         approximate or cut, tuple(kept[i][3] for i in order))
+        return Component(objects, tuple((totals[i], build(c[0], told_move(c), log_p, is_goal, c[6], c[7]))
+                                        for i in order for c in (kept[i],)),
+                         approximate or cut, tuple(kept[i][5] for i in order))
 
     def run(self, actions: Iterable[str | Observation]) -> list[Report]:
         """Observe every action in turn; one `Report` after each."""
