@@ -575,9 +575,9 @@ def build(explanation: Explanation, move: Move, log_p: float, is_goal: Callable[
     """The explanation `move` makes of `explanation`: its group `gi` (None: a new one) changed as the placing
     says, or finished (`finishes`). `kinds` and `done_key`, when given, are the new explanation's (its
     signature, as `pack.signature_after` told it: they are not made again)."""
-    gi, placing = move.gi, move.placing
-    rest = explanation.groups if gi is None else explanation.groups[:gi] + explanation.groups[gi + 1:]
+    gi, placing, gs = move.gi, move.placing, explanation.groups
     if placing.finished:
+        rest = gs if gi is None else gs[:gi] + gs[gi + 1:]
         placed = placing.placed
         return explanation.finish(placed, rest, log_p, placing.log_weight, is_goal(placed.category.name),
                                   kinds_after(explanation, gi, None) if kinds is None else kinds, done_key)
@@ -589,7 +589,7 @@ def build(explanation: Explanation, move: Move, log_p: float, is_goal: Callable[
             _make(made)
         group = _new(Group, (made[2], placing.key, placing.log_weight, placing.kid))
         made.append(group)
-    groups = rest + (group,) if gi is None else explanation.groups[:gi] + (group,) + explanation.groups[gi + 1:]
+    groups = gs + (group,) if gi is None else gs[:gi] + (group,) + gs[gi + 1:]
     return _new(Explanation, (groups, explanation.done, explanation.log_choice + log_p, explanation.log_done,
                               explanation.done_key, explanation.done_names, explanation.done_examples,
                               kinds_after(explanation, gi, placing.kid) if kinds is None else kinds))
