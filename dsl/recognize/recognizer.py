@@ -507,7 +507,7 @@ class Recognizer:
         z = sum(math.exp(w - top) for w in weights)
         completed: dict[str, list] = {}
         pending: dict[str, float] = {}
-        smallest: dict[int, int] = {}            # group key → fewest instances of an explanation holding it
+        by_size: dict[int, list] = {}            # instances of an explanation → its groups' distinct key numbers
         summaries, finished = self._kinds_facts, {}
         for lw, e in component.explanations:
             p = math.exp(lw - top) / z
@@ -522,10 +522,11 @@ class Recognizer:
             if done is None or done[0] is not e.done_key:
                 done = finished[id(e.done_key)] = (e.done_key, sum(n for _, n in e.done_key))
             size = len(kinds) + done[1]
-            for kid in distinct:
-                old = smallest.get(kid)
-                if old is None or size < old:
-                    smallest[kid] = size
+            held = by_size.get(size)
+            if held is None:
+                by_size[size] = [distinct]
+            else:
+                held.append(distinct)
             for key, goal in complete.items():
                 entry = completed.get(key)
                 if entry is None:
@@ -543,6 +544,10 @@ class Recognizer:
                         entry[0] += p
             for goal, keep in survive.items():
                 pending[goal] = pending.get(goal, 0.0) + p * (1.0 - keep)
+        smallest: dict[int, int] = {}            # group key → fewest instances of an explanation holding it
+        for size in sorted(by_size):
+            for kid in set().union(*by_size[size]).difference(smallest):
+                smallest[kid] = size
         facts: dict[str, list] = {}
         for key, size in smallest.items():
             for label in self._facts(key)[1]:
