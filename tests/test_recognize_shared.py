@@ -63,9 +63,10 @@ def test_a_step_searches_an_explanation_only_when_it_holds_two_groups_not_seen_y
 def test_the_kept_changes_merged_are_the_search_of_each_explanation(monkeypatch):
     """What `classes._known` gives an explanation — the new group's changes and each admitted group's, kept per
     (group object, position, multiplicity) and merged by choice then position — is what `explain.blocks`
-    finds for it, block by block in the same order, each placing with its `Move.delta`; and the kept blocks are reused (explanations holding one
-    group at one position share them). (Several admitted groups, merged by a sort, arise in the IPC domains;
-    `test_recognize_step`'s random lexicons compare the classes with searching each explanation there.)"""
+    finds for it, block by block in the same order, each placing with its `Move.delta`; and the kept blocks
+    are reused (explanations holding one group at one position share them). (Several admitted groups, merged
+    by a sort, arise in the IPC domains; `test_recognize_step`'s random lexicons compare the classes with
+    searching each explanation there.)"""
     import dsl.recognize.classes as classes
 
     known = classes._known

@@ -168,8 +168,9 @@ def classes(entries, choices, admitted, memo, constants, weigh, inert, interchan
     extension's parent and move (`move` makes it: only the classes kept need one), each extension's log weight
     (the parent's plus the change, plus log multiplicity; one float while there is one, a list from the
     second: `weights`), the summed count and the class's signature (`pack.signature_after`). Most classes
-    have one extension and most are cut by the beam, so a class is one list until it is kept. An extension past `instances.MAX_INSTANCE_ROOTS`
-    is dropped (with every later one of that parent and reading) and `limited` set."""
+    have one extension and most are cut by the beam, so a class is one list until it is kept. An extension
+    past `instances.MAX_INSTANCE_ROOTS` is dropped (with every later one of that parent and reading) and
+    `limited` set."""
     out: dict = {}
     get = out.get
     numbers: dict[tuple, int] = {}            # finished roots' multiset → its number in this step
