@@ -90,8 +90,8 @@ def _changes(group, chosen, reading, constants, weigh, inert, admits, memo) -> l
 def _known(parent, chosen, reading, constants, weigh, inert, admits, memo, shared: _Shared) -> list | None:
     """`explain.blocks`' result for `parent` from what `shared` keeps — searching one group not seen yet, whose
     searches then come in the order `blocks` makes them — or None (two groups not seen yet, or a limit). The
-    blocks come as (choice, position or −1 for the new group, position or None, multiplicity, placings),
-    in the order `blocks` finds them: by choice, then the new group's, then by position (the pairs (choice,
+    blocks come as (choice, position or −1 for the new group, position or None, multiplicity, [(change of log
+    weight, placing)]), in the order `blocks` finds them: by choice, then the new group's, then by position (the pairs (choice,
     position) are distinct, so a plain sort orders them)."""
     if shared.new is None or shared.off:
         return None
@@ -229,10 +229,10 @@ def classes(entries, choices, admitted, memo, constants, weigh, inert, interchan
                         out[key] = [parent, gi, placing, mult, lw_new, count, new_kinds, new_done]
                     else:
                         lws = c[4]
-                        if type(lws) is float:
-                            c[4] = [lws, lw_new]
-                        else:
+                        if type(lws) is list:
                             lws.append(lw_new)
+                        else:
+                            c[4] = [lws, lw_new]
                         c[5] += count
     return out
 
@@ -245,7 +245,7 @@ def move(told: list) -> Move:
 def weights(told: list) -> list[float]:
     """Each extension's log weight of a class, in the order they arose, as `classes` keeps them."""
     lws = told[4]
-    return [lws] if type(lws) is float else lws
+    return lws if type(lws) is list else [lws]
 
 
 new_move = tuple.__new__

@@ -364,7 +364,7 @@ class Recognizer:
         if not classes:
             return None
         kept = list(classes.values())
-        totals = [c[4] if type(c[4]) is float else log_sum(c[4]) for c in kept]
+        totals = [log_sum(c[4]) if type(c[4]) is list else c[4] for c in kept]
         order = sorted(range(len(kept)), key=totals.__getitem__, reverse=True)  # ties by arrival: sort is stable
         cut = len(order) > self.beam
         order = order[: self.beam]
