@@ -60,9 +60,9 @@ from dsl.recognize.cands import Cand, apart, loose, merge, most_general, used
 from dsl.recognize.lexicon import CompiledEntry, Lexicon, Subst, lemma, show, substitute, unify
 from dsl.recognize.first import FirstActions, action_atom
 from dsl.recognize.frontier import Extending, NodeItem, Part, WaitItem, layer_starts
-from dsl.recognize.layering import Layering
+from dsl.recognize.layering import Layering, dominated
 from dsl.recognize.prefixes import Prefixes, merged_before, shared
-from dsl.recognize.tables import Tables
+from dsl.recognize.tables import Tables, kept
 
 MAX_INSTANCE_ROOTS = 12
 """Most roots one goal instance may hold while its future is analysed. The analysis looks at the subsets of
@@ -174,6 +174,8 @@ class InstanceAnalysis(Layering, Extending):
                 self._makers.setdefault(e.result.name, []).append(e)
         self._first = FirstActions(self._makers, self.constants)
         self._prefixes = Prefixes(self.constants, [e for es in self._makers.values() for e in es])
+        self._dominated = dominated([e for es in self._makers.values() for e in es])
+        """The usable entries (by id) whose derivations with a frontier layer change no table (`layering.dominated`)."""
 
     def _shown(self, a: Atomic | str) -> str:
         """`show(a)`, cached: the analysis prints the same few categories over and over (an action without
@@ -450,7 +452,13 @@ class InstanceAnalysis(Layering, Extending):
         `frontier.NodeItem`)."""
         changed = False
         stale = built.delta is not None
-        for parts, s, mixed, future in self._layered(roots, e, mask, built, stale):
+        at = (mask, self._left_id(e))
+        ways = built.layered.get(at) if self.shortcuts else None
+        if ways is None:            # not kept from an entry with the same leftward layers (`tables.kept`)
+            ways = self._layered(roots, e, mask, built, stale)
+            if self.shortcuts:
+                ways = kept(built, at, ways)
+        for parts, s, mixed, future in ways:
             if stale and not built.fresh(parts):
                 continue
             records.append(_new(NodeItem, (e, parts, mixed, future)))
@@ -479,6 +487,8 @@ class InstanceAnalysis(Layering, Extending):
         order, tail, starts = self._node_facts(e)
         memo = None
         if self.shortcuts:
+            if (mixed is not None or future is not None) and id(e) in self._dominated:
+                return False
             skip, memo, seen = noted or merged_before(self._prefixes, e, parts, mixed, future, out, starts, tail)
             if skip:
                 return False

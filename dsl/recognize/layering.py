@@ -26,6 +26,17 @@ class Layering:
         self._shape_ids: dict[tuple[tuple[str, ...], ...], int] = {}
         self._shape_facts: dict[int, tuple] = {}
         self._shape_fit: dict[tuple[int, tuple[tuple[str, bool], ...]], bool] = {}
+        self._lefts: dict[int, int] = {}
+        """Per entry (by id), the number of its leftward layers (`_left_id`)."""
+        self._left_ids: dict[tuple[tuple[Atomic, ...], ...], int] = {}
+
+    def _left_id(self, e: CompiledEntry) -> int:
+        """A number for `e`'s leftward layers as atoms, variables included (equal layers, equal numbers; cached
+        per entry): what `instances.InstanceAnalysis._layered` reads of an entry (`tables.kept`)."""
+        hit = self._lefts.get(id(e))
+        if hit is None:
+            hit = self._lefts[id(e)] = self._left_ids.setdefault(e.left, len(self._left_ids))
+        return hit
 
     def _shape(self, e: CompiledEntry) -> int:
         """A number for the names of `e`'s leftward members, layer by layer in order (cached per entry)."""
@@ -107,3 +118,29 @@ class Layering:
                 own.append(covers)
             hit = self._shape_facts[self._shape(e)] = (tuple(inner), tuple(productive), tuple(own))
         return hit
+
+
+def dominated(entries) -> frozenset[int]:
+    """The entries (by id) of `entries` (the usable ones) that another of them dominates: the same result and
+    leftward layers (as atoms, variables included), fewer rightward members. A derivation of a future node of
+    either with a frontier layer (a mixed layer or a layer to come: `prefixes`) gives its table the same
+    category and next actions — the anchor is not next — and a remainder that differs only after the anchor;
+    the dominating entry's is shorter (`cands.merge` keeps it) and is derived from the same parts (what finds a
+    derivation reads of an entry is its leftward layers: `tables.kept`). So such a derivation of a dominated
+    entry changes nothing once the other's is merged, in whichever order (`instances.InstanceAnalysis._emit_node`
+    does not merge it). Minecraft's ``buildhouse``: 545 of the 1,147 entries with leftward layers.
+
+    >>> from dsl.core import Atomic
+    >>> from dsl.recognize.lexicon import CompiledEntry
+    >>> A, B, C = Atomic("A"), Atomic("B"), Atomic("C")
+    >>> short, long = CompiledEntry("a", (), ((B,),), (), A, None), CompiledEntry("c", (), ((B,),), ((C,),), A, None)
+    >>> dominated([short, long]) == {id(long)}
+    True
+    """
+    fewest: dict[tuple, int] = {}
+    for e in entries:
+        if e.left:
+            n = sum(len(layer) for layer in e.right)
+            fewest[(e.result, e.left)] = min(n, fewest.get((e.result, e.left), n))
+    return frozenset(id(e) for e in entries if e.left and sum(len(layer) for layer in e.right) >
+                     fewest[(e.result, e.left)])

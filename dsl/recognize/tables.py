@@ -142,6 +142,9 @@ class Tables:
         """How many times a table still being built (or not final) was given (`prefixes.shared`)."""
         self.shared: dict[tuple, list] = {}
         """Per (mask, innermost layer, kind), the ways to fill it (`prefixes.shared`)."""
+        self.layered: dict[tuple[int, int], list] = {}
+        """Per (mask, leftward layers of an entry: `layering.Layering._left_id`), the ways to give the roots of
+        the mask to a future node of an entry with those layers (`kept`)."""
         self._low = _NONE
         self._allowed: dict[str, int] = {}
         self._holding: dict[frozenset[str], int] = {}
@@ -346,3 +349,22 @@ class Tables:
             hit = self._kinds[mask] = tuple((r.category.name, r.complete) for i, r in enumerate(self.roots)
                                             if mask >> i & 1)
         return hit
+
+
+def kept(built: Tables, key: tuple[int, int], ways):
+    """The ways `ways` (a generator of `instances.InstanceAnalysis._layered`) to give the roots of a mask to the
+    leftward members of a future node, yielded and kept on the group's tables (`Tables.layered`) per (mask,
+    leftward layers) for every other entry whose leftward layers are equal (as atoms, variables included:
+    Minecraft's ``buildhouse`` entries that differ only in their anchor and rightward members) — when every
+    table they read was final (`Tables.unfinished`: a table still being built may grow, so ways that read one
+    are found again) and none was left out by a semi-naive round (`Tables.pruned`). They are then a function of
+    the layers, the roots and final tables alone (what `_layered` reads of an entry is its leftward layers), so
+    the same in any later round: a semi-naive round (`Tables.fresh`) keeps those of them that read a fresh
+    entry, which are the ones its own search would not have left out (one it prunes reads no fresh entry)."""
+    reads, pruned = built.unfinished, built.pruned
+    found = []
+    for way in ways:
+        found.append(way)
+        yield way
+    if built.unfinished == reads and built.pruned == pruned:
+        built.layered[key] = found
