@@ -39,10 +39,12 @@ recognize
   c(x) : C(x)
   d(x, y) : (T(x)\\B(x))\\C(y)
   d(x, y) : (T(x)\\B(y))\\C(y)
+  d(x, y) : (T(y)\\B(y))\\C(x)
   goals T
 """)
-"""Two entries whose leftward layers have the same names but not the same atoms: after ``a(o2), c(o1)`` only the
-first has a way to fill them (the second's ``B`` and ``C`` are of one object)."""
+"""Entries whose leftward layers have the same names but not the same atoms: after ``a(o2), c(o1)`` the second
+has no way to fill them (its ``B`` and ``C`` are of one object), the first and the third have the same ways up
+to the names of their variables (``T(o2)`` either way; the next step ``d(o2, o1)`` or ``d(o1, o2)``)."""
 
 CASES = ((SHARED, ["a(o1)"]), (SHARED, ["a(o1)", "c(o1)"]), (SHARED, ["a(o1)", "a(o2)", "c(o2)", "c(o1)"]),
          (FREE, ["a(o2)", "c(o1)"]))
@@ -65,6 +67,8 @@ def test_the_next_steps_are_those_of_every_entry():
     assert set(t.next) == {"c(o1)"} and len(t.missing) == 2
     (t,) = [p for p in second.pending if p.goal == "T(o1)"]
     assert set(t.next) == {"d(o1)", "b(o1)"}
+    (t,) = Recognizer(FREE).run(["a(o2)", "c(o1)"])[-1].pending
+    assert t.goal == "T(o2)" and set(t.next) == {"d(o2, o1)", "d(o1, o2)"}
 
 
 def _counted(actions, **options) -> tuple[int, int]:
@@ -100,11 +104,12 @@ def test_the_dominated_entries():
     assert sorted(names[i] for i in analysis._dominated) == [("b", 1), ("b", 2)]
 
 
-def _kept_regardless(built, key, ways):
+def _kept_regardless(built, mask, left, search):
     """`tables.kept` made wrong: the ways kept whatever they read."""
-    found = list(ways)
-    built.layered[key] = found
-    return iter(found)
+    hit = built.layered.get((mask, left[0]))
+    if hit is None:
+        hit = built.layered[(mask, left[0])] = list(search())
+    return hit
 
 
 class _KeptRegardless(_Patched):
@@ -114,12 +119,14 @@ class _KeptRegardless(_Patched):
     replaced = (instances, "kept", _kept_regardless)
 
 
-def _kept_unless_reads_changed(built, key, ways):
+def _kept_unless_reads_changed(built, mask, left, search):
     """`tables.kept` made wrong: the ways kept unless what they read changed, even when a round left some out."""
-    reads, found = built.unfinished, list(ways)
-    if built.unfinished == reads:
-        built.layered[key] = found
-    return iter(found)
+    hit = built.layered.get((mask, left[0]))
+    if hit is None:
+        reads, hit = built.unfinished, list(search())
+        if built.unfinished == reads:
+            built.layered[(mask, left[0])] = hit
+    return hit
 
 
 class _KeptPruned(_Patched):
@@ -128,10 +135,21 @@ class _KeptPruned(_Patched):
     replaced = (instances, "kept", _kept_unless_reads_changed)
 
 
-class _KeptByShape(_Patched):
+class _KeptByShape(InstanceAnalysis):
     """Made wrong on purpose: the ways kept per the names of the leftward members (their shape), not the atoms."""
 
-    replaced = (instances.InstanceAnalysis, "_left_id", instances.InstanceAnalysis._shape)
+    def __init__(self, lexicon, **options):
+        super().__init__(lexicon, **options)
+        for e in (e for es in self._makers.values() for e in es if e.left):
+            names = tuple(dict.fromkeys(p for layer in e.left for m in layer for p in m.params))
+            self._lefts[id(e)] = (-1 - self._shape(e), self._shape(e), names)
+
+
+class _NotRenamed(_Patched):
+    """Made wrong on purpose: the ways of one entry given to another with the same layers up to the names of their
+    variables as they are."""
+
+    replaced = (tables, "renamed", lambda ways, names, into: ways)
 
 
 class _DominatedAlways(InstanceAnalysis):
@@ -158,7 +176,7 @@ class _DominatedByResult(InstanceAnalysis):
             len(layer) for layer in e.right) > fewest[e.result.name])
 
 
-@pytest.mark.parametrize("wrong", [_KeptRegardless, _KeptPruned, _KeptByShape, _DominatedAlways,
+@pytest.mark.parametrize("wrong", [_KeptRegardless, _KeptPruned, _KeptByShape, _NotRenamed, _DominatedAlways,
                                    _DominatedByResult])
 def test_the_comparison_fails_when_a_shortcut_is_made_wrong(wrong):
     assert any(_differences(domain, recognition, actions, wrong) for domain, recognition, actions in _all_cases())
@@ -170,9 +188,9 @@ def test_the_kept_ways_are_those_of_the_tables():
     kept = []
     real = tables.kept
 
-    def spy(built, key, ways):
-        kept.append((built, key))
-        return real(built, key, ways)
+    def spy(built, mask, left, search):
+        kept.append((built, (mask, left[0])))
+        return real(built, mask, left, search)
     instances.kept = spy
     try:
         rec.run(["a(o1)", "c(o1)"])

@@ -60,7 +60,7 @@ from dsl.recognize.cands import Cand, apart, loose, merge, most_general, used
 from dsl.recognize.lexicon import CompiledEntry, Lexicon, Subst, lemma, show, substitute, unify
 from dsl.recognize.first import FirstActions, action_atom
 from dsl.recognize.frontier import Extending, NodeItem, Part, WaitItem, layer_starts
-from dsl.recognize.layering import Layering, dominated
+from dsl.recognize.layering import Layering, dominated, lefts
 from dsl.recognize.prefixes import Prefixes, merged_before, shared
 from dsl.recognize.tables import Tables, kept
 
@@ -174,6 +174,8 @@ class InstanceAnalysis(Layering, Extending):
                 self._makers.setdefault(e.result.name, []).append(e)
         self._first = FirstActions(self._makers, self.constants)
         self._prefixes = Prefixes(self.constants, [e for es in self._makers.values() for e in es])
+        self._lefts = lefts([e for es in self._makers.values() for e in es], self.constants)
+        """Per usable entry (by id) that shares its leftward layers with another, what `tables.kept` needs."""
         self._dominated = dominated([e for es in self._makers.values() for e in es])
         """The usable entries (by id) whose derivations with a frontier layer change no table (`layering.dominated`)."""
 
@@ -452,12 +454,11 @@ class InstanceAnalysis(Layering, Extending):
         `frontier.NodeItem`)."""
         changed = False
         stale = built.delta is not None
-        at = (mask, self._left_id(e))
-        ways = built.layered.get(at) if self.shortcuts else None
-        if ways is None:            # not kept from an entry with the same leftward layers (`tables.kept`)
+        left = self._lefts.get(id(e)) if self.shortcuts else None
+        if left is None:
             ways = self._layered(roots, e, mask, built, stale)
-            if self.shortcuts:
-                ways = kept(built, at, ways)
+        else:                       # kept from an entry with the same leftward layers (`tables.kept`)
+            ways = kept(built, mask, left, lambda: self._layered(roots, e, mask, built, stale))
         for parts, s, mixed, future in ways:
             if stale and not built.fresh(parts):
                 continue

@@ -26,17 +26,6 @@ class Layering:
         self._shape_ids: dict[tuple[tuple[str, ...], ...], int] = {}
         self._shape_facts: dict[int, tuple] = {}
         self._shape_fit: dict[tuple[int, tuple[tuple[str, bool], ...]], bool] = {}
-        self._lefts: dict[int, int] = {}
-        """Per entry (by id), the number of its leftward layers (`_left_id`)."""
-        self._left_ids: dict[tuple[tuple[Atomic, ...], ...], int] = {}
-
-    def _left_id(self, e: CompiledEntry) -> int:
-        """A number for `e`'s leftward layers as atoms, variables included (equal layers, equal numbers; cached
-        per entry): what `instances.InstanceAnalysis._layered` reads of an entry (`tables.kept`)."""
-        hit = self._lefts.get(id(e))
-        if hit is None:
-            hit = self._lefts[id(e)] = self._left_ids.setdefault(e.left, len(self._left_ids))
-        return hit
 
     def _shape(self, e: CompiledEntry) -> int:
         """A number for the names of `e`'s leftward members, layer by layer in order (cached per entry)."""
@@ -144,3 +133,34 @@ def dominated(entries) -> frozenset[int]:
             fewest[(e.result, e.left)] = min(n, fewest.get((e.result, e.left), n))
     return frozenset(id(e) for e in entries if e.left and sum(len(layer) for layer in e.right) >
                      fewest[(e.result, e.left)])
+
+
+def lefts(entries, constants: frozenset[str]) -> dict[int, tuple[int, int, tuple[str, ...]]]:
+    """Per entry of `entries` (by id) whose leftward layers are another's up to the names of their variables:
+    a number for its layers as atoms (variables included), one for them up to the names of their variables,
+    and its layers' variables in order of first appearance (outermost layer first) — what
+    `instances.InstanceAnalysis._layered` reads of an entry, for `tables.kept`. Minecraft-Regular: 1,147
+    entries with leftward layers, 491 of them distinct as atoms, 173 up to the names of their variables.
+
+    >>> from dsl.core import Atomic
+    >>> from dsl.recognize.lexicon import CompiledEntry
+    >>> B = lambda *p: Atomic("B", params=p)
+    >>> e1, e2, e3 = (CompiledEntry("a", p, ((B(*p),),), (), Atomic("A"), None) for p in (("x",), ("y",), ("x", "y")))
+    >>> found = lefts([e1, e2, e3], frozenset())
+    >>> found[id(e1)], found[id(e2)], id(e3) in found
+    ((0, 0, ('x',)), (1, 0, ('y',)), False)
+    """
+    exact: dict[tuple, int] = {}
+    classes: dict[tuple, int] = {}
+    out: dict[int, tuple[int, int, tuple[str, ...]]] = {}
+    members: dict[int, int] = {}
+    for e in entries:
+        if not e.left:
+            continue
+        names: dict[str, int] = {}
+        form = tuple(tuple((m.name, m.features, tuple(p if p in constants else names.setdefault(p, len(names))
+                                                      for p in m.params)) for m in layer) for layer in e.left)
+        cls = classes.setdefault(form, len(classes))
+        members[cls] = members.get(cls, 0) + 1
+        out[id(e)] = (exact.setdefault(e.left, len(exact)), cls, tuple(names))
+    return {k: v for k, v in out.items() if members[v[1]] > 1}

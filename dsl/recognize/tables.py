@@ -143,8 +143,11 @@ class Tables:
         self.shared: dict[tuple, list] = {}
         """Per (mask, innermost layer, kind), the ways to fill it (`prefixes.shared`)."""
         self.layered: dict[tuple[int, int], list] = {}
-        """Per (mask, leftward layers of an entry: `layering.Layering._left_id`), the ways to give the roots of
-        the mask to a future node of an entry with those layers (`kept`)."""
+        """Per (mask, an entry's leftward layers as atoms: `layering.lefts`), the ways to give the roots of the
+        mask to a future node of an entry with those layers (`kept`)."""
+        self.renamable: dict[tuple[int, int], tuple[list, tuple[str, ...]]] = {}
+        """Per (mask, leftward layers up to the names of their variables), those ways of the first entry that
+        found them, and its layers' variables (`kept`)."""
         self._low = _NONE
         self._allowed: dict[str, int] = {}
         self._holding: dict[frozenset[str], int] = {}
@@ -351,20 +354,49 @@ class Tables:
         return hit
 
 
-def kept(built: Tables, key: tuple[int, int], ways):
-    """The ways `ways` (a generator of `instances.InstanceAnalysis._layered`) to give the roots of a mask to the
-    leftward members of a future node, yielded and kept on the group's tables (`Tables.layered`) per (mask,
-    leftward layers) for every other entry whose leftward layers are equal (as atoms, variables included:
-    Minecraft's ``buildhouse`` entries that differ only in their anchor and rightward members) — when every
-    table they read was final (`Tables.unfinished`: a table still being built may grow, so ways that read one
-    are found again) and none was left out by a semi-naive round (`Tables.pruned`). They are then a function of
-    the layers, the roots and final tables alone (what `_layered` reads of an entry is its leftward layers), so
-    the same in any later round: a semi-naive round (`Tables.fresh`) keeps those of them that read a fresh
-    entry, which are the ones its own search would not have left out (one it prunes reads no fresh entry)."""
+def kept(built: Tables, mask: int, left: tuple[int, int, tuple[str, ...]], search: Callable[[], object]) -> list:
+    """The ways to give the roots of `mask` to the leftward members of a future node of an entry whose layers
+    are `left` (`layering.lefts`), as `search()` finds them (a generator of
+    `instances.InstanceAnalysis._layered`), kept on the group's tables for every other entry with the same
+    layers (`Tables.layered`; Minecraft's ``buildhouse`` entries differ mostly in their anchor and rightward
+    members): found once per mask and layers up to the names of their variables, renamed for the others
+    (`renamed`) — when every table they read was final (`Tables.unfinished`: a table still being built may
+    grow, so ways that read one are found again) and none was left out by a semi-naive round (`Tables.pruned`).
+    They are then a function of the layers, the roots and final tables alone (unification does not look at
+    the names of variables), so the same in any later round: a semi-naive round (`Tables.fresh`) keeps those of
+    them that read a fresh entry, which are the ones its own search would not have left out (one it prunes
+    reads no fresh entry)."""
+    exact, cls, names = left
+    hit = built.layered.get((mask, exact))
+    if hit is not None:
+        return hit
+    found = built.renamable.get((mask, cls))
+    if found is not None:
+        hit = built.layered[(mask, exact)] = renamed(found[0], found[1], names)
+        return hit
+    return _recorded(built, mask, left, search())
+
+
+def renamed(ways: list, names: tuple[str, ...], into: tuple[str, ...]) -> list:
+    """`ways` of an entry whose leftward layers' variables are `names`, for one whose layers are the same with
+    the variables `into` (in the same order): each substitution's variables renamed (`parts` hold none of them).
+
+    >>> renamed([(["p"], {"x": "?1:0", "?1:0": "o1"}, None, 0)], ("x",), ("y",))
+    [(['p'], {'y': '?1:0', '?1:0': 'o1'}, None, 0)]
+    """
+    if names == into:
+        return ways
+    rename = dict(zip(names, into))
+    get = rename.get
+    return [(parts, {get(k, k): get(v, v) for k, v in s.items()}, mixed, future) for parts, s, mixed, future in ways]
+
+
+def _recorded(built: Tables, mask: int, left: tuple[int, int, tuple[str, ...]], ways):
     reads, pruned = built.unfinished, built.pruned
     found = []
     for way in ways:
         found.append(way)
         yield way
     if built.unfinished == reads and built.pruned == pruned:
-        built.layered[key] = found
+        built.layered[(mask, left[0])] = found
+        built.renamable[(mask, left[1])] = (found, left[2])
