@@ -40,11 +40,13 @@ recognize
   d(x, y) : (T(x)\\B(x))\\C(y)
   d(x, y) : (T(x)\\B(y))\\C(y)
   d(x, y) : (T(y)\\B(y))\\C(x)
+  d(u, v) : ((T(v)/C(v))\\B(v))\\C(u)
   goals T
 """)
 """Entries whose leftward layers have the same names but not the same atoms: after ``a(o2), c(o1)`` the second
 has no way to fill them (its ``B`` and ``C`` are of one object), the first and the third have the same ways up
-to the names of their variables (``T(o2)`` either way; the next step ``d(o2, o1)`` or ``d(o1, o2)``)."""
+to the names of their variables (``T(o2)`` either way; the next step ``d(o2, o1)`` or ``d(o1, o2)``); the
+fourth is the third with other names and a rightward member more (dominated)."""
 
 CASES = ((SHARED, ["a(o1)"]), (SHARED, ["a(o1)", "c(o1)"]), (SHARED, ["a(o1)", "a(o2)", "c(o2)", "c(o1)"]),
          (FREE, ["a(o2)", "c(o1)"]))
@@ -102,6 +104,8 @@ def test_the_dominated_entries():
     analysis = rec.instances
     names = {id(e): (e.action, sum(len(layer) for layer in e.right)) for e in rec.lexicon.entries}
     assert sorted(names[i] for i in analysis._dominated) == [("b", 1), ("b", 2)]
+    rec = Recognizer(FREE)
+    assert [e.params for e in rec.lexicon.entries if id(e) in rec.instances._dominated] == [("u", "v")]
 
 
 def _kept_regardless(built, mask, left, search):

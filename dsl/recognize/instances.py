@@ -176,7 +176,7 @@ class InstanceAnalysis(Layering, Extending):
         self._prefixes = Prefixes(self.constants, [e for es in self._makers.values() for e in es])
         self._lefts = lefts([e for es in self._makers.values() for e in es], self.constants)
         """Per usable entry (by id) that shares its leftward layers with another, what `tables.kept` needs."""
-        self._dominated = dominated([e for es in self._makers.values() for e in es])
+        self._dominated = dominated([e for es in self._makers.values() for e in es], self.constants)
         """The usable entries (by id) whose derivations with a frontier layer change no table (`layering.dominated`)."""
 
     def _shown(self, a: Atomic | str) -> str:

@@ -109,30 +109,41 @@ class Layering:
         return hit
 
 
-def dominated(entries) -> frozenset[int]:
+def dominated(entries, constants: frozenset[str] = frozenset()) -> frozenset[int]:
     """The entries (by id) of `entries` (the usable ones) that another of them dominates: the same result and
-    leftward layers (as atoms, variables included), fewer rightward members. A derivation of a future node of
-    either with a frontier layer (a mixed layer or a layer to come: `prefixes`) gives its table the same
-    category and next actions — the anchor is not next — and a remainder that differs only after the anchor;
-    the dominating entry's is shorter (`cands.merge` keeps it) and is derived from the same parts (what finds a
-    derivation reads of an entry is its leftward layers: `tables.kept`). So such a derivation of a dominated
-    entry changes nothing once the other's is merged, in whichever order (`instances.InstanceAnalysis._emit_node`
-    does not merge it). Minecraft's ``buildhouse``: 545 of the 1,147 entries with leftward layers.
+    leftward layers up to the names of their variables, fewer rightward members. A derivation of a future node
+    of either with a frontier layer (a mixed layer or a layer to come: `prefixes`) gives its table the same
+    category and next actions — the anchor is not next, and the table names the variables after the category's
+    (`instances.InstanceAnalysis._add`) — and a remainder that differs only after the anchor; the dominating
+    entry's is shorter (`cands.merge` keeps it) and is derived from the same parts (what finds a derivation reads
+    of an entry is its leftward layers, and unification does not look at the names of variables: `tables.kept`).
+    So such a derivation of a dominated entry changes nothing once the other's is merged, in whichever order
+    (`instances.InstanceAnalysis._emit_node` does not merge it). Minecraft-Regular's ``buildhouse``: 743 of the
+    1,147 entries with leftward layers.
 
     >>> from dsl.core import Atomic
     >>> from dsl.recognize.lexicon import CompiledEntry
-    >>> A, B, C = Atomic("A"), Atomic("B"), Atomic("C")
-    >>> short, long = CompiledEntry("a", (), ((B,),), (), A, None), CompiledEntry("c", (), ((B,),), ((C,),), A, None)
-    >>> dominated([short, long]) == {id(long)}
+    >>> A, B, C = (lambda *p: Atomic("A", params=p)), (lambda *p: Atomic("B", params=p)), Atomic("C")
+    >>> short = CompiledEntry("a", ("x",), ((B("x"),),), (), A("x"), None)
+    >>> long = CompiledEntry("c", ("y",), ((B("y"),),), ((C,),), A("y"), None)
+    >>> other = CompiledEntry("c", ("y",), ((B("y"),),), ((C,),), A("z"), None)
+    >>> dominated([short, long, other]) == {id(long)}
     True
     """
+    def form(e: CompiledEntry) -> tuple:
+        names: dict[str, int] = {}
+        return tuple(tuple((m.name, m.features, tuple(p if p in constants else names.setdefault(p, len(names))
+                                                      for p in m.params)) for m in layer)
+                     for layer in ((e.result,),) + e.left)
+
     fewest: dict[tuple, int] = {}
+    kept = []
     for e in entries:
         if e.left:
-            n = sum(len(layer) for layer in e.right)
-            fewest[(e.result, e.left)] = min(n, fewest.get((e.result, e.left), n))
-    return frozenset(id(e) for e in entries if e.left and sum(len(layer) for layer in e.right) >
-                     fewest[(e.result, e.left)])
+            n, k = sum(len(layer) for layer in e.right), form(e)
+            fewest[k] = min(n, fewest.get(k, n))
+            kept.append((e, n, k))
+    return frozenset(id(e) for e, n, k in kept if n > fewest[k])
 
 
 def lefts(entries, constants: frozenset[str]) -> dict[int, tuple[int, int, tuple[str, ...]]]:
