@@ -108,35 +108,31 @@ def test_the_dominated_entries():
     assert [e.params for e in rec.lexicon.entries if id(e) in rec.instances._dominated] == [("u", "v")]
 
 
-def _kept_regardless(built, mask, left, search):
-    """`tables.kept` made wrong: the ways kept whatever they read."""
-    hit = built.layered.get((mask, left[0]))
-    if hit is None:
-        hit = built.layered[(mask, left[0])] = list(search())
-    return hit
+def _kept_regardless(built, mask, left, ways):
+    """`tables.recorded` made wrong: the ways kept whatever they read."""
+    found = built.layered[(mask, left[0])] = list(ways)
+    return found
 
 
 class _KeptRegardless(_Patched):
     """Made wrong on purpose: the ways to fill an entry's layers are kept even when they read an unfinished table
     or a semi-naive round left some out."""
 
-    replaced = (instances, "kept", _kept_regardless)
+    replaced = (instances, "recorded", _kept_regardless)
 
 
-def _kept_unless_reads_changed(built, mask, left, search):
-    """`tables.kept` made wrong: the ways kept unless what they read changed, even when a round left some out."""
-    hit = built.layered.get((mask, left[0]))
-    if hit is None:
-        reads, hit = built.unfinished, list(search())
-        if built.unfinished == reads:
-            built.layered[(mask, left[0])] = hit
-    return hit
+def _kept_unless_reads_changed(built, mask, left, ways):
+    """`tables.recorded` made wrong: the ways kept unless what they read changed, even when a round left some out."""
+    reads, found = built.unfinished, list(ways)
+    if built.unfinished == reads:
+        built.layered[(mask, left[0])] = found
+    return found
 
 
 class _KeptPruned(_Patched):
     """Made wrong on purpose: the ways are kept even when a semi-naive round left some out."""
 
-    replaced = (instances, "kept", _kept_unless_reads_changed)
+    replaced = (instances, "recorded", _kept_unless_reads_changed)
 
 
 class _KeptByShape(InstanceAnalysis):
@@ -190,14 +186,14 @@ def test_the_kept_ways_are_those_of_the_tables():
     """`tables.kept` is what `_layered` found, with every table it read final."""
     rec = Recognizer(SHARED, beam=100_000)
     kept = []
-    real = tables.kept
+    real = tables.recorded
 
-    def spy(built, mask, left, search):
+    def spy(built, mask, left, ways):
         kept.append((built, (mask, left[0])))
-        return real(built, mask, left, search)
-    instances.kept = spy
+        return real(built, mask, left, ways)
+    instances.recorded = spy
     try:
         rec.run(["a(o1)", "c(o1)"])
     finally:
-        instances.kept = real
+        instances.recorded = real
     assert any(key in built.layered for built, key in kept)

@@ -62,7 +62,7 @@ from dsl.recognize.first import FirstActions, action_atom
 from dsl.recognize.frontier import Extending, NodeItem, Part, WaitItem, layer_starts
 from dsl.recognize.layering import Layering, dominated, lefts
 from dsl.recognize.prefixes import Prefixes, merged_before, shared
-from dsl.recognize.tables import Tables, kept
+from dsl.recognize.tables import Tables, kept, recorded
 
 MAX_INSTANCE_ROOTS = 12
 """Most roots one goal instance may hold while its future is analysed. The analysis looks at the subsets of
@@ -455,10 +455,11 @@ class InstanceAnalysis(Layering, Extending):
         changed = False
         stale = built.delta is not None
         left = self._lefts.get(id(e)) if self.shortcuts else None
-        if left is None:
+        ways = None if left is None else kept(built, mask, left)     # another entry's with the same layers
+        if ways is None:
             ways = self._layered(roots, e, mask, built, stale)
-        else:                       # kept from an entry with the same leftward layers (`tables.kept`)
-            ways = kept(built, mask, left, lambda: self._layered(roots, e, mask, built, stale))
+            if left is not None:
+                ways = recorded(built, mask, left, ways)
         for parts, s, mixed, future in ways:
             if stale and not built.fresh(parts):
                 continue

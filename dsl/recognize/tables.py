@@ -148,6 +148,9 @@ class Tables:
         self.renamable: dict[tuple[int, int], tuple[list, tuple[str, ...]]] = {}
         """Per (mask, leftward layers up to the names of their variables), those ways of the first entry that
         found them, and its layers' variables (`kept`)."""
+        self.unkept: dict[tuple[int, int], int] = {}
+        """Per (mask, leftward layers up to renaming) whose ways were last found without being kept, the
+        `finals` count then (`recorded`)."""
         self._low = _NONE
         self._allowed: dict[str, int] = {}
         self._holding: dict[frozenset[str], int] = {}
@@ -354,18 +357,11 @@ class Tables:
         return hit
 
 
-def kept(built: Tables, mask: int, left: tuple[int, int, tuple[str, ...]], search: Callable[[], object]) -> list:
+def kept(built: Tables, mask: int, left: tuple[int, int, tuple[str, ...]]) -> list | None:
     """The ways to give the roots of `mask` to the leftward members of a future node of an entry whose layers
-    are `left` (`layering.lefts`), as `search()` finds them (a generator of
-    `instances.InstanceAnalysis._layered`), kept on the group's tables for every other entry with the same
-    layers (`Tables.layered`; Minecraft's ``buildhouse`` entries differ mostly in their anchor and rightward
-    members): found once per mask and layers up to the names of their variables, renamed for the others
-    (`renamed`) — when every table they read was final (`Tables.unfinished`: a table still being built may
-    grow, so ways that read one are found again) and none was left out by a semi-naive round (`Tables.pruned`).
-    They are then a function of the layers, the roots and final tables alone (unification does not look at
-    the names of variables), so the same in any later round: a semi-naive round (`Tables.fresh`) keeps those of
-    them that read a fresh entry, which are the ones its own search would not have left out (one it prunes
-    reads no fresh entry)."""
+    are `left` (`layering.lefts`) that another entry with the same layers found (`recorded`; Minecraft's
+    ``buildhouse`` entries differ mostly in their anchor and rightward members): found once per mask and layers
+    up to the names of their variables, renamed for the others (`renamed`); None when none was kept."""
     exact, cls, names = left
     hit = built.layered.get((mask, exact))
     if hit is not None:
@@ -373,8 +369,7 @@ def kept(built: Tables, mask: int, left: tuple[int, int, tuple[str, ...]], searc
     found = built.renamable.get((mask, cls))
     if found is not None:
         hit = built.layered[(mask, exact)] = renamed(found[0], found[1], names)
-        return hit
-    return _recorded(built, mask, left, search())
+    return hit
 
 
 def renamed(ways: list, names: tuple[str, ...], into: tuple[str, ...]) -> list:
@@ -391,7 +386,23 @@ def renamed(ways: list, names: tuple[str, ...], into: tuple[str, ...]) -> list:
     return [(parts, {get(k, k): get(v, v) for k, v in s.items()}, mixed, future) for parts, s, mixed, future in ways]
 
 
-def _recorded(built: Tables, mask: int, left: tuple[int, int, tuple[str, ...]], ways):
+def recorded(built: Tables, mask: int, left: tuple[int, int, tuple[str, ...]], ways):
+    """The ways `ways` (a generator of `instances.InstanceAnalysis._layered`) of an entry whose leftward layers
+    are `left`, yielded and kept for the other entries with those layers (`kept`) — when every table they read
+    was final (`Tables.unfinished`: a table still being built may grow, so ways that read one are found again)
+    and none was left out by a semi-naive round (`Tables.pruned`). They are then a function of the layers, the
+    roots and final tables alone (unification does not look at the names of variables), so the same in any
+    later round: a semi-naive round (`Tables.fresh`) keeps those of them that read a fresh entry, which are the
+    ones its own search would not have left out (one it prunes reads no fresh entry). After ways that were not
+    kept, those of the same mask and layers are not recorded again until some table is made final
+    (`Tables.finals`): until then every table read unfinished still is (Factories-simple's cycles)."""
+    at = (mask, left[1])
+    if built.unkept.get(at) == built.finals:
+        return ways
+    return _recorded(built, mask, left, ways, at)
+
+
+def _recorded(built: Tables, mask: int, left: tuple[int, int, tuple[str, ...]], ways, at: tuple[int, int]):
     reads, pruned = built.unfinished, built.pruned
     found = []
     for way in ways:
@@ -399,4 +410,6 @@ def _recorded(built: Tables, mask: int, left: tuple[int, int, tuple[str, ...]], 
         yield way
     if built.unfinished == reads and built.pruned == pruned:
         built.layered[(mask, left[0])] = found
-        built.renamable[(mask, left[1])] = (found, left[2])
+        built.renamable[at] = (found, left[2])
+    else:
+        built.unkept[at] = built.finals
