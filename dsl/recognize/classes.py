@@ -169,8 +169,8 @@ def classes(entries, choices, admitted, memo, constants, weigh, inert, interchan
     (the parent's plus the change, plus log multiplicity; one float while there is one, a list from the
     second: `weights`), the summed count and the class's signature (`pack.signature_after`). Most classes
     have one extension and most are cut by the beam, so a class is one list until it is kept. An extension
-    past `instances.MAX_INSTANCE_ROOTS` is dropped (with every later one of that parent and reading) and
-    `limited` set."""
+    past `instances.MAX_INSTANCE_ROOTS` is dropped alone (`memo.within`; the recognizer sets `limited` from the
+    step's memo)."""
     out: dict = {}
     get = out.get
     numbers: dict[tuple, int] = {}            # finished roots' multiset → its number in this step

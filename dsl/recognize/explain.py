@@ -333,12 +333,17 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
     same group or a group with the same key.
     """
     out: list = []
+    own = memo is None
+    if own:
+        memo = StepMemo()
     try:
         blocks(explanation, choices, obs, constants, weigh, inert, interchangeable, admits, memo, out)
     except LimitExceeded:                           # the moves found before it, then the limit
         yield from _moves(out)
         raise
     yield from _moves(out)
+    if own and memo.limited:                        # every other move, then the limit
+        raise LimitExceeded("a goal instance with more than MAX_INSTANCE_ROOTS separate parts (dropped)")
 
 
 def _moves(found: list) -> Iterator[Move]:
@@ -497,7 +502,7 @@ def _placings(group: Group | None, entry: CompiledEntry, subst: Subst, k: int, c
             item = memo.leaves[at[1:]] = make_item(entry, subst, (), obs, constants)
     out: list[Placing] = []
     if group is None:
-        _weighed(out, (), item, None, weigh, inert)
+        _weighed(out, (), item, None, weigh, inert, memo)
         memo.placings[at] = (group, out)
         return out
     shape = (group.kid, _order(group.roots), obs.action, obs.args, k)
@@ -507,6 +512,7 @@ def _placings(group: Group | None, entry: CompiledEntry, subst: Subst, k: int, c
         memo.placings[at] = (group, out)
         return out
     recipes = []
+    limited, memo.limited = memo.limited, False
     if entry.left:
         roots = group.roots
         for consumed, s in consume(roots, entry.left, subst, obs.index, constants):
@@ -514,13 +520,17 @@ def _placings(group: Group | None, entry: CompiledEntry, subst: Subst, k: int, c
             rest = tuple(r for r in roots if r not in consumed)
             positions = tuple(next(i for i, r in enumerate(roots) if r is c) for c in consumed)
             for others, placed, fills in integrate(rest, made, constants):
-                if _weighed(out, others, placed, None, weigh, inert):
+                if _weighed(out, others, placed, None, weigh, inert, memo):
                     recipes.append(_Recipe(positions, fills, *out[-1][:5]))
     else:
         for others, placed, fills in integrate(group.roots, item, constants):
             joined = group.kid if others is group.roots and type(placed) is Node and not placed.children else None
-            if _weighed(out, others, placed, joined, weigh, inert):  # joined: a leaf after the group as it was
+            if _weighed(out, others, placed, joined, weigh, inert, memo):  # joined: a leaf after the group as it was
                 recipes.append(_Recipe(None, fills, *out[-1][:5]))
+    if memo.limited:                        # a placing dropped by the limit: no recipe of the shape
+        memo.placings[at] = (group, out)
+        return out
+    memo.limited = limited
     memo.recipes[shape] = recipes
     if not recipes:
         memo.dead.add((group.kid, obs.action, obs.args, k))
@@ -559,10 +569,17 @@ def _replayed(roots: tuple[Root, ...], recipe: _Recipe, entry: CompiledEntry, su
 
 def _weighed(out: list[Placing], others: tuple[Root, ...], placed: Root, joined: int | None,
              weigh: Callable[[tuple[Root, ...], int | None], tuple[tuple, float, int]],
-             inert: Callable[[Node], bool]) -> bool:
-    """Append the placing to `out` if some goal instance can hold its roots; True when it did."""
+             inert: Callable[[Node], bool], memo: StepMemo) -> bool:
+    """Append the placing to `out` if some goal instance can hold its roots; True when it did. A placing whose
+    group has more roots than the analysis takes (`LimitExceeded`) is dropped alone, and `memo.limited` set:
+    the search's other placings are still tried (its first, the leaf joining the group as a root of its own,
+    is often that one, where filling a waiting root leaves fewer roots)."""
     roots = others + (placed,)
-    key, lw, kid = weigh(roots, joined)
+    try:
+        key, lw, kid = weigh(roots, joined)
+    except LimitExceeded:
+        memo.limited = True
+        return False
     if lw == -math.inf:
         return False
     finished = finishes(others, placed, inert)

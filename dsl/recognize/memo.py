@@ -27,12 +27,15 @@ class StepMemo:
     (group key, order of the roots, choice) how they were made (`_Recipe`), the (group key, choice) pairs with
     none, and the leaf each choice without leftward arguments makes. The recipes and the pairs with none are
     `lasting`'s when given (`Recipes`: kept from one observation to the next; the choices must then be the
-    lexicon's entries bound by `bind`, as the recognizer makes them), else the step's own."""
+    lexicon's entries bound by `bind`, as the recognizer makes them), else the step's own. `limited` says
+    whether some change was dropped this step for a group past `instances.MAX_INSTANCE_ROOTS` (the others of
+    that group and choice are still found; a search that dropped one is kept for this step only)."""
 
-    __slots__ = ("placings", "recipes", "dead", "leaves")
+    __slots__ = ("placings", "recipes", "dead", "leaves", "limited")
 
     def __init__(self, lasting: Recipes | None = None) -> None:
         self.placings: dict[tuple[int, int, int], tuple] = {}
         self.recipes: dict[tuple, list] = {} if lasting is None else lasting.recipes
         self.dead: set[tuple] = set() if lasting is None else lasting.dead
         self.leaves: dict[tuple[int, int], object] = {}
+        self.limited = False

@@ -308,16 +308,18 @@ class Recognizer:
         limited = [False]
         merged = self._packed(entries, choices, consts, limited, objects, approximate, log_p) if self.pack else \
             self._unpacked(self._steps(entries, choices, consts, limited), objects, approximate, log_p)
-        if merged is None:
-            return State(state.components, history, state.size + 1, state.rejected + (obs.index,))
+        if merged is None:                  # rejected; approximate if the limit dropped an extension
+            components = state.components if not limited[0] else others + tuple(
+                Component(c.objects, c.explanations, True, c.counts) for c in involved)
+            return State(components, history, state.size + 1, state.rejected + (obs.index,))
         if limited[0]:
             merged = Component(merged.objects, merged.explanations, True, merged.counts)
         return State(others + (merged,), history, state.size + 1, state.rejected)
 
     def _steps(self, entries, choices, consts, limited: list[bool]):
         """(parent's class weight, parent's count, parent, its `explain.Move`s) for every kept explanation
-        and reading of the observation; an extension past `instances.MAX_INSTANCE_ROOTS` is dropped (with
-        every later one of that explanation and reading) and `limited` set. What `_unpacked` reads (and the
+        and reading of the observation; an extension past `instances.MAX_INSTANCE_ROOTS` is dropped alone
+        (`explain._weighed`: the others are still found) and `limited` set. What `_unpacked` reads (and the
         tests' reference for `classes.classes`, which `_packed` uses)."""
         admitted, memo = self._sharing(choices)
         weigh, inert, pack = self._weigh, self._inert, self.pack
@@ -329,6 +331,7 @@ class Recognizer:
                 except LimitExceeded:   # the moves found before it are kept
                     limited[0] = True
                 yield lw, n, expl, moves
+        limited[0] = limited[0] or memo.limited
 
     def _sharing(self, choices) -> tuple[list, StepMemo]:
         """Each reading's `admits` and the step's memo of each group's changes, for every explanation that
@@ -361,6 +364,7 @@ class Recognizer:
         (`build(parent, move)`)."""
         admitted, memo = self._sharing(choices)
         classes = told(entries, choices, admitted, memo, consts, self._weigh, self._inert, True, log_p, limited)
+        limited[0] = limited[0] or memo.limited
         if not classes:
             return None
         kept = list(classes.values())
