@@ -86,7 +86,7 @@ def _within(state, bound: int, before):
         if not kept:
             return State(before.components, state.history, state.size, before.rejected + (state.size - 1,)), True
         dropped |= len(kept) < len(c.explanations)
-        components.append(Component(c.objects, kept, c.approximate or len(kept) < len(c.explanations)))
+        components.append(Component(c.objects, kept, c.approximate))
     return State(tuple(components), state.history, state.size, state.rejected), dropped
 
 
@@ -108,15 +108,16 @@ def test_the_bound_drops_exactly_the_explanations_past_it(data, bound):
              "plain": Recognizer(domain, recognition, beam=beam, pack=False)}
     ref = Recognizer(domain, recognition, beam=beam, pack=False)
     states = {k: r.initial() for k, r in sides.items()}
-    truth = ref.initial()
+    truth, dropped = ref.initial(), False
     saved = instances.MAX_INSTANCE_ROOTS
     try:
         for i, text in enumerate(actions):
             instances.MAX_INSTANCE_ROOTS = 64
             nxt = ref.observe(truth, ref.parse(text, i))
-            if nxt.approximate and not truth.approximate and not nxt.rejected[len(truth.rejected):]:
+            if nxt.approximate:
                 return                                      # the reference's beam cut: nothing to compare
-            truth, dropped = _within(nxt, bound, truth)
+            truth, now = _within(nxt, bound, truth)
+            dropped |= now
             expected = snapshot(ref, truth, ref.report(truth))
             instances.MAX_INSTANCE_ROOTS = bound
             for k, rec in sides.items():
@@ -126,6 +127,6 @@ def test_the_bound_drops_exactly_the_explanations_past_it(data, bound):
                 # consistent or not; the reference only knows of the consistent ones it dropped
                 assert facts[:4] + facts[5:] == expected[0][:4] + expected[0][5:], (k, actions[: i + 1])
                 assert probabilities == pytest.approx(expected[1], abs=1e-9, rel=0), (k, actions[: i + 1])
-                assert facts[4] or not (dropped or truth.approximate), (k, actions[: i + 1])
+                assert facts[4] or not dropped, (k, actions[: i + 1])
     finally:
         instances.MAX_INSTANCE_ROOTS = saved
