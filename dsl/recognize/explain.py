@@ -19,7 +19,7 @@ from typing import Callable, Iterator, NamedTuple, Union
 
 from dsl.core import Atomic, LimitExceeded
 from dsl.recognize.lexicon import CompiledEntry, Observation, Subst, freshen, substitute, unify
-from dsl.recognize.memo import Recipes, StepMemo  # noqa: F401  (the step's memos, named here too)
+from dsl.recognize.memo import Recipes, StepMemo, within  # noqa: F401  (the step's memos, named here too)
 
 
 @dataclass(frozen=True, eq=False, slots=True)
@@ -332,18 +332,15 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
     (one per observation) keeps each group's changes (`_placings`) for the other explanations that hold the
     same group or a group with the same key.
     """
-    out: list = []
-    own = memo is None
-    if own:
-        memo = StepMemo()
+    out, memo = [], StepMemo() if memo is None else memo
     try:
         blocks(explanation, choices, obs, constants, weigh, inert, interchangeable, admits, memo, out)
     except LimitExceeded:                           # the moves found before it, then the limit
         yield from _moves(out)
         raise
     yield from _moves(out)
-    if own and memo.limited:                        # every other move, then the limit
-        raise LimitExceeded("a goal instance with more than MAX_INSTANCE_ROOTS separate parts (dropped)")
+    if memo.limited:                                # every move, then: some were past the bound (`within`)
+        raise LimitExceeded(f"a goal instance past MAX_INSTANCE_ROOTS: {memo.limited} extensions dropped")
 
 
 def _moves(found: list) -> Iterator[Move]:
@@ -511,8 +508,7 @@ def _placings(group: Group | None, entry: CompiledEntry, subst: Subst, k: int, c
         out = [_replay(group.roots, r, entry, subst, item, obs, constants) for r in recipes]
         memo.placings[at] = (group, out)
         return out
-    recipes = []
-    limited, memo.limited = memo.limited, False
+    recipes, before = [], memo.limited
     if entry.left:
         roots = group.roots
         for consumed, s in consume(roots, entry.left, subst, obs.index, constants):
@@ -527,13 +523,7 @@ def _placings(group: Group | None, entry: CompiledEntry, subst: Subst, k: int, c
             joined = group.kid if others is group.roots and type(placed) is Node and not placed.children else None
             if _weighed(out, others, placed, joined, weigh, inert, memo):  # joined: a leaf after the group as it was
                 recipes.append(_Recipe(None, fills, *out[-1][:5]))
-    if memo.limited:                        # a placing dropped by the limit: no recipe of the shape
-        memo.placings[at] = (group, out)
-        return out
-    memo.limited = limited
-    memo.recipes[shape] = recipes
-    if not recipes:
-        memo.dead.add((group.kid, obs.action, obs.args, k))
+    if not memo.keep(shape, recipes, (group.kid, obs.action, obs.args, k), before):
         return out
     memo.placings[at] = (group, out)
     return out
@@ -570,16 +560,9 @@ def _replayed(roots: tuple[Root, ...], recipe: _Recipe, entry: CompiledEntry, su
 def _weighed(out: list[Placing], others: tuple[Root, ...], placed: Root, joined: int | None,
              weigh: Callable[[tuple[Root, ...], int | None], tuple[tuple, float, int]],
              inert: Callable[[Node], bool], memo: StepMemo) -> bool:
-    """Append the placing to `out` if some goal instance can hold its roots; True when it did. A placing whose
-    group has more roots than the analysis takes (`LimitExceeded`) is dropped alone, and `memo.limited` set:
-    the search's other placings are still tried (its first, the leaf joining the group as a root of its own,
-    is often that one, where filling a waiting root leaves fewer roots)."""
+    """Append the placing to `out` if some goal instance can hold its roots (`within` the bound); True if so."""
     roots = others + (placed,)
-    try:
-        key, lw, kid = weigh(roots, joined)
-    except LimitExceeded:
-        memo.limited = True
-        return False
+    key, lw, kid = within(weigh, roots, joined, memo)
     if lw == -math.inf:
         return False
     finished = finishes(others, placed, inert)

@@ -2,6 +2,10 @@
 of them from one observation to the next (docs/recognition.md, "Packing")."""
 from __future__ import annotations
 
+import math
+
+from dsl.core import LimitExceeded
+
 
 class Recipes:
     """How groups change, kept from one observation to the next (`StepMemo`): per (group key, order of the
@@ -27,9 +31,8 @@ class StepMemo:
     (group key, order of the roots, choice) how they were made (`_Recipe`), the (group key, choice) pairs with
     none, and the leaf each choice without leftward arguments makes. The recipes and the pairs with none are
     `lasting`'s when given (`Recipes`: kept from one observation to the next; the choices must then be the
-    lexicon's entries bound by `bind`, as the recognizer makes them), else the step's own. `limited` says
-    whether some change was dropped this step for a group past `instances.MAX_INSTANCE_ROOTS` (the others of
-    that group and choice are still found; a search that dropped one is kept for this step only)."""
+    lexicon's entries bound by `bind`, as the recognizer makes them), else the step's own. `limited` counts
+    the changes dropped this step for a group past `instances.MAX_INSTANCE_ROOTS` (`within`)."""
 
     __slots__ = ("placings", "recipes", "dead", "leaves", "limited")
 
@@ -38,4 +41,30 @@ class StepMemo:
         self.recipes: dict[tuple, list] = {} if lasting is None else lasting.recipes
         self.dead: set[tuple] = set() if lasting is None else lasting.dead
         self.leaves: dict[tuple[int, int], object] = {}
-        self.limited = False
+        self.limited = 0
+
+    def keep(self, shape: tuple, recipes: list, dead: tuple, before: int) -> bool:
+        """Keep a group's search (`explain._placings`: its `recipes` for `shape`, or `dead` when it found none,
+        then False) for later observations — unless the bound dropped one of its placings (`limited` has
+        grown since `before`): then it is this step's only, so that each observation meeting it says so."""
+        if self.limited != before:
+            return True
+        self.recipes[shape] = recipes
+        if not recipes:
+            self.dead.add(dead)
+            return False
+        return True
+
+
+def within(weigh, roots: tuple, joined: int | None, memo: StepMemo) -> tuple:
+    """`weigh(roots, joined)` (key, log weight, key number), or no goal instance (log weight −inf) when the
+    group has more roots than the analysis takes (`LimitExceeded`), counted in `memo.limited`: that placing
+    alone is dropped, and the search goes on. The first placing tried, the leaf joining the group as a root
+    of its own, is often past the bound where filling a waiting root leaves fewer roots (a right recursion
+    leaves one waiting root per level): the search used to stop there, so the fill that closes the chain was
+    never tried (docs/recognition.md, "Beam")."""
+    try:
+        return weigh(roots, joined)
+    except LimitExceeded:
+        memo.limited += 1
+        return None, -math.inf, 0

@@ -319,7 +319,7 @@ class Recognizer:
     def _steps(self, entries, choices, consts, limited: list[bool]):
         """(parent's class weight, parent's count, parent, its `explain.Move`s) for every kept explanation
         and reading of the observation; an extension past `instances.MAX_INSTANCE_ROOTS` is dropped alone
-        (`explain._weighed`: the others are still found) and `limited` set. What `_unpacked` reads (and the
+        (`memo.within`: the others are still found) and `limited` set. What `_unpacked` reads (and the
         tests' reference for `classes.classes`, which `_packed` uses)."""
         admitted, memo = self._sharing(choices)
         weigh, inert, pack = self._weigh, self._inert, self.pack
@@ -331,7 +331,7 @@ class Recognizer:
                 except LimitExceeded:   # the moves found before it are kept
                     limited[0] = True
                 yield lw, n, expl, moves
-        limited[0] = limited[0] or memo.limited
+        limited[0] = limited[0] or memo.limited > 0
 
     def _sharing(self, choices) -> tuple[list, StepMemo]:
         """Each reading's `admits` and the step's memo of each group's changes, for every explanation that
@@ -364,7 +364,7 @@ class Recognizer:
         (`build(parent, move)`)."""
         admitted, memo = self._sharing(choices)
         classes = told(entries, choices, admitted, memo, consts, self._weigh, self._inert, True, log_p, limited)
-        limited[0] = limited[0] or memo.limited
+        limited[0] = limited[0] or memo.limited > 0
         if not classes:
             return None
         kept = list(classes.values())
