@@ -161,6 +161,22 @@ def test_what_comes_next_inside_a_subtree_is_bound_by_the_member_it_fills():
     compare(domain, None, OBJECTS, ["b(o1)", "d(o1)", "d(o1)", "b(o2)"])
 
 
+@pytest.mark.xfail(strict=True, reason="open (issue 17): after a(o1) a(o2) the recognizer offers b(o2) as a next "
+                   "step of D(o1, ?1) and b(o1) of D(o2, ?1); the reference does not (random hypothesis found it "
+                   "on main, 2026-12-22; cause not found yet)")
+def test_next_of_an_open_goal_through_a_member_with_a_repeated_parameter():
+    """``a(x) : C(y)/B(x, y)`` leaves y open; ``b(x) : B(x, x)`` can fill ``B(o2, y)`` only with y = o2, which
+    cannot make the C(o1) that ``c(x) : D(x, y)\\{A(x), C(x)}`` needs for D(o1, ?1)."""
+    def atom(name, *params):
+        return Atomic(name, (), params)
+    entries = (RecEntry("a", atom("A", "x"), X),
+               RecEntry("a", Functor(atom("C", "y"), "/", atom("B", "x", "y")), X),
+               RecEntry("b", atom("B", "x", "x"), X),
+               RecEntry("b", atom("A", "x"), X),
+               RecEntry("c", SetFunctor(atom("D", "x", "y"), "\\", (atom("A", "x"), atom("C", "x"))), X))
+    compare(domain_of(entries, ("A", "D"), OBJECTS[:2]), None, OBJECTS[:2], ["a(o1)", "a(o2)"])
+
+
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(st.data())
 def test_open_parameters_agree_with_the_reference(data):
