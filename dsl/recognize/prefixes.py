@@ -24,8 +24,11 @@ entries of ``buildhouse`` (the lexicon derived from its methods) are a few class
 """
 from __future__ import annotations
 
+from functools import partial
+
 from dsl.core import Atomic
 from dsl.recognize.lexicon import CompiledEntry
+from dsl.recognize.tables import settled
 
 
 class Prefixes:
@@ -143,10 +146,5 @@ def shared(built, key: tuple, innermost: bool, ways):
 
 
 def _recorded(built, key: tuple, ways):
-    reads, pruned = built.unfinished, built.pruned
-    found = []
-    for way in ways:
-        found.append(way)
-        yield way
-    if built.unfinished == reads and built.pruned == pruned:
-        built.shared[key] = found
+    """`ways`, kept on the tables for `key` once spent if they are settled (`tables.settled`)."""
+    return settled(built, ways, partial(built.shared.__setitem__, key))

@@ -403,13 +403,23 @@ def recorded(built: Tables, mask: int, left: tuple[int, int, tuple[str, ...]], w
 
 
 def _recorded(built: Tables, mask: int, left: tuple[int, int, tuple[str, ...]], ways, at: tuple[int, int]):
+    def keep(found: list) -> None:
+        built.layered[(mask, left[0])] = found
+        built.renamable[at] = (found, left[2])
+
+    return settled(built, ways, keep, lambda: built.unkept.__setitem__(at, built.finals))
+
+
+def settled(built: Tables, ways, keep: Callable[[list], object], otherwise: Callable[[], object] = lambda: None):
+    """Yield `ways`; once they are spent, `keep(found)` (the ways, in order) if no table was read unfinished and
+    nothing was pruned meanwhile — they are then what any later search of the same question finds — else
+    `otherwise()`. (A consumer that stops early keeps nothing.)"""
     reads, pruned = built.unfinished, built.pruned
     found = []
     for way in ways:
         found.append(way)
         yield way
     if built.unfinished == reads and built.pruned == pruned:
-        built.layered[(mask, left[0])] = found
-        built.renamable[at] = (found, left[2])
+        keep(found)
     else:
-        built.unkept[at] = built.finals
+        otherwise()
