@@ -339,7 +339,7 @@ def extend(explanation: Explanation, choices: list[tuple[CompiledEntry, Subst]],
         yield from _moves(out)
         raise
     yield from _moves(out)
-    if memo.limited:                                # every move, then: some were past the bound (`within`)
+    if memo.limited:            # every move, then: the step dropped some (`within`), maybe in groups it shares
         raise LimitExceeded(f"a goal instance past MAX_INSTANCE_ROOTS: {memo.limited} extensions dropped")
 
 
